@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(hpn VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Reverse scoring in habit / physics / nuisance robot world models")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HPN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HPN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HPN_BUILD_NOTEBOOKS "Build the notebook programs in notebooks_cpp/" ON)
+option(HPN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HPN_NATIVE "Tune for this machine (-march=native)" ON)
+option(BUILD_SHARED_LIBS "Build hpn's libraries as shared libraries" ON)
+
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+configure_file(cmake/version.h.in "${PROJECT_BINARY_DIR}/include/hpn/version.h" @ONLY)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(HpnDependencies)
+include(HpnCompileOptions)
+
+add_subdirectory(src)
+add_subdirectory(models)
+add_subdirectory(inference)
+add_subdirectory(src/cli)
+
+# The umbrella target: link hpn::hpn to get all three libraries.
+add_library(hpn_all INTERFACE)
+target_link_libraries(hpn_all INTERFACE hpn hpn_models hpn_inference)
+set_target_properties(hpn_all PROPERTIES EXPORT_NAME hpn)
+set_target_properties(hpn PROPERTIES EXPORT_NAME core)
+set_target_properties(hpn_models PROPERTIES EXPORT_NAME models)
+set_target_properties(hpn_inference PROPERTIES EXPORT_NAME inference)
+add_library(hpn::hpn ALIAS hpn_all)
+
+if(HPN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HPN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(HPN_BUILD_NOTEBOOKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/notebooks_cpp/CMakeLists.txt")
+  add_subdirectory(notebooks_cpp)
+endif()
+
+include(HpnInstall)

@@ -1,0 +1,51 @@
+# hpn's two set-up commands (README.md):
+#   make demo   install what is missing, build (Release), run the main job on arm7
+#   make test   install what is missing, build (Release), run the default test suite
+# and a few more:
+#   make sanitize   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer
+#   make bench      build and run the Google Benchmark programs (Release)
+#   make long       the tests labelled `long`, which the default run skips
+BUILD_DIR ?= build
+SANITIZE_DIR ?= build-sanitize
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure build demo test sanitize bench long install clean
+
+all: build
+
+deps:
+	@bash scripts/install_deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) > $(BUILD_DIR).configure.log 2>&1 \
+	  || { cat $(BUILD_DIR).configure.log; exit 1; }
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	@$(BUILD_DIR)/src/cli/hpn demo
+
+test: build
+	@cd $(BUILD_DIR) && ctest -j $(JOBS) --output-on-failure --label-exclude long
+
+long: build
+	@cd $(BUILD_DIR) && ctest -j $(JOBS) --output-on-failure --label-regex long
+
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHPN_SANITIZE=ON \
+	  -DHPN_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS) > $(SANITIZE_DIR).configure.log 2>&1 \
+	  || { cat $(SANITIZE_DIR).configure.log; exit 1; }
+	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	@cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest -j $(JOBS) --output-on-failure --label-exclude "long|install"
+
+bench: build
+	@for b in $(BUILD_DIR)/bench/*_benchmark; do echo "== $$b"; $$b; done
+
+install: build
+	@cmake --install $(BUILD_DIR)
+
+clean:
+	@rm -rf $(BUILD_DIR) $(SANITIZE_DIR) $(BUILD_DIR).configure.log $(SANITIZE_DIR).configure.log

@@ -1,0 +1,9 @@
+# Google Benchmark programs, one hot path each. Run in Release: make bench.
+function(hpn_benchmark unit)
+  add_executable(${unit}_benchmark ${unit}_benchmark.cc)
+  target_link_libraries(${unit}_benchmark PRIVATE hpn::hpn benchmark::benchmark
+    benchmark::benchmark_main hpn_compile_options)
+endfunction()
+
+hpn_benchmark(arm7_world)
+hpn_benchmark(dataset_io)

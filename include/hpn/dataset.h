@@ -1,0 +1,116 @@
+// hpn/dataset.h: the data model of PROTOCOL §1 -- transitions, episodes, datasets.
+//
+// A transition is (state z, action a, next state z', command u, operator, task,
+// episode, step). Transitions are stored per episode, one transition per column:
+//
+//   episode.states       state_dim   x T     z_t
+//   episode.actions      action_dim  x T     a_t
+//   episode.next_states  state_dim   x T     z_{t+1}
+//   episode.commands     command_dim x T     u_t
+//
+// The operator and task are constant within an episode. Every dimension has a name and
+// a unit (DatasetMetadata), and the metadata records the world and the seed that made
+// the data, so a file says how to make it again.
+//
+//   hpn::Dataset d = hpn::ReadDataset("arm7.h5");
+//   for (const hpn::Episode& e : d.episodes)
+//     std::cout << e.operator_id << " " << e.num_transitions() << "\n";
+#ifndef HPN_DATASET_H_
+#define HPN_DATASET_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace hpn {
+
+// Version of the on-disk layout written by this build (HDF5 and CSV alike). Readers
+// accept files of this version or older; newer files are refused.
+inline constexpr int kDatasetFormatVersion = 1;
+
+// Names and units of the components of one vector quantity (e.g. the state).
+struct NamedDimensions {
+  std::vector<std::string> names;
+  std::vector<std::string> units;
+
+  int size() const { return static_cast<int>(names.size()); }
+};
+
+struct DatasetMetadata {
+  int format_version = kDatasetFormatVersion;
+  std::string world;               // e.g. "arm7"
+  uint64_t seed = 0;               // the seed the world generator was given
+  double dt = 0.0;                 // seconds between z and z'
+  std::string command_level;       // "oracle", "mid" or "coarse" (PROTOCOL §4)
+  NamedDimensions state;
+  NamedDimensions action;
+  NamedDimensions command;
+  std::vector<std::string> operator_names;  // index = operator id, size K
+  std::vector<std::string> task_names;      // index = task id
+  std::string world_config_json;   // the generator's full configuration, as JSON text
+
+  int num_operators() const { return static_cast<int>(operator_names.size()); }
+  int num_tasks() const { return static_cast<int>(task_names.size()); }
+};
+
+struct Episode {
+  int64_t episode_id = 0;
+  int operator_id = 0;
+  int task_id = 0;
+  Eigen::MatrixXd states;        // state_dim x T
+  Eigen::MatrixXd actions;       // action_dim x T
+  Eigen::MatrixXd next_states;   // state_dim x T
+  Eigen::MatrixXd commands;      // command_dim x T
+  std::vector<int64_t> steps;    // T: step index within the episode
+  std::vector<int> phases;       // T: task phase (waypoint index) at that step
+
+  int64_t num_transitions() const { return states.cols(); }
+};
+
+// One transition, copied out of an episode.
+struct Transition {
+  Eigen::VectorXd state;
+  Eigen::VectorXd action;
+  Eigen::VectorXd next_state;
+  Eigen::VectorXd command;
+  int operator_id = 0;
+  int task_id = 0;
+  int64_t episode_id = 0;
+  int64_t step = 0;
+  int phase = 0;
+};
+
+// All transitions of a dataset side by side, one per column, for training and scoring.
+struct TransitionTable {
+  Eigen::MatrixXd states;
+  Eigen::MatrixXd actions;
+  Eigen::MatrixXd next_states;
+  Eigen::MatrixXd commands;
+  std::vector<int> operator_ids;
+  std::vector<int> task_ids;
+  std::vector<int64_t> episode_ids;
+  std::vector<int64_t> steps;
+  std::vector<int> phases;
+
+  int64_t size() const { return states.cols(); }
+};
+
+struct Dataset {
+  DatasetMetadata metadata;
+  std::vector<Episode> episodes;
+
+  int64_t num_transitions() const;
+  Transition transition(int episode_index, int64_t t) const;
+  TransitionTable Flatten() const;
+};
+
+// Checks shapes, finiteness and ids against the metadata. Throws DatasetError naming
+// `source` (a file name, or "<memory>"), the field, the episode and the row of the first
+// problem found. Readers call it on every file they load; writers before they write.
+void ValidateDataset(const Dataset& dataset, const std::string& source);
+
+}  // namespace hpn
+
+#endif  // HPN_DATASET_H_

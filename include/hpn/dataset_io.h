@@ -1,0 +1,60 @@
+// hpn/dataset_io.h: read and write datasets as HDF5 (.h5, .hdf5) or CSV (.csv).
+//
+// HDF5 layout (format version 1), in the style of robomimic's files and readable with
+// h5py alone:
+//
+//   /                      attrs: hpn_format = "hpn.dataset", format_version = 1,
+//                                 world, seed, dt, command_level, world_config (JSON),
+//                                 state_names, state_units, action_names, action_units,
+//                                 command_names, command_units, operator_names,
+//                                 task_names (string arrays)
+//   /data                  attrs: num_episodes, total (transitions)
+//   /data/demo_<i>         attrs: episode_id, operator_id, task_id, num_samples
+//     states       (T, state_dim)    float64
+//     actions      (T, action_dim)   float64
+//     next_states  (T, state_dim)    float64
+//     commands     (T, command_dim)  float64
+//     steps        (T,)              int64
+//     phases       (T,)              int32
+//
+// CSV layout: two comment lines, then a header and one row per transition:
+//
+//   # hpn.dataset format_version=1
+//   # metadata={...one line of JSON: the fields of DatasetMetadata...}
+//   episode,operator,task,step,phase,state.<name>...,action.<name>...,
+//       next_state.<name>...,command.<name>...
+//
+// Doubles are written in their shortest exact form, so a round trip is bit-exact.
+//
+// Reading checks everything ValidateDataset checks, plus the file itself, and throws
+// DatasetError naming the file, field and episode or row: empty file, truncated or
+// corrupted file, wrong format or newer format version, missing field, dimension
+// mismatch, NaN/Inf, unknown operator or task id. Writing goes through AtomicFile:
+// a failed write leaves the target as it was.
+#ifndef HPN_DATASET_IO_H_
+#define HPN_DATASET_IO_H_
+
+#include <filesystem>
+
+#include "hpn/dataset.h"
+
+namespace hpn {
+
+enum class DatasetFormat { kHdf5, kCsv };
+
+// By extension: .h5 / .hdf5 -> kHdf5, .csv -> kCsv. Throws std::invalid_argument
+// otherwise.
+DatasetFormat DatasetFormatFromPath(const std::filesystem::path& path);
+
+Dataset ReadDataset(const std::filesystem::path& path);
+void WriteDataset(const Dataset& dataset, const std::filesystem::path& path);
+
+Dataset ReadHdf5Dataset(const std::filesystem::path& path);
+void WriteHdf5Dataset(const Dataset& dataset, const std::filesystem::path& path);
+
+Dataset ReadCsvDataset(const std::filesystem::path& path);
+void WriteCsvDataset(const Dataset& dataset, const std::filesystem::path& path);
+
+}  // namespace hpn
+
+#endif  // HPN_DATASET_IO_H_

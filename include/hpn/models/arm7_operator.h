@@ -1,0 +1,73 @@
+// hpn/models/arm7_operator.h: operator habits of the arm7 world, a = g(h, z, u).
+//
+// An operator drives the arm towards the current waypoint in task space and, in the
+// null space of the task map, towards a posture of their own. What differs between
+// operators (the habit h) is listed in OperatorHabit. At each step:
+//
+//   aim   = goal + overshoot (goal - segment_start)   for the first 60% of a segment
+//         = goal                                      afterwards (correct back)
+//   a0    = J^+ gain (aim - J z) + posture_gain (I - J^+ J)(posture - z)
+//   a0   *= min(1, speed_fraction * vmax / max|a0|)    speed preference
+//   a1    = smoothing a_prev + (1 - smoothing)(a0 + bias)
+//   a     = a1 (or 0 while pausing) + tremor sin(2 pi f t + phase_j) + noise
+//
+// The operator knows the true waypoint; the recorded command u may be lossier
+// (arm7_world.h). Habits reach z' only through a.
+#ifndef HPN_MODELS_ARM7_OPERATOR_H_
+#define HPN_MODELS_ARM7_OPERATOR_H_
+
+#include <random>
+
+#include <Eigen/Core>
+
+#include "hpn/models/arm7_dynamics.h"
+
+namespace hpn::models {
+
+struct OperatorHabit {
+  double gain = 3.0;                 // 1/s: task-space error to velocity
+  double speed_fraction = 0.6;       // largest |a_i| as a fraction of vmax_i
+  double smoothing = 0.3;            // weight of the previous action, in [0, 1)
+  Arm7Dynamics::Joints bias{};       // rad/s added to every action
+  Arm7Dynamics::Joints posture{};    // preferred joint posture (rad)
+  double posture_gain = 1.0;         // 1/s, null-space pull towards `posture`
+  double pause_probability = 0.01;   // chance per step of starting an idle stretch
+  int pause_length = 5;              // steps
+  double tremor_amplitude = 0.02;    // rad/s
+  double tremor_frequency = 6.0;     // Hz
+  double overshoot = 0.1;            // fraction of the segment aimed past the waypoint
+  double action_noise = 0.01;        // rad/s, std
+
+  void Validate() const;
+};
+
+// K distinct habits: each attribute's K values are spread over its range (one per
+// stratum, in a seeded random order), so no two operators are alike by chance.
+std::vector<OperatorHabit> SampleOperatorHabits(int num_operators,
+                                                const Arm7Dynamics::Parameters& physics,
+                                                std::mt19937_64& rng);
+
+// The policy with its memory (previous action, pause counter).
+class Arm7Operator {
+ public:
+  Arm7Operator(const OperatorHabit& habit, const Arm7Dynamics::Parameters& physics);
+
+  // state: 7 joints; goal and segment_start: task-space points; progress in [0, 1]
+  // through the current segment; time in seconds since the episode began.
+  Eigen::VectorXd Act(const Eigen::VectorXd& state, const Eigen::VectorXd& goal,
+                      const Eigen::VectorXd& segment_start, double progress, double time,
+                      std::mt19937_64& rng);
+
+ private:
+  OperatorHabit habit_;
+  Arm7Dynamics::Parameters physics_;
+  Eigen::MatrixXd task_map_;          // J
+  Eigen::MatrixXd task_map_pinv_;     // J^+
+  Eigen::MatrixXd null_projector_;    // I - J^+ J
+  Eigen::VectorXd previous_action_;
+  int pause_remaining_ = 0;
+};
+
+}  // namespace hpn::models
+
+#endif  // HPN_MODELS_ARM7_OPERATOR_H_

@@ -1,0 +1,31 @@
+// hpn/report.h: JSON reports (PROTOCOL §7) and dataset summaries.
+//
+// A report is a JSON object with stable keys, the configuration and the seed that made
+// it. Reports are written atomically (hpn/atomic_file.h), keys sorted, two-space indent,
+// so the same run gives the same bytes.
+#ifndef HPN_REPORT_H_
+#define HPN_REPORT_H_
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/dataset.h"
+
+namespace hpn {
+
+// Writes `report` to `path` atomically. Throws DatasetError (kIo) on failure, and
+// std::domain_error if the report holds a NaN or Inf (JSON cannot), naming its key.
+void WriteJsonReport(const nlohmann::json& report, const std::filesystem::path& path);
+
+// Counts per operator and task and action statistics per operator, with at least the
+// keys num_operators, num_tasks, num_episodes, num_transitions (`hpn info --json`).
+nlohmann::json SummarizeDataset(const Dataset& dataset);
+
+// The summary as a few aligned text tables, for a terminal.
+std::string FormatDatasetSummary(const nlohmann::json& summary);
+
+}  // namespace hpn
+
+#endif  // HPN_REPORT_H_

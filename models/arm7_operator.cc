@@ -1,0 +1,126 @@
+#include "hpn/models/arm7_operator.h"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "hpn/internal/check.h"
+#include "hpn/models/arm7_task.h"
+#include "hpn/rng.h"
+
+namespace hpn::models {
+
+void OperatorHabit::Validate() const {
+  constexpr const char* kFunction = "OperatorHabit::Validate";
+  internal::CheckPositive(kFunction, "gain", gain);
+  internal::CheckInRange(kFunction, "speed_fraction", speed_fraction, 1e-3, 1.0);
+  internal::CheckInRange(kFunction, "smoothing", smoothing, 0.0, 0.99);
+  internal::CheckNonNegative(kFunction, "posture_gain", posture_gain);
+  internal::CheckInRange(kFunction, "pause_probability", pause_probability, 0.0, 1.0);
+  internal::CheckNonNegative(kFunction, "pause_length", pause_length);
+  internal::CheckNonNegative(kFunction, "tremor_amplitude", tremor_amplitude);
+  internal::CheckNonNegative(kFunction, "tremor_frequency", tremor_frequency);
+  internal::CheckNonNegative(kFunction, "overshoot", overshoot);
+  internal::CheckNonNegative(kFunction, "action_noise", action_noise);
+}
+
+namespace {
+
+// K values of one attribute, one per stratum of [low, high), in a random order.
+std::vector<double> Stratified(int k, double low, double high, std::mt19937_64& rng) {
+  std::vector<double> values(k);
+  for (int i = 0; i < k; ++i) {
+    values[i] = low + (high - low) * (i + Uniform01(rng)) / k;
+  }
+  Shuffle(values, rng);
+  return values;
+}
+
+}  // namespace
+
+std::vector<OperatorHabit> SampleOperatorHabits(int num_operators,
+                                                const Arm7Dynamics::Parameters& physics,
+                                                std::mt19937_64& rng) {
+  internal::CheckPositive("SampleOperatorHabits", "num_operators", num_operators);
+  const int k = num_operators;
+  const auto gain = Stratified(k, 1.5, 5.0, rng);
+  const auto speed = Stratified(k, 0.3, 0.9, rng);
+  const auto smoothing = Stratified(k, 0.0, 0.8, rng);
+  const auto posture_gain = Stratified(k, 0.2, 2.0, rng);
+  const auto pause_probability = Stratified(k, 0.0, 0.04, rng);
+  const auto pause_length = Stratified(k, 3.0, 11.0, rng);
+  const auto tremor = Stratified(k, 0.0, 0.08, rng);
+  const auto tremor_frequency = Stratified(k, 4.0, 9.0, rng);
+  const auto overshoot = Stratified(k, 0.0, 0.35, rng);
+  const auto noise = Stratified(k, 0.005, 0.03, rng);
+  std::vector<OperatorHabit> habits(k);
+  for (int i = 0; i < k; ++i) {
+    OperatorHabit& h = habits[i];
+    h.gain = gain[i];
+    h.speed_fraction = speed[i];
+    h.smoothing = smoothing[i];
+    h.posture_gain = posture_gain[i];
+    h.pause_probability = pause_probability[i];
+    h.pause_length = static_cast<int>(pause_length[i]);
+    h.tremor_amplitude = tremor[i];
+    h.tremor_frequency = tremor_frequency[i];
+    h.overshoot = overshoot[i];
+    h.action_noise = noise[i];
+    for (int j = 0; j < Arm7Dynamics::kStateDim; ++j) {
+      h.bias[j] = 0.04 * StandardNormal(rng);
+      const double mid = 0.5 * (physics.lower[j] + physics.upper[j]);
+      const double half = 0.25 * (physics.upper[j] - physics.lower[j]);
+      h.posture[j] = Uniform(rng, mid - half, mid + half);
+    }
+  }
+  return habits;
+}
+
+Arm7Operator::Arm7Operator(const OperatorHabit& habit, const Arm7Dynamics::Parameters& physics)
+    : habit_(habit), physics_(physics), task_map_(Arm7TaskMap()) {
+  habit_.Validate();
+  task_map_pinv_ = task_map_.completeOrthogonalDecomposition().pseudoInverse();
+  null_projector_ = Eigen::MatrixXd::Identity(Arm7Dynamics::kStateDim, Arm7Dynamics::kStateDim) -
+                    task_map_pinv_ * task_map_;
+  previous_action_ = Eigen::VectorXd::Zero(Arm7Dynamics::kActionDim);
+}
+
+Eigen::VectorXd Arm7Operator::Act(const Eigen::VectorXd& state, const Eigen::VectorXd& goal,
+                                  const Eigen::VectorXd& segment_start, double progress,
+                                  double time, std::mt19937_64& rng) {
+  const Eigen::VectorXd aim =
+      progress < 0.6 ? Eigen::VectorXd(goal + habit_.overshoot * (goal - segment_start)) : goal;
+  Eigen::VectorXd posture(Arm7Dynamics::kStateDim);
+  for (int j = 0; j < Arm7Dynamics::kStateDim; ++j) posture[j] = habit_.posture[j];
+  Eigen::VectorXd action = task_map_pinv_ * (habit_.gain * (aim - task_map_ * state)) +
+                           habit_.posture_gain * (null_projector_ * (posture - state));
+
+  // Speed preference: scale the whole action so its fastest joint keeps to the cap.
+  double excess = 0.0;
+  for (int j = 0; j < Arm7Dynamics::kActionDim; ++j) {
+    excess = std::max(excess, std::abs(action[j]) /
+                                  (habit_.speed_fraction * physics_.velocity_limit[j]));
+  }
+  if (excess > 1.0) action /= excess;
+  for (int j = 0; j < Arm7Dynamics::kActionDim; ++j) action[j] += habit_.bias[j];
+  action = habit_.smoothing * previous_action_ + (1.0 - habit_.smoothing) * action;
+
+  if (pause_remaining_ > 0) {
+    --pause_remaining_;
+    action.setZero();
+  } else if (Uniform01(rng) < habit_.pause_probability) {
+    pause_remaining_ = habit_.pause_length;
+  }
+  previous_action_ = action;
+
+  for (int j = 0; j < Arm7Dynamics::kActionDim; ++j) {
+    action[j] += habit_.tremor_amplitude *
+                     std::sin(2.0 * std::numbers::pi * habit_.tremor_frequency * time + 0.9 * j) +
+                 habit_.action_noise * StandardNormal(rng);
+  }
+  return action;
+}
+
+}  // namespace hpn::models

@@ -1,0 +1,234 @@
+#include "hpn/models/arm7_world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "hpn/internal/check.h"
+#include "hpn/rng.h"
+
+namespace hpn::models {
+
+const char* ToString(CommandLevel level) {
+  switch (level) {
+    case CommandLevel::kOracle: return "oracle";
+    case CommandLevel::kMid: return "mid";
+    case CommandLevel::kCoarse: return "coarse";
+  }
+  return "oracle";
+}
+
+CommandLevel ParseCommandLevel(std::string_view text) {
+  if (text == "oracle") return CommandLevel::kOracle;
+  if (text == "mid") return CommandLevel::kMid;
+  if (text == "coarse") return CommandLevel::kCoarse;
+  internal::ThrowInvalidArgument("ParseCommandLevel",
+                                 "command level is '" + std::string(text) +
+                                     "', but must be oracle, mid or coarse.");
+}
+
+void Arm7Options::Validate() const {
+  constexpr const char* kFunction = "Arm7Options::Validate";
+  internal::CheckPositive(kFunction, "num_operators", num_operators);
+  internal::CheckPositive(kFunction, "num_tasks", num_tasks);
+  internal::CheckPositive(kFunction, "episodes_per_operator_task", episodes_per_operator_task);
+  internal::CheckPositive(kFunction, "steps_per_episode", steps_per_episode);
+  internal::CheckPositive(kFunction, "waypoints_per_task", waypoints_per_task);
+  if (waypoints_per_task > steps_per_episode) {
+    internal::ThrowInvalidArgument(kFunction, "waypoints_per_task is " +
+                                                  std::to_string(waypoints_per_task) +
+                                                  ", but must not exceed steps_per_episode (" +
+                                                  std::to_string(steps_per_episode) + ").");
+  }
+  internal::CheckPositive(kFunction, "mid_command_grid", mid_command_grid);
+  internal::CheckNonNegative(kFunction, "mid_command_noise", mid_command_noise);
+  internal::CheckNonNegative(kFunction, "start_noise", start_noise);
+  physics.Validate();
+}
+
+Arm7World MakeArm7World(const Arm7Options& options, uint64_t seed) {
+  options.Validate();
+  Arm7World world;
+  world.options = options;
+  world.seed = seed;
+  std::mt19937_64 rng(DeriveSeed(seed, 0));
+  world.habits = SampleOperatorHabits(options.num_operators, options.physics, rng);
+  for (int i = 0; i < options.num_tasks; ++i) {
+    world.tasks.push_back(SampleArm7Task("task" + std::to_string(i),
+                                         options.waypoints_per_task, options.physics, rng));
+  }
+  return world;
+}
+
+namespace {
+
+// The recorded command for the current waypoint at the world's lossiness level.
+Eigen::VectorXd Command(const Arm7Options& options, const Arm7Task& task,
+                        const Eigen::VectorXd& goal, std::mt19937_64& rng) {
+  switch (options.command_level) {
+    case CommandLevel::kOracle:
+      return goal;
+    case CommandLevel::kMid: {
+      Eigen::VectorXd u(goal.size());
+      for (int i = 0; i < goal.size(); ++i) {
+        u[i] = options.mid_command_grid * std::round(goal[i] / options.mid_command_grid) +
+               options.mid_command_noise * StandardNormal(rng);
+      }
+      return u;
+    }
+    case CommandLevel::kCoarse:
+      return task.Centroid();
+  }
+  return goal;
+}
+
+Episode RollOut(const Arm7World& world, const Arm7Dynamics& dynamics, int64_t episode_id,
+                int operator_id, int task_id) {
+  const Arm7Options& o = world.options;
+  const Arm7Task& task = world.tasks[task_id];
+  std::mt19937_64 rng(DeriveSeed(world.seed, 1 + episode_id));
+  Arm7Operator op(world.habits[operator_id], o.physics);
+  const Eigen::MatrixXd task_map = Arm7TaskMap();
+
+  const int steps = o.steps_per_episode;
+  const int segment = (steps + o.waypoints_per_task - 1) / o.waypoints_per_task;
+  Episode e;
+  e.episode_id = episode_id;
+  e.operator_id = operator_id;
+  e.task_id = task_id;
+  e.states.resize(Arm7Dynamics::kStateDim, steps);
+  e.actions.resize(Arm7Dynamics::kActionDim, steps);
+  e.next_states.resize(Arm7Dynamics::kStateDim, steps);
+  e.commands.resize(kArm7TaskDim, steps);
+  e.steps.resize(steps);
+  e.phases.resize(steps);
+
+  Eigen::VectorXd z = task.start_posture;
+  for (int i = 0; i < z.size(); ++i) {
+    z[i] = std::clamp(z[i] + o.start_noise * StandardNormal(rng), o.physics.lower[i],
+                      o.physics.upper[i]);
+  }
+  const Eigen::VectorXd start = task_map * z;
+  for (int t = 0; t < steps; ++t) {
+    const int phase = std::min(t / segment, o.waypoints_per_task - 1);
+    const Eigen::VectorXd& goal = task.waypoints[phase];
+    const Eigen::VectorXd& segment_start = phase == 0 ? start : task.waypoints[phase - 1];
+    const double progress = std::min(1.0, static_cast<double>(t - phase * segment) / segment);
+    const Eigen::VectorXd u = Command(o, task, goal, rng);
+    const Eigen::VectorXd a = op.Act(z, goal, segment_start, progress, t * o.physics.dt, rng);
+    const Eigen::VectorXd next = dynamics.Step(z, a, rng);
+    e.states.col(t) = z;
+    e.actions.col(t) = a;
+    e.next_states.col(t) = next;
+    e.commands.col(t) = u;
+    e.steps[t] = t;
+    e.phases[t] = phase;
+    z = next;
+  }
+  return e;
+}
+
+DatasetMetadata Metadata(const Arm7World& world) {
+  DatasetMetadata m;
+  m.world = "arm7";
+  m.seed = world.seed;
+  m.dt = world.options.physics.dt;
+  m.command_level = ToString(world.options.command_level);
+  for (int i = 0; i < Arm7Dynamics::kStateDim; ++i) {
+    m.state.names.push_back("joint" + std::to_string(i));
+    m.state.units.push_back("rad");
+    m.action.names.push_back("joint" + std::to_string(i) + "_velocity");
+    m.action.units.push_back("rad/s");
+  }
+  for (int i = 0; i < kArm7TaskDim; ++i) {
+    m.command.names.push_back("goal" + std::to_string(i));
+    m.command.units.push_back("rad");
+  }
+  for (int k = 0; k < world.options.num_operators; ++k) {
+    m.operator_names.push_back("op" + std::to_string(k));
+  }
+  for (const Arm7Task& task : world.tasks) m.task_names.push_back(task.name);
+  m.world_config_json = Arm7WorldToJson(world).dump();
+  return m;
+}
+
+}  // namespace
+
+Dataset GenerateArm7(const Arm7World& world) {
+  const Arm7Options& o = world.options;
+  o.Validate();
+  const Arm7Dynamics dynamics(o.physics);
+  Dataset d;
+  d.metadata = Metadata(world);
+  d.episodes.reserve(o.num_episodes());
+  int64_t episode_id = 0;
+  for (int r = 0; r < o.episodes_per_operator_task; ++r) {
+    for (int k = 0; k < o.num_operators; ++k) {
+      for (int task = 0; task < o.num_tasks; ++task) {
+        d.episodes.push_back(RollOut(world, dynamics, episode_id++, k, task));
+      }
+    }
+  }
+  return d;
+}
+
+Dataset GenerateArm7(const Arm7Options& options, uint64_t seed) {
+  return GenerateArm7(MakeArm7World(options, seed));
+}
+
+nlohmann::json Arm7WorldToJson(const Arm7World& world) {
+  const Arm7Options& o = world.options;
+  const Arm7Dynamics::Parameters& p = o.physics;
+  nlohmann::json habits = nlohmann::json::array();
+  for (const OperatorHabit& h : world.habits) {
+    habits.push_back({{"gain", h.gain},
+                      {"speed_fraction", h.speed_fraction},
+                      {"smoothing", h.smoothing},
+                      {"bias", h.bias},
+                      {"posture", h.posture},
+                      {"posture_gain", h.posture_gain},
+                      {"pause_probability", h.pause_probability},
+                      {"pause_length", h.pause_length},
+                      {"tremor_amplitude", h.tremor_amplitude},
+                      {"tremor_frequency", h.tremor_frequency},
+                      {"overshoot", h.overshoot},
+                      {"action_noise", h.action_noise}});
+  }
+  nlohmann::json tasks = nlohmann::json::array();
+  for (const Arm7Task& t : world.tasks) {
+    nlohmann::json waypoints = nlohmann::json::array();
+    for (const Eigen::VectorXd& w : t.waypoints) {
+      waypoints.push_back(std::vector<double>(w.data(), w.data() + w.size()));
+    }
+    tasks.push_back({{"name", t.name},
+                     {"start_posture", std::vector<double>(t.start_posture.data(),
+                                                           t.start_posture.data() +
+                                                               t.start_posture.size())},
+                     {"waypoints", waypoints}});
+  }
+  return {
+      {"world", "arm7"},
+      {"seed", world.seed},
+      {"num_operators", o.num_operators},
+      {"num_tasks", o.num_tasks},
+      {"episodes_per_operator_task", o.episodes_per_operator_task},
+      {"steps_per_episode", o.steps_per_episode},
+      {"waypoints_per_task", o.waypoints_per_task},
+      {"command_level", ToString(o.command_level)},
+      {"mid_command_grid", o.mid_command_grid},
+      {"mid_command_noise", o.mid_command_noise},
+      {"start_noise", o.start_noise},
+      {"physics",
+       {{"dt", p.dt},
+        {"lower", p.lower},
+        {"upper", p.upper},
+        {"velocity_limit", p.velocity_limit},
+        {"coupling", p.coupling},
+        {"sag", p.sag},
+        {"process_noise", p.process_noise}}},
+      {"habits", habits},
+      {"tasks", tasks},
+  };
+}
+
+}  // namespace hpn::models

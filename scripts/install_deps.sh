@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs hpn's build and run dependencies from Debian 12 packages.
+# A no-op (seconds) when everything is present. Needs root for apt-get.
+set -euo pipefail
+
+PACKAGES=(
+  cmake g++ make pkg-config
+  libeigen3-dev libceres-dev coinor-libipopt-dev libsundials-dev
+  libboost-program-options-dev libboost-math-dev
+  liblemon-dev libhdf5-dev nlohmann-json3-dev libtbb-dev
+  libplplot-dev plplot-driver-cairo gnuplot-nox
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3-h5py  # tests: the HDF5 layout must be readable without hpn
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "hpn: installing missing packages: ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else
+    echo "hpn: need root to install ${missing[*]} (run as root or install them yourself)" >&2
+    exit 1
+  fi
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,25 @@
+# hpn: the core library -- data model, dataset IO, checks, RNG, reports.
+add_library(hpn
+  atomic_file.cc
+  csv_dataset_io.cc
+  dataset.cc
+  dataset_io.cc
+  error.cc
+  hdf5_dataset_io.cc
+  metadata_json.cc
+  report.cc
+  rng.cc
+  split.cc
+)
+add_library(hpn::core ALIAS hpn)
+target_include_directories(hpn PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# hpn is built with -march=native, under which Eigen aligns heap blocks to 64 bytes;
+# a consumer built without it would free them as 16-byte blocks (heap corruption).
+# Fixing the alignment in the interface keeps every side of the ABI the same.
+target_compile_definitions(hpn PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
+target_link_libraries(hpn
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE HDF5::HDF5 $<BUILD_INTERFACE:hpn_compile_options>)

@@ -1,0 +1,25 @@
+// The hpn tool's commands. Each takes the arguments after its name and returns the
+// process exit code; errors propagate as exceptions, which main() prints as one line.
+#ifndef HPN_SRC_CLI_COMMANDS_H_
+#define HPN_SRC_CLI_COMMANDS_H_
+
+#include <string>
+#include <vector>
+
+namespace hpn::cli {
+
+using Args = std::vector<std::string>;
+
+int RunGenerate(const Args& args);
+int RunInfo(const Args& args);
+int RunDemo(const Args& args);
+
+// Thrown for a bad command line; main() prints it with a pointer to --help, exit 2.
+struct UsageError {
+  std::string command;
+  std::string message;
+};
+
+}  // namespace hpn::cli
+
+#endif  // HPN_SRC_CLI_COMMANDS_H_

@@ -1,0 +1,70 @@
+// hpn: command-line tool for reverse scoring in habit / physics / nuisance world models.
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "commands.h"
+#include "hpn/version.h"
+
+namespace {
+
+struct Command {
+  int (*run)(const hpn::cli::Args&);
+  const char* summary;
+};
+
+const std::map<std::string, Command>& Commands() {
+  static const std::map<std::string, Command> commands = {
+      {"demo", {hpn::cli::RunDemo, "run the main job on the embedded arm7 world"}},
+      {"generate", {hpn::cli::RunGenerate, "generate a dataset from a world (arm7)"}},
+      {"info", {hpn::cli::RunInfo, "summarise a dataset file (.h5 or .csv)"}},
+  };
+  return commands;
+}
+
+void PrintUsage(std::ostream& out) {
+  out << "usage: hpn <command> [options]   (hpn <command> --help for its options)\n\n"
+         "commands:\n";
+  for (const auto& [name, command] : Commands()) {
+    out << "  " << name << std::string(12 - name.size(), ' ') << command.summary << "\n";
+  }
+}
+
+// One line, no newlines inside: messages may come from libraries.
+std::string OneLine(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return text;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    PrintUsage(argc < 2 ? std::cerr : std::cout);
+    return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::cout << "hpn " << HPN_VERSION_STRING << "\n";
+    return 0;
+  }
+  const auto it = Commands().find(argv[1]);
+  if (it == Commands().end()) {
+    std::cerr << "hpn: error: unknown command '" << argv[1] << "' (see 'hpn --help')\n";
+    return 2;
+  }
+  const hpn::cli::Args args(argv + 2, argv + argc);
+  try {
+    return it->second.run(args);
+  } catch (const hpn::cli::UsageError& e) {
+    std::cerr << "hpn " << e.command << ": error: " << OneLine(e.message) << " (see 'hpn "
+              << e.command << " --help')\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "hpn " << it->first << ": error: " << OneLine(e.what()) << "\n";
+    return 1;
+  }
+}

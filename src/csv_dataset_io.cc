@@ -1,0 +1,286 @@
+// CSV reader and writer for the layout documented in hpn/dataset_io.h.
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include "hpn/atomic_file.h"
+#include "hpn/dataset_io.h"
+#include "hpn/error.h"
+#include "metadata_json.h"
+
+namespace hpn {
+
+namespace {
+
+constexpr std::string_view kMagic = "# hpn.dataset format_version=";
+constexpr std::string_view kMetadataPrefix = "# metadata=";
+constexpr const char* kIdColumns[] = {"episode", "operator", "task", "step", "phase"};
+
+std::vector<std::string> HeaderColumns(const DatasetMetadata& m) {
+  std::vector<std::string> columns(std::begin(kIdColumns), std::end(kIdColumns));
+  for (const auto& n : m.state.names) columns.push_back("state." + n);
+  for (const auto& n : m.action.names) columns.push_back("action." + n);
+  for (const auto& n : m.state.names) columns.push_back("next_state." + n);
+  for (const auto& n : m.command.names) columns.push_back("command." + n);
+  return columns;
+}
+
+// Shortest text that parses back to the same double.
+void AppendDouble(std::string& line, double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  line.append(buffer, result.ptr);
+}
+
+template <typename T>
+void AppendInteger(std::string& line, T value) {
+  char buffer[24];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  line.append(buffer, result.ptr);
+}
+
+void WriteFile(const Dataset& d, const std::filesystem::path& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) {
+    throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "cannot open for writing");
+  }
+  out << kMagic << kDatasetFormatVersion << "\n";
+  out << kMetadataPrefix << internal::MetadataToJson(d.metadata).dump() << "\n";
+  const std::vector<std::string> columns = HeaderColumns(d.metadata);
+  for (size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
+  out << "\n";
+  std::string line;
+  for (const Episode& e : d.episodes) {
+    for (int64_t t = 0; t < e.num_transitions(); ++t) {
+      line.clear();
+      AppendInteger(line, e.episode_id);
+      line += ',';
+      AppendInteger(line, e.operator_id);
+      line += ',';
+      AppendInteger(line, e.task_id);
+      line += ',';
+      AppendInteger(line, e.steps[t]);
+      line += ',';
+      AppendInteger(line, e.phases[t]);
+      for (const Eigen::MatrixXd* field : {&e.states, &e.actions, &e.next_states, &e.commands}) {
+        for (int i = 0; i < field->rows(); ++i) {
+          line += ',';
+          AppendDouble(line, (*field)(i, t));
+        }
+      }
+      line += '\n';
+      out << line;
+    }
+  }
+  out.flush();
+  if (!out) {
+    throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "write failed",
+                       "check free disk space");
+  }
+}
+
+// Splits on commas, without copying.
+std::vector<std::string_view> SplitFields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    fields.push_back(line.substr(start, comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return fields;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  Dataset Read() {
+    std::ifstream in(source_, std::ios::binary);
+    if (!in) throw DatasetError(DatasetErrorKind::kIo, {source_}, "cannot open for reading");
+    std::string line;
+    if (!NextLine(in, line)) {
+      throw DatasetError(DatasetErrorKind::kEmptyFile, {source_}, "the file is empty");
+    }
+    if (!line.starts_with(kMagic)) {
+      throw DatasetError(DatasetErrorKind::kWrongFormat, At("", line_),
+                         "not an hpn dataset CSV (the first line must start with '" +
+                             std::string(kMagic) + "')");
+    }
+    const int version = ParseInteger<int>(std::string_view(line).substr(kMagic.size()),
+                                          "format_version");
+    if (version < 1 || version > kDatasetFormatVersion) {
+      throw DatasetError(DatasetErrorKind::kWrongFormat, At("format_version", line_),
+                         "format version " + std::to_string(version) +
+                             " is not supported (this hpn reads 1.." +
+                             std::to_string(kDatasetFormatVersion) + ")",
+                         "upgrade hpn to read newer files");
+    }
+    if (!NextLine(in, line) || !line.starts_with(kMetadataPrefix)) {
+      throw DatasetError(DatasetErrorKind::kMissingField, At("metadata", line_),
+                         "the second line must be '" + std::string(kMetadataPrefix) +
+                             "{...}'");
+    }
+    Dataset d;
+    nlohmann::json metadata = nlohmann::json::parse(
+        std::string_view(line).substr(kMetadataPrefix.size()), nullptr, false);
+    if (metadata.is_discarded()) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, At("metadata", line_),
+                         "the metadata line is not valid JSON");
+    }
+    d.metadata = internal::MetadataFromJson(metadata, source_);
+    if (d.metadata.format_version != version) {
+      throw DatasetError(DatasetErrorKind::kWrongFormat, At("format_version", line_),
+                         "the metadata's version disagrees with the first line");
+    }
+    const DatasetMetadata& m = d.metadata;
+
+    if (!NextLine(in, line)) {
+      throw DatasetError(DatasetErrorKind::kMissingField, At("header", line_),
+                         "the header line is missing");
+    }
+    const std::vector<std::string> expected = HeaderColumns(m);
+    const std::vector<std::string_view> header = SplitFields(line);
+    for (size_t i = 0; i < expected.size(); ++i) {
+      if (i >= header.size() || header[i] != expected[i]) {
+        throw DatasetError(
+            i >= header.size() ? DatasetErrorKind::kMissingField
+                               : DatasetErrorKind::kDimensionMismatch,
+            At(expected[i], line_),
+            i >= header.size() ? "column is missing from the header"
+                               : "header column " + std::to_string(i) + " is '" +
+                                     std::string(header[i]) + "'",
+            "the metadata's dimension names fix the columns");
+      }
+    }
+    if (header.size() != expected.size()) {
+      throw DatasetError(DatasetErrorKind::kDimensionMismatch, At("header", line_),
+                         "the header has " + std::to_string(header.size()) +
+                             " columns, the metadata implies " +
+                             std::to_string(expected.size()));
+    }
+
+    // Rows arrive in episode order; collect each episode's columns, then build matrices.
+    struct Rows {
+      Episode episode;
+      std::vector<double> values;  // per row: state, action, next_state, command
+    };
+    std::vector<Rows> episodes;
+    std::map<int64_t, size_t> index_of;
+    const int dz = m.state.size(), da = m.action.size(), du = m.command.size();
+    const size_t width = 2 * dz + da + du;
+    while (NextLine(in, line)) {
+      if (line.empty()) continue;
+      const std::vector<std::string_view> fields = SplitFields(line);
+      if (fields.size() != expected.size()) {
+        throw DatasetError(DatasetErrorKind::kDimensionMismatch, At("", line_),
+                           "the row has " + std::to_string(fields.size()) +
+                               " fields, the header " + std::to_string(expected.size()),
+                           "the file may be truncated");
+      }
+      const int64_t episode_id = ParseInteger<int64_t>(fields[0], "episode");
+      auto [it, added] = index_of.try_emplace(episode_id, episodes.size());
+      if (added) {
+        episodes.emplace_back();
+        Episode& e = episodes.back().episode;
+        e.episode_id = episode_id;
+        e.operator_id = ParseInteger<int>(fields[1], "operator");
+        e.task_id = ParseInteger<int>(fields[2], "task");
+      }
+      Rows& rows = episodes[it->second];
+      if (ParseInteger<int>(fields[1], "operator") != rows.episode.operator_id ||
+          ParseInteger<int>(fields[2], "task") != rows.episode.task_id) {
+        throw DatasetError(DatasetErrorKind::kCorrupted, At("operator", line_),
+                           "operator or task changes within episode " +
+                               std::to_string(episode_id));
+      }
+      rows.episode.steps.push_back(ParseInteger<int64_t>(fields[3], "step"));
+      rows.episode.phases.push_back(ParseInteger<int>(fields[4], "phase"));
+      for (size_t c = 0; c < width; ++c) {
+        rows.values.push_back(ParseDouble(fields[5 + c], expected[5 + c]));
+      }
+    }
+    if (episodes.empty()) {
+      throw DatasetError(DatasetErrorKind::kEmptyFile, {source_},
+                         "the file has a header but no transitions");
+    }
+    for (Rows& rows : episodes) {
+      Episode& e = rows.episode;
+      const int64_t t = static_cast<int64_t>(e.steps.size());
+      const Eigen::Map<const Eigen::MatrixXd> all(rows.values.data(), width, t);
+      e.states = all.topRows(dz);
+      e.actions = all.middleRows(dz, da);
+      e.next_states = all.middleRows(dz + da, dz);
+      e.commands = all.bottomRows(du);
+      d.episodes.push_back(std::move(e));
+    }
+    return d;
+  }
+
+ private:
+  bool NextLine(std::ifstream& in, std::string& line) {
+    if (!std::getline(in, line)) return false;
+    ++line_;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  }
+
+  FileLocation At(const std::string& field, int64_t line) const {
+    return {source_, field, std::nullopt, line};
+  }
+
+  template <typename T>
+  T ParseInteger(std::string_view text, const std::string& field) const {
+    T value{};
+    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, At(field, line_),
+                         "'" + std::string(text) + "' is not an integer");
+    }
+    return value;
+  }
+
+  double ParseDouble(std::string_view text, const std::string& field) const {
+    double value = 0.0;
+    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, At(field, line_),
+                         "'" + std::string(text) + "' is not a number");
+    }
+    if (!std::isfinite(value)) {
+      throw DatasetError(DatasetErrorKind::kNonFinite, At(field, line_),
+                         "the value is " + std::string(text),
+                         "remove or repair the transition; hpn never scores NaN or Inf");
+    }
+    return value;
+  }
+
+  std::string source_;
+  int64_t line_ = 0;
+};
+
+}  // namespace
+
+void WriteCsvDataset(const Dataset& dataset, const std::filesystem::path& path) {
+  ValidateDataset(dataset, path.string());
+  WriteFileAtomically(path, [&](const std::filesystem::path& temp) { WriteFile(dataset, temp); });
+}
+
+Dataset ReadCsvDataset(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw DatasetError(DatasetErrorKind::kIo, {source}, "no such file");
+  }
+  Dataset dataset = Reader(source).Read();
+  ValidateDataset(dataset, source);
+  return dataset;
+}
+
+}  // namespace hpn

@@ -1,0 +1,182 @@
+#include "hpn/dataset.h"
+
+#include <cmath>
+#include <string>
+
+#include "hpn/error.h"
+#include "hpn/internal/check.h"
+
+namespace hpn {
+
+int64_t Dataset::num_transitions() const {
+  int64_t total = 0;
+  for (const Episode& e : episodes) total += e.num_transitions();
+  return total;
+}
+
+Transition Dataset::transition(int episode_index, int64_t t) const {
+  if (episode_index < 0 || episode_index >= static_cast<int>(episodes.size())) {
+    internal::ThrowInvalidArgument(
+        "Dataset::transition", "episode_index is " + std::to_string(episode_index) +
+                                   ", but must be in [0, " +
+                                   std::to_string(episodes.size()) + ").");
+  }
+  const Episode& e = episodes[episode_index];
+  if (t < 0 || t >= e.num_transitions()) {
+    internal::ThrowInvalidArgument(
+        "Dataset::transition", "t is " + std::to_string(t) + ", but must be in [0, " +
+                                   std::to_string(e.num_transitions()) + ").");
+  }
+  Transition out;
+  out.state = e.states.col(t);
+  out.action = e.actions.col(t);
+  out.next_state = e.next_states.col(t);
+  out.command = e.commands.col(t);
+  out.operator_id = e.operator_id;
+  out.task_id = e.task_id;
+  out.episode_id = e.episode_id;
+  out.step = e.steps[t];
+  out.phase = e.phases[t];
+  return out;
+}
+
+TransitionTable Dataset::Flatten() const {
+  const int64_t n = num_transitions();
+  TransitionTable table;
+  table.states.resize(metadata.state.size(), n);
+  table.actions.resize(metadata.action.size(), n);
+  table.next_states.resize(metadata.state.size(), n);
+  table.commands.resize(metadata.command.size(), n);
+  table.operator_ids.reserve(n);
+  table.task_ids.reserve(n);
+  table.episode_ids.reserve(n);
+  table.steps.reserve(n);
+  table.phases.reserve(n);
+  int64_t column = 0;
+  for (const Episode& e : episodes) {
+    const int64_t t = e.num_transitions();
+    table.states.middleCols(column, t) = e.states;
+    table.actions.middleCols(column, t) = e.actions;
+    table.next_states.middleCols(column, t) = e.next_states;
+    table.commands.middleCols(column, t) = e.commands;
+    table.operator_ids.insert(table.operator_ids.end(), t, e.operator_id);
+    table.task_ids.insert(table.task_ids.end(), t, e.task_id);
+    table.episode_ids.insert(table.episode_ids.end(), t, e.episode_id);
+    table.steps.insert(table.steps.end(), e.steps.begin(), e.steps.end());
+    table.phases.insert(table.phases.end(), e.phases.begin(), e.phases.end());
+    column += t;
+  }
+  return table;
+}
+
+namespace {
+
+void CheckNames(const NamedDimensions& dims, const std::string& source,
+                const std::string& field) {
+  if (dims.names.empty()) {
+    throw DatasetError(DatasetErrorKind::kMissingField, {source, field + "_names"},
+                       "no " + field + " dimensions are named");
+  }
+  if (dims.units.size() != dims.names.size()) {
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, field + "_units"},
+                       std::to_string(dims.units.size()) + " units for " +
+                           std::to_string(dims.names.size()) + " " + field +
+                           " dimensions");
+  }
+}
+
+void CheckField(const Eigen::MatrixXd& values, int expected_rows, int64_t expected_cols,
+                const std::string& source, const std::string& field,
+                int64_t episode_id) {
+  if (values.rows() != expected_rows || values.cols() != expected_cols) {
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch,
+                       {source, field, episode_id, std::nullopt},
+                       "shape is (" + std::to_string(values.cols()) + ", " +
+                           std::to_string(values.rows()) + "), expected (" +
+                           std::to_string(expected_cols) + ", " +
+                           std::to_string(expected_rows) + ")",
+                       "the metadata names " + std::to_string(expected_rows) +
+                           " dimensions");
+  }
+  for (int64_t t = 0; t < values.cols(); ++t) {
+    for (int i = 0; i < values.rows(); ++i) {
+      if (!std::isfinite(values(i, t))) {
+        throw DatasetError(DatasetErrorKind::kNonFinite, {source, field, episode_id, t},
+                           "column " + std::to_string(i) + " is " +
+                               internal::FormatValue(values(i, t)),
+                           "remove or repair the transition; hpn never scores NaN or Inf");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void ValidateDataset(const Dataset& dataset, const std::string& source) {
+  const DatasetMetadata& m = dataset.metadata;
+  if (m.format_version < 1 || m.format_version > kDatasetFormatVersion) {
+    throw DatasetError(DatasetErrorKind::kWrongFormat, {source, "format_version"},
+                       "format version " + std::to_string(m.format_version) +
+                           " is not supported (this hpn reads 1.." +
+                           std::to_string(kDatasetFormatVersion) + ")",
+                       "upgrade hpn to read newer files");
+  }
+  CheckNames(m.state, source, "state");
+  CheckNames(m.action, source, "action");
+  CheckNames(m.command, source, "command");
+  if (m.operator_names.empty()) {
+    throw DatasetError(DatasetErrorKind::kMissingField, {source, "operator_names"},
+                       "the dataset names no operators");
+  }
+  if (m.task_names.empty()) {
+    throw DatasetError(DatasetErrorKind::kMissingField, {source, "task_names"},
+                       "the dataset names no tasks");
+  }
+  if (!(m.dt > 0.0) || !std::isfinite(m.dt)) {
+    throw DatasetError(DatasetErrorKind::kNonFinite, {source, "dt"},
+                       "dt is " + internal::FormatValue(m.dt) + ", but must be positive");
+  }
+  if (dataset.episodes.empty()) {
+    throw DatasetError(DatasetErrorKind::kEmptyFile, {source, "data"},
+                       "the dataset has no episodes");
+  }
+  for (const Episode& e : dataset.episodes) {
+    if (e.operator_id < 0 || e.operator_id >= m.num_operators()) {
+      throw DatasetError(DatasetErrorKind::kUnknownId,
+                         {source, "operator_id", e.episode_id, std::nullopt},
+                         "operator id " + std::to_string(e.operator_id) +
+                             " is not among the " + std::to_string(m.num_operators()) +
+                             " operators of the metadata");
+    }
+    if (e.task_id < 0 || e.task_id >= m.num_tasks()) {
+      throw DatasetError(DatasetErrorKind::kUnknownId,
+                         {source, "task_id", e.episode_id, std::nullopt},
+                         "task id " + std::to_string(e.task_id) + " is not among the " +
+                             std::to_string(m.num_tasks()) + " tasks of the metadata");
+    }
+    const int64_t t = e.num_transitions();
+    if (t == 0) {
+      throw DatasetError(DatasetErrorKind::kEmptyFile,
+                         {source, "states", e.episode_id, std::nullopt},
+                         "the episode has no transitions");
+    }
+    CheckField(e.states, m.state.size(), t, source, "states", e.episode_id);
+    CheckField(e.actions, m.action.size(), t, source, "actions", e.episode_id);
+    CheckField(e.next_states, m.state.size(), t, source, "next_states", e.episode_id);
+    CheckField(e.commands, m.command.size(), t, source, "commands", e.episode_id);
+    if (static_cast<int64_t>(e.steps.size()) != t) {
+      throw DatasetError(DatasetErrorKind::kDimensionMismatch,
+                         {source, "steps", e.episode_id, std::nullopt},
+                         std::to_string(e.steps.size()) + " steps for " +
+                             std::to_string(t) + " transitions");
+    }
+    if (static_cast<int64_t>(e.phases.size()) != t) {
+      throw DatasetError(DatasetErrorKind::kDimensionMismatch,
+                         {source, "phases", e.episode_id, std::nullopt},
+                         std::to_string(e.phases.size()) + " phases for " +
+                             std::to_string(t) + " transitions");
+    }
+  }
+}
+
+}  // namespace hpn

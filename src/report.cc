@@ -1,0 +1,151 @@
+#include "hpn/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "hpn/atomic_file.h"
+#include "hpn/error.h"
+#include "hpn/internal/check.h"
+
+namespace hpn {
+
+namespace {
+
+// JSON has no NaN or Inf (nlohmann would write null): refuse, naming the key.
+void CheckFiniteNumbers(const nlohmann::json& value, const std::string& key) {
+  if (value.is_number_float() && !std::isfinite(value.get<double>())) {
+    internal::ThrowDomainError("WriteJsonReport",
+                               "report value '" + key + "' is " +
+                                   internal::FormatValue(value.get<double>()) +
+                                   ", but must be finite.");
+  }
+  if (value.is_object()) {
+    for (const auto& [k, v] : value.items()) {
+      CheckFiniteNumbers(v, key.empty() ? k : key + "." + k);
+    }
+  } else if (value.is_array()) {
+    for (size_t i = 0; i < value.size(); ++i) {
+      CheckFiniteNumbers(value[i], key + "[" + std::to_string(i) + "]");
+    }
+  }
+}
+
+}  // namespace
+
+void WriteJsonReport(const nlohmann::json& report, const std::filesystem::path& path) {
+  CheckFiniteNumbers(report, "");
+  WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
+    std::ofstream out(temp, std::ios::binary);
+    out << report.dump(2) << "\n";
+    out.flush();
+    if (!out) {
+      throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "write failed");
+    }
+  });
+}
+
+nlohmann::json SummarizeDataset(const Dataset& d) {
+  const DatasetMetadata& m = d.metadata;
+  const int k = m.num_operators();
+  const int da = m.action.size();
+  std::vector<int64_t> episodes_per_operator(k, 0), transitions_per_operator(k, 0);
+  std::vector<int64_t> episodes_per_task(m.num_tasks(), 0);
+  std::vector<int64_t> transitions_per_task(m.num_tasks(), 0);
+  std::vector<Eigen::VectorXd> sum(k, Eigen::VectorXd::Zero(da));
+  std::vector<Eigen::VectorXd> sum_sq(k, Eigen::VectorXd::Zero(da));
+  std::vector<double> sum_norm(k, 0.0);
+  for (const Episode& e : d.episodes) {
+    episodes_per_operator[e.operator_id] += 1;
+    transitions_per_operator[e.operator_id] += e.num_transitions();
+    episodes_per_task[e.task_id] += 1;
+    transitions_per_task[e.task_id] += e.num_transitions();
+    sum[e.operator_id] += e.actions.rowwise().sum();
+    sum_sq[e.operator_id] += e.actions.array().square().matrix().rowwise().sum();
+    sum_norm[e.operator_id] += e.actions.colwise().norm().sum();
+  }
+  nlohmann::json operators = nlohmann::json::array();
+  for (int i = 0; i < k; ++i) {
+    const double n = static_cast<double>(std::max<int64_t>(transitions_per_operator[i], 1));
+    const Eigen::VectorXd mean = sum[i] / n;
+    const Eigen::VectorXd std_dev =
+        (sum_sq[i] / n - mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+    operators.push_back({
+        {"operator_id", i},
+        {"name", m.operator_names[i]},
+        {"num_episodes", episodes_per_operator[i]},
+        {"num_transitions", transitions_per_operator[i]},
+        {"action_mean", std::vector<double>(mean.data(), mean.data() + da)},
+        {"action_std", std::vector<double>(std_dev.data(), std_dev.data() + da)},
+        {"action_norm_mean", sum_norm[i] / n},
+    });
+  }
+  nlohmann::json tasks = nlohmann::json::array();
+  for (int i = 0; i < m.num_tasks(); ++i) {
+    tasks.push_back({{"task_id", i},
+                     {"name", m.task_names[i]},
+                     {"num_episodes", episodes_per_task[i]},
+                     {"num_transitions", transitions_per_task[i]}});
+  }
+  return {
+      {"world", m.world},
+      {"seed", m.seed},
+      {"dt", m.dt},
+      {"command_level", m.command_level},
+      {"format_version", m.format_version},
+      {"num_operators", k},
+      {"num_tasks", m.num_tasks()},
+      {"num_episodes", static_cast<int64_t>(d.episodes.size())},
+      {"num_transitions", d.num_transitions()},
+      {"state_dim", m.state.size()},
+      {"action_dim", da},
+      {"command_dim", m.command.size()},
+      {"state_names", m.state.names},
+      {"action_names", m.action.names},
+      {"action_units", m.action.units},
+      {"operators", operators},
+      {"tasks", tasks},
+  };
+}
+
+std::string FormatDatasetSummary(const nlohmann::json& s) {
+  std::ostringstream out;
+  char line[256];
+  out << "world " << s["world"].get<std::string>() << ", seed " << s["seed"].get<uint64_t>()
+      << ", dt " << s["dt"].get<double>() << " s, command level "
+      << s["command_level"].get<std::string>() << "\n";
+  out << s["num_transitions"].get<int64_t>() << " transitions in "
+      << s["num_episodes"].get<int64_t>() << " episodes; " << s["num_operators"].get<int>()
+      << " operators, " << s["num_tasks"].get<int>() << " tasks; state "
+      << s["state_dim"].get<int>() << ", action " << s["action_dim"].get<int>()
+      << ", command " << s["command_dim"].get<int>() << " dims\n\n";
+  const std::string unit = s["action_units"].empty() ? "" : s["action_units"][0];
+  std::snprintf(line, sizeof line, "%-10s %9s %12s %16s %16s\n", "operator", "episodes",
+                "transitions", ("mean |a| " + unit).c_str(), ("mean std(a) " + unit).c_str());
+  out << line;
+  for (const auto& o : s["operators"]) {
+    double mean_std = 0.0;
+    for (const auto& v : o["action_std"]) mean_std += v.get<double>();
+    mean_std /= std::max<size_t>(o["action_std"].size(), 1);
+    std::snprintf(line, sizeof line, "%-10s %9lld %12lld %16.4f %16.4f\n",
+                  o["name"].get<std::string>().c_str(),
+                  static_cast<long long>(o["num_episodes"].get<int64_t>()),
+                  static_cast<long long>(o["num_transitions"].get<int64_t>()),
+                  o["action_norm_mean"].get<double>(), mean_std);
+    out << line;
+  }
+  out << "\n";
+  std::snprintf(line, sizeof line, "%-10s %9s %12s\n", "task", "episodes", "transitions");
+  out << line;
+  for (const auto& t : s["tasks"]) {
+    std::snprintf(line, sizeof line, "%-10s %9lld %12lld\n",
+                  t["name"].get<std::string>().c_str(),
+                  static_cast<long long>(t["num_episodes"].get<int64_t>()),
+                  static_cast<long long>(t["num_transitions"].get<int64_t>()));
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace hpn

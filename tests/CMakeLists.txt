@@ -1,0 +1,52 @@
+# GoogleTest suite under ctest. Labels: every test is `unit` unless it says otherwise;
+# `cli` runs the hpn tool, `install` installs hpn and builds a consumer project against
+# it. The default run (make test) runs them all; longer checks get the label `long`,
+# which the default run skips.
+include(GoogleTest)
+
+function(hpn_test unit)
+  cmake_parse_arguments(ARG "" "" "LABELS;LIBS" ${ARGN})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  add_executable(${unit}_test ${unit}_test.cc)
+  target_link_libraries(${unit}_test PRIVATE hpn::hpn GTest::gtest GTest::gtest_main
+    hpn_compile_options ${ARG_LIBS})
+  target_include_directories(${unit}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${unit}_test PRIVATE
+    HPN_TOOL_PATH="$<TARGET_FILE:hpn_tool>"
+    HPN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${unit}_test PROPERTIES LABELS "${ARG_LABELS}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+hpn_test(arm7_world LIBS Ceres::ceres)
+hpn_test(atomic_file)
+hpn_test(csv_dataset_io)
+hpn_test(dataset)
+hpn_test(hdf5_dataset_io LIBS HDF5::HDF5)
+hpn_test(posterior)
+hpn_test(report)
+hpn_test(rng)
+hpn_test(split)
+hpn_test(cli LABELS cli)
+add_dependencies(cli_test hpn_tool)
+
+# cmake --install into a scratch prefix, then configure, build and run a consumer
+# project that does find_package(hpn) and links hpn::hpn.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DHPN_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work
+    -DBUILD_TYPE=$<CONFIG>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 300)
+
+# The HDF5 layout is readable with h5py alone (scripts/install_deps.sh installs Debian's
+# python3-h5py, which only Debian's own interpreter sees).
+find_program(HPN_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME h5py_reads_dataset
+  COMMAND ${CMAKE_COMMAND} -E env HPN_TOOL=$<TARGET_FILE:hpn_tool>
+    ${HPN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/h5py_reads_dataset.py)
+set_tests_properties(h5py_reads_dataset PROPERTIES LABELS cli)

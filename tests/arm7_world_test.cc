@@ -1,0 +1,205 @@
+#include <ceres/jet.h>
+
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "hpn/models/arm7_world.h"
+#include "test_util.h"
+
+namespace hpn::models {
+namespace {
+
+TEST(Arm7World, SameSeedSameDataset) {
+  EXPECT_TRUE(testing::BitIdentical(GenerateArm7(testing::SmallArm7Options(), 7),
+                                    GenerateArm7(testing::SmallArm7Options(), 7)));
+}
+
+TEST(Arm7World, DifferentSeedsDifferentDatasets) {
+  const Dataset a = GenerateArm7(testing::SmallArm7Options(), 7);
+  const Dataset b = GenerateArm7(testing::SmallArm7Options(), 8);
+  EXPECT_NE(a.episodes[0].actions, b.episodes[0].actions);
+}
+
+TEST(Arm7World, DefaultCorpusHasTensOfThousandsOfTransitions) {
+  const Arm7Options o;
+  EXPECT_EQ(o.num_operators, 8);
+  EXPECT_GE(static_cast<int64_t>(o.num_episodes()) * o.steps_per_episode, 20000);
+}
+
+TEST(Arm7World, SizesFollowOptions) {
+  const Arm7Options o = testing::SmallArm7Options();
+  const Dataset d = GenerateArm7(o, 0);
+  EXPECT_EQ(static_cast<int>(d.episodes.size()), o.num_episodes());
+  EXPECT_EQ(d.num_transitions(), o.num_episodes() * o.steps_per_episode);
+  std::set<std::pair<int, int>> pairs;
+  for (const Episode& e : d.episodes) pairs.insert({e.operator_id, e.task_id});
+  EXPECT_EQ(static_cast<int>(pairs.size()), o.num_operators * o.num_tasks);
+  EXPECT_NO_THROW(ValidateDataset(d, "<memory>"));
+}
+
+TEST(Arm7World, StatesStayWithinJointLimitsAndChain) {
+  const Dataset d = GenerateArm7(Arm7Options{}, 1);
+  const Arm7Dynamics::Parameters p;
+  for (const Episode& e : d.episodes) {
+    for (int64_t t = 0; t < e.num_transitions(); ++t) {
+      for (int j = 0; j < 7; ++j) {
+        ASSERT_GE(e.next_states(j, t), p.lower[j]);
+        ASSERT_LE(e.next_states(j, t), p.upper[j]);
+      }
+      if (t > 0) {
+        ASSERT_EQ(e.states.col(t), e.next_states.col(t - 1));
+      }
+    }
+  }
+}
+
+// The SCM exclusion h -/-> z': z' - f(z, a) is process noise alone, with the same
+// distribution for every operator. Any operator-dependent term in the physics would
+// show up as a per-operator mean or scale.
+TEST(Arm7World, OperatorReachesNextStateOnlyThroughAction) {
+  const Arm7Options o;
+  const Dataset d = GenerateArm7(o, 2);
+  const Arm7Dynamics f(o.physics);
+  const double sigma = o.physics.process_noise;
+  std::vector<Eigen::VectorXd> sum(o.num_operators, Eigen::VectorXd::Zero(7));
+  std::vector<double> sum_sq(o.num_operators, 0.0);
+  std::vector<int64_t> count(o.num_operators, 0);
+  for (const Episode& e : d.episodes) {
+    for (int64_t t = 0; t < e.num_transitions(); ++t) {
+      const Eigen::VectorXd mean = f.Mean(e.states.col(t), e.actions.col(t));
+      bool near_limit = false;
+      for (int j = 0; j < 7; ++j) {
+        near_limit |= mean[j] < o.physics.lower[j] + 6 * sigma ||
+                      mean[j] > o.physics.upper[j] - 6 * sigma;
+      }
+      if (near_limit) continue;  // clipping changes the noise there
+      const Eigen::VectorXd residual = e.next_states.col(t) - mean;
+      sum[e.operator_id] += residual;
+      sum_sq[e.operator_id] += residual.squaredNorm();
+      count[e.operator_id] += 1;
+    }
+  }
+  for (int k = 0; k < o.num_operators; ++k) {
+    ASSERT_GT(count[k], 1000);
+    const double n = static_cast<double>(count[k]);
+    const double std_dev = std::sqrt(sum_sq[k] / (7 * n));
+    EXPECT_NEAR(std_dev / sigma, 1.0, 0.03) << "operator " << k;
+    // Each joint's mean residual is within 4.5 standard errors of zero.
+    EXPECT_LT((sum[k] / n).cwiseAbs().maxCoeff(), 4.5 * sigma / std::sqrt(n))
+        << "operator " << k;
+  }
+}
+
+TEST(Arm7World, SameStateAndActionGiveSameNextStateForAnyOperator) {
+  // Take operator 0's state and operator 1's action: the law does not ask whose they are.
+  const Dataset d = GenerateArm7(testing::SmallArm7Options(), 4);
+  const Arm7Dynamics f;
+  const Episode& a = d.episodes[0];
+  const Episode& b = d.episodes[2];
+  ASSERT_NE(a.operator_id, b.operator_id);
+  std::mt19937_64 r1(5), r2(5);
+  const Eigen::VectorXd z = a.states.col(3), u = b.actions.col(3);
+  EXPECT_EQ(f.Step(z, u, r1), f.Step(z, u, r2));
+  EXPECT_LT((f.Step(z, u, r1) - f.Mean(z, u)).cwiseAbs().maxCoeff(), 6e-4);
+}
+
+TEST(Arm7World, OperatorsActDifferently) {
+  const Arm7Options o;
+  const Arm7World world = MakeArm7World(o, 0);
+  std::set<double> gains, speeds;
+  for (const OperatorHabit& h : world.habits) {
+    gains.insert(h.gain);
+    speeds.insert(h.speed_fraction);
+  }
+  EXPECT_EQ(static_cast<int>(gains.size()), o.num_operators);
+  EXPECT_EQ(static_cast<int>(speeds.size()), o.num_operators);
+
+  // Same task, same start: the operators' mean speed spreads by more than 20%.
+  const Dataset d = GenerateArm7(world);
+  std::vector<double> speed(o.num_operators, 0.0);
+  for (const Episode& e : d.episodes) speed[e.operator_id] += e.actions.colwise().norm().sum();
+  const auto [lo, hi] = std::minmax_element(speed.begin(), speed.end());
+  EXPECT_GT(*hi / *lo, 1.2);
+}
+
+TEST(Arm7World, ActionsSaturateThroughTanh) {
+  const Arm7Dynamics f;
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(7);
+  z[3] = -1.5;
+  z[5] = 1.5;
+  Eigen::VectorXd small = Eigen::VectorXd::Constant(7, 0.1), huge = Eigen::VectorXd::Constant(7, 50.0);
+  const Eigen::VectorXd step_small = (f.Mean(z, small) - f.Mean(z, Eigen::VectorXd::Zero(7))) / 0.05;
+  const Eigen::VectorXd step_huge = (f.Mean(z, huge) - f.Mean(z, Eigen::VectorXd::Zero(7))) / 0.05;
+  EXPECT_NEAR(step_small[2], 0.1 * (1 + 0.1), 0.01);  // ~linear, coupled to neighbours
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_LT(step_huge[j], 1.11 * Arm7Dynamics::Parameters{}.velocity_limit[j]);
+  }
+}
+
+TEST(Arm7World, CommandLevelsLoseInformationAsDocumented) {
+  Arm7Options o = testing::SmallArm7Options();
+  const Dataset oracle = GenerateArm7(o, 6);
+  o.command_level = CommandLevel::kMid;
+  const Dataset mid = GenerateArm7(o, 6);
+  o.command_level = CommandLevel::kCoarse;
+  const Dataset coarse = GenerateArm7(o, 6);
+  EXPECT_EQ(mid.metadata.command_level, "mid");
+  for (size_t i = 0; i < oracle.episodes.size(); ++i) {
+    const Episode& e = oracle.episodes[i];
+    for (int64_t t = 1; t < e.num_transitions(); ++t) {
+      if (e.phases[t] == e.phases[t - 1]) {
+        ASSERT_EQ(e.commands.col(t), e.commands.col(t - 1));  // one waypoint per phase
+      }
+      ASSERT_EQ(coarse.episodes[i].commands.col(t), coarse.episodes[i].commands.col(0));
+      ASSERT_LT((mid.episodes[i].commands.col(t) - e.commands.col(t)).cwiseAbs().maxCoeff(),
+                o.mid_command_grid / 2 + 6 * o.mid_command_noise);
+    }
+  }
+  // Coarse commands depend on the task only.
+  for (const Episode& a : coarse.episodes) {
+    for (const Episode& b : coarse.episodes) {
+      if (a.task_id == b.task_id) {
+        ASSERT_EQ(a.commands.col(0), b.commands.col(0));
+      }
+    }
+  }
+}
+
+TEST(Arm7World, DynamicsDifferentiatesWithJets) {
+  using Jet = ceres::Jet<double, 14>;
+  const Arm7Dynamics f;
+  Eigen::VectorXd z(7), a(7);
+  z << 0.1, -0.3, 0.2, -1.2, 0.4, 1.1, -0.2;
+  a << 0.5, -0.8, 1.9, 0.1, -2.5, 0.3, 0.05;
+  Jet zj[7], aj[7], out[7];
+  for (int i = 0; i < 7; ++i) {
+    zj[i] = Jet(z[i], i);
+    aj[i] = Jet(a[i], 7 + i);
+  }
+  f.Mean(zj, aj, out);
+  const double h = 1e-6;
+  for (int k = 0; k < 14; ++k) {
+    Eigen::VectorXd zp = z, zm = z, ap = a, am = a;
+    if (k < 7) { zp[k] += h; zm[k] -= h; } else { ap[k - 7] += h; am[k - 7] -= h; }
+    const Eigen::VectorXd numeric = (f.Mean(zp, ap) - f.Mean(zm, am)) / (2 * h);
+    for (int i = 0; i < 7; ++i) EXPECT_NEAR(out[i].v[k], numeric[i], 1e-7) << i << "," << k;
+  }
+}
+
+TEST(Arm7World, RefusesBadOptions) {
+  Arm7Options o;
+  o.num_operators = 0;
+  EXPECT_THROW(GenerateArm7(o, 0), std::domain_error);
+  o = Arm7Options{};
+  o.waypoints_per_task = 500;
+  EXPECT_THROW(GenerateArm7(o, 0), std::invalid_argument);
+  o = Arm7Options{};
+  o.physics.dt = -1;
+  EXPECT_THROW(GenerateArm7(o, 0), std::domain_error);
+  EXPECT_THROW(ParseCommandLevel("fine"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hpn::models
