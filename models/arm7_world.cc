@@ -62,10 +62,10 @@ Arm7World MakeArm7World(const Arm7Options& options, uint64_t seed) {
 
 namespace {
 
-// The recorded command for the current waypoint at the world's lossiness level.
-Eigen::VectorXd Command(const Arm7Options& options, const Arm7Task& task,
+// The recorded command for the current waypoint at a lossiness level.
+Eigen::VectorXd Command(CommandLevel level, const Arm7Options& options, const Arm7Task& task,
                         const Eigen::VectorXd& goal, std::mt19937_64& rng) {
-  switch (options.command_level) {
+  switch (level) {
     case CommandLevel::kOracle:
       return goal;
     case CommandLevel::kMid: {
@@ -114,7 +114,7 @@ Episode RollOut(const Arm7World& world, const Arm7Dynamics& dynamics, int64_t ep
     const Eigen::VectorXd& goal = task.waypoints[phase];
     const Eigen::VectorXd& segment_start = phase == 0 ? start : task.waypoints[phase - 1];
     const double progress = std::min(1.0, static_cast<double>(t - phase * segment) / segment);
-    const Eigen::VectorXd u = Command(o, task, goal, rng);
+    const Eigen::VectorXd u = Command(o.command_level, o, task, goal, rng);
     const Eigen::VectorXd a = op.Act(z, goal, segment_start, progress, t * o.physics.dt, rng);
     const Eigen::VectorXd next = dynamics.Step(z, a, rng);
     e.states.col(t) = z;
@@ -229,6 +229,46 @@ nlohmann::json Arm7WorldToJson(const Arm7World& world) {
       {"habits", habits},
       {"tasks", tasks},
   };
+}
+
+Dataset WithCommandLevel(const Dataset& data, CommandLevel level, uint64_t seed) {
+  constexpr const char* kFunction = "WithCommandLevel";
+  if (data.metadata.world != "arm7") {
+    internal::ThrowInvalidArgument(kFunction, "the dataset's world is '" + data.metadata.world +
+                                                  "', but commands can be recomputed only for arm7.");
+  }
+  const nlohmann::json config = nlohmann::json::parse(data.metadata.world_config_json, nullptr, false);
+  if (config.is_discarded() || !config.contains("tasks")) {
+    internal::ThrowInvalidArgument(kFunction, "the dataset's world_config has no tasks.");
+  }
+  Arm7Options options;
+  options.mid_command_grid = config.value("mid_command_grid", options.mid_command_grid);
+  options.mid_command_noise = config.value("mid_command_noise", options.mid_command_noise);
+  std::vector<Arm7Task> tasks;
+  for (const auto& t : config["tasks"]) {
+    Arm7Task task;
+    task.name = t.value("name", "");
+    for (const auto& w : t["waypoints"]) {
+      const auto values = w.get<std::vector<double>>();
+      task.waypoints.push_back(Eigen::Map<const Eigen::VectorXd>(values.data(), values.size()));
+    }
+    tasks.push_back(std::move(task));
+  }
+  Dataset out = data;
+  out.metadata.command_level = ToString(level);
+  for (Episode& e : out.episodes) {
+    if (e.task_id < 0 || e.task_id >= static_cast<int>(tasks.size())) {
+      internal::ThrowInvalidArgument(kFunction, "episode " + std::to_string(e.episode_id) +
+                                                    " has a task the world_config lacks.");
+    }
+    const Arm7Task& task = tasks[e.task_id];
+    std::mt19937_64 rng(DeriveSeed(seed, 1 + e.episode_id));
+    for (int64_t t = 0; t < e.num_transitions(); ++t) {
+      const int phase = std::clamp<int>(e.phases[t], 0, static_cast<int>(task.waypoints.size()) - 1);
+      e.commands.col(t) = Command(level, options, task, task.waypoints[phase], rng);
+    }
+  }
+  return out;
 }
 
 }  // namespace hpn::models

@@ -7,6 +7,7 @@ add_library(hpn
   error.cc
   hdf5_dataset_io.cc
   metadata_json.cc
+  progress.cc
   report.cc
   rng.cc
   split.cc

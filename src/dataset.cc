@@ -69,6 +69,33 @@ TransitionTable Dataset::Flatten() const {
   return table;
 }
 
+TransitionTable TransitionTable::Select(const std::vector<int64_t>& columns) const {
+  const int64_t n = static_cast<int64_t>(columns.size());
+  TransitionTable out;
+  out.states.resize(states.rows(), n);
+  out.actions.resize(actions.rows(), n);
+  out.next_states.resize(next_states.rows(), n);
+  out.commands.resize(commands.rows(), n);
+  for (int64_t j = 0; j < n; ++j) {
+    const int64_t i = columns[j];
+    if (i < 0 || i >= size()) {
+      internal::ThrowInvalidArgument("TransitionTable::Select",
+                                     "column " + std::to_string(i) + " is outside [0, " +
+                                         std::to_string(size()) + ").");
+    }
+    out.states.col(j) = states.col(i);
+    out.actions.col(j) = actions.col(i);
+    out.next_states.col(j) = next_states.col(i);
+    out.commands.col(j) = commands.col(i);
+    out.operator_ids.push_back(operator_ids[i]);
+    out.task_ids.push_back(task_ids[i]);
+    out.episode_ids.push_back(episode_ids[i]);
+    out.steps.push_back(steps[i]);
+    out.phases.push_back(phases[i]);
+  }
+  return out;
+}
+
 namespace {
 
 void CheckNames(const NamedDimensions& dims, const std::string& source,

@@ -1,6 +1,7 @@
 #include "metadata_json.h"
 
 #include "hpn/error.h"
+#include "hpn/internal/json_field.h"
 
 namespace hpn::internal {
 
@@ -27,16 +28,7 @@ namespace {
 
 template <typename T>
 T Get(const nlohmann::json& json, const char* key, const std::string& source) {
-  if (!json.contains(key)) {
-    throw DatasetError(DatasetErrorKind::kMissingField, {source, key},
-                       "the metadata has no '" + std::string(key) + "'");
-  }
-  try {
-    return json.at(key).get<T>();
-  } catch (const nlohmann::json::exception& e) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, key},
-                       std::string("the metadata value has the wrong type: ") + e.what());
-  }
+  return GetJsonField<T>(json, key, source, "metadata");
 }
 
 }  // namespace

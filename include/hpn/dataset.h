@@ -95,6 +95,9 @@ struct TransitionTable {
   std::vector<int> phases;
 
   int64_t size() const { return states.cols(); }
+  // The transitions at `columns`, in that order. Throws std::invalid_argument for an
+  // index out of range.
+  TransitionTable Select(const std::vector<int64_t>& columns) const;
 };
 
 struct Dataset {

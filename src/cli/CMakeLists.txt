@@ -1,9 +1,11 @@
 # The hpn command-line tool.
 add_executable(hpn_tool
   main.cc
+  adapt_command.cc
   demo_command.cc
   generate_command.cc
   info_command.cc
+  train_command.cc
 )
 set_target_properties(hpn_tool PROPERTIES OUTPUT_NAME hpn)
 target_link_libraries(hpn_tool PRIVATE hpn hpn_models hpn_inference Boost::program_options

@@ -3,11 +3,14 @@
 #define HPN_SRC_CLI_OPTIONS_H_
 
 #include <iostream>
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include <boost/program_options.hpp>
 
 #include "commands.h"
+#include "hpn/models/trainer.h"
 
 namespace hpn::cli {
 
@@ -35,6 +38,60 @@ inline bool ParseOptions(const std::string& command, const std::string& synopsis
   }
   return true;
 }
+
+// "256,256" -> {256, 256}; "" or "none" -> {} (no hidden layer).
+inline std::vector<int> ParseWidths(const std::string& command, const std::string& option,
+                                    const std::string& text) {
+  std::vector<int> widths;
+  if (text.empty() || text == "none") return widths;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string part = text.substr(start, comma - start);
+    int value = 0;
+    try {
+      size_t used = 0;
+      value = std::stoi(part, &used);
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw UsageError{command, "--" + option + " must be a comma-separated list of widths, not '" +
+                                    text + "'"};
+    }
+    if (value < 1) throw UsageError{command, "--" + option + " widths must be positive"};
+    widths.push_back(value);
+    start = comma + 1;
+  }
+  return widths;
+}
+
+// Training options shared by every command that trains, with a progress bar on stderr.
+struct TrainingFlags {
+  int epochs = 0;
+  int batch_size = 0;
+  double learning_rate = 0.0;
+  double validation_fraction = 0.0;
+  int patience = 0;
+
+  void Add(po::options_description& options, const models::TrainOptions& defaults) {
+    options.add_options()
+        ("epochs", po::value(&epochs)->default_value(defaults.epochs), "training epochs")
+        ("batch-size", po::value(&batch_size)->default_value(defaults.batch_size), "minibatch size")
+        ("lr", po::value(&learning_rate)->default_value(defaults.learning_rate),
+         "Adam learning rate (cosine decay)")
+        ("validation", po::value(&validation_fraction)->default_value(defaults.validation_fraction),
+         "fraction of episodes held out for early stopping and the noise fit")
+        ("patience", po::value(&patience)->default_value(defaults.patience),
+         "epochs without validation improvement before stopping");
+  }
+  models::TrainOptions Apply(models::TrainOptions t) const {
+    t.epochs = epochs;
+    t.batch_size = batch_size;
+    t.learning_rate = learning_rate;
+    t.validation_fraction = validation_fraction;
+    t.patience = patience;
+    return t;
+  }
+};
 
 }  // namespace hpn::cli
 

@@ -73,6 +73,11 @@ Dataset GenerateArm7(const Arm7Options& options, uint64_t seed);
 // The world's options, habits and tasks, as stored in DatasetMetadata::world_config_json.
 nlohmann::json Arm7WorldToJson(const Arm7World& world);
 
+// The same transitions with the command u recomputed at another lossiness level, from
+// the tasks stored in the dataset's world_config (mid noise drawn from `seed`). Throws
+// std::invalid_argument if the dataset is not an arm7 dataset.
+Dataset WithCommandLevel(const Dataset& data, CommandLevel level, uint64_t seed);
+
 }  // namespace hpn::models
 
 #endif  // HPN_MODELS_ARM7_WORLD_H_

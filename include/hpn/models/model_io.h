@@ -1,0 +1,44 @@
+// hpn/models/model_io.h: save and load dynamics and habit models as JSON files.
+//
+// A model file is one JSON object:
+//
+//   {"hpn_model": "dynamics" | "habit", "format_version": 1,
+//    ...dimensions and architecture..., "networks": [{widths, activation, skip_dim,
+//    input_normalizer, output_normalizer, parameters}], "noise_sigma": [...],
+//    "training": {...the configuration and seed that produced it...}}
+//
+// Doubles are written in shortest round-trip form, so a loaded model predicts bit for
+// bit what the saved one did. Saving is atomic (hpn/atomic_file.h). Loading throws
+// hpn::DatasetError naming the file and field for: a missing or unreadable file, a
+// truncated or corrupted file, a model of the wrong kind, a newer format version, a
+// missing field, and dimensions that disagree (e.g. a parameter vector of the wrong
+// length).
+#ifndef HPN_MODELS_MODEL_IO_H_
+#define HPN_MODELS_MODEL_IO_H_
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/models/dynamics_model.h"
+#include "hpn/models/habit_model.h"
+
+namespace hpn::models {
+
+inline constexpr int kModelFormatVersion = 1;
+
+// `training` is stored as is (the configuration, seed, dataset, summary).
+void SaveDynamicsModel(const DynamicsModel& model, const nlohmann::json& training,
+                       const std::filesystem::path& path);
+DynamicsModel LoadDynamicsModel(const std::filesystem::path& path);
+
+void SaveHabitModel(const HabitModel& model, const nlohmann::json& training,
+                    const std::filesystem::path& path);
+HabitModel LoadHabitModel(const std::filesystem::path& path);
+
+// The "training" object of a saved model file.
+nlohmann::json LoadModelTraining(const std::filesystem::path& path);
+
+}  // namespace hpn::models
+
+#endif  // HPN_MODELS_MODEL_IO_H_

@@ -1,0 +1,62 @@
+// hpn/models/model_training.h: fitting f and g on a dataset (PROTOCOL §1, §4).
+//
+// Both split the dataset's episodes into training and validation sets (the options'
+// validation_fraction, seeded), fit the normalisers on the training set, minimise the
+// regression objective with Adam (early stopping on the validation loss), and then fit
+// the noise scale on the validation residuals, so the likelihood is calibrated on data
+// the network did not see.
+//
+//   hpn::models::DynamicsTraining t;
+//   t.train.seed = 0;
+//   t.hinge.beta = 0.1;                       // optional wrong-action hinge
+//   auto fit = hpn::models::FitDynamicsModel(data, {DynamicsKind::kResidual}, t);
+#ifndef HPN_MODELS_MODEL_TRAINING_H_
+#define HPN_MODELS_MODEL_TRAINING_H_
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/dataset.h"
+#include "hpn/models/dynamics_model.h"
+#include "hpn/models/habit_model.h"
+#include "hpn/models/regression_objective.h"
+#include "hpn/models/trainer.h"
+
+namespace hpn::models {
+
+struct DynamicsTraining {
+  TrainOptions train;
+  double hinge_beta = 0.0;     // 0 = off
+  double hinge_margin = 1.0;   // in standardised squared-error units
+
+  nlohmann::json ToJson() const;
+};
+
+struct DynamicsFit {
+  DynamicsModel model;
+  TrainSummary summary;
+  double validation_mse = 0.0;  // mean |f(z, a) - z'|^2 on the validation episodes
+  int64_t num_train = 0;
+  int64_t num_validation = 0;
+};
+
+// Throws std::invalid_argument if the dataset has too few episodes to split.
+DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,
+                             const DynamicsTraining& training);
+
+struct HabitTraining {
+  TrainOptions train;
+  double any_operator_fraction = 0.25;  // pooled: share of samples given the "any" code
+
+  nlohmann::json ToJson() const;
+};
+
+struct HabitFit {
+  HabitModel model;
+  std::vector<TrainSummary> summaries;  // one per network
+};
+
+HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTraining& training);
+
+}  // namespace hpn::models
+
+#endif  // HPN_MODELS_MODEL_TRAINING_H_

@@ -1,0 +1,99 @@
+#include "hpn/models/habit_model.h"
+
+#include <string>
+
+#include "hpn/internal/check.h"
+
+namespace hpn::models {
+
+HabitModel::HabitModel(int state_dim, int command_dim, int action_dim, int num_operators,
+                       const HabitSpec& spec, std::mt19937_64& rng)
+    : state_dim_(state_dim),
+      command_dim_(command_dim),
+      action_dim_(action_dim),
+      num_operators_(num_operators),
+      spec_(spec) {
+  constexpr const char* kFunction = "HabitModel";
+  hpn::internal::CheckPositive(kFunction, "state_dim", state_dim);
+  hpn::internal::CheckPositive(kFunction, "command_dim", command_dim);
+  hpn::internal::CheckPositive(kFunction, "action_dim", action_dim);
+  hpn::internal::CheckPositive(kFunction, "num_operators", num_operators);
+  MlpSpec mlp{{state_dim + command_dim + (spec.pooled ? num_operators + 1 : 0)},
+              spec.activation};
+  mlp.widths.insert(mlp.widths.end(), spec.hidden.begin(), spec.hidden.end());
+  mlp.widths.push_back(action_dim);
+  const int count = spec.pooled ? 1 : num_operators;
+  for (int k = 0; k < count; ++k) networks_.emplace_back(mlp, 0, rng);
+  noise_.assign(num_operators + (spec.pooled ? 1 : 0),
+                DiagonalGaussian(Eigen::VectorXd::Ones(action_dim)));
+}
+
+void HabitModel::CheckOperator(const char* function, int operator_id) const {
+  if (operator_id == kAnyOperator && !pooled()) {
+    hpn::internal::ThrowInvalidArgument(
+        function, "a per-operator habit model has no pooled prior; train one with --pooled.");
+  }
+  if (operator_id != kAnyOperator && (operator_id < 0 || operator_id >= num_operators_)) {
+    hpn::internal::ThrowInvalidArgument(function, "operator id " + std::to_string(operator_id) +
+                                                      " is unknown to this habit model (it has " +
+                                                      std::to_string(num_operators_) +
+                                                      " operators).");
+  }
+}
+
+int HabitModel::NetworkIndex(int operator_id) const {
+  CheckOperator("HabitModel::NetworkIndex", operator_id);
+  return pooled() ? 0 : operator_id;
+}
+
+const DiagonalGaussian& HabitModel::noise(int operator_id) const {
+  CheckOperator("HabitModel::noise", operator_id);
+  return noise_[operator_id == kAnyOperator ? num_operators_ : operator_id];
+}
+
+void HabitModel::set_noise(int operator_id, DiagonalGaussian noise) {
+  CheckOperator("HabitModel::set_noise", operator_id);
+  hpn::internal::CheckSizeMatch("HabitModel::set_noise", "noise.dim()", noise.dim(),
+                                "action_dim()", action_dim_);
+  noise_[operator_id == kAnyOperator ? num_operators_ : operator_id] = std::move(noise);
+}
+
+Eigen::MatrixXd HabitModel::Inputs(int operator_id, const Eigen::MatrixXd& states,
+                                   const Eigen::MatrixXd& commands) const {
+  constexpr const char* kFunction = "HabitModel::Inputs";
+  CheckOperator(kFunction, operator_id);
+  hpn::internal::CheckSizeMatch(kFunction, "states.rows()", states.rows(), "state_dim()",
+                                state_dim_);
+  hpn::internal::CheckSizeMatch(kFunction, "commands.rows()", commands.rows(),
+                                "command_dim()", command_dim_);
+  hpn::internal::CheckSizeMatch(kFunction, "commands.cols()", commands.cols(),
+                                "states.cols()", states.cols());
+  const int codes = pooled() ? num_operators_ + 1 : 0;
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(state_dim_ + command_dim_ + codes, states.cols());
+  x.topRows(state_dim_) = states;
+  x.middleRows(state_dim_, command_dim_) = commands;
+  if (pooled()) {
+    const int code = operator_id == kAnyOperator ? num_operators_ : operator_id;
+    x.row(state_dim_ + command_dim_ + code).setOnes();
+  }
+  return x;
+}
+
+Eigen::MatrixXd HabitModel::PredictBatch(int operator_id, const Eigen::MatrixXd& states,
+                                         const Eigen::MatrixXd& commands) const {
+  return networks_[NetworkIndex(operator_id)].PredictBatch(Inputs(operator_id, states, commands));
+}
+
+Eigen::VectorXd HabitModel::LogLikelihood(int operator_id, const Eigen::MatrixXd& states,
+                                          const Eigen::MatrixXd& commands,
+                                          const Eigen::MatrixXd& actions) const {
+  constexpr const char* kFunction = "HabitModel::LogLikelihood";
+  hpn::internal::CheckSizeMatch(kFunction, "actions.rows()", actions.rows(), "action_dim()",
+                                action_dim_);
+  hpn::internal::CheckAllFinite(kFunction, "states", states);
+  hpn::internal::CheckAllFinite(kFunction, "commands", commands);
+  hpn::internal::CheckAllFinite(kFunction, "actions", actions);
+  return noise(operator_id).LogLikelihood(PredictBatch(operator_id, states, commands) - actions);
+}
+
+}  // namespace hpn::models

@@ -1,0 +1,182 @@
+#include "hpn/models/mlp.h"
+
+#include <cmath>
+#include <string>
+
+#include "hpn/internal/check.h"
+#include "hpn/rng.h"
+
+namespace hpn::models {
+
+const char* ToString(Activation activation) {
+  switch (activation) {
+    case Activation::kTanh: return "tanh";
+    case Activation::kRelu: return "relu";
+    case Activation::kSilu: return "silu";
+  }
+  return "tanh";
+}
+
+Activation ParseActivation(std::string_view text) {
+  if (text == "tanh") return Activation::kTanh;
+  if (text == "relu") return Activation::kRelu;
+  if (text == "silu") return Activation::kSilu;
+  hpn::internal::ThrowInvalidArgument("ParseActivation",
+                                      "activation is '" + std::string(text) +
+                                          "', but must be tanh, relu or silu.");
+}
+
+int MlpSpec::num_parameters() const {
+  int total = 0;
+  for (int l = 0; l < num_layers(); ++l) total += (widths[l] + 1) * widths[l + 1];
+  return total;
+}
+
+int MlpSpec::weight_offset(int layer) const {
+  int offset = 0;
+  for (int l = 0; l < layer; ++l) offset += (widths[l] + 1) * widths[l + 1];
+  return offset;
+}
+
+void MlpSpec::Validate() const {
+  if (widths.size() < 2) {
+    hpn::internal::ThrowInvalidArgument("MlpSpec::Validate",
+                                        "widths has " + std::to_string(widths.size()) +
+                                            " entries, but needs input and output.");
+  }
+  for (size_t i = 0; i < widths.size(); ++i) {
+    if (widths[i] < 1) {
+      hpn::internal::ThrowInvalidArgument(
+          "MlpSpec::Validate", "widths[" + std::to_string(i) + "] is " +
+                                   std::to_string(widths[i]) + ", but must be positive.");
+    }
+  }
+}
+
+template <typename Scalar>
+Mlp<Scalar>::Mlp(MlpSpec spec) : spec_(std::move(spec)) {
+  spec_.Validate();
+  parameters_ = Vector::Zero(spec_.num_parameters());
+}
+
+template <typename Scalar>
+Mlp<Scalar>::Mlp(MlpSpec spec, std::mt19937_64& rng) : Mlp(std::move(spec)) {
+  // Glorot uniform keeps activations O(1) through tanh; ReLU-like units get the
+  // sqrt(2) gain of He et al.
+  const double gain = spec_.activation == Activation::kTanh ? 1.0 : std::sqrt(2.0);
+  for (int l = 0; l < spec_.num_layers(); ++l) {
+    const int n_in = spec_.widths[l], n_out = spec_.widths[l + 1];
+    const double limit = gain * std::sqrt(6.0 / (n_in + n_out));
+    Scalar* w = parameters_.data() + spec_.weight_offset(l);
+    for (int i = 0; i < n_in * n_out; ++i) {
+      w[i] = static_cast<Scalar>(Uniform(rng, -limit, limit));
+    }
+  }
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::set_parameters(const Vector& parameters) {
+  hpn::internal::CheckSizeMatch("Mlp::set_parameters", "parameters", parameters.size(),
+                                "num_parameters()", num_parameters());
+  parameters_ = parameters;
+}
+
+namespace {
+
+template <typename Matrix>
+void ApplyActivation(Activation activation, const Matrix& pre, Matrix* post) {
+  using Scalar = typename Matrix::Scalar;
+  switch (activation) {
+    case Activation::kTanh: *post = pre.array().tanh(); break;
+    case Activation::kRelu: *post = pre.cwiseMax(Scalar(0)); break;
+    case Activation::kSilu:
+      *post = (pre.array() / (Scalar(1) + (-pre.array()).exp())).matrix();
+      break;
+  }
+}
+
+// delta *= act'(pre), with post = act(pre) where that is cheaper.
+template <typename Matrix>
+void MultiplyByDerivative(Activation activation, const Matrix& pre, const Matrix& post,
+                          Matrix* delta) {
+  using Scalar = typename Matrix::Scalar;
+  switch (activation) {
+    case Activation::kTanh:
+      delta->array() *= Scalar(1) - post.array().square();
+      break;
+    case Activation::kRelu:
+      delta->array() *= (pre.array() > Scalar(0)).template cast<Scalar>();
+      break;
+    case Activation::kSilu: {
+      const auto s = (Scalar(1) / (Scalar(1) + (-pre.array()).exp())).eval();
+      delta->array() *= s * (Scalar(1) + pre.array() * (Scalar(1) - s));
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+template <typename Scalar>
+void Mlp<Scalar>::ForwardBatch(const Eigen::Ref<const Matrix>& inputs,
+                               MlpWorkspace<Scalar>* ws) const {
+  hpn::internal::CheckSizeMatch("Mlp::ForwardBatch", "inputs.rows()", inputs.rows(),
+                                "input_dim()", input_dim());
+  const int layers = spec_.num_layers();
+  ws->pre.resize(layers);
+  ws->post.resize(layers + 1);
+  ws->post[0] = inputs;
+  for (int l = 0; l < layers; ++l) {
+    const int n_in = spec_.widths[l], n_out = spec_.widths[l + 1];
+    const Scalar* p = parameters_.data() + spec_.weight_offset(l);
+    const Eigen::Map<const Matrix> w(p, n_out, n_in);
+    const Eigen::Map<const Vector> b(p + n_in * n_out, n_out);
+    Matrix& pre = ws->pre[l];
+    pre.noalias() = w * ws->post[l];
+    pre.colwise() += b;
+    if (l + 1 == layers) {
+      ws->post[l + 1] = pre;
+    } else {
+      ApplyActivation(spec_.activation, pre, &ws->post[l + 1]);
+    }
+  }
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::BackwardBatch(const Eigen::Ref<const Matrix>& output_gradient,
+                                MlpWorkspace<Scalar>* ws, Vector* gradient,
+                                Matrix* input_gradient) const {
+  const int layers = spec_.num_layers();
+  if (static_cast<int>(ws->pre.size()) != layers ||
+      output_gradient.cols() != ws->post[0].cols() ||
+      output_gradient.rows() != output_dim()) {
+    hpn::internal::ThrowInvalidArgument(
+        "Mlp::BackwardBatch",
+        "output_gradient must be output_dim x N for the batch of the last ForwardBatch.");
+  }
+  hpn::internal::CheckSizeMatch("Mlp::BackwardBatch", "gradient", gradient->size(),
+                                "num_parameters()", num_parameters());
+  ws->delta = output_gradient;
+  for (int l = layers - 1; l >= 0; --l) {
+    const int n_in = spec_.widths[l], n_out = spec_.widths[l + 1];
+    const int offset = spec_.weight_offset(l);
+    if (l + 1 < layers) {
+      MultiplyByDerivative(spec_.activation, ws->pre[l], ws->post[l + 1], &ws->delta);
+    }
+    Eigen::Map<Matrix> grad_w(gradient->data() + offset, n_out, n_in);
+    Eigen::Map<Vector> grad_b(gradient->data() + offset + n_in * n_out, n_out);
+    grad_w.noalias() += ws->delta * ws->post[l].transpose();
+    grad_b += ws->delta.rowwise().sum();
+    if (l > 0 || input_gradient != nullptr) {
+      const Eigen::Map<const Matrix> w(parameters_.data() + offset, n_out, n_in);
+      ws->delta_next.noalias() = w.transpose() * ws->delta;
+      std::swap(ws->delta, ws->delta_next);
+    }
+  }
+  if (input_gradient != nullptr) *input_gradient = ws->delta;
+}
+
+template class Mlp<float>;
+template class Mlp<double>;
+
+}  // namespace hpn::models

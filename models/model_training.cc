@@ -1,0 +1,180 @@
+#include "hpn/models/model_training.h"
+
+#include "hpn/internal/check.h"
+#include "hpn/rng.h"
+#include "hpn/split.h"
+
+namespace hpn::models {
+
+nlohmann::json DynamicsTraining::ToJson() const {
+  nlohmann::json j = train.ToJson();
+  j["hinge_beta"] = hinge_beta;
+  j["hinge_margin"] = hinge_margin;
+  return j;
+}
+
+nlohmann::json HabitTraining::ToJson() const {
+  nlohmann::json j = train.ToJson();
+  j["any_operator_fraction"] = any_operator_fraction;
+  return j;
+}
+
+namespace {
+
+struct TrainValidation {
+  TransitionTable train;
+  TransitionTable validation;  // empty when validation_fraction is 0
+};
+
+TrainValidation SplitEpisodes(const Dataset& data, const TrainOptions& options) {
+  if (options.validation_fraction <= 0.0 || data.episodes.size() < 2) {
+    return {data.Flatten(), {}};
+  }
+  const DatasetSplit split =
+      Split(data, SplitAxis::kEpisode, options.validation_fraction, options.seed);
+  return {split.train.Flatten(), split.test.Flatten()};
+}
+
+// Each operator contributes its own share of validation episodes, so every operator's
+// noise scale is fitted on held-out data of that operator.
+TrainValidation SplitEpisodesPerOperator(const Dataset& data, const TrainOptions& options) {
+  Dataset train, validation;
+  train.metadata = validation.metadata = data.metadata;
+  for (int k = 0; k < data.metadata.num_operators(); ++k) {
+    const Dataset only = Filter(data, [k](const Episode& e) { return e.operator_id == k; });
+    if (only.episodes.empty()) continue;
+    if (options.validation_fraction <= 0.0 || only.episodes.size() < 2) {
+      train.episodes.insert(train.episodes.end(), only.episodes.begin(), only.episodes.end());
+      continue;
+    }
+    const DatasetSplit split = Split(only, SplitAxis::kEpisode, options.validation_fraction,
+                                     DeriveSeed(options.seed, 200 + k));
+    train.episodes.insert(train.episodes.end(), split.train.episodes.begin(),
+                          split.train.episodes.end());
+    validation.episodes.insert(validation.episodes.end(), split.test.episodes.begin(),
+                               split.test.episodes.end());
+  }
+  return {train.Flatten(), validation.Flatten()};
+}
+
+}  // namespace
+
+DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,
+                             const DynamicsTraining& training) {
+  training.train.Validate();
+  hpn::internal::CheckNonNegative("FitDynamicsModel", "hinge_beta", training.hinge_beta);
+  const TrainValidation split = SplitEpisodes(data, training.train);
+  const int dz = data.metadata.state.size(), da = data.metadata.action.size();
+
+  std::mt19937_64 rng(DeriveSeed(training.train.seed, 1));
+  DynamicsFit fit;
+  fit.model = DynamicsModel(dz, da, spec, rng);
+  RegressionNetwork& network = fit.model.mutable_network();
+  const Eigen::MatrixXd inputs = DynamicsModel::Inputs(split.train.states, split.train.actions);
+  const Eigen::MatrixXd validation_inputs =
+      split.validation.size() > 0
+          ? DynamicsModel::Inputs(split.validation.states, split.validation.actions)
+          : Eigen::MatrixXd();
+  network.FitNormalizers(inputs, split.train.next_states, dz + da);
+
+  RegressionObjective objective(&network, inputs, split.train.next_states, validation_inputs,
+                                split.validation.next_states,
+                                {training.hinge_beta, training.hinge_margin, dz, da},
+                                training.train.seed);
+  fit.summary = MinimizeWithAdam({{&network.mutable_mlp().mutable_parameters()}},
+                                 inputs.cols(), objective, training.train);
+
+  // Noise on held-out residuals (training residuals when there is no validation set).
+  const bool held_out = split.validation.size() > 0;
+  const TransitionTable& calibration = held_out ? split.validation : split.train;
+  const Eigen::MatrixXd residuals =
+      fit.model.PredictBatch(calibration.states, calibration.actions) - calibration.next_states;
+  fit.model.set_noise(DiagonalGaussian::FitToResiduals(residuals));
+  fit.validation_mse = residuals.colwise().squaredNorm().mean();
+  fit.num_train = split.train.size();
+  fit.num_validation = split.validation.size();
+  return fit;
+}
+
+HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTraining& training) {
+  training.train.Validate();
+  hpn::internal::CheckInRange("FitHabitModel", "any_operator_fraction",
+                              training.any_operator_fraction, 0.0, 1.0);
+  const DatasetMetadata& m = data.metadata;
+  std::mt19937_64 rng(DeriveSeed(training.train.seed, 2));
+  HabitFit fit;
+  fit.model = HabitModel(m.state.size(), m.command.size(), m.action.size(), m.num_operators(),
+                         spec, rng);
+  HabitModel& model = fit.model;
+  const int dz = m.state.size(), du = m.command.size();
+
+  // Inputs of a table, each transition with its own operator's code (or, for a share
+  // drawn from the seed, the pooled "any operator" code).
+  auto inputs_of = [&](const TransitionTable& t, double any_fraction, std::mt19937_64& draw) {
+    Eigen::MatrixXd x(model.network(0).input_dim(), t.size());
+    for (int64_t i = 0; i < t.size(); ++i) {
+      const bool any = any_fraction > 0.0 && Uniform01(draw) < any_fraction;
+      x.col(i) = model.Inputs(any ? HabitModel::kAnyOperator : t.operator_ids[i],
+                              t.states.col(i), t.commands.col(i));
+    }
+    return x;
+  };
+
+  if (spec.pooled) {
+    const TrainValidation split = SplitEpisodesPerOperator(data, training.train);
+    std::mt19937_64 draw(DeriveSeed(training.train.seed, 3));
+    const Eigen::MatrixXd x = inputs_of(split.train, training.any_operator_fraction, draw);
+    const Eigen::MatrixXd xv =
+        split.validation.size() ? inputs_of(split.validation, 0.0, draw) : Eigen::MatrixXd();
+    RegressionNetwork& network = model.mutable_network(0);
+    network.FitNormalizers(x, split.train.actions, dz + du);
+    RegressionObjective objective(&network, x, split.train.actions, xv, split.validation.actions,
+                                  {}, training.train.seed);
+    fit.summaries.push_back(MinimizeWithAdam({{&network.mutable_mlp().mutable_parameters()}},
+                                             x.cols(), objective, training.train));
+    const TransitionTable& c = split.validation.size() ? split.validation : split.train;
+    for (int k = 0; k < m.num_operators(); ++k) {
+      std::vector<int64_t> columns;
+      for (int64_t i = 0; i < c.size(); ++i) {
+        if (c.operator_ids[i] == k) columns.push_back(i);
+      }
+      if (columns.empty()) continue;  // an operator absent from the data keeps unit noise
+      const TransitionTable mine = c.Select(columns);
+      model.set_noise(k, DiagonalGaussian::FitToResiduals(
+                             model.PredictBatch(k, mine.states, mine.commands) - mine.actions));
+    }
+    model.set_noise(HabitModel::kAnyOperator,
+                    DiagonalGaussian::FitToResiduals(
+                        model.PredictBatch(HabitModel::kAnyOperator, c.states, c.commands) -
+                        c.actions));
+    return fit;
+  }
+
+  for (int k = 0; k < m.num_operators(); ++k) {
+    const Dataset only = Filter(data, [k](const Episode& e) { return e.operator_id == k; });
+    if (only.episodes.empty()) {
+      fit.summaries.emplace_back();
+      continue;  // an operator absent from the data keeps its initial network
+    }
+    TrainOptions options = training.train;
+    options.seed = DeriveSeed(training.train.seed, 100 + k);
+    const TrainValidation split = SplitEpisodes(only, options);
+    const Eigen::MatrixXd x = model.Inputs(k, split.train.states, split.train.commands);
+    const Eigen::MatrixXd xv = split.validation.size()
+                                   ? model.Inputs(k, split.validation.states,
+                                                  split.validation.commands)
+                                   : Eigen::MatrixXd();
+    RegressionNetwork& network = model.mutable_network(k);
+    network.FitNormalizers(x, split.train.actions, dz + du);
+    RegressionObjective objective(&network, x, split.train.actions, xv, split.validation.actions,
+                                  {}, options.seed);
+    fit.summaries.push_back(MinimizeWithAdam({{&network.mutable_mlp().mutable_parameters()}},
+                                             x.cols(), objective, options));
+    const TransitionTable& c = split.validation.size() ? split.validation : split.train;
+    model.set_noise(k, DiagonalGaussian::FitToResiduals(
+                           model.PredictBatch(k, c.states, c.commands) - c.actions));
+  }
+  return fit;
+}
+
+}  // namespace hpn::models

@@ -1,0 +1,71 @@
+#include "hpn/models/regression_network.h"
+
+#include <algorithm>
+#include <string>
+
+#include "hpn/internal/check.h"
+
+namespace hpn::models {
+
+RegressionNetwork::RegressionNetwork(const MlpSpec& spec, int skip_dim, std::mt19937_64& rng)
+    : mlp_(spec, rng), skip_dim_(skip_dim) {
+  hpn::internal::CheckInRange("RegressionNetwork", "skip_dim", skip_dim, 0,
+                              std::min(spec.input_dim(), spec.output_dim()));
+  input_ = Normalizer::Identity(spec.input_dim());
+  output_ = Normalizer::Identity(spec.output_dim());
+}
+
+void RegressionNetwork::set_normalizers(Normalizer input, Normalizer output) {
+  hpn::internal::CheckSizeMatch("RegressionNetwork::set_normalizers", "input.dim()",
+                                input.dim(), "input_dim()", input_dim());
+  hpn::internal::CheckSizeMatch("RegressionNetwork::set_normalizers", "output.dim()",
+                                output.dim(), "output_dim()", output_dim());
+  input_ = std::move(input);
+  output_ = std::move(output);
+}
+
+void RegressionNetwork::FitNormalizers(const Eigen::MatrixXd& inputs,
+                                       const Eigen::MatrixXd& targets, int num_normalized) {
+  hpn::internal::CheckSizeMatch("RegressionNetwork::FitNormalizers", "inputs.rows()",
+                                inputs.rows(), "input_dim()", input_dim());
+  hpn::internal::CheckSizeMatch("RegressionNetwork::FitNormalizers", "targets.cols()",
+                                targets.cols(), "inputs.cols()", inputs.cols());
+  Normalizer input = Normalizer::Identity(input_dim());
+  const Normalizer fitted = Normalizer::Fit(inputs.topRows(num_normalized));
+  input.mean.head(num_normalized) = fitted.mean;
+  input.scale.head(num_normalized) = fitted.scale;
+  Eigen::MatrixXd net_targets = targets;
+  net_targets.topRows(skip_dim_) -= inputs.topRows(skip_dim_);
+  set_normalizers(std::move(input), Normalizer::Fit(net_targets));
+}
+
+Eigen::MatrixXd RegressionNetwork::PredictBatch(const Eigen::MatrixXd& inputs) const {
+  Workspace ws;
+  return ForwardBatch(inputs, &ws);
+}
+
+const Eigen::MatrixXd& RegressionNetwork::ForwardBatch(const Eigen::MatrixXd& inputs,
+                                                       Workspace* ws) const {
+  hpn::internal::CheckSizeMatch("RegressionNetwork::ForwardBatch", "inputs.rows()",
+                                inputs.rows(), "input_dim()", input_dim());
+  ws->normalized_inputs = input_.Normalize(inputs);
+  mlp_.ForwardBatch(ws->normalized_inputs, &ws->mlp);
+  ws->predictions = output_.Denormalize(ws->mlp.output());
+  ws->predictions.topRows(skip_dim_) += inputs.topRows(skip_dim_);
+  return ws->predictions;
+}
+
+void RegressionNetwork::BackwardBatch(const Eigen::MatrixXd& output_gradient, Workspace* ws,
+                                      Eigen::VectorXd* gradient,
+                                      Eigen::MatrixXd* input_gradient) const {
+  // y = skip + mean + scale * m(x_n): dL/dm = scale * dL/dy; dL/dx = dL/dx_n / scale
+  // (+ dL/dy on the skipped rows).
+  ws->scaled_gradient = output_gradient.array().colwise() * output_.scale.array();
+  mlp_.BackwardBatch(ws->scaled_gradient, &ws->mlp, gradient, input_gradient);
+  if (input_gradient != nullptr) {
+    input_gradient->array().colwise() /= input_.scale.array();
+    input_gradient->topRows(skip_dim_) += output_gradient.topRows(skip_dim_);
+  }
+}
+
+}  // namespace hpn::models
