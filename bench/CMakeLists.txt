@@ -7,3 +7,5 @@ endfunction()
 
 hpn_benchmark(arm7_world)
 hpn_benchmark(dataset_io)
+hpn_benchmark(mlp)
+hpn_benchmark(training)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "hpn/internal/check.h"
 #include "hpn/rng.h"
@@ -83,11 +84,25 @@ void Mlp<Scalar>::set_parameters(const Vector& parameters) {
 
 namespace {
 
+// tanh through exp: Eigen vectorises exp for double but not tanh (its double tanh runs
+// at a few percent of the GEMM rate). 1 - 2 / (e^{2x} + 1) has an absolute error of a
+// few ulp of 1; |x| is capped at 20, where tanh is 1 to double precision.
+template <typename Matrix>
+void FastTanh(const Matrix& pre, Matrix* post) {
+  using Scalar = typename Matrix::Scalar;
+  if constexpr (std::is_same_v<Scalar, double>) {
+    *post = Scalar(1) -
+            Scalar(2) / ((Scalar(2) * pre.array().min(Scalar(20)).max(Scalar(-20))).exp() + Scalar(1));
+  } else {
+    *post = pre.array().tanh();
+  }
+}
+
 template <typename Matrix>
 void ApplyActivation(Activation activation, const Matrix& pre, Matrix* post) {
   using Scalar = typename Matrix::Scalar;
   switch (activation) {
-    case Activation::kTanh: *post = pre.array().tanh(); break;
+    case Activation::kTanh: FastTanh(pre, post); break;
     case Activation::kRelu: *post = pre.cwiseMax(Scalar(0)); break;
     case Activation::kSilu:
       *post = (pre.array() / (Scalar(1) + (-pre.array()).exp())).matrix();

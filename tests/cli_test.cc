@@ -71,7 +71,8 @@ TEST(Cli, InfoTextListsOperatorsAndTasks) {
 }
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const std::string command : {"", "generate ", "info ", "demo "}) {
+  for (const std::string command :
+       {"", "generate ", "info ", "demo ", "train ", "train dynamics ", "train habit ", "adapt "}) {
     const Result r = RunHpn(command + "--help");
     EXPECT_EQ(r.exit_code, 0) << command << r.out;
     EXPECT_NE(r.out.find("usage: hpn"), std::string::npos) << command;
@@ -102,6 +103,64 @@ TEST(Cli, CorruptedFileErrorNamesTheFile) {
   const Result r = RunHpn("info " + bad);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find(bad), std::string::npos) << r.out;
+}
+
+// generate -> train f without operator 2 -> train g -> adapt to operator 2.
+TEST(Cli, TrainAndAdaptEndToEnd) {
+  testing::TempDir dir;
+  const std::string data = (dir / "d.h5").string(), f = (dir / "f.json").string(),
+                    g = (dir / "g.json").string();
+  ASSERT_EQ(RunHpn("generate --seed 1 --out " + data + " " + kSmall).exit_code, 0);
+  const Result train_f = RunHpn("train dynamics --data " + data + " --model residual --hidden 16,16 "
+                                "--epochs 3 --exclude-operator 2 --seed 0 --out " + f);
+  ASSERT_EQ(train_f.exit_code, 0) << train_f.out;
+  EXPECT_NE(train_f.out.find("validation MSE"), std::string::npos);
+  const Result train_g = RunHpn("train habit --data " + data + " --pooled --hidden 8 --epochs 2 "
+                                "--quiet --out " + g);
+  ASSERT_EQ(train_g.exit_code, 0) << train_g.out;
+  EXPECT_TRUE(train_g.out.empty()) << train_g.out;
+  const nlohmann::json model = nlohmann::json::parse(testing::ReadBytes(f));
+  EXPECT_EQ(model["training"]["excluded_operator"], 2);
+  EXPECT_EQ(model["training"]["seed"], 0);
+
+  for (const std::string regime : {"freeze", "finetune", "scratch"}) {
+    const std::string report = (dir / (regime + ".json")).string();
+    const std::string adapt = "adapt --data " + data + " --dynamics " + f + " --regime " + regime +
+                              " --shots 8 --operator 2 --epochs 20 --corrupt ax2 --command mid "
+                              "--seed 3 --quiet --out ";
+    const Result r = RunHpn(adapt + report);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(testing::ReadBytes(report));
+    EXPECT_EQ(j["regime"], regime);
+    EXPECT_EQ(j["shots"], 8);
+    EXPECT_EQ(j["seed"], 3);
+    EXPECT_EQ(j["config"]["corrupt"], "ax2");
+    EXPECT_EQ(j["config"]["command"], "mid");
+    EXPECT_GT(j["heldout_mse"].get<double>(), 0.0);
+    EXPECT_GT(j["clean_physics_mse"].get<double>(), 0.0);
+    // Same seed, same bytes.
+    const std::string again = (dir / (regime + "_again.json")).string();
+    ASSERT_EQ(RunHpn(adapt + again).exit_code, 0);
+    EXPECT_EQ(testing::ReadBytes(report), testing::ReadBytes(again));
+  }
+
+  for (const std::string& bad : std::vector<std::string>{
+           "adapt --data " + data + " --dynamics " + g + " --regime freeze --shots 8 --operator 2 "
+           "--out " + (dir / "x.json").string(),
+           "adapt --data " + data + " --dynamics " + f + " --regime thaw --shots 8 --operator 2 "
+           "--out " + (dir / "x.json").string(),
+           "adapt --data " + data + " --dynamics " + f + " --regime freeze --shots 0 --operator 2 "
+           "--out " + (dir / "x.json").string(),
+           "adapt --data " + data + " --dynamics " + f + " --regime freeze --shots 8 --operator 9 "
+           "--out " + (dir / "x.json").string(),
+           "train dynamics --data " + data + " --model quadratic --out " + (dir / "x.json").string(),
+           "train dynamics --data " + data + " --hidden 16,x --out " + (dir / "x.json").string(),
+           "train", "train policy"}) {
+    const Result r = RunHpn(bad);
+    EXPECT_NE(r.exit_code, 0) << bad;
+    EXPECT_EQ(CountLines(r.out), 1u) << bad << ": " << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
 }
 
 }  // namespace
