@@ -1,8 +1,12 @@
 # hpn_inference: factors, posterior, scoring, optimisers, integrators.
 add_library(hpn_inference
+  candidates.cc
+  interventions.cc
+  past_solvers.cc
   posterior.cc
+  reverse_scorer.cc
 )
 add_library(hpn::inference ALIAS hpn_inference)
 target_link_libraries(hpn_inference
-  PUBLIC hpn hpn_models
-  PRIVATE $<BUILD_INTERFACE:hpn_compile_options>)
+  PUBLIC hpn hpn_models Ceres::ceres
+  PRIVATE TBB::tbb Boost::headers $<BUILD_INTERFACE:hpn_compile_options>)

@@ -1,5 +1,6 @@
 #include "hpn/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -44,6 +45,68 @@ void WriteJsonReport(const nlohmann::json& report, const std::filesystem::path& 
       throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "write failed");
     }
   });
+}
+
+namespace {
+
+// Fills mean and std at one node, recursing through objects and arrays.
+void Aggregate(const std::vector<const nlohmann::json*>& nodes, nlohmann::json* mean,
+               nlohmann::json* std_dev) {
+  const nlohmann::json& first = *nodes.front();
+  if (first.is_object()) {
+    *mean = nlohmann::json::object();
+    *std_dev = nlohmann::json::object();
+    for (const auto& [key, unused] : first.items()) {
+      std::vector<const nlohmann::json*> children;
+      for (const nlohmann::json* n : nodes) {
+        children.push_back(n->contains(key) ? &(*n)[key] : nullptr);
+      }
+      if (std::find(children.begin(), children.end(), nullptr) != children.end()) continue;
+      Aggregate(children, &(*mean)[key], &(*std_dev)[key]);
+    }
+  } else if (first.is_array()) {
+    *mean = nlohmann::json::array();
+    *std_dev = nlohmann::json::array();
+    for (size_t i = 0; i < first.size(); ++i) {
+      std::vector<const nlohmann::json*> children;
+      for (const nlohmann::json* n : nodes) {
+        if (!n->is_array() || n->size() != first.size()) return;
+        children.push_back(&(*n)[i]);
+      }
+      mean->push_back(nullptr);
+      std_dev->push_back(nullptr);
+      Aggregate(children, &mean->back(), &std_dev->back());
+    }
+  } else if (first.is_number()) {
+    double sum = 0.0, sum_sq = 0.0;
+    for (const nlohmann::json* n : nodes) {
+      if (!n->is_number()) {
+        *mean = *std_dev = nullptr;
+        return;
+      }
+      const double x = n->get<double>();
+      sum += x;
+      sum_sq += x * x;
+    }
+    const double count = static_cast<double>(nodes.size());
+    const double m = sum / count;
+    *mean = m;
+    *std_dev = std::sqrt(std::max(sum_sq / count - m * m, 0.0));
+  } else {
+    *mean = first;
+    *std_dev = first.is_null() ? nlohmann::json(nullptr) : first;
+  }
+}
+
+}  // namespace
+
+nlohmann::json AggregateRuns(const std::vector<nlohmann::json>& runs) {
+  if (runs.empty()) internal::ThrowInvalidArgument("AggregateRuns", "there are no runs.");
+  std::vector<const nlohmann::json*> nodes;
+  for (const nlohmann::json& r : runs) nodes.push_back(&r);
+  nlohmann::json mean, std_dev;
+  Aggregate(nodes, &mean, &std_dev);
+  return {{"mean", mean}, {"std", std_dev}};
 }
 
 nlohmann::json SummarizeDataset(const Dataset& d) {

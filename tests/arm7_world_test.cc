@@ -102,7 +102,8 @@ TEST(Arm7World, SameStateAndActionGiveSameNextStateForAnyOperator) {
   std::mt19937_64 r1(5), r2(5);
   const Eigen::VectorXd z = a.states.col(3), u = b.actions.col(3);
   EXPECT_EQ(f.Step(z, u, r1), f.Step(z, u, r2));
-  EXPECT_LT((f.Step(z, u, r1) - f.Mean(z, u)).cwiseAbs().maxCoeff(), 6e-4);
+  EXPECT_LT((f.Step(z, u, r1) - f.Mean(z, u)).cwiseAbs().maxCoeff(),
+            6 * Arm7Dynamics::Parameters{}.process_noise);
 }
 
 TEST(Arm7World, OperatorsActDifferently) {

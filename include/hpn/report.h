@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +19,12 @@ namespace hpn {
 // Writes `report` to `path` atomically. Throws DatasetError (kIo) on failure, and
 // std::domain_error if the report holds a NaN or Inf (JSON cannot), naming its key.
 void WriteJsonReport(const nlohmann::json& report, const std::filesystem::path& path);
+
+// Mean and standard deviation (population, over runs) of every number in a list of
+// reports of the same shape: {"mean": <same shape>, "std": <same shape>}. Non-numeric
+// leaves are taken from the first report; a number missing or null in any run is null.
+// Throws std::invalid_argument for an empty list.
+nlohmann::json AggregateRuns(const std::vector<nlohmann::json>& runs);
 
 // Counts per operator and task and action statistics per operator, with at least the
 // keys num_operators, num_tasks, num_episodes, num_transitions (`hpn info --json`).

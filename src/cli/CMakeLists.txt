@@ -5,6 +5,8 @@ add_executable(hpn_tool
   demo_command.cc
   generate_command.cc
   info_command.cc
+  score_command.cc
+  scoring.cc
   train_command.cc
 )
 set_target_properties(hpn_tool PROPERTIES OUTPUT_NAME hpn)

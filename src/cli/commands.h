@@ -15,6 +15,7 @@ int RunInfo(const Args& args);
 int RunDemo(const Args& args);
 int RunTrain(const Args& args);
 int RunAdapt(const Args& args);
+int RunScore(const Args& args);
 
 // Thrown for a bad command line; main() prints it with a pointer to --help, exit 2.
 struct UsageError {

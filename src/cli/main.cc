@@ -21,6 +21,7 @@ const std::map<std::string, Command>& Commands() {
       {"demo", {hpn::cli::RunDemo, "run the main job on the embedded arm7 world"}},
       {"generate", {hpn::cli::RunGenerate, "generate a dataset from a world (arm7)"}},
       {"info", {hpn::cli::RunInfo, "summarise a dataset file (.h5 or .csv)"}},
+      {"score", {hpn::cli::RunScore, "posterior mass over candidate pasts under operator priors"}},
       {"train", {hpn::cli::RunTrain, "train dynamics f or habit models g on a dataset"}},
   };
   return commands;

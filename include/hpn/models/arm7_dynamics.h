@@ -38,7 +38,7 @@ class Arm7Dynamics {
     Joints velocity_limit = {2.17, 2.17, 2.17, 2.17, 2.61, 2.61, 2.61};
     double coupling = 0.05;        // kappa: neighbour-joint velocity coupling
     double sag = 0.02;             // rad/s drift amplitude
-    double process_noise = 1e-4;   // rad, std of the noise on z'
+    double process_noise = 1e-3;   // rad, std of the noise on z' (encoder-level)
 
     // Throws std::domain_error / std::invalid_argument on a bad value.
     void Validate() const;

@@ -63,6 +63,19 @@ class HabitModel {
   Eigen::MatrixXd PredictBatch(int operator_id, const Eigen::MatrixXd& states,
                                const Eigen::MatrixXd& commands) const;
 
+  // One sample; T may be ceres::Jet (derivatives w.r.t. state and command).
+  template <typename T>
+  void Predict(int operator_id, const T* state, const T* command, T* action) const {
+    const int index = NetworkIndex(operator_id);
+    std::vector<T> x(state, state + state_dim_);
+    x.insert(x.end(), command, command + command_dim_);
+    if (pooled()) {
+      const int code = operator_id == kAnyOperator ? num_operators_ : operator_id;
+      for (int c = 0; c <= num_operators_; ++c) x.push_back(T(c == code ? 1.0 : 0.0));
+    }
+    networks_[index].Predict(x.data(), action);
+  }
+
   // log N(action; g_k(state, command), S_k), one per column.
   Eigen::VectorXd LogLikelihood(int operator_id, const Eigen::MatrixXd& states,
                                 const Eigen::MatrixXd& commands,

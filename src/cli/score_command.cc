@@ -1,0 +1,83 @@
+// hpn score --data D --dynamics F --habits G --candidates M --generators LIST ... --out R
+#include <cstdio>
+#include <optional>
+#include <iostream>
+
+#include "commands.h"
+#include "hpn/dataset_io.h"
+#include "hpn/models/model_io.h"
+#include "hpn/report.h"
+#include "hpn/version.h"
+#include "options.h"
+#include "scoring.h"
+
+namespace hpn::cli {
+
+int RunScore(const Args& args) {
+  std::string data_path, dynamics_path, habits_path, pooled_path, generators, seeds_text, out,
+      trials_csv;
+  inference::ReverseScoringOptions scoring;
+  po::options_description options("options");
+  options.add_options()
+      ("data", po::value(&data_path)->required(), "test dataset (.h5 or .csv)")
+      ("dynamics", po::value(&dynamics_path)->required(), "dynamics model f (hpn train dynamics)")
+      ("habits", po::value(&habits_path)->required(), "per-operator habit models (hpn train habit)")
+      ("pooled-habits", po::value(&pooled_path), "pooled habit model, for the pooled prior")
+      ("candidates", po::value(&scoring.candidates.num_candidates)->default_value(32),
+       "candidates per trial M, the truth included")
+      ("generators", po::value(&generators)->default_value("dataset,shuffled,feasible"),
+       "comma list of dataset, shuffled, other_operator, feasible, map")
+      ("trials", po::value(&scoring.num_trials)->default_value(scoring.num_trials),
+       "trials per seed (targets drawn from the data)")
+      ("lambda", po::value(&scoring.lambda)->default_value(scoring.lambda), "habit weight")
+      ("chunk", po::value(&scoring.chunk_size)->default_value(scoring.chunk_size),
+       "trials scored per batch (bounds memory)")
+      ("seed", po::value<uint64_t>(), "one seed (same as --seeds S)")
+      ("seeds", po::value(&seeds_text)->default_value("0"), "comma list of seeds: mean and std")
+      ("out", po::value(&out)->required(), "report to write (JSON)")
+      ("trials-csv", po::value(&trials_csv), "also write one CSV row per trial")
+      ("quiet,q", "no progress bar or table");
+  po::variables_map values;
+  if (!ParseOptions("score", "--data D --dynamics F --habits G [options] --out R", args, options,
+                    values)) {
+    return 0;
+  }
+  const bool quiet = values.count("quiet") > 0;
+  const std::vector<uint64_t> seeds =
+      values.count("seed") ? std::vector<uint64_t>{values["seed"].as<uint64_t>()}
+                           : ParseSeeds("score", seeds_text);
+  try {
+    scoring.candidates.generators = inference::ParseCandidateGenerators(generators);
+    scoring.Validate();
+  } catch (const std::exception& e) {
+    throw UsageError{"score", e.what()};
+  }
+  const Dataset data = ReadDataset(data_path);
+  const models::DynamicsModel f = models::LoadDynamicsModel(dynamics_path);
+  const models::HabitModel g = models::LoadHabitModel(habits_path);
+  std::optional<models::HabitModel> pooled;
+  if (values.count("pooled-habits")) pooled = models::LoadHabitModel(pooled_path);
+
+  SeededScoring result = ScoreOverSeeds(f, g, pooled ? &*pooled : nullptr, data, scoring, seeds, quiet);
+  result.report["command"] = "score";
+  result.report["hpn_version"] = HPN_VERSION_STRING;
+  result.report["config"]["data"] = data_path;
+  result.report["config"]["dynamics"] = dynamics_path;
+  result.report["config"]["habits"] = habits_path;
+  result.report["config"]["pooled_habits"] = pooled_path;
+  WriteJsonReport(result.report, out);
+  if (values.count("trials-csv")) WriteTrialsCsv(result, seeds, trials_csv);
+  if (!quiet) {
+    const nlohmann::json& r = result.report;
+    std::printf("mass on the true past: physics only %.3f, correct habit %.3f, wrong habit %.3f "
+                "(lift %+.3f); win rate %.3f; top1 physics %.3f vs chance %.3f; gt feasible %.3f; "
+                "wrote %s\n",
+                r["mass_gt"]["physics_only"].get<double>(), r["mass_gt"]["correct_habit"].get<double>(),
+                r["mass_gt"]["wrong_habit"].get<double>(), r["mass_lift"].get<double>(),
+                r["win_rate"].get<double>(), r["top1"]["physics_only"].get<double>(),
+                r["top1"]["chance"].get<double>(), r["gt_feasible"].get<double>(), out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace hpn::cli

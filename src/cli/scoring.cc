@@ -1,0 +1,91 @@
+#include "scoring.h"
+
+#include <fstream>
+
+#include "commands.h"
+#include "hpn/atomic_file.h"
+#include "hpn/error.h"
+#include "hpn/progress.h"
+#include "hpn/report.h"
+
+namespace hpn::cli {
+
+SeededScoring ScoreOverSeeds(const models::DynamicsModel& dynamics, const models::HabitModel& habits,
+                             const models::HabitModel* pooled, const Dataset& test,
+                             inference::ReverseScoringOptions options,
+                             const std::vector<uint64_t>& seeds, bool quiet) {
+  SeededScoring out;
+  const int64_t trials = std::min<int64_t>(options.num_trials, test.num_transitions());
+  ProgressBar bar("score", trials * static_cast<int64_t>(seeds.size()), !quiet);
+  const inference::OperatorIdentification identification = inference::IdentifyOperators(habits, test);
+  std::vector<nlohmann::json> per_seed;
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    options.seed = seeds[i];
+    options.progress = [&bar, i, trials](int64_t done, int64_t) {
+      bar.Update(static_cast<int64_t>(i) * trials + done, "trials");
+    };
+    out.runs.push_back(inference::ScoreReverse(dynamics, habits, pooled, test, options));
+    nlohmann::json run = out.runs.back().ToJson();
+    run["seed"] = seeds[i];
+    run["operator_id_top1"] = identification.top1;
+    run["chance"] = identification.chance;
+    per_seed.push_back(run);
+  }
+  bar.Finish();
+  const nlohmann::json aggregate = AggregateRuns(per_seed);
+  out.report = aggregate["mean"];
+  out.report.erase("seed");
+  out.report["std"] = aggregate["std"];
+  out.report["std"].erase("seed");
+  out.report["per_seed"] = per_seed;
+  out.report["seeds"] = seeds;
+  out.report["operator_identification"] = identification.ToJson();
+  options.progress = nullptr;
+  out.report["config"] = options.ToJson();
+  out.report["config"].erase("seed");
+  return out;
+}
+
+void WriteTrialsCsv(const SeededScoring& scoring, const std::vector<uint64_t>& seeds,
+                    const std::string& path) {
+  WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
+    std::ofstream out(temp);
+    out.precision(17);
+    out << "seed,trial,transition,operator,task,true_index,mass_physics_only,mass_correct_habit,"
+           "mass_wrong_habit,mass_pooled_habit,top1_physics_only,top1_correct_habit,"
+           "top1_wrong_habit,wins,gt_feasible,solver_failures\n";
+    for (size_t i = 0; i < scoring.runs.size(); ++i) {
+      for (const inference::TrialRecord& r : scoring.runs[i].trials) {
+        out << seeds[i] << ',' << r.trial << ',' << r.transition << ',' << r.operator_id << ','
+            << r.task_id << ',' << r.true_index << ',' << r.mass_physics_only << ','
+            << r.mass_correct_habit << ',' << r.mass_wrong_habit << ',';
+        if (std::isfinite(r.mass_pooled_habit)) out << r.mass_pooled_habit;
+        out << ',' << r.top1_physics_only << ',' << r.top1_correct_habit << ','
+            << r.top1_wrong_habit << ',' << r.wins << ',' << r.gt_feasible << ','
+            << r.solver_failures << '\n';
+      }
+    }
+    out.flush();
+    if (!out) throw DatasetError(DatasetErrorKind::kIo, {path}, "write failed");
+  });
+}
+
+std::vector<uint64_t> ParseSeeds(const std::string& command, const std::string& text) {
+  std::vector<uint64_t> seeds;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string part = text.substr(start, comma - start);
+    try {
+      size_t used = 0;
+      seeds.push_back(std::stoull(part, &used));
+      if (used != part.size() || part.empty() || part[0] == '-') throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw UsageError{command, "--seeds must be a comma-separated list of seeds, not '" + text + "'"};
+    }
+    start = comma + 1;
+  }
+  return seeds;
+}
+
+}  // namespace hpn::cli
