@@ -19,7 +19,10 @@ target_include_directories(hpn PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # hpn is built with -march=native, under which Eigen aligns heap blocks to 64 bytes;
 # a consumer built without it would free them as 16-byte blocks (heap corruption).
-# Fixing the alignment in the interface keeps every side of the ABI the same.
+# Fixing the alignment in the interface keeps every side of the ABI the same. Debian's
+# libceres is built with 16-byte alignment: never let an Eigen container allocated inside
+# libceres be freed by hpn or the reverse (ceres::GradientChecker's ProbeResults does);
+# hpn hands Ceres plain double arrays only.
 target_compile_definitions(hpn PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
 target_link_libraries(hpn
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

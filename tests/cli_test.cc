@@ -72,7 +72,8 @@ TEST(Cli, InfoTextListsOperatorsAndTasks) {
 
 TEST(Cli, EveryCommandHasHelp) {
   for (const std::string command :
-       {"", "generate ", "info ", "demo ", "train ", "train dynamics ", "train habit ", "adapt "}) {
+       {"", "generate ", "info ", "demo ", "train ", "train dynamics ", "train habit ", "adapt ",
+        "score "}) {
     const Result r = RunHpn(command + "--help");
     EXPECT_EQ(r.exit_code, 0) << command << r.out;
     EXPECT_NE(r.out.find("usage: hpn"), std::string::npos) << command;
@@ -161,6 +162,37 @@ TEST(Cli, TrainAndAdaptEndToEnd) {
     EXPECT_EQ(CountLines(r.out), 1u) << bad << ": " << r.out;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+}
+
+TEST(Cli, ScoreWritesReportWithMeanStdAndTrialsCsv) {
+  testing::TempDir dir;
+  const std::string data = (dir / "d.h5").string(), f = (dir / "f.json").string(),
+                    g = (dir / "g.json").string(), report = (dir / "r.json").string(),
+                    csv = (dir / "t.csv").string();
+  ASSERT_EQ(RunHpn("generate --seed 2 --out " + data + " " + kSmall).exit_code, 0);
+  ASSERT_EQ(RunHpn("train dynamics --data " + data + " --hidden 16 --epochs 2 -q --out " + f).exit_code, 0);
+  ASSERT_EQ(RunHpn("train habit --data " + data + " --hidden 8 --epochs 2 -q --out " + g).exit_code, 0);
+  const Result r = RunHpn("score --data " + data + " --dynamics " + f + " --habits " + g +
+                          " --candidates 8 --generators dataset,shuffled,other_operator,feasible "
+                          "--trials 20 --seeds 0,1 --out " + report + " --trials-csv " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(testing::ReadBytes(report));
+  for (const char* key : {"physics_only", "correct_habit", "wrong_habit"}) {
+    EXPECT_TRUE(j["mass_gt"][key].is_number()) << key;
+    EXPECT_TRUE(j["std"]["mass_gt"][key].is_number()) << key;
+  }
+  for (const char* key : {"mass_lift", "win_rate", "gt_feasible", "operator_id_top1", "chance"}) {
+    EXPECT_TRUE(j[key].is_number()) << key;
+  }
+  EXPECT_EQ(j["win_matrix"].size(), 3u);
+  EXPECT_EQ(j["top1"]["chance"], 1.0 / 8);
+  EXPECT_EQ(j["per_seed"].size(), 2u);
+  EXPECT_EQ(j["config"]["num_candidates"], 8);
+  EXPECT_EQ(CountLines(testing::ReadBytes(csv)), 1u + 2 * 20);
+  const Result bad = RunHpn("score --data " + data + " --dynamics " + f + " --habits " + g +
+                            " --candidates 1 --out " + report);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_EQ(CountLines(bad.out), 1u) << bad.out;
 }
 
 }  // namespace
