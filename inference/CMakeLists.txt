@@ -1,6 +1,7 @@
 # hpn_inference: factors, posterior, scoring, optimisers, integrators.
 add_library(hpn_inference
   candidates.cc
+  constrained_solvers.cc
   interventions.cc
   past_solvers.cc
   posterior.cc
@@ -9,4 +10,4 @@ add_library(hpn_inference
 add_library(hpn::inference ALIAS hpn_inference)
 target_link_libraries(hpn_inference
   PUBLIC hpn hpn_models Ceres::ceres
-  PRIVATE TBB::tbb Boost::headers $<BUILD_INTERFACE:hpn_compile_options>)
+  PRIVATE TBB::tbb Boost::headers PkgConfig::IPOPT PkgConfig::LEMON $<BUILD_INTERFACE:hpn_compile_options>)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "cost_functions.h"
 #include "hpn/inference/factors.h"
 #include "hpn/internal/check.h"
 
@@ -19,49 +20,10 @@ nlohmann::json SolveSummary::ToJson() const {
 
 namespace {
 
-constexpr int kStride = 8;  // Jet lanes per pass of DynamicAutoDiffCostFunction
-
-// A two-block factor (state, action) seen through Ceres' dynamic interface.
-template <typename Factor>
-struct StateActionCost {
-  Factor factor;
-  template <typename T>
-  bool operator()(T const* const* blocks, T* residual) const {
-    return factor(blocks[0], blocks[1], residual);
-  }
-};
-
-// The same factor with the state held at a fixed value: only the action is free.
-template <typename Factor>
-struct ActionOnlyCost {
-  Factor factor;
-  Eigen::VectorXd state;
-  template <typename T>
-  bool operator()(T const* const* blocks, T* residual) const {
-    std::vector<T> z(state.size());
-    for (int i = 0; i < state.size(); ++i) z[i] = T(state[i]);
-    return factor(z.data(), blocks[0], residual);
-  }
-};
-
-// (z - z_ref) / sigma_prior.
-struct StatePriorCost {
-  Eigen::VectorXd reference;
-  double sigma;
-  template <typename T>
-  bool operator()(T const* const* blocks, T* residual) const {
-    for (int i = 0; i < reference.size(); ++i) residual[i] = (blocks[0][i] - reference[i]) / sigma;
-    return true;
-  }
-};
-
-template <typename Functor>
-ceres::CostFunction* DynamicCost(Functor* functor, const std::vector<int>& blocks, int residuals) {
-  auto* cost = new ceres::DynamicAutoDiffCostFunction<Functor, kStride>(functor);
-  for (int b : blocks) cost->AddParameterBlock(b);
-  cost->SetNumResiduals(residuals);
-  return cost;
-}
+using internal::ActionOnlyCost;
+using internal::DynamicCost;
+using internal::StateActionCost;
+using internal::StatePriorCost;
 
 SolveSummary Solve(ceres::Problem& problem, const PastSolverOptions& options) {
   ceres::Solver::Options solver;

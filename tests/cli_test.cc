@@ -73,7 +73,7 @@ TEST(Cli, InfoTextListsOperatorsAndTasks) {
 TEST(Cli, EveryCommandHasHelp) {
   for (const std::string command :
        {"", "generate ", "info ", "demo ", "train ", "train dynamics ", "train habit ", "adapt ",
-        "score "}) {
+        "score ", "assign ", "past "}) {
     const Result r = RunHpn(command + "--help");
     EXPECT_EQ(r.exit_code, 0) << command << r.out;
     EXPECT_NE(r.out.find("usage: hpn"), std::string::npos) << command;
@@ -189,6 +189,24 @@ TEST(Cli, ScoreWritesReportWithMeanStdAndTrialsCsv) {
   EXPECT_EQ(j["per_seed"].size(), 2u);
   EXPECT_EQ(j["config"]["num_candidates"], 8);
   EXPECT_EQ(CountLines(testing::ReadBytes(csv)), 1u + 2 * 20);
+
+  const std::string assign = (dir / "a.json").string(), past = (dir / "p.json").string();
+  ASSERT_EQ(RunHpn("assign --data " + data + " --habits " + g + " --known-counts -q --out " + assign)
+                .exit_code, 0);
+  const nlohmann::json a = nlohmann::json::parse(testing::ReadBytes(assign));
+  EXPECT_EQ(a["weights"].size(), 12u);
+  EXPECT_EQ(a["hard"].size(), 12u);
+  EXPECT_TRUE(a["accuracy"].is_number());
+  EXPECT_TRUE(a["ipopt"]["status"].is_string());
+  ASSERT_EQ(RunHpn("past --data " + data + " --dynamics " + f + " --habits " + g +
+                   " --map --feasible --trials 3 -q --out " + past).exit_code, 0);
+  const nlohmann::json p = nlohmann::json::parse(testing::ReadBytes(past));
+  EXPECT_EQ(p["trials"].size(), 3u);
+  EXPECT_TRUE(p["map"]["converged"].is_number());
+  EXPECT_TRUE(p["feasible"]["inside_feasible_set"].is_number());
+  EXPECT_TRUE(p["trials"][0]["feasible"]["summary"]["status"].is_string());
+  EXPECT_NE(RunHpn("past --data " + data + " --dynamics " + f + " --habits " + g + " --out " + past)
+                .exit_code, 0);
   const Result bad = RunHpn("score --data " + data + " --dynamics " + f + " --habits " + g +
                             " --candidates 1 --out " + report);
   EXPECT_NE(bad.exit_code, 0);

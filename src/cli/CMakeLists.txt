@@ -2,9 +2,11 @@
 add_executable(hpn_tool
   main.cc
   adapt_command.cc
+  assign_command.cc
   demo_command.cc
   generate_command.cc
   info_command.cc
+  past_command.cc
   score_command.cc
   scoring.cc
   train_command.cc

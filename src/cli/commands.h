@@ -16,6 +16,8 @@ int RunDemo(const Args& args);
 int RunTrain(const Args& args);
 int RunAdapt(const Args& args);
 int RunScore(const Args& args);
+int RunAssign(const Args& args);
+int RunPast(const Args& args);
 
 // Thrown for a bad command line; main() prints it with a pointer to --help, exit 2.
 struct UsageError {

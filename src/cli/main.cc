@@ -18,9 +18,11 @@ struct Command {
 const std::map<std::string, Command>& Commands() {
   static const std::map<std::string, Command> commands = {
       {"adapt", {hpn::cli::RunAdapt, "adapt to a held-out operator: freeze, finetune or scratch"}},
+      {"assign", {hpn::cli::RunAssign, "assign episodes to operators (Ipopt, soft weights)"}},
       {"demo", {hpn::cli::RunDemo, "run the main job on the embedded arm7 world"}},
       {"generate", {hpn::cli::RunGenerate, "generate a dataset from a world (arm7)"}},
       {"info", {hpn::cli::RunInfo, "summarise a dataset file (.h5 or .csv)"}},
+      {"past", {hpn::cli::RunPast, "MAP past (Ceres) or habit-likely feasible past (Ipopt)"}},
       {"score", {hpn::cli::RunScore, "posterior mass over candidate pasts under operator priors"}},
       {"train", {hpn::cli::RunTrain, "train dynamics f or habit models g on a dataset"}},
   };
