@@ -54,6 +54,22 @@ struct Outcome {
   double objective = 0.0;
 };
 
+// A TNLP that records its solution into an Outcome.
+class RecordingNlp : public Ipopt::TNLP {
+ public:
+  explicit RecordingNlp(Outcome* outcome) : outcome_(outcome) {}
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number objective,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    outcome_->status = status;
+    outcome_->x.assign(x, x + n);
+    outcome_->objective = objective;
+  }
+
+ private:
+  Outcome* outcome_;
+};
+
 IpoptSummary RunIpopt(const Ipopt::SmartPtr<Ipopt::TNLP>& nlp, const Outcome& outcome,
                       int max_iterations, double tolerance, bool limited_memory) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -80,16 +96,16 @@ IpoptSummary RunIpopt(const Ipopt::SmartPtr<Ipopt::TNLP>& nlp, const Outcome& ou
 
 // (a): x = [z; a]; f(x) = |r_hab|^2 / 2 + |r_prior|^2 / 2; g(x) = |r_phys|^2 <= radius^2.
 // Every callback catches: no exception crosses into Ipopt.
-class FeasiblePastNlp : public Ipopt::TNLP {
+class FeasiblePastNlp : public RecordingNlp {
  public:
   FeasiblePastNlp(std::unique_ptr<ceres::CostFunction> physics,
                   std::unique_ptr<ceres::CostFunction> habit,
                   std::unique_ptr<ceres::CostFunction> prior, int dz, int da,
                   Eigen::VectorXd lower, Eigen::VectorXd upper, Eigen::VectorXd start,
                   double radius2, Outcome* outcome)
-      : physics_(std::move(physics)), habit_(std::move(habit)), prior_(std::move(prior)),
-        dz_(dz), da_(da), lower_(std::move(lower)), upper_(std::move(upper)),
-        start_(std::move(start)), radius2_(radius2), outcome_(outcome) {}
+      : RecordingNlp(outcome), physics_(std::move(physics)), habit_(std::move(habit)),
+        prior_(std::move(prior)), dz_(dz), da_(da), lower_(std::move(lower)),
+        upper_(std::move(upper)), start_(std::move(start)), radius2_(radius2) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& style) override {
@@ -162,13 +178,6 @@ class FeasiblePastNlp : public Ipopt::TNLP {
       return false;
     }
   }
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number objective,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    outcome_->status = status;
-    outcome_->x.assign(x, x + n);
-    outcome_->objective = objective;
-  }
 
  private:
   // |r|^2 of a cost over `blocks` leading blocks of x (1: state only, 2: state and
@@ -198,7 +207,6 @@ class FeasiblePastNlp : public Ipopt::TNLP {
   int dz_, da_;
   Eigen::VectorXd lower_, upper_, start_;
   double radius2_;
-  Outcome* outcome_;
 };
 
 Eigen::VectorXd BoundOrInfinity(const Eigen::VectorXd& bound, int size, double infinity,
@@ -273,10 +281,10 @@ FeasiblePast SolveFeasiblePast(const models::DynamicsModel& dynamics, const mode
 namespace {
 
 // (b): x = W row-major (episode i, operator k at i * K + k).
-class AssignmentNlp : public Ipopt::TNLP {
+class AssignmentNlp : public RecordingNlp {
  public:
   AssignmentNlp(Eigen::MatrixXd log_likelihood, double tau, std::vector<double> counts, Outcome* outcome)
-      : l_(std::move(log_likelihood)), tau_(tau), counts_(std::move(counts)), outcome_(outcome) {}
+      : RecordingNlp(outcome), l_(std::move(log_likelihood)), tau_(tau), counts_(std::move(counts)) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& style) override {
@@ -359,19 +367,11 @@ class AssignmentNlp : public Ipopt::TNLP {
     }
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number objective,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    outcome_->status = status;
-    outcome_->x.assign(x, x + n);
-    outcome_->objective = objective;
-  }
 
  private:
   Eigen::MatrixXd l_;
   double tau_;
   std::vector<double> counts_;
-  Outcome* outcome_;
 };
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "hpn/inference/reverse_scorer.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <boost/math/distributions/chi_squared.hpp>
@@ -57,40 +58,68 @@ std::vector<CandidateScores> ScoreCandidateSets(const models::DynamicsModel& dyn
                                                 const models::HabitModel* pooled,
                                                 const std::vector<const CandidateSet*>& sets,
                                                 const Eigen::MatrixXd& next_states,
-                                                const Eigen::MatrixXd& commands) {
+                                                const Eigen::MatrixXd& commands,
+                                                ScoringWorkspace* workspace) {
   constexpr const char* kFunction = "ScoreCandidateSets";
+  constexpr int64_t kBlock = 256;  // columns per pass: a 256-wide layer's block fits in L2
+  ScoringWorkspace local;
+  ScoringWorkspace& ws = workspace ? *workspace : local;
   const int64_t n = static_cast<int64_t>(sets.size());
   hpn::internal::CheckSizeMatch(kFunction, "next_states.cols()", next_states.cols(), "sets", n);
   hpn::internal::CheckSizeMatch(kFunction, "commands.cols()", commands.cols(), "sets", n);
+  hpn::internal::CheckSizeMatch(kFunction, "next_states.rows()", next_states.rows(),
+                                "the dynamics' state_dim()", dynamics.state_dim());
+  hpn::internal::CheckSizeMatch(kFunction, "commands.rows()", commands.rows(),
+                                "the habits' command_dim()", habits.command_dim());
   int64_t total = 0;
   for (const CandidateSet* s : sets) {
     if (s->size() == 0) hpn::internal::ThrowInvalidArgument(kFunction, "a candidate set is empty.");
     total += s->size();
   }
+  const int dz = dynamics.state_dim(), da = dynamics.action_dim();
   // All candidates side by side, each with its trial's successor and command.
-  Eigen::MatrixXd z(dynamics.state_dim(), total), a(dynamics.action_dim(), total),
-      next(dynamics.state_dim(), total), u(habits.command_dim(), total);
+  ws.z.resize(dz, total);
+  ws.a.resize(da, total);
+  ws.next.resize(dz, total);
+  ws.u.resize(commands.rows(), total);
   int64_t column = 0;
   for (int64_t i = 0; i < n; ++i) {
     const int64_t m = sets[i]->size();
-    z.middleCols(column, m) = sets[i]->states;
-    a.middleCols(column, m) = sets[i]->actions;
-    next.middleCols(column, m) = next_states.col(i).replicate(1, m);
-    u.middleCols(column, m) = commands.col(i).replicate(1, m);
+    ws.z.middleCols(column, m) = sets[i]->states;
+    ws.a.middleCols(column, m) = sets[i]->actions;
+    ws.next.middleCols(column, m) = next_states.col(i).replicate(1, m);
+    ws.u.middleCols(column, m) = commands.col(i).replicate(1, m);
     column += m;
   }
-  const Eigen::VectorXd physics = dynamics.LogLikelihood(z, a, next);
-  CheckScores("dynamics", physics);
+  hpn::internal::CheckAllFinite(kFunction, "candidate states", ws.z);
+  hpn::internal::CheckAllFinite(kFunction, "candidate actions", ws.a);
+  hpn::internal::CheckAllFinite(kFunction, "next_states", next_states);
+  hpn::internal::CheckAllFinite(kFunction, "commands", commands);
+
+  Eigen::VectorXd physics(total), any(pooled ? total : 0);
   Eigen::MatrixXd habit(habits.num_operators(), total);
-  for (int k = 0; k < habits.num_operators(); ++k) {
-    habit.row(k) = habits.LogLikelihood(k, z, u, a).transpose();
+  auto habit_block = [&](const models::HabitModel& model, int k, int64_t first, int64_t width) {
+    model.FillInputs(k, ws.z.middleCols(first, width), ws.u.middleCols(first, width), &ws.g_inputs);
+    ws.residual = model.network(model.NetworkIndex(k)).ForwardBatch(ws.g_inputs, &ws.g) -
+                  ws.a.middleCols(first, width);
+    return model.noise(k).LogLikelihood(ws.residual);
+  };
+  for (int64_t first = 0; first < total; first += kBlock) {
+    const int64_t width = std::min(kBlock, total - first);
+    ws.f_inputs.resize(dz + da, width);
+    ws.f_inputs.topRows(dz) = ws.z.middleCols(first, width);
+    ws.f_inputs.bottomRows(da) = ws.a.middleCols(first, width);
+    ws.residual = dynamics.network().ForwardBatch(ws.f_inputs, &ws.f) - ws.next.middleCols(first, width);
+    physics.segment(first, width) = dynamics.noise().LogLikelihood(ws.residual);
+    for (int k = 0; k < habits.num_operators(); ++k) {
+      habit.row(k).segment(first, width) = habit_block(habits, k, first, width).transpose();
+    }
+    if (pooled) any.segment(first, width) = habit_block(*pooled, models::HabitModel::kAnyOperator, first, width);
   }
+  CheckScores("dynamics", physics);
   CheckScores("habit", habit);
-  Eigen::VectorXd any;
-  if (pooled != nullptr) {
-    any = pooled->LogLikelihood(models::HabitModel::kAnyOperator, z, u, a);
-    CheckScores("pooled habit", any);
-  }
+  if (pooled) CheckScores("pooled habit", any);
+
   std::vector<CandidateScores> out(n);
   column = 0;
   for (int64_t i = 0; i < n; ++i) {
@@ -197,6 +226,7 @@ ReverseScoringResult ScoreReverse(const models::DynamicsModel& dynamics,
   std::vector<ChunkResult> chunks(num_chunks);
   std::mutex progress_mutex;
   int64_t done = 0;
+  tbb::enumerable_thread_specific<ScoringWorkspace> workspaces;
   tbb::parallel_for(int64_t{0}, num_chunks, [&](int64_t c) {
     std::mt19937_64 chunk_rng(DeriveSeed(options.seed, 1 + c));
     const int64_t first = c * options.chunk_size;
@@ -211,7 +241,7 @@ ReverseScoringResult ScoreReverse(const models::DynamicsModel& dynamics,
     std::vector<const CandidateSet*> pointers;
     for (const CandidateSet& s : sets) pointers.push_back(&s);
     const std::vector<CandidateScores> scores =
-        ScoreCandidateSets(dynamics, habits, pooled, pointers, next, u);
+        ScoreCandidateSets(dynamics, habits, pooled, pointers, next, u, &workspaces.local());
     ChunkResult& out = chunks[c];
     out.wins = Eigen::MatrixXd::Zero(k, k);
     out.counts = Eigen::VectorXd::Zero(k);

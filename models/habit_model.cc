@@ -60,6 +60,14 @@ void HabitModel::set_noise(int operator_id, DiagonalGaussian noise) {
 
 Eigen::MatrixXd HabitModel::Inputs(int operator_id, const Eigen::MatrixXd& states,
                                    const Eigen::MatrixXd& commands) const {
+  Eigen::MatrixXd x;
+  FillInputs(operator_id, states, commands, &x);
+  return x;
+}
+
+void HabitModel::FillInputs(int operator_id, const Eigen::Ref<const Eigen::MatrixXd>& states,
+                            const Eigen::Ref<const Eigen::MatrixXd>& commands,
+                            Eigen::MatrixXd* x) const {
   constexpr const char* kFunction = "HabitModel::Inputs";
   CheckOperator(kFunction, operator_id);
   hpn::internal::CheckSizeMatch(kFunction, "states.rows()", states.rows(), "state_dim()",
@@ -69,14 +77,14 @@ Eigen::MatrixXd HabitModel::Inputs(int operator_id, const Eigen::MatrixXd& state
   hpn::internal::CheckSizeMatch(kFunction, "commands.cols()", commands.cols(),
                                 "states.cols()", states.cols());
   const int codes = pooled() ? num_operators_ + 1 : 0;
-  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(state_dim_ + command_dim_ + codes, states.cols());
-  x.topRows(state_dim_) = states;
-  x.middleRows(state_dim_, command_dim_) = commands;
+  x->resize(state_dim_ + command_dim_ + codes, states.cols());
+  x->topRows(state_dim_) = states;
+  x->middleRows(state_dim_, command_dim_) = commands;
   if (pooled()) {
     const int code = operator_id == kAnyOperator ? num_operators_ : operator_id;
-    x.row(state_dim_ + command_dim_ + code).setOnes();
+    x->bottomRows(codes).setZero();
+    x->row(state_dim_ + command_dim_ + code).setOnes();
   }
-  return x;
 }
 
 Eigen::MatrixXd HabitModel::PredictBatch(int operator_id, const Eigen::MatrixXd& states,

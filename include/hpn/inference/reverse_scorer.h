@@ -53,14 +53,24 @@ struct CandidateScores {
   Eigen::VectorXd pooled;   // l_hab(m; any), M; empty without a pooled model
 };
 
-// Scores candidate sets in one batch per network. next_states and commands hold one
-// column per set. Throws std::domain_error if a model returns NaN or Inf.
+// Buffers of ScoreCandidateSets, reused across calls (one per thread): fresh memory
+// costs a page fault per 4 KiB, which at these sizes rivals the arithmetic.
+struct ScoringWorkspace {
+  Eigen::MatrixXd z, a, next, u;        // all candidates of the call, side by side
+  Eigen::MatrixXd f_inputs, g_inputs, residual;
+  models::RegressionNetwork::Workspace f, g;
+};
+
+// Scores candidate sets in one batch per network, in blocks of columns small enough to
+// stay in cache. next_states and commands hold one column per set. Throws
+// std::domain_error if a model returns NaN or Inf.
 std::vector<CandidateScores> ScoreCandidateSets(const models::DynamicsModel& dynamics,
                                                 const models::HabitModel& habits,
                                                 const models::HabitModel* pooled,
                                                 const std::vector<const CandidateSet*>& sets,
                                                 const Eigen::MatrixXd& next_states,
-                                                const Eigen::MatrixXd& commands);
+                                                const Eigen::MatrixXd& commands,
+                                                ScoringWorkspace* workspace = nullptr);
 
 struct TrialRecord {
   int64_t trial = 0;

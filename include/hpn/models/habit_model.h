@@ -57,6 +57,10 @@ class HabitModel {
   // std::invalid_argument for an operator the model does not know.
   Eigen::MatrixXd Inputs(int operator_id, const Eigen::MatrixXd& states,
                          const Eigen::MatrixXd& commands) const;
+  // The same into a preallocated matrix (resized if its shape differs), so a hot loop
+  // can reuse its memory.
+  void FillInputs(int operator_id, const Eigen::Ref<const Eigen::MatrixXd>& states,
+                  const Eigen::Ref<const Eigen::MatrixXd>& commands, Eigen::MatrixXd* inputs) const;
   // Which network serves operator k.
   int NetworkIndex(int operator_id) const;
 
