@@ -4,7 +4,7 @@
 // habits for its 64 candidates (one batch per network per chunk of trials), then the
 // posterior of every prior and the mass on the true candidate. Chunks run in parallel
 // (oneTBB). Counters: candidate evaluations/s, trials/s and effective GFLOP/s at 228,864
-// GEMM FLOP per candidate evaluation (the peer's accounting), float64.
+// GEMM FLOP per candidate evaluation (the peer's accounting), in float32 and float64.
 //
 // The same-run baseline BM_GemmOfTheWorkload runs only the GEMMs (f and the K habits,
 // same shapes and blocking, no activations), on both threads: the fraction of the GEMM
@@ -60,7 +60,10 @@ const Workload& GetWorkload() {
 
 void BM_ReverseScoring(benchmark::State& state) {
   const Workload& w = GetWorkload();
-  const int chunk = static_cast<int>(state.range(0));
+  const auto precision = state.range(0) == 32 ? hpn::inference::Precision::kFloat32
+                                              : hpn::inference::Precision::kFloat64;
+  const hpn::inference::CandidateScorer scorer(w.f, w.g, nullptr, precision);
+  const int chunk = static_cast<int>(state.range(1));
   const int trials = static_cast<int>(w.sets.size());
   const int chunks = (trials + chunk - 1) / chunk;
   std::vector<double> mass(static_cast<size_t>(trials) * kOperators);
@@ -70,9 +73,9 @@ void BM_ReverseScoring(benchmark::State& state) {
       const int first = c * chunk, last = std::min(first + chunk, trials);
       std::vector<const CandidateSet*> sets;
       for (int t = first; t < last; ++t) sets.push_back(&w.sets[t]);
-      const auto scores = hpn::inference::ScoreCandidateSets(
-          w.f, w.g, nullptr, sets, w.next.middleCols(first, last - first),
-          w.commands.middleCols(first, last - first), &workspaces.local());
+      const auto scores = scorer.Score(sets, w.next.middleCols(first, last - first),
+                                       w.commands.middleCols(first, last - first),
+                                       &workspaces.local());
       for (int t = first; t < last; ++t) {
         for (int k = 0; k < kOperators; ++k) {
           const auto p = hpn::inference::Posterior::FromLogJoint(
@@ -90,29 +93,33 @@ void BM_ReverseScoring(benchmark::State& state) {
   state.counters["GFLOPs"] =
       benchmark::Counter(candidates * kFlopsPerCandidate * 1e-9, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ReverseScoring)->ArgName("chunk")->Arg(16)->Arg(64)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReverseScoring)->ArgNames({"bits", "chunk"})->ArgsProduct({{32, 64}, {16, 64}})
+    ->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Only the GEMMs of the same workload, blocked the same way (256 columns per pass; f's
 // three layers, then each habit's three), with buffers allocated once per thread.
+template <typename Scalar>
 struct GemmBuffers {
-  std::vector<Eigen::MatrixXd> f_weights, g_weights, activations;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  std::vector<Matrix> f_weights, g_weights, activations;
   GemmBuffers() {
     const std::vector<int> f = {14, 256, 256, 7}, g = {14, 64, 64, 7};
     for (int l = 0; l < 3; ++l) {
-      f_weights.push_back(Eigen::MatrixXd::Constant(f[l + 1], f[l], 0.01));
-      g_weights.push_back(Eigen::MatrixXd::Constant(g[l + 1], g[l], 0.01));
+      f_weights.push_back(Matrix::Constant(f[l + 1], f[l], Scalar(0.01)));
+      g_weights.push_back(Matrix::Constant(g[l + 1], g[l], Scalar(0.01)));
     }
-    for (int w : {14, 256, 256, 7, 64, 64, 7}) activations.push_back(Eigen::MatrixXd::Ones(w, 256));
+    for (int w : {14, 256, 256, 7, 64, 64, 7}) activations.push_back(Matrix::Ones(w, 256));
   }
 };
 
+template <typename Scalar>
 void BM_GemmOfTheWorkload(benchmark::State& state) {
   const int trials = static_cast<int>(GetWorkload().sets.size());
   const int64_t blocks = static_cast<int64_t>(trials) * kCandidates / 256;
-  tbb::enumerable_thread_specific<GemmBuffers> buffers;
+  tbb::enumerable_thread_specific<GemmBuffers<Scalar>> buffers;
   for (auto _ : state) {
     tbb::parallel_for(int64_t{0}, blocks, [&](int64_t) {
-      GemmBuffers& b = buffers.local();
+      GemmBuffers<Scalar>& b = buffers.local();
       auto& h = b.activations;
       h[1].noalias() = b.f_weights[0] * h[0];
       h[2].noalias() = b.f_weights[1] * h[1];
@@ -129,6 +136,7 @@ void BM_GemmOfTheWorkload(benchmark::State& state) {
   state.counters["GFLOPs"] =
       benchmark::Counter(candidates * kFlopsPerCandidate * 1e-9, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_GemmOfTheWorkload)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_GemmOfTheWorkload, float)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_GemmOfTheWorkload, double)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -8,8 +8,11 @@
 #include <limits>
 #include <mutex>
 #include <numeric>
+#include <optional>
+#include <string>
 
 #include "hpn/inference/posterior.h"
+#include "hpn/models/folded_network.h"
 #include "hpn/internal/check.h"
 #include "hpn/rng.h"
 
@@ -50,7 +53,215 @@ nlohmann::json ReverseScoringOptions::ToJson() const {
           {"num_trials", num_trials},
           {"lambda", lambda},
           {"chunk_size", chunk_size},
+          {"precision", ToString(precision)},
           {"seed", seed}};
+}
+
+const char* ToString(Precision precision) {
+  return precision == Precision::kFloat32 ? "float32" : "float64";
+}
+
+Precision ParsePrecision(std::string_view text) {
+  if (text == "float32") return Precision::kFloat32;
+  if (text == "float64") return Precision::kFloat64;
+  hpn::internal::ThrowInvalidArgument("ParsePrecision", "precision is '" + std::string(text) +
+                                                            "', but must be float32 or float64.");
+}
+
+namespace {
+
+// One network and the noise of its residual, in Scalar.
+template <typename Scalar>
+struct ScoredNetwork {
+  models::FoldedNetwork<Scalar> network;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> inverse_sigma;
+  double log_normalizer = 0.0;
+};
+
+template <typename Scalar>
+ScoredNetwork<Scalar> MakeScored(const models::RegressionNetwork& network,
+                                 const models::DiagonalGaussian& noise) {
+  return {models::Fold<Scalar>(network), noise.sigma().cwiseInverse().cast<Scalar>(),
+          noise.log_normalizer()};
+}
+
+template <typename Scalar>
+struct TypedScorer {
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  ScoredNetwork<Scalar> f;
+  std::vector<ScoredNetwork<Scalar>> habits;  // one per operator
+  std::optional<ScoredNetwork<Scalar>> pooled;
+
+  // log N(target; prediction, sigma) of each column: -|r / sigma|^2 / 2 + constant.
+  static void LogLikelihood(const ScoredNetwork<Scalar>& net, const Matrix& residual,
+                            Eigen::Ref<Eigen::VectorXd> out) {
+    out = (-Scalar(0.5) * (residual.array().colwise() * net.inverse_sigma.array()).square().colwise().sum())
+              .template cast<double>()
+              .transpose()
+              .array() +
+          net.log_normalizer;
+  }
+};
+
+}  // namespace
+
+struct CandidateScorer::Impl {
+  int dz = 0, da = 0, du = 0, num_operators = 0;
+  Precision precision = Precision::kFloat64;
+  const models::HabitModel* habit_model = nullptr;
+  const models::HabitModel* pooled_model = nullptr;
+  TypedScorer<float> f32;
+  TypedScorer<double> f64;
+
+  template <typename Scalar>
+  void Build(const models::DynamicsModel& dynamics, const models::HabitModel& habits,
+             const models::HabitModel* pooled, TypedScorer<Scalar>* s) {
+    s->f = MakeScored<Scalar>(dynamics.network(), dynamics.noise());
+    for (int k = 0; k < habits.num_operators(); ++k) {
+      s->habits.push_back(MakeScored<Scalar>(habits.network(habits.NetworkIndex(k)), habits.noise(k)));
+    }
+    if (pooled) {
+      s->pooled = MakeScored<Scalar>(pooled->network(0), pooled->noise(models::HabitModel::kAnyOperator));
+    }
+  }
+
+  // The network inputs of operator k (or the pooled prior) for a block of candidates.
+  template <typename Scalar>
+  void FillHabitInputs(const models::HabitModel& model, int operator_id, const ScoringBuffers<Scalar>& b,
+                       int64_t first, int64_t width, typename TypedScorer<Scalar>::Matrix* x) const {
+    const int codes = model.pooled() ? model.num_operators() + 1 : 0;
+    x->resize(dz + du + codes, width);
+    x->topRows(dz) = b.z.middleCols(first, width);
+    x->middleRows(dz, du) = b.u.middleCols(first, width);
+    if (codes > 0) {
+      const int code = operator_id == models::HabitModel::kAnyOperator ? model.num_operators() : operator_id;
+      x->bottomRows(codes).setZero();
+      x->row(dz + du + code).setOnes();
+    }
+  }
+
+  template <typename Scalar>
+  std::vector<CandidateScores> Score(const TypedScorer<Scalar>& s, ScoringBuffers<Scalar>& b,
+                                     const std::vector<const CandidateSet*>& sets,
+                                     const Eigen::MatrixXd& next_states,
+                                     const Eigen::MatrixXd& commands) const {
+    constexpr int64_t kBlock = 256;  // columns per pass: a 256-wide layer's block fits in L2
+    const int64_t n = static_cast<int64_t>(sets.size());
+    int64_t total = 0;
+    for (const CandidateSet* set : sets) total += set->size();
+    // All candidates side by side, each with its trial's successor and command.
+    b.z.resize(dz, total);
+    b.a.resize(da, total);
+    b.next.resize(dz, total);
+    b.u.resize(du, total);
+    int64_t column = 0;
+    for (int64_t i = 0; i < n; ++i) {
+      const int64_t m = sets[i]->size();
+      b.z.middleCols(column, m) = sets[i]->states.template cast<Scalar>();
+      b.a.middleCols(column, m) = sets[i]->actions.template cast<Scalar>();
+      b.next.middleCols(column, m) = next_states.col(i).template cast<Scalar>().replicate(1, m);
+      b.u.middleCols(column, m) = commands.col(i).template cast<Scalar>().replicate(1, m);
+      column += m;
+    }
+    Eigen::VectorXd physics(total), any(s.pooled ? total : 0);
+    Eigen::MatrixXd habit(num_operators, total);
+    Eigen::VectorXd block_ll;
+    for (int64_t first = 0; first < total; first += kBlock) {
+      const int64_t width = std::min(kBlock, total - first);
+      block_ll.resize(width);
+      b.f_inputs.resize(dz + da, width);
+      b.f_inputs.topRows(dz) = b.z.middleCols(first, width);
+      b.f_inputs.bottomRows(da) = b.a.middleCols(first, width);
+      s.f.network.ForwardBatch(b.f_inputs, &b.f);
+      b.residual = b.f.output() - b.next.middleCols(first, width);
+      TypedScorer<Scalar>::LogLikelihood(s.f, b.residual, physics.segment(first, width));
+      for (int k = 0; k < num_operators; ++k) {
+        FillHabitInputs(*habit_model, k, b, first, width, &b.g_inputs);
+        s.habits[k].network.ForwardBatch(b.g_inputs, &b.g);
+        b.residual = b.g.output() - b.a.middleCols(first, width);
+        TypedScorer<Scalar>::LogLikelihood(s.habits[k], b.residual, block_ll);
+        habit.row(k).segment(first, width) = block_ll.transpose();
+      }
+      if (s.pooled) {
+        FillHabitInputs(*pooled_model, models::HabitModel::kAnyOperator, b, first, width, &b.g_inputs);
+        s.pooled->network.ForwardBatch(b.g_inputs, &b.g);
+        b.residual = b.g.output() - b.a.middleCols(first, width);
+        TypedScorer<Scalar>::LogLikelihood(*s.pooled, b.residual, any.segment(first, width));
+      }
+    }
+    CheckScores("dynamics", physics);
+    CheckScores("habit", habit);
+    if (s.pooled) CheckScores("pooled habit", any);
+    std::vector<CandidateScores> out(n);
+    column = 0;
+    for (int64_t i = 0; i < n; ++i) {
+      const int64_t m = sets[i]->size();
+      out[i].physics = physics.segment(column, m);
+      out[i].habit = habit.middleCols(column, m);
+      if (s.pooled) out[i].pooled = any.segment(column, m);
+      column += m;
+    }
+    return out;
+  }
+};
+
+CandidateScorer::CandidateScorer(const models::DynamicsModel& dynamics,
+                                 const models::HabitModel& habits, const models::HabitModel* pooled,
+                                 Precision precision)
+    : impl_(std::make_unique<Impl>()) {
+  constexpr const char* kFunction = "CandidateScorer";
+  hpn::internal::CheckSizeMatch(kFunction, "the habits' state_dim()", habits.state_dim(),
+                                "the dynamics' state_dim()", dynamics.state_dim());
+  hpn::internal::CheckSizeMatch(kFunction, "the habits' action_dim()", habits.action_dim(),
+                                "the dynamics' action_dim()", dynamics.action_dim());
+  if (pooled != nullptr) {
+    if (!pooled->pooled()) hpn::internal::ThrowInvalidArgument(kFunction, "the pooled habit model is not pooled.");
+    hpn::internal::CheckSizeMatch(kFunction, "the pooled habits' command_dim()", pooled->command_dim(),
+                                  "the habits' command_dim()", habits.command_dim());
+  }
+  Impl& i = *impl_;
+  i.dz = dynamics.state_dim();
+  i.da = dynamics.action_dim();
+  i.du = habits.command_dim();
+  i.num_operators = habits.num_operators();
+  i.precision = precision;
+  i.habit_model = &habits;
+  i.pooled_model = pooled;
+  if (precision == Precision::kFloat32) {
+    i.Build(dynamics, habits, pooled, &i.f32);
+  } else {
+    i.Build(dynamics, habits, pooled, &i.f64);
+  }
+}
+
+CandidateScorer::~CandidateScorer() = default;
+
+std::vector<CandidateScores> CandidateScorer::Score(const std::vector<const CandidateSet*>& sets,
+                                                    const Eigen::MatrixXd& next_states,
+                                                    const Eigen::MatrixXd& commands,
+                                                    ScoringWorkspace* workspace) const {
+  constexpr const char* kFunction = "CandidateScorer::Score";
+  const Impl& i = *impl_;
+  const int64_t n = static_cast<int64_t>(sets.size());
+  hpn::internal::CheckSizeMatch(kFunction, "next_states.cols()", next_states.cols(), "sets", n);
+  hpn::internal::CheckSizeMatch(kFunction, "commands.cols()", commands.cols(), "sets", n);
+  hpn::internal::CheckSizeMatch(kFunction, "next_states.rows()", next_states.rows(),
+                                "the dynamics' state_dim()", i.dz);
+  hpn::internal::CheckSizeMatch(kFunction, "commands.rows()", commands.rows(),
+                                "the habits' command_dim()", i.du);
+  hpn::internal::CheckAllFinite(kFunction, "next_states", next_states);
+  hpn::internal::CheckAllFinite(kFunction, "commands", commands);
+  for (const CandidateSet* s : sets) {
+    if (s->size() == 0) hpn::internal::ThrowInvalidArgument(kFunction, "a candidate set is empty.");
+    hpn::internal::CheckSizeMatch(kFunction, "candidate states' rows", s->states.rows(), "state_dim", i.dz);
+    hpn::internal::CheckSizeMatch(kFunction, "candidate actions' rows", s->actions.rows(), "action_dim", i.da);
+    hpn::internal::CheckAllFinite(kFunction, "candidate states", s->states);
+    hpn::internal::CheckAllFinite(kFunction, "candidate actions", s->actions);
+  }
+  ScoringWorkspace local;
+  ScoringWorkspace& ws = workspace ? *workspace : local;
+  return i.precision == Precision::kFloat32 ? i.Score(i.f32, ws.f32, sets, next_states, commands)
+                                            : i.Score(i.f64, ws.f64, sets, next_states, commands);
 }
 
 std::vector<CandidateScores> ScoreCandidateSets(const models::DynamicsModel& dynamics,
@@ -58,78 +269,8 @@ std::vector<CandidateScores> ScoreCandidateSets(const models::DynamicsModel& dyn
                                                 const models::HabitModel* pooled,
                                                 const std::vector<const CandidateSet*>& sets,
                                                 const Eigen::MatrixXd& next_states,
-                                                const Eigen::MatrixXd& commands,
-                                                ScoringWorkspace* workspace) {
-  constexpr const char* kFunction = "ScoreCandidateSets";
-  constexpr int64_t kBlock = 256;  // columns per pass: a 256-wide layer's block fits in L2
-  ScoringWorkspace local;
-  ScoringWorkspace& ws = workspace ? *workspace : local;
-  const int64_t n = static_cast<int64_t>(sets.size());
-  hpn::internal::CheckSizeMatch(kFunction, "next_states.cols()", next_states.cols(), "sets", n);
-  hpn::internal::CheckSizeMatch(kFunction, "commands.cols()", commands.cols(), "sets", n);
-  hpn::internal::CheckSizeMatch(kFunction, "next_states.rows()", next_states.rows(),
-                                "the dynamics' state_dim()", dynamics.state_dim());
-  hpn::internal::CheckSizeMatch(kFunction, "commands.rows()", commands.rows(),
-                                "the habits' command_dim()", habits.command_dim());
-  int64_t total = 0;
-  for (const CandidateSet* s : sets) {
-    if (s->size() == 0) hpn::internal::ThrowInvalidArgument(kFunction, "a candidate set is empty.");
-    total += s->size();
-  }
-  const int dz = dynamics.state_dim(), da = dynamics.action_dim();
-  // All candidates side by side, each with its trial's successor and command.
-  ws.z.resize(dz, total);
-  ws.a.resize(da, total);
-  ws.next.resize(dz, total);
-  ws.u.resize(commands.rows(), total);
-  int64_t column = 0;
-  for (int64_t i = 0; i < n; ++i) {
-    const int64_t m = sets[i]->size();
-    ws.z.middleCols(column, m) = sets[i]->states;
-    ws.a.middleCols(column, m) = sets[i]->actions;
-    ws.next.middleCols(column, m) = next_states.col(i).replicate(1, m);
-    ws.u.middleCols(column, m) = commands.col(i).replicate(1, m);
-    column += m;
-  }
-  hpn::internal::CheckAllFinite(kFunction, "candidate states", ws.z);
-  hpn::internal::CheckAllFinite(kFunction, "candidate actions", ws.a);
-  hpn::internal::CheckAllFinite(kFunction, "next_states", next_states);
-  hpn::internal::CheckAllFinite(kFunction, "commands", commands);
-
-  Eigen::VectorXd physics(total), any(pooled ? total : 0);
-  Eigen::MatrixXd habit(habits.num_operators(), total);
-  auto habit_block = [&](const models::HabitModel& model, int k, int64_t first, int64_t width) {
-    model.FillInputs(k, ws.z.middleCols(first, width), ws.u.middleCols(first, width), &ws.g_inputs);
-    ws.residual = model.network(model.NetworkIndex(k)).ForwardBatch(ws.g_inputs, &ws.g) -
-                  ws.a.middleCols(first, width);
-    return model.noise(k).LogLikelihood(ws.residual);
-  };
-  for (int64_t first = 0; first < total; first += kBlock) {
-    const int64_t width = std::min(kBlock, total - first);
-    ws.f_inputs.resize(dz + da, width);
-    ws.f_inputs.topRows(dz) = ws.z.middleCols(first, width);
-    ws.f_inputs.bottomRows(da) = ws.a.middleCols(first, width);
-    ws.residual = dynamics.network().ForwardBatch(ws.f_inputs, &ws.f) - ws.next.middleCols(first, width);
-    physics.segment(first, width) = dynamics.noise().LogLikelihood(ws.residual);
-    for (int k = 0; k < habits.num_operators(); ++k) {
-      habit.row(k).segment(first, width) = habit_block(habits, k, first, width).transpose();
-    }
-    if (pooled) any.segment(first, width) = habit_block(*pooled, models::HabitModel::kAnyOperator, first, width);
-  }
-  CheckScores("dynamics", physics);
-  CheckScores("habit", habit);
-  if (pooled) CheckScores("pooled habit", any);
-
-  std::vector<CandidateScores> out(n);
-  column = 0;
-  for (int64_t i = 0; i < n; ++i) {
-    const int64_t m = sets[i]->size();
-    out[i].physics = physics.segment(column, m);
-    out[i].habit = habit.middleCols(column, m);
-    if (pooled != nullptr) out[i].pooled = any.segment(column, m);
-    column += m;
-  }
-  return out;
+                                                const Eigen::MatrixXd& commands) {
+  return CandidateScorer(dynamics, habits, pooled).Score(sets, next_states, commands);
 }
 
 namespace {
@@ -210,6 +351,7 @@ ReverseScoringResult ScoreReverse(const models::DynamicsModel& dynamics,
   }
   const TransitionTable table = test.Flatten();
   const CandidateSampler sampler(table, dynamics, pooled, md.dt, options.candidates);
+  const CandidateScorer scorer(dynamics, habits, pooled, options.precision);
 
   // Targets: a seeded sample of the test transitions.
   std::vector<int64_t> targets(table.size());
@@ -240,8 +382,7 @@ ReverseScoringResult ScoreReverse(const models::DynamicsModel& dynamics,
     }
     std::vector<const CandidateSet*> pointers;
     for (const CandidateSet& s : sets) pointers.push_back(&s);
-    const std::vector<CandidateScores> scores =
-        ScoreCandidateSets(dynamics, habits, pooled, pointers, next, u, &workspaces.local());
+    const std::vector<CandidateScores> scores = scorer.Score(pointers, next, u, &workspaces.local());
     ChunkResult& out = chunks[c];
     out.wins = Eigen::MatrixXd::Zero(k, k);
     out.counts = Eigen::VectorXd::Zero(k);

@@ -57,6 +57,34 @@ TEST(ScoreCandidateSets, BatchScoresEqualTheFactors) {
   }
 }
 
+TEST(CandidateScorer, FloatAgreesWithDoubleAndFoldingIsExact) {
+  const SmallModels m;
+  const TransitionTable pool = m.data.Flatten();
+  CandidateOptions options;
+  options.num_candidates = 16;
+  const CandidateSampler sampler(pool, m.f, nullptr, m.data.metadata.dt, options);
+  std::mt19937_64 rng(2);
+  std::vector<CandidateSet> sets = {sampler.Sample(3, rng), sampler.Sample(40, rng)};
+  const std::vector<const CandidateSet*> pointers = {&sets[0], &sets[1]};
+  Eigen::MatrixXd next(7, 2), u(4, 2);
+  next << pool.next_states.col(3), pool.next_states.col(40);
+  u << pool.commands.col(3), pool.commands.col(40);
+  const auto f64 = CandidateScorer(m.f, m.g, &m.pooled, Precision::kFloat64).Score(pointers, next, u);
+  const auto f32 = CandidateScorer(m.f, m.g, &m.pooled, Precision::kFloat32).Score(pointers, next, u);
+  for (int i = 0; i < 2; ++i) {
+    // Folding the normalisers into the layers changes nothing but rounding.
+    const Eigen::VectorXd direct = m.f.LogLikelihood(sets[i].states, sets[i].actions,
+                                                     next.col(i).replicate(1, 16));
+    EXPECT_LT((f64[i].physics - direct).cwiseAbs().maxCoeff(), 1e-8 * (1 + direct.cwiseAbs().maxCoeff()));
+    const Posterior p64 = Posterior::FromLogJoint(f64[i].physics + f64[i].habit.row(1).transpose());
+    const Posterior p32 = Posterior::FromLogJoint(f32[i].physics + f32[i].habit.row(1).transpose());
+    EXPECT_EQ(p64.Argmax(), p32.Argmax());
+    EXPECT_LT((p64.log_probabilities() - p32.log_probabilities()).cwiseAbs().maxCoeff(), 1e-2);
+    EXPECT_LT((f64[i].pooled - f32[i].pooled).cwiseAbs().maxCoeff(),
+              1e-4 * (1 + f64[i].pooled.cwiseAbs().maxCoeff()));
+  }
+}
+
 // Three hand-made candidates under linear-Gaussian models: the posterior is the
 // normalised product of Gaussian densities, computed here without logs.
 TEST(ScoreCandidateSets, PosteriorMatchesBruteForceEnumeration) {

@@ -32,6 +32,8 @@ int RunScore(const Args& args) {
       ("lambda", po::value(&scoring.lambda)->default_value(scoring.lambda), "habit weight")
       ("chunk", po::value(&scoring.chunk_size)->default_value(scoring.chunk_size),
        "trials scored per batch (bounds memory)")
+      ("precision", po::value<std::string>()->default_value("float64"),
+       "float32 or float64 network evaluation")
       ("seed", po::value<uint64_t>(), "one seed (same as --seeds S)")
       ("seeds", po::value(&seeds_text)->default_value("0"), "comma list of seeds: mean and std")
       ("out", po::value(&out)->required(), "report to write (JSON)")
@@ -48,6 +50,7 @@ int RunScore(const Args& args) {
                            : ParseSeeds("score", seeds_text);
   try {
     scoring.candidates.generators = inference::ParseCandidateGenerators(generators);
+    scoring.precision = inference::ParsePrecision(values["precision"].as<std::string>());
     scoring.Validate();
   } catch (const std::exception& e) {
     throw UsageError{"score", e.what()};

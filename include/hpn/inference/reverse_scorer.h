@@ -22,6 +22,8 @@
 #define HPN_INFERENCE_REVERSE_SCORER_H_
 
 #include <functional>
+#include <memory>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,14 +33,21 @@
 #include "hpn/inference/candidates.h"
 #include "hpn/models/dynamics_model.h"
 #include "hpn/models/habit_model.h"
+#include "hpn/models/mlp.h"
 
 namespace hpn::inference {
+
+enum class Precision { kFloat32, kFloat64 };
+const char* ToString(Precision precision);
+// "float32" or "float64"; std::invalid_argument otherwise.
+Precision ParsePrecision(std::string_view text);
 
 struct ReverseScoringOptions {
   CandidateOptions candidates;
   int num_trials = 1000;   // targets drawn from the test set (all of it if fewer)
   double lambda = 1.0;     // habit weight
   int chunk_size = 32;     // trials per batch
+  Precision precision = Precision::kFloat64;  // of the batched network evaluation
   uint64_t seed = 0;
   std::function<void(int64_t done, int64_t total)> progress;  // called under a lock
 
@@ -53,24 +62,51 @@ struct CandidateScores {
   Eigen::VectorXd pooled;   // l_hab(m; any), M; empty without a pooled model
 };
 
-// Buffers of ScoreCandidateSets, reused across calls (one per thread): fresh memory
-// costs a page fault per 4 KiB, which at these sizes rivals the arithmetic.
+// Per-thread buffers of CandidateScorer::Score, reused across calls: fresh memory costs
+// a page fault per 4 KiB, which at these sizes rivals the arithmetic.
+template <typename Scalar>
+struct ScoringBuffers {
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  Matrix z, a, next, u, f_inputs, g_inputs, residual;
+  models::MlpWorkspace<Scalar> f, g;
+};
 struct ScoringWorkspace {
-  Eigen::MatrixXd z, a, next, u;        // all candidates of the call, side by side
-  Eigen::MatrixXd f_inputs, g_inputs, residual;
-  models::RegressionNetwork::Workspace f, g;
+  ScoringBuffers<float> f32;
+  ScoringBuffers<double> f64;
 };
 
-// Scores candidate sets in one batch per network, in blocks of columns small enough to
-// stay in cache. next_states and commands hold one column per set. Throws
-// std::domain_error if a model returns NaN or Inf.
+// Scores candidate sets with the models' networks folded (normalisers absorbed) in the
+// chosen precision: one batch per network, in column blocks small enough to stay in
+// cache. Log-likelihoods come back in double either way.
+class CandidateScorer {
+ public:
+  // The models must outlive the scorer; pooled may be null.
+  CandidateScorer(const models::DynamicsModel& dynamics, const models::HabitModel& habits,
+                  const models::HabitModel* pooled, Precision precision = Precision::kFloat64);
+  ~CandidateScorer();
+  CandidateScorer(const CandidateScorer&) = delete;
+  CandidateScorer& operator=(const CandidateScorer&) = delete;
+
+  // next_states and commands hold one column per set. Throws std::invalid_argument on
+  // an empty set or sizes that disagree, std::domain_error if a candidate or a model's
+  // output is NaN or Inf.
+  std::vector<CandidateScores> Score(const std::vector<const CandidateSet*>& sets,
+                                     const Eigen::MatrixXd& next_states,
+                                     const Eigen::MatrixXd& commands,
+                                     ScoringWorkspace* workspace = nullptr) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// CandidateScorer in float64, for one call.
 std::vector<CandidateScores> ScoreCandidateSets(const models::DynamicsModel& dynamics,
                                                 const models::HabitModel& habits,
                                                 const models::HabitModel* pooled,
                                                 const std::vector<const CandidateSet*>& sets,
                                                 const Eigen::MatrixXd& next_states,
-                                                const Eigen::MatrixXd& commands,
-                                                ScoringWorkspace* workspace = nullptr);
+                                                const Eigen::MatrixXd& commands);
 
 struct TrialRecord {
   int64_t trial = 0;
