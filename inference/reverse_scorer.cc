@@ -110,6 +110,7 @@ struct CandidateScorer::Impl {
   Precision precision = Precision::kFloat64;
   const models::HabitModel* habit_model = nullptr;
   const models::HabitModel* pooled_model = nullptr;
+  PhysicsLogLikelihood physics_override;
   TypedScorer<float> f32;
   TypedScorer<double> f64;
 
@@ -169,12 +170,14 @@ struct CandidateScorer::Impl {
     for (int64_t first = 0; first < total; first += kBlock) {
       const int64_t width = std::min(kBlock, total - first);
       block_ll.resize(width);
-      b.f_inputs.resize(dz + da, width);
-      b.f_inputs.topRows(dz) = b.z.middleCols(first, width);
-      b.f_inputs.bottomRows(da) = b.a.middleCols(first, width);
-      s.f.network.ForwardBatch(b.f_inputs, &b.f);
-      b.residual = b.f.output() - b.next.middleCols(first, width);
-      TypedScorer<Scalar>::LogLikelihood(s.f, b.residual, physics.segment(first, width));
+      if (!physics_override) {
+        b.f_inputs.resize(dz + da, width);
+        b.f_inputs.topRows(dz) = b.z.middleCols(first, width);
+        b.f_inputs.bottomRows(da) = b.a.middleCols(first, width);
+        s.f.network.ForwardBatch(b.f_inputs, &b.f);
+        b.residual = b.f.output() - b.next.middleCols(first, width);
+        TypedScorer<Scalar>::LogLikelihood(s.f, b.residual, physics.segment(first, width));
+      }
       for (int k = 0; k < num_operators; ++k) {
         FillHabitInputs(*habit_model, k, b, first, width, &b.g_inputs);
         s.habits[k].network.ForwardBatch(b.g_inputs, &b.g);
@@ -188,6 +191,13 @@ struct CandidateScorer::Impl {
         b.residual = b.g.output() - b.a.middleCols(first, width);
         TypedScorer<Scalar>::LogLikelihood(*s.pooled, b.residual, any.segment(first, width));
       }
+    }
+    if (physics_override) {
+      const Eigen::VectorXd l = physics_override(b.z.template cast<double>(), b.a.template cast<double>(),
+                                                 b.next.template cast<double>());
+      hpn::internal::CheckSizeMatch("CandidateScorer::Score", "the physics function's output",
+                                    l.size(), "candidates", total);
+      physics = l;
     }
     CheckScores("dynamics", physics);
     CheckScores("habit", habit);
@@ -207,7 +217,7 @@ struct CandidateScorer::Impl {
 
 CandidateScorer::CandidateScorer(const models::DynamicsModel& dynamics,
                                  const models::HabitModel& habits, const models::HabitModel* pooled,
-                                 Precision precision)
+                                 Precision precision, PhysicsLogLikelihood physics)
     : impl_(std::make_unique<Impl>()) {
   constexpr const char* kFunction = "CandidateScorer";
   hpn::internal::CheckSizeMatch(kFunction, "the habits' state_dim()", habits.state_dim(),
@@ -227,6 +237,7 @@ CandidateScorer::CandidateScorer(const models::DynamicsModel& dynamics,
   i.precision = precision;
   i.habit_model = &habits;
   i.pooled_model = pooled;
+  i.physics_override = std::move(physics);
   if (precision == Precision::kFloat32) {
     i.Build(dynamics, habits, pooled, &i.f32);
   } else {
@@ -282,7 +293,7 @@ struct ChunkResult {
 };
 
 TrialRecord Evaluate(const CandidateScores& s, int true_index, int operator_id, double lambda,
-                     double chi2_limit, double physics_log_normalizer, Eigen::MatrixXd* wins) {
+                     double chi2_limit, double truth_mahalanobis2, Eigen::MatrixXd* wins) {
   const int k = static_cast<int>(s.habit.rows());
   TrialRecord r;
   r.true_index = true_index;
@@ -319,8 +330,7 @@ TrialRecord Evaluate(const CandidateScores& s, int true_index, int operator_id, 
     r.mass_pooled_habit = p.Mass(true_index);
     r.top1_pooled_habit = p.Argmax() == true_index;
   }
-  // Mahalanobis^2 of the truth: -2 (l_phys - log normaliser).
-  r.gt_feasible = -2.0 * (s.physics[true_index] - physics_log_normalizer) <= chi2_limit;
+  r.gt_feasible = truth_mahalanobis2 <= chi2_limit;
   return r;
 }
 
@@ -351,7 +361,7 @@ ReverseScoringResult ScoreReverse(const models::DynamicsModel& dynamics,
   }
   const TransitionTable table = test.Flatten();
   const CandidateSampler sampler(table, dynamics, pooled, md.dt, options.candidates);
-  const CandidateScorer scorer(dynamics, habits, pooled, options.precision);
+  const CandidateScorer scorer(dynamics, habits, pooled, options.precision, options.physics);
 
   // Targets: a seeded sample of the test transitions.
   std::vector<int64_t> targets(table.size());
@@ -383,14 +393,23 @@ ReverseScoringResult ScoreReverse(const models::DynamicsModel& dynamics,
     std::vector<const CandidateSet*> pointers;
     for (const CandidateSet& s : sets) pointers.push_back(&s);
     const std::vector<CandidateScores> scores = scorer.Score(pointers, next, u, &workspaces.local());
+    Eigen::MatrixXd true_states(table.states.rows(), last - first), true_actions(table.actions.rows(), last - first);
+    for (int64_t t = first; t < last; ++t) {
+      true_states.col(t - first) = table.states.col(targets[t]);
+      true_actions.col(t - first) = table.actions.col(targets[t]);
+    }
+    const Eigen::MatrixXd f_prediction = dynamics.PredictBatch(true_states, true_actions);
     ChunkResult& out = chunks[c];
     out.wins = Eigen::MatrixXd::Zero(k, k);
     out.counts = Eigen::VectorXd::Zero(k);
     for (int64_t t = first; t < last; ++t) {
       const int64_t i = t - first;
       const int64_t target = targets[t];
+      // F is f's chi-square region, whatever l_phys the posterior uses.
+      const double mahalanobis2 =
+          (f_prediction.col(i) - next.col(i)).cwiseQuotient(dynamics.noise().sigma()).squaredNorm();
       TrialRecord r = Evaluate(scores[i], sets[i].true_index, table.operator_ids[target],
-                               options.lambda, chi2_limit, dynamics.noise().log_normalizer(), &out.wins);
+                               options.lambda, chi2_limit, mahalanobis2, &out.wins);
       r.trial = t;
       r.transition = target;
       r.task_id = table.task_ids[target];

@@ -139,6 +139,31 @@ TEST(ScoreReverse, SameSeedSameReportForAnyThreadCount) {
   EXPECT_NE(ScoreReverse(m.f, m.g, &m.pooled, m.data, options).ToJson().dump(), one);
 }
 
+// A physics density other than f's Gaussian (where a flow plugs in) replaces l_phys.
+TEST(ScoreReverse, PhysicsLikelihoodPlugsIn) {
+  const SmallModels m;
+  ReverseScoringOptions options;
+  options.num_trials = 30;
+  options.candidates.num_candidates = 8;
+  const ReverseScoringResult gaussian = ScoreReverse(m.f, m.g, nullptr, m.data, options);
+  options.physics = [&m](const Eigen::MatrixXd& z, const Eigen::MatrixXd& a, const Eigen::MatrixXd& next) {
+    return m.f.LogLikelihood(z, a, next);
+  };
+  const ReverseScoringResult same = ScoreReverse(m.f, m.g, nullptr, m.data, options);
+  EXPECT_NEAR(same.mass_gt_physics_only, gaussian.mass_gt_physics_only, 1e-9);  // up to rounding
+  EXPECT_NEAR(same.mass_gt_correct_habit, gaussian.mass_gt_correct_habit, 1e-9);
+  options.physics = [](const Eigen::MatrixXd& z, const Eigen::MatrixXd&, const Eigen::MatrixXd&) {
+    return Eigen::VectorXd::Zero(z.cols()).eval();  // flat: physics says nothing
+  };
+  const ReverseScoringResult flat = ScoreReverse(m.f, m.g, nullptr, m.data, options);
+  EXPECT_NEAR(flat.mass_gt_physics_only, 1.0 / 8, 1e-12);
+  EXPECT_EQ(flat.gt_feasible, gaussian.gt_feasible);  // F is still f's region
+  options.physics = [](const Eigen::MatrixXd& z, const Eigen::MatrixXd&, const Eigen::MatrixXd&) {
+    return Eigen::VectorXd::Zero(z.cols() - 1).eval();
+  };
+  EXPECT_THROW(ScoreReverse(m.f, m.g, nullptr, m.data, options), std::invalid_argument);
+}
+
 TEST(ScoreReverse, RefusesBadInput) {
   SmallModels m;
   ReverseScoringOptions options;

@@ -42,12 +42,22 @@ const char* ToString(Precision precision);
 // "float32" or "float64"; std::invalid_argument otherwise.
 Precision ParsePrecision(std::string_view text);
 
+// A physics log-likelihood other than f's Gaussian: l_phys for candidate columns
+// (states, actions) against next_states, one value per column. This is where a flow's
+// exact density log p(z' | z, a) plugs in (PROTOCOL §5); it must be thread-safe, since
+// chunks are scored in parallel.
+using PhysicsLogLikelihood = std::function<Eigen::VectorXd(
+    const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions, const Eigen::MatrixXd& next_states)>;
+
 struct ReverseScoringOptions {
   CandidateOptions candidates;
   int num_trials = 1000;   // targets drawn from the test set (all of it if fewer)
   double lambda = 1.0;     // habit weight
   int chunk_size = 32;     // trials per batch
   Precision precision = Precision::kFloat64;  // of the batched network evaluation
+  // When set, l_phys comes from here instead of f's Gaussian (f still drives the
+  // feasible and map generators and the chi-square feasibility of the truth).
+  PhysicsLogLikelihood physics;
   uint64_t seed = 0;
   std::function<void(int64_t done, int64_t total)> progress;  // called under a lock
 
@@ -80,9 +90,11 @@ struct ScoringWorkspace {
 // cache. Log-likelihoods come back in double either way.
 class CandidateScorer {
  public:
-  // The models must outlive the scorer; pooled may be null.
+  // The models must outlive the scorer; pooled may be null. A `physics` function, if
+  // given, replaces f's Gaussian as l_phys.
   CandidateScorer(const models::DynamicsModel& dynamics, const models::HabitModel& habits,
-                  const models::HabitModel* pooled, Precision precision = Precision::kFloat64);
+                  const models::HabitModel* pooled, Precision precision = Precision::kFloat64,
+                  PhysicsLogLikelihood physics = nullptr);
   ~CandidateScorer();
   CandidateScorer(const CandidateScorer&) = delete;
   CandidateScorer& operator=(const CandidateScorer&) = delete;
