@@ -32,6 +32,7 @@ const char* StatusName(Ipopt::SolverReturn status) {
     case Ipopt::CPUTIME_EXCEEDED: return "Maximum_CpuTime_Exceeded";
     case Ipopt::STOP_AT_TINY_STEP: return "Search_Direction_Becomes_Too_Small";
     case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "Solved_To_Acceptable_Level";
+    case Ipopt::FEASIBLE_POINT_FOUND: return "Feasible_Point_Found";
     case Ipopt::LOCAL_INFEASIBILITY: return "Infeasible_Problem_Detected";
     case Ipopt::USER_REQUESTED_STOP: return "User_Requested_Stop";
     case Ipopt::DIVERGING_ITERATES: return "Diverging_Iterates";

@@ -5,5 +5,5 @@ function(hpn_notebook name)
 endfunction()
 
 hpn_notebook(hello_posterior)
-add_test(NAME notebook_hello_posterior COMMAND hello_posterior --out ${CMAKE_CURRENT_BINARY_DIR}/hello_posterior)
+add_test(NAME notebook_hello_posterior COMMAND hello_posterior --out ${CMAKE_CURRENT_BINARY_DIR}/hello_posterior_report)
 set_tests_properties(notebook_hello_posterior PROPERTIES LABELS notebook)

@@ -24,8 +24,8 @@ namespace {
 constexpr uint64_t kSeed = 0;
 }
 
-int main(int argc, char** argv) {
-  std::string out = "hello_posterior";
+int Run(int argc, char** argv) {
+  std::string out = "hello_posterior_report";
   for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
   }
@@ -77,4 +77,13 @@ int main(int argc, char** argv) {
   hpn::WriteJsonReport(report, std::filesystem::path(out) / "report.json");
   // The true past must win: physics alone rules out a wrong action at a fixed state.
   return p.Argmax() == 0 ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hello_posterior: error: %s\n", e.what());
+    return 1;
+  }
 }

@@ -41,7 +41,9 @@ TEST(HabitModel, OwnHabitExplainsHeldOutActionsBest) {
   const Eigen::MatrixXd ll = LogLikelihoodMatrix(Fit(split.train, false), split.test);
   for (int truth = 0; truth < 4; ++truth) {
     for (int j = 0; j < 4; ++j) {
-      if (j != truth) EXPECT_GT(ll(truth, truth), ll(truth, j)) << truth << " vs " << j << "\n" << ll;
+      if (j != truth) {
+        EXPECT_GT(ll(truth, truth), ll(truth, j)) << truth << " vs " << j << "\n" << ll;
+      }
     }
   }
 }

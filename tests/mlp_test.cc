@@ -116,7 +116,7 @@ TEST_P(MlpActivations, FloatCastAgreesWithDouble) {
 INSTANTIATE_TEST_SUITE_P(All, MlpActivations,
                          ::testing::Values(Activation::kTanh, Activation::kRelu,
                                            Activation::kSilu),
-                         [](const auto& info) { return std::string(ToString(info.param)); });
+                         [](const auto& param_info) { return std::string(ToString(param_info.param)); });
 
 TEST(Mlp, SameSeedSameInitialisation) {
   std::mt19937_64 a(9), b(9);

@@ -9,7 +9,9 @@
 // T (double or ceres::Jet), so MakeCostFunction hands the very same residual to Ceres and
 // the MAP past cannot disagree with the posterior about the model. The dynamics and habit
 // are any types with these shapes (hpn's DynamicsModel and HabitModel have them, and so
-// can a user's own model):
+// can a user's own model). A PhysicsFactor keeps a pointer to its dynamics, which must
+// outlive it; a HabitFactor copies its habit, which is meant to be a small view of one
+// operator (like OperatorHabit) over a model that outlives the factor:
 //
 //   struct MyDynamics {
 //     int state_dim() const; int action_dim() const;
@@ -98,7 +100,7 @@ template <typename Habit>
 class HabitFactor {
  public:
   HabitFactor(const Habit& habit, Eigen::VectorXd command, Eigen::VectorXd sigma)
-      : habit_(&habit), command_(std::move(command)), sigma_(std::move(sigma)) {
+      : habit_(habit), command_(std::move(command)), sigma_(std::move(sigma)) {
     constexpr const char* kFunction = "HabitFactor";
     hpn::internal::CheckSizeMatch(kFunction, "command", command_.size(), "command_dim()",
                                   habit.command_dim());
@@ -109,15 +111,15 @@ class HabitFactor {
   }
 
   int num_residuals() const { return static_cast<int>(sigma_.size()); }
-  int state_dim() const { return habit_->state_dim(); }
-  int action_dim() const { return habit_->action_dim(); }
+  int state_dim() const { return habit_.state_dim(); }
+  int action_dim() const { return habit_.action_dim(); }
   double log_normalizer() const { return log_normalizer_; }
 
   template <typename T>
   bool operator()(const T* state, const T* action, T* residual) const {
     std::vector<T> command(command_.size());
     for (int i = 0; i < command_.size(); ++i) command[i] = T(command_[i]);
-    habit_->Predict(state, command.data(), residual);
+    habit_.Predict(state, command.data(), residual);
     for (int i = 0; i < num_residuals(); ++i) {
       residual[i] = (action[i] - residual[i]) / sigma_[i];
     }
@@ -125,7 +127,7 @@ class HabitFactor {
   }
 
  private:
-  const Habit* habit_;
+  Habit habit_;  // a copy: habits are small views (OperatorHabit), unlike dynamics
   Eigen::VectorXd command_;
   Eigen::VectorXd sigma_;
   double log_normalizer_ = 0.0;
