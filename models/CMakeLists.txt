@@ -12,6 +12,7 @@ add_library(hpn_models
   model_io.cc
   model_training.cc
   normalizer.cc
+  optimal_transport.cc
   regression_network.cc
   regression_objective.cc
   trainer.cc
@@ -19,4 +20,4 @@ add_library(hpn_models
 add_library(hpn::models ALIAS hpn_models)
 target_link_libraries(hpn_models
   PUBLIC hpn
-  PRIVATE $<BUILD_INTERFACE:hpn_compile_options>)
+  PRIVATE PkgConfig::LEMON $<BUILD_INTERFACE:hpn_compile_options>)
