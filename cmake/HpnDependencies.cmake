@@ -34,7 +34,7 @@ if(NOT IPOPT_FOUND)
 endif()
 
 # CVODES is a superset of CVODE and exports the same symbols: link only cvodes.
-find_package(SUNDIALS 6.4 QUIET COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
+find_package(SUNDIALS 6.4 QUIET COMPONENTS cvodes nvecserial sunlinsolspgmr sunnonlinsolfixedpoint)
 if(NOT SUNDIALS_FOUND)
   hpn_missing("SUNDIALS 6.4 (CVODES)" "libsundials-dev")
 endif()

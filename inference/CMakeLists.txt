@@ -2,6 +2,7 @@
 add_library(hpn_inference
   candidates.cc
   constrained_solvers.cc
+  cvode_integrator.cc
   interventions.cc
   past_solvers.cc
   posterior.cc
@@ -10,4 +11,5 @@ add_library(hpn_inference
 add_library(hpn::inference ALIAS hpn_inference)
 target_link_libraries(hpn_inference
   PUBLIC hpn hpn_models Ceres::ceres
-  PRIVATE TBB::tbb Boost::headers PkgConfig::IPOPT PkgConfig::LEMON $<BUILD_INTERFACE:hpn_compile_options>)
+  PRIVATE TBB::tbb Boost::headers PkgConfig::IPOPT PkgConfig::LEMON
+    SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunlinsolspgmr SUNDIALS::sunnonlinsolfixedpoint $<BUILD_INTERFACE:hpn_compile_options>)
