@@ -74,7 +74,7 @@ OdeSummary Solve(const OdeOptions& options, RhsData* data, double* y_values, int
   OdeSummary summary;
   summary.flag = flag;
   summary.success = flag >= 0;
-  summary.message = CVodeGetReturnFlagName(flag);
+  summary.message = internal::FlagName(flag);
   CVodeGetNumSteps(memory.get(), &summary.steps);
   CVodeGetNumRhsEvals(memory.get(), &summary.rhs_evaluations);
   CVodeGetNumErrTestFails(memory.get(), &summary.error_test_failures);

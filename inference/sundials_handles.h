@@ -9,11 +9,21 @@
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_nonlinearsolver.h>
 
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 namespace hpn::inference::internal {
+
+// CVODE's name of a return flag. CVodeGetReturnFlagName mallocs the string it returns,
+// and the caller frees it.
+inline std::string FlagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string out = name ? name : "unknown flag";
+  std::free(name);
+  return out;
+}
 
 // Throws std::runtime_error naming the call and CVODE's flag when a setup call fails.
 #define HPN_CVODE_CALL(call)                                                                 \
@@ -21,7 +31,7 @@ namespace hpn::inference::internal {
     const int hpn_flag_ = (call);                                                            \
     if (hpn_flag_ < 0) {                                                                     \
       throw std::runtime_error(std::string(#call) + " failed: " +                            \
-                               CVodeGetReturnFlagName(hpn_flag_));                           \
+                               ::hpn::inference::internal::FlagName(hpn_flag_));             \
     }                                                                                        \
   } while (0)
 
