@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/comma_list.h"
 #include "hpn/rng.h"
 
 namespace hpn::inference {
@@ -35,11 +36,8 @@ CandidateGenerator ParseCandidateGenerator(std::string_view text) {
 
 std::vector<CandidateGenerator> ParseCandidateGenerators(std::string_view text) {
   std::vector<CandidateGenerator> out;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = std::min(text.find(',', start), text.size());
-    out.push_back(ParseCandidateGenerator(text.substr(start, comma - start)));
-    start = comma + 1;
+  for (std::string_view part : hpn::internal::SplitCommaList(text)) {
+    out.push_back(ParseCandidateGenerator(part));
   }
   return out;
 }

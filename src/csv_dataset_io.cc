@@ -11,6 +11,7 @@
 #include "hpn/atomic_file.h"
 #include "hpn/dataset_io.h"
 #include "hpn/error.h"
+#include "hpn/internal/comma_list.h"
 #include "metadata_json.h"
 
 namespace hpn {
@@ -84,19 +85,6 @@ void WriteFile(const Dataset& d, const std::filesystem::path& path) {
   }
 }
 
-// Splits on commas, without copying.
-std::vector<std::string_view> SplitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
-
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
@@ -146,7 +134,7 @@ class Reader {
                          "the header line is missing");
     }
     const std::vector<std::string> expected = HeaderColumns(m);
-    const std::vector<std::string_view> header = SplitFields(line);
+    const std::vector<std::string_view> header = hpn::internal::SplitCommaList(line);
     for (size_t i = 0; i < expected.size(); ++i) {
       if (i >= header.size() || header[i] != expected[i]) {
         throw DatasetError(
@@ -177,7 +165,7 @@ class Reader {
     const size_t width = 2 * dz + da + du;
     while (NextLine(in, line)) {
       if (line.empty()) continue;
-      const std::vector<std::string_view> fields = SplitFields(line);
+      const std::vector<std::string_view> fields = hpn::internal::SplitCommaList(line);
       if (fields.size() != expected.size()) {
         throw DatasetError(DatasetErrorKind::kDimensionMismatch, At("", line_),
                            "the row has " + std::to_string(fields.size()) +

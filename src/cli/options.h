@@ -10,6 +10,7 @@
 #include <boost/program_options.hpp>
 
 #include "commands.h"
+#include "hpn/internal/comma_list.h"
 #include "hpn/models/trainer.h"
 
 namespace hpn::cli {
@@ -44,10 +45,8 @@ inline std::vector<int> ParseWidths(const std::string& command, const std::strin
                                     const std::string& text) {
   std::vector<int> widths;
   if (text.empty() || text == "none") return widths;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = std::min(text.find(',', start), text.size());
-    const std::string part = text.substr(start, comma - start);
+  for (std::string_view view : hpn::internal::SplitCommaList(text)) {
+    const std::string part(view);
     int value = 0;
     try {
       size_t used = 0;
@@ -59,7 +58,6 @@ inline std::vector<int> ParseWidths(const std::string& command, const std::strin
     }
     if (value < 1) throw UsageError{command, "--" + option + " widths must be positive"};
     widths.push_back(value);
-    start = comma + 1;
   }
   return widths;
 }

@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "hpn/atomic_file.h"
 #include "hpn/error.h"
+#include "hpn/internal/comma_list.h"
 #include "hpn/progress.h"
 #include "hpn/report.h"
 
@@ -72,10 +73,8 @@ void WriteTrialsCsv(const SeededScoring& scoring, const std::vector<uint64_t>& s
 
 std::vector<uint64_t> ParseSeeds(const std::string& command, const std::string& text) {
   std::vector<uint64_t> seeds;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = std::min(text.find(',', start), text.size());
-    const std::string part = text.substr(start, comma - start);
+  for (std::string_view view : hpn::internal::SplitCommaList(text)) {
+    const std::string part(view);
     try {
       size_t used = 0;
       seeds.push_back(std::stoull(part, &used));
@@ -83,7 +82,6 @@ std::vector<uint64_t> ParseSeeds(const std::string& command, const std::string& 
     } catch (const std::exception&) {
       throw UsageError{command, "--seeds must be a comma-separated list of seeds, not '" + text + "'"};
     }
-    start = comma + 1;
   }
   return seeds;
 }
