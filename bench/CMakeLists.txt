@@ -7,6 +7,7 @@ endfunction()
 
 hpn_benchmark(arm7_world)
 hpn_benchmark(dataset_io)
+hpn_benchmark(flow)
 hpn_benchmark(mlp)
 hpn_benchmark(optimal_transport)
 hpn_benchmark(reverse_scoring)

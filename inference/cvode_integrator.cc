@@ -11,6 +11,14 @@
 
 namespace hpn::inference {
 
+const char* ToString(OdeMethod method) { return method == OdeMethod::kAdams ? "adams" : "bdf"; }
+
+OdeMethod ParseOdeMethod(std::string_view text) {
+  if (text == "adams") return OdeMethod::kAdams;
+  if (text == "bdf") return OdeMethod::kBdf;
+  hpn::internal::ThrowInvalidArgument("ParseOdeMethod", "method is '" + std::string(text) + "', but must be adams or bdf.");
+}
+
 void OdeOptions::Validate() const {
   hpn::internal::CheckPositive("OdeOptions", "rtol", rtol);
   hpn::internal::CheckPositive("OdeOptions", "atol", atol);
@@ -42,9 +50,11 @@ int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
   }
 }
 
-// Integrates y (size n) from t0 to t1 with the options' method.
+// Integrates y (size n) from t0 to t1 with the options' method, handing y to `snapshot`
+// at each of output_times on the way.
 OdeSummary Solve(const OdeOptions& options, RhsData* data, double* y_values, int64_t n, double t0,
-                 double t1) {
+                 double t1, const std::vector<double>& output_times = {},
+                 const std::function<void(const double*)>& snapshot = nullptr) {
   using namespace internal;
   const Context context = MakeContext();
   const Vector y(N_VNew_Serial(n, context.get()));
@@ -69,7 +79,14 @@ OdeSummary Solve(const OdeOptions& options, RhsData* data, double* y_values, int
     HPN_CVODE_CALL(CVodeSetLinearSolver(memory.get(), gmres.get(), nullptr));
   }
   sunrealtype t = t0;
-  const int flag = CVode(memory.get(), t1, y.get(), &t, CV_NORMAL);
+  int flag = 0;
+  for (double t_out : output_times) {
+    flag = CVode(memory.get(), t_out, y.get(), &t, CV_NORMAL);
+    if (data->error) std::rethrow_exception(data->error);
+    if (flag < 0) break;
+    snapshot(N_VGetArrayPointer(y.get()));
+  }
+  if (flag >= 0) flag = CVode(memory.get(), t1, y.get(), &t, CV_NORMAL);
   if (data->error) std::rethrow_exception(data->error);
   OdeSummary summary;
   summary.flag = flag;
@@ -87,9 +104,24 @@ OdeSummary Solve(const OdeOptions& options, RhsData* data, double* y_values, int
 
 CvodeIntegrator::CvodeIntegrator(OdeOptions options) : options_(options) { options_.Validate(); }
 
-OdeSummary CvodeIntegrator::Integrate(const VelocityField& field, Eigen::MatrixXd* x, double t0,
-                                      double t1) const {
-  hpn::internal::CheckAllFinite("CvodeIntegrator::Integrate", "x", *x);
+OdeSummary CvodeIntegrator::Integrate(const VelocityField& field, Eigen::MatrixXd* x, double t0, double t1,
+                                      const std::vector<double>& output_times,
+                                      std::vector<Eigen::MatrixXd>* snapshots) const {
+  constexpr const char* kFunction = "CvodeIntegrator::Integrate";
+  hpn::internal::CheckAllFinite(kFunction, "x", *x);
+  const double direction = t1 >= t0 ? 1.0 : -1.0;
+  double previous = t0;
+  for (double t : output_times) {
+    if (!((t - previous) * direction > 0.0 && (t1 - t) * direction > 0.0)) {
+      hpn::internal::ThrowInvalidArgument(kFunction, "output time " + hpn::internal::FormatValue(t) +
+                                                         " is not strictly between the previous time and t1.");
+    }
+    previous = t;
+  }
+  if (!output_times.empty() && snapshots == nullptr) {
+    hpn::internal::ThrowInvalidArgument(kFunction, "output_times needs somewhere to put the snapshots.");
+  }
+  if (snapshots != nullptr) snapshots->clear();
   const int64_t d = x->rows(), n = x->cols();
   RhsData data;
   data.rhs = [&](double t, const double* y, double* ydot) {
@@ -97,7 +129,10 @@ OdeSummary CvodeIntegrator::Integrate(const VelocityField& field, Eigen::MatrixX
     Eigen::Map<Eigen::MatrixXd> vs(ydot, d, n);
     field(t, xs, vs);
   };
-  return Solve(options_, &data, x->data(), d * n, t0, t1);
+  const auto snapshot = [&](const double* y) {
+    snapshots->push_back(Eigen::Map<const Eigen::MatrixXd>(y, d, n));
+  };
+  return Solve(options_, &data, x->data(), d * n, t0, t1, output_times, snapshot);
 }
 
 OdeSummary CvodeIntegrator::LogDensity(const VelocityFieldWithTrace& field, const Eigen::MatrixXd& x1,

@@ -14,6 +14,7 @@ const char* ToString(Activation activation) {
     case Activation::kTanh: return "tanh";
     case Activation::kRelu: return "relu";
     case Activation::kSilu: return "silu";
+    case Activation::kSelu: return "selu";
   }
   return "tanh";
 }
@@ -22,9 +23,10 @@ Activation ParseActivation(std::string_view text) {
   if (text == "tanh") return Activation::kTanh;
   if (text == "relu") return Activation::kRelu;
   if (text == "silu") return Activation::kSilu;
+  if (text == "selu") return Activation::kSelu;
   hpn::internal::ThrowInvalidArgument("ParseActivation",
                                       "activation is '" + std::string(text) +
-                                          "', but must be tanh, relu or silu.");
+                                          "', but must be tanh, relu, silu or selu.");
 }
 
 int MlpSpec::num_parameters() const {
@@ -107,6 +109,13 @@ void ApplyActivation(Activation activation, const Matrix& pre, Matrix* post) {
     case Activation::kSilu:
       *post = (pre.array() / (Scalar(1) + (-pre.array()).exp())).matrix();
       break;
+    case Activation::kSelu: {
+      const Scalar scale(internal::kSeluScale), scaled_alpha(internal::kSeluScale * internal::kSeluAlpha);
+      *post = (pre.array() > Scalar(0))
+                  .select(scale * pre.array(), scaled_alpha * (pre.array().min(Scalar(0)).exp() - Scalar(1)))
+                  .matrix();
+      break;
+    }
   }
 }
 
@@ -125,6 +134,12 @@ void MultiplyByDerivative(Activation activation, const Matrix& pre, const Matrix
     case Activation::kSilu: {
       const auto s = (Scalar(1) / (Scalar(1) + (-pre.array()).exp())).eval();
       delta->array() *= s * (Scalar(1) + pre.array() * (Scalar(1) - s));
+      break;
+    }
+    case Activation::kSelu: {
+      // selu'(x) = scale for x > 0, selu(x) + scale * alpha below.
+      const Scalar scale(internal::kSeluScale), scaled_alpha(internal::kSeluScale * internal::kSeluAlpha);
+      delta->array() *= (pre.array() > Scalar(0)).select(scale, post.array() + scaled_alpha);
       break;
     }
   }
@@ -189,6 +204,26 @@ void Mlp<Scalar>::BackwardBatch(const Eigen::Ref<const Matrix>& output_gradient,
     }
   }
   if (input_gradient != nullptr) *input_gradient = ws->delta;
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::TangentBatch(const Eigen::Ref<const Matrix>& input_tangents, MlpWorkspace<Scalar>* ws,
+                               Matrix* output_tangents) const {
+  const int layers = spec_.num_layers();
+  if (static_cast<int>(ws->pre.size()) != layers || input_tangents.cols() != ws->post[0].cols() ||
+      input_tangents.rows() != input_dim()) {
+    hpn::internal::ThrowInvalidArgument(
+        "Mlp::TangentBatch", "input_tangents must be input_dim x N for the batch of the last ForwardBatch.");
+  }
+  ws->delta = input_tangents;
+  for (int l = 0; l < layers; ++l) {
+    const int n_in = spec_.widths[l], n_out = spec_.widths[l + 1];
+    const Eigen::Map<const Matrix> w(parameters_.data() + spec_.weight_offset(l), n_out, n_in);
+    ws->delta_next.noalias() = w * ws->delta;
+    if (l + 1 < layers) MultiplyByDerivative(spec_.activation, ws->pre[l], ws->post[l + 1], &ws->delta_next);
+    std::swap(ws->delta, ws->delta_next);
+  }
+  *output_tangents = ws->delta;
 }
 
 template class Mlp<float>;

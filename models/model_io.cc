@@ -37,12 +37,17 @@ Json NetworkToJson(const RegressionNetwork& n) {
           {"parameters", ToVector(n.mlp().parameters())}};
 }
 
+// "prefix.key", or "key" at the top level.
+std::string FieldName(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
 // Reads a vector field and checks its length.
 Eigen::VectorXd GetVector(const Json& j, const std::string& key, size_t size,
                           const std::string& source, const std::string& prefix) {
   const auto values = GetJsonField<std::vector<double>>(j, key, source, prefix);
   if (values.size() != size) {
-    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, prefix + "." + key},
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, FieldName(prefix, key)},
                        "has " + std::to_string(values.size()) + " values, expected " +
                            std::to_string(size));
   }
@@ -51,7 +56,7 @@ Eigen::VectorXd GetVector(const Json& j, const std::string& key, size_t size,
 
 Normalizer GetNormalizer(const Json& j, const std::string& key, int dim, const std::string& source,
                          const std::string& prefix) {
-  const std::string field = prefix + "." + key;
+  const std::string field = FieldName(prefix, key);
   const Json& n = j.contains(key) ? j.at(key) : Json();
   if (!n.is_object()) {
     throw DatasetError(DatasetErrorKind::kMissingField, {source, field}, "the field is missing");
@@ -270,6 +275,49 @@ HabitModel LoadHabitModel(const std::filesystem::path& path) {
     model.set_noise(id, NoiseFromJson(sigma[i], da, source, "noise_sigma[" + std::to_string(i) + "]"));
   }
   return model;
+}
+
+namespace {
+
+Json NormalizerToJson(const Normalizer& n) { return {{"mean", ToVector(n.mean)}, {"scale", ToVector(n.scale)}}; }
+
+}  // namespace
+
+void SaveFlowModel(const FlowModel& flow, const Json& training, const std::filesystem::path& path) {
+  const Json j = {{"hpn_model", "flow"},
+                  {"format_version", kModelFormatVersion},
+                  {"spec", flow.field.spec().ToJson()},
+                  {"source", ToString(flow.source)},
+                  {"state_normalizer", NormalizerToJson(flow.state)},
+                  {"condition_normalizer", NormalizerToJson(flow.condition)},
+                  {"parameters", ToVector(flow.field.network().parameters())},
+                  {"training", training}};
+  WriteJsonReport(j, path);
+}
+
+FlowModel LoadFlowModel(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  const Json j = ReadModelFile(path, "flow");
+  const Json spec_json = GetJsonField<Json>(j, "spec", source);
+  VelocityFieldSpec spec;
+  FlowModel flow;
+  try {
+    spec.state_dim = GetJsonField<int>(spec_json, "state_dim", source, "spec");
+    spec.condition_dim = GetJsonField<int>(spec_json, "condition_dim", source, "spec");
+    spec.hidden = GetJsonField<std::vector<int>>(spec_json, "hidden", source, "spec");
+    spec.activation = ParseActivation(GetJsonField<std::string>(spec_json, "activation", source, "spec"));
+    spec.Validate();
+    flow.source = ParseToyDistribution(GetJsonField<std::string>(j, "source", source));
+    std::mt19937_64 unused(0);
+    flow = MakeFlowModel(spec, flow.source, unused);
+  } catch (const std::invalid_argument& e) {
+    throw DatasetError(DatasetErrorKind::kCorrupted, {source, "spec"}, e.what());
+  }
+  flow.state = GetNormalizer(j, "state_normalizer", spec.state_dim, source, "");
+  flow.condition = GetNormalizer(j, "condition_normalizer", spec.condition_dim, source, "");
+  flow.field.mutable_network().set_parameters(
+      GetVector(j, "parameters", flow.field.network().num_parameters(), source, ""));
+  return flow;
 }
 
 Json LoadModelTraining(const std::filesystem::path& path) {

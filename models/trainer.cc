@@ -57,6 +57,19 @@ nlohmann::json TrainSummary::ToJson() const {
           {"validation_loss", validation}};
 }
 
+AdamState::AdamState(int64_t size) : m_(Eigen::VectorXd::Zero(size)), v_(Eigen::VectorXd::Zero(size)) {}
+
+void AdamState::Step(const TrainOptions& options, double learning_rate, const Eigen::VectorXd& gradient,
+                     Eigen::VectorXd* x) {
+  ++step_;
+  const double correction1 = 1.0 - std::pow(options.beta1, static_cast<double>(step_));
+  const double correction2 = 1.0 - std::pow(options.beta2, static_cast<double>(step_));
+  m_ = options.beta1 * m_ + (1.0 - options.beta1) * gradient;
+  v_ = options.beta2 * v_ + (1.0 - options.beta2) * gradient.cwiseAbs2();
+  if (options.weight_decay > 0.0) *x *= 1.0 - learning_rate * options.weight_decay;
+  x->array() -= learning_rate * (m_.array() / correction1) / ((v_.array() / correction2).sqrt() + options.epsilon);
+}
+
 TrainSummary MinimizeWithAdam(const std::vector<ParameterBlock>& blocks, int64_t num_samples,
                               Objective& objective, const TrainOptions& options) {
   constexpr const char* kFunction = "MinimizeWithAdam";
@@ -69,10 +82,11 @@ TrainSummary MinimizeWithAdam(const std::vector<ParameterBlock>& blocks, int64_t
   }
   const auto start = std::chrono::steady_clock::now();
   const size_t num_blocks = blocks.size();
-  std::vector<Eigen::VectorXd> m(num_blocks), v(num_blocks), gradients(num_blocks),
-      best(num_blocks);
+  std::vector<AdamState> adam;
+  std::vector<Eigen::VectorXd> gradients(num_blocks), best(num_blocks);
   for (size_t b = 0; b < num_blocks; ++b) {
-    m[b] = v[b] = gradients[b] = Eigen::VectorXd::Zero(blocks[b].values->size());
+    adam.emplace_back(blocks[b].values->size());
+    gradients[b] = Eigen::VectorXd::Zero(blocks[b].values->size());
     best[b] = *blocks[b].values;
   }
 
@@ -109,16 +123,8 @@ TrainSummary MinimizeWithAdam(const std::vector<ParameterBlock>& blocks, int64_t
                         (options.final_learning_rate_fraction +
                          (1.0 - options.final_learning_rate_fraction) * 0.5 *
                              (1.0 + std::cos(std::numbers::pi * progress)));
-      const double correction1 = 1.0 - std::pow(options.beta1, static_cast<double>(step));
-      const double correction2 = 1.0 - std::pow(options.beta2, static_cast<double>(step));
       for (size_t b = 0; b < num_blocks; ++b) {
-        if (blocks[b].constant) continue;
-        m[b] = options.beta1 * m[b] + (1.0 - options.beta1) * gradients[b];
-        v[b] = options.beta2 * v[b] + (1.0 - options.beta2) * gradients[b].cwiseAbs2();
-        Eigen::VectorXd& x = *blocks[b].values;
-        if (options.weight_decay > 0.0) x *= 1.0 - lr * options.weight_decay;
-        x.array() -= lr * (m[b].array() / correction1) /
-                     ((v[b].array() / correction2).sqrt() + options.epsilon);
+        if (!blocks[b].constant) adam[b].Step(options, lr, gradients[b], blocks[b].values);
       }
     }
     summary.samples_processed += num_samples;

@@ -1,36 +1,19 @@
 // Runs the hpn tool as a user would: exit codes, one-line errors, outputs.
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_util.h"
 #include "test_util.h"
 
 namespace hpn {
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string out;  // stdout and stderr together
-};
-
-Result RunHpn(const std::string& arguments) {
-  const std::string command = std::string(HPN_TOOL_PATH) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  Result result{-1, ""};
-  char buffer[4096];
-  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) result.out.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-size_t CountLines(const std::string& text) {
-  return std::count(text.begin(), text.end(), '\n');
-}
+using testing::CountLines;
+using testing::Result;
+using testing::RunHpn;
 
 constexpr const char* kSmall = "--operators 3 --tasks 2 --episodes 2 --steps 30";
 
@@ -73,7 +56,8 @@ TEST(Cli, InfoTextListsOperatorsAndTasks) {
 TEST(Cli, EveryCommandHasHelp) {
   for (const std::string command :
        {"", "generate ", "info ", "demo ", "train ", "train dynamics ", "train habit ", "adapt ",
-        "score ", "assign ", "past "}) {
+        "score ", "assign ", "past ", "flow ", "flow toy ", "flow train ", "flow sample ", "flow logp ",
+        "flow physics "}) {
     const Result r = RunHpn(command + "--help");
     EXPECT_EQ(r.exit_code, 0) << command << r.out;
     EXPECT_NE(r.out.find("usage: hpn"), std::string::npos) << command;

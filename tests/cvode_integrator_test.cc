@@ -66,6 +66,22 @@ TEST_P(CvodeMethods, LogDensityMatchesTheClosedForm) {
   EXPECT_LT((x0 - Particles()).cwiseAbs().maxCoeff(), 1e-7);  // the round trip
 }
 
+TEST_P(CvodeMethods, OutputTimesGiveTheTrajectory) {
+  const AffineFlow flow;
+  Eigen::MatrixXd x = Particles();
+  std::vector<Eigen::MatrixXd> snapshots;
+  const CvodeIntegrator ode({GetParam(), 1e-10, 1e-12});
+  ASSERT_TRUE(ode.Integrate(flow, &x, 0.0, 1.0, {0.25, 0.5}, &snapshots).success);
+  ASSERT_EQ(snapshots.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    const double t = k == 0 ? 0.25 : 0.5;
+    const Eigen::MatrixXd expected = ((1 - t + t * flow.s) * Particles()).colwise() + t * flow.mu;
+    EXPECT_LT((snapshots[k] - expected).cwiseAbs().maxCoeff(), 1e-7) << "t = " << t;
+  }
+  EXPECT_THROW(ode.Integrate(flow, &x, 0.0, 1.0, {0.5, 0.25}, &snapshots), std::invalid_argument);
+  EXPECT_THROW(ode.Integrate(flow, &x, 0.0, 1.0, {1.0}, &snapshots), std::invalid_argument);
+}
+
 INSTANTIATE_TEST_SUITE_P(AdamsAndBdf, CvodeMethods, ::testing::Values(OdeMethod::kAdams, OdeMethod::kBdf));
 
 TEST(CvodeIntegrator, TooMuchWorkIsAResultNotAnError) {

@@ -101,6 +101,25 @@ TEST_P(MlpActivations, JetInputsGiveInputJacobian) {
   }
 }
 
+// The batched tangent J(x) u agrees with Ceres Jets through the per-sample forward.
+TEST_P(MlpActivations, TangentBatchMatchesJets) {
+  std::mt19937_64 rng(6);
+  const Mlp<double> net(Spec(), rng);
+  const Eigen::MatrixXd inputs = Eigen::MatrixXd::Random(3, 5), directions = Eigen::MatrixXd::Random(3, 5);
+  MlpWorkspace<double> ws;
+  net.ForwardBatch(inputs, &ws);
+  Eigen::MatrixXd tangents;
+  net.TangentBatch(directions, &ws, &tangents);
+  ASSERT_EQ(tangents.rows(), 2);
+  for (int c = 0; c < 5; ++c) {
+    using Jet = ceres::Jet<double, 1>;
+    Jet x[3], y[2];
+    for (int i = 0; i < 3; ++i) x[i] = Jet(inputs(i, c), Eigen::Matrix<double, 1, 1>(directions(i, c)));
+    net.Forward(x, y);
+    for (int o = 0; o < 2; ++o) EXPECT_NEAR(tangents(o, c), y[o].v[0], 1e-12);
+  }
+}
+
 TEST_P(MlpActivations, FloatCastAgreesWithDouble) {
   std::mt19937_64 rng(5);
   const Mlp<double> net(Spec(), rng);
@@ -115,7 +134,7 @@ TEST_P(MlpActivations, FloatCastAgreesWithDouble) {
 
 INSTANTIATE_TEST_SUITE_P(All, MlpActivations,
                          ::testing::Values(Activation::kTanh, Activation::kRelu,
-                                           Activation::kSilu),
+                                           Activation::kSilu, Activation::kSelu),
                          [](const auto& param_info) { return std::string(ToString(param_info.param)); });
 
 TEST(Mlp, SameSeedSameInitialisation) {

@@ -27,14 +27,14 @@ TEST(ExactOtPlan, MatchesBruteForceOverPermutations) {
   } while (std::next_permutation(perm.begin(), perm.end()));
   const OtPlan plan = ExactOtPlan(x0, x1);
   EXPECT_NEAR(plan.cost, best, 1e-8 * best);
-  EXPECT_NEAR(plan.plan.sum(), 1.0, 1e-12);
+  EXPECT_NEAR(plan.Dense().sum(), 1.0, 1e-12);
 }
 
 TEST(ExactOtPlan, KeepsMarginalsForUnequalSizes) {
   const OtPlan plan = ExactOtPlan(Normal(3, 7, 3), Normal(3, 4, 4));
-  EXPECT_LT((plan.plan.rowwise().sum().array() - 1.0 / 7).abs().maxCoeff(), 1e-12);
-  EXPECT_LT((plan.plan.colwise().sum().array() - 1.0 / 4).abs().maxCoeff(), 1e-12);
-  EXPECT_GE(plan.plan.minCoeff(), 0.0);
+  EXPECT_LT((plan.Dense().rowwise().sum().array() - 1.0 / 7).abs().maxCoeff(), 1e-12);
+  EXPECT_LT((plan.Dense().colwise().sum().array() - 1.0 / 4).abs().maxCoeff(), 1e-12);
+  EXPECT_GE(plan.Dense().minCoeff(), 0.0);
 }
 
 // In one dimension the optimal coupling is monotone: sorted to sorted.
@@ -61,7 +61,48 @@ TEST(SamplePairs, FollowsThePlan) {
   std::mt19937_64 rng(0);
   Eigen::MatrixXd counts = Eigen::MatrixXd::Zero(4, 4);
   for (const auto& [i, j] : SamplePairs(plan, 40000, rng)) counts(i, j) += 1.0 / 40000;
-  EXPECT_LT((counts - plan.plan).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_LT((counts - plan.Dense()).cwiseAbs().maxCoeff(), 0.01);
+}
+
+// The assignment solver (n = m) and the network simplex solve the same problem.
+TEST(ExactOtPlan, AssignmentAndNetworkSimplexAgree) {
+  for (uint64_t seed : {11, 12, 13}) {
+    const Eigen::MatrixXd x0 = Normal(3, 60, seed), x1 = Normal(3, 60, seed + 100);
+    const OtPlan a = ExactOtPlan(x0, x1, OtSolver::kAssignment);
+    const OtPlan b = ExactOtPlan(x0, x1, OtSolver::kNetworkSimplex);
+    EXPECT_NEAR(a.cost, b.cost, 1e-7 * b.cost) << "seed " << seed;
+    // A permutation: one entry of 1/n per row and column.
+    EXPECT_EQ(a.couplings.size(), 60u);
+    EXPECT_EQ((a.Dense().array() > 0.0).count(), 60);
+  }
+  EXPECT_THROW(ExactOtPlan(Normal(2, 4, 1), Normal(2, 5, 2), OtSolver::kAssignment), std::invalid_argument);
+}
+
+TEST(SinkhornPlan, KeepsMarginalsAndApproachesTheExactCost) {
+  const Eigen::MatrixXd x0 = Normal(2, 40, 21), x1 = Normal(2, 30, 22);
+  const double exact = ExactOtPlan(x0, x1).cost;
+  SinkhornOptions options;
+  options.epsilon = 0.02;
+  options.max_iterations = 20000;
+  const OtPlan plan = SinkhornPlan(x0, x1, options);
+  EXPECT_LT((plan.Dense().rowwise().sum().array() * 40 - 1.0).abs().maxCoeff(), 1e-6);
+  EXPECT_LT((plan.Dense().colwise().sum().array() * 30 - 1.0).abs().maxCoeff(), 1e-6);
+  EXPECT_GE(plan.cost, exact - 1e-9);
+  EXPECT_LT(plan.cost, exact * 1.1);
+  // A larger epsilon blurs the plan: a higher transport cost.
+  options.epsilon = 1.0;
+  EXPECT_GT(SinkhornPlan(x0, x1, options).cost, plan.cost);
+}
+
+TEST(SinkhornPlan, UnconvergedIsAnError) {
+  SinkhornOptions options;
+  options.epsilon = 0.02;
+  options.max_iterations = 1;
+  EXPECT_THROW(SinkhornPlan(Normal(2, 50, 1), Normal(2, 37, 2), options), std::runtime_error);
+  options.epsilon = 1e-4;  // the kernel would underflow
+  EXPECT_THROW(SinkhornPlan(Normal(2, 50, 1), Normal(2, 37, 2), options), std::invalid_argument);
+  options.epsilon = 0.0;
+  EXPECT_THROW(SinkhornPlan(Normal(2, 5, 1), Normal(2, 5, 2), options), std::domain_error);
 }
 
 TEST(ExactOtPlan, RefusesBadInput) {

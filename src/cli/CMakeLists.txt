@@ -4,6 +4,10 @@ add_executable(hpn_tool
   adapt_command.cc
   assign_command.cc
   demo_command.cc
+  flow_command.cc
+  flow_toy_command.cc
+  flow_model_commands.cc
+  flow_experiment_commands.cc
   generate_command.cc
   info_command.cc
   past_command.cc

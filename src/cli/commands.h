@@ -18,6 +18,7 @@ int RunAdapt(const Args& args);
 int RunScore(const Args& args);
 int RunAssign(const Args& args);
 int RunPast(const Args& args);
+int RunFlow(const Args& args);
 
 // Thrown for a bad command line; main() prints it with a pointer to --help, exit 2.
 struct UsageError {

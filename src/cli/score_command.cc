@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "hpn/dataset_io.h"
+#include "hpn/inference/flow_sampling.h"
 #include "hpn/models/model_io.h"
 #include "hpn/report.h"
 #include "hpn/version.h"
@@ -34,6 +35,10 @@ int RunScore(const Args& args) {
        "trials scored per batch (bounds memory)")
       ("precision", po::value<std::string>()->default_value("float64"),
        "float32 or float64 network evaluation")
+      ("physics", po::value<std::string>()->default_value("gaussian"),
+       "physics factor: gaussian (f's noise model) or flow (log p(z' | z, a) of --flow)")
+      ("flow", po::value<std::string>(), "physics flow model (hpn flow train --data ...), for --physics flow")
+      ("flow-rtol", po::value<double>()->default_value(1e-4), "CVODE tolerances of the flow's density solve")
       ("seed", po::value<uint64_t>(), "one seed (same as --seeds S)")
       ("seeds", po::value(&seeds_text)->default_value("0"), "comma list of seeds: mean and std")
       ("out", po::value(&out)->required(), "report to write (JSON)")
@@ -60,6 +65,21 @@ int RunScore(const Args& args) {
   const models::HabitModel g = models::LoadHabitModel(habits_path);
   std::optional<models::HabitModel> pooled;
   if (values.count("pooled-habits")) pooled = models::LoadHabitModel(pooled_path);
+  const std::string physics = values["physics"].as<std::string>();
+  std::optional<models::FlowModel> flow;
+  if (physics == "flow") {
+    if (!values.count("flow")) throw UsageError{"score", "--physics flow needs --flow MODEL"};
+    flow = models::LoadFlowModel(values["flow"].as<std::string>());
+    if (flow->field.state_dim() != data.metadata.state.size() ||
+        flow->field.condition_dim() != data.metadata.state.size() + data.metadata.action.size()) {
+      throw UsageError{"score", "--flow is not a physics flow p(z' | z, a) of this dataset's dimensions"};
+    }
+    inference::FlowDensityOptions density;
+    density.ode.rtol = density.ode.atol = values["flow-rtol"].as<double>();
+    scoring.physics = inference::MakeFlowPhysicsLikelihood(*flow, density);
+  } else if (physics != "gaussian") {
+    throw UsageError{"score", "--physics must be gaussian or flow, not '" + physics + "'"};
+  }
 
   SeededScoring result = ScoreOverSeeds(f, g, pooled ? &*pooled : nullptr, data, scoring, seeds, quiet);
   result.report["command"] = "score";
@@ -68,6 +88,8 @@ int RunScore(const Args& args) {
   result.report["config"]["dynamics"] = dynamics_path;
   result.report["config"]["habits"] = habits_path;
   result.report["config"]["pooled_habits"] = pooled_path;
+  result.report["config"]["physics"] = physics;
+  if (flow) result.report["config"]["flow"] = values["flow"].as<std::string>();
   WriteJsonReport(result.report, out);
   if (values.count("trials-csv")) WriteTrialsCsv(result, seeds, trials_csv);
   if (!quiet) {

@@ -8,6 +8,7 @@
 #include "hpn/internal/comma_list.h"
 #include "hpn/progress.h"
 #include "hpn/report.h"
+#include "seeded_report.h"
 
 namespace hpn::cli {
 
@@ -33,13 +34,7 @@ SeededScoring ScoreOverSeeds(const models::DynamicsModel& dynamics, const models
     per_seed.push_back(run);
   }
   bar.Finish();
-  const nlohmann::json aggregate = AggregateRuns(per_seed);
-  out.report = aggregate["mean"];
-  out.report.erase("seed");
-  out.report["std"] = aggregate["std"];
-  out.report["std"].erase("seed");
-  out.report["per_seed"] = per_seed;
-  out.report["seeds"] = seeds;
+  out.report = SeededReport(per_seed, seeds);
   out.report["operator_identification"] = identification.ToJson();
   options.progress = nullptr;
   out.report["config"] = options.ToJson();

@@ -18,6 +18,8 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -25,6 +27,9 @@
 namespace hpn::inference {
 
 enum class OdeMethod { kAdams, kBdf };
+const char* ToString(OdeMethod method);
+// "adams" or "bdf"; throws std::invalid_argument otherwise.
+OdeMethod ParseOdeMethod(std::string_view text);
 
 struct OdeOptions {
   OdeMethod method = OdeMethod::kAdams;
@@ -60,9 +65,14 @@ class CvodeIntegrator {
   // Throws std::domain_error / std::invalid_argument for bad options.
   explicit CvodeIntegrator(OdeOptions options = {});
 
-  // Integrates x from t0 to t1 in place. Throws std::domain_error on a non-finite x,
-  // rethrows what the field threw, std::runtime_error if SUNDIALS cannot be set up.
-  OdeSummary Integrate(const VelocityField& field, Eigen::MatrixXd* x, double t0, double t1) const;
+  // Integrates x from t0 to t1 in place. With output_times (strictly between t0 and t1,
+  // in the direction of integration) and snapshots, *snapshots gets x at each of them
+  // (e.g. trajectories to plot). Throws std::domain_error on a non-finite x,
+  // std::invalid_argument for output times out of order, rethrows what the field threw,
+  // std::runtime_error if SUNDIALS cannot be set up.
+  OdeSummary Integrate(const VelocityField& field, Eigen::MatrixXd* x, double t0, double t1,
+                       const std::vector<double>& output_times = {},
+                       std::vector<Eigen::MatrixXd>* snapshots = nullptr) const;
 
   // log p1(x1) for each column of x1, given log p0 (e.g. the standard normal's).
   // On return *x0 (if not null) holds the particles at t = 0.

@@ -12,7 +12,9 @@
 //     parameters as T too, for autodiff with respect to the parameters;
 //   * ForwardBatch / BackwardBatch: one sample per column, GEMM-shaped, with an
 //     analytic backward pass (gradients of a loss with respect to parameters and
-//     inputs) for training.
+//     inputs) for training;
+//   * TangentBatch: the forward-mode product J(x) u for a batch (the Jacobian-vector
+//     product a flow's trace tr dv/dx is built from).
 //
 //   hpn::models::Mlp<double> f({{14, 256, 256, 7}, hpn::models::Activation::kTanh}, rng);
 //   hpn::models::MlpWorkspace<double> ws;
@@ -31,10 +33,10 @@
 
 namespace hpn::models {
 
-enum class Activation { kTanh, kRelu, kSilu };
+enum class Activation { kTanh, kRelu, kSilu, kSelu };
 
 const char* ToString(Activation activation);
-// "tanh", "relu" or "silu"; throws std::invalid_argument otherwise.
+// "tanh", "relu", "silu" or "selu"; throws std::invalid_argument otherwise.
 Activation ParseActivation(std::string_view text);
 
 struct MlpSpec {
@@ -53,6 +55,10 @@ struct MlpSpec {
 
 namespace internal {
 
+// SELU's constants (Klambauer et al. 2017), as PyTorch's nn.SELU.
+inline constexpr double kSeluScale = 1.0507009873554804934193349852946;
+inline constexpr double kSeluAlpha = 1.6732632423543772848170429916717;
+
 template <typename T>
 T Activate(Activation activation, const T& x) {
   using std::exp;
@@ -61,6 +67,7 @@ T Activate(Activation activation, const T& x) {
     case Activation::kTanh: return tanh(x);
     case Activation::kRelu: return x > T(0) ? x : T(0);
     case Activation::kSilu: return x / (T(1) + exp(-x));
+    case Activation::kSelu: return x > T(0) ? T(kSeluScale) * x : T(kSeluScale * kSeluAlpha) * (exp(x) - T(1));
   }
   return x;
 }
@@ -134,6 +141,12 @@ class Mlp {
   void BackwardBatch(const Eigen::Ref<const Matrix>& output_gradient,
                      MlpWorkspace<Scalar>* workspace, Vector* gradient,
                      Matrix* input_gradient = nullptr) const;
+
+  // For the batch last passed to ForwardBatch with this workspace: d output / d input
+  // times input_tangents (input_dim x N, one direction per sample) into
+  // *output_tangents (output_dim x N). Uses the workspace's backward scratch.
+  void TangentBatch(const Eigen::Ref<const Matrix>& input_tangents, MlpWorkspace<Scalar>* workspace,
+                    Matrix* output_tangents) const;
 
  private:
   template <typename T, typename P>

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/models/dynamics_model.h"
+#include "hpn/models/flow_model.h"
 #include "hpn/models/habit_model.h"
 
 namespace hpn::models {
@@ -35,6 +36,10 @@ DynamicsModel LoadDynamicsModel(const std::filesystem::path& path);
 void SaveHabitModel(const HabitModel& model, const nlohmann::json& training,
                     const std::filesystem::path& path);
 HabitModel LoadHabitModel(const std::filesystem::path& path);
+
+// Flow models: see hpn/models/flow_model.h.
+void SaveFlowModel(const FlowModel& flow, const nlohmann::json& training, const std::filesystem::path& path);
+FlowModel LoadFlowModel(const std::filesystem::path& path);
 
 // The "training" object of a saved model file.
 nlohmann::json LoadModelTraining(const std::filesystem::path& path);

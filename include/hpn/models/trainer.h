@@ -69,6 +69,20 @@ struct TrainSummary {
   nlohmann::json ToJson() const;
 };
 
+// One parameter vector's Adam moments (Kingma & Ba 2015, with AdamW's decoupled weight
+// decay): the update every hpn training loop shares.
+class AdamState {
+ public:
+  explicit AdamState(int64_t size = 0);
+  // x -= lr * m_hat / (sqrt(v_hat) + epsilon) after folding in `gradient`.
+  void Step(const TrainOptions& options, double learning_rate, const Eigen::VectorXd& gradient,
+            Eigen::VectorXd* x);
+
+ private:
+  Eigen::VectorXd m_, v_;
+  int64_t step_ = 0;
+};
+
 // What is minimised: the mean loss of a minibatch and its gradient.
 class Objective {
  public:

@@ -1,0 +1,62 @@
+// hpn/inference/flow_sampling.h: sampling and exact log-densities of a FlowModel with
+// CVODE (PROTOCOL §5), and the flow as the reverse scorer's physics factor.
+//
+// Both work in data units: SampleFlow maps source draws to data points, FlowLogDensity
+// gives log p(y | c) = log p0(x0) - integral of tr dv/dx - sum log state.scale, with the
+// trace exact (d tangent passes) or by Hutchinson's estimator (Rademacher probes drawn
+// from `seed`, fixed over the solve).
+//
+//   FlowDensityOptions options;               // Adams, rtol = atol = 1e-5, exact trace
+//   Eigen::VectorXd log_p;
+//   OdeSummary s = FlowLogDensity(flow, y, c, options, &log_p);
+#ifndef HPN_INFERENCE_FLOW_SAMPLING_H_
+#define HPN_INFERENCE_FLOW_SAMPLING_H_
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "hpn/inference/cvode_integrator.h"
+#include "hpn/inference/reverse_scorer.h"
+#include "hpn/models/flow_model.h"
+
+namespace hpn::inference {
+
+enum class TraceEstimator { kExact, kHutchinson };
+const char* ToString(TraceEstimator estimator);
+// "exact" or "hutchinson"; throws std::invalid_argument otherwise.
+TraceEstimator ParseTraceEstimator(std::string_view text);
+
+struct FlowDensityOptions {
+  OdeOptions ode{OdeMethod::kAdams, 1e-5, 1e-5};
+  TraceEstimator trace = TraceEstimator::kExact;
+  uint64_t seed = 0;  // Hutchinson's probes
+
+  nlohmann::json ToJson() const;
+};
+
+// x0: source draws in the flow's state units (d x N), e.g. SampleSource(flow, N, rng);
+// c: conditions in data units (condition_dim x N, 0 rows if none). Returns the data
+// points y (d x N) in *samples and the solver's summary; output_times/snapshots as
+// CvodeIntegrator::Integrate, the snapshots in data units. Throws as CvodeIntegrator
+// and std::invalid_argument for shapes that disagree with the flow.
+OdeSummary SampleFlow(const models::FlowModel& flow, const Eigen::MatrixXd& x0, const Eigen::MatrixXd& c,
+                      const OdeOptions& ode, Eigen::MatrixXd* samples,
+                      const std::vector<double>& output_times = {},
+                      std::vector<Eigen::MatrixXd>* snapshots = nullptr);
+
+// log p(y_i | c_i) for every column. Throws std::domain_error for a non-finite y or c.
+OdeSummary FlowLogDensity(const models::FlowModel& flow, const Eigen::MatrixXd& y, const Eigen::MatrixXd& c,
+                          const FlowDensityOptions& options, Eigen::VectorXd* log_p);
+
+// The physics factor l_phys = log p(z' | z, a) of a physics flow (y = z' - z, c = [z; a])
+// for ReverseScoringOptions::physics (`hpn score --physics flow`). A solve that fails is
+// an error (std::runtime_error), since a missing likelihood cannot be ranked.
+PhysicsLogLikelihood MakeFlowPhysicsLikelihood(const models::FlowModel& flow, const FlowDensityOptions& options);
+
+}  // namespace hpn::inference
+
+#endif  // HPN_INFERENCE_FLOW_SAMPLING_H_

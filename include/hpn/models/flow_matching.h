@@ -1,0 +1,98 @@
+// hpn/models/flow_matching.h: conditional flow matching, I-CFM and OT-CFM (PROTOCOL §5).
+//
+// Each iteration draws a minibatch x0 (source), x1 (target) with conditions c, pairs them
+// (icfm: as drawn; otcfm: `batch` pairs drawn i.i.d. from the exact minibatch OT plan,
+// squared Euclidean cost, as the public OT-CFM reference does; Sinkhorn's plan as an
+// option), draws t ~ U[0, 1] and eps ~ N(0, I), and takes one Adam step on
+//
+//   L = mean |v(x_t, t | c) - (x1 - x0)|^2,   x_t = (1 - t) x0 + t x1 + sigma eps
+//
+// (the mean over samples and coordinates, as the reference's MSE). A condition stays
+// with its x1 when pairs are re-drawn. With conditions, OT pairing makes x0 depend on c,
+// so a conditional flow should use icfm unless that bias is wanted.
+//
+//   FlowMatchingSummary s = TrainFlowMatching(&field, data, options);
+#ifndef HPN_MODELS_FLOW_MATCHING_H_
+#define HPN_MODELS_FLOW_MATCHING_H_
+
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "hpn/models/optimal_transport.h"
+#include "hpn/models/velocity_field.h"
+
+namespace hpn::models {
+
+enum class FlowMatchingMethod { kIcfm, kOtcfm };
+const char* ToString(FlowMatchingMethod method);
+// "icfm" or "otcfm"; throws std::invalid_argument otherwise.
+FlowMatchingMethod ParseFlowMatchingMethod(std::string_view text);
+
+enum class OtPairing { kExact, kSinkhorn };
+const char* ToString(OtPairing pairing);
+// "exact" or "sinkhorn"; throws std::invalid_argument otherwise.
+OtPairing ParseOtPairing(std::string_view text);
+
+struct FlowMatchingOptions {
+  FlowMatchingMethod method = FlowMatchingMethod::kOtcfm;
+  double sigma = 0.1;                 // width of the probability path
+  OtPairing pairing = OtPairing::kExact;
+  SinkhornOptions sinkhorn;           // when pairing is kSinkhorn
+  int iterations = 20000;
+  int batch_size = 256;
+  double learning_rate = 1e-3;        // constant, as the reference
+  uint64_t seed = 0;
+  // Called every checkpoint_every iterations (0: never) with the iteration reached, to
+  // save the field (e.g. SaveFlowModel, which writes atomically).
+  int checkpoint_every = 0;
+  std::function<void(int)> checkpoint;
+  // Called every progress_every iterations with (iteration, iterations, mean loss since last call).
+  int progress_every = 200;
+  std::function<void(int, int, double)> progress;
+
+  void Validate() const;
+  nlohmann::json ToJson() const;
+};
+
+struct FlowMatchingSummary {
+  int iterations = 0;
+  double final_loss = 0.0;            // mean over the last progress window
+  double seconds = 0.0;
+  double plan_seconds = 0.0;          // of it, in the OT plans
+  double iterations_per_second = 0.0;
+  std::vector<double> loss_curve;     // mean loss per progress window
+
+  nlohmann::json ToJson() const;
+};
+
+// Where training pairs come from: `count` source points x0 (d x count) and target points
+// x1 (d x count) with their conditions c (condition_dim x count; 0 rows if none).
+class FlowMatchingData {
+ public:
+  virtual ~FlowMatchingData() = default;
+  virtual void Draw(int count, std::mt19937_64& rng, Eigen::MatrixXd* x0, Eigen::MatrixXd* x1,
+                    Eigen::MatrixXd* c) = 0;
+};
+
+// Trains `field` in place. Throws std::invalid_argument for bad options or data whose
+// shape disagrees with the field, std::domain_error if the loss stops being finite.
+FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& data,
+                                      const FlowMatchingOptions& options);
+
+// The CFM loss of `field` on given draws (one column each), without training: x0, x1
+// (d x N), c, t (N) and eps (d x N). For comparisons on the same draws (e.g. true vs
+// shuffled actions).
+double FlowMatchingLoss(const VelocityField& field, const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1,
+                        const Eigen::MatrixXd& c, const Eigen::RowVectorXd& t, const Eigen::MatrixXd& eps,
+                        double sigma);
+
+}  // namespace hpn::models
+
+#endif  // HPN_MODELS_FLOW_MATCHING_H_

@@ -1,0 +1,104 @@
+#include "hpn/inference/flow_sampling.h"
+
+#include <string>
+
+#include "hpn/internal/check.h"
+#include "hpn/rng.h"
+
+namespace hpn::inference {
+
+const char* ToString(TraceEstimator estimator) {
+  return estimator == TraceEstimator::kExact ? "exact" : "hutchinson";
+}
+
+TraceEstimator ParseTraceEstimator(std::string_view text) {
+  if (text == "exact") return TraceEstimator::kExact;
+  if (text == "hutchinson") return TraceEstimator::kHutchinson;
+  hpn::internal::ThrowInvalidArgument("ParseTraceEstimator",
+                                      "trace is '" + std::string(text) + "', but must be exact or hutchinson.");
+}
+
+nlohmann::json FlowDensityOptions::ToJson() const {
+  return {{"method", ToString(ode.method)},
+          {"rtol", ode.rtol},
+          {"atol", ode.atol},
+          {"trace", ToString(trace)},
+          {"seed", seed}};
+}
+
+namespace {
+
+// Conditions in the field's units; checks their shape against the flow and the batch.
+Eigen::MatrixXd NormalizedConditions(const char* function, const models::FlowModel& flow, const Eigen::MatrixXd& c,
+                                     int64_t n) {
+  hpn::internal::CheckSizeMatch(function, "c.rows()", c.rows(), "condition_dim", flow.field.condition_dim());
+  if (c.rows() == 0) return Eigen::MatrixXd(0, n);
+  hpn::internal::CheckSizeMatch(function, "c.cols()", c.cols(), "the number of points", n);
+  hpn::internal::CheckAllFinite(function, "c", c);
+  return flow.condition.Normalize(c);
+}
+
+}  // namespace
+
+OdeSummary SampleFlow(const models::FlowModel& flow, const Eigen::MatrixXd& x0, const Eigen::MatrixXd& c,
+                      const OdeOptions& ode, Eigen::MatrixXd* samples, const std::vector<double>& output_times,
+                      std::vector<Eigen::MatrixXd>* snapshots) {
+  constexpr const char* kFunction = "SampleFlow";
+  hpn::internal::CheckSizeMatch(kFunction, "x0.rows()", x0.rows(), "state_dim", flow.field.state_dim());
+  const Eigen::MatrixXd condition = NormalizedConditions(kFunction, flow, c, x0.cols());
+  models::VelocityField::Workspace ws;
+  Eigen::MatrixXd x = x0;
+  const OdeSummary summary = CvodeIntegrator(ode).Integrate(
+      [&](double t, const Eigen::Ref<const Eigen::MatrixXd>& state, Eigen::Ref<Eigen::MatrixXd> v) {
+        flow.field.EvaluateBatch(t, state, condition, v, &ws);
+      },
+      &x, 0.0, 1.0, output_times, snapshots);
+  *samples = flow.state.Denormalize(x);
+  if (snapshots != nullptr) {
+    for (Eigen::MatrixXd& s : *snapshots) s = flow.state.Denormalize(s);
+  }
+  return summary;
+}
+
+OdeSummary FlowLogDensity(const models::FlowModel& flow, const Eigen::MatrixXd& y, const Eigen::MatrixXd& c,
+                          const FlowDensityOptions& options, Eigen::VectorXd* log_p) {
+  constexpr const char* kFunction = "FlowLogDensity";
+  hpn::internal::CheckSizeMatch(kFunction, "y.rows()", y.rows(), "state_dim", flow.field.state_dim());
+  hpn::internal::CheckAllFinite(kFunction, "y", y);
+  const int64_t n = y.cols();
+  const Eigen::MatrixXd condition = NormalizedConditions(kFunction, flow, c, n);
+  Eigen::MatrixXd probes;
+  if (options.trace == TraceEstimator::kHutchinson) {
+    std::mt19937_64 rng(options.seed);
+    probes = Eigen::MatrixXd::NullaryExpr(y.rows(), n, [&] { return Uniform01(rng) < 0.5 ? -1.0 : 1.0; });
+  }
+  models::VelocityField::Workspace ws;
+  const OdeSummary summary = CvodeIntegrator(options.ode).LogDensity(
+      [&](double t, const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> v,
+          Eigen::Ref<Eigen::VectorXd> trace) {
+        flow.field.EvaluateBatchWithTrace(t, x, condition, v, trace, &ws,
+                                          options.trace == TraceEstimator::kHutchinson ? &probes : nullptr);
+      },
+      flow.state.Normalize(y), [&flow](const Eigen::VectorXd& x0) { return models::SourceLogDensity(flow, x0); },
+      log_p);
+  // The change of variables y = mean + scale * x.
+  log_p->array() -= flow.state.scale.array().log().sum();
+  return summary;
+}
+
+PhysicsLogLikelihood MakeFlowPhysicsLikelihood(const models::FlowModel& flow, const FlowDensityOptions& options) {
+  return [&flow, options](const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions,
+                          const Eigen::MatrixXd& next_states) {
+    Eigen::MatrixXd c(states.rows() + actions.rows(), states.cols());
+    c << states, actions;
+    Eigen::VectorXd log_p;
+    const OdeSummary summary = FlowLogDensity(flow, next_states - states, c, options, &log_p);
+    if (!summary.success) {
+      throw std::runtime_error("the flow's density solve failed (" + summary.message +
+                               "); loosen --rtol/--atol or raise the step limit.");
+    }
+    return log_p;
+  };
+}
+
+}  // namespace hpn::inference

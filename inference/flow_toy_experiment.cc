@@ -1,0 +1,72 @@
+#include "hpn/inference/flow_toy_experiment.h"
+
+#include <chrono>
+
+#include "hpn/inference/flow_sampling.h"
+#include "hpn/internal/check.h"
+#include "hpn/models/optimal_transport.h"
+#include "hpn/rng.h"
+
+namespace hpn::inference {
+
+namespace {
+
+constexpr uint64_t kEvaluationStream = 10000;  // evaluation draws apart from training's
+
+}  // namespace
+
+void FlowToyOptions::Validate() const {
+  constexpr const char* kFunction = "FlowToyOptions";
+  if (source == models::ToyDistribution::kMoons) {
+    hpn::internal::ThrowInvalidArgument(kFunction, "the source must be standard_normal or 8gaussians.");
+  }
+  hpn::internal::CheckPositive(kFunction, "width", width);
+  hpn::internal::CheckPositive(kFunction, "eval_samples", eval_samples);
+  training.Validate();
+  ode.Validate();
+}
+
+nlohmann::json FlowToyOptions::ToJson() const {
+  return {{"source", models::ToString(source)},
+          {"target", models::ToString(target)},
+          {"network", {{"hidden", {width, width, width}}, {"activation", "selu"}}},
+          {"training", training.ToJson()},
+          {"eval_samples", eval_samples},
+          {"ode", {{"method", ToString(ode.method)}, {"rtol", ode.rtol}, {"atol", ode.atol}}}};
+}
+
+nlohmann::json FlowToyResult::ToJson() const {
+  return {{"w2", w2},
+          {"nfe", sampling.rhs_evaluations},
+          {"iterations_per_second", training.iterations_per_second},
+          {"plan_ms", training.iterations > 0 ? 1e3 * training.plan_seconds / training.iterations : 0.0},
+          {"final_loss", training.final_loss},
+          {"sampling", {{"seconds", sampling_seconds}, {"ode", sampling.ToJson()}}},
+          {"training", training.ToJson()}};
+}
+
+FlowToyResult RunFlowToy(const FlowToyOptions& options) {
+  options.Validate();
+  const uint64_t seed = options.training.seed;
+  std::mt19937_64 init_rng(DeriveSeed(seed, 1));
+  FlowToyResult result;
+  result.flow = models::MakeFlowModel({2, 0, {options.width, options.width, options.width}, models::Activation::kSelu},
+                                      options.source, init_rng);
+  models::ToyFlowData data(options.source, options.target);
+  result.training = models::TrainFlowMatching(&result.flow.field, data, options.training);
+
+  std::mt19937_64 eval_rng(DeriveSeed(seed, kEvaluationStream));
+  result.source_samples = models::SampleToy(options.source, options.eval_samples, eval_rng);
+  const auto start = std::chrono::steady_clock::now();
+  result.sampling = SampleFlow(result.flow, result.source_samples, Eigen::MatrixXd(0, options.eval_samples),
+                               options.ode, &result.samples, options.trajectory_times, &result.trajectory);
+  result.sampling_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!result.sampling.success) {
+    throw std::runtime_error("RunFlowToy: sampling failed (" + result.sampling.message + ").");
+  }
+  result.target_samples = models::SampleToy(options.target, options.eval_samples, eval_rng);
+  result.w2 = models::Wasserstein2(result.samples, result.target_samples);
+  return result;
+}
+
+}  // namespace hpn::inference

@@ -1,0 +1,170 @@
+#include "hpn/models/flow_matching.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "hpn/internal/check.h"
+#include "hpn/models/trainer.h"
+#include "hpn/rng.h"
+
+namespace hpn::models {
+
+const char* ToString(FlowMatchingMethod method) {
+  return method == FlowMatchingMethod::kIcfm ? "icfm" : "otcfm";
+}
+
+FlowMatchingMethod ParseFlowMatchingMethod(std::string_view text) {
+  if (text == "icfm") return FlowMatchingMethod::kIcfm;
+  if (text == "otcfm") return FlowMatchingMethod::kOtcfm;
+  hpn::internal::ThrowInvalidArgument("ParseFlowMatchingMethod",
+                                      "method is '" + std::string(text) + "', but must be icfm or otcfm.");
+}
+
+const char* ToString(OtPairing pairing) { return pairing == OtPairing::kExact ? "exact" : "sinkhorn"; }
+
+OtPairing ParseOtPairing(std::string_view text) {
+  if (text == "exact") return OtPairing::kExact;
+  if (text == "sinkhorn") return OtPairing::kSinkhorn;
+  hpn::internal::ThrowInvalidArgument("ParseOtPairing",
+                                      "pairing is '" + std::string(text) + "', but must be exact or sinkhorn.");
+}
+
+void FlowMatchingOptions::Validate() const {
+  constexpr const char* kFunction = "FlowMatchingOptions";
+  hpn::internal::CheckNonNegative(kFunction, "sigma", sigma);
+  hpn::internal::CheckPositive(kFunction, "iterations", iterations);
+  hpn::internal::CheckPositive(kFunction, "batch_size", batch_size);
+  hpn::internal::CheckPositive(kFunction, "learning_rate", learning_rate);
+  hpn::internal::CheckNonNegative(kFunction, "checkpoint_every", checkpoint_every);
+  hpn::internal::CheckPositive(kFunction, "progress_every", progress_every);
+  sinkhorn.Validate();
+}
+
+nlohmann::json FlowMatchingOptions::ToJson() const {
+  nlohmann::json j = {{"method", ToString(method)},   {"sigma", sigma},
+                      {"pairing", ToString(pairing)}, {"iterations", iterations},
+                      {"batch_size", batch_size},     {"learning_rate", learning_rate},
+                      {"optimizer", "adam"},          {"seed", seed}};
+  if (pairing == OtPairing::kSinkhorn) {
+    j["sinkhorn"] = {{"epsilon", sinkhorn.epsilon},
+                     {"max_iterations", sinkhorn.max_iterations},
+                     {"tolerance", sinkhorn.tolerance}};
+  }
+  return j;
+}
+
+nlohmann::json FlowMatchingSummary::ToJson() const {
+  return {{"iterations", iterations},
+          {"final_loss", final_loss},
+          {"seconds", seconds},
+          {"plan_seconds", plan_seconds},
+          {"iterations_per_second", iterations_per_second},
+          {"loss_curve", loss_curve}};
+}
+
+namespace {
+
+// Re-pairs the minibatch by `batch` draws from the OT plan; c follows x1.
+void PairByTransport(const FlowMatchingOptions& options, std::mt19937_64& rng, Eigen::MatrixXd* x0,
+                     Eigen::MatrixXd* x1, Eigen::MatrixXd* c) {
+  const OtPlan plan =
+      options.pairing == OtPairing::kExact ? ExactOtPlan(*x0, *x1) : SinkhornPlan(*x0, *x1, options.sinkhorn);
+  const auto pairs = SamplePairs(plan, static_cast<int>(x0->cols()), rng);
+  Eigen::MatrixXd a(x0->rows(), pairs.size()), b(x1->rows(), pairs.size()), cc(c->rows(), pairs.size());
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    a.col(k) = x0->col(pairs[k].first);
+    b.col(k) = x1->col(pairs[k].second);
+    if (c->rows() > 0) cc.col(k) = c->col(pairs[k].second);
+  }
+  *x0 = std::move(a);
+  *x1 = std::move(b);
+  *c = std::move(cc);
+}
+
+// x_t and the regression target x1 - x0 of the path.
+void PathPoints(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1, const Eigen::RowVectorXd& t,
+                const Eigen::MatrixXd& eps, double sigma, Eigen::MatrixXd* xt, Eigen::MatrixXd* target) {
+  *xt = x0 + (x1 - x0) * t.asDiagonal() + sigma * eps;
+  *target = x1 - x0;
+}
+
+}  // namespace
+
+double FlowMatchingLoss(const VelocityField& field, const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1,
+                        const Eigen::MatrixXd& c, const Eigen::RowVectorXd& t, const Eigen::MatrixXd& eps,
+                        double sigma) {
+  constexpr const char* kFunction = "FlowMatchingLoss";
+  hpn::internal::CheckSizeMatch(kFunction, "x1.cols()", x1.cols(), "x0.cols()", x0.cols());
+  hpn::internal::CheckSizeMatch(kFunction, "eps.cols()", eps.cols(), "x0.cols()", x0.cols());
+  Eigen::MatrixXd xt, target, inputs;
+  PathPoints(x0, x1, t, eps, sigma, &xt, &target);
+  field.FillInputs(xt, t, c, &inputs);
+  MlpWorkspace<double> ws;
+  field.network().ForwardBatch(inputs, &ws);
+  return (ws.output() - target).squaredNorm() / static_cast<double>(target.size());
+}
+
+FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& data,
+                                      const FlowMatchingOptions& options) {
+  constexpr const char* kFunction = "TrainFlowMatching";
+  options.Validate();
+  const auto start = std::chrono::steady_clock::now();
+  std::mt19937_64 rng(options.seed);
+  const int d = field->state_dim(), batch = options.batch_size;
+  Mlp<double>& network = field->mutable_network();
+  AdamState adam(network.num_parameters());
+  TrainOptions adam_options;  // Adam's betas and epsilon at their defaults, no decay
+  Eigen::VectorXd gradient(network.num_parameters());
+  Eigen::MatrixXd x0, x1, c, xt, target, inputs, residual;
+  Eigen::RowVectorXd t(batch);
+  MlpWorkspace<double> ws;
+  FlowMatchingSummary summary;
+  double window_loss = 0.0;
+  int window_count = 0;
+  for (int iteration = 1; iteration <= options.iterations; ++iteration) {
+    data.Draw(batch, rng, &x0, &x1, &c);
+    if (x0.rows() != d || x1.rows() != d || x0.cols() != batch || x1.cols() != batch ||
+        c.rows() != field->condition_dim() || (c.rows() > 0 && c.cols() != batch)) {
+      hpn::internal::ThrowInvalidArgument(kFunction, "the data's draw does not match the field's dimensions.");
+    }
+    if (options.method == FlowMatchingMethod::kOtcfm) {
+      const auto plan_start = std::chrono::steady_clock::now();
+      PairByTransport(options, rng, &x0, &x1, &c);
+      summary.plan_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
+    }
+    for (int i = 0; i < batch; ++i) t[i] = Uniform01(rng);
+    const Eigen::MatrixXd eps = Eigen::MatrixXd::NullaryExpr(d, batch, [&] { return StandardNormal(rng); });
+    PathPoints(x0, x1, t, eps, options.sigma, &xt, &target);
+    field->FillInputs(xt, t, c, &inputs);
+    network.ForwardBatch(inputs, &ws);
+    residual = ws.output() - target;
+    const double loss = residual.squaredNorm() / static_cast<double>(residual.size());
+    if (!std::isfinite(loss)) {
+      hpn::internal::ThrowDomainError(kFunction, "the loss became " + hpn::internal::FormatValue(loss) +
+                                                     " at iteration " + std::to_string(iteration) +
+                                                     "; lower the learning rate.");
+    }
+    gradient.setZero();
+    network.BackwardBatch(residual * (2.0 / static_cast<double>(residual.size())), &ws, &gradient);
+    adam.Step(adam_options, options.learning_rate, gradient, &network.mutable_parameters());
+    window_loss += loss;
+    ++window_count;
+    if (iteration % options.progress_every == 0 || iteration == options.iterations) {
+      summary.final_loss = window_loss / window_count;
+      summary.loss_curve.push_back(summary.final_loss);
+      if (options.progress) options.progress(iteration, options.iterations, summary.final_loss);
+      window_loss = 0.0;
+      window_count = 0;
+    }
+    if (options.checkpoint && options.checkpoint_every > 0 && iteration % options.checkpoint_every == 0) {
+      options.checkpoint(iteration);
+    }
+  }
+  summary.iterations = options.iterations;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.iterations_per_second = summary.iterations / summary.seconds;
+  return summary;
+}
+
+}  // namespace hpn::models
