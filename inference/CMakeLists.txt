@@ -3,6 +3,7 @@ add_library(hpn_inference
   candidates.cc
   constrained_solvers.cc
   cvode_integrator.cc
+  flow_adaptation.cc
   flow_sampling.cc
   flow_toy_experiment.cc
   interventions.cc

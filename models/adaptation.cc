@@ -45,14 +45,23 @@ nlohmann::json AdaptationOptions::ToJson() const {
           {"train", train.ToJson()}};
 }
 
-namespace {
-
-// [z; u] for the interface.
 Eigen::MatrixXd InterfaceInputs(const TransitionTable& t) {
   Eigen::MatrixXd x(t.states.rows() + t.commands.rows(), t.size());
   x << t.states, t.commands;
   return x;
 }
+
+RegressionNetwork MakeInterface(const TransitionTable& shots, const AdaptationOptions& options, std::mt19937_64& rng) {
+  const int dz = static_cast<int>(shots.states.rows()), du = static_cast<int>(shots.commands.rows());
+  MlpSpec spec{{dz + du}, options.interface_activation};
+  spec.widths.insert(spec.widths.end(), options.interface_hidden.begin(), options.interface_hidden.end());
+  spec.widths.push_back(static_cast<int>(shots.actions.rows()));
+  RegressionNetwork g(spec, 0, rng);
+  g.FitNormalizers(InterfaceInputs(shots), shots.actions, dz + du);
+  return g;
+}
+
+namespace {
 
 // L of the header, over the blocks {f parameters, g parameters}.
 class AdaptationObjective : public Objective {
@@ -159,7 +168,6 @@ AdaptationResult Adapt(const DynamicsModel& pretrained, const TransitionTable& s
   hpn::internal::CheckAllFinite(kFunction, "shots.commands", shots.commands);
 
   const int dz = pretrained.state_dim(), da = pretrained.action_dim();
-  const int du = static_cast<int>(shots.commands.rows());
   std::mt19937_64 rng(DeriveSeed(options.train.seed, 7));
   AdaptationResult result;
   if (options.regime == AdaptationRegime::kScratch) {
@@ -170,12 +178,7 @@ AdaptationResult Adapt(const DynamicsModel& pretrained, const TransitionTable& s
   } else {
     result.dynamics = pretrained;
   }
-  MlpSpec g_spec{{dz + du}, options.interface_activation};
-  g_spec.widths.insert(g_spec.widths.end(), options.interface_hidden.begin(),
-                       options.interface_hidden.end());
-  g_spec.widths.push_back(da);
-  result.interface = RegressionNetwork(g_spec, 0, rng);
-  result.interface.FitNormalizers(InterfaceInputs(shots), shots.actions, dz + du);
+  result.interface = MakeInterface(shots, options, rng);
 
   AdaptationObjective objective(&result.dynamics, &result.interface, shots, options.action_weight);
   const bool freeze = options.regime == AdaptationRegime::kFreeze;

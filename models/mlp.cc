@@ -111,8 +111,8 @@ void ApplyActivation(Activation activation, const Matrix& pre, Matrix* post) {
       break;
     case Activation::kSelu: {
       const Scalar scale(internal::kSeluScale), scaled_alpha(internal::kSeluScale * internal::kSeluAlpha);
-      *post = (pre.array() > Scalar(0))
-                  .select(scale * pre.array(), scaled_alpha * (pre.array().min(Scalar(0)).exp() - Scalar(1)))
+      // Branch-free (Eigen's select is not vectorised): exp(min(x, 0)) - 1 is 0 for x > 0.
+      *post = (scale * pre.array().max(Scalar(0)) + scaled_alpha * (pre.array().min(Scalar(0)).exp() - Scalar(1)))
                   .matrix();
       break;
     }
@@ -139,7 +139,8 @@ void MultiplyByDerivative(Activation activation, const Matrix& pre, const Matrix
     case Activation::kSelu: {
       // selu'(x) = scale for x > 0, selu(x) + scale * alpha below.
       const Scalar scale(internal::kSeluScale), scaled_alpha(internal::kSeluScale * internal::kSeluAlpha);
-      delta->array() *= (pre.array() > Scalar(0)).select(scale, post.array() + scaled_alpha);
+      const auto positive = (pre.array() > Scalar(0)).template cast<Scalar>();
+      delta->array() *= positive * scale + (Scalar(1) - positive) * (post.array() + scaled_alpha);
       break;
     }
   }

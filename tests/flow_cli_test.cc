@@ -68,6 +68,37 @@ TEST(FlowCli, PhysicsFlowOnADatasetAndScoreWithIt) {
   ASSERT_EQ(RunHpn("flow train --data " + data + " --iterations 300 --hidden 32,32 -q --out " + model).exit_code, 0);
   const Result logp = RunHpn("flow logp --model " + model + " --data " + data + " -q --out " + (dir / "l.csv").string());
   EXPECT_EQ(logp.exit_code, 0) << logp.out;
+  const std::string f = (dir / "f.json").string(), g = (dir / "g.json").string(), scored = (dir / "s.json").string();
+  ASSERT_EQ(RunHpn("train dynamics --data " + data + " --model residual --hidden 16 --epochs 2 --seed 0 -q --out " + f)
+                .exit_code, 0);
+  ASSERT_EQ(RunHpn("train habit --data " + data + " --hidden 8 --epochs 2 --seed 0 -q --out " + g).exit_code, 0);
+  const std::string score = "score --data " + data + " --dynamics " + f + " --habits " + g +
+                            " --trials 10 --candidates 4 --generators dataset,shuffled -q --out " + scored;
+  const Result s = RunHpn(score + " --physics flow --flow " + model);
+  ASSERT_EQ(s.exit_code, 0) << s.out;
+  const nlohmann::json scoring = ReadJson(scored);
+  EXPECT_EQ(scoring["config"]["physics"], "flow");
+  EXPECT_TRUE(scoring["mass_gt"]["physics_only"].is_number());
+  EXPECT_EQ(RunHpn(score + " --physics flow").exit_code, 2);  // no --flow
+}
+
+TEST(FlowCli, AdaptReportsBothRegimesPerBudget) {
+  testing::TempDir dir;
+  const std::string data = (dir / "d.h5").string(), report = (dir / "adapt.json").string();
+  ASSERT_EQ(RunHpn("generate --world arm7 --seed 2 --operators 3 --tasks 2 --episodes 2 --steps 30 --out " + data)
+                .exit_code, 0);
+  const Result r = RunHpn("flow adapt --data " + data + " --operator 1 --shots 5,10 --iterations 200 --hidden 32,32 "
+                          "--interface-iterations 50 --scratch-iterations 50 --heldout 20 --seeds 0,1 -q --out " + report);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json j = ReadJson(report);
+  for (const char* n : {"5", "10"}) {
+    for (const char* regime : {"freeze", "scratch"}) {
+      EXPECT_TRUE(j["shots"][n][regime]["heldout_log_density"].is_number()) << n << regime;
+      EXPECT_TRUE(j["std"]["shots"][n][regime]["next_state_mse"].is_number()) << n << regime;
+    }
+  }
+  EXPECT_TRUE(j["true_actions"]["next_state_mse"].is_number());
+  EXPECT_NE(RunHpn("flow adapt --data " + data + " --operator 7 --out " + report).exit_code, 0);
 }
 
 TEST(FlowCli, BadInputIsOneLineAndNonZero) {

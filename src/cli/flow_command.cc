@@ -1,4 +1,4 @@
-// hpn flow toy|train|sample|logp|physics: flows (PROTOCOL §5).
+// hpn flow toy|train|sample|logp|physics|adapt: flows (PROTOCOL §5).
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -16,6 +16,7 @@ int RunFlow(const Args& args) {
       {"sample", {RunFlowSample, "sample a trained flow with CVODE"}},
       {"logp", {RunFlowLogp, "exact log-densities of points under a trained flow"}},
       {"physics", {RunFlowPhysics, "experiment (b): CFM loss with true vs shuffled actions"}},
+      {"adapt", {RunFlowAdapt, "experiment (c): frozen physics flow + thin g vs a scratch flow"}},
   };
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     std::ostream& out = args.empty() ? std::cerr : std::cout;

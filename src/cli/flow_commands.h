@@ -15,6 +15,7 @@ int RunFlowTrain(const Args& args);
 int RunFlowSample(const Args& args);
 int RunFlowLogp(const Args& args);
 int RunFlowPhysics(const Args& args);
+int RunFlowAdapt(const Args& args);
 
 // Writes columns of `points` (one point per column) as CSV rows under `header`, with an
 // optional leading label column; atomically.

@@ -1,9 +1,10 @@
-// hpn flow physics: flow experiment (b) of PROTOCOL §5.
+// hpn flow physics | adapt: flow experiments (b) and (c) of PROTOCOL §5.
 #include <cstdio>
 
 #include "flow_commands.h"
 #include "flow_flags.h"
 #include "hpn/dataset_io.h"
+#include "hpn/inference/flow_adaptation.h"
 #include "hpn/models/physics_flow.h"
 #include "hpn/progress.h"
 #include "hpn/report.h"
@@ -69,6 +70,98 @@ int RunFlowPhysics(const Args& args) {
                 report["cfm_loss"]["true"].get<double>(), report["cfm_loss"]["shuffled"].get<double>(),
                 report["ratios"]["cfm_shuffle"].get<double>(), report["std"]["ratios"]["cfm_shuffle"].get<double>(),
                 out.c_str());
+  }
+  return 0;
+}
+
+int RunFlowAdapt(const Args& args) {
+  const std::string command = "flow adapt";
+  std::string data_path, hidden, shots_text, seeds_text, out;
+  int operator_id = 0;
+  models::PhysicsFlowOptions physics;
+  inference::FlowAdaptationOptions adaptation;
+  po::options_description options("options");
+  options.add_options()
+      ("data", po::value(&data_path)->required(), "dataset (.h5/.csv)")
+      ("operator", po::value(&operator_id)->default_value(operator_id), "held-out operator K")
+      ("shots", po::value(&shots_text)->default_value("5,10,20,50,100"), "comma list of budgets N")
+      ("hidden", po::value(&hidden)->default_value("128,128"), "hidden widths of the physics flow");
+  FlowTrainingFlags().Add(options);
+  options.add_options()
+      ("interface-iterations", po::value(&adaptation.interface_iterations)->default_value(adaptation.interface_iterations),
+       "Adam steps on g through the frozen flow")
+      ("scratch-iterations", po::value(&adaptation.scratch.training.iterations)
+           ->default_value(adaptation.scratch.training.iterations), "iterations of the scratch flow on the shots")
+      ("action-weight", po::value(&adaptation.interface.action_weight)->default_value(adaptation.interface.action_weight),
+       "weight of g's recorded-action term")
+      ("heldout", po::value(&adaptation.max_heldout)->default_value(adaptation.max_heldout), "held-out transitions scored")
+      ("seeds", po::value(&seeds_text)->default_value("0,1,2"), "comma list of seeds")
+      ("out", po::value(&out)->required(), "report to write (JSON)")
+      ("quiet,q", "no progress bar");
+  po::variables_map values;
+  if (!ParseOptions(command, "--data D --operator K [options] --out R", args, options, values)) return 0;
+  const bool quiet = values.count("quiet") > 0;
+  physics.hidden = ParseWidths(command, "hidden", hidden);
+  physics.training = FlowTrainingFlags::Apply(command, values, physics.training);
+  const std::vector<int> shots = ParseWidths(command, "shots", shots_text);
+  const std::vector<uint64_t> seeds = ParseSeeds(command, seeds_text);
+  try {
+    adaptation.Validate();
+  } catch (const std::exception& e) {
+    throw UsageError{command, e.what()};
+  }
+  const Dataset data = ReadDataset(data_path);
+  if (operator_id < 0 || operator_id >= data.metadata.num_operators()) {
+    throw UsageError{command, "--operator " + std::to_string(operator_id) + " is not an operator of " + data_path};
+  }
+  const TransitionTable others =
+      Filter(data, [operator_id](const Episode& e) { return e.operator_id != operator_id; }).Flatten();
+  std::vector<nlohmann::json> per_seed;
+  for (uint64_t seed : seeds) {
+    ProgressBar bar("flow adapt seed " + std::to_string(seed), physics.training.iterations + 2 * shots.size(), !quiet);
+    models::PhysicsFlowOptions run = physics;
+    run.training.seed = seed;
+    run.training.progress = [&bar](int it, int, double loss) { bar.Update(it, "physics flow loss " + std::to_string(loss)); };
+    const models::FlowModel flow = models::FitPhysicsFlow(others, run);
+    nlohmann::json record = {{"seed", seed}};
+    int64_t done = physics.training.iterations;
+    for (int n : shots) {
+      const models::AdaptationSets sets = models::MakeAdaptationSets(data, operator_id, n, seed);
+      if (!record.contains("true_actions")) {
+        record["true_actions"] = inference::ScoreWithTrueActions(flow, sets.heldout, adaptation).ToJson();
+      }
+      nlohmann::json by_regime;
+      for (models::AdaptationRegime regime : {models::AdaptationRegime::kFreeze, models::AdaptationRegime::kScratch}) {
+        inference::FlowAdaptationOptions o = adaptation;
+        o.regime = regime;
+        o.seed = seed;
+        by_regime[models::ToString(regime)] = inference::AdaptFlow(flow, sets.shots, sets.heldout, o).ToJson();
+        bar.Update(++done, "N = " + std::to_string(n));
+      }
+      record["shots"][std::to_string(n)] = by_regime;
+    }
+    bar.Finish();
+    per_seed.push_back(record);
+  }
+  nlohmann::json report = SeededReport(per_seed, seeds);
+  physics.training.progress = nullptr;
+  report["command"] = "flow adapt";
+  report["hpn_version"] = HPN_VERSION_STRING;
+  report["config"] = {{"data", data_path}, {"operator", operator_id}, {"shots", shots},
+                      {"physics_flow", physics.ToJson()}, {"adaptation", adaptation.ToJson()}};
+  report["config"]["physics_flow"]["training"].erase("seed");
+  WriteJsonReport(report, out);
+  if (!quiet) {
+    std::printf("held-out operator %d: log p(z' | z, u) and next-state MSE (mean over seeds)\n", operator_id);
+    std::printf("  true actions: %.3f, %.3e\n", report["true_actions"]["heldout_log_density"].get<double>(),
+                report["true_actions"]["next_state_mse"].get<double>());
+    for (int n : shots) {
+      const nlohmann::json& r = report["shots"][std::to_string(n)];
+      std::printf("  N = %3d   freeze + g: %8.3f, %.3e   scratch: %8.3f, %.3e\n", n,
+                  r["freeze"]["heldout_log_density"].get<double>(), r["freeze"]["next_state_mse"].get<double>(),
+                  r["scratch"]["heldout_log_density"].get<double>(), r["scratch"]["next_state_mse"].get<double>());
+    }
+    std::printf("wrote %s\n", out.c_str());
   }
   return 0;
 }

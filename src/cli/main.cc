@@ -20,7 +20,7 @@ const std::map<std::string, Command>& Commands() {
       {"adapt", {hpn::cli::RunAdapt, "adapt to a held-out operator: freeze, finetune or scratch"}},
       {"assign", {hpn::cli::RunAssign, "assign episodes to operators (Ipopt, soft weights)"}},
       {"demo", {hpn::cli::RunDemo, "run the main job on the embedded arm7 world"}},
-      {"flow", {hpn::cli::RunFlow, "flows: toy, train, sample, logp, physics (OT-CFM, CVODE)"}},
+      {"flow", {hpn::cli::RunFlow, "flows: toy, train, sample, logp, physics, adapt (OT-CFM, CVODE)"}},
       {"generate", {hpn::cli::RunGenerate, "generate a dataset from a world (arm7)"}},
       {"info", {hpn::cli::RunInfo, "summarise a dataset file (.h5 or .csv)"}},
       {"past", {hpn::cli::RunPast, "MAP past (Ceres) or habit-likely feasible past (Ipopt)"}},

@@ -72,6 +72,13 @@ struct AdaptationSets {
 AdaptationSets MakeAdaptationSets(const Dataset& data, int operator_id, int shots,
                                   uint64_t seed);
 
+// [z; u] of every transition: the interface's input.
+Eigen::MatrixXd InterfaceInputs(const TransitionTable& table);
+
+// A fresh thin interface g: [z; u] -> a with options' widths, normalisers fitted on the
+// shots, weights drawn from rng.
+RegressionNetwork MakeInterface(const TransitionTable& shots, const AdaptationOptions& options, std::mt19937_64& rng);
+
 // shots: the N adaptation transitions (actions as recorded, possibly corrupted);
 // heldout: clean transitions of the same operator or task, not among the shots.
 // Throws std::invalid_argument if shots is empty or dimensions disagree with f*.
