@@ -49,7 +49,7 @@ int TrainDynamics(const Args& args) {
       ("data", po::value(&data_path)->required(), "dataset (.h5 or .csv)")
       ("model", po::value(&kind)->default_value("residual"), "linear, mlp or residual")
       ("hidden", po::value(&hidden)->default_value("256,256"), "hidden widths")
-      ("activation", po::value(&activation)->default_value("tanh"), "tanh, relu or silu")
+      ("activation", po::value(&activation)->default_value("tanh"), "tanh, relu, silu or selu")
       ("hinge", po::value(&training.hinge_beta)->default_value(0.0),
        "wrong-action hinge strength beta (0 = off)")
       ("hinge-margin", po::value(&training.hinge_margin)->default_value(1.0),

@@ -53,7 +53,8 @@ OdeSummary FlowLogDensity(const models::FlowModel& flow, const Eigen::MatrixXd& 
                           const FlowDensityOptions& options, Eigen::VectorXd* log_p);
 
 // The physics factor l_phys = log p(z' | z, a) of a physics flow (y = z' - z, c = [z; a])
-// for ReverseScoringOptions::physics (`hpn score --physics flow`). A solve that fails is
+// for ReverseScoringOptions::physics (`hpn score --physics flow`); `flow` must outlive the
+// returned function, which is thread-safe (one workspace per call). A solve that fails is
 // an error (std::runtime_error), since a missing likelihood cannot be ranked.
 PhysicsLogLikelihood MakeFlowPhysicsLikelihood(const models::FlowModel& flow, const FlowDensityOptions& options);
 
