@@ -6,7 +6,9 @@ add_library(hpn_inference
   flow_adaptation.cc
   flow_sampling.cc
   flow_toy_experiment.cc
+  fingerprint.cc
   interventions.cc
+  multistep.cc
   past_solvers.cc
   posterior.cc
   reverse_scorer.cc

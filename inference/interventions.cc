@@ -1,27 +1,170 @@
 #include "hpn/inference/interventions.h"
 
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <map>
 #include <numeric>
+#include <tuple>
 
+#include "hpn/atomic_file.h"
 #include "hpn/internal/check.h"
 #include "hpn/rng.h"
 
 namespace hpn::inference {
 
-InterventionRatio ShuffleRatio(const models::DynamicsModel& dynamics, const TransitionTable& data,
-                               uint64_t seed) {
-  if (data.size() < 2) {
-    hpn::internal::ThrowInvalidArgument("ShuffleRatio", "the evaluation set needs 2 transitions.");
+namespace {
+
+// |f(z, a) - z'|^2 of every column.
+Eigen::VectorXd SquaredErrors(const models::DynamicsModel& f, const Eigen::MatrixXd& states,
+                              const Eigen::MatrixXd& actions, const Eigen::MatrixXd& next_states) {
+  return (f.PredictBatch(states, actions) - next_states).colwise().squaredNorm().transpose();
+}
+
+double Mean(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+// Fills in the means and the ratio from the per-item errors.
+InterventionRatio Finish(std::string name, const Eigen::VectorXd& errors_true, const Eigen::VectorXd& errors_intervened,
+                         const std::vector<int64_t>& items) {
+  InterventionRatio r;
+  r.name = std::move(name);
+  r.items = items;
+  for (int64_t i : items) {
+    r.errors_true.push_back(errors_true[i]);
+    r.errors_intervened.push_back(errors_intervened[i]);
   }
-  std::vector<int64_t> perm(data.size());
-  std::iota(perm.begin(), perm.end(), 0);
+  r.mse_true = Mean(r.errors_true);
+  r.mse_intervened = Mean(r.errors_intervened);
+  r.ratio = r.mse_intervened / r.mse_true;
+  return r;
+}
+
+std::vector<int64_t> AllItems(int64_t n) {
+  std::vector<int64_t> items(n);
+  std::iota(items.begin(), items.end(), 0);
+  return items;
+}
+
+void CheckData(const char* function, const TransitionTable& data) {
+  if (data.size() < 2) hpn::internal::ThrowInvalidArgument(function, "the evaluation set needs 2 transitions.");
+}
+
+}  // namespace
+
+nlohmann::json InterventionRatio::ToJson() const {
+  nlohmann::json j = {{"mse_true", mse_true}, {"mse", mse_intervened}, {"ratio", ratio},
+                      {"items", static_cast<int64_t>(items.size())}};
+  if (name == "swap_user") j["unmatched"] = unmatched;
+  return j;
+}
+
+InterventionRatio ShuffleRatio(const models::DynamicsModel& f, const TransitionTable& data, uint64_t seed) {
+  CheckData("ShuffleRatio", data);
+  std::vector<int64_t> perm = AllItems(data.size());
   std::mt19937_64 rng(seed);
   Shuffle(perm, rng);
   Eigen::MatrixXd shuffled(data.actions.rows(), data.size());
   for (int64_t i = 0; i < data.size(); ++i) shuffled.col(i) = data.actions.col(perm[i]);
-  InterventionRatio r;
-  r.mse_true = dynamics.MeanSquaredError(data.states, data.actions, data.next_states);
-  r.mse_intervened = dynamics.MeanSquaredError(data.states, shuffled, data.next_states);
-  r.ratio = r.mse_intervened / r.mse_true;
+  return Finish("shuffle", SquaredErrors(f, data.states, data.actions, data.next_states),
+                SquaredErrors(f, data.states, shuffled, data.next_states), AllItems(data.size()));
+}
+
+InterventionRatio MixRatio(const models::DynamicsModel& f, const TransitionTable& data, int alternatives,
+                           uint64_t seed) {
+  CheckData("MixRatio", data);
+  hpn::internal::CheckPositive("MixRatio", "alternatives", alternatives);
+  std::mt19937_64 rng(seed);
+  const int64_t n = data.size();
+  Eigen::VectorXd mixed = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd other(data.actions.rows(), n);
+  for (int k = 0; k < alternatives; ++k) {
+    for (int64_t i = 0; i < n; ++i) {
+      // Another item's action, never the item's own.
+      const int64_t j = (i + 1 + static_cast<int64_t>(rng() % static_cast<uint64_t>(n - 1))) % n;
+      other.col(i) = data.actions.col(j);
+    }
+    mixed += SquaredErrors(f, data.states, other, data.next_states);
+  }
+  return Finish("mix", SquaredErrors(f, data.states, data.actions, data.next_states), mixed / alternatives,
+                AllItems(n));
+}
+
+InterventionRatio SwapUserRatio(const models::DynamicsModel& f, const TransitionTable& data) {
+  constexpr const char* kFunction = "SwapUserRatio";
+  CheckData(kFunction, data);
+  const int64_t n = data.size();
+  // Items grouped by (task, phase); the swap partner is the nearest state of another operator.
+  std::map<std::pair<int, int>, std::vector<int64_t>> groups;
+  for (int64_t i = 0; i < n; ++i) groups[{data.task_ids[i], data.phases[i]}].push_back(i);
+  Eigen::MatrixXd swapped = data.actions;
+  std::vector<int64_t> matched;
+  int64_t unmatched = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    int64_t best = -1;
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (int64_t j : groups[{data.task_ids[i], data.phases[i]}]) {
+      if (data.operator_ids[j] == data.operator_ids[i]) continue;
+      const double d = (data.states.col(j) - data.states.col(i)).squaredNorm();
+      if (d < best_distance) {
+        best_distance = d;
+        best = j;
+      }
+    }
+    if (best < 0) {
+      ++unmatched;
+      continue;
+    }
+    swapped.col(i) = data.actions.col(best);
+    matched.push_back(i);
+  }
+  if (matched.empty()) {
+    hpn::internal::ThrowInvalidArgument(kFunction, "no transition has another operator's match on its task and phase.");
+  }
+  InterventionRatio r = Finish("swap_user", SquaredErrors(f, data.states, data.actions, data.next_states),
+                               SquaredErrors(f, data.states, swapped, data.next_states), matched);
+  r.unmatched = unmatched;
+  return r;
+}
+
+InterventionRatio ZeroRatio(const models::DynamicsModel& f, const TransitionTable& data) {
+  CheckData("ZeroRatio", data);
+  return Finish("zero", SquaredErrors(f, data.states, data.actions, data.next_states),
+                SquaredErrors(f, data.states, Eigen::MatrixXd::Zero(data.actions.rows(), data.size()), data.next_states),
+                AllItems(data.size()));
+}
+
+nlohmann::json InterventionReport::ToJson() const {
+  return {{"mse_true", shuffle.mse_true},
+          {"ratios", {{"shuffle", shuffle.ratio}, {"mix", mix.ratio}, {"swap_user", swap_user.ratio}, {"zero", zero.ratio}}},
+          {"mse", {{"shuffle", shuffle.mse_intervened}, {"mix", mix.mse_intervened},
+                   {"swap_user", swap_user.mse_intervened}, {"zero", zero.mse_intervened}}},
+          {"swap_user_mse_true", swap_user.mse_true},
+          {"swap_user_unmatched", swap_user.unmatched},
+          {"items", static_cast<int64_t>(shuffle.items.size())}};
+}
+
+void InterventionReport::WriteItemsCsv(const std::string& path) const {
+  WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
+    std::ofstream out(temp);
+    out << std::setprecision(17) << "intervention,item,error_true,error_intervened\n";
+    for (const InterventionRatio* r : {&shuffle, &mix, &swap_user, &zero}) {
+      for (size_t k = 0; k < r->items.size(); ++k) {
+        out << r->name << "," << r->items[k] << "," << r->errors_true[k] << "," << r->errors_intervened[k] << "\n";
+      }
+    }
+    if (!out) throw std::runtime_error("could not write " + path);
+  });
+}
+
+InterventionReport RunInterventions(const models::DynamicsModel& f, const TransitionTable& data,
+                                    const InterventionOptions& options) {
+  InterventionReport r;
+  r.shuffle = ShuffleRatio(f, data, options.seed);
+  r.mix = MixRatio(f, data, options.mix_alternatives, DeriveSeed(options.seed, 1));
+  r.swap_user = SwapUserRatio(f, data);
+  r.zero = ZeroRatio(f, data);
   return r;
 }
 

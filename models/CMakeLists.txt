@@ -15,6 +15,7 @@ add_library(hpn_models
   model_training.cc
   normalizer.cc
   linear_assignment.cc
+  louo.cc
   optimal_transport.cc
   physics_flow.cc
   regression_network.cc

@@ -57,7 +57,7 @@ TEST(Cli, EveryCommandHasHelp) {
   for (const std::string command :
        {"", "generate ", "info ", "demo ", "train ", "train dynamics ", "train habit ", "adapt ",
         "score ", "assign ", "past ", "flow ", "flow toy ", "flow train ", "flow sample ", "flow logp ",
-        "flow physics ", "flow adapt "}) {
+        "flow physics ", "flow adapt ", "intervene ", "multistep ", "louo ", "fingerprint "}) {
     const Result r = RunHpn(command + "--help");
     EXPECT_EQ(r.exit_code, 0) << command << r.out;
     EXPECT_NE(r.out.find("usage: hpn"), std::string::npos) << command;

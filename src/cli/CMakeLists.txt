@@ -10,6 +10,8 @@ add_executable(hpn_tool
   flow_experiment_commands.cc
   generate_command.cc
   info_command.cc
+  intervene_command.cc
+  operator_readout_commands.cc
   past_command.cc
   score_command.cc
   scoring.cc

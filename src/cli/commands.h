@@ -19,6 +19,10 @@ int RunScore(const Args& args);
 int RunAssign(const Args& args);
 int RunPast(const Args& args);
 int RunFlow(const Args& args);
+int RunIntervene(const Args& args);
+int RunMultistep(const Args& args);
+int RunLouo(const Args& args);
+int RunFingerprint(const Args& args);
 
 // Thrown for a bad command line; main() prints it with a pointer to --help, exit 2.
 struct UsageError {

@@ -40,11 +40,12 @@ inline bool ParseOptions(const std::string& command, const std::string& synopsis
   return true;
 }
 
-// "256,256" -> {256, 256}; "" or "none" -> {} (no hidden layer).
-inline std::vector<int> ParseWidths(const std::string& command, const std::string& option,
-                                    const std::string& text) {
-  std::vector<int> widths;
-  if (text.empty() || text == "none") return widths;
+// "3,0,5" -> {3, 0, 5}; "" or "none" -> {}. Throws UsageError naming --option for a
+// value that is not an integer or is below min_value.
+inline std::vector<int> ParseIntList(const std::string& command, const std::string& option,
+                                     const std::string& text, int min_value) {
+  std::vector<int> values;
+  if (text.empty() || text == "none") return values;
   for (std::string_view view : hpn::internal::SplitCommaList(text)) {
     const std::string part(view);
     int value = 0;
@@ -53,13 +54,20 @@ inline std::vector<int> ParseWidths(const std::string& command, const std::strin
       value = std::stoi(part, &used);
       if (used != part.size()) throw std::invalid_argument(part);
     } catch (const std::exception&) {
-      throw UsageError{command, "--" + option + " must be a comma-separated list of widths, not '" +
-                                    text + "'"};
+      throw UsageError{command, "--" + option + " must be a comma-separated list of integers, not '" + text + "'"};
     }
-    if (value < 1) throw UsageError{command, "--" + option + " widths must be positive"};
-    widths.push_back(value);
+    if (value < min_value) {
+      throw UsageError{command, "--" + option + " values must be at least " + std::to_string(min_value)};
+    }
+    values.push_back(value);
   }
-  return widths;
+  return values;
+}
+
+// "256,256" -> {256, 256}; "" or "none" -> {} (no hidden layer).
+inline std::vector<int> ParseWidths(const std::string& command, const std::string& option,
+                                    const std::string& text) {
+  return ParseIntList(command, option, text, 1);
 }
 
 // Training options shared by every command that trains, with a progress bar on stderr.

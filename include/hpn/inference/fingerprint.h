@@ -1,0 +1,43 @@
+// hpn/inference/fingerprint.h: the operator fingerprint of PROTOCOL §3.
+//
+// Residuals r_t = a_t - pi(z_t, u_t) of a pooled policy pi (a pooled habit model asked for
+// "any operator") are averaged per episode and task phase; the per-phase means, stacked
+// and standardised, are an episode's fingerprint. Each episode's operator is predicted
+// by the nearest operator centroid of the other episodes (leave one episode out). Two
+// baselines: `majority`, the share of the most frequent operator, and `scramble`, the
+// same classifier after the phase blocks are permuted across episodes within each phase
+// (seeded), which keeps every phase's marginal and breaks who produced what.
+//
+//   FingerprintResult r = OperatorFingerprint(pooled, test, 0);   // r.accuracy vs r.majority
+#ifndef HPN_INFERENCE_FINGERPRINT_H_
+#define HPN_INFERENCE_FINGERPRINT_H_
+
+#include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/dataset.h"
+#include "hpn/models/habit_model.h"
+
+namespace hpn::inference {
+
+struct FingerprintResult {
+  double accuracy = 0.0;
+  double majority = 0.0;
+  double scramble = 0.0;
+  int64_t episodes = 0;
+  int phases = 0;
+  std::vector<int> predicted;  // per episode, in the dataset's order
+
+  // {"accuracy", "majority", "scramble", "episodes", "phases", "chance"}
+  nlohmann::json ToJson() const;
+};
+
+// Throws std::invalid_argument if the habit model is not pooled, dimensions disagree, or
+// fewer than two operators have an episode.
+FingerprintResult OperatorFingerprint(const models::HabitModel& pooled, const Dataset& data, uint64_t seed);
+
+}  // namespace hpn::inference
+
+#endif  // HPN_INFERENCE_FINGERPRINT_H_
