@@ -5,12 +5,15 @@
 #   make sanitize   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench      build and run the Google Benchmark programs (Release)
 #   make long       the tests labelled `long`, which the default run skips
+#   make notebooks  run every notebook at its default size into notebooks_report/, with an index
 BUILD_DIR ?= build
 SANITIZE_DIR ?= build-sanitize
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test sanitize bench long install clean
+NOTEBOOKS_DIR ?= notebooks_report
+
+.PHONY: all deps configure build demo test sanitize bench long notebooks install clean
 
 all: build
 
@@ -29,6 +32,16 @@ demo: build
 
 test: build
 	@cd $(BUILD_DIR) && ctest -j $(JOBS) --output-on-failure --label-exclude long
+
+notebooks: build
+	@mkdir -p $(NOTEBOOKS_DIR)
+	@printf '# hpn notebooks\n\nEach study as a report (prose, tables, SVG figures) with its report.json; rerun with `make notebooks`.\n\n' > $(NOTEBOOKS_DIR)/index.md.tmp
+	@for n in $$(cat $(BUILD_DIR)/notebooks_cpp/notebooks.txt); do \
+	  $(BUILD_DIR)/notebooks_cpp/$$n --out $(NOTEBOOKS_DIR)/$$n || exit 1; \
+	  printf -- '- [%s](%s/report.md)\n' $$n $$n >> $(NOTEBOOKS_DIR)/index.md.tmp; \
+	done
+	@mv $(NOTEBOOKS_DIR)/index.md.tmp $(NOTEBOOKS_DIR)/index.md
+	@echo "wrote $(NOTEBOOKS_DIR)/index.md"
 
 long: build
 	@cd $(BUILD_DIR) && ctest -j $(JOBS) --output-on-failure --label-regex long

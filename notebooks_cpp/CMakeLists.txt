@@ -1,9 +1,23 @@
-# Notebook-style experiment programs: one file each, jupytext percent cells.
+# Notebook-style experiment programs: one file each, jupytext percent cells, sharing the
+# report and plotting helpers of notebook.h (PLplot for the SVG figures).
+add_library(hpn_notebook_support STATIC notebook.cc)
+target_link_libraries(hpn_notebook_support PUBLIC hpn::hpn PkgConfig::PLPLOTCXX PRIVATE hpn_compile_options)
+
+# hpn_notebook(name): the program, and a ctest (label notebook) running its --quick mode.
 function(hpn_notebook name)
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE hpn::hpn hpn_compile_options)
+  target_link_libraries(${name} PRIVATE hpn_notebook_support hpn_compile_options)
 endfunction()
 
 hpn_notebook(hello_posterior)
 add_test(NAME notebook_hello_posterior COMMAND hello_posterior --out ${CMAKE_CURRENT_BINARY_DIR}/hello_posterior_report)
 set_tests_properties(notebook_hello_posterior PROPERTIES LABELS notebook)
+
+set(HPN_NOTEBOOKS interventions multistep flow_toys)
+foreach(notebook ${HPN_NOTEBOOKS})
+  hpn_notebook(${notebook})
+endforeach()
+set(HPN_NOTEBOOKS ${HPN_NOTEBOOKS} PARENT_SCOPE)
+# The list `make notebooks` runs, one name per line.
+string(REPLACE ";" "\n" HPN_NOTEBOOK_LINES "${HPN_NOTEBOOKS}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/notebooks.txt "${HPN_NOTEBOOK_LINES}\n")

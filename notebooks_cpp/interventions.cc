@@ -1,0 +1,112 @@
+// %% [markdown]
+// # Interventions: does the physics f use the action?
+//
+// PROTOCOL §3. For the physics f trained on arm7, MSE_true = mean |f(z, a) - z'|^2 on the
+// test episodes; each intervention replaces the action at fixed z and reports
+// MSE_x / MSE_true: `shuffle` (a permutation of the test actions), `mix` (the mean over
+// 8 other actions), `swap_user` (another operator's action on the same task and phase at
+// the nearest matched state) and `zero` (a = 0). Large ratios say f depends on a; the
+// paper's reference points are shuffle ~10x (Kernel), ~13x (DROID), ~1352x (RH20T) and
+// swap_user about equal to shuffle.
+//
+// Run: `interventions [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include <algorithm>
+#include <cmath>
+
+#include "hpn/inference/interventions.h"
+#include "hpn/report.h"
+#include "notebook.h"
+#include "study_world.h"
+
+namespace {
+
+int Run(int argc, char** argv) {
+  hpn::notebook::Notebook nb("interventions", argc, argv);
+  nb.Markdown("# Interventions: does the physics f use the action?\n\n"
+              "MSE of f with the recorded action against MSE with a replaced action, at fixed z, on the "
+              "test episodes (PROTOCOL §3). Ratios are the mean +/- std over intervention seeds 0, 1, 2.");
+
+  // %% [markdown]
+  // ## 1. World and physics
+
+  // %%
+  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick());
+  const hpn::TransitionTable test = w.split.test.Flatten();
+  nb.json()["config"] = w.config;
+
+  // %% [markdown]
+  // ## 2. The four interventions over seeds 0, 1, 2
+
+  // %%
+  std::vector<nlohmann::json> runs;
+  hpn::inference::InterventionReport first;
+  for (uint64_t s : {0, 1, 2}) {
+    const hpn::inference::InterventionReport r = hpn::inference::RunInterventions(w.f, test, {8, s});
+    if (s == 0) first = r;
+    runs.push_back(r.ToJson());
+  }
+  const nlohmann::json aggregate = hpn::AggregateRuns(runs);
+  const nlohmann::json& mean = aggregate["mean"];
+  const nlohmann::json& std = aggregate["std"];
+  nb.json()["mse_true"] = mean["mse_true"];
+  nb.json()["ratios"] = mean["ratios"];
+  nb.json()["std"] = {{"ratios", std["ratios"]}};
+  nb.json()["per_seed"] = runs;
+
+  // %% [markdown]
+  // ## 3. Table, figure and what they say
+
+  // %%
+  const std::vector<std::string> names = {"shuffle", "mix", "swap_user", "zero"};
+  const std::vector<std::string> paper = {"~10x Kernel, ~13x DROID, ~1352x RH20T", "~10.4x Kernel",
+                                          "~1362x RH20T, about shuffle", "1.41e-4 vs 2.09e-7 (RH20T)"};
+  std::vector<std::vector<std::string>> rows;
+  std::vector<double> means, stds;
+  for (size_t i = 0; i < names.size(); ++i) {
+    means.push_back(mean["ratios"][names[i]].get<double>());
+    stds.push_back(std["ratios"][names[i]].get<double>());
+    rows.push_back({"`" + names[i] + "`", hpn::notebook::FormatMeanStd(means.back(), stds.back()), paper[i]});
+  }
+  nb.Markdown("MSE_true = " + hpn::notebook::Format(mean["mse_true"].get<double>()) + " on " +
+              std::to_string(test.size()) + " test transitions.");
+  nb.Table({"intervention", "MSE_x / MSE_true", "paper"}, rows);
+  nb.BarPlot("ratios.svg", "Intervention ratios (log scale, mean +/- std over seeds)", "MSE_x / MSE_true", names,
+             means, stds, true);
+  std::vector<std::vector<double>> items;
+  for (size_t k = 0; k < first.shuffle.items.size(); ++k) {
+    items.push_back({static_cast<double>(first.shuffle.items[k]), first.shuffle.errors_true[k],
+                     first.shuffle.errors_intervened[k], first.zero.errors_intervened[k]});
+  }
+  nb.Csv("items_seed0.csv", {"item", "error_true", "error_shuffle", "error_zero"}, items);
+
+  const double swap_vs_shuffle = means[2] / means[0];
+  const double weakest = *std::min_element(means.begin(), means.end());
+  std::string outcome = "**Outcome.** ";
+  if (weakest > 10.0) {
+    outcome += "Every intervention raises f's error by more than an order of magnitude (shuffle " +
+               hpn::notebook::Format(means[0]) + "x): f uses the action, strongly (strong). ";
+  } else if (weakest > 1.0) {
+    outcome += "Every intervention raises f's error, the weakest by " + hpn::notebook::Format(weakest, 2) +
+               "x (partial). ";
+  } else {
+    outcome += "Some intervention does not raise f's error (weakest ratio " + hpn::notebook::Format(weakest, 2) +
+               "x): f ignores part of the action (weak). ";
+  }
+  if (std::abs(std::log(swap_vs_shuffle)) < std::log(1.5)) {
+    outcome += "`swap_user` is about `shuffle`, as in the paper.";
+  } else {
+    outcome += "Unlike the paper, `swap_user` is " + hpn::notebook::Format(swap_vs_shuffle, 2) +
+               " of `shuffle`: on arm7 another operator on the same task and phase heads for the same waypoint, "
+               "so its action is nearer the truth than a random one. This is a property of the world, "
+               "reported as it is.";
+  }
+  nb.Markdown(outcome);
+  nb.json()["outcome"] = {{"swap_user_over_shuffle", swap_vs_shuffle}};
+  return nb.Finish();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("interventions", Run, argc, argv); }

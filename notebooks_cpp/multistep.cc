@@ -1,0 +1,83 @@
+// %% [markdown]
+// # Multistep: the action's weight over a horizon
+//
+// PROTOCOL §3. From z_t of a test episode, the physics f is unrolled H steps with the
+// episode's own actions and with another window's action sequence; the ratio of the
+// errors at the horizon, shuffled / true, is reported for H in {1, 5, 10}. The paper sees
+// it grow with H (1.9 / 7.3 / 13.7): a wrong action sequence drifts further with every step.
+//
+// Run: `multistep [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include "hpn/inference/multistep.h"
+#include "hpn/report.h"
+#include "notebook.h"
+#include "study_world.h"
+
+namespace {
+
+int Run(int argc, char** argv) {
+  hpn::notebook::Notebook nb("multistep", argc, argv);
+  nb.Markdown("# Multistep: the action's weight over a horizon\n\n"
+              "f unrolled H steps on the test episodes with the true action sequence and with another window's "
+              "(PROTOCOL §3); mean +/- std over window seeds 0, 1, 2.");
+
+  // %% [markdown]
+  // ## 1. World, physics, and the unrolled errors
+
+  // %%
+  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick());
+  nb.json()["config"] = w.config;
+  const std::vector<int> horizons = {1, 5, 10};
+  std::vector<nlohmann::json> runs;
+  for (uint64_t s : {0, 1, 2}) runs.push_back(hpn::inference::MultistepRatios(w.f, w.split.test, {horizons, 2000, s}).ToJson());
+  const nlohmann::json aggregate = hpn::AggregateRuns(runs);
+  const nlohmann::json& mean = aggregate["mean"];
+  const nlohmann::json& std = aggregate["std"];
+  nb.json()["ratios"] = mean["ratios"];
+  nb.json()["mse_true"] = mean["mse_true"];
+  nb.json()["mse_shuffled"] = mean["mse_shuffled"];
+  nb.json()["std"] = {{"ratios", std["ratios"]}};
+  nb.json()["per_seed"] = runs;
+
+  // %% [markdown]
+  // ## 2. Table, figure and what they say
+
+  // %%
+  const std::vector<std::string> paper = {"1.9", "7.3", "13.7"};
+  std::vector<std::vector<std::string>> rows;
+  hpn::notebook::Series ratio{"shuffled / true", {}, {}, {}}, error_true{"true actions", {}, {}, {}},
+      error_shuffled{"shuffled actions", {}, {}, {}};
+  for (size_t i = 0; i < horizons.size(); ++i) {
+    const std::string h = std::to_string(horizons[i]);
+    rows.push_back({h, hpn::notebook::Format(mean["mse_true"][h].get<double>()),
+                    hpn::notebook::Format(mean["mse_shuffled"][h].get<double>()),
+                    hpn::notebook::FormatMeanStd(mean["ratios"][h].get<double>(), std["ratios"][h].get<double>()),
+                    paper[i]});
+    ratio.x.push_back(horizons[i]);
+    ratio.y.push_back(mean["ratios"][h].get<double>());
+    ratio.err.push_back(std["ratios"][h].get<double>());
+    for (auto* s : {&error_true, &error_shuffled}) s->x.push_back(horizons[i]);
+    error_true.y.push_back(mean["mse_true"][h].get<double>());
+    error_true.err.push_back(std["mse_true"][h].get<double>());
+    error_shuffled.y.push_back(mean["mse_shuffled"][h].get<double>());
+    error_shuffled.err.push_back(std["mse_shuffled"][h].get<double>());
+  }
+  nb.Table({"H", "MSE true", "MSE shuffled", "ratio", "paper"}, rows);
+  nb.LinePlot("ratios.svg", "Multistep ratio over the horizon", "horizon H (steps)", "MSE shuffled / MSE true", {ratio},
+              false, true);
+  nb.LinePlot("errors.svg", "Error at the horizon", "horizon H (steps)", "mean |z_hat - z|^2", {error_true, error_shuffled},
+              false, true);
+  const bool grows = ratio.y[0] < ratio.y[1] && ratio.y[1] < ratio.y[2];
+  nb.json()["outcome"] = {{"grows_with_horizon", grows}};
+  nb.Markdown(std::string("**Outcome.** ") +
+              (grows ? "The ratio grows with H, as in the paper (strong): a wrong action sequence drifts further "
+                       "with every step than f's own error compounds."
+                     : "The ratio does not grow with H here, unlike the paper (weak): f's own error compounds as "
+                       "fast as the wrong actions drift."));
+  return nb.Finish();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("multistep", Run, argc, argv); }

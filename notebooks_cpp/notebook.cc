@@ -1,0 +1,286 @@
+#include "notebook.h"
+
+#include <plplot/plstream.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "hpn/atomic_file.h"
+#include "hpn/report.h"
+
+namespace hpn::notebook {
+
+namespace {
+
+// Eight distinguishable colours (PLplot's cmap0 slots 2..9 are set to these).
+constexpr int kPalette[8][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},  {214, 39, 40},
+                                {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {127, 127, 127}};
+
+// A white page with black axes and the palette, ready for env().
+void Setup(plstream& p, const std::filesystem::path& file) {
+  p.sdev("svg");
+  p.sfnam(file.c_str());
+  p.scolbg(255, 255, 255);
+  p.scol0(1, 0, 0, 0);
+  for (int k = 0; k < 8; ++k) p.scol0(2 + k, kPalette[k][0], kPalette[k][1], kPalette[k][2]);
+  p.init();
+  p.schr(0, 0.8);
+}
+
+// Writes the legend entries as coloured text down the top-left corner.
+void Legend(plstream& p, const std::vector<std::string>& labels) {
+  for (size_t k = 0; k < labels.size(); ++k) {
+    p.col0(2 + static_cast<int>(k % 8));
+    p.mtex("t", -1.5 - 1.3 * static_cast<double>(k), 0.03, 0.0, labels[k].c_str());
+  }
+  p.col0(1);
+}
+
+double Transform(double v, bool log) { return log ? std::log10(std::max(v, 1e-300)) : v; }
+
+// The range of values with a margin, so nothing sits on the frame.
+std::pair<double, double> Range(double lo, double hi) {
+  if (!(hi > lo)) {
+    lo -= 0.5;
+    hi += 0.5;
+  }
+  const double margin = 0.06 * (hi - lo);
+  return {lo - margin, hi + margin};
+}
+
+}  // namespace
+
+Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(name)), out_(name_ + "_report") {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--quick") {
+      quick_ = true;
+    } else if ((arg == "--seed" || arg == "--out") && i + 1 < argc) {
+      const std::string value = argv[++i];
+      if (arg == "--out") {
+        out_ = value;
+      } else {
+        try {
+          seed_ = std::stoull(value);
+        } catch (const std::exception&) {
+          throw std::invalid_argument("--seed must be a non-negative integer, not '" + value + "'");
+        }
+      }
+    } else {
+      throw std::invalid_argument("unknown argument '" + arg + "' (use --seed S, --quick, --out DIR)");
+    }
+  }
+  std::filesystem::create_directories(out_);
+  json_ = {{"notebook", name_}, {"seed", seed_}, {"quick", quick_}};
+}
+
+void Notebook::Markdown(const std::string& text) { markdown_ += text + "\n\n"; }
+
+void Notebook::Table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+  std::string t = "|";
+  for (const std::string& h : header) t += " " + h + " |";
+  t += "\n|";
+  for (size_t i = 0; i < header.size(); ++i) t += " --- |";
+  for (const auto& row : rows) {
+    t += "\n|";
+    for (const std::string& cell : row) t += " " + cell + " |";
+  }
+  Markdown(t);
+}
+
+void Notebook::Csv(const std::string& name, const std::vector<std::string>& header,
+                   const std::vector<std::vector<double>>& rows) {
+  WriteFileAtomically(out_ / name, [&](const std::filesystem::path& temp) {
+    std::ofstream out(temp);
+    out << std::setprecision(17);
+    for (size_t i = 0; i < header.size(); ++i) out << (i ? "," : "") << header[i];
+    out << "\n";
+    for (const auto& row : rows) {
+      for (size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << row[i];
+      out << "\n";
+    }
+    if (!out) throw std::runtime_error("could not write " + (out_ / name).string());
+  });
+  Markdown("Data: [" + name + "](" + name + ")");
+}
+
+void Notebook::LinePlot(const std::string& file, const std::string& title, const std::string& x_label,
+                        const std::string& y_label, const std::vector<Series>& series, bool log_x, bool log_y) {
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
+  for (const Series& s : series) {
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      const double e = s.err.empty() ? 0.0 : s.err[i];
+      x_lo = std::min(x_lo, Transform(s.x[i], log_x));
+      x_hi = std::max(x_hi, Transform(s.x[i], log_x));
+      y_lo = std::min(y_lo, Transform(std::max(s.y[i] - e, log_y ? s.y[i] * 0.5 : s.y[i] - e), log_y));
+      y_hi = std::max(y_hi, Transform(s.y[i] + e, log_y));
+    }
+  }
+  const auto [xa, xb] = Range(x_lo, x_hi);
+  const auto [ya, yb] = Range(y_lo, y_hi);
+  WriteFileAtomically(out_ / file, [&](const std::filesystem::path& temp) {
+    plstream p;
+    Setup(p, temp);
+    p.env(xa, xb, ya, yb, 0, (log_x ? 10 : 0) + (log_y ? 20 : 0));
+    p.lab(x_label.c_str(), y_label.c_str(), title.c_str());
+    std::vector<std::string> labels;
+    for (size_t k = 0; k < series.size(); ++k) {
+      const Series& s = series[k];
+      const int n = static_cast<int>(s.x.size());
+      std::vector<PLFLT> x(n), y(n), lo(n), hi(n);
+      for (int i = 0; i < n; ++i) {
+        const double e = s.err.empty() ? 0.0 : s.err[i];
+        x[i] = Transform(s.x[i], log_x);
+        y[i] = Transform(s.y[i], log_y);
+        lo[i] = Transform(log_y ? std::max(s.y[i] - e, s.y[i] * 0.5) : s.y[i] - e, log_y);
+        hi[i] = Transform(s.y[i] + e, log_y);
+      }
+      p.col0(2 + static_cast<int>(k % 8));
+      p.line(n, x.data(), y.data());
+      p.poin(n, x.data(), y.data(), 17);
+      if (!s.err.empty()) p.erry(n, x.data(), lo.data(), hi.data());
+      labels.push_back(s.label);
+    }
+    Legend(p, labels);
+  });
+  Markdown("![" + title + "](" + file + ")\n\n*" + title + "*");
+}
+
+void Notebook::BarPlot(const std::string& file, const std::string& title, const std::string& y_label,
+                       const std::vector<std::string>& labels, const std::vector<double>& values,
+                       const std::vector<double>& errors, bool log_y) {
+  const int n = static_cast<int>(values.size());
+  double y_hi = -std::numeric_limits<double>::infinity(), y_lo = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const double e = errors.empty() ? 0.0 : errors[i];
+    y_hi = std::max(y_hi, Transform(values[i] + e, log_y));
+    y_lo = std::min(y_lo, Transform(values[i], log_y));
+  }
+  const double base = log_y ? std::min(0.0, std::floor(y_lo)) : std::min(0.0, y_lo);
+  const auto [ya, yb] = Range(base, y_hi);
+  WriteFileAtomically(out_ / file, [&](const std::filesystem::path& temp) {
+    plstream p;
+    Setup(p, temp);
+    // No numbered x axis: the bars carry their names.
+    p.adv(0);
+    p.vsta();
+    p.wind(-0.6, n - 0.4, ya, yb);
+    p.box("bc", 0.0, 0, log_y ? "bcnstlv" : "bcnstv", 0.0, 0);
+    p.lab("", y_label.c_str(), title.c_str());
+    for (int i = 0; i < n; ++i) {
+      const double top = Transform(values[i], log_y);
+      PLFLT bx[4] = {i - 0.35, i - 0.35, i + 0.35, i + 0.35}, by[4] = {base, top, top, base};
+      p.col0(2 + i % 8);
+      p.fill(4, bx, by);
+      p.col0(1);
+      if (!errors.empty()) {
+        PLFLT x[1] = {static_cast<PLFLT>(i)}, lo[1] = {Transform(std::max(values[i] - errors[i], values[i] * 0.5), log_y)},
+              hi[1] = {Transform(values[i] + errors[i], log_y)};
+        p.erry(1, x, lo, hi);
+      }
+      p.ptex(i, ya + 0.03 * (yb - ya), 1.0, 0.0, 0.5, labels[i].c_str());
+    }
+  });
+  Markdown("![" + title + "](" + file + ")\n\n*" + title + "*");
+}
+
+void Notebook::ScatterPlot(const std::string& file, const std::string& title, const std::string& x_label,
+                           const std::string& y_label, const std::vector<PointSet>& sets) {
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
+  for (const PointSet& s : sets) {
+    x_lo = std::min(x_lo, s.points.row(0).minCoeff());
+    x_hi = std::max(x_hi, s.points.row(0).maxCoeff());
+    y_lo = std::min(y_lo, s.points.row(1).minCoeff());
+    y_hi = std::max(y_hi, s.points.row(1).maxCoeff());
+  }
+  const auto [xa, xb] = Range(x_lo, x_hi);
+  const auto [ya, yb] = Range(y_lo, y_hi);
+  WriteFileAtomically(out_ / file, [&](const std::filesystem::path& temp) {
+    plstream p;
+    Setup(p, temp);
+    p.env(xa, xb, ya, yb, 0, 0);
+    p.lab(x_label.c_str(), y_label.c_str(), title.c_str());
+    std::vector<std::string> labels;
+    for (size_t k = 0; k < sets.size(); ++k) {
+      const int n = static_cast<int>(sets[k].points.cols());
+      std::vector<PLFLT> x(n), y(n);
+      for (int i = 0; i < n; ++i) {
+        x[i] = sets[k].points(0, i);
+        y[i] = sets[k].points(1, i);
+      }
+      p.col0(2 + static_cast<int>(k % 8));
+      p.ssym(0, 0.45);
+      p.poin(n, x.data(), y.data(), 17);
+      labels.push_back(sets[k].label);
+    }
+    Legend(p, labels);
+  });
+  Markdown("![" + title + "](" + file + ")\n\n*" + title + "*");
+}
+
+void Notebook::HeatMap(const std::string& file, const std::string& title, const std::string& x_label,
+                       const std::string& y_label, const Eigen::MatrixXd& values) {
+  const int rows = static_cast<int>(values.rows()), cols = static_cast<int>(values.cols());
+  WriteFileAtomically(out_ / file, [&](const std::filesystem::path& temp) {
+    plstream p;
+    Setup(p, temp);
+    p.env(-0.5, cols - 0.5, rows - 0.5, -0.5, 0, 0);
+    p.lab(x_label.c_str(), y_label.c_str(), title.c_str());
+    const double lo = values.minCoeff(), hi = values.maxCoeff() > lo ? values.maxCoeff() : lo + 1.0;
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        // A grey level per cell (white = lowest), its value written on it.
+        const int level = static_cast<int>(std::lround(255.0 * (1.0 - 0.85 * (values(r, c) - lo) / (hi - lo))));
+        p.scol0(15, level, level, 255);
+        p.col0(15);
+        PLFLT bx[4] = {c - 0.5, c - 0.5, c + 0.5, c + 0.5}, by[4] = {r - 0.5, r + 0.5, r + 0.5, r - 0.5};
+        p.fill(4, bx, by);
+        p.col0(1);
+        p.ptex(c, r + 0.1, 1.0, 0.0, 0.5, Format(values(r, c), 2).c_str());
+      }
+    }
+  });
+  Markdown("![" + title + "](" + file + ")\n\n*" + title + "*");
+}
+
+int Notebook::Finish() {
+  WriteJsonReport(json_, out_ / "report.json");
+  WriteFileAtomically(out_ / "report.md", [&](const std::filesystem::path& temp) {
+    std::ofstream out(temp);
+    out << markdown_ << "---\n\nMachine-readable: [report.json](report.json). Reproduce: `" << name_
+        << (quick_ ? " --quick" : "") << " --seed " << seed_ << " --out DIR`.\n";
+    if (!out) throw std::runtime_error("could not write report.md");
+  });
+  std::printf("%s: wrote %s\n", name_.c_str(), (out_ / "report.md").c_str());
+  return 0;
+}
+
+std::string Format(double v, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  return buffer;
+}
+
+std::string FormatMeanStd(double mean, double std, int digits) {
+  return Format(mean, digits) + " +/- " + Format(std, 2);
+}
+
+int RunNotebook(const char* name, int (*body)(int, char**), int argc, char** argv) {
+  try {
+    return body(argc, argv);
+  } catch (const std::exception& e) {
+    std::string message = e.what();
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    std::fprintf(stderr, "%s: error: %s\n", name, message.c_str());
+    return 1;
+  }
+}
+
+}  // namespace hpn::notebook

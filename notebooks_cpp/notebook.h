@@ -1,0 +1,88 @@
+// Helpers every notebook in notebooks_cpp/ shares: its command line (--seed, --quick,
+// --out DIR), the human report (DIR/report.md with prose, tables and figures) beside the
+// machine one (DIR/report.json), CSV tables, and SVG plots drawn with PLplot (axes
+// labelled, error bars for mean +/- std). Every file is written atomically.
+//
+//   hpn::notebook::Notebook nb("interventions", argc, argv);
+//   nb.Markdown("Shuffling the actions ...");
+//   nb.Table({"intervention", "ratio"}, rows);
+//   nb.BarPlot("ratios.svg", "Interventions", "MSE_x / MSE_true", labels, means, stds, true);
+//   nb.json()["ratios"] = ...;
+//   return nb.Finish();
+#ifndef HPN_NOTEBOOKS_CPP_NOTEBOOK_H_
+#define HPN_NOTEBOOKS_CPP_NOTEBOOK_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+namespace hpn::notebook {
+
+// One curve of a line plot: y (and optional +/- err) over x.
+struct Series {
+  std::string label;
+  std::vector<double> x, y, err;
+};
+
+// A set of 2-D points of a scatter plot (2 x N).
+struct PointSet {
+  std::string label;
+  Eigen::MatrixXd points;
+};
+
+class Notebook {
+ public:
+  // Parses --seed S, --quick and --out DIR (default: <name>_report); throws
+  // std::invalid_argument for anything else.
+  Notebook(std::string name, int argc, char** argv);
+
+  uint64_t seed() const { return seed_; }
+  bool quick() const { return quick_; }
+  const std::filesystem::path& out() const { return out_; }
+  // The machine report; "notebook", "seed" and "quick" are filled in.
+  nlohmann::json& json() { return json_; }
+
+  void Markdown(const std::string& text);
+  void Table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
+  // Writes DIR/name (a header row, then the rows) and links it from the report.
+  void Csv(const std::string& name, const std::vector<std::string>& header,
+           const std::vector<std::vector<double>>& rows);
+
+  // Plots into DIR/file (SVG) and shows it in the report with `title` as the caption.
+  void LinePlot(const std::string& file, const std::string& title, const std::string& x_label,
+                const std::string& y_label, const std::vector<Series>& series, bool log_x = false, bool log_y = false);
+  void BarPlot(const std::string& file, const std::string& title, const std::string& y_label,
+               const std::vector<std::string>& labels, const std::vector<double>& values,
+               const std::vector<double>& errors, bool log_y = false);
+  void ScatterPlot(const std::string& file, const std::string& title, const std::string& x_label,
+                   const std::string& y_label, const std::vector<PointSet>& sets);
+  void HeatMap(const std::string& file, const std::string& title, const std::string& x_label,
+               const std::string& y_label, const Eigen::MatrixXd& values);
+
+  // Writes report.md and report.json; returns 0 (the exit code).
+  int Finish();
+
+ private:
+  std::string name_;
+  uint64_t seed_ = 0;
+  bool quick_ = false;
+  std::filesystem::path out_;
+  std::string markdown_;
+  nlohmann::json json_;
+};
+
+// "%.*g" of v: the figures of a table cell.
+std::string Format(double v, int digits = 3);
+// "mean +/- std".
+std::string FormatMeanStd(double mean, double std, int digits = 3);
+
+// Runs `body` and turns an exception into a one-line error and exit code 1.
+int RunNotebook(const char* name, int (*body)(int, char**), int argc, char** argv);
+
+}  // namespace hpn::notebook
+
+#endif  // HPN_NOTEBOOKS_CPP_NOTEBOOK_H_

@@ -1,0 +1,56 @@
+// The world most notebooks study: arm7 (the default corpus, or a small one with --quick),
+// its episodes split 75/25 by the notebook's seed, and a physics f trained on the train
+// side as `hpn demo` trains it (fewer epochs and a narrower f with --quick).
+#ifndef HPN_NOTEBOOKS_CPP_STUDY_WORLD_H_
+#define HPN_NOTEBOOKS_CPP_STUDY_WORLD_H_
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/dataset.h"
+#include "hpn/models/arm7_world.h"
+#include "hpn/models/model_training.h"
+#include "hpn/split.h"
+
+namespace hpn::notebook {
+
+struct StudyWorld {
+  Dataset data;
+  DatasetSplit split;
+  models::DynamicsModel f;
+  nlohmann::json config;  // what was generated and trained, for the report
+};
+
+inline models::Arm7Options StudyWorldOptions(bool quick) {
+  models::Arm7Options o;
+  if (quick) {
+    o.num_operators = 4;
+    o.num_tasks = 2;
+    o.episodes_per_operator_task = 4;
+    o.steps_per_episode = 60;
+  }
+  return o;
+}
+
+inline StudyWorld MakeStudyWorld(uint64_t seed, bool quick, bool train_f = true) {
+  StudyWorld w;
+  const models::Arm7Options options = StudyWorldOptions(quick);
+  w.data = models::GenerateArm7(options, seed);
+  w.split = Split(w.data, SplitAxis::kEpisode, 0.25, seed);
+  const models::DynamicsSpec spec{models::DynamicsKind::kResidual, quick ? std::vector<int>{64, 64} : std::vector<int>{256, 256}};
+  models::DynamicsTraining training;
+  training.train.epochs = 40;
+  training.train.seed = seed;
+  if (train_f) w.f = models::FitDynamicsModel(w.split.train, spec, training).model;
+  w.config = {{"world", "arm7"},
+              {"seed", seed},
+              {"operators", options.num_operators},
+              {"tasks", options.num_tasks},
+              {"transitions", w.data.num_transitions()},
+              {"split", "episodes 75/25"},
+              {"f", {{"kind", "residual"}, {"hidden", spec.hidden}, {"training", training.ToJson()}}}};
+  return w;
+}
+
+}  // namespace hpn::notebook
+
+#endif  // HPN_NOTEBOOKS_CPP_STUDY_WORLD_H_
