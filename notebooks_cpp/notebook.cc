@@ -233,9 +233,18 @@ void Notebook::HeatMap(const std::string& file, const std::string& title, const 
     Setup(p, temp);
     p.env(-0.5, cols - 0.5, rows - 0.5, -0.5, 0, 0);
     p.lab(x_label.c_str(), y_label.c_str(), title.c_str());
-    const double lo = values.minCoeff(), hi = values.maxCoeff() > lo ? values.maxCoeff() : lo + 1.0;
+    // NaN cells (no value) are left white and marked "-".
+    const Eigen::ArrayXXd finite = values.array().isFinite().select(values.array(), 0.0);
+    const double lo = values.array().isFinite().select(values.array(), 1e300).minCoeff();
+    const double top = values.array().isFinite().select(values.array(), -1e300).maxCoeff();
+    const double hi = top > lo ? top : lo + 1.0;
     for (int r = 0; r < rows; ++r) {
       for (int c = 0; c < cols; ++c) {
+        if (!std::isfinite(values(r, c))) {
+          p.col0(1);
+          p.ptex(c, r + 0.1, 1.0, 0.0, 0.5, "-");
+          continue;
+        }
         // A grey level per cell (white = lowest), its value written on it.
         const int level = static_cast<int>(std::lround(255.0 * (1.0 - 0.85 * (values(r, c) - lo) / (hi - lo))));
         p.scol0(15, level, level, 255);
@@ -243,7 +252,7 @@ void Notebook::HeatMap(const std::string& file, const std::string& title, const 
         PLFLT bx[4] = {c - 0.5, c - 0.5, c + 0.5, c + 0.5}, by[4] = {r - 0.5, r + 0.5, r + 0.5, r - 0.5};
         p.fill(4, bx, by);
         p.col0(1);
-        p.ptex(c, r + 0.1, 1.0, 0.0, 0.5, Format(values(r, c), 2).c_str());
+        p.ptex(c, r + 0.1, 1.0, 0.0, 0.5, Format(finite(r, c), 2).c_str());
       }
     }
   });

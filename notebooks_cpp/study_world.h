@@ -51,6 +51,29 @@ inline StudyWorld MakeStudyWorld(uint64_t seed, bool quick, bool train_f = true)
   return w;
 }
 
+// Habit models on the study world's train side, as `hpn demo` trains them: per operator
+// (pooled = false) or pooled with the "any operator" code.
+inline models::HabitModel TrainHabits(const StudyWorld& w, bool pooled, uint64_t seed, bool quick) {
+  models::HabitTraining training;
+  training.train.epochs = quick ? 30 : 40;
+  training.train.seed = seed;
+  models::HabitSpec spec;
+  spec.pooled = pooled;
+  return models::FitHabitModel(w.split.train, spec, training).model;
+}
+
+// The held-out-operator protocol's f*: the physics trained on every operator but
+// `held_out` (PROTOCOL §4), with the study world's spec.
+inline models::DynamicsModel TrainPhysicsWithout(const StudyWorld& w, int held_out, uint64_t seed, bool quick) {
+  const models::DynamicsSpec spec{models::DynamicsKind::kResidual, quick ? std::vector<int>{64, 64} : std::vector<int>{256, 256}};
+  models::DynamicsTraining training;
+  training.train.epochs = 40;
+  training.train.seed = seed;
+  return models::FitDynamicsModel(Filter(w.data, [held_out](const Episode& e) { return e.operator_id != held_out; }), spec,
+                                  training)
+      .model;
+}
+
 }  // namespace hpn::notebook
 
 #endif  // HPN_NOTEBOOKS_CPP_STUDY_WORLD_H_

@@ -57,6 +57,81 @@ TEST(Notebooks, FlowToysOtcfmBeatsIcfmWithFewerEvaluations) {
   EXPECT_TRUE(std::filesystem::exists(dir / "flow_toys" / "trajectories.svg"));
 }
 
+TEST(Notebooks, LouoPooledOthersBelowSelfBelowSingleOther) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("louo", dir);
+  EXPECT_LT(r["ratios"]["pooled_others"].get<double>(), 1.0);
+  EXPECT_LT(r["ratios"]["pooled_others"].get<double>(), r["ratios"]["single_other"].get<double>());
+  EXPECT_TRUE(r["std"]["ratios"]["single_other"].is_number());
+}
+
+TEST(Notebooks, FingerprintAboveMajorityScrambleBelow) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("fingerprint", dir);
+  EXPECT_GT(r["accuracy"].get<double>(), r["majority"].get<double>());
+  EXPECT_LT(r["scramble"].get<double>(), r["majority"].get<double>());
+}
+
+TEST(Notebooks, ReverseScoringCorrectHabitLiftsTheTruePast) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("reverse_scoring", dir);
+  EXPECT_GT(r["mass_gt"]["correct_habit"].get<double>(), r["mass_gt"]["physics_only"].get<double>());
+  EXPECT_GT(r["mass_lift"].get<double>(), 0.0);
+  for (const char* key : {"physics_only", "correct_habit", "wrong_habit", "pooled_habit"}) {
+    EXPECT_TRUE(r["std"]["mass_gt"][key].is_number()) << key;
+  }
+  EXPECT_EQ(r["win_matrix"].size(), 4u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "reverse_scoring" / "win_matrix.svg"));
+}
+
+TEST(Notebooks, LowShotFreezeAtMostScratchAtFiveShots) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("low_shot_adaptation", dir);
+  for (const char* regime : {"freeze", "finetune", "scratch"}) {
+    EXPECT_TRUE(r["heldout_mse"][regime]["5"].is_number()) << regime;
+    EXPECT_TRUE(r["std"]["heldout_mse"][regime]["64"].is_number()) << regime;
+  }
+  EXPECT_LE(r["heldout_mse"]["freeze"]["5"].get<double>(), r["heldout_mse"]["scratch"]["5"].get<double>());
+}
+
+TEST(Notebooks, CorruptedAdaptationFreezeCleanerThanFinetune) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("corrupted_adaptation", dir);
+  for (const char* n : {"16", "64"}) {
+    EXPECT_LT(r["clean_physics_mse"]["freeze"][n].get<double>(), r["clean_physics_mse"]["finetune"][n].get<double>()) << n;
+  }
+  EXPECT_TRUE(r["outcome"]["freeze_cleaner_at_every_n"].get<bool>());
+}
+
+TEST(Notebooks, FlowPhysicsNeedsTheActions) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("flow_physics", dir);
+  EXPECT_GT(r["ratios"]["cfm_shuffle"].get<double>(), 5.0);
+  for (const char* regime : {"freeze", "scratch"}) {
+    EXPECT_TRUE(r["shots"]["5"][regime]["next_state_mse"].is_number()) << regime;
+    EXPECT_TRUE(r["shots"]["50"][regime]["heldout_log_density"].is_number()) << regime;
+  }
+  EXPECT_TRUE(r["true_actions"]["next_state_mse"].is_number());
+}
+
+// The ladder reads the sibling reports: with none it says they are missing; after the
+// studies ran, every rung has an outcome.
+TEST(Notebooks, LadderSummarisesEveryStudy) {
+  testing::TempDir dir;
+  EXPECT_EQ(RunQuick("ladder", dir)["missing"].get<int>(), 11);
+  for (const char* study : {"interventions", "multistep", "louo", "fingerprint", "reverse_scoring", "low_shot_adaptation",
+                            "corrupted_adaptation", "flow_toys", "flow_physics"}) {
+    RunQuick(study, dir);
+  }
+  const nlohmann::json r = RunQuick("ladder", dir);
+  EXPECT_EQ(r["missing"].get<int>(), 0);
+  ASSERT_EQ(r["rungs"].size(), 11u);
+  for (const nlohmann::json& rung : r["rungs"]) {
+    const std::string outcome = rung["outcome"];
+    EXPECT_TRUE(outcome == "strong" || outcome == "partial" || outcome == "weak") << rung.dump();
+  }
+}
+
 TEST(Notebooks, BadArgumentsAreOneLine) {
   const testing::Result r = testing::RunHpn("--version");  // the tool is there; now a notebook:
   ASSERT_EQ(r.exit_code, 0);

@@ -1,0 +1,90 @@
+// %% [markdown]
+// # Corrupted adaptation (ax2): does the adapted physics stay clean?
+//
+// PROTOCOL §4. The adaptation shots record 2a instead of a. Each regime adapts on them;
+// reported is the *clean-physics* error of the adapted f, |f(z, a) - z'|^2 with the true
+// actions on clean held-out data. Freeze keeps f*, so its physics stays clean; finetune
+// can absorb the corruption into the law. Paper: ~150x cleaner with freeze.
+//
+// Run: `corrupted_adaptation [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include <algorithm>
+#include <limits>
+
+#include "hpn/models/adaptation.h"
+#include "hpn/report.h"
+#include "notebook.h"
+#include "study_world.h"
+
+namespace {
+
+int Run(int argc, char** argv) {
+  hpn::notebook::Notebook nb("corrupted_adaptation", argc, argv);
+  nb.Markdown("# Corrupted adaptation (ax2)\n\nClean-physics MSE of the adapted f after adapting on shots whose actions "
+              "were recorded as 2a (PROTOCOL §4); mean +/- std over seeds 0, 1, 2.");
+
+  // %% [markdown]
+  // ## 1. World, f* without operator 3, corrupted shots
+
+  // %%
+  constexpr int kHeldOut = 3;
+  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
+  const hpn::models::DynamicsModel f_star = hpn::notebook::TrainPhysicsWithout(w, kHeldOut, nb.seed(), nb.quick());
+  const std::vector<int> budgets = nb.quick() ? std::vector<int>{16, 64} : std::vector<int>{16, 64, 256};
+
+  // %% [markdown]
+  // ## 2. Freeze and finetune on the ax2 shots
+
+  // %%
+  std::vector<hpn::notebook::Series> curves;
+  for (auto regime : {hpn::models::AdaptationRegime::kFreeze, hpn::models::AdaptationRegime::kFinetune}) {
+    const std::string name = hpn::models::ToString(regime);
+    hpn::notebook::Series curve{name, {}, {}, {}};
+    for (int n : budgets) {
+      std::vector<nlohmann::json> runs;
+      for (uint64_t s = 0; s < 3; ++s) {
+        hpn::models::AdaptationSets sets = hpn::models::MakeAdaptationSets(w.data, kHeldOut, n, s);
+        sets.shots.actions *= 2.0;  // ax2: the recorded action is twice the one applied
+        hpn::models::AdaptationOptions options;
+        options.regime = regime;
+        options.train.seed = s;
+        runs.push_back({{"clean_physics_mse", hpn::models::Adapt(f_star, sets.shots, sets.heldout, options).clean_physics_mse}});
+      }
+      const nlohmann::json a = hpn::AggregateRuns(runs);
+      nb.json()["clean_physics_mse"][name][std::to_string(n)] = a["mean"]["clean_physics_mse"];
+      nb.json()["std"]["clean_physics_mse"][name][std::to_string(n)] = a["std"]["clean_physics_mse"];
+      curve.x.push_back(n);
+      curve.y.push_back(a["mean"]["clean_physics_mse"].get<double>());
+      curve.err.push_back(a["std"]["clean_physics_mse"].get<double>());
+    }
+    curves.push_back(curve);
+  }
+  nb.json()["config"] = {{"world", w.config}, {"held_out_operator", kHeldOut}, {"budgets", budgets}, {"corruption", "ax2"}};
+
+  // %% [markdown]
+  // ## 3. Table, figure and what they say
+
+  // %%
+  std::vector<std::vector<std::string>> rows;
+  double smallest_ratio = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < budgets.size(); ++i) {
+    const double ratio = curves[1].y[i] / curves[0].y[i];
+    smallest_ratio = std::min(smallest_ratio, ratio);
+    nb.json()["ratio_finetune_over_freeze"][std::to_string(budgets[i])] = ratio;
+    rows.push_back({std::to_string(budgets[i]), hpn::notebook::FormatMeanStd(curves[0].y[i], curves[0].err[i]),
+                    hpn::notebook::FormatMeanStd(curves[1].y[i], curves[1].err[i]), hpn::notebook::Format(ratio, 3) + "x"});
+  }
+  nb.Table({"N", "freeze", "finetune", "finetune / freeze"}, rows);
+  nb.LinePlot("clean_physics_mse.svg", "Clean-physics MSE after ax2 adaptation", "shots N", "clean-physics MSE", curves,
+              true, true);
+  nb.json()["outcome"] = {{"freeze_cleaner_at_every_n", smallest_ratio > 1.0}, {"smallest_ratio", smallest_ratio}};
+  nb.Markdown("**Outcome (" + std::string(smallest_ratio > 10 ? "strong" : smallest_ratio > 1 ? "partial" : "weak") +
+              ").** Freeze's physics stays clean: finetune's clean-physics error is at least " +
+              hpn::notebook::Format(smallest_ratio, 3) + "x freeze's at every budget (paper ~150x).");
+  return nb.Finish();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("corrupted_adaptation", Run, argc, argv); }

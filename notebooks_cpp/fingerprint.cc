@@ -1,0 +1,73 @@
+// %% [markdown]
+// # Operator fingerprint: is habit visible in the residuals of a pooled policy?
+//
+// PROTOCOL §3. A pooled policy pi(z, u) (the pooled habit model asked for "any
+// operator") leaves residuals a - pi(z, u); their means per episode and task phase are an
+// episode's fingerprint, classified by the nearest operator centroid of the other
+// episodes. Baselines: the majority share, and `scramble` (the phase blocks permuted
+// across episodes within each phase). Paper: 0.52 vs majority 0.25, scramble 0.21.
+//
+// Run: `fingerprint [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include "hpn/inference/fingerprint.h"
+#include "hpn/report.h"
+#include "notebook.h"
+#include "study_world.h"
+
+namespace {
+
+int Run(int argc, char** argv) {
+  hpn::notebook::Notebook nb("fingerprint", argc, argv);
+  nb.Markdown("# Operator fingerprint\n\nLeave-one-episode-out nearest-centroid accuracy on every episode's "
+              "phase-mean residuals of a pooled policy, against the majority share and the scramble control "
+              "(PROTOCOL §3); mean +/- std over scramble seeds 0, 1, 2.");
+
+  // %% [markdown]
+  // ## 1. World, pooled policy, fingerprints
+  //
+  // The policy is trained on the train episodes; the fingerprints are taken on all
+  // episodes, since the classifier needs several per operator (its residuals carry no
+  // operator label: pi is asked for "any operator").
+
+  // %%
+  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
+  const hpn::models::HabitModel pooled = hpn::notebook::TrainHabits(w, true, nb.seed(), nb.quick());
+  std::vector<nlohmann::json> runs;
+  for (uint64_t s = 0; s < 3; ++s) runs.push_back(hpn::inference::OperatorFingerprint(pooled, w.data, s).ToJson());
+  const nlohmann::json aggregate = hpn::AggregateRuns(runs);
+  nb.json()["config"] = {{"world", w.config}, {"policy", "pooled habit model, 64-64, any-operator code"},
+                         {"classifier", "nearest centroid, leave one episode out"}};
+  for (const char* key : {"accuracy", "majority", "scramble"}) {
+    nb.json()[key] = aggregate["mean"][key];
+    nb.json()["std"][key] = aggregate["std"][key];
+  }
+  nb.json()["episodes"] = aggregate["mean"]["episodes"];
+  nb.json()["per_seed"] = runs;
+
+  // %% [markdown]
+  // ## 2. Table, figure and what they say
+
+  // %%
+  const double accuracy = nb.json()["accuracy"].get<double>(), majority = nb.json()["majority"].get<double>(),
+               scramble = nb.json()["scramble"].get<double>();
+  nb.Table({"", "accuracy", "paper"},
+           {{"fingerprint", hpn::notebook::Format(accuracy), "0.52"},
+            {"majority", hpn::notebook::Format(majority), "0.25"},
+            {"scramble", hpn::notebook::FormatMeanStd(scramble, nb.json()["std"]["scramble"].get<double>()), "0.21"}});
+  nb.BarPlot("accuracy.svg", "Operator identification from habit residuals", "accuracy",
+             {"fingerprint", "majority", "scramble"}, {accuracy, majority, scramble},
+             {0.0, 0.0, nb.json()["std"]["scramble"].get<double>()});
+  const bool holds = accuracy > majority && scramble < majority;
+  nb.json()["outcome"] = {{"above_majority", accuracy > majority}, {"scramble_below_majority", scramble < majority}};
+  nb.Markdown("**Outcome.** " + std::string(holds ? "The fingerprint identifies operators well above the majority share and "
+                                                   "the scramble control falls below it (strong"
+                                                 : "The expected order fingerprint > majority > scramble does not hold (weak") +
+              (holds && accuracy > 2 * 0.52 ? "; far above the paper's 0.52: arm7's habits are more distinct than DROID's)."
+                                            : ")."));
+  return nb.Finish();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("fingerprint", Run, argc, argv); }

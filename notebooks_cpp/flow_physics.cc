@@ -1,0 +1,146 @@
+// %% [markdown]
+// # The physics flow: conditional on the action, and adapted through a thin g
+//
+// PROTOCOL §5 (b) and (c). A conditional flow p(z' | z, a) on arm7 (velocity field 128-128
+// SELU, I-CFM, sigma 0.01). (b) Its CFM loss on the test episodes with the true actions
+// against the same draws with the actions shuffled (paper's toy: ~60x). (c) Trained
+// without operator 3, its field is frozen and only a thin g: [z; u] -> a is fitted on N
+// shots of operator 3, against a scratch flow p(z' | z, u) trained on the same shots;
+// both are scored on operator 3's held-out half by the exact log-density and the error
+// of the next state the flow maps the source's mean to.
+//
+// Run: `flow_physics [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include <map>
+
+#include "hpn/inference/flow_adaptation.h"
+#include "hpn/models/physics_flow.h"
+#include "hpn/report.h"
+#include "notebook.h"
+#include "study_world.h"
+
+namespace {
+
+int Run(int argc, char** argv) {
+  hpn::notebook::Notebook nb("flow_physics", argc, argv);
+  nb.Markdown("# The physics flow\n\n(b) CFM loss with true vs shuffled actions; (c) frozen physics flow + thin g "
+              "against a scratch flow on (z, u), held-out operator 3 (PROTOCOL §5); mean +/- std over seeds 0, 1, 2.");
+
+  // %% [markdown]
+  // ## 1. (b) True against shuffled actions
+
+  // %%
+  constexpr int kHeldOut = 3;
+  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
+  hpn::models::PhysicsFlowOptions physics;
+  if (nb.quick()) {
+    physics.hidden = {64, 64};
+    physics.training.iterations = 1500;
+  }
+  std::vector<nlohmann::json> shuffle_runs;
+  for (uint64_t s = 0; s < 3; ++s) {
+    physics.training.seed = nb.seed() + s;
+    const hpn::models::FlowModel flow = hpn::models::FitPhysicsFlow(w.split.train.Flatten(), physics);
+    shuffle_runs.push_back(hpn::models::CfmShuffleRatio(flow, w.split.test.Flatten(), physics.training.sigma, s).ToJson());
+  }
+  const nlohmann::json shuffle = hpn::AggregateRuns(shuffle_runs);
+  nb.json()["cfm_loss"] = {{"true", shuffle["mean"]["loss_true"]}, {"shuffled", shuffle["mean"]["loss_shuffled"]}};
+  nb.json()["ratios"] = {{"cfm_shuffle", shuffle["mean"]["ratio"]}};
+  nb.json()["std"]["ratios"] = {{"cfm_shuffle", shuffle["std"]["ratio"]}};
+  const double ratio = shuffle["mean"]["ratio"].get<double>();
+  nb.Table({"", "CFM loss", "paper"},
+           {{"true actions", hpn::notebook::Format(shuffle["mean"]["loss_true"].get<double>()), ""},
+            {"shuffled actions", hpn::notebook::Format(shuffle["mean"]["loss_shuffled"].get<double>()), ""},
+            {"ratio", hpn::notebook::FormatMeanStd(ratio, shuffle["std"]["ratio"].get<double>()) + "x", "~60x"}});
+
+  // %% [markdown]
+  // ## 2. (c) Frozen physics flow + thin g against a scratch flow
+
+  // %%
+  const std::vector<int> budgets = nb.quick() ? std::vector<int>{5, 50} : std::vector<int>{5, 10, 20, 50, 100};
+  hpn::inference::FlowAdaptationOptions adaptation;
+  if (nb.quick()) {
+    adaptation.interface_iterations = 400;
+    adaptation.scratch.training.iterations = 600;
+    adaptation.max_heldout = 60;
+  }
+  const hpn::TransitionTable others =
+      hpn::Filter(w.data, [](const hpn::Episode& e) { return e.operator_id != kHeldOut; }).Flatten();
+  std::map<std::string, std::map<int, std::vector<nlohmann::json>>> runs;
+  std::vector<nlohmann::json> truth_runs;
+  for (uint64_t s = 0; s < 3; ++s) {
+    physics.training.seed = nb.seed() + s;
+    const hpn::models::FlowModel flow = hpn::models::FitPhysicsFlow(others, physics);
+    for (int n : budgets) {
+      const hpn::models::AdaptationSets sets = hpn::models::MakeAdaptationSets(w.data, kHeldOut, n, s);
+      if (n == budgets.front()) truth_runs.push_back(hpn::inference::ScoreWithTrueActions(flow, sets.heldout, adaptation).ToJson());
+      for (auto regime : {hpn::models::AdaptationRegime::kFreeze, hpn::models::AdaptationRegime::kScratch}) {
+        hpn::inference::FlowAdaptationOptions o = adaptation;
+        o.regime = regime;
+        o.seed = s;
+        runs[hpn::models::ToString(regime)][n].push_back(hpn::inference::AdaptFlow(flow, sets.shots, sets.heldout, o).ToJson());
+      }
+    }
+  }
+  nb.json()["true_actions"] = hpn::AggregateRuns(truth_runs)["mean"];
+  std::vector<hpn::notebook::Series> mse_curves, density_curves;
+  for (const auto& [regime, by_n] : runs) {
+    hpn::notebook::Series mse{regime == "freeze" ? "freeze + g" : "scratch (z, u)", {}, {}, {}}, density = mse;
+    for (const auto& [n, list] : by_n) {
+      const nlohmann::json a = hpn::AggregateRuns(list);
+      nb.json()["shots"][std::to_string(n)][regime] = a["mean"];
+      nb.json()["std"]["shots"][std::to_string(n)][regime] = a["std"];
+      mse.x.push_back(n);
+      mse.y.push_back(a["mean"]["next_state_mse"].get<double>());
+      mse.err.push_back(a["std"]["next_state_mse"].get<double>());
+      density.x.push_back(n);
+      density.y.push_back(a["mean"]["heldout_log_density"].get<double>());
+      density.err.push_back(a["std"]["heldout_log_density"].get<double>());
+    }
+    mse_curves.push_back(mse);
+    density_curves.push_back(density);
+  }
+  nb.json()["config"] = {{"world", w.config}, {"physics_flow", physics.ToJson()}, {"adaptation", adaptation.ToJson()},
+                         {"held_out_operator", kHeldOut}, {"budgets", budgets}};
+
+  // %% [markdown]
+  // ## 3. Figures and what they say
+
+  // %%
+  std::vector<std::vector<std::string>> rows;
+  int freeze_better_mse = 0, freeze_better_density = 0;
+  for (size_t i = 0; i < budgets.size(); ++i) {
+    freeze_better_mse += mse_curves[0].y[i] < mse_curves[1].y[i];
+    freeze_better_density += density_curves[0].y[i] > density_curves[1].y[i];
+    rows.push_back({std::to_string(budgets[i]), hpn::notebook::FormatMeanStd(mse_curves[0].y[i], mse_curves[0].err[i]),
+                    hpn::notebook::FormatMeanStd(mse_curves[1].y[i], mse_curves[1].err[i]),
+                    hpn::notebook::FormatMeanStd(density_curves[0].y[i], density_curves[0].err[i]),
+                    hpn::notebook::FormatMeanStd(density_curves[1].y[i], density_curves[1].err[i])});
+  }
+  nb.Table({"N", "next-state MSE, freeze + g", "scratch", "log p(z' given z, u), freeze + g", "scratch"}, rows);
+  nb.LinePlot("next_state_mse.svg", "Held-out next-state MSE over the shot budget", "shots N", "next-state MSE",
+              mse_curves, true, true);
+  nb.LinePlot("log_density.svg", "Held-out log-density over the shot budget", "shots N", "mean log p(z' given z, u)",
+              density_curves, true, false);
+  const int total = static_cast<int>(budgets.size());
+  nb.json()["outcome"] = {{"cfm_shuffle_ratio_above_one", ratio > 1.0},
+                          {"freeze_better_next_state_at", freeze_better_mse},
+                          {"freeze_better_log_density_at", freeze_better_density},
+                          {"budgets", total}};
+  nb.Markdown("**Outcome.** (b) " + std::string(ratio > 10 ? "strong" : ratio > 1 ? "partial" : "weak") +
+              ": the physics flow's loss rises " + hpn::notebook::Format(ratio, 3) +
+              "x when the actions are shuffled (paper ~60x). (c) " +
+              (freeze_better_mse == total ? "partial" : "weak") + ": freeze + g predicts the next state better than "
+              "the scratch flow at " + std::to_string(freeze_better_mse) + " of " + std::to_string(total) +
+              " budgets and has the higher held-out log-density at " + std::to_string(freeze_better_density) +
+              (freeze_better_density < total
+                   ? ": where it loses, the frozen physics flow is sharp, so g's action errors land in its tails, while "
+                     "the scratch flow stays broad. Marginalising over g's uncertainty is the missing piece."
+                   : "."));
+  return nb.Finish();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("flow_physics", Run, argc, argv); }

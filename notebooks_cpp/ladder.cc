@@ -1,0 +1,118 @@
+// %% [markdown]
+// # The ladder: every result in one table
+//
+// The summary of the studies, as the paper's selected-results table: one row per
+// readout with hpn's figure, the paper's reference point and an outcome (strong /
+// partial / weak) taken from the study's own report. It reads the sibling reports
+// `DIR/../<study>/report.json` that `make notebooks` writes (run it last); a study that
+// has not run is listed as missing, not guessed.
+//
+// Run: `ladder [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include <fstream>
+#include <functional>
+
+#include "notebook.h"
+
+namespace {
+
+struct Rung {
+  std::string study, readout, paper;
+  std::function<std::pair<std::string, std::string>(const nlohmann::json&)> read;  // (figure, outcome)
+};
+
+std::string Level(bool strong, bool partial) { return strong ? "strong" : partial ? "partial" : "weak"; }
+
+int Run(int argc, char** argv) {
+  hpn::notebook::Notebook nb("ladder", argc, argv);
+  nb.Markdown("# The ladder\n\nEvery study's headline figure beside the paper's, with the outcome its report gives.");
+  using hpn::notebook::Format;
+  const std::vector<Rung> rungs = {
+      {"interventions", "shuffle ratio of f", "~10-1352x",
+       [](const nlohmann::json& r) {
+         const double v = r["ratios"]["shuffle"].get<double>();
+         return std::pair{Format(v) + "x", Level(v > 10, v > 1)};
+       }},
+      {"interventions", "swap_user / shuffle", "~1",
+       [](const nlohmann::json& r) {
+         const double v = r["outcome"]["swap_user_over_shuffle"].get<double>();
+         return std::pair{Format(v, 2), Level(v > 0.67 && v < 1.5, v > 0.2 && v < 5)};
+       }},
+      {"multistep", "ratio at H = 1 / 5 / 10", "1.9 / 7.3 / 13.7",
+       [](const nlohmann::json& r) {
+         return std::pair{Format(r["ratios"]["1"].get<double>()) + " / " + Format(r["ratios"]["5"].get<double>()) + " / " +
+                              Format(r["ratios"]["10"].get<double>()),
+                          Level(r["outcome"]["grows_with_horizon"].get<bool>(), r["ratios"]["10"].get<double>() > 1)};
+       }},
+      {"louo", "pooled others / self; single other / self", "0.38x; ~3.9x",
+       [](const nlohmann::json& r) {
+         const double o = r["ratios"]["pooled_others"].get<double>(), s = r["ratios"]["single_other"].get<double>();
+         return std::pair{Format(o, 2) + "x; " + Format(s, 2) + "x", Level(o < 1 && s > 1, o < 1)};
+       }},
+      {"fingerprint", "accuracy vs majority; scramble", "0.52 vs 0.25; 0.21",
+       [](const nlohmann::json& r) {
+         const double a = r["accuracy"].get<double>(), m = r["majority"].get<double>(), s = r["scramble"].get<double>();
+         return std::pair{Format(a) + " vs " + Format(m) + "; " + Format(s), Level(a > m && s < m, a > m)};
+       }},
+      {"reverse_scoring", "mass lift; win rate", "+0.04; -",
+       [](const nlohmann::json& r) {
+         return std::pair{Format(r["mass_lift"].get<double>(), 2) + "; " + Format(r["win_rate"].get<double>(), 3),
+                          r["outcome"]["level"].get<std::string>()};
+       }},
+      {"low_shot_adaptation", "scratch / freeze at the lowest N", "freeze <= scratch",
+       [](const nlohmann::json& r) {
+         const double g = r["outcome"]["freeze_gain_at_lowest_n"].get<double>();
+         return std::pair{Format(g, 3) + "x", Level(g > 1.5, g >= 1)};
+       }},
+      {"corrupted_adaptation", "finetune / freeze clean-physics MSE (smallest)", "~150x",
+       [](const nlohmann::json& r) {
+         const double v = r["outcome"]["smallest_ratio"].get<double>();
+         return std::pair{Format(v, 3) + "x", Level(v > 10, v > 1)};
+       }},
+      {"flow_toys", "W2 and NFE, OT-CFM vs I-CFM", "OT-CFM lower W2, fewer NFE",
+       [](const nlohmann::json& r) {
+         const bool w = r["outcome"]["otcfm_w2_at_most_icfm"].get<bool>(), n = r["outcome"]["otcfm_fewer_nfe"].get<bool>();
+         return std::pair{Format(r["w2"]["otcfm"].get<double>()) + " vs " + Format(r["w2"]["icfm"].get<double>()) + "; " +
+                              Format(r["nfe"]["otcfm"].get<double>()) + " vs " + Format(r["nfe"]["icfm"].get<double>()),
+                          Level(w && n, w || n)};
+       }},
+      {"flow_physics", "CFM loss ratio, shuffled / true actions", "~60x",
+       [](const nlohmann::json& r) {
+         const double v = r["ratios"]["cfm_shuffle"].get<double>();
+         return std::pair{Format(v) + "x", Level(v > 10, v > 1)};
+       }},
+      {"flow_physics", "freeze + g better than scratch (next state; log-density)", "freeze better at low N",
+       [](const nlohmann::json& r) {
+         const int m = r["outcome"]["freeze_better_next_state_at"].get<int>(),
+                   d = r["outcome"]["freeze_better_log_density_at"].get<int>(), n = r["outcome"]["budgets"].get<int>();
+         return std::pair{std::to_string(m) + "/" + std::to_string(n) + "; " + std::to_string(d) + "/" + std::to_string(n),
+                          Level(m == n && d == n, m == n || d == n)};
+       }},
+  };
+  std::vector<std::vector<std::string>> rows;
+  int missing = 0;
+  for (const Rung& rung : rungs) {
+    const std::filesystem::path path = nb.out().parent_path() / rung.study / "report.json";
+    std::ifstream in(path);
+    if (!in) {
+      ++missing;
+      rows.push_back({rung.study, rung.readout, "not run", rung.paper, "missing"});
+      nb.json()["rungs"].push_back({{"study", rung.study}, {"readout", rung.readout}, {"outcome", "missing"}});
+      continue;
+    }
+    const auto [figure, outcome] = rung.read(nlohmann::json::parse(in));
+    rows.push_back({"[" + rung.study + "](../" + rung.study + "/report.md)", rung.readout, figure, rung.paper, outcome});
+    nb.json()["rungs"].push_back(
+        {{"study", rung.study}, {"readout", rung.readout}, {"figure", figure}, {"paper", rung.paper}, {"outcome", outcome}});
+  }
+  nb.Table({"study", "readout", "hpn", "paper", "outcome"}, rows);
+  nb.json()["missing"] = missing;
+  nb.Markdown(missing ? std::to_string(missing) + " studies have no report yet: run `make notebooks`."
+                      : "Weak and partial rows are results too; each study's report says why.");
+  return nb.Finish();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("ladder", Run, argc, argv); }

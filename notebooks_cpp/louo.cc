@@ -1,0 +1,75 @@
+// %% [markdown]
+// # Leave one operator out: does the physics transfer across operators?
+//
+// PROTOCOL §3. For each operator k, f is trained (i) on half of k's own episodes, (ii) on
+// every other operator's episodes, (iii) on a single other operator's, and tested on k's
+// other half. If the physics is shared, pooled others beat k's own small set (paper 0.38x)
+// and a single other operator, with as little data as k, does worse (paper ~3.9x).
+//
+// Run: `louo [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include "hpn/models/louo.h"
+#include "hpn/report.h"
+#include "notebook.h"
+#include "study_world.h"
+
+namespace {
+
+int Run(int argc, char** argv) {
+  hpn::notebook::Notebook nb("louo", argc, argv);
+  nb.Markdown("# Leave one operator out\n\nMSE on operator k's held-out half of f trained on all other operators "
+              "and of f trained on one other operator, over MSE of f trained on k's own other half (PROTOCOL §3); "
+              "mean +/- std over seeds 0, 1, 2 of the halves and the weights.");
+
+  // %% [markdown]
+  // ## 1. World and the three fits per operator, over seeds
+
+  // %%
+  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
+  hpn::models::LouoOptions options;
+  options.training.train.epochs = 40;  // the smallest fits (half an operator) need them
+  std::vector<nlohmann::json> runs;
+  for (uint64_t s = 0; s < 3; ++s) {
+    options.seed = nb.seed() + s;
+    runs.push_back(hpn::models::LeaveOneUserOut(w.data, options).ToJson());
+  }
+  options.seed = nb.seed();
+  const nlohmann::json aggregate = hpn::AggregateRuns(runs);
+  nb.json()["config"] = {{"world", w.config}, {"louo", options.ToJson()}};
+  nb.json()["ratios"] = aggregate["mean"]["ratios"];
+  nb.json()["mse"] = aggregate["mean"]["mse"];
+  nb.json()["std"] = {{"ratios", aggregate["std"]["ratios"]}};
+  nb.json()["per_seed"] = runs;
+
+  // %% [markdown]
+  // ## 2. Per operator, the summary, and what it says
+
+  // %%
+  std::vector<std::vector<std::string>> rows;
+  const nlohmann::json& per = aggregate["mean"]["operators"];
+  for (const nlohmann::json& o : per) {
+    rows.push_back({std::to_string(static_cast<int>(o["operator"].get<double>())),
+                    hpn::notebook::Format(o["mse_self"].get<double>()), hpn::notebook::Format(o["ratio_pooled_others"].get<double>()),
+                    hpn::notebook::Format(o["ratio_single_other"].get<double>())});
+  }
+  nb.Table({"operator", "MSE self", "pooled others / self", "single other / self"}, rows);
+  const double others = nb.json()["ratios"]["pooled_others"].get<double>();
+  const double single = nb.json()["ratios"]["single_other"].get<double>();
+  nb.BarPlot("ratios.svg", "MSE / MSE_self on the held-out operator (mean +/- std over seeds)", "MSE / MSE_self",
+             {"pooled others", "single other", "self"}, {others, single, 1.0},
+             {aggregate["std"]["ratios"]["pooled_others"].get<double>(), aggregate["std"]["ratios"]["single_other"].get<double>(), 0.0},
+             true);
+  const bool holds = others < 1.0 && single > 1.0;
+  nb.json()["outcome"] = {{"pooled_others_below_self", others < 1.0}, {"single_other_above_self", single > 1.0}};
+  nb.Markdown("**Outcome.** Pooled others reach " + hpn::notebook::Format(others, 2) + "x of MSE_self (paper 0.38x), a single "
+              "other operator " + hpn::notebook::Format(single, 2) + "x (paper ~3.9x): " +
+              (holds ? "other operators' pooled data transfers (the physics is shared), while one other operator's data, "
+                       "covering other states, does not replace the operator's own (strong)."
+                     : "the expected order does not hold here (weak)."));
+  return nb.Finish();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("louo", Run, argc, argv); }

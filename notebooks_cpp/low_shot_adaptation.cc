@@ -1,0 +1,101 @@
+// %% [markdown]
+// # Low-shot adaptation: freeze, finetune, scratch
+//
+// PROTOCOL §4. The physics f* is trained without operator K = 3; K's episodes are split
+// in half, N shots are drawn from one half and the other half is held out. The three
+// regimes fit the thin interface g: [z; u] -> a (and, except under freeze, f) on the
+// shots; reported is the held-out next-state MSE |f(z, g(z, u)) - z'|^2 over budgets N and
+// seeds 0, 1, 2. Paper: freeze <= scratch at low N, about finetune.
+//
+// Run: `low_shot_adaptation [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include "hpn/models/adaptation.h"
+#include "hpn/report.h"
+#include "notebook.h"
+#include "study_world.h"
+
+namespace {
+
+int Run(int argc, char** argv) {
+  hpn::notebook::Notebook nb("low_shot_adaptation", argc, argv);
+  nb.Markdown("# Low-shot adaptation\n\nHeld-out next-state MSE of operator 3 after adapting on N shots, per regime "
+              "(PROTOCOL §4); mean +/- std over seeds 0, 1, 2 (the shots, the halves and g's weights).");
+
+  // %% [markdown]
+  // ## 1. World and f* without operator 3
+
+  // %%
+  constexpr int kHeldOut = 3;
+  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
+  const hpn::models::DynamicsModel f_star = hpn::notebook::TrainPhysicsWithout(w, kHeldOut, nb.seed(), nb.quick());
+  const std::vector<int> budgets = nb.quick() ? std::vector<int>{5, 16, 64} : std::vector<int>{5, 16, 32, 64, 128, 256};
+
+  // %% [markdown]
+  // ## 2. Every regime at every budget, over three seeds
+
+  // %%
+  std::vector<hpn::notebook::Series> curves;
+  std::vector<std::vector<double>> csv;
+  for (auto regime : {hpn::models::AdaptationRegime::kFreeze, hpn::models::AdaptationRegime::kFinetune,
+                      hpn::models::AdaptationRegime::kScratch}) {
+    const std::string name = hpn::models::ToString(regime);
+    hpn::notebook::Series curve{name, {}, {}, {}};
+    for (int n : budgets) {
+      std::vector<nlohmann::json> runs;
+      for (uint64_t s = 0; s < 3; ++s) {
+        const hpn::models::AdaptationSets sets = hpn::models::MakeAdaptationSets(w.data, kHeldOut, n, s);
+        hpn::models::AdaptationOptions options;
+        options.regime = regime;
+        options.train.seed = s;
+        const hpn::models::AdaptationResult r = hpn::models::Adapt(f_star, sets.shots, sets.heldout, options);
+        runs.push_back({{"heldout_mse", r.heldout_mse}, {"clean_physics_mse", r.clean_physics_mse}});
+      }
+      const nlohmann::json a = hpn::AggregateRuns(runs);
+      nb.json()["heldout_mse"][name][std::to_string(n)] = a["mean"]["heldout_mse"];
+      nb.json()["std"]["heldout_mse"][name][std::to_string(n)] = a["std"]["heldout_mse"];
+      curve.x.push_back(n);
+      curve.y.push_back(a["mean"]["heldout_mse"].get<double>());
+      curve.err.push_back(a["std"]["heldout_mse"].get<double>());
+      csv.push_back({static_cast<double>(regime == hpn::models::AdaptationRegime::kFreeze     ? 0
+                                         : regime == hpn::models::AdaptationRegime::kFinetune ? 1
+                                                                                               : 2),
+                     static_cast<double>(n), curve.y.back(), curve.err.back()});
+    }
+    curves.push_back(curve);
+  }
+  nb.json()["config"] = {{"world", w.config}, {"held_out_operator", kHeldOut}, {"budgets", budgets},
+                         {"adaptation", hpn::models::AdaptationOptions().ToJson()}};
+
+  // %% [markdown]
+  // ## 3. Table, figure and what they say
+
+  // %%
+  std::vector<std::vector<std::string>> rows;
+  for (size_t i = 0; i < budgets.size(); ++i) {
+    rows.push_back({std::to_string(budgets[i]), hpn::notebook::FormatMeanStd(curves[0].y[i], curves[0].err[i]),
+                    hpn::notebook::FormatMeanStd(curves[1].y[i], curves[1].err[i]),
+                    hpn::notebook::FormatMeanStd(curves[2].y[i], curves[2].err[i])});
+  }
+  nb.Table({"N", "freeze", "finetune", "scratch"}, rows);
+  nb.LinePlot("heldout_mse.svg", "Held-out next-state MSE over the shot budget", "shots N", "held-out MSE", curves, true,
+              true);
+  nb.Csv("heldout_mse.csv", {"regime (0 freeze, 1 finetune, 2 scratch)", "N", "mean", "std"}, csv);
+  const double gain_low = curves[2].y[0] / curves[0].y[0];
+  const bool freeze_wins_low = curves[0].y[0] <= curves[2].y[0];
+  const bool freeze_wins_high = curves[0].y.back() <= curves[2].y.back();
+  nb.json()["outcome"] = {{"freeze_gain_at_lowest_n", gain_low}, {"freeze_at_most_scratch_low_n", freeze_wins_low},
+                          {"freeze_at_most_scratch_high_n", freeze_wins_high}};
+  nb.Markdown("**Outcome (" + std::string(freeze_wins_low ? (gain_low > 1.5 ? "strong" : "partial") : "weak") +
+              ").** At N = " + std::to_string(budgets[0]) + " scratch's error is " + hpn::notebook::Format(gain_low, 2) +
+              "x freeze's" + (freeze_wins_low ? ", as the paper reports" : ", against the paper") + ". At N = " +
+              std::to_string(budgets.back()) + (freeze_wins_high ? " freeze still leads." :
+              " scratch and finetune overtake freeze: with enough shots a free f also absorbs the operator's habit, "
+              "which lowers the held-out error of this operator but no longer separates habit from physics (see "
+              "corrupted_adaptation)."));
+  return nb.Finish();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("low_shot_adaptation", Run, argc, argv); }
