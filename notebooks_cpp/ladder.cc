@@ -70,6 +70,19 @@ int Run(int argc, char** argv) {
          const double v = r["outcome"]["smallest_ratio"].get<double>();
          return std::pair{Format(v, 3) + "x", Level(v > 10, v > 1)};
        }},
+      {"command_interface", "coarse u: freeze + g over f* with true actions", "worse with a coarser u",
+       [](const nlohmann::json& r) {
+         const double v = r["outcome"]["coarse_over_physics"].get<double>();
+         return std::pair{Format(v, 3) + "x", Level(r["outcome"]["coarser_is_worse"].get<bool>() && v > 3,
+                                                    r["outcome"]["coarser_is_worse"].get<bool>())};
+       }},
+      {"hinge_sweep", "moderate keeps ratio and gain; over-hard loses gain, keeps ratio", "yes; yes, yes",
+       [](const nlohmann::json& r) {
+         const bool a = r["outcome"]["moderate_keeps_ratio_and_gain"].get<bool>(),
+                    b = r["outcome"]["over_hard_loses_gain"].get<bool>(), c = r["outcome"]["over_hard_keeps_ratio"].get<bool>();
+         const auto yes = [](bool x) { return std::string(x ? "yes" : "no"); };
+         return std::pair{yes(a) + "; " + yes(b) + ", " + yes(c), Level(a && b && c, a + b + c >= 2)};
+       }},
       {"flow_toys", "W2 and NFE, OT-CFM vs I-CFM", "OT-CFM lower W2, fewer NFE",
        [](const nlohmann::json& r) {
          const bool w = r["outcome"]["otcfm_w2_at_most_icfm"].get<bool>(), n = r["outcome"]["otcfm_fewer_nfe"].get<bool>();

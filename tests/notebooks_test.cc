@@ -114,18 +114,34 @@ TEST(Notebooks, FlowPhysicsNeedsTheActions) {
   EXPECT_TRUE(r["true_actions"]["next_state_mse"].is_number());
 }
 
+TEST(Notebooks, CommandInterfaceCoarserIsWorse) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("command_interface", dir);
+  EXPECT_LT(r["heldout_mse"]["oracle"].get<double>(), r["heldout_mse"]["coarse"].get<double>());
+  EXPECT_LT(r["physics_with_true_actions"].get<double>(), r["heldout_mse"]["oracle"].get<double>());
+}
+
+TEST(Notebooks, HingeSweepOverHardLosesTransfer) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("hinge_sweep", dir);
+  const nlohmann::json& s = r["settings"];
+  EXPECT_LT(s["over-hard"]["freeze_gain"].get<double>(), s["moderate"]["freeze_gain"].get<double>());
+  EXPECT_GT(s["moderate"]["shuffle_ratio"].get<double>(), 1.0);
+  EXPECT_TRUE(r["std"]["settings"]["off"]["freeze_gain"].is_number());
+}
+
 // The ladder reads the sibling reports: with none it says they are missing; after the
 // studies ran, every rung has an outcome.
 TEST(Notebooks, LadderSummarisesEveryStudy) {
   testing::TempDir dir;
-  EXPECT_EQ(RunQuick("ladder", dir)["missing"].get<int>(), 11);
+  EXPECT_EQ(RunQuick("ladder", dir)["missing"].get<int>(), 13);
   for (const char* study : {"interventions", "multistep", "louo", "fingerprint", "reverse_scoring", "low_shot_adaptation",
-                            "corrupted_adaptation", "flow_toys", "flow_physics"}) {
+                            "corrupted_adaptation", "command_interface", "hinge_sweep", "flow_toys", "flow_physics"}) {
     RunQuick(study, dir);
   }
   const nlohmann::json r = RunQuick("ladder", dir);
   EXPECT_EQ(r["missing"].get<int>(), 0);
-  ASSERT_EQ(r["rungs"].size(), 11u);
+  ASSERT_EQ(r["rungs"].size(), 13u);
   for (const nlohmann::json& rung : r["rungs"]) {
     const std::string outcome = rung["outcome"];
     EXPECT_TRUE(outcome == "strong" || outcome == "partial" || outcome == "weak") << rung.dump();

@@ -1,0 +1,84 @@
+// %% [markdown]
+// # The command interface: oracle, mid, coarse
+//
+// PROTOCOL §4. The thin interface g: [z; u] -> a sees the operator's command u at three
+// levels of lossiness: `oracle` (the waypoint), `mid` (a noisy, quantised waypoint) and
+// `coarse` (the task id only). With f* frozen (trained without operator 3), g is fitted
+// on N = 64 shots of operator 3 at each level; the held-out MSE |f*(z, g(z, u)) - z'|^2
+// is compared with f* given the true actions. A too-coarse u makes freeze + g look bad
+// although f* itself is accurate: that diagnoses the interface, not the physics.
+//
+// Run: `command_interface [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include "hpn/models/adaptation.h"
+#include "hpn/report.h"
+#include "notebook.h"
+#include "study_world.h"
+
+namespace {
+
+int Run(int argc, char** argv) {
+  hpn::notebook::Notebook nb("command_interface", argc, argv);
+  nb.Markdown("# The command interface\n\nHeld-out MSE of freeze + g on operator 3 (N = 64) with u at three lossiness "
+              "levels, beside f* with the true actions (PROTOCOL §4); mean +/- std over seeds 0, 1, 2.");
+
+  // %% [markdown]
+  // ## 1. f* once, u at each level
+
+  // %%
+  constexpr int kHeldOut = 3, kShots = 64;
+  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
+  const hpn::models::DynamicsModel f_star = hpn::notebook::TrainPhysicsWithout(w, kHeldOut, nb.seed(), nb.quick());
+  std::vector<std::string> labels;
+  std::vector<double> means, stds;
+  double physics = 0.0;
+  for (auto level : {hpn::models::CommandLevel::kOracle, hpn::models::CommandLevel::kMid, hpn::models::CommandLevel::kCoarse}) {
+    const hpn::Dataset data = hpn::models::WithCommandLevel(w.data, level, nb.seed());
+    std::vector<nlohmann::json> runs;
+    for (uint64_t seed = 0; seed < 3; ++seed) {
+      const hpn::models::AdaptationSets sets = hpn::models::MakeAdaptationSets(data, kHeldOut, kShots, seed);
+      hpn::models::AdaptationOptions options;
+      options.train.seed = seed;
+      const hpn::models::AdaptationResult r = hpn::models::Adapt(f_star, sets.shots, sets.heldout, options);
+      runs.push_back({{"heldout_mse", r.heldout_mse}, {"clean_physics_mse", r.clean_physics_mse}});
+    }
+    const nlohmann::json a = hpn::AggregateRuns(runs);
+    const std::string name = hpn::models::ToString(level);
+    nb.json()["heldout_mse"][name] = a["mean"]["heldout_mse"];
+    nb.json()["std"]["heldout_mse"][name] = a["std"]["heldout_mse"];
+    physics = a["mean"]["clean_physics_mse"].get<double>();
+    labels.push_back(name);
+    means.push_back(a["mean"]["heldout_mse"].get<double>());
+    stds.push_back(a["std"]["heldout_mse"].get<double>());
+  }
+  nb.json()["physics_with_true_actions"] = physics;
+  nb.json()["config"] = {{"world", w.config}, {"held_out_operator", kHeldOut}, {"shots", kShots}};
+
+  // %% [markdown]
+  // ## 2. Table, figure and what they say
+
+  // %%
+  std::vector<std::vector<std::string>> rows;
+  for (size_t i = 0; i < labels.size(); ++i) {
+    rows.push_back({labels[i], hpn::notebook::FormatMeanStd(means[i], stds[i]), hpn::notebook::Format(means[i] / physics, 3) + "x"});
+  }
+  rows.push_back({"f* with the true actions", hpn::notebook::Format(physics), "1x"});
+  nb.Table({"u", "held-out MSE, freeze + g", "over f* with true actions"}, rows);
+  labels.push_back("true actions");
+  means.push_back(physics);
+  stds.push_back(0.0);
+  nb.BarPlot("heldout_mse.svg", "Held-out MSE of freeze + g per command level", "held-out MSE", labels, means, stds, true);
+  const bool ordered = means[0] <= means[1] && means[1] <= means[2];
+  nb.json()["outcome"] = {{"coarser_is_worse", ordered}, {"coarse_over_physics", means[2] / physics}};
+  nb.Markdown("**Outcome (" + std::string(ordered && means[2] > 3 * physics ? "strong" : ordered ? "partial" : "weak") +
+              ").** The coarser u, the worse freeze + g (" + hpn::notebook::Format(means[0]) + " / " +
+              hpn::notebook::Format(means[1]) + " / " + hpn::notebook::Format(means[2]) + "), while f* with the true "
+              "actions stays at " + hpn::notebook::Format(physics) + ": the error is the interface's, not the physics'" +
+              (ordered ? "." : " (the order oracle <= mid <= coarse does not hold on this world)."));
+  return nb.Finish();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("command_interface", Run, argc, argv); }

@@ -1,0 +1,110 @@
+// %% [markdown]
+// # The wrong-action hinge: how hard to push f to use the action
+//
+// PROTOCOL §4. f is trained (without operator 3) with the hinge
+// beta * mean(max(0, margin - (e_shuffled - e_true))) at three settings: off, moderate
+// (beta 0.1, margin 1 standardised unit) and over-hard (beta 10, margin 10). For each:
+// f's shuffle ratio on the test episodes of the other operators, and the low-shot freeze
+// gain on operator 3 (scratch's held-out MSE over freeze's at N = 16). The paper: a
+// moderate beta keeps a large ratio and the low-shot gain; an over-hard one keeps the
+// ratio and destroys transfer.
+//
+// Run: `hinge_sweep [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include "hpn/inference/interventions.h"
+#include "hpn/models/adaptation.h"
+#include "hpn/report.h"
+#include "notebook.h"
+#include "study_world.h"
+
+namespace {
+
+int Run(int argc, char** argv) {
+  hpn::notebook::Notebook nb("hinge_sweep", argc, argv);
+  nb.Markdown("# The wrong-action hinge\n\nShuffle ratio of f and low-shot freeze gain (N = 16, operator 3 held out) "
+              "for the hinge off, moderate and over-hard (PROTOCOL §4); gains are mean +/- std over seeds 0, 1, 2.");
+
+  // %% [markdown]
+  // ## 1. Three f* and their readouts
+
+  // %%
+  constexpr int kHeldOut = 3, kShots = 16;
+  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
+  const hpn::Dataset others = hpn::Filter(w.split.train, [](const hpn::Episode& e) { return e.operator_id != kHeldOut; });
+  const hpn::TransitionTable test =
+      hpn::Filter(w.split.test, [](const hpn::Episode& e) { return e.operator_id != kHeldOut; }).Flatten();
+  struct Setting {
+    std::string name;
+    double beta, margin;
+  };
+  const std::vector<Setting> settings = {{"off", 0.0, 1.0}, {"moderate", 0.1, 1.0}, {"over-hard", 10.0, 10.0}};
+  std::vector<std::string> labels;
+  std::vector<double> ratios, gains, gain_stds;
+  std::vector<std::vector<std::string>> rows;
+  for (const Setting& s : settings) {
+    hpn::models::DynamicsTraining training;
+    training.train.epochs = 40;
+    training.train.seed = nb.seed();
+    training.hinge_beta = s.beta;
+    training.hinge_margin = s.margin;
+    const hpn::models::DynamicsModel f = hpn::models::FitDynamicsModel(
+        others, {hpn::models::DynamicsKind::kResidual, nb.quick() ? std::vector<int>{64, 64} : std::vector<int>{256, 256}},
+        training).model;
+    const double ratio = hpn::inference::ShuffleRatio(f, test, nb.seed()).ratio;
+    std::vector<nlohmann::json> runs;
+    for (uint64_t seed = 0; seed < 3; ++seed) {
+      const hpn::models::AdaptationSets sets = hpn::models::MakeAdaptationSets(w.data, kHeldOut, kShots, seed);
+      hpn::models::AdaptationOptions options;
+      options.train.seed = seed;
+      options.regime = hpn::models::AdaptationRegime::kFreeze;
+      const double freeze = hpn::models::Adapt(f, sets.shots, sets.heldout, options).heldout_mse;
+      options.regime = hpn::models::AdaptationRegime::kScratch;
+      const double scratch = hpn::models::Adapt(f, sets.shots, sets.heldout, options).heldout_mse;
+      runs.push_back({{"freeze_gain", scratch / freeze}, {"freeze_heldout_mse", freeze}});
+    }
+    const nlohmann::json a = hpn::AggregateRuns(runs);
+    nb.json()["settings"][s.name] = {{"beta", s.beta}, {"margin", s.margin}, {"shuffle_ratio", ratio},
+                                     {"freeze_gain", a["mean"]["freeze_gain"]},
+                                     {"freeze_heldout_mse", a["mean"]["freeze_heldout_mse"]}};
+    nb.json()["std"]["settings"][s.name] = {{"freeze_gain", a["std"]["freeze_gain"]}};
+    labels.push_back(s.name);
+    ratios.push_back(ratio);
+    gains.push_back(a["mean"]["freeze_gain"].get<double>());
+    gain_stds.push_back(a["std"]["freeze_gain"].get<double>());
+    rows.push_back({s.name, hpn::notebook::Format(s.beta), hpn::notebook::Format(s.margin), hpn::notebook::Format(ratio) + "x",
+                    hpn::notebook::FormatMeanStd(gains.back(), gain_stds.back())});
+  }
+  nb.json()["config"] = {{"world", w.config}, {"held_out_operator", kHeldOut}, {"shots", kShots}};
+
+  // %% [markdown]
+  // ## 2. Table, figures and what they say
+
+  // %%
+  nb.Table({"hinge", "beta", "margin", "shuffle ratio", "freeze gain (scratch / freeze MSE)"}, rows);
+  nb.BarPlot("shuffle_ratio.svg", "Shuffle ratio of f per hinge setting", "MSE_shuffled / MSE_true", labels, ratios, {}, true);
+  nb.BarPlot("freeze_gain.svg", "Low-shot freeze gain per hinge setting (N = 16)", "scratch / freeze held-out MSE", labels,
+             gains, gain_stds);
+  const bool moderate_keeps = ratios[1] >= 0.5 * ratios[0] && gains[1] >= 0.8 * gains[0];
+  const bool overhard_destroys = gains[2] < gains[1];
+  const bool overhard_keeps_ratio = ratios[2] >= 0.5 * ratios[0];
+  nb.json()["outcome"] = {{"moderate_keeps_ratio_and_gain", moderate_keeps},
+                          {"over_hard_loses_gain", overhard_destroys},
+                          {"over_hard_keeps_ratio", overhard_keeps_ratio}};
+  const int agree = moderate_keeps + overhard_destroys + overhard_keeps_ratio;
+  nb.Markdown("**Outcome (" + std::string(agree == 3 ? "strong" : agree == 2 ? "partial" : "weak") +
+              ").** The moderate hinge " + (moderate_keeps ? "keeps" : "does not keep") +
+              " both the shuffle ratio and the freeze gain; the over-hard one " +
+              (overhard_destroys ? "loses transfer (a lower freeze gain)" : "does not lose transfer here") + " and " +
+              (overhard_keeps_ratio ? "keeps the shuffle ratio, as in the paper"
+                                    : "unlike the paper also lowers the shuffle ratio") +
+              " (" + hpn::notebook::Format(ratios[2]) + "x against " + hpn::notebook::Format(ratios[0]) +
+              "x without the hinge)" +
+              (overhard_keeps_ratio ? std::string(".")
+                                    : std::string(": forcing a margin of 10 standardised units distorts f for every action.")));
+  return nb.Finish();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("hinge_sweep", Run, argc, argv); }
