@@ -74,8 +74,16 @@ MultistepResult MultistepRatios(const models::DynamicsModel& f, const Dataset& d
     MultistepHorizon r;
     r.horizon = h;
     r.windows = n;
-    r.mse_true = (Unroll(f, start, own) - target).colwise().squaredNorm().mean();
-    r.mse_shuffled = (Unroll(f, start, donor) - target).colwise().squaredNorm().mean();
+    const Eigen::VectorXd errors_true = (Unroll(f, start, own) - target).colwise().squaredNorm().transpose();
+    const Eigen::VectorXd errors_shuffled = (Unroll(f, start, donor) - target).colwise().squaredNorm().transpose();
+    r.mse_true = errors_true.mean();
+    r.mse_shuffled = errors_shuffled.mean();
+    r.errors_true.assign(errors_true.data(), errors_true.data() + n);
+    r.errors_shuffled.assign(errors_shuffled.data(), errors_shuffled.data() + n);
+    for (const Window& window : windows) {
+      r.episodes.push_back(window.episode);
+      r.starts.push_back(window.start);
+    }
     r.ratio = r.mse_shuffled / r.mse_true;
     result.horizons.push_back(r);
   }

@@ -58,13 +58,18 @@ int Run(int argc, char** argv) {
   nb.BarPlot("accuracy.svg", "Operator identification from habit residuals", "accuracy",
              {"fingerprint", "majority", "scramble"}, {accuracy, majority, scramble},
              {0.0, 0.0, nb.json()["std"]["scramble"].get<double>()});
-  const bool holds = accuracy > majority && scramble < majority;
-  nb.json()["outcome"] = {{"above_majority", accuracy > majority}, {"scramble_below_majority", scramble < majority}};
-  nb.Markdown("**Outcome.** " + std::string(holds ? "The fingerprint identifies operators well above the majority share and "
-                                                   "the scramble control falls below it (strong"
-                                                 : "The expected order fingerprint > majority > scramble does not hold (weak") +
-              (holds && accuracy > 2 * 0.52 ? "; far above the paper's 0.52: arm7's habits are more distinct than DROID's)."
-                                            : ")."));
+  const bool above = accuracy > majority, scramble_below = scramble < majority;
+  nb.json()["outcome"] = {{"above_majority", above}, {"scramble_below_majority", scramble_below}};
+  const std::string level = above && scramble_below ? "strong" : above ? "partial" : "weak";
+  nb.Markdown("**Outcome (" + level + ").** The fingerprint identifies operators " +
+              (above ? "above the majority share (" + hpn::notebook::Format(accuracy) + " vs " +
+                           hpn::notebook::Format(majority) + (accuracy > 0.7 ? "; far above the paper's 0.52: arm7's "
+                                                                                    "habits are more distinct than DROID's" : "") + ")"
+                     : "no better than the majority share") +
+              "; the scramble control " +
+              (scramble_below ? "falls below it, as in the paper."
+                              : "lands at " + hpn::notebook::Format(scramble) + ", about chance (1/K) and not below the "
+                                "majority share, which equals chance when every operator has as many episodes."));
   return nb.Finish();
 }
 

@@ -3,6 +3,7 @@
 #include <plplot/plstream.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -42,6 +43,8 @@ void Legend(plstream& p, const std::vector<std::string>& labels) {
   }
   p.col0(1);
 }
+
+constexpr int kMaxScatterPoints = 300;
 
 double Transform(double v, bool log) { return log ? std::log10(std::max(v, 1e-300)) : v; }
 
@@ -209,11 +212,15 @@ void Notebook::ScatterPlot(const std::string& file, const std::string& title, co
     p.lab(x_label.c_str(), y_label.c_str(), title.c_str());
     std::vector<std::string> labels;
     for (size_t k = 0; k < sets.size(); ++k) {
-      const int n = static_cast<int>(sets[k].points.cols());
+      // At most kMaxScatterPoints per set, evenly strided: PLplot writes each symbol as an SVG
+      // text glyph of ~400 bytes.
+      const int total = static_cast<int>(sets[k].points.cols());
+      const int stride = std::max(1, (total + kMaxScatterPoints - 1) / kMaxScatterPoints);
+      const int n = (total + stride - 1) / stride;
       std::vector<PLFLT> x(n), y(n);
       for (int i = 0; i < n; ++i) {
-        x[i] = sets[k].points(0, i);
-        y[i] = sets[k].points(1, i);
+        x[i] = sets[k].points(0, i * stride);
+        y[i] = sets[k].points(1, i * stride);
       }
       p.col0(2 + static_cast<int>(k % 8));
       p.ssym(0, 0.45);
@@ -260,6 +267,7 @@ void Notebook::HeatMap(const std::string& file, const std::string& title, const 
 }
 
 int Notebook::Finish() {
+  json_["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   WriteJsonReport(json_, out_ / "report.json");
   WriteFileAtomically(out_ / "report.md", [&](const std::filesystem::path& temp) {
     std::ofstream out(temp);

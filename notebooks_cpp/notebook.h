@@ -12,6 +12,7 @@
 #ifndef HPN_NOTEBOOKS_CPP_NOTEBOOK_H_
 #define HPN_NOTEBOOKS_CPP_NOTEBOOK_H_
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -53,6 +54,7 @@ class Notebook {
            const std::vector<std::vector<double>>& rows);
 
   // Plots into DIR/file (SVG) and shows it in the report with `title` as the caption.
+  // Scatter plots draw at most 300 points per set (evenly strided); the CSVs keep all.
   void LinePlot(const std::string& file, const std::string& title, const std::string& x_label,
                 const std::string& y_label, const std::vector<Series>& series, bool log_x = false, bool log_y = false);
   void BarPlot(const std::string& file, const std::string& title, const std::string& y_label,
@@ -63,11 +65,13 @@ class Notebook {
   void HeatMap(const std::string& file, const std::string& title, const std::string& x_label,
                const std::string& y_label, const Eigen::MatrixXd& values);
 
-  // Writes report.md and report.json; returns 0 (the exit code).
+  // Writes report.md and report.json (with "seconds", the wall time since the notebook
+  // started); returns 0 (the exit code).
   int Finish();
 
  private:
   std::string name_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   uint64_t seed_ = 0;
   bool quick_ = false;
   std::filesystem::path out_;

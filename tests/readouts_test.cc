@@ -62,7 +62,11 @@ TEST_F(ReadoutsTest, SwapUserNeedsAnotherOperator) {
 TEST_F(ReadoutsTest, MultistepRatiosStayAboveOne) {
   const MultistepResult r = MultistepRatios(*f_, split_->test, {{1, 5, 10}, 500, 0});
   ASSERT_EQ(r.horizons.size(), 3u);
-  for (const MultistepHorizon& h : r.horizons) EXPECT_GT(h.ratio, 1.0) << "H = " << h.horizon;
+  for (const MultistepHorizon& h : r.horizons) {
+    EXPECT_GT(h.ratio, 1.0) << "H = " << h.horizon;
+    ASSERT_EQ(h.errors_true.size(), static_cast<size_t>(h.windows));
+    EXPECT_EQ(h.starts.size(), h.errors_shuffled.size());
+  }
   // True-action error compounds with the horizon.
   EXPECT_LT(r.horizons[0].mse_true, r.horizons[2].mse_true);
   EXPECT_THROW(MultistepRatios(*f_, split_->test, {{1000}, 10, 0}), std::invalid_argument);

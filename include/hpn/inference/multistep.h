@@ -32,6 +32,10 @@ struct MultistepHorizon {
   double mse_true = 0.0;
   double mse_shuffled = 0.0;
   double ratio = 0.0;
+  // Per window: where it starts and its errors at the horizon.
+  std::vector<int> episodes;
+  std::vector<int64_t> starts;
+  std::vector<double> errors_true, errors_shuffled;
 };
 
 struct MultistepResult {
