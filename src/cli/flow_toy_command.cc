@@ -46,7 +46,7 @@ int RunFlowToyCommand(const Args& args) {
       ("samples", po::value(&toy.eval_samples)->default_value(toy.eval_samples), "particles sampled for W2")
       ("rtol", po::value(&toy.ode.rtol)->default_value(toy.ode.rtol), "CVODE relative tolerance")
       ("atol", po::value(&toy.ode.atol)->default_value(toy.ode.atol), "CVODE absolute tolerance")
-      ("seeds", po::value(&seeds_text)->default_value("0"), "comma list of seeds: mean and std (--seed S: one)")
+      ("seeds", po::value(&seeds_text)->default_value("0,1,2"), "comma list of seeds: mean and std (--seed S: one)")
       ("out", po::value(&out)->required(), "report to write (JSON)")
       ("samples-csv", po::value(&samples_csv),
        "write the first seed's source, trajectory, generated and target points (CSV)")
