@@ -1,11 +1,8 @@
 #include "hpn/inference/interventions.h"
 
-#include <fstream>
-#include <iomanip>
 #include <limits>
 #include <map>
 #include <numeric>
-#include <tuple>
 
 #include "hpn/atomic_file.h"
 #include "hpn/internal/check.h"
@@ -51,29 +48,19 @@ void CheckData(const char* function, const TransitionTable& data) {
   if (data.size() < 2) hpn::internal::ThrowInvalidArgument(function, "the evaluation set needs 2 transitions.");
 }
 
-}  // namespace
-
-nlohmann::json InterventionRatio::ToJson() const {
-  nlohmann::json j = {{"mse_true", mse_true}, {"mse", mse_intervened}, {"ratio", ratio},
-                      {"items", static_cast<int64_t>(items.size())}};
-  if (name == "swap_user") j["unmatched"] = unmatched;
-  return j;
-}
-
-InterventionRatio ShuffleRatio(const models::DynamicsModel& f, const TransitionTable& data, uint64_t seed) {
-  CheckData("ShuffleRatio", data);
+// The interventions given E's errors with the true actions (computed once per report).
+InterventionRatio Shuffled(const models::DynamicsModel& f, const TransitionTable& data, const Eigen::VectorXd& errors_true,
+                           uint64_t seed) {
   std::vector<int64_t> perm = AllItems(data.size());
   std::mt19937_64 rng(seed);
   Shuffle(perm, rng);
   Eigen::MatrixXd shuffled(data.actions.rows(), data.size());
   for (int64_t i = 0; i < data.size(); ++i) shuffled.col(i) = data.actions.col(perm[i]);
-  return Finish("shuffle", SquaredErrors(f, data.states, data.actions, data.next_states),
-                SquaredErrors(f, data.states, shuffled, data.next_states), AllItems(data.size()));
+  return Finish("shuffle", errors_true, SquaredErrors(f, data.states, shuffled, data.next_states), AllItems(data.size()));
 }
 
-InterventionRatio MixRatio(const models::DynamicsModel& f, const TransitionTable& data, int alternatives,
-                           uint64_t seed) {
-  CheckData("MixRatio", data);
+InterventionRatio Mixed(const models::DynamicsModel& f, const TransitionTable& data, const Eigen::VectorXd& errors_true,
+                        int alternatives, uint64_t seed) {
   hpn::internal::CheckPositive("MixRatio", "alternatives", alternatives);
   std::mt19937_64 rng(seed);
   const int64_t n = data.size();
@@ -87,13 +74,12 @@ InterventionRatio MixRatio(const models::DynamicsModel& f, const TransitionTable
     }
     mixed += SquaredErrors(f, data.states, other, data.next_states);
   }
-  return Finish("mix", SquaredErrors(f, data.states, data.actions, data.next_states), mixed / alternatives,
-                AllItems(n));
+  return Finish("mix", errors_true, mixed / alternatives, AllItems(n));
 }
 
-InterventionRatio SwapUserRatio(const models::DynamicsModel& f, const TransitionTable& data) {
+InterventionRatio SwappedUser(const models::DynamicsModel& f, const TransitionTable& data,
+                              const Eigen::VectorXd& errors_true) {
   constexpr const char* kFunction = "SwapUserRatio";
-  CheckData(kFunction, data);
   const int64_t n = data.size();
   // Items grouped by (task, phase); the swap partner is the nearest state of another operator.
   std::map<std::pair<int, int>, std::vector<int64_t>> groups;
@@ -122,17 +108,49 @@ InterventionRatio SwapUserRatio(const models::DynamicsModel& f, const Transition
   if (matched.empty()) {
     hpn::internal::ThrowInvalidArgument(kFunction, "no transition has another operator's match on its task and phase.");
   }
-  InterventionRatio r = Finish("swap_user", SquaredErrors(f, data.states, data.actions, data.next_states),
-                               SquaredErrors(f, data.states, swapped, data.next_states), matched);
+  InterventionRatio r = Finish("swap_user", errors_true, SquaredErrors(f, data.states, swapped, data.next_states), matched);
   r.unmatched = unmatched;
   return r;
 }
 
-InterventionRatio ZeroRatio(const models::DynamicsModel& f, const TransitionTable& data) {
-  CheckData("ZeroRatio", data);
-  return Finish("zero", SquaredErrors(f, data.states, data.actions, data.next_states),
+InterventionRatio Zeroed(const models::DynamicsModel& f, const TransitionTable& data, const Eigen::VectorXd& errors_true) {
+  return Finish("zero", errors_true,
                 SquaredErrors(f, data.states, Eigen::MatrixXd::Zero(data.actions.rows(), data.size()), data.next_states),
                 AllItems(data.size()));
+}
+
+Eigen::VectorXd TrueErrors(const models::DynamicsModel& f, const TransitionTable& data) {
+  return SquaredErrors(f, data.states, data.actions, data.next_states);
+}
+
+}  // namespace
+
+nlohmann::json InterventionRatio::ToJson() const {
+  nlohmann::json j = {{"mse_true", mse_true}, {"mse", mse_intervened}, {"ratio", ratio},
+                      {"items", static_cast<int64_t>(items.size())}};
+  if (name == "swap_user") j["unmatched"] = unmatched;
+  return j;
+}
+
+InterventionRatio ShuffleRatio(const models::DynamicsModel& f, const TransitionTable& data, uint64_t seed) {
+  CheckData("ShuffleRatio", data);
+  return Shuffled(f, data, TrueErrors(f, data), seed);
+}
+
+InterventionRatio MixRatio(const models::DynamicsModel& f, const TransitionTable& data, int alternatives,
+                           uint64_t seed) {
+  CheckData("MixRatio", data);
+  return Mixed(f, data, TrueErrors(f, data), alternatives, seed);
+}
+
+InterventionRatio SwapUserRatio(const models::DynamicsModel& f, const TransitionTable& data) {
+  CheckData("SwapUserRatio", data);
+  return SwappedUser(f, data, TrueErrors(f, data));
+}
+
+InterventionRatio ZeroRatio(const models::DynamicsModel& f, const TransitionTable& data) {
+  CheckData("ZeroRatio", data);
+  return Zeroed(f, data, TrueErrors(f, data));
 }
 
 nlohmann::json InterventionReport::ToJson() const {
@@ -146,25 +164,25 @@ nlohmann::json InterventionReport::ToJson() const {
 }
 
 void InterventionReport::WriteItemsCsv(const std::string& path) const {
-  WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
-    std::ofstream out(temp);
-    out << std::setprecision(17) << "intervention,item,error_true,error_intervened\n";
+  WriteTextFileAtomically(path, [&](std::ostream& out) {
+    out << "intervention,item,error_true,error_intervened\n";
     for (const InterventionRatio* r : {&shuffle, &mix, &swap_user, &zero}) {
       for (size_t k = 0; k < r->items.size(); ++k) {
         out << r->name << "," << r->items[k] << "," << r->errors_true[k] << "," << r->errors_intervened[k] << "\n";
       }
     }
-    if (!out) throw std::runtime_error("could not write " + path);
   });
 }
 
 InterventionReport RunInterventions(const models::DynamicsModel& f, const TransitionTable& data,
                                     const InterventionOptions& options) {
+  CheckData("RunInterventions", data);
+  const Eigen::VectorXd errors_true = TrueErrors(f, data);
   InterventionReport r;
-  r.shuffle = ShuffleRatio(f, data, options.seed);
-  r.mix = MixRatio(f, data, options.mix_alternatives, DeriveSeed(options.seed, 1));
-  r.swap_user = SwapUserRatio(f, data);
-  r.zero = ZeroRatio(f, data);
+  r.shuffle = Shuffled(f, data, errors_true, options.seed);
+  r.mix = Mixed(f, data, errors_true, options.mix_alternatives, DeriveSeed(options.seed, 1));
+  r.swap_user = SwappedUser(f, data, errors_true);
+  r.zero = Zeroed(f, data, errors_true);
   return r;
 }
 

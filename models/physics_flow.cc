@@ -98,13 +98,14 @@ CfmShuffle CfmShuffleRatio(const FlowModel& flow, const TransitionTable& data, d
   std::vector<int64_t> perm(n);
   std::iota(perm.begin(), perm.end(), 0);
   Shuffle(perm, rng);
-  TransitionTable shuffled = data;
-  for (int64_t i = 0; i < n; ++i) shuffled.actions.col(i) = data.actions.col(perm[i]);
+  // [z; a] normalised once; the shuffled conditions permute only the action rows.
+  const Eigen::MatrixXd c = flow.condition.Normalize(FlowConditionsOf(data, FlowConditioning::kPhysics));
+  const int64_t da = data.actions.rows();
+  Eigen::MatrixXd c_shuffled = c;
+  for (int64_t i = 0; i < n; ++i) c_shuffled.col(i).tail(da) = c.col(perm[i]).tail(da);
   CfmShuffle out;
-  out.loss_true = FlowMatchingLoss(flow.field, x0, x1, flow.condition.Normalize(FlowConditionsOf(data, FlowConditioning::kPhysics)), t, eps, sigma);
-  out.loss_shuffled = FlowMatchingLoss(flow.field, x0, x1,
-                                       flow.condition.Normalize(FlowConditionsOf(shuffled, FlowConditioning::kPhysics)),
-                                       t, eps, sigma);
+  out.loss_true = FlowMatchingLoss(flow.field, x0, x1, c, t, eps, sigma);
+  out.loss_shuffled = FlowMatchingLoss(flow.field, x0, x1, c_shuffled, t, eps, sigma);
   out.ratio = out.loss_shuffled / out.loss_true;
   return out;
 }

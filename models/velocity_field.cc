@@ -70,7 +70,7 @@ void VelocityField::EvaluateBatchWithTrace(double t, const Eigen::Ref<const Eige
   EvaluateBatch(t, x, c, v, ws);
   const int d = spec_.state_dim;
   const int64_t n = x.cols();
-  ws->tangents = Eigen::MatrixXd::Zero(network_.input_dim(), n);
+  ws->tangents.setZero(network_.input_dim(), n);  // reallocates only when the batch changes
   if (probes != nullptr) {
     hpn::internal::CheckSizeMatch(kFunction, "probes->rows()", probes->rows(), "state_dim", d);
     hpn::internal::CheckSizeMatch(kFunction, "probes->cols()", probes->cols(), "x.cols()", n);

@@ -35,15 +35,8 @@ int Run(int argc, char** argv) {
   double physics = 0.0;
   for (auto level : {hpn::models::CommandLevel::kOracle, hpn::models::CommandLevel::kMid, hpn::models::CommandLevel::kCoarse}) {
     const hpn::Dataset data = hpn::models::WithCommandLevel(w.data, level, nb.seed());
-    std::vector<nlohmann::json> runs;
-    for (uint64_t seed = 0; seed < 3; ++seed) {
-      const hpn::models::AdaptationSets sets = hpn::models::MakeAdaptationSets(data, kHeldOut, kShots, seed);
-      hpn::models::AdaptationOptions options;
-      options.train.seed = seed;
-      const hpn::models::AdaptationResult r = hpn::models::Adapt(f_star, sets.shots, sets.heldout, options);
-      runs.push_back({{"heldout_mse", r.heldout_mse}, {"clean_physics_mse", r.clean_physics_mse}});
-    }
-    const nlohmann::json a = hpn::AggregateRuns(runs);
+    const nlohmann::json a = hpn::AggregateRuns(
+        hpn::notebook::AdaptOverSeeds(f_star, data, kHeldOut, kShots, hpn::models::AdaptationRegime::kFreeze));
     const std::string name = hpn::models::ToString(level);
     nb.json()["heldout_mse"][name] = a["mean"]["heldout_mse"];
     nb.json()["std"]["heldout_mse"][name] = a["std"]["heldout_mse"];

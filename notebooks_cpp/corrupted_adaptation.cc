@@ -42,16 +42,8 @@ int Run(int argc, char** argv) {
     const std::string name = hpn::models::ToString(regime);
     hpn::notebook::Series curve{name, {}, {}, {}};
     for (int n : budgets) {
-      std::vector<nlohmann::json> runs;
-      for (uint64_t s = 0; s < 3; ++s) {
-        hpn::models::AdaptationSets sets = hpn::models::MakeAdaptationSets(w.data, kHeldOut, n, s);
-        sets.shots.actions *= 2.0;  // ax2: the recorded action is twice the one applied
-        hpn::models::AdaptationOptions options;
-        options.regime = regime;
-        options.train.seed = s;
-        runs.push_back({{"clean_physics_mse", hpn::models::Adapt(f_star, sets.shots, sets.heldout, options).clean_physics_mse}});
-      }
-      const nlohmann::json a = hpn::AggregateRuns(runs);
+      const nlohmann::json a =
+          hpn::AggregateRuns(hpn::notebook::AdaptOverSeeds(f_star, w.data, kHeldOut, n, regime, /*ax2=*/true));
       nb.json()["clean_physics_mse"][name][std::to_string(n)] = a["mean"]["clean_physics_mse"];
       nb.json()["std"]["clean_physics_mse"][name][std::to_string(n)] = a["std"]["clean_physics_mse"];
       curve.x.push_back(n);

@@ -52,16 +52,14 @@ int Run(int argc, char** argv) {
         others, {hpn::models::DynamicsKind::kResidual, nb.quick() ? std::vector<int>{64, 64} : std::vector<int>{256, 256}},
         training).model;
     const double ratio = hpn::inference::ShuffleRatio(f, test, nb.seed()).ratio;
+    const std::vector<nlohmann::json> freeze_runs =
+        hpn::notebook::AdaptOverSeeds(f, w.data, kHeldOut, kShots, hpn::models::AdaptationRegime::kFreeze);
+    const std::vector<nlohmann::json> scratch_runs =
+        hpn::notebook::AdaptOverSeeds(f, w.data, kHeldOut, kShots, hpn::models::AdaptationRegime::kScratch);
     std::vector<nlohmann::json> runs;
-    for (uint64_t seed = 0; seed < 3; ++seed) {
-      const hpn::models::AdaptationSets sets = hpn::models::MakeAdaptationSets(w.data, kHeldOut, kShots, seed);
-      hpn::models::AdaptationOptions options;
-      options.train.seed = seed;
-      options.regime = hpn::models::AdaptationRegime::kFreeze;
-      const double freeze = hpn::models::Adapt(f, sets.shots, sets.heldout, options).heldout_mse;
-      options.regime = hpn::models::AdaptationRegime::kScratch;
-      const double scratch = hpn::models::Adapt(f, sets.shots, sets.heldout, options).heldout_mse;
-      runs.push_back({{"freeze_gain", scratch / freeze}, {"freeze_heldout_mse", freeze}});
+    for (size_t k = 0; k < freeze_runs.size(); ++k) {
+      const double freeze = freeze_runs[k]["heldout_mse"].get<double>();
+      runs.push_back({{"freeze_gain", scratch_runs[k]["heldout_mse"].get<double>() / freeze}, {"freeze_heldout_mse", freeze}});
     }
     const nlohmann::json a = hpn::AggregateRuns(runs);
     nb.json()["settings"][s.name] = {{"beta", s.beta}, {"margin", s.margin}, {"shuffle_ratio", ratio},

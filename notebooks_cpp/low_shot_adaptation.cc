@@ -42,16 +42,7 @@ int Run(int argc, char** argv) {
     const std::string name = hpn::models::ToString(regime);
     hpn::notebook::Series curve{name, {}, {}, {}};
     for (int n : budgets) {
-      std::vector<nlohmann::json> runs;
-      for (uint64_t s = 0; s < 3; ++s) {
-        const hpn::models::AdaptationSets sets = hpn::models::MakeAdaptationSets(w.data, kHeldOut, n, s);
-        hpn::models::AdaptationOptions options;
-        options.regime = regime;
-        options.train.seed = s;
-        const hpn::models::AdaptationResult r = hpn::models::Adapt(f_star, sets.shots, sets.heldout, options);
-        runs.push_back({{"heldout_mse", r.heldout_mse}, {"clean_physics_mse", r.clean_physics_mse}});
-      }
-      const nlohmann::json a = hpn::AggregateRuns(runs);
+      const nlohmann::json a = hpn::AggregateRuns(hpn::notebook::AdaptOverSeeds(f_star, w.data, kHeldOut, n, regime));
       nb.json()["heldout_mse"][name][std::to_string(n)] = a["mean"]["heldout_mse"];
       nb.json()["std"]["heldout_mse"][name][std::to_string(n)] = a["std"]["heldout_mse"];
       curve.x.push_back(n);

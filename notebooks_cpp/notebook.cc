@@ -7,8 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -100,16 +98,13 @@ void Notebook::Table(const std::vector<std::string>& header, const std::vector<s
 
 void Notebook::Csv(const std::string& name, const std::vector<std::string>& header,
                    const std::vector<std::vector<double>>& rows) {
-  WriteFileAtomically(out_ / name, [&](const std::filesystem::path& temp) {
-    std::ofstream out(temp);
-    out << std::setprecision(17);
+  WriteTextFileAtomically(out_ / name, [&](std::ostream& out) {
     for (size_t i = 0; i < header.size(); ++i) out << (i ? "," : "") << header[i];
     out << "\n";
     for (const auto& row : rows) {
       for (size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << row[i];
       out << "\n";
     }
-    if (!out) throw std::runtime_error("could not write " + (out_ / name).string());
   });
   Markdown("Data: [" + name + "](" + name + ")");
 }
@@ -269,11 +264,9 @@ void Notebook::HeatMap(const std::string& file, const std::string& title, const 
 int Notebook::Finish() {
   json_["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   WriteJsonReport(json_, out_ / "report.json");
-  WriteFileAtomically(out_ / "report.md", [&](const std::filesystem::path& temp) {
-    std::ofstream out(temp);
+  WriteTextFileAtomically(out_ / "report.md", [&](std::ostream& out) {
     out << markdown_ << "---\n\nMachine-readable: [report.json](report.json). Reproduce: `" << name_
         << (quick_ ? " --quick" : "") << " --seed " << seed_ << " --out DIR`.\n";
-    if (!out) throw std::runtime_error("could not write report.md");
   });
   std::printf("%s: wrote %s\n", name_.c_str(), (out_ / "report.md").c_str());
   return 0;

@@ -4,9 +4,12 @@
 #ifndef HPN_NOTEBOOKS_CPP_STUDY_WORLD_H_
 #define HPN_NOTEBOOKS_CPP_STUDY_WORLD_H_
 
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
+#include "hpn/models/adaptation.h"
 #include "hpn/models/arm7_world.h"
 #include "hpn/models/model_training.h"
 #include "hpn/split.h"
@@ -72,6 +75,24 @@ inline models::DynamicsModel TrainPhysicsWithout(const StudyWorld& w, int held_o
   return models::FitDynamicsModel(Filter(w.data, [held_out](const Episode& e) { return e.operator_id != held_out; }), spec,
                                   training)
       .model;
+}
+
+// The held-out-operator protocol once per seed 0, 1, 2 (the shots, the halves, g's weights):
+// {"heldout_mse", "clean_physics_mse"} of each run. With ax2 the shots record 2a.
+inline std::vector<nlohmann::json> AdaptOverSeeds(const models::DynamicsModel& f_star, const Dataset& data,
+                                                  int held_out, int shots, models::AdaptationRegime regime,
+                                                  bool ax2 = false) {
+  std::vector<nlohmann::json> runs;
+  for (uint64_t seed = 0; seed < 3; ++seed) {
+    models::AdaptationSets sets = models::MakeAdaptationSets(data, held_out, shots, seed);
+    if (ax2) sets.shots.actions *= 2.0;  // the recorded action is twice the one applied
+    models::AdaptationOptions options;
+    options.regime = regime;
+    options.train.seed = seed;
+    const models::AdaptationResult r = models::Adapt(f_star, sets.shots, sets.heldout, options);
+    runs.push_back({{"heldout_mse", r.heldout_mse}, {"clean_physics_mse", r.clean_physics_mse}});
+  }
+  return runs;
 }
 
 }  // namespace hpn::notebook

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <system_error>
 
@@ -69,6 +70,19 @@ void WriteFileAtomically(const std::filesystem::path& target,
   AtomicFile file(target);
   write(file.temp_path());
   file.Commit();
+}
+
+void WriteTextFileAtomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write) {
+  WriteFileAtomically(target, [&](const std::filesystem::path& temp) {
+    std::ofstream out(temp);
+    out.precision(17);
+    write(out);
+    out.flush();
+    if (!out) {
+      throw DatasetError(DatasetErrorKind::kIo, {target.string()}, "cannot write the file",
+                         "check that the folder is writable and the disk has room");
+    }
+  });
 }
 
 }  // namespace hpn

@@ -6,7 +6,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace hpn::testing {
 
@@ -15,8 +19,9 @@ struct Result {
   std::string out;  // stdout and stderr together
 };
 
-inline Result RunHpn(const std::string& arguments) {
-  const std::string command = std::string(HPN_TOOL_PATH) + " " + arguments + " 2>&1";
+// Runs a shell command line with stderr joined to stdout.
+inline Result RunCommand(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   Result result{-1, ""};
   char buffer[4096];
@@ -24,6 +29,16 @@ inline Result RunHpn(const std::string& arguments) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+inline Result RunHpn(const std::string& arguments) {
+  return RunCommand(std::string(HPN_TOOL_PATH) + " " + arguments);
+}
+
+// A JSON file the tool or a notebook wrote.
+inline nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
 }
 
 inline size_t CountLines(const std::string& text) {

@@ -1,6 +1,4 @@
 // hpn flow toy | train | sample | logp | physics, run as a user would.
-#include <fstream>
-
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -14,18 +12,13 @@ using testing::CountLines;
 using testing::Result;
 using testing::RunHpn;
 
-nlohmann::json ReadJson(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
 TEST(FlowCli, ToyWritesTheReportKeysOverSeeds) {
   testing::TempDir dir;
   const std::string out = (dir / "toy.json").string(), csv = (dir / "toy.csv").string();
   const Result r = RunHpn("flow toy --source 8gaussians --target moons --method otcfm --iterations 150 --samples 200 "
                           "--seeds 0,1 --samples-csv " + csv + " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  const nlohmann::json report = ReadJson(out);
+  const nlohmann::json report = testing::ReadJsonFile(out);
   for (const char* key : {"w2", "nfe", "iterations_per_second"}) {
     EXPECT_TRUE(report[key].is_number()) << key;
     EXPECT_TRUE(report["std"][key].is_number()) << key;
@@ -43,7 +36,7 @@ TEST(FlowCli, TrainSampleLogpRoundTrip) {
                     logp = (dir / "logp.csv").string();
   ASSERT_EQ(RunHpn("flow train --target moons --source standard_normal --iterations 200 --checkpoint-every 100 -q "
                    "--out " + model).exit_code, 0);
-  EXPECT_EQ(ReadJson(model)["hpn_model"], "flow");
+  EXPECT_EQ(testing::ReadJsonFile(model)["hpn_model"], "flow");
   const Result s = RunHpn("flow sample --model " + model + " --count 50 --seed 3 --out " + samples);
   ASSERT_EQ(s.exit_code, 0) << s.out;
   EXPECT_NE(s.out.find("NFE"), std::string::npos);
@@ -62,7 +55,7 @@ TEST(FlowCli, PhysicsFlowOnADatasetAndScoreWithIt) {
                 .exit_code, 0);
   const Result p = RunHpn("flow physics --data " + data + " --iterations 300 --hidden 32,32 --seeds 0 -q --out " + report);
   ASSERT_EQ(p.exit_code, 0) << p.out;
-  const nlohmann::json physics = ReadJson(report);
+  const nlohmann::json physics = testing::ReadJsonFile(report);
   EXPECT_GT(physics["ratios"]["cfm_shuffle"].get<double>(), 1.0);
   EXPECT_TRUE(physics["cfm_loss"]["true"].is_number());
   ASSERT_EQ(RunHpn("flow train --data " + data + " --iterations 300 --hidden 32,32 -q --out " + model).exit_code, 0);
@@ -76,7 +69,7 @@ TEST(FlowCli, PhysicsFlowOnADatasetAndScoreWithIt) {
                             " --trials 10 --candidates 4 --generators dataset,shuffled -q --out " + scored;
   const Result s = RunHpn(score + " --physics flow --flow " + model);
   ASSERT_EQ(s.exit_code, 0) << s.out;
-  const nlohmann::json scoring = ReadJson(scored);
+  const nlohmann::json scoring = testing::ReadJsonFile(scored);
   EXPECT_EQ(scoring["config"]["physics"], "flow");
   EXPECT_TRUE(scoring["mass_gt"]["physics_only"].is_number());
   EXPECT_EQ(RunHpn(score + " --physics flow").exit_code, 2);  // no --flow
@@ -90,7 +83,7 @@ TEST(FlowCli, AdaptReportsBothRegimesPerBudget) {
   const Result r = RunHpn("flow adapt --data " + data + " --operator 1 --shots 5,10 --iterations 200 --hidden 32,32 "
                           "--interface-iterations 50 --scratch-iterations 50 --heldout 20 --seeds 0,1 -q --out " + report);
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  const nlohmann::json j = ReadJson(report);
+  const nlohmann::json j = testing::ReadJsonFile(report);
   for (const char* n : {"5", "10"}) {
     for (const char* regime : {"freeze", "scratch"}) {
       EXPECT_TRUE(j["shots"][n][regime]["heldout_log_density"].is_number()) << n << regime;

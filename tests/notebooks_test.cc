@@ -1,7 +1,5 @@
 // Every notebook's --quick mode on its quick world: it runs, its report keys are there,
 // and its qualitative outcome holds (PROTOCOL §3, §5).
-#include <fstream>
-
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -13,16 +11,11 @@ namespace {
 
 // Runs notebooks_cpp/<name> --quick --out DIR and returns DIR/report.json.
 nlohmann::json RunQuick(const std::string& name, const testing::TempDir& dir) {
-  const std::string command = std::string(HPN_NOTEBOOK_DIR) + "/" + name + " --quick --seed 0 --out " +
-                              (dir / name).string() + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  EXPECT_EQ(pclose(pipe), 0) << output;
+  const testing::Result run = testing::RunCommand(std::string(HPN_NOTEBOOK_DIR) + "/" + name +
+                                                  " --quick --seed 0 --out " + (dir / name).string());
+  EXPECT_EQ(run.exit_code, 0) << run.out;
   EXPECT_TRUE(std::filesystem::exists(dir / name / "report.md"));
-  std::ifstream in(dir / name / "report.json");
-  return nlohmann::json::parse(in);
+  return testing::ReadJsonFile(dir / name / "report.json");
 }
 
 TEST(Notebooks, InterventionsRaiseTheError) {
@@ -149,15 +142,9 @@ TEST(Notebooks, LadderSummarisesEveryStudy) {
 }
 
 TEST(Notebooks, BadArgumentsAreOneLine) {
-  const testing::Result r = testing::RunHpn("--version");  // the tool is there; now a notebook:
-  ASSERT_EQ(r.exit_code, 0);
-  const std::string command = std::string(HPN_NOTEBOOK_DIR) + "/interventions --frobnicate 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[1024];
-  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  EXPECT_NE(pclose(pipe), 0);
-  EXPECT_EQ(testing::CountLines(output), 1u) << output;
+  const testing::Result r = testing::RunCommand(std::string(HPN_NOTEBOOK_DIR) + "/interventions --frobnicate");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(testing::CountLines(r.out), 1u) << r.out;
 }
 
 }  // namespace

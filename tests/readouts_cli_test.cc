@@ -1,6 +1,4 @@
 // hpn intervene | multistep | louo | fingerprint, run as a user would.
-#include <fstream>
-
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -13,11 +11,6 @@ namespace {
 using testing::CountLines;
 using testing::Result;
 using testing::RunHpn;
-
-nlohmann::json ReadJson(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 TEST(ReadoutsCli, EveryReadoutWritesItsStableKeys) {
   testing::TempDir dir;
@@ -32,7 +25,7 @@ TEST(ReadoutsCli, EveryReadoutWritesItsStableKeys) {
   const std::string intervene = (dir / "i.json").string(), items = (dir / "items.csv").string();
   const Result i = RunHpn("intervene --data " + data + " --dynamics " + f + " --items-csv " + items + " --out " + intervene);
   ASSERT_EQ(i.exit_code, 0) << i.out;
-  const nlohmann::json ij = ReadJson(intervene);
+  const nlohmann::json ij = testing::ReadJsonFile(intervene);
   for (const char* key : {"shuffle", "mix", "swap_user", "zero"}) {
     EXPECT_TRUE(ij["ratios"][key].is_number()) << key;
     EXPECT_TRUE(ij["std"]["ratios"][key].is_number()) << key;
@@ -42,17 +35,17 @@ TEST(ReadoutsCli, EveryReadoutWritesItsStableKeys) {
 
   const std::string multistep = (dir / "m.json").string();
   ASSERT_EQ(RunHpn("multistep --data " + data + " --dynamics " + f + " --seeds 0 -q --out " + multistep).exit_code, 0);
-  for (const char* h : {"1", "5", "10"}) EXPECT_TRUE(ReadJson(multistep)["ratios"][h].is_number()) << h;
+  for (const char* h : {"1", "5", "10"}) EXPECT_TRUE(testing::ReadJsonFile(multistep)["ratios"][h].is_number()) << h;
 
   const std::string fingerprint = (dir / "fp.json").string();
   ASSERT_EQ(RunHpn("fingerprint --data " + data + " --habits " + g + " -q --out " + fingerprint).exit_code, 0);
   for (const char* key : {"accuracy", "majority", "scramble"}) {
-    EXPECT_TRUE(ReadJson(fingerprint)[key].is_number()) << key;
+    EXPECT_TRUE(testing::ReadJsonFile(fingerprint)[key].is_number()) << key;
   }
 
   const std::string louo = (dir / "l.json").string();
   ASSERT_EQ(RunHpn("louo --data " + data + " --hidden 16 --epochs 3 --operators 0,1 -q --out " + louo).exit_code, 0);
-  const nlohmann::json lj = ReadJson(louo);
+  const nlohmann::json lj = testing::ReadJsonFile(louo);
   EXPECT_TRUE(lj["ratios"]["pooled_others"].is_number());
   EXPECT_TRUE(lj["ratios"]["single_other"].is_number());
   EXPECT_EQ(lj["operators"].size(), 2u);

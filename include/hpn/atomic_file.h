@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <ostream>
 
 namespace hpn {
 
@@ -40,6 +41,10 @@ class AtomicFile {
 // target is left as it was.
 void WriteFileAtomically(const std::filesystem::path& target,
                          const std::function<void(const std::filesystem::path&)>& write);
+
+// A text file (CSV, Markdown) the same way: write(stream) fills it, doubles in shortest
+// round-trip precision (17 digits); a stream that fails is DatasetError (kIo).
+void WriteTextFileAtomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write);
 
 }  // namespace hpn
 

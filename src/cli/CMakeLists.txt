@@ -13,6 +13,7 @@ add_executable(hpn_tool
   intervene_command.cc
   operator_readout_commands.cc
   past_command.cc
+  points_csv.cc
   score_command.cc
   scoring.cc
   train_command.cc

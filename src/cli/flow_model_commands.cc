@@ -1,12 +1,11 @@
 // hpn flow train | sample | logp: a flow model file from training, and its two uses.
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include "flow_commands.h"
 #include "flow_flags.h"
+#include "points_csv.h"
 #include "hpn/dataset_io.h"
 #include "hpn/error.h"
 #include "hpn/inference/flow_sampling.h"
@@ -23,42 +22,11 @@ namespace hpn::cli {
 
 namespace {
 
-// Reads "x,y,..." rows (a header line first) of d numbers each; an optional leading
-// non-numeric label column is skipped.
-Eigen::MatrixXd ReadPointsCsv(const std::string& path, int d) {
-  std::ifstream in(path);
-  if (!in) throw DatasetError(DatasetErrorKind::kIo, {path}, "cannot open the points file");
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<double> values;
-  int64_t row = 0;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream cells_in(line);
-    for (std::string cell; std::getline(cells_in, cell, ',');) cells.push_back(cell);
-    if (static_cast<int>(cells.size()) == d + 1) cells.erase(cells.begin());
-    if (static_cast<int>(cells.size()) != d) {
-      throw DatasetError(DatasetErrorKind::kDimensionMismatch, {path, "", std::nullopt, row},
-                         "a row has " + std::to_string(cells.size()) + " values, the flow needs " + std::to_string(d));
-    }
-    for (const std::string& cell : cells) {
-      size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(cell, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != cell.size() || !std::isfinite(v)) {
-        throw DatasetError(used != cell.size() ? DatasetErrorKind::kCorrupted : DatasetErrorKind::kNonFinite, {path, "", std::nullopt, row}, "'" + cell + "' is not a finite number");
-      }
-      values.push_back(v);
-    }
-  }
-  if (values.empty()) throw DatasetError(DatasetErrorKind::kEmptyFile, {path}, "the points file has no rows");
-  return Eigen::Map<const Eigen::MatrixXd>(values.data(), d, static_cast<Eigen::Index>(values.size() / d));
+// The conditions a conditional flow asks of a table's transitions: its file's training
+// record names them ("physics": [z; a], "entangled": [z; u]).
+Eigen::MatrixXd ConditionsForFlow(const std::string& model_path, const TransitionTable& table) {
+  return models::FlowConditionsOf(table, models::ParseFlowConditioning(models::LoadModelTraining(model_path).value(
+                                             "conditioning", std::string("physics"))));
 }
 
 }  // namespace
@@ -164,9 +132,7 @@ int RunFlowSample(const Args& args) {
   if (flow.field.condition_dim() > 0) {
     if (!values.count("data")) throw UsageError{command, "a conditional flow needs --data for its conditions"};
     table = ReadDataset(data_path).Flatten();
-    const auto conditioning = models::ParseFlowConditioning(
-        models::LoadModelTraining(model_path).value("conditioning", std::string("physics")));
-    conditions = models::FlowConditionsOf(*table, conditioning);
+    conditions = ConditionsForFlow(model_path, *table);
     count = static_cast<int>(table->size());
   }
   std::mt19937_64 rng(seed);
@@ -217,10 +183,8 @@ int RunFlowLogp(const Args& args) {
   if (flow.field.condition_dim() > 0) {
     if (!values.count("data")) throw UsageError{command, "a conditional flow needs --data"};
     const TransitionTable table = ReadDataset(data_path).Flatten();
-    const auto conditioning = models::ParseFlowConditioning(
-        models::LoadModelTraining(model_path).value("conditioning", std::string("physics")));
     y = table.next_states - table.states;
-    c = models::FlowConditionsOf(table, conditioning);
+    c = ConditionsForFlow(model_path, table);
   } else {
     if (!values.count("points")) throw UsageError{command, "an unconditional flow needs --points"};
     y = ReadPointsCsv(points_path, flow.field.state_dim());

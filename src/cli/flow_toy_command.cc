@@ -1,36 +1,18 @@
 // hpn flow toy --source S --target T --method otcfm|icfm --iterations N --seed S --out R
 #include <cstdio>
-#include <fstream>
-#include <iomanip>
 
 #include "flow_commands.h"
-#include "hpn/atomic_file.h"
 #include "hpn/inference/flow_toy_experiment.h"
 #include "hpn/progress.h"
 #include "hpn/report.h"
 #include "hpn/version.h"
 #include "flow_flags.h"
 #include "options.h"
+#include "points_csv.h"
 #include "scoring.h"
 #include "seeded_report.h"
 
 namespace hpn::cli {
-
-void WritePointsCsv(const std::string& path, const std::string& header,
-                    const std::vector<std::pair<std::string, const Eigen::MatrixXd*>>& labelled_points) {
-  WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
-    std::ofstream out(temp);
-    out << std::setprecision(17) << header << "\n";
-    for (const auto& [label, points] : labelled_points) {
-      for (Eigen::Index i = 0; i < points->cols(); ++i) {
-        if (!label.empty()) out << label << ",";
-        for (Eigen::Index r = 0; r < points->rows(); ++r) out << (r ? "," : "") << (*points)(r, i);
-        out << "\n";
-      }
-    }
-    if (!out) throw std::runtime_error("could not write " + path);
-  });
-}
 
 int RunFlowToyCommand(const Args& args) {
   const std::string command = "flow toy";

@@ -1,7 +1,5 @@
 #include "scoring.h"
 
-#include <fstream>
-
 #include "commands.h"
 #include "hpn/atomic_file.h"
 #include "hpn/error.h"
@@ -44,9 +42,7 @@ SeededScoring ScoreOverSeeds(const models::DynamicsModel& dynamics, const models
 
 void WriteTrialsCsv(const SeededScoring& scoring, const std::vector<uint64_t>& seeds,
                     const std::string& path) {
-  WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
-    std::ofstream out(temp);
-    out.precision(17);
+  WriteTextFileAtomically(path, [&](std::ostream& out) {
     out << "seed,trial,transition,operator,task,true_index,mass_physics_only,mass_correct_habit,"
            "mass_wrong_habit,mass_pooled_habit,top1_physics_only,top1_correct_habit,"
            "top1_wrong_habit,wins,gt_feasible,solver_failures\n";
@@ -61,8 +57,6 @@ void WriteTrialsCsv(const SeededScoring& scoring, const std::vector<uint64_t>& s
             << r.solver_failures << '\n';
       }
     }
-    out.flush();
-    if (!out) throw DatasetError(DatasetErrorKind::kIo, {path}, "write failed");
   });
 }
 
