@@ -9,7 +9,6 @@
 #include "hpn/progress.h"
 #include "hpn/report.h"
 #include "hpn/split.h"
-#include "hpn/version.h"
 #include "options.h"
 #include "scoring.h"
 #include "seeded_report.h"
@@ -56,10 +55,8 @@ int RunFlowPhysics(const Args& args) {
                    static_cast<unsigned long long>(seed), shuffle.loss_true, shuffle.loss_shuffled, shuffle.ratio);
     }
   }
-  nlohmann::json report = SeededReport(per_seed, seeds);
+  nlohmann::json report = SeededReport(per_seed, seeds, "flow physics");
   physics.training.progress = nullptr;
-  report["command"] = "flow physics";
-  report["hpn_version"] = HPN_VERSION_STRING;
   report["config"] = physics.ToJson();
   report["config"]["training"].erase("seed");
   report["config"]["data"] = data_path;
@@ -143,10 +140,8 @@ int RunFlowAdapt(const Args& args) {
     bar.Finish();
     per_seed.push_back(record);
   }
-  nlohmann::json report = SeededReport(per_seed, seeds);
+  nlohmann::json report = SeededReport(per_seed, seeds, "flow adapt");
   physics.training.progress = nullptr;
-  report["command"] = "flow adapt";
-  report["hpn_version"] = HPN_VERSION_STRING;
   report["config"] = {{"data", data_path}, {"operator", operator_id}, {"shots", shots},
                       {"physics_flow", physics.ToJson()}, {"adaptation", adaptation.ToJson()}};
   report["config"]["physics_flow"]["training"].erase("seed");

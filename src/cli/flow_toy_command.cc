@@ -5,7 +5,6 @@
 #include "hpn/inference/flow_toy_experiment.h"
 #include "hpn/progress.h"
 #include "hpn/report.h"
-#include "hpn/version.h"
 #include "flow_flags.h"
 #include "options.h"
 #include "points_csv.h"
@@ -75,10 +74,8 @@ int RunFlowToyCommand(const Args& args) {
                    result.training.iterations_per_second);
     }
   }
-  nlohmann::json report = SeededReport(per_seed, seeds);
+  nlohmann::json report = SeededReport(per_seed, seeds, "flow toy");
   toy.training.progress = nullptr;
-  report["command"] = "flow toy";
-  report["hpn_version"] = HPN_VERSION_STRING;
   report["config"] = toy.ToJson();
   report["config"]["training"].erase("seed");
   WriteJsonReport(report, out);

@@ -8,7 +8,6 @@
 #include "hpn/inference/multistep.h"
 #include "hpn/models/model_io.h"
 #include "hpn/report.h"
-#include "hpn/version.h"
 #include "options.h"
 #include "scoring.h"
 #include "seeded_report.h"
@@ -42,9 +41,7 @@ int RunIntervene(const Args& args) {
     per_seed.push_back(run);
     if (s == 0 && values.count("items-csv")) r.WriteItemsCsv(items_csv);
   }
-  nlohmann::json report = SeededReport(per_seed, seeds);
-  report["command"] = "intervene";
-  report["hpn_version"] = HPN_VERSION_STRING;
+  nlohmann::json report = SeededReport(per_seed, seeds, "intervene");
   report["config"] = {{"data", data_path}, {"dynamics", dynamics_path}, {"mix_alternatives", interventions.mix_alternatives}};
   WriteJsonReport(report, out);
   if (!values.count("quiet")) {
@@ -81,9 +78,7 @@ int RunMultistep(const Args& args) {
     run["seed"] = seed;
     per_seed.push_back(run);
   }
-  nlohmann::json report = SeededReport(per_seed, seeds);
-  report["command"] = "multistep";
-  report["hpn_version"] = HPN_VERSION_STRING;
+  nlohmann::json report = SeededReport(per_seed, seeds, "multistep");
   report["config"] = {{"data", data_path}, {"dynamics", dynamics_path}, {"horizons", multistep.horizons},
                       {"windows", multistep.max_windows}};
   WriteJsonReport(report, out);

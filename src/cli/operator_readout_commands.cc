@@ -8,7 +8,6 @@
 #include "hpn/models/model_io.h"
 #include "hpn/progress.h"
 #include "hpn/report.h"
-#include "hpn/version.h"
 #include "options.h"
 #include "scoring.h"
 #include "seeded_report.h"
@@ -45,10 +44,8 @@ int RunLouo(const Args& args) {
     run["seed"] = seed;
     per_seed.push_back(run);
   }
-  nlohmann::json report = SeededReport(per_seed, seeds);
+  nlohmann::json report = SeededReport(per_seed, seeds, "louo");
   louo.progress = nullptr;
-  report["command"] = "louo";
-  report["hpn_version"] = HPN_VERSION_STRING;
   report["config"] = louo.ToJson();
   report["config"].erase("seed");
   report["config"]["data"] = data_path;
@@ -82,9 +79,7 @@ int RunFingerprint(const Args& args) {
     run["seed"] = seed;
     per_seed.push_back(run);
   }
-  nlohmann::json report = SeededReport(per_seed, seeds);
-  report["command"] = "fingerprint";
-  report["hpn_version"] = HPN_VERSION_STRING;
+  nlohmann::json report = SeededReport(per_seed, seeds, "fingerprint");
   report["config"] = {{"data", data_path}, {"habits", habits_path}, {"classifier", "nearest centroid, leave one episode out"}};
   WriteJsonReport(report, out);
   if (!values.count("quiet")) {
