@@ -24,6 +24,7 @@ void FlowAdaptationOptions::Validate() const {
   }
   hpn::internal::CheckPositive(kFunction, "interface_iterations", interface_iterations);
   hpn::internal::CheckPositive(kFunction, "batch_size", batch_size);
+  hpn::internal::CheckNonNegative(kFunction, "path_sigma", path_sigma);
   hpn::internal::CheckPositive(kFunction, "learning_rate", learning_rate);
   hpn::internal::CheckNonNegative(kFunction, "action_weight", interface.action_weight);
   hpn::internal::CheckPositive(kFunction, "max_heldout", max_heldout);
@@ -36,6 +37,7 @@ nlohmann::json FlowAdaptationOptions::ToJson() const {
           {"interface_hidden", interface.interface_hidden},
           {"action_weight", interface.action_weight},
           {"interface_iterations", interface_iterations},
+          {"path_sigma", path_sigma},
           {"batch_size", batch_size},
           {"learning_rate", learning_rate},
           {"scratch", scratch.ToJson()},
@@ -102,7 +104,7 @@ models::RegressionNetwork FitInterfaceThroughFlow(const models::FlowModel& flow,
     const Eigen::MatrixXd eps = Eigen::MatrixXd::NullaryExpr(dz, batch, [&] { return StandardNormal(rng); });
     const Eigen::MatrixXd& a_hat = g.ForwardBatch(g_in, &g_ws);
     c << g_in.topRows(dz), a_hat;
-    const Eigen::MatrixXd xt = x0 + (x1 - x0) * t.asDiagonal() + options.scratch.training.sigma * eps;
+    const Eigen::MatrixXd xt = x0 + (x1 - x0) * t.asDiagonal() + options.path_sigma * eps;
     flow.field.FillInputs(xt, t, flow.condition.Normalize(c), &field_inputs);
     flow.field.network().ForwardBatch(field_inputs, &v_ws);
     const Eigen::MatrixXd residual = v_ws.output() - (x1 - x0);

@@ -60,6 +60,7 @@ int Run(int argc, char** argv) {
   // %%
   const std::vector<int> budgets = nb.quick() ? std::vector<int>{5, 50} : std::vector<int>{5, 10, 20, 50, 100};
   hpn::inference::FlowAdaptationOptions adaptation;
+  adaptation.path_sigma = physics.training.sigma;
   if (nb.quick()) {
     adaptation.interface_iterations = 400;
     adaptation.scratch.training.iterations = 600;

@@ -100,6 +100,7 @@ int RunFlowAdapt(const Args& args) {
   const bool quiet = values.count("quiet") > 0;
   physics.hidden = ParseWidths(command, "hidden", hidden);
   physics.training = FlowTrainingFlags::Apply(command, values, physics.training);
+  adaptation.path_sigma = physics.training.sigma;  // g sees the path the frozen flow was trained on
   const std::vector<int> shots = ParseWidths(command, "shots", shots_text);
   const std::vector<uint64_t> seeds = ParseSeeds(command, seeds_text);
   try {

@@ -29,6 +29,9 @@ struct FlowAdaptationOptions {
   models::AdaptationRegime regime = models::AdaptationRegime::kFreeze;  // freeze or scratch
   models::AdaptationOptions interface;        // g's widths, activation, action weight
   int interface_iterations = 1500;            // Adam steps on g (freeze)
+  // Width of the probability path g is fitted through: the one the frozen flow was trained
+  // with (a FlowModel does not record it).
+  double path_sigma = models::PhysicsFlowOptions::DefaultTraining().sigma;
   models::PhysicsFlowOptions scratch = ScratchDefaults();  // the scratch flow (scratch)
   int batch_size = 256;                       // draws per step, shots sampled with replacement
   double learning_rate = 3e-3;                // of g
