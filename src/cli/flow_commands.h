@@ -1,4 +1,5 @@
-// The subcommands of `hpn flow`, one file each.
+// The subcommands of `hpn flow` (flow_toy_command.cc, flow_model_commands.cc,
+// flow_experiment_commands.cc).
 #ifndef HPN_SRC_CLI_FLOW_COMMANDS_H_
 #define HPN_SRC_CLI_FLOW_COMMANDS_H_
 
