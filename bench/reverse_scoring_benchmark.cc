@@ -13,8 +13,10 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "hpn/inference/candidate_scorer.h"
 #include "hpn/inference/posterior.h"
-#include "hpn/inference/reverse_scorer.h"
+#include "hpn/models/dynamics_model.h"
+#include "hpn/models/habit_model.h"
 #include "hpn/rng.h"
 
 namespace {
@@ -62,20 +64,18 @@ void BM_ReverseScoring(benchmark::State& state) {
   const Workload& w = GetWorkload();
   const auto precision = state.range(0) == 32 ? hpn::inference::Precision::kFloat32
                                               : hpn::inference::Precision::kFloat64;
-  const hpn::inference::CandidateScorer scorer(w.f, w.g, nullptr, precision);
+  const hpn::inference::CandidateScorer scorer(w.f, w.g, std::nullopt, precision);
   const int chunk = static_cast<int>(state.range(1));
   const int trials = static_cast<int>(w.sets.size());
   const int chunks = (trials + chunk - 1) / chunk;
   std::vector<double> mass(static_cast<size_t>(trials) * kOperators);
-  tbb::enumerable_thread_specific<hpn::inference::ScoringWorkspace> workspaces;
   for (auto _ : state) {
     tbb::parallel_for(0, chunks, [&](int c) {
       const int first = c * chunk, last = std::min(first + chunk, trials);
       std::vector<const CandidateSet*> sets;
       for (int t = first; t < last; ++t) sets.push_back(&w.sets[t]);
       const auto scores = scorer.Score(sets, w.next.middleCols(first, last - first),
-                                       w.commands.middleCols(first, last - first),
-                                       &workspaces.local());
+                                       w.commands.middleCols(first, last - first));
       for (int t = first; t < last; ++t) {
         for (int k = 0; k < kOperators; ++k) {
           const auto p = hpn::inference::Posterior::FromLogJoint(

@@ -1,17 +1,25 @@
 # hpn_inference: factors, posterior, scoring, optimisers, integrators.
 add_library(hpn_inference
+  candidate_scorer.cc
   candidates.cc
-  constrained_solvers.cc
   cvode_integrator.cc
+  factors.cc
+  feasible_set.cc
+  fingerprint.cc
   flow_adaptation.cc
   flow_sampling.cc
   flow_toy_experiment.cc
-  fingerprint.cc
   interventions.cc
+  inverse_dynamics.cc
+  ipopt_past_solver.cc
+  ipopt_support.cc
   multistep.cc
+  operator_assignment.cc
+  past_problem.cc
   past_solvers.cc
   posterior.cc
   reverse_scorer.cc
+  scoring_metrics.cc
 )
 add_library(hpn::inference ALIAS hpn_inference)
 target_link_libraries(hpn_inference

@@ -7,16 +7,17 @@
 #include <exception>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/enum_names.h"
 #include "sundials_handles.h"
 
 namespace hpn::inference {
 
-const char* ToString(OdeMethod method) { return method == OdeMethod::kAdams ? "adams" : "bdf"; }
+constexpr auto kOdeMethodNames = hpn::internal::MakeEnumNames<OdeMethod>({{OdeMethod::kAdams, "adams"}, {OdeMethod::kBdf, "bdf"}});
+
+const char* ToString(OdeMethod value) { return kOdeMethodNames.Name(value); }
 
 OdeMethod ParseOdeMethod(std::string_view text) {
-  if (text == "adams") return OdeMethod::kAdams;
-  if (text == "bdf") return OdeMethod::kBdf;
-  hpn::internal::ThrowInvalidArgument("ParseOdeMethod", "method is '" + std::string(text) + "', but must be adams or bdf.");
+  return kOdeMethodNames.Parse(text, "method");
 }
 
 void OdeOptions::Validate() const {

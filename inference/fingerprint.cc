@@ -52,9 +52,8 @@ double LeaveOneOutAccuracy(const Eigen::MatrixXd& features, const std::vector<in
 
 }  // namespace
 
-FingerprintResult OperatorFingerprint(const models::HabitModel& pooled, const Dataset& data, uint64_t seed) {
+FingerprintResult OperatorFingerprint(HabitsView pooled, const Dataset& data, uint64_t seed) {
   constexpr const char* kFunction = "OperatorFingerprint";
-  if (!pooled.pooled()) hpn::internal::ThrowInvalidArgument(kFunction, "the habit model must be pooled (hpn train habit --pooled).");
   int phases = 0;
   for (const Episode& e : data.episodes) {
     for (int p : e.phases) phases = std::max(phases, p + 1);
@@ -67,7 +66,7 @@ FingerprintResult OperatorFingerprint(const models::HabitModel& pooled, const Da
     const Episode& e = data.episodes[i];
     hpn::internal::CheckSizeMatch(kFunction, "an episode's action_dim", e.actions.rows(), "the habit model's", da);
     labels[i] = e.operator_id;
-    const Eigen::MatrixXd residual = e.actions - pooled.PredictBatch(models::HabitModel::kAnyOperator, e.states, e.commands);
+    const Eigen::MatrixXd residual = e.actions - pooled.PredictBatch(kAnyOperator, e.states, e.commands);
     Eigen::VectorXd count = Eigen::VectorXd::Zero(phases);
     for (int64_t t = 0; t < residual.cols(); ++t) {
       features.col(i).segment(static_cast<int64_t>(e.phases[t]) * da, da) += residual.col(t);

@@ -93,8 +93,9 @@ models::RegressionNetwork FitInterfaceThroughFlow(const models::FlowModel& flow,
       field_inputs, input_gradient;
   Eigen::RowVectorXd t(batch);
   for (int iteration = 0; iteration < options.interface_iterations; ++iteration) {
+    const std::vector<int64_t> drawn = SampleWithReplacement(static_cast<uint64_t>(shots.size()), batch, rng);
     for (int i = 0; i < batch; ++i) {
-      const int64_t k = static_cast<int64_t>(rng() % static_cast<uint64_t>(shots.size()));
+      const int64_t k = drawn[i];
       x1.col(i) = targets.col(k);
       g_in.col(i) = interface_inputs.col(k);
       a.col(i) = shots.actions.col(k);

@@ -3,19 +3,17 @@
 #include <string>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 
 namespace hpn::inference {
 
-const char* ToString(TraceEstimator estimator) {
-  return estimator == TraceEstimator::kExact ? "exact" : "hutchinson";
-}
+constexpr auto kTraceEstimatorNames = hpn::internal::MakeEnumNames<TraceEstimator>({{TraceEstimator::kExact, "exact"}, {TraceEstimator::kHutchinson, "hutchinson"}});
+
+const char* ToString(TraceEstimator value) { return kTraceEstimatorNames.Name(value); }
 
 TraceEstimator ParseTraceEstimator(std::string_view text) {
-  if (text == "exact") return TraceEstimator::kExact;
-  if (text == "hutchinson") return TraceEstimator::kHutchinson;
-  hpn::internal::ThrowInvalidArgument("ParseTraceEstimator",
-                                      "trace is '" + std::string(text) + "', but must be exact or hutchinson.");
+  return kTraceEstimatorNames.Parse(text, "trace");
 }
 
 nlohmann::json FlowDensityOptions::ToJson() const {

@@ -13,7 +13,7 @@ namespace hpn::inference {
 namespace {
 
 // |f(z, a) - z'|^2 of every column.
-Eigen::VectorXd SquaredErrors(const models::DynamicsModel& f, const Eigen::MatrixXd& states,
+Eigen::VectorXd SquaredErrors(DynamicsView f, const Eigen::MatrixXd& states,
                               const Eigen::MatrixXd& actions, const Eigen::MatrixXd& next_states) {
   return (f.PredictBatch(states, actions) - next_states).colwise().squaredNorm().transpose();
 }
@@ -49,7 +49,7 @@ void CheckData(const char* function, const TransitionTable& data) {
 }
 
 // The interventions given E's errors with the true actions (computed once per report).
-InterventionRatio Shuffled(const models::DynamicsModel& f, const TransitionTable& data, const Eigen::VectorXd& errors_true,
+InterventionRatio Shuffled(DynamicsView f, const TransitionTable& data, const Eigen::VectorXd& errors_true,
                            uint64_t seed) {
   std::vector<int64_t> perm = AllItems(data.size());
   std::mt19937_64 rng(seed);
@@ -59,7 +59,7 @@ InterventionRatio Shuffled(const models::DynamicsModel& f, const TransitionTable
   return Finish("shuffle", errors_true, SquaredErrors(f, data.states, shuffled, data.next_states), AllItems(data.size()));
 }
 
-InterventionRatio Mixed(const models::DynamicsModel& f, const TransitionTable& data, const Eigen::VectorXd& errors_true,
+InterventionRatio Mixed(DynamicsView f, const TransitionTable& data, const Eigen::VectorXd& errors_true,
                         int alternatives, uint64_t seed) {
   hpn::internal::CheckPositive("MixRatio", "alternatives", alternatives);
   std::mt19937_64 rng(seed);
@@ -69,7 +69,7 @@ InterventionRatio Mixed(const models::DynamicsModel& f, const TransitionTable& d
   for (int k = 0; k < alternatives; ++k) {
     for (int64_t i = 0; i < n; ++i) {
       // Another item's action, never the item's own.
-      const int64_t j = (i + 1 + static_cast<int64_t>(rng() % static_cast<uint64_t>(n - 1))) % n;
+      const int64_t j = (i + 1 + static_cast<int64_t>(UniformIndex(rng, static_cast<uint64_t>(n - 1)))) % n;
       other.col(i) = data.actions.col(j);
     }
     mixed += SquaredErrors(f, data.states, other, data.next_states);
@@ -77,7 +77,7 @@ InterventionRatio Mixed(const models::DynamicsModel& f, const TransitionTable& d
   return Finish("mix", errors_true, mixed / alternatives, AllItems(n));
 }
 
-InterventionRatio SwappedUser(const models::DynamicsModel& f, const TransitionTable& data,
+InterventionRatio SwappedUser(DynamicsView f, const TransitionTable& data,
                               const Eigen::VectorXd& errors_true) {
   constexpr const char* kFunction = "SwapUserRatio";
   const int64_t n = data.size();
@@ -113,13 +113,13 @@ InterventionRatio SwappedUser(const models::DynamicsModel& f, const TransitionTa
   return r;
 }
 
-InterventionRatio Zeroed(const models::DynamicsModel& f, const TransitionTable& data, const Eigen::VectorXd& errors_true) {
+InterventionRatio Zeroed(DynamicsView f, const TransitionTable& data, const Eigen::VectorXd& errors_true) {
   return Finish("zero", errors_true,
                 SquaredErrors(f, data.states, Eigen::MatrixXd::Zero(data.actions.rows(), data.size()), data.next_states),
                 AllItems(data.size()));
 }
 
-Eigen::VectorXd TrueErrors(const models::DynamicsModel& f, const TransitionTable& data) {
+Eigen::VectorXd TrueErrors(DynamicsView f, const TransitionTable& data) {
   return SquaredErrors(f, data.states, data.actions, data.next_states);
 }
 
@@ -132,23 +132,23 @@ nlohmann::json InterventionRatio::ToJson() const {
   return j;
 }
 
-InterventionRatio ShuffleRatio(const models::DynamicsModel& f, const TransitionTable& data, uint64_t seed) {
+InterventionRatio ShuffleRatio(DynamicsView f, const TransitionTable& data, uint64_t seed) {
   CheckData("ShuffleRatio", data);
   return Shuffled(f, data, TrueErrors(f, data), seed);
 }
 
-InterventionRatio MixRatio(const models::DynamicsModel& f, const TransitionTable& data, int alternatives,
+InterventionRatio MixRatio(DynamicsView f, const TransitionTable& data, int alternatives,
                            uint64_t seed) {
   CheckData("MixRatio", data);
   return Mixed(f, data, TrueErrors(f, data), alternatives, seed);
 }
 
-InterventionRatio SwapUserRatio(const models::DynamicsModel& f, const TransitionTable& data) {
+InterventionRatio SwapUserRatio(DynamicsView f, const TransitionTable& data) {
   CheckData("SwapUserRatio", data);
   return SwappedUser(f, data, TrueErrors(f, data));
 }
 
-InterventionRatio ZeroRatio(const models::DynamicsModel& f, const TransitionTable& data) {
+InterventionRatio ZeroRatio(DynamicsView f, const TransitionTable& data) {
   CheckData("ZeroRatio", data);
   return Zeroed(f, data, TrueErrors(f, data));
 }
@@ -174,7 +174,7 @@ void InterventionReport::WriteItemsCsv(const std::string& path) const {
   });
 }
 
-InterventionReport RunInterventions(const models::DynamicsModel& f, const TransitionTable& data,
+InterventionReport RunInterventions(DynamicsView f, const TransitionTable& data,
                                     const InterventionOptions& options) {
   CheckData("RunInterventions", data);
   const Eigen::VectorXd errors_true = TrueErrors(f, data);

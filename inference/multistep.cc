@@ -28,7 +28,7 @@ struct Window {
 };
 
 // z_hat after unrolling f over `steps` actions from `state`, for a batch of windows.
-Eigen::MatrixXd Unroll(const models::DynamicsModel& f, Eigen::MatrixXd states,
+Eigen::MatrixXd Unroll(DynamicsView f, Eigen::MatrixXd states,
                        const std::vector<Eigen::MatrixXd>& actions_per_step) {
   for (const Eigen::MatrixXd& actions : actions_per_step) states = f.PredictBatch(states, actions);
   return states;
@@ -36,7 +36,7 @@ Eigen::MatrixXd Unroll(const models::DynamicsModel& f, Eigen::MatrixXd states,
 
 }  // namespace
 
-MultistepResult MultistepRatios(const models::DynamicsModel& f, const Dataset& data, const MultistepOptions& options) {
+MultistepResult MultistepRatios(DynamicsView f, const Dataset& data, const MultistepOptions& options) {
   constexpr const char* kFunction = "MultistepRatios";
   hpn::internal::CheckPositive(kFunction, "max_windows", options.max_windows);
   MultistepResult result;

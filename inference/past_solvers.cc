@@ -4,102 +4,102 @@
 
 #include <cmath>
 
-#include "cost_functions.h"
 #include "hpn/inference/factors.h"
 #include "hpn/internal/check.h"
+#include "hpn/internal/enum_names.h"
 
 namespace hpn::inference {
 
-nlohmann::json SolveSummary::ToJson() const {
-  return {{"converged", converged},
-          {"initial_cost", initial_cost},
-          {"final_cost", final_cost},
-          {"iterations", iterations},
-          {"message", message}};
-}
-
 namespace {
 
-using internal::ActionOnlyCost;
-using internal::DynamicCost;
-using internal::StateActionCost;
-using internal::StatePriorCost;
+constexpr auto kTerminationNames = hpn::internal::MakeEnumNames<SolveTermination>(
+    {{SolveTermination::kConvergence, "convergence"},
+     {SolveTermination::kNoConvergence, "no_convergence"},
+     {SolveTermination::kFailure, "failure"}});
 
-SolveSummary Solve(ceres::Problem& problem, const PastSolverOptions& options) {
-  ceres::Solver::Options solver;
-  solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = options.function_tolerance;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.logging_type = ceres::SILENT;
-  solver.minimizer_progress_to_stdout = false;
-  solver.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-  return {summary.termination_type == ceres::CONVERGENCE, summary.initial_cost,
-          summary.final_cost, static_cast<int>(summary.iterations.size()), summary.message};
+SolveTermination FromCeres(ceres::TerminationType type) {
+  switch (type) {
+    case ceres::CONVERGENCE:
+    case ceres::USER_SUCCESS: return SolveTermination::kConvergence;
+    case ceres::NO_CONVERGENCE: return SolveTermination::kNoConvergence;
+    default: return SolveTermination::kFailure;
+  }
 }
 
-void CheckVector(const char* function, const char* name, const Eigen::VectorXd& v, int size) {
-  hpn::internal::CheckSizeMatch(function, name, v.size(), "the model's dimension", size);
+void CheckStart(const char* function, const char* name, const Eigen::VectorXd& v, int size) {
+  hpn::internal::CheckSizeMatch(function, name, v.size(), "the problem's dimension", size);
   hpn::internal::CheckAllFinite(function, name, v);
 }
 
 }  // namespace
 
-SolvedPast SolveInverseDynamics(const models::DynamicsModel& dynamics, const Eigen::VectorXd& state,
-                                const Eigen::VectorXd& next_state,
-                                const Eigen::VectorXd& initial_action,
-                                const PastSolverOptions& options) {
-  constexpr const char* kFunction = "SolveInverseDynamics";
-  CheckVector(kFunction, "state", state, dynamics.state_dim());
-  CheckVector(kFunction, "next_state", next_state, dynamics.state_dim());
-  CheckVector(kFunction, "initial_action", initial_action, dynamics.action_dim());
-  using Factor = PhysicsFactor<models::DynamicsModel>;
-  SolvedPast out{state, initial_action, {}};
-  ceres::Problem problem;
-  problem.AddResidualBlock(
-      DynamicCost(new ActionOnlyCost<Factor>{Factor(dynamics, next_state, dynamics.noise().sigma()), state},
-                  {dynamics.action_dim()}, dynamics.state_dim()),
-      nullptr, out.action.data());
-  out.summary = Solve(problem, options);
-  return out;
+const char* ToString(SolveTermination termination) { return kTerminationNames.Name(termination); }
+
+nlohmann::json SolveSummary::ToJson() const {
+  return {{"termination", ToString(termination)}, {"converged", converged()},       {"message", message},
+          {"iterations", iterations},             {"initial_cost", initial_cost}, {"final_cost", final_cost}};
 }
 
-SolvedPast SolveMapPast(const models::DynamicsModel& dynamics, const models::HabitModel* habit,
-                        int operator_id, const Eigen::VectorXd& next_state,
-                        const Eigen::VectorXd& command, const Eigen::VectorXd& reference_state,
-                        const Eigen::VectorXd& initial_state, const Eigen::VectorXd& initial_action,
-                        const PastSolverOptions& options) {
-  constexpr const char* kFunction = "SolveMapPast";
-  CheckVector(kFunction, "next_state", next_state, dynamics.state_dim());
-  CheckVector(kFunction, "reference_state", reference_state, dynamics.state_dim());
-  CheckVector(kFunction, "initial_state", initial_state, dynamics.state_dim());
-  CheckVector(kFunction, "initial_action", initial_action, dynamics.action_dim());
-  if (habit != nullptr) CheckVector(kFunction, "command", command, habit->command_dim());
-  hpn::internal::CheckNonNegative(kFunction, "lambda", options.lambda);
-  hpn::internal::CheckPositive(kFunction, "prior_sigma", options.prior_sigma);
-  const int dz = dynamics.state_dim(), da = dynamics.action_dim();
-  using Physics = PhysicsFactor<models::DynamicsModel>;
-  using Habit = HabitFactor<OperatorHabit>;
+void PastSolverOptions::Validate() const {
+  hpn::internal::CheckPositive("PastSolverOptions", "max_iterations", max_iterations);
+  hpn::internal::CheckNonNegative("PastSolverOptions", "function_tolerance", function_tolerance);
+  hpn::internal::CheckNonNegative("PastSolverOptions", "gradient_tolerance", gradient_tolerance);
+  hpn::internal::CheckNonNegative("PastSolverOptions", "parameter_tolerance", parameter_tolerance);
+}
 
-  SolvedPast out{initial_state, initial_action, {}};
-  ceres::Problem problem;
-  problem.AddResidualBlock(
-      DynamicCost(new StateActionCost<Physics>{Physics(dynamics, next_state, dynamics.noise().sigma())},
-                  {dz, da}, dz),
-      nullptr, out.state.data(), out.action.data());
-  if (habit != nullptr && options.lambda > 0.0) {
-    const OperatorHabit operator_habit(*habit, operator_id);
-    // lambda scales the habit log-likelihood, i.e. its whitened residual by sqrt(lambda).
-    const Eigen::VectorXd habit_sigma = operator_habit.sigma() / std::sqrt(options.lambda);
-    problem.AddResidualBlock(
-        DynamicCost(new StateActionCost<Habit>{Habit(operator_habit, command, habit_sigma)}, {dz, da}, da),
-        nullptr, out.state.data(), out.action.data());
+nlohmann::json PastSolverOptions::ToJson() const {
+  return {{"max_iterations", max_iterations},
+          {"function_tolerance", function_tolerance},
+          {"gradient_tolerance", gradient_tolerance},
+          {"parameter_tolerance", parameter_tolerance}};
+}
+
+SolvedPast SolvePast(const PastProblem& problem, const Eigen::VectorXd& initial_state,
+                     const Eigen::VectorXd& initial_action, const PastSolverOptions& options) {
+  constexpr const char* kFunction = "SolvePast";
+  options.Validate();
+  if (problem.feasible_set()) {
+    hpn::internal::ThrowInvalidArgument(
+        kFunction, "the problem constrains the past to the feasible set, which Ceres cannot; use SolvePastWithIpopt.");
   }
-  problem.AddResidualBlock(
-      DynamicCost(new StatePriorCost{reference_state, options.prior_sigma}, {dz}, dz), nullptr,
-      out.state.data());
-  out.summary = Solve(problem, options);
+  const int dz = problem.state_dim(), da = problem.action_dim();
+  if (!problem.fixed_state()) CheckStart(kFunction, "initial_state", initial_state, dz);
+  CheckStart(kFunction, "initial_action", initial_action, da);
+  SolvedPast out{problem.fixed_state() ? *problem.fixed_state() : initial_state, initial_action, {}};
+  double* z = out.state.data();
+  double* a = out.action.data();
+
+  ceres::Problem ceres_problem;
+  ceres_problem.AddResidualBlock(MakeCostFunction(problem.physics()).release(), nullptr, z, a);
+  if (problem.habit() && problem.lambda() > 0.0) {
+    // lambda weighs the habit's log-likelihood: cost lambda/2 |w_hab|^2, sigmas untouched.
+    ceres_problem.AddResidualBlock(MakeCostFunction(*problem.habit()).release(),
+                                   new ceres::ScaledLoss(nullptr, problem.lambda(), ceres::TAKE_OWNERSHIP), z, a);
+  }
+  if (problem.state_prior()) ceres_problem.AddResidualBlock(MakeCostFunction(*problem.state_prior()).release(), nullptr, z);
+  if (problem.fixed_state()) ceres_problem.SetParameterBlockConstant(z);
+  const Eigen::VectorXd lower = problem.LowerBounds(), upper = problem.UpperBounds();
+  for (int i = 0; i < dz + da; ++i) {
+    if (i < dz && problem.fixed_state()) continue;
+    double* block = i < dz ? z : a;
+    const int index = i < dz ? i : i - dz;
+    if (std::isfinite(lower[i])) ceres_problem.SetParameterLowerBound(block, index, lower[i]);
+    if (std::isfinite(upper[i])) ceres_problem.SetParameterUpperBound(block, index, upper[i]);
+  }
+
+  ceres::Solver::Options solver;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = options.function_tolerance;
+  solver.gradient_tolerance = options.gradient_tolerance;
+  solver.parameter_tolerance = options.parameter_tolerance;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  solver.num_threads = 1;  // cost functions reuse their buffers (factors.cc)
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &ceres_problem, &summary);
+  out.summary = {FromCeres(summary.termination_type), summary.message, static_cast<int>(summary.iterations.size()),
+                 summary.initial_cost, summary.final_cost};
   return out;
 }
 

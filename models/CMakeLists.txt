@@ -5,6 +5,7 @@ add_library(hpn_models
   arm7_task.cc
   arm7_world.cc
   adaptation.cc
+  block_predictor.cc
   diagonal_gaussian.cc
   flow_matching.cc
   flow_model.cc

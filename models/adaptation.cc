@@ -5,27 +5,18 @@
 #include <string>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 #include "hpn/split.h"
 
 namespace hpn::models {
 
-const char* ToString(AdaptationRegime regime) {
-  switch (regime) {
-    case AdaptationRegime::kFreeze: return "freeze";
-    case AdaptationRegime::kFinetune: return "finetune";
-    case AdaptationRegime::kScratch: return "scratch";
-  }
-  return "freeze";
-}
+constexpr auto kAdaptationRegimeNames = hpn::internal::MakeEnumNames<AdaptationRegime>({{AdaptationRegime::kFreeze, "freeze"}, {AdaptationRegime::kFinetune, "finetune"}, {AdaptationRegime::kScratch, "scratch"}});
+
+const char* ToString(AdaptationRegime value) { return kAdaptationRegimeNames.Name(value); }
 
 AdaptationRegime ParseAdaptationRegime(std::string_view text) {
-  if (text == "freeze") return AdaptationRegime::kFreeze;
-  if (text == "finetune") return AdaptationRegime::kFinetune;
-  if (text == "scratch") return AdaptationRegime::kScratch;
-  hpn::internal::ThrowInvalidArgument("ParseAdaptationRegime",
-                                      "regime is '" + std::string(text) +
-                                          "', but must be freeze, finetune or scratch.");
+  return kAdaptationRegimeNames.Parse(text, "regime");
 }
 
 TrainOptions AdaptationOptions::DefaultTrainOptions() {

@@ -5,26 +5,17 @@
 #include <string>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
 
-const char* ToString(CommandLevel level) {
-  switch (level) {
-    case CommandLevel::kOracle: return "oracle";
-    case CommandLevel::kMid: return "mid";
-    case CommandLevel::kCoarse: return "coarse";
-  }
-  return "oracle";
-}
+constexpr auto kCommandLevelNames = hpn::internal::MakeEnumNames<CommandLevel>({{CommandLevel::kOracle, "oracle"}, {CommandLevel::kMid, "mid"}, {CommandLevel::kCoarse, "coarse"}});
+
+const char* ToString(CommandLevel value) { return kCommandLevelNames.Name(value); }
 
 CommandLevel ParseCommandLevel(std::string_view text) {
-  if (text == "oracle") return CommandLevel::kOracle;
-  if (text == "mid") return CommandLevel::kMid;
-  if (text == "coarse") return CommandLevel::kCoarse;
-  internal::ThrowInvalidArgument("ParseCommandLevel",
-                                 "command level is '" + std::string(text) +
-                                     "', but must be oracle, mid or coarse.");
+  return kCommandLevelNames.Parse(text, "command level");
 }
 
 void Arm7Options::Validate() const {

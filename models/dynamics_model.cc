@@ -3,25 +3,16 @@
 #include <string>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/enum_names.h"
 
 namespace hpn::models {
 
-const char* ToString(DynamicsKind kind) {
-  switch (kind) {
-    case DynamicsKind::kLinear: return "linear";
-    case DynamicsKind::kMlp: return "mlp";
-    case DynamicsKind::kResidual: return "residual";
-  }
-  return "residual";
-}
+constexpr auto kDynamicsKindNames = hpn::internal::MakeEnumNames<DynamicsKind>({{DynamicsKind::kLinear, "linear"}, {DynamicsKind::kMlp, "mlp"}, {DynamicsKind::kResidual, "residual"}});
+
+const char* ToString(DynamicsKind value) { return kDynamicsKindNames.Name(value); }
 
 DynamicsKind ParseDynamicsKind(std::string_view text) {
-  if (text == "linear") return DynamicsKind::kLinear;
-  if (text == "mlp") return DynamicsKind::kMlp;
-  if (text == "residual") return DynamicsKind::kResidual;
-  hpn::internal::ThrowInvalidArgument("ParseDynamicsKind",
-                                      "dynamics model is '" + std::string(text) +
-                                          "', but must be linear, mlp or residual.");
+  return kDynamicsKindNames.Parse(text, "dynamics model");
 }
 
 DynamicsModel::DynamicsModel(int state_dim, int action_dim, const DynamicsSpec& spec,

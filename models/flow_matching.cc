@@ -5,29 +5,26 @@
 #include <string>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/enum_names.h"
 #include "hpn/models/trainer.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
 
-const char* ToString(FlowMatchingMethod method) {
-  return method == FlowMatchingMethod::kIcfm ? "icfm" : "otcfm";
-}
+constexpr auto kFlowMatchingMethodNames = hpn::internal::MakeEnumNames<FlowMatchingMethod>({{FlowMatchingMethod::kIcfm, "icfm"}, {FlowMatchingMethod::kOtcfm, "otcfm"}});
+
+const char* ToString(FlowMatchingMethod value) { return kFlowMatchingMethodNames.Name(value); }
 
 FlowMatchingMethod ParseFlowMatchingMethod(std::string_view text) {
-  if (text == "icfm") return FlowMatchingMethod::kIcfm;
-  if (text == "otcfm") return FlowMatchingMethod::kOtcfm;
-  hpn::internal::ThrowInvalidArgument("ParseFlowMatchingMethod",
-                                      "method is '" + std::string(text) + "', but must be icfm or otcfm.");
+  return kFlowMatchingMethodNames.Parse(text, "method");
 }
 
-const char* ToString(OtPairing pairing) { return pairing == OtPairing::kExact ? "exact" : "sinkhorn"; }
+constexpr auto kOtPairingNames = hpn::internal::MakeEnumNames<OtPairing>({{OtPairing::kExact, "exact"}, {OtPairing::kSinkhorn, "sinkhorn"}});
+
+const char* ToString(OtPairing value) { return kOtPairingNames.Name(value); }
 
 OtPairing ParseOtPairing(std::string_view text) {
-  if (text == "exact") return OtPairing::kExact;
-  if (text == "sinkhorn") return OtPairing::kSinkhorn;
-  hpn::internal::ThrowInvalidArgument("ParseOtPairing",
-                                      "pairing is '" + std::string(text) + "', but must be exact or sinkhorn.");
+  return kOtPairingNames.Parse(text, "pairing");
 }
 
 void FlowMatchingOptions::Validate() const {

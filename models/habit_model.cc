@@ -76,15 +76,18 @@ void HabitModel::FillInputs(int operator_id, const Eigen::Ref<const Eigen::Matri
                                 "command_dim()", command_dim_);
   hpn::internal::CheckSizeMatch(kFunction, "commands.cols()", commands.cols(),
                                 "states.cols()", states.cols());
-  const int codes = pooled() ? num_operators_ + 1 : 0;
-  x->resize(state_dim_ + command_dim_ + codes, states.cols());
+  const Eigen::VectorXd code = OperatorCode(operator_id);
+  x->resize(state_dim_ + command_dim_ + code.size(), states.cols());
   x->topRows(state_dim_) = states;
   x->middleRows(state_dim_, command_dim_) = commands;
-  if (pooled()) {
-    const int code = operator_id == kAnyOperator ? num_operators_ : operator_id;
-    x->bottomRows(codes).setZero();
-    x->row(state_dim_ + command_dim_ + code).setOnes();
-  }
+  if (code.size() > 0) x->bottomRows(code.size()) = code.replicate(1, states.cols());
+}
+
+Eigen::VectorXd HabitModel::OperatorCode(int operator_id) const {
+  if (!pooled()) return Eigen::VectorXd();
+  Eigen::VectorXd code = Eigen::VectorXd::Zero(num_operators_ + 1);
+  code[operator_id == kAnyOperator ? num_operators_ : operator_id] = 1.0;
+  return code;
 }
 
 Eigen::MatrixXd HabitModel::PredictBatch(int operator_id, const Eigen::MatrixXd& states,

@@ -5,28 +5,17 @@
 #include <type_traits>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
 
-const char* ToString(Activation activation) {
-  switch (activation) {
-    case Activation::kTanh: return "tanh";
-    case Activation::kRelu: return "relu";
-    case Activation::kSilu: return "silu";
-    case Activation::kSelu: return "selu";
-  }
-  return "tanh";
-}
+constexpr auto kActivationNames = hpn::internal::MakeEnumNames<Activation>({{Activation::kTanh, "tanh"}, {Activation::kRelu, "relu"}, {Activation::kSilu, "silu"}, {Activation::kSelu, "selu"}});
+
+const char* ToString(Activation value) { return kActivationNames.Name(value); }
 
 Activation ParseActivation(std::string_view text) {
-  if (text == "tanh") return Activation::kTanh;
-  if (text == "relu") return Activation::kRelu;
-  if (text == "silu") return Activation::kSilu;
-  if (text == "selu") return Activation::kSelu;
-  hpn::internal::ThrowInvalidArgument("ParseActivation",
-                                      "activation is '" + std::string(text) +
-                                          "', but must be tanh, relu, silu or selu.");
+  return kActivationNames.Parse(text, "activation");
 }
 
 int MlpSpec::num_parameters() const {
@@ -119,28 +108,28 @@ void ApplyActivation(Activation activation, const Matrix& pre, Matrix* post) {
   }
 }
 
-// delta *= act'(pre), with post = act(pre) where that is cheaper.
-template <typename Matrix>
+// delta *= act'(pre), with post = act(pre) where that is cheaper; delta may be a block.
+template <typename Matrix, typename Target>
 void MultiplyByDerivative(Activation activation, const Matrix& pre, const Matrix& post,
-                          Matrix* delta) {
+                          Target&& delta) {
   using Scalar = typename Matrix::Scalar;
   switch (activation) {
     case Activation::kTanh:
-      delta->array() *= Scalar(1) - post.array().square();
+      delta.array() *= Scalar(1) - post.array().square();
       break;
     case Activation::kRelu:
-      delta->array() *= (pre.array() > Scalar(0)).template cast<Scalar>();
+      delta.array() *= (pre.array() > Scalar(0)).template cast<Scalar>();
       break;
     case Activation::kSilu: {
       const auto s = (Scalar(1) / (Scalar(1) + (-pre.array()).exp())).eval();
-      delta->array() *= s * (Scalar(1) + pre.array() * (Scalar(1) - s));
+      delta.array() *= s * (Scalar(1) + pre.array() * (Scalar(1) - s));
       break;
     }
     case Activation::kSelu: {
       // selu'(x) = scale for x > 0, selu(x) + scale * alpha below.
       const Scalar scale(internal::kSeluScale), scaled_alpha(internal::kSeluScale * internal::kSeluAlpha);
       const auto positive = (pre.array() > Scalar(0)).template cast<Scalar>();
-      delta->array() *= positive * scale + (Scalar(1) - positive) * (post.array() + scaled_alpha);
+      delta.array() *= positive * scale + (Scalar(1) - positive) * (post.array() + scaled_alpha);
       break;
     }
   }
@@ -192,7 +181,7 @@ void Mlp<Scalar>::BackwardBatch(const Eigen::Ref<const Matrix>& output_gradient,
     const int n_in = spec_.widths[l], n_out = spec_.widths[l + 1];
     const int offset = spec_.weight_offset(l);
     if (l + 1 < layers) {
-      MultiplyByDerivative(spec_.activation, ws->pre[l], ws->post[l + 1], &ws->delta);
+      MultiplyByDerivative(spec_.activation, ws->pre[l], ws->post[l + 1], ws->delta);
     }
     Eigen::Map<Matrix> grad_w(gradient->data() + offset, n_out, n_in);
     Eigen::Map<Vector> grad_b(gradient->data() + offset + n_in * n_out, n_out);
@@ -221,10 +210,39 @@ void Mlp<Scalar>::TangentBatch(const Eigen::Ref<const Matrix>& input_tangents, M
     const int n_in = spec_.widths[l], n_out = spec_.widths[l + 1];
     const Eigen::Map<const Matrix> w(parameters_.data() + spec_.weight_offset(l), n_out, n_in);
     ws->delta_next.noalias() = w * ws->delta;
-    if (l + 1 < layers) MultiplyByDerivative(spec_.activation, ws->pre[l], ws->post[l + 1], &ws->delta_next);
+    if (l + 1 < layers) MultiplyByDerivative(spec_.activation, ws->pre[l], ws->post[l + 1], ws->delta_next);
     std::swap(ws->delta, ws->delta_next);
   }
   *output_tangents = ws->delta;
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::JacobianBatch(int first_input, int count, MlpWorkspace<Scalar>* ws, Matrix* jacobian) const {
+  const int layers = spec_.num_layers();
+  if (static_cast<int>(ws->pre.size()) != layers) {
+    hpn::internal::ThrowInvalidArgument("Mlp::JacobianBatch", "call ForwardBatch with this workspace first.");
+  }
+  hpn::internal::CheckInRange("Mlp::JacobianBatch", "first_input", first_input, 0, input_dim() - 1);
+  hpn::internal::CheckInRange("Mlp::JacobianBatch", "count", count, 1, input_dim() - first_input);
+  const Eigen::Index n = ws->post[0].cols();
+  // Layer 1 maps the unit tangent e_j to column j of W_1, the same for every sample.
+  const Eigen::Map<const Matrix> w1(parameters_.data(), spec_.widths[1], spec_.widths[0]);
+  ws->delta.resize(spec_.widths[1], count * n);
+  for (int c = 0; c < count; ++c) ws->delta.middleCols(c * n, n) = w1.col(first_input + c).replicate(1, n);
+  for (int l = 0; l < layers; ++l) {
+    if (l > 0) {
+      const int n_in = spec_.widths[l], n_out = spec_.widths[l + 1];
+      const Eigen::Map<const Matrix> w(parameters_.data() + spec_.weight_offset(l), n_out, n_in);
+      ws->delta_next.noalias() = w * ws->delta;
+      std::swap(ws->delta, ws->delta_next);
+    }
+    if (l + 1 < layers) {
+      for (int c = 0; c < count; ++c) {
+        MultiplyByDerivative(spec_.activation, ws->pre[l], ws->post[l + 1], ws->delta.middleCols(c * n, n));
+      }
+    }
+  }
+  *jacobian = ws->delta;
 }
 
 template class Mlp<float>;

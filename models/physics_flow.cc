@@ -4,19 +4,17 @@
 #include <string>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
 
-const char* ToString(FlowConditioning conditioning) {
-  return conditioning == FlowConditioning::kPhysics ? "physics" : "entangled";
-}
+constexpr auto kFlowConditioningNames = hpn::internal::MakeEnumNames<FlowConditioning>({{FlowConditioning::kPhysics, "physics"}, {FlowConditioning::kEntangled, "entangled"}});
+
+const char* ToString(FlowConditioning value) { return kFlowConditioningNames.Name(value); }
 
 FlowConditioning ParseFlowConditioning(std::string_view text) {
-  if (text == "physics") return FlowConditioning::kPhysics;
-  if (text == "entangled") return FlowConditioning::kEntangled;
-  hpn::internal::ThrowInvalidArgument("ParseFlowConditioning", "conditioning is '" + std::string(text) +
-                                                                   "', but must be physics or entangled.");
+  return kFlowConditioningNames.Parse(text, "conditioning");
 }
 
 FlowMatchingOptions PhysicsFlowOptions::DefaultTraining() {
@@ -52,11 +50,10 @@ void TransitionFlowData::Draw(int count, std::mt19937_64& rng, Eigen::MatrixXd* 
   *x0 = SampleSource(flow_, count, rng);
   x1->resize(targets_.rows(), count);
   c->resize(conditions_.rows(), count);
-  const uint64_t n = static_cast<uint64_t>(targets_.cols());
+  const std::vector<int64_t> drawn = SampleWithReplacement(static_cast<uint64_t>(targets_.cols()), count, rng);
   for (int i = 0; i < count; ++i) {
-    const int64_t k = static_cast<int64_t>(rng() % n);
-    x1->col(i) = targets_.col(k);
-    c->col(i) = conditions_.col(k);
+    x1->col(i) = targets_.col(drawn[i]);
+    c->col(i) = conditions_.col(drawn[i]);
   }
 }
 

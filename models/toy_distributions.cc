@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
@@ -17,21 +18,13 @@ constexpr double kMoonsShift = 0.2;
 
 }  // namespace
 
-const char* ToString(ToyDistribution toy) {
-  switch (toy) {
-    case ToyDistribution::kStandardNormal: return "standard_normal";
-    case ToyDistribution::kEightGaussians: return "8gaussians";
-    case ToyDistribution::kMoons: return "moons";
-  }
-  return "standard_normal";
-}
+constexpr auto kToyDistributionNames = hpn::internal::MakeEnumNames<ToyDistribution>({{ToyDistribution::kStandardNormal, "standard_normal"}, {ToyDistribution::kEightGaussians, "8gaussians"}, {ToyDistribution::kMoons, "moons"}});
+
+const char* ToString(ToyDistribution value) { return kToyDistributionNames.Name(value); }
 
 ToyDistribution ParseToyDistribution(std::string_view text) {
-  if (text == "standard_normal" || text == "normal") return ToyDistribution::kStandardNormal;
-  if (text == "8gaussians") return ToyDistribution::kEightGaussians;
-  if (text == "moons") return ToyDistribution::kMoons;
-  hpn::internal::ThrowInvalidArgument(
-      "ParseToyDistribution", "distribution is '" + std::string(text) + "', but must be standard_normal, 8gaussians or moons.");
+  if (text == "normal") return ToyDistribution::kStandardNormal;  // an alias
+  return kToyDistributionNames.Parse(text, "distribution");
 }
 
 Eigen::MatrixXd SampleToy(ToyDistribution toy, int count, std::mt19937_64& rng) {

@@ -11,10 +11,8 @@
 // Run: `command_interface [--seed S] [--quick] [--out DIR]`.
 
 // %%
-#include "hpn/models/adaptation.h"
-#include "hpn/report.h"
+#include "hpn/studies/adaptation_studies.h"
 #include "notebook.h"
-#include "study_world.h"
 
 namespace {
 
@@ -27,26 +25,19 @@ int Run(int argc, char** argv) {
   // ## 1. f* once, u at each level
 
   // %%
-  constexpr int kHeldOut = 3, kShots = 64;
-  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
-  const hpn::models::DynamicsModel f_star = hpn::notebook::TrainPhysicsWithout(w, kHeldOut, nb.seed(), nb.quick());
+  constexpr int kShots = 64;
+  hpn::studies::AdaptationStudyOptions options;
+  options.world = nb.world_options();
+  options.world_seed = nb.seed();
+  nb.Record(hpn::studies::RunCommandInterfaceStudy(options, kShots, nb.context()));
   std::vector<std::string> labels;
   std::vector<double> means, stds;
-  double physics = 0.0;
-  for (auto level : {hpn::models::CommandLevel::kOracle, hpn::models::CommandLevel::kMid, hpn::models::CommandLevel::kCoarse}) {
-    const hpn::Dataset data = hpn::models::WithCommandLevel(w.data, level, nb.seed());
-    const nlohmann::json a = hpn::AggregateRuns(
-        hpn::notebook::AdaptOverSeeds(f_star, data, kHeldOut, kShots, hpn::models::AdaptationRegime::kFreeze));
-    const std::string name = hpn::models::ToString(level);
-    nb.json()["heldout_mse"][name] = a["mean"]["heldout_mse"];
-    nb.json()["std"]["heldout_mse"][name] = a["std"]["heldout_mse"];
-    physics = a["mean"]["clean_physics_mse"].get<double>();
+  const double physics = nb.json()["physics_with_true_actions"].get<double>();
+  for (const char* name : {"oracle", "mid", "coarse"}) {
     labels.push_back(name);
-    means.push_back(a["mean"]["heldout_mse"].get<double>());
-    stds.push_back(a["std"]["heldout_mse"].get<double>());
+    means.push_back(nb.json()["heldout_mse"][name].get<double>());
+    stds.push_back(nb.json()["std"]["heldout_mse"][name].get<double>());
   }
-  nb.json()["physics_with_true_actions"] = physics;
-  nb.json()["config"] = {{"world", w.config}, {"held_out_operator", kHeldOut}, {"shots", kShots}};
 
   // %% [markdown]
   // ## 2. Table, figure and what they say

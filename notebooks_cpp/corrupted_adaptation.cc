@@ -9,13 +9,10 @@
 // Run: `corrupted_adaptation [--seed S] [--quick] [--out DIR]`.
 
 // %%
-#include <algorithm>
 #include <limits>
 
-#include "hpn/models/adaptation.h"
-#include "hpn/report.h"
+#include "hpn/studies/adaptation_studies.h"
 #include "notebook.h"
-#include "study_world.h"
 
 namespace {
 
@@ -28,31 +25,29 @@ int Run(int argc, char** argv) {
   // ## 1. World, f* without operator 3, corrupted shots
 
   // %%
-  constexpr int kHeldOut = 3;
-  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
-  const hpn::models::DynamicsModel f_star = hpn::notebook::TrainPhysicsWithout(w, kHeldOut, nb.seed(), nb.quick());
+  hpn::studies::AdaptationStudyOptions options;
+  options.world = nb.world_options();
+  options.world_seed = nb.seed();
   const std::vector<int> budgets = nb.quick() ? std::vector<int>{16, 64} : std::vector<int>{16, 64, 256};
+  const std::vector<hpn::models::AdaptationRegime> regimes = {hpn::models::AdaptationRegime::kFreeze,
+                                                              hpn::models::AdaptationRegime::kFinetune};
 
   // %% [markdown]
   // ## 2. Freeze and finetune on the ax2 shots
 
   // %%
+  nb.Record(hpn::studies::RunLowShotStudy(options, regimes, budgets, /*corrupt_ax2=*/true, nb.context()));
   std::vector<hpn::notebook::Series> curves;
-  for (auto regime : {hpn::models::AdaptationRegime::kFreeze, hpn::models::AdaptationRegime::kFinetune}) {
+  for (auto regime : regimes) {
     const std::string name = hpn::models::ToString(regime);
     hpn::notebook::Series curve{name, {}, {}, {}};
     for (int n : budgets) {
-      const nlohmann::json a =
-          hpn::AggregateRuns(hpn::notebook::AdaptOverSeeds(f_star, w.data, kHeldOut, n, regime, /*ax2=*/true));
-      nb.json()["clean_physics_mse"][name][std::to_string(n)] = a["mean"]["clean_physics_mse"];
-      nb.json()["std"]["clean_physics_mse"][name][std::to_string(n)] = a["std"]["clean_physics_mse"];
       curve.x.push_back(n);
-      curve.y.push_back(a["mean"]["clean_physics_mse"].get<double>());
-      curve.err.push_back(a["std"]["clean_physics_mse"].get<double>());
+      curve.y.push_back(nb.json()["clean_physics_mse"][name][std::to_string(n)].get<double>());
+      curve.err.push_back(nb.json()["std"]["clean_physics_mse"][name][std::to_string(n)].get<double>());
     }
     curves.push_back(curve);
   }
-  nb.json()["config"] = {{"world", w.config}, {"held_out_operator", kHeldOut}, {"budgets", budgets}, {"corruption", "ax2"}};
 
   // %% [markdown]
   // ## 3. Table, figure and what they say

@@ -11,9 +11,8 @@
 
 // %%
 #include "hpn/inference/fingerprint.h"
-#include "hpn/report.h"
+#include "hpn/studies/readout_studies.h"
 #include "notebook.h"
-#include "study_world.h"
 
 namespace {
 
@@ -31,19 +30,10 @@ int Run(int argc, char** argv) {
   // operator label: pi is asked for "any operator").
 
   // %%
-  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
-  const hpn::models::HabitModel pooled = hpn::notebook::TrainHabits(w, true, nb.seed(), nb.quick());
-  std::vector<nlohmann::json> runs;
-  for (uint64_t s = 0; s < 3; ++s) runs.push_back(hpn::inference::OperatorFingerprint(pooled, w.data, s).ToJson());
-  const nlohmann::json aggregate = hpn::AggregateRuns(runs);
-  nb.json()["config"] = {{"world", w.config}, {"policy", "pooled habit model, 64-64, any-operator code"},
-                         {"classifier", "nearest centroid, leave one episode out"}};
-  for (const char* key : {"accuracy", "majority", "scramble"}) {
-    nb.json()[key] = aggregate["mean"][key];
-    nb.json()["std"][key] = aggregate["std"][key];
-  }
-  nb.json()["episodes"] = aggregate["mean"]["episodes"];
-  nb.json()["per_seed"] = runs;
+  const hpn::studies::StudyWorld w = hpn::studies::MakeStudyWorld(nb.world_options(), nb.seed(), {false, false, true});
+  nlohmann::json report = hpn::studies::FingerprintOverSeeds(*w.pooled, w.data, {0, 1, 2}, nb.context());
+  report["config"]["world"] = w.config;
+  nb.Record(report);
 
   // %% [markdown]
   // ## 2. Table, figure and what they say

@@ -14,11 +14,8 @@
 // %%
 #include <map>
 
-#include "hpn/inference/flow_adaptation.h"
-#include "hpn/models/physics_flow.h"
-#include "hpn/report.h"
+#include "hpn/studies/flow_studies.h"
 #include "notebook.h"
-#include "study_world.h"
 
 namespace {
 
@@ -32,27 +29,24 @@ int Run(int argc, char** argv) {
 
   // %%
   constexpr int kHeldOut = 3;
-  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
+  const hpn::studies::StudyWorld w = hpn::studies::MakeStudyWorld(nb.world_options(), nb.seed(), {false});
+  const std::vector<uint64_t> seeds = {nb.seed(), nb.seed() + 1, nb.seed() + 2};
   hpn::models::PhysicsFlowOptions physics;
   if (nb.quick()) {
     physics.hidden = {64, 64};
     physics.training.iterations = 1500;
   }
-  std::vector<nlohmann::json> shuffle_runs;
-  for (uint64_t s = 0; s < 3; ++s) {
-    physics.training.seed = nb.seed() + s;
-    const hpn::models::FlowModel flow = hpn::models::FitPhysicsFlow(w.split.train.Flatten(), physics);
-    shuffle_runs.push_back(hpn::models::CfmShuffleRatio(flow, w.split.test.Flatten(), physics.training.sigma, s).ToJson());
-  }
-  const nlohmann::json shuffle = hpn::AggregateRuns(shuffle_runs);
-  nb.json()["cfm_loss"] = {{"true", shuffle["mean"]["loss_true"]}, {"shuffled", shuffle["mean"]["loss_shuffled"]}};
-  nb.json()["ratios"] = {{"cfm_shuffle", shuffle["mean"]["ratio"]}};
-  nb.json()["std"]["ratios"] = {{"cfm_shuffle", shuffle["std"]["ratio"]}};
-  const double ratio = shuffle["mean"]["ratio"].get<double>();
+  const nlohmann::json shuffle = hpn::studies::FlowPhysicsOverSeeds(w.data, physics, 0.25, seeds, nb.context());
+  nb.json()["cfm_loss"] = shuffle["cfm_loss"];
+  nb.json()["ratios"] = shuffle["ratios"];
+  nb.json()["std"]["ratios"] = shuffle["std"]["ratios"];
+  nb.json()["shuffle_per_seed"] = shuffle["per_seed"];
+  const double ratio = shuffle["ratios"]["cfm_shuffle"].get<double>();
   nb.Table({"", "CFM loss", "paper"},
-           {{"true actions", hpn::notebook::Format(shuffle["mean"]["loss_true"].get<double>()), ""},
-            {"shuffled actions", hpn::notebook::Format(shuffle["mean"]["loss_shuffled"].get<double>()), ""},
-            {"ratio", hpn::notebook::FormatMeanStd(ratio, shuffle["std"]["ratio"].get<double>()) + "x", "~60x"}});
+           {{"true actions", hpn::notebook::Format(shuffle["cfm_loss"]["true"].get<double>()), ""},
+            {"shuffled actions", hpn::notebook::Format(shuffle["cfm_loss"]["shuffled"].get<double>()), ""},
+            {"ratio", hpn::notebook::FormatMeanStd(ratio, shuffle["std"]["ratios"]["cfm_shuffle"].get<double>()) + "x",
+             "~60x"}});
 
   // %% [markdown]
   // ## 2. (c) Frozen physics flow + thin g against a scratch flow
@@ -60,50 +54,33 @@ int Run(int argc, char** argv) {
   // %%
   const std::vector<int> budgets = nb.quick() ? std::vector<int>{5, 50} : std::vector<int>{5, 10, 20, 50, 100};
   hpn::inference::FlowAdaptationOptions adaptation;
-  adaptation.path_sigma = physics.training.sigma;
   if (nb.quick()) {
     adaptation.interface_iterations = 400;
     adaptation.scratch.training.iterations = 600;
     adaptation.max_heldout = 60;
   }
-  const hpn::TransitionTable others =
-      hpn::Filter(w.data, [](const hpn::Episode& e) { return e.operator_id != kHeldOut; }).Flatten();
-  std::map<std::string, std::map<int, std::vector<nlohmann::json>>> runs;
-  std::vector<nlohmann::json> truth_runs;
-  for (uint64_t s = 0; s < 3; ++s) {
-    physics.training.seed = nb.seed() + s;
-    const hpn::models::FlowModel flow = hpn::models::FitPhysicsFlow(others, physics);
-    for (int n : budgets) {
-      const hpn::models::AdaptationSets sets = hpn::models::MakeAdaptationSets(w.data, kHeldOut, n, s);
-      if (n == budgets.front()) truth_runs.push_back(hpn::inference::ScoreWithTrueActions(flow, sets.heldout, adaptation).ToJson());
-      for (auto regime : {hpn::models::AdaptationRegime::kFreeze, hpn::models::AdaptationRegime::kScratch}) {
-        hpn::inference::FlowAdaptationOptions o = adaptation;
-        o.regime = regime;
-        o.seed = s;
-        runs[hpn::models::ToString(regime)][n].push_back(hpn::inference::AdaptFlow(flow, sets.shots, sets.heldout, o).ToJson());
-      }
-    }
-  }
-  nb.json()["true_actions"] = hpn::AggregateRuns(truth_runs)["mean"];
+  const nlohmann::json adapted =
+      hpn::studies::FlowAdaptationOverSeeds(w.data, kHeldOut, budgets, physics, adaptation, seeds, nb.context());
+  nb.json()["true_actions"] = adapted["true_actions"];
+  nb.json()["shots"] = adapted["shots"];
+  nb.json()["std"]["shots"] = adapted["std"]["shots"];
   std::vector<hpn::notebook::Series> mse_curves, density_curves;
-  for (const auto& [regime, by_n] : runs) {
+  for (const std::string regime : {"freeze", "scratch"}) {
     hpn::notebook::Series mse{regime == "freeze" ? "freeze + g" : "scratch (z, u)", {}, {}, {}}, density = mse;
-    for (const auto& [n, list] : by_n) {
-      const nlohmann::json a = hpn::AggregateRuns(list);
-      nb.json()["shots"][std::to_string(n)][regime] = a["mean"];
-      nb.json()["std"]["shots"][std::to_string(n)][regime] = a["std"];
+    for (int n : budgets) {
+      const nlohmann::json& mean = adapted["shots"][std::to_string(n)][regime];
+      const nlohmann::json& std = adapted["std"]["shots"][std::to_string(n)][regime];
       mse.x.push_back(n);
-      mse.y.push_back(a["mean"]["next_state_mse"].get<double>());
-      mse.err.push_back(a["std"]["next_state_mse"].get<double>());
+      mse.y.push_back(mean["next_state_mse"].get<double>());
+      mse.err.push_back(std["next_state_mse"].get<double>());
       density.x.push_back(n);
-      density.y.push_back(a["mean"]["heldout_log_density"].get<double>());
-      density.err.push_back(a["std"]["heldout_log_density"].get<double>());
+      density.y.push_back(mean["heldout_log_density"].get<double>());
+      density.err.push_back(std["heldout_log_density"].get<double>());
     }
     mse_curves.push_back(mse);
     density_curves.push_back(density);
   }
-  nb.json()["config"] = {{"world", w.config}, {"physics_flow", physics.ToJson()}, {"adaptation", adaptation.ToJson()},
-                         {"held_out_operator", kHeldOut}, {"budgets", budgets}};
+  nb.json()["config"] = {{"world", w.config}, {"flow_physics", shuffle["config"]}, {"flow_adapt", adapted["config"]}};
 
   // %% [markdown]
   // ## 3. Figures and what they say

@@ -13,8 +13,7 @@
 // %%
 #include <map>
 
-#include "hpn/inference/flow_toy_experiment.h"
-#include "hpn/report.h"
+#include "hpn/studies/flow_studies.h"
 #include "notebook.h"
 
 namespace {
@@ -37,17 +36,12 @@ int Run(int argc, char** argv) {
   std::map<std::string, hpn::inference::FlowToyResult> first;
   for (auto method : {hpn::models::FlowMatchingMethod::kIcfm, hpn::models::FlowMatchingMethod::kOtcfm}) {
     options.training.method = method;
-    std::vector<nlohmann::json> runs;
-    for (uint64_t s = 0; s < 3; ++s) {
-      options.training.seed = nb.seed() + s;
-      hpn::inference::FlowToyResult r = hpn::inference::RunFlowToy(options);
-      runs.push_back(r.ToJson());
-      if (s == 0) first.emplace(hpn::models::ToString(method), std::move(r));
-    }
-    methods[hpn::models::ToString(method)] = hpn::AggregateRuns(runs);
+    hpn::studies::FlowToyStudy study =
+        hpn::studies::FlowToyOverSeeds(options, {nb.seed(), nb.seed() + 1, nb.seed() + 2}, nb.context());
+    methods[hpn::models::ToString(method)] = {{"mean", study.report}, {"std", study.report["std"]}};
+    first.emplace(hpn::models::ToString(method), std::move(*study.first));
+    nb.json()["config"] = study.report["config"];
   }
-  options.training.seed = nb.seed();
-  nb.json()["config"] = options.ToJson();
   for (const char* key : {"w2", "nfe", "iterations_per_second"}) {
     for (const char* m : {"icfm", "otcfm"}) {
       nb.json()[key][m] = methods[m]["mean"][key];

@@ -6,29 +6,47 @@
 //
 //     l_phys(m) = log N(z'; f(z_m, a_m), diag(sigma_f^2)),   p(m) = softmax_m l_phys(m).
 //
-// The physics is the arm7 world's own f (no learning): the true past, the true state with
-// another operator's action, and a state nearby with the true action. Run with
-// `--out DIR` to write `DIR/report.json`.
+// The physics is the arm7 world's own f (no learning), wrapped as a user would wrap their
+// own model: any type with Predict, PredictBatch and noise() is a dynamics to hpn. The
+// candidates: the true past, the true state with another operator's action, and a state
+// nearby with the true action.
+//
+// Run: `hello_posterior [--seed S] [--quick] [--out DIR]`.
 
 // %%
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
 #include <string>
+#include <vector>
 
+#include "hpn/inference/factors.h"
 #include "hpn/inference/posterior.h"
 #include "hpn/models/arm7_world.h"
-#include "hpn/report.h"
+#include "notebook.h"
 
 namespace {
-constexpr uint64_t kSeed = 0;
-}
+
+// The arm7 simulator as a dynamics: its noise-free mean and its process noise.
+struct Arm7Physics {
+  hpn::models::Arm7Dynamics f;
+  hpn::models::DiagonalGaussian noise_model;
+
+  int state_dim() const { return hpn::models::Arm7Dynamics::kStateDim; }
+  int action_dim() const { return hpn::models::Arm7Dynamics::kStateDim; }
+  template <typename T>
+  void Predict(const T* state, const T* action, T* next_state) const {
+    f.Mean(state, action, next_state);
+  }
+  Eigen::MatrixXd PredictBatch(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions) const {
+    Eigen::MatrixXd next(states.rows(), states.cols());
+    for (Eigen::Index i = 0; i < states.cols(); ++i) next.col(i) = f.Mean(states.col(i), actions.col(i));
+    return next;
+  }
+  const hpn::models::DiagonalGaussian& noise() const { return noise_model; }
+};
 
 int Run(int argc, char** argv) {
-  std::string out = "hello_posterior_report";
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
-  }
+  hpn::notebook::Notebook nb("hello_posterior", argc, argv);
+  nb.Markdown("# Hello, posterior\n\nThree candidate pasts of one observed next state, scored by one physics "
+              "factor (PROTOCOL §2): the posterior is the softmax of l_phys.");
 
   // %% [markdown]
   // ## 1. World: one transition of operator 0 and one action of operator 1
@@ -38,11 +56,15 @@ int Run(int argc, char** argv) {
   options.num_operators = 2;
   options.num_tasks = 1;
   options.episodes_per_operator_task = 1;
-  const hpn::Dataset data = hpn::models::GenerateArm7(options, kSeed);
+  if (nb.quick()) options.steps_per_episode = 30;
+  const hpn::Dataset data = hpn::models::GenerateArm7(options, nb.seed());
   const hpn::Episode& mine = data.episodes[0];
   const hpn::Episode& other = data.episodes[1];
   const int t = 10;
-  const hpn::models::Arm7Dynamics f(options.physics);
+  const Arm7Physics physics{
+      hpn::models::Arm7Dynamics(options.physics),
+      hpn::models::DiagonalGaussian(Eigen::VectorXd::Constant(hpn::models::Arm7Dynamics::kStateDim,
+                                                              options.physics.process_noise))};
 
   // %% [markdown]
   // ## 2. Candidates and the physics factor
@@ -51,39 +73,37 @@ int Run(int argc, char** argv) {
   const Eigen::VectorXd z = mine.states.col(t), a = mine.actions.col(t), next = mine.next_states.col(t);
   Eigen::VectorXd z_near = z;
   z_near[0] += 0.01;
-  const std::vector<std::pair<std::string, std::pair<Eigen::VectorXd, Eigen::VectorXd>>> candidates = {
-      {"true past", {z, a}}, {"other operator's action", {z, other.actions.col(t)}},
-      {"nearby state", {z_near, a}}};
-  const double sigma = options.physics.process_noise;
+  const std::vector<std::string> names = {"true past", "other operator's action", "nearby state"};
+  const std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> pasts = {{z, a}, {z, other.actions.col(t)}, {z_near, a}};
+  const hpn::inference::PhysicsFactor factor(physics, next);
   Eigen::VectorXd log_joint(3);
   for (int m = 0; m < 3; ++m) {
-    const Eigen::VectorXd r = (f.Mean(candidates[m].second.first, candidates[m].second.second) - next) / sigma;
-    log_joint[m] = -0.5 * r.squaredNorm() - 7 * std::log(sigma * std::sqrt(2 * M_PI));
+    log_joint[m] = hpn::inference::LogLikelihood(factor, pasts[m].first.data(), pasts[m].second.data());
   }
 
   // %% [markdown]
-  // ## 3. Posterior and report
+  // ## 3. Posterior, table and what it says
 
   // %%
   const hpn::inference::Posterior p = hpn::inference::Posterior::FromLogJoint(log_joint);
-  nlohmann::json report = {{"seed", kSeed}, {"transition", t}, {"candidates", nlohmann::json::array()}};
+  std::vector<std::vector<std::string>> rows;
   for (int m = 0; m < 3; ++m) {
-    std::printf("%-26s log joint %12.2f   posterior %.6f\n", candidates[m].first.c_str(), log_joint[m], p.Mass(m));
-    report["candidates"].push_back({{"name", candidates[m].first},
-                                    {"log_joint", log_joint[m]},
-                                    {"log_posterior", p.log_probabilities()[m]}});
+    rows.push_back({names[m], hpn::notebook::Format(log_joint[m], 6), hpn::notebook::Format(p.Mass(m), 6)});
+    nb.json()["candidates"].push_back(
+        {{"name", names[m]}, {"log_joint", log_joint[m]}, {"log_posterior", p.log_probabilities()[m]}});
   }
-  std::filesystem::create_directories(out);
-  hpn::WriteJsonReport(report, std::filesystem::path(out) / "report.json");
-  // The true past must win: physics alone rules out a wrong action at a fixed state.
-  return p.Argmax() == 0 ? 0 : 1;
+  nb.json()["transition"] = t;
+  nb.Table({"candidate", "log joint l_phys", "posterior"}, rows);
+  const bool truth_wins = p.Argmax() == 0;
+  nb.json()["outcome"] = {{"true_past_most_probable", truth_wins}};
+  nb.Markdown(std::string("**Outcome.** ") +
+              (truth_wins ? "The true past takes the posterior: at a fixed state a wrong action misses z' by many "
+                            "noise sigmas, and a state 0.01 rad away does too."
+                          : "A wrong candidate beats the true past here, which physics alone should not allow."));
+  nb.Finish();
+  return truth_wins ? 0 : 1;
 }
 
-int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hello_posterior: error: %s\n", e.what());
-    return 1;
-  }
-}
+}  // namespace
+
+int main(int argc, char** argv) { return hpn::notebook::RunNotebook("hello_posterior", Run, argc, argv); }

@@ -12,11 +12,8 @@
 // Run: `hinge_sweep [--seed S] [--quick] [--out DIR]`.
 
 // %%
-#include "hpn/inference/interventions.h"
-#include "hpn/models/adaptation.h"
-#include "hpn/report.h"
+#include "hpn/studies/adaptation_studies.h"
 #include "notebook.h"
-#include "study_world.h"
 
 namespace {
 
@@ -29,51 +26,25 @@ int Run(int argc, char** argv) {
   // ## 1. Three f* and their readouts
 
   // %%
-  constexpr int kHeldOut = 3, kShots = 16;
-  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
-  const hpn::Dataset others = hpn::Filter(w.split.train, [](const hpn::Episode& e) { return e.operator_id != kHeldOut; });
-  const hpn::TransitionTable test =
-      hpn::Filter(w.split.test, [](const hpn::Episode& e) { return e.operator_id != kHeldOut; }).Flatten();
-  struct Setting {
-    std::string name;
-    double beta, margin;
-  };
-  const std::vector<Setting> settings = {{"off", 0.0, 1.0}, {"moderate", 0.1, 1.0}, {"over-hard", 10.0, 10.0}};
+  constexpr int kShots = 16;
+  hpn::studies::AdaptationStudyOptions options;
+  options.world = nb.world_options();
+  options.world_seed = nb.seed();
+  const std::vector<hpn::studies::HingeSetting> settings = {{"off", 0.0, 1.0}, {"moderate", 0.1, 1.0},
+                                                            {"over-hard", 10.0, 10.0}};
+  nb.Record(hpn::studies::RunHingeSweep(options, settings, kShots, nb.context()));
   std::vector<std::string> labels;
   std::vector<double> ratios, gains, gain_stds;
   std::vector<std::vector<std::string>> rows;
-  for (const Setting& s : settings) {
-    hpn::models::DynamicsTraining training;
-    training.train.epochs = 40;
-    training.train.seed = nb.seed();
-    training.hinge_beta = s.beta;
-    training.hinge_margin = s.margin;
-    const hpn::models::DynamicsModel f = hpn::models::FitDynamicsModel(
-        others, {hpn::models::DynamicsKind::kResidual, nb.quick() ? std::vector<int>{64, 64} : std::vector<int>{256, 256}},
-        training).model;
-    const double ratio = hpn::inference::ShuffleRatio(f, test, nb.seed()).ratio;
-    const std::vector<nlohmann::json> freeze_runs =
-        hpn::notebook::AdaptOverSeeds(f, w.data, kHeldOut, kShots, hpn::models::AdaptationRegime::kFreeze);
-    const std::vector<nlohmann::json> scratch_runs =
-        hpn::notebook::AdaptOverSeeds(f, w.data, kHeldOut, kShots, hpn::models::AdaptationRegime::kScratch);
-    std::vector<nlohmann::json> runs;
-    for (size_t k = 0; k < freeze_runs.size(); ++k) {
-      const double freeze = freeze_runs[k]["heldout_mse"].get<double>();
-      runs.push_back({{"freeze_gain", scratch_runs[k]["heldout_mse"].get<double>() / freeze}, {"freeze_heldout_mse", freeze}});
-    }
-    const nlohmann::json a = hpn::AggregateRuns(runs);
-    nb.json()["settings"][s.name] = {{"beta", s.beta}, {"margin", s.margin}, {"shuffle_ratio", ratio},
-                                     {"freeze_gain", a["mean"]["freeze_gain"]},
-                                     {"freeze_heldout_mse", a["mean"]["freeze_heldout_mse"]}};
-    nb.json()["std"]["settings"][s.name] = {{"freeze_gain", a["std"]["freeze_gain"]}};
+  for (const hpn::studies::HingeSetting& s : settings) {
+    const nlohmann::json& r = nb.json()["settings"][s.name];
     labels.push_back(s.name);
-    ratios.push_back(ratio);
-    gains.push_back(a["mean"]["freeze_gain"].get<double>());
-    gain_stds.push_back(a["std"]["freeze_gain"].get<double>());
-    rows.push_back({s.name, hpn::notebook::Format(s.beta), hpn::notebook::Format(s.margin), hpn::notebook::Format(ratio) + "x",
-                    hpn::notebook::FormatMeanStd(gains.back(), gain_stds.back())});
+    ratios.push_back(r["shuffle_ratio"].get<double>());
+    gains.push_back(r["freeze_gain"].get<double>());
+    gain_stds.push_back(nb.json()["std"]["settings"][s.name]["freeze_gain"].get<double>());
+    rows.push_back({s.name, hpn::notebook::Format(s.beta), hpn::notebook::Format(s.margin),
+                    hpn::notebook::Format(ratios.back()) + "x", hpn::notebook::FormatMeanStd(gains.back(), gain_stds.back())});
   }
-  nb.json()["config"] = {{"world", w.config}, {"held_out_operator", kHeldOut}, {"shots", kShots}};
 
   // %% [markdown]
   // ## 2. Table, figures and what they say

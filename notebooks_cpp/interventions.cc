@@ -15,10 +15,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hpn/inference/interventions.h"
-#include "hpn/report.h"
+#include "hpn/studies/readout_studies.h"
 #include "notebook.h"
-#include "study_world.h"
 
 namespace {
 
@@ -32,28 +30,20 @@ int Run(int argc, char** argv) {
   // ## 1. World and physics
 
   // %%
-  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick());
+  const hpn::studies::StudyWorld w = hpn::studies::MakeStudyWorld(nb.world_options(), nb.seed(), {});
   const hpn::TransitionTable test = w.split.test.Flatten();
-  nb.json()["config"] = w.config;
 
   // %% [markdown]
   // ## 2. The four interventions over seeds 0, 1, 2
 
   // %%
-  std::vector<nlohmann::json> runs;
-  hpn::inference::InterventionReport first;
-  for (uint64_t s : {0, 1, 2}) {
-    const hpn::inference::InterventionReport r = hpn::inference::RunInterventions(w.f, test, {8, s});
-    if (s == 0) first = r;
-    runs.push_back(r.ToJson());
-  }
-  const nlohmann::json aggregate = hpn::AggregateRuns(runs);
-  const nlohmann::json& mean = aggregate["mean"];
-  const nlohmann::json& std = aggregate["std"];
-  nb.json()["mse_true"] = mean["mse_true"];
-  nb.json()["ratios"] = mean["ratios"];
-  nb.json()["std"] = {{"ratios", std["ratios"]}};
-  nb.json()["per_seed"] = runs;
+  hpn::studies::InterventionsStudy study =
+      hpn::studies::InterventionsOverSeeds(*w.f, test, {}, {0, 1, 2}, nb.context());
+  study.report["config"]["world"] = w.config;
+  nb.Record(study.report);
+  const hpn::inference::InterventionReport& first = *study.first;
+  const nlohmann::json& mean = nb.json();
+  const nlohmann::json& std = nb.json()["std"];
 
   // %% [markdown]
   // ## 3. Table, figure and what they say

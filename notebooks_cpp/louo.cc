@@ -9,10 +9,8 @@
 // Run: `louo [--seed S] [--quick] [--out DIR]`.
 
 // %%
-#include "hpn/models/louo.h"
-#include "hpn/report.h"
+#include "hpn/studies/readout_studies.h"
 #include "notebook.h"
-#include "study_world.h"
 
 namespace {
 
@@ -26,21 +24,14 @@ int Run(int argc, char** argv) {
   // ## 1. World and the three fits per operator, over seeds
 
   // %%
-  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
+  const hpn::studies::StudyWorld w = hpn::studies::MakeStudyWorld(nb.world_options(), nb.seed(), {false});
   hpn::models::LouoOptions options;
   options.training.train.epochs = 40;  // the smallest fits (half an operator) need them
-  std::vector<nlohmann::json> runs;
-  for (uint64_t s = 0; s < 3; ++s) {
-    options.seed = nb.seed() + s;
-    runs.push_back(hpn::models::LeaveOneUserOut(w.data, options).ToJson());
-  }
-  options.seed = nb.seed();
-  const nlohmann::json aggregate = hpn::AggregateRuns(runs);
-  nb.json()["config"] = {{"world", w.config}, {"louo", options.ToJson()}};
-  nb.json()["ratios"] = aggregate["mean"]["ratios"];
-  nb.json()["mse"] = aggregate["mean"]["mse"];
-  nb.json()["std"] = {{"ratios", aggregate["std"]["ratios"]}};
-  nb.json()["per_seed"] = runs;
+  nlohmann::json report = hpn::studies::LouoOverSeeds(w.data, options, {nb.seed(), nb.seed() + 1, nb.seed() + 2},
+                                                      nb.context());
+  report["config"]["world"] = w.config;
+  nb.Record(report);
+  const nlohmann::json aggregate = {{"mean", nb.json()}, {"std", nb.json()["std"]}};
 
   // %% [markdown]
   // ## 2. Per operator, the summary, and what it says

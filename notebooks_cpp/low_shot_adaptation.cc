@@ -10,10 +10,8 @@
 // Run: `low_shot_adaptation [--seed S] [--quick] [--out DIR]`.
 
 // %%
-#include "hpn/models/adaptation.h"
-#include "hpn/report.h"
+#include "hpn/studies/adaptation_studies.h"
 #include "notebook.h"
-#include "study_world.h"
 
 namespace {
 
@@ -26,28 +24,28 @@ int Run(int argc, char** argv) {
   // ## 1. World and f* without operator 3
 
   // %%
-  constexpr int kHeldOut = 3;
-  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick(), false);
-  const hpn::models::DynamicsModel f_star = hpn::notebook::TrainPhysicsWithout(w, kHeldOut, nb.seed(), nb.quick());
+  hpn::studies::AdaptationStudyOptions options;
+  options.world = nb.world_options();
+  options.world_seed = nb.seed();
   const std::vector<int> budgets = nb.quick() ? std::vector<int>{5, 16, 64} : std::vector<int>{5, 16, 32, 64, 128, 256};
+  const std::vector<hpn::models::AdaptationRegime> regimes = {
+      hpn::models::AdaptationRegime::kFreeze, hpn::models::AdaptationRegime::kFinetune,
+      hpn::models::AdaptationRegime::kScratch};
 
   // %% [markdown]
   // ## 2. Every regime at every budget, over three seeds
 
   // %%
+  nb.Record(hpn::studies::RunLowShotStudy(options, regimes, budgets, /*corrupt_ax2=*/false, nb.context()));
   std::vector<hpn::notebook::Series> curves;
   std::vector<std::vector<double>> csv;
-  for (auto regime : {hpn::models::AdaptationRegime::kFreeze, hpn::models::AdaptationRegime::kFinetune,
-                      hpn::models::AdaptationRegime::kScratch}) {
+  for (auto regime : regimes) {
     const std::string name = hpn::models::ToString(regime);
     hpn::notebook::Series curve{name, {}, {}, {}};
     for (int n : budgets) {
-      const nlohmann::json a = hpn::AggregateRuns(hpn::notebook::AdaptOverSeeds(f_star, w.data, kHeldOut, n, regime));
-      nb.json()["heldout_mse"][name][std::to_string(n)] = a["mean"]["heldout_mse"];
-      nb.json()["std"]["heldout_mse"][name][std::to_string(n)] = a["std"]["heldout_mse"];
       curve.x.push_back(n);
-      curve.y.push_back(a["mean"]["heldout_mse"].get<double>());
-      curve.err.push_back(a["std"]["heldout_mse"].get<double>());
+      curve.y.push_back(nb.json()["heldout_mse"][name][std::to_string(n)].get<double>());
+      curve.err.push_back(nb.json()["std"]["heldout_mse"][name][std::to_string(n)].get<double>());
       csv.push_back({static_cast<double>(regime == hpn::models::AdaptationRegime::kFreeze     ? 0
                                          : regime == hpn::models::AdaptationRegime::kFinetune ? 1
                                                                                                : 2),
@@ -55,8 +53,6 @@ int Run(int argc, char** argv) {
     }
     curves.push_back(curve);
   }
-  nb.json()["config"] = {{"world", w.config}, {"held_out_operator", kHeldOut}, {"budgets", budgets},
-                         {"adaptation", hpn::models::AdaptationOptions().ToJson()}};
 
   // %% [markdown]
   // ## 3. Table, figure and what they say

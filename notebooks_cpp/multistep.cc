@@ -11,8 +11,8 @@
 // %%
 #include "hpn/inference/multistep.h"
 #include "hpn/report.h"
+#include "hpn/studies/readout_studies.h"
 #include "notebook.h"
-#include "study_world.h"
 
 namespace {
 
@@ -26,19 +26,13 @@ int Run(int argc, char** argv) {
   // ## 1. World, physics, and the unrolled errors
 
   // %%
-  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick());
-  nb.json()["config"] = w.config;
+  const hpn::studies::StudyWorld w = hpn::studies::MakeStudyWorld(nb.world_options(), nb.seed(), {});
   const std::vector<int> horizons = {1, 5, 10};
-  std::vector<nlohmann::json> runs;
-  for (uint64_t s : {0, 1, 2}) runs.push_back(hpn::inference::MultistepRatios(w.f, w.split.test, {horizons, 2000, s}).ToJson());
-  const nlohmann::json aggregate = hpn::AggregateRuns(runs);
-  const nlohmann::json& mean = aggregate["mean"];
-  const nlohmann::json& std = aggregate["std"];
-  nb.json()["ratios"] = mean["ratios"];
-  nb.json()["mse_true"] = mean["mse_true"];
-  nb.json()["mse_shuffled"] = mean["mse_shuffled"];
-  nb.json()["std"] = {{"ratios", std["ratios"]}};
-  nb.json()["per_seed"] = runs;
+  nlohmann::json report = hpn::studies::MultistepOverSeeds(*w.f, w.split.test, {horizons, 2000, 0}, {0, 1, 2}, nb.context());
+  report["config"]["world"] = w.config;
+  nb.Record(report);
+  const nlohmann::json& mean = nb.json();
+  const nlohmann::json& std = nb.json()["std"];
 
   // %% [markdown]
   // ## 2. Table, figure and what they say

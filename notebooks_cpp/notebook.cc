@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -61,7 +62,15 @@ std::pair<double, double> Range(double lo, double hi) {
 Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(name)), out_(name_ + "_report") {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--quick") {
+    if (arg == "--help" || arg == "-h") {
+      std::printf("usage: %s [--seed S] [--quick] [--out DIR]\n\n"
+                  "Runs the %s study and writes DIR/report.md (prose, tables, figures) and DIR/report.json.\n"
+                  "  --seed S   seed of the world and the models (default 0)\n"
+                  "  --quick    the small world (seconds, for checks)\n"
+                  "  --out DIR  output folder (default %s_report)\n",
+                  name_.c_str(), name_.c_str(), name_.c_str());
+      std::exit(0);
+    } else if (arg == "--quick") {
       quick_ = true;
     } else if ((arg == "--seed" || arg == "--out") && i + 1 < argc) {
       const std::string value = argv[++i];
@@ -80,6 +89,17 @@ Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(na
   }
   std::filesystem::create_directories(out_);
   json_ = {{"notebook", name_}, {"seed", seed_}, {"quick", quick_}};
+}
+
+studies::StudyWorldOptions Notebook::world_options() const {
+  return quick_ ? studies::StudyWorldOptions::Quick() : studies::StudyWorldOptions::Default();
+}
+
+void Notebook::Record(const nlohmann::json& report) {
+  json_.update(report);
+  json_["notebook"] = name_;
+  json_["seed"] = seed_;
+  json_["quick"] = quick_;
 }
 
 void Notebook::Markdown(const std::string& text) { markdown_ += text + "\n\n"; }

@@ -21,6 +21,9 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "hpn/studies/study_context.h"
+#include "hpn/studies/study_world.h"
+
 namespace hpn::notebook {
 
 // One curve of a line plot: y (and optional +/- err) over x.
@@ -37,8 +40,8 @@ struct PointSet {
 
 class Notebook {
  public:
-  // Parses --seed S, --quick and --out DIR (default: <name>_report); throws
-  // std::invalid_argument for anything else.
+  // Parses --seed S, --quick and --out DIR (default: <name>_report); --help prints the
+  // usage and exits 0; throws std::invalid_argument for anything else.
   Notebook(std::string name, int argc, char** argv);
 
   uint64_t seed() const { return seed_; }
@@ -46,6 +49,12 @@ class Notebook {
   const std::filesystem::path& out() const { return out_; }
   // The machine report; "notebook", "seed" and "quick" are filled in.
   nlohmann::json& json() { return json_; }
+  // The study world at the notebook's size (--quick: the small one).
+  studies::StudyWorldOptions world_options() const;
+  // What the notebook's studies are stamped with.
+  studies::StudyContext context() const { return {"notebook " + name_, nullptr}; }
+  // A study's report into json(), keeping "notebook", "seed" and "quick".
+  void Record(const nlohmann::json& report);
 
   void Markdown(const std::string& text);
   void Table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);

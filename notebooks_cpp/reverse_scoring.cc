@@ -8,16 +8,15 @@
 // lift of the correct habit over physics alone, the pairwise win rate of the correct
 // prior over each wrong one (the K x K win matrix), top-1, and whether the truth is
 // physics-feasible. Paper (DROID): mass physics 0.056, correct 0.099, wrong 0.061.
+// The study is `hpn demo`'s (RunReverseScoringStudy).
 //
 // Run: `reverse_scoring [--seed S] [--quick] [--out DIR]`.
 
 // %%
 #include <cmath>
 
-#include "hpn/inference/reverse_scorer.h"
-#include "hpn/report.h"
+#include "hpn/studies/reverse_scoring_study.h"
 #include "notebook.h"
-#include "study_world.h"
 
 namespace {
 
@@ -27,49 +26,18 @@ int Run(int argc, char** argv) {
               "(PROTOCOL §2); mean +/- std over scoring seeds 0, 1, 2.");
 
   // %% [markdown]
-  // ## 1. World, physics f, habit models (per operator and pooled)
+  // ## 1. World, physics f, habit models (per operator and pooled), scoring over three seeds
 
   // %%
-  const hpn::notebook::StudyWorld w = hpn::notebook::MakeStudyWorld(nb.seed(), nb.quick());
-  const hpn::models::HabitModel habits = hpn::notebook::TrainHabits(w, false, nb.seed(), nb.quick());
-  const hpn::models::HabitModel pooled = hpn::notebook::TrainHabits(w, true, nb.seed(), nb.quick());
+  hpn::studies::ReverseScoringStudyOptions options;
+  options.world = nb.world_options();
+  options.world_seed = nb.seed();
+  options.scoring.num_trials = nb.quick() ? 200 : 1000;
+  const hpn::studies::ReverseScoringStudy study = hpn::studies::RunReverseScoringStudy(options, nb.context());
+  nb.Record(study.report);
 
   // %% [markdown]
-  // ## 2. Score over three seeds
-
-  // %%
-  hpn::inference::ReverseScoringOptions options;
-  options.num_trials = nb.quick() ? 200 : 1000;
-  std::vector<nlohmann::json> runs;
-  Eigen::MatrixXd win_matrix;
-  for (uint64_t s = 0; s < 3; ++s) {
-    options.seed = s;
-    const hpn::inference::ReverseScoringResult r = hpn::inference::ScoreReverse(w.f, habits, &pooled, w.split.test, options);
-    nlohmann::json run = r.ToJson();
-    run.erase("win_matrix");
-    runs.push_back(run);
-    win_matrix = s == 0 ? r.win_matrix : Eigen::MatrixXd(win_matrix + r.win_matrix);
-  }
-  win_matrix /= 3.0;
-  const nlohmann::json aggregate = hpn::AggregateRuns(runs);
-  nb.json()["config"] = {{"world", w.config}, {"scoring", options.ToJson()}};
-  for (const char* key : {"mass_gt", "mass_lift", "win_rate", "top1", "gt_feasible"}) {
-    nb.json()[key] = aggregate["mean"][key];
-    nb.json()["std"][key] = aggregate["std"][key];
-  }
-  nb.json()["win_matrix"] = nlohmann::json::array();
-  for (int r = 0; r < win_matrix.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < win_matrix.cols(); ++c) {
-      // The diagonal (a prior against itself) and operators without trials are NaN: null.
-      row.push_back(std::isfinite(win_matrix(r, c)) ? nlohmann::json(win_matrix(r, c)) : nlohmann::json(nullptr));
-    }
-    nb.json()["win_matrix"].push_back(row);
-  }
-  nb.json()["per_seed"] = runs;
-
-  // %% [markdown]
-  // ## 3. Table, figures and what they say
+  // ## 2. Table, figures and what they say
 
   // %%
   const nlohmann::json& mass = nb.json()["mass_gt"];
@@ -92,6 +60,14 @@ int Run(int argc, char** argv) {
               hpn::notebook::Format(nb.json()["top1"]["chance"].get<double>()) + ".");
   nb.BarPlot("mass.svg", "Posterior mass on the true past per prior (mean +/- std over seeds)", "mass",
              {"physics only", "correct habit", "wrong habit", "pooled habit"}, means, stds);
+  // The win matrix averaged over the seeds (the report's mean; null cells: no trial).
+  const nlohmann::json& matrix = nb.json()["win_matrix"];
+  Eigen::MatrixXd win_matrix(matrix.size(), matrix.size());
+  for (size_t r = 0; r < matrix.size(); ++r) {
+    for (size_t c = 0; c < matrix[r].size(); ++c) {
+      win_matrix(r, c) = matrix[r][c].is_number() ? matrix[r][c].get<double>() : std::nan("");
+    }
+  }
   nb.HeatMap("win_matrix.svg", "Win rate of the true operator's prior (row) over prior k (column)", "prior k",
              "true operator", win_matrix);
   const double lift = nb.json()["mass_lift"].get<double>(), win = nb.json()["win_rate"].get<double>();

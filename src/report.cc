@@ -49,7 +49,8 @@ void WriteJsonReport(const nlohmann::json& report, const std::filesystem::path& 
 
 namespace {
 
-// Fills mean and std at one node, recursing through objects and arrays.
+// Fills mean and std at one node, recursing through objects and arrays. A leaf whose std
+// is "discarded" has none (an integer that every run shares: a count, not a figure).
 void Aggregate(const std::vector<const nlohmann::json*>& nodes, nlohmann::json* mean,
                nlohmann::json* std_dev) {
   const nlohmann::json& first = *nodes.front();
@@ -62,7 +63,9 @@ void Aggregate(const std::vector<const nlohmann::json*>& nodes, nlohmann::json* 
         children.push_back(n->contains(key) ? &(*n)[key] : nullptr);
       }
       if (std::find(children.begin(), children.end(), nullptr) != children.end()) continue;
-      Aggregate(children, &(*mean)[key], &(*std_dev)[key]);
+      nlohmann::json child_std;
+      Aggregate(children, &(*mean)[key], &child_std);
+      if (!child_std.is_discarded()) (*std_dev)[key] = std::move(child_std);
     }
   } else if (first.is_array()) {
     *mean = nlohmann::json::array();
@@ -76,22 +79,27 @@ void Aggregate(const std::vector<const nlohmann::json*>& nodes, nlohmann::json* 
       mean->push_back(nullptr);
       std_dev->push_back(nullptr);
       Aggregate(children, &mean->back(), &std_dev->back());
+      if (std_dev->back().is_discarded()) std_dev->back() = nullptr;
     }
   } else if (first.is_number()) {
-    double sum = 0.0, sum_sq = 0.0;
+    bool shared_integer = first.is_number_integer();
     for (const nlohmann::json* n : nodes) {
       if (!n->is_number()) {
         *mean = *std_dev = nullptr;
         return;
       }
-      const double x = n->get<double>();
-      sum += x;
-      sum_sq += x * x;
+      shared_integer = shared_integer && n->is_number_integer() && *n == first;
     }
-    const double count = static_cast<double>(nodes.size());
-    const double m = sum / count;
-    *mean = m;
-    *std_dev = std::sqrt(std::max(sum_sq / count - m * m, 0.0));
+    if (shared_integer) {
+      *mean = first;
+      *std_dev = nlohmann::json(nlohmann::json::value_t::discarded);
+      return;
+    }
+    std::vector<double> values;
+    for (const nlohmann::json* n : nodes) values.push_back(n->get<double>());
+    const MeanAndStd m = SampleMeanAndStd(values);
+    *mean = m.mean;
+    *std_dev = m.count > 1 ? nlohmann::json(m.std) : nlohmann::json(nullptr);
   } else {
     *mean = first;
     *std_dev = first.is_null() ? nlohmann::json(nullptr) : first;
@@ -100,12 +108,29 @@ void Aggregate(const std::vector<const nlohmann::json*>& nodes, nlohmann::json* 
 
 }  // namespace
 
+MeanAndStd SampleMeanAndStd(const std::vector<double>& values) {
+  MeanAndStd out;
+  out.count = static_cast<int64_t>(values.size());
+  if (values.empty()) return out;
+  // Two passes: the mean first, then the squared deviations from it. The one-pass
+  // sum-of-squares formula cancels catastrophically when the mean dwarfs the spread.
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  out.mean = sum / static_cast<double>(values.size());
+  if (values.size() < 2) return out;
+  double squares = 0.0;
+  for (double v : values) squares += (v - out.mean) * (v - out.mean);
+  out.std = std::sqrt(squares / static_cast<double>(values.size() - 1));
+  return out;
+}
+
 nlohmann::json AggregateRuns(const std::vector<nlohmann::json>& runs) {
   if (runs.empty()) internal::ThrowInvalidArgument("AggregateRuns", "there are no runs.");
   std::vector<const nlohmann::json*> nodes;
   for (const nlohmann::json& r : runs) nodes.push_back(&r);
   nlohmann::json mean, std_dev;
   Aggregate(nodes, &mean, &std_dev);
+  if (std_dev.is_discarded()) std_dev = nullptr;
   return {{"mean", mean}, {"std", std_dev}};
 }
 

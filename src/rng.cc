@@ -1,5 +1,6 @@
 #include "hpn/rng.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -32,6 +33,12 @@ uint64_t UniformIndex(std::mt19937_64& rng, uint64_t n) {
     draw = rng();
   } while (draw >= limit);
   return draw % n;
+}
+
+std::vector<int64_t> SampleWithReplacement(uint64_t n, int64_t count, std::mt19937_64& rng) {
+  std::vector<int64_t> indices(static_cast<size_t>(std::max<int64_t>(count, 0)));
+  for (int64_t& i : indices) i = static_cast<int64_t>(UniformIndex(rng, n));
+  return indices;
 }
 
 double StandardNormal(std::mt19937_64& rng) {

@@ -181,14 +181,15 @@ TEST(Cli, ScoreWritesReportWithMeanStdAndTrialsCsv) {
   EXPECT_EQ(a["weights"].size(), 12u);
   EXPECT_EQ(a["hard"].size(), 12u);
   EXPECT_TRUE(a["accuracy"].is_number());
-  EXPECT_TRUE(a["ipopt"]["status"].is_string());
+  EXPECT_TRUE(a["ipopt"]["message"].is_string());
+  EXPECT_TRUE(a["ipopt"]["termination"].is_string());
   ASSERT_EQ(RunHpn("past --data " + data + " --dynamics " + f + " --habits " + g +
                    " --map --feasible --trials 3 -q --out " + past).exit_code, 0);
   const nlohmann::json p = nlohmann::json::parse(testing::ReadBytes(past));
   EXPECT_EQ(p["trials"].size(), 3u);
   EXPECT_TRUE(p["map"]["converged"].is_number());
   EXPECT_TRUE(p["feasible"]["inside_feasible_set"].is_number());
-  EXPECT_TRUE(p["trials"][0]["feasible"]["summary"]["status"].is_string());
+  EXPECT_TRUE(p["trials"][0]["feasible"]["summary"]["message"].is_string());
   EXPECT_NE(RunHpn("past --data " + data + " --dynamics " + f + " --habits " + g + " --out " + past)
                 .exit_code, 0);
   const Result bad = RunHpn("score --data " + data + " --dynamics " + f + " --habits " + g +

@@ -27,7 +27,7 @@ TEST(Notebooks, InterventionsRaiseTheError) {
   }
   EXPECT_TRUE(std::filesystem::exists(dir / "interventions" / "ratios.svg"));
   EXPECT_EQ(r["notebook"], "interventions");
-  EXPECT_TRUE(r["config"]["f"].is_object());
+  EXPECT_TRUE(r["config"]["world"]["f"].is_object());
 }
 
 TEST(Notebooks, MultistepRatiosGrowWithTheHorizon) {

@@ -71,7 +71,7 @@ TEST_F(PhysicsFlowTest, RanksCandidatePastsAsThePhysicsFactor) {
   options.candidates.num_candidates = 8;
   options.candidates.generators = {inference::CandidateGenerator::kDataset, inference::CandidateGenerator::kShuffled};
   options.physics = inference::MakeFlowPhysicsLikelihood(*flow_, {});
-  const inference::ReverseScoringResult r = inference::ScoreReverse(f, g, nullptr, split_->test, options);
+  const inference::ReverseScoringResult r = inference::ScoreReverse(f, g, std::nullopt, split_->test, options);
   EXPECT_GT(r.top1_physics_only, 3.0 / 8.0);
   EXPECT_GT(r.mass_gt_physics_only, 3.0 / 8.0);
 }

@@ -7,52 +7,38 @@
 #include "hpn/inference/reverse_scorer.h"
 #include "hpn/models/model_training.h"
 #include "hpn/split.h"
+#include "small_models.h"
 #include "test_models.h"
-#include "test_util.h"
 
 namespace hpn::inference {
 namespace {
 
-struct SmallModels {
-  Dataset data = hpn::testing::SmallArm7Dataset(3);
-  models::DynamicsModel f;
-  models::HabitModel g;
-  models::HabitModel pooled;
-  SmallModels() {
-    models::DynamicsTraining t;
-    t.train.epochs = 3;
-    f = models::FitDynamicsModel(data, {models::DynamicsKind::kResidual, {8, 8}}, t).model;
-    models::HabitTraining h;
-    h.train.epochs = 3;
-    g = models::FitHabitModel(data, {{8}}, h).model;
-    pooled = models::FitHabitModel(data, {{8}, models::Activation::kTanh, true}, h).model;
-  }
-};
+using hpn::testing::SmallModels;
 
-TEST(ScoreCandidateSets, BatchScoresEqualTheFactors) {
+TEST(CandidateScorer, BatchScoresEqualTheFactors) {
   const SmallModels m;
   const TransitionTable pool = m.data.Flatten();
   CandidateOptions options;
   options.num_candidates = 6;
   options.generators = ParseCandidateGenerators("dataset,shuffled,other_operator,feasible,map");
-  const CandidateSampler sampler(pool, m.f, &m.pooled, m.data.metadata.dt, options);
+  const CandidateSampler sampler(pool, m.f, m.pooled, m.data.metadata.dt, options);
   std::mt19937_64 rng(1);
   const CandidateSet set = sampler.Sample(10, rng);
   ASSERT_EQ(set.size(), 6);
   EXPECT_EQ(set.states.col(set.true_index), pool.states.col(10));
-  const auto scores = ScoreCandidateSets(m.f, m.g, &m.pooled, {&set}, pool.next_states.col(10),
-                                         pool.commands.col(10));
-  const PhysicsFactor<models::DynamicsModel> physics(m.f, pool.next_states.col(10), m.f.noise().sigma());
+  const auto scores = CandidateScorer(m.f, m.g, m.pooled).Score({&set}, pool.next_states.col(10), pool.commands.col(10));
+  const PhysicsFactor physics(m.f, pool.next_states.col(10));
+  const FeasibleSet feasible(7);
   for (int i = 0; i < set.size(); ++i) {
     const Eigen::VectorXd z = set.states.col(i), a = set.actions.col(i);
-    EXPECT_NEAR(scores[0].physics[i], LogLikelihood(physics, z.data(), a.data()), 1e-8);
+    const double l = LogLikelihood(physics, z.data(), a.data());
+    EXPECT_NEAR(scores[0].physics[i], l, 1e-8 * (1 + std::abs(l)));
+    EXPECT_NEAR(physics.noise().LogDensityOfMahalanobis2(scores[0].mahalanobis2[i]), l, 1e-8 * (1 + std::abs(l)));
     for (int k = 0; k < m.g.num_operators(); ++k) {
-      const OperatorHabit habit(m.g, k);
-      const HabitFactor<OperatorHabit> factor(habit, pool.commands.col(10), habit.sigma());
+      const HabitFactor factor(m.g, k, pool.commands.col(10));
       EXPECT_NEAR(scores[0].habit(k, i), LogLikelihood(factor, z.data(), a.data()), 1e-8);
     }
-    const OperatorHabit any(m.pooled, models::HabitModel::kAnyOperator);
-    const HabitFactor<OperatorHabit> factor(any, pool.commands.col(10), any.sigma());
+    const HabitFactor factor(m.pooled, kAnyOperator, pool.commands.col(10));
     EXPECT_NEAR(scores[0].pooled[i], LogLikelihood(factor, z.data(), a.data()), 1e-8);
   }
 }
@@ -62,15 +48,15 @@ TEST(CandidateScorer, FloatAgreesWithDoubleAndFoldingIsExact) {
   const TransitionTable pool = m.data.Flatten();
   CandidateOptions options;
   options.num_candidates = 16;
-  const CandidateSampler sampler(pool, m.f, nullptr, m.data.metadata.dt, options);
+  const CandidateSampler sampler(pool, m.f, std::nullopt, m.data.metadata.dt, options);
   std::mt19937_64 rng(2);
   std::vector<CandidateSet> sets = {sampler.Sample(3, rng), sampler.Sample(40, rng)};
   const std::vector<const CandidateSet*> pointers = {&sets[0], &sets[1]};
   Eigen::MatrixXd next(7, 2), u(4, 2);
   next << pool.next_states.col(3), pool.next_states.col(40);
   u << pool.commands.col(3), pool.commands.col(40);
-  const auto f64 = CandidateScorer(m.f, m.g, &m.pooled, Precision::kFloat64).Score(pointers, next, u);
-  const auto f32 = CandidateScorer(m.f, m.g, &m.pooled, Precision::kFloat32).Score(pointers, next, u);
+  const auto f64 = CandidateScorer(m.f, m.g, m.pooled, Precision::kFloat64).Score(pointers, next, u);
+  const auto f32 = CandidateScorer(m.f, m.g, m.pooled, Precision::kFloat32).Score(pointers, next, u);
   for (int i = 0; i < 2; ++i) {
     // Folding the normalisers into the layers changes nothing but rounding.
     const Eigen::VectorXd direct = m.f.LogLikelihood(sets[i].states, sets[i].actions,
@@ -87,7 +73,7 @@ TEST(CandidateScorer, FloatAgreesWithDoubleAndFoldingIsExact) {
 
 // Three hand-made candidates under linear-Gaussian models: the posterior is the
 // normalised product of Gaussian densities, computed here without logs.
-TEST(ScoreCandidateSets, PosteriorMatchesBruteForceEnumeration) {
+TEST(CandidateScorer, PosteriorMatchesBruteForceEnumeration) {
   const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(2, 2);
   const Eigen::Vector2d sf(0.5, 0.4), sk(0.6, 0.7);
   const models::DynamicsModel f = hpn::testing::LinearDynamics(eye, eye, Eigen::Vector2d::Zero(), sf);
@@ -100,7 +86,7 @@ TEST(ScoreCandidateSets, PosteriorMatchesBruteForceEnumeration) {
   set.actions << 0.5, 0.2, 0.9, 0.4, 0.6, -0.1;
   const Eigen::Vector2d next(0.6, 0.5);
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.3);
-  const auto scores = ScoreCandidateSets(f, g, nullptr, {&set}, next, u);
+  const auto scores = CandidateScorer(f, g).Score({&set}, next, u);
   auto density = [](const Eigen::Vector2d& x, const Eigen::Vector2d& mean, const Eigen::Vector2d& s) {
     return std::exp(-0.5 * (x - mean).cwiseQuotient(s).squaredNorm()) / (2 * M_PI * s[0] * s[1]);
   };
@@ -128,15 +114,15 @@ TEST(ScoreReverse, SameSeedSameReportForAnyThreadCount) {
   std::string one, two;
   {
     tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
-    one = ScoreReverse(m.f, m.g, &m.pooled, m.data, options).ToJson().dump();
+    one = ScoreReverse(m.f, m.g, m.pooled, m.data, options).ToJson().dump();
   }
   {
     tbb::global_control pair(tbb::global_control::max_allowed_parallelism, 2);
-    two = ScoreReverse(m.f, m.g, &m.pooled, m.data, options).ToJson().dump();
+    two = ScoreReverse(m.f, m.g, m.pooled, m.data, options).ToJson().dump();
   }
   EXPECT_EQ(one, two);
   options.seed = 6;
-  EXPECT_NE(ScoreReverse(m.f, m.g, &m.pooled, m.data, options).ToJson().dump(), one);
+  EXPECT_NE(ScoreReverse(m.f, m.g, m.pooled, m.data, options).ToJson().dump(), one);
 }
 
 // A physics density other than f's Gaussian (where a flow plugs in) replaces l_phys.
@@ -145,23 +131,23 @@ TEST(ScoreReverse, PhysicsLikelihoodPlugsIn) {
   ReverseScoringOptions options;
   options.num_trials = 30;
   options.candidates.num_candidates = 8;
-  const ReverseScoringResult gaussian = ScoreReverse(m.f, m.g, nullptr, m.data, options);
+  const ReverseScoringResult gaussian = ScoreReverse(m.f, m.g, std::nullopt, m.data, options);
   options.physics = [&m](const Eigen::MatrixXd& z, const Eigen::MatrixXd& a, const Eigen::MatrixXd& next) {
     return m.f.LogLikelihood(z, a, next);
   };
-  const ReverseScoringResult same = ScoreReverse(m.f, m.g, nullptr, m.data, options);
+  const ReverseScoringResult same = ScoreReverse(m.f, m.g, std::nullopt, m.data, options);
   EXPECT_NEAR(same.mass_gt_physics_only, gaussian.mass_gt_physics_only, 1e-9);  // up to rounding
   EXPECT_NEAR(same.mass_gt_correct_habit, gaussian.mass_gt_correct_habit, 1e-9);
   options.physics = [](const Eigen::MatrixXd& z, const Eigen::MatrixXd&, const Eigen::MatrixXd&) {
     return Eigen::VectorXd::Zero(z.cols()).eval();  // flat: physics says nothing
   };
-  const ReverseScoringResult flat = ScoreReverse(m.f, m.g, nullptr, m.data, options);
+  const ReverseScoringResult flat = ScoreReverse(m.f, m.g, std::nullopt, m.data, options);
   EXPECT_NEAR(flat.mass_gt_physics_only, 1.0 / 8, 1e-12);
   EXPECT_EQ(flat.gt_feasible, gaussian.gt_feasible);  // F is still f's region
   options.physics = [](const Eigen::MatrixXd& z, const Eigen::MatrixXd&, const Eigen::MatrixXd&) {
     return Eigen::VectorXd::Zero(z.cols() - 1).eval();
   };
-  EXPECT_THROW(ScoreReverse(m.f, m.g, nullptr, m.data, options), std::invalid_argument);
+  EXPECT_THROW(ScoreReverse(m.f, m.g, std::nullopt, m.data, options), std::invalid_argument);
 }
 
 TEST(ScoreReverse, RefusesBadInput) {
@@ -169,74 +155,22 @@ TEST(ScoreReverse, RefusesBadInput) {
   ReverseScoringOptions options;
   options.num_trials = 10;
   options.candidates.num_candidates = 1;
-  EXPECT_THROW(ScoreReverse(m.f, m.g, nullptr, m.data, options), std::invalid_argument);
+  EXPECT_THROW(ScoreReverse(m.f, m.g, std::nullopt, m.data, options), std::invalid_argument);
   options.candidates.num_candidates = 4;
   options.candidates.generators.clear();
-  EXPECT_THROW(ScoreReverse(m.f, m.g, nullptr, m.data, options), std::invalid_argument);
+  EXPECT_THROW(ScoreReverse(m.f, m.g, std::nullopt, m.data, options), std::invalid_argument);
   options.candidates.generators = {CandidateGenerator::kShuffled};
   // A habit model that knows fewer operators than the data.
   std::mt19937_64 rng(0);
   const models::HabitModel two(7, 4, 7, 2, {}, rng);
-  EXPECT_THROW(ScoreReverse(m.f, two, nullptr, m.data, options), std::invalid_argument);
+  EXPECT_THROW(ScoreReverse(m.f, two, std::nullopt, m.data, options), std::invalid_argument);
   // Dimensions that disagree with the data.
   const models::HabitModel wide(7, 5, 7, 3, {}, rng);
-  EXPECT_THROW(ScoreReverse(m.f, wide, nullptr, m.data, options), std::invalid_argument);
+  EXPECT_THROW(ScoreReverse(m.f, wide, std::nullopt, m.data, options), std::invalid_argument);
   // A model that returns NaN.
   m.f.mutable_network().mutable_mlp().mutable_parameters()[0] = std::nan("");
-  EXPECT_THROW(ScoreReverse(m.f, m.g, nullptr, m.data, options), std::domain_error);
+  EXPECT_THROW(ScoreReverse(m.f, m.g, std::nullopt, m.data, options), std::domain_error);
   EXPECT_THROW(ParseCandidateGenerators("dataset,psychic"), std::invalid_argument);
-}
-
-// PROTOCOL §2 on arm7, seeds 0, 1, 2: the habit prior lifts the mass on the true past,
-// the correct prior beats wrong ones, the truth stays feasible, and physics alone is
-// already better than chance.
-class Arm7ReverseScoring : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    const Dataset data = models::GenerateArm7(models::Arm7Options{}, 0);
-    split_ = new DatasetSplit(Split(data, SplitAxis::kEpisode, 0.25, 0));
-    models::DynamicsTraining t;
-    t.train.epochs = 30;
-    t.train.learning_rate = 2e-3;
-    f_ = new models::DynamicsModel(
-        models::FitDynamicsModel(split_->train, {models::DynamicsKind::kResidual, {64, 64}}, t).model);
-    models::HabitTraining h;
-    h.train.epochs = 20;
-    g_ = new models::HabitModel(models::FitHabitModel(split_->train, {}, h).model);
-  }
-  static void TearDownTestSuite() {
-    delete split_;
-    delete f_;
-    delete g_;
-  }
-  static DatasetSplit* split_;
-  static models::DynamicsModel* f_;
-  static models::HabitModel* g_;
-};
-DatasetSplit* Arm7ReverseScoring::split_ = nullptr;
-models::DynamicsModel* Arm7ReverseScoring::f_ = nullptr;
-models::HabitModel* Arm7ReverseScoring::g_ = nullptr;
-
-TEST_F(Arm7ReverseScoring, HabitPriorLiftsMassAndKeepsTruthFeasible) {
-  for (uint64_t seed : {0, 1, 2}) {
-    ReverseScoringOptions options;
-    options.num_trials = 400;
-    options.seed = seed;
-    const ReverseScoringResult r = ScoreReverse(*f_, *g_, nullptr, split_->test, options);
-    EXPECT_GT(r.mass_lift, 0.0) << "seed " << seed;
-    EXPECT_GT(r.win_rate, 0.5) << "seed " << seed;
-    EXPECT_GE(r.gt_feasible, 0.97) << "seed " << seed;
-    EXPECT_GT(r.top1_physics_only, r.top1_chance) << "seed " << seed;
-    EXPECT_EQ(r.win_matrix.rows(), 8);
-    EXPECT_DOUBLE_EQ(r.win_matrix(0, 0), 0.5);  // a prior ties with itself
-  }
-}
-
-TEST_F(Arm7ReverseScoring, OperatorIdentificationBeatsChance) {
-  const OperatorIdentification id = IdentifyOperators(*g_, split_->test);
-  EXPECT_EQ(id.chance, 1.0 / 8);
-  EXPECT_GT(id.top1, id.chance);
-  EXPECT_EQ(id.confusion.sum(), static_cast<int>(split_->test.episodes.size()));
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 #ifndef HPN_REPORT_H_
 #define HPN_REPORT_H_
 
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,10 +22,20 @@ namespace hpn {
 // std::domain_error if the report holds a NaN or Inf (JSON cannot), naming its key.
 void WriteJsonReport(const nlohmann::json& report, const std::filesystem::path& path);
 
-// Mean and standard deviation (population, over runs) of every number in a list of
-// reports of the same shape: {"mean": <same shape>, "std": <same shape>}. Non-numeric
-// leaves are taken from the first report; a number missing or null in any run is null.
-// Throws std::invalid_argument for an empty list.
+// The mean and the sample standard deviation (n - 1 in the denominator, two passes so a
+// large mean does not cancel the spread); std is NaN for fewer than two values.
+struct MeanAndStd {
+  double mean = 0.0;
+  double std = std::numeric_limits<double>::quiet_NaN();
+  int64_t count = 0;
+};
+MeanAndStd SampleMeanAndStd(const std::vector<double>& values);
+
+// Mean and sample standard deviation over runs of every number in a list of reports of
+// the same shape: {"mean": <same shape>, "std": <same shape>}. With one run every std is
+// null (undefined, not 0). An integer that every run shares (a count) is kept as it is,
+// with no std entry. Non-numeric leaves are taken from the first report; a number
+// missing or null in any run is null. Throws std::invalid_argument for an empty list.
 nlohmann::json AggregateRuns(const std::vector<nlohmann::json>& runs);
 
 // Counts per operator and task and action statistics per operator, with at least the

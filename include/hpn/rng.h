@@ -29,6 +29,9 @@ double Uniform(std::mt19937_64& rng, double low, double high);
 // Uniform integer in [0, n), without modulo bias. n must be positive.
 uint64_t UniformIndex(std::mt19937_64& rng, uint64_t n);
 
+// `count` indices drawn uniformly from [0, n) with replacement (a minibatch). n > 0.
+std::vector<int64_t> SampleWithReplacement(uint64_t n, int64_t count, std::mt19937_64& rng);
+
 // Standard normal draw (Box-Muller, one value per call).
 double StandardNormal(std::mt19937_64& rng);
 

@@ -1,4 +1,5 @@
-# The hpn command-line tool.
+# The hpn command-line tool: argument parsing and one study call per command.
+
 add_executable(hpn_tool
   main.cc
   adapt_command.cc
@@ -15,9 +16,8 @@ add_executable(hpn_tool
   past_command.cc
   points_csv.cc
   score_command.cc
-  scoring.cc
   train_command.cc
 )
 set_target_properties(hpn_tool PROPERTIES OUTPUT_NAME hpn)
-target_link_libraries(hpn_tool PRIVATE hpn hpn_models hpn_inference Boost::program_options
+target_link_libraries(hpn_tool PRIVATE hpn hpn_models hpn_inference hpn_studies Boost::program_options
   hpn_compile_options)

@@ -7,13 +7,12 @@
 
 #include "commands.h"
 #include "hpn/dataset_io.h"
-#include "hpn/models/adaptation.h"
 #include "hpn/models/arm7_world.h"
 #include "hpn/models/model_io.h"
-#include "hpn/progress.h"
 #include "hpn/report.h"
-#include "hpn/version.h"
+#include "hpn/studies/adaptation_studies.h"
 #include "options.h"
+#include "progress_bars.h"
 
 namespace hpn::cli {
 
@@ -72,47 +71,22 @@ int RunAdapt(const Args& args) {
                                   std::to_string(data.metadata.state.size()) + ", action " +
                                   std::to_string(data.metadata.action.size())};
   }
-  models::AdaptationSets sets;
   try {
-    sets = models::MakeAdaptationSets(data, operator_id, shots, seed);
+    models::MakeAdaptationSets(data, operator_id, shots, seed);  // refuses a budget the data cannot meet
   } catch (const std::invalid_argument& e) {
     throw UsageError{"adapt", e.what()};
   }
-  TransitionTable& adaptation_set = sets.shots;
-  const TransitionTable& heldout = sets.heldout;
-  if (corrupt == "ax2") adaptation_set.actions *= 2.0;
-
-  ProgressBar bar("adapt", adaptation.train.epochs, !quiet);
-  adaptation.train.progress = [&bar](const models::TrainProgress& p) {
-    bar.Update(p.epoch, "loss " + std::to_string(p.train_loss));
-  };
-  const models::AdaptationResult result = models::Adapt(f_star, adaptation_set, heldout, adaptation);
-  bar.Finish();
-
-  nlohmann::json config = adaptation.ToJson();
-  config["data"] = data_path;
-  config["dynamics"] = dynamics_path;
-  config["operator"] = operator_id;
-  config["command"] = data.metadata.command_level;
-  config["corrupt"] = corrupt.empty() ? "none" : corrupt;
-  const nlohmann::json report = {
-      {"command", "adapt"},
-      {"hpn_version", HPN_VERSION_STRING},
-      {"seed", seed},
-      {"config", config},
-      {"regime", models::ToString(adaptation.regime)},
-      {"shots", shots},
-      {"operator", operator_id},
-      {"heldout_mse", result.heldout_mse},
-      {"clean_physics_mse", result.clean_physics_mse},
-      {"num_heldout", heldout.size()},
-      {"summary", result.summary.ToJson()},
-  };
+  ProgressBars bars(!quiet);
+  nlohmann::json report =
+      studies::AdaptOnce(f_star, data, operator_id, shots, adaptation, corrupt == "ax2", bars.Context("adapt"));
+  report["config"]["data"] = data_path;
+  report["config"]["dynamics"] = dynamics_path;
+  report["config"]["command"] = data.metadata.command_level;
   WriteJsonReport(report, out);
   if (!quiet) {
     std::printf("%s, N = %d, operator %d: held-out MSE %.4g, clean-physics MSE %.4g; wrote %s\n",
-                models::ToString(adaptation.regime), shots, operator_id, result.heldout_mse,
-                result.clean_physics_mse, out.c_str());
+                models::ToString(adaptation.regime), shots, operator_id, report["heldout_mse"].get<double>(),
+                report["clean_physics_mse"].get<double>(), out.c_str());
   }
   return 0;
 }

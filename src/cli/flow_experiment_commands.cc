@@ -4,14 +4,10 @@
 #include "flow_commands.h"
 #include "flow_flags.h"
 #include "hpn/dataset_io.h"
-#include "hpn/inference/flow_adaptation.h"
-#include "hpn/models/physics_flow.h"
-#include "hpn/progress.h"
 #include "hpn/report.h"
-#include "hpn/split.h"
+#include "hpn/studies/flow_studies.h"
 #include "options.h"
-#include "scoring.h"
-#include "seeded_report.h"
+#include "progress_bars.h"
 
 namespace hpn::cli {
 
@@ -37,30 +33,9 @@ int RunFlowPhysics(const Args& args) {
   physics.training = FlowTrainingFlags::Apply(command, values, physics.training);
   const std::vector<uint64_t> seeds = ParseSeeds(command, seeds_text);
   const Dataset data = ReadDataset(data_path);
-  std::vector<nlohmann::json> per_seed;
-  for (uint64_t seed : seeds) {
-    const DatasetSplit split = Split(data, SplitAxis::kEpisode, test_fraction, seed);
-    ProgressBar bar("flow physics seed " + std::to_string(seed), physics.training.iterations, !quiet);
-    models::PhysicsFlowOptions run = physics;
-    run.training.seed = seed;
-    run.training.progress = [&bar](int it, int, double loss) { bar.Update(it, "loss " + std::to_string(loss)); };
-    const models::FlowModel flow = models::FitPhysicsFlow(split.train.Flatten(), run);
-    bar.Finish();
-    const models::CfmShuffle shuffle = models::CfmShuffleRatio(flow, split.test.Flatten(), run.training.sigma, seed);
-    nlohmann::json record = {{"seed", seed}, {"cfm_loss", {{"true", shuffle.loss_true}, {"shuffled", shuffle.loss_shuffled}}},
-                             {"ratios", {{"cfm_shuffle", shuffle.ratio}}}};
-    per_seed.push_back(record);
-    if (!quiet) {
-      std::fprintf(stderr, "seed %llu: CFM loss true %.5f, shuffled %.5f, ratio %.1fx\n",
-                   static_cast<unsigned long long>(seed), shuffle.loss_true, shuffle.loss_shuffled, shuffle.ratio);
-    }
-  }
-  nlohmann::json report = SeededReport(per_seed, seeds, "flow physics");
-  physics.training.progress = nullptr;
-  report["config"] = physics.ToJson();
-  report["config"]["training"].erase("seed");
+  ProgressBars bars(!quiet);
+  nlohmann::json report = studies::FlowPhysicsOverSeeds(data, physics, test_fraction, seeds, bars.Context(command));
   report["config"]["data"] = data_path;
-  report["config"]["test_fraction"] = test_fraction;
   WriteJsonReport(report, out);
   if (!quiet) {
     std::printf("physics flow: CFM loss true %.5f vs shuffled actions %.5f: ratio %.1fx (std %.1f); wrote %s\n",
@@ -100,10 +75,10 @@ int RunFlowAdapt(const Args& args) {
   const bool quiet = values.count("quiet") > 0;
   physics.hidden = ParseWidths(command, "hidden", hidden);
   physics.training = FlowTrainingFlags::Apply(command, values, physics.training);
-  adaptation.path_sigma = physics.training.sigma;  // g sees the path the frozen flow was trained on
   const std::vector<int> shots = ParseWidths(command, "shots", shots_text);
   const std::vector<uint64_t> seeds = ParseSeeds(command, seeds_text);
   try {
+    adaptation.path_sigma = physics.training.sigma;
     adaptation.Validate();
   } catch (const std::exception& e) {
     throw UsageError{command, e.what()};
@@ -112,40 +87,10 @@ int RunFlowAdapt(const Args& args) {
   if (operator_id < 0 || operator_id >= data.metadata.num_operators()) {
     throw UsageError{command, "--operator " + std::to_string(operator_id) + " is not an operator of " + data_path};
   }
-  const TransitionTable others =
-      Filter(data, [operator_id](const Episode& e) { return e.operator_id != operator_id; }).Flatten();
-  std::vector<nlohmann::json> per_seed;
-  for (uint64_t seed : seeds) {
-    ProgressBar bar("flow adapt seed " + std::to_string(seed), physics.training.iterations + 2 * shots.size(), !quiet);
-    models::PhysicsFlowOptions run = physics;
-    run.training.seed = seed;
-    run.training.progress = [&bar](int it, int, double loss) { bar.Update(it, "physics flow loss " + std::to_string(loss)); };
-    const models::FlowModel flow = models::FitPhysicsFlow(others, run);
-    nlohmann::json record = {{"seed", seed}};
-    int64_t done = physics.training.iterations;
-    for (int n : shots) {
-      const models::AdaptationSets sets = models::MakeAdaptationSets(data, operator_id, n, seed);
-      if (!record.contains("true_actions")) {
-        record["true_actions"] = inference::ScoreWithTrueActions(flow, sets.heldout, adaptation).ToJson();
-      }
-      nlohmann::json by_regime;
-      for (models::AdaptationRegime regime : {models::AdaptationRegime::kFreeze, models::AdaptationRegime::kScratch}) {
-        inference::FlowAdaptationOptions o = adaptation;
-        o.regime = regime;
-        o.seed = seed;
-        by_regime[models::ToString(regime)] = inference::AdaptFlow(flow, sets.shots, sets.heldout, o).ToJson();
-        bar.Update(++done, "N = " + std::to_string(n));
-      }
-      record["shots"][std::to_string(n)] = by_regime;
-    }
-    bar.Finish();
-    per_seed.push_back(record);
-  }
-  nlohmann::json report = SeededReport(per_seed, seeds, "flow adapt");
-  physics.training.progress = nullptr;
-  report["config"] = {{"data", data_path}, {"operator", operator_id}, {"shots", shots},
-                      {"physics_flow", physics.ToJson()}, {"adaptation", adaptation.ToJson()}};
-  report["config"]["physics_flow"]["training"].erase("seed");
+  ProgressBars bars(!quiet);
+  nlohmann::json report =
+      studies::FlowAdaptationOverSeeds(data, operator_id, shots, physics, adaptation, seeds, bars.Context(command));
+  report["config"]["data"] = data_path;
   WriteJsonReport(report, out);
   if (!quiet) {
     std::printf("held-out operator %d: log p(z' | z, u) and next-state MSE (mean over seeds)\n", operator_id);

@@ -2,14 +2,12 @@
 #include <cstdio>
 
 #include "flow_commands.h"
-#include "hpn/inference/flow_toy_experiment.h"
-#include "hpn/progress.h"
-#include "hpn/report.h"
 #include "flow_flags.h"
+#include "hpn/report.h"
+#include "hpn/studies/flow_studies.h"
 #include "options.h"
 #include "points_csv.h"
-#include "scoring.h"
-#include "seeded_report.h"
+#include "progress_bars.h"
 
 namespace hpn::cli {
 
@@ -49,35 +47,19 @@ int RunFlowToyCommand(const Args& args) {
   } catch (const std::exception& e) {
     throw UsageError{command, e.what()};
   }
-  std::vector<nlohmann::json> per_seed;
-  for (size_t s = 0; s < seeds.size(); ++s) {
-    ProgressBar bar("flow toy " + method + " seed " + std::to_string(seeds[s]), toy.training.iterations, !quiet);
-    toy.training.seed = seeds[s];
-    toy.training.progress = [&bar](int it, int, double loss) { bar.Update(it, "loss " + std::to_string(loss)); };
-    const inference::FlowToyResult result = inference::RunFlowToy(toy);
-    bar.Finish();
-    nlohmann::json run = result.ToJson();
-    run["seed"] = seeds[s];
-    per_seed.push_back(run);
-    if (s == 0 && values.count("samples-csv")) {
-      std::vector<std::pair<std::string, const Eigen::MatrixXd*>> rows = {{"source", &result.source_samples}};
-      for (size_t k = 0; k < result.trajectory.size(); ++k) {
-        rows.emplace_back("t=" + std::to_string(toy.trajectory_times[k]).substr(0, 4), &result.trajectory[k]);
-      }
-      rows.emplace_back("generated", &result.samples);
-      rows.emplace_back("target", &result.target_samples);
-      WritePointsCsv(samples_csv, "set,x,y", rows);
+  ProgressBars bars(!quiet);
+  studies::FlowToyStudy study = studies::FlowToyOverSeeds(toy, seeds, bars.Context(command));
+  if (values.count("samples-csv")) {
+    const inference::FlowToyResult& result = *study.first;
+    std::vector<std::pair<std::string, const Eigen::MatrixXd*>> rows = {{"source", &result.source_samples}};
+    for (size_t k = 0; k < result.trajectory.size(); ++k) {
+      rows.emplace_back("t=" + std::to_string(toy.trajectory_times[k]).substr(0, 4), &result.trajectory[k]);
     }
-    if (!quiet) {
-      std::fprintf(stderr, "seed %llu: W2 %.4f, NFE %ld, %.0f iterations/s\n",
-                   static_cast<unsigned long long>(seeds[s]), result.w2, result.sampling.rhs_evaluations,
-                   result.training.iterations_per_second);
-    }
+    rows.emplace_back("generated", &result.samples);
+    rows.emplace_back("target", &result.target_samples);
+    WritePointsCsv(samples_csv, "set,x,y", rows);
   }
-  nlohmann::json report = SeededReport(per_seed, seeds, "flow toy");
-  toy.training.progress = nullptr;
-  report["config"] = toy.ToJson();
-  report["config"]["training"].erase("seed");
+  const nlohmann::json& report = study.report;
   WriteJsonReport(report, out);
   if (!quiet) {
     std::printf("%s %s -> %s: W2 %.4f (std %.4f), NFE %.0f, %.0f iterations/s; wrote %s\n", method.c_str(),

@@ -1,16 +1,13 @@
 // hpn intervene | multistep --data D --dynamics F --out R: the physics-facing readouts of
-// PROTOCOL §3 that probe a trained f.
+// PROTOCOL §3 that probe a trained f (InterventionsOverSeeds, MultistepOverSeeds).
 #include <cstdio>
 
 #include "commands.h"
 #include "hpn/dataset_io.h"
-#include "hpn/inference/interventions.h"
-#include "hpn/inference/multistep.h"
 #include "hpn/models/model_io.h"
 #include "hpn/report.h"
+#include "hpn/studies/readout_studies.h"
 #include "options.h"
-#include "scoring.h"
-#include "seeded_report.h"
 
 namespace hpn::cli {
 
@@ -32,18 +29,12 @@ int RunIntervene(const Args& args) {
   const std::vector<uint64_t> seeds = ParseSeeds("intervene", seeds_text);
   const TransitionTable data = ReadDataset(data_path).Flatten();
   const models::DynamicsModel f = models::LoadDynamicsModel(dynamics_path);
-  std::vector<nlohmann::json> per_seed;
-  for (size_t s = 0; s < seeds.size(); ++s) {
-    interventions.seed = seeds[s];
-    const inference::InterventionReport r = inference::RunInterventions(f, data, interventions);
-    nlohmann::json run = r.ToJson();
-    run["seed"] = seeds[s];
-    per_seed.push_back(run);
-    if (s == 0 && values.count("items-csv")) r.WriteItemsCsv(items_csv);
-  }
-  nlohmann::json report = SeededReport(per_seed, seeds, "intervene");
-  report["config"] = {{"data", data_path}, {"dynamics", dynamics_path}, {"mix_alternatives", interventions.mix_alternatives}};
+  studies::InterventionsStudy study = studies::InterventionsOverSeeds(f, data, interventions, seeds, {"intervene", nullptr});
+  nlohmann::json& report = study.report;
+  report["config"]["data"] = data_path;
+  report["config"]["dynamics"] = dynamics_path;
   WriteJsonReport(report, out);
+  if (values.count("items-csv")) study.first->WriteItemsCsv(items_csv);
   if (!values.count("quiet")) {
     const nlohmann::json& r = report["ratios"];
     std::printf("MSE_true %.3e; ratios: shuffle %.1fx, mix %.1fx, swap_user %.1fx, zero %.1fx; wrote %s\n",
@@ -71,22 +62,13 @@ int RunMultistep(const Args& args) {
   const std::vector<uint64_t> seeds = ParseSeeds("multistep", seeds_text);
   const Dataset data = ReadDataset(data_path);
   const models::DynamicsModel f = models::LoadDynamicsModel(dynamics_path);
-  std::vector<nlohmann::json> per_seed;
-  for (uint64_t seed : seeds) {
-    multistep.seed = seed;
-    nlohmann::json run = inference::MultistepRatios(f, data, multistep).ToJson();
-    run["seed"] = seed;
-    per_seed.push_back(run);
-  }
-  nlohmann::json report = SeededReport(per_seed, seeds, "multistep");
-  report["config"] = {{"data", data_path}, {"dynamics", dynamics_path}, {"horizons", multistep.horizons},
-                      {"windows", multistep.max_windows}};
+  nlohmann::json report = studies::MultistepOverSeeds(f, data, multistep, seeds, {"multistep", nullptr});
+  report["config"]["data"] = data_path;
+  report["config"]["dynamics"] = dynamics_path;
   WriteJsonReport(report, out);
   if (!values.count("quiet")) {
     std::printf("multistep ratios (shuffled / true action sequences):");
-    for (int h : multistep.horizons) {
-      std::printf(" H=%d %.1fx", h, report["ratios"][std::to_string(h)].get<double>());
-    }
+    for (int h : multistep.horizons) std::printf(" H=%d %.1fx", h, report["ratios"][std::to_string(h)].get<double>());
     std::printf("; wrote %s\n", out.c_str());
   }
   return 0;

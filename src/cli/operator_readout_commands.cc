@@ -1,16 +1,14 @@
-// hpn louo | fingerprint: the readouts of PROTOCOL §3 that compare operators.
+// hpn louo | fingerprint: the readouts of PROTOCOL §3 that compare operators
+// (LouoOverSeeds, FingerprintOverSeeds).
 #include <cstdio>
 
 #include "commands.h"
 #include "hpn/dataset_io.h"
-#include "hpn/inference/fingerprint.h"
-#include "hpn/models/louo.h"
 #include "hpn/models/model_io.h"
-#include "hpn/progress.h"
 #include "hpn/report.h"
+#include "hpn/studies/readout_studies.h"
 #include "options.h"
-#include "scoring.h"
-#include "seeded_report.h"
+#include "progress_bars.h"
 
 namespace hpn::cli {
 
@@ -33,21 +31,8 @@ int RunLouo(const Args& args) {
   louo.operators = ParseIntList("louo", "operators", operators_text, 0);
   const std::vector<uint64_t> seeds = ParseSeeds("louo", seeds_text);
   const Dataset data = ReadDataset(data_path);
-  std::vector<nlohmann::json> per_seed;
-  for (uint64_t seed : seeds) {
-    const int count = louo.operators.empty() ? data.metadata.num_operators() : static_cast<int>(louo.operators.size());
-    ProgressBar bar("louo seed " + std::to_string(seed), 3 * count, !quiet);
-    louo.seed = seed;
-    louo.progress = [&bar](int done, int) { bar.Update(done); };
-    nlohmann::json run = models::LeaveOneUserOut(data, louo).ToJson();
-    bar.Finish();
-    run["seed"] = seed;
-    per_seed.push_back(run);
-  }
-  nlohmann::json report = SeededReport(per_seed, seeds, "louo");
-  louo.progress = nullptr;
-  report["config"] = louo.ToJson();
-  report["config"].erase("seed");
+  ProgressBars bars(!quiet);
+  nlohmann::json report = studies::LouoOverSeeds(data, louo, seeds, bars.Context("louo"));
   report["config"]["data"] = data_path;
   WriteJsonReport(report, out);
   if (!quiet) {
@@ -73,14 +58,9 @@ int RunFingerprint(const Args& args) {
   const Dataset data = ReadDataset(data_path);
   const models::HabitModel pooled = models::LoadHabitModel(habits_path);
   if (!pooled.pooled()) throw UsageError{"fingerprint", "--habits must be a pooled habit model (hpn train habit --pooled)"};
-  std::vector<nlohmann::json> per_seed;
-  for (uint64_t seed : seeds) {
-    nlohmann::json run = inference::OperatorFingerprint(pooled, data, seed).ToJson();
-    run["seed"] = seed;
-    per_seed.push_back(run);
-  }
-  nlohmann::json report = SeededReport(per_seed, seeds, "fingerprint");
-  report["config"] = {{"data", data_path}, {"habits", habits_path}, {"classifier", "nearest centroid, leave one episode out"}};
+  nlohmann::json report = studies::FingerprintOverSeeds(pooled, data, seeds, {"fingerprint", nullptr});
+  report["config"]["data"] = data_path;
+  report["config"]["habits"] = habits_path;
   WriteJsonReport(report, out);
   if (!values.count("quiet")) {
     std::printf("fingerprint accuracy %.3f vs majority %.3f; scramble %.3f; wrote %s\n",

@@ -64,6 +64,26 @@ inline std::vector<int> ParseIntList(const std::string& command, const std::stri
   return values;
 }
 
+// "0,1,2" -> {0, 1, 2}. Throws UsageError naming --option for a value that is not a
+// non-negative integer.
+inline std::vector<uint64_t> ParseSeeds(const std::string& command, const std::string& text,
+                                        const std::string& option = "seeds") {
+  std::vector<uint64_t> seeds;
+  for (std::string_view view : hpn::internal::SplitCommaList(text)) {
+    const std::string part(view);
+    try {
+      size_t used = 0;
+      if (part.empty() || part[0] == '-') throw std::invalid_argument(part);
+      seeds.push_back(std::stoull(part, &used));
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw UsageError{command, "--" + option + " must be a comma-separated list of non-negative integers, not '" +
+                                    text + "'"};
+    }
+  }
+  return seeds;
+}
+
 // "256,256" -> {256, 256}; "" or "none" -> {} (no hidden layer).
 inline std::vector<int> ParseWidths(const std::string& command, const std::string& option,
                                     const std::string& text) {

@@ -1,22 +1,20 @@
 // hpn score --data D --dynamics F --habits G --candidates M --generators LIST ... --out R
 #include <cstdio>
 #include <optional>
-#include <iostream>
 
 #include "commands.h"
 #include "hpn/dataset_io.h"
 #include "hpn/inference/flow_sampling.h"
 #include "hpn/models/model_io.h"
 #include "hpn/report.h"
-#include "hpn/version.h"
+#include "hpn/studies/reverse_scoring_study.h"
 #include "options.h"
-#include "scoring.h"
+#include "progress_bars.h"
 
 namespace hpn::cli {
 
 int RunScore(const Args& args) {
-  std::string data_path, dynamics_path, habits_path, pooled_path, generators, seeds_text, out,
-      trials_csv;
+  std::string data_path, dynamics_path, habits_path, pooled_path, generators, seeds_text, out, trials_csv;
   inference::ReverseScoringOptions scoring;
   po::options_description options("options");
   options.add_options()
@@ -33,8 +31,7 @@ int RunScore(const Args& args) {
       ("lambda", po::value(&scoring.lambda)->default_value(scoring.lambda), "habit weight")
       ("chunk", po::value(&scoring.chunk_size)->default_value(scoring.chunk_size),
        "trials scored per batch (bounds memory)")
-      ("precision", po::value<std::string>()->default_value("float64"),
-       "float32 or float64 network evaluation")
+      ("precision", po::value<std::string>()->default_value("float64"), "float32 or float64 network evaluation")
       ("physics", po::value<std::string>()->default_value("gaussian"),
        "physics factor: gaussian (f's noise model) or flow (log p(z' | z, a) of --flow)")
       ("flow", po::value<std::string>(), "physics flow model (hpn flow train --data ...), for --physics flow")
@@ -45,14 +42,10 @@ int RunScore(const Args& args) {
       ("trials-csv", po::value(&trials_csv), "also write one CSV row per trial")
       ("quiet,q", "no progress bar or table");
   po::variables_map values;
-  if (!ParseOptions("score", "--data D --dynamics F --habits G [options] --out R", args, options,
-                    values)) {
-    return 0;
-  }
+  if (!ParseOptions("score", "--data D --dynamics F --habits G [options] --out R", args, options, values)) return 0;
   const bool quiet = values.count("quiet") > 0;
-  const std::vector<uint64_t> seeds =
-      values.count("seed") ? std::vector<uint64_t>{values["seed"].as<uint64_t>()}
-                           : ParseSeeds("score", seeds_text);
+  const std::vector<uint64_t> seeds = values.count("seed") ? std::vector<uint64_t>{values["seed"].as<uint64_t>()}
+                                                           : ParseSeeds("score", seeds_text);
   try {
     scoring.candidates.generators = inference::ParseCandidateGenerators(generators);
     scoring.precision = inference::ParsePrecision(values["precision"].as<std::string>());
@@ -81,26 +74,28 @@ int RunScore(const Args& args) {
     throw UsageError{"score", "--physics must be gaussian or flow, not '" + physics + "'"};
   }
 
-  SeededScoring result = ScoreOverSeeds(f, g, pooled ? &*pooled : nullptr, data, scoring, seeds, quiet);
-  result.report["command"] = "score";
-  result.report["hpn_version"] = HPN_VERSION_STRING;
-  result.report["config"]["data"] = data_path;
-  result.report["config"]["dynamics"] = dynamics_path;
-  result.report["config"]["habits"] = habits_path;
-  result.report["config"]["pooled_habits"] = pooled_path;
-  result.report["config"]["physics"] = physics;
-  if (flow) result.report["config"]["flow"] = values["flow"].as<std::string>();
+  ProgressBars bars(!quiet);
+  std::optional<inference::HabitsView> pooled_view;
+  if (pooled) pooled_view = *pooled;
+  studies::ScoringRuns result = studies::ScoreOverSeeds({f, g, pooled_view}, data, scoring, seeds, bars.Context("score"));
+  nlohmann::json& config = result.report["config"];
+  config["data"] = data_path;
+  config["dynamics"] = dynamics_path;
+  config["habits"] = habits_path;
+  config["pooled_habits"] = pooled_path;
+  config["physics"] = physics;
+  if (flow) config["flow"] = values["flow"].as<std::string>();
   WriteJsonReport(result.report, out);
-  if (values.count("trials-csv")) WriteTrialsCsv(result, seeds, trials_csv);
+  if (values.count("trials-csv")) studies::WriteTrialsCsv(result, trials_csv);
   if (!quiet) {
     const nlohmann::json& r = result.report;
     std::printf("mass on the true past: physics only %.3f, correct habit %.3f, wrong habit %.3f "
                 "(lift %+.3f); win rate %.3f; top1 physics %.3f vs chance %.3f; gt feasible %.3f; "
                 "wrote %s\n",
                 r["mass_gt"]["physics_only"].get<double>(), r["mass_gt"]["correct_habit"].get<double>(),
-                r["mass_gt"]["wrong_habit"].get<double>(), r["mass_lift"].get<double>(),
-                r["win_rate"].get<double>(), r["top1"]["physics_only"].get<double>(),
-                r["top1"]["chance"].get<double>(), r["gt_feasible"].get<double>(), out.c_str());
+                r["mass_gt"]["wrong_habit"].get<double>(), r["mass_lift"].get<double>(), r["win_rate"].get<double>(),
+                r["top1"]["physics_only"].get<double>(), r["top1"]["chance"].get<double>(),
+                r["gt_feasible"].get<double>(), out.c_str());
   }
   return 0;
 }

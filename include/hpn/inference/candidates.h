@@ -16,11 +16,13 @@
 //
 // The M - 1 non-true slots go to the generators in turn; the truth takes a uniformly
 // drawn slot. The slot is kept in the CandidateSet for metrics only: the scorer never
-// reads it.
+// reads it. SampleChunk draws a chunk of targets in order and solves all their feasible
+// candidates' inverse dynamics as one batch (past_solvers.h).
 #ifndef HPN_INFERENCE_CANDIDATES_H_
 #define HPN_INFERENCE_CANDIDATES_H_
 
 #include <map>
+#include <optional>
 #include <random>
 #include <utility>
 #include <string_view>
@@ -28,10 +30,11 @@
 
 #include <Eigen/Core>
 
+#include <nlohmann/json.hpp>
+
 #include "hpn/dataset.h"
+#include "hpn/inference/model_concepts.h"
 #include "hpn/inference/past_solvers.h"
-#include "hpn/models/dynamics_model.h"
-#include "hpn/models/habit_model.h"
 
 namespace hpn::inference {
 
@@ -59,21 +62,29 @@ struct CandidateOptions {
                                                 CandidateGenerator::kShuffled,
                                                 CandidateGenerator::kFeasible};
   double feasible_state_noise = 0.02;   // std of z_m - z* for feasible pasts (state units)
-  PastSolverOptions solver;
+  int other_operator_draws = 8;         // other_operator: random matches, the nearest kept
+  double map_lambda = 1.0;              // map: the pooled habit's weight
+  double map_prior_sigma = 0.1;         // map: the state prior's scale around z' (state units)
+  PastSolverOptions solver;             // feasible and map solves
 
   // Throws std::invalid_argument for M < 2 or no generators.
   void Validate() const;
+  nlohmann::json ToJson() const;
 };
 
 // Draws candidate sets for targets of one transition pool (typically the test set).
 class CandidateSampler {
  public:
-  // The pool must outlive the sampler. `pooled` (may be null) drives the map generator.
-  CandidateSampler(const TransitionTable& pool, const models::DynamicsModel& dynamics,
-                   const models::HabitModel* pooled, double dt, CandidateOptions options);
+  // The pool and the models must outlive the sampler. `pooled` (may be empty) drives
+  // the map generator.
+  CandidateSampler(const TransitionTable& pool, DynamicsView dynamics, std::optional<HabitsView> pooled, double dt,
+                   CandidateOptions options);
 
   // Candidates for pool transition `target`.
   CandidateSet Sample(int64_t target, std::mt19937_64& rng) const;
+  // Candidates for each target, drawn in order from rng (the same draws as Sample of each
+  // in turn), the feasible solves of all of them batched.
+  std::vector<CandidateSet> SampleChunk(const std::vector<int64_t>& targets, std::mt19937_64& rng) const;
 
  private:
   // The `count` transitions other than `target` whose successor is nearest its own.
@@ -83,8 +94,8 @@ class CandidateSampler {
   int64_t OtherOperatorMatch(int64_t target, std::mt19937_64& rng) const;
 
   const TransitionTable& pool_;
-  const models::DynamicsModel& dynamics_;
-  const models::HabitModel* pooled_;
+  DynamicsView dynamics_;
+  std::optional<HabitsView> pooled_;
   double dt_;
   CandidateOptions options_;
   std::map<std::pair<int, int>, std::vector<int64_t>> by_task_phase_;

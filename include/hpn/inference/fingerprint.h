@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
-#include "hpn/models/habit_model.h"
+#include "hpn/inference/model_concepts.h"
 
 namespace hpn::inference {
 
@@ -34,9 +34,10 @@ struct FingerprintResult {
   nlohmann::json ToJson() const;
 };
 
-// Throws std::invalid_argument if the habit model is not pooled, dimensions disagree, or
+// The policy is `pooled`'s kAnyOperator prior (a per-operator HabitModel has none and throws).
+// Throws std::invalid_argument if dimensions disagree, or
 // fewer than two operators have an episode.
-FingerprintResult OperatorFingerprint(const models::HabitModel& pooled, const Dataset& data, uint64_t seed);
+FingerprintResult OperatorFingerprint(HabitsView pooled, const Dataset& data, uint64_t seed);
 
 }  // namespace hpn::inference
 

@@ -20,7 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/inference/cvode_integrator.h"
-#include "hpn/inference/reverse_scorer.h"
+#include "hpn/inference/candidate_scorer.h"
 #include "hpn/models/flow_model.h"
 
 namespace hpn::inference {

@@ -24,7 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
-#include "hpn/models/dynamics_model.h"
+#include "hpn/inference/model_concepts.h"
 
 namespace hpn::inference {
 
@@ -42,12 +42,12 @@ struct InterventionRatio {
 };
 
 // Throws std::invalid_argument for fewer than 2 transitions.
-InterventionRatio ShuffleRatio(const models::DynamicsModel& dynamics, const TransitionTable& data, uint64_t seed);
-InterventionRatio MixRatio(const models::DynamicsModel& dynamics, const TransitionTable& data, int alternatives,
+InterventionRatio ShuffleRatio(DynamicsView dynamics, const TransitionTable& data, uint64_t seed);
+InterventionRatio MixRatio(DynamicsView dynamics, const TransitionTable& data, int alternatives,
                            uint64_t seed);
 // Throws std::invalid_argument if no item has a match (e.g. a single operator).
-InterventionRatio SwapUserRatio(const models::DynamicsModel& dynamics, const TransitionTable& data);
-InterventionRatio ZeroRatio(const models::DynamicsModel& dynamics, const TransitionTable& data);
+InterventionRatio SwapUserRatio(DynamicsView dynamics, const TransitionTable& data);
+InterventionRatio ZeroRatio(DynamicsView dynamics, const TransitionTable& data);
 
 struct InterventionOptions {
   int mix_alternatives = 8;
@@ -63,7 +63,7 @@ struct InterventionReport {
   void WriteItemsCsv(const std::string& path) const;
 };
 
-InterventionReport RunInterventions(const models::DynamicsModel& dynamics, const TransitionTable& data,
+InterventionReport RunInterventions(DynamicsView dynamics, const TransitionTable& data,
                                     const InterventionOptions& options);
 
 }  // namespace hpn::inference

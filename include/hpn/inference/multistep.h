@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
-#include "hpn/models/dynamics_model.h"
+#include "hpn/inference/model_concepts.h"
 
 namespace hpn::inference {
 
@@ -45,7 +45,7 @@ struct MultistepResult {
 };
 
 // Throws std::invalid_argument for a horizon below 1 or longer than every episode.
-MultistepResult MultistepRatios(const models::DynamicsModel& dynamics, const Dataset& data,
+MultistepResult MultistepRatios(DynamicsView dynamics, const Dataset& data,
                                 const MultistepOptions& options);
 
 }  // namespace hpn::inference

@@ -1,41 +1,51 @@
-// hpn/inference/past_solvers.h: candidate pasts found by optimisation with Ceres
-// (PROTOCOL §2, §4).
+// hpn/inference/past_solvers.h: the backends that solve a PastProblem (past_problem.h),
+// with one Summary for all of them (PROTOCOL §2, §4).
 //
-//   inverse dynamics   a* = argmin_a |(f(z, a) - z') / sigma_f|^2          z fixed
-//   MAP past           (z, a)* = argmax l_phys + lambda l_hab(k) + l_prior(z)
-//                      l_prior(z) = log N(z; z_ref, diag(sigma_prior^2))
+//   SolvePast              Ceres (Levenberg-Marquardt, bounds as box constraints):
+//                          inverse dynamics (state fixed) and the MAP past. The physics
+//                          term uses f's analytic Jacobian where f offers one.
+//   SolvePastWithIpopt     Ipopt (L-BFGS Hessian): the most habit-likely past inside F,
+//                          max lambda l_hab + l_prior  s.t. |w_phys|^2 <= chi2_{d, p}.
+//   SolveInverseDynamicsBatch   many inverse-dynamics targets at once: Gauss-Newton with
+//                          Levenberg-Marquardt damping per target, f and its Jacobian
+//                          evaluated for all targets as one batch (GEMM-shaped); falls
+//                          back to SolvePast per target for a dynamics without a Jacobian.
 //
-// Both use the factors of factors.h through Ceres autodiff, so they optimise exactly
-// the log joint the scorer normalises. A solve that does not converge is a result (its
-// summary says so), not an error: callers record it and go on with other candidates.
+// A solve that does not converge is a result, not an error (STYLE: errors, channel 2):
+// its Summary says so, and callers record it and go on. Bad input throws.
 #ifndef HPN_INFERENCE_PAST_SOLVERS_H_
 #define HPN_INFERENCE_PAST_SOLVERS_H_
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "hpn/models/dynamics_model.h"
-#include "hpn/models/habit_model.h"
+#include "hpn/inference/model_concepts.h"
+#include "hpn/inference/past_problem.h"
 
 namespace hpn::inference {
 
-struct SolveSummary {
-  bool converged = false;
-  double initial_cost = 0.0;   // Ceres' cost: |r|^2 / 2 summed over factors
-  double final_cost = 0.0;
-  int iterations = 0;
-  std::string message;         // Ceres' termination message
-
-  nlohmann::json ToJson() const;
+enum class SolveTermination {
+  kConvergence,    // the tolerances were met
+  kNoConvergence,  // the iteration budget ran out; the last iterate is still usable
+  kFailure,        // the solver gave up (e.g. Ipopt's restoration failed, an infeasible problem)
 };
+const char* ToString(SolveTermination termination);
 
-struct PastSolverOptions {
-  int max_iterations = 50;
-  double function_tolerance = 1e-10;
-  double lambda = 1.0;             // habit weight in the MAP past
-  double prior_sigma = 0.1;        // state prior scale (state units)
+struct SolveSummary {
+  SolveTermination termination = SolveTermination::kFailure;
+  std::string message;          // the backend's own words, e.g. Ceres' message or Ipopt's status
+  int iterations = 0;
+  double initial_cost = 0.0;    // the minimised objective (1/2 sum of weighted |w|^2)
+  double final_cost = 0.0;
+
+  bool converged() const { return termination == SolveTermination::kConvergence; }
+  // As ceres::Solver::Summary: the last iterate is a usable point unless the solver failed.
+  bool IsSolutionUsable() const { return termination != SolveTermination::kFailure; }
+  // {"termination", "converged", "message", "iterations", "initial_cost", "final_cost"}
+  nlohmann::json ToJson() const;
 };
 
 struct SolvedPast {
@@ -44,21 +54,43 @@ struct SolvedPast {
   SolveSummary summary;
 };
 
-// Starts from `initial_action` (e.g. (z' - z) / dt). Throws std::invalid_argument on
-// sizes that disagree with f, std::domain_error on non-finite input.
-SolvedPast SolveInverseDynamics(const models::DynamicsModel& dynamics, const Eigen::VectorXd& state,
-                                const Eigen::VectorXd& next_state,
-                                const Eigen::VectorXd& initial_action,
-                                const PastSolverOptions& options = {});
+struct PastSolverOptions {
+  int max_iterations = 50;
+  double function_tolerance = 1e-10;   // relative decrease of the cost that stops a solve
+  double gradient_tolerance = 1e-10;   // max-norm of the gradient that stops a solve
+  double parameter_tolerance = 1e-8;   // relative step that stops a solve
 
-// The MAP past under physics, operator k's habit (command u) and the state prior around
-// reference_state, started at (initial_state, initial_action). operator_id may be
-// HabitModel::kAnyOperator for a pooled model; habit may be null (physics and prior only).
-SolvedPast SolveMapPast(const models::DynamicsModel& dynamics, const models::HabitModel* habit,
-                        int operator_id, const Eigen::VectorXd& next_state,
-                        const Eigen::VectorXd& command, const Eigen::VectorXd& reference_state,
-                        const Eigen::VectorXd& initial_state, const Eigen::VectorXd& initial_action,
-                        const PastSolverOptions& options = {});
+  void Validate() const;
+  nlohmann::json ToJson() const;
+};
+
+// The problem with Ceres from (initial_state, initial_action); the state start is
+// ignored when the problem fixes the state. Throws std::invalid_argument for a problem
+// with a feasible-set constraint (use SolvePastWithIpopt) or starts of the wrong size.
+SolvedPast SolvePast(const PastProblem& problem, const Eigen::VectorXd& initial_state,
+                     const Eigen::VectorXd& initial_action, const PastSolverOptions& options = {});
+
+struct IpoptPastOptions {
+  int max_iterations = 200;
+  double tolerance = 1e-8;
+  double constraint_tolerance = 1e-4;  // Ipopt's constr_viol_tol, absolute in |w|^2 units
+
+  void Validate() const;
+  nlohmann::json ToJson() const;
+};
+
+// The problem with Ipopt; it must have a habit term and a feasible set. The start is
+// moved inside the bounds first. Throws std::invalid_argument otherwise.
+SolvedPast SolvePastWithIpopt(const PastProblem& problem, const Eigen::VectorXd& initial_state,
+                              const Eigen::VectorXd& initial_action, const IpoptPastOptions& options = {});
+
+// Inverse dynamics a_i = argmin_a |S_f^{-1/2} (f(z_i, a) - z'_i)|^2 for every column i of
+// states / next_states, started at initial_actions. The same answer (to the tolerances)
+// as SolvePast of each target, much faster for many targets. Throws on sizes.
+std::vector<SolvedPast> SolveInverseDynamicsBatch(DynamicsView dynamics, const Eigen::MatrixXd& states,
+                                                  const Eigen::MatrixXd& next_states,
+                                                  const Eigen::MatrixXd& initial_actions,
+                                                  const PastSolverOptions& options = {});
 
 }  // namespace hpn::inference
 

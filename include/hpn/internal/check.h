@@ -7,6 +7,7 @@
 #ifndef HPN_INTERNAL_CHECK_H_
 #define HPN_INTERNAL_CHECK_H_
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,40 +15,58 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
+
+#include "hpn/argument_error.h"
 
 namespace hpn::internal {
 
+// Numbers as a person typed them: floating point in the shortest form that reads back
+// to the same value (0.1, not 0.10000000000000001).
 template <typename T>
 std::string FormatValue(const T& value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
+  if constexpr (std::is_floating_point_v<T>) {
+    char buffer[64];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+    return std::string(buffer, result.ptr);
+  } else {
+    std::ostringstream out;
+    out << value;
+    return out.str();
+  }
 }
 
+// `message` names what is wrong; with an `argument`, it is the rest of the sentence
+// after the argument's name ("is -1, but must be positive.").
 [[noreturn]] inline void ThrowInvalidArgument(std::string_view function,
                                               std::string_view message) {
-  throw std::invalid_argument(std::string(function) + ": " + std::string(message));
+  throw InvalidArgument(std::string(function), "", std::string(message));
+}
+[[noreturn]] inline void ThrowInvalidArgument(std::string_view function, std::string_view argument,
+                                              std::string_view detail) {
+  throw InvalidArgument(std::string(function), std::string(argument), std::string(detail));
 }
 
 [[noreturn]] inline void ThrowDomainError(std::string_view function,
                                           std::string_view message) {
-  throw std::domain_error(std::string(function) + ": " + std::string(message));
+  throw DomainError(std::string(function), "", std::string(message));
+}
+[[noreturn]] inline void ThrowDomainError(std::string_view function, std::string_view argument,
+                                          std::string_view detail) {
+  throw DomainError(std::string(function), std::string(argument), std::string(detail));
 }
 
 template <typename T>
 void CheckPositive(std::string_view function, std::string_view name, T value) {
   if (!(value > T(0))) {
-    ThrowDomainError(function, std::string(name) + " is " + FormatValue(value) +
-                                   ", but must be positive.");
+    ThrowDomainError(function, name, "is " + FormatValue(value) + ", but must be positive.");
   }
 }
 
 template <typename T>
 void CheckNonNegative(std::string_view function, std::string_view name, T value) {
   if (!(value >= T(0))) {
-    ThrowDomainError(function, std::string(name) + " is " + FormatValue(value) +
-                                   ", but must be non-negative.");
+    ThrowDomainError(function, name, "is " + FormatValue(value) + ", but must be non-negative.");
   }
 }
 
@@ -55,16 +74,15 @@ template <typename T>
 void CheckInRange(std::string_view function, std::string_view name, T value, T low,
                   T high) {
   if (!(value >= low && value <= high)) {
-    ThrowDomainError(function, std::string(name) + " is " + FormatValue(value) +
-                                   ", but must be in [" + FormatValue(low) + ", " +
-                                   FormatValue(high) + "].");
+    ThrowDomainError(function, name,
+                     "is " + FormatValue(value) + ", but must be in [" + FormatValue(low) + ", " +
+                         FormatValue(high) + "].");
   }
 }
 
 inline void CheckFinite(std::string_view function, std::string_view name, double value) {
   if (!std::isfinite(value)) {
-    ThrowDomainError(function, std::string(name) + " is " + FormatValue(value) +
-                                   ", but must be finite.");
+    ThrowDomainError(function, name, "is " + FormatValue(value) + ", but must be finite.");
   }
 }
 
@@ -72,10 +90,9 @@ template <typename A, typename B>
 void CheckSizeMatch(std::string_view function, std::string_view name_a, A size_a,
                     std::string_view name_b, B size_b) {
   if (static_cast<long long>(size_a) != static_cast<long long>(size_b)) {
-    ThrowInvalidArgument(function, std::string(name_a) + " has size " +
-                                       FormatValue(size_a) + ", but must match " +
-                                       std::string(name_b) + " (" + FormatValue(size_b) +
-                                       ").");
+    ThrowInvalidArgument(function, name_a,
+                         "has size " + FormatValue(size_a) + ", but must match " +
+                             std::string(name_b) + " (" + FormatValue(size_b) + ").");
   }
 }
 
@@ -88,9 +105,8 @@ void CheckAllFinite(std::string_view function, std::string_view name,
     for (long r = 0; r < values.rows(); ++r) {
       const double v = static_cast<double>(values(r, c));
       if (!std::isfinite(v)) {
-        ThrowDomainError(function, std::string(name) + "(" + std::to_string(r) + ", " +
-                                       std::to_string(c) + ") is " + FormatValue(v) +
-                                       ", but must be finite.");
+        ThrowDomainError(function, std::string(name) + "(" + std::to_string(r) + ", " + std::to_string(c) + ")",
+                         "is " + FormatValue(v) + ", but must be finite.");
       }
     }
   }

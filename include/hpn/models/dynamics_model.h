@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "hpn/models/block_predictor.h"
 #include "hpn/models/diagonal_gaussian.h"
 #include "hpn/models/regression_network.h"
 
@@ -61,6 +62,13 @@ class DynamicsModel {
 
   // states: state_dim x N, actions: action_dim x N -> state_dim x N.
   Eigen::MatrixXd PredictBatch(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions) const;
+
+  // f on column blocks (states, actions) in float or double, folded, with an analytic
+  // Jacobian: the batched scorer's and the batched inverse dynamics' evaluation.
+  template <typename Scalar>
+  std::unique_ptr<BlockPredictor<Scalar>> MakeBlockPredictor() const {
+    return MakeFoldedPredictor<Scalar>(network_);
+  }
 
   // log N(next_state; f(state, action), S_f), one per column. Throws
   // std::invalid_argument on size mismatch, std::domain_error on non-finite input.

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "hpn/models/block_predictor.h"
 #include "hpn/models/diagonal_gaussian.h"
 #include "hpn/models/regression_network.h"
 
@@ -73,11 +74,15 @@ class HabitModel {
     const int index = NetworkIndex(operator_id);
     std::vector<T> x(state, state + state_dim_);
     x.insert(x.end(), command, command + command_dim_);
-    if (pooled()) {
-      const int code = operator_id == kAnyOperator ? num_operators_ : operator_id;
-      for (int c = 0; c <= num_operators_; ++c) x.push_back(T(c == code ? 1.0 : 0.0));
-    }
+    for (double c : OperatorCode(operator_id)) x.push_back(T(c));
     networks_[index].Predict(x.data(), action);
+  }
+
+  // g_k on column blocks (states, commands) in float or double, folded: the batched
+  // scorer's evaluation of operator k's habit (or kAnyOperator's).
+  template <typename Scalar>
+  std::unique_ptr<BlockPredictor<Scalar>> MakeBlockPredictor(int operator_id) const {
+    return MakeFoldedPredictor<Scalar>(networks_[NetworkIndex(operator_id)], OperatorCode(operator_id));
   }
 
   // log N(action; g_k(state, command), S_k), one per column.
@@ -87,6 +92,9 @@ class HabitModel {
 
  private:
   void CheckOperator(const char* function, int operator_id) const;
+  // The network inputs after [z; u]: empty per operator, the one-hot code of operator k
+  // (kAnyOperator: the last of K + 1) for a pooled model.
+  Eigen::VectorXd OperatorCode(int operator_id) const;
 
   int state_dim_ = 0;
   int command_dim_ = 0;

@@ -14,7 +14,8 @@
 //     analytic backward pass (gradients of a loss with respect to parameters and
 //     inputs) for training;
 //   * TangentBatch: the forward-mode product J(x) u for a batch (the Jacobian-vector
-//     product a flow's trace tr dv/dx is built from).
+//     product a flow's trace tr dv/dx is built from); JacobianBatch: whole columns of
+//     J(x) for a batch (inverse dynamics' Gauss-Newton steps).
 //
 //   hpn::models::Mlp<double> f({{14, 256, 256, 7}, hpn::models::Activation::kTanh}, rng);
 //   hpn::models::MlpWorkspace<double> ws;
@@ -147,6 +148,12 @@ class Mlp {
   // *output_tangents (output_dim x N). Uses the workspace's backward scratch.
   void TangentBatch(const Eigen::Ref<const Matrix>& input_tangents, MlpWorkspace<Scalar>* workspace,
                     Matrix* output_tangents) const;
+
+  // For the batch last passed to ForwardBatch with this workspace: the Jacobian of the
+  // output with respect to inputs first_input .. first_input + count - 1, as
+  // output_dim x (count N), block c (columns c N .. c N + N - 1) holding d output / d input
+  // (first_input + c) of every sample. One forward-mode pass of width count N.
+  void JacobianBatch(int first_input, int count, MlpWorkspace<Scalar>* workspace, Matrix* jacobian) const;
 
  private:
   template <typename T, typename P>

@@ -1,0 +1,83 @@
+// hpn/inference/scoring_metrics.h: the metrics of reverse scoring (PROTOCOL §2), each
+// defined once, here.
+//
+// Per trial, from its candidates' scores (candidate_scorer.h) and the truth's slot m*:
+//
+//   mass_gt[P]   p_P(m*), p_P = softmax L_P (Posterior::FromLogJoint of LogJoint)
+//   top1[P]      argmax_m p_P(m) = m*
+//   wins         over each wrong operator k': 1 if log p_correct(m*) > log p_k'(m*),
+//                1/2 on a tie (compared in log space: masses near 1 round to 1)
+//   gt_feasible  m* in F (f's chi-square region, feasible_set.h)
+//
+// and over trials: the means of each (mass_lift = correct - physics only; win_rate =
+// wins / (trials (K - 1)); the K x K win matrix, row = true operator, column = prior).
+#ifndef HPN_INFERENCE_SCORING_METRICS_H_
+#define HPN_INFERENCE_SCORING_METRICS_H_
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "hpn/inference/candidate_scorer.h"
+#include "hpn/inference/feasible_set.h"
+
+namespace hpn::inference {
+
+struct TrialRecord {
+  int64_t trial = 0;
+  int64_t transition = 0;      // column of the test table
+  int operator_id = 0;
+  int task_id = 0;
+  int true_index = 0;
+  double mass_physics_only = 0.0;
+  double mass_correct_habit = 0.0;
+  double mass_wrong_habit = 0.0;   // mean over wrong operators
+  double mass_pooled_habit = 0.0;  // NaN without a pooled prior
+  bool top1_physics_only = false;
+  bool top1_correct_habit = false;
+  double top1_wrong_habit = 0.0;   // fraction of wrong operators whose top1 is m*
+  bool top1_pooled_habit = false;
+  double wins = 0.0;               // wrong operators beaten (ties 1/2)
+  std::vector<double> win_against; // per prior k: 1, 1/2 or 0 (the win matrix's row)
+  bool gt_feasible = false;
+  int solver_failures = 0;
+};
+
+// The metrics of one trial. Throws std::invalid_argument for a true index or operator
+// outside the scores.
+TrialRecord EvaluateTrial(const CandidateScores& scores, int true_index, int operator_id, double lambda,
+                          const FeasibleSet& feasible);
+
+struct ReverseScoringResult {
+  int num_operators = 0;
+  int num_candidates = 0;
+  double mass_gt_physics_only = 0.0;
+  double mass_gt_correct_habit = 0.0;
+  double mass_gt_wrong_habit = 0.0;
+  double mass_gt_pooled_habit = 0.0;  // NaN without a pooled prior
+  double mass_lift = 0.0;
+  double win_rate = 0.0;              // NaN with one operator
+  Eigen::MatrixXd win_matrix;         // K x K; a row of NaN for an operator with no trial
+  double top1_physics_only = 0.0;
+  double top1_correct_habit = 0.0;
+  double top1_wrong_habit = 0.0;
+  double top1_pooled_habit = 0.0;
+  double top1_chance = 0.0;           // 1 / M
+  double gt_feasible = 0.0;
+  int64_t solver_failures = 0;
+  std::vector<TrialRecord> trials;
+
+  // PROTOCOL §7 keys: mass_gt.{physics_only,correct_habit,wrong_habit,pooled_habit},
+  // mass_lift, win_rate, win_matrix, top1.{...}, gt_feasible, ...; undefined figures null.
+  nlohmann::json ToJson() const;
+};
+
+// Means over the trials, in their order. Throws std::invalid_argument for no trials.
+ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_operators, int num_candidates,
+                                     bool has_pooled);
+
+}  // namespace hpn::inference
+
+#endif  // HPN_INFERENCE_SCORING_METRICS_H_

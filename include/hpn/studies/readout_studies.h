@@ -1,0 +1,51 @@
+// hpn/studies/readout_studies.h: the readouts of PROTOCOL §3 as studies over seeds.
+//
+//   InterventionsOverSeeds   shuffle, mix, swap_user, zero ratios of f        (`hpn intervene`)
+//   MultistepOverSeeds       f unrolled H steps, shuffled / true sequences     (`hpn multistep`)
+//   LouoOverSeeds            leave one operator out: f from others vs self     (`hpn louo`)
+//   FingerprintOverSeeds     operators from a pooled policy's residuals        (`hpn fingerprint`)
+//
+// Each returns a seeded, stamped report (seeded_runs.h) whose std_over says what a seed
+// redraws: the evaluation's draws for the first two and the fingerprint's scramble,
+// the halves and every f's training for louo.
+#ifndef HPN_STUDIES_READOUT_STUDIES_H_
+#define HPN_STUDIES_READOUT_STUDIES_H_
+
+#include <optional>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/dataset.h"
+#include "hpn/inference/interventions.h"
+#include "hpn/inference/model_concepts.h"
+#include "hpn/inference/multistep.h"
+#include "hpn/models/louo.h"
+#include "hpn/studies/study_context.h"
+
+namespace hpn::studies {
+
+struct InterventionsStudy {
+  nlohmann::json report;                                // kind "intervene"
+  std::optional<inference::InterventionReport> first;  // the first seed's per-item records
+};
+InterventionsStudy InterventionsOverSeeds(inference::DynamicsView dynamics, const TransitionTable& data,
+                                          inference::InterventionOptions options, const std::vector<uint64_t>& seeds,
+                                          const StudyContext& context = {});
+
+// kind "multistep"
+nlohmann::json MultistepOverSeeds(inference::DynamicsView dynamics, const Dataset& data,
+                                  inference::MultistepOptions options, const std::vector<uint64_t>& seeds,
+                                  const StudyContext& context = {});
+
+// kind "louo". Progress: "louo" in trained models over all seeds.
+nlohmann::json LouoOverSeeds(const Dataset& data, models::LouoOptions options, const std::vector<uint64_t>& seeds,
+                             const StudyContext& context = {});
+
+// kind "fingerprint"; `pooled` is read at its kAnyOperator prior.
+nlohmann::json FingerprintOverSeeds(inference::HabitsView pooled, const Dataset& data,
+                                    const std::vector<uint64_t>& seeds, const StudyContext& context = {});
+
+}  // namespace hpn::studies
+
+#endif  // HPN_STUDIES_READOUT_STUDIES_H_

@@ -1,0 +1,71 @@
+// hpn/studies/reverse_scoring_study.h: reverse scoring as a study (PROTOCOL §2).
+//
+// ScoreOverSeeds scores fixed models on a test set once per seed, each seed drawing its
+// own trials and candidates (std_over "candidates"), beside operator identification
+// (which the seeds do not change): `hpn score`.
+//
+// RunReverseScoringStudy is the main job on a generated world: the world, its split, f,
+// the habit models (per operator and pooled), f's shuffle ratio and the scoring. With
+// SeedScope::kCandidates one world (world_seed) is scored over the seeds (`hpn demo`);
+// with kPipeline every seed draws its own world and trains its own models (the
+// reverse_scoring notebook). Both run this one function.
+//
+//   ReverseScoringStudy s = RunReverseScoringStudy({}, {"demo", nullptr});
+//   s.report["mass_lift"];   s.world.f;   // the first world's models, to save
+#ifndef HPN_STUDIES_REVERSE_SCORING_STUDY_H_
+#define HPN_STUDIES_REVERSE_SCORING_STUDY_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/dataset.h"
+#include "hpn/inference/model_concepts.h"
+#include "hpn/inference/reverse_scorer.h"
+#include "hpn/studies/seeded_runs.h"
+#include "hpn/studies/study_context.h"
+#include "hpn/studies/study_world.h"
+
+namespace hpn::studies {
+
+struct ScoringModels {
+  inference::DynamicsView dynamics;
+  inference::HabitsView habits;
+  std::optional<inference::HabitsView> pooled;
+};
+
+struct ScoringRuns {
+  nlohmann::json report;                              // kind "score"
+  std::vector<inference::ReverseScoringResult> runs;  // one per seed, with its trial records
+  std::vector<uint64_t> seeds;
+};
+
+// Progress: "score" in trials over all seeds.
+ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inference::ReverseScoringOptions options,
+                           const std::vector<uint64_t>& seeds, const StudyContext& context = {});
+
+// One row per trial and seed, atomically.
+void WriteTrialsCsv(const ScoringRuns& scoring, const std::string& path);
+
+struct ReverseScoringStudyOptions {
+  StudyWorldOptions world = StudyWorldOptions::Default();
+  inference::ReverseScoringOptions scoring;
+  std::vector<uint64_t> seeds = {0, 1, 2};
+  SeedScope scope = SeedScope::kCandidates;
+  uint64_t world_seed = 0;  // kCandidates: the one world's seed
+
+  nlohmann::json ToJson() const;
+};
+
+struct ReverseScoringStudy {
+  nlohmann::json report;  // kind "reverse_scoring"
+  StudyWorld world;       // the first seed's world with f, habits and pooled habits
+};
+
+ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& options, const StudyContext& context = {});
+
+}  // namespace hpn::studies
+
+#endif  // HPN_STUDIES_REVERSE_SCORING_STUDY_H_

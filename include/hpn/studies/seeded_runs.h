@@ -1,0 +1,55 @@
+// hpn/studies/seeded_runs.h: a study repeated over seeds, and the stamp every report carries
+// (PROTOCOL §7).
+//
+// A seeded report holds the mean of every figure at the top level, "std" beside it (over
+// the seeds), "per_seed" (each run's own figures), "seeds", "num_seeds" and "std_over",
+// which says what a seed repeats:
+//
+//   pipeline     world draw, split, every model's training and the candidates
+//   training     splits, models' training and draws, on one world
+//   candidates   only the trials and candidate draws (world and models fixed)
+//   draws        only an evaluation's own draws (permutations, windows, scrambles)
+//
+// Integer figures that every run shares (counts: trials, episodes, operators) stay
+// integers at the top level, without a std.
+//
+//   nlohmann::json report = RepeatOverSeeds({0, 1, 2}, SeedScope::kCandidates,
+//                                           [&](uint64_t seed) { return OneRun(seed); });
+//   StampReport(report, "score", "score", options.ToJson());
+#ifndef HPN_STUDIES_SEEDED_RUNS_H_
+#define HPN_STUDIES_SEEDED_RUNS_H_
+
+#include <cstdint>
+#include <functional>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace hpn::studies {
+
+enum class SeedScope { kPipeline, kTraining, kCandidates, kDraws };
+const char* ToString(SeedScope scope);
+
+// The version of the report layout written by this build (the key "format_version").
+inline constexpr int kReportFormatVersion = 1;
+
+// The seeded report of per-seed records (one per seed, same shape). Throws
+// std::invalid_argument for no records or a count that differs from the seeds'.
+nlohmann::json SeededReport(const std::vector<nlohmann::json>& per_seed, const std::vector<uint64_t>& seeds,
+                            SeedScope scope);
+
+// run(seed) for every seed in order, each record stamped with its "seed", then SeededReport.
+nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope,
+                               const std::function<nlohmann::json(uint64_t)>& run);
+
+// Adds "hpn_format" ("hpn.report.<kind>"), "format_version", "command" (what the user
+// ran), "hpn_version" and "config" to a report.
+void StampReport(nlohmann::json& report, std::string_view kind, std::string_view command, nlohmann::json config);
+
+// Throws std::invalid_argument if `seeds` is empty or names a seed twice.
+void CheckSeeds(const std::vector<uint64_t>& seeds);
+
+}  // namespace hpn::studies
+
+#endif  // HPN_STUDIES_SEEDED_RUNS_H_

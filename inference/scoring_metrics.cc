@@ -1,0 +1,140 @@
+#include "hpn/inference/scoring_metrics.h"
+
+#include <cmath>
+#include <limits>
+
+#include "hpn/inference/log_joint.h"
+#include "hpn/inference/posterior.h"
+#include "hpn/internal/check.h"
+
+namespace hpn::inference {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+nlohmann::json NumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+TrialRecord EvaluateTrial(const CandidateScores& s, int true_index, int operator_id, double lambda,
+                          const FeasibleSet& feasible) {
+  constexpr const char* kFunction = "EvaluateTrial";
+  const int k = static_cast<int>(s.habit.rows());
+  hpn::internal::CheckInRange(kFunction, "true_index", true_index, 0, static_cast<int>(s.physics.size()) - 1);
+  hpn::internal::CheckInRange(kFunction, "operator_id", operator_id, 0, k - 1);
+  TrialRecord r;
+  r.true_index = true_index;
+  r.operator_id = operator_id;
+  const Posterior physics = Posterior::FromLogJoint(LogJoint(s.physics));
+  r.mass_physics_only = physics.Mass(true_index);
+  r.top1_physics_only = physics.Argmax() == true_index;
+  // log p_j(m*) under every operator's prior, compared in log space.
+  Eigen::VectorXd log_mass(k), mass(k);
+  Eigen::VectorXi top1(k);
+  for (int j = 0; j < k; ++j) {
+    const Eigen::VectorXd habit = s.habit.row(j).transpose();
+    const Posterior p = Posterior::FromLogJoint(LogJoint(s.physics, &habit, lambda));
+    log_mass[j] = p.log_probabilities()[true_index];
+    mass[j] = std::exp(log_mass[j]);
+    top1[j] = p.Argmax() == true_index;
+  }
+  r.mass_correct_habit = mass[operator_id];
+  r.top1_correct_habit = top1[operator_id];
+  if (k > 1) {
+    r.mass_wrong_habit = (mass.sum() - mass[operator_id]) / (k - 1);
+    r.top1_wrong_habit = static_cast<double>(top1.sum() - top1[operator_id]) / (k - 1);
+  }
+  r.win_against.resize(k);
+  for (int j = 0; j < k; ++j) {
+    r.win_against[j] = log_mass[operator_id] > log_mass[j] ? 1.0 : log_mass[operator_id] == log_mass[j] ? 0.5 : 0.0;
+    if (j != operator_id) r.wins += r.win_against[j];
+  }
+  r.mass_pooled_habit = kNaN;
+  if (s.pooled.size() > 0) {
+    const Posterior p = Posterior::FromLogJoint(LogJoint(s.physics, &s.pooled, lambda));
+    r.mass_pooled_habit = p.Mass(true_index);
+    r.top1_pooled_habit = p.Argmax() == true_index;
+  }
+  r.gt_feasible = feasible.Contains(s.mahalanobis2[true_index]);
+  return r;
+}
+
+ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_operators, int num_candidates,
+                                     bool has_pooled) {
+  if (trials.empty()) hpn::internal::ThrowInvalidArgument("AggregateTrials", "there are no trials.");
+  const int k = num_operators;
+  ReverseScoringResult result;
+  result.num_operators = k;
+  result.num_candidates = num_candidates;
+  result.top1_chance = 1.0 / num_candidates;
+  Eigen::MatrixXd wins = Eigen::MatrixXd::Zero(k, k);
+  Eigen::VectorXd counts = Eigen::VectorXd::Zero(k);
+  double pooled_sum = 0.0, pooled_top1 = 0.0, wins_sum = 0.0;
+  for (const TrialRecord& r : trials) {
+    result.mass_gt_physics_only += r.mass_physics_only;
+    result.mass_gt_correct_habit += r.mass_correct_habit;
+    result.mass_gt_wrong_habit += r.mass_wrong_habit;
+    result.top1_physics_only += r.top1_physics_only;
+    result.top1_correct_habit += r.top1_correct_habit;
+    result.top1_wrong_habit += r.top1_wrong_habit;
+    result.gt_feasible += r.gt_feasible;
+    result.solver_failures += r.solver_failures;
+    wins_sum += r.wins;
+    counts[r.operator_id] += 1;
+    for (int j = 0; j < k; ++j) wins(r.operator_id, j) += r.win_against[j];
+    if (has_pooled) {
+      pooled_sum += r.mass_pooled_habit;
+      pooled_top1 += r.top1_pooled_habit;
+    }
+  }
+  const double n = static_cast<double>(trials.size());
+  result.mass_gt_physics_only /= n;
+  result.mass_gt_correct_habit /= n;
+  result.mass_gt_wrong_habit /= n;
+  result.top1_physics_only /= n;
+  result.top1_correct_habit /= n;
+  result.top1_wrong_habit /= n;
+  result.gt_feasible /= n;
+  result.mass_lift = result.mass_gt_correct_habit - result.mass_gt_physics_only;
+  result.win_rate = k > 1 ? wins_sum / (n * (k - 1)) : kNaN;
+  result.mass_gt_pooled_habit = has_pooled ? pooled_sum / n : kNaN;
+  result.top1_pooled_habit = has_pooled ? pooled_top1 / n : kNaN;
+  result.win_matrix = wins;
+  for (int i = 0; i < k; ++i) {
+    result.win_matrix.row(i) = counts[i] > 0 ? Eigen::RowVectorXd(wins.row(i) / counts[i])
+                                             : Eigen::RowVectorXd::Constant(k, kNaN);
+  }
+  result.trials = std::move(trials);
+  return result;
+}
+
+nlohmann::json ReverseScoringResult::ToJson() const {
+  nlohmann::json matrix = nlohmann::json::array();
+  for (int i = 0; i < win_matrix.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < win_matrix.cols(); ++j) row.push_back(NumberOrNull(win_matrix(i, j)));
+    matrix.push_back(row);
+  }
+  return {{"mass_gt",
+           {{"physics_only", mass_gt_physics_only},
+            {"correct_habit", mass_gt_correct_habit},
+            {"wrong_habit", mass_gt_wrong_habit},
+            {"pooled_habit", NumberOrNull(mass_gt_pooled_habit)}}},
+          {"mass_lift", mass_lift},
+          {"win_rate", NumberOrNull(win_rate)},
+          {"win_matrix", matrix},
+          {"top1",
+           {{"physics_only", top1_physics_only},
+            {"correct_habit", top1_correct_habit},
+            {"wrong_habit", top1_wrong_habit},
+            {"pooled_habit", NumberOrNull(top1_pooled_habit)},
+            {"chance", top1_chance}}},
+          {"gt_feasible", gt_feasible},
+          {"num_trials", static_cast<int64_t>(trials.size())},
+          {"num_candidates", num_candidates},
+          {"num_operators", num_operators},
+          {"solver_failures", solver_failures}};
+}
+
+}  // namespace hpn::inference

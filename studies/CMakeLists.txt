@@ -1,0 +1,16 @@
+# hpn_studies: the studies of PROTOCOL §2-§5 as library calls (seeded repeats, report
+# stamping, the study world), between the libraries and the front ends: the hpn tool and
+# the notebooks both call these.
+add_library(hpn_studies
+  adaptation_studies.cc
+  flow_studies.cc
+  past_studies.cc
+  readout_studies.cc
+  reverse_scoring_study.cc
+  seeded_runs.cc
+  study_world.cc
+)
+add_library(hpn::studies ALIAS hpn_studies)
+target_link_libraries(hpn_studies
+  PUBLIC hpn hpn_models hpn_inference
+  PRIVATE $<BUILD_INTERFACE:hpn_compile_options>)

@@ -1,0 +1,155 @@
+#include "hpn/studies/adaptation_studies.h"
+
+#include "hpn/inference/interventions.h"
+#include "hpn/report.h"
+#include "hpn/studies/seeded_runs.h"
+
+namespace hpn::studies {
+
+namespace {
+
+models::AdaptationResult AdaptOneSeed(const models::DynamicsModel& f_star, const Dataset& data, int operator_id,
+                                      int shots, const models::AdaptationOptions& options, bool corrupt_ax2,
+                                      int64_t* num_heldout = nullptr) {
+  models::AdaptationSets sets = models::MakeAdaptationSets(data, operator_id, shots, options.train.seed);
+  if (corrupt_ax2) sets.shots.actions *= 2.0;  // the recorded action is twice the one applied
+  if (num_heldout != nullptr) *num_heldout = sets.heldout.size();
+  return models::Adapt(f_star, sets.shots, sets.heldout, options);
+}
+
+nlohmann::json Errors(const models::AdaptationResult& r) {
+  return {{"heldout_mse", r.heldout_mse}, {"clean_physics_mse", r.clean_physics_mse}};
+}
+
+}  // namespace
+
+nlohmann::json AdaptOnce(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
+                         const models::AdaptationOptions& options, bool corrupt_ax2, const StudyContext& context) {
+  models::AdaptationOptions run = options;
+  run.train.progress = [&context](const models::TrainProgress& p) { context.Progress("adapt", p.epoch, p.num_epochs); };
+  int64_t num_heldout = 0;
+  const models::AdaptationResult result = AdaptOneSeed(f_star, data, operator_id, shots, run, corrupt_ax2, &num_heldout);
+  nlohmann::json report = Errors(result);
+  report["regime"] = models::ToString(options.regime);
+  report["shots"] = shots;
+  report["operator"] = operator_id;
+  report["seed"] = options.train.seed;
+  report["num_heldout"] = num_heldout;
+  report["summary"] = result.summary.ToJson();
+  nlohmann::json config = options.ToJson();
+  config["operator"] = operator_id;
+  config["corrupt"] = corrupt_ax2 ? "ax2" : "none";
+  StampReport(report, "adapt", context.command, config);
+  return report;
+}
+
+nlohmann::json AdaptOverSeeds(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
+                              models::AdaptationOptions options, bool corrupt_ax2, const std::vector<uint64_t>& seeds) {
+  return RepeatOverSeeds(seeds, SeedScope::kTraining, [&](uint64_t seed) {
+    options.train.seed = seed;
+    return Errors(AdaptOneSeed(f_star, data, operator_id, shots, options, corrupt_ax2));
+  });
+}
+
+nlohmann::json AdaptationStudyOptions::ToJson() const {
+  return {{"world", world.ToJson()},   {"world_seed", world_seed}, {"held_out_operator", held_out_operator},
+          {"seeds", seeds},            {"adaptation", adaptation.ToJson()}};
+}
+
+nlohmann::json RunLowShotStudy(const AdaptationStudyOptions& options, const std::vector<models::AdaptationRegime>& regimes,
+                               const std::vector<int>& budgets, bool corrupt_ax2, const StudyContext& context) {
+  const StudyWorld w = MakeStudyWorld(options.world, options.world_seed, {false, false, false});
+  const models::DynamicsModel f_star =
+      TrainPhysicsWithout(options.world, w.data, options.held_out_operator, options.world_seed);
+  nlohmann::json report;
+  int64_t done = 0;
+  const int64_t total = static_cast<int64_t>(regimes.size() * budgets.size());
+  for (models::AdaptationRegime regime : regimes) {
+    models::AdaptationOptions adaptation = options.adaptation;
+    adaptation.regime = regime;
+    const std::string name = models::ToString(regime);
+    for (int n : budgets) {
+      const nlohmann::json a =
+          AdaptOverSeeds(f_star, w.data, options.held_out_operator, n, adaptation, corrupt_ax2, options.seeds);
+      for (const char* key : {"heldout_mse", "clean_physics_mse"}) {
+        report[key][name][std::to_string(n)] = a[key];
+        report["std"][key][name][std::to_string(n)] = a["std"][key];
+      }
+      context.Progress("adapt", ++done, total);
+    }
+  }
+  report["budgets"] = budgets;
+  report["num_seeds"] = static_cast<int64_t>(options.seeds.size());
+  report["std_over"] = ToString(SeedScope::kTraining);
+  nlohmann::json config = options.ToJson();
+  config["corrupt"] = corrupt_ax2 ? "ax2" : "none";
+  StampReport(report, "low_shot", context.command, config);
+  return report;
+}
+
+nlohmann::json RunCommandInterfaceStudy(const AdaptationStudyOptions& options, int shots, const StudyContext& context) {
+  const StudyWorld w = MakeStudyWorld(options.world, options.world_seed, {false, false, false});
+  const models::DynamicsModel f_star =
+      TrainPhysicsWithout(options.world, w.data, options.held_out_operator, options.world_seed);
+  models::AdaptationOptions adaptation = options.adaptation;
+  adaptation.regime = models::AdaptationRegime::kFreeze;
+  nlohmann::json report;
+  int64_t done = 0;
+  for (auto level : {models::CommandLevel::kOracle, models::CommandLevel::kMid, models::CommandLevel::kCoarse}) {
+    const Dataset data = models::WithCommandLevel(w.data, level, options.world_seed);
+    const nlohmann::json a = AdaptOverSeeds(f_star, data, options.held_out_operator, shots, adaptation, false, options.seeds);
+    report["heldout_mse"][models::ToString(level)] = a["heldout_mse"];
+    report["std"]["heldout_mse"][models::ToString(level)] = a["std"]["heldout_mse"];
+    // Freeze keeps f*, so its clean-physics error is f* with the recorded actions at any level.
+    report["physics_with_true_actions"] = a["clean_physics_mse"];
+    context.Progress("command levels", ++done, 3);
+  }
+  report["num_seeds"] = static_cast<int64_t>(options.seeds.size());
+  report["std_over"] = ToString(SeedScope::kTraining);
+  nlohmann::json config = options.ToJson();
+  config["shots"] = shots;
+  StampReport(report, "command_interface", context.command, config);
+  return report;
+}
+
+nlohmann::json RunHingeSweep(const AdaptationStudyOptions& options, const std::vector<HingeSetting>& settings, int shots,
+                             const StudyContext& context) {
+  const int held_out = options.held_out_operator;
+  const StudyWorld w = MakeStudyWorld(options.world, options.world_seed, {false, false, false});
+  const Dataset others = Filter(w.split.train, [held_out](const Episode& e) { return e.operator_id != held_out; });
+  const TransitionTable test = Filter(w.split.test, [held_out](const Episode& e) { return e.operator_id != held_out; }).Flatten();
+  nlohmann::json report;
+  int64_t done = 0;
+  for (const HingeSetting& s : settings) {
+    models::DynamicsTraining training = options.world.f_training;
+    training.train.seed = options.world_seed;
+    training.hinge_beta = s.beta;
+    training.hinge_margin = s.margin;
+    const models::DynamicsModel f = models::FitDynamicsModel(others, options.world.f_spec, training).model;
+    const double ratio = inference::ShuffleRatio(f, test, options.world_seed).ratio;
+    models::AdaptationOptions adaptation = options.adaptation;
+    std::vector<nlohmann::json> runs;
+    for (uint64_t seed : options.seeds) {
+      adaptation.train.seed = seed;
+      adaptation.regime = models::AdaptationRegime::kFreeze;
+      const double freeze = AdaptOneSeed(f, w.data, held_out, shots, adaptation, false).heldout_mse;
+      adaptation.regime = models::AdaptationRegime::kScratch;
+      const double scratch = AdaptOneSeed(f, w.data, held_out, shots, adaptation, false).heldout_mse;
+      runs.push_back({{"freeze_gain", scratch / freeze}, {"freeze_heldout_mse", freeze}});
+    }
+    const nlohmann::json a = AggregateRuns(runs);
+    report["settings"][s.name] = {{"beta", s.beta}, {"margin", s.margin}, {"shuffle_ratio", ratio},
+                                  {"freeze_gain", a["mean"]["freeze_gain"]},
+                                  {"freeze_heldout_mse", a["mean"]["freeze_heldout_mse"]}};
+    report["std"]["settings"][s.name] = {{"freeze_gain", a["std"]["freeze_gain"]}};
+    context.Progress("hinge settings", ++done, static_cast<int64_t>(settings.size()));
+  }
+  report["num_seeds"] = static_cast<int64_t>(options.seeds.size());
+  report["std_over"] = ToString(SeedScope::kTraining);
+  nlohmann::json config = options.ToJson();
+  config["shots"] = shots;
+  StampReport(report, "hinge_sweep", context.command, config);
+  return report;
+}
+
+}  // namespace hpn::studies

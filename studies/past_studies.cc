@@ -1,0 +1,132 @@
+#include "hpn/studies/past_studies.h"
+
+#include <numeric>
+
+#include "hpn/internal/check.h"
+#include "hpn/inference/reverse_scorer.h"
+#include "hpn/rng.h"
+#include "hpn/studies/seeded_runs.h"
+
+namespace hpn::studies {
+
+void PastStudyOptions::Validate() const {
+  hpn::internal::CheckPositive("PastStudyOptions", "trials", trials);
+  if (!map && !feasible) {
+    hpn::internal::ThrowInvalidArgument("PastStudyOptions", "say which past: map, feasible or both.");
+  }
+  hpn::internal::CheckPositive("PastStudyOptions", "prior_sigma", prior_sigma);
+  ceres.Validate();
+  ipopt.Validate();
+}
+
+nlohmann::json PastStudyOptions::ToJson() const {
+  return {{"trials", trials}, {"map", map}, {"feasible", feasible}, {"prior_sigma", prior_sigma},
+          {"feasible_probability", feasible_probability}, {"ceres", ceres.ToJson()}, {"ipopt", ipopt.ToJson()},
+          {"seed", seed}};
+}
+
+inference::PastBounds WorldPastBounds(const Dataset& data) {
+  inference::PastBounds bounds;
+  const nlohmann::json config = nlohmann::json::parse(data.metadata.world_config_json, nullptr, false);
+  if (config.is_discarded() || !config.contains("physics")) return bounds;
+  const nlohmann::json& p = config["physics"];
+  auto vector = [](const nlohmann::json& j) {
+    const auto v = j.get<std::vector<double>>();
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  };
+  if (p.contains("lower") && p.contains("upper")) {
+    bounds.state_lower = vector(p["lower"]);
+    bounds.state_upper = vector(p["upper"]);
+  }
+  if (p.contains("velocity_limit")) {
+    // Commanded actions beyond the limits saturate; twice the limit bounds what is useful.
+    bounds.action_upper = 2.0 * vector(p["velocity_limit"]);
+    bounds.action_lower = -bounds.action_upper;
+  }
+  return bounds;
+}
+
+nlohmann::json RunPastStudy(inference::DynamicsView dynamics, inference::HabitsView habits, const Dataset& data,
+                            const PastStudyOptions& options, const StudyContext& context) {
+  options.Validate();
+  const inference::PastBounds bounds = WorldPastBounds(data);
+  const TransitionTable table = data.Flatten();
+  std::vector<int64_t> targets(table.size());
+  std::iota(targets.begin(), targets.end(), 0);
+  std::mt19937_64 rng(options.seed);
+  Shuffle(targets, rng);
+  targets.resize(std::min<int64_t>(options.trials, table.size()));
+
+  nlohmann::json records = nlohmann::json::array();
+  int map_converged = 0, feasible_converged = 0, inside = 0;
+  double map_state_error = 0.0, feasible_state_error = 0.0;
+  for (size_t i = 0; i < targets.size(); ++i) {
+    const int64_t t = targets[i];
+    const Eigen::VectorXd z = table.states.col(t), a = table.actions.col(t), next = table.next_states.col(t),
+                          u = table.commands.col(t);
+    const int k = table.operator_ids[t];
+    nlohmann::json record = {{"transition", t}, {"operator", k}};
+    // Start from "no motion": the past at z' with zero action.
+    const Eigen::VectorXd a0 = Eigen::VectorXd::Zero(dynamics.action_dim());
+    inference::PastProblem problem(dynamics, next);
+    problem.WithHabit(habits, k, u).WithStatePrior(next, options.prior_sigma);
+    if (options.map) {
+      const inference::SolvedPast p = inference::SolvePast(problem, next, a0, options.ceres);
+      map_converged += p.summary.converged();
+      map_state_error += (p.state - z).norm();
+      record["map"] = {{"summary", p.summary.ToJson()},
+                       {"log_joint", problem.LogJoint(p.state, p.action)},
+                       {"state_error", (p.state - z).norm()},
+                       {"action_error", (p.action - a).norm()}};
+    }
+    if (options.feasible) {
+      problem.WithBounds(bounds).InsideFeasibleSet(options.feasible_probability);
+      const inference::SolvedPast p = inference::SolvePastWithIpopt(problem, next, a0, options.ipopt);
+      const double mahalanobis2 = problem.PhysicsMahalanobis2(p.state, p.action);
+      const inference::FeasibleSet& feasible_set = *problem.feasible_set();
+      feasible_converged += p.summary.converged();
+      inside += feasible_set.Contains(mahalanobis2, options.ipopt.constraint_tolerance);
+      feasible_state_error += (p.state - z).norm();
+      record["feasible"] = {{"summary", p.summary.ToJson()},
+                            {"mahalanobis2", mahalanobis2},
+                            {"radius2", feasible_set.radius2()},
+                            {"state_error", (p.state - z).norm()},
+                            {"action_error", (p.action - a).norm()}};
+    }
+    records.push_back(record);
+    context.Progress("past", static_cast<int64_t>(i) + 1, static_cast<int64_t>(targets.size()));
+  }
+  const double n = static_cast<double>(targets.size());
+  nlohmann::json report = {{"seed", options.seed}, {"trials", records}, {"num_trials", static_cast<int64_t>(targets.size())}};
+  if (options.map) {
+    report["map"] = {{"converged", map_converged / n}, {"mean_state_error", map_state_error / n}};
+  }
+  if (options.feasible) {
+    report["feasible"] = {{"converged", feasible_converged / n}, {"inside_feasible_set", inside / n},
+                          {"mean_state_error", feasible_state_error / n}};
+  }
+  StampReport(report, "past", context.command, options.ToJson());
+  return report;
+}
+
+nlohmann::json RunAssignmentStudy(inference::HabitsView habits, const Dataset& data,
+                                  inference::AssignmentOptions options, bool known_counts,
+                                  const StudyContext& context) {
+  std::vector<int> truth;
+  for (const Episode& e : data.episodes) truth.push_back(e.operator_id);
+  if (known_counts) {
+    options.known_counts.assign(habits.num_operators(), 0.0);
+    for (int t : truth) options.known_counts[t] += 1.0;
+  }
+  const inference::Assignment result =
+      inference::AssignOperators(inference::EpisodeLogLikelihoods(habits, data), truth, options);
+  nlohmann::json report = result.ToJson();
+  report["truth"] = truth;
+  report["num_episodes"] = static_cast<int64_t>(truth.size());
+  report["chance"] = 1.0 / habits.num_operators();
+  StampReport(report, "assign", context.command,
+              {{"tau", options.tau}, {"known_counts", options.known_counts}, {"max_iterations", options.max_iterations}});
+  return report;
+}
+
+}  // namespace hpn::studies

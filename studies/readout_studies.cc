@@ -1,0 +1,65 @@
+#include "hpn/studies/readout_studies.h"
+
+#include "hpn/inference/fingerprint.h"
+#include "hpn/studies/seeded_runs.h"
+
+namespace hpn::studies {
+
+InterventionsStudy InterventionsOverSeeds(inference::DynamicsView dynamics, const TransitionTable& data,
+                                          inference::InterventionOptions options, const std::vector<uint64_t>& seeds,
+                                          const StudyContext& context) {
+  InterventionsStudy out;
+  out.report = RepeatOverSeeds(seeds, SeedScope::kDraws, [&](uint64_t seed) {
+    options.seed = seed;
+    inference::InterventionReport r = inference::RunInterventions(dynamics, data, options);
+    nlohmann::json record = r.ToJson();
+    if (!out.first) out.first = std::move(r);
+    return record;
+  });
+  StampReport(out.report, "intervene", context.command, {{"mix_alternatives", options.mix_alternatives}});
+  return out;
+}
+
+nlohmann::json MultistepOverSeeds(inference::DynamicsView dynamics, const Dataset& data,
+                                  inference::MultistepOptions options, const std::vector<uint64_t>& seeds,
+                                  const StudyContext& context) {
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kDraws, [&](uint64_t seed) {
+    options.seed = seed;
+    return inference::MultistepRatios(dynamics, data, options).ToJson();
+  });
+  StampReport(report, "multistep", context.command,
+              {{"horizons", options.horizons}, {"windows", options.max_windows}});
+  return report;
+}
+
+nlohmann::json LouoOverSeeds(const Dataset& data, models::LouoOptions options, const std::vector<uint64_t>& seeds,
+                             const StudyContext& context) {
+  const int operators = options.operators.empty() ? data.metadata.num_operators()
+                                                  : static_cast<int>(options.operators.size());
+  const int64_t total = 3 * static_cast<int64_t>(operators) * static_cast<int64_t>(seeds.size());
+  int64_t finished = 0;
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kTraining, [&](uint64_t seed) {
+    options.seed = seed;
+    options.progress = [&](int done, int) { context.Progress("louo", finished + done, total); };
+    nlohmann::json record = models::LeaveOneUserOut(data, options).ToJson();
+    finished += 3 * operators;
+    return record;
+  });
+  options.progress = nullptr;
+  nlohmann::json config = options.ToJson();
+  config.erase("seed");
+  StampReport(report, "louo", context.command, config);
+  return report;
+}
+
+nlohmann::json FingerprintOverSeeds(inference::HabitsView pooled, const Dataset& data,
+                                    const std::vector<uint64_t>& seeds, const StudyContext& context) {
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kDraws, [&](uint64_t seed) {
+    return inference::OperatorFingerprint(pooled, data, seed).ToJson();
+  });
+  StampReport(report, "fingerprint", context.command,
+              {{"classifier", "nearest centroid, leave one episode out"}, {"policy", "pooled prior (kAnyOperator)"}});
+  return report;
+}
+
+}  // namespace hpn::studies

@@ -1,0 +1,114 @@
+#include "hpn/studies/reverse_scoring_study.h"
+
+#include <cmath>
+
+#include "hpn/atomic_file.h"
+#include "hpn/inference/interventions.h"
+#include "hpn/report.h"
+
+namespace hpn::studies {
+
+namespace {
+
+// One seed's scoring figures with operator identification beside them.
+nlohmann::json ScoringRecord(const inference::ReverseScoringResult& run,
+                             const inference::OperatorIdentification& identification) {
+  nlohmann::json record = run.ToJson();
+  record["operator_id_top1"] = identification.top1;
+  record["chance"] = identification.chance;
+  return record;
+}
+
+}  // namespace
+
+ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inference::ReverseScoringOptions options,
+                           const std::vector<uint64_t>& seeds, const StudyContext& context) {
+  CheckSeeds(seeds);
+  ScoringRuns out;
+  out.seeds = seeds;
+  const int64_t trials = std::min<int64_t>(options.num_trials, test.num_transitions());
+  const int64_t total = trials * static_cast<int64_t>(seeds.size());
+  const inference::OperatorIdentification identification = inference::IdentifyOperators(models.habits, test);
+  std::vector<nlohmann::json> per_seed;
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    options.seed = seeds[i];
+    options.progress = [&context, i, trials, total](int64_t done, int64_t) {
+      context.Progress("score", static_cast<int64_t>(i) * trials + done, total);
+    };
+    out.runs.push_back(inference::ScoreReverse(models.dynamics, models.habits, models.pooled, test, options));
+    nlohmann::json record = ScoringRecord(out.runs.back(), identification);
+    record["seed"] = seeds[i];
+    per_seed.push_back(std::move(record));
+  }
+  options.progress = nullptr;
+  out.report = SeededReport(per_seed, seeds, SeedScope::kCandidates);
+  out.report["operator_identification"] = identification.ToJson();
+  nlohmann::json config = options.ToJson();
+  config.erase("seed");
+  StampReport(out.report, "score", context.command, config);
+  return out;
+}
+
+void WriteTrialsCsv(const ScoringRuns& scoring, const std::string& path) {
+  WriteTextFileAtomically(path, [&](std::ostream& out) {
+    out << "seed,trial,transition,operator,task,true_index,mass_physics_only,mass_correct_habit,"
+           "mass_wrong_habit,mass_pooled_habit,top1_physics_only,top1_correct_habit,"
+           "top1_wrong_habit,wins,gt_feasible,solver_failures\n";
+    for (size_t i = 0; i < scoring.runs.size(); ++i) {
+      for (const inference::TrialRecord& r : scoring.runs[i].trials) {
+        out << scoring.seeds[i] << ',' << r.trial << ',' << r.transition << ',' << r.operator_id << ',' << r.task_id
+            << ',' << r.true_index << ',' << r.mass_physics_only << ',' << r.mass_correct_habit << ','
+            << r.mass_wrong_habit << ',';
+        if (std::isfinite(r.mass_pooled_habit)) out << r.mass_pooled_habit;
+        out << ',' << r.top1_physics_only << ',' << r.top1_correct_habit << ',' << r.top1_wrong_habit << ',' << r.wins
+            << ',' << r.gt_feasible << ',' << r.solver_failures << '\n';
+      }
+    }
+  });
+}
+
+nlohmann::json ReverseScoringStudyOptions::ToJson() const {
+  nlohmann::json s = scoring.ToJson();
+  s.erase("seed");
+  return {{"world", world.ToJson()}, {"scoring", s}, {"scope", studies::ToString(scope)}, {"world_seed", world_seed}};
+}
+
+ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& options, const StudyContext& context) {
+  CheckSeeds(options.seeds);
+  const StudyModels all{true, true, true};
+  ReverseScoringStudy out;
+  // The physics-facing readout of the world's f: the shuffle ratio on the test episodes.
+  auto shuffle_record = [](const StudyWorld& w, uint64_t seed) {
+    const inference::InterventionRatio r = inference::ShuffleRatio(*w.f, w.split.test.Flatten(), seed);
+    return nlohmann::json{{"ratios", {{"shuffle", r.ratio}}}, {"mse", {{"true", r.mse_true}, {"shuffle", r.mse_intervened}}}};
+  };
+  if (options.scope == SeedScope::kCandidates) {
+    out.world = MakeStudyWorld(options.world, options.world_seed, all, context);
+    const ScoringRuns scoring = ScoreOverSeeds({*out.world.f, *out.world.habits, *out.world.pooled}, out.world.split.test,
+                                               options.scoring, options.seeds, context);
+    out.report = scoring.report;
+    out.report.update(shuffle_record(out.world, options.world_seed));
+  } else {
+    std::vector<nlohmann::json> per_seed;
+    for (size_t i = 0; i < options.seeds.size(); ++i) {
+      const uint64_t seed = options.seeds[i];
+      StudyWorld w = MakeStudyWorld(options.world, seed, all, context);
+      inference::ReverseScoringOptions scoring = options.scoring;
+      scoring.seed = seed;
+      const inference::ReverseScoringResult run = inference::ScoreReverse(*w.f, *w.habits, *w.pooled, w.split.test, scoring);
+      nlohmann::json record = ScoringRecord(run, inference::IdentifyOperators(*w.habits, w.split.test));
+      record.update(shuffle_record(w, seed));
+      record["seed"] = seed;
+      per_seed.push_back(std::move(record));
+      context.Progress("pipeline seeds", static_cast<int64_t>(i) + 1, static_cast<int64_t>(options.seeds.size()));
+      if (i == 0) out.world = std::move(w);
+    }
+    out.report = SeededReport(per_seed, options.seeds, SeedScope::kPipeline);
+  }
+  out.report["world"] = nlohmann::json::parse(out.world.data.metadata.world_config_json);
+  out.report["dataset"] = SummarizeDataset(out.world.data);
+  StampReport(out.report, "reverse_scoring", context.command, options.ToJson());
+  return out;
+}
+
+}  // namespace hpn::studies

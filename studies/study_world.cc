@@ -1,0 +1,89 @@
+#include "hpn/studies/study_world.h"
+
+#include "hpn/internal/check.h"
+
+namespace hpn::studies {
+
+models::DynamicsTraining StudyWorldOptions::DefaultDynamicsTraining() {
+  models::DynamicsTraining t;
+  t.train.epochs = 40;
+  return t;
+}
+
+models::HabitTraining StudyWorldOptions::DefaultHabitTraining(int epochs) {
+  models::HabitTraining t;
+  t.train.epochs = epochs;
+  return t;
+}
+
+StudyWorldOptions StudyWorldOptions::Default() { return {}; }
+
+StudyWorldOptions StudyWorldOptions::Quick() {
+  StudyWorldOptions o;
+  o.world.num_operators = 4;
+  o.world.num_tasks = 2;
+  o.world.episodes_per_operator_task = 4;
+  o.world.steps_per_episode = 60;
+  o.f_spec.hidden = {64, 64};
+  o.habit_training = DefaultHabitTraining(30);
+  return o;
+}
+
+void StudyWorldOptions::Validate() const {
+  world.Validate();
+  hpn::internal::CheckInRange("StudyWorldOptions", "test_fraction", test_fraction, 0.0, 0.9);
+  f_training.train.Validate();
+  habit_training.train.Validate();
+}
+
+nlohmann::json StudyWorldOptions::ToJson() const {
+  return {{"world", "arm7"},
+          {"operators", world.num_operators},
+          {"tasks", world.num_tasks},
+          {"episodes_per_operator_task", world.episodes_per_operator_task},
+          {"steps_per_episode", world.steps_per_episode},
+          {"split", {{"axis", "episode"}, {"test_fraction", test_fraction}}},
+          {"f", {{"kind", models::ToString(f_spec.kind)}, {"hidden", f_spec.hidden}, {"training", f_training.ToJson()}}},
+          {"habits", {{"hidden", habit_spec.hidden}, {"training", habit_training.ToJson()}}}};
+}
+
+StudyWorld MakeStudyWorld(const StudyWorldOptions& options, uint64_t seed, StudyModels which,
+                          const StudyContext& context) {
+  options.Validate();
+  StudyWorld w;
+  w.seed = seed;
+  w.data = models::GenerateArm7(options.world, seed);
+  w.split = Split(w.data, SplitAxis::kEpisode, options.test_fraction, seed);
+  w.config = options.ToJson();
+  w.config["seed"] = seed;
+  w.config["transitions"] = w.data.num_transitions();
+  auto epochs = [&](const char* task) {
+    return [&context, task](const models::TrainProgress& p) { context.Progress(task, p.epoch, p.num_epochs); };
+  };
+  if (which.f) {
+    models::DynamicsTraining training = options.f_training;
+    training.train.seed = seed;
+    training.train.progress = epochs("train f");
+    w.f = models::FitDynamicsModel(w.split.train, options.f_spec, training).model;
+  }
+  for (const bool pooled : {false, true}) {
+    if (pooled ? !which.pooled : !which.habits) continue;
+    models::HabitTraining training = options.habit_training;
+    training.train.seed = seed;
+    training.train.progress = epochs(pooled ? "train pooled habits" : "train habits");
+    models::HabitSpec spec = options.habit_spec;
+    spec.pooled = pooled;
+    (pooled ? w.pooled : w.habits) = models::FitHabitModel(w.split.train, spec, training).model;
+  }
+  return w;
+}
+
+models::DynamicsModel TrainPhysicsWithout(const StudyWorldOptions& options, const Dataset& data, int held_out,
+                                          uint64_t seed) {
+  models::DynamicsTraining training = options.f_training;
+  training.train.seed = seed;
+  const Dataset others = Filter(data, [held_out](const Episode& e) { return e.operator_id != held_out; });
+  return models::FitDynamicsModel(others, options.f_spec, training).model;
+}
+
+}  // namespace hpn::studies
