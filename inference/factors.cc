@@ -21,9 +21,11 @@ class AnalyticPhysicsCost final : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const int dz = factor_.state_dim(), da = factor_.action_dim();
     const Eigen::Map<const Eigen::MatrixXd> z(parameters[0], dz, 1), a(parameters[1], da, 1);
+    // With the state held constant Ceres asks for the action block only: half the passes.
+    const bool action_only = jacobians != nullptr && jacobians[0] == nullptr;
     if (jacobians == nullptr) {
       prediction_ = predictor_->Predict(z, a);
-    } else if (!predictor_->PredictWithJacobian(z, a, &prediction_, &jacobian_)) {
+    } else if (!predictor_->PredictWithJacobian(z, a, &prediction_, &jacobian_, action_only)) {
       return false;
     }
     Eigen::Map<Eigen::VectorXd> w(residuals, dz);
@@ -34,7 +36,7 @@ class AnalyticPhysicsCost final : public ceres::CostFunction {
     // Ceres wants each block row-major: J_b[i * size_b + j] = d w_i / d x_j.
     for (int block = 0; block < 2; ++block) {
       if (jacobians[block] == nullptr) continue;
-      const int first = block == 0 ? 0 : dz, size = block == 0 ? dz : da;
+      const int first = block == 0 || action_only ? 0 : dz, size = block == 0 ? dz : da;
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out(jacobians[block], dz, size);
       for (int j = 0; j < size; ++j) {
         Eigen::VectorXd column = jacobian_.col(first + j);

@@ -1,9 +1,18 @@
 // SolveInverseDynamicsBatch: a_i = argmin_a 1/2 |S_f^{-1/2} (f(z_i, a) - z'_i)|^2 for many i.
 //
-// Levenberg-Marquardt per target, as Ceres would run it on each (the same tolerances,
-// damping mu on diag(J'J)), but every iteration evaluates f and its Jacobian for all
-// targets still running as one batch, so the network passes are GEMMs rather than
-// matrix-vector products. Targets converge, stall or run out of iterations on their own.
+// Levenberg-Marquardt per target with Ceres' damping rules, two things changed for speed:
+//   * every evaluation of f (and of its Jacobian) runs for all targets still running as
+//     one batch, so the network passes are GEMMs rather than matrix-vector products;
+//   * the Jacobian (7 forward-mode passes, most of an iteration's cost) is kept from step
+//     to step while the model still predicts the decrease well (gain >= 1/2), and
+//     recomputed after a poor or rejected step. The residual is always exact, so a target
+//     whose residual vanishes is solved whatever Jacobian led there; the tolerances that
+//     read the Jacobian (gradient, function, step) stop a target only with a fresh one.
+// Inverse dynamics is square (dim a = dim z) and the aims are reachable in the common
+// case, which is where reuse pays: one Jacobian, then a few one-pass steps.
+// Targets are solved in blocks of kBlock, and every network pass is padded to kBlock
+// columns: the buffers then keep one size, stay in cache and are never reallocated (a
+// fresh buffer costs a page fault per 4 KiB, which at these sizes rivals the arithmetic).
 #include <cmath>
 #include <vector>
 
@@ -23,8 +32,14 @@ constexpr double kInitialDamping = 1e-4;
 constexpr double kMaxDamping = 1e32;
 constexpr double kMinDiagonal = 1e-6;
 constexpr double kMinGain = 1e-3;
+constexpr double kReuseGain = 0.5;  // keep the Jacobian after a step at least this good
+constexpr Eigen::Index kBlock = 32;
 
-struct TargetState {
+struct Target {
+  Eigen::VectorXd residual;  // whitened, at the current action
+  Eigen::MatrixXd jacobian;  // whitened d residual / d action
+  bool exact = false;        // the Jacobian was taken at the current action
+  bool refresh = true;       // take a new Jacobian before the next step
   double cost = 0.0;
   double damping = kInitialDamping;
   int rejections = 0;
@@ -62,104 +77,134 @@ std::vector<SolvedPast> SolveInverseDynamicsBatch(DynamicsView dynamics, const E
   }
   const models::DiagonalGaussian& noise = dynamics.noise();
   Eigen::MatrixXd actions = initial_actions;
-  std::vector<TargetState> targets(n);
-  Eigen::MatrixXd prediction, jacobian, z, a, next, trial;
-  std::vector<Eigen::Index> running(n);
-  for (Eigen::Index i = 0; i < n; ++i) running[i] = i;
-  Eigen::MatrixXd steps(da, n);
-  auto gather = [&](const std::vector<Eigen::Index>& columns, const Eigen::MatrixXd& from, Eigen::MatrixXd* to) {
-    to->resize(from.rows(), static_cast<Eigen::Index>(columns.size()));
-    for (size_t c = 0; c < columns.size(); ++c) to->col(c) = from.col(columns[c]);
+  std::vector<Target> targets(n);
+  Eigen::MatrixXd prediction, jacobian, z, a, trial, steps(da, kBlock);
+  // The columns of `from`, padded to kBlock with copies of the first.
+  auto gather = [](const std::vector<Eigen::Index>& columns, const Eigen::MatrixXd& from, Eigen::MatrixXd* to) {
+    to->resize(from.rows(), kBlock);
+    for (Eigen::Index c = 0; c < kBlock; ++c) {
+      to->col(c) = from.col(columns[c < static_cast<Eigen::Index>(columns.size()) ? c : 0]);
+    }
   };
-  // The whitened residual of column c of a prediction against its target.
-  auto whitened = [&](const Eigen::MatrixXd& predicted, Eigen::Index c, Eigen::Index target) {
-    Eigen::VectorXd w = predicted.col(c) - next_states.col(target);  // the physics factor's residual
+  // The physics factor's whitened residual of column c of a prediction against target i.
+  auto whitened = [&](const Eigen::MatrixXd& predicted, Eigen::Index c, Eigen::Index i) {
+    Eigen::VectorXd w = predicted.col(c) - next_states.col(i);
     noise.Whiten(w.data(), w.data());
     return w;
   };
+  auto finish = [&](Eigen::Index i, SolveTermination termination, const char* message) {
+    out[i].summary.termination = termination;
+    out[i].summary.message = message;
+  };
 
-  for (int iteration = 0; iteration <= options.max_iterations && !running.empty(); ++iteration) {
-    gather(running, states, &z);
-    gather(running, actions, &a);
-    f->PredictWithJacobian(z, a, &prediction, &jacobian);
-    const Eigen::Index m = static_cast<Eigen::Index>(running.size());
-    // One LM step per running target, from its Jacobian with respect to the action.
-    std::vector<char> stop(m, 0);
-    std::vector<double> predicted(m, 0.0);
-    for (Eigen::Index c = 0; c < m; ++c) {
-      const Eigen::Index i = running[c];
-      steps.col(c).setZero();
-      const Eigen::VectorXd r = whitened(prediction, c, i);
-      SolvedPast& result = out[i];
-      if (iteration == 0) result.summary.initial_cost = targets[i].cost = 0.5 * r.squaredNorm();
-      Eigen::MatrixXd j(dz, da);
-      for (int k = 0; k < da; ++k) {
-        j.col(k) = jacobian.col((dz + k) * m + c);
-        noise.Whiten(j.col(k).data(), j.col(k).data());
+  for (Eigen::Index first = 0; first < n; first += kBlock) {
+  std::vector<Eigen::Index> running;
+  for (Eigen::Index i = first; i < std::min(first + kBlock, n); ++i) running.push_back(i);
+  for (int iteration = 0; !running.empty(); ++iteration) {
+    // Fresh Jacobians (and residuals) where asked for: all at the first iteration.
+    std::vector<Eigen::Index> refresh;
+    for (Eigen::Index i : running) {
+      if (targets[i].refresh) refresh.push_back(i);
+    }
+    if (!refresh.empty()) {
+      gather(refresh, states, &z);
+      gather(refresh, actions, &a);
+      f->PredictWithJacobian(z, a, &prediction, &jacobian, /*second_only=*/true);
+      for (Eigen::Index c = 0; c < static_cast<Eigen::Index>(refresh.size()); ++c) {
+        Target& t = targets[refresh[c]];
+        t.residual = whitened(prediction, c, refresh[c]);
+        t.cost = 0.5 * t.residual.squaredNorm();
+        t.jacobian.resize(dz, da);
+        for (int k = 0; k < da; ++k) {
+          t.jacobian.col(k) = jacobian.col(k * kBlock + c);
+          noise.Whiten(t.jacobian.col(k).data(), t.jacobian.col(k).data());
+        }
+        t.exact = true;
+        t.refresh = false;
+        if (iteration == 0) out[refresh[c]].summary.initial_cost = t.cost;
       }
-      const Eigen::VectorXd gradient = j.transpose() * r;
-      if (gradient.lpNorm<Eigen::Infinity>() <= options.gradient_tolerance) {
-        result.summary.termination = SolveTermination::kConvergence;
-        result.summary.message = "Gradient tolerance reached.";
-        stop[c] = 1;
+    }
+    // One LM step per running target; some stop here.
+    std::vector<Eigen::Index> stepping;
+    std::vector<double> predicted;
+    for (Eigen::Index i : running) {
+      Target& t = targets[i];
+      const Eigen::VectorXd gradient = t.jacobian.transpose() * t.residual;
+      if (t.cost <= options.cost_tolerance) {
+        finish(i, SolveTermination::kConvergence, "Cost tolerance reached.");
         continue;
       }
-      if (iteration == options.max_iterations) {
-        result.summary.termination = SolveTermination::kNoConvergence;
-        result.summary.message = "Maximum number of iterations reached.";
-        stop[c] = 1;
+      if (t.exact && gradient.lpNorm<Eigen::Infinity>() <= options.gradient_tolerance) {
+        finish(i, SolveTermination::kConvergence, "Gradient tolerance reached.");
         continue;
       }
-      const Eigen::MatrixXd jtj = j.transpose() * j;
+      if (out[i].summary.iterations >= options.max_iterations) {
+        finish(i, SolveTermination::kNoConvergence, "Maximum number of iterations reached.");
+        continue;
+      }
+      const Eigen::MatrixXd jtj = t.jacobian.transpose() * t.jacobian;
       Eigen::MatrixXd normal = jtj;
-      normal.diagonal() += targets[i].damping * jtj.diagonal().cwiseMax(kMinDiagonal);
+      normal.diagonal() += t.damping * jtj.diagonal().cwiseMax(kMinDiagonal);
+      const Eigen::Index c = static_cast<Eigen::Index>(stepping.size());
       steps.col(c) = normal.ldlt().solve(-gradient);
       // The decrease the Gauss-Newton model predicts for this step.
-      predicted[c] = -gradient.dot(steps.col(c)) - 0.5 * steps.col(c).dot(jtj * steps.col(c));
+      predicted.push_back(-gradient.dot(steps.col(c)) - 0.5 * steps.col(c).dot(jtj * steps.col(c)));
+      stepping.push_back(i);
     }
-    // Evaluate the proposed actions of every target that is still stepping.
-    gather(running, actions, &trial);
-    trial.noalias() += steps.leftCols(m);
+    if (stepping.empty()) break;
+    gather(stepping, states, &z);
+    gather(stepping, actions, &trial);
+    trial.leftCols(static_cast<Eigen::Index>(stepping.size())) += steps.leftCols(static_cast<Eigen::Index>(stepping.size()));
     const Eigen::MatrixXd& proposed = f->Predict(z, trial);
     std::vector<Eigen::Index> next_running;
-    for (Eigen::Index c = 0; c < m; ++c) {
-      const Eigen::Index i = running[c];
-      if (stop[c]) continue;
+    for (size_t c = 0; c < stepping.size(); ++c) {
+      const Eigen::Index i = stepping[c];
+      Target& t = targets[i];
       SolvedPast& result = out[i];
-      TargetState& t = targets[i];
-      result.summary.iterations = iteration + 1;
-      const double new_cost = 0.5 * whitened(proposed, c, i).squaredNorm();
+      result.summary.iterations += 1;
+      const Eigen::VectorXd r = whitened(proposed, static_cast<Eigen::Index>(c), i);
+      const double new_cost = 0.5 * r.squaredNorm();
       const double decrease = t.cost - new_cost;
       const double gain = predicted[c] > 0.0 ? decrease / predicted[c] : -1.0;
       if (std::isfinite(new_cost) && decrease > 0.0 && gain > kMinGain) {
-        // Accepted: widen the trust region as Ceres does, by how well the model predicted.
-        const double step_norm = steps.col(c).norm();
-        actions.col(i) = trial.col(c);
+        const bool from_exact = t.exact;
+        const double step_norm = steps.col(static_cast<Eigen::Index>(c)).norm();
+        actions.col(i) = trial.col(static_cast<Eigen::Index>(c));
+        // Broyden's secant update keeps the reused Jacobian consistent with the step just
+        // taken: J <- J + (dr - J da) da' / |da|^2 (rank one, no network pass).
+        const Eigen::VectorXd delta = steps.col(static_cast<Eigen::Index>(c));
+        t.jacobian += (r - t.residual - t.jacobian * delta) * delta.transpose() / delta.squaredNorm();
+        t.residual = r;
         t.cost = new_cost;
+        // Widen the trust region as Ceres does, by how well the model predicted.
         t.damping *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3));
         t.rejections = 0;
-        if (decrease <= options.function_tolerance * (t.cost + decrease)) {
-          result.summary.termination = SolveTermination::kConvergence;
-          result.summary.message = "Function tolerance reached.";
-          continue;
+        t.exact = false;
+        t.refresh = gain < kReuseGain;  // a well-predicted step keeps its Jacobian
+        if (from_exact) {  // the tolerances that read the Jacobian apply to its own step only
+          if (decrease <= options.function_tolerance * (t.cost + decrease)) {
+            finish(i, SolveTermination::kConvergence, "Function tolerance reached.");
+            continue;
+          }
+          if (step_norm <= options.parameter_tolerance * (actions.col(i).norm() + options.parameter_tolerance)) {
+            finish(i, SolveTermination::kConvergence, "Parameter tolerance reached.");
+            continue;
+          }
         }
-        if (step_norm <= options.parameter_tolerance * (actions.col(i).norm() + options.parameter_tolerance)) {
-          result.summary.termination = SolveTermination::kConvergence;
-          result.summary.message = "Parameter tolerance reached.";
-          continue;
-        }
+      } else if (!t.exact) {
+        t.refresh = true;  // a poor step from a reused Jacobian: take a fresh one and try again
       } else {
-        // Rejected: shrink the region, faster with every rejection in a row.
+        // Rejected with an exact Jacobian: shrink the region, faster with each rejection in a row.
         t.damping *= 2.0 * static_cast<double>(1 << std::min(++t.rejections, 20));
         if (t.damping > kMaxDamping) {
-          result.summary.termination = SolveTermination::kConvergence;
-          result.summary.message = "Minimum trust region radius reached.";
+          finish(i, SolveTermination::kConvergence, "Minimum trust region radius reached.");
           continue;
         }
       }
       next_running.push_back(i);
     }
     running = std::move(next_running);
+  }
   }
   for (Eigen::Index i = 0; i < n; ++i) {
     out[i].state = states.col(i);

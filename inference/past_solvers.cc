@@ -45,13 +45,15 @@ void PastSolverOptions::Validate() const {
   hpn::internal::CheckNonNegative("PastSolverOptions", "function_tolerance", function_tolerance);
   hpn::internal::CheckNonNegative("PastSolverOptions", "gradient_tolerance", gradient_tolerance);
   hpn::internal::CheckNonNegative("PastSolverOptions", "parameter_tolerance", parameter_tolerance);
+  hpn::internal::CheckNonNegative("PastSolverOptions", "cost_tolerance", cost_tolerance);
 }
 
 nlohmann::json PastSolverOptions::ToJson() const {
   return {{"max_iterations", max_iterations},
           {"function_tolerance", function_tolerance},
           {"gradient_tolerance", gradient_tolerance},
-          {"parameter_tolerance", parameter_tolerance}};
+          {"parameter_tolerance", parameter_tolerance},
+          {"cost_tolerance", cost_tolerance}};
 }
 
 SolvedPast SolvePast(const PastProblem& problem, const Eigen::VectorXd& initial_state,

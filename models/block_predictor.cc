@@ -28,15 +28,19 @@ class FoldedPredictor final : public BlockPredictor<Scalar> {
   bool has_jacobian() const override { return true; }
 
   bool PredictWithJacobian(const Eigen::Ref<const Matrix>& first, const Eigen::Ref<const Matrix>& second,
-                           Matrix* prediction, Matrix* jacobian) override {
+                           Matrix* prediction, Matrix* jacobian, bool second_only) override {
     FillInputs(first, second);
     network_.ForwardBatch(inputs_, &workspace_);
     *prediction = workspace_.output();
-    const int count = static_cast<int>(first.rows() + second.rows());
+    const int offset = second_only ? static_cast<int>(first.rows()) : 0;
+    const int count = static_cast<int>(first.rows() + second.rows()) - offset;
     const Eigen::Index n = first.cols();
-    network_.mlp.JacobianBatch(0, count, &workspace_, jacobian);
-    // The skip connection adds the identity on its first skip_dim inputs.
-    for (int j = 0; j < std::min(count, network_.skip_dim); ++j) jacobian->row(j).segment(j * n, n).array() += Scalar(1);
+    network_.mlp.JacobianBatch(offset, count, &workspace_, jacobian);
+    // The skip connection adds the identity on its first skip_dim inputs (and outputs).
+    for (int j = 0; j < count; ++j) {
+      const int input = offset + j;
+      if (input < network_.skip_dim) jacobian->row(input).segment(j * n, n).array() += Scalar(1);
+    }
     return true;
   }
 

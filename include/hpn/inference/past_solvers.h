@@ -59,6 +59,9 @@ struct PastSolverOptions {
   double function_tolerance = 1e-10;   // relative decrease of the cost that stops a solve
   double gradient_tolerance = 1e-10;   // max-norm of the gradient that stops a solve
   double parameter_tolerance = 1e-8;   // relative step that stops a solve
+  // Batched inverse dynamics: a cost 1/2 |w|^2 at or below this is solved (|w| ~ 1.4e-8
+  // noise sigmas: the aim is met to working precision).
+  double cost_tolerance = 1e-16;
 
   void Validate() const;
   nlohmann::json ToJson() const;

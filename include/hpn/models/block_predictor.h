@@ -35,13 +35,14 @@ class BlockPredictor {
 
   // Whether PredictWithJacobian gives the Jacobian.
   virtual bool has_jacobian() const { return false; }
-  // The prediction and its Jacobian with respect to the inputs [first; second]:
-  // output_dim x (input_dim N), block j (columns j N .. j N + N - 1) holding
-  // d prediction / d input j of every sample. Returns false, leaving both untouched, for
-  // a model that offers no Jacobian (the caller then differentiates another way).
+  // The prediction and its Jacobian with respect to the inputs [first; second] (or, with
+  // second_only, to `second` alone): output_dim x (count N) for count inputs, block j
+  // (columns j N .. j N + N - 1) holding d prediction / d input j of every sample.
+  // Returns false, leaving both untouched, for a model that offers no Jacobian (the
+  // caller then differentiates another way).
   virtual bool PredictWithJacobian(const Eigen::Ref<const Matrix>& first, const Eigen::Ref<const Matrix>& second,
-                                   Matrix* prediction, Matrix* jacobian) {
-    (void)first, (void)second, (void)prediction, (void)jacobian;
+                                   Matrix* prediction, Matrix* jacobian, bool second_only = false) {
+    (void)first, (void)second, (void)prediction, (void)jacobian, (void)second_only;
     return false;
   }
 };
