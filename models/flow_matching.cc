@@ -1,6 +1,7 @@
 #include "hpn/models/flow_matching.h"
 
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <string>
 
@@ -60,13 +61,42 @@ nlohmann::json FlowMatchingSummary::ToJson() const {
           {"loss_curve", loss_curve}};
 }
 
-namespace {
+Eigen::MatrixXd ConditionalFlowMatcher::Mean(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1,
+                                             const Eigen::RowVectorXd& t) const {
+  return x0 + (x1 - x0) * t.asDiagonal();
+}
 
-// Re-pairs the minibatch by `batch` draws from the OT plan; c follows x1.
-void PairByTransport(const FlowMatchingOptions& options, std::mt19937_64& rng, Eigen::MatrixXd* x0,
-                     Eigen::MatrixXd* x1, Eigen::MatrixXd* c) {
-  const OtPlan plan =
-      options.pairing == OtPairing::kExact ? ExactOtPlan(*x0, *x1) : SinkhornPlan(*x0, *x1, options.sinkhorn);
+Eigen::MatrixXd ConditionalFlowMatcher::SampleXt(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1,
+                                                 const Eigen::RowVectorXd& t, const Eigen::MatrixXd& eps) const {
+  return Mean(x0, x1, t) + Sigma() * eps;
+}
+
+Eigen::MatrixXd ConditionalFlowMatcher::ConditionalVelocity(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1) const {
+  return x1 - x0;
+}
+
+void ConditionalFlowMatcher::Pair(Eigen::MatrixXd*, Eigen::MatrixXd*, Eigen::MatrixXd*, std::mt19937_64&) const {}
+
+void ConditionalFlowMatcher::SamplePath(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1, std::mt19937_64& rng,
+                                        FlowMatchingBatch* b) const {
+  b->t.resize(x0.cols());
+  for (Eigen::Index i = 0; i < x0.cols(); ++i) b->t[i] = Uniform01(rng);
+  b->eps = Eigen::MatrixXd::NullaryExpr(x0.rows(), x0.cols(), [&] { return StandardNormal(rng); });
+  b->xt = SampleXt(x0, x1, b->t, b->eps);
+  b->ut = ConditionalVelocity(x0, x1);
+}
+
+FlowMatchingBatch ConditionalFlowMatcher::SampleBatch(Eigen::MatrixXd* x0, Eigen::MatrixXd* x1, Eigen::MatrixXd* c,
+                                                      std::mt19937_64& rng) const {
+  Pair(x0, x1, c, rng);
+  FlowMatchingBatch b;
+  SamplePath(*x0, *x1, rng, &b);
+  return b;
+}
+
+void OtConditionalFlowMatcher::Pair(Eigen::MatrixXd* x0, Eigen::MatrixXd* x1, Eigen::MatrixXd* c,
+                                    std::mt19937_64& rng) const {
+  const OtPlan plan = pairing_ == OtPairing::kExact ? ExactOtPlan(*x0, *x1) : SinkhornPlan(*x0, *x1, sinkhorn_);
   const auto pairs = SamplePairs(plan, static_cast<int>(x0->cols()), rng);
   Eigen::MatrixXd a(x0->rows(), pairs.size()), b(x1->rows(), pairs.size()), cc(c->rows(), pairs.size());
   for (size_t k = 0; k < pairs.size(); ++k) {
@@ -79,26 +109,18 @@ void PairByTransport(const FlowMatchingOptions& options, std::mt19937_64& rng, E
   *c = std::move(cc);
 }
 
-// x_t and the regression target x1 - x0 of the path.
-void PathPoints(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1, const Eigen::RowVectorXd& t,
-                const Eigen::MatrixXd& eps, double sigma, Eigen::MatrixXd* xt, Eigen::MatrixXd* target) {
-  *xt = x0 + (x1 - x0) * t.asDiagonal() + sigma * eps;
-  *target = x1 - x0;
-}
-
-}  // namespace
-
 double FlowMatchingLoss(const VelocityField& field, const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1,
                         const Eigen::MatrixXd& c, const Eigen::RowVectorXd& t, const Eigen::MatrixXd& eps,
                         double sigma) {
   constexpr const char* kFunction = "FlowMatchingLoss";
   hpn::internal::CheckSizeMatch(kFunction, "x1.cols()", x1.cols(), "x0.cols()", x0.cols());
   hpn::internal::CheckSizeMatch(kFunction, "eps.cols()", eps.cols(), "x0.cols()", x0.cols());
-  Eigen::MatrixXd xt, target, inputs;
-  PathPoints(x0, x1, t, eps, sigma, &xt, &target);
-  field.FillInputs(xt, t, c, &inputs);
+  const ConditionalFlowMatcher path(sigma);
+  Eigen::MatrixXd inputs;
+  field.FillInputs(path.SampleXt(x0, x1, t, eps), t, c, &inputs);
   MlpWorkspace<double> ws;
   field.network().ForwardBatch(inputs, &ws);
+  const Eigen::MatrixXd target = path.ConditionalVelocity(x0, x1);
   return (ws.output() - target).squaredNorm() / static_cast<double>(target.size());
 }
 
@@ -113,9 +135,13 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
   AdamState adam(network.num_parameters());
   TrainOptions adam_options;  // Adam's betas and epsilon at their defaults, no decay
   Eigen::VectorXd gradient(network.num_parameters());
-  Eigen::MatrixXd x0, x1, c, xt, target, inputs, residual;
-  Eigen::RowVectorXd t(batch);
+  Eigen::MatrixXd x0, x1, c, inputs, residual;
+  std::unique_ptr<ConditionalFlowMatcher> matcher =
+      options.method == FlowMatchingMethod::kOtcfm
+          ? std::make_unique<OtConditionalFlowMatcher>(options.sigma, options.pairing, options.sinkhorn)
+          : std::make_unique<ConditionalFlowMatcher>(options.sigma);
   MlpWorkspace<double> ws;
+  FlowMatchingBatch b;
   FlowMatchingSummary summary;
   double window_loss = 0.0;
   int window_count = 0;
@@ -125,17 +151,13 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
         c.rows() != field->condition_dim() || (c.rows() > 0 && c.cols() != batch)) {
       hpn::internal::ThrowInvalidArgument(kFunction, "the data's draw does not match the field's dimensions.");
     }
-    if (options.method == FlowMatchingMethod::kOtcfm) {
-      const auto plan_start = std::chrono::steady_clock::now();
-      PairByTransport(options, rng, &x0, &x1, &c);
-      summary.plan_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
-    }
-    for (int i = 0; i < batch; ++i) t[i] = Uniform01(rng);
-    const Eigen::MatrixXd eps = Eigen::MatrixXd::NullaryExpr(d, batch, [&] { return StandardNormal(rng); });
-    PathPoints(x0, x1, t, eps, options.sigma, &xt, &target);
-    field->FillInputs(xt, t, c, &inputs);
+    const auto plan_start = std::chrono::steady_clock::now();
+    matcher->Pair(&x0, &x1, &c, rng);
+    summary.plan_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
+    matcher->SamplePath(x0, x1, rng, &b);
+    field->FillInputs(b.xt, b.t, c, &inputs);
     network.ForwardBatch(inputs, &ws);
-    residual = ws.output() - target;
+    residual = ws.output() - b.ut;
     const double loss = residual.squaredNorm() / static_cast<double>(residual.size());
     if (!std::isfinite(loss)) {
       hpn::internal::ThrowDomainError(kFunction, "the loss became " + hpn::internal::FormatValue(loss) +

@@ -57,6 +57,23 @@ TrainValidation SplitEpisodesPerOperator(const Dataset& data, const TrainOptions
   return {train.Flatten(), validation.Flatten()};
 }
 
+// The one regression fit behind f, per-operator g and pooled g: normalisers from the
+// training inputs (the first num_normalized rows; one-hot codes pass through) and
+// targets, Adam on the regression objective with early stopping on the validation loss.
+TrainSummary TrainRegression(RegressionNetwork* network, const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
+                             const Eigen::MatrixXd& validation_inputs, const Eigen::MatrixXd& validation_targets,
+                             int num_normalized, const WrongActionHinge& hinge, const TrainOptions& options) {
+  network->FitNormalizers(inputs, targets, num_normalized);
+  RegressionObjective objective(network, inputs, targets, validation_inputs, validation_targets, hinge, options.seed);
+  return MinimizeWithAdam({{&network->mutable_mlp().mutable_parameters()}}, inputs.cols(), objective, options);
+}
+
+// The noise model of predictions against targets: the residuals' RMS per dimension.
+// Fitted on held-out data, so the likelihood is calibrated on data the network did not see.
+DiagonalGaussian NoiseOfResiduals(const Eigen::MatrixXd& predictions, const Eigen::MatrixXd& targets) {
+  return DiagonalGaussian::FitToResiduals(predictions - targets);
+}
+
 }  // namespace
 
 DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,
@@ -69,28 +86,18 @@ DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,
   std::mt19937_64 rng(DeriveSeed(training.train.seed, 1));
   DynamicsFit fit;
   fit.model = DynamicsModel(dz, da, spec, rng);
-  RegressionNetwork& network = fit.model.mutable_network();
   const Eigen::MatrixXd inputs = DynamicsModel::Inputs(split.train.states, split.train.actions);
   const Eigen::MatrixXd validation_inputs =
-      split.validation.size() > 0
-          ? DynamicsModel::Inputs(split.validation.states, split.validation.actions)
-          : Eigen::MatrixXd();
-  network.FitNormalizers(inputs, split.train.next_states, dz + da);
-
-  RegressionObjective objective(&network, inputs, split.train.next_states, validation_inputs,
-                                split.validation.next_states,
-                                {training.hinge_beta, training.hinge_margin, dz, da},
-                                training.train.seed);
-  fit.summary = MinimizeWithAdam({{&network.mutable_mlp().mutable_parameters()}},
-                                 inputs.cols(), objective, training.train);
-
+      split.validation.size() > 0 ? DynamicsModel::Inputs(split.validation.states, split.validation.actions)
+                                  : Eigen::MatrixXd();
+  fit.summary = TrainRegression(&fit.model.mutable_network(), inputs, split.train.next_states, validation_inputs,
+                                split.validation.next_states, dz + da,
+                                {training.hinge_beta, training.hinge_margin, dz, da}, training.train);
   // Noise on held-out residuals (training residuals when there is no validation set).
-  const bool held_out = split.validation.size() > 0;
-  const TransitionTable& calibration = held_out ? split.validation : split.train;
-  const Eigen::MatrixXd residuals =
-      fit.model.PredictBatch(calibration.states, calibration.actions) - calibration.next_states;
-  fit.model.set_noise(DiagonalGaussian::FitToResiduals(residuals));
-  fit.validation_mse = residuals.colwise().squaredNorm().mean();
+  const TransitionTable& calibration = split.validation.size() > 0 ? split.validation : split.train;
+  const Eigen::MatrixXd predictions = fit.model.PredictBatch(calibration.states, calibration.actions);
+  fit.model.set_noise(NoiseOfResiduals(predictions, calibration.next_states));
+  fit.validation_mse = (predictions - calibration.next_states).colwise().squaredNorm().mean();
   fit.num_train = split.train.size();
   fit.num_validation = split.validation.size();
   return fit;
@@ -119,6 +126,10 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
     }
     return x;
   };
+  // The noise of operator k (or kAnyOperator) on held-out transitions `c`.
+  auto fit_noise = [&](int operator_id, const TransitionTable& c) {
+    model.set_noise(operator_id, NoiseOfResiduals(model.PredictBatch(operator_id, c.states, c.commands), c.actions));
+  };
 
   if (spec.pooled) {
     const TrainValidation split = SplitEpisodesPerOperator(data, training.train);
@@ -126,12 +137,8 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
     const Eigen::MatrixXd x = inputs_of(split.train, training.any_operator_fraction, draw);
     const Eigen::MatrixXd xv =
         split.validation.size() ? inputs_of(split.validation, 0.0, draw) : Eigen::MatrixXd();
-    RegressionNetwork& network = model.mutable_network(0);
-    network.FitNormalizers(x, split.train.actions, dz + du);
-    RegressionObjective objective(&network, x, split.train.actions, xv, split.validation.actions,
-                                  {}, training.train.seed);
-    fit.summaries.push_back(MinimizeWithAdam({{&network.mutable_mlp().mutable_parameters()}},
-                                             x.cols(), objective, training.train));
+    fit.summaries.push_back(TrainRegression(&model.mutable_network(0), x, split.train.actions, xv,
+                                            split.validation.actions, dz + du, {}, training.train));
     const TransitionTable& c = split.validation.size() ? split.validation : split.train;
     for (int k = 0; k < m.num_operators(); ++k) {
       std::vector<int64_t> columns;
@@ -139,14 +146,9 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
         if (c.operator_ids[i] == k) columns.push_back(i);
       }
       if (columns.empty()) continue;  // an operator absent from the data keeps unit noise
-      const TransitionTable mine = c.Select(columns);
-      model.set_noise(k, DiagonalGaussian::FitToResiduals(
-                             model.PredictBatch(k, mine.states, mine.commands) - mine.actions));
+      fit_noise(k, c.Select(columns));
     }
-    model.set_noise(HabitModel::kAnyOperator,
-                    DiagonalGaussian::FitToResiduals(
-                        model.PredictBatch(HabitModel::kAnyOperator, c.states, c.commands) -
-                        c.actions));
+    fit_noise(HabitModel::kAnyOperator, c);
     return fit;
   }
 
@@ -161,18 +163,11 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
     const TrainValidation split = SplitEpisodes(only, options);
     const Eigen::MatrixXd x = model.Inputs(k, split.train.states, split.train.commands);
     const Eigen::MatrixXd xv = split.validation.size()
-                                   ? model.Inputs(k, split.validation.states,
-                                                  split.validation.commands)
+                                   ? model.Inputs(k, split.validation.states, split.validation.commands)
                                    : Eigen::MatrixXd();
-    RegressionNetwork& network = model.mutable_network(k);
-    network.FitNormalizers(x, split.train.actions, dz + du);
-    RegressionObjective objective(&network, x, split.train.actions, xv, split.validation.actions,
-                                  {}, options.seed);
-    fit.summaries.push_back(MinimizeWithAdam({{&network.mutable_mlp().mutable_parameters()}},
-                                             x.cols(), objective, options));
-    const TransitionTable& c = split.validation.size() ? split.validation : split.train;
-    model.set_noise(k, DiagonalGaussian::FitToResiduals(
-                           model.PredictBatch(k, c.states, c.commands) - c.actions));
+    fit.summaries.push_back(TrainRegression(&model.mutable_network(k), x, split.train.actions, xv,
+                                            split.validation.actions, dz + du, {}, options));
+    fit_noise(k, split.validation.size() ? split.validation : split.train);
   }
   return fit;
 }

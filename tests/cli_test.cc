@@ -53,6 +53,27 @@ TEST(Cli, InfoTextListsOperatorsAndTasks) {
   EXPECT_NE(info.out.find("command level coarse"), std::string::npos);
 }
 
+// The main job end to end at a reduced size: the report's keys, and the habit prior's
+// lift and win rate on the right side of physics alone and of chance.
+TEST(Cli, DemoQuickWritesTheReportAndTheHabitPriorHelps) {
+  testing::TempDir dir;
+  const Result demo = RunHpn("demo --quick --epochs 30 --out-dir " + dir.path().string());
+  ASSERT_EQ(demo.exit_code, 0) << demo.out;
+  EXPECT_NE(demo.out.find("mass lift"), std::string::npos);
+  const nlohmann::json r = testing::ReadJsonFile(dir / "report.json");
+  for (const char* key : {"mass_gt", "mass_lift", "win_rate", "win_matrix", "top1", "gt_feasible", "operator_id_top1",
+                          "ratios", "std", "per_seed", "seeds", "config", "hpn_format", "format_version"}) {
+    EXPECT_TRUE(r.contains(key)) << key;
+  }
+  EXPECT_EQ(r["hpn_format"], "hpn.report.reverse_scoring");
+  EXPECT_GT(r["mass_lift"].get<double>(), 0.0);
+  EXPECT_GT(r["win_rate"].get<double>(), 0.5);
+  EXPECT_GT(r["ratios"]["shuffle"].get<double>(), 1.0);
+  for (const char* file : {"arm7.h5", "train.h5", "test.h5", "dynamics.json", "habits.json", "pooled_habits.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+  }
+}
+
 TEST(Cli, EveryCommandHasHelp) {
   for (const std::string command :
        {"", "generate ", "info ", "demo ", "train ", "train dynamics ", "train habit ", "adapt ",

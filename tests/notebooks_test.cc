@@ -139,6 +139,15 @@ TEST(Notebooks, LadderSummarisesEveryStudy) {
     const std::string outcome = rung["outcome"];
     EXPECT_TRUE(outcome == "strong" || outcome == "partial" || outcome == "weak") << rung.dump();
   }
+  // The outcome words follow from the figures of the studies' own reports: the shuffle
+  // ratio's rung is strong above 10x, partial above 1x; reverse scoring's is its report's.
+  const nlohmann::json interventions = testing::ReadJsonFile(dir / "interventions" / "report.json");
+  const double shuffle = interventions["ratios"]["shuffle"].get<double>();
+  EXPECT_EQ(r["rungs"][0]["outcome"], shuffle > 10 ? "strong" : shuffle > 1 ? "partial" : "weak");
+  const nlohmann::json scoring = testing::ReadJsonFile(dir / "reverse_scoring" / "report.json");
+  for (const nlohmann::json& rung : r["rungs"]) {
+    if (rung["study"] == "reverse_scoring") EXPECT_EQ(rung["outcome"], scoring["outcome"]["level"]);
+  }
 }
 
 TEST(Notebooks, BadArgumentsAreOneLine) {

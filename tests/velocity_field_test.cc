@@ -83,7 +83,35 @@ TEST(VelocityField, SamplingThenDensityRoundTrips) {
                              x1, [](const Eigen::VectorXd& z) { return -0.5 * z.squaredNorm(); }, &log_p1, &back)
                   .success);
   EXPECT_LT((back - x0).cwiseAbs().maxCoeff(), 1e-6);
-  EXPECT_TRUE(log_p1.allFinite());
+  // log p1(x1) = log p0(x0) - int_0^1 tr dv/dx dt: the trace integrated by hand along the
+  // forward path (classical RK4 on [x, l], 2000 steps) gives the same density.
+  constexpr int kSteps = 2000;
+  const double h = 1.0 / kSteps;
+  Eigen::MatrixXd x = x0;
+  Eigen::VectorXd integral = Eigen::VectorXd::Zero(8);
+  Eigen::MatrixXd v(2, 8);
+  Eigen::VectorXd trace(8);
+  auto rhs = [&](double t, const Eigen::MatrixXd& at, Eigen::MatrixXd* dx, Eigen::VectorXd* dl) {
+    field.EvaluateBatchWithTrace(t, at, c, v, trace, &ws);
+    *dx = v;
+    *dl = trace;
+  };
+  Eigen::MatrixXd k1, k2, k3, k4;
+  Eigen::VectorXd l1, l2, l3, l4;
+  for (int s = 0; s < kSteps; ++s) {
+    const double t = s * h;
+    rhs(t, x, &k1, &l1);
+    rhs(t + h / 2, x + h / 2 * k1, &k2, &l2);
+    rhs(t + h / 2, x + h / 2 * k2, &k3, &l3);
+    rhs(t + h, x + h * k3, &k4, &l4);
+    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    integral += h / 6 * (l1 + 2 * l2 + 2 * l3 + l4);
+  }
+  EXPECT_LT((x - x1).cwiseAbs().maxCoeff(), 1e-6);
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_NEAR(log_p1[i], -0.5 * x0.col(i).squaredNorm() - integral[i], 1e-6) << "sample " << i;
+  }
+  EXPECT_GT(integral.cwiseAbs().maxCoeff(), 1e-3);  // the field does change the density
 }
 
 TEST(VelocityField, RefusesBadShapes) {

@@ -29,6 +29,7 @@ int RunDemo(const Args& args) {
       ("out-dir", po::value(&out_dir)->default_value("hpn_demo"), "folder for the data, the models and report.json")
       ("epochs", po::value(&epochs)->default_value(epochs), "training epochs for f and g")
       ("trials", po::value(&trials)->default_value(trials), "reverse-scoring trials per seed")
+      ("quick", "a small world (4 operators, 2 tasks; f 64-64, 200 trials): seconds, for a first look")
       ("quiet,q", "print only the summary table");
   po::variables_map values;
   if (!ParseOptions("demo", "[--seed S] [--out-dir DIR]", args, options, values)) return 0;
@@ -37,15 +38,20 @@ int RunDemo(const Args& args) {
   const std::filesystem::path dir(out_dir);
   std::filesystem::create_directories(dir);
 
+  const bool quick = values.count("quick") > 0;
   studies::ReverseScoringStudyOptions study;
+  if (quick) {
+    study.world = studies::StudyWorldOptions::Quick();
+    if (values["trials"].defaulted()) trials = 200;
+  }
   study.world.f_training.train.epochs = epochs;
   study.world.habit_training.train.epochs = epochs;
   study.scoring.num_trials = trials;
   study.world_seed = seed;
   if (!quiet) {
-    std::printf("generating arm7 (seed %llu), training f (residual MLP 256-256) and the habit models (64-64), "
+    std::printf("generating arm7 (seed %llu%s), training f (residual MLP %s) and the habit models (64-64), "
                 "scoring the test episodes over seeds 0, 1, 2\n",
-                static_cast<unsigned long long>(seed));
+                static_cast<unsigned long long>(seed), quick ? ", quick" : "", quick ? "64-64" : "256-256");
     std::fflush(stdout);
   }
   ProgressBars bars(!quiet);

@@ -72,6 +72,59 @@ struct FlowMatchingSummary {
   nlohmann::json ToJson() const;
 };
 
+// One minibatch of the conditional path, one sample per column: t ~ U[0, 1],
+// eps ~ N(0, I), the path point x_t and its regression target u_t.
+struct FlowMatchingBatch {
+  Eigen::RowVectorXd t;
+  Eigen::MatrixXd xt, ut, eps;
+};
+
+// I-CFM's probability path in named pieces (as torchcfm's ConditionalFlowMatcher):
+//
+//   mu_t    = (1 - t) x0 + t x1                     Mean
+//   sigma_t = sigma                                 Sigma
+//   x_t     = mu_t + sigma_t eps                    SampleXt
+//   u_t     = x1 - x0                               ConditionalVelocity
+//
+// SampleBatch pairs the endpoints in place (Pair: as drawn, here), then draws t and eps
+// (SamplePath), in that order from rng. A variant overrides only Pair.
+class ConditionalFlowMatcher {
+ public:
+  explicit ConditionalFlowMatcher(double sigma) : sigma_(sigma) {}
+  virtual ~ConditionalFlowMatcher() = default;
+
+  double Sigma() const { return sigma_; }
+  Eigen::MatrixXd Mean(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1, const Eigen::RowVectorXd& t) const;
+  Eigen::MatrixXd SampleXt(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1, const Eigen::RowVectorXd& t,
+                           const Eigen::MatrixXd& eps) const;
+  Eigen::MatrixXd ConditionalVelocity(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1) const;
+
+  // Re-pairs x0 with x1 (conditions follow x1); I-CFM keeps the pairs as drawn.
+  virtual void Pair(Eigen::MatrixXd* x0, Eigen::MatrixXd* x1, Eigen::MatrixXd* c, std::mt19937_64& rng) const;
+
+  // Draws t and eps for the pairs (x0, x1) into *batch, reusing its buffers.
+  void SamplePath(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1, std::mt19937_64& rng,
+                  FlowMatchingBatch* batch) const;
+  // Pair, then SamplePath.
+  FlowMatchingBatch SampleBatch(Eigen::MatrixXd* x0, Eigen::MatrixXd* x1, Eigen::MatrixXd* c, std::mt19937_64& rng) const;
+
+ private:
+  double sigma_;
+};
+
+// OT-CFM: I-CFM on a minibatch re-paired by `batch` i.i.d. draws from the exact OT plan
+// (squared Euclidean cost), or Sinkhorn's plan.
+class OtConditionalFlowMatcher : public ConditionalFlowMatcher {
+ public:
+  OtConditionalFlowMatcher(double sigma, OtPairing pairing, SinkhornOptions sinkhorn)
+      : ConditionalFlowMatcher(sigma), pairing_(pairing), sinkhorn_(sinkhorn) {}
+  void Pair(Eigen::MatrixXd* x0, Eigen::MatrixXd* x1, Eigen::MatrixXd* c, std::mt19937_64& rng) const override;
+
+ private:
+  OtPairing pairing_;
+  SinkhornOptions sinkhorn_;
+};
+
 // Where training pairs come from: `count` source points x0 (d x count) and target points
 // x1 (d x count) with their conditions c (condition_dim x count; 0 rows if none).
 class FlowMatchingData {
