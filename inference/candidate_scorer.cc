@@ -7,14 +7,10 @@
 #include "hpn/inference/habit_factor.h"
 #include "hpn/inference/physics_factor.h"
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 
 namespace hpn::inference {
 
 namespace {
-
-constexpr auto kPrecisionNames =
-    hpn::internal::MakeEnumNames<Precision>({{Precision::kFloat32, "float32"}, {Precision::kFloat64, "float64"}});
 
 void CheckScores(const char* what, const Eigen::MatrixXd& values) {
   if (!values.allFinite()) {
@@ -99,10 +95,6 @@ struct Kernel {
 };
 
 }  // namespace
-
-const char* ToString(Precision precision) { return kPrecisionNames.Name(precision); }
-
-Precision ParsePrecision(std::string_view text) { return kPrecisionNames.Parse(text, "precision"); }
 
 struct CandidateScorer::Impl {
   int dz = 0, da = 0, du = 0, num_operators = 0;

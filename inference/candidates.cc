@@ -6,19 +6,10 @@
 #include <string>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 #include "hpn/internal/comma_list.h"
 #include "hpn/rng.h"
 
 namespace hpn::inference {
-
-constexpr auto kCandidateGeneratorNames = hpn::internal::MakeEnumNames<CandidateGenerator>({{CandidateGenerator::kDataset, "dataset"}, {CandidateGenerator::kShuffled, "shuffled"}, {CandidateGenerator::kOtherOperator, "other_operator"}, {CandidateGenerator::kFeasible, "feasible"}, {CandidateGenerator::kMap, "map"}});
-
-const char* ToString(CandidateGenerator value) { return kCandidateGeneratorNames.Name(value); }
-
-CandidateGenerator ParseCandidateGenerator(std::string_view text) {
-  return kCandidateGeneratorNames.Parse(text, "generator");
-}
 
 std::vector<CandidateGenerator> ParseCandidateGenerators(std::string_view text) {
   std::vector<CandidateGenerator> out;

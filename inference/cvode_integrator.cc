@@ -7,18 +7,9 @@
 #include <exception>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 #include "sundials_handles.h"
 
 namespace hpn::inference {
-
-constexpr auto kOdeMethodNames = hpn::internal::MakeEnumNames<OdeMethod>({{OdeMethod::kAdams, "adams"}, {OdeMethod::kBdf, "bdf"}});
-
-const char* ToString(OdeMethod value) { return kOdeMethodNames.Name(value); }
-
-OdeMethod ParseOdeMethod(std::string_view text) {
-  return kOdeMethodNames.Parse(text, "method");
-}
 
 void OdeOptions::Validate() const {
   hpn::internal::CheckPositive("OdeOptions", "rtol", rtol);

@@ -3,18 +3,9 @@
 #include <string>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 
 namespace hpn::inference {
-
-constexpr auto kTraceEstimatorNames = hpn::internal::MakeEnumNames<TraceEstimator>({{TraceEstimator::kExact, "exact"}, {TraceEstimator::kHutchinson, "hutchinson"}});
-
-const char* ToString(TraceEstimator value) { return kTraceEstimatorNames.Name(value); }
-
-TraceEstimator ParseTraceEstimator(std::string_view text) {
-  return kTraceEstimatorNames.Parse(text, "trace");
-}
 
 nlohmann::json FlowDensityOptions::ToJson() const {
   return {{"method", ToString(ode.method)},

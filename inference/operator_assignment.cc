@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/json_matrix.h"
 #include "hpn/models/linear_assignment.h"
 #include "ipopt_support.h"
 
@@ -176,13 +177,11 @@ Assignment AssignOperators(const Eigen::MatrixXd& log_likelihood, const std::vec
 }
 
 nlohmann::json Assignment::ToJson() const {
-  nlohmann::json w = nlohmann::json::array();
-  for (int i = 0; i < weights.rows(); ++i) {
-    std::vector<double> row(weights.cols());
-    for (int c = 0; c < weights.cols(); ++c) row[c] = weights(i, c);
-    w.push_back(row);
-  }
-  return {{"weights", w}, {"hard", hard}, {"matched", matched}, {"accuracy", accuracy}, {"ipopt", summary.ToJson()}};
+  return {{"weights", hpn::internal::MatrixToJsonRows(weights)},
+          {"hard", hard},
+          {"matched", matched},
+          {"accuracy", accuracy},
+          {"ipopt", summary.ToJson()}};
 }
 
 }  // namespace hpn::inference

@@ -6,16 +6,10 @@
 
 #include "hpn/inference/factors.h"
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 
 namespace hpn::inference {
 
 namespace {
-
-constexpr auto kTerminationNames = hpn::internal::MakeEnumNames<SolveTermination>(
-    {{SolveTermination::kConvergence, "convergence"},
-     {SolveTermination::kNoConvergence, "no_convergence"},
-     {SolveTermination::kFailure, "failure"}});
 
 SolveTermination FromCeres(ceres::TerminationType type) {
   switch (type) {
@@ -32,8 +26,6 @@ void CheckStart(const char* function, const char* name, const Eigen::VectorXd& v
 }
 
 }  // namespace
-
-const char* ToString(SolveTermination termination) { return kTerminationNames.Name(termination); }
 
 nlohmann::json SolveSummary::ToJson() const {
   return {{"termination", ToString(termination)}, {"converged", converged()},       {"message", message},

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hpn/internal/check.h"
+#include "hpn/internal/json_matrix.h"
 #include "hpn/rng.h"
 
 namespace hpn::inference {
@@ -147,13 +148,10 @@ OperatorIdentification IdentifyOperators(HabitsView habits, const Dataset& test)
 }
 
 nlohmann::json OperatorIdentification::ToJson() const {
-  nlohmann::json confusion_rows = nlohmann::json::array();
-  for (int i = 0; i < confusion.rows(); ++i) {
-    std::vector<int> row(confusion.cols());
-    for (int j = 0; j < confusion.cols(); ++j) row[j] = confusion(i, j);
-    confusion_rows.push_back(row);
-  }
-  return {{"operator_id_top1", top1}, {"chance", chance}, {"num_episodes", num_episodes}, {"confusion", confusion_rows}};
+  return {{"operator_id_top1", top1},
+          {"chance", chance},
+          {"num_episodes", num_episodes},
+          {"confusion", hpn::internal::MatrixToJsonRows(confusion)}};
 }
 
 }  // namespace hpn::inference

@@ -6,6 +6,7 @@
 #include "hpn/inference/log_joint.h"
 #include "hpn/inference/posterior.h"
 #include "hpn/internal/check.h"
+#include "hpn/internal/json_matrix.h"
 
 namespace hpn::inference {
 
@@ -110,12 +111,6 @@ ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_op
 }
 
 nlohmann::json ReverseScoringResult::ToJson() const {
-  nlohmann::json matrix = nlohmann::json::array();
-  for (int i = 0; i < win_matrix.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int j = 0; j < win_matrix.cols(); ++j) row.push_back(NumberOrNull(win_matrix(i, j)));
-    matrix.push_back(row);
-  }
   return {{"mass_gt",
            {{"physics_only", mass_gt_physics_only},
             {"correct_habit", mass_gt_correct_habit},
@@ -123,7 +118,7 @@ nlohmann::json ReverseScoringResult::ToJson() const {
             {"pooled_habit", NumberOrNull(mass_gt_pooled_habit)}}},
           {"mass_lift", mass_lift},
           {"win_rate", NumberOrNull(win_rate)},
-          {"win_matrix", matrix},
+          {"win_matrix", hpn::internal::MatrixToJsonRows(win_matrix)},
           {"top1",
            {{"physics_only", top1_physics_only},
             {"correct_habit", top1_correct_habit},

@@ -5,19 +5,10 @@
 #include <string>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 #include "hpn/split.h"
 
 namespace hpn::models {
-
-constexpr auto kAdaptationRegimeNames = hpn::internal::MakeEnumNames<AdaptationRegime>({{AdaptationRegime::kFreeze, "freeze"}, {AdaptationRegime::kFinetune, "finetune"}, {AdaptationRegime::kScratch, "scratch"}});
-
-const char* ToString(AdaptationRegime value) { return kAdaptationRegimeNames.Name(value); }
-
-AdaptationRegime ParseAdaptationRegime(std::string_view text) {
-  return kAdaptationRegimeNames.Parse(text, "regime");
-}
 
 TrainOptions AdaptationOptions::DefaultTrainOptions() {
   TrainOptions t;

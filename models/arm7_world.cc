@@ -5,18 +5,9 @@
 #include <string>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
-
-constexpr auto kCommandLevelNames = hpn::internal::MakeEnumNames<CommandLevel>({{CommandLevel::kOracle, "oracle"}, {CommandLevel::kMid, "mid"}, {CommandLevel::kCoarse, "coarse"}});
-
-const char* ToString(CommandLevel value) { return kCommandLevelNames.Name(value); }
-
-CommandLevel ParseCommandLevel(std::string_view text) {
-  return kCommandLevelNames.Parse(text, "command level");
-}
 
 void Arm7Options::Validate() const {
   constexpr const char* kFunction = "Arm7Options::Validate";

@@ -3,17 +3,8 @@
 #include <string>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 
 namespace hpn::models {
-
-constexpr auto kDynamicsKindNames = hpn::internal::MakeEnumNames<DynamicsKind>({{DynamicsKind::kLinear, "linear"}, {DynamicsKind::kMlp, "mlp"}, {DynamicsKind::kResidual, "residual"}});
-
-const char* ToString(DynamicsKind value) { return kDynamicsKindNames.Name(value); }
-
-DynamicsKind ParseDynamicsKind(std::string_view text) {
-  return kDynamicsKindNames.Parse(text, "dynamics model");
-}
 
 DynamicsModel::DynamicsModel(int state_dim, int action_dim, const DynamicsSpec& spec,
                              std::mt19937_64& rng)

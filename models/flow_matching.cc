@@ -6,27 +6,10 @@
 #include <string>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 #include "hpn/models/trainer.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
-
-constexpr auto kFlowMatchingMethodNames = hpn::internal::MakeEnumNames<FlowMatchingMethod>({{FlowMatchingMethod::kIcfm, "icfm"}, {FlowMatchingMethod::kOtcfm, "otcfm"}});
-
-const char* ToString(FlowMatchingMethod value) { return kFlowMatchingMethodNames.Name(value); }
-
-FlowMatchingMethod ParseFlowMatchingMethod(std::string_view text) {
-  return kFlowMatchingMethodNames.Parse(text, "method");
-}
-
-constexpr auto kOtPairingNames = hpn::internal::MakeEnumNames<OtPairing>({{OtPairing::kExact, "exact"}, {OtPairing::kSinkhorn, "sinkhorn"}});
-
-const char* ToString(OtPairing value) { return kOtPairingNames.Name(value); }
-
-OtPairing ParseOtPairing(std::string_view text) {
-  return kOtPairingNames.Parse(text, "pairing");
-}
 
 void FlowMatchingOptions::Validate() const {
   constexpr const char* kFunction = "FlowMatchingOptions";

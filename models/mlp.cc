@@ -5,18 +5,9 @@
 #include <type_traits>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
-
-constexpr auto kActivationNames = hpn::internal::MakeEnumNames<Activation>({{Activation::kTanh, "tanh"}, {Activation::kRelu, "relu"}, {Activation::kSilu, "silu"}, {Activation::kSelu, "selu"}});
-
-const char* ToString(Activation value) { return kActivationNames.Name(value); }
-
-Activation ParseActivation(std::string_view text) {
-  return kActivationNames.Parse(text, "activation");
-}
 
 int MlpSpec::num_parameters() const {
   int total = 0;

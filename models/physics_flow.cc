@@ -4,18 +4,9 @@
 #include <string>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
-
-constexpr auto kFlowConditioningNames = hpn::internal::MakeEnumNames<FlowConditioning>({{FlowConditioning::kPhysics, "physics"}, {FlowConditioning::kEntangled, "entangled"}});
-
-const char* ToString(FlowConditioning value) { return kFlowConditioningNames.Name(value); }
-
-FlowConditioning ParseFlowConditioning(std::string_view text) {
-  return kFlowConditioningNames.Parse(text, "conditioning");
-}
 
 FlowMatchingOptions PhysicsFlowOptions::DefaultTraining() {
   FlowMatchingOptions t;

@@ -5,7 +5,6 @@
 #include <string>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
@@ -17,15 +16,6 @@ const double kEightGaussiansVariance = std::sqrt(0.1);
 constexpr double kMoonsShift = 0.2;
 
 }  // namespace
-
-constexpr auto kToyDistributionNames = hpn::internal::MakeEnumNames<ToyDistribution>({{ToyDistribution::kStandardNormal, "standard_normal"}, {ToyDistribution::kEightGaussians, "8gaussians"}, {ToyDistribution::kMoons, "moons"}});
-
-const char* ToString(ToyDistribution value) { return kToyDistributionNames.Name(value); }
-
-ToyDistribution ParseToyDistribution(std::string_view text) {
-  if (text == "normal") return ToyDistribution::kStandardNormal;  // an alias
-  return kToyDistributionNames.Parse(text, "distribution");
-}
 
 Eigen::MatrixXd SampleToy(ToyDistribution toy, int count, std::mt19937_64& rng) {
   hpn::internal::CheckPositive("SampleToy", "count", count);

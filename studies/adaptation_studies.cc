@@ -17,6 +17,17 @@ models::AdaptationResult AdaptOneSeed(const models::DynamicsModel& f_star, const
   return models::Adapt(f_star, sets.shots, sets.heldout, options);
 }
 
+// The world of an adaptation study and its f*, trained without the held-out operator.
+struct HeldOutWorld {
+  StudyWorld world;
+  models::DynamicsModel f_star;
+};
+HeldOutWorld MakeHeldOutWorld(const AdaptationStudyOptions& options) {
+  StudyWorld w = MakeStudyWorld(options.world, options.world_seed, {false, false, false});
+  models::DynamicsModel f_star = TrainPhysicsWithout(options.world, w.data, options.held_out_operator, options.world_seed);
+  return {std::move(w), std::move(f_star)};
+}
+
 nlohmann::json Errors(const models::AdaptationResult& r) {
   return {{"heldout_mse", r.heldout_mse}, {"clean_physics_mse", r.clean_physics_mse}};
 }
@@ -58,9 +69,7 @@ nlohmann::json AdaptationStudyOptions::ToJson() const {
 
 nlohmann::json RunLowShotStudy(const AdaptationStudyOptions& options, const std::vector<models::AdaptationRegime>& regimes,
                                const std::vector<int>& budgets, bool corrupt_ax2, const StudyContext& context) {
-  const StudyWorld w = MakeStudyWorld(options.world, options.world_seed, {false, false, false});
-  const models::DynamicsModel f_star =
-      TrainPhysicsWithout(options.world, w.data, options.held_out_operator, options.world_seed);
+  const auto [w, f_star] = MakeHeldOutWorld(options);
   nlohmann::json report;
   int64_t done = 0;
   const int64_t total = static_cast<int64_t>(regimes.size() * budgets.size());
@@ -88,9 +97,7 @@ nlohmann::json RunLowShotStudy(const AdaptationStudyOptions& options, const std:
 }
 
 nlohmann::json RunCommandInterfaceStudy(const AdaptationStudyOptions& options, int shots, const StudyContext& context) {
-  const StudyWorld w = MakeStudyWorld(options.world, options.world_seed, {false, false, false});
-  const models::DynamicsModel f_star =
-      TrainPhysicsWithout(options.world, w.data, options.held_out_operator, options.world_seed);
+  const auto [w, f_star] = MakeHeldOutWorld(options);
   models::AdaptationOptions adaptation = options.adaptation;
   adaptation.regime = models::AdaptationRegime::kFreeze;
   nlohmann::json report;

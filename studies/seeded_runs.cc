@@ -4,23 +4,10 @@
 #include <string>
 
 #include "hpn/internal/check.h"
-#include "hpn/internal/enum_names.h"
 #include "hpn/report.h"
 #include "hpn/version.h"
 
 namespace hpn::studies {
-
-namespace {
-
-constexpr auto kSeedScopeNames = hpn::internal::MakeEnumNames<SeedScope>(
-    {{SeedScope::kPipeline, "pipeline"},
-     {SeedScope::kTraining, "training"},
-     {SeedScope::kCandidates, "candidates"},
-     {SeedScope::kDraws, "draws"}});
-
-}  // namespace
-
-const char* ToString(SeedScope scope) { return kSeedScopeNames.Name(scope); }
 
 void CheckSeeds(const std::vector<uint64_t>& seeds) {
   if (seeds.empty()) hpn::internal::ThrowInvalidArgument("CheckSeeds", "seeds", "is empty: name at least one seed.");

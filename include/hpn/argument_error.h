@@ -37,27 +37,20 @@ class ArgumentError {
   std::string function_, argument_, detail_;
 };
 
-class InvalidArgument : public std::invalid_argument, public ArgumentError {
+// The check's exception as one of the standard ones, so callers may catch either.
+template <typename Standard>
+class ArgumentErrorOf : public Standard, public ArgumentError {
  public:
-  InvalidArgument(std::string function, std::string argument, std::string detail)
-      : std::invalid_argument(""), ArgumentError(std::move(function), std::move(argument), std::move(detail)),
-        what_(Describe()) {}
+  ArgumentErrorOf(std::string function, std::string argument, std::string detail)
+      : Standard(""), ArgumentError(std::move(function), std::move(argument), std::move(detail)), what_(Describe()) {}
   const char* what() const noexcept override { return what_.c_str(); }
 
  private:
   std::string what_;
 };
 
-class DomainError : public std::domain_error, public ArgumentError {
- public:
-  DomainError(std::string function, std::string argument, std::string detail)
-      : std::domain_error(""), ArgumentError(std::move(function), std::move(argument), std::move(detail)),
-        what_(Describe()) {}
-  const char* what() const noexcept override { return what_.c_str(); }
-
- private:
-  std::string what_;
-};
+using InvalidArgument = ArgumentErrorOf<std::invalid_argument>;
+using DomainError = ArgumentErrorOf<std::domain_error>;
 
 }  // namespace hpn
 

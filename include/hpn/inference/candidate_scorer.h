@@ -26,15 +26,14 @@
 
 #include <Eigen/Core>
 
+#include "hpn/internal/enum_names.h"
 #include "hpn/inference/candidates.h"
 #include "hpn/inference/model_concepts.h"
 
 namespace hpn::inference {
 
 enum class Precision { kFloat32, kFloat64 };
-const char* ToString(Precision precision);
-// "float32" or "float64"; std::invalid_argument otherwise.
-Precision ParsePrecision(std::string_view text);
+HPN_ENUM_NAMES(Precision, ParsePrecision, "precision", {Precision::kFloat32, "float32"}, {Precision::kFloat64, "float64"})
 
 // A physics log-likelihood other than f's Gaussian: l_phys for candidate columns
 // (states, actions) against next_states, one value per column. This is where a flow's

@@ -32,6 +32,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/enum_names.h"
 #include "hpn/dataset.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/past_solvers.h"
@@ -40,9 +41,7 @@ namespace hpn::inference {
 
 enum class CandidateGenerator { kDataset, kShuffled, kOtherOperator, kFeasible, kMap };
 
-const char* ToString(CandidateGenerator generator);
-// "dataset", "shuffled", "other_operator", "feasible" or "map"; std::invalid_argument otherwise.
-CandidateGenerator ParseCandidateGenerator(std::string_view text);
+HPN_ENUM_NAMES(CandidateGenerator, ParseCandidateGenerator, "generator", {CandidateGenerator::kDataset, "dataset"}, {CandidateGenerator::kShuffled, "shuffled"}, {CandidateGenerator::kOtherOperator, "other_operator"}, {CandidateGenerator::kFeasible, "feasible"}, {CandidateGenerator::kMap, "map"})
 // A comma-separated list of the above.
 std::vector<CandidateGenerator> ParseCandidateGenerators(std::string_view text);
 

@@ -22,14 +22,14 @@
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "hpn/internal/enum_names.h"
 #include <nlohmann/json.hpp>
 
 namespace hpn::inference {
 
 enum class OdeMethod { kAdams, kBdf };
-const char* ToString(OdeMethod method);
-// "adams" or "bdf"; throws std::invalid_argument otherwise.
-OdeMethod ParseOdeMethod(std::string_view text);
+HPN_ENUM_NAMES(OdeMethod, ParseOdeMethod, "method", {OdeMethod::kAdams, "adams"}, {OdeMethod::kBdf, "bdf"})
 
 struct OdeOptions {
   OdeMethod method = OdeMethod::kAdams;

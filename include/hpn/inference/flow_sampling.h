@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/enum_names.h"
 #include "hpn/inference/cvode_integrator.h"
 #include "hpn/inference/candidate_scorer.h"
 #include "hpn/models/flow_model.h"
@@ -26,9 +27,7 @@
 namespace hpn::inference {
 
 enum class TraceEstimator { kExact, kHutchinson };
-const char* ToString(TraceEstimator estimator);
-// "exact" or "hutchinson"; throws std::invalid_argument otherwise.
-TraceEstimator ParseTraceEstimator(std::string_view text);
+HPN_ENUM_NAMES(TraceEstimator, ParseTraceEstimator, "trace", {TraceEstimator::kExact, "exact"}, {TraceEstimator::kHutchinson, "hutchinson"})
 
 struct FlowDensityOptions {
   OdeOptions ode{OdeMethod::kAdams, 1e-5, 1e-5};

@@ -22,31 +22,29 @@
 
 #include <Eigen/Core>
 
+#include "hpn/inference/gaussian_factor.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/internal/check.h"
 
 namespace hpn::inference {
 
-class HabitFactor {
+class HabitFactor : public GaussianFactor<HabitFactor> {
  public:
   // Throws std::invalid_argument on sizes that disagree with the habits or an operator
   // they do not know, std::domain_error on a non-finite command.
   HabitFactor(HabitsView habits, int operator_id, Eigen::VectorXd command)
-      : habits_(habits), operator_id_(operator_id), command_(std::move(command)), noise_(habits.noise(operator_id)) {
+      : GaussianFactor(habits.noise(operator_id)), habits_(habits), operator_id_(operator_id), command_(std::move(command)) {
     constexpr const char* kFunction = "HabitFactor";
     hpn::internal::CheckSizeMatch(kFunction, "command", command_.size(), "command_dim()", habits.command_dim());
-    hpn::internal::CheckSizeMatch(kFunction, "the noise model's dim()", noise_.dim(), "action_dim()",
+    hpn::internal::CheckSizeMatch(kFunction, "the noise model's dim()", num_residuals(), "action_dim()",
                                   habits.action_dim());
     hpn::internal::CheckAllFinite(kFunction, "command", command_);
   }
 
-  int num_residuals() const { return noise_.dim(); }
   int state_dim() const { return habits_.state_dim(); }
   int action_dim() const { return habits_.action_dim(); }
   int operator_id() const { return operator_id_; }
   const Eigen::VectorXd& command() const { return command_; }
-  const models::DiagonalGaussian& noise() const { return noise_; }
-  double log_normalizer() const { return noise_.log_normalizer(); }
 
   // r = action - g_k(state, command).
   template <typename T>
@@ -57,45 +55,27 @@ class HabitFactor {
     for (int i = 0; i < num_residuals(); ++i) residual[i] = action[i] - residual[i];
     return true;
   }
-  // w = S_k^{-1/2} (action - g_k(state, command)).
-  template <typename T>
-  bool operator()(const T* state, const T* action, T* whitened) const {
-    if (!Residual(state, action, whitened)) return false;
-    noise_.Whiten(whitened, whitened);
-    return true;
-  }
-
  private:
   HabitsView habits_;
   int operator_id_;
   Eigen::VectorXd command_;
-  models::DiagonalGaussian noise_;
 };
 
 // Operator k's habit factor for a column block of candidates, each with its own command:
 // l_hab of every column. Holds its own buffers: each thread copies the factor.
 template <typename Scalar>
-class BatchedHabitFactor {
+class BatchedHabitFactor : public BatchedGaussianFactor<Scalar> {
  public:
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Matrix = typename BatchedGaussianFactor<Scalar>::Matrix;
 
   BatchedHabitFactor(HabitsView habits, int operator_id)
-      : predictor_(habits.MakeBlockPredictor<Scalar>(operator_id)), noise_(habits.noise(operator_id)) {}
-  BatchedHabitFactor(const BatchedHabitFactor& other) : predictor_(other.predictor_->Clone()), noise_(other.noise_) {}
-  BatchedHabitFactor& operator=(const BatchedHabitFactor&) = delete;
-
-  const models::DiagonalGaussian& noise() const { return noise_; }
+      : BatchedGaussianFactor<Scalar>(habits.MakeBlockPredictor<Scalar>(operator_id), habits.noise(operator_id)) {}
 
   void Evaluate(const Eigen::Ref<const Matrix>& states, const Eigen::Ref<const Matrix>& commands,
                 const Eigen::Ref<const Matrix>& actions, Eigen::Ref<Eigen::VectorXd> log_likelihood) {
-    residual_ = actions - predictor_->Predict(states, commands);  // r = a - g_k(z, u)
-    log_likelihood = noise_.LogDensityBlock(residual_);
+    this->residual_ = actions - this->predictor_->Predict(states, commands);  // r = a - g_k(z, u)
+    log_likelihood = this->noise_.LogDensityBlock(this->residual_);
   }
-
- private:
-  std::unique_ptr<models::BlockPredictor<Scalar>> predictor_;
-  models::DiagonalGaussian noise_;
-  Matrix residual_;
 };
 
 }  // namespace hpn::inference

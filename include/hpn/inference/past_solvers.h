@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/enum_names.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/past_problem.h"
 
@@ -32,7 +33,7 @@ enum class SolveTermination {
   kNoConvergence,  // the iteration budget ran out; the last iterate is still usable
   kFailure,        // the solver gave up (e.g. Ipopt's restoration failed, an infeasible problem)
 };
-const char* ToString(SolveTermination termination);
+HPN_ENUM_NAMES(SolveTermination, ParseSolveTermination, "termination", {SolveTermination::kConvergence, "convergence"}, {SolveTermination::kNoConvergence, "no_convergence"}, {SolveTermination::kFailure, "failure"})
 
 struct SolveSummary {
   SolveTermination termination = SolveTermination::kFailure;

@@ -23,12 +23,13 @@
 
 #include <Eigen/Core>
 
+#include "hpn/inference/gaussian_factor.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/internal/check.h"
 
 namespace hpn::inference {
 
-class PhysicsFactor {
+class PhysicsFactor : public GaussianFactor<PhysicsFactor> {
  public:
   // With f's own noise model, or another (e.g. a widened one). Throws
   // std::invalid_argument on sizes that disagree with f, std::domain_error on a
@@ -36,21 +37,18 @@ class PhysicsFactor {
   PhysicsFactor(DynamicsView dynamics, Eigen::VectorXd next_state)
       : PhysicsFactor(dynamics, std::move(next_state), dynamics.noise()) {}
   PhysicsFactor(DynamicsView dynamics, Eigen::VectorXd next_state, models::DiagonalGaussian noise)
-      : dynamics_(dynamics), next_state_(std::move(next_state)), noise_(std::move(noise)) {
+      : GaussianFactor(std::move(noise)), dynamics_(dynamics), next_state_(std::move(next_state)) {
     constexpr const char* kFunction = "PhysicsFactor";
     hpn::internal::CheckSizeMatch(kFunction, "next_state", next_state_.size(), "state_dim()", dynamics.state_dim());
-    hpn::internal::CheckSizeMatch(kFunction, "the noise model's dim()", noise_.dim(), "state_dim()",
+    hpn::internal::CheckSizeMatch(kFunction, "the noise model's dim()", num_residuals(), "state_dim()",
                                   dynamics.state_dim());
     hpn::internal::CheckAllFinite(kFunction, "next_state", next_state_);
   }
 
-  int num_residuals() const { return static_cast<int>(next_state_.size()); }
   int state_dim() const { return dynamics_.state_dim(); }
   int action_dim() const { return dynamics_.action_dim(); }
   const DynamicsView& dynamics() const { return dynamics_; }
   const Eigen::VectorXd& next_state() const { return next_state_; }
-  const models::DiagonalGaussian& noise() const { return noise_; }
-  double log_normalizer() const { return noise_.log_normalizer(); }
 
   // r = f(state, action) - next_state.
   template <typename T>
@@ -59,49 +57,31 @@ class PhysicsFactor {
     for (int i = 0; i < num_residuals(); ++i) residual[i] -= next_state_[i];
     return true;
   }
-  // w = S_f^{-1/2} (f(state, action) - next_state).
-  template <typename T>
-  bool operator()(const T* state, const T* action, T* whitened) const {
-    if (!Residual(state, action, whitened)) return false;
-    noise_.Whiten(whitened, whitened);
-    return true;
-  }
-
  private:
   DynamicsView dynamics_;
   Eigen::VectorXd next_state_;
-  models::DiagonalGaussian noise_;
 };
 
 // The same factor for a column block of candidates, each column with its own target:
 // l_phys and |w|^2 (the feasible set's statistic) of every column. Holds its own buffers,
 // so it is not thread-safe: each thread copies the factor.
 template <typename Scalar>
-class BatchedPhysicsFactor {
+class BatchedPhysicsFactor : public BatchedGaussianFactor<Scalar> {
  public:
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Matrix = typename BatchedGaussianFactor<Scalar>::Matrix;
 
   explicit BatchedPhysicsFactor(DynamicsView dynamics)
-      : predictor_(dynamics.MakeBlockPredictor<Scalar>()), noise_(dynamics.noise()) {}
-  BatchedPhysicsFactor(const BatchedPhysicsFactor& other) : predictor_(other.predictor_->Clone()), noise_(other.noise_) {}
-  BatchedPhysicsFactor& operator=(const BatchedPhysicsFactor&) = delete;
-
-  const models::DiagonalGaussian& noise() const { return noise_; }
+      : BatchedGaussianFactor<Scalar>(dynamics.MakeBlockPredictor<Scalar>(), dynamics.noise()) {}
 
   // states, actions, next_states: one candidate per column. Writes |w|^2 and l_phys of
   // every column.
   void Evaluate(const Eigen::Ref<const Matrix>& states, const Eigen::Ref<const Matrix>& actions,
                 const Eigen::Ref<const Matrix>& next_states, Eigen::Ref<Eigen::VectorXd> mahalanobis2,
                 Eigen::Ref<Eigen::VectorXd> log_likelihood) {
-    residual_ = predictor_->Predict(states, actions) - next_states;  // r = f(z, a) - z'
-    mahalanobis2 = noise_.Mahalanobis2Block(residual_);
-    log_likelihood = noise_.LogDensityOfMahalanobis2(mahalanobis2.array().eval()).matrix();
+    this->residual_ = this->predictor_->Predict(states, actions) - next_states;  // r = f(z, a) - z'
+    mahalanobis2 = this->noise_.Mahalanobis2Block(this->residual_);
+    log_likelihood = this->noise_.LogDensityOfMahalanobis2(mahalanobis2.array().eval()).matrix();
   }
-
- private:
-  std::unique_ptr<models::BlockPredictor<Scalar>> predictor_;
-  models::DiagonalGaussian noise_;
-  Matrix residual_;
 };
 
 }  // namespace hpn::inference

@@ -10,28 +10,25 @@
 
 #include <Eigen/Core>
 
+#include "hpn/inference/gaussian_factor.h"
 #include "hpn/internal/check.h"
-#include "hpn/models/diagonal_gaussian.h"
 
 namespace hpn::inference {
 
-class StatePriorFactor {
+class StatePriorFactor : public GaussianFactor<StatePriorFactor> {
  public:
   // sigma: one scale per state dimension, positive. Throws std::invalid_argument for
   // sizes that disagree, std::domain_error for a non-finite reference or a bad sigma.
   StatePriorFactor(Eigen::VectorXd reference, Eigen::VectorXd sigma)
-      : reference_(std::move(reference)), noise_(std::move(sigma)) {
-    hpn::internal::CheckSizeMatch("StatePriorFactor", "sigma", noise_.dim(), "reference", reference_.size());
+      : GaussianFactor(models::DiagonalGaussian(std::move(sigma))), reference_(std::move(reference)) {
+    hpn::internal::CheckSizeMatch("StatePriorFactor", "sigma", num_residuals(), "reference", reference_.size());
     hpn::internal::CheckAllFinite("StatePriorFactor", "reference", reference_);
   }
   // The same scale for every dimension.
   StatePriorFactor(Eigen::VectorXd reference, double sigma)
       : StatePriorFactor(reference, Eigen::VectorXd::Constant(reference.size(), sigma)) {}
 
-  int num_residuals() const { return static_cast<int>(reference_.size()); }
   const Eigen::VectorXd& reference() const { return reference_; }
-  const models::DiagonalGaussian& noise() const { return noise_; }
-  double log_normalizer() const { return noise_.log_normalizer(); }
 
   // r = state - reference; the action is not read (the prior is over z alone).
   template <typename T>
@@ -39,16 +36,8 @@ class StatePriorFactor {
     for (int i = 0; i < num_residuals(); ++i) residual[i] = state[i] - reference_[i];
     return true;
   }
-  template <typename T>
-  bool operator()(const T* state, const T* action, T* whitened) const {
-    Residual(state, action, whitened);
-    noise_.Whiten(whitened, whitened);
-    return true;
-  }
-
  private:
   Eigen::VectorXd reference_;
-  models::DiagonalGaussian noise_;
 };
 
 }  // namespace hpn::inference

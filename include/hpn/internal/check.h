@@ -37,23 +37,21 @@ std::string FormatValue(const T& value) {
 }
 
 // `message` names what is wrong; with an `argument`, it is the rest of the sentence
-// after the argument's name ("is -1, but must be positive.").
-[[noreturn]] inline void ThrowInvalidArgument(std::string_view function,
-                                              std::string_view message) {
-  throw InvalidArgument(std::string(function), "", std::string(message));
-}
+// after the argument's name ("is -1, but must be positive."). Sizes and options throw
+// InvalidArgument, values DomainError (hpn/argument_error.h).
 [[noreturn]] inline void ThrowInvalidArgument(std::string_view function, std::string_view argument,
                                               std::string_view detail) {
   throw InvalidArgument(std::string(function), std::string(argument), std::string(detail));
 }
-
-[[noreturn]] inline void ThrowDomainError(std::string_view function,
-                                          std::string_view message) {
-  throw DomainError(std::string(function), "", std::string(message));
+[[noreturn]] inline void ThrowInvalidArgument(std::string_view function, std::string_view message) {
+  ThrowInvalidArgument(function, "", message);
 }
 [[noreturn]] inline void ThrowDomainError(std::string_view function, std::string_view argument,
                                           std::string_view detail) {
   throw DomainError(std::string(function), std::string(argument), std::string(detail));
+}
+[[noreturn]] inline void ThrowDomainError(std::string_view function, std::string_view message) {
+  ThrowDomainError(function, "", message);
 }
 
 template <typename T>

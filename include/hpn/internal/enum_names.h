@@ -1,10 +1,13 @@
 // hpn/internal/enum_names.h: one table of names per enum, so that an enum's ToString and
 // its Parse cannot drift apart and every "must be a, b or c" message lists the same names.
+// HPN_ENUM_NAMES declares the table and both functions beside the enum, in its namespace:
 //
-//   inline constexpr hpn::internal::EnumNames<Activation, 2> kActivationNames = {{
-//       {Activation::kTanh, "tanh"}, {Activation::kRelu, "relu"}}};
-//   const char* ToString(Activation a) { return kActivationNames.Name(a); }
-//   Activation ParseActivation(std::string_view s) { return kActivationNames.Parse(s, "activation"); }
+//   enum class Activation { kTanh, kRelu };
+//   HPN_ENUM_NAMES(Activation, ParseActivation, "activation",
+//                  {Activation::kTanh, "tanh"}, {Activation::kRelu, "relu"})
+//   // const char* ToString(Activation);  Activation ParseActivation(std::string_view);
+//
+// A second name for one value is an alias: Parse accepts it, ToString gives the first.
 #ifndef HPN_INTERNAL_ENUM_NAMES_H_
 #define HPN_INTERNAL_ENUM_NAMES_H_
 
@@ -58,5 +61,12 @@ constexpr EnumNames<Enum, N> MakeEnumNames(const std::pair<Enum, const char*> (&
 }
 
 }  // namespace hpn::internal
+
+// k<Enum>Names, ToString(Enum) and ParseFunction(text), which throws InvalidArgument
+// "<what> is '<text>', but must be a, b or c." for a name not in the table.
+#define HPN_ENUM_NAMES(Enum, ParseFunction, what, ...)                                          \
+  inline constexpr auto k##Enum##Names = ::hpn::internal::MakeEnumNames<Enum>({__VA_ARGS__}); \
+  inline const char* ToString(Enum value) { return k##Enum##Names.Name(value); }                \
+  inline Enum ParseFunction(std::string_view text) { return k##Enum##Names.Parse(text, what); }
 
 #endif  // HPN_INTERNAL_ENUM_NAMES_H_

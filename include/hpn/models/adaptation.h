@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/enum_names.h"
 #include "hpn/dataset.h"
 #include "hpn/models/dynamics_model.h"
 #include "hpn/models/regression_network.h"
@@ -37,9 +38,7 @@ namespace hpn::models {
 
 enum class AdaptationRegime { kFreeze, kFinetune, kScratch };
 
-const char* ToString(AdaptationRegime regime);
-// "freeze", "finetune" or "scratch"; throws std::invalid_argument otherwise.
-AdaptationRegime ParseAdaptationRegime(std::string_view text);
+HPN_ENUM_NAMES(AdaptationRegime, ParseAdaptationRegime, "regime", {AdaptationRegime::kFreeze, "freeze"}, {AdaptationRegime::kFinetune, "finetune"}, {AdaptationRegime::kScratch, "scratch"})
 
 struct AdaptationOptions {
   AdaptationRegime regime = AdaptationRegime::kFreeze;

@@ -24,6 +24,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/enum_names.h"
 #include "hpn/dataset.h"
 #include "hpn/models/arm7_dynamics.h"
 #include "hpn/models/arm7_operator.h"
@@ -33,9 +34,7 @@ namespace hpn::models {
 
 enum class CommandLevel { kOracle, kMid, kCoarse };
 
-const char* ToString(CommandLevel level);
-// "oracle", "mid" or "coarse"; throws std::invalid_argument otherwise.
-CommandLevel ParseCommandLevel(std::string_view text);
+HPN_ENUM_NAMES(CommandLevel, ParseCommandLevel, "command level", {CommandLevel::kOracle, "oracle"}, {CommandLevel::kMid, "mid"}, {CommandLevel::kCoarse, "coarse"})
 
 struct Arm7Options {
   int num_operators = 8;

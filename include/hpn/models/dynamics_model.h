@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "hpn/internal/enum_names.h"
 #include "hpn/models/block_predictor.h"
 #include "hpn/models/diagonal_gaussian.h"
 #include "hpn/models/regression_network.h"
@@ -26,9 +27,7 @@ namespace hpn::models {
 
 enum class DynamicsKind { kLinear, kMlp, kResidual };
 
-const char* ToString(DynamicsKind kind);
-// "linear", "mlp" or "residual"; throws std::invalid_argument otherwise.
-DynamicsKind ParseDynamicsKind(std::string_view text);
+HPN_ENUM_NAMES(DynamicsKind, ParseDynamicsKind, "dynamics model", {DynamicsKind::kLinear, "linear"}, {DynamicsKind::kMlp, "mlp"}, {DynamicsKind::kResidual, "residual"})
 
 struct DynamicsSpec {
   DynamicsKind kind = DynamicsKind::kResidual;

@@ -25,20 +25,17 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/enum_names.h"
 #include "hpn/models/optimal_transport.h"
 #include "hpn/models/velocity_field.h"
 
 namespace hpn::models {
 
 enum class FlowMatchingMethod { kIcfm, kOtcfm };
-const char* ToString(FlowMatchingMethod method);
-// "icfm" or "otcfm"; throws std::invalid_argument otherwise.
-FlowMatchingMethod ParseFlowMatchingMethod(std::string_view text);
+HPN_ENUM_NAMES(FlowMatchingMethod, ParseFlowMatchingMethod, "method", {FlowMatchingMethod::kIcfm, "icfm"}, {FlowMatchingMethod::kOtcfm, "otcfm"})
 
 enum class OtPairing { kExact, kSinkhorn };
-const char* ToString(OtPairing pairing);
-// "exact" or "sinkhorn"; throws std::invalid_argument otherwise.
-OtPairing ParseOtPairing(std::string_view text);
+HPN_ENUM_NAMES(OtPairing, ParseOtPairing, "pairing", {OtPairing::kExact, "exact"}, {OtPairing::kSinkhorn, "sinkhorn"})
 
 struct FlowMatchingOptions {
   FlowMatchingMethod method = FlowMatchingMethod::kOtcfm;

@@ -32,13 +32,13 @@
 
 #include <Eigen/Core>
 
+#include "hpn/internal/enum_names.h"
+
 namespace hpn::models {
 
 enum class Activation { kTanh, kRelu, kSilu, kSelu };
 
-const char* ToString(Activation activation);
-// "tanh", "relu", "silu" or "selu"; throws std::invalid_argument otherwise.
-Activation ParseActivation(std::string_view text);
+HPN_ENUM_NAMES(Activation, ParseActivation, "activation", {Activation::kTanh, "tanh"}, {Activation::kRelu, "relu"}, {Activation::kSilu, "silu"}, {Activation::kSelu, "selu"})
 
 struct MlpSpec {
   std::vector<int> widths;   // input, hidden..., output; at least two entries

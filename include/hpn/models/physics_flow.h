@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/enum_names.h"
 #include "hpn/dataset.h"
 #include "hpn/models/flow_matching.h"
 #include "hpn/models/flow_model.h"
@@ -25,9 +26,7 @@
 namespace hpn::models {
 
 enum class FlowConditioning { kPhysics, kEntangled };
-const char* ToString(FlowConditioning conditioning);
-// "physics" or "entangled"; throws std::invalid_argument otherwise.
-FlowConditioning ParseFlowConditioning(std::string_view text);
+HPN_ENUM_NAMES(FlowConditioning, ParseFlowConditioning, "conditioning", {FlowConditioning::kPhysics, "physics"}, {FlowConditioning::kEntangled, "entangled"})
 
 struct PhysicsFlowOptions {
   FlowConditioning conditioning = FlowConditioning::kPhysics;

@@ -18,14 +18,13 @@
 
 #include <Eigen/Core>
 
+#include "hpn/internal/enum_names.h"
 #include "hpn/models/flow_matching.h"
 
 namespace hpn::models {
 
 enum class ToyDistribution { kStandardNormal, kEightGaussians, kMoons };
-const char* ToString(ToyDistribution toy);
-// "standard_normal", "8gaussians" or "moons"; throws std::invalid_argument otherwise.
-ToyDistribution ParseToyDistribution(std::string_view text);
+HPN_ENUM_NAMES(ToyDistribution, ParseToyDistribution, "distribution", {ToyDistribution::kStandardNormal, "standard_normal"}, {ToyDistribution::kEightGaussians, "8gaussians"}, {ToyDistribution::kMoons, "moons"}, {ToyDistribution::kStandardNormal, "normal"})
 
 // 2 x count samples.
 Eigen::MatrixXd SampleToy(ToyDistribution toy, int count, std::mt19937_64& rng);

@@ -26,10 +26,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/enum_names.h"
+
 namespace hpn::studies {
 
 enum class SeedScope { kPipeline, kTraining, kCandidates, kDraws };
-const char* ToString(SeedScope scope);
+HPN_ENUM_NAMES(SeedScope, ParseSeedScope, "seed scope", {SeedScope::kPipeline, "pipeline"}, {SeedScope::kTraining, "training"}, {SeedScope::kCandidates, "candidates"}, {SeedScope::kDraws, "draws"})
 
 // The version of the report layout written by this build (the key "format_version").
 inline constexpr int kReportFormatVersion = 1;
