@@ -1,7 +1,16 @@
 #!/usr/bin/env bash
 # Installs hpn's build and run dependencies from Debian 12 packages.
 # A no-op (seconds) when everything is present. Needs root for apt-get.
+#   --with-fuzz   also clang 16 and its libFuzzer/sanitizer runtimes (for `make fuzz`)
 set -euo pipefail
+
+with_fuzz=0
+for arg in "$@"; do
+  case "$arg" in
+    --with-fuzz) with_fuzz=1 ;;
+    *) echo "install_deps.sh: unknown option '$arg' (known: --with-fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 PACKAGES=(
   cmake g++ make pkg-config
@@ -12,6 +21,10 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-h5py  # tests: the HDF5 layout must be readable without hpn
 )
+# GCC has no libFuzzer: the fuzz build (build-fuzz/) uses clang 16.
+if [ "$with_fuzz" -eq 1 ]; then
+  PACKAGES+=(clang-16 libclang-rt-16-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
