@@ -1,3 +1,6 @@
+// Dataset files: first the checks both formats share, as one typed suite over HDF5 and
+// CSV (here, because the HDF5 edits need this file's HDF5 link), then the HDF5-only
+// checks. CSV-only checks (header, columns, number text) are in csv_dataset_io_test.cc.
 #include <H5Cpp.h>
 
 #include <cmath>
@@ -11,9 +14,230 @@
 #include "test_util.h"
 
 namespace hpn {
+namespace testing {
+
+void OverwriteIntAttribute(H5::H5Object& object, const char* name, int value) {
+  object.removeAttr(name);
+  object.createAttribute(name, H5::PredType::NATIVE_INT, H5::DataSpace(H5S_SCALAR))
+      .write(H5::PredType::NATIVE_INT, &value);
+}
+
+// Reads, edits and writes back one dataset of a file, as T values.
+template <typename T>
+void EditDataset(const std::filesystem::path& path, const std::string& name,
+                 const H5::PredType& type, const std::function<void(std::vector<T>&)>& edit) {
+  H5::H5File file(path.string(), H5F_ACC_RDWR);
+  H5::DataSet dataset = file.openDataSet(name);
+  std::vector<T> values(dataset.getSpace().getSimpleExtentNpoints());
+  dataset.read(values.data(), type);
+  edit(values);
+  dataset.write(values.data(), type);
+}
+
+// How to damage a written SmallArm7Dataset() file in each format. Episode e of that
+// dataset has episode id e; rows are transitions within the episode. (Outside the
+// anonymous namespace, so ctest names the tests DatasetFileIo.<test><hpn::testing::CsvFile>.)
+struct Hdf5File {
+  static constexpr const char* kExtension = ".h5";
+
+  static std::string Demo(int episode) { return "data/demo_" + std::to_string(episode); }
+
+  // The row a reader names for row `row` of episode `episode`: the row in the episode.
+  static int64_t ReportedRow(int /*episode*/, int row) { return row; }
+
+  static void SetOperator(const std::filesystem::path& path, int episode, int id) {
+    H5::H5File file(path.string(), H5F_ACC_RDWR);
+    H5::Group demo = file.openGroup(Demo(episode));
+    OverwriteIntAttribute(demo, "operator_id", id);
+  }
+  static void SetTask(const std::filesystem::path& path, int episode, int id) {
+    H5::H5File file(path.string(), H5F_ACC_RDWR);
+    H5::Group demo = file.openGroup(Demo(episode));
+    OverwriteIntAttribute(demo, "task_id", id);
+  }
+  static void SetFormatVersion(const std::filesystem::path& path, int version) {
+    H5::H5File file(path.string(), H5F_ACC_RDWR);
+    H5::Group root = file.openGroup("/");
+    OverwriteIntAttribute(root, "format_version", version);
+  }
+  // `field` is "actions", "next_states", ...; `column` the dimension.
+  static void SetValue(const std::filesystem::path& path, const std::string& field,
+                       int episode, int row, int column, double value) {
+    EditDataset<double>(path, Demo(episode) + "/" + field, H5::PredType::NATIVE_DOUBLE,
+                        [&](std::vector<double>& v) {
+                          const size_t width = field == "commands" ? 4 : 7;
+                          v.at(row * width + column) = value;
+                        });
+  }
+};
+
+struct CsvFile {
+  static constexpr const char* kExtension = ".csv";
+  static constexpr int kValueColumn = 5;  // after episode, operator, task, step, phase
+
+  // The row a reader names: the file's line (1-based).
+  static int64_t ReportedRow(int episode, int row) {
+    return static_cast<int64_t>(SmallArm7CsvLine(episode, row)) + 1;
+  }
+
+  static void EditLines(const std::filesystem::path& path,
+                        const std::function<void(std::vector<std::string>&)>& edit) {
+    std::vector<std::string> lines = SplitLines(ReadBytes(path));
+    edit(lines);
+    WriteBytes(path, JoinLines(lines));
+  }
+  static void SetColumnOfEpisode(const std::filesystem::path& path, int episode, size_t column,
+                                 const std::string& value) {
+    EditLines(path, [&](std::vector<std::string>& lines) {
+      for (int row = 0; row < SmallArm7Options().steps_per_episode; ++row) {
+        SetCsvField(lines.at(SmallArm7CsvLine(episode, row)), column, value);
+      }
+    });
+  }
+  static void SetCell(const std::filesystem::path& path, int episode, int row, size_t column,
+                      const std::string& value) {
+    EditLines(path, [&](std::vector<std::string>& lines) {
+      SetCsvField(lines.at(SmallArm7CsvLine(episode, row)), column, value);
+    });
+  }
+
+  static void SetOperator(const std::filesystem::path& path, int episode, int id) {
+    SetColumnOfEpisode(path, episode, 1, std::to_string(id));
+  }
+  static void SetTask(const std::filesystem::path& path, int episode, int id) {
+    SetColumnOfEpisode(path, episode, 2, std::to_string(id));
+  }
+  static void SetFormatVersion(const std::filesystem::path& path, int version) {
+    EditLines(path, [&](std::vector<std::string>& lines) {
+      lines[0] = "# hpn.dataset format_version=" + std::to_string(version);
+    });
+  }
+  static void SetValue(const std::filesystem::path& path, const std::string& field,
+                       int episode, int row, int column, double value) {
+    const int offset = field == "states" ? 0 : field == "actions" ? 7 : field == "next_states" ? 14 : 21;
+    std::ostringstream text;
+    text << value;  // "nan", "inf"
+    SetCell(path, episode, row, kValueColumn + offset + column, text.str());
+  }
+};
+
+}  // namespace testing
+
 namespace {
 
 using testing::TempDir;
+
+template <typename Format>
+class DatasetFileIo : public ::testing::Test {
+ protected:
+  // A valid file of SmallArm7Dataset() in this format.
+  std::filesystem::path Written() {
+    const auto path = dir_ / (std::string("d") + Format::kExtension);
+    WriteDataset(testing::SmallArm7Dataset(), path);
+    return path;
+  }
+
+  // Expects ReadDataset to refuse `path` with `kind`, naming the file; returns the error.
+  DatasetError ExpectRejected(const std::filesystem::path& path, DatasetErrorKind kind) {
+    try {
+      ReadDataset(path);
+    } catch (const DatasetError& e) {
+      EXPECT_EQ(e.kind(), kind) << e.what();
+      EXPECT_EQ(e.where().file, path.string()) << e.what();
+      return e;
+    }
+    ADD_FAILURE() << "the damaged file was accepted";
+    return DatasetError(DatasetErrorKind::kIo, {}, "accepted");
+  }
+
+  TempDir dir_;
+};
+
+using Formats = ::testing::Types<testing::Hdf5File, testing::CsvFile>;
+TYPED_TEST_SUITE(DatasetFileIo, Formats);
+
+TYPED_TEST(DatasetFileIo, RoundTripIsBitExact) {
+  const Dataset d = testing::SmallArm7Dataset();
+  EXPECT_TRUE(testing::BitIdentical(d, ReadDataset(this->Written())));
+}
+
+TYPED_TEST(DatasetFileIo, RoundTripKeepsExtremeDoubles) {
+  Dataset d = testing::SmallArm7Dataset();
+  d.episodes[0].states(0, 0) = 0.1 + 0.2;
+  d.episodes[0].states(1, 0) = std::numeric_limits<double>::denorm_min();
+  d.episodes[0].states(2, 0) = -std::numeric_limits<double>::max();
+  d.episodes[0].states(3, 0) = 1.0 / 3.0;
+  const auto path = this->dir_ / (std::string("x") + TypeParam::kExtension);
+  WriteDataset(d, path);
+  EXPECT_TRUE(testing::BitIdentical(d, ReadDataset(path)));
+}
+
+TYPED_TEST(DatasetFileIo, SameDatasetGivesSameBytes) {
+  const auto a = this->dir_ / (std::string("a") + TypeParam::kExtension);
+  const auto b = this->dir_ / (std::string("b") + TypeParam::kExtension);
+  WriteDataset(testing::SmallArm7Dataset(5), a);
+  WriteDataset(testing::SmallArm7Dataset(5), b);
+  EXPECT_EQ(testing::ReadBytes(a), testing::ReadBytes(b));
+}
+
+TYPED_TEST(DatasetFileIo, RejectsMissingFile) {
+  this->ExpectRejected(this->dir_ / (std::string("absent") + TypeParam::kExtension),
+                       DatasetErrorKind::kIo);
+}
+
+TYPED_TEST(DatasetFileIo, RejectsEmptyFile) {
+  const auto path = this->dir_ / (std::string("empty") + TypeParam::kExtension);
+  testing::WriteBytes(path, "");
+  this->ExpectRejected(path, DatasetErrorKind::kEmptyFile);
+}
+
+TYPED_TEST(DatasetFileIo, RejectsNewerFormatVersion) {
+  const auto path = this->Written();
+  TypeParam::SetFormatVersion(path, kDatasetFormatVersion + 1);
+  const DatasetError e = this->ExpectRejected(path, DatasetErrorKind::kWrongFormat);
+  EXPECT_EQ(e.where().field, "format_version") << e.what();
+  EXPECT_NE(std::string(e.what()).find("upgrade hpn"), std::string::npos) << e.what();
+}
+
+TYPED_TEST(DatasetFileIo, RejectsNaNAndNamesEpisodeRowAndField) {
+  const auto path = this->Written();
+  TypeParam::SetValue(path, "actions", 1, 5, 2, std::numeric_limits<double>::quiet_NaN());
+  const DatasetError e = this->ExpectRejected(path, DatasetErrorKind::kNonFinite);
+  EXPECT_EQ(e.where().row, TypeParam::ReportedRow(1, 5)) << e.what();
+  EXPECT_NE(e.where().field.find("action"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("never scores NaN or Inf"), std::string::npos) << e.what();
+}
+
+TYPED_TEST(DatasetFileIo, RejectsInfinity) {
+  const auto path = this->Written();
+  TypeParam::SetValue(path, "next_states", 0, 0, 3, std::numeric_limits<double>::infinity());
+  this->ExpectRejected(path, DatasetErrorKind::kNonFinite);
+}
+
+TYPED_TEST(DatasetFileIo, RejectsUnknownOperator) {
+  const auto path = this->Written();
+  TypeParam::SetOperator(path, 3, 42);
+  const DatasetError e = this->ExpectRejected(path, DatasetErrorKind::kUnknownId);
+  EXPECT_NE(std::string(e.what()).find("operator id 42"), std::string::npos) << e.what();
+}
+
+TYPED_TEST(DatasetFileIo, RejectsUnknownTask) {
+  const auto path = this->Written();
+  TypeParam::SetTask(path, 0, -1);
+  const DatasetError e = this->ExpectRejected(path, DatasetErrorKind::kUnknownId);
+  EXPECT_NE(e.where().field.find("task"), std::string::npos) << e.what();
+}
+
+TYPED_TEST(DatasetFileIo, WriteRefusesInvalidDatasetAndKeepsTarget) {
+  const auto path = this->Written();
+  const std::string before = testing::ReadBytes(path);
+  Dataset bad = testing::SmallArm7Dataset(2);
+  bad.episodes[0].actions(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(WriteDataset(bad, path), DatasetError);
+  EXPECT_EQ(testing::ReadBytes(path), before);
+}
+
+// ---- HDF5 only --------------------------------------------------------------------
 
 // Writes a valid file, lets `mutate` damage it through the HDF5 API, then expects the
 // reader to refuse it with `kind`, and returns the message.
@@ -35,47 +259,6 @@ std::string ExpectRejected(const std::function<void(H5::H5File&)>& mutate,
   }
   ADD_FAILURE() << "the damaged file was accepted";
   return "";
-}
-
-void OverwriteIntAttribute(H5::H5Object& object, const char* name, int value) {
-  object.removeAttr(name);
-  object.createAttribute(name, H5::PredType::NATIVE_INT, H5::DataSpace(H5S_SCALAR))
-      .write(H5::PredType::NATIVE_INT, &value);
-}
-
-TEST(Hdf5DatasetIo, RoundTripIsBitExact) {
-  TempDir dir;
-  const Dataset d = testing::SmallArm7Dataset();
-  WriteHdf5Dataset(d, dir / "d.h5");
-  EXPECT_TRUE(testing::BitIdentical(d, ReadHdf5Dataset(dir / "d.h5")));
-}
-
-TEST(Hdf5DatasetIo, SameDatasetGivesSameBytes) {
-  TempDir dir;
-  WriteDataset(testing::SmallArm7Dataset(5), dir / "a.h5");
-  WriteDataset(testing::SmallArm7Dataset(5), dir / "b.h5");
-  EXPECT_EQ(testing::ReadBytes(dir / "a.h5"), testing::ReadBytes(dir / "b.h5"));
-}
-
-TEST(Hdf5DatasetIo, RejectsMissingFile) {
-  TempDir dir;
-  try {
-    ReadDataset(dir / "absent.h5");
-    FAIL();
-  } catch (const DatasetError& e) {
-    EXPECT_EQ(e.kind(), DatasetErrorKind::kIo);
-  }
-}
-
-TEST(Hdf5DatasetIo, RejectsEmptyFile) {
-  TempDir dir;
-  testing::WriteBytes(dir / "empty.h5", "");
-  try {
-    ReadDataset(dir / "empty.h5");
-    FAIL();
-  } catch (const DatasetError& e) {
-    EXPECT_EQ(e.kind(), DatasetErrorKind::kEmptyFile);
-  }
 }
 
 TEST(Hdf5DatasetIo, RejectsTruncatedFile) {
@@ -114,16 +297,6 @@ TEST(Hdf5DatasetIo, RejectsHdf5FileThatIsNotADataset) {
   }
 }
 
-TEST(Hdf5DatasetIo, RejectsNewerFormatVersion) {
-  const std::string message = ExpectRejected(
-      [](H5::H5File& f) {
-        H5::Group root = f.openGroup("/");
-        OverwriteIntAttribute(root, "format_version", kDatasetFormatVersion + 1);
-      },
-      DatasetErrorKind::kWrongFormat);
-  EXPECT_NE(message.find("format_version"), std::string::npos);
-}
-
 TEST(Hdf5DatasetIo, RejectsMissingDataset) {
   const std::string message = ExpectRejected(
       [](H5::H5File& f) { f.unlink("data/demo_1/actions"); },
@@ -159,61 +332,17 @@ TEST(Hdf5DatasetIo, RejectsDimensionMismatch) {
   EXPECT_NE(message.find("(24, 6)"), std::string::npos) << message;
 }
 
-TEST(Hdf5DatasetIo, RejectsNaNAndNamesTheRow) {
-  const std::string message = ExpectRejected(
-      [](H5::H5File& f) {
-        H5::DataSet actions = f.openDataSet("data/demo_1/actions");
-        std::vector<double> values(24 * 7);
-        actions.read(values.data(), H5::PredType::NATIVE_DOUBLE);
-        values[5 * 7 + 2] = std::numeric_limits<double>::quiet_NaN();
-        actions.write(values.data(), H5::PredType::NATIVE_DOUBLE);
-      },
-      DatasetErrorKind::kNonFinite);
-  EXPECT_NE(message.find("episode 1"), std::string::npos) << message;
-  EXPECT_NE(message.find("row 5"), std::string::npos) << message;
-  EXPECT_NE(message.find("'actions'"), std::string::npos) << message;
-}
-
-TEST(Hdf5DatasetIo, RejectsInfinity) {
-  ExpectRejected(
-      [](H5::H5File& f) {
-        H5::DataSet states = f.openDataSet("data/demo_0/next_states");
-        std::vector<double> values(24 * 7);
-        states.read(values.data(), H5::PredType::NATIVE_DOUBLE);
-        values[3] = std::numeric_limits<double>::infinity();
-        states.write(values.data(), H5::PredType::NATIVE_DOUBLE);
-      },
-      DatasetErrorKind::kNonFinite);
-}
-
-TEST(Hdf5DatasetIo, RejectsUnknownOperator) {
-  const std::string message = ExpectRejected(
-      [](H5::H5File& f) {
-        H5::Group demo = f.openGroup("data/demo_3");
-        OverwriteIntAttribute(demo, "operator_id", 42);
-      },
-      DatasetErrorKind::kUnknownId);
-  EXPECT_NE(message.find("operator id 42"), std::string::npos) << message;
-}
-
-TEST(Hdf5DatasetIo, RejectsUnknownTask) {
-  ExpectRejected(
-      [](H5::H5File& f) {
-        H5::Group demo = f.openGroup("data/demo_0");
-        OverwriteIntAttribute(demo, "task_id", -1);
-      },
-      DatasetErrorKind::kUnknownId);
-}
-
-TEST(Hdf5DatasetIo, WriteRefusesInvalidDatasetAndKeepsTarget) {
+TEST(Hdf5DatasetIo, NamesTheRowWithinTheEpisode) {
   TempDir dir;
-  const auto path = dir / "d.h5";
-  WriteHdf5Dataset(testing::SmallArm7Dataset(1), path);
-  const std::string before = testing::ReadBytes(path);
-  Dataset bad = testing::SmallArm7Dataset(2);
-  bad.episodes[0].actions(0, 0) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(WriteHdf5Dataset(bad, path), DatasetError);
-  EXPECT_EQ(testing::ReadBytes(path), before);
+  WriteDataset(testing::SmallArm7Dataset(), dir / "d.h5");
+  testing::Hdf5File::SetValue(dir / "d.h5", "actions", 1, 5, 2, std::numeric_limits<double>::quiet_NaN());
+  try {
+    ReadDataset(dir / "d.h5");
+    FAIL();
+  } catch (const DatasetError& e) {
+    EXPECT_NE(std::string(e.what()).find("episode 1, row 5, field 'actions'"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

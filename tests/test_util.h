@@ -8,7 +8,9 @@
 #include <fstream>
 #include <iterator>
 #include <random>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "hpn/dataset.h"
 #include "hpn/models/arm7_world.h"
@@ -88,6 +90,36 @@ inline bool BitIdentical(const Dataset& a, const Dataset& b) {
     }
   }
   return true;
+}
+
+// A text file's lines, without their '\n', and back.
+inline std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+inline std::string JoinLines(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const auto& l : lines) text += l + "\n";
+  return text;
+}
+
+// Replaces comma-separated field `column` of `line`.
+inline void SetCsvField(std::string& line, size_t column, const std::string& value) {
+  std::vector<std::string> fields;
+  std::istringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+  fields.at(column) = value;
+  line.clear();
+  for (size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + fields[i];
+}
+
+// Line of a CSV file written from SmallArm7Dataset() that holds row `row` of episode
+// `episode` (two comment lines and the header come first; episodes are written in order).
+inline size_t SmallArm7CsvLine(int episode, int row) {
+  return 3 + static_cast<size_t>(episode) * SmallArm7Options().steps_per_episode + row;
 }
 
 }  // namespace hpn::testing
