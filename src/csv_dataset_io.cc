@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -85,6 +86,36 @@ void WriteFile(const Dataset& d, const std::filesystem::path& path) {
   }
 }
 
+// For decimal text that from_chars matched but found out of range: whether it is
+// too large (|x| >= 1) rather than too small, from the position of its first non-zero
+// digit and its exponent (e.g. "1e999", "0.001e-400", "1000...0" with 400 digits).
+bool IsLargeMagnitude(std::string_view text) {
+  size_t i = (!text.empty() && text[0] == '-') ? 1 : 0;
+  int64_t magnitude = 0;  // decimal exponent of the first non-zero digit, before 'e'
+  bool seen_digit = false, after_point = false;
+  for (; i < text.size() && text[i] != 'e' && text[i] != 'E'; ++i) {
+    if (text[i] == '.') {
+      after_point = true;
+    } else if (seen_digit) {
+      if (!after_point) ++magnitude;
+    } else if (text[i] != '0') {
+      seen_digit = true;
+      if (after_point) --magnitude;  // "0.5" is 5e-1
+    } else if (after_point) {
+      --magnitude;
+    }
+  }
+  int64_t exponent = 0;
+  if (i + 1 < text.size()) {
+    const bool negative = text[i + 1] == '-';
+    for (size_t j = i + (negative || text[i + 1] == '+' ? 2 : 1); j < text.size(); ++j) {
+      exponent = std::min<int64_t>(exponent * 10 + (text[j] - '0'), int64_t{1} << 40);
+    }
+    if (negative) exponent = -exponent;
+  }
+  return magnitude + exponent >= 0;
+}
+
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
@@ -161,6 +192,8 @@ class Reader {
     };
     std::vector<Rows> episodes;
     std::map<int64_t, size_t> index_of;
+    const std::vector<std::optional<int>> waypoints =
+        internal::TaskWaypointCounts(m.world_config_json);
     const int dz = m.state.size(), da = m.action.size(), du = m.command.size();
     const size_t width = 2 * dz + da + du;
     while (NextLine(in, line)) {
@@ -173,23 +206,44 @@ class Reader {
                            "the file may be truncated");
       }
       const int64_t episode_id = ParseInteger<int64_t>(fields[0], "episode");
+      // Ids and order are checked per row, so the error names this line and its column;
+      // ValidateDataset checks them again for in-memory and HDF5 data.
+      const int operator_id = ParseId(fields[1], "operator", m.num_operators(), "operators");
+      const int task_id = ParseId(fields[2], "task", m.num_tasks(), "tasks");
       auto [it, added] = index_of.try_emplace(episode_id, episodes.size());
       if (added) {
         episodes.emplace_back();
         Episode& e = episodes.back().episode;
         e.episode_id = episode_id;
-        e.operator_id = ParseInteger<int>(fields[1], "operator");
-        e.task_id = ParseInteger<int>(fields[2], "task");
+        e.operator_id = operator_id;
+        e.task_id = task_id;
       }
       Rows& rows = episodes[it->second];
-      if (ParseInteger<int>(fields[1], "operator") != rows.episode.operator_id ||
-          ParseInteger<int>(fields[2], "task") != rows.episode.task_id) {
-        throw DatasetError(DatasetErrorKind::kCorrupted, At("operator", line_),
-                           "operator or task changes within episode " +
-                               std::to_string(episode_id));
+      Episode& e = rows.episode;
+      CheckSameWithinEpisode(operator_id, e.operator_id, "operator", episode_id);
+      CheckSameWithinEpisode(task_id, e.task_id, "task", episode_id);
+      const int64_t step = ParseInteger<int64_t>(fields[3], "step");
+      if (!e.steps.empty() && step <= e.steps.back()) {
+        throw DatasetError(DatasetErrorKind::kCorrupted, {source_, "step", episode_id, line_},
+                           "step " + std::to_string(step) + " follows step " +
+                               std::to_string(e.steps.back()) +
+                               ", but steps must increase strictly within an episode",
+                           "sort the episode's rows by step and drop repeated ones");
       }
-      rows.episode.steps.push_back(ParseInteger<int64_t>(fields[3], "step"));
-      rows.episode.phases.push_back(ParseInteger<int>(fields[4], "phase"));
+      e.steps.push_back(step);
+      const int phase = ParseInteger<int>(fields[4], "phase");
+      const std::optional<int> limit =
+          task_id < static_cast<int>(waypoints.size()) ? waypoints[task_id] : std::nullopt;
+      if (phase < 0 || (limit && phase >= *limit)) {
+        throw DatasetError(DatasetErrorKind::kUnknownId, {source_, "phase", episode_id, line_},
+                           "phase " + std::to_string(phase) +
+                               (phase < 0 ? " is negative"
+                                          : " is not among the " + std::to_string(*limit) +
+                                                " waypoints of task " + std::to_string(task_id) +
+                                                " in world_config"),
+                           "a phase is a waypoint index of the row's task");
+      }
+      e.phases.push_back(phase);
       for (size_t c = 0; c < width; ++c) {
         rows.values.push_back(ParseDouble(fields[5 + c], expected[5 + c]));
       }
@@ -227,6 +281,12 @@ class Reader {
   T ParseInteger(std::string_view text, const std::string& field) const {
     T value{};
     const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (result.ec == std::errc::result_out_of_range &&
+        result.ptr == text.data() + text.size()) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, At(field, line_),
+                         "'" + std::string(text) + "' is outside the range of a " +
+                             std::to_string(8 * sizeof(T)) + "-bit integer");
+    }
     if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
       throw DatasetError(DatasetErrorKind::kCorrupted, At(field, line_),
                          "'" + std::string(text) + "' is not an integer");
@@ -234,16 +294,52 @@ class Reader {
     return value;
   }
 
+  // An operator or task id, which must index the metadata's `count` names.
+  int ParseId(std::string_view text, const std::string& field, int count,
+              const std::string& what) const {
+    const int id = ParseInteger<int>(text, field);
+    if (id < 0 || id >= count) {
+      throw DatasetError(DatasetErrorKind::kUnknownId, At(field, line_),
+                         field + " id " + std::to_string(id) + " is not among the " +
+                             std::to_string(count) + " " + what + " of the metadata",
+                         "ids index the metadata's " + field + "_names");
+    }
+    return id;
+  }
+
+  void CheckSameWithinEpisode(int id, int first, const std::string& field,
+                              int64_t episode_id) const {
+    if (id != first) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source_, field, episode_id, line_},
+                         field + " id " + std::to_string(id) + " differs from the " +
+                             std::to_string(first) + " of the episode's first row",
+                         "an episode has one operator and one task");
+    }
+  }
+
   double ParseDouble(std::string_view text, const std::string& field) const {
     double value = 0.0;
-    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
+    const char* end = text.data() + text.size();
+    const auto result = std::from_chars(text.data(), end, value);
+    if (result.ec == std::errc::result_out_of_range && result.ptr == end) {
+      if (IsLargeMagnitude(text)) {
+        throw DatasetError(DatasetErrorKind::kNonFinite, At(field, line_),
+                           "'" + std::string(text) +
+                               "' overflows a double (|x| > 1.8e308) and would read as Inf",
+                           "remove or repair the transition; hpn never scores NaN or Inf");
+      }
+      throw DatasetError(DatasetErrorKind::kCorrupted, At(field, line_),
+                         "'" + std::string(text) +
+                             "' underflows a double (0 < |x| < 4.9e-324)",
+                         "write 0 or a representable value");
+    }
+    if (result.ec != std::errc() || result.ptr != end) {
       throw DatasetError(DatasetErrorKind::kCorrupted, At(field, line_),
                          "'" + std::string(text) + "' is not a number");
     }
     if (!std::isfinite(value)) {
       throw DatasetError(DatasetErrorKind::kNonFinite, At(field, line_),
-                         "the value is " + std::string(text),
+                         "'" + std::string(text) + "' is non-finite (NaN or Inf)",
                          "remove or repair the transition; hpn never scores NaN or Inf");
     }
     return value;

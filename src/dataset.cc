@@ -5,6 +5,7 @@
 
 #include "hpn/error.h"
 #include "hpn/internal/check.h"
+#include "metadata_json.h"
 
 namespace hpn {
 
@@ -137,6 +138,43 @@ void CheckField(const Eigen::MatrixXd& values, int expected_rows, int64_t expect
   }
 }
 
+// Steps order the transitions of an episode in time: a repeated or backward step means
+// rows were duplicated or shuffled, and multistep rollouts would chain the wrong states.
+void CheckSteps(const Episode& e, const std::string& source) {
+  for (size_t t = 1; t < e.steps.size(); ++t) {
+    if (e.steps[t] <= e.steps[t - 1]) {
+      throw DatasetError(DatasetErrorKind::kCorrupted,
+                         {source, "steps", e.episode_id, static_cast<int64_t>(t)},
+                         "step " + std::to_string(e.steps[t]) + " follows step " +
+                             std::to_string(e.steps[t - 1]) +
+                             ", but steps must increase strictly within an episode",
+                         "sort the episode's transitions by step and drop repeated ones");
+    }
+  }
+}
+
+// A phase is the index of the task's current waypoint. The fingerprint readout sizes and
+// indexes its features by phase, so a negative phase would index out of bounds and a
+// huge one allocate a huge table; a phase past the task's waypoints is no waypoint at all.
+// `waypoints` is the task's count from world_config, when the file records it.
+void CheckPhases(const Episode& e, std::optional<int> waypoints, const std::string& source) {
+  for (size_t t = 0; t < e.phases.size(); ++t) {
+    const int phase = e.phases[t];
+    if (phase < 0 || (waypoints && phase >= *waypoints)) {
+      throw DatasetError(
+          DatasetErrorKind::kUnknownId, {source, "phases", e.episode_id, static_cast<int64_t>(t)},
+          "phase " + std::to_string(phase) +
+              (phase < 0 ? " is negative"
+                         : " is not among the " + std::to_string(*waypoints) +
+                               " waypoints of task " + std::to_string(e.task_id) +
+                               " in world_config"),
+          waypoints && *waypoints > 0
+              ? "a phase is a waypoint index, 0.." + std::to_string(*waypoints - 1)
+              : "a phase is a waypoint index, 0 or more");
+    }
+  }
+}
+
 }  // namespace
 
 void ValidateDataset(const Dataset& dataset, const std::string& source) {
@@ -167,6 +205,8 @@ void ValidateDataset(const Dataset& dataset, const std::string& source) {
     throw DatasetError(DatasetErrorKind::kEmptyFile, {source, "data"},
                        "the dataset has no episodes");
   }
+  const std::vector<std::optional<int>> waypoints =
+      internal::TaskWaypointCounts(m.world_config_json);
   for (const Episode& e : dataset.episodes) {
     if (e.operator_id < 0 || e.operator_id >= m.num_operators()) {
       throw DatasetError(DatasetErrorKind::kUnknownId,
@@ -203,6 +243,10 @@ void ValidateDataset(const Dataset& dataset, const std::string& source) {
                          std::to_string(e.phases.size()) + " phases for " +
                              std::to_string(t) + " transitions");
     }
+    CheckSteps(e, source);
+    CheckPhases(e, e.task_id < static_cast<int>(waypoints.size()) ? waypoints[e.task_id]
+                                                                  : std::nullopt,
+                source);
   }
 }
 

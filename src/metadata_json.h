@@ -2,7 +2,9 @@
 #ifndef HPN_SRC_METADATA_JSON_H_
 #define HPN_SRC_METADATA_JSON_H_
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +16,12 @@ nlohmann::json MetadataToJson(const DatasetMetadata& metadata);
 
 // Throws DatasetError (kMissingField / kCorrupted) naming `source` and the key.
 DatasetMetadata MetadataFromJson(const nlohmann::json& json, const std::string& source);
+
+// How many waypoints each task of a world configuration has, by task id, as arm7
+// records them (world_config = {"tasks": [{"waypoints": [[...], ...]}, ...]}). An entry
+// is empty where the configuration does not say; the whole vector is empty for a
+// configuration that is not JSON or has no "tasks" array (other worlds, hand-made files).
+std::vector<std::optional<int>> TaskWaypointCounts(const std::string& world_config_json);
 
 }  // namespace hpn::internal
 

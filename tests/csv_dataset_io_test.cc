@@ -11,6 +11,7 @@
 namespace hpn {
 namespace {
 
+using testing::SmallArm7CsvLine;
 using testing::TempDir;
 
 // Writes a valid CSV, edits its lines, expects `kind`; returns the error.
@@ -95,11 +96,85 @@ TEST(CsvDatasetIo, RejectsNaNAndNamesLineAndColumn) {
       DatasetErrorKind::kNonFinite);
   EXPECT_NE(Message(e).find("row 8"), std::string::npos) << e.what();
   EXPECT_NE(Message(e).find("action.joint1_velocity"), std::string::npos) << e.what();
+  EXPECT_NE(Message(e).find("'nan' is non-finite"), std::string::npos) << e.what();
+}
+
+TEST(CsvDatasetIo, SaysInfinityTextIsNonFinite) {
+  for (const char* text : {"inf", "-inf", "infinity", "NaN"}) {
+    const DatasetError e = ExpectValueRejected(text, DatasetErrorKind::kNonFinite);
+    EXPECT_NE(Message(e).find("is non-finite"), std::string::npos) << e.what();
+    EXPECT_EQ(Message(e).find("not a number"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CsvDatasetIo, SaysAnOverflowingValueOverflowsADouble) {
+  for (const char* text : {"1e999", "-1e999", "1000e306", "0.001e312"}) {
+    const DatasetError e = ExpectValueRejected(text, DatasetErrorKind::kNonFinite);
+    EXPECT_NE(Message(e).find("overflows a double"), std::string::npos) << e.what();
+    EXPECT_EQ(Message(e).find("not a number"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where().field, "state.joint1");
+    EXPECT_EQ(e.where().row, 5);
+  }
+}
+
+TEST(CsvDatasetIo, SaysAnUnderflowingValueUnderflowsADouble) {
+  for (const char* text : {"1e-999", "0.0001e-321", "2e-324"}) {
+    const DatasetError e = ExpectValueRejected(text, DatasetErrorKind::kCorrupted);
+    EXPECT_NE(Message(e).find("underflows a double"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CsvDatasetIo, RejectsUnparsableNumber) {
   const DatasetError e = ExpectValueRejected("0.3x", DatasetErrorKind::kCorrupted);
   EXPECT_NE(Message(e).find("'0.3x' is not a number"), std::string::npos) << e.what();
+}
+
+TEST(CsvDatasetIo, SaysAnIntegerOutOfRangeIsOutOfRange) {
+  const DatasetError e = ExpectRejected(
+      [](auto& lines) { testing::SetCsvField(lines[4], 3, "99999999999999999999"); },
+      DatasetErrorKind::kCorrupted);
+  EXPECT_NE(Message(e).find("outside the range of a 64-bit integer"), std::string::npos)
+      << e.what();
+  EXPECT_EQ(e.where().field, "step");
+}
+
+TEST(CsvDatasetIo, ReportsAnUnknownTaskOnOneRowAgainstTheTaskColumn) {
+  // Only a later row of episode 1 is damaged: the reader used to call this an operator
+  // change, in column 'operator'.
+  const DatasetError e = ExpectRejected(
+      [](auto& lines) { testing::SetCsvField(lines.at(SmallArm7CsvLine(1, 9)), 2, "7"); },
+      DatasetErrorKind::kUnknownId);
+  EXPECT_EQ(e.where().field, "task") << e.what();
+  EXPECT_EQ(e.where().row, static_cast<int64_t>(SmallArm7CsvLine(1, 9)) + 1) << e.what();
+  EXPECT_NE(Message(e).find("task id 7 is not among the 2 tasks"), std::string::npos) << e.what();
+}
+
+TEST(CsvDatasetIo, ReportsAnUnknownOperatorOnOneRowAgainstTheOperatorColumn) {
+  const DatasetError e = ExpectRejected(
+      [](auto& lines) { testing::SetCsvField(lines.at(SmallArm7CsvLine(2, 3)), 1, "-4"); },
+      DatasetErrorKind::kUnknownId);
+  EXPECT_EQ(e.where().field, "operator") << e.what();
+}
+
+TEST(CsvDatasetIo, ReportsATaskChangeWithinAnEpisodeAgainstTheTaskColumn) {
+  // Episode 0 has task 0; task 1 exists, but not for this episode.
+  const DatasetError e = ExpectRejected(
+      [](auto& lines) { testing::SetCsvField(lines.at(SmallArm7CsvLine(0, 12)), 2, "1"); },
+      DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(e.where().field, "task") << e.what();
+  EXPECT_EQ(e.where().episode, 0) << e.what();
+}
+
+TEST(CsvDatasetIo, RejectsARepeatedRow) {
+  // A row pasted twice, as a careless merge would.
+  const DatasetError e = ExpectRejected(
+      [](auto& lines) {
+        const size_t at = SmallArm7CsvLine(3, 10);
+        lines.insert(lines.begin() + at + 1, lines[at]);
+      },
+      DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(e.where().field, "step") << e.what();
+  EXPECT_EQ(e.where().row, static_cast<int64_t>(SmallArm7CsvLine(3, 10)) + 2) << e.what();
 }
 
 TEST(CsvDatasetIo, RejectsDimensionMismatchBetweenMetadataAndColumns) {
@@ -113,6 +188,17 @@ TEST(CsvDatasetIo, RejectsDimensionMismatchBetweenMetadataAndColumns) {
       },
       DatasetErrorKind::kMissingField);
   EXPECT_NE(Message(e).find("command.goal4"), std::string::npos) << e.what();
+}
+
+TEST(CsvDatasetIo, RejectsAFloatWhereTheMetadataHasAnInteger) {
+  // JSON 1e30 would be cast to int, which is undefined behaviour.
+  const DatasetError e = ExpectRejected(
+      [](auto& lines) {
+        const size_t at = lines[1].find("\"format_version\":1");
+        lines[1].replace(at, 18, "\"format_version\":1e30");
+      },
+      DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(e.where().field, "metadata.format_version") << e.what();
 }
 
 }  // namespace

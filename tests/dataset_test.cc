@@ -1,5 +1,7 @@
 #include <limits>
 
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
 
 #include "hpn/dataset.h"
@@ -83,6 +85,89 @@ TEST(Dataset, ValidateRejectsEachProblem) {
   d = testing::SmallArm7Dataset();
   d.metadata.state.units.pop_back();
   EXPECT_EQ(KindOf(d), DatasetErrorKind::kDimensionMismatch);
+}
+
+// The error ValidateDataset gives `d`; fails the test if it accepts it.
+DatasetError ErrorOf(const Dataset& d) {
+  try {
+    ValidateDataset(d, "corpus.h5");
+  } catch (const DatasetError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "the dataset was accepted";
+  return DatasetError(DatasetErrorKind::kIo, {}, "accepted");
+}
+
+TEST(Dataset, ValidateRejectsARepeatedStep) {
+  Dataset d = testing::SmallArm7Dataset();
+  d.episodes[2].steps[9] = d.episodes[2].steps[8];
+  const DatasetError e = ErrorOf(d);
+  EXPECT_EQ(e.kind(), DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(e.where().file, "corpus.h5");
+  EXPECT_EQ(e.where().field, "steps");
+  EXPECT_EQ(e.where().episode, d.episodes[2].episode_id);
+  EXPECT_EQ(e.where().row, 9);
+  EXPECT_STREQ(e.what(),
+               "file 'corpus.h5', episode 2, row 9, field 'steps': corrupted file: step 8 "
+               "follows step 8, but steps must increase strictly within an episode (sort "
+               "the episode's transitions by step and drop repeated ones)");
+}
+
+TEST(Dataset, ValidateRejectsABackwardStep) {
+  Dataset d = testing::SmallArm7Dataset();
+  d.episodes[0].steps[1] = -5;
+  const DatasetError e = ErrorOf(d);
+  EXPECT_EQ(e.where().field, "steps");
+  EXPECT_EQ(e.where().row, 1);
+}
+
+TEST(Dataset, ValidateAcceptsStepsWithGaps) {
+  // Strictly increasing is all that is asked: a subsampled episode keeps its step numbers.
+  Dataset d = testing::SmallArm7Dataset();
+  for (size_t t = 0; t < d.episodes[0].steps.size(); ++t) d.episodes[0].steps[t] = 3 * t + 100;
+  EXPECT_NO_THROW(ValidateDataset(d, "<memory>"));
+}
+
+TEST(Dataset, ValidateRejectsANegativePhase) {
+  Dataset d = testing::SmallArm7Dataset();
+  d.episodes[1].phases[4] = -1;
+  const DatasetError e = ErrorOf(d);
+  EXPECT_EQ(e.kind(), DatasetErrorKind::kUnknownId);
+  EXPECT_EQ(e.where().field, "phases");
+  EXPECT_EQ(e.where().row, 4);
+}
+
+TEST(Dataset, ValidateRejectsAPhasePastTheTasksWaypoints) {
+  Dataset d = testing::SmallArm7Dataset();  // 3 waypoints per task in world_config
+  d.episodes[3].phases[23] = 3;
+  const DatasetError e = ErrorOf(d);
+  EXPECT_EQ(e.kind(), DatasetErrorKind::kUnknownId);
+  EXPECT_STREQ(e.what(),
+               "file 'corpus.h5', episode 3, row 23, field 'phases': unknown id: phase 3 is "
+               "not among the 3 waypoints of task 1 in world_config (a phase is a waypoint "
+               "index, 0..2)");
+}
+
+TEST(Dataset, ValidateReadsEachTasksOwnWaypointCount) {
+  Dataset d = testing::SmallArm7Dataset();
+  nlohmann::json config = nlohmann::json::parse(d.metadata.world_config_json);
+  config["tasks"][1]["waypoints"].push_back({0.0, 0.0, 0.0, 0.0});  // task 1: 4 waypoints
+  d.metadata.world_config_json = config.dump();
+  d.episodes[3].phases[23] = 3;  // episode 3 has task 1
+  EXPECT_NO_THROW(ValidateDataset(d, "<memory>"));
+  d.episodes[0].phases[23] = 3;  // episode 0 has task 0, still 3 waypoints
+  EXPECT_EQ(ErrorOf(d).where().episode, 0);
+}
+
+TEST(Dataset, ValidateBoundsPhasesOnlyWhereTheMetadataCountsWaypoints) {
+  Dataset d = testing::SmallArm7Dataset();
+  d.episodes[3].phases[23] = 99;
+  for (const std::string config : {"", "not json", "{\"tasks\": 3}", "{\"tasks\": [{}, {}]}"}) {
+    d.metadata.world_config_json = config;
+    EXPECT_NO_THROW(ValidateDataset(d, "<memory>")) << config;
+  }
+  d.episodes[3].phases[23] = -1;  // never a waypoint index
+  EXPECT_EQ(ErrorOf(d).where().field, "phases");
 }
 
 TEST(Dataset, ErrorMessageSaysWhereAndWhat) {

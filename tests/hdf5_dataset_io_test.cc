@@ -39,6 +39,8 @@ void EditDataset(const std::filesystem::path& path, const std::string& name,
 // anonymous namespace, so ctest names the tests DatasetFileIo.<test><hpn::testing::CsvFile>.)
 struct Hdf5File {
   static constexpr const char* kExtension = ".h5";
+  static constexpr const char* kStepField = "steps";
+  static constexpr const char* kPhaseField = "phases";
 
   static std::string Demo(int episode) { return "data/demo_" + std::to_string(episode); }
 
@@ -69,10 +71,20 @@ struct Hdf5File {
                           v.at(row * width + column) = value;
                         });
   }
+  static void SetStep(const std::filesystem::path& path, int episode, int row, int64_t step) {
+    EditDataset<int64_t>(path, Demo(episode) + "/steps", H5::PredType::NATIVE_INT64,
+                         [&](std::vector<int64_t>& v) { v.at(row) = step; });
+  }
+  static void SetPhase(const std::filesystem::path& path, int episode, int row, int phase) {
+    EditDataset<int>(path, Demo(episode) + "/phases", H5::PredType::NATIVE_INT,
+                     [&](std::vector<int>& v) { v.at(row) = phase; });
+  }
 };
 
 struct CsvFile {
   static constexpr const char* kExtension = ".csv";
+  static constexpr const char* kStepField = "step";
+  static constexpr const char* kPhaseField = "phase";
   static constexpr int kValueColumn = 5;  // after episode, operator, task, step, phase
 
   // The row a reader names: the file's line (1-based).
@@ -118,6 +130,12 @@ struct CsvFile {
     std::ostringstream text;
     text << value;  // "nan", "inf"
     SetCell(path, episode, row, kValueColumn + offset + column, text.str());
+  }
+  static void SetStep(const std::filesystem::path& path, int episode, int row, int64_t step) {
+    SetCell(path, episode, row, 3, std::to_string(step));
+  }
+  static void SetPhase(const std::filesystem::path& path, int episode, int row, int phase) {
+    SetCell(path, episode, row, 4, std::to_string(phase));
   }
 };
 
@@ -226,6 +244,43 @@ TYPED_TEST(DatasetFileIo, RejectsUnknownTask) {
   TypeParam::SetTask(path, 0, -1);
   const DatasetError e = this->ExpectRejected(path, DatasetErrorKind::kUnknownId);
   EXPECT_NE(e.where().field.find("task"), std::string::npos) << e.what();
+}
+
+TYPED_TEST(DatasetFileIo, RejectsRepeatedStep) {
+  const auto path = this->Written();
+  TypeParam::SetStep(path, 2, 7, 6);  // steps ... 5, 6, 6, 8 ...
+  const DatasetError e = this->ExpectRejected(path, DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(e.where().field, TypeParam::kStepField) << e.what();
+  EXPECT_EQ(e.where().episode, 2) << e.what();
+  EXPECT_EQ(e.where().row, TypeParam::ReportedRow(2, 7)) << e.what();
+  EXPECT_NE(std::string(e.what()).find("must increase strictly"), std::string::npos) << e.what();
+}
+
+TYPED_TEST(DatasetFileIo, RejectsBackwardStep) {
+  const auto path = this->Written();
+  TypeParam::SetStep(path, 0, 20, 3);
+  const DatasetError e = this->ExpectRejected(path, DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(e.where().field, TypeParam::kStepField) << e.what();
+  EXPECT_EQ(e.where().row, TypeParam::ReportedRow(0, 20)) << e.what();
+}
+
+TYPED_TEST(DatasetFileIo, RejectsNegativePhase) {
+  const auto path = this->Written();
+  TypeParam::SetPhase(path, 1, 0, -1);
+  const DatasetError e = this->ExpectRejected(path, DatasetErrorKind::kUnknownId);
+  EXPECT_EQ(e.where().field, TypeParam::kPhaseField) << e.what();
+  EXPECT_EQ(e.where().row, TypeParam::ReportedRow(1, 0)) << e.what();
+  EXPECT_NE(std::string(e.what()).find("negative"), std::string::npos) << e.what();
+}
+
+TYPED_TEST(DatasetFileIo, RejectsPhasePastTheTasksWaypoints) {
+  // SmallArm7Options() has 3 waypoints per task, which world_config lists.
+  const auto path = this->Written();
+  TypeParam::SetPhase(path, 4, 23, 3);
+  const DatasetError e = this->ExpectRejected(path, DatasetErrorKind::kUnknownId);
+  EXPECT_EQ(e.where().field, TypeParam::kPhaseField) << e.what();
+  EXPECT_EQ(e.where().episode, 4) << e.what();
+  EXPECT_NE(std::string(e.what()).find("3 waypoints"), std::string::npos) << e.what();
 }
 
 TYPED_TEST(DatasetFileIo, WriteRefusesInvalidDatasetAndKeepsTarget) {

@@ -29,7 +29,8 @@
 // Reading checks everything ValidateDataset checks, plus the file itself, and throws
 // DatasetError naming the file, field and episode or row: empty file, truncated or
 // corrupted file, wrong format or newer format version, missing field, dimension
-// mismatch, NaN/Inf, unknown operator or task id. Writing goes through AtomicFile:
+// mismatch, NaN/Inf, unknown operator or task id, steps that do not increase within an
+// episode, phases outside the task's waypoints. Writing goes through AtomicFile:
 // a failed write leaves the target as it was.
 #ifndef HPN_DATASET_IO_H_
 #define HPN_DATASET_IO_H_
