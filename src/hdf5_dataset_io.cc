@@ -129,9 +129,17 @@ void WriteFile(const Dataset& d, const std::filesystem::path& path) {
 
 // ---- reading ---------------------------------------------------------------------
 
+// Deflate, the strongest filter HDF5 ships, compresses by at most ~1032:1, so a dataset
+// cannot hold more than this many bytes per byte of file: a corrupted shape that asks
+// for more is refused before anything is allocated for it.
+constexpr int64_t kMaxExpansion = 1100;
+
 class Reader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+  Reader(std::string source, int64_t file_size)
+      : source_(std::move(source)),
+        file_size_(file_size),
+        budget_(kMaxExpansion * file_size + (int64_t{1} << 20)) {}
 
   Dataset Read() {
     // The core driver reads the whole file in one go: many small datasets then cost
@@ -190,6 +198,13 @@ class Reader {
       throw DatasetError(DatasetErrorKind::kEmptyFile, {source_, "data"},
                          "the file holds no episodes");
     }
+    // Before reserving: a corrupted count must not size an allocation.
+    const auto num_groups = static_cast<int64_t>(data.getNumObjs());
+    if (num_episodes > num_groups) {
+      throw DatasetError(DatasetErrorKind::kMissingField, {source_, "num_episodes"},
+                         "num_episodes is " + std::to_string(num_episodes) + ", but /data holds " +
+                             std::to_string(num_groups) + " groups");
+    }
     d.episodes.reserve(num_episodes);
     for (int64_t i = 0; i < num_episodes; ++i) {
       d.episodes.push_back(ReadEpisode(data, "demo_" + std::to_string(i), m));
@@ -230,6 +245,26 @@ class Reader {
     }
   }
 
+  // Charges `count` values of `element_size` bytes against what the file can hold,
+  // before they are allocated.
+  void Charge(const char* field, int64_t count, int64_t element_size) {
+    if (count < 0 || (element_size > 0 && count > budget_ / element_size)) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, At(field),
+                         "declares " + std::to_string(count) + " values, more than a file of " +
+                             std::to_string(file_size_) + " bytes can hold, even compressed");
+    }
+    budget_ -= count * element_size;
+  }
+
+  // Attributes hpn writes hold one value; reading an array into one would overrun it.
+  void RequireSingleValue(const H5::Attribute& attribute, const char* name) const {
+    if (attribute.getSpace().getSimpleExtentNpoints() != 1) {
+      throw DatasetError(DatasetErrorKind::kDimensionMismatch, At(name),
+                         "expected a single value, found " +
+                             std::to_string(attribute.getSpace().getSimpleExtentNpoints()));
+    }
+  }
+
   H5::DataSet OpenDataset(H5::Group& group, const char* name) const {
     if (!group.nameExists(name)) {
       throw DatasetError(DatasetErrorKind::kMissingField, At(name), "dataset is missing");
@@ -248,17 +283,34 @@ class Reader {
     }
   }
 
-  std::string ReadString(H5::H5Object& object, const char* name) const {
+  // Read through the C API: the C++ API's string read copies a null pointer (an empty
+  // variable-length string in a damaged file) into std::string.
+  std::string ReadString(H5::H5Object& object, const char* name) {
     RequireAttribute(object, name);
     return Guarded(name, [&] {
       H5::Attribute attribute = object.openAttribute(name);
-      std::string value;
-      attribute.read(attribute.getStrType(), value);
+      RequireSingleValue(attribute, name);
+      if (attribute.getTypeClass() != H5T_STRING) {
+        throw DatasetError(DatasetErrorKind::kCorrupted, At(name), "expected a string");
+      }
+      const H5::StrType file_type = attribute.getStrType();
+      if (file_type.isVariableStr()) {
+        const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+        char* text = nullptr;
+        attribute.read(type, &text);
+        std::string value = text ? text : "";
+        H5free_memory(text);
+        return value;
+      }
+      Charge(name, static_cast<int64_t>(file_type.getSize()), 1);
+      std::string value(file_type.getSize(), '\0');
+      attribute.read(H5::StrType(H5::PredType::C_S1, value.size()), value.data());
+      value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
       return value;
     });
   }
 
-  std::vector<std::string> ReadStringArray(H5::H5Object& object, const char* name) const {
+  std::vector<std::string> ReadStringArray(H5::H5Object& object, const char* name) {
     RequireAttribute(object, name);
     return Guarded(name, [&] {
       H5::Attribute attribute = object.openAttribute(name);
@@ -269,10 +321,12 @@ class Reader {
       }
       hsize_t size = 0;
       space.getSimpleExtentDims(&size);
+      Charge(name, static_cast<int64_t>(size), static_cast<int64_t>(sizeof(char*)));
       const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
       std::vector<char*> pointers(size, nullptr);
       attribute.read(type, pointers.data());
-      std::vector<std::string> values(pointers.begin(), pointers.end());
+      std::vector<std::string> values;
+      for (const char* p : pointers) values.emplace_back(p ? p : "");
       H5Dvlen_reclaim(type.getId(), space.getId(), H5P_DEFAULT, pointers.data());
       return values;
     });
@@ -283,13 +337,15 @@ class Reader {
     RequireAttribute(object, name);
     return Guarded(name, [&] {
       T value{};
-      object.openAttribute(name).read(type, &value);
+      H5::Attribute attribute = object.openAttribute(name);
+      RequireSingleValue(attribute, name);
+      attribute.read(type, &value);
       return value;
     });
   }
 
   // Reads a (T, dim) array into a dim x T matrix, checking the shape first.
-  Eigen::MatrixXd ReadMatrix(H5::Group& group, const char* name, int64_t t, int dim) const {
+  Eigen::MatrixXd ReadMatrix(H5::Group& group, const char* name, int64_t t, int dim) {
     H5::DataSet dataset = OpenDataset(group, name);
     return Guarded(name, [&] {
       H5::DataSpace space = dataset.getSpace();
@@ -306,6 +362,7 @@ class Reader {
                                std::to_string(t) + ", " + std::to_string(dim) + ")",
                            "num_samples and the metadata's names fix the shape");
       }
+      Charge(name, t, int64_t{dim} * static_cast<int64_t>(sizeof(double)));
       Eigen::MatrixXd values(dim, t);
       dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE);
       return values;
@@ -314,7 +371,7 @@ class Reader {
 
   template <typename T>
   std::vector<T> ReadVector(H5::Group& group, const char* name, int64_t t,
-                            const H5::PredType& type) const {
+                            const H5::PredType& type) {
     H5::DataSet dataset = OpenDataset(group, name);
     return Guarded(name, [&] {
       H5::DataSpace space = dataset.getSpace();
@@ -329,6 +386,7 @@ class Reader {
                            "length is " + std::to_string(size) + ", expected " +
                                std::to_string(t));
       }
+      Charge(name, t, static_cast<int64_t>(sizeof(T)));
       std::vector<T> values(t);
       dataset.read(values.data(), type);
       return values;
@@ -337,6 +395,8 @@ class Reader {
 
   std::string source_;
   std::optional<int64_t> episode_;
+  int64_t file_size_;
+  int64_t budget_;  // bytes the rest of the file can still hold
 };
 
 }  // namespace
@@ -367,7 +427,7 @@ Dataset ReadHdf5Dataset(const std::filesystem::path& path) {
   }
   Dataset dataset;
   try {
-    dataset = Reader(source).Read();
+    dataset = Reader(source, static_cast<int64_t>(std::filesystem::file_size(path, error))).Read();
   } catch (const H5::Exception& e) {
     throw DatasetError(DatasetErrorKind::kCorrupted, {source},
                        "HDF5 read failed: " + e.getDetailMsg());

@@ -365,6 +365,58 @@ TEST(Hdf5DatasetIo, RejectsMissingEpisodeGroup) {
                  DatasetErrorKind::kMissingField);
 }
 
+TEST(Hdf5DatasetIo, RejectsEpisodeCountBeyondItsGroups) {
+  // Checked before the reader reserves room for that many episodes.
+  const std::string message = ExpectRejected(
+      [](H5::H5File& f) {
+        H5::Group data = f.openGroup("data");
+        data.removeAttr("num_episodes");
+        const int64_t count = int64_t{1} << 60;
+        data.createAttribute("num_episodes", H5::PredType::NATIVE_INT64,
+                             H5::DataSpace(H5S_SCALAR))
+            .write(H5::PredType::NATIVE_INT64, &count);
+      },
+      DatasetErrorKind::kMissingField);
+  EXPECT_NE(message.find("/data holds 12 groups"), std::string::npos) << message;
+}
+
+TEST(Hdf5DatasetIo, RejectsArrayWhereOneValueBelongs) {
+  // Read as one int, an 8-element attribute would overrun the int.
+  const std::string message = ExpectRejected(
+      [](H5::H5File& f) {
+        H5::Group demo = f.openGroup("data/demo_0");
+        demo.removeAttr("task_id");
+        const hsize_t size = 8;
+        const std::vector<int> ids(8, 0);
+        demo.createAttribute("task_id", H5::PredType::NATIVE_INT, H5::DataSpace(1, &size))
+            .write(H5::PredType::NATIVE_INT, ids.data());
+      },
+      DatasetErrorKind::kDimensionMismatch);
+  EXPECT_NE(message.find("'task_id'"), std::string::npos) << message;
+}
+
+TEST(Hdf5DatasetIo, RejectsShapeLargerThanTheFileCanHold) {
+  // A chunked dataset that declares 2^40 rows but stores none: reading it would allocate
+  // 8 TB of fill values.
+  const std::string message = ExpectRejected(
+      [](H5::H5File& f) {
+        H5::Group demo = f.openGroup("data/demo_0");
+        const int64_t rows = int64_t{1} << 40;
+        demo.removeAttr("num_samples");
+        demo.createAttribute("num_samples", H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR))
+            .write(H5::PredType::NATIVE_INT64, &rows);
+        demo.unlink("states");
+        const hsize_t dims[2] = {static_cast<hsize_t>(rows), 7};
+        const hsize_t chunk[2] = {1024, 7};
+        H5::DSetCreatPropList properties;
+        properties.setChunk(2, chunk);
+        demo.createDataSet("states", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims),
+                           properties);
+      },
+      DatasetErrorKind::kCorrupted);
+  EXPECT_NE(message.find("more than a file of"), std::string::npos) << message;
+}
+
 TEST(Hdf5DatasetIo, RejectsMissingMetadataAttribute) {
   const std::string message = ExpectRejected(
       [](H5::H5File& f) { f.openGroup("/").removeAttr("action_names"); },
