@@ -1,6 +1,9 @@
 #include "hpn/models/model_io.h"
 
+#include <charconv>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -42,14 +45,139 @@ std::string FieldName(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
 }
 
-// Reads a vector field and checks its length.
-Eigen::VectorXd GetVector(const Json& j, const std::string& key, size_t size,
+// What a loaded model may hold. hpn trains networks on normalised inputs and outputs, so
+// trained weights and biases are O(1); |w| <= 1e6 is far beyond any trained value and
+// keeps a layer's |w x| sums far below float32's 3.4e38 on normalised inputs (scoring
+// runs in float32 too). Without the bound a weight of 1e308 loads and scoring writes
+// Inf and NaN. Normaliser means, scales and noise sigmas are in data units: a scale or
+// sigma in [1e-12, 1e12] (training floors them at 1e-8 and 1e-9) keeps 1 / scale and
+// (r / sigma)^2 finite in float32 for ordinary residuals; |mean| <= 1e12 likewise.
+// The bounds refuse files no training run writes; they do not make every input safe.
+constexpr double kMaxWeight = 1e6;
+constexpr double kMaxMean = 1e12;
+constexpr double kMinScale = 1e-12;
+constexpr double kMaxScale = 1e12;
+
+std::string ElementName(const std::string& field, size_t i) {
+  return field + "[" + std::to_string(i) + "]";
+}
+
+// Shortest round-trip text ("1e+308").
+std::string Format(double value) {
+  char buffer[32];
+  return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
+}
+
+void CheckFinite(double value, const std::string& source, const std::string& field) {
+  if (!std::isfinite(value)) {
+    throw DatasetError(DatasetErrorKind::kNonFinite, {source, field},
+                       "the value is " + Format(value),
+                       "train the model again or check the copy");
+  }
+}
+
+// Every value finite with |value| <= bound; `what` says why the bound holds.
+void CheckMagnitudes(const Eigen::VectorXd& values, double bound, const char* what,
+                     const std::string& source, const std::string& field) {
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    CheckFinite(values[i], source, ElementName(field, i));
+    if (std::abs(values[i]) > bound) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source, ElementName(field, i)},
+                         Format(values[i]) + " is beyond +/-" + Format(bound) + ": " + what,
+                         "train the model again or check the copy");
+    }
+  }
+}
+
+// Every value finite and in [kMinScale, kMaxScale] (normaliser scales, noise sigmas).
+void CheckScales(const Eigen::VectorXd& values, const std::string& source,
+                 const std::string& field) {
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    CheckFinite(values[i], source, ElementName(field, i));
+    if (!(values[i] > 0.0)) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source, ElementName(field, i)},
+                         Format(values[i]) + ", but must be positive");
+    }
+    if (values[i] < kMinScale || values[i] > kMaxScale) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source, ElementName(field, i)},
+                         Format(values[i]) + " is outside [" + Format(kMinScale) + ", " +
+                             Format(kMaxScale) +
+                             "]: training floors scales at 1e-8 and sigmas at 1e-9, and "
+                             "float32 scoring divides by them",
+                         "train the model again or check the copy");
+    }
+  }
+}
+
+// An integer in [low, high]. GetJsonField<int> would cast a JSON float such as 1e30 to
+// int, which is undefined behaviour; only JSON integers are taken.
+int64_t IntegerValue(const Json& value, int64_t low, int64_t high, const std::string& source,
+                     const std::string& field) {
+  if (value.is_number_integer()) {
+    // Unsigned JSON integers above INT64_MAX would wrap in get<int64_t>().
+    const bool fits = !value.is_number_unsigned() ||
+                      value.get<uint64_t>() <= static_cast<uint64_t>(high);
+    const int64_t v = value.get<int64_t>();
+    if (fits && v >= low && v <= high) return v;
+  }
+  const std::string text = value.dump(-1, ' ', false, Json::error_handler_t::replace);
+  throw DatasetError(DatasetErrorKind::kCorrupted, {source, field},
+                     text.substr(0, 40) + " is not an integer in [" + std::to_string(low) +
+                         ", " + std::to_string(high) + "]");
+}
+
+int64_t GetInteger(const Json& j, const std::string& key, int64_t low, int64_t high,
+                   const std::string& source, const std::string& prefix = "") {
+  return IntegerValue(GetJsonField<Json>(j, key, source, prefix), low, high, source,
+                      FieldName(prefix, key));
+}
+
+int GetDimension(const Json& j, const std::string& key, const std::string& source,
+                 const std::string& prefix = "") {
+  return static_cast<int>(
+      GetInteger(j, key, 1, std::numeric_limits<int>::max(), source, prefix));
+}
+
+// Layer widths (each >= 1); `min_size` entries at least.
+std::vector<int> GetWidths(const Json& j, const std::string& key, size_t min_size,
+                           const std::string& source, const std::string& prefix = "") {
+  const Json list = GetJsonField<Json>(j, key, source, prefix);
+  const std::string field = FieldName(prefix, key);
+  if (!list.is_array() || list.size() < min_size) {
+    throw DatasetError(DatasetErrorKind::kCorrupted, {source, field},
+                       "expected a list of at least " + std::to_string(min_size) +
+                           " layer widths");
+  }
+  std::vector<int> widths;
+  for (size_t i = 0; i < list.size(); ++i) {
+    widths.push_back(static_cast<int>(IntegerValue(
+        list[i], 1, std::numeric_limits<int>::max(), source, ElementName(field, i))));
+  }
+  return widths;
+}
+
+// The parameter count of an MLP of these widths, or -1 beyond int (no file holds that
+// many, and MlpSpec counts in int).
+int64_t ParameterCount(const std::vector<int64_t>& widths) {
+  int64_t total = 0;
+  for (size_t l = 0; l + 1 < widths.size(); ++l) {
+    total += (widths[l] + 1) * widths[l + 1];
+    if (total > std::numeric_limits<int>::max()) return -1;
+  }
+  return total;
+}
+
+// Reads a vector field and checks its length. Every length is checked against the
+// file's own array before a model is built, so a corrupted width or dimension cannot
+// make the loader allocate more than the file holds.
+Eigen::VectorXd GetVector(const Json& j, const std::string& key, int64_t size,
                           const std::string& source, const std::string& prefix) {
   const auto values = GetJsonField<std::vector<double>>(j, key, source, prefix);
-  if (values.size() != size) {
+  if (static_cast<int64_t>(values.size()) != size) {
     throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, FieldName(prefix, key)},
                        "has " + std::to_string(values.size()) + " values, expected " +
-                           std::to_string(size));
+                           (size < 0 ? std::string("more than fit in an int")
+                                     : std::to_string(size)));
   }
   return ToEigen(values);
 }
@@ -62,22 +190,22 @@ Normalizer GetNormalizer(const Json& j, const std::string& key, int dim, const s
     throw DatasetError(DatasetErrorKind::kMissingField, {source, field}, "the field is missing");
   }
   Normalizer out{GetVector(n, "mean", dim, source, field), GetVector(n, "scale", dim, source, field)};
-  if (!(out.scale.array() > 0.0).all()) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, field + ".scale"},
-                       "every scale must be positive");
-  }
+  CheckMagnitudes(out.mean, kMaxMean, "a mean of the training data in its own units",
+                  source, field + ".mean");
+  CheckScales(out.scale, source, field + ".scale");
   return out;
 }
 
-RegressionNetwork NetworkFromJson(const Json& j, int input_dim, int output_dim,
+// A network whose widths must map input_dim -> output_dim (int64: the model's dims add up
+// and a corrupted file can make the sum overflow int).
+RegressionNetwork NetworkFromJson(const Json& j, int64_t input_dim, int64_t output_dim,
                                   const std::string& source, const std::string& prefix) {
   MlpSpec spec;
-  spec.widths = GetJsonField<std::vector<int>>(j, "widths", source, prefix);
+  spec.widths = GetWidths(j, "widths", 2, source, prefix);
   try {
     spec.activation = ParseActivation(GetJsonField<std::string>(j, "activation", source, prefix));
-    spec.Validate();
   } catch (const std::invalid_argument& e) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, prefix}, e.what());
+    throw DatasetError(DatasetErrorKind::kCorrupted, {source, prefix + ".activation"}, e.what());
   }
   if (spec.input_dim() != input_dim || spec.output_dim() != output_dim) {
     throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, prefix + ".widths"},
@@ -85,18 +213,32 @@ RegressionNetwork NetworkFromJson(const Json& j, int input_dim, int output_dim,
                            std::to_string(spec.output_dim()) + ", but the model needs " +
                            std::to_string(input_dim) + " -> " + std::to_string(output_dim));
   }
-  const int skip = GetJsonField<int>(j, "skip_dim", source, prefix);
-  if (skip < 0 || skip > std::min(input_dim, output_dim)) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, prefix + ".skip_dim"},
-                       "skip_dim " + std::to_string(skip) + " is out of range");
-  }
+  const int skip = static_cast<int>(GetInteger(j, "skip_dim", 0, std::min(input_dim, output_dim),
+                                               source, prefix));
+  const Normalizer input = GetNormalizer(j, "input_normalizer", spec.input_dim(), source, prefix);
+  const Normalizer output = GetNormalizer(j, "output_normalizer", spec.output_dim(), source, prefix);
+  const Eigen::VectorXd parameters =
+      GetVector(j, "parameters",
+                ParameterCount(std::vector<int64_t>(spec.widths.begin(), spec.widths.end())),
+                source, prefix);
+  CheckMagnitudes(parameters, kMaxWeight,
+                  "trained weights are O(1), and larger ones overflow float32 scoring",
+                  source, FieldName(prefix, "parameters"));
   std::mt19937_64 unused(0);
   RegressionNetwork network(spec, skip, unused);
-  network.set_normalizers(GetNormalizer(j, "input_normalizer", input_dim, source, prefix),
-                          GetNormalizer(j, "output_normalizer", output_dim, source, prefix));
-  network.mutable_mlp().set_parameters(
-      GetVector(j, "parameters", spec.num_parameters(), source, prefix));
+  network.set_normalizers(input, output);
+  network.mutable_mlp().set_parameters(parameters);
   return network;
+}
+
+// The hidden widths a model's top level records must be those of its networks.
+void CheckHidden(const std::vector<int>& hidden, const RegressionNetwork& network,
+                 const std::string& source, const std::string& network_field) {
+  const std::vector<int>& widths = network.mlp().spec().widths;
+  if (std::vector<int>(widths.begin() + 1, widths.end() - 1) != hidden) {
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "hidden"},
+                       "the hidden widths disagree with " + network_field + ".widths");
+  }
 }
 
 DiagonalGaussian NoiseFromJson(const Json& sigma, int dim, const std::string& source,
@@ -112,6 +254,7 @@ DiagonalGaussian NoiseFromJson(const Json& sigma, int dim, const std::string& so
                        "has " + std::to_string(values.size()) + " values, expected " +
                            std::to_string(dim));
   }
+  CheckScales(ToEigen(values), source, field);
   try {
     return DiagonalGaussian(ToEigen(values));
   } catch (const std::domain_error& e) {
@@ -154,7 +297,8 @@ Json ReadModelFile(const std::filesystem::path& path, const std::string& kind) {
     throw DatasetError(DatasetErrorKind::kWrongFormat, {source, "hpn_model"},
                        "this is a " + found + " model, but a " + kind + " model is needed");
   }
-  const int version = GetJsonField<int>(j, "format_version", source);
+  const int64_t version = GetInteger(j, "format_version", std::numeric_limits<int64_t>::min(),
+                                     std::numeric_limits<int64_t>::max(), source);
   if (version < 1 || version > kModelFormatVersion) {
     throw DatasetError(DatasetErrorKind::kWrongFormat, {source, "format_version"},
                        "model format version " + std::to_string(version) +
@@ -192,23 +336,26 @@ DynamicsModel LoadDynamicsModel(const std::filesystem::path& path) {
   } catch (const std::invalid_argument& e) {
     throw DatasetError(DatasetErrorKind::kCorrupted, {source, "kind"}, e.what());
   }
-  spec.hidden = GetJsonField<std::vector<int>>(j, "hidden", source);
-  const int dz = GetJsonField<int>(j, "state_dim", source);
-  const int da = GetJsonField<int>(j, "action_dim", source);
-  if (dz < 1 || da < 1) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, "state_dim"},
-                       "dimensions must be positive");
-  }
+  spec.hidden = GetWidths(j, "hidden", 0, source);
+  const int dz = GetDimension(j, "state_dim", source);
+  const int da = GetDimension(j, "action_dim", source);
   const auto networks = GetJsonField<Json>(j, "networks", source);
   if (!networks.is_array() || networks.size() != 1) {
     throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "networks"},
                        "a dynamics model has exactly one network");
   }
+  // The network first: its sizes are checked against its own arrays before the model
+  // allocates anything from `hidden`.
+  RegressionNetwork network =
+      NetworkFromJson(networks[0], int64_t{dz} + da, dz, source, "networks[0]");
+  CheckHidden(spec.kind == DynamicsKind::kLinear ? std::vector<int>{} : spec.hidden, network,
+              source, "networks[0]");
+  DiagonalGaussian noise =
+      NoiseFromJson(GetJsonField<Json>(j, "noise_sigma", source), dz, source, "noise_sigma");
   std::mt19937_64 unused(0);
   DynamicsModel model(dz, da, spec, unused);
-  model.mutable_network() = NetworkFromJson(networks[0], dz + da, dz, source, "networks[0]");
-  model.set_noise(NoiseFromJson(GetJsonField<Json>(j, "noise_sigma", source), dz, source,
-                                "noise_sigma"));
+  model.mutable_network() = std::move(network);
+  model.set_noise(std::move(noise));
   return model;
 }
 
@@ -238,41 +385,46 @@ HabitModel LoadHabitModel(const std::filesystem::path& path) {
   const Json j = ReadModelFile(path, "habit");
   HabitSpec spec;
   spec.pooled = GetJsonField<bool>(j, "pooled", source);
-  spec.hidden = GetJsonField<std::vector<int>>(j, "hidden", source);
+  spec.hidden = GetWidths(j, "hidden", 0, source);
   try {
     spec.activation = ParseActivation(GetJsonField<std::string>(j, "activation", source));
   } catch (const std::invalid_argument& e) {
     throw DatasetError(DatasetErrorKind::kCorrupted, {source, "activation"}, e.what());
   }
-  const int dz = GetJsonField<int>(j, "state_dim", source);
-  const int du = GetJsonField<int>(j, "command_dim", source);
-  const int da = GetJsonField<int>(j, "action_dim", source);
-  const int k = GetJsonField<int>(j, "num_operators", source);
-  if (dz < 1 || du < 1 || da < 1 || k < 1) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, "state_dim"},
-                       "dimensions and num_operators must be positive");
+  const int dz = GetDimension(j, "state_dim", source);
+  const int du = GetDimension(j, "command_dim", source);
+  const int da = GetDimension(j, "action_dim", source);
+  const int k = GetDimension(j, "num_operators", source);
+  // Counts are checked against the file's arrays before HabitModel allocates per operator.
+  const auto networks = GetJsonField<Json>(j, "networks", source);
+  const int64_t num_networks = spec.pooled ? 1 : k;
+  if (!networks.is_array() || static_cast<int64_t>(networks.size()) != num_networks) {
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "networks"},
+                       "expected " + std::to_string(num_networks) + " networks");
+  }
+  const auto sigma = GetJsonField<Json>(j, "noise_sigma", source);
+  const int64_t num_sigmas = int64_t{k} + (spec.pooled ? 1 : 0);
+  if (!sigma.is_array() || static_cast<int64_t>(sigma.size()) != num_sigmas) {
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "noise_sigma"},
+                       "expected " + std::to_string(num_sigmas) + " noise scales");
+  }
+  // A pooled network also reads a one-hot operator code with an "any operator" slot.
+  const int64_t input_dim = int64_t{dz} + du + (spec.pooled ? int64_t{k} + 1 : 0);
+  std::vector<RegressionNetwork> loaded;
+  for (int64_t i = 0; i < num_networks; ++i) {
+    const std::string field = "networks[" + std::to_string(i) + "]";
+    loaded.push_back(NetworkFromJson(networks[i], input_dim, da, source, field));
+    CheckHidden(spec.hidden, loaded.back(), source, field);
+  }
+  std::vector<DiagonalGaussian> noise;
+  for (int64_t i = 0; i < num_sigmas; ++i) {
+    noise.push_back(NoiseFromJson(sigma[i], da, source, "noise_sigma[" + std::to_string(i) + "]"));
   }
   std::mt19937_64 unused(0);
   HabitModel model(dz, du, da, k, spec, unused);
-  const auto networks = GetJsonField<Json>(j, "networks", source);
-  if (!networks.is_array() || static_cast<int>(networks.size()) != model.num_networks()) {
-    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "networks"},
-                       "expected " + std::to_string(model.num_networks()) + " networks");
-  }
-  const int input_dim = model.network(0).input_dim();
-  for (int i = 0; i < model.num_networks(); ++i) {
-    model.mutable_network(i) =
-        NetworkFromJson(networks[i], input_dim, da, source, "networks[" + std::to_string(i) + "]");
-  }
-  const auto sigma = GetJsonField<Json>(j, "noise_sigma", source);
-  const size_t expected = k + (spec.pooled ? 1 : 0);
-  if (!sigma.is_array() || sigma.size() != expected) {
-    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "noise_sigma"},
-                       "expected " + std::to_string(expected) + " noise scales");
-  }
-  for (size_t i = 0; i < expected; ++i) {
-    const int id = static_cast<int>(i) == k ? HabitModel::kAnyOperator : static_cast<int>(i);
-    model.set_noise(id, NoiseFromJson(sigma[i], da, source, "noise_sigma[" + std::to_string(i) + "]"));
+  for (int i = 0; i < num_networks; ++i) model.mutable_network(i) = std::move(loaded[i]);
+  for (int i = 0; i < num_sigmas; ++i) {
+    model.set_noise(i == k ? HabitModel::kAnyOperator : i, std::move(noise[i]));
   }
   return model;
 }
@@ -300,23 +452,34 @@ FlowModel LoadFlowModel(const std::filesystem::path& path) {
   const Json j = ReadModelFile(path, "flow");
   const Json spec_json = GetJsonField<Json>(j, "spec", source);
   VelocityFieldSpec spec;
+  spec.state_dim = GetDimension(spec_json, "state_dim", source, "spec");
+  spec.condition_dim = static_cast<int>(GetInteger(spec_json, "condition_dim", 0,
+                                                   std::numeric_limits<int>::max(), source, "spec"));
+  spec.hidden = GetWidths(spec_json, "hidden", 0, source, "spec");
+  // The field's input is (x, t, condition); counted in int64, as the dims may add up past int.
+  std::vector<int64_t> widths = {int64_t{spec.state_dim} + 1 + spec.condition_dim};
+  widths.insert(widths.end(), spec.hidden.begin(), spec.hidden.end());
+  widths.push_back(spec.state_dim);
+  const Eigen::VectorXd parameters = GetVector(j, "parameters", ParameterCount(widths), source, "");
+  CheckMagnitudes(parameters, kMaxWeight,
+                  "trained weights are O(1), and larger ones overflow float32 scoring", source,
+                  "parameters");
+  const Normalizer state = GetNormalizer(j, "state_normalizer", spec.state_dim, source, "");
+  const Normalizer condition =
+      GetNormalizer(j, "condition_normalizer", spec.condition_dim, source, "");
   FlowModel flow;
   try {
-    spec.state_dim = GetJsonField<int>(spec_json, "state_dim", source, "spec");
-    spec.condition_dim = GetJsonField<int>(spec_json, "condition_dim", source, "spec");
-    spec.hidden = GetJsonField<std::vector<int>>(spec_json, "hidden", source, "spec");
     spec.activation = ParseActivation(GetJsonField<std::string>(spec_json, "activation", source, "spec"));
     spec.Validate();
-    flow.source = ParseToyDistribution(GetJsonField<std::string>(j, "source", source));
+    const ToyDistribution distribution = ParseToyDistribution(GetJsonField<std::string>(j, "source", source));
     std::mt19937_64 unused(0);
-    flow = MakeFlowModel(spec, flow.source, unused);
-  } catch (const std::invalid_argument& e) {
+    flow = MakeFlowModel(spec, distribution, unused);
+  } catch (const std::logic_error& e) {  // invalid_argument, domain_error
     throw DatasetError(DatasetErrorKind::kCorrupted, {source, "spec"}, e.what());
   }
-  flow.state = GetNormalizer(j, "state_normalizer", spec.state_dim, source, "");
-  flow.condition = GetNormalizer(j, "condition_normalizer", spec.condition_dim, source, "");
-  flow.field.mutable_network().set_parameters(
-      GetVector(j, "parameters", flow.field.network().num_parameters(), source, ""));
+  flow.state = state;
+  flow.condition = condition;
+  flow.field.mutable_network().set_parameters(parameters);
   return flow;
 }
 

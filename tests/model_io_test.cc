@@ -5,6 +5,7 @@
 #include "hpn/error.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
+#include "hpn/models/toy_distributions.h"
 #include "test_util.h"
 
 namespace hpn::models {
@@ -120,6 +121,124 @@ TEST(ModelIo, RefusesNonPositiveNoise) {
   SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
   Edit(dir / "f.json", [](auto& j) { j["noise_sigma"][2] = -1.0; });
   EXPECT_EQ(KindOfLoadError(dir / "f.json"), DatasetErrorKind::kCorrupted);
+}
+
+// The error loading `path` as a dynamics (or habit) model; fails the test if it loads.
+DatasetError LoadError(const std::filesystem::path& path, bool dynamics = true) {
+  try {
+    if (dynamics) {
+      LoadDynamicsModel(path);
+    } else {
+      LoadHabitModel(path);
+    }
+  } catch (const DatasetError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "the file was accepted";
+  return DatasetError(DatasetErrorKind::kIo, {}, "accepted");
+}
+
+TEST(ModelIo, RefusesAWeightBeyondTheBound) {
+  // 1e308 used to load, and scoring then wrote Inf and NaN.
+  TempDir dir;
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  Edit(dir / "f.json", [](auto& j) { j["networks"][0]["parameters"][123] = 1e308; });
+  const DatasetError e = LoadError(dir / "f.json");
+  EXPECT_EQ(e.kind(), DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(e.where().file, (dir / "f.json").string());
+  EXPECT_EQ(e.where().field, "networks[0].parameters[123]");
+  EXPECT_NE(std::string(e.what()).find("beyond +/-1e+06"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("float32"), std::string::npos) << e.what();
+}
+
+TEST(ModelIo, LoadsAWeightAtTheBound) {
+  TempDir dir;
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  Edit(dir / "f.json", [](auto& j) { j["networks"][0]["parameters"][0] = -1e6; });
+  EXPECT_EQ(LoadDynamicsModel(dir / "f.json").network().mlp().parameters()[0], -1e6);
+}
+
+TEST(ModelIo, RefusesNormalizersAndSigmasOutsideTheirBounds) {
+  TempDir dir;
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  Edit(dir / "f.json", [](auto& j) { j["networks"][0]["input_normalizer"]["scale"][2] = 1e-300; });
+  EXPECT_EQ(LoadError(dir / "f.json").where().field, "networks[0].input_normalizer.scale[2]");
+
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  Edit(dir / "f.json", [](auto& j) { j["networks"][0]["output_normalizer"]["mean"][0] = -1e300; });
+  EXPECT_EQ(LoadError(dir / "f.json").where().field, "networks[0].output_normalizer.mean[0]");
+
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  Edit(dir / "f.json", [](auto& j) { j["noise_sigma"][4] = 1e200; });
+  const DatasetError e = LoadError(dir / "f.json");
+  EXPECT_EQ(e.kind(), DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(e.where().field, "noise_sigma[4]");
+  EXPECT_NE(std::string(e.what()).find("outside [1e-12, 1e+12]"), std::string::npos) << e.what();
+
+  SaveHabitModel(SmallHabit(true), {}, dir / "g.json");
+  Edit(dir / "g.json", [](auto& j) { j["noise_sigma"][1][3] = 1e-20; });
+  EXPECT_EQ(LoadError(dir / "g.json", false).where().field, "noise_sigma[1][3]");
+}
+
+TEST(ModelIo, RefusesAFlowWeightBeyondTheBound) {
+  TempDir dir;
+  VelocityFieldSpec spec;
+  spec.hidden = {8};
+  std::mt19937_64 rng(1);
+  SaveFlowModel(MakeFlowModel(spec, ToyDistribution::kStandardNormal, rng), {}, dir / "v.json");
+  EXPECT_NO_THROW(LoadFlowModel(dir / "v.json"));
+  Edit(dir / "v.json", [](auto& j) { j["parameters"][5] = 3e38; });
+  try {
+    LoadFlowModel(dir / "v.json");
+    FAIL();
+  } catch (const DatasetError& e) {
+    EXPECT_EQ(e.where().field, "parameters[5]") << e.what();
+  }
+}
+
+TEST(ModelIo, RefusesHiddenWidthsThatDisagreeWithTheNetwork) {
+  // Checked before the model is built from `hidden`, which would ask for 120 GB here.
+  TempDir dir;
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  Edit(dir / "f.json", [](auto& j) { j["hidden"] = {1000000000}; });
+  const DatasetError e = LoadError(dir / "f.json");
+  EXPECT_EQ(e.kind(), DatasetErrorKind::kDimensionMismatch) << e.what();
+  EXPECT_EQ(e.where().field, "hidden") << e.what();
+}
+
+TEST(ModelIo, RefusesWidthsWhoseParameterCountExceedsAnInt) {
+  TempDir dir;
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  Edit(dir / "f.json", [](auto& j) {
+    j["hidden"] = {65536, 65536};
+    j["networks"][0]["widths"] = {14, 65536, 65536, 7};
+  });
+  const DatasetError e = LoadError(dir / "f.json");
+  EXPECT_EQ(e.where().field, "networks[0].parameters") << e.what();
+  EXPECT_NE(std::string(e.what()).find("more than fit in an int"), std::string::npos) << e.what();
+}
+
+TEST(ModelIo, RefusesAnOperatorCountTheFileDoesNotHold) {
+  // Checked before HabitModel builds one network per operator.
+  TempDir dir;
+  SaveHabitModel(SmallHabit(false), {}, dir / "g.json");
+  Edit(dir / "g.json", [](auto& j) { j["num_operators"] = 1 << 30; });
+  const DatasetError e = LoadError(dir / "g.json", false);
+  EXPECT_EQ(e.kind(), DatasetErrorKind::kDimensionMismatch) << e.what();
+  EXPECT_EQ(e.where().field, "networks") << e.what();
+}
+
+TEST(ModelIo, RefusesAFloatWhereAnIntegerBelongs) {
+  // get<int>() of 1e30 is a float-to-int cast out of range: undefined behaviour.
+  TempDir dir;
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  Edit(dir / "f.json", [](auto& j) { j["state_dim"] = 1e30; });
+  const DatasetError e = LoadError(dir / "f.json");
+  EXPECT_EQ(e.kind(), DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(e.where().field, "state_dim");
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  Edit(dir / "f.json", [](auto& j) { j["networks"][0]["widths"][1] = 16.5; });
+  EXPECT_EQ(LoadError(dir / "f.json").where().field, "networks[0].widths[1]");
 }
 
 }  // namespace

@@ -11,8 +11,11 @@
 // bit what the saved one did. Saving is atomic (hpn/atomic_file.h). Loading throws
 // hpn::DatasetError naming the file and field for: a missing or unreadable file, a
 // truncated or corrupted file, a model of the wrong kind, a newer format version, a
-// missing field, and dimensions that disagree (e.g. a parameter vector of the wrong
-// length).
+// missing field, dimensions that disagree (e.g. a parameter vector of the wrong
+// length), and parameters no training run
+// writes: a weight or bias beyond +/-1e6, a normaliser mean beyond +/-1e12, a scale or
+// noise sigma outside [1e-12, 1e12] (model_io.cc says why), each named as e.g.
+// `networks[0].parameters[123]`.
 #ifndef HPN_MODELS_MODEL_IO_H_
 #define HPN_MODELS_MODEL_IO_H_
 
