@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hpn/atomic_file.h"
+#include "hpn/dataset_io.h"
 #include "hpn/error.h"
 #include "hpn/internal/json_field.h"
 #include "hpn/report.h"
@@ -274,6 +275,16 @@ Json ReadJsonObject(const std::filesystem::path& path) {
   text << in.rdbuf();
   if (text.str().empty()) {
     throw DatasetError(DatasetErrorKind::kEmptyFile, {source}, "the model file is empty");
+  }
+  // A dataset given for a model (swapped --data and --dynamics) would otherwise read as
+  // "not valid JSON".
+  if (const auto format = DatasetFormatFromContent(text.str())) {
+    throw DatasetError(DatasetErrorKind::kWrongFormat, {source},
+                       std::string("this is an hpn dataset (") +
+                           (*format == DatasetFormat::kHdf5 ? "HDF5" : "CSV") +
+                           "), not a model file",
+                       "pass datasets with --data; model files are the JSON files "
+                       "'hpn train' and 'hpn flow train' write");
   }
   Json j = Json::parse(text.str(), nullptr, false);
   if (j.is_discarded() || !j.is_object()) {

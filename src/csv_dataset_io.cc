@@ -19,7 +19,7 @@ namespace hpn {
 
 namespace {
 
-constexpr std::string_view kMagic = "# hpn.dataset format_version=";
+constexpr std::string_view kMagic = internal::kCsvDatasetMagic;
 constexpr std::string_view kMetadataPrefix = "# metadata=";
 constexpr const char* kIdColumns[] = {"episode", "operator", "task", "step", "phase"};
 
@@ -362,6 +362,7 @@ Dataset ReadCsvDataset(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path, error)) {
     throw DatasetError(DatasetErrorKind::kIo, {source}, "no such file");
   }
+  internal::RefuseModelFile(path);
   Dataset dataset = Reader(source).Read();
   ValidateDataset(dataset, source);
   return dataset;

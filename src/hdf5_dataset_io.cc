@@ -8,6 +8,7 @@
 #include "hpn/atomic_file.h"
 #include "hpn/dataset_io.h"
 #include "hpn/error.h"
+#include "metadata_json.h"
 
 namespace hpn {
 
@@ -425,6 +426,7 @@ Dataset ReadHdf5Dataset(const std::filesystem::path& path) {
   if (std::filesystem::file_size(path, error) == 0) {
     throw DatasetError(DatasetErrorKind::kEmptyFile, {source}, "the file is empty");
   }
+  internal::RefuseModelFile(path);
   Dataset dataset;
   try {
     dataset = Reader(source, static_cast<int64_t>(std::filesystem::file_size(path, error))).Read();

@@ -283,6 +283,14 @@ TYPED_TEST(DatasetFileIo, RejectsPhasePastTheTasksWaypoints) {
   EXPECT_NE(std::string(e.what()).find("3 waypoints"), std::string::npos) << e.what();
 }
 
+TYPED_TEST(DatasetFileIo, RejectsModelFileAndSaysSo) {
+  const auto path = this->dir_ / (std::string("f") + TypeParam::kExtension);
+  testing::WriteBytes(path, "{\"action_dim\": 7, \"hpn_model\": \"dynamics\", \"networks\": []}");
+  const DatasetError e = this->ExpectRejected(path, DatasetErrorKind::kWrongFormat);
+  EXPECT_NE(std::string(e.what()).find("dynamics model file, not a dataset"), std::string::npos)
+      << e.what();
+}
+
 TYPED_TEST(DatasetFileIo, WriteRefusesInvalidDatasetAndKeepsTarget) {
   const auto path = this->Written();
   const std::string before = testing::ReadBytes(path);

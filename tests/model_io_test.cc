@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "hpn/dataset_io.h"
 #include "hpn/error.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
@@ -239,6 +240,33 @@ TEST(ModelIo, RefusesAFloatWhereAnIntegerBelongs) {
   SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
   Edit(dir / "f.json", [](auto& j) { j["networks"][0]["widths"][1] = 16.5; });
   EXPECT_EQ(LoadError(dir / "f.json").where().field, "networks[0].widths[1]");
+}
+
+TEST(ModelIo, SaysADatasetIsNotAModelFile) {
+  TempDir dir;
+  WriteDataset(hpn::testing::SmallArm7Dataset(), dir / "d.h5");
+  WriteDataset(hpn::testing::SmallArm7Dataset(), dir / "d.csv");
+  for (const char* name : {"d.h5", "d.csv"}) {
+    const DatasetError e = LoadError(dir / name);
+    EXPECT_EQ(e.kind(), DatasetErrorKind::kWrongFormat) << e.what();
+    EXPECT_NE(std::string(e.what()).find("this is an hpn dataset"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not a model file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--data"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ModelIo, ReadDatasetSaysAModelFileIsNotADataset) {
+  TempDir dir;
+  SaveHabitModel(SmallHabit(false), {}, dir / "g.json");
+  try {
+    ReadDataset(dir / "g.json");
+    FAIL();
+  } catch (const DatasetError& e) {
+    EXPECT_EQ(e.kind(), DatasetErrorKind::kWrongFormat);
+    EXPECT_NE(std::string(e.what()).find("this is an hpn habit model file, not a dataset"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -30,12 +30,15 @@
 // DatasetError naming the file, field and episode or row: empty file, truncated or
 // corrupted file, wrong format or newer format version, missing field, dimension
 // mismatch, NaN/Inf, unknown operator or task id, steps that do not increase within an
-// episode, phases outside the task's waypoints. Writing goes through AtomicFile:
+// episode, phases outside the task's waypoints; a JSON model file given as a dataset is
+// refused as such. Writing goes through AtomicFile:
 // a failed write leaves the target as it was.
 #ifndef HPN_DATASET_IO_H_
 #define HPN_DATASET_IO_H_
 
 #include <filesystem>
+#include <optional>
+#include <string_view>
 
 #include "hpn/dataset.h"
 
@@ -46,6 +49,12 @@ enum class DatasetFormat { kHdf5, kCsv };
 // By extension: .h5 / .hdf5 -> kHdf5, .csv -> kCsv. Throws std::invalid_argument
 // otherwise.
 DatasetFormat DatasetFormatFromPath(const std::filesystem::path& path);
+
+// By content, from a file's first bytes: kHdf5 for the HDF5 signature at offset 0
+// ("\x89HDF\r\n\x1a\n", where hpn writes it), kCsv for the first line of an hpn CSV
+// dataset; nothing otherwise. The model loaders use it to say "this is a dataset" when
+// one is passed where a model file is expected.
+std::optional<DatasetFormat> DatasetFormatFromContent(std::string_view head);
 
 Dataset ReadDataset(const std::filesystem::path& path);
 void WriteDataset(const Dataset& dataset, const std::filesystem::path& path);

@@ -12,7 +12,7 @@
 // hpn::DatasetError naming the file and field for: a missing or unreadable file, a
 // truncated or corrupted file, a model of the wrong kind, a newer format version, a
 // missing field, dimensions that disagree (e.g. a parameter vector of the wrong
-// length), and parameters no training run
+// length), a dataset given instead of a model file, and parameters no training run
 // writes: a weight or bias beyond +/-1e6, a normaliser mean beyond +/-1e12, a scale or
 // noise sigma outside [1e-12, 1e12] (model_io.cc says why), each named as e.g.
 // `networks[0].parameters[123]`.
