@@ -15,6 +15,8 @@ option(HPN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HPN_BUILD_NOTEBOOKS "Build the notebook programs in notebooks_cpp/" ON)
 option(HPN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HPN_NATIVE "Tune for this machine (-march=native)" ON)
+# libFuzzer targets in fuzz/ (clang only, in a build folder of its own: `make fuzz`).
+option(HPN_FUZZ "Build the libFuzzer targets in fuzz/ with clang, ASan and UBSan" OFF)
 option(BUILD_SHARED_LIBS "Build hpn's libraries as shared libraries" ON)
 
 include(GNUInstallDirs)
@@ -51,6 +53,13 @@ if(HPN_BUILD_TESTS)
 endif()
 if(HPN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+# The fuzzers (HPN_FUZZ), or their replay over the seed corpus and past findings (tests).
+if(HPN_FUZZ)
+  enable_testing()
+endif()
+if(HPN_FUZZ OR HPN_BUILD_TESTS)
+  add_subdirectory(fuzz)
 endif()
 
 include(HpnInstall)

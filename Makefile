@@ -6,14 +6,18 @@
 #   make bench      build and run the Google Benchmark programs (Release)
 #   make long       the tests labelled `long`, which the default run skips
 #   make notebooks  run every notebook at its default size into notebooks_report/, with an index
+#   make fuzz       build the libFuzzer targets (clang 16, ASan + UBSan) into build-fuzz/ and run
+#                   each for FUZZ_SECONDS; crash inputs are kept in fuzz/regressions/<target>/
 BUILD_DIR ?= build
 SANITIZE_DIR ?= build-sanitize
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
 NOTEBOOKS_DIR ?= notebooks_report
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build demo test sanitize bench long notebooks install clean
+.PHONY: all deps configure build demo test sanitize bench long notebooks install clean fuzz
 
 all: build
 
@@ -53,6 +57,18 @@ sanitize: deps
 	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	@cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest -j $(JOBS) --output-on-failure --label-exclude "long|install"
+
+# One fuzzer at a time (ctest without -j), each for FUZZ_SECONDS; libhdf5 and the other
+# dependencies are the system's, uninstrumented. Static libraries: simplest for libFuzzer.
+fuzz:
+	@bash scripts/install_deps.sh --with-fuzz
+	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_C_COMPILER=clang-16 -DCMAKE_CXX_COMPILER=clang++-16 -DHPN_FUZZ=ON \
+	  -DHPN_BUILD_TESTS=OFF -DHPN_BUILD_BENCHMARKS=OFF -DHPN_BUILD_NOTEBOOKS=OFF \
+	  -DBUILD_SHARED_LIBS=OFF -DHPN_FUZZ_SECONDS=$(FUZZ_SECONDS) $(CMAKE_FLAGS) \
+	  > $(FUZZ_DIR).configure.log 2>&1 || { cat $(FUZZ_DIR).configure.log; exit 1; }
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target hpn_fuzzers
+	@cd $(FUZZ_DIR) && ctest --output-on-failure --label-regex '^fuzz$$'
 
 bench: build
 	@for b in $(BUILD_DIR)/bench/*_benchmark; do echo "== $$b"; $$b; done

@@ -21,3 +21,16 @@ if(HPN_SANITIZE)
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(hpn_compile_options INTERFACE -fsanitize=address,undefined)
 endif()
+# The fuzz build (HPN_FUZZ, fuzz/): hpn's libraries get libFuzzer's coverage
+# instrumentation and ASan + UBSan; the fuzz targets add -fsanitize=fuzzer.
+if(HPN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "hpn: HPN_FUZZ needs clang (GCC has no libFuzzer): configure a "
+      "separate build folder with -DCMAKE_CXX_COMPILER=clang++-16, or run 'make fuzz'.")
+  endif()
+  target_compile_options(hpn_compile_options INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g
+    -Wno-unknown-warning-option)  # clang does not know the GCC-only -Wno-* above
+  target_link_options(hpn_compile_options INTERFACE -fsanitize=address,undefined)
+endif()

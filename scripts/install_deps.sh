@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs hpn's build and run dependencies from Debian 12 packages.
 # A no-op (seconds) when everything is present. Needs root for apt-get.
-#   --with-fuzz   also clang 16 and its libFuzzer/sanitizer runtimes (for `make fuzz`)
+#   --with-fuzz   also clang 16, its libFuzzer/sanitizer runtimes and OpenMP (which
+#                 SUNDIALS' CMake config asks of the compiler), for `make fuzz`
 set -euo pipefail
 
 with_fuzz=0
@@ -23,7 +24,7 @@ PACKAGES=(
 )
 # GCC has no libFuzzer: the fuzz build (build-fuzz/) uses clang 16.
 if [ "$with_fuzz" -eq 1 ]; then
-  PACKAGES+=(clang-16 libclang-rt-16-dev)
+  PACKAGES+=(clang-16 libclang-rt-16-dev libomp-16-dev)
 fi
 
 missing=()

@@ -1,0 +1,52 @@
+# fuzz/: libFuzzer targets for hpn's file readers, and their replay in the default tests.
+#
+# HPN_FUZZ=ON (clang 16, a build folder of its own; `make fuzz`): each <target> is a
+# libFuzzer binary with ASan + UBSan. `ctest -L fuzz` runs each over fuzz/corpus/<target>/
+# for HPN_FUZZ_SECONDS (new inputs go to <build>/fuzz/corpus/<target>/, never into the
+# committed seeds), and an input that crashes is written to fuzz/regressions/<target>/.
+#
+# Otherwise (any build with HPN_BUILD_TESTS, g++ included): <target>_replay runs the same
+# LLVMFuzzerTestOneInput over the seed corpus and fuzz/regressions/<target>/ without
+# libFuzzer (replay_main.cc), as ctest tests labelled fuzz_replay, so every past finding
+# stays fixed. fuzz/known_library_crashes/ (inputs that crash inside libhdf5) is not
+# replayed.
+set(HPN_FUZZ_SECONDS 20 CACHE STRING "Seconds that ctest -L fuzz runs each fuzzer")
+
+set(HPN_FUZZ_TARGETS)
+function(hpn_fuzz_target name)
+  if(HPN_FUZZ)
+    set(target ${name})
+    add_executable(${target} ${name}.cc ${ARGN})
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name}
+                        ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    add_test(NAME fuzz_${name}
+      COMMAND ${target} -max_total_time=${HPN_FUZZ_SECONDS} -print_final_stats=1
+        -artifact_prefix=${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name}/
+        ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+    math(EXPR timeout "${HPN_FUZZ_SECONDS} + 300")
+    set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz TIMEOUT ${timeout})
+  else()
+    set(target ${name}_replay)
+    add_executable(${target} ${name}.cc replay_main.cc ${ARGN})
+    add_test(NAME ${target}
+      COMMAND ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+        ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    set_tests_properties(${target} PROPERTIES LABELS fuzz_replay TIMEOUT 60)
+  endif()
+  target_link_libraries(${target} PRIVATE hpn hpn_models hpn_compile_options)
+  # test_util.h for BitIdentical; src/cli for points_csv.h.
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+    ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src/cli)
+  set(HPN_FUZZ_TARGETS ${HPN_FUZZ_TARGETS} ${target} PARENT_SCOPE)
+endfunction()
+
+hpn_fuzz_target(hdf5_dataset_fuzzer)
+hpn_fuzz_target(csv_dataset_fuzzer)
+hpn_fuzz_target(model_file_fuzzer)
+# ReadPointsCsv lives in the hpn tool's sources: compiled in, not moved into a library.
+hpn_fuzz_target(points_csv_fuzzer ${PROJECT_SOURCE_DIR}/src/cli/points_csv.cc)
+
+# `cmake --build <dir> --target hpn_fuzzers` builds these and what they need only.
+add_custom_target(hpn_fuzzers DEPENDS ${HPN_FUZZ_TARGETS})
