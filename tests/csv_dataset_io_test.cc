@@ -41,6 +41,14 @@ DatasetError ExpectValueRejected(const std::string& text, DatasetErrorKind kind)
 
 std::string Message(const DatasetError& e) { return e.what(); }
 
+// An edit that replaces `from` with `to` in the metadata line.
+std::function<void(std::vector<std::string>&)> InMetadata(const std::string& from,
+                                                          const std::string& to) {
+  return [=](std::vector<std::string>& lines) {
+    lines[1].replace(lines[1].find(from), from.size(), to);
+  };
+}
+
 TEST(CsvDatasetIo, HeaderNamesEveryColumn) {
   TempDir dir;
   WriteCsvDataset(testing::SmallArm7Dataset(), dir / "d.csv");
@@ -60,12 +68,8 @@ TEST(CsvDatasetIo, RejectsForeignCsv) {
 }
 
 TEST(CsvDatasetIo, RejectsMissingMetadataKey) {
-  const DatasetError e = ExpectRejected(
-      [](auto& lines) {
-        const size_t at = lines[1].find("\"task_names\"");
-        lines[1].replace(at, 12, "\"task_nomen\"");
-      },
-      DatasetErrorKind::kMissingField);
+  const DatasetError e =
+      ExpectRejected(InMetadata("\"task_names\"", "\"task_nomen\""), DatasetErrorKind::kMissingField);
   EXPECT_NE(Message(e).find("task_names"), std::string::npos);
 }
 
@@ -193,11 +197,7 @@ TEST(CsvDatasetIo, RejectsDimensionMismatchBetweenMetadataAndColumns) {
 TEST(CsvDatasetIo, RejectsAFloatWhereTheMetadataHasAnInteger) {
   // JSON 1e30 would be cast to int, which is undefined behaviour.
   const DatasetError e = ExpectRejected(
-      [](auto& lines) {
-        const size_t at = lines[1].find("\"format_version\":1");
-        lines[1].replace(at, 18, "\"format_version\":1e30");
-      },
-      DatasetErrorKind::kCorrupted);
+      InMetadata("\"format_version\":1", "\"format_version\":1e30"), DatasetErrorKind::kCorrupted);
   EXPECT_EQ(e.where().field, "metadata.format_version") << e.what();
 }
 

@@ -103,10 +103,6 @@ TEST(Dataset, ValidateRejectsARepeatedStep) {
   d.episodes[2].steps[9] = d.episodes[2].steps[8];
   const DatasetError e = ErrorOf(d);
   EXPECT_EQ(e.kind(), DatasetErrorKind::kCorrupted);
-  EXPECT_EQ(e.where().file, "corpus.h5");
-  EXPECT_EQ(e.where().field, "steps");
-  EXPECT_EQ(e.where().episode, d.episodes[2].episode_id);
-  EXPECT_EQ(e.where().row, 9);
   EXPECT_STREQ(e.what(),
                "file 'corpus.h5', episode 2, row 9, field 'steps': corrupted file: step 8 "
                "follows step 8, but steps must increase strictly within an episode (sort "

@@ -28,7 +28,8 @@ HabitModel SmallHabit(bool pooled) {
   return FitHabitModel(hpn::testing::SmallArm7Dataset(), spec, t).model;
 }
 
-DatasetErrorKind KindOfLoadError(const std::filesystem::path& path, bool dynamics = true) {
+// The error loading `path` as a dynamics (or habit) model; fails the test if it loads.
+DatasetError LoadError(const std::filesystem::path& path, bool dynamics = true) {
   try {
     if (dynamics) {
       LoadDynamicsModel(path);
@@ -36,11 +37,16 @@ DatasetErrorKind KindOfLoadError(const std::filesystem::path& path, bool dynamic
       LoadHabitModel(path);
     }
   } catch (const DatasetError& e) {
-    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
-    return e.kind();
+    return e;
   }
   ADD_FAILURE() << "the file was accepted";
-  return DatasetErrorKind::kIo;
+  return DatasetError(DatasetErrorKind::kIo, {}, "accepted");
+}
+
+DatasetErrorKind KindOfLoadError(const std::filesystem::path& path, bool dynamics = true) {
+  const DatasetError e = LoadError(path, dynamics);
+  EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+  return e.kind();
 }
 
 // Rewrites one field of a saved model's JSON.
@@ -122,21 +128,6 @@ TEST(ModelIo, RefusesNonPositiveNoise) {
   SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
   Edit(dir / "f.json", [](auto& j) { j["noise_sigma"][2] = -1.0; });
   EXPECT_EQ(KindOfLoadError(dir / "f.json"), DatasetErrorKind::kCorrupted);
-}
-
-// The error loading `path` as a dynamics (or habit) model; fails the test if it loads.
-DatasetError LoadError(const std::filesystem::path& path, bool dynamics = true) {
-  try {
-    if (dynamics) {
-      LoadDynamicsModel(path);
-    } else {
-      LoadHabitModel(path);
-    }
-  } catch (const DatasetError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "the file was accepted";
-  return DatasetError(DatasetErrorKind::kIo, {}, "accepted");
 }
 
 TEST(ModelIo, RefusesAWeightBeyondTheBound) {
