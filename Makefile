@@ -60,6 +60,7 @@ sanitize: deps
 
 # One fuzzer at a time (ctest without -j), each for FUZZ_SECONDS; libhdf5 and the other
 # dependencies are the system's, uninstrumented. Static libraries: simplest for libFuzzer.
+# Fails if a fuzzer exits badly or left a new input in fuzz/regressions/.
 fuzz:
 	@bash scripts/install_deps.sh --with-fuzz
 	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -68,7 +69,14 @@ fuzz:
 	  -DBUILD_SHARED_LIBS=OFF -DHPN_FUZZ_SECONDS=$(FUZZ_SECONDS) $(CMAKE_FLAGS) \
 	  > $(FUZZ_DIR).configure.log 2>&1 || { cat $(FUZZ_DIR).configure.log; exit 1; }
 	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target hpn_fuzzers
-	@cd $(FUZZ_DIR) && ctest --output-on-failure --label-regex '^fuzz$$'
+	@touch $(FUZZ_DIR)/fuzz.stamp
+	@(cd $(FUZZ_DIR) && ctest --output-on-failure --label-regex '^fuzz$$'); status=$$?; \
+	  new=$$(find fuzz/regressions -type f -newer $(FUZZ_DIR)/fuzz.stamp); \
+	  if [ -n "$$new" ]; then \
+	    echo "make fuzz: new findings (fix hpn and keep them, or move libhdf5's own to fuzz/known_library_crashes/):"; \
+	    echo "$$new"; exit 1; \
+	  fi; \
+	  echo "make fuzz: no new findings"; exit $$status
 
 bench: build
 	@for b in $(BUILD_DIR)/bench/*_benchmark; do echo "== $$b"; $$b; done

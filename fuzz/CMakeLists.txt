@@ -3,7 +3,10 @@
 # HPN_FUZZ=ON (clang 16, a build folder of its own; `make fuzz`): each <target> is a
 # libFuzzer binary with ASan + UBSan. `ctest -L fuzz` runs each over fuzz/corpus/<target>/
 # for HPN_FUZZ_SECONDS (new inputs go to <build>/fuzz/corpus/<target>/, never into the
-# committed seeds), and an input that crashes is written to fuzz/regressions/<target>/.
+# committed seeds), in fork mode so that one finding does not end the run (libhdf5 1.10.8
+# has many, see known_library_crashes/): every input that crashes, leaks, runs out of
+# memory or takes over 10 s is written to fuzz/regressions/<target>/, and `make fuzz`
+# fails when a new one appears there.
 #
 # Otherwise (any build with HPN_BUILD_TESTS, g++ included): <target>_replay runs the same
 # LLVMFuzzerTestOneInput over the seed corpus and fuzz/regressions/<target>/ without
@@ -23,6 +26,7 @@ function(hpn_fuzz_target name)
                         ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     add_test(NAME fuzz_${name}
       COMMAND ${target} -max_total_time=${HPN_FUZZ_SECONDS} -print_final_stats=1
+        -fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1 -timeout=10
         -artifact_prefix=${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name}/
         ${CMAKE_CURRENT_BINARY_DIR}/corpus/${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
     math(EXPR timeout "${HPN_FUZZ_SECONDS} + 300")
