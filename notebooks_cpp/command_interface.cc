@@ -14,12 +14,9 @@
 #include "hpn/studies/adaptation_studies.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("command_interface", argc, argv);
-  nb.Markdown("# The command interface\n\nHeld-out MSE of freeze + g on operator 3 (N = 64) with u at three lossiness "
-              "levels, beside f* with the true actions (PROTOCOL §4); mean +/- std over seeds 0, 1, 2.");
+HPN_NOTEBOOK("command_interface",
+             "# The command interface\n\nHeld-out MSE of freeze + g on operator 3 (N = 64) with u at three lossiness "
+             "levels, beside f* with the true actions (PROTOCOL §4); mean +/- std over seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. f* once, u at each level
@@ -60,9 +57,4 @@ int Run(int argc, char** argv) {
               hpn::notebook::Format(means[1]) + " / " + hpn::notebook::Format(means[2]) + "), while f* with the true "
               "actions stays at " + hpn::notebook::Format(physics) + ": the error is the interface's, not the physics'" +
               (ordered ? "." : " (the order oracle <= mid <= coarse does not hold on this world)."));
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("command_interface", Run, argc, argv); }

@@ -14,12 +14,9 @@
 #include "hpn/studies/adaptation_studies.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("corrupted_adaptation", argc, argv);
-  nb.Markdown("# Corrupted adaptation (ax2)\n\nClean-physics MSE of the adapted f after adapting on shots whose actions "
-              "were recorded as 2a (PROTOCOL §4); mean +/- std over seeds 0, 1, 2.");
+HPN_NOTEBOOK("corrupted_adaptation",
+             "# Corrupted adaptation (ax2)\n\nClean-physics MSE of the adapted f after adapting on shots whose actions "
+             "were recorded as 2a (PROTOCOL §4); mean +/- std over seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. World, f* without operator 3, corrupted shots
@@ -69,9 +66,4 @@ int Run(int argc, char** argv) {
   nb.Markdown("**Outcome (" + std::string(smallest_ratio > 10 ? "strong" : smallest_ratio > 1 ? "partial" : "weak") +
               ").** Freeze's physics stays clean: finetune's clean-physics error is at least " +
               hpn::notebook::Format(smallest_ratio, 3) + "x freeze's at every budget (paper ~150x).");
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("corrupted_adaptation", Run, argc, argv); }

@@ -14,13 +14,10 @@
 #include "hpn/studies/readout_studies.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("fingerprint", argc, argv);
-  nb.Markdown("# Operator fingerprint\n\nLeave-one-episode-out nearest-centroid accuracy on every episode's "
-              "phase-mean residuals of a pooled policy, against the majority share and the scramble control "
-              "(PROTOCOL §3); mean +/- std over scramble seeds 0, 1, 2.");
+HPN_NOTEBOOK("fingerprint",
+             "# Operator fingerprint\n\nLeave-one-episode-out nearest-centroid accuracy on every episode's "
+             "phase-mean residuals of a pooled policy, against the majority share and the scramble control "
+             "(PROTOCOL §3); mean +/- std over scramble seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. World, pooled policy, fingerprints
@@ -60,9 +57,4 @@ int Run(int argc, char** argv) {
               (scramble_below ? "falls below it, as in the paper."
                               : "lands at " + hpn::notebook::Format(scramble) + ", about chance (1/K) and not below the "
                                 "majority share, which equals chance when every operator has as many episodes."));
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("fingerprint", Run, argc, argv); }

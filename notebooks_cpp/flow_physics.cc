@@ -17,12 +17,9 @@
 #include "hpn/studies/flow_studies.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("flow_physics", argc, argv);
-  nb.Markdown("# The physics flow\n\n(b) CFM loss with true vs shuffled actions; (c) frozen physics flow + thin g "
-              "against a scratch flow on (z, u), held-out operator 3 (PROTOCOL §5); mean +/- std over seeds 0, 1, 2.");
+HPN_NOTEBOOK("flow_physics",
+             "# The physics flow\n\n(b) CFM loss with true vs shuffled actions; (c) frozen physics flow + thin g "
+             "against a scratch flow on (z, u), held-out operator 3 (PROTOCOL §5); mean +/- std over seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. (b) True against shuffled actions
@@ -116,9 +113,4 @@ int Run(int argc, char** argv) {
                    ? ": where it loses, the frozen physics flow is sharp, so g's action errors land in its tails, while "
                      "the scratch flow stays broad. Marginalising over g's uncertainty is the missing piece."
                    : "."));
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("flow_physics", Run, argc, argv); }

@@ -16,14 +16,11 @@
 #include "hpn/studies/flow_studies.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("flow_toys", argc, argv);
-  nb.Markdown("# Flow toys: OT-CFM against I-CFM\n\n"
-              "8 Gaussians -> two moons (PROTOCOL §5 (a)); W2 between 2000 generated and 2000 target samples "
-              "(exact OT) and the NFE of CVODE at rtol = atol = 1e-4; mean +/- std over seeds 0, 1, 2 "
-              "(offset by --seed).");
+HPN_NOTEBOOK("flow_toys",
+             "# Flow toys: OT-CFM against I-CFM\n\n"
+             "8 Gaussians -> two moons (PROTOCOL §5 (a)); W2 between 2000 generated and 2000 target samples "
+             "(exact OT) and the NFE of CVODE at rtol = atol = 1e-4; mean +/- std over seeds 0, 1, 2 "
+             "(offset by --seed).") {
 
   // %% [markdown]
   // ## 1. Train and sample both methods over three seeds
@@ -84,9 +81,4 @@ int Run(int argc, char** argv) {
                      : "OT-CFM does not beat I-CFM on both W2 and NFE here (weak): W2 " + hpn::notebook::Format(w2_ot) +
                            " vs " + hpn::notebook::Format(w2_i) + ", NFE " + hpn::notebook::Format(nfe_ot) + " vs " +
                            hpn::notebook::Format(nfe_i) + "."));
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("flow_toys", Run, argc, argv); }

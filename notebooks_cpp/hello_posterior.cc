@@ -14,6 +14,7 @@
 // Run: `hello_posterior [--seed S] [--quick] [--out DIR]`.
 
 // %%
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -43,10 +44,11 @@ struct Arm7Physics {
   const hpn::models::DiagonalGaussian& noise() const { return noise_model; }
 };
 
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("hello_posterior", argc, argv);
-  nb.Markdown("# Hello, posterior\n\nThree candidate pasts of one observed next state, scored by one physics "
-              "factor (PROTOCOL §2): the posterior is the softmax of l_phys.");
+}  // namespace
+
+HPN_NOTEBOOK("hello_posterior",
+             "# Hello, posterior\n\nThree candidate pasts of one observed next state, scored by one physics "
+             "factor (PROTOCOL §2): the posterior is the softmax of l_phys.") {
 
   // %% [markdown]
   // ## 1. World: one transition of operator 0 and one action of operator 1
@@ -100,10 +102,6 @@ int Run(int argc, char** argv) {
               (truth_wins ? "The true past takes the posterior: at a fixed state a wrong action misses z' by many "
                             "noise sigmas, and a state 0.01 rad away does too."
                           : "A wrong candidate beats the true past here, which physics alone should not allow."));
-  nb.Finish();
-  return truth_wins ? 0 : 1;
+  // The true past must win: physics alone rules out a wrong action at a fixed state.
+  if (!truth_wins) throw std::runtime_error("a wrong candidate took the posterior; the physics factor is broken");
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("hello_posterior", Run, argc, argv); }

@@ -15,12 +15,9 @@
 #include "hpn/studies/adaptation_studies.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("hinge_sweep", argc, argv);
-  nb.Markdown("# The wrong-action hinge\n\nShuffle ratio of f and low-shot freeze gain (N = 16, operator 3 held out) "
-              "for the hinge off, moderate and over-hard (PROTOCOL §4); gains are mean +/- std over seeds 0, 1, 2.");
+HPN_NOTEBOOK("hinge_sweep",
+             "# The wrong-action hinge\n\nShuffle ratio of f and low-shot freeze gain (N = 16, operator 3 held out) "
+             "for the hinge off, moderate and over-hard (PROTOCOL §4); gains are mean +/- std over seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. Three f* and their readouts
@@ -71,9 +68,4 @@ int Run(int argc, char** argv) {
               "x without the hinge)" +
               (overhard_keeps_ratio ? std::string(".")
                                     : std::string(": forcing a margin of 10 standardised units distorts f for every action.")));
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("hinge_sweep", Run, argc, argv); }

@@ -18,13 +18,10 @@
 #include "hpn/studies/readout_studies.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("interventions", argc, argv);
-  nb.Markdown("# Interventions: does the physics f use the action?\n\n"
-              "MSE of f with the recorded action against MSE with a replaced action, at fixed z, on the "
-              "test episodes (PROTOCOL §3). Ratios are the mean +/- std over intervention seeds 0, 1, 2.");
+HPN_NOTEBOOK("interventions",
+             "# Interventions: does the physics f use the action?\n\n"
+             "MSE of f with the recorded action against MSE with a replaced action, at fixed z, on the "
+             "test episodes (PROTOCOL §3). Ratios are the mean +/- std over intervention seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. World and physics
@@ -94,9 +91,4 @@ int Run(int argc, char** argv) {
   }
   nb.Markdown(outcome);
   nb.json()["outcome"] = {{"swap_user_over_shuffle", swap_vs_shuffle}};
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("interventions", Run, argc, argv); }

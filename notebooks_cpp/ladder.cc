@@ -24,9 +24,10 @@ struct Rung {
 
 std::string Level(bool strong, bool partial) { return strong ? "strong" : partial ? "partial" : "weak"; }
 
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("ladder", argc, argv);
-  nb.Markdown("# The ladder\n\nEvery study's headline figure beside the paper's, with the outcome its report gives.");
+}  // namespace
+
+HPN_NOTEBOOK("ladder",
+             "# The ladder\n\nEvery study's headline figure beside the paper's, with the outcome its report gives.") {
   using hpn::notebook::Format;
   const std::vector<Rung> rungs = {
       {"interventions", "shuffle ratio of f", "~10-1352x",
@@ -123,9 +124,4 @@ int Run(int argc, char** argv) {
   nb.json()["missing"] = missing;
   nb.Markdown(missing ? std::to_string(missing) + " studies have no report yet: run `make notebooks`."
                       : "Weak and partial rows are results too; each study's report says why.");
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("ladder", Run, argc, argv); }

@@ -12,13 +12,10 @@
 #include "hpn/studies/readout_studies.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("louo", argc, argv);
-  nb.Markdown("# Leave one operator out\n\nMSE on operator k's held-out half of f trained on all other operators "
-              "and of f trained on one other operator, over MSE of f trained on k's own other half (PROTOCOL §3); "
-              "mean +/- std over seeds 0, 1, 2 of the halves and the weights.");
+HPN_NOTEBOOK("louo",
+             "# Leave one operator out\n\nMSE on operator k's held-out half of f trained on all other operators "
+             "and of f trained on one other operator, over MSE of f trained on k's own other half (PROTOCOL §3); "
+             "mean +/- std over seeds 0, 1, 2 of the halves and the weights.") {
 
   // %% [markdown]
   // ## 1. World and the three fits per operator, over seeds
@@ -58,9 +55,4 @@ int Run(int argc, char** argv) {
               (holds ? "other operators' pooled data transfers (the physics is shared), while one other operator's data, "
                        "covering other states, does not replace the operator's own (strong)."
                      : "the expected order does not hold here (weak)."));
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("louo", Run, argc, argv); }

@@ -13,12 +13,9 @@
 #include "hpn/studies/adaptation_studies.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("low_shot_adaptation", argc, argv);
-  nb.Markdown("# Low-shot adaptation\n\nHeld-out next-state MSE of operator 3 after adapting on N shots, per regime "
-              "(PROTOCOL §4); mean +/- std over seeds 0, 1, 2 (the shots, the halves and g's weights).");
+HPN_NOTEBOOK("low_shot_adaptation",
+             "# Low-shot adaptation\n\nHeld-out next-state MSE of operator 3 after adapting on N shots, per regime "
+             "(PROTOCOL §4); mean +/- std over seeds 0, 1, 2 (the shots, the halves and g's weights).") {
 
   // %% [markdown]
   // ## 1. World and f* without operator 3
@@ -80,9 +77,4 @@ int Run(int argc, char** argv) {
               " scratch and finetune overtake freeze: with enough shots a free f also absorbs the operator's habit, "
               "which lowers the held-out error of this operator but no longer separates habit from physics (see "
               "corrupted_adaptation)."));
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("low_shot_adaptation", Run, argc, argv); }

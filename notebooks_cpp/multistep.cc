@@ -14,13 +14,10 @@
 #include "hpn/studies/readout_studies.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("multistep", argc, argv);
-  nb.Markdown("# Multistep: the action's weight over a horizon\n\n"
-              "f unrolled H steps on the test episodes with the true action sequence and with another window's "
-              "(PROTOCOL §3); mean +/- std over window seeds 0, 1, 2.");
+HPN_NOTEBOOK("multistep",
+             "# Multistep: the action's weight over a horizon\n\n"
+             "f unrolled H steps on the test episodes with the true action sequence and with another window's "
+             "(PROTOCOL §3); mean +/- std over window seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. World, physics, and the unrolled errors
@@ -69,9 +66,4 @@ int Run(int argc, char** argv) {
                        "with every step than f's own error compounds."
                      : "The ratio does not grow with H here, unlike the paper (weak): f's own error compounds as "
                        "fast as the wrong actions drift."));
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("multistep", Run, argc, argv); }

@@ -302,9 +302,12 @@ std::string FormatMeanStd(double mean, double std, int digits) {
   return Format(mean, digits) + " +/- " + Format(std, 2);
 }
 
-int RunNotebook(const char* name, int (*body)(int, char**), int argc, char** argv) {
+int RunNotebook(const char* name, const char* title, void (*body)(Notebook&), int argc, char** argv) {
   try {
-    return body(argc, argv);
+    Notebook nb(name, argc, argv);
+    nb.Markdown(title);
+    body(nb);
+    return nb.Finish();
   } catch (const std::exception& e) {
     std::string message = e.what();
     std::replace(message.begin(), message.end(), '\n', ' ');

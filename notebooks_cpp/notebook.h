@@ -3,12 +3,12 @@
 // machine one (DIR/report.json), CSV tables, and SVG plots drawn with PLplot (axes
 // labelled, error bars for mean +/- std). Every file is written atomically.
 //
-//   hpn::notebook::Notebook nb("interventions", argc, argv);
-//   nb.Markdown("Shuffling the actions ...");
-//   nb.Table({"intervention", "ratio"}, rows);
-//   nb.BarPlot("ratios.svg", "Interventions", "MSE_x / MSE_true", labels, means, stds, true);
-//   nb.json()["ratios"] = ...;
-//   return nb.Finish();
+//   HPN_NOTEBOOK("interventions", "# Interventions\n\n...") {
+//     nb.Markdown("Shuffling the actions ...");
+//     nb.Table({"intervention", "ratio"}, rows);
+//     nb.BarPlot("ratios.svg", "Interventions", "MSE_x / MSE_true", labels, means, stds, true);
+//     nb.json()["ratios"] = ...;
+//   }
 #ifndef HPN_NOTEBOOKS_CPP_NOTEBOOK_H_
 #define HPN_NOTEBOOKS_CPP_NOTEBOOK_H_
 
@@ -93,8 +93,21 @@ std::string Format(double v, int digits = 3);
 // "mean +/- std".
 std::string FormatMeanStd(double mean, double std, int digits = 3);
 
-// Runs `body` and turns an exception into a one-line error and exit code 1.
-int RunNotebook(const char* name, int (*body)(int, char**), int argc, char** argv);
+// The notebook's program: parses the command line, writes the title, runs body(nb) and
+// Finish(); an exception becomes a one-line error and exit code 1.
+int RunNotebook(const char* name, const char* title, void (*body)(Notebook&), int argc, char** argv);
+
+}  // namespace hpn::notebook
+
+// A notebook program: HPN_NOTEBOOK("name", "# Title ...") { ...cells using nb... }
+#define HPN_NOTEBOOK(name, title)                                                     \
+  static void NotebookBody(::hpn::notebook::Notebook& nb);                            \
+  int main(int argc, char** argv) {                                                   \
+    return ::hpn::notebook::RunNotebook(name, title, NotebookBody, argc, argv);       \
+  }                                                                                   \
+  static void NotebookBody(::hpn::notebook::Notebook& nb)
+
+namespace hpn::notebook {
 
 }  // namespace hpn::notebook
 

@@ -18,12 +18,9 @@
 #include "hpn/studies/reverse_scoring_study.h"
 #include "notebook.h"
 
-namespace {
-
-int Run(int argc, char** argv) {
-  hpn::notebook::Notebook nb("reverse_scoring", argc, argv);
-  nb.Markdown("# Reverse scoring\n\nPosterior mass on the true past among M = 32 candidates under each prior "
-              "(PROTOCOL §2); mean +/- std over scoring seeds 0, 1, 2.");
+HPN_NOTEBOOK("reverse_scoring",
+             "# Reverse scoring\n\nPosterior mass on the true past among M = 32 candidates under each prior "
+             "(PROTOCOL §2); mean +/- std over scoring seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. World, physics f, habit models (per operator and pooled), scoring over three seeds
@@ -80,9 +77,4 @@ int Run(int argc, char** argv) {
               (win > 0.7 ? "; the paper's DROID lift is +0.04: arm7's habits are far easier to tell apart than DROID's."
                          : "; the operators' priors are barely told apart here (a wrong prior keeps mass " +
                                hpn::notebook::Format(means[2], 2) + "), so the lift is mostly habit shared by all operators."));
-  return nb.Finish();
 }
-
-}  // namespace
-
-int main(int argc, char** argv) { return hpn::notebook::RunNotebook("reverse_scoring", Run, argc, argv); }
