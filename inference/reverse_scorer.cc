@@ -149,7 +149,7 @@ OperatorIdentification IdentifyOperators(HabitsView habits, const Dataset& test)
 
 nlohmann::json OperatorIdentification::ToJson() const {
   return {{"operator_id_top1", top1},
-          {"chance", chance},
+          {"operator_id_chance", chance},
           {"num_episodes", num_episodes},
           {"confusion", hpn::internal::MatrixToJsonRows(confusion)}};
 }

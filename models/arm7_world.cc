@@ -17,10 +17,9 @@ void Arm7Options::Validate() const {
   internal::CheckPositive(kFunction, "steps_per_episode", steps_per_episode);
   internal::CheckPositive(kFunction, "waypoints_per_task", waypoints_per_task);
   if (waypoints_per_task > steps_per_episode) {
-    internal::ThrowInvalidArgument(kFunction, "waypoints_per_task is " +
-                                                  std::to_string(waypoints_per_task) +
-                                                  ", but must not exceed steps_per_episode (" +
-                                                  std::to_string(steps_per_episode) + ").");
+    internal::ThrowInvalidArgument(kFunction, "waypoints_per_task",
+                                   "is " + std::to_string(waypoints_per_task) + ", but must not exceed steps_per_episode (" +
+                                       std::to_string(steps_per_episode) + ").");
   }
   internal::CheckPositive(kFunction, "mid_command_grid", mid_command_grid);
   internal::CheckNonNegative(kFunction, "mid_command_noise", mid_command_noise);

@@ -1,12 +1,14 @@
 #include "hpn/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <system_error>
 
@@ -30,17 +32,65 @@ void SyncFile(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) {
     throw DatasetError(DatasetErrorKind::kIo, {path.string()},
-                       std::string("cannot reopen the temporary file: ") +
-                           std::strerror(errno));
+                       std::string("cannot reopen the temporary file: ") + std::strerror(errno));
   }
   ::fsync(fd);
   ::close(fd);
 }
 
+// What a non-regular file is, in words; empty for a regular file or nothing.
+std::string NotAFile(const struct stat& s) {
+  if (S_ISREG(s.st_mode)) return "";
+  if (S_ISDIR(s.st_mode)) return "a directory";
+  if (S_ISFIFO(s.st_mode)) return "a FIFO (named pipe)";
+  if (S_ISSOCK(s.st_mode)) return "a socket";
+  if (S_ISCHR(s.st_mode) || S_ISBLK(s.st_mode)) return "a device";
+  return "not a regular file";
+}
+
+// The file the content must land at: the path, or a symlink's resolved target. Throws
+// for anything that exists and is not a regular file.
+std::filesystem::path ResolveTarget(const std::filesystem::path& path) {
+  struct stat s;
+  if (::stat(path.c_str(), &s) != 0) {
+    // Nothing there (or a dangling link): a new file, through the link if it is one.
+    std::error_code error;
+    const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
+    return error ? path : resolved;
+  }
+  const std::string what = NotAFile(s);
+  if (!what.empty()) {
+    throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "the output is " + what + ", not a file",
+                       "name a file to write (or - for standard output, where the output is text)");
+  }
+  std::error_code error;
+  const std::filesystem::path resolved = std::filesystem::canonical(path, error);
+  return error ? path : resolved;
+}
+
 }  // namespace
 
-AtomicFile::AtomicFile(std::filesystem::path target)
-    : target_(std::move(target)), temp_(MakeTempPath(target_)) {}
+bool IsStandardOutput(const std::filesystem::path& path) {
+  if (path == "-") return true;
+  struct stat target, out;
+  if (::stat(path.c_str(), &target) != 0 || ::fstat(STDOUT_FILENO, &out) != 0) return false;
+  // /dev/stdout, /dev/fd/1, /proc/self/fd/1, the terminal, or the very file stdout is
+  // redirected to: the same file as fd 1, so write to fd 1 rather than replace it.
+  return target.st_dev == out.st_dev && target.st_ino == out.st_ino;
+}
+
+void CheckOutputPath(const std::filesystem::path& path) {
+  if (!IsStandardOutput(path)) ResolveTarget(path);
+}
+
+AtomicFile::AtomicFile(std::filesystem::path target) {
+  if (IsStandardOutput(target)) {
+    throw DatasetError(DatasetErrorKind::kIo, {target.string()}, "this output cannot go to standard output",
+                       "name a file (a binary format such as HDF5 needs one)");
+  }
+  target_ = ResolveTarget(target);
+  temp_ = MakeTempPath(target_);
+}
 
 AtomicFile::~AtomicFile() {
   if (!committed_) {
@@ -73,6 +123,14 @@ void WriteFileAtomically(const std::filesystem::path& target,
 }
 
 void WriteTextFileAtomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write) {
+  if (IsStandardOutput(target)) {
+    const std::streamsize precision = std::cout.precision(17);
+    write(std::cout);
+    std::cout.flush();
+    std::cout.precision(precision);
+    if (!std::cout) throw DatasetError(DatasetErrorKind::kIo, {"<standard output>"}, "cannot write");
+    return;
+  }
   WriteFileAtomically(target, [&](const std::filesystem::path& temp) {
     std::ofstream out(temp);
     out.precision(17);

@@ -46,11 +46,7 @@ void AppendInteger(std::string& line, T value) {
   line.append(buffer, result.ptr);
 }
 
-void WriteFile(const Dataset& d, const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) {
-    throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "cannot open for writing");
-  }
+void WriteRows(const Dataset& d, std::ostream& out) {
   out << kMagic << kDatasetFormatVersion << "\n";
   out << kMetadataPrefix << internal::MetadataToJson(d.metadata).dump() << "\n";
   const std::vector<std::string> columns = HeaderColumns(d.metadata);
@@ -78,11 +74,6 @@ void WriteFile(const Dataset& d, const std::filesystem::path& path) {
       line += '\n';
       out << line;
     }
-  }
-  out.flush();
-  if (!out) {
-    throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "write failed",
-                       "check free disk space");
   }
 }
 
@@ -353,7 +344,7 @@ class Reader {
 
 void WriteCsvDataset(const Dataset& dataset, const std::filesystem::path& path) {
   ValidateDataset(dataset, path.string());
-  WriteFileAtomically(path, [&](const std::filesystem::path& temp) { WriteFile(dataset, temp); });
+  WriteTextFileAtomically(path, [&](std::ostream& out) { WriteRows(dataset, out); });
 }
 
 Dataset ReadCsvDataset(const std::filesystem::path& path) {

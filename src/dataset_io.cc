@@ -1,5 +1,7 @@
 #include "hpn/dataset_io.h"
 
+#include "hpn/atomic_file.h"
+
 #include <algorithm>
 #include <cctype>
 #include <fstream>
@@ -73,7 +75,7 @@ Dataset ReadDataset(const std::filesystem::path& path) {
 }
 
 void WriteDataset(const Dataset& dataset, const std::filesystem::path& path) {
-  if (DatasetFormatFromPath(path) == DatasetFormat::kHdf5) {
+  if (!IsStandardOutput(path) && DatasetFormatFromPath(path) == DatasetFormat::kHdf5) {
     WriteHdf5Dataset(dataset, path);
   } else {
     WriteCsvDataset(dataset, path);

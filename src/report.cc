@@ -37,14 +37,7 @@ void CheckFiniteNumbers(const nlohmann::json& value, const std::string& key) {
 
 void WriteJsonReport(const nlohmann::json& report, const std::filesystem::path& path) {
   CheckFiniteNumbers(report, "");
-  WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
-    std::ofstream out(temp, std::ios::binary);
-    out << report.dump(2) << "\n";
-    out.flush();
-    if (!out) {
-      throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "write failed");
-    }
-  });
+  WriteTextFileAtomically(path, [&](std::ostream& out) { out << report.dump(2) << "\n"; });
 }
 
 namespace {

@@ -35,9 +35,8 @@ DatasetSplit Split(const Dataset& dataset, SplitAxis axis, double test_fraction,
                    uint64_t seed) {
   constexpr const char* kFunction = "Split";
   if (!(test_fraction > 0.0 && test_fraction < 1.0)) {
-    internal::ThrowDomainError(kFunction, "test_fraction is " +
-                                              internal::FormatValue(test_fraction) +
-                                              ", but must be in (0, 1).");
+    internal::ThrowDomainError(kFunction, "test_fraction",
+                               "is " + internal::FormatValue(test_fraction) + ", but must be in (0, 1).");
   }
   // Groups in sorted order, so the draw depends on the seed and not on episode order.
   std::set<int64_t> group_set;

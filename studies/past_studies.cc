@@ -123,7 +123,7 @@ nlohmann::json RunAssignmentStudy(inference::HabitsView habits, const Dataset& d
   nlohmann::json report = result.ToJson();
   report["truth"] = truth;
   report["num_episodes"] = static_cast<int64_t>(truth.size());
-  report["chance"] = 1.0 / habits.num_operators();
+  report["operator_id_chance"] = 1.0 / habits.num_operators();
   StampReport(report, "assign", context.command,
               {{"tau", options.tau}, {"known_counts", options.known_counts}, {"max_iterations", options.max_iterations}});
   return report;

@@ -15,7 +15,7 @@ nlohmann::json ScoringRecord(const inference::ReverseScoringResult& run,
                              const inference::OperatorIdentification& identification) {
   nlohmann::json record = run.ToJson();
   record["operator_id_top1"] = identification.top1;
-  record["chance"] = identification.chance;
+  record["operator_id_chance"] = identification.chance;
   return record;
 }
 

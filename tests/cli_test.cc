@@ -141,7 +141,7 @@ TEST(Cli, TrainAndAdaptEndToEnd) {
     EXPECT_EQ(j["shots"], 8);
     EXPECT_EQ(j["seed"], 3);
     EXPECT_EQ(j["config"]["corrupt"], "ax2");
-    EXPECT_EQ(j["config"]["command"], "mid");
+    EXPECT_EQ(j["config"]["command_level"], "mid");
     EXPECT_GT(j["heldout_mse"].get<double>(), 0.0);
     EXPECT_GT(j["clean_physics_mse"].get<double>(), 0.0);
     // Same seed, same bytes.
@@ -186,7 +186,8 @@ TEST(Cli, ScoreWritesReportWithMeanStdAndTrialsCsv) {
     EXPECT_TRUE(j["mass_gt"][key].is_number()) << key;
     EXPECT_TRUE(j["std"]["mass_gt"][key].is_number()) << key;
   }
-  for (const char* key : {"mass_lift", "win_rate", "gt_feasible", "operator_id_top1", "chance"}) {
+  EXPECT_FALSE(j.contains("chance"));  // two chance levels, two names
+  for (const char* key : {"mass_lift", "win_rate", "gt_feasible", "operator_id_top1", "operator_id_chance"}) {
     EXPECT_TRUE(j[key].is_number()) << key;
   }
   EXPECT_EQ(j["win_matrix"].size(), 3u);

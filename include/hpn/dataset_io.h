@@ -57,6 +57,7 @@ DatasetFormat DatasetFormatFromPath(const std::filesystem::path& path);
 std::optional<DatasetFormat> DatasetFormatFromContent(std::string_view head);
 
 Dataset ReadDataset(const std::filesystem::path& path);
+// By extension; "-" (standard output) writes CSV.
 void WriteDataset(const Dataset& dataset, const std::filesystem::path& path);
 
 Dataset ReadHdf5Dataset(const std::filesystem::path& path);

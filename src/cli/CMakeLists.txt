@@ -5,6 +5,7 @@ add_executable(hpn_tool
   adapt_command.cc
   assign_command.cc
   demo_command.cc
+  flags.cc
   flow_command.cc
   flow_toy_command.cc
   flow_model_commands.cc
@@ -13,6 +14,7 @@ add_executable(hpn_tool
   info_command.cc
   intervene_command.cc
   operator_readout_commands.cc
+  model_flags.cc
   past_command.cc
   points_csv.cc
   score_command.cc

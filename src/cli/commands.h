@@ -30,6 +30,10 @@ struct UsageError {
   std::string message;
 };
 
+// The (sub)command that is running ("flow sample"), for main()'s error prefix.
+void SetCurrentCommand(const std::string& command);
+const std::string& CurrentCommand();
+
 }  // namespace hpn::cli
 
 #endif  // HPN_SRC_CLI_COMMANDS_H_

@@ -14,40 +14,43 @@
 #include "hpn/models/model_io.h"
 #include "hpn/report.h"
 #include "hpn/studies/reverse_scoring_study.h"
-#include "options.h"
+#include "flags.h"
+#include "model_flags.h"
 #include "progress_bars.h"
 
 namespace hpn::cli {
 
 int RunDemo(const Args& args) {
-  std::string out_dir;
+  std::string out_dir = "hpn_demo";
   uint64_t seed = 0;
   int epochs = 40, trials = 1000;
-  po::options_description options("options");
-  options.add_options()
-      ("seed", po::value(&seed)->default_value(0), "seed of the world, the split and the models")
-      ("out-dir", po::value(&out_dir)->default_value("hpn_demo"), "folder for the data, the models and report.json")
-      ("epochs", po::value(&epochs)->default_value(epochs), "training epochs for f and g")
-      ("trials", po::value(&trials)->default_value(trials), "reverse-scoring trials per seed")
-      ("quick", "a small world (4 operators, 2 tasks; f 64-64, 200 trials): seconds, for a first look")
-      ("quiet,q", "print only the summary table");
-  po::variables_map values;
-  if (!ParseOptions("demo", "[--seed S] [--out-dir DIR]", args, options, values)) return 0;
-  const bool quiet = values.count("quiet") > 0;
+  Flags flags("demo", "[--seed S] [--out-dir DIR] [--quick]");
+  flags.Add("seed", &seed, "seed of the world, the split and the models")
+      .Add("out-dir", &out_dir, "folder for the data, the models and report.json")
+      .Add("epochs", &epochs, "training epochs for f and g")
+      .Add("trials", &trials, "reverse-scoring trials per seed", "num_trials")
+      .Switch("quick", "a small world (4 operators, 2 tasks; f 64-64, 200 trials): seconds, for a first look")
+      .Switch("quiet,q", "print only the summary table");
+  if (!flags.Parse(args)) return 0;
+  const bool quiet = flags.Given("quiet");
   const auto start = std::chrono::steady_clock::now();
   const std::filesystem::path dir(out_dir);
   std::filesystem::create_directories(dir);
 
-  const bool quick = values.count("quick") > 0;
+  const bool quick = flags.Given("quick");
   studies::ReverseScoringStudyOptions study;
   if (quick) {
     study.world = studies::StudyWorldOptions::Quick();
-    if (values["trials"].defaulted()) trials = 200;
+    if (flags.Defaulted("trials")) trials = 200;
   }
   study.world.f_training.train.epochs = epochs;
   study.world.habit_training.train.epochs = epochs;
   study.scoring.num_trials = trials;
   study.world_seed = seed;
+  flags.Check([&] {
+    study.world.Validate();
+    study.scoring.Validate();
+  });
   if (!quiet) {
     std::printf("generating arm7 (seed %llu%s), training f (residual MLP %s) and the habit models (64-64), "
                 "scoring the test episodes over seeds 0, 1, 2\n",
@@ -60,7 +63,8 @@ int RunDemo(const Args& args) {
   WriteDataset(w.data, dir / "arm7.h5");
   WriteDataset(w.split.train, dir / "train.h5");
   WriteDataset(w.split.test, dir / "test.h5");
-  const nlohmann::json record = {{"command", "demo"}, {"config", study.ToJson()}};
+  const nlohmann::json record = {
+      {"command", "demo"}, {"config", study.ToJson()}, {"dataset", TrainingDataRecord(dir / "train.h5", w.split.train)}};
   models::SaveDynamicsModel(*w.f, record, dir / "dynamics.json");
   models::SaveHabitModel(*w.habits, record, dir / "habits.json");
   models::SaveHabitModel(*w.pooled, record, dir / "pooled_habits.json");
@@ -69,7 +73,7 @@ int RunDemo(const Args& args) {
 
   const nlohmann::json& s = r["std"];
   auto row = [&](const char* name, const nlohmann::json& mean, const nlohmann::json& sd) {
-    std::printf("  %-34s %8.3f +/- %.3f\n", name, mean.get<double>(), sd.get<double>());
+    std::printf("  %-34s %8s +/- %s\n", name, Figure(mean).c_str(), Figure(sd).c_str());
   };
   std::printf("\nhpn demo: arm7 (seed %llu), %lld transitions, %d operators; test %lld transitions\n",
               static_cast<unsigned long long>(seed), static_cast<long long>(w.data.num_transitions()),
@@ -89,7 +93,8 @@ int RunDemo(const Args& args) {
   std::printf("  %-34s %8.3f\n", "top1 chance (1/M)", r["top1"]["chance"].get<double>());
   row("true past feasible (chi2 99%)", r["gt_feasible"], s["gt_feasible"]);
   std::printf("  %-34s %8.3f   (chance %.3f)\n", "operator id top1 (per episode)", r["operator_id_top1"].get<double>(),
-              r["chance"].get<double>());
+              r["operator_id_chance"].get<double>());
+  std::printf("  %-34s %8.0f\n", "solver failures (feasible / map)", r["solver_failures"].get<double>());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("\nwrote %s (and arm7.h5, train.h5, test.h5, dynamics.json, habits.json, pooled_habits.json) in %.0f s\n",
               (dir / "report.json").c_str(), seconds);

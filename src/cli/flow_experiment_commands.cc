@@ -6,103 +6,105 @@
 #include "hpn/dataset_io.h"
 #include "hpn/report.h"
 #include "hpn/studies/flow_studies.h"
-#include "options.h"
+#include "model_flags.h"
 #include "progress_bars.h"
 
 namespace hpn::cli {
 
 int RunFlowPhysics(const Args& args) {
-  const std::string command = "flow physics";
-  std::string data_path, hidden, seeds_text, out;
+  std::string data_path, hidden = "128,128", out;
   double test_fraction = 0.25;
   models::PhysicsFlowOptions physics;
-  po::options_description options("options");
-  options.add_options()
-      ("data", po::value(&data_path)->required(), "dataset (.h5/.csv); its episodes are split into train and test")
-      ("test-fraction", po::value(&test_fraction)->default_value(test_fraction), "share of episodes held out")
-      ("hidden", po::value(&hidden)->default_value("128,128"), "hidden widths of the velocity field");
-  FlowTrainingFlags().Add(options);
-  options.add_options()
-      ("seeds", po::value(&seeds_text)->default_value("0,1,2"), "comma list of seeds (split, weights, draws)")
-      ("out", po::value(&out)->required(), "report to write (JSON)")
-      ("quiet,q", "no progress bar");
-  po::variables_map values;
-  if (!ParseOptions(command, "--data D [options] --out R", args, options, values)) return 0;
-  const bool quiet = values.count("quiet") > 0;
-  physics.hidden = ParseWidths(command, "hidden", hidden);
-  physics.training = FlowTrainingFlags::Apply(command, values, physics.training);
-  const std::vector<uint64_t> seeds = ParseSeeds(command, seeds_text);
-  const Dataset data = ReadDataset(data_path);
+  FlowTrainingFlags training;
+  SeedsFlags seeds_flags("0,1,2");
+  Flags flags("flow physics", "--data D [options] --out R");
+  flags.Required("data", &data_path, "dataset (.h5/.csv); its episodes are split into train and test")
+      .Add("test-fraction", &test_fraction, "share of episodes held out")
+      .Add("hidden", &hidden, "hidden widths of the velocity field");
+  training.Add(flags);
+  flags.Required("out", &out, "report to write (JSON; - for standard output)").Switch("quiet,q", "no progress bar");
+  seeds_flags.Add(flags, " (split, weights, draws)");
+  if (!flags.Parse(args)) return 0;
+  const bool quiet = flags.Given("quiet");
+  physics.hidden = ParseWidths(flags, "hidden", hidden);
+  physics.training = training.Apply(flags, physics.training);
+  const std::vector<uint64_t> seeds = seeds_flags.Seeds(flags);
+  if (!(test_fraction > 0.0 && test_fraction < 1.0)) {
+    flags.Fail("--test-fraction is " + hpn::internal::FormatValue(test_fraction) + ", but must be in (0, 1)");
+  }
+  flags.CheckOutput("out", out);
+  const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   ProgressBars bars(!quiet);
-  nlohmann::json report = studies::FlowPhysicsOverSeeds(data, physics, test_fraction, seeds, bars.Context(command));
+  nlohmann::json report = studies::FlowPhysicsOverSeeds(data, physics, test_fraction, seeds, bars.Context("flow physics"));
   report["config"]["data"] = data_path;
   WriteJsonReport(report, out);
   if (!quiet) {
-    std::printf("physics flow: CFM loss true %.5f vs shuffled actions %.5f: ratio %.1fx (std %.1f); wrote %s\n",
-                report["cfm_loss"]["true"].get<double>(), report["cfm_loss"]["shuffled"].get<double>(),
-                report["ratios"]["cfm_shuffle"].get<double>(), report["std"]["ratios"]["cfm_shuffle"].get<double>(),
-                out.c_str());
+    std::fprintf(Flags::SummaryStream(out),
+                 "physics flow: CFM loss true %s vs shuffled actions %s: ratio %sx (std %s); wrote %s\n",
+                 Figure(report["cfm_loss"]["true"], "%.5f").c_str(), Figure(report["cfm_loss"]["shuffled"], "%.5f").c_str(),
+                 Figure(report["ratios"]["cfm_shuffle"], "%.1f").c_str(),
+                 Figure(report["std"]["ratios"]["cfm_shuffle"], "%.1f").c_str(), out.c_str());
   }
   return 0;
 }
 
 int RunFlowAdapt(const Args& args) {
-  const std::string command = "flow adapt";
-  std::string data_path, hidden, shots_text, seeds_text, out;
+  std::string data_path, hidden = "128,128", shots_text = "5,10,20,50,100", out;
   int operator_id = 0;
   models::PhysicsFlowOptions physics;
   inference::FlowAdaptationOptions adaptation;
-  po::options_description options("options");
-  options.add_options()
-      ("data", po::value(&data_path)->required(), "dataset (.h5/.csv)")
-      ("operator", po::value(&operator_id)->default_value(operator_id), "held-out operator K")
-      ("shots", po::value(&shots_text)->default_value("5,10,20,50,100"), "comma list of budgets N")
-      ("hidden", po::value(&hidden)->default_value("128,128"), "hidden widths of the physics flow");
-  FlowTrainingFlags().Add(options);
-  options.add_options()
-      ("interface-iterations", po::value(&adaptation.interface_iterations)->default_value(adaptation.interface_iterations),
-       "Adam steps on g through the frozen flow")
-      ("scratch-iterations", po::value(&adaptation.scratch.training.iterations)
-           ->default_value(adaptation.scratch.training.iterations), "iterations of the scratch flow on the shots")
-      ("action-weight", po::value(&adaptation.interface.action_weight)->default_value(adaptation.interface.action_weight),
-       "weight of g's recorded-action term")
-      ("heldout", po::value(&adaptation.max_heldout)->default_value(adaptation.max_heldout), "held-out transitions scored")
-      ("seeds", po::value(&seeds_text)->default_value("0,1,2"), "comma list of seeds")
-      ("out", po::value(&out)->required(), "report to write (JSON)")
-      ("quiet,q", "no progress bar");
-  po::variables_map values;
-  if (!ParseOptions(command, "--data D --operator K [options] --out R", args, options, values)) return 0;
-  const bool quiet = values.count("quiet") > 0;
-  physics.hidden = ParseWidths(command, "hidden", hidden);
-  physics.training = FlowTrainingFlags::Apply(command, values, physics.training);
-  const std::vector<int> shots = ParseWidths(command, "shots", shots_text);
-  const std::vector<uint64_t> seeds = ParseSeeds(command, seeds_text);
-  try {
+  FlowTrainingFlags training;
+  SeedsFlags seeds_flags("0,1,2");
+  Flags flags("flow adapt", "--data D --operator K [options] --out R");
+  flags.Required("data", &data_path, "dataset (.h5/.csv)")
+      .Add("operator", &operator_id, "held-out operator K")
+      .Add("shots", &shots_text, "comma list of budgets N")
+      .Add("hidden", &hidden, "hidden widths of the physics flow");
+  training.Add(flags);
+  flags.Add("interface-iterations", &adaptation.interface_iterations, "Adam steps on g through the frozen flow")
+      .Add("scratch-iterations", &adaptation.scratch.training.iterations, "iterations of the scratch flow on the shots")
+      .Add("action-weight", &adaptation.interface.action_weight, "weight of g's recorded-action term")
+      .Add("heldout", &adaptation.max_heldout, "held-out transitions scored", "max_heldout")
+      .Required("out", &out, "report to write (JSON; - for standard output)")
+      .Switch("quiet,q", "no progress bar");
+  seeds_flags.Add(flags);
+  if (!flags.Parse(args)) return 0;
+  const bool quiet = flags.Given("quiet");
+  physics.hidden = ParseWidths(flags, "hidden", hidden);
+  physics.training = training.Apply(flags, physics.training);
+  const std::vector<int> shots = ParseWidths(flags, "shots", shots_text);
+  const std::vector<uint64_t> seeds = seeds_flags.Seeds(flags);
+  flags.Check([&] {
     adaptation.path_sigma = physics.training.sigma;
     adaptation.Validate();
-  } catch (const std::exception& e) {
-    throw UsageError{command, e.what()};
-  }
-  const Dataset data = ReadDataset(data_path);
+  });
+  flags.CheckOutput("out", out);
+  const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   if (operator_id < 0 || operator_id >= data.metadata.num_operators()) {
-    throw UsageError{command, "--operator " + std::to_string(operator_id) + " is not an operator of " + data_path};
+    flags.Fail("--operator " + std::to_string(operator_id) + " is not an operator of --data (it has " +
+               std::to_string(data.metadata.num_operators()) + ")");
   }
   ProgressBars bars(!quiet);
   nlohmann::json report =
-      studies::FlowAdaptationOverSeeds(data, operator_id, shots, physics, adaptation, seeds, bars.Context(command));
+      flags.Check([&] {
+        return studies::FlowAdaptationOverSeeds(data, operator_id, shots, physics, adaptation, seeds,
+                                                bars.Context("flow adapt"));
+      });
   report["config"]["data"] = data_path;
   WriteJsonReport(report, out);
   if (!quiet) {
-    std::printf("held-out operator %d: log p(z' | z, u) and next-state MSE (mean over seeds)\n", operator_id);
-    std::printf("  true actions: %.3f, %.3e\n", report["true_actions"]["heldout_log_density"].get<double>(),
-                report["true_actions"]["next_state_mse"].get<double>());
+    std::FILE* summary = Flags::SummaryStream(out);
+    std::fprintf(summary, "held-out operator %d: log p(z' | z, u) and next-state MSE (mean over seeds)\n", operator_id);
+    std::fprintf(summary, "  true actions: %s, %s\n", Figure(report["true_actions"]["heldout_log_density"]).c_str(),
+                 Figure(report["true_actions"]["next_state_mse"], "%.3e").c_str());
     for (int n : shots) {
       const nlohmann::json& r = report["shots"][std::to_string(n)];
-      std::printf("  N = %3d   freeze + g: %8.3f, %.3e   scratch: %8.3f, %.3e\n", n,
-                  r["freeze"]["heldout_log_density"].get<double>(), r["freeze"]["next_state_mse"].get<double>(),
-                  r["scratch"]["heldout_log_density"].get<double>(), r["scratch"]["next_state_mse"].get<double>());
+      std::fprintf(summary, "  N = %3d   freeze + g: %8s, %s   scratch: %8s, %s\n", n,
+                   Figure(r["freeze"]["heldout_log_density"]).c_str(), Figure(r["freeze"]["next_state_mse"], "%.3e").c_str(),
+                   Figure(r["scratch"]["heldout_log_density"]).c_str(),
+                   Figure(r["scratch"]["next_state_mse"], "%.3e").c_str());
     }
-    std::printf("wrote %s\n", out.c_str());
+    std::fprintf(summary, "wrote %s\n", out.c_str());
   }
   return 0;
 }

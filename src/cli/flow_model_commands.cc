@@ -16,7 +16,7 @@
 #include "hpn/report.h"
 #include "hpn/rng.h"
 #include "hpn/version.h"
-#include "options.h"
+#include "model_flags.h"
 
 namespace hpn::cli {
 
@@ -32,58 +32,61 @@ Eigen::MatrixXd ConditionsForFlow(const std::string& model_path, const Transitio
 }  // namespace
 
 int RunFlowTrain(const Args& args) {
-  const std::string command = "flow train";
-  std::string source, target, data_path, conditioning, hidden, out;
+  std::string source = "8gaussians", target, data_path, conditioning = "physics", hidden, out;
+  int checkpoint_every = 0;
+  uint64_t seed = 0;
   models::PhysicsFlowOptions physics;
-  po::options_description options("options");
-  options.add_options()
-      ("target", po::value(&target), "a 2-D toy target: moons, 8gaussians or standard_normal")
-      ("source", po::value(&source)->default_value("8gaussians"), "the toy's source: standard_normal or 8gaussians")
-      ("data", po::value(&data_path), "or: a dataset (.h5/.csv) for a flow of z' given (z, a) or (z, u)")
-      ("conditioning", po::value(&conditioning)->default_value("physics"), "with --data: physics (z, a) or entangled (z, u)")
-      ("hidden", po::value(&hidden), "hidden widths (toy default 64,64,64; data default 128,128)");
-  FlowTrainingFlags().Add(options);
-  options.add_options()
-      ("checkpoint-every", po::value<int>()->default_value(0), "save the model every N iterations (0: at the end only)")
-      ("out", po::value(&out)->required(), "model file to write (JSON)")
-      ("quiet,q", "no progress bar");
-  po::variables_map values;
-  if (!ParseOptions(command, "(--target T | --data D) [options] --out MODEL", args, options, values)) return 0;
-  if (values.count("target") == values.count("data")) throw UsageError{command, "give exactly one of --target and --data"};
-  const bool quiet = values.count("quiet") > 0;
-  models::FlowMatchingOptions training = physics.training;
+  FlowTrainingFlags training_flags;
+  Flags flags("flow train", "(--target T | --data D) [options] --out MODEL");
+  flags.Optional("target", &target, "a 2-D toy target: moons, 8gaussians or standard_normal", "distribution")
+      .Add("source", &source, "the toy's source: standard_normal or 8gaussians", "distribution")
+      .Optional("data", &data_path, "or: a dataset (.h5/.csv) for a flow of z' given (z, a) or (z, u)")
+      .Add("conditioning", &conditioning, "with --data: physics (z, a) or entangled (z, u)")
+      .Optional("hidden", &hidden, "hidden widths (toy default 64,64,64; data default 128,128)");
+  training_flags.Add(flags);
+  flags.Add("seed", &seed, "seed of the weights and the draws")
+      .Add("checkpoint-every", &checkpoint_every, "save the model every N iterations (0: at the end only)")
+      .Required("out", &out, "model file to write (JSON)")
+      .Switch("quiet,q", "no progress bar");
+  if (!flags.Parse(args)) return 0;
+  if (flags.Given("target") == flags.Given("data")) flags.Fail("give exactly one of --target and --data");
+  if (checkpoint_every < 0) flags.Fail("--checkpoint-every is " + std::to_string(checkpoint_every) + ", but must be non-negative");
+  flags.CheckOutput("out", out);
+  const bool quiet = flags.Given("quiet");
+  models::FlowMatchingOptions training;
   std::optional<models::FlowModel> flow;
   std::optional<models::TransitionFlowData> transitions;
   std::optional<TransitionTable> table;
   std::optional<models::ToyFlowData> toy_data;
   nlohmann::json config;
-  try {
-    if (values.count("target")) {
-      training = FlowTrainingFlags::Apply(command, values, models::FlowMatchingOptions{});
-      const std::vector<int> widths = values.count("hidden") ? ParseWidths(command, "hidden", hidden) : std::vector<int>{64, 64, 64};
-      std::mt19937_64 init_rng(DeriveSeed(training.seed, 1));
-      flow = models::MakeFlowModel({2, 0, widths, models::Activation::kSelu}, models::ParseToyDistribution(source), init_rng);
-      toy_data.emplace(models::ParseToyDistribution(source), models::ParseToyDistribution(target));
-      config = {{"source", source}, {"target", target}, {"hidden", widths}};
-    } else {
-      training = FlowTrainingFlags::Apply(command, values, physics.training);
-      physics.conditioning = models::ParseFlowConditioning(conditioning);
-      if (values.count("hidden")) physics.hidden = ParseWidths(command, "hidden", hidden);
-      table = ReadDataset(data_path).Flatten();
-      physics.training = training;
-      flow = MakePhysicsFlow(*table, physics);
-      transitions.emplace(*table, *flow, physics.conditioning);
-      config = physics.ToJson();
-      config["data"] = data_path;
-    }
-  } catch (const std::invalid_argument& e) {
-    throw UsageError{command, e.what()};
+  if (flags.Given("target")) {
+    training = training_flags.Apply(flags, models::FlowMatchingOptions{});
+    training.seed = seed;
+    const std::vector<int> widths = flags.Given("hidden") ? ParseWidths(flags, "hidden", hidden) : std::vector<int>{64, 64, 64};
+    std::mt19937_64 init_rng(DeriveSeed(training.seed, 1));
+    const auto [from, to] = flags.Check([&] {
+      return std::pair{models::ParseToyDistribution(source), models::ParseToyDistribution(target)};
+    });
+    flow = models::MakeFlowModel({2, 0, widths, models::Activation::kSelu}, from, init_rng);
+    toy_data.emplace(from, to);
+    config = {{"source", source}, {"target", target}, {"hidden", widths}};
+  } else {
+    training = training_flags.Apply(flags, physics.training);
+    training.seed = seed;
+    flags.Check([&] { physics.conditioning = models::ParseFlowConditioning(conditioning); });
+    if (flags.Given("hidden")) physics.hidden = ParseWidths(flags, "hidden", hidden);
+    table = ReadDatasetFlag(flags, "data", data_path).Flatten();
+    physics.training = training;
+    flow = MakePhysicsFlow(*table, physics);
+    transitions.emplace(*table, *flow, physics.conditioning);
+    config = physics.ToJson();
+    config["data"] = data_path;
   }
   config["training"] = training.ToJson();
   config["hpn_version"] = HPN_VERSION_STRING;
   ProgressBar bar("flow train", training.iterations, !quiet);
   training.progress = [&bar](int it, int, double loss) { bar.Update(it, "loss " + std::to_string(loss)); };
-  training.checkpoint_every = values["checkpoint-every"].as<int>();
+  training.checkpoint_every = checkpoint_every;
   training.checkpoint = [&](int iteration) {
     nlohmann::json checkpoint = config;
     checkpoint["checkpoint_iteration"] = iteration;
@@ -102,36 +105,37 @@ int RunFlowTrain(const Args& args) {
 }
 
 int RunFlowSample(const Args& args) {
-  const std::string command = "flow sample";
-  std::string model_path, data_path, out, method;
+  std::string model_path, data_path, out, method = "adams";
   int count = 2000;
   uint64_t seed = 0;
   inference::OdeOptions ode{inference::OdeMethod::kAdams, 1e-5, 1e-5};
-  po::options_description options("options");
-  options.add_options()
-      ("model", po::value(&model_path)->required(), "flow model (hpn flow train)")
-      ("count", po::value(&count)->default_value(count), "particles (unconditional flows)")
-      ("data", po::value(&data_path), "conditional flows: one sample of z' per transition of this dataset")
-      ("method", po::value(&method)->default_value("adams"), "CVODE method: adams or bdf (matrix-free GMRES)")
-      ("rtol", po::value(&ode.rtol)->default_value(ode.rtol), "relative tolerance")
-      ("atol", po::value(&ode.atol)->default_value(ode.atol), "absolute tolerance")
-      ("seed", po::value(&seed)->default_value(seed), "seed of the source draws")
-      ("out", po::value(&out)->required(), "samples to write (CSV)")
-      ("quiet,q", "no summary line");
-  po::variables_map values;
-  if (!ParseOptions(command, "--model M [--count N | --data D] [options] --out CSV", args, options, values)) return 0;
-  try {
+  Flags flags("flow sample", "--model M [--count N | --data D] [options] --out CSV");
+  flags.Required("model", &model_path, "flow model (hpn flow train)")
+      .Add("count", &count, "particles (unconditional flows)")
+      .Optional("data", &data_path, "conditional flows: one sample of z' per transition of this dataset")
+      .Add("method", &method, "CVODE method: adams or bdf (matrix-free GMRES)")
+      .Add("rtol", &ode.rtol, "relative tolerance")
+      .Add("atol", &ode.atol, "absolute tolerance")
+      .Add("seed", &seed, "seed of the source draws")
+      .Required("out", &out, "samples to write (CSV; - for standard output)")
+      .Switch("quiet,q", "no summary line");
+  if (!flags.Parse(args)) return 0;
+  flags.Check([&] {
     ode.method = inference::ParseOdeMethod(method);
     ode.Validate();
-  } catch (const std::exception& e) {
-    throw UsageError{command, e.what()};
+    hpn::internal::CheckPositive("flow sample", "count", count);
+  });
+  flags.CheckOutput("out", out);
+  const models::FlowModel flow = LoadFlowFlag(flags, "model", model_path);
+  if (flow.field.condition_dim() == 0 && flags.Given("data")) {
+    flags.Fail("--data does not apply to an unconditional flow (its samples take no conditions)");
   }
-  const models::FlowModel flow = models::LoadFlowModel(model_path);
   Eigen::MatrixXd conditions(0, count);
   std::optional<TransitionTable> table;
   if (flow.field.condition_dim() > 0) {
-    if (!values.count("data")) throw UsageError{command, "a conditional flow needs --data for its conditions"};
-    table = ReadDataset(data_path).Flatten();
+    if (!flags.Given("data")) flags.Fail("--model is a conditional flow: give --data for its conditions");
+    if (!flags.Defaulted("count")) flags.Fail("--count does not apply to a conditional flow (one sample per transition of --data)");
+    table = ReadDatasetFlag(flags, "data", data_path).Flatten();
     conditions = ConditionsForFlow(model_path, *table);
     count = static_cast<int>(table->size());
   }
@@ -144,49 +148,45 @@ int RunFlowSample(const Args& args) {
   std::string header;
   for (int r = 0; r < samples.rows(); ++r) header += (r ? ",x" : "x") + std::to_string(r);
   WritePointsCsv(out, header, {{"", &samples}});
-  if (!values.count("quiet")) {
-    std::printf("sampled %d points: %ld steps, NFE %ld; wrote %s\n", count, summary.steps, summary.rhs_evaluations,
-                out.c_str());
+  if (!flags.Given("quiet")) {
+    std::fprintf(Flags::SummaryStream(out), "sampled %d points: %ld steps, NFE %ld; wrote %s\n", count, summary.steps,
+                 summary.rhs_evaluations, out.c_str());
   }
   return 0;
 }
 
 int RunFlowLogp(const Args& args) {
-  const std::string command = "flow logp";
-  std::string model_path, data_path, points_path, out, method, trace;
+  std::string model_path, data_path, points_path, out, method = "adams", trace = "exact";
   inference::FlowDensityOptions density;
-  po::options_description options("options");
-  options.add_options()
-      ("model", po::value(&model_path)->required(), "flow model (hpn flow train)")
-      ("points", po::value(&points_path), "unconditional flows: points to score (CSV with a header row)")
-      ("data", po::value(&data_path), "conditional flows: log p(z' | c) of every transition of this dataset")
-      ("method", po::value(&method)->default_value("adams"), "CVODE method: adams or bdf")
-      ("rtol", po::value(&density.ode.rtol)->default_value(density.ode.rtol), "relative tolerance")
-      ("atol", po::value(&density.ode.atol)->default_value(density.ode.atol), "absolute tolerance")
-      ("trace", po::value(&trace)->default_value("exact"), "exact or hutchinson")
-      ("seed", po::value(&density.seed)->default_value(density.seed), "seed of Hutchinson's probes")
-      ("out", po::value(&out)->required(), "log-densities to write (CSV)")
-      ("quiet,q", "no summary line");
-  po::variables_map values;
-  if (!ParseOptions(command, "--model M (--points CSV | --data D) [options] --out CSV", args, options, values)) {
-    return 0;
-  }
-  try {
+  Flags flags("flow logp", "--model M (--points CSV | --data D) [options] --out CSV");
+  flags.Required("model", &model_path, "flow model (hpn flow train)")
+      .Optional("points", &points_path, "unconditional flows: points to score (CSV with a header row)")
+      .Optional("data", &data_path, "conditional flows: log p(z' | c) of every transition of this dataset")
+      .Add("method", &method, "CVODE method: adams or bdf")
+      .Add("rtol", &density.ode.rtol, "relative tolerance")
+      .Add("atol", &density.ode.atol, "absolute tolerance")
+      .Add("trace", &trace, "exact or hutchinson")
+      .Add("seed", &density.seed, "seed of Hutchinson's probes")
+      .Required("out", &out, "log-densities to write (CSV; - for standard output)")
+      .Switch("quiet,q", "no summary line");
+  if (!flags.Parse(args)) return 0;
+  flags.Check([&] {
     density.ode.method = inference::ParseOdeMethod(method);
     density.trace = inference::ParseTraceEstimator(trace);
     density.ode.Validate();
-  } catch (const std::exception& e) {
-    throw UsageError{command, e.what()};
-  }
-  const models::FlowModel flow = models::LoadFlowModel(model_path);
+  });
+  flags.CheckOutput("out", out);
+  const models::FlowModel flow = LoadFlowFlag(flags, "model", model_path);
   Eigen::MatrixXd y, c;
   if (flow.field.condition_dim() > 0) {
-    if (!values.count("data")) throw UsageError{command, "a conditional flow needs --data"};
-    const TransitionTable table = ReadDataset(data_path).Flatten();
+    if (!flags.Given("data")) flags.Fail("--model is a conditional flow: give --data");
+    if (flags.Given("points")) flags.Fail("--points does not apply to a conditional flow (use --data)");
+    const TransitionTable table = ReadDatasetFlag(flags, "data", data_path).Flatten();
     y = table.next_states - table.states;
     c = ConditionsForFlow(model_path, table);
   } else {
-    if (!values.count("points")) throw UsageError{command, "an unconditional flow needs --points"};
+    if (!flags.Given("points")) flags.Fail("--model is an unconditional flow: give --points");
+    if (flags.Given("data")) flags.Fail("--data does not apply to an unconditional flow (use --points)");
     y = ReadPointsCsv(points_path, flow.field.state_dim());
     c.resize(0, y.cols());
   }
@@ -195,9 +195,9 @@ int RunFlowLogp(const Args& args) {
   if (!summary.success) throw std::runtime_error("the density solve failed: " + summary.message);
   const Eigen::MatrixXd rows = log_p.transpose();
   WritePointsCsv(out, "log_p", {{"", &rows}});
-  if (!values.count("quiet")) {
-    std::printf("log p of %ld points: mean %.4f; %ld steps, NFE %ld; wrote %s\n", static_cast<long>(log_p.size()),
-                log_p.mean(), summary.steps, summary.rhs_evaluations, out.c_str());
+  if (!flags.Given("quiet")) {
+    std::fprintf(Flags::SummaryStream(out), "log p of %ld points: mean %.4f; %ld steps, NFE %ld; wrote %s\n",
+                 static_cast<long>(log_p.size()), log_p.mean(), summary.steps, summary.rhs_evaluations, out.c_str());
   }
   return 0;
 }

@@ -2,26 +2,25 @@
 #include <iostream>
 
 #include "commands.h"
-#include "hpn/dataset_io.h"
+#include "flags.h"
 #include "hpn/report.h"
-#include "options.h"
+#include "hpn/studies/seeded_runs.h"
+#include "model_flags.h"
 
 namespace hpn::cli {
 
 int RunInfo(const Args& args) {
   std::string file;
-  po::options_description options("options");
-  options.add_options()
-      ("file", po::value(&file)->required(), "dataset file (.h5, .hdf5 or .csv)")
-      ("json", "print the summary as JSON (keys num_operators, num_tasks, num_episodes, "
-               "num_transitions, operators, tasks, ...)");
-  po::positional_options_description positional;
-  positional.add("file", 1);
-  po::variables_map values;
-  if (!ParseOptions("info", "FILE [--json]", args, options, values, &positional)) return 0;
-
-  const nlohmann::json summary = SummarizeDataset(ReadDataset(file));
-  if (values.count("json")) {
+  Flags flags("info", "FILE [--json]");
+  flags.Required("file", &file, "dataset file (.h5, .hdf5 or .csv)")
+      .Switch("json",
+              "print the summary as JSON (keys num_operators, num_tasks, num_episodes, num_transitions, operators, "
+              "tasks, ...)")
+      .Positional("file");
+  if (!flags.Parse(args)) return 0;
+  nlohmann::json summary = SummarizeDataset(ReadDatasetFlag(flags, "file", file));
+  if (flags.Given("json")) {
+    studies::StampReport(summary, "info", "info", {{"file", file}});
     std::cout << summary.dump(2) << "\n";
   } else {
     std::cout << file << "\n" << FormatDatasetSummary(summary);

@@ -3,73 +3,91 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "hpn/dataset_io.h"
-#include "hpn/models/model_io.h"
+#include "flags.h"
 #include "hpn/report.h"
 #include "hpn/studies/readout_studies.h"
-#include "options.h"
+#include "model_flags.h"
 
 namespace hpn::cli {
 
+namespace {
+
+// --data, --dynamics, --seeds, --out and --quiet, which both readouts take.
+struct ReadoutFlags {
+  std::string data_path, dynamics_path, seeds_text = "0,1,2", out;
+
+  void Add(Flags& flags) {
+    flags.Required("data", &data_path, "evaluation dataset (.h5 or .csv)")
+        .Required("dynamics", &dynamics_path, "dynamics model f (hpn train dynamics)")
+        .Add("seeds", &seeds_text, "comma list of distinct seeds: mean and std")
+        .Required("out", &out, "report to write (JSON; - for standard output)")
+        .Switch("quiet,q", "no summary line");
+  }
+  // The data and f, checked against each other.
+  std::pair<Dataset, models::DynamicsModel> Load(const Flags& flags) const {
+    flags.CheckOutput("out", out);
+    Dataset data = ReadDatasetFlag(flags, "data", data_path);
+    models::DynamicsModel f = LoadDynamicsFlag(flags, "dynamics", dynamics_path);
+    CheckFits(flags, f, "dynamics", data, "data");
+    return {std::move(data), std::move(f)};
+  }
+};
+
+}  // namespace
+
 int RunIntervene(const Args& args) {
-  std::string data_path, dynamics_path, seeds_text, out, items_csv;
+  ReadoutFlags readout;
+  std::string items_csv;
   inference::InterventionOptions interventions;
-  po::options_description options("options");
-  options.add_options()
-      ("data", po::value(&data_path)->required(), "evaluation dataset E (.h5 or .csv)")
-      ("dynamics", po::value(&dynamics_path)->required(), "dynamics model f (hpn train dynamics)")
-      ("mix", po::value(&interventions.mix_alternatives)->default_value(interventions.mix_alternatives),
-       "alternative actions per item for mix")
-      ("seeds", po::value(&seeds_text)->default_value("0,1,2"), "comma list of seeds: mean and std")
-      ("items-csv", po::value(&items_csv), "also write the first seed's per-item errors (CSV)")
-      ("out", po::value(&out)->required(), "report to write (JSON)")
-      ("quiet,q", "no summary line");
-  po::variables_map values;
-  if (!ParseOptions("intervene", "--data D --dynamics F [options] --out R", args, options, values)) return 0;
-  const std::vector<uint64_t> seeds = ParseSeeds("intervene", seeds_text);
-  const TransitionTable data = ReadDataset(data_path).Flatten();
-  const models::DynamicsModel f = models::LoadDynamicsModel(dynamics_path);
-  studies::InterventionsStudy study = studies::InterventionsOverSeeds(f, data, interventions, seeds, {"intervene", nullptr});
+  Flags flags("intervene", "--data D --dynamics F [options] --out R");
+  readout.Add(flags);
+  flags.Add("mix", &interventions.mix_alternatives, "alternative actions per item for mix", "alternatives")
+      .Optional("items-csv", &items_csv, "also write the first seed's per-item errors (CSV)");
+  if (!flags.Parse(args)) return 0;
+  const std::vector<uint64_t> seeds = ParseSeeds(flags, "seeds", readout.seeds_text);
+  flags.Check([&] { hpn::internal::CheckPositive("intervene", "alternatives", interventions.mix_alternatives); });
+  const auto [data, f] = readout.Load(flags);
+  studies::InterventionsStudy study =
+      studies::InterventionsOverSeeds(f, data.Flatten(), interventions, seeds, {"intervene", nullptr});
   nlohmann::json& report = study.report;
-  report["config"]["data"] = data_path;
-  report["config"]["dynamics"] = dynamics_path;
-  WriteJsonReport(report, out);
-  if (values.count("items-csv")) study.first->WriteItemsCsv(items_csv);
-  if (!values.count("quiet")) {
+  report["config"]["data"] = readout.data_path;
+  report["config"]["dynamics"] = readout.dynamics_path;
+  WriteJsonReport(report, readout.out);
+  if (flags.Given("items-csv")) study.first->WriteItemsCsv(items_csv);
+  if (!flags.Given("quiet")) {
     const nlohmann::json& r = report["ratios"];
-    std::printf("MSE_true %.3e; ratios: shuffle %.1fx, mix %.1fx, swap_user %.1fx, zero %.1fx; wrote %s\n",
-                report["mse_true"].get<double>(), r["shuffle"].get<double>(), r["mix"].get<double>(),
-                r["swap_user"].get<double>(), r["zero"].get<double>(), out.c_str());
+    std::fprintf(Flags::SummaryStream(readout.out),
+                 "MSE_true %.3e; ratios: shuffle %.1fx, mix %.1fx, swap_user %.1fx, zero %.1fx; wrote %s\n",
+                 report["mse_true"].get<double>(), r["shuffle"].get<double>(), r["mix"].get<double>(),
+                 r["swap_user"].get<double>(), r["zero"].get<double>(), readout.out.c_str());
   }
   return 0;
 }
 
 int RunMultistep(const Args& args) {
-  std::string data_path, dynamics_path, horizons_text, seeds_text, out;
+  ReadoutFlags readout;
+  std::string horizons_text = "1,5,10";
   inference::MultistepOptions multistep;
-  po::options_description options("options");
-  options.add_options()
-      ("data", po::value(&data_path)->required(), "evaluation dataset (.h5 or .csv)")
-      ("dynamics", po::value(&dynamics_path)->required(), "dynamics model f (hpn train dynamics)")
-      ("horizons", po::value(&horizons_text)->default_value("1,5,10"), "comma list of horizons H")
-      ("windows", po::value(&multistep.max_windows)->default_value(multistep.max_windows), "windows per horizon")
-      ("seeds", po::value(&seeds_text)->default_value("0,1,2"), "comma list of seeds: mean and std")
-      ("out", po::value(&out)->required(), "report to write (JSON)")
-      ("quiet,q", "no summary line");
-  po::variables_map values;
-  if (!ParseOptions("multistep", "--data D --dynamics F [options] --out R", args, options, values)) return 0;
-  multistep.horizons = ParseWidths("multistep", "horizons", horizons_text);
-  const std::vector<uint64_t> seeds = ParseSeeds("multistep", seeds_text);
-  const Dataset data = ReadDataset(data_path);
-  const models::DynamicsModel f = models::LoadDynamicsModel(dynamics_path);
-  nlohmann::json report = studies::MultistepOverSeeds(f, data, multistep, seeds, {"multistep", nullptr});
-  report["config"]["data"] = data_path;
-  report["config"]["dynamics"] = dynamics_path;
-  WriteJsonReport(report, out);
-  if (!values.count("quiet")) {
-    std::printf("multistep ratios (shuffled / true action sequences):");
-    for (int h : multistep.horizons) std::printf(" H=%d %.1fx", h, report["ratios"][std::to_string(h)].get<double>());
-    std::printf("; wrote %s\n", out.c_str());
+  Flags flags("multistep", "--data D --dynamics F [options] --out R");
+  readout.Add(flags);
+  flags.Add("horizons", &horizons_text, "comma list of horizons H")
+      .Add("windows", &multistep.max_windows, "windows per horizon", "max_windows");
+  if (!flags.Parse(args)) return 0;
+  multistep.horizons = ParseWidths(flags, "horizons", horizons_text);
+  const std::vector<uint64_t> seeds = ParseSeeds(flags, "seeds", readout.seeds_text);
+  flags.Check([&] { hpn::internal::CheckPositive("multistep", "max_windows", multistep.max_windows); });
+  const auto [data, f] = readout.Load(flags);
+  nlohmann::json report = flags.Check([&] {
+    return studies::MultistepOverSeeds(f, data, multistep, seeds, {"multistep", nullptr});
+  });
+  report["config"]["data"] = readout.data_path;
+  report["config"]["dynamics"] = readout.dynamics_path;
+  WriteJsonReport(report, readout.out);
+  if (!flags.Given("quiet")) {
+    std::FILE* summary = Flags::SummaryStream(readout.out);
+    std::fprintf(summary, "multistep ratios (shuffled / true action sequences):");
+    for (int h : multistep.horizons) std::fprintf(summary, " H=%d %.1fx", h, report["ratios"][std::to_string(h)].get<double>());
+    std::fprintf(summary, "; wrote %s\n", readout.out.c_str());
   }
   return 0;
 }

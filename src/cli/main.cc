@@ -1,4 +1,5 @@
 // hpn: command-line tool for reverse scoring in habit / physics / nuisance world models.
+#include <csignal>
 #include <cstring>
 #include <exception>
 #include <iostream>
@@ -6,6 +7,7 @@
 #include <string>
 
 #include "commands.h"
+#include "hpn/argument_error.h"
 #include "hpn/version.h"
 
 namespace {
@@ -50,9 +52,22 @@ std::string OneLine(std::string text) {
   return text;
 }
 
+std::string& Current() {
+  static std::string command;
+  return command;
+}
+
 }  // namespace
 
+namespace hpn::cli {
+void SetCurrentCommand(const std::string& command) { Current() = command; }
+const std::string& CurrentCommand() { return Current(); }
+}  // namespace hpn::cli
+
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) should fail the write, which removes its temporary
+  // file, rather than kill the process and leave the temporary behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     PrintUsage(argc < 2 ? std::cerr : std::cout);
     return argc < 2 ? 2 : 0;
@@ -67,6 +82,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const hpn::cli::Args args(argv + 2, argv + argc);
+  hpn::cli::SetCurrentCommand(it->first);
   try {
     return it->second.run(args);
   } catch (const hpn::cli::UsageError& e) {
@@ -74,7 +90,10 @@ int main(int argc, char** argv) {
               << e.command << " --help')\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "hpn " << it->first << ": error: " << OneLine(e.what()) << "\n";
+    // A library's argument check speaks of its own function; a user reads the message.
+    const auto* argument = dynamic_cast<const hpn::ArgumentError*>(&e);
+    std::cerr << "hpn " << hpn::cli::CurrentCommand() << ": error: "
+              << OneLine(argument ? argument->message() : e.what()) << "\n";
     return 1;
   }
 }

@@ -3,11 +3,10 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "hpn/dataset_io.h"
-#include "hpn/models/model_io.h"
+#include "flags.h"
 #include "hpn/report.h"
 #include "hpn/studies/past_studies.h"
-#include "options.h"
+#include "model_flags.h"
 #include "progress_bars.h"
 
 namespace hpn::cli {
@@ -15,34 +14,30 @@ namespace hpn::cli {
 int RunPast(const Args& args) {
   std::string data_path, dynamics_path, habits_path, out;
   studies::PastStudyOptions study;
-  po::options_description options("options");
-  options.add_options()
-      ("data", po::value(&data_path)->required(), "dataset with the target transitions")
-      ("dynamics", po::value(&dynamics_path)->required(), "dynamics model f")
-      ("habits", po::value(&habits_path)->required(), "per-operator habit models")
-      ("map", "solve the MAP past with Ceres")
-      ("feasible", "solve the habit-likely past inside the feasible set with Ipopt")
-      ("trials", po::value(&study.trials)->default_value(study.trials), "target transitions")
-      ("prior-sigma", po::value(&study.prior_sigma)->default_value(study.prior_sigma), "state prior scale around z'")
-      ("seed", po::value(&study.seed)->default_value(0), "seed of the target draw")
-      ("out", po::value(&out)->required(), "report to write (JSON)")
-      ("quiet,q", "no progress bar or summary");
-  po::variables_map values;
-  if (!ParseOptions("past", "--data D --dynamics F --habits G --map|--feasible --out R", args, options, values)) {
-    return 0;
-  }
-  const bool quiet = values.count("quiet") > 0;
-  study.map = values.count("map") > 0;
-  study.feasible = values.count("feasible") > 0;
-  if (!study.map && !study.feasible) throw UsageError{"past", "say which past: --map, --feasible or both"};
-  if (study.trials < 1) throw UsageError{"past", "--trials must be at least 1"};
+  Flags flags("past", "--data D --dynamics F --habits G --map|--feasible --out R");
+  flags.Required("data", &data_path, "dataset with the target transitions")
+      .Required("dynamics", &dynamics_path, "dynamics model f")
+      .Required("habits", &habits_path, "per-operator habit models")
+      .Switch("map", "solve the MAP past with Ceres")
+      .Switch("feasible", "solve the habit-likely past inside the feasible set with Ipopt")
+      .Add("trials", &study.trials, "target transitions")
+      .Add("prior-sigma", &study.prior_sigma, "state prior scale around z'")
+      .Add("seed", &study.seed, "seed of the target draw")
+      .Required("out", &out, "report to write (JSON; - for standard output)")
+      .Switch("quiet,q", "no progress bar or summary");
+  if (!flags.Parse(args)) return 0;
+  const bool quiet = flags.Given("quiet");
+  study.map = flags.Given("map");
+  study.feasible = flags.Given("feasible");
+  if (!study.map && !study.feasible) flags.Fail("say which past: --map, --feasible or both");
+  flags.Check([&] { study.Validate(); });
+  flags.CheckOutput("out", out);
 
-  const Dataset data = ReadDataset(data_path);
-  const models::DynamicsModel f = models::LoadDynamicsModel(dynamics_path);
-  const models::HabitModel g = models::LoadHabitModel(habits_path);
-  if (g.num_operators() != data.metadata.num_operators() || f.state_dim() != data.metadata.state.size()) {
-    throw UsageError{"past", "the models do not match " + data_path + "'s operators or dimensions"};
-  }
+  const Dataset data = ReadDatasetFlag(flags, "data", data_path);
+  const models::DynamicsModel f = LoadDynamicsFlag(flags, "dynamics", dynamics_path);
+  const models::HabitModel g = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPerOperator);
+  CheckFits(flags, f, "dynamics", data, "data");
+  CheckFits(flags, g, "habits", data, "data");
   ProgressBars bars(!quiet);
   nlohmann::json report = studies::RunPastStudy(f, g, data, study, bars.Context("past"));
   report["config"]["data"] = data_path;
@@ -50,19 +45,20 @@ int RunPast(const Args& args) {
   report["config"]["habits"] = habits_path;
   WriteJsonReport(report, out);
   if (!quiet) {
+    std::FILE* summary = Flags::SummaryStream(out);
     const int64_t n = report["num_trials"].get<int64_t>();
     if (study.map) {
-      std::printf("MAP past (Ceres): %.0f/%lld converged, mean |z - z*| %.4g\n",
-                  report["map"]["converged"].get<double>() * n, static_cast<long long>(n),
-                  report["map"]["mean_state_error"].get<double>());
+      std::fprintf(summary, "MAP past (Ceres): %.0f/%lld converged, mean |z - z*| %.4g\n",
+                   report["map"]["converged"].get<double>() * n, static_cast<long long>(n),
+                   report["map"]["mean_state_error"].get<double>());
     }
     if (study.feasible) {
-      std::printf("feasible past (Ipopt): %.0f/%lld converged, %.0f inside F, mean |z - z*| %.4g\n",
-                  report["feasible"]["converged"].get<double>() * n, static_cast<long long>(n),
-                  report["feasible"]["inside_feasible_set"].get<double>() * n,
-                  report["feasible"]["mean_state_error"].get<double>());
+      std::fprintf(summary, "feasible past (Ipopt): %.0f/%lld converged, %.0f inside F, mean |z - z*| %.4g\n",
+                   report["feasible"]["converged"].get<double>() * n, static_cast<long long>(n),
+                   report["feasible"]["inside_feasible_set"].get<double>() * n,
+                   report["feasible"]["mean_state_error"].get<double>());
     }
-    std::printf("wrote %s\n", out.c_str());
+    std::fprintf(summary, "wrote %s\n", out.c_str());
   }
   return 0;
 }

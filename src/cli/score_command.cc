@@ -1,77 +1,82 @@
 // hpn score --data D --dynamics F --habits G --candidates M --generators LIST ... --out R
+// (ScoreOverSeeds).
 #include <cstdio>
 #include <optional>
 
 #include "commands.h"
-#include "hpn/dataset_io.h"
+#include "flags.h"
 #include "hpn/inference/flow_sampling.h"
-#include "hpn/models/model_io.h"
 #include "hpn/report.h"
 #include "hpn/studies/reverse_scoring_study.h"
-#include "options.h"
+#include "model_flags.h"
 #include "progress_bars.h"
 
 namespace hpn::cli {
 
 int RunScore(const Args& args) {
-  std::string data_path, dynamics_path, habits_path, pooled_path, generators, seeds_text, out, trials_csv;
+  std::string data_path, dynamics_path, habits_path, pooled_path, generators = "dataset,shuffled,feasible", out,
+      trials_csv, precision = "float64", physics = "gaussian", flow_path;
+  double flow_rtol = 1e-4;
+  SeedsFlags seeds_flags("0");
   inference::ReverseScoringOptions scoring;
-  po::options_description options("options");
-  options.add_options()
-      ("data", po::value(&data_path)->required(), "test dataset (.h5 or .csv)")
-      ("dynamics", po::value(&dynamics_path)->required(), "dynamics model f (hpn train dynamics)")
-      ("habits", po::value(&habits_path)->required(), "per-operator habit models (hpn train habit)")
-      ("pooled-habits", po::value(&pooled_path), "pooled habit model, for the pooled prior")
-      ("candidates", po::value(&scoring.candidates.num_candidates)->default_value(32),
-       "candidates per trial M, the truth included")
-      ("generators", po::value(&generators)->default_value("dataset,shuffled,feasible"),
-       "comma list of dataset, shuffled, other_operator, feasible, map")
-      ("trials", po::value(&scoring.num_trials)->default_value(scoring.num_trials),
-       "trials per seed (targets drawn from the data)")
-      ("lambda", po::value(&scoring.lambda)->default_value(scoring.lambda), "habit weight")
-      ("chunk", po::value(&scoring.chunk_size)->default_value(scoring.chunk_size),
-       "trials scored per batch (bounds memory)")
-      ("precision", po::value<std::string>()->default_value("float64"), "float32 or float64 network evaluation")
-      ("physics", po::value<std::string>()->default_value("gaussian"),
-       "physics factor: gaussian (f's noise model) or flow (log p(z' | z, a) of --flow)")
-      ("flow", po::value<std::string>(), "physics flow model (hpn flow train --data ...), for --physics flow")
-      ("flow-rtol", po::value<double>()->default_value(1e-4), "CVODE tolerances of the flow's density solve")
-      ("seed", po::value<uint64_t>(), "one seed (same as --seeds S)")
-      ("seeds", po::value(&seeds_text)->default_value("0"), "comma list of seeds: mean and std")
-      ("out", po::value(&out)->required(), "report to write (JSON)")
-      ("trials-csv", po::value(&trials_csv), "also write one CSV row per trial")
-      ("quiet,q", "no progress bar or table");
-  po::variables_map values;
-  if (!ParseOptions("score", "--data D --dynamics F --habits G [options] --out R", args, options, values)) return 0;
-  const bool quiet = values.count("quiet") > 0;
-  const std::vector<uint64_t> seeds = values.count("seed") ? std::vector<uint64_t>{values["seed"].as<uint64_t>()}
-                                                           : ParseSeeds("score", seeds_text);
-  try {
+  Flags flags("score", "--data D --dynamics F --habits G [options] --out R");
+  flags.Required("data", &data_path, "test dataset (.h5 or .csv)")
+      .Required("dynamics", &dynamics_path, "dynamics model f (hpn train dynamics)")
+      .Required("habits", &habits_path, "per-operator habit models (hpn train habit)")
+      .Optional("pooled-habits", &pooled_path, "pooled habit model, for the pooled prior")
+      .Add("candidates", &scoring.candidates.num_candidates, "candidates per trial M, the truth included",
+           "num_candidates")
+      .Add("generators", &generators, "comma list of dataset, shuffled, other_operator, feasible, map", "generator")
+      .Add("trials", &scoring.num_trials, "trials per seed (targets drawn from the data)", "num_trials")
+      .Add("lambda", &scoring.lambda, "habit weight")
+      .Add("chunk", &scoring.chunk_size, "trials scored per batch (bounds memory)", "chunk_size")
+      .Add("precision", &precision, "float32 or float64 network evaluation")
+      .Add("physics", &physics, "physics factor: gaussian (f's noise model) or flow (log p(z' | z, a) of --flow)")
+      .Optional("flow", &flow_path, "physics flow model (hpn flow train --data ...), for --physics flow")
+      .Add("flow-rtol", &flow_rtol, "CVODE tolerances of the flow's density solve", "rtol")
+      .Required("out", &out, "report to write (JSON; - for standard output)")
+      .Optional("trials-csv", &trials_csv, "also write one CSV row per trial")
+      .Switch("quiet,q", "no progress bar or table");
+  seeds_flags.Add(flags, " (trials and candidates)");
+  if (!flags.Parse(args)) return 0;
+  const bool quiet = flags.Given("quiet");
+  const std::vector<uint64_t> seeds = seeds_flags.Seeds(flags);
+  flags.Check([&] {
     scoring.candidates.generators = inference::ParseCandidateGenerators(generators);
-    scoring.precision = inference::ParsePrecision(values["precision"].as<std::string>());
+    scoring.precision = inference::ParsePrecision(precision);
     scoring.Validate();
-  } catch (const std::exception& e) {
-    throw UsageError{"score", e.what()};
+  });
+  if (physics != "gaussian" && physics != "flow") {
+    flags.Fail("--physics is '" + physics + "', but must be gaussian or flow");
   }
-  const Dataset data = ReadDataset(data_path);
-  const models::DynamicsModel f = models::LoadDynamicsModel(dynamics_path);
-  const models::HabitModel g = models::LoadHabitModel(habits_path);
+  if (physics == "flow" && !flags.Given("flow")) flags.Fail("--physics flow needs --flow MODEL");
+  flags.CheckOutput("out", out);
+  if (flags.Given("trials-csv")) flags.CheckOutput("trials-csv", trials_csv);
+
+  const Dataset data = ReadDatasetFlag(flags, "data", data_path);
+  const models::DynamicsModel f = LoadDynamicsFlag(flags, "dynamics", dynamics_path);
+  const models::HabitModel g = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPerOperator);
+  CheckFits(flags, f, "dynamics", data, "data");
+  CheckFits(flags, g, "habits", data, "data");
   std::optional<models::HabitModel> pooled;
-  if (values.count("pooled-habits")) pooled = models::LoadHabitModel(pooled_path);
-  const std::string physics = values["physics"].as<std::string>();
+  if (flags.Given("pooled-habits")) {
+    pooled = LoadHabitsFlag(flags, "pooled-habits", pooled_path, HabitKind::kPooled);
+    CheckFits(flags, *pooled, "pooled-habits", data, "data");
+  }
+  for (const auto& [path, flag] : {std::pair{dynamics_path, "dynamics"}, std::pair{habits_path, "habits"}}) {
+    WarnIfTrainedElsewhere(path, data);
+  }
   std::optional<models::FlowModel> flow;
   if (physics == "flow") {
-    if (!values.count("flow")) throw UsageError{"score", "--physics flow needs --flow MODEL"};
-    flow = models::LoadFlowModel(values["flow"].as<std::string>());
+    flow = LoadFlowFlag(flags, "flow", flow_path);
     if (flow->field.state_dim() != data.metadata.state.size() ||
         flow->field.condition_dim() != data.metadata.state.size() + data.metadata.action.size()) {
-      throw UsageError{"score", "--flow is not a physics flow p(z' | z, a) of this dataset's dimensions"};
+      flags.Fail("--flow is not a physics flow p(z' | z, a) of --data's dimensions");
     }
     inference::FlowDensityOptions density;
-    density.ode.rtol = density.ode.atol = values["flow-rtol"].as<double>();
+    density.ode.rtol = density.ode.atol = flow_rtol;
+    flags.Check([&] { density.ode.Validate(); });
     scoring.physics = inference::MakeFlowPhysicsLikelihood(*flow, density);
-  } else if (physics != "gaussian") {
-    throw UsageError{"score", "--physics must be gaussian or flow, not '" + physics + "'"};
   }
 
   ProgressBars bars(!quiet);
@@ -84,18 +89,19 @@ int RunScore(const Args& args) {
   config["habits"] = habits_path;
   config["pooled_habits"] = pooled_path;
   config["physics"] = physics;
-  if (flow) config["flow"] = values["flow"].as<std::string>();
+  if (flow) config["flow"] = flow_path;
   WriteJsonReport(result.report, out);
-  if (values.count("trials-csv")) studies::WriteTrialsCsv(result, trials_csv);
+  if (flags.Given("trials-csv")) studies::WriteTrialsCsv(result, trials_csv);
   if (!quiet) {
     const nlohmann::json& r = result.report;
-    std::printf("mass on the true past: physics only %.3f, correct habit %.3f, wrong habit %.3f "
-                "(lift %+.3f); win rate %.3f; top1 physics %.3f vs chance %.3f; gt feasible %.3f; "
-                "wrote %s\n",
-                r["mass_gt"]["physics_only"].get<double>(), r["mass_gt"]["correct_habit"].get<double>(),
-                r["mass_gt"]["wrong_habit"].get<double>(), r["mass_lift"].get<double>(), r["win_rate"].get<double>(),
-                r["top1"]["physics_only"].get<double>(), r["top1"]["chance"].get<double>(),
-                r["gt_feasible"].get<double>(), out.c_str());
+    std::fprintf(Flags::SummaryStream(out),
+                 "mass on the true past: physics only %s, correct habit %s, wrong habit %s (lift %s); win rate %s; "
+                 "top1 physics %s vs chance %s; gt feasible %s; solver failures %s; wrote %s\n",
+                 Figure(r["mass_gt"]["physics_only"]).c_str(), Figure(r["mass_gt"]["correct_habit"]).c_str(),
+                 Figure(r["mass_gt"]["wrong_habit"]).c_str(), Figure(r["mass_lift"], "%+.3f").c_str(),
+                 Figure(r["win_rate"]).c_str(), Figure(r["top1"]["physics_only"]).c_str(),
+                 Figure(r["top1"]["chance"]).c_str(), Figure(r["gt_feasible"]).c_str(),
+                 Figure(r["solver_failures"], "%.0f").c_str(), out.c_str());
   }
   return 0;
 }

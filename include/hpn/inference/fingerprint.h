@@ -30,7 +30,7 @@ struct FingerprintResult {
   int phases = 0;
   std::vector<int> predicted;  // per episode, in the dataset's order
 
-  // {"accuracy", "majority", "scramble", "episodes", "phases", "chance"}
+  // {"accuracy", "majority", "scramble", "episodes", "phases"}
   nlohmann::json ToJson() const;
 };
 

@@ -1,0 +1,95 @@
+#include "model_flags.h"
+
+#include <cstdio>
+#include <iostream>
+
+#include "hpn/dataset_io.h"
+#include "hpn/models/model_io.h"
+
+namespace hpn::cli {
+
+Dataset ReadDatasetFlag(const Flags& flags, const std::string& flag, const std::string& path) {
+  return flags.Load(flag, [&] { return ReadDataset(path); });
+}
+
+models::DynamicsModel LoadDynamicsFlag(const Flags& flags, const std::string& flag, const std::string& path) {
+  return flags.Load(flag, [&] { return models::LoadDynamicsModel(path); });
+}
+
+models::HabitModel LoadHabitsFlag(const Flags& flags, const std::string& flag, const std::string& path, HabitKind kind) {
+  models::HabitModel g = flags.Load(flag, [&] { return models::LoadHabitModel(path); });
+  if (kind == HabitKind::kPerOperator && g.pooled()) {
+    flags.Fail("--" + flag + " " + path + " is a pooled habit model; this needs per-operator habits (hpn train habit)");
+  }
+  if (kind == HabitKind::kPooled && !g.pooled()) {
+    flags.Fail("--" + flag + " " + path +
+               " holds per-operator habits; this needs a pooled habit model (hpn train habit --pooled)");
+  }
+  return g;
+}
+
+models::FlowModel LoadFlowFlag(const Flags& flags, const std::string& flag, const std::string& path) {
+  return flags.Load(flag, [&] { return models::LoadFlowModel(path); });
+}
+
+void CheckFits(const Flags& flags, const models::DynamicsModel& f, const std::string& model_flag, const Dataset& data,
+               const std::string& data_flag) {
+  const DatasetMetadata& m = data.metadata;
+  if (f.state_dim() != m.state.size() || f.action_dim() != m.action.size()) {
+    flags.Fail("--" + model_flag + " maps (state " + std::to_string(f.state_dim()) + ", action " +
+               std::to_string(f.action_dim()) + "), but --" + data_flag + " has state " +
+               std::to_string(m.state.size()) + ", action " + std::to_string(m.action.size()));
+  }
+}
+
+void CheckFits(const Flags& flags, const models::HabitModel& g, const std::string& model_flag, const Dataset& data,
+               const std::string& data_flag) {
+  const DatasetMetadata& m = data.metadata;
+  if (g.state_dim() != m.state.size() || g.command_dim() != m.command.size() || g.action_dim() != m.action.size()) {
+    flags.Fail("--" + model_flag + " maps (state " + std::to_string(g.state_dim()) + ", command " +
+               std::to_string(g.command_dim()) + ") to action " + std::to_string(g.action_dim()) + ", but --" +
+               data_flag + " has state " + std::to_string(m.state.size()) + ", command " +
+               std::to_string(m.command.size()) + ", action " + std::to_string(m.action.size()));
+  }
+  if (g.num_operators() != m.num_operators()) {
+    flags.Fail("--" + model_flag + " knows " + std::to_string(g.num_operators()) + " operators, but --" + data_flag +
+               " has " + std::to_string(m.num_operators()));
+  }
+}
+
+nlohmann::json TrainingDataRecord(const std::string& path, const Dataset& data) {
+  return {{"path", path},
+          {"world", data.metadata.world},
+          {"seed", data.metadata.seed},
+          {"num_operators", data.metadata.num_operators()},
+          {"command_level", data.metadata.command_level},
+          {"num_transitions", data.num_transitions()},
+          {"num_episodes", static_cast<int64_t>(data.episodes.size())}};
+}
+
+void WarnIfTrainedElsewhere(const std::string& model_path, const Dataset& data) {
+  nlohmann::json record;
+  try {
+    record = models::LoadModelTraining(model_path);
+  } catch (const std::exception&) {
+    return;  // the loader already read the file; a record it cannot give is not a warning
+  }
+  if (!record.is_object() || !record.contains("dataset") || !record["dataset"].is_object()) return;
+  const nlohmann::json& trained = record["dataset"];
+  const std::string world = trained.value("world", std::string());
+  const uint64_t seed = trained.value("seed", uint64_t{0});
+  const int operators = trained.value("num_operators", data.metadata.num_operators());
+  if (world == data.metadata.world && seed == data.metadata.seed && operators == data.metadata.num_operators()) return;
+  std::cerr << "hpn " << CurrentCommand() << ": warning: " << model_path << " was trained on " << world << " (seed "
+            << seed << ", " << operators << " operators) but the data is " << data.metadata.world << " (seed "
+            << data.metadata.seed << ", " << data.metadata.num_operators() << " operators)\n";
+}
+
+std::string Figure(const nlohmann::json& value, const char* format) {
+  if (!value.is_number()) return "n/a";
+  char text[64];
+  std::snprintf(text, sizeof text, format, value.get<double>());
+  return text;
+}
+
+}  // namespace hpn::cli

@@ -1,0 +1,41 @@
+// The training flags shared by every command that trains a network (Adam, TrainOptions),
+// and the progress line of one training run.
+#ifndef HPN_SRC_CLI_TRAINING_FLAGS_H_
+#define HPN_SRC_CLI_TRAINING_FLAGS_H_
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+#include "flags.h"
+#include "hpn/models/trainer.h"
+#include "hpn/progress.h"
+
+namespace hpn::cli {
+
+// --epochs, --batch-size, --lr, --validation, --patience, bound to *options.
+inline void AddTrainingFlags(Flags& flags, models::TrainOptions* options) {
+  flags.Add("epochs", &options->epochs, "training epochs")
+      .Add("batch-size", &options->batch_size, "minibatch size")
+      .Add("lr", &options->learning_rate, "Adam learning rate (cosine decay)", "learning_rate")
+      .Add("validation", &options->validation_fraction,
+           "fraction of episodes held out for early stopping and the noise fit", "validation_fraction")
+      .Add("patience", &options->patience, "epochs without validation improvement before stopping");
+}
+
+// Draws the epoch progress of one training run.
+inline std::function<void(const models::TrainProgress&)> EpochProgress(ProgressBar* bar) {
+  return [bar](const models::TrainProgress& p) {
+    char status[96];
+    if (std::isfinite(p.validation_loss)) {
+      std::snprintf(status, sizeof status, "loss %.3g  val %.3g", p.train_loss, p.validation_loss);
+    } else {
+      std::snprintf(status, sizeof status, "loss %.3g", p.train_loss);
+    }
+    bar->Update(p.epoch, status);
+  };
+}
+
+}  // namespace hpn::cli
+
+#endif  // HPN_SRC_CLI_TRAINING_FLAGS_H_
