@@ -18,7 +18,7 @@ constexpr uint64_t kEvaluationStream = 10000;  // evaluation draws apart from tr
 void FlowToyOptions::Validate() const {
   constexpr const char* kFunction = "FlowToyOptions";
   if (source == models::ToyDistribution::kMoons) {
-    hpn::internal::ThrowInvalidArgument(kFunction, "the source must be standard_normal or 8gaussians.");
+    hpn::internal::ThrowInvalidArgument(kFunction, "source", "is moons, but must be standard_normal or 8gaussians.");
   }
   hpn::internal::CheckPositive(kFunction, "width", width);
   hpn::internal::CheckPositive(kFunction, "eval_samples", eval_samples);

@@ -42,10 +42,9 @@ TrialRecord EvaluateTrial(const CandidateScores& s, int true_index, int operator
   }
   r.mass_correct_habit = mass[operator_id];
   r.top1_correct_habit = top1[operator_id];
-  if (k > 1) {
-    r.mass_wrong_habit = (mass.sum() - mass[operator_id]) / (k - 1);
-    r.top1_wrong_habit = static_cast<double>(top1.sum() - top1[operator_id]) / (k - 1);
-  }
+  // With one operator there is no wrong habit: NaN, reported as null.
+  r.mass_wrong_habit = k > 1 ? (mass.sum() - mass[operator_id]) / (k - 1) : kNaN;
+  r.top1_wrong_habit = k > 1 ? static_cast<double>(top1.sum() - top1[operator_id]) / (k - 1) : kNaN;
   r.win_against.resize(k);
   for (int j = 0; j < k; ++j) {
     r.win_against[j] = log_mass[operator_id] > log_mass[j] ? 1.0 : log_mass[operator_id] == log_mass[j] ? 0.5 : 0.0;
@@ -114,7 +113,7 @@ nlohmann::json ReverseScoringResult::ToJson() const {
   return {{"mass_gt",
            {{"physics_only", mass_gt_physics_only},
             {"correct_habit", mass_gt_correct_habit},
-            {"wrong_habit", mass_gt_wrong_habit},
+            {"wrong_habit", NumberOrNull(mass_gt_wrong_habit)},
             {"pooled_habit", NumberOrNull(mass_gt_pooled_habit)}}},
           {"mass_lift", mass_lift},
           {"win_rate", NumberOrNull(win_rate)},
@@ -122,7 +121,7 @@ nlohmann::json ReverseScoringResult::ToJson() const {
           {"top1",
            {{"physics_only", top1_physics_only},
             {"correct_habit", top1_correct_habit},
-            {"wrong_habit", top1_wrong_habit},
+            {"wrong_habit", NumberOrNull(top1_wrong_habit)},
             {"pooled_habit", NumberOrNull(top1_pooled_habit)},
             {"chance", top1_chance}}},
           {"gt_feasible", gt_feasible},

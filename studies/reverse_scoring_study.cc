@@ -1,6 +1,8 @@
 #include "hpn/studies/reverse_scoring_study.h"
 
 #include <cmath>
+#include <sstream>
+#include <string>
 
 #include "hpn/atomic_file.h"
 #include "hpn/inference/interventions.h"
@@ -9,6 +11,15 @@
 namespace hpn::studies {
 
 namespace {
+
+// A per-trial figure for the CSV: empty where it is undefined (NaN), as CSV readers expect.
+std::string Blank(double x) {
+  if (!std::isfinite(x)) return "";
+  std::ostringstream text;
+  text.precision(17);
+  text << x;
+  return text.str();
+}
 
 // One seed's scoring figures with operator identification beside them.
 nlohmann::json ScoringRecord(const inference::ReverseScoringResult& run,
@@ -58,9 +69,8 @@ void WriteTrialsCsv(const ScoringRuns& scoring, const std::string& path) {
       for (const inference::TrialRecord& r : scoring.runs[i].trials) {
         out << scoring.seeds[i] << ',' << r.trial << ',' << r.transition << ',' << r.operator_id << ',' << r.task_id
             << ',' << r.true_index << ',' << r.mass_physics_only << ',' << r.mass_correct_habit << ','
-            << r.mass_wrong_habit << ',';
-        if (std::isfinite(r.mass_pooled_habit)) out << r.mass_pooled_habit;
-        out << ',' << r.top1_physics_only << ',' << r.top1_correct_habit << ',' << r.top1_wrong_habit << ',' << r.wins
+            << Blank(r.mass_wrong_habit) << ',' << Blank(r.mass_pooled_habit) << ',' << r.top1_physics_only << ','
+            << r.top1_correct_habit << ',' << Blank(r.top1_wrong_habit) << ',' << r.wins
             << ',' << r.gt_feasible << ',' << r.solver_failures << '\n';
       }
     }

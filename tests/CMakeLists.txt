@@ -40,6 +40,7 @@ hpn_test(past_solvers LIBS Boost::headers)
 hpn_test(mlp LIBS Ceres::ceres)
 hpn_test(model_io)
 hpn_test(posterior)
+hpn_test(progress)
 hpn_test(report)
 hpn_test(reverse_scorer LIBS TBB::tbb)
 # The full default corpus, trained: slow, so `make long` only.
@@ -48,6 +49,10 @@ hpn_test(rng)
 hpn_test(split)
 hpn_test(trainer)
 hpn_test(cli LABELS cli)
+hpn_test(cli_errors LABELS cli)
+hpn_test(cli_outputs LABELS cli)
+add_dependencies(cli_outputs_test hpn_tool)
+add_dependencies(cli_errors_test hpn_tool)
 add_dependencies(cli_test hpn_tool)
 
 # cmake --install into a scratch prefix, then configure, build and run a consumer

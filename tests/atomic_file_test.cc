@@ -1,7 +1,9 @@
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -63,6 +65,48 @@ TEST(AtomicFile, CommitIntoMissingFolderThrowsIoError) {
   } catch (const DatasetError& e) {
     EXPECT_EQ(e.kind(), DatasetErrorKind::kIo);
   }
+}
+
+TEST(AtomicFile, SymlinkIsWrittenThroughAndStaysALink) {
+  TempDir dir;
+  testing::WriteBytes(dir / "real.txt", "old");
+  std::filesystem::create_symlink(dir / "real.txt", dir / "link.txt");
+  WriteTextFileAtomically(dir / "link.txt", [](std::ostream& out) { out << "new"; });
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.txt"));
+  EXPECT_EQ(testing::ReadBytes(dir / "real.txt"), "new");
+  EXPECT_EQ(CountEntries(dir.path()), 2u);
+}
+
+void ExpectRefusedAsIo(const std::filesystem::path& target, const std::string& what) {
+  try {
+    WriteTextFileAtomically(target, [](std::ostream& out) { out << "x"; });
+    FAIL() << "wrote over " << target;
+  } catch (const DatasetError& e) {
+    EXPECT_EQ(e.kind(), DatasetErrorKind::kIo);
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(CheckOutputPath(target), DatasetError);
+}
+
+TEST(AtomicFile, DirectoryIsRefusedAndLeftAlone) {
+  TempDir dir;
+  std::filesystem::create_directory(dir / "out");
+  ExpectRefusedAsIo(dir / "out", "directory");
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "out"));
+  EXPECT_EQ(CountEntries(dir.path()), 1u);
+}
+
+TEST(AtomicFile, FifoIsRefusedWithoutBlocking) {
+  TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0600), 0);
+  ExpectRefusedAsIo(dir / "pipe", "FIFO");
+  EXPECT_EQ(CountEntries(dir.path()), 1u);
+}
+
+TEST(AtomicFile, DashAndOwnStdoutAreStandardOutput) {
+  EXPECT_TRUE(IsStandardOutput("-"));
+  EXPECT_FALSE(IsStandardOutput("report.json"));
+  EXPECT_FALSE(IsStandardOutput("./-x"));
 }
 
 // A process killed between writing the temp file and the rename: the old dataset must

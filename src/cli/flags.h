@@ -97,6 +97,15 @@ class Flags {
       FailOn(e);
     }
   }
+  // Runs check(); any argument error in it is about --flag ("--source is 'x', but ...").
+  template <typename F>
+  auto CheckFlag(const std::string& flag, F&& check) const -> decltype(check()) {
+    try {
+      return check();
+    } catch (const ArgumentError& e) {
+      Fail("--" + flag + " " + e.detail());
+    }
+  }
   // Runs load() for the file given to --flag; a file of another kind (a dataset given as
   // a model, a dynamics model given as habits) becomes a UsageError naming the flag.
   template <typename F>

@@ -74,6 +74,10 @@ int RunFlowAdapt(const Args& args) {
   physics.training = training.Apply(flags, physics.training);
   const std::vector<int> shots = ParseWidths(flags, "shots", shots_text);
   const std::vector<uint64_t> seeds = seeds_flags.Seeds(flags);
+  if (adaptation.scratch.training.iterations < 1) {
+    flags.Fail("--scratch-iterations is " + std::to_string(adaptation.scratch.training.iterations) +
+               ", but must be positive.");
+  }
   flags.Check([&] {
     adaptation.path_sigma = physics.training.sigma;
     adaptation.Validate();

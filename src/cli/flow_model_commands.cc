@@ -38,8 +38,8 @@ int RunFlowTrain(const Args& args) {
   models::PhysicsFlowOptions physics;
   FlowTrainingFlags training_flags;
   Flags flags("flow train", "(--target T | --data D) [options] --out MODEL");
-  flags.Optional("target", &target, "a 2-D toy target: moons, 8gaussians or standard_normal", "distribution")
-      .Add("source", &source, "the toy's source: standard_normal or 8gaussians", "distribution")
+  flags.Optional("target", &target, "a 2-D toy target: moons, 8gaussians or standard_normal")
+      .Add("source", &source, "the toy's source: standard_normal or 8gaussians")
       .Optional("data", &data_path, "or: a dataset (.h5/.csv) for a flow of z' given (z, a) or (z, u)")
       .Add("conditioning", &conditioning, "with --data: physics (z, a) or entangled (z, u)")
       .Optional("hidden", &hidden, "hidden widths (toy default 64,64,64; data default 128,128)");
@@ -64,9 +64,8 @@ int RunFlowTrain(const Args& args) {
     training.seed = seed;
     const std::vector<int> widths = flags.Given("hidden") ? ParseWidths(flags, "hidden", hidden) : std::vector<int>{64, 64, 64};
     std::mt19937_64 init_rng(DeriveSeed(training.seed, 1));
-    const auto [from, to] = flags.Check([&] {
-      return std::pair{models::ParseToyDistribution(source), models::ParseToyDistribution(target)};
-    });
+    const models::ToyDistribution from = flags.CheckFlag("source", [&] { return models::ParseToyDistribution(source); });
+    const models::ToyDistribution to = flags.CheckFlag("target", [&] { return models::ParseToyDistribution(target); });
     flow = models::MakeFlowModel({2, 0, widths, models::Activation::kSelu}, from, init_rng);
     toy_data.emplace(from, to);
     config = {{"source", source}, {"target", target}, {"hidden", widths}};

@@ -17,8 +17,8 @@ int RunFlowToyCommand(const Args& args) {
   FlowTrainingFlags training;
   SeedsFlags seeds_flags("0,1,2");
   Flags flags("flow toy", "--source S --target T --method otcfm|icfm [options] --out R");
-  flags.Add("source", &source, "standard_normal or 8gaussians", "distribution")
-      .Add("target", &target, "moons, 8gaussians or standard_normal", "distribution")
+  flags.Add("source", &source, "standard_normal or 8gaussians")
+      .Add("target", &target, "moons, 8gaussians or standard_normal")
       .Add("width", &toy.width, "width of the three hidden layers");
   training.Add(flags);
   flags.Add("samples", &toy.eval_samples, "particles sampled for W2", "eval_samples")
@@ -33,11 +33,9 @@ int RunFlowToyCommand(const Args& args) {
   const std::vector<uint64_t> seeds = seeds_flags.Seeds(flags);
   toy.training = training.Apply(flags, toy.training);
   const std::string method = models::ToString(toy.training.method);
-  flags.Check([&] {
-    toy.source = models::ParseToyDistribution(source);
-    toy.target = models::ParseToyDistribution(target);
-    toy.Validate();
-  });
+  toy.source = flags.CheckFlag("source", [&] { return models::ParseToyDistribution(source); });
+  toy.target = flags.CheckFlag("target", [&] { return models::ParseToyDistribution(target); });
+  flags.Check([&] { toy.Validate(); });
   flags.CheckOutput("out", out);
   ProgressBars bars(!quiet);
   studies::FlowToyStudy study = studies::FlowToyOverSeeds(toy, seeds, bars.Context("flow toy"));

@@ -33,7 +33,7 @@ int RunGenerate(const Args& args) {
   });
   flags.CheckOutput("out", out);
   if (!IsStandardOutput(out)) {
-    flags.Check([&] { DatasetFormatFromPath(out); });  // refuse a bad extension before any work
+    flags.CheckFlag("out", [&] { DatasetFormatFromPath(out); });  // refuse a bad extension before any work
   }
 
   const auto start = std::chrono::steady_clock::now();

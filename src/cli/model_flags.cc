@@ -80,9 +80,12 @@ void WarnIfTrainedElsewhere(const std::string& model_path, const Dataset& data) 
   const uint64_t seed = trained.value("seed", uint64_t{0});
   const int operators = trained.value("num_operators", data.metadata.num_operators());
   if (world == data.metadata.world && seed == data.metadata.seed && operators == data.metadata.num_operators()) return;
-  std::cerr << "hpn " << CurrentCommand() << ": warning: " << model_path << " was trained on " << world << " (seed "
-            << seed << ", " << operators << " operators) but the data is " << data.metadata.world << " (seed "
-            << data.metadata.seed << ", " << data.metadata.num_operators() << " operators)\n";
+  const auto describe = [](const std::string& w, uint64_t s, int k) {
+    return w + " (seed " + std::to_string(s) + ", " + std::to_string(k) + (k == 1 ? " operator)" : " operators)");
+  };
+  std::cerr << "hpn " << CurrentCommand() << ": warning: " << model_path << " was trained on "
+            << describe(world, seed, operators) << " but the data is "
+            << describe(data.metadata.world, data.metadata.seed, data.metadata.num_operators()) << "\n";
 }
 
 std::string Figure(const nlohmann::json& value, const char* format) {

@@ -63,9 +63,7 @@ int RunScore(const Args& args) {
     pooled = LoadHabitsFlag(flags, "pooled-habits", pooled_path, HabitKind::kPooled);
     CheckFits(flags, *pooled, "pooled-habits", data, "data");
   }
-  for (const auto& [path, flag] : {std::pair{dynamics_path, "dynamics"}, std::pair{habits_path, "habits"}}) {
-    WarnIfTrainedElsewhere(path, data);
-  }
+  for (const std::string& path : {dynamics_path, habits_path}) WarnIfTrainedElsewhere(path, data);
   std::optional<models::FlowModel> flow;
   if (physics == "flow") {
     flow = LoadFlowFlag(flags, "flow", flow_path);

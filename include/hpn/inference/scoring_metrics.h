@@ -33,11 +33,11 @@ struct TrialRecord {
   int true_index = 0;
   double mass_physics_only = 0.0;
   double mass_correct_habit = 0.0;
-  double mass_wrong_habit = 0.0;   // mean over wrong operators
+  double mass_wrong_habit = 0.0;   // mean over wrong operators; NaN with one operator
   double mass_pooled_habit = 0.0;  // NaN without a pooled prior
   bool top1_physics_only = false;
   bool top1_correct_habit = false;
-  double top1_wrong_habit = 0.0;   // fraction of wrong operators whose top1 is m*
+  double top1_wrong_habit = 0.0;   // fraction of wrong operators whose top1 is m*; NaN with one
   bool top1_pooled_habit = false;
   double wins = 0.0;               // wrong operators beaten (ties 1/2)
   std::vector<double> win_against; // per prior k: 1, 1/2 or 0 (the win matrix's row)

@@ -1,0 +1,165 @@
+// Where the hpn tool's outputs land: standard output for "-" and /dev/stdout, through a
+// symlink, never over a directory or a FIFO, and never half-written when a write fails.
+// Also the edge cases a report must survive: one operator, a model trained elsewhere,
+// progress in a log.
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cli_util.h"
+#include "test_util.h"
+
+namespace hpn {
+namespace {
+
+using testing::ReadBytes;
+using testing::Result;
+using testing::RunCommand;
+using testing::RunHpn;
+using testing::TempDir;
+
+const std::string kTool = HPN_TOOL_PATH;
+const std::string kSmall = "--seed 1 --operators 3 --tasks 2 --episodes 2 --steps 30";
+
+size_t CountEntries(const std::filesystem::path& dir) {
+  return std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator());
+}
+
+TEST(CliOutputs, DashWritesCsvToStdoutAndTheSummaryToStderr) {
+  TempDir dir;
+  const Result r = RunCommand("(cd " + dir.path().string() + " && " + kTool + " generate " + kSmall +
+                              " --out - > data.csv 2> summary.txt)");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "-"));
+  EXPECT_EQ(ReadBytes(dir / "data.csv").rfind("# hpn", 0), 0u) << ReadBytes(dir / "data.csv").substr(0, 80);
+  EXPECT_NE(ReadBytes(dir / "summary.txt").find("wrote"), std::string::npos);
+  // What went to stdout is the dataset that a file would hold, byte for byte.
+  ASSERT_EQ(RunHpn("generate " + kSmall + " -q --out " + (dir / "file.csv").string()).exit_code, 0);
+  EXPECT_EQ(ReadBytes(dir / "data.csv"), ReadBytes(dir / "file.csv"));
+}
+
+TEST(CliOutputs, DevStdoutIsWrittenToNotReplaced) {
+  TempDir dir;
+  const bool was_link = std::filesystem::is_symlink("/dev/stdout");
+  const Result r = RunCommand(kTool + " generate " + kSmall + " -q --out /dev/stdout > " + (dir / "d.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(std::filesystem::is_symlink("/dev/stdout"), was_link);
+  EXPECT_FALSE(std::filesystem::is_regular_file(std::filesystem::symlink_status("/dev/stdout")));
+  EXPECT_EQ(RunHpn("info " + (dir / "d.csv").string()).exit_code, 0);
+}
+
+TEST(CliOutputs, SymlinkIsWrittenThrough) {
+  TempDir dir;
+  testing::WriteBytes(dir / "real.csv", "old");
+  std::filesystem::create_symlink("real.csv", dir / "link.csv");
+  ASSERT_EQ(RunHpn("generate " + kSmall + " -q --out " + (dir / "link.csv").string()).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.csv"));
+  EXPECT_EQ(ReadBytes(dir / "real.csv").rfind("# hpn", 0), 0u);
+  EXPECT_EQ(CountEntries(dir.path()), 2u);
+}
+
+TEST(CliOutputs, DirectoryAndFifoAreRefusedBeforeAnyWork) {
+  TempDir dir;
+  std::filesystem::create_directory(dir / "adir");
+  ASSERT_EQ(::mkfifo((dir / "fifo.csv").c_str(), 0600), 0);
+  for (const std::string target : {"adir", "fifo.csv"}) {
+    // `timeout`: opening a FIFO for writing would block forever.
+    const Result r = RunCommand("timeout 60 " + kTool + " generate " + kSmall + " --out " + (dir / target).string());
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
+    EXPECT_EQ(testing::CountLines(r.out), 1u) << r.out;
+  }
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "adir"));
+  EXPECT_EQ(CountEntries(dir / "adir"), 0u);
+  EXPECT_EQ(CountEntries(dir.path()), 2u);
+}
+
+// A write that fails part-way (a file-size limit: the kernel refuses to grow the file past
+// 8 KiB) is an IO error, exit 1: the old target is intact and no temporary file is left.
+TEST(CliOutputs, WriteFailingPartWayLeavesTheOldTargetAndNoTemporary) {
+  TempDir dir;
+  testing::WriteBytes(dir / "d.csv", "old content");
+  const Result r = RunCommand("bash -c 'ulimit -f 8; exec " + kTool + " generate " + kSmall + " -q --out " +
+                              (dir / "d.csv").string() + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(testing::CountLines(r.out), 1u) << r.out;
+  EXPECT_EQ(ReadBytes(dir / "d.csv"), "old content");
+  EXPECT_EQ(CountEntries(dir.path()), 1u);
+}
+
+class CliReports : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    ASSERT_EQ(RunHpn("generate " + kSmall + " -q --out " + Path("d.h5")).exit_code, 0);
+    ASSERT_EQ(RunHpn("generate --seed 1 --operators 1 --tasks 2 --episodes 3 --steps 30 -q --out " + Path("one.h5"))
+                  .exit_code,
+              0);
+    for (const std::string data : {"d", "one"}) {
+      ASSERT_EQ(RunHpn("train dynamics --data " + Path(data + ".h5") + " --hidden 8 --epochs 3 -q --out " +
+                       Path(data + "_f.json"))
+                    .exit_code,
+                0);
+      ASSERT_EQ(RunHpn("train habit --data " + Path(data + ".h5") + " --hidden 8 --epochs 3 -q --out " +
+                       Path(data + "_g.json"))
+                    .exit_code,
+                0);
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string Path(const std::string& name) { return (*dir_ / name).string(); }
+  static std::string Score(const std::string& data, const std::string& models, const std::string& rest) {
+    return "score --data " + Path(data + ".h5") + " --dynamics " + Path(models + "_f.json") + " --habits " +
+           Path(models + "_g.json") + " --candidates 8 --trials 6 " + rest;
+  }
+  static TempDir* dir_;
+};
+TempDir* CliReports::dir_ = nullptr;
+
+TEST_F(CliReports, ReportToStdoutIsJsonAndTheSummaryGoesToStderr) {
+  const Result r = RunCommand("(" + kTool + " " + Score("d", "d", "--out -") + " 2>/dev/null)");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["hpn_format"], "hpn.report.score");
+  EXPECT_TRUE(report["format_version"].is_number_integer());
+}
+
+TEST_F(CliReports, OneOperatorLeavesTheWinRateUndefinedNotAnError) {
+  const Result r = RunHpn(Score("one", "one", "--out " + Path("one.json")));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("win rate n/a"), std::string::npos) << r.out;
+  const nlohmann::json report = testing::ReadJsonFile(Path("one.json"));
+  EXPECT_TRUE(report["win_rate"].is_null());
+  EXPECT_TRUE(report["mass_gt"]["wrong_habit"].is_null());
+  EXPECT_TRUE(report["std"]["win_rate"].is_null());  // one seed: no spread either
+}
+
+TEST_F(CliReports, AModelTrainedOnOtherDataGetsAOneLineWarning) {
+  // f from the three-operator world scored on the one-operator world: the dimensions fit
+  // (same arm), so it is scored, with a warning naming both worlds.
+  const Result r = RunHpn("score --data " + Path("one.h5") + " --dynamics " + Path("d_f.json") + " --habits " +
+                          Path("one_g.json") + " --candidates 8 --trials 6 -q --out " + Path("w.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(testing::CountLines(r.out), 1u) << r.out;
+  EXPECT_NE(r.out.find("warning"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3 operators"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 operator)"), std::string::npos) << r.out;
+}
+
+TEST_F(CliReports, ProgressInALogIsPlainLinesWithADoneLine) {
+  // stderr is a pipe here, not a terminal.
+  const Result r = RunHpn("train dynamics --data " + Path("d.h5") + " --hidden 8 --epochs 3 --out " + Path("f2.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("train f: done, 3/3"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find('\r'), std::string::npos) << r.out;
+  const Result quiet = RunHpn("train dynamics --data " + Path("d.h5") + " --hidden 8 --epochs 3 -q --out " +
+                              Path("f3.json"));
+  EXPECT_EQ(quiet.out, "");
+}
+
+}  // namespace
+}  // namespace hpn
