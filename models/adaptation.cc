@@ -122,9 +122,9 @@ AdaptationSets MakeAdaptationSets(const Dataset& data, int operator_id, int shot
   const DatasetSplit split = Split(mine, SplitAxis::kEpisode, 0.5, seed);
   const TransitionTable pool = split.train.Flatten();
   if (shots > pool.size()) {
-    hpn::internal::ThrowInvalidArgument(
-        kFunction, "shots is " + std::to_string(shots) + ", but only " +
-                       std::to_string(pool.size()) + " transitions are available.");
+    hpn::internal::ThrowInvalidArgument(kFunction, "shots",
+                                        "is " + std::to_string(shots) + ", but only " + std::to_string(pool.size()) +
+                                            " transitions of the operator are available for shots.");
   }
   std::vector<int64_t> chosen(pool.size());
   std::iota(chosen.begin(), chosen.end(), 0);

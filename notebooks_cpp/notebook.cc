@@ -14,6 +14,7 @@
 
 #include "hpn/atomic_file.h"
 #include "hpn/report.h"
+#include "hpn/studies/seeded_runs.h"
 
 namespace hpn::notebook {
 
@@ -283,6 +284,13 @@ void Notebook::HeatMap(const std::string& file, const std::string& title, const 
 
 int Notebook::Finish() {
   json_["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (!json_.contains("hpn_format")) {
+    // A notebook that composes several studies (or none) is its own report kind.
+    nlohmann::json config = json_.contains("config") ? json_["config"] : nlohmann::json::object();
+    config["seed"] = seed_;
+    config["quick"] = quick_;
+    studies::StampReport(json_, "notebook", name_, std::move(config));
+  }
   WriteJsonReport(json_, out_ / "report.json");
   WriteTextFileAtomically(out_ / "report.md", [&](std::ostream& out) {
     out << markdown_ << "---\n\nMachine-readable: [report.json](report.json). Reproduce: `" << name_

@@ -21,6 +21,7 @@ PACKAGES=(
   libplplot-dev plplot-driver-cairo gnuplot-nox
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-h5py  # tests: the HDF5 layout must be readable without hpn
+  python3-jsonschema  # tests: reports match their schemas in docs/schemas/
 )
 # GCC has no libFuzzer: the fuzz build (build-fuzz/) uses clang 16.
 if [ "$with_fuzz" -eq 1 ]; then

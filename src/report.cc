@@ -42,8 +42,9 @@ void WriteJsonReport(const nlohmann::json& report, const std::filesystem::path& 
 
 namespace {
 
-// Fills mean and std at one node, recursing through objects and arrays. A leaf whose std
-// is "discarded" has none (an integer that every run shares: a count, not a figure).
+// Fills mean and std at one node, recursing through objects and arrays. A node whose std
+// is "discarded" has none: an integer that every run shares (a count, not a figure), a
+// label, or an object or array made only of those.
 void Aggregate(const std::vector<const nlohmann::json*>& nodes, nlohmann::json* mean,
                nlohmann::json* std_dev) {
   const nlohmann::json& first = *nodes.front();
@@ -60,9 +61,11 @@ void Aggregate(const std::vector<const nlohmann::json*>& nodes, nlohmann::json* 
       Aggregate(children, &(*mean)[key], &child_std);
       if (!child_std.is_discarded()) (*std_dev)[key] = std::move(child_std);
     }
+    if (std_dev->empty()) *std_dev = nlohmann::json(nlohmann::json::value_t::discarded);  // nothing but constants
   } else if (first.is_array()) {
     *mean = nlohmann::json::array();
     *std_dev = nlohmann::json::array();
+    bool any_std = false;
     for (size_t i = 0; i < first.size(); ++i) {
       std::vector<const nlohmann::json*> children;
       for (const nlohmann::json* n : nodes) {
@@ -72,8 +75,14 @@ void Aggregate(const std::vector<const nlohmann::json*>& nodes, nlohmann::json* 
       mean->push_back(nullptr);
       std_dev->push_back(nullptr);
       Aggregate(children, &mean->back(), &std_dev->back());
-      if (std_dev->back().is_discarded()) std_dev->back() = nullptr;
+      if (std_dev->back().is_discarded()) {
+        std_dev->back() = nullptr;
+      } else {
+        any_std = true;
+      }
     }
+    // An array of shared constants (a list of horizons) has no std at all.
+    if (!any_std) *std_dev = nlohmann::json(nlohmann::json::value_t::discarded);
   } else if (first.is_number()) {
     bool shared_integer = first.is_number_integer();
     for (const nlohmann::json* n : nodes) {
@@ -93,9 +102,13 @@ void Aggregate(const std::vector<const nlohmann::json*>& nodes, nlohmann::json* 
     const MeanAndStd m = SampleMeanAndStd(values);
     *mean = m.mean;
     *std_dev = m.count > 1 ? nlohmann::json(m.std) : nlohmann::json(nullptr);
+  } else if (first.is_null()) {
+    *mean = *std_dev = nullptr;  // an undefined figure: undefined spread
   } else {
-    *mean = first;
-    *std_dev = first.is_null() ? nlohmann::json(nullptr) : first;
+    // A string or a flag: a label, not a figure; null where the runs disagree.
+    const bool shared = std::all_of(nodes.begin(), nodes.end(), [&](const nlohmann::json* n) { return *n == first; });
+    *mean = shared ? first : nlohmann::json(nullptr);
+    *std_dev = nlohmann::json(nlohmann::json::value_t::discarded);
   }
 }
 

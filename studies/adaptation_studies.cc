@@ -88,8 +88,7 @@ nlohmann::json RunLowShotStudy(const AdaptationStudyOptions& options, const std:
     }
   }
   report["budgets"] = budgets;
-  report["num_seeds"] = static_cast<int64_t>(options.seeds.size());
-  report["std_over"] = ToString(SeedScope::kTraining);
+  MarkSeeded(report, options.seeds, SeedScope::kTraining);
   nlohmann::json config = options.ToJson();
   config["corrupt"] = corrupt_ax2 ? "ax2" : "none";
   StampReport(report, "low_shot", context.command, config);
@@ -111,8 +110,7 @@ nlohmann::json RunCommandInterfaceStudy(const AdaptationStudyOptions& options, i
     report["physics_with_true_actions"] = a["clean_physics_mse"];
     context.Progress("command levels", ++done, 3);
   }
-  report["num_seeds"] = static_cast<int64_t>(options.seeds.size());
-  report["std_over"] = ToString(SeedScope::kTraining);
+  MarkSeeded(report, options.seeds, SeedScope::kTraining);
   nlohmann::json config = options.ToJson();
   config["shots"] = shots;
   StampReport(report, "command_interface", context.command, config);
@@ -151,8 +149,7 @@ nlohmann::json RunHingeSweep(const AdaptationStudyOptions& options, const std::v
     report["std"]["settings"][s.name] = {{"freeze_gain", a["std"]["freeze_gain"]}};
     context.Progress("hinge settings", ++done, static_cast<int64_t>(settings.size()));
   }
-  report["num_seeds"] = static_cast<int64_t>(options.seeds.size());
-  report["std_over"] = ToString(SeedScope::kTraining);
+  MarkSeeded(report, options.seeds, SeedScope::kTraining);
   nlohmann::json config = options.ToJson();
   config["shots"] = shots;
   StampReport(report, "hinge_sweep", context.command, config);

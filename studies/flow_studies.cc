@@ -55,6 +55,11 @@ nlohmann::json FlowAdaptationOverSeeds(const Dataset& data, int operator_id, con
                                        const std::vector<uint64_t>& seeds, const StudyContext& context) {
   adaptation.path_sigma = physics.training.sigma;  // g sees the path the frozen flow was trained on
   adaptation.Validate();
+  // Every budget against the data before any training: a budget beyond the operator's
+  // shots fails in a second, not after the physics flow is trained.
+  for (uint64_t seed : seeds) {
+    for (int n : budgets) models::MakeAdaptationSets(data, operator_id, n, seed);
+  }
   const TransitionTable others =
       Filter(data, [operator_id](const Episode& e) { return e.operator_id != operator_id; }).Flatten();
   physics.training.progress = Iterations(context, "train physics flow");

@@ -28,12 +28,16 @@ nlohmann::json SeededReport(const std::vector<nlohmann::json>& per_seed, const s
   nlohmann::json report = aggregate["mean"];
   report.erase("seed");
   report["std"] = aggregate["std"];
-  report["std"].erase("seed");
+  if (report["std"].is_object()) report["std"].erase("seed");
   report["per_seed"] = per_seed;
+  MarkSeeded(report, seeds, scope);
+  return report;
+}
+
+void MarkSeeded(nlohmann::json& report, const std::vector<uint64_t>& seeds, SeedScope scope) {
   report["seeds"] = seeds;
   report["num_seeds"] = static_cast<int64_t>(seeds.size());
   report["std_over"] = ToString(scope);
-  return report;
 }
 
 nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope,

@@ -80,8 +80,15 @@ hpn_test(flow_cli LABELS cli)
 hpn_test(flow_adaptation)
 hpn_test(readouts)
 hpn_test(readouts_cli LABELS cli)
+# Every report kind the tool writes matches its JSON Schema in docs/schemas/ (Debian's
+# python3-jsonschema); the notebooks test checks the notebooks' reports the same way.
+add_test(NAME report_schemas
+  COMMAND ${HPN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/validate_reports.py
+    ${PROJECT_SOURCE_DIR}/docs/schemas --run $<TARGET_FILE:hpn_tool>)
+set_tests_properties(report_schemas PROPERTIES LABELS cli TIMEOUT 300)
 if(HPN_NOTEBOOKS)
   hpn_test(notebooks LABELS notebook)
-  target_compile_definitions(notebooks_test PRIVATE HPN_NOTEBOOK_DIR="${PROJECT_BINARY_DIR}/notebooks_cpp")
+  target_compile_definitions(notebooks_test PRIVATE HPN_NOTEBOOK_DIR="${PROJECT_BINARY_DIR}/notebooks_cpp"
+    HPN_DEBIAN_PYTHON="${HPN_DEBIAN_PYTHON}")
   add_dependencies(notebooks_test ${HPN_NOTEBOOKS})
 endif()

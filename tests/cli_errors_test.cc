@@ -138,6 +138,7 @@ TEST_F(CliErrors, EveryValidatedOptionOfEverySubcommandExitsTwoNamingItsFlag) {
       {"flow physics" + d + " --iterations 0" + out, "--iterations"},
       {"flow adapt" + d + " --operator 9" + out, "--operator"},
       {"flow adapt" + d + " --shots x" + out, "--shots"},
+      {"flow adapt" + d + " --shots 100000 --iterations 2 --heldout 5" + out, "--shots"},
       {"flow adapt" + d + " --interface-iterations 0" + out, "--interface-iterations"},
       {"flow adapt" + d + " --scratch-iterations 0" + out, "--scratch-iterations"},
       {"flow adapt" + d + " --heldout 0" + out, "--heldout"},

@@ -9,13 +9,19 @@
 namespace hpn {
 namespace {
 
-// Runs notebooks_cpp/<name> --quick --out DIR and returns DIR/report.json.
+// Runs notebooks_cpp/<name> --quick --out DIR and returns DIR/report.json, after checking
+// it against its report kind's JSON Schema in docs/schemas/.
 nlohmann::json RunQuick(const std::string& name, const testing::TempDir& dir) {
   const testing::Result run = testing::RunCommand(std::string(HPN_NOTEBOOK_DIR) + "/" + name +
                                                   " --quick --seed 0 --out " + (dir / name).string());
   EXPECT_EQ(run.exit_code, 0) << run.out;
   EXPECT_TRUE(std::filesystem::exists(dir / name / "report.md"));
-  return testing::ReadJsonFile(dir / name / "report.json");
+  const std::string report = (dir / name / "report.json").string();
+  const testing::Result schema = testing::RunCommand(std::string(HPN_DEBIAN_PYTHON) + " " + HPN_SOURCE_DIR +
+                                                     "/tests/validate_reports.py " + HPN_SOURCE_DIR + "/docs/schemas " +
+                                                     report);
+  EXPECT_EQ(schema.exit_code, 0) << schema.out;
+  return testing::ReadJsonFile(report);
 }
 
 TEST(Notebooks, InterventionsRaiseTheError) {

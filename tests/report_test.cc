@@ -1,4 +1,6 @@
+#include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +44,48 @@ TEST(Report, RefusesNonFiniteValueAndNamesIt) {
     EXPECT_NE(std::string(e.what()).find("ratios.shuffle"), std::string::npos);
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "r.json"));
+}
+
+TEST(AggregateRuns, SampleStdTwoPassWithoutCancellation) {
+  // Around 1e8 the one-pass sum-of-squares formula loses every digit of a spread of 1.
+  const nlohmann::json a = AggregateRuns({{{"x", 1e8 + 1}}, {{"x", 1e8 + 2}}, {{"x", 1e8 + 3}}});
+  EXPECT_DOUBLE_EQ(a["mean"]["x"].get<double>(), 1e8 + 2);
+  EXPECT_DOUBLE_EQ(a["std"]["x"].get<double>(), 1.0);  // n - 1 in the denominator
+}
+
+TEST(AggregateRuns, OneRunHasUndefinedStd) {
+  const nlohmann::json a = AggregateRuns({{{"x", 0.5}, {"n", 3}}});
+  EXPECT_DOUBLE_EQ(a["mean"]["x"].get<double>(), 0.5);
+  EXPECT_TRUE(a["std"]["x"].is_null());
+}
+
+TEST(AggregateRuns, SharedCountsAndLabelsStayAsTheyAreWithoutStd) {
+  const nlohmann::json a = AggregateRuns({{{"num_trials", 10}, {"horizons", {1, 2}}, {"name", "op0"}, {"x", 1.0}},
+                                          {{"num_trials", 10}, {"horizons", {1, 2}}, {"name", "op0"}, {"x", 2.0}}});
+  EXPECT_TRUE(a["mean"]["num_trials"].is_number_integer());
+  EXPECT_EQ(a["mean"]["num_trials"], 10);
+  EXPECT_EQ(a["mean"]["horizons"], nlohmann::json({1, 2}));
+  EXPECT_EQ(a["mean"]["name"], "op0");
+  EXPECT_EQ(a["std"], nlohmann::json({{"x", std::sqrt(0.5)}}));
+}
+
+TEST(AggregateRuns, LabelsThatDifferAreNull) {
+  const nlohmann::json a = AggregateRuns({{{"success", true}, {"message", "ok"}}, {{"success", false}, {"message", "ok"}}});
+  EXPECT_TRUE(a["mean"]["success"].is_null());
+  EXPECT_EQ(a["mean"]["message"], "ok");
+}
+
+TEST(AggregateRuns, CountsThatDifferGetAMeanAndAStd) {
+  const nlohmann::json a = AggregateRuns({{{"solver_failures", 1}}, {{"solver_failures", 3}}});
+  EXPECT_DOUBLE_EQ(a["mean"]["solver_failures"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(a["std"]["solver_failures"].get<double>(), std::sqrt(2.0));
+}
+
+TEST(AggregateRuns, AnUndefinedFigureInAnyRunIsNull) {
+  const nlohmann::json a = AggregateRuns({{{"win_rate", nullptr}}, {{"win_rate", 0.6}}});
+  EXPECT_TRUE(a["mean"]["win_rate"].is_null());
+  EXPECT_TRUE(a["std"]["win_rate"].is_null());
+  EXPECT_THROW(AggregateRuns({}), std::invalid_argument);
 }
 
 }  // namespace

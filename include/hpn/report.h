@@ -34,8 +34,9 @@ MeanAndStd SampleMeanAndStd(const std::vector<double>& values);
 // Mean and sample standard deviation over runs of every number in a list of reports of
 // the same shape: {"mean": <same shape>, "std": <same shape>}. With one run every std is
 // null (undefined, not 0). An integer that every run shares (a count) is kept as it is,
-// with no std entry. Non-numeric leaves are taken from the first report; a number
-// missing or null in any run is null. Throws std::invalid_argument for an empty list.
+// with no std entry, and so are labels (strings, flags: null where the runs disagree)
+// and objects or arrays made only of those; a number missing or null in any run is null.
+// Throws std::invalid_argument for an empty list.
 nlohmann::json AggregateRuns(const std::vector<nlohmann::json>& runs);
 
 // Counts per operator and task and action statistics per operator, with at least the

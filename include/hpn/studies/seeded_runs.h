@@ -41,6 +41,10 @@ inline constexpr int kReportFormatVersion = 1;
 nlohmann::json SeededReport(const std::vector<nlohmann::json>& per_seed, const std::vector<uint64_t>& seeds,
                             SeedScope scope);
 
+// Adds "seeds", "num_seeds" and "std_over" to a report whose figures are means over
+// `seeds` (SeededReport does this; a study that aggregates nested runs itself calls it).
+void MarkSeeded(nlohmann::json& report, const std::vector<uint64_t>& seeds, SeedScope scope);
+
 // run(seed) for every seed in order, each record stamped with its "seed", then SeededReport.
 nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope,
                                const std::function<nlohmann::json(uint64_t)>& run);
