@@ -1,5 +1,5 @@
 # hpn's two set-up commands (README.md):
-#   make demo   install what is missing, build (Release), run the main job on arm7
+#   make demo   install what is missing, build the tool (Release), run the main job on arm7
 #   make test   install what is missing, build (Release), run the default test suite
 # and a few more:
 #   make sanitize   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer
@@ -31,7 +31,10 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-demo: build
+# The main job needs only the tool (and the libraries it links): tests, benchmarks and
+# notebooks are built by their own targets.
+demo: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target hpn_tool
 	@$(BUILD_DIR)/src/cli/hpn demo
 
 test: build
