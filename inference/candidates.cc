@@ -8,6 +8,7 @@
 #include "hpn/internal/check.h"
 #include "hpn/internal/comma_list.h"
 #include "hpn/rng.h"
+#include "hpn/statistics.h"
 
 namespace hpn::inference {
 
@@ -29,8 +30,10 @@ void CandidateOptions::Validate() const {
   if (generators.empty()) {
     hpn::internal::ThrowInvalidArgument(kFunction, "generators", "is empty: name a generator.");
   }
-  hpn::internal::CheckNonNegative(kFunction, "feasible_state_noise", feasible_state_noise);
+  hpn::internal::CheckNonNegative(kFunction, "ambiguity_scale", ambiguity_scale);
   hpn::internal::CheckPositive(kFunction, "other_operator_draws", other_operator_draws);
+  hpn::internal::CheckPositive(kFunction, "neighbour_tries", neighbour_tries);
+  FeasibleSet(1, feasible_probability);  // throws for a probability outside (0, 1)
   hpn::internal::CheckNonNegative(kFunction, "map_lambda", map_lambda);
   hpn::internal::CheckPositive(kFunction, "map_prior_sigma", map_prior_sigma);
   solver.Validate();
@@ -41,8 +44,10 @@ nlohmann::json CandidateOptions::ToJson() const {
   for (CandidateGenerator g : generators) names.push_back(ToString(g));
   return {{"num_candidates", num_candidates},
           {"generators", names},
-          {"feasible_state_noise", feasible_state_noise},
+          {"ambiguity_scale", ambiguity_scale},
           {"other_operator_draws", other_operator_draws},
+          {"neighbour_tries", neighbour_tries},
+          {"feasible_probability", feasible_probability},
           {"map_lambda", map_lambda},
           {"map_prior_sigma", map_prior_sigma},
           {"solver", solver.ToJson()}};
@@ -50,7 +55,12 @@ nlohmann::json CandidateOptions::ToJson() const {
 
 CandidateSampler::CandidateSampler(const TransitionTable& pool, DynamicsView dynamics,
                                    std::optional<HabitsView> pooled, double dt, CandidateOptions options)
-    : pool_(pool), dynamics_(dynamics), pooled_(pooled), dt_(dt), options_(std::move(options)) {
+    : pool_(pool),
+      dynamics_(dynamics),
+      pooled_(pooled),
+      dt_(dt),
+      options_(std::move(options)),
+      feasible_(dynamics.state_dim(), options_.feasible_probability) {
   options_.Validate();
   hpn::internal::CheckPositive("CandidateSampler", "dt", dt);
   if (pool.size() < 2) {
@@ -61,6 +71,36 @@ CandidateSampler::CandidateSampler(const TransitionTable& pool, DynamicsView dyn
   for (int64_t i = 0; i < pool.size(); ++i) {
     by_task_phase_[{pool.task_ids[i], pool.phases[i]}].push_back(i);
   }
+  // One step of motion per dimension: the unit of the ambiguity radius and of the
+  // neighbours' distance.
+  const Eigen::MatrixXd steps = (pool.next_states - pool.states).cwiseAbs();
+  motion_.resize(steps.rows());
+  for (Eigen::Index d = 0; d < steps.rows(); ++d) {
+    std::vector<double> v(steps.cols());
+    Eigen::Map<Eigen::VectorXd>(v.data(), steps.cols()) = steps.row(d).transpose();
+    motion_[d] = Median(v);
+  }
+  radius_ = options_.ambiguity_scale * motion_;
+}
+
+std::vector<int64_t> CandidateSampler::NearestStatesOfOtherEpisodes(int64_t target, int count) const {
+  // A dimension that never moves gets a tiny unit: any difference in it is far.
+  const Eigen::ArrayXd unit = motion_.array().max(1e-12);
+  const Eigen::ArrayXd z = pool_.states.col(target).array();
+  std::map<int64_t, std::pair<double, int64_t>> nearest_per_episode;
+  for (int64_t j = 0; j < pool_.size(); ++j) {
+    if (pool_.episode_ids[j] == pool_.episode_ids[target]) continue;
+    const double d = ((pool_.states.col(j).array() - z) / unit).matrix().squaredNorm();
+    auto [it, inserted] = nearest_per_episode.try_emplace(pool_.episode_ids[j], d, j);
+    if (!inserted && d < it->second.first) it->second = {d, j};
+  }
+  std::vector<std::pair<double, int64_t>> ranked;
+  for (const auto& [episode, nearest] : nearest_per_episode) ranked.push_back(nearest);
+  const size_t k = std::min<size_t>(count, ranked.size());
+  std::partial_sort(ranked.begin(), ranked.begin() + k, ranked.end());
+  std::vector<int64_t> out;
+  for (size_t i = 0; i < k; ++i) out.push_back(ranked[i].second);
+  return out;
 }
 
 std::vector<int64_t> CandidateSampler::NearestSuccessors(int64_t target, int count) const {
@@ -98,6 +138,29 @@ int64_t CandidateSampler::OtherOperatorMatch(int64_t target, std::mt19937_64& rn
   return best;
 }
 
+namespace {
+
+// Removes the candidates in `slots` (ascending), keeping the truth's index right.
+void DropSlots(CandidateSet& set, const std::vector<int>& slots) {
+  std::vector<int> keep;
+  for (int i = 0, next = 0; i < set.size(); ++i) {
+    if (next < static_cast<int>(slots.size()) && slots[next] == i) {
+      ++next;
+    } else {
+      keep.push_back(i);
+    }
+  }
+  const Eigen::Map<const Eigen::VectorXi> index(keep.data(), static_cast<Eigen::Index>(keep.size()));
+  set.states = Eigen::MatrixXd(set.states(Eigen::all, index));
+  set.actions = Eigen::MatrixXd(set.actions(Eigen::all, index));
+  std::vector<int> sources;
+  for (int i : keep) sources.push_back(set.sources[i]);
+  set.sources = std::move(sources);
+  set.true_index = static_cast<int>(std::find(keep.begin(), keep.end(), set.true_index) - keep.begin());
+}
+
+}  // namespace
+
 CandidateSet CandidateSampler::Sample(int64_t target, std::mt19937_64& rng) const {
   return std::move(SampleChunk({target}, rng).front());
 }
@@ -106,9 +169,17 @@ std::vector<CandidateSet> CandidateSampler::SampleChunk(const std::vector<int64_
                                                         std::mt19937_64& rng) const {
   const int m = options_.num_candidates;
   const int dz = dynamics_.state_dim(), da = dynamics_.action_dim();
-  // Feasible slots wait for one batched inverse-dynamics solve: (set, slot) and the problem.
-  std::vector<std::pair<size_t, int>> feasible_slots;
-  std::vector<Eigen::VectorXd> feasible_starts, feasible_aims, feasible_guesses;
+  // Pasts whose action waits for one batched inverse-dynamics solve. A feasible past has
+  // its slot; a neighbours try is one of several per slot, the slots filled afterwards
+  // with the tries that reach z'.
+  struct PendingSolve {
+    size_t set;
+    int slot;  // -1 for a neighbours try
+  };
+  std::vector<PendingSolve> pending;
+  std::vector<Eigen::VectorXd> starts, aims, guesses;
+  std::vector<std::vector<int>> neighbour_slots(targets.size());  // per set: its neighbours slots
+  std::vector<std::vector<size_t>> neighbour_tries(targets.size());  // per set: pending indices
   std::vector<CandidateSet> sets;
   for (int64_t target : targets) {
     if (target < 0 || target >= pool_.size()) {
@@ -116,6 +187,7 @@ std::vector<CandidateSet> CandidateSampler::SampleChunk(const std::vector<int64_
                                           "target " + std::to_string(target) + " is outside the pool.");
     }
     CandidateSet& set = sets.emplace_back();
+    const size_t set_index = sets.size() - 1;
     set.states.resize(dz, m);
     set.actions.resize(da, m);
     set.sources.assign(m, -1);
@@ -133,6 +205,19 @@ std::vector<CandidateSet> CandidateSampler::SampleChunk(const std::vector<int64_
     int next_neighbour = 0;
 
     const Eigen::VectorXd z = pool_.states.col(target), next = pool_.next_states.col(target);
+    // It aims at z'* plus a draw of the physics noise: the candidate is then as likely
+    // under physics as the truth is, rather than a perfect fit that beats it.
+    const auto solve_action_later = [&](int slot, const Eigen::VectorXd& start) {
+      const Eigen::VectorXd guess = (next - start).head(std::min(dz, da)) / dt_;
+      Eigen::VectorXd initial = Eigen::VectorXd::Zero(da);
+      initial.head(guess.size()) = guess;
+      Eigen::VectorXd aim = next;
+      for (int d = 0; d < dz; ++d) aim[d] += dynamics_.noise().sigma()[d] * StandardNormal(rng);
+      pending.push_back({set_index, slot});
+      starts.push_back(start);
+      aims.push_back(std::move(aim));
+      guesses.push_back(std::move(initial));
+    };
     int slot = 0;
     for (int i = 0; i < m; ++i) {
       if (i == set.true_index) {
@@ -168,21 +253,14 @@ std::vector<CandidateSet> CandidateSampler::SampleChunk(const std::vector<int64_
         }
         case CandidateGenerator::kFeasible: {
           Eigen::VectorXd start = z;
-          for (int d = 0; d < dz; ++d) start[d] += options_.feasible_state_noise * StandardNormal(rng);
-          const Eigen::VectorXd guess = (next - start).head(std::min(dz, da)) / dt_;
-          Eigen::VectorXd initial = Eigen::VectorXd::Zero(da);
-          initial.head(guess.size()) = guess;
-          // Aim at z'* plus a draw of the physics noise: the candidate is then as likely
-          // under physics as the truth is, rather than a perfect fit that beats it.
-          Eigen::VectorXd aim = next;
-          for (int d = 0; d < dz; ++d) aim[d] += dynamics_.noise().sigma()[d] * StandardNormal(rng);
+          for (int d = 0; d < dz; ++d) start[d] += radius_[d] * StandardNormal(rng);
           set.states.col(i) = start;
-          feasible_slots.emplace_back(sets.size() - 1, i);
-          feasible_starts.push_back(std::move(start));
-          feasible_aims.push_back(std::move(aim));
-          feasible_guesses.push_back(std::move(initial));
+          solve_action_later(i, start);
           break;
         }
+        case CandidateGenerator::kNeighbours:
+          neighbour_slots[set_index].push_back(i);  // filled after the solves
+          break;
         case CandidateGenerator::kMap: {
           const int64_t j = neighbours[next_neighbour++ % neighbours.size()];
           PastProblem problem(dynamics_, next);
@@ -196,20 +274,55 @@ std::vector<CandidateSet> CandidateSampler::SampleChunk(const std::vector<int64_
         }
       }
     }
-  }
-  if (!feasible_slots.empty()) {
-    const auto columns = [](const std::vector<Eigen::VectorXd>& v) {
-      Eigen::MatrixXd out(v.front().size(), static_cast<Eigen::Index>(v.size()));
-      for (size_t c = 0; c < v.size(); ++c) out.col(c) = v[c];
-      return out;
-    };
-    const std::vector<SolvedPast> solved = SolveInverseDynamicsBatch(
-        dynamics_, columns(feasible_starts), columns(feasible_aims), columns(feasible_guesses), options_.solver);
-    for (size_t c = 0; c < feasible_slots.size(); ++c) {
-      CandidateSet& set = sets[feasible_slots[c].first];
-      set.solver_failures += !solved[c].summary.converged();
-      set.actions.col(feasible_slots[c].second) = solved[c].action;
+    // Neighbours: the nearest states of other episodes, `neighbour_tries` per slot.
+    const int wanted = static_cast<int>(neighbour_slots[set_index].size());
+    if (wanted > 0) {
+      const std::vector<int64_t> tries = NearestStatesOfOtherEpisodes(target, wanted * options_.neighbour_tries);
+      if (tries.empty()) {
+        hpn::internal::ThrowInvalidArgument("CandidateSampler::Sample",
+                                            "the neighbours generator needs a pool of at least 2 episodes.");
+      }
+      for (int64_t j : tries) {
+        neighbour_tries[set_index].push_back(pending.size());
+        solve_action_later(-1, pool_.states.col(j));
+      }
     }
+  }
+  if (pending.empty()) return sets;
+
+  const auto columns = [](const std::vector<Eigen::VectorXd>& v) {
+    Eigen::MatrixXd out(v.front().size(), static_cast<Eigen::Index>(v.size()));
+    for (size_t c = 0; c < v.size(); ++c) out.col(c) = v[c];
+    return out;
+  };
+  const std::vector<SolvedPast> solved =
+      SolveInverseDynamicsBatch(dynamics_, columns(starts), columns(aims), columns(guesses), options_.solver);
+  for (size_t c = 0; c < pending.size(); ++c) {
+    if (pending[c].slot < 0) continue;
+    CandidateSet& set = sets[pending[c].set];
+    set.solver_failures += !solved[c].summary.converged();
+    set.actions.col(pending[c].slot) = solved[c].action;
+  }
+  // Each neighbours slot takes the nearest try that reaches z' (inside F). Slots that no
+  // try fills are dropped: the set is smaller, never padded with pasts physics rules out.
+  Eigen::VectorXd predicted(dz);
+  for (size_t s = 0; s < sets.size(); ++s) {
+    const std::vector<int>& slots = neighbour_slots[s];
+    if (slots.empty()) continue;
+    CandidateSet& set = sets[s];
+    set.neighbour_slots = static_cast<int>(slots.size());
+    const Eigen::VectorXd next = pool_.next_states.col(targets[s]);
+    size_t filled = 0;
+    for (size_t c : neighbour_tries[s]) {
+      if (filled == slots.size()) break;
+      dynamics_.Predict(starts[c].data(), solved[c].action.data(), predicted.data());
+      if (!feasible_.Contains(dynamics_.noise().Mahalanobis2(predicted - next))) continue;
+      set.states.col(slots[filled]) = starts[c];
+      set.actions.col(slots[filled]) = solved[c].action;
+      ++filled;
+    }
+    set.neighbours_filled = static_cast<int>(filled);
+    if (filled < slots.size()) DropSlots(set, std::vector<int>(slots.begin() + filled, slots.end()));
   }
   return sets;
 }

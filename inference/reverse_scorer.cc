@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <mutex>
 #include <numeric>
 #include <string>
@@ -17,7 +18,6 @@ void ReverseScoringOptions::Validate() const {
   hpn::internal::CheckPositive("ReverseScoringOptions", "num_trials", num_trials);
   hpn::internal::CheckNonNegative("ReverseScoringOptions", "lambda", lambda);
   hpn::internal::CheckPositive("ReverseScoringOptions", "chunk_size", chunk_size);
-  FeasibleSet(1, feasible_probability);  // throws for a probability outside (0, 1)
 }
 
 nlohmann::json ReverseScoringOptions::ToJson() const {
@@ -25,7 +25,6 @@ nlohmann::json ReverseScoringOptions::ToJson() const {
   j["num_trials"] = num_trials;
   j["lambda"] = lambda;
   j["chunk_size"] = chunk_size;
-  j["feasible_probability"] = feasible_probability;
   j["precision"] = ToString(precision);
   j["seed"] = seed;
   return j;
@@ -62,7 +61,7 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   const TransitionTable table = test.Flatten();
   const CandidateSampler sampler(table, dynamics, pooled, test.metadata.dt, options.candidates);
   const CandidateScorer scorer(dynamics, habits, pooled, options.precision, options.physics);
-  const FeasibleSet feasible(dynamics.state_dim(), options.feasible_probability);
+  const FeasibleSet feasible(dynamics.state_dim(), options.candidates.feasible_probability);
 
   // Targets: a seeded sample of the test transitions.
   std::vector<int64_t> targets(table.size());
@@ -72,6 +71,20 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   targets.resize(std::min<int64_t>(options.num_trials, table.size()));
   const int64_t num_trials = static_cast<int64_t>(targets.size());
   const int64_t num_chunks = (num_trials + options.chunk_size - 1) / options.chunk_size;
+
+  // Each generator's candidates alone, with the truth (renormalised over those).
+  std::vector<CandidateGenerator> generators;
+  for (CandidateGenerator g : options.candidates.generators) {
+    if (std::find(generators.begin(), generators.end(), g) == generators.end()) generators.push_back(g);
+  }
+  std::vector<std::vector<std::vector<TrialRecord>>> generator_chunks(generators.size(),
+                                                                      std::vector<std::vector<TrialRecord>>(num_chunks));
+  // A generator's share of M: the slots it fills in turn, plus the truth.
+  std::vector<int> generator_sizes(generators.size(), 1);
+  for (int slot = 0; slot < options.candidates.num_candidates - 1; ++slot) {
+    const CandidateGenerator g = options.candidates.generators[slot % options.candidates.generators.size()];
+    generator_sizes[std::find(generators.begin(), generators.end(), g) - generators.begin()] += 1;
+  }
 
   std::vector<std::vector<TrialRecord>> chunks(num_chunks);
   std::mutex progress_mutex;
@@ -92,12 +105,29 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
     const std::vector<CandidateScores> scores = scorer.Score(pointers, next, u);
     for (int64_t i = 0; i < last - first; ++i) {
       const int64_t target = chunk_targets[i];
-      TrialRecord r = EvaluateTrial(scores[i], sets[i].true_index, table.operator_ids[target], options.lambda, feasible);
-      r.trial = first + i;
-      r.transition = target;
-      r.task_id = table.task_ids[target];
+      const auto label = [&](TrialRecord r) {
+        r.trial = first + i;
+        r.transition = target;
+        r.episode_id = table.episode_ids[target];
+        r.task_id = table.task_ids[target];
+        return r;
+      };
+      TrialRecord r = label(
+          EvaluateTrial(scores[i], sets[i].true_index, table.operator_ids[target], options.lambda, feasible));
       r.solver_failures = sets[i].solver_failures;
+      r.neighbour_slots = sets[i].neighbour_slots;
+      r.neighbours_filled = sets[i].neighbours_filled;
       chunks[c].push_back(std::move(r));
+      for (size_t g = 0; g < generators.size(); ++g) {
+        std::vector<int> columns;
+        int true_column = 0;
+        for (int m = 0; m < sets[i].size(); ++m) {
+          if (m == sets[i].true_index) true_column = static_cast<int>(columns.size());
+          if (m == sets[i].true_index || sets[i].sources[m] == static_cast<int>(generators[g])) columns.push_back(m);
+        }
+        generator_chunks[g][c].push_back(label(EvaluateTrial(SelectCandidates(scores[i], columns), true_column,
+                                                             table.operator_ids[target], options.lambda, feasible)));
+      }
     }
     if (options.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -107,12 +137,32 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   });
 
   // Reduce in chunk order: the same sums whatever the thread count.
-  std::vector<TrialRecord> trials;
-  for (std::vector<TrialRecord>& chunk : chunks) {
-    for (TrialRecord& r : chunk) trials.push_back(std::move(r));
+  const auto in_order = [](std::vector<std::vector<TrialRecord>>& pieces) {
+    std::vector<TrialRecord> trials;
+    for (std::vector<TrialRecord>& chunk : pieces) {
+      for (TrialRecord& r : chunk) trials.push_back(std::move(r));
+    }
+    return trials;
+  };
+  ReverseScoringResult result =
+      AggregateTrials(in_order(chunks), habits.num_operators(), options.candidates.num_candidates, pooled.has_value());
+  for (size_t g = 0; g < generators.size(); ++g) {
+    ReverseScoringResult alone = AggregateTrials(in_order(generator_chunks[g]), habits.num_operators(),
+                                                 generator_sizes[g], pooled.has_value());
+    alone.trials.clear();  // the parent keeps the per-trial records
+    result.by_generator.push_back({ToString(generators[g]), std::move(alone)});
   }
-  return AggregateTrials(std::move(trials), habits.num_operators(), options.candidates.num_candidates,
-                         pooled.has_value());
+  result.physics_calibration = PhysicsCalibration(dynamics, table, feasible);
+  result.ambiguity_radius = sampler.ambiguity_radius();
+  return result;
+}
+
+double PhysicsCalibration(DynamicsView dynamics, const TransitionTable& table, const FeasibleSet& feasible) {
+  const Eigen::MatrixXd residuals = dynamics.PredictBatch(table.states, table.actions) - table.next_states;
+  const Eigen::VectorXd mahalanobis2 = dynamics.noise().Mahalanobis2Block(residuals);
+  int64_t inside = 0;
+  for (Eigen::Index i = 0; i < mahalanobis2.size(); ++i) inside += feasible.Contains(mahalanobis2[i]);
+  return static_cast<double>(inside) / static_cast<double>(mahalanobis2.size());
 }
 
 Eigen::MatrixXd EpisodeLogLikelihoods(HabitsView habits, const Dataset& data) {
@@ -143,6 +193,7 @@ OperatorIdentification IdentifyOperators(HabitsView habits, const Dataset& test)
     correct += best == e.operator_id;
     out.num_episodes += 1;
   }
+  out.num_correct = correct;
   out.top1 = out.num_episodes ? static_cast<double>(correct) / out.num_episodes : 0.0;
   return out;
 }

@@ -27,6 +27,7 @@ TrialRecord EvaluateTrial(const CandidateScores& s, int true_index, int operator
   TrialRecord r;
   r.true_index = true_index;
   r.operator_id = operator_id;
+  r.num_candidates = static_cast<int>(s.physics.size());
   const Posterior physics = Posterior::FromLogJoint(LogJoint(s.physics));
   r.mass_physics_only = physics.Mass(true_index);
   r.top1_physics_only = physics.Argmax() == true_index;
@@ -57,7 +58,20 @@ TrialRecord EvaluateTrial(const CandidateScores& s, int true_index, int operator
     r.top1_pooled_habit = p.Argmax() == true_index;
   }
   r.gt_feasible = feasible.Contains(s.mahalanobis2[true_index]);
+  int inside = 0;
+  for (int m = 0; m < s.mahalanobis2.size(); ++m) inside += m == true_index || feasible.Contains(s.mahalanobis2[m]);
+  r.effective_chance = 1.0 / inside;
   return r;
+}
+
+CandidateScores SelectCandidates(const CandidateScores& s, const std::vector<int>& columns) {
+  const Eigen::Map<const Eigen::VectorXi> index(columns.data(), static_cast<Eigen::Index>(columns.size()));
+  CandidateScores out;
+  out.physics = s.physics(index);
+  out.mahalanobis2 = s.mahalanobis2(index);
+  out.habit = s.habit(Eigen::all, index);
+  if (s.pooled.size() > 0) out.pooled = s.pooled(index);
+  return out;
 }
 
 ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_operators, int num_candidates,
@@ -67,10 +81,9 @@ ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_op
   ReverseScoringResult result;
   result.num_operators = k;
   result.num_candidates = num_candidates;
-  result.top1_chance = 1.0 / num_candidates;
   Eigen::MatrixXd wins = Eigen::MatrixXd::Zero(k, k);
   Eigen::VectorXd counts = Eigen::VectorXd::Zero(k);
-  double pooled_sum = 0.0, pooled_top1 = 0.0, wins_sum = 0.0;
+  double pooled_sum = 0.0, pooled_top1 = 0.0, wins_sum = 0.0, slots = 0.0, filled = 0.0;
   for (const TrialRecord& r : trials) {
     result.mass_gt_physics_only += r.mass_physics_only;
     result.mass_gt_correct_habit += r.mass_correct_habit;
@@ -79,6 +92,11 @@ ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_op
     result.top1_correct_habit += r.top1_correct_habit;
     result.top1_wrong_habit += r.top1_wrong_habit;
     result.gt_feasible += r.gt_feasible;
+    result.effective_chance += r.effective_chance;
+    result.top1_chance += 1.0 / r.num_candidates;
+    result.mean_candidates += r.num_candidates;
+    slots += r.neighbour_slots;
+    filled += r.neighbours_filled;
     result.solver_failures += r.solver_failures;
     wins_sum += r.wins;
     counts[r.operator_id] += 1;
@@ -96,9 +114,14 @@ ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_op
   result.top1_correct_habit /= n;
   result.top1_wrong_habit /= n;
   result.gt_feasible /= n;
+  result.effective_chance /= n;
+  result.top1_chance /= n;
+  result.mean_candidates /= n;
+  if (slots > 0) result.neighbours_fill = filled / slots;
   result.mass_lift = result.mass_gt_correct_habit - result.mass_gt_physics_only;
   result.win_rate = k > 1 ? wins_sum / (n * (k - 1)) : kNaN;
   result.mass_gt_pooled_habit = has_pooled ? pooled_sum / n : kNaN;
+  result.habit_specific_lift = result.mass_gt_correct_habit - result.mass_gt_pooled_habit;
   result.top1_pooled_habit = has_pooled ? pooled_top1 / n : kNaN;
   result.win_matrix = wins;
   for (int i = 0; i < k; ++i) {
@@ -110,12 +133,13 @@ ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_op
 }
 
 nlohmann::json ReverseScoringResult::ToJson() const {
-  return {{"mass_gt",
+  nlohmann::json j = {{"mass_gt",
            {{"physics_only", mass_gt_physics_only},
             {"correct_habit", mass_gt_correct_habit},
             {"wrong_habit", NumberOrNull(mass_gt_wrong_habit)},
             {"pooled_habit", NumberOrNull(mass_gt_pooled_habit)}}},
           {"mass_lift", mass_lift},
+          {"habit_specific_lift", NumberOrNull(habit_specific_lift)},
           {"win_rate", NumberOrNull(win_rate)},
           {"win_matrix", hpn::internal::MatrixToJsonRows(win_matrix)},
           {"top1",
@@ -125,10 +149,23 @@ nlohmann::json ReverseScoringResult::ToJson() const {
             {"pooled_habit", NumberOrNull(top1_pooled_habit)},
             {"chance", top1_chance}}},
           {"gt_feasible", gt_feasible},
+          {"effective_chance", effective_chance},
           {"num_trials", static_cast<int64_t>(trials.size())},
           {"num_candidates", num_candidates},
+          {"mean_candidates", mean_candidates},
           {"num_operators", num_operators},
           {"solver_failures", solver_failures}};
+  if (std::isfinite(physics_calibration)) j["physics_calibration"] = physics_calibration;
+  if (std::isfinite(neighbours_fill)) j["neighbours_fill"] = neighbours_fill;
+  if (!by_generator.empty()) {
+    nlohmann::json& by = j["by_generator"];
+    for (const GeneratorScoring& g : by_generator) {
+      nlohmann::json figures = g.result.ToJson();
+      figures.erase("num_trials");  // the parent's; the generator's share of M is its own
+      by[g.generator] = std::move(figures);
+    }
+  }
+  return j;
 }
 
 }  // namespace hpn::inference

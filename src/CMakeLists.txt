@@ -11,6 +11,7 @@ add_library(hpn
   report.cc
   rng.cc
   split.cc
+  statistics.cc
 )
 add_library(hpn::core ALIAS hpn)
 target_include_directories(hpn PUBLIC
@@ -26,4 +27,4 @@ target_include_directories(hpn PUBLIC
 target_compile_definitions(hpn PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
 target_link_libraries(hpn
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE HDF5::HDF5 $<BUILD_INTERFACE:hpn_compile_options>)
+  PRIVATE HDF5::HDF5 Boost::headers $<BUILD_INTERFACE:hpn_compile_options>)

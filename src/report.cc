@@ -114,22 +114,6 @@ void Aggregate(const std::vector<const nlohmann::json*>& nodes, nlohmann::json* 
 
 }  // namespace
 
-MeanAndStd SampleMeanAndStd(const std::vector<double>& values) {
-  MeanAndStd out;
-  out.count = static_cast<int64_t>(values.size());
-  if (values.empty()) return out;
-  // Two passes: the mean first, then the squared deviations from it. The one-pass
-  // sum-of-squares formula cancels catastrophically when the mean dwarfs the spread.
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  out.mean = sum / static_cast<double>(values.size());
-  if (values.size() < 2) return out;
-  double squares = 0.0;
-  for (double v : values) squares += (v - out.mean) * (v - out.mean);
-  out.std = std::sqrt(squares / static_cast<double>(values.size() - 1));
-  return out;
-}
-
 nlohmann::json AggregateRuns(const std::vector<nlohmann::json>& runs) {
   if (runs.empty()) internal::ThrowInvalidArgument("AggregateRuns", "there are no runs.");
   std::vector<const nlohmann::json*> nodes;

@@ -7,6 +7,7 @@ add_library(hpn_studies
   past_studies.cc
   readout_studies.cc
   reverse_scoring_study.cc
+  scoring_intervals.cc
   seeded_runs.cc
   study_world.cc
 )

@@ -30,11 +30,31 @@ nlohmann::json ScoringRecord(const inference::ReverseScoringResult& run,
   return record;
 }
 
+// The feasible generator's radius per state dimension, for the configuration: the mean
+// over runs (they agree unless each run drew its own world).
+nlohmann::json AmbiguityRadius(const std::vector<inference::ReverseScoringResult>& runs) {
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(runs.front().ambiguity_radius.size());
+  for (const inference::ReverseScoringResult& r : runs) mean += r.ambiguity_radius / static_cast<double>(runs.size());
+  return std::vector<double>(mean.data(), mean.data() + mean.size());
+}
+
+// What every reverse-scoring report adds after the seeds' aggregation.
+void AddScoringSummary(nlohmann::json& report, nlohmann::json& config,
+                       const std::vector<inference::ReverseScoringResult>& runs,
+                       const std::vector<inference::OperatorIdentification>& identifications,
+                       const IntervalOptions& intervals) {
+  report["intervals"] = ScoringIntervals(runs, identifications, intervals);
+  config["ambiguity_radius"] = AmbiguityRadius(runs);
+  config["intervals"] = intervals.ToJson();
+}
+
 }  // namespace
 
 ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inference::ReverseScoringOptions options,
-                           const std::vector<uint64_t>& seeds, const StudyContext& context) {
+                           const std::vector<uint64_t>& seeds, const IntervalOptions& intervals,
+                           const StudyContext& context) {
   CheckSeeds(seeds);
+  intervals.Validate();
   ScoringRuns out;
   out.seeds = seeds;
   const int64_t trials = std::min<int64_t>(options.num_trials, test.num_transitions());
@@ -56,6 +76,7 @@ ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inf
   out.report["operator_identification"] = identification.ToJson();
   nlohmann::json config = options.ToJson();
   config.erase("seed");
+  AddScoringSummary(out.report, config, out.runs, {identification}, intervals);
   StampReport(out.report, "score", context.command, config);
   return out;
 }
@@ -80,11 +101,16 @@ void WriteTrialsCsv(const ScoringRuns& scoring, const std::string& path) {
 nlohmann::json ReverseScoringStudyOptions::ToJson() const {
   nlohmann::json s = scoring.ToJson();
   s.erase("seed");
-  return {{"world", world.ToJson()}, {"scoring", s}, {"scope", studies::ToString(scope)}, {"world_seed", world_seed}};
+  return {{"world", world.ToJson()},
+          {"scoring", s},
+          {"scope", studies::ToString(scope)},
+          {"world_seed", world_seed},
+          {"intervals", intervals.ToJson()}};
 }
 
 ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& options, const StudyContext& context) {
   CheckSeeds(options.seeds);
+  nlohmann::json config = options.ToJson();
   const StudyModels all{true, true, true};
   ReverseScoringStudy out;
   // The physics-facing readout of the world's f: the shuffle ratio on the test episodes.
@@ -95,18 +121,22 @@ ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& opt
   if (options.scope == SeedScope::kCandidates) {
     out.world = MakeStudyWorld(options.world, options.world_seed, all, context);
     const ScoringRuns scoring = ScoreOverSeeds({*out.world.f, *out.world.habits, *out.world.pooled}, out.world.split.test,
-                                               options.scoring, options.seeds, context);
+                                               options.scoring, options.seeds, options.intervals, context);
     out.report = scoring.report;
     out.report.update(shuffle_record(out.world, options.world_seed));
+    config["ambiguity_radius"] = scoring.report["config"]["ambiguity_radius"];
   } else {
     std::vector<nlohmann::json> per_seed;
+    std::vector<inference::ReverseScoringResult> runs;
+    std::vector<inference::OperatorIdentification> identifications;
     for (size_t i = 0; i < options.seeds.size(); ++i) {
       const uint64_t seed = options.seeds[i];
       StudyWorld w = MakeStudyWorld(options.world, seed, all, context);
       inference::ReverseScoringOptions scoring = options.scoring;
       scoring.seed = seed;
-      const inference::ReverseScoringResult run = inference::ScoreReverse(*w.f, *w.habits, *w.pooled, w.split.test, scoring);
-      nlohmann::json record = ScoringRecord(run, inference::IdentifyOperators(*w.habits, w.split.test));
+      runs.push_back(inference::ScoreReverse(*w.f, *w.habits, *w.pooled, w.split.test, scoring));
+      identifications.push_back(inference::IdentifyOperators(*w.habits, w.split.test));
+      nlohmann::json record = ScoringRecord(runs.back(), identifications.back());
       record.update(shuffle_record(w, seed));
       record["seed"] = seed;
       per_seed.push_back(std::move(record));
@@ -114,10 +144,11 @@ ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& opt
       if (i == 0) out.world = std::move(w);
     }
     out.report = SeededReport(per_seed, options.seeds, SeedScope::kPipeline);
+    AddScoringSummary(out.report, config, runs, identifications, options.intervals);
   }
   out.report["world"] = nlohmann::json::parse(out.world.data.metadata.world_config_json);
   out.report["dataset"] = SummarizeDataset(out.world.data);
-  StampReport(out.report, "reverse_scoring", context.command, options.ToJson());
+  StampReport(out.report, "reverse_scoring", context.command, config);
   return out;
 }
 

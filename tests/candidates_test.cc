@@ -1,3 +1,5 @@
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -104,10 +106,11 @@ TEST(CandidateSampler, FeasibleCandidatesLieInsideTheFeasibleSet) {
   CandidateOptions options;
   options.num_candidates = 11;
   options.generators = {CandidateGenerator::kFeasible};
-  // States a few noise scales from the truth, where the small f has seen data to reach
-  // from (on a full corpus the default 0.02 rad is within reach).
-  options.feasible_state_noise = 0.005;
+  // States a quarter of a step of motion from the truth, where the small f has seen data
+  // to reach from (on a full corpus the default, one step, is within reach).
+  options.ambiguity_scale = 0.25;
   const CandidateSampler sampler(pool, m.f, std::nullopt, m.data.metadata.dt, options);
+  const Eigen::VectorXd radius = sampler.ambiguity_radius();
   const FeasibleSet feasible(7);
   std::mt19937_64 rng(4);
   std::vector<int64_t> targets;
@@ -122,12 +125,12 @@ TEST(CandidateSampler, FeasibleCandidatesLieInsideTheFeasibleSet) {
       Eigen::VectorXd w(7);
       physics(sets[s].states.col(i).data(), sets[s].actions.col(i).data(), w.data());
       inside += feasible.Contains(w.squaredNorm());
-      squared_offset += (sets[s].states.col(i) - pool.states.col(targets[s])).squaredNorm();
+      squared_offset += ((sets[s].states.col(i) - pool.states.col(targets[s])).array() / radius.array()).square().sum();
       ++count;
     }
   }
   EXPECT_GE(static_cast<double>(inside) / count, 0.95) << inside << " of " << count;
-  EXPECT_NEAR(std::sqrt(squared_offset / (7.0 * count)), 0.005, 0.0008);  // the state noise's std
+  EXPECT_NEAR(std::sqrt(squared_offset / (7.0 * count)), 1.0, 0.15);  // offsets of std r_i per dimension
 }
 
 TEST(CandidateSampler, MapCandidatesConvergeNearTheSuccessor) {
@@ -162,6 +165,94 @@ TEST(CandidateSampler, AChunkDrawsWhatSampleDrawsInTurn) {
   }
 }
 
+// r_i = s * median |z'_i - z_i|: one step of motion per dimension, scaled.
+TEST(CandidateSampler, AmbiguityRadiusIsTheScaledMedianStep) {
+  const SmallModels m;
+  const TransitionTable pool = m.data.Flatten();
+  CandidateOptions options;
+  options.ambiguity_scale = 2.0;
+  const CandidateSampler sampler(pool, m.f, std::nullopt, m.data.metadata.dt, options);
+  ASSERT_EQ(sampler.ambiguity_radius().size(), pool.states.rows());
+  for (Eigen::Index d = 0; d < pool.states.rows(); ++d) {
+    std::vector<double> steps;
+    for (int64_t j = 0; j < pool.size(); ++j) steps.push_back(std::abs(pool.next_states(d, j) - pool.states(d, j)));
+    std::sort(steps.begin(), steps.end());
+    const size_t n = steps.size();
+    const double median = n % 2 ? steps[n / 2] : 0.5 * (steps[n / 2 - 1] + steps[n / 2]);
+    EXPECT_DOUBLE_EQ(sampler.ambiguity_radius()[d], 2.0 * median) << "dimension " << d;
+  }
+}
+
+// The data with every episode twinned: a copy under another episode id whose states sit
+// 1e-4 rad from the original's, so every state has a reachable neighbour elsewhere.
+Dataset WithNearTwins(const Dataset& data) {
+  Dataset out = data;
+  for (const Episode& e : data.episodes) {
+    Episode twin = e;
+    twin.episode_id = e.episode_id + 100000;
+    twin.states.array() += 1e-4;
+    out.episodes.push_back(std::move(twin));
+  }
+  return out;
+}
+
+// Neighbours are states the robot really visited, in other episodes: one per episode,
+// the nearest first, each with an action that reaches z' (inside F).
+TEST(CandidateSampler, NeighboursAreReachingStatesOfOtherEpisodes) {
+  const SmallModels m;
+  const TransitionTable pool = WithNearTwins(m.data).Flatten();
+  CandidateOptions options;
+  options.num_candidates = 3;
+  options.generators = {CandidateGenerator::kNeighbours};
+  const CandidateSampler sampler(pool, m.f, std::nullopt, m.data.metadata.dt, options);
+  const FeasibleSet feasible(7);
+  std::mt19937_64 rng(3);
+  const int64_t target = 37;
+  const CandidateSet set = sampler.Sample(target, rng);
+  EXPECT_EQ(set.neighbour_slots, 2);
+  ASSERT_GE(set.neighbours_filled, 1);  // at least the twin reaches z'
+  EXPECT_EQ(set.size(), 1 + set.neighbours_filled);
+  const PhysicsFactor physics(m.f, pool.next_states.col(target));
+  std::set<int64_t> episodes;
+  for (int i = 0; i < set.size(); ++i) {
+    if (i == set.true_index) continue;
+    EXPECT_EQ(set.sources[i], static_cast<int>(CandidateGenerator::kNeighbours));
+    int64_t match = -1;
+    for (int64_t j = 0; j < pool.size() && match < 0; ++j) {
+      if (pool.states.col(j) == set.states.col(i)) match = j;
+    }
+    ASSERT_GE(match, 0) << "candidate " << i << " is not a state of the pool";
+    EXPECT_NE(pool.episode_ids[match], pool.episode_ids[target]);
+    EXPECT_TRUE(episodes.insert(pool.episode_ids[match]).second) << "two candidates from one episode";
+    Eigen::VectorXd w(7);
+    physics(set.states.col(i).data(), set.actions.col(i).data(), w.data());
+    EXPECT_TRUE(feasible.Contains(w.squaredNorm())) << "candidate " << i << " does not reach z'";
+  }
+  // The first neighbour is the target's twin: its state 1e-4 away in every joint.
+  const int first = set.true_index == 0 ? 1 : 0;
+  EXPECT_NEAR((set.states.col(first) - pool.states.col(target)).cwiseAbs().maxCoeff(), 1e-4, 1e-12);
+}
+
+// Where no other episode passes within reach, neighbours slots are dropped rather than
+// filled with pasts physics rules out.
+TEST(CandidateSampler, NeighboursThatCannotReachAreDropped) {
+  const SmallModels m;
+  Dataset far = m.data;
+  for (size_t e = 1; e < far.episodes.size(); ++e) far.episodes[e].states.array() += 0.5 * static_cast<double>(e);
+  const TransitionTable pool = far.Flatten();
+  CandidateOptions options;
+  options.num_candidates = 5;
+  options.generators = {CandidateGenerator::kNeighbours};
+  const CandidateSampler sampler(pool, m.f, std::nullopt, m.data.metadata.dt, options);
+  std::mt19937_64 rng(1);
+  const CandidateSet set = sampler.Sample(3, rng);  // in episode 0, 0.5 rad from the rest
+  EXPECT_EQ(set.neighbour_slots, 4);
+  EXPECT_EQ(set.neighbours_filled, 0);
+  EXPECT_EQ(set.size(), 1);
+  EXPECT_EQ(set.true_index, 0);
+  EXPECT_EQ(set.states.col(0), pool.states.col(3));
+}
+
 TEST(CandidateSampler, RefusesBadInput) {
   const SmallModels m;
   const TransitionTable pool = m.data.Flatten();
@@ -169,9 +260,9 @@ TEST(CandidateSampler, RefusesBadInput) {
   options.num_candidates = 1;
   EXPECT_THROW(CandidateSampler(pool, m.f, std::nullopt, 0.05, options), std::invalid_argument);
   options.num_candidates = 4;
-  options.feasible_state_noise = -1.0;
+  options.ambiguity_scale = -1.0;
   EXPECT_THROW(CandidateSampler(pool, m.f, std::nullopt, 0.05, options), std::domain_error);
-  options.feasible_state_noise = 0.02;
+  options.ambiguity_scale = 1.0;
   const CandidateSampler sampler(pool, m.f, std::nullopt, 0.05, options);
   std::mt19937_64 rng(0);
   EXPECT_THROW(sampler.Sample(pool.size(), rng), std::invalid_argument);

@@ -130,7 +130,10 @@ TEST_F(CliReports, ReportToStdoutIsJsonAndTheSummaryGoesToStderr) {
 TEST_F(CliReports, OneOperatorLeavesTheWinRateUndefinedNotAnError) {
   const Result r = RunHpn(Score("one", "one", "--out " + Path("one.json")));
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("win rate n/a"), std::string::npos) << r.out;
+  // The summary's win-rate row prints n/a as its mean.
+  const size_t row = r.out.find("win rate (correct vs wrong prior)");
+  ASSERT_NE(row, std::string::npos) << r.out;
+  EXPECT_NE(r.out.substr(row, r.out.find('\n', row) - row).find("n/a"), std::string::npos) << r.out;
   const nlohmann::json report = testing::ReadJsonFile(Path("one.json"));
   EXPECT_TRUE(report["win_rate"].is_null());
   EXPECT_TRUE(report["mass_gt"]["wrong_habit"].is_null());

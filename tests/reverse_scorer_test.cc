@@ -1,10 +1,15 @@
 #include <tbb/global_control.h>
 
+#include <cmath>
+#include <numeric>
+
 #include <gtest/gtest.h>
 
 #include "hpn/inference/factors.h"
 #include "hpn/inference/posterior.h"
+#include "hpn/inference/physics_factor.h"
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/rng.h"
 #include "hpn/models/model_training.h"
 #include "hpn/split.h"
 #include "small_models.h"
@@ -65,7 +70,11 @@ TEST(CandidateScorer, FloatAgreesWithDoubleAndFoldingIsExact) {
     const Posterior p64 = Posterior::FromLogJoint(f64[i].physics + f64[i].habit.row(1).transpose());
     const Posterior p32 = Posterior::FromLogJoint(f32[i].physics + f32[i].habit.row(1).transpose());
     EXPECT_EQ(p64.Argmax(), p32.Argmax());
-    EXPECT_LT((p64.log_probabilities() - p32.log_probabilities()).cwiseAbs().maxCoeff(), 1e-2);
+    // float32 rounding is relative: 1e-4 of |log p| (a candidate physics rules out by
+    // 6e4 nats may differ by 1e-2; the plausible ones, |log p| ~ 1, agree to 2e-4).
+    const Eigen::ArrayXd gap = (p64.log_probabilities() - p32.log_probabilities()).array().abs();
+    const Eigen::ArrayXd scale = 1.0 + p64.log_probabilities().array().abs();
+    EXPECT_LT((gap / scale).maxCoeff(), 1e-4);
     EXPECT_LT((f64[i].pooled - f32[i].pooled).cwiseAbs().maxCoeff(),
               1e-4 * (1 + f64[i].pooled.cwiseAbs().maxCoeff()));
   }
@@ -148,6 +157,96 @@ TEST(ScoreReverse, PhysicsLikelihoodPlugsIn) {
     return Eigen::VectorXd::Zero(z.cols() - 1).eval();
   };
   EXPECT_THROW(ScoreReverse(m.f, m.g, std::nullopt, m.data, options), std::invalid_argument);
+}
+
+// Each generator alone: its trials are the full trials restricted to the truth and that
+// generator's candidates, renormalised; the baselines follow their definitions.
+TEST(ScoreReverse, ByGeneratorAndBaselinesFollowTheirDefinitions) {
+  const SmallModels m;
+  ReverseScoringOptions options;
+  options.num_trials = 30;
+  options.candidates.num_candidates = 10;
+  options.candidates.generators = {CandidateGenerator::kDataset, CandidateGenerator::kShuffled,
+                                   CandidateGenerator::kFeasible};
+  const ReverseScoringResult r = ScoreReverse(m.f, m.g, m.pooled, m.data, options);
+  ASSERT_EQ(r.by_generator.size(), 3u);
+  EXPECT_EQ(r.by_generator[0].generator, "dataset");
+  // Nine slots in turn: three each, plus the truth.
+  for (const GeneratorScoring& g : r.by_generator) {
+    EXPECT_EQ(g.result.num_candidates, 4);
+    EXPECT_DOUBLE_EQ(g.result.top1_chance, 0.25);
+    EXPECT_EQ(g.result.trials.size(), 0u);  // the parent keeps the trial records
+    EXPECT_GE(g.result.effective_chance, 0.25 - 1e-12);
+    EXPECT_LE(g.result.effective_chance, 1.0);
+  }
+  EXPECT_NEAR(r.habit_specific_lift, r.mass_gt_correct_habit - r.mass_gt_pooled_habit, 1e-15);
+  double chance = 0.0;
+  for (const TrialRecord& t : r.trials) chance += t.effective_chance;
+  EXPECT_NEAR(r.effective_chance, chance / r.trials.size(), 1e-15);
+  EXPECT_GE(r.effective_chance, 0.1);  // 1 / M at least: F never excludes the truth here
+  EXPECT_GT(r.physics_calibration, 0.5);
+  EXPECT_LE(r.physics_calibration, 1.0);
+  EXPECT_EQ(r.ambiguity_radius.size(), 7);
+
+  // Recompute the dataset generator's physics-only mass from scratch: the same targets and
+  // candidate sets (one chunk: the streams ScoreReverse documents), the truth and the
+  // dataset candidates kept, the physics scores renormalised over them.
+  const TransitionTable table = m.data.Flatten();
+  std::vector<int64_t> targets(table.size());
+  std::iota(targets.begin(), targets.end(), 0);
+  std::mt19937_64 target_rng(DeriveSeed(options.seed, 0));
+  Shuffle(targets, target_rng);
+  targets.resize(options.num_trials);
+  std::mt19937_64 chunk_rng(DeriveSeed(options.seed, 1));
+  const CandidateSampler sampler(table, m.f, m.pooled, m.data.metadata.dt, options.candidates);
+  const std::vector<CandidateSet> sets = sampler.SampleChunk(targets, chunk_rng);
+  double mass = 0.0;
+  for (size_t t = 0; t < sets.size(); ++t) {
+    std::vector<double> l;
+    double truth = 0.0;
+    for (int i = 0; i < sets[t].size(); ++i) {
+      if (i != sets[t].true_index && sets[t].sources[i] != static_cast<int>(CandidateGenerator::kDataset)) continue;
+      const PhysicsFactor physics(m.f, table.next_states.col(targets[t]));
+      l.push_back(LogLikelihood(physics, sets[t].states.col(i).data(), sets[t].actions.col(i).data()));
+      if (i == sets[t].true_index) truth = l.back();
+    }
+    const Eigen::ArrayXd log_joint = Eigen::Map<const Eigen::ArrayXd>(l.data(), static_cast<Eigen::Index>(l.size()));
+    const double log_sum = log_joint.maxCoeff() + std::log((log_joint - log_joint.maxCoeff()).exp().sum());
+    mass += std::exp(truth - log_sum);
+  }
+  EXPECT_NEAR(r.by_generator[0].result.mass_gt_physics_only, mass / sets.size(), 1e-8);
+  const nlohmann::json j = r.ToJson();
+  EXPECT_TRUE(j["by_generator"]["feasible"].contains("mass_lift"));
+  EXPECT_FALSE(j["by_generator"]["feasible"].contains("num_trials"));
+}
+
+TEST(ScoringMetrics, EffectiveChanceCountsTheFeasibleCandidatesAndTheTruth) {
+  CandidateScores s;
+  s.physics = Eigen::Vector4d(-1, -2, -3, -4);
+  s.habit = Eigen::MatrixXd::Zero(2, 4);
+  // Candidates 0 and 2 inside F (chi2_{1, 0.99} = 6.63), 1 and 3 outside; the truth is 3.
+  s.mahalanobis2 = Eigen::Vector4d(1.0, 50.0, 2.0, 40.0);
+  const FeasibleSet feasible(1, 0.99);
+  EXPECT_DOUBLE_EQ(EvaluateTrial(s, 3, 0, 1.0, feasible).effective_chance, 1.0 / 3);
+  EXPECT_DOUBLE_EQ(EvaluateTrial(s, 0, 0, 1.0, feasible).effective_chance, 1.0 / 2);
+  const CandidateScores picked = SelectCandidates(s, {3, 1});
+  EXPECT_EQ(picked.physics, Eigen::Vector2d(-4, -2));
+  EXPECT_EQ(picked.mahalanobis2, Eigen::Vector2d(40, 50));
+  EXPECT_EQ(picked.habit.cols(), 2);
+  EXPECT_DOUBLE_EQ(EvaluateTrial(picked, 0, 0, 1.0, feasible).effective_chance, 1.0);
+}
+
+// physics_calibration: the share of the scored set's true transitions inside F. f's own
+// training data is inside about as often as F's coverage says; with the next states
+// moved by 50 noise sigmas, none is.
+TEST(ScoreReverse, PhysicsCalibrationFallsOffDistribution) {
+  const SmallModels m;
+  const TransitionTable table = m.data.Flatten();
+  const FeasibleSet feasible(7, 0.99);
+  EXPECT_GT(PhysicsCalibration(m.f, table, feasible), 0.8);
+  TransitionTable moved = table;
+  moved.next_states.colwise() += 50.0 * m.f.noise().sigma();
+  EXPECT_EQ(PhysicsCalibration(m.f, moved, feasible), 0.0);
 }
 
 TEST(ScoreReverse, RefusesBadInput) {

@@ -15,21 +15,13 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
+#include "hpn/statistics.h"
 
 namespace hpn {
 
 // Writes `report` to `path` atomically. Throws DatasetError (kIo) on failure, and
 // std::domain_error if the report holds a NaN or Inf (JSON cannot), naming its key.
 void WriteJsonReport(const nlohmann::json& report, const std::filesystem::path& path);
-
-// The mean and the sample standard deviation (n - 1 in the denominator, two passes so a
-// large mean does not cancel the spread); std is NaN for fewer than two values.
-struct MeanAndStd {
-  double mean = 0.0;
-  double std = std::numeric_limits<double>::quiet_NaN();
-  int64_t count = 0;
-};
-MeanAndStd SampleMeanAndStd(const std::vector<double>& values);
 
 // Mean and sample standard deviation over runs of every number in a list of reports of
 // the same shape: {"mean": <same shape>, "std": <same shape>}. With one run every std is

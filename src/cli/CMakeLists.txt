@@ -18,6 +18,7 @@ add_executable(hpn_tool
   past_command.cc
   points_csv.cc
   score_command.cc
+  scoring_summary.cc
   train_command.cc
 )
 set_target_properties(hpn_tool PROPERTIES OUTPUT_NAME hpn)

@@ -10,6 +10,8 @@
 #include "hpn/studies/reverse_scoring_study.h"
 #include "model_flags.h"
 #include "progress_bars.h"
+#include "scoring_flags.h"
+#include "scoring_summary.h"
 
 namespace hpn::cli {
 
@@ -19,16 +21,14 @@ int RunScore(const Args& args) {
   double flow_rtol = 1e-4;
   SeedsFlags seeds_flags("0");
   inference::ReverseScoringOptions scoring;
+  studies::IntervalOptions intervals;
   Flags flags("score", "--data D --dynamics F --habits G [options] --out R");
   flags.Required("data", &data_path, "test dataset (.h5 or .csv)")
       .Required("dynamics", &dynamics_path, "dynamics model f (hpn train dynamics)")
       .Required("habits", &habits_path, "per-operator habit models (hpn train habit)")
-      .Optional("pooled-habits", &pooled_path, "pooled habit model, for the pooled prior")
-      .Add("candidates", &scoring.candidates.num_candidates, "candidates per trial M, the truth included",
-           "num_candidates")
-      .Add("generators", &generators, "comma list of dataset, shuffled, other_operator, feasible, map", "generator")
-      .Add("trials", &scoring.num_trials, "trials per seed (targets drawn from the data)", "num_trials")
-      .Add("lambda", &scoring.lambda, "habit weight")
+      .Optional("pooled-habits", &pooled_path, "pooled habit model, for the pooled prior and habit_specific_lift");
+  AddScoringFlags(flags, &scoring, &generators, &intervals);
+  flags
       .Add("chunk", &scoring.chunk_size, "trials scored per batch (bounds memory)", "chunk_size")
       .Add("precision", &precision, "float32 or float64 network evaluation")
       .Add("physics", &physics, "physics factor: gaussian (f's noise model) or flow (log p(z' | z, a) of --flow)")
@@ -41,11 +41,8 @@ int RunScore(const Args& args) {
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   const std::vector<uint64_t> seeds = seeds_flags.Seeds(flags);
-  flags.Check([&] {
-    scoring.candidates.generators = inference::ParseCandidateGenerators(generators);
-    scoring.precision = inference::ParsePrecision(precision);
-    scoring.Validate();
-  });
+  flags.Check([&] { scoring.precision = inference::ParsePrecision(precision); });
+  ApplyScoringFlags(flags, &scoring, generators, &intervals);
   if (physics != "gaussian" && physics != "flow") {
     flags.Fail("--physics is '" + physics + "', but must be gaussian or flow");
   }
@@ -80,7 +77,8 @@ int RunScore(const Args& args) {
   ProgressBars bars(!quiet);
   std::optional<inference::HabitsView> pooled_view;
   if (pooled) pooled_view = *pooled;
-  studies::ScoringRuns result = studies::ScoreOverSeeds({f, g, pooled_view}, data, scoring, seeds, bars.Context("score"));
+  studies::ScoringRuns result = studies::ScoreOverSeeds({f, g, pooled_view}, data, scoring, seeds, intervals,
+                                                            bars.Context("score"));
   nlohmann::json& config = result.report["config"];
   config["data"] = data_path;
   config["dynamics"] = dynamics_path;
@@ -90,17 +88,7 @@ int RunScore(const Args& args) {
   if (flow) config["flow"] = flow_path;
   WriteJsonReport(result.report, out);
   if (flags.Given("trials-csv")) studies::WriteTrialsCsv(result, trials_csv);
-  if (!quiet) {
-    const nlohmann::json& r = result.report;
-    std::fprintf(Flags::SummaryStream(out),
-                 "mass on the true past: physics only %s, correct habit %s, wrong habit %s (lift %s); win rate %s; "
-                 "top1 physics %s vs chance %s; gt feasible %s; solver failures %s; wrote %s\n",
-                 Figure(r["mass_gt"]["physics_only"]).c_str(), Figure(r["mass_gt"]["correct_habit"]).c_str(),
-                 Figure(r["mass_gt"]["wrong_habit"]).c_str(), Figure(r["mass_lift"], "%+.3f").c_str(),
-                 Figure(r["win_rate"]).c_str(), Figure(r["top1"]["physics_only"]).c_str(),
-                 Figure(r["top1"]["chance"]).c_str(), Figure(r["gt_feasible"]).c_str(),
-                 Figure(r["solver_failures"], "%.0f").c_str(), out.c_str());
-  }
+  if (!quiet) PrintScoringSummary(Flags::SummaryStream(out), result.report);
   return 0;
 }
 

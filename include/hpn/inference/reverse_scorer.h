@@ -39,7 +39,6 @@ struct ReverseScoringOptions {
   int num_trials = 1000;   // targets drawn from the test set (all of it if fewer)
   double lambda = 1.0;     // habit weight
   int chunk_size = 32;     // trials per batch
-  double feasible_probability = 0.99;         // coverage of F for gt_feasible
   Precision precision = Precision::kFloat64;  // of the batched network evaluation
   // When set, l_phys comes from here instead of f's Gaussian (f still drives the
   // feasible and map generators and the feasible set F).
@@ -56,11 +55,16 @@ struct ReverseScoringOptions {
 ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled,
                                   const Dataset& test, const ReverseScoringOptions& options);
 
+// The fraction of the table's true transitions inside F: `physics_calibration`, about
+// F's coverage when f's noise model fits the data, far lower off-distribution.
+double PhysicsCalibration(DynamicsView dynamics, const TransitionTable& table, const FeasibleSet& feasible);
+
 // operator_id_top1: per test episode, argmax_k sum_t l_hab(t; k) against the truth.
 struct OperatorIdentification {
   double top1 = 0.0;
   double chance = 0.0;            // 1 / K
   int64_t num_episodes = 0;
+  int64_t num_correct = 0;
   Eigen::MatrixXi confusion;      // K x K: row = true operator, column = identified
 
   nlohmann::json ToJson() const;

@@ -1,20 +1,25 @@
-// hpn/inference/scoring_metrics.h: the metrics of reverse scoring (PROTOCOL §2), each
-// defined once, here.
+// hpn/inference/scoring_metrics.h: the metrics of reverse scoring (docs/method.md,
+// "Metrics" and "Baselines"), each defined once, here.
 //
 // Per trial, from its candidates' scores (candidate_scorer.h) and the truth's slot m*:
 //
-//   mass_gt[P]   p_P(m*), p_P = softmax L_P (Posterior::FromLogJoint of LogJoint)
-//   top1[P]      argmax_m p_P(m) = m*
-//   wins         over each wrong operator k': 1 if log p_correct(m*) > log p_k'(m*),
-//                1/2 on a tie (compared in log space: masses near 1 round to 1)
-//   gt_feasible  m* in F (f's chi-square region, feasible_set.h)
+//   mass_gt[P]        p_P(m*), p_P = softmax L_P (Posterior::FromLogJoint of LogJoint)
+//   top1[P]           argmax_m p_P(m) = m*
+//   wins              over each wrong operator k': 1 if log p_correct(m*) > log p_k'(m*),
+//                     1/2 on a tie (compared in log space: masses near 1 round to 1)
+//   gt_feasible       m* in F (f's chi-square region, feasible_set.h)
+//   effective_chance  1 / |F u {m*}|: the chance level once physics has narrowed the set
 //
-// and over trials: the means of each (mass_lift = correct - physics only; win_rate =
-// wins / (trials (K - 1)); the K x K win matrix, row = true operator, column = prior).
+// and over trials: the means of each (mass_lift = correct - physics only;
+// habit_specific_lift = correct - pooled; win_rate = wins / (trials (K - 1)); the K x K
+// win matrix, row = true operator, column = prior). by_generator repeats every metric
+// with each trial restricted to the truth and one generator's candidates (renormalised).
 #ifndef HPN_INFERENCE_SCORING_METRICS_H_
 #define HPN_INFERENCE_SCORING_METRICS_H_
 
 #include <cstdint>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,9 +33,11 @@ namespace hpn::inference {
 struct TrialRecord {
   int64_t trial = 0;
   int64_t transition = 0;      // column of the test table
+  int64_t episode_id = 0;      // the target's episode (the unit of the bootstrap)
   int operator_id = 0;
   int task_id = 0;
   int true_index = 0;
+  int num_candidates = 0;          // this set's size (below M where neighbours slots dropped)
   double mass_physics_only = 0.0;
   double mass_correct_habit = 0.0;
   double mass_wrong_habit = 0.0;   // mean over wrong operators; NaN with one operator
@@ -42,13 +49,21 @@ struct TrialRecord {
   double wins = 0.0;               // wrong operators beaten (ties 1/2)
   std::vector<double> win_against; // per prior k: 1, 1/2 or 0 (the win matrix's row)
   bool gt_feasible = false;
+  double effective_chance = 0.0;   // 1 / |F u {m*}|
   int solver_failures = 0;
+  int neighbour_slots = 0;         // the set's neighbours slots and how many were filled
+  int neighbours_filled = 0;
 };
 
 // The metrics of one trial. Throws std::invalid_argument for a true index or operator
 // outside the scores.
 TrialRecord EvaluateTrial(const CandidateScores& scores, int true_index, int operator_id, double lambda,
                           const FeasibleSet& feasible);
+
+// The scores of the candidates in `columns` only (in that order).
+CandidateScores SelectCandidates(const CandidateScores& scores, const std::vector<int>& columns);
+
+struct GeneratorScoring;
 
 struct ReverseScoringResult {
   int num_operators = 0;
@@ -58,23 +73,41 @@ struct ReverseScoringResult {
   double mass_gt_wrong_habit = 0.0;
   double mass_gt_pooled_habit = 0.0;  // NaN without a pooled prior
   double mass_lift = 0.0;
+  double habit_specific_lift = 0.0;   // correct - pooled; NaN without a pooled prior
   double win_rate = 0.0;              // NaN with one operator
   Eigen::MatrixXd win_matrix;         // K x K; a row of NaN for an operator with no trial
   double top1_physics_only = 0.0;
   double top1_correct_habit = 0.0;
   double top1_wrong_habit = 0.0;
   double top1_pooled_habit = 0.0;
-  double top1_chance = 0.0;           // 1 / M
+  double top1_chance = 0.0;           // mean of 1 / (the set's size): 1 / M for full sets
+  double mean_candidates = 0.0;       // mean set size
+  double neighbours_fill = std::numeric_limits<double>::quiet_NaN();  // filled / neighbours slots
   double gt_feasible = 0.0;
+  double effective_chance = 0.0;
+  // The fraction of the whole scored set's true transitions inside F (about the coverage
+  // of F when f's noise model fits the data); NaN where it was not computed.
+  double physics_calibration = std::numeric_limits<double>::quiet_NaN();
   int64_t solver_failures = 0;
+  Eigen::VectorXd ambiguity_radius;  // r of the feasible generator (candidates.h); config
   std::vector<TrialRecord> trials;
+  std::vector<GeneratorScoring> by_generator;  // in the order the generators were named
 
-  // PROTOCOL §7 keys: mass_gt.{physics_only,correct_habit,wrong_habit,pooled_habit},
-  // mass_lift, win_rate, win_matrix, top1.{...}, gt_feasible, ...; undefined figures null.
+  // The report keys of docs/method.md: mass_gt.{physics_only,correct_habit,wrong_habit,
+  // pooled_habit}, mass_lift, habit_specific_lift, win_rate, win_matrix, top1.{...},
+  // gt_feasible, effective_chance, physics_calibration, by_generator.<name>.<metric>;
+  // undefined figures null.
   nlohmann::json ToJson() const;
 };
 
-// Means over the trials, in their order. Throws std::invalid_argument for no trials.
+// The metrics of one generator's candidates alone (with the truth).
+struct GeneratorScoring {
+  std::string generator;
+  ReverseScoringResult result;
+};
+
+// Means over the trials, in their order; num_candidates is the configured M. Throws
+// std::invalid_argument for no trials.
 ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_operators, int num_candidates,
                                      bool has_pooled);
 

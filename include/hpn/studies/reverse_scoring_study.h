@@ -1,8 +1,11 @@
-// hpn/studies/reverse_scoring_study.h: reverse scoring as a study (PROTOCOL §2).
+// hpn/studies/reverse_scoring_study.h: reverse scoring as a study (docs/method.md,
+// "Reverse scoring").
 //
 // ScoreOverSeeds scores fixed models on a test set once per seed, each seed drawing its
 // own trials and candidates (std_over "candidates"), beside operator identification
-// (which the seeds do not change): `hpn score`.
+// (which the seeds do not change) and the intervals of scoring_intervals.h: `hpn score`.
+// The configuration carries the ambiguity radius the feasible generator used (the mean
+// over seeds where pipeline seeds give each world its own).
 //
 // RunReverseScoringStudy is the main job on a generated world: the world, its split, f,
 // the habit models (per operator and pooled), f's shuffle ratio and the scoring. With
@@ -24,6 +27,7 @@
 #include "hpn/dataset.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/studies/scoring_intervals.h"
 #include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
@@ -44,7 +48,8 @@ struct ScoringRuns {
 
 // Progress: "score" in trials over all seeds.
 ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inference::ReverseScoringOptions options,
-                           const std::vector<uint64_t>& seeds, const StudyContext& context = {});
+                           const std::vector<uint64_t>& seeds, const IntervalOptions& intervals = {},
+                           const StudyContext& context = {});
 
 // One row per trial and seed, atomically.
 void WriteTrialsCsv(const ScoringRuns& scoring, const std::string& path);
@@ -55,6 +60,7 @@ struct ReverseScoringStudyOptions {
   std::vector<uint64_t> seeds = {0, 1, 2};
   SeedScope scope = SeedScope::kCandidates;
   uint64_t world_seed = 0;  // kCandidates: the one world's seed
+  IntervalOptions intervals;
 
   nlohmann::json ToJson() const;
 };

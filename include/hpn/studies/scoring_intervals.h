@@ -1,0 +1,46 @@
+// hpn/studies/scoring_intervals.h: confidence intervals of the reverse-scoring readouts
+// (docs/method.md, "Intervals").
+//
+// Beside the std over seeds, a report gives a `level` (default 95%) interval for:
+//   mass_lift, habit_specific_lift, win_rate   percentile bootstrap over episodes: the
+//                                              trials of one test episode are resampled
+//                                              together (they share an operator, a task
+//                                              and nearby states, so they are not
+//                                              independent), pooled over the runs
+//   operator_id_top1                           exact binomial (Clopper-Pearson) over the
+//                                              identified episodes
+// and whether the win rate is above 1/2 at that level (its interval's low end > 0.5).
+#ifndef HPN_STUDIES_SCORING_INTERVALS_H_
+#define HPN_STUDIES_SCORING_INTERVALS_H_
+
+#include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/inference/reverse_scorer.h"
+
+namespace hpn::studies {
+
+struct IntervalOptions {
+  int resamples = 1000;  // bootstrap replicates
+  double level = 0.95;
+  uint64_t seed = 0;     // of the resampling
+
+  // Throws std::invalid_argument for resamples < 1 or a level outside (0, 1).
+  void Validate() const;
+  nlohmann::json ToJson() const;
+};
+
+// The "intervals" object of a report: {"level", "mass_lift": [low, high], ...,
+// "win_rate_above_half"}; a figure undefined for the data (a win rate with one operator)
+// is null. `runs` are the scored runs (their trial records); `identifications` the
+// distinct operator identifications behind them (one when every run scored the same
+// models on the same episodes).
+nlohmann::json ScoringIntervals(const std::vector<inference::ReverseScoringResult>& runs,
+                                const std::vector<inference::OperatorIdentification>& identifications,
+                                const IntervalOptions& options);
+
+}  // namespace hpn::studies
+
+#endif  // HPN_STUDIES_SCORING_INTERVALS_H_

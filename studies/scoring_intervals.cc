@@ -1,0 +1,91 @@
+#include "hpn/studies/scoring_intervals.h"
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <utility>
+
+#include "hpn/internal/check.h"
+#include "hpn/rng.h"
+#include "hpn/statistics.h"
+
+namespace hpn::studies {
+
+void IntervalOptions::Validate() const {
+  hpn::internal::CheckPositive("IntervalOptions", "resamples", resamples);
+  PercentileInterval({0.0}, level);  // throws for a level outside (0, 1)
+}
+
+nlohmann::json IntervalOptions::ToJson() const {
+  return {{"resamples", resamples}, {"level", level}, {"seed", seed}};
+}
+
+namespace {
+
+// One episode's trials summed: the unit the bootstrap resamples.
+struct Cluster {
+  double trials = 0.0, lift = 0.0, habit_specific_lift = 0.0, win_rate = 0.0;
+};
+
+nlohmann::json AsJson(const Interval& i) { return nlohmann::json::array({i.low, i.high}); }
+
+}  // namespace
+
+nlohmann::json ScoringIntervals(const std::vector<inference::ReverseScoringResult>& runs,
+                                const std::vector<inference::OperatorIdentification>& identifications,
+                                const IntervalOptions& options) {
+  options.Validate();
+  if (runs.empty()) hpn::internal::ThrowInvalidArgument("ScoringIntervals", "runs", "is empty.");
+  const int k = runs.front().num_operators;
+  const bool has_pooled = std::isfinite(runs.front().mass_gt_pooled_habit);
+  std::map<std::pair<size_t, int64_t>, Cluster> by_episode;
+  for (size_t run = 0; run < runs.size(); ++run) {
+    for (const inference::TrialRecord& t : runs[run].trials) {
+      Cluster& c = by_episode[{run, t.episode_id}];
+      c.trials += 1.0;
+      c.lift += t.mass_correct_habit - t.mass_physics_only;
+      if (has_pooled) c.habit_specific_lift += t.mass_correct_habit - t.mass_pooled_habit;
+      if (k > 1) c.win_rate += t.wins / (k - 1);
+    }
+  }
+  std::vector<Cluster> clusters;
+  for (const auto& [key, c] : by_episode) clusters.push_back(c);
+
+  std::mt19937_64 rng(options.seed);
+  std::vector<double> lift, specific, win;
+  for (int b = 0; b < options.resamples; ++b) {
+    Cluster sum;
+    for (int64_t i : SampleWithReplacement(clusters.size(), static_cast<int64_t>(clusters.size()), rng)) {
+      sum.trials += clusters[i].trials;
+      sum.lift += clusters[i].lift;
+      sum.habit_specific_lift += clusters[i].habit_specific_lift;
+      sum.win_rate += clusters[i].win_rate;
+    }
+    lift.push_back(sum.lift / sum.trials);
+    specific.push_back(sum.habit_specific_lift / sum.trials);
+    win.push_back(sum.win_rate / sum.trials);
+  }
+  nlohmann::json out = {{"level", options.level},
+                        {"method", "percentile bootstrap over test episodes; Clopper-Pearson for operator_id_top1"},
+                        {"num_episodes_resampled", static_cast<int64_t>(clusters.size())},
+                        {"mass_lift", AsJson(PercentileInterval(lift, options.level))},
+                        {"habit_specific_lift", nullptr},
+                        {"win_rate", nullptr},
+                        {"win_rate_above_half", nullptr},
+                        {"operator_id_top1", nullptr}};
+  if (has_pooled) out["habit_specific_lift"] = AsJson(PercentileInterval(specific, options.level));
+  if (k > 1) {
+    const Interval w = PercentileInterval(win, options.level);
+    out["win_rate"] = AsJson(w);
+    out["win_rate_above_half"] = w.low > 0.5;
+  }
+  int64_t correct = 0, episodes = 0;
+  for (const inference::OperatorIdentification& id : identifications) {
+    correct += id.num_correct;
+    episodes += id.num_episodes;
+  }
+  if (episodes > 0) out["operator_id_top1"] = AsJson(ClopperPearsonInterval(correct, episodes, options.level));
+  return out;
+}
+
+}  // namespace hpn::studies
