@@ -56,9 +56,13 @@ HPN_NOTEBOOK("ladder",
          const double a = r["accuracy"].get<double>(), m = r["majority"].get<double>(), s = r["scramble"].get<double>();
          return std::pair{Format(a) + " vs " + Format(m) + "; " + Format(s), Level(a > m && s < m, a > m)};
        }},
-      {"reverse_scoring", "mass lift; win rate", "+0.04; -",
+      // Like for like: the win rate and the habit-specific lift, not the mass lift (which
+      // the candidates' radius sets; see the reverse_scoring notebook's sweep).
+      {"reverse_scoring", "win rate; habit-specific lift (s = 1)", "0.649 +/- 0.015; -",
        [](const nlohmann::json& r) {
-         return std::pair{Format(r["mass_lift"].get<double>(), 2) + "; " + Format(r["win_rate"].get<double>(), 3),
+         const nlohmann::json& main = r["sweep"]["1"];
+         return std::pair{Format(main["win_rate"].get<double>(), 3) + "; " +
+                              Format(main["habit_specific_lift"].get<double>(), 2),
                           r["outcome"]["level"].get<std::string>()};
        }},
       {"low_shot_adaptation", "scratch / freeze at the lowest N", "freeze <= scratch",

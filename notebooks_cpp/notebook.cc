@@ -310,6 +310,17 @@ std::string FormatMeanStd(double mean, double std, int digits) {
   return Format(mean, digits) + " +/- " + Format(std, 2);
 }
 
+std::string FormatMeanStd(const nlohmann::json& mean, const nlohmann::json& std, int digits) {
+  if (!mean.is_number()) return "n/a";
+  if (!std.is_number()) return Format(mean.get<double>(), digits);
+  return FormatMeanStd(mean.get<double>(), std.get<double>(), digits);
+}
+
+std::string FormatInterval(const nlohmann::json& interval, int digits) {
+  if (!interval.is_array() || interval.size() != 2) return "";
+  return "[" + Format(interval[0].get<double>(), digits) + ", " + Format(interval[1].get<double>(), digits) + "]";
+}
+
 int RunNotebook(const char* name, const char* title, void (*body)(Notebook&), int argc, char** argv) {
   try {
     Notebook nb(name, argc, argv);

@@ -92,6 +92,10 @@ class Notebook {
 std::string Format(double v, int digits = 3);
 // "mean +/- std".
 std::string FormatMeanStd(double mean, double std, int digits = 3);
+// The same from a report's figures: "n/a" for an undefined mean, no "+/-" without a std.
+std::string FormatMeanStd(const nlohmann::json& mean, const nlohmann::json& std, int digits = 3);
+// "[low, high]" of a report's interval, "" where there is none.
+std::string FormatInterval(const nlohmann::json& interval, int digits = 3);
 
 // The notebook's program: parses the command line, writes the title, runs body(nb) and
 // Finish(); an exception becomes a one-line error and exit code 1.

@@ -1,80 +1,206 @@
 // %% [markdown]
 // # Reverse scoring: which past led to the observed state?
 //
-// PROTOCOL §2. For a test transition (z*, a*) -> z', M = 32 candidate pasts (the truth in
-// a hidden slot; the others from the `dataset`, `shuffled` and `feasible` generators) are
-// scored by l_phys alone, or by l_phys + l_hab under the correct operator's prior, a wrong
-// operator's, or the pooled prior. Reported: the posterior mass on the true past, the
-// lift of the correct habit over physics alone, the pairwise win rate of the correct
-// prior over each wrong one (the K x K win matrix), top-1, and whether the truth is
-// physics-feasible. Paper (DROID): mass physics 0.056, correct 0.099, wrong 0.061.
-// The study is `hpn demo`'s (RunReverseScoringStudy).
+// docs/method.md, "Reverse scoring". For a test transition (z*, a*) -> z', M = 32
+// candidate pasts (the truth in a hidden slot; the others from the `dataset`, `shuffled`
+// and `feasible` generators) are scored by l_phys alone, or by l_phys + l_hab under the
+// correct operator's prior, a wrong operator's, or the pooled prior. The feasible pasts
+// sit at z* + r .* N(0, I) with r_i = s * median |z'_i - z_i|: the ambiguity scale s sets
+// how close they are, and so how much any action prior centred near the truth helps.
+// This notebook sweeps s, and scores `neighbours` (real states of other episodes that
+// reach z', no radius) in place of `feasible`. Every figure is a mean +/- std over three
+// *pipeline* seeds: each seed draws its own world, split and models.
 //
-// Run: `reverse_scoring [--seed S] [--quick] [--out DIR]`.
+// Run: `reverse_scoring [--seed S] [--quick] [--out DIR]` (pipeline seeds S, S+1, S+2).
 
 // %%
+#include <algorithm>
 #include <cmath>
 
 #include "hpn/studies/reverse_scoring_study.h"
 #include "notebook.h"
 
+namespace {
+
+using hpn::notebook::Format;
+using hpn::notebook::FormatInterval;
+using hpn::notebook::FormatMeanStd;
+
+const nlohmann::json& Std(const nlohmann::json& report, const std::string& key, const std::string& sub = "") {
+  static const nlohmann::json kNull;
+  const nlohmann::json& s = report["std"];
+  if (!s.is_object() || !s.contains(key)) return kNull;
+  if (sub.empty()) return s[key];
+  return s[key].is_object() && s[key].contains(sub) ? s[key][sub] : kNull;
+}
+
+}  // namespace
+
 HPN_NOTEBOOK("reverse_scoring",
-             "# Reverse scoring\n\nPosterior mass on the true past among M = 32 candidates under each prior "
-             "(PROTOCOL §2); mean +/- std over scoring seeds 0, 1, 2.") {
+             "# Reverse scoring\n\nPosterior mass on the true past among M = 32 candidates under each prior, and how "
+             "it moves with the ambiguity of the candidates (docs/method.md, \"Reverse scoring\"); mean +/- std over "
+             "three pipeline seeds (world, split, models and candidates redrawn per seed).") {
 
   // %% [markdown]
-  // ## 1. World, physics f, habit models (per operator and pooled), scoring over three seeds
+  // ## 1. Three pipelines, each scored at five ambiguity scales and with neighbours
 
   // %%
-  hpn::studies::ReverseScoringStudyOptions options;
-  options.world = nb.world_options();
-  options.world_seed = nb.seed();
-  options.scoring.num_trials = nb.quick() ? 200 : 1000;
-  const hpn::studies::ReverseScoringStudy study = hpn::studies::RunReverseScoringStudy(options, nb.context());
-  nb.Record(study.report);
+  hpn::studies::AmbiguitySweepOptions options;
+  options.study.world = nb.world_options();
+  options.study.seeds = {nb.seed(), nb.seed() + 1, nb.seed() + 2};
+  options.study.scoring.num_trials = nb.quick() ? 200 : 1000;
+  const nlohmann::json sweep = hpn::studies::RunAmbiguitySweep(options, nb.context());
+  nb.Record(sweep);
+  const nlohmann::json& main = sweep["sweep"]["1"];  // the default scale
 
   // %% [markdown]
-  // ## 2. Table, figures and what they say
+  // ## 2. At the default scale (s = 1)
 
   // %%
-  const nlohmann::json& mass = nb.json()["mass_gt"];
-  const nlohmann::json& mass_std = nb.json()["std"]["mass_gt"];
   const std::vector<std::string> priors = {"physics_only", "correct_habit", "wrong_habit", "pooled_habit"};
-  const std::vector<std::string> paper = {"0.056", "0.099", "0.061", "-"};
   std::vector<std::vector<std::string>> rows;
   std::vector<double> means, stds;
-  for (size_t i = 0; i < priors.size(); ++i) {
-    means.push_back(mass[priors[i]].get<double>());
-    stds.push_back(mass_std[priors[i]].get<double>());
-    rows.push_back({priors[i], hpn::notebook::FormatMeanStd(means.back(), stds.back()),
-                    hpn::notebook::Format(nb.json()["top1"][priors[i]].get<double>()), paper[i]});
+  for (const std::string& prior : priors) {
+    means.push_back(main["mass_gt"][prior].is_number() ? main["mass_gt"][prior].get<double>() : std::nan(""));
+    stds.push_back(Std(main, "mass_gt", prior).is_number() ? Std(main, "mass_gt", prior).get<double>() : 0.0);
+    rows.push_back({prior, FormatMeanStd(main["mass_gt"][prior], Std(main, "mass_gt", prior)),
+                    FormatMeanStd(main["top1"][prior], Std(main, "top1", prior))});
   }
-  nb.Table({"prior", "mass on the true past", "top1", "paper mass"}, rows);
-  nb.Markdown("Lift (correct - physics) " +
-              hpn::notebook::FormatMeanStd(nb.json()["mass_lift"].get<double>(), nb.json()["std"]["mass_lift"].get<double>()) +
-              "; win rate " + hpn::notebook::Format(nb.json()["win_rate"].get<double>()) + "; true past feasible " +
-              hpn::notebook::Format(nb.json()["gt_feasible"].get<double>()) + "; top1 chance " +
-              hpn::notebook::Format(nb.json()["top1"]["chance"].get<double>()) + ".");
-  nb.BarPlot("mass.svg", "Posterior mass on the true past per prior (mean +/- std over seeds)", "mass",
+  nb.Table({"prior", "mass on the true past", "top1"}, rows);
+  const nlohmann::json& ci = main["intervals"];
+  nb.Table({"readout", "mean +/- std (3 pipelines)", "95% interval", "baseline"},
+           {{"mass lift (correct - physics only)", FormatMeanStd(main["mass_lift"], Std(main, "mass_lift")),
+             FormatInterval(ci["mass_lift"]), "0"},
+            {"habit-specific lift (correct - pooled)",
+             FormatMeanStd(main["habit_specific_lift"], Std(main, "habit_specific_lift")),
+             FormatInterval(ci["habit_specific_lift"]), "0"},
+            {"win rate (correct vs each wrong prior)", FormatMeanStd(main["win_rate"], Std(main, "win_rate")),
+             FormatInterval(ci["win_rate"]), "0.5 (paper, DROID: 0.649 +/- 0.015)"},
+            {"top1 under the correct habit", FormatMeanStd(main["top1"]["correct_habit"], Std(main, "top1", "correct_habit")),
+             "", "effective chance " + FormatMeanStd(main["effective_chance"], Std(main, "effective_chance")) +
+                     " (1/M = " + Format(main["top1"]["chance"].get<double>()) + ")"},
+            {"operator id top1 (per episode)", FormatMeanStd(main["operator_id_top1"], Std(main, "operator_id_top1")),
+             FormatInterval(ci["operator_id_top1"]), "1/K = " + Format(main["operator_id_chance"].get<double>())},
+            {"true past feasible", FormatMeanStd(main["gt_feasible"], Std(main, "gt_feasible")), "", "F's coverage 0.99"},
+            {"physics calibration", FormatMeanStd(main["physics_calibration"], Std(main, "physics_calibration")), "",
+             "warn below 0.9"}});
+  nb.BarPlot("mass.svg", "Posterior mass on the true past per prior, s = 1 (mean +/- std over pipelines)", "mass",
              {"physics only", "correct habit", "wrong habit", "pooled habit"}, means, stds);
-  // The win matrix averaged over the seeds (the report's mean; null cells: no trial).
-  const nlohmann::json& matrix = nb.json()["win_matrix"];
+
+  // %% [markdown]
+  // Each generator alone (its candidates and the truth, renormalised): which candidates
+  // carry the lift.
+
+  // %%
+  std::vector<std::vector<std::string>> by_rows;
+  for (const auto& [name, g] : main["by_generator"].items()) {
+    const nlohmann::json& gs = main["std"]["by_generator"][name];
+    by_rows.push_back({name, FormatMeanStd(g["mass_lift"], gs["mass_lift"]),
+                       FormatMeanStd(g["habit_specific_lift"], gs["habit_specific_lift"]),
+                       FormatMeanStd(g["win_rate"], gs["win_rate"]), FormatMeanStd(g["effective_chance"], gs["effective_chance"]),
+                       FormatMeanStd(g["mass_gt"]["physics_only"], gs["mass_gt"]["physics_only"])});
+  }
+  nb.Table({"generator", "lift", "habit-specific lift", "win rate", "effective chance", "mass, physics only"}, by_rows);
+  const nlohmann::json& matrix = main["win_matrix"];
   Eigen::MatrixXd win_matrix(matrix.size(), matrix.size());
   for (size_t r = 0; r < matrix.size(); ++r) {
     for (size_t c = 0; c < matrix[r].size(); ++c) {
       win_matrix(r, c) = matrix[r][c].is_number() ? matrix[r][c].get<double>() : std::nan("");
     }
   }
-  nb.HeatMap("win_matrix.svg", "Win rate of the true operator's prior (row) over prior k (column)", "prior k",
+  nb.HeatMap("win_matrix.svg", "Win rate of the true operator's prior (row) over prior k (column), s = 1", "prior k",
              "true operator", win_matrix);
-  const double lift = nb.json()["mass_lift"].get<double>(), win = nb.json()["win_rate"].get<double>();
-  const std::string level = lift > 0.1 && win > 0.7 ? "strong" : lift > 0.0 && win > 0.5 ? "partial" : "weak";
-  nb.json()["outcome"] = {{"level", level}, {"correct_above_physics", means[1] > means[0]},
-                          {"correct_above_wrong", means[1] > means[2]}};
-  nb.Markdown("**Outcome (" + level + ").** The correct operator's habit moves mass onto the true past (lift " +
-              hpn::notebook::Format(lift, 2) + ") and its prior beats a wrong operator's in " +
-              hpn::notebook::Format(100 * win, 2) + "% of pairs" +
-              (win > 0.7 ? "; the paper's DROID lift is +0.04: arm7's habits are far easier to tell apart than DROID's."
-                         : "; the operators' priors are barely told apart here (a wrong prior keeps mass " +
-                               hpn::notebook::Format(means[2], 2) + "), so the lift is mostly habit shared by all operators."));
+
+  // %% [markdown]
+  // ## 3. The readouts against the ambiguity scale
+
+  // %%
+  const std::vector<std::pair<std::string, std::string>> readouts = {
+      {"mass_gt.physics_only", "mass, physics only"}, {"mass_gt.correct_habit", "mass, correct habit"},
+      {"mass_gt.wrong_habit", "mass, wrong habit"},   {"mass_gt.pooled_habit", "mass, pooled habit"},
+      {"mass_lift", "lift"},                          {"habit_specific_lift", "habit-specific lift"},
+      {"win_rate", "win rate"}};
+  const auto figure = [](const nlohmann::json& report, const std::string& key, bool spread) -> double {
+    const nlohmann::json& root = spread ? report["std"] : report;
+    const size_t dot = key.find('.');
+    const nlohmann::json& v = dot == std::string::npos ? root[key] : root[key.substr(0, dot)][key.substr(dot + 1)];
+    return v.is_number() ? v.get<double>() : (spread ? 0.0 : std::nan(""));
+  };
+  std::vector<hpn::notebook::Series> series;
+  std::vector<std::vector<std::string>> sweep_rows;
+  for (const auto& [key, label] : readouts) series.push_back({label, {}, {}, {}});
+  for (double s : options.scales) {
+    const nlohmann::json& r = sweep["sweep"][hpn::studies::FormatScale(s)];
+    std::vector<std::string> row = {Format(s), Format(r["config"]["ambiguity_radius"][0].get<double>(), 2)};
+    for (size_t k = 0; k < readouts.size(); ++k) {
+      series[k].x.push_back(s);
+      series[k].y.push_back(figure(r, readouts[k].first, false));
+      series[k].err.push_back(figure(r, readouts[k].first, true));
+      row.push_back(FormatMeanStd(series[k].y.back(), series[k].err.back()));
+    }
+    row.push_back(Format(r["effective_chance"].get<double>()));
+    sweep_rows.push_back(row);
+  }
+  const nlohmann::json& nbrs = sweep["neighbours"];
+  std::vector<std::string> nrow = {"neighbours", "-"};
+  for (const auto& [key, label] : readouts) {
+    nrow.push_back(FormatMeanStd(figure(nbrs, key, false), figure(nbrs, key, true)));
+  }
+  nrow.push_back(Format(nbrs["effective_chance"].get<double>()));
+  sweep_rows.push_back(nrow);
+  std::vector<std::string> header = {"s", "r_0 (rad)"};
+  for (const auto& [key, label] : readouts) header.push_back(label);
+  header.push_back("effective chance");
+  nb.Table(header, sweep_rows);
+  nb.LinePlot("ambiguity_sweep.svg",
+              "Readouts against the ambiguity scale s (feasible pasts s steps of motion from the truth)",
+              "ambiguity scale s", "mass / lift / win rate", series, /*log_x=*/true);
+  nb.Markdown("Neighbours (real states of other episodes that reach z', " +
+              Format(100 * nbrs["neighbours_fill"].get<double>(), 2) + "% of its slots filled, mean set size " +
+              Format(nbrs["mean_candidates"].get<double>(), 3) + "): lift " +
+              FormatMeanStd(nbrs["mass_lift"], Std(nbrs, "mass_lift")) + ", habit-specific lift " +
+              FormatMeanStd(nbrs["habit_specific_lift"], Std(nbrs, "habit_specific_lift")) + ", win rate " +
+              FormatMeanStd(nbrs["win_rate"], Std(nbrs, "win_rate")) + ".");
+
+  // %% [markdown]
+  // ## 4. What depends on the radius
+
+  // %%
+  const auto span = [&](size_t k) {
+    const auto [lo, hi] = std::minmax_element(series[k].y.begin(), series[k].y.end());
+    return std::pair{*lo, *hi};
+  };
+  const auto [lift_lo, lift_hi] = span(4);
+  const auto [win_lo, win_hi] = span(6);
+  const auto [specific_lo, specific_hi] = span(5);
+  const double lift_range = lift_hi - lift_lo, win_range = win_hi - win_lo;
+  const nlohmann::json& main_ci = main["intervals"];
+  const bool win_above_half = main_ci["win_rate_above_half"].is_boolean() && main_ci["win_rate_above_half"].get<bool>();
+  const double specific = main["habit_specific_lift"].is_number() ? main["habit_specific_lift"].get<double>() : 0.0;
+  const std::string level = win_above_half && specific > 0.0 ? "strong" : win_above_half ? "partial" : "weak";
+  nb.json()["outcome"] = {{"level", level},
+                          {"win_rate_above_half", win_above_half},
+                          {"lift_range", lift_range},
+                          {"win_rate_range", win_range},
+                          {"lift_moves_more_than_win_rate", lift_range > win_range}};
+  nb.Markdown(
+      "**Outcome (" + level + ").** Over s = " + Format(options.scales.front()) + " to " + Format(options.scales.back()) +
+      " the mass lift runs from " + Format(lift_lo, 2) + " to " + Format(lift_hi, 2) + " (a range of " +
+      Format(lift_range, 2) + ") and the habit-specific lift from " + Format(specific_lo, 2) + " to " +
+      Format(specific_hi, 2) + ", while the win rate stays between " + Format(win_lo, 3) + " and " + Format(win_hi, 3) +
+      ". " +
+      (lift_range > win_range
+           ? "The lift is set by how far the feasible pasts lie from the truth: close ones carry near-true actions "
+             "that no prior separates, far ones are ruled out by physics alone (physics-only mass " +
+                 Format(series[0].y.back(), 2) + " at s = " + Format(options.scales.back()) +
+                 "), and in between any action prior centred near the true action -- the wrong and the pooled ones "
+                 "too -- gains. It is a property of the candidate set as much as of the habit model; the win rate "
+                 "(the correct prior against each wrong one, on the same candidates), the habit-specific lift and "
+                 "the operator identification are the operator-specific readouts."
+           : "Here the win rate moves at least as much as the lift: the candidates' radius does not dominate.") +
+      " At s = 1 the correct prior beats a wrong one in " +
+      Format(100 * main["win_rate"].get<double>(), 3) + "% of pairs (" + FormatInterval(main_ci["win_rate"]) +
+      (win_above_half ? ", above 1/2" : ", not above 1/2") +
+      "); the paper's DROID win rate is 0.649 +/- 0.015. Compare these, not the lift: DROID's candidates and "
+      "radius differ from arm7's.");
 }

@@ -1,10 +1,12 @@
 #include "hpn/studies/reverse_scoring_study.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
 
 #include "hpn/atomic_file.h"
+#include "hpn/internal/check.h"
 #include "hpn/inference/interventions.h"
 #include "hpn/report.h"
 
@@ -38,12 +40,22 @@ nlohmann::json AmbiguityRadius(const std::vector<inference::ReverseScoringResult
   return std::vector<double>(mean.data(), mean.data() + mean.size());
 }
 
-// What every reverse-scoring report adds after the seeds' aggregation.
+// What every reverse-scoring report adds after the seeds' aggregation: the intervals,
+// operator identification's counts over the distinct identifications, the radius.
 void AddScoringSummary(nlohmann::json& report, nlohmann::json& config,
                        const std::vector<inference::ReverseScoringResult>& runs,
                        const std::vector<inference::OperatorIdentification>& identifications,
                        const IntervalOptions& intervals) {
   report["intervals"] = ScoringIntervals(runs, identifications, intervals);
+  // The identifications' counts pooled (one when every run scored the same episodes).
+  inference::OperatorIdentification pooled = identifications.front();
+  for (size_t i = 1; i < identifications.size(); ++i) {
+    pooled.confusion += identifications[i].confusion;
+    pooled.num_episodes += identifications[i].num_episodes;
+    pooled.num_correct += identifications[i].num_correct;
+  }
+  pooled.top1 = pooled.num_episodes ? static_cast<double>(pooled.num_correct) / pooled.num_episodes : 0.0;
+  report["operator_identification"] = pooled.ToJson();
   config["ambiguity_radius"] = AmbiguityRadius(runs);
   config["intervals"] = intervals.ToJson();
 }
@@ -73,7 +85,6 @@ ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inf
   }
   options.progress = nullptr;
   out.report = SeededReport(per_seed, seeds, SeedScope::kCandidates);
-  out.report["operator_identification"] = identification.ToJson();
   nlohmann::json config = options.ToJson();
   config.erase("seed");
   AddScoringSummary(out.report, config, out.runs, {identification}, intervals);
@@ -150,6 +161,104 @@ ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& opt
   out.report["dataset"] = SummarizeDataset(out.world.data);
   StampReport(out.report, "reverse_scoring", context.command, config);
   return out;
+}
+
+void AmbiguitySweepOptions::Validate() const {
+  CheckSeeds(study.seeds);
+  study.world.Validate();
+  study.scoring.Validate();
+  study.intervals.Validate();
+  if (scales.empty()) hpn::internal::ThrowInvalidArgument("AmbiguitySweepOptions", "scales", "is empty.");
+  for (double scale : scales) hpn::internal::CheckNonNegative("AmbiguitySweepOptions", "scales", scale);
+}
+
+nlohmann::json AmbiguitySweepOptions::ToJson() const {
+  nlohmann::json j = study.ToJson();
+  j.erase("scope");
+  j.erase("world_seed");
+  j["scales"] = scales;
+  j["neighbours"] = neighbours;
+  return j;
+}
+
+namespace {
+
+// The generators with `neighbours` in place of `feasible` (appended when there is none).
+std::vector<inference::CandidateGenerator> WithNeighbours(std::vector<inference::CandidateGenerator> generators) {
+  using inference::CandidateGenerator;
+  const auto it = std::find(generators.begin(), generators.end(), CandidateGenerator::kFeasible);
+  if (it != generators.end()) {
+    *it = CandidateGenerator::kNeighbours;
+  } else {
+    generators.push_back(CandidateGenerator::kNeighbours);
+  }
+  return generators;
+}
+
+// One configuration's runs over the pipeline seeds, gathered as they come.
+struct SweepEntry {
+  inference::ReverseScoringOptions scoring;
+  std::vector<nlohmann::json> per_seed;
+  std::vector<inference::ReverseScoringResult> runs;
+  std::vector<inference::OperatorIdentification> identifications;
+};
+
+}  // namespace
+
+nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const StudyContext& context) {
+  options.Validate();
+  std::vector<SweepEntry> entries;
+  for (double scale : options.scales) {
+    SweepEntry& e = entries.emplace_back();
+    e.scoring = options.study.scoring;
+    e.scoring.candidates.ambiguity_scale = scale;
+  }
+  if (options.neighbours) {
+    SweepEntry& e = entries.emplace_back();
+    e.scoring = options.study.scoring;
+    e.scoring.candidates.generators = WithNeighbours(e.scoring.candidates.generators);
+  }
+  const std::vector<uint64_t>& seeds = options.study.seeds;
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    const StudyWorld w = MakeStudyWorld(options.study.world, seeds[i], {true, true, true}, context);
+    const inference::OperatorIdentification identification = inference::IdentifyOperators(*w.habits, w.split.test);
+    for (SweepEntry& e : entries) {
+      e.scoring.seed = seeds[i];
+      e.runs.push_back(inference::ScoreReverse(*w.f, *w.habits, *w.pooled, w.split.test, e.scoring));
+      e.identifications.push_back(identification);
+      nlohmann::json record = ScoringRecord(e.runs.back(), identification);
+      record["seed"] = seeds[i];
+      record["ambiguity_radius"] = AmbiguityRadius({e.runs.back()});
+      e.per_seed.push_back(std::move(record));
+    }
+    context.Progress("pipeline seeds", static_cast<int64_t>(i) + 1, static_cast<int64_t>(seeds.size()));
+  }
+  nlohmann::json report;
+  for (size_t c = 0; c < entries.size(); ++c) {
+    SweepEntry& e = entries[c];
+    nlohmann::json entry = SeededReport(e.per_seed, seeds, SeedScope::kPipeline);
+    entry.erase("ambiguity_radius");  // a configuration, not a figure: kept per seed and below
+    if (entry["std"].is_object()) entry["std"].erase("ambiguity_radius");
+    nlohmann::json config = e.scoring.ToJson();
+    config.erase("seed");
+    AddScoringSummary(entry, config, e.runs, e.identifications, options.study.intervals);
+    entry["config"] = config;
+    if (c < options.scales.size()) {
+      report["sweep"][FormatScale(options.scales[c])] = std::move(entry);
+    } else {
+      report["neighbours"] = std::move(entry);
+    }
+  }
+  report["scales"] = options.scales;
+  MarkSeeded(report, seeds, SeedScope::kPipeline);
+  StampReport(report, "ambiguity_sweep", context.command, options.ToJson());
+  return report;
+}
+
+std::string FormatScale(double scale) {
+  std::ostringstream text;
+  text << scale;
+  return text.str();
 }
 
 }  // namespace hpn::studies

@@ -71,15 +71,32 @@ TEST(Notebooks, FingerprintAboveMajorityScrambleBelow) {
   EXPECT_LT(r["scramble"].get<double>(), r["majority"].get<double>());
 }
 
-TEST(Notebooks, ReverseScoringCorrectHabitLiftsTheTruePast) {
+// The sweep over the ambiguity scale: five scales and neighbours, each a seeded report
+// over three pipeline seeds; the correct habit lifts the true past at s = 1; the
+// neighbours' candidates lie inside F (their effective chance is 1 / set size).
+TEST(Notebooks, ReverseScoringSweepsTheAmbiguityScale) {
   testing::TempDir dir;
   const nlohmann::json r = RunQuick("reverse_scoring", dir);
-  EXPECT_GT(r["mass_gt"]["correct_habit"].get<double>(), r["mass_gt"]["physics_only"].get<double>());
-  EXPECT_GT(r["mass_lift"].get<double>(), 0.0);
-  for (const char* key : {"physics_only", "correct_habit", "wrong_habit", "pooled_habit"}) {
-    EXPECT_TRUE(r["std"]["mass_gt"][key].is_number()) << key;
+  EXPECT_EQ(r["hpn_format"], "hpn.report.ambiguity_sweep");
+  EXPECT_EQ(r["std_over"], "pipeline");
+  ASSERT_EQ(r["scales"].size(), 5u);
+  for (const std::string s : {"0.25", "0.5", "1", "2", "4"}) {
+    const nlohmann::json& e = r["sweep"][s];
+    EXPECT_EQ(e["num_seeds"], 3) << s;
+    EXPECT_TRUE(e["std"]["mass_lift"].is_number()) << s;
+    EXPECT_EQ(e["config"]["ambiguity_scale"].get<double>(), std::stod(s));
   }
-  EXPECT_EQ(r["win_matrix"].size(), 4u);
+  // The radius is the scale times one step of motion: proportional across the sweep.
+  EXPECT_NEAR(r["sweep"]["4"]["config"]["ambiguity_radius"][0].get<double>(),
+              16 * r["sweep"]["0.25"]["config"]["ambiguity_radius"][0].get<double>(), 1e-12);
+  const nlohmann::json& main = r["sweep"]["1"];
+  EXPECT_GT(main["mass_gt"]["correct_habit"].get<double>(), main["mass_gt"]["physics_only"].get<double>());
+  EXPECT_EQ(main["win_matrix"].size(), 4u);
+  const nlohmann::json& n = r["neighbours"];
+  // (up to the rounding of a batched against a single evaluation at F's border)
+  EXPECT_NEAR(n["by_generator"]["neighbours"]["effective_chance"].get<double>(),
+              n["by_generator"]["neighbours"]["top1"]["chance"].get<double>(), 0.01);
+  EXPECT_TRUE(std::filesystem::exists(dir / "reverse_scoring" / "ambiguity_sweep.svg"));
   EXPECT_TRUE(std::filesystem::exists(dir / "reverse_scoring" / "win_matrix.svg"));
 }
 

@@ -72,6 +72,27 @@ struct ReverseScoringStudy {
 
 ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& options, const StudyContext& context = {});
 
+// The ambiguity sweep: how the readouts move with the feasible generator's radius. Per
+// pipeline seed (world, split, f, g and pooled g drawn and trained per seed), the test
+// set is scored once per ambiguity scale s (study.scoring's generators, the scale set to
+// s), and once with `neighbours` in place of `feasible` (no radius). Each entry is a
+// seeded scoring report (mean, std over the pipeline seeds, intervals).
+struct AmbiguitySweepOptions {
+  ReverseScoringStudyOptions study;  // world, scoring, the pipeline seeds, intervals
+  std::vector<double> scales = {0.25, 0.5, 1.0, 2.0, 4.0};
+  bool neighbours = true;
+
+  void Validate() const;
+  nlohmann::json ToJson() const;
+};
+
+// Kind "ambiguity_sweep": {"scales": [...], "sweep": {"<s>": report, ...}, "neighbours":
+// report}. Progress: "pipeline seeds".
+nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const StudyContext& context = {});
+
+// The key of scale s in the sweep: its shortest decimal ("0.25", "1", "4").
+std::string FormatScale(double scale);
+
 }  // namespace hpn::studies
 
 #endif  // HPN_STUDIES_REVERSE_SCORING_STUDY_H_
