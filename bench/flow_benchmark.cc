@@ -1,10 +1,11 @@
-// Flows (PROTOCOL §5), beside the peers in ../shared/peers:
+// Flows (docs/method.md §5), beside two peer programs (README, "Speed"): a PyTorch + POT
+// OT-CFM training loop and a SciPy solve_ivp sampler of a small MLP field:
 //   * BM_FlowTraining: iterations per second of flow matching on 8 Gaussians -> two moons
 //     with the public OT-CFM reference's settings (MLP [x, t] -> 64 -> 64 -> 64 -> 2, SELU,
-//     batch 256, Adam 1e-3, sigma 0.1), as cfm_torch.py times its PyTorch + POT loop;
-//   * BM_FlowSampling: 2000 particles (4000 states) of perf_ode.py's field (MLP [x (2),
+//     batch 256, Adam 1e-3, sigma 0.1), as the PyTorch peer times its loop;
+//   * BM_FlowSampling: 2000 particles (4000 states) of the SciPy peer's field (MLP [x (2),
 //     t, c (4)] -> 64 -> 64 -> 2, tanh, random weights) integrated from t = 0 to 1 by
-//     CVODE at rtol = atol = 1e-5, as perf_ode.py times SciPy's RK45; NFE is a counter.
+//     CVODE at rtol = atol = 1e-5, as the peer times SciPy's RK45; NFE is a counter.
 #include <benchmark/benchmark.h>
 
 #include "hpn/inference/cvode_integrator.h"

@@ -1,5 +1,5 @@
 // Time per exact OT plan (squared Euclidean cost, uniform weights) between two 2-D
-// standard normal samples of size n, as ../shared/peers/perf_ot.py times POT's ot.emd on
+// standard normal samples of size n, as the POT peer program (README, "Speed") times ot.emd on
 // the same machine: hpn's default solver for n = m (the assignment solver) beside LEMON's
 // network simplex, and the Sinkhorn approximation.
 #include <benchmark/benchmark.h>

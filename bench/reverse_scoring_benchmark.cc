@@ -1,4 +1,4 @@
-// Reverse-scoring throughput at the sizes of ../shared/peers/reverse_score_torch.py:
+// Reverse-scoring throughput at the sizes of the PyTorch peer program (README, "Speed"):
 // state 7, action 7, command 7, f = z + MLP 14 -> 256 -> 256 -> 7, K = 8 habit MLPs
 // 14 -> 64 -> 64 -> 7 (tanh), M = 64 candidates per trial. Each trial: physics and all K
 // habits for its 64 candidates (one batch per network per chunk of trials), then the

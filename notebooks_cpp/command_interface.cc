@@ -1,7 +1,7 @@
 // %% [markdown]
 // # The command interface: oracle, mid, coarse
 //
-// PROTOCOL §4. The thin interface g: [z; u] -> a sees the operator's command u at three
+// docs/method.md §4. The thin interface g: [z; u] -> a sees the operator's command u at three
 // levels of lossiness: `oracle` (the waypoint), `mid` (a noisy, quantised waypoint) and
 // `coarse` (the task id only). With f* frozen (trained without operator 3), g is fitted
 // on N = 64 shots of operator 3 at each level; the held-out MSE |f*(z, g(z, u)) - z'|^2
@@ -16,7 +16,7 @@
 
 HPN_NOTEBOOK("command_interface",
              "# The command interface\n\nHeld-out MSE of freeze + g on operator 3 (N = 64) with u at three lossiness "
-             "levels, beside f* with the true actions (PROTOCOL §4); mean +/- std over seeds 0, 1, 2.") {
+             "levels, beside f* with the true actions (docs/method.md §4); mean +/- std over seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. f* once, u at each level

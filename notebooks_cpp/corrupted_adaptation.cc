@@ -1,7 +1,7 @@
 // %% [markdown]
 // # Corrupted adaptation (ax2): does the adapted physics stay clean?
 //
-// PROTOCOL §4. The adaptation shots record 2a instead of a. Each regime adapts on them;
+// docs/method.md §4. The adaptation shots record 2a instead of a. Each regime adapts on them;
 // reported is the *clean-physics* error of the adapted f, |f(z, a) - z'|^2 with the true
 // actions on clean held-out data. Freeze keeps f*, so its physics stays clean; finetune
 // can absorb the corruption into the law. Paper: ~150x cleaner with freeze.
@@ -16,7 +16,7 @@
 
 HPN_NOTEBOOK("corrupted_adaptation",
              "# Corrupted adaptation (ax2)\n\nClean-physics MSE of the adapted f after adapting on shots whose actions "
-             "were recorded as 2a (PROTOCOL §4); mean +/- std over seeds 0, 1, 2.") {
+             "were recorded as 2a (docs/method.md §4); mean +/- std over seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. World, f* without operator 3, corrupted shots

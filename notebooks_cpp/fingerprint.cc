@@ -1,7 +1,7 @@
 // %% [markdown]
 // # Operator fingerprint: is habit visible in the residuals of a pooled policy?
 //
-// PROTOCOL §3. A pooled policy pi(z, u) (the pooled habit model asked for "any
+// docs/method.md §3. A pooled policy pi(z, u) (the pooled habit model asked for "any
 // operator") leaves residuals a - pi(z, u); their means per episode and task phase are an
 // episode's fingerprint, classified by the nearest operator centroid of the other
 // episodes. Baselines: the majority share, and `scramble` (the phase blocks permuted
@@ -17,7 +17,7 @@
 HPN_NOTEBOOK("fingerprint",
              "# Operator fingerprint\n\nLeave-one-episode-out nearest-centroid accuracy on every episode's "
              "phase-mean residuals of a pooled policy, against the majority share and the scramble control "
-             "(PROTOCOL §3); mean +/- std over scramble seeds 0, 1, 2.") {
+             "(docs/method.md §3); mean +/- std over scramble seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. World, pooled policy, fingerprints

@@ -1,7 +1,7 @@
 // %% [markdown]
 // # The physics flow: conditional on the action, and adapted through a thin g
 //
-// PROTOCOL §5 (b) and (c). A conditional flow p(z' | z, a) on arm7 (velocity field 128-128
+// docs/method.md §5 (b) and (c). A conditional flow p(z' | z, a) on arm7 (velocity field 128-128
 // SELU, I-CFM, sigma 0.01). (b) Its CFM loss on the test episodes with the true actions
 // against the same draws with the actions shuffled (paper's toy: ~60x). (c) Trained
 // without operator 3, its field is frozen and only a thin g: [z; u] -> a is fitted on N
@@ -19,7 +19,7 @@
 
 HPN_NOTEBOOK("flow_physics",
              "# The physics flow\n\n(b) CFM loss with true vs shuffled actions; (c) frozen physics flow + thin g "
-             "against a scratch flow on (z, u), held-out operator 3 (PROTOCOL §5); mean +/- std over seeds 0, 1, 2.") {
+             "against a scratch flow on (z, u), held-out operator 3 (docs/method.md §5); mean +/- std over seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. (b) True against shuffled actions

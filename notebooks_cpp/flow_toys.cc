@@ -1,7 +1,7 @@
 // %% [markdown]
 // # Flow toys: OT-CFM against I-CFM
 //
-// PROTOCOL §5 (a), the 2-D toy of the public OT-CFM reference: 8 Gaussians -> two moons,
+// docs/method.md §5 (a), the 2-D toy of the public OT-CFM reference: 8 Gaussians -> two moons,
 // a 3 x 64 SELU velocity field, batch 256, sigma 0.1, 20k Adam iterations (600 with
 // --quick). Each method's field is sampled by CVODE (Adams, rtol = atol = 1e-4) from 2000
 // source draws; W2 (exact OT) against 2000 fresh target draws and the number of field
@@ -18,7 +18,7 @@
 
 HPN_NOTEBOOK("flow_toys",
              "# Flow toys: OT-CFM against I-CFM\n\n"
-             "8 Gaussians -> two moons (PROTOCOL §5 (a)); W2 between 2000 generated and 2000 target samples "
+             "8 Gaussians -> two moons (docs/method.md §5 (a)); W2 between 2000 generated and 2000 target samples "
              "(exact OT) and the NFE of CVODE at rtol = atol = 1e-4; mean +/- std over seeds 0, 1, 2 "
              "(offset by --seed).") {
 

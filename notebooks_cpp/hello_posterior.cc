@@ -2,7 +2,7 @@
 // # Hello, posterior
 //
 // Three candidate pasts of one observed successor z', one physics factor: the posterior
-// over the candidates is the softmax of l_phys (PROTOCOL §2),
+// over the candidates is the softmax of l_phys (docs/method.md §2),
 //
 //     l_phys(m) = log N(z'; f(z_m, a_m), diag(sigma_f^2)),   p(m) = softmax_m l_phys(m).
 //
@@ -48,7 +48,7 @@ struct Arm7Physics {
 
 HPN_NOTEBOOK("hello_posterior",
              "# Hello, posterior\n\nThree candidate pasts of one observed next state, scored by one physics "
-             "factor (PROTOCOL §2): the posterior is the softmax of l_phys.") {
+             "factor (docs/method.md §2): the posterior is the softmax of l_phys.") {
 
   // %% [markdown]
   // ## 1. World: one transition of operator 0 and one action of operator 1

@@ -1,7 +1,7 @@
 // %% [markdown]
 // # The wrong-action hinge: how hard to push f to use the action
 //
-// PROTOCOL §4. f is trained (without operator 3) with the hinge
+// docs/method.md §4. f is trained (without operator 3) with the hinge
 // beta * mean(max(0, margin - (e_shuffled - e_true))) at three settings: off, moderate
 // (beta 0.1, margin 1 standardised unit) and over-hard (beta 10, margin 10). For each:
 // f's shuffle ratio on the test episodes of the other operators, and the low-shot freeze
@@ -17,7 +17,7 @@
 
 HPN_NOTEBOOK("hinge_sweep",
              "# The wrong-action hinge\n\nShuffle ratio of f and low-shot freeze gain (N = 16, operator 3 held out) "
-             "for the hinge off, moderate and over-hard (PROTOCOL §4); gains are mean +/- std over seeds 0, 1, 2.") {
+             "for the hinge off, moderate and over-hard (docs/method.md §4); gains are mean +/- std over seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. Three f* and their readouts

@@ -1,7 +1,7 @@
 // %% [markdown]
 // # Interventions: does the physics f use the action?
 //
-// PROTOCOL §3. For the physics f trained on arm7, MSE_true = mean |f(z, a) - z'|^2 on the
+// docs/method.md §3. For the physics f trained on arm7, MSE_true = mean |f(z, a) - z'|^2 on the
 // test episodes; each intervention replaces the action at fixed z and reports
 // MSE_x / MSE_true: `shuffle` (a permutation of the test actions), `mix` (the mean over
 // 8 other actions), `swap_user` (another operator's action on the same task and phase at
@@ -21,7 +21,7 @@
 HPN_NOTEBOOK("interventions",
              "# Interventions: does the physics f use the action?\n\n"
              "MSE of f with the recorded action against MSE with a replaced action, at fixed z, on the "
-             "test episodes (PROTOCOL §3). Ratios are the mean +/- std over intervention seeds 0, 1, 2.") {
+             "test episodes (docs/method.md §3). Ratios are the mean +/- std over intervention seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. World and physics

@@ -1,7 +1,7 @@
 // %% [markdown]
 // # Leave one operator out: does the physics transfer across operators?
 //
-// PROTOCOL §3. For each operator k, f is trained (i) on half of k's own episodes, (ii) on
+// docs/method.md §3. For each operator k, f is trained (i) on half of k's own episodes, (ii) on
 // every other operator's episodes, (iii) on a single other operator's, and tested on k's
 // other half. If the physics is shared, pooled others beat k's own small set (paper 0.38x)
 // and a single other operator, with as little data as k, does worse (paper ~3.9x).
@@ -14,7 +14,7 @@
 
 HPN_NOTEBOOK("louo",
              "# Leave one operator out\n\nMSE on operator k's held-out half of f trained on all other operators "
-             "and of f trained on one other operator, over MSE of f trained on k's own other half (PROTOCOL §3); "
+             "and of f trained on one other operator, over MSE of f trained on k's own other half (docs/method.md §3); "
              "mean +/- std over seeds 0, 1, 2 of the halves and the weights.") {
 
   // %% [markdown]

@@ -1,7 +1,7 @@
 // %% [markdown]
 // # Low-shot adaptation: freeze, finetune, scratch
 //
-// PROTOCOL §4. The physics f* is trained without operator K = 3; K's episodes are split
+// docs/method.md §4. The physics f* is trained without operator K = 3; K's episodes are split
 // in half, N shots are drawn from one half and the other half is held out. The three
 // regimes fit the thin interface g: [z; u] -> a (and, except under freeze, f) on the
 // shots; reported is the held-out next-state MSE |f(z, g(z, u)) - z'|^2 over budgets N and
@@ -15,7 +15,7 @@
 
 HPN_NOTEBOOK("low_shot_adaptation",
              "# Low-shot adaptation\n\nHeld-out next-state MSE of operator 3 after adapting on N shots, per regime "
-             "(PROTOCOL §4); mean +/- std over seeds 0, 1, 2 (the shots, the halves and g's weights).") {
+             "(docs/method.md §4); mean +/- std over seeds 0, 1, 2 (the shots, the halves and g's weights).") {
 
   // %% [markdown]
   // ## 1. World and f* without operator 3

@@ -1,7 +1,7 @@
 // %% [markdown]
 // # Multistep: the action's weight over a horizon
 //
-// PROTOCOL §3. From z_t of a test episode, the physics f is unrolled H steps with the
+// docs/method.md §3. From z_t of a test episode, the physics f is unrolled H steps with the
 // episode's own actions and with another window's action sequence; the ratio of the
 // errors at the horizon, shuffled / true, is reported for H in {1, 5, 10}. The paper sees
 // it grow with H (1.9 / 7.3 / 13.7): a wrong action sequence drifts further with every step.
@@ -17,7 +17,7 @@
 HPN_NOTEBOOK("multistep",
              "# Multistep: the action's weight over a horizon\n\n"
              "f unrolled H steps on the test episodes with the true action sequence and with another window's "
-             "(PROTOCOL §3); mean +/- std over window seeds 0, 1, 2.") {
+             "(docs/method.md §3); mean +/- std over window seeds 0, 1, 2.") {
 
   // %% [markdown]
   // ## 1. World, physics, and the unrolled errors

@@ -1,7 +1,7 @@
 // %% [markdown]
 // # Reverse scoring: which past led to the observed state?
 //
-// docs/method.md, "Reverse scoring". For a test transition (z*, a*) -> z', M = 32
+// docs/method.md §2. For a test transition (z*, a*) -> z', M = 32
 // candidate pasts (the truth in a hidden slot; the others from the `dataset`, `shuffled`
 // and `feasible` generators) are scored by l_phys alone, or by l_phys + l_hab under the
 // correct operator's prior, a wrong operator's, or the pooled prior. The feasible pasts
@@ -38,7 +38,7 @@ const nlohmann::json& Std(const nlohmann::json& report, const std::string& key, 
 
 HPN_NOTEBOOK("reverse_scoring",
              "# Reverse scoring\n\nPosterior mass on the true past among M = 32 candidates under each prior, and how "
-             "it moves with the ambiguity of the candidates (docs/method.md, \"Reverse scoring\"); mean +/- std over "
+             "it moves with the ambiguity of the candidates (docs/method.md §2); mean +/- std over "
              "three pipeline seeds (world, split, models and candidates redrawn per seed).") {
 
   // %% [markdown]

@@ -1,4 +1,4 @@
-# hpn_studies: the studies of PROTOCOL §2-§5 as library calls (seeded repeats, report
+# hpn_studies: the studies of docs/method.md §2-5 as library calls (seeded repeats, report
 # stamping, the study world), between the libraries and the front ends: the hpn tool and
 # the notebooks both call these.
 add_library(hpn_studies

@@ -1,4 +1,4 @@
-// The adaptation protocol on arm7 (PROTOCOL §3-4): a trained f reads the action, and
+// The adaptation protocol on arm7 (docs/method.md §3-4): a trained f reads the action, and
 // freezing it helps at low N and keeps it clean under corrupted demos.
 #include <numeric>
 
@@ -44,7 +44,7 @@ class Arm7Adaptation : public ::testing::Test {
 Dataset* Arm7Adaptation::data_ = nullptr;
 DynamicsModel* Arm7Adaptation::f_star_ = nullptr;
 
-// PROTOCOL §3: MSE with shuffled actions over MSE with the true ones, on a held-out
+// docs/method.md §3: MSE with shuffled actions over MSE with the true ones, on a held-out
 // operator the model never saw.
 TEST_F(Arm7Adaptation, TrainedPhysicsReadsTheAction) {
   const TransitionTable t =

@@ -1,4 +1,4 @@
-// The reverse-scoring readouts of PROTOCOL §2 on the full default arm7 corpus (30,720
+// The reverse-scoring readouts of docs/method.md §2 on the full default arm7 corpus (30,720
 // transitions), with f and the habits trained on it: label `long` (make long).
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 namespace hpn::inference {
 namespace {
 
-// PROTOCOL §2 on arm7, seeds 0, 1, 2: the habit prior lifts the mass on the true past,
+// docs/method.md §2 on arm7, seeds 0, 1, 2: the habit prior lifts the mass on the true past,
 // the correct prior beats wrong ones, the truth stays feasible, and physics alone is
 // already better than chance.
 class Arm7ReverseScoring : public ::testing::Test {

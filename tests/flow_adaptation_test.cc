@@ -7,7 +7,7 @@
 namespace hpn::inference {
 namespace {
 
-// PROTOCOL §5 (c) on the small world: operator 2 is held out of the physics flow.
+// docs/method.md §5 (c) on the small world: operator 2 is held out of the physics flow.
 class FlowAdaptationTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

@@ -15,7 +15,7 @@ FlowToyOptions QuickToy(models::FlowMatchingMethod method) {
   return options;
 }
 
-// PROTOCOL §5 (a): OT-CFM's straighter paths need fewer evaluations, at a W2 at least
+// docs/method.md §5 (a): OT-CFM's straighter paths need fewer evaluations, at a W2 at least
 // as low as I-CFM's.
 TEST(FlowToy, OtcfmReachesIcfmsW2WithFewerEvaluations) {
   const FlowToyResult icfm = RunFlowToy(QuickToy(models::FlowMatchingMethod::kIcfm));

@@ -1,5 +1,5 @@
 // Every notebook's --quick mode on its quick world: it runs, its report keys are there,
-// and its qualitative outcome holds (PROTOCOL §3, §5).
+// and its qualitative outcome holds (docs/method.md §3, §5).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 

@@ -33,7 +33,7 @@ class PhysicsFlowTest : public ::testing::Test {
 DatasetSplit* PhysicsFlowTest::split_ = nullptr;
 FlowModel* PhysicsFlowTest::flow_ = nullptr;
 
-// PROTOCOL §5 (b): the physics flow needs the actions; shuffling them raises its loss.
+// docs/method.md §5 (b): the physics flow needs the actions; shuffling them raises its loss.
 TEST_F(PhysicsFlowTest, ShuffledActionsRaiseTheCfmLoss) {
   const CfmShuffle r = CfmShuffleRatio(*flow_, split_->test.Flatten(), 0.01, 0);
   EXPECT_GT(r.ratio, 5.0) << r.loss_true << " vs " << r.loss_shuffled;

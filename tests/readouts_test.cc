@@ -1,4 +1,4 @@
-// The physics-facing readouts of PROTOCOL §3 on a small arm7 world with trained models.
+// The physics-facing readouts of docs/method.md §3 on a small arm7 world with trained models.
 #include <gtest/gtest.h>
 
 #include "hpn/inference/fingerprint.h"

@@ -1,4 +1,4 @@
-// hpn/dataset.h: the data model of PROTOCOL §1 -- transitions, episodes, datasets.
+// hpn/dataset.h: the data model of docs/method.md §1 -- transitions, episodes, datasets.
 //
 // A transition is (state z, action a, next state z', command u, operator, task,
 // episode, step). Transitions are stored per episode, one transition per column:
@@ -43,7 +43,7 @@ struct DatasetMetadata {
   std::string world;               // e.g. "arm7"
   uint64_t seed = 0;               // the seed the world generator was given
   double dt = 0.0;                 // seconds between z and z'
-  std::string command_level;       // "oracle", "mid" or "coarse" (PROTOCOL §4)
+  std::string command_level;       // "oracle", "mid" or "coarse" (docs/method.md §4)
   NamedDimensions state;
   NamedDimensions action;
   NamedDimensions command;

@@ -3,7 +3,7 @@
 // A split assigns whole groups (episodes, operators or tasks) to the test side, so no
 // episode is cut in two. The choice is drawn from `seed` alone: same seed, same split.
 // With kOperator the test side holds round(test_fraction * K) operators (at least one),
-// which is the held-out-operator protocol of PROTOCOL §3-4.
+// which is the held-out-operator protocol of docs/method.md §3-4.
 //
 //   auto [train, test] = hpn::Split(dataset, hpn::SplitAxis::kOperator, 0.125, 7);
 #ifndef HPN_SPLIT_H_

@@ -2,8 +2,8 @@
 //
 //   1. generate the default arm7 corpus; split its episodes into train and test
 //   2. train the physics f (residual MLP) and the habit models g_k (per operator, pooled)
-//   3. shuffle ratio of f on the test set (PROTOCOL §3)
-//   4. reverse scoring on the test set over seeds 0, 1, 2 (PROTOCOL §2)
+//   3. shuffle ratio of f on the test set (docs/method.md §3)
+//   4. reverse scoring on the test set over seeds 0, 1, 2 (docs/method.md §2)
 //   5. print the summary table and write the report, the data and the models
 #include <chrono>
 #include <cstdio>

@@ -1,4 +1,4 @@
-// hpn flow toy|train|sample|logp|physics|adapt: flows (PROTOCOL §5).
+// hpn flow toy|train|sample|logp|physics|adapt: flows (docs/method.md §5).
 #include <cstdio>
 #include <fstream>
 #include <iostream>

@@ -1,4 +1,4 @@
-// hpn flow physics | adapt: flow experiments (b) and (c) of PROTOCOL §5.
+// hpn flow physics | adapt: flow experiments (b) and (c) of docs/method.md §5.
 #include <cstdio>
 
 #include "flow_commands.h"

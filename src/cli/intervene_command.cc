@@ -1,5 +1,5 @@
 // hpn intervene | multistep --data D --dynamics F --out R: the physics-facing readouts of
-// PROTOCOL §3 that probe a trained f (InterventionsOverSeeds, MultistepOverSeeds).
+// docs/method.md §3 that probe a trained f (InterventionsOverSeeds, MultistepOverSeeds).
 #include <cstdio>
 
 #include "commands.h"

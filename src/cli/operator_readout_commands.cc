@@ -1,4 +1,4 @@
-// hpn louo | fingerprint: the readouts of PROTOCOL §3 that compare operators
+// hpn louo | fingerprint: the readouts of docs/method.md §3 that compare operators
 // (LouoOverSeeds, FingerprintOverSeeds).
 #include <cstdio>
 

@@ -37,7 +37,7 @@ HPN_ENUM_NAMES(Precision, ParsePrecision, "precision", {Precision::kFloat32, "fl
 
 // A physics log-likelihood other than f's Gaussian: l_phys for candidate columns
 // (states, actions) against next_states, one value per column. This is where a flow's
-// exact density log p(z' | z, a) plugs in (PROTOCOL §5); it must be thread-safe.
+// exact density log p(z' | z, a) plugs in (docs/method.md §5); it must be thread-safe.
 using PhysicsLogLikelihood = std::function<Eigen::VectorXd(
     const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions, const Eigen::MatrixXd& next_states)>;
 

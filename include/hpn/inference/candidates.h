@@ -1,5 +1,5 @@
-// hpn/inference/candidates.h: candidate pasts of an observed successor (docs/method.md,
-// "Candidate pasts").
+// hpn/inference/candidates.h: candidate pasts of an observed successor
+// (docs/method.md §2.3).
 //
 // For a target transition (z*, a*) -> z'*, a candidate set holds M pasts (z_m, a_m), one
 // of which is the truth. The others must be physics-ambiguous, or the habit prior has

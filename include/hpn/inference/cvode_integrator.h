@@ -1,5 +1,5 @@
 // hpn/inference/cvode_integrator.h: batched ODE integration of a velocity field with
-// SUNDIALS CVODES (PROTOCOL §5).
+// SUNDIALS CVODES (docs/method.md §5).
 //
 //   dx/dt = v(x, t)          for a batch x (d x N, one particle per column) as one system
 //   d/dt [x, l] = [v, tr dv/dx]   integrated from t = 1 down to 0 for the exact density:

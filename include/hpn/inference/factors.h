@@ -1,4 +1,4 @@
-// hpn/inference/factors.h: the factors of PROTOCOL §2 and the two ways hpn reads one.
+// hpn/inference/factors.h: the factors of docs/method.md §2 and the two ways hpn reads one.
 //
 //   physics_factor.h      l_phys = log N(z'; f(z, a), S_f)      r = f(z, a) - z'
 //   habit_factor.h        l_hab  = log N(a; g_k(z, u), S_k)     r = a - g_k(z, u)

@@ -1,4 +1,4 @@
-// hpn/inference/feasible_set.h: the physics-feasible set F of PROTOCOL §2, the one
+// hpn/inference/feasible_set.h: the physics-feasible set F of docs/method.md §2, the one
 // chi-square test in hpn.
 //
 //   F = { (z, a) : |(f(z, a) - z') / sigma_f|^2 <= chi2_{d, p} }

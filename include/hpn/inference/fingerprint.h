@@ -1,4 +1,4 @@
-// hpn/inference/fingerprint.h: the operator fingerprint of PROTOCOL §3.
+// hpn/inference/fingerprint.h: the operator fingerprint of docs/method.md §3.
 //
 // Residuals r_t = a_t - pi(z_t, u_t) of a pooled policy pi (a pooled habit model asked for
 // "any operator") are averaged per episode and task phase; the per-phase means, stacked

@@ -1,4 +1,4 @@
-// hpn/inference/flow_adaptation.h: flow experiment (c) of PROTOCOL §5.
+// hpn/inference/flow_adaptation.h: flow experiment (c) of docs/method.md §5.
 //
 // A physics flow p(z' | z, a) trained without operator K meets K's N shots (z, u, a, z')
 // in one of two regimes:

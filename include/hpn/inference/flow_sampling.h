@@ -1,5 +1,5 @@
 // hpn/inference/flow_sampling.h: sampling and exact log-densities of a FlowModel with
-// CVODE (PROTOCOL §5), and the flow as the reverse scorer's physics factor.
+// CVODE (docs/method.md §5), and the flow as the reverse scorer's physics factor.
 //
 // Both work in data units: SampleFlow maps source draws to data points, FlowLogDensity
 // gives log p(y | c) = log p0(x0) - integral of tr dv/dx - sum log state.scale, with the

@@ -1,4 +1,4 @@
-// hpn/inference/flow_toy_experiment.h: flow experiment (a) of PROTOCOL §5, the 2-D toys
+// hpn/inference/flow_toy_experiment.h: flow experiment (a) of docs/method.md §5, the 2-D toys
 // of the public OT-CFM reference.
 //
 // Trains a velocity field (3 hidden layers of `width`, SELU, as the reference) from

@@ -1,4 +1,4 @@
-// hpn/inference/habit_factor.h: the habit factor of PROTOCOL §2.
+// hpn/inference/habit_factor.h: the habit factor of docs/method.md §2.
 //
 //   l_hab(z, a; k) = log N(a; g_k(z, u), S_k)
 //   raw residual     r = a - g_k(z, u)

@@ -1,4 +1,4 @@
-// hpn/inference/interventions.h: physics-facing readouts (PROTOCOL §3).
+// hpn/inference/interventions.h: physics-facing readouts (docs/method.md §3).
 //
 // For a trained f and an evaluation set E, MSE_true = mean |f(z, a) - z'|^2; each
 // intervention replaces the action at fixed z and reports MSE_x / MSE_true:

@@ -1,5 +1,5 @@
 // hpn/inference/log_joint.h: the log joint of a prior choice P over candidate pasts
-// (PROTOCOL §2), the quantity the posterior normalises and the MAP past maximises.
+// (docs/method.md §2), the quantity the posterior normalises and the MAP past maximises.
 //
 //   L_phys-only(m) = l_phys(m)
 //   L_k(m)         = l_phys(m) + lambda l_hab(m; k)                 (+ l_prior(m) if given)

@@ -1,4 +1,4 @@
-// hpn/inference/multistep.h: the multistep readout of PROTOCOL §3.
+// hpn/inference/multistep.h: the multistep readout of docs/method.md §3.
 //
 // From z_t of an evaluation episode, f is unrolled H steps, z_{k+1} = f(z_k, a_k), once with
 // the episode's own actions a_t .. a_{t+H-1} and once with the action sequence of another

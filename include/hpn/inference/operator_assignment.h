@@ -1,4 +1,4 @@
-// hpn/inference/operator_assignment.h: which operator recorded each episode (PROTOCOL §4),
+// hpn/inference/operator_assignment.h: which operator recorded each episode (docs/method.md §4),
 // as soft weights fitted with Ipopt.
 //
 //   max_W  sum_ik W_ik L_ik + tau sum_ik -W_ik log W_ik

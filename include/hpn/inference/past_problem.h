@@ -1,5 +1,5 @@
 // hpn/inference/past_problem.h: the problem of finding a past (z, a) of an observed next
-// state z' (PROTOCOL §2, §4), and its log joint.
+// state z' (docs/method.md §2, §4), and its log joint.
 //
 //   maximise   l_phys(z, a) + lambda l_hab(z, a; k) + l_prior(z)      (each term optional but physics)
 //   subject to (z, a) within bounds (joint and action limits)

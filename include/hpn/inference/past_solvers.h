@@ -1,5 +1,5 @@
 // hpn/inference/past_solvers.h: the backends that solve a PastProblem (past_problem.h),
-// with one Summary for all of them (PROTOCOL §2, §4).
+// with one Summary for all of them (docs/method.md §2, §4).
 //
 //   SolvePast              Ceres (Levenberg-Marquardt, bounds as box constraints):
 //                          inverse dynamics (state fixed) and the MAP past. The physics

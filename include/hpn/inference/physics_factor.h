@@ -1,4 +1,4 @@
-// hpn/inference/physics_factor.h: the physics factor of PROTOCOL §2.
+// hpn/inference/physics_factor.h: the physics factor of docs/method.md §2.
 //
 //   l_phys(z, a) = log N(z'; f(z, a), S_f)
 //   raw residual   r = f(z, a) - z'

@@ -1,4 +1,4 @@
-// hpn/inference/posterior.h: the posterior over candidate pasts (PROTOCOL §2).
+// hpn/inference/posterior.h: the posterior over candidate pasts (docs/method.md §2).
 //
 // Given the log joint L(m) of each of M candidates under one prior choice,
 //

@@ -1,4 +1,4 @@
-// hpn/inference/reverse_scorer.h: reverse scoring over a test set (PROTOCOL §2).
+// hpn/inference/reverse_scorer.h: reverse scoring over a test set (docs/method.md §2).
 //
 // For each trial (a target transition of the test set, drawn with a seed), a candidate
 // set of M pasts is drawn (candidates.h), scored by the batched kernel

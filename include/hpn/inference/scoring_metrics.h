@@ -1,5 +1,5 @@
-// hpn/inference/scoring_metrics.h: the metrics of reverse scoring (docs/method.md,
-// "Metrics" and "Baselines"), each defined once, here.
+// hpn/inference/scoring_metrics.h: the metrics of reverse scoring (docs/method.md
+// §2.4-2.5), each defined once, here.
 //
 // Per trial, from its candidates' scores (candidate_scorer.h) and the truth's slot m*:
 //

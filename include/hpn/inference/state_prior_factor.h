@@ -1,5 +1,5 @@
 // hpn/inference/state_prior_factor.h: an optional state prior over candidate pasts
-// (PROTOCOL §2), a Gaussian around a reference state.
+// (docs/method.md §2), a Gaussian around a reference state.
 //
 //   l_prior(z) = log N(z; z_ref, diag(sigma^2)),   w = (z - z_ref) / sigma
 //

@@ -1,4 +1,4 @@
-// hpn/models/adaptation.h: the freeze / finetune / scratch protocol (PROTOCOL §4).
+// hpn/models/adaptation.h: the freeze / finetune / scratch protocol (docs/method.md §4).
 //
 // A thin interface g: [z; u] -> a (one hidden layer of 32 by default) is fitted on N adaptation
 // transitions of a held-out operator or task, through the physics f:

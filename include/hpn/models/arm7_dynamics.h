@@ -1,4 +1,4 @@
-// hpn/models/arm7_dynamics.h: the physics f of the arm7 world (PROTOCOL §6).
+// hpn/models/arm7_dynamics.h: the physics f of the arm7 world (docs/method.md §6).
 //
 // State z: 7 joint positions (rad) within limits; action a: 7 commanded joint
 // velocities (rad/s). One step of dt seconds:

@@ -1,4 +1,4 @@
-// hpn/models/arm7_world.h: the arm7 world, hpn's embedded default (PROTOCOL §6).
+// hpn/models/arm7_world.h: the arm7 world, hpn's embedded default (docs/method.md §6).
 //
 // A 7-DoF joint-space arm (Arm7Dynamics), K operators with distinct habits
 // (OperatorHabit), several tasks of waypoints (Arm7Task), and a command u at one of

@@ -1,7 +1,7 @@
 // hpn/models/diagonal_gaussian.h: the noise model of a prediction, N(0, diag(sigma^2)).
 //
 // Every dynamics and habit model carries one, fitted on held-out residuals, so the model
-// gives a log-likelihood and not only a prediction (PROTOCOL §2). It is the one place
+// gives a log-likelihood and not only a prediction (docs/method.md §2). It is the one place
 // where hpn's Gaussian arithmetic lives; the factors, the batched scorer, the Ceres and
 // Ipopt problems and the feasibility test all go through it:
 //

@@ -1,5 +1,5 @@
 // hpn/models/dynamics_model.h: learned physics f(state, action) -> next state, with the
-// diagonal Gaussian noise S_f that makes it a likelihood (PROTOCOL §1-2).
+// diagonal Gaussian noise S_f that makes it a likelihood (docs/method.md §1-2).
 //
 //   linear     z' = W [z; a] + b
 //   mlp        z' = MLP([z; a])
@@ -74,7 +74,7 @@ class DynamicsModel {
   Eigen::VectorXd LogLikelihood(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions,
                                 const Eigen::MatrixXd& next_states) const;
 
-  // mean over columns of |f(z, a) - z'|^2 (PROTOCOL §3, MSE_true).
+  // mean over columns of |f(z, a) - z'|^2 (docs/method.md §3, MSE_true).
   double MeanSquaredError(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions,
                           const Eigen::MatrixXd& next_states) const;
 

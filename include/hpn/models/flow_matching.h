@@ -1,4 +1,4 @@
-// hpn/models/flow_matching.h: conditional flow matching, I-CFM and OT-CFM (PROTOCOL §5).
+// hpn/models/flow_matching.h: conditional flow matching, I-CFM and OT-CFM (docs/method.md §5).
 //
 // Each iteration draws a minibatch x0 (source), x1 (target) with conditions c, pairs them
 // (icfm: as drawn; otcfm: `batch` pairs drawn i.i.d. from the exact minibatch OT plan,

@@ -1,4 +1,4 @@
-// hpn/models/flow_model.h: a trained flow with its coordinates and source (PROTOCOL §5).
+// hpn/models/flow_model.h: a trained flow with its coordinates and source (docs/method.md §5).
 //
 // The field lives in normalised units: a data point y maps to the flow state
 // x = (y - state.mean) / state.scale, a condition to (c - condition.mean) / condition.scale.

@@ -1,5 +1,5 @@
 // hpn/models/habit_model.h: operator habits g_k(state, command) -> action, with a
-// diagonal Gaussian noise S_k per operator (PROTOCOL §1-2).
+// diagonal Gaussian noise S_k per operator (docs/method.md §1-2).
 //
 //   per operator   K networks, g_k([z; u])
 //   pooled         one network g([z; u; e_k]) with e_k the one-hot code of operator k

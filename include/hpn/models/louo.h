@@ -1,4 +1,4 @@
-// hpn/models/louo.h: leave-one-user-out physics (PROTOCOL §3).
+// hpn/models/louo.h: leave-one-user-out physics (docs/method.md §3).
 //
 // For each operator k, k's episodes are split in half (seeded); the second half is k's
 // test set. Three dynamics models are trained with the same spec and options:

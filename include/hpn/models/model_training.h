@@ -1,4 +1,4 @@
-// hpn/models/model_training.h: fitting f and g on a dataset (PROTOCOL §1, §4).
+// hpn/models/model_training.h: fitting f and g on a dataset (docs/method.md §1, §4).
 //
 // Both split the dataset's episodes into training and validation sets (the options'
 // validation_fraction, seeded), fit the normalisers on the training set, minimise the

@@ -1,4 +1,4 @@
-// hpn/models/optimal_transport.h: exact minibatch optimal transport (PROTOCOL §5).
+// hpn/models/optimal_transport.h: exact minibatch optimal transport (docs/method.md §5).
 //
 // For x0 (d x n) and x1 (d x m) with uniform weights 1/n and 1/m, the plan
 //

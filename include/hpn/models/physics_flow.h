@@ -1,4 +1,4 @@
-// hpn/models/physics_flow.h: conditional flows of the next state (PROTOCOL §5).
+// hpn/models/physics_flow.h: conditional flows of the next state (docs/method.md §5).
 //
 // The flow's data point is the state change y = z' - z; its condition is
 //   physics    c = [z; a]   -> p(z' | z, a), the physics flow

@@ -3,7 +3,7 @@
 //   e_i  = mean_d ((y_hat_i - y_i)_d / s_d)^2       s = the output normaliser's scale
 //   L    = mean_i e_i  +  beta * mean_i max(0, margin - (e~_i - e_i))
 //
-// The second term is the wrong-action hinge of PROTOCOL §4: e~_i is the error with the
+// The second term is the wrong-action hinge of docs/method.md §4: e~_i is the error with the
 // action rows of the inputs permuted within the minibatch, so f is pushed to do worse
 // with the wrong action than with the true one. beta = 0 (the default) turns it off,
 // and then this is plain mean squared error in standardised units.

@@ -1,4 +1,4 @@
-// hpn/models/toy_distributions.h: the 2-D toys of the public OT-CFM reference (PROTOCOL §5).
+// hpn/models/toy_distributions.h: the 2-D toys of the public OT-CFM reference (docs/method.md §5).
 //
 //   standard_normal  N(0, I)
 //   8gaussians       centres 5 (cos k pi/4, sin k pi/4), k = 0..7, equally likely, each

@@ -3,7 +3,7 @@
 //
 // A model's parameters are blocks (one per network). A block marked constant is held
 // fixed -- the same idea as Ceres' SetParameterBlockConstant -- which is how the
-// adaptation regimes freeze f* without a second training loop (PROTOCOL §4).
+// adaptation regimes freeze f* without a second training loop (docs/method.md §4).
 //
 // The loop is deterministic for a seed: the minibatch order comes from
 // std::mt19937_64(seed), Eigen runs single-threaded, and nothing else draws.

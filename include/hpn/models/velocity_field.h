@@ -1,4 +1,4 @@
-// hpn/models/velocity_field.h: a flow's velocity field v(x, t | c) (PROTOCOL §5).
+// hpn/models/velocity_field.h: a flow's velocity field v(x, t | c) (docs/method.md §5).
 //
 // An MLP on the concatenated input [x; t; c] with d outputs, where x is the flow's state
 // (d), t in [0, 1] the flow time and c an optional condition (e.g. (z, a) for a physics

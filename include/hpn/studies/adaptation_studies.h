@@ -1,4 +1,4 @@
-// hpn/studies/adaptation_studies.h: the adaptation protocol of PROTOCOL §4 as studies.
+// hpn/studies/adaptation_studies.h: the adaptation protocol of docs/method.md §4 as studies.
 //
 //   AdaptOnce              one regime at one budget on a held-out operator   (`hpn adapt`)
 //   AdaptOverSeeds         the same over seeds (shots, halves, g's weights)

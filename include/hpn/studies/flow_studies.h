@@ -1,4 +1,4 @@
-// hpn/studies/flow_studies.h: the flow experiments of PROTOCOL §5 as studies over seeds.
+// hpn/studies/flow_studies.h: the flow experiments of docs/method.md §5 as studies over seeds.
 //
 //   FlowToyOverSeeds          (a) OT-CFM / I-CFM on the 2-D toys: W2, NFE    (`hpn flow toy`)
 //   FlowPhysicsOverSeeds      (b) the physics flow's CFM loss, shuffled / true actions

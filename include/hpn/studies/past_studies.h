@@ -1,4 +1,4 @@
-// hpn/studies/past_studies.h: the optimisers of PROTOCOL §4 run over a dataset.
+// hpn/studies/past_studies.h: the optimisers of docs/method.md §4 run over a dataset.
 //
 //   RunPastStudy        for N target transitions (seeded), the MAP past (Ceres: physics +
 //                       the true operator's habit + a state prior around z') and/or the

@@ -1,4 +1,4 @@
-// hpn/studies/readout_studies.h: the readouts of PROTOCOL §3 as studies over seeds.
+// hpn/studies/readout_studies.h: the readouts of docs/method.md §3 as studies over seeds.
 //
 //   InterventionsOverSeeds   shuffle, mix, swap_user, zero ratios of f        (`hpn intervene`)
 //   MultistepOverSeeds       f unrolled H steps, shuffled / true sequences     (`hpn multistep`)

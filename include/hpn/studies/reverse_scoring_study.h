@@ -1,5 +1,5 @@
-// hpn/studies/reverse_scoring_study.h: reverse scoring as a study (docs/method.md,
-// "Reverse scoring").
+// hpn/studies/reverse_scoring_study.h: reverse scoring as a study (docs/method.md
+// §2).
 //
 // ScoreOverSeeds scores fixed models on a test set once per seed, each seed drawing its
 // own trials and candidates (std_over "candidates"), beside operator identification

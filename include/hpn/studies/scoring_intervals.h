@@ -1,5 +1,5 @@
 // hpn/studies/scoring_intervals.h: confidence intervals of the reverse-scoring readouts
-// (docs/method.md, "Intervals").
+// (docs/method.md §2.6).
 //
 // Beside the std over seeds, a report gives a `level` (default 95%) interval for:
 //   mass_lift, habit_specific_lift, win_rate   percentile bootstrap over episodes: the

@@ -68,7 +68,7 @@ StudyWorld MakeStudyWorld(const StudyWorldOptions& options, uint64_t seed, Study
                           const StudyContext& context = {});
 
 // f trained on the world's episodes of every operator but `held_out` (the held-out
-// operator protocol's f*, PROTOCOL §4), with the world's spec and training, from `seed`.
+// operator protocol's f*, docs/method.md §4), with the world's spec and training, from `seed`.
 models::DynamicsModel TrainPhysicsWithout(const StudyWorldOptions& options, const Dataset& data, int held_out,
                                           uint64_t seed);
 
