@@ -38,39 +38,42 @@ void SetCounters(benchmark::State& state, const MlpSpec& spec, double passes) {
                                                 benchmark::Counter::kIsRate);
 }
 
+// A network of the benchmark's shape with seeded weights and a batch of random inputs.
+template <typename Scalar>
+struct MlpCase {
+  using Matrix = typename Mlp<Scalar>::Matrix;
+  explicit MlpCase(const benchmark::State& state)
+      : spec(Shape(static_cast<int>(state.range(0)))), net(spec, rng), inputs(Matrix::Random(spec.input_dim(), kBatch)) {}
+  const MlpSpec& spec;
+  std::mt19937_64 rng{0};
+  const Mlp<Scalar> net;
+  const Matrix inputs;
+  MlpWorkspace<Scalar> ws;
+};
+
 template <typename Scalar>
 void BM_MlpForward(benchmark::State& state) {
-  const MlpSpec& spec = Shape(static_cast<int>(state.range(0)));
-  std::mt19937_64 rng(0);
-  const Mlp<Scalar> net(spec, rng);
-  using Matrix = typename Mlp<Scalar>::Matrix;
-  const Matrix inputs = Matrix::Random(spec.input_dim(), kBatch);
-  MlpWorkspace<Scalar> ws;
+  MlpCase<Scalar> c(state);
   for (auto _ : state) {
-    net.ForwardBatch(inputs, &ws);
-    benchmark::DoNotOptimize(ws.output().data());
+    c.net.ForwardBatch(c.inputs, &c.ws);
+    benchmark::DoNotOptimize(c.ws.output().data());
   }
-  SetCounters(state, spec, 1.0);
+  SetCounters(state, c.spec, 1.0);
 }
 
 template <typename Scalar>
 void BM_MlpForwardBackward(benchmark::State& state) {
-  const MlpSpec& spec = Shape(static_cast<int>(state.range(0)));
-  std::mt19937_64 rng(0);
-  const Mlp<Scalar> net(spec, rng);
-  using Matrix = typename Mlp<Scalar>::Matrix;
-  const Matrix inputs = Matrix::Random(spec.input_dim(), kBatch);
-  const Matrix output_gradient = Matrix::Random(spec.output_dim(), kBatch);
-  typename Mlp<Scalar>::Vector gradient = Mlp<Scalar>::Vector::Zero(net.num_parameters());
-  MlpWorkspace<Scalar> ws;
+  MlpCase<Scalar> c(state);
+  const auto output_gradient = MlpCase<Scalar>::Matrix::Random(c.spec.output_dim(), kBatch).eval();
+  typename Mlp<Scalar>::Vector gradient = Mlp<Scalar>::Vector::Zero(c.net.num_parameters());
   for (auto _ : state) {
-    net.ForwardBatch(inputs, &ws);
-    net.BackwardBatch(output_gradient, &ws, &gradient);
+    c.net.ForwardBatch(c.inputs, &c.ws);
+    c.net.BackwardBatch(output_gradient, &c.ws, &gradient);
     benchmark::DoNotOptimize(gradient.data());
   }
   // Backward does two GEMMs per layer (weights and inputs), less the input GEMM of the
   // first layer: about 3 passes in all.
-  SetCounters(state, spec, 3.0);
+  SetCounters(state, c.spec, 3.0);
 }
 
 // The same layer GEMMs with no bias, activation or bookkeeping: the ceiling.

@@ -16,40 +16,39 @@ if(NOT PkgConfig_FOUND)
   hpn_missing("pkg-config" "pkg-config")
 endif()
 
-find_package(Eigen3 3.4 QUIET NO_MODULE)
-if(NOT Eigen3_FOUND)
-  hpn_missing("Eigen 3.4" "libeigen3-dev")
-endif()
+# find_package(name ARGN), or stop naming the Debian package (a macro: the results must
+# reach the caller's scope).
+macro(hpn_find name what package)
+  find_package(${name} ${ARGN} QUIET)
+  if(NOT ${name}_FOUND)
+    hpn_missing("${what}" "${package}")
+  endif()
+endmacro()
 
-find_package(Ceres 2.1 QUIET)
-if(NOT Ceres_FOUND)
-  hpn_missing("Ceres Solver 2.1" "libceres-dev")
-endif()
+# pkg_check_modules(prefix IMPORTED_TARGET module), or stop naming the Debian package.
+macro(hpn_find_pkgconfig prefix module what package)
+  pkg_check_modules(${prefix} QUIET IMPORTED_TARGET ${module})
+  if(NOT ${prefix}_FOUND)
+    hpn_missing("${what}" "${package}")
+  endif()
+endmacro()
+
+hpn_find(Eigen3 "Eigen 3.4" "libeigen3-dev" 3.4 NO_MODULE)
+
+hpn_find(Ceres "Ceres Solver 2.1" "libceres-dev" 2.1)
 
 # Ipopt 3.11 ships only a pkg-config file; its flags carry -DHAVE_CSTDDEF, which the
 # headers need.
-pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
-if(NOT IPOPT_FOUND)
-  hpn_missing("Ipopt" "coinor-libipopt-dev")
-endif()
+hpn_find_pkgconfig(IPOPT ipopt "Ipopt" "coinor-libipopt-dev")
 
 # CVODES is a superset of CVODE and exports the same symbols: link only cvodes.
-find_package(SUNDIALS 6.4 QUIET COMPONENTS cvodes nvecserial sunlinsolspgmr sunnonlinsolfixedpoint)
-if(NOT SUNDIALS_FOUND)
-  hpn_missing("SUNDIALS 6.4 (CVODES)" "libsundials-dev")
-endif()
+hpn_find(SUNDIALS "SUNDIALS 6.4 (CVODES)" "libsundials-dev" 6.4 COMPONENTS cvodes nvecserial sunlinsolspgmr sunnonlinsolfixedpoint)
 
-find_package(Boost 1.74 QUIET COMPONENTS program_options)
-if(NOT Boost_FOUND)
-  hpn_missing("Boost 1.74 (program_options, math)" "libboost-program-options-dev libboost-math-dev")
-endif()
+hpn_find(Boost "Boost 1.74 (program_options, math)" "libboost-program-options-dev libboost-math-dev" 1.74 COMPONENTS program_options)
 
 # LEMON's CMake config points at a static non-PIC library; the pkg-config target is the
 # shared one (and NetworkSimplex itself is header-only).
-pkg_check_modules(LEMON QUIET IMPORTED_TARGET lemon)
-if(NOT LEMON_FOUND)
-  hpn_missing("LEMON" "liblemon-dev")
-endif()
+hpn_find_pkgconfig(LEMON lemon "LEMON" "liblemon-dev")
 
 set(HDF5_PREFER_PARALLEL OFF)
 find_package(HDF5 QUIET COMPONENTS C CXX)
@@ -57,31 +56,16 @@ if(NOT HDF5_FOUND OR HDF5_IS_PARALLEL)
   hpn_missing("HDF5 (serial, C and C++)" "libhdf5-dev")
 endif()
 
-find_package(nlohmann_json 3.11 QUIET)
-if(NOT nlohmann_json_FOUND)
-  hpn_missing("nlohmann-json 3.11" "nlohmann-json3-dev")
-endif()
+hpn_find(nlohmann_json "nlohmann-json 3.11" "nlohmann-json3-dev" 3.11)
 
-find_package(TBB QUIET)
-if(NOT TBB_FOUND)
-  hpn_missing("oneTBB" "libtbb-dev")
-endif()
+hpn_find(TBB "oneTBB" "libtbb-dev")
 
 # PLplot's CMake config is broken on Debian 12; pkg-config works.
-pkg_check_modules(PLPLOTCXX QUIET IMPORTED_TARGET plplot-c++)
-if(NOT PLPLOTCXX_FOUND)
-  hpn_missing("PLplot (C++)" "libplplot-dev")
-endif()
+hpn_find_pkgconfig(PLPLOTCXX plplot-c++ "PLplot (C++)" "libplplot-dev")
 
 if(HPN_BUILD_TESTS)
-  find_package(GTest QUIET)
-  if(NOT GTest_FOUND)
-    hpn_missing("GoogleTest" "libgtest-dev libgmock-dev")
-  endif()
+  hpn_find(GTest "GoogleTest" "libgtest-dev libgmock-dev")
 endif()
 if(HPN_BUILD_BENCHMARKS)
-  find_package(benchmark QUIET)
-  if(NOT benchmark_FOUND)
-    hpn_missing("Google Benchmark" "libbenchmark-dev")
-  endif()
+  hpn_find(benchmark "Google Benchmark" "libbenchmark-dev")
 endif()

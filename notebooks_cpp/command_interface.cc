@@ -23,9 +23,7 @@ HPN_NOTEBOOK("command_interface",
 
   // %%
   constexpr int kShots = 64;
-  hpn::studies::AdaptationStudyOptions options;
-  options.world = nb.world_options();
-  options.world_seed = nb.seed();
+  hpn::studies::AdaptationStudyOptions options = nb.adaptation_options();
   nb.Record(hpn::studies::RunCommandInterfaceStudy(options, kShots, nb.context()));
   std::vector<std::string> labels;
   std::vector<double> means, stds;

@@ -22,9 +22,7 @@ HPN_NOTEBOOK("corrupted_adaptation",
   // ## 1. World, f* without operator 3, corrupted shots
 
   // %%
-  hpn::studies::AdaptationStudyOptions options;
-  options.world = nb.world_options();
-  options.world_seed = nb.seed();
+  hpn::studies::AdaptationStudyOptions options = nb.adaptation_options();
   const std::vector<int> budgets = nb.quick() ? std::vector<int>{16, 64} : std::vector<int>{16, 64, 256};
   const std::vector<hpn::models::AdaptationRegime> regimes = {hpn::models::AdaptationRegime::kFreeze,
                                                               hpn::models::AdaptationRegime::kFinetune};

@@ -24,9 +24,7 @@ HPN_NOTEBOOK("hinge_sweep",
 
   // %%
   constexpr int kShots = 16;
-  hpn::studies::AdaptationStudyOptions options;
-  options.world = nb.world_options();
-  options.world_seed = nb.seed();
+  hpn::studies::AdaptationStudyOptions options = nb.adaptation_options();
   const std::vector<hpn::studies::HingeSetting> settings = {{"off", 0.0, 1.0}, {"moderate", 0.1, 1.0},
                                                             {"over-hard", 10.0, 10.0}};
   nb.Record(hpn::studies::RunHingeSweep(options, settings, kShots, nb.context()));

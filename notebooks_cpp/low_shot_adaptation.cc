@@ -21,9 +21,7 @@ HPN_NOTEBOOK("low_shot_adaptation",
   // ## 1. World and f* without operator 3
 
   // %%
-  hpn::studies::AdaptationStudyOptions options;
-  options.world = nb.world_options();
-  options.world_seed = nb.seed();
+  hpn::studies::AdaptationStudyOptions options = nb.adaptation_options();
   const std::vector<int> budgets = nb.quick() ? std::vector<int>{5, 16, 64} : std::vector<int>{5, 16, 32, 64, 128, 256};
   const std::vector<hpn::models::AdaptationRegime> regimes = {
       hpn::models::AdaptationRegime::kFreeze, hpn::models::AdaptationRegime::kFinetune,

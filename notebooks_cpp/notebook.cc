@@ -96,6 +96,13 @@ studies::StudyWorldOptions Notebook::world_options() const {
   return quick_ ? studies::StudyWorldOptions::Quick() : studies::StudyWorldOptions::Default();
 }
 
+studies::AdaptationStudyOptions Notebook::adaptation_options() const {
+  studies::AdaptationStudyOptions options;
+  options.world = world_options();
+  options.world_seed = seed_;
+  return options;
+}
+
 void Notebook::Record(const nlohmann::json& report) {
   json_.update(report);
   json_["notebook"] = name_;

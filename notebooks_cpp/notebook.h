@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "hpn/studies/adaptation_studies.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
 
@@ -51,6 +52,8 @@ class Notebook {
   nlohmann::json& json() { return json_; }
   // The study world at the notebook's size (--quick: the small one).
   studies::StudyWorldOptions world_options() const;
+  // The adaptation studies' options on that world, drawn from --seed.
+  studies::AdaptationStudyOptions adaptation_options() const;
   // What the notebook's studies are stamped with.
   studies::StudyContext context() const { return {"notebook " + name_, nullptr}; }
   // A study's report into json(), keeping "notebook", "seed" and "quick".

@@ -20,41 +20,30 @@ function(hpn_test unit)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-hpn_test(adaptation)
+# Unit suites that link only hpn and GoogleTest.
+foreach(unit
+    adaptation atomic_file candidates csv_dataset_io cvode_integrator dataset
+    flow_adaptation flow_matching folded_network habit_model linear_assignment model_io
+    operator_assignment optimal_transport physics_flow posterior progress readouts
+    report rng split statistics trainer user_model)
+  hpn_test(${unit})
+endforeach()
+# Suites that use a dependency's headers directly.
 hpn_test(arm7_world LIBS Ceres::ceres)
-hpn_test(atomic_file)
-hpn_test(operator_assignment)
-hpn_test(candidates)
-hpn_test(folded_network)
 hpn_test(noise_model LIBS Boost::headers)
-hpn_test(user_model)
-hpn_test(csv_dataset_io)
-hpn_test(cvode_integrator)
-hpn_test(dataset)
 hpn_test(hdf5_dataset_io LIBS HDF5::HDF5)
 hpn_test(factors LIBS Ceres::ceres)
-hpn_test(habit_model)
-hpn_test(linear_assignment)
-hpn_test(optimal_transport)
 hpn_test(past_solvers LIBS Boost::headers)
 hpn_test(mlp LIBS Ceres::ceres)
-hpn_test(model_io)
-hpn_test(posterior)
-hpn_test(progress)
-hpn_test(report)
 hpn_test(reverse_scorer LIBS TBB::tbb)
+hpn_test(velocity_field LIBS Ceres::ceres)
 # The full default corpus, trained: slow, so `make long` only.
 hpn_test(arm7_scoring LABELS long)
-hpn_test(rng)
-hpn_test(split)
-hpn_test(statistics)
-hpn_test(trainer)
-hpn_test(cli LABELS cli)
-hpn_test(cli_errors LABELS cli)
-hpn_test(cli_outputs LABELS cli)
-add_dependencies(cli_outputs_test hpn_tool)
-add_dependencies(cli_errors_test hpn_tool)
-add_dependencies(cli_test hpn_tool)
+# Suites that run the hpn tool.
+foreach(unit cli cli_errors cli_outputs flow_cli readouts_cli)
+  hpn_test(${unit} LABELS cli)
+  add_dependencies(${unit}_test hpn_tool)
+endforeach()
 
 # cmake --install into a scratch prefix, then configure, build and run a consumer
 # project that does find_package(hpn) and links hpn::hpn.
@@ -74,13 +63,6 @@ add_test(NAME h5py_reads_dataset
   COMMAND ${CMAKE_COMMAND} -E env HPN_TOOL=$<TARGET_FILE:hpn_tool>
     ${HPN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/h5py_reads_dataset.py)
 set_tests_properties(h5py_reads_dataset PROPERTIES LABELS cli)
-hpn_test(velocity_field LIBS Ceres::ceres)
-hpn_test(flow_matching)
-hpn_test(physics_flow)
-hpn_test(flow_cli LABELS cli)
-hpn_test(flow_adaptation)
-hpn_test(readouts)
-hpn_test(readouts_cli LABELS cli)
 # Every report kind the tool writes matches its JSON Schema in docs/schemas/ (Debian's
 # python3-jsonschema); the notebooks test checks the notebooks' reports the same way.
 add_test(NAME report_schemas

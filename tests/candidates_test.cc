@@ -109,7 +109,7 @@ TEST(CandidateSampler, FeasibleCandidatesLieInsideTheFeasibleSet) {
   // States a quarter of a step of motion from the truth, where the small f has seen data
   // to reach from (on a full corpus the default, one step, is within reach).
   options.ambiguity_scale = 0.25;
-  const CandidateSampler sampler(pool, m.f, std::nullopt, m.data.metadata.dt, options);
+  const CandidateSampler sampler = m.Sampler(pool, options);
   const Eigen::VectorXd radius = sampler.ambiguity_radius();
   const FeasibleSet feasible(7);
   std::mt19937_64 rng(4);
@@ -171,7 +171,7 @@ TEST(CandidateSampler, AmbiguityRadiusIsTheScaledMedianStep) {
   const TransitionTable pool = m.data.Flatten();
   CandidateOptions options;
   options.ambiguity_scale = 2.0;
-  const CandidateSampler sampler(pool, m.f, std::nullopt, m.data.metadata.dt, options);
+  const CandidateSampler sampler = m.Sampler(pool, options);
   ASSERT_EQ(sampler.ambiguity_radius().size(), pool.states.rows());
   for (Eigen::Index d = 0; d < pool.states.rows(); ++d) {
     std::vector<double> steps;
@@ -204,7 +204,7 @@ TEST(CandidateSampler, NeighboursAreReachingStatesOfOtherEpisodes) {
   CandidateOptions options;
   options.num_candidates = 3;
   options.generators = {CandidateGenerator::kNeighbours};
-  const CandidateSampler sampler(pool, m.f, std::nullopt, m.data.metadata.dt, options);
+  const CandidateSampler sampler = m.Sampler(pool, options);
   const FeasibleSet feasible(7);
   std::mt19937_64 rng(3);
   const int64_t target = 37;
@@ -243,7 +243,7 @@ TEST(CandidateSampler, NeighboursThatCannotReachAreDropped) {
   CandidateOptions options;
   options.num_candidates = 5;
   options.generators = {CandidateGenerator::kNeighbours};
-  const CandidateSampler sampler(pool, m.f, std::nullopt, m.data.metadata.dt, options);
+  const CandidateSampler sampler = m.Sampler(pool, options);
   std::mt19937_64 rng(1);
   const CandidateSet set = sampler.Sample(3, rng);  // in episode 0, 0.5 rad from the rest
   EXPECT_EQ(set.neighbour_slots, 4);

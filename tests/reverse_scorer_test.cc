@@ -53,7 +53,7 @@ TEST(CandidateScorer, FloatAgreesWithDoubleAndFoldingIsExact) {
   const TransitionTable pool = m.data.Flatten();
   CandidateOptions options;
   options.num_candidates = 16;
-  const CandidateSampler sampler(pool, m.f, std::nullopt, m.data.metadata.dt, options);
+  const CandidateSampler sampler = m.Sampler(pool, options);
   std::mt19937_64 rng(2);
   std::vector<CandidateSet> sets = {sampler.Sample(3, rng), sampler.Sample(40, rng)};
   const std::vector<const CandidateSet*> pointers = {&sets[0], &sets[1]};

@@ -3,6 +3,7 @@
 #ifndef HPN_TESTS_SMALL_MODELS_H_
 #define HPN_TESTS_SMALL_MODELS_H_
 
+#include "hpn/inference/candidates.h"
 #include "hpn/models/model_training.h"
 #include "test_util.h"
 
@@ -24,6 +25,10 @@ struct SmallModels {
     h.train.epochs = 5;
     g = models::FitHabitModel(data, {{8}}, h).model;
     pooled = models::FitHabitModel(data, {{8}, models::Activation::kTanh, true}, h).model;
+  }
+  // Candidates for the transitions of `pool` (which must outlive the sampler), aimed with f.
+  inference::CandidateSampler Sampler(const TransitionTable& pool, const inference::CandidateOptions& options) const {
+    return {pool, f, std::nullopt, data.metadata.dt, options};
   }
 };
 

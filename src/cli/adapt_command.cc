@@ -28,9 +28,7 @@ int RunAdapt(const Args& args) {
       .Add("corrupt", &corrupt, "corrupt the adaptation demos: ax2 records 2a for a (none: clean)")
       .Add("interface-hidden", &interface_hidden, "hidden widths of the interface g ('none' for linear)")
       .Add("action-weight", &adaptation.action_weight, "weight of the recorded-action term")
-      .Add("seed", &adaptation.train.seed, "seed of every random choice")
-      .Required("out", &out, "report to write (JSON; - for standard output)")
-      .Switch("quiet,q", "no progress bar or summary");
+      .Required("out", &out, "report to write (JSON; - for standard output)");
   AddTrainingFlags(flags, &adaptation.train);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");

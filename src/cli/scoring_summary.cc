@@ -72,7 +72,7 @@ void PrintScoringSummary(std::FILE* out, const nlohmann::json& r) {
   if (r.contains("by_generator")) {
     std::fprintf(out, "  each generator alone (its candidates and the truth):\n");
     std::fprintf(out, "    %-16s %8s %8s %8s %8s %8s\n", "generator", "lift", "specific", "win rate", "eff.ch.",
-                 "top1 phys");
+                 "phys mass");
     for (const auto& generator : config["generators"]) {
       const std::string name = generator.get<std::string>();
       if (!r["by_generator"].contains(name)) continue;
@@ -80,7 +80,7 @@ void PrintScoringSummary(std::FILE* out, const nlohmann::json& r) {
       const nlohmann::json& gs = At(s, "by_generator", name.c_str());
       std::fprintf(out, "    %-16s %8s %8s %8s %8s %8s   (lift std %s)\n", name.c_str(), Figure(g["mass_lift"], "%+.3f").c_str(),
                    Figure(g["habit_specific_lift"], "%+.3f").c_str(), Figure(g["win_rate"]).c_str(),
-                   Figure(g["effective_chance"]).c_str(), Figure(At(g, "top1", "physics_only")).c_str(),
+                   Figure(g["effective_chance"]).c_str(), Figure(At(g, "mass_gt", "physics_only")).c_str(),
                    Figure(At(gs, "mass_lift")).c_str());
     }
   }

@@ -28,9 +28,7 @@ int TrainDynamics(const Args& args) {
       .Add("hinge", &training.hinge_beta, "wrong-action hinge strength beta (0 = off)", "hinge_beta")
       .Add("hinge-margin", &training.hinge_margin, "hinge margin in standardised squared error")
       .Optional("exclude-operator", &exclude, "train without this operator's episodes")
-      .Add("seed", &training.train.seed, "seed of every random choice")
-      .Required("out", &out, "model file to write (JSON)")
-      .Switch("quiet,q", "no progress bar or summary");
+      .Required("out", &out, "model file to write (JSON)");
   AddTrainingFlags(flags, &training.train);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
@@ -83,9 +81,7 @@ int TrainHabit(const Args& args) {
       .Switch("pooled", "one network for all operators, with an operator embedding")
       .Add("hidden", &hidden, "hidden widths")
       .Add("activation", &activation, "tanh, relu, silu or selu")
-      .Add("seed", &training.train.seed, "seed of every random choice")
-      .Required("out", &out, "model file to write (JSON)")
-      .Switch("quiet,q", "no progress bar or summary");
+      .Required("out", &out, "model file to write (JSON)");
   AddTrainingFlags(flags, &training.train);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");

@@ -13,14 +13,17 @@
 
 namespace hpn::cli {
 
-// --epochs, --batch-size, --lr, --validation, --patience, bound to *options.
+// --epochs, --batch-size, --lr, --validation, --patience and --seed, bound to *options,
+// and --quiet.
 inline void AddTrainingFlags(Flags& flags, models::TrainOptions* options) {
-  flags.Add("epochs", &options->epochs, "training epochs")
+  flags.Add("seed", &options->seed, "seed of every random choice")
+      .Add("epochs", &options->epochs, "training epochs")
       .Add("batch-size", &options->batch_size, "minibatch size")
       .Add("lr", &options->learning_rate, "Adam learning rate (cosine decay)", "learning_rate")
       .Add("validation", &options->validation_fraction,
            "fraction of episodes held out for early stopping and the noise fit", "validation_fraction")
-      .Add("patience", &options->patience, "epochs without validation improvement before stopping");
+      .Add("patience", &options->patience, "epochs without validation improvement before stopping")
+      .Switch("quiet,q", "no progress bar or summary");
 }
 
 // Draws the epoch progress of one training run.
