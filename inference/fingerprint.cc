@@ -7,6 +7,7 @@
 
 #include "hpn/internal/check.h"
 #include "hpn/rng.h"
+#include "hpn/statistics.h"
 
 namespace hpn::inference {
 
@@ -80,10 +81,9 @@ FingerprintResult OperatorFingerprint(HabitsView pooled, const Dataset& data, ui
   for (int l : labels) ++per_operator[l];
   if (per_operator.size() < 2) hpn::internal::ThrowInvalidArgument(kFunction, "needs episodes of at least two operators.");
   // Standardise every feature across episodes, so no joint dominates the distance.
-  const Eigen::VectorXd mean = features.rowwise().mean();
-  const Eigen::VectorXd scale =
-      ((features.colwise() - mean).array().square().rowwise().mean().sqrt()).max(1e-12).matrix();
-  features = ((features.colwise() - mean).array().colwise() / scale.array()).matrix();
+  const RowMoments moments = RowMeanAndPopulationStd(features);
+  const Eigen::VectorXd scale = moments.std.cwiseMax(1e-12);
+  features = ((features.colwise() - moments.mean).array().colwise() / scale.array()).matrix();
 
   const int num_labels = per_operator.rbegin()->first + 1;
   FingerprintResult r;

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "hpn/internal/check.h"
+#include "hpn/models/diagonal_gaussian.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
@@ -31,7 +32,7 @@ Eigen::MatrixXd SampleSource(const FlowModel& flow, int count, std::mt19937_64& 
 
 double SourceLogDensity(const FlowModel& flow, const Eigen::VectorXd& x) {
   if (flow.source == ToyDistribution::kEightGaussians) return ToyLogDensity(flow.source, x);
-  return -0.5 * x.squaredNorm() - 0.5 * static_cast<double>(x.size()) * std::log(2.0 * std::numbers::pi);
+  return DiagonalGaussian(Eigen::VectorXd::Ones(x.size())).LogDensity(x);
 }
 
 }  // namespace hpn::models

@@ -1,6 +1,9 @@
 #include "hpn/models/normalizer.h"
 
+#include <utility>
+
 #include "hpn/internal/check.h"
+#include "hpn/statistics.h"
 
 namespace hpn::models {
 
@@ -13,10 +16,9 @@ Normalizer Normalizer::Fit(const Eigen::MatrixXd& samples, double min_scale) {
     hpn::internal::ThrowInvalidArgument("Normalizer::Fit", "samples has no columns.");
   }
   Normalizer n;
-  n.mean = samples.rowwise().mean();
-  n.scale = ((samples.colwise() - n.mean).array().square().rowwise().sum() /
-             static_cast<double>(samples.cols()))
-                .sqrt();
+  RowMoments moments = RowMeanAndPopulationStd(samples);
+  n.mean = std::move(moments.mean);
+  n.scale = std::move(moments.std);
   for (int i = 0; i < n.scale.size(); ++i) {
     if (!(n.scale[i] >= min_scale)) n.scale[i] = 1.0;
   }

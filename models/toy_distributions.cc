@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hpn/internal/check.h"
+#include "hpn/models/diagonal_gaussian.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
@@ -57,17 +58,17 @@ Eigen::MatrixXd SampleToy(ToyDistribution toy, int count, std::mt19937_64& rng) 
 
 double ToyLogDensity(ToyDistribution toy, const Eigen::VectorXd& x) {
   hpn::internal::CheckSizeMatch("ToyLogDensity", "x.size()", x.size(), "2", 2);
-  const double log_two_pi = std::log(2.0 * std::numbers::pi);
+  static const DiagonalGaussian standard_normal(Eigen::Vector2d::Ones());
+  static const DiagonalGaussian component(Eigen::Vector2d::Constant(std::sqrt(kEightGaussiansVariance)));
   switch (toy) {
-    case ToyDistribution::kStandardNormal: return -0.5 * x.squaredNorm() - log_two_pi;
+    case ToyDistribution::kStandardNormal: return standard_normal.LogDensity(x);
     case ToyDistribution::kEightGaussians: {
       // log (1/8) sum_k N(x; centre_k, s I), summed stably.
       double terms[8], peak = -std::numeric_limits<double>::infinity();
       for (int k = 0; k < 8; ++k) {
         const double angle = k * std::numbers::pi / 4.0;
         const Eigen::Vector2d centre(kCentreRadius * std::cos(angle), kCentreRadius * std::sin(angle));
-        terms[k] = -0.5 * (x - centre).squaredNorm() / kEightGaussiansVariance -
-                   std::log(kEightGaussiansVariance) - log_two_pi;
+        terms[k] = component.LogDensity(x - centre);
         peak = std::max(peak, terms[k]);
       }
       double sum = 0.0;

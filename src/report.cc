@@ -9,6 +9,7 @@
 #include "hpn/atomic_file.h"
 #include "hpn/error.h"
 #include "hpn/internal/check.h"
+#include "hpn/statistics.h"
 
 namespace hpn {
 
@@ -131,24 +132,29 @@ nlohmann::json SummarizeDataset(const Dataset& d) {
   std::vector<int64_t> episodes_per_operator(k, 0), transitions_per_operator(k, 0);
   std::vector<int64_t> episodes_per_task(m.num_tasks(), 0);
   std::vector<int64_t> transitions_per_task(m.num_tasks(), 0);
-  std::vector<Eigen::VectorXd> sum(k, Eigen::VectorXd::Zero(da));
-  std::vector<Eigen::VectorXd> sum_sq(k, Eigen::VectorXd::Zero(da));
   std::vector<double> sum_norm(k, 0.0);
   for (const Episode& e : d.episodes) {
     episodes_per_operator[e.operator_id] += 1;
     transitions_per_operator[e.operator_id] += e.num_transitions();
     episodes_per_task[e.task_id] += 1;
     transitions_per_task[e.task_id] += e.num_transitions();
-    sum[e.operator_id] += e.actions.rowwise().sum();
-    sum_sq[e.operator_id] += e.actions.array().square().matrix().rowwise().sum();
     sum_norm[e.operator_id] += e.actions.colwise().norm().sum();
+  }
+  // Each operator's actions side by side, for their mean and spread.
+  std::vector<Eigen::MatrixXd> actions(k);
+  std::vector<Eigen::Index> filled(k, 0);
+  for (int i = 0; i < k; ++i) actions[i].resize(da, transitions_per_operator[i]);
+  for (const Episode& e : d.episodes) {
+    actions[e.operator_id].middleCols(filled[e.operator_id], e.num_transitions()) = e.actions;
+    filled[e.operator_id] += e.num_transitions();
   }
   nlohmann::json operators = nlohmann::json::array();
   for (int i = 0; i < k; ++i) {
     const double n = static_cast<double>(std::max<int64_t>(transitions_per_operator[i], 1));
-    const Eigen::VectorXd mean = sum[i] / n;
-    const Eigen::VectorXd std_dev =
-        (sum_sq[i] / n - mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+    const RowMoments moments = actions[i].cols() > 0 ? RowMeanAndPopulationStd(actions[i])
+                                                     : RowMoments{Eigen::VectorXd::Zero(da), Eigen::VectorXd::Zero(da)};
+    const Eigen::VectorXd& mean = moments.mean;
+    const Eigen::VectorXd& std_dev = moments.std;
     operators.push_back({
         {"operator_id", i},
         {"name", m.operator_names[i]},

@@ -26,6 +26,16 @@ MeanAndStd SampleMeanAndStd(const std::vector<double>& values) {
   return out;
 }
 
+RowMoments RowMeanAndPopulationStd(const Eigen::MatrixXd& samples) {
+  if (samples.cols() == 0) hpn::internal::ThrowInvalidArgument("RowMeanAndPopulationStd", "samples", "has no columns.");
+  RowMoments m;
+  m.mean = samples.rowwise().mean();
+  m.std = ((samples.colwise() - m.mean).array().square().rowwise().sum() / static_cast<double>(samples.cols()))
+              .sqrt()
+              .matrix();
+  return m;
+}
+
 double Median(std::vector<double> values) {
   if (values.empty()) internal::ThrowInvalidArgument("Median", "values", "is empty.");
   const size_t half = values.size() / 2;

@@ -133,19 +133,17 @@ nlohmann::json RunHingeSweep(const AdaptationStudyOptions& options, const std::v
     const models::DynamicsModel f = models::FitDynamicsModel(others, options.world.f_spec, training).model;
     const double ratio = inference::ShuffleRatio(f, test, options.world_seed).ratio;
     models::AdaptationOptions adaptation = options.adaptation;
-    std::vector<nlohmann::json> runs;
-    for (uint64_t seed : options.seeds) {
+    const nlohmann::json a = RepeatOverSeeds(options.seeds, SeedScope::kTraining, [&](uint64_t seed) {
       adaptation.train.seed = seed;
       adaptation.regime = models::AdaptationRegime::kFreeze;
       const double freeze = AdaptOneSeed(f, w.data, held_out, shots, adaptation, false).heldout_mse;
       adaptation.regime = models::AdaptationRegime::kScratch;
       const double scratch = AdaptOneSeed(f, w.data, held_out, shots, adaptation, false).heldout_mse;
-      runs.push_back({{"freeze_gain", scratch / freeze}, {"freeze_heldout_mse", freeze}});
-    }
-    const nlohmann::json a = AggregateRuns(runs);
+      return nlohmann::json{{"freeze_gain", scratch / freeze}, {"freeze_heldout_mse", freeze}};
+    });
     report["settings"][s.name] = {{"beta", s.beta}, {"margin", s.margin}, {"shuffle_ratio", ratio},
-                                  {"freeze_gain", a["mean"]["freeze_gain"]},
-                                  {"freeze_heldout_mse", a["mean"]["freeze_heldout_mse"]}};
+                                  {"freeze_gain", a["freeze_gain"]},
+                                  {"freeze_heldout_mse", a["freeze_heldout_mse"]}};
     report["std"]["settings"][s.name] = {{"freeze_gain", a["std"]["freeze_gain"]}};
     context.Progress("hinge settings", ++done, static_cast<int64_t>(settings.size()));
   }

@@ -44,9 +44,9 @@ nlohmann::json AmbiguityRadius(const std::vector<inference::ReverseScoringResult
 // operator identification's counts over the distinct identifications, the radius.
 void AddScoringSummary(nlohmann::json& report, nlohmann::json& config,
                        const std::vector<inference::ReverseScoringResult>& runs,
-                       const std::vector<inference::OperatorIdentification>& identifications,
+                       const std::vector<inference::OperatorIdentification>& identifications, SeedScope scope,
                        const IntervalOptions& intervals) {
-  report["intervals"] = ScoringIntervals(runs, identifications, intervals);
+  report["intervals"] = ScoringIntervals(runs, identifications, scope == SeedScope::kCandidates, intervals);
   // The identifications' counts pooled (one when every run scored the same episodes).
   inference::OperatorIdentification pooled = identifications.front();
   for (size_t i = 1; i < identifications.size(); ++i) {
@@ -58,6 +58,17 @@ void AddScoringSummary(nlohmann::json& report, nlohmann::json& config,
   report["operator_identification"] = pooled.ToJson();
   config["ambiguity_radius"] = AmbiguityRadius(runs);
   config["intervals"] = intervals.ToJson();
+}
+
+// One world scored once with `scoring` at `seed`: the run and its operator
+// identification are appended, the seed's record returned.
+nlohmann::json ScoreWorld(const StudyWorld& w, inference::ReverseScoringOptions scoring, uint64_t seed,
+                          std::vector<inference::ReverseScoringResult>& runs,
+                          std::vector<inference::OperatorIdentification>& identifications) {
+  scoring.seed = seed;
+  runs.push_back(inference::ScoreReverse(*w.f, *w.habits, *w.pooled, w.split.test, scoring));
+  identifications.push_back(inference::IdentifyOperators(*w.habits, w.split.test));
+  return ScoringRecord(runs.back(), identifications.back());
 }
 
 }  // namespace
@@ -72,22 +83,19 @@ ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inf
   const int64_t trials = std::min<int64_t>(options.num_trials, test.num_transitions());
   const int64_t total = trials * static_cast<int64_t>(seeds.size());
   const inference::OperatorIdentification identification = inference::IdentifyOperators(models.habits, test);
-  std::vector<nlohmann::json> per_seed;
-  for (size_t i = 0; i < seeds.size(); ++i) {
-    options.seed = seeds[i];
-    options.progress = [&context, i, trials, total](int64_t done, int64_t) {
-      context.Progress("score", static_cast<int64_t>(i) * trials + done, total);
+  out.report = RepeatOverSeeds(seeds, SeedScope::kCandidates, [&](uint64_t seed) {
+    const int64_t done_before = static_cast<int64_t>(out.runs.size()) * trials;
+    options.seed = seed;
+    options.progress = [&context, done_before, total](int64_t done, int64_t) {
+      context.Progress("score", done_before + done, total);
     };
     out.runs.push_back(inference::ScoreReverse(models.dynamics, models.habits, models.pooled, test, options));
-    nlohmann::json record = ScoringRecord(out.runs.back(), identification);
-    record["seed"] = seeds[i];
-    per_seed.push_back(std::move(record));
-  }
+    return ScoringRecord(out.runs.back(), identification);
+  });
   options.progress = nullptr;
-  out.report = SeededReport(per_seed, seeds, SeedScope::kCandidates);
   nlohmann::json config = options.ToJson();
   config.erase("seed");
-  AddScoringSummary(out.report, config, out.runs, {identification}, intervals);
+  AddScoringSummary(out.report, config, out.runs, {identification}, SeedScope::kCandidates, intervals);
   StampReport(out.report, "score", context.command, config);
   return out;
 }
@@ -121,6 +129,10 @@ nlohmann::json ReverseScoringStudyOptions::ToJson() const {
 
 ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& options, const StudyContext& context) {
   CheckSeeds(options.seeds);
+  if (options.scope != SeedScope::kCandidates && options.scope != SeedScope::kPipeline) {
+    hpn::internal::ThrowInvalidArgument("RunReverseScoringStudy", "scope",
+                                        "must be candidates (one world) or pipeline (a world per seed).");
+  }
   nlohmann::json config = options.ToJson();
   const StudyModels all{true, true, true};
   ReverseScoringStudy out;
@@ -137,25 +149,17 @@ ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& opt
     out.report.update(shuffle_record(out.world, options.world_seed));
     config["ambiguity_radius"] = scoring.report["config"]["ambiguity_radius"];
   } else {
-    std::vector<nlohmann::json> per_seed;
     std::vector<inference::ReverseScoringResult> runs;
     std::vector<inference::OperatorIdentification> identifications;
-    for (size_t i = 0; i < options.seeds.size(); ++i) {
-      const uint64_t seed = options.seeds[i];
+    out.report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
       StudyWorld w = MakeStudyWorld(options.world, seed, all, context);
-      inference::ReverseScoringOptions scoring = options.scoring;
-      scoring.seed = seed;
-      runs.push_back(inference::ScoreReverse(*w.f, *w.habits, *w.pooled, w.split.test, scoring));
-      identifications.push_back(inference::IdentifyOperators(*w.habits, w.split.test));
-      nlohmann::json record = ScoringRecord(runs.back(), identifications.back());
+      nlohmann::json record = ScoreWorld(w, options.scoring, seed, runs, identifications);
       record.update(shuffle_record(w, seed));
-      record["seed"] = seed;
-      per_seed.push_back(std::move(record));
-      context.Progress("pipeline seeds", static_cast<int64_t>(i) + 1, static_cast<int64_t>(options.seeds.size()));
-      if (i == 0) out.world = std::move(w);
-    }
-    out.report = SeededReport(per_seed, options.seeds, SeedScope::kPipeline);
-    AddScoringSummary(out.report, config, runs, identifications, options.intervals);
+      context.Progress("pipeline seeds", static_cast<int64_t>(runs.size()), static_cast<int64_t>(options.seeds.size()));
+      if (runs.size() == 1) out.world = std::move(w);
+      return record;
+    });
+    AddScoringSummary(out.report, config, runs, identifications, SeedScope::kPipeline, options.intervals);
   }
   out.report["world"] = nlohmann::json::parse(out.world.data.metadata.world_config_json);
   out.report["dataset"] = SummarizeDataset(out.world.data);
@@ -221,12 +225,8 @@ nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const Stu
   const std::vector<uint64_t>& seeds = options.study.seeds;
   for (size_t i = 0; i < seeds.size(); ++i) {
     const StudyWorld w = MakeStudyWorld(options.study.world, seeds[i], {true, true, true}, context);
-    const inference::OperatorIdentification identification = inference::IdentifyOperators(*w.habits, w.split.test);
     for (SweepEntry& e : entries) {
-      e.scoring.seed = seeds[i];
-      e.runs.push_back(inference::ScoreReverse(*w.f, *w.habits, *w.pooled, w.split.test, e.scoring));
-      e.identifications.push_back(identification);
-      nlohmann::json record = ScoringRecord(e.runs.back(), identification);
+      nlohmann::json record = ScoreWorld(w, e.scoring, seeds[i], e.runs, e.identifications);
       record["seed"] = seeds[i];
       record["ambiguity_radius"] = AmbiguityRadius({e.runs.back()});
       e.per_seed.push_back(std::move(record));
@@ -241,7 +241,7 @@ nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const Stu
     if (entry["std"].is_object()) entry["std"].erase("ambiguity_radius");
     nlohmann::json config = e.scoring.ToJson();
     config.erase("seed");
-    AddScoringSummary(entry, config, e.runs, e.identifications, options.study.intervals);
+    AddScoringSummary(entry, config, e.runs, e.identifications, SeedScope::kPipeline, options.study.intervals);
     entry["config"] = config;
     if (c < options.scales.size()) {
       report["sweep"][FormatScale(options.scales[c])] = std::move(entry);

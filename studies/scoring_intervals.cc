@@ -33,41 +33,60 @@ nlohmann::json AsJson(const Interval& i) { return nlohmann::json::array({i.low, 
 
 nlohmann::json ScoringIntervals(const std::vector<inference::ReverseScoringResult>& runs,
                                 const std::vector<inference::OperatorIdentification>& identifications,
-                                const IntervalOptions& options) {
+                                bool runs_share_episodes, const IntervalOptions& options) {
   options.Validate();
   if (runs.empty()) hpn::internal::ThrowInvalidArgument("ScoringIntervals", "runs", "is empty.");
   const int k = runs.front().num_operators;
   const bool has_pooled = std::isfinite(runs.front().mass_gt_pooled_habit);
-  std::map<std::pair<size_t, int64_t>, Cluster> by_episode;
+  // groups[g] holds the episode clusters of one independent group: all runs together when
+  // they scored the same episodes (an episode's trials of every run form one cluster),
+  // else one group per run.
+  std::vector<std::map<int64_t, Cluster>> groups(runs_share_episodes ? 1 : runs.size());
   for (size_t run = 0; run < runs.size(); ++run) {
     for (const inference::TrialRecord& t : runs[run].trials) {
-      Cluster& c = by_episode[{run, t.episode_id}];
+      Cluster& c = groups[runs_share_episodes ? 0 : run][t.episode_id];
       c.trials += 1.0;
       c.lift += t.mass_correct_habit - t.mass_physics_only;
       if (has_pooled) c.habit_specific_lift += t.mass_correct_habit - t.mass_pooled_habit;
       if (k > 1) c.win_rate += t.wins / (k - 1);
     }
   }
-  std::vector<Cluster> clusters;
-  for (const auto& [key, c] : by_episode) clusters.push_back(c);
+  std::vector<std::vector<Cluster>> clusters;
+  int64_t num_clusters = 0;
+  for (const auto& group : groups) {
+    clusters.emplace_back();
+    for (const auto& [episode, c] : group) clusters.back().push_back(c);
+    num_clusters += static_cast<int64_t>(group.size());
+  }
 
+  // Two levels when the runs are independent pipelines: draw the runs with replacement,
+  // then the episodes within each drawn run, so the spread between pipelines counts.
   std::mt19937_64 rng(options.seed);
   std::vector<double> lift, specific, win;
   for (int b = 0; b < options.resamples; ++b) {
     Cluster sum;
-    for (int64_t i : SampleWithReplacement(clusters.size(), static_cast<int64_t>(clusters.size()), rng)) {
-      sum.trials += clusters[i].trials;
-      sum.lift += clusters[i].lift;
-      sum.habit_specific_lift += clusters[i].habit_specific_lift;
-      sum.win_rate += clusters[i].win_rate;
+    const std::vector<int64_t> drawn_groups =
+        clusters.size() == 1 ? std::vector<int64_t>{0}
+                             : SampleWithReplacement(clusters.size(), static_cast<int64_t>(clusters.size()), rng);
+    for (int64_t g : drawn_groups) {
+      const std::vector<Cluster>& group = clusters[g];
+      for (int64_t i : SampleWithReplacement(group.size(), static_cast<int64_t>(group.size()), rng)) {
+        sum.trials += group[i].trials;
+        sum.lift += group[i].lift;
+        sum.habit_specific_lift += group[i].habit_specific_lift;
+        sum.win_rate += group[i].win_rate;
+      }
     }
     lift.push_back(sum.lift / sum.trials);
     specific.push_back(sum.habit_specific_lift / sum.trials);
     win.push_back(sum.win_rate / sum.trials);
   }
   nlohmann::json out = {{"level", options.level},
-                        {"method", "percentile bootstrap over test episodes; Clopper-Pearson for operator_id_top1"},
-                        {"num_episodes_resampled", static_cast<int64_t>(clusters.size())},
+                        {"method", runs_share_episodes
+                                       ? "percentile bootstrap over test episodes; Clopper-Pearson for operator_id_top1"
+                                       : "percentile bootstrap over runs, then test episodes within each; "
+                                         "Clopper-Pearson for operator_id_top1"},
+                        {"num_episodes_resampled", num_clusters},
                         {"mass_lift", AsJson(PercentileInterval(lift, options.level))},
                         {"habit_specific_lift", nullptr},
                         {"win_rate", nullptr},

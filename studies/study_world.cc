@@ -36,6 +36,19 @@ void StudyWorldOptions::Validate() const {
   habit_training.train.Validate();
 }
 
+namespace {
+
+// A training configuration without its seed: every draw of a study world (the data, the
+// split and each model's training) takes the world's seed, written beside it.
+template <typename Training>
+nlohmann::json TrainingJson(const Training& training) {
+  nlohmann::json j = training.ToJson();
+  j.erase("seed");
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json StudyWorldOptions::ToJson() const {
   return {{"world", "arm7"},
           {"operators", world.num_operators},
@@ -43,8 +56,10 @@ nlohmann::json StudyWorldOptions::ToJson() const {
           {"episodes_per_operator_task", world.episodes_per_operator_task},
           {"steps_per_episode", world.steps_per_episode},
           {"split", {{"axis", "episode"}, {"test_fraction", test_fraction}}},
-          {"f", {{"kind", models::ToString(f_spec.kind)}, {"hidden", f_spec.hidden}, {"training", f_training.ToJson()}}},
-          {"habits", {{"hidden", habit_spec.hidden}, {"training", habit_training.ToJson()}}}};
+          {"f", {{"kind", models::ToString(f_spec.kind)}, {"hidden", f_spec.hidden},
+                 {"activation", models::ToString(f_spec.activation)}, {"training", TrainingJson(f_training)}}},
+          {"habits", {{"hidden", habit_spec.hidden}, {"activation", models::ToString(habit_spec.activation)},
+                      {"training", TrainingJson(habit_training)}}}};
 }
 
 StudyWorld MakeStudyWorld(const StudyWorldOptions& options, uint64_t seed, StudyModels which,

@@ -1,6 +1,7 @@
 // The summary statistics behind the reports' std, radii and intervals.
 #include "hpn/statistics.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -14,6 +15,18 @@ TEST(Statistics, MedianOfOddAndEvenCounts) {
   EXPECT_DOUBLE_EQ(Median({4.0, 1.0, 3.0, 2.0}), 2.5);
   EXPECT_DOUBLE_EQ(Median({-1.0}), -1.0);
   EXPECT_THROW(Median({}), std::invalid_argument);
+}
+
+TEST(Statistics, RowPopulationStdSurvivesALargeMean) {
+  // 1e8 + {1, 2, 3} per row: the population std is sqrt(2/3), which a one-pass
+  // E[x^2] - E[x]^2 loses to cancellation.
+  Eigen::MatrixXd samples(2, 3);
+  samples << 1e8 + 1, 1e8 + 2, 1e8 + 3, -1.0, 0.0, 1.0;
+  const RowMoments m = RowMeanAndPopulationStd(samples);
+  EXPECT_DOUBLE_EQ(m.mean[0], 1e8 + 2);
+  EXPECT_NEAR(m.std[0], std::sqrt(2.0 / 3.0), 1e-9);
+  EXPECT_NEAR(m.std[1], std::sqrt(2.0 / 3.0), 1e-15);
+  EXPECT_THROW(RowMeanAndPopulationStd(Eigen::MatrixXd(2, 0)), std::invalid_argument);
 }
 
 TEST(Statistics, PercentileIntervalInterpolatesTheQuantiles) {

@@ -7,6 +7,8 @@
 #include <limits>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace hpn {
 
 // The mean and the sample standard deviation (n - 1 in the denominator, two passes so a
@@ -17,6 +19,15 @@ struct MeanAndStd {
   int64_t count = 0;
 };
 MeanAndStd SampleMeanAndStd(const std::vector<double>& values);
+
+// Per row of `samples` (one sample per column): the mean and the population standard
+// deviation (n in the denominator: the spread of these samples, as a normaliser or a
+// data summary wants), in two passes. Throws std::invalid_argument for no columns.
+struct RowMoments {
+  Eigen::VectorXd mean;
+  Eigen::VectorXd std;
+};
+RowMoments RowMeanAndPopulationStd(const Eigen::MatrixXd& samples);
 
 // The median (the mean of the two middle values for an even count). Throws
 // std::invalid_argument for no values.

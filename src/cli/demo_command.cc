@@ -63,8 +63,8 @@ int RunDemo(const Args& args) {
   WriteDataset(w.data, dir / "arm7.h5");
   WriteDataset(w.split.train, dir / "train.h5");
   WriteDataset(w.split.test, dir / "test.h5");
-  const nlohmann::json record = {
-      {"command", "demo"}, {"config", study.ToJson()}, {"dataset", TrainingDataRecord(dir / "train.h5", w.split.train)}};
+  // Every model of the demo is trained with the world's seed.
+  const nlohmann::json record = ModelRecord("demo", seed, study.ToJson(), (dir / "train.h5").string(), w.split.train);
   models::SaveDynamicsModel(*w.f, record, dir / "dynamics.json");
   models::SaveHabitModel(*w.habits, record, dir / "habits.json");
   models::SaveHabitModel(*w.pooled, record, dir / "pooled_habits.json");

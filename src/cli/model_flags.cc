@@ -2,9 +2,11 @@
 
 #include <cstdio>
 #include <iostream>
+#include <utility>
 
 #include "hpn/dataset_io.h"
 #include "hpn/models/model_io.h"
+#include "hpn/version.h"
 
 namespace hpn::cli {
 
@@ -65,6 +67,15 @@ nlohmann::json TrainingDataRecord(const std::string& path, const Dataset& data) 
           {"command_level", data.metadata.command_level},
           {"num_transitions", data.num_transitions()},
           {"num_episodes", static_cast<int64_t>(data.episodes.size())}};
+}
+
+nlohmann::json ModelRecord(const std::string& command, uint64_t seed, nlohmann::json config,
+                           const std::string& data_path, const Dataset& data) {
+  return {{"command", command},
+          {"hpn_version", HPN_VERSION_STRING},
+          {"seed", seed},
+          {"config", std::move(config)},
+          {"dataset", TrainingDataRecord(data_path, data)}};
 }
 
 void WarnIfTrainedElsewhere(const std::string& model_path, const Dataset& data) {

@@ -38,6 +38,11 @@ void WarnIfTrainedElsewhere(const std::string& model_path, const Dataset& data);
 // What a model file records about the data it was trained on.
 nlohmann::json TrainingDataRecord(const std::string& path, const Dataset& data);
 
+// The training record a model file carries: {"command", "hpn_version", "seed" (of the
+// training), "config", "dataset" (TrainingDataRecord)}; callers add their own keys.
+nlohmann::json ModelRecord(const std::string& command, uint64_t seed, nlohmann::json config,
+                           const std::string& data_path, const Dataset& data);
+
 // A report's figure for a summary line: "%.3f", or "n/a" where the report has null.
 std::string Figure(const nlohmann::json& value, const char* format = "%.3f");
 

@@ -8,7 +8,6 @@
 #include "hpn/models/model_training.h"
 #include "hpn/progress.h"
 #include "hpn/split.h"
-#include "hpn/version.h"
 #include "model_flags.h"
 #include "training_flags.h"
 
@@ -56,14 +55,10 @@ int TrainDynamics(const Args& args) {
   bar.Finish();
   training.train.progress = nullptr;
 
-  const nlohmann::json record = {{"command", "train dynamics"},
-                                 {"hpn_version", HPN_VERSION_STRING},
-                                 {"seed", training.train.seed},
-                                 {"config", training.ToJson()},
-                                 {"dataset", TrainingDataRecord(data_path, data)},
-                                 {"excluded_operator", flags.Given("exclude-operator") ? exclude : -1},
-                                 {"summary", fit.summary.ToJson()},
-                                 {"validation_mse", fit.validation_mse}};
+  nlohmann::json record = ModelRecord("train dynamics", training.train.seed, training.ToJson(), data_path, data);
+  record["excluded_operator"] = flags.Given("exclude-operator") ? exclude : -1;
+  record["summary"] = fit.summary.ToJson();
+  record["validation_mse"] = fit.validation_mse;
   models::SaveDynamicsModel(fit.model, record, out);
   if (!quiet) {
     std::printf("trained %s f on %lld transitions in %d epochs (%.1f s): validation MSE %.4g; wrote %s\n",
@@ -110,12 +105,8 @@ int TrainHabit(const Args& args) {
 
   nlohmann::json summaries = nlohmann::json::array();
   for (const auto& s : fit.summaries) summaries.push_back(s.ToJson());
-  const nlohmann::json record = {{"command", "train habit"},
-                                 {"hpn_version", HPN_VERSION_STRING},
-                                 {"seed", training.train.seed},
-                                 {"config", training.ToJson()},
-                                 {"dataset", TrainingDataRecord(data_path, data)},
-                                 {"summaries", summaries}};
+  nlohmann::json record = ModelRecord("train habit", training.train.seed, training.ToJson(), data_path, data);
+  record["summaries"] = summaries;
   models::SaveHabitModel(fit.model, record, out);
   if (!quiet) {
     std::printf("trained %s habit model%s for %d operators; wrote %s\n", spec.pooled ? "a pooled" : "a per-operator",

@@ -58,7 +58,7 @@ struct ReverseScoringStudyOptions {
   StudyWorldOptions world = StudyWorldOptions::Default();
   inference::ReverseScoringOptions scoring;
   std::vector<uint64_t> seeds = {0, 1, 2};
-  SeedScope scope = SeedScope::kCandidates;
+  SeedScope scope = SeedScope::kCandidates;  // or kPipeline: a world, split and models per seed
   uint64_t world_seed = 0;  // kCandidates: the one world's seed
   IntervalOptions intervals;
 

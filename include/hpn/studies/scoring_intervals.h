@@ -6,7 +6,11 @@
 //                                              trials of one test episode are resampled
 //                                              together (they share an operator, a task
 //                                              and nearby states, so they are not
-//                                              independent), pooled over the runs
+//                                              independent). Runs that scored the same
+//                                              episodes (candidate seeds) share each
+//                                              episode's cluster; independent runs
+//                                              (pipeline seeds) are drawn first, then
+//                                              episodes within each
 //   operator_id_top1                           exact binomial (Clopper-Pearson) over the
 //                                              identified episodes
 // and whether the win rate is above 1/2 at that level (its interval's low end > 0.5).
@@ -36,10 +40,11 @@ struct IntervalOptions {
 // "win_rate_above_half"}; a figure undefined for the data (a win rate with one operator)
 // is null. `runs` are the scored runs (their trial records); `identifications` the
 // distinct operator identifications behind them (one when every run scored the same
-// models on the same episodes).
+// models on the same episodes); `runs_share_episodes` says whether the runs scored the
+// same test episodes (candidate seeds) or each its own (pipeline seeds).
 nlohmann::json ScoringIntervals(const std::vector<inference::ReverseScoringResult>& runs,
                                 const std::vector<inference::OperatorIdentification>& identifications,
-                                const IntervalOptions& options);
+                                bool runs_share_episodes, const IntervalOptions& options);
 
 }  // namespace hpn::studies
 

@@ -1,0 +1,82 @@
+// The studies layer's reverse scoring: what a seed repeats, and the intervals' resampling
+// units (docs/method.md §2.6, §7).
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "hpn/studies/reverse_scoring_study.h"
+#include "hpn/studies/scoring_intervals.h"
+
+namespace hpn::studies {
+namespace {
+
+// A run of `episodes` episodes with `per_episode` trials each; the lift of episode e's
+// trials is `lift_of(e)`, every win rate 1.
+inference::ReverseScoringResult SyntheticRun(int episodes, int per_episode, double (*lift_of)(int)) {
+  inference::ReverseScoringResult run;
+  run.num_operators = 2;
+  run.mass_gt_pooled_habit = 0.5;
+  for (int e = 0; e < episodes; ++e) {
+    for (int t = 0; t < per_episode; ++t) {
+      inference::TrialRecord r;
+      r.episode_id = e;
+      r.mass_physics_only = 0.1;
+      r.mass_correct_habit = 0.1 + lift_of(e);
+      r.mass_pooled_habit = 0.1;
+      r.wins = 1.0;
+      run.trials.push_back(r);
+    }
+  }
+  return run;
+}
+
+TEST(ScoringIntervals, CandidateSeedsShareTheirEpisodes) {
+  // Three candidate seeds over the same 10 episodes are 10 clusters, not 30: repeating
+  // the candidates adds no independent episodes.
+  const auto run = SyntheticRun(10, 5, [](int e) { return 0.01 * e; });
+  const std::vector<inference::ReverseScoringResult> runs = {run, run, run};
+  const nlohmann::json shared = ScoringIntervals(runs, {}, true, {});
+  EXPECT_EQ(shared["num_episodes_resampled"], 10);
+  const nlohmann::json one = ScoringIntervals({run}, {}, true, {});
+  EXPECT_EQ(shared["mass_lift"], one["mass_lift"]);  // same clusters, same resampling seed
+  const nlohmann::json independent = ScoringIntervals(runs, {}, false, {});
+  EXPECT_EQ(independent["num_episodes_resampled"], 30);
+  EXPECT_NE(std::string(independent["method"]).find("runs, then test episodes"), std::string::npos);
+}
+
+TEST(ScoringIntervals, IndependentRunsCarryTheSpreadBetweenThem) {
+  // Two pipelines whose lifts differ by far more than their episodes do: drawing the runs
+  // first widens the interval to cover both; pooling their episodes would not.
+  const auto low = SyntheticRun(20, 3, [](int e) { return 0.10 + 0.001 * (e % 3); });
+  const auto high = SyntheticRun(20, 3, [](int e) { return 0.30 + 0.001 * (e % 3); });
+  const nlohmann::json two_level = ScoringIntervals({low, high}, {}, false, {});
+  EXPECT_LT(two_level["mass_lift"][0].get<double>(), 0.105);
+  EXPECT_GT(two_level["mass_lift"][1].get<double>(), 0.295);
+  const nlohmann::json pooled = ScoringIntervals({low, high}, {}, true, {});
+  EXPECT_GT(pooled["mass_lift"][0].get<double>(), 0.15);
+  EXPECT_LT(pooled["mass_lift"][1].get<double>(), 0.25);
+}
+
+TEST(RunReverseScoringStudy, PipelineSeedsRedrawTheWorld) {
+  ReverseScoringStudyOptions options;
+  options.world = StudyWorldOptions::Quick();
+  options.world.f_training.train.epochs = 5;
+  options.world.habit_training.train.epochs = 5;
+  options.scope = SeedScope::kPipeline;
+  options.seeds = {3, 4};
+  options.scoring.num_trials = 40;
+  options.scoring.candidates.num_candidates = 8;
+  const nlohmann::json r = RunReverseScoringStudy(options).report;
+  EXPECT_EQ(r["std_over"], "pipeline");
+  ASSERT_EQ(r["per_seed"].size(), 2u);
+  EXPECT_EQ(r["per_seed"][0]["seed"], 3);
+  // Another world per seed: f's errors differ, not only the candidates.
+  EXPECT_NE(r["per_seed"][0]["mse"]["true"], r["per_seed"][1]["mse"]["true"]);
+  EXPECT_NE(std::string(r["intervals"]["method"]).find("runs, then"), std::string::npos);
+  options.scope = SeedScope::kTraining;
+  EXPECT_THROW(RunReverseScoringStudy(options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hpn::studies
