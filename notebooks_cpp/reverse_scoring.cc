@@ -139,6 +139,7 @@ HPN_NOTEBOOK("reverse_scoring",
       row.push_back(FormatMeanStd(series[k].y.back(), series[k].err.back()));
     }
     row.push_back(Format(r["effective_chance"].get<double>()));
+    row.push_back(Format(r["solver_failures"].get<double>(), 4));
     sweep_rows.push_back(row);
   }
   const nlohmann::json& nbrs = sweep["neighbours"];
@@ -147,10 +148,12 @@ HPN_NOTEBOOK("reverse_scoring",
     nrow.push_back(FormatMeanStd(figure(nbrs, key, false), figure(nbrs, key, true)));
   }
   nrow.push_back(Format(nbrs["effective_chance"].get<double>()));
+  nrow.push_back(Format(nbrs["solver_failures"].get<double>(), 4));
   sweep_rows.push_back(nrow);
-  std::vector<std::string> header = {"s", "r_0 (rad)"};
+  std::vector<std::string> header = {"s", "r_0 (rad, mean over pipelines)"};
   for (const auto& [key, label] : readouts) header.push_back(label);
   header.push_back("effective chance");
+  header.push_back("solver failures per seed (kept)");
   nb.Table(header, sweep_rows);
   nb.LinePlot("ambiguity_sweep.svg",
               "Readouts against the ambiguity scale s (feasible pasts s steps of motion from the truth)",
@@ -176,31 +179,38 @@ HPN_NOTEBOOK("reverse_scoring",
   const double lift_range = lift_hi - lift_lo, win_range = win_hi - win_lo;
   const nlohmann::json& main_ci = main["intervals"];
   const bool win_above_half = main_ci["win_rate_above_half"].is_boolean() && main_ci["win_rate_above_half"].get<bool>();
-  const double specific = main["habit_specific_lift"].is_number() ? main["habit_specific_lift"].get<double>() : 0.0;
-  const std::string level = win_above_half && specific > 0.0 ? "strong" : win_above_half ? "partial" : "weak";
+  const bool specific_above_zero =
+      main_ci["habit_specific_lift"].is_array() && main_ci["habit_specific_lift"][0].get<double>() > 0.0;
+  const std::string level = win_above_half && specific_above_zero ? "strong" : win_above_half ? "partial" : "weak";
   nb.json()["outcome"] = {{"level", level},
                           {"win_rate_above_half", win_above_half},
+                          {"habit_specific_lift_above_zero", specific_above_zero},
                           {"lift_range", lift_range},
                           {"win_rate_range", win_range},
                           {"lift_moves_more_than_win_rate", lift_range > win_range}};
+  // The figures at the smallest, the default and the largest scale, for the prose.
+  const size_t last = options.scales.size() - 1;
+  const auto at = [&](size_t k, size_t i) { return Format(series[k].y[i], 2); };
   nb.Markdown(
-      "**Outcome (" + level + ").** Over s = " + Format(options.scales.front()) + " to " + Format(options.scales.back()) +
+      "**Outcome (" + level + ": the win rate at s = 1 " + (win_above_half ? "above" : "not above") +
+      " 1/2 and the habit-specific lift's interval " + (specific_above_zero ? "above" : "not above") +
+      " 0).** Over s = " + Format(options.scales.front()) + " to " + Format(options.scales.back()) +
       " the mass lift runs from " + Format(lift_lo, 2) + " to " + Format(lift_hi, 2) + " (a range of " +
-      Format(lift_range, 2) + ") and the habit-specific lift from " + Format(specific_lo, 2) + " to " +
-      Format(specific_hi, 2) + ", while the win rate stays between " + Format(win_lo, 3) + " and " + Format(win_hi, 3) +
-      ". " +
-      (lift_range > win_range
-           ? "The lift is set by how far the feasible pasts lie from the truth: close ones carry near-true actions "
-             "that no prior separates, far ones are ruled out by physics alone (physics-only mass " +
-                 Format(series[0].y.back(), 2) + " at s = " + Format(options.scales.back()) +
-                 "), and in between any action prior centred near the true action -- the wrong and the pooled ones "
-                 "too -- gains. It is a property of the candidate set as much as of the habit model; the win rate "
-                 "(the correct prior against each wrong one, on the same candidates), the habit-specific lift and "
-                 "the operator identification are the operator-specific readouts."
-           : "Here the win rate moves at least as much as the lift: the candidates' radius does not dominate.") +
-      " At s = 1 the correct prior beats a wrong one in " +
+      Format(lift_range, 2) + "), the habit-specific lift from " + Format(specific_lo, 2) + " to " +
+      Format(specific_hi, 2) + " and the win rate from " + Format(win_lo, 3) + " to " + Format(win_hi, 3) +
+      ". Physics alone hardly tells the candidates apart at any scale (physics-only mass " + at(0, 0) + " at s = " +
+      Format(options.scales.front()) + ", " + at(0, last) + " at s = " + Format(options.scales.back()) +
+      "): the feasible pasts are built to reach z'. What moves is the action they need. Close to the truth it is "
+      "nearly the true action, so no prior separates them and the lift is small. Farther away it is further off, "
+      "and every action prior puts its mass on the truth -- the wrong habit reaches " + at(2, last) +
+      " and the pooled one " + at(3, last) + " at s = " + Format(options.scales.back()) +
+      ", so the lift grows while the habit-specific lift and the win rate fall back (" + at(5, last) + ", " +
+      Format(series[6].y[last], 3) +
+      "): the alternatives are then implausible to every operator, and knowing which operator acted adds little. "
+      "So the lift is a property of the candidate set, and the operator-specific readouts (the win rate, the "
+      "habit-specific lift, the operator identification) depend on the scale too, peaking in between; a figure "
+      "is comparable only with the scale it was measured at. At s = 1 the correct prior beats a wrong one in " +
       Format(100 * main["win_rate"].get<double>(), 3) + "% of pairs (" + FormatInterval(main_ci["win_rate"]) +
       (win_above_half ? ", above 1/2" : ", not above 1/2") +
-      "); the paper's DROID win rate is 0.649 +/- 0.015. Compare these, not the lift: DROID's candidates and "
-      "radius differ from arm7's.");
+      "); the paper's DROID win rate is 0.649 +/- 0.015, with DROID's own candidates.");
 }

@@ -92,6 +92,14 @@ TEST(Notebooks, ReverseScoringSweepsTheAmbiguityScale) {
   const nlohmann::json& main = r["sweep"]["1"];
   EXPECT_GT(main["mass_gt"]["correct_habit"].get<double>(), main["mass_gt"]["physics_only"].get<double>());
   EXPECT_EQ(main["win_matrix"].size(), 4u);
+  // Pipelines are independent: the intervals draw them before their episodes.
+  EXPECT_NE(main["intervals"]["method"].get<std::string>().find("runs, then"), std::string::npos);
+  // The outcome word follows from the intervals at s = 1.
+  const bool win_above_half = main["intervals"]["win_rate_above_half"].get<bool>();
+  const bool specific_above_zero = main["intervals"]["habit_specific_lift"][0].get<double>() > 0.0;
+  EXPECT_EQ(r["outcome"]["level"], win_above_half && specific_above_zero ? "strong"
+                                   : win_above_half                      ? "partial"
+                                                                         : "weak");
   const nlohmann::json& n = r["neighbours"];
   // (up to the rounding of a batched against a single evaluation at F's border)
   EXPECT_NEAR(n["by_generator"]["neighbours"]["effective_chance"].get<double>(),

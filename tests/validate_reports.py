@@ -80,6 +80,8 @@ def run_tool(tool, out):
         "--interface-iterations", "5", "--scratch-iterations", "5", "--out", r("flow_adapt"))
     hpn("flow", "toy", "--iterations", "20", "--samples", "50", "--out", r("flow_toy"))
     hpn("info", d, "--json")
+    hpn("demo", "--quick", "--epochs", "3", "--trials", "6", "--candidates", "8", "--out-dir", str(out / "demo"))
+    (out / "demo.json").write_text((out / "demo" / "report.json").read_text())
     return sorted(out.glob("*.json"))
 
 

@@ -5,7 +5,7 @@
 // With kOperator the test side holds round(test_fraction * K) operators (at least one),
 // which is the held-out-operator protocol of docs/method.md §3-4.
 //
-//   auto [train, test] = hpn::Split(dataset, hpn::SplitAxis::kOperator, 0.125, 7);
+//   auto [train, test, held_out_operators] = hpn::Split(dataset, hpn::SplitAxis::kOperator, 0.125, 7);
 #ifndef HPN_SPLIT_H_
 #define HPN_SPLIT_H_
 

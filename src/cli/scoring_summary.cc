@@ -34,8 +34,9 @@ void PrintScoringSummary(std::FILE* out, const nlohmann::json& r) {
                r["num_trials"].get<int>(), r["num_seeds"].get<int>());
   const std::string level =
       At(ci, "level").is_number() ? Figure(100.0 * ci["level"].get<double>(), "%.0f%%") + " interval" : "";
-  std::fprintf(out, "  %-44s %8s %8s   %s (std over %s, n = %d)\n", "", "mean", "std", level.c_str(),
-               r["std_over"].get<std::string>().c_str(), r["num_seeds"].get<int>());
+  std::fprintf(out, "  (std: sample std over %d seeds redrawing the %s; intervals: bootstrap over test episodes)\n",
+               r["num_seeds"].get<int>(), r["std_over"].get<std::string>().c_str());
+  std::fprintf(out, "  %-44s %8s %8s   %s\n", "", "mean", "std", level.c_str());
   const char* format = "%.3f";
   const auto row = [&](const char* name, const nlohmann::json& mean, const nlohmann::json& sd,
                        const std::string& extra = "") {

@@ -49,8 +49,8 @@ void MarkSeeded(nlohmann::json& report, const std::vector<uint64_t>& seeds, Seed
 nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope,
                                const std::function<nlohmann::json(uint64_t)>& run);
 
-// Adds "hpn_format" ("hpn.report.<kind>"), "format_version", "command" (what the user
-// ran), "hpn_version" and "config" to a report.
+// Adds "hpn_format" ("hpn.report.<kind>"), "format_version", "command" (the command or
+// notebook that wrote it, e.g. "score"), "hpn_version" and "config" to a report.
 void StampReport(nlohmann::json& report, std::string_view kind, std::string_view command, nlohmann::json config);
 
 // Throws std::invalid_argument if `seeds` is empty or names a seed twice.
