@@ -53,6 +53,12 @@ nlohmann::json CandidateOptions::ToJson() const {
           {"solver", solver.ToJson()}};
 }
 
+std::vector<CandidateGenerator> CandidateOptions::SlotGenerators() const {
+  std::vector<CandidateGenerator> slots;
+  for (int i = 0; i < num_candidates - 1; ++i) slots.push_back(generators[i % generators.size()]);
+  return slots;
+}
+
 CandidateSampler::CandidateSampler(const TransitionTable& pool, DynamicsView dynamics,
                                    std::optional<HabitsView> pooled, double dt, CandidateOptions options)
     : pool_(pool),
@@ -81,16 +87,15 @@ CandidateSampler::CandidateSampler(const TransitionTable& pool, DynamicsView dyn
     motion_[d] = Median(v);
   }
   radius_ = options_.ambiguity_scale * motion_;
+  unit_ = motion_.array().max(1e-12);
 }
 
 std::vector<int64_t> CandidateSampler::NearestStatesOfOtherEpisodes(int64_t target, int count) const {
-  // A dimension that never moves gets a tiny unit: any difference in it is far.
-  const Eigen::ArrayXd unit = motion_.array().max(1e-12);
   const Eigen::ArrayXd z = pool_.states.col(target).array();
   std::map<int64_t, std::pair<double, int64_t>> nearest_per_episode;
   for (int64_t j = 0; j < pool_.size(); ++j) {
     if (pool_.episode_ids[j] == pool_.episode_ids[target]) continue;
-    const double d = ((pool_.states.col(j).array() - z) / unit).matrix().squaredNorm();
+    const double d = ((pool_.states.col(j).array() - z) / unit_).matrix().squaredNorm();
     auto [it, inserted] = nearest_per_episode.try_emplace(pool_.episode_ids[j], d, j);
     if (!inserted && d < it->second.first) it->second = {d, j};
   }
@@ -194,10 +199,7 @@ std::vector<CandidateSet> CandidateSampler::SampleChunk(const std::vector<int64_
     set.true_index = static_cast<int>(UniformIndex(rng, m));
 
     // Slots per generator, in turn; dataset neighbours are ranked once for all of them.
-    std::vector<CandidateGenerator> slots;
-    for (int i = 0; slots.size() < static_cast<size_t>(m - 1); ++i) {
-      slots.push_back(options_.generators[i % options_.generators.size()]);
-    }
+    const std::vector<CandidateGenerator> slots = options_.SlotGenerators();
     const int wanted_neighbours = static_cast<int>(std::count_if(slots.begin(), slots.end(), [](auto g) {
       return g == CandidateGenerator::kDataset || g == CandidateGenerator::kMap;
     }));

@@ -61,7 +61,7 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   const TransitionTable table = test.Flatten();
   const CandidateSampler sampler(table, dynamics, pooled, test.metadata.dt, options.candidates);
   const CandidateScorer scorer(dynamics, habits, pooled, options.precision, options.physics);
-  const FeasibleSet feasible(dynamics.state_dim(), options.candidates.feasible_probability);
+  const FeasibleSet& feasible = sampler.feasible_set();
 
   // Targets: a seeded sample of the test transitions.
   std::vector<int64_t> targets(table.size());
@@ -80,11 +80,11 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   std::vector<std::vector<std::vector<TrialRecord>>> generator_chunks(generators.size(),
                                                                       std::vector<std::vector<TrialRecord>>(num_chunks));
   // A generator's share of M: the slots it fills in turn, plus the truth.
+  const auto generator_index = [&](int source) {
+    return std::find(generators.begin(), generators.end(), static_cast<CandidateGenerator>(source)) - generators.begin();
+  };
   std::vector<int> generator_sizes(generators.size(), 1);
-  for (int slot = 0; slot < options.candidates.num_candidates - 1; ++slot) {
-    const CandidateGenerator g = options.candidates.generators[slot % options.candidates.generators.size()];
-    generator_sizes[std::find(generators.begin(), generators.end(), g) - generators.begin()] += 1;
-  }
+  for (CandidateGenerator g : options.candidates.SlotGenerators()) generator_sizes[generator_index(static_cast<int>(g))] += 1;
 
   std::vector<std::vector<TrialRecord>> chunks(num_chunks);
   std::mutex progress_mutex;
@@ -118,14 +118,21 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
       r.neighbour_slots = sets[i].neighbour_slots;
       r.neighbours_filled = sets[i].neighbours_filled;
       chunks[c].push_back(std::move(r));
-      for (size_t g = 0; g < generators.size(); ++g) {
-        std::vector<int> columns;
-        int true_column = 0;
-        for (int m = 0; m < sets[i].size(); ++m) {
-          if (m == sets[i].true_index) true_column = static_cast<int>(columns.size());
-          if (m == sets[i].true_index || sets[i].sources[m] == static_cast<int>(generators[g])) columns.push_back(m);
+      // One pass over the set: each generator's columns, the truth's among them.
+      std::vector<std::vector<int>> columns(generators.size());
+      std::vector<int> true_column(generators.size(), 0);
+      for (int m = 0; m < sets[i].size(); ++m) {
+        if (m == sets[i].true_index) {
+          for (size_t g = 0; g < generators.size(); ++g) {
+            true_column[g] = static_cast<int>(columns[g].size());
+            columns[g].push_back(m);
+          }
+        } else if (const auto g = generator_index(sets[i].sources[m]); g < static_cast<std::ptrdiff_t>(generators.size())) {
+          columns[g].push_back(m);
         }
-        generator_chunks[g][c].push_back(label(EvaluateTrial(SelectCandidates(scores[i], columns), true_column,
+      }
+      for (size_t g = 0; g < generators.size(); ++g) {
+        generator_chunks[g][c].push_back(label(EvaluateTrial(SelectCandidates(scores[i], columns[g]), true_column[g],
                                                              table.operator_ids[target], options.lambda, feasible)));
       }
     }
@@ -196,6 +203,18 @@ OperatorIdentification IdentifyOperators(HabitsView habits, const Dataset& test)
   out.num_correct = correct;
   out.top1 = out.num_episodes ? static_cast<double>(correct) / out.num_episodes : 0.0;
   return out;
+}
+
+OperatorIdentification PoolIdentifications(const std::vector<OperatorIdentification>& identifications) {
+  if (identifications.empty()) hpn::internal::ThrowInvalidArgument("PoolIdentifications", "identifications", "is empty.");
+  OperatorIdentification pooled = identifications.front();
+  for (size_t i = 1; i < identifications.size(); ++i) {
+    pooled.confusion += identifications[i].confusion;
+    pooled.num_episodes += identifications[i].num_episodes;
+    pooled.num_correct += identifications[i].num_correct;
+  }
+  pooled.top1 = pooled.num_episodes ? static_cast<double>(pooled.num_correct) / pooled.num_episodes : 0.0;
+  return pooled;
 }
 
 nlohmann::json OperatorIdentification::ToJson() const {

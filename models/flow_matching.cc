@@ -69,14 +69,6 @@ void ConditionalFlowMatcher::SamplePath(const Eigen::MatrixXd& x0, const Eigen::
   b->ut = ConditionalVelocity(x0, x1);
 }
 
-FlowMatchingBatch ConditionalFlowMatcher::SampleBatch(Eigen::MatrixXd* x0, Eigen::MatrixXd* x1, Eigen::MatrixXd* c,
-                                                      std::mt19937_64& rng) const {
-  Pair(x0, x1, c, rng);
-  FlowMatchingBatch b;
-  SamplePath(*x0, *x1, rng, &b);
-  return b;
-}
-
 void OtConditionalFlowMatcher::Pair(Eigen::MatrixXd* x0, Eigen::MatrixXd* x1, Eigen::MatrixXd* c,
                                     std::mt19937_64& rng) const {
   const OtPlan plan = pairing_ == OtPairing::kExact ? ExactOtPlan(*x0, *x1) : SinkhornPlan(*x0, *x1, sinkhorn_);

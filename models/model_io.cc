@@ -1,6 +1,5 @@
 #include "hpn/models/model_io.h"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -10,6 +9,7 @@
 #include "hpn/atomic_file.h"
 #include "hpn/dataset_io.h"
 #include "hpn/error.h"
+#include "hpn/internal/check.h"
 #include "hpn/internal/json_field.h"
 #include "hpn/report.h"
 
@@ -64,10 +64,7 @@ std::string ElementName(const std::string& field, size_t i) {
 }
 
 // Shortest round-trip text ("1e+308").
-std::string Format(double value) {
-  char buffer[32];
-  return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
-}
+std::string Format(double value) { return hpn::internal::FormatValue(value); }
 
 void CheckFinite(double value, const std::string& source, const std::string& field) {
   if (!std::isfinite(value)) {
@@ -255,12 +252,9 @@ DiagonalGaussian NoiseFromJson(const Json& sigma, int dim, const std::string& so
                        "has " + std::to_string(values.size()) + " values, expected " +
                            std::to_string(dim));
   }
-  CheckScales(ToEigen(values), source, field);
-  try {
-    return DiagonalGaussian(ToEigen(values));
-  } catch (const std::domain_error& e) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, field}, e.what());
-  }
+  Eigen::VectorXd scales = ToEigen(values);
+  CheckScales(scales, source, field);  // finite and positive: DiagonalGaussian accepts it
+  return DiagonalGaussian(std::move(scales));
 }
 
 // The file's JSON object; DatasetError if it is missing, empty or not a JSON object.
@@ -271,14 +265,15 @@ Json ReadJsonObject(const std::filesystem::path& path) {
     throw DatasetError(DatasetErrorKind::kIo, {source}, "no such model file");
   }
   std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (text.str().empty()) {
+  std::stringstream stream;
+  stream << in.rdbuf();
+  const std::string text = stream.str();
+  if (text.empty()) {
     throw DatasetError(DatasetErrorKind::kEmptyFile, {source}, "the model file is empty");
   }
   // A dataset given for a model (swapped --data and --dynamics) would otherwise read as
   // "not valid JSON".
-  if (const auto format = DatasetFormatFromContent(text.str())) {
+  if (const auto format = DatasetFormatFromContent(text)) {
     throw DatasetError(DatasetErrorKind::kWrongFormat, {source},
                        std::string("this is an hpn dataset (") +
                            (*format == DatasetFormat::kHdf5 ? "HDF5" : "CSV") +
@@ -286,7 +281,7 @@ Json ReadJsonObject(const std::filesystem::path& path) {
                        "pass datasets with --data; model files are the JSON files "
                        "'hpn train' and 'hpn flow train' write");
   }
-  Json j = Json::parse(text.str(), nullptr, false);
+  Json j = Json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) {
     throw DatasetError(DatasetErrorKind::kCorrupted, {source},
                        "not valid JSON (truncated or corrupted?)",

@@ -68,12 +68,6 @@ TrainSummary TrainRegression(RegressionNetwork* network, const Eigen::MatrixXd& 
   return MinimizeWithAdam({{&network->mutable_mlp().mutable_parameters()}}, inputs.cols(), objective, options);
 }
 
-// The noise model of predictions against targets: the residuals' RMS per dimension.
-// Fitted on held-out data, so the likelihood is calibrated on data the network did not see.
-DiagonalGaussian NoiseOfResiduals(const Eigen::MatrixXd& predictions, const Eigen::MatrixXd& targets) {
-  return DiagonalGaussian::FitToResiduals(predictions - targets);
-}
-
 }  // namespace
 
 DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,
@@ -95,9 +89,10 @@ DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,
                                 {training.hinge_beta, training.hinge_margin, dz, da}, training.train);
   // Noise on held-out residuals (training residuals when there is no validation set).
   const TransitionTable& calibration = split.validation.size() > 0 ? split.validation : split.train;
-  const Eigen::MatrixXd predictions = fit.model.PredictBatch(calibration.states, calibration.actions);
-  fit.model.set_noise(NoiseOfResiduals(predictions, calibration.next_states));
-  fit.validation_mse = (predictions - calibration.next_states).colwise().squaredNorm().mean();
+  const Eigen::MatrixXd residuals =
+      fit.model.PredictBatch(calibration.states, calibration.actions) - calibration.next_states;
+  fit.model.set_noise(DiagonalGaussian::FitToResiduals(residuals));
+  fit.validation_mse = residuals.colwise().squaredNorm().mean();
   fit.num_train = split.train.size();
   fit.num_validation = split.validation.size();
   return fit;
@@ -126,9 +121,11 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
     }
     return x;
   };
-  // The noise of operator k (or kAnyOperator) on held-out transitions `c`.
+  // The noise of operator k (or kAnyOperator) on held-out transitions `c`: fitted on data
+  // the network did not see, so the likelihood is calibrated.
   auto fit_noise = [&](int operator_id, const TransitionTable& c) {
-    model.set_noise(operator_id, NoiseOfResiduals(model.PredictBatch(operator_id, c.states, c.commands), c.actions));
+    model.set_noise(operator_id,
+                    DiagonalGaussian::FitToResiduals(model.PredictBatch(operator_id, c.states, c.commands) - c.actions));
   };
 
   if (spec.pooled) {

@@ -114,8 +114,4 @@ int RunNotebook(const char* name, const char* title, void (*body)(Notebook&), in
   }                                                                                   \
   static void NotebookBody(::hpn::notebook::Notebook& nb)
 
-namespace hpn::notebook {
-
-}  // namespace hpn::notebook
-
 #endif  // HPN_NOTEBOOKS_CPP_NOTEBOOK_H_

@@ -423,13 +423,14 @@ Dataset ReadHdf5Dataset(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path, error)) {
     throw DatasetError(DatasetErrorKind::kIo, {source}, "no such file");
   }
-  if (std::filesystem::file_size(path, error) == 0) {
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (size == 0) {
     throw DatasetError(DatasetErrorKind::kEmptyFile, {source}, "the file is empty");
   }
   internal::RefuseModelFile(path);
   Dataset dataset;
   try {
-    dataset = Reader(source, static_cast<int64_t>(std::filesystem::file_size(path, error))).Read();
+    dataset = Reader(source, static_cast<int64_t>(size)).Read();
   } catch (const H5::Exception& e) {
     throw DatasetError(DatasetErrorKind::kCorrupted, {source},
                        "HDF5 read failed: " + e.getDetailMsg());

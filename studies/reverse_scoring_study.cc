@@ -15,12 +15,12 @@ namespace hpn::studies {
 namespace {
 
 // A per-trial figure for the CSV: empty where it is undefined (NaN), as CSV readers expect.
-std::string Blank(double x) {
-  if (!std::isfinite(x)) return "";
-  std::ostringstream text;
-  text.precision(17);
-  text << x;
-  return text.str();
+struct Blank {
+  double x;
+};
+std::ostream& operator<<(std::ostream& out, Blank b) {
+  if (std::isfinite(b.x)) out << b.x;
+  return out;
 }
 
 // One seed's scoring figures with operator identification beside them.
@@ -48,27 +48,22 @@ void AddScoringSummary(nlohmann::json& report, nlohmann::json& config,
                        const IntervalOptions& intervals) {
   report["intervals"] = ScoringIntervals(runs, identifications, scope == SeedScope::kCandidates, intervals);
   // The identifications' counts pooled (one when every run scored the same episodes).
-  inference::OperatorIdentification pooled = identifications.front();
-  for (size_t i = 1; i < identifications.size(); ++i) {
-    pooled.confusion += identifications[i].confusion;
-    pooled.num_episodes += identifications[i].num_episodes;
-    pooled.num_correct += identifications[i].num_correct;
-  }
-  pooled.top1 = pooled.num_episodes ? static_cast<double>(pooled.num_correct) / pooled.num_episodes : 0.0;
-  report["operator_identification"] = pooled.ToJson();
+  report["operator_identification"] = inference::PoolIdentifications(identifications).ToJson();
   config["ambiguity_radius"] = AmbiguityRadius(runs);
   config["intervals"] = intervals.ToJson();
 }
 
-// One world scored once with `scoring` at `seed`: the run and its operator
-// identification are appended, the seed's record returned.
+// One world scored once with `scoring` at `seed`: the run and the world's operator
+// identification (computed once per world by the caller) are appended, the seed's record
+// returned.
 nlohmann::json ScoreWorld(const StudyWorld& w, inference::ReverseScoringOptions scoring, uint64_t seed,
+                          const inference::OperatorIdentification& identification,
                           std::vector<inference::ReverseScoringResult>& runs,
                           std::vector<inference::OperatorIdentification>& identifications) {
   scoring.seed = seed;
   runs.push_back(inference::ScoreReverse(*w.f, *w.habits, *w.pooled, w.split.test, scoring));
-  identifications.push_back(inference::IdentifyOperators(*w.habits, w.split.test));
-  return ScoringRecord(runs.back(), identifications.back());
+  identifications.push_back(identification);
+  return ScoringRecord(runs.back(), identification);
 }
 
 }  // namespace
@@ -153,7 +148,8 @@ ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& opt
     std::vector<inference::OperatorIdentification> identifications;
     out.report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
       StudyWorld w = MakeStudyWorld(options.world, seed, all, context);
-      nlohmann::json record = ScoreWorld(w, options.scoring, seed, runs, identifications);
+      nlohmann::json record =
+          ScoreWorld(w, options.scoring, seed, inference::IdentifyOperators(*w.habits, w.split.test), runs, identifications);
       record.update(shuffle_record(w, seed));
       context.Progress("pipeline seeds", static_cast<int64_t>(runs.size()), static_cast<int64_t>(options.seeds.size()));
       if (runs.size() == 1) out.world = std::move(w);
@@ -225,10 +221,10 @@ nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const Stu
   const std::vector<uint64_t>& seeds = options.study.seeds;
   for (size_t i = 0; i < seeds.size(); ++i) {
     const StudyWorld w = MakeStudyWorld(options.study.world, seeds[i], {true, true, true}, context);
+    const inference::OperatorIdentification identification = inference::IdentifyOperators(*w.habits, w.split.test);
     for (SweepEntry& e : entries) {
-      nlohmann::json record = ScoreWorld(w, e.scoring, seeds[i], e.runs, e.identifications);
+      nlohmann::json record = ScoreWorld(w, e.scoring, seeds[i], identification, e.runs, e.identifications);
       record["seed"] = seeds[i];
-      record["ambiguity_radius"] = AmbiguityRadius({e.runs.back()});
       e.per_seed.push_back(std::move(record));
     }
     context.Progress("pipeline seeds", static_cast<int64_t>(i) + 1, static_cast<int64_t>(seeds.size()));
@@ -237,8 +233,8 @@ nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const Stu
   for (size_t c = 0; c < entries.size(); ++c) {
     SweepEntry& e = entries[c];
     nlohmann::json entry = SeededReport(e.per_seed, seeds, SeedScope::kPipeline);
-    entry.erase("ambiguity_radius");  // a configuration, not a figure: kept per seed and below
-    if (entry["std"].is_object()) entry["std"].erase("ambiguity_radius");
+    // The radius is a configuration, not a figure: kept per seed and (the mean) in config.
+    for (size_t i = 0; i < e.runs.size(); ++i) entry["per_seed"][i]["ambiguity_radius"] = AmbiguityRadius({e.runs[i]});
     nlohmann::json config = e.scoring.ToJson();
     config.erase("seed");
     AddScoringSummary(entry, config, e.runs, e.identifications, SeedScope::kPipeline, options.study.intervals);

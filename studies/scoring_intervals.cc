@@ -98,12 +98,12 @@ nlohmann::json ScoringIntervals(const std::vector<inference::ReverseScoringResul
     out["win_rate"] = AsJson(w);
     out["win_rate_above_half"] = w.low > 0.5;
   }
-  int64_t correct = 0, episodes = 0;
-  for (const inference::OperatorIdentification& id : identifications) {
-    correct += id.num_correct;
-    episodes += id.num_episodes;
+  if (!identifications.empty()) {
+    const inference::OperatorIdentification pooled = inference::PoolIdentifications(identifications);
+    if (pooled.num_episodes > 0) {
+      out["operator_id_top1"] = AsJson(ClopperPearsonInterval(pooled.num_correct, pooled.num_episodes, options.level));
+    }
   }
-  if (episodes > 0) out["operator_id_top1"] = AsJson(ClopperPearsonInterval(correct, episodes, options.level));
   return out;
 }
 

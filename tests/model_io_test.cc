@@ -14,18 +14,28 @@ namespace {
 
 using hpn::testing::TempDir;
 
+// Trained at most once per test process (training is deterministic); each caller gets a copy.
 DynamicsModel SmallDynamics() {
-  DynamicsTraining t;
-  t.train.epochs = 2;
-  return FitDynamicsModel(hpn::testing::SmallArm7Dataset(), {DynamicsKind::kResidual, {16, 16}}, t)
-      .model;
+  static const DynamicsModel model = [] {
+    DynamicsTraining t;
+    t.train.epochs = 2;
+    return FitDynamicsModel(hpn::testing::SmallArm7Dataset(), {DynamicsKind::kResidual, {16, 16}}, t).model;
+  }();
+  return model;
 }
 
 HabitModel SmallHabit(bool pooled) {
-  HabitTraining t;
-  t.train.epochs = 2;
-  HabitSpec spec{{8}, Activation::kSilu, pooled};
-  return FitHabitModel(hpn::testing::SmallArm7Dataset(), spec, t).model;
+  static const auto fit = [](bool p) {
+    HabitTraining t;
+    t.train.epochs = 2;
+    return FitHabitModel(hpn::testing::SmallArm7Dataset(), HabitSpec{{8}, Activation::kSilu, p}, t).model;
+  };
+  if (pooled) {
+    static const HabitModel any = fit(true);
+    return any;
+  }
+  static const HabitModel per_operator = fit(false);
+  return per_operator;
 }
 
 // The error loading `path` as a dynamics (or habit) model; fails the test if it loads.

@@ -45,8 +45,8 @@ struct Interval {
 Interval PercentileInterval(std::vector<double> values, double level);
 
 // The exact (Clopper-Pearson) `level` interval of a proportion: `successes` of `trials`.
-// Throws std::invalid_argument for trials < 1, successes outside [0, trials] or a level
-// outside (0, 1).
+// Throws std::domain_error for trials < 1 or successes outside [0, trials], and
+// std::invalid_argument for a level outside (0, 1).
 Interval ClopperPearsonInterval(int64_t successes, int64_t trials, double level);
 
 }  // namespace hpn

@@ -97,7 +97,7 @@ int RunFlowTrain(const Args& args) {
   config["summary"] = summary.ToJson();
   models::SaveFlowModel(*flow, config, out);
   if (!quiet) {
-    std::printf("trained %d iterations (%.0f/s), final loss %.5f; wrote %s\n", summary.iterations,
+    std::fprintf(Flags::SummaryStream(out), "trained %d iterations (%.0f/s), final loss %.5f; wrote %s\n", summary.iterations,
                 summary.iterations_per_second, summary.final_loss, out.c_str());
   }
   return 0;

@@ -61,7 +61,7 @@ int TrainDynamics(const Args& args) {
   record["validation_mse"] = fit.validation_mse;
   models::SaveDynamicsModel(fit.model, record, out);
   if (!quiet) {
-    std::printf("trained %s f on %lld transitions in %d epochs (%.1f s): validation MSE %.4g; wrote %s\n",
+    std::fprintf(Flags::SummaryStream(out), "trained %s f on %lld transitions in %d epochs (%.1f s): validation MSE %.4g; wrote %s\n",
                 models::ToString(spec.kind), static_cast<long long>(fit.num_train), fit.summary.epochs_run,
                 fit.summary.seconds, fit.validation_mse, out.c_str());
   }
@@ -109,7 +109,7 @@ int TrainHabit(const Args& args) {
   record["summaries"] = summaries;
   models::SaveHabitModel(fit.model, record, out);
   if (!quiet) {
-    std::printf("trained %s habit model%s for %d operators; wrote %s\n", spec.pooled ? "a pooled" : "a per-operator",
+    std::fprintf(Flags::SummaryStream(out), "trained %s habit model%s for %d operators; wrote %s\n", spec.pooled ? "a pooled" : "a per-operator",
                 spec.pooled ? "" : "s", data.metadata.num_operators(), out.c_str());
   }
   return 0;
@@ -118,7 +118,6 @@ int TrainHabit(const Args& args) {
 }  // namespace
 
 int RunTrain(const Args& args) {
-  SetCurrentCommand("train");
   if (args.empty()) throw UsageError{"train", "say what to train: dynamics or habit"};
   if (args[0] == "--help" || args[0] == "-h") {
     std::cout << "usage: hpn train dynamics|habit [options]   (hpn train dynamics --help)\n";

@@ -89,6 +89,8 @@ struct CandidateOptions {
   // Throws std::invalid_argument for M < 2, no generators or a negative scale.
   void Validate() const;
   nlohmann::json ToJson() const;
+  // The generator of each of the M - 1 slots besides the truth: the generators in turn.
+  std::vector<CandidateGenerator> SlotGenerators() const;
 };
 
 // Draws candidate sets for targets of one transition pool (typically the test set).
@@ -101,6 +103,8 @@ class CandidateSampler {
 
   // r_i = ambiguity_scale * median over the pool of |z'_i - z_i|.
   const Eigen::VectorXd& ambiguity_radius() const { return radius_; }
+  // F at the options' feasible_probability, for f's state dimension.
+  const FeasibleSet& feasible_set() const { return feasible_; }
 
   // Candidates for pool transition `target`.
   CandidateSet Sample(int64_t target, std::mt19937_64& rng) const;
@@ -126,6 +130,7 @@ class CandidateSampler {
   double dt_;
   CandidateOptions options_;
   Eigen::VectorXd motion_;  // median |z'_i - z_i| over the pool, per dimension
+  Eigen::ArrayXd unit_;     // motion_, floored: a dimension that never moves makes any difference in it far
   Eigen::VectorXd radius_;  // ambiguity_scale * motion_
   FeasibleSet feasible_;
   std::map<std::pair<int, int>, std::vector<int64_t>> by_task_phase_;

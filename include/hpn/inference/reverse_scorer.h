@@ -70,6 +70,9 @@ struct OperatorIdentification {
   nlohmann::json ToJson() const;
 };
 OperatorIdentification IdentifyOperators(HabitsView habits, const Dataset& test);
+// The counts of several identifications summed (distinct episodes, e.g. one per pipeline
+// world), top1 recomputed from them. Throws std::invalid_argument for none.
+OperatorIdentification PoolIdentifications(const std::vector<OperatorIdentification>& identifications);
 
 // sum_t l_hab(t; k) of every episode (E x K): operator identification's and operator
 // assignment's evidence.

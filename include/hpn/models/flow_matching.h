@@ -83,8 +83,8 @@ struct FlowMatchingBatch {
 //   x_t     = mu_t + sigma_t eps                    SampleXt
 //   u_t     = x1 - x0                               ConditionalVelocity
 //
-// SampleBatch pairs the endpoints in place (Pair: as drawn, here), then draws t and eps
-// (SamplePath), in that order from rng. A variant overrides only Pair.
+// A training step pairs the endpoints in place (Pair: as drawn, here), then draws t and
+// eps (SamplePath), in that order from rng. A variant overrides only Pair.
 class ConditionalFlowMatcher {
  public:
   explicit ConditionalFlowMatcher(double sigma) : sigma_(sigma) {}
@@ -102,8 +102,6 @@ class ConditionalFlowMatcher {
   // Draws t and eps for the pairs (x0, x1) into *batch, reusing its buffers.
   void SamplePath(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1, std::mt19937_64& rng,
                   FlowMatchingBatch* batch) const;
-  // Pair, then SamplePath.
-  FlowMatchingBatch SampleBatch(Eigen::MatrixXd* x0, Eigen::MatrixXd* x1, Eigen::MatrixXd* c, std::mt19937_64& rng) const;
 
  private:
   double sigma_;
