@@ -60,6 +60,10 @@ hpn_find(nlohmann_json "nlohmann-json 3.11" "nlohmann-json3-dev" 3.11)
 
 hpn_find(TBB "oneTBB" "libtbb-dev")
 
+# MuJoCo's config needs OpenGL and qhull's headers, which libmujoco-dev does not pull in.
+hpn_find(OpenGL "OpenGL headers (for MuJoCo's CMake config)" "libgl-dev libopengl-dev")
+hpn_find(mujoco "MuJoCo 2.2" "libmujoco-dev libqhull-dev" 2.2)
+
 # PLplot's CMake config is broken on Debian 12; pkg-config works.
 hpn_find_pkgconfig(PLPLOTCXX plplot-c++ "PLplot (C++)" "libplplot-dev")
 

@@ -18,6 +18,7 @@ add_library(hpn_inference
   past_problem.cc
   past_solvers.cc
   posterior.cc
+  predictive_spread.cc
   reverse_scorer.cc
   scoring_metrics.cc
 )

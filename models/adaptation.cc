@@ -48,9 +48,10 @@ namespace {
 // L of the header, over the blocks {f parameters, g parameters}.
 class AdaptationObjective : public Objective {
  public:
+  // physics = false: the action term alone (behaviour cloning), f untouched.
   AdaptationObjective(DynamicsModel* f, RegressionNetwork* g, const TransitionTable& shots,
-                      double action_weight)
-      : f_(f), g_(g), shots_(shots), g_inputs_(InterfaceInputs(shots)), w_(action_weight) {}
+                      double action_weight, bool physics)
+      : f_(f), g_(g), shots_(shots), g_inputs_(InterfaceInputs(shots)), w_(action_weight), physics_(physics) {}
 
   double Evaluate(const std::vector<int64_t>& batch,
                   std::vector<Eigen::VectorXd>* gradients) override {
@@ -67,12 +68,19 @@ class AdaptationObjective : public Objective {
       a_.col(i) = shots_.actions.col(batch[i]);
     }
     const Eigen::MatrixXd& action = g_->ForwardBatch(x_, &g_ws_);
+    const Eigen::ArrayXd g_scale2 = g_->output_normalizer().scale.array().square();
+    const Eigen::MatrixXd r_action = action - a_;
+    if (!physics_) {
+      const double loss = (r_action.array().square().colwise() / g_scale2).sum() / (da * n);
+      (*gradients)[0].setZero();
+      g_->BackwardBatch((2.0 / (da * n)) * (r_action.array().colwise() / g_scale2).matrix(), &g_ws_,
+                        &(*gradients)[1], nullptr);
+      return loss;
+    }
     const Eigen::MatrixXd& predicted = f_->network().ForwardBatch(
         DynamicsModel::Inputs(z_, action), &f_ws_);
     const Eigen::ArrayXd f_scale2 = f_->network().output_normalizer().scale.array().square();
-    const Eigen::ArrayXd g_scale2 = g_->output_normalizer().scale.array().square();
     const Eigen::MatrixXd r_state = predicted - next_;
-    const Eigen::MatrixXd r_action = action - a_;
     const double loss =
         (r_state.array().square().colwise() / f_scale2).sum() / (dz * n) +
         w_ * (r_action.array().square().colwise() / g_scale2).sum() / (da * n);
@@ -95,6 +103,7 @@ class AdaptationObjective : public Objective {
   const TransitionTable& shots_;
   const Eigen::MatrixXd g_inputs_;
   double w_;
+  bool physics_;
   Eigen::MatrixXd x_, z_, next_, a_, f_input_gradient_;
   RegressionNetwork::Workspace f_ws_, g_ws_;
 };
@@ -162,8 +171,9 @@ AdaptationResult Adapt(const DynamicsModel& pretrained, const TransitionTable& s
   }
   result.interface = MakeInterface(shots, options, rng);
 
-  AdaptationObjective objective(&result.dynamics, &result.interface, shots, options.action_weight);
-  const bool freeze = options.regime == AdaptationRegime::kFreeze;
+  const bool clone = options.regime == AdaptationRegime::kClone;
+  AdaptationObjective objective(&result.dynamics, &result.interface, shots, options.action_weight, !clone);
+  const bool freeze = options.regime == AdaptationRegime::kFreeze || clone;
   result.summary = MinimizeWithAdam(
       {{&result.dynamics.mutable_network().mutable_mlp().mutable_parameters(), freeze},
        {&result.interface.mutable_mlp().mutable_parameters(), false}},
@@ -174,6 +184,33 @@ AdaptationResult Adapt(const DynamicsModel& pretrained, const TransitionTable& s
                                                         heldout.next_states)
                      : 0.0;
   return result;
+}
+
+double InterfaceRolloutMse(const DynamicsModel& f, const RegressionNetwork& g, const TransitionTable& t, int horizon,
+                           int64_t* windows) {
+  hpn::internal::CheckPositive("InterfaceRolloutMse", "horizon", horizon);
+  // Window starts: `horizon` columns of one episode with consecutive steps.
+  std::vector<int64_t> starts;
+  for (int64_t i = 0; i + horizon <= t.size(); ++i) {
+    bool consecutive = true;
+    for (int k = 1; k < horizon && consecutive; ++k) {
+      consecutive = t.episode_ids[i + k] == t.episode_ids[i] && t.steps[i + k] == t.steps[i] + k;
+    }
+    if (consecutive) starts.push_back(i);
+  }
+  if (windows != nullptr) *windows = static_cast<int64_t>(starts.size());
+  if (starts.empty()) return 0.0;
+  const int64_t n = static_cast<int64_t>(starts.size());
+  Eigen::MatrixXd z(t.states.rows(), n), u(t.commands.rows(), n), truth(t.states.rows(), n);
+  for (int64_t w = 0; w < n; ++w) z.col(w) = t.states.col(starts[w]);
+  for (int k = 0; k < horizon; ++k) {
+    for (int64_t w = 0; w < n; ++w) u.col(w) = t.commands.col(starts[w] + k);
+    Eigen::MatrixXd x(z.rows() + u.rows(), n);
+    x << z, u;
+    z = f.PredictBatch(z, g.PredictBatch(x));
+  }
+  for (int64_t w = 0; w < n; ++w) truth.col(w) = t.next_states.col(starts[w] + horizon - 1);
+  return (z - truth).colwise().squaredNorm().mean();
 }
 
 }  // namespace hpn::models

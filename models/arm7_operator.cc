@@ -26,20 +26,6 @@ void OperatorHabit::Validate() const {
   internal::CheckNonNegative(kFunction, "action_noise", action_noise);
 }
 
-namespace {
-
-// K values of one attribute, one per stratum of [low, high), in a random order.
-std::vector<double> Stratified(int k, double low, double high, std::mt19937_64& rng) {
-  std::vector<double> values(k);
-  for (int i = 0; i < k; ++i) {
-    values[i] = low + (high - low) * (i + Uniform01(rng)) / k;
-  }
-  Shuffle(values, rng);
-  return values;
-}
-
-}  // namespace
-
 std::vector<OperatorHabit> SampleOperatorHabits(int num_operators,
                                                 const Arm7Dynamics::Parameters& physics,
                                                 std::mt19937_64& rng) {

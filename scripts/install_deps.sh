@@ -18,6 +18,7 @@ PACKAGES=(
   libeigen3-dev libceres-dev coinor-libipopt-dev libsundials-dev
   libboost-program-options-dev libboost-math-dev
   liblemon-dev libhdf5-dev nlohmann-json3-dev libtbb-dev
+  libmujoco-dev libqhull-dev libgl-dev libopengl-dev  # the stack world; MuJoCo's CMake config needs GL and qhull headers
   libplplot-dev plplot-driver-cairo gnuplot-nox
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-h5py  # tests: the HDF5 layout must be readable without hpn

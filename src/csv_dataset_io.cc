@@ -23,8 +23,12 @@ constexpr std::string_view kMagic = internal::kCsvDatasetMagic;
 constexpr std::string_view kMetadataPrefix = "# metadata=";
 constexpr const char* kIdColumns[] = {"episode", "operator", "task", "step", "phase"};
 
-std::vector<std::string> HeaderColumns(const DatasetMetadata& m) {
+// Version 2 added the `success` column (1, 0, or empty where the world records none).
+int NumIdColumns(int version) { return version >= 2 ? 6 : 5; }
+
+std::vector<std::string> HeaderColumns(const DatasetMetadata& m, int version = kDatasetFormatVersion) {
   std::vector<std::string> columns(std::begin(kIdColumns), std::end(kIdColumns));
+  if (version >= 2) columns.push_back("success");
   for (const auto& n : m.state.names) columns.push_back("state." + n);
   for (const auto& n : m.action.names) columns.push_back("action." + n);
   for (const auto& n : m.state.names) columns.push_back("next_state." + n);
@@ -48,7 +52,9 @@ void AppendInteger(std::string& line, T value) {
 
 void WriteRows(const Dataset& d, std::ostream& out) {
   out << kMagic << kDatasetFormatVersion << "\n";
-  out << kMetadataPrefix << internal::MetadataToJson(d.metadata).dump() << "\n";
+  DatasetMetadata written = d.metadata;  // a file read at an older version is written at this one
+  written.format_version = kDatasetFormatVersion;
+  out << kMetadataPrefix << internal::MetadataToJson(written).dump() << "\n";
   const std::vector<std::string> columns = HeaderColumns(d.metadata);
   for (size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
   out << "\n";
@@ -65,6 +71,8 @@ void WriteRows(const Dataset& d, std::ostream& out) {
       AppendInteger(line, e.steps[t]);
       line += ',';
       AppendInteger(line, e.phases[t]);
+      line += ',';
+      if (e.success) line += *e.success ? '1' : '0';
       for (const Eigen::MatrixXd* field : {&e.states, &e.actions, &e.next_states, &e.commands}) {
         for (int i = 0; i < field->rows(); ++i) {
           line += ',';
@@ -155,7 +163,8 @@ class Reader {
       throw DatasetError(DatasetErrorKind::kMissingField, At("header", line_),
                          "the header line is missing");
     }
-    const std::vector<std::string> expected = HeaderColumns(m);
+    const std::vector<std::string> expected = HeaderColumns(m, version);
+    const int ids = NumIdColumns(version);
     const std::vector<std::string_view> header = hpn::internal::SplitCommaList(line);
     for (size_t i = 0; i < expected.size(); ++i) {
       if (i >= header.size() || header[i] != expected[i]) {
@@ -235,8 +244,17 @@ class Reader {
                            "a phase is a waypoint index of the row's task");
       }
       e.phases.push_back(phase);
+      if (version >= 2) {
+        const std::optional<bool> success = ParseSuccess(fields[5]);
+        if (e.steps.size() > 1 && success != e.success) {
+          throw DatasetError(DatasetErrorKind::kCorrupted, {source_, "success", episode_id, line_},
+                             "the success differs from the episode's first row",
+                             "success is one value per episode: repeat it on every row");
+        }
+        e.success = success;
+      }
       for (size_t c = 0; c < width; ++c) {
-        rows.values.push_back(ParseDouble(fields[5 + c], expected[5 + c]));
+        rows.values.push_back(ParseDouble(fields[ids + c], expected[ids + c]));
       }
     }
     if (episodes.empty()) {
@@ -257,6 +275,13 @@ class Reader {
   }
 
  private:
+  std::optional<bool> ParseSuccess(std::string_view field) const {
+    if (field.empty()) return std::nullopt;
+    if (field == "0" || field == "1") return field == "1";
+    throw DatasetError(DatasetErrorKind::kCorrupted, At("success", line_),
+                       "'" + std::string(field) + "' is not 1, 0 or empty");
+  }
+
   bool NextLine(std::ifstream& in, std::string& line) {
     if (!std::getline(in, line)) return false;
     ++line_;

@@ -119,6 +119,7 @@ void WriteFile(const Dataset& d, const std::filesystem::path& path) {
     WriteScalarAttribute(demo, "task_id", H5::PredType::NATIVE_INT, e.task_id);
     WriteScalarAttribute(demo, "num_samples", H5::PredType::NATIVE_INT64,
                          e.num_transitions());
+    if (e.success) WriteScalarAttribute(demo, "success", H5::PredType::NATIVE_INT, *e.success ? 1 : 0);
     WriteMatrix(demo, "states", e.states);
     WriteMatrix(demo, "actions", e.actions);
     WriteMatrix(demo, "next_states", e.next_states);
@@ -232,6 +233,14 @@ class Reader {
     e.commands = ReadMatrix(demo, "commands", t, m.command.size());
     e.steps = ReadVector<int64_t>(demo, "steps", t, H5::PredType::NATIVE_INT64);
     e.phases = ReadVector<int>(demo, "phases", t, H5::PredType::NATIVE_INT);
+    if (demo.attrExists("success")) {
+      const int success = ReadScalar<int>(demo, "success", H5::PredType::NATIVE_INT);
+      if (success != 0 && success != 1) {
+        throw DatasetError(DatasetErrorKind::kCorrupted, At("success"),
+                           "is " + std::to_string(success) + ", but must be 0 or 1");
+      }
+      e.success = success == 1;
+    }
     episode_.reset();
     return e;
   }

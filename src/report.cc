@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 
 #include "hpn/atomic_file.h"
@@ -133,6 +134,15 @@ nlohmann::json SummarizeDataset(const Dataset& d) {
   std::vector<int64_t> episodes_per_task(m.num_tasks(), 0);
   std::vector<int64_t> transitions_per_task(m.num_tasks(), 0);
   std::vector<double> sum_norm(k, 0.0);
+  // Success where the world records it (stack): per operator and over the dataset.
+  std::vector<int64_t> recorded(k, 0), succeeded(k, 0);
+  for (const Episode& e : d.episodes) {
+    if (e.success) {
+      recorded[e.operator_id] += 1;
+      succeeded[e.operator_id] += *e.success ? 1 : 0;
+    }
+  }
+  auto rate = [](int64_t hits, int64_t n) { return n > 0 ? nlohmann::json(static_cast<double>(hits) / n) : nlohmann::json(); };
   for (const Episode& e : d.episodes) {
     episodes_per_operator[e.operator_id] += 1;
     transitions_per_operator[e.operator_id] += e.num_transitions();
@@ -163,6 +173,8 @@ nlohmann::json SummarizeDataset(const Dataset& d) {
         {"action_mean", std::vector<double>(mean.data(), mean.data() + da)},
         {"action_std", std::vector<double>(std_dev.data(), std_dev.data() + da)},
         {"action_norm_mean", sum_norm[i] / n},
+        {"num_successes", succeeded[i]},
+        {"success_rate", rate(succeeded[i], recorded[i])},
     });
   }
   nlohmann::json tasks = nlohmann::json::array();
@@ -188,10 +200,22 @@ nlohmann::json SummarizeDataset(const Dataset& d) {
       {"state_names", m.state.names},
       {"action_names", m.action.names},
       {"action_units", m.action.units},
+      {"success_rate", rate(std::accumulate(succeeded.begin(), succeeded.end(), int64_t{0}),
+                            std::accumulate(recorded.begin(), recorded.end(), int64_t{0}))},
       {"operators", operators},
       {"tasks", tasks},
   };
 }
+
+namespace {
+
+std::string FormatFixed(const nlohmann::json& value, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", digits, value.get<double>());
+  return text;
+}
+
+}  // namespace
 
 std::string FormatDatasetSummary(const nlohmann::json& s) {
   std::ostringstream out;
@@ -205,20 +229,28 @@ std::string FormatDatasetSummary(const nlohmann::json& s) {
       << s["state_dim"].get<int>() << ", action " << s["action_dim"].get<int>()
       << ", command " << s["command_dim"].get<int>() << " dims\n\n";
   const std::string unit = s["action_units"].empty() ? "" : s["action_units"][0];
-  std::snprintf(line, sizeof line, "%-10s %9s %12s %16s %16s\n", "operator", "episodes",
-                "transitions", ("mean |a| " + unit).c_str(), ("mean std(a) " + unit).c_str());
+  const bool has_success = !s["success_rate"].is_null();
+  std::snprintf(line, sizeof line, "%-10s %9s %12s %16s %16s%s\n", "operator", "episodes",
+                "transitions", ("mean |a| " + unit).c_str(), ("mean std(a) " + unit).c_str(),
+                has_success ? "   success" : "");
   out << line;
   for (const auto& o : s["operators"]) {
     double mean_std = 0.0;
     for (const auto& v : o["action_std"]) mean_std += v.get<double>();
     mean_std /= std::max<size_t>(o["action_std"].size(), 1);
-    std::snprintf(line, sizeof line, "%-10s %9lld %12lld %16.4f %16.4f\n",
+    std::snprintf(line, sizeof line, "%-10s %9lld %12lld %16.4f %16.4f",
                   o["name"].get<std::string>().c_str(),
                   static_cast<long long>(o["num_episodes"].get<int64_t>()),
                   static_cast<long long>(o["num_transitions"].get<int64_t>()),
                   o["action_norm_mean"].get<double>(), mean_std);
     out << line;
+    if (has_success) {
+      std::snprintf(line, sizeof line, "  %8s", o["success_rate"].is_null() ? "-" : FormatFixed(o["success_rate"], 3).c_str());
+      out << line;
+    }
+    out << "\n";
   }
+  if (has_success) out << "success (A resting on B at the end): " << FormatFixed(s["success_rate"], 3) << " of the episodes\n";
   out << "\n";
   std::snprintf(line, sizeof line, "%-10s %9s %12s\n", "task", "episodes", "transitions");
   out << line;

@@ -48,4 +48,11 @@ double StandardNormal(std::mt19937_64& rng) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
+std::vector<double> Stratified(int k, double low, double high, std::mt19937_64& rng) {
+  std::vector<double> values(static_cast<size_t>(std::max(k, 0)));
+  for (int i = 0; i < k; ++i) values[i] = low + (high - low) * (i + Uniform01(rng)) / k;
+  Shuffle(values, rng);
+  return values;
+}
+
 }  // namespace hpn

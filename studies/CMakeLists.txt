@@ -9,9 +9,10 @@ add_library(hpn_studies
   reverse_scoring_study.cc
   scoring_intervals.cc
   seeded_runs.cc
+  stack_studies.cc
   study_world.cc
 )
 add_library(hpn::studies ALIAS hpn_studies)
 target_link_libraries(hpn_studies
   PUBLIC hpn hpn_models hpn_inference
-  PRIVATE $<BUILD_INTERFACE:hpn_compile_options>)
+  PRIVATE TBB::tbb $<BUILD_INTERFACE:hpn_compile_options>)

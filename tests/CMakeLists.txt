@@ -30,6 +30,7 @@ foreach(unit
 endforeach()
 # Suites that use a dependency's headers directly.
 hpn_test(arm7_world LIBS Ceres::ceres)
+hpn_test(stack_world LIBS TBB::tbb)
 hpn_test(noise_model LIBS Boost::headers)
 hpn_test(hdf5_dataset_io LIBS HDF5::HDF5)
 hpn_test(factors LIBS Ceres::ceres)

@@ -34,9 +34,12 @@ DatasetError ExpectRejected(const std::function<void(std::vector<std::string>&)>
   return DatasetError(DatasetErrorKind::kIo, {}, "accepted");
 }
 
-// The error for value `text` in the first state column of line 5.
+// Columns before the first value: episode, operator, task, step, phase, success.
+constexpr int kIdColumns = 6;
+
+// The error for value `text` in the second state column of line 5.
 DatasetError ExpectValueRejected(const std::string& text, DatasetErrorKind kind) {
-  return ExpectRejected([&](auto& lines) { testing::SetCsvField(lines[4], 6, text); }, kind);
+  return ExpectRejected([&](auto& lines) { testing::SetCsvField(lines[4], kIdColumns + 1, text); }, kind);
 }
 
 std::string Message(const DatasetError& e) { return e.what(); }
@@ -54,7 +57,7 @@ TEST(CsvDatasetIo, HeaderNamesEveryColumn) {
   WriteCsvDataset(testing::SmallArm7Dataset(), dir / "d.csv");
   const auto lines = testing::SplitLines(testing::ReadBytes(dir / "d.csv"));
   ASSERT_GE(lines.size(), 4u);
-  EXPECT_EQ(lines[2].rfind("episode,operator,task,step,phase,state.joint0,", 0), 0u);
+  EXPECT_EQ(lines[2].rfind("episode,operator,task,step,phase,success,state.joint0,", 0), 0u);
   EXPECT_NE(lines[2].find("next_state.joint6,command.goal0"), std::string::npos);
   EXPECT_EQ(lines.size(), 3u + 3 * 2 * 2 * 24);  // one row per transition
 }
@@ -96,7 +99,7 @@ TEST(CsvDatasetIo, RejectsTruncatedFile) {
 
 TEST(CsvDatasetIo, RejectsNaNAndNamesLineAndColumn) {
   const DatasetError e = ExpectRejected(
-      [](auto& lines) { testing::SetCsvField(lines[7], 5 + 7 + 1, "nan"); },
+      [](auto& lines) { testing::SetCsvField(lines[7], kIdColumns + 7 + 1, "nan"); },
       DatasetErrorKind::kNonFinite);
   EXPECT_NE(Message(e).find("row 8"), std::string::npos) << e.what();
   EXPECT_NE(Message(e).find("action.joint1_velocity"), std::string::npos) << e.what();
@@ -197,8 +200,18 @@ TEST(CsvDatasetIo, RejectsDimensionMismatchBetweenMetadataAndColumns) {
 TEST(CsvDatasetIo, RejectsAFloatWhereTheMetadataHasAnInteger) {
   // JSON 1e30 would be cast to int, which is undefined behaviour.
   const DatasetError e = ExpectRejected(
-      InMetadata("\"format_version\":1", "\"format_version\":1e30"), DatasetErrorKind::kCorrupted);
+      InMetadata("\"format_version\":2", "\"format_version\":1e30"), DatasetErrorKind::kCorrupted);
   EXPECT_EQ(e.where().field, "metadata.format_version") << e.what();
+}
+
+TEST(CsvDatasetIo, SuccessIsOneZeroOrEmptyAndOnePerEpisode) {
+  const DatasetError bad = ExpectRejected([](auto& lines) { testing::SetCsvField(lines[4], 5, "yes"); },
+                                          DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(bad.where().field, "success") << bad.what();
+  // Line 4 is an episode's first row, line 5 its second.
+  const DatasetError mixed = ExpectRejected([](auto& lines) { testing::SetCsvField(lines[4], 5, "1"); },
+                                            DatasetErrorKind::kCorrupted);
+  EXPECT_NE(Message(mixed).find("differs from the episode's first row"), std::string::npos) << mixed.what();
 }
 
 }  // namespace

@@ -83,7 +83,7 @@ inline bool BitIdentical(const Dataset& a, const Dataset& b) {
     const Episode& e = a.episodes[i];
     const Episode& f = b.episodes[i];
     if (e.episode_id != f.episode_id || e.operator_id != f.operator_id ||
-        e.task_id != f.task_id || e.steps != f.steps || e.phases != f.phases ||
+        e.task_id != f.task_id || e.steps != f.steps || e.phases != f.phases || e.success != f.success ||
         !same(e.states, f.states) || !same(e.actions, f.actions) ||
         !same(e.next_states, f.next_states) || !same(e.commands, f.commands)) {
       return false;

@@ -19,6 +19,7 @@
 #define HPN_DATASET_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,9 @@
 namespace hpn {
 
 // Version of the on-disk layout written by this build (HDF5 and CSV alike). Readers
-// accept files of this version or older; newer files are refused.
-inline constexpr int kDatasetFormatVersion = 1;
+// accept files of this version or older; newer files are refused. Version 2 added the
+// episodes' `success` (an HDF5 attribute, a CSV column); version 1 files read without it.
+inline constexpr int kDatasetFormatVersion = 2;
 
 // Names and units of the components of one vector quantity (e.g. the state).
 struct NamedDimensions {
@@ -65,6 +67,7 @@ struct Episode {
   Eigen::MatrixXd commands;      // command_dim x T
   std::vector<int64_t> steps;    // T: step index within the episode
   std::vector<int> phases;       // T: task phase (waypoint index) at that step
+  std::optional<bool> success;   // whether the episode achieved its task, where the world says
 
   int64_t num_transitions() const { return states.cols(); }
 };

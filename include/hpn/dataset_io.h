@@ -1,15 +1,16 @@
 // hpn/dataset_io.h: read and write datasets as HDF5 (.h5, .hdf5) or CSV (.csv).
 //
-// HDF5 layout (format version 1), in the style of robomimic's files and readable with
+// HDF5 layout (format version 2), in the style of robomimic's files and readable with
 // h5py alone:
 //
-//   /                      attrs: hpn_format = "hpn.dataset", format_version = 1,
+//   /                      attrs: hpn_format = "hpn.dataset", format_version = 2,
 //                                 world, seed, dt, command_level, world_config (JSON),
 //                                 state_names, state_units, action_names, action_units,
 //                                 command_names, command_units, operator_names,
 //                                 task_names (string arrays)
 //   /data                  attrs: num_episodes, total (transitions)
-//   /data/demo_<i>         attrs: episode_id, operator_id, task_id, num_samples
+//   /data/demo_<i>         attrs: episode_id, operator_id, task_id, num_samples,
+//                                 success (0 / 1; only where the world records it)
 //     states       (T, state_dim)    float64
 //     actions      (T, action_dim)   float64
 //     next_states  (T, state_dim)    float64
@@ -19,10 +20,14 @@
 //
 // CSV layout: two comment lines, then a header and one row per transition:
 //
-//   # hpn.dataset format_version=1
+//   # hpn.dataset format_version=2
 //   # metadata={...one line of JSON: the fields of DatasetMetadata...}
-//   episode,operator,task,step,phase,state.<name>...,action.<name>...,
+//   episode,operator,task,step,phase,success,state.<name>...,action.<name>...,
 //       next_state.<name>...,command.<name>...
+//
+// (success: 1, 0, or empty where the world records none, the same on every row of an
+// episode.) Version 1 files, without success, still read: an HDF5 file without the
+// attribute, a CSV file without the column.
 //
 // Doubles are written in their shortest exact form, so a round trip is bit-exact.
 //

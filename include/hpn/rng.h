@@ -35,6 +35,10 @@ std::vector<int64_t> SampleWithReplacement(uint64_t n, int64_t count, std::mt199
 // Standard normal draw (Box-Muller, one value per call).
 double StandardNormal(std::mt19937_64& rng);
 
+// k values of one attribute, one per stratum of [low, high), in a random order: spread
+// over the range, so no two of them are alike by chance (operator habits are drawn so).
+std::vector<double> Stratified(int k, double low, double high, std::mt19937_64& rng);
+
 // Fisher-Yates shuffle in place.
 template <typename T>
 void Shuffle(std::vector<T>& values, std::mt19937_64& rng) {

@@ -1,50 +1,109 @@
-// hpn generate --world arm7 --seed S --out FILE [sizes] [--command LEVEL]
+// hpn generate --world arm7|stack --seed S --out FILE [sizes] [--command LEVEL]
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
 
 #include "commands.h"
 #include "flags.h"
 #include "hpn/atomic_file.h"
 #include "hpn/dataset_io.h"
 #include "hpn/models/arm7_world.h"
+#include "hpn/models/stack_world.h"
 
 namespace hpn::cli {
 
+namespace {
+
+// The sizes both worlds share; a flag left out keeps the world's default.
+struct Sizes {
+  int operators = 0, tasks = 0, episodes = 0, steps = 0;
+};
+
+template <typename Options>
+void ApplySizes(const Flags& flags, const Sizes& s, Options& o) {
+  if (flags.Given("operators")) o.num_operators = s.operators;
+  if (flags.Given("tasks")) o.num_tasks = s.tasks;
+  if (flags.Given("episodes")) o.episodes_per_operator_task = s.episodes;
+  if (flags.Given("steps")) o.steps_per_episode = s.steps;
+}
+
+std::string ReadText(const Flags& flags, const std::string& flag, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) flags.Fail("--" + flag + " '" + path + "' cannot be opened for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
 int RunGenerate(const Args& args) {
-  models::Arm7Options o;
-  std::string world = "arm7", out, command = "oracle";
+  std::string world = "arm7", out, command = "oracle", mjcf_path;
   uint64_t seed = 0;
-  Flags flags("generate", "--world arm7 --seed S --out FILE [options]");
-  flags.Add("world", &world, "world to generate (arm7)")
+  Sizes sizes;
+  int waypoints = 0;
+  double torque_noise = 0.0;
+  Flags flags("generate", "--world arm7|stack --seed S --out FILE [options]");
+  flags.Add("world", &world, "world to generate: arm7 (joint space) or stack (MuJoCo, contact)")
       .Add("seed", &seed, "seed of every random choice")
       .Required("out", &out, "output file: .h5/.hdf5 (HDF5) or .csv; - writes CSV to standard output")
-      .Add("operators", &o.num_operators, "number of operators K", "num_operators")
-      .Add("tasks", &o.num_tasks, "number of tasks", "num_tasks")
-      .Add("episodes", &o.episodes_per_operator_task, "episodes per (operator, task) pair", "episodes_per_operator_task")
-      .Add("steps", &o.steps_per_episode, "steps per episode", "steps_per_episode")
-      .Add("waypoints", &o.waypoints_per_task, "waypoints per task", "waypoints_per_task")
+      .Optional("operators", &sizes.operators, "number of operators K (default: arm7 8, stack 6)", "num_operators")
+      .Optional("tasks", &sizes.tasks, "number of tasks (default 4)", "num_tasks")
+      .Optional("episodes", &sizes.episodes, "episodes per (operator, task) pair (default 8)",
+                "episodes_per_operator_task")
+      .Optional("steps", &sizes.steps, "steps per episode (default: arm7 120, stack 200)", "steps_per_episode")
+      .Optional("waypoints", &waypoints, "arm7: waypoints per task (default 4)", "waypoints_per_task")
       .Add("command", &command, "command level recorded as u: oracle, mid or coarse", "command level")
+      .Optional("mjcf", &mjcf_path, "stack: the scene as an MJCF file (default: the embedded models/stack/stack.xml)")
+      .Optional("torque-noise", &torque_noise, "stack: std of the torque noise on each arm joint per substep, N m "
+                                               "(default 0.05)", "torque_noise")
       .Switch("quiet,q", "print nothing on success");
   if (!flags.Parse(args)) return 0;
-  if (world != "arm7") flags.Fail("--world is '" + world + "', but must be arm7");
-  flags.Check([&] {
-    o.command_level = models::ParseCommandLevel(command);
-    o.Validate();
-  });
+  if (world != "arm7" && world != "stack") flags.Fail("--world is '" + world + "', but must be arm7 or stack");
+  const bool stack = world == "stack";
+  for (const char* flag : {"mjcf", "torque-noise"}) {
+    if (!stack && flags.Given(flag)) flags.Fail(std::string("--") + flag + " is for --world stack only");
+  }
+  if (stack && flags.Given("waypoints")) flags.Fail("--waypoints is for --world arm7 only");
   flags.CheckOutput("out", out);
   if (!IsStandardOutput(out)) {
     flags.CheckFlag("out", [&] { DatasetFormatFromPath(out); });  // refuse a bad extension before any work
   }
 
   const auto start = std::chrono::steady_clock::now();
-  const Dataset dataset = models::GenerateArm7(o, seed);
-  WriteDataset(dataset, out);
+  std::optional<Dataset> dataset;
+  if (stack) {
+    models::StackOptions o;
+    ApplySizes(flags, sizes, o);
+    if (flags.Given("torque-noise")) o.physics.torque_noise = torque_noise;
+    if (flags.Given("mjcf")) o.mjcf = ReadText(flags, "mjcf", mjcf_path);
+    flags.Check([&] {
+      o.command_level = models::ParseCommandLevel(command);
+      o.Validate();
+    });
+    // A user's scene that does not compile is that file's problem: name the flag.
+    dataset = flags.Given("mjcf") ? flags.CheckFlag("mjcf", [&] { return models::GenerateStack(o, seed); })
+                                  : models::GenerateStack(o, seed);
+  } else {
+    models::Arm7Options o;
+    ApplySizes(flags, sizes, o);
+    if (flags.Given("waypoints")) o.waypoints_per_task = waypoints;
+    flags.Check([&] {
+      o.command_level = models::ParseCommandLevel(command);
+      o.Validate();
+    });
+    dataset = models::GenerateArm7(o, seed);
+  }
+  WriteDataset(*dataset, out);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!flags.Given("quiet")) {
     std::fprintf(Flags::SummaryStream(out),
-                 "wrote %lld transitions (%zu episodes, %d operators, %d tasks, seed %llu) to %s in %.2f s\n",
-                 static_cast<long long>(dataset.num_transitions()), dataset.episodes.size(), o.num_operators,
-                 o.num_tasks, static_cast<unsigned long long>(seed), out.c_str(), seconds);
+                 "wrote %lld transitions (%zu episodes, %d operators, %d tasks, %s, seed %llu) to %s in %.2f s\n",
+                 static_cast<long long>(dataset->num_transitions()), dataset->episodes.size(),
+                 dataset->metadata.num_operators(), dataset->metadata.num_tasks(), world.c_str(),
+                 static_cast<unsigned long long>(seed), out.c_str(), seconds);
   }
   return 0;
 }

@@ -13,7 +13,10 @@
 //   scratch    f from random initialisation (normalisers from the N shots), trained
 //
 // One code path (MinimizeWithAdam over the blocks {f, g}); freezing is the `constant`
-// flag on f's block.
+// flag on f's block. A fourth regime is the host-boundary baseline:
+//
+//   clone      g by behaviour cloning alone (the action term, weight 1): f is never read
+//              and stays f*
 //
 //   AdaptationOptions options;
 //   options.regime = AdaptationRegime::kFreeze;
@@ -36,9 +39,9 @@
 
 namespace hpn::models {
 
-enum class AdaptationRegime { kFreeze, kFinetune, kScratch };
+enum class AdaptationRegime { kFreeze, kFinetune, kScratch, kClone };
 
-HPN_ENUM_NAMES(AdaptationRegime, ParseAdaptationRegime, "regime", {AdaptationRegime::kFreeze, "freeze"}, {AdaptationRegime::kFinetune, "finetune"}, {AdaptationRegime::kScratch, "scratch"})
+HPN_ENUM_NAMES(AdaptationRegime, ParseAdaptationRegime, "regime", {AdaptationRegime::kFreeze, "freeze"}, {AdaptationRegime::kFinetune, "finetune"}, {AdaptationRegime::kScratch, "scratch"}, {AdaptationRegime::kClone, "clone"})
 
 struct AdaptationOptions {
   AdaptationRegime regime = AdaptationRegime::kFreeze;
@@ -83,6 +86,13 @@ RegressionNetwork MakeInterface(const TransitionTable& shots, const AdaptationOp
 // Throws std::invalid_argument if shots is empty or dimensions disagree with f*.
 AdaptationResult Adapt(const DynamicsModel& pretrained, const TransitionTable& shots,
                        const TransitionTable& heldout, const AdaptationOptions& options);
+
+// mean |z_hat_{t+H} - z_{t+H}|^2 over every window of `horizon` consecutive transitions
+// of one episode in `table` (same episode id, consecutive steps), unrolling
+// z_hat_{k+1} = f(z_hat_k, g(z_hat_k, u_k)) from the recorded z_t with the recorded
+// commands. 0 windows give 0. Throws std::invalid_argument for horizon < 1.
+double InterfaceRolloutMse(const DynamicsModel& f, const RegressionNetwork& g, const TransitionTable& table,
+                           int horizon, int64_t* windows = nullptr);
 
 }  // namespace hpn::models
 

@@ -1,0 +1,135 @@
+// hpn/studies/stack_studies.h: the paper's kernel studies on the stack world
+// (docs/method.md §3-§4 and §6, "stack").
+//
+//   MakeStackStudyWorld     a stack corpus, split by episode, and f trained on its train side
+//   KernelReadouts          (a) mix / true and shuffle / true one-step ratios of f,
+//                           (b) predictive spread (habit mixture, true action + noise, idle)
+//   RunStackKernelStudy     (a) and (b) on stack, (b) on arm7, and (c) freeze + g vs
+//                           finetune vs scratch over N adaptation transitions of a held-out
+//                           operator: one-step and H-step rollout error    (stack_kernel)
+//   RunStackClosedLoopStudy (d) stacked success in closed loop of g adapted on N
+//                           demonstration episodes under each regime, clean and a x 2,
+//                           with the scripted operator as the ceiling    (stack_closed_loop)
+//   EvaluateClosedLoop      one controller over evaluation episodes      (hpn rollout)
+//
+// Every study repeats the whole pipeline per seed (world, split, f, adaptation,
+// evaluation episodes): std_over "pipeline".
+#ifndef HPN_STUDIES_STACK_STUDIES_H_
+#define HPN_STUDIES_STACK_STUDIES_H_
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/dataset.h"
+#include "hpn/inference/interventions.h"
+#include "hpn/inference/model_concepts.h"
+#include "hpn/inference/predictive_spread.h"
+#include "hpn/models/adaptation.h"
+#include "hpn/models/dynamics_model.h"
+#include "hpn/models/model_training.h"
+#include "hpn/models/stack_world.h"
+#include "hpn/split.h"
+#include "hpn/studies/study_context.h"
+#include "hpn/studies/study_world.h"
+
+namespace hpn::studies {
+
+struct StackStudyOptions {
+  models::StackOptions world;
+  double test_fraction = 0.25;  // of the episodes
+  models::DynamicsSpec f_spec{models::DynamicsKind::kResidual, {256, 256}};
+  models::DynamicsTraining f_training = StudyWorldOptions::DefaultDynamicsTraining();
+
+  static StackStudyOptions Default();
+  // The small world of --quick runs and tests: 3 operators, 2 tasks, 2 episodes each,
+  // f 64-64 for 15 epochs.
+  static StackStudyOptions Quick();
+  void Validate() const;
+  nlohmann::json ToJson() const;
+};
+
+struct StackStudyWorld {
+  uint64_t seed = 0;
+  models::StackWorld world;
+  Dataset data;
+  DatasetSplit split;
+  models::DynamicsModel f;
+  nlohmann::json config;
+};
+
+// Generates the world for `seed`, splits it, and trains f on the train side (without
+// operator `held_out`'s episodes when held_out >= 0). Progress: "generate", "train f".
+StackStudyWorld MakeStackStudyWorld(const StackStudyOptions& options, uint64_t seed, int held_out = -1,
+                                    const StudyContext& context = {});
+
+struct KernelReadoutOptions {
+  inference::InterventionOptions interventions;
+  inference::PredictiveSpreadOptions spread{.dims = 7};  // the joint positions, rad^2
+
+  nlohmann::json ToJson() const;
+};
+
+// {"mse_true", "ratios": {"mix", "shuffle"}, "predictive_spread": {...}} of f on `test`.
+nlohmann::json KernelReadouts(inference::DynamicsView f, const TransitionTable& test,
+                              const KernelReadoutOptions& options);
+
+struct StackKernelStudyOptions {
+  StackStudyOptions stack = StackStudyOptions::Default();
+  StudyWorldOptions arm7 = StudyWorldOptions::Default();  // for the predictive spread on arm7
+  std::vector<uint64_t> seeds = {0, 1, 2};
+  int held_out_operator = -1;                             // -1: the last operator
+  std::vector<int> budgets = {16, 32, 64, 128, 256};      // adaptation transitions N
+  std::vector<models::AdaptationRegime> regimes = {models::AdaptationRegime::kFreeze,
+                                                   models::AdaptationRegime::kFinetune,
+                                                   models::AdaptationRegime::kScratch};
+  models::AdaptationOptions adaptation;
+  int rollout_horizon = 5;
+  KernelReadoutOptions readouts;
+
+  nlohmann::json ToJson() const;
+};
+
+// kind "stack_kernel": stack.{mse_true, ratios, predictive_spread}, arm7.predictive_spread,
+// one_step_mse[regime][N], rollout_mse[regime][N] (H = rollout_horizon), each with std.
+nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const StudyContext& context = {});
+
+// Makes a fresh controller for each evaluation episode (a controller keeps memory).
+using StackControllerFactory = std::function<models::StackController(int64_t episode_id)>;
+
+// The interface g as a controller: a = g([z; u]).
+models::StackController InterfaceController(const models::RegressionNetwork& g);
+
+// `episodes` closed-loop episodes of `world` (ids first_id, first_id + 1, ..., task i % T),
+// in parallel: {"success_rate", "successes", "episodes", "records": [{episode_id, task_id,
+// success, final_phase}]}.
+nlohmann::json EvaluateClosedLoop(const models::StackWorld& world, const StackControllerFactory& controller,
+                                  int episodes, int64_t first_id);
+
+struct StackClosedLoopStudyOptions {
+  StackStudyOptions stack = StackStudyOptions::Default();
+  std::vector<uint64_t> seeds = {0, 1, 2, 3};
+  int demonstrations = 128;        // adaptation episodes N (episodes, not transitions)
+  int evaluation_episodes = 40;
+  std::vector<models::AdaptationRegime> regimes = {models::AdaptationRegime::kFreeze,
+                                                   models::AdaptationRegime::kFinetune,
+                                                   models::AdaptationRegime::kScratch};
+  std::vector<bool> corrupt_ax2 = {false, true};  // the variants: clean, and demos recording 2a
+  models::AdaptationOptions adaptation = DefaultAdaptation();
+  int adaptation_steps = 1500;     // Adam steps of every regime: the matched budget
+
+  static models::AdaptationOptions DefaultAdaptation();  // g 64-64, batch 256
+  void Validate() const;
+  nlohmann::json ToJson() const;
+};
+
+// kind "stack_closed_loop": success_rate[variant][regime] ("clean", "ax2"), ceiling (the
+// scripted operators on the same evaluation episodes), freeze_beats_scratch[variant]
+// (seeds where freeze + g's success is higher), with std and per-seed records.
+nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& options, const StudyContext& context = {});
+
+}  // namespace hpn::studies
+
+#endif  // HPN_STUDIES_STACK_STUDIES_H_
