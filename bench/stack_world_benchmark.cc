@@ -12,7 +12,7 @@ void BM_StackControlStep(benchmark::State& state) {
   StackPhysics f;
   const hpn::models::StackWorld world = hpn::models::MakeStackWorld({}, 0);
   std::mt19937_64 rng(0);
-  hpn::models::StartEpisode(world, 0, 0, f, rng);
+  hpn::models::StartEpisode(world, 0, f, rng);
   Eigen::VectorXd a = Eigen::VectorXd::Zero(StackPhysics::kActionDim);
   a[0] = 0.1;
   a[StackPhysics::kJoints] = 1.0;

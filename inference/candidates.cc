@@ -59,16 +59,41 @@ std::vector<CandidateGenerator> CandidateOptions::SlotGenerators() const {
   return slots;
 }
 
+ActionGuess ActionGuess::FromMetadata(const DatasetMetadata& m) {
+  hpn::internal::CheckPositive("ActionGuess::FromMetadata", "dt", m.dt);
+  ActionGuess guess{m.dt, {}};
+  constexpr std::string_view kSuffix = "_velocity";
+  for (int a = 0; a < m.action.size(); ++a) {
+    const std::string& name = m.action.names[a];
+    const std::string& unit = m.action.units[a];
+    if (!name.ends_with(kSuffix) || !unit.ends_with("/s")) continue;
+    const std::string state = name.substr(0, name.size() - kSuffix.size());
+    const std::string state_unit = unit.substr(0, unit.size() - 2);
+    for (int s = 0; s < m.state.size(); ++s) {
+      if (m.state.names[s] == state && m.state.units[s] == state_unit) guess.pairs.push_back({a, s});
+    }
+  }
+  return guess;
+}
+
+Eigen::VectorXd ActionGuess::Guess(const Eigen::VectorXd& start, const Eigen::VectorXd& next, int action_dim) const {
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(action_dim);
+  for (const auto& [action, state] : pairs) {
+    if (action < action_dim && state < start.size()) a[action] = (next[state] - start[state]) / dt;
+  }
+  return a;
+}
+
 CandidateSampler::CandidateSampler(const TransitionTable& pool, DynamicsView dynamics,
-                                   std::optional<HabitsView> pooled, double dt, CandidateOptions options)
+                                   std::optional<HabitsView> pooled, ActionGuess guess, CandidateOptions options)
     : pool_(pool),
       dynamics_(dynamics),
       pooled_(pooled),
-      dt_(dt),
+      guess_(std::move(guess)),
       options_(std::move(options)),
       feasible_(dynamics.state_dim(), options_.feasible_probability) {
   options_.Validate();
-  hpn::internal::CheckPositive("CandidateSampler", "dt", dt);
+  hpn::internal::CheckPositive("CandidateSampler", "dt", guess_.dt);
   if (pool.size() < 2) {
     hpn::internal::ThrowInvalidArgument("CandidateSampler", "the pool needs at least 2 transitions.");
   }
@@ -210,9 +235,7 @@ std::vector<CandidateSet> CandidateSampler::SampleChunk(const std::vector<int64_
     // It aims at z'* plus a draw of the physics noise: the candidate is then as likely
     // under physics as the truth is, rather than a perfect fit that beats it.
     const auto solve_action_later = [&](int slot, const Eigen::VectorXd& start) {
-      const Eigen::VectorXd guess = (next - start).head(std::min(dz, da)) / dt_;
-      Eigen::VectorXd initial = Eigen::VectorXd::Zero(da);
-      initial.head(guess.size()) = guess;
+      Eigen::VectorXd initial = guess_.Guess(start, next, da);
       Eigen::VectorXd aim = next;
       for (int d = 0; d < dz; ++d) aim[d] += dynamics_.noise().sigma()[d] * StandardNormal(rng);
       pending.push_back({set_index, slot});

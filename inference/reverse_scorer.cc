@@ -59,7 +59,7 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   options.Validate();
   CheckModels(dynamics, habits, pooled, test.metadata);
   const TransitionTable table = test.Flatten();
-  const CandidateSampler sampler(table, dynamics, pooled, test.metadata.dt, options.candidates);
+  const CandidateSampler sampler(table, dynamics, pooled, ActionGuess::FromMetadata(test.metadata), options.candidates);
   const CandidateScorer scorer(dynamics, habits, pooled, options.precision, options.physics);
   const FeasibleSet& feasible = sampler.feasible_set();
 

@@ -365,6 +365,36 @@ DynamicsModel LoadDynamicsModel(const std::filesystem::path& path) {
   return model;
 }
 
+void SaveInterfaceModel(const RegressionNetwork& g, int state_dim, int command_dim, const Json& training,
+                        const std::filesystem::path& path) {
+  const std::vector<int>& widths = g.mlp().spec().widths;
+  const Json j = {{"hpn_model", "interface"},
+                  {"format_version", kModelFormatVersion},
+                  {"hidden", std::vector<int>(widths.begin() + 1, widths.end() - 1)},
+                  {"state_dim", state_dim},
+                  {"command_dim", command_dim},
+                  {"action_dim", g.output_dim()},
+                  {"networks", Json::array({NetworkToJson(g)})},
+                  {"training", training}};
+  WriteJsonReport(j, path);
+}
+
+RegressionNetwork LoadInterfaceModel(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  const Json j = ReadModelFile(path, "interface");
+  const int dz = GetDimension(j, "state_dim", source);
+  const int du = GetDimension(j, "command_dim", source);
+  const int da = GetDimension(j, "action_dim", source);
+  const auto networks = GetJsonField<Json>(j, "networks", source);
+  if (!networks.is_array() || networks.size() != 1) {
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "networks"},
+                       "an interface has exactly one network");
+  }
+  RegressionNetwork g = NetworkFromJson(networks[0], int64_t{dz} + du, da, source, "networks[0]");
+  CheckHidden(GetWidths(j, "hidden", 0, source), g, source, "networks[0]");
+  return g;
+}
+
 void SaveHabitModel(const HabitModel& model, const Json& training,
                     const std::filesystem::path& path) {
   Json networks = Json::array(), sigma = Json::array();

@@ -87,7 +87,7 @@ Episode RollOut(const StackWorld& world, const StackPhysics& prototype, int64_t 
   const StackOptions& o = world.options;
   std::mt19937_64 rng(DeriveSeed(world.seed, EpisodeStream(episode_id)));
   StackPhysics sim(prototype);
-  Eigen::VectorXd z = StartEpisode(world, episode_id, task_id, sim, rng);
+  Eigen::VectorXd z = StartEpisode(world, task_id, sim, rng);
   StackOperator op(world.habits[operator_id]);
   const StackAims canonical;
   Episode e = EmptyEpisode(o, episode_id, operator_id, task_id);
@@ -136,7 +136,7 @@ StackWorld MakeStackWorld(const StackOptions& options, uint64_t seed) {
   return world;
 }
 
-Eigen::VectorXd StartEpisode(const StackWorld& world, int64_t /*episode_id*/, int task_id, StackPhysics& sim,
+Eigen::VectorXd StartEpisode(const StackWorld& world, int task_id, StackPhysics& sim,
                              std::mt19937_64& rng) {
   const StackOptions& o = world.options;
   const StackPlacement place = SamplePlacement(world.tasks.at(task_id), o.placement_jitter, rng);
@@ -205,7 +205,7 @@ Episode ClosedLoopEpisode(const StackWorld& world, int64_t episode_id, int task_
   const StackOptions& o = world.options;
   std::mt19937_64 rng(DeriveSeed(world.seed, EpisodeStream(episode_id)));
   StackPhysics sim(o.physics, o.mjcf);
-  Eigen::VectorXd z = StartEpisode(world, episode_id, task_id, sim, rng);
+  Eigen::VectorXd z = StartEpisode(world, task_id, sim, rng);
   StackPhaseMachine commander;
   Episode e = EmptyEpisode(o, episode_id, -1, task_id);
   for (int t = 0; t < o.steps_per_episode; ++t) {

@@ -50,6 +50,27 @@ StackAims AimsFromJson(const nlohmann::json& j, const std::string& where) {
   return a;
 }
 
+// Bounds on z and a for the past solvers (null: unbounded): joint and gripper ranges, the
+// command ranges; velocities and cube poses are free.
+nlohmann::json BoundsToJson(const StackOptions& o) {
+  const StackPhysics limits(o.physics, o.mjcf);
+  using P = StackPhysics;
+  nlohmann::json state_lower(P::kStateDim, nullptr), state_upper(P::kStateDim, nullptr);
+  nlohmann::json action_lower = nlohmann::json::array(), action_upper = nlohmann::json::array();
+  for (int i = 0; i < P::kJoints; ++i) {
+    state_lower[P::kJointPosition + i] = limits.lower()[i];
+    state_upper[P::kJointPosition + i] = limits.upper()[i];
+    action_lower.push_back(-limits.velocity_limit()[i]);
+    action_upper.push_back(limits.velocity_limit()[i]);
+  }
+  state_lower[P::kOpening] = 0.0;
+  state_upper[P::kOpening] = P::kMaxOpening;
+  action_lower.push_back(0.0);
+  action_upper.push_back(1.0);
+  return {{"state_lower", state_lower}, {"state_upper", state_upper}, {"action_lower", action_lower},
+          {"action_upper", action_upper}};
+}
+
 }  // namespace
 
 nlohmann::json StackWorldToJson(const StackWorld& world) {
@@ -90,6 +111,7 @@ nlohmann::json StackWorldToJson(const StackWorld& world) {
        {{"horizontal", s.horizontal}, {"vertical", s.vertical}, {"tilt", s.tilt}, {"min_opening", s.min_opening},
         {"max_motion", s.max_motion}, {"hold_steps", s.hold_steps}}},
       {"canonical_aims", AimsToJson(StackAims{})},
+      {"bounds", BoundsToJson(o)},
       {"habits", habits},
       {"tasks", tasks},
       {"mujoco_version", mj_versionString()},

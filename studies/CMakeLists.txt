@@ -4,6 +4,7 @@
 add_library(hpn_studies
   adaptation_studies.cc
   flow_studies.cc
+  host_boundary_study.cc
   past_studies.cc
   readout_studies.cc
   reverse_scoring_study.cc

@@ -35,7 +35,8 @@ nlohmann::json Errors(const models::AdaptationResult& r) {
 }  // namespace
 
 nlohmann::json AdaptOnce(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
-                         const models::AdaptationOptions& options, bool corrupt_ax2, const StudyContext& context) {
+                         const models::AdaptationOptions& options, bool corrupt_ax2, const StudyContext& context,
+                         models::RegressionNetwork* interface) {
   models::AdaptationOptions run = options;
   run.train.progress = [&context](const models::TrainProgress& p) { context.Progress("adapt", p.epoch, p.num_epochs); };
   int64_t num_heldout = 0;
@@ -51,6 +52,7 @@ nlohmann::json AdaptOnce(const models::DynamicsModel& f_star, const Dataset& dat
   config["operator"] = operator_id;
   config["corrupt"] = corrupt_ax2 ? "ax2" : "none";
   StampReport(report, "adapt", context.command, config);
+  if (interface != nullptr) *interface = result.interface;
   return report;
 }
 

@@ -1,5 +1,6 @@
 #include "hpn/studies/past_studies.h"
 
+#include <limits>
 #include <numeric>
 
 #include "hpn/internal/check.h"
@@ -28,19 +29,31 @@ nlohmann::json PastStudyOptions::ToJson() const {
 inference::PastBounds WorldPastBounds(const Dataset& data) {
   inference::PastBounds bounds;
   const nlohmann::json config = nlohmann::json::parse(data.metadata.world_config_json, nullptr, false);
-  if (config.is_discarded() || !config.contains("physics")) return bounds;
-  const nlohmann::json& p = config["physics"];
-  auto vector = [](const nlohmann::json& j) {
-    const auto v = j.get<std::vector<double>>();
-    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  if (config.is_discarded() || !config.is_object()) return bounds;
+  // A list of bounds, null where a dimension is unbounded.
+  auto vector = [](const nlohmann::json& j, double unbounded) {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
+    for (size_t i = 0; i < j.size(); ++i) v[static_cast<Eigen::Index>(i)] = j[i].is_null() ? unbounded : j[i].get<double>();
+    return v;
   };
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (config.contains("bounds")) {  // the world lists them (stack)
+    const nlohmann::json& b = config["bounds"];
+    bounds.state_lower = vector(b.at("state_lower"), -kInf);
+    bounds.state_upper = vector(b.at("state_upper"), kInf);
+    bounds.action_lower = vector(b.at("action_lower"), -kInf);
+    bounds.action_upper = vector(b.at("action_upper"), kInf);
+    return bounds;
+  }
+  if (!config.contains("physics")) return bounds;
+  const nlohmann::json& p = config["physics"];  // arm7: joint and velocity limits
   if (p.contains("lower") && p.contains("upper")) {
-    bounds.state_lower = vector(p["lower"]);
-    bounds.state_upper = vector(p["upper"]);
+    bounds.state_lower = vector(p["lower"], -kInf);
+    bounds.state_upper = vector(p["upper"], kInf);
   }
   if (p.contains("velocity_limit")) {
     // Commanded actions beyond the limits saturate; twice the limit bounds what is useful.
-    bounds.action_upper = 2.0 * vector(p["velocity_limit"]);
+    bounds.action_upper = 2.0 * vector(p["velocity_limit"], kInf);
     bounds.action_lower = -bounds.action_upper;
   }
   return bounds;

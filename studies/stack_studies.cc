@@ -1,7 +1,7 @@
 #include "hpn/studies/stack_studies.h"
 
 #include <algorithm>
-#include <atomic>
+#include <mutex>
 #include <string>
 
 #include <tbb/parallel_for.h>
@@ -236,22 +236,36 @@ nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& option
         [&](int64_t id) { return models::ScriptedStackController(w.world, static_cast<int>(id % k), DeriveSeed(seed, id)); },
         options.evaluation_episodes, kEvaluationIds);
     context.Progress("closed loop", ++done, total);
+    // Every (variant, regime) cell is an independent fit and evaluation: two at a time.
+    struct Cell {
+      bool corrupt;
+      models::AdaptationRegime regime;
+      nlohmann::json result;
+    };
+    std::vector<Cell> cells;
     for (const bool corrupt : options.corrupt_ax2) {
-      TransitionTable shots = clean;
-      if (corrupt) shots.actions *= 2.0;  // the recorded action is twice the one applied
-      for (const models::AdaptationRegime regime : options.regimes) {
-        models::AdaptationOptions adaptation = options.adaptation;
-        adaptation.regime = regime;
-        adaptation.train.seed = seed;
-        adaptation.train.epochs = static_cast<int>(std::max<int64_t>(1, (options.adaptation_steps + batches - 1) / batches));
-        const models::AdaptationResult r = models::Adapt(w.f, shots, heldout, adaptation);
-        nlohmann::json result = EvaluateClosedLoop(
-            w.world, [&](int64_t) { return InterfaceController(r.interface); }, options.evaluation_episodes,
-            kEvaluationIds);
-        result["heldout_mse"] = r.heldout_mse;
-        run["regimes"][Variant(corrupt)][models::ToString(regime)] = std::move(result);
-        context.Progress("closed loop", ++done, total);
-      }
+      for (const models::AdaptationRegime regime : options.regimes) cells.push_back({corrupt, regime, {}});
+    }
+    TransitionTable corrupted = clean;
+    corrupted.actions *= 2.0;  // the recorded action is twice the one applied
+    std::mutex progress;
+    tbb::parallel_for(size_t{0}, cells.size(), [&](size_t c) {
+      Cell& cell = cells[c];
+      models::AdaptationOptions adaptation = options.adaptation;
+      adaptation.regime = cell.regime;
+      adaptation.train.seed = seed;
+      adaptation.train.epochs = static_cast<int>(std::max<int64_t>(1, (options.adaptation_steps + batches - 1) / batches));
+      adaptation.train.progress = nullptr;
+      const models::AdaptationResult r = models::Adapt(w.f, cell.corrupt ? corrupted : clean, heldout, adaptation);
+      cell.result = EvaluateClosedLoop(
+          w.world, [&](int64_t) { return InterfaceController(r.interface); }, options.evaluation_episodes,
+          kEvaluationIds);
+      cell.result["heldout_mse"] = r.heldout_mse;
+      const std::lock_guard<std::mutex> lock(progress);
+      context.Progress("closed loop", ++done, total);
+    });
+    for (Cell& cell : cells) run["regimes"][Variant(cell.corrupt)][models::ToString(cell.regime)] = std::move(cell.result);
+    for (const bool corrupt : options.corrupt_ax2) {
       const nlohmann::json& v = run["regimes"][Variant(corrupt)];
       if (v.contains("freeze") && v.contains("scratch")) {
         run["freeze_beats_scratch"][Variant(corrupt)] =

@@ -29,7 +29,23 @@ StudyWorldOptions StudyWorldOptions::Quick() {
   return o;
 }
 
+StudyWorldOptions StudyWorldOptions::Stack(bool quick) {
+  StudyWorldOptions o = quick ? Quick() : Default();
+  o.world_name = "stack";
+  if (quick) {
+    o.stack.num_operators = 3;
+    o.stack.num_tasks = 2;
+    o.stack.episodes_per_operator_task = 2;
+  }
+  return o;
+}
+
 void StudyWorldOptions::Validate() const {
+  if (world_name != "arm7" && world_name != "stack") {
+    hpn::internal::ThrowInvalidArgument("StudyWorldOptions", "world_name",
+                                        "is '" + world_name + "', but must be arm7 or stack.");
+  }
+  if (world_name == "stack") stack.Validate();
   world.Validate();
   hpn::internal::CheckInRange("StudyWorldOptions", "test_fraction", test_fraction, 0.0, 0.9);
   f_training.train.Validate();
@@ -50,11 +66,12 @@ nlohmann::json TrainingJson(const Training& training) {
 }  // namespace
 
 nlohmann::json StudyWorldOptions::ToJson() const {
-  return {{"world", "arm7"},
-          {"operators", world.num_operators},
-          {"tasks", world.num_tasks},
-          {"episodes_per_operator_task", world.episodes_per_operator_task},
-          {"steps_per_episode", world.steps_per_episode},
+  const bool arm7 = world_name == "arm7";
+  return {{"world", world_name},
+          {"operators", arm7 ? world.num_operators : stack.num_operators},
+          {"tasks", arm7 ? world.num_tasks : stack.num_tasks},
+          {"episodes_per_operator_task", arm7 ? world.episodes_per_operator_task : stack.episodes_per_operator_task},
+          {"steps_per_episode", arm7 ? world.steps_per_episode : stack.steps_per_episode},
           {"split", {{"axis", "episode"}, {"test_fraction", test_fraction}}},
           {"f", {{"kind", models::ToString(f_spec.kind)}, {"hidden", f_spec.hidden},
                  {"activation", models::ToString(f_spec.activation)}, {"training", TrainingJson(f_training)}}},
@@ -67,7 +84,8 @@ StudyWorld MakeStudyWorld(const StudyWorldOptions& options, uint64_t seed, Study
   options.Validate();
   StudyWorld w;
   w.seed = seed;
-  w.data = models::GenerateArm7(options.world, seed);
+  w.data = options.world_name == "stack" ? models::GenerateStack(options.stack, seed)
+                                          : models::GenerateArm7(options.world, seed);
   w.split = Split(w.data, SplitAxis::kEpisode, options.test_fraction, seed);
   w.config = options.ToJson();
   w.config["seed"] = seed;

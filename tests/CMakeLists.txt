@@ -24,7 +24,7 @@ endfunction()
 foreach(unit
     adaptation atomic_file candidates csv_dataset_io cvode_integrator dataset
     flow_adaptation flow_matching folded_network habit_model linear_assignment model_io
-    operator_assignment optimal_transport physics_flow posterior progress readouts
+    operator_assignment optimal_transport physics_flow posterior predictive_spread progress readouts
     report rng split statistics studies trainer user_model)
   hpn_test(${unit})
 endforeach()

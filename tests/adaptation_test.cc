@@ -82,6 +82,37 @@ TEST_F(Arm7Adaptation, FreezeLeavesThePhysicsBitExact) {
   EXPECT_NE(t.dynamics.network().mlp().parameters(), f_star_->network().mlp().parameters());
 }
 
+// Behaviour cloning never reads f: the same g whatever f is, and f left as it was.
+TEST_F(Arm7Adaptation, CloneIgnoresThePhysics) {
+  AdaptationSets sets = MakeAdaptationSets(*data_, kHeldOutOperator, 32, 0);
+  AdaptationOptions options;
+  options.regime = AdaptationRegime::kClone;
+  const AdaptationResult a = Adapt(*f_star_, sets.shots, sets.heldout, options);
+  DynamicsModel other = *f_star_;
+  other.mutable_network().mutable_mlp().mutable_parameters() *= -1.0;
+  const AdaptationResult b = Adapt(other, sets.shots, sets.heldout, options);
+  EXPECT_EQ(a.interface.mlp().parameters(), b.interface.mlp().parameters());
+  EXPECT_EQ(a.dynamics.network().mlp().parameters(), f_star_->network().mlp().parameters());
+  // Fitted through f instead, g depends on it.
+  options.regime = AdaptationRegime::kFreeze;
+  EXPECT_NE(Adapt(*f_star_, sets.shots, sets.heldout, options).interface.mlp().parameters(),
+            Adapt(other, sets.shots, sets.heldout, options).interface.mlp().parameters());
+}
+
+// The H-step rollout error: at H = 1 it is the one-step error of the same f and g.
+TEST_F(Arm7Adaptation, RolloutErrorAtOneStepIsTheOneStepError) {
+  const AdaptationResult r = Run(AdaptationRegime::kFreeze, 16, 0, false);
+  const AdaptationSets sets = MakeAdaptationSets(*data_, kHeldOutOperator, 16, 0);
+  int64_t windows = 0;
+  EXPECT_NEAR(InterfaceRolloutMse(r.dynamics, r.interface, sets.heldout, 1, &windows), r.heldout_mse,
+              1e-12 * r.heldout_mse);
+  EXPECT_EQ(windows, sets.heldout.size());
+  const double h5 = InterfaceRolloutMse(r.dynamics, r.interface, sets.heldout, 5, &windows);
+  EXPECT_GT(h5, r.heldout_mse);  // errors compound
+  EXPECT_LT(windows, sets.heldout.size());  // windows do not cross episode ends
+  EXPECT_THROW(InterfaceRolloutMse(r.dynamics, r.interface, sets.heldout, 0), std::domain_error);
+}
+
 TEST_F(Arm7Adaptation, SameSeedSameResult) {
   EXPECT_EQ(Run(AdaptationRegime::kFinetune, 16, 4, false).heldout_mse,
             Run(AdaptationRegime::kFinetune, 16, 4, false).heldout_mse);

@@ -19,7 +19,7 @@ CandidateSampler Sampler(const SmallModels& m, const TransitionTable& pool, cons
   CandidateOptions options;
   options.num_candidates = count;
   options.generators = ParseCandidateGenerators(generators);
-  return CandidateSampler(pool, m.f, m.pooled, m.data.metadata.dt, options);
+  return CandidateSampler(pool, m.f, m.pooled, ActionGuess::FromMetadata(m.data.metadata), options);
 }
 
 // The pool with its successors replaced by f's own predictions: a world f explains
@@ -253,17 +253,36 @@ TEST(CandidateSampler, NeighboursThatCannotReachAreDropped) {
   EXPECT_EQ(set.states.col(0), pool.states.col(3));
 }
 
+// The first guess pairs each action with the state it integrates, by names and units.
+TEST(ActionGuess, PairsVelocitiesWithTheStatesTheyIntegrate) {
+  const ActionGuess arm7 = ActionGuess::FromMetadata(SmallModels().data.metadata);
+  ASSERT_EQ(arm7.pairs.size(), 7u);
+  EXPECT_EQ(arm7.pairs[3], std::make_pair(3, 3));
+  DatasetMetadata stack;
+  stack.dt = 0.05;
+  stack.state = {{"joint0", "joint0_velocity", "gripper_opening"}, {"rad", "rad/s", "m"}};
+  stack.action = {{"joint0_velocity", "gripper_command"}, {"rad/s", "1"}};
+  const ActionGuess guess = ActionGuess::FromMetadata(stack);
+  ASSERT_EQ(guess.pairs.size(), 1u);
+  EXPECT_EQ(guess.pairs[0], std::make_pair(0, 0));  // joint0 from its velocity; not the velocity state
+  const Eigen::VectorXd a = guess.Guess(Eigen::Vector3d(0.1, 0.0, 0.04), Eigen::Vector3d(0.2, 1.0, 0.02), 2);
+  EXPECT_DOUBLE_EQ(a[0], (0.2 - 0.1) / 0.05);
+  EXPECT_EQ(a[1], 0.0);  // the gripper command integrates nothing
+  stack.dt = 0.0;
+  EXPECT_THROW(ActionGuess::FromMetadata(stack), std::domain_error);
+}
+
 TEST(CandidateSampler, RefusesBadInput) {
   const SmallModels m;
   const TransitionTable pool = m.data.Flatten();
   CandidateOptions options;
   options.num_candidates = 1;
-  EXPECT_THROW(CandidateSampler(pool, m.f, std::nullopt, 0.05, options), std::invalid_argument);
+  EXPECT_THROW(CandidateSampler(pool, m.f, std::nullopt, ActionGuess{0.05, {}}, options), std::invalid_argument);
   options.num_candidates = 4;
   options.ambiguity_scale = -1.0;
-  EXPECT_THROW(CandidateSampler(pool, m.f, std::nullopt, 0.05, options), std::domain_error);
+  EXPECT_THROW(CandidateSampler(pool, m.f, std::nullopt, ActionGuess{0.05, {}}, options), std::domain_error);
   options.ambiguity_scale = 1.0;
-  const CandidateSampler sampler(pool, m.f, std::nullopt, 0.05, options);
+  const CandidateSampler sampler(pool, m.f, std::nullopt, ActionGuess{0.05, {}}, options);
   std::mt19937_64 rng(0);
   EXPECT_THROW(sampler.Sample(pool.size(), rng), std::invalid_argument);
 }

@@ -78,10 +78,68 @@ TEST(Cli, EveryCommandHasHelp) {
   for (const std::string command :
        {"", "generate ", "info ", "demo ", "train ", "train dynamics ", "train habit ", "adapt ",
         "score ", "assign ", "past ", "flow ", "flow toy ", "flow train ", "flow sample ", "flow logp ",
-        "flow physics ", "flow adapt ", "intervene ", "multistep ", "louo ", "fingerprint "}) {
+        "flow physics ", "flow adapt ", "intervene ", "multistep ", "louo ", "fingerprint ", "rollout "}) {
     const Result r = RunHpn(command + "--help");
     EXPECT_EQ(r.exit_code, 0) << command << r.out;
     EXPECT_NE(r.out.find("usage: hpn"), std::string::npos) << command;
+  }
+}
+
+// The stack world end to end: generate, info with success, adapt with --save-interface,
+// and the saved interface (and the scripted ceiling) in closed loop.
+TEST(Cli, StackGenerateAdaptSaveInterfaceRollout) {
+  testing::TempDir dir;
+  const std::string data = (dir / "s.h5").string(), f = (dir / "f.json").string(), g = (dir / "g.json").string();
+  ASSERT_EQ(RunHpn("generate --world stack --seed 3 --operators 2 --tasks 1 --episodes 2 --steps 60 -q --out " + data)
+                .exit_code, 0);
+  const Result info = RunHpn("info " + data + " --json");
+  ASSERT_EQ(info.exit_code, 0) << info.out;
+  const nlohmann::json summary = nlohmann::json::parse(info.out);
+  EXPECT_EQ(summary["world"], "stack");
+  EXPECT_EQ(summary["state_dim"], 29);
+  EXPECT_TRUE(summary["operators"][0]["success_rate"].is_number());
+  EXPECT_NE(RunHpn("info " + data).out.find("success"), std::string::npos);
+  ASSERT_EQ(RunHpn("train dynamics --data " + data + " --hidden 16 --epochs 2 -q --out " + f).exit_code, 0);
+  const Result adapt = RunHpn("adapt --data " + data + " --dynamics " + f +
+                              " --regime clone --shots 40 --operator 1 --epochs 3 -q --out " +
+                              (dir / "a.json").string() + " --save-interface " + g);
+  ASSERT_EQ(adapt.exit_code, 0) << adapt.out;
+  const nlohmann::json interface = testing::ReadJsonFile(g);
+  EXPECT_EQ(interface["hpn_model"], "interface");
+  EXPECT_EQ(interface["training"]["world"], "stack");
+  const std::string report = (dir / "r.json").string();
+  const Result rollout = RunHpn("rollout --interface " + g + " --episodes 2 --seeds 0,1 --out " + report);
+  ASSERT_EQ(rollout.exit_code, 0) << rollout.out;
+  const nlohmann::json r = testing::ReadJsonFile(report);
+  EXPECT_EQ(r["num_seeds"], 2);
+  EXPECT_EQ(r["per_seed"][0]["records"].size(), 2u);
+  EXPECT_EQ(r["per_seed"][0]["records"][0]["episode_id"].get<int64_t>() + 100000,
+            r["per_seed"][1]["records"][0]["episode_id"].get<int64_t>());  // each seed its own episodes
+  // Without --interface: the scripted ceiling on the default stack world.
+  const Result ceiling = RunHpn("rollout --controller scripted --episodes 1 -q --out " + report);
+  ASSERT_EQ(ceiling.exit_code, 0) << ceiling.out;
+  // Bad input: a dynamics file given as the interface, a missing interface.
+  for (const std::string& bad : {"rollout --interface " + f + " --out " + report, "rollout --out " + report,
+                                 "rollout --world arm7 --controller scripted --out " + report}) {
+    const Result r2 = RunHpn(bad);
+    EXPECT_EQ(r2.exit_code, 2) << bad << r2.out;
+    EXPECT_EQ(CountLines(r2.out), 1u) << bad << r2.out;
+  }
+}
+
+// Reverse scoring runs on the stack world as on arm7: every generator's first guess and
+// every bound come from the dataset, and the report carries the baselines.
+TEST(Cli, DemoOnTheStackWorld) {
+  testing::TempDir dir;
+  const Result r = RunHpn("demo --world stack --quick --epochs 3 --trials 20 --candidates 8 -q --out-dir " +
+                          (dir / "demo").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("hpn demo: stack"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "demo" / "stack.h5"));
+  const nlohmann::json report = testing::ReadJsonFile(dir / "demo" / "report.json");
+  EXPECT_EQ(report["world"]["world"], "stack");
+  for (const char* key : {"mass_lift", "win_rate", "effective_chance", "physics_calibration", "operator_id_top1"}) {
+    EXPECT_TRUE(report[key].is_number()) << key;
   }
 }
 
@@ -93,7 +151,9 @@ TEST(Cli, ErrorsAreOneLineAndNonZero) {
            "info " + bad, "info " + (dir / "absent.csv").string(), "generate --out x.txt",
         "generate --world moon --out " + (dir / "m.h5").string(), "generate",
         "generate --out " + (dir / "y.h5").string() + " --operators 0", "frobnicate",
-        "generate --out " + (dir / "z.h5").string() + " --command fine"}) {
+        "generate --out " + (dir / "z.h5").string() + " --command fine",
+        "generate --world stack --mjcf " + bad + " --out " + (dir / "s.h5").string(),
+        "generate --world arm7 --torque-noise 0.1 --out " + (dir / "s.h5").string()}) {
     const Result r = RunHpn(arguments);
     EXPECT_NE(r.exit_code, 0) << arguments;
     EXPECT_EQ(CountLines(r.out), 1u) << arguments << ": " << r.out;

@@ -156,6 +156,44 @@ TEST(Notebooks, HingeSweepOverHardLosesTransfer) {
 
 // The ladder reads the sibling reports: with none it says they are missing; after the
 // studies ran, every rung has an outcome.
+TEST(Notebooks, StackKernelReadsTheActionAndFreezeLeadsAtLowN) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("stack_kernel", dir);
+  EXPECT_GT(r["stack"]["ratios"]["mix"].get<double>(), 1.0);
+  const nlohmann::json& spread = r["stack"]["predictive_spread"];
+  EXPECT_GT(spread["habit_mixture"].get<double>(), spread["idle"].get<double>());
+  EXPECT_GE(spread["true_action"].get<double>(), spread["idle"].get<double>());
+  EXPECT_TRUE(r["arm7"]["predictive_spread"]["idle"].is_number());
+  EXPECT_LT(r["one_step_mse"]["freeze"]["16"].get<double>(), r["one_step_mse"]["scratch"]["16"].get<double>());
+  EXPECT_EQ(r["std_over"], "pipeline");
+  EXPECT_TRUE(std::filesystem::exists(dir / "stack_kernel" / "rollout.svg"));
+}
+
+TEST(Notebooks, StackClosedLoopScriptedCeilingStacks) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("stack_closed_loop", dir);
+  EXPECT_GE(r["ceiling"]["success_rate"].get<double>(), 0.5);
+  for (const char* variant : {"clean", "ax2"}) {
+    for (const char* regime : {"freeze", "finetune", "scratch"}) {
+      EXPECT_TRUE(r["regimes"][variant][regime]["success_rate"].is_number()) << variant << " " << regime;
+    }
+  }
+  EXPECT_EQ(r["per_seed"][0]["regimes"]["clean"]["freeze"]["records"].size(), 4u);
+  EXPECT_FALSE(r["regimes"]["clean"]["freeze"].contains("records"));
+  EXPECT_LE(r["freeze_beats_scratch"]["clean"].get<int>(), 2);
+}
+
+// A controller that never reads f is unchanged, bit for bit, when f is scrambled.
+TEST(Notebooks, HostBoundaryCloneIgnoresAScrambledKernel) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("host_boundary", dir);
+  const nlohmann::json& c = r["controllers"];
+  EXPECT_EQ(c["clone"]["tracking_ratio"].get<double>(), 1.0);
+  EXPECT_EQ(c["clone"]["intact"]["tracking_error"], c["clone"]["scrambled"]["tracking_error"]);
+  EXPECT_GT(c["freeze_g"]["tracking_ratio"].get<double>(), 1.0);
+  EXPECT_GT(c["planner"]["tracking_ratio"].get<double>(), 1.0);
+}
+
 TEST(Notebooks, LadderSummarisesEveryStudy) {
   testing::TempDir dir;
   EXPECT_EQ(RunQuick("ladder", dir)["missing"].get<int>(), 13);

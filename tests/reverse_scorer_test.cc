@@ -26,7 +26,7 @@ TEST(CandidateScorer, BatchScoresEqualTheFactors) {
   CandidateOptions options;
   options.num_candidates = 6;
   options.generators = ParseCandidateGenerators("dataset,shuffled,other_operator,feasible,map");
-  const CandidateSampler sampler(pool, m.f, m.pooled, m.data.metadata.dt, options);
+  const CandidateSampler sampler(pool, m.f, m.pooled, ActionGuess::FromMetadata(m.data.metadata), options);
   std::mt19937_64 rng(1);
   const CandidateSet set = sampler.Sample(10, rng);
   ASSERT_EQ(set.size(), 6);
@@ -198,7 +198,7 @@ TEST(ScoreReverse, ByGeneratorAndBaselinesFollowTheirDefinitions) {
   Shuffle(targets, target_rng);
   targets.resize(options.num_trials);
   std::mt19937_64 chunk_rng(DeriveSeed(options.seed, 1));
-  const CandidateSampler sampler(table, m.f, m.pooled, m.data.metadata.dt, options.candidates);
+  const CandidateSampler sampler(table, m.f, m.pooled, ActionGuess::FromMetadata(m.data.metadata), options.candidates);
   const std::vector<CandidateSet> sets = sampler.SampleChunk(targets, chunk_rng);
   double mass = 0.0;
   for (size_t t = 0; t < sets.size(); ++t) {

@@ -28,7 +28,7 @@ struct SmallModels {
   }
   // Candidates for the transitions of `pool` (which must outlive the sampler), aimed with f.
   inference::CandidateSampler Sampler(const TransitionTable& pool, const inference::CandidateOptions& options) const {
-    return {pool, f, std::nullopt, data.metadata.dt, options};
+    return {pool, f, std::nullopt, inference::ActionGuess::FromMetadata(data.metadata), options};
   }
 };
 

@@ -69,7 +69,7 @@ TEST(StackPhysics, GripperHoldsALiftedCube) {
   const StackWorld world = MakeStackWorld(SmallStackOptions(), 0);
   StackPhysics sim(world.options.physics);
   std::mt19937_64 rng(1);
-  Eigen::VectorXd z = StartEpisode(world, 0, 0, sim, rng);
+  Eigen::VectorXd z = StartEpisode(world, 0, sim, rng);
   StackOperator op(world.habits[0]);
   int t = 0;
   for (; t < 200 && op.phase() != StackPhase::kCarry; ++t) {

@@ -80,6 +80,15 @@ def run_tool(tool, out):
         "--interface-iterations", "5", "--scratch-iterations", "5", "--out", r("flow_adapt"))
     hpn("flow", "toy", "--iterations", "20", "--samples", "50", "--out", r("flow_toy"))
     hpn("info", d, "--json")
+    # The stack world: its dataset summary, an adapted interface and a closed-loop rollout.
+    s, sf, si = (str(out / n) for n in ("s.h5", "sf.json", "si.json"))
+    hpn("generate", "--world", "stack", "--seed", "1", "--operators", "2", "--tasks", "1", "--episodes", "2",
+        "--steps", "40", "--out", s)
+    subprocess.run([tool, "info", s, "--json"], check=True, stdout=(out / "info_stack.json").open("w"))
+    hpn("train", "dynamics", "--data", s, "--hidden", "8", "--epochs", "2", "--out", sf)
+    hpn("adapt", "--data", s, "--dynamics", sf, "--regime", "freeze", "--shots", "20", "--operator", "1", "--epochs",
+        "2", "--save-interface", si, "--out", r("adapt_stack"))
+    hpn("rollout", "--interface", si, "--episodes", "2", "--seeds", "0,1", "--out", r("rollout"))
     hpn("demo", "--quick", "--epochs", "3", "--trials", "6", "--candidates", "8", "--out-dir", str(out / "demo"))
     (out / "demo.json").write_text((out / "demo" / "report.json").read_text())
     return sorted(out.glob("*.json"))
@@ -92,7 +101,7 @@ def main(argv):
     schemas = load_schemas(schema_dir)
     with tempfile.TemporaryDirectory() as tmp:
         if argv[2] == "--run":
-            reports = [p for p in run_tool(argv[3], pathlib.Path(tmp)) if p.name not in ("f.json", "g.json", "p.json")]
+            reports = [p for p in run_tool(argv[3], pathlib.Path(tmp)) if p.name not in ("f.json", "g.json", "p.json", "sf.json", "si.json")]
             kinds = {json.loads(p.read_text())["hpn_format"] for p in reports}
             print(f"the tool wrote {len(reports)} reports of {len(kinds)} kinds")
         else:

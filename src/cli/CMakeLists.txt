@@ -3,6 +3,7 @@
 add_executable(hpn_tool
   main.cc
   adapt_command.cc
+  rollout_command.cc
   assign_command.cc
   demo_command.cc
   flags.cc

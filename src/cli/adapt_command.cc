@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "flags.h"
 #include "hpn/models/arm7_world.h"
+#include "hpn/models/model_io.h"
 #include "hpn/report.h"
 #include "hpn/studies/adaptation_studies.h"
 #include "model_flags.h"
@@ -15,20 +16,22 @@
 namespace hpn::cli {
 
 int RunAdapt(const Args& args) {
-  std::string data_path, dynamics_path, regime, command, corrupt = "none", out, interface_hidden = "32";
+  std::string data_path, dynamics_path, regime, command, corrupt = "none", out, interface_hidden = "32", save_interface;
   int shots = 0, operator_id = 0;
   models::AdaptationOptions adaptation;
   Flags flags("adapt", "--data D --dynamics F --regime R --shots N --operator K --out R");
   flags.Required("data", &data_path, "dataset with the held-out operator")
       .Required("dynamics", &dynamics_path, "pretrained f* (hpn train dynamics)")
-      .Required("regime", &regime, "freeze, finetune or scratch")
+      .Required("regime", &regime, "freeze, finetune, scratch or clone (behaviour cloning: f is not read)")
       .Required("shots", &shots, "adaptation budget N (transitions)")
       .Required("operator", &operator_id, "the held-out operator K")
       .Optional("command", &command, "recompute u at oracle, mid or coarse (arm7 data)", "command level")
       .Add("corrupt", &corrupt, "corrupt the adaptation demos: ax2 records 2a for a (none: clean)")
       .Add("interface-hidden", &interface_hidden, "hidden widths of the interface g ('none' for linear)")
       .Add("action-weight", &adaptation.action_weight, "weight of the recorded-action term")
-      .Required("out", &out, "report to write (JSON; - for standard output)");
+      .Required("out", &out, "report to write (JSON; - for standard output)")
+      .Optional("save-interface", &save_interface,
+                "also write the adapted g (JSON, with its dynamics file and world) for hpn rollout");
   AddTrainingFlags(flags, &adaptation.train);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
@@ -41,6 +44,7 @@ int RunAdapt(const Args& args) {
   if (shots < 1) flags.Fail("--shots is " + std::to_string(shots) + ", but must be at least 1");
   if (corrupt != "none" && corrupt != "ax2") flags.Fail("--corrupt is '" + corrupt + "', but must be none or ax2");
   flags.CheckOutput("out", out);
+  if (flags.Given("save-interface")) flags.CheckOutput("save-interface", save_interface);
 
   Dataset data = ReadDatasetFlag(flags, "data", data_path);
   if (flags.Given("command")) {
@@ -60,12 +64,22 @@ int RunAdapt(const Args& args) {
                e.message());
   }
   ProgressBars bars(!quiet);
-  nlohmann::json report =
-      studies::AdaptOnce(f_star, data, operator_id, shots, adaptation, corrupt == "ax2", bars.Context("adapt"));
+  models::RegressionNetwork interface;
+  nlohmann::json report = studies::AdaptOnce(f_star, data, operator_id, shots, adaptation, corrupt == "ax2",
+                                             bars.Context("adapt"), &interface);
   report["config"]["data"] = data_path;
   report["config"]["dynamics"] = dynamics_path;
   report["config"]["command_level"] = data.metadata.command_level;
   WriteJsonReport(report, out);
+  if (flags.Given("save-interface")) {
+    // The interface remembers what it was adapted through and on, for hpn rollout.
+    nlohmann::json training = report["config"];
+    training["world"] = data.metadata.world;
+    training["world_config"] = nlohmann::json::parse(data.metadata.world_config_json, nullptr, false);
+    training["heldout_mse"] = report["heldout_mse"];
+    models::SaveInterfaceModel(interface, data.metadata.state.size(), data.metadata.command.size(), training,
+                               save_interface);
+  }
   if (!quiet) {
     std::fprintf(Flags::SummaryStream(out), "%s, N = %d, operator %d: held-out MSE %.4g, clean-physics MSE %.4g; wrote %s\n",
                  models::ToString(adaptation.regime), shots, operator_id, report["heldout_mse"].get<double>(),

@@ -15,6 +15,7 @@ int RunInfo(const Args& args);
 int RunDemo(const Args& args);
 int RunTrain(const Args& args);
 int RunAdapt(const Args& args);
+int RunRollout(const Args& args);
 int RunScore(const Args& args);
 int RunAssign(const Args& args);
 int RunPast(const Args& args);

@@ -1,6 +1,7 @@
-// hpn demo: the main job on the embedded arm7 world (RunReverseScoringStudy).
+// hpn demo: the main job on the embedded arm7 world (RunReverseScoringStudy); --world
+// stack runs it on the MuJoCo stack world.
 //
-//   1. generate the default arm7 corpus; split its episodes into train and test
+//   1. generate the default arm7 (or stack) corpus; split its episodes into train and test
 //   2. train the physics f (residual MLP) and the habit models g_k (per operator, pooled)
 //   3. shuffle ratio of f on the test set (docs/method.md §3)
 //   4. reverse scoring on the test set over seeds 0, 1, 2 (docs/method.md §2)
@@ -23,13 +24,14 @@
 namespace hpn::cli {
 
 int RunDemo(const Args& args) {
-  std::string out_dir = "hpn_demo";
+  std::string out_dir = "hpn_demo", world = "arm7";
   uint64_t seed = 0;
   int epochs = 40;
   studies::ReverseScoringStudyOptions study;
   std::string generators = "dataset,shuffled,feasible";
   Flags flags("demo", "[--seed S] [--out-dir DIR] [--quick] [scoring options]");
-  flags.Add("seed", &seed, "seed of the world, the split and the models")
+  flags.Add("world", &world, "world: arm7 (the default) or stack (MuJoCo)")
+      .Add("seed", &seed, "seed of the world, the split and the models")
       .Add("out-dir", &out_dir, "folder for the data, the models and report.json")
       .Add("epochs", &epochs, "training epochs for f and g")
       .Switch("quick", "a small world (4 operators, 2 tasks; f 64-64, 200 trials): seconds, for a first look")
@@ -42,25 +44,28 @@ int RunDemo(const Args& args) {
   std::filesystem::create_directories(dir);
 
   const bool quick = flags.Given("quick");
+  if (world != "arm7" && world != "stack") flags.Fail("--world is '" + world + "', but must be arm7 or stack");
   if (quick) {
     study.world = studies::StudyWorldOptions::Quick();
     if (flags.Defaulted("trials")) study.scoring.num_trials = 200;
   }
+  if (world == "stack") study.world = studies::StudyWorldOptions::Stack(quick);
   study.world.f_training.train.epochs = epochs;
   study.world.habit_training.train.epochs = epochs;
   study.world_seed = seed;
   flags.Check([&] { study.world.Validate(); });
   ApplyScoringFlags(flags, &study.scoring, generators, &study.intervals);
   if (!quiet) {
-    std::printf("generating arm7 (seed %llu%s), training f (residual MLP %s) and the habit models (64-64), "
+    std::printf("generating %s (seed %llu%s), training f (residual MLP %s) and the habit models (64-64), "
                 "scoring the test episodes over seeds 0, 1, 2\n",
-                static_cast<unsigned long long>(seed), quick ? ", quick" : "", quick ? "64-64" : "256-256");
+                world.c_str(), static_cast<unsigned long long>(seed), quick ? ", quick" : "", quick ? "64-64" : "256-256");
     std::fflush(stdout);
   }
   ProgressBars bars(!quiet);
   const studies::ReverseScoringStudy result = studies::RunReverseScoringStudy(study, bars.Context("demo"));
   const studies::StudyWorld& w = result.world;
-  WriteDataset(w.data, dir / "arm7.h5");
+  const std::string corpus = world + ".h5";  // arm7.h5 or stack.h5
+  WriteDataset(w.data, dir / corpus);
   WriteDataset(w.split.train, dir / "train.h5");
   WriteDataset(w.split.test, dir / "test.h5");
   // Every model of the demo is trained with the world's seed.
@@ -71,8 +76,8 @@ int RunDemo(const Args& args) {
   const nlohmann::json& r = result.report;
   WriteJsonReport(r, dir / "report.json");
 
-  std::printf("\nhpn demo: arm7 (seed %llu), %lld transitions, %d operators; test %lld transitions\n",
-              static_cast<unsigned long long>(seed), static_cast<long long>(w.data.num_transitions()),
+  std::printf("\nhpn demo: %s (seed %llu), %lld transitions, %d operators; test %lld transitions\n",
+              world.c_str(), static_cast<unsigned long long>(seed), static_cast<long long>(w.data.num_transitions()),
               w.data.metadata.num_operators(), static_cast<long long>(w.split.test.num_transitions()));
   std::printf("shuffle ratio of f: %.1f x (MSE %.3g vs %.3g)\n", r["ratios"]["shuffle"].get<double>(),
               r["mse"]["shuffle"].get<double>(), r["mse"]["true"].get<double>());
@@ -80,8 +85,8 @@ int RunDemo(const Args& args) {
   // "candidates"); the reverse_scoring notebook repeats the whole pipeline.
   PrintScoringSummary(stdout, r);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("\nwrote %s (and arm7.h5, train.h5, test.h5, dynamics.json, habits.json, pooled_habits.json) in %.0f s\n",
-              (dir / "report.json").c_str(), seconds);
+  std::printf("\nwrote %s (and %s, train.h5, test.h5, dynamics.json, habits.json, pooled_habits.json) in %.0f s\n",
+              (dir / "report.json").c_str(), corpus.c_str(), seconds);
   return 0;
 }
 

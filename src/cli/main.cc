@@ -19,7 +19,8 @@ struct Command {
 
 const std::map<std::string, Command>& Commands() {
   static const std::map<std::string, Command> commands = {
-      {"adapt", {hpn::cli::RunAdapt, "adapt to a held-out operator: freeze, finetune or scratch"}},
+      {"adapt", {hpn::cli::RunAdapt, "adapt to a held-out operator: freeze, finetune, scratch or clone"}},
+      {"rollout", {hpn::cli::RunRollout, "closed-loop episodes of the stack world: success of an adapted g"}},
       {"assign", {hpn::cli::RunAssign, "assign episodes to operators (Ipopt, soft weights)"}},
       {"demo", {hpn::cli::RunDemo, "run the main job on the embedded arm7 world"}},
       {"flow", {hpn::cli::RunFlow, "flows: toy, train, sample, logp, physics, adapt (OT-CFM, CVODE)"}},

@@ -93,13 +93,26 @@ struct CandidateOptions {
   std::vector<CandidateGenerator> SlotGenerators() const;
 };
 
+// Where the feasible solves start: which state dimensions an action integrates, read off
+// a dataset's names and units. An action `<name>_velocity` in `<unit>/s` drives the state
+// `<name>` in `<unit>` (arm7's joints; stack's joints, not its gripper command), and the
+// first guess for it is (z'_<name> - z_<name>) / dt; every other action starts at 0.
+struct ActionGuess {
+  double dt = 0.0;                          // s between z and z'
+  std::vector<std::pair<int, int>> pairs;   // (action index, state index)
+
+  // Throws std::invalid_argument for a non-positive dt.
+  static ActionGuess FromMetadata(const DatasetMetadata& metadata);
+  Eigen::VectorXd Guess(const Eigen::VectorXd& start, const Eigen::VectorXd& next, int action_dim) const;
+};
+
 // Draws candidate sets for targets of one transition pool (typically the test set).
 class CandidateSampler {
  public:
   // The pool and the models must outlive the sampler. `pooled` (may be empty) drives
   // the map generator.
-  CandidateSampler(const TransitionTable& pool, DynamicsView dynamics, std::optional<HabitsView> pooled, double dt,
-                   CandidateOptions options);
+  CandidateSampler(const TransitionTable& pool, DynamicsView dynamics, std::optional<HabitsView> pooled,
+                   ActionGuess guess, CandidateOptions options);
 
   // r_i = ambiguity_scale * median over the pool of |z'_i - z_i|.
   const Eigen::VectorXd& ambiguity_radius() const { return radius_; }
@@ -127,7 +140,7 @@ class CandidateSampler {
   const TransitionTable& pool_;
   DynamicsView dynamics_;
   std::optional<HabitsView> pooled_;
-  double dt_;
+  ActionGuess guess_;
   CandidateOptions options_;
   Eigen::VectorXd motion_;  // median |z'_i - z_i| over the pool, per dimension
   Eigen::ArrayXd unit_;     // motion_, floored: a dimension that never moves makes any difference in it far

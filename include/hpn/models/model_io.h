@@ -2,7 +2,7 @@
 //
 // A model file is one JSON object:
 //
-//   {"hpn_model": "dynamics" | "habit", "format_version": 1,
+//   {"hpn_model": "dynamics" | "habit" | "interface", "format_version": 1,
 //    ...dimensions and architecture..., "networks": [{widths, activation, skip_dim,
 //    input_normalizer, output_normalizer, parameters}], "noise_sigma": [...],
 //    "training": {...the configuration and seed that produced it...}}
@@ -39,6 +39,12 @@ DynamicsModel LoadDynamicsModel(const std::filesystem::path& path);
 void SaveHabitModel(const HabitModel& model, const nlohmann::json& training,
                     const std::filesystem::path& path);
 HabitModel LoadHabitModel(const std::filesystem::path& path);
+
+// The adapted interface g: [z; u] -> a (hpn adapt --save-interface), with the dynamics
+// file it was adapted through and the world it was adapted on in `training`.
+void SaveInterfaceModel(const RegressionNetwork& g, int state_dim, int command_dim, const nlohmann::json& training,
+                        const std::filesystem::path& path);
+RegressionNetwork LoadInterfaceModel(const std::filesystem::path& path);
 
 // Flow models: see hpn/models/flow_model.h.
 void SaveFlowModel(const FlowModel& flow, const nlohmann::json& training, const std::filesystem::path& path);

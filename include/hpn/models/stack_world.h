@@ -78,10 +78,9 @@ nlohmann::json StackWorldToJson(const StackWorld& world);
 // naming the missing or bad field.
 StackWorld StackWorldFromJson(const nlohmann::json& config);
 
-// The start of episode `episode_id` of `task_id`: placement and start posture drawn from
-// the episode's own stream, the simulation set to it.
-Eigen::VectorXd StartEpisode(const StackWorld& world, int64_t episode_id, int task_id, StackPhysics& sim,
-                             std::mt19937_64& rng);
+// The start of an episode of `task_id`: placement and start posture drawn from `rng`
+// (the episode's own stream), the simulation set to it.
+Eigen::VectorXd StartEpisode(const StackWorld& world, int task_id, StackPhysics& sim, std::mt19937_64& rng);
 
 // The command u at the world's level for a canonical sub-goal.
 Eigen::VectorXd StackCommand(const StackOptions& options, const StackTask& task, const StackSubgoal& subgoal,

@@ -27,10 +27,12 @@
 namespace hpn::studies {
 
 // One adaptation: operator `operator_id`'s episodes halved by options.train.seed, `shots`
-// shots from one half, evaluated on the other. kind "adapt". Throws
-// std::invalid_argument if the operator has too few episodes or transitions.
+// shots from one half, evaluated on the other. kind "adapt". The adapted g goes to
+// `interface` when given. Throws std::invalid_argument if the operator has too few
+// episodes or transitions.
 nlohmann::json AdaptOnce(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
-                         const models::AdaptationOptions& options, bool corrupt_ax2, const StudyContext& context = {});
+                         const models::AdaptationOptions& options, bool corrupt_ax2, const StudyContext& context = {},
+                         models::RegressionNetwork* interface = nullptr);
 
 // The same per seed: {"heldout_mse", "clean_physics_mse"} with std over the seeds.
 nlohmann::json AdaptOverSeeds(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,

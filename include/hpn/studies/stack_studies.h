@@ -113,12 +113,14 @@ struct StackClosedLoopStudyOptions {
   std::vector<uint64_t> seeds = {0, 1, 2, 3};
   int demonstrations = 128;        // adaptation episodes N (episodes, not transitions)
   int evaluation_episodes = 40;
+  // clone: behaviour cloning, g never reads f (the baseline the other three are read against).
   std::vector<models::AdaptationRegime> regimes = {models::AdaptationRegime::kFreeze,
                                                    models::AdaptationRegime::kFinetune,
-                                                   models::AdaptationRegime::kScratch};
+                                                   models::AdaptationRegime::kScratch,
+                                                   models::AdaptationRegime::kClone};
   std::vector<bool> corrupt_ax2 = {false, true};  // the variants: clean, and demos recording 2a
   models::AdaptationOptions adaptation = DefaultAdaptation();
-  int adaptation_steps = 1500;     // Adam steps of every regime: the matched budget
+  int adaptation_steps = 6000;     // Adam steps (batch 256) of every regime: the matched budget
 
   static models::AdaptationOptions DefaultAdaptation();  // g 64-64, batch 256
   void Validate() const;

@@ -7,7 +7,8 @@
 //   pooled    one 64-64 network with operator codes and the "any operator" prior
 //
 // Quick() is the small world the --quick notebooks and the tests use (4 operators,
-// 2 tasks, 4 episodes each of 60 steps). Everything is drawn from the seed: the same seed
+// 2 tasks, 4 episodes each of 60 steps). Stack() is the stack world instead of arm7
+// (`hpn demo --world stack`). Everything is drawn from the seed: the same seed
 // gives the same world and the same models.
 //
 //   StudyWorld w = MakeStudyWorld(StudyWorldOptions::Default(), /*seed=*/0, {.habits = true});
@@ -16,6 +17,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -24,13 +26,16 @@
 #include "hpn/models/dynamics_model.h"
 #include "hpn/models/habit_model.h"
 #include "hpn/models/model_training.h"
+#include "hpn/models/stack_world.h"
 #include "hpn/split.h"
 #include "hpn/studies/study_context.h"
 
 namespace hpn::studies {
 
 struct StudyWorldOptions {
+  std::string world_name = "arm7";  // arm7 (`world`) or stack (`stack`)
   models::Arm7Options world;
+  models::StackOptions stack;
   double test_fraction = 0.25;  // of the episodes
   models::DynamicsSpec f_spec{models::DynamicsKind::kResidual, {256, 256}};
   models::DynamicsTraining f_training = DefaultDynamicsTraining();
@@ -39,6 +44,8 @@ struct StudyWorldOptions {
 
   static StudyWorldOptions Default();
   static StudyWorldOptions Quick();
+  // The stack world at its default size, or (quick) 3 operators x 2 tasks x 2 episodes.
+  static StudyWorldOptions Stack(bool quick);
   static models::DynamicsTraining DefaultDynamicsTraining();  // 40 epochs
   static models::HabitTraining DefaultHabitTraining(int epochs);
   void Validate() const;

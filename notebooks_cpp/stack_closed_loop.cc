@@ -1,0 +1,129 @@
+// %% [markdown]
+// # Stacked success in closed loop
+//
+// docs/method.md §6 (stack). f is trained on the stack corpus; the thin interface g:
+// [z; u] -> a is adapted on N = 128 demonstration episodes (fresh episodes of the same
+// world's operators) under freeze (f fixed), finetune and scratch, and by behaviour
+// cloning alone (clone: f not read), at the same number of Adam steps; then g runs the arm
+// in closed loop, the world's commander giving u from the state, over 40 evaluation
+// episodes. Beside it the demos recording a x 2 (the corrupted variant) and the
+// privileged ceiling: the scripted operators themselves on the same episodes. Paper (StackCube, 8 seeds): freeze + g 0.22 +/- 0.09 against
+// scratch 0.10 +/- 0.07, better on 7/8; a x 2: 0.24 against 0.13; ceiling 0.80.
+// Mean +/- std over pipeline seeds 0-3.
+//
+// Run: `stack_closed_loop [--quick] [--out DIR]` (--seed is ignored: the seeds are 0-3).
+
+// %%
+#include <map>
+
+#include "hpn/studies/stack_studies.h"
+#include "notebook.h"
+
+namespace {
+
+using hpn::notebook::Format;
+using hpn::notebook::FormatMeanStd;
+
+}  // namespace
+
+HPN_NOTEBOOK("stack_closed_loop",
+             "# Stacked success in closed loop\n\nSuccess of g adapted on N demonstration episodes under each regime, "
+             "clean and a x 2, against the scripted ceiling (docs/method.md §6); mean +/- std over pipeline seeds.") {
+
+  // %% [markdown]
+  // ## 1. Worlds, f, demonstrations, adaptation and closed-loop episodes
+
+  // %%
+  hpn::studies::StackClosedLoopStudyOptions options;
+  if (nb.quick()) {
+    options.stack = hpn::studies::StackStudyOptions::Quick();
+    options.seeds = {0, 1};
+    options.demonstrations = 6;
+    options.evaluation_episodes = 4;
+    options.adaptation_steps = 200;
+  }
+  nb.Record(hpn::studies::RunStackClosedLoopStudy(options, nb.context()));
+  const nlohmann::json& r = nb.json();
+  nb.Markdown("N = " + std::to_string(options.demonstrations) + " demonstration episodes (" +
+              std::to_string(options.demonstrations * options.stack.world.steps_per_episode) + " transitions), " +
+              std::to_string(options.adaptation_steps) + " Adam steps per regime, " +
+              std::to_string(options.evaluation_episodes) + " evaluation episodes per seed, " +
+              std::to_string(options.seeds.size()) + " seeds.");
+  const nlohmann::json& sd = r["std"];
+
+  // %% [markdown]
+  // ## 2. Success per regime
+
+  // %%
+  std::vector<std::string> regimes;
+  for (const auto regime : options.regimes) regimes.push_back(hpn::models::ToString(regime));
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> labels;
+  std::vector<double> values, errors;
+  auto value = [](const nlohmann::json& j) { return j.is_number() ? j.get<double>() : 0.0; };
+  for (const std::string variant : {"clean", "ax2"}) {
+    for (const std::string& regime : regimes) {
+      const nlohmann::json& m = r["regimes"][variant][regime];
+      const nlohmann::json& s = sd["regimes"][variant][regime];
+      rows.push_back({variant, regime, FormatMeanStd(m["success_rate"], s["success_rate"]),
+                      FormatMeanStd(m["heldout_mse"], s["heldout_mse"])});
+      labels.push_back(regime + (variant == "ax2" ? " ax2" : ""));
+      values.push_back(m["success_rate"].get<double>());
+      errors.push_back(value(s["success_rate"]));
+    }
+  }
+  rows.push_back({"-", "ceiling (scripted)", FormatMeanStd(r["ceiling"]["success_rate"], sd["ceiling"]["success_rate"]), "-"});
+  labels.push_back("ceiling");
+  values.push_back(r["ceiling"]["success_rate"].get<double>());
+  errors.push_back(value(sd["ceiling"]["success_rate"]));
+  nb.Table({"demos", "controller", "stacked success", "one-step MSE f(z, g(z, u))"}, rows);
+  // Where the episodes end: the phase the commander had reached at the last step.
+  std::vector<std::vector<std::string>> phases;
+  for (const std::string& regime : regimes) {
+    std::map<std::string, int> count;
+    for (const nlohmann::json& seed : r["per_seed"]) {
+      for (const nlohmann::json& e : seed["regimes"]["clean"][regime]["records"]) ++count[e["final_phase"].get<std::string>()];
+    }
+    std::vector<std::string> row = {regime};
+    for (int p = 0; p < hpn::models::kNumStackPhases; ++p) {
+      row.push_back(std::to_string(count[hpn::models::ToString(static_cast<hpn::models::StackPhase>(p))]));
+    }
+    phases.push_back(row);
+  }
+  nb.Markdown("Where the clean-demo episodes end (the commander's phase at the last step, episodes over all seeds):");
+  std::vector<std::string> header = {"regime"};
+  for (int p = 0; p < hpn::models::kNumStackPhases; ++p) header.push_back(hpn::models::ToString(static_cast<hpn::models::StackPhase>(p)));
+  nb.Table(header, phases);
+  nb.BarPlot("success.svg", "Stacked success in closed loop", "success rate", labels, values, errors);
+
+  // %% [markdown]
+  // ## 3. What it says
+
+  // %%
+  const int seeds = static_cast<int>(options.seeds.size());
+  const int wins = r["freeze_beats_scratch"]["clean"].get<int>();
+  const int wins_ax2 = r["freeze_beats_scratch"]["ax2"].get<int>();
+  const double freeze = r["regimes"]["clean"]["freeze"]["success_rate"].get<double>();
+  const double scratch = r["regimes"]["clean"]["scratch"]["success_rate"].get<double>();
+  const double freeze_ax2 = r["regimes"]["ax2"]["freeze"]["success_rate"].get<double>();
+  const double scratch_ax2 = r["regimes"]["ax2"]["scratch"]["success_rate"].get<double>();
+  const bool has_clone = r["regimes"]["clean"].contains("clone");
+  const double clone = has_clone ? r["regimes"]["clean"]["clone"]["success_rate"].get<double>() : 0.0;
+  nb.json()["outcome"] = {{"freeze_above_scratch", freeze > scratch}, {"freeze_above_scratch_ax2", freeze_ax2 > scratch_ax2},
+                          {"wins", wins}, {"wins_ax2", wins_ax2}, {"freeze_above_clone", has_clone && freeze > clone}};
+  const char* direction = freeze > scratch   ? " (the paper's direction: 0.22 against 0.10, 7/8)"
+                          : freeze == scratch ? " (a tie; the paper has 0.22 against 0.10)"
+                                              : " (the opposite of the paper's 0.22 against 0.10)";
+  nb.Markdown("**Outcome (" + std::string(freeze > scratch && wins * 2 > seeds ? "strong" : freeze > scratch ? "partial" : "weak") +
+              ").** Freeze + g stacks in " + Format(freeze, 3) + " of the episodes against scratch's " +
+              Format(scratch, 3) + ", higher on " + std::to_string(wins) + " of " + std::to_string(seeds) + " seeds" +
+              direction + "; with a x 2 demos " + Format(freeze_ax2, 3) + " against " + Format(scratch_ax2, 3) + " (" +
+              std::to_string(wins_ax2) + " of " + std::to_string(seeds) + ")." +
+              (has_clone ? " Behaviour cloning alone, which never reads f, stacks in " + Format(clone, 3) +
+                               (freeze > clone ? ": the physics term helps freeze + g beyond cloning."
+                                               : ": fitting g through f does not beat plain cloning here.")
+                         : std::string()) +
+              " The scripted operators, which read the state with privilege, stack in " +
+              Format(r["ceiling"]["success_rate"].get<double>(), 3) + ": the gap to them is what g does not learn "
+              "from the demonstrations.");
+}

@@ -1,0 +1,190 @@
+#include "hpn/studies/host_boundary_study.h"
+
+#include <algorithm>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <ceres/ceres.h>
+#include <tbb/parallel_for.h>
+
+#include "hpn/internal/check.h"
+#include "hpn/rng.h"
+#include "hpn/studies/seeded_runs.h"
+
+namespace hpn::studies {
+
+namespace {
+
+using P = models::StackPhysics;
+constexpr int64_t kDemonstrationIds = 1'000'000;  // as the closed-loop study's
+constexpr int64_t kEvaluationIds = 2'000'000;
+
+// residual(a) = [grip(f(z, [a; gripper])) - target; w a]: 3 + 7 values of 7 joint velocities.
+struct PlannerResidual {
+  const models::DynamicsModel* f;
+  P* kinematics;
+  const Eigen::VectorXd* z;
+  Eigen::Vector3d target;
+  double gripper = 1.0;
+  double weight = 0.05;
+
+  bool operator()(const double* joints, double* residual) const {
+    Eigen::VectorXd a(P::kActionDim);
+    for (int i = 0; i < P::kJoints; ++i) a[i] = joints[i];
+    a[P::kJoints] = gripper;
+    Eigen::VectorXd next(P::kStateDim);
+    f->Predict(z->data(), a.data(), next.data());
+    if (!next.allFinite()) return false;
+    kinematics->SetState(next);
+    const Eigen::Vector3d error = kinematics->GripPosition() - target;
+    for (int i = 0; i < 3; ++i) residual[i] = error[i];
+    for (int i = 0; i < P::kJoints; ++i) residual[3 + i] = weight * joints[i];
+    return true;
+  }
+};
+
+// Mean |grip(z_t) - u_t's target| over an episode's steps (oracle or mid commands).
+double TrackingError(const Episode& e, P& kinematics) {
+  double total = 0.0;
+  for (int64_t t = 0; t < e.num_transitions(); ++t) {
+    kinematics.SetState(e.states.col(t));
+    total += (kinematics.GripPosition() - e.commands.col(t).head<3>()).norm();
+  }
+  return total / std::max<int64_t>(e.num_transitions(), 1);
+}
+
+}  // namespace
+
+void HostBoundaryStudyOptions::Validate() const {
+  constexpr const char* kFunction = "HostBoundaryStudyOptions";
+  stack.Validate();
+  CheckSeeds(seeds);
+  hpn::internal::CheckPositive(kFunction, "demonstrations", demonstrations);
+  hpn::internal::CheckPositive(kFunction, "evaluation_episodes", evaluation_episodes);
+  hpn::internal::CheckPositive(kFunction, "adaptation_steps", adaptation_steps);
+  hpn::internal::CheckNonNegative(kFunction, "planner_action_weight", planner_action_weight);
+  hpn::internal::CheckPositive(kFunction, "planner_iterations", planner_iterations);
+  if (stack.world.command_level == models::CommandLevel::kCoarse) {
+    hpn::internal::ThrowInvalidArgument(kFunction, "stack.world.command_level",
+                                        "is coarse, but the planner and the tracking error need a target in u.");
+  }
+}
+
+nlohmann::json HostBoundaryStudyOptions::ToJson() const {
+  nlohmann::json adapt = adaptation.ToJson();
+  adapt["train"].erase("seed");
+  adapt["train"].erase("epochs");
+  return {{"stack", stack.ToJson()},
+          {"demonstrations", demonstrations},
+          {"demonstrations_count", "episodes"},
+          {"evaluation_episodes", evaluation_episodes},
+          {"adaptation", adapt},
+          {"adaptation_steps", adaptation_steps},
+          {"scramble", "f's weights permuted"},
+          {"planner_action_weight", planner_action_weight},
+          {"planner_iterations", planner_iterations}};
+}
+
+models::DynamicsModel ScrambledDynamics(const models::DynamicsModel& f, uint64_t seed) {
+  models::DynamicsModel scrambled = f;
+  Eigen::VectorXd& w = scrambled.mutable_network().mutable_mlp().mutable_parameters();
+  std::vector<double> values(w.data(), w.data() + w.size());
+  std::mt19937_64 rng(seed);
+  Shuffle(values, rng);
+  w = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  return scrambled;
+}
+
+models::StackController OneStepPlanner(const models::DynamicsModel& f, const models::StackWorld& world,
+                                       double action_weight, int iterations) {
+  auto kinematics = std::make_shared<P>(world.options.physics, world.options.mjcf);
+  return [&f, kinematics, action_weight, iterations](const Eigen::VectorXd& z, const Eigen::VectorXd& u) {
+    auto* residual = new PlannerResidual{&f, kinematics.get(), &z, u.head<3>(), u[3] >= 0.5 ? 1.0 : 0.0, action_weight};
+    double joints[P::kJoints] = {0, 0, 0, 0, 0, 0, 0};
+    ceres::Problem problem;
+    problem.AddResidualBlock(
+        new ceres::NumericDiffCostFunction<PlannerResidual, ceres::CENTRAL, 3 + P::kJoints, P::kJoints>(residual),
+        nullptr, joints);
+    for (int i = 0; i < P::kJoints; ++i) {
+      problem.SetParameterLowerBound(joints, i, -kinematics->velocity_limit()[i]);
+      problem.SetParameterUpperBound(joints, i, kinematics->velocity_limit()[i]);
+    }
+    ceres::Solver::Options options;
+    options.max_num_iterations = iterations;
+    options.logging_type = ceres::SILENT;
+    options.linear_solver_type = ceres::DENSE_QR;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    Eigen::VectorXd a(P::kActionDim);
+    for (int i = 0; i < P::kJoints; ++i) a[i] = joints[i];
+    a[P::kJoints] = residual->gripper;
+    return a;
+  };
+}
+
+nlohmann::json RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, const StudyContext& context) {
+  options.Validate();
+  const std::vector<std::string> controllers = {"clone", "freeze_g", "planner"};
+  const int64_t total = static_cast<int64_t>(controllers.size() * 2);
+  nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
+    const StackStudyWorld w = MakeStackStudyWorld(options.stack, seed, -1, context);
+    const models::DynamicsModel scrambled = ScrambledDynamics(w.f, DeriveSeed(seed, 21));
+    const TransitionTable demos = models::GenerateStackEpisodes(w.world, options.demonstrations, kDemonstrationIds).Flatten();
+    const TransitionTable heldout = w.split.test.Flatten();
+    const int64_t batches = (demos.size() + options.adaptation.train.batch_size - 1) / options.adaptation.train.batch_size;
+    struct Cell {
+      std::string controller;
+      bool scrambled;
+      nlohmann::json result;
+    };
+    std::vector<Cell> cells;
+    for (const std::string& c : controllers) {
+      for (const bool s : {false, true}) cells.push_back({c, s, {}});
+    }
+    std::mutex progress;
+    int64_t done = 0;
+    tbb::parallel_for(size_t{0}, cells.size(), [&](size_t i) {
+      Cell& cell = cells[i];
+      const models::DynamicsModel& f = cell.scrambled ? scrambled : w.f;
+      std::optional<models::AdaptationResult> adapted;
+      if (cell.controller != "planner") {
+        models::AdaptationOptions adaptation = options.adaptation;
+        adaptation.regime = cell.controller == "clone" ? models::AdaptationRegime::kClone : models::AdaptationRegime::kFreeze;
+        adaptation.train.seed = seed;
+        adaptation.train.epochs = static_cast<int>(std::max<int64_t>(1, (options.adaptation_steps + batches - 1) / batches));
+        adapted = models::Adapt(f, demos, heldout, adaptation);
+      }
+      const StackControllerFactory factory = [&](int64_t) {
+        return adapted ? InterfaceController(adapted->interface)
+                       : OneStepPlanner(f, w.world, options.planner_action_weight, options.planner_iterations);
+      };
+      std::vector<Episode> episodes(options.evaluation_episodes);
+      for (int e = 0; e < options.evaluation_episodes; ++e) {
+        const int64_t id = kEvaluationIds + e;
+        episodes[e] = models::ClosedLoopEpisode(w.world, id, e % w.world.options.num_tasks, factory(id));
+      }
+      P kinematics(w.world.options.physics, w.world.options.mjcf);
+      double successes = 0.0, tracking = 0.0;
+      for (const Episode& e : episodes) {
+        successes += *e.success ? 1.0 : 0.0;
+        tracking += TrackingError(e, kinematics);
+      }
+      cell.result = {{"success_rate", successes / options.evaluation_episodes},
+                     {"tracking_error", tracking / options.evaluation_episodes}};
+      const std::lock_guard<std::mutex> lock(progress);
+      context.Progress("host boundary", ++done, total);
+    });
+    nlohmann::json run;
+    for (Cell& cell : cells) run["controllers"][cell.controller][cell.scrambled ? "scrambled" : "intact"] = cell.result;
+    for (const std::string& c : controllers) {
+      nlohmann::json& entry = run["controllers"][c];
+      entry["tracking_ratio"] = entry["scrambled"]["tracking_error"].get<double>() / entry["intact"]["tracking_error"].get<double>();
+    }
+    return run;
+  });
+  StampReport(report, "host_boundary", context.command.empty() ? "host_boundary" : context.command, options.ToJson());
+  return report;
+}
+
+}  // namespace hpn::studies
