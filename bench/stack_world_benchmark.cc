@@ -37,7 +37,7 @@ void BM_GenerateStack(benchmark::State& state) {
   }
   state.counters["transitions/s"] = benchmark::Counter(static_cast<double>(transitions), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_GenerateStack)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GenerateStack)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ClosedLoopEpisode(benchmark::State& state) {
   const hpn::models::StackWorld world = hpn::models::MakeStackWorld({}, 0);
