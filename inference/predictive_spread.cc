@@ -54,8 +54,9 @@ PredictiveSpread MeasurePredictiveSpread(DynamicsView f, const TransitionTable& 
     internal::ThrowInvalidArgument(kFunction, "dims", "is " + std::to_string(dims) + ", but the state has " +
                                                           std::to_string(f.state_dim()) + ".");
   }
-  std::map<int, std::vector<int64_t>> by_phase;
-  for (int64_t i = 0; i < n; ++i) by_phase[data.phases[i]].push_back(i);
+  // The same task and phase: what else was done at this point of this task.
+  std::map<std::pair<int, int>, std::vector<int64_t>> by_phase;
+  for (int64_t i = 0; i < n; ++i) by_phase[{data.task_ids[i], data.phases[i]}].push_back(i);
   const Eigen::VectorXd action_std = RowMeanAndPopulationStd(data.actions).std;
   const Eigen::VectorXd& sigma = f.noise().sigma();
 
@@ -69,7 +70,7 @@ PredictiveSpread MeasurePredictiveSpread(DynamicsView f, const TransitionTable& 
   const int s = options.draws;
   Eigen::MatrixXd states(f.state_dim(), s), actions(f.action_dim(), s);
   for (const int64_t i : order) {
-    const std::vector<int64_t>& same_phase = by_phase[data.phases[i]];
+    const std::vector<int64_t>& same_phase = by_phase[{data.task_ids[i], data.phases[i]}];
     if (same_phase.size() < 2) {
       ++out.states_without_mixture;
       continue;

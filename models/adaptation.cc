@@ -199,7 +199,7 @@ double InterfaceRolloutMse(const DynamicsModel& f, const RegressionNetwork& g, c
     if (consecutive) starts.push_back(i);
   }
   if (windows != nullptr) *windows = static_cast<int64_t>(starts.size());
-  if (starts.empty()) return 0.0;
+  if (starts.empty()) return std::numeric_limits<double>::quiet_NaN();  // no window: undefined, not perfect
   const int64_t n = static_cast<int64_t>(starts.size());
   Eigen::MatrixXd z(t.states.rows(), n), u(t.commands.rows(), n), truth(t.states.rows(), n);
   for (int64_t w = 0; w < n; ++w) z.col(w) = t.states.col(starts[w]);

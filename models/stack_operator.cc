@@ -39,11 +39,6 @@ void StackHabit::Validate() const {
   internal::CheckNonNegative(kFunction, "action_noise", action_noise);
 }
 
-const StackPhysics::Joints& StackHomePosture() {
-  static const StackPhysics::Joints kHome = {0.0, -0.6, 0.0, -2.4, 0.0, 1.8, 0.785};
-  return kHome;
-}
-
 std::vector<StackHabit> SampleStackHabits(int num_operators, std::mt19937_64& rng) {
   internal::CheckPositive("SampleStackHabits", "num_operators", num_operators);
   const int k = num_operators;
@@ -78,7 +73,7 @@ std::vector<StackHabit> SampleStackHabits(int num_operators, std::mt19937_64& rn
     h.tremor_amplitude = tremor[i];
     h.tremor_frequency = tremor_frequency[i];
     h.action_noise = noise[i];
-    for (int j = 0; j < P::kJoints; ++j) h.posture[j] = StackHomePosture()[j] + Uniform(rng, -0.4, 0.4);
+    for (int j = 0; j < P::kJoints; ++j) h.posture[j] = kStackHomePosture[j] + Uniform(rng, -0.4, 0.4);
   }
   return habits;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -42,6 +43,21 @@ std::shared_ptr<const mjModel> Compile(std::string_view mjcf) {
   return std::shared_ptr<const mjModel>(model, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
 }
 
+// MuJoCo prints its warnings on standard output and appends them to MUJOCO_LOG.TXT in the
+// working directory; hpn reads the warning counters instead (Step throws), so the text
+// goes to standard error, never into a dataset written to standard output.
+void WarningToStderr(const char* message) { std::fprintf(stderr, "MuJoCo: %s\n", message); }
+
+struct RouteMujocoWarnings {
+  RouteMujocoWarnings() { mju_user_warning = WarningToStderr; }
+};
+
+int WarningCount(const mjData* d) {
+  int total = 0;
+  for (int i = 0; i < mjNWARNING; ++i) total += d->warning[i].number;
+  return total;
+}
+
 int FindId(const mjModel* m, mjtObj type, const char* name, const char* what) {
   const int id = mj_name2id(m, type, name);
   if (id < 0) {
@@ -55,12 +71,14 @@ int FindId(const mjModel* m, mjtObj type, const char* name, const char* what) {
 
 void StackPhysics::Parameters::Validate() const {
   internal::CheckPositive("StackPhysics::Parameters", "dt", dt);
-  internal::CheckNonNegative("StackPhysics::Parameters", "torque_noise", torque_noise);
+  // Beyond a few N m the noise is no longer a disturbance: it throws the arm about.
+  internal::CheckInRange("StackPhysics::Parameters", "torque_noise", torque_noise, 0.0, 5.0);
 }
 
 void StackPhysics::DataDeleter::operator()(mjData* d) const { mj_deleteData(d); }
 
 StackPhysics::StackPhysics(const Parameters& parameters, std::string_view mjcf) : p_(parameters) {
+  static const RouteMujocoWarnings route;
   p_.Validate();
   model_ = Compile(mjcf.empty() ? EmbeddedStackMjcf() : mjcf);
   data_.reset(mj_makeData(model_.get()));
@@ -154,6 +172,7 @@ void StackPhysics::SetState(const Eigen::VectorXd& z) {
     internal::ThrowInvalidArgument("StackPhysics::SetState", "z", "has " + std::to_string(z.size()) +
                                                                       " values, but the stack state has 29.");
   }
+  internal::CheckAllFinite("StackPhysics::SetState", "z", z);
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   mj_resetData(m, d);
@@ -180,6 +199,7 @@ void StackPhysics::Step(const Eigen::VectorXd& action, std::mt19937_64* rng) {
     internal::ThrowInvalidArgument("StackPhysics::Step", "a", "has " + std::to_string(action.size()) +
                                                                   " values, but the stack action has 8.");
   }
+  internal::CheckAllFinite("StackPhysics::Step", "a", action);
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   for (int i = 0; i < kJoints; ++i) d->ctrl[i] = std::clamp(action[i], -velocity_limit_[i], velocity_limit_[i]);
@@ -189,14 +209,27 @@ void StackPhysics::Step(const Eigen::VectorXd& action, std::mt19937_64* rng) {
   if (noisy && rng == nullptr) {
     internal::ThrowInvalidArgument("StackPhysics::Step", "rng", "is null, but torque_noise is positive.");
   }
+  const int warnings = WarningCount(d);
   for (int s = 0; s < substeps_; ++s) {
-    mj_step1(m, d);  // positions and velocities: qfrc_bias is gravity + Coriolis at this state
+    // mj_step1 computes the position- and velocity-dependent terms: qfrc_bias is gravity
+    // plus the Coriolis and centrifugal forces at this state, all of which are cancelled.
+    mj_step1(m, d);
     for (int i = 0; i < kJoints; ++i) {
       const int dof = joint_dof_[i];
       d->qfrc_applied[dof] = d->qfrc_bias[dof] + (noisy ? p_.torque_noise * StandardNormal(*rng) : 0.0);
     }
     mj_step2(m, d);
   }
+  // MuJoCo resets a simulation that diverges (NaN or huge accelerations) and counts a
+  // warning: a step that did so is not a transition.
+  if (WarningCount(d) != warnings) {
+    internal::ThrowDomainError("StackPhysics::Step", "the simulation diverged (MuJoCo reset it): the action, the "
+                                                     "state or the torque noise is too large for the scene.");
+  }
+  // mj_step2 integrates the state but leaves the kinematics at the substep before: bring
+  // the site positions and Jacobians up to the state State() returns.
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
 }
 
 Eigen::Vector3d StackPhysics::GripPosition() const {

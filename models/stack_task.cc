@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -65,6 +67,14 @@ void StackAims::Validate() const {
   internal::CheckPositive(kFunction, "grasp_steps", grasp_steps);
   internal::CheckPositive(kFunction, "release_steps", release_steps);
   internal::CheckPositive(kFunction, "phase_timeout", phase_timeout);
+  for (const auto& [name, value] : std::initializer_list<std::pair<const char*, double>>{
+           {"approach_tolerance_xy", approach_tolerance_xy}, {"approach_tolerance_z", approach_tolerance_z},
+           {"descend_tolerance_xy", descend_tolerance_xy}, {"descend_tolerance_z", descend_tolerance_z},
+           {"lift_tolerance_z", lift_tolerance_z}, {"carry_tolerance_xy", carry_tolerance_xy},
+           {"carry_tolerance_z", carry_tolerance_z}, {"place_tolerance_xy", place_tolerance_xy},
+           {"place_tolerance_z", place_tolerance_z}}) {
+    internal::CheckPositive(kFunction, name, value);
+  }
 }
 
 StackSubgoal SubgoalOf(StackPhase phase, const Eigen::VectorXd& z, const Eigen::Vector3d& grip,
@@ -109,13 +119,14 @@ bool StackPhaseMachine::Done(const Eigen::VectorXd& z, const Eigen::Vector3d& gr
   const StackSubgoal s = SubgoalOf(phase_, z, grip, aims_);
   const Eigen::Vector3d error = s.target - grip;
   const double horizontal = error.head<2>().norm(), vertical = std::abs(error.z());
+  const StackAims& a = aims_;
   switch (phase_) {
-    case StackPhase::kApproach: return horizontal < 0.01 && vertical < 0.02;
-    case StackPhase::kDescend: return horizontal < 0.008 && vertical < 0.006;
-    case StackPhase::kGrasp: return steps_in_phase_ >= aims_.grasp_steps;
-    case StackPhase::kLift: return vertical < 0.015;
-    case StackPhase::kCarry: return horizontal < 0.008 && vertical < 0.02;
-    case StackPhase::kPlace: return horizontal < 0.008 && vertical < 0.004;
+    case StackPhase::kApproach: return horizontal < a.approach_tolerance_xy && vertical < a.approach_tolerance_z;
+    case StackPhase::kDescend: return horizontal < a.descend_tolerance_xy && vertical < a.descend_tolerance_z;
+    case StackPhase::kGrasp: return steps_in_phase_ >= a.grasp_steps;
+    case StackPhase::kLift: return vertical < a.lift_tolerance_z;
+    case StackPhase::kCarry: return horizontal < a.carry_tolerance_xy && vertical < a.carry_tolerance_z;
+    case StackPhase::kPlace: return horizontal < a.place_tolerance_xy && vertical < a.place_tolerance_z;
     case StackPhase::kRelease: return steps_in_phase_ >= aims_.release_steps;
     case StackPhase::kRetreat: return false;
   }

@@ -89,7 +89,7 @@ Episode RollOut(const StackWorld& world, const StackPhysics& prototype, int64_t 
   StackPhysics sim(prototype);
   Eigen::VectorXd z = StartEpisode(world, task_id, sim, rng);
   StackOperator op(world.habits[operator_id]);
-  const StackAims canonical;
+  const StackAims& canonical = o.canonical_aims;
   Episode e = EmptyEpisode(o, episode_id, operator_id, task_id);
   for (int t = 0; t < o.steps_per_episode; ++t) {
     const Eigen::VectorXd a = op.Act(sim, z, t * o.physics.dt, rng);
@@ -106,6 +106,14 @@ Episode RollOut(const StackWorld& world, const StackPhysics& prototype, int64_t 
 
 }  // namespace
 
+StackOptions StackOptions::Small() {
+  StackOptions o;
+  o.num_operators = 3;
+  o.num_tasks = 2;
+  o.episodes_per_operator_task = 2;
+  return o;
+}
+
 void StackOptions::Validate() const {
   constexpr const char* kFunction = "StackOptions";
   internal::CheckPositive(kFunction, "num_operators", num_operators);
@@ -118,6 +126,7 @@ void StackOptions::Validate() const {
   internal::CheckNonNegative(kFunction, "start_noise", start_noise);
   physics.Validate();
   success.Validate();
+  canonical_aims.Validate();
   if (success.hold_steps > steps_per_episode) {
     internal::ThrowInvalidArgument(kFunction, "success.hold_steps",
                                    "is " + std::to_string(success.hold_steps) +
@@ -143,7 +152,7 @@ Eigen::VectorXd StartEpisode(const StackWorld& world, int task_id, StackPhysics&
   Eigen::VectorXd z = Eigen::VectorXd::Zero(P::kStateDim);
   for (int i = 0; i < P::kJoints; ++i) {
     z[P::kJointPosition + i] =
-        std::clamp(StackHomePosture()[i] + o.start_noise * StandardNormal(rng), sim.lower()[i], sim.upper()[i]);
+        std::clamp(kStackHomePosture[i] + o.start_noise * StandardNormal(rng), sim.lower()[i], sim.upper()[i]);
   }
   z[P::kOpening] = P::kMaxOpening;
   z.segment<3>(P::kCubeA) << place.cube_a.x(), place.cube_a.y(), P::kCubeHalfSize;
@@ -206,7 +215,7 @@ Episode ClosedLoopEpisode(const StackWorld& world, int64_t episode_id, int task_
   std::mt19937_64 rng(DeriveSeed(world.seed, EpisodeStream(episode_id)));
   StackPhysics sim(o.physics, o.mjcf);
   Eigen::VectorXd z = StartEpisode(world, task_id, sim, rng);
-  StackPhaseMachine commander;
+  StackPhaseMachine commander(o.canonical_aims);
   Episode e = EmptyEpisode(o, episode_id, -1, task_id);
   for (int t = 0; t < o.steps_per_episode; ++t) {
     const StackSubgoal goal = commander.Update(z, sim.GripPosition());

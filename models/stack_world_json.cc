@@ -1,4 +1,9 @@
 // The stack world's configuration as JSON (DatasetMetadata::world_config_json), both ways.
+#include <algorithm>
+#include <array>
+#include <utility>
+#include <vector>
+
 #include <mujoco/mujoco.h>
 
 #include "hpn/internal/check.h"
@@ -32,10 +37,25 @@ Eigen::Vector2d GetVector2(const nlohmann::json& j, const char* name, const std:
   return {v[0], v[1]};
 }
 
+// The tolerances of StackAims by name, for both directions.
+template <typename Aims>
+auto Tolerances(Aims& a) {
+  using Named = std::pair<const char*, decltype(&a.lift_tolerance_z)>;
+  return std::array<Named, 9>{{
+      {"approach_tolerance_xy", &a.approach_tolerance_xy}, {"approach_tolerance_z", &a.approach_tolerance_z},
+      {"descend_tolerance_xy", &a.descend_tolerance_xy},   {"descend_tolerance_z", &a.descend_tolerance_z},
+      {"lift_tolerance_z", &a.lift_tolerance_z},           {"carry_tolerance_xy", &a.carry_tolerance_xy},
+      {"carry_tolerance_z", &a.carry_tolerance_z},         {"place_tolerance_xy", &a.place_tolerance_xy},
+      {"place_tolerance_z", &a.place_tolerance_z}}};
+}
+
 nlohmann::json AimsToJson(const StackAims& a) {
-  return {{"approach_height", a.approach_height}, {"grasp_offset", a.grasp_offset}, {"carry_height", a.carry_height},
-          {"place_margin", a.place_margin},       {"grasp_steps", a.grasp_steps},   {"release_steps", a.release_steps},
-          {"phase_timeout", a.phase_timeout}};
+  nlohmann::json j = {{"approach_height", a.approach_height}, {"grasp_offset", a.grasp_offset},
+                      {"carry_height", a.carry_height},       {"place_margin", a.place_margin},
+                      {"grasp_steps", a.grasp_steps},         {"release_steps", a.release_steps},
+                      {"phase_timeout", a.phase_timeout}};
+  for (const auto& [name, value] : Tolerances(a)) j[name] = *value;
+  return j;
 }
 
 StackAims AimsFromJson(const nlohmann::json& j, const std::string& where) {
@@ -47,6 +67,7 @@ StackAims AimsFromJson(const nlohmann::json& j, const std::string& where) {
   a.grasp_steps = Get<int>(j, "grasp_steps", where);
   a.release_steps = Get<int>(j, "release_steps", where);
   a.phase_timeout = Get<int>(j, "phase_timeout", where);
+  for (const auto& [name, value] : Tolerances(a)) *value = Get<double>(j, name, where);
   return a;
 }
 
@@ -110,7 +131,7 @@ nlohmann::json StackWorldToJson(const StackWorld& world) {
       {"success",
        {{"horizontal", s.horizontal}, {"vertical", s.vertical}, {"tilt", s.tilt}, {"min_opening", s.min_opening},
         {"max_motion", s.max_motion}, {"hold_steps", s.hold_steps}}},
-      {"canonical_aims", AimsToJson(StackAims{})},
+      {"canonical_aims", AimsToJson(o.canonical_aims)},
       {"bounds", BoundsToJson(o)},
       {"habits", habits},
       {"tasks", tasks},
@@ -145,6 +166,7 @@ StackWorld StackWorldFromJson(const nlohmann::json& c) {
   o.success.min_opening = Get<double>(success, "min_opening", "success.");
   o.success.max_motion = Get<double>(success, "max_motion", "success.");
   o.success.hold_steps = Get<int>(success, "hold_steps", "success.");
+  o.canonical_aims = AimsFromJson(Field(c, "canonical_aims", ""), "canonical_aims.");
   const std::string mjcf = Get<std::string>(c, "mjcf");
   if (mjcf != EmbeddedStackMjcf()) o.mjcf = mjcf;
   for (const nlohmann::json& h : Field(c, "habits", "")) {
@@ -153,7 +175,11 @@ StackWorld StackWorldFromJson(const nlohmann::json& c) {
     habit.gain = Get<double>(h, "gain", "habits[].");
     habit.speed = Get<double>(h, "speed", "habits[].");
     habit.smoothing = Get<double>(h, "smoothing", "habits[].");
-    habit.posture = Get<StackPhysics::Joints>(h, "posture", "habits[].");
+    const auto posture = Get<std::vector<double>>(h, "posture", "habits[].");
+    if (posture.size() != habit.posture.size()) {
+      internal::ThrowInvalidArgument(kFunction, "habits[].posture", "must have 7 values, one per joint.");
+    }
+    std::copy(posture.begin(), posture.end(), habit.posture.begin());
     habit.posture_gain = Get<double>(h, "posture_gain", "habits[].");
     habit.pause_probability = Get<double>(h, "pause_probability", "habits[].");
     habit.pause_length = Get<int>(h, "pause_length", "habits[].");

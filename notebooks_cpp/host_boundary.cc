@@ -34,7 +34,6 @@ HPN_NOTEBOOK("host_boundary",
   hpn::studies::HostBoundaryStudyOptions options;
   options.seeds = {0, 1};
   options.evaluation_episodes = 10;
-  options.planner_iterations = 10;
   if (nb.quick()) {
     options.stack = hpn::studies::StackStudyOptions::Quick();
     options.demonstrations = 6;

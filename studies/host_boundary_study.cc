@@ -17,8 +17,6 @@ namespace hpn::studies {
 namespace {
 
 using P = models::StackPhysics;
-constexpr int64_t kDemonstrationIds = 1'000'000;  // as the closed-loop study's
-constexpr int64_t kEvaluationIds = 2'000'000;
 
 // residual(a) = [grip(f(z, [a; gripper])) - target; w a]: 3 + 7 values of 7 joint velocities.
 struct PlannerResidual {
@@ -44,11 +42,12 @@ struct PlannerResidual {
   }
 };
 
-// Mean |grip(z_t) - u_t's target| over an episode's steps (oracle or mid commands).
+// Mean |grip(z'_t) - u_t's target| over an episode's steps (oracle or mid commands): where
+// the action taken for u_t brought the grip site, against where u_t asked it to go.
 double TrackingError(const Episode& e, P& kinematics) {
   double total = 0.0;
   for (int64_t t = 0; t < e.num_transitions(); ++t) {
-    kinematics.SetState(e.states.col(t));
+    kinematics.SetState(e.next_states.col(t));
     total += (kinematics.GripPosition() - e.commands.col(t).head<3>()).norm();
   }
   return total / std::max<int64_t>(e.num_transitions(), 1);
@@ -130,9 +129,9 @@ nlohmann::json RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, con
   nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
     const StackStudyWorld w = MakeStackStudyWorld(options.stack, seed, -1, context);
     const models::DynamicsModel scrambled = ScrambledDynamics(w.f, DeriveSeed(seed, 21));
-    const TransitionTable demos = models::GenerateStackEpisodes(w.world, options.demonstrations, kDemonstrationIds).Flatten();
+    const TransitionTable demos =
+        models::GenerateStackEpisodes(w.world, options.demonstrations, kStackDemonstrationIds).Flatten();
     const TransitionTable heldout = w.split.test.Flatten();
-    const int64_t batches = (demos.size() + options.adaptation.train.batch_size - 1) / options.adaptation.train.batch_size;
     struct Cell {
       std::string controller;
       bool scrambled;
@@ -152,18 +151,15 @@ nlohmann::json RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, con
         models::AdaptationOptions adaptation = options.adaptation;
         adaptation.regime = cell.controller == "clone" ? models::AdaptationRegime::kClone : models::AdaptationRegime::kFreeze;
         adaptation.train.seed = seed;
-        adaptation.train.epochs = static_cast<int>(std::max<int64_t>(1, (options.adaptation_steps + batches - 1) / batches));
+        adaptation.train.epochs = EpochsForSteps(options.adaptation_steps, demos.size(), adaptation.train.batch_size);
         adapted = models::Adapt(f, demos, heldout, adaptation);
       }
       const StackControllerFactory factory = [&](int64_t) {
         return adapted ? InterfaceController(adapted->interface)
                        : OneStepPlanner(f, w.world, options.planner_action_weight, options.planner_iterations);
       };
-      std::vector<Episode> episodes(options.evaluation_episodes);
-      for (int e = 0; e < options.evaluation_episodes; ++e) {
-        const int64_t id = kEvaluationIds + e;
-        episodes[e] = models::ClosedLoopEpisode(w.world, id, e % w.world.options.num_tasks, factory(id));
-      }
+      const std::vector<Episode> episodes =
+          RunClosedLoop(w.world, factory, options.evaluation_episodes, kStackEvaluationIds);
       P kinematics(w.world.options.physics, w.world.options.mjcf);
       double successes = 0.0, tracking = 0.0;
       for (const Episode& e : episodes) {

@@ -20,6 +20,18 @@ InterventionsStudy InterventionsOverSeeds(inference::DynamicsView dynamics, cons
   return out;
 }
 
+nlohmann::json PredictiveSpreadOverSeeds(inference::DynamicsView dynamics, const TransitionTable& data,
+                                         inference::PredictiveSpreadOptions options, const std::vector<uint64_t>& seeds) {
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kDraws, [&](uint64_t seed) {
+    options.seed = seed;
+    return inference::MeasurePredictiveSpread(dynamics, data, options).ToJson();
+  });
+  report.erase("per_seed");
+  report["config"] = options.ToJson();
+  report["config"].erase("seed");
+  return report;
+}
+
 nlohmann::json MultistepOverSeeds(inference::DynamicsView dynamics, const Dataset& data,
                                   inference::MultistepOptions options, const std::vector<uint64_t>& seeds,
                                   const StudyContext& context) {

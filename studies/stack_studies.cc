@@ -14,10 +14,6 @@ namespace hpn::studies {
 
 namespace {
 
-// Episode ids of the extra episodes a study draws, past any corpus's (whose ids start at 0).
-constexpr int64_t kDemonstrationIds = 1'000'000;
-constexpr int64_t kEvaluationIds = 2'000'000;
-
 const char* Variant(bool corrupt_ax2) { return corrupt_ax2 ? "ax2" : "clean"; }
 
 template <typename Training>
@@ -29,13 +25,18 @@ nlohmann::json TrainingJson(const Training& training) {
 
 }  // namespace
 
+int EpochsForSteps(int64_t steps, int64_t transitions, int batch_size) {
+  hpn::internal::CheckPositive("EpochsForSteps", "transitions", transitions);
+  hpn::internal::CheckPositive("EpochsForSteps", "batch_size", batch_size);
+  const int64_t batches = (transitions + batch_size - 1) / batch_size;
+  return static_cast<int>(std::max<int64_t>(1, (steps + batches - 1) / batches));
+}
+
 StackStudyOptions StackStudyOptions::Default() { return {}; }
 
 StackStudyOptions StackStudyOptions::Quick() {
   StackStudyOptions o;
-  o.world.num_operators = 3;
-  o.world.num_tasks = 2;
-  o.world.episodes_per_operator_task = 2;
+  o.world = models::StackOptions::Small();
   o.f_spec.hidden = {64, 64};
   o.f_training.train.epochs = 15;
   return o;
@@ -96,6 +97,23 @@ nlohmann::json KernelReadouts(inference::DynamicsView f, const TransitionTable& 
           {"predictive_spread", inference::MeasurePredictiveSpread(f, test, options.spread).ToJson()}};
 }
 
+void StackKernelStudyOptions::Validate() const {
+  constexpr const char* kFunction = "StackKernelStudyOptions";
+  stack.Validate();
+  arm7.Validate();
+  CheckSeeds(seeds);
+  if (held_out_operator >= stack.world.num_operators) {
+    hpn::internal::ThrowInvalidArgument(kFunction, "held_out_operator",
+                                        "is " + std::to_string(held_out_operator) + ", but the world has " +
+                                            std::to_string(stack.world.num_operators) + " operators.");
+  }
+  if (budgets.empty() || regimes.empty()) hpn::internal::ThrowInvalidArgument(kFunction, "budgets and regimes must not be empty.");
+  for (const int n : budgets) hpn::internal::CheckPositive(kFunction, "budgets[]", n);
+  hpn::internal::CheckPositive(kFunction, "rollout_horizon", rollout_horizon);
+  adaptation.train.Validate();
+  readouts.spread.Validate();
+}
+
 nlohmann::json StackKernelStudyOptions::ToJson() const {
   std::vector<std::string> names;
   for (models::AdaptationRegime r : regimes) names.push_back(models::ToString(r));
@@ -110,9 +128,8 @@ nlohmann::json StackKernelStudyOptions::ToJson() const {
 }
 
 nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const StudyContext& context) {
+  options.Validate();
   const int held_out = options.held_out_operator < 0 ? options.stack.world.num_operators - 1 : options.held_out_operator;
-  hpn::internal::CheckInRange("RunStackKernelStudy", "held_out_operator", held_out, 0,
-                              options.stack.world.num_operators - 1);
   nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
     nlohmann::json run;
     // (a), (b): f of every operator's train episodes, on the test episodes.
@@ -161,14 +178,20 @@ models::StackController InterfaceController(const models::RegressionNetwork& g) 
   };
 }
 
-nlohmann::json EvaluateClosedLoop(const models::StackWorld& world, const StackControllerFactory& controller, int episodes,
-                                  int64_t first_id) {
-  hpn::internal::CheckPositive("EvaluateClosedLoop", "episodes", episodes);
+std::vector<Episode> RunClosedLoop(const models::StackWorld& world, const StackControllerFactory& controller,
+                                   int episodes, int64_t first_id) {
+  hpn::internal::CheckPositive("RunClosedLoop", "episodes", episodes);
   std::vector<Episode> runs(episodes);
   tbb::parallel_for(0, episodes, [&](int i) {
     const int64_t id = first_id + i;
     runs[i] = models::ClosedLoopEpisode(world, id, i % world.options.num_tasks, controller(id));
   });
+  return runs;
+}
+
+nlohmann::json EvaluateClosedLoop(const models::StackWorld& world, const StackControllerFactory& controller, int episodes,
+                                  int64_t first_id) {
+  const std::vector<Episode> runs = RunClosedLoop(world, controller, episodes, first_id);
   nlohmann::json records = nlohmann::json::array();
   int64_t successes = 0;
   for (const Episode& e : runs) {
@@ -223,10 +246,9 @@ nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& option
   const int64_t total = static_cast<int64_t>(options.corrupt_ax2.size() * options.regimes.size() + 1);
   nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
     const StackStudyWorld w = MakeStackStudyWorld(options.stack, seed, -1, context);
-    const Dataset demos = models::GenerateStackEpisodes(w.world, options.demonstrations, kDemonstrationIds);
+    const Dataset demos = models::GenerateStackEpisodes(w.world, options.demonstrations, kStackDemonstrationIds);
     const TransitionTable clean = demos.Flatten();
     const TransitionTable heldout = w.split.test.Flatten();
-    const int64_t batches = (clean.size() + options.adaptation.train.batch_size - 1) / options.adaptation.train.batch_size;
     nlohmann::json run;
     int64_t done = 0;
     // The ceiling: each evaluation episode run by a scripted operator (round robin).
@@ -234,9 +256,9 @@ nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& option
     run["ceiling"] = EvaluateClosedLoop(
         w.world,
         [&](int64_t id) { return models::ScriptedStackController(w.world, static_cast<int>(id % k), DeriveSeed(seed, id)); },
-        options.evaluation_episodes, kEvaluationIds);
+        options.evaluation_episodes, kStackEvaluationIds);
     context.Progress("closed loop", ++done, total);
-    // Every (variant, regime) cell is an independent fit and evaluation: two at a time.
+    // Every (variant, regime) cell is an independent fit and evaluation, run in parallel.
     struct Cell {
       bool corrupt;
       models::AdaptationRegime regime;
@@ -254,12 +276,12 @@ nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& option
       models::AdaptationOptions adaptation = options.adaptation;
       adaptation.regime = cell.regime;
       adaptation.train.seed = seed;
-      adaptation.train.epochs = static_cast<int>(std::max<int64_t>(1, (options.adaptation_steps + batches - 1) / batches));
+      adaptation.train.epochs = EpochsForSteps(options.adaptation_steps, clean.size(), adaptation.train.batch_size);
       adaptation.train.progress = nullptr;
       const models::AdaptationResult r = models::Adapt(w.f, cell.corrupt ? corrupted : clean, heldout, adaptation);
       cell.result = EvaluateClosedLoop(
           w.world, [&](int64_t) { return InterfaceController(r.interface); }, options.evaluation_episodes,
-          kEvaluationIds);
+          kStackEvaluationIds);
       cell.result["heldout_mse"] = r.heldout_mse;
       const std::lock_guard<std::mutex> lock(progress);
       context.Progress("closed loop", ++done, total);

@@ -32,11 +32,7 @@ StudyWorldOptions StudyWorldOptions::Quick() {
 StudyWorldOptions StudyWorldOptions::Stack(bool quick) {
   StudyWorldOptions o = quick ? Quick() : Default();
   o.world_name = "stack";
-  if (quick) {
-    o.stack.num_operators = 3;
-    o.stack.num_tasks = 2;
-    o.stack.episodes_per_operator_task = 2;
-  }
+  if (quick) o.stack = models::StackOptions::Small();
   return o;
 }
 

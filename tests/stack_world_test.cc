@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <numbers>
 #include <set>
@@ -18,9 +19,8 @@ namespace {
 using P = StackPhysics;
 
 StackOptions SmallStackOptions() {
-  StackOptions o;
+  StackOptions o = StackOptions::Small();
   o.num_operators = 2;
-  o.num_tasks = 2;
   o.episodes_per_operator_task = 1;
   return o;
 }
@@ -28,7 +28,7 @@ StackOptions SmallStackOptions() {
 // A resting scene: the arm at home, gripper open, A and B where asked.
 Eigen::VectorXd Scene(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tilt_a = 0.0) {
   Eigen::VectorXd z = Eigen::VectorXd::Zero(P::kStateDim);
-  for (int i = 0; i < P::kJoints; ++i) z[i] = StackHomePosture()[i];
+  for (int i = 0; i < P::kJoints; ++i) z[i] = kStackHomePosture[i];
   z[P::kOpening] = P::kMaxOpening;
   const Eigen::Quaterniond qa(Eigen::AngleAxisd(tilt_a, Eigen::Vector3d::UnitX()));
   z.segment<3>(P::kCubeA) = a;
@@ -92,6 +92,24 @@ TEST(StackPhysics, SetStateReadsBack) {
   EXPECT_LT((f.State() - z).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_THROW(f.SetState(Eigen::VectorXd::Zero(7)), std::invalid_argument);
   EXPECT_THROW(f.Step(Eigen::VectorXd::Zero(7), nullptr), std::invalid_argument);
+}
+
+// NaN and Inf are refused at the boundary; a step the simulation cannot take (MuJoCo would
+// reset it silently) throws instead of recording a jump back to the start.
+TEST(StackPhysics, RefusesNonFiniteInputAndDivergence) {
+  StackPhysics f(StackPhysics::Parameters{.torque_noise = 0.0});
+  Eigen::VectorXd z = Scene({0.5, 0.1, 0.02}, {0.5, -0.1, 0.02});
+  Eigen::VectorXd bad = z;
+  bad[3] = std::nan("");
+  EXPECT_THROW(f.SetState(bad), std::domain_error);
+  f.SetState(z);
+  Eigen::VectorXd a = Still();
+  a[0] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(f.Step(a, nullptr), std::domain_error);
+  z[P::kJointVelocity] = 1e30;  // a joint spinning beyond anything the solver can integrate
+  f.SetState(z);
+  EXPECT_THROW(f.Step(Still(), nullptr), std::domain_error);
+  EXPECT_THROW(StackPhysics(StackPhysics::Parameters{.torque_noise = 50.0}), std::domain_error);
 }
 
 TEST(StackPhysics, BadMjcfGivesOneLineError) {

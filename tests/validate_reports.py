@@ -67,7 +67,7 @@ def run_tool(tool, out):
     r = lambda name: str(out / f"{name}.json")
     hpn("score", "--data", d, "--dynamics", f, "--habits", g, "--pooled-habits", p, "--candidates", "8",
         "--trials", "6", "--seeds", "0,1", "--out", r("score"))
-    hpn("intervene", "--data", d, "--dynamics", f, "--seeds", "0,1", "--out", r("intervene"))
+    hpn("intervene", "--data", d, "--dynamics", f, "--seeds", "0,1", "--spread", "--out", r("intervene"))
     hpn("multistep", "--data", d, "--dynamics", f, "--horizons", "1,2", "--windows", "5", "--out", r("multistep"))
     hpn("louo", "--data", d, "--hidden", "8", "--epochs", "2", "--seeds", "0,1", "--out", r("louo"))
     hpn("fingerprint", "--data", d, "--habits", p, "--out", r("fingerprint"))

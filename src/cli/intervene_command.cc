@@ -39,19 +39,36 @@ int RunIntervene(const Args& args) {
   ReadoutFlags readout;
   std::string items_csv;
   inference::InterventionOptions interventions;
+  inference::PredictiveSpreadOptions spread;
   Flags flags("intervene", "--data D --dynamics F [options] --out R");
   readout.Add(flags);
   flags.Add("mix", &interventions.mix_alternatives, "alternative actions per item for mix", "alternatives")
-      .Optional("items-csv", &items_csv, "also write the first seed's per-item errors (CSV)");
+      .Optional("items-csv", &items_csv, "also write the first seed's per-item errors (CSV)")
+      .Switch("spread", "also the predictive spread of f (habit mixture, true action + noise, idle)")
+      .Add("spread-dims", &spread.dims, "--spread: leading state dimensions pooled (0: all)", "dims")
+      .Add("spread-states", &spread.states, "--spread: fixed states", "states")
+      .Add("spread-draws", &spread.draws, "--spread: actions per state and condition", "draws")
+      .Add("spread-noise", &spread.noise_scale, "--spread: true-action noise as a fraction of the action std",
+           "noise_scale");
   if (!flags.Parse(args)) return 0;
   const std::vector<uint64_t> seeds = ParseSeeds(flags, "seeds", readout.seeds_text);
-  flags.Check([&] { hpn::internal::CheckPositive("intervene", "alternatives", interventions.mix_alternatives); });
+  flags.Check([&] {
+    hpn::internal::CheckPositive("intervene", "alternatives", interventions.mix_alternatives);
+    spread.Validate();
+  });
   const auto [data, f] = readout.Load(flags);
   studies::InterventionsStudy study =
       studies::InterventionsOverSeeds(f, data.Flatten(), interventions, seeds, {"intervene", nullptr});
   nlohmann::json& report = study.report;
   report["config"]["data"] = readout.data_path;
   report["config"]["dynamics"] = readout.dynamics_path;
+  if (flags.Given("spread")) {
+    if (spread.dims > f.state_dim()) {
+      flags.Fail("--spread-dims is " + std::to_string(spread.dims) + ", but the state has " +
+                 std::to_string(f.state_dim()) + " dimensions");
+    }
+    report["predictive_spread"] = studies::PredictiveSpreadOverSeeds(f, data.Flatten(), spread, seeds);
+  }
   WriteJsonReport(report, readout.out);
   if (flags.Given("items-csv")) study.first->WriteItemsCsv(items_csv);
   if (!flags.Given("quiet")) {
@@ -60,6 +77,11 @@ int RunIntervene(const Args& args) {
                  "MSE_true %.3e; ratios: shuffle %.1fx, mix %.1fx, swap_user %.1fx, zero %.1fx; wrote %s\n",
                  report["mse_true"].get<double>(), r["shuffle"].get<double>(), r["mix"].get<double>(),
                  r["swap_user"].get<double>(), r["zero"].get<double>(), readout.out.c_str());
+    if (flags.Given("spread")) {
+      const nlohmann::json& p = report["predictive_spread"];
+      std::fprintf(Flags::SummaryStream(readout.out), "predictive spread: habit mixture %.3g, true action %.3g, idle %.3g\n",
+                   p["habit_mixture"].get<double>(), p["true_action"].get<double>(), p["idle"].get<double>());
+    }
   }
   return 0;
 }

@@ -33,7 +33,10 @@ int RunRollout(const Args& args) {
     flags.Fail("--controller is '" + controller + "', but must be interface, scripted or random");
   }
   if (controller == "interface" && !flags.Given("interface")) flags.Fail("--controller interface needs --interface G");
-  if (episodes < 1) flags.Fail("--episodes is " + std::to_string(episodes) + ", but must be at least 1");
+  // Each seed's episodes take ids of their own, 100,000 apart.
+  if (episodes < 1 || episodes > 100000) {
+    flags.Fail("--episodes is " + std::to_string(episodes) + ", but must be between 1 and 100000");
+  }
   const std::vector<int> seed_list = ParseIntList(flags, "seeds", seeds_text, 0);
   const std::vector<uint64_t> seeds(seed_list.begin(), seed_list.end());
   flags.Check([&] { studies::CheckSeeds(seeds); });

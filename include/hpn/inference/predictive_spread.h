@@ -5,11 +5,13 @@
 // actions come from one of three conditions and f's predictive distribution
 // N(f(z_i, a), S_f) is pooled over them:
 //
-//   habit_mixture   the actions other transitions of E took in the same phase (any
-//                   operator's): what the mixture of habits would do here
+//   habit_mixture   the actions other transitions of E took in the same task and phase
+//                   (any operator's): what the mixture of habits does at this point of
+//                   the task (their states differ a little: the nearest analogue of
+//                   "other operators here" the data holds)
 //   true_action     the recorded a_i plus Gaussian noise of noise_scale x the per-dim
 //                   std of E's actions
-//   idle            a = 0
+//   idle            a = 0 (on stack this includes gripper command 0: closing)
 //
 //   spread = mean_i mean_j Var[z'_j]   (j over the first `dims` state dimensions)
 //          = mean_i mean_j (Var_a f_j(z_i, a) + sigma_j^2)
@@ -46,7 +48,7 @@ struct PredictiveSpread {
   double true_action = 0.0;
   double idle = 0.0;
   int64_t states = 0;
-  int64_t states_without_mixture = 0;  // no other transition in their phase: left out of all three
+  int64_t states_without_mixture = 0;  // no other transition in their task and phase: left out of all three
 
   nlohmann::json ToJson() const;       // {"habit_mixture", "true_action", "idle", "states", ...}
 };

@@ -28,12 +28,16 @@
 
 namespace hpn::models {
 
+// The arm's resting posture at the start of an episode (rad), gripper open above the
+// table; operators' preferred postures are drawn around it.
+inline constexpr StackPhysics::Joints kStackHomePosture = {0.0, -0.6, 0.0, -2.4, 0.0, 1.8, 0.785};
+
 struct StackHabit {
   StackAims aims;
   double gain = 4.0;                // 1/s: grip-site error to velocity
   double speed = 0.25;              // m/s, largest grip-site speed
   double smoothing = 0.3;           // weight of the previous action, in [0, 1)
-  StackPhysics::Joints posture = {0.0, -0.6, 0.0, -2.4, 0.0, 1.8, 0.785};  // rad
+  StackPhysics::Joints posture = kStackHomePosture;  // rad
   double posture_gain = 1.0;        // 1/s, null-space pull towards `posture`
   double pause_probability = 0.01;  // chance per step of starting an idle stretch
   int pause_length = 5;             // steps
@@ -43,9 +47,6 @@ struct StackHabit {
 
   void Validate() const;
 };
-
-// The arm's resting posture at the start of an episode (rad), gripper open above the table.
-const StackPhysics::Joints& StackHomePosture();
 
 // K distinct habits, each attribute's K values spread over its range (hpn::Stratified).
 std::vector<StackHabit> SampleStackHabits(int num_operators, std::mt19937_64& rng);

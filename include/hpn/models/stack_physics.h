@@ -3,14 +3,16 @@
 //
 // The scene is an MJCF model (models/stack/stack.xml is embedded and is the default): a
 // Franka-like 7-DoF arm with a parallel gripper on a table, and two free cubes A and B.
+// The MJCF's joints joint1..joint7 (the Panda's numbering) are z's joint0..joint6.
 //
 //   state z (29)   joint1..7 (rad), joint1..7 velocities (rad/s), gripper opening (m),
 //                  cube A position (m) and orientation quaternion (w, x, y, z), cube B the same
 //   action a (8)   joint1..7 velocity commands (rad/s), gripper command in [0, 1]
 //                  (the commanded opening as a fraction of the full 8 cm)
 //
-// One step holds a for dt seconds of MuJoCo substeps; gravity on the arm's joints is
-// cancelled every substep (as the real arm's controller does), so a = 0 holds the arm
+// One step holds a for dt seconds of MuJoCo substeps; gravity (with the Coriolis and
+// centrifugal terms) on the arm's joints is cancelled every substep (as the real arm's
+// controller does), so a = 0 holds the arm
 // still, and an optional torque noise on the arm's joints is the process noise. Nothing
 // of the operator, task or command enters a step: the SCM's exclusion h -/-> z'. MuJoCo
 // is deterministic for one build of the library on one machine.
@@ -51,7 +53,7 @@ class StackPhysics {
 
   struct Parameters {
     double dt = 0.05;             // s between z and z' (20 Hz control)
-    double torque_noise = 0.05;   // N m, std of the torque added to each arm joint per substep
+    double torque_noise = 0.05;   // N m, std of the torque added to each arm joint per substep, <= 5
 
     void Validate() const;
   };
@@ -76,11 +78,14 @@ class StackPhysics {
   // The kernel state of the current simulation.
   Eigen::VectorXd State() const;
   // Sets the simulation to z: fingers at half the opening each; finger and cube
-  // velocities zero (z does not carry them). Throws std::invalid_argument on a wrong size.
+  // velocities zero (z does not carry them). Throws std::invalid_argument on a wrong size,
+  // std::domain_error on NaN or Inf.
   void SetState(const Eigen::VectorXd& z);
 
   // One control step with action a (clamped to the command ranges). `rng` draws the
-  // torque noise; with torque_noise = 0 it is not used and may be null.
+  // torque noise; with torque_noise = 0 it is not used and may be null. Throws
+  // std::domain_error for a non-finite a and when the simulation diverges (MuJoCo resets
+  // it then; its warning text goes to standard error).
   void Step(const Eigen::VectorXd& action, std::mt19937_64* rng);
 
   // The grip site between the fingertips: position (m) and rotation (world from site).

@@ -61,6 +61,14 @@ struct StackAims {
   int grasp_steps = 6;            // steps the closed gripper is given before lifting
   int release_steps = 5;          // steps the open gripper is given before retreating
   int phase_timeout = 60;         // steps after which a phase gives up and moves on
+  // When a phase counts as reached: the grip site's horizontal / vertical distance to
+  // its target (m). Approach and carry ask less than descend and place, where the grasp
+  // and the stack are made.
+  double approach_tolerance_xy = 0.01, approach_tolerance_z = 0.02;
+  double descend_tolerance_xy = 0.008, descend_tolerance_z = 0.006;
+  double lift_tolerance_z = 0.015;
+  double carry_tolerance_xy = 0.008, carry_tolerance_z = 0.02;
+  double place_tolerance_xy = 0.008, place_tolerance_z = 0.004;
 
   void Validate() const;
 };
@@ -98,9 +106,9 @@ class StackPhaseMachine {
 };
 
 // The success test on one state: A's centre within `horizontal` m of B's axis, its
-// height above B's centre within `vertical` m of one cube size, A's up axis within
-// `tilt` rad of B's (and of vertical), and the gripper open wider than a cube (so A rests,
-// it is not held).
+// height above B's centre within `vertical` m of one cube size, each cube's face axis
+// nearest the vertical within `tilt` rad of it (a cube rests on any face), and the
+// gripper open wider than `min_opening` (so A rests, it is not held).
 struct StackSuccessTest {
   double horizontal = 0.015;
   double vertical = 0.006;

@@ -14,7 +14,7 @@
 // a stream of its own, so the same seed gives the same dataset, bit for bit (for one
 // build of MuJoCo; episodes run in parallel, each on its own simulation).
 //
-//   hpn::models::StackOptions options;              // 6 operators, 4 tasks, 30,720 transitions
+//   hpn::models::StackOptions options;              // 6 operators, 4 tasks, 38,400 transitions
 //   hpn::Dataset d = hpn::models::GenerateStack(options, /*seed=*/0);
 #ifndef HPN_MODELS_STACK_WORLD_H_
 #define HPN_MODELS_STACK_WORLD_H_
@@ -46,8 +46,13 @@ struct StackOptions {
   double start_noise = 0.05;          // rad, std of the start posture around home
   StackPhysics::Parameters physics;
   StackSuccessTest success;
+  // The aims of the canonical phase machine: the recorded command u follows it, and it is
+  // the closed-loop commander.
+  StackAims canonical_aims;
   std::string mjcf;                   // MJCF text of the scene; empty = the embedded one
 
+  // The small world of tests and --quick runs: 3 operators x 2 tasks x 2 episodes.
+  static StackOptions Small();
   int num_episodes() const { return num_operators * num_tasks * episodes_per_operator_task; }
   // Throws std::invalid_argument / std::domain_error naming the bad option.
   void Validate() const;
@@ -68,8 +73,9 @@ Dataset GenerateStack(const StackWorld& world);
 Dataset GenerateStack(const StackOptions& options, uint64_t seed);
 
 // `count` further episodes of the world, for adaptation or evaluation: episode ids
-// first_id, first_id + 1, ..., operator i % K and task (i / K) % T, each from its own
-// stream as GenerateStack's (ids past the corpus's give fresh episodes).
+// first_id, first_id + 1, ..., operator i % K and task (i / K) % T, each drawn from the
+// stream of its id (the corpus's episodes use the same rule for their own ids, with the
+// task varying fastest, so take ids past the corpus's: they give fresh episodes).
 Dataset GenerateStackEpisodes(const StackWorld& world, int count, int64_t first_id);
 
 // The world's options, habits, tasks and MJCF text, as stored in world_config_json.

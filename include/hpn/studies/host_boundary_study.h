@@ -11,8 +11,10 @@
 //             |grip(f(z, a)) - u_target|^2 + w^2 |a|^2 (Ceres, numeric derivatives;
 //             grip() is the arm's forward kinematics), the gripper as u says
 //
-// Read: stacked success and the tracking error (mean |grip - u_target| over the
-// episodes' steps, m) under each f, and scrambled / intact of the tracking error.
+// Read: stacked success and the tracking error (mean over the episodes' steps of
+// |grip(z'_t) - u_t's target|, m: where the action brought the grip site against where
+// the command asked) under each f, and tracking_ratio, scrambled / intact of the tracking
+// error per seed (the report's mean is the mean of the per-seed ratios).
 //
 //   nlohmann::json r = RunHostBoundaryStudy(HostBoundaryStudyOptions{}, context);
 #ifndef HPN_STUDIES_HOST_BOUNDARY_STUDY_H_
@@ -36,7 +38,7 @@ struct HostBoundaryStudyOptions {
   models::AdaptationOptions adaptation = StackClosedLoopStudyOptions::DefaultAdaptation();
   int adaptation_steps = 6000;
   double planner_action_weight = 0.05;  // w: keeps the under-determined solve near a = 0
-  int planner_iterations = 20;
+  int planner_iterations = 10;       // Ceres iterations per control step
 
   void Validate() const;
   nlohmann::json ToJson() const;
@@ -46,7 +48,8 @@ struct HostBoundaryStudyOptions {
 // longer knows the physics.
 models::DynamicsModel ScrambledDynamics(const models::DynamicsModel& f, uint64_t seed);
 
-// The one-step planner through f as a controller (see the header comment).
+// The one-step planner through f as a controller (see the header comment); f and world
+// must outlive it.
 models::StackController OneStepPlanner(const models::DynamicsModel& f, const models::StackWorld& world,
                                        double action_weight, int iterations);
 

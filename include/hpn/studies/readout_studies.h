@@ -1,6 +1,7 @@
 // hpn/studies/readout_studies.h: the readouts of docs/method.md §3 as studies over seeds.
 //
 //   InterventionsOverSeeds   shuffle, mix, swap_user, zero ratios of f        (`hpn intervene`)
+//   PredictiveSpreadOverSeeds  the predictive spread of f, three conditions    (`hpn intervene --spread`)
 //   MultistepOverSeeds       f unrolled H steps, shuffled / true sequences     (`hpn multistep`)
 //   LouoOverSeeds            leave one operator out: f from others vs self     (`hpn louo`)
 //   FingerprintOverSeeds     operators from a pooled policy's residuals        (`hpn fingerprint`)
@@ -18,6 +19,7 @@
 
 #include "hpn/dataset.h"
 #include "hpn/inference/interventions.h"
+#include "hpn/inference/predictive_spread.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/multistep.h"
 #include "hpn/models/louo.h"
@@ -29,6 +31,11 @@ struct InterventionsStudy {
   nlohmann::json report;                                // kind "intervene"
   std::optional<inference::InterventionReport> first;  // the first seed's per-item records
 };
+// {"habit_mixture", "true_action", "idle", "states", ...} as means over `seeds` (the
+// states and draws), with "std"; no stamp (it goes into another report).
+nlohmann::json PredictiveSpreadOverSeeds(inference::DynamicsView dynamics, const TransitionTable& data,
+                                         inference::PredictiveSpreadOptions options, const std::vector<uint64_t>& seeds);
+
 InterventionsStudy InterventionsOverSeeds(inference::DynamicsView dynamics, const TransitionTable& data,
                                           inference::InterventionOptions options, const std::vector<uint64_t>& seeds,
                                           const StudyContext& context = {});

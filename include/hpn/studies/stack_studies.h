@@ -37,6 +37,15 @@
 
 namespace hpn::studies {
 
+// Episode ids of the episodes the studies draw beyond a corpus (whose ids start at 0):
+// adaptation demonstrations, and closed-loop evaluation episodes.
+inline constexpr int64_t kStackDemonstrationIds = 1'000'000;
+inline constexpr int64_t kStackEvaluationIds = 2'000'000;
+
+// Epochs of `batch_size` over `transitions` that make at least `steps` Adam steps: how a
+// study holds the number of steps fixed across regimes and data sizes.
+int EpochsForSteps(int64_t steps, int64_t transitions, int batch_size);
+
 struct StackStudyOptions {
   models::StackOptions world;
   double test_fraction = 0.25;  // of the episodes
@@ -89,6 +98,8 @@ struct StackKernelStudyOptions {
   int rollout_horizon = 5;
   KernelReadoutOptions readouts;
 
+  // Throws std::invalid_argument / std::domain_error naming the bad option, before any work.
+  void Validate() const;
   nlohmann::json ToJson() const;
 };
 
@@ -99,12 +110,16 @@ nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const
 // Makes a fresh controller for each evaluation episode (a controller keeps memory).
 using StackControllerFactory = std::function<models::StackController(int64_t episode_id)>;
 
-// The interface g as a controller: a = g([z; u]).
+// The interface g as a controller: a = g([z; u]). g must outlive the controller.
 models::StackController InterfaceController(const models::RegressionNetwork& g);
 
 // `episodes` closed-loop episodes of `world` (ids first_id, first_id + 1, ..., task i % T),
-// in parallel: {"success_rate", "successes", "episodes", "records": [{episode_id, task_id,
-// success, final_phase}]}.
+// in parallel.
+std::vector<Episode> RunClosedLoop(const models::StackWorld& world, const StackControllerFactory& controller,
+                                   int episodes, int64_t first_id);
+
+// RunClosedLoop's episodes summarised: {"success_rate", "successes", "episodes",
+// "records": [{episode_id, task_id, success, final_phase}]}.
 nlohmann::json EvaluateClosedLoop(const models::StackWorld& world, const StackControllerFactory& controller,
                                   int episodes, int64_t first_id);
 
