@@ -116,11 +116,13 @@ TEST(Cli, StackGenerateAdaptSaveInterfaceRollout) {
   EXPECT_EQ(r["per_seed"][0]["records"][0]["episode_id"].get<int64_t>() + 100000,
             r["per_seed"][1]["records"][0]["episode_id"].get<int64_t>());  // each seed its own episodes
   // Without --interface: the scripted ceiling on the default stack world.
-  const Result ceiling = RunHpn("rollout --controller scripted --episodes 1 -q --out " + report);
+  const Result ceiling = RunHpn("rollout --controller scripted --episodes 1 --seed 5 -q --out " + report);
   ASSERT_EQ(ceiling.exit_code, 0) << ceiling.out;
+  EXPECT_EQ(testing::ReadJsonFile(report)["seeds"], nlohmann::json::array({5}));
   // Bad input: a dynamics file given as the interface, a missing interface.
   for (const std::string& bad : {"rollout --interface " + f + " --out " + report, "rollout --out " + report,
-                                 "rollout --world arm7 --controller scripted --out " + report}) {
+                                 "rollout --world arm7 --controller scripted --out " + report,
+                                 "rollout --controller random --seed 1 --seeds 2,3 --out " + report}) {
     const Result r2 = RunHpn(bad);
     EXPECT_EQ(r2.exit_code, 2) << bad << r2.out;
     EXPECT_EQ(CountLines(r2.out), 1u) << bad << r2.out;

@@ -1,4 +1,4 @@
-// hpn rollout --world stack --interface G --episodes 40 --seeds 0,1,2,3 --out report.json
+// hpn rollout --world stack --interface G --episodes 40 --seeds 0,1,2,3 (or --seed S) --out report.json
 // Closed-loop episodes of the stack world: the world's commander gives u from the state,
 // the controller (the adapted interface g of hpn adapt --save-interface, or the scripted
 // operators, or random actions) the action; success per episode and its rate per seed.
@@ -16,17 +16,18 @@
 namespace hpn::cli {
 
 int RunRollout(const Args& args) {
-  std::string world_name = "stack", interface_path, controller = "interface", seeds_text = "0", out;
+  std::string world_name = "stack", interface_path, controller = "interface", out;
   int episodes = 40;
+  SeedsFlags seed_flags("0");
   Flags flags("rollout", "--world stack --interface G --episodes N --seeds S,... --out R");
   flags.Add("world", &world_name, "world to run in closed loop (stack)")
       .Add("controller", &controller, "interface (g of --interface), scripted (the world's operators: the ceiling) "
                                       "or random; without --interface the world is the default stack world of seed 0")
       .Optional("interface", &interface_path, "adapted interface g (hpn adapt --save-interface); its file names the world")
       .Add("episodes", &episodes, "closed-loop episodes per seed")
-      .Add("seeds", &seeds_text, "seeds: each draws its own evaluation episodes (placements, noise)")
       .Required("out", &out, "report to write (JSON; - for standard output)")
       .Switch("quiet,q", "print nothing on success");
+  seed_flags.Add(flags, " (each draws its own evaluation episodes: placements, noise)");
   if (!flags.Parse(args)) return 0;
   if (world_name != "stack") flags.Fail("--world is '" + world_name + "', but only stack has a closed loop");
   if (controller != "interface" && controller != "scripted" && controller != "random") {
@@ -37,9 +38,10 @@ int RunRollout(const Args& args) {
   if (episodes < 1 || episodes > 100000) {
     flags.Fail("--episodes is " + std::to_string(episodes) + ", but must be between 1 and 100000");
   }
-  const std::vector<int> seed_list = ParseIntList(flags, "seeds", seeds_text, 0);
-  const std::vector<uint64_t> seeds(seed_list.begin(), seed_list.end());
-  flags.Check([&] { studies::CheckSeeds(seeds); });
+  const std::vector<uint64_t> seeds = seed_flags.Seeds(flags);
+  for (const uint64_t s : seeds) {
+    if (s > 1'000'000) flags.Fail("--seeds has " + std::to_string(s) + ", but rollout seeds must be at most 1000000");
+  }
   flags.CheckOutput("out", out);
 
   // The world: the interface's own (where it was adapted), else the default stack world.
