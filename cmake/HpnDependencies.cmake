@@ -63,6 +63,10 @@ hpn_find(TBB "oneTBB" "libtbb-dev")
 # MuJoCo's config needs OpenGL and qhull's headers, which libmujoco-dev does not pull in.
 hpn_find(OpenGL "OpenGL headers (for MuJoCo's CMake config)" "libgl-dev libopengl-dev")
 hpn_find(mujoco "MuJoCo 2.2" "libmujoco-dev libqhull-dev" 2.2)
+# Rendered observations: MuJoCo draws through OSMesa, in software (no display, no GPU).
+hpn_find_pkgconfig(OSMESA osmesa "OSMesa (offscreen OpenGL)" "libosmesa6-dev")
+# PNG figures of rendered frames in the reports.
+hpn_find(PNG "libpng" "libpng-dev")
 
 # PLplot's CMake config is broken on Debian 12; pkg-config works.
 hpn_find_pkgconfig(PLPLOTCXX plplot-c++ "PLplot (C++)" "libplplot-dev")

@@ -1,11 +1,25 @@
 # hpn_models: worlds, dynamics, habit and flow models.
-# The stack world's MJCF scene, embedded as text (edit models/stack/stack.xml).
-file(READ "${CMAKE_CURRENT_SOURCE_DIR}/stack/stack.xml" HPN_STACK_MJCF)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/stack/stack.xml")
-configure_file("${PROJECT_SOURCE_DIR}/cmake/stack_mjcf.cc.in" "${CMAKE_CURRENT_BINARY_DIR}/stack_mjcf.cc" @ONLY)
+# MJCF scenes embedded as text, so the library needs no files at run time: the stack
+# world's (models/stack/stack.xml) and arm7's camera scene (models/arm7/arm7_scene.xml).
+function(hpn_embed_mjcf source header function output)
+  file(READ "${CMAKE_CURRENT_SOURCE_DIR}/${source}" HPN_MJCF_TEXT)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${source}")
+  set(HPN_MJCF_SOURCE "models/${source}")
+  set(HPN_MJCF_HEADER "${header}")
+  set(HPN_MJCF_FUNCTION "${function}")
+  configure_file("${PROJECT_SOURCE_DIR}/cmake/embedded_mjcf.cc.in" "${CMAKE_CURRENT_BINARY_DIR}/${output}" @ONLY)
+endfunction()
+hpn_embed_mjcf(stack/stack.xml hpn/models/stack_physics.h EmbeddedStackMjcf stack_mjcf.cc)
+hpn_embed_mjcf(arm7/arm7_scene.xml hpn/models/observation_model.h EmbeddedArm7SceneMjcf arm7_scene_mjcf.cc)
 
 add_library(hpn_models
   "${CMAKE_CURRENT_BINARY_DIR}/stack_mjcf.cc"
+  "${CMAKE_CURRENT_BINARY_DIR}/arm7_scene_mjcf.cc"
+  mujoco_support.cc
+  nuisance.cc
+  observation_model.cc
+  rendered_observations.cc
+  scene_renderer.cc
   stack_operator.cc
   stack_physics.cc
   stack_task.cc
@@ -16,6 +30,9 @@ add_library(hpn_models
   arm7_task.cc
   arm7_world.cc
   adaptation.cc
+  conv2d.cc
+  pixel_model.cc
+  pixel_network.cc
   block_predictor.cc
   diagonal_gaussian.cc
   flow_matching.cc
@@ -39,4 +56,4 @@ add_library(hpn_models
 add_library(hpn::models ALIAS hpn_models)
 target_link_libraries(hpn_models
   PUBLIC hpn
-  PRIVATE PkgConfig::LEMON mujoco::mujoco TBB::tbb $<BUILD_INTERFACE:hpn_compile_options>)
+  PRIVATE PkgConfig::LEMON PkgConfig::OSMESA mujoco::mujoco TBB::tbb $<BUILD_INTERFACE:hpn_compile_options>)

@@ -11,6 +11,7 @@
 
 #include "hpn/internal/check.h"
 #include "hpn/rng.h"
+#include "mujoco_support.h"
 
 namespace hpn::models {
 
@@ -21,36 +22,6 @@ constexpr const char* kJointNames[StackPhysics::kJoints] = {"joint1", "joint2", 
                                                             "joint5", "joint6", "joint7"};
 constexpr const char* kFingerNames[2] = {"finger_left", "finger_right"};
 constexpr const char* kCubeNames[2] = {"cube_a", "cube_b"};
-
-std::shared_ptr<const mjModel> Compile(std::string_view mjcf) {
-  // MuJoCo 2.2 compiles MJCF text only from a (virtual) file.
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  const char* name = "stack.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(mjcf.size())) != 0) {
-    internal::ThrowInvalidArgument(kClass, "mjcf", "could not be staged for MuJoCo (" +
-                                                       std::to_string(mjcf.size()) + " bytes).");
-  }
-  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], mjcf.data(), mjcf.size());
-  char error[1024] = "";
-  mjModel* model = mj_loadXML(name, vfs.get(), error, sizeof error);
-  mj_deleteVFS(vfs.get());
-  if (model == nullptr) {
-    std::string message(error);
-    std::replace(message.begin(), message.end(), '\n', ' ');
-    internal::ThrowInvalidArgument(kClass, "mjcf", "does not compile: " + message);
-  }
-  return std::shared_ptr<const mjModel>(model, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
-}
-
-// MuJoCo prints its warnings on standard output and appends them to MUJOCO_LOG.TXT in the
-// working directory; hpn reads the warning counters instead (Step throws), so the text
-// goes to standard error, never into a dataset written to standard output.
-void WarningToStderr(const char* message) { std::fprintf(stderr, "MuJoCo: %s\n", message); }
-
-struct RouteMujocoWarnings {
-  RouteMujocoWarnings() { mju_user_warning = WarningToStderr; }
-};
 
 int WarningCount(const mjData* d) {
   int total = 0;
@@ -78,9 +49,9 @@ void StackPhysics::Parameters::Validate() const {
 void StackPhysics::DataDeleter::operator()(mjData* d) const { mj_deleteData(d); }
 
 StackPhysics::StackPhysics(const Parameters& parameters, std::string_view mjcf) : p_(parameters) {
-  static const RouteMujocoWarnings route;
+  mujoco_support::RouteMujocoWarningsToStderr();
   p_.Validate();
-  model_ = Compile(mjcf.empty() ? EmbeddedStackMjcf() : mjcf);
+  model_ = mujoco_support::CompileMjcf(mjcf.empty() ? EmbeddedStackMjcf() : mjcf, kClass);
   data_.reset(mj_makeData(model_.get()));
   ReadLayout();
   mj_forward(model_.get(), data_.get());

@@ -57,18 +57,25 @@ nlohmann::json TrainSummary::ToJson() const {
           {"validation_loss", validation}};
 }
 
-AdamState::AdamState(int64_t size) : m_(Eigen::VectorXd::Zero(size)), v_(Eigen::VectorXd::Zero(size)) {}
+template <typename Scalar>
+BasicAdamState<Scalar>::BasicAdamState(int64_t size) : m_(Vector::Zero(size)), v_(Vector::Zero(size)) {}
 
-void AdamState::Step(const TrainOptions& options, double learning_rate, const Eigen::VectorXd& gradient,
-                     Eigen::VectorXd* x) {
+template <typename Scalar>
+void BasicAdamState<Scalar>::Step(const TrainOptions& options, double learning_rate, const Vector& gradient, Vector* x) {
   ++step_;
-  const double correction1 = 1.0 - std::pow(options.beta1, static_cast<double>(step_));
-  const double correction2 = 1.0 - std::pow(options.beta2, static_cast<double>(step_));
-  m_ = options.beta1 * m_ + (1.0 - options.beta1) * gradient;
-  v_ = options.beta2 * v_ + (1.0 - options.beta2) * gradient.cwiseAbs2();
-  if (options.weight_decay > 0.0) *x *= 1.0 - learning_rate * options.weight_decay;
-  x->array() -= learning_rate * (m_.array() / correction1) / ((v_.array() / correction2).sqrt() + options.epsilon);
+  const Scalar beta1(options.beta1), beta2(options.beta2);
+  const Scalar correction1 = static_cast<Scalar>(1.0 - std::pow(options.beta1, static_cast<double>(step_)));
+  const Scalar correction2 = static_cast<Scalar>(1.0 - std::pow(options.beta2, static_cast<double>(step_)));
+  m_ = beta1 * m_ + (Scalar(1) - beta1) * gradient;
+  v_ = beta2 * v_ + (Scalar(1) - beta2) * gradient.cwiseAbs2();
+  if (options.weight_decay > 0.0) *x *= static_cast<Scalar>(1.0 - learning_rate * options.weight_decay);
+  // The float64 expression is the one every stored figure was trained with: keep its order.
+  x->array() -= static_cast<Scalar>(learning_rate) * (m_.array() / correction1) /
+                ((v_.array() / correction2).sqrt() + static_cast<Scalar>(options.epsilon));
 }
+
+template class BasicAdamState<float>;
+template class BasicAdamState<double>;
 
 TrainSummary MinimizeWithAdam(const std::vector<ParameterBlock>& blocks, int64_t num_samples,
                               Objective& objective, const TrainOptions& options) {

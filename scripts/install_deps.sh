@@ -19,6 +19,7 @@ PACKAGES=(
   libboost-program-options-dev libboost-math-dev
   liblemon-dev libhdf5-dev nlohmann-json3-dev libtbb-dev
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev  # the stack world; MuJoCo's CMake config needs GL and qhull headers
+  libosmesa6-dev libpng-dev  # rendered observations (MuJoCo offscreen through OSMesa) and their PNG figures
   libplplot-dev plplot-driver-cairo gnuplot-nox
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-h5py  # tests: the HDF5 layout must be readable without hpn

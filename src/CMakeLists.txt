@@ -6,7 +6,9 @@ add_library(hpn
   dataset_io.cc
   error.cc
   hdf5_dataset_io.cc
+  hdf5_observations.cc
   metadata_json.cc
+  png_image.cc
   progress.cc
   report.cc
   rng.cc
@@ -27,4 +29,4 @@ target_include_directories(hpn PUBLIC
 target_compile_definitions(hpn PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
 target_link_libraries(hpn
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE HDF5::HDF5 Boost::headers $<BUILD_INTERFACE:hpn_compile_options>)
+  PRIVATE HDF5::HDF5 PNG::PNG Boost::headers $<BUILD_INTERFACE:hpn_compile_options>)

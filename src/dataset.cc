@@ -1,5 +1,6 @@
 #include "hpn/dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -175,6 +176,27 @@ void CheckPhases(const Episode& e, std::optional<int> waypoints, const std::stri
   }
 }
 
+void CheckObservations(const ObservationMetadata& o, const std::string& source) {
+  if (o.empty()) return;
+  const auto fail = [&](const std::string& field, const std::string& what) {
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, field}, what);
+  };
+  for (size_t i = 0; i < o.cameras.size(); ++i) {
+    if (o.cameras[i].empty() || o.cameras[i].find('/') != std::string::npos) {
+      fail("cameras", "camera " + std::to_string(i) + " is '" + o.cameras[i] + "': a camera name is non-empty, without '/'");
+    }
+    if (std::find(o.cameras.begin(), o.cameras.begin() + i, o.cameras[i]) != o.cameras.begin() + i) {
+      fail("cameras", "camera '" + o.cameras[i] + "' is named twice");
+    }
+  }
+  // 4096 px a side is far beyond what hpn renders; a corrupted size must not size an allocation.
+  if (o.image_height < 1 || o.image_width < 1 || o.image_height > 4096 || o.image_width > 4096) {
+    fail("image_height", "frames are " + std::to_string(o.image_height) + " x " + std::to_string(o.image_width) +
+                             " px, but must be 1..4096 a side");
+  }
+  if (o.nuisance_names.empty()) fail("nuisance_names", "the file names no nuisance parameters for its frames");
+}
+
 }  // namespace
 
 void ValidateDataset(const Dataset& dataset, const std::string& source) {
@@ -189,6 +211,7 @@ void ValidateDataset(const Dataset& dataset, const std::string& source) {
   CheckNames(m.state, source, "state");
   CheckNames(m.action, source, "action");
   CheckNames(m.command, source, "command");
+  CheckObservations(m.observations, source);
   if (m.operator_names.empty()) {
     throw DatasetError(DatasetErrorKind::kMissingField, {source, "operator_names"},
                        "the dataset names no operators");

@@ -204,6 +204,13 @@ nlohmann::json SummarizeDataset(const Dataset& d) {
                             std::accumulate(recorded.begin(), recorded.end(), int64_t{0}))},
       {"operators", operators},
       {"tasks", tasks},
+      {"observations", m.observations.empty()
+                           ? nlohmann::json(nullptr)
+                           : nlohmann::json{{"cameras", m.observations.cameras},
+                                            {"image_height", m.observations.image_height},
+                                            {"image_width", m.observations.image_width},
+                                            {"frames_per_camera", d.num_transitions() + static_cast<int64_t>(d.episodes.size())},
+                                            {"nuisance_names", m.observations.nuisance_names}}},
   };
 }
 
@@ -227,7 +234,15 @@ std::string FormatDatasetSummary(const nlohmann::json& s) {
       << s["num_episodes"].get<int64_t>() << " episodes; " << s["num_operators"].get<int>()
       << " operators, " << s["num_tasks"].get<int>() << " tasks; state "
       << s["state_dim"].get<int>() << ", action " << s["action_dim"].get<int>()
-      << ", command " << s["command_dim"].get<int>() << " dims\n\n";
+      << ", command " << s["command_dim"].get<int>() << " dims\n";
+  if (const auto& o = s["observations"]; !o.is_null()) {
+    std::string cameras;
+    for (const auto& c : o["cameras"]) cameras += (cameras.empty() ? "" : ", ") + c.get<std::string>();
+    out << "rendered frames: " << o["frames_per_camera"].get<int64_t>() << " per camera (" << cameras << "), "
+        << o["image_height"].get<int>() << " x " << o["image_width"].get<int>() << " px, "
+        << o["nuisance_names"].size() << " nuisance values per frame\n";
+  }
+  out << "\n";
   const std::string unit = s["action_units"].empty() ? "" : s["action_units"][0];
   const bool has_success = !s["success_rate"].is_null();
   std::snprintf(line, sizeof line, "%-10s %9s %12s %16s %16s%s\n", "operator", "episodes",

@@ -200,7 +200,7 @@ TEST(CsvDatasetIo, RejectsDimensionMismatchBetweenMetadataAndColumns) {
 TEST(CsvDatasetIo, RejectsAFloatWhereTheMetadataHasAnInteger) {
   // JSON 1e30 would be cast to int, which is undefined behaviour.
   const DatasetError e = ExpectRejected(
-      InMetadata("\"format_version\":2", "\"format_version\":1e30"), DatasetErrorKind::kCorrupted);
+      InMetadata("\"format_version\":" + std::to_string(kDatasetFormatVersion), "\"format_version\":1e30"), DatasetErrorKind::kCorrupted);
   EXPECT_EQ(e.where().field, "metadata.format_version") << e.what();
 }
 

@@ -15,7 +15,7 @@ with tempfile.TemporaryDirectory() as folder:
                     "--quiet"], check=True)
     with h5py.File(path, "r") as f:
         assert f.attrs["hpn_format"] == "hpn.dataset"
-        assert f.attrs["format_version"] == 2
+        assert f.attrs["format_version"] == 3
         assert list(f.attrs["state_names"])[0] == "joint0"
         config = json.loads(f.attrs["world_config"])
         assert config["num_operators"] == 3
@@ -43,5 +43,21 @@ with tempfile.TemporaryDirectory() as folder:
         assert demo["actions"].shape == (200, 8)
         assert demo.attrs["success"] in (0, 1)
         assert json.loads(f.attrs["world_config"])["mjcf"].startswith("<!--")
+    # Rendered frames: (T + 1, H, W, 3) uint8 per camera, one frame per chunk, and c per frame.
+    path = os.path.join(folder, "p.h5")
+    subprocess.run([os.environ["HPN_TOOL"], "generate", "--seed", "4", "--out", path, "--operators", "2",
+                    "--tasks", "1", "--episodes", "1", "--steps", "6", "--render", "cam0,cam1",
+                    "--image-size", "16", "--quiet"], check=True)
+    with h5py.File(path, "r") as f:
+        assert list(f.attrs["cameras"]) == ["cam0", "cam1"]
+        obs = f["data/demo_1/obs"]
+        rgb = obs["cam1_rgb"]
+        assert rgb.shape == (7, 16, 16, 3) and rgb.dtype == np.uint8, (rgb.shape, rgb.dtype)
+        assert rgb.chunks == (1, 16, 16, 3) and rgb.compression == "gzip"
+        nuisance = obs["cam1_nuisance"]
+        assert nuisance.shape == (7, len(nuisance.attrs["names"])) and nuisance.dtype == np.float64
+        assert list(nuisance.attrs["names"]) == list(f.attrs["nuisance_names"])
+        assert rgb[:].std() > 1.0  # a picture, not a blank
+        assert json.loads(f.attrs["render_config"])["image_size"] == 16
 print("h5py read the dataset")
 sys.exit(0)

@@ -1,5 +1,5 @@
 // The studies layer's reverse scoring: what a seed repeats, and the intervals' resampling
-// units (docs/method.md §2.6, §7).
+// units (docs/method.md §2.6, §8).
 #include <string>
 #include <vector>
 

@@ -30,7 +30,8 @@ namespace hpn {
 // Version of the on-disk layout written by this build (HDF5 and CSV alike). Readers
 // accept files of this version or older; newer files are refused. Version 2 added the
 // episodes' `success` (an HDF5 attribute, a CSV column); version 1 files read without it.
-inline constexpr int kDatasetFormatVersion = 2;
+// Version 3 added rendered observations (HDF5 only; hpn/observations.h).
+inline constexpr int kDatasetFormatVersion = 3;
 
 // Names and units of the components of one vector quantity (e.g. the state).
 struct NamedDimensions {
@@ -38,6 +39,17 @@ struct NamedDimensions {
   std::vector<std::string> units;
 
   int size() const { return static_cast<int>(names.size()); }
+};
+
+// What a file's rendered observations are (hpn/observations.h); empty cameras: none.
+struct ObservationMetadata {
+  std::vector<std::string> cameras;         // e.g. cam0, cam1
+  int image_height = 0;                     // px
+  int image_width = 0;                      // px
+  std::vector<std::string> nuisance_names;  // the P components of c, per frame
+  std::string render_config_json;           // how the frames were made (renderer, ranges, seed)
+
+  bool empty() const { return cameras.empty(); }
 };
 
 struct DatasetMetadata {
@@ -52,6 +64,7 @@ struct DatasetMetadata {
   std::vector<std::string> operator_names;  // index = operator id, size K
   std::vector<std::string> task_names;      // index = task id
   std::string world_config_json;   // the generator's full configuration, as JSON text
+  ObservationMetadata observations;  // rendered frames in the file, if any
 
   int num_operators() const { return static_cast<int>(operator_names.size()); }
   int num_tasks() const { return static_cast<int>(task_names.size()); }

@@ -1,9 +1,9 @@
 // hpn/dataset_io.h: read and write datasets as HDF5 (.h5, .hdf5) or CSV (.csv).
 //
-// HDF5 layout (format version 2), in the style of robomimic's files and readable with
+// HDF5 layout (format version 3), in the style of robomimic's files and readable with
 // h5py alone:
 //
-//   /                      attrs: hpn_format = "hpn.dataset", format_version = 2,
+//   /                      attrs: hpn_format = "hpn.dataset", format_version = 3,
 //                                 world, seed, dt, command_level, world_config (JSON),
 //                                 state_names, state_units, action_names, action_units,
 //                                 command_names, command_units, operator_names,
@@ -17,17 +17,26 @@
 //     commands     (T, command_dim)  float64
 //     steps        (T,)              int64
 //     phases       (T,)              int32
+//     obs/<camera>_rgb       (T + 1, H, W, 3)  uint8, one frame per chunk, gzip
+//     obs/<camera>_nuisance  (T + 1, P)        float64, attr names (P strings)
+//
+// The obs group and the root attributes cameras, image_height, image_width,
+// nuisance_names and render_config are there only in a file with rendered frames
+// (hpn/observations.h: frame t shows z_t, frame t + 1 the next state). ReadDataset never
+// reads the frames, and a Dataset holds none: WriteDataset writes the transitions alone
+// (the FrameSource overload in hpn/observations.h writes frames). CSV holds no frames.
 //
 // CSV layout: two comment lines, then a header and one row per transition:
 //
-//   # hpn.dataset format_version=2
+//   # hpn.dataset format_version=3
 //   # metadata={...one line of JSON: the fields of DatasetMetadata...}
 //   episode,operator,task,step,phase,success,state.<name>...,action.<name>...,
 //       next_state.<name>...,command.<name>...
 //
 // (success: 1, 0, or empty where the world records none, the same on every row of an
 // episode.) Version 1 files, without success, still read: an HDF5 file without the
-// attribute, a CSV file without the column.
+// attribute, a CSV file without the column; version 2 files are version 3 files without
+// frames.
 //
 // Doubles are written in their shortest exact form, so a round trip is bit-exact.
 //

@@ -1,4 +1,4 @@
-// hpn/report.h: JSON reports (docs/method.md §7) and dataset summaries.
+// hpn/report.h: JSON reports (docs/method.md §8) and dataset summaries.
 //
 // A report is a JSON object with stable keys, the configuration and the seed that made
 // it. Reports are written atomically (hpn/atomic_file.h), keys sorted, two-space indent,

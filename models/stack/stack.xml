@@ -5,16 +5,25 @@
      servos (the action is a joint velocity), the fingers by one position servo each
      (the gripper command is the opening as a fraction of 8 cm). hpn cancels gravity on
      the arm's joints, as the real arm's controller does, so a = 0 holds the arm still.
-     Only the hand, the fingers, the cubes and the table collide. -->
+     Only the hand, the fingers, the cubes and the table collide. The materials robot,
+     floor and backdrop, the light "key" and the cameras cam0 / cam1 are where the
+     renderer applies the nuisance c (docs/method.md §7); none of them touches the physics. -->
 <mujoco model="hpn_stack">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="10"/>
   <visual>
     <global offwidth="640" offheight="480"/>
+    <quality shadowsize="1024" offsamples="0"/>
+    <headlight ambient="0.25 0.25 0.25" diffuse="0.2 0.2 0.2" specular="0 0 0"/>
   </visual>
+  <asset>
+    <material name="robot" rgba="0.92 0.92 0.95 1" specular="0.3"/>
+    <material name="floor" rgba="0.55 0.45 0.35 1" specular="0"/>
+    <material name="backdrop" rgba="0.35 0.4 0.5 1" specular="0"/>
+  </asset>
   <default>
     <joint damping="0.5" armature="0.1"/>
-    <geom contype="0" conaffinity="0" rgba="0.92 0.92 0.95 1"/>
+    <geom contype="0" conaffinity="0" material="robot"/>
     <default class="collide">
       <geom contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" solref="0.01 1" solimp="0.95 0.99 0.001"/>
     </default>
@@ -23,10 +32,13 @@
     </default>
   </default>
   <worldbody>
-    <light name="key" pos="0.5 -0.5 1.5" dir="-0.3 0.3 -1" diffuse="0.8 0.8 0.8"/>
-    <geom name="table" class="collide" type="plane" size="1.2 1.2 0.05" rgba="0.55 0.45 0.35 1"/>
-    <camera name="cam0" pos="1.3 -0.6 0.7" xyaxes="0.42 0.91 0 -0.35 0.16 0.92"/>
-    <camera name="cam1" pos="1.2 0.8 0.6" xyaxes="-0.55 0.83 0 -0.3 -0.2 0.93"/>
+    <light name="key" directional="true" pos="0.5 -0.5 1.5" dir="-0.3 0.3 -1" diffuse="0.8 0.8 0.8"/>
+    <geom name="table" class="collide" type="plane" size="1.2 1.2 0.05" material="floor"/>
+    <geom name="backdrop_back" type="box" size="0.01 1.5 0.8" pos="-0.9 0 0.8" material="backdrop"/>
+    <geom name="backdrop_left" type="box" size="1.5 0.01 0.8" pos="0.3 1.4 0.8" material="backdrop"/>
+    <geom name="backdrop_right" type="box" size="1.5 0.01 0.8" pos="0.3 -1.4 0.8" material="backdrop"/>
+    <camera name="cam0" pos="1.55 -0.75 0.95" xyaxes="0.514 0.857 0 -0.371 0.223 0.901"/>
+    <camera name="cam1" pos="1.3 1.0 0.8" xyaxes="-0.707 0.707 0 -0.256 -0.256 0.932"/>
     <body name="link0">
       <geom type="cylinder" size="0.07 0.07" pos="0 0 0.07"/>
       <body name="link1" pos="0 0 0.333">

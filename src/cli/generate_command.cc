@@ -1,4 +1,5 @@
 // hpn generate --world arm7|stack --seed S --out FILE [sizes] [--command LEVEL]
+//   [--render cam0,cam1 --image-size 64]
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -9,7 +10,10 @@
 #include "flags.h"
 #include "hpn/atomic_file.h"
 #include "hpn/dataset_io.h"
+#include "hpn/progress.h"
+#include "hpn/internal/comma_list.h"
 #include "hpn/models/arm7_world.h"
+#include "hpn/models/rendered_observations.h"
 #include "hpn/models/stack_world.h"
 
 namespace hpn::cli {
@@ -45,6 +49,9 @@ int RunGenerate(const Args& args) {
   Sizes sizes;
   int waypoints = 0;
   double torque_noise = 0.0;
+  std::string render;
+  models::RenderConfig rendering;
+  double nuisance_scale = 1.0;
   Flags flags("generate", "--world arm7|stack --seed S --out FILE [options]");
   flags.Add("world", &world, "world to generate: arm7 (joint space) or stack (MuJoCo, contact)")
       .Add("seed", &seed, "seed of every random choice")
@@ -59,8 +66,40 @@ int RunGenerate(const Args& args) {
       .Optional("mjcf", &mjcf_path, "stack: the scene as an MJCF file (default: the embedded models/stack/stack.xml)")
       .Optional("torque-noise", &torque_noise, "stack: std of the torque noise on each arm joint per substep, N m "
                                                "(default 0.05)", "torque_noise")
+      .Optional("render", &render, "render frames o = r(z, c) from these cameras (comma list, e.g. cam0,cam1) into "
+                                   "the HDF5 file's obs/<camera>_rgb", "cameras")
+      .Add("image-size", &rendering.options.image_size, "with --render: frame height and width, px", "image_size")
+      .Add("supersampling", &rendering.options.supersampling, "with --render: drawn at image size x this, averaged down",
+           "supersampling")
+      .Optional("render-seed", &rendering.seed, "with --render: seed of the nuisance draws (default: --seed)")
+      .Add("nuisance-scale", &nuisance_scale, "with --render: multiplies every nuisance range (0: the scene as its "
+                                              "file says in every frame, but the sensor noise pattern)")
+      .Switch("redraw-every-frame", "with --render: every frame draws its own c (default: one per episode)")
       .Switch("quiet,q", "print nothing on success");
   if (!flags.Parse(args)) return 0;
+  for (const char* flag : {"image-size", "supersampling", "render-seed", "nuisance-scale", "redraw-every-frame"}) {
+    if (!flags.Given("render") && flags.Given(flag) && !flags.Defaulted(flag)) {
+      flags.Fail(std::string("--") + flag + " needs --render");
+    }
+  }
+  if (flags.Given("render")) {
+    rendering.cameras.clear();
+    for (std::string_view camera : internal::SplitCommaList(render)) rendering.cameras.emplace_back(camera);
+    if (!flags.Given("render-seed")) rendering.seed = seed;
+    rendering.redraw_every_frame = flags.Given("redraw-every-frame");
+    if (!(nuisance_scale >= 0.0 && nuisance_scale <= 2.0)) {
+      flags.Fail("--nuisance-scale must be in [0, 2], not " + std::to_string(nuisance_scale));
+    }
+    models::NuisanceRanges& r = rendering.ranges;
+    for (double* range : {&r.light_angle, &r.light_intensity, &r.light_tint, &r.colour, &r.camera_shift,
+                          &r.camera_tilt, &r.blur_sigma, &r.noise_std}) {
+      *range *= nuisance_scale;
+    }
+    flags.Check([&] { rendering.Validate(); });
+    if (IsStandardOutput(out) || DatasetFormatFromPath(out) != DatasetFormat::kHdf5) {
+      flags.Fail("--render needs an HDF5 output (.h5 or .hdf5): CSV holds no images");
+    }
+  }
   if (world != "arm7" && world != "stack") flags.Fail("--world is '" + world + "', but must be arm7 or stack");
   const bool stack = world == "stack";
   for (const char* flag : {"mjcf", "torque-noise"}) {
@@ -96,7 +135,14 @@ int RunGenerate(const Args& args) {
     });
     dataset = models::GenerateArm7(o, seed);
   }
-  WriteDataset(*dataset, out);
+  if (flags.Given("render")) {
+    ProgressBar bar("render " + render, static_cast<int64_t>(dataset->episodes.size()), !flags.Given("quiet"));
+    flags.CheckFlag("render", [&] {
+      models::WriteRenderedDataset(*dataset, out, rendering, [&](int done) { bar.Update(done); });
+    });
+  } else {
+    WriteDataset(*dataset, out);
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!flags.Given("quiet")) {
     std::fprintf(Flags::SummaryStream(out),

@@ -1,9 +1,11 @@
 // hpn/internal/comma_list.h: "a,b,c" -> {"a", "b", "c"} (empty fields kept), for the
-// list-valued options of the CLI and the library's parsers.
+// list-valued options of the CLI and the library's parsers, and back ("a, b, c") for
+// messages.
 #ifndef HPN_INTERNAL_COMMA_LIST_H_
 #define HPN_INTERNAL_COMMA_LIST_H_
 
 #include <algorithm>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -18,6 +20,12 @@ inline std::vector<std::string_view> SplitCommaList(std::string_view text) {
     start = comma + 1;
   }
   return parts;
+}
+
+inline std::string CommaList(const std::vector<std::string>& items) {
+  std::string text;
+  for (const std::string& item : items) text += (text.empty() ? "" : ", ") + item;
+  return text;
 }
 
 }  // namespace hpn::internal

@@ -70,18 +70,22 @@ struct TrainSummary {
 };
 
 // One parameter vector's Adam moments (Kingma & Ba 2015, with AdamW's decoupled weight
-// decay): the update every hpn training loop shares.
-class AdamState {
+// decay): the update every hpn training loop shares, in float64 or float32.
+template <typename Scalar>
+class BasicAdamState {
  public:
-  explicit AdamState(int64_t size = 0);
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  explicit BasicAdamState(int64_t size = 0);
   // x -= lr * m_hat / (sqrt(v_hat) + epsilon) after folding in `gradient`.
-  void Step(const TrainOptions& options, double learning_rate, const Eigen::VectorXd& gradient,
-            Eigen::VectorXd* x);
+  void Step(const TrainOptions& options, double learning_rate, const Vector& gradient, Vector* x);
 
  private:
-  Eigen::VectorXd m_, v_;
+  Vector m_, v_;
   int64_t step_ = 0;
 };
+using AdamState = BasicAdamState<double>;
+extern template class BasicAdamState<float>;
+extern template class BasicAdamState<double>;
 
 // What is minimised: the mean loss of a minibatch and its gradient.
 class Objective {

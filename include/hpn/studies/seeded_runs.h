@@ -1,5 +1,5 @@
 // hpn/studies/seeded_runs.h: a study repeated over seeds, and the stamp every report carries
-// (docs/method.md §7).
+// (docs/method.md §8).
 //
 // A seeded report holds the mean of every figure at the top level, "std" beside it (over
 // the seeds), "per_seed" (each run's own figures), "seeds", "num_seeds" and "std_over",

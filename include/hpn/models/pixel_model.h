@@ -1,0 +1,101 @@
+// hpn/models/pixel_model.h: the joint-primary pixel model of docs/method.md §7 --
+// PixelNetwork trained to read the robot's joints from a frame and to predict the next
+// joints from the frame and the action -- and the transitions it learns from.
+//
+// Objective (per transition, in standardised joint units):
+//
+//   |probe(z) - j|^2 + |j_hat' - j'|^2
+//     + hinge_weight * max(0, hinge_margin - (|j_hat'_shuffled - j'|^2 - |j_hat' - j'|^2))
+//
+// with z = Enc(o_t), j_hat' = probe(z) + delta(z, a), and j_hat'_shuffled the same with
+// the actions of the minibatch permuted. Only transitions whose |j' - j| is at or above
+// the motion_quantile-th quantile of the training set are kept, so idle frames do not
+// dominate. Errors are reported in the data's units (rad^2 summed over the joints).
+//
+//   hpn::models::PixelSamples train = hpn::models::LoadPixelSamples(data, frames, "cam0", episodes);
+//   hpn::models::PixelModel model = hpn::models::TrainPixelModel(train, training);
+//   double mse = hpn::models::NextJointMse(model, test, test.actions);
+#ifndef HPN_MODELS_PIXEL_MODEL_H_
+#define HPN_MODELS_PIXEL_MODEL_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "hpn/dataset.h"
+#include "hpn/models/pixel_network.h"
+#include "hpn/observations.h"
+
+namespace hpn::models {
+
+// Transitions with their frames from one camera: o_t and o_{t+1} beside j, a, j'.
+struct PixelSamples {
+  int image_size = 0;
+  std::vector<uint8_t> frames;       // o_t of sample i at i x frame_bytes()
+  std::vector<uint8_t> next_frames;  // o_{t+1}
+  Eigen::MatrixXd joints;            // J x N: the state's joint coordinates
+  Eigen::MatrixXd next_joints;       // J x N
+  Eigen::MatrixXd actions;           // A x N
+  std::vector<int> episodes;         // dataset episode index of each sample
+  std::vector<int64_t> steps;        // t within its episode
+
+  int64_t size() const { return joints.cols(); }
+  size_t frame_bytes() const { return static_cast<size_t>(image_size) * image_size * 3; }
+  const uint8_t* frame(int64_t i) const { return frames.data() + i * frame_bytes(); }
+  // The samples at `indices`, in that order.
+  PixelSamples Select(const std::vector<int64_t>& indices) const;
+};
+
+// Every transition of `episodes` (indices into data.episodes) with camera `camera`'s
+// frames; the joints are the state's first `joints` dimensions (arm7's whole z, the
+// stack world's joint angles). Reads one episode's frames at a time.
+PixelSamples LoadPixelSamples(const Dataset& data, const ObservationReader& frames, const std::string& camera,
+                              const std::vector<int>& episodes, int joints = 7);
+
+struct PixelTraining {
+  PixelNetworkSpec network;      // joints, actions and image_size are set from the data
+  int epochs = 30;
+  int batch_size = 64;
+  double learning_rate = 1e-3;
+  double hinge_weight = 0.1;     // the wrong-action hinge (0: off)
+  double hinge_margin = 0.5;     // in standardised joint units, squared
+  double motion_quantile = 0.5;  // keep transitions with |j' - j| at or above this quantile (0: all)
+  uint64_t seed = 0;             // initialisation, minibatch order and shuffles
+
+  void Validate() const;
+  nlohmann::json ToJson() const;
+};
+
+struct PixelModel {
+  PixelNetwork network;
+  PixelTraining training;
+  // Standardisation: x_std = (x - mean) / scale, per dimension, from the training samples.
+  Eigen::VectorXf joint_mean, joint_scale, action_mean, action_scale;
+  std::vector<double> train_loss;  // per epoch
+  int64_t num_train_samples = 0;   // after the motion filter
+
+  // Current and next joints predicted from samples' frames o_t with `actions` (A x N; the
+  // samples' own, shuffled ones, ...), in the data's units. `frames` overrides the
+  // samples' frames when not null (the same layout: an appearance intervention).
+  void Predict(const PixelSamples& samples, const Eigen::MatrixXd& actions, Eigen::MatrixXd* joints,
+               Eigen::MatrixXd* next_joints, const std::vector<uint8_t>* frames = nullptr) const;
+};
+
+// Trains the joint-primary model on `train` (image_size from the samples). `progress` is
+// called after each epoch with the epoch and its mean loss. Throws std::invalid_argument
+// for no samples or bad options.
+PixelModel TrainPixelModel(const PixelSamples& train, const PixelTraining& training,
+                           const std::function<void(int epoch, double loss)>& progress = {});
+
+// Mean over samples of |j_hat' - j'|^2 (summed over joints, the data's units) with
+// `actions`, from the samples' frames or `frames`.
+double NextJointMse(const PixelModel& model, const PixelSamples& samples, const Eigen::MatrixXd& actions,
+                    const std::vector<uint8_t>* frames = nullptr);
+
+}  // namespace hpn::models
+
+#endif  // HPN_MODELS_PIXEL_MODEL_H_

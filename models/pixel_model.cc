@@ -1,0 +1,243 @@
+#include "hpn/models/pixel_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <string>
+
+#include "hpn/internal/check.h"
+#include "hpn/models/trainer.h"
+#include "hpn/rng.h"
+
+namespace hpn::models {
+
+namespace {
+
+constexpr int kPredictChunk = 256;  // frames per forward pass when predicting
+
+void GatherFrames(const std::vector<uint8_t>& source, size_t frame_bytes, const int64_t* indices, int count,
+                  std::vector<uint8_t>* out) {
+  out->resize(static_cast<size_t>(count) * frame_bytes);
+  for (int i = 0; i < count; ++i) {
+    std::copy_n(source.data() + indices[i] * frame_bytes, frame_bytes, out->data() + i * frame_bytes);
+  }
+}
+
+// Per-row mean and standard deviation (population; a floor keeps constant rows usable).
+void Standardisation(const Eigen::MatrixXd& x, Eigen::VectorXf* mean, Eigen::VectorXf* scale) {
+  const Eigen::VectorXd m = x.rowwise().mean();
+  const Eigen::VectorXd s = ((x.colwise() - m).array().square().rowwise().mean()).sqrt().max(1e-6);
+  *mean = m.cast<float>();
+  *scale = s.cast<float>();
+}
+
+Eigen::MatrixXf Standardise(const Eigen::MatrixXd& x, const Eigen::VectorXf& mean, const Eigen::VectorXf& scale) {
+  return ((x.cast<float>().colwise() - mean).array().colwise() / scale.array()).matrix();
+}
+
+}  // namespace
+
+PixelSamples PixelSamples::Select(const std::vector<int64_t>& indices) const {
+  PixelSamples out;
+  out.image_size = image_size;
+  const int n = static_cast<int>(indices.size());
+  GatherFrames(frames, frame_bytes(), indices.data(), n, &out.frames);
+  GatherFrames(next_frames, frame_bytes(), indices.data(), n, &out.next_frames);
+  out.joints.resize(joints.rows(), n);
+  out.next_joints.resize(next_joints.rows(), n);
+  out.actions.resize(actions.rows(), n);
+  for (int i = 0; i < n; ++i) {
+    if (indices[i] < 0 || indices[i] >= size()) {
+      hpn::internal::ThrowInvalidArgument("PixelSamples::Select", "indices", "holds " + std::to_string(indices[i]) +
+                                                                                 ", outside [0, " + std::to_string(size()) + ").");
+    }
+    out.joints.col(i) = joints.col(indices[i]);
+    out.next_joints.col(i) = next_joints.col(indices[i]);
+    out.actions.col(i) = actions.col(indices[i]);
+    out.episodes.push_back(episodes[indices[i]]);
+    out.steps.push_back(steps[indices[i]]);
+  }
+  return out;
+}
+
+PixelSamples LoadPixelSamples(const Dataset& data, const ObservationReader& frames, const std::string& camera,
+                              const std::vector<int>& episodes, int joints) {
+  if (joints < 1 || joints > data.metadata.state.size()) {
+    hpn::internal::ThrowInvalidArgument("LoadPixelSamples", "joints", "is " + std::to_string(joints) + ", but the state has " +
+                                                                          std::to_string(data.metadata.state.size()) + " dimensions.");
+  }
+  PixelSamples s;
+  s.image_size = frames.metadata().observations.image_height;
+  int64_t total = 0;
+  for (int e : episodes) total += data.episodes.at(e).num_transitions();
+  s.joints.resize(joints, total);
+  s.next_joints.resize(joints, total);
+  s.actions.resize(data.metadata.action.size(), total);
+  s.frames.reserve(static_cast<size_t>(total) * s.frame_bytes());
+  s.next_frames.reserve(static_cast<size_t>(total) * s.frame_bytes());
+  int64_t column = 0;
+  for (int e : episodes) {
+    const Episode& episode = data.episodes[e];
+    const EpisodeFrames f = frames.Read(e, camera);
+    for (int64_t t = 0; t < episode.num_transitions(); ++t, ++column) {
+      s.frames.insert(s.frames.end(), f.frame(t), f.frame(t) + f.frame_bytes());
+      s.next_frames.insert(s.next_frames.end(), f.frame(t + 1), f.frame(t + 1) + f.frame_bytes());
+      s.joints.col(column) = episode.states.col(t).head(joints);
+      s.next_joints.col(column) = episode.next_states.col(t).head(joints);
+      s.actions.col(column) = episode.actions.col(t);
+      s.episodes.push_back(e);
+      s.steps.push_back(t);
+    }
+  }
+  return s;
+}
+
+void PixelTraining::Validate() const {
+  constexpr const char* kWho = "PixelTraining";
+  hpn::internal::CheckInRange(kWho, "epochs", epochs, 1, 100000);
+  hpn::internal::CheckInRange(kWho, "batch_size", batch_size, 2, 65536);
+  hpn::internal::CheckPositive(kWho, "learning_rate", learning_rate);
+  hpn::internal::CheckNonNegative(kWho, "hinge_weight", hinge_weight);
+  hpn::internal::CheckNonNegative(kWho, "hinge_margin", hinge_margin);
+  hpn::internal::CheckInRange(kWho, "motion_quantile", motion_quantile, 0.0, 0.95);
+}
+
+nlohmann::json PixelTraining::ToJson() const {
+  return {{"network", network.ToJson()},     {"epochs", epochs},
+          {"batch_size", batch_size},         {"learning_rate", learning_rate},
+          {"hinge_weight", hinge_weight},     {"hinge_margin", hinge_margin},
+          {"motion_quantile", motion_quantile}, {"seed", seed},
+          {"objective", "joint_primary"},     {"precision", "float32"}};
+}
+
+void PixelModel::Predict(const PixelSamples& samples, const Eigen::MatrixXd& actions, Eigen::MatrixXd* joints,
+                         Eigen::MatrixXd* next_joints, const std::vector<uint8_t>* frames) const {
+  const int64_t n = samples.size();
+  if (actions.cols() != n || actions.rows() != network.spec().actions) {
+    hpn::internal::ThrowInvalidArgument("PixelModel::Predict", "actions", "must be actions x samples.");
+  }
+  const std::vector<uint8_t>& source = frames != nullptr ? *frames : samples.frames;
+  if (source.size() != static_cast<size_t>(n) * samples.frame_bytes()) {
+    hpn::internal::ThrowInvalidArgument("PixelModel::Predict", "frames", "must hold one frame per sample.");
+  }
+  const Eigen::MatrixXf a = Standardise(actions, action_mean, action_scale);
+  joints->resize(network.spec().joints, n);
+  next_joints->resize(network.spec().joints, n);
+  PixelNetworkWorkspace ws;
+  for (int64_t first = 0; first < n; first += kPredictChunk) {
+    const int count = static_cast<int>(std::min<int64_t>(kPredictChunk, n - first));
+    network.Forward(source.data() + first * samples.frame_bytes(), a.middleCols(first, count), count, &ws);
+    joints->middleCols(first, count) =
+        ((ws.joints.array().colwise() * joint_scale.array()).colwise() + joint_mean.array()).matrix().cast<double>();
+    next_joints->middleCols(first, count) =
+        ((ws.next_joints.array().colwise() * joint_scale.array()).colwise() + joint_mean.array()).matrix().cast<double>();
+  }
+}
+
+PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& training,
+                           const std::function<void(int epoch, double loss)>& progress) {
+  training.Validate();
+  if (all.size() < 2) hpn::internal::ThrowInvalidArgument("TrainPixelModel", "train", "needs at least two samples.");
+  // The motion filter: transitions that move the joints at least the quantile's amount.
+  const Eigen::VectorXd motion = (all.next_joints - all.joints).colwise().norm();
+  std::vector<double> sorted(motion.data(), motion.data() + motion.size());
+  std::sort(sorted.begin(), sorted.end());
+  const double threshold = sorted[static_cast<size_t>(training.motion_quantile * static_cast<double>(sorted.size() - 1))];
+  std::vector<int64_t> kept;
+  for (int64_t i = 0; i < all.size(); ++i) {
+    if (motion[i] >= threshold) kept.push_back(i);
+  }
+  const PixelSamples train = all.Select(kept);
+
+  PixelModel model;
+  model.training = training;
+  model.training.network.image_size = train.image_size;
+  model.training.network.joints = static_cast<int>(train.joints.rows());
+  model.training.network.actions = static_cast<int>(train.actions.rows());
+  model.num_train_samples = train.size();
+  Standardisation(train.joints, &model.joint_mean, &model.joint_scale);
+  Standardisation(train.actions, &model.action_mean, &model.action_scale);
+  const Eigen::MatrixXf j = Standardise(train.joints, model.joint_mean, model.joint_scale);
+  const Eigen::MatrixXf jn = Standardise(train.next_joints, model.joint_mean, model.joint_scale);
+  const Eigen::MatrixXf a = Standardise(train.actions, model.action_mean, model.action_scale);
+
+  std::mt19937_64 init(DeriveSeed(training.seed, 0)), order_rng(DeriveSeed(training.seed, 1));
+  model.network = PixelNetwork(model.training.network, init);
+  PixelNetwork& net = model.network;
+  std::vector<BasicAdamState<float>> adam;
+  for (int p = 0; p < kNumPixelParts; ++p) adam.emplace_back(net.parameters(static_cast<PixelPart>(p)).size());
+  PixelNetwork::Gradients g = net.ZeroGradients();
+  PixelNetworkWorkspace ws, shuffled_ws;
+  std::vector<uint8_t> batch_frames;
+  std::vector<int64_t> order(train.size());
+  std::iota(order.begin(), order.end(), 0);
+  const int64_t batches = (train.size() + training.batch_size - 1) / training.batch_size;
+  const int64_t total_steps = batches * training.epochs;
+  TrainOptions adam_options;  // Adam's betas and epsilon, as every hpn training loop
+  int64_t step = 0;
+  for (int epoch = 1; epoch <= training.epochs; ++epoch) {
+    Shuffle(order, order_rng);
+    double epoch_loss = 0.0;
+    for (int64_t first = 0; first < train.size(); first += training.batch_size, ++step) {
+      const int count = static_cast<int>(std::min<int64_t>(training.batch_size, train.size() - first));
+      const int64_t* ids = order.data() + first;
+      GatherFrames(train.frames, train.frame_bytes(), ids, count, &batch_frames);
+      Eigen::MatrixXf bj(j.rows(), count), bjn(jn.rows(), count), ba(a.rows(), count);
+      for (int i = 0; i < count; ++i) {
+        bj.col(i) = j.col(ids[i]);
+        bjn.col(i) = jn.col(ids[i]);
+        ba.col(i) = a.col(ids[i]);
+      }
+      net.Forward(batch_frames.data(), ba, count, &ws);
+      const Eigen::MatrixXf r_now = ws.joints - bj, r_next = ws.next_joints - bjn;
+      const float inv = 1.0f / static_cast<float>(count);
+      Eigen::MatrixXf d_joints = 2.0f * inv * r_now, d_next = 2.0f * inv * r_next;
+      double loss = (r_now.squaredNorm() + r_next.squaredNorm()) * inv;
+      for (auto& v : g) v.setZero();
+      ws.d_latent.setZero(net.spec().latent, count);
+      if (training.hinge_weight > 0.0 && count > 1) {
+        // The wrong-action hinge: the same frames with the minibatch's actions permuted
+        // must predict the next joints worse, by the margin.
+        std::vector<int64_t> perm(count);
+        std::iota(perm.begin(), perm.end(), 0);
+        Shuffle(perm, order_rng);
+        Eigen::MatrixXf shuffled(ba.rows(), count);
+        for (int i = 0; i < count; ++i) shuffled.col(i) = ba.col(perm[i]);
+        net.Heads(ws.latent(), shuffled, &shuffled_ws);
+        const Eigen::MatrixXf r_shuffled = shuffled_ws.next_joints - bjn;
+        const Eigen::VectorXf e_true = r_next.colwise().squaredNorm(), e_shuffled = r_shuffled.colwise().squaredNorm();
+        Eigen::MatrixXf d_shuffled = Eigen::MatrixXf::Zero(r_shuffled.rows(), count);
+        const float w = static_cast<float>(training.hinge_weight);
+        for (int i = 0; i < count; ++i) {
+          const float h = static_cast<float>(training.hinge_margin) - (e_shuffled[i] - e_true[i]);
+          if (h <= 0.0f) continue;
+          loss += training.hinge_weight * h * inv;
+          d_next.col(i) += 2.0f * w * inv * r_next.col(i);
+          d_shuffled.col(i) = -2.0f * w * inv * r_shuffled.col(i);
+        }
+        net.BackwardHeads(Eigen::MatrixXf::Zero(r_now.rows(), count), d_shuffled, &shuffled_ws, &g, &ws.d_latent);
+      }
+      net.BackwardHeads(d_joints, d_next, &ws, &g, &ws.d_latent);
+      net.BackwardEncoder(ws.d_latent, &ws, &g);
+      // Cosine decay to 5% of the learning rate over the run.
+      const double progress_fraction = static_cast<double>(step) / static_cast<double>(std::max<int64_t>(total_steps - 1, 1));
+      const double lr = training.learning_rate * (0.05 + 0.95 * 0.5 * (1.0 + std::cos(M_PI * progress_fraction)));
+      for (int p = 0; p < kNumPixelParts; ++p) adam[p].Step(adam_options, lr, g[p], &net.parameters(static_cast<PixelPart>(p)));
+      epoch_loss += loss * count;
+    }
+    epoch_loss /= static_cast<double>(train.size());
+    model.train_loss.push_back(epoch_loss);
+    if (progress) progress(epoch, epoch_loss);
+  }
+  return model;
+}
+
+double NextJointMse(const PixelModel& model, const PixelSamples& samples, const Eigen::MatrixXd& actions,
+                    const std::vector<uint8_t>* frames) {
+  Eigen::MatrixXd joints, next_joints;
+  model.Predict(samples, actions, &joints, &next_joints, frames);
+  return (next_joints - samples.next_joints).colwise().squaredNorm().mean();
+}
+
+}  // namespace hpn::models
