@@ -156,6 +156,7 @@ PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& trainin
   model.training.network.joints = static_cast<int>(train.joints.rows());
   model.training.network.actions = static_cast<int>(train.actions.rows());
   model.num_train_samples = train.size();
+  model.motion_threshold = threshold;
   Standardisation(train.joints, &model.joint_mean, &model.joint_scale);
   Standardisation(train.actions, &model.action_mean, &model.action_scale);
   const Eigen::MatrixXf j = Standardise(train.joints, model.joint_mean, model.joint_scale);

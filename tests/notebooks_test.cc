@@ -47,6 +47,19 @@ TEST(Notebooks, MultistepRatiosGrowWithTheHorizon) {
   EXPECT_TRUE(r["outcome"]["grows_with_horizon"].get<bool>());
 }
 
+TEST(Notebooks, PixelNuisanceWrongActionsOutweighANewNuisance) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("pixel_nuisance", dir);
+  const double appearance = r["ratios"]["appearance"].get<double>(), wrong = r["ratios"]["wrong_action"].get<double>();
+  EXPECT_GT(wrong, 1.0);
+  EXPECT_LT(std::abs(std::log(appearance)), std::abs(std::log(wrong)));
+  EXPECT_TRUE(r["outcome"]["appearance_closer_to_one_than_wrong_action"].get<bool>());
+  EXPECT_TRUE(r["std"]["ratios"]["second_camera"].is_number());
+  EXPECT_GT(r["next_joint_mse"]["clean"].get<double>(), r["next_joint_mse"]["oracle"].get<double>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "pixel_nuisance" / "frames.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "pixel_nuisance" / "corpora"));
+}
+
 TEST(Notebooks, FlowToysOtcfmBeatsIcfmWithFewerEvaluations) {
   testing::TempDir dir;
   const nlohmann::json r = RunQuick("flow_toys", dir);

@@ -77,6 +77,7 @@ struct PixelModel {
   Eigen::VectorXf joint_mean, joint_scale, action_mean, action_scale;
   std::vector<double> train_loss;  // per epoch
   int64_t num_train_samples = 0;   // after the motion filter
+  double motion_threshold = 0.0;   // |j' - j| the filter kept at or above (the data's units)
 
   // Current and next joints predicted from samples' frames o_t with `actions` (A x N; the
   // samples' own, shuffled ones, ...), in the data's units. `frames` overrides the

@@ -1,0 +1,106 @@
+// %% [markdown]
+// # Pixel nuisance: appearance, second camera and wrong actions
+//
+// docs/method.md §7. Frames o = r(z, c) of the arm7 world from two exterior cameras; the
+// joint-primary pixel model z = Enc(o), j = probe(z), j' = j + delta(z, a) trained on
+// cam0. On held-out episodes: the next-joint error under do(c) (the same states drawn
+// again under a new nuisance), from cam1 (never trained on) and with shuffled actions,
+// each over the clean error. The paper (DROID) sees appearance 0.988 +/- 0.054,
+// second camera 1.42 +/- 0.06, wrong actions 9.5 +/- 3.7. Every seed repeats the whole
+// pipeline: world, rendering, split, training, draws.
+//
+// Run: `pixel_nuisance [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include <random>
+
+#include "hpn/models/observation_model.h"
+#include "hpn/png_image.h"
+#include "hpn/studies/pixel_studies.h"
+#include "notebook.h"
+
+HPN_NOTEBOOK("pixel_nuisance",
+             "# Pixel nuisance: appearance, second camera and wrong actions\n\n"
+             "The joint-primary pixel model on rendered arm7 frames (docs/method.md §7); mean +/- std over "
+             "whole-pipeline seeds.") {
+
+  // %% [markdown]
+  // ## 1. What the cameras see: one state under several c, from cam0 and cam1
+
+  // %%
+  hpn::studies::PixelStudyOptions options = nb.quick() ? hpn::studies::PixelStudyOptions::Quick()
+                                                       : hpn::studies::PixelStudyOptions{};
+  options.seeds = nb.quick() ? std::vector<uint64_t>{nb.seed(), nb.seed() + 1}
+                             : std::vector<uint64_t>{nb.seed(), nb.seed() + 1, nb.seed() + 2};
+  {
+    const hpn::Dataset sample = hpn::models::GenerateArm7(options.world, nb.seed());
+    auto r = hpn::models::ObservationModel::Arm7({.image_size = 64});
+    std::mt19937_64 rng(nb.seed());
+    std::vector<std::vector<uint8_t>> frames;
+    for (int cam = 0; cam < 2; ++cam) {
+      for (int k = 0; k < 5; ++k) {
+        const hpn::models::Nuisance c = k == 0 ? r->nominal() : options.rendering.ranges.Sample(rng, r->nominal());
+        frames.push_back(r->Render(sample.episodes[0].states.col(20), cam, c).rgb);
+      }
+    }
+    std::vector<const std::vector<uint8_t>*> pointers;
+    for (const auto& f : frames) pointers.push_back(&f);
+    const hpn::ImageGrid grid = hpn::TileFrames(pointers, 64, 64, 5);
+    hpn::WritePng(nb.out() / "frames.png", grid.height, grid.width, grid.rgb);
+    nb.Markdown("![One state of episode 0 (step 20): the scene's own c, then four drawn c; top cam0, bottom "
+                "cam1](frames.png)\n\n*One state of episode 0 at step 20, 64 x 64: the scene's own c, then four draws "
+                "of c; top row cam0, bottom row cam1.*");
+  }
+
+  // %% [markdown]
+  // ## 2. The study
+
+  // %%
+  options.work_dir = nb.out() / "corpora";
+  nlohmann::json report = hpn::studies::RunPixelNuisanceStudy(options, nb.context());
+  std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
+  nb.Record(report);
+  const nlohmann::json& mean = nb.json();
+  const nlohmann::json& std = nb.json()["std"];
+
+  // %% [markdown]
+  // ## 3. Table, figure and what they say
+
+  // %%
+  const std::vector<std::pair<std::string, std::string>> readouts = {
+      {"appearance", "0.988 +/- 0.054"},
+      {"second_camera", "1.42 +/- 0.06"},
+      {"appearance_second_camera", "0.984 +/- 0.067"},
+      {"wrong_action", "9.5 +/- 3.7"}};
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> labels;
+  std::vector<double> values, errors;
+  for (const auto& [key, paper] : readouts) {
+    const double m = mean["ratios"][key].get<double>();
+    const double s = std["ratios"][key].is_null() ? 0.0 : std["ratios"][key].get<double>();
+    rows.push_back({"ratios." + key, hpn::notebook::FormatMeanStd(m, s), paper});
+    labels.push_back(key);
+    values.push_back(m);
+    errors.push_back(s);
+  }
+  nb.Table({"readout", "hpn (arm7 pixels)", "paper (DROID)"}, rows);
+  nb.BarPlot("ratios.svg", "Next-joint error ratios to the clean error", "MSE_x / MSE_clean", labels, values, errors,
+             true);
+  nb.Table({"next-joint MSE (rad^2)", "value"},
+           {{"pixel model, clean", hpn::notebook::Format(mean["next_joint_mse"]["clean"].get<double>())},
+            {"proprioceptive oracle (joint-space f)", hpn::notebook::Format(mean["next_joint_mse"]["oracle"].get<double>())},
+            {"probe: mean squared error of probe(Enc(o)) against j", hpn::notebook::Format(mean["probe_mse"].get<double>())}});
+  const double appearance = mean["ratios"]["appearance"].get<double>();
+  const double wrong = mean["ratios"]["wrong_action"].get<double>();
+  const bool nuisance_smaller = std::abs(std::log(appearance)) < std::abs(std::log(wrong));
+  nb.json()["outcome"] = {{"appearance_closer_to_one_than_wrong_action", nuisance_smaller},
+                          {"wrong_action_above_one", wrong > 1.0}};
+  nb.Markdown(std::string("**Outcome.** ") +
+              (nuisance_smaller
+                   ? "A new nuisance c moves the next-joint error less than wrong actions do (strong, as in the "
+                     "paper): the model reads the robot, not the lighting."
+                   : "A new nuisance c moves the next-joint error as much as wrong actions or more (weak): the "
+                     "encoder has not learnt to ignore c on this corpus.") +
+              " The pixel model's error is far above the proprioceptive oracle's: pixels are an observation "
+              "channel into the joints, not a replacement for them.");
+}
