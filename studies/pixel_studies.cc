@@ -122,7 +122,10 @@ nlohmann::json OneRun(const PixelStudyOptions& o, uint64_t seed, const std::file
 }  // namespace
 
 PixelStudyOptions::PixelStudyOptions() {
-  world.episodes_per_operator_task = 1;
+  // Two episodes per (operator, task): a held-out episode's pair is in training. With
+  // one, the probe meets unseen postures and its error swamps the action's effect
+  // (seed 0: wrong-action ratio 1.23 with one, 1.99 with two).
+  world.episodes_per_operator_task = 2;
   rendering.redraw_every_frame = true;
 }
 

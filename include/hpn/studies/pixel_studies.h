@@ -32,7 +32,7 @@
 namespace hpn::studies {
 
 struct PixelStudyOptions {
-  models::Arm7Options world;         // default: 8 operators x 4 tasks x 1 episode x 120 steps
+  models::Arm7Options world;         // default: 8 operators x 4 tasks x 2 episodes x 120 steps
   models::RenderConfig rendering;    // default: cam0, cam1, 64 x 64, c redrawn every frame
   models::PixelTraining training;
   double test_fraction = 0.25;       // of the episodes, held out
