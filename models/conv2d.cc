@@ -112,7 +112,11 @@ void Conv2d<Scalar>::Backward(const Eigen::Ref<const Matrix>& output_gradient, i
   if (output_gradient.rows() != s.out_channels || output_gradient.cols() != batch * out_pixels ||
       ws->output.cols() != batch * out_pixels || gradient->size() != parameters_.size()) {
     internal::ThrowInvalidArgument("Conv2d::Backward", "output_gradient",
-                                   "does not match the batch of the last Forward (or the gradient's size).");
+                                   "is " + std::to_string(output_gradient.rows()) + " x " +
+                                       std::to_string(output_gradient.cols()) + ", expected " +
+                                       std::to_string(s.out_channels) + " x " + std::to_string(batch * out_pixels) +
+                                       " (the last Forward's output), with a gradient of " +
+                                       std::to_string(parameters_.size()) + " values.");
   }
   const int k = s.patch_size(), c = s.in_channels, blocks = NumBlocks(batch);
   const Eigen::Map<const Matrix> weights(parameters_.data(), s.out_channels, k);

@@ -42,6 +42,8 @@ Eigen::Vector3d UniformBox(double range, std::mt19937_64& rng) {
 
 }  // namespace
 
+double DrawNoiseSeed(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11); }
+
 const std::vector<std::string>& NuisanceNames() {
   static const std::vector<std::string> kNames = {
       "light_dir_x", "light_dir_y", "light_dir_z", "light_intensity", "light_r", "light_g",
@@ -135,7 +137,7 @@ Nuisance NuisanceRanges::Sample(std::mt19937_64& rng, const Nuisance& nominal) c
   c.camera_tilt = nominal.camera_tilt + UniformBox(camera_tilt, rng);
   c.blur_sigma = Uniform(rng, 0.0, blur_sigma);
   c.noise_std = Uniform(rng, 0.0, noise_std);
-  c.noise_seed = static_cast<double>(rng() >> 11);  // 53 bits: exact as a double
+  c.noise_seed = DrawNoiseSeed(rng);
   return c;
 }
 

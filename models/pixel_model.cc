@@ -39,19 +39,20 @@ Eigen::MatrixXf Standardise(const Eigen::MatrixXd& x, const Eigen::VectorXf& mea
 }  // namespace
 
 PixelSamples PixelSamples::Select(const std::vector<int64_t>& indices) const {
+  for (const int64_t i : indices) {
+    if (i < 0 || i >= size()) {
+      hpn::internal::ThrowInvalidArgument("PixelSamples::Select", "indices",
+                                          "holds " + std::to_string(i) + ", outside [0, " + std::to_string(size()) + ").");
+    }
+  }
   PixelSamples out;
   out.image_size = image_size;
   const int n = static_cast<int>(indices.size());
   GatherFrames(frames, frame_bytes(), indices.data(), n, &out.frames);
-  GatherFrames(next_frames, frame_bytes(), indices.data(), n, &out.next_frames);
   out.joints.resize(joints.rows(), n);
   out.next_joints.resize(next_joints.rows(), n);
   out.actions.resize(actions.rows(), n);
   for (int i = 0; i < n; ++i) {
-    if (indices[i] < 0 || indices[i] >= size()) {
-      hpn::internal::ThrowInvalidArgument("PixelSamples::Select", "indices", "holds " + std::to_string(indices[i]) +
-                                                                                 ", outside [0, " + std::to_string(size()) + ").");
-    }
     out.joints.col(i) = joints.col(indices[i]);
     out.next_joints.col(i) = next_joints.col(indices[i]);
     out.actions.col(i) = actions.col(indices[i]);
@@ -61,28 +62,62 @@ PixelSamples PixelSamples::Select(const std::vector<int64_t>& indices) const {
   return out;
 }
 
+double MotionThreshold(const PixelSamples& samples, double quantile) {
+  if (samples.size() < 1) hpn::internal::ThrowInvalidArgument("MotionThreshold", "samples", "is empty.");
+  const Eigen::VectorXd motion = (samples.next_joints - samples.joints).colwise().norm();
+  std::vector<double> sorted(motion.data(), motion.data() + motion.size());
+  std::sort(sorted.begin(), sorted.end());
+  return sorted[static_cast<size_t>(quantile * static_cast<double>(sorted.size() - 1))];
+}
+
+std::vector<int64_t> MovingSamples(const PixelSamples& samples, double threshold) {
+  std::vector<int64_t> kept;
+  for (int64_t i = 0; i < samples.size(); ++i) {
+    const double motion = (samples.next_joints.col(i) - samples.joints.col(i)).norm();
+    if (threshold > 0.0 ? motion >= threshold : motion > 0.0) kept.push_back(i);
+  }
+  return kept;
+}
+
 PixelSamples LoadPixelSamples(const Dataset& data, const ObservationReader& frames, const std::string& camera,
                               const std::vector<int>& episodes, int joints) {
+  constexpr const char* kWho = "LoadPixelSamples";
   if (joints < 1 || joints > data.metadata.state.size()) {
-    hpn::internal::ThrowInvalidArgument("LoadPixelSamples", "joints", "is " + std::to_string(joints) + ", but the state has " +
-                                                                          std::to_string(data.metadata.state.size()) + " dimensions.");
+    hpn::internal::ThrowInvalidArgument(kWho, "joints", "is " + std::to_string(joints) + ", but the state has " +
+                                                            std::to_string(data.metadata.state.size()) + " dimensions.");
+  }
+  const ObservationMetadata& o = frames.metadata().observations;
+  if (o.image_height != o.image_width) {
+    hpn::internal::ThrowInvalidArgument(kWho, "frames", "are " + std::to_string(o.image_height) + " x " +
+                                                            std::to_string(o.image_width) + ", but pixel models take square frames.");
   }
   PixelSamples s;
-  s.image_size = frames.metadata().observations.image_height;
+  s.image_size = o.image_height;
   int64_t total = 0;
-  for (int e : episodes) total += data.episodes.at(e).num_transitions();
+  for (int e : episodes) {
+    if (e < 0 || e >= static_cast<int>(data.episodes.size()) || e >= frames.num_episodes()) {
+      hpn::internal::ThrowInvalidArgument(kWho, "episodes", "names episode " + std::to_string(e) + ", but the dataset has " +
+                                                                std::to_string(data.episodes.size()) + " and the frames' file " +
+                                                                std::to_string(frames.num_episodes()) + ".");
+    }
+    total += data.episodes[e].num_transitions();
+  }
   s.joints.resize(joints, total);
   s.next_joints.resize(joints, total);
   s.actions.resize(data.metadata.action.size(), total);
   s.frames.reserve(static_cast<size_t>(total) * s.frame_bytes());
-  s.next_frames.reserve(static_cast<size_t>(total) * s.frame_bytes());
   int64_t column = 0;
   for (int e : episodes) {
     const Episode& episode = data.episodes[e];
     const EpisodeFrames f = frames.Read(e, camera);
+    if (f.num_frames() != episode.num_transitions() + 1) {
+      hpn::internal::ThrowInvalidArgument(kWho, "frames", "of episode " + std::to_string(e) + " from " + camera + " are " +
+                                                              std::to_string(f.num_frames()) + ", but the episode has " +
+                                                              std::to_string(episode.num_transitions()) +
+                                                              " transitions (are the dataset and the frames one file?).");
+    }
     for (int64_t t = 0; t < episode.num_transitions(); ++t, ++column) {
       s.frames.insert(s.frames.end(), f.frame(t), f.frame(t) + f.frame_bytes());
-      s.next_frames.insert(s.next_frames.end(), f.frame(t + 1), f.frame(t + 1) + f.frame_bytes());
       s.joints.col(column) = episode.states.col(t).head(joints);
       s.next_joints.col(column) = episode.next_states.col(t).head(joints);
       s.actions.col(column) = episode.actions.col(t);
@@ -115,8 +150,12 @@ void PixelModel::Predict(const PixelSamples& samples, const Eigen::MatrixXd& act
                          Eigen::MatrixXd* next_joints, const std::vector<uint8_t>* frames) const {
   const int64_t n = samples.size();
   if (actions.cols() != n || actions.rows() != network.spec().actions) {
-    hpn::internal::ThrowInvalidArgument("PixelModel::Predict", "actions", "must be actions x samples.");
+    hpn::internal::ThrowInvalidArgument("PixelModel::Predict", "actions",
+                                        "is " + std::to_string(actions.rows()) + " x " + std::to_string(actions.cols()) +
+                                            ", expected " + std::to_string(network.spec().actions) + " x " +
+                                            std::to_string(n) + " (actions x samples).");
   }
+  hpn::internal::CheckAllFinite("PixelModel::Predict", "actions", actions);
   const std::vector<uint8_t>& source = frames != nullptr ? *frames : samples.frames;
   if (source.size() != static_cast<size_t>(n) * samples.frame_bytes()) {
     hpn::internal::ThrowInvalidArgument("PixelModel::Predict", "frames", "must hold one frame per sample.");
@@ -124,31 +163,33 @@ void PixelModel::Predict(const PixelSamples& samples, const Eigen::MatrixXd& act
   const Eigen::MatrixXf a = Standardise(actions, action_mean, action_scale);
   joints->resize(network.spec().joints, n);
   next_joints->resize(network.spec().joints, n);
+  const auto in_units = [&](const Eigen::MatrixXf& standardised) {
+    return ((standardised.array().colwise() * joint_scale.array()).colwise() + joint_mean.array()).matrix().cast<double>();
+  };
   PixelNetworkWorkspace ws;
   for (int64_t first = 0; first < n; first += kPredictChunk) {
     const int count = static_cast<int>(std::min<int64_t>(kPredictChunk, n - first));
     network.Forward(source.data() + first * samples.frame_bytes(), a.middleCols(first, count), count, &ws);
-    joints->middleCols(first, count) =
-        ((ws.joints.array().colwise() * joint_scale.array()).colwise() + joint_mean.array()).matrix().cast<double>();
-    next_joints->middleCols(first, count) =
-        ((ws.next_joints.array().colwise() * joint_scale.array()).colwise() + joint_mean.array()).matrix().cast<double>();
+    joints->middleCols(first, count) = in_units(ws.joints);
+    next_joints->middleCols(first, count) = in_units(ws.next_joints);
   }
 }
 
 PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& training,
                            const std::function<void(int epoch, double loss)>& progress) {
+  constexpr const char* kWho = "TrainPixelModel";
   training.Validate();
-  if (all.size() < 2) hpn::internal::ThrowInvalidArgument("TrainPixelModel", "train", "needs at least two samples.");
-  // The motion filter: transitions that move the joints at least the quantile's amount.
-  const Eigen::VectorXd motion = (all.next_joints - all.joints).colwise().norm();
-  std::vector<double> sorted(motion.data(), motion.data() + motion.size());
-  std::sort(sorted.begin(), sorted.end());
-  const double threshold = sorted[static_cast<size_t>(training.motion_quantile * static_cast<double>(sorted.size() - 1))];
-  std::vector<int64_t> kept;
-  for (int64_t i = 0; i < all.size(); ++i) {
-    if (motion[i] >= threshold) kept.push_back(i);
+  if (all.size() < 2) hpn::internal::ThrowInvalidArgument(kWho, "train", "needs at least two samples.");
+  for (const auto& [name, values] : {std::pair{"joints", &all.joints}, std::pair{"next_joints", &all.next_joints},
+                                     std::pair{"actions", &all.actions}}) {
+    hpn::internal::CheckAllFinite(kWho, name, *values);
   }
-  const PixelSamples train = all.Select(kept);
+  const double threshold = MotionThreshold(all, training.motion_quantile);
+  const PixelSamples train = all.Select(MovingSamples(all, threshold));
+  if (train.size() < 2) {
+    hpn::internal::ThrowInvalidArgument(kWho, "train", "has " + std::to_string(train.size()) +
+                                                           " moving transitions after the motion filter; at least two are needed.");
+  }
 
   PixelModel model;
   model.training = training;
@@ -163,7 +204,10 @@ PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& trainin
   const Eigen::MatrixXf jn = Standardise(train.next_joints, model.joint_mean, model.joint_scale);
   const Eigen::MatrixXf a = Standardise(train.actions, model.action_mean, model.action_scale);
 
-  std::mt19937_64 init(DeriveSeed(training.seed, 0)), order_rng(DeriveSeed(training.seed, 1));
+  // Own streams for the initialisation, the minibatch order and the hinge's shuffles, so
+  // turning the hinge off leaves the minibatches as they were.
+  std::mt19937_64 init(DeriveSeed(training.seed, 0)), order_rng(DeriveSeed(training.seed, 1)),
+      hinge_rng(DeriveSeed(training.seed, 2));
   model.network = PixelNetwork(model.training.network, init);
   PixelNetwork& net = model.network;
   std::vector<BasicAdamState<float>> adam;
@@ -199,12 +243,13 @@ PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& trainin
       ws.d_latent.setZero(net.spec().latent, count);
       if (training.hinge_weight > 0.0 && count > 1) {
         // The wrong-action hinge: the same frames with the minibatch's actions permuted
-        // must predict the next joints worse, by the margin.
-        std::vector<int64_t> perm(count);
-        std::iota(perm.begin(), perm.end(), 0);
-        Shuffle(perm, order_rng);
+        // must predict the next joints worse, by the margin. A shuffled order shifted by
+        // one is a derangement: every transition gets another's action.
+        std::vector<int64_t> order_of(count);
+        std::iota(order_of.begin(), order_of.end(), 0);
+        Shuffle(order_of, hinge_rng);
         Eigen::MatrixXf shuffled(ba.rows(), count);
-        for (int i = 0; i < count; ++i) shuffled.col(i) = ba.col(perm[i]);
+        for (int i = 0; i < count; ++i) shuffled.col(order_of[i]) = ba.col(order_of[(i + 1) % count]);
         net.Heads(ws.latent(), shuffled, &shuffled_ws);
         const Eigen::MatrixXf r_shuffled = shuffled_ws.next_joints - bjn;
         const Eigen::VectorXf e_true = r_next.colwise().squaredNorm(), e_shuffled = r_shuffled.colwise().squaredNorm();
@@ -228,6 +273,10 @@ PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& trainin
       epoch_loss += loss * count;
     }
     epoch_loss /= static_cast<double>(train.size());
+    if (!std::isfinite(epoch_loss)) {
+      hpn::internal::ThrowDomainError(kWho, "loss", "is " + hpn::internal::FormatValue(epoch_loss) + " at epoch " +
+                                                        std::to_string(epoch) + ": training diverged (lower the learning rate).");
+    }
     model.train_loss.push_back(epoch_loss);
     if (progress) progress(epoch, epoch_loss);
   }

@@ -110,7 +110,8 @@ void BasicPixelNetwork<Scalar>::Encode(const uint8_t* frames, int batch, Workspa
   conv_[0].Forward(ws->input, batch, &ws->conv[0]);
   conv_[1].Forward(ws->conv[0].output, batch, &ws->conv[1]);
   conv_[2].Forward(ws->conv[1].output, batch, &ws->conv[2]);
-  // Flattening is a view: an image's C x H x W values are contiguous.
+  // Flattening is a view: an image's H x W x C values (pixel-major, channels inner) are
+  // contiguous. (PyTorch flattens C x H x W: weights do not carry over as they are.)
   const Eigen::Map<const Matrix> flat(ws->conv[2].output.data(), conv_[2].spec().output_size(), batch);
   fc_.ForwardBatch(flat, &ws->fc);
 }

@@ -10,8 +10,11 @@ namespace hpn::models {
 
 namespace {
 
-// Streams of DeriveSeed(seed, episode): the scene's draw, then one per camera.
+// Streams: DeriveSeed(seed, episode) is an episode's; under it, stream 0 the scene's
+// draw, 1 + k camera k's jitter, and kFrameStreams + t frame t's own streams (its scene
+// draw with redraw_every_frame; under each camera's, frame t's noise pattern).
 constexpr uint64_t kSceneStream = 0;
+constexpr uint64_t kFrameStreams = uint64_t{1} << 32;  // above any camera's stream
 
 }  // namespace
 
@@ -47,7 +50,7 @@ nlohmann::json RenderConfig::ToJson() const {
 Nuisance FrameNuisance(const RenderConfig& config, const Nuisance& nominal, int episode_index, int camera_index,
                        int64_t frame) {
   uint64_t episode_seed = DeriveSeed(config.seed, static_cast<uint64_t>(episode_index));
-  if (config.redraw_every_frame) episode_seed = DeriveSeed(episode_seed, 1000003 + static_cast<uint64_t>(frame));
+  if (config.redraw_every_frame) episode_seed = DeriveSeed(episode_seed, kFrameStreams + static_cast<uint64_t>(frame));
   std::mt19937_64 scene_rng(DeriveSeed(episode_seed, kSceneStream));
   Nuisance c = config.ranges.Sample(scene_rng, nominal);
   // The camera's own jitter, from the camera's stream (the scene's draw stays shared).
@@ -56,14 +59,24 @@ Nuisance FrameNuisance(const RenderConfig& config, const Nuisance& nominal, int 
   c.camera_shift = jitter.camera_shift;
   c.camera_tilt = jitter.camera_tilt;
   std::mt19937_64 frame_rng(DeriveSeed(DeriveSeed(episode_seed, 1 + static_cast<uint64_t>(camera_index)),
-                                       static_cast<uint64_t>(frame)));
-  c.noise_seed = static_cast<double>(frame_rng() >> 11);  // 53 bits: exact as a double
+                                       kFrameStreams + static_cast<uint64_t>(frame)));
+  c.noise_seed = DrawNoiseSeed(frame_rng);
   return c;
 }
 
 EpisodeFrames RenderEpisode(ObservationModel& r, const Episode& episode, int episode_index, int camera_index,
                             const RenderConfig& config) {
   const int camera = r.CameraIndex(config.cameras.at(camera_index));
+  // Frame t + 1 is rendered from states[t + 1]: the next observation of transition t only
+  // if the episode is continuous (next_states[t] == states[t + 1]), as generated ones are.
+  for (int64_t k = 0; k + 1 < episode.num_transitions(); ++k) {
+    if (episode.next_states.col(k) != episode.states.col(k + 1)) {
+      internal::ThrowInvalidArgument("RenderEpisode", "episode",
+                                     "episode " + std::to_string(episode.episode_id) + " is not continuous at step " +
+                                         std::to_string(k) + " (next_states[t] != states[t + 1]): its frames would "
+                                         "not be one trajectory.");
+    }
+  }
   const int64_t t = episode.num_transitions();
   const int size = r.options().image_size;
   EpisodeFrames f;
@@ -78,6 +91,17 @@ EpisodeFrames RenderEpisode(ObservationModel& r, const Episode& episode, int epi
     f.nuisance.col(k) = c.ToVector();
   }
   return f;
+}
+
+std::vector<uint8_t> RenderUnderDrawnNuisance(ObservationModel& r, const Eigen::MatrixXd& states, int camera,
+                                              const NuisanceRanges& ranges, std::mt19937_64& rng) {
+  const size_t frame_bytes = static_cast<size_t>(r.options().image_size) * r.options().image_size * 3;
+  std::vector<uint8_t> frames(static_cast<size_t>(states.cols()) * frame_bytes);
+  for (int64_t i = 0; i < states.cols(); ++i) {
+    const Image o = r.Render(states.col(i), camera, ranges.Sample(rng, r.nominal()));
+    std::copy(o.rgb.begin(), o.rgb.end(), frames.begin() + i * frame_bytes);
+  }
+  return frames;
 }
 
 ObservationMetadata ObservationMetadataFor(const RenderConfig& config) {

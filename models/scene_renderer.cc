@@ -164,7 +164,9 @@ struct SceneRenderer::Impl {
 
   ~Impl() {
     if (gl != nullptr) {
-      MakeCurrent();
+      // Not MakeCurrent(): a destructor must not throw; freeing without a current
+      // context only leaks what OSMesaDestroyContext does not free anyway.
+      OSMesaMakeCurrent(gl, window.data(), GL_UNSIGNED_BYTE, drawn_size(), drawn_size());
       mjr_freeContext(&context);
       mjv_freeScene(&scene);
       OSMesaDestroyContext(gl);

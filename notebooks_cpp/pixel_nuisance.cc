@@ -4,10 +4,13 @@
 // docs/method.md §7. Frames o = r(z, c) of the arm7 world from two exterior cameras; the
 // joint-primary pixel model z = Enc(o), j = probe(z), j' = j + delta(z, a) trained on
 // cam0. On held-out episodes: the next-joint error under do(c) (the same states drawn
-// again under a new nuisance), from cam1 (never trained on) and with shuffled actions,
-// each over the clean error. The paper (DROID) sees appearance 0.988 +/- 0.054,
-// second camera 1.42 +/- 0.06, wrong actions 9.5 +/- 3.7. Every seed repeats the whole
-// pipeline: world, rendering, split, training, draws.
+// again under a new nuisance) and with shuffled actions over the clean error, from cam1
+// (never trained on) over cam0's, and cam1 under do(c) over cam1's. The paper (DROID)
+// sees appearance 0.988 +/- 0.054, second camera 1.42 +/- 0.06, wrong actions 9.5 +/- 3.7.
+// Since a held-out frame's own c is as new to the model as a redrawn one, the appearance
+// ratio is ~1 for any model; the paired sensitivities (how far the prediction itself
+// moves) are the evidence. Every seed repeats the whole pipeline: world, rendering,
+// split, training, draws.
 //
 // Run: `pixel_nuisance [--seed S] [--quick] [--out DIR]`.
 
@@ -15,7 +18,9 @@
 #include <random>
 
 #include "hpn/models/observation_model.h"
+#include "hpn/models/rendered_observations.h"
 #include "hpn/png_image.h"
+#include "hpn/rng.h"
 #include "hpn/studies/pixel_studies.h"
 #include "notebook.h"
 
@@ -35,7 +40,7 @@ HPN_NOTEBOOK("pixel_nuisance",
   {
     const hpn::Dataset sample = hpn::models::GenerateArm7(options.world, nb.seed());
     auto r = hpn::models::ObservationModel::Arm7({.image_size = 64});
-    std::mt19937_64 rng(nb.seed());
+    std::mt19937_64 rng(hpn::DeriveSeed(nb.seed(), hpn::models::kRenderSeedStream));
     std::vector<std::vector<uint8_t>> frames;
     for (int cam = 0; cam < 2; ++cam) {
       for (int k = 0; k < 5; ++k) {
@@ -84,23 +89,47 @@ HPN_NOTEBOOK("pixel_nuisance",
     errors.push_back(s);
   }
   nb.Table({"readout", "hpn (arm7 pixels)", "paper (DROID)"}, rows);
-  nb.BarPlot("ratios.svg", "Next-joint error ratios to the clean error", "MSE_x / MSE_clean", labels, values, errors,
-             true);
+  nb.BarPlot("ratios.svg", "Next-joint error ratios (cam1 under do(c): over cam1's error; the rest over cam0's)",
+             "MSE_x / MSE_reference", labels, values, errors, true);
+  std::vector<std::string> sensitivity_labels;
+  std::vector<double> sensitivity_values, sensitivity_errors;
+  std::vector<std::vector<std::string>> sensitivity_rows;
+  for (const char* key : {"appearance", "appearance_second_camera", "wrong_action"}) {
+    const double m = mean["sensitivity"][key].get<double>();
+    const double s = std["sensitivity"][key].is_null() ? 0.0 : std["sensitivity"][key].get<double>();
+    sensitivity_rows.push_back({std::string("sensitivity.") + key, hpn::notebook::FormatMeanStd(m, s)});
+    sensitivity_labels.push_back(key);
+    sensitivity_values.push_back(m);
+    sensitivity_errors.push_back(s);
+  }
+  nb.Markdown("How far the prediction itself moves under each intervention, paired per transition: mean "
+              "|j_hat'(intervened) - j_hat'(clean)|^2 over the clean next-joint MSE. 0 for a model that ignores c.");
+  nb.Table({"readout", "hpn (arm7 pixels)"}, sensitivity_rows);
+  nb.BarPlot("sensitivity.svg", "Paired sensitivity of the next-joint prediction", "mean |change|^2 / MSE_clean",
+             sensitivity_labels, sensitivity_values, sensitivity_errors, true);
   nb.Table({"next-joint MSE (rad^2)", "value"},
            {{"pixel model, clean", hpn::notebook::Format(mean["next_joint_mse"]["clean"].get<double>())},
             {"proprioceptive oracle (joint-space f)", hpn::notebook::Format(mean["next_joint_mse"]["oracle"].get<double>())},
             {"probe: mean squared error of probe(Enc(o)) against j", hpn::notebook::Format(mean["probe_mse"].get<double>())}});
-  const double appearance = mean["ratios"]["appearance"].get<double>();
-  const double wrong = mean["ratios"]["wrong_action"].get<double>();
-  const bool nuisance_smaller = std::abs(std::log(appearance)) < std::abs(std::log(wrong));
-  nb.json()["outcome"] = {{"appearance_closer_to_one_than_wrong_action", nuisance_smaller},
-                          {"wrong_action_above_one", wrong > 1.0}};
-  nb.Markdown(std::string("**Outcome.** ") +
-              (nuisance_smaller
-                   ? "A new nuisance c moves the next-joint error less than wrong actions do (strong, as in the "
-                     "paper): the model reads the robot, not the lighting."
-                   : "A new nuisance c moves the next-joint error as much as wrong actions or more (weak): the "
-                     "encoder has not learnt to ignore c on this corpus.") +
+  // strong: a new c moves the prediction less than a quarter as much as wrong actions;
+  // partial: less, but not by that much; weak: as much or more.
+  const double appearance = mean["sensitivity"]["appearance"].get<double>();
+  const double wrong = mean["sensitivity"]["wrong_action"].get<double>();
+  const std::string level = appearance < 0.25 * wrong ? "strong" : appearance < wrong ? "partial" : "weak";
+  nb.json()["outcome"] = {{"appearance_moves_prediction_less_than_wrong_action", appearance < wrong},
+                          {"wrong_action_above_one", mean["ratios"]["wrong_action"].get<double>() > 1.0},
+                          {"level", level},
+                          {"rule", "strong: sensitivity.appearance < 0.25 sensitivity.wrong_action; partial: < it; "
+                                   "weak: otherwise"}};
+  nb.Markdown(std::string("**Outcome (") + level + ").** " +
+              (level == "strong"
+                   ? "A new nuisance c moves the prediction far less than wrong actions do, as in the paper: the "
+                     "model reads the robot, not the lighting."
+                   : level == "partial"
+                         ? "A new nuisance c moves the prediction less than wrong actions do, but not by much: the "
+                           "encoder has learnt to ignore c only in part on this corpus."
+                         : "A new nuisance c moves the prediction as much as wrong actions or more: the encoder has "
+                           "not learnt to ignore c on this corpus.") +
               " The pixel model's error is far above the proprioceptive oracle's: pixels are an observation "
               "channel into the joints, not a replacement for them.");
 }

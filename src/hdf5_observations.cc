@@ -103,6 +103,11 @@ EpisodeFrames ReadEpisodeFrames(FieldReader& reader, H5::Group& demo, const Obse
   f.width = o.image_width;
   f.nuisance = reader.ReadMatrix(obs, nuisance_name.c_str(), transitions + 1,
                                  static_cast<int>(o.nuisance_names.size()));
+  H5::DataSet nuisance = obs.openDataSet(nuisance_name);
+  if (reader.ReadStringArray(nuisance, "names") != o.nuisance_names) {
+    throw DatasetError(DatasetErrorKind::kCorrupted, reader.At(nuisance_name),
+                       "its names attribute differs from the file's nuisance_names");
+  }
   H5::DataSet rgb = reader.OpenDataset(obs, rgb_name.c_str());
   reader.Guarded(rgb_name.c_str(), [&] {
     const H5::DataType type = rgb.getDataType();
@@ -141,6 +146,7 @@ struct ObservationReader::Impl {
   std::filesystem::path path;
   DatasetMetadata metadata;
   std::vector<int64_t> transitions;
+  std::vector<int64_t> episode_ids;  // what messages name
   H5::H5File file;
 };
 
@@ -155,7 +161,10 @@ ObservationReader::ObservationReader(const std::filesystem::path& path) : impl_(
                        "the file holds no rendered observations",
                        "write one with 'hpn generate ... --render cam0,cam1'");
   }
-  for (const Episode& e : dataset.episodes) impl_->transitions.push_back(e.num_transitions());
+  for (const Episode& e : dataset.episodes) {
+    impl_->transitions.push_back(e.num_transitions());
+    impl_->episode_ids.push_back(e.episode_id);
+  }
   hdf5::SilenceHdf5();
   try {
     impl_->file.openFile(path.string(), H5F_ACC_RDONLY);
@@ -188,14 +197,16 @@ EpisodeFrames ObservationReader::Read(int episode_index, std::string_view camera
   }
   const std::string source = impl_->path.string();
   std::error_code error;
-  hdf5::FieldReader reader(source, static_cast<int64_t>(std::filesystem::file_size(impl_->path, error)));
+  const std::uintmax_t size = std::filesystem::file_size(impl_->path, error);
+  if (error) throw DatasetError(DatasetErrorKind::kIo, {source}, "cannot read the file's size: " + error.message());
+  hdf5::FieldReader reader(source, static_cast<int64_t>(size));
   const std::string demo_name = "data/demo_" + std::to_string(episode_index);
   try {
     H5::Group demo = impl_->file.openGroup(demo_name);
-    reader.set_episode(episode_index);
+    reader.set_episode(impl_->episode_ids[episode_index]);
     return hdf5::ReadEpisodeFrames(reader, demo, o, std::string(camera), transitions);
   } catch (const H5::Exception& e) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, demo_name, episode_index},
+    throw DatasetError(DatasetErrorKind::kCorrupted, {source, demo_name, impl_->episode_ids[episode_index]},
                        "HDF5 read failed: " + e.getDetailMsg());
   }
 }

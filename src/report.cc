@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "hpn/atomic_file.h"
+#include "hpn/internal/comma_list.h"
 #include "hpn/error.h"
 #include "hpn/internal/check.h"
 #include "hpn/statistics.h"
@@ -236,9 +237,8 @@ std::string FormatDatasetSummary(const nlohmann::json& s) {
       << s["state_dim"].get<int>() << ", action " << s["action_dim"].get<int>()
       << ", command " << s["command_dim"].get<int>() << " dims\n";
   if (const auto& o = s["observations"]; !o.is_null()) {
-    std::string cameras;
-    for (const auto& c : o["cameras"]) cameras += (cameras.empty() ? "" : ", ") + c.get<std::string>();
-    out << "rendered frames: " << o["frames_per_camera"].get<int64_t>() << " per camera (" << cameras << "), "
+    out << "rendered frames: " << o["frames_per_camera"].get<int64_t>() << " per camera ("
+        << internal::CommaList(o["cameras"].get<std::vector<std::string>>()) << "), "
         << o["image_height"].get<int>() << " x " << o["image_width"].get<int>() << " px, "
         << o["nuisance_names"].size() << " nuisance values per frame\n";
   }

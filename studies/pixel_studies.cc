@@ -1,6 +1,7 @@
 #include "hpn/studies/pixel_studies.h"
 
 #include <algorithm>
+#include <map>
 #include <numeric>
 #include <random>
 #include <string>
@@ -16,21 +17,9 @@ namespace hpn::studies {
 namespace {
 
 // Streams of DeriveSeed(pipeline seed, stream).
-enum Stream : uint64_t { kWorld = 0, kRender = 1, kSplit = 2, kTraining = 3, kShuffle = 4, kAppearance = 5, kOracle = 6 };
-
-// The same states rendered again, each under a freshly drawn c: do(c).
-std::vector<uint8_t> RenderUnderNewNuisance(const models::PixelSamples& samples, const models::RenderConfig& rendering,
-                                            const std::string& camera, uint64_t seed) {
-  auto r = models::ObservationModel::Arm7(rendering.options);
-  const int cam = r->CameraIndex(camera);
-  std::mt19937_64 rng(seed);
-  std::vector<uint8_t> frames(samples.frames.size());
-  for (int64_t i = 0; i < samples.size(); ++i) {
-    const models::Image o = r->Render(samples.joints.col(i), cam, rendering.ranges.Sample(rng, r->nominal()));
-    std::copy(o.rgb.begin(), o.rgb.end(), frames.begin() + i * samples.frame_bytes());
-  }
-  return frames;
-}
+enum Stream : uint64_t {
+  kWorld = 0, kRender = 1, kSplit = 2, kTraining = 3, kShuffle = 4, kAppearanceCam0 = 5, kOracle = 6, kAppearanceCam1 = 7
+};
 
 Eigen::MatrixXd ShuffledColumns(const Eigen::MatrixXd& x, uint64_t seed) {
   std::vector<int64_t> order(x.cols());
@@ -42,13 +31,38 @@ Eigen::MatrixXd ShuffledColumns(const Eigen::MatrixXd& x, uint64_t seed) {
   return out;
 }
 
-// Only the held-out transitions the model's motion filter would keep.
-std::vector<int64_t> Moving(const models::PixelSamples& s, double threshold) {
-  std::vector<int64_t> kept;
-  for (int64_t i = 0; i < s.size(); ++i) {
-    if ((s.next_joints.col(i) - s.joints.col(i)).norm() >= threshold) kept.push_back(i);
+// Held-out episodes, about `fraction` of them, drawn so that every (operator, task) pair
+// keeps at least one episode in training: the probe then meets no posture family it
+// never saw (pairs with a single episode stay in training).
+std::vector<int> HeldOutEpisodes(const Dataset& data, double fraction, uint64_t seed) {
+  const int n = static_cast<int>(data.episodes.size());
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937_64 rng(seed);
+  Shuffle(order, rng);
+  std::map<std::pair<int, int>, int> left_in_training;
+  for (const Episode& e : data.episodes) ++left_in_training[{e.operator_id, e.task_id}];
+  const int wanted = std::max(1, static_cast<int>(fraction * n + 0.5));
+  std::vector<int> held_out;
+  for (int e : order) {
+    if (static_cast<int>(held_out.size()) == wanted) break;
+    int& left = left_in_training[{data.episodes[e].operator_id, data.episodes[e].task_id}];
+    if (left < 2) continue;
+    --left;
+    held_out.push_back(e);
   }
-  return kept;
+  if (held_out.empty()) {
+    hpn::internal::ThrowInvalidArgument("RunPixelNuisanceStudy", "world",
+                                        "has one episode per (operator, task): none can be held out with its pair "
+                                        "still in training (use episodes_per_operator_task >= 2).");
+  }
+  std::sort(held_out.begin(), held_out.end());
+  return held_out;
+}
+
+// Mean over samples of |x_i - y_i|^2.
+double MeanSquaredDistance(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+  return (x - y).colwise().squaredNorm().mean();
 }
 
 nlohmann::json OneRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
@@ -62,14 +76,11 @@ nlohmann::json OneRun(const PixelStudyOptions& o, uint64_t seed, const std::file
                                [&](int done) { context.Progress("render seed " + std::to_string(seed), done, episodes); });
   const ObservationReader frames(corpus);
 
-  std::vector<int> order(episodes);
-  std::iota(order.begin(), order.end(), 0);
-  std::mt19937_64 split_rng(DeriveSeed(seed, kSplit));
-  Shuffle(order, split_rng);
-  const int num_test = std::max(1, static_cast<int>(o.test_fraction * episodes + 0.5));
-  std::vector<int> test_episodes(order.begin(), order.begin() + num_test), train_episodes(order.begin() + num_test, order.end());
-  std::sort(test_episodes.begin(), test_episodes.end());
-  std::sort(train_episodes.begin(), train_episodes.end());
+  const std::vector<int> test_episodes = HeldOutEpisodes(data, o.test_fraction, DeriveSeed(seed, kSplit));
+  std::vector<int> train_episodes;
+  for (int e = 0; e < episodes; ++e) {
+    if (!std::binary_search(test_episodes.begin(), test_episodes.end(), e)) train_episodes.push_back(e);
+  }
 
   models::PixelTraining training = o.training;
   training.seed = DeriveSeed(seed, kTraining);
@@ -77,22 +88,33 @@ nlohmann::json OneRun(const PixelStudyOptions& o, uint64_t seed, const std::file
   const models::PixelModel model = models::TrainPixelModel(train, training, [&](int epoch, double) {
     context.Progress("train pixel model seed " + std::to_string(seed), epoch, training.epochs);
   });
-  // The motion threshold the model was trained with, applied to the held-out transitions.
+  // The held-out transitions the model's own motion filter would keep.
   const models::PixelSamples all_cam0 = models::LoadPixelSamples(data, frames, "cam0", test_episodes);
-  const std::vector<int64_t> moving = Moving(all_cam0, model.motion_threshold);
+  const std::vector<int64_t> moving = models::MovingSamples(all_cam0, model.motion_threshold);
   const models::PixelSamples cam0 = all_cam0.Select(moving);
   const models::PixelSamples cam1 = models::LoadPixelSamples(data, frames, "cam1", test_episodes).Select(moving);
 
-  const double clean = models::NextJointMse(model, cam0, cam0.actions);
-  const double wrong = models::NextJointMse(model, cam0, ShuffledColumns(cam0.actions, DeriveSeed(seed, kShuffle)));
-  const std::vector<uint8_t> recoloured0 = RenderUnderNewNuisance(cam0, rendering, "cam0", DeriveSeed(seed, kAppearance));
-  const std::vector<uint8_t> recoloured1 = RenderUnderNewNuisance(cam1, rendering, "cam1", DeriveSeed(seed, kAppearance) + 1);
-  const double appearance = models::NextJointMse(model, cam0, cam0.actions, &recoloured0);
-  const double second = models::NextJointMse(model, cam1, cam1.actions);
-  const double appearance_second = models::NextJointMse(model, cam1, cam1.actions, &recoloured1);
-  Eigen::MatrixXd joints, next_joints;
-  model.Predict(cam0, cam0.actions, &joints, &next_joints);
-  const double probe = (joints - cam0.joints).colwise().squaredNorm().mean();
+  // do(c): the same states drawn again, each under a fresh c from the corpus's ranges.
+  auto r = models::ObservationModel::Arm7(rendering.options);
+  std::mt19937_64 appearance0(DeriveSeed(seed, kAppearanceCam0)), appearance1(DeriveSeed(seed, kAppearanceCam1));
+  const std::vector<uint8_t> recoloured0 =
+      models::RenderUnderDrawnNuisance(*r, cam0.joints, r->CameraIndex("cam0"), rendering.ranges, appearance0);
+  const std::vector<uint8_t> recoloured1 =
+      models::RenderUnderDrawnNuisance(*r, cam1.joints, r->CameraIndex("cam1"), rendering.ranges, appearance1);
+  const Eigen::MatrixXd shuffled = ShuffledColumns(cam0.actions, DeriveSeed(seed, kShuffle));
+
+  // Next-joint predictions under each input, and their errors.
+  Eigen::MatrixXd joints, next_clean, next_wrong, next_appearance, next_cam1, next_cam1_appearance, unused;
+  model.Predict(cam0, cam0.actions, &joints, &next_clean);
+  model.Predict(cam0, shuffled, &unused, &next_wrong);
+  model.Predict(cam0, cam0.actions, &unused, &next_appearance, &recoloured0);
+  model.Predict(cam1, cam1.actions, &unused, &next_cam1);
+  model.Predict(cam1, cam1.actions, &unused, &next_cam1_appearance, &recoloured1);
+  const double clean = MeanSquaredDistance(next_clean, cam0.next_joints);
+  const double wrong = MeanSquaredDistance(next_wrong, cam0.next_joints);
+  const double appearance = MeanSquaredDistance(next_appearance, cam0.next_joints);
+  const double second = MeanSquaredDistance(next_cam1, cam1.next_joints);
+  const double appearance_second = MeanSquaredDistance(next_cam1_appearance, cam1.next_joints);
 
   // The proprioceptive oracle: joint-space f on the same training episodes.
   Dataset train_data;
@@ -101,20 +123,26 @@ nlohmann::json OneRun(const PixelStudyOptions& o, uint64_t seed, const std::file
   models::DynamicsTraining dynamics;
   dynamics.train.seed = DeriveSeed(seed, kOracle);
   const models::DynamicsFit oracle = models::FitDynamicsModel(train_data, models::DynamicsSpec{}, dynamics);
-  const double oracle_mse = (oracle.model.PredictBatch(cam0.joints, cam0.actions) - cam0.next_joints).colwise().squaredNorm().mean();
+  const double oracle_mse = MeanSquaredDistance(oracle.model.PredictBatch(cam0.joints, cam0.actions), cam0.next_joints);
 
   return {{"ratios",
            {{"wrong_action", wrong / clean},
             {"appearance", appearance / clean},
             {"second_camera", second / clean},
             {"appearance_second_camera", appearance_second / second}}},
+          // How far the prediction itself moves, paired per transition, over the clean error:
+          // ~0 for a model that ignores c, whatever c the held-out frames had.
+          {"sensitivity",
+           {{"wrong_action", MeanSquaredDistance(next_wrong, next_clean) / clean},
+            {"appearance", MeanSquaredDistance(next_appearance, next_clean) / clean},
+            {"appearance_second_camera", MeanSquaredDistance(next_cam1_appearance, next_cam1) / second}}},
           {"next_joint_mse",
            {{"clean", clean}, {"wrong_action", wrong}, {"appearance", appearance}, {"second_camera", second},
             {"appearance_second_camera", appearance_second}, {"oracle", oracle_mse}}},
-          {"probe_mse", probe},
+          {"probe_mse", MeanSquaredDistance(joints, cam0.joints)},
           {"train_samples", model.num_train_samples},
           {"test_samples", cam0.size()},
-          {"test_episodes", num_test},
+          {"test_episodes", static_cast<int64_t>(test_episodes.size())},
           {"motion_threshold", model.motion_threshold},
           {"final_train_loss", model.train_loss.back()}};
 }
@@ -122,9 +150,10 @@ nlohmann::json OneRun(const PixelStudyOptions& o, uint64_t seed, const std::file
 }  // namespace
 
 PixelStudyOptions::PixelStudyOptions() {
-  // Two episodes per (operator, task): a held-out episode's pair is in training. With
-  // one, the probe meets unseen postures and its error swamps the action's effect
-  // (seed 0: wrong-action ratio 1.23 with one, 1.99 with two).
+  // Two episodes per (operator, task), so a held-out episode's pair stays in training
+  // (HeldOutEpisodes): with one, the probe meets unseen postures and its error swamps the
+  // action's effect (seed 0, before the split kept pairs: wrong-action ratio 1.23 with
+  // one episode, 1.99 with two).
   world.episodes_per_operator_task = 2;
   rendering.redraw_every_frame = true;
 }

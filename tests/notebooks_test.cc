@@ -50,10 +50,10 @@ TEST(Notebooks, MultistepRatiosGrowWithTheHorizon) {
 TEST(Notebooks, PixelNuisanceWrongActionsOutweighANewNuisance) {
   testing::TempDir dir;
   const nlohmann::json r = RunQuick("pixel_nuisance", dir);
-  const double appearance = r["ratios"]["appearance"].get<double>(), wrong = r["ratios"]["wrong_action"].get<double>();
-  EXPECT_GT(wrong, 1.0);
-  EXPECT_LT(std::abs(std::log(appearance)), std::abs(std::log(wrong)));
-  EXPECT_TRUE(r["outcome"]["appearance_closer_to_one_than_wrong_action"].get<bool>());
+  EXPECT_GT(r["ratios"]["wrong_action"].get<double>(), 1.0);
+  // Paired: a new c moves the prediction less than shuffled actions do.
+  EXPECT_LT(r["sensitivity"]["appearance"].get<double>(), r["sensitivity"]["wrong_action"].get<double>());
+  EXPECT_TRUE(r["outcome"]["appearance_moves_prediction_less_than_wrong_action"].get<bool>());
   EXPECT_TRUE(r["std"]["ratios"]["second_camera"].is_number());
   EXPECT_GT(r["next_joint_mse"]["clean"].get<double>(), r["next_joint_mse"]["oracle"].get<double>());
   EXPECT_TRUE(std::filesystem::exists(dir / "pixel_nuisance" / "frames.png"));
@@ -228,7 +228,9 @@ TEST(Notebooks, LadderSummarisesEveryStudy) {
   EXPECT_EQ(r["rungs"][0]["outcome"], shuffle > 10 ? "strong" : shuffle > 1 ? "partial" : "weak");
   const nlohmann::json scoring = testing::ReadJsonFile(dir / "reverse_scoring" / "report.json");
   for (const nlohmann::json& rung : r["rungs"]) {
-    if (rung["study"] == "reverse_scoring") EXPECT_EQ(rung["outcome"], scoring["outcome"]["level"]);
+    if (rung["study"] == "reverse_scoring") {
+      EXPECT_EQ(rung["outcome"], scoring["outcome"]["level"]);
+    }
   }
 }
 

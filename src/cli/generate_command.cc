@@ -11,6 +11,7 @@
 #include "hpn/atomic_file.h"
 #include "hpn/dataset_io.h"
 #include "hpn/progress.h"
+#include "hpn/rng.h"
 #include "hpn/internal/comma_list.h"
 #include "hpn/models/arm7_world.h"
 #include "hpn/models/rendered_observations.h"
@@ -71,7 +72,7 @@ int RunGenerate(const Args& args) {
       .Add("image-size", &rendering.options.image_size, "with --render: frame height and width, px", "image_size")
       .Add("supersampling", &rendering.options.supersampling, "with --render: drawn at image size x this, averaged down",
            "supersampling")
-      .Optional("render-seed", &rendering.seed, "with --render: seed of the nuisance draws (default: --seed)")
+      .Optional("render-seed", &rendering.seed, "with --render: seed of the nuisance draws (default: derived from --seed)")
       .Add("nuisance-scale", &nuisance_scale, "with --render: multiplies every nuisance range (0: the scene as its "
                                               "file says in every frame, but the sensor noise pattern)")
       .Switch("redraw-every-frame", "with --render: every frame draws its own c (default: one per episode)")
@@ -85,7 +86,8 @@ int RunGenerate(const Args& args) {
   if (flags.Given("render")) {
     rendering.cameras.clear();
     for (std::string_view camera : internal::SplitCommaList(render)) rendering.cameras.emplace_back(camera);
-    if (!flags.Given("render-seed")) rendering.seed = seed;
+    // Its own stream of --seed: the world's draws use DeriveSeed(seed, episode) too.
+    if (!flags.Given("render-seed")) rendering.seed = DeriveSeed(seed, models::kRenderSeedStream);
     rendering.redraw_every_frame = flags.Given("redraw-every-frame");
     if (!(nuisance_scale >= 0.0 && nuisance_scale <= 2.0)) {
       flags.Fail("--nuisance-scale must be in [0, 2], not " + std::to_string(nuisance_scale));

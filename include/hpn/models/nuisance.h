@@ -51,6 +51,9 @@ struct Nuisance {
 const std::vector<std::string>& NuisanceNames();
 inline constexpr int kNuisanceDim = 25;
 
+// A noise pattern's seed: 53 random bits, exact as a double.
+double DrawNoiseSeed(std::mt19937_64& rng);
+
 // How far a drawn c strays from the nominal one (Nuisance{}): the appearance
 // intervention do(c) and the training corpus's variation both draw from it.
 struct NuisanceRanges {
@@ -67,7 +70,8 @@ struct NuisanceRanges {
   void Validate() const;
   // A c drawn around `nominal`: every field independently, uniform within its range.
   Nuisance Sample(std::mt19937_64& rng, const Nuisance& nominal = {}) const;
-  // Ranges of zero: Sample returns `nominal` (with a fresh noise seed).
+  // Ranges of zero: Sample returns `nominal` with no blur or noise (blur and noise are
+  // drawn in [0, range], not around the nominal), and a fresh noise seed.
   static NuisanceRanges None();
 };
 

@@ -8,9 +8,9 @@
 //     + hinge_weight * max(0, hinge_margin - (|j_hat'_shuffled - j'|^2 - |j_hat' - j'|^2))
 //
 // with z = Enc(o_t), j_hat' = probe(z) + delta(z, a), and j_hat'_shuffled the same with
-// the actions of the minibatch permuted. Only transitions whose |j' - j| is at or above
-// the motion_quantile-th quantile of the training set are kept, so idle frames do not
-// dominate. Errors are reported in the data's units (rad^2 summed over the joints).
+// the actions of the minibatch permuted (a derangement: no transition keeps its own).
+// Only the transitions MovingSamples keeps at the motion_quantile-th quantile are
+// trained on, so idle frames do not dominate. Errors are reported in the data's units (rad^2 summed over the joints).
 //
 //   hpn::models::PixelSamples train = hpn::models::LoadPixelSamples(data, frames, "cam0", episodes);
 //   hpn::models::PixelModel model = hpn::models::TrainPixelModel(train, training);
@@ -32,11 +32,10 @@
 
 namespace hpn::models {
 
-// Transitions with their frames from one camera: o_t and o_{t+1} beside j, a, j'.
+// Transitions with the frame o_t of one camera beside j, a, j'.
 struct PixelSamples {
   int image_size = 0;
   std::vector<uint8_t> frames;       // o_t of sample i at i x frame_bytes()
-  std::vector<uint8_t> next_frames;  // o_{t+1}
   Eigen::MatrixXd joints;            // J x N: the state's joint coordinates
   Eigen::MatrixXd next_joints;       // J x N
   Eigen::MatrixXd actions;           // A x N
@@ -46,13 +45,22 @@ struct PixelSamples {
   int64_t size() const { return joints.cols(); }
   size_t frame_bytes() const { return static_cast<size_t>(image_size) * image_size * 3; }
   const uint8_t* frame(int64_t i) const { return frames.data() + i * frame_bytes(); }
-  // The samples at `indices`, in that order.
+  // The samples at `indices`, in that order. Throws std::invalid_argument for an index
+  // out of range.
   PixelSamples Select(const std::vector<int64_t>& indices) const;
 };
 
+// The motion filter: the |j' - j| at the `quantile`-th quantile of the samples, and the
+// samples that move more than it (at or above it, but strictly above when it is 0, so
+// idle transitions never pass).
+double MotionThreshold(const PixelSamples& samples, double quantile);
+std::vector<int64_t> MovingSamples(const PixelSamples& samples, double threshold);
+
 // Every transition of `episodes` (indices into data.episodes) with camera `camera`'s
 // frames; the joints are the state's first `joints` dimensions (arm7's whole z, the
-// stack world's joint angles). Reads one episode's frames at a time.
+// stack world's joint angles). Reads one episode's frames at a time. Throws
+// std::invalid_argument for an episode index, camera or frame count that does not
+// match, or non-square frames.
 PixelSamples LoadPixelSamples(const Dataset& data, const ObservationReader& frames, const std::string& camera,
                               const std::vector<int>& episodes, int joints = 7);
 
@@ -88,7 +96,8 @@ struct PixelModel {
 
 // Trains the joint-primary model on `train` (image_size from the samples). `progress` is
 // called after each epoch with the epoch and its mean loss. Throws std::invalid_argument
-// for no samples or bad options.
+// for fewer than two moving samples or bad options, std::domain_error for NaN / Inf in
+// the joints or actions and for a loss that diverges.
 PixelModel TrainPixelModel(const PixelSamples& train, const PixelTraining& training,
                            const std::function<void(int epoch, double loss)>& progress = {});
 

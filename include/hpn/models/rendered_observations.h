@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@
 #include "hpn/observations.h"
 
 namespace hpn::models {
+
+// The render seed `hpn generate --render` derives from its --seed when --render-seed is
+// not given: DeriveSeed(seed, kRenderSeedStream), a stream no world draw uses.
+inline constexpr uint64_t kRenderSeedStream = 0x72656e646572ull;  // "render"
 
 struct RenderConfig {
   std::vector<std::string> cameras = {"cam0", "cam1"};
@@ -50,8 +55,16 @@ Nuisance FrameNuisance(const RenderConfig& config, const Nuisance& nominal, int 
                        int64_t frame);
 
 // The T + 1 frames of `episode` (z_0 .. z_{T-1}, then next_states[T - 1]) from one camera.
+// Throws std::invalid_argument for an episode that is not continuous (next_states[t] !=
+// states[t + 1]) or a camera the scene does not have.
 EpisodeFrames RenderEpisode(ObservationModel& r, const Episode& episode, int episode_index, int camera_index,
                             const RenderConfig& config);
+
+// The states (columns of `states`) rendered from camera `camera`, each under its own c
+// drawn from `ranges` around the scene's nominal c: an appearance intervention do(c).
+// Frames one after another, as EpisodeFrames::rgb.
+std::vector<uint8_t> RenderUnderDrawnNuisance(ObservationModel& r, const Eigen::MatrixXd& states, int camera,
+                                              const NuisanceRanges& ranges, std::mt19937_64& rng);
 
 // What metadata.observations says of frames rendered under `config`.
 ObservationMetadata ObservationMetadataFor(const RenderConfig& config);

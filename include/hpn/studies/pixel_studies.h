@@ -3,16 +3,22 @@
 // every model's training, the interventions' draws).
 //
 // Per seed: an arm7 corpus rendered from cam0 and cam1; a quarter of its episodes held
-// out; the joint-primary pixel model trained on cam0's frames of the rest; then on the
-// held-out transitions that pass the model's motion filter, the next-joint MSE
+// out (each (operator, task) pair keeping one in training); the joint-primary pixel model
+// trained on cam0's frames of the rest; then on the held-out transitions that pass the
+// model's motion filter, the next-joint MSE (`next_joint_mse.*`)
 //
-//   clean             cam0 frames, true actions
-//   wrong_action      the actions shuffled among the evaluated transitions
-//   appearance        the same states rendered again under freshly drawn c (do(c))
-//   second_camera     cam1's frames (never trained on); appearance_second_camera: cam1 under do(c)
+//   clean                     cam0 frames, true actions
+//   wrong_action              the actions shuffled among the evaluated transitions
+//   appearance                the same states rendered again under freshly drawn c (do(c))
+//   second_camera             cam1's frames (never trained on)
+//   appearance_second_camera  cam1 under do(c)
 //
-// and their ratios to clean (`ratios.*`, PROTOCOL §6b), beside a proprioceptive oracle:
-// hpn's joint-space f trained on the same training episodes, on the same transitions.
+// `ratios.*` are each over clean, but appearance_second_camera over second_camera (cam1
+// under do(c) against cam1 as recorded), beside a proprioceptive oracle: hpn's
+// joint-space f trained on the same episodes, on the same transitions. Because the
+// held-out frames' own c is as new to the model as a redrawn one, ratios.appearance is
+// ~1 for any model; `sensitivity.*` is the evidence: how far the prediction itself moves
+// under do(c) (or shuffled actions), paired per transition, over the clean error.
 //
 //   nlohmann::json report = hpn::studies::RunPixelNuisanceStudy(PixelStudyOptions{}, context);
 #ifndef HPN_STUDIES_PIXEL_STUDIES_H_
