@@ -15,19 +15,9 @@ namespace {
 
 constexpr double kMaxNoiseSeed = 9007199254740992.0;  // 2^53: every integer below is exact
 
-void CheckWithin(std::string_view function, const std::string& name, double value, double low,
-                 double high) {
-  if (!(value >= low && value <= high)) {
-    internal::ThrowDomainError(function, name,
-                               "is " + internal::FormatValue(value) + ", but must be in [" +
-                                   internal::FormatValue(low) + ", " +
-                                   internal::FormatValue(high) + "].");
-  }
-}
-
 void CheckColour(std::string_view function, const std::string& name, const Eigen::Vector3d& rgb) {
   static const char* kChannel[3] = {"_r", "_g", "_b"};
-  for (int i = 0; i < 3; ++i) CheckWithin(function, name + kChannel[i], rgb[i], 0.0, 1.0);
+  for (int i = 0; i < 3; ++i) internal::CheckInRange(function, name + kChannel[i], rgb[i], 0.0, 1.0);
 }
 
 Eigen::Vector3d JitterColour(const Eigen::Vector3d& nominal, double range, std::mt19937_64& rng) {
@@ -91,18 +81,18 @@ void Nuisance::Validate() const {
   if (light_direction.norm() < 1e-6) {
     internal::ThrowDomainError(kFunction, "light_dir", "is (nearly) zero: a light needs a direction.");
   }
-  CheckWithin(kFunction, "light_intensity", light_intensity, 0.0, 1.5);
+  internal::CheckInRange(kFunction, "light_intensity", light_intensity, 0.0, 1.5);
   CheckColour(kFunction, "light", light_colour);
   CheckColour(kFunction, "floor", floor_colour);
   CheckColour(kFunction, "backdrop", backdrop_colour);
   CheckColour(kFunction, "robot", robot_colour);
   for (int i = 0; i < 3; ++i) {
-    CheckWithin(kFunction, names[16 + i], camera_shift[i], -0.5, 0.5);
-    CheckWithin(kFunction, names[19 + i], camera_tilt[i], -0.5, 0.5);
+    internal::CheckInRange(kFunction, names[16 + i], camera_shift[i], -0.5, 0.5);
+    internal::CheckInRange(kFunction, names[19 + i], camera_tilt[i], -0.5, 0.5);
   }
-  CheckWithin(kFunction, "blur_sigma", blur_sigma, 0.0, 5.0);
-  CheckWithin(kFunction, "noise_std", noise_std, 0.0, 64.0);
-  CheckWithin(kFunction, "noise_seed", noise_seed, 0.0, kMaxNoiseSeed - 1);
+  internal::CheckInRange(kFunction, "blur_sigma", blur_sigma, 0.0, 5.0);
+  internal::CheckInRange(kFunction, "noise_std", noise_std, 0.0, 64.0);
+  internal::CheckInRange(kFunction, "noise_seed", noise_seed, 0.0, kMaxNoiseSeed - 1);
   if (noise_seed != std::floor(noise_seed)) {
     internal::ThrowDomainError(kFunction, "noise_seed", "is " + internal::FormatValue(noise_seed) +
                                                              ", but must be an integer.");
@@ -111,14 +101,14 @@ void Nuisance::Validate() const {
 
 void NuisanceRanges::Validate() const {
   constexpr std::string_view kFunction = "NuisanceRanges";
-  CheckWithin(kFunction, "light_angle", light_angle, 0.0, 3.2);
-  CheckWithin(kFunction, "light_intensity", light_intensity, 0.0, 0.75);
-  CheckWithin(kFunction, "light_tint", light_tint, 0.0, 1.0);
-  CheckWithin(kFunction, "colour", colour, 0.0, 1.0);
-  CheckWithin(kFunction, "camera_shift", camera_shift, 0.0, 0.5);
-  CheckWithin(kFunction, "camera_tilt", camera_tilt, 0.0, 0.5);
-  CheckWithin(kFunction, "blur_sigma", blur_sigma, 0.0, 5.0);
-  CheckWithin(kFunction, "noise_std", noise_std, 0.0, 64.0);
+  internal::CheckInRange(kFunction, "light_angle", light_angle, 0.0, 3.2);
+  internal::CheckInRange(kFunction, "light_intensity", light_intensity, 0.0, 0.75);
+  internal::CheckInRange(kFunction, "light_tint", light_tint, 0.0, 1.0);
+  internal::CheckInRange(kFunction, "colour", colour, 0.0, 1.0);
+  internal::CheckInRange(kFunction, "camera_shift", camera_shift, 0.0, 0.5);
+  internal::CheckInRange(kFunction, "camera_tilt", camera_tilt, 0.0, 0.5);
+  internal::CheckInRange(kFunction, "blur_sigma", blur_sigma, 0.0, 5.0);
+  internal::CheckInRange(kFunction, "noise_std", noise_std, 0.0, 64.0);
 }
 
 Nuisance NuisanceRanges::Sample(std::mt19937_64& rng, const Nuisance& nominal) const {

@@ -104,7 +104,6 @@ class FieldReader {
         file_size_(file_size),
         budget_(kMaxExpansion * file_size + (int64_t{1} << 20)) {}
 
-  const std::string& source() const { return source_; }
   // The episode id that locations name, while one episode is read.
   void set_episode(std::optional<int64_t> episode) { episode_ = episode; }
 

@@ -32,10 +32,6 @@ struct Image {
   int height = 0;
   int width = 0;
   std::vector<uint8_t> rgb;
-
-  uint8_t at(int row, int column, int channel) const {
-    return rgb[(static_cast<size_t>(row) * width + column) * 3 + channel];
-  }
 };
 
 struct RenderOptions {
