@@ -18,6 +18,9 @@ option(HPN_NATIVE "Tune for this machine (-march=native)" ON)
 # libFuzzer targets in fuzz/ (clang only, in a build folder of its own: `make fuzz`).
 option(HPN_FUZZ "Build the libFuzzer targets in fuzz/ with clang, ASan and UBSan" OFF)
 option(BUILD_SHARED_LIBS "Build hpn's libraries as shared libraries" ON)
+# Eigen, nlohmann/json and GoogleTest parsed once per target instead of once per file:
+# most of a clean build's time was their headers.
+option(HPN_PRECOMPILE_HEADERS "Precompile the heaviest third-party headers per target" ON)
 
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -6,7 +6,7 @@ target_compile_options(hpn_compile_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-missing-field-initializers
   # GCC 12 false positives inside its own AVX-512 intrinsics (inlined from Eigen) and
   # std::string's char_traits (GCC bug 105329).
-  -Wno-maybe-uninitialized -Wno-restrict)
+  -Wno-maybe-uninitialized -Wno-restrict -Wno-stringop-overflow)
 # GCC 12's SLP vectoriser miscompiles ceres::Jet's (value, k) constructor at -O3 (the
 # derivative part comes out zero; tests/arm7_world_test.cc catches it). Eigen's own
 # kernels use explicit SIMD, so turning the pass off costs hpn little.
@@ -34,3 +34,11 @@ if(HPN_FUZZ)
     -Wno-unknown-warning-option)  # clang does not know the GCC-only -Wno-* above
   target_link_options(hpn_compile_options INTERFACE -fsanitize=address,undefined)
 endif()
+
+# The third-party headers nearly every hpn source includes, precompiled once for
+# `target` (HPN_PRECOMPILE_HEADERS), plus any given after it.
+function(hpn_precompile_headers target)
+  if(HPN_PRECOMPILE_HEADERS)
+    target_precompile_headers(${target} PRIVATE <Eigen/Core> <nlohmann/json.hpp> <string> <vector> ${ARGN})
+  endif()
+endfunction()

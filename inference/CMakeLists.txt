@@ -27,3 +27,4 @@ target_link_libraries(hpn_inference
   PUBLIC hpn hpn_models Ceres::ceres
   PRIVATE TBB::tbb Boost::headers PkgConfig::IPOPT PkgConfig::LEMON
     SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunlinsolspgmr SUNDIALS::sunnonlinsolfixedpoint $<BUILD_INTERFACE:hpn_compile_options>)
+hpn_precompile_headers(hpn_inference)

@@ -57,3 +57,4 @@ add_library(hpn::models ALIAS hpn_models)
 target_link_libraries(hpn_models
   PUBLIC hpn
   PRIVATE PkgConfig::LEMON PkgConfig::OSMESA mujoco::mujoco TBB::tbb $<BUILD_INTERFACE:hpn_compile_options>)
+hpn_precompile_headers(hpn_models)

@@ -30,3 +30,4 @@ target_compile_definitions(hpn PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
 target_link_libraries(hpn
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE HDF5::HDF5 PNG::PNG Boost::headers $<BUILD_INTERFACE:hpn_compile_options>)
+hpn_precompile_headers(hpn)

@@ -4,44 +4,42 @@
 # which the default run skips.
 include(GoogleTest)
 
-function(hpn_test unit)
-  cmake_parse_arguments(ARG "" "" "LABELS;LIBS" ${ARGN})
+function(hpn_test_executable target)
+  cmake_parse_arguments(ARG "" "" "LABELS;LIBS;SOURCES" ${ARGN})
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  add_executable(${unit}_test ${unit}_test.cc)
-  target_link_libraries(${unit}_test PRIVATE hpn::hpn GTest::gtest GTest::gtest_main
+  add_executable(${target} ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE hpn::hpn GTest::gtest GTest::gtest_main
     hpn_compile_options ${ARG_LIBS})
-  target_include_directories(${unit}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${unit}_test PRIVATE
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
     HPN_TOOL_PATH="$<TARGET_FILE:hpn_tool>"
     HPN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${unit}_test PROPERTIES LABELS "${ARG_LABELS}"
+  gtest_discover_tests(${target} PROPERTIES LABELS "${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# Unit suites that link only hpn and GoogleTest.
-foreach(unit
+# One suite, tests/<unit>_test.cc, as the executable <unit>_test.
+function(hpn_test unit)
+  hpn_test_executable(${unit}_test SOURCES ${unit}_test.cc ${ARGN})
+endfunction()
+
+# The unit suites, as one executable: GoogleTest's, Eigen's and nlohmann/json's headers
+# precompiled once and one link for all of them (the build is most of `make test`'s
+# time). Each suite stays its own file; ctest still runs every test on its own. Some
+# suites use a dependency's headers directly (Ceres, oneTBB, Boost, HDF5).
+set(HPN_UNIT_SUITES
     adaptation atomic_file candidates csv_dataset_io cvode_integrator dataset
     flow_adaptation flow_matching folded_network habit_model linear_assignment model_io
     operator_assignment optimal_transport physics_flow posterior predictive_spread progress readouts
-    report rng split statistics studies trainer user_model)
-  hpn_test(${unit})
-endforeach()
-# Suites that use a dependency's headers directly.
-hpn_test(arm7_world LIBS Ceres::ceres)
-hpn_test(stack_world LIBS TBB::tbb)
-hpn_test(noise_model LIBS Boost::headers)
-hpn_test(hdf5_dataset_io LIBS HDF5::HDF5)
-hpn_test(observations LIBS HDF5::HDF5)
-hpn_test(conv2d LIBS TBB::tbb)
-hpn_test(pixel_network)
-hpn_test(pixel_model)
-hpn_test(factors LIBS Ceres::ceres)
-hpn_test(past_solvers LIBS Boost::headers)
-hpn_test(mlp LIBS Ceres::ceres)
-hpn_test(reverse_scorer LIBS TBB::tbb)
-hpn_test(velocity_field LIBS Ceres::ceres)
+    report rng split statistics studies trainer user_model
+    arm7_world stack_world noise_model hdf5_dataset_io observations conv2d pixel_network pixel_model
+    factors past_solvers mlp reverse_scorer velocity_field)
+list(TRANSFORM HPN_UNIT_SUITES APPEND _test.cc OUTPUT_VARIABLE HPN_UNIT_SOURCES)
+hpn_test_executable(unit_tests SOURCES ${HPN_UNIT_SOURCES}
+  LIBS Ceres::ceres TBB::tbb Boost::headers HDF5::HDF5)
+hpn_precompile_headers(unit_tests <gtest/gtest.h>)
 # The full default corpus, trained: slow, so `make long` only.
 hpn_test(arm7_scoring LABELS long)
 # Suites that run the hpn tool.
