@@ -131,11 +131,35 @@ Nuisance NuisanceRanges::Sample(std::mt19937_64& rng, const Nuisance& nominal) c
   return c;
 }
 
-NuisanceRanges NuisanceRanges::None() {
-  NuisanceRanges r;
-  r.light_angle = r.light_intensity = r.light_tint = r.colour = 0.0;
-  r.camera_shift = r.camera_tilt = r.blur_sigma = r.noise_std = 0.0;
+namespace {
+
+// The one list of the ranges' fields, for Scaled and ToJson.
+template <typename Ranges, typename F>
+void ForEachRange(Ranges& r, F&& f) {
+  f("light_angle", r.light_angle);
+  f("light_intensity", r.light_intensity);
+  f("light_tint", r.light_tint);
+  f("colour", r.colour);
+  f("camera_shift", r.camera_shift);
+  f("camera_tilt", r.camera_tilt);
+  f("blur_sigma", r.blur_sigma);
+  f("noise_std", r.noise_std);
+}
+
+}  // namespace
+
+NuisanceRanges NuisanceRanges::Scaled(double scale) const {
+  NuisanceRanges r = *this;
+  ForEachRange(r, [scale](const char*, double& range) { range *= scale; });
   return r;
 }
+
+nlohmann::json NuisanceRanges::ToJson() const {
+  nlohmann::json j = nlohmann::json::object();
+  ForEachRange(*this, [&j](const char* name, const double& range) { j[name] = range; });
+  return j;
+}
+
+NuisanceRanges NuisanceRanges::None() { return NuisanceRanges{}.Scaled(0.0); }
 
 }  // namespace hpn::models

@@ -35,15 +35,7 @@ nlohmann::json RenderConfig::ToJson() const {
           {"supersampling", options.supersampling},
           {"seed", seed},
           {"redraw_every_frame", redraw_every_frame},
-          {"nuisance_ranges",
-           {{"light_angle", ranges.light_angle},
-            {"light_intensity", ranges.light_intensity},
-            {"light_tint", ranges.light_tint},
-            {"colour", ranges.colour},
-            {"camera_shift", ranges.camera_shift},
-            {"camera_tilt", ranges.camera_tilt},
-            {"blur_sigma", ranges.blur_sigma},
-            {"noise_std", ranges.noise_std}}},
+          {"nuisance_ranges", ranges.ToJson()},
           {"frames", "frame t shows z_t; frame T shows next_states[T - 1]"}};
 }
 

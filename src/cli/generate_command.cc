@@ -92,11 +92,7 @@ int RunGenerate(const Args& args) {
     if (!(nuisance_scale >= 0.0 && nuisance_scale <= 2.0)) {
       flags.Fail("--nuisance-scale must be in [0, 2], not " + std::to_string(nuisance_scale));
     }
-    models::NuisanceRanges& r = rendering.ranges;
-    for (double* range : {&r.light_angle, &r.light_intensity, &r.light_tint, &r.colour, &r.camera_shift,
-                          &r.camera_tilt, &r.blur_sigma, &r.noise_std}) {
-      *range *= nuisance_scale;
-    }
+    rendering.ranges = rendering.ranges.Scaled(nuisance_scale);
     flags.Check([&] { rendering.Validate(); });
     if (IsStandardOutput(out) || DatasetFormatFromPath(out) != DatasetFormat::kHdf5) {
       flags.Fail("--render needs an HDF5 output (.h5 or .hdf5): CSV holds no images");

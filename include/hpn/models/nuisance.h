@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 namespace hpn::models {
 
@@ -70,6 +71,10 @@ struct NuisanceRanges {
   void Validate() const;
   // A c drawn around `nominal`: every field independently, uniform within its range.
   Nuisance Sample(std::mt19937_64& rng, const Nuisance& nominal = {}) const;
+  // Every range times `scale` (0: None()).
+  NuisanceRanges Scaled(double scale) const;
+  // {"light_angle": ..., ...}: every field by name.
+  nlohmann::json ToJson() const;
   // Ranges of zero: Sample returns `nominal` with no blur or noise (blur and noise are
   // drawn in [0, range], not around the nominal), and a fresh noise seed.
   static NuisanceRanges None();
