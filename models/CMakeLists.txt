@@ -31,6 +31,7 @@ add_library(hpn_models
   arm7_world.cc
   adaptation.cc
   conv2d.cc
+  pixel_baselines.cc
   pixel_model.cc
   pixel_network.cc
   block_predictor.cc

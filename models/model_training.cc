@@ -57,17 +57,6 @@ TrainValidation SplitEpisodesPerOperator(const Dataset& data, const TrainOptions
   return {train.Flatten(), validation.Flatten()};
 }
 
-// The one regression fit behind f, per-operator g and pooled g: normalisers from the
-// training inputs (the first num_normalized rows; one-hot codes pass through) and
-// targets, Adam on the regression objective with early stopping on the validation loss.
-TrainSummary TrainRegression(RegressionNetwork* network, const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
-                             const Eigen::MatrixXd& validation_inputs, const Eigen::MatrixXd& validation_targets,
-                             int num_normalized, const WrongActionHinge& hinge, const TrainOptions& options) {
-  network->FitNormalizers(inputs, targets, num_normalized);
-  RegressionObjective objective(network, inputs, targets, validation_inputs, validation_targets, hinge, options.seed);
-  return MinimizeWithAdam({{&network->mutable_mlp().mutable_parameters()}}, inputs.cols(), objective, options);
-}
-
 }  // namespace
 
 DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,

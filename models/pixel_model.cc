@@ -9,32 +9,17 @@
 #include "hpn/internal/check.h"
 #include "hpn/models/trainer.h"
 #include "hpn/rng.h"
+#include "pixel_batches.h"
 
 namespace hpn::models {
+
+using pixel_batches::GatherFrames;
+using pixel_batches::Standardisation;
+using pixel_batches::Standardise;
 
 namespace {
 
 constexpr int kPredictChunk = 256;  // frames per forward pass when predicting
-
-void GatherFrames(const std::vector<uint8_t>& source, size_t frame_bytes, const int64_t* indices, int count,
-                  std::vector<uint8_t>* out) {
-  out->resize(static_cast<size_t>(count) * frame_bytes);
-  for (int i = 0; i < count; ++i) {
-    std::copy_n(source.data() + indices[i] * frame_bytes, frame_bytes, out->data() + i * frame_bytes);
-  }
-}
-
-// Per-row mean and standard deviation (population; a floor keeps constant rows usable).
-void Standardisation(const Eigen::MatrixXd& x, Eigen::VectorXf* mean, Eigen::VectorXf* scale) {
-  const Eigen::VectorXd m = x.rowwise().mean();
-  const Eigen::VectorXd s = ((x.colwise() - m).array().square().rowwise().mean()).sqrt().max(1e-6);
-  *mean = m.cast<float>();
-  *scale = s.cast<float>();
-}
-
-Eigen::MatrixXf Standardise(const Eigen::MatrixXd& x, const Eigen::VectorXf& mean, const Eigen::VectorXf& scale) {
-  return ((x.cast<float>().colwise() - mean).array().colwise() / scale.array()).matrix();
-}
 
 }  // namespace
 
@@ -49,6 +34,7 @@ PixelSamples PixelSamples::Select(const std::vector<int64_t>& indices) const {
   out.image_size = image_size;
   const int n = static_cast<int>(indices.size());
   GatherFrames(frames, frame_bytes(), indices.data(), n, &out.frames);
+  if (has_next_frames()) GatherFrames(next_frames, frame_bytes(), indices.data(), n, &out.next_frames);
   out.joints.resize(joints.rows(), n);
   out.next_joints.resize(next_joints.rows(), n);
   out.actions.resize(actions.rows(), n);
@@ -80,7 +66,7 @@ std::vector<int64_t> MovingSamples(const PixelSamples& samples, double threshold
 }
 
 PixelSamples LoadPixelSamples(const Dataset& data, const ObservationReader& frames, const std::string& camera,
-                              const std::vector<int>& episodes, int joints) {
+                              const std::vector<int>& episodes, int joints, bool next_frames) {
   constexpr const char* kWho = "LoadPixelSamples";
   if (joints < 1 || joints > data.metadata.state.size()) {
     hpn::internal::ThrowInvalidArgument(kWho, "joints", "is " + std::to_string(joints) + ", but the state has " +
@@ -106,6 +92,7 @@ PixelSamples LoadPixelSamples(const Dataset& data, const ObservationReader& fram
   s.next_joints.resize(joints, total);
   s.actions.resize(data.metadata.action.size(), total);
   s.frames.reserve(static_cast<size_t>(total) * s.frame_bytes());
+  if (next_frames) s.next_frames.reserve(static_cast<size_t>(total) * s.frame_bytes());
   int64_t column = 0;
   for (int e : episodes) {
     const Episode& episode = data.episodes[e];
@@ -118,6 +105,7 @@ PixelSamples LoadPixelSamples(const Dataset& data, const ObservationReader& fram
     }
     for (int64_t t = 0; t < episode.num_transitions(); ++t, ++column) {
       s.frames.insert(s.frames.end(), f.frame(t), f.frame(t) + f.frame_bytes());
+      if (next_frames) s.next_frames.insert(s.next_frames.end(), f.frame(t + 1), f.frame(t + 1) + f.frame_bytes());
       s.joints.col(column) = episode.states.col(t).head(joints);
       s.next_joints.col(column) = episode.next_states.col(t).head(joints);
       s.actions.col(column) = episode.actions.col(t);
@@ -175,41 +163,70 @@ void PixelModel::Predict(const PixelSamples& samples, const Eigen::MatrixXd& act
   }
 }
 
-PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& training,
-                           const std::function<void(int epoch, double loss)>& progress) {
+Eigen::MatrixXd PixelModel::Encode(const PixelSamples& samples, const std::vector<uint8_t>* frames) const {
+  return pixel_batches::EncodeFrames("PixelModel::Encode", network, frames != nullptr ? *frames : samples.frames,
+                                     samples.size(), samples.image_size);
+}
+
+Eigen::MatrixXd PixelModel::PredictAfter(const PixelSamples& samples, const std::vector<Eigen::MatrixXd>& action_steps,
+                                         const std::vector<uint8_t>* frames) const {
+  constexpr const char* kWho = "PixelModel::PredictAfter";
+  const int64_t n = samples.size();
+  if (action_steps.empty()) hpn::internal::ThrowInvalidArgument(kWho, "action_steps", "is empty: give at least one step.");
+  std::vector<Eigen::MatrixXf> a;
+  for (const Eigen::MatrixXd& step : action_steps) {
+    if (step.cols() != n || step.rows() != network.spec().actions) {
+      hpn::internal::ThrowInvalidArgument(kWho, "action_steps", "holds a " + std::to_string(step.rows()) + " x " +
+                                                                    std::to_string(step.cols()) + " step, expected " +
+                                                                    std::to_string(network.spec().actions) + " x " +
+                                                                    std::to_string(n) + " (actions x samples).");
+    }
+    hpn::internal::CheckAllFinite(kWho, "action_steps", step);
+    a.push_back(Standardise(step, action_mean, action_scale));
+  }
+  const std::vector<uint8_t>& source = frames != nullptr ? *frames : samples.frames;
+  if (source.size() != static_cast<size_t>(n) * samples.frame_bytes()) {
+    hpn::internal::ThrowInvalidArgument(kWho, "frames", "must hold one frame per sample.");
+  }
+  Eigen::MatrixXd out(network.spec().joints, n);
+  PixelNetworkWorkspace ws;
+  for (int64_t first = 0; first < n; first += kPredictChunk) {
+    const int count = static_cast<int>(std::min<int64_t>(kPredictChunk, n - first));
+    network.Encode(source.data() + first * samples.frame_bytes(), count, &ws);
+    const Eigen::MatrixXf z = ws.latent();
+    Eigen::MatrixXf j;
+    for (const Eigen::MatrixXf& step : a) {
+      network.Heads(z, step.middleCols(first, count), &ws);
+      if (j.size() == 0) j = ws.joints;
+      j += ws.next_joints - ws.joints;  // delta(z, a_{t+k})
+    }
+    out.middleCols(first, count) =
+        ((j.array().colwise() * joint_scale.array()).colwise() + joint_mean.array()).matrix().cast<double>();
+  }
+  return out;
+}
+
+namespace {
+
+// The training loop every regime shares: minibatch Adam on `train` (already filtered and
+// standardised with model's statistics) for `epochs`, from model->network as it is.
+// With freeze_encoder_and_probe, only delta is stepped and Enc's backward pass is skipped.
+void RunPixelTraining(PixelModel* model, const PixelSamples& train, const PixelTraining& training,
+                      bool freeze_encoder_and_probe, const std::function<void(int epoch, double loss)>& progress) {
   constexpr const char* kWho = "TrainPixelModel";
-  training.Validate();
-  if (all.size() < 2) hpn::internal::ThrowInvalidArgument(kWho, "train", "needs at least two samples.");
-  for (const auto& [name, values] : {std::pair{"joints", &all.joints}, std::pair{"next_joints", &all.next_joints},
-                                     std::pair{"actions", &all.actions}}) {
-    hpn::internal::CheckAllFinite(kWho, name, *values);
+  const PixelNetworkSpec& spec = model->network.spec();
+  if (train.joints.rows() != spec.joints || train.actions.rows() != spec.actions) {
+    hpn::internal::ThrowInvalidArgument(kWho, "train", "has " + std::to_string(train.joints.rows()) + " joints and " +
+                                                           std::to_string(train.actions.rows()) + " action dimensions; the model takes " +
+                                                           std::to_string(spec.joints) + " and " + std::to_string(spec.actions) + ".");
   }
-  const double threshold = MotionThreshold(all, training.motion_quantile);
-  const PixelSamples train = all.Select(MovingSamples(all, threshold));
-  if (train.size() < 2) {
-    hpn::internal::ThrowInvalidArgument(kWho, "train", "has " + std::to_string(train.size()) +
-                                                           " moving transitions after the motion filter; at least two are needed.");
-  }
-
-  PixelModel model;
-  model.training = training;
-  model.training.network.image_size = train.image_size;
-  model.training.network.joints = static_cast<int>(train.joints.rows());
-  model.training.network.actions = static_cast<int>(train.actions.rows());
-  model.num_train_samples = train.size();
-  model.motion_threshold = threshold;
-  Standardisation(train.joints, &model.joint_mean, &model.joint_scale);
-  Standardisation(train.actions, &model.action_mean, &model.action_scale);
-  const Eigen::MatrixXf j = Standardise(train.joints, model.joint_mean, model.joint_scale);
-  const Eigen::MatrixXf jn = Standardise(train.next_joints, model.joint_mean, model.joint_scale);
-  const Eigen::MatrixXf a = Standardise(train.actions, model.action_mean, model.action_scale);
-
-  // Own streams for the initialisation, the minibatch order and the hinge's shuffles, so
-  // turning the hinge off leaves the minibatches as they were.
-  std::mt19937_64 init(DeriveSeed(training.seed, 0)), order_rng(DeriveSeed(training.seed, 1)),
-      hinge_rng(DeriveSeed(training.seed, 2));
-  model.network = PixelNetwork(model.training.network, init);
-  PixelNetwork& net = model.network;
+  const Eigen::MatrixXf j = Standardise(train.joints, model->joint_mean, model->joint_scale);
+  const Eigen::MatrixXf jn = Standardise(train.next_joints, model->joint_mean, model->joint_scale);
+  const Eigen::MatrixXf a = Standardise(train.actions, model->action_mean, model->action_scale);
+  // Own streams for the minibatch order and the hinge's shuffles, so turning the hinge
+  // off leaves the minibatches as they were (stream 0 initialised the network).
+  std::mt19937_64 order_rng(DeriveSeed(training.seed, 1)), hinge_rng(DeriveSeed(training.seed, 2));
+  PixelNetwork& net = model->network;
   std::vector<BasicAdamState<float>> adam;
   for (int p = 0; p < kNumPixelParts; ++p) adam.emplace_back(net.parameters(static_cast<PixelPart>(p)).size());
   PixelNetwork::Gradients g = net.ZeroGradients();
@@ -265,11 +282,13 @@ PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& trainin
         net.BackwardHeads(Eigen::MatrixXf::Zero(r_now.rows(), count), d_shuffled, &shuffled_ws, &g, &ws.d_latent);
       }
       net.BackwardHeads(d_joints, d_next, &ws, &g, &ws.d_latent);
-      net.BackwardEncoder(ws.d_latent, &ws, &g);
-      // Cosine decay to 5% of the learning rate over the run.
-      const double progress_fraction = static_cast<double>(step) / static_cast<double>(std::max<int64_t>(total_steps - 1, 1));
-      const double lr = training.learning_rate * (0.05 + 0.95 * 0.5 * (1.0 + std::cos(M_PI * progress_fraction)));
-      for (int p = 0; p < kNumPixelParts; ++p) adam[p].Step(adam_options, lr, g[p], &net.parameters(static_cast<PixelPart>(p)));
+      if (!freeze_encoder_and_probe) net.BackwardEncoder(ws.d_latent, &ws, &g);
+      const double lr = pixel_batches::CosineLearningRate(training.learning_rate, step, total_steps);
+      for (int p = 0; p < kNumPixelParts; ++p) {
+        const auto part = static_cast<PixelPart>(p);
+        if (freeze_encoder_and_probe && part != PixelPart::kDelta) continue;
+        adam[p].Step(adam_options, lr, g[p], &net.parameters(part));
+      }
       epoch_loss += loss * count;
     }
     epoch_loss /= static_cast<double>(train.size());
@@ -277,9 +296,84 @@ PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& trainin
       hpn::internal::ThrowDomainError(kWho, "loss", "is " + hpn::internal::FormatValue(epoch_loss) + " at epoch " +
                                                         std::to_string(epoch) + ": training diverged (lower the learning rate).");
     }
-    model.train_loss.push_back(epoch_loss);
+    model->train_loss.push_back(epoch_loss);
     if (progress) progress(epoch, epoch_loss);
   }
+}
+
+}  // namespace
+
+PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& training,
+                           const std::function<void(int epoch, double loss)>& progress) {
+  constexpr const char* kWho = "TrainPixelModel";
+  training.Validate();
+  if (all.size() < 2) hpn::internal::ThrowInvalidArgument(kWho, "train", "needs at least two samples.");
+  for (const auto& [name, values] : {std::pair{"joints", &all.joints}, std::pair{"next_joints", &all.next_joints},
+                                     std::pair{"actions", &all.actions}}) {
+    hpn::internal::CheckAllFinite(kWho, name, *values);
+  }
+  const double threshold = MotionThreshold(all, training.motion_quantile);
+  const PixelSamples train = all.Select(MovingSamples(all, threshold));
+  if (train.size() < 2) {
+    hpn::internal::ThrowInvalidArgument(kWho, "train", "has " + std::to_string(train.size()) +
+                                                           " moving transitions after the motion filter; at least two are needed.");
+  }
+
+  PixelModel model;
+  model.training = training;
+  model.training.network.image_size = train.image_size;
+  model.training.network.joints = static_cast<int>(train.joints.rows());
+  model.training.network.actions = static_cast<int>(train.actions.rows());
+  model.num_train_samples = train.size();
+  model.motion_threshold = threshold;
+  Standardisation(train.joints, &model.joint_mean, &model.joint_scale);
+  Standardisation(train.actions, &model.action_mean, &model.action_scale);
+  std::mt19937_64 init(DeriveSeed(training.seed, 0));
+  model.network = PixelNetwork(model.training.network, init);
+  RunPixelTraining(&model, train, model.training, /*freeze_encoder_and_probe=*/false, progress);
+  return model;
+}
+
+void PixelAdaptation::Validate() const {
+  constexpr const char* kWho = "PixelAdaptation";
+  if (regime == AdaptationRegime::kClone) {
+    hpn::internal::ThrowInvalidArgument(kWho, "regime", "is clone; pixel adaptation takes freeze, finetune or scratch.");
+  }
+  hpn::internal::CheckInRange(kWho, "steps", steps, 1, 100000);
+  hpn::internal::CheckInRange(kWho, "batch_size", batch_size, 2, 65536);
+  hpn::internal::CheckPositive(kWho, "learning_rate", learning_rate);
+}
+
+nlohmann::json PixelAdaptation::ToJson() const {
+  return {{"regime", ToString(regime)}, {"steps", steps}, {"batch_size", batch_size},
+          {"learning_rate", learning_rate}, {"seed", seed}};
+}
+
+PixelModel AdaptPixelModel(const PixelModel& pretrained, const PixelSamples& shots, const PixelAdaptation& adaptation) {
+  constexpr const char* kWho = "AdaptPixelModel";
+  adaptation.Validate();
+  if (shots.size() < 2) hpn::internal::ThrowInvalidArgument(kWho, "shots", "needs at least two transitions.");
+  if (shots.image_size != pretrained.network.spec().image_size) {
+    hpn::internal::ThrowInvalidArgument(kWho, "shots", "are " + std::to_string(shots.image_size) + " px, but the model takes " +
+                                                           std::to_string(pretrained.network.spec().image_size) + " px frames.");
+  }
+  PixelTraining training = pretrained.training;
+  training.batch_size = adaptation.batch_size;
+  training.learning_rate = adaptation.learning_rate;
+  training.seed = adaptation.seed;
+  training.motion_quantile = 0.0;  // the shots are what the caller chose
+  const int64_t batches = (shots.size() + training.batch_size - 1) / training.batch_size;
+  training.epochs = static_cast<int>((adaptation.steps + batches - 1) / batches);
+  if (adaptation.regime == AdaptationRegime::kScratch) return TrainPixelModel(shots, training);
+  for (const auto& [name, values] : {std::pair{"joints", &shots.joints}, std::pair{"next_joints", &shots.next_joints},
+                                     std::pair{"actions", &shots.actions}}) {
+    hpn::internal::CheckAllFinite(kWho, name, *values);
+  }
+  PixelModel model = pretrained;
+  model.training = training;
+  model.train_loss.clear();
+  model.num_train_samples = shots.size();
+  RunPixelTraining(&model, shots, training, adaptation.regime == AdaptationRegime::kFreeze, {});
   return model;
 }
 

@@ -81,4 +81,12 @@ double RegressionObjective::ValidationLoss() {
          static_cast<double>(r.size());
 }
 
+TrainSummary TrainRegression(RegressionNetwork* network, const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
+                             const Eigen::MatrixXd& validation_inputs, const Eigen::MatrixXd& validation_targets,
+                             int num_normalized, const WrongActionHinge& hinge, const TrainOptions& options) {
+  network->FitNormalizers(inputs, targets, num_normalized);
+  RegressionObjective objective(network, inputs, targets, validation_inputs, validation_targets, hinge, options.seed);
+  return MinimizeWithAdam({{&network->mutable_mlp().mutable_parameters()}}, inputs.cols(), objective, options);
+}
+
 }  // namespace hpn::models

@@ -1,11 +1,14 @@
 // The joint-primary pixel model on a small rendered arm7 corpus (c redrawn every frame):
-// it reads the actions; its motion filter; its determinism.
+// it reads the actions; its motion filter; its determinism; its multistep unroll and
+// low-shot adaptation; and the two latent baselines beside it.
 #include <gtest/gtest.h>
 
+#include <numeric>
 #include <random>
 
 #include "hpn/models/arm7_world.h"
 #include "hpn/models/observation_model.h"
+#include "hpn/models/pixel_baselines.h"
 #include "hpn/models/pixel_model.h"
 #include "hpn/models/rendered_observations.h"
 #include "hpn/rng.h"
@@ -32,7 +35,7 @@ class PixelModelTest : public ::testing::Test {
     const ObservationReader frames(*dir_ / "px.h5");
     // Interleaved steps, not whole episodes: a corpus this small cannot teach Enc the
     // postures of an unseen episode (the studies hold out whole episodes of a larger one).
-    const PixelSamples all = LoadPixelSamples(*data_, frames, "cam0", {0, 1, 2, 3, 4, 5, 6, 7});
+    const PixelSamples all = LoadPixelSamples(*data_, frames, "cam0", {0, 1, 2, 3, 4, 5, 6, 7}, 7, /*next_frames=*/true);
     std::vector<int64_t> train, test;
     for (int64_t i = 0; i < all.size(); ++i) (all.steps[i] % 4 == 1 ? test : train).push_back(i);
     train_ = new PixelSamples(all.Select(train));
@@ -121,6 +124,101 @@ TEST_F(PixelModelTest, SameSeedSameModel) {
   for (int p = 0; p < kNumPixelParts; ++p) {
     EXPECT_EQ(a.network.parameters(static_cast<PixelPart>(p)), b.network.parameters(static_cast<PixelPart>(p)));
   }
+}
+
+// H = 1 is the one-step prediction; beyond it delta is unrolled with Enc(o_t) fixed, so
+// repeating one action adds the same delta(z, a) at every step.
+TEST_F(PixelModelTest, PredictAfterUnrollsDeltaFromAFixedEncoding) {
+  Eigen::MatrixXd joints, next;
+  model_->Predict(*test_, test_->actions, &joints, &next);
+  const Eigen::MatrixXd one = model_->PredictAfter(*test_, {test_->actions});
+  const Eigen::MatrixXd two = model_->PredictAfter(*test_, {test_->actions, test_->actions});
+  EXPECT_LT((one - next).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(((two - one) - (one - joints)).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_GT((two - one).cwiseAbs().maxCoeff(), 1e-4);  // delta is not zero
+  EXPECT_THROW(model_->PredictAfter(*test_, {}), std::invalid_argument);
+  EXPECT_THROW(model_->PredictAfter(*test_, {test_->actions.leftCols(3)}), std::invalid_argument);
+}
+
+std::vector<int64_t> FirstIndices(int64_t n) {
+  std::vector<int64_t> out(n);
+  std::iota(out.begin(), out.end(), 0);
+  return out;
+}
+
+// freeze holds Enc and probe and moves delta; finetune moves Enc too; scratch starts
+// afresh from the shots' own standardisation.
+TEST_F(PixelModelTest, AdaptationRegimesMoveOnlyWhatTheySay) {
+  const PixelSamples shots = test_->Select(FirstIndices(24));
+  PixelAdaptation adaptation;
+  adaptation.steps = 20;
+  adaptation.batch_size = 8;
+  adaptation.regime = AdaptationRegime::kFreeze;
+  const PixelModel frozen = AdaptPixelModel(*model_, shots, adaptation);
+  for (const PixelPart part : {PixelPart::kConv1, PixelPart::kConv2, PixelPart::kConv3, PixelPart::kFc, PixelPart::kProbe}) {
+    EXPECT_EQ(frozen.network.parameters(part), model_->network.parameters(part));
+  }
+  EXPECT_NE(frozen.network.parameters(PixelPart::kDelta), model_->network.parameters(PixelPart::kDelta));
+  EXPECT_EQ(frozen.joint_mean, model_->joint_mean);
+  EXPECT_EQ(frozen.num_train_samples, 24);
+  adaptation.regime = AdaptationRegime::kFinetune;
+  const PixelModel finetuned = AdaptPixelModel(*model_, shots, adaptation);
+  EXPECT_NE(finetuned.network.parameters(PixelPart::kConv1), model_->network.parameters(PixelPart::kConv1));
+  adaptation.regime = AdaptationRegime::kScratch;
+  const PixelModel scratch = AdaptPixelModel(*model_, shots, adaptation);
+  EXPECT_NE(scratch.joint_mean, model_->joint_mean);
+  EXPECT_EQ(scratch.num_train_samples, 24);  // the shots as given: no motion filter
+  // Freeze's few steps on delta alone keep the pretrained model's quality; scratch on 24
+  // transitions cannot read joints from pixels yet.
+  EXPECT_LT(NextJointMse(frozen, *test_, test_->actions), NextJointMse(scratch, *test_, test_->actions));
+  adaptation.regime = AdaptationRegime::kClone;
+  EXPECT_THROW(AdaptPixelModel(*model_, shots, adaptation), std::invalid_argument);
+  adaptation.regime = AdaptationRegime::kFreeze;
+  EXPECT_THROW(AdaptPixelModel(*model_, test_->Select({0}), adaptation), std::invalid_argument);
+}
+
+PixelBaselineTraining SmallBaseline(PixelBaseline kind, int epochs) {
+  PixelBaselineTraining t;
+  t.kind = kind;
+  t.network.channels = {8, 16, 16};
+  t.network.latent = 32;
+  t.epochs = epochs;
+  t.batch_size = 32;
+  t.probe_epochs = 50;
+  return t;
+}
+
+// The entangled baseline's Enc is its random initialisation, untouched; the latent-only
+// objective, with nothing to anchor Enc, shrinks the latent it starts from (the same
+// initial Enc: same seed, same shape) -- the collapse the paper warns of.
+TEST_F(PixelModelTest, LatentOnlyCollapsesWhileTheEntangledEncoderStaysFrozen) {
+  const PixelBaselineModel entangled = TrainPixelBaseline(*train_, SmallBaseline(PixelBaseline::kEntangled, 20));
+  const PixelBaselineModel entangled_longer = TrainPixelBaseline(*train_, SmallBaseline(PixelBaseline::kEntangled, 40));
+  for (int p = 0; p < 4; ++p) {
+    const auto part = static_cast<PixelPart>(p);
+    EXPECT_EQ(entangled.encoder.parameters(part), entangled_longer.encoder.parameters(part));
+  }
+  EXPECT_NE(entangled.transition.parameters(), entangled_longer.transition.parameters());
+  const PixelBaselineModel latent_only = TrainPixelBaseline(*train_, SmallBaseline(PixelBaseline::kLatentOnly, 150));
+  // Measured: 0.0196 at initialisation, 0.0148 after 40 epochs, 0.0115 after 150.
+  EXPECT_EQ(latent_only.initial_latent_spread, entangled.latent_spread);
+  EXPECT_EQ(entangled.initial_latent_spread, entangled.latent_spread);
+  EXPECT_LT(latent_only.latent_spread, 0.8 * latent_only.initial_latent_spread)
+      << "latent_only " << latent_only.latent_spread << ", initial " << latent_only.initial_latent_spread;
+  EXPECT_LT(latent_only.train_loss.back(), latent_only.train_loss.front());
+  const Eigen::MatrixXd next = entangled.PredictAfter(*test_, {test_->actions});
+  ASSERT_EQ(next.rows(), 7);
+  ASSERT_EQ(next.cols(), test_->size());
+  EXPECT_TRUE(next.allFinite());
+  EXPECT_EQ(entangled.PredictLatentAfter(*test_, {test_->actions, test_->actions}).rows(), 32);
+}
+
+TEST_F(PixelModelTest, BaselinesNeedTheNextFrames) {
+  PixelSamples without = *train_;
+  without.next_frames.clear();
+  EXPECT_THROW(TrainPixelBaseline(without, SmallBaseline(PixelBaseline::kEntangled, 1)), std::invalid_argument);
+  EXPECT_EQ(ParsePixelBaseline("latent_only"), PixelBaseline::kLatentOnly);
+  EXPECT_THROW(ParsePixelBaseline("pixels"), std::invalid_argument);
 }
 
 }  // namespace

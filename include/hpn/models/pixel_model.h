@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
+#include "hpn/models/adaptation.h"
 #include "hpn/models/pixel_network.h"
 #include "hpn/observations.h"
 
@@ -36,6 +37,7 @@ namespace hpn::models {
 struct PixelSamples {
   int image_size = 0;
   std::vector<uint8_t> frames;       // o_t of sample i at i x frame_bytes()
+  std::vector<uint8_t> next_frames;  // o_{t+1}, the same layout; empty unless loaded with them
   Eigen::MatrixXd joints;            // J x N: the state's joint coordinates
   Eigen::MatrixXd next_joints;       // J x N
   Eigen::MatrixXd actions;           // A x N
@@ -45,6 +47,7 @@ struct PixelSamples {
   int64_t size() const { return joints.cols(); }
   size_t frame_bytes() const { return static_cast<size_t>(image_size) * image_size * 3; }
   const uint8_t* frame(int64_t i) const { return frames.data() + i * frame_bytes(); }
+  bool has_next_frames() const { return !next_frames.empty(); }
   // The samples at `indices`, in that order. Throws std::invalid_argument for an index
   // out of range.
   PixelSamples Select(const std::vector<int64_t>& indices) const;
@@ -58,11 +61,11 @@ std::vector<int64_t> MovingSamples(const PixelSamples& samples, double threshold
 
 // Every transition of `episodes` (indices into data.episodes) with camera `camera`'s
 // frames; the joints are the state's first `joints` dimensions (arm7's whole z, the
-// stack world's joint angles). Reads one episode's frames at a time. Throws
-// std::invalid_argument for an episode index, camera or frame count that does not
-// match, or non-square frames.
+// stack world's joint angles). With next_frames, o_{t+1} too (the latent baselines
+// learn from it). Reads one episode's frames at a time. Throws std::invalid_argument
+// for an episode index, camera or frame count that does not match, or non-square frames.
 PixelSamples LoadPixelSamples(const Dataset& data, const ObservationReader& frames, const std::string& camera,
-                              const std::vector<int>& episodes, int joints = 7);
+                              const std::vector<int>& episodes, int joints = 7, bool next_frames = false);
 
 struct PixelTraining {
   PixelNetworkSpec network;      // joints, actions and image_size are set from the data
@@ -92,6 +95,13 @@ struct PixelModel {
   // samples' frames when not null (the same layout: an appearance intervention).
   void Predict(const PixelSamples& samples, const Eigen::MatrixXd& actions, Eigen::MatrixXd* joints,
                Eigen::MatrixXd* next_joints, const std::vector<uint8_t>* frames = nullptr) const;
+  // z = Enc(o) of the samples' frames or `frames` (latent x N, float64).
+  Eigen::MatrixXd Encode(const PixelSamples& samples, const std::vector<uint8_t>* frames = nullptr) const;
+  // The joints after H = action_steps.size() steps (each A x N: a_t, a_{t+1}, ...) with
+  // Enc(o_t) held fixed while delta is unrolled, as the paper does:
+  // j_hat_{t+H} = probe(z) + sum_k delta(z, a_{t+k}). H = 1 is Predict's next joints.
+  Eigen::MatrixXd PredictAfter(const PixelSamples& samples, const std::vector<Eigen::MatrixXd>& action_steps,
+                               const std::vector<uint8_t>* frames = nullptr) const;
 };
 
 // Trains the joint-primary model on `train` (image_size from the samples). `progress` is
@@ -100,6 +110,28 @@ struct PixelModel {
 // the joints or actions and for a loss that diverges.
 PixelModel TrainPixelModel(const PixelSamples& train, const PixelTraining& training,
                            const std::function<void(int epoch, double loss)>& progress = {});
+
+// Low-shot adaptation of a trained model to N transitions (docs/method.md §7): the
+// regimes of hpn's adaptation protocol, on the pixel network's parts --
+//   freeze     Enc and probe held at the pretrained values, delta trained from its pretrained values
+//   finetune   every part trained from the pretrained values
+//   scratch    a new model trained on the N transitions alone (TrainPixelModel)
+// for a fixed number of Adam steps whatever N (small N would otherwise get few).
+struct PixelAdaptation {
+  AdaptationRegime regime = AdaptationRegime::kFreeze;  // freeze, finetune or scratch
+  int steps = 300;
+  int batch_size = 64;
+  double learning_rate = 1e-3;
+  uint64_t seed = 0;
+
+  void Validate() const;
+  nlohmann::json ToJson() const;
+};
+
+// Adapts `pretrained` to `shots` (every transition is trained on: select them first; the
+// pretrained standardisation is kept except under scratch). Throws std::invalid_argument
+// for fewer than two shots, another image size or bad options.
+PixelModel AdaptPixelModel(const PixelModel& pretrained, const PixelSamples& shots, const PixelAdaptation& adaptation);
 
 // Mean over samples of |j_hat' - j'|^2 (summed over joints, the data's units) with
 // `actions`, from the samples' frames or `frames`.

@@ -50,6 +50,14 @@ class RegressionObjective : public Objective {
   RegressionNetwork::Workspace ws_, shuffled_ws_;
 };
 
+// The one regression fit behind f, per-operator g, pooled g and the pixel baselines'
+// readouts: normalisers from the training inputs (the first num_normalized rows; one-hot
+// codes pass through) and targets, Adam on the regression objective (early stopping on
+// the validation loss when there is one).
+TrainSummary TrainRegression(RegressionNetwork* network, const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
+                             const Eigen::MatrixXd& validation_inputs, const Eigen::MatrixXd& validation_targets,
+                             int num_normalized, const WrongActionHinge& hinge, const TrainOptions& options);
+
 }  // namespace hpn::models
 
 #endif  // HPN_MODELS_REGRESSION_OBJECTIVE_H_
