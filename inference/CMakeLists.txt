@@ -1,6 +1,7 @@
 # hpn_inference: factors, posterior, scoring, optimisers, integrators.
 add_library(hpn_inference
   candidate_scorer.cc
+  pixel_physics.cc
   candidates.cc
   cvode_integrator.cc
   factors.cc

@@ -111,6 +111,94 @@ HPN_NOTEBOOK("pixel_nuisance",
            {{"pixel model, clean", hpn::notebook::Format(mean["next_joint_mse"]["clean"].get<double>())},
             {"proprioceptive oracle (joint-space f)", hpn::notebook::Format(mean["next_joint_mse"]["oracle"].get<double>())},
             {"probe: mean squared error of probe(Enc(o)) against j", hpn::notebook::Format(mean["probe_mse"].get<double>())}});
+
+  // %% [markdown]
+  // ## 4. Against the two baselines
+  //
+  // The same readouts, through a probe fitted on each baseline's frozen Enc(o) and read
+  // at z + T(z, a) (only T carries the action): latent
+  // consistency alone (Enc and T trained on |z + T(z, a) - Enc(o')|^2; the paper's
+  // failure mode is collapse to action-insensitivity) and an entangled next-frame
+  // predictor (T in a frozen random encoder's feature space, which keeps appearance).
+
+  // %%
+  struct ModelRow {
+    std::string key, label;
+    const nlohmann::json* mean;
+    const nlohmann::json* std;
+  };
+  std::vector<ModelRow> models = {{"joint_primary", "joint-primary", &mean, &std}};
+  if (mean.contains("baselines")) {
+    models.push_back({"latent_only", "latent consistency only", &mean["baselines"]["latent_only"],
+                      &std["baselines"]["latent_only"]});
+    models.push_back({"entangled", "entangled next-frame (frozen encoder)", &mean["baselines"]["entangled"],
+                      &std["baselines"]["entangled"]});
+  }
+  const auto cell = [](const ModelRow& m, const char* group, const char* key) {
+    return hpn::notebook::FormatMeanStd((*m.mean)[group][key], (*m.std)[group][key]);
+  };
+  std::vector<std::vector<std::string>> model_rows;
+  std::vector<std::string> model_labels;
+  std::vector<double> model_appearance, model_appearance_err, model_wrong, model_wrong_err;
+  for (const ModelRow& m : models) {
+    model_rows.push_back({m.label, cell(m, "ratios", "wrong_action"), cell(m, "sensitivity", "wrong_action"),
+                          cell(m, "sensitivity", "appearance"), cell(m, "ratios", "appearance"),
+                          cell(m, "ratios", "second_camera"),
+                          hpn::notebook::FormatMeanStd((*m.mean)["encoder_appearance_share"], (*m.std)["encoder_appearance_share"]),
+                          hpn::notebook::Format((*m.mean)["next_joint_mse"]["clean"].get<double>())});
+    model_labels.push_back(m.key);
+    const auto value = [](const nlohmann::json& j) { return j.is_null() ? 0.0 : j.get<double>(); };
+    model_appearance.push_back(value((*m.mean)["encoder_appearance_share"]));
+    model_appearance_err.push_back(value((*m.std)["encoder_appearance_share"]));
+    model_wrong.push_back(value((*m.mean)["ratios"]["wrong_action"]));
+    model_wrong_err.push_back(value((*m.std)["ratios"]["wrong_action"]));
+  }
+  nb.Table({"model", "ratios.wrong_action", "sensitivity.wrong_action", "sensitivity.appearance", "ratios.appearance",
+            "ratios.second_camera", "Enc appearance share", "MSE clean (rad^2)"},
+           model_rows);
+  nb.Markdown("*Enc appearance share*: mean |Enc(o under a new c) - Enc(o)|^2 over the spread of Enc(o) across the "
+              "evaluated frames -- the part of each encoder's variation that c alone moves, dimensionless, so the three "
+              "encoders compare (the next-joint sensitivities are each over the model's own clean error, which differs "
+              "by model).");
+  nb.BarPlot("models_appearance.svg", "How much of each encoder's variation a new c moves",
+             "encoder_appearance_share", model_labels, model_appearance, model_appearance_err, true);
+  nb.BarPlot("models_wrong_action.svg", "Each model's next-joint error with shuffled actions over its clean error",
+             "ratios.wrong_action", model_labels, model_wrong, model_wrong_err, true);
+  if (mean.contains("baselines")) {
+    std::vector<std::vector<std::string>> latent_rows;
+    for (size_t i = 1; i < models.size(); ++i) {
+      const ModelRow& m = models[i];
+      latent_rows.push_back({m.label, hpn::notebook::FormatMeanStd((*m.mean)["latent"]["ratios"]["wrong_action"],
+                                                                   (*m.std)["latent"]["ratios"]["wrong_action"]),
+                             hpn::notebook::FormatMeanStd((*m.mean)["latent"]["sensitivity"]["appearance"],
+                                                          (*m.std)["latent"]["sensitivity"]["appearance"]),
+                             hpn::notebook::FormatMeanStd((*m.mean)["latent_spread_over_initial"],
+                                                          (*m.std)["latent_spread_over_initial"]),
+                             hpn::notebook::Format((*m.mean)["probe_train_mse"].get<double>())});
+    }
+    nb.Markdown("In each baseline's own latent space (the error of z + T(z, a) against Enc(o')), and how much of "
+                "its initial spread the latent kept (1 for the frozen encoder; near 0 is collapse):");
+    nb.Table({"baseline", "latent ratios.wrong_action", "latent sensitivity.appearance", "latent spread / initial",
+              "probe MSE on its training frames (rad^2)"},
+             latent_rows);
+    const nlohmann::json& latent_only = mean["baselines"]["latent_only"];
+    const nlohmann::json& entangled = mean["baselines"]["entangled"];
+    const bool collapses = latent_only["ratios"]["wrong_action"].get<double>() < mean["ratios"]["wrong_action"].get<double>();
+    const bool entangled_sensitive =
+        entangled["encoder_appearance_share"].get<double>() > mean["encoder_appearance_share"].get<double>();
+    nb.json()["baseline_outcome"] = {{"latent_only_less_action_sensitive", collapses},
+                                     {"entangled_more_appearance_sensitive", entangled_sensitive}};
+    nb.Markdown(std::string("**Baselines.** ") +
+                (collapses ? "Latent consistency alone reads the action less than the joint-primary model does "
+                             "(its wrong-action ratio is lower), as the paper warns. "
+                           : "Latent consistency alone reads the action at least as well as the joint-primary model "
+                             "here, unlike the paper. ") +
+                (entangled_sensitive ? "A new c moves more of the entangled predictor's encoding than of the "
+                                       "joint-primary model's, as in the paper: its features keep the appearance."
+                                     : "A new c moves no more of the entangled predictor's encoding than of the "
+                                       "joint-primary model's, unlike the paper."));
+  }
+
   // strong: a new c moves the prediction less than a quarter as much as wrong actions;
   // partial: less, but not by that much; weak: as much or more.
   const double appearance = mean["sensitivity"]["appearance"].get<double>();

@@ -1,11 +1,14 @@
 #include "hpn/studies/pixel_studies.h"
 
 #include <algorithm>
+#include <functional>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <random>
 #include <string>
 
+#include "hpn/inference/pixel_physics.h"
 #include "hpn/internal/check.h"
 #include "hpn/models/model_training.h"
 #include "hpn/models/observation_model.h"
@@ -18,7 +21,10 @@ namespace {
 
 // Streams of DeriveSeed(pipeline seed, stream).
 enum Stream : uint64_t {
-  kWorld = 0, kRender = 1, kSplit = 2, kTraining = 3, kShuffle = 4, kAppearanceCam0 = 5, kOracle = 6, kAppearanceCam1 = 7
+  kWorld = 0, kRender = 1, kSplit = 2, kTraining = 3, kShuffle = 4, kAppearanceCam0 = 5, kOracle = 6, kAppearanceCam1 = 7,
+  kLatentOnly = 8, kEntangled = 9, kAdaptationSplit = 10, kShots = 11, kHabits = 12, kScoring = 13,
+  kCandidateFrames = 14,
+  kAdaptation = 1000  // + N
 };
 
 Eigen::MatrixXd ShuffledColumns(const Eigen::MatrixXd& x, uint64_t seed) {
@@ -65,66 +71,94 @@ double MeanSquaredDistance(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
   return (x - y).colwise().squaredNorm().mean();
 }
 
-nlohmann::json OneRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
-                      const StudyContext& context) {
-  const Dataset data = models::GenerateArm7(o.world, DeriveSeed(seed, kWorld));
-  models::RenderConfig rendering = o.rendering;
-  rendering.seed = DeriveSeed(seed, kRender);
+// One seed's rendered corpus and its split.
+struct PixelCorpus {
+  Dataset data;
+  models::RenderConfig rendering;
+  std::unique_ptr<ObservationReader> frames;
+  std::vector<int> train_episodes, test_episodes;
+};
+
+// The corpus of `seed`: read from folder/pixels_seed<S>.h5 when that file holds the same
+// world and rendering configuration, rendered (and written there) otherwise.
+PixelCorpus PrepareCorpus(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
+                          const StudyContext& context) {
+  PixelCorpus c;
+  c.data = models::GenerateArm7(o.world, DeriveSeed(seed, kWorld));
+  c.rendering = o.rendering;
+  c.rendering.seed = DeriveSeed(seed, kRender);
   const std::filesystem::path corpus = folder / ("pixels_seed" + std::to_string(seed) + ".h5");
-  const int episodes = static_cast<int>(data.episodes.size());
-  models::WriteRenderedDataset(data, corpus, rendering,
-                               [&](int done) { context.Progress("render seed " + std::to_string(seed), done, episodes); });
-  const ObservationReader frames(corpus);
-
-  const std::vector<int> test_episodes = HeldOutEpisodes(data, o.test_fraction, DeriveSeed(seed, kSplit));
-  std::vector<int> train_episodes;
-  for (int e = 0; e < episodes; ++e) {
-    if (!std::binary_search(test_episodes.begin(), test_episodes.end(), e)) train_episodes.push_back(e);
+  bool cached = false;
+  if (std::filesystem::exists(corpus)) {
+    try {
+      const ObservationReader existing(corpus);
+      cached = existing.metadata().world_config_json == c.data.metadata.world_config_json &&
+               existing.metadata().observations.render_config_json == c.rendering.ToJson().dump() &&
+               existing.num_episodes() == static_cast<int>(c.data.episodes.size());
+    } catch (const std::exception&) {
+      cached = false;  // unreadable: render it again
+    }
   }
+  const int episodes = static_cast<int>(c.data.episodes.size());
+  if (!cached) {
+    models::WriteRenderedDataset(c.data, corpus, c.rendering, [&](int done) {
+      context.Progress("render seed " + std::to_string(seed), done, episodes);
+    });
+  }
+  c.frames = std::make_unique<ObservationReader>(corpus);
+  c.test_episodes = HeldOutEpisodes(c.data, o.test_fraction, DeriveSeed(seed, kSplit));
+  for (int e = 0; e < episodes; ++e) {
+    if (!std::binary_search(c.test_episodes.begin(), c.test_episodes.end(), e)) c.train_episodes.push_back(e);
+  }
+  return c;
+}
 
+models::PixelModel TrainJointPrimary(const PixelStudyOptions& o, const models::PixelSamples& train, uint64_t seed,
+                                     const StudyContext& context) {
   models::PixelTraining training = o.training;
   training.seed = DeriveSeed(seed, kTraining);
-  const models::PixelSamples train = models::LoadPixelSamples(data, frames, "cam0", train_episodes);
-  const models::PixelModel model = models::TrainPixelModel(train, training, [&](int epoch, double) {
+  return models::TrainPixelModel(train, training, [&](int epoch, double) {
     context.Progress("train pixel model seed " + std::to_string(seed), epoch, training.epochs);
   });
-  // The held-out transitions the model's own motion filter would keep.
-  const models::PixelSamples all_cam0 = models::LoadPixelSamples(data, frames, "cam0", test_episodes);
-  const std::vector<int64_t> moving = models::MovingSamples(all_cam0, model.motion_threshold);
-  const models::PixelSamples cam0 = all_cam0.Select(moving);
-  const models::PixelSamples cam1 = models::LoadPixelSamples(data, frames, "cam1", test_episodes).Select(moving);
+}
 
-  // do(c): the same states drawn again, each under a fresh c from the corpus's ranges.
-  auto r = models::ObservationModel::Arm7(rendering.options);
-  std::mt19937_64 appearance0(DeriveSeed(seed, kAppearanceCam0)), appearance1(DeriveSeed(seed, kAppearanceCam1));
-  const std::vector<uint8_t> recoloured0 =
-      models::RenderUnderDrawnNuisance(*r, cam0.joints, r->CameraIndex("cam0"), rendering.ranges, appearance0);
-  const std::vector<uint8_t> recoloured1 =
-      models::RenderUnderDrawnNuisance(*r, cam1.joints, r->CameraIndex("cam1"), rendering.ranges, appearance1);
-  const Eigen::MatrixXd shuffled = ShuffledColumns(cam0.actions, DeriveSeed(seed, kShuffle));
+// The proprioceptive oracle: hpn's joint-space f on the given episodes.
+models::DynamicsModel TrainOracle(const Dataset& data, const std::vector<int>& episodes, uint64_t seed) {
+  Dataset train_data;
+  train_data.metadata = data.metadata;
+  for (int e : episodes) train_data.episodes.push_back(data.episodes[e]);
+  models::DynamicsTraining dynamics;
+  dynamics.train.seed = DeriveSeed(seed, kOracle);
+  return models::FitDynamicsModel(train_data, models::DynamicsSpec{}, dynamics).model;
+}
 
-  // Next-joint predictions under each input, and their errors.
-  Eigen::MatrixXd joints, next_clean, next_wrong, next_appearance, next_cam1, next_cam1_appearance, unused;
-  model.Predict(cam0, cam0.actions, &joints, &next_clean);
-  model.Predict(cam0, shuffled, &unused, &next_wrong);
-  model.Predict(cam0, cam0.actions, &unused, &next_appearance, &recoloured0);
-  model.Predict(cam1, cam1.actions, &unused, &next_cam1);
-  model.Predict(cam1, cam1.actions, &unused, &next_cam1_appearance, &recoloured1);
+// A model's next-joint prediction from o_t (the samples' frames or `frames`) and a_t.
+using NextJoints = std::function<Eigen::MatrixXd(const models::PixelSamples&, const Eigen::MatrixXd& actions,
+                                                 const std::vector<uint8_t>* frames)>;
+
+// The evaluation inputs every model is read out on.
+struct NuisanceInputs {
+  const models::PixelSamples* cam0;
+  const models::PixelSamples* cam1;
+  const std::vector<uint8_t>* recoloured0;
+  const std::vector<uint8_t>* recoloured1;
+  const Eigen::MatrixXd* shuffled;
+};
+
+// ratios.*, sensitivity.* and next_joint_mse.* of one model (docs/method.md §7).
+nlohmann::json NuisanceReadouts(const NextJoints& predict, const NuisanceInputs& in) {
+  const models::PixelSamples& cam0 = *in.cam0;
+  const models::PixelSamples& cam1 = *in.cam1;
+  const Eigen::MatrixXd next_clean = predict(cam0, cam0.actions, nullptr);
+  const Eigen::MatrixXd next_wrong = predict(cam0, *in.shuffled, nullptr);
+  const Eigen::MatrixXd next_appearance = predict(cam0, cam0.actions, in.recoloured0);
+  const Eigen::MatrixXd next_cam1 = predict(cam1, cam1.actions, nullptr);
+  const Eigen::MatrixXd next_cam1_appearance = predict(cam1, cam1.actions, in.recoloured1);
   const double clean = MeanSquaredDistance(next_clean, cam0.next_joints);
   const double wrong = MeanSquaredDistance(next_wrong, cam0.next_joints);
   const double appearance = MeanSquaredDistance(next_appearance, cam0.next_joints);
   const double second = MeanSquaredDistance(next_cam1, cam1.next_joints);
   const double appearance_second = MeanSquaredDistance(next_cam1_appearance, cam1.next_joints);
-
-  // The proprioceptive oracle: joint-space f on the same training episodes.
-  Dataset train_data;
-  train_data.metadata = data.metadata;
-  for (int e : train_episodes) train_data.episodes.push_back(data.episodes[e]);
-  models::DynamicsTraining dynamics;
-  dynamics.train.seed = DeriveSeed(seed, kOracle);
-  const models::DynamicsFit oracle = models::FitDynamicsModel(train_data, models::DynamicsSpec{}, dynamics);
-  const double oracle_mse = MeanSquaredDistance(oracle.model.PredictBatch(cam0.joints, cam0.actions), cam0.next_joints);
-
   return {{"ratios",
            {{"wrong_action", wrong / clean},
             {"appearance", appearance / clean},
@@ -138,13 +172,335 @@ nlohmann::json OneRun(const PixelStudyOptions& o, uint64_t seed, const std::file
             {"appearance_second_camera", MeanSquaredDistance(next_cam1_appearance, next_cam1) / second}}},
           {"next_joint_mse",
            {{"clean", clean}, {"wrong_action", wrong}, {"appearance", appearance}, {"second_camera", second},
-            {"appearance_second_camera", appearance_second}, {"oracle", oracle_mse}}},
-          {"probe_mse", MeanSquaredDistance(joints, cam0.joints)},
-          {"train_samples", model.num_train_samples},
-          {"test_samples", cam0.size()},
-          {"test_episodes", static_cast<int64_t>(test_episodes.size())},
-          {"motion_threshold", model.motion_threshold},
-          {"final_train_loss", model.train_loss.back()}};
+            {"appearance_second_camera", appearance_second}}}};
+}
+
+// The share of Enc's variation over the evaluated frames that do(c) moves:
+// mean |Enc(o~) - Enc(o)|^2 / mean |Enc(o) - mean Enc(o)|^2. Dimensionless, so the three
+// models' encoders compare (a frozen random encoder keeps appearance; one trained to
+// read joints should not).
+double AppearanceShare(const Eigen::MatrixXd& z, const Eigen::MatrixXd& z_recoloured) {
+  return MeanSquaredDistance(z_recoloured, z) / (z.colwise() - z.rowwise().mean()).colwise().squaredNorm().mean();
+}
+
+// A baseline's readouts: through its probe, and in its own latent space against Enc(o').
+nlohmann::json BaselineReadouts(const models::PixelBaselineModel& m, const NuisanceInputs& in) {
+  nlohmann::json out = NuisanceReadouts(
+      [&](const models::PixelSamples& s, const Eigen::MatrixXd& a, const std::vector<uint8_t>* f) {
+        return m.PredictAfter(s, {a}, f);
+      },
+      in);
+  const models::PixelSamples& cam0 = *in.cam0;
+  const Eigen::MatrixXd target = m.Encode(cam0, &cam0.next_frames);
+  const Eigen::MatrixXd clean = m.PredictLatentAfter(cam0, {cam0.actions});
+  const Eigen::MatrixXd wrong = m.PredictLatentAfter(cam0, {*in.shuffled});
+  const Eigen::MatrixXd appearance = m.PredictLatentAfter(cam0, {cam0.actions}, in.recoloured0);
+  const double clean_mse = MeanSquaredDistance(clean, target);
+  out["latent"] = {{"ratios", {{"wrong_action", MeanSquaredDistance(wrong, target) / clean_mse}}},
+                   {"sensitivity",
+                    {{"wrong_action", MeanSquaredDistance(wrong, clean) / clean_mse},
+                     {"appearance", MeanSquaredDistance(appearance, clean) / clean_mse}}},
+                   {"mse_clean", clean_mse}};
+  out["encoder_appearance_share"] = AppearanceShare(m.Encode(cam0), m.Encode(cam0, in.recoloured0));
+  out["latent_spread"] = m.latent_spread;
+  out["latent_spread_over_initial"] = m.latent_spread / m.initial_latent_spread;
+  out["probe_train_mse"] = m.probe_train_mse;
+  out["final_train_loss"] = m.train_loss.back();
+  return out;
+}
+
+// The evaluated transitions of a corpus: held-out, at or above the motion threshold.
+struct EvaluationSet {
+  models::PixelSamples all_cam0;  // every held-out transition (the multistep windows start among them)
+  std::vector<int64_t> moving;    // indices into all_cam0
+  models::PixelSamples cam0;      // all_cam0 at `moving`, with next frames
+};
+
+EvaluationSet Evaluated(const PixelCorpus& c, double motion_threshold, bool next_frames) {
+  EvaluationSet e;
+  e.all_cam0 = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.test_episodes, 7, next_frames);
+  e.moving = models::MovingSamples(e.all_cam0, motion_threshold);
+  e.cam0 = e.all_cam0.Select(e.moving);
+  return e;
+}
+
+nlohmann::json NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
+                           const StudyContext& context) {
+  const PixelCorpus c = PrepareCorpus(o, seed, folder, context);
+  const models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.train_episodes, 7, o.baselines);
+  const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
+  const EvaluationSet eval = Evaluated(c, model.motion_threshold, o.baselines);
+  const models::PixelSamples& cam0 = eval.cam0;
+  const models::PixelSamples cam1 = models::LoadPixelSamples(c.data, *c.frames, "cam1", c.test_episodes).Select(eval.moving);
+
+  // do(c): the same states drawn again, each under a fresh c from the corpus's ranges.
+  auto r = models::ObservationModel::Arm7(c.rendering.options);
+  std::mt19937_64 appearance0(DeriveSeed(seed, kAppearanceCam0)), appearance1(DeriveSeed(seed, kAppearanceCam1));
+  const std::vector<uint8_t> recoloured0 =
+      models::RenderUnderDrawnNuisance(*r, cam0.joints, r->CameraIndex("cam0"), c.rendering.ranges, appearance0);
+  const std::vector<uint8_t> recoloured1 =
+      models::RenderUnderDrawnNuisance(*r, cam1.joints, r->CameraIndex("cam1"), c.rendering.ranges, appearance1);
+  const Eigen::MatrixXd shuffled = ShuffledColumns(cam0.actions, DeriveSeed(seed, kShuffle));
+  const NuisanceInputs inputs{&cam0, &cam1, &recoloured0, &recoloured1, &shuffled};
+
+  nlohmann::json out = NuisanceReadouts(
+      [&](const models::PixelSamples& s, const Eigen::MatrixXd& a, const std::vector<uint8_t>* f) {
+        return model.PredictAfter(s, {a}, f);
+      },
+      inputs);
+  Eigen::MatrixXd joints, unused;
+  model.Predict(cam0, cam0.actions, &joints, &unused);
+  const models::DynamicsModel oracle = TrainOracle(c.data, c.train_episodes, seed);
+  out["next_joint_mse"]["oracle"] = MeanSquaredDistance(oracle.PredictBatch(cam0.joints, cam0.actions), cam0.next_joints);
+  out["probe_mse"] = MeanSquaredDistance(joints, cam0.joints);
+  out["encoder_appearance_share"] = AppearanceShare(model.Encode(cam0), model.Encode(cam0, &recoloured0));
+  out["train_samples"] = model.num_train_samples;
+  out["test_samples"] = cam0.size();
+  out["test_episodes"] = static_cast<int64_t>(c.test_episodes.size());
+  out["motion_threshold"] = model.motion_threshold;
+  out["final_train_loss"] = model.train_loss.back();
+  if (o.baselines) {
+    for (const models::PixelBaseline kind : {models::PixelBaseline::kLatentOnly, models::PixelBaseline::kEntangled}) {
+      models::PixelBaselineTraining training = o.baseline;
+      training.kind = kind;
+      training.seed = DeriveSeed(seed, kind == models::PixelBaseline::kLatentOnly ? kLatentOnly : kEntangled);
+      const std::string name = ToString(kind);
+      const models::PixelBaselineModel baseline = models::TrainPixelBaseline(train, training, [&](int epoch, double) {
+        context.Progress("train " + name + " seed " + std::to_string(seed), epoch, training.epochs);
+      });
+      out["baselines"][name] = BaselineReadouts(baseline, inputs);
+    }
+  }
+  return out;
+}
+
+// The multistep windows: (held-out sample index, start) pairs with H more steps in the episode.
+struct Windows {
+  std::vector<int64_t> samples;           // indices into all_cam0 (o_t and j_t of the start)
+  std::vector<Eigen::MatrixXd> own, donor;  // H action steps, A x windows each
+  Eigen::MatrixXd target;                 // j_{t+H}
+};
+
+Windows DrawWindows(const Dataset& data, const EvaluationSet& eval, int horizon, int max_windows, std::mt19937_64& rng) {
+  Windows w;
+  for (const int64_t i : eval.moving) {
+    const Episode& e = data.episodes[eval.all_cam0.episodes[i]];
+    if (eval.all_cam0.steps[i] + horizon <= e.num_transitions()) w.samples.push_back(i);
+  }
+  if (w.samples.size() < 2) {
+    hpn::internal::ThrowInvalidArgument("RunPixelMultistepStudy", "horizons",
+                                        "holds " + std::to_string(horizon) + ", but fewer than two evaluated transitions have " +
+                                            std::to_string(horizon) + " more steps in their episode.");
+  }
+  Shuffle(w.samples, rng);
+  if (static_cast<int64_t>(w.samples.size()) > max_windows) w.samples.resize(max_windows);
+  const int64_t n = static_cast<int64_t>(w.samples.size());
+  const int actions = static_cast<int>(data.metadata.action.size());
+  w.own.assign(horizon, Eigen::MatrixXd(actions, n));
+  w.donor.assign(horizon, Eigen::MatrixXd(actions, n));
+  w.target.resize(eval.all_cam0.joints.rows(), n);
+  // Each window's donor: the next window of the shuffled list (another start, usually
+  // another episode), as the proprioceptive multistep readout draws them.
+  for (int64_t k = 0; k < n; ++k) {
+    const int64_t i = w.samples[k], d = w.samples[(k + 1) % n];
+    const Episode& e = data.episodes[eval.all_cam0.episodes[i]];
+    const Episode& de = data.episodes[eval.all_cam0.episodes[d]];
+    const int64_t t = eval.all_cam0.steps[i], dt = eval.all_cam0.steps[d];
+    for (int h = 0; h < horizon; ++h) {
+      w.own[h].col(k) = e.actions.col(t + h);
+      w.donor[h].col(k) = de.actions.col(dt + h);
+    }
+    w.target.col(k) = e.next_states.col(t + horizon - 1).head(w.target.rows());
+  }
+  return w;
+}
+
+Eigen::MatrixXd UnrollOracle(const models::DynamicsModel& f, Eigen::MatrixXd z, const std::vector<Eigen::MatrixXd>& steps) {
+  for (const Eigen::MatrixXd& a : steps) z = f.PredictBatch(z, a);
+  return z;
+}
+
+nlohmann::json MultistepRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
+                            const StudyContext& context) {
+  const PixelCorpus c = PrepareCorpus(o, seed, folder, context);
+  const models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.train_episodes);
+  const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
+  const models::DynamicsModel oracle = TrainOracle(c.data, c.train_episodes, seed);
+  const EvaluationSet eval = Evaluated(c, model.motion_threshold, false);
+  auto r = models::ObservationModel::Arm7(c.rendering.options);
+  std::mt19937_64 window_rng(DeriveSeed(seed, kShuffle)), appearance_rng(DeriveSeed(seed, kAppearanceCam0));
+  nlohmann::json out;
+  for (const int h : o.horizons) {
+    const Windows w = DrawWindows(c.data, eval, h, o.max_windows, window_rng);
+    const models::PixelSamples starts = eval.all_cam0.Select(w.samples);
+    const std::vector<uint8_t> recoloured =
+        models::RenderUnderDrawnNuisance(*r, starts.joints, r->CameraIndex("cam0"), c.rendering.ranges, appearance_rng);
+    const Eigen::MatrixXd clean = model.PredictAfter(starts, w.own);
+    const double mse_true = MeanSquaredDistance(clean, w.target);
+    const double mse_wrong = MeanSquaredDistance(model.PredictAfter(starts, w.donor), w.target);
+    const Eigen::MatrixXd appearance = model.PredictAfter(starts, w.own, &recoloured);
+    const double mse_appearance = MeanSquaredDistance(appearance, w.target);
+    const double oracle_true = MeanSquaredDistance(UnrollOracle(oracle, starts.joints, w.own), w.target);
+    const double oracle_wrong = MeanSquaredDistance(UnrollOracle(oracle, starts.joints, w.donor), w.target);
+    const std::string key = std::to_string(h);
+    out["ratios"]["wrong_action"][key] = mse_wrong / mse_true;
+    out["ratios"]["appearance"][key] = mse_appearance / mse_true;
+    out["sensitivity"]["appearance"][key] = MeanSquaredDistance(appearance, clean) / mse_true;
+    out["mse"]["true"][key] = mse_true;
+    out["mse"]["wrong_action"][key] = mse_wrong;
+    out["mse"]["appearance"][key] = mse_appearance;
+    out["oracle"]["ratios"]["wrong_action"][key] = oracle_wrong / oracle_true;
+    out["oracle"]["mse"]["true"][key] = oracle_true;
+    out["windows"][key] = static_cast<int64_t>(w.samples.size());
+    context.Progress("multistep seed " + std::to_string(seed), static_cast<int>(out["windows"].size()),
+                     static_cast<int>(o.horizons.size()));
+  }
+  out["horizons"] = o.horizons;
+  return out;
+}
+
+nlohmann::json AdaptationRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
+                             const StudyContext& context) {
+  const PixelCorpus c = PrepareCorpus(o, seed, folder, context);
+  // Held-out operators, drawn per seed; of their episodes, one per (operator, task) pair
+  // is evaluated and the rest are the pool the shots come from.
+  const int operators = c.data.metadata.num_operators();
+  std::vector<int> operator_order(operators);
+  std::iota(operator_order.begin(), operator_order.end(), 0);
+  std::mt19937_64 split_rng(DeriveSeed(seed, kAdaptationSplit));
+  Shuffle(operator_order, split_rng);
+  const std::vector<int> held_out(operator_order.begin(), operator_order.begin() + o.adaptation_operators);
+  const auto is_held_out = [&](int op) { return std::find(held_out.begin(), held_out.end(), op) != held_out.end(); };
+  std::vector<int> pretrain_episodes, pool_episodes, test_episodes, order(c.data.episodes.size());
+  std::iota(order.begin(), order.end(), 0);
+  Shuffle(order, split_rng);
+  std::map<std::pair<int, int>, bool> evaluated_pair;
+  for (const int e : order) {
+    const Episode& ep = c.data.episodes[e];
+    if (!is_held_out(ep.operator_id)) {
+      pretrain_episodes.push_back(e);
+    } else if (!evaluated_pair[{ep.operator_id, ep.task_id}]) {
+      evaluated_pair[{ep.operator_id, ep.task_id}] = true;
+      test_episodes.push_back(e);
+    } else {
+      pool_episodes.push_back(e);
+    }
+  }
+  for (auto* list : {&pretrain_episodes, &pool_episodes, &test_episodes}) std::sort(list->begin(), list->end());
+  if (pool_episodes.empty()) {
+    hpn::internal::ThrowInvalidArgument("RunPixelAdaptationStudy", "world",
+                                        "has one episode per (operator, task): the held-out operators have none left to "
+                                        "adapt on (use episodes_per_operator_task >= 2).");
+  }
+
+  const models::PixelSamples pretrain = models::LoadPixelSamples(c.data, *c.frames, "cam0", pretrain_episodes);
+  const models::PixelModel pretrained = TrainJointPrimary(o, pretrain, seed, context);
+  const models::PixelSamples pool_all = models::LoadPixelSamples(c.data, *c.frames, "cam0", pool_episodes);
+  std::vector<int64_t> pool_order = models::MovingSamples(pool_all, pretrained.motion_threshold);
+  std::mt19937_64 shot_rng(DeriveSeed(seed, kShots));
+  Shuffle(pool_order, shot_rng);
+  const models::PixelSamples test_all = models::LoadPixelSamples(c.data, *c.frames, "cam0", test_episodes);
+  const models::PixelSamples test = test_all.Select(models::MovingSamples(test_all, pretrained.motion_threshold));
+  const models::DynamicsModel oracle = TrainOracle(c.data, pretrain_episodes, seed);
+
+  nlohmann::json out;
+  out["next_joint_mse"]["zero_shot"] = models::NextJointMse(pretrained, test, test.actions);
+  out["next_joint_mse"]["oracle"] = MeanSquaredDistance(oracle.PredictBatch(test.joints, test.actions), test.next_joints);
+  const std::vector<models::AdaptationRegime> regimes = {models::AdaptationRegime::kFreeze, models::AdaptationRegime::kFinetune,
+                                                         models::AdaptationRegime::kScratch};
+  const int total = static_cast<int>(o.shots.size() * regimes.size());
+  int done = 0;
+  for (const int n : o.shots) {
+    if (n > static_cast<int64_t>(pool_order.size())) {
+      hpn::internal::ThrowInvalidArgument("RunPixelAdaptationStudy", "shots",
+                                          "holds " + std::to_string(n) + ", but the held-out operators have only " +
+                                              std::to_string(pool_order.size()) + " moving transitions to adapt on.");
+    }
+    const models::PixelSamples shots = pool_all.Select(std::vector<int64_t>(pool_order.begin(), pool_order.begin() + n));
+    for (const models::AdaptationRegime regime : regimes) {
+      models::PixelAdaptation adaptation = o.adaptation;
+      adaptation.regime = regime;
+      adaptation.seed = DeriveSeed(seed, kAdaptation + static_cast<uint64_t>(n));
+      const models::PixelModel adapted = models::AdaptPixelModel(pretrained, shots, adaptation);
+      out["next_joint_mse"][ToString(regime)][std::to_string(n)] = models::NextJointMse(adapted, test, test.actions);
+      context.Progress("adapt seed " + std::to_string(seed), ++done, total);
+    }
+  }
+  out["shots"] = o.shots;
+  out["held_out_operators"] = held_out;
+  out["test_samples"] = test.size();
+  out["pool_samples"] = static_cast<int64_t>(pool_order.size());
+  out["pretrain_samples"] = pretrained.num_train_samples;
+  return out;
+}
+
+// The figures of a scoring run a pixel report keeps (the win matrix and per-generator
+// breakdowns stay out: the notebook compares two physics factors, not generators).
+nlohmann::json ScoringFigures(const inference::ReverseScoringResult& r) {
+  nlohmann::json all = r.ToJson(), out;
+  for (const char* key : {"mass_gt", "mass_lift", "habit_specific_lift", "win_rate", "top1", "gt_feasible",
+                          "effective_chance", "num_trials", "num_candidates"}) {
+    out[key] = all[key];
+  }
+  return out;
+}
+
+nlohmann::json ScoringRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
+                          const StudyContext& context) {
+  const PixelCorpus c = PrepareCorpus(o, seed, folder, context);
+  const models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.train_episodes);
+  const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
+  const models::DynamicsModel f = TrainOracle(c.data, c.train_episodes, seed);
+  Dataset train_data, test_data;
+  train_data.metadata = test_data.metadata = c.data.metadata;
+  for (int e : c.train_episodes) train_data.episodes.push_back(c.data.episodes[e]);
+  for (int e : c.test_episodes) test_data.episodes.push_back(c.data.episodes[e]);
+  models::HabitModel habits, pooled;
+  for (const bool is_pooled : {false, true}) {
+    models::HabitTraining training = o.habit_training;
+    training.train.seed = DeriveSeed(seed, kHabits + (is_pooled ? 100 : 0));
+    models::HabitSpec spec;
+    spec.pooled = is_pooled;
+    (is_pooled ? pooled : habits) = models::FitHabitModel(train_data, spec, training).model;
+  }
+  context.Progress("habits seed " + std::to_string(seed), 1, 1);
+
+  inference::ReverseScoringOptions scoring = o.scoring;
+  scoring.seed = DeriveSeed(seed, kScoring);
+  const inference::ReverseScoringResult proprio = inference::ScoreReverse(f, habits, pooled, test_data, scoring);
+  auto renderer = models::ObservationModel::Arm7(c.rendering.options);
+  const models::DiagonalGaussian noise = inference::FitPixelNoise(model, train);
+  inference::PixelPhysicsOptions frames;
+  frames.ranges = c.rendering.ranges;
+  frames.seed = DeriveSeed(seed, kCandidateFrames);
+  scoring.physics = inference::MakePixelPhysicsLikelihood(model, *renderer, noise, frames);
+  scoring.progress = [&](int64_t done, int64_t total) { context.Progress("pixel scoring seed " + std::to_string(seed), done, total); };
+  const inference::ReverseScoringResult pixel = inference::ScoreReverse(f, habits, pooled, test_data, scoring);
+  return {{"pixel", ScoringFigures(pixel)},
+          {"proprio", ScoringFigures(proprio)},
+          {"pixel_noise_sigma", noise.sigma().mean()},
+          {"proprio_noise_sigma", f.noise().sigma().mean()}};
+}
+
+// The study folder (work_dir, or a temp folder removed afterwards) around run(seed).
+nlohmann::json OverSeeds(const PixelStudyOptions& options,
+                         const std::function<nlohmann::json(uint64_t, const std::filesystem::path&)>& run) {
+  std::filesystem::path folder = options.work_dir;
+  bool temporary = false;
+  if (folder.empty()) {
+    folder = std::filesystem::temp_directory_path() / ("hpn_pixels_" + std::to_string(std::random_device{}()));
+    temporary = true;
+  }
+  std::filesystem::create_directories(folder);
+  nlohmann::json report;
+  try {
+    report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) { return run(seed, folder); });
+  } catch (...) {
+    if (temporary) std::filesystem::remove_all(folder);
+    throw;
+  }
+  if (temporary) std::filesystem::remove_all(folder);
+  return report;
 }
 
 }  // namespace
@@ -156,6 +512,9 @@ PixelStudyOptions::PixelStudyOptions() {
   // one episode, 1.99 with two).
   world.episodes_per_operator_task = 2;
   rendering.redraw_every_frame = true;
+  // Every candidate of every trial is rendered: 200 trials of M = 32 are 6,400 frames.
+  scoring.num_trials = 200;
+  habit_training.train.epochs = 30;
 }
 
 PixelStudyOptions PixelStudyOptions::Quick() {
@@ -169,6 +528,14 @@ PixelStudyOptions PixelStudyOptions::Quick() {
   o.training.network.latent = 32;
   o.training.epochs = 40;
   o.training.batch_size = 32;
+  o.baseline.network = o.training.network;
+  o.baseline.epochs = o.training.epochs;
+  o.baseline.batch_size = o.training.batch_size;
+  o.shots = {16, 32, 64};
+  o.adaptation.steps = 150;
+  o.adaptation.batch_size = 32;
+  o.scoring.num_trials = 60;
+  o.scoring.candidates.num_candidates = 16;
   return o;
 }
 
@@ -176,7 +543,18 @@ void PixelStudyOptions::Validate() const {
   world.Validate();
   rendering.Validate();
   training.Validate();
-  hpn::internal::CheckInRange("PixelStudyOptions", "test_fraction", test_fraction, 0.05, 0.5);
+  baseline.Validate();
+  adaptation.Validate();
+  scoring.Validate();
+  habit_training.train.Validate();
+  constexpr const char* kWho = "PixelStudyOptions";
+  hpn::internal::CheckInRange(kWho, "test_fraction", test_fraction, 0.05, 0.5);
+  if (horizons.empty()) hpn::internal::ThrowInvalidArgument(kWho, "horizons", "is empty.");
+  for (const int h : horizons) hpn::internal::CheckInRange(kWho, "horizons", h, 1, 100000);
+  hpn::internal::CheckInRange(kWho, "max_windows", max_windows, 2, 100000000);
+  if (shots.empty()) hpn::internal::ThrowInvalidArgument(kWho, "shots", "is empty.");
+  for (const int n : shots) hpn::internal::CheckInRange(kWho, "shots", n, 2, 100000000);
+  hpn::internal::CheckInRange(kWho, "adaptation_operators", adaptation_operators, 1, world.num_operators - 1);
   CheckSeeds(seeds);
   for (const char* camera : {"cam0", "cam1"}) {
     if (std::find(rendering.cameras.begin(), rendering.cameras.end(), camera) == rendering.cameras.end()) {
@@ -191,6 +569,8 @@ nlohmann::json PixelStudyOptions::ToJson() const {
   render.erase("seed");  // drawn per pipeline seed
   nlohmann::json train = training.ToJson();
   train.erase("seed");
+  nlohmann::json baseline_training = baseline.ToJson();
+  for (const char* drawn : {"seed", "objective", "encoder"}) baseline_training.erase(drawn);
   return {{"world",
            {{"name", "arm7"},
             {"num_operators", world.num_operators},
@@ -199,6 +579,7 @@ nlohmann::json PixelStudyOptions::ToJson() const {
             {"steps_per_episode", world.steps_per_episode}}},
           {"rendering", render},
           {"training", train},
+          {"baselines", baselines ? nlohmann::json(baseline_training) : nlohmann::json(nullptr)},
           {"test_fraction", test_fraction},
           {"evaluated", "held-out transitions at or above the model's motion threshold"},
           {"oracle", "residual MLP f(z, a) 256-256 tanh, hpn train dynamics defaults"}};
@@ -206,23 +587,62 @@ nlohmann::json PixelStudyOptions::ToJson() const {
 
 nlohmann::json RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context) {
   options.Validate();
-  std::filesystem::path folder = options.work_dir;
-  bool temporary = false;
-  if (folder.empty()) {
-    folder = std::filesystem::temp_directory_path() / ("hpn_pixels_" + std::to_string(std::random_device{}()));
-    temporary = true;
-  }
-  std::filesystem::create_directories(folder);
-  nlohmann::json report;
-  try {
-    report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline,
-                             [&](uint64_t seed) { return OneRun(options, seed, folder, context); });
-  } catch (...) {
-    if (temporary) std::filesystem::remove_all(folder);
-    throw;
-  }
-  if (temporary) std::filesystem::remove_all(folder);
+  nlohmann::json report = OverSeeds(options, [&](uint64_t seed, const std::filesystem::path& folder) {
+    return NuisanceRun(options, seed, folder, context);
+  });
   StampReport(report, "pixel_nuisance", context.command, options.ToJson());
+  return report;
+}
+
+nlohmann::json RunPixelMultistepStudy(const PixelStudyOptions& options, const StudyContext& context) {
+  options.Validate();
+  nlohmann::json report = OverSeeds(options, [&](uint64_t seed, const std::filesystem::path& folder) {
+    return MultistepRun(options, seed, folder, context);
+  });
+  nlohmann::json config = options.ToJson();
+  config.erase("baselines");
+  config["horizons"] = options.horizons;
+  config["max_windows"] = options.max_windows;
+  config["donor"] = "the action sequence of another evaluated window (a cyclic shift of a shuffled list)";
+  StampReport(report, "pixel_multistep", context.command, config);
+  return report;
+}
+
+nlohmann::json RunPixelAdaptationStudy(const PixelStudyOptions& options, const StudyContext& context) {
+  options.Validate();
+  nlohmann::json report = OverSeeds(options, [&](uint64_t seed, const std::filesystem::path& folder) {
+    return AdaptationRun(options, seed, folder, context);
+  });
+  // Which operators were held out differs per seed: per_seed says, a mean of ids would not.
+  report.erase("held_out_operators");
+  if (report["std"].is_object()) report["std"].erase("held_out_operators");
+  nlohmann::json config = options.ToJson();
+  config.erase("baselines");
+  config["shots"] = options.shots;
+  config["adaptation_operators"] = options.adaptation_operators;
+  nlohmann::json adaptation = options.adaptation.ToJson();
+  adaptation.erase("regime");
+  adaptation.erase("seed");
+  config["adaptation"] = adaptation;
+  config["regimes"] = {"freeze", "finetune", "scratch"};
+  StampReport(report, "pixel_adaptation", context.command, config);
+  return report;
+}
+
+nlohmann::json RunPixelScoringStudy(const PixelStudyOptions& options, const StudyContext& context) {
+  options.Validate();
+  nlohmann::json report = OverSeeds(options, [&](uint64_t seed, const std::filesystem::path& folder) {
+    return ScoringRun(options, seed, folder, context);
+  });
+  nlohmann::json config = options.ToJson();
+  config.erase("baselines");
+  nlohmann::json scoring = options.scoring.ToJson();
+  scoring.erase("seed");
+  config["scoring"] = scoring;
+  config["habit_training"] = options.habit_training.ToJson();
+  config["pixel_physics"] = "l_phys = log N(j'; j_hat'(r(z, c), a), diag sigma^2), sigma from the model's training residuals; "
+                            "each candidate state rendered from cam0 under c drawn from the corpus's ranges";
+  StampReport(report, "pixel_scoring", context.command, config);
   return report;
 }
 

@@ -1,5 +1,7 @@
 // Every notebook's --quick mode on its quick world: it runs, its report keys are there,
 // and its qualitative outcome holds (docs/method.md §3, §5).
+#include <cmath>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -58,6 +60,57 @@ TEST(Notebooks, PixelNuisanceWrongActionsOutweighANewNuisance) {
   EXPECT_GT(r["next_joint_mse"]["clean"].get<double>(), r["next_joint_mse"]["oracle"].get<double>());
   EXPECT_TRUE(std::filesystem::exists(dir / "pixel_nuisance" / "frames.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "pixel_nuisance" / "corpora"));
+  // The baselines: latent consistency alone reads the action less than the joint-primary
+  // model; a new c moves more of the entangled predictor's frozen encoding than of the
+  // joint-primary model's (measured at --quick: 1.01 vs 3.1; 1.64 vs 0.54).
+  const nlohmann::json& b = r["baselines"];
+  EXPECT_LT(b["latent_only"]["ratios"]["wrong_action"].get<double>(), r["ratios"]["wrong_action"].get<double>());
+  EXPECT_GT(b["entangled"]["encoder_appearance_share"].get<double>(), r["encoder_appearance_share"].get<double>());
+  EXPECT_TRUE(r["baseline_outcome"]["latent_only_less_action_sensitive"].get<bool>());
+  EXPECT_TRUE(r["baseline_outcome"]["entangled_more_appearance_sensitive"].get<bool>());
+  EXPECT_DOUBLE_EQ(b["entangled"]["latent_spread_over_initial"].get<double>(), 1.0);  // its Enc is frozen
+  EXPECT_TRUE(std::filesystem::exists(dir / "pixel_nuisance" / "models_appearance.svg"));
+}
+
+// At every horizon the wrong action sequence raises the error more than a new c does.
+// (Whether the ratio also grows with H is the notebook's outcome, not asserted here: at
+// --quick it falls, 3.1 / 2.4 / 2.0, as the small model's own error compounds.)
+TEST(Notebooks, PixelMultistepWrongActionsOutweighANewNuisanceAtEveryHorizon) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("pixel_multistep", dir);
+  for (const char* h : {"1", "5", "10"}) {
+    const double wrong = r["ratios"]["wrong_action"][h].get<double>();
+    const double appearance = r["ratios"]["appearance"][h].get<double>();
+    EXPECT_GT(wrong, 1.0) << "H " << h;
+    EXPECT_LT(std::abs(appearance - 1.0), std::abs(wrong - 1.0)) << "H " << h;
+    EXPECT_GT(r["windows"][h].get<int64_t>(), 10) << "H " << h;
+  }
+  EXPECT_TRUE(r["outcome"]["wrong_action_above_appearance"].get<bool>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "pixel_multistep" / "ratios.svg"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "pixel_multistep" / "corpora"));
+}
+
+// With l_phys read through the pixel model from rendered candidates, the correct habit
+// prior still beats a wrong operator's and raises the mass on the true past.
+TEST(Notebooks, PixelScoringHabitsStillRankPastsFromPixels) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("pixel_scoring", dir);
+  EXPECT_GT(r["pixel"]["win_rate"].get<double>(), 0.5);
+  EXPECT_GT(r["pixel"]["mass_lift"].get<double>(), 0.0);
+  EXPECT_GT(r["pixel_noise_sigma"].get<double>(), r["proprio_noise_sigma"].get<double>());
+  EXPECT_EQ(r["pixel"]["num_trials"], r["proprio"]["num_trials"]);
+  EXPECT_TRUE(std::filesystem::exists(dir / "pixel_scoring" / "mass.svg"));
+}
+
+// Freezing Enc and probe and adapting delta beats training from scratch at the smallest N.
+TEST(Notebooks, PixelAdaptationFreezeBeatsScratchAtLowN) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("pixel_adaptation", dir);
+  const nlohmann::json& mse = r["next_joint_mse"];
+  EXPECT_LT(mse["freeze"]["16"].get<double>(), mse["scratch"]["16"].get<double>());
+  EXPECT_TRUE(r["outcome"]["freeze_beats_scratch_at_smallest_n"].get<bool>());
+  EXPECT_GT(mse["scratch"]["16"].get<double>(), mse["oracle"].get<double>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "pixel_adaptation" / "low_shot.svg"));
 }
 
 TEST(Notebooks, FlowToysOtcfmBeatsIcfmWithFewerEvaluations) {

@@ -1,4 +1,4 @@
-// hpn intervene | multistep | louo | fingerprint, run as a user would.
+// hpn intervene | multistep | louo | fingerprint | pixel, run as a user would.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -58,6 +58,48 @@ TEST(ReadoutsCli, EveryReadoutWritesItsStableKeys) {
     const Result r = RunHpn(arguments);
     EXPECT_NE(r.exit_code, 0) << arguments;
     EXPECT_EQ(CountLines(r.out), 1u) << arguments << ": " << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+}
+
+// The three pixel studies at --quick size with one corpus folder: the first renders,
+// the next two read what it rendered (same world, same rendering).
+TEST(ReadoutsCli, PixelStudiesShareTheirRenderedCorpus) {
+  testing::TempDir dir;
+  const std::string corpora = (dir / "corpora").string(), size = " --quick --epochs 4 --seeds 0 -q --work-dir " + corpora;
+  const std::string intervene = (dir / "pi.json").string();
+  const Result i = RunHpn("pixel intervene" + size + " --no-baselines --out " + intervene);
+  ASSERT_EQ(i.exit_code, 0) << i.out;
+  const std::filesystem::path corpus = dir / "corpora" / "pixels_seed0.h5";
+  ASSERT_TRUE(std::filesystem::exists(corpus));
+  const auto rendered_at = std::filesystem::last_write_time(corpus);
+  const nlohmann::json ij = testing::ReadJsonFile(intervene);
+  for (const char* key : {"wrong_action", "appearance", "second_camera"}) EXPECT_TRUE(ij["ratios"][key].is_number()) << key;
+  EXPECT_FALSE(ij.contains("baselines"));
+  EXPECT_EQ(ij["config"]["training"]["epochs"], 4);
+
+  const std::string multistep = (dir / "pm.json").string(), adapt = (dir / "pa.json").string();
+  ASSERT_EQ(RunHpn("pixel multistep" + size + " --horizons 1,3 --out " + multistep).exit_code, 0);
+  EXPECT_TRUE(testing::ReadJsonFile(multistep)["ratios"]["wrong_action"]["3"].is_number());
+  const Result a = RunHpn("pixel adapt" + size + " --shots 8,16 --adapt-steps 10 --out " + adapt);
+  ASSERT_EQ(a.exit_code, 0) << a.out;
+  const nlohmann::json aj = testing::ReadJsonFile(adapt);
+  for (const char* regime : {"freeze", "finetune", "scratch"}) {
+    EXPECT_TRUE(aj["next_joint_mse"][regime]["16"].is_number()) << regime;
+  }
+  EXPECT_EQ(std::filesystem::last_write_time(corpus), rendered_at);  // read again, not rendered again
+
+  // Bad input: one line naming the flag, exit 2, nothing written.
+  for (const auto& [arguments, flag] : std::vector<std::pair<std::string, std::string>>{
+           {"pixel intervene --quick --motion-quantile 0.99", "--motion-quantile"},
+           {"pixel multistep --quick --horizons 0", "--horizons"},
+           {"pixel adapt --quick --shots 1", "--shots"},
+           {"pixel adapt --quick --adaptation-operators 4", "--adaptation-operators"},
+           {"pixel render", "render"}}) {
+    const Result r = RunHpn(arguments + " --out " + (dir / "x.json").string());
+    EXPECT_EQ(r.exit_code, 2) << arguments << ": " << r.out;
+    EXPECT_EQ(CountLines(r.out), 1u) << arguments << ": " << r.out;
+    EXPECT_NE(r.out.find(flag), std::string::npos) << arguments << ": " << r.out;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
 }

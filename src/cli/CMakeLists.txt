@@ -18,6 +18,7 @@ add_executable(hpn_tool
   model_flags.cc
   past_command.cc
   points_csv.cc
+  pixel_command.cc
   score_command.cc
   scoring_summary.cc
   train_command.cc

@@ -24,6 +24,7 @@ int RunIntervene(const Args& args);
 int RunMultistep(const Args& args);
 int RunLouo(const Args& args);
 int RunFingerprint(const Args& args);
+int RunPixel(const Args& args);
 
 // Thrown for a bad command line; main() prints it with a pointer to --help, exit 2.
 struct UsageError {

@@ -2,10 +2,13 @@
 // arm7 frames, with the whole pipeline repeated per seed (world draw, rendering, split,
 // every model's training, the interventions' draws).
 //
-// Per seed: an arm7 corpus rendered from cam0 and cam1; a quarter of its episodes held
-// out (each (operator, task) pair keeping one in training); the joint-primary pixel model
-// trained on cam0's frames of the rest; then on the held-out transitions that pass the
-// model's motion filter, the next-joint MSE (`next_joint_mse.*`)
+// Per seed: an arm7 corpus rendered from cam0 and cam1 (cached in work_dir: a corpus
+// whose world and rendering configuration match is read, not rendered again); a quarter
+// of its episodes held out (each (operator, task) pair keeping one in training); the
+// joint-primary pixel model trained on cam0's frames of the rest. The evaluated
+// transitions are the held-out ones that pass that model's motion filter.
+//
+// RunPixelNuisanceStudy -- the next-joint MSE (`next_joint_mse.*`) under
 //
 //   clean                     cam0 frames, true actions
 //   wrong_action              the actions shuffled among the evaluated transitions
@@ -18,7 +21,29 @@
 // joint-space f trained on the same episodes, on the same transitions. Because the
 // held-out frames' own c is as new to the model as a redrawn one, ratios.appearance is
 // ~1 for any model; `sensitivity.*` is the evidence: how far the prediction itself moves
-// under do(c) (or shuffled actions), paired per transition, over the clean error.
+// under do(c) (or shuffled actions), paired per transition, over the clean error. The
+// same readouts for the two baselines of pixel_baselines.h (`baselines.latent_only.*`,
+// `baselines.entangled.*`), through their probes, and in their own latent space
+// (`baselines.<b>.latent.*`: the error of z + T(z, a) against Enc(o')).
+//
+// RunPixelMultistepStudy -- the joint-primary model unrolled over H steps from Enc(o_t)
+// (held fixed), on windows of the held-out episodes starting at evaluated transitions:
+// `multistep.ratios.{wrong_action, appearance}.<H>` (another window's action sequence;
+// o_t under do(c)), their MSEs, and the oracle f unrolled on the same windows.
+//
+// RunPixelAdaptationStudy -- low-shot adaptation to held-out operators: the model
+// pretrained on the other operators' episodes, then N cam0 transitions of the held-out
+// operators (nested draws: every N's shots hold the smaller N's) under freeze (Enc and
+// probe frozen, delta adapted), finetune and scratch; next-joint MSE on the held-out
+// operators' other episodes, against zero-shot (the pretrained model as it is) and the
+// oracle f.
+//
+// RunPixelScoringStudy -- reverse scoring with the physics factor read through the pixel
+// model (inference/pixel_physics.h: each candidate past's state rendered, j_hat' from its
+// frame and action, a Gaussian around it), beside the same trials scored with the
+// proprioceptive f (`pixel.*`, `proprio.*`: mass on the true past per prior, lift,
+// habit-specific lift, win rate). Candidates, habits g and the feasible set come from
+// the proprioceptive models trained on the same episodes; only l_phys differs.
 //
 //   nlohmann::json report = hpn::studies::RunPixelNuisanceStudy(PixelStudyOptions{}, context);
 #ifndef HPN_STUDIES_PIXEL_STUDIES_H_
@@ -30,7 +55,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/inference/reverse_scorer.h"
 #include "hpn/models/arm7_world.h"
+#include "hpn/models/model_training.h"
+#include "hpn/models/pixel_baselines.h"
 #include "hpn/models/pixel_model.h"
 #include "hpn/models/rendered_observations.h"
 #include "hpn/studies/study_context.h"
@@ -41,6 +69,17 @@ struct PixelStudyOptions {
   models::Arm7Options world;         // default: 8 operators x 4 tasks x 2 episodes x 120 steps
   models::RenderConfig rendering;    // default: cam0, cam1, 64 x 64, c redrawn every frame
   models::PixelTraining training;
+  // The baselines' own training (kind is set per baseline); its defaults match
+  // `training`'s network and budget, and Quick() keeps them matched.
+  models::PixelBaselineTraining baseline;
+  bool baselines = true;             // train and read out the two baselines (nuisance study)
+  std::vector<int> horizons = {1, 5, 10};     // multistep study
+  int max_windows = 2000;                     // per horizon, drawn without replacement
+  std::vector<int> shots = {16, 32, 64, 128}; // adaptation study: N
+  int adaptation_operators = 2;               // held out for adaptation, drawn per seed
+  models::PixelAdaptation adaptation;         // steps, batch size, learning rate (regime per run)
+  inference::ReverseScoringOptions scoring;   // scoring study: trials, candidates, lambda (seed per run)
+  models::HabitTraining habit_training;       // scoring study: g per operator and pooled
   double test_fraction = 0.25;       // of the episodes, held out
   std::vector<uint64_t> seeds = {0, 1, 2};
   std::filesystem::path work_dir;    // the rendered corpora (pixels_seed<S>.h5) go here; empty: a temp folder
@@ -53,6 +92,9 @@ struct PixelStudyOptions {
 };
 
 nlohmann::json RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context);
+nlohmann::json RunPixelMultistepStudy(const PixelStudyOptions& options, const StudyContext& context);
+nlohmann::json RunPixelAdaptationStudy(const PixelStudyOptions& options, const StudyContext& context);
+nlohmann::json RunPixelScoringStudy(const PixelStudyOptions& options, const StudyContext& context);
 
 }  // namespace hpn::studies
 

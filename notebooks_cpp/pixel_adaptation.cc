@@ -1,0 +1,86 @@
+// %% [markdown]
+// # Pixel low-shot adaptation: freeze Enc and probe, adapt delta
+//
+// docs/method.md §7. The joint-primary pixel model pretrained on rendered arm7 frames of
+// all operators but a few held out; then N cam0 transitions of the held-out operators
+// (the same draws nested across N) under three regimes -- freeze (Enc and probe held,
+// delta adapted), finetune (every part from the pretrained values) and scratch (a new
+// model on the N transitions alone) -- for the same number of Adam steps; the next-joint
+// MSE on the held-out operators' other episodes, against the pretrained model as it is
+// (zero-shot) and the proprioceptive oracle f. The paper (DROID) sees freeze below
+// scratch at low N (0.29 vs 1.01 at N = 16) and a proprioceptive oracle near 0.007.
+// Every seed repeats the whole pipeline.
+//
+// Run: `pixel_adaptation [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include "hpn/studies/pixel_studies.h"
+#include "notebook.h"
+
+HPN_NOTEBOOK("pixel_adaptation",
+             "# Pixel low-shot adaptation: freeze Enc and probe, adapt delta\n\n"
+             "Freeze, finetune and scratch over N transitions of held-out operators (docs/method.md §7); mean +/- std "
+             "over whole-pipeline seeds.") {
+
+  // %% [markdown]
+  // ## 1. The study
+
+  // %%
+  hpn::studies::PixelStudyOptions options = nb.quick() ? hpn::studies::PixelStudyOptions::Quick()
+                                                       : hpn::studies::PixelStudyOptions{};
+  options.seeds = nb.quick() ? std::vector<uint64_t>{nb.seed(), nb.seed() + 1}
+                             : std::vector<uint64_t>{nb.seed(), nb.seed() + 1, nb.seed() + 2};
+  options.work_dir = nb.out() / "corpora";
+  nlohmann::json report = hpn::studies::RunPixelAdaptationStudy(options, nb.context());
+  std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
+  nb.Record(report);
+  const nlohmann::json& mean = nb.json()["next_joint_mse"];
+  const nlohmann::json& std = nb.json()["std"]["next_joint_mse"];
+
+  // %% [markdown]
+  // ## 2. Table, figure and what they say
+
+  // %%
+  const std::vector<std::string> regimes = {"freeze", "finetune", "scratch"};
+  std::vector<std::vector<std::string>> rows;
+  std::vector<hpn::notebook::Series> curves;
+  for (const std::string& regime : regimes) curves.push_back({regime, {}, {}, {}});
+  hpn::notebook::Series zero_shot{"zero-shot (pretrained)", {}, {}, {}}, oracle{"proprioceptive oracle f", {}, {}, {}};
+  int freeze_beats_scratch = 0;
+  for (const int n : options.shots) {
+    const std::string k = std::to_string(n);
+    std::vector<std::string> row = {k};
+    for (size_t r = 0; r < regimes.size(); ++r) {
+      row.push_back(hpn::notebook::FormatMeanStd(mean[regimes[r]][k], std[regimes[r]][k]));
+      curves[r].x.push_back(n);
+      curves[r].y.push_back(mean[regimes[r]][k].get<double>());
+      curves[r].err.push_back(std[regimes[r]][k].get<double>());
+    }
+    if (mean["freeze"][k].get<double>() < mean["scratch"][k].get<double>()) ++freeze_beats_scratch;
+    rows.push_back(row);
+    for (auto* s : {&zero_shot, &oracle}) s->x.push_back(n);
+    zero_shot.y.push_back(mean["zero_shot"].get<double>());
+    oracle.y.push_back(mean["oracle"].get<double>());
+  }
+  nb.Table({"N", "freeze + delta", "finetune", "scratch"}, rows);
+  nb.Table({"reference", "next-joint MSE (rad^2)"},
+           {{"zero-shot: the pretrained model as it is", hpn::notebook::FormatMeanStd(mean["zero_shot"], std["zero_shot"])},
+            {"proprioceptive oracle f (pretraining operators)", hpn::notebook::FormatMeanStd(mean["oracle"], std["oracle"])}});
+  curves.push_back(zero_shot);
+  curves.push_back(oracle);
+  nb.LinePlot("low_shot.svg", "Pixel low-shot next-joint error on held-out operators", "adaptation transitions N",
+              "next-joint MSE (rad^2)", curves, true, true);
+  const std::string smallest = std::to_string(options.shots.front());
+  const bool low_n = mean["freeze"][smallest].get<double>() < mean["scratch"][smallest].get<double>();
+  nb.json()["outcome"] = {{"freeze_beats_scratch_at_smallest_n", low_n},
+                          {"freeze_beats_scratch_budgets", freeze_beats_scratch},
+                          {"budgets", static_cast<int>(options.shots.size())}};
+  nb.Markdown(std::string("**Outcome.** ") +
+              (low_n ? "At the smallest N, freezing Enc and probe and adapting delta alone beats training from scratch, "
+                       "as in the paper: the pretrained readout of the joints carries over to new operators. "
+                     : "At the smallest N, freezing does not beat scratch here, unlike the paper. ") +
+              "Freeze beats scratch on " + std::to_string(freeze_beats_scratch) + " of " +
+              std::to_string(options.shots.size()) +
+              " budgets. Every regime stays far above the proprioceptive oracle: pixels are an observation channel "
+              "into the joints, not a replacement for them.");
+}

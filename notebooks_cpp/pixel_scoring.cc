@@ -1,0 +1,84 @@
+// %% [markdown]
+// # Pixel reverse scoring: the physics factor read through the pixel model
+//
+// docs/method.md §7. Reverse scoring as in docs/method.md §2, but l_phys comes from
+// pixels: each candidate past (z, a) of an observed next state is rendered (cam0, under
+// a c drawn from the corpus's ranges), the joint-primary pixel model predicts the next
+// joints from that frame and a, and l_phys is a Gaussian around that prediction (its
+// scale from the model's training residuals). Candidates, habits g and the feasible set
+// come from the proprioceptive models of the same episodes, and the same trials are
+// scored with the proprioceptive f beside it. The paper (DROID pixels) sees the correct
+// habit prior raise the mass on the true past by +0.040 +/- 0.002 over physics only and
+// beat a wrong operator's on 0.649 +/- 0.015 of trials. Every seed repeats the whole pipeline.
+//
+// Run: `pixel_scoring [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include "hpn/studies/pixel_studies.h"
+#include "notebook.h"
+
+HPN_NOTEBOOK("pixel_scoring",
+             "# Pixel reverse scoring: the physics factor read through the pixel model\n\n"
+             "Mass on the true past and habit win rates with l_phys from rendered frames, beside the proprioceptive f "
+             "(docs/method.md §7); mean +/- std over whole-pipeline seeds.") {
+
+  // %% [markdown]
+  // ## 1. The study
+
+  // %%
+  hpn::studies::PixelStudyOptions options = nb.quick() ? hpn::studies::PixelStudyOptions::Quick()
+                                                       : hpn::studies::PixelStudyOptions{};
+  options.seeds = nb.quick() ? std::vector<uint64_t>{nb.seed(), nb.seed() + 1}
+                             : std::vector<uint64_t>{nb.seed(), nb.seed() + 1, nb.seed() + 2};
+  options.work_dir = nb.out() / "corpora";
+  nlohmann::json report = hpn::studies::RunPixelScoringStudy(options, nb.context());
+  std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
+  nb.Record(report);
+  const nlohmann::json& mean = nb.json();
+  const nlohmann::json& std = nb.json()["std"];
+
+  // %% [markdown]
+  // ## 2. Table, figure and what they say
+
+  // %%
+  const auto cell = [&](const char* physics, const char* group, const char* key) {
+    return key == nullptr ? hpn::notebook::FormatMeanStd(mean[physics][group], std[physics][group])
+                          : hpn::notebook::FormatMeanStd(mean[physics][group][key], std[physics][group][key]);
+  };
+  std::vector<std::vector<std::string>> rows;
+  for (const char* physics : {"pixel", "proprio"}) {
+    rows.push_back({std::string(physics) == "pixel" ? "pixels (pixel model through r)" : "proprioception (f)",
+                    cell(physics, "mass_gt", "physics_only"), cell(physics, "mass_gt", "correct_habit"),
+                    cell(physics, "mass_lift", nullptr), cell(physics, "habit_specific_lift", nullptr),
+                    cell(physics, "win_rate", nullptr), hpn::notebook::Format(mean[physics]["effective_chance"].get<double>())});
+  }
+  rows.push_back({"paper (DROID pixels)", "", "", "+0.040 +/- 0.002", "", "0.649 +/- 0.015", ""});
+  nb.Table({"l_phys from", "mass_gt physics only", "mass_gt correct habit", "mass_lift", "habit_specific_lift",
+            "win_rate", "effective chance"},
+           rows);
+  const auto value = [](const nlohmann::json& j) { return j.is_number() ? j.get<double>() : 0.0; };
+  nb.BarPlot("mass.svg", "Mass on the true past: physics only and with the correct habit, from pixels and from f",
+             "mass_gt", {"pixel physics only", "pixel + habit", "f physics only", "f + habit"},
+             {value(mean["pixel"]["mass_gt"]["physics_only"]), value(mean["pixel"]["mass_gt"]["correct_habit"]),
+              value(mean["proprio"]["mass_gt"]["physics_only"]), value(mean["proprio"]["mass_gt"]["correct_habit"])},
+             {value(std["pixel"]["mass_gt"]["physics_only"]), value(std["pixel"]["mass_gt"]["correct_habit"]),
+              value(std["proprio"]["mass_gt"]["physics_only"]), value(std["proprio"]["mass_gt"]["correct_habit"])});
+  nb.Markdown("The pixel model's residual scale (mean over joints, rad) against f's: " +
+              hpn::notebook::Format(mean["pixel_noise_sigma"].get<double>()) + " against " +
+              hpn::notebook::Format(mean["proprio_noise_sigma"].get<double>()) +
+              ": l_phys from pixels is far flatter, so the habit factor carries more of the ranking.");
+  const double lift = value(mean["pixel"]["mass_lift"]), win = value(mean["pixel"]["win_rate"]);
+  const bool above_chance = value(mean["pixel"]["mass_gt"]["physics_only"]) > value(mean["pixel"]["effective_chance"]);
+  nb.json()["outcome"] = {{"pixel_habit_lift_positive", lift > 0.0},
+                          {"pixel_correct_habit_wins", win > 0.5},
+                          {"pixel_physics_above_chance", above_chance}};
+  nb.Markdown(std::string("**Outcome.** ") +
+              (lift > 0.0 && win > 0.5
+                   ? "With l_phys read through the pixel model, the correct habit prior raises the mass on the true "
+                     "past and beats a wrong operator's prior, as in the paper: reverse scoring works from pixels. "
+                   : "With l_phys read through the pixel model, the correct habit prior does not both raise the mass "
+                     "and beat a wrong operator's prior here, unlike the paper. ") +
+              (above_chance ? "Pixel physics alone puts more mass on the true past than chance."
+                            : "Pixel physics alone puts no more mass on the true past than chance: the pixel model's "
+                              "next-joint error is too large to rank pasts by itself."));
+}

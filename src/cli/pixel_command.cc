@@ -1,0 +1,207 @@
+// hpn pixel intervene|multistep|adapt|score: the nuisance readouts of docs/method.md §7 on
+// rendered arm7 frames, each repeated over whole-pipeline seeds (world, rendering,
+// split, training, draws). The rendered corpora go to --work-dir (kept, and read again
+// by the next subcommand whose world and rendering match) or a temporary folder.
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <map>
+
+#include "commands.h"
+#include "flags.h"
+#include "hpn/report.h"
+#include "hpn/studies/pixel_studies.h"
+#include "model_flags.h"
+#include "progress_bars.h"
+
+namespace hpn::cli {
+
+namespace {
+
+// The options every pixel subcommand shares: the corpus, the rendering, the model's
+// training. --quick starts from the tests' size (PixelStudyOptions::Quick()).
+struct PixelStudyFlags {
+  studies::PixelStudyOptions options;
+  std::string work_dir, out;
+  SeedsFlags seeds{"0,1,2"};
+
+  void Add(Flags& flags) {
+    models::Arm7Options& w = options.world;
+    models::PixelTraining& t = options.training;
+    flags.Switch("quick", "start from the tests' size: 4 x 2 x 2 episodes of 60 steps at 32 x 32, a narrower network")
+        .Add("operators", &w.num_operators, "arm7 operators", "num_operators")
+        .Add("tasks", &w.num_tasks, "arm7 tasks", "num_tasks")
+        .Add("episodes", &w.episodes_per_operator_task, "episodes per (operator, task); at least 2", "episodes_per_operator_task")
+        .Add("steps", &w.steps_per_episode, "steps per episode", "steps_per_episode")
+        .Add("image-size", &options.rendering.options.image_size, "frame side, px", "image_size")
+        .Add("epochs", &t.epochs, "pixel model epochs")
+        .Add("batch-size", &t.batch_size, "pixel model minibatch", "batch_size")
+        .Add("lr", &t.learning_rate, "Adam learning rate", "learning_rate")
+        .Add("hinge", &t.hinge_weight, "wrong-action hinge weight (0: off)", "hinge_weight")
+        .Add("hinge-margin", &t.hinge_margin, "wrong-action hinge margin", "hinge_margin")
+        .Add("motion-quantile", &t.motion_quantile, "train and evaluate transitions at or above this |j' - j| quantile",
+             "motion_quantile")
+        .Add("test-fraction", &options.test_fraction, "episodes held out", "test_fraction")
+        .Optional("work-dir", &work_dir, "folder for the rendered corpora (kept and reused); default: a temporary one")
+        .Required("out", &out, "report to write (JSON; - for standard output)")
+        .Switch("quiet,q", "no progress bar");
+    seeds.Add(flags, " (pipeline seeds)");
+  }
+
+  // Whether --quick was given: its size becomes the defaults of the flags not given, so
+  // it is looked for before the flags are bound.
+  static bool Quick(const Args& args) {
+    for (const std::string& a : args) {
+      if (a == "--quick") return true;
+    }
+    return false;
+  }
+
+  void Finish(const Flags& flags) {
+    options.seeds = seeds.Seeds(flags);
+    options.work_dir = work_dir;
+    // The baselines follow the joint-primary model's network and budget.
+    options.baseline.network = options.training.network;
+    options.baseline.epochs = options.training.epochs;
+    options.baseline.batch_size = options.training.batch_size;
+    options.baseline.learning_rate = options.training.learning_rate;
+    options.baseline.motion_quantile = options.training.motion_quantile;
+    flags.CheckOutput("out", out);
+  }
+};
+
+using Study = nlohmann::json (*)(const studies::PixelStudyOptions&, const studies::StudyContext&);
+
+// Parses, runs `study` and writes its report; `extra` adds the subcommand's own flags
+// and `summary` prints its one-line result.
+int RunPixelStudy(const Args& args, const std::string& name, const std::string& usage, Study study,
+                  const std::function<void(Flags&, studies::PixelStudyOptions&)>& extra,
+                  const std::function<void(const Flags&, studies::PixelStudyOptions&)>& finish,
+                  const std::function<void(std::FILE*, const nlohmann::json&)>& summary) {
+  PixelStudyFlags p;
+  if (PixelStudyFlags::Quick(args)) p.options = studies::PixelStudyOptions::Quick();
+  Flags flags("pixel " + name, usage);
+  p.Add(flags);
+  extra(flags, p.options);
+  if (!flags.Parse(args)) return 0;
+  p.Finish(flags);
+  finish(flags, p.options);
+  flags.Check([&] { p.options.Validate(); });
+  ProgressBars bars(!flags.Given("quiet"));
+  const nlohmann::json report = flags.Check([&] { return study(p.options, bars.Context("pixel " + name)); });
+  WriteJsonReport(report, p.out);
+  if (!flags.Given("quiet")) {
+    std::FILE* stream = Flags::SummaryStream(p.out);
+    summary(stream, report);
+    std::fprintf(stream, "wrote %s\n", p.out.c_str());
+  }
+  return 0;
+}
+
+int RunPixelIntervene(const Args& args) {
+  return RunPixelStudy(
+      args, "intervene", "[--quick] [options] --out R", studies::RunPixelNuisanceStudy,
+      [](Flags& flags, studies::PixelStudyOptions&) {
+        flags.Switch("no-baselines", "skip the latent-consistency-only and entangled baselines");
+      },
+      [](const Flags& flags, studies::PixelStudyOptions& o) { o.baselines = !flags.Given("no-baselines"); },
+      [](std::FILE* out, const nlohmann::json& r) {
+        std::fprintf(out, "joint-primary: wrong_action %s, appearance %s, second_camera %s; sensitivity appearance %s vs wrong_action %s\n",
+                     Figure(r["ratios"]["wrong_action"]).c_str(), Figure(r["ratios"]["appearance"]).c_str(),
+                     Figure(r["ratios"]["second_camera"]).c_str(), Figure(r["sensitivity"]["appearance"]).c_str(),
+                     Figure(r["sensitivity"]["wrong_action"]).c_str());
+        if (r.contains("baselines")) {
+          for (const char* b : {"latent_only", "entangled"}) {
+            std::fprintf(out, "%s: wrong_action %s, encoder appearance share %s (joint-primary %s)\n", b,
+                         Figure(r["baselines"][b]["ratios"]["wrong_action"]).c_str(),
+                         Figure(r["baselines"][b]["encoder_appearance_share"]).c_str(),
+                         Figure(r["encoder_appearance_share"]).c_str());
+          }
+        }
+      });
+}
+
+int RunPixelMultistep(const Args& args) {
+  std::string horizons = "1,5,10";
+  return RunPixelStudy(
+      args, "multistep", "[--quick] [--horizons 1,5,10] [options] --out R", studies::RunPixelMultistepStudy,
+      [&](Flags& flags, studies::PixelStudyOptions& o) {
+        flags.Add("horizons", &horizons, "comma list of horizons H")
+            .Add("windows", &o.max_windows, "windows per horizon (at most)", "max_windows");
+      },
+      [&](const Flags& flags, studies::PixelStudyOptions& o) { o.horizons = ParseIntList(flags, "horizons", horizons, 1); },
+      [](std::FILE* out, const nlohmann::json& r) {
+        for (const auto& h : r["horizons"]) {
+          const std::string k = std::to_string(h.get<int>());
+          std::fprintf(out, "H %s: wrong_action %s, appearance %s\n", k.c_str(),
+                       Figure(r["ratios"]["wrong_action"][k]).c_str(), Figure(r["ratios"]["appearance"][k]).c_str());
+        }
+      });
+}
+
+int RunPixelAdapt(const Args& args) {
+  std::string shots;
+  return RunPixelStudy(
+      args, "adapt", "[--quick] [--shots 16,32,64,128] [options] --out R", studies::RunPixelAdaptationStudy,
+      [&](Flags& flags, studies::PixelStudyOptions& o) {
+        flags.Optional("shots", &shots, "comma list of budgets N (default 16,32,64,128; --quick 16,32,64)")
+            .Add("adaptation-operators", &o.adaptation_operators, "operators held out for adaptation", "adaptation_operators")
+            .Add("adapt-steps", &o.adaptation.steps, "Adam steps of every adaptation, whatever N", "steps");
+      },
+      [&](const Flags& flags, studies::PixelStudyOptions& o) {
+        if (flags.Given("shots")) o.shots = ParseIntList(flags, "shots", shots, 2);
+      },
+      [](std::FILE* out, const nlohmann::json& r) {
+        for (const auto& n : r["shots"]) {
+          const std::string k = std::to_string(n.get<int>());
+          std::fprintf(out, "N %s: freeze %s, finetune %s, scratch %s\n", k.c_str(),
+                       Figure(r["next_joint_mse"]["freeze"][k], "%.4f").c_str(),
+                       Figure(r["next_joint_mse"]["finetune"][k], "%.4f").c_str(),
+                       Figure(r["next_joint_mse"]["scratch"][k], "%.4f").c_str());
+        }
+        std::fprintf(out, "zero-shot %s, oracle %s (next-joint MSE, rad^2)\n", Figure(r["next_joint_mse"]["zero_shot"], "%.4f").c_str(),
+                     Figure(r["next_joint_mse"]["oracle"], "%.2g").c_str());
+      });
+}
+
+int RunPixelScore(const Args& args) {
+  return RunPixelStudy(
+      args, "score", "[--quick] [--trials T] [--candidates M] [options] --out R", studies::RunPixelScoringStudy,
+      [](Flags& flags, studies::PixelStudyOptions& o) {
+        flags.Add("trials", &o.scoring.num_trials, "scoring trials per seed (every candidate of each is rendered)", "num_trials")
+            .Add("candidates", &o.scoring.candidates.num_candidates, "candidates M per trial, truth included", "num_candidates")
+            .Add("lambda", &o.scoring.lambda, "habit weight");
+      },
+      [](const Flags&, studies::PixelStudyOptions&) {},
+      [](std::FILE* out, const nlohmann::json& r) {
+        for (const char* physics : {"pixel", "proprio"}) {
+          std::fprintf(out, "%s: mass_gt physics only %s, correct habit %s; lift %s; win rate %s\n", physics,
+                       Figure(r[physics]["mass_gt"]["physics_only"]).c_str(), Figure(r[physics]["mass_gt"]["correct_habit"]).c_str(),
+                       Figure(r[physics]["mass_lift"]).c_str(), Figure(r[physics]["win_rate"]).c_str());
+        }
+      });
+}
+
+}  // namespace
+
+int RunPixel(const Args& args) {
+  static const std::map<std::string, std::pair<int (*)(const Args&), const char*>> subcommands = {
+      {"intervene", {RunPixelIntervene, "do(c), the second camera and wrong actions, with the two baselines"}},
+      {"multistep", {RunPixelMultistep, "the pixel model unrolled H steps: wrong actions and do(c)"}},
+      {"adapt", {RunPixelAdapt, "low-shot adaptation to held-out operators: freeze, finetune, scratch"}},
+      {"score", {RunPixelScore, "reverse scoring with l_phys read through the pixel model"}},
+  };
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    std::ostream& out = args.empty() ? std::cerr : std::cout;
+    out << "usage: hpn pixel <subcommand> [options]   (hpn pixel <subcommand> --help)\n\nsubcommands:\n";
+    for (const auto& [name, entry] : subcommands) {
+      out << "  " << name << std::string(11 - name.size(), ' ') << entry.second << "\n";
+    }
+    return args.empty() ? 2 : 0;
+  }
+  const auto it = subcommands.find(args[0]);
+  if (it == subcommands.end()) throw UsageError{"pixel", "unknown subcommand '" + args[0] + "'"};
+  return it->second.first(Args(args.begin() + 1, args.end()));
+}
+
+}  // namespace hpn::cli
