@@ -5,7 +5,8 @@ add_library(hpn_compile_options INTERFACE)
 target_compile_options(hpn_compile_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-missing-field-initializers
   # GCC 12 false positives inside its own AVX-512 intrinsics (inlined from Eigen) and
-  # std::string's char_traits (GCC bug 105329).
+  # std::string's char_traits (GCC bug 105329: -Wrestrict, and -Wstringop-overflow once
+  # <string> comes in through a precompiled header).
   -Wno-maybe-uninitialized -Wno-restrict -Wno-stringop-overflow)
 # GCC 12's SLP vectoriser miscompiles ceres::Jet's (value, k) constructor at -O3 (the
 # derivative part comes out zero; tests/arm7_world_test.cc catches it). Eigen's own

@@ -61,9 +61,11 @@ PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model,
     frames.image_size = model.network.spec().image_size;
     frames.joints = states;
     frames.frames.resize(static_cast<size_t>(states.cols()) * frames.frame_bytes());
-    Eigen::MatrixXd predicted;
+    hpn::internal::CheckAllFinite("pixel physics", "states", states);
+    hpn::internal::CheckAllFinite("pixel physics", "next_states", next_states);
     {
-      // One renderer and its GL context: one caller at a time.
+      // One renderer and its GL context: one caller at a time (the network is const and
+      // thread-safe, so only the drawing waits).
       const std::lock_guard<std::mutex> guard(*lock);
       for (int64_t i = 0; i < states.cols(); ++i) {
         const Eigen::VectorXd z = states.col(i);
@@ -71,8 +73,8 @@ PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model,
         const models::Image o = renderer.Render(z, camera, options.ranges.Sample(rng, renderer.nominal()));
         std::memcpy(frames.frames.data() + i * frames.frame_bytes(), o.rgb.data(), frames.frame_bytes());
       }
-      predicted = model.PredictAfter(frames, {actions});
     }
+    const Eigen::MatrixXd predicted = model.PredictAfter(frames, {actions});
     const Eigen::ArrayXd m2 = noise.Mahalanobis2Block(predicted - next_states).array();
     return Eigen::VectorXd(noise.LogDensityOfMahalanobis2(m2));
   };

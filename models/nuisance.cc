@@ -149,6 +149,10 @@ void ForEachRange(Ranges& r, F&& f) {
 }  // namespace
 
 NuisanceRanges NuisanceRanges::Scaled(double scale) const {
+  if (!(scale >= 0.0 && std::isfinite(scale))) {
+    hpn::internal::ThrowDomainError("NuisanceRanges::Scaled", "scale", "is " + hpn::internal::FormatValue(scale) +
+                                                                         ", but must be finite and at least 0.");
+  }
   NuisanceRanges r = *this;
   ForEachRange(r, [scale](const char*, double& range) { range *= scale; });
   return r;

@@ -24,6 +24,14 @@ double LatentSpread(const Eigen::MatrixXd& z) {
   return ((z.colwise() - z.rowwise().mean()).array().square().rowwise().mean()).sqrt().mean();
 }
 
+// The participation ratio (tr C)^2 / tr(C^2) of the covariance C of z's columns.
+double EffectiveDimensions(const Eigen::MatrixXd& z) {
+  const Eigen::MatrixXd centred = z.colwise() - z.rowwise().mean();
+  const Eigen::MatrixXd c = centred * centred.transpose() / static_cast<double>(z.cols());
+  const double norm2 = c.squaredNorm();
+  return norm2 > 0.0 ? c.trace() * c.trace() / norm2 : 0.0;
+}
+
 }  // namespace
 
 void PixelBaselineTraining::Validate() const {
@@ -61,21 +69,15 @@ Eigen::MatrixXd PixelBaselineModel::PredictLatentAfter(const PixelSamples& sampl
                                                        const std::vector<Eigen::MatrixXd>& action_steps,
                                                        const std::vector<uint8_t>* frames) const {
   constexpr const char* kWho = "PixelBaselineModel::PredictLatentAfter";
-  if (action_steps.empty()) hpn::internal::ThrowInvalidArgument(kWho, "action_steps", "is empty: give at least one step.");
+  const std::vector<Eigen::MatrixXf> a =
+      pixel_batches::StandardisedSteps(kWho, action_steps, samples.size(), action_mean, action_scale);
   const int latent = encoder.spec().latent;
   Eigen::MatrixXf z = Encode(samples, frames).cast<float>();
   Eigen::MatrixXf input(latent + action_mean.size(), z.cols());
   MlpWorkspace<float> ws;
-  for (const Eigen::MatrixXd& step : action_steps) {
-    if (step.rows() != action_mean.size() || step.cols() != z.cols()) {
-      hpn::internal::ThrowInvalidArgument(kWho, "action_steps", "holds a " + std::to_string(step.rows()) + " x " +
-                                                                    std::to_string(step.cols()) + " step, expected " +
-                                                                    std::to_string(action_mean.size()) + " x " +
-                                                                    std::to_string(z.cols()) + " (actions x samples).");
-    }
-    hpn::internal::CheckAllFinite(kWho, "action_steps", step);
+  for (const Eigen::MatrixXf& step : a) {
     input.topRows(latent) = z;
-    input.bottomRows(action_mean.size()) = pixel_batches::Standardise(step, action_mean, action_scale);
+    input.bottomRows(action_mean.size()) = step;
     transition.ForwardBatch(input, &ws);
     z += ws.output();
   }
@@ -95,25 +97,13 @@ PixelBaselineModel TrainPixelBaseline(const PixelSamples& all, const PixelBaseli
   if (!all.has_next_frames()) {
     hpn::internal::ThrowInvalidArgument(kWho, "train", "holds no next frames o_{t+1} (load it with next_frames = true).");
   }
-  if (all.size() < 2) hpn::internal::ThrowInvalidArgument(kWho, "train", "needs at least two samples.");
-  for (const auto& [name, values] : {std::pair{"joints", &all.joints}, std::pair{"next_joints", &all.next_joints},
-                                     std::pair{"actions", &all.actions}}) {
-    hpn::internal::CheckAllFinite(kWho, name, *values);
-  }
-  const double threshold = MotionThreshold(all, training.motion_quantile);
-  const PixelSamples train = all.Select(MovingSamples(all, threshold));
-  if (train.size() < 2) {
-    hpn::internal::ThrowInvalidArgument(kWho, "train", "has " + std::to_string(train.size()) +
-                                                           " moving transitions after the motion filter; at least two are needed.");
-  }
-
   PixelBaselineModel model;
+  const PixelSamples train = pixel_batches::MovingTrainingSamples(kWho, all, training.motion_quantile, &model.motion_threshold);
   model.training = training;
   model.training.network.image_size = train.image_size;
   model.training.network.joints = static_cast<int>(train.joints.rows());
   model.training.network.actions = static_cast<int>(train.actions.rows());
   model.num_train_samples = train.size();
-  model.motion_threshold = threshold;
   pixel_batches::Standardisation(train.actions, &model.action_mean, &model.action_scale);
   const Eigen::MatrixXf a = pixel_batches::Standardise(train.actions, model.action_mean, model.action_scale);
   const int latent = model.training.network.latent;
@@ -138,6 +128,7 @@ PixelBaselineModel TrainPixelBaseline(const PixelSamples& all, const PixelBaseli
   {
     const Eigen::MatrixXd z0 = model.Encode(train);
     model.initial_latent_spread = LatentSpread(z0);
+    model.initial_latent_effective_dims = EffectiveDimensions(z0);
     if (!train_encoder) {
       frozen_now = z0.cast<float>();
       frozen_next = pixel_batches::EncodeFrames(kWho, enc, train.next_frames, train.size(), train.image_size).cast<float>();
@@ -205,6 +196,7 @@ PixelBaselineModel TrainPixelBaseline(const PixelSamples& all, const PixelBaseli
   // The joint probe, fitted with Enc frozen on the training frames.
   const Eigen::MatrixXd z = model.Encode(train);
   model.latent_spread = LatentSpread(z);
+  model.latent_effective_dims = EffectiveDimensions(z);
   std::mt19937_64 probe_init(DeriveSeed(training.seed, 3));
   model.probe = RegressionNetwork({{latent, training.probe_hidden, static_cast<int>(train.joints.rows())}, Activation::kRelu},
                                   0, probe_init);

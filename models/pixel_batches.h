@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "hpn/internal/check.h"
+#include "hpn/models/pixel_model.h"
 #include "hpn/models/pixel_network.h"
 
 namespace hpn::models::pixel_batches {
@@ -63,6 +64,50 @@ inline Eigen::MatrixXd EncodeFrames(const char* who, const PixelNetwork& network
     z.middleCols(first, count) = ws.latent().cast<double>();
   }
   return z;
+}
+
+// Each of `action_steps` (A x n, the model's `actions` rows) checked and standardised.
+// Throws std::invalid_argument (naming `who`) for none, a wrong size or NaN / Inf.
+inline std::vector<Eigen::MatrixXf> StandardisedSteps(const char* who, const std::vector<Eigen::MatrixXd>& action_steps,
+                                                      int64_t n, const Eigen::VectorXf& mean, const Eigen::VectorXf& scale) {
+  if (action_steps.empty()) hpn::internal::ThrowInvalidArgument(who, "action_steps", "is empty: give at least one step.");
+  std::vector<Eigen::MatrixXf> out;
+  for (const Eigen::MatrixXd& step : action_steps) {
+    if (step.cols() != n || step.rows() != mean.size()) {
+      hpn::internal::ThrowInvalidArgument(who, "action_steps", "holds a " + std::to_string(step.rows()) + " x " +
+                                                                   std::to_string(step.cols()) + " step, expected " +
+                                                                   std::to_string(mean.size()) + " x " + std::to_string(n) +
+                                                                   " (actions x samples).");
+    }
+    hpn::internal::CheckAllFinite(who, "action_steps", step);
+    out.push_back(Standardise(step, mean, scale));
+  }
+  return out;
+}
+
+// Throws std::domain_error (naming `who`) for NaN / Inf in a sample's joints, next
+// joints or actions: the boundary every pixel trainer checks before its first step.
+template <typename Samples>
+void CheckSamplesFinite(const char* who, const Samples& s) {
+  for (const auto& [name, values] : {std::pair{"joints", &s.joints}, std::pair{"next_joints", &s.next_joints},
+                                     std::pair{"actions", &s.actions}}) {
+    hpn::internal::CheckAllFinite(who, name, *values);
+  }
+}
+
+// The transitions of `all` a trainer learns from: checked finite, at or above the
+// `quantile`-th |j' - j| (its value into *threshold), at least two of them. Throws
+// std::invalid_argument / std::domain_error naming `who`.
+inline PixelSamples MovingTrainingSamples(const char* who, const PixelSamples& all, double quantile, double* threshold) {
+  if (all.size() < 2) hpn::internal::ThrowInvalidArgument(who, "train", "needs at least two samples.");
+  CheckSamplesFinite(who, all);
+  *threshold = MotionThreshold(all, quantile);
+  PixelSamples train = all.Select(MovingSamples(all, *threshold));
+  if (train.size() < 2) {
+    hpn::internal::ThrowInvalidArgument(who, "train", "has " + std::to_string(train.size()) +
+                                                          " moving transitions after the motion filter; at least two are needed.");
+  }
+  return train;
 }
 
 }  // namespace hpn::models::pixel_batches

@@ -17,12 +17,6 @@ using pixel_batches::GatherFrames;
 using pixel_batches::Standardisation;
 using pixel_batches::Standardise;
 
-namespace {
-
-constexpr int kPredictChunk = 256;  // frames per forward pass when predicting
-
-}  // namespace
-
 PixelSamples PixelSamples::Select(const std::vector<int64_t>& indices) const {
   for (const int64_t i : indices) {
     if (i < 0 || i >= size()) {
@@ -134,33 +128,24 @@ nlohmann::json PixelTraining::ToJson() const {
           {"objective", "joint_primary"},     {"precision", "float32"}};
 }
 
+namespace {
+
+// Standardised joints (joints x N) back in the model's data units.
+Eigen::MatrixXd InUnits(const PixelModel& m, const Eigen::MatrixXf& standardised) {
+  return ((standardised.array().colwise() * m.joint_scale.array()).colwise() + m.joint_mean.array()).matrix().cast<double>();
+}
+
+}  // namespace
+
 void PixelModel::Predict(const PixelSamples& samples, const Eigen::MatrixXd& actions, Eigen::MatrixXd* joints,
                          Eigen::MatrixXd* next_joints, const std::vector<uint8_t>* frames) const {
-  const int64_t n = samples.size();
-  if (actions.cols() != n || actions.rows() != network.spec().actions) {
-    hpn::internal::ThrowInvalidArgument("PixelModel::Predict", "actions",
-                                        "is " + std::to_string(actions.rows()) + " x " + std::to_string(actions.cols()) +
-                                            ", expected " + std::to_string(network.spec().actions) + " x " +
-                                            std::to_string(n) + " (actions x samples).");
-  }
-  hpn::internal::CheckAllFinite("PixelModel::Predict", "actions", actions);
-  const std::vector<uint8_t>& source = frames != nullptr ? *frames : samples.frames;
-  if (source.size() != static_cast<size_t>(n) * samples.frame_bytes()) {
-    hpn::internal::ThrowInvalidArgument("PixelModel::Predict", "frames", "must hold one frame per sample.");
-  }
-  const Eigen::MatrixXf a = Standardise(actions, action_mean, action_scale);
-  joints->resize(network.spec().joints, n);
-  next_joints->resize(network.spec().joints, n);
-  const auto in_units = [&](const Eigen::MatrixXf& standardised) {
-    return ((standardised.array().colwise() * joint_scale.array()).colwise() + joint_mean.array()).matrix().cast<double>();
-  };
+  const std::vector<Eigen::MatrixXf> a =
+      pixel_batches::StandardisedSteps("PixelModel::Predict", {actions}, samples.size(), action_mean, action_scale);
+  const Eigen::MatrixXf z = Encode(samples, frames).cast<float>();
   PixelNetworkWorkspace ws;
-  for (int64_t first = 0; first < n; first += kPredictChunk) {
-    const int count = static_cast<int>(std::min<int64_t>(kPredictChunk, n - first));
-    network.Forward(source.data() + first * samples.frame_bytes(), a.middleCols(first, count), count, &ws);
-    joints->middleCols(first, count) = in_units(ws.joints);
-    next_joints->middleCols(first, count) = in_units(ws.next_joints);
-  }
+  network.Heads(z, a[0], &ws);
+  *joints = InUnits(*this, ws.joints);
+  *next_joints = InUnits(*this, ws.next_joints);
 }
 
 Eigen::MatrixXd PixelModel::Encode(const PixelSamples& samples, const std::vector<uint8_t>* frames) const {
@@ -170,50 +155,29 @@ Eigen::MatrixXd PixelModel::Encode(const PixelSamples& samples, const std::vecto
 
 Eigen::MatrixXd PixelModel::PredictAfter(const PixelSamples& samples, const std::vector<Eigen::MatrixXd>& action_steps,
                                          const std::vector<uint8_t>* frames) const {
-  constexpr const char* kWho = "PixelModel::PredictAfter";
-  const int64_t n = samples.size();
-  if (action_steps.empty()) hpn::internal::ThrowInvalidArgument(kWho, "action_steps", "is empty: give at least one step.");
-  std::vector<Eigen::MatrixXf> a;
-  for (const Eigen::MatrixXd& step : action_steps) {
-    if (step.cols() != n || step.rows() != network.spec().actions) {
-      hpn::internal::ThrowInvalidArgument(kWho, "action_steps", "holds a " + std::to_string(step.rows()) + " x " +
-                                                                    std::to_string(step.cols()) + " step, expected " +
-                                                                    std::to_string(network.spec().actions) + " x " +
-                                                                    std::to_string(n) + " (actions x samples).");
-    }
-    hpn::internal::CheckAllFinite(kWho, "action_steps", step);
-    a.push_back(Standardise(step, action_mean, action_scale));
-  }
-  const std::vector<uint8_t>& source = frames != nullptr ? *frames : samples.frames;
-  if (source.size() != static_cast<size_t>(n) * samples.frame_bytes()) {
-    hpn::internal::ThrowInvalidArgument(kWho, "frames", "must hold one frame per sample.");
-  }
-  Eigen::MatrixXd out(network.spec().joints, n);
+  const std::vector<Eigen::MatrixXf> a =
+      pixel_batches::StandardisedSteps("PixelModel::PredictAfter", action_steps, samples.size(), action_mean, action_scale);
+  const Eigen::MatrixXf z = Encode(samples, frames).cast<float>();
   PixelNetworkWorkspace ws;
-  for (int64_t first = 0; first < n; first += kPredictChunk) {
-    const int count = static_cast<int>(std::min<int64_t>(kPredictChunk, n - first));
-    network.Encode(source.data() + first * samples.frame_bytes(), count, &ws);
-    const Eigen::MatrixXf z = ws.latent();
-    Eigen::MatrixXf j;
-    for (const Eigen::MatrixXf& step : a) {
-      network.Heads(z, step.middleCols(first, count), &ws);
-      if (j.size() == 0) j = ws.joints;
-      j += ws.next_joints - ws.joints;  // delta(z, a_{t+k})
-    }
-    out.middleCols(first, count) =
-        ((j.array().colwise() * joint_scale.array()).colwise() + joint_mean.array()).matrix().cast<double>();
+  Eigen::MatrixXf j;
+  for (const Eigen::MatrixXf& step : a) {
+    network.Heads(z, step, &ws);
+    if (j.size() == 0) j = ws.joints;
+    j += ws.next_joints - ws.joints;  // delta(z, a_{t+k})
   }
-  return out;
+  return InUnits(*this, j);
 }
 
 namespace {
 
 // The training loop every regime shares: minibatch Adam on `train` (already filtered and
-// standardised with model's statistics) for `epochs`, from model->network as it is.
-// With freeze_encoder_and_probe, only delta is stepped and Enc's backward pass is skipped.
-void RunPixelTraining(PixelModel* model, const PixelSamples& train, const PixelTraining& training,
-                      bool freeze_encoder_and_probe, const std::function<void(int epoch, double loss)>& progress) {
-  constexpr const char* kWho = "TrainPixelModel";
+// standardised with model's statistics) for `epochs`, or for exactly `max_steps` steps
+// when it is positive, from model->network as it is. With freeze_encoder_and_probe, only
+// delta is stepped and Enc's backward pass is skipped. Errors name `who`.
+void RunPixelTraining(const char* who, PixelModel* model, const PixelSamples& train, const PixelTraining& training,
+                      bool freeze_encoder_and_probe, int64_t max_steps,
+                      const std::function<void(int epoch, double loss)>& progress) {
+  const char* kWho = who;
   const PixelNetworkSpec& spec = model->network.spec();
   if (train.joints.rows() != spec.joints || train.actions.rows() != spec.actions) {
     hpn::internal::ThrowInvalidArgument(kWho, "train", "has " + std::to_string(train.joints.rows()) + " joints and " +
@@ -235,13 +199,14 @@ void RunPixelTraining(PixelModel* model, const PixelSamples& train, const PixelT
   std::vector<int64_t> order(train.size());
   std::iota(order.begin(), order.end(), 0);
   const int64_t batches = (train.size() + training.batch_size - 1) / training.batch_size;
-  const int64_t total_steps = batches * training.epochs;
+  const int64_t total_steps = max_steps > 0 ? max_steps : batches * training.epochs;
   TrainOptions adam_options;  // Adam's betas and epsilon, as every hpn training loop
   int64_t step = 0;
-  for (int epoch = 1; epoch <= training.epochs; ++epoch) {
+  for (int epoch = 1; step < total_steps; ++epoch) {
     Shuffle(order, order_rng);
     double epoch_loss = 0.0;
-    for (int64_t first = 0; first < train.size(); first += training.batch_size, ++step) {
+    int64_t seen = 0;
+    for (int64_t first = 0; first < train.size() && step < total_steps; first += training.batch_size, ++step) {
       const int count = static_cast<int>(std::min<int64_t>(training.batch_size, train.size() - first));
       const int64_t* ids = order.data() + first;
       GatherFrames(train.frames, train.frame_bytes(), ids, count, &batch_frames);
@@ -290,8 +255,9 @@ void RunPixelTraining(PixelModel* model, const PixelSamples& train, const PixelT
         adam[p].Step(adam_options, lr, g[p], &net.parameters(part));
       }
       epoch_loss += loss * count;
+      seen += count;
     }
-    epoch_loss /= static_cast<double>(train.size());
+    epoch_loss /= static_cast<double>(seen);
     if (!std::isfinite(epoch_loss)) {
       hpn::internal::ThrowDomainError(kWho, "loss", "is " + hpn::internal::FormatValue(epoch_loss) + " at epoch " +
                                                         std::to_string(epoch) + ": training diverged (lower the learning rate).");
@@ -301,36 +267,31 @@ void RunPixelTraining(PixelModel* model, const PixelSamples& train, const PixelT
   }
 }
 
+// A new model for `all` (filtered by training.motion_quantile, standardised on what the
+// filter keeps, initialised from the seed's stream 0) and, in *train, what it learns from.
+PixelModel NewPixelModel(const char* who, const PixelSamples& all, const PixelTraining& training, PixelSamples* train) {
+  training.Validate();
+  PixelModel model;
+  *train = pixel_batches::MovingTrainingSamples(who, all, training.motion_quantile, &model.motion_threshold);
+  model.training = training;
+  model.training.network.image_size = train->image_size;
+  model.training.network.joints = static_cast<int>(train->joints.rows());
+  model.training.network.actions = static_cast<int>(train->actions.rows());
+  model.num_train_samples = train->size();
+  Standardisation(train->joints, &model.joint_mean, &model.joint_scale);
+  Standardisation(train->actions, &model.action_mean, &model.action_scale);
+  std::mt19937_64 init(DeriveSeed(training.seed, 0));
+  model.network = PixelNetwork(model.training.network, init);
+  return model;
+}
+
 }  // namespace
 
 PixelModel TrainPixelModel(const PixelSamples& all, const PixelTraining& training,
                            const std::function<void(int epoch, double loss)>& progress) {
-  constexpr const char* kWho = "TrainPixelModel";
-  training.Validate();
-  if (all.size() < 2) hpn::internal::ThrowInvalidArgument(kWho, "train", "needs at least two samples.");
-  for (const auto& [name, values] : {std::pair{"joints", &all.joints}, std::pair{"next_joints", &all.next_joints},
-                                     std::pair{"actions", &all.actions}}) {
-    hpn::internal::CheckAllFinite(kWho, name, *values);
-  }
-  const double threshold = MotionThreshold(all, training.motion_quantile);
-  const PixelSamples train = all.Select(MovingSamples(all, threshold));
-  if (train.size() < 2) {
-    hpn::internal::ThrowInvalidArgument(kWho, "train", "has " + std::to_string(train.size()) +
-                                                           " moving transitions after the motion filter; at least two are needed.");
-  }
-
-  PixelModel model;
-  model.training = training;
-  model.training.network.image_size = train.image_size;
-  model.training.network.joints = static_cast<int>(train.joints.rows());
-  model.training.network.actions = static_cast<int>(train.actions.rows());
-  model.num_train_samples = train.size();
-  model.motion_threshold = threshold;
-  Standardisation(train.joints, &model.joint_mean, &model.joint_scale);
-  Standardisation(train.actions, &model.action_mean, &model.action_scale);
-  std::mt19937_64 init(DeriveSeed(training.seed, 0));
-  model.network = PixelNetwork(model.training.network, init);
-  RunPixelTraining(&model, train, model.training, /*freeze_encoder_and_probe=*/false, progress);
+  PixelSamples train;
+  PixelModel model = NewPixelModel("TrainPixelModel", all, training, &train);
+  RunPixelTraining("TrainPixelModel", &model, train, model.training, /*freeze_encoder_and_probe=*/false, 0, progress);
   return model;
 }
 
@@ -361,19 +322,19 @@ PixelModel AdaptPixelModel(const PixelModel& pretrained, const PixelSamples& sho
   training.batch_size = adaptation.batch_size;
   training.learning_rate = adaptation.learning_rate;
   training.seed = adaptation.seed;
-  training.motion_quantile = 0.0;  // the shots are what the caller chose
-  const int64_t batches = (shots.size() + training.batch_size - 1) / training.batch_size;
-  training.epochs = static_cast<int>((adaptation.steps + batches - 1) / batches);
-  if (adaptation.regime == AdaptationRegime::kScratch) return TrainPixelModel(shots, training);
-  for (const auto& [name, values] : {std::pair{"joints", &shots.joints}, std::pair{"next_joints", &shots.next_joints},
-                                     std::pair{"actions", &shots.actions}}) {
-    hpn::internal::CheckAllFinite(kWho, name, *values);
+  training.motion_quantile = 0.0;  // the shots are what the caller chose (0 keeps every one that moves)
+  if (adaptation.regime == AdaptationRegime::kScratch) {
+    PixelSamples train;
+    PixelModel model = NewPixelModel(kWho, shots, training, &train);
+    RunPixelTraining(kWho, &model, train, model.training, false, adaptation.steps, {});
+    return model;
   }
+  pixel_batches::CheckSamplesFinite(kWho, shots);
   PixelModel model = pretrained;
   model.training = training;
   model.train_loss.clear();
   model.num_train_samples = shots.size();
-  RunPixelTraining(&model, shots, training, adaptation.regime == AdaptationRegime::kFreeze, {});
+  RunPixelTraining(kWho, &model, shots, training, adaptation.regime == AdaptationRegime::kFreeze, adaptation.steps, {});
   return model;
 }
 

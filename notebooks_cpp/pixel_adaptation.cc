@@ -14,6 +14,9 @@
 // Run: `pixel_adaptation [--seed S] [--quick] [--out DIR]`.
 
 // %%
+#include <algorithm>
+#include <limits>
+
 #include "hpn/studies/pixel_studies.h"
 #include "notebook.h"
 
@@ -66,13 +69,20 @@ HPN_NOTEBOOK("pixel_adaptation",
   nb.Table({"reference", "next-joint MSE (rad^2)"},
            {{"zero-shot: the pretrained model as it is", hpn::notebook::FormatMeanStd(mean["zero_shot"], std["zero_shot"])},
             {"proprioceptive oracle f (pretraining operators)", hpn::notebook::FormatMeanStd(mean["oracle"], std["oracle"])}});
-  curves.push_back(zero_shot);
-  curves.push_back(oracle);
+  std::vector<hpn::notebook::Series> plotted = curves;
+  plotted.push_back(zero_shot);
+  plotted.push_back(oracle);
   nb.LinePlot("low_shot.svg", "Pixel low-shot next-joint error on held-out operators", "adaptation transitions N",
-              "next-joint MSE (rad^2)", curves, true, true);
+              "next-joint MSE (rad^2)", plotted, true, true);
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& curve : curves) {
+    for (const double y : curve.y) best = std::min(best, y);
+  }
+  const double best_over_oracle = best / mean["oracle"].get<double>();
   const std::string smallest = std::to_string(options.shots.front());
   const bool low_n = mean["freeze"][smallest].get<double>() < mean["scratch"][smallest].get<double>();
   nb.json()["outcome"] = {{"freeze_beats_scratch_at_smallest_n", low_n},
+                          {"best_regime_over_oracle", best_over_oracle},
                           {"freeze_beats_scratch_budgets", freeze_beats_scratch},
                           {"budgets", static_cast<int>(options.shots.size())}};
   nb.Markdown(std::string("**Outcome.** ") +
@@ -80,7 +90,9 @@ HPN_NOTEBOOK("pixel_adaptation",
                        "as in the paper: the pretrained readout of the joints carries over to new operators. "
                      : "At the smallest N, freezing does not beat scratch here, unlike the paper. ") +
               "Freeze beats scratch on " + std::to_string(freeze_beats_scratch) + " of " +
-              std::to_string(options.shots.size()) +
-              " budgets. Every regime stays far above the proprioceptive oracle: pixels are an observation channel "
-              "into the joints, not a replacement for them.");
+              std::to_string(options.shots.size()) + " budgets. " +
+              (best_over_oracle > 10.0
+                   ? "Every regime stays more than ten times above the proprioceptive oracle: pixels are an "
+                     "observation channel into the joints, not a replacement for them."
+                   : "The best regime comes within ten times of the proprioceptive oracle."));
 }

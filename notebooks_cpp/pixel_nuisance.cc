@@ -156,10 +156,10 @@ HPN_NOTEBOOK("pixel_nuisance",
   nb.Table({"model", "ratios.wrong_action", "sensitivity.wrong_action", "sensitivity.appearance", "ratios.appearance",
             "ratios.second_camera", "Enc appearance share", "MSE clean (rad^2)"},
            model_rows);
-  nb.Markdown("*Enc appearance share*: mean |Enc(o under a new c) - Enc(o)|^2 over the spread of Enc(o) across the "
-              "evaluated frames -- the part of each encoder's variation that c alone moves, dimensionless, so the three "
-              "encoders compare (the next-joint sensitivities are each over the model's own clean error, which differs "
-              "by model).");
+  nb.Markdown("*Enc appearance share*: half of mean |Enc(o under a new c) - Enc(o)|^2 over the spread of Enc(o) "
+              "across the evaluated frames -- the part of each encoder's variance that comes from c (0: it ignores c; "
+              "1: it sees nothing else), dimensionless, so the three encoders compare (the next-joint sensitivities are "
+              "each over the model's own clean error, which differs by model).");
   nb.BarPlot("models_appearance.svg", "How much of each encoder's variation a new c moves",
              "encoder_appearance_share", model_labels, model_appearance, model_appearance_err, true);
   nb.BarPlot("models_wrong_action.svg", "Each model's next-joint error with shuffled actions over its clean error",
@@ -174,12 +174,15 @@ HPN_NOTEBOOK("pixel_nuisance",
                                                           (*m.std)["latent"]["sensitivity"]["appearance"]),
                              hpn::notebook::FormatMeanStd((*m.mean)["latent_spread_over_initial"],
                                                           (*m.std)["latent_spread_over_initial"]),
+                             hpn::notebook::Format((*m.mean)["latent_effective_dims"].get<double>()) + " (" +
+                                 hpn::notebook::Format((*m.mean)["initial_latent_effective_dims"].get<double>()) + ")",
                              hpn::notebook::Format((*m.mean)["probe_train_mse"].get<double>())});
     }
-    nb.Markdown("In each baseline's own latent space (the error of z + T(z, a) against Enc(o')), and how much of "
-                "its initial spread the latent kept (1 for the frozen encoder; near 0 is collapse):");
+    nb.Markdown("In each baseline's own latent space (the error of z + T(z, a) against Enc(o')), how much of its "
+                "initial spread the latent kept (1 for the frozen encoder) and how many directions it uses (the "
+                "participation ratio of its covariance, which a latent that only shrinks keeps):");
     nb.Table({"baseline", "latent ratios.wrong_action", "latent sensitivity.appearance", "latent spread / initial",
-              "probe MSE on its training frames (rad^2)"},
+              "effective dims (initial)", "probe MSE on its training frames (rad^2)"},
              latent_rows);
     const nlohmann::json& latent_only = mean["baselines"]["latent_only"];
     const nlohmann::json& entangled = mean["baselines"]["entangled"];

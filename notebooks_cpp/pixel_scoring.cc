@@ -63,10 +63,13 @@ HPN_NOTEBOOK("pixel_scoring",
               value(mean["proprio"]["mass_gt"]["physics_only"]), value(mean["proprio"]["mass_gt"]["correct_habit"])},
              {value(std["pixel"]["mass_gt"]["physics_only"]), value(std["pixel"]["mass_gt"]["correct_habit"]),
               value(std["proprio"]["mass_gt"]["physics_only"]), value(std["proprio"]["mass_gt"]["correct_habit"])});
+  const double sigma_ratio = mean["pixel_noise_sigma"].get<double>() / mean["proprio_noise_sigma"].get<double>();
   nb.Markdown("The pixel model's residual scale (mean over joints, rad) against f's: " +
               hpn::notebook::Format(mean["pixel_noise_sigma"].get<double>()) + " against " +
-              hpn::notebook::Format(mean["proprio_noise_sigma"].get<double>()) +
-              ": l_phys from pixels is far flatter, so the habit factor carries more of the ranking.");
+              hpn::notebook::Format(mean["proprio_noise_sigma"].get<double>()) + " (" +
+              hpn::notebook::Format(sigma_ratio) + " x)" +
+              (sigma_ratio > 1.0 ? ": l_phys from pixels is flatter, so the habit factor carries more of the ranking."
+                                 : ": l_phys from pixels is as sharp as f's or sharper."));
   const double lift = value(mean["pixel"]["mass_lift"]), win = value(mean["pixel"]["win_rate"]);
   const bool above_chance = value(mean["pixel"]["mass_gt"]["physics_only"]) > value(mean["pixel"]["effective_chance"]);
   nb.json()["outcome"] = {{"pixel_habit_lift_positive", lift > 0.0},

@@ -40,7 +40,7 @@ Eigen::MatrixXd ShuffledColumns(const Eigen::MatrixXd& x, uint64_t seed) {
 // Held-out episodes, about `fraction` of them, drawn so that every (operator, task) pair
 // keeps at least one episode in training: the probe then meets no posture family it
 // never saw (pairs with a single episode stay in training).
-std::vector<int> HeldOutEpisodes(const Dataset& data, double fraction, uint64_t seed) {
+std::vector<int> HeldOutEpisodes(const char* who, const Dataset& data, double fraction, uint64_t seed) {
   const int n = static_cast<int>(data.episodes.size());
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -58,7 +58,7 @@ std::vector<int> HeldOutEpisodes(const Dataset& data, double fraction, uint64_t 
     held_out.push_back(e);
   }
   if (held_out.empty()) {
-    hpn::internal::ThrowInvalidArgument("RunPixelNuisanceStudy", "world",
+    hpn::internal::ThrowInvalidArgument(who, "world",
                                         "has one episode per (operator, task): none can be held out with its pair "
                                         "still in training (use episodes_per_operator_task >= 2).");
   }
@@ -81,7 +81,7 @@ struct PixelCorpus {
 
 // The corpus of `seed`: read from folder/pixels_seed<S>.h5 when that file holds the same
 // world and rendering configuration, rendered (and written there) otherwise.
-PixelCorpus PrepareCorpus(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
+PixelCorpus PrepareCorpus(const char* who, const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
                           const StudyContext& context) {
   PixelCorpus c;
   c.data = models::GenerateArm7(o.world, DeriveSeed(seed, kWorld));
@@ -106,7 +106,7 @@ PixelCorpus PrepareCorpus(const PixelStudyOptions& o, uint64_t seed, const std::
     });
   }
   c.frames = std::make_unique<ObservationReader>(corpus);
-  c.test_episodes = HeldOutEpisodes(c.data, o.test_fraction, DeriveSeed(seed, kSplit));
+  c.test_episodes = HeldOutEpisodes(who, c.data, o.test_fraction, DeriveSeed(seed, kSplit));
   for (int e = 0; e < episodes; ++e) {
     if (!std::binary_search(c.test_episodes.begin(), c.test_episodes.end(), e)) c.train_episodes.push_back(e);
   }
@@ -122,11 +122,17 @@ models::PixelModel TrainJointPrimary(const PixelStudyOptions& o, const models::P
   });
 }
 
+// The episodes of `data` at `indices`, with its metadata.
+Dataset EpisodesOf(const Dataset& data, const std::vector<int>& indices) {
+  Dataset out;
+  out.metadata = data.metadata;
+  for (int e : indices) out.episodes.push_back(data.episodes[e]);
+  return out;
+}
+
 // The proprioceptive oracle: hpn's joint-space f on the given episodes.
 models::DynamicsModel TrainOracle(const Dataset& data, const std::vector<int>& episodes, uint64_t seed) {
-  Dataset train_data;
-  train_data.metadata = data.metadata;
-  for (int e : episodes) train_data.episodes.push_back(data.episodes[e]);
+  const Dataset train_data = EpisodesOf(data, episodes);
   models::DynamicsTraining dynamics;
   dynamics.train.seed = DeriveSeed(seed, kOracle);
   return models::FitDynamicsModel(train_data, models::DynamicsSpec{}, dynamics).model;
@@ -175,12 +181,14 @@ nlohmann::json NuisanceReadouts(const NextJoints& predict, const NuisanceInputs&
             {"appearance_second_camera", appearance_second}}}};
 }
 
-// The share of Enc's variation over the evaluated frames that do(c) moves:
-// mean |Enc(o~) - Enc(o)|^2 / mean |Enc(o) - mean Enc(o)|^2. Dimensionless, so the three
-// models' encoders compare (a frozen random encoder keeps appearance; one trained to
-// read joints should not).
+// The share of Enc's variance over the evaluated frames that comes from c:
+// (1/2) mean |Enc(o~) - Enc(o)|^2 / mean |Enc(o) - mean Enc(o)|^2. o~ is the same state
+// under an independent draw of c, so half the squared change estimates the variance c
+// alone causes at fixed z; the denominator is the total (states and c: the held-out
+// frames' own c is drawn from the same ranges). ~0 for an encoder that ignores c, ~1 for
+// one that sees nothing else; dimensionless, so the three models' encoders compare.
 double AppearanceShare(const Eigen::MatrixXd& z, const Eigen::MatrixXd& z_recoloured) {
-  return MeanSquaredDistance(z_recoloured, z) / (z.colwise() - z.rowwise().mean()).colwise().squaredNorm().mean();
+  return 0.5 * MeanSquaredDistance(z_recoloured, z) / (z.colwise() - z.rowwise().mean()).colwise().squaredNorm().mean();
 }
 
 // A baseline's readouts: through its probe, and in its own latent space against Enc(o').
@@ -204,6 +212,8 @@ nlohmann::json BaselineReadouts(const models::PixelBaselineModel& m, const Nuisa
   out["encoder_appearance_share"] = AppearanceShare(m.Encode(cam0), m.Encode(cam0, in.recoloured0));
   out["latent_spread"] = m.latent_spread;
   out["latent_spread_over_initial"] = m.latent_spread / m.initial_latent_spread;
+  out["latent_effective_dims"] = m.latent_effective_dims;
+  out["initial_latent_effective_dims"] = m.initial_latent_effective_dims;
   out["probe_train_mse"] = m.probe_train_mse;
   out["final_train_loss"] = m.train_loss.back();
   return out;
@@ -226,7 +236,7 @@ EvaluationSet Evaluated(const PixelCorpus& c, double motion_threshold, bool next
 
 nlohmann::json NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
                            const StudyContext& context) {
-  const PixelCorpus c = PrepareCorpus(o, seed, folder, context);
+  const PixelCorpus c = PrepareCorpus("RunPixelNuisanceStudy", o, seed, folder, context);
   const models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.train_episodes, 7, o.baselines);
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
   const EvaluationSet eval = Evaluated(c, model.motion_threshold, o.baselines);
@@ -322,7 +332,7 @@ Eigen::MatrixXd UnrollOracle(const models::DynamicsModel& f, Eigen::MatrixXd z, 
 
 nlohmann::json MultistepRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
                             const StudyContext& context) {
-  const PixelCorpus c = PrepareCorpus(o, seed, folder, context);
+  const PixelCorpus c = PrepareCorpus("RunPixelMultistepStudy", o, seed, folder, context);
   const models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.train_episodes);
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
   const models::DynamicsModel oracle = TrainOracle(c.data, c.train_episodes, seed);
@@ -361,7 +371,7 @@ nlohmann::json MultistepRun(const PixelStudyOptions& o, uint64_t seed, const std
 
 nlohmann::json AdaptationRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
                              const StudyContext& context) {
-  const PixelCorpus c = PrepareCorpus(o, seed, folder, context);
+  const PixelCorpus c = PrepareCorpus("RunPixelAdaptationStudy", o, seed, folder, context);
   // Held-out operators, drawn per seed; of their episodes, one per (operator, task) pair
   // is evaluated and the rest are the pool the shots come from.
   const int operators = c.data.metadata.num_operators();
@@ -447,14 +457,11 @@ nlohmann::json ScoringFigures(const inference::ReverseScoringResult& r) {
 
 nlohmann::json ScoringRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
                           const StudyContext& context) {
-  const PixelCorpus c = PrepareCorpus(o, seed, folder, context);
+  const PixelCorpus c = PrepareCorpus("RunPixelScoringStudy", o, seed, folder, context);
   const models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.train_episodes);
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
   const models::DynamicsModel f = TrainOracle(c.data, c.train_episodes, seed);
-  Dataset train_data, test_data;
-  train_data.metadata = test_data.metadata = c.data.metadata;
-  for (int e : c.train_episodes) train_data.episodes.push_back(c.data.episodes[e]);
-  for (int e : c.test_episodes) test_data.episodes.push_back(c.data.episodes[e]);
+  const Dataset train_data = EpisodesOf(c.data, c.train_episodes), test_data = EpisodesOf(c.data, c.test_episodes);
   models::HabitModel habits, pooled;
   for (const bool is_pooled : {false, true}) {
     models::HabitTraining training = o.habit_training;

@@ -98,7 +98,11 @@ TEST(Notebooks, PixelScoringHabitsStillRankPastsFromPixels) {
   EXPECT_GT(r["pixel"]["win_rate"].get<double>(), 0.5);
   EXPECT_GT(r["pixel"]["mass_lift"].get<double>(), 0.0);
   EXPECT_GT(r["pixel_noise_sigma"].get<double>(), r["proprio_noise_sigma"].get<double>());
+  // The same trials and candidate sets under both physics factors: what depends on the
+  // candidates and f alone agrees.
   EXPECT_EQ(r["pixel"]["num_trials"], r["proprio"]["num_trials"]);
+  EXPECT_DOUBLE_EQ(r["pixel"]["gt_feasible"].get<double>(), r["proprio"]["gt_feasible"].get<double>());
+  EXPECT_DOUBLE_EQ(r["pixel"]["effective_chance"].get<double>(), r["proprio"]["effective_chance"].get<double>());
   EXPECT_TRUE(std::filesystem::exists(dir / "pixel_scoring" / "mass.svg"));
 }
 

@@ -164,10 +164,16 @@ TEST_F(PixelModelTest, AdaptationRegimesMoveOnlyWhatTheySay) {
   adaptation.regime = AdaptationRegime::kFinetune;
   const PixelModel finetuned = AdaptPixelModel(*model_, shots, adaptation);
   EXPECT_NE(finetuned.network.parameters(PixelPart::kConv1), model_->network.parameters(PixelPart::kConv1));
+  EXPECT_NE(finetuned.network.parameters(PixelPart::kProbe), model_->network.parameters(PixelPart::kProbe));
+  EXPECT_EQ(finetuned.joint_mean, model_->joint_mean);
+  EXPECT_EQ(finetuned.action_scale, model_->action_scale);
+  // Exactly the steps asked for: 24 shots in batches of 8 are 3 steps an epoch, so 20
+  // steps end a third of the way into the seventh epoch.
+  EXPECT_EQ(finetuned.train_loss.size(), 7u);
   adaptation.regime = AdaptationRegime::kScratch;
   const PixelModel scratch = AdaptPixelModel(*model_, shots, adaptation);
   EXPECT_NE(scratch.joint_mean, model_->joint_mean);
-  EXPECT_EQ(scratch.num_train_samples, 24);  // the shots as given: no motion filter
+  EXPECT_EQ(scratch.num_train_samples, 24);  // every shot that moves at all: here, all of them
   // Freeze's few steps on delta alone keep the pretrained model's quality; scratch on 24
   // transitions cannot read joints from pixels yet.
   EXPECT_LT(NextJointMse(frozen, *test_, test_->actions), NextJointMse(scratch, *test_, test_->actions));
@@ -190,8 +196,9 @@ PixelBaselineTraining SmallBaseline(PixelBaseline kind, int epochs) {
 
 // The entangled baseline's Enc is its random initialisation, untouched; the latent-only
 // objective, with nothing to anchor Enc, shrinks the latent it starts from (the same
-// initial Enc: same seed, same shape) -- the collapse the paper warns of.
-TEST_F(PixelModelTest, LatentOnlyCollapsesWhileTheEntangledEncoderStaysFrozen) {
+// initial Enc: same seed, same shape). Shrinking alone is not collapse (a rescaled latent
+// keeps its information); whether the action still matters is the studies' readout.
+TEST_F(PixelModelTest, LatentOnlyShrinksItsLatentWhileTheEntangledEncoderStaysFrozen) {
   const PixelBaselineModel entangled = TrainPixelBaseline(*train_, SmallBaseline(PixelBaseline::kEntangled, 20));
   const PixelBaselineModel entangled_longer = TrainPixelBaseline(*train_, SmallBaseline(PixelBaseline::kEntangled, 40));
   for (int p = 0; p < 4; ++p) {
@@ -203,6 +210,9 @@ TEST_F(PixelModelTest, LatentOnlyCollapsesWhileTheEntangledEncoderStaysFrozen) {
   // Measured: 0.0196 at initialisation, 0.0148 after 40 epochs, 0.0115 after 150.
   EXPECT_EQ(latent_only.initial_latent_spread, entangled.latent_spread);
   EXPECT_EQ(entangled.initial_latent_spread, entangled.latent_spread);
+  EXPECT_EQ(entangled.initial_latent_effective_dims, entangled.latent_effective_dims);
+  EXPECT_GT(entangled.latent_effective_dims, 1.0);
+  EXPECT_LE(entangled.latent_effective_dims, 32.0);
   EXPECT_LT(latent_only.latent_spread, 0.8 * latent_only.initial_latent_spread)
       << "latent_only " << latent_only.latent_spread << ", initial " << latent_only.initial_latent_spread;
   EXPECT_LT(latent_only.train_loss.back(), latent_only.train_loss.front());

@@ -7,8 +7,9 @@
 // with a seed derived from the bytes of z and the options' seed, so a candidate gets
 // the same frame whatever order or thread it is scored in; j_hat' is the pixel model's
 // next-joint prediction from that frame; sigma is the model's residual scale on its
-// training transitions (FitPixelNoise). The candidate's state enters only through its
-// rendered frame: the pixel model never sees z itself.
+// moving training transitions (FitPixelNoise: training residuals, so on the optimistic
+// side, where f's sigma comes from held-out ones). The candidate's state enters only
+// through its rendered frame: the pixel model never sees z itself.
 //
 //   DiagonalGaussian noise = FitPixelNoise(model, train);
 //   options.physics = MakePixelPhysicsLikelihood(model, *renderer, noise, {});

@@ -71,7 +71,8 @@ struct NuisanceRanges {
   void Validate() const;
   // A c drawn around `nominal`: every field independently, uniform within its range.
   Nuisance Sample(std::mt19937_64& rng, const Nuisance& nominal = {}) const;
-  // Every range times `scale` (0: None()).
+  // Every range times `scale` (0: None()). Throws std::domain_error for a negative or
+  // non-finite scale.
   NuisanceRanges Scaled(double scale) const;
   // {"light_angle": ..., ...}: every field by name.
   nlohmann::json ToJson() const;

@@ -70,6 +70,10 @@ struct PixelBaselineModel {
   double probe_train_mse = 0.0;    // the probe's |probe(z) - j|^2 on its training frames (the data's units)
   double latent_spread = 0.0;      // mean per-dimension std of z over the training frames: ~0 when Enc collapsed
   double initial_latent_spread = 0.0;  // the same at Enc's initialisation (equal under entangled)
+  // (tr C)^2 / tr(C^2) of z's covariance C over the training frames: how many directions
+  // the latent uses, whatever its scale (a shrinking but faithful latent keeps it).
+  double latent_effective_dims = 0.0;
+  double initial_latent_effective_dims = 0.0;
   int64_t num_train_samples = 0;
   double motion_threshold = 0.0;
 

@@ -92,7 +92,9 @@ struct PixelModel {
 
   // Current and next joints predicted from samples' frames o_t with `actions` (A x N; the
   // samples' own, shuffled ones, ...), in the data's units. `frames` overrides the
-  // samples' frames when not null (the same layout: an appearance intervention).
+  // samples' frames when not null (the same layout: an appearance intervention). Every
+  // prediction throws std::invalid_argument for frames of another size than the model's
+  // or not one per sample, and for actions of the wrong size or not finite.
   void Predict(const PixelSamples& samples, const Eigen::MatrixXd& actions, Eigen::MatrixXd* joints,
                Eigen::MatrixXd* next_joints, const std::vector<uint8_t>* frames = nullptr) const;
   // z = Enc(o) of the samples' frames or `frames` (latent x N, float64).
