@@ -87,6 +87,14 @@ TEST(ReadoutsCli, PixelStudiesShareTheirRenderedCorpus) {
   for (const char* regime : {"freeze", "finetune", "scratch"}) {
     EXPECT_TRUE(aj["next_joint_mse"][regime]["16"].is_number()) << regime;
   }
+  const std::string score = (dir / "ps.json").string();
+  const Result sc = RunHpn("pixel score" + size + " --trials 8 --candidates 4 --out " + score);
+  ASSERT_EQ(sc.exit_code, 0) << sc.out;
+  const nlohmann::json sj = testing::ReadJsonFile(score);
+  for (const char* physics : {"pixel", "proprio"}) {
+    EXPECT_EQ(sj[physics]["num_trials"], 8) << physics;
+    EXPECT_TRUE(sj[physics]["mass_gt"]["correct_habit"].is_number()) << physics;
+  }
   EXPECT_EQ(std::filesystem::last_write_time(corpus), rendered_at);  // read again, not rendered again
 
   // Bad input: one line naming the flag, exit 2, nothing written.
