@@ -96,6 +96,13 @@ studies::StudyWorldOptions Notebook::world_options() const {
   return quick_ ? studies::StudyWorldOptions::Quick() : studies::StudyWorldOptions::Default();
 }
 
+studies::PixelStudyOptions Notebook::pixel_options() const {
+  studies::PixelStudyOptions options = quick_ ? studies::PixelStudyOptions::Quick() : studies::PixelStudyOptions{};
+  options.seeds = quick_ ? std::vector<uint64_t>{seed_, seed_ + 1} : std::vector<uint64_t>{seed_, seed_ + 1, seed_ + 2};
+  options.work_dir = out_ / "corpora";
+  return options;
+}
+
 studies::AdaptationStudyOptions Notebook::adaptation_options() const {
   studies::AdaptationStudyOptions options;
   options.world = world_options();

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/studies/adaptation_studies.h"
+#include "hpn/studies/pixel_studies.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
 
@@ -54,6 +55,9 @@ class Notebook {
   studies::StudyWorldOptions world_options() const;
   // The adaptation studies' options on that world, drawn from --seed.
   studies::AdaptationStudyOptions adaptation_options() const;
+  // The pixel studies' options: Quick() under --quick (seeds S, S+1), the defaults
+  // otherwise (seeds S, S+1, S+2), the rendered corpora in DIR/corpora.
+  studies::PixelStudyOptions pixel_options() const;
   // What the notebook's studies are stamped with.
   studies::StudyContext context() const { return {"notebook " + name_, nullptr}; }
   // A study's report into json(), keeping "notebook", "seed" and "quick".

@@ -29,11 +29,7 @@ HPN_NOTEBOOK("pixel_adaptation",
   // ## 1. The study
 
   // %%
-  hpn::studies::PixelStudyOptions options = nb.quick() ? hpn::studies::PixelStudyOptions::Quick()
-                                                       : hpn::studies::PixelStudyOptions{};
-  options.seeds = nb.quick() ? std::vector<uint64_t>{nb.seed(), nb.seed() + 1}
-                             : std::vector<uint64_t>{nb.seed(), nb.seed() + 1, nb.seed() + 2};
-  options.work_dir = nb.out() / "corpora";
+  hpn::studies::PixelStudyOptions options = nb.pixel_options();
   nlohmann::json report = hpn::studies::RunPixelAdaptationStudy(options, nb.context());
   std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
   nb.Record(report);

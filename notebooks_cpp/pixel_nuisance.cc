@@ -33,10 +33,7 @@ HPN_NOTEBOOK("pixel_nuisance",
   // ## 1. What the cameras see: one state under several c, from cam0 and cam1
 
   // %%
-  hpn::studies::PixelStudyOptions options = nb.quick() ? hpn::studies::PixelStudyOptions::Quick()
-                                                       : hpn::studies::PixelStudyOptions{};
-  options.seeds = nb.quick() ? std::vector<uint64_t>{nb.seed(), nb.seed() + 1}
-                             : std::vector<uint64_t>{nb.seed(), nb.seed() + 1, nb.seed() + 2};
+  hpn::studies::PixelStudyOptions options = nb.pixel_options();
   {
     const hpn::Dataset sample = hpn::models::GenerateArm7(options.world, nb.seed());
     auto r = hpn::models::ObservationModel::Arm7({.image_size = 64});
@@ -61,7 +58,6 @@ HPN_NOTEBOOK("pixel_nuisance",
   // ## 2. The study
 
   // %%
-  options.work_dir = nb.out() / "corpora";
   nlohmann::json report = hpn::studies::RunPixelNuisanceStudy(options, nb.context());
   std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
   nb.Record(report);
