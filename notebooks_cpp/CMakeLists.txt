@@ -3,10 +3,17 @@
 add_library(hpn_notebook_support STATIC notebook.cc)
 target_link_libraries(hpn_notebook_support PUBLIC hpn::hpn PkgConfig::PLPLOTCXX PRIVATE hpn_compile_options)
 
-# hpn_notebook(name): the program, and a ctest (label notebook) running its --quick mode.
+# hpn_notebook(name): the program. notebook.h brings the studies' headers every notebook
+# includes: the first notebook precompiles them (an executable, so its flags are the
+# others': a static library's would differ in -fpie), the rest reuse them.
 function(hpn_notebook name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE hpn_notebook_support hpn_compile_options)
+  if(name STREQUAL "hello_posterior")
+    hpn_precompile_headers(${name} "${CMAKE_CURRENT_SOURCE_DIR}/notebook.h")
+  else()
+    hpn_reuse_precompiled_headers(${name} hello_posterior)
+  endif()
 endfunction()
 
 hpn_notebook(hello_posterior)

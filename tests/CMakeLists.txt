@@ -5,7 +5,7 @@
 include(GoogleTest)
 
 function(hpn_test_executable target)
-  cmake_parse_arguments(ARG "" "" "LABELS;LIBS;SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "" "TEST_FILTER" "LABELS;LIBS;SOURCES" ${ARGN})
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
@@ -16,8 +16,11 @@ function(hpn_test_executable target)
   target_compile_definitions(${target} PRIVATE
     HPN_TOOL_PATH="$<TARGET_FILE:hpn_tool>"
     HPN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(NOT ARG_TEST_FILTER)
+    set(ARG_TEST_FILTER "*")
+  endif()
   gtest_discover_tests(${target} PROPERTIES LABELS "${ARG_LABELS}"
-    DISCOVERY_TIMEOUT 60)
+    DISCOVERY_TIMEOUT 60 TEST_FILTER "${ARG_TEST_FILTER}")
 endfunction()
 
 # One suite, tests/<unit>_test.cc, as the executable <unit>_test.
@@ -37,16 +40,31 @@ set(HPN_UNIT_SUITES
     arm7_world stack_world noise_model hdf5_dataset_io observations conv2d pixel_network pixel_model
     factors past_solvers mlp reverse_scorer velocity_field)
 list(TRANSFORM HPN_UNIT_SUITES APPEND _test.cc OUTPUT_VARIABLE HPN_UNIT_SOURCES)
+# The suites whose fixture renders and trains a model once for all their tests run as
+# one ctest each: as one test per process, every test would pay for the fixture again.
+set(HPN_WHOLE_SUITES PixelModelTest)
+list(JOIN HPN_WHOLE_SUITES ".*:" HPN_WHOLE_SUITES_FILTER)
+set(HPN_WHOLE_SUITES_FILTER "${HPN_WHOLE_SUITES_FILTER}.*")
 hpn_test_executable(unit_tests SOURCES ${HPN_UNIT_SOURCES}
-  LIBS Ceres::ceres TBB::tbb Boost::headers HDF5::HDF5)
+  LIBS Ceres::ceres TBB::tbb Boost::headers HDF5::HDF5 TEST_FILTER "-${HPN_WHOLE_SUITES_FILTER}")
 hpn_precompile_headers(unit_tests <gtest/gtest.h>)
+foreach(suite ${HPN_WHOLE_SUITES})
+  add_test(NAME ${suite} COMMAND unit_tests --gtest_filter=${suite}.*)
+  set_tests_properties(${suite} PROPERTIES LABELS unit)
+endforeach()
 # The full default corpus, trained: slow, so `make long` only.
 hpn_test(arm7_scoring LABELS long)
-# Suites that run the hpn tool.
+# Suites that run the hpn tool (one precompiled header for all of them).
 foreach(unit cli cli_errors cli_outputs flow_cli readouts_cli)
   hpn_test(${unit} LABELS cli)
   add_dependencies(${unit}_test hpn_tool)
+  if(unit STREQUAL "cli")
+    hpn_precompile_headers(cli_test <gtest/gtest.h>)
+  else()
+    hpn_reuse_precompiled_headers(${unit}_test cli_test)
+  endif()
 endforeach()
+hpn_reuse_precompiled_headers(arm7_scoring_test cli_test)
 
 # cmake --install into a scratch prefix, then configure, build and run a consumer
 # project that does find_package(hpn) and links hpn::hpn.
@@ -77,4 +95,5 @@ if(HPN_NOTEBOOKS)
   target_compile_definitions(notebooks_test PRIVATE HPN_NOTEBOOK_DIR="${PROJECT_BINARY_DIR}/notebooks_cpp"
     HPN_DEBIAN_PYTHON="${HPN_DEBIAN_PYTHON}")
   add_dependencies(notebooks_test ${HPN_NOTEBOOKS})
+  hpn_reuse_precompiled_headers(notebooks_test cli_test)
 endif()

@@ -26,4 +26,4 @@ add_executable(hpn_tool
 set_target_properties(hpn_tool PROPERTIES OUTPUT_NAME hpn)
 target_link_libraries(hpn_tool PRIVATE hpn hpn_models hpn_inference hpn_studies Boost::program_options
   hpn_compile_options)
-hpn_precompile_headers(hpn_tool)
+hpn_precompile_headers(hpn_tool <boost/program_options.hpp>)
