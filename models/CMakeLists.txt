@@ -41,6 +41,7 @@ add_library(hpn_models
   dynamics_model.cc
   habit_model.cc
   mlp.cc
+  model_file.cc
   model_io.cc
   model_training.cc
   normalizer.cc
