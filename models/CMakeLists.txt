@@ -33,6 +33,7 @@ add_library(hpn_models
   conv2d.cc
   pixel_baselines.cc
   pixel_model.cc
+  pixel_model_io.cc
   pixel_network.cc
   block_predictor.cc
   diagonal_gaussian.cc

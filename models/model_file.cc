@@ -162,7 +162,7 @@ Json ReadJsonObject(const std::filesystem::path& path) {
                            (*format == DatasetFormat::kHdf5 ? "HDF5" : "CSV") +
                            "), not a model file",
                        "pass datasets with --data; model files are the JSON files "
-                       "'hpn train' and 'hpn flow train' write");
+                       "'hpn train', 'hpn flow train' and 'hpn pixel train' write");
   }
   Json j = Json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) {

@@ -29,6 +29,7 @@ PixelSamples PixelSamples::Select(const std::vector<int64_t>& indices) const {
   const int n = static_cast<int>(indices.size());
   GatherFrames(frames, frame_bytes(), indices.data(), n, &out.frames);
   if (has_next_frames()) GatherFrames(next_frames, frame_bytes(), indices.data(), n, &out.next_frames);
+  if (has_appearance_frames()) GatherFrames(appearance_frames, frame_bytes(), indices.data(), n, &out.appearance_frames);
   out.joints.resize(joints.rows(), n);
   out.next_joints.resize(next_joints.rows(), n);
   out.actions.resize(actions.rows(), n);
@@ -118,13 +119,15 @@ void PixelTraining::Validate() const {
   hpn::internal::CheckNonNegative(kWho, "hinge_weight", hinge_weight);
   hpn::internal::CheckNonNegative(kWho, "hinge_margin", hinge_margin);
   hpn::internal::CheckInRange(kWho, "motion_quantile", motion_quantile, 0.0, 0.95);
+  hpn::internal::CheckNonNegative(kWho, "appearance_weight", appearance_weight);
 }
 
 nlohmann::json PixelTraining::ToJson() const {
   return {{"network", network.ToJson()},     {"epochs", epochs},
           {"batch_size", batch_size},         {"learning_rate", learning_rate},
           {"hinge_weight", hinge_weight},     {"hinge_margin", hinge_margin},
-          {"motion_quantile", motion_quantile}, {"seed", seed},
+          {"motion_quantile", motion_quantile}, {"appearance_weight", appearance_weight},
+          {"seed", seed},
           {"objective", "joint_primary"},     {"precision", "float32"}};
 }
 
@@ -187,6 +190,12 @@ void RunPixelTraining(const char* who, PixelModel* model, const PixelSamples& tr
   const Eigen::MatrixXf j = Standardise(train.joints, model->joint_mean, model->joint_scale);
   const Eigen::MatrixXf jn = Standardise(train.next_joints, model->joint_mean, model->joint_scale);
   const Eigen::MatrixXf a = Standardise(train.actions, model->action_mean, model->action_scale);
+  // The appearance term moves Enc only: a frozen encoder skips it.
+  const bool appearance_term = training.appearance_weight > 0.0 && !freeze_encoder_and_probe;
+  if (appearance_term && train.appearance_frames.size() != train.frames.size()) {
+    hpn::internal::ThrowInvalidArgument(kWho, "train", "has no appearance_frames (the states rendered again under a redrawn c), "
+                                                       "which appearance_weight > 0 needs: render them, or set it to 0.");
+  }
   // Own streams for the minibatch order and the hinge's shuffles, so turning the hinge
   // off leaves the minibatches as they were (stream 0 initialised the network).
   std::mt19937_64 order_rng(DeriveSeed(training.seed, 1)), hinge_rng(DeriveSeed(training.seed, 2));
@@ -194,8 +203,8 @@ void RunPixelTraining(const char* who, PixelModel* model, const PixelSamples& tr
   std::vector<BasicAdamState<float>> adam;
   for (int p = 0; p < kNumPixelParts; ++p) adam.emplace_back(net.parameters(static_cast<PixelPart>(p)).size());
   PixelNetwork::Gradients g = net.ZeroGradients();
-  PixelNetworkWorkspace ws, shuffled_ws;
-  std::vector<uint8_t> batch_frames;
+  PixelNetworkWorkspace ws, shuffled_ws, appearance_ws;
+  std::vector<uint8_t> batch_frames, batch_appearance_frames;
   std::vector<int64_t> order(train.size());
   std::iota(order.begin(), order.end(), 0);
   const int64_t batches = (train.size() + training.batch_size - 1) / training.batch_size;
@@ -247,6 +256,16 @@ void RunPixelTraining(const char* who, PixelModel* model, const PixelSamples& tr
         net.BackwardHeads(Eigen::MatrixXf::Zero(r_now.rows(), count), d_shuffled, &shuffled_ws, &g, &ws.d_latent);
       }
       net.BackwardHeads(d_joints, d_next, &ws, &g, &ws.d_latent);
+      if (appearance_term) {
+        // Enc(o) and Enc(o~) of one state pulled together; both encoder passes get the gradient.
+        GatherFrames(train.appearance_frames, train.frame_bytes(), ids, count, &batch_appearance_frames);
+        net.Encode(batch_appearance_frames.data(), count, &appearance_ws);
+        const Eigen::MatrixXf r_appearance = ws.latent() - appearance_ws.latent();
+        const float w = static_cast<float>(training.appearance_weight);
+        loss += training.appearance_weight * r_appearance.squaredNorm() * inv;
+        ws.d_latent += 2.0f * w * inv * r_appearance;
+        net.BackwardEncoder(-2.0f * w * inv * r_appearance, &appearance_ws, &g);
+      }
       if (!freeze_encoder_and_probe) net.BackwardEncoder(ws.d_latent, &ws, &g);
       const double lr = pixel_batches::CosineLearningRate(training.learning_rate, step, total_steps);
       for (int p = 0; p < kNumPixelParts; ++p) {
@@ -323,6 +342,8 @@ PixelModel AdaptPixelModel(const PixelModel& pretrained, const PixelSamples& sho
   training.learning_rate = adaptation.learning_rate;
   training.seed = adaptation.seed;
   training.motion_quantile = 0.0;  // the shots are what the caller chose (0 keeps every one that moves)
+  // Recorded shots rarely come with second renders: the appearance term adapts only with them.
+  if (!shots.has_appearance_frames()) training.appearance_weight = 0.0;
   if (adaptation.regime == AdaptationRegime::kScratch) {
     PixelSamples train;
     PixelModel model = NewPixelModel(kWho, shots, training, &train);

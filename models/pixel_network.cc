@@ -56,6 +56,21 @@ int64_t PixelNetworkSpec::flops_per_image() const {
   return total;
 }
 
+std::array<int64_t, kNumPixelParts> PixelNetworkSpec::part_sizes() const {
+  std::array<int64_t, kNumPixelParts> sizes{};
+  int64_t side = image_size, in = 3;
+  for (int i = 0; i < 3; ++i) {  // the convolutions of ConvSpecs, in int64
+    const int64_t kernel = i == 0 ? 5 : 3, padding = i == 0 ? 2 : 1;
+    sizes[i] = channels[i] * kernel * kernel * in + channels[i];
+    side = (side + 2 * padding - kernel) / 2 + 1;
+    in = channels[i];
+  }
+  const auto affine = [](int64_t from, int64_t to) { return (from + 1) * to; };
+  sizes[3] = affine(in * side * side, latent);
+  sizes[4] = affine(latent, probe_hidden) + affine(probe_hidden, joints);
+  sizes[5] = affine(int64_t{latent} + actions, delta_hidden) + affine(delta_hidden, joints);
+  return sizes;
+}
 
 template <typename Scalar>
 BasicPixelNetwork<Scalar>::BasicPixelNetwork(const PixelNetworkSpec& spec, std::mt19937_64& rng) : spec_(spec) {

@@ -15,7 +15,9 @@
 // Run: `pixel_nuisance [--seed S] [--quick] [--out DIR]`.
 
 // %%
+#include <algorithm>
 #include <random>
+#include <tuple>
 
 #include "hpn/models/observation_model.h"
 #include "hpn/models/rendered_observations.h"
@@ -34,6 +36,8 @@ HPN_NOTEBOOK("pixel_nuisance",
 
   // %%
   hpn::studies::PixelStudyOptions options = nb.pixel_options();
+  // The appearance-consistency term's curve (section 5): the model trained again at each weight.
+  options.appearance_weights = nb.quick() ? std::vector<double>{0.0, 100.0} : std::vector<double>{0.0, 1.0, 10.0, 100.0, 1000.0};
   {
     const hpn::Dataset sample = hpn::models::GenerateArm7(options.world, nb.seed());
     auto r = hpn::models::ObservationModel::Arm7({.image_size = 64});
@@ -196,6 +200,76 @@ HPN_NOTEBOOK("pixel_nuisance",
                                        "joint-primary model's, as in the paper: its features keep the appearance."
                                      : "A new c moves no more of the entangled predictor's encoding than of the "
                                        "joint-primary model's, unlike the paper."));
+  }
+
+  // %% [markdown]
+  // ## 5. The appearance-consistency term: its weight as a curve
+  //
+  // The optional term of the joint-primary objective, w |Enc(o) - Enc(o~)|^2 with o~ the
+  // same training state rendered again under a fresh c. The model is trained again at
+  // each weight (same seed, corpus and minibatches), so only w differs between points.
+
+  // %%
+  {
+    std::vector<double> weights;
+    for (const auto& [key, point] : mean["appearance_curve"].items()) weights.push_back(point["appearance_weight"].get<double>());
+    std::sort(weights.begin(), weights.end());
+    const double smallest = weights.size() > 1 ? weights[1] : 1.0;
+    hpn::notebook::Series share{"Enc appearance share", {}, {}, {}}, moved{"sensitivity.appearance", {}, {}, {}},
+        wrong{"ratios.wrong_action", {}, {}, {}}, second{"ratios.second_camera", {}, {}, {}};
+    std::vector<std::vector<std::string>> curve_rows;
+    std::vector<std::vector<double>> curve_csv;
+    for (const double w : weights) {
+      const std::string key = hpn::studies::AppearanceCurveKey(w);
+      const nlohmann::json& m = mean["appearance_curve"][key];
+      const nlohmann::json& s = std["appearance_curve"][key];
+      const auto value = [](const nlohmann::json& j) { return j.is_number() ? j.get<double>() : 0.0; };
+      const double x = w > 0.0 ? w : smallest / 3.0;  // w = 0 drawn left of the smallest weight (log axis)
+      for (auto [series, group, name] : {std::tuple{&share, "", "encoder_appearance_share"},
+                                         std::tuple{&moved, "sensitivity", "appearance"},
+                                         std::tuple{&wrong, "ratios", "wrong_action"},
+                                         std::tuple{&second, "ratios", "second_camera"}}) {
+        const nlohmann::json& mv = *group ? m[group][name] : m[name];
+        const nlohmann::json& sv = s.is_null() ? s : (*group ? s[group][name] : s[name]);
+        series->x.push_back(x);
+        series->y.push_back(value(mv));
+        series->err.push_back(value(sv));
+      }
+      curve_rows.push_back({key, hpn::notebook::FormatMeanStd(m["encoder_appearance_share"], s.is_null() ? s : s["encoder_appearance_share"]),
+                            hpn::notebook::FormatMeanStd(m["sensitivity"]["appearance"], s.is_null() ? s : s["sensitivity"]["appearance"]),
+                            hpn::notebook::FormatMeanStd(m["ratios"]["wrong_action"], s.is_null() ? s : s["ratios"]["wrong_action"]),
+                            hpn::notebook::FormatMeanStd(m["ratios"]["second_camera"], s.is_null() ? s : s["ratios"]["second_camera"]),
+                            hpn::notebook::Format(m["next_joint_mse_clean"].get<double>())});
+      curve_csv.push_back({w, share.y.back(), share.err.back(), moved.y.back(), moved.err.back(), wrong.y.back(),
+                           wrong.err.back(), second.y.back(), second.err.back(), m["next_joint_mse_clean"].get<double>()});
+    }
+    nb.Table({"weight w", "Enc appearance share", "sensitivity.appearance", "ratios.wrong_action", "ratios.second_camera",
+              "MSE clean (rad^2)"},
+             curve_rows);
+    nb.Csv("appearance_curve.csv",
+           {"weight", "share", "share_std", "sensitivity_appearance", "sensitivity_appearance_std", "wrong_action",
+            "wrong_action_std", "second_camera", "second_camera_std", "mse_clean"},
+           curve_csv);
+    nb.LinePlot("appearance_curve_share.svg", "What a new c moves, over the appearance weight (w = 0 drawn at the left end)",
+                "appearance weight w", "share / sensitivity", {share, moved}, true, false);
+    nb.LinePlot("appearance_curve_ratios.svg", "Wrong-action and second-camera ratios over the appearance weight",
+                "appearance weight w", "MSE ratio", {wrong, second}, true, true);
+    const nlohmann::json& first = mean["appearance_curve"][hpn::studies::AppearanceCurveKey(weights.front())];
+    const std::string last_key = hpn::studies::AppearanceCurveKey(weights.back());
+    const nlohmann::json& last = mean["appearance_curve"][last_key];
+    const bool shrinks = last["encoder_appearance_share"].get<double>() < first["encoder_appearance_share"].get<double>();
+    nb.json()["appearance_curve_outcome"] = {
+        {"share_lower_at_largest_weight", shrinks},
+        {"wrong_action_at_largest_weight_over_at_zero",
+         last["ratios"]["wrong_action"].get<double>() / first["ratios"]["wrong_action"].get<double>()}};
+    nb.Markdown(std::string("**Appearance term.** ") +
+                (shrinks ? "The largest weight leaves less of Enc's variation to c than no term does"
+                         : "Even the largest weight leaves as much of Enc's variation to c as no term does") +
+                " (share " + hpn::notebook::Format(first["encoder_appearance_share"].get<double>()) + " at w = " +
+                hpn::studies::AppearanceCurveKey(weights.front()) + ", " +
+                hpn::notebook::Format(last["encoder_appearance_share"].get<double>()) + " at w = " + last_key +
+                "); the wrong-action ratio goes from " + hpn::notebook::Format(first["ratios"]["wrong_action"].get<double>()) +
+                " to " + hpn::notebook::Format(last["ratios"]["wrong_action"].get<double>()) + ".");
   }
 
   // strong: a new c moves the prediction less than a quarter as much as wrong actions;

@@ -5,7 +5,9 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "hpn/inference/pixel_physics.h"
@@ -23,7 +25,7 @@ namespace {
 enum Stream : uint64_t {
   kWorld = 0, kRender = 1, kSplit = 2, kTraining = 3, kShuffle = 4, kAppearanceCam0 = 5, kOracle = 6, kAppearanceCam1 = 7,
   kLatentOnly = 8, kEntangled = 9, kAdaptationSplit = 10, kShots = 11, kHabits = 12, kScoring = 13,
-  kCandidateFrames = 14,
+  kCandidateFrames = 14, kAppearanceTrain = 15,
   kAdaptation = 1000  // + N
 };
 
@@ -113,13 +115,47 @@ PixelCorpus PrepareCorpus(const char* who, const PixelStudyOptions& o, uint64_t 
   return c;
 }
 
+// o~ for the appearance-consistency term: the states of `train` that the motion filter at
+// `motion_quantile` keeps, rendered again from cam0 under freshly drawn c (the ones it
+// drops are never trained on, so their own frame stands in rather than a second render).
+void AddAppearanceFrames(const PixelCorpus& c, double motion_quantile, uint64_t seed, models::PixelSamples* train) {
+  const std::vector<int64_t> kept = models::MovingSamples(*train, models::MotionThreshold(*train, motion_quantile));
+  auto r = models::ObservationModel::Arm7(c.rendering.options);
+  std::mt19937_64 rng(DeriveSeed(seed, kAppearanceTrain));
+  const std::vector<uint8_t> rendered = models::RenderUnderDrawnNuisance(*r, train->Select(kept).joints, r->CameraIndex("cam0"),
+                                                                         c.rendering.ranges, rng);
+  train->appearance_frames = train->frames;
+  const size_t bytes = train->frame_bytes();
+  for (size_t k = 0; k < kept.size(); ++k) {
+    std::copy_n(rendered.data() + k * bytes, bytes, train->appearance_frames.data() + kept[k] * bytes);
+  }
+}
+
+// The joint-primary model on `train` (its appearance term at `appearance_weight`).
 models::PixelModel TrainJointPrimary(const PixelStudyOptions& o, const models::PixelSamples& train, uint64_t seed,
-                                     const StudyContext& context) {
+                                     const StudyContext& context, double appearance_weight) {
   models::PixelTraining training = o.training;
+  training.appearance_weight = appearance_weight;
   training.seed = DeriveSeed(seed, kTraining);
   return models::TrainPixelModel(train, training, [&](int epoch, double) {
     context.Progress("train pixel model seed " + std::to_string(seed), epoch, training.epochs);
   });
+}
+
+models::PixelModel TrainJointPrimary(const PixelStudyOptions& o, const models::PixelSamples& train, uint64_t seed,
+                                     const StudyContext& context) {
+  return TrainJointPrimary(o, train, seed, context, o.training.appearance_weight);
+}
+
+// The cam0 training samples of corpus c, with o~ when the training's appearance term (or,
+// with_curve, the nuisance study's curve) has a positive weight.
+models::PixelSamples TrainingSamples(const PixelStudyOptions& o, const PixelCorpus& c, const std::vector<int>& episodes,
+                                     uint64_t seed, bool next_frames, bool with_curve) {
+  models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", episodes, 7, next_frames);
+  bool appearance = o.training.appearance_weight > 0.0;
+  for (const double w : o.appearance_weights) appearance = appearance || (with_curve && w > 0.0);
+  if (appearance) AddAppearanceFrames(c, o.training.motion_quantile, seed, &train);
+  return train;
 }
 
 // The episodes of `data` at `indices`, with its metadata.
@@ -237,7 +273,7 @@ EvaluationSet Evaluated(const PixelCorpus& c, double motion_threshold, bool next
 nlohmann::json NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
                            const StudyContext& context) {
   const PixelCorpus c = PrepareCorpus("RunPixelNuisanceStudy", o, seed, folder, context);
-  const models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.train_episodes, 7, o.baselines);
+  const models::PixelSamples train = TrainingSamples(o, c, c.train_episodes, seed, o.baselines, /*with_curve=*/true);
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
   const EvaluationSet eval = Evaluated(c, model.motion_threshold, o.baselines);
   const models::PixelSamples& cam0 = eval.cam0;
@@ -280,6 +316,23 @@ nlohmann::json NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std:
       });
       out["baselines"][name] = BaselineReadouts(baseline, inputs);
     }
+  }
+  for (const double w : o.appearance_weights) {
+    // Same seed, corpus and minibatches at every weight: only the term's weight differs.
+    std::optional<models::PixelModel> retrained;
+    if (w != o.training.appearance_weight) retrained = TrainJointPrimary(o, train, seed, context, w);
+    const models::PixelModel& m = retrained ? *retrained : model;
+    nlohmann::json readouts = NuisanceReadouts(
+        [&](const models::PixelSamples& s, const Eigen::MatrixXd& a, const std::vector<uint8_t>* f) {
+          return m.PredictAfter(s, {a}, f);
+        },
+        inputs);
+    out["appearance_curve"][AppearanceCurveKey(w)] = {
+        {"appearance_weight", w},
+        {"ratios", readouts["ratios"]},
+        {"sensitivity", readouts["sensitivity"]},
+        {"next_joint_mse_clean", readouts["next_joint_mse"]["clean"]},
+        {"encoder_appearance_share", AppearanceShare(m.Encode(cam0), m.Encode(cam0, &recoloured0))}};
   }
   return out;
 }
@@ -333,7 +386,7 @@ Eigen::MatrixXd UnrollOracle(const models::DynamicsModel& f, Eigen::MatrixXd z, 
 nlohmann::json MultistepRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
                             const StudyContext& context) {
   const PixelCorpus c = PrepareCorpus("RunPixelMultistepStudy", o, seed, folder, context);
-  const models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.train_episodes);
+  const models::PixelSamples train = TrainingSamples(o, c, c.train_episodes, seed, /*next_frames=*/false, /*with_curve=*/false);
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
   const models::DynamicsModel oracle = TrainOracle(c.data, c.train_episodes, seed);
   const EvaluationSet eval = Evaluated(c, model.motion_threshold, false);
@@ -403,7 +456,7 @@ nlohmann::json AdaptationRun(const PixelStudyOptions& o, uint64_t seed, const st
                                         "adapt on (use episodes_per_operator_task >= 2).");
   }
 
-  const models::PixelSamples pretrain = models::LoadPixelSamples(c.data, *c.frames, "cam0", pretrain_episodes);
+  const models::PixelSamples pretrain = TrainingSamples(o, c, pretrain_episodes, seed, /*next_frames=*/false, /*with_curve=*/false);
   const models::PixelModel pretrained = TrainJointPrimary(o, pretrain, seed, context);
   const models::PixelSamples pool_all = models::LoadPixelSamples(c.data, *c.frames, "cam0", pool_episodes);
   std::vector<int64_t> pool_order = models::MovingSamples(pool_all, pretrained.motion_threshold);
@@ -458,7 +511,7 @@ nlohmann::json ScoringFigures(const inference::ReverseScoringResult& r) {
 nlohmann::json ScoringRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
                           const StudyContext& context) {
   const PixelCorpus c = PrepareCorpus("RunPixelScoringStudy", o, seed, folder, context);
-  const models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.train_episodes);
+  const models::PixelSamples train = TrainingSamples(o, c, c.train_episodes, seed, /*next_frames=*/false, /*with_curve=*/false);
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
   const models::DynamicsModel f = TrainOracle(c.data, c.train_episodes, seed);
   const Dataset train_data = EpisodesOf(c.data, c.train_episodes), test_data = EpisodesOf(c.data, c.test_episodes);
@@ -561,6 +614,13 @@ void PixelStudyOptions::Validate() const {
   hpn::internal::CheckInRange(kWho, "max_windows", max_windows, 2, 100000000);
   if (shots.empty()) hpn::internal::ThrowInvalidArgument(kWho, "shots", "is empty.");
   for (const int n : shots) hpn::internal::CheckInRange(kWho, "shots", n, 2, 100000000);
+  for (size_t i = 0; i < appearance_weights.size(); ++i) {
+    hpn::internal::CheckNonNegative(kWho, "appearance_weights", appearance_weights[i]);
+    if (std::find(appearance_weights.begin(), appearance_weights.begin() + i, appearance_weights[i]) !=
+        appearance_weights.begin() + i) {
+      hpn::internal::ThrowInvalidArgument(kWho, "appearance_weights", "names " + AppearanceCurveKey(appearance_weights[i]) + " twice.");
+    }
+  }
   hpn::internal::CheckInRange(kWho, "adaptation_operators", adaptation_operators, 1, world.num_operators - 1);
   CheckSeeds(seeds);
   for (const char* camera : {"cam0", "cam1"}) {
@@ -592,12 +652,20 @@ nlohmann::json PixelStudyOptions::ToJson() const {
           {"oracle", "residual MLP f(z, a) 256-256 tanh, hpn train dynamics defaults"}};
 }
 
+std::string AppearanceCurveKey(double weight) {
+  std::ostringstream key;
+  key << weight;
+  return key.str();
+}
+
 nlohmann::json RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context) {
   options.Validate();
   nlohmann::json report = OverSeeds(options, [&](uint64_t seed, const std::filesystem::path& folder) {
     return NuisanceRun(options, seed, folder, context);
   });
-  StampReport(report, "pixel_nuisance", context.command, options.ToJson());
+  nlohmann::json config = options.ToJson();
+  if (!options.appearance_weights.empty()) config["appearance_weights"] = options.appearance_weights;
+  StampReport(report, "pixel_nuisance", context.command, config);
   return report;
 }
 

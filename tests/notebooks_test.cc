@@ -70,6 +70,12 @@ TEST(Notebooks, PixelNuisanceWrongActionsOutweighANewNuisance) {
   EXPECT_TRUE(r["baseline_outcome"]["entangled_more_appearance_sensitive"].get<bool>());
   EXPECT_DOUBLE_EQ(b["entangled"]["latent_spread_over_initial"].get<double>(), 1.0);  // its Enc is frozen
   EXPECT_TRUE(std::filesystem::exists(dir / "pixel_nuisance" / "models_appearance.svg"));
+  // The appearance-consistency term at w = 100 leaves less of Enc's variation to c than
+  // no term (measured at --quick, seeds 0-1: share 0.27 at w = 0, 0.08 at w = 100).
+  const nlohmann::json& curve = r["appearance_curve"];
+  EXPECT_LT(curve["100"]["encoder_appearance_share"].get<double>(), curve["0"]["encoder_appearance_share"].get<double>());
+  EXPECT_TRUE(r["appearance_curve_outcome"]["share_lower_at_largest_weight"].get<bool>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "pixel_nuisance" / "appearance_curve_share.svg"));
 }
 
 // At every horizon the wrong action sequence raises the error more than a new c does.

@@ -3,6 +3,8 @@
 // low-shot adaptation; and the two latent baselines beside it.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <functional>
 #include <numeric>
 #include <random>
 
@@ -10,6 +12,9 @@
 #include "hpn/models/observation_model.h"
 #include "hpn/models/pixel_baselines.h"
 #include "hpn/models/pixel_model.h"
+#include "hpn/models/pixel_model_io.h"
+#include "hpn/report.h"
+#include "hpn/error.h"
 #include "hpn/models/rendered_observations.h"
 #include "hpn/rng.h"
 #include "test_util.h"
@@ -124,6 +129,73 @@ TEST_F(PixelModelTest, SameSeedSameModel) {
   for (int p = 0; p < kNumPixelParts; ++p) {
     EXPECT_EQ(a.network.parameters(static_cast<PixelPart>(p)), b.network.parameters(static_cast<PixelPart>(p)));
   }
+}
+
+// The appearance-consistency term: refused without o~; with o~ = o it adds nothing (the
+// same model, bit for bit: both encoder passes add zero gradients); with o~ the same
+// states under other c it moves less of Enc's variation with c on held-out states.
+TEST_F(PixelModelTest, TheAppearanceTermPullsEncOfOneStateUnderTwoCTogether) {
+  PixelTraining training = model_->training;
+  training.epochs = 40;
+  training.appearance_weight = 1.0;
+  PixelSamples with = *train_;
+  EXPECT_THROW(TrainPixelModel(with, training), std::invalid_argument);
+  with.appearance_frames = with.frames;
+  const PixelModel unchanged = TrainPixelModel(with, training);
+  training.appearance_weight = 0.0;
+  const PixelModel off = TrainPixelModel(*train_, training);
+  for (int p = 0; p < kNumPixelParts; ++p) {
+    EXPECT_EQ(unchanged.network.parameters(static_cast<PixelPart>(p)), off.network.parameters(static_cast<PixelPart>(p)));
+  }
+
+  auto r = ObservationModel::Arm7({.image_size = 32});
+  std::mt19937_64 rng(3);
+  with.appearance_frames = RenderUnderDrawnNuisance(*r, with.joints, 0, NuisanceRanges{}, rng);
+  training.appearance_weight = 1.0;
+  const PixelModel pulled = TrainPixelModel(with, training);
+  const std::vector<uint8_t> recoloured = RenderUnderDrawnNuisance(*r, test_->joints, 0, NuisanceRanges{}, rng);
+  // The share of Enc's spread over the held-out frames that a new c moves.
+  const auto share = [&](const PixelModel& m) {
+    const Eigen::MatrixXd z = m.Encode(*test_), z_new = m.Encode(*test_, &recoloured);
+    return (z_new - z).colwise().squaredNorm().mean() / (z.colwise() - z.rowwise().mean()).colwise().squaredNorm().mean();
+  };
+  EXPECT_LT(share(pulled), 0.8 * share(off));
+}
+
+// A model file: the loaded model predicts bit for bit what the saved one did and keeps
+// its training (adaptation starts from it); a part of the wrong length, a foreign file
+// and a non-finite weight are refused, naming the field.
+TEST_F(PixelModelTest, AModelFileLoadsTheSamePredictions) {
+  const std::filesystem::path path = *dir_ / "pixel_model.json";
+  SavePixelModel(*model_, {{"note", "test"}}, path);
+  const PixelModel loaded = LoadPixelModel(path);
+  Eigen::MatrixXd j0, n0, j1, n1;
+  model_->Predict(*test_, test_->actions, &j0, &n0);
+  loaded.Predict(*test_, test_->actions, &j1, &n1);
+  EXPECT_EQ(j0, j1);
+  EXPECT_EQ(n0, n1);
+  EXPECT_EQ(loaded.training.ToJson(), model_->training.ToJson());
+  EXPECT_EQ(loaded.motion_threshold, model_->motion_threshold);
+  EXPECT_EQ(loaded.train_loss, model_->train_loss);
+
+  std::ifstream in(path);
+  const nlohmann::json saved = nlohmann::json::parse(in);
+  const auto refused = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& field) {
+    nlohmann::json j = saved;
+    edit(j);
+    WriteJsonReport(j, *dir_ / "edited.json");
+    try {
+      LoadPixelModel(*dir_ / "edited.json");
+      ADD_FAILURE() << field << ": accepted";
+    } catch (const DatasetError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  refused([](nlohmann::json& j) { j["parts"]["fc"].erase(0); }, "parts.fc");
+  refused([](nlohmann::json& j) { j["parts"]["delta"][3] = 1e300; }, "parts.delta[3]");
+  refused([](nlohmann::json& j) { j["spec"]["channels"] = {8, 16}; }, "spec.channels");
+  refused([](nlohmann::json& j) { j["joint_scale"][0] = 0.0; }, "joint_scale[0]");
+  refused([](nlohmann::json& j) { j["hpn_model"] = "dynamics"; }, "hpn_model");
 }
 
 // H = 1 is the one-step prediction; beyond it delta is unrolled with Enc(o_t) fixed, so

@@ -68,7 +68,7 @@ TEST(ReadoutsCli, PixelStudiesShareTheirRenderedCorpus) {
   testing::TempDir dir;
   const std::string corpora = (dir / "corpora").string(), size = " --quick --epochs 4 --seeds 0 -q --work-dir " + corpora;
   const std::string intervene = (dir / "pi.json").string();
-  const Result i = RunHpn("pixel intervene" + size + " --no-baselines --out " + intervene);
+  const Result i = RunHpn("pixel intervene" + size + " --no-baselines --appearance-weights 0,1 --out " + intervene);
   ASSERT_EQ(i.exit_code, 0) << i.out;
   const std::filesystem::path corpus = dir / "corpora" / "pixels_seed0.h5";
   ASSERT_TRUE(std::filesystem::exists(corpus));
@@ -77,6 +77,12 @@ TEST(ReadoutsCli, PixelStudiesShareTheirRenderedCorpus) {
   for (const char* key : {"wrong_action", "appearance", "second_camera"}) EXPECT_TRUE(ij["ratios"][key].is_number()) << key;
   EXPECT_FALSE(ij.contains("baselines"));
   EXPECT_EQ(ij["config"]["training"]["epochs"], 4);
+  for (const char* w : {"0", "1"}) {
+    EXPECT_TRUE(ij["appearance_curve"][w]["encoder_appearance_share"].is_number()) << w;
+    EXPECT_TRUE(ij["appearance_curve"][w]["ratios"]["wrong_action"].is_number()) << w;
+  }
+  // The curve's weight-0 point is the report's own model (training.appearance_weight is 0).
+  EXPECT_EQ(ij["appearance_curve"]["0"]["ratios"]["wrong_action"], ij["ratios"]["wrong_action"]);
 
   const std::string multistep = (dir / "pm.json").string(), adapt = (dir / "pa.json").string();
   ASSERT_EQ(RunHpn("pixel multistep" + size + " --horizons 1,3 --out " + multistep).exit_code, 0);
@@ -103,7 +109,50 @@ TEST(ReadoutsCli, PixelStudiesShareTheirRenderedCorpus) {
            {"pixel multistep --quick --horizons 0", "--horizons"},
            {"pixel adapt --quick --shots 1", "--shots"},
            {"pixel adapt --quick --adaptation-operators 4", "--adaptation-operators"},
+           {"pixel intervene --quick --appearance-weights 0,-1", "--appearance-weights"},
            {"pixel render", "render"}}) {
+    const Result r = RunHpn(arguments + " --out " + (dir / "x.json").string());
+    EXPECT_EQ(r.exit_code, 2) << arguments << ": " << r.out;
+    EXPECT_EQ(CountLines(r.out), 1u) << arguments << ": " << r.out;
+    EXPECT_NE(r.out.find(flag), std::string::npos) << arguments << ": " << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+}
+
+// hpn pixel train writes a model file (same seed, same bytes) that hpn pixel eval reads
+// on the held-out camera; bad input is one line naming the flag.
+TEST(ReadoutsCli, PixelTrainWritesAModelFileThatEvalReads) {
+  testing::TempDir dir;
+  const std::string data = (dir / "px.h5").string(), plain = (dir / "plain.h5").string();
+  ASSERT_EQ(RunHpn("generate --seed 1 --operators 2 --tasks 1 --episodes 2 --steps 30 --render cam0,cam1 "
+                   "--image-size 16 -q --out " + data).exit_code, 0);
+  ASSERT_EQ(RunHpn("generate --seed 1 --operators 2 --tasks 1 --episodes 2 --steps 30 -q --out " + plain).exit_code, 0);
+  const std::string train = "pixel train --data " + data + " --channels 4,8,8 --latent 8 --epochs 3 --batch-size 16 "
+                            "--appearance-weight 0.5 --seed 2 -q --out ";
+  const std::string model = (dir / "m.json").string(), again = (dir / "m2.json").string();
+  const Result t = RunHpn(train + model);
+  ASSERT_EQ(t.exit_code, 0) << t.out;
+  ASSERT_EQ(RunHpn(train + again).exit_code, 0);
+  EXPECT_EQ(testing::ReadBytes(model), testing::ReadBytes(again));
+  const nlohmann::json mj = testing::ReadJsonFile(model);
+  EXPECT_EQ(mj["hpn_model"], "pixel");
+  EXPECT_EQ(mj["pixel_training"]["appearance_weight"], 0.5);
+  EXPECT_EQ(mj["training"]["config"]["camera"], "cam0");
+
+  const std::string report = (dir / "e.json").string();
+  const Result e = RunHpn("pixel eval --model " + model + " --data " + data + " --camera cam1 --appearance --out " + report);
+  ASSERT_EQ(e.exit_code, 0) << e.out;
+  const nlohmann::json ej = testing::ReadJsonFile(report);
+  EXPECT_EQ(ej["hpn_format"], "hpn.report.pixel_eval");
+  for (const char* key : {"wrong_action", "appearance"}) EXPECT_GT(ej["ratios"][key].get<double>(), 0.0) << key;
+  EXPECT_GT(ej["evaluated_samples"].get<int64_t>(), 1);
+
+  for (const auto& [arguments, flag] : std::vector<std::pair<std::string, std::string>>{
+           {"pixel train --data " + plain, "--data"},
+           {"pixel train --data " + data + " --channels 4,8", "--channels"},
+           {"pixel train --data " + data + " --camera cam7", "--camera"},
+           {"pixel eval --model " + data + " --data " + data, "--model"},
+           {"pixel eval --model " + model + " --data " + plain, "--data"}}) {
     const Result r = RunHpn(arguments + " --out " + (dir / "x.json").string());
     EXPECT_EQ(r.exit_code, 2) << arguments << ": " << r.out;
     EXPECT_EQ(CountLines(r.out), 1u) << arguments << ": " << r.out;

@@ -89,6 +89,12 @@ def run_tool(tool, out):
     hpn("adapt", "--data", s, "--dynamics", sf, "--regime", "freeze", "--shots", "20", "--operator", "1", "--epochs",
         "2", "--save-interface", si, "--out", r("adapt_stack"))
     hpn("rollout", "--interface", si, "--episodes", "2", "--seeds", "0,1", "--out", r("rollout"))
+    # A rendered dataset, a pixel model file and its evaluation.
+    px, pm = str(out / "px.h5"), str(out / "pm.json")
+    hpn("generate", "--seed", "1", "--operators", "2", "--tasks", "1", "--episodes", "2", "--steps", "20",
+        "--render", "cam0", "--image-size", "16", "--out", px)
+    hpn("pixel", "train", "--data", px, "--channels", "4,4,4", "--latent", "4", "--epochs", "2", "--out", pm)
+    hpn("pixel", "eval", "--model", pm, "--data", px, "--appearance", "--out", r("pixel_eval"))
     hpn("demo", "--quick", "--epochs", "3", "--trials", "6", "--candidates", "8", "--out-dir", str(out / "demo"))
     (out / "demo.json").write_text((out / "demo" / "report.json").read_text())
     return sorted(out.glob("*.json"))
@@ -101,7 +107,7 @@ def main(argv):
     schemas = load_schemas(schema_dir)
     with tempfile.TemporaryDirectory() as tmp:
         if argv[2] == "--run":
-            reports = [p for p in run_tool(argv[3], pathlib.Path(tmp)) if p.name not in ("f.json", "g.json", "p.json", "sf.json", "si.json")]
+            reports = [p for p in run_tool(argv[3], pathlib.Path(tmp)) if p.name not in ("f.json", "g.json", "p.json", "sf.json", "si.json", "pm.json")]
             kinds = {json.loads(p.read_text())["hpn_format"] for p in reports}
             print(f"the tool wrote {len(reports)} reports of {len(kinds)} kinds")
         else:

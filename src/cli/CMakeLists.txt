@@ -19,6 +19,7 @@ add_executable(hpn_tool
   past_command.cc
   points_csv.cc
   pixel_command.cc
+  pixel_model_commands.cc
   score_command.cc
   scoring_summary.cc
   train_command.cc

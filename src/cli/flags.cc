@@ -1,6 +1,7 @@
 #include "flags.h"
 
 #include <charconv>
+#include <cmath>
 #include <iostream>
 
 #include "hpn/atomic_file.h"
@@ -97,6 +98,20 @@ std::vector<int> ParseIntList(const Flags& flags, const std::string& flag, const
     if (value < min_value) {
       flags.Fail("--" + flag + " values must be at least " + std::to_string(min_value) + ", not " +
                  std::to_string(value));
+    }
+    values.push_back(value);
+  }
+  return values;
+}
+
+std::vector<double> ParseNonNegativeList(const Flags& flags, const std::string& flag, const std::string& text) {
+  std::vector<double> values;
+  if (text.empty() || text == "none") return values;
+  for (std::string_view part : hpn::internal::SplitCommaList(text)) {
+    double value = 0.0;
+    const auto [ptr, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+    if (part.empty() || error != std::errc() || ptr != part.data() + part.size() || !std::isfinite(value) || value < 0.0) {
+      flags.Fail("--" + flag + " must be a comma-separated list of non-negative numbers, not '" + text + "'");
     }
     values.push_back(value);
   }

@@ -162,6 +162,9 @@ class Flags {
 // "3,0,5" -> {3, 0, 5}; "" or "none" -> {}. UsageError naming --flag for a value that is
 // not an integer or is below min_value.
 std::vector<int> ParseIntList(const Flags& flags, const std::string& flag, const std::string& text, int min_value);
+// "0,0.1,1" -> {0, 0.1, 1}; "" or "none" -> {}. UsageError naming --flag for a value that
+// is not a finite number or is negative.
+std::vector<double> ParseNonNegativeList(const Flags& flags, const std::string& flag, const std::string& text);
 // "256,256" -> {256, 256}; "" or "none" -> {} (no hidden layer).
 std::vector<int> ParseWidths(const Flags& flags, const std::string& flag, const std::string& text);
 // "0,1,2" -> {0, 1, 2}: distinct non-negative integers, at least one.

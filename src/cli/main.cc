@@ -30,7 +30,7 @@ const std::map<std::string, Command>& Commands() {
       {"intervene", {hpn::cli::RunIntervene, "f's error ratios: shuffle, mix, swap_user, zero actions"}},
       {"louo", {hpn::cli::RunLouo, "leave one operator out: f from others vs self vs a single other"}},
       {"multistep", {hpn::cli::RunMultistep, "unrolled f: true vs shuffled action sequences at H steps"}},
-      {"pixel", {hpn::cli::RunPixel, "pixels: intervene, multistep, adapt, score (rendered arm7 frames, do(c))"}},
+      {"pixel", {hpn::cli::RunPixel, "pixels: train, eval, intervene, multistep, adapt, score (rendered frames, do(c))"}},
       {"past", {hpn::cli::RunPast, "MAP past (Ceres) or habit-likely feasible past (Ipopt)"}},
       {"score", {hpn::cli::RunScore, "posterior mass over candidate pasts under operator priors"}},
       {"train", {hpn::cli::RunTrain, "train dynamics f or habit models g on a dataset"}},

@@ -1,17 +1,21 @@
+// hpn pixel train|eval (pixel_model_commands.cc) and
 // hpn pixel intervene|multistep|adapt|score: the nuisance readouts of docs/method.md §7 on
 // rendered arm7 frames, each repeated over whole-pipeline seeds (world, rendering,
 // split, training, draws). The rendered corpora go to --work-dir (kept, and read again
 // by the next subcommand whose world and rendering match) or a temporary folder.
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <iostream>
 #include <map>
+#include <vector>
 
 #include "commands.h"
 #include "flags.h"
 #include "hpn/report.h"
 #include "hpn/studies/pixel_studies.h"
 #include "model_flags.h"
+#include "pixel_commands.h"
 #include "progress_bars.h"
 
 namespace hpn::cli {
@@ -39,6 +43,9 @@ struct PixelStudyFlags {
         .Add("lr", &t.learning_rate, "Adam learning rate", "learning_rate")
         .Add("hinge", &t.hinge_weight, "wrong-action hinge weight (0: off)", "hinge_weight")
         .Add("hinge-margin", &t.hinge_margin, "wrong-action hinge margin", "hinge_margin")
+        .Add("appearance-weight", &t.appearance_weight,
+             "appearance-consistency weight on Enc (0: off; renders the training states again under new c)",
+             "appearance_weight")
         .Add("motion-quantile", &t.motion_quantile, "train and evaluate transitions at or above this |j' - j| quantile",
              "motion_quantile")
         .Add("test-fraction", &options.test_fraction, "episodes held out", "test_fraction")
@@ -99,12 +106,18 @@ int RunPixelStudy(const Args& args, const std::string& name, const std::string& 
 }
 
 int RunPixelIntervene(const Args& args) {
+  std::string weights;
   return RunPixelStudy(
-      args, "intervene", "[--quick] [options] --out R", studies::RunPixelNuisanceStudy,
-      [](Flags& flags, studies::PixelStudyOptions&) {
-        flags.Switch("no-baselines", "skip the latent-consistency-only and entangled baselines");
+      args, "intervene", "[--quick] [--appearance-weights 0,0.1,1] [options] --out R", studies::RunPixelNuisanceStudy,
+      [&](Flags& flags, studies::PixelStudyOptions&) {
+        flags.Switch("no-baselines", "skip the latent-consistency-only and entangled baselines")
+            .Optional("appearance-weights", &weights,
+                      "comma list: the curve over the appearance-consistency weight (the model trained again at each)");
       },
-      [](const Flags& flags, studies::PixelStudyOptions& o) { o.baselines = !flags.Given("no-baselines"); },
+      [&](const Flags& flags, studies::PixelStudyOptions& o) {
+        o.baselines = !flags.Given("no-baselines");
+        o.appearance_weights = ParseNonNegativeList(flags, "appearance-weights", weights);
+      },
       [](std::FILE* out, const nlohmann::json& r) {
         std::fprintf(out, "joint-primary: wrong_action %s, appearance %s, second_camera %s; sensitivity appearance %s vs wrong_action %s\n",
                      Figure(r["ratios"]["wrong_action"]).c_str(), Figure(r["ratios"]["appearance"]).c_str(),
@@ -116,6 +129,19 @@ int RunPixelIntervene(const Args& args) {
                          Figure(r["baselines"][b]["ratios"]["wrong_action"]).c_str(),
                          Figure(r["baselines"][b]["encoder_appearance_share"]).c_str(),
                          Figure(r["encoder_appearance_share"]).c_str());
+          }
+        }
+        if (r.contains("appearance_curve")) {
+          // The points in weight order (the object's keys sort as text: "10" before "3").
+          std::vector<nlohmann::json> points;
+          for (const auto& point : r["appearance_curve"]) points.push_back(point);
+          std::sort(points.begin(), points.end(), [](const nlohmann::json& x, const nlohmann::json& y) {
+            return x["appearance_weight"].get<double>() < y["appearance_weight"].get<double>();
+          });
+          for (const nlohmann::json& point : points) {
+            std::fprintf(out, "appearance weight %g: wrong_action %s, sensitivity appearance %s, encoder appearance share %s\n",
+                         point["appearance_weight"].get<double>(), Figure(point["ratios"]["wrong_action"]).c_str(),
+                         Figure(point["sensitivity"]["appearance"]).c_str(), Figure(point["encoder_appearance_share"]).c_str());
           }
         }
       });
@@ -186,6 +212,8 @@ int RunPixelScore(const Args& args) {
 
 int RunPixel(const Args& args) {
   static const std::map<std::string, std::pair<int (*)(const Args&), const char*>> subcommands = {
+      {"train", {RunPixelTrain, "train the joint-primary pixel model on a rendered dataset; write a model file"}},
+      {"eval", {RunPixelEval, "a pixel model file's next-joint error on a rendered dataset (true, shuffled actions, do(c))"}},
       {"intervene", {RunPixelIntervene, "do(c), the second camera and wrong actions, with the two baselines"}},
       {"multistep", {RunPixelMultistep, "the pixel model unrolled H steps: wrong actions and do(c)"}},
       {"adapt", {RunPixelAdapt, "low-shot adaptation to held-out operators: freeze, finetune, scratch"}},

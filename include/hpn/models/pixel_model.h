@@ -6,9 +6,12 @@
 //
 //   |probe(z) - j|^2 + |j_hat' - j'|^2
 //     + hinge_weight * max(0, hinge_margin - (|j_hat'_shuffled - j'|^2 - |j_hat' - j'|^2))
+//     + appearance_weight * |Enc(o_t) - Enc(o~_t)|^2
 //
 // with z = Enc(o_t), j_hat' = probe(z) + delta(z, a), and j_hat'_shuffled the same with
 // the actions of the minibatch permuted (a derangement: no transition keeps its own).
+// o~_t is the same state rendered under another draw of the nuisance c (the
+// appearance-consistency term, off by default: it needs those second renders).
 // Only the transitions MovingSamples keeps at the motion_quantile-th quantile are
 // trained on, so idle frames do not dominate. Errors are reported in the data's units (rad^2 summed over the joints).
 //
@@ -38,6 +41,9 @@ struct PixelSamples {
   int image_size = 0;
   std::vector<uint8_t> frames;       // o_t of sample i at i x frame_bytes()
   std::vector<uint8_t> next_frames;  // o_{t+1}, the same layout; empty unless loaded with them
+  // o~_t: the same state under a redrawn c, the same layout; empty unless rendered
+  // (RenderUnderDrawnNuisance), needed only by the appearance-consistency term.
+  std::vector<uint8_t> appearance_frames;
   Eigen::MatrixXd joints;            // J x N: the state's joint coordinates
   Eigen::MatrixXd next_joints;       // J x N
   Eigen::MatrixXd actions;           // A x N
@@ -48,6 +54,7 @@ struct PixelSamples {
   size_t frame_bytes() const { return static_cast<size_t>(image_size) * image_size * 3; }
   const uint8_t* frame(int64_t i) const { return frames.data() + i * frame_bytes(); }
   bool has_next_frames() const { return !next_frames.empty(); }
+  bool has_appearance_frames() const { return !appearance_frames.empty(); }
   // The samples at `indices`, in that order. Throws std::invalid_argument for an index
   // out of range.
   PixelSamples Select(const std::vector<int64_t>& indices) const;
@@ -75,6 +82,7 @@ struct PixelTraining {
   double hinge_weight = 0.1;     // the wrong-action hinge (0: off)
   double hinge_margin = 0.5;     // in standardised joint units, squared
   double motion_quantile = 0.5;  // keep transitions with |j' - j| at or above this quantile (0: all)
+  double appearance_weight = 0.0;  // the appearance-consistency term on Enc (0: off; needs appearance_frames)
   uint64_t seed = 0;             // initialisation, minibatch order and shuffles
 
   void Validate() const;
@@ -108,7 +116,8 @@ struct PixelModel {
 
 // Trains the joint-primary model on `train` (image_size from the samples). `progress` is
 // called after each epoch with the epoch and its mean loss. Throws std::invalid_argument
-// for fewer than two moving samples or bad options, std::domain_error for NaN / Inf in
+// for fewer than two moving samples, bad options or an appearance_weight without the
+// samples' appearance_frames, std::domain_error for NaN / Inf in
 // the joints or actions and for a loss that diverges.
 PixelModel TrainPixelModel(const PixelSamples& train, const PixelTraining& training,
                            const std::function<void(int epoch, double loss)>& progress = {});

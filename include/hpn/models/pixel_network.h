@@ -33,6 +33,10 @@
 
 namespace hpn::models {
 
+// The network's parts, in the order of PixelNetwork::Gradients.
+enum class PixelPart { kConv1, kConv2, kConv3, kFc, kProbe, kDelta };
+inline constexpr int kNumPixelParts = 6;
+
 struct PixelNetworkSpec {
   int image_size = 64;
   std::array<int, 3> channels = {32, 64, 64};
@@ -47,11 +51,10 @@ struct PixelNetworkSpec {
   nlohmann::json ToJson() const;
   // Forward multiply-adds x 2 per image (convolutions and linear layers).
   int64_t flops_per_image() const;
+  // The parameter count of each part (PixelPart order), in int64: a loader compares them
+  // with a file's arrays before it allocates anything from the spec.
+  std::array<int64_t, kNumPixelParts> part_sizes() const;
 };
-
-// The network's parts, in the order of PixelNetwork::Gradients.
-enum class PixelPart { kConv1, kConv2, kConv3, kFc, kProbe, kDelta };
-inline constexpr int kNumPixelParts = 6;
 
 template <typename Scalar>
 struct BasicPixelNetworkWorkspace {

@@ -24,7 +24,14 @@
 // under do(c) (or shuffled actions), paired per transition, over the clean error. The
 // same readouts for the two baselines of pixel_baselines.h (`baselines.latent_only.*`,
 // `baselines.entangled.*`), through their probes, and in their own latent space
-// (`baselines.<b>.latent.*`: the error of z + T(z, a) against Enc(o')).
+// (`baselines.<b>.latent.*`: the error of z + T(z, a) against Enc(o')). With
+// appearance_weights, the curve over the appearance-consistency weight
+// (`appearance_curve.<w>.*`: the joint-primary model trained again at each weight, same
+// seed and corpus, read out the same way).
+//
+// A positive appearance weight (training.appearance_weight or one of the curve's) renders
+// the training states the motion filter keeps once more under freshly drawn c: the o~ of
+// the appearance-consistency term.
 //
 // RunPixelMultistepStudy -- the joint-primary model unrolled over H steps from Enc(o_t)
 // (held fixed), on windows of the held-out episodes starting at evaluated transitions:
@@ -51,6 +58,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -73,6 +81,7 @@ struct PixelStudyOptions {
   // `training`'s network and budget, and Quick() keeps them matched.
   models::PixelBaselineTraining baseline;
   bool baselines = true;             // train and read out the two baselines (nuisance study)
+  std::vector<double> appearance_weights;     // nuisance study: the curve over training.appearance_weight (empty: none)
   std::vector<int> horizons = {1, 5, 10};     // multistep study
   int max_windows = 2000;                     // per horizon, drawn without replacement
   std::vector<int> shots = {16, 32, 64, 128}; // adaptation study: N
@@ -90,6 +99,9 @@ struct PixelStudyOptions {
   void Validate() const;
   nlohmann::json ToJson() const;
 };
+
+// The key of a weight's point in appearance_curve: the weight as written ("0", "0.1", "1").
+std::string AppearanceCurveKey(double weight);
 
 nlohmann::json RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context);
 nlohmann::json RunPixelMultistepStudy(const PixelStudyOptions& options, const StudyContext& context);

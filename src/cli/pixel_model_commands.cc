@@ -1,0 +1,204 @@
+// hpn pixel train --data D --out M: the joint-primary pixel model on a rendered dataset's
+// frames (hpn generate --render), written as a model file (hpn/models/pixel_model_io.h).
+// hpn pixel eval --model M --data D --out R: its next-joint error there, with true and
+// shuffled actions (and, with --appearance, under a redrawn c).
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <numeric>
+#include <random>
+
+#include "flags.h"
+#include "hpn/dataset_io.h"
+#include "hpn/models/pixel_model_io.h"
+#include "hpn/models/rendered_observations.h"
+#include "hpn/observations.h"
+#include "hpn/progress.h"
+#include "hpn/report.h"
+#include "hpn/rng.h"
+#include "hpn/studies/seeded_runs.h"
+#include "model_flags.h"
+#include "pixel_commands.h"
+
+namespace hpn::cli {
+
+namespace {
+
+// The rendered dataset at `path`: its transitions, and a reader for its frames.
+struct PixelData {
+  Dataset data;
+  std::unique_ptr<ObservationReader> frames;
+};
+
+PixelData ReadPixelData(const Flags& flags, const std::string& flag, const std::string& path) {
+  PixelData d;
+  d.data = ReadDatasetFlag(flags, flag, path);
+  if (d.data.metadata.observations.empty()) {
+    flags.Fail("--" + flag + " " + path + " has no frames; write one with hpn generate --render cam0,cam1");
+  }
+  d.frames = flags.Load(flag, [&] { return std::make_unique<ObservationReader>(path); });
+  return d;
+}
+
+models::PixelSamples LoadSamples(const Flags& flags, const PixelData& d, const std::string& camera, int joints) {
+  const std::vector<std::string>& cameras = d.data.metadata.observations.cameras;
+  if (std::find(cameras.begin(), cameras.end(), camera) == cameras.end()) {
+    std::string names;
+    for (const std::string& c : cameras) names += (names.empty() ? "" : ",") + c;
+    flags.Fail("--camera " + camera + " is not in --data (it has " + names + ")");
+  }
+  std::vector<int> episodes(d.data.episodes.size());
+  std::iota(episodes.begin(), episodes.end(), 0);
+  return flags.Check([&] { return models::LoadPixelSamples(d.data, *d.frames, camera, episodes, joints); });
+}
+
+// The samples' full states (the renderer draws z, of which the joints are the head).
+Eigen::MatrixXd StatesOf(const Dataset& data, const models::PixelSamples& s) {
+  Eigen::MatrixXd states(data.metadata.state.size(), s.size());
+  for (int64_t i = 0; i < s.size(); ++i) states.col(i) = data.episodes[s.episodes[i]].states.col(s.steps[i]);
+  return states;
+}
+
+// The samples' states rendered again from `camera` under c drawn from hpn generate's
+// ranges times `nuisance_scale` (the file's own draws are not recorded as ranges).
+std::vector<uint8_t> RenderedAgain(const Flags& flags, const PixelData& d, const models::PixelSamples& s,
+                                   const std::string& camera, double nuisance_scale, uint64_t seed) {
+  return flags.Check([&] {
+    const nlohmann::json config = nlohmann::json::parse(d.data.metadata.observations.render_config_json, nullptr, false);
+    const int supersampling = config.is_object() ? config.value("supersampling", 2) : 2;
+    auto r = models::ObservationModel::ForWorld(d.data.metadata, {.image_size = s.image_size, .supersampling = supersampling});
+    std::mt19937_64 rng(seed);
+    return models::RenderUnderDrawnNuisance(*r, StatesOf(d.data, s), r->CameraIndex(camera),
+                                            models::NuisanceRanges{}.Scaled(nuisance_scale), rng);
+  });
+}
+
+}  // namespace
+
+int RunPixelTrain(const Args& args) {
+  std::string data_path, out, camera = "cam0", channels = "32,64,64";
+  int joints = 7;
+  double nuisance_scale = 1.0;
+  models::PixelTraining t;
+  Flags flags("pixel train", "--data D [--camera cam0] [options] --seed S --out M");
+  flags.Required("data", &data_path, "rendered dataset (hpn generate --render)")
+      .Add("camera", &camera, "the camera whose frames are trained on")
+      .Add("joints", &joints, "the state's first N dimensions are the joints read from the frames (arm7: all 7)")
+      .Add("channels", &channels, "the encoder's three convolution widths")
+      .Add("latent", &t.network.latent, "width of z = Enc(o)")
+      .Add("epochs", &t.epochs, "epochs")
+      .Add("batch-size", &t.batch_size, "minibatch", "batch_size")
+      .Add("lr", &t.learning_rate, "Adam learning rate", "learning_rate")
+      .Add("hinge", &t.hinge_weight, "wrong-action hinge weight (0: off)", "hinge_weight")
+      .Add("hinge-margin", &t.hinge_margin, "wrong-action hinge margin", "hinge_margin")
+      .Add("motion-quantile", &t.motion_quantile, "train on transitions at or above this |j' - j| quantile",
+           "motion_quantile")
+      .Add("appearance-weight", &t.appearance_weight,
+           "appearance-consistency weight on Enc (0: off; renders the training states again under new c)",
+           "appearance_weight")
+      .Add("nuisance-scale", &nuisance_scale, "with --appearance-weight: the redrawn c's ranges, times hpn generate's")
+      .Add("seed", &t.seed, "initialisation, minibatches and the redrawn c")
+      .Required("out", &out, "model file to write (JSON)")
+      .Switch("quiet,q", "no progress bar");
+  if (!flags.Parse(args)) return 0;
+  const std::vector<int> widths = ParseWidths(flags, "channels", channels);
+  if (widths.size() != 3) flags.Fail("--channels must name three widths, not '" + channels + "'");
+  std::copy(widths.begin(), widths.end(), t.network.channels.begin());
+  flags.Check([&] { t.Validate(); });
+  flags.CheckOutput("out", out);
+  const bool quiet = flags.Given("quiet");
+
+  const PixelData d = ReadPixelData(flags, "data", data_path);
+  models::PixelSamples samples = LoadSamples(flags, d, camera, joints);
+  if (t.appearance_weight > 0.0) {
+    samples.appearance_frames = RenderedAgain(flags, d, samples, camera, nuisance_scale, DeriveSeed(t.seed, 3));
+  }
+  ProgressBar bar("train pixel model", t.epochs, !quiet);
+  const models::PixelModel model = flags.Check([&] {
+    return models::TrainPixelModel(samples, t, [&](int epoch, double) { bar.Update(epoch); });
+  });
+  bar.Finish();
+  nlohmann::json config = t.ToJson();
+  config["camera"] = camera;
+  if (t.appearance_weight > 0.0) config["nuisance_scale"] = nuisance_scale;
+  models::SavePixelModel(model, ModelRecord("pixel train", t.seed, config, data_path, d.data), out);
+  if (!quiet) {
+    std::fprintf(Flags::SummaryStream(out), "trained the pixel model on %lld %s frames (%lld after the motion filter), "
+                 "final loss %.4g; wrote %s\n", static_cast<long long>(samples.size()), camera.c_str(),
+                 static_cast<long long>(model.num_train_samples), model.train_loss.back(), out.c_str());
+  }
+  return 0;
+}
+
+int RunPixelEval(const Args& args) {
+  std::string model_path, data_path, out, camera = "cam0";
+  uint64_t seed = 0;
+  double nuisance_scale = 1.0;
+  Flags flags("pixel eval", "--model M --data D [--camera cam0] [--appearance] --out R");
+  flags.Required("model", &model_path, "pixel model file (hpn pixel train)")
+      .Required("data", &data_path, "rendered dataset (hpn generate --render)")
+      .Add("camera", &camera, "the camera whose frames are read")
+      .Switch("appearance", "also render the states again under c drawn anew (do(c)) and read those")
+      .Add("nuisance-scale", &nuisance_scale, "with --appearance: the drawn c's ranges, times hpn generate's")
+      .Add("seed", &seed, "the action shuffle and the drawn c")
+      .Required("out", &out, "report to write (JSON; - for standard output)")
+      .Switch("quiet,q", "no output but the report");
+  if (!flags.Parse(args)) return 0;
+  flags.CheckOutput("out", out);
+  const models::PixelModel model = flags.Load("model", [&] { return models::LoadPixelModel(model_path); });
+  const PixelData d = ReadPixelData(flags, "data", data_path);
+  const models::PixelSamples all = LoadSamples(flags, d, camera, model.network.spec().joints);
+  if (all.image_size != model.network.spec().image_size || all.actions.rows() != model.network.spec().actions) {
+    flags.Fail("--model reads " + std::to_string(model.network.spec().image_size) + " px frames and " +
+               std::to_string(model.network.spec().actions) + " action dimensions, but --data has " +
+               std::to_string(all.image_size) + " px and " + std::to_string(all.actions.rows()));
+  }
+  // Evaluated as the model was trained: the transitions at or above its motion threshold.
+  const models::PixelSamples s = all.Select(models::MovingSamples(all, model.motion_threshold));
+  if (s.size() < 2) flags.Fail("--data has fewer than two transitions at or above the model's motion threshold");
+  std::vector<int64_t> order(s.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937_64 rng(DeriveSeed(seed, 0));
+  Shuffle(order, rng);
+  Eigen::MatrixXd shuffled(s.actions.rows(), s.size());
+  for (int64_t i = 0; i < s.size(); ++i) shuffled.col(i) = s.actions.col(order[i]);
+
+  Eigen::MatrixXd joints, next_clean, next_wrong, unused;
+  model.Predict(s, s.actions, &joints, &next_clean);
+  model.Predict(s, shuffled, &unused, &next_wrong);
+  const auto mse = [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) { return (x - y).colwise().squaredNorm().mean(); };
+  const double clean = mse(next_clean, s.next_joints);
+  nlohmann::json report = {
+      {"next_joint_mse", {{"clean", clean}, {"wrong_action", mse(next_wrong, s.next_joints)}}},
+      {"ratios", {{"wrong_action", mse(next_wrong, s.next_joints) / clean}}},
+      {"sensitivity", {{"wrong_action", mse(next_wrong, next_clean) / clean}}},
+      {"probe_mse", mse(joints, s.joints)},
+      {"evaluated_samples", s.size()},
+      {"all_samples", all.size()}};
+  if (flags.Given("appearance")) {
+    const std::vector<uint8_t> recoloured = RenderedAgain(flags, d, s, camera, nuisance_scale, DeriveSeed(seed, 1));
+    model.Predict(s, s.actions, &unused, &next_wrong, &recoloured);
+    report["next_joint_mse"]["appearance"] = mse(next_wrong, s.next_joints);
+    report["ratios"]["appearance"] = mse(next_wrong, s.next_joints) / clean;
+    report["sensitivity"]["appearance"] = mse(next_wrong, next_clean) / clean;
+  }
+  studies::StampReport(report, "pixel_eval", "pixel eval",
+                       {{"model", model_path}, {"data", data_path}, {"camera", camera}, {"seed", seed},
+                        {"appearance", flags.Given("appearance")},
+                        {"nuisance_scale", flags.Given("appearance") ? nlohmann::json(nuisance_scale) : nlohmann::json(nullptr)},
+                        {"evaluated", "transitions at or above the model's motion threshold"},
+                        {"model_training", model.training.ToJson()}});
+  WriteJsonReport(report, out);
+  if (!flags.Given("quiet")) {
+    std::FILE* stream = Flags::SummaryStream(out);
+    std::fprintf(stream, "%lld transitions: next-joint MSE %.4g, wrong_action ratio %.3f%s\n",
+                 static_cast<long long>(s.size()), clean, report["ratios"]["wrong_action"].get<double>(),
+                 flags.Given("appearance")
+                     ? (", appearance ratio " + Figure(report["ratios"]["appearance"])).c_str()
+                     : "");
+    std::fprintf(stream, "wrote %s\n", out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace hpn::cli
