@@ -75,20 +75,36 @@ void Conv2d<Scalar>::Forward(const Eigen::Ref<const Matrix>& input, int batch, C
   ws->output.resize(s.out_channels, batch * out_pixels);
   const Eigen::Map<const Matrix> weights(parameters_.data(), s.out_channels, k);
   const Eigen::Map<const Vector> bias(parameters_.data() + int64_t{s.out_channels} * k, s.out_channels);
+  const bool contiguous = input.outerStride() == c;  // pixels one after another, as activations are
   tbb::parallel_for(0, NumBlocks(batch), [&](int block) {
     const int first = block * kBlockImages, last = std::min(batch, first + kBlockImages);
     for (int n = first; n < last; ++n) {
       for (int oy = 0; oy < s.out_height(); ++oy) {
         for (int ox = 0; ox < s.out_width(); ++ox) {
           Scalar* column = ws->columns.col(n * out_pixels + oy * s.out_width() + ox).data();
+          const int ix0 = ox * s.stride - s.padding;
+          const bool row_inside = contiguous && ix0 >= 0 && ix0 + s.kernel <= s.in_width;
           for (int ky = 0; ky < s.kernel; ++ky) {
             const int iy = oy * s.stride - s.padding + ky;
+            if (iy < 0 || iy >= s.in_height) {
+              std::fill(column, column + int64_t{s.kernel} * c, Scalar(0));
+              column += int64_t{s.kernel} * c;
+              continue;
+            }
+            const int64_t row = n * in_pixels + int64_t{iy} * s.in_width;
+            if (row_inside) {
+              // The kernel row's pixels are adjacent in memory (NHWC): one copy of k x C values.
+              const Scalar* first_pixel = input.col(row + ix0).data();
+              std::copy(first_pixel, first_pixel + int64_t{s.kernel} * c, column);
+              column += int64_t{s.kernel} * c;
+              continue;
+            }
             for (int kx = 0; kx < s.kernel; ++kx, column += c) {
-              const int ix = ox * s.stride - s.padding + kx;
-              if (iy < 0 || iy >= s.in_height || ix < 0 || ix >= s.in_width) {
+              const int ix = ix0 + kx;
+              if (ix < 0 || ix >= s.in_width) {
                 std::fill(column, column + c, Scalar(0));
               } else {
-                const Scalar* pixel = input.col(n * in_pixels + int64_t{iy} * s.in_width + ix).data();
+                const Scalar* pixel = input.col(row + ix).data();
                 std::copy(pixel, pixel + c, column);
               }
             }
@@ -99,8 +115,11 @@ void Conv2d<Scalar>::Forward(const Eigen::Ref<const Matrix>& input, int batch, C
     const int64_t m0 = first * out_pixels, m = (last - first) * out_pixels;
     auto out = ws->output.middleCols(m0, m);
     out.noalias() = weights * ws->columns.middleCols(m0, m);
-    out.colwise() += bias;
-    if (s.relu) out = out.cwiseMax(Scalar(0));
+    if (s.relu) {
+      out = (out.colwise() + bias).cwiseMax(Scalar(0));  // one pass for bias and ReLU
+    } else {
+      out.colwise() += bias;
+    }
   });
 }
 
@@ -146,12 +165,22 @@ void Conv2d<Scalar>::Backward(const Eigen::Ref<const Matrix>& output_gradient, i
       for (int oy = 0; oy < s.out_height(); ++oy) {
         for (int ox = 0; ox < s.out_width(); ++ox) {
           const Scalar* column = ws->column_gradient.col(n * out_pixels + oy * s.out_width() + ox).data();
+          const int ix0 = ox * s.stride - s.padding;
+          const bool row_inside = ix0 >= 0 && ix0 + s.kernel <= s.in_width;
           for (int ky = 0; ky < s.kernel; ++ky) {
             const int iy = oy * s.stride - s.padding + ky;
+            const int64_t row = n * in_pixels + int64_t{iy} * s.in_width;
+            if (iy >= 0 && iy < s.in_height && row_inside) {
+              // Adjacent pixels (the gradient is a plain matrix): one run of k x C sums, in the same order.
+              Scalar* first_pixel = input_gradient->col(row + ix0).data();
+              for (int64_t i = 0; i < int64_t{s.kernel} * c; ++i) first_pixel[i] += column[i];
+              column += int64_t{s.kernel} * c;
+              continue;
+            }
             for (int kx = 0; kx < s.kernel; ++kx, column += c) {
-              const int ix = ox * s.stride - s.padding + kx;
+              const int ix = ix0 + kx;
               if (iy < 0 || iy >= s.in_height || ix < 0 || ix >= s.in_width) continue;
-              Scalar* pixel = input_gradient->col(n * in_pixels + int64_t{iy} * s.in_width + ix).data();
+              Scalar* pixel = input_gradient->col(row + ix).data();
               for (int ch = 0; ch < c; ++ch) pixel[ch] += column[ch];
             }
           }
