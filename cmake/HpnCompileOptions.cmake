@@ -46,8 +46,8 @@ endfunction()
 
 # `target` reuses the headers `owner` precompiled (hpn_precompile_headers): for the many
 # small executables built with the same flags (notebooks, benchmarks, CLI test suites),
-# one precompiled header instead of one each. GCC falls back to the plain headers if
-# the flags ever differ, so this can only cost speed, never correctness.
+# one precompiled header instead of one each. Each family shares its flags: GCC would
+# fall back to the plain headers if they ever differed, clang would refuse to build.
 function(hpn_reuse_precompiled_headers target owner)
   if(HPN_PRECOMPILE_HEADERS)
     target_precompile_headers(${target} REUSE_FROM ${owner})

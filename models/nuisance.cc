@@ -164,6 +164,18 @@ nlohmann::json NuisanceRanges::ToJson() const {
   return j;
 }
 
+NuisanceRanges NuisanceRanges::FromJson(const nlohmann::json& j) {
+  NuisanceRanges r;
+  ForEachRange(r, [&j](const char* name, double& range) {
+    if (!j.is_object() || !j.contains(name) || !j[name].is_number()) {
+      hpn::internal::ThrowInvalidArgument("NuisanceRanges::FromJson", name, "is missing or not a number.");
+    }
+    range = j[name].get<double>();
+  });
+  r.Validate();
+  return r;
+}
+
 NuisanceRanges NuisanceRanges::None() { return NuisanceRanges{}.Scaled(0.0); }
 
 }  // namespace hpn::models

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include "hpn/internal/check.h"
 #include "hpn/models/trainer.h"
@@ -18,6 +19,16 @@ using pixel_batches::Standardisation;
 using pixel_batches::Standardise;
 
 PixelSamples PixelSamples::Select(const std::vector<int64_t>& indices) const {
+  const size_t expected = static_cast<size_t>(size()) * frame_bytes();
+  for (const auto& [name, buffer, optional] : {std::tuple{"frames", &frames, false}, std::tuple{"next_frames", &next_frames, true},
+                                               std::tuple{"appearance_frames", &appearance_frames, true}}) {
+    if (buffer->size() != expected && !(optional && buffer->empty())) {
+      hpn::internal::ThrowInvalidArgument("PixelSamples::Select", name,
+                                          "holds " + std::to_string(buffer->size()) + " bytes, but " + std::to_string(size()) +
+                                              " samples of " + std::to_string(frame_bytes()) + " bytes need " +
+                                              std::to_string(expected) + ".");
+    }
+  }
   for (const int64_t i : indices) {
     if (i < 0 || i >= size()) {
       hpn::internal::ThrowInvalidArgument("PixelSamples::Select", "indices",

@@ -3,9 +3,11 @@
 #include <array>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 
+#include "hpn/argument_error.h"
 #include "hpn/error.h"
 #include "hpn/internal/json_field.h"
 #include "hpn/models/model_io.h"
@@ -21,9 +23,11 @@ namespace {
 
 constexpr const char* kPartNames[kNumPixelParts] = {"conv1", "conv2", "conv3", "fc", "probe", "delta"};
 
-// Beyond these a spec is not a pixel network anyone trains on a CPU (and its parameter
-// counts stay far inside int64).
-constexpr int64_t kMaxImageSize = 4096;
+// Beyond these a spec is not a pixel network anyone trains on a CPU; they keep every
+// parameter count inside int64 and a convolution's per-image activations (channels x
+// (side / 2)^2 at most 4096 x 512^2) inside the int the layers count them in.
+constexpr int64_t kMaxImageSize = 1024;
+constexpr int64_t kMaxChannels = 4096;
 constexpr int64_t kMaxWidth = 65536;
 
 Eigen::VectorXd AsDouble(const Eigen::VectorXf& v) { return v.cast<double>(); }
@@ -37,9 +41,9 @@ PixelNetworkSpec SpecFromJson(const Json& j, const std::string& source) {
                        "has " + std::to_string(channels.size()) + " widths; the encoder has three convolutions");
   }
   for (int i = 0; i < 3; ++i) {
-    if (channels[i] > kMaxWidth) {
+    if (channels[i] > kMaxChannels) {
       throw DatasetError(DatasetErrorKind::kCorrupted, {source, ElementName("spec.channels", i)},
-                         std::to_string(channels[i]) + " is beyond " + std::to_string(kMaxWidth));
+                         std::to_string(channels[i]) + " is beyond " + std::to_string(kMaxChannels));
     }
     spec.channels[i] = channels[i];
   }
@@ -69,11 +73,16 @@ PixelTraining TrainingFromJson(const Json& j, const PixelNetworkSpec& spec, cons
   t.hinge_margin = GetNumber(j, "hinge_margin", source, p);
   t.motion_quantile = GetNumber(j, "motion_quantile", source, p);
   t.appearance_weight = GetNumber(j, "appearance_weight", source, p);
-  t.seed = static_cast<uint64_t>(GetInteger(j, "seed", 0, std::numeric_limits<int64_t>::max(), source, p));
+  // Seeds span all of uint64 (DeriveSeed's are above 2^63 half the time).
+  const Json seed = GetJsonField<Json>(j, "seed", source, p);
+  if (!seed.is_number_integer() || (!seed.is_number_unsigned() && seed.get<int64_t>() < 0)) {
+    throw DatasetError(DatasetErrorKind::kCorrupted, {source, FieldName(p, "seed")}, "is not an integer in [0, 2^64)");
+  }
+  t.seed = seed.get<uint64_t>();
   try {
     t.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, p}, e.what());
+  } catch (const ArgumentError& e) {  // a range the trainer refuses
+    throw DatasetError(DatasetErrorKind::kCorrupted, {source, FieldName(p, e.argument())}, e.detail());
   }
   return t;
 }
@@ -122,7 +131,14 @@ PixelModel LoadPixelModel(const std::filesystem::path& path) {
   model.training = TrainingFromJson(GetJsonField<Json>(j, "pixel_training", source), spec, source);
   std::mt19937_64 unused(0);
   model.network = PixelNetwork(spec, unused);
-  for (int p = 0; p < kNumPixelParts; ++p) model.network.parameters(static_cast<PixelPart>(p)) = values[p].cast<float>();
+  for (int p = 0; p < kNumPixelParts; ++p) {
+    Eigen::VectorXf& part = model.network.parameters(static_cast<PixelPart>(p));
+    if (part.size() != values[p].size()) {  // part_sizes disagrees with the network: hpn's bug, not the file's
+      throw std::logic_error("LoadPixelModel: part " + std::string(kPartNames[p]) + " has " + std::to_string(part.size()) +
+                             " parameters, part_sizes says " + std::to_string(values[p].size()));
+    }
+    part = values[p].cast<float>();
+  }
   for (const auto& [key, dim, target] :
        {std::tuple{"joint_mean", spec.joints, &model.joint_mean}, std::tuple{"joint_scale", spec.joints, &model.joint_scale},
         std::tuple{"action_mean", spec.actions, &model.action_mean},

@@ -254,22 +254,45 @@ HPN_NOTEBOOK("pixel_nuisance",
                 "appearance weight w", "share / sensitivity", {share, moved}, true, false);
     nb.LinePlot("appearance_curve_ratios.svg", "Wrong-action and second-camera ratios over the appearance weight",
                 "appearance weight w", "MSE ratio", {wrong, second}, true, true);
-    const nlohmann::json& first = mean["appearance_curve"][hpn::studies::AppearanceCurveKey(weights.front())];
-    const std::string last_key = hpn::studies::AppearanceCurveKey(weights.back());
-    const nlohmann::json& last = mean["appearance_curve"][last_key];
-    const bool shrinks = last["encoder_appearance_share"].get<double>() < first["encoder_appearance_share"].get<double>();
+    // The best weight: the lowest share among the weights whose clean error stays within
+    // 1.25x of w = 0's (beyond that the term has traded the joints away; a collapsed
+    // encoder has no share at all).
+    const nlohmann::json& zero = mean["appearance_curve"][hpn::studies::AppearanceCurveKey(weights.front())];
+    const double zero_share = zero["encoder_appearance_share"].get<double>();
+    const double zero_mse = zero["next_joint_mse_clean"].get<double>();
+    double best = weights.front();
+    for (const double w : weights) {
+      const nlohmann::json& m = mean["appearance_curve"][hpn::studies::AppearanceCurveKey(w)];
+      const nlohmann::json& best_point = mean["appearance_curve"][hpn::studies::AppearanceCurveKey(best)];
+      if (m["encoder_appearance_share"].is_number() && m["next_joint_mse_clean"].get<double>() <= 1.25 * zero_mse &&
+          m["encoder_appearance_share"].get<double>() < best_point["encoder_appearance_share"].get<double>()) {
+        best = w;
+      }
+    }
+    const nlohmann::json& at_best = mean["appearance_curve"][hpn::studies::AppearanceCurveKey(best)];
+    const auto over_zero = [&](const char* group, const char* key) {
+      return at_best[group][key].get<double>() / zero[group][key].get<double>();
+    };
     nb.json()["appearance_curve_outcome"] = {
-        {"share_lower_at_largest_weight", shrinks},
-        {"wrong_action_at_largest_weight_over_at_zero",
-         last["ratios"]["wrong_action"].get<double>() / first["ratios"]["wrong_action"].get<double>()}};
+        {"best_weight", best},
+        {"share_at_zero", zero_share},
+        {"share_at_best", at_best["encoder_appearance_share"]},
+        {"wrong_action_at_best_over_at_zero", over_zero("ratios", "wrong_action")},
+        {"second_camera_at_best_over_at_zero", over_zero("ratios", "second_camera")},
+        {"mse_clean_at_best_over_at_zero", at_best["next_joint_mse_clean"].get<double>() / zero_mse},
+        {"rule", "best: the lowest encoder_appearance_share among weights whose clean next-joint MSE is within 1.25x "
+                 "of w = 0's"}};
     nb.Markdown(std::string("**Appearance term.** ") +
-                (shrinks ? "The largest weight leaves less of Enc's variation to c than no term does"
-                         : "Even the largest weight leaves as much of Enc's variation to c as no term does") +
-                " (share " + hpn::notebook::Format(first["encoder_appearance_share"].get<double>()) + " at w = " +
-                hpn::studies::AppearanceCurveKey(weights.front()) + ", " +
-                hpn::notebook::Format(last["encoder_appearance_share"].get<double>()) + " at w = " + last_key +
-                "); the wrong-action ratio goes from " + hpn::notebook::Format(first["ratios"]["wrong_action"].get<double>()) +
-                " to " + hpn::notebook::Format(last["ratios"]["wrong_action"].get<double>()) + ".");
+                (best > weights.front()
+                     ? "w = " + hpn::studies::AppearanceCurveKey(best) + " leaves the least of Enc's variation to c "
+                           "without giving up the joints (share " + hpn::notebook::Format(zero_share) + " at w = 0, " +
+                           hpn::notebook::Format(at_best["encoder_appearance_share"].get<double>()) +
+                           "; clean error x" + hpn::notebook::Format(at_best["next_joint_mse_clean"].get<double>() / zero_mse) +
+                           ", wrong-action ratio x" + hpn::notebook::Format(over_zero("ratios", "wrong_action")) +
+                           ", second-camera ratio x" + hpn::notebook::Format(over_zero("ratios", "second_camera")) + ")."
+                     : "No weight lowers Enc's appearance share without raising the clean error by more than 25%.") +
+                " Weights whose clean error grows past that, or whose encoder stops varying (no share), trade the "
+                "joints for invariance.");
   }
 
   // strong: a new c moves the prediction less than a quarter as much as wrong actions;

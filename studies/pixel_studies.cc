@@ -7,7 +7,6 @@
 #include <numeric>
 #include <optional>
 #include <random>
-#include <sstream>
 #include <string>
 
 #include "hpn/inference/pixel_physics.h"
@@ -223,8 +222,11 @@ nlohmann::json NuisanceReadouts(const NextJoints& predict, const NuisanceInputs&
 // alone causes at fixed z; the denominator is the total (states and c: the held-out
 // frames' own c is drawn from the same ranges). ~0 for an encoder that ignores c, ~1 for
 // one that sees nothing else; dimensionless, so the three models' encoders compare.
-double AppearanceShare(const Eigen::MatrixXd& z, const Eigen::MatrixXd& z_recoloured) {
-  return 0.5 * MeanSquaredDistance(z_recoloured, z) / (z.colwise() - z.rowwise().mean()).colwise().squaredNorm().mean();
+// An encoder whose output does not vary over the frames (collapsed) has no share: null.
+nlohmann::json AppearanceShare(const Eigen::MatrixXd& z, const Eigen::MatrixXd& z_recoloured) {
+  const double spread = (z.colwise() - z.rowwise().mean()).colwise().squaredNorm().mean();
+  if (!(spread > 0.0)) return nullptr;
+  return 0.5 * MeanSquaredDistance(z_recoloured, z) / spread;
 }
 
 // A baseline's readouts: through its probe, and in its own latent space against Enc(o').
@@ -652,11 +654,7 @@ nlohmann::json PixelStudyOptions::ToJson() const {
           {"oracle", "residual MLP f(z, a) 256-256 tanh, hpn train dynamics defaults"}};
 }
 
-std::string AppearanceCurveKey(double weight) {
-  std::ostringstream key;
-  key << weight;
-  return key.str();
-}
+std::string AppearanceCurveKey(double weight) { return hpn::internal::FormatValue(weight); }
 
 nlohmann::json RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context) {
   options.Validate();

@@ -50,7 +50,8 @@ hpn_test_executable(unit_tests SOURCES ${HPN_UNIT_SOURCES}
 hpn_precompile_headers(unit_tests <gtest/gtest.h>)
 foreach(suite ${HPN_WHOLE_SUITES})
   add_test(NAME ${suite} COMMAND unit_tests --gtest_filter=${suite}.*)
-  set_tests_properties(${suite} PROPERTIES LABELS unit)
+  # A renamed suite would select nothing, which gtest counts as a pass.
+  set_tests_properties(${suite} PROPERTIES LABELS unit FAIL_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests")
 endforeach()
 # The full default corpus, trained: slow, so `make long` only.
 hpn_test(arm7_scoring LABELS long)

@@ -74,7 +74,7 @@ TEST(Notebooks, PixelNuisanceWrongActionsOutweighANewNuisance) {
   // no term (measured at --quick, seeds 0-1: share 0.27 at w = 0, 0.08 at w = 100).
   const nlohmann::json& curve = r["appearance_curve"];
   EXPECT_LT(curve["100"]["encoder_appearance_share"].get<double>(), curve["0"]["encoder_appearance_share"].get<double>());
-  EXPECT_TRUE(r["appearance_curve_outcome"]["share_lower_at_largest_weight"].get<bool>());
+  EXPECT_EQ(r["appearance_curve_outcome"]["best_weight"].get<double>(), 100.0);
   EXPECT_TRUE(std::filesystem::exists(dir / "pixel_nuisance" / "appearance_curve_share.svg"));
 }
 

@@ -63,6 +63,18 @@ TEST(Nuisance, NoRangesGiveTheNominal) {
   EXPECT_TRUE(a.isApprox(b, 1e-12));
 }
 
+// A dataset's render_config records its ranges; they read back as they were written.
+TEST(Nuisance, RangesRoundTripThroughJson) {
+  const NuisanceRanges r = NuisanceRanges{}.Scaled(0.3);
+  EXPECT_EQ(NuisanceRanges::FromJson(r.ToJson()).ToJson(), r.ToJson());
+  nlohmann::json missing = r.ToJson();
+  missing.erase("blur_sigma");
+  EXPECT_THROW(NuisanceRanges::FromJson(missing), std::invalid_argument);
+  nlohmann::json negative = r.ToJson();
+  negative["colour"] = -1.0;
+  EXPECT_THROW(NuisanceRanges::FromJson(negative), std::domain_error);
+}
+
 TEST(SceneRenderer, SameStateAndNuisanceGiveTheSameBytes) {
   auto r = ObservationModel::Arm7({.image_size = kSize});
   auto other = ObservationModel::Arm7({.image_size = kSize});

@@ -196,6 +196,34 @@ TEST_F(PixelModelTest, AModelFileLoadsTheSamePredictions) {
   refused([](nlohmann::json& j) { j["spec"]["channels"] = {8, 16}; }, "spec.channels");
   refused([](nlohmann::json& j) { j["joint_scale"][0] = 0.0; }, "joint_scale[0]");
   refused([](nlohmann::json& j) { j["hpn_model"] = "dynamics"; }, "hpn_model");
+  refused([](nlohmann::json& j) { j["pixel_training"]["learning_rate"] = -1.0; }, "pixel_training.learning_rate");
+  refused([](nlohmann::json& j) { j["pixel_training"]["seed"] = -3; }, "pixel_training.seed");
+
+  // Seeds span uint64 (DeriveSeed's are above 2^63 half the time).
+  PixelModel big_seed = *model_;
+  big_seed.training.seed = 0xfedcba9876543210ull;
+  SavePixelModel(big_seed, {}, path);
+  EXPECT_EQ(LoadPixelModel(path).training.seed, 0xfedcba9876543210ull);
+}
+
+// The loader checks a file's part lengths against part_sizes before it builds the
+// network: they must be the network's own, for odd sizes and widths too.
+TEST(PixelNetworkSpec, PartSizesAreTheNetworksOwn) {
+  for (const int size : {8, 9, 33, 64}) {
+    PixelNetworkSpec spec;
+    spec.image_size = size;
+    spec.channels = {3, 5, 7};
+    spec.latent = 11;
+    spec.probe_hidden = 4;
+    spec.delta_hidden = 6;
+    spec.joints = 5;
+    spec.actions = 2;
+    std::mt19937_64 rng(0);
+    const PixelNetwork net(spec, rng);
+    for (int p = 0; p < kNumPixelParts; ++p) {
+      EXPECT_EQ(spec.part_sizes()[p], net.parameters(static_cast<PixelPart>(p)).size()) << "size " << size << " part " << p;
+    }
+  }
 }
 
 // H = 1 is the one-step prediction; beyond it delta is unrolled with Enc(o_t) fixed, so

@@ -139,20 +139,31 @@ TEST(ReadoutsCli, PixelTrainWritesAModelFileThatEvalReads) {
   EXPECT_EQ(mj["pixel_training"]["appearance_weight"], 0.5);
   EXPECT_EQ(mj["training"]["config"]["camera"], "cam0");
 
-  const std::string report = (dir / "e.json").string();
-  const Result e = RunHpn("pixel eval --model " + model + " --data " + data + " --camera cam1 --appearance --out " + report);
+  // Same seed, same report; another seed shuffles (and redraws c) differently but reads
+  // the same frames with the same actions.
+  const std::string eval = "pixel eval --model " + model + " --data " + data + " --camera cam1 --appearance -q --out ";
+  const std::string report = (dir / "e.json").string(), same = (dir / "e2.json").string(), other = (dir / "e3.json").string();
+  const Result e = RunHpn(eval + report);
   ASSERT_EQ(e.exit_code, 0) << e.out;
-  const nlohmann::json ej = testing::ReadJsonFile(report);
+  ASSERT_EQ(RunHpn(eval + same).exit_code, 0);
+  ASSERT_EQ(RunHpn(eval + other + " --seed 1").exit_code, 0);
+  EXPECT_EQ(testing::ReadBytes(report), testing::ReadBytes(same));
+  const nlohmann::json ej = testing::ReadJsonFile(report), oj = testing::ReadJsonFile(other);
   EXPECT_EQ(ej["hpn_format"], "hpn.report.pixel_eval");
-  for (const char* key : {"wrong_action", "appearance"}) EXPECT_GT(ej["ratios"][key].get<double>(), 0.0) << key;
+  EXPECT_EQ(ej["next_joint_mse"]["clean"], oj["next_joint_mse"]["clean"]);
+  EXPECT_NE(ej["next_joint_mse"]["wrong_action"], oj["next_joint_mse"]["wrong_action"]);
+  EXPECT_NE(ej["next_joint_mse"]["appearance"], oj["next_joint_mse"]["appearance"]);
   EXPECT_GT(ej["evaluated_samples"].get<int64_t>(), 1);
+  EXPECT_LT(ej["evaluated_samples"].get<int64_t>(), ej["all_samples"].get<int64_t>());  // the motion filter
 
   for (const auto& [arguments, flag] : std::vector<std::pair<std::string, std::string>>{
            {"pixel train --data " + plain, "--data"},
            {"pixel train --data " + data + " --channels 4,8", "--channels"},
            {"pixel train --data " + data + " --camera cam7", "--camera"},
            {"pixel eval --model " + data + " --data " + data, "--model"},
-           {"pixel eval --model " + model + " --data " + plain, "--data"}}) {
+           {"pixel eval --model " + model + " --data " + plain, "--data"},
+           {"pixel train --data " + data + " --appearance-weight 1 --nuisance-scale 3", "--nuisance-scale"},
+           {"pixel eval --model " + model + " --data " + data + " --nuisance-scale 0.5", "--nuisance-scale"}}) {
     const Result r = RunHpn(arguments + " --out " + (dir / "x.json").string());
     EXPECT_EQ(r.exit_code, 2) << arguments << ": " << r.out;
     EXPECT_EQ(CountLines(r.out), 1u) << arguments << ": " << r.out;

@@ -10,6 +10,7 @@
 
 #include "flags.h"
 #include "hpn/dataset_io.h"
+#include "hpn/internal/check.h"
 #include "hpn/models/pixel_model_io.h"
 #include "hpn/models/rendered_observations.h"
 #include "hpn/observations.h"
@@ -59,18 +60,36 @@ Eigen::MatrixXd StatesOf(const Dataset& data, const models::PixelSamples& s) {
   return states;
 }
 
-// The samples' states rendered again from `camera` under c drawn from hpn generate's
-// ranges times `nuisance_scale` (the file's own draws are not recorded as ranges).
+// The samples' states rendered again from `camera` under c drawn from the dataset's own
+// nuisance ranges (its render_config) times `nuisance_scale`.
 std::vector<uint8_t> RenderedAgain(const Flags& flags, const PixelData& d, const models::PixelSamples& s,
                                    const std::string& camera, double nuisance_scale, uint64_t seed) {
+  const nlohmann::json config = nlohmann::json::parse(d.data.metadata.observations.render_config_json, nullptr, false);
+  models::RenderOptions options{.image_size = s.image_size};
+  models::NuisanceRanges ranges;
+  if (!config.is_object() || !config.contains("nuisance_ranges")) {
+    flags.Fail("--data's render_config does not say how its c was drawn (nuisance_ranges); render it again with "
+               "hpn generate --render");
+  }
+  if (config.contains("supersampling") && config["supersampling"].is_number_integer()) {
+    options.supersampling = config["supersampling"].get<int>();
+  }
+  flags.CheckFlag("data", [&] { ranges = models::NuisanceRanges::FromJson(config["nuisance_ranges"]).Scaled(nuisance_scale); });
   return flags.Check([&] {
-    const nlohmann::json config = nlohmann::json::parse(d.data.metadata.observations.render_config_json, nullptr, false);
-    const int supersampling = config.is_object() ? config.value("supersampling", 2) : 2;
-    auto r = models::ObservationModel::ForWorld(d.data.metadata, {.image_size = s.image_size, .supersampling = supersampling});
+    auto r = models::ObservationModel::ForWorld(d.data.metadata, options);
     std::mt19937_64 rng(seed);
-    return models::RenderUnderDrawnNuisance(*r, StatesOf(d.data, s), r->CameraIndex(camera),
-                                            models::NuisanceRanges{}.Scaled(nuisance_scale), rng);
+    return models::RenderUnderDrawnNuisance(*r, StatesOf(d.data, s), r->CameraIndex(camera), ranges, rng);
   });
+}
+
+// --nuisance-scale: in [0, 2] as hpn generate's, and only with the switch that renders.
+void CheckNuisanceScale(const Flags& flags, double scale, bool renders, const std::string& switch_flag) {
+  if (!(scale >= 0.0 && scale <= 2.0)) {
+    flags.Fail("--nuisance-scale must be in [0, 2], not " + hpn::internal::FormatValue(scale));
+  }
+  if (!renders && flags.Given("nuisance-scale") && !flags.Defaulted("nuisance-scale")) {
+    flags.Fail("--nuisance-scale needs " + switch_flag);
+  }
 }
 
 }  // namespace
@@ -80,7 +99,7 @@ int RunPixelTrain(const Args& args) {
   int joints = 7;
   double nuisance_scale = 1.0;
   models::PixelTraining t;
-  Flags flags("pixel train", "--data D [--camera cam0] [options] --seed S --out M");
+  Flags flags("pixel train", "--data D [--camera cam0] [--appearance-weight W] [--seed S] [options] --out M");
   flags.Required("data", &data_path, "rendered dataset (hpn generate --render)")
       .Add("camera", &camera, "the camera whose frames are trained on")
       .Add("joints", &joints, "the state's first N dimensions are the joints read from the frames (arm7: all 7)")
@@ -96,7 +115,7 @@ int RunPixelTrain(const Args& args) {
       .Add("appearance-weight", &t.appearance_weight,
            "appearance-consistency weight on Enc (0: off; renders the training states again under new c)",
            "appearance_weight")
-      .Add("nuisance-scale", &nuisance_scale, "with --appearance-weight: the redrawn c's ranges, times hpn generate's")
+      .Add("nuisance-scale", &nuisance_scale, "with --appearance-weight: the redrawn c's ranges, times the dataset's own")
       .Add("seed", &t.seed, "initialisation, minibatches and the redrawn c")
       .Required("out", &out, "model file to write (JSON)")
       .Switch("quiet,q", "no progress bar");
@@ -105,6 +124,7 @@ int RunPixelTrain(const Args& args) {
   if (widths.size() != 3) flags.Fail("--channels must name three widths, not '" + channels + "'");
   std::copy(widths.begin(), widths.end(), t.network.channels.begin());
   flags.Check([&] { t.Validate(); });
+  CheckNuisanceScale(flags, nuisance_scale, t.appearance_weight > 0.0, "--appearance-weight");
   flags.CheckOutput("out", out);
   const bool quiet = flags.Given("quiet");
 
@@ -139,14 +159,20 @@ int RunPixelEval(const Args& args) {
       .Required("data", &data_path, "rendered dataset (hpn generate --render)")
       .Add("camera", &camera, "the camera whose frames are read")
       .Switch("appearance", "also render the states again under c drawn anew (do(c)) and read those")
-      .Add("nuisance-scale", &nuisance_scale, "with --appearance: the drawn c's ranges, times hpn generate's")
+      .Add("nuisance-scale", &nuisance_scale, "with --appearance: the drawn c's ranges, times the dataset's own")
       .Add("seed", &seed, "the action shuffle and the drawn c")
       .Required("out", &out, "report to write (JSON; - for standard output)")
       .Switch("quiet,q", "no output but the report");
   if (!flags.Parse(args)) return 0;
+  CheckNuisanceScale(flags, nuisance_scale, flags.Given("appearance"), "--appearance");
   flags.CheckOutput("out", out);
   const models::PixelModel model = flags.Load("model", [&] { return models::LoadPixelModel(model_path); });
   const PixelData d = ReadPixelData(flags, "data", data_path);
+  if (model.network.spec().joints > d.data.metadata.state.size()) {
+    flags.Fail("--model reads " + std::to_string(model.network.spec().joints) + " joints, but --data's state has " +
+               std::to_string(d.data.metadata.state.size()) + " dimensions");
+  }
+  WarnIfTrainedElsewhere(model_path, d.data);
   const models::PixelSamples all = LoadSamples(flags, d, camera, model.network.spec().joints);
   if (all.image_size != model.network.spec().image_size || all.actions.rows() != model.network.spec().actions) {
     flags.Fail("--model reads " + std::to_string(model.network.spec().image_size) + " px frames and " +

@@ -76,6 +76,9 @@ struct NuisanceRanges {
   NuisanceRanges Scaled(double scale) const;
   // {"light_angle": ..., ...}: every field by name.
   nlohmann::json ToJson() const;
+  // What ToJson wrote (a rendered dataset's render_config.nuisance_ranges). Throws
+  // std::invalid_argument for a missing or non-numeric field, and what Validate throws.
+  static NuisanceRanges FromJson(const nlohmann::json& j);
   // Ranges of zero: Sample returns `nominal` with no blur or noise (blur and noise are
   // drawn in [0, range], not around the nominal), and a fresh noise seed.
   static NuisanceRanges None();

@@ -56,7 +56,8 @@ struct PixelSamples {
   bool has_next_frames() const { return !next_frames.empty(); }
   bool has_appearance_frames() const { return !appearance_frames.empty(); }
   // The samples at `indices`, in that order. Throws std::invalid_argument for an index
-  // out of range.
+  // out of range or a frame buffer that is not one frame per sample (next_frames and
+  // appearance_frames may be empty).
   PixelSamples Select(const std::vector<int64_t>& indices) const;
 };
 
