@@ -127,8 +127,9 @@ TEST(ReadoutsCli, PixelTrainWritesAModelFileThatEvalReads) {
   ASSERT_EQ(RunHpn("generate --seed 1 --operators 2 --tasks 1 --episodes 2 --steps 30 --render cam0,cam1 "
                    "--image-size 16 -q --out " + data).exit_code, 0);
   ASSERT_EQ(RunHpn("generate --seed 1 --operators 2 --tasks 1 --episodes 2 --steps 30 -q --out " + plain).exit_code, 0);
-  const std::string train = "pixel train --data " + data + " --channels 4,8,8 --latent 8 --epochs 3 --batch-size 16 "
-                            "--appearance-weight 0.5 --seed 2 -q --out ";
+  // Trained on the first repetition of every (operator, task) pair, read on the second.
+  const std::string train = "pixel train --data " + data + " --episodes 0-1 --channels 4,8,8 --latent 8 --epochs 3 "
+                            "--batch-size 16 --appearance-weight 0.5 --seed 2 -q --out ";
   const std::string model = (dir / "m.json").string(), again = (dir / "m2.json").string();
   const Result t = RunHpn(train + model);
   ASSERT_EQ(t.exit_code, 0) << t.out;
@@ -138,10 +139,11 @@ TEST(ReadoutsCli, PixelTrainWritesAModelFileThatEvalReads) {
   EXPECT_EQ(mj["hpn_model"], "pixel");
   EXPECT_EQ(mj["pixel_training"]["appearance_weight"], 0.5);
   EXPECT_EQ(mj["training"]["config"]["camera"], "cam0");
+  EXPECT_EQ(mj["training"]["config"]["episodes"], "0-1");
 
   // Same seed, same report; another seed shuffles (and redraws c) differently but reads
   // the same frames with the same actions.
-  const std::string eval = "pixel eval --model " + model + " --data " + data + " --camera cam1 --appearance -q --out ";
+  const std::string eval = "pixel eval --model " + model + " --data " + data + " --episodes 2,3 --camera cam1 --appearance -q --out ";
   const std::string report = (dir / "e.json").string(), same = (dir / "e2.json").string(), other = (dir / "e3.json").string();
   const Result e = RunHpn(eval + report);
   ASSERT_EQ(e.exit_code, 0) << e.out;
@@ -160,6 +162,7 @@ TEST(ReadoutsCli, PixelTrainWritesAModelFileThatEvalReads) {
            {"pixel train --data " + plain, "--data"},
            {"pixel train --data " + data + " --channels 4,8", "--channels"},
            {"pixel train --data " + data + " --camera cam7", "--camera"},
+           {"pixel train --data " + data + " --episodes 3-9", "--episodes"},
            {"pixel eval --model " + data + " --data " + data, "--model"},
            {"pixel eval --model " + model + " --data " + plain, "--data"},
            {"pixel train --data " + data + " --appearance-weight 1 --nuisance-scale 3", "--nuisance-scale"},

@@ -104,6 +104,31 @@ std::vector<int> ParseIntList(const Flags& flags, const std::string& flag, const
   return values;
 }
 
+std::vector<int> ParseIndexRanges(const Flags& flags, const std::string& flag, const std::string& text, int count) {
+  std::vector<int> indices;
+  if (text.empty() || text == "all") {
+    for (int i = 0; i < count; ++i) indices.push_back(i);
+    return indices;
+  }
+  const auto fail = [&] {
+    flags.Fail("--" + flag + " must list indices or ranges a-b in [0, " + std::to_string(count) + "), not '" + text + "'");
+  };
+  const auto parse = [&](std::string_view part) {
+    int value = 0;
+    const auto [ptr, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+    if (part.empty() || error != std::errc() || ptr != part.data() + part.size() || value < 0 || value >= count) fail();
+    return value;
+  };
+  for (std::string_view part : hpn::internal::SplitCommaList(text)) {
+    const size_t dash = part.find('-');
+    const int first = parse(part.substr(0, dash));
+    const int last = dash == std::string_view::npos ? first : parse(part.substr(dash + 1));
+    if (last < first) fail();
+    for (int i = first; i <= last; ++i) indices.push_back(i);
+  }
+  return indices;
+}
+
 std::vector<double> ParseNonNegativeList(const Flags& flags, const std::string& flag, const std::string& text) {
   std::vector<double> values;
   if (text.empty() || text == "none") return values;

@@ -162,6 +162,9 @@ class Flags {
 // "3,0,5" -> {3, 0, 5}; "" or "none" -> {}. UsageError naming --flag for a value that is
 // not an integer or is below min_value.
 std::vector<int> ParseIntList(const Flags& flags, const std::string& flag, const std::string& text, int min_value);
+// "0-3,7" -> {0, 1, 2, 3, 7}: indices and inclusive ranges, each in [0, count); "" or
+// "all" -> every index. UsageError naming --flag otherwise.
+std::vector<int> ParseIndexRanges(const Flags& flags, const std::string& flag, const std::string& text, int count);
 // "0,0.1,1" -> {0, 0.1, 1}; "" or "none" -> {}. UsageError naming --flag for a value that
 // is not a finite number or is negative.
 std::vector<double> ParseNonNegativeList(const Flags& flags, const std::string& flag, const std::string& text);

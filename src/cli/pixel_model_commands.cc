@@ -41,15 +41,17 @@ PixelData ReadPixelData(const Flags& flags, const std::string& flag, const std::
   return d;
 }
 
-models::PixelSamples LoadSamples(const Flags& flags, const PixelData& d, const std::string& camera, int joints) {
+// The transitions of `episodes` (--episodes, default all) from `camera`.
+models::PixelSamples LoadSamples(const Flags& flags, const PixelData& d, const std::string& camera, int joints,
+                                 const std::string& episodes_text) {
   const std::vector<std::string>& cameras = d.data.metadata.observations.cameras;
   if (std::find(cameras.begin(), cameras.end(), camera) == cameras.end()) {
     std::string names;
     for (const std::string& c : cameras) names += (names.empty() ? "" : ",") + c;
     flags.Fail("--camera " + camera + " is not in --data (it has " + names + ")");
   }
-  std::vector<int> episodes(d.data.episodes.size());
-  std::iota(episodes.begin(), episodes.end(), 0);
+  const std::vector<int> episodes =
+      ParseIndexRanges(flags, "episodes", episodes_text, static_cast<int>(d.data.episodes.size()));
   return flags.Check([&] { return models::LoadPixelSamples(d.data, *d.frames, camera, episodes, joints); });
 }
 
@@ -95,13 +97,14 @@ void CheckNuisanceScale(const Flags& flags, double scale, bool renders, const st
 }  // namespace
 
 int RunPixelTrain(const Args& args) {
-  std::string data_path, out, camera = "cam0", channels = "32,64,64";
+  std::string data_path, out, camera = "cam0", channels = "32,64,64", episodes;
   int joints = 7;
   double nuisance_scale = 1.0;
   models::PixelTraining t;
-  Flags flags("pixel train", "--data D [--camera cam0] [--appearance-weight W] [--seed S] [options] --out M");
+  Flags flags("pixel train", "--data D [--camera cam0] [--episodes 0-31] [--appearance-weight W] [--seed S] [options] --out M");
   flags.Required("data", &data_path, "rendered dataset (hpn generate --render)")
       .Add("camera", &camera, "the camera whose frames are trained on")
+      .Optional("episodes", &episodes, "episodes to train on, e.g. 0-31 (default: all)")
       .Add("joints", &joints, "the state's first N dimensions are the joints read from the frames (arm7: all 7)")
       .Add("channels", &channels, "the encoder's three convolution widths")
       .Add("latent", &t.network.latent, "width of z = Enc(o)")
@@ -129,7 +132,7 @@ int RunPixelTrain(const Args& args) {
   const bool quiet = flags.Given("quiet");
 
   const PixelData d = ReadPixelData(flags, "data", data_path);
-  models::PixelSamples samples = LoadSamples(flags, d, camera, joints);
+  models::PixelSamples samples = LoadSamples(flags, d, camera, joints, episodes);
   if (t.appearance_weight > 0.0) {
     samples.appearance_frames = RenderedAgain(flags, d, samples, camera, nuisance_scale, DeriveSeed(t.seed, 3));
   }
@@ -140,6 +143,7 @@ int RunPixelTrain(const Args& args) {
   bar.Finish();
   nlohmann::json config = t.ToJson();
   config["camera"] = camera;
+  config["episodes"] = episodes.empty() ? "all" : episodes;
   if (t.appearance_weight > 0.0) config["nuisance_scale"] = nuisance_scale;
   models::SavePixelModel(model, ModelRecord("pixel train", t.seed, config, data_path, d.data), out);
   if (!quiet) {
@@ -151,13 +155,14 @@ int RunPixelTrain(const Args& args) {
 }
 
 int RunPixelEval(const Args& args) {
-  std::string model_path, data_path, out, camera = "cam0";
+  std::string model_path, data_path, out, camera = "cam0", episodes;
   uint64_t seed = 0;
   double nuisance_scale = 1.0;
-  Flags flags("pixel eval", "--model M --data D [--camera cam0] [--appearance] --out R");
+  Flags flags("pixel eval", "--model M --data D [--camera cam0] [--episodes 32-63] [--appearance] --out R");
   flags.Required("model", &model_path, "pixel model file (hpn pixel train)")
       .Required("data", &data_path, "rendered dataset (hpn generate --render)")
       .Add("camera", &camera, "the camera whose frames are read")
+      .Optional("episodes", &episodes, "episodes to read, e.g. 32-63 (default: all)")
       .Switch("appearance", "also render the states again under c drawn anew (do(c)) and read those")
       .Add("nuisance-scale", &nuisance_scale, "with --appearance: the drawn c's ranges, times the dataset's own")
       .Add("seed", &seed, "the action shuffle and the drawn c")
@@ -173,7 +178,7 @@ int RunPixelEval(const Args& args) {
                std::to_string(d.data.metadata.state.size()) + " dimensions");
   }
   WarnIfTrainedElsewhere(model_path, d.data);
-  const models::PixelSamples all = LoadSamples(flags, d, camera, model.network.spec().joints);
+  const models::PixelSamples all = LoadSamples(flags, d, camera, model.network.spec().joints, episodes);
   if (all.image_size != model.network.spec().image_size || all.actions.rows() != model.network.spec().actions) {
     flags.Fail("--model reads " + std::to_string(model.network.spec().image_size) + " px frames and " +
                std::to_string(model.network.spec().actions) + " action dimensions, but --data has " +
@@ -209,7 +214,8 @@ int RunPixelEval(const Args& args) {
     report["sensitivity"]["appearance"] = mse(next_wrong, next_clean) / clean;
   }
   studies::StampReport(report, "pixel_eval", "pixel eval",
-                       {{"model", model_path}, {"data", data_path}, {"camera", camera}, {"seed", seed},
+                       {{"model", model_path}, {"data", data_path}, {"camera", camera},
+                        {"episodes", episodes.empty() ? "all" : episodes}, {"seed", seed},
                         {"appearance", flags.Given("appearance")},
                         {"nuisance_scale", flags.Given("appearance") ? nlohmann::json(nuisance_scale) : nlohmann::json(nullptr)},
                         {"evaluated", "transitions at or above the model's motion threshold"},
