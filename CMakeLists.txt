@@ -21,6 +21,7 @@ option(BUILD_SHARED_LIBS "Build hpn's libraries as shared libraries" ON)
 # Eigen, nlohmann/json and GoogleTest parsed once per target instead of once per file:
 # most of a clean build's time was their headers.
 option(HPN_PRECOMPILE_HEADERS "Precompile the heaviest third-party headers per target" ON)
+option(HPN_BUILD_PYTHON "Build the Python module hpn (python/) where pybind11 and Python's headers are found" ON)
 
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -52,6 +53,20 @@ endif()
 # Notebooks before tests: the tests run their --quick modes.
 if(HPN_BUILD_NOTEBOOKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/notebooks_cpp/CMakeLists.txt")
   add_subdirectory(notebooks_cpp)
+endif()
+# The Python module: with shared libraries (a module links them) and without the
+# sanitizers (an instrumented module needs its runtime preloaded into the interpreter).
+if(HPN_BUILD_PYTHON AND BUILD_SHARED_LIBS AND NOT HPN_SANITIZE)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's: it sees python3-numpy and pytest
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "hpn: no Python module (needs pybind11-dev and python3-dev: scripts/install_deps.sh)")
+  endif()
 endif()
 if(HPN_BUILD_TESTS)
   add_subdirectory(tests)

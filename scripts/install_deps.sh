@@ -24,6 +24,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-h5py  # tests: the HDF5 layout must be readable without hpn
   python3-jsonschema  # tests: reports match their schemas in docs/schemas/
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest  # the Python module hpn (python/)
 )
 # GCC has no libFuzzer: the fuzz build (build-fuzz/) uses clang 16.
 if [ "$with_fuzz" -eq 1 ]; then

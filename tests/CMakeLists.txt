@@ -75,6 +75,8 @@ add_test(NAME install_consumer
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work
     -DBUILD_TYPE=$<CONFIG>
+    "-DPYTHON_EXECUTABLE=$<$<TARGET_EXISTS:hpn_python>:${Python3_EXECUTABLE}>"
+    "-DPYTHON_PACKAGE_DIR=$<$<TARGET_EXISTS:hpn_python>:${HPN_PYTHON_INSTALL_DIR}>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 300)
 

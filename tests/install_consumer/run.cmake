@@ -14,3 +14,9 @@ run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
 run("${WORK_DIR}/build/consumer")
 # The installed tool runs from the prefix too.
 run("${WORK_DIR}/prefix/bin/hpn" --version)
+# The installed Python package imports from the prefix and reads its own libraries there.
+if(PYTHON_EXECUTABLE AND PYTHON_PACKAGE_DIR)
+  run(${CMAKE_COMMAND} -E env "PYTHONPATH=${WORK_DIR}/prefix/${PYTHON_PACKAGE_DIR}"
+      ${PYTHON_EXECUTABLE} -c "import hpn; assert len(hpn.generate('arm7', seed=0, operators=2, tasks=1, episodes=1, steps=5)) == 10")
+endif()
+

@@ -1,0 +1,25 @@
+# The Python module `hpn` (pybind11): the package python/hpn/ with its compiled part
+# hpn._hpn, laid out in build/python/hpn/ so tests import it from the build tree
+# (PYTHONPATH=build/python), and installed by `cmake --install` into
+# <prefix>/${HPN_PYTHON_INSTALL_DIR} (default lib/python3.X/dist-packages: on Debian's
+# sys.path for the /usr/local prefix).
+pybind11_add_module(hpn_python NO_EXTRAS hpn_module.cc)  # NO_EXTRAS: no LTO, a faster build
+set_target_properties(hpn_python PROPERTIES OUTPUT_NAME _hpn
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/hpn)
+target_link_libraries(hpn_python PRIVATE hpn hpn_models hpn_compile_options)
+configure_file(hpn/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/hpn/__init__.py COPYONLY)
+
+set(HPN_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+  CACHE STRING "Where cmake --install puts the Python package hpn, relative to the prefix")
+# Installed, the module finds hpn's libraries relative to itself.
+file(RELATIVE_PATH HPN_PYTHON_TO_LIBDIR "/prefix/${HPN_PYTHON_INSTALL_DIR}/hpn" "/prefix/${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(hpn_python PROPERTIES INSTALL_RPATH "$ORIGIN/${HPN_PYTHON_TO_LIBDIR}")
+install(TARGETS hpn_python LIBRARY DESTINATION ${HPN_PYTHON_INSTALL_DIR}/hpn)
+install(FILES hpn/__init__.py DESTINATION ${HPN_PYTHON_INSTALL_DIR}/hpn)
+
+if(HPN_BUILD_TESTS)
+  add_test(NAME python_tests
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_tests PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};HPN_TOOL=$<TARGET_FILE:hpn_tool>")
+endif()
