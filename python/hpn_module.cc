@@ -20,6 +20,7 @@
 #include "hpn/error.h"
 #include "hpn/models/arm7_world.h"
 #include "hpn/models/stack_world.h"
+#include "hpn/split.h"
 
 namespace py = pybind11;
 
@@ -207,6 +208,17 @@ PYBIND11_MODULE(_hpn, m) {
                std::to_string(ds.episodes.size()) + " episodes, " + std::to_string(ds.metadata.num_operators()) +
                " operators>";
       })
+      .def("split", [](const PyDataset& d, const std::string& by, double test_fraction, uint64_t seed) {
+             const std::map<std::string, hpn::SplitAxis> axes = {
+                 {"episode", hpn::SplitAxis::kEpisode}, {"operator", hpn::SplitAxis::kOperator}, {"task", hpn::SplitAxis::kTask}};
+             const auto axis = axes.find(by);
+             if (axis == axes.end()) throw std::invalid_argument("split: by is '" + by + "', but must be episode, operator or task");
+             hpn::DatasetSplit s = hpn::Split(d.dataset(), axis->second, test_fraction, seed);
+             return py::make_tuple(PyDataset(std::move(s.train)), PyDataset(std::move(s.test)), s.test_groups);
+           },
+           py::kw_only(), py::arg("by") = "episode", py::arg("test_fraction") = 0.25, py::arg("seed") = 0,
+           "(train, test, test_groups): whole episodes, operators or tasks on the test side, drawn from seed "
+           "alone (as hpn's studies split).")
       .def_static("from_arrays", &FromArrays, py::arg("states"), py::arg("actions"), py::arg("next_states"),
                   py::arg("commands"), py::arg("operator"), py::arg("episode"), py::kw_only(),
                   py::arg("task") = py::none(), py::arg("world") = "user", py::arg("dt") = 0.05,

@@ -7,6 +7,7 @@ This first part of the bindings reads, writes, draws and builds datasets:
     ds.actions.shape                                 # (N, 7): one row per transition
     hpn.write_dataset(ds, "arm7.h5")
     same = hpn.read_dataset("arm7.h5")
+    train, test, held_out = ds.split(by="operator", test_fraction=0.125, seed=7)
     mine = hpn.Dataset.from_arrays(states, actions, next_states, commands, operator, episode)
 
 Arrays are (N, D), one row per transition in episode order, read-only views into the

@@ -65,3 +65,15 @@ def test_bad_input_raises_with_what_and_where(tmp_path):
     z[1, 0] = np.nan
     with pytest.raises(hpn.DatasetError, match="states"):
         hpn.Dataset.from_arrays(z, z, z, z, operator=[0, 0, 0], episode=[0, 0, 0])
+
+
+def test_split_keeps_whole_groups_and_depends_on_the_seed_alone(arm7):
+    train, test, held_out = arm7.split(by="operator", test_fraction=0.34, seed=4)
+    assert len(held_out) == 1 and set(test.operator) == set(held_out)
+    assert not set(train.operator) & set(held_out) and len(train) + len(test) == len(arm7)
+    again = arm7.split(by="operator", test_fraction=0.34, seed=4)
+    assert again[2] == held_out
+    train_e, test_e, episodes = arm7.split(by="episode", test_fraction=0.25, seed=1)
+    assert set(test_e.episode) == set(episodes) and len(episodes) == 3
+    with pytest.raises(ValueError, match="by"):
+        arm7.split(by="camera")
