@@ -121,8 +121,10 @@ void AddAppearanceFrames(const PixelCorpus& c, double motion_quantile, uint64_t 
   const std::vector<int64_t> kept = models::MovingSamples(*train, models::MotionThreshold(*train, motion_quantile));
   auto r = models::ObservationModel::Arm7(c.rendering.options);
   std::mt19937_64 rng(DeriveSeed(seed, kAppearanceTrain));
-  const std::vector<uint8_t> rendered = models::RenderUnderDrawnNuisance(*r, train->Select(kept).joints, r->CameraIndex("cam0"),
-                                                                         c.rendering.ranges, rng);
+  Eigen::MatrixXd states(train->joints.rows(), static_cast<Eigen::Index>(kept.size()));  // the joints alone, not Select's frames
+  for (size_t k = 0; k < kept.size(); ++k) states.col(static_cast<Eigen::Index>(k)) = train->joints.col(kept[k]);
+  const std::vector<uint8_t> rendered =
+      models::RenderUnderDrawnNuisance(*r, states, r->CameraIndex("cam0"), c.rendering.ranges, rng);
   train->appearance_frames = train->frames;
   const size_t bytes = train->frame_bytes();
   for (size_t k = 0; k < kept.size(); ++k) {
