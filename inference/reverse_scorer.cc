@@ -118,22 +118,17 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
       r.neighbour_slots = sets[i].neighbour_slots;
       r.neighbours_filled = sets[i].neighbours_filled;
       chunks[c].push_back(std::move(r));
-      // One pass over the set: each generator's columns, the truth's among them.
-      std::vector<std::vector<int>> columns(generators.size());
-      std::vector<int> true_column(generators.size(), 0);
+      std::vector<int> slot_generator(sets[i].size());
       for (int m = 0; m < sets[i].size(); ++m) {
-        if (m == sets[i].true_index) {
-          for (size_t g = 0; g < generators.size(); ++g) {
-            true_column[g] = static_cast<int>(columns[g].size());
-            columns[g].push_back(m);
-          }
-        } else if (const auto g = generator_index(sets[i].sources[m]); g < static_cast<std::ptrdiff_t>(generators.size())) {
-          columns[g].push_back(m);
-        }
+        const auto g = generator_index(sets[i].sources[m]);
+        slot_generator[m] = g < static_cast<std::ptrdiff_t>(generators.size()) ? static_cast<int>(g) : -1;
       }
+      const GeneratorColumns split =
+          SplitByGenerator(slot_generator, sets[i].true_index, static_cast<int>(generators.size()));
       for (size_t g = 0; g < generators.size(); ++g) {
-        generator_chunks[g][c].push_back(label(EvaluateTrial(SelectCandidates(scores[i], columns[g]), true_column[g],
-                                                             table.operator_ids[target], options.lambda, feasible)));
+        generator_chunks[g][c].push_back(label(EvaluateTrial(SelectCandidates(scores[i], split.columns[g]),
+                                                             split.true_column[g], table.operator_ids[target],
+                                                             options.lambda, feasible)));
       }
     }
     if (options.progress) {
@@ -186,18 +181,27 @@ Eigen::MatrixXd EpisodeLogLikelihoods(HabitsView habits, const Dataset& data) {
 }
 
 OperatorIdentification IdentifyOperators(HabitsView habits, const Dataset& test) {
-  const int k = habits.num_operators();
+  std::vector<int> operator_ids;
+  for (const Episode& e : test.episodes) operator_ids.push_back(e.operator_id);
+  return IdentifyFromEvidence(EpisodeLogLikelihoods(habits, test), operator_ids);
+}
+
+OperatorIdentification IdentifyFromEvidence(const Eigen::MatrixXd& evidence, const std::vector<int>& operator_ids) {
+  if (static_cast<size_t>(evidence.rows()) != operator_ids.size()) {
+    hpn::internal::ThrowInvalidArgument("IdentifyFromEvidence", "the evidence has " + std::to_string(evidence.rows()) +
+                                                                    " episodes, the operator ids " +
+                                                                    std::to_string(operator_ids.size()) + ".");
+  }
+  const int k = static_cast<int>(evidence.cols());
   OperatorIdentification out;
   out.chance = 1.0 / k;
   out.confusion = Eigen::MatrixXi::Zero(k, k);
-  const Eigen::MatrixXd evidence = EpisodeLogLikelihoods(habits, test);
   int64_t correct = 0;
-  for (size_t i = 0; i < test.episodes.size(); ++i) {
-    const Episode& e = test.episodes[i];
+  for (size_t i = 0; i < operator_ids.size(); ++i) {
     Eigen::Index best = 0;
     evidence.row(i).maxCoeff(&best);
-    if (e.operator_id >= 0 && e.operator_id < k) out.confusion(e.operator_id, best) += 1;
-    correct += best == e.operator_id;
+    if (operator_ids[i] >= 0 && operator_ids[i] < k) out.confusion(operator_ids[i], best) += 1;
+    correct += best == operator_ids[i];
     out.num_episodes += 1;
   }
   out.num_correct = correct;

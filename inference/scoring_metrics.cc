@@ -74,6 +74,23 @@ CandidateScores SelectCandidates(const CandidateScores& s, const std::vector<int
   return out;
 }
 
+GeneratorColumns SplitByGenerator(const std::vector<int>& slot_generator, int true_index, int num_generators) {
+  GeneratorColumns out;
+  out.columns.resize(num_generators);
+  out.true_column.assign(num_generators, 0);
+  for (int m = 0; m < static_cast<int>(slot_generator.size()); ++m) {
+    if (m == true_index) {
+      for (int g = 0; g < num_generators; ++g) {
+        out.true_column[g] = static_cast<int>(out.columns[g].size());
+        out.columns[g].push_back(m);
+      }
+    } else if (slot_generator[m] >= 0 && slot_generator[m] < num_generators) {
+      out.columns[slot_generator[m]].push_back(m);
+    }
+  }
+  return out;
+}
+
 ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_operators, int num_candidates,
                                      bool has_pooled) {
   if (trials.empty()) hpn::internal::ThrowInvalidArgument("AggregateTrials", "there are no trials.");

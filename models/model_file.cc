@@ -173,10 +173,7 @@ Json ReadJsonObject(const std::filesystem::path& path) {
   return j;
 }
 
-// Reads a model file and checks what every model file has: kind and version.
-Json ReadModelFile(const std::filesystem::path& path, const std::string& kind) {
-  const std::string source = path.string();
-  const Json j = ReadJsonObject(path);
+void CheckModelHeader(const Json& j, const std::string& kind, const std::string& source) {
   if (!j.contains("hpn_model")) {
     throw DatasetError(DatasetErrorKind::kWrongFormat, {source, "hpn_model"},
                        "a JSON file, but not an hpn model");
@@ -195,6 +192,11 @@ Json ReadModelFile(const std::filesystem::path& path, const std::string& kind) {
                            std::to_string(kModelFormatVersion) + ")",
                        "upgrade hpn to read newer files");
   }
+}
+
+Json ReadModelFile(const std::filesystem::path& path, const std::string& kind) {
+  Json j = ReadJsonObject(path);
+  CheckModelHeader(j, kind, path.string());
   return j;
 }
 

@@ -61,7 +61,9 @@ Eigen::VectorXd GetVector(const Json& j, const std::string& key, int64_t size, c
 
 // The file's JSON object; DatasetError if it is missing, empty, a dataset or not a JSON object.
 Json ReadJsonObject(const std::filesystem::path& path);
-// ReadJsonObject, then what every model file has: "hpn_model" == kind and a format version this build reads.
+// What every model file has: "hpn_model" == kind and a format version this build reads.
+void CheckModelHeader(const Json& j, const std::string& kind, const std::string& source);
+// ReadJsonObject, then CheckModelHeader.
 Json ReadModelFile(const std::filesystem::path& path, const std::string& kind);
 
 }  // namespace hpn::models::model_file

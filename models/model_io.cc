@@ -12,6 +12,7 @@
 #include "hpn/internal/check.h"
 #include "hpn/internal/json_field.h"
 #include "hpn/report.h"
+#include "hpn/version.h"
 #include "model_file.h"
 
 namespace hpn::models {
@@ -124,9 +125,8 @@ DiagonalGaussian NoiseFromJson(const Json& sigma, int dim, const std::string& so
 
 }  // namespace
 
-void SaveDynamicsModel(const DynamicsModel& model, const Json& training,
-                       const std::filesystem::path& path) {
-  const Json j = {{"hpn_model", "dynamics"},
+Json DynamicsModelToJson(const DynamicsModel& model, const Json& training) {
+  return {{"hpn_model", "dynamics"},
                   {"format_version", kModelFormatVersion},
                   {"kind", ToString(model.spec().kind)},
                   {"hidden", model.spec().hidden},
@@ -136,12 +136,18 @@ void SaveDynamicsModel(const DynamicsModel& model, const Json& training,
                   {"networks", Json::array({NetworkToJson(model.network())})},
                   {"noise_sigma", ToVector(model.noise().sigma())},
                   {"training", training}};
-  WriteJsonReport(j, path);
+}
+
+void SaveDynamicsModel(const DynamicsModel& model, const Json& training, const std::filesystem::path& path) {
+  WriteJsonReport(DynamicsModelToJson(model, training), path);
 }
 
 DynamicsModel LoadDynamicsModel(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  const Json j = ReadModelFile(path, "dynamics");
+  return DynamicsModelFromJson(ReadJsonObject(path), path.string());
+}
+
+DynamicsModel DynamicsModelFromJson(const Json& j, const std::string& source) {
+  CheckModelHeader(j, "dynamics", source);
   DynamicsSpec spec;
   try {
     spec.kind = ParseDynamicsKind(GetJsonField<std::string>(j, "kind", source));
@@ -202,13 +208,12 @@ RegressionNetwork LoadInterfaceModel(const std::filesystem::path& path) {
   return g;
 }
 
-void SaveHabitModel(const HabitModel& model, const Json& training,
-                    const std::filesystem::path& path) {
+Json HabitModelToJson(const HabitModel& model, const Json& training) {
   Json networks = Json::array(), sigma = Json::array();
   for (int i = 0; i < model.num_networks(); ++i) networks.push_back(NetworkToJson(model.network(i)));
   for (int k = 0; k < model.num_operators(); ++k) sigma.push_back(ToVector(model.noise(k).sigma()));
   if (model.pooled()) sigma.push_back(ToVector(model.noise(HabitModel::kAnyOperator).sigma()));
-  const Json j = {{"hpn_model", "habit"},
+  return {{"hpn_model", "habit"},
                   {"format_version", kModelFormatVersion},
                   {"pooled", model.pooled()},
                   {"hidden", model.spec().hidden},
@@ -220,12 +225,18 @@ void SaveHabitModel(const HabitModel& model, const Json& training,
                   {"networks", networks},
                   {"noise_sigma", sigma},
                   {"training", training}};
-  WriteJsonReport(j, path);
+}
+
+void SaveHabitModel(const HabitModel& model, const Json& training, const std::filesystem::path& path) {
+  WriteJsonReport(HabitModelToJson(model, training), path);
 }
 
 HabitModel LoadHabitModel(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  const Json j = ReadModelFile(path, "habit");
+  return HabitModelFromJson(ReadJsonObject(path), path.string());
+}
+
+HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
+  CheckModelHeader(j, "habit", source);
   HabitSpec spec;
   spec.pooled = GetJsonField<bool>(j, "pooled", source);
   spec.hidden = GetWidths(j, "hidden", 0, source);
@@ -328,6 +339,25 @@ FlowModel LoadFlowModel(const std::filesystem::path& path) {
 
 Json LoadModelTraining(const std::filesystem::path& path) {
   return ReadJsonObject(path).value("training", Json::object());
+}
+
+nlohmann::json TrainingDataRecord(const std::string& path, const Dataset& data) {
+  return {{"path", path},
+          {"world", data.metadata.world},
+          {"seed", data.metadata.seed},
+          {"num_operators", data.metadata.num_operators()},
+          {"command_level", data.metadata.command_level},
+          {"num_transitions", data.num_transitions()},
+          {"num_episodes", static_cast<int64_t>(data.episodes.size())}};
+}
+
+nlohmann::json ModelRecord(const std::string& command, uint64_t seed, nlohmann::json config,
+                           const std::string& data_path, const Dataset& data) {
+  return {{"command", command},
+          {"hpn_version", HPN_VERSION_STRING},
+          {"seed", seed},
+          {"config", std::move(config)},
+          {"dataset", TrainingDataRecord(data_path, data)}};
 }
 
 }  // namespace hpn::models

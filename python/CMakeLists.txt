@@ -3,11 +3,19 @@
 # (PYTHONPATH=build/python), and installed by `cmake --install` into
 # <prefix>/${HPN_PYTHON_INSTALL_DIR} (default lib/python3.X/dist-packages: on Debian's
 # sys.path for the /usr/local prefix).
-pybind11_add_module(hpn_python NO_EXTRAS hpn_module.cc)  # NO_EXTRAS: no LTO, a faster build
+pybind11_add_module(hpn_python NO_EXTRAS  # NO_EXTRAS: no LTO, a faster build
+  hpn_module.cc
+  bindings/dataset_bindings.cc
+  bindings/model_bindings.cc
+  bindings/py_support.cc
+  bindings/scoring_bindings.cc)
 set_target_properties(hpn_python PROPERTIES OUTPUT_NAME _hpn
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/hpn)
-target_link_libraries(hpn_python PRIVATE hpn hpn_models hpn_compile_options)
-configure_file(hpn/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/hpn/__init__.py COPYONLY)
+target_link_libraries(hpn_python PRIVATE hpn hpn_models hpn_studies hpn_compile_options)
+set(HPN_PYTHON_SOURCES hpn/__init__.py hpn/models.py hpn/scoring.py)
+foreach(source ${HPN_PYTHON_SOURCES})
+  configure_file(${source} ${CMAKE_CURRENT_BINARY_DIR}/${source} COPYONLY)
+endforeach()
 
 set(HPN_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
   CACHE STRING "Where cmake --install puts the Python package hpn, relative to the prefix")
@@ -15,7 +23,7 @@ set(HPN_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION
 file(RELATIVE_PATH HPN_PYTHON_TO_LIBDIR "/prefix/${HPN_PYTHON_INSTALL_DIR}/hpn" "/prefix/${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(hpn_python PROPERTIES INSTALL_RPATH "$ORIGIN/${HPN_PYTHON_TO_LIBDIR}")
 install(TARGETS hpn_python LIBRARY DESTINATION ${HPN_PYTHON_INSTALL_DIR}/hpn)
-install(FILES hpn/__init__.py DESTINATION ${HPN_PYTHON_INSTALL_DIR}/hpn)
+install(FILES ${HPN_PYTHON_SOURCES} DESTINATION ${HPN_PYTHON_INSTALL_DIR}/hpn)
 
 if(HPN_BUILD_TESTS)
   add_test(NAME python_tests

@@ -6,6 +6,7 @@ add_library(hpn_studies
   flow_studies.cc
   host_boundary_study.cc
   past_studies.cc
+  posterior_metrics.cc
   pixel_studies.cc
   readout_studies.cc
   reverse_scoring_study.cc

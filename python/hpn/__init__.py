@@ -1,19 +1,31 @@
 """hpn from Python: reverse scoring for robot world models (habit, physics, nuisance).
 
-This first part of the bindings reads, writes, draws and builds datasets:
+Datasets, models and scoring, numpy-first: arrays are (N, D), one row per sample.
 
     import hpn
-    ds = hpn.generate("arm7", seed=0, episodes=1)    # as `hpn generate`
-    ds.actions.shape                                 # (N, 7): one row per transition
-    hpn.write_dataset(ds, "arm7.h5")
-    same = hpn.read_dataset("arm7.h5")
-    train, test, held_out = ds.split(by="operator", test_fraction=0.125, seed=7)
-    mine = hpn.Dataset.from_arrays(states, actions, next_states, commands, operator, episode)
+    ds = hpn.generate("arm7", seed=0, episodes=2)          # as `hpn generate`
+    train, test, _ = ds.split(by="episode", test_fraction=0.25, seed=0)
+    f = hpn.train_dynamics(train, seed=0)                   # as `hpn train dynamics`
+    g = hpn.train_habit(train, seed=0)                      # per operator
+    report = hpn.score(test, f, g, candidates=16, trials=200)   # `hpn score`'s report
+    report["mass_lift"], report["win_rate"]
 
-Arrays are (N, D), one row per transition in episode order, read-only views into the
-dataset. Errors in files are hpn.DatasetError (a ValueError), with the message the CLI
-prints; bad arguments are ValueError.
+    # Any model's log-likelihoods of candidate pasts get hpn's posterior analysis:
+    r = hpn.posterior_metrics(log_physics, log_habit, true_index, operator)
+
+    f.predict(states, actions); g.log_likelihood(states, commands, actions)   # (N, K)
+    f.save("f.json"); hpn.DynamicsModel.load("f.json")
+    hpn.models.from_torch(net, kind="residual", ...); hpn.models.to_torch(f)
+
+Fields of a Dataset are read-only views. Errors in files are hpn.DatasetError (a
+ValueError) with the message the CLI prints; bad arguments are ValueError. Long calls
+release the GIL and show a progress bar on stderr unless quiet=True.
 """
-from ._hpn import Dataset, DatasetError, generate, read_dataset, write_dataset
+from ._hpn import (Dataset, DatasetError, DynamicsModel, HabitModel, generate, read_dataset,
+                   train_dynamics, train_habit, write_dataset)
+from . import models
+from .scoring import posterior_metrics, score
 
-__all__ = ["Dataset", "DatasetError", "generate", "read_dataset", "write_dataset"]
+__all__ = ["Dataset", "DatasetError", "DynamicsModel", "HabitModel", "generate", "models",
+           "posterior_metrics", "read_dataset", "score", "train_dynamics", "train_habit",
+           "write_dataset"]

@@ -10,7 +10,7 @@
 #include "hpn/report.h"
 #include "hpn/studies/adaptation_studies.h"
 #include "model_flags.h"
-#include "progress_bars.h"
+#include "hpn/studies/progress_bars.h"
 #include "training_flags.h"
 
 namespace hpn::cli {
@@ -63,7 +63,7 @@ int RunAdapt(const Args& args) {
     flags.Fail("--shots " + std::to_string(shots) + " with --operator " + std::to_string(operator_id) + ": " +
                e.message());
   }
-  ProgressBars bars(!quiet);
+  studies::ProgressBars bars(!quiet);
   models::RegressionNetwork interface;
   nlohmann::json report = studies::AdaptOnce(f_star, data, operator_id, shots, adaptation, corrupt == "ax2",
                                              bars.Context("adapt"), &interface);

@@ -17,7 +17,7 @@
 #include "hpn/studies/reverse_scoring_study.h"
 #include "flags.h"
 #include "model_flags.h"
-#include "progress_bars.h"
+#include "hpn/studies/progress_bars.h"
 #include "scoring_flags.h"
 #include "scoring_summary.h"
 
@@ -61,7 +61,7 @@ int RunDemo(const Args& args) {
                 world.c_str(), static_cast<unsigned long long>(seed), quick ? ", quick" : "", quick ? "64-64" : "256-256");
     std::fflush(stdout);
   }
-  ProgressBars bars(!quiet);
+  studies::ProgressBars bars(!quiet);
   const studies::ReverseScoringStudy result = studies::RunReverseScoringStudy(study, bars.Context("demo"));
   const studies::StudyWorld& w = result.world;
   const std::string corpus = world + ".h5";  // arm7.h5 or stack.h5

@@ -7,7 +7,7 @@
 #include "hpn/report.h"
 #include "hpn/studies/flow_studies.h"
 #include "model_flags.h"
-#include "progress_bars.h"
+#include "hpn/studies/progress_bars.h"
 
 namespace hpn::cli {
 
@@ -34,7 +34,7 @@ int RunFlowPhysics(const Args& args) {
   }
   flags.CheckOutput("out", out);
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
-  ProgressBars bars(!quiet);
+  studies::ProgressBars bars(!quiet);
   nlohmann::json report = studies::FlowPhysicsOverSeeds(data, physics, test_fraction, seeds, bars.Context("flow physics"));
   report["config"]["data"] = data_path;
   WriteJsonReport(report, out);
@@ -88,7 +88,7 @@ int RunFlowAdapt(const Args& args) {
     flags.Fail("--operator " + std::to_string(operator_id) + " is not an operator of --data (it has " +
                std::to_string(data.metadata.num_operators()) + ")");
   }
-  ProgressBars bars(!quiet);
+  studies::ProgressBars bars(!quiet);
   nlohmann::json report =
       flags.Check([&] {
         return studies::FlowAdaptationOverSeeds(data, operator_id, shots, physics, adaptation, seeds,

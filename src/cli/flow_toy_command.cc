@@ -7,7 +7,7 @@
 #include "hpn/studies/flow_studies.h"
 #include "model_flags.h"
 #include "points_csv.h"
-#include "progress_bars.h"
+#include "hpn/studies/progress_bars.h"
 
 namespace hpn::cli {
 
@@ -37,7 +37,7 @@ int RunFlowToyCommand(const Args& args) {
   toy.target = flags.CheckFlag("target", [&] { return models::ParseToyDistribution(target); });
   flags.Check([&] { toy.Validate(); });
   flags.CheckOutput("out", out);
-  ProgressBars bars(!quiet);
+  studies::ProgressBars bars(!quiet);
   studies::FlowToyStudy study = studies::FlowToyOverSeeds(toy, seeds, bars.Context("flow toy"));
   if (flags.Given("samples-csv")) {
     const inference::FlowToyResult& result = *study.first;

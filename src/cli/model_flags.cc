@@ -6,7 +6,6 @@
 
 #include "hpn/dataset_io.h"
 #include "hpn/models/model_io.h"
-#include "hpn/version.h"
 
 namespace hpn::cli {
 
@@ -57,25 +56,6 @@ void CheckFits(const Flags& flags, const models::HabitModel& g, const std::strin
     flags.Fail("--" + model_flag + " knows " + std::to_string(g.num_operators()) + " operators, but --" + data_flag +
                " has " + std::to_string(m.num_operators()));
   }
-}
-
-nlohmann::json TrainingDataRecord(const std::string& path, const Dataset& data) {
-  return {{"path", path},
-          {"world", data.metadata.world},
-          {"seed", data.metadata.seed},
-          {"num_operators", data.metadata.num_operators()},
-          {"command_level", data.metadata.command_level},
-          {"num_transitions", data.num_transitions()},
-          {"num_episodes", static_cast<int64_t>(data.episodes.size())}};
-}
-
-nlohmann::json ModelRecord(const std::string& command, uint64_t seed, nlohmann::json config,
-                           const std::string& data_path, const Dataset& data) {
-  return {{"command", command},
-          {"hpn_version", HPN_VERSION_STRING},
-          {"seed", seed},
-          {"config", std::move(config)},
-          {"dataset", TrainingDataRecord(data_path, data)}};
 }
 
 void WarnIfTrainedElsewhere(const std::string& model_path, const Dataset& data) {

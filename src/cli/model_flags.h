@@ -14,6 +14,7 @@
 #include "hpn/models/dynamics_model.h"
 #include "hpn/models/flow_model.h"
 #include "hpn/models/habit_model.h"
+#include "hpn/models/model_io.h"
 
 namespace hpn::cli {
 
@@ -35,13 +36,8 @@ void CheckFits(const Flags& flags, const models::HabitModel& g, const std::strin
 // operators) other than the data's; silent when it records none.
 void WarnIfTrainedElsewhere(const std::string& model_path, const Dataset& data);
 
-// What a model file records about the data it was trained on.
-nlohmann::json TrainingDataRecord(const std::string& path, const Dataset& data);
-
-// The training record a model file carries: {"command", "hpn_version", "seed" (of the
-// training), "config", "dataset" (TrainingDataRecord)}; callers add their own keys.
-nlohmann::json ModelRecord(const std::string& command, uint64_t seed, nlohmann::json config,
-                           const std::string& data_path, const Dataset& data);
+// The training record of a model file (hpn/models/model_io.h).
+using models::ModelRecord;
 
 // A report's figure for a summary line: "%.3f", or "n/a" where the report has null.
 std::string Figure(const nlohmann::json& value, const char* format = "%.3f");

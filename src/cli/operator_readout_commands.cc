@@ -7,7 +7,7 @@
 #include "hpn/report.h"
 #include "hpn/studies/readout_studies.h"
 #include "model_flags.h"
-#include "progress_bars.h"
+#include "hpn/studies/progress_bars.h"
 
 namespace hpn::cli {
 
@@ -36,7 +36,7 @@ int RunLouo(const Args& args) {
                  std::to_string(data.metadata.num_operators()));
     }
   }
-  ProgressBars bars(!quiet);
+  studies::ProgressBars bars(!quiet);
   nlohmann::json report = flags.Check([&] { return studies::LouoOverSeeds(data, louo, seeds, bars.Context("louo")); });
   report["config"]["data"] = data_path;
   WriteJsonReport(report, out);

@@ -7,7 +7,7 @@
 #include "hpn/report.h"
 #include "hpn/studies/past_studies.h"
 #include "model_flags.h"
-#include "progress_bars.h"
+#include "hpn/studies/progress_bars.h"
 
 namespace hpn::cli {
 
@@ -38,7 +38,7 @@ int RunPast(const Args& args) {
   const models::HabitModel g = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPerOperator);
   CheckFits(flags, f, "dynamics", data, "data");
   CheckFits(flags, g, "habits", data, "data");
-  ProgressBars bars(!quiet);
+  studies::ProgressBars bars(!quiet);
   nlohmann::json report = studies::RunPastStudy(f, g, data, study, bars.Context("past"));
   report["config"]["data"] = data_path;
   report["config"]["dynamics"] = dynamics_path;

@@ -16,7 +16,7 @@
 #include "hpn/studies/pixel_studies.h"
 #include "model_flags.h"
 #include "pixel_commands.h"
-#include "progress_bars.h"
+#include "hpn/studies/progress_bars.h"
 
 namespace hpn::cli {
 
@@ -94,7 +94,7 @@ int RunPixelStudy(const Args& args, const std::string& name, const std::string& 
   p.Finish(flags);
   finish(flags, p.options);
   flags.Check([&] { p.options.Validate(); });
-  ProgressBars bars(!flags.Given("quiet"));
+  studies::ProgressBars bars(!flags.Given("quiet"));
   const nlohmann::json report = flags.Check([&] { return study(p.options, bars.Context("pixel " + name)); });
   WriteJsonReport(report, p.out);
   if (!flags.Given("quiet")) {

@@ -9,7 +9,7 @@
 #include "hpn/report.h"
 #include "hpn/studies/reverse_scoring_study.h"
 #include "model_flags.h"
-#include "progress_bars.h"
+#include "hpn/studies/progress_bars.h"
 #include "scoring_flags.h"
 #include "scoring_summary.h"
 
@@ -74,7 +74,7 @@ int RunScore(const Args& args) {
     scoring.physics = inference::MakeFlowPhysicsLikelihood(*flow, density);
   }
 
-  ProgressBars bars(!quiet);
+  studies::ProgressBars bars(!quiet);
   std::optional<inference::HabitsView> pooled_view;
   if (pooled) pooled_view = *pooled;
   studies::ScoringRuns result = studies::ScoreOverSeeds({f, g, pooled_view}, data, scoring, seeds, intervals,

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -70,6 +71,10 @@ struct OperatorIdentification {
   nlohmann::json ToJson() const;
 };
 OperatorIdentification IdentifyOperators(HabitsView habits, const Dataset& test);
+// The same from the evidence (E x K, as EpisodeLogLikelihoods) and each episode's
+// operator: for log-likelihoods computed elsewhere. Throws std::invalid_argument if the
+// counts disagree.
+OperatorIdentification IdentifyFromEvidence(const Eigen::MatrixXd& evidence, const std::vector<int>& operator_ids);
 // The counts of several identifications summed (distinct episodes, e.g. one per pipeline
 // world), top1 recomputed from them. Throws std::invalid_argument for none.
 OperatorIdentification PoolIdentifications(const std::vector<OperatorIdentification>& identifications);

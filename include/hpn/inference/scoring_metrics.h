@@ -63,6 +63,16 @@ TrialRecord EvaluateTrial(const CandidateScores& scores, int true_index, int ope
 // The scores of the candidates in `columns` only (in that order).
 CandidateScores SelectCandidates(const CandidateScores& scores, const std::vector<int>& columns);
 
+// Each generator's slots of one candidate set, the truth's among them in slot order (a
+// generator's candidates are scored with the truth, renormalised over those):
+// slot_generator[m] is slot m's generator index in 0..num_generators - 1, or -1 for a
+// slot of no listed generator; the truth's own entry is ignored.
+struct GeneratorColumns {
+  std::vector<std::vector<int>> columns;  // per generator
+  std::vector<int> true_column;           // the truth's position in each
+};
+GeneratorColumns SplitByGenerator(const std::vector<int>& slot_generator, int true_index, int num_generators);
+
 struct GeneratorScoring;
 
 struct ReverseScoringResult {

@@ -19,10 +19,13 @@
 #ifndef HPN_MODELS_MODEL_IO_H_
 #define HPN_MODELS_MODEL_IO_H_
 
+#include <cstdint>
 #include <filesystem>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/dataset.h"
 #include "hpn/models/dynamics_model.h"
 #include "hpn/models/flow_model.h"
 #include "hpn/models/habit_model.h"
@@ -40,6 +43,14 @@ void SaveHabitModel(const HabitModel& model, const nlohmann::json& training,
                     const std::filesystem::path& path);
 HabitModel LoadHabitModel(const std::filesystem::path& path);
 
+// The same as JSON objects (a model file's content), for bindings and converters that
+// build a model in memory: *FromJson applies every check Load* does, naming `source`
+// where a file's path would be.
+nlohmann::json DynamicsModelToJson(const DynamicsModel& model, const nlohmann::json& training);
+DynamicsModel DynamicsModelFromJson(const nlohmann::json& j, const std::string& source);
+nlohmann::json HabitModelToJson(const HabitModel& model, const nlohmann::json& training);
+HabitModel HabitModelFromJson(const nlohmann::json& j, const std::string& source);
+
 // The adapted interface g: [z; u] -> a (hpn adapt --save-interface), with the dynamics
 // file it was adapted through and the world it was adapted on in `training`.
 void SaveInterfaceModel(const RegressionNetwork& g, int state_dim, int command_dim, const nlohmann::json& training,
@@ -49,6 +60,15 @@ RegressionNetwork LoadInterfaceModel(const std::filesystem::path& path);
 // Flow models: see hpn/models/flow_model.h.
 void SaveFlowModel(const FlowModel& flow, const nlohmann::json& training, const std::filesystem::path& path);
 FlowModel LoadFlowModel(const std::filesystem::path& path);
+
+// What a model file records about the data it was trained on: path, world, seed,
+// operators, command level, sizes.
+nlohmann::json TrainingDataRecord(const std::string& path, const Dataset& data);
+
+// The training record a model file carries: {"command", "hpn_version", "seed" (of the
+// training), "config", "dataset" (TrainingDataRecord)}; callers add their own keys.
+nlohmann::json ModelRecord(const std::string& command, uint64_t seed, nlohmann::json config,
+                           const std::string& data_path, const Dataset& data);
 
 // The "training" object of a saved model file.
 nlohmann::json LoadModelTraining(const std::filesystem::path& path);

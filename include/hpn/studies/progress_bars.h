@@ -1,7 +1,11 @@
-// Progress of a study on stderr: one bar per task the study names ("train f", "score"),
-// each finished when the next task starts. Off with --quiet.
-#ifndef HPN_SRC_CLI_PROGRESS_BARS_H_
-#define HPN_SRC_CLI_PROGRESS_BARS_H_
+// hpn/studies/progress_bars.h: a front end's progress of a study on stderr (the hpn
+// tool's, the Python module's): one bar per task the study names ("train f", "score"),
+// each finished when the next task starts. Off with --quiet (quiet=True).
+//
+//   ProgressBars bars(!quiet);
+//   ScoreOverSeeds(models, test, options, seeds, {}, bars.Context("score"));
+#ifndef HPN_STUDIES_PROGRESS_BARS_H_
+#define HPN_STUDIES_PROGRESS_BARS_H_
 
 #include <memory>
 #include <string>
@@ -10,14 +14,14 @@
 #include "hpn/progress.h"
 #include "hpn/studies/study_context.h"
 
-namespace hpn::cli {
+namespace hpn::studies {
 
 class ProgressBars {
  public:
   explicit ProgressBars(bool enabled) : enabled_(enabled) {}
 
   // A context for `command` whose progress draws these bars; it must not outlive them.
-  studies::StudyContext Context(std::string command) {
+  StudyContext Context(std::string command) {
     return {std::move(command), [this](std::string_view task, int64_t done, int64_t total) { Update(task, done, total); }};
   }
 
@@ -37,6 +41,6 @@ class ProgressBars {
   std::unique_ptr<ProgressBar> bar_;
 };
 
-}  // namespace hpn::cli
+}  // namespace hpn::studies
 
-#endif  // HPN_SRC_CLI_PROGRESS_BARS_H_
+#endif  // HPN_STUDIES_PROGRESS_BARS_H_

@@ -1,0 +1,184 @@
+// The Python bindings of datasets: hpn.Dataset (fields as (N, D) views), reading,
+// writing, drawing a world, a user's own arrays, splits.
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <map>
+#include <optional>
+#include <string>
+
+#include "hpn/dataset_io.h"
+#include "hpn/models/arm7_world.h"
+#include "hpn/models/stack_world.h"
+#include "hpn/split.h"
+#include "py_support.h"
+
+namespace hpn::python {
+
+namespace {
+
+PyDataset FromArrays(const DoubleArray& states,
+                     const DoubleArray& actions,
+                     const DoubleArray& next_states,
+                     const DoubleArray& commands,
+                     const std::vector<int>& operator_ids, const std::vector<int64_t>& episode_ids,
+                     std::optional<std::vector<int>> task_ids, const std::string& world, double dt,
+                     std::optional<std::vector<std::string>> operator_names,
+                     std::optional<std::vector<std::string>> task_names) {
+  // Finiteness is ValidateDataset's, which names the row and episode.
+  const Eigen::MatrixXd z = Columns(states, "from_arrays: states", -1, -1, false);
+  const py::ssize_t n = z.cols();
+  const Eigen::MatrixXd a = Columns(actions, "from_arrays: actions", n, -1, false),
+                        zn = Columns(next_states, "from_arrays: next_states", n, -1, false),
+                        u = Columns(commands, "from_arrays: commands", n, -1, false);
+  const auto check_length = [n](size_t size, const char* name) {
+    if (static_cast<py::ssize_t>(size) != n) {
+      throw std::invalid_argument(std::string("from_arrays: ") + name + " has " + std::to_string(size) +
+                                  " entries, but there are " + std::to_string(n) + " transitions");
+    }
+  };
+  check_length(operator_ids.size(), "operator");
+  check_length(episode_ids.size(), "episode");
+  if (task_ids) check_length(task_ids->size(), "task");
+  Dataset d;
+  DatasetMetadata& m = d.metadata;
+  m.world = world;
+  m.dt = dt;
+  m.command_level = "oracle";
+  const auto names = [](const char* prefix, Eigen::Index count) {
+    NamedDimensions dims;
+    for (Eigen::Index i = 0; i < count; ++i) {
+      dims.names.push_back(prefix + std::to_string(i));
+      dims.units.push_back("");
+    }
+    return dims;
+  };
+  m.state = names("z", z.rows());
+  m.action = names("a", a.rows());
+  m.command = names("u", u.rows());
+  int max_operator = -1, max_task = -1;
+  for (const int k : operator_ids) max_operator = std::max(max_operator, k);
+  if (task_ids) {
+    for (const int t : *task_ids) max_task = std::max(max_task, t);
+  }
+  for (int k = 0; k <= max_operator; ++k) m.operator_names.push_back("op" + std::to_string(k));
+  for (int t = 0; t <= std::max(max_task, 0); ++t) m.task_names.push_back("task" + std::to_string(t));
+  if (operator_names) m.operator_names = *operator_names;
+  if (task_names) m.task_names = *task_names;
+  // Episodes are runs of one episode id, in row order.
+  for (py::ssize_t first = 0; first < n;) {
+    py::ssize_t last = first;
+    while (last < n && episode_ids[last] == episode_ids[first]) ++last;
+    Episode e;
+    e.episode_id = episode_ids[first];
+    e.operator_id = operator_ids[first];
+    e.task_id = task_ids ? (*task_ids)[first] : 0;
+    e.states = z.middleCols(first, last - first);
+    e.actions = a.middleCols(first, last - first);
+    e.next_states = zn.middleCols(first, last - first);
+    e.commands = u.middleCols(first, last - first);
+    for (py::ssize_t t = first; t < last; ++t) {
+      if (operator_ids[t] != e.operator_id || (task_ids && (*task_ids)[t] != e.task_id)) {
+        throw std::invalid_argument("from_arrays: row " + std::to_string(t) + " of episode " + std::to_string(e.episode_id) +
+                                    " has another operator or task than the episode's first row");
+      }
+      e.steps.push_back(t - first);
+      e.phases.push_back(0);
+    }
+    d.episodes.push_back(std::move(e));
+    first = last;
+  }
+  ValidateDataset(d, "<from_arrays>");
+  return PyDataset(std::move(d));
+}
+
+PyDataset Generate(const std::string& world, uint64_t seed, std::optional<int> operators, std::optional<int> tasks,
+                   std::optional<int> episodes, std::optional<int> steps) {
+  const auto apply = [&](auto& o) {
+    if (operators) o.num_operators = *operators;
+    if (tasks) o.num_tasks = *tasks;
+    if (episodes) o.episodes_per_operator_task = *episodes;
+    if (steps) o.steps_per_episode = *steps;
+    o.Validate();
+  };
+  py::gil_scoped_release release;
+  if (world == "arm7") {
+    models::Arm7Options o;
+    apply(o);
+    return PyDataset(models::GenerateArm7(o, seed));
+  }
+  if (world == "stack") {
+    models::StackOptions o;
+    apply(o);
+    return PyDataset(models::GenerateStack(o, seed));
+  }
+  throw std::invalid_argument("generate: world is '" + world + "', but must be arm7 or stack");
+}
+
+}  // namespace
+
+void BindDatasets(py::module_& m) {
+  py::class_<PyDataset>(m, "Dataset",
+                        "A dataset of transitions (z, a, z', u) grouped in episodes. Fields are (N, D) arrays, one row "
+                        "per transition in episode order (read-only views).")
+      .def_property_readonly("states", [](py::object self) { return self.cast<const PyDataset&>().Field(&TransitionTable::states, self); })
+      .def_property_readonly("actions", [](py::object self) { return self.cast<const PyDataset&>().Field(&TransitionTable::actions, self); })
+      .def_property_readonly("next_states", [](py::object self) { return self.cast<const PyDataset&>().Field(&TransitionTable::next_states, self); })
+      .def_property_readonly("commands", [](py::object self) { return self.cast<const PyDataset&>().Field(&TransitionTable::commands, self); })
+      .def_property_readonly("operator", [](py::object self) { return self.cast<const PyDataset&>().Ids(&TransitionTable::operator_ids, self); },
+                             "operator id of each transition (N,)")
+      .def_property_readonly("task", [](py::object self) { return self.cast<const PyDataset&>().Ids(&TransitionTable::task_ids, self); })
+      .def_property_readonly("episode", [](py::object self) { return self.cast<const PyDataset&>().Ids(&TransitionTable::episode_ids, self); },
+                             "episode id of each transition (N,)")
+      .def_property_readonly("step", [](py::object self) { return self.cast<const PyDataset&>().Ids(&TransitionTable::steps, self); })
+      .def_property_readonly("num_episodes", [](const PyDataset& d) { return d.dataset().episodes.size(); })
+      .def_property_readonly("num_operators", [](const PyDataset& d) { return d.dataset().metadata.num_operators(); })
+      .def_property_readonly("world", [](const PyDataset& d) { return d.dataset().metadata.world; })
+      .def_property_readonly("seed", [](const PyDataset& d) { return d.dataset().metadata.seed; })
+      .def_property_readonly("state_names", [](const PyDataset& d) { return d.dataset().metadata.state.names; })
+      .def_property_readonly("action_names", [](const PyDataset& d) { return d.dataset().metadata.action.names; })
+      .def_property_readonly("command_names", [](const PyDataset& d) { return d.dataset().metadata.command.names; })
+      .def_property_readonly("operator_names", [](const PyDataset& d) { return d.dataset().metadata.operator_names; })
+      .def_property_readonly("task_names", [](const PyDataset& d) { return d.dataset().metadata.task_names; })
+      .def("__len__", [](const PyDataset& d) { return d.dataset().num_transitions(); })
+      .def("__repr__", [](const PyDataset& d) {
+        const Dataset& ds = d.dataset();
+        return "<hpn.Dataset " + ds.metadata.world + ": " + std::to_string(ds.num_transitions()) + " transitions, " +
+               std::to_string(ds.episodes.size()) + " episodes, " + std::to_string(ds.metadata.num_operators()) +
+               " operators>";
+      })
+      .def("split", [](const PyDataset& d, const std::string& by, double test_fraction, uint64_t seed) {
+             const std::map<std::string, SplitAxis> axes = {
+                 {"episode", SplitAxis::kEpisode}, {"operator", SplitAxis::kOperator}, {"task", SplitAxis::kTask}};
+             const auto axis = axes.find(by);
+             if (axis == axes.end()) throw std::invalid_argument("split: by is '" + by + "', but must be episode, operator or task");
+             DatasetSplit s = Split(d.dataset(), axis->second, test_fraction, seed);
+             return py::make_tuple(PyDataset(std::move(s.train)), PyDataset(std::move(s.test)), s.test_groups);
+           },
+           py::kw_only(), py::arg("by") = "episode", py::arg("test_fraction") = 0.25, py::arg("seed") = 0,
+           "(train, test, test_groups): whole episodes, operators or tasks on the test side, drawn from seed "
+           "alone (as hpn's studies split).")
+      .def_static("from_arrays", &FromArrays, py::arg("states"), py::arg("actions"), py::arg("next_states"),
+                  py::arg("commands"), py::arg("operator"), py::arg("episode"), py::kw_only(),
+                  py::arg("task") = py::none(), py::arg("world") = "user", py::arg("dt") = 0.05,
+                  py::arg("operator_names") = py::none(), py::arg("task_names") = py::none(),
+                  "A dataset from (N, D) arrays, one row per transition; consecutive rows with the same episode id "
+                  "are one episode. Raises DatasetError for what hpn's readers refuse (NaN, ids out of range).");
+
+  m.def("read_dataset", [](const std::filesystem::path& path) {
+          py::gil_scoped_release release;
+          return PyDataset(ReadDataset(path));
+        },
+        py::arg("path"), "Reads an hpn dataset (.h5 or .csv).");
+  m.def("write_dataset", [](const PyDataset& d, const std::filesystem::path& path) {
+          py::gil_scoped_release release;
+          WriteDataset(d.dataset(), path);
+        },
+        py::arg("dataset"), py::arg("path"), "Writes a dataset (.h5 or .csv), atomically.");
+  m.def("generate", &Generate, py::arg("world") = "arm7", py::kw_only(), py::arg("seed") = 0,
+        py::arg("operators") = py::none(), py::arg("tasks") = py::none(), py::arg("episodes") = py::none(),
+        py::arg("steps") = py::none(),
+        "Draws a world's dataset, as hpn generate: world 'arm7' or 'stack'; episodes is per (operator, task).");
+}
+
+}  // namespace hpn::python

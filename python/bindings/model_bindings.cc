@@ -1,0 +1,286 @@
+// The Python bindings of hpn's models: hpn.DynamicsModel (f) and hpn.HabitModel (g),
+// loaded, saved, built from a model file's dict, evaluated on (N, D) rows, and trained
+// with the options of `hpn train dynamics|habit` as keyword arguments.
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hpn/internal/check.h"
+#include "hpn/models/model_io.h"
+#include "hpn/models/model_training.h"
+#include "hpn/progress.h"
+#include "hpn/split.h"
+#include "py_support.h"
+
+namespace hpn::python {
+
+namespace {
+
+// The record a model trained from Python carries (as the CLI's, with the dataset's path
+// unknown: a dataset in memory).
+nlohmann::json PythonRecord(const char* function, const models::TrainOptions& train, nlohmann::json config,
+                            const Dataset& data) {
+  return models::ModelRecord(std::string("python hpn.") + function, train.seed, std::move(config), "<memory>", data);
+}
+
+models::TrainOptions TrainingOptions(std::optional<uint64_t> seed, std::optional<int> epochs,
+                                     std::optional<int> batch_size, std::optional<double> lr,
+                                     std::optional<double> validation, std::optional<int> patience) {
+  models::TrainOptions t;
+  SetIfGiven(t.seed, seed);
+  SetIfGiven(t.epochs, epochs);
+  SetIfGiven(t.batch_size, batch_size);
+  SetIfGiven(t.learning_rate, lr);
+  SetIfGiven(t.validation_fraction, validation);
+  SetIfGiven(t.patience, patience);
+  t.Validate();
+  return t;
+}
+
+// An epoch progress bar on stderr, as the CLI's (none when quiet).
+std::function<void(const models::TrainProgress&)> EpochBar(ProgressBar* bar, int runs) {
+  return [bar, runs, finished = 0](const models::TrainProgress& p) mutable {
+    char status[96];
+    std::snprintf(status, sizeof status, "network %d/%d  loss %.3g", finished + 1, runs, p.train_loss);
+    bar->Update(static_cast<int64_t>(finished) * p.num_epochs + p.epoch, status);
+    if (p.epoch == p.num_epochs) ++finished;
+  };
+}
+
+PyDynamics TrainDynamics(const PyDataset& data, std::optional<std::string> model,
+                         std::optional<std::vector<int>> hidden, std::optional<std::string> activation,
+                         std::optional<double> hinge, std::optional<double> hinge_margin,
+                         std::optional<int> exclude_operator, std::optional<uint64_t> seed, std::optional<int> epochs,
+                         std::optional<int> batch_size, std::optional<double> lr, std::optional<double> validation,
+                         std::optional<int> patience, bool quiet) {
+  models::DynamicsSpec spec;
+  if (model) spec.kind = models::ParseDynamicsKind(*model);
+  SetIfGiven(spec.hidden, hidden);
+  if (activation) spec.activation = models::ParseActivation(*activation);
+  models::DynamicsTraining training;
+  training.train = TrainingOptions(seed, epochs, batch_size, lr, validation, patience);
+  SetIfGiven(training.hinge_beta, hinge);
+  SetIfGiven(training.hinge_margin, hinge_margin);
+  hpn::internal::CheckNonNegative("train_dynamics", "hinge", training.hinge_beta);
+  Dataset d = data.dataset();
+  if (exclude_operator) {
+    const int k = *exclude_operator;
+    if (k < 0 || k >= d.metadata.num_operators()) {
+      throw std::invalid_argument("train_dynamics: exclude_operator " + std::to_string(k) +
+                                  " is not an operator of the data (it has " +
+                                  std::to_string(d.metadata.num_operators()) + ")");
+    }
+    d = Filter(d, [k](const Episode& e) { return e.operator_id != k; });
+  }
+  py::gil_scoped_release release;
+  ProgressBar bar("train f", training.train.epochs, !quiet);
+  training.train.progress = EpochBar(&bar, 1);
+  const models::DynamicsFit fit = models::FitDynamicsModel(d, spec, training);
+  bar.Finish();
+  training.train.progress = nullptr;
+  nlohmann::json record = PythonRecord("train_dynamics", training.train, training.ToJson(), d);
+  record["excluded_operator"] = exclude_operator.value_or(-1);
+  record["summary"] = fit.summary.ToJson();
+  record["validation_mse"] = fit.validation_mse;
+  return {fit.model, std::move(record)};
+}
+
+PyHabits TrainHabit(const PyDataset& data, bool pooled, std::optional<std::vector<int>> hidden,
+                    std::optional<std::string> activation, std::optional<uint64_t> seed, std::optional<int> epochs,
+                    std::optional<int> batch_size, std::optional<double> lr, std::optional<double> validation,
+                    std::optional<int> patience, bool quiet) {
+  models::HabitSpec spec;
+  spec.pooled = pooled;
+  SetIfGiven(spec.hidden, hidden);
+  if (activation) spec.activation = models::ParseActivation(*activation);
+  models::HabitTraining training;
+  training.train = TrainingOptions(seed, epochs, batch_size, lr, validation, patience);
+  py::gil_scoped_release release;
+  const int runs = pooled ? 1 : data.dataset().metadata.num_operators();
+  ProgressBar bar("train g", static_cast<int64_t>(runs) * training.train.epochs, !quiet);
+  training.train.progress = EpochBar(&bar, runs);
+  const models::HabitFit fit = models::FitHabitModel(data.dataset(), spec, training);
+  bar.Finish();
+  training.train.progress = nullptr;
+  nlohmann::json summaries = nlohmann::json::array();
+  for (const models::TrainSummary& s : fit.summaries) summaries.push_back(s.ToJson());
+  nlohmann::json record = PythonRecord("train_habit", training.train, training.ToJson(), data.dataset());
+  record["summaries"] = summaries;
+  return {fit.model, std::move(record)};
+}
+
+// The operator argument of a habit model's methods: an int, or "any" for a pooled
+// model's pooled prior.
+int OperatorArgument(const py::object& op) {
+  if (py::isinstance<py::str>(op)) {
+    if (op.cast<std::string>() == "any") return models::HabitModel::kAnyOperator;
+    throw std::invalid_argument("operator is '" + op.cast<std::string>() + "', but must be an int or 'any'");
+  }
+  return op.cast<int>();
+}
+
+}  // namespace
+
+void BindModels(py::module_& m) {
+  py::class_<PyDynamics>(m, "DynamicsModel",
+                         "The dynamics model f: z' ~ N(f(z, a), diag(noise_sigma^2)). Arrays are (N, D), one row "
+                         "per transition.")
+      .def_static("load", [](const std::filesystem::path& path) {
+            py::gil_scoped_release release;
+            return PyDynamics{models::LoadDynamicsModel(path), models::LoadModelTraining(path)};
+          }, py::arg("path"), "Reads a model file of hpn train dynamics (every check of hpn's loader).")
+      .def_static("from_dict", [](const py::dict& d) {
+            const nlohmann::json j = FromPython(d);
+            return PyDynamics{models::DynamicsModelFromJson(j, "<dict>"), j.value("training", nlohmann::json::object())};
+          }, py::arg("model"), "A model from a model file's content (as to_dict gives), with every check of load.")
+      .def("to_dict", [](const PyDynamics& f) { return ToPython(models::DynamicsModelToJson(f.model, f.training)); },
+           "The model file's content: architecture, parameters, normalisers, noise, training record.")
+      .def("save", [](const PyDynamics& f, const std::filesystem::path& path) {
+            py::gil_scoped_release release;
+            models::SaveDynamicsModel(f.model, f.training, path);
+          }, py::arg("path"), "Writes the model file (JSON), atomically.")
+      .def_property_readonly("state_dim", [](const PyDynamics& f) { return f.model.state_dim(); })
+      .def_property_readonly("action_dim", [](const PyDynamics& f) { return f.model.action_dim(); })
+      .def_property_readonly("kind", [](const PyDynamics& f) { return std::string(models::ToString(f.model.spec().kind)); })
+      .def_property_readonly("noise_sigma", [](const PyDynamics& f) { return Vector(f.model.noise().sigma()); })
+      .def_property_readonly("training", [](const PyDynamics& f) { return ToPython(f.training); })
+      .def("predict", [](const PyDynamics& f, const DoubleArray& states, const DoubleArray& actions) {
+            const Eigen::MatrixXd z = Columns(states, "predict: states", -1, f.model.state_dim());
+            const Eigen::MatrixXd a = Columns(actions, "predict: actions", z.cols(), f.model.action_dim());
+            py::gil_scoped_release release;
+            const Eigen::MatrixXd next = f.model.PredictBatch(z, a);
+            py::gil_scoped_acquire acquire;
+            return Rows(next);
+          }, py::arg("states"), py::arg("actions"), "f(z, a): (N, dim z)")
+      .def("log_likelihood", [](const PyDynamics& f, const DoubleArray& states, const DoubleArray& actions,
+                                const DoubleArray& next_states) {
+            const Eigen::MatrixXd z = Columns(states, "log_likelihood: states", -1, f.model.state_dim());
+            const Eigen::MatrixXd a = Columns(actions, "log_likelihood: actions", z.cols(), f.model.action_dim());
+            const Eigen::MatrixXd zn = Columns(next_states, "log_likelihood: next_states", z.cols(), f.model.state_dim());
+            py::gil_scoped_release release;
+            const Eigen::VectorXd l = f.model.LogLikelihood(z, a, zn);
+            py::gil_scoped_acquire acquire;
+            return Vector(l);
+          }, py::arg("states"), py::arg("actions"), py::arg("next_states"),
+           "log N(z'; f(z, a), S_f) per row, constants kept: (N,)")
+      .def("mahalanobis2", [](const PyDynamics& f, const DoubleArray& states, const DoubleArray& actions,
+                              const DoubleArray& next_states) {
+            const Eigen::MatrixXd z = Columns(states, "mahalanobis2: states", -1, f.model.state_dim());
+            const Eigen::MatrixXd a = Columns(actions, "mahalanobis2: actions", z.cols(), f.model.action_dim());
+            const Eigen::MatrixXd zn = Columns(next_states, "mahalanobis2: next_states", z.cols(), f.model.state_dim());
+            py::gil_scoped_release release;
+            const Eigen::VectorXd d2 = f.model.noise().Mahalanobis2Block(f.model.PredictBatch(z, a) - zn);
+            py::gil_scoped_acquire acquire;
+            return Vector(d2);
+          }, py::arg("states"), py::arg("actions"), py::arg("next_states"),
+           "|(f(z, a) - z') / noise_sigma|^2 per row: the statistic of the feasible set F (N,)")
+      .def("fit_noise", [](const PyDynamics& f, const DoubleArray& states, const DoubleArray& actions,
+                           const DoubleArray& next_states) {
+            const Eigen::MatrixXd z = Columns(states, "fit_noise: states", -1, f.model.state_dim());
+            const Eigen::MatrixXd a = Columns(actions, "fit_noise: actions", z.cols(), f.model.action_dim());
+            const Eigen::MatrixXd zn = Columns(next_states, "fit_noise: next_states", z.cols(), f.model.state_dim());
+            PyDynamics out = f;
+            out.model.set_noise(models::DiagonalGaussian::FitToResiduals(f.model.PredictBatch(z, a) - zn));
+            return out;
+          }, py::arg("states"), py::arg("actions"), py::arg("next_states"),
+           "A copy with noise_sigma fitted on these (held-out) transitions, as hpn's training fits it: the RMS "
+           "residual per dimension.")
+      .def("__repr__", [](const PyDynamics& f) {
+        return "<hpn.DynamicsModel " + std::string(models::ToString(f.model.spec().kind)) + ": state " +
+               std::to_string(f.model.state_dim()) + ", action " + std::to_string(f.model.action_dim()) + ">";
+      });
+
+  py::class_<PyHabits>(m, "HabitModel",
+                       "Per-operator (or pooled) habit models g_k: a ~ N(g_k(z, u), diag(noise_sigma(k)^2)). An "
+                       "operator is an int in 0..K-1, or 'any' for a pooled model's pooled prior.")
+      .def_static("load", [](const std::filesystem::path& path) {
+            py::gil_scoped_release release;
+            return PyHabits{models::LoadHabitModel(path), models::LoadModelTraining(path)};
+          }, py::arg("path"), "Reads a model file of hpn train habit (every check of hpn's loader).")
+      .def_static("from_dict", [](const py::dict& d) {
+            const nlohmann::json j = FromPython(d);
+            return PyHabits{models::HabitModelFromJson(j, "<dict>"), j.value("training", nlohmann::json::object())};
+          }, py::arg("model"), "A model from a model file's content (as to_dict gives), with every check of load.")
+      .def("to_dict", [](const PyHabits& g) { return ToPython(models::HabitModelToJson(g.model, g.training)); })
+      .def("save", [](const PyHabits& g, const std::filesystem::path& path) {
+            py::gil_scoped_release release;
+            models::SaveHabitModel(g.model, g.training, path);
+          }, py::arg("path"), "Writes the model file (JSON), atomically.")
+      .def_property_readonly("state_dim", [](const PyHabits& g) { return g.model.state_dim(); })
+      .def_property_readonly("command_dim", [](const PyHabits& g) { return g.model.command_dim(); })
+      .def_property_readonly("action_dim", [](const PyHabits& g) { return g.model.action_dim(); })
+      .def_property_readonly("num_operators", [](const PyHabits& g) { return g.model.num_operators(); })
+      .def_property_readonly("pooled", [](const PyHabits& g) { return g.model.pooled(); })
+      .def_property_readonly("training", [](const PyHabits& g) { return ToPython(g.training); })
+      .def("noise_sigma", [](const PyHabits& g, const py::object& op) { return Vector(g.model.noise(OperatorArgument(op)).sigma()); },
+           py::arg("operator"))
+      .def("predict", [](const PyHabits& g, const DoubleArray& states, const DoubleArray& commands, const py::object& op) {
+            const int k = OperatorArgument(op);
+            const Eigen::MatrixXd z = Columns(states, "predict: states", -1, g.model.state_dim());
+            const Eigen::MatrixXd u = Columns(commands, "predict: commands", z.cols(), g.model.command_dim());
+            py::gil_scoped_release release;
+            const Eigen::MatrixXd a = g.model.PredictBatch(k, z, u);
+            py::gil_scoped_acquire acquire;
+            return Rows(a);
+          }, py::arg("states"), py::arg("commands"), py::arg("operator"), "g_k(z, u): (N, dim a)")
+      .def("log_likelihood", [](const PyHabits& g, const DoubleArray& states, const DoubleArray& commands,
+                                const DoubleArray& actions, const py::object& op) -> py::array_t<double> {
+            const Eigen::MatrixXd z = Columns(states, "log_likelihood: states", -1, g.model.state_dim());
+            const Eigen::MatrixXd u = Columns(commands, "log_likelihood: commands", z.cols(), g.model.command_dim());
+            const Eigen::MatrixXd a = Columns(actions, "log_likelihood: actions", z.cols(), g.model.action_dim());
+            if (!op.is_none()) {
+              const int k = OperatorArgument(op);
+              py::gil_scoped_release release;
+              const Eigen::VectorXd l = g.model.LogLikelihood(k, z, u, a);
+              py::gil_scoped_acquire acquire;
+              return Vector(l);
+            }
+            // Every operator's: (N, K), the layout posterior_metrics takes per trial.
+            Eigen::MatrixXd l(g.model.num_operators(), z.cols());
+            {
+              py::gil_scoped_release release;
+              for (int k = 0; k < g.model.num_operators(); ++k) l.row(k) = g.model.LogLikelihood(k, z, u, a).transpose();
+            }
+            return Rows(l);
+          }, py::arg("states"), py::arg("commands"), py::arg("actions"), py::arg("operator") = py::none(),
+           "log N(a; g_k(z, u), S_k) per row, constants kept: (N,) for one operator, (N, K) for all (operator=None)")
+      .def("fit_noise", [](const PyHabits& g, const DoubleArray& states, const DoubleArray& commands,
+                           const DoubleArray& actions, const py::object& op) {
+            const int k = OperatorArgument(op);
+            const Eigen::MatrixXd z = Columns(states, "fit_noise: states", -1, g.model.state_dim());
+            const Eigen::MatrixXd u = Columns(commands, "fit_noise: commands", z.cols(), g.model.command_dim());
+            const Eigen::MatrixXd a = Columns(actions, "fit_noise: actions", z.cols(), g.model.action_dim());
+            PyHabits out = g;
+            out.model.set_noise(k, models::DiagonalGaussian::FitToResiduals(g.model.PredictBatch(k, z, u) - a));
+            return out;
+          }, py::arg("states"), py::arg("commands"), py::arg("actions"), py::arg("operator"),
+           "A copy with operator k's noise_sigma fitted on these (held-out) samples, as hpn's training fits it.")
+      .def("__repr__", [](const PyHabits& g) {
+        return std::string("<hpn.HabitModel ") + (g.model.pooled() ? "pooled" : "per operator") + ": " +
+               std::to_string(g.model.num_operators()) + " operators, state " + std::to_string(g.model.state_dim()) +
+               ", command " + std::to_string(g.model.command_dim()) + ", action " + std::to_string(g.model.action_dim()) + ">";
+      });
+
+  // Options left None take hpn's defaults (those of hpn train's flags).
+  const auto none = py::none();
+  m.def("train_dynamics", &TrainDynamics, py::arg("data"), py::kw_only(), py::arg("model") = none,
+        py::arg("hidden") = none, py::arg("activation") = none, py::arg("hinge") = none,
+        py::arg("hinge_margin") = none, py::arg("exclude_operator") = none, py::arg("seed") = none,
+        py::arg("epochs") = none, py::arg("batch_size") = none, py::arg("lr") = none, py::arg("validation") = none,
+        py::arg("patience") = none, py::arg("quiet") = false,
+        "Trains f as hpn train dynamics does: the same options as keyword arguments (model linear|mlp|residual, "
+        "hidden widths, activation, hinge, hinge_margin, exclude_operator, seed, epochs, batch_size, lr, "
+        "validation, patience), the same defaults, the same model for the same seed; a progress bar on stderr "
+        "unless quiet.");
+  m.def("train_habit", &TrainHabit, py::arg("data"), py::kw_only(), py::arg("pooled") = false,
+        py::arg("hidden") = none, py::arg("activation") = none, py::arg("seed") = none, py::arg("epochs") = none,
+        py::arg("batch_size") = none, py::arg("lr") = none, py::arg("validation") = none,
+        py::arg("patience") = none, py::arg("quiet") = false,
+        "Trains per-operator (or pooled) habit models as hpn train habit does (same options and defaults).");
+}
+
+}  // namespace hpn::python

@@ -1,0 +1,106 @@
+"""Reverse scoring from Python: hpn's scorer on hpn models (``score``), and hpn's
+posterior analysis of log-likelihoods computed with any model (``posterior_metrics``).
+
+Both return a report as a dict with the keys and nesting of ``hpn score``'s JSON report
+(docs/method.md): ``r["mass_gt"]["correct_habit"]``, ``r["mass_lift"]``,
+``r["habit_specific_lift"]``, ``r["win_rate"]``, ``r["win_matrix"]``, ``r["top1"]``, ...
+"""
+import os
+
+import numpy as np
+
+from . import _hpn
+
+
+def _load(value, kind):
+    """A dataset or model given as an object or a path, and the path for the report."""
+    if isinstance(value, (str, os.PathLike)):
+        loader = {"data": _hpn.read_dataset, "dynamics": _hpn.DynamicsModel.load,
+                  "habits": _hpn.HabitModel.load}[kind]
+        return loader(value), os.fspath(value)
+    return value, "<memory>"
+
+
+def score(data, dynamics, habits, *, pooled_habits=None, seeds=(0,), quiet=False, **options):
+    """Scores candidate pasts of ``data``'s transitions with f and g, as ``hpn score``.
+
+    data, dynamics, habits and pooled_habits are hpn objects (Dataset, DynamicsModel,
+    HabitModel) or paths to their files. ``options`` are hpn score's flags as keyword
+    arguments, dashes as underscores, with hpn's defaults where not given: candidates,
+    generators (a comma list or a sequence), trials, lam (``--lambda``), precision,
+    chunk, ambiguity_scale, other_operator_draws, map_lambda, map_prior_sigma,
+    neighbour_tries, feasible_probability, solver_iterations, bootstrap,
+    interval_level. Returns the report (kind "score") as a dict; a progress bar on
+    stderr unless quiet.
+    """
+    data, data_path = _load(data, "data")
+    dynamics, dynamics_path = _load(dynamics, "dynamics")
+    habits, habits_path = _load(habits, "habits")
+    pooled_path = ""
+    if pooled_habits is not None:
+        pooled_habits, pooled_path = _load(pooled_habits, "habits")
+    if isinstance(options.get("generators"), (list, tuple)):
+        options["generators"] = ",".join(options["generators"])
+    known = ("candidates", "generators", "trials", "lam", "precision", "chunk", "ambiguity_scale",
+             "other_operator_draws", "map_lambda", "map_prior_sigma", "neighbour_tries",
+             "feasible_probability", "solver_iterations", "bootstrap", "interval_level")
+    unknown = sorted(set(options) - set(known))
+    if unknown:
+        raise TypeError(f"score: unknown option(s) {', '.join(unknown)} (known: {', '.join(known)})")
+    sources = {"data": data_path, "dynamics": dynamics_path, "habits": habits_path,
+               "pooled_habits": pooled_path}
+    return _hpn._score(data, dynamics, habits, pooled_habits, sources, list(seeds), quiet=quiet,
+                       **{key: options.get(key) for key in known})
+
+
+def posterior_metrics(log_physics, log_habit, true_index, operator, *, log_pooled=None,
+                      mahalanobis2=None, generator=None, episode=None, lam=1.0, state_dim=None,
+                      feasible_probability=0.99, bootstrap=1000, interval_level=0.95):
+    """hpn's posterior metrics of candidate pasts scored by any model.
+
+    T trials, each a candidate set of M pasts with the truth at ``true_index[t]``:
+
+      log_physics   (T, M)     l_phys = log p(z' | z_m, a_m) of each candidate
+      log_habit     (T, M, K)  l_hab = log p(a_m | z_m, u, operator k), every operator k
+      true_index    (T,)       the truth's slot
+      operator      (T,)       the true operator, in 0..K-1
+      log_pooled    (T, M)     a pooled prior's l_hab (gives habit_specific_lift)
+      mahalanobis2  (T, M)     f's squared Mahalanobis distances |(f(z, a) - z') / sigma|^2
+                               (gives gt_feasible and effective_chance; needs state_dim)
+      generator     (T, M)     each slot's generator label (str or int; the truth's slot
+                               is ignored): gives by_generator, each generator's
+                               candidates scored with the truth
+      episode       (T,)       each trial's episode: gives operator identification
+                               (argmax_k of the summed l_hab(m*; k) over an episode's
+                               trials) and bootstrap intervals over episodes (without it
+                               each trial is resampled alone)
+
+    p_P(m) = softmax_m (l_phys + lam * l_hab) per prior P, as hpn's scorer. Returns the
+    report (kind "posterior_metrics") as a dict with hpn score's keys and nesting.
+    Raises ValueError naming the trial and candidate for NaN, Inf or sizes that disagree.
+    """
+    log_physics = np.asarray(log_physics, dtype=np.float64)
+    true_index = np.asarray(true_index)
+    codes, names = None, []
+    if generator is not None:
+        labels = np.asarray(generator)
+        if labels.shape != log_physics.shape:
+            raise ValueError(f"posterior_metrics: generator is {labels.shape}, but must be "
+                             f"{log_physics.shape} like log_physics")
+        if true_index.shape != (labels.shape[0],):
+            raise ValueError(f"posterior_metrics: true_index is {true_index.shape}, but must be "
+                             f"({labels.shape[0]},): one per trial")
+        # Generators in order of first appearance; the truth's slot belongs to none.
+        truth = np.zeros(labels.shape, dtype=bool)
+        truth[np.arange(labels.shape[0]), true_index] = True
+        codes = np.full(labels.shape, -1, dtype=np.int64)
+        for label in labels[~truth]:
+            if str(label) not in names:
+                names.append(str(label))
+        index = {name: i for i, name in enumerate(names)}
+        for (t, m), label in np.ndenumerate(labels):
+            if not truth[t, m]:
+                codes[t, m] = index[str(label)]
+    return _hpn._posterior_metrics(log_physics, log_habit, true_index, operator, log_pooled,
+                                   mahalanobis2, codes, names, episode, lam, state_dim,
+                                   feasible_probability, bootstrap, interval_level)

@@ -1,0 +1,132 @@
+"""Reverse scoring from Python: hpn.score is hpn score, and hpn.posterior_metrics gives
+hpn's posterior figures for log-likelihoods computed outside hpn (here: numpy, checked
+against a re-implementation of the definitions in docs/method.md)."""
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import hpn
+
+
+def candidate_sets(test, rng, num_trials=40, num_candidates=6):
+    """Per trial: the truth at a random slot, other transitions' (z, a) ("dataset") and
+    the truth's z with other actions ("shuffled"), all for the truth's z' and u."""
+    n = len(test)
+    targets = rng.choice(n, num_trials, replace=False)
+    z = np.empty((num_trials, num_candidates, 7))
+    a = np.empty_like(z)
+    labels = np.empty((num_trials, num_candidates), dtype=object)
+    true_index = rng.integers(0, num_candidates, num_trials)
+    for t, target in enumerate(targets):
+        for m in range(num_candidates):
+            if m == true_index[t]:
+                z[t, m], a[t, m], labels[t, m] = test.states[target], test.actions[target], "truth"
+            elif m % 2:
+                other = rng.integers(n)
+                z[t, m], a[t, m], labels[t, m] = test.states[other], test.actions[other], "dataset"
+            else:
+                z[t, m], a[t, m], labels[t, m] = test.states[target], test.actions[rng.integers(n)], "shuffled"
+    return targets, z, a, labels, true_index
+
+
+def log_likelihoods(f, g, pooled, test, targets, z, a):
+    t_count, m_count, _ = z.shape
+    zn = np.repeat(test.next_states[targets], m_count, axis=0)
+    u = np.repeat(test.commands[targets], m_count, axis=0)
+    flat_z, flat_a = z.reshape(-1, 7), a.reshape(-1, 7)
+    log_physics = f.log_likelihood(flat_z, flat_a, zn).reshape(t_count, m_count)
+    log_habit = g.log_likelihood(flat_z, u, flat_a).reshape(t_count, m_count, -1)
+    log_pooled = pooled.log_likelihood(flat_z, u, flat_a, "any").reshape(t_count, m_count)
+    d2 = f.mahalanobis2(flat_z, flat_a, zn).reshape(t_count, m_count)
+    return log_physics, log_habit, log_pooled, d2
+
+
+def softmax(x):
+    e = np.exp(x - x.max(-1, keepdims=True))
+    return e / e.sum(-1, keepdims=True)
+
+
+def test_posterior_metrics_follow_their_definitions(world, trained, report_problems, tmp_path):
+    _, test = world
+    f, g, pooled = trained
+    rng = np.random.default_rng(4)
+    targets, z, a, labels, true_index = candidate_sets(test, rng)
+    log_physics, log_habit, log_pooled, d2 = log_likelihoods(f, g, pooled, test, targets, z, a)
+    operator = test.operator[targets]
+    lam = 0.7
+    r = hpn.posterior_metrics(log_physics, log_habit, true_index, operator, log_pooled=log_pooled,
+                              mahalanobis2=d2, generator=labels, episode=test.episode[targets], lam=lam,
+                              state_dim=7)
+    rows = np.arange(len(targets))
+    mass = lambda scores: softmax(scores)[rows, true_index]  # noqa: E731
+    physics = mass(log_physics)
+    every = np.stack([mass(log_physics + lam * log_habit[:, :, k]) for k in range(3)], axis=1)
+    correct = every[rows, operator]
+    wrong = (every.sum(1) - correct) / 2
+    assert r["mass_gt"]["physics_only"] == pytest.approx(physics.mean(), abs=1e-12)
+    assert r["mass_gt"]["correct_habit"] == pytest.approx(correct.mean(), abs=1e-12)
+    assert r["mass_gt"]["wrong_habit"] == pytest.approx(wrong.mean(), abs=1e-12)
+    assert r["mass_gt"]["pooled_habit"] == pytest.approx(mass(log_physics + lam * log_pooled).mean(), abs=1e-12)
+    assert r["mass_lift"] == pytest.approx(correct.mean() - physics.mean(), abs=1e-12)
+    wins = (correct[:, None] > every).sum(1) + 0.5 * ((correct[:, None] == every).sum(1) - 1)
+    assert r["win_rate"] == pytest.approx(wins.mean() / 2, abs=1e-12)
+    assert r["top1"]["physics_only"] == pytest.approx((log_physics.argmax(1) == true_index).mean())
+    chi2 = 18.475307  # chi2_{7, 0.99}
+    inside = (d2 <= chi2) | (np.arange(d2.shape[1]) == true_index[:, None])
+    assert r["effective_chance"] == pytest.approx((1 / inside.sum(1)).mean(), abs=1e-9)
+    # One generator's candidates with the truth, renormalised over those.
+    keep = (labels == "shuffled") | (labels == "truth")
+    shuffled = [softmax(log_physics[t, keep[t]])[list(np.flatnonzero(keep[t])).index(true_index[t])]
+                for t in rows]
+    assert set(r["by_generator"]) == {"dataset", "shuffled"}
+    assert r["by_generator"]["shuffled"]["mass_gt"]["physics_only"] == pytest.approx(np.mean(shuffled), abs=1e-12)
+    assert r["operator_identification"]["num_episodes"] == len(set(test.episode[targets]))
+    path = tmp_path / "metrics.json"
+    path.write_text(json.dumps(r))
+    assert report_problems(path) == []
+
+
+def test_posterior_metrics_refuse_bad_input(world):
+    log_physics = np.zeros((3, 4))
+    log_habit = np.zeros((3, 4, 2))
+    with pytest.raises(ValueError, match=r"log_habit is \(3, 4, 2\)"):
+        hpn.posterior_metrics(np.zeros((3, 5)), log_habit, [0, 0, 0], [0, 0, 0])
+    bad = log_physics.copy()
+    bad[2, 1] = np.nan
+    with pytest.raises(ValueError, match="trial 2, candidate 1"):
+        hpn.posterior_metrics(bad, log_habit, [0, 0, 0], [0, 0, 0])
+    with pytest.raises(ValueError, match="state_dim"):
+        hpn.posterior_metrics(log_physics, log_habit, [0, 0, 0], [0, 0, 0], mahalanobis2=np.ones((3, 4)))
+    with pytest.raises(ValueError, match="operator of trial 1"):
+        hpn.posterior_metrics(log_physics, log_habit, [0, 0, 0], [0, 2, 0])
+    with pytest.raises(ValueError, match="true_index of trial 0"):
+        hpn.posterior_metrics(log_physics, log_habit, [4, 0, 0], [0, 0, 0])
+
+
+def test_score_is_the_clis_report(world, trained, tool, tmp_path, report_problems):
+    """hpn.score on the files hpn score reads writes the CLI's report, figure for figure."""
+    _, test = world
+    f, _, _ = trained
+    hpn.write_dataset(test, tmp_path / "test.h5")
+    f.save(tmp_path / "f.json")
+    _, g, pooled = trained
+    g.save(tmp_path / "g.json")
+    pooled.save(tmp_path / "pooled.json")
+    files = [str(tmp_path / name) for name in ("test.h5", "f.json", "g.json", "pooled.json")]
+    subprocess.run([tool, "score", "--data", files[0], "--dynamics", files[1], "--habits", files[2],
+                    "--pooled-habits", files[3], "--candidates", "8", "--trials", "60", "--seeds", "0,1",
+                    "--lambda", "0.5", "--out", str(tmp_path / "cli.json"), "-q"], check=True)
+    cli = json.loads((tmp_path / "cli.json").read_text())
+    mine = hpn.score(*files[:3], pooled_habits=files[3], candidates=8, trials=60, seeds=[0, 1], lam=0.5,
+                     quiet=True)
+    (tmp_path / "python.json").write_text(json.dumps(mine))
+    assert report_problems(tmp_path / "python.json") == []
+    assert mine["command"] == "python hpn.score" and cli["command"] == "score"
+    del mine["command"], cli["command"]
+    assert mine == cli
+    with pytest.raises(TypeError, match="unknown option"):
+        hpn.score(*files[:3], candidate=8)
+    with pytest.raises(ValueError, match="generator"):
+        hpn.score(*files[:3], generators="dataset,lucky", quiet=True)
