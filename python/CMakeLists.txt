@@ -27,7 +27,7 @@ install(FILES ${HPN_PYTHON_SOURCES} DESTINATION ${HPN_PYTHON_INSTALL_DIR}/hpn)
 
 if(HPN_BUILD_TESTS)
   add_test(NAME python_tests
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)  # -rs: say why a test skipped
   set_tests_properties(python_tests PROPERTIES LABELS python
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};HPN_TOOL=$<TARGET_FILE:hpn_tool>")
 endif()

@@ -3,13 +3,17 @@
 # A no-op (seconds) when everything is present. Needs root for apt-get.
 #   --with-fuzz   also clang 16, its libFuzzer/sanitizer runtimes and OpenMP (which
 #                 SUNDIALS' CMake config asks of the compiler), for `make fuzz`
+#   --with-torch  also PyTorch (python3-torch), for the Python module's torch converters'
+#                 tests and the Python notebooks (without it those tests say they skipped)
 set -euo pipefail
 
 with_fuzz=0
+with_torch=0
 for arg in "$@"; do
   case "$arg" in
     --with-fuzz) with_fuzz=1 ;;
-    *) echo "install_deps.sh: unknown option '$arg' (known: --with-fuzz)" >&2; exit 2 ;;
+    --with-torch) with_torch=1 ;;
+    *) echo "install_deps.sh: unknown option '$arg' (known: --with-fuzz, --with-torch)" >&2; exit 2 ;;
   esac
 done
 
@@ -29,6 +33,10 @@ PACKAGES=(
 # GCC has no libFuzzer: the fuzz build (build-fuzz/) uses clang 16.
 if [ "$with_fuzz" -eq 1 ]; then
   PACKAGES+=(clang-16 libclang-rt-16-dev libomp-16-dev)
+fi
+
+if [ "$with_torch" -eq 1 ]; then
+  PACKAGES+=(python3-torch)
 fi
 
 missing=()
