@@ -12,6 +12,8 @@ add_library(hpn
   progress.cc
   report.cc
   rng.cc
+  robomimic_import.cc
+  robomimic_layout.cc
   split.cc
   statistics.cc
 )

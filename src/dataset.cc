@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <string>
 
 #include "hpn/error.h"
@@ -199,6 +200,34 @@ void CheckObservations(const ObservationMetadata& o, const std::string& source) 
 
 }  // namespace
 
+namespace {
+
+// Every mask names episodes of the dataset, each once.
+void CheckMasks(const Dataset& dataset, const std::string& source) {
+  if (dataset.metadata.masks.empty()) return;
+  std::set<int64_t> ids;
+  for (const Episode& e : dataset.episodes) ids.insert(e.episode_id);
+  for (const auto& [name, members] : dataset.metadata.masks) {
+    if (name.empty() || name.find('/') != std::string::npos) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source, "mask/" + name},
+                         "a mask's name must be non-empty and without '/'");
+    }
+    std::set<int64_t> seen;
+    for (const int64_t id : members) {
+      if (!ids.count(id)) {
+        throw DatasetError(DatasetErrorKind::kUnknownId, {source, "mask/" + name, id, std::nullopt},
+                           "the mask names episode " + std::to_string(id) + ", which the dataset does not have");
+      }
+      if (!seen.insert(id).second) {
+        throw DatasetError(DatasetErrorKind::kCorrupted, {source, "mask/" + name, id, std::nullopt},
+                           "the mask names the episode twice");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 void ValidateDataset(const Dataset& dataset, const std::string& source) {
   const DatasetMetadata& m = dataset.metadata;
   if (m.format_version < 1 || m.format_version > kDatasetFormatVersion) {
@@ -271,6 +300,7 @@ void ValidateDataset(const Dataset& dataset, const std::string& source) {
                                                                   : std::nullopt,
                 source);
   }
+  CheckMasks(dataset, source);
 }
 
 }  // namespace hpn

@@ -2,6 +2,7 @@
 #include <H5Cpp.h>
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "hpn/error.h"
 #include "hdf5_observations.h"
 #include "metadata_json.h"
+#include "robomimic_layout.h"
 
 namespace hpn {
 
@@ -73,6 +75,8 @@ void WriteFile(const Dataset& d, const std::filesystem::path& path, const std::s
       WriteEpisodeFrames(obs, camera, f, o.nuisance_names);
     }
   }
+  WriteRobomimicView(data, d);
+  WriteMasks(root, d);
 }
 
 // ---- reading ---------------------------------------------------------------------
@@ -144,9 +148,13 @@ class Reader : public hdf5::FieldReader {
                              std::to_string(num_groups) + " groups");
     }
     d.episodes.reserve(num_episodes);
+    std::map<std::string, int64_t> episode_of_demo;
     for (int64_t i = 0; i < num_episodes; ++i) {
-      d.episodes.push_back(ReadEpisode(data, "demo_" + std::to_string(i), m));
+      const std::string demo = "demo_" + std::to_string(i);
+      d.episodes.push_back(ReadEpisode(data, demo, m));
+      episode_of_demo[demo] = d.episodes.back().episode_id;
     }
+    m.masks = ReadMasks(*this, root, episode_of_demo);
     return d;
   }
 

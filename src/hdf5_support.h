@@ -167,7 +167,9 @@ class FieldReader {
       }
       const H5::StrType file_type = attribute.getStrType();
       if (file_type.isVariableStr()) {
-        const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+        // The file's character set (h5py writes UTF-8): HDF5 converts no other.
+        H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+        type.setCset(file_type.getCset());
         char* text = nullptr;
         attribute.read(type, &text);
         std::string value = text ? text : "";
@@ -176,7 +178,10 @@ class FieldReader {
       }
       Charge(name, static_cast<int64_t>(file_type.getSize()), 1);
       std::string value(file_type.getSize(), '\0');
-      attribute.read(H5::StrType(H5::PredType::C_S1, value.size()), value.data());
+      H5::StrType type(H5::PredType::C_S1, value.size());
+      type.setCset(file_type.getCset());
+      type.setStrpad(file_type.getStrpad());
+      attribute.read(type, value.data());
       value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
       return value;
     });

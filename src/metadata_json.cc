@@ -9,7 +9,7 @@
 namespace hpn::internal {
 
 nlohmann::json MetadataToJson(const DatasetMetadata& m) {
-  return {
+  nlohmann::json j = {
       {"format_version", m.format_version},
       {"world", m.world},
       {"seed", m.seed},
@@ -25,6 +25,8 @@ nlohmann::json MetadataToJson(const DatasetMetadata& m) {
       {"task_names", m.task_names},
       {"world_config", m.world_config_json},
   };
+  if (!m.masks.empty()) j["masks"] = m.masks;
+  return j;
 }
 
 namespace {
@@ -74,6 +76,7 @@ DatasetMetadata MetadataFromJson(const nlohmann::json& json, const std::string& 
   m.operator_names = Get<Names>(json, "operator_names", source);
   m.task_names = Get<Names>(json, "task_names", source);
   m.world_config_json = Get<std::string>(json, "world_config", source);
+  if (json.contains("masks")) m.masks = Get<std::map<std::string, std::vector<int64_t>>>(json, "masks", source);
   return m;
 }
 

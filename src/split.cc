@@ -25,8 +25,16 @@ int64_t GroupOf(const Episode& e, SplitAxis axis) {
 Dataset Filter(const Dataset& dataset, const std::function<bool(const Episode&)>& keep) {
   Dataset out;
   out.metadata = dataset.metadata;
+  std::set<int64_t> kept;
   for (const Episode& e : dataset.episodes) {
-    if (keep(e)) out.episodes.push_back(e);
+    if (keep(e)) {
+      out.episodes.push_back(e);
+      kept.insert(e.episode_id);
+    }
+  }
+  // Masks keep the episodes that are left.
+  for (auto& [name, members] : out.metadata.masks) {
+    std::erase_if(members, [&](int64_t id) { return !kept.count(id); });
   }
   return out;
 }

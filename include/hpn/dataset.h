@@ -19,6 +19,7 @@
 #define HPN_DATASET_H_
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,6 +66,9 @@ struct DatasetMetadata {
   std::vector<std::string> task_names;      // index = task id
   std::string world_config_json;   // the generator's full configuration, as JSON text
   ObservationMetadata observations;  // rendered frames in the file, if any
+  // Named subsets of the episodes (robomimic's filter keys, e.g. "train", "valid"): the
+  // episode ids of each. Written as the file's mask/ group; empty for most datasets.
+  std::map<std::string, std::vector<int64_t>> masks;
 
   int num_operators() const { return static_cast<int>(operator_names.size()); }
   int num_tasks() const { return static_cast<int>(task_names.size()); }

@@ -20,7 +20,13 @@
 //     obs/<camera>_rgb       (T + 1, H, W, 3)  uint8, one frame per chunk, gzip
 //     obs/<camera>_nuisance  (T + 1, P)        float64, attr names (P strings)
 //
-// The obs group and the root attributes cameras, image_height, image_width,
+//   /data                  attr env_args (JSON), and per demo rewards (0), dones (1 at
+//                          the last step), obs/state and next_obs/state (hard links to
+//                          states and next_states): what robomimic's tools read
+//   /mask/<name>           (n,) demo names of a named subset (DatasetMetadata::masks,
+//                          robomimic's filter keys), only where the dataset has masks
+//
+// (src/robomimic_layout.h says what each holds.) The obs group and the root attributes cameras, image_height, image_width,
 // nuisance_names and render_config are there only in a file with rendered frames
 // (hpn/observations.h: frame t shows z_t, frame t + 1 the next state). ReadDataset never
 // reads the frames, and a Dataset holds none: WriteDataset writes the transitions alone

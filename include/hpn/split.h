@@ -30,7 +30,8 @@ struct DatasetSplit {
 DatasetSplit Split(const Dataset& dataset, SplitAxis axis, double test_fraction,
                    uint64_t seed);
 
-// The episodes for which `keep` is true, with the same metadata.
+// The episodes for which `keep` is true, with the same metadata (masks keep the
+// episodes that are left).
 Dataset Filter(const Dataset& dataset, const std::function<bool(const Episode&)>& keep);
 
 }  // namespace hpn

@@ -9,6 +9,7 @@
 
 #include "hpn/dataset_io.h"
 #include "hpn/models/arm7_world.h"
+#include "hpn/robomimic_import.h"
 #include "hpn/models/stack_world.h"
 #include "hpn/split.h"
 #include "py_support.h"
@@ -115,6 +116,30 @@ PyDataset Generate(const std::string& world, uint64_t seed, std::optional<int> o
   throw std::invalid_argument("generate: world is '" + world + "', but must be arm7 or stack");
 }
 
+// operator_from: a demo attribute's name, "mask:TEXT", or a dict {demo: operator}.
+PyDataset ImportRobomimicFile(const std::filesystem::path& path, const std::vector<std::string>& state,
+                              std::optional<std::vector<std::string>> command, const py::object& operator_from,
+                              std::optional<double> dt) {
+  RobomimicImport options;
+  options.state_keys = state;
+  SetIfGiven(options.command_keys, command);
+  if (py::isinstance<py::dict>(operator_from)) {
+    for (const auto& [demo, op] : operator_from.cast<py::dict>()) {
+      options.operator_map[py::str(demo)] = py::str(op);
+    }
+  } else if (!operator_from.is_none()) {
+    const std::string text = operator_from.cast<std::string>();
+    if (text.rfind("mask:", 0) == 0) {
+      options.operator_mask_contains = text.substr(5);
+    } else {
+      options.operator_attribute = text;
+    }
+  }
+  options.dt = dt;
+  py::gil_scoped_release release;
+  return PyDataset(ImportRobomimic(path, options));
+}
+
 }  // namespace
 
 void BindDatasets(py::module_& m) {
@@ -140,6 +165,16 @@ void BindDatasets(py::module_& m) {
       .def_property_readonly("command_names", [](const PyDataset& d) { return d.dataset().metadata.command.names; })
       .def_property_readonly("operator_names", [](const PyDataset& d) { return d.dataset().metadata.operator_names; })
       .def_property_readonly("task_names", [](const PyDataset& d) { return d.dataset().metadata.task_names; })
+      .def_property_readonly("masks", [](const PyDataset& d) { return d.dataset().metadata.masks; },
+                             "named subsets of the episodes (robomimic's filter keys): {name: [episode ids]}")
+      .def("with_masks", [](const PyDataset& d, const std::map<std::string, std::vector<int64_t>>& masks) {
+             Dataset out = d.dataset();
+             out.metadata.masks = masks;
+             ValidateDataset(out, "<with_masks>");
+             return PyDataset(std::move(out));
+           }, py::arg("masks"),
+           "A copy whose masks are {name: [episode ids]} (written as the file's mask/ group, e.g. train / valid "
+           "for robomimic's tools).")
       .def("__len__", [](const PyDataset& d) { return d.dataset().num_transitions(); })
       .def("__repr__", [](const PyDataset& d) {
         const Dataset& ds = d.dataset();
@@ -175,6 +210,12 @@ void BindDatasets(py::module_& m) {
           WriteDataset(d.dataset(), path);
         },
         py::arg("dataset"), py::arg("path"), "Writes a dataset (.h5 or .csv), atomically.");
+  m.def("import_robomimic", &ImportRobomimicFile, py::arg("path"), py::kw_only(), py::arg("state"),
+        py::arg("command") = py::none(), py::arg("operator_from") = py::none(), py::arg("dt") = py::none(),
+        "A robomimic dataset as an hpn dataset, as hpn import robomimic: state and command are lists of demo "
+        "keys (\"obs/robot0_joint_pos\"); without command, u = [1]; operator_from is a demo attribute, "
+        "\"mask:TEXT\" (the filter keys containing TEXT) or a dict {demo: operator}; dt defaults to 1 / "
+        "env_args' control_freq.");
   m.def("generate", &Generate, py::arg("world") = "arm7", py::kw_only(), py::arg("seed") = 0,
         py::arg("operators") = py::none(), py::arg("tasks") = py::none(), py::arg("episodes") = py::none(),
         py::arg("steps") = py::none(),

@@ -16,16 +16,17 @@ Datasets, models and scoring, numpy-first: arrays are (N, D), one row per sample
     f.predict(states, actions); g.log_likelihood(states, commands, actions)   # (N, K)
     f.save("f.json"); hpn.DynamicsModel.load("f.json")
     hpn.models.from_torch(net, kind="residual", ...); hpn.models.to_torch(f)
+    demos = hpn.import_robomimic("low_dim.hdf5", state=["obs/robot0_joint_pos"])
 
 Fields of a Dataset are read-only views. Errors in files are hpn.DatasetError (a
 ValueError) with the message the CLI prints; bad arguments are ValueError. Long calls
 release the GIL and show a progress bar on stderr unless quiet=True.
 """
-from ._hpn import (Dataset, DatasetError, DynamicsModel, HabitModel, generate, read_dataset,
-                   train_dynamics, train_habit, write_dataset)
+from ._hpn import (Dataset, DatasetError, DynamicsModel, HabitModel, generate, import_robomimic,
+                   read_dataset, train_dynamics, train_habit, write_dataset)
 from . import models
 from .scoring import posterior_metrics, score
 
-__all__ = ["Dataset", "DatasetError", "DynamicsModel", "HabitModel", "generate", "models",
+__all__ = ["Dataset", "DatasetError", "DynamicsModel", "HabitModel", "generate", "import_robomimic", "models",
            "posterior_metrics", "read_dataset", "score", "train_dynamics", "train_habit",
            "write_dataset"]

@@ -12,6 +12,7 @@ add_executable(hpn_tool
   flow_model_commands.cc
   flow_experiment_commands.cc
   generate_command.cc
+  import_command.cc
   info_command.cc
   intervene_command.cc
   operator_readout_commands.cc

@@ -11,6 +11,7 @@ namespace hpn::cli {
 using Args = std::vector<std::string>;
 
 int RunGenerate(const Args& args);
+int RunImport(const Args& args);
 int RunInfo(const Args& args);
 int RunDemo(const Args& args);
 int RunTrain(const Args& args);

@@ -26,6 +26,7 @@ const std::map<std::string, Command>& Commands() {
       {"flow", {hpn::cli::RunFlow, "flows: toy, train, sample, logp, physics, adapt (OT-CFM, CVODE)"}},
       {"fingerprint", {hpn::cli::RunFingerprint, "classify operators from habit residuals per phase (+ scramble)"}},
       {"generate", {hpn::cli::RunGenerate, "generate a dataset from a world (arm7)"}},
+      {"import", {hpn::cli::RunImport, "import a robomimic dataset (HDF5) as an hpn dataset"}},
       {"info", {hpn::cli::RunInfo, "summarise a dataset file (.h5 or .csv)"}},
       {"intervene", {hpn::cli::RunIntervene, "f's error ratios: shuffle, mix, swap_user, zero actions"}},
       {"louo", {hpn::cli::RunLouo, "leave one operator out: f from others vs self vs a single other"}},
