@@ -1,5 +1,5 @@
 // The Python module `hpn` (its compiled part, hpn._hpn): datasets, models and scoring
-// as numpy arrays. Each binding file binds one part (bindings/).
+// as numpy arrays, and the hpn tool's commands in process. Each binding file binds one part (bindings/).
 //
 // Errors: hpn::DatasetError becomes hpn.DatasetError (a ValueError) with the message
 // the CLI prints after its "hpn <command>: error:" prefix; hpn's argument errors
@@ -15,4 +15,5 @@ PYBIND11_MODULE(_hpn, m) {
   hpn::python::BindDatasets(m);
   hpn::python::BindModels(m);
   hpn::python::BindScoring(m);
+  hpn::python::BindCommands(m);
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hpn/inference/flow_sampling.h"
 #include "hpn/internal/check.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
@@ -264,6 +265,64 @@ void BindModels(py::module_& m) {
                std::to_string(g.model.num_operators()) + " operators, state " + std::to_string(g.model.state_dim()) +
                ", command " + std::to_string(g.model.command_dim()) + ", action " + std::to_string(g.model.action_dim()) + ">";
       });
+
+  py::class_<models::FlowModel>(m, "FlowModel",
+                                "A flow model (hpn flow train): an OT-CFM / I-CFM velocity field integrated with "
+                                "CVODE, for samples and exact log-densities. Conditional flows take one condition "
+                                "row per sample.")
+      .def_static("load", [](const std::filesystem::path& path) {
+            py::gil_scoped_release release;
+            return models::LoadFlowModel(path);
+          }, py::arg("path"))
+      .def_property_readonly("state_dim", [](const models::FlowModel& f) { return f.field.state_dim(); })
+      .def_property_readonly("condition_dim", [](const models::FlowModel& f) { return f.field.condition_dim(); })
+      .def("sample", [](const models::FlowModel& f, std::optional<int> count, std::optional<DoubleArray> conditions,
+                        uint64_t seed, const std::string& method, double rtol, double atol) {
+            Eigen::MatrixXd c(0, count.value_or(0));
+            if (f.field.condition_dim() > 0) {
+              if (!conditions) throw std::invalid_argument("sample: a conditional flow needs conditions (N, dim c)");
+              c = Columns(*conditions, "sample: conditions", -1, f.field.condition_dim());
+            } else if (conditions) {
+              throw std::invalid_argument("sample: an unconditional flow takes no conditions");
+            } else if (!count || *count < 1) {
+              throw std::invalid_argument("sample: give count >= 1 for an unconditional flow");
+            }
+            inference::OdeOptions ode{inference::ParseOdeMethod(method), rtol, atol};
+            ode.Validate();
+            Eigen::MatrixXd samples;
+            {
+              py::gil_scoped_release release;
+              std::mt19937_64 rng(seed);  // as hpn flow sample: the same seed, the same samples
+              const Eigen::MatrixXd x0 = models::SampleSource(f, static_cast<int>(c.cols()), rng);
+              inference::SampleFlow(f, x0, c, ode, &samples);
+            }
+            return Rows(samples);
+          }, py::kw_only(), py::arg("count") = py::none(), py::arg("conditions") = py::none(), py::arg("seed") = 0,
+           py::arg("method") = "adams", py::arg("rtol") = 1e-5, py::arg("atol") = 1e-5,
+           "Samples (N, d): count of them for an unconditional flow, one per condition row otherwise (as hpn flow "
+           "sample, the same seed gives the same samples).")
+      .def("logp", [](const models::FlowModel& f, const DoubleArray& points, std::optional<DoubleArray> conditions,
+                      const std::string& method, double rtol, double atol, const std::string& trace, uint64_t seed) {
+            const Eigen::MatrixXd y = Columns(points, "logp: points", -1, f.field.state_dim());
+            Eigen::MatrixXd c(0, y.cols());
+            if (f.field.condition_dim() > 0) {
+              if (!conditions) throw std::invalid_argument("logp: a conditional flow needs conditions (N, dim c)");
+              c = Columns(*conditions, "logp: conditions", y.cols(), f.field.condition_dim());
+            }
+            inference::FlowDensityOptions density;
+            density.ode = {inference::ParseOdeMethod(method), rtol, atol};
+            density.ode.Validate();
+            density.trace = inference::ParseTraceEstimator(trace);
+            density.seed = seed;
+            Eigen::VectorXd log_p;
+            {
+              py::gil_scoped_release release;
+              inference::FlowLogDensity(f, y, c, density, &log_p);
+            }
+            return Vector(log_p);
+          }, py::arg("points"), py::kw_only(), py::arg("conditions") = py::none(), py::arg("method") = "adams",
+           py::arg("rtol") = 1e-5, py::arg("atol") = 1e-5, py::arg("trace") = "exact", py::arg("seed") = 0,
+           "Exact log-densities log p(y | c), (N,) (trace exact, or hutchinson with probes from seed).");
 
   // Options left None take hpn's defaults (those of hpn train's flags).
   const auto none = py::none();

@@ -18,15 +18,22 @@ Datasets, models and scoring, numpy-first: arrays are (N, D), one row per sample
     hpn.models.from_torch(net, kind="residual", ...); hpn.models.to_torch(f)
     demos = hpn.import_robomimic("low_dim.hdf5", state=["obs/robot0_joint_pos"])
 
+    flow = hpn.FlowModel.load("flow.json")                  # hpn flow train's model
+    x = flow.sample(count=1000, seed=0); flow.logp(x)
+
+    # Every study of the CLI, in process, its report as a dict:
+    hpn.run("intervene", data="test.h5", dynamics="f.json")["ratios"]["shuffle"]
+
 Fields of a Dataset are read-only views. Errors in files are hpn.DatasetError (a
 ValueError) with the message the CLI prints; bad arguments are ValueError. Long calls
 release the GIL and show a progress bar on stderr unless quiet=True.
 """
-from ._hpn import (Dataset, DatasetError, DynamicsModel, HabitModel, generate, import_robomimic,
+from ._hpn import (Dataset, DatasetError, DynamicsModel, FlowModel, HabitModel, generate, import_robomimic,
                    read_dataset, train_dynamics, train_habit, write_dataset)
 from . import models
+from .commands import run
 from .scoring import posterior_metrics, score
 
-__all__ = ["Dataset", "DatasetError", "DynamicsModel", "HabitModel", "generate", "import_robomimic", "models",
-           "posterior_metrics", "read_dataset", "score", "train_dynamics", "train_habit",
+__all__ = ["Dataset", "DatasetError", "DynamicsModel", "FlowModel", "HabitModel", "generate", "import_robomimic", "models",
+           "posterior_metrics", "read_dataset", "run", "score", "train_dynamics", "train_habit",
            "write_dataset"]

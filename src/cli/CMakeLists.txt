@@ -1,8 +1,10 @@
-# The hpn command-line tool: argument parsing and one study call per command.
+# The hpn command-line tool: argument parsing and one study call per command. The
+# commands are a library (position-independent: the Python module runs them too), the
+# tool its main().
 
-add_executable(hpn_tool
-  main.cc
+add_library(hpn_cli STATIC
   adapt_command.cc
+  command_table.cc
   rollout_command.cc
   assign_command.cc
   demo_command.cc
@@ -25,7 +27,12 @@ add_executable(hpn_tool
   scoring_summary.cc
   train_command.cc
 )
+set_target_properties(hpn_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(hpn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hpn_cli PUBLIC hpn hpn_models hpn_inference hpn_studies Boost::program_options
+  PRIVATE hpn_compile_options)
+hpn_precompile_headers(hpn_cli <boost/program_options.hpp>)
+
+add_executable(hpn_tool main.cc)
 set_target_properties(hpn_tool PROPERTIES OUTPUT_NAME hpn)
-target_link_libraries(hpn_tool PRIVATE hpn hpn_models hpn_inference hpn_studies Boost::program_options
-  hpn_compile_options)
-hpn_precompile_headers(hpn_tool <boost/program_options.hpp>)
+target_link_libraries(hpn_tool PRIVATE hpn_cli hpn_compile_options)

@@ -3,6 +3,7 @@
 #ifndef HPN_SRC_CLI_COMMANDS_H_
 #define HPN_SRC_CLI_COMMANDS_H_
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,17 @@ struct UsageError {
 // The (sub)command that is running ("flow sample"), for main()'s error prefix.
 void SetCurrentCommand(const std::string& command);
 const std::string& CurrentCommand();
+
+// The table of commands: name -> what runs it and its line in `hpn --help`.
+struct Command {
+  int (*run)(const Args&);
+  const char* summary;
+};
+const std::map<std::string, Command>& Commands();
+
+// Runs `hpn NAME ARGS...` in this process (the Python module's hpn.run): the command's
+// exit code; a bad command line throws UsageError, a library failure its exception.
+int RunCommand(const std::string& name, const Args& args);
 
 }  // namespace hpn::cli
 

@@ -1,0 +1,50 @@
+"""The CLI's commands from Python (hpn.run) and flows as numpy (hpn.FlowModel): the same
+reports and samples as the hpn tool, errors as Python exceptions."""
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import hpn
+
+
+def test_run_returns_the_commands_report(world, trained, tmp_path, report_problems):
+    _, test = world
+    f, _, _ = trained
+    hpn.write_dataset(test, tmp_path / "test.h5")
+    f.save(tmp_path / "f.json")
+    r = hpn.run("intervene", data=tmp_path / "test.h5", dynamics=tmp_path / "f.json", seeds=[0, 1])
+    assert r["hpn_format"] == "hpn.report.intervene" and r["num_seeds"] == 2
+    assert r["ratios"]["shuffle"] > 0
+    (tmp_path / "r.json").write_text(json.dumps(r))
+    assert report_problems(tmp_path / "r.json") == []
+    # A model-writing command returns None and leaves its file.
+    assert hpn.run("train dynamics", data=tmp_path / "test.h5", out=tmp_path / "f2.json", epochs=1,
+                   hidden=[8]) is None
+    assert hpn.DynamicsModel.load(tmp_path / "f2.json").state_dim == 7
+    with pytest.raises(ValueError, match=r"unrecognised option '--lr'.*hpn intervene --help"):
+        hpn.run("intervene", data=tmp_path / "test.h5", dynamics=tmp_path / "f.json", lr=3)
+    with pytest.raises(hpn.DatasetError, match="no such file"):
+        hpn.run("intervene", data=tmp_path / "none.h5", dynamics=tmp_path / "f.json")
+    with pytest.raises(ValueError, match="unknown command"):
+        hpn.run("teleport")
+
+
+def test_flow_samples_and_densities_match_the_cli(tmp_path, tool):
+    hpn.run("flow train", target="moons", iterations=60, hidden=[16, 16], out=tmp_path / "flow.json")
+    flow = hpn.FlowModel.load(tmp_path / "flow.json")
+    assert flow.state_dim == 2 and flow.condition_dim == 0
+    x = flow.sample(count=50, seed=3, rtol=1e-6, atol=1e-6)
+    subprocess.run([tool, "flow", "sample", "--model", str(tmp_path / "flow.json"), "--count", "50", "--seed", "3",
+                    "--rtol", "1e-6", "--atol", "1e-6", "--out", str(tmp_path / "x.csv"), "-q"], check=True)
+    np.testing.assert_allclose(x, np.loadtxt(tmp_path / "x.csv", delimiter=",", skiprows=1), rtol=0, atol=1e-12)
+    log_p = flow.logp(x)
+    subprocess.run([tool, "flow", "logp", "--model", str(tmp_path / "flow.json"), "--points", str(tmp_path / "x.csv"),
+                    "--out", str(tmp_path / "logp.csv"), "-q"], check=True)
+    cli = np.loadtxt(tmp_path / "logp.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(log_p, cli if cli.ndim == 1 else cli[:, -1], rtol=1e-9, atol=1e-9)
+    with pytest.raises(ValueError, match="count"):
+        flow.sample()
+    with pytest.raises(ValueError, match=r"points is \(4, 3\)"):
+        flow.logp(np.zeros((4, 3)))

@@ -1,0 +1,47 @@
+// The hpn tool's table of commands, shared by its main() and the Python module.
+#include "commands.h"
+
+namespace hpn::cli {
+
+namespace {
+
+std::string& Current() {
+  static std::string command;
+  return command;
+}
+
+}  // namespace
+
+const std::map<std::string, Command>& Commands() {
+  static const std::map<std::string, Command> commands = {
+      {"adapt", {RunAdapt, "adapt to a held-out operator: freeze, finetune, scratch or clone"}},
+      {"rollout", {RunRollout, "closed-loop episodes of the stack world: success of an adapted g"}},
+      {"assign", {RunAssign, "assign episodes to operators (Ipopt, soft weights)"}},
+      {"demo", {RunDemo, "run the main job on the embedded arm7 world"}},
+      {"flow", {RunFlow, "flows: toy, train, sample, logp, physics, adapt (OT-CFM, CVODE)"}},
+      {"fingerprint", {RunFingerprint, "classify operators from habit residuals per phase (+ scramble)"}},
+      {"generate", {RunGenerate, "generate a dataset from a world (arm7)"}},
+      {"import", {RunImport, "import a robomimic dataset (HDF5) as an hpn dataset"}},
+      {"info", {RunInfo, "summarise a dataset file (.h5 or .csv)"}},
+      {"intervene", {RunIntervene, "f's error ratios: shuffle, mix, swap_user, zero actions"}},
+      {"louo", {RunLouo, "leave one operator out: f from others vs self vs a single other"}},
+      {"multistep", {RunMultistep, "unrolled f: true vs shuffled action sequences at H steps"}},
+      {"pixel", {RunPixel, "pixels: train, eval, intervene, multistep, adapt, score (rendered frames, do(c))"}},
+      {"past", {RunPast, "MAP past (Ceres) or habit-likely feasible past (Ipopt)"}},
+      {"score", {RunScore, "posterior mass over candidate pasts under operator priors"}},
+      {"train", {RunTrain, "train dynamics f or habit models g on a dataset"}},
+  };
+  return commands;
+}
+
+int RunCommand(const std::string& name, const Args& args) {
+  const auto it = Commands().find(name);
+  if (it == Commands().end()) throw UsageError{name, "unknown command (see 'hpn --help')"};
+  SetCurrentCommand(it->first);
+  return it->second.run(args);
+}
+
+void SetCurrentCommand(const std::string& command) { Current() = command; }
+const std::string& CurrentCommand() { return Current(); }
+
+}  // namespace hpn::cli
