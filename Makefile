@@ -6,6 +6,7 @@
 #   make bench      build and run the Google Benchmark programs (Release)
 #   make long       the tests labelled `long`, which the default run skips
 #   make notebooks  run every notebook at its default size into notebooks_report/, with an index
+#   make notebooks-py  the Python notebooks (notebooks_py/, need PyTorch) into notebooks_report/
 #   make fuzz       build the libFuzzer targets (clang 16, ASan + UBSan) into build-fuzz/ and run
 #                   each for FUZZ_SECONDS; crash inputs are kept in fuzz/regressions/<target>/
 BUILD_DIR ?= build
@@ -17,7 +18,7 @@ NOTEBOOKS_DIR ?= notebooks_report
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build demo test sanitize bench long notebooks install clean fuzz
+.PHONY: all deps configure build demo test sanitize bench long notebooks notebooks-py install clean fuzz
 
 all: build
 
@@ -49,6 +50,11 @@ notebooks: build
 	done
 	@mv $(NOTEBOOKS_DIR)/index.md.tmp $(NOTEBOOKS_DIR)/index.md
 	@echo "wrote $(NOTEBOOKS_DIR)/index.md"
+
+notebooks-py: build
+	@for n in notebooks_py/*.py; do \
+	  PYTHONPATH=$(BUILD_DIR)/python /usr/bin/python3 $$n --seeds 0,1,2 --out $(NOTEBOOKS_DIR)/py_$$(basename $$n .py) || exit 1; \
+	done
 
 long: build
 	@cd $(BUILD_DIR) && ctest -j $(JOBS) --output-on-failure --label-regex long

@@ -63,12 +63,7 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   const CandidateScorer scorer(dynamics, habits, pooled, options.precision, options.physics);
   const FeasibleSet& feasible = sampler.feasible_set();
 
-  // Targets: a seeded sample of the test transitions.
-  std::vector<int64_t> targets(table.size());
-  std::iota(targets.begin(), targets.end(), 0);
-  std::mt19937_64 rng(DeriveSeed(options.seed, 0));
-  Shuffle(targets, rng);
-  targets.resize(std::min<int64_t>(options.num_trials, table.size()));
+  const std::vector<int64_t> targets = TrialTargets(table.size(), options);
   const int64_t num_trials = static_cast<int64_t>(targets.size());
   const int64_t num_chunks = (num_trials + options.chunk_size - 1) / options.chunk_size;
 
@@ -90,11 +85,10 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   std::mutex progress_mutex;
   int64_t done = 0;
   tbb::parallel_for(int64_t{0}, num_chunks, [&](int64_t c) {
-    std::mt19937_64 chunk_rng(DeriveSeed(options.seed, 1 + c));
     const int64_t first = c * options.chunk_size;
     const int64_t last = std::min(first + options.chunk_size, num_trials);
     const std::vector<int64_t> chunk_targets(targets.begin() + first, targets.begin() + last);
-    const std::vector<CandidateSet> sets = sampler.SampleChunk(chunk_targets, chunk_rng);
+    const std::vector<CandidateSet> sets = SampleTrialChunk(sampler, chunk_targets, c, options);
     Eigen::MatrixXd next(table.next_states.rows(), last - first), u(table.commands.rows(), last - first);
     std::vector<const CandidateSet*> pointers;
     for (int64_t i = 0; i < last - first; ++i) {
@@ -157,6 +151,41 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   result.physics_calibration = PhysicsCalibration(dynamics, table, feasible);
   result.ambiguity_radius = sampler.ambiguity_radius();
   return result;
+}
+
+std::vector<int64_t> TrialTargets(int64_t num_transitions, const ReverseScoringOptions& options) {
+  std::vector<int64_t> targets(num_transitions);
+  std::iota(targets.begin(), targets.end(), 0);
+  std::mt19937_64 rng(DeriveSeed(options.seed, 0));
+  Shuffle(targets, rng);
+  targets.resize(std::min<int64_t>(options.num_trials, num_transitions));
+  return targets;
+}
+
+std::vector<CandidateSet> SampleTrialChunk(const CandidateSampler& sampler, const std::vector<int64_t>& targets,
+                                           int64_t chunk, const ReverseScoringOptions& options) {
+  std::mt19937_64 rng(DeriveSeed(options.seed, 1 + chunk));
+  return sampler.SampleChunk(targets, rng);
+}
+
+DrawnTrials DrawTrials(const CandidateSampler& sampler, int64_t num_transitions,
+                       const ReverseScoringOptions& options) {
+  options.Validate();
+  DrawnTrials out;
+  out.targets = TrialTargets(num_transitions, options);
+  const int64_t n = static_cast<int64_t>(out.targets.size());
+  const int64_t num_chunks = (n + options.chunk_size - 1) / options.chunk_size;
+  std::vector<std::vector<CandidateSet>> chunks(num_chunks);
+  tbb::parallel_for(int64_t{0}, num_chunks, [&](int64_t c) {
+    const int64_t first = c * options.chunk_size;
+    const std::vector<int64_t> targets(out.targets.begin() + first,
+                                       out.targets.begin() + std::min(first + options.chunk_size, n));
+    chunks[c] = SampleTrialChunk(sampler, targets, c, options);
+  });
+  for (std::vector<CandidateSet>& chunk : chunks) {
+    for (CandidateSet& set : chunk) out.sets.push_back(std::move(set));
+  }
+  return out;
 }
 
 double PhysicsCalibration(DynamicsView dynamics, const TransitionTable& table, const FeasibleSet& feasible) {

@@ -1,12 +1,10 @@
 #include "hpn/studies/posterior_metrics.h"
 
 #include <cmath>
-#include <numeric>
 
 #include <gtest/gtest.h>
 
 #include "hpn/inference/reverse_scorer.h"
-#include "hpn/rng.h"
 #include "small_models.h"
 
 namespace hpn::studies {
@@ -97,13 +95,13 @@ TEST(PosteriorMetrics, RefusesBadInputNamingTheTrialAndCandidate) {
 }
 
 // hpn's own scorer and PosteriorMetrics on the same scores give the same figures: the
-// scores ScoreReverse computes are rebuilt here (its seeded targets and candidate draws,
-// one chunk) and handed over as a user's would be.
+// trials ScoreReverse draws (DrawTrials) are scored here and handed over as a user's
+// scores would be.
 TEST(PosteriorMetrics, AgreesWithHpnsScorerOnItsOwnScores) {
   const SmallModels m;
   inference::ReverseScoringOptions options;
   options.num_trials = 30;
-  options.chunk_size = 30;
+  options.chunk_size = 7;  // several chunks, each its own seeded stream
   options.candidates.num_candidates = 8;
   options.candidates.generators = {inference::CandidateGenerator::kDataset, inference::CandidateGenerator::kShuffled,
                                    inference::CandidateGenerator::kFeasible};
@@ -113,13 +111,9 @@ TEST(PosteriorMetrics, AgreesWithHpnsScorerOnItsOwnScores) {
   const TransitionTable table = m.data.Flatten();
   const inference::CandidateSampler sampler(table, m.f, m.pooled, inference::ActionGuess::FromMetadata(m.data.metadata),
                                             options.candidates);
-  std::vector<int64_t> targets(table.size());
-  std::iota(targets.begin(), targets.end(), 0);
-  std::mt19937_64 rng(DeriveSeed(options.seed, 0));
-  Shuffle(targets, rng);
-  targets.resize(options.num_trials);
-  std::mt19937_64 chunk_rng(DeriveSeed(options.seed, 1));
-  const std::vector<inference::CandidateSet> sets = sampler.SampleChunk(targets, chunk_rng);
+  const inference::DrawnTrials drawn = inference::DrawTrials(sampler, table.size(), options);
+  const std::vector<int64_t>& targets = drawn.targets;
+  const std::vector<inference::CandidateSet>& sets = drawn.sets;
   Eigen::MatrixXd next(table.next_states.rows(), targets.size()), u(table.commands.rows(), targets.size());
   std::vector<const inference::CandidateSet*> pointers;
   GivenScores given;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "hpn/inference/candidates.h"
+#include "hpn/inference/reverse_scorer.h"
 #include "hpn/studies/posterior_metrics.h"
 #include "hpn/studies/progress_bars.h"
 #include "hpn/studies/reverse_scoring_study.h"
@@ -20,36 +22,41 @@ namespace {
 
 using IntArray = py::array_t<int64_t, py::array::c_style | py::array::forcecast>;
 
-py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabits& habits,
-                 const std::optional<PyHabits>& pooled, const std::map<std::string, std::string>& sources,
-                 const std::vector<uint64_t>& seeds, std::optional<int> candidates,
-                 std::optional<std::string> generators, std::optional<int> trials, std::optional<double> lam,
-                 std::optional<std::string> precision, std::optional<int> chunk,
-                 std::optional<double> ambiguity_scale, std::optional<int> other_operator_draws,
-                 std::optional<double> map_lambda, std::optional<double> map_prior_sigma,
-                 std::optional<int> neighbour_tries, std::optional<double> feasible_probability,
-                 std::optional<int> solver_iterations, std::optional<int> bootstrap,
-                 std::optional<double> interval_level, bool quiet) {
+// Keyword arguments named as hpn score's flags (dashes as underscores); a key left out
+// or None keeps hpn's default. Throws ValueError for a key hpn score does not have.
+inference::ReverseScoringOptions ScoringOptions(const py::dict& given, studies::IntervalOptions* intervals) {
   inference::ReverseScoringOptions options;
   inference::CandidateOptions& c = options.candidates;
-  SetIfGiven(c.num_candidates, candidates);
-  if (generators) c.generators = inference::ParseCandidateGenerators(*generators);
-  SetIfGiven(c.ambiguity_scale, ambiguity_scale);
-  SetIfGiven(c.other_operator_draws, other_operator_draws);
-  SetIfGiven(c.map_lambda, map_lambda);
-  SetIfGiven(c.map_prior_sigma, map_prior_sigma);
-  SetIfGiven(c.neighbour_tries, neighbour_tries);
-  SetIfGiven(c.feasible_probability, feasible_probability);
-  SetIfGiven(c.solver.max_iterations, solver_iterations);
-  SetIfGiven(options.num_trials, trials);
-  SetIfGiven(options.lambda, lam);
-  SetIfGiven(options.chunk_size, chunk);
-  if (precision) options.precision = inference::ParsePrecision(*precision);
+  for (const auto& [key_object, value] : given) {
+    if (value.is_none()) continue;
+    const std::string key = py::str(key_object);
+    if (key == "candidates") c.num_candidates = value.cast<int>();
+    else if (key == "generators") c.generators = inference::ParseCandidateGenerators(value.cast<std::string>());
+    else if (key == "ambiguity_scale") c.ambiguity_scale = value.cast<double>();
+    else if (key == "other_operator_draws") c.other_operator_draws = value.cast<int>();
+    else if (key == "map_lambda") c.map_lambda = value.cast<double>();
+    else if (key == "map_prior_sigma") c.map_prior_sigma = value.cast<double>();
+    else if (key == "neighbour_tries") c.neighbour_tries = value.cast<int>();
+    else if (key == "feasible_probability") c.feasible_probability = value.cast<double>();
+    else if (key == "solver_iterations") c.solver.max_iterations = value.cast<int>();
+    else if (key == "trials") options.num_trials = value.cast<int>();
+    else if (key == "lam") options.lambda = value.cast<double>();
+    else if (key == "chunk") options.chunk_size = value.cast<int>();
+    else if (key == "precision") options.precision = inference::ParsePrecision(value.cast<std::string>());
+    else if (key == "bootstrap" && intervals) intervals->resamples = value.cast<int>();
+    else if (key == "interval_level" && intervals) intervals->level = value.cast<double>();
+    else throw std::invalid_argument("unknown option '" + key + "' (hpn score's flags, dashes as underscores)");
+  }
   options.Validate();
+  if (intervals) intervals->Validate();
+  return options;
+}
+
+py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabits& habits,
+                 const std::optional<PyHabits>& pooled, const std::map<std::string, std::string>& sources,
+                 const std::vector<uint64_t>& seeds, const py::dict& given, bool quiet) {
   studies::IntervalOptions intervals;
-  SetIfGiven(intervals.resamples, bootstrap);
-  SetIfGiven(intervals.level, interval_level);
-  intervals.Validate();
+  const inference::ReverseScoringOptions options = ScoringOptions(given, &intervals);
   nlohmann::json report;
   {
     py::gil_scoped_release release;
@@ -67,6 +74,61 @@ py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabi
   }
   config["physics"] = "gaussian";
   return ToPython(report);
+}
+
+// The candidate sets hpn score draws for `seed` (DrawTrials), as arrays: states (T, M,
+// dim z), actions (T, M, dim a), true_index, generator labels (the truth's "truth"),
+// and each trial's target row, successor, command, operator and episode.
+py::dict DrawCandidates(const PyDataset& data, const PyDynamics& dynamics, const std::optional<PyHabits>& pooled,
+                        uint64_t seed, const py::dict& given) {
+  inference::ReverseScoringOptions options = ScoringOptions(given, nullptr);
+  options.seed = seed;
+  const TransitionTable& table = data.table();
+  std::optional<inference::HabitsView> pooled_view;
+  if (pooled) pooled_view = pooled->model;
+  inference::DrawnTrials drawn;
+  {
+    py::gil_scoped_release release;
+    const inference::CandidateSampler sampler(table, dynamics.model, pooled_view,
+                                              inference::ActionGuess::FromMetadata(data.dataset().metadata),
+                                              options.candidates);
+    drawn = inference::DrawTrials(sampler, table.size(), options);
+  }
+  const auto t_count = static_cast<py::ssize_t>(drawn.sets.size());
+  py::ssize_t m_count = 0;
+  for (const inference::CandidateSet& set : drawn.sets) m_count = std::max<py::ssize_t>(m_count, set.size());
+  for (const inference::CandidateSet& set : drawn.sets) {
+    if (set.size() != m_count) {
+      throw std::invalid_argument("draw_candidates: a set has fewer than M candidates (neighbours slots left empty); "
+                                  "draw without the neighbours generator");
+    }
+  }
+  const py::ssize_t dz = table.states.rows(), da = table.actions.rows();
+  py::array_t<double> states({t_count, m_count, dz}), actions({t_count, m_count, da});
+  py::array_t<int64_t> true_index(t_count), target(t_count);
+  py::list labels;
+  auto z = states.mutable_unchecked<3>();
+  auto a = actions.mutable_unchecked<3>();
+  for (py::ssize_t t = 0; t < t_count; ++t) {
+    const inference::CandidateSet& set = drawn.sets[t];
+    py::list row;
+    for (py::ssize_t m = 0; m < m_count; ++m) {
+      for (py::ssize_t i = 0; i < dz; ++i) z(t, m, i) = set.states(i, m);
+      for (py::ssize_t i = 0; i < da; ++i) a(t, m, i) = set.actions(i, m);
+      row.append(set.sources[m] < 0 ? std::string("truth")
+                                    : std::string(ToString(static_cast<inference::CandidateGenerator>(set.sources[m]))));
+    }
+    labels.append(row);
+    true_index.mutable_at(t) = set.true_index;
+    target.mutable_at(t) = drawn.targets[t];
+  }
+  py::dict out;
+  out["states"] = states;
+  out["actions"] = actions;
+  out["true_index"] = true_index;
+  out["generator"] = py::module_::import("numpy").attr("array")(labels);
+  out["target"] = target;
+  return out;
 }
 
 // One trial's slice of a (T, M[, K]) array as hpn's K x M (or M) scores.
@@ -164,11 +226,9 @@ py::object PosteriorMetrics(const DoubleArray& log_physics, const DoubleArray& l
 
 void BindScoring(py::module_& m) {
   m.def("_score", &Score, py::arg("data"), py::arg("dynamics"), py::arg("habits"), py::arg("pooled"),
-        py::arg("sources"), py::arg("seeds"), py::kw_only(), py::arg("candidates"), py::arg("generators"),
-        py::arg("trials"), py::arg("lam"), py::arg("precision"), py::arg("chunk"), py::arg("ambiguity_scale"),
-        py::arg("other_operator_draws"), py::arg("map_lambda"), py::arg("map_prior_sigma"),
-        py::arg("neighbour_tries"), py::arg("feasible_probability"), py::arg("solver_iterations"),
-        py::arg("bootstrap"), py::arg("interval_level"), py::arg("quiet"));
+        py::arg("sources"), py::arg("seeds"), py::arg("options"), py::arg("quiet"));
+  m.def("_draw_candidates", &DrawCandidates, py::arg("data"), py::arg("dynamics"), py::arg("pooled"),
+        py::arg("seed"), py::arg("options"));
   m.def("_posterior_metrics", &PosteriorMetrics, py::arg("log_physics"), py::arg("log_habit"), py::arg("true_index"),
         py::arg("operator"), py::arg("log_pooled"), py::arg("mahalanobis2"), py::arg("generator"),
         py::arg("generator_names"), py::arg("episode"), py::arg("lam"), py::arg("state_dim"),

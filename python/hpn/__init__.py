@@ -32,8 +32,8 @@ from ._hpn import (Dataset, DatasetError, DynamicsModel, FlowModel, HabitModel, 
                    read_dataset, train_dynamics, train_habit, write_dataset)
 from . import models
 from .commands import run
-from .scoring import posterior_metrics, score
+from .scoring import draw_candidates, posterior_metrics, score
 
-__all__ = ["Dataset", "DatasetError", "DynamicsModel", "FlowModel", "HabitModel", "generate", "import_robomimic", "models",
+__all__ = ["Dataset", "DatasetError", "DynamicsModel", "FlowModel", "HabitModel", "draw_candidates", "generate", "import_robomimic", "models",
            "posterior_metrics", "read_dataset", "run", "score", "train_dynamics", "train_habit",
            "write_dataset"]

@@ -39,18 +39,38 @@ def score(data, dynamics, habits, *, pooled_habits=None, seeds=(0,), quiet=False
     pooled_path = ""
     if pooled_habits is not None:
         pooled_habits, pooled_path = _load(pooled_habits, "habits")
-    if isinstance(options.get("generators"), (list, tuple)):
-        options["generators"] = ",".join(options["generators"])
-    known = ("candidates", "generators", "trials", "lam", "precision", "chunk", "ambiguity_scale",
-             "other_operator_draws", "map_lambda", "map_prior_sigma", "neighbour_tries",
-             "feasible_probability", "solver_iterations", "bootstrap", "interval_level")
-    unknown = sorted(set(options) - set(known))
-    if unknown:
-        raise TypeError(f"score: unknown option(s) {', '.join(unknown)} (known: {', '.join(known)})")
     sources = {"data": data_path, "dynamics": dynamics_path, "habits": habits_path,
                "pooled_habits": pooled_path}
-    return _hpn._score(data, dynamics, habits, pooled_habits, sources, list(seeds), quiet=quiet,
-                       **{key: options.get(key) for key in known})
+    return _hpn._score(data, dynamics, habits, pooled_habits, sources, list(seeds), _options(options), quiet)
+
+
+def _options(options):
+    if isinstance(options.get("generators"), (list, tuple)):
+        options = dict(options, generators=",".join(options["generators"]))
+    return options
+
+
+def draw_candidates(data, dynamics, *, pooled_habits=None, seed=0, **options):
+    """The candidate pasts ``hpn score`` draws for one seed, as arrays, for scoring them
+    with any model (then hpn.posterior_metrics). Options as score's (candidates,
+    generators, trials, ambiguity_scale, ...); the feasible generator solves inverse
+    dynamics with ``dynamics``, the map generator needs ``pooled_habits``.
+
+    Returns a dict: states (T, M, dim z) and actions (T, M, dim a) of every candidate,
+    true_index (T,), generator (T, M) labels ("truth" at the truth), target (T,) (the
+    trial's row in ``data``), next_states (T, dim z), commands (T, dim u), operator
+    (T,), episode (T,). hpn's own models scored on these sets give hpn score's figures
+    for that seed.
+    """
+    data, _ = _load(data, "data")
+    dynamics, _ = _load(dynamics, "dynamics")
+    if pooled_habits is not None:
+        pooled_habits, _ = _load(pooled_habits, "habits")
+    drawn = _hpn._draw_candidates(data, dynamics, pooled_habits, seed, _options(options))
+    target = drawn["target"]
+    drawn.update(next_states=data.next_states[target], commands=data.commands[target],
+                 operator=data.operator[target], episode=data.episode[target])
+    return drawn
 
 
 def posterior_metrics(log_physics, log_habit, true_index, operator, *, log_pooled=None,

@@ -126,7 +126,33 @@ def test_score_is_the_clis_report(world, trained, tool, tmp_path, report_problem
     assert mine["command"] == "python hpn.score" and cli["command"] == "score"
     del mine["command"], cli["command"]
     assert mine == cli
-    with pytest.raises(TypeError, match="unknown option"):
+    with pytest.raises(ValueError, match="unknown option 'candidate'"):
         hpn.score(*files[:3], candidate=8)
     with pytest.raises(ValueError, match="generator"):
         hpn.score(*files[:3], generators="dataset,lucky", quiet=True)
+
+
+def test_hpns_candidates_scored_outside_give_hpn_scores_figures(world, trained):
+    """draw_candidates hands out the sets hpn score draws; scoring them with hpn's models
+    through posterior_metrics reproduces hpn score's report for that seed."""
+    _, test = world
+    f, g, pooled = trained
+    options = dict(candidates=8, trials=40, generators="dataset,shuffled,feasible", chunk=16)
+    drawn = hpn.draw_candidates(test, f, pooled_habits=pooled, seed=2, **options)
+    t_count, m, _ = drawn["states"].shape
+    assert (t_count, m) == (40, 8) and drawn["generator"].shape == (40, 8)
+    assert (drawn["generator"][np.arange(40), drawn["true_index"]] == "truth").all()
+    np.testing.assert_array_equal(drawn["states"][np.arange(40), drawn["true_index"]], test.states[drawn["target"]])
+    z, a = drawn["states"].reshape(-1, 7), drawn["actions"].reshape(-1, 7)
+    zn, u = np.repeat(drawn["next_states"], m, axis=0), np.repeat(drawn["commands"], m, axis=0)
+    mine = hpn.posterior_metrics(
+        f.log_likelihood(z, a, zn).reshape(t_count, m), g.log_likelihood(z, u, a).reshape(t_count, m, -1),
+        drawn["true_index"], drawn["operator"], log_pooled=pooled.log_likelihood(z, u, a, "any").reshape(t_count, m),
+        mahalanobis2=f.mahalanobis2(z, a, zn).reshape(t_count, m), generator=drawn["generator"],
+        episode=drawn["episode"], state_dim=7)
+    reference = hpn.score(test, f, g, pooled_habits=pooled, seeds=[2], quiet=True, **options)
+    for key in ("mass_lift", "habit_specific_lift", "win_rate", "gt_feasible", "effective_chance"):
+        assert mine[key] == pytest.approx(reference[key], abs=1e-9), key
+    for generator in ("dataset", "shuffled", "feasible"):
+        assert mine["by_generator"][generator]["mass_gt"]["correct_habit"] == pytest.approx(
+            reference["by_generator"][generator]["mass_gt"]["correct_habit"], abs=1e-9)

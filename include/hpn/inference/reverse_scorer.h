@@ -56,6 +56,18 @@ struct ReverseScoringOptions {
 ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled,
                                   const Dataset& test, const ReverseScoringOptions& options);
 
+// The trials ScoreReverse draws, for scoring them elsewhere (hpn.draw_candidates): its
+// targets (a seeded sample of the num_transitions columns) and each chunk's candidate
+// sets from the chunk's own seeded stream, so the same options give the same sets.
+std::vector<int64_t> TrialTargets(int64_t num_transitions, const ReverseScoringOptions& options);
+std::vector<CandidateSet> SampleTrialChunk(const CandidateSampler& sampler, const std::vector<int64_t>& targets,
+                                           int64_t chunk, const ReverseScoringOptions& options);
+struct DrawnTrials {
+  std::vector<int64_t> targets;   // columns of the sampler's table, in trial order
+  std::vector<CandidateSet> sets; // one per target
+};
+DrawnTrials DrawTrials(const CandidateSampler& sampler, int64_t num_transitions, const ReverseScoringOptions& options);
+
 // The fraction of the table's true transitions inside F: `physics_calibration`, about
 // F's coverage when f's noise model fits the data, far lower off-distribution.
 double PhysicsCalibration(DynamicsView dynamics, const TransitionTable& table, const FeasibleSet& feasible);
