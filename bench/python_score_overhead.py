@@ -40,9 +40,12 @@ with tempfile.TemporaryDirectory() as tmp:
         report = hpn.score(files[0], files[1], files[2], pooled_habits=files[3],
                            seeds=[int(s) for s in args.seeds.split(",")], quiet=True)
         python_seconds.append(time.perf_counter() - start)
-    cli = json.loads(pathlib.Path(f"{tmp}/cli.json").read_text())
-    same = {k: v for k, v in cli.items() if k != "command"} == {k: v for k, v in report.items() if k != "command"}
+        cli = json.loads(pathlib.Path(f"{tmp}/cli.json").read_text())
+        same = ({k: v for k, v in cli.items() if k != "command"} ==
+                {k: v for k, v in report.items() if k != "command"})
+        if not same:
+            raise SystemExit("python_score_overhead: hpn.score's report differs from hpn score's")
 cli_median, python_median = statistics.median(cli_seconds), statistics.median(python_seconds)
 print(json.dumps({"cli_seconds": cli_seconds, "python_seconds": python_seconds, "cli_median": cli_median,
                   "python_median": python_median, "python_over_cli": python_median / cli_median,
-                  "same_report": same}, indent=1))
+                  "same_report": True}, indent=1))

@@ -16,9 +16,11 @@
 # notebook
 #
 # 1. draws an hpn world (arm7) and splits its episodes into train, validation and test;
-# 2. trains f (residual MLP) and g_k (one MLP per operator) and a pooled g in PyTorch,
-#    with the noise of each fitted on the validation episodes;
-# 3. trains hpn's own f, g and pooled g on the same training episodes;
+# 2. trains f (residual MLP) and g_k (one MLP per operator) and a pooled g in PyTorch on
+#    the training episodes, the noise of each fitted on the validation episodes;
+# 3. trains hpn's own f, g and pooled g on training + validation episodes together (hpn's
+#    trainer holds out its own 10% of them for early stopping and the noise fit), so both
+#    families see the same episodes, split their own way;
 # 4. draws candidate pasts for test transitions (the truth, other transitions' pasts
 #    and the truth's state with other actions, physics-feasible pasts: hpn score's own
 #    sets, from `hpn.draw_candidates`) and scores the *same* candidates with both model
@@ -180,7 +182,8 @@ def run_seed(seed):
                            .mean(0))
     timing["torch_training_s"] = time.perf_counter() - start
 
-    # hpn's own models on the same training and validation episodes.
+    # hpn's own models on the same episodes (train + valid: hpn's trainer holds out its own
+    # validation share).
     start = time.perf_counter()
     hpn_f = hpn.train_dynamics(rest, seed=seed, quiet=True, epochs=None if not args.quick else 4)
     hpn_g = hpn.train_habit(rest, seed=seed, quiet=True, epochs=None if not args.quick else 4)
@@ -245,22 +248,23 @@ ROWS = [("mass_gt correct habit", lambda r: r["mass_gt"]["correct_habit"]),
         ("habit_specific_lift", lambda r: r["habit_specific_lift"]),
         ("win_rate", lambda r: r["win_rate"]),
         ("top1 correct habit", lambda r: r["top1"]["correct_habit"]),
-        ("operator_id_top1", lambda r: r["operator_id_top1"]),
+        ("operator_id_top1 (over the scored trials)", lambda r: r["operator_id_top1"]),
         ("by_generator.feasible mass_lift", lambda r: r["by_generator"]["feasible"]["mass_lift"]),
         ("by_generator.feasible win_rate", lambda r: r["by_generator"]["feasible"]["win_rate"]),
         ("gt_feasible", lambda r: r["gt_feasible"])]
 
 
 def mean_std(values):
+    """Mean +/- the sample std (n - 1), as hpn's seeded reports give it."""
     values = np.asarray(values, dtype=float)
-    return f"{values.mean():.3g} +/- {values.std():.2g}" if len(values) > 1 else f"{values[0]:.3g}"
+    return f"{values.mean():.3g} +/- {values.std(ddof=1):.2g}" if len(values) > 1 else f"{values[0]:.3g}"
 
 
 table = {name: {family: [get(run[family]) for run in runs] for family in ("torch", "hpn")} for name, get in ROWS}
 lines = ["| readout | PyTorch-trained f, g | hpn-trained f, g |", "| --- | --- | --- |"]
 for name, _ in ROWS:
     lines.append(f"| {name} | {mean_std(table[name]['torch'])} | {mean_std(table[name]['hpn'])} |")
-lines.append(f"| test MSE of f (rad^2) | {mean_std([r['test_mse_f']['torch'] for r in runs])} | "
+lines.append(f"| test MSE of f: mean squared norm of f(z, a) - z' (rad^2) | {mean_std([r['test_mse_f']['torch'] for r in runs])} | "
              f"{mean_std([r['test_mse_f']['hpn'] for r in runs])} |")
 conversion = max(r["conversion"]["max_abs_torch_vs_hpn"] for r in runs)
 round_trip = max(r["conversion"]["max_abs_round_trip"] for r in runs)

@@ -85,10 +85,18 @@ class Importer : public FieldReader {
       operator_of_demo.push_back(OperatorOf(demo, name, n, masks));
       set_episode(std::nullopt);
     }
-    // Operators by name, in sorted order.
+    // Operators by name, in order: numerically where every name is an integer.
     std::set<std::string> names(operator_of_demo.begin(), operator_of_demo.end());
     DatasetMetadata& m = d.metadata;
     m.operator_names.assign(names.begin(), names.end());
+    const auto integer = [](const std::string& t) {
+      return !t.empty() && t.size() < 19 && t.find_first_not_of("0123456789", t[0] == '-' ? 1 : 0) == std::string::npos &&
+             t != "-";
+    };
+    if (std::all_of(m.operator_names.begin(), m.operator_names.end(), integer)) {
+      std::sort(m.operator_names.begin(), m.operator_names.end(),
+                [](const std::string& a, const std::string& b) { return std::stoll(a) < std::stoll(b); });
+    }
     for (size_t i = 0; i < d.episodes.size(); ++i) {
       d.episodes[i].operator_id = static_cast<int>(
           std::find(m.operator_names.begin(), m.operator_names.end(), operator_of_demo[i]) - m.operator_names.begin());
@@ -293,6 +301,19 @@ nlohmann::json RobomimicImport::ToJson() const {
   if (!operator_mask_contains.empty()) j["operator_mask_contains"] = operator_mask_contains;
   if (dt) j["dt"] = *dt;
   return j;
+}
+
+void SetOperatorSource(RobomimicImport* options, const std::string& text) {
+  if (text.rfind("mask:", 0) == 0) {
+    options->operator_mask_contains = text.substr(5);
+    if (options->operator_mask_contains.empty()) {
+      throw std::invalid_argument("operator source 'mask:' needs a text, e.g. mask:operator");
+    }
+  } else if (text.empty()) {
+    throw std::invalid_argument("operator source is empty: name a demo attribute, or mask:TEXT");
+  } else {
+    options->operator_attribute = text;
+  }
 }
 
 Dataset ImportRobomimic(const std::filesystem::path& path, const RobomimicImport& options) {

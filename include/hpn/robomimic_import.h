@@ -15,7 +15,8 @@
 //   operator   a demo attribute (string or integer), a JSON map {demo: operator}, or
 //       the robomimic filter keys that contain a given text (its multi-operator
 //       datasets keep the operators as masks: "better_operator_1", ...): each demo in
-//       exactly one of them; or one operator for all
+//       exactly one of them; or one operator for all. Operators are numbered in order of
+//       their names, numerically where every name is an integer
 //   episode    N of demo_<N>; masks carry over as the dataset's masks
 //
 // Values may be float32 or float64 (read as float64); every check of hpn's readers
@@ -51,6 +52,11 @@ struct RobomimicImport {
 
   nlohmann::json ToJson() const;
 };
+
+// Where operators come from, as text (hpn import robomimic's --operator-from, Python's
+// operator_from): "mask:TEXT" for the filter keys containing TEXT, else a demo
+// attribute's name. Throws std::invalid_argument for an empty text.
+void SetOperatorSource(RobomimicImport* options, const std::string& text);
 
 // Throws DatasetError (file, field, episode) for what cannot be imported, and
 // std::invalid_argument for options that contradict each other.

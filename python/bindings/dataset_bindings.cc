@@ -128,12 +128,10 @@ PyDataset ImportRobomimicFile(const std::filesystem::path& path, const std::vect
       options.operator_map[py::str(demo)] = py::str(op);
     }
   } else if (!operator_from.is_none()) {
-    const std::string text = operator_from.cast<std::string>();
-    if (text.rfind("mask:", 0) == 0) {
-      options.operator_mask_contains = text.substr(5);
-    } else {
-      options.operator_attribute = text;
+    if (!py::isinstance<py::str>(operator_from)) {
+      throw std::invalid_argument("import_robomimic: operator_from must be a demo attribute's name, 'mask:TEXT' or a dict");
     }
+    SetOperatorSource(&options, operator_from.cast<std::string>());
   }
   options.dt = dt;
   py::gil_scoped_release release;

@@ -121,6 +121,7 @@ int OperatorArgument(const py::object& op) {
     if (op.cast<std::string>() == "any") return models::HabitModel::kAnyOperator;
     throw std::invalid_argument("operator is '" + op.cast<std::string>() + "', but must be an int or 'any'");
   }
+  if (!py::isinstance<py::int_>(op)) throw std::invalid_argument("operator must be an int or 'any'");
   return op.cast<int>();
 }
 
@@ -277,7 +278,8 @@ void BindModels(py::module_& m) {
       .def_property_readonly("state_dim", [](const models::FlowModel& f) { return f.field.state_dim(); })
       .def_property_readonly("condition_dim", [](const models::FlowModel& f) { return f.field.condition_dim(); })
       .def("sample", [](const models::FlowModel& f, std::optional<int> count, std::optional<DoubleArray> conditions,
-                        uint64_t seed, const std::string& method, double rtol, double atol) {
+                        uint64_t seed, const std::string& method, std::optional<double> rtol,
+                        std::optional<double> atol) {
             Eigen::MatrixXd c(0, count.value_or(0));
             if (f.field.condition_dim() > 0) {
               if (!conditions) throw std::invalid_argument("sample: a conditional flow needs conditions (N, dim c)");
@@ -287,22 +289,30 @@ void BindModels(py::module_& m) {
             } else if (!count || *count < 1) {
               throw std::invalid_argument("sample: give count >= 1 for an unconditional flow");
             }
-            inference::OdeOptions ode{inference::ParseOdeMethod(method), rtol, atol};
+            inference::OdeOptions ode = inference::FlowDensityOptions{}.ode;  // hpn flow's tolerances
+            ode.method = inference::ParseOdeMethod(method);
+            SetIfGiven(ode.rtol, rtol);
+            SetIfGiven(ode.atol, atol);
             ode.Validate();
             Eigen::MatrixXd samples;
+            inference::OdeSummary summary;
             {
               py::gil_scoped_release release;
               std::mt19937_64 rng(seed);  // as hpn flow sample: the same seed, the same samples
               const Eigen::MatrixXd x0 = models::SampleSource(f, static_cast<int>(c.cols()), rng);
-              inference::SampleFlow(f, x0, c, ode, &samples);
+              summary = inference::SampleFlow(f, x0, c, ode, &samples);
             }
+            if (!summary.success) throw std::runtime_error("sample: the CVODE solve failed: " + summary.message);
             return Rows(samples);
           }, py::kw_only(), py::arg("count") = py::none(), py::arg("conditions") = py::none(), py::arg("seed") = 0,
-           py::arg("method") = "adams", py::arg("rtol") = 1e-5, py::arg("atol") = 1e-5,
-           "Samples (N, d): count of them for an unconditional flow, one per condition row otherwise (as hpn flow "
-           "sample, the same seed gives the same samples).")
+           py::arg("method") = "adams", py::arg("rtol") = py::none(), py::arg("atol") = py::none(),
+           "Samples (N, d) in the flow's own variables: count of them for an unconditional flow (as hpn flow "
+           "sample, the same seed gives the same samples), one per condition row (N, dim c, data units) for a "
+           "conditional one. A physics flow's variables are y = z' - z given c = [z, a]: add z for next states. "
+           "rtol / atol default to hpn flow's (1e-5).")
       .def("logp", [](const models::FlowModel& f, const DoubleArray& points, std::optional<DoubleArray> conditions,
-                      const std::string& method, double rtol, double atol, const std::string& trace, uint64_t seed) {
+                      const std::string& method, std::optional<double> rtol, std::optional<double> atol,
+                      const std::string& trace, uint64_t seed) {
             const Eigen::MatrixXd y = Columns(points, "logp: points", -1, f.field.state_dim());
             Eigen::MatrixXd c(0, y.cols());
             if (f.field.condition_dim() > 0) {
@@ -310,19 +320,24 @@ void BindModels(py::module_& m) {
               c = Columns(*conditions, "logp: conditions", y.cols(), f.field.condition_dim());
             }
             inference::FlowDensityOptions density;
-            density.ode = {inference::ParseOdeMethod(method), rtol, atol};
+            density.ode.method = inference::ParseOdeMethod(method);
+            SetIfGiven(density.ode.rtol, rtol);
+            SetIfGiven(density.ode.atol, atol);
             density.ode.Validate();
             density.trace = inference::ParseTraceEstimator(trace);
             density.seed = seed;
             Eigen::VectorXd log_p;
+            inference::OdeSummary summary;
             {
               py::gil_scoped_release release;
-              inference::FlowLogDensity(f, y, c, density, &log_p);
+              summary = inference::FlowLogDensity(f, y, c, density, &log_p);
             }
+            if (!summary.success) throw std::runtime_error("logp: the CVODE density solve failed: " + summary.message);
             return Vector(log_p);
           }, py::arg("points"), py::kw_only(), py::arg("conditions") = py::none(), py::arg("method") = "adams",
-           py::arg("rtol") = 1e-5, py::arg("atol") = 1e-5, py::arg("trace") = "exact", py::arg("seed") = 0,
-           "Exact log-densities log p(y | c), (N,) (trace exact, or hutchinson with probes from seed).");
+           py::arg("rtol") = py::none(), py::arg("atol") = py::none(), py::arg("trace") = "exact", py::arg("seed") = 0,
+           "Exact log-densities log p(y | c), (N,), in the flow's own variables (a physics flow: y = z' - z, "
+           "c = [z, a]); trace exact, or hutchinson with probes from seed; rtol / atol default to hpn flow's.");
 
   // Options left None take hpn's defaults (those of hpn train's flags).
   const auto none = py::none();

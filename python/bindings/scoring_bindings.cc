@@ -14,6 +14,7 @@
 #include "hpn/studies/posterior_metrics.h"
 #include "hpn/studies/progress_bars.h"
 #include "hpn/studies/reverse_scoring_study.h"
+#include "scoring_flags.h"
 #include "py_support.h"
 
 namespace hpn::python {
@@ -22,39 +23,19 @@ namespace {
 
 using IntArray = py::array_t<int64_t, py::array::c_style | py::array::forcecast>;
 
-// Keyword arguments named as hpn score's flags (dashes as underscores); a key left out
-// or None keeps hpn's default. Throws ValueError for a key hpn score does not have.
-inference::ReverseScoringOptions ScoringOptions(const py::dict& given, studies::IntervalOptions* intervals) {
+// hpn score's options from its flags (the package turns keyword arguments into them):
+// the CLI's own flag table, defaults and checks.
+inference::ReverseScoringOptions ScoringOptions(const std::vector<std::string>& flags,
+                                                studies::IntervalOptions* intervals) {
   inference::ReverseScoringOptions options;
-  inference::CandidateOptions& c = options.candidates;
-  for (const auto& [key_object, value] : given) {
-    if (value.is_none()) continue;
-    const std::string key = py::str(key_object);
-    if (key == "candidates") c.num_candidates = value.cast<int>();
-    else if (key == "generators") c.generators = inference::ParseCandidateGenerators(value.cast<std::string>());
-    else if (key == "ambiguity_scale") c.ambiguity_scale = value.cast<double>();
-    else if (key == "other_operator_draws") c.other_operator_draws = value.cast<int>();
-    else if (key == "map_lambda") c.map_lambda = value.cast<double>();
-    else if (key == "map_prior_sigma") c.map_prior_sigma = value.cast<double>();
-    else if (key == "neighbour_tries") c.neighbour_tries = value.cast<int>();
-    else if (key == "feasible_probability") c.feasible_probability = value.cast<double>();
-    else if (key == "solver_iterations") c.solver.max_iterations = value.cast<int>();
-    else if (key == "trials") options.num_trials = value.cast<int>();
-    else if (key == "lam") options.lambda = value.cast<double>();
-    else if (key == "chunk") options.chunk_size = value.cast<int>();
-    else if (key == "precision") options.precision = inference::ParsePrecision(value.cast<std::string>());
-    else if (key == "bootstrap" && intervals) intervals->resamples = value.cast<int>();
-    else if (key == "interval_level" && intervals) intervals->level = value.cast<double>();
-    else throw std::invalid_argument("unknown option '" + key + "' (hpn score's flags, dashes as underscores)");
-  }
-  options.Validate();
-  if (intervals) intervals->Validate();
+  studies::IntervalOptions unused;
+  cli::ParseScoringOptions(flags, &options, intervals ? intervals : &unused);
   return options;
 }
 
 py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabits& habits,
                  const std::optional<PyHabits>& pooled, const std::map<std::string, std::string>& sources,
-                 const std::vector<uint64_t>& seeds, const py::dict& given, bool quiet) {
+                 const std::vector<uint64_t>& seeds, const std::vector<std::string>& given, bool quiet) {
   studies::IntervalOptions intervals;
   const inference::ReverseScoringOptions options = ScoringOptions(given, &intervals);
   nlohmann::json report;
@@ -80,7 +61,7 @@ py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabi
 // dim z), actions (T, M, dim a), true_index, generator labels (the truth's "truth"),
 // and each trial's target row, successor, command, operator and episode.
 py::dict DrawCandidates(const PyDataset& data, const PyDynamics& dynamics, const std::optional<PyHabits>& pooled,
-                        uint64_t seed, const py::dict& given) {
+                        uint64_t seed, const std::vector<std::string>& given) {
   inference::ReverseScoringOptions options = ScoringOptions(given, nullptr);
   options.seed = seed;
   const TransitionTable& table = data.table();
@@ -136,8 +117,9 @@ py::object PosteriorMetrics(const DoubleArray& log_physics, const DoubleArray& l
                             const IntArray& operator_ids, const std::optional<DoubleArray>& log_pooled,
                             const std::optional<DoubleArray>& mahalanobis2, const std::optional<IntArray>& generator,
                             const std::vector<std::string>& generator_names, const std::optional<IntArray>& episode,
-                            double lam, std::optional<int> state_dim, double feasible_probability, int bootstrap,
-                            double interval_level) {
+                            std::optional<double> lam, std::optional<int> state_dim,
+                            std::optional<double> feasible_probability, std::optional<int> bootstrap,
+                            std::optional<double> interval_level) {
   const auto shape = [](const py::array& a) {
     std::string s = "(";
     for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
@@ -210,10 +192,10 @@ py::object PosteriorMetrics(const DoubleArray& log_physics, const DoubleArray& l
   given.generator_names = generator_names;
   given.state_dim = state_dim.value_or(0);
   studies::PosteriorMetricsOptions options;
-  options.lambda = lam;
-  options.feasible_probability = feasible_probability;
-  options.intervals.resamples = bootstrap;
-  options.intervals.level = interval_level;
+  SetIfGiven(options.lambda, lam);
+  SetIfGiven(options.feasible_probability, feasible_probability);
+  SetIfGiven(options.intervals.resamples, bootstrap);
+  SetIfGiven(options.intervals.level, interval_level);
   nlohmann::json report;
   {
     py::gil_scoped_release release;

@@ -10,8 +10,8 @@ Keyword arguments are the command's flags, dashes as underscores: ``value`` give
 ``--name value``, a list or tuple ``--name a,b,c``, True a switch (``--quiet``),
 False or None nothing. Positional arguments pass through as they are. A JSON report
 written to ``out`` is read back and returned as a dict; without ``out`` a command that
-writes a report writes it to a temporary file, returned the same way. Progress bars go
-to stderr unless quiet=True (the default here: pass quiet=False to see them).
+writes a report writes it to a temporary file, returned the same way. Progress bars and
+summaries print as the CLI's do (quiet=True where the command has --quiet).
 """
 import json
 import os
@@ -20,9 +20,10 @@ import tempfile
 
 from . import _hpn
 
-# Commands whose --out is a dataset or a model rather than a report.
-_WRITES_FILES = {"generate", "import robomimic", "train dynamics", "train habit", "flow train",
-                 "flow physics train", "pixel train"}
+# Commands whose output is not a JSON report (a dataset, a model, a CSV) or that take
+# no --out: run() supplies no temporary --out for these and returns None.
+_NO_REPORT = {"info", "demo", "generate", "import robomimic", "train dynamics", "train habit", "flow train",
+              "flow physics train", "flow sample", "flow logp", "pixel train"}
 
 
 def _flags(options):
@@ -40,29 +41,29 @@ def _flags(options):
     return args
 
 
-def run(command, *args, quiet=True, **options):
+def run(command, *args, **options):
     """Runs ``hpn COMMAND ...`` in this process and returns its JSON report as a dict
-    (None for a command that writes a dataset or a model: read those with
-    read_dataset, DynamicsModel.load, FlowModel.load, ...). ``command`` may name a
-    subcommand ("flow sample"). Raises ValueError for a bad command line (the CLI's
-    message), DatasetError for a bad file, as the CLI would report them."""
+    (None for a command that writes a dataset, a model or a CSV: read those with
+    read_dataset, DynamicsModel.load, FlowModel.load, numpy, ...). ``command`` may name
+    a subcommand ("flow sample"). Progress and summaries print as the CLI's do; pass
+    quiet=True where the command has --quiet. Raises ValueError for a bad command line
+    (the CLI's message), DatasetError for a bad file, as the CLI would report them."""
     words = command.split()
     if not words:
         raise ValueError("run: name a command (see hpn --help)")
     name, sub = words[0], words[1:]
-    out = options.get("out")
     temporary = None
-    if out is None and " ".join(words) not in _WRITES_FILES and name not in ("info", "generate"):
+    if options.get("out") is None and " ".join(words) not in _NO_REPORT:
         temporary = tempfile.NamedTemporaryFile(suffix=".json", delete=False)
         temporary.close()
-        options["out"] = out = temporary.name
+        options["out"] = temporary.name
+    out = options.get("out")
     try:
-        code = _hpn._run(name, sub + [os.fspath(a) for a in args] + _flags(dict(options, quiet=quiet)))
+        code = _hpn._run(name, sub + [os.fspath(a) for a in args] + _flags(options))
         if code != 0:
             raise RuntimeError(f"hpn {command} exited with code {code}")
         path = pathlib.Path(os.fspath(out)) if out is not None else None
-        writes_file = " ".join(words) in _WRITES_FILES
-        if writes_file or path is None or path.suffix != ".json" or not path.exists():
+        if " ".join(words) in _NO_REPORT or path is None or path.suffix != ".json" or not path.exists():
             return None
         return json.loads(path.read_text())
     finally:

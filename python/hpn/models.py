@@ -229,8 +229,10 @@ def from_torch(module, kind, *, state_dim=None, input_normalizer=None, output_no
         operators = np.asarray(operators)
         for op in range(k):
             rows = operators == op
-            if rows.any():
-                model = model.fit_noise(states[rows], commands[rows], actions[rows], op)
+            if not rows.any():
+                raise ValueError(f"from_torch: held_out has no rows of operator {op}, so its noise cannot be "
+                                 "fitted: give noise_sigma, or held-out data of every operator")
+            model = model.fit_noise(states[rows], commands[rows], actions[rows], op)
     return model
 
 

@@ -10,6 +10,7 @@ import os
 import numpy as np
 
 from . import _hpn
+from .commands import _flags
 
 
 def _load(value, kind):
@@ -25,13 +26,14 @@ def score(data, dynamics, habits, *, pooled_habits=None, seeds=(0,), quiet=False
     """Scores candidate pasts of ``data``'s transitions with f and g, as ``hpn score``.
 
     data, dynamics, habits and pooled_habits are hpn objects (Dataset, DynamicsModel,
-    HabitModel) or paths to their files. ``options`` are hpn score's flags as keyword
-    arguments, dashes as underscores, with hpn's defaults where not given: candidates,
-    generators (a comma list or a sequence), trials, lam (``--lambda``), precision,
-    chunk, ambiguity_scale, other_operator_draws, map_lambda, map_prior_sigma,
-    neighbour_tries, feasible_probability, solver_iterations, bootstrap,
-    interval_level. Returns the report (kind "score") as a dict; a progress bar on
-    stderr unless quiet.
+    HabitModel) or paths to their files. ``options`` are hpn score's scoring flags as
+    keyword arguments, dashes as underscores, parsed by the CLI's own flag table with its
+    defaults: candidates, generators (a comma list or a sequence), trials, lam
+    (``--lambda``), precision, chunk, ambiguity_scale, other_operator_draws, map_lambda,
+    map_prior_sigma, neighbour_tries, feasible_probability, solver_iterations, the
+    solver tolerances, bootstrap, interval_level (``--physics flow``: use
+    ``hpn.run("score", ...)``). Returns the report (kind "score") as a dict; a progress
+    bar on stderr unless quiet.
     """
     data, data_path = _load(data, "data")
     dynamics, dynamics_path = _load(dynamics, "dynamics")
@@ -45,9 +47,10 @@ def score(data, dynamics, habits, *, pooled_habits=None, seeds=(0,), quiet=False
 
 
 def _options(options):
-    if isinstance(options.get("generators"), (list, tuple)):
-        options = dict(options, generators=",".join(options["generators"]))
-    return options
+    """Keyword arguments as hpn score's flags (``lam`` is ``--lambda``), which the CLI's own
+    flag table parses: an unknown one is the CLI's "unrecognised option" ValueError."""
+    renamed = {("lambda" if key == "lam" else key): value for key, value in options.items()}
+    return _flags(renamed)
 
 
 def draw_candidates(data, dynamics, *, pooled_habits=None, seed=0, **options):
@@ -73,9 +76,23 @@ def draw_candidates(data, dynamics, *, pooled_habits=None, seed=0, **options):
     return drawn
 
 
+def _indices(values, name, count=None):
+    """An integer array (T,), refused unless its entries are integers that fit int32."""
+    array = np.asarray(values)
+    if array.ndim != 1 or (count is not None and array.shape[0] != count):
+        raise ValueError(f"posterior_metrics: {name} is {array.shape}, but must be "
+                         f"({count if count is not None else 'T'},): one per trial")
+    if array.size and not np.issubdtype(array.dtype, np.integer):
+        raise ValueError(f"posterior_metrics: {name} must hold integers, not {array.dtype}")
+    if array.size and (array.min() < -2**31 or array.max() >= 2**31):
+        raise ValueError(f"posterior_metrics: {name} has {array.max() if array.max() >= 2**31 else array.min()}, "
+                         "beyond the int32 range of an index")
+    return array.astype(np.int64)
+
+
 def posterior_metrics(log_physics, log_habit, true_index, operator, *, log_pooled=None,
-                      mahalanobis2=None, generator=None, episode=None, lam=1.0, state_dim=None,
-                      feasible_probability=0.99, bootstrap=1000, interval_level=0.95):
+                      mahalanobis2=None, generator=None, episode=None, lam=None, state_dim=None,
+                      feasible_probability=None, bootstrap=None, interval_level=None):
     """hpn's posterior metrics of candidate pasts scored by any model.
 
     T trials, each a candidate set of M pasts with the truth at ``true_index[t]``:
@@ -95,21 +112,30 @@ def posterior_metrics(log_physics, log_habit, true_index, operator, *, log_poole
                                trials) and bootstrap intervals over episodes (without it
                                each trial is resampled alone)
 
-    p_P(m) = softmax_m (l_phys + lam * l_hab) per prior P, as hpn's scorer. Returns the
-    report (kind "posterior_metrics") as a dict with hpn score's keys and nesting.
+    p_P(m) = softmax_m (l_phys + lam * l_hab) per prior P, as hpn's scorer. lam (1),
+    feasible_probability (0.99, the coverage of F), bootstrap (1000 resamples) and
+    interval_level (0.95) default to hpn score's. Returns the report (kind
+    "posterior_metrics") as a dict with hpn score's keys and nesting. Operator
+    identification sums over the trials given (hpn score's over every transition of a
+    test episode), so the two differ where trials do not cover the episodes.
     Raises ValueError naming the trial and candidate for NaN, Inf or sizes that disagree.
     """
     log_physics = np.asarray(log_physics, dtype=np.float64)
-    true_index = np.asarray(true_index)
+    count = log_physics.shape[0] if log_physics.ndim == 2 else None
+    true_index = _indices(true_index, "true_index", count)
+    operator = _indices(operator, "operator", count)
+    if episode is not None:
+        episode = np.asarray(episode)
+        if episode.ndim != 1 or not np.issubdtype(episode.dtype, np.integer):
+            raise ValueError("posterior_metrics: episode must be (T,) integers: one per trial")
     codes, names = None, []
     if generator is not None:
         labels = np.asarray(generator)
         if labels.shape != log_physics.shape:
             raise ValueError(f"posterior_metrics: generator is {labels.shape}, but must be "
                              f"{log_physics.shape} like log_physics")
-        if true_index.shape != (labels.shape[0],):
-            raise ValueError(f"posterior_metrics: true_index is {true_index.shape}, but must be "
-                             f"({labels.shape[0]},): one per trial")
+        if true_index.size and (true_index.min() < 0 or true_index.max() >= labels.shape[1]):
+            raise ValueError(f"posterior_metrics: true_index must be in 0..{labels.shape[1] - 1} (a candidate slot)")
         # Generators in order of first appearance; the truth's slot belongs to none.
         truth = np.zeros(labels.shape, dtype=bool)
         truth[np.arange(labels.shape[0]), true_index] = True

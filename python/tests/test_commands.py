@@ -14,25 +14,28 @@ def test_run_returns_the_commands_report(world, trained, tmp_path, report_proble
     f, _, _ = trained
     hpn.write_dataset(test, tmp_path / "test.h5")
     f.save(tmp_path / "f.json")
-    r = hpn.run("intervene", data=tmp_path / "test.h5", dynamics=tmp_path / "f.json", seeds=[0, 1])
+    r = hpn.run("intervene", data=tmp_path / "test.h5", dynamics=tmp_path / "f.json", seeds=[0, 1], quiet=True)
     assert r["hpn_format"] == "hpn.report.intervene" and r["num_seeds"] == 2
     assert r["ratios"]["shuffle"] > 0
     (tmp_path / "r.json").write_text(json.dumps(r))
     assert report_problems(tmp_path / "r.json") == []
     # A model-writing command returns None and leaves its file.
     assert hpn.run("train dynamics", data=tmp_path / "test.h5", out=tmp_path / "f2.json", epochs=1,
-                   hidden=[8]) is None
+                   hidden=[8], quiet=True) is None
     assert hpn.DynamicsModel.load(tmp_path / "f2.json").state_dim == 7
     with pytest.raises(ValueError, match=r"unrecognised option '--lr'.*hpn intervene --help"):
         hpn.run("intervene", data=tmp_path / "test.h5", dynamics=tmp_path / "f.json", lr=3)
     with pytest.raises(hpn.DatasetError, match="no such file"):
         hpn.run("intervene", data=tmp_path / "none.h5", dynamics=tmp_path / "f.json")
-    with pytest.raises(ValueError, match="unknown command"):
+    with pytest.raises(ValueError, match="unknown command 'teleport'"):
         hpn.run("teleport")
+    # Commands without a report or without --out run as they are.
+    assert hpn.run("info", tmp_path / "test.h5") is None
 
 
 def test_flow_samples_and_densities_match_the_cli(tmp_path, tool):
-    hpn.run("flow train", target="moons", iterations=60, hidden=[16, 16], out=tmp_path / "flow.json")
+    hpn.run("flow train", target="moons", iterations=60, hidden=[16, 16], out=tmp_path / "flow.json",
+            quiet=True)
     flow = hpn.FlowModel.load(tmp_path / "flow.json")
     assert flow.state_dim == 2 and flow.condition_dim == 0
     x = flow.sample(count=50, seed=3, rtol=1e-6, atol=1e-6)

@@ -66,8 +66,8 @@ def test_import_maps_the_layout(tmp_path):
                                         operator_from="operator")
     np.testing.assert_array_equal(by_attribute.operator, d.operator)
     by_map = hpn.import_robomimic(tmp_path / "low_dim.hdf5", state=["obs/robot0_joint_pos"],
-                                  operator_from={name: i % 2 for i, name in enumerate(demos)})
-    assert by_map.operator_names == ["0", "1"]
+                                  operator_from={name: [10, 2][i % 2] for i, name in enumerate(demos)})
+    assert by_map.operator_names == ["2", "10"]  # integer names in numeric order
     assert by_attribute.command_names == ["constant"] and (by_attribute.commands == 1).all()
     # Written and read back, masks included.
     hpn.write_dataset(d, tmp_path / "hpn.h5")
@@ -97,6 +97,8 @@ def test_import_refuses_what_it_cannot_map(tmp_path):
         hpn.import_robomimic(tmp_path / "low_dim.hdf5", state=["obs/robot0_joint_pos"])
     with pytest.raises(hpn.DatasetError, match="episode 3"):
         hpn.import_robomimic(tmp_path / "low_dim.hdf5", state=["obs/robot0_joint_pos"], dt=0.05)
+    with pytest.raises(ValueError, match="mask:"):
+        hpn.import_robomimic(tmp_path / "low_dim.hdf5", state=["obs/robot0_joint_pos"], operator_from="mask:", dt=0.05)
     generated = hpn.generate("arm7", seed=0, operators=2, tasks=1, episodes=1, steps=5)
     hpn.write_dataset(generated, tmp_path / "arm7.h5")
     with pytest.raises(hpn.DatasetError, match="hpn dataset already"):

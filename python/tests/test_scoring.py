@@ -103,6 +103,13 @@ def test_posterior_metrics_refuse_bad_input(world):
         hpn.posterior_metrics(log_physics, log_habit, [0, 0, 0], [0, 2, 0])
     with pytest.raises(ValueError, match="true_index of trial 0"):
         hpn.posterior_metrics(log_physics, log_habit, [4, 0, 0], [0, 0, 0])
+    # Indices are integers in range, never wrapped or truncated.
+    with pytest.raises(ValueError, match="int32"):
+        hpn.posterior_metrics(log_physics, log_habit, [2**32, 0, 0], [0, 0, 0])
+    with pytest.raises(ValueError, match="integers"):
+        hpn.posterior_metrics(log_physics, log_habit, [0.7, 0, 0], [0, 0, 0])
+    with pytest.raises(ValueError, match="candidate slot"):
+        hpn.posterior_metrics(log_physics, log_habit, [9, 0, 0], [0, 0, 0], generator=np.zeros((3, 4)))
 
 
 def test_score_is_the_clis_report(world, trained, tool, tmp_path, report_problems):
@@ -126,7 +133,7 @@ def test_score_is_the_clis_report(world, trained, tool, tmp_path, report_problem
     assert mine["command"] == "python hpn.score" and cli["command"] == "score"
     del mine["command"], cli["command"]
     assert mine == cli
-    with pytest.raises(ValueError, match="unknown option 'candidate'"):
+    with pytest.raises(ValueError, match="unrecognised option '--candidate'"):
         hpn.score(*files[:3], candidate=8)
     with pytest.raises(ValueError, match="generator"):
         hpn.score(*files[:3], generators="dataset,lucky", quiet=True)

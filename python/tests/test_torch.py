@@ -52,7 +52,7 @@ def test_dynamics_round_trip(world, kind, activation):
     assert f2.to_dict()["networks"] == f.to_dict()["networks"]
 
 
-def test_float32_modules_convert_within_1e6(world):
+def test_float32_modules_convert_within_float32_rounding(world):
     _, test = world
     torch.manual_seed(1)
     net = nn.Sequential(nn.Linear(14, 32), nn.Tanh(), nn.Linear(32, 7))  # float32, as torch trains
@@ -93,5 +93,8 @@ def test_unsupported_modules_are_refused():
                                             nn.Linear(8, 7)), kind="mlp", noise_sigma=np.ones(7))
     with pytest.raises(ValueError, match="held_out"):
         hpn.models.from_torch(nn.Linear(14, 7), kind="linear")
+    with pytest.raises(ValueError, match="no rows of operator 1"):
+        hpn.models.from_torch([nn.Linear(11, 7), nn.Linear(11, 7)], kind="habit", state_dim=7,
+                              held_out=(np.zeros((3, 7)), np.zeros((3, 4)), np.zeros((3, 7)), np.zeros(3, int)))
     with pytest.raises(ValueError, match="kind"):
         hpn.models.from_torch(nn.Linear(14, 7), kind="transformer", noise_sigma=np.ones(7))

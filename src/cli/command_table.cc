@@ -1,6 +1,8 @@
 // The hpn tool's table of commands, shared by its main() and the Python module.
 #include "commands.h"
 
+#include <stdexcept>
+
 namespace hpn::cli {
 
 namespace {
@@ -36,7 +38,7 @@ const std::map<std::string, Command>& Commands() {
 
 int RunCommand(const std::string& name, const Args& args) {
   const auto it = Commands().find(name);
-  if (it == Commands().end()) throw UsageError{name, "unknown command (see 'hpn --help')"};
+  if (it == Commands().end()) throw std::invalid_argument("unknown command '" + name + "' (see 'hpn --help')");
   SetCurrentCommand(it->first);
   return it->second.run(args);
 }

@@ -28,7 +28,7 @@ int RunDemo(const Args& args) {
   uint64_t seed = 0;
   int epochs = 40;
   studies::ReverseScoringStudyOptions study;
-  std::string generators = "dataset,shuffled,feasible";
+  std::string generators = kDefaultGenerators;
   Flags flags("demo", "[--seed S] [--out-dir DIR] [--quick] [scoring options]");
   flags.Add("world", &world, "world: arm7 (the default) or stack (MuJoCo)")
       .Add("seed", &seed, "seed of the world, the split and the models")

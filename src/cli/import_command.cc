@@ -65,13 +65,10 @@ int ImportRobomimicFile(const Args& args) {
     if (options.command_keys.empty()) flags.Fail("--command names no key (leave it out for a constant command)");
   }
   if (flags.Given("operator-from")) {
-    if (operator_from.rfind("mask:", 0) == 0) {
-      options.operator_mask_contains = operator_from.substr(5);
-      if (options.operator_mask_contains.empty()) flags.Fail("--operator-from mask: needs a text, e.g. mask:operator");
-    } else if (operator_from.size() > 5 && operator_from.substr(operator_from.size() - 5) == ".json") {
+    if (operator_from.size() > 5 && operator_from.substr(operator_from.size() - 5) == ".json") {
       options.operator_map = ReadOperatorMap(flags, operator_from);
     } else {
-      options.operator_attribute = operator_from;
+      flags.CheckFlag("operator-from", [&] { SetOperatorSource(&options, operator_from); });
     }
   }
   if (flags.Given("dt")) {

@@ -16,7 +16,7 @@
 namespace hpn::cli {
 
 int RunScore(const Args& args) {
-  std::string data_path, dynamics_path, habits_path, pooled_path, generators = "dataset,shuffled,feasible", out,
+  std::string data_path, dynamics_path, habits_path, pooled_path, generators = kDefaultGenerators, out,
       trials_csv, precision = "float64", physics = "gaussian", flow_path;
   double flow_rtol = 1e-4;
   SeedsFlags seeds_flags("0");
@@ -28,9 +28,8 @@ int RunScore(const Args& args) {
       .Required("habits", &habits_path, "per-operator habit models (hpn train habit)")
       .Optional("pooled-habits", &pooled_path, "pooled habit model, for the pooled prior and habit_specific_lift");
   AddScoringFlags(flags, &scoring, &generators, &intervals);
+  AddBatchFlags(flags, &scoring, &precision);
   flags
-      .Add("chunk", &scoring.chunk_size, "trials scored per batch (bounds memory)", "chunk_size")
-      .Add("precision", &precision, "float32 or float64 network evaluation")
       .Add("physics", &physics, "physics factor: gaussian (f's noise model) or flow (log p(z' | z, a) of --flow)")
       .Optional("flow", &flow_path, "physics flow model (hpn flow train --data ...), for --physics flow")
       .Add("flow-rtol", &flow_rtol, "CVODE tolerances of the flow's density solve", "rtol")
@@ -41,7 +40,7 @@ int RunScore(const Args& args) {
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   const std::vector<uint64_t> seeds = seeds_flags.Seeds(flags);
-  flags.Check([&] { scoring.precision = inference::ParsePrecision(precision); });
+  ApplyBatchFlags(flags, &scoring, precision);
   ApplyScoringFlags(flags, &scoring, generators, &intervals);
   if (physics != "gaussian" && physics != "flow") {
     flags.Fail("--physics is '" + physics + "', but must be gaussian or flow");

@@ -5,11 +5,16 @@
 
 #include <string>
 
+#include "commands.h"
+
 #include "flags.h"
 #include "hpn/inference/reverse_scorer.h"
 #include "hpn/studies/scoring_intervals.h"
 
 namespace hpn::cli {
+
+// hpn score's (and hpn demo's) candidate generators by default.
+inline constexpr const char* kDefaultGenerators = "dataset,shuffled,feasible";
 
 // Binds the flags to *options and *intervals; the generators stay text in *generators
 // until ApplyScoringFlags parses them.
@@ -56,6 +61,31 @@ inline void ApplyScoringFlags(const Flags& flags, inference::ReverseScoringOptio
     options->Validate();
     intervals->Validate();
   });
+}
+
+// --chunk and --precision of the batched evaluation (hpn score); the precision stays text
+// in *precision until ApplyBatchFlags parses it.
+inline void AddBatchFlags(Flags& flags, inference::ReverseScoringOptions* options, std::string* precision) {
+  flags.Add("chunk", &options->chunk_size, "trials scored per batch (bounds memory)", "chunk_size")
+      .Add("precision", precision, "float32 or float64 network evaluation");
+}
+inline void ApplyBatchFlags(const Flags& flags, inference::ReverseScoringOptions* options, const std::string& precision) {
+  flags.Check([&] { options->precision = inference::ParsePrecision(precision); });
+}
+
+// hpn score's scoring options from its flags alone (generators and their constants, the
+// feasible set, trials, lambda, intervals, chunk, precision): the Python module's
+// hpn.score and hpn.draw_candidates parse their keyword arguments through this, so they
+// take exactly hpn score's flags. Throws UsageError for anything else.
+inline void ParseScoringOptions(const Args& args, inference::ReverseScoringOptions* options,
+                                studies::IntervalOptions* intervals) {
+  std::string generators = kDefaultGenerators, precision = "float64";
+  Flags flags("score", "[scoring options]");
+  AddScoringFlags(flags, options, &generators, intervals);
+  AddBatchFlags(flags, options, &precision);
+  flags.Parse(args);
+  ApplyBatchFlags(flags, options, precision);
+  ApplyScoringFlags(flags, options, generators, intervals);
 }
 
 }  // namespace hpn::cli
