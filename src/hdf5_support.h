@@ -183,6 +183,7 @@ class FieldReader {
       type.setStrpad(file_type.getStrpad());
       attribute.read(type, value.data());
       value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
+      if (file_type.getStrpad() == H5T_STR_SPACEPAD) value.erase(value.find_last_not_of(' ') + 1);
       return value;
     });
   }

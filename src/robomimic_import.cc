@@ -63,6 +63,12 @@ class Importer : public FieldReader {
     }
     if (demos.empty()) throw DatasetError(DatasetErrorKind::kEmptyFile, {source_, "data"}, "the file holds no demos");
     std::sort(demos.begin(), demos.end());
+    for (size_t i = 1; i < demos.size(); ++i) {
+      if (demos[i].first == demos[i - 1].first) {
+        throw DatasetError(DatasetErrorKind::kCorrupted, {source_, "data/" + demos[i].second},
+                           "numbers the same episode as data/" + demos[i - 1].second);
+      }
+    }
     // next_obs/ where every demo has every state key's successor, else the following step.
     use_next_obs_ = true;
     for (const auto& [n, name] : demos) {

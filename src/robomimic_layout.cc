@@ -102,7 +102,9 @@ std::map<std::string, std::vector<int64_t>> ReadMasks(FieldReader& reader, H5::G
         if (count > 0) set.read(packed.data(), type);
         for (hsize_t j = 0; j < count; ++j) {
           std::string s(packed.data() + j * width, width);
-          names.push_back(s.substr(0, s.find('\0')));
+          s = s.substr(0, s.find('\0'));
+          if (file_type.getStrpad() == H5T_STR_SPACEPAD) s.erase(s.find_last_not_of(' ') + 1);
+          names.push_back(s);
         }
       }
       return names;

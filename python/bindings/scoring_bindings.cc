@@ -78,10 +78,11 @@ py::dict DrawCandidates(const PyDataset& data, const PyDynamics& dynamics, const
   const auto t_count = static_cast<py::ssize_t>(drawn.sets.size());
   py::ssize_t m_count = 0;
   for (const inference::CandidateSet& set : drawn.sets) m_count = std::max<py::ssize_t>(m_count, set.size());
-  for (const inference::CandidateSet& set : drawn.sets) {
-    if (set.size() != m_count) {
-      throw std::invalid_argument("draw_candidates: a set has fewer than M candidates (neighbours slots left empty); "
-                                  "draw without the neighbours generator");
+  for (size_t t = 0; t < drawn.sets.size(); ++t) {
+    if (drawn.sets[t].size() != m_count) {
+      throw std::invalid_argument("draw_candidates: trial " + std::to_string(t) + "'s set has " +
+                                  std::to_string(drawn.sets[t].size()) + " candidates, not " + std::to_string(m_count) +
+                                  " (neighbours slots left empty): draw without the neighbours generator");
     }
   }
   const py::ssize_t dz = table.states.rows(), da = table.actions.rows();
@@ -112,7 +113,8 @@ py::dict DrawCandidates(const PyDataset& data, const PyDynamics& dynamics, const
   return out;
 }
 
-// One trial's slice of a (T, M[, K]) array as hpn's K x M (or M) scores.
+// posterior_metrics' arrays ((T, M), (T, M, K), (T,), ...) as one CandidateScores per
+// trial (habit K x M), shapes checked first.
 py::object PosteriorMetrics(const DoubleArray& log_physics, const DoubleArray& log_habit, const IntArray& true_index,
                             const IntArray& operator_ids, const std::optional<DoubleArray>& log_pooled,
                             const std::optional<DoubleArray>& mahalanobis2, const std::optional<IntArray>& generator,

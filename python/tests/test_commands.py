@@ -51,3 +51,22 @@ def test_flow_samples_and_densities_match_the_cli(tmp_path, tool):
         flow.sample()
     with pytest.raises(ValueError, match=r"points is \(4, 3\)"):
         flow.logp(np.zeros((4, 3)))
+
+
+def test_conditional_flow_samples_are_the_clis_minus_z(world, tmp_path, tool):
+    """A physics flow samples y = z' - z given c = [z, a]: the CLI's --data samples are
+    those plus z."""
+    _, test = world
+    small = test.split(by="episode", test_fraction=0.2, seed=0)[1]
+    hpn.write_dataset(small, tmp_path / "small.h5")
+    hpn.run("flow train", data=tmp_path / "small.h5", iterations=30, hidden=[16], out=tmp_path / "physics.json",
+            quiet=True)
+    flow = hpn.FlowModel.load(tmp_path / "physics.json")
+    assert flow.condition_dim == 14
+    y = flow.sample(conditions=np.hstack([small.states, small.actions]), seed=5)
+    subprocess.run([tool, "flow", "sample", "--model", str(tmp_path / "physics.json"), "--data",
+                    str(tmp_path / "small.h5"), "--seed", "5", "--out", str(tmp_path / "z.csv"), "-q"], check=True)
+    np.testing.assert_allclose(y + small.states, np.loadtxt(tmp_path / "z.csv", delimiter=",", skiprows=1),
+                               rtol=0, atol=1e-12)
+    with pytest.raises(ValueError, match="conditions"):
+        flow.sample(count=3)

@@ -99,6 +99,10 @@ def test_import_refuses_what_it_cannot_map(tmp_path):
         hpn.import_robomimic(tmp_path / "low_dim.hdf5", state=["obs/robot0_joint_pos"], dt=0.05)
     with pytest.raises(ValueError, match="mask:"):
         hpn.import_robomimic(tmp_path / "low_dim.hdf5", state=["obs/robot0_joint_pos"], operator_from="mask:", dt=0.05)
+    with h5py.File(tmp_path / "low_dim.hdf5", "a") as f:
+        f.copy("data/demo_1", "data/demo_01")  # the same episode number twice
+    with pytest.raises(hpn.DatasetError, match="demo_1.*same episode|same episode.*demo_1"):
+        hpn.import_robomimic(tmp_path / "low_dim.hdf5", state=["obs/robot0_joint_pos"], dt=0.05)
     generated = hpn.generate("arm7", seed=0, operators=2, tasks=1, episodes=1, steps=5)
     hpn.write_dataset(generated, tmp_path / "arm7.h5")
     with pytest.raises(hpn.DatasetError, match="hpn dataset already"):
@@ -145,3 +149,14 @@ def test_hpn_files_open_as_robomimic_datasets(tmp_path):
     assert hpn.read_dataset(tmp_path / "arm7.h5").masks == data.masks
     with pytest.raises(hpn.DatasetError, match="episode 999"):
         data.with_masks({"train": [999]})
+    # Splits keep each mask's episodes that are left.
+    left, right, _ = data.split(by="episode", test_fraction=0.5, seed=3)
+    for part in (left, right):
+        kept = set(part.episode)
+        assert {name: set(ids) for name, ids in part.masks.items()} == {
+            name: set(ids) & kept for name, ids in data.masks.items()}
+    # With masks, an episode id must name one episode.
+    z = np.zeros((4, 2))
+    twice = hpn.Dataset.from_arrays(z, z, z, z, operator=[0, 0, 0, 0], episode=[0, 1, 0, 0])
+    with pytest.raises(hpn.DatasetError, match="two episodes have this id"):
+        twice.with_masks({"train": [0]})

@@ -62,16 +62,17 @@ def test_posterior_metrics_follow_their_definitions(world, trained, report_probl
     rows = np.arange(len(targets))
     mass = lambda scores: softmax(scores)[rows, true_index]  # noqa: E731
     physics = mass(log_physics)
-    every = np.stack([mass(log_physics + lam * log_habit[:, :, k]) for k in range(3)], axis=1)
+    every = np.stack([mass(log_physics + lam * log_habit[:, :, j]) for j in range(log_habit.shape[2])], axis=1)
     correct = every[rows, operator]
-    wrong = (every.sum(1) - correct) / 2
+    k = log_habit.shape[2]
+    wrong = (every.sum(1) - correct) / (k - 1)
     assert r["mass_gt"]["physics_only"] == pytest.approx(physics.mean(), abs=1e-12)
     assert r["mass_gt"]["correct_habit"] == pytest.approx(correct.mean(), abs=1e-12)
     assert r["mass_gt"]["wrong_habit"] == pytest.approx(wrong.mean(), abs=1e-12)
     assert r["mass_gt"]["pooled_habit"] == pytest.approx(mass(log_physics + lam * log_pooled).mean(), abs=1e-12)
     assert r["mass_lift"] == pytest.approx(correct.mean() - physics.mean(), abs=1e-12)
     wins = (correct[:, None] > every).sum(1) + 0.5 * ((correct[:, None] == every).sum(1) - 1)
-    assert r["win_rate"] == pytest.approx(wins.mean() / 2, abs=1e-12)
+    assert r["win_rate"] == pytest.approx(wins.mean() / (k - 1), abs=1e-12)
     assert r["top1"]["physics_only"] == pytest.approx((log_physics.argmax(1) == true_index).mean())
     chi2 = 18.475307  # chi2_{7, 0.99}
     inside = (d2 <= chi2) | (np.arange(d2.shape[1]) == true_index[:, None])
@@ -82,7 +83,12 @@ def test_posterior_metrics_follow_their_definitions(world, trained, report_probl
                 for t in rows]
     assert set(r["by_generator"]) == {"dataset", "shuffled"}
     assert r["by_generator"]["shuffled"]["mass_gt"]["physics_only"] == pytest.approx(np.mean(shuffled), abs=1e-12)
-    assert r["operator_identification"]["num_episodes"] == len(set(test.episode[targets]))
+    # Operator identification: per episode, argmax_k of the truth's summed l_hab(m*; k).
+    episodes = test.episode[targets]
+    evidence = log_habit[rows, true_index]  # (T, K)
+    identified = [evidence[episodes == e].sum(0).argmax() == operator[episodes == e][0] for e in np.unique(episodes)]
+    assert r["operator_identification"]["num_episodes"] == len(identified)
+    assert r["operator_id_top1"] == pytest.approx(np.mean(identified), abs=1e-12)
     path = tmp_path / "metrics.json"
     path.write_text(json.dumps(r))
     assert report_problems(path) == []
