@@ -17,6 +17,7 @@ void ReverseScoringOptions::Validate() const {
   candidates.Validate();
   hpn::internal::CheckPositive("ReverseScoringOptions", "num_trials", num_trials);
   hpn::internal::CheckNonNegative("ReverseScoringOptions", "lambda", lambda);
+  hpn::internal::CheckInRange("ReverseScoringOptions", "calibration_threshold", calibration_threshold, 0.0, 1.0);
   hpn::internal::CheckPositive("ReverseScoringOptions", "chunk_size", chunk_size);
 }
 
@@ -24,6 +25,7 @@ nlohmann::json ReverseScoringOptions::ToJson() const {
   nlohmann::json j = candidates.ToJson();
   j["num_trials"] = num_trials;
   j["lambda"] = lambda;
+  j["calibration_threshold"] = calibration_threshold;
   j["chunk_size"] = chunk_size;
   j["precision"] = ToString(precision);
   j["seed"] = seed;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <string>
 
@@ -40,12 +41,31 @@ nlohmann::json AmbiguityRadius(const std::vector<inference::ReverseScoringResult
   return std::vector<double>(mean.data(), mean.data() + mean.size());
 }
 
+// The calibration guard: a warning when the scored set's true transitions fall inside F
+// less often than `threshold` (the lowest run's, where each run scored its own world).
+void AddCalibrationWarning(nlohmann::json& report, const std::vector<inference::ReverseScoringResult>& runs,
+                           double threshold) {
+  double lowest = 1.0;
+  for (const inference::ReverseScoringResult& r : runs) {
+    if (std::isfinite(r.physics_calibration)) lowest = std::min(lowest, r.physics_calibration);
+  }
+  if (lowest >= threshold) return;
+  std::ostringstream text;
+  text << std::setprecision(3) << "physics_calibration is " << lowest << ", below " << threshold
+       << ": only that share of the scored set's true transitions lies inside f's feasible set, so f's noise model "
+          "does not fit this data (another world, task or state range?) and the physics factor misleads every "
+          "figure; train f on data that covers these states, or refit its noise on them";
+  report["warnings"].push_back(text.str());
+}
+
 // What every reverse-scoring report adds after the seeds' aggregation: the intervals,
-// operator identification's counts over the distinct identifications, the radius.
+// operator identification's counts over the distinct identifications, the radius, the
+// calibration guard.
 void AddScoringSummary(nlohmann::json& report, nlohmann::json& config,
                        const std::vector<inference::ReverseScoringResult>& runs,
                        const std::vector<inference::OperatorIdentification>& identifications, SeedScope scope,
-                       const IntervalOptions& intervals) {
+                       const IntervalOptions& intervals, double calibration_threshold) {
+  AddCalibrationWarning(report, runs, calibration_threshold);
   report["intervals"] = ScoringIntervals(runs, identifications, scope == SeedScope::kCandidates, intervals);
   // The identifications' counts pooled (one when every run scored the same episodes).
   report["operator_identification"] = inference::PoolIdentifications(identifications).ToJson();
@@ -90,7 +110,8 @@ ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inf
   options.progress = nullptr;
   nlohmann::json config = options.ToJson();
   config.erase("seed");
-  AddScoringSummary(out.report, config, out.runs, {identification}, SeedScope::kCandidates, intervals);
+  AddScoringSummary(out.report, config, out.runs, {identification}, SeedScope::kCandidates, intervals,
+                    options.calibration_threshold);
   StampReport(out.report, "score", context.command, config);
   return out;
 }
@@ -155,7 +176,8 @@ ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& opt
       if (runs.size() == 1) out.world = std::move(w);
       return record;
     });
-    AddScoringSummary(out.report, config, runs, identifications, SeedScope::kPipeline, options.intervals);
+    AddScoringSummary(out.report, config, runs, identifications, SeedScope::kPipeline, options.intervals,
+                      options.scoring.calibration_threshold);
   }
   out.report["world"] = nlohmann::json::parse(out.world.data.metadata.world_config_json);
   out.report["dataset"] = SummarizeDataset(out.world.data);
@@ -237,7 +259,8 @@ nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const Stu
     for (size_t i = 0; i < e.runs.size(); ++i) entry["per_seed"][i]["ambiguity_radius"] = AmbiguityRadius({e.runs[i]});
     nlohmann::json config = e.scoring.ToJson();
     config.erase("seed");
-    AddScoringSummary(entry, config, e.runs, e.identifications, SeedScope::kPipeline, options.study.intervals);
+    AddScoringSummary(entry, config, e.runs, e.identifications, SeedScope::kPipeline, options.study.intervals,
+                      e.scoring.calibration_threshold);
     entry["config"] = config;
     if (c < options.scales.size()) {
       report["sweep"][FormatScale(options.scales[c])] = std::move(entry);

@@ -146,10 +146,18 @@ TEST_F(CliReports, AModelTrainedOnOtherDataGetsAOneLineWarning) {
   const Result r = RunHpn("score --data " + Path("one.h5") + " --dynamics " + Path("d_f.json") + " --habits " +
                           Path("one_g.json") + " --candidates 8 --trials 6 -q --out " + Path("w.json"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_EQ(testing::CountLines(r.out), 1u) << r.out;
-  EXPECT_NE(r.out.find("warning"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("3 operators"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("1 operator)"), std::string::npos) << r.out;
+  // Every warning is one line: this one, and the calibration guard's where f's noise
+  // model does not cover the other world's transitions.
+  size_t warnings = 0;
+  for (size_t at = r.out.find("hpn score: warning: "); at != std::string::npos;
+       at = r.out.find("hpn score: warning: ", at + 1)) {
+    ++warnings;
+  }
+  EXPECT_GE(warnings, 1u) << r.out;
+  EXPECT_EQ(testing::CountLines(r.out), warnings) << r.out;
+  EXPECT_NE(r.out.find("was trained on arm7 (seed 1, 3 operators) but the data is arm7 (seed 1, 1 operator)"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST_F(CliReports, ProgressInALogIsPlainLinesWithADoneLine) {

@@ -6,6 +6,7 @@ Both return a report as a dict with the keys and nesting of ``hpn score``'s JSON
 ``r["habit_specific_lift"]``, ``r["win_rate"]``, ``r["win_matrix"]``, ``r["top1"]``, ...
 """
 import os
+import warnings
 
 import numpy as np
 
@@ -43,7 +44,10 @@ def score(data, dynamics, habits, *, pooled_habits=None, seeds=(0,), quiet=False
         pooled_habits, pooled_path = _load(pooled_habits, "habits")
     sources = {"data": data_path, "dynamics": dynamics_path, "habits": habits_path,
                "pooled_habits": pooled_path}
-    return _hpn._score(data, dynamics, habits, pooled_habits, sources, list(seeds), _options(options), quiet)
+    report = _hpn._score(data, dynamics, habits, pooled_habits, sources, list(seeds), _options(options), quiet)
+    for text in report.get("warnings", []):
+        warnings.warn(f"hpn.score: {text}", RuntimeWarning, stacklevel=2)  # the calibration guard
+    return report
 
 
 def _options(options):

@@ -169,3 +169,25 @@ def test_hpns_candidates_scored_outside_give_hpn_scores_figures(world, trained):
     for generator in ("dataset", "shuffled", "feasible"):
         assert mine["by_generator"][generator]["mass_gt"]["correct_habit"] == pytest.approx(
             reference["by_generator"][generator]["mass_gt"]["correct_habit"], abs=1e-9)
+
+
+def test_calibration_guard_warns_below_its_threshold(world, trained, tool, tmp_path):
+    """physics_calibration (the scored true transitions inside F) below the threshold puts
+    a warning in the report, on the CLI's stderr and as a Python warning; 1.0 always
+    trips it, 0.0 never does."""
+    _, test = world
+    f, g, _ = trained
+    quiet = hpn.score(test, f, g, candidates=4, trials=20, calibration_threshold=0.0, quiet=True)
+    assert "warnings" not in quiet and quiet["config"]["calibration_threshold"] == 0.0
+    with pytest.warns(RuntimeWarning, match="physics_calibration is"):
+        loud = hpn.score(test, f, g, candidates=4, trials=20, calibration_threshold=1.0, quiet=True)
+    assert len(loud["warnings"]) == 1 and "refit its noise" in loud["warnings"][0]
+    hpn.write_dataset(test, tmp_path / "test.h5")
+    f.save(tmp_path / "f.json")
+    g.save(tmp_path / "g.json")
+    run = subprocess.run([tool, "score", "--data", str(tmp_path / "test.h5"), "--dynamics", str(tmp_path / "f.json"),
+                          "--habits", str(tmp_path / "g.json"), "--candidates", "4", "--trials", "20",
+                          "--calibration-threshold", "1", "--out", str(tmp_path / "r.json"), "-q"],
+                         capture_output=True, text=True, check=True)
+    lines = [line for line in run.stderr.splitlines() if line]
+    assert len(lines) == 1 and lines[0].startswith("hpn score: warning: physics_calibration is")

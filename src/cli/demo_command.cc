@@ -84,6 +84,7 @@ int RunDemo(const Args& args) {
   // The demo keeps one world and redraws trials and candidates per seed (std_over
   // "candidates"); the reverse_scoring notebook repeats the whole pipeline.
   PrintScoringSummary(stdout, r);
+  PrintReportWarnings(r);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("\nwrote %s (and %s, train.h5, test.h5, dynamics.json, habits.json, pooled_habits.json) in %.0f s\n",
               (dir / "report.json").c_str(), corpus.c_str(), seconds);

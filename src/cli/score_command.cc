@@ -88,6 +88,7 @@ int RunScore(const Args& args) {
   WriteJsonReport(result.report, out);
   if (flags.Given("trials-csv")) studies::WriteTrialsCsv(result, trials_csv);
   if (!quiet) PrintScoringSummary(Flags::SummaryStream(out), result.report);
+  PrintReportWarnings(result.report);
   return 0;
 }
 

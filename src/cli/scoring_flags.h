@@ -49,6 +49,9 @@ inline void AddScoringFlags(Flags& flags, inference::ReverseScoringOptions* opti
       .Add("feasible-probability", &c.feasible_probability,
            "coverage of the physics-feasible set F (neighbours' reach, gt_feasible, effective_chance)",
            "feasible_probability")
+      .Add("calibration-threshold", &options->calibration_threshold,
+           "warn when fewer of the scored true transitions than this lie inside F (f's noise does not fit the data)",
+           "calibration_threshold")
       .Add("bootstrap", &intervals->resamples, "bootstrap resamples of the intervals", "resamples")
       .Add("interval-level", &intervals->level, "level of the intervals", "level");
 }

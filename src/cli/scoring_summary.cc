@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "commands.h"
 #include "model_flags.h"
 
 namespace hpn::cli {
@@ -85,12 +86,12 @@ void PrintScoringSummary(std::FILE* out, const nlohmann::json& r) {
                    Figure(At(gs, "mass_lift")).c_str());
     }
   }
-  const nlohmann::json& calibration = At(r, "physics_calibration");
-  if (calibration.is_number() && calibration.get<double>() < 0.9) {
-    std::fprintf(out,
-                 "warning: only %.3f of the scored transitions lie inside F: f's noise model does not fit this data "
-                 "(another world or task?), so the physics factor and every figure above are off\n",
-                 calibration.get<double>());
+}
+
+void PrintReportWarnings(const nlohmann::json& report) {
+  if (!report.contains("warnings")) return;
+  for (const nlohmann::json& w : report["warnings"]) {
+    std::fprintf(stderr, "hpn %s: warning: %s\n", CurrentCommand().c_str(), w.get<std::string>().c_str());
   }
 }
 

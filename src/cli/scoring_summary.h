@@ -10,9 +10,12 @@
 
 namespace hpn::cli {
 
-// A figure undefined for the data prints "n/a". Warns (on the same stream) when
-// physics_calibration is below 0.9: f's noise model does not fit the scored data.
+// A figure undefined for the data prints "n/a".
 void PrintScoringSummary(std::FILE* out, const nlohmann::json& report);
+
+// The report's warnings[] (the calibration guard), one line each on stderr as
+// "hpn <command>: warning: ...", whether or not the run is quiet.
+void PrintReportWarnings(const nlohmann::json& report);
 
 }  // namespace hpn::cli
 

@@ -39,6 +39,9 @@ struct ReverseScoringOptions {
   CandidateOptions candidates;
   int num_trials = 1000;   // targets drawn from the test set (all of it if fewer)
   double lambda = 1.0;     // habit weight
+  // The report warns when physics_calibration (the scored set's true transitions inside
+  // F) falls below this: f's noise model does not fit the data (studies' warnings[]).
+  double calibration_threshold = 0.9;
   int chunk_size = 32;     // trials per batch
   Precision precision = Precision::kFloat64;  // of the batched network evaluation
   // When set, l_phys comes from here instead of f's Gaussian (f still drives the
