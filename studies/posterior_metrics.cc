@@ -139,8 +139,13 @@ nlohmann::json PosteriorMetrics(const GivenScores& given, const PosteriorMetrics
   int max_candidates = 0;
   std::vector<int> generator_sizes(num_generators, 0);
   for (size_t t = 0; t < given.trials.size(); ++t) {
-    inference::CandidateScores s = given.trials[t];
-    if (!has_distances) s.mahalanobis2 = Eigen::VectorXd::Zero(s.physics.size());
+    // Zero distances where none were given (a copy only then).
+    inference::CandidateScores without_distances;
+    if (!has_distances) {
+      without_distances = given.trials[t];
+      without_distances.mahalanobis2 = Eigen::VectorXd::Zero(without_distances.physics.size());
+    }
+    const inference::CandidateScores& s = has_distances ? given.trials[t] : without_distances;
     const auto label = [&](inference::TrialRecord r) {
       r.trial = static_cast<int64_t>(t);
       r.episode_id = given.episode_ids.empty() ? static_cast<int64_t>(t) : given.episode_ids[t];

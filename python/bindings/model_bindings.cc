@@ -114,6 +114,35 @@ PyHabits TrainHabit(const PyDataset& data, bool pooled, std::optional<std::vecto
   return {fit.model, std::move(record)};
 }
 
+// A dynamics model's (states, actions, next_states) rows as columns, checked against
+// its dimensions and each other; `what` names the method in errors.
+struct Transitions {
+  Eigen::MatrixXd z, a, zn;
+};
+Transitions DynamicsColumns(const PyDynamics& f, const char* what, const DoubleArray& states,
+                            const DoubleArray& actions, const DoubleArray* next_states) {
+  const std::string w = what;
+  Transitions t;
+  t.z = Columns(states, w + ": states", -1, f.model.state_dim());
+  t.a = Columns(actions, w + ": actions", t.z.cols(), f.model.action_dim());
+  if (next_states != nullptr) t.zn = Columns(*next_states, w + ": next_states", t.z.cols(), f.model.state_dim());
+  return t;
+}
+
+// A habit model's (states, commands, actions) rows as columns, likewise.
+struct Samples {
+  Eigen::MatrixXd z, u, a;
+};
+Samples HabitColumns(const PyHabits& g, const char* what, const DoubleArray& states, const DoubleArray& commands,
+                     const DoubleArray* actions) {
+  const std::string w = what;
+  Samples s;
+  s.z = Columns(states, w + ": states", -1, g.model.state_dim());
+  s.u = Columns(commands, w + ": commands", s.z.cols(), g.model.command_dim());
+  if (actions != nullptr) s.a = Columns(*actions, w + ": actions", s.z.cols(), g.model.action_dim());
+  return s;
+}
+
 // The operator argument of a habit model's methods: an int, or "any" for a pooled
 // model's pooled prior.
 int OperatorArgument(const py::object& op) {
@@ -151,18 +180,15 @@ void BindModels(py::module_& m) {
       .def_property_readonly("noise_sigma", [](const PyDynamics& f) { return Vector(f.model.noise().sigma()); })
       .def_property_readonly("training", [](const PyDynamics& f) { return ToPython(f.training); })
       .def("predict", [](const PyDynamics& f, const DoubleArray& states, const DoubleArray& actions) {
-            const Eigen::MatrixXd z = Columns(states, "predict: states", -1, f.model.state_dim());
-            const Eigen::MatrixXd a = Columns(actions, "predict: actions", z.cols(), f.model.action_dim());
+            const Transitions t = DynamicsColumns(f, "predict", states, actions, nullptr);
             py::gil_scoped_release release;
-            const Eigen::MatrixXd next = f.model.PredictBatch(z, a);
+            const Eigen::MatrixXd next = f.model.PredictBatch(t.z, t.a);
             py::gil_scoped_acquire acquire;
             return Rows(next);
           }, py::arg("states"), py::arg("actions"), "f(z, a): (N, dim z)")
       .def("log_likelihood", [](const PyDynamics& f, const DoubleArray& states, const DoubleArray& actions,
                                 const DoubleArray& next_states) {
-            const Eigen::MatrixXd z = Columns(states, "log_likelihood: states", -1, f.model.state_dim());
-            const Eigen::MatrixXd a = Columns(actions, "log_likelihood: actions", z.cols(), f.model.action_dim());
-            const Eigen::MatrixXd zn = Columns(next_states, "log_likelihood: next_states", z.cols(), f.model.state_dim());
+            const auto [z, a, zn] = DynamicsColumns(f, "log_likelihood", states, actions, &next_states);
             py::gil_scoped_release release;
             const Eigen::VectorXd l = f.model.LogLikelihood(z, a, zn);
             py::gil_scoped_acquire acquire;
@@ -171,9 +197,7 @@ void BindModels(py::module_& m) {
            "log N(z'; f(z, a), S_f) per row, constants kept: (N,)")
       .def("mahalanobis2", [](const PyDynamics& f, const DoubleArray& states, const DoubleArray& actions,
                               const DoubleArray& next_states) {
-            const Eigen::MatrixXd z = Columns(states, "mahalanobis2: states", -1, f.model.state_dim());
-            const Eigen::MatrixXd a = Columns(actions, "mahalanobis2: actions", z.cols(), f.model.action_dim());
-            const Eigen::MatrixXd zn = Columns(next_states, "mahalanobis2: next_states", z.cols(), f.model.state_dim());
+            const auto [z, a, zn] = DynamicsColumns(f, "mahalanobis2", states, actions, &next_states);
             py::gil_scoped_release release;
             const Eigen::VectorXd d2 = f.model.noise().Mahalanobis2Block(f.model.PredictBatch(z, a) - zn);
             py::gil_scoped_acquire acquire;
@@ -182,9 +206,7 @@ void BindModels(py::module_& m) {
            "|(f(z, a) - z') / noise_sigma|^2 per row: the statistic of the feasible set F (N,)")
       .def("fit_noise", [](const PyDynamics& f, const DoubleArray& states, const DoubleArray& actions,
                            const DoubleArray& next_states) {
-            const Eigen::MatrixXd z = Columns(states, "fit_noise: states", -1, f.model.state_dim());
-            const Eigen::MatrixXd a = Columns(actions, "fit_noise: actions", z.cols(), f.model.action_dim());
-            const Eigen::MatrixXd zn = Columns(next_states, "fit_noise: next_states", z.cols(), f.model.state_dim());
+            const auto [z, a, zn] = DynamicsColumns(f, "fit_noise", states, actions, &next_states);
             PyDynamics out = f;
             out.model.set_noise(models::DiagonalGaussian::FitToResiduals(f.model.PredictBatch(z, a) - zn));
             return out;
@@ -222,18 +244,15 @@ void BindModels(py::module_& m) {
            py::arg("operator"))
       .def("predict", [](const PyHabits& g, const DoubleArray& states, const DoubleArray& commands, const py::object& op) {
             const int k = OperatorArgument(op);
-            const Eigen::MatrixXd z = Columns(states, "predict: states", -1, g.model.state_dim());
-            const Eigen::MatrixXd u = Columns(commands, "predict: commands", z.cols(), g.model.command_dim());
+            const Samples in = HabitColumns(g, "predict", states, commands, nullptr);
             py::gil_scoped_release release;
-            const Eigen::MatrixXd a = g.model.PredictBatch(k, z, u);
+            const Eigen::MatrixXd a = g.model.PredictBatch(k, in.z, in.u);
             py::gil_scoped_acquire acquire;
             return Rows(a);
           }, py::arg("states"), py::arg("commands"), py::arg("operator"), "g_k(z, u): (N, dim a)")
       .def("log_likelihood", [](const PyHabits& g, const DoubleArray& states, const DoubleArray& commands,
                                 const DoubleArray& actions, const py::object& op) -> py::array_t<double> {
-            const Eigen::MatrixXd z = Columns(states, "log_likelihood: states", -1, g.model.state_dim());
-            const Eigen::MatrixXd u = Columns(commands, "log_likelihood: commands", z.cols(), g.model.command_dim());
-            const Eigen::MatrixXd a = Columns(actions, "log_likelihood: actions", z.cols(), g.model.action_dim());
+            const auto [z, u, a] = HabitColumns(g, "log_likelihood", states, commands, &actions);
             if (!op.is_none()) {
               const int k = OperatorArgument(op);
               py::gil_scoped_release release;
@@ -253,9 +272,7 @@ void BindModels(py::module_& m) {
       .def("fit_noise", [](const PyHabits& g, const DoubleArray& states, const DoubleArray& commands,
                            const DoubleArray& actions, const py::object& op) {
             const int k = OperatorArgument(op);
-            const Eigen::MatrixXd z = Columns(states, "fit_noise: states", -1, g.model.state_dim());
-            const Eigen::MatrixXd u = Columns(commands, "fit_noise: commands", z.cols(), g.model.command_dim());
-            const Eigen::MatrixXd a = Columns(actions, "fit_noise: actions", z.cols(), g.model.action_dim());
+            const auto [z, u, a] = HabitColumns(g, "fit_noise", states, commands, &actions);
             PyHabits out = g;
             out.model.set_noise(k, models::DiagonalGaussian::FitToResiduals(g.model.PredictBatch(k, z, u) - a));
             return out;

@@ -52,8 +52,9 @@ def run(command, *args, **options):
     if not words:
         raise ValueError("run: name a command (see hpn --help)")
     name, sub = words[0], words[1:]
+    reports = " ".join(words) not in _NO_REPORT
     temporary = None
-    if options.get("out") is None and " ".join(words) not in _NO_REPORT:
+    if options.get("out") is None and reports:
         temporary = tempfile.NamedTemporaryFile(suffix=".json", delete=False)
         temporary.close()
         options["out"] = temporary.name
@@ -63,7 +64,7 @@ def run(command, *args, **options):
         if code != 0:
             raise RuntimeError(f"hpn {command} exited with code {code}")
         path = pathlib.Path(os.fspath(out)) if out is not None else None
-        if " ".join(words) in _NO_REPORT or path is None or path.suffix != ".json" or not path.exists():
+        if not reports or path is None or path.suffix != ".json" or not path.exists():
             return None
         return json.loads(path.read_text())
     finally:
