@@ -26,21 +26,33 @@ void OperatorHabit::Validate() const {
   internal::CheckNonNegative(kFunction, "action_noise", action_noise);
 }
 
+void HabitVariety::Validate() const {
+  internal::CheckInRange("HabitVariety::Validate", "habit_spread", spread, 0.0, 1.0);
+  internal::CheckNonNegative("HabitVariety::Validate", "action_noise_scale", action_noise_scale);
+}
+
 std::vector<OperatorHabit> SampleOperatorHabits(int num_operators,
                                                 const Arm7Dynamics::Parameters& physics,
-                                                std::mt19937_64& rng) {
+                                                const HabitVariety& variety, std::mt19937_64& rng) {
   internal::CheckPositive("SampleOperatorHabits", "num_operators", num_operators);
+  variety.Validate();
   const int k = num_operators;
-  const auto gain = Stratified(k, 1.5, 5.0, rng);
-  const auto speed = Stratified(k, 0.3, 0.9, rng);
-  const auto smoothing = Stratified(k, 0.0, 0.8, rng);
-  const auto posture_gain = Stratified(k, 0.2, 2.0, rng);
-  const auto pause_probability = Stratified(k, 0.0, 0.04, rng);
-  const auto pause_length = Stratified(k, 3.0, 11.0, rng);
-  const auto tremor = Stratified(k, 0.0, 0.08, rng);
-  const auto tremor_frequency = Stratified(k, 4.0, 9.0, rng);
-  const auto overshoot = Stratified(k, 0.0, 0.35, rng);
-  const auto noise = Stratified(k, 0.005, 0.03, rng);
+  const double s = variety.spread;
+  // K values over the middle `spread` of [lo, hi]; spread 1 gives [lo, hi] exactly.
+  const auto draw = [&](double lo, double hi) {
+    const double margin = 0.5 * (1.0 - s) * (hi - lo);
+    return Stratified(k, lo + margin, hi - margin, rng);
+  };
+  const auto gain = draw(1.5, 5.0);
+  const auto speed = draw(0.3, 0.9);
+  const auto smoothing = draw(0.0, 0.8);
+  const auto posture_gain = draw(0.2, 2.0);
+  const auto pause_probability = draw(0.0, 0.04);
+  const auto pause_length = draw(3.0, 11.0);
+  const auto tremor = draw(0.0, 0.08);
+  const auto tremor_frequency = draw(4.0, 9.0);
+  const auto overshoot = draw(0.0, 0.35);
+  const auto noise = draw(0.005, 0.03);
   std::vector<OperatorHabit> habits(k);
   for (int i = 0; i < k; ++i) {
     OperatorHabit& h = habits[i];
@@ -53,11 +65,11 @@ std::vector<OperatorHabit> SampleOperatorHabits(int num_operators,
     h.tremor_amplitude = tremor[i];
     h.tremor_frequency = tremor_frequency[i];
     h.overshoot = overshoot[i];
-    h.action_noise = noise[i];
+    h.action_noise = variety.action_noise_scale * noise[i];
     for (int j = 0; j < Arm7Dynamics::kStateDim; ++j) {
-      h.bias[j] = 0.04 * StandardNormal(rng);
+      h.bias[j] = s * 0.04 * StandardNormal(rng);
       const double mid = 0.5 * (physics.lower[j] + physics.upper[j]);
-      const double half = 0.25 * (physics.upper[j] - physics.lower[j]);
+      const double half = s * 0.25 * (physics.upper[j] - physics.lower[j]);
       h.posture[j] = Uniform(rng, mid - half, mid + half);
     }
   }

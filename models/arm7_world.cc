@@ -24,7 +24,60 @@ void Arm7Options::Validate() const {
   internal::CheckPositive(kFunction, "mid_command_grid", mid_command_grid);
   internal::CheckNonNegative(kFunction, "mid_command_noise", mid_command_noise);
   internal::CheckNonNegative(kFunction, "start_noise", start_noise);
+  internal::CheckNonNegative(kFunction, "state_noise", state_noise);
+  habits.Validate();
   physics.Validate();
+}
+
+HabitVariety VarietyOf(HabitPreset preset) {
+  if (preset == HabitPreset::kSubtle) return {kSubtleHabitSpread, kSubtleActionNoiseScale};
+  return {};
+}
+
+Arm7Options Arm7Options::Preset(Arm7Preset preset) {
+  Arm7Options o;
+  if (preset == Arm7Preset::kDroidLike) {
+    o.habits = VarietyOf(HabitPreset::kSubtle);
+    o.physics.process_noise = kDroidLikeProcessNoise;
+    o.state_noise = kDroidLikeStateNoise;
+  }
+  return o;
+}
+
+void Arm7Difficulty::ApplyTo(Arm7Options& o) const {
+  const Arm7Options p = Arm7Options::Preset(preset);
+  o.habits = habit_preset ? VarietyOf(*habit_preset) : p.habits;
+  o.habits.spread = habit_spread.value_or(o.habits.spread);
+  o.habits.action_noise_scale = action_noise_scale.value_or(o.habits.action_noise_scale);
+  o.physics.process_noise = process_noise.value_or(p.physics.process_noise);
+  o.state_noise = state_noise.value_or(p.state_noise);
+  o.Validate();
+}
+
+namespace {
+
+bool SameHabits(const HabitVariety& a, const HabitVariety& b) {
+  return a.spread == b.spread && a.action_noise_scale == b.action_noise_scale;
+}
+
+}  // namespace
+
+std::string Arm7Options::HabitPresetName() const {
+  for (const auto& [preset, name] : kHabitPresetNames.entries) {
+    if (SameHabits(habits, VarietyOf(preset))) return name;
+  }
+  return "custom";
+}
+
+std::string Arm7Options::PresetName() const {
+  for (const auto& [preset, name] : kArm7PresetNames.entries) {
+    const Arm7Options o = Preset(preset);
+    if (SameHabits(habits, o.habits) && physics.process_noise == o.physics.process_noise &&
+        state_noise == o.state_noise) {
+      return name;
+    }
+  }
+  return "custom";
 }
 
 Arm7World MakeArm7World(const Arm7Options& options, uint64_t seed) {
@@ -33,7 +86,7 @@ Arm7World MakeArm7World(const Arm7Options& options, uint64_t seed) {
   world.options = options;
   world.seed = seed;
   std::mt19937_64 rng(DeriveSeed(seed, 0));
-  world.habits = SampleOperatorHabits(options.num_operators, options.physics, rng);
+  world.habits = SampleOperatorHabits(options.num_operators, options.physics, options.habits, rng);
   for (int i = 0; i < options.num_tasks; ++i) {
     world.tasks.push_back(SampleArm7Task("task" + std::to_string(i),
                                          options.waypoints_per_task, options.physics, rng));
@@ -61,6 +114,22 @@ Eigen::VectorXd Command(CommandLevel level, const Arm7Options& options, const Ar
       return task.Centroid();
   }
   return goal;
+}
+
+// The sensor's draws have a stream of their own, so a noiseless world's bytes do not
+// depend on whether the option exists.
+constexpr uint64_t kSensorSeedStream = 0x73656e736f72ull;  // "sensor"
+
+// Sensor noise on an episode's recorded states: each true state gets one draw, so the
+// recorded z' of step t is still the recorded z of step t + 1.
+void AddStateNoise(const Arm7World& world, Episode& e) {
+  const double sigma = world.options.state_noise;
+  if (sigma == 0.0) return;
+  std::mt19937_64 rng(DeriveSeed(DeriveSeed(world.seed, kSensorSeedStream), e.episode_id));
+  Eigen::MatrixXd noise(e.states.rows(), e.states.cols() + 1);
+  for (Eigen::Index i = 0; i < noise.size(); ++i) noise.data()[i] = sigma * StandardNormal(rng);
+  e.states += noise.leftCols(e.states.cols());
+  e.next_states += noise.rightCols(e.states.cols());
 }
 
 Episode RollOut(const Arm7World& world, const Arm7Dynamics& dynamics, int64_t episode_id,
@@ -106,6 +175,7 @@ Episode RollOut(const Arm7World& world, const Arm7Dynamics& dynamics, int64_t ep
     e.phases[t] = phase;
     z = next;
   }
+  AddStateNoise(world, e);
   return e;
 }
 
@@ -199,6 +269,11 @@ nlohmann::json Arm7WorldToJson(const Arm7World& world) {
       {"mid_command_grid", o.mid_command_grid},
       {"mid_command_noise", o.mid_command_noise},
       {"start_noise", o.start_noise},
+      {"state_noise", o.state_noise},
+      {"preset", o.PresetName()},
+      {"habit_preset", o.HabitPresetName()},
+      {"habit_spread", o.habits.spread},
+      {"action_noise_scale", o.habits.action_noise_scale},
       {"physics",
        {{"dt", p.dt},
         {"lower", p.lower},

@@ -20,7 +20,7 @@ hpn_notebook(hello_posterior)
 add_test(NAME notebook_hello_posterior COMMAND hello_posterior --out ${CMAKE_CURRENT_BINARY_DIR}/hello_posterior_report)
 set_tests_properties(notebook_hello_posterior PROPERTIES LABELS notebook)
 
-set(HPN_NOTEBOOKS interventions multistep pixel_nuisance pixel_multistep pixel_adaptation pixel_scoring flow_toys louo fingerprint reverse_scoring low_shot_adaptation corrupted_adaptation flow_physics hinge_sweep command_interface stack_kernel stack_closed_loop host_boundary ladder)
+set(HPN_NOTEBOOKS interventions multistep pixel_nuisance pixel_multistep pixel_adaptation pixel_scoring flow_toys louo cross_task matched_state fingerprint reverse_scoring low_shot_adaptation corrupted_adaptation flow_physics hinge_sweep command_interface stack_kernel stack_closed_loop host_boundary ladder)
 foreach(notebook ${HPN_NOTEBOOKS})
   hpn_notebook(${notebook})
 endforeach()

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 namespace {
@@ -50,6 +51,22 @@ HPN_NOTEBOOK("ladder",
        [](const nlohmann::json& r) {
          const double o = r["ratios"]["pooled_others"].get<double>(), s = r["ratios"]["single_other"].get<double>();
          return std::pair{Format(o, 2) + "x; " + Format(s, 2) + "x", Level(o < 1 && s > 1, o < 1)};
+       }},
+      {"cross_task", "habit: win rate held out; MSE ratio (without / with the task)", "~0.57; ~1.0x",
+       [](const nlohmann::json& r) {
+         return std::pair{Format(r["win_rate_held_out"].get<double>(), 3) + "; " + Format(r["habit_mse_ratio"].get<double>(), 2) + "x",
+                          hpn::studies::CrossTaskHabitOutcome(r).level};
+       }},
+      {"cross_task", "physics: f's MSE ratio; gt_feasible held out", "- (SCM: f shared)",
+       [](const nlohmann::json& r) {
+         return std::pair{Format(r["physics_mse_ratio"].get<double>(), 3) + "x; " + Format(r["gt_feasible_held_out"].get<double>(), 3),
+                          hpn::studies::CrossTaskPhysicsOutcome(r).level};
+       }},
+      {"matched_state", "S / H; 1-NN accuracy vs own share", "S >~ H",
+       [](const nlohmann::json& r) {
+         return std::pair{Format(r["s_over_h"].get<double>(), 3) + "; " + Format(r["accuracy"].get<double>(), 3) + " vs " +
+                              Format(r["neighbour_share"].get<double>(), 3),
+                          hpn::studies::MatchedStateOutcome(r).level};
        }},
       {"fingerprint", "accuracy vs majority; scramble", "0.52 vs 0.25; 0.21",
        [](const nlohmann::json& r) {

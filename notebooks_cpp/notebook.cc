@@ -64,19 +64,25 @@ Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(na
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
-      std::printf("usage: %s [--seed S] [--quick] [--out DIR]\n\n"
+      std::printf("usage: %s [--seed S] [--quick] [--world W] [--out DIR]\n\n"
                   "Runs the %s study and writes DIR/report.md (prose, tables, figures) and DIR/report.json.\n"
                   "  --seed S   seed of the world and the models (default 0)\n"
                   "  --quick    the small world (seconds, for checks)\n"
+                  "  --world W  arm7's difficulty: distinct (default), subtle (habits) or droid-like (habits and noise)\n"
                   "  --out DIR  output folder (default %s_report)\n",
                   name_.c_str(), name_.c_str(), name_.c_str());
       std::exit(0);
     } else if (arg == "--quick") {
       quick_ = true;
-    } else if ((arg == "--seed" || arg == "--out") && i + 1 < argc) {
+    } else if ((arg == "--seed" || arg == "--out" || arg == "--world") && i + 1 < argc) {
       const std::string value = argv[++i];
       if (arg == "--out") {
         out_ = value;
+      } else if (arg == "--world") {
+        if (value != "distinct" && value != "subtle" && value != "droid-like") {
+          throw std::invalid_argument("--world must be distinct, subtle or droid-like, not '" + value + "'");
+        }
+        world_ = value;
       } else {
         try {
           seed_ = std::stoull(value);
@@ -85,19 +91,29 @@ Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(na
         }
       }
     } else {
-      throw std::invalid_argument("unknown argument '" + arg + "' (use --seed S, --quick, --out DIR)");
+      throw std::invalid_argument("unknown argument '" + arg + "' (use --seed S, --quick, --world W, --out DIR)");
     }
   }
   std::filesystem::create_directories(out_);
-  json_ = {{"notebook", name_}, {"seed", seed_}, {"quick", quick_}};
+  json_ = {{"notebook", name_}, {"seed", seed_}, {"quick", quick_}, {"world_variant", world_}};
+}
+
+void Notebook::ApplyWorldVariant(models::Arm7Options& world) const {
+  models::Arm7Difficulty d;
+  if (world_ == "subtle") d.habit_preset = models::HabitPreset::kSubtle;
+  if (world_ == "droid-like") d.preset = models::Arm7Preset::kDroidLike;
+  d.ApplyTo(world);
 }
 
 studies::StudyWorldOptions Notebook::world_options() const {
-  return quick_ ? studies::StudyWorldOptions::Quick() : studies::StudyWorldOptions::Default();
+  studies::StudyWorldOptions options = quick_ ? studies::StudyWorldOptions::Quick() : studies::StudyWorldOptions::Default();
+  ApplyWorldVariant(options.world);
+  return options;
 }
 
 studies::PixelStudyOptions Notebook::pixel_options() const {
   studies::PixelStudyOptions options = quick_ ? studies::PixelStudyOptions::Quick() : studies::PixelStudyOptions{};
+  ApplyWorldVariant(options.world);
   options.seeds = quick_ ? std::vector<uint64_t>{seed_, seed_ + 1} : std::vector<uint64_t>{seed_, seed_ + 1, seed_ + 2};
   options.work_dir = out_ / "corpora";
   return options;
@@ -115,6 +131,7 @@ void Notebook::Record(const nlohmann::json& report) {
   json_["notebook"] = name_;
   json_["seed"] = seed_;
   json_["quick"] = quick_;
+  json_["world_variant"] = world_;
 }
 
 void Notebook::Markdown(const std::string& text) { markdown_ += text + "\n\n"; }
@@ -303,12 +320,14 @@ int Notebook::Finish() {
     nlohmann::json config = json_.contains("config") ? json_["config"] : nlohmann::json::object();
     config["seed"] = seed_;
     config["quick"] = quick_;
+    config["world_variant"] = world_;
     studies::StampReport(json_, "notebook", name_, std::move(config));
   }
   WriteJsonReport(json_, out_ / "report.json");
   WriteTextFileAtomically(out_ / "report.md", [&](std::ostream& out) {
     out << markdown_ << "---\n\nMachine-readable: [report.json](report.json). Reproduce: `" << name_
-        << (quick_ ? " --quick" : "") << " --seed " << seed_ << " --out DIR`.\n";
+        << (quick_ ? " --quick" : "") << (world_ != "distinct" ? " --world " + world_ : "") << " --seed " << seed_
+        << " --out DIR`.\n";
   });
   std::printf("%s: wrote %s\n", name_.c_str(), (out_ / "report.md").c_str());
   return 0;

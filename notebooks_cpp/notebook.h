@@ -51,7 +51,9 @@ class Notebook {
   const std::filesystem::path& out() const { return out_; }
   // The machine report; "notebook", "seed" and "quick" are filled in.
   nlohmann::json& json() { return json_; }
-  // The study world at the notebook's size (--quick: the small one).
+  // arm7's difficulty (--world): distinct (the default), subtle or droid-like.
+  const std::string& world_variant() const { return world_; }
+  // The study world at the notebook's size (--quick: the small one) and --world's difficulty.
   studies::StudyWorldOptions world_options() const;
   // The adaptation studies' options on that world, drawn from --seed.
   studies::AdaptationStudyOptions adaptation_options() const;
@@ -88,8 +90,12 @@ class Notebook {
  private:
   std::string name_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  // Sets the --world variant's habits and noise on an arm7 world, keeping its sizes.
+  void ApplyWorldVariant(models::Arm7Options& world) const;
+
   uint64_t seed_ = 0;
   bool quick_ = false;
+  std::string world_ = "distinct";
   std::filesystem::path out_;
   std::string markdown_;
   nlohmann::json json_;

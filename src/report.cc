@@ -127,6 +127,24 @@ nlohmann::json AggregateRuns(const std::vector<nlohmann::json>& runs) {
   return {{"mean", mean}, {"std", std_dev}};
 }
 
+namespace {
+
+// An arm7 world's difficulty as its world_config records it; null for other worlds and
+// for files written before the presets existed.
+nlohmann::json Difficulty(const DatasetMetadata& m) {
+  const nlohmann::json config = nlohmann::json::parse(m.world_config_json, nullptr, false);
+  if (config.is_discarded() || !config.is_object() || !config.contains("habit_preset")) return nullptr;
+  nlohmann::json out;
+  for (const char* key : {"preset", "habit_preset", "habit_spread", "action_noise_scale", "state_noise"}) {
+    out[key] = config.value(key, nlohmann::json());
+  }
+  out["process_noise"] = config.contains("physics") ? config["physics"].value("process_noise", nlohmann::json())
+                                                    : nlohmann::json();
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json SummarizeDataset(const Dataset& d) {
   const DatasetMetadata& m = d.metadata;
   const int k = m.num_operators();
@@ -190,6 +208,7 @@ nlohmann::json SummarizeDataset(const Dataset& d) {
       {"seed", m.seed},
       {"dt", m.dt},
       {"command_level", m.command_level},
+      {"difficulty", Difficulty(m)},
       {"format_version", m.format_version},
       {"num_operators", k},
       {"num_tasks", m.num_tasks()},
@@ -231,6 +250,12 @@ std::string FormatDatasetSummary(const nlohmann::json& s) {
   out << "world " << s["world"].get<std::string>() << ", seed " << s["seed"].get<uint64_t>()
       << ", dt " << s["dt"].get<double>() << " s, command level "
       << s["command_level"].get<std::string>() << "\n";
+  if (const auto& w = s["difficulty"]; w.is_object()) {
+    out << "preset " << w["preset"].get<std::string>() << ", habit preset " << w["habit_preset"].get<std::string>()
+        << " (spread " << w["habit_spread"].get<double>() << ", action noise x" << w["action_noise_scale"].get<double>()
+        << "), process noise " << w["process_noise"].get<double>() << " rad, state noise "
+        << w["state_noise"].get<double>() << " rad\n";
+  }
   out << s["num_transitions"].get<int64_t>() << " transitions in "
       << s["num_episodes"].get<int64_t>() << " episodes; " << s["num_operators"].get<int>()
       << " operators, " << s["num_tasks"].get<int>() << " tasks; state "

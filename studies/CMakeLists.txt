@@ -3,6 +3,9 @@
 # the notebooks both call these.
 add_library(hpn_studies
   adaptation_studies.cc
+  cross_task_study.cc
+  matched_state_study.cc
+  outcomes.cc
   flow_studies.cc
   host_boundary_study.cc
   past_studies.cc

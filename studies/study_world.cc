@@ -68,6 +68,13 @@ nlohmann::json StudyWorldOptions::ToJson() const {
           {"tasks", arm7 ? world.num_tasks : stack.num_tasks},
           {"episodes_per_operator_task", arm7 ? world.episodes_per_operator_task : stack.episodes_per_operator_task},
           {"steps_per_episode", arm7 ? world.steps_per_episode : stack.steps_per_episode},
+          {"difficulty", arm7 ? nlohmann::json{{"preset", world.PresetName()},
+                                               {"habit_preset", world.HabitPresetName()},
+                                               {"habit_spread", world.habits.spread},
+                                               {"action_noise_scale", world.habits.action_noise_scale},
+                                               {"process_noise", world.physics.process_noise},
+                                               {"state_noise", world.state_noise}}
+                              : nlohmann::json()},
           {"split", {{"axis", "episode"}, {"test_fraction", test_fraction}}},
           {"f", {{"kind", models::ToString(f_spec.kind)}, {"hidden", f_spec.hidden},
                  {"activation", models::ToString(f_spec.activation)}, {"training", TrainingJson(f_training)}}},

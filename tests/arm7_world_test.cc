@@ -125,6 +125,76 @@ TEST(Arm7World, OperatorsActDifferently) {
   EXPECT_GT(*hi / *lo, 1.2);
 }
 
+TEST(Arm7World, SubtleHabitsAreDrawnCloserTogetherWithMoreNoise) {
+  Arm7Options distinct, subtle;
+  subtle.habits = VarietyOf(HabitPreset::kSubtle);
+  const Arm7World a = MakeArm7World(distinct, 0), b = MakeArm7World(subtle, 0);
+  const auto range = [](const Arm7World& w, auto field) {
+    double lo = 1e300, hi = -1e300;
+    for (const OperatorHabit& h : w.habits) lo = std::min(lo, field(h)), hi = std::max(hi, field(h));
+    return hi - lo;
+  };
+  const auto gain = [](const OperatorHabit& h) { return h.gain; };
+  const auto noise = [](const OperatorHabit& h) { return h.action_noise; };
+  // The K gains span at most spread x the whole range (1.5-5), about its middle.
+  EXPECT_LE(range(b, gain), kSubtleHabitSpread * 3.5 + 1e-12);
+  EXPECT_GT(range(a, gain), 0.5 * 3.5);
+  for (const OperatorHabit& h : b.habits) {
+    EXPECT_NEAR(h.gain, 3.25, 0.5 * kSubtleHabitSpread * 3.5 + 1e-12);
+    EXPECT_GE(h.action_noise, kSubtleActionNoiseScale * (0.0175 - 0.5 * kSubtleHabitSpread * 0.025) - 1e-12);
+  }
+  EXPECT_LT(range(b, noise), range(a, noise) * kSubtleActionNoiseScale);
+  EXPECT_EQ(subtle.HabitPresetName(), "subtle");
+  EXPECT_EQ(distinct.HabitPresetName(), "distinct");
+  subtle.habits.spread = 0.5;
+  EXPECT_EQ(subtle.HabitPresetName(), "custom");
+}
+
+TEST(Arm7World, PresetsAreRecordedAndKnobsOverrideThem) {
+  const Arm7Options droid = Arm7Options::Preset(Arm7Preset::kDroidLike);
+  EXPECT_EQ(droid.PresetName(), "droid-like");
+  EXPECT_EQ(droid.HabitPresetName(), "subtle");
+  EXPECT_EQ(droid.physics.process_noise, kDroidLikeProcessNoise);
+  const nlohmann::json config =
+      nlohmann::json::parse(GenerateArm7(MakeArm7World(droid, 1)).metadata.world_config_json);
+  EXPECT_EQ(config["habit_preset"], "subtle");
+  EXPECT_EQ(config["preset"], "droid-like");
+  EXPECT_EQ(config["state_noise"].get<double>(), kDroidLikeStateNoise);
+
+  Arm7Options o = testing::SmallArm7Options();
+  Arm7Difficulty d;
+  d.preset = Arm7Preset::kDroidLike;
+  d.process_noise = 0.02;
+  d.ApplyTo(o);
+  EXPECT_EQ(o.num_operators, testing::SmallArm7Options().num_operators);  // sizes kept
+  EXPECT_EQ(o.physics.process_noise, 0.02);
+  EXPECT_EQ(o.state_noise, kDroidLikeStateNoise);
+  EXPECT_EQ(o.PresetName(), "custom");
+  EXPECT_EQ(o.HabitPresetName(), "subtle");
+  d.habit_spread = 1.5;
+  EXPECT_THROW(d.ApplyTo(o), std::domain_error);
+}
+
+// The sensor sees the true states with noise; the operator and the physics do not.
+TEST(Arm7World, StateNoiseIsOnTheRecordOnly) {
+  Arm7Options clean = testing::SmallArm7Options(), noisy = clean;
+  noisy.state_noise = 0.01;
+  const Dataset a = GenerateArm7(clean, 3), b = GenerateArm7(noisy, 3);
+  ASSERT_EQ(a.episodes.size(), b.episodes.size());
+  double sum2 = 0.0;
+  int64_t n = 0;
+  for (size_t i = 0; i < a.episodes.size(); ++i) {
+    const Episode &x = a.episodes[i], &y = b.episodes[i];
+    EXPECT_EQ(x.actions, y.actions);
+    const int64_t t = y.num_transitions();
+    // One draw per true state: the recorded z' of step t is the recorded z of t + 1.
+    EXPECT_EQ(y.next_states.leftCols(t - 1), y.states.rightCols(t - 1));
+    sum2 += (y.states - x.states).squaredNorm();
+    n += y.states.size();
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / static_cast<double>(n)), 0.01, 0.001);
+}
+
 TEST(Arm7World, ActionsSaturateThroughTanh) {
   const Arm7Dynamics f;
   Eigen::VectorXd z = Eigen::VectorXd::Zero(7);

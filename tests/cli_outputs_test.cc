@@ -41,6 +41,27 @@ TEST(CliOutputs, DashWritesCsvToStdoutAndTheSummaryToStderr) {
   EXPECT_EQ(ReadBytes(dir / "data.csv"), ReadBytes(dir / "file.csv"));
 }
 
+// The difficulty flags: a preset, knobs over it, recorded where hpn info shows them.
+TEST(CliOutputs, GeneratePresetsAreRecordedAndShownByInfo) {
+  TempDir dir;
+  const std::string file = (dir / "d.h5").string();
+  ASSERT_EQ(RunHpn("generate " + kSmall + " -q --preset droid-like --process-noise 0.02 --out " + file).exit_code, 0);
+  const Result info = RunHpn("info " + file + " --json");
+  ASSERT_EQ(info.exit_code, 0) << info.out;
+  const nlohmann::json d = nlohmann::json::parse(info.out)["difficulty"];
+  EXPECT_EQ(d["habit_preset"], "subtle");
+  EXPECT_EQ(d["preset"], "custom");  // droid-like's process noise was overridden
+  EXPECT_EQ(d["process_noise"].get<double>(), 0.02);
+  EXPECT_GT(d["state_noise"].get<double>(), 0.0);
+  const Result text = RunHpn("info " + file);
+  EXPECT_NE(text.out.find("habit preset subtle"), std::string::npos) << text.out;
+  // A bad knob names its flag; the stack world refuses arm7's knobs.
+  const Result bad = RunHpn("generate " + kSmall + " --habit-spread 2 --out " + file);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("--habit-spread is 2"), std::string::npos) << bad.out;
+  EXPECT_EQ(RunHpn("generate --world stack --habit-preset subtle --out " + file).exit_code, 2);
+}
+
 TEST(CliOutputs, DevStdoutIsWrittenToNotReplaced) {
   TempDir dir;
   const bool was_link = std::filesystem::is_symlink("/dev/stdout");

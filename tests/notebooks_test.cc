@@ -140,6 +140,35 @@ TEST(Notebooks, LouoPooledOthersBelowSelfBelowSingleOther) {
   EXPECT_TRUE(r["std"]["ratios"]["single_other"].is_number());
 }
 
+// A task never seen costs both factors: f's error grows and its feasible set stops
+// covering the truth (the calibration guard's case), and the habit ranks pasts less well.
+TEST(Notebooks, CrossTaskAHeldOutTaskCostsPhysicsAndHabit) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("cross_task", dir);
+  EXPECT_GT(r["physics_mse_ratio"].get<double>(), 1.0);
+  EXPECT_LT(r["gt_feasible_held_out"].get<double>(), r["gt_feasible_in_task"].get<double>());
+  EXPECT_GT(r["habit_mse_ratio"].get<double>(), 1.0);
+  EXPECT_LT(r["win_rate_held_out"].get<double>(), r["win_rate_in_task"].get<double>());
+  EXPECT_GT(r["win_rate_in_task"].get<double>(), 0.5);
+  EXPECT_EQ(r["tasks"].size(), 2u);
+  EXPECT_EQ(r["std_over"], "pipeline");
+  EXPECT_TRUE(r["outcome"]["physics_needs_the_task"].get<bool>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "cross_task" / "tasks.csv"));
+}
+
+// arm7's distinct habits leave their mark at matched (z, u): S above H, and the action
+// names the operator above its share of the neighbours (the paper's S >~ H).
+TEST(Notebooks, MatchedStateOperatorInformationSurvivesMatching) {
+  testing::TempDir dir;
+  const nlohmann::json r = RunQuick("matched_state", dir);
+  EXPECT_GT(r["s_over_h"].get<double>(), 1.0);
+  EXPECT_GT(r["accuracy"].get<double>(), r["neighbour_share"].get<double>());
+  EXPECT_GT(r["matched_transitions"].get<double>(), 0.0);
+  EXPECT_TRUE(r["outcome"]["operator_information_survives"].get<bool>());
+  EXPECT_EQ(r["std_over"], "pipeline");
+  EXPECT_TRUE(std::filesystem::exists(dir / "matched_state" / "radii.csv"));
+}
+
 TEST(Notebooks, FingerprintAboveMajorityScrambleBelow) {
   testing::TempDir dir;
   const nlohmann::json r = RunQuick("fingerprint", dir);
@@ -272,17 +301,18 @@ TEST(Notebooks, HostBoundaryCloneIgnoresAScrambledKernel) {
 
 TEST(Notebooks, LadderSummarisesEveryStudy) {
   testing::TempDir dir;
-  EXPECT_EQ(RunQuick("ladder", dir)["missing"].get<int>(), 13);
-  for (const char* study : {"interventions", "multistep", "louo", "fingerprint", "reverse_scoring", "low_shot_adaptation",
-                            "corrupted_adaptation", "command_interface", "hinge_sweep", "flow_toys", "flow_physics"}) {
+  EXPECT_EQ(RunQuick("ladder", dir)["missing"].get<int>(), 16);
+  for (const char* study : {"interventions", "multistep", "louo", "cross_task", "matched_state", "fingerprint",
+                            "reverse_scoring", "low_shot_adaptation", "corrupted_adaptation", "command_interface",
+                            "hinge_sweep", "flow_toys", "flow_physics"}) {
     RunQuick(study, dir);
   }
   const nlohmann::json r = RunQuick("ladder", dir);
   EXPECT_EQ(r["missing"].get<int>(), 0);
-  ASSERT_EQ(r["rungs"].size(), 13u);
+  ASSERT_EQ(r["rungs"].size(), 16u);
   for (const nlohmann::json& rung : r["rungs"]) {
     const std::string outcome = rung["outcome"];
-    EXPECT_TRUE(outcome == "strong" || outcome == "partial" || outcome == "weak") << rung.dump();
+    EXPECT_TRUE(outcome == "strong" || outcome == "partial" || outcome == "weak" || outcome == "opposite") << rung.dump();
   }
   // The outcome words follow from the figures of the studies' own reports: the shuffle
   // ratio's rung is strong above 10x, partial above 1x; reverse scoring's is its report's.

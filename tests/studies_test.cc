@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "hpn/inference/reverse_scorer.h"
 #include "hpn/studies/reverse_scoring_study.h"
 #include "hpn/studies/scoring_intervals.h"
 
@@ -29,6 +30,27 @@ inference::ReverseScoringResult SyntheticRun(int episodes, int per_episode, doub
     }
   }
   return run;
+}
+
+// The subtle preset's promise (arm7_world.h): on the default corpus (K = 8, 64 test
+// episodes), operator identification over pipeline seeds lands in 0.15-0.35, near the
+// paper's DROID regime; the distinct preset's is far above it. (A smaller world moves in
+// steps of 1/64 or coarser and has fewer steps per episode to sum evidence over.)
+TEST(WorldPresets, SubtleHabitsIdentifyOperatorsInTheirBand) {
+  const auto top1 = [](const models::Arm7Options& world, uint64_t seed) {
+    StudyWorldOptions options;
+    options.world = world;
+    const StudyWorld w = MakeStudyWorld(options, seed, {.f = false, .habits = true});
+    EXPECT_GE(w.split.test.episodes.size(), 64u);
+    return inference::IdentifyOperators(*w.habits, w.split.test).top1;
+  };
+  models::Arm7Options subtle;
+  subtle.habits = models::VarietyOf(models::HabitPreset::kSubtle);
+  double mean = 0.0;
+  for (uint64_t seed : {0, 1, 2}) mean += top1(subtle, seed) / 3.0;
+  EXPECT_GE(mean, 0.15);
+  EXPECT_LE(mean, 0.35);
+  EXPECT_GT(top1(models::Arm7Options{}, 0), 0.6);
 }
 
 TEST(ScoringIntervals, CandidateSeedsShareTheirEpisodes) {

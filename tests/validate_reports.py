@@ -70,6 +70,8 @@ def run_tool(tool, out):
     hpn("intervene", "--data", d, "--dynamics", f, "--seeds", "0,1", "--spread", "--out", r("intervene"))
     hpn("multistep", "--data", d, "--dynamics", f, "--horizons", "1,2", "--windows", "5", "--out", r("multistep"))
     hpn("louo", "--data", d, "--hidden", "8", "--epochs", "2", "--seeds", "0,1", "--out", r("louo"))
+    hpn("cross-task", "--data", d, "--f-hidden", "8", "--f-epochs", "2", "--habit-hidden", "8", "--habit-epochs", "2",
+        "--trials", "6", "--candidates", "8", "--seeds", "0,1", "--out", r("cross_task"))
     hpn("fingerprint", "--data", d, "--habits", p, "--out", r("fingerprint"))
     hpn("adapt", "--data", d, "--dynamics", f, "--regime", "freeze", "--shots", "5", "--operator", "1", "--epochs", "2",
         "--out", r("adapt"))

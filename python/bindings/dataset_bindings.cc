@@ -94,7 +94,8 @@ PyDataset FromArrays(const DoubleArray& states,
 }
 
 PyDataset Generate(const std::string& world, uint64_t seed, std::optional<int> operators, std::optional<int> tasks,
-                   std::optional<int> episodes, std::optional<int> steps) {
+                   std::optional<int> episodes, std::optional<int> steps, const models::Arm7Difficulty& difficulty,
+                   bool difficulty_given) {
   const auto apply = [&](auto& o) {
     if (operators) o.num_operators = *operators;
     if (tasks) o.num_tasks = *tasks;
@@ -105,10 +106,12 @@ PyDataset Generate(const std::string& world, uint64_t seed, std::optional<int> o
   py::gil_scoped_release release;
   if (world == "arm7") {
     models::Arm7Options o;
+    difficulty.ApplyTo(o);
     apply(o);
     return PyDataset(models::GenerateArm7(o, seed));
   }
   if (world == "stack") {
+    if (difficulty_given) throw std::invalid_argument("generate: the arm7 difficulty options are for world 'arm7' only");
     models::StackOptions o;
     apply(o);
     return PyDataset(models::GenerateStack(o, seed));
@@ -158,6 +161,15 @@ void BindDatasets(py::module_& m) {
       .def_property_readonly("num_operators", [](const PyDataset& d) { return d.dataset().metadata.num_operators(); })
       .def_property_readonly("world", [](const PyDataset& d) { return d.dataset().metadata.world; })
       .def_property_readonly("seed", [](const PyDataset& d) { return d.dataset().metadata.seed; })
+      .def_property_readonly(
+          "world_config",
+          [](const PyDataset& d) -> py::object {
+            const std::string& text = d.dataset().metadata.world_config_json;
+            if (text.empty()) return py::none();
+            return py::module_::import("json").attr("loads")(text);
+          },
+          "The world's options as generated (arm7: preset, habit_preset, habits, tasks, physics), a dict; None if "
+          "the file has none")
       .def_property_readonly("state_names", [](const PyDataset& d) { return d.dataset().metadata.state.names; })
       .def_property_readonly("action_names", [](const PyDataset& d) { return d.dataset().metadata.action.names; })
       .def_property_readonly("command_names", [](const PyDataset& d) { return d.dataset().metadata.command.names; })
@@ -214,10 +226,27 @@ void BindDatasets(py::module_& m) {
         "keys (\"obs/robot0_joint_pos\"); without command, u = [1]; operator_from is a demo attribute, "
         "\"mask:TEXT\" (the filter keys containing TEXT) or a dict {demo: operator}; dt defaults to 1 / "
         "env_args' control_freq.");
-  m.def("generate", &Generate, py::arg("world") = "arm7", py::kw_only(), py::arg("seed") = 0,
-        py::arg("operators") = py::none(), py::arg("tasks") = py::none(), py::arg("episodes") = py::none(),
-        py::arg("steps") = py::none(),
-        "Draws a world's dataset, as hpn generate: world 'arm7' or 'stack'; episodes is per (operator, task).");
+  m.def(
+      "generate",
+      [](const std::string& world, uint64_t seed, std::optional<int> operators, std::optional<int> tasks,
+         std::optional<int> episodes, std::optional<int> steps, const std::string& preset,
+         std::optional<std::string> habit_preset, std::optional<double> habit_spread,
+         std::optional<double> action_noise_scale, std::optional<double> process_noise,
+         std::optional<double> state_noise) {
+        models::Arm7Difficulty d{models::ParseArm7Preset(preset), std::nullopt, habit_spread, action_noise_scale,
+                                 process_noise, state_noise};
+        if (habit_preset) d.habit_preset = models::ParseHabitPreset(*habit_preset);
+        const bool given = preset != "default" || habit_preset || habit_spread || action_noise_scale ||
+                           process_noise || state_noise;
+        return Generate(world, seed, operators, tasks, episodes, steps, d, given);
+      },
+      py::arg("world") = "arm7", py::kw_only(), py::arg("seed") = 0, py::arg("operators") = py::none(),
+      py::arg("tasks") = py::none(), py::arg("episodes") = py::none(), py::arg("steps") = py::none(),
+      py::arg("preset") = "default", py::arg("habit_preset") = py::none(), py::arg("habit_spread") = py::none(),
+      py::arg("action_noise_scale") = py::none(), py::arg("process_noise") = py::none(),
+      py::arg("state_noise") = py::none(),
+      "Draws a world's dataset, as hpn generate: world 'arm7' or 'stack'; episodes is per (operator, task); "
+      "arm7's preset ('default', 'droid-like'), habit_preset ('distinct', 'subtle') and the knobs they set.");
 }
 
 }  // namespace hpn::python

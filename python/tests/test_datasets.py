@@ -77,3 +77,17 @@ def test_split_keeps_whole_groups_and_depends_on_the_seed_alone(arm7):
     assert set(test_e.episode) == set(episodes) and len(episodes) == 3
     with pytest.raises(ValueError, match="by"):
         arm7.split(by="camera")
+
+
+def test_generate_takes_arm7_difficulty_and_records_it():
+    subtle = hpn.generate("arm7", seed=1, operators=2, tasks=1, episodes=1, steps=10, habit_preset="subtle")
+    assert subtle.world_config["habit_preset"] == "subtle"
+    droid = hpn.generate("arm7", seed=1, operators=2, tasks=1, episodes=1, steps=10, preset="droid-like")
+    assert droid.world_config["preset"] == "droid-like"
+    assert droid.world_config["state_noise"] > 0
+    custom = hpn.generate("arm7", seed=1, operators=2, tasks=1, episodes=1, steps=10, habit_spread=0.5)
+    assert custom.world_config["habit_preset"] == "custom"
+    with pytest.raises(ValueError, match="habit_spread"):
+        hpn.generate("arm7", seed=1, operators=2, tasks=1, episodes=1, steps=10, habit_spread=2.0)
+    with pytest.raises(ValueError, match="arm7"):
+        hpn.generate("stack", seed=1, operators=2, tasks=1, episodes=1, steps=10, habit_preset="subtle")

@@ -19,6 +19,7 @@ const std::map<std::string, Command>& Commands() {
       {"adapt", {RunAdapt, "adapt to a held-out operator: freeze, finetune, scratch or clone"}},
       {"rollout", {RunRollout, "closed-loop episodes of the stack world: success of an adapted g"}},
       {"assign", {RunAssign, "assign episodes to operators (Ipopt, soft weights)"}},
+      {"cross-task", {RunCrossTask, "leave one task out: habits and f trained without a task, read on it"}},
       {"demo", {RunDemo, "run the main job on the embedded arm7 world"}},
       {"flow", {RunFlow, "flows: toy, train, sample, logp, physics, adapt (OT-CFM, CVODE)"}},
       {"fingerprint", {RunFingerprint, "classify operators from habit residuals per phase (+ scramble)"}},

@@ -25,6 +25,7 @@ int RunFlow(const Args& args);
 int RunIntervene(const Args& args);
 int RunMultistep(const Args& args);
 int RunLouo(const Args& args);
+int RunCrossTask(const Args& args);
 int RunFingerprint(const Args& args);
 int RunPixel(const Args& args);
 

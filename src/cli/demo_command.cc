@@ -20,6 +20,7 @@
 #include "hpn/studies/progress_bars.h"
 #include "scoring_flags.h"
 #include "scoring_summary.h"
+#include "world_flags.h"
 
 namespace hpn::cli {
 
@@ -36,6 +37,8 @@ int RunDemo(const Args& args) {
       .Add("epochs", &epochs, "training epochs for f and g")
       .Switch("quick", "a small world (4 operators, 2 tasks; f 64-64, 200 trials): seconds, for a first look")
       .Switch("quiet,q", "print only the summary table");
+  Arm7WorldFlags difficulty;
+  difficulty.Add(flags);
   AddScoringFlags(flags, &study.scoring, &generators, &study.intervals);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
@@ -49,7 +52,12 @@ int RunDemo(const Args& args) {
     study.world = studies::StudyWorldOptions::Quick();
     if (flags.Defaulted("trials")) study.scoring.num_trials = 200;
   }
-  if (world == "stack") study.world = studies::StudyWorldOptions::Stack(quick);
+  if (world == "stack") {
+    if (difficulty.AnyGiven(flags)) flags.Fail("the arm7 difficulty flags (--preset, --habit-preset, ...) are for --world arm7 only");
+    study.world = studies::StudyWorldOptions::Stack(quick);
+  } else {
+    difficulty.Apply(flags, &study.world.world);
+  }
   study.world.f_training.train.epochs = epochs;
   study.world.habit_training.train.epochs = epochs;
   study.world_seed = seed;

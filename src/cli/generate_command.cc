@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "flags.h"
+#include "world_flags.h"
 #include "hpn/atomic_file.h"
 #include "hpn/dataset_io.h"
 #include "hpn/progress.h"
@@ -77,6 +78,8 @@ int RunGenerate(const Args& args) {
                                               "file says in every frame, but the sensor noise pattern)")
       .Switch("redraw-every-frame", "with --render: every frame draws its own c (default: one per episode)")
       .Switch("quiet,q", "print nothing on success");
+  Arm7WorldFlags difficulty;
+  difficulty.Add(flags);
   if (!flags.Parse(args)) return 0;
   for (const char* flag : {"image-size", "supersampling", "render-seed", "nuisance-scale", "redraw-every-frame"}) {
     if (!flags.Given("render") && flags.Given(flag) && !flags.Defaulted(flag)) {
@@ -104,6 +107,10 @@ int RunGenerate(const Args& args) {
     if (!stack && flags.Given(flag)) flags.Fail(std::string("--") + flag + " is for --world stack only");
   }
   if (stack && flags.Given("waypoints")) flags.Fail("--waypoints is for --world arm7 only");
+  if (stack && difficulty.AnyGiven(flags)) {
+    flags.Fail("--preset, --habit-preset, --habit-spread, --action-noise-scale, --process-noise and --state-noise "
+               "are for --world arm7 only");
+  }
   flags.CheckOutput("out", out);
   if (!IsStandardOutput(out)) {
     flags.CheckFlag("out", [&] { DatasetFormatFromPath(out); });  // refuse a bad extension before any work
@@ -127,6 +134,7 @@ int RunGenerate(const Args& args) {
     models::Arm7Options o;
     ApplySizes(flags, sizes, o);
     if (flags.Given("waypoints")) o.waypoints_per_task = waypoints;
+    difficulty.Apply(flags, &o);
     flags.Check([&] {
       o.command_level = models::ParseCommandLevel(command);
       o.Validate();

@@ -1,13 +1,16 @@
-// hpn louo | fingerprint: the readouts of docs/method.md §3 that compare operators
-// (LouoOverSeeds, FingerprintOverSeeds).
+// hpn louo | cross-task | fingerprint: the readouts of docs/method.md §3 that hold out an
+// operator or a task, or compare operators (LouoOverSeeds, CrossTaskOverSeeds,
+// FingerprintOverSeeds).
 #include <cstdio>
 
 #include "commands.h"
 #include "flags.h"
 #include "hpn/report.h"
+#include "hpn/studies/cross_task_study.h"
 #include "hpn/studies/readout_studies.h"
 #include "model_flags.h"
 #include "hpn/studies/progress_bars.h"
+#include "scoring_flags.h"
 
 namespace hpn::cli {
 
@@ -44,6 +47,55 @@ int RunLouo(const Args& args) {
     std::fprintf(Flags::SummaryStream(out), "louo: MSE / MSE_self: pooled others %sx, single other %sx; wrote %s\n",
                  Figure(report["ratios"]["pooled_others"], "%.2f").c_str(),
                  Figure(report["ratios"]["single_other"], "%.2f").c_str(), out.c_str());
+  }
+  return 0;
+}
+
+int RunCrossTask(const Args& args) {
+  std::string data_path, f_hidden = "64,64", habit_hidden = "64,64", tasks_text, out;
+  std::string generators = kDefaultGenerators;
+  studies::CrossTaskOptions options;
+  SeedsFlags seeds("0");
+  Flags flags("cross-task", "--data D [options] --out R");
+  flags.Required("data", &data_path, "dataset with at least two tasks (.h5 or .csv)")
+      .Add("tasks", &tasks_text, "comma list of the tasks held out in turn (default: all)")
+      .Add("f-hidden", &f_hidden, "hidden widths of each f (residual MLP)")
+      .Add("f-epochs", &options.f_training.train.epochs, "training epochs of each f")
+      .Add("habit-hidden", &habit_hidden, "hidden widths of each operator's habit network")
+      .Add("habit-epochs", &options.habit_training.train.epochs, "training epochs of the habit models");
+  seeds.Add(flags, " (halves, models, trials)");
+  AddScoringFlags(flags, &options.scoring, &generators, nullptr);
+  flags.Required("out", &out, "report to write (JSON; - for standard output)")
+      .Switch("quiet,q", "no progress bar or summary");
+  if (!flags.Parse(args)) return 0;
+  const bool quiet = flags.Given("quiet");
+  options.f_spec.hidden = ParseWidths(flags, "f-hidden", f_hidden);
+  options.habit_spec.hidden = ParseWidths(flags, "habit-hidden", habit_hidden);
+  options.tasks = ParseIntList(flags, "tasks", tasks_text, 0);
+  const std::vector<uint64_t> seed_list = seeds.Seeds(flags);
+  ApplyScoringFlags(flags, &options.scoring, generators, nullptr);
+  flags.Check([&] { options.Validate(); });
+  flags.CheckOutput("out", out);
+  const Dataset data = ReadDatasetFlag(flags, "data", data_path);
+  for (int j : options.tasks) {
+    if (j >= data.metadata.num_tasks()) {
+      flags.Fail("--tasks names task " + std::to_string(j) + ", but --data has " +
+                 std::to_string(data.metadata.num_tasks()));
+    }
+  }
+  studies::ProgressBars bars(!quiet);
+  nlohmann::json report = flags.Check(
+      [&] { return studies::CrossTaskOverSeeds(data, options, seed_list, bars.Context("cross-task")); });
+  report["config"]["data"] = data_path;
+  WriteJsonReport(report, out);
+  if (!quiet) {
+    std::fprintf(Flags::SummaryStream(out),
+                 "cross-task: habit MSE ratio %sx, win rate %s held out (%s in task); f's MSE ratio %sx, gt_feasible "
+                 "%s held out (%s in task); wrote %s\n",
+                 Figure(report["habit_mse_ratio"], "%.2f").c_str(), Figure(report["win_rate_held_out"], "%.3f").c_str(),
+                 Figure(report["win_rate_in_task"], "%.3f").c_str(), Figure(report["physics_mse_ratio"], "%.2f").c_str(),
+                 Figure(report["gt_feasible_held_out"], "%.3f").c_str(),
+                 Figure(report["gt_feasible_in_task"], "%.3f").c_str(), out.c_str());
   }
   return 0;
 }

@@ -16,8 +16,8 @@ namespace hpn::cli {
 // hpn score's (and hpn demo's) candidate generators by default.
 inline constexpr const char* kDefaultGenerators = "dataset,shuffled,feasible";
 
-// Binds the flags to *options and *intervals; the generators stay text in *generators
-// until ApplyScoringFlags parses them.
+// Binds the flags to *options and *intervals (none without intervals: a study that has
+// none); the generators stay text in *generators until ApplyScoringFlags parses them.
 inline void AddScoringFlags(Flags& flags, inference::ReverseScoringOptions* options, std::string* generators,
                             studies::IntervalOptions* intervals) {
   inference::CandidateOptions& c = options->candidates;
@@ -51,8 +51,9 @@ inline void AddScoringFlags(Flags& flags, inference::ReverseScoringOptions* opti
            "feasible_probability")
       .Add("calibration-threshold", &options->calibration_threshold,
            "warn when fewer of the scored true transitions than this lie inside F (f's noise does not fit the data)",
-           "calibration_threshold")
-      .Add("bootstrap", &intervals->resamples, "bootstrap resamples of the intervals", "resamples")
+           "calibration_threshold");
+  if (intervals == nullptr) return;  // a study without intervals
+  flags.Add("bootstrap", &intervals->resamples, "bootstrap resamples of the intervals", "resamples")
       .Add("interval-level", &intervals->level, "level of the intervals", "level");
 }
 
@@ -62,7 +63,7 @@ inline void ApplyScoringFlags(const Flags& flags, inference::ReverseScoringOptio
   flags.Check([&] {
     options->candidates.generators = inference::ParseCandidateGenerators(generators);
     options->Validate();
-    intervals->Validate();
+    if (intervals != nullptr) intervals->Validate();
   });
 }
 

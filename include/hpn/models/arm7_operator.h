@@ -41,11 +41,22 @@ struct OperatorHabit {
   void Validate() const;
 };
 
-// K distinct habits: each attribute's K values are spread over its range (one per
-// stratum, in a seeded random order), so no two operators are alike by chance.
+// How far apart the K operators' habits are drawn. spread is the fraction of each
+// attribute's range (gain 1.5-5 1/s, ..., and the bias's and posture's scales) that the K
+// values share, about the range's middle: 1 spans it all, 0 gives every operator the
+// middle value. action_noise_scale multiplies every operator's action noise: variability
+// within an operator, beside the differences between them.
+struct HabitVariety {
+  double spread = 1.0;
+  double action_noise_scale = 1.0;
+  void Validate() const;  // spread in [0, 1], action_noise_scale >= 0
+};
+
+// K habits: each attribute's K values are spread over its (shrunk) range, one per
+// stratum in a seeded random order, so no two operators are alike by chance.
 std::vector<OperatorHabit> SampleOperatorHabits(int num_operators,
                                                 const Arm7Dynamics::Parameters& physics,
-                                                std::mt19937_64& rng);
+                                                const HabitVariety& variety, std::mt19937_64& rng);
 
 // The policy with its memory (previous action, pause counter).
 class Arm7Operator {

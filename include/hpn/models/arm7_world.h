@@ -18,6 +18,7 @@
 #define HPN_MODELS_ARM7_WORLD_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -36,6 +37,26 @@ enum class CommandLevel { kOracle, kMid, kCoarse };
 
 HPN_ENUM_NAMES(CommandLevel, ParseCommandLevel, "command level", {CommandLevel::kOracle, "oracle"}, {CommandLevel::kMid, "mid"}, {CommandLevel::kCoarse, "coarse"})
 
+// How hard the world's operators are to tell apart (docs/method.md §6, "Difficulty"):
+//   distinct  every habit attribute spans its whole range (spread 1): operators are easy
+//             to identify (top1 ~0.9 at K = 8), far easier than real teleoperators
+//   subtle    spread kSubtleHabitSpread and kSubtleActionNoiseScale x the action noise,
+//             chosen so that operator identification on the default corpus lands in
+//             0.15-0.35 at K = 8 (the paper's DROID regime; the sweep is in the docs)
+enum class HabitPreset { kDistinct, kSubtle };
+HPN_ENUM_NAMES(HabitPreset, ParseHabitPreset, "habit preset", {HabitPreset::kDistinct, "distinct"}, {HabitPreset::kSubtle, "subtle"})
+inline constexpr double kSubtleHabitSpread = 0.15;
+inline constexpr double kSubtleActionNoiseScale = 2.0;
+HabitVariety VarietyOf(HabitPreset preset);
+
+// Whole-world presets: default (distinct habits, encoder-level physics noise) and
+// droid-like (subtle habits, process and sensor noise chosen so that f's one-step
+// shuffle ratio lands near DROID's, about 10-15x, where the default's is ~1000x).
+enum class Arm7Preset { kDefault, kDroidLike };
+HPN_ENUM_NAMES(Arm7Preset, ParseArm7Preset, "arm7 preset", {Arm7Preset::kDefault, "default"}, {Arm7Preset::kDroidLike, "droid-like"})
+inline constexpr double kDroidLikeProcessNoise = 1e-2;  // rad
+inline constexpr double kDroidLikeStateNoise = 2e-3;    // rad
+
 struct Arm7Options {
   int num_operators = 8;
   int num_tasks = 4;
@@ -46,13 +67,33 @@ struct Arm7Options {
   double mid_command_grid = 0.25;    // rad, quantisation step of the mid command
   double mid_command_noise = 0.05;   // rad, std added after quantising
   double start_noise = 0.05;         // rad, std of the start posture around the task's
+  double state_noise = 0.0;          // rad, sensor noise on the recorded z (and z'): the physics is unchanged
+  HabitVariety habits;               // how far apart operators are (HabitPreset)
   Arm7Dynamics::Parameters physics;
+
+  // The options of a preset (habits, process and state noise), sizes at their defaults.
+  static Arm7Options Preset(Arm7Preset preset);
+  // "distinct" or "subtle" when the habit knobs are that preset's, else "custom".
+  std::string HabitPresetName() const;
+  // "default" or "droid-like" when habits and noise are that preset's, else "custom".
+  std::string PresetName() const;
 
   int num_episodes() const {
     return num_operators * num_tasks * episodes_per_operator_task;
   }
   // Throws std::invalid_argument / std::domain_error naming the bad option.
   void Validate() const;
+};
+
+// A preset's difficulty with each knob given overriding it: what `hpn generate --preset
+// P --habit-preset H --habit-spread S ...` means, in that order.
+struct Arm7Difficulty {
+  Arm7Preset preset = Arm7Preset::kDefault;
+  std::optional<HabitPreset> habit_preset;
+  std::optional<double> habit_spread, action_noise_scale, process_noise, state_noise;
+
+  // Sets o's habits, process noise and state noise, keeping its sizes; then validates o.
+  void ApplyTo(Arm7Options& o) const;
 };
 
 struct Arm7World {

@@ -1,0 +1,76 @@
+// hpn/studies/cross_task_study.h: what a held-out task costs the habit and the physics
+// (docs/method.md §3, "Cross-task transfer").
+//
+// For each held-out task j, half of every operator's task-j episodes (seeded) are the
+// test set T_j. Four models are trained with the same specs and options:
+//
+//   f_with     on every episode but T_j          (f trained on all tasks)
+//   f_without  on the episodes of the other tasks
+//   g_with     per operator, on every episode but T_j
+//   g_without  per operator, on the episodes of the other tasks
+//
+// and read on T_j:
+//
+//   physics  MSE ratio f_without / f_with, and gt_feasible of each: the share of T_j's
+//            true transitions inside its own 99% feasible set F (the calibration guard's
+//            figure: 0.99 expected where f's noise model fits)
+//   habits   action MSE ratio g_without / g_with, the log-likelihood ratio per action
+//            mean log N_with - mean log N_without (nats) of the true operator's habit, and
+//            the reverse-scoring win rate (correct vs wrong operator prior) on T_j with
+//            f_with and each g: the habit, not the physics, is what is held out
+//
+// The paper finds cross-task habit transfer inconclusive (win rate about 57%, ratio near
+// 1: "weak"); a ratio near 1 and a win rate that holds mean the habit transfers.
+//
+//   CrossTaskOptions options;                   // every task, f 64-64 20 epochs, g 64-64 30
+//   nlohmann::json r = CrossTaskOverSeeds(data, options, {0, 1, 2});
+#ifndef HPN_STUDIES_CROSS_TASK_STUDY_H_
+#define HPN_STUDIES_CROSS_TASK_STUDY_H_
+
+#include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/dataset.h"
+#include "hpn/inference/reverse_scorer.h"
+#include "hpn/models/model_training.h"
+#include "hpn/studies/study_context.h"
+#include "hpn/studies/study_world.h"
+
+namespace hpn::studies {
+
+struct CrossTaskOptions {
+  models::DynamicsSpec f_spec{models::DynamicsKind::kResidual, {64, 64}};
+  models::DynamicsTraining f_training = DefaultDynamicsTraining();
+  models::HabitSpec habit_spec;
+  models::HabitTraining habit_training = StudyWorldOptions::DefaultHabitTraining(30);
+  inference::ReverseScoringOptions scoring = DefaultScoring();
+  std::vector<int> tasks;  // held out in turn; empty: every task
+  uint64_t seed = 0;       // T_j's halves, every model's training and the trials
+
+  static models::DynamicsTraining DefaultDynamicsTraining();  // 20 epochs
+  static inference::ReverseScoringOptions DefaultScoring();   // 500 trials, M = 32
+  void Validate() const;
+  nlohmann::json ToJson() const;  // without the seed
+};
+
+// One seed: {"tasks": [{"task", "physics": {...}, "habits": {...}}, ...]} and the means
+// over tasks at the top: physics_mse_ratio, gt_feasible_held_out, gt_feasible_in_task,
+// habit_mse_ratio, habit_log_likelihood_ratio (nats per action, with - without), win_rate_held_out, win_rate_in_task. Throws
+// std::invalid_argument for fewer than two tasks or two operators, or an operator with
+// fewer than two episodes of a held-out task or none of the others.
+nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, const StudyContext& context = {});
+
+// kind "cross_task" over `seeds` (scope training: the halves, the models, the trials).
+// Progress: "cross_task" in trained model sets.
+nlohmann::json CrossTaskOverSeeds(const Dataset& data, CrossTaskOptions options, const std::vector<uint64_t>& seeds,
+                                  const StudyContext& context = {});
+
+// The same over pipeline seeds: each seed draws its own world from `world` first.
+nlohmann::json CrossTaskOverWorlds(const StudyWorldOptions& world, CrossTaskOptions options,
+                                   const std::vector<uint64_t>& seeds, const StudyContext& context = {});
+
+}  // namespace hpn::studies
+
+#endif  // HPN_STUDIES_CROSS_TASK_STUDY_H_

@@ -1,0 +1,92 @@
+// %% [markdown]
+// # Cross-task transfer: does a habit (and the physics) carry to a task it never saw?
+//
+// docs/method.md §3. For each task j in turn, half of every operator's task-j episodes are
+// held out (T_j). Habit models trained with T_j's task (the other half of it) and without
+// it (the other tasks only) are read on T_j: the action MSE ratio without / with, the
+// likelihood ratio per action, and the reverse-scoring win rate of the correct operator's
+// prior over a wrong one, both scored with an f trained on all tasks (so the habit, not the
+// physics, is what is held out). Beside it, the physics: f trained without task j against f
+// trained with it, its MSE ratio and gt_feasible (the share of T_j's true transitions inside
+// each f's 99% feasible set). The paper finds cross-task habit transfer inconclusive (win
+// rate about 57%, ratio near 1: "weak").
+//
+// Run: `cross_task [--seed S] [--quick] [--out DIR]`.
+
+// %%
+#include "hpn/studies/cross_task_study.h"
+#include "hpn/studies/outcomes.h"
+#include "notebook.h"
+
+HPN_NOTEBOOK("cross_task",
+             "# Cross-task transfer\n\nLeave one task out, for the habits and for the physics (docs/method.md §3); "
+             "mean +/- std over pipeline seeds S, S+1, S+2 (each draws its own world).") {
+  using hpn::notebook::Format;
+  using hpn::notebook::FormatMeanStd;
+
+  // %% [markdown]
+  // ## 1. Every task held out in turn, over pipeline seeds
+
+  // %%
+  hpn::studies::CrossTaskOptions options;
+  if (nb.quick()) options.scoring.num_trials = 200;
+  nb.Record(hpn::studies::CrossTaskOverWorlds(nb.world_options(), options, {nb.seed(), nb.seed() + 1, nb.seed() + 2},
+                                              nb.context()));
+  const nlohmann::json& r = nb.json();
+  const nlohmann::json& s = r["std"];
+
+  // %% [markdown]
+  // ## 2. The readouts, per task and over tasks
+
+  // %%
+  std::vector<std::vector<std::string>> rows;
+  const auto row = [&](const std::string& name, const char* key, const std::string& reference) {
+    rows.push_back({name, FormatMeanStd(r[key], s[key]), reference});
+  };
+  row("habit action MSE ratio, without / with the task", "habit_mse_ratio", "near 1");
+  row("habit log-likelihood ratio per action, with - without (nats)", "habit_log_likelihood_ratio", "-");
+  row("win rate on the held-out task, g without it", "win_rate_held_out", "about 0.57");
+  row("win rate on the held-out task, g with it", "win_rate_in_task", "-");
+  row("physics MSE ratio, f without / with the task", "physics_mse_ratio", "-");
+  row("gt_feasible, f without the task", "gt_feasible_held_out", "-");
+  row("gt_feasible, f with the task", "gt_feasible_in_task", "0.99 (F's coverage)");
+  nb.Table({"readout (mean over tasks)", "hpn", "paper / expected"}, rows);
+
+  std::vector<std::vector<double>> csv;
+  std::vector<std::string> labels;
+  std::vector<double> habit, physics, habit_err, physics_err;
+  for (size_t i = 0; i < r["tasks"].size(); ++i) {
+    const nlohmann::json& t = r["tasks"][i];
+    const nlohmann::json& ts = s["tasks"][i];
+    labels.push_back("task " + std::to_string(static_cast<int>(t["task"].get<double>())));
+    habit.push_back(t["habit_mse_ratio"].get<double>());
+    habit_err.push_back(ts["habit_mse_ratio"].get<double>());
+    physics.push_back(t["physics_mse_ratio"].get<double>());
+    physics_err.push_back(ts["physics_mse_ratio"].get<double>());
+    csv.push_back({t["task"].get<double>(), t["habit_mse_ratio"].get<double>(), t["habit_log_likelihood_ratio"].get<double>(),
+                   t["win_rate_held_out"].get<double>(), t["win_rate_in_task"].get<double>(),
+                   t["physics_mse_ratio"].get<double>(), t["gt_feasible_held_out"].get<double>(),
+                   t["gt_feasible_in_task"].get<double>()});
+  }
+  nb.Csv("tasks.csv",
+         {"task", "habit_mse_ratio", "habit_log_likelihood_ratio", "win_rate_held_out", "win_rate_in_task",
+          "physics_mse_ratio", "gt_feasible_held_out", "gt_feasible_in_task"},
+         csv);
+  nb.BarPlot("habit_ratio.svg", "Habit action MSE on the held-out task, without / with it (mean +/- std)",
+             "MSE ratio", labels, habit, habit_err, true);
+  nb.BarPlot("physics_ratio.svg", "f's MSE on the held-out task, without / with it (mean +/- std)", "MSE ratio",
+             labels, physics, physics_err, true);
+
+  // %% [markdown]
+  // ## 3. What it says
+
+  // %%
+  const hpn::studies::Outcome habit_outcome = hpn::studies::CrossTaskHabitOutcome(r);
+  const hpn::studies::Outcome physics_outcome = hpn::studies::CrossTaskPhysicsOutcome(r);
+  nb.json()["outcome"] = {{"level", habit_outcome.level},
+                          {"physics_level", physics_outcome.level},
+                          {"win_rate_held_out_above_half", r["win_rate_held_out"].get<double>() > 0.5},
+                          {"physics_needs_the_task", r["physics_mse_ratio"].get<double>() > 1.0}};
+  nb.Markdown("**Outcome, habits (" + habit_outcome.level + ").** " + habit_outcome.reason + "\n\n**Outcome, physics (" +
+              physics_outcome.level + ").** " + physics_outcome.reason);
+}

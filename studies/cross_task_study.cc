@@ -1,0 +1,232 @@
+#include "hpn/studies/cross_task_study.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "hpn/inference/feasible_set.h"
+#include "hpn/internal/check.h"
+#include "hpn/rng.h"
+#include "hpn/split.h"
+#include "hpn/studies/seeded_runs.h"
+
+namespace hpn::studies {
+
+models::DynamicsTraining CrossTaskOptions::DefaultDynamicsTraining() {
+  models::DynamicsTraining t;
+  t.train.epochs = 20;
+  return t;
+}
+
+inference::ReverseScoringOptions CrossTaskOptions::DefaultScoring() {
+  inference::ReverseScoringOptions s;
+  s.num_trials = 500;
+  return s;
+}
+
+void CrossTaskOptions::Validate() const {
+  f_training.train.Validate();
+  habit_training.train.Validate();
+  scoring.Validate();
+  if (habit_spec.pooled) {
+    hpn::internal::ThrowInvalidArgument("CrossTaskOptions", "habit_spec", "must be per operator, not pooled.");
+  }
+}
+
+nlohmann::json CrossTaskOptions::ToJson() const {
+  nlohmann::json f = f_training.ToJson(), g = habit_training.ToJson(), s = scoring.ToJson();
+  f.erase("seed");
+  g.erase("seed");
+  s.erase("seed");
+  return {{"f", {{"kind", models::ToString(f_spec.kind)}, {"hidden", f_spec.hidden}, {"training", f}}},
+          {"habits", {{"hidden", habit_spec.hidden}, {"activation", models::ToString(habit_spec.activation)},
+                      {"training", g}}},
+          {"scoring", s},
+          {"tasks", tasks},
+          {"test_set", "half of every operator's episodes of the held-out task, seeded"},
+          {"feasible_probability", inference::FeasibleSet(1).probability()}};
+}
+
+namespace {
+
+constexpr const char* kFunction = "CrossTask";
+
+// T_j: half (rounded down, at least one) of every operator's task-j episodes, by a
+// seeded shuffle; their episode ids.
+std::set<int64_t> HeldOutEpisodes(const Dataset& data, int task, uint64_t seed) {
+  const int k_total = data.metadata.num_operators();
+  std::vector<std::vector<int64_t>> ids(k_total);
+  std::vector<bool> elsewhere(k_total, false);
+  for (const Episode& e : data.episodes) {
+    if (e.task_id == task) {
+      ids[e.operator_id].push_back(e.episode_id);
+    } else {
+      elsewhere[e.operator_id] = true;
+    }
+  }
+  std::set<int64_t> test;
+  for (int k = 0; k < k_total; ++k) {
+    const std::string who = "operator " + std::to_string(k) + " (" + data.metadata.operator_names[k] + ")";
+    if (ids[k].size() < 2) {
+      hpn::internal::ThrowInvalidArgument(kFunction, who + " has " + std::to_string(ids[k].size()) +
+                                                         " episodes of task " + std::to_string(task) +
+                                                         ", but a held-out task needs at least 2 of every operator.");
+    }
+    if (!elsewhere[k]) {
+      hpn::internal::ThrowInvalidArgument(kFunction, who + " has no episodes outside task " + std::to_string(task) +
+                                                         ": its habit cannot be trained without it.");
+    }
+    std::mt19937_64 rng(DeriveSeed(DeriveSeed(seed, 1 + static_cast<uint64_t>(task)), k));
+    Shuffle(ids[k], rng);
+    test.insert(ids[k].begin(), ids[k].begin() + static_cast<std::ptrdiff_t>(ids[k].size() / 2));
+  }
+  return test;
+}
+
+// The true operator's habit on the held-out transitions: mean log-density per action and
+// the action MSE, over every operator's transitions.
+struct HabitFit {
+  double log_likelihood = 0.0, mse = 0.0;
+};
+HabitFit ReadHabits(const models::HabitModel& g, const Dataset& test) {
+  HabitFit fit;
+  int64_t n = 0;
+  for (int k = 0; k < test.metadata.num_operators(); ++k) {
+    const TransitionTable t =
+        Filter(test, [k](const Episode& e) { return e.operator_id == k; }).Flatten();
+    if (t.size() == 0) continue;
+    fit.log_likelihood += g.LogLikelihood(k, t.states, t.commands, t.actions).sum();
+    fit.mse += (g.PredictBatch(k, t.states, t.commands) - t.actions).colwise().squaredNorm().sum();
+    n += t.size();
+  }
+  fit.log_likelihood /= static_cast<double>(n);
+  fit.mse /= static_cast<double>(n);
+  return fit;
+}
+
+double GtFeasible(const models::DynamicsModel& f, const TransitionTable& t) {
+  return inference::PhysicsCalibration(f, t, inference::FeasibleSet(f.state_dim()));
+}
+
+}  // namespace
+
+nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, const StudyContext& context) {
+  options.Validate();
+  const int num_tasks = data.metadata.num_tasks();
+  if (num_tasks < 2) hpn::internal::ThrowInvalidArgument(kFunction, "needs at least two tasks.");
+  if (data.metadata.num_operators() < 2) {
+    hpn::internal::ThrowInvalidArgument(kFunction, "needs at least two operators (the win rate compares them).");
+  }
+  std::vector<int> tasks = options.tasks;
+  if (tasks.empty()) {
+    for (int j = 0; j < num_tasks; ++j) tasks.push_back(j);
+  }
+  for (int j : tasks) {
+    if (j < 0 || j >= num_tasks) {
+      hpn::internal::ThrowInvalidArgument(kFunction, "task " + std::to_string(j) + " is not in the dataset (" +
+                                                         std::to_string(num_tasks) + " tasks).");
+    }
+  }
+  nlohmann::json per_task = nlohmann::json::array();
+  const char* kMeans[] = {"physics_mse_ratio",      "gt_feasible_held_out",  "gt_feasible_in_task",
+                          "habit_mse_ratio",        "habit_log_likelihood_ratio", "win_rate_held_out",
+                          "win_rate_in_task"};
+  nlohmann::json sums;
+  for (const char* key : kMeans) sums[key] = 0.0;
+  int done = 0;
+  for (int j : tasks) {
+    const std::set<int64_t> held_out = HeldOutEpisodes(data, j, options.seed);
+    const Dataset test = Filter(data, [&](const Episode& e) { return held_out.count(e.episode_id) > 0; });
+    const Dataset with = Filter(data, [&](const Episode& e) { return held_out.count(e.episode_id) == 0; });
+    const Dataset without = Filter(data, [j](const Episode& e) { return e.task_id != j; });
+    const TransitionTable t = test.Flatten();
+
+    const auto train_f = [&](const Dataset& d, uint64_t stream) {
+      models::DynamicsTraining training = options.f_training;
+      training.train.seed = DeriveSeed(options.seed, stream);
+      return models::FitDynamicsModel(d, options.f_spec, training).model;
+    };
+    const auto train_g = [&](const Dataset& d, uint64_t stream) {
+      models::HabitTraining training = options.habit_training;
+      training.train.seed = DeriveSeed(options.seed, stream);
+      return models::FitHabitModel(d, options.habit_spec, training).model;
+    };
+    // Each model its own stream; with and without differ only in the data.
+    const uint64_t stream = 100 + 10 * static_cast<uint64_t>(j);
+    const models::DynamicsModel f_with = train_f(with, stream), f_without = train_f(without, stream + 1);
+    const models::HabitModel g_with = train_g(with, stream + 2), g_without = train_g(without, stream + 3);
+
+    inference::ReverseScoringOptions scoring = options.scoring;
+    scoring.seed = DeriveSeed(options.seed, stream + 4);
+    const inference::ReverseScoringResult in_task = ScoreReverse(f_with, g_with, std::nullopt, test, scoring);
+    const inference::ReverseScoringResult out_of_task = ScoreReverse(f_with, g_without, std::nullopt, test, scoring);
+
+    const double mse_with = f_with.MeanSquaredError(t.states, t.actions, t.next_states);
+    const double mse_without = f_without.MeanSquaredError(t.states, t.actions, t.next_states);
+    const HabitFit h_with = ReadHabits(g_with, test), h_without = ReadHabits(g_without, test);
+    nlohmann::json record = {
+        {"task", j},
+        {"task_name", data.metadata.task_names[j]},
+        {"test_episodes", static_cast<int64_t>(test.episodes.size())},
+        {"physics_mse_ratio", mse_without / mse_with},
+        {"gt_feasible_held_out", GtFeasible(f_without, t)},
+        {"gt_feasible_in_task", GtFeasible(f_with, t)},
+        {"habit_mse_ratio", h_without.mse / h_with.mse},
+        {"habit_log_likelihood_ratio", h_with.log_likelihood - h_without.log_likelihood},
+        {"win_rate_held_out", out_of_task.win_rate},
+        {"win_rate_in_task", in_task.win_rate},
+        {"physics_mse", {{"in_task", mse_with}, {"held_out", mse_without}}},
+        {"habit_mse", {{"in_task", h_with.mse}, {"held_out", h_without.mse}}},
+        {"habit_log_likelihood", {{"in_task", h_with.log_likelihood}, {"held_out", h_without.log_likelihood}}},
+        {"mass_lift", {{"in_task", in_task.mass_lift}, {"held_out", out_of_task.mass_lift}}},
+    };
+    for (const char* key : kMeans) sums[key] = sums[key].get<double>() + record[key].get<double>();
+    per_task.push_back(std::move(record));
+    context.Progress("cross_task", ++done, static_cast<int64_t>(tasks.size()));
+  }
+  nlohmann::json report;
+  for (const char* key : kMeans) report[key] = sums[key].get<double>() / static_cast<double>(tasks.size());
+  report["tasks"] = per_task;
+  return report;
+}
+
+namespace {
+
+nlohmann::json OverSeeds(const std::function<Dataset(uint64_t)>& data_of, CrossTaskOptions options,
+                         const std::vector<uint64_t>& seeds, SeedScope scope, const StudyContext& context) {
+  CheckSeeds(seeds);
+  int64_t finished = 0;
+  nlohmann::json report = RepeatOverSeeds(seeds, scope, [&](uint64_t seed) {
+    options.seed = seed;
+    const Dataset data = data_of(seed);
+    const int64_t tasks = options.tasks.empty() ? data.metadata.num_tasks() : static_cast<int64_t>(options.tasks.size());
+    const int64_t total = tasks * static_cast<int64_t>(seeds.size());
+    StudyContext inner{context.command, [&](std::string_view, int64_t done, int64_t) {
+                         context.Progress("cross_task", finished + done, total);
+                       }};
+    nlohmann::json record = CrossTask(data, options, inner);
+    finished += tasks;
+    return record;
+  });
+  StampReport(report, "cross_task", context.command, options.ToJson());
+  return report;
+}
+
+}  // namespace
+
+nlohmann::json CrossTaskOverSeeds(const Dataset& data, CrossTaskOptions options, const std::vector<uint64_t>& seeds,
+                                  const StudyContext& context) {
+  return OverSeeds([&](uint64_t) { return data; }, std::move(options), seeds, SeedScope::kTraining, context);
+}
+
+nlohmann::json CrossTaskOverWorlds(const StudyWorldOptions& world, CrossTaskOptions options,
+                                   const std::vector<uint64_t>& seeds, const StudyContext& context) {
+  nlohmann::json report = OverSeeds(
+      [&](uint64_t seed) { return MakeStudyWorld(world, seed, {.f = false}).data; }, std::move(options), seeds,
+      SeedScope::kPipeline, context);
+  report["config"]["world"] = world.ToJson();
+  return report;
+}
+
+}  // namespace hpn::studies
