@@ -5,7 +5,8 @@
 #   make sanitize   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench      build and run the Google Benchmark programs (Release)
 #   make long       the tests labelled `long`, which the default run skips
-#   make notebooks  run every notebook at its default size into notebooks_report/, with an index
+#   make notebooks  run every notebook at its default size into notebooks_report/, the ladder's
+#                   studies also on arm7 subtle and droid-like (notebooks_report/<world>/), with an index
 #   make notebooks-py  the Python notebooks (notebooks_py/, need PyTorch) into notebooks_report/
 #   make fuzz       build the libFuzzer targets (clang 16, ASan + UBSan) into build-fuzz/ and run
 #                   each for FUZZ_SECONDS; crash inputs are kept in fuzz/regressions/<target>/
@@ -15,6 +16,8 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
 NOTEBOOKS_DIR ?= notebooks_report
+# The harder arm7 worlds the ladder's studies also run on (empty: the default world only).
+NOTEBOOK_WORLDS ?= subtle droid-like
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 
@@ -44,10 +47,18 @@ test: build
 notebooks: build
 	@mkdir -p $(NOTEBOOKS_DIR)
 	@printf '# hpn notebooks\n\nEach study as a report (prose, tables, SVG figures) with its report.json; rerun with `make notebooks`.\n\n' > $(NOTEBOOKS_DIR)/index.md.tmp
-	@for n in $$(cat $(BUILD_DIR)/notebooks_cpp/notebooks.txt); do \
+	@for n in $$(grep -vx ladder $(BUILD_DIR)/notebooks_cpp/notebooks.txt); do \
 	  $(BUILD_DIR)/notebooks_cpp/$$n --out $(NOTEBOOKS_DIR)/$$n || exit 1; \
 	  printf -- '- [%s](%s/report.md)\n' $$n $$n >> $(NOTEBOOKS_DIR)/index.md.tmp; \
 	done
+	@for w in $(NOTEBOOK_WORLDS); do \
+	  for n in $$(cat $(BUILD_DIR)/notebooks_cpp/world_notebooks.txt); do \
+	    $(BUILD_DIR)/notebooks_cpp/$$n --world $$w --out $(NOTEBOOKS_DIR)/$$w/$$n || exit 1; \
+	    printf -- '- [%s on arm7 %s](%s/%s/report.md)\n' $$n $$w $$w $$n >> $(NOTEBOOKS_DIR)/index.md.tmp; \
+	  done; \
+	done
+	@$(BUILD_DIR)/notebooks_cpp/ladder --out $(NOTEBOOKS_DIR)/ladder
+	@printf -- '- [ladder](ladder/report.md)\n' >> $(NOTEBOOKS_DIR)/index.md.tmp
 	@mv $(NOTEBOOKS_DIR)/index.md.tmp $(NOTEBOOKS_DIR)/index.md
 	@echo "wrote $(NOTEBOOKS_DIR)/index.md"
 

@@ -28,3 +28,9 @@ set(HPN_NOTEBOOKS ${HPN_NOTEBOOKS} PARENT_SCOPE)
 # The list `make notebooks` runs, one name per line.
 string(REPLACE ";" "\n" HPN_NOTEBOOK_LINES "${HPN_NOTEBOOKS}")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/notebooks.txt "${HPN_NOTEBOOK_LINES}\n")
+# The ladder's studies that draw an arm7 world: `make notebooks` runs them on every
+# --world too (hpn/studies/outcomes.h, LadderReadouts: the rungs not world_free).
+set(HPN_WORLD_NOTEBOOKS interventions multistep louo cross_task matched_state fingerprint reverse_scoring
+    low_shot_adaptation corrupted_adaptation command_interface hinge_sweep flow_physics)
+string(REPLACE ";" "\n" HPN_WORLD_NOTEBOOK_LINES "${HPN_WORLD_NOTEBOOKS}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/world_notebooks.txt "${HPN_WORLD_NOTEBOOK_LINES}\n")

@@ -12,6 +12,7 @@
 
 // %%
 #include "hpn/studies/adaptation_studies.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 HPN_NOTEBOOK("command_interface",
@@ -50,7 +51,9 @@ HPN_NOTEBOOK("command_interface",
   nb.BarPlot("heldout_mse.svg", "Held-out MSE of freeze + g per command level", "held-out MSE", labels, means, stds, true);
   const bool ordered = means[0] <= means[1] && means[1] <= means[2];
   nb.json()["outcome"] = {{"coarser_is_worse", ordered}, {"coarse_over_physics", means[2] / physics}};
-  nb.Markdown("**Outcome (" + std::string(ordered && means[2] > 3 * physics ? "strong" : ordered ? "partial" : "weak") +
+  const std::string level = hpn::studies::CommandInterfaceOutcome(nb.json()).level;
+  nb.json()["outcome"]["level"] = level;
+  nb.Markdown("**Outcome (" + level +
               ").** The coarser u, the worse freeze + g (" + hpn::notebook::Format(means[0]) + " / " +
               hpn::notebook::Format(means[1]) + " / " + hpn::notebook::Format(means[2]) + "), while f* with the true "
               "actions stays at " + hpn::notebook::Format(physics) + ": the error is the interface's, not the physics'" +

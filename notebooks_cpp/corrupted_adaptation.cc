@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "hpn/studies/adaptation_studies.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 HPN_NOTEBOOK("corrupted_adaptation",
@@ -61,7 +62,9 @@ HPN_NOTEBOOK("corrupted_adaptation",
   nb.LinePlot("clean_physics_mse.svg", "Clean-physics MSE after ax2 adaptation", "shots N", "clean-physics MSE", curves,
               true, true);
   nb.json()["outcome"] = {{"freeze_cleaner_at_every_n", smallest_ratio > 1.0}, {"smallest_ratio", smallest_ratio}};
-  nb.Markdown("**Outcome (" + std::string(smallest_ratio > 10 ? "strong" : smallest_ratio > 1 ? "partial" : "weak") +
+  const std::string level = hpn::studies::CorruptedAdaptationOutcome(nb.json()).level;
+  nb.json()["outcome"]["level"] = level;
+  nb.Markdown("**Outcome (" + level +
               ").** Freeze's physics stays clean: finetune's clean-physics error is at least " +
               hpn::notebook::Format(smallest_ratio, 3) + "x freeze's at every budget (paper ~150x).");
 }

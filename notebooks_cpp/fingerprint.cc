@@ -12,6 +12,7 @@
 // %%
 #include "hpn/inference/fingerprint.h"
 #include "hpn/studies/readout_studies.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 HPN_NOTEBOOK("fingerprint",
@@ -47,7 +48,8 @@ HPN_NOTEBOOK("fingerprint",
              {0.0, 0.0, nb.json()["std"]["scramble"].get<double>()});
   const bool above = accuracy > majority, scramble_below = scramble < majority;
   nb.json()["outcome"] = {{"above_majority", above}, {"scramble_below_majority", scramble_below}};
-  const std::string level = above && scramble_below ? "strong" : above ? "partial" : "weak";
+  const std::string level = hpn::studies::FingerprintOutcome(nb.json()).level;
+  nb.json()["outcome"]["level"] = level;
   nb.Markdown("**Outcome (" + level + ").** The fingerprint identifies operators " +
               (above ? "above the majority share (" + hpn::notebook::Format(accuracy) + " vs " +
                            hpn::notebook::Format(majority) + (accuracy > 0.7 ? "; far above the paper's 0.52: arm7's "

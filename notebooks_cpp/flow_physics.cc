@@ -15,6 +15,7 @@
 #include <map>
 
 #include "hpn/studies/flow_studies.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 HPN_NOTEBOOK("flow_physics",
@@ -103,10 +104,14 @@ HPN_NOTEBOOK("flow_physics",
                           {"freeze_better_next_state_at", freeze_better_mse},
                           {"freeze_better_log_density_at", freeze_better_density},
                           {"budgets", total}};
-  nb.Markdown("**Outcome.** (b) " + std::string(ratio > 10 ? "strong" : ratio > 1 ? "partial" : "weak") +
+  const std::string shuffle_level = hpn::studies::FlowPhysicsShuffleOutcome(nb.json()).level;
+  const std::string adaptation_level = hpn::studies::FlowPhysicsAdaptationOutcome(nb.json()).level;
+  nb.json()["outcome"]["level"] = shuffle_level;
+  nb.json()["outcome"]["adaptation_level"] = adaptation_level;
+  nb.Markdown("**Outcome.** (b) " + shuffle_level +
               ": the physics flow's loss rises " + hpn::notebook::Format(ratio, 3) +
               "x when the actions are shuffled (paper ~60x). (c) " +
-              (freeze_better_mse == total ? "partial" : "weak") + ": freeze + g predicts the next state better than "
+              adaptation_level + ": freeze + g predicts the next state better than "
               "the scratch flow at " + std::to_string(freeze_better_mse) + " of " + std::to_string(total) +
               " budgets and has the higher held-out log-density at " + std::to_string(freeze_better_density) +
               (freeze_better_density < total

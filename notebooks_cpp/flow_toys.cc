@@ -14,6 +14,7 @@
 #include <map>
 
 #include "hpn/studies/flow_studies.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 HPN_NOTEBOOK("flow_toys",
@@ -74,11 +75,13 @@ HPN_NOTEBOOK("flow_toys",
   const double nfe_ot = nb.json()["nfe"]["otcfm"].get<double>(), nfe_i = nb.json()["nfe"]["icfm"].get<double>();
   const bool holds = w2_ot <= w2_i && nfe_ot < nfe_i;
   nb.json()["outcome"] = {{"otcfm_w2_at_most_icfm", w2_ot <= w2_i}, {"otcfm_fewer_nfe", nfe_ot < nfe_i}};
-  nb.Markdown(std::string("**Outcome.** ") +
+  const hpn::studies::Outcome outcome = hpn::studies::FlowToysOutcome(nb.json());
+  nb.json()["outcome"]["level"] = outcome.level;
+  nb.Markdown("**Outcome (" + outcome.level + ").** " +
               (holds ? "OT-CFM reaches a W2 of " + hpn::notebook::Format(w2_ot) + " against I-CFM's " +
                            hpn::notebook::Format(w2_i) + " with " + hpn::notebook::Format(nfe_ot) + " evaluations against " +
-                           hpn::notebook::Format(nfe_i) + ", as the reference reports (strong)."
-                     : "OT-CFM does not beat I-CFM on both W2 and NFE here (weak): W2 " + hpn::notebook::Format(w2_ot) +
+                           hpn::notebook::Format(nfe_i) + ", as the reference reports."
+                     : "OT-CFM does not beat I-CFM on both W2 and NFE here: W2 " + hpn::notebook::Format(w2_ot) +
                            " vs " + hpn::notebook::Format(w2_i) + ", NFE " + hpn::notebook::Format(nfe_ot) + " vs " +
                            hpn::notebook::Format(nfe_i) + "."));
 }

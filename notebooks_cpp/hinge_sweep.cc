@@ -13,6 +13,7 @@
 
 // %%
 #include "hpn/studies/adaptation_studies.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 HPN_NOTEBOOK("hinge_sweep",
@@ -55,8 +56,9 @@ HPN_NOTEBOOK("hinge_sweep",
   nb.json()["outcome"] = {{"moderate_keeps_ratio_and_gain", moderate_keeps},
                           {"over_hard_loses_gain", overhard_destroys},
                           {"over_hard_keeps_ratio", overhard_keeps_ratio}};
-  const int agree = moderate_keeps + overhard_destroys + overhard_keeps_ratio;
-  nb.Markdown("**Outcome (" + std::string(agree == 3 ? "strong" : agree == 2 ? "partial" : "weak") +
+  const std::string level = hpn::studies::HingeSweepOutcome(nb.json()).level;
+  nb.json()["outcome"]["level"] = level;
+  nb.Markdown("**Outcome (" + level +
               ").** The moderate hinge " + (moderate_keeps ? "keeps" : "does not keep") +
               " both the shuffle ratio and the freeze gain; the over-hard one " +
               (overhard_destroys ? "loses transfer (a lower freeze gain)" : "does not lose transfer here") + " and " +

@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "hpn/studies/readout_studies.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 HPN_NOTEBOOK("interventions",
@@ -69,26 +70,17 @@ HPN_NOTEBOOK("interventions",
   nb.Csv("items_seed0.csv", {"item", "error_true", "error_shuffle", "error_zero"}, items);
 
   const double swap_vs_shuffle = means[2] / means[0];
-  const double weakest = *std::min_element(means.begin(), means.end());
-  std::string outcome = "**Outcome.** ";
-  if (weakest > 10.0) {
-    outcome += "Every intervention raises f's error by more than an order of magnitude (shuffle " +
-               hpn::notebook::Format(means[0]) + "x): f uses the action, strongly (strong). ";
-  } else if (weakest > 1.0) {
-    outcome += "Every intervention raises f's error, the weakest by " + hpn::notebook::Format(weakest, 2) +
-               "x (partial). ";
-  } else {
-    outcome += "Some intervention does not raise f's error (weakest ratio " + hpn::notebook::Format(weakest, 2) +
-               "x): f ignores part of the action (weak). ";
-  }
-  if (std::abs(std::log(swap_vs_shuffle)) < std::log(1.5)) {
-    outcome += "`swap_user` is about `shuffle`, as in the paper.";
-  } else {
-    outcome += "Unlike the paper, `swap_user` is " + hpn::notebook::Format(swap_vs_shuffle, 2) +
-               " of `shuffle`: on arm7 another operator on the same task and phase heads for the same waypoint, "
-               "so its action is nearer the truth than a random one. This is a property of the world, "
-               "reported as it is.";
+  nb.json()["outcome"] = {{"swap_user_over_shuffle", swap_vs_shuffle}};
+  const hpn::studies::Outcome shuffle = hpn::studies::ShuffleRatioOutcome(nb.json());
+  const hpn::studies::Outcome swap = hpn::studies::SwapUserOutcome(nb.json());
+  nb.json()["outcome"]["level"] = shuffle.level;
+  nb.json()["outcome"]["swap_user_level"] = swap.level;
+  std::string outcome = "**Outcome (shuffle " + shuffle.level + ", swap_user " + swap.level + ").** " + shuffle.reason +
+                        " The weakest intervention raises it " + hpn::notebook::Format(*std::min_element(means.begin(), means.end()), 2) +
+                        "x. " + swap.reason;
+  if (swap.level != "strong") {
+    outcome += " On arm7 another operator on the same task and phase heads for the same waypoint, so its action is "
+               "nearer the truth than a random one: a property of the world, reported as it is.";
   }
   nb.Markdown(outcome);
-  nb.json()["outcome"] = {{"swap_user_over_shuffle", swap_vs_shuffle}};
 }

@@ -10,6 +10,7 @@
 
 // %%
 #include "hpn/studies/readout_studies.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 HPN_NOTEBOOK("louo",
@@ -48,11 +49,11 @@ HPN_NOTEBOOK("louo",
              {"pooled others", "single other", "self"}, {others, single, 1.0},
              {aggregate["std"]["ratios"]["pooled_others"].get<double>(), aggregate["std"]["ratios"]["single_other"].get<double>(), 0.0},
              true);
-  const bool holds = others < 1.0 && single > 1.0;
   nb.json()["outcome"] = {{"pooled_others_below_self", others < 1.0}, {"single_other_above_self", single > 1.0}};
-  nb.Markdown("**Outcome.** Pooled others reach " + hpn::notebook::Format(others, 2) + "x of MSE_self (paper 0.38x), a single "
-              "other operator " + hpn::notebook::Format(single, 2) + "x (paper ~3.9x): " +
-              (holds ? "other operators' pooled data transfers (the physics is shared), while one other operator's data, "
-                       "covering other states, does not replace the operator's own (strong)."
-                     : "the expected order does not hold here (weak)."));
+  const hpn::studies::Outcome outcome = hpn::studies::LouoOutcome(nb.json());
+  nb.json()["outcome"]["level"] = outcome.level;
+  nb.Markdown("**Outcome (" + outcome.level + ").** " + outcome.reason + " (paper 0.38x and ~3.9x)" +
+              (outcome.level == "strong" ? ": other operators' pooled data transfers (the physics is shared), while one "
+                                           "other operator's data, covering other states, does not replace the operator's own."
+                                         : "."));
 }

@@ -11,6 +11,7 @@
 
 // %%
 #include "hpn/studies/adaptation_studies.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 HPN_NOTEBOOK("low_shot_adaptation",
@@ -68,7 +69,9 @@ HPN_NOTEBOOK("low_shot_adaptation",
   const bool freeze_wins_high = curves[0].y.back() <= curves[2].y.back();
   nb.json()["outcome"] = {{"freeze_gain_at_lowest_n", gain_low}, {"freeze_at_most_scratch_low_n", freeze_wins_low},
                           {"freeze_at_most_scratch_high_n", freeze_wins_high}};
-  nb.Markdown("**Outcome (" + std::string(freeze_wins_low ? (gain_low > 1.5 ? "strong" : "partial") : "weak") +
+  const std::string level = hpn::studies::LowShotOutcome(nb.json()).level;
+  nb.json()["outcome"]["level"] = level;
+  nb.Markdown("**Outcome (" + level +
               ").** At N = " + std::to_string(budgets[0]) + " scratch's error is " + hpn::notebook::Format(gain_low, 2) +
               "x freeze's" + (freeze_wins_low ? ", as the paper reports" : ", against the paper") + ". At N = " +
               std::to_string(budgets.back()) + (freeze_wins_high ? " freeze still leads." :

@@ -12,6 +12,7 @@
 #include "hpn/inference/multistep.h"
 #include "hpn/report.h"
 #include "hpn/studies/readout_studies.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 HPN_NOTEBOOK("multistep",
@@ -60,10 +61,9 @@ HPN_NOTEBOOK("multistep",
   nb.LinePlot("errors.svg", "Error at the horizon", "horizon H (steps)", "mean |z_hat - z|^2", {error_true, error_shuffled},
               false, true);
   const bool grows = ratio.y[0] < ratio.y[1] && ratio.y[1] < ratio.y[2];
-  nb.json()["outcome"] = {{"grows_with_horizon", grows}};
-  nb.Markdown(std::string("**Outcome.** ") +
-              (grows ? "The ratio grows with H, as in the paper (strong): a wrong action sequence drifts further "
-                       "with every step than f's own error compounds."
-                     : "The ratio does not grow with H here, unlike the paper (weak): f's own error compounds as "
-                       "fast as the wrong actions drift."));
+  const hpn::studies::Outcome outcome = hpn::studies::MultistepOutcome(nb.json());
+  nb.json()["outcome"] = {{"grows_with_horizon", grows}, {"level", outcome.level}};
+  nb.Markdown("**Outcome (" + outcome.level + ").** " + outcome.reason +
+              (grows ? " A wrong action sequence drifts further with every step than f's own error compounds."
+                     : " f's own error compounds as fast as the wrong actions drift."));
 }

@@ -3,6 +3,7 @@
 #include <plplot/plstream.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -307,6 +308,53 @@ void Notebook::HeatMap(const std::string& file, const std::string& title, const 
         p.fill(4, bx, by);
         p.col0(1);
         p.ptex(c, r + 0.1, 1.0, 0.0, 0.5, Format(finite(r, c), 2).c_str());
+      }
+    }
+  });
+  Markdown("![" + title + "](" + file + ")\n\n*" + title + "*");
+}
+
+void Notebook::OutcomeGrid(const std::string& file, const std::string& title,
+                           const std::vector<std::string>& row_labels, const std::vector<std::string>& column_labels,
+                           const std::vector<std::vector<OutcomeCell>>& cells) {
+  const int rows = static_cast<int>(row_labels.size()), cols = static_cast<int>(column_labels.size());
+  // The row labels take the first `label` units of width, each column `column` units.
+  const double label = 3.2, column = 1.6, width = label + column * cols;
+  WriteFileAtomically(out_ / file, [&](const std::filesystem::path& temp) {
+    plstream p;
+    p.spage(0.0, 0.0, static_cast<PLINT>(140 * width), 40 * (rows + 3), 0, 0);
+    Setup(p, temp);
+    p.schr(0, 0.55);
+    p.adv(0);
+    p.vpor(0.01, 0.99, 0.02, 0.92);
+    p.wind(0.0, width, rows + 1.0, 0.0);
+    p.mtex("t", 1.2, 0.5, 0.5, title.c_str());
+    const auto colour = [&](const std::string& level) {
+      if (level == "strong") return std::array<int, 3>{120, 200, 120};
+      if (level == "partial") return std::array<int, 3>{255, 205, 110};
+      if (level == "weak") return std::array<int, 3>{200, 200, 200};
+      if (level == "opposite") return std::array<int, 3>{235, 110, 110};
+      return std::array<int, 3>{255, 255, 255};
+    };
+    p.col0(1);
+    for (int c = 0; c < cols; ++c) {
+      p.ptex(label + column * (c + 0.5), 0.65, 1.0, 0.0, 0.5, column_labels[c].c_str());
+    }
+    for (int r = 0; r < rows; ++r) {
+      const double y = r + 1.0;
+      p.col0(1);
+      p.ptex(0.05, y + 0.62, 1.0, 0.0, 0.0, row_labels[r].c_str());
+      for (int c = 0; c < cols; ++c) {
+        const OutcomeCell& cell = cells[r][c];
+        const auto [red, green, blue] = colour(cell.level);
+        p.scol0(15, red, green, blue);
+        p.col0(15);
+        const double x = label + column * c;
+        PLFLT bx[4] = {x + 0.03, x + 0.03, x + column - 0.03, x + column - 0.03}, by[4] = {y + 0.05, y + 0.95, y + 0.95, y + 0.05};
+        p.fill(4, bx, by);
+        p.col0(1);
+        p.ptex(x + 0.5 * column, y + 0.45, 1.0, 0.0, 0.5, cell.text.c_str());
+        if (!cell.level.empty()) p.ptex(x + 0.5 * column, y + 0.82, 1.0, 0.0, 0.5, cell.level.c_str());
       }
     }
   });

@@ -82,6 +82,14 @@ class Notebook {
                    const std::string& y_label, const std::vector<PointSet>& sets);
   void HeatMap(const std::string& file, const std::string& title, const std::string& x_label,
                const std::string& y_label, const Eigen::MatrixXd& values);
+  // A table as a figure: one row per label, one column per header, each cell's text on a
+  // fill coloured by its outcome (strong green, partial amber, weak grey, opposite red;
+  // anything else white).
+  struct OutcomeCell {
+    std::string text, level;
+  };
+  void OutcomeGrid(const std::string& file, const std::string& title, const std::vector<std::string>& row_labels,
+                   const std::vector<std::string>& column_labels, const std::vector<std::vector<OutcomeCell>>& cells);
 
   // Writes report.md and report.json (with "seconds", the wall time since the notebook
   // started); returns 0 (the exit code).

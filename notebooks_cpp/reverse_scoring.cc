@@ -18,6 +18,7 @@
 #include <cmath>
 
 #include "hpn/studies/reverse_scoring_study.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 namespace {
@@ -181,7 +182,7 @@ HPN_NOTEBOOK("reverse_scoring",
   const bool win_above_half = main_ci["win_rate_above_half"].is_boolean() && main_ci["win_rate_above_half"].get<bool>();
   const bool specific_above_zero =
       main_ci["habit_specific_lift"].is_array() && main_ci["habit_specific_lift"][0].get<double>() > 0.0;
-  const std::string level = win_above_half && specific_above_zero ? "strong" : win_above_half ? "partial" : "weak";
+  const std::string level = hpn::studies::ReverseScoringOutcome(nb.json()).level;
   nb.json()["outcome"] = {{"level", level},
                           {"win_rate_above_half", win_above_half},
                           {"habit_specific_lift_above_zero", specific_above_zero},

@@ -1,19 +1,150 @@
 #include "hpn/studies/outcomes.h"
 
-#include <iomanip>
-#include <sstream>
+#include <cmath>
+#include <cstdio>
 
 namespace hpn::studies {
 
 namespace {
 
-std::string Figure(double v) {
-  std::ostringstream out;
-  out << std::setprecision(3) << v;
-  return out.str();
+std::string Figure(double v, int digits = 3) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  return buffer;
 }
 
+double At(const nlohmann::json& report, const nlohmann::json::json_pointer& key) { return report.at(key).get<double>(); }
+bool Holds(const nlohmann::json& report, const nlohmann::json::json_pointer& key) { return report.at(key).get<bool>(); }
+
+using Ptr = nlohmann::json::json_pointer;
+
+// A ratio whose expected effect is far above 1.
+Outcome RatioOutcome(double ratio, double strong_above, const std::string& what) {
+  const std::string figures = what + " is " + Figure(ratio) + "x";
+  if (ratio > strong_above) return {"strong", figures + " (strong above " + Figure(strong_above) + "x)."};
+  if (ratio > 1.1) return {"partial", figures + ": above 1.1x, not above " + Figure(strong_above) + "x."};
+  if (ratio >= 0.9) return {"weak", figures + ": within 0.9-1.1x, no effect."};
+  return {"opposite", figures + ": below 0.9x, against the expected direction."};
+}
+
+std::string YesNo(bool b) { return b ? "yes" : "no"; }
+
 }  // namespace
+
+Outcome ShuffleRatioOutcome(const nlohmann::json& r) {
+  return RatioOutcome(At(r, Ptr("/ratios/shuffle")), 10.0, "f's error with shuffled actions over its error with the true ones");
+}
+
+Outcome SwapUserOutcome(const nlohmann::json& r) {
+  const double v = At(r, Ptr("/outcome/swap_user_over_shuffle"));
+  const double off = std::abs(std::log(v));
+  const std::string figures = "swap_user is " + Figure(v, 2) + " of shuffle (paper ~1)";
+  if (off < std::log(1.5)) return {"strong", figures + ": within 1.5x of it."};
+  if (off < std::log(5.0)) return {"partial", figures + ": within 5x of it, not 1.5x."};
+  return {"weak", figures + ": more than 5x apart."};
+}
+
+Outcome MultistepOutcome(const nlohmann::json& r) {
+  const double h1 = At(r, Ptr("/ratios/1")), h5 = At(r, Ptr("/ratios/5")), h10 = At(r, Ptr("/ratios/10"));
+  const std::string figures = "the shuffled / true ratio is " + Figure(h1) + " / " + Figure(h5) + " / " + Figure(h10) +
+                              " at H = 1 / 5 / 10";
+  if (h1 < h5 && h5 < h10) return {"strong", figures + ": it grows with H, as in the paper."};
+  if (h10 > 1.0) return {"partial", figures + ": above 1 at H = 10 but not growing with H."};
+  return {"weak", figures + ": not above 1 at H = 10."};
+}
+
+Outcome LouoOutcome(const nlohmann::json& r) {
+  const double o = At(r, Ptr("/ratios/pooled_others")), s = At(r, Ptr("/ratios/single_other"));
+  const std::string figures = "pooled others reach " + Figure(o, 2) + "x of MSE_self, a single other " + Figure(s, 2) + "x";
+  if (o < 1.0 && s > 1.0) return {"strong", figures + ": the physics transfers across operators (pooled < 1 < single)."};
+  if (o < 1.0) return {"partial", figures + ": pooled others below 1, a single other not above."};
+  return {"weak", figures + ": pooled others not below MSE_self."};
+}
+
+Outcome FingerprintOutcome(const nlohmann::json& r) {
+  const double a = At(r, Ptr("/accuracy")), m = At(r, Ptr("/majority")), s = At(r, Ptr("/scramble"));
+  const std::string figures = "accuracy " + Figure(a) + " against the majority share " + Figure(m) + ", scramble " + Figure(s);
+  if (a > m && s < m) return {"strong", figures + ": above the majority, the scramble below it."};
+  if (a > m) return {"partial", figures + ": above the majority, the scramble not below it."};
+  return {"weak", figures + ": not above the majority."};
+}
+
+Outcome ReverseScoringOutcome(const nlohmann::json& r) {
+  const nlohmann::json& main = r.at("sweep").at("1");
+  const nlohmann::json& ci = main.at("intervals");
+  const bool win_above = ci.value("win_rate_above_half", nlohmann::json()).is_boolean() &&
+                         ci["win_rate_above_half"].get<bool>();
+  const bool win_below = ci.at("win_rate").is_array() && ci["win_rate"][1].get<double>() < 0.5;
+  const bool specific_above = ci.at("habit_specific_lift").is_array() && ci["habit_specific_lift"][0].get<double>() > 0.0;
+  const std::string figures = "at s = 1 the win rate is " + Figure(main.at("win_rate").get<double>()) +
+                              " and the habit-specific lift " + Figure(main.at("habit_specific_lift").get<double>(), 2);
+  if (win_above && specific_above) return {"strong", figures + ": both intervals above (1/2 and 0)."};
+  if (win_above) return {"partial", figures + ": the win rate's interval above 1/2, the habit-specific lift's not above 0."};
+  if (win_below) return {"opposite", figures + ": the win rate's interval below 1/2."};
+  return {"weak", figures + ": the win rate's interval holds 1/2."};
+}
+
+Outcome LowShotOutcome(const nlohmann::json& r) {
+  const double g = At(r, Ptr("/outcome/freeze_gain_at_lowest_n"));
+  const std::string figures = "at the lowest N scratch's error is " + Figure(g, 3) + "x freeze's";
+  if (g > 1.5) return {"strong", figures + ": freeze leads (above 1.5x)."};
+  if (g >= 1.0) return {"partial", figures + ": freeze at most scratch, by less than 1.5x."};
+  if (g < 2.0 / 3.0) return {"opposite", figures + ": scratch leads by more than 1.5x."};
+  return {"weak", figures + ": scratch slightly ahead."};
+}
+
+Outcome CorruptedAdaptationOutcome(const nlohmann::json& r) {
+  const double v = At(r, Ptr("/outcome/smallest_ratio"));
+  const std::string figures = "finetune's clean-physics error is at least " + Figure(v, 3) + "x freeze's";
+  if (v > 10.0) return {"strong", figures + " (above 10x at every N)."};
+  if (v > 1.0) return {"partial", figures + ": freeze cleaner at every N, not by 10x."};
+  if (v < 1.0 / 1.5) return {"opposite", figures + ": finetune cleaner by more than 1.5x somewhere."};
+  return {"weak", figures + ": not cleaner at every N."};
+}
+
+Outcome CommandInterfaceOutcome(const nlohmann::json& r) {
+  const bool ordered = Holds(r, Ptr("/outcome/coarser_is_worse"));
+  const double v = At(r, Ptr("/outcome/coarse_over_physics"));
+  const std::string figures = std::string("the order oracle <= mid <= coarse ") + (ordered ? "holds" : "does not hold") +
+                              " and freeze + g with coarse u is " + Figure(v, 3) + "x f* with the true actions";
+  if (ordered && v > 3.0) return {"strong", figures + ": the interface, not the physics, loses (above 3x)."};
+  if (ordered) return {"partial", figures + ": ordered, not above 3x."};
+  return {"weak", figures + "."};
+}
+
+Outcome HingeSweepOutcome(const nlohmann::json& r) {
+  const bool a = Holds(r, Ptr("/outcome/moderate_keeps_ratio_and_gain")), b = Holds(r, Ptr("/outcome/over_hard_loses_gain")),
+             c = Holds(r, Ptr("/outcome/over_hard_keeps_ratio"));
+  const int agree = a + b + c;
+  const std::string figures = "moderate keeps ratio and gain: " + YesNo(a) + "; over-hard loses gain: " + YesNo(b) +
+                              ", keeps ratio: " + YesNo(c);
+  if (agree == 3) return {"strong", figures + " (all three as in the paper)."};
+  if (agree == 2) return {"partial", figures + " (two of three)."};
+  return {"weak", figures + " (at most one of three)."};
+}
+
+Outcome FlowToysOutcome(const nlohmann::json& r) {
+  const bool w = Holds(r, Ptr("/outcome/otcfm_w2_at_most_icfm")), n = Holds(r, Ptr("/outcome/otcfm_fewer_nfe"));
+  const std::string figures = "OT-CFM's W2 at most I-CFM's: " + YesNo(w) + "; fewer NFE: " + YesNo(n);
+  if (w && n) return {"strong", figures + "."};
+  if (w || n) return {"partial", figures + " (one of two)."};
+  return {"weak", figures + "."};
+}
+
+Outcome FlowPhysicsShuffleOutcome(const nlohmann::json& r) {
+  return RatioOutcome(At(r, Ptr("/ratios/cfm_shuffle")), 10.0, "the physics flow's CFM loss with shuffled actions over true");
+}
+
+Outcome FlowPhysicsAdaptationOutcome(const nlohmann::json& r) {
+  const int m = r.at(Ptr("/outcome/freeze_better_next_state_at")).get<int>();
+  const int d = r.at(Ptr("/outcome/freeze_better_log_density_at")).get<int>();
+  const int n = r.at(Ptr("/outcome/budgets")).get<int>();
+  const std::string figures = "freeze + g beats scratch in next-state MSE at " + std::to_string(m) + " of " +
+                              std::to_string(n) + " budgets and in log-density at " + std::to_string(d);
+  if (m == n && d == n) return {"strong", figures + "."};
+  if (m == n || d == n) return {"partial", figures + " (one of the two at every budget)."};
+  return {"weak", figures + "."};
+}
 
 Outcome CrossTaskHabitOutcome(const nlohmann::json& report) {
   const double win = report.at("win_rate_held_out").get<double>();
@@ -52,6 +183,72 @@ Outcome MatchedStateOutcome(const nlohmann::json& report) {
   if (mixed && blind) return {"strong", figures + ": matching removes the operator (S / H <= 1.1, accuracy within 0.05)."};
   if (mixed || blind) return {"partial", figures + ": matching removes part of the operator information."};
   return {"weak", figures + ": operator information survives matching (S >~ H), as the paper finds."};
+}
+
+namespace {
+
+std::string F(const nlohmann::json& r, const char* pointer, int digits = 3) { return Figure(At(r, Ptr(pointer)), digits); }
+
+}  // namespace
+
+const std::vector<LadderReadout>& LadderReadouts() {
+  static const std::vector<LadderReadout> readouts = {
+      {"interventions", "shuffle ratio of f", "~10-1352x", "strong", false,
+       [](const nlohmann::json& r) { return F(r, "/ratios/shuffle") + "x"; }, ShuffleRatioOutcome},
+      {"interventions", "swap_user / shuffle", "~1", "strong", false,
+       [](const nlohmann::json& r) { return F(r, "/outcome/swap_user_over_shuffle", 2); }, SwapUserOutcome},
+      {"multistep", "ratio at H = 1 / 5 / 10", "1.9 / 7.3 / 13.7", "", false,
+       [](const nlohmann::json& r) { return F(r, "/ratios/1") + " / " + F(r, "/ratios/5") + " / " + F(r, "/ratios/10"); },
+       MultistepOutcome},
+      {"louo", "pooled others / self; single other / self", "0.38x; ~3.9x", "strong", false,
+       [](const nlohmann::json& r) { return F(r, "/ratios/pooled_others", 2) + "x; " + F(r, "/ratios/single_other", 2) + "x"; },
+       LouoOutcome},
+      {"cross_task", "habit: win rate held out; MSE ratio", "~0.57; ~1.0x", "weak", false,
+       [](const nlohmann::json& r) { return F(r, "/win_rate_held_out") + "; " + F(r, "/habit_mse_ratio", 2) + "x"; },
+       CrossTaskHabitOutcome},
+      {"cross_task", "physics: f's MSE ratio; gt_feasible held out", "-", "", false,
+       [](const nlohmann::json& r) { return F(r, "/physics_mse_ratio") + "x; " + F(r, "/gt_feasible_held_out"); },
+       CrossTaskPhysicsOutcome},
+      {"matched_state", "S / H; 1-NN accuracy vs own share", "S >~ H", "weak", false,
+       [](const nlohmann::json& r) { return F(r, "/s_over_h") + "; " + F(r, "/accuracy") + " vs " + F(r, "/neighbour_share"); },
+       MatchedStateOutcome},
+      {"fingerprint", "accuracy vs majority; scramble", "0.52 vs 0.25; 0.21", "strong", false,
+       [](const nlohmann::json& r) { return F(r, "/accuracy") + " vs " + F(r, "/majority") + "; " + F(r, "/scramble"); },
+       FingerprintOutcome},
+      // Like for like: the win rate and the habit-specific lift, not the mass lift (which
+      // the candidates' radius sets; see the reverse_scoring notebook's sweep).
+      {"reverse_scoring", "win rate; habit-specific lift (s = 1)", "0.649 +/- 0.015; -", "", false,
+       [](const nlohmann::json& r) { return F(r, "/sweep/1/win_rate") + "; " + F(r, "/sweep/1/habit_specific_lift", 2); },
+       ReverseScoringOutcome},
+      {"low_shot_adaptation", "scratch / freeze at the lowest N", "freeze <= scratch", "strong", false,
+       [](const nlohmann::json& r) { return F(r, "/outcome/freeze_gain_at_lowest_n") + "x"; }, LowShotOutcome},
+      {"corrupted_adaptation", "finetune / freeze clean-physics MSE (smallest)", "~150x", "strong", false,
+       [](const nlohmann::json& r) { return F(r, "/outcome/smallest_ratio") + "x"; }, CorruptedAdaptationOutcome},
+      {"command_interface", "coarse u: freeze + g over f* with true actions", "worse with a coarser u", "", false,
+       [](const nlohmann::json& r) { return F(r, "/outcome/coarse_over_physics") + "x"; }, CommandInterfaceOutcome},
+      {"hinge_sweep", "moderate keeps; over-hard loses gain, keeps ratio", "yes; yes, yes", "", false,
+       [](const nlohmann::json& r) {
+         return YesNo(Holds(r, Ptr("/outcome/moderate_keeps_ratio_and_gain"))) + "; " +
+                YesNo(Holds(r, Ptr("/outcome/over_hard_loses_gain"))) + ", " +
+                YesNo(Holds(r, Ptr("/outcome/over_hard_keeps_ratio")));
+       },
+       HingeSweepOutcome},
+      {"flow_toys", "W2 and NFE, OT-CFM vs I-CFM", "OT-CFM lower W2, fewer NFE", "", true,
+       [](const nlohmann::json& r) {
+         return F(r, "/w2/otcfm") + " vs " + F(r, "/w2/icfm") + "; " + F(r, "/nfe/otcfm") + " vs " + F(r, "/nfe/icfm");
+       },
+       FlowToysOutcome},
+      {"flow_physics", "CFM loss ratio, shuffled / true actions", "~60x", "", false,
+       [](const nlohmann::json& r) { return F(r, "/ratios/cfm_shuffle") + "x"; }, FlowPhysicsShuffleOutcome},
+      {"flow_physics", "freeze + g better than scratch (next state; log-density)", "freeze better at low N", "", false,
+       [](const nlohmann::json& r) {
+         const std::string n = std::to_string(r.at(Ptr("/outcome/budgets")).get<int>());
+         return std::to_string(r.at(Ptr("/outcome/freeze_better_next_state_at")).get<int>()) + "/" + n + "; " +
+                std::to_string(r.at(Ptr("/outcome/freeze_better_log_density_at")).get<int>()) + "/" + n;
+       },
+       FlowPhysicsAdaptationOutcome},
+  };
+  return readouts;
 }
 
 }  // namespace hpn::studies

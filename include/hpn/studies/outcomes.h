@@ -6,12 +6,15 @@
 //   weak      inconclusive: no clear effect either way
 //   opposite  a clear effect against the expected direction
 //
-// Each rule takes the study's report (its mean figures at the top level) and returns the
-// level with one sentence saying why, with the thresholds in it.
+// Each rule takes the study's report (its mean figures at the top level, the notebook's
+// "outcome" figures beside them) and returns the level with one sentence saying why,
+// with the thresholds in it. LadderReadouts() lists every rung of the ladder: its study,
+// what it reads, the paper's figure and outcome, and its rule.
 #ifndef HPN_STUDIES_OUTCOMES_H_
 #define HPN_STUDIES_OUTCOMES_H_
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +25,42 @@ struct Outcome {
   std::string reason;  // one sentence, with the figures and thresholds
 };
 
+// interventions, ratios.shuffle: strong > 10x, partial > 1.1x, weak 0.9-1.1x, opposite < 0.9x.
+Outcome ShuffleRatioOutcome(const nlohmann::json& report);
+// interventions, outcome.swap_user_over_shuffle (paper ~1): strong within 1.5x of 1,
+// partial within 5x, weak otherwise.
+Outcome SwapUserOutcome(const nlohmann::json& report);
+// multistep, ratios.{1,5,10}: strong when the ratio grows with H, partial when it only
+// stays above 1 at H = 10, weak otherwise.
+Outcome MultistepOutcome(const nlohmann::json& report);
+// louo, ratios: strong when pooled others < 1 < single other, partial when only pooled
+// others < 1, weak otherwise.
+Outcome LouoOutcome(const nlohmann::json& report);
+// fingerprint: strong when accuracy > majority and scramble < majority, partial when
+// only accuracy > majority, weak otherwise.
+Outcome FingerprintOutcome(const nlohmann::json& report);
+// reverse_scoring at s = 1 (sweep["1"]): strong when the win rate's interval is above 1/2
+// and the habit-specific lift's above 0, partial when only the win rate's, opposite when
+// the win rate's interval is below 1/2, weak otherwise.
+Outcome ReverseScoringOutcome(const nlohmann::json& report);
+// low_shot_adaptation, outcome.freeze_gain_at_lowest_n (scratch / freeze MSE): strong >
+// 1.5, partial >= 1, opposite < 2/3, weak otherwise.
+Outcome LowShotOutcome(const nlohmann::json& report);
+// corrupted_adaptation, outcome.smallest_ratio (finetune / freeze): strong > 10, partial
+// > 1, opposite < 1/1.5, weak otherwise.
+Outcome CorruptedAdaptationOutcome(const nlohmann::json& report);
+// command_interface: strong when coarser u is worse and coarse > 3x f* with true actions,
+// partial when only the order holds, weak otherwise.
+Outcome CommandInterfaceOutcome(const nlohmann::json& report);
+// hinge_sweep: strong when all three checks hold, partial when two do, weak otherwise.
+Outcome HingeSweepOutcome(const nlohmann::json& report);
+// flow_toys: strong when OT-CFM has W2 <= I-CFM's and fewer NFE, partial when one holds.
+Outcome FlowToysOutcome(const nlohmann::json& report);
+// flow_physics, ratios.cfm_shuffle: strong > 10x, partial > 1.1x, weak otherwise.
+Outcome FlowPhysicsShuffleOutcome(const nlohmann::json& report);
+// flow_physics, freeze + g against scratch at every budget: strong when better in next
+// state and log-density at all, partial when in one of them, weak otherwise.
+Outcome FlowPhysicsAdaptationOutcome(const nlohmann::json& report);
 // cross_task, habits: does an operator's habit carry to a task it never saw? strong: the
 // held-out win rate >= 0.6 with a habit MSE ratio <= 1.5; partial: win rate > 0.55;
 // weak: within 0.45-0.55 (the paper's ~0.57 with a ratio near 1 is "weak"); opposite: < 0.45.
@@ -30,12 +69,23 @@ Outcome CrossTaskHabitOutcome(const nlohmann::json& report);
 // strong: MSE ratio <= 1.5 and gt_feasible_held_out >= 0.9; partial: one of the two;
 // weak: neither.
 Outcome CrossTaskPhysicsOutcome(const nlohmann::json& report);
-
 // matched_state: does matching on (z, u) remove the operator (state-conditional purity)?
 // strong: S / H <= 1.1 and the 1-NN accuracy within 0.05 of the own operator's share;
 // partial: one of the two; weak: neither, operator information survives matching (the
 // paper's S >~ H).
 Outcome MatchedStateOutcome(const nlohmann::json& report);
+
+// One rung of the ladder.
+struct LadderReadout {
+  std::string study;          // the notebook whose report it reads
+  std::string readout;        // what the figure is
+  std::string paper;          // the paper's figure ("-" where it reports none)
+  std::string paper_outcome;  // the paper's level, "" where its summary does not rate it
+  bool world_free = false;    // the study draws no arm7 world (the same on every world)
+  std::string (*figure)(const nlohmann::json& report);
+  Outcome (*rule)(const nlohmann::json& report);
+};
+const std::vector<LadderReadout>& LadderReadouts();
 
 }  // namespace hpn::studies
 

@@ -1,0 +1,85 @@
+// The outcome rules of hpn/studies/outcomes.h: each level at its thresholds, and every
+// ladder rung reading a report shaped as its study writes it.
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "hpn/studies/outcomes.h"
+
+namespace hpn::studies {
+namespace {
+
+nlohmann::json Shuffle(double ratio) { return {{"ratios", {{"shuffle", ratio}}}}; }
+
+TEST(Outcomes, RatioLevelsFollowTheirThresholds) {
+  EXPECT_EQ(ShuffleRatioOutcome(Shuffle(1083)).level, "strong");
+  EXPECT_EQ(ShuffleRatioOutcome(Shuffle(12.3)).level, "strong");
+  EXPECT_EQ(ShuffleRatioOutcome(Shuffle(3)).level, "partial");
+  EXPECT_EQ(ShuffleRatioOutcome(Shuffle(1.0)).level, "weak");
+  EXPECT_EQ(ShuffleRatioOutcome(Shuffle(0.5)).level, "opposite");
+  EXPECT_NE(ShuffleRatioOutcome(Shuffle(3)).reason.find("3x"), std::string::npos);
+}
+
+TEST(Outcomes, MultistepGrowsOrOnlyStaysAbove) {
+  const auto report = [](double a, double b, double c) { return nlohmann::json{{"ratios", {{"1", a}, {"5", b}, {"10", c}}}}; };
+  EXPECT_EQ(MultistepOutcome(report(1.9, 7.3, 13.7)).level, "strong");
+  EXPECT_EQ(MultistepOutcome(report(5, 3, 2)).level, "partial");
+  EXPECT_EQ(MultistepOutcome(report(1, 0.9, 0.8)).level, "weak");
+}
+
+TEST(Outcomes, CrossTaskAndMatchedStateReadThePapersWeakRegime) {
+  const nlohmann::json paper = {{"win_rate_held_out", 0.52}, {"win_rate_in_task", 0.55}, {"habit_mse_ratio", 1.0}};
+  EXPECT_EQ(CrossTaskHabitOutcome(paper).level, "weak");
+  nlohmann::json transfers = paper;
+  transfers["win_rate_held_out"] = 0.7;
+  EXPECT_EQ(CrossTaskHabitOutcome(transfers).level, "strong");
+  transfers["habit_mse_ratio"] = 2.0;
+  EXPECT_EQ(CrossTaskHabitOutcome(transfers).level, "partial");
+  transfers["win_rate_held_out"] = 0.3;
+  EXPECT_EQ(CrossTaskHabitOutcome(transfers).level, "opposite");
+
+  const nlohmann::json physics = {{"physics_mse_ratio", 9.1}, {"gt_feasible_held_out", 0.46}, {"gt_feasible_in_task", 0.93}};
+  EXPECT_EQ(CrossTaskPhysicsOutcome(physics).level, "weak");
+  EXPECT_EQ(CrossTaskPhysicsOutcome({{"physics_mse_ratio", 1.3}, {"gt_feasible_held_out", 0.93}, {"gt_feasible_in_task", 0.99}}).level,
+            "strong");
+
+  EXPECT_EQ(MatchedStateOutcome({{"s_over_h", 2.4}, {"accuracy", 0.89}, {"neighbour_share", 0.46}}).level, "weak");
+  EXPECT_EQ(MatchedStateOutcome({{"s_over_h", 1.0}, {"accuracy", 0.47}, {"neighbour_share", 0.46}}).level, "strong");
+  EXPECT_EQ(MatchedStateOutcome({{"s_over_h", 1.05}, {"accuracy", 0.64}, {"neighbour_share", 0.44}}).level, "partial");
+}
+
+TEST(Outcomes, ReverseScoringReadsItsIntervals) {
+  const auto report = [](double lo, double hi, double specific_lo) {
+    return nlohmann::json{{"sweep",
+                           {{"1",
+                             {{"win_rate", 0.5 * (lo + hi)},
+                              {"habit_specific_lift", specific_lo + 0.01},
+                              {"intervals",
+                               {{"win_rate", {lo, hi}},
+                                {"win_rate_above_half", lo > 0.5},
+                                {"habit_specific_lift", {specific_lo, specific_lo + 0.02}}}}}}}}};
+  };
+  EXPECT_EQ(ReverseScoringOutcome(report(0.8, 0.9, 0.05)).level, "strong");
+  EXPECT_EQ(ReverseScoringOutcome(report(0.8, 0.9, -0.05)).level, "partial");
+  EXPECT_EQ(ReverseScoringOutcome(report(0.45, 0.55, 0.0)).level, "weak");
+  EXPECT_EQ(ReverseScoringOutcome(report(0.3, 0.4, 0.0)).level, "opposite");
+}
+
+TEST(Outcomes, EveryLadderRungHasARuleAFigureAndAStudy) {
+  std::set<std::string> studies;
+  for (const LadderReadout& rung : LadderReadouts()) {
+    EXPECT_FALSE(rung.study.empty());
+    EXPECT_NE(rung.figure, nullptr) << rung.readout;
+    EXPECT_NE(rung.rule, nullptr) << rung.readout;
+    const std::set<std::string> levels = {"", "strong", "partial", "weak", "opposite"};
+    EXPECT_TRUE(levels.count(rung.paper_outcome)) << rung.paper_outcome;
+    studies.insert(rung.study);
+  }
+  EXPECT_TRUE(studies.count("cross_task"));
+  EXPECT_TRUE(studies.count("matched_state"));
+}
+
+}  // namespace
+}  // namespace hpn::studies
