@@ -4,12 +4,14 @@
 // docs/method.md §3. For each task j in turn, half of every operator's task-j episodes are
 // held out (T_j). Habit models trained with T_j's task (the other half of it) and without
 // it (the other tasks only) are read on T_j: the action MSE ratio without / with, the
-// likelihood ratio per action, and the reverse-scoring win rate of the correct operator's
-// prior over a wrong one, both scored with an f trained on all tasks (so the habit, not the
-// physics, is what is held out). Beside it, the physics: f trained without task j against f
+// log-likelihood ratio per action, and the reverse-scoring win rate of the correct
+// operator's prior over a wrong one, both scored with the f trained with the task (so the
+// habit, not the physics, is what is held out). Beside it, the physics: f trained without task j against f
 // trained with it, its MSE ratio and gt_feasible (the share of T_j's true transitions inside
-// each f's 99% feasible set). The paper finds cross-task habit transfer inconclusive (win
-// rate about 57%, ratio near 1: "weak").
+// each f's 99% feasible set). The models trained with the task see as many episodes of each
+// operator as those without it (a few other-task episodes are left out), and both share
+// their seeds. The paper finds cross-task habit transfer inconclusive (win rate about 57%,
+// ratio near 1: "weak").
 //
 // Run: `cross_task [--seed S] [--quick] [--out DIR]`.
 
@@ -52,30 +54,29 @@ HPN_NOTEBOOK("cross_task",
   row("gt_feasible, f with the task", "gt_feasible_in_task", "0.99 (F's coverage)");
   nb.Table({"readout (mean over tasks)", "hpn", "paper / expected"}, rows);
 
+  // Per task only within a seed: task j of one world has nothing to do with task j of another.
   std::vector<std::vector<double>> csv;
   std::vector<std::string> labels;
-  std::vector<double> habit, physics, habit_err, physics_err;
-  for (size_t i = 0; i < r["tasks"].size(); ++i) {
-    const nlohmann::json& t = r["tasks"][i];
-    const nlohmann::json& ts = s["tasks"][i];
-    labels.push_back("task " + std::to_string(static_cast<int>(t["task"].get<double>())));
-    habit.push_back(t["habit_mse_ratio"].get<double>());
-    habit_err.push_back(ts["habit_mse_ratio"].get<double>());
-    physics.push_back(t["physics_mse_ratio"].get<double>());
-    physics_err.push_back(ts["physics_mse_ratio"].get<double>());
-    csv.push_back({t["task"].get<double>(), t["habit_mse_ratio"].get<double>(), t["habit_log_likelihood_ratio"].get<double>(),
-                   t["win_rate_held_out"].get<double>(), t["win_rate_in_task"].get<double>(),
-                   t["physics_mse_ratio"].get<double>(), t["gt_feasible_held_out"].get<double>(),
-                   t["gt_feasible_in_task"].get<double>()});
+  std::vector<double> habit, physics;
+  for (const nlohmann::json& run : r["per_seed"]) {
+    for (const nlohmann::json& t : run["tasks"]) {
+      labels.push_back("s" + std::to_string(run["seed"].get<uint64_t>()) + " t" + std::to_string(t["task"].get<int>()));
+      habit.push_back(t["habit_mse_ratio"].get<double>());
+      physics.push_back(t["physics_mse_ratio"].get<double>());
+      csv.push_back({run["seed"].get<double>(), t["task"].get<double>(), t["habit_mse_ratio"].get<double>(),
+                     t["habit_log_likelihood_ratio"].get<double>(), t["win_rate_held_out"].get<double>(),
+                     t["win_rate_in_task"].get<double>(), t["physics_mse_ratio"].get<double>(),
+                     t["gt_feasible_held_out"].get<double>(), t["gt_feasible_in_task"].get<double>()});
+    }
   }
   nb.Csv("tasks.csv",
-         {"task", "habit_mse_ratio", "habit_log_likelihood_ratio", "win_rate_held_out", "win_rate_in_task",
+         {"seed", "task", "habit_mse_ratio", "habit_log_likelihood_ratio", "win_rate_held_out", "win_rate_in_task",
           "physics_mse_ratio", "gt_feasible_held_out", "gt_feasible_in_task"},
          csv);
-  nb.BarPlot("habit_ratio.svg", "Habit action MSE on the held-out task, without / with it (mean +/- std)",
-             "MSE ratio", labels, habit, habit_err, true);
-  nb.BarPlot("physics_ratio.svg", "f's MSE on the held-out task, without / with it (mean +/- std)", "MSE ratio",
-             labels, physics, physics_err, true);
+  nb.BarPlot("habit_ratio.svg", "Habit action MSE on the held-out task, without / with it (per seed s and task t)",
+             "MSE ratio", labels, habit, {}, true);
+  nb.BarPlot("physics_ratio.svg", "f's MSE on the held-out task, without / with it (per seed s and task t)", "MSE ratio",
+             labels, physics, {}, true);
 
   // %% [markdown]
   // ## 3. What it says
@@ -83,10 +84,7 @@ HPN_NOTEBOOK("cross_task",
   // %%
   const hpn::studies::Outcome habit_outcome = hpn::studies::CrossTaskHabitOutcome(r);
   const hpn::studies::Outcome physics_outcome = hpn::studies::CrossTaskPhysicsOutcome(r);
-  nb.json()["outcome"] = {{"level", habit_outcome.level},
-                          {"physics_level", physics_outcome.level},
-                          {"win_rate_held_out_above_half", r["win_rate_held_out"].get<double>() > 0.5},
-                          {"physics_needs_the_task", r["physics_mse_ratio"].get<double>() > 1.0}};
+  nb.json()["outcome"] = {{"level", habit_outcome.level}, {"physics_level", physics_outcome.level}};
   nb.Markdown("**Outcome, habits (" + habit_outcome.level + ").** " + habit_outcome.reason + "\n\n**Outcome, physics (" +
               physics_outcome.level + ").** " + physics_outcome.reason);
 }

@@ -23,12 +23,23 @@ namespace {
 
 const std::vector<std::string> kWorlds = {"distinct", "subtle", "droid-like"};
 
+// Where a study's report on a world lives, relative to the ladder's parent folder.
+std::filesystem::path ReportDir(const std::string& world, const std::string& study) {
+  return world == "distinct" ? std::filesystem::path(study) : std::filesystem::path(world) / study;
+}
+
 // A study's report on a world, if it has run there.
 std::optional<nlohmann::json> ReadReport(const std::filesystem::path& root, const std::string& world,
                                          const std::string& study) {
-  std::ifstream in((world == "distinct" ? root : root / world) / study / "report.json");
+  std::ifstream in(root / ReportDir(world, study) / "report.json");
   if (!in) return std::nullopt;
   return nlohmann::json::parse(in);
+}
+
+// A report written for another world or size than its folder says (a stale or misplaced
+// run) is not read as this one's. Reports from before --world are the distinct world's.
+bool Matches(const nlohmann::json& report, const std::string& world, bool quick) {
+  return report.value("world_variant", std::string("distinct")) == world && report.value("quick", false) == quick;
 }
 
 }  // namespace
@@ -51,6 +62,13 @@ HPN_NOTEBOOK("ladder",
       // A study that draws no world reads the same on every world: shown once.
       const std::optional<nlohmann::json> report =
           rung.world_free && world != "distinct" ? std::nullopt : ReadReport(root, world, rung.study);
+      if (report && !Matches(*report, world, nb.quick())) {
+        missing_by_world[world] = missing_by_world[world].get<int>() + 1;
+        row.push_back("stale (another world or size)");
+        line.push_back({"stale", ""});
+        record["worlds"][world] = {{"outcome", "stale"}};
+        continue;
+      }
       if (!report) {
         const bool same = rung.world_free && world != "distinct";
         missing_by_world[world] = missing_by_world[world].get<int>() + (same ? 0 : 1);
@@ -61,7 +79,7 @@ HPN_NOTEBOOK("ladder",
       }
       const std::string figure = rung.figure(*report);
       const hpn::studies::Outcome outcome = rung.rule(*report);
-      row.push_back(figure + " (" + outcome.level + ")");
+      row.push_back("[" + figure + "](../" + ReportDir(world, rung.study).string() + "/report.md) (" + outcome.level + ")");
       line.push_back({figure, outcome.level});
       record["worlds"][world] = {{"figure", figure}, {"outcome", outcome.level}, {"reason", outcome.reason}};
     }

@@ -6,8 +6,10 @@
 // of each other. At matched (z, u) the SCM a = g(h, z, u) leaves only the habit h and the
 // noise: S, the action spread between operators, against H, the spread within an operator,
 // and a 1-nearest-neighbour classifier in action among the matched neighbours against the
-// share of the transition's own operator among them. The paper finds S >~ H: operator
-// information survives matching ("weak" for state-conditional purity).
+// share of the transition's own operator among them. S / H sits above 1 even between
+// identical operators (the neighbourhoods, not the habits), so it is read against a null,
+// the operators permuted across each task's episodes: what counts is its excess over the
+// null. The paper finds S >~ H: operator information survives matching.
 //
 // Run: `matched_state [--seed S] [--quick] [--out DIR]`.
 
@@ -41,7 +43,10 @@ HPN_NOTEBOOK("matched_state",
            {{"S, between operators (rad/s)^2", FormatMeanStd(r["s"], s["s"]), "-"},
             {"H, within an operator (rad/s)^2", FormatMeanStd(r["h"], s["h"]), "-"},
             {"S / H", FormatMeanStd(r["s_over_h"], s["s_over_h"]), "S >~ H"},
+            {"S / H, null (operators permuted within tasks)", FormatMeanStd(r["null"]["s_over_h"], s["null"]["s_over_h"]), "-"},
+            {"S / H over its null", FormatMeanStd(r["excess_s_over_h"], s["excess_s_over_h"]), "-"},
             {"1-NN operator accuracy at matched states", FormatMeanStd(r["accuracy"], s["accuracy"]), "-"},
+            {"1-NN accuracy - own operator's share", FormatMeanStd(r["excess_accuracy"], s["excess_accuracy"]), "-"},
             {"own operator's share of the neighbours", FormatMeanStd(r["neighbour_share"], s["neighbour_share"]), "-"},
             {"majority share of the neighbours", FormatMeanStd(r["majority_share"], s["majority_share"]), "-"},
             {"matched fraction of transitions", FormatMeanStd(r["matched_fraction"], s["matched_fraction"]), "-"}});
@@ -64,8 +69,8 @@ HPN_NOTEBOOK("matched_state",
   }
   nb.Csv("radii.csv", {"radius", "matched_fraction", "s", "h", "s_over_h", "accuracy", "neighbour_share", "majority_share"},
          csv);
-  nb.LinePlot("s_over_h.svg", "S / H at matched states over the matching radius (mean +/- std)", "radius (rad)", "S / H",
-              {ratio}, true);
+  nb.LinePlot("s_over_h.svg", "S / H at matched states over the matching radius (mean +/- std; null at the headline "
+              "radius: " + Format(r["null"]["s_over_h"].get<double>()) + ")", "radius (rad)", "S / H", {ratio}, true);
   nb.LinePlot("accuracy.svg", "Operator from the action at matched states, against its baseline", "radius (rad)",
               "accuracy", {accuracy, share}, true);
 
@@ -74,8 +79,6 @@ HPN_NOTEBOOK("matched_state",
 
   // %%
   const hpn::studies::Outcome outcome = hpn::studies::MatchedStateOutcome(r);
-  nb.json()["outcome"] = {{"level", outcome.level},
-                          {"operator_information_survives", r["s_over_h"].get<double>() > 1.0 &&
-                                                                r["accuracy"].get<double>() > r["neighbour_share"].get<double>()}};
+  nb.json()["outcome"] = {{"level", outcome.level}};
   nb.Markdown("**Outcome (" + outcome.level + ").** " + outcome.reason);
 }

@@ -319,12 +319,12 @@ void Notebook::OutcomeGrid(const std::string& file, const std::string& title,
                            const std::vector<std::vector<OutcomeCell>>& cells) {
   const int rows = static_cast<int>(row_labels.size()), cols = static_cast<int>(column_labels.size());
   // The row labels take the first `label` units of width, each column `column` units.
-  const double label = 3.2, column = 1.6, width = label + column * cols;
+  const double label = 4.2, column = 2.0, width = label + column * cols;
   WriteFileAtomically(out_ / file, [&](const std::filesystem::path& temp) {
     plstream p;
-    p.spage(0.0, 0.0, static_cast<PLINT>(140 * width), 40 * (rows + 3), 0, 0);
+    p.spage(0.0, 0.0, static_cast<PLINT>(140 * width), 60 * (rows + 3), 0, 0);
     Setup(p, temp);
-    p.schr(0, 0.55);
+    p.schr(0, 0.42);
     p.adv(0);
     p.vpor(0.01, 0.99, 0.02, 0.92);
     p.wind(0.0, width, rows + 1.0, 0.0);
@@ -343,7 +343,7 @@ void Notebook::OutcomeGrid(const std::string& file, const std::string& title,
     for (int r = 0; r < rows; ++r) {
       const double y = r + 1.0;
       p.col0(1);
-      p.ptex(0.05, y + 0.62, 1.0, 0.0, 0.0, row_labels[r].c_str());
+      p.ptex(0.05, y + 0.58, 1.0, 0.0, 0.0, row_labels[r].c_str());
       for (int c = 0; c < cols; ++c) {
         const OutcomeCell& cell = cells[r][c];
         const auto [red, green, blue] = colour(cell.level);
@@ -353,8 +353,8 @@ void Notebook::OutcomeGrid(const std::string& file, const std::string& title,
         PLFLT bx[4] = {x + 0.03, x + 0.03, x + column - 0.03, x + column - 0.03}, by[4] = {y + 0.05, y + 0.95, y + 0.95, y + 0.05};
         p.fill(4, bx, by);
         p.col0(1);
-        p.ptex(x + 0.5 * column, y + 0.45, 1.0, 0.0, 0.5, cell.text.c_str());
-        if (!cell.level.empty()) p.ptex(x + 0.5 * column, y + 0.82, 1.0, 0.0, 0.5, cell.level.c_str());
+        p.ptex(x + 0.5 * column, y + 0.4, 1.0, 0.0, 0.5, cell.text.c_str());
+        if (!cell.level.empty()) p.ptex(x + 0.5 * column, y + 0.78, 1.0, 0.0, 0.5, cell.level.c_str());
       }
     }
   });

@@ -250,11 +250,12 @@ std::string FormatDatasetSummary(const nlohmann::json& s) {
   out << "world " << s["world"].get<std::string>() << ", seed " << s["seed"].get<uint64_t>()
       << ", dt " << s["dt"].get<double>() << " s, command level "
       << s["command_level"].get<std::string>() << "\n";
-  if (const auto& w = s["difficulty"]; w.is_object()) {
-    out << "preset " << w["preset"].get<std::string>() << ", habit preset " << w["habit_preset"].get<std::string>()
-        << " (spread " << w["habit_spread"].get<double>() << ", action noise x" << w["action_noise_scale"].get<double>()
-        << "), process noise " << w["process_noise"].get<double>() << " rad, state noise "
-        << w["state_noise"].get<double>() << " rad\n";
+  if (const auto& w = s.value("difficulty", nlohmann::json()); w.is_object()) {
+    const auto text = [&](const char* key) { return w[key].is_string() ? w[key].get<std::string>() : "?"; };
+    const auto number = [&](const char* key) { return w[key].is_number() ? w[key].get<double>() : std::nan(""); };
+    out << "preset " << text("preset") << ", habit preset " << text("habit_preset") << " (spread "
+        << number("habit_spread") << ", action noise x" << number("action_noise_scale") << "), process noise "
+        << number("process_noise") << " rad, state noise " << number("state_noise") << " rad\n";
   }
   out << s["num_transitions"].get<int64_t>() << " transitions in "
       << s["num_episodes"].get<int64_t>() << " episodes; " << s["num_operators"].get<int>()

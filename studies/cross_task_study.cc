@@ -1,6 +1,7 @@
 #include "hpn/studies/cross_task_study.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <set>
 #include <string>
@@ -52,20 +53,19 @@ namespace {
 
 constexpr const char* kFunction = "CrossTask";
 
-// T_j: half (rounded down, at least one) of every operator's task-j episodes, by a
-// seeded shuffle; their episode ids.
-std::set<int64_t> HeldOutEpisodes(const Dataset& data, int task, uint64_t seed) {
+// The episodes of one held-out task j, by id: T_j, half (rounded down, at least one) of
+// every operator's task-j episodes by a seeded shuffle, and `dropped`, as many of each
+// operator's other-task episodes as its other half of task j holds, so that the models
+// trained with the task see as many episodes of each operator as those trained without
+// it: the ratios then compare seeing the task with not seeing it, not more data with less.
+struct HeldOut {
+  std::set<int64_t> test, dropped;
+};
+HeldOut HeldOutEpisodes(const Dataset& data, int task, uint64_t seed) {
   const int k_total = data.metadata.num_operators();
-  std::vector<std::vector<int64_t>> ids(k_total);
-  std::vector<bool> elsewhere(k_total, false);
-  for (const Episode& e : data.episodes) {
-    if (e.task_id == task) {
-      ids[e.operator_id].push_back(e.episode_id);
-    } else {
-      elsewhere[e.operator_id] = true;
-    }
-  }
-  std::set<int64_t> test;
+  std::vector<std::vector<int64_t>> ids(k_total), elsewhere(k_total);
+  for (const Episode& e : data.episodes) (e.task_id == task ? ids : elsewhere)[e.operator_id].push_back(e.episode_id);
+  HeldOut out;
   for (int k = 0; k < k_total; ++k) {
     const std::string who = "operator " + std::to_string(k) + " (" + data.metadata.operator_names[k] + ")";
     if (ids[k].size() < 2) {
@@ -73,15 +73,20 @@ std::set<int64_t> HeldOutEpisodes(const Dataset& data, int task, uint64_t seed) 
                                                          " episodes of task " + std::to_string(task) +
                                                          ", but a held-out task needs at least 2 of every operator.");
     }
-    if (!elsewhere[k]) {
-      hpn::internal::ThrowInvalidArgument(kFunction, who + " has no episodes outside task " + std::to_string(task) +
-                                                         ": its habit cannot be trained without it.");
+    const size_t test = ids[k].size() / 2, seen = ids[k].size() - test;
+    if (elsewhere[k].size() <= seen) {
+      hpn::internal::ThrowInvalidArgument(kFunction, who + " has " + std::to_string(elsewhere[k].size()) +
+                                                         " episodes outside task " + std::to_string(task) +
+                                                         ", but needs more than " + std::to_string(seen) +
+                                                         " (its training half of the task) to match the data sizes.");
     }
     std::mt19937_64 rng(DeriveSeed(DeriveSeed(seed, 1 + static_cast<uint64_t>(task)), k));
     Shuffle(ids[k], rng);
-    test.insert(ids[k].begin(), ids[k].begin() + static_cast<std::ptrdiff_t>(ids[k].size() / 2));
+    Shuffle(elsewhere[k], rng);
+    out.test.insert(ids[k].begin(), ids[k].begin() + static_cast<std::ptrdiff_t>(test));
+    out.dropped.insert(elsewhere[k].begin(), elsewhere[k].begin() + static_cast<std::ptrdiff_t>(seen));
   }
-  return test;
+  return out;
 }
 
 // The true operator's habit on the held-out transitions: mean log-density per action and
@@ -122,10 +127,14 @@ nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, c
   if (tasks.empty()) {
     for (int j = 0; j < num_tasks; ++j) tasks.push_back(j);
   }
-  for (int j : tasks) {
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    const int j = tasks[i];
     if (j < 0 || j >= num_tasks) {
       hpn::internal::ThrowInvalidArgument(kFunction, "task " + std::to_string(j) + " is not in the dataset (" +
                                                          std::to_string(num_tasks) + " tasks).");
+    }
+    if (std::count(tasks.begin(), tasks.begin() + static_cast<std::ptrdiff_t>(i), j) > 0) {
+      hpn::internal::ThrowInvalidArgument(kFunction, "task " + std::to_string(j) + " is named twice.");
     }
   }
   nlohmann::json per_task = nlohmann::json::array();
@@ -136,9 +145,11 @@ nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, c
   for (const char* key : kMeans) sums[key] = 0.0;
   int done = 0;
   for (int j : tasks) {
-    const std::set<int64_t> held_out = HeldOutEpisodes(data, j, options.seed);
-    const Dataset test = Filter(data, [&](const Episode& e) { return held_out.count(e.episode_id) > 0; });
-    const Dataset with = Filter(data, [&](const Episode& e) { return held_out.count(e.episode_id) == 0; });
+    const HeldOut held_out = HeldOutEpisodes(data, j, options.seed);
+    const Dataset test = Filter(data, [&](const Episode& e) { return held_out.test.count(e.episode_id) > 0; });
+    const Dataset with = Filter(data, [&](const Episode& e) {
+      return held_out.test.count(e.episode_id) == 0 && held_out.dropped.count(e.episode_id) == 0;
+    });
     const Dataset without = Filter(data, [j](const Episode& e) { return e.task_id != j; });
     const TransitionTable t = test.Flatten();
 
@@ -152,13 +163,13 @@ nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, c
       training.train.seed = DeriveSeed(options.seed, stream);
       return models::FitHabitModel(d, options.habit_spec, training).model;
     };
-    // Each model its own stream; with and without differ only in the data.
+    // With and without share their training seeds: they differ only in the data.
     const uint64_t stream = 100 + 10 * static_cast<uint64_t>(j);
-    const models::DynamicsModel f_with = train_f(with, stream), f_without = train_f(without, stream + 1);
-    const models::HabitModel g_with = train_g(with, stream + 2), g_without = train_g(without, stream + 3);
+    const models::DynamicsModel f_with = train_f(with, stream), f_without = train_f(without, stream);
+    const models::HabitModel g_with = train_g(with, stream + 1), g_without = train_g(without, stream + 1);
 
     inference::ReverseScoringOptions scoring = options.scoring;
-    scoring.seed = DeriveSeed(options.seed, stream + 4);
+    scoring.seed = DeriveSeed(options.seed, stream + 2);
     const inference::ReverseScoringResult in_task = ScoreReverse(f_with, g_with, std::nullopt, test, scoring);
     const inference::ReverseScoringResult out_of_task = ScoreReverse(f_with, g_without, std::nullopt, test, scoring);
 
@@ -169,6 +180,7 @@ nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, c
         {"task", j},
         {"task_name", data.metadata.task_names[j]},
         {"test_episodes", static_cast<int64_t>(test.episodes.size())},
+        {"train_episodes", static_cast<int64_t>(with.episodes.size())},
         {"physics_mse_ratio", mse_without / mse_with},
         {"gt_feasible_held_out", GtFeasible(f_without, t)},
         {"gt_feasible_in_task", GtFeasible(f_with, t)},
@@ -225,6 +237,9 @@ nlohmann::json CrossTaskOverWorlds(const StudyWorldOptions& world, CrossTaskOpti
   nlohmann::json report = OverSeeds(
       [&](uint64_t seed) { return MakeStudyWorld(world, seed, {.f = false}).data; }, std::move(options), seeds,
       SeedScope::kPipeline, context);
+  // Task j of one world has nothing to do with task j of another: per task, only per seed.
+  report.erase("tasks");
+  report["std"].erase("tasks");
   report["config"]["world"] = world.ToJson();
   return report;
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "hpn/internal/check.h"
+#include "hpn/rng.h"
 #include "hpn/studies/seeded_runs.h"
 
 namespace hpn::studies {
@@ -14,13 +15,16 @@ namespace hpn::studies {
 void MatchedStateOptions::Validate() const {
   hpn::internal::CheckPositive("MatchedStateOptions", "radius", radius);
   for (double r : radii) hpn::internal::CheckPositive("MatchedStateOptions", "radii", r);
+  hpn::internal::CheckPositive("MatchedStateOptions", "permutations", permutations);
 }
 
 nlohmann::json MatchedStateOptions::ToJson() const {
   return {{"radius", radius},
           {"radii", radii},
+          {"permutations", permutations},
           {"matched", "another episode, the same task and waypoint (the same u), |z_i - z_j| <= radius (rad)"},
-          {"classifier", "1-nearest neighbour in action among the matched neighbours"}};
+          {"classifier", "1-nearest neighbour in action among the matched neighbours"},
+          {"null", "operator labels permuted across the episodes of each task"}};
 }
 
 namespace {
@@ -28,8 +32,7 @@ namespace {
 // The transitions of one (task, waypoint) group side by side.
 struct Group {
   std::vector<Eigen::VectorXd> states, actions;
-  std::vector<int> operators;
-  std::vector<int64_t> episodes;
+  std::vector<int64_t> episodes;  // index into the dataset's episodes
 };
 
 // The readouts at one radius, summed over transitions until Finish().
@@ -41,52 +44,92 @@ struct Tally {
   // Figures over no matched transition are null, not a division by zero.
   nlohmann::json Finish() const {
     const double m = static_cast<double>(matched);
+    nlohmann::json out = {{"radius", radius},
+                          {"matched_fraction", static_cast<double>(matched) / static_cast<double>(transitions)},
+                          {"matched_transitions", matched}};
+    const char* kFigures[] = {"s", "h", "s_over_h", "accuracy", "neighbour_share", "majority_share", "mean_neighbours"};
     if (matched == 0) {
-      nlohmann::json empty = {{"radius", radius}, {"matched_fraction", 0.0}, {"matched_transitions", 0}};
-      for (const char* key : {"s", "h", "s_over_h", "accuracy", "neighbour_share", "majority_share", "mean_neighbours"}) {
-        empty[key] = nullptr;
-      }
-      return empty;
+      for (const char* key : kFigures) out[key] = nullptr;
+      return out;
     }
-    return {{"radius", radius},
-            {"matched_fraction", static_cast<double>(matched) / static_cast<double>(transitions)},
-            {"matched_transitions", matched},
-            {"s", s / m},
-            {"h", h / m},
-            {"s_over_h", s / h},
-            {"accuracy", static_cast<double>(correct) / m},
-            {"neighbour_share", neighbour_share / m},
-            {"majority_share", majority_share / m},
-            {"mean_neighbours", static_cast<double>(neighbours) / m}};
+    out["s"] = s / m;
+    out["h"] = h / m;
+    out["s_over_h"] = s / h;
+    out["accuracy"] = static_cast<double>(correct) / m;
+    out["neighbour_share"] = neighbour_share / m;
+    out["majority_share"] = majority_share / m;
+    out["mean_neighbours"] = static_cast<double>(neighbours) / m;
+    return out;
   }
 };
 
-// Transition i of its group against every other episode's transitions within the radius.
-void Read(const Group& g, size_t i, int num_operators, Tally& tally) {
-  const double r2 = tally.radius * tally.radius;
-  double between = 0.0, within = 0.0;
+// One transition's neighbours at one radius, under one labelling.
+struct Neighbourhood {
+  double between = 0.0, within = 0.0, nearest = 1e300;
   int64_t n_between = 0, n_within = 0;
-  std::vector<int64_t> per_operator(num_operators, 0);
-  double nearest = 1e300;
   int nearest_operator = -1;
-  for (size_t j = 0; j < g.states.size(); ++j) {
-    if (g.episodes[j] == g.episodes[i] || (g.states[j] - g.states[i]).squaredNorm() > r2) continue;
-    const double d2 = (g.actions[j] - g.actions[i]).squaredNorm();
-    (g.operators[j] == g.operators[i] ? within : between) += d2;
-    ++(g.operators[j] == g.operators[i] ? n_within : n_between);
-    ++per_operator[g.operators[j]];
-    if (d2 < nearest) nearest = d2, nearest_operator = g.operators[j];
+  std::vector<int64_t> per_operator;
+
+  void Add(bool same, int op, double action_distance2) {
+    (same ? within : between) += action_distance2;
+    ++(same ? n_within : n_between);
+    ++per_operator[op];
+    if (action_distance2 < nearest) nearest = action_distance2, nearest_operator = op;
   }
-  ++tally.transitions;
-  if (n_within == 0 || n_between == 0) return;  // matched on both sides, or not read
-  const double n = static_cast<double>(n_within + n_between);
-  ++tally.matched;
-  tally.s += between / static_cast<double>(n_between);
-  tally.h += within / static_cast<double>(n_within);
-  tally.correct += nearest_operator == g.operators[i];
-  tally.neighbours += n_within + n_between;
-  tally.neighbour_share += static_cast<double>(n_within) / n;
-  tally.majority_share += static_cast<double>(*std::max_element(per_operator.begin(), per_operator.end())) / n;
+  void AddTo(Tally& tally, int own) const {
+    ++tally.transitions;
+    if (n_within == 0 || n_between == 0) return;  // read only with neighbours on both sides
+    const double n = static_cast<double>(n_within + n_between);
+    ++tally.matched;
+    tally.s += between / static_cast<double>(n_between);
+    tally.h += within / static_cast<double>(n_within);
+    tally.correct += nearest_operator == own;
+    tally.neighbours += n_within + n_between;
+    tally.neighbour_share += static_cast<double>(n_within) / n;
+    tally.majority_share += static_cast<double>(*std::max_element(per_operator.begin(), per_operator.end())) / n;
+  }
+};
+
+// Every transition of every group against the other episodes' transitions of its group,
+// under the labelling `operator_of` (episode index -> operator), at every radius.
+std::vector<Tally> Read(const std::map<std::pair<int, int>, Group>& groups, const std::vector<int>& operator_of,
+                        int num_operators, const std::vector<double>& radii) {
+  std::vector<Tally> tallies(radii.size());
+  for (size_t r = 0; r < radii.size(); ++r) tallies[r].radius = radii[r];
+  for (const auto& [key, g] : groups) {
+    for (size_t i = 0; i < g.states.size(); ++i) {
+      const int own = operator_of[g.episodes[i]];
+      std::vector<Neighbourhood> around(radii.size());
+      for (Neighbourhood& n : around) n.per_operator.assign(num_operators, 0);
+      for (size_t j = 0; j < g.states.size(); ++j) {
+        if (g.episodes[j] == g.episodes[i]) continue;
+        const double z2 = (g.states[j] - g.states[i]).squaredNorm();
+        double a2 = -1.0;  // computed once, for the first radius that holds j
+        for (size_t r = 0; r < radii.size(); ++r) {
+          if (z2 > radii[r] * radii[r]) continue;
+          if (a2 < 0.0) a2 = (g.actions[j] - g.actions[i]).squaredNorm();
+          const int op = operator_of[g.episodes[j]];
+          around[r].Add(op == own, op, a2);
+        }
+      }
+      for (size_t r = 0; r < radii.size(); ++r) around[r].AddTo(tallies[r], own);
+    }
+  }
+  return tallies;
+}
+
+// The operators permuted across the episodes of each task: the null labelling.
+std::vector<int> PermutedWithinTasks(const Dataset& data, std::mt19937_64& rng) {
+  std::map<int, std::vector<size_t>> by_task;
+  for (size_t e = 0; e < data.episodes.size(); ++e) by_task[data.episodes[e].task_id].push_back(e);
+  std::vector<int> labels(data.episodes.size());
+  for (auto& [task, episodes] : by_task) {
+    std::vector<int> ops;
+    for (size_t e : episodes) ops.push_back(data.episodes[e].operator_id);
+    Shuffle(ops, rng);
+    for (size_t i = 0; i < episodes.size(); ++i) labels[episodes[i]] = ops[i];
+  }
+  return labels;
 }
 
 }  // namespace
@@ -96,30 +139,50 @@ nlohmann::json MatchedStates(const Dataset& data, const MatchedStateOptions& opt
   const int k = data.metadata.num_operators();
   if (k < 2) hpn::internal::ThrowInvalidArgument("MatchedStates", "needs at least two operators.");
   std::map<std::pair<int, int>, Group> groups;
-  for (const Episode& e : data.episodes) {
+  std::vector<int> operator_of;
+  for (size_t index = 0; index < data.episodes.size(); ++index) {
+    const Episode& e = data.episodes[index];
+    operator_of.push_back(e.operator_id);
     for (int64_t t = 0; t < e.num_transitions(); ++t) {
       Group& g = groups[{e.task_id, e.phases[t]}];
       g.states.push_back(e.states.col(t));
       g.actions.push_back(e.actions.col(t));
-      g.operators.push_back(e.operator_id);
-      g.episodes.push_back(e.episode_id);
+      g.episodes.push_back(static_cast<int64_t>(index));
     }
   }
   std::vector<double> radii = options.radii;
   radii.insert(radii.begin(), options.radius);
-  std::vector<Tally> tallies(radii.size());
-  for (size_t r = 0; r < radii.size(); ++r) tallies[r].radius = radii[r];
-  for (const auto& [key, g] : groups) {
-    for (size_t i = 0; i < g.states.size(); ++i) {
-      for (Tally& tally : tallies) Read(g, i, k, tally);
-    }
-  }
+  const std::vector<Tally> tallies = Read(groups, operator_of, k, radii);
   if (tallies.front().matched == 0) {
     hpn::internal::ThrowInvalidArgument("MatchedStates", "no transition has matched neighbours of its own operator "
                                                          "and of another within radius " +
                                                              std::to_string(options.radius) + " rad: widen it.");
   }
+  // The null at the headline radius: the mean over permutations of each figure.
+  std::mt19937_64 rng(DeriveSeed(options.seed, 0));
+  nlohmann::json permuted = nlohmann::json::object();
+  int counted = 0;
+  for (int p = 0; p < options.permutations; ++p) {
+    const Tally t = Read(groups, PermutedWithinTasks(data, rng), k, {options.radius}).front();
+    if (t.matched == 0) continue;
+    const nlohmann::json f = t.Finish();
+    for (const char* key : {"s_over_h", "accuracy", "neighbour_share", "matched_fraction"}) {
+      permuted[key] = permuted.value(key, 0.0) + f[key].get<double>();
+    }
+    ++counted;
+  }
   nlohmann::json report = tallies.front().Finish();
+  if (counted > 0) {
+    for (auto& [key, value] : permuted.items()) value = value.get<double>() / counted;
+    report["excess_s_over_h"] = report["s_over_h"].get<double>() / permuted["s_over_h"].get<double>();
+
+  } else {
+    for (const char* key : {"s_over_h", "accuracy", "neighbour_share", "matched_fraction"}) permuted[key] = nullptr;
+    report["excess_s_over_h"] = nullptr;
+  }
+  // The classifier against a random neighbour's label in the same neighbourhoods.
+  report["excess_accuracy"] = report["accuracy"].get<double>() - report["neighbour_share"].get<double>();
+  report["null"] = permuted;
   report["curve"] = nlohmann::json::array();
   for (size_t r = 1; r < tallies.size(); ++r) report["curve"].push_back(tallies[r].Finish());
   return report;
@@ -130,7 +193,9 @@ nlohmann::json MatchedStatesOverWorlds(const StudyWorldOptions& world, const Mat
   CheckSeeds(seeds);
   int64_t done = 0;
   nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kPipeline, [&](uint64_t seed) {
-    nlohmann::json record = MatchedStates(MakeStudyWorld(world, seed, {.f = false}).data, options);
+    MatchedStateOptions run = options;
+    run.seed = seed;
+    nlohmann::json record = MatchedStates(MakeStudyWorld(world, seed, {.f = false}).data, run);
     context.Progress("matched_state", ++done, static_cast<int64_t>(seeds.size()));
     return record;
   });

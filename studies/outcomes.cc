@@ -48,9 +48,9 @@ Outcome MultistepOutcome(const nlohmann::json& r) {
   const double h1 = At(r, Ptr("/ratios/1")), h5 = At(r, Ptr("/ratios/5")), h10 = At(r, Ptr("/ratios/10"));
   const std::string figures = "the shuffled / true ratio is " + Figure(h1) + " / " + Figure(h5) + " / " + Figure(h10) +
                               " at H = 1 / 5 / 10";
-  if (h1 < h5 && h5 < h10) return {"strong", figures + ": it grows with H, as in the paper."};
-  if (h10 > 1.0) return {"partial", figures + ": above 1 at H = 10 but not growing with H."};
-  return {"weak", figures + ": not above 1 at H = 10."};
+  if (h1 > 1.1 && h1 < h5 && h5 < h10) return {"strong", figures + ": above 1.1 and growing with H, as in the paper."};
+  if (h10 > 1.1) return {"partial", figures + ": above 1.1 at H = 10 but not growing with H from above 1.1."};
+  return {"weak", figures + ": not above 1.1 at H = 10."};
 }
 
 Outcome LouoOutcome(const nlohmann::json& r) {
@@ -153,9 +153,9 @@ Outcome CrossTaskHabitOutcome(const nlohmann::json& report) {
                               " of the pairwise comparisons on it (in-task " +
                               Figure(report.at("win_rate_in_task").get<double>()) + "), at an action MSE ratio of " +
                               Figure(ratio) + "x";
-  if (win >= 0.6 && ratio <= 1.5) return {"strong", figures + ": the habit carries to an unseen task (win >= 0.6, ratio <= 1.5)."};
-  if (win > 0.55) return {"partial", figures + ": some operator identity carries to an unseen task (win > 0.55)."};
-  if (win >= 0.45) return {"weak", figures + ": inconclusive across tasks (win within 0.45-0.55), as the paper finds (~0.57, ratio ~1)."};
+  if (win >= 0.65 && ratio <= 1.5) return {"strong", figures + ": the habit carries to an unseen task (win >= 0.65, ratio <= 1.5)."};
+  if (win >= 0.6) return {"partial", figures + ": some operator identity carries to an unseen task (win >= 0.6)."};
+  if (win >= 0.45) return {"weak", figures + ": inconclusive across tasks (win within 0.45-0.6), as the paper finds (~0.57, ratio ~1)."};
   return {"opposite", figures + ": a wrong operator's habit ranks the held-out task's pasts better (win < 0.45)."};
 }
 
@@ -170,19 +170,24 @@ Outcome CrossTaskPhysicsOutcome(const nlohmann::json& report) {
   if (close || calibrated) {
     return {"partial", figures + ": the learned physics carries only in part (one of ratio <= 1.5, gt_feasible >= 0.9)."};
   }
-  return {"weak", figures + ": a learned f knows only the states it saw; scoring an unseen task with it misleads "
-                            "(the calibration guard warns)."};
+  if (ratio > 3.0 && feasible < 0.7) {
+    return {"opposite", figures + ": a learned f knows only the states it saw (ratio > 3, gt_feasible < 0.7); scoring "
+                                  "an unseen task with it misleads, and the calibration guard warns."};
+  }
+  return {"weak", figures + ": neither carries nor clearly fails (ratio <= 3 or gt_feasible >= 0.7)."};
 }
 
 Outcome MatchedStateOutcome(const nlohmann::json& report) {
-  const double ratio = report.at("s_over_h").get<double>();
-  const double accuracy = report.at("accuracy").get<double>(), share = report.at("neighbour_share").get<double>();
-  const bool mixed = ratio <= 1.1, blind = accuracy <= share + 0.05;
-  const std::string figures = "at matched states S / H is " + Figure(ratio) + " and the action names the operator " +
-                              Figure(accuracy) + " of the time against the own operator's share " + Figure(share);
-  if (mixed && blind) return {"strong", figures + ": matching removes the operator (S / H <= 1.1, accuracy within 0.05)."};
-  if (mixed || blind) return {"partial", figures + ": matching removes part of the operator information."};
-  return {"weak", figures + ": operator information survives matching (S >~ H), as the paper finds."};
+  const double ratio = report.at("excess_s_over_h").get<double>(), accuracy = report.at("excess_accuracy").get<double>();
+  const bool spread = ratio >= 1.2, named = accuracy >= 0.1;
+  const std::string figures = "at matched states S / H is " + Figure(report.at("s_over_h").get<double>()) + ", " +
+                              Figure(ratio) + "x its null (operators permuted within tasks), and the action names the "
+                              "operator " + Figure(report.at("accuracy").get<double>()) + " of the time, " +
+                              Figure(accuracy, 2) + " above a random neighbour's label";
+  if (spread && named) return {"strong", figures + ": operator information survives matching (>= 1.2x, >= 0.1), as the paper's S >~ H."};
+  if (spread || named) return {"partial", figures + ": some operator information survives matching (one of >= 1.2x, >= 0.1)."};
+  if (ratio < 1.0 / 1.2 && accuracy < -0.1) return {"opposite", figures + ": below the null on both."};
+  return {"weak", figures + ": matching leaves about nothing of the operator beyond the null."};
 }
 
 namespace {
@@ -209,8 +214,13 @@ const std::vector<LadderReadout>& LadderReadouts() {
       {"cross_task", "physics: f's MSE ratio; gt_feasible held out", "-", "", false,
        [](const nlohmann::json& r) { return F(r, "/physics_mse_ratio") + "x; " + F(r, "/gt_feasible_held_out"); },
        CrossTaskPhysicsOutcome},
-      {"matched_state", "S / H; 1-NN accuracy vs own share", "S >~ H", "weak", false,
-       [](const nlohmann::json& r) { return F(r, "/s_over_h") + "; " + F(r, "/accuracy") + " vs " + F(r, "/neighbour_share"); },
+      // The paper's "weak" rates its combined cross-task / matched-state row (the cross-task
+      // test, inconclusive); its matched-state finding, S >~ H, is the expected direction here.
+      {"matched_state", "S / H over its null; 1-NN accuracy - own share", "S >~ H", "", false,
+       [](const nlohmann::json& r) {
+         const double a = At(r, Ptr("/excess_accuracy"));
+         return F(r, "/excess_s_over_h") + "x; " + (a >= 0 ? "+" : "") + Figure(a, 2);
+       },
        MatchedStateOutcome},
       {"fingerprint", "accuracy vs majority; scramble", "0.52 vs 0.25; 0.21", "strong", false,
        [](const nlohmann::json& r) { return F(r, "/accuracy") + " vs " + F(r, "/majority") + "; " + F(r, "/scramble"); },

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_util.h"
+#include "hpn/studies/outcomes.h"
 #include "test_util.h"
 
 namespace hpn {
@@ -150,21 +151,22 @@ TEST(Notebooks, CrossTaskAHeldOutTaskCostsPhysicsAndHabit) {
   EXPECT_GT(r["habit_mse_ratio"].get<double>(), 1.0);
   EXPECT_LT(r["win_rate_held_out"].get<double>(), r["win_rate_in_task"].get<double>());
   EXPECT_GT(r["win_rate_in_task"].get<double>(), 0.5);
-  EXPECT_EQ(r["tasks"].size(), 2u);
+  EXPECT_EQ(r["per_seed"][0]["tasks"].size(), 2u);
+  EXPECT_FALSE(r.contains("tasks"));  // task j of one world is not task j of another
   EXPECT_EQ(r["std_over"], "pipeline");
-  EXPECT_TRUE(r["outcome"]["physics_needs_the_task"].get<bool>());
+  EXPECT_EQ(r["outcome"]["level"], hpn::studies::CrossTaskHabitOutcome(r).level);
   EXPECT_TRUE(std::filesystem::exists(dir / "cross_task" / "tasks.csv"));
 }
 
-// arm7's distinct habits leave their mark at matched (z, u): S above H, and the action
-// names the operator above its share of the neighbours (the paper's S >~ H).
+// arm7's distinct habits leave their mark at matched (z, u): S / H and the 1-NN accuracy
+// above their null (operators permuted within tasks), the paper's S >~ H.
 TEST(Notebooks, MatchedStateOperatorInformationSurvivesMatching) {
   testing::TempDir dir;
   const nlohmann::json r = RunQuick("matched_state", dir);
-  EXPECT_GT(r["s_over_h"].get<double>(), 1.0);
-  EXPECT_GT(r["accuracy"].get<double>(), r["neighbour_share"].get<double>());
+  EXPECT_GT(r["excess_s_over_h"].get<double>(), 1.2);
+  EXPECT_GT(r["excess_accuracy"].get<double>(), 0.1);
   EXPECT_GT(r["matched_transitions"].get<double>(), 0.0);
-  EXPECT_TRUE(r["outcome"]["operator_information_survives"].get<bool>());
+  EXPECT_EQ(r["outcome"]["level"], "strong");
   EXPECT_EQ(r["std_over"], "pipeline");
   EXPECT_TRUE(std::filesystem::exists(dir / "matched_state" / "radii.csv"));
 }
@@ -316,9 +318,10 @@ TEST(Notebooks, LadderSummarisesEveryStudy) {
   }
   // The outcome words follow from the figures of the studies' own reports: the shuffle
   // ratio's rung is strong above 10x, partial above 1x; reverse scoring's is its report's.
+  // The ladder's outcome is the study's own, by the one rule (hpn/studies/outcomes.h).
   const nlohmann::json interventions = testing::ReadJsonFile(dir / "interventions" / "report.json");
-  const double shuffle = interventions["ratios"]["shuffle"].get<double>();
-  EXPECT_EQ(r["rungs"][0]["outcome"], shuffle > 10 ? "strong" : shuffle > 1 ? "partial" : "weak");
+  EXPECT_EQ(r["rungs"][0]["outcome"], interventions["outcome"]["level"]);
+  EXPECT_EQ(r["rungs"][0]["outcome"], hpn::studies::ShuffleRatioOutcome(interventions).level);
   const nlohmann::json scoring = testing::ReadJsonFile(dir / "reverse_scoring" / "report.json");
   for (const nlohmann::json& rung : r["rungs"]) {
     if (rung["study"] == "reverse_scoring") {

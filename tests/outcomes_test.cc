@@ -29,8 +29,9 @@ TEST(Outcomes, MultistepGrowsOrOnlyStaysAbove) {
   EXPECT_EQ(MultistepOutcome(report(1, 0.9, 0.8)).level, "weak");
 }
 
-TEST(Outcomes, CrossTaskAndMatchedStateReadThePapersWeakRegime) {
-  const nlohmann::json paper = {{"win_rate_held_out", 0.52}, {"win_rate_in_task", 0.55}, {"habit_mse_ratio", 1.0}};
+TEST(Outcomes, CrossTaskAndMatchedStateReadThePapersRegime) {
+  // The paper's cross-task figures (win rate ~0.57, ratio ~1) are its "weak".
+  const nlohmann::json paper = {{"win_rate_held_out", 0.57}, {"win_rate_in_task", 0.6}, {"habit_mse_ratio", 1.0}};
   EXPECT_EQ(CrossTaskHabitOutcome(paper).level, "weak");
   nlohmann::json transfers = paper;
   transfers["win_rate_held_out"] = 0.7;
@@ -40,14 +41,22 @@ TEST(Outcomes, CrossTaskAndMatchedStateReadThePapersWeakRegime) {
   transfers["win_rate_held_out"] = 0.3;
   EXPECT_EQ(CrossTaskHabitOutcome(transfers).level, "opposite");
 
-  const nlohmann::json physics = {{"physics_mse_ratio", 9.1}, {"gt_feasible_held_out", 0.46}, {"gt_feasible_in_task", 0.93}};
-  EXPECT_EQ(CrossTaskPhysicsOutcome(physics).level, "weak");
-  EXPECT_EQ(CrossTaskPhysicsOutcome({{"physics_mse_ratio", 1.3}, {"gt_feasible_held_out", 0.93}, {"gt_feasible_in_task", 0.99}}).level,
-            "strong");
+  const auto physics = [](double ratio, double held_out) {
+    return nlohmann::json{{"physics_mse_ratio", ratio}, {"gt_feasible_held_out", held_out}, {"gt_feasible_in_task", 0.95}};
+  };
+  EXPECT_EQ(CrossTaskPhysicsOutcome(physics(1.3, 0.93)).level, "strong");
+  EXPECT_EQ(CrossTaskPhysicsOutcome(physics(2.0, 0.93)).level, "partial");
+  EXPECT_EQ(CrossTaskPhysicsOutcome(physics(2.0, 0.8)).level, "weak");
+  EXPECT_EQ(CrossTaskPhysicsOutcome(physics(9.1, 0.46)).level, "opposite");  // the SCM's shared f, clearly not learned
 
-  EXPECT_EQ(MatchedStateOutcome({{"s_over_h", 2.4}, {"accuracy", 0.89}, {"neighbour_share", 0.46}}).level, "weak");
-  EXPECT_EQ(MatchedStateOutcome({{"s_over_h", 1.0}, {"accuracy", 0.47}, {"neighbour_share", 0.46}}).level, "strong");
-  EXPECT_EQ(MatchedStateOutcome({{"s_over_h", 1.05}, {"accuracy", 0.64}, {"neighbour_share", 0.44}}).level, "partial");
+  const auto matched = [](double excess_ratio, double excess_accuracy) {
+    return nlohmann::json{{"s_over_h", 1.1 * excess_ratio}, {"excess_s_over_h", excess_ratio}, {"accuracy", 0.5 + excess_accuracy},
+                          {"excess_accuracy", excess_accuracy}};
+  };
+  EXPECT_EQ(MatchedStateOutcome(matched(2.25, 0.43)).level, "strong");  // the paper's S >~ H
+  EXPECT_EQ(MatchedStateOutcome(matched(0.95, 0.2)).level, "partial");
+  EXPECT_EQ(MatchedStateOutcome(matched(1.0, 0.0)).level, "weak");
+  EXPECT_EQ(MatchedStateOutcome(matched(0.7, -0.2)).level, "opposite");
 }
 
 TEST(Outcomes, ReverseScoringReadsItsIntervals) {

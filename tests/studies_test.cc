@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/studies/matched_state_study.h"
 #include "hpn/studies/reverse_scoring_study.h"
 #include "hpn/studies/scoring_intervals.h"
 
@@ -51,6 +52,24 @@ TEST(WorldPresets, SubtleHabitsIdentifyOperatorsInTheirBand) {
   EXPECT_GE(mean, 0.15);
   EXPECT_LE(mean, 0.35);
   EXPECT_GT(top1(models::Arm7Options{}, 0), 0.6);
+}
+
+// Identical operators (habit spread 0) leave nothing to find at matched states: S / H at
+// its permutation null and the classifier at a random neighbour's label, although S / H
+// itself sits above 1; distinct operators are far above both.
+TEST(MatchedStates, IdenticalOperatorsReadAsTheNull) {
+  MatchedStateOptions options;
+  options.radii.clear();
+  models::Arm7Options same;
+  same.habits.spread = 0.0;
+  for (uint64_t seed : {0, 1}) {
+    const nlohmann::json r = MatchedStates(models::GenerateArm7(same, seed), options);
+    EXPECT_NEAR(r["excess_s_over_h"].get<double>(), 1.0, 0.06) << seed;
+    EXPECT_NEAR(r["excess_accuracy"].get<double>(), 0.0, 0.05) << seed;
+  }
+  const nlohmann::json distinct = MatchedStates(models::GenerateArm7(models::Arm7Options{}, 0), options);
+  EXPECT_GT(distinct["excess_s_over_h"].get<double>(), 1.5);
+  EXPECT_GT(distinct["excess_accuracy"].get<double>(), 0.2);
 }
 
 TEST(ScoringIntervals, CandidateSeedsShareTheirEpisodes) {

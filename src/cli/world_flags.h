@@ -1,5 +1,5 @@
 // The arm7 world's difficulty flags, shared by `hpn generate` and `hpn demo`: a whole-world
-// preset, then the habit preset, then each knob, a later one overriding an earlier one.
+// preset, the habit preset over it, each knob over both, whatever their order on the line.
 #ifndef HPN_SRC_CLI_WORLD_FLAGS_H_
 #define HPN_SRC_CLI_WORLD_FLAGS_H_
 

@@ -41,8 +41,9 @@ HPN_ENUM_NAMES(CommandLevel, ParseCommandLevel, "command level", {CommandLevel::
 //   distinct  every habit attribute spans its whole range (spread 1): operators are easy
 //             to identify (top1 ~0.9 at K = 8), far easier than real teleoperators
 //   subtle    spread kSubtleHabitSpread and kSubtleActionNoiseScale x the action noise,
-//             chosen so that operator identification on the default corpus lands in
-//             0.15-0.35 at K = 8 (the paper's DROID regime; the sweep is in the docs)
+//             chosen so that operator identification on the default corpus, mean over
+//             pipeline seeds, lands in 0.15-0.35 at K = 8 (the paper's DROID regime; one
+//             seed's world may fall outside; the sweep is in docs/method.md §6)
 enum class HabitPreset { kDistinct, kSubtle };
 HPN_ENUM_NAMES(HabitPreset, ParseHabitPreset, "habit preset", {HabitPreset::kDistinct, "distinct"}, {HabitPreset::kSubtle, "subtle"})
 inline constexpr double kSubtleHabitSpread = 0.15;

@@ -2,12 +2,14 @@
 // (docs/method.md §3, "Cross-task transfer").
 //
 // For each held-out task j, half of every operator's task-j episodes (seeded) are the
-// test set T_j. Four models are trained with the same specs and options:
+// test set T_j. Four models are trained with the same specs, options and seeds:
 //
-//   f_with     on every episode but T_j          (f trained on all tasks)
+//   f_with     on every episode but T_j (all tasks, task j's other half among them), less
+//              as many other-task episodes per operator as that half holds (seeded), so
+//              that it sees as many episodes of each operator as f_without
 //   f_without  on the episodes of the other tasks
-//   g_with     per operator, on every episode but T_j
-//   g_without  per operator, on the episodes of the other tasks
+//   g_with     per operator, on f_with's episodes
+//   g_without  per operator, on f_without's episodes
 //
 // and read on T_j:
 //
@@ -17,7 +19,8 @@
 //   habits   action MSE ratio g_without / g_with, the log-likelihood ratio per action
 //            mean log N_with - mean log N_without (nats) of the true operator's habit, and
 //            the reverse-scoring win rate (correct vs wrong operator prior) on T_j with
-//            f_with and each g: the habit, not the physics, is what is held out
+//            f_with (trained with the task) and each g: the habit, not the physics, is
+//            what is held out
 //
 // The paper finds cross-task habit transfer inconclusive (win rate about 57%, ratio near
 // 1: "weak"); a ratio near 1 and a win rate that holds mean the habit transfers.
@@ -55,11 +58,11 @@ struct CrossTaskOptions {
   nlohmann::json ToJson() const;  // without the seed
 };
 
-// One seed: {"tasks": [{"task", "physics": {...}, "habits": {...}}, ...]} and the means
-// over tasks at the top: physics_mse_ratio, gt_feasible_held_out, gt_feasible_in_task,
+// One seed: {"tasks": [{"task", "physics_mse_ratio", ...}, ...]} and the means over tasks
+// at the top: physics_mse_ratio, gt_feasible_held_out, gt_feasible_in_task,
 // habit_mse_ratio, habit_log_likelihood_ratio (nats per action, with - without), win_rate_held_out, win_rate_in_task. Throws
-// std::invalid_argument for fewer than two tasks or two operators, or an operator with
-// fewer than two episodes of a held-out task or none of the others.
+// std::invalid_argument for fewer than two tasks or two operators, a task named twice, or
+// an operator with fewer than two episodes of a held-out task or too few of the others.
 nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, const StudyContext& context = {});
 
 // kind "cross_task" over `seeds` (scope training: the halves, the models, the trials).
@@ -67,7 +70,8 @@ nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, c
 nlohmann::json CrossTaskOverSeeds(const Dataset& data, CrossTaskOptions options, const std::vector<uint64_t>& seeds,
                                   const StudyContext& context = {});
 
-// The same over pipeline seeds: each seed draws its own world from `world` first.
+// The same over pipeline seeds: each seed draws its own world from `world` first. Task j
+// of one world is not task j of another, so the per-task records stay in per_seed only.
 nlohmann::json CrossTaskOverWorlds(const StudyWorldOptions& world, CrossTaskOptions options,
                                    const std::vector<uint64_t>& seeds, const StudyContext& context = {});
 

@@ -12,12 +12,21 @@
 // S and H are their means over those transitions. A 1-nearest-neighbour classifier in
 // action among i's matched neighbours names i's operator; its accuracy is read against
 // the share of i's own operator among them (what a neighbour's label alone gives) and the
-// majority share. With a = g(h, z, u), at matched (z, u) only the habit (and noise) is
-// left: S ~ H and a classifier at its baseline mean matching removes the operator;
-// S >~ H (the paper) means operator information survives matching.
+// majority share.
 //
-//   MatchedStateOptions options;                      // radius 0.1 rad
-//   nlohmann::json r = MatchedStates(data, options);  // r["s_over_h"], r["accuracy"]
+// S / H is above 1 even between identical operators: H averages over the few
+// neighbouring episodes of one operator, S over many, and arm7's policy also reads what
+// (z, u) leaves out (the step within the segment, the previous action, the pause
+// counter). So S / H is read against its null: the operator labels permuted across the
+// episodes of each task (`permutations` draws from `seed`, averaged), which keeps the
+// episodes but removes any operator information; `excess_s_over_h` = S / H over the
+// null's. The classifier needs no null: `excess_accuracy` = accuracy - neighbour_share,
+// against a random neighbour's label in the same neighbourhoods. Both are about 1 and 0
+// when matching leaves nothing of the operator (a test checks it on identical operators)
+// and above them when operator information survives matching (the paper's S >~ H).
+//
+//   MatchedStateOptions options;                      // radius 0.1 rad, 5 permutations
+//   nlohmann::json r = MatchedStates(data, options);  // r["excess_s_over_h"], r["excess_accuracy"]
 #ifndef HPN_STUDIES_MATCHED_STATE_STUDY_H_
 #define HPN_STUDIES_MATCHED_STATE_STUDY_H_
 
@@ -35,17 +44,21 @@ namespace hpn::studies {
 struct MatchedStateOptions {
   double radius = 0.1;               // rad, Euclidean over the state
   std::vector<double> radii = {0.025, 0.05, 0.1, 0.2, 0.4};  // the curve beside it
+  int permutations = 5;              // draws of the null (operators permuted within each task)
+  uint64_t seed = 0;                 // of the permutations
 
   void Validate() const;
   nlohmann::json ToJson() const;
 };
 
 // {"radius", "matched_fraction", "s", "h", "s_over_h", "accuracy", "neighbour_share",
-//  "majority_share", "mean_neighbours", "curve": [{"radius", ...}, ...]}. Throws
+//  "majority_share", "mean_neighbours", "null": {"s_over_h", "accuracy", ...},
+//  "excess_s_over_h", "excess_accuracy", "curve": [{"radius", ...}, ...]}. Throws
 // std::invalid_argument for fewer than two operators or no matched transition at `radius`.
 nlohmann::json MatchedStates(const Dataset& data, const MatchedStateOptions& options);
 
-// kind "matched_state" over pipeline seeds: each seed draws its own world (all of it is read).
+// kind "matched_state" over pipeline seeds: each seed draws its own world (all of it is
+// read) and the null's permutations.
 nlohmann::json MatchedStatesOverWorlds(const StudyWorldOptions& world, const MatchedStateOptions& options,
                                        const std::vector<uint64_t>& seeds, const StudyContext& context = {});
 

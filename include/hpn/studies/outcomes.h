@@ -30,8 +30,8 @@ Outcome ShuffleRatioOutcome(const nlohmann::json& report);
 // interventions, outcome.swap_user_over_shuffle (paper ~1): strong within 1.5x of 1,
 // partial within 5x, weak otherwise.
 Outcome SwapUserOutcome(const nlohmann::json& report);
-// multistep, ratios.{1,5,10}: strong when the ratio grows with H, partial when it only
-// stays above 1 at H = 10, weak otherwise.
+// multistep, ratios.{1,5,10}: strong when the ratio is above 1.1 at H = 1 and grows with
+// H, partial when it is above 1.1 at H = 10, weak otherwise.
 Outcome MultistepOutcome(const nlohmann::json& report);
 // louo, ratios: strong when pooled others < 1 < single other, partial when only pooled
 // others < 1, weak otherwise.
@@ -56,23 +56,27 @@ Outcome CommandInterfaceOutcome(const nlohmann::json& report);
 Outcome HingeSweepOutcome(const nlohmann::json& report);
 // flow_toys: strong when OT-CFM has W2 <= I-CFM's and fewer NFE, partial when one holds.
 Outcome FlowToysOutcome(const nlohmann::json& report);
-// flow_physics, ratios.cfm_shuffle: strong > 10x, partial > 1.1x, weak otherwise.
+// flow_physics, ratios.cfm_shuffle: strong > 10x, partial > 1.1x, weak 0.9-1.1x,
+// opposite < 0.9x.
 Outcome FlowPhysicsShuffleOutcome(const nlohmann::json& report);
 // flow_physics, freeze + g against scratch at every budget: strong when better in next
 // state and log-density at all, partial when in one of them, weak otherwise.
 Outcome FlowPhysicsAdaptationOutcome(const nlohmann::json& report);
 // cross_task, habits: does an operator's habit carry to a task it never saw? strong: the
-// held-out win rate >= 0.6 with a habit MSE ratio <= 1.5; partial: win rate > 0.55;
-// weak: within 0.45-0.55 (the paper's ~0.57 with a ratio near 1 is "weak"); opposite: < 0.45.
+// held-out win rate >= 0.65 with a habit MSE ratio <= 1.5; partial: win rate >= 0.6;
+// weak: 0.45-0.6 (the paper's ~0.57 with a ratio near 1 is "weak"); opposite: < 0.45.
 Outcome CrossTaskHabitOutcome(const nlohmann::json& report);
-// cross_task, physics: does f carry to a task it never saw, as the SCM's shared f says?
-// strong: MSE ratio <= 1.5 and gt_feasible_held_out >= 0.9; partial: one of the two;
-// weak: neither.
+// cross_task, physics: does a learned f carry to a task it never saw, as the SCM's shared
+// f says? strong: MSE ratio <= 1.5 and gt_feasible_held_out >= 0.9; partial: one of the
+// two; opposite: ratio > 3 and gt_feasible_held_out < 0.7 (it clearly does not); weak
+// otherwise.
 Outcome CrossTaskPhysicsOutcome(const nlohmann::json& report);
-// matched_state: does matching on (z, u) remove the operator (state-conditional purity)?
-// strong: S / H <= 1.1 and the 1-NN accuracy within 0.05 of the own operator's share;
-// partial: one of the two; weak: neither, operator information survives matching (the
-// paper's S >~ H).
+// matched_state: does operator information survive matching on (z, u), as the paper's
+// S >~ H says? Read against the permutation null (matched_state_study.h): strong when
+// excess_s_over_h >= 1.2 and excess_accuracy >= 0.1, partial when one of the two holds,
+// opposite when S / H is below its null by 1.2x and the accuracy below the own
+// operator's share by 0.1, weak otherwise
+// (matching leaves about nothing of the operator).
 Outcome MatchedStateOutcome(const nlohmann::json& report);
 
 // One rung of the ladder.
