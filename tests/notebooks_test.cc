@@ -316,8 +316,6 @@ TEST(Notebooks, LadderSummarisesEveryStudy) {
     const std::string outcome = rung["outcome"];
     EXPECT_TRUE(outcome == "strong" || outcome == "partial" || outcome == "weak" || outcome == "opposite") << rung.dump();
   }
-  // The outcome words follow from the figures of the studies' own reports: the shuffle
-  // ratio's rung is strong above 10x, partial above 1x; reverse scoring's is its report's.
   // The ladder's outcome is the study's own, by the one rule (hpn/studies/outcomes.h).
   const nlohmann::json interventions = testing::ReadJsonFile(dir / "interventions" / "report.json");
   EXPECT_EQ(r["rungs"][0]["outcome"], interventions["outcome"]["level"]);
@@ -328,6 +326,14 @@ TEST(Notebooks, LadderSummarisesEveryStudy) {
       EXPECT_EQ(rung["outcome"], scoring["outcome"]["level"]);
     }
   }
+  // A report in another world's folder that was written for the distinct world is stale,
+  // not read as that world's.
+  std::filesystem::create_directories(dir / "subtle");
+  std::filesystem::copy(dir / "interventions", dir / "subtle" / "interventions");
+  const nlohmann::json again = RunQuick("ladder", dir);
+  EXPECT_EQ(again["rungs"][0]["worlds"]["subtle"]["outcome"], "stale");
+  EXPECT_EQ(again["rungs"][0]["worlds"]["droid-like"]["outcome"], "missing");
+  EXPECT_EQ(again["rungs"][0]["worlds"]["distinct"]["outcome"], r["rungs"][0]["outcome"]);
 }
 
 TEST(Notebooks, BadArgumentsAreOneLine) {
