@@ -205,13 +205,14 @@ nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, c
 
 namespace {
 
-nlohmann::json OverSeeds(const std::function<Dataset(uint64_t)>& data_of, CrossTaskOptions options,
+// data_of(seed) is the corpus a seed reads; the reference lives until the next call.
+nlohmann::json OverSeeds(const std::function<const Dataset&(uint64_t)>& data_of, CrossTaskOptions options,
                          const std::vector<uint64_t>& seeds, SeedScope scope, const StudyContext& context) {
   CheckSeeds(seeds);
   int64_t finished = 0;
   nlohmann::json report = RepeatOverSeeds(seeds, scope, [&](uint64_t seed) {
     options.seed = seed;
-    const Dataset data = data_of(seed);
+    const Dataset& data = data_of(seed);
     const int64_t tasks = options.tasks.empty() ? data.metadata.num_tasks() : static_cast<int64_t>(options.tasks.size());
     const int64_t total = tasks * static_cast<int64_t>(seeds.size());
     StudyContext inner{context.command, [&](std::string_view, int64_t done, int64_t) {
@@ -229,14 +230,16 @@ nlohmann::json OverSeeds(const std::function<Dataset(uint64_t)>& data_of, CrossT
 
 nlohmann::json CrossTaskOverSeeds(const Dataset& data, CrossTaskOptions options, const std::vector<uint64_t>& seeds,
                                   const StudyContext& context) {
-  return OverSeeds([&](uint64_t) { return data; }, std::move(options), seeds, SeedScope::kTraining, context);
+  return OverSeeds([&](uint64_t) -> const Dataset& { return data; }, std::move(options), seeds, SeedScope::kTraining,
+                   context);
 }
 
 nlohmann::json CrossTaskOverWorlds(const StudyWorldOptions& world, CrossTaskOptions options,
                                    const std::vector<uint64_t>& seeds, const StudyContext& context) {
+  Dataset current;  // the seed's world, drawn when its run starts
   nlohmann::json report = OverSeeds(
-      [&](uint64_t seed) { return MakeStudyWorld(world, seed, {.f = false}).data; }, std::move(options), seeds,
-      SeedScope::kPipeline, context);
+      [&](uint64_t seed) -> const Dataset& { return current = MakeStudyWorld(world, seed, {.f = false}).data; },
+      std::move(options), seeds, SeedScope::kPipeline, context);
   // Task j of one world has nothing to do with task j of another: per task, only per seed.
   report.erase("tasks");
   report["std"].erase("tasks");

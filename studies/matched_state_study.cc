@@ -90,10 +90,18 @@ struct Neighbourhood {
   }
 };
 
+// A transition's matched neighbours at the headline radius: their episodes and action
+// distances, kept so that the null's relabellings need not measure the states again.
+struct Matches {
+  int64_t episode = 0;
+  std::vector<std::pair<int64_t, double>> neighbours;  // (episode index, |a_i - a_j|^2)
+};
+
 // Every transition of every group against the other episodes' transitions of its group,
-// under the labelling `operator_of` (episode index -> operator), at every radius.
+// under the labelling `operator_of` (episode index -> operator), at every radius; the
+// matches at radii[0] go to *headline.
 std::vector<Tally> Read(const std::map<std::pair<int, int>, Group>& groups, const std::vector<int>& operator_of,
-                        int num_operators, const std::vector<double>& radii) {
+                        int num_operators, const std::vector<double>& radii, std::vector<Matches>* headline) {
   std::vector<Tally> tallies(radii.size());
   for (size_t r = 0; r < radii.size(); ++r) tallies[r].radius = radii[r];
   for (const auto& [key, g] : groups) {
@@ -101,6 +109,8 @@ std::vector<Tally> Read(const std::map<std::pair<int, int>, Group>& groups, cons
       const int own = operator_of[g.episodes[i]];
       std::vector<Neighbourhood> around(radii.size());
       for (Neighbourhood& n : around) n.per_operator.assign(num_operators, 0);
+      Matches& matches = headline->emplace_back();
+      matches.episode = g.episodes[i];
       for (size_t j = 0; j < g.states.size(); ++j) {
         if (g.episodes[j] == g.episodes[i]) continue;
         const double z2 = (g.states[j] - g.states[i]).squaredNorm();
@@ -110,12 +120,28 @@ std::vector<Tally> Read(const std::map<std::pair<int, int>, Group>& groups, cons
           if (a2 < 0.0) a2 = (g.actions[j] - g.actions[i]).squaredNorm();
           const int op = operator_of[g.episodes[j]];
           around[r].Add(op == own, op, a2);
+          if (r == 0) matches.neighbours.emplace_back(g.episodes[j], a2);
         }
       }
       for (size_t r = 0; r < radii.size(); ++r) around[r].AddTo(tallies[r], own);
     }
   }
   return tallies;
+}
+
+// The headline radius's tally under another labelling, from the matches Read kept.
+Tally Relabelled(const std::vector<Matches>& headline, const std::vector<int>& operator_of, int num_operators,
+                 double radius) {
+  Tally tally;
+  tally.radius = radius;
+  for (const Matches& m : headline) {
+    const int own = operator_of[m.episode];
+    Neighbourhood around;
+    around.per_operator.assign(num_operators, 0);
+    for (const auto& [episode, a2] : m.neighbours) around.Add(operator_of[episode] == own, operator_of[episode], a2);
+    around.AddTo(tally, own);
+  }
+  return tally;
 }
 
 // The operators permuted across the episodes of each task: the null labelling.
@@ -152,7 +178,8 @@ nlohmann::json MatchedStates(const Dataset& data, const MatchedStateOptions& opt
   }
   std::vector<double> radii = options.radii;
   radii.insert(radii.begin(), options.radius);
-  const std::vector<Tally> tallies = Read(groups, operator_of, k, radii);
+  std::vector<Matches> headline;
+  const std::vector<Tally> tallies = Read(groups, operator_of, k, radii, &headline);
   if (tallies.front().matched == 0) {
     hpn::internal::ThrowInvalidArgument("MatchedStates", "no transition has matched neighbours of its own operator "
                                                          "and of another within radius " +
@@ -163,7 +190,7 @@ nlohmann::json MatchedStates(const Dataset& data, const MatchedStateOptions& opt
   nlohmann::json permuted = nlohmann::json::object();
   int counted = 0;
   for (int p = 0; p < options.permutations; ++p) {
-    const Tally t = Read(groups, PermutedWithinTasks(data, rng), k, {options.radius}).front();
+    const Tally t = Relabelled(headline, PermutedWithinTasks(data, rng), k, options.radius);
     if (t.matched == 0) continue;
     const nlohmann::json f = t.Finish();
     for (const char* key : {"s_over_h", "accuracy", "neighbour_share", "matched_fraction"}) {

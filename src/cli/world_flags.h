@@ -3,10 +3,10 @@
 #ifndef HPN_SRC_CLI_WORLD_FLAGS_H_
 #define HPN_SRC_CLI_WORLD_FLAGS_H_
 
-#include <sstream>
 #include <string>
 
 #include "flags.h"
+#include "hpn/internal/check.h"
 #include "hpn/models/arm7_world.h"
 
 namespace hpn::cli {
@@ -27,11 +27,11 @@ struct Arm7WorldFlags {
                   "habit preset")
         .Optional("habit-spread", &habit_spread,
                   "arm7: fraction of each habit attribute's range the operators share, in [0, 1] (distinct 1, "
-                  "subtle " + Shortest(models::kSubtleHabitSpread) + ")",
+                  "subtle " + internal::FormatValue(models::kSubtleHabitSpread) + ")",
                   "habit_spread")
         .Optional("action-noise-scale", &action_noise_scale,
                   "arm7: multiplies every operator's action noise (distinct 1, subtle " +
-                      Shortest(models::kSubtleActionNoiseScale) + ")",
+                      internal::FormatValue(models::kSubtleActionNoiseScale) + ")",
                   "action_noise_scale")
         .Optional("process-noise", &process_noise, "arm7: std of the noise on z' per step, rad (default 1e-3)",
                   "process_noise")
@@ -58,12 +58,6 @@ struct Arm7WorldFlags {
       if (flags.Given("state-noise")) d.state_noise = state_noise;
       d.ApplyTo(*o);
     });
-  }
-
-  static std::string Shortest(double v) {
-    std::ostringstream out;
-    out << v;
-    return out.str();
   }
 
   static constexpr const char* kNames[] = {"preset",       "habit-preset",  "habit-spread",
