@@ -38,7 +38,8 @@ struct Kernel {
   }
 
   std::vector<CandidateScores> Score(const std::vector<const CandidateSet*>& sets, const Eigen::MatrixXd& next_states,
-                                     const Eigen::MatrixXd& commands, const PhysicsLogLikelihood& physics_override) {
+                                     const Eigen::MatrixXd& commands, const PhysicsLogLikelihood& physics_override,
+                                     const models::StateDensity* state_prior) {
     const int64_t n = static_cast<int64_t>(sets.size());
     int64_t total = 0;
     for (const CandidateSet* set : sets) total += set->size();
@@ -76,6 +77,9 @@ struct Kernel {
                                     total);
       l_phys = l;
     }
+    Eigen::VectorXd l_prior;
+    if (state_prior != nullptr) l_prior = state_prior->LogDensity(z.template cast<double>());
+    CheckScores("state prior", l_prior);
     CheckScores("dynamics", l_phys);
     CheckScores("dynamics", m2);
     CheckScores("habit", l_hab);
@@ -88,6 +92,7 @@ struct Kernel {
       out[i].mahalanobis2 = m2.segment(column, m);
       out[i].habit = l_hab.middleCols(column, m);
       if (pooled) out[i].pooled = l_any.segment(column, m);
+      if (state_prior != nullptr) out[i].state_prior = l_prior.segment(column, m);
       column += m;
     }
     return out;
@@ -100,6 +105,7 @@ struct CandidateScorer::Impl {
   int dz = 0, da = 0, du = 0, num_operators = 0;
   Precision precision = Precision::kFloat64;
   PhysicsLogLikelihood physics_override;
+  const models::StateDensity* state_prior = nullptr;
   std::optional<Kernel<float>> f32;   // the prototype each thread copies
   std::optional<Kernel<double>> f64;
   mutable tbb::enumerable_thread_specific<std::optional<Kernel<float>>> local_f32;
@@ -115,7 +121,8 @@ struct CandidateScorer::Impl {
 };
 
 CandidateScorer::CandidateScorer(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled,
-                                 Precision precision, PhysicsLogLikelihood physics)
+                                 Precision precision, PhysicsLogLikelihood physics,
+                                 const models::StateDensity* state_prior)
     : impl_(std::make_unique<Impl>()) {
   constexpr const char* kFunction = "CandidateScorer";
   hpn::internal::CheckSizeMatch(kFunction, "the habits' state_dim()", habits.state_dim(), "the dynamics' state_dim()",
@@ -128,7 +135,12 @@ CandidateScorer::CandidateScorer(DynamicsView dynamics, HabitsView habits, std::
     hpn::internal::CheckSizeMatch(kFunction, "the pooled habits' state_dim()", pooled->state_dim(),
                                   "the dynamics' state_dim()", dynamics.state_dim());
   }
+  if (state_prior != nullptr) {
+    hpn::internal::CheckSizeMatch(kFunction, "the state prior's dim()", state_prior->dim(), "the dynamics' state_dim()",
+                                  dynamics.state_dim());
+  }
   Impl& i = *impl_;
+  i.state_prior = state_prior;
   i.dz = dynamics.state_dim();
   i.da = dynamics.action_dim();
   i.du = habits.command_dim();
@@ -171,8 +183,8 @@ std::vector<CandidateScores> CandidateScorer::Score(const std::vector<const Cand
     hpn::internal::CheckAllFinite(kFunction, "candidate actions", s->actions);
   }
   return i.precision == Precision::kFloat32
-             ? i.Local(i.f32, i.local_f32).Score(sets, next_states, commands, i.physics_override)
-             : i.Local(i.f64, i.local_f64).Score(sets, next_states, commands, i.physics_override);
+             ? i.Local(i.f32, i.local_f32).Score(sets, next_states, commands, i.physics_override, i.state_prior)
+             : i.Local(i.f64, i.local_f64).Score(sets, next_states, commands, i.physics_override, i.state_prior);
 }
 
 }  // namespace hpn::inference

@@ -85,10 +85,12 @@ Eigen::VectorXd ActionGuess::Guess(const Eigen::VectorXd& start, const Eigen::Ve
 }
 
 CandidateSampler::CandidateSampler(const TransitionTable& pool, DynamicsView dynamics,
-                                   std::optional<HabitsView> pooled, ActionGuess guess, CandidateOptions options)
+                                   std::optional<HabitsView> pooled, ActionGuess guess, CandidateOptions options,
+                                   const models::StateDensity* state_prior)
     : pool_(pool),
       dynamics_(dynamics),
       pooled_(pooled),
+      state_prior_(state_prior),
       guess_(std::move(guess)),
       options_(std::move(options)),
       feasible_(dynamics.state_dim(), options_.feasible_probability) {
@@ -290,7 +292,11 @@ std::vector<CandidateSet> CandidateSampler::SampleChunk(const std::vector<int64_
           const int64_t j = neighbours[next_neighbour++ % neighbours.size()];
           PastProblem problem(dynamics_, next);
           if (pooled_) problem.WithHabit(*pooled_, kAnyOperator, pool_.commands.col(target), options_.map_lambda);
-          problem.WithStatePrior(next, options_.map_prior_sigma);
+          if (state_prior_ != nullptr) {
+            problem.WithStateDensity(*state_prior_);
+          } else {
+            problem.WithStatePrior(next, options_.map_prior_sigma);
+          }
           const SolvedPast solved = SolvePast(problem, pool_.states.col(j), pool_.actions.col(j), options_.solver);
           set.solver_failures += !solved.summary.converged();
           set.states.col(i) = solved.state;

@@ -73,7 +73,7 @@ std::unique_ptr<ceres::CostFunction> MakeCostFunction(const PhysicsFactor& facto
 std::unique_ptr<ceres::CostFunction> MakeCostFunction(const StatePriorFactor& factor) {
   auto cost = std::make_unique<ceres::DynamicAutoDiffCostFunction<StatePriorFunctor, kJetStride>>(
       new StatePriorFunctor{factor});
-  cost->AddParameterBlock(factor.num_residuals());
+  cost->AddParameterBlock(factor.state_dim());
   cost->SetNumResiduals(factor.num_residuals());
   return cost;
 }

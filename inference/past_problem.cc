@@ -54,6 +54,13 @@ PastProblem& PastProblem::WithStatePrior(Eigen::VectorXd reference, double sigma
   return *this;
 }
 
+PastProblem& PastProblem::WithStateDensity(const models::StateDensity& density) {
+  hpn::internal::CheckSizeMatch("PastProblem::WithStateDensity", "the density's dim()", density.dim(), "state_dim()",
+                                state_dim());
+  state_prior_.emplace(density);
+  return *this;
+}
+
 PastProblem& PastProblem::WithBounds(PastBounds bounds) {
   CheckBound("state_lower", bounds.state_lower, state_dim());
   CheckBound("state_upper", bounds.state_upper, state_dim());

@@ -28,6 +28,7 @@ nlohmann::json ReverseScoringOptions::ToJson() const {
   j["calibration_threshold"] = calibration_threshold;
   j["chunk_size"] = chunk_size;
   j["precision"] = ToString(precision);
+  j["state_prior"] = state_prior != nullptr ? "mixture" : "none";
   j["seed"] = seed;
   return j;
 }
@@ -61,8 +62,9 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   options.Validate();
   CheckModels(dynamics, habits, pooled, test.metadata);
   const TransitionTable table = test.Flatten();
-  const CandidateSampler sampler(table, dynamics, pooled, ActionGuess::FromMetadata(test.metadata), options.candidates);
-  const CandidateScorer scorer(dynamics, habits, pooled, options.precision, options.physics);
+  const CandidateSampler sampler(table, dynamics, pooled, ActionGuess::FromMetadata(test.metadata), options.candidates,
+                                 options.state_prior);
+  const CandidateScorer scorer(dynamics, habits, pooled, options.precision, options.physics, options.state_prior);
   const FeasibleSet& feasible = sampler.feasible_set();
 
   const std::vector<int64_t> targets = TrialTargets(table.size(), options);
@@ -204,8 +206,7 @@ Eigen::MatrixXd EpisodeLogLikelihoods(HabitsView habits, const Dataset& data) {
   for (size_t i = 0; i < data.episodes.size(); ++i) {
     const Episode& e = data.episodes[i];
     for (int j = 0; j < k; ++j) {
-      // The habit factor's residual a - g_k(z, u), for the whole episode at once.
-      l(i, j) = habits.noise(j).LogLikelihood(e.actions - habits.PredictBatch(j, e.states, e.commands)).sum();
+      l(i, j) = habits.LogLikelihood(j, e.states, e.commands, e.actions).sum();  // the whole episode at once
     }
   }
   return l;

@@ -28,7 +28,9 @@ TrialRecord EvaluateTrial(const CandidateScores& s, int true_index, int operator
   r.true_index = true_index;
   r.operator_id = operator_id;
   r.num_candidates = static_cast<int>(s.physics.size());
-  const Posterior physics = Posterior::FromLogJoint(LogJoint(s.physics));
+  // The state prior, when there is one, is part of every prior choice's log joint.
+  const Eigen::VectorXd* prior = s.state_prior.size() > 0 ? &s.state_prior : nullptr;
+  const Posterior physics = Posterior::FromLogJoint(LogJoint(s.physics, nullptr, 1.0, prior));
   r.mass_physics_only = physics.Mass(true_index);
   r.top1_physics_only = physics.Argmax() == true_index;
   // log p_j(m*) under every operator's prior, compared in log space.
@@ -36,7 +38,7 @@ TrialRecord EvaluateTrial(const CandidateScores& s, int true_index, int operator
   Eigen::VectorXi top1(k);
   for (int j = 0; j < k; ++j) {
     const Eigen::VectorXd habit = s.habit.row(j).transpose();
-    const Posterior p = Posterior::FromLogJoint(LogJoint(s.physics, &habit, lambda));
+    const Posterior p = Posterior::FromLogJoint(LogJoint(s.physics, &habit, lambda, prior));
     log_mass[j] = p.log_probabilities()[true_index];
     mass[j] = std::exp(log_mass[j]);
     top1[j] = p.Argmax() == true_index;
@@ -53,7 +55,7 @@ TrialRecord EvaluateTrial(const CandidateScores& s, int true_index, int operator
   }
   r.mass_pooled_habit = kNaN;
   if (s.pooled.size() > 0) {
-    const Posterior p = Posterior::FromLogJoint(LogJoint(s.physics, &s.pooled, lambda));
+    const Posterior p = Posterior::FromLogJoint(LogJoint(s.physics, &s.pooled, lambda, prior));
     r.mass_pooled_habit = p.Mass(true_index);
     r.top1_pooled_habit = p.Argmax() == true_index;
   }
@@ -71,6 +73,7 @@ CandidateScores SelectCandidates(const CandidateScores& s, const std::vector<int
   out.mahalanobis2 = s.mahalanobis2(index);
   out.habit = s.habit(Eigen::all, index);
   if (s.pooled.size() > 0) out.pooled = s.pooled(index);
+  if (s.state_prior.size() > 0) out.state_prior = s.state_prior(index);
   return out;
 }
 

@@ -41,6 +41,9 @@ add_library(hpn_models
   flow_model.cc
   dynamics_model.cc
   habit_model.cc
+  mixture_head.cc
+  mixture_objective.cc
+  state_density.cc
   mlp.cc
   model_file.cc
   model_io.cc

@@ -18,12 +18,17 @@ HabitModel::HabitModel(int state_dim, int command_dim, int action_dim, int num_o
   hpn::internal::CheckPositive(kFunction, "command_dim", command_dim);
   hpn::internal::CheckPositive(kFunction, "action_dim", action_dim);
   hpn::internal::CheckPositive(kFunction, "num_operators", num_operators);
+  hpn::internal::CheckPositive(kFunction, "components", spec.components);
+  hpn::internal::CheckPositive(kFunction, "min_sigma", spec.min_sigma);
+  // Until training sets the floors in the actions' units (set_mixture_head), unit scales.
+  const MixtureHead head(spec.components, Eigen::VectorXd::Constant(action_dim, spec.min_sigma));
   MlpSpec mlp{{state_dim + command_dim + (spec.pooled ? num_operators + 1 : 0)},
               spec.activation};
   mlp.widths.insert(mlp.widths.end(), spec.hidden.begin(), spec.hidden.end());
-  mlp.widths.push_back(action_dim);
+  mlp.widths.push_back(is_gaussian() ? action_dim : head.raw_dim());
   const int count = spec.pooled ? 1 : num_operators;
   for (int k = 0; k < count; ++k) networks_.emplace_back(mlp, 0, rng);
+  if (!is_gaussian()) heads_.assign(count, head);
   noise_.assign(num_operators + (spec.pooled ? 1 : 0),
                 DiagonalGaussian(Eigen::VectorXd::Ones(action_dim)));
 }
@@ -44,6 +49,19 @@ void HabitModel::CheckOperator(const char* function, int operator_id) const {
 int HabitModel::NetworkIndex(int operator_id) const {
   CheckOperator("HabitModel::NetworkIndex", operator_id);
   return pooled() ? 0 : operator_id;
+}
+
+void HabitModel::set_mixture_head(int index, MixtureHead head) {
+  constexpr const char* kFunction = "HabitModel::set_mixture_head";
+  if (is_gaussian()) hpn::internal::ThrowInvalidArgument(kFunction, "a Gaussian habit model has no mixture head.");
+  hpn::internal::CheckInRange(kFunction, "index", index, 0, num_networks() - 1);
+  hpn::internal::CheckSizeMatch(kFunction, "head.raw_dim()", head.raw_dim(), "the network's output_dim()",
+                                networks_[index].output_dim());
+  heads_[index] = std::move(head);
+}
+
+double HabitModel::LogDensityBound(int operator_id) const {
+  return is_gaussian() ? noise(operator_id).log_normalizer() : heads_[NetworkIndex(operator_id)].LogDensityBound();
 }
 
 const DiagonalGaussian& HabitModel::noise(int operator_id) const {
@@ -92,7 +110,9 @@ Eigen::VectorXd HabitModel::OperatorCode(int operator_id) const {
 
 Eigen::MatrixXd HabitModel::PredictBatch(int operator_id, const Eigen::MatrixXd& states,
                                          const Eigen::MatrixXd& commands) const {
-  return networks_[NetworkIndex(operator_id)].PredictBatch(Inputs(operator_id, states, commands));
+  const int index = NetworkIndex(operator_id);
+  const Eigen::MatrixXd y = networks_[index].PredictBatch(Inputs(operator_id, states, commands));
+  return is_gaussian() ? y : heads_[index].MeanBlock(y);
 }
 
 Eigen::VectorXd HabitModel::LogLikelihood(int operator_id, const Eigen::MatrixXd& states,
@@ -104,7 +124,9 @@ Eigen::VectorXd HabitModel::LogLikelihood(int operator_id, const Eigen::MatrixXd
   hpn::internal::CheckAllFinite(kFunction, "states", states);
   hpn::internal::CheckAllFinite(kFunction, "commands", commands);
   hpn::internal::CheckAllFinite(kFunction, "actions", actions);
-  return noise(operator_id).LogLikelihood(PredictBatch(operator_id, states, commands) - actions);
+  if (is_gaussian()) return noise(operator_id).LogLikelihood(PredictBatch(operator_id, states, commands) - actions);
+  const int index = NetworkIndex(operator_id);
+  return heads_[index].LogDensityBlock(networks_[index].PredictBatch(Inputs(operator_id, states, commands)), actions);
 }
 
 }  // namespace hpn::models

@@ -213,18 +213,28 @@ Json HabitModelToJson(const HabitModel& model, const Json& training) {
   for (int i = 0; i < model.num_networks(); ++i) networks.push_back(NetworkToJson(model.network(i)));
   for (int k = 0; k < model.num_operators(); ++k) sigma.push_back(ToVector(model.noise(k).sigma()));
   if (model.pooled()) sigma.push_back(ToVector(model.noise(HabitModel::kAnyOperator).sigma()));
-  return {{"hpn_model", "habit"},
-                  {"format_version", kModelFormatVersion},
-                  {"pooled", model.pooled()},
-                  {"hidden", model.spec().hidden},
-                  {"activation", ToString(model.spec().activation)},
-                  {"state_dim", model.state_dim()},
-                  {"command_dim", model.command_dim()},
-                  {"action_dim", model.action_dim()},
-                  {"num_operators", model.num_operators()},
-                  {"networks", networks},
-                  {"noise_sigma", sigma},
-                  {"training", training}};
+  Json j = {{"hpn_model", "habit"},
+            {"format_version", kModelFormatVersion},
+            {"pooled", model.pooled()},
+            {"density", ToString(model.density())},
+            {"hidden", model.spec().hidden},
+            {"activation", ToString(model.spec().activation)},
+            {"state_dim", model.state_dim()},
+            {"command_dim", model.command_dim()},
+            {"action_dim", model.action_dim()},
+            {"num_operators", model.num_operators()},
+            {"networks", networks},
+            {"noise_sigma", sigma},
+            {"training", training}};
+  if (!model.is_gaussian()) {
+    // The floors in the actions' units, one list per network (training sets them).
+    Json floors = Json::array();
+    for (int i = 0; i < model.num_networks(); ++i) floors.push_back(ToVector(model.mixture_head(i).min_sigma()));
+    j["components"] = model.spec().components;
+    j["min_sigma"] = model.spec().min_sigma;
+    j["component_min_sigma"] = floors;
+  }
+  return j;
 }
 
 void SaveHabitModel(const HabitModel& model, const Json& training, const std::filesystem::path& path) {
@@ -249,6 +259,20 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
   const int du = GetDimension(j, "command_dim", source);
   const int da = GetDimension(j, "action_dim", source);
   const int k = GetDimension(j, "num_operators", source);
+  if (j.contains("density")) {  // files written before mixtures are Gaussian
+    try {
+      spec.density = ParseHabitDensity(GetJsonField<std::string>(j, "density", source));
+    } catch (const std::invalid_argument& e) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source, "density"}, e.what());
+    }
+  }
+  int64_t output_dim = da;
+  if (spec.density == HabitDensity::kMixture) {
+    spec.components = static_cast<int>(GetInteger(j, "components", 1, 1024, source));
+    spec.min_sigma = GetJsonField<double>(j, "min_sigma", source);
+    CheckScales(Eigen::VectorXd::Constant(1, spec.min_sigma), source, "min_sigma");
+    output_dim = int64_t{spec.components} * (1 + 2 * int64_t{da});
+  }
   // Counts are checked against the file's arrays before HabitModel allocates per operator.
   const auto networks = GetJsonField<Json>(j, "networks", source);
   const int64_t num_networks = spec.pooled ? 1 : k;
@@ -267,7 +291,7 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
   std::vector<RegressionNetwork> loaded;
   for (int64_t i = 0; i < num_networks; ++i) {
     const std::string field = "networks[" + std::to_string(i) + "]";
-    loaded.push_back(NetworkFromJson(networks[i], input_dim, da, source, field));
+    loaded.push_back(NetworkFromJson(networks[i], input_dim, output_dim, source, field));
     CheckHidden(spec.hidden, loaded.back(), source, field);
   }
   std::vector<DiagonalGaussian> noise;
@@ -277,10 +301,51 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
   std::mt19937_64 unused(0);
   HabitModel model(dz, du, da, k, spec, unused);
   for (int i = 0; i < num_networks; ++i) model.mutable_network(i) = std::move(loaded[i]);
+  if (!model.is_gaussian()) {
+    const auto floors = GetJsonField<Json>(j, "component_min_sigma", source);
+    if (!floors.is_array() || static_cast<int64_t>(floors.size()) != num_networks) {
+      throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "component_min_sigma"},
+                         "expected " + std::to_string(num_networks) + " lists of floors");
+    }
+    for (int i = 0; i < num_networks; ++i) {
+      const std::string field = "component_min_sigma[" + std::to_string(i) + "]";
+      Eigen::VectorXd floor = NoiseFromJson(floors[i], da, source, field).sigma();  // finite, positive, bounded
+      model.set_mixture_head(i, MixtureHead(spec.components, std::move(floor)));
+    }
+  }
   for (int i = 0; i < num_sigmas; ++i) {
     model.set_noise(i == k ? HabitModel::kAnyOperator : i, std::move(noise[i]));
   }
   return model;
+}
+
+void SaveStateDensity(const StateDensity& density, const Json& training, const std::filesystem::path& path) {
+  WriteJsonReport({{"hpn_model", "state_prior"},
+                   {"format_version", kModelFormatVersion},
+                   {"density", "mixture"},
+                   {"state_dim", density.dim()},
+                   {"components", density.components()},
+                   {"component_min_sigma", ToVector(density.head().min_sigma())},
+                   {"parameters", ToVector(density.parameters())},
+                   {"training", training}},
+                  path);
+}
+
+StateDensity LoadStateDensity(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  const Json j = ReadModelFile(path, "state_prior");
+  const int dz = GetDimension(j, "state_dim", source);
+  const int components = static_cast<int>(GetInteger(j, "components", 1, 1024, source));
+  if (GetJsonField<std::string>(j, "density", source) != "mixture") {
+    throw DatasetError(DatasetErrorKind::kCorrupted, {source, "density"}, "must be \"mixture\"");
+  }
+  Eigen::VectorXd floor = NoiseFromJson(GetJsonField<Json>(j, "component_min_sigma", source), dz, source,
+                                        "component_min_sigma")
+                              .sigma();  // finite, positive, bounded
+  const MixtureHead head(components, std::move(floor));
+  Eigen::VectorXd y = GetVector(j, "parameters", head.raw_dim(), source, "");
+  CheckMagnitudes(y, kMaxMean, "log-weights, means and log-scales in the states' units", source, "parameters");
+  return StateDensity(head, std::move(y));
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #include "hpn/models/model_training.h"
 
 #include "hpn/internal/check.h"
+#include "hpn/models/mixture_objective.h"
 #include "hpn/rng.h"
 #include "hpn/split.h"
 
@@ -117,14 +118,28 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
                     DiagonalGaussian::FitToResiduals(model.PredictBatch(operator_id, c.states, c.commands) - c.actions));
   };
 
+  // Network `index` fitted to (x, actions): by least squares around its mean for a Gaussian
+  // habit, by maximum likelihood for a mixture.
+  auto train_network = [&](int index, const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
+                           const Eigen::MatrixXd& xv, const Eigen::MatrixXd& validation_actions,
+                           const TrainOptions& options) {
+    if (model.is_gaussian()) {
+      return TrainRegression(&model.mutable_network(index), x, actions, xv, validation_actions, dz + du, {}, options);
+    }
+    MixtureHead head = model.mixture_head(index);
+    const TrainSummary summary = TrainMixture(&model.mutable_network(index), &head, spec.min_sigma, x, actions, xv,
+                                              validation_actions, dz + du, options);
+    model.set_mixture_head(index, std::move(head));
+    return summary;
+  };
+
   if (spec.pooled) {
     const TrainValidation split = SplitEpisodesPerOperator(data, training.train);
     std::mt19937_64 draw(DeriveSeed(training.train.seed, 3));
     const Eigen::MatrixXd x = inputs_of(split.train, training.any_operator_fraction, draw);
     const Eigen::MatrixXd xv =
         split.validation.size() ? inputs_of(split.validation, 0.0, draw) : Eigen::MatrixXd();
-    fit.summaries.push_back(TrainRegression(&model.mutable_network(0), x, split.train.actions, xv,
-                                            split.validation.actions, dz + du, {}, training.train));
+    fit.summaries.push_back(train_network(0, x, split.train.actions, xv, split.validation.actions, training.train));
     const TransitionTable& c = split.validation.size() ? split.validation : split.train;
     for (int k = 0; k < m.num_operators(); ++k) {
       std::vector<int64_t> columns;
@@ -151,8 +166,7 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
     const Eigen::MatrixXd xv = split.validation.size()
                                    ? model.Inputs(k, split.validation.states, split.validation.commands)
                                    : Eigen::MatrixXd();
-    fit.summaries.push_back(TrainRegression(&model.mutable_network(k), x, split.train.actions, xv,
-                                            split.validation.actions, dz + du, {}, options));
+    fit.summaries.push_back(train_network(k, x, split.train.actions, xv, split.validation.actions, options));
     fit_noise(k, split.validation.size() ? split.validation : split.train);
   }
   return fit;

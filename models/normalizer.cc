@@ -25,4 +25,14 @@ Normalizer Normalizer::Fit(const Eigen::MatrixXd& samples, double min_scale) {
   return n;
 }
 
+Normalizer Normalizer::FitLeading(const Eigen::MatrixXd& samples, int leading) {
+  hpn::internal::CheckInRange("Normalizer::FitLeading", "leading", leading, 0, static_cast<int>(samples.rows()));
+  Normalizer n = Identity(static_cast<int>(samples.rows()));
+  if (leading == 0) return n;
+  const Normalizer fitted = Fit(samples.topRows(leading));
+  n.mean.head(leading) = fitted.mean;
+  n.scale.head(leading) = fitted.scale;
+  return n;
+}
+
 }  // namespace hpn::models

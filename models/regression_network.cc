@@ -30,10 +30,7 @@ void RegressionNetwork::FitNormalizers(const Eigen::MatrixXd& inputs,
                                 inputs.rows(), "input_dim()", input_dim());
   hpn::internal::CheckSizeMatch("RegressionNetwork::FitNormalizers", "targets.cols()",
                                 targets.cols(), "inputs.cols()", inputs.cols());
-  Normalizer input = Normalizer::Identity(input_dim());
-  const Normalizer fitted = Normalizer::Fit(inputs.topRows(num_normalized));
-  input.mean.head(num_normalized) = fitted.mean;
-  input.scale.head(num_normalized) = fitted.scale;
+  Normalizer input = Normalizer::FitLeading(inputs, num_normalized);
   Eigen::MatrixXd net_targets = targets;
   net_targets.topRows(skip_dim_) -= inputs.topRows(skip_dim_);
   set_normalizers(std::move(input), Normalizer::Fit(net_targets));

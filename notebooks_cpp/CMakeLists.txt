@@ -20,7 +20,7 @@ hpn_notebook(hello_posterior)
 add_test(NAME notebook_hello_posterior COMMAND hello_posterior --out ${CMAKE_CURRENT_BINARY_DIR}/hello_posterior_report)
 set_tests_properties(notebook_hello_posterior PROPERTIES LABELS notebook)
 
-set(HPN_NOTEBOOKS interventions multistep pixel_nuisance pixel_multistep pixel_adaptation pixel_scoring flow_toys louo cross_task matched_state fingerprint reverse_scoring low_shot_adaptation corrupted_adaptation flow_physics hinge_sweep command_interface stack_kernel stack_closed_loop host_boundary ladder)
+set(HPN_NOTEBOOKS interventions multistep pixel_nuisance pixel_multistep pixel_adaptation pixel_scoring flow_toys louo cross_task matched_state fingerprint reverse_scoring low_shot_adaptation corrupted_adaptation flow_physics hinge_sweep command_interface stack_kernel stack_closed_loop host_boundary habit_densities ladder)
 foreach(notebook ${HPN_NOTEBOOKS})
   hpn_notebook(${notebook})
 endforeach()
@@ -28,9 +28,10 @@ set(HPN_NOTEBOOKS ${HPN_NOTEBOOKS} PARENT_SCOPE)
 # The list `make notebooks` runs, one name per line.
 string(REPLACE ";" "\n" HPN_NOTEBOOK_LINES "${HPN_NOTEBOOKS}")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/notebooks.txt "${HPN_NOTEBOOK_LINES}\n")
-# The ladder's studies that draw an arm7 world: `make notebooks` runs them on every
-# --world too (hpn/studies/outcomes.h, LadderReadouts: the rungs not world_free).
+# The ladder's studies that draw an arm7 world (hpn/studies/outcomes.h, LadderReadouts:
+# the rungs not world_free) and habit_densities: `make notebooks` runs them on every
+# --world too.
 set(HPN_WORLD_NOTEBOOKS interventions multistep louo cross_task matched_state fingerprint reverse_scoring
-    low_shot_adaptation corrupted_adaptation command_interface hinge_sweep flow_physics)
+    low_shot_adaptation corrupted_adaptation command_interface hinge_sweep flow_physics habit_densities)
 string(REPLACE ";" "\n" HPN_WORLD_NOTEBOOK_LINES "${HPN_WORLD_NOTEBOOKS}")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/world_notebooks.txt "${HPN_WORLD_NOTEBOOK_LINES}\n")

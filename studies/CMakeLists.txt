@@ -4,6 +4,7 @@
 add_library(hpn_studies
   adaptation_studies.cc
   cross_task_study.cc
+  habit_density_study.cc
   matched_state_study.cc
   outcomes.cc
   flow_studies.cc

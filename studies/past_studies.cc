@@ -22,6 +22,7 @@ void PastStudyOptions::Validate() const {
 
 nlohmann::json PastStudyOptions::ToJson() const {
   return {{"trials", trials}, {"map", map}, {"feasible", feasible}, {"prior_sigma", prior_sigma},
+          {"state_prior", state_prior != nullptr ? "mixture" : "gaussian around z'"},
           {"feasible_probability", feasible_probability}, {"ceres", ceres.ToJson()}, {"ipopt", ipopt.ToJson()},
           {"seed", seed}};
 }
@@ -82,7 +83,12 @@ nlohmann::json RunPastStudy(inference::DynamicsView dynamics, inference::HabitsV
     // Start from "no motion": the past at z' with zero action.
     const Eigen::VectorXd a0 = Eigen::VectorXd::Zero(dynamics.action_dim());
     inference::PastProblem problem(dynamics, next);
-    problem.WithHabit(habits, k, u).WithStatePrior(next, options.prior_sigma);
+    problem.WithHabit(habits, k, u);
+    if (options.state_prior != nullptr) {
+      problem.WithStateDensity(*options.state_prior);
+    } else {
+      problem.WithStatePrior(next, options.prior_sigma);
+    }
     if (options.map) {
       const inference::SolvedPast p = inference::SolvePast(problem, next, a0, options.ceres);
       map_converged += p.summary.converged();

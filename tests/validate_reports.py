@@ -67,6 +67,13 @@ def run_tool(tool, out):
     r = lambda name: str(out / f"{name}.json")
     hpn("score", "--data", d, "--dynamics", f, "--habits", g, "--pooled-habits", p, "--candidates", "8",
         "--trials", "6", "--seeds", "0,1", "--out", r("score"))
+    # Mixture habits and a state prior: a score report that names them.
+    gm, sp = str(out / "gm.json"), str(out / "sp.json")
+    hpn("train", "habit", "--density", "mixture", "--components", "2", "--data", d, "--hidden", "8", "--epochs", "3",
+        "--out", gm)
+    hpn("train", "state-prior", "--data", d, "--components", "2", "--out", sp)
+    hpn("score", "--data", d, "--dynamics", f, "--habits", gm, "--pooled-habits", p, "--state-prior", sp,
+        "--candidates", "8", "--trials", "6", "--seeds", "0,1", "--out", r("score_mixture"))
     hpn("intervene", "--data", d, "--dynamics", f, "--seeds", "0,1", "--spread", "--out", r("intervene"))
     hpn("multistep", "--data", d, "--dynamics", f, "--horizons", "1,2", "--windows", "5", "--out", r("multistep"))
     hpn("louo", "--data", d, "--hidden", "8", "--epochs", "2", "--seeds", "0,1", "--out", r("louo"))
@@ -109,7 +116,7 @@ def main(argv):
     schemas = load_schemas(schema_dir)
     with tempfile.TemporaryDirectory() as tmp:
         if argv[2] == "--run":
-            reports = [p for p in run_tool(argv[3], pathlib.Path(tmp)) if p.name not in ("f.json", "g.json", "p.json", "sf.json", "si.json", "pm.json")]
+            reports = [p for p in run_tool(argv[3], pathlib.Path(tmp)) if p.name not in ("f.json", "g.json", "p.json", "gm.json", "sp.json", "sf.json", "si.json", "pm.json")]
             kinds = {json.loads(p.read_text())["hpn_format"] for p in reports}
             print(f"the tool wrote {len(reports)} reports of {len(kinds)} kinds")
         else:

@@ -90,12 +90,16 @@ PyDynamics TrainDynamics(const PyDataset& data, std::optional<std::string> model
   return {fit.model, std::move(record)};
 }
 
-PyHabits TrainHabit(const PyDataset& data, bool pooled, std::optional<std::vector<int>> hidden,
+PyHabits TrainHabit(const PyDataset& data, bool pooled, const std::string& density, std::optional<int> components,
+                    std::optional<double> min_sigma, std::optional<std::vector<int>> hidden,
                     std::optional<std::string> activation, std::optional<uint64_t> seed, std::optional<int> epochs,
                     std::optional<int> batch_size, std::optional<double> lr, std::optional<double> validation,
                     std::optional<int> patience, bool quiet) {
   models::HabitSpec spec;
   spec.pooled = pooled;
+  spec.density = models::ParseHabitDensity(density);
+  SetIfGiven(spec.components, components);
+  SetIfGiven(spec.min_sigma, min_sigma);
   SetIfGiven(spec.hidden, hidden);
   if (activation) spec.activation = models::ParseActivation(*activation);
   models::HabitTraining training;
@@ -219,8 +223,9 @@ void BindModels(py::module_& m) {
       });
 
   py::class_<PyHabits>(m, "HabitModel",
-                       "Per-operator (or pooled) habit models g_k: a ~ N(g_k(z, u), diag(noise_sigma(k)^2)). An "
-                       "operator is an int in 0..K-1, or 'any' for a pooled model's pooled prior.")
+                       "Per-operator (or pooled) habit models p(a | z, u, k): Gaussian, a ~ N(g_k(z, u), "
+                       "diag(noise_sigma(k)^2)), or a mixture of Gaussians (density 'mixture'; predict gives its mean). "
+                       "An operator is an int in 0..K-1, or 'any' for a pooled model's pooled prior.")
       .def_static("load", [](const std::filesystem::path& path) {
             py::gil_scoped_release release;
             return PyHabits{models::LoadHabitModel(path), models::LoadModelTraining(path)};
@@ -239,6 +244,7 @@ void BindModels(py::module_& m) {
       .def_property_readonly("action_dim", [](const PyHabits& g) { return g.model.action_dim(); })
       .def_property_readonly("num_operators", [](const PyHabits& g) { return g.model.num_operators(); })
       .def_property_readonly("pooled", [](const PyHabits& g) { return g.model.pooled(); })
+      .def_property_readonly("density", [](const PyHabits& g) { return std::string(models::ToString(g.model.density())); })
       .def_property_readonly("training", [](const PyHabits& g) { return ToPython(g.training); })
       .def("noise_sigma", [](const PyHabits& g, const py::object& op) { return Vector(g.model.noise(OperatorArgument(op)).sigma()); },
            py::arg("operator"))
@@ -268,7 +274,7 @@ void BindModels(py::module_& m) {
             }
             return Rows(l);
           }, py::arg("states"), py::arg("commands"), py::arg("actions"), py::arg("operator") = py::none(),
-           "log N(a; g_k(z, u), S_k) per row, constants kept: (N,) for one operator, (N, K) for all (operator=None)")
+           "log p(a | z, u, k) per row (the model's density), constants kept: (N,) for one operator, (N, K) for all (operator=None)")
       .def("fit_noise", [](const PyHabits& g, const DoubleArray& states, const DoubleArray& commands,
                            const DoubleArray& actions, const py::object& op) {
             const int k = OperatorArgument(op);
@@ -368,10 +374,12 @@ void BindModels(py::module_& m) {
         "validation, patience), the same defaults, the same model for the same seed; a progress bar on stderr "
         "unless quiet.");
   m.def("train_habit", &TrainHabit, py::arg("data"), py::kw_only(), py::arg("pooled") = false,
+        py::arg("density") = "gaussian", py::arg("components") = none, py::arg("min_sigma") = none,
         py::arg("hidden") = none, py::arg("activation") = none, py::arg("seed") = none, py::arg("epochs") = none,
         py::arg("batch_size") = none, py::arg("lr") = none, py::arg("validation") = none,
         py::arg("patience") = none, py::arg("quiet") = false,
-        "Trains per-operator (or pooled) habit models as hpn train habit does (same options and defaults).");
+        "Trains per-operator (or pooled) habit models as hpn train habit does (same options and defaults; density "
+        "gaussian|mixture, components and min_sigma for a mixture).");
 }
 
 }  // namespace hpn::python

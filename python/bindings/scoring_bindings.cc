@@ -11,6 +11,7 @@
 
 #include "hpn/inference/candidates.h"
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/models/model_io.h"
 #include "hpn/studies/posterior_metrics.h"
 #include "hpn/studies/progress_bars.h"
 #include "hpn/studies/reverse_scoring_study.h"
@@ -37,7 +38,13 @@ py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabi
                  const std::optional<PyHabits>& pooled, const std::map<std::string, std::string>& sources,
                  const std::vector<uint64_t>& seeds, const std::vector<std::string>& given, bool quiet) {
   studies::IntervalOptions intervals;
-  const inference::ReverseScoringOptions options = ScoringOptions(given, &intervals);
+  inference::ReverseScoringOptions options = ScoringOptions(given, &intervals);
+  const auto prior_path = sources.find("state_prior");
+  std::optional<models::StateDensity> state_prior;
+  if (prior_path != sources.end() && !prior_path->second.empty()) {
+    state_prior = models::LoadStateDensity(prior_path->second);
+    options.state_prior = &*state_prior;
+  }
   nlohmann::json report;
   {
     py::gil_scoped_release release;
@@ -54,6 +61,8 @@ py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabi
     config[key] = it == sources.end() ? std::string() : it->second;
   }
   config["physics"] = "gaussian";
+  cli::RecordScoringModels(config, habits.model, pooled ? &pooled->model : nullptr,
+                           prior_path == sources.end() ? std::string() : prior_path->second);
   return ToPython(report);
 }
 

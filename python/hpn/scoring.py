@@ -23,11 +23,12 @@ def _load(value, kind):
     return value, "<memory>"
 
 
-def score(data, dynamics, habits, *, pooled_habits=None, seeds=(0,), quiet=False, **options):
+def score(data, dynamics, habits, *, pooled_habits=None, state_prior=None, seeds=(0,), quiet=False, **options):
     """Scores candidate pasts of ``data``'s transitions with f and g, as ``hpn score``.
 
     data, dynamics, habits and pooled_habits are hpn objects (Dataset, DynamicsModel,
-    HabitModel) or paths to their files. ``options`` are hpn score's scoring flags as
+    HabitModel) or paths to their files; state_prior is the path of a state prior file
+    (``hpn train state-prior``), or None for a uniform one. ``options`` are hpn score's scoring flags as
     keyword arguments, dashes as underscores, parsed by the CLI's own flag table with its
     defaults: candidates, generators (a comma list or a sequence), trials, lam
     (``--lambda``), precision, chunk, ambiguity_scale, other_operator_draws, map_lambda,
@@ -43,7 +44,7 @@ def score(data, dynamics, habits, *, pooled_habits=None, seeds=(0,), quiet=False
     if pooled_habits is not None:
         pooled_habits, pooled_path = _load(pooled_habits, "habits")
     sources = {"data": data_path, "dynamics": dynamics_path, "habits": habits_path,
-               "pooled_habits": pooled_path}
+               "pooled_habits": pooled_path, "state_prior": "" if state_prior is None else os.fspath(state_prior)}
     report = _hpn._score(data, dynamics, habits, pooled_habits, sources, list(seeds), _options(options), quiet)
     for text in report.get("warnings", []):
         warnings.warn(f"hpn.score: {text}", RuntimeWarning, stacklevel=2)  # the calibration guard

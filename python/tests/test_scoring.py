@@ -191,3 +191,32 @@ def test_calibration_guard_warns_below_its_threshold(world, trained, tool, tmp_p
                          capture_output=True, text=True, check=True)
     lines = [line for line in run.stderr.splitlines() if line]
     assert len(lines) == 1 and lines[0].startswith("hpn score: warning: physics_calibration is")
+
+
+def test_mixture_habits_and_a_state_prior_score_as_the_cli(world, trained, tool, tmp_path):
+    """hpn.train_habit(density="mixture") is the CLI's model; hpn.score with it and a state
+    prior (hpn train state-prior) gives the CLI's report, which names both."""
+    train, test = world
+    f, _, _ = trained
+    hpn.write_dataset(train, tmp_path / "train.h5")
+    hpn.write_dataset(test, tmp_path / "test.h5")
+    f.save(tmp_path / "f.json")
+    subprocess.run([tool, "train", "habit", "--data", str(tmp_path / "train.h5"), "--density", "mixture",
+                    "--components", "2", "--hidden", "16", "--epochs", "4", "--seed", "1",
+                    "--out", str(tmp_path / "g.json"), "-q"], check=True)
+    subprocess.run([tool, "train", "state-prior", "--data", str(tmp_path / "train.h5"), "--components", "3",
+                    "--out", str(tmp_path / "prior.json"), "-q"], check=True)
+    g = hpn.train_habit(train, density="mixture", components=2, hidden=[16], epochs=4, seed=1, quiet=True)
+    assert g.density == "mixture"
+    assert g.to_dict()["networks"] == json.loads((tmp_path / "g.json").read_text())["networks"]
+    l = g.log_likelihood(test.states, test.commands, test.actions)
+    assert l.shape == (len(test.states), g.num_operators) and np.isfinite(l).all()
+    files = [str(tmp_path / name) for name in ("test.h5", "f.json", "g.json")]
+    subprocess.run([tool, "score", "--data", files[0], "--dynamics", files[1], "--habits", files[2],
+                    "--state-prior", str(tmp_path / "prior.json"), "--candidates", "6", "--trials", "30",
+                    "--out", str(tmp_path / "cli.json"), "-q"], check=True)
+    cli = json.loads((tmp_path / "cli.json").read_text())
+    mine = hpn.score(*files, state_prior=tmp_path / "prior.json", candidates=6, trials=30, quiet=True)
+    assert cli["config"]["habit_density"] == mine["config"]["habit_density"] == "mixture"
+    assert cli["config"]["state_prior"] == mine["config"]["state_prior"] == "mixture"
+    assert mine["mass_gt"] == cli["mass_gt"] and mine["win_rate"] == cli["win_rate"]

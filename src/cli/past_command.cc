@@ -1,6 +1,7 @@
 // hpn past --data D --dynamics F --habits G --map|--feasible [--trials N] --out report.json
 // (RunPastStudy): MAP pasts with Ceres and habit-likely pasts inside F with Ipopt.
 #include <cstdio>
+#include <optional>
 
 #include "commands.h"
 #include "flags.h"
@@ -12,7 +13,7 @@
 namespace hpn::cli {
 
 int RunPast(const Args& args) {
-  std::string data_path, dynamics_path, habits_path, out;
+  std::string data_path, dynamics_path, habits_path, out, state_prior_path;
   studies::PastStudyOptions study;
   Flags flags("past", "--data D --dynamics F --habits G --map|--feasible --out R");
   flags.Required("data", &data_path, "dataset with the target transitions")
@@ -22,6 +23,7 @@ int RunPast(const Args& args) {
       .Switch("feasible", "solve the habit-likely past inside the feasible set with Ipopt")
       .Add("trials", &study.trials, "target transitions")
       .Add("prior-sigma", &study.prior_sigma, "state prior scale around z'")
+      .Optional("state-prior", &state_prior_path, "a learned state prior p(z) (hpn train state-prior) instead")
       .Add("seed", &study.seed, "seed of the target draw")
       .Required("out", &out, "report to write (JSON; - for standard output)")
       .Switch("quiet,q", "no progress bar or summary");
@@ -38,11 +40,18 @@ int RunPast(const Args& args) {
   const models::HabitModel g = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPerOperator);
   CheckFits(flags, f, "dynamics", data, "data");
   CheckFits(flags, g, "habits", data, "data");
+  std::optional<models::StateDensity> state_prior;
+  if (flags.Given("state-prior")) {
+    state_prior = models::LoadStateDensity(state_prior_path);
+    if (state_prior->dim() != data.metadata.state.size()) flags.Fail("--state-prior's dimension disagrees with --data");
+    study.state_prior = &*state_prior;
+  }
   studies::ProgressBars bars(!quiet);
   nlohmann::json report = studies::RunPastStudy(f, g, data, study, bars.Context("past"));
   report["config"]["data"] = data_path;
   report["config"]["dynamics"] = dynamics_path;
   report["config"]["habits"] = habits_path;
+  report["config"]["state_prior_model"] = state_prior_path;
   WriteJsonReport(report, out);
   if (!quiet) {
     std::FILE* summary = Flags::SummaryStream(out);

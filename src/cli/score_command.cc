@@ -17,7 +17,7 @@ namespace hpn::cli {
 
 int RunScore(const Args& args) {
   std::string data_path, dynamics_path, habits_path, pooled_path, generators = kDefaultGenerators, out,
-      trials_csv, precision = "float64", physics = "gaussian", flow_path;
+      trials_csv, precision = "float64", physics = "gaussian", flow_path, state_prior_path;
   double flow_rtol = 1e-4;
   SeedsFlags seeds_flags("0");
   inference::ReverseScoringOptions scoring;
@@ -33,6 +33,9 @@ int RunScore(const Args& args) {
       .Add("physics", &physics, "physics factor: gaussian (f's noise model) or flow (log p(z' | z, a) of --flow)")
       .Optional("flow", &flow_path, "physics flow model (hpn flow train --data ...), for --physics flow")
       .Add("flow-rtol", &flow_rtol, "CVODE tolerances of the flow's density solve", "rtol")
+      .Optional("state-prior", &state_prior_path,
+                "state prior p(z) (hpn train state-prior): l_prior joins every prior's log joint and the map "
+                "generator's objective (default: none, uniform)")
       .Required("out", &out, "report to write (JSON; - for standard output)")
       .Optional("trials-csv", &trials_csv, "also write one CSV row per trial")
       .Switch("quiet,q", "no progress bar or table");
@@ -60,6 +63,15 @@ int RunScore(const Args& args) {
     CheckFits(flags, *pooled, "pooled-habits", data, "data");
   }
   for (const std::string& path : {dynamics_path, habits_path}) WarnIfTrainedElsewhere(path, data);
+  std::optional<models::StateDensity> state_prior;
+  if (flags.Given("state-prior")) {
+    state_prior = models::LoadStateDensity(state_prior_path);
+    if (state_prior->dim() != data.metadata.state.size()) {
+      flags.Fail("--state-prior is a density over " + std::to_string(state_prior->dim()) + " states, but --data has " +
+                 std::to_string(data.metadata.state.size()));
+    }
+    scoring.state_prior = &*state_prior;
+  }
   std::optional<models::FlowModel> flow;
   if (physics == "flow") {
     flow = LoadFlowFlag(flags, "flow", flow_path);
@@ -83,6 +95,7 @@ int RunScore(const Args& args) {
   config["dynamics"] = dynamics_path;
   config["habits"] = habits_path;
   config["pooled_habits"] = pooled_path;
+  RecordScoringModels(config, g, pooled ? &*pooled : nullptr, state_prior_path);
   config["physics"] = physics;
   if (flow) config["flow"] = flow_path;
   WriteJsonReport(result.report, out);

@@ -9,6 +9,7 @@
 
 #include "flags.h"
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/models/habit_model.h"
 #include "hpn/studies/scoring_intervals.h"
 
 namespace hpn::cli {
@@ -90,6 +91,15 @@ inline void ParseScoringOptions(const Args& args, inference::ReverseScoringOptio
   flags.Parse(args);
   ApplyBatchFlags(flags, options, precision);
   ApplyScoringFlags(flags, options, generators, intervals);
+}
+
+// What a scoring report's config says of its habit models and state prior (hpn score
+// and the Python module's hpn.score write the same keys).
+inline void RecordScoringModels(nlohmann::json& config, const models::HabitModel& habits,
+                                const models::HabitModel* pooled, const std::string& state_prior_path) {
+  config["habit_density"] = models::ToString(habits.density());
+  if (pooled != nullptr) config["pooled_habit_density"] = models::ToString(pooled->density());
+  config["state_prior_model"] = state_prior_path;
 }
 
 }  // namespace hpn::cli

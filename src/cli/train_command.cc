@@ -1,9 +1,10 @@
-// hpn train dynamics|habit --data D ... --seed S --out FILE
+// hpn train dynamics|habit|state-prior --data D ... --seed S --out FILE
 #include <cstdio>
 #include <iostream>
 
 #include "commands.h"
 #include "flags.h"
+#include "hpn/internal/check.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
 #include "hpn/progress.h"
@@ -69,21 +70,27 @@ int TrainDynamics(const Args& args) {
 }
 
 int TrainHabit(const Args& args) {
-  std::string data_path, out, hidden = "64,64", activation = "tanh";
+  std::string data_path, out, hidden = "64,64", activation = "tanh", density = "gaussian";
   models::HabitTraining training;
-  Flags flags("train habit", "--data D [--pooled] --seed S --out F [options]");
+  models::HabitSpec spec;
+  Flags flags("train habit", "--data D [--pooled] [--density gaussian|mixture] --seed S --out F [options]");
   flags.Required("data", &data_path, "dataset (.h5 or .csv)")
       .Switch("pooled", "one network for all operators, with an operator embedding")
+      .Add("density", &density, "the habit's density p(a | z, u, k): gaussian (one mode) or mixture (C modes)")
+      .Add("components", &spec.components, "mixture: number of Gaussian components C")
+      .Add("min-sigma", &spec.min_sigma, "mixture: each component's scale floor, in standard deviations of the actions")
       .Add("hidden", &hidden, "hidden widths")
       .Add("activation", &activation, "tanh, relu, silu or selu")
       .Required("out", &out, "model file to write (JSON)");
   AddTrainingFlags(flags, &training.train);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
-  models::HabitSpec spec;
   spec.pooled = flags.Given("pooled");
   spec.hidden = ParseWidths(flags, "hidden", hidden);
   flags.Check([&] {
+    spec.density = models::ParseHabitDensity(density);
+    hpn::internal::CheckPositive("train habit", "--components", spec.components);
+    hpn::internal::CheckPositive("train habit", "--min-sigma", spec.min_sigma);
     spec.activation = models::ParseActivation(activation);
     training.train.Validate();
   });
@@ -109,8 +116,39 @@ int TrainHabit(const Args& args) {
   record["summaries"] = summaries;
   models::SaveHabitModel(fit.model, record, out);
   if (!quiet) {
-    std::fprintf(Flags::SummaryStream(out), "trained %s habit model%s for %d operators; wrote %s\n", spec.pooled ? "a pooled" : "a per-operator",
-                spec.pooled ? "" : "s", data.metadata.num_operators(), out.c_str());
+    std::fprintf(Flags::SummaryStream(out), "trained %s %s habit model%s for %d operators; wrote %s\n",
+                 spec.pooled ? "a pooled" : "a per-operator", models::ToString(spec.density), spec.pooled ? "" : "s",
+                 data.metadata.num_operators(), out.c_str());
+  }
+  return 0;
+}
+
+// The state prior p(z): a mixture over the corpus' states, by expectation maximisation.
+int TrainStatePrior(const Args& args) {
+  std::string data_path, out;
+  models::StateDensityOptions options;
+  Flags flags("train state-prior", "--data D [--components C] --seed S --out F");
+  flags.Required("data", &data_path, "dataset (.h5 or .csv) whose states the prior describes")
+      .Add("components", &options.components, "number of Gaussian components")
+      .Add("min-sigma", &options.min_sigma, "each component's scale floor, in standard deviations of the states")
+      .Add("iterations", &options.max_iterations, "at most this many EM iterations", "max_iterations")
+      .Add("seed", &options.seed, "seed of the k-means++ initial means")
+      .Switch("quiet,q", "print nothing on success")
+      .Required("out", &out, "model file to write (JSON)");
+  if (!flags.Parse(args)) return 0;
+  flags.Check([&] { options.Validate(); });
+  flags.CheckOutput("out", out);
+  const Dataset data = ReadDatasetFlag(flags, "data", data_path);
+  const models::StateDensityFit fit = models::FitStateDensity(data.Flatten().states, options);
+  nlohmann::json record = ModelRecord("train state-prior", options.seed, options.ToJson(), data_path, data);
+  record["iterations"] = fit.iterations;
+  record["converged"] = fit.converged;
+  record["mean_log_likelihood"] = fit.mean_log_likelihood;
+  models::SaveStateDensity(fit.density, record, out);
+  if (!flags.Given("quiet")) {
+    std::fprintf(Flags::SummaryStream(out), "fitted a %d-component state prior in %d EM iterations%s: %.4g nats per state; wrote %s\n",
+                 options.components, fit.iterations, fit.converged ? "" : " (not converged)", fit.mean_log_likelihood,
+                 out.c_str());
   }
   return 0;
 }
@@ -118,15 +156,16 @@ int TrainHabit(const Args& args) {
 }  // namespace
 
 int RunTrain(const Args& args) {
-  if (args.empty()) throw UsageError{"train", "say what to train: dynamics or habit"};
+  if (args.empty()) throw UsageError{"train", "say what to train: dynamics, habit or state-prior"};
   if (args[0] == "--help" || args[0] == "-h") {
-    std::cout << "usage: hpn train dynamics|habit [options]   (hpn train dynamics --help)\n";
+    std::cout << "usage: hpn train dynamics|habit|state-prior [options]   (hpn train dynamics --help)\n";
     return 0;
   }
   const Args rest(args.begin() + 1, args.end());
   if (args[0] == "dynamics") return TrainDynamics(rest);
   if (args[0] == "habit") return TrainHabit(rest);
-  throw UsageError{"train", "unknown model '" + args[0] + "' (dynamics or habit)"};
+  if (args[0] == "state-prior") return TrainStatePrior(rest);
+  throw UsageError{"train", "unknown model '" + args[0] + "' (dynamics, habit or state-prior)"};
 }
 
 }  // namespace hpn::cli

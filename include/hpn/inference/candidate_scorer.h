@@ -5,8 +5,9 @@
 //
 //   physics        l_phys(m)       = log N(z'; f(z_m, a_m), S_f)     (or a flow density)
 //   mahalanobis2   |w_phys(m)|^2   (f's Gaussian: the statistic of the feasible set F)
-//   habit          l_hab(m; k)     = log N(a_m; g_k(z_m, u), S_k)    for every operator k
+//   habit          l_hab(m; k)     = log p(a_m | z_m, u, k)          for every operator k
 //   pooled         l_hab(m; any)   of a pooled prior, if one is given
+//   state_prior    l_prior(m)      = log p(z_m) of a learned state prior, if one is given
 //
 // through the batched modes of PhysicsFactor and HabitFactor: all candidates of a call
 // side by side, each network evaluated once per column block small enough to stay in
@@ -29,6 +30,7 @@
 #include "hpn/internal/enum_names.h"
 #include "hpn/inference/candidates.h"
 #include "hpn/inference/model_concepts.h"
+#include "hpn/models/state_density.h"
 
 namespace hpn::inference {
 
@@ -47,15 +49,17 @@ struct CandidateScores {
   Eigen::VectorXd mahalanobis2;  // |w|^2 under f's Gaussian, M
   Eigen::MatrixXd habit;         // l_hab(m; k), K x M
   Eigen::VectorXd pooled;        // l_hab(m; any), M; empty without a pooled prior
+  Eigen::VectorXd state_prior;   // l_prior(m), M; empty without a state prior (uniform)
 };
 
 class CandidateScorer {
  public:
   // The models must outlive the scorer. A `physics` function, if given, replaces f's
-  // Gaussian as l_phys (mahalanobis2 stays f's). Throws std::invalid_argument if the
-  // models' dimensions disagree.
+  // Gaussian as l_phys (mahalanobis2 stays f's); a `state_prior`, if given, scores each
+  // candidate's state. Throws std::invalid_argument if the models' dimensions disagree.
   CandidateScorer(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled = std::nullopt,
-                  Precision precision = Precision::kFloat64, PhysicsLogLikelihood physics = nullptr);
+                  Precision precision = Precision::kFloat64, PhysicsLogLikelihood physics = nullptr,
+                  const models::StateDensity* state_prior = nullptr);
   ~CandidateScorer();
   CandidateScorer(const CandidateScorer&) = delete;
   CandidateScorer& operator=(const CandidateScorer&) = delete;

@@ -50,6 +50,7 @@
 #include "hpn/inference/feasible_set.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/past_solvers.h"
+#include "hpn/models/state_density.h"
 
 namespace hpn::inference {
 
@@ -83,7 +84,7 @@ struct CandidateOptions {
   double feasible_probability = 0.99;   // coverage of F: neighbours' reach, and the metrics'
                                         // gt_feasible and effective_chance
   double map_lambda = 1.0;              // map: the pooled habit's weight
-  double map_prior_sigma = 0.1;         // map: the state prior's scale around z' (state units)
+  double map_prior_sigma = 0.1;         // map: the state prior's scale around z' (state units), without a learned one
   PastSolverOptions solver;             // feasible and map solves
 
   // Throws std::invalid_argument for M < 2, no generators or a negative scale.
@@ -110,9 +111,11 @@ struct ActionGuess {
 class CandidateSampler {
  public:
   // The pool and the models must outlive the sampler. `pooled` (may be empty) drives
-  // the map generator.
+  // the map generator; so does `state_prior` (may be null) when scoring reads one: the
+  // map past then maximises the scorer's pooled objective, l_phys + lambda l_hab(any) +
+  // l_prior, in place of the Gaussian pull towards z'.
   CandidateSampler(const TransitionTable& pool, DynamicsView dynamics, std::optional<HabitsView> pooled,
-                   ActionGuess guess, CandidateOptions options);
+                   ActionGuess guess, CandidateOptions options, const models::StateDensity* state_prior = nullptr);
 
   // r_i = ambiguity_scale * median over the pool of |z'_i - z_i|.
   const Eigen::VectorXd& ambiguity_radius() const { return radius_; }
@@ -140,6 +143,7 @@ class CandidateSampler {
   const TransitionTable& pool_;
   DynamicsView dynamics_;
   std::optional<HabitsView> pooled_;
+  const models::StateDensity* state_prior_;
   ActionGuess guess_;
   CandidateOptions options_;
   Eigen::VectorXd motion_;  // median |z'_i - z_i| over the pool, per dimension

@@ -1,10 +1,11 @@
 // hpn/inference/factors.h: the factors of docs/method.md §2 and the two ways hpn reads one.
 //
 //   physics_factor.h      l_phys = log N(z'; f(z, a), S_f)      r = f(z, a) - z'
-//   habit_factor.h        l_hab  = log N(a; g_k(z, u), S_k)     r = a - g_k(z, u)
-//   state_prior_factor.h  l_prior = log N(z; z_ref, sigma^2)    r = z - z_ref
+//   habit_factor.h        l_hab  = log p(a | z, u, k)           r = a - g_k(z, u) (Gaussian habits)
+//   state_prior_factor.h  l_prior = log N(z; z_ref, sigma^2)    r = z - z_ref (or a learned log p(z))
 //
-// A factor's whitened residual w = S^{-1/2} r is what Ceres minimises (1/2 |w|^2, through
+// A factor's whitened residual w = S^{-1/2} r (habit_factor.h says what a non-Gaussian
+// habit gives instead) is what Ceres minimises (1/2 |w|^2, through
 // MakeCostFunction) and what the log-likelihood reads (-|w|^2 / 2 + log_normalizer()),
 // so the MAP past and the posterior cannot disagree about the model. A prior weight
 // lambda scales the log-likelihood (ceres::ScaledLoss in a problem), never the sigmas.
@@ -35,7 +36,7 @@ double LogLikelihood(const Factor& factor, const double* state, const double* ac
   if (!factor(state, action, w.data())) return -std::numeric_limits<double>::infinity();
   double mahalanobis2 = 0.0;
   for (double v : w) mahalanobis2 += v * v;
-  return factor.noise().LogDensityOfMahalanobis2(mahalanobis2);
+  return -0.5 * mahalanobis2 + factor.log_normalizer();
 }
 
 namespace internal {

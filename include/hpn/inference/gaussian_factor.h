@@ -1,5 +1,7 @@
-// hpn/inference/gaussian_factor.h: what every factor of hpn shares -- a raw residual r,
-// read through a Gaussian noise model (models::DiagonalGaussian).
+// hpn/inference/gaussian_factor.h: the physics factor's form -- a raw residual r, read
+// through a Gaussian noise model (models::DiagonalGaussian). The habit and state-prior
+// factors read their Gaussian kinds the same way and their other densities through
+// log_density_residual.h.
 //
 //   w = S^{-1/2} r                              operator(), for Ceres (T = double or Jet)
 //   l = -|w|^2 / 2 + log_normalizer()           LogLikelihood (factors.h)

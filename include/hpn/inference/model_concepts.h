@@ -24,6 +24,17 @@
 // MakeBlockPredictor<Scalar>(k) (habits), as hpn's models do, for a faster batched path
 // with an analytic Jacobian; otherwise PredictBatch serves.
 //
+// Habits are Gaussian around Predict unless the type says otherwise: a type with another
+// density (hpn's mixture habits) offers
+//
+//     bool is_gaussian() const;                             // false
+//     template <typename T> T LogDensity(int k, const T* z, const T* u, const T* a) const;
+//     double LogDensityBound(int k) const;                  // >= LogDensity everywhere
+//     template <typename Scalar>
+//     std::unique_ptr<hpn::models::BlockLogDensity<Scalar>> MakeBlockLogDensity(int k) const;
+//
+// and HabitsView reads its density through them (noise(k) then only summarises it).
+//
 // DynamicsView and HabitsView are non-owning, copyable references to any such type (the
 // model must outlive them). Every inference entry point takes them, so a DynamicsModel,
 // a HabitModel or a user's own type converts implicitly:
@@ -37,9 +48,11 @@
 #include <concepts>
 #include <memory>
 #include <type_traits>
+#include <vector>
 
 #include <Eigen/Core>
 
+#include "hpn/models/block_log_density.h"
 #include "hpn/models/block_predictor.h"
 #include "hpn/models/diagonal_gaussian.h"
 
@@ -166,6 +179,26 @@ class HabitsView {
     else return vtable_->block_f64(object_, operator_id);
   }
 
+  // The habit's density: Gaussian around Predict, or the type's own.
+  bool is_gaussian() const { return vtable_->is_gaussian(object_); }
+  double LogDensity(int operator_id, const double* state, const double* command, const double* action) const {
+    return vtable_->log_density(object_, operator_id, state, command, action);
+  }
+  Jet LogDensity(int operator_id, const Jet* state, const Jet* command, const Jet* action) const {
+    return vtable_->log_density_jet(object_, operator_id, state, command, action);
+  }
+  double LogDensityBound(int operator_id) const { return vtable_->log_density_bound(object_, operator_id); }
+  template <typename Scalar>
+  std::unique_ptr<models::BlockLogDensity<Scalar>> MakeBlockLogDensity(int operator_id) const {
+    if constexpr (std::is_same_v<Scalar, float>) return vtable_->density_f32(object_, operator_id);
+    else return vtable_->density_f64(object_, operator_id);
+  }
+  // log p(a | z, u, k) of every column, in double (the type's LogLikelihood where it has one).
+  Eigen::VectorXd LogLikelihood(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands,
+                                const Eigen::MatrixXd& actions) const {
+    return vtable_->log_likelihood(object_, operator_id, states, commands, actions);
+  }
+
  private:
   struct VTable {
     int (*dims)(const void*, int which);
@@ -175,7 +208,43 @@ class HabitsView {
     const models::DiagonalGaussian& (*noise)(const void*, int);
     std::unique_ptr<models::BlockPredictor<float>> (*block_f32)(const void*, int);
     std::unique_ptr<models::BlockPredictor<double>> (*block_f64)(const void*, int);
+    bool (*is_gaussian)(const void*);
+    double (*log_density)(const void*, int, const double*, const double*, const double*);
+    Jet (*log_density_jet)(const void*, int, const Jet*, const Jet*, const Jet*);
+    double (*log_density_bound)(const void*, int);
+    std::unique_ptr<models::BlockLogDensity<float>> (*density_f32)(const void*, int);
+    std::unique_ptr<models::BlockLogDensity<double>> (*density_f64)(const void*, int);
+    Eigen::VectorXd (*log_likelihood)(const void*, int, const Eigen::MatrixXd&, const Eigen::MatrixXd&,
+                                      const Eigen::MatrixXd&);
   };
+
+  template <typename H>
+  static constexpr bool kOwnDensity = requires(const H& g) {
+    { g.is_gaussian() } -> std::convertible_to<bool>;
+  };
+
+  template <typename T, typename H>
+  static T LogDensityOf(const void* p, int k, const T* z, const T* u, const T* a) {
+    const H& g = *static_cast<const H*>(p);
+    if constexpr (kOwnDensity<H>) {
+      return g.LogDensity(k, z, u, a);
+    } else {
+      std::vector<T> r(g.action_dim());
+      g.Predict(k, z, u, r.data());
+      for (size_t i = 0; i < r.size(); ++i) r[i] = a[i] - r[i];  // r = a - g_k(z, u)
+      return g.noise(k).LogDensityOfResidual(r.data());
+    }
+  }
+
+  template <typename Scalar, typename H>
+  static std::unique_ptr<models::BlockLogDensity<Scalar>> DensityOf(const void* p, int k) {
+    const H& g = *static_cast<const H*>(p);
+    if constexpr (kOwnDensity<H>) {
+      return g.template MakeBlockLogDensity<Scalar>(k);
+    } else {
+      return std::make_unique<models::GaussianBlockLogDensity<Scalar>>(BlockOf<Scalar, H>(p, k), g.noise(k));
+    }
+  }
 
   template <typename Scalar, typename H>
   static std::unique_ptr<models::BlockPredictor<Scalar>> BlockOf(const void* p, int k) {
@@ -204,6 +273,29 @@ class HabitsView {
       [](const void* p, int k) -> const models::DiagonalGaussian& { return static_cast<const H*>(p)->noise(k); },
       &BlockOf<float, H>,
       &BlockOf<double, H>,
+      [](const void* p) {
+        if constexpr (kOwnDensity<H>) return static_cast<bool>(static_cast<const H*>(p)->is_gaussian());
+        else return true;
+      },
+      &LogDensityOf<double, H>,
+      &LogDensityOf<Jet, H>,
+      [](const void* p, int k) {
+        const H& g = *static_cast<const H*>(p);
+        if constexpr (kOwnDensity<H>) return static_cast<double>(g.LogDensityBound(k));
+        else return g.noise(k).log_normalizer();
+      },
+      &DensityOf<float, H>,
+      &DensityOf<double, H>,
+      [](const void* p, int k, const Eigen::MatrixXd& z, const Eigen::MatrixXd& u, const Eigen::MatrixXd& a) {
+        const H& g = *static_cast<const H*>(p);
+        if constexpr (requires { g.LogLikelihood(k, z, u, a); }) {
+          return Eigen::VectorXd(g.LogLikelihood(k, z, u, a));
+        } else {
+          Eigen::VectorXd out(z.cols());
+          DensityOf<double, H>(p, k)->Evaluate(z, u, a, out);
+          return out;
+        }
+      },
   };
 
   const void* object_;

@@ -46,6 +46,9 @@ class PastProblem {
   PastProblem& WithHabit(HabitsView habits, int operator_id, Eigen::VectorXd command, double lambda = 1.0);
   // + l_prior(z), a Gaussian of scale sigma around reference.
   PastProblem& WithStatePrior(Eigen::VectorXd reference, double sigma);
+  // + l_prior(z) = log p(z), a learned state prior (it must outlive the problem), in place
+  // of a Gaussian one: the term the scorer adds with the same density.
+  PastProblem& WithStateDensity(const models::StateDensity& density);
   PastProblem& WithBounds(PastBounds bounds);
   // (z, a) in F at this coverage (a constraint, so only the Ipopt backend solves it).
   PastProblem& InsideFeasibleSet(double probability = 0.99);

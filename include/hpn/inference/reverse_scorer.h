@@ -47,6 +47,9 @@ struct ReverseScoringOptions {
   // When set, l_phys comes from here instead of f's Gaussian (f still drives the
   // feasible and map generators and the feasible set F).
   PhysicsLogLikelihood physics;
+  // When set (it must outlive the call), l_prior(m) = log p(z_m) joins every prior
+  // choice's log joint, and the map generator maximises it too; uniform otherwise.
+  const models::StateDensity* state_prior = nullptr;
   uint64_t seed = 0;
   std::function<void(int64_t done, int64_t total)> progress;  // called under a lock
 

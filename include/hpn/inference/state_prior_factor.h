@@ -1,43 +1,62 @@
-// hpn/inference/state_prior_factor.h: an optional state prior over candidate pasts
-// (docs/method.md §2), a Gaussian around a reference state.
+// hpn/inference/state_prior_factor.h: the optional state prior over candidate pasts
+// (docs/method.md §2), of one of two kinds:
 //
-//   l_prior(z) = log N(z; z_ref, diag(sigma^2)),   w = (z - z_ref) / sigma
+//   around a reference   l_prior(z) = log N(z; z_ref, diag(sigma^2)),   w = (z - z_ref) / sigma
+//                        (the MAP generator's pull towards z': pasts are one step of
+//                        motion away)
+//   a learned density    l_prior(z) = log p(z), models::StateDensity (a mixture over the
+//                        training states), w = sqrt(2 (c - l_prior)) (log_density_residual.h)
 //
-// The MAP past uses it to stay near a reference (e.g. z' itself: pasts are one step of
-// motion away); the scorer reads the same factor when its log joint includes a prior.
+// In both l_prior = -|w|^2 / 2 + log_normalizer(), so the MAP past and the scorer, which
+// reads the same density (CandidateScorer's state prior), optimise one objective.
 #ifndef HPN_INFERENCE_STATE_PRIOR_FACTOR_H_
 #define HPN_INFERENCE_STATE_PRIOR_FACTOR_H_
 
 #include <Eigen/Core>
 
-#include "hpn/inference/gaussian_factor.h"
+#include "hpn/inference/log_density_residual.h"
 #include "hpn/internal/check.h"
+#include "hpn/models/diagonal_gaussian.h"
+#include "hpn/models/state_density.h"
 
 namespace hpn::inference {
 
-class StatePriorFactor : public GaussianFactor<StatePriorFactor> {
+class StatePriorFactor {
  public:
   // sigma: one scale per state dimension, positive. Throws std::invalid_argument for
   // sizes that disagree, std::domain_error for a non-finite reference or a bad sigma.
   StatePriorFactor(Eigen::VectorXd reference, Eigen::VectorXd sigma)
-      : GaussianFactor(models::DiagonalGaussian(std::move(sigma))), reference_(std::move(reference)) {
-    hpn::internal::CheckSizeMatch("StatePriorFactor", "sigma", num_residuals(), "reference", reference_.size());
+      : noise_(std::move(sigma)), reference_(std::move(reference)), constant_(noise_.log_normalizer()) {
+    hpn::internal::CheckSizeMatch("StatePriorFactor", "sigma", noise_.dim(), "reference", reference_.size());
     hpn::internal::CheckAllFinite("StatePriorFactor", "reference", reference_);
   }
   // The same scale for every dimension.
   StatePriorFactor(Eigen::VectorXd reference, double sigma)
       : StatePriorFactor(reference, Eigen::VectorXd::Constant(reference.size(), sigma)) {}
+  // A learned density over states; it must outlive the factor.
+  explicit StatePriorFactor(const models::StateDensity& density)
+      : density_(&density), constant_(LogDensityConstant(density.LogDensityBound())) {}
 
-  const Eigen::VectorXd& reference() const { return reference_; }
+  int state_dim() const { return density_ != nullptr ? density_->dim() : noise_.dim(); }
+  int num_residuals() const { return density_ != nullptr ? 1 : noise_.dim(); }
+  double log_normalizer() const { return constant_; }
+  bool is_density() const { return density_ != nullptr; }
+  const Eigen::VectorXd& reference() const { return reference_; }  // empty for a learned density
 
-  // r = state - reference; the action is not read (the prior is over z alone).
+  // w at the state; the action is not read (the prior is over z alone).
   template <typename T>
-  bool Residual(const T* state, const T* /*action*/, T* residual) const {
-    for (int i = 0; i < num_residuals(); ++i) residual[i] = state[i] - reference_[i];
+  bool operator()(const T* state, const T* /*action*/, T* whitened) const {
+    if (density_ != nullptr) return LogDensityResidual(density_->LogDensity(state), constant_, whitened);
+    for (int i = 0; i < noise_.dim(); ++i) whitened[i] = state[i] - reference_[i];  // r = z - z_ref
+    noise_.Whiten(whitened, whitened);
     return true;
   }
+
  private:
+  models::DiagonalGaussian noise_;
   Eigen::VectorXd reference_;
+  const models::StateDensity* density_ = nullptr;
+  double constant_;
 };
 
 }  // namespace hpn::inference

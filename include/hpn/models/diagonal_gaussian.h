@@ -70,6 +70,13 @@ class DiagonalGaussian {
     return -0.5 * mahalanobis2 + log_normalizer_;
   }
   double LogDensity(const Eigen::VectorXd& residual) const { return LogDensityOfMahalanobis2(Mahalanobis2(residual)); }
+  // The same for one residual of dim() entries; T may be ceres::Jet.
+  template <typename T>
+  T LogDensityOfResidual(const T* residual) const {
+    T mahalanobis2(0.0);
+    for (int i = 0; i < dim(); ++i) mahalanobis2 += residual[i] * inverse_sigma_[i] * (residual[i] * inverse_sigma_[i]);
+    return T(-0.5) * mahalanobis2 + T(log_normalizer_);
+  }
   // One log-density per column of a block, in double (the scorer's batched mode).
   template <typename Derived>
   Eigen::VectorXd LogDensityBlock(const Eigen::MatrixBase<Derived>& residuals) const {

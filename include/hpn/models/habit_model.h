@@ -1,5 +1,11 @@
-// hpn/models/habit_model.h: operator habits g_k(state, command) -> action, with a
-// diagonal Gaussian noise S_k per operator (docs/method.md §1-2).
+// hpn/models/habit_model.h: operator habits p(a | z, u, k), one density per operator
+// (docs/method.md §1-2), of one of two kinds:
+//
+//   gaussian   a ~ N(g_k(z, u), S_k): the network predicts the mean, S_k is diagonal
+//   mixture    a ~ sum_c w_c N(mu_c, diag sigma_c^2), with (w, mu, sigma) read off the
+//              network's output by a MixtureHead (mixture_head.h): several modes, e.g. a
+//              pause beside a motion
+//
 //
 //   per operator   K networks, g_k([z; u])
 //   pooled         one network g([z; u; e_k]) with e_k the one-hot code of operator k
@@ -8,7 +14,11 @@
 //                  not know": training gives it a share of every operator's samples, so
 //                  it is the pooled habit prior.
 //
-//   l_hab(k) = log N(a; g_k(z, u), S_k) = model.LogLikelihood(k, states, commands, actions)
+// A mixture model's point prediction (Predict, PredictBatch) is the mixture's mean and its
+// noise(k) a Gaussian fitted on the residuals around it, for the readouts that need a
+// point (fingerprints, candidate generators); its likelihood is always the mixture's.
+//
+//   l_hab(k) = log p(a | z, u, k) = model.LogLikelihood(k, states, commands, actions)
 #ifndef HPN_MODELS_HABIT_MODEL_H_
 #define HPN_MODELS_HABIT_MODEL_H_
 
@@ -17,16 +27,26 @@
 
 #include <Eigen/Core>
 
+#include "hpn/internal/enum_names.h"
+#include "hpn/models/block_log_density.h"
 #include "hpn/models/block_predictor.h"
 #include "hpn/models/diagonal_gaussian.h"
+#include "hpn/models/mixture_head.h"
 #include "hpn/models/regression_network.h"
 
 namespace hpn::models {
+
+enum class HabitDensity { kGaussian, kMixture };
+HPN_ENUM_NAMES(HabitDensity, ParseHabitDensity, "habit density", {HabitDensity::kGaussian, "gaussian"},
+               {HabitDensity::kMixture, "mixture"})
 
 struct HabitSpec {
   std::vector<int> hidden = {64, 64};
   Activation activation = Activation::kTanh;
   bool pooled = false;
+  HabitDensity density = HabitDensity::kGaussian;
+  int components = 3;       // mixture: C
+  double min_sigma = 0.01;  // mixture: each component's scale floor, in standard deviations of the actions
 };
 
 class HabitModel {
@@ -44,11 +64,17 @@ class HabitModel {
   int num_operators() const { return num_operators_; }
   const HabitSpec& spec() const { return spec_; }
   bool pooled() const { return spec_.pooled; }
+  HabitDensity density() const { return spec_.density; }
+  bool is_gaussian() const { return spec_.density == HabitDensity::kGaussian; }
 
   // Networks: K of them per operator, one pooled.
   int num_networks() const { return static_cast<int>(networks_.size()); }
   const RegressionNetwork& network(int index) const { return networks_.at(index); }
   RegressionNetwork& mutable_network(int index) { return networks_.at(index); }
+
+  // A mixture model's head of network `index` (its floors are set by training).
+  const MixtureHead& mixture_head(int index) const { return heads_.at(index); }
+  void set_mixture_head(int index, MixtureHead head);
 
   // Noise of operator k (0..K-1), or of kAnyOperator for a pooled model.
   const DiagonalGaussian& noise(int operator_id) const;
@@ -68,24 +94,50 @@ class HabitModel {
   Eigen::MatrixXd PredictBatch(int operator_id, const Eigen::MatrixXd& states,
                                const Eigen::MatrixXd& commands) const;
 
-  // One sample; T may be ceres::Jet (derivatives w.r.t. state and command).
+  // The point prediction of one sample (the mean); T may be ceres::Jet (derivatives
+  // w.r.t. state and command).
   template <typename T>
   void Predict(int operator_id, const T* state, const T* command, T* action) const {
     const int index = NetworkIndex(operator_id);
-    std::vector<T> x(state, state + state_dim_);
-    x.insert(x.end(), command, command + command_dim_);
-    for (double c : OperatorCode(operator_id)) x.push_back(T(c));
-    networks_[index].Predict(x.data(), action);
+    const std::vector<T> x = NetworkInput(operator_id, state, command);
+    if (is_gaussian()) {
+      networks_[index].Predict(x.data(), action);
+      return;
+    }
+    std::vector<T> y(heads_[index].raw_dim());
+    networks_[index].Predict(x.data(), y.data());
+    heads_[index].Mean(y.data(), action);
   }
 
-  // g_k on column blocks (states, commands) in float or double, folded: the batched
-  // scorer's evaluation of operator k's habit (or kAnyOperator's).
+  // log p(action | state, command, k) of one sample, constants kept; T may be ceres::Jet.
+  template <typename T>
+  T LogDensity(int operator_id, const T* state, const T* command, const T* action) const;
+  // An upper bound of LogDensity over every input: the Gaussian's log-normaliser, the
+  // mixture head's bound (least-squares solvers minimise bound - log p, factors.h).
+  double LogDensityBound(int operator_id) const;
+
+  // The mean on column blocks (states, commands) in float or double: folded for a
+  // Gaussian model, the mixture's mean otherwise.
   template <typename Scalar>
   std::unique_ptr<BlockPredictor<Scalar>> MakeBlockPredictor(int operator_id) const {
-    return MakeFoldedPredictor<Scalar>(networks_[NetworkIndex(operator_id)], OperatorCode(operator_id));
+    if (is_gaussian()) {
+      return MakeFoldedPredictor<Scalar>(networks_[NetworkIndex(operator_id)], OperatorCode(operator_id));
+    }
+    return MakeFunctionPredictor<Scalar>([this, operator_id](const Eigen::MatrixXd& z, const Eigen::MatrixXd& u) {
+      return PredictBatch(operator_id, z, u);
+    });
+  }
+  // log p(a | z, u, k) on column blocks: the batched scorer's evaluation of operator k's
+  // habit (or kAnyOperator's), its network folded into Scalar.
+  template <typename Scalar>
+  std::unique_ptr<BlockLogDensity<Scalar>> MakeBlockLogDensity(int operator_id) const {
+    const int index = NetworkIndex(operator_id);
+    auto folded = MakeFoldedPredictor<Scalar>(networks_[index], OperatorCode(operator_id));
+    if (is_gaussian()) return std::make_unique<GaussianBlockLogDensity<Scalar>>(std::move(folded), noise(operator_id));
+    return std::make_unique<MixtureBlockLogDensity<Scalar>>(std::move(folded), heads_[index]);
   }
 
-  // log N(action; g_k(state, command), S_k), one per column.
+  // log p(action | state, command, k), one per column.
   Eigen::VectorXd LogLikelihood(int operator_id, const Eigen::MatrixXd& states,
                                 const Eigen::MatrixXd& commands,
                                 const Eigen::MatrixXd& actions) const;
@@ -95,6 +147,13 @@ class HabitModel {
   // The network inputs after [z; u]: empty per operator, the one-hot code of operator k
   // (kAnyOperator: the last of K + 1) for a pooled model.
   Eigen::VectorXd OperatorCode(int operator_id) const;
+  template <typename T>
+  std::vector<T> NetworkInput(int operator_id, const T* state, const T* command) const {
+    std::vector<T> x(state, state + state_dim_);
+    x.insert(x.end(), command, command + command_dim_);
+    for (double c : OperatorCode(operator_id)) x.push_back(T(c));
+    return x;
+  }
 
   int state_dim_ = 0;
   int command_dim_ = 0;
@@ -103,7 +162,23 @@ class HabitModel {
   HabitSpec spec_;
   std::vector<RegressionNetwork> networks_;
   std::vector<DiagonalGaussian> noise_;  // K entries, plus kAnyOperator's when pooled
+  std::vector<MixtureHead> heads_;       // mixture: one per network
 };
+
+template <typename T>
+T HabitModel::LogDensity(int operator_id, const T* state, const T* command, const T* action) const {
+  const int index = NetworkIndex(operator_id);
+  const std::vector<T> x = NetworkInput(operator_id, state, command);
+  if (!is_gaussian()) {
+    std::vector<T> y(heads_[index].raw_dim());
+    networks_[index].Predict(x.data(), y.data());
+    return heads_[index].LogDensity(y.data(), action);
+  }
+  std::vector<T> r(action_dim_);
+  networks_[index].Predict(x.data(), r.data());
+  for (int i = 0; i < action_dim_; ++i) r[i] = action[i] - r[i];  // r = a - g_k(z, u)
+  return noise(operator_id).LogDensityOfResidual(r.data());
+}
 
 }  // namespace hpn::models
 

@@ -2,7 +2,7 @@
 //
 // A model file is one JSON object:
 //
-//   {"hpn_model": "dynamics" | "habit" | "interface", "format_version": 1,
+//   {"hpn_model": "dynamics" | "habit" | "interface" | "state_prior", "format_version": 1,
 //    ...dimensions and architecture..., "networks": [{widths, activation, skip_dim,
 //    input_normalizer, output_normalizer, parameters}], "noise_sigma": [...],
 //    "training": {...the configuration and seed that produced it...}}
@@ -29,6 +29,7 @@
 #include "hpn/models/dynamics_model.h"
 #include "hpn/models/flow_model.h"
 #include "hpn/models/habit_model.h"
+#include "hpn/models/state_density.h"
 
 namespace hpn::models {
 
@@ -56,6 +57,10 @@ HabitModel HabitModelFromJson(const nlohmann::json& j, const std::string& source
 void SaveInterfaceModel(const RegressionNetwork& g, int state_dim, int command_dim, const nlohmann::json& training,
                         const std::filesystem::path& path);
 RegressionNetwork LoadInterfaceModel(const std::filesystem::path& path);
+
+// The state prior p(z) (hpn train state-prior): a mixture over states, state_density.h.
+void SaveStateDensity(const StateDensity& density, const nlohmann::json& training, const std::filesystem::path& path);
+StateDensity LoadStateDensity(const std::filesystem::path& path);
 
 // Flow models: see hpn/models/flow_model.h.
 void SaveFlowModel(const FlowModel& flow, const nlohmann::json& training, const std::filesystem::path& path);

@@ -20,6 +20,8 @@ struct Normalizer {
   // Mean and standard deviation of samples (one per column); a dimension whose spread
   // is below min_scale gets scale 1, so constant inputs pass through unchanged.
   static Normalizer Fit(const Eigen::MatrixXd& samples, double min_scale = 1e-8);
+  // Fit on the first `leading` rows only; the rest (e.g. one-hot codes) pass through.
+  static Normalizer FitLeading(const Eigen::MatrixXd& samples, int leading);
 
   Eigen::MatrixXd Normalize(const Eigen::MatrixXd& x) const {
     return (x.colwise() - mean).array().colwise() / scale.array();

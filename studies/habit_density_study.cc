@@ -1,0 +1,138 @@
+#include "hpn/studies/habit_density_study.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "hpn/inference/candidate_scorer.h"
+#include "hpn/internal/check.h"
+#include "hpn/models/model_training.h"
+#include "hpn/studies/reverse_scoring_study.h"
+#include "hpn/studies/seeded_runs.h"
+
+namespace hpn::studies {
+
+void HabitDensityStudyOptions::Validate() const {
+  constexpr const char* kFunction = "HabitDensityStudyOptions";
+  world.Validate();
+  scoring.Validate();
+  CheckSeeds(seeds);
+  if (densities.empty()) hpn::internal::ThrowInvalidArgument(kFunction, "densities", "is empty: name at least one.");
+  if (lambdas.empty()) hpn::internal::ThrowInvalidArgument(kFunction, "lambdas", "is empty: name at least one.");
+  for (double l : lambdas) hpn::internal::CheckNonNegative(kFunction, "lambdas", l);
+}
+
+nlohmann::json HabitDensityStudyOptions::ToJson() const {
+  nlohmann::json names = nlohmann::json::array();
+  for (models::HabitDensity d : densities) names.push_back(models::ToString(d));
+  nlohmann::json j = {{"world", world.ToJson()},
+                      {"scoring", scoring.ToJson()},
+                      {"densities", names},
+                      {"lambdas", lambdas},
+                      {"components", world.habit_spec.components},
+                      {"min_sigma", world.habit_spec.min_sigma},
+                      {"seeds", seeds}};
+  return j;
+}
+
+namespace {
+
+// Mean over the test transitions of log p(a | z, u, k) under each transition's own operator.
+double HeldOutLogLikelihood(const models::HabitModel& habits, const Dataset& test) {
+  const TransitionTable t = test.Flatten();
+  double sum = 0.0;
+  for (int k = 0; k < habits.num_operators(); ++k) {
+    std::vector<int64_t> columns;
+    for (int64_t i = 0; i < t.size(); ++i) {
+      if (t.operator_ids[i] == k) columns.push_back(i);
+    }
+    if (columns.empty()) continue;
+    const TransitionTable own = t.Select(columns);
+    sum += habits.LogLikelihood(k, own.states, own.commands, own.actions).sum();
+  }
+  return sum / static_cast<double>(t.size());
+}
+
+// Candidates per second of the batched scorer on the study's own trials: repeated until
+// a quarter of a second has passed, so one pass's jitter does not decide it.
+double CandidatesPerSecond(const models::DynamicsModel& f, const models::HabitModel& habits,
+                           const models::HabitModel& pooled, const Dataset& test,
+                           const inference::ReverseScoringOptions& options) {
+  const TransitionTable table = test.Flatten();
+  const inference::CandidateSampler sampler(table, f, pooled, inference::ActionGuess::FromMetadata(test.metadata),
+                                            options.candidates);
+  const inference::DrawnTrials drawn = inference::DrawTrials(sampler, table.size(), options);
+  const inference::CandidateScorer scorer(f, habits, pooled, options.precision);
+  std::vector<const inference::CandidateSet*> sets;
+  Eigen::MatrixXd next(table.next_states.rows(), drawn.sets.size()), u(table.commands.rows(), drawn.sets.size());
+  int64_t candidates = 0;
+  for (size_t i = 0; i < drawn.sets.size(); ++i) {
+    sets.push_back(&drawn.sets[i]);
+    next.col(static_cast<Eigen::Index>(i)) = table.next_states.col(drawn.targets[i]);
+    u.col(static_cast<Eigen::Index>(i)) = table.commands.col(drawn.targets[i]);
+    candidates += drawn.sets[i].size();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  int64_t scored = 0;
+  double seconds = 0.0;
+  do {
+    scorer.Score(sets, next, u);
+    scored += candidates;
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  } while (seconds < 0.25);
+  return static_cast<double>(scored) / seconds;
+}
+
+// One density's figures on one pipeline world.
+nlohmann::json DensityRun(const HabitDensityStudyOptions& options, const StudyWorld& w, models::HabitDensity density,
+                          uint64_t seed) {
+  models::HabitTraining training = options.world.habit_training;
+  training.train.seed = seed;
+  models::HabitSpec spec = options.world.habit_spec;
+  spec.density = density;
+  const models::HabitModel habits = models::FitHabitModel(w.split.train, spec, training).model;
+  spec.pooled = true;
+  const models::HabitModel pooled = models::FitHabitModel(w.split.train, spec, training).model;
+
+  nlohmann::json run = {{"held_out_log_likelihood", HeldOutLogLikelihood(habits, w.split.test)},
+                        {"operator_id_top1", inference::IdentifyOperators(habits, w.split.test).top1}};
+  inference::ReverseScoringOptions scoring = options.scoring;
+  scoring.seed = seed;
+  nlohmann::json by_lambda = nlohmann::json::object();
+  for (double lambda : options.lambdas) {
+    scoring.lambda = lambda;
+    const inference::ReverseScoringResult r = inference::ScoreReverse(*w.f, habits, pooled, w.split.test, scoring);
+    by_lambda[FormatScale(lambda)] = {{"mass_gt", r.mass_gt_correct_habit},
+                                      {"mass_lift", r.mass_lift},
+                                      {"habit_specific_lift", r.habit_specific_lift},
+                                      {"win_rate", r.win_rate}};
+  }
+  run["lambda"] = by_lambda;
+  run["candidates_per_second"] = CandidatesPerSecond(*w.f, habits, pooled, w.split.test, scoring);
+  return run;
+}
+
+}  // namespace
+
+nlohmann::json RunHabitDensityStudy(const HabitDensityStudyOptions& options, const StudyContext& context) {
+  options.Validate();
+  std::vector<std::vector<nlohmann::json>> per_density(options.densities.size());
+  int64_t done = 0;
+  for (uint64_t seed : options.seeds) {
+    const StudyWorld w = MakeStudyWorld(options.world, seed, {.f = true});
+    for (size_t d = 0; d < options.densities.size(); ++d) {
+      nlohmann::json run = DensityRun(options, w, options.densities[d], seed);
+      run["seed"] = seed;
+      per_density[d].push_back(std::move(run));
+    }
+    context.Progress("pipeline seeds", ++done, static_cast<int64_t>(options.seeds.size()));
+  }
+  nlohmann::json report = {{"lambdas", options.lambdas}, {"densities", nlohmann::json::object()}};
+  for (size_t d = 0; d < options.densities.size(); ++d) {
+    report["densities"][models::ToString(options.densities[d])] =
+        SeededReport(per_density[d], options.seeds, SeedScope::kPipeline);
+  }
+  StampReport(report, "habit_densities", context.command, options.ToJson());
+  return report;
+}
+
+}  // namespace hpn::studies
