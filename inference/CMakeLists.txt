@@ -8,6 +8,7 @@ add_library(hpn_inference
   feasible_set.cc
   fingerprint.cc
   flow_adaptation.cc
+  flow_habits.cc
   flow_sampling.cc
   flow_toy_experiment.cc
   interventions.cc

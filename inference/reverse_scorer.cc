@@ -59,7 +59,17 @@ void CheckModels(DynamicsView dynamics, HabitsView habits, const std::optional<H
 
 ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled,
                                   const Dataset& test, const ReverseScoringOptions& options) {
+  return std::move(ScoreReverseAtLambdas(dynamics, habits, pooled, test, options, {options.lambda}).front());
+}
+
+std::vector<ReverseScoringResult> ScoreReverseAtLambdas(DynamicsView dynamics, HabitsView habits,
+                                                        std::optional<HabitsView> pooled, const Dataset& test,
+                                                        const ReverseScoringOptions& options,
+                                                        const std::vector<double>& lambdas) {
   options.Validate();
+  if (lambdas.empty()) hpn::internal::ThrowInvalidArgument("ScoreReverseAtLambdas", "lambdas", "is empty.");
+  for (double lambda : lambdas) hpn::internal::CheckNonNegative("ScoreReverseAtLambdas", "lambdas", lambda);
+  const size_t num_lambdas = lambdas.size();
   CheckModels(dynamics, habits, pooled, test.metadata);
   const TransitionTable table = test.Flatten();
   const CandidateSampler sampler(table, dynamics, pooled, ActionGuess::FromMetadata(test.metadata), options.candidates,
@@ -76,8 +86,11 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   for (CandidateGenerator g : options.candidates.generators) {
     if (std::find(generators.begin(), generators.end(), g) == generators.end()) generators.push_back(g);
   }
-  std::vector<std::vector<std::vector<TrialRecord>>> generator_chunks(generators.size(),
-                                                                      std::vector<std::vector<TrialRecord>>(num_chunks));
+  // [lambda][generator][chunk] and [lambda][chunk]: the scores are computed once, each
+  // lambda reads them.
+  std::vector<std::vector<std::vector<std::vector<TrialRecord>>>> generator_chunks(
+      num_lambdas, std::vector<std::vector<std::vector<TrialRecord>>>(
+                       generators.size(), std::vector<std::vector<TrialRecord>>(num_chunks)));
   // A generator's share of M: the slots it fills in turn, plus the truth.
   const auto generator_index = [&](int source) {
     return std::find(generators.begin(), generators.end(), static_cast<CandidateGenerator>(source)) - generators.begin();
@@ -85,7 +98,7 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
   std::vector<int> generator_sizes(generators.size(), 1);
   for (CandidateGenerator g : options.candidates.SlotGenerators()) generator_sizes[generator_index(static_cast<int>(g))] += 1;
 
-  std::vector<std::vector<TrialRecord>> chunks(num_chunks);
+  std::vector<std::vector<std::vector<TrialRecord>>> chunks(num_lambdas, std::vector<std::vector<TrialRecord>>(num_chunks));
   std::mutex progress_mutex;
   int64_t done = 0;
   tbb::parallel_for(int64_t{0}, num_chunks, [&](int64_t c) {
@@ -110,12 +123,14 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
         r.task_id = table.task_ids[target];
         return r;
       };
-      TrialRecord r = label(
-          EvaluateTrial(scores[i], sets[i].true_index, table.operator_ids[target], options.lambda, feasible));
-      r.solver_failures = sets[i].solver_failures;
-      r.neighbour_slots = sets[i].neighbour_slots;
-      r.neighbours_filled = sets[i].neighbours_filled;
-      chunks[c].push_back(std::move(r));
+      for (size_t l = 0; l < num_lambdas; ++l) {
+        TrialRecord r =
+            label(EvaluateTrial(scores[i], sets[i].true_index, table.operator_ids[target], lambdas[l], feasible));
+        r.solver_failures = sets[i].solver_failures;
+        r.neighbour_slots = sets[i].neighbour_slots;
+        r.neighbours_filled = sets[i].neighbours_filled;
+        chunks[l][c].push_back(std::move(r));
+      }
       std::vector<int> slot_generator(sets[i].size());
       for (int m = 0; m < sets[i].size(); ++m) {
         const auto g = generator_index(sets[i].sources[m]);
@@ -124,9 +139,11 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
       const GeneratorColumns split =
           SplitByGenerator(slot_generator, sets[i].true_index, static_cast<int>(generators.size()));
       for (size_t g = 0; g < generators.size(); ++g) {
-        generator_chunks[g][c].push_back(label(EvaluateTrial(SelectCandidates(scores[i], split.columns[g]),
-                                                             split.true_column[g], table.operator_ids[target],
-                                                             options.lambda, feasible)));
+        const CandidateScores selected = SelectCandidates(scores[i], split.columns[g]);
+        for (size_t l = 0; l < num_lambdas; ++l) {
+          generator_chunks[l][g][c].push_back(label(EvaluateTrial(selected, split.true_column[g],
+                                                                  table.operator_ids[target], lambdas[l], feasible)));
+        }
       }
     }
     if (options.progress) {
@@ -144,17 +161,22 @@ ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std:
     }
     return trials;
   };
-  ReverseScoringResult result =
-      AggregateTrials(in_order(chunks), habits.num_operators(), options.candidates.num_candidates, pooled.has_value());
-  for (size_t g = 0; g < generators.size(); ++g) {
-    ReverseScoringResult alone = AggregateTrials(in_order(generator_chunks[g]), habits.num_operators(),
-                                                 generator_sizes[g], pooled.has_value());
-    alone.trials.clear();  // the parent keeps the per-trial records
-    result.by_generator.push_back({ToString(generators[g]), std::move(alone)});
+  const double calibration = PhysicsCalibration(dynamics, table, feasible);
+  std::vector<ReverseScoringResult> results;
+  for (size_t l = 0; l < num_lambdas; ++l) {
+    ReverseScoringResult result = AggregateTrials(in_order(chunks[l]), habits.num_operators(),
+                                                  options.candidates.num_candidates, pooled.has_value());
+    for (size_t g = 0; g < generators.size(); ++g) {
+      ReverseScoringResult alone = AggregateTrials(in_order(generator_chunks[l][g]), habits.num_operators(),
+                                                   generator_sizes[g], pooled.has_value());
+      alone.trials.clear();  // the parent keeps the per-trial records
+      result.by_generator.push_back({ToString(generators[g]), std::move(alone)});
+    }
+    result.physics_calibration = calibration;
+    result.ambiguity_radius = sampler.ambiguity_radius();
+    results.push_back(std::move(result));
   }
-  result.physics_calibration = PhysicsCalibration(dynamics, table, feasible);
-  result.ambiguity_radius = sampler.ambiguity_radius();
-  return result;
+  return results;
 }
 
 std::vector<int64_t> TrialTargets(int64_t num_transitions, const ReverseScoringOptions& options) {

@@ -1,5 +1,7 @@
 #include "hpn/models/habit_model.h"
 
+#include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "hpn/internal/check.h"
@@ -27,8 +29,14 @@ HabitModel::HabitModel(int state_dim, int command_dim, int action_dim, int num_o
   mlp.widths.insert(mlp.widths.end(), spec.hidden.begin(), spec.hidden.end());
   mlp.widths.push_back(is_gaussian() ? action_dim : head.raw_dim());
   const int count = spec.pooled ? 1 : num_operators;
-  for (int k = 0; k < count; ++k) networks_.emplace_back(mlp, 0, rng);
-  if (!is_gaussian()) heads_.assign(count, head);
+  if (is_flow()) {
+    hpn::internal::CheckPositive(kFunction, "flow_tolerance", spec.flow_tolerance);
+    const VelocityFieldSpec field{action_dim, mlp.widths.front(), spec.hidden, spec.activation};
+    for (int k = 0; k < count; ++k) flows_.push_back(MakeFlowModel(field, ToyDistribution::kStandardNormal, rng));
+  } else {
+    for (int k = 0; k < count; ++k) networks_.emplace_back(mlp, 0, rng);
+  }
+  if (spec.density == HabitDensity::kMixture) heads_.assign(count, head);
   noise_.assign(num_operators + (spec.pooled ? 1 : 0),
                 DiagonalGaussian(Eigen::VectorXd::Ones(action_dim)));
 }
@@ -53,14 +61,24 @@ int HabitModel::NetworkIndex(int operator_id) const {
 
 void HabitModel::set_mixture_head(int index, MixtureHead head) {
   constexpr const char* kFunction = "HabitModel::set_mixture_head";
-  if (is_gaussian()) hpn::internal::ThrowInvalidArgument(kFunction, "a Gaussian habit model has no mixture head.");
+  if (spec_.density != HabitDensity::kMixture) {
+    hpn::internal::ThrowInvalidArgument(kFunction, "only a mixture habit model has a mixture head.");
+  }
   hpn::internal::CheckInRange(kFunction, "index", index, 0, num_networks() - 1);
   hpn::internal::CheckSizeMatch(kFunction, "head.raw_dim()", head.raw_dim(), "the network's output_dim()",
                                 networks_[index].output_dim());
   heads_[index] = std::move(head);
 }
 
+void HabitModel::RefuseFlow(const char* function) const {
+  if (!is_flow()) return;
+  throw std::logic_error(std::string(function) +
+                         ": a flow habit's density and prediction are solved with CVODES in hpn::inference; evaluate "
+                         "the model through an hpn::inference::HabitsView (the scorer and operator identification do).");
+}
+
 double HabitModel::LogDensityBound(int operator_id) const {
+  if (is_flow()) return std::numeric_limits<double>::infinity();
   return is_gaussian() ? noise(operator_id).log_normalizer() : heads_[NetworkIndex(operator_id)].LogDensityBound();
 }
 
@@ -110,6 +128,7 @@ Eigen::VectorXd HabitModel::OperatorCode(int operator_id) const {
 
 Eigen::MatrixXd HabitModel::PredictBatch(int operator_id, const Eigen::MatrixXd& states,
                                          const Eigen::MatrixXd& commands) const {
+  RefuseFlow("HabitModel::PredictBatch");
   const int index = NetworkIndex(operator_id);
   const Eigen::MatrixXd y = networks_[index].PredictBatch(Inputs(operator_id, states, commands));
   return is_gaussian() ? y : heads_[index].MeanBlock(y);
@@ -124,6 +143,7 @@ Eigen::VectorXd HabitModel::LogLikelihood(int operator_id, const Eigen::MatrixXd
   hpn::internal::CheckAllFinite(kFunction, "states", states);
   hpn::internal::CheckAllFinite(kFunction, "commands", commands);
   hpn::internal::CheckAllFinite(kFunction, "actions", actions);
+  RefuseFlow(kFunction);
   if (is_gaussian()) return noise(operator_id).LogLikelihood(PredictBatch(operator_id, states, commands) - actions);
   const int index = NetworkIndex(operator_id);
   return heads_[index].LogDensityBlock(networks_[index].PredictBatch(Inputs(operator_id, states, commands)), actions);

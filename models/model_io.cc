@@ -123,6 +123,52 @@ DiagonalGaussian NoiseFromJson(const Json& sigma, int dim, const std::string& so
   return DiagonalGaussian(std::move(scales));
 }
 
+
+Json NormalizerToJson(const Normalizer& n) { return {{"mean", ToVector(n.mean)}, {"scale", ToVector(n.scale)}}; }
+
+// A flow's own fields (the flow file's, and each entry of a flow habit file's "flows").
+Json FlowToJson(const FlowModel& flow) {
+  return {{"spec", flow.field.spec().ToJson()},
+          {"source", ToString(flow.source)},
+          {"state_normalizer", NormalizerToJson(flow.state)},
+          {"condition_normalizer", NormalizerToJson(flow.condition)},
+          {"parameters", ToVector(flow.field.network().parameters())}};
+}
+
+FlowModel FlowFromJson(const Json& j, const std::string& source, const std::string& prefix) {
+  const std::string spec_field = FieldName(prefix, "spec");
+  const Json spec_json = GetJsonField<Json>(j, "spec", source, prefix);
+  VelocityFieldSpec spec;
+  spec.state_dim = GetDimension(spec_json, "state_dim", source, spec_field);
+  spec.condition_dim = static_cast<int>(GetInteger(spec_json, "condition_dim", 0,
+                                                   std::numeric_limits<int>::max(), source, spec_field));
+  spec.hidden = GetWidths(spec_json, "hidden", 0, source, spec_field);
+  // The field's input is (x, t, condition); counted in int64, as the dims may add up past int.
+  std::vector<int64_t> widths = {int64_t{spec.state_dim} + 1 + spec.condition_dim};
+  widths.insert(widths.end(), spec.hidden.begin(), spec.hidden.end());
+  widths.push_back(spec.state_dim);
+  const Eigen::VectorXd parameters = GetVector(j, "parameters", ParameterCount(widths), source, prefix);
+  CheckMagnitudes(parameters, kMaxWeight,
+                  "trained weights are O(1), and larger ones overflow float32 scoring", source,
+                  FieldName(prefix, "parameters"));
+  const Normalizer state = GetNormalizer(j, "state_normalizer", spec.state_dim, source, prefix);
+  const Normalizer condition = GetNormalizer(j, "condition_normalizer", spec.condition_dim, source, prefix);
+  FlowModel flow;
+  try {
+    spec.activation = ParseActivation(GetJsonField<std::string>(spec_json, "activation", source, spec_field));
+    spec.Validate();
+    const ToyDistribution distribution = ParseToyDistribution(GetJsonField<std::string>(j, "source", source, prefix));
+    std::mt19937_64 unused(0);
+    flow = MakeFlowModel(spec, distribution, unused);
+  } catch (const std::logic_error& e) {  // invalid_argument, domain_error
+    throw DatasetError(DatasetErrorKind::kCorrupted, {source, spec_field}, e.what());
+  }
+  flow.state = state;
+  flow.condition = condition;
+  flow.field.mutable_network().set_parameters(parameters);
+  return flow;
+}
+
 }  // namespace
 
 Json DynamicsModelToJson(const DynamicsModel& model, const Json& training) {
@@ -210,7 +256,9 @@ RegressionNetwork LoadInterfaceModel(const std::filesystem::path& path) {
 
 Json HabitModelToJson(const HabitModel& model, const Json& training) {
   Json networks = Json::array(), sigma = Json::array();
-  for (int i = 0; i < model.num_networks(); ++i) networks.push_back(NetworkToJson(model.network(i)));
+  for (int i = 0; i < model.num_networks(); ++i) {
+    networks.push_back(model.is_flow() ? FlowToJson(model.flow(i)) : NetworkToJson(model.network(i)));
+  }
   for (int k = 0; k < model.num_operators(); ++k) sigma.push_back(ToVector(model.noise(k).sigma()));
   if (model.pooled()) sigma.push_back(ToVector(model.noise(HabitModel::kAnyOperator).sigma()));
   Json j = {{"hpn_model", "habit"},
@@ -223,10 +271,11 @@ Json HabitModelToJson(const HabitModel& model, const Json& training) {
             {"command_dim", model.command_dim()},
             {"action_dim", model.action_dim()},
             {"num_operators", model.num_operators()},
-            {"networks", networks},
+            {model.is_flow() ? "flows" : "networks", networks},
             {"noise_sigma", sigma},
             {"training", training}};
-  if (!model.is_gaussian()) {
+  if (model.is_flow()) j["flow_tolerance"] = model.spec().flow_tolerance;
+  if (model.density() == HabitDensity::kMixture) {
     // The floors in the actions' units, one list per network (training sets them).
     Json floors = Json::array();
     for (int i = 0; i < model.num_networks(); ++i) floors.push_back(ToVector(model.mixture_head(i).min_sigma()));
@@ -273,12 +322,20 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
     CheckScales(Eigen::VectorXd::Constant(1, spec.min_sigma), source, "min_sigma");
     output_dim = int64_t{spec.components} * (1 + 2 * int64_t{da});
   }
+  const bool flows = spec.density == HabitDensity::kFlow;
+  if (flows) {
+    spec.flow_tolerance = GetJsonField<double>(j, "flow_tolerance", source);
+    if (!(spec.flow_tolerance > 0.0 && spec.flow_tolerance < 1.0)) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source, "flow_tolerance"}, "must be in (0, 1)");
+    }
+  }
   // Counts are checked against the file's arrays before HabitModel allocates per operator.
-  const auto networks = GetJsonField<Json>(j, "networks", source);
+  const char* networks_key = flows ? "flows" : "networks";
+  const auto networks = GetJsonField<Json>(j, networks_key, source);
   const int64_t num_networks = spec.pooled ? 1 : k;
   if (!networks.is_array() || static_cast<int64_t>(networks.size()) != num_networks) {
-    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "networks"},
-                       "expected " + std::to_string(num_networks) + " networks");
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, networks_key},
+                       "expected " + std::to_string(num_networks) + " " + networks_key);
   }
   const auto sigma = GetJsonField<Json>(j, "noise_sigma", source);
   const int64_t num_sigmas = int64_t{k} + (spec.pooled ? 1 : 0);
@@ -289,10 +346,20 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
   // A pooled network also reads a one-hot operator code with an "any operator" slot.
   const int64_t input_dim = int64_t{dz} + du + (spec.pooled ? int64_t{k} + 1 : 0);
   std::vector<RegressionNetwork> loaded;
+  std::vector<FlowModel> loaded_flows;
   for (int64_t i = 0; i < num_networks; ++i) {
-    const std::string field = "networks[" + std::to_string(i) + "]";
-    loaded.push_back(NetworkFromJson(networks[i], input_dim, output_dim, source, field));
-    CheckHidden(spec.hidden, loaded.back(), source, field);
+    const std::string field = std::string(networks_key) + "[" + std::to_string(i) + "]";
+    if (!flows) {
+      loaded.push_back(NetworkFromJson(networks[i], input_dim, output_dim, source, field));
+      CheckHidden(spec.hidden, loaded.back(), source, field);
+      continue;
+    }
+    loaded_flows.push_back(FlowFromJson(networks[i], source, field));
+    const VelocityFieldSpec& f = loaded_flows.back().field.spec();
+    if (f.state_dim != da || f.condition_dim != input_dim || f.hidden != spec.hidden) {
+      throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, field + ".spec"},
+                         "the flow is not p(a | z, u) of the model's dimensions and hidden widths");
+    }
   }
   std::vector<DiagonalGaussian> noise;
   for (int64_t i = 0; i < num_sigmas; ++i) {
@@ -300,8 +367,14 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
   }
   std::mt19937_64 unused(0);
   HabitModel model(dz, du, da, k, spec, unused);
-  for (int i = 0; i < num_networks; ++i) model.mutable_network(i) = std::move(loaded[i]);
-  if (!model.is_gaussian()) {
+  for (int i = 0; i < num_networks; ++i) {
+    if (flows) {
+      model.mutable_flow(i) = std::move(loaded_flows[i]);
+    } else {
+      model.mutable_network(i) = std::move(loaded[i]);
+    }
+  }
+  if (spec.density == HabitDensity::kMixture) {
     const auto floors = GetJsonField<Json>(j, "component_min_sigma", source);
     if (!floors.is_array() || static_cast<int64_t>(floors.size()) != num_networks) {
       throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "component_min_sigma"},
@@ -348,58 +421,17 @@ StateDensity LoadStateDensity(const std::filesystem::path& path) {
   return StateDensity(head, std::move(y));
 }
 
-namespace {
-
-Json NormalizerToJson(const Normalizer& n) { return {{"mean", ToVector(n.mean)}, {"scale", ToVector(n.scale)}}; }
-
-}  // namespace
 
 void SaveFlowModel(const FlowModel& flow, const Json& training, const std::filesystem::path& path) {
-  const Json j = {{"hpn_model", "flow"},
-                  {"format_version", kModelFormatVersion},
-                  {"spec", flow.field.spec().ToJson()},
-                  {"source", ToString(flow.source)},
-                  {"state_normalizer", NormalizerToJson(flow.state)},
-                  {"condition_normalizer", NormalizerToJson(flow.condition)},
-                  {"parameters", ToVector(flow.field.network().parameters())},
-                  {"training", training}};
+  Json j = FlowToJson(flow);
+  j["hpn_model"] = "flow";
+  j["format_version"] = kModelFormatVersion;
+  j["training"] = training;
   WriteJsonReport(j, path);
 }
 
 FlowModel LoadFlowModel(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  const Json j = ReadModelFile(path, "flow");
-  const Json spec_json = GetJsonField<Json>(j, "spec", source);
-  VelocityFieldSpec spec;
-  spec.state_dim = GetDimension(spec_json, "state_dim", source, "spec");
-  spec.condition_dim = static_cast<int>(GetInteger(spec_json, "condition_dim", 0,
-                                                   std::numeric_limits<int>::max(), source, "spec"));
-  spec.hidden = GetWidths(spec_json, "hidden", 0, source, "spec");
-  // The field's input is (x, t, condition); counted in int64, as the dims may add up past int.
-  std::vector<int64_t> widths = {int64_t{spec.state_dim} + 1 + spec.condition_dim};
-  widths.insert(widths.end(), spec.hidden.begin(), spec.hidden.end());
-  widths.push_back(spec.state_dim);
-  const Eigen::VectorXd parameters = GetVector(j, "parameters", ParameterCount(widths), source, "");
-  CheckMagnitudes(parameters, kMaxWeight,
-                  "trained weights are O(1), and larger ones overflow float32 scoring", source,
-                  "parameters");
-  const Normalizer state = GetNormalizer(j, "state_normalizer", spec.state_dim, source, "");
-  const Normalizer condition =
-      GetNormalizer(j, "condition_normalizer", spec.condition_dim, source, "");
-  FlowModel flow;
-  try {
-    spec.activation = ParseActivation(GetJsonField<std::string>(spec_json, "activation", source, "spec"));
-    spec.Validate();
-    const ToyDistribution distribution = ParseToyDistribution(GetJsonField<std::string>(j, "source", source));
-    std::mt19937_64 unused(0);
-    flow = MakeFlowModel(spec, distribution, unused);
-  } catch (const std::logic_error& e) {  // invalid_argument, domain_error
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, "spec"}, e.what());
-  }
-  flow.state = state;
-  flow.condition = condition;
-  flow.field.mutable_network().set_parameters(parameters);
-  return flow;
+  return FlowFromJson(ReadModelFile(path, "flow"), path.string(), "");
 }
 
 Json LoadModelTraining(const std::filesystem::path& path) {

@@ -1,7 +1,10 @@
 #include "hpn/models/model_training.h"
 
+#include <limits>
+
 #include "hpn/internal/check.h"
 #include "hpn/models/mixture_objective.h"
+#include "hpn/models/physics_flow.h"
 #include "hpn/rng.h"
 #include "hpn/split.h"
 
@@ -14,9 +17,18 @@ nlohmann::json DynamicsTraining::ToJson() const {
   return j;
 }
 
+FlowMatchingOptions HabitTraining::DefaultFlowTraining() {
+  FlowMatchingOptions o;
+  o.method = FlowMatchingMethod::kIcfm;
+  o.sigma = 0.05;
+  o.iterations = 3000;
+  return o;
+}
+
 nlohmann::json HabitTraining::ToJson() const {
   nlohmann::json j = train.ToJson();
   j["any_operator_fraction"] = any_operator_fraction;
+  j["flow"] = flow.ToJson();
   return j;
 }
 
@@ -56,6 +68,30 @@ TrainValidation SplitEpisodesPerOperator(const Dataset& data, const TrainOptions
                                split.test.episodes.end());
   }
   return {train.Flatten(), validation.Flatten()};
+}
+
+// A flow habit p(a | x): normalisers from the actions and the inputs' leading rows, then
+// flow matching from the network's seed, its progress reported as epochs are.
+TrainSummary TrainHabitFlow(FlowModel* flow, const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
+                            int num_normalized, const TrainOptions& options, FlowMatchingOptions flow_options) {
+  flow->state = Normalizer::Fit(actions);
+  flow->condition = Normalizer::FitLeading(x, num_normalized);
+  SampleFlowData data(*flow, actions, x);
+  flow_options.seed = options.seed;
+  if (options.progress) {
+    flow_options.progress = [&options](int iteration, int iterations, double loss) {
+      options.progress({iteration, iterations, loss, std::numeric_limits<double>::quiet_NaN(), 0.0});
+    };
+  }
+  const FlowMatchingSummary s = TrainFlowMatching(&flow->field, data, flow_options);
+  TrainSummary summary;
+  summary.epochs_run = summary.best_epoch = s.iterations;  // iterations, for a flow
+  summary.best_validation_loss = std::numeric_limits<double>::quiet_NaN();
+  summary.final_train_loss = s.final_loss;
+  summary.samples_processed = int64_t{s.iterations} * flow_options.batch_size;
+  summary.seconds = s.seconds;
+  summary.train_loss = s.loss_curve;
+  return summary;
 }
 
 }  // namespace
@@ -103,7 +139,7 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
   // Inputs of a table, each transition with its own operator's code (or, for a share
   // drawn from the seed, the pooled "any operator" code).
   auto inputs_of = [&](const TransitionTable& t, double any_fraction, std::mt19937_64& draw) {
-    Eigen::MatrixXd x(model.network(0).input_dim(), t.size());
+    Eigen::MatrixXd x(model.input_dim(), t.size());
     for (int64_t i = 0; i < t.size(); ++i) {
       const bool any = any_fraction > 0.0 && Uniform01(draw) < any_fraction;
       x.col(i) = model.Inputs(any ? HabitModel::kAnyOperator : t.operator_ids[i],
@@ -113,9 +149,11 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
   };
   // The noise of operator k (or kAnyOperator) on held-out transitions `c`: fitted on data
   // the network did not see, so the likelihood is calibrated.
+  // A flow has no point prediction here: its noise summary is the held-out actions' spread.
   auto fit_noise = [&](int operator_id, const TransitionTable& c) {
-    model.set_noise(operator_id,
-                    DiagonalGaussian::FitToResiduals(model.PredictBatch(operator_id, c.states, c.commands) - c.actions));
+    model.set_noise(operator_id, model.is_flow() ? DiagonalGaussian(Normalizer::Fit(c.actions).scale)
+                                                 : DiagonalGaussian::FitToResiduals(
+                                                       model.PredictBatch(operator_id, c.states, c.commands) - c.actions));
   };
 
   // Network `index` fitted to (x, actions): by least squares around its mean for a Gaussian
@@ -123,6 +161,7 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
   auto train_network = [&](int index, const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
                            const Eigen::MatrixXd& xv, const Eigen::MatrixXd& validation_actions,
                            const TrainOptions& options) {
+    if (model.is_flow()) return TrainHabitFlow(&model.mutable_flow(index), x, actions, dz + du, options, training.flow);
     if (model.is_gaussian()) {
       return TrainRegression(&model.mutable_network(index), x, actions, xv, validation_actions, dz + du, {}, options);
     }

@@ -30,13 +30,17 @@ Eigen::MatrixXd FlowConditionsOf(const TransitionTable& table, FlowConditioning 
   return c;
 }
 
-TransitionFlowData::TransitionFlowData(const TransitionTable& table, const FlowModel& flow,
-                                       FlowConditioning conditioning)
-    : flow_(flow),
-      targets_(flow.state.Normalize(table.next_states - table.states)),
-      conditions_(flow.condition.Normalize(FlowConditionsOf(table, conditioning))) {}
+SampleFlowData::SampleFlowData(const FlowModel& flow, const Eigen::MatrixXd& targets, const Eigen::MatrixXd& conditions)
+    : flow_(flow), targets_(flow.state.Normalize(targets)), conditions_(flow.condition.Normalize(conditions)) {
+  hpn::internal::CheckSizeMatch("SampleFlowData", "conditions.cols()", conditions.cols(), "targets.cols()",
+                                targets.cols());
+  if (targets.cols() == 0) hpn::internal::ThrowInvalidArgument("SampleFlowData", "there are no samples.");
+}
 
-void TransitionFlowData::Draw(int count, std::mt19937_64& rng, Eigen::MatrixXd* x0, Eigen::MatrixXd* x1,
+SampleFlowData::SampleFlowData(const TransitionTable& table, const FlowModel& flow, FlowConditioning conditioning)
+    : SampleFlowData(flow, table.next_states - table.states, FlowConditionsOf(table, conditioning)) {}
+
+void SampleFlowData::Draw(int count, std::mt19937_64& rng, Eigen::MatrixXd* x0, Eigen::MatrixXd* x1,
                               Eigen::MatrixXd* c) {
   *x0 = SampleSource(flow_, count, rng);
   x1->resize(targets_.rows(), count);
@@ -62,7 +66,7 @@ FlowModel MakePhysicsFlow(const TransitionTable& train, const PhysicsFlowOptions
 
 FlowModel FitPhysicsFlow(const TransitionTable& train, const PhysicsFlowOptions& options) {
   FlowModel flow = MakePhysicsFlow(train, options);
-  TransitionFlowData data(train, flow, options.conditioning);
+  SampleFlowData data(train, flow, options.conditioning);
   TrainFlowMatching(&flow.field, data, options.training);
   return flow;
 }

@@ -9,7 +9,9 @@
 // the same test set: the held-out log-likelihood of the actions, operator identification,
 // and reverse scoring over the prior weight lambda in L = l_phys + lambda l_hab (lambda = 0
 // is physics alone: every prior ties, win rate 1/2), on the same trials and candidates
-// for every lambda. The scorer's throughput per density is timed on this machine.
+// for every lambda. The scorer's throughput per density is timed on this machine. The
+// flow habit (a conditional flow per operator, its exact log-density by CVODES) is the
+// third density; the mixture's two knobs, C and its scale floor, are shown as curves.
 //
 // Run: `habit_densities [--seed S] [--quick] [--world distinct|subtle|droid-like] [--out DIR]`
 // (pipeline seeds S, S+1, S+2; S, S+1 under --quick).
@@ -22,7 +24,7 @@
 #include "notebook.h"
 
 HPN_NOTEBOOK("habit_densities",
-             "# Habit densities\n\nThe Gaussian and the mixture habit factor against each other: held-out "
+             "# Habit densities\n\nThe Gaussian, mixture and flow habit factors against each other: held-out "
              "log-likelihood, operator identification and reverse scoring over the prior weight lambda, mean +/- std "
              "over pipeline seeds (docs/method.md §2).") {
   using hpn::notebook::Format;
@@ -102,7 +104,52 @@ HPN_NOTEBOOK("habit_densities",
   nb.LinePlot("lifts.svg", "Mass lift and habit-specific lift over lambda", "lambda", "lift", lift);
 
   // %% [markdown]
-  // ## 4. What it says
+  // ## 4. The mixture's knobs
+  //
+  // Its number of components C and its scale floor (in standard deviations of the actions)
+  // each varied from the headline mixture, at lambda = 1.
+
+  // %%
+  const nlohmann::json& curves = r["mixture_curves"];
+  const auto curve = [&](const std::string& knob, const char* figure, const std::string& label) {
+    hpn::notebook::Series s{label, {}, {}, {}};
+    for (const auto& [key, at] : curves[knob].items()) {
+      if (!at[figure].is_number()) continue;
+      s.x.push_back(std::stod(key));
+      s.y.push_back(at[figure].get<double>());
+      const nlohmann::json& e = curves["std"][knob][key][figure];
+      s.err.push_back(e.is_number() ? e.get<double>() : 0.0);
+    }
+    // Keys sort as text ("10" before "2"): order the points by x.
+    std::vector<size_t> order(s.x.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return s.x[a] < s.x[b]; });
+    hpn::notebook::Series sorted{label, {}, {}, {}};
+    for (size_t i : order) sorted.x.push_back(s.x[i]), sorted.y.push_back(s.y[i]), sorted.err.push_back(s.err[i]);
+    return sorted;
+  };
+  std::vector<std::vector<std::string>> knob_rows;
+  for (const char* knob : {"components", "min_sigma"}) {
+    for (const auto& [key, at] : curves[knob].items()) {
+      const nlohmann::json& s = curves["std"][knob][key];
+      knob_rows.push_back({knob, key, FormatMeanStd(at["held_out_log_likelihood"], s["held_out_log_likelihood"]),
+                           FormatMeanStd(at["win_rate"], s["win_rate"]), FormatMeanStd(at["mass_lift"], s["mass_lift"]),
+                           FormatMeanStd(at["habit_specific_lift"], s["habit_specific_lift"])});
+    }
+  }
+  nb.Table({"knob", "value", "held-out log p (nats/action)", "win rate", "mass lift", "habit-specific lift"}, knob_rows);
+  nb.LinePlot("components.svg", "The mixture over its number of components C (lambda = 1)", "C", "win rate",
+              {curve("components", "win_rate", "win rate")});
+  nb.LinePlot("components_log_likelihood.svg", "Held-out log-likelihood over C", "C", "nats per action",
+              {curve("components", "held_out_log_likelihood", "held-out log p")});
+  nb.LinePlot("min_sigma.svg", "The mixture over its scale floor (lambda = 1)", "floor (std of the actions)",
+              "win rate", {curve("min_sigma", "win_rate", "win rate")}, true);
+  nb.LinePlot("min_sigma_log_likelihood.svg", "Held-out log-likelihood over the scale floor",
+              "floor (std of the actions)", "nats per action",
+              {curve("min_sigma", "held_out_log_likelihood", "held-out log p")}, true);
+
+  // %% [markdown]
+  // ## 5. What it says
 
   // %%
   // The density with the higher mean win rate at lambda = 1, and whether the gap exceeds

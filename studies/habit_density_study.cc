@@ -19,6 +19,8 @@ void HabitDensityStudyOptions::Validate() const {
   if (densities.empty()) hpn::internal::ThrowInvalidArgument(kFunction, "densities", "is empty: name at least one.");
   if (lambdas.empty()) hpn::internal::ThrowInvalidArgument(kFunction, "lambdas", "is empty: name at least one.");
   for (double l : lambdas) hpn::internal::CheckNonNegative(kFunction, "lambdas", l);
+  for (int c : mixture_components) hpn::internal::CheckPositive(kFunction, "mixture_components", c);
+  for (double m : mixture_min_sigmas) hpn::internal::CheckPositive(kFunction, "mixture_min_sigmas", m);
 }
 
 nlohmann::json HabitDensityStudyOptions::ToJson() const {
@@ -30,6 +32,10 @@ nlohmann::json HabitDensityStudyOptions::ToJson() const {
                       {"lambdas", lambdas},
                       {"components", world.habit_spec.components},
                       {"min_sigma", world.habit_spec.min_sigma},
+                      {"flow_tolerance", world.habit_spec.flow_tolerance},
+                      {"flow", world.habit_training.flow.ToJson()},
+                      {"mixture_components", mixture_components},
+                      {"mixture_min_sigmas", mixture_min_sigmas},
                       {"seeds", seeds}};
   return j;
 }
@@ -37,7 +43,7 @@ nlohmann::json HabitDensityStudyOptions::ToJson() const {
 namespace {
 
 // Mean over the test transitions of log p(a | z, u, k) under each transition's own operator.
-double HeldOutLogLikelihood(const models::HabitModel& habits, const Dataset& test) {
+double HeldOutLogLikelihood(inference::HabitsView habits, const Dataset& test) {
   const TransitionTable t = test.Flatten();
   double sum = 0.0;
   for (int k = 0; k < habits.num_operators(); ++k) {
@@ -82,13 +88,13 @@ double CandidatesPerSecond(const models::DynamicsModel& f, const models::HabitMo
   return static_cast<double>(scored) / seconds;
 }
 
-// One density's figures on one pipeline world.
-nlohmann::json DensityRun(const HabitDensityStudyOptions& options, const StudyWorld& w, models::HabitDensity density,
-                          uint64_t seed) {
+// The figures of habits of `spec` (per operator and pooled, trained on the world's train
+// side from `seed`) on its test side, at each of `lambdas`; with the scorer's throughput
+// when `timed`.
+nlohmann::json HabitReadouts(const HabitDensityStudyOptions& options, const StudyWorld& w, models::HabitSpec spec,
+                             uint64_t seed, const std::vector<double>& lambdas, bool timed) {
   models::HabitTraining training = options.world.habit_training;
   training.train.seed = seed;
-  models::HabitSpec spec = options.world.habit_spec;
-  spec.density = density;
   const models::HabitModel habits = models::FitHabitModel(w.split.train, spec, training).model;
   spec.pooled = true;
   const models::HabitModel pooled = models::FitHabitModel(w.split.train, spec, training).model;
@@ -97,18 +103,44 @@ nlohmann::json DensityRun(const HabitDensityStudyOptions& options, const StudyWo
                         {"operator_id_top1", inference::IdentifyOperators(habits, w.split.test).top1}};
   inference::ReverseScoringOptions scoring = options.scoring;
   scoring.seed = seed;
+  const std::vector<inference::ReverseScoringResult> results =
+      inference::ScoreReverseAtLambdas(*w.f, habits, pooled, w.split.test, scoring, lambdas);
   nlohmann::json by_lambda = nlohmann::json::object();
-  for (double lambda : options.lambdas) {
-    scoring.lambda = lambda;
-    const inference::ReverseScoringResult r = inference::ScoreReverse(*w.f, habits, pooled, w.split.test, scoring);
-    by_lambda[FormatScale(lambda)] = {{"mass_gt", r.mass_gt_correct_habit},
-                                      {"mass_lift", r.mass_lift},
-                                      {"habit_specific_lift", r.habit_specific_lift},
-                                      {"win_rate", r.win_rate}};
+  for (size_t l = 0; l < lambdas.size(); ++l) {
+    const inference::ReverseScoringResult& r = results[l];
+    by_lambda[FormatScale(lambdas[l])] = {{"mass_gt", r.mass_gt_correct_habit},
+                                          {"mass_lift", r.mass_lift},
+                                          {"habit_specific_lift", r.habit_specific_lift},
+                                          {"win_rate", r.win_rate}};
   }
   run["lambda"] = by_lambda;
-  run["candidates_per_second"] = CandidatesPerSecond(*w.f, habits, pooled, w.split.test, scoring);
+  if (timed) run["candidates_per_second"] = CandidatesPerSecond(*w.f, habits, pooled, w.split.test, scoring);
   return run;
+}
+
+// The mixture's figures at lambda = 1 over its two knobs, each varied from the headline spec.
+nlohmann::json MixtureCurves(const HabitDensityStudyOptions& options, const StudyWorld& w, uint64_t seed) {
+  models::HabitSpec spec = options.world.habit_spec;
+  spec.density = models::HabitDensity::kMixture;
+  nlohmann::json curves = {{"components", nlohmann::json::object()}, {"min_sigma", nlohmann::json::object()}};
+  const auto at_one = [&](const models::HabitSpec& s) {
+    nlohmann::json r = HabitReadouts(options, w, s, seed, {1.0}, false);
+    nlohmann::json flat = r["lambda"][FormatScale(1.0)];
+    flat["held_out_log_likelihood"] = r["held_out_log_likelihood"];
+    flat["operator_id_top1"] = r["operator_id_top1"];
+    return flat;
+  };
+  for (int c : options.mixture_components) {
+    models::HabitSpec s = spec;
+    s.components = c;
+    curves["components"][std::to_string(c)] = at_one(s);
+  }
+  for (double m : options.mixture_min_sigmas) {
+    models::HabitSpec s = spec;
+    s.min_sigma = m;
+    curves["min_sigma"][FormatScale(m)] = at_one(s);
+  }
+  return curves;
 }
 
 }  // namespace
@@ -116,13 +148,21 @@ nlohmann::json DensityRun(const HabitDensityStudyOptions& options, const StudyWo
 nlohmann::json RunHabitDensityStudy(const HabitDensityStudyOptions& options, const StudyContext& context) {
   options.Validate();
   std::vector<std::vector<nlohmann::json>> per_density(options.densities.size());
+  std::vector<nlohmann::json> per_curve;
   int64_t done = 0;
   for (uint64_t seed : options.seeds) {
     const StudyWorld w = MakeStudyWorld(options.world, seed, {.f = true});
     for (size_t d = 0; d < options.densities.size(); ++d) {
-      nlohmann::json run = DensityRun(options, w, options.densities[d], seed);
+      models::HabitSpec spec = options.world.habit_spec;
+      spec.density = options.densities[d];
+      nlohmann::json run = HabitReadouts(options, w, spec, seed, options.lambdas, true);
       run["seed"] = seed;
       per_density[d].push_back(std::move(run));
+    }
+    if (!options.mixture_components.empty() || !options.mixture_min_sigmas.empty()) {
+      nlohmann::json curves = MixtureCurves(options, w, seed);
+      curves["seed"] = seed;
+      per_curve.push_back(std::move(curves));
     }
     context.Progress("pipeline seeds", ++done, static_cast<int64_t>(options.seeds.size()));
   }
@@ -131,6 +171,7 @@ nlohmann::json RunHabitDensityStudy(const HabitDensityStudyOptions& options, con
     report["densities"][models::ToString(options.densities[d])] =
         SeededReport(per_density[d], options.seeds, SeedScope::kPipeline);
   }
+  if (!per_curve.empty()) report["mixture_curves"] = SeededReport(per_curve, options.seeds, SeedScope::kPipeline);
   StampReport(report, "habit_densities", context.command, options.ToJson());
   return report;
 }

@@ -1,7 +1,8 @@
-// The habit densities of docs/method.md §2 (Gaussian and mixture): each is a density, the
-// mixture with one component is the Gaussian, their factors' gradients are right, the
-// least-squares form minimises the same objective, files keep them, and on a small world
-// the correct operator's mixture prior beats a wrong one.
+// The habit densities of docs/method.md §2 (Gaussian, mixture, flow): each is a density,
+// the mixture with one component is the Gaussian, the flow matches an affine flow's
+// closed form, the factors' gradients are right, the least-squares form minimises the
+// same objective, files keep them, and on a small world the correct operator's prior
+// beats a wrong one with each.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,7 +41,8 @@ HabitModel SmallModel(HabitDensity density, int action_dim, uint64_t seed) {
   return model;
 }
 
-// The integral of p(a | z, u, k) over a grid of actions around 0 (midpoint rule).
+// The integral of p(a | z, u, k) over a grid of actions around 0 (midpoint rule), read
+// through the view (a flow's density is solved there).
 double Integral(const HabitModel& model, int operator_id, double half_width, int points_per_dim) {
   const int d = model.action_dim();
   const double step = 2.0 * half_width / points_per_dim;
@@ -51,19 +53,69 @@ double Integral(const HabitModel& model, int operator_id, double half_width, int
     if (d == 2) actions(1, i) = -half_width + step * (0.5 + static_cast<double>(i / points_per_dim));
   }
   const Eigen::MatrixXd z = Eigen::Vector2d(0.3, -0.2).replicate(1, n), u = Eigen::MatrixXd::Constant(1, n, 0.5);
-  return model.LogLikelihood(operator_id, z, u, actions).array().exp().sum() * std::pow(step, d);
+  return inference::HabitsView(model).LogLikelihood(operator_id, z, u, actions).array().exp().sum() *
+         std::pow(step, d);
 }
 
 TEST(HabitDensities, EachIntegratesToOneIn1DAnd2D) {
-  for (HabitDensity density : {HabitDensity::kGaussian, HabitDensity::kMixture}) {
+  for (HabitDensity density : {HabitDensity::kGaussian, HabitDensity::kMixture, HabitDensity::kFlow}) {
     for (int d : {1, 2}) {
       for (uint64_t seed : {0, 1}) {
         const HabitModel model = SmallModel(density, d, seed);
-        EXPECT_NEAR(Integral(model, 1, 12.0, d == 1 ? 4000 : 800), 1.0, 2e-3)
-            << ToString(density) << " d " << d << " seed " << seed;
+        // A flow's density is one ODE solve per point: a coarser grid in 2-D.
+        const int points = d == 1 ? 4000 : density == HabitDensity::kFlow ? 300 : 800;
+        EXPECT_NEAR(Integral(model, 1, 12.0, points), 1.0, 2e-3) << ToString(density) << " d " << d << " seed " << seed;
       }
     }
   }
+}
+
+// A flow with no hidden layer and v = alpha x + B c + b (no t): x1 = e^alpha x0 + (e^alpha - 1) / alpha (B c + b),
+// so from x0 ~ N(0, I), x1 ~ N(m, e^{2 alpha} I); the action is mean + scale * x1.
+TEST(HabitDensities, FlowMatchesTheAffineClosedForm) {
+  std::mt19937_64 rng(0);
+  HabitSpec spec;
+  spec.hidden = {};
+  spec.density = HabitDensity::kFlow;
+  spec.flow_tolerance = 1e-10;
+  HabitModel model(2, 1, 2, 1, spec, rng);
+  FlowModel& flow = model.mutable_flow(0);
+  const double alpha = -0.6;
+  Eigen::MatrixXd w = Eigen::MatrixXd::Zero(2, 2 + 1 + 3), b(2, 1);  // columns: x, t, c = [z; u]
+  w.leftCols(2) = alpha * Eigen::Matrix2d::Identity();
+  w.rightCols(3) << 0.5, -0.2, 0.3, 0.1, 0.4, -0.7;
+  b << 0.2, -0.1;
+  Eigen::VectorXd theta(w.size() + b.size());
+  theta << Eigen::Map<Eigen::VectorXd>(w.data(), w.size()), b;
+  flow.field.mutable_network().set_parameters(theta);
+  flow.state = {Eigen::Vector2d(0.3, -0.4), Eigen::Vector2d(0.5, 2.0)};
+  flow.condition = Normalizer::Identity(3);
+  const Eigen::Vector2d z(0.7, -0.3), a(0.9, -1.6);
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.4);
+  Eigen::VectorXd c(3);
+  c << z, u;
+  const Eigen::Vector2d m = (std::exp(alpha) - 1.0) / alpha * (w.rightCols(3) * c + b);
+  const Eigen::Vector2d x1 = (a - flow.state.mean).cwiseQuotient(flow.state.scale);
+  const double expected = DiagonalGaussian(Eigen::Vector2d::Constant(std::exp(alpha))).LogDensity(x1 - m) -
+                          flow.state.scale.array().log().sum();
+  const inference::HabitsView view(model);
+  EXPECT_FALSE(view.is_gaussian());
+  EXPECT_NEAR(view.LogLikelihood(0, z, u, a)[0], expected, 1e-6);
+  // The batched scorer's evaluation, and the point prediction: the image of x0 = 0.
+  inference::BatchedHabitFactor<float> batched(model, 0);
+  Eigen::VectorXd l(1);
+  batched.Evaluate(z.cast<float>(), u.cast<float>(), a.cast<float>(), l);
+  EXPECT_NEAR(l[0], expected, 1e-4);
+  EXPECT_TRUE(view.PredictBatch(0, z, u).isApprox(flow.state.mean + flow.state.scale.cwiseProduct(m), 1e-6));
+  // No least-squares form, and the model's own evaluating members say where to go.
+  EXPECT_THROW(inference::HabitFactor(model, 0, u), std::invalid_argument);
+  EXPECT_THROW(model.LogLikelihood(0, z, u, a), std::logic_error);
+  // The file keeps it.
+  testing::TempDir dir;
+  SaveHabitModel(model, {}, dir / "flow.json");
+  const HabitModel back = LoadHabitModel(dir / "flow.json");
+  EXPECT_EQ(back.density(), HabitDensity::kFlow);
+  EXPECT_EQ(inference::HabitsView(back).LogLikelihood(0, z, u, a), view.LogLikelihood(0, z, u, a));
 }
 
 TEST(HabitDensities, MixtureOfOneComponentIsTheGaussian) {
@@ -178,10 +230,10 @@ TEST(HabitDensities, MixtureModelFileRoundTrips) {
   }
 }
 
-// Trained on a small world, the mixture habits tell operators apart: the correct
+// Trained on a small world, the mixture and flow habits tell operators apart: the correct
 // operator's prior beats a wrong one on held-out candidates (the scorer's batched path),
 // and held-out episodes are identified above chance.
-TEST(HabitDensities, TrainedMixtureCorrectPriorBeatsAWrongOne) {
+TEST(HabitDensities, TrainedMixtureAndFlowCorrectPriorBeatsAWrongOne) {
   Arm7Options o;
   o.num_operators = 3;
   o.episodes_per_operator_task = 6;
@@ -194,13 +246,17 @@ TEST(HabitDensities, TrainedMixtureCorrectPriorBeatsAWrongOne) {
   h.train.epochs = 20;
   HabitSpec spec = MixtureSpec(3);
   spec.hidden = {32, 32};
-  const HabitModel g = FitHabitModel(split.train, spec, h).model;
-  inference::ReverseScoringOptions options;
-  options.num_trials = 150;
-  const inference::ReverseScoringResult r = inference::ScoreReverse(f, g, std::nullopt, split.test, options);
-  EXPECT_GT(r.win_rate, 0.5);
-  const inference::OperatorIdentification id = inference::IdentifyOperators(g, split.test);
-  EXPECT_GT(id.top1, id.chance);
+  h.flow.iterations = 1500;
+  for (HabitDensity density : {HabitDensity::kMixture, HabitDensity::kFlow}) {
+    spec.density = density;
+    const HabitModel g = FitHabitModel(split.train, spec, h).model;
+    inference::ReverseScoringOptions options;
+    options.num_trials = 150;
+    const inference::ReverseScoringResult r = inference::ScoreReverse(f, g, std::nullopt, split.test, options);
+    EXPECT_GT(r.win_rate, 0.5) << ToString(density);
+    const inference::OperatorIdentification id = inference::IdentifyOperators(g, split.test);
+    EXPECT_GT(id.top1, id.chance) << ToString(density);
+  }
 }
 
 }  // namespace

@@ -171,13 +171,13 @@ TEST(Notebooks, MatchedStateOperatorInformationSurvivesMatching) {
   EXPECT_TRUE(std::filesystem::exists(dir / "matched_state" / "radii.csv"));
 }
 
-// Both habit densities on the quick world: at lambda = 0 every prior is physics alone
+// Every habit density on the quick world: at lambda = 0 every prior is physics alone
 // (all tie: win rate 1/2, no lift); at lambda = 1 the correct operator's prior beats a
 // wrong one and lifts the mass on the true past, whichever the density.
 TEST(Notebooks, HabitDensitiesEachCorrectPriorBeatsAWrongOne) {
   testing::TempDir dir;
   const nlohmann::json r = RunQuick("habit_densities", dir);
-  for (const char* density : {"gaussian", "mixture"}) {
+  for (const char* density : {"gaussian", "mixture", "flow"}) {
     const nlohmann::json& d = r["densities"][density];
     EXPECT_DOUBLE_EQ(d["lambda"]["0"]["win_rate"].get<double>(), 0.5) << density;
     EXPECT_DOUBLE_EQ(d["lambda"]["0"]["mass_lift"].get<double>(), 0.0) << density;
@@ -187,7 +187,9 @@ TEST(Notebooks, HabitDensitiesEachCorrectPriorBeatsAWrongOne) {
     EXPECT_GT(d["candidates_per_second"].get<double>(), 0.0) << density;
     EXPECT_EQ(d["std_over"], "pipeline");
   }
-  EXPECT_EQ(r["config"]["densities"].size(), 2u);
+  EXPECT_EQ(r["config"]["densities"].size(), 3u);
+  EXPECT_EQ(r["mixture_curves"]["components"].size(), 4u);
+  EXPECT_TRUE(r["mixture_curves"]["std"]["min_sigma"]["0.01"]["win_rate"].is_number());
   EXPECT_TRUE(r["outcome"]["best_density"].is_string());
   EXPECT_TRUE(std::filesystem::exists(dir / "habit_densities" / "win_rate.svg"));
   EXPECT_TRUE(std::filesystem::exists(dir / "habit_densities" / "lambda_curves.csv"));

@@ -134,6 +134,23 @@ TEST(ScoreReverse, SameSeedSameReportForAnyThreadCount) {
   EXPECT_NE(ScoreReverse(m.f, m.g, m.pooled, m.data, options).ToJson().dump(), one);
 }
 
+// One scoring pass read at several habit weights is ScoreReverse at each of them.
+TEST(ScoreReverse, AtLambdasIsScoreReverseAtEach) {
+  const SmallModels m;
+  ReverseScoringOptions options;
+  options.num_trials = 30;
+  options.candidates.num_candidates = 8;
+  const std::vector<double> lambdas = {0.0, 0.5, 2.0};
+  const std::vector<ReverseScoringResult> all = ScoreReverseAtLambdas(m.f, m.g, m.pooled, m.data, options, lambdas);
+  ASSERT_EQ(all.size(), lambdas.size());
+  for (size_t l = 0; l < lambdas.size(); ++l) {
+    options.lambda = lambdas[l];
+    EXPECT_EQ(all[l].ToJson().dump(), ScoreReverse(m.f, m.g, m.pooled, m.data, options).ToJson().dump()) << lambdas[l];
+  }
+  EXPECT_NE(all[1].ToJson().dump(), all[2].ToJson().dump());
+  EXPECT_THROW(ScoreReverseAtLambdas(m.f, m.g, m.pooled, m.data, options, {}), std::invalid_argument);
+}
+
 // A physics density other than f's Gaussian (where a flow plugs in) replaces l_phys.
 TEST(ScoreReverse, PhysicsLikelihoodPlugsIn) {
   const SmallModels m;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hpn/inference/flow_sampling.h"
+#include "hpn/inference/model_concepts.h"
 #include "hpn/internal/check.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
@@ -91,7 +92,8 @@ PyDynamics TrainDynamics(const PyDataset& data, std::optional<std::string> model
 }
 
 PyHabits TrainHabit(const PyDataset& data, bool pooled, const std::string& density, std::optional<int> components,
-                    std::optional<double> min_sigma, std::optional<std::vector<int>> hidden,
+                    std::optional<double> min_sigma, std::optional<int> flow_iterations,
+                    std::optional<std::vector<int>> hidden,
                     std::optional<std::string> activation, std::optional<uint64_t> seed, std::optional<int> epochs,
                     std::optional<int> batch_size, std::optional<double> lr, std::optional<double> validation,
                     std::optional<int> patience, bool quiet) {
@@ -104,9 +106,12 @@ PyHabits TrainHabit(const PyDataset& data, bool pooled, const std::string& densi
   if (activation) spec.activation = models::ParseActivation(*activation);
   models::HabitTraining training;
   training.train = TrainingOptions(seed, epochs, batch_size, lr, validation, patience);
+  SetIfGiven(training.flow.iterations, flow_iterations);
   py::gil_scoped_release release;
   const int runs = pooled ? 1 : data.dataset().metadata.num_operators();
-  ProgressBar bar("train g", static_cast<int64_t>(runs) * training.train.epochs, !quiet);
+  // A flow reports its iterations where a network reports its epochs.
+  const int steps = spec.density == models::HabitDensity::kFlow ? training.flow.iterations : training.train.epochs;
+  ProgressBar bar("train g", static_cast<int64_t>(runs) * steps, !quiet);
   training.train.progress = EpochBar(&bar, runs);
   const models::HabitFit fit = models::FitHabitModel(data.dataset(), spec, training);
   bar.Finish();
@@ -252,7 +257,7 @@ void BindModels(py::module_& m) {
             const int k = OperatorArgument(op);
             const Samples in = HabitColumns(g, "predict", states, commands, nullptr);
             py::gil_scoped_release release;
-            const Eigen::MatrixXd a = g.model.PredictBatch(k, in.z, in.u);
+            const Eigen::MatrixXd a = inference::HabitsView(g.model).PredictBatch(k, in.z, in.u);  // flows too
             py::gil_scoped_acquire acquire;
             return Rows(a);
           }, py::arg("states"), py::arg("commands"), py::arg("operator"), "g_k(z, u): (N, dim a)")
@@ -262,7 +267,7 @@ void BindModels(py::module_& m) {
             if (!op.is_none()) {
               const int k = OperatorArgument(op);
               py::gil_scoped_release release;
-              const Eigen::VectorXd l = g.model.LogLikelihood(k, z, u, a);
+              const Eigen::VectorXd l = inference::HabitsView(g.model).LogLikelihood(k, z, u, a);  // flows too
               py::gil_scoped_acquire acquire;
               return Vector(l);
             }
@@ -270,7 +275,8 @@ void BindModels(py::module_& m) {
             Eigen::MatrixXd l(g.model.num_operators(), z.cols());
             {
               py::gil_scoped_release release;
-              for (int k = 0; k < g.model.num_operators(); ++k) l.row(k) = g.model.LogLikelihood(k, z, u, a).transpose();
+              const inference::HabitsView view(g.model);
+              for (int k = 0; k < g.model.num_operators(); ++k) l.row(k) = view.LogLikelihood(k, z, u, a).transpose();
             }
             return Rows(l);
           }, py::arg("states"), py::arg("commands"), py::arg("actions"), py::arg("operator") = py::none(),
@@ -280,7 +286,8 @@ void BindModels(py::module_& m) {
             const int k = OperatorArgument(op);
             const auto [z, u, a] = HabitColumns(g, "fit_noise", states, commands, &actions);
             PyHabits out = g;
-            out.model.set_noise(k, models::DiagonalGaussian::FitToResiduals(g.model.PredictBatch(k, z, u) - a));
+            out.model.set_noise(
+                k, models::DiagonalGaussian::FitToResiduals(inference::HabitsView(g.model).PredictBatch(k, z, u) - a));
             return out;
           }, py::arg("states"), py::arg("commands"), py::arg("actions"), py::arg("operator"),
            "A copy with operator k's noise_sigma fitted on these (held-out) samples, as hpn's training fits it.")
@@ -375,11 +382,12 @@ void BindModels(py::module_& m) {
         "unless quiet.");
   m.def("train_habit", &TrainHabit, py::arg("data"), py::kw_only(), py::arg("pooled") = false,
         py::arg("density") = "gaussian", py::arg("components") = none, py::arg("min_sigma") = none,
+        py::arg("flow_iterations") = none,
         py::arg("hidden") = none, py::arg("activation") = none, py::arg("seed") = none, py::arg("epochs") = none,
         py::arg("batch_size") = none, py::arg("lr") = none, py::arg("validation") = none,
         py::arg("patience") = none, py::arg("quiet") = false,
         "Trains per-operator (or pooled) habit models as hpn train habit does (same options and defaults; density "
-        "gaussian|mixture, components and min_sigma for a mixture).");
+        "gaussian|mixture|flow, components and min_sigma for a mixture, flow_iterations for a flow).");
 }
 
 }  // namespace hpn::python

@@ -55,7 +55,7 @@ int RunFlowTrain(const Args& args) {
   const bool quiet = flags.Given("quiet");
   models::FlowMatchingOptions training;
   std::optional<models::FlowModel> flow;
-  std::optional<models::TransitionFlowData> transitions;
+  std::optional<models::SampleFlowData> transitions;
   std::optional<TransitionTable> table;
   std::optional<models::ToyFlowData> toy_data;
   nlohmann::json config;

@@ -73,12 +73,16 @@ int TrainHabit(const Args& args) {
   std::string data_path, out, hidden = "64,64", activation = "tanh", density = "gaussian";
   models::HabitTraining training;
   models::HabitSpec spec;
-  Flags flags("train habit", "--data D [--pooled] [--density gaussian|mixture] --seed S --out F [options]");
+  Flags flags("train habit", "--data D [--pooled] [--density gaussian|mixture|flow] --seed S --out F [options]");
   flags.Required("data", &data_path, "dataset (.h5 or .csv)")
       .Switch("pooled", "one network for all operators, with an operator embedding")
-      .Add("density", &density, "the habit's density p(a | z, u, k): gaussian (one mode) or mixture (C modes)")
+      .Add("density", &density,
+           "the habit's density p(a | z, u, k): gaussian (one mode), mixture (C modes) or flow (a conditional flow)")
       .Add("components", &spec.components, "mixture: number of Gaussian components C")
       .Add("min-sigma", &spec.min_sigma, "mixture: each component's scale floor, in standard deviations of the actions")
+      .Add("flow-iterations", &training.flow.iterations, "flow: flow-matching iterations per operator")
+      .Add("flow-sigma", &training.flow.sigma, "flow: the probability path's width, in the actions' standard deviations")
+      .Add("flow-tolerance", &spec.flow_tolerance, "flow: CVODE's rtol = atol when its log-density is solved")
       .Add("hidden", &hidden, "hidden widths")
       .Add("activation", &activation, "tanh, relu, silu or selu")
       .Required("out", &out, "model file to write (JSON)");
@@ -93,12 +97,16 @@ int TrainHabit(const Args& args) {
     hpn::internal::CheckPositive("train habit", "--min-sigma", spec.min_sigma);
     spec.activation = models::ParseActivation(activation);
     training.train.Validate();
+    training.flow.Validate();
+    hpn::internal::CheckPositive("train habit", "--flow-tolerance", spec.flow_tolerance);
   });
   flags.CheckOutput("out", out);
 
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   const int runs = spec.pooled ? 1 : data.metadata.num_operators();
-  ProgressBar bar("train g", static_cast<int64_t>(runs) * training.train.epochs, !quiet);
+  // A flow reports its iterations where a network reports its epochs.
+  const int steps = spec.density == models::HabitDensity::kFlow ? training.flow.iterations : training.train.epochs;
+  ProgressBar bar("train g", static_cast<int64_t>(runs) * steps, !quiet);
   int finished_runs = 0;
   training.train.progress = [&](const models::TrainProgress& p) {
     char status[64];

@@ -50,6 +50,11 @@ class HabitFactor {
         noise_(habits.noise(operator_id)),
         bound_(gaussian_ ? noise_.log_normalizer() : LogDensityConstant(habits.LogDensityBound(operator_id))) {
     constexpr const char* kFunction = "HabitFactor";
+    if (!std::isfinite(bound_)) {
+      hpn::internal::ThrowInvalidArgument(
+          kFunction, "this habit's density (a flow) has no least-squares form: it has no upper bound, and no "
+                     "derivatives through its ODE here; MAP and feasible pasts need a gaussian or mixture habit.");
+    }
     hpn::internal::CheckSizeMatch(kFunction, "command", command_.size(), "command_dim()", habits.command_dim());
     hpn::internal::CheckSizeMatch(kFunction, "the noise model's dim()", noise_.dim(), "action_dim()",
                                   habits.action_dim());

@@ -33,7 +33,9 @@
 //     template <typename Scalar>
 //     std::unique_ptr<hpn::models::BlockLogDensity<Scalar>> MakeBlockLogDensity(int k) const;
 //
-// and HabitsView reads its density through them (noise(k) then only summarises it).
+// and HabitsView reads its density through them (noise(k) then only summarises it). An
+// hpn HabitModel of density flow is read through flow_habits.h (CVODES): its density
+// and point prediction work here, its Jet members throw (a flow has no derivatives here).
 //
 // DynamicsView and HabitsView are non-owning, copyable references to any such type (the
 // model must outlive them). Every inference entry point takes them, so a DynamicsModel,
@@ -46,12 +48,14 @@
 #include <ceres/jet.h>
 
 #include <concepts>
+#include <stdexcept>
 #include <memory>
 #include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "hpn/inference/flow_habits.h"
 #include "hpn/models/block_log_density.h"
 #include "hpn/models/block_predictor.h"
 #include "hpn/models/diagonal_gaussian.h"
@@ -223,9 +227,44 @@ class HabitsView {
     { g.is_gaussian() } -> std::convertible_to<bool>;
   };
 
+  // hpn's HabitModel, whose density flow is evaluated by flow_habits.h (if constexpr: a
+  // user's type never compiles those calls).
+  template <typename H>
+  static constexpr bool kHpnHabits = std::is_same_v<H, models::HabitModel>;
+  [[noreturn]] static void ThrowFlowDerivatives() {
+    throw std::invalid_argument(
+        "a flow habit has no derivatives through its ODE here: MAP and feasible pasts need a gaussian or mixture "
+        "habit (hpn train habit --density).");
+  }
+  // One column of a flow habit's batch functions.
+  static Eigen::MatrixXd Column(const double* x, int rows) { return Eigen::Map<const Eigen::MatrixXd>(x, rows, 1); }
+
+  template <typename H>
+  static void PredictOf(const void* p, int k, const double* z, const double* u, double* a) {
+    const H& g = *static_cast<const H*>(p);
+    if constexpr (kHpnHabits<H>) {
+      if (g.is_flow()) {
+        Eigen::Map<Eigen::MatrixXd>(a, g.action_dim(), 1) =
+            FlowHabitPrediction(g, k, Column(z, g.state_dim()), Column(u, g.command_dim()));
+        return;
+      }
+    }
+    g.Predict(k, z, u, a);
+  }
+
   template <typename T, typename H>
   static T LogDensityOf(const void* p, int k, const T* z, const T* u, const T* a) {
     const H& g = *static_cast<const H*>(p);
+    if constexpr (kHpnHabits<H>) {
+      if (g.is_flow()) {
+        if constexpr (std::is_same_v<T, double>) {
+          return FlowHabitLogLikelihood(g, k, Column(z, g.state_dim()), Column(u, g.command_dim()),
+                                        Column(a, g.action_dim()))[0];
+        } else {
+          ThrowFlowDerivatives();
+        }
+      }
+    }
     if constexpr (kOwnDensity<H>) {
       return g.LogDensity(k, z, u, a);
     } else {
@@ -236,9 +275,21 @@ class HabitsView {
     }
   }
 
+  template <typename H>
+  static Eigen::MatrixXd PredictBatchOf(const void* p, int k, const Eigen::MatrixXd& z, const Eigen::MatrixXd& u) {
+    const H& g = *static_cast<const H*>(p);
+    if constexpr (kHpnHabits<H>) {
+      if (g.is_flow()) return FlowHabitPrediction(g, k, z, u);
+    }
+    return Eigen::MatrixXd(g.PredictBatch(k, z, u));
+  }
+
   template <typename Scalar, typename H>
   static std::unique_ptr<models::BlockLogDensity<Scalar>> DensityOf(const void* p, int k) {
     const H& g = *static_cast<const H*>(p);
+    if constexpr (kHpnHabits<H>) {
+      if (g.is_flow()) return MakeFlowHabitLogDensity<Scalar>(g, k);
+    }
     if constexpr (kOwnDensity<H>) {
       return g.template MakeBlockLogDensity<Scalar>(k);
     } else {
@@ -249,6 +300,12 @@ class HabitsView {
   template <typename Scalar, typename H>
   static std::unique_ptr<models::BlockPredictor<Scalar>> BlockOf(const void* p, int k) {
     const H& g = *static_cast<const H*>(p);
+    if constexpr (kHpnHabits<H>) {
+      if (g.is_flow()) {
+        return models::MakeFunctionPredictor<Scalar>(
+            [&g, k](const Eigen::MatrixXd& z, const Eigen::MatrixXd& u) { return FlowHabitPrediction(g, k, z, u); });
+      }
+    }
     if constexpr (requires { g.template MakeBlockPredictor<Scalar>(k); }) {
       return g.template MakeBlockPredictor<Scalar>(k);
     } else {
@@ -265,11 +322,14 @@ class HabitsView {
                             static_cast<int>(g.action_dim()), static_cast<int>(g.num_operators())};
         return dims[which];
       },
-      [](const void* p, int k, const double* z, const double* u, double* a) { static_cast<const H*>(p)->Predict(k, z, u, a); },
-      [](const void* p, int k, const Jet* z, const Jet* u, Jet* a) { static_cast<const H*>(p)->Predict(k, z, u, a); },
-      [](const void* p, int k, const Eigen::MatrixXd& z, const Eigen::MatrixXd& u) {
-        return Eigen::MatrixXd(static_cast<const H*>(p)->PredictBatch(k, z, u));
+      &PredictOf<H>,
+      [](const void* p, int k, const Jet* z, const Jet* u, Jet* a) {
+        if constexpr (kHpnHabits<H>) {
+          if (static_cast<const H*>(p)->is_flow()) ThrowFlowDerivatives();
+        }
+        static_cast<const H*>(p)->Predict(k, z, u, a);
       },
+      &PredictBatchOf<H>,
       [](const void* p, int k) -> const models::DiagonalGaussian& { return static_cast<const H*>(p)->noise(k); },
       &BlockOf<float, H>,
       &BlockOf<double, H>,
@@ -288,6 +348,9 @@ class HabitsView {
       &DensityOf<double, H>,
       [](const void* p, int k, const Eigen::MatrixXd& z, const Eigen::MatrixXd& u, const Eigen::MatrixXd& a) {
         const H& g = *static_cast<const H*>(p);
+        if constexpr (kHpnHabits<H>) {
+          if (g.is_flow()) return FlowHabitLogLikelihood(g, k, z, u, a);
+        }
         if constexpr (requires { g.LogLikelihood(k, z, u, a); }) {
           return Eigen::VectorXd(g.LogLikelihood(k, z, u, a));
         } else {

@@ -61,6 +61,13 @@ struct ReverseScoringOptions {
 // operators, or the test set is too small.
 ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled,
                                   const Dataset& test, const ReverseScoringOptions& options);
+// The same trials and candidates, scored once, read at every habit weight in `lambdas`
+// (options.lambda is not read): one result per lambda, in order, each what ScoreReverse
+// gives at that lambda. Throws std::invalid_argument for no lambda or a negative one.
+std::vector<ReverseScoringResult> ScoreReverseAtLambdas(DynamicsView dynamics, HabitsView habits,
+                                                        std::optional<HabitsView> pooled, const Dataset& test,
+                                                        const ReverseScoringOptions& options,
+                                                        const std::vector<double>& lambdas);
 
 // The trials ScoreReverse draws, for scoring them elsewhere (hpn.draw_candidates): its
 // targets (a seeded sample of the num_transitions columns) and each chunk's candidate

@@ -5,6 +5,12 @@
 //   mixture    a ~ sum_c w_c N(mu_c, diag sigma_c^2), with (w, mu, sigma) read off the
 //              network's output by a MixtureHead (mixture_head.h): several modes, e.g. a
 //              pause beside a motion
+//   flow       a conditional flow per operator, p(a | z, u) through a velocity field on
+//              [a; t; z; u] (flow_model.h), trained by flow matching: any shape of density
+//
+// A flow habit's density and point prediction need CVODES, which lives in hpn::inference:
+// there a HabitsView of the model evaluates them (hpn/inference/flow_habits.h); this
+// class stores and trains the flows, and its own evaluating members refuse a flow model.
 //
 //
 //   per operator   K networks, g_k([z; u])
@@ -31,14 +37,15 @@
 #include "hpn/models/block_log_density.h"
 #include "hpn/models/block_predictor.h"
 #include "hpn/models/diagonal_gaussian.h"
+#include "hpn/models/flow_model.h"
 #include "hpn/models/mixture_head.h"
 #include "hpn/models/regression_network.h"
 
 namespace hpn::models {
 
-enum class HabitDensity { kGaussian, kMixture };
+enum class HabitDensity { kGaussian, kMixture, kFlow };
 HPN_ENUM_NAMES(HabitDensity, ParseHabitDensity, "habit density", {HabitDensity::kGaussian, "gaussian"},
-               {HabitDensity::kMixture, "mixture"})
+               {HabitDensity::kMixture, "mixture"}, {HabitDensity::kFlow, "flow"})
 
 struct HabitSpec {
   std::vector<int> hidden = {64, 64};
@@ -47,6 +54,7 @@ struct HabitSpec {
   HabitDensity density = HabitDensity::kGaussian;
   int components = 3;       // mixture: C
   double min_sigma = 0.01;  // mixture: each component's scale floor, in standard deviations of the actions
+  double flow_tolerance = 1e-5;  // flow: CVODE's rtol = atol when its log-density is solved
 };
 
 class HabitModel {
@@ -62,15 +70,22 @@ class HabitModel {
   int command_dim() const { return command_dim_; }
   int action_dim() const { return action_dim_; }
   int num_operators() const { return num_operators_; }
+  // Rows of Inputs(): [z; u], and a pooled model's K + 1 operator code rows.
+  int input_dim() const { return state_dim_ + command_dim_ + (spec_.pooled ? num_operators_ + 1 : 0); }
   const HabitSpec& spec() const { return spec_; }
   bool pooled() const { return spec_.pooled; }
   HabitDensity density() const { return spec_.density; }
   bool is_gaussian() const { return spec_.density == HabitDensity::kGaussian; }
+  bool is_flow() const { return spec_.density == HabitDensity::kFlow; }
 
-  // Networks: K of them per operator, one pooled.
-  int num_networks() const { return static_cast<int>(networks_.size()); }
+  // Networks (flows for a flow model): K of them per operator, one pooled.
+  int num_networks() const { return static_cast<int>(is_flow() ? flows_.size() : networks_.size()); }
   const RegressionNetwork& network(int index) const { return networks_.at(index); }
   RegressionNetwork& mutable_network(int index) { return networks_.at(index); }
+
+  // A flow model's flow `index`: p(a | [z; u] or [z; u; e_k]).
+  const FlowModel& flow(int index) const { return flows_.at(index); }
+  FlowModel& mutable_flow(int index) { return flows_.at(index); }
 
   // A mixture model's head of network `index` (its floors are set by training).
   const MixtureHead& mixture_head(int index) const { return heads_.at(index); }
@@ -98,6 +113,7 @@ class HabitModel {
   // w.r.t. state and command).
   template <typename T>
   void Predict(int operator_id, const T* state, const T* command, T* action) const {
+    RefuseFlow("HabitModel::Predict");
     const int index = NetworkIndex(operator_id);
     const std::vector<T> x = NetworkInput(operator_id, state, command);
     if (is_gaussian()) {
@@ -113,13 +129,15 @@ class HabitModel {
   template <typename T>
   T LogDensity(int operator_id, const T* state, const T* command, const T* action) const;
   // An upper bound of LogDensity over every input: the Gaussian's log-normaliser, the
-  // mixture head's bound (least-squares solvers minimise bound - log p, factors.h).
+  // mixture head's bound (least-squares solvers minimise bound - log p, factors.h); +inf
+  // for a flow, whose density has no bound.
   double LogDensityBound(int operator_id) const;
 
   // The mean on column blocks (states, commands) in float or double: folded for a
   // Gaussian model, the mixture's mean otherwise.
   template <typename Scalar>
   std::unique_ptr<BlockPredictor<Scalar>> MakeBlockPredictor(int operator_id) const {
+    RefuseFlow("HabitModel::MakeBlockPredictor");
     if (is_gaussian()) {
       return MakeFoldedPredictor<Scalar>(networks_[NetworkIndex(operator_id)], OperatorCode(operator_id));
     }
@@ -131,6 +149,7 @@ class HabitModel {
   // habit (or kAnyOperator's), its network folded into Scalar.
   template <typename Scalar>
   std::unique_ptr<BlockLogDensity<Scalar>> MakeBlockLogDensity(int operator_id) const {
+    RefuseFlow("HabitModel::MakeBlockLogDensity");
     const int index = NetworkIndex(operator_id);
     auto folded = MakeFoldedPredictor<Scalar>(networks_[index], OperatorCode(operator_id));
     if (is_gaussian()) return std::make_unique<GaussianBlockLogDensity<Scalar>>(std::move(folded), noise(operator_id));
@@ -144,6 +163,8 @@ class HabitModel {
 
  private:
   void CheckOperator(const char* function, int operator_id) const;
+  // Throws std::logic_error for a flow model (its evaluation is hpn::inference's).
+  void RefuseFlow(const char* function) const;
   // The network inputs after [z; u]: empty per operator, the one-hot code of operator k
   // (kAnyOperator: the last of K + 1) for a pooled model.
   Eigen::VectorXd OperatorCode(int operator_id) const;
@@ -163,10 +184,12 @@ class HabitModel {
   std::vector<RegressionNetwork> networks_;
   std::vector<DiagonalGaussian> noise_;  // K entries, plus kAnyOperator's when pooled
   std::vector<MixtureHead> heads_;       // mixture: one per network
+  std::vector<FlowModel> flows_;         // flow: one per network, in place of the networks
 };
 
 template <typename T>
 T HabitModel::LogDensity(int operator_id, const T* state, const T* command, const T* action) const {
+  RefuseFlow("HabitModel::LogDensity");
   const int index = NetworkIndex(operator_id);
   const std::vector<T> x = NetworkInput(operator_id, state, command);
   if (!is_gaussian()) {

@@ -17,6 +17,7 @@
 
 #include "hpn/dataset.h"
 #include "hpn/models/dynamics_model.h"
+#include "hpn/models/flow_matching.h"
 #include "hpn/models/habit_model.h"
 #include "hpn/models/regression_objective.h"
 #include "hpn/models/trainer.h"
@@ -44,9 +45,14 @@ DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,
                              const DynamicsTraining& training);
 
 struct HabitTraining {
-  TrainOptions train;
+  TrainOptions train;  // gaussian and mixture: epochs, batches, Adam, early stopping
   double any_operator_fraction = 0.25;  // pooled: share of samples given the "any" code
+  // flow: flow matching (its seed is train.seed's, per operator as the networks'):
+  // icfm (OT pairing would make x0 depend on the condition), path width 0.05 in the
+  // actions' standard deviations, 3000 iterations of batch 256.
+  FlowMatchingOptions flow = DefaultFlowTraining();
 
+  static FlowMatchingOptions DefaultFlowTraining();
   nlohmann::json ToJson() const;
 };
 

@@ -49,12 +49,15 @@ FlowModel MakePhysicsFlow(const TransitionTable& train, const PhysicsFlowOptions
 // MakePhysicsFlow, then flow matching on the table.
 FlowModel FitPhysicsFlow(const TransitionTable& train, const PhysicsFlowOptions& options);
 
-// Draws of flow-matching pairs from a table (with replacement): x1 = the normalised
-// state changes, c = the normalised conditions, x0 ~ the flow's source.
-class TransitionFlowData : public FlowMatchingData {
+// Draws of flow-matching pairs from fixed samples (with replacement): x1 = the normalised
+// targets, c = the normalised conditions, x0 ~ the flow's source. A physics flow's targets
+// are a table's state changes (the second constructor); a flow habit's are the actions,
+// conditioned on [z; u] (models/habit_model.h).
+class SampleFlowData : public FlowMatchingData {
  public:
-  // The table and flow must outlive this object.
-  TransitionFlowData(const TransitionTable& table, const FlowModel& flow, FlowConditioning conditioning);
+  // Targets and conditions in data units, one column per sample; the flow must outlive this object.
+  SampleFlowData(const FlowModel& flow, const Eigen::MatrixXd& targets, const Eigen::MatrixXd& conditions);
+  SampleFlowData(const TransitionTable& table, const FlowModel& flow, FlowConditioning conditioning);
   void Draw(int count, std::mt19937_64& rng, Eigen::MatrixXd* x0, Eigen::MatrixXd* x1, Eigen::MatrixXd* c) override;
 
  private:

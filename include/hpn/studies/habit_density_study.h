@@ -15,6 +15,9 @@
 //                             operator's habit and the pooled one), timed on this run's
 //                             machine: a measurement, not a figure a seed reproduces
 //
+// and the mixture's figures at lambda = 1 over its knobs, the number of components C and
+// the scale floor (mixture_curves), each varied from the headline spec.
+//
 //   HabitDensityStudyOptions o;            // gaussian and mixture, lambda 0 .. 4
 //   nlohmann::json r = RunHabitDensityStudy(o);
 //   r["densities"]["mixture"]["lambda"]["1"]["win_rate"];
@@ -36,15 +39,22 @@ namespace hpn::studies {
 struct HabitDensityStudyOptions {
   StudyWorldOptions world = StudyWorldOptions::Default();  // its habit_spec sets the mixture's C and floor
   inference::ReverseScoringOptions scoring;
-  std::vector<models::HabitDensity> densities = {models::HabitDensity::kGaussian, models::HabitDensity::kMixture};
+  std::vector<models::HabitDensity> densities = {models::HabitDensity::kGaussian, models::HabitDensity::kMixture,
+                                                 models::HabitDensity::kFlow};
   std::vector<double> lambdas = {0.0, 0.25, 0.5, 1.0, 2.0, 4.0};
+  // The mixture's knobs as curves at lambda = 1 (each varied from world.habit_spec; empty: none).
+  std::vector<int> mixture_components = {1, 2, 3, 5};
+  std::vector<double> mixture_min_sigmas = {0.001, 0.01, 0.1};
   std::vector<uint64_t> seeds = {0, 1, 2};  // pipeline seeds
 
   void Validate() const;
   nlohmann::json ToJson() const;
 };
 
-// Kind "habit_densities": {"densities": {"<density>": seeded report, ...}, "lambdas": [...]};
+// Kind "habit_densities": {"densities": {"<density>": seeded report, ...}, "lambdas": [...],
+// "mixture_curves": seeded report {"components": {"<C>": figures}, "min_sigma": {"<m>": figures}}}
+// (figures at lambda = 1: mass_gt, mass_lift, habit_specific_lift, win_rate,
+// held_out_log_likelihood, operator_id_top1);
 // lambda l's key is its shortest decimal, as the ambiguity sweep's scales (FormatScale:
 // "0.25", "1", "4"). Progress: "pipeline seeds".
 nlohmann::json RunHabitDensityStudy(const HabitDensityStudyOptions& options, const StudyContext& context = {});
