@@ -96,6 +96,31 @@ void BM_ReverseScoring(benchmark::State& state) {
 BENCHMARK(BM_ReverseScoring)->ArgNames({"bits", "chunk"})->ArgsProduct({{32, 64}, {16, 64}})
     ->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// The habit densities' cost (docs/method.md §2): the batched scorer on 64 trials of the
+// same shapes with the K habits of each density -- 0 gaussian, 1 mixture (C = 3), 2 flow
+// (a 64-64 velocity field per operator, CVODES with the exact trace) -- in float64. The
+// models are untrained: a flow's ODE steps depend on its field, so a trained flow's cost
+// differs (the habit_densities notebook times trained ones beside this).
+void BM_HabitDensity(benchmark::State& state) {
+  const auto density = static_cast<hpn::models::HabitDensity>(state.range(0));
+  const Workload& w = GetWorkload();
+  std::mt19937_64 rng(1);
+  hpn::models::HabitSpec spec{{64, 64}};
+  spec.density = density;
+  hpn::models::HabitModel g(kState, kCommand, kAction, kOperators, spec, rng);
+  const hpn::inference::CandidateScorer scorer(w.f, g, std::nullopt, hpn::inference::Precision::kFloat64);
+  constexpr int kTrials = 64;
+  std::vector<const CandidateSet*> sets;
+  for (int t = 0; t < kTrials; ++t) sets.push_back(&w.sets[t]);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(scorer.Score(sets, w.next.leftCols(kTrials), w.commands.leftCols(kTrials)));
+  }
+  state.SetLabel(hpn::models::ToString(density));
+  state.counters["candidates_per_second"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * kTrials * kCandidates, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_HabitDensity)->ArgName("density")->DenseRange(0, 2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 // Only the GEMMs of the same workload, blocked the same way (256 columns per pass; f's
 // three layers, then each habit's three), with buffers allocated once per thread.
 template <typename Scalar>

@@ -96,6 +96,14 @@ CandidateSampler::CandidateSampler(const TransitionTable& pool, DynamicsView dyn
       feasible_(dynamics.state_dim(), options_.feasible_probability) {
   options_.Validate();
   hpn::internal::CheckPositive("CandidateSampler", "dt", guess_.dt);
+  const auto& g = options_.generators;
+  if (pooled_ && std::find(g.begin(), g.end(), CandidateGenerator::kMap) != g.end() &&
+      !std::isfinite(pooled_->LogDensityBound(kAnyOperator))) {
+    hpn::internal::ThrowInvalidArgument("CandidateSampler",
+                                        "the map generator solves a MAP past under the pooled habits, which are a "
+                                        "flow (no least-squares form): drop map from the generators, or pool a "
+                                        "gaussian or mixture habit model.");
+  }
   if (pool.size() < 2) {
     hpn::internal::ThrowInvalidArgument("CandidateSampler", "the pool needs at least 2 transitions.");
   }

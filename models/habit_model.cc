@@ -27,7 +27,7 @@ HabitModel::HabitModel(int state_dim, int command_dim, int action_dim, int num_o
   MlpSpec mlp{{state_dim + command_dim + (spec.pooled ? num_operators + 1 : 0)},
               spec.activation};
   mlp.widths.insert(mlp.widths.end(), spec.hidden.begin(), spec.hidden.end());
-  mlp.widths.push_back(is_gaussian() ? action_dim : head.raw_dim());
+  mlp.widths.push_back(is_mixture() ? head.raw_dim() : action_dim);
   const int count = spec.pooled ? 1 : num_operators;
   if (is_flow()) {
     hpn::internal::CheckPositive(kFunction, "flow_tolerance", spec.flow_tolerance);
@@ -36,7 +36,7 @@ HabitModel::HabitModel(int state_dim, int command_dim, int action_dim, int num_o
   } else {
     for (int k = 0; k < count; ++k) networks_.emplace_back(mlp, 0, rng);
   }
-  if (spec.density == HabitDensity::kMixture) heads_.assign(count, head);
+  if (is_mixture()) heads_.assign(count, head);
   noise_.assign(num_operators + (spec.pooled ? 1 : 0),
                 DiagonalGaussian(Eigen::VectorXd::Ones(action_dim)));
 }
@@ -61,12 +61,11 @@ int HabitModel::NetworkIndex(int operator_id) const {
 
 void HabitModel::set_mixture_head(int index, MixtureHead head) {
   constexpr const char* kFunction = "HabitModel::set_mixture_head";
-  if (spec_.density != HabitDensity::kMixture) {
-    hpn::internal::ThrowInvalidArgument(kFunction, "only a mixture habit model has a mixture head.");
-  }
+  if (!is_mixture()) hpn::internal::ThrowInvalidArgument(kFunction, "only a mixture habit model has a mixture head.");
   hpn::internal::CheckInRange(kFunction, "index", index, 0, num_networks() - 1);
-  hpn::internal::CheckSizeMatch(kFunction, "head.raw_dim()", head.raw_dim(), "the network's output_dim()",
-                                networks_[index].output_dim());
+  hpn::internal::CheckSizeMatch(kFunction, "head.components()", head.components(), "spec().components",
+                                spec_.components);
+  hpn::internal::CheckSizeMatch(kFunction, "head.dim()", head.dim(), "action_dim()", action_dim_);
   heads_[index] = std::move(head);
 }
 

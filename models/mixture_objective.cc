@@ -50,13 +50,15 @@ TrainSummary TrainMixture(RegressionNetwork* network, MixtureHead* head, double 
   Normalizer input = Normalizer::FitLeading(inputs, num_normalized);
   const Normalizer spread = Normalizer::Fit(actions);
   Normalizer output = Normalizer::Identity(head->raw_dim());
+  *head = MixtureHead(num, min_sigma * spread.scale);
   for (int c = 0; c < num; ++c) {
-    output.mean.segment(num + c * d, d) = spread.mean;                          // means: like the actions
-    output.scale.segment(num + c * d, d) = spread.scale;
-    output.mean.segment(num * (1 + d) + c * d, d) = spread.scale.array().log();  // log-scales: by log std(a)
+    for (int i = 0; i < d; ++i) {
+      output.mean[head->mean_row(c, i)] = spread.mean[i];  // means: standardised like the actions
+      output.scale[head->mean_row(c, i)] = spread.scale[i];
+      output.mean[head->scale_row(c, i)] = std::log(spread.scale[i]);  // log-scales: shifted by log std(a)
+    }
   }
   network->set_normalizers(std::move(input), std::move(output));
-  *head = MixtureHead(num, min_sigma * spread.scale);
   MixtureObjective objective(network, *head, inputs, actions, validation_inputs, validation_actions);
   return MinimizeWithAdam({{&network->mutable_mlp().mutable_parameters()}}, inputs.cols(), objective, options);
 }

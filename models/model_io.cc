@@ -275,7 +275,7 @@ Json HabitModelToJson(const HabitModel& model, const Json& training) {
             {"noise_sigma", sigma},
             {"training", training}};
   if (model.is_flow()) j["flow_tolerance"] = model.spec().flow_tolerance;
-  if (model.density() == HabitDensity::kMixture) {
+  if (model.is_mixture()) {
     // The floors in the actions' units, one list per network (training sets them).
     Json floors = Json::array();
     for (int i = 0; i < model.num_networks(); ++i) floors.push_back(ToVector(model.mixture_head(i).min_sigma()));
@@ -356,9 +356,14 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
     }
     loaded_flows.push_back(FlowFromJson(networks[i], source, field));
     const VelocityFieldSpec& f = loaded_flows.back().field.spec();
-    if (f.state_dim != da || f.condition_dim != input_dim || f.hidden != spec.hidden) {
+    if (f.state_dim != da || f.condition_dim != input_dim || f.hidden != spec.hidden ||
+        f.activation != spec.activation) {
       throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, field + ".spec"},
-                         "the flow is not p(a | z, u) of the model's dimensions and hidden widths");
+                         "the flow is not p(a | z, u) of the model's dimensions, hidden widths and activation");
+    }
+    // The point prediction maps the source's mode x0 = 0: a standard normal source.
+    if (loaded_flows.back().source != ToyDistribution::kStandardNormal) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source, field + ".source"}, "must be standard_normal");
     }
   }
   std::vector<DiagonalGaussian> noise;

@@ -62,20 +62,6 @@ Eigen::MatrixXd KMeansPlusPlus(const Eigen::MatrixXd& x, int components, std::mt
   return means;
 }
 
-// The head's output for weights, means and scales (scales above the floors).
-Eigen::VectorXd OutputOf(const Eigen::VectorXd& weights, const Eigen::MatrixXd& means, const Eigen::MatrixXd& sigma,
-                         const Eigen::VectorXd& floor) {
-  const int num = static_cast<int>(weights.size()), d = static_cast<int>(means.rows());
-  Eigen::VectorXd y(num * (1 + 2 * d));
-  for (int c = 0; c < num; ++c) {
-    y[c] = std::log(weights[c]);
-    y.segment(num + c * d, d) = means.col(c);
-    // sigma = floor + exp(t): the excess over the floor, kept positive.
-    y.segment(num * (1 + d) + c * d, d) = (sigma.col(c) - floor).cwiseMax(1e-6 * floor).array().log();
-  }
-  return y;
-}
-
 }  // namespace
 
 StateDensityFit FitStateDensity(const Eigen::MatrixXd& states, const StateDensityOptions& options) {
@@ -100,21 +86,21 @@ StateDensityFit FitStateDensity(const Eigen::MatrixXd& states, const StateDensit
   StateDensityFit fit;
   double previous = -std::numeric_limits<double>::infinity();
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
-    const Eigen::MatrixXd y = OutputOf(weights, means, sigma, floor).replicate(1, n);
+    const Eigen::MatrixXd y = head.Pack(weights, means, sigma).replicate(1, n);
     const double mean_log_likelihood = head.LogDensityBlock(y, states).mean();
     fit.iterations = iteration;
-    fit.mean_log_likelihood = mean_log_likelihood;
-    if (mean_log_likelihood - previous < options.tolerance) {
+    if (std::abs(mean_log_likelihood - previous) < options.tolerance) {
       fit.converged = true;
       break;
     }
     previous = mean_log_likelihood;
-    // E step, then the M step's weighted moments; an emptied component keeps its place.
+    // E step, then the M step's weighted moments; an emptied component keeps its mean and
+    // scales, with the weight it has (EM's own, about 0).
     const Eigen::MatrixXd r = head.Responsibilities(y, states);
     for (int c = 0; c < num; ++c) {
       const double mass = r.row(c).sum();
+      weights[c] = std::max(mass, 1e-300) / static_cast<double>(n);
       if (mass < 1e-9) continue;
-      weights[c] = mass / static_cast<double>(n);
       means.col(c) = states * r.row(c).transpose() / mass;
       const Eigen::MatrixXd centred = states.colwise() - means.col(c);
       sigma.col(c) = ((centred.array().square().rowwise() * r.row(c).array()).rowwise().sum() / mass)
@@ -124,7 +110,8 @@ StateDensityFit FitStateDensity(const Eigen::MatrixXd& states, const StateDensit
     }
     weights /= weights.sum();
   }
-  fit.density = StateDensity(head, OutputOf(weights, means, sigma, floor));
+  fit.density = StateDensity(head, head.Pack(weights, means, sigma));
+  fit.mean_log_likelihood = fit.density.LogDensity(states).mean();  // of the parameters returned
   return fit;
 }
 

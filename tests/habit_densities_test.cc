@@ -10,6 +10,7 @@
 
 #include "cost_check.h"
 #include "hpn/inference/factors.h"
+#include "hpn/inference/past_solvers.h"
 #include "hpn/error.h"
 #include "hpn/inference/reverse_scorer.h"
 #include "hpn/models/arm7_world.h"
@@ -17,6 +18,7 @@
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
 #include "hpn/split.h"
+#include "small_models.h"
 #include "test_util.h"
 
 namespace hpn::models {
@@ -154,7 +156,8 @@ TEST(HabitDensities, MixtureGradientMatchesCentralDifferences) {
   }
 }
 
-// The training objective's gradient with respect to the network's parameters.
+// The training objective's gradient with respect to the network's parameters, through
+// the output normaliser TrainMixture sets (the actions scaled by 3 and shifted by 1).
 TEST(HabitDensities, MixtureObjectiveGradientMatchesCentralDifferences) {
   std::mt19937_64 rng(1);
   HabitModel model(2, 1, 2, 1, MixtureSpec(2), rng);
@@ -162,8 +165,12 @@ TEST(HabitDensities, MixtureObjectiveGradientMatchesCentralDifferences) {
   std::normal_distribution<double> normal;
   Eigen::MatrixXd x(3, 16), a(2, 16);
   for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = normal(rng);
-  for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = normal(rng);
-  const MixtureHead& head = model.mixture_head(0);
+  for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = 1.0 + 3.0 * normal(rng);
+  MixtureHead head = model.mixture_head(0);
+  TrainOptions one_epoch;
+  one_epoch.epochs = 1;
+  TrainMixture(&network, &head, 0.01, x, a, Eigen::MatrixXd(), Eigen::MatrixXd(), 3, one_epoch);
+  ASSERT_GT(network.output_normalizer().scale[head.mean_row(0, 0)], 1.0);  // the actions' scale, not the identity
   MixtureObjective objective(&network, head, x, a, Eigen::MatrixXd(), Eigen::MatrixXd());
   const std::vector<int64_t> batch = {0, 3, 5, 7, 11, 15};
   Eigen::VectorXd& theta = network.mutable_mlp().mutable_parameters();
@@ -204,6 +211,25 @@ TEST(HabitDensities, MixtureFactorIsTheLogDensityAndItsJacobianIsRight) {
   batched32.Evaluate(z.cast<float>(), u.cast<float>(), a.cast<float>(), l32);
   EXPECT_NEAR(l[0], expected, 1e-9 * (1 + std::abs(expected)));
   EXPECT_NEAR(l32[0], expected, 1e-4 * (1 + std::abs(expected)));
+}
+
+// The MAP past under a mixture habit at lambda != 1: Ceres' cost (lambda / 2 |w_hab|^2 by
+// ScaledLoss, w_hab the square-root form) is -LogJoint up to LogNormalizer, and climbs it.
+TEST(HabitDensities, MixtureMapPastMinimisesTheLogJoint) {
+  const hpn::testing::SmallModels m;
+  const TransitionTable t = m.data.Flatten();
+  HabitTraining training;
+  training.train.epochs = 3;
+  const HabitModel g = FitHabitModel(m.data, MixtureSpec(2), training).model;
+  inference::PastProblem problem(m.f, t.next_states.col(12));
+  problem.WithHabit(g, 1, t.commands.col(12), 0.4).WithStatePrior(t.next_states.col(12), 0.1);
+  const Eigen::VectorXd z0 = t.next_states.col(12), a0 = Eigen::VectorXd::Zero(t.actions.rows());
+  const inference::SolvedPast solved = inference::SolvePast(problem, z0, a0);
+  EXPECT_NEAR(-solved.summary.final_cost + problem.LogNormalizer(), problem.LogJoint(solved.state, solved.action),
+              1e-6 * (1 + std::abs(problem.LogNormalizer())));
+  EXPECT_NEAR(-solved.summary.initial_cost + problem.LogNormalizer(), problem.LogJoint(z0, a0),
+              1e-6 * (1 + std::abs(problem.LogNormalizer())));
+  EXPECT_GT(problem.LogJoint(solved.state, solved.action), problem.LogJoint(z0, a0));
 }
 
 TEST(HabitDensities, MixtureModelFileRoundTrips) {

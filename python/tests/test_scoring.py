@@ -220,3 +220,6 @@ def test_mixture_habits_and_a_state_prior_score_as_the_cli(world, trained, tool,
     assert cli["config"]["habit_density"] == mine["config"]["habit_density"] == "mixture"
     assert cli["config"]["state_prior"] == mine["config"]["state_prior"] == "mixture"
     assert mine["mass_gt"] == cli["mass_gt"] and mine["win_rate"] == cli["win_rate"]
+    uniform = hpn.score(*files, candidates=6, trials=30, quiet=True)
+    assert uniform["config"]["state_prior"] == "none"
+    assert uniform["mass_gt"]["physics_only"] != mine["mass_gt"]["physics_only"]  # the prior is read

@@ -33,6 +33,18 @@ models::FlowModel LoadFlowFlag(const Flags& flags, const std::string& flag, cons
   return flags.Load(flag, [&] { return models::LoadFlowModel(path); });
 }
 
+std::optional<models::StateDensity> LoadStatePriorFlag(const Flags& flags, const std::string& flag,
+                                                       const std::string& path, const Dataset& data) {
+  if (path == "none") return std::nullopt;
+  models::StateDensity prior = flags.Load(flag, [&] { return models::LoadStateDensity(path); });
+  if (prior.dim() != data.metadata.state.size()) {
+    flags.Fail("--" + flag + " is a density over " + std::to_string(prior.dim()) + " state dimensions, but --data has " +
+               std::to_string(data.metadata.state.size()));
+  }
+  WarnIfTrainedElsewhere(path, data);
+  return prior;
+}
+
 void CheckFits(const Flags& flags, const models::DynamicsModel& f, const std::string& model_flag, const Dataset& data,
                const std::string& data_flag) {
   const DatasetMetadata& m = data.metadata;

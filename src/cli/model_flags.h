@@ -5,6 +5,7 @@
 #ifndef HPN_SRC_CLI_MODEL_FLAGS_H_
 #define HPN_SRC_CLI_MODEL_FLAGS_H_
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +25,11 @@ Dataset ReadDatasetFlag(const Flags& flags, const std::string& flag, const std::
 models::DynamicsModel LoadDynamicsFlag(const Flags& flags, const std::string& flag, const std::string& path);
 models::HabitModel LoadHabitsFlag(const Flags& flags, const std::string& flag, const std::string& path, HabitKind kind);
 models::FlowModel LoadFlowFlag(const Flags& flags, const std::string& flag, const std::string& path);
+// A state prior of hpn train state-prior for the data (none when path is "none"): its
+// dimension checked against the data's states, one warning line when it was fitted on
+// another world.
+std::optional<models::StateDensity> LoadStatePriorFlag(const Flags& flags, const std::string& flag,
+                                                       const std::string& path, const Dataset& data);
 
 // UsageError unless f maps the data's state and action (and the habits its state,
 // command and action, and know its operators).

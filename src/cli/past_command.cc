@@ -23,7 +23,8 @@ int RunPast(const Args& args) {
       .Switch("feasible", "solve the habit-likely past inside the feasible set with Ipopt")
       .Add("trials", &study.trials, "target transitions")
       .Add("prior-sigma", &study.prior_sigma, "state prior scale around z'")
-      .Optional("state-prior", &state_prior_path, "a learned state prior p(z) (hpn train state-prior) instead")
+      .Optional("state-prior", &state_prior_path,
+                "a learned state prior p(z) (hpn train state-prior) instead; none: the Gaussian around z'")
       .Add("seed", &study.seed, "seed of the target draw")
       .Required("out", &out, "report to write (JSON; - for standard output)")
       .Switch("quiet,q", "no progress bar or summary");
@@ -40,10 +41,14 @@ int RunPast(const Args& args) {
   const models::HabitModel g = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPerOperator);
   CheckFits(flags, f, "dynamics", data, "data");
   CheckFits(flags, g, "habits", data, "data");
-  std::optional<models::StateDensity> state_prior;
-  if (flags.Given("state-prior")) {
-    state_prior = models::LoadStateDensity(state_prior_path);
-    if (state_prior->dim() != data.metadata.state.size()) flags.Fail("--state-prior's dimension disagrees with --data");
+  if (g.is_flow()) {
+    flags.Fail("--habits is a flow habit model, which has no least-squares form: MAP and feasible pasts need a "
+               "gaussian or mixture habit (hpn train habit --density)");
+  }
+  const std::optional<models::StateDensity> state_prior =
+      flags.Given("state-prior") ? LoadStatePriorFlag(flags, "state-prior", state_prior_path, data) : std::nullopt;
+  if (state_prior) {
+    if (!flags.Defaulted("prior-sigma")) flags.Fail("--prior-sigma is the Gaussian prior's scale: give it or --state-prior");
     study.state_prior = &*state_prior;
   }
   studies::ProgressBars bars(!quiet);
@@ -51,7 +56,7 @@ int RunPast(const Args& args) {
   report["config"]["data"] = data_path;
   report["config"]["dynamics"] = dynamics_path;
   report["config"]["habits"] = habits_path;
-  report["config"]["state_prior_model"] = state_prior_path;
+  report["config"]["state_prior_model"] = state_prior ? state_prior_path : "";
   WriteJsonReport(report, out);
   if (!quiet) {
     std::FILE* summary = Flags::SummaryStream(out);

@@ -35,7 +35,7 @@ int RunScore(const Args& args) {
       .Add("flow-rtol", &flow_rtol, "CVODE tolerances of the flow's density solve", "rtol")
       .Optional("state-prior", &state_prior_path,
                 "state prior p(z) (hpn train state-prior): l_prior joins every prior's log joint and the map "
-                "generator's objective (default: none, uniform)")
+                "generator's objective; none (the default): uniform")
       .Required("out", &out, "report to write (JSON; - for standard output)")
       .Optional("trials-csv", &trials_csv, "also write one CSV row per trial")
       .Switch("quiet,q", "no progress bar or table");
@@ -62,16 +62,12 @@ int RunScore(const Args& args) {
     pooled = LoadHabitsFlag(flags, "pooled-habits", pooled_path, HabitKind::kPooled);
     CheckFits(flags, *pooled, "pooled-habits", data, "data");
   }
-  for (const std::string& path : {dynamics_path, habits_path}) WarnIfTrainedElsewhere(path, data);
-  std::optional<models::StateDensity> state_prior;
-  if (flags.Given("state-prior")) {
-    state_prior = models::LoadStateDensity(state_prior_path);
-    if (state_prior->dim() != data.metadata.state.size()) {
-      flags.Fail("--state-prior is a density over " + std::to_string(state_prior->dim()) + " states, but --data has " +
-                 std::to_string(data.metadata.state.size()));
-    }
-    scoring.state_prior = &*state_prior;
+  for (const std::string& path : {dynamics_path, habits_path, pooled_path}) {
+    if (!path.empty()) WarnIfTrainedElsewhere(path, data);
   }
+  const std::optional<models::StateDensity> state_prior =
+      flags.Given("state-prior") ? LoadStatePriorFlag(flags, "state-prior", state_prior_path, data) : std::nullopt;
+  if (state_prior) scoring.state_prior = &*state_prior;
   std::optional<models::FlowModel> flow;
   if (physics == "flow") {
     flow = LoadFlowFlag(flags, "flow", flow_path);
@@ -95,7 +91,7 @@ int RunScore(const Args& args) {
   config["dynamics"] = dynamics_path;
   config["habits"] = habits_path;
   config["pooled_habits"] = pooled_path;
-  RecordScoringModels(config, g, pooled ? &*pooled : nullptr, state_prior_path);
+  RecordScoringModels(config, g, pooled ? &*pooled : nullptr, state_prior ? state_prior_path : "");
   config["physics"] = physics;
   if (flow) config["flow"] = flow_path;
   WriteJsonReport(result.report, out);

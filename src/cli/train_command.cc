@@ -91,15 +91,29 @@ int TrainHabit(const Args& args) {
   const bool quiet = flags.Given("quiet");
   spec.pooled = flags.Given("pooled");
   spec.hidden = ParseWidths(flags, "hidden", hidden);
+  flags.CheckFlag("density", [&] { spec.density = models::ParseHabitDensity(density); });
+  // Each density's own flags, refused where they would be ignored.
+  for (const char* flag : {"components", "min-sigma"}) {
+    if (flags.Given(flag) && !flags.Defaulted(flag) && spec.density != models::HabitDensity::kMixture) {
+      flags.Fail(std::string("--") + flag + " applies to --density mixture only");
+    }
+  }
+  for (const char* flag : {"flow-iterations", "flow-sigma", "flow-tolerance"}) {
+    if (flags.Given(flag) && !flags.Defaulted(flag) && spec.density != models::HabitDensity::kFlow) {
+      flags.Fail(std::string("--") + flag + " applies to --density flow only");
+    }
+  }
+  flags.CheckFlag("components", [&] { hpn::internal::CheckPositive("train habit", "components", spec.components); });
+  flags.CheckFlag("min-sigma", [&] { hpn::internal::CheckPositive("train habit", "min_sigma", spec.min_sigma); });
+  flags.CheckFlag("flow-tolerance",
+                  [&] { hpn::internal::CheckInRange("train habit", "flow_tolerance", spec.flow_tolerance, 1e-14, 0.5); });
   flags.Check([&] {
-    spec.density = models::ParseHabitDensity(density);
-    hpn::internal::CheckPositive("train habit", "--components", spec.components);
-    hpn::internal::CheckPositive("train habit", "--min-sigma", spec.min_sigma);
     spec.activation = models::ParseActivation(activation);
     training.train.Validate();
-    training.flow.Validate();
-    hpn::internal::CheckPositive("train habit", "--flow-tolerance", spec.flow_tolerance);
   });
+  flags.CheckFlag("flow-iterations",
+                  [&] { hpn::internal::CheckPositive("train habit", "iterations", training.flow.iterations); });
+  flags.CheckFlag("flow-sigma", [&] { hpn::internal::CheckPositive("train habit", "sigma", training.flow.sigma); });
   flags.CheckOutput("out", out);
 
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);

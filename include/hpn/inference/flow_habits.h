@@ -11,8 +11,11 @@
 // so the scorer, operator identification and the studies take a flow habit model as any
 // other. A least-squares solver cannot: a flow's density has no upper bound and no
 // derivatives through its ODE here, so HabitFactor refuses it (MAP and feasible pasts
-// need a gaussian or mixture habit). A batch is one ODE system: its adaptive steps serve
-// every column, so a column's value moves within the tolerance with its batch.
+// need a gaussian or mixture habit). A batch is one ODE system whose adaptive steps keep
+// a weighted RMS error over all its columns within the tolerance, so one column's error
+// may reach about sqrt(N) times it, and its value moves slightly with the batch it is
+// solved in (the scorer's blocks of candidates, hence --chunk): tighten flow_tolerance
+// where that matters.
 #ifndef HPN_INFERENCE_FLOW_HABITS_H_
 #define HPN_INFERENCE_FLOW_HABITS_H_
 

@@ -76,6 +76,7 @@ class HabitModel {
   bool pooled() const { return spec_.pooled; }
   HabitDensity density() const { return spec_.density; }
   bool is_gaussian() const { return spec_.density == HabitDensity::kGaussian; }
+  bool is_mixture() const { return spec_.density == HabitDensity::kMixture; }
   bool is_flow() const { return spec_.density == HabitDensity::kFlow; }
 
   // Networks (flows for a flow model): K of them per operator, one pooled.
@@ -105,6 +106,9 @@ class HabitModel {
                   const Eigen::Ref<const Eigen::MatrixXd>& commands, Eigen::MatrixXd* inputs) const;
   // Which network serves operator k.
   int NetworkIndex(int operator_id) const;
+  // The network inputs after [z; u]: empty per operator, the one-hot code of operator k
+  // (kAnyOperator: the last of K + 1) for a pooled model.
+  Eigen::VectorXd OperatorCode(int operator_id) const;
 
   Eigen::MatrixXd PredictBatch(int operator_id, const Eigen::MatrixXd& states,
                                const Eigen::MatrixXd& commands) const;
@@ -141,8 +145,14 @@ class HabitModel {
     if (is_gaussian()) {
       return MakeFoldedPredictor<Scalar>(networks_[NetworkIndex(operator_id)], OperatorCode(operator_id));
     }
-    return MakeFunctionPredictor<Scalar>([this, operator_id](const Eigen::MatrixXd& z, const Eigen::MatrixXd& u) {
-      return PredictBatch(operator_id, z, u);
+    // The mixture's mean, from copies of the network, head and code (the predictor may outlive the model).
+    const int index = NetworkIndex(operator_id);
+    return MakeFunctionPredictor<Scalar>([network = networks_[index], head = heads_[index],
+                                          code = OperatorCode(operator_id)](const Eigen::MatrixXd& z,
+                                                                            const Eigen::MatrixXd& u) {
+      Eigen::MatrixXd x(z.rows() + u.rows() + code.size(), z.cols());
+      x << z, u, code.replicate(1, z.cols());
+      return head.MeanBlock(network.PredictBatch(x));
     });
   }
   // log p(a | z, u, k) on column blocks: the batched scorer's evaluation of operator k's
@@ -165,9 +175,6 @@ class HabitModel {
   void CheckOperator(const char* function, int operator_id) const;
   // Throws std::logic_error for a flow model (its evaluation is hpn::inference's).
   void RefuseFlow(const char* function) const;
-  // The network inputs after [z; u]: empty per operator, the one-hot code of operator k
-  // (kAnyOperator: the last of K + 1) for a pooled model.
-  Eigen::VectorXd OperatorCode(int operator_id) const;
   template <typename T>
   std::vector<T> NetworkInput(int operator_id, const T* state, const T* command) const {
     std::vector<T> x(state, state + state_dim_);

@@ -38,6 +38,19 @@ class MixtureHead {
   const Eigen::VectorXd& min_sigma() const { return min_sigma_; }
   double LogDensityBound() const;
 
+  // Where each piece of the output lives: logit c, mean (c, i), log-scale t (c, i).
+  int logit_row(int c) const { return c; }
+  int mean_row(int c, int i) const { return components_ + c * dim() + i; }
+  int scale_row(int c, int i) const { return components_ * (1 + dim()) + c * dim() + i; }
+  // The output y for given weights (C, positive), means and scales (d x C, scales above the floors).
+  Eigen::VectorXd Pack(const Eigen::VectorXd& weights, const Eigen::MatrixXd& means, const Eigen::MatrixXd& sigma) const;
+
+  // Component c's term log w_c + sum_i log N(a_i; mu_ci, sigma_ci^2) for every c, into
+  // terms[C]; also sigma_ci and r_ci = (a_i - mu_ci) / sigma_ci (index c d + i) where not
+  // null. The one statement of the mixture's arithmetic: every evaluation below reads it.
+  template <typename T>
+  void ComponentTerms(const T* y, const T* action, T* terms, T* sigma = nullptr, T* whitened = nullptr) const;
+
   // log p(action) given one output y; T may be ceres::Jet (derivatives through y and action).
   template <typename T>
   T LogDensity(const T* y, const T* action) const;
@@ -60,60 +73,63 @@ class MixtureHead {
                                                 Eigen::MatrixXd* gradient) const;
 
  private:
-  int logit_row(int c) const { return c; }
-  int mean_row(int c, int i) const { return components_ + c * dim() + i; }
-  int scale_row(int c, int i) const { return components_ * (1 + dim()) + c * dim() + i; }
+  // log sum_k exp(x_k) of n values, shifted by their maximum.
+  template <typename T>
+  static T LogSumExp(const T* x, int n);
 
   int components_ = 0;
   Eigen::VectorXd min_sigma_;
 };
 
 template <typename T>
-T MixtureHead::LogDensity(const T* y, const T* action) const {
+T MixtureHead::LogSumExp(const T* x, int n) {
+  using std::exp;
+  using std::log;
+  T top = x[0];
+  for (int k = 1; k < n; ++k) {
+    if (x[k] > top) top = x[k];
+  }
+  T sum(0.0);
+  for (int k = 0; k < n; ++k) sum += exp(x[k] - top);
+  return top + log(sum);
+}
+
+template <typename T>
+void MixtureHead::ComponentTerms(const T* y, const T* action, T* terms, T* sigma, T* whitened) const {
   using std::exp;
   using std::log;
   const int d = dim();
-  T max_logit = y[logit_row(0)];
-  for (int c = 1; c < components_; ++c) {
-    if (y[logit_row(c)] > max_logit) max_logit = y[logit_row(c)];
-  }
-  T sum_exp(0.0);
-  for (int c = 0; c < components_; ++c) sum_exp += exp(y[logit_row(c)] - max_logit);
-  const T log_partition = max_logit + log(sum_exp);
-  std::vector<T> terms(components_);
+  std::vector<T> logits(y, y + components_);
+  const T log_partition = LogSumExp(logits.data(), components_);
   for (int c = 0; c < components_; ++c) {
     T term = y[logit_row(c)] - log_partition - T(0.5 * d * std::log(2.0 * std::numbers::pi));
     for (int i = 0; i < d; ++i) {
-      const T sigma = T(min_sigma_[i]) + exp(y[scale_row(c, i)]);
-      const T r = (action[i] - y[mean_row(c, i)]) / sigma;
-      term += T(-0.5) * r * r - log(sigma);
+      const T s = T(min_sigma_[i]) + exp(y[scale_row(c, i)]);  // sigma = floor + exp(t)
+      const T r = (action[i] - y[mean_row(c, i)]) / s;
+      term += T(-0.5) * r * r - log(s);
+      if (sigma != nullptr) sigma[c * d + i] = s;
+      if (whitened != nullptr) whitened[c * d + i] = r;
     }
     terms[c] = term;
   }
-  T max_term = terms[0];
-  for (int c = 1; c < components_; ++c) {
-    if (terms[c] > max_term) max_term = terms[c];
-  }
-  T total(0.0);
-  for (const T& term : terms) total += exp(term - max_term);
-  return max_term + log(total);
+}
+
+template <typename T>
+T MixtureHead::LogDensity(const T* y, const T* action) const {
+  std::vector<T> terms(components_);
+  ComponentTerms(y, action, terms.data());
+  return LogSumExp(terms.data(), components_);
 }
 
 template <typename T>
 void MixtureHead::Mean(const T* y, T* mean) const {
   using std::exp;
-  T max_logit = y[logit_row(0)];
-  for (int c = 1; c < components_; ++c) {
-    if (y[logit_row(c)] > max_logit) max_logit = y[logit_row(c)];
-  }
-  T sum_exp(0.0);
+  const T log_partition = LogSumExp(y, components_);
   for (int i = 0; i < dim(); ++i) mean[i] = T(0.0);
   for (int c = 0; c < components_; ++c) {
-    const T weight = exp(y[logit_row(c)] - max_logit);
-    sum_exp += weight;
+    const T weight = exp(y[logit_row(c)] - log_partition);
     for (int i = 0; i < dim(); ++i) mean[i] += weight * y[mean_row(c, i)];
   }
-  for (int i = 0; i < dim(); ++i) mean[i] /= sum_exp;
 }
 
 }  // namespace hpn::models

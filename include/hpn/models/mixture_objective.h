@@ -30,7 +30,7 @@ class MixtureObjective : public Objective {
 
  private:
   RegressionNetwork* network_;
-  const MixtureHead& head_;
+  MixtureHead head_;
   const Eigen::MatrixXd& inputs_;
   const Eigen::MatrixXd& actions_;
   const Eigen::MatrixXd& validation_inputs_;
