@@ -112,8 +112,9 @@ class CandidateSampler {
  public:
   // The pool and the models must outlive the sampler. `pooled` (may be empty) drives
   // the map generator; so does `state_prior` (may be null) when scoring reads one: the
-  // map past then maximises the scorer's pooled objective, l_phys + lambda l_hab(any) +
-  // l_prior, in place of the Gaussian pull towards z'.
+  // map past then maximises l_phys + map_lambda l_hab(any) + l_prior (the scorer's pooled
+  // objective when map_lambda is its lambda) in place of the Gaussian pull towards z'.
+  // Throws std::invalid_argument for the map generator with flow habits as `pooled`.
   CandidateSampler(const TransitionTable& pool, DynamicsView dynamics, std::optional<HabitsView> pooled,
                    ActionGuess guess, CandidateOptions options, const models::StateDensity* state_prior = nullptr);
 

@@ -2,7 +2,7 @@
 // weight lambda, and at what cost per candidate (docs/method.md §2).
 //
 // Per pipeline seed: the world, its split and f, as every study; then, per density
-// (gaussian, mixture), the per-operator and pooled habit models of that density on the
+// (gaussian, mixture, flow), the per-operator and pooled habit models of that density on the
 // train side, and on the test side
 //
 //   held_out_log_likelihood   mean over test transitions of log p(a | z, u, k_true),
@@ -18,7 +18,7 @@
 // and the mixture's figures at lambda = 1 over its knobs, the number of components C and
 // the scale floor (mixture_curves), each varied from the headline spec.
 //
-//   HabitDensityStudyOptions o;            // gaussian and mixture, lambda 0 .. 4
+//   HabitDensityStudyOptions o;            // gaussian, mixture and flow, lambda 0 .. 4
 //   nlohmann::json r = RunHabitDensityStudy(o);
 //   r["densities"]["mixture"]["lambda"]["1"]["win_rate"];
 #ifndef HPN_STUDIES_HABIT_DENSITY_STUDY_H_
