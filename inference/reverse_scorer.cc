@@ -234,6 +234,12 @@ Eigen::MatrixXd EpisodeLogLikelihoods(HabitsView habits, const Dataset& data) {
   return l;
 }
 
+double OwnOperatorLogLikelihood(HabitsView habits, const Dataset& data) {
+  double sum = 0.0;
+  for (const Episode& e : data.episodes) sum += habits.LogLikelihood(e.operator_id, e.states, e.commands, e.actions).sum();
+  return sum / static_cast<double>(data.num_transitions());
+}
+
 OperatorIdentification IdentifyOperators(HabitsView habits, const Dataset& test) {
   std::vector<int> operator_ids;
   for (const Episode& e : test.episodes) operator_ids.push_back(e.operator_id);

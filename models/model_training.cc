@@ -18,9 +18,8 @@ nlohmann::json DynamicsTraining::ToJson() const {
 }
 
 FlowMatchingOptions HabitTraining::DefaultFlowTraining() {
-  FlowMatchingOptions o;
-  o.method = FlowMatchingMethod::kIcfm;
-  o.sigma = 0.05;
+  FlowMatchingOptions o = PhysicsFlowOptions::DefaultTraining();  // icfm, as every conditional flow
+  o.sigma = 0.05;      // actions are noisier than the physics' state changes
   o.iterations = 3000;
   return o;
 }

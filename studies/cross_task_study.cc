@@ -94,18 +94,17 @@ HeldOut HeldOutEpisodes(const Dataset& data, int task, uint64_t seed) {
 struct HabitFit {
   double log_likelihood = 0.0, mse = 0.0;
 };
-HabitFit ReadHabits(const models::HabitModel& g, const Dataset& test) {
+HabitFit ReadHabits(inference::HabitsView g, const Dataset& test) {
   HabitFit fit;
+  fit.log_likelihood = inference::OwnOperatorLogLikelihood(g, test);
   int64_t n = 0;
   for (int k = 0; k < test.metadata.num_operators(); ++k) {
     const TransitionTable t =
         Filter(test, [k](const Episode& e) { return e.operator_id == k; }).Flatten();
     if (t.size() == 0) continue;
-    fit.log_likelihood += g.LogLikelihood(k, t.states, t.commands, t.actions).sum();
     fit.mse += (g.PredictBatch(k, t.states, t.commands) - t.actions).colwise().squaredNorm().sum();
     n += t.size();
   }
-  fit.log_likelihood /= static_cast<double>(n);
   fit.mse /= static_cast<double>(n);
   return fit;
 }

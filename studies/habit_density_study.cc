@@ -42,22 +42,6 @@ nlohmann::json HabitDensityStudyOptions::ToJson() const {
 
 namespace {
 
-// Mean over the test transitions of log p(a | z, u, k) under each transition's own operator.
-double HeldOutLogLikelihood(inference::HabitsView habits, const Dataset& test) {
-  const TransitionTable t = test.Flatten();
-  double sum = 0.0;
-  for (int k = 0; k < habits.num_operators(); ++k) {
-    std::vector<int64_t> columns;
-    for (int64_t i = 0; i < t.size(); ++i) {
-      if (t.operator_ids[i] == k) columns.push_back(i);
-    }
-    if (columns.empty()) continue;
-    const TransitionTable own = t.Select(columns);
-    sum += habits.LogLikelihood(k, own.states, own.commands, own.actions).sum();
-  }
-  return sum / static_cast<double>(t.size());
-}
-
 // Candidates per second of the batched scorer on the study's own trials: repeated until
 // a quarter of a second has passed, so one pass's jitter does not decide it.
 double CandidatesPerSecond(const models::DynamicsModel& f, const models::HabitModel& habits,
@@ -99,7 +83,7 @@ nlohmann::json HabitReadouts(const HabitDensityStudyOptions& options, const Stud
   spec.pooled = true;
   const models::HabitModel pooled = models::FitHabitModel(w.split.train, spec, training).model;
 
-  nlohmann::json run = {{"held_out_log_likelihood", HeldOutLogLikelihood(habits, w.split.test)},
+  nlohmann::json run = {{"held_out_log_likelihood", inference::OwnOperatorLogLikelihood(habits, w.split.test)},
                         {"operator_id_top1", inference::IdentifyOperators(habits, w.split.test).top1}};
   inference::ReverseScoringOptions scoring = options.scoring;
   scoring.seed = seed;

@@ -134,6 +134,17 @@ TEST(ScoreReverse, SameSeedSameReportForAnyThreadCount) {
   EXPECT_NE(ScoreReverse(m.f, m.g, m.pooled, m.data, options).ToJson().dump(), one);
 }
 
+// The held-out habit log-likelihood is the mean over transitions under their own operator.
+TEST(OwnOperatorLogLikelihood, IsTheMeanUnderEachTransitionsOperator) {
+  const SmallModels m;
+  const TransitionTable t = m.data.Flatten();
+  double sum = 0.0;
+  for (int64_t i = 0; i < t.size(); ++i) {
+    sum += m.g.LogLikelihood(t.operator_ids[i], t.states.col(i), t.commands.col(i), t.actions.col(i))[0];
+  }
+  EXPECT_NEAR(OwnOperatorLogLikelihood(m.g, m.data), sum / static_cast<double>(t.size()), 1e-9 * (1 + std::abs(sum)));
+}
+
 // One scoring pass read at several habit weights is ScoreReverse at each of them.
 TEST(ScoreReverse, AtLambdasIsScoreReverseAtEach) {
   const SmallModels m;

@@ -229,7 +229,8 @@ void BindModels(py::module_& m) {
 
   py::class_<PyHabits>(m, "HabitModel",
                        "Per-operator (or pooled) habit models p(a | z, u, k): Gaussian, a ~ N(g_k(z, u), "
-                       "diag(noise_sigma(k)^2)), or a mixture of Gaussians (density 'mixture'; predict gives its mean). "
+                       "diag(noise_sigma(k)^2)), a mixture of Gaussians (density 'mixture'; predict gives its mean) or a "
+                       "conditional flow (density 'flow'; predict gives the image of the source's mode). "
                        "An operator is an int in 0..K-1, or 'any' for a pooled model's pooled prior.")
       .def_static("load", [](const std::filesystem::path& path) {
             py::gil_scoped_release release;

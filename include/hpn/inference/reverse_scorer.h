@@ -108,6 +108,10 @@ OperatorIdentification PoolIdentifications(const std::vector<OperatorIdentificat
 // assignment's evidence.
 Eigen::MatrixXd EpisodeLogLikelihoods(HabitsView habits, const Dataset& data);
 
+// The mean over the data's transitions of l_hab(t; k_t) under each transition's own
+// operator, nats per action: how well the habits explain held-out actions.
+double OwnOperatorLogLikelihood(HabitsView habits, const Dataset& data);
+
 }  // namespace hpn::inference
 
 #endif  // HPN_INFERENCE_REVERSE_SCORER_H_
