@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <utility>
 
 #include "hpn/inference/candidate_scorer.h"
 #include "hpn/internal/check.h"
@@ -102,14 +104,23 @@ nlohmann::json HabitReadouts(const HabitDensityStudyOptions& options, const Stud
   return run;
 }
 
-// The mixture's figures at lambda = 1 over its two knobs, each varied from the headline spec.
-nlohmann::json MixtureCurves(const HabitDensityStudyOptions& options, const StudyWorld& w, uint64_t seed) {
+// The mixture's figures at lambda = 1 over its two knobs, each varied from the headline
+// spec. Each (C, floor) is trained once: the headline mixture's own run (when the study
+// scored it at lambda = 1; the same seed gives the same models and figures) serves its
+// point of both curves.
+nlohmann::json MixtureCurves(const HabitDensityStudyOptions& options, const StudyWorld& w, uint64_t seed,
+                             const nlohmann::json* headline) {
   models::HabitSpec spec = options.world.habit_spec;
   spec.density = models::HabitDensity::kMixture;
   nlohmann::json curves = {{"components", nlohmann::json::object()}, {"min_sigma", nlohmann::json::object()}};
+  const std::string one = FormatScale(1.0);
+  std::map<std::pair<int, double>, nlohmann::json> runs;
+  if (headline != nullptr && (*headline)["lambda"].contains(one)) runs[{spec.components, spec.min_sigma}] = *headline;
   const auto at_one = [&](const models::HabitSpec& s) {
-    nlohmann::json r = HabitReadouts(options, w, s, seed, {1.0}, false);
-    nlohmann::json flat = r["lambda"][FormatScale(1.0)];
+    auto [it, fresh] = runs.try_emplace({s.components, s.min_sigma});
+    if (fresh) it->second = HabitReadouts(options, w, s, seed, {1.0}, false);
+    const nlohmann::json& r = it->second;
+    nlohmann::json flat = r["lambda"][one];
     flat["held_out_log_likelihood"] = r["held_out_log_likelihood"];
     flat["operator_id_top1"] = r["operator_id_top1"];
     return flat;
@@ -136,15 +147,17 @@ nlohmann::json RunHabitDensityStudy(const HabitDensityStudyOptions& options, con
   int64_t done = 0;
   for (uint64_t seed : options.seeds) {
     const StudyWorld w = MakeStudyWorld(options.world, seed, {.f = true});
+    const nlohmann::json* headline_mixture = nullptr;
     for (size_t d = 0; d < options.densities.size(); ++d) {
       models::HabitSpec spec = options.world.habit_spec;
       spec.density = options.densities[d];
       nlohmann::json run = HabitReadouts(options, w, spec, seed, options.lambdas, true);
       run["seed"] = seed;
       per_density[d].push_back(std::move(run));
+      if (options.densities[d] == models::HabitDensity::kMixture) headline_mixture = &per_density[d].back();
     }
     if (!options.mixture_components.empty() || !options.mixture_min_sigmas.empty()) {
-      nlohmann::json curves = MixtureCurves(options, w, seed);
+      nlohmann::json curves = MixtureCurves(options, w, seed, headline_mixture);
       curves["seed"] = seed;
       per_curve.push_back(std::move(curves));
     }

@@ -109,9 +109,7 @@ PyHabits TrainHabit(const PyDataset& data, bool pooled, const std::string& densi
   SetIfGiven(training.flow.iterations, flow_iterations);
   py::gil_scoped_release release;
   const int runs = pooled ? 1 : data.dataset().metadata.num_operators();
-  // A flow reports its iterations where a network reports its epochs.
-  const int steps = spec.density == models::HabitDensity::kFlow ? training.flow.iterations : training.train.epochs;
-  ProgressBar bar("train g", static_cast<int64_t>(runs) * steps, !quiet);
+  ProgressBar bar("train g", static_cast<int64_t>(runs) * training.ProgressSteps(spec), !quiet);
   training.train.progress = EpochBar(&bar, runs);
   const models::HabitFit fit = models::FitHabitModel(data.dataset(), spec, training);
   bar.Finish();

@@ -118,9 +118,7 @@ int TrainHabit(const Args& args) {
 
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   const int runs = spec.pooled ? 1 : data.metadata.num_operators();
-  // A flow reports its iterations where a network reports its epochs.
-  const int steps = spec.density == models::HabitDensity::kFlow ? training.flow.iterations : training.train.epochs;
-  ProgressBar bar("train g", static_cast<int64_t>(runs) * steps, !quiet);
+  ProgressBar bar("train g", static_cast<int64_t>(runs) * training.ProgressSteps(spec), !quiet);
   int finished_runs = 0;
   training.train.progress = [&](const models::TrainProgress& p) {
     char status[64];

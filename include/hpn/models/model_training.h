@@ -53,6 +53,10 @@ struct HabitTraining {
   FlowMatchingOptions flow = DefaultFlowTraining();
 
   static FlowMatchingOptions DefaultFlowTraining();
+  // What each network's progress counts to: a flow's iterations, a network's epochs.
+  int ProgressSteps(const HabitSpec& spec) const {
+    return spec.density == HabitDensity::kFlow ? flow.iterations : train.epochs;
+  }
   nlohmann::json ToJson() const;
 };
 
