@@ -32,8 +32,8 @@ void BM_FlowTraining(benchmark::State& state, hpn::models::FlowMatchingMethod me
   state.counters["iterations_per_second"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
   state.counters["plan_ms"] = 1e3 * plan_seconds / static_cast<double>(iterations);
 }
-BENCHMARK_CAPTURE(BM_FlowTraining, icfm, hpn::models::FlowMatchingMethod::kIcfm)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FlowTraining, otcfm, hpn::models::FlowMatchingMethod::kOtcfm)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FlowTraining, icfm, hpn::models::FlowMatchingMethod::kIcfm)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FlowTraining, otcfm, hpn::models::FlowMatchingMethod::kOtcfm)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_FlowSampling(benchmark::State& state, hpn::inference::OdeMethod method) {
   constexpr int kParticles = 2000, kConditionDim = 4;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include <tbb/task_group.h>
+
 #include "hpn/internal/check.h"
 #include "hpn/models/trainer.h"
 #include "hpn/rng.h"
@@ -99,49 +101,81 @@ double FlowMatchingLoss(const VelocityField& field, const Eigen::MatrixXd& x0, c
   return (ws.output() - target).squaredNorm() / static_cast<double>(target.size());
 }
 
+namespace {
+
+// One iteration's training pairs: drawn and paired (the OT plan, for OT-CFM).
+struct PairedBatch {
+  Eigen::MatrixXd x0, x1, c;
+  double plan_seconds = 0.0;
+};
+
+}  // namespace
+
 FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& data,
                                       const FlowMatchingOptions& options) {
   constexpr const char* kFunction = "TrainFlowMatching";
   options.Validate();
   const auto start = std::chrono::steady_clock::now();
-  std::mt19937_64 rng(options.seed);
+  std::mt19937_64 rng(options.seed);  // the path's draws (t, eps)
   const int d = field->state_dim(), batch = options.batch_size;
   Mlp<double>& network = field->mutable_network();
   AdamState adam(network.num_parameters());
   TrainOptions adam_options;  // Adam's betas and epsilon at their defaults, no decay
   Eigen::VectorXd gradient(network.num_parameters());
-  Eigen::MatrixXd x0, x1, c, inputs, residual;
+  Eigen::MatrixXd inputs, residual;
   std::unique_ptr<ConditionalFlowMatcher> matcher =
       options.method == FlowMatchingMethod::kOtcfm
           ? std::make_unique<OtConditionalFlowMatcher>(options.sigma, options.pairing, options.sinkhorn)
           : std::make_unique<ConditionalFlowMatcher>(options.sigma);
+  // Iteration i's pairs come from their own stream, DeriveSeed(seed, i): so the next
+  // iteration's pairs (with their exact plan, most of an OT-CFM step) are drawn on another
+  // thread while this one trains, and the model is the same on any number of threads.
+  const auto pair = [&](int iteration, PairedBatch* p) {
+    std::mt19937_64 draw(DeriveSeed(options.seed, 0x70616972ull + static_cast<uint64_t>(iteration)));
+    data.Draw(batch, draw, &p->x0, &p->x1, &p->c);
+    if (p->x0.rows() != d || p->x1.rows() != d || p->x0.cols() != batch || p->x1.cols() != batch ||
+        p->c.rows() != field->condition_dim() || (p->c.rows() > 0 && p->c.cols() != batch)) {
+      hpn::internal::ThrowInvalidArgument(kFunction, "the data's draw does not match the field's dimensions.");
+    }
+    const auto plan_start = std::chrono::steady_clock::now();
+    matcher->Pair(&p->x0, &p->x1, &p->c, draw);
+    p->plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
+  };
   MlpWorkspace<double> ws;
   FlowMatchingBatch b;
   FlowMatchingSummary summary;
   double window_loss = 0.0;
   int window_count = 0;
+  PairedBatch current, next;
+  pair(1, &current);
+  tbb::task_group ahead;
   for (int iteration = 1; iteration <= options.iterations; ++iteration) {
-    data.Draw(batch, rng, &x0, &x1, &c);
-    if (x0.rows() != d || x1.rows() != d || x0.cols() != batch || x1.cols() != batch ||
-        c.rows() != field->condition_dim() || (c.rows() > 0 && c.cols() != batch)) {
-      hpn::internal::ThrowInvalidArgument(kFunction, "the data's draw does not match the field's dimensions.");
+    if (iteration < options.iterations) ahead.run([&, iteration] { pair(iteration + 1, &next); });
+    double loss = 0.0;
+    try {
+      summary.plan_seconds += current.plan_seconds;
+      matcher->SamplePath(current.x0, current.x1, rng, &b);
+      field->FillInputs(b.xt, b.t, current.c, &inputs);
+      network.ForwardBatch(inputs, &ws);
+      residual = ws.output() - b.ut;
+      loss = residual.squaredNorm() / static_cast<double>(residual.size());
+      if (!std::isfinite(loss)) {
+        hpn::internal::ThrowDomainError(kFunction, "the loss became " + hpn::internal::FormatValue(loss) +
+                                                       " at iteration " + std::to_string(iteration) +
+                                                       "; lower the learning rate.");
+      }
+      gradient.setZero();
+      network.BackwardBatch(residual * (2.0 / static_cast<double>(residual.size())), &ws, &gradient);
+      adam.Step(adam_options, options.learning_rate, gradient, &network.mutable_parameters());
+    } catch (...) {
+      try {
+        ahead.wait();  // never leave the planning task running past its data
+      } catch (...) {
+      }
+      throw;
     }
-    const auto plan_start = std::chrono::steady_clock::now();
-    matcher->Pair(&x0, &x1, &c, rng);
-    summary.plan_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
-    matcher->SamplePath(x0, x1, rng, &b);
-    field->FillInputs(b.xt, b.t, c, &inputs);
-    network.ForwardBatch(inputs, &ws);
-    residual = ws.output() - b.ut;
-    const double loss = residual.squaredNorm() / static_cast<double>(residual.size());
-    if (!std::isfinite(loss)) {
-      hpn::internal::ThrowDomainError(kFunction, "the loss became " + hpn::internal::FormatValue(loss) +
-                                                     " at iteration " + std::to_string(iteration) +
-                                                     "; lower the learning rate.");
-    }
-    gradient.setZero();
-    network.BackwardBatch(residual * (2.0 / static_cast<double>(residual.size())), &ws, &gradient);
-    adam.Step(adam_options, options.learning_rate, gradient, &network.mutable_parameters());
+    ahead.wait();  // rethrows the planning task's error, if any
+    std::swap(current, next);
     window_loss += loss;
     ++window_count;
     if (iteration % options.progress_every == 0 || iteration == options.iterations) {

@@ -133,10 +133,27 @@ void Mlp<Scalar>::ForwardBatch(const Eigen::Ref<const Matrix>& inputs,
                                MlpWorkspace<Scalar>* ws) const {
   hpn::internal::CheckSizeMatch("Mlp::ForwardBatch", "inputs.rows()", inputs.rows(),
                                 "input_dim()", input_dim());
+  BatchInput(inputs.cols(), ws) = inputs;
+  ForwardInPlace(ws);
+}
+
+template <typename Scalar>
+typename Mlp<Scalar>::Matrix& Mlp<Scalar>::BatchInput(Eigen::Index columns, MlpWorkspace<Scalar>* ws) const {
+  ws->pre.resize(spec_.num_layers());
+  ws->post.resize(spec_.num_layers() + 1);
+  ws->post[0].resize(input_dim(), columns);
+  return ws->post[0];
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::ForwardInPlace(MlpWorkspace<Scalar>* ws) const {
+  if (ws->post.empty() || ws->post[0].rows() != input_dim()) {
+    hpn::internal::ThrowInvalidArgument("Mlp::ForwardInPlace", "fill BatchInput(N, workspace) first.");
+  }
   const int layers = spec_.num_layers();
-  ws->pre.resize(layers);
-  ws->post.resize(layers + 1);
-  ws->post[0] = inputs;
+  if (static_cast<int>(ws->pre.size()) != layers || static_cast<int>(ws->post.size()) != layers + 1) {
+    hpn::internal::ThrowInvalidArgument("Mlp::ForwardInPlace", "the workspace was prepared for another network.");
+  }
   for (int l = 0; l < layers; ++l) {
     const int n_in = spec_.widths[l], n_out = spec_.widths[l + 1];
     const Scalar* p = parameters_.data() + spec_.weight_offset(l);
@@ -167,24 +184,26 @@ void Mlp<Scalar>::BackwardBatch(const Eigen::Ref<const Matrix>& output_gradient,
   }
   hpn::internal::CheckSizeMatch("Mlp::BackwardBatch", "gradient", gradient->size(),
                                 "num_parameters()", num_parameters());
-  ws->delta = output_gradient;
+  ws->layer_delta.resize(layers);
+  ws->layer_delta[layers - 1] = output_gradient;
   for (int l = layers - 1; l >= 0; --l) {
     const int n_in = spec_.widths[l], n_out = spec_.widths[l + 1];
     const int offset = spec_.weight_offset(l);
+    Matrix& delta = ws->layer_delta[l];
     if (l + 1 < layers) {
-      MultiplyByDerivative(spec_.activation, ws->pre[l], ws->post[l + 1], ws->delta);
+      MultiplyByDerivative(spec_.activation, ws->pre[l], ws->post[l + 1], delta);
     }
     Eigen::Map<Matrix> grad_w(gradient->data() + offset, n_out, n_in);
     Eigen::Map<Vector> grad_b(gradient->data() + offset + n_in * n_out, n_out);
-    grad_w.noalias() += ws->delta * ws->post[l].transpose();
-    grad_b += ws->delta.rowwise().sum();
-    if (l > 0 || input_gradient != nullptr) {
-      const Eigen::Map<const Matrix> w(parameters_.data() + offset, n_out, n_in);
-      ws->delta_next.noalias() = w.transpose() * ws->delta;
-      std::swap(ws->delta, ws->delta_next);
+    grad_w.noalias() += delta * ws->post[l].transpose();
+    grad_b += delta.rowwise().sum();
+    const Eigen::Map<const Matrix> w(parameters_.data() + offset, n_out, n_in);
+    if (l > 0) {
+      ws->layer_delta[l - 1].noalias() = w.transpose() * delta;
+    } else if (input_gradient != nullptr) {
+      input_gradient->noalias() = w.transpose() * delta;
     }
   }
-  if (input_gradient != nullptr) *input_gradient = ws->delta;
 }
 
 template <typename Scalar>

@@ -1,6 +1,11 @@
 #include "hpn/models/model_training.h"
 
+#include <cstdio>
 #include <limits>
+#include <mutex>
+#include <vector>
+
+#include <tbb/parallel_for.h>
 
 #include "hpn/internal/check.h"
 #include "hpn/models/mixture_objective.h"
@@ -191,23 +196,58 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
     return fit;
   }
 
-  for (int k = 0; k < m.num_operators(); ++k) {
+  // K independent problems, one per thread; each writes only its own network, noise and
+  // summary, and progress reports are serialised.
+  fit.summaries.resize(m.num_operators());
+  std::mutex progress_mutex;
+  tbb::parallel_for(0, m.num_operators(), [&](int k) {
     const Dataset only = Filter(data, [k](const Episode& e) { return e.operator_id == k; });
-    if (only.episodes.empty()) {
-      fit.summaries.emplace_back();
-      continue;  // an operator absent from the data keeps its initial network
-    }
+    if (only.episodes.empty()) return;  // an operator absent from the data keeps its initial network
     TrainOptions options = training.train;
     options.seed = DeriveSeed(training.train.seed, 100 + k);
+    if (training.train.progress) {
+      options.progress = [&, k](const TrainProgress& p) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        TrainProgress tagged = p;
+        tagged.network = k;
+        training.train.progress(tagged);
+      };
+    }
     const TrainValidation split = SplitEpisodes(only, options);
     const Eigen::MatrixXd x = model.Inputs(k, split.train.states, split.train.commands);
     const Eigen::MatrixXd xv = split.validation.size()
                                    ? model.Inputs(k, split.validation.states, split.validation.commands)
                                    : Eigen::MatrixXd();
-    fit.summaries.push_back(train_network(k, x, split.train.actions, xv, split.validation.actions, options));
+    fit.summaries[k] = train_network(k, x, split.train.actions, xv, split.validation.actions, options);
     fit_noise(k, split.validation.size() ? split.validation : split.train);
-  }
+  });
   return fit;
+}
+
+Precision HabitPrecision(const HabitSpec& spec, std::optional<Precision> asked) {
+  if (spec.density == HabitDensity::kGaussian) return asked.value_or(TrainOptions{}.precision);
+  if (asked == Precision::kFloat32) {
+    hpn::internal::ThrowInvalidArgument("HabitPrecision", "precision",
+                                        "float32 applies to gaussian habits only (mixture and flow habits train in "
+                                        "float64).");
+  }
+  return Precision::kFloat64;
+}
+
+std::function<void(const TrainProgress&)> ProgressOverNetworks(ProgressBar* bar, int networks) {
+  return [bar, epochs = std::vector<int>(networks, 0)](const TrainProgress& p) mutable {
+    if (p.network >= static_cast<int>(epochs.size())) epochs.resize(p.network + 1, 0);
+    epochs[p.network] = p.epoch;
+    int64_t done = 0;
+    int finished = 0;
+    for (int e : epochs) {
+      done += e;
+      finished += e == p.num_epochs;
+    }
+    char status[96];
+    std::snprintf(status, sizeof status, "networks done %d/%zu  loss %.3g", finished, epochs.size(), p.train_loss);
+    bar->Update(done, status);
+  };
 }
 
 }  // namespace hpn::models

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <string>
 
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include "hpn/internal/check.h"
 
 namespace hpn::models {
@@ -37,8 +40,19 @@ void RegressionNetwork::FitNormalizers(const Eigen::MatrixXd& inputs,
 }
 
 Eigen::MatrixXd RegressionNetwork::PredictBatch(const Eigen::MatrixXd& inputs) const {
-  Workspace ws;
-  return ForwardBatch(inputs, &ws);
+  hpn::internal::CheckSizeMatch("RegressionNetwork::PredictBatch", "inputs.rows()", inputs.rows(), "input_dim()",
+                                input_dim());
+  // Blocks of columns, each thread with one workspace of a block's width: a whole-batch
+  // workspace would touch (and fault in) megabytes of fresh memory on every call.
+  constexpr Eigen::Index kColumns = 256;
+  const Eigen::Index n = inputs.cols();
+  Eigen::MatrixXd out(output_dim(), n);
+  tbb::enumerable_thread_specific<Workspace> workspaces;
+  tbb::parallel_for(Eigen::Index{0}, (n + kColumns - 1) / kColumns, [&](Eigen::Index b) {
+    const Eigen::Index first = b * kColumns, cols = std::min(kColumns, n - first);
+    out.middleCols(first, cols) = ForwardBatch(inputs.middleCols(first, cols), &workspaces.local());
+  });
+  return out;
 }
 
 const Eigen::MatrixXd& RegressionNetwork::ForwardBatch(const Eigen::MatrixXd& inputs,

@@ -1,92 +1,184 @@
 #include "hpn/models/regression_objective.h"
 
+#include <algorithm>
 #include <limits>
 #include <numeric>
+
+#include <tbb/parallel_for.h>
 
 #include "hpn/rng.h"
 
 namespace hpn::models {
 
-RegressionObjective::RegressionObjective(RegressionNetwork* network,
-                                         const Eigen::MatrixXd& inputs,
-                                         const Eigen::MatrixXd& targets,
-                                         const Eigen::MatrixXd& validation_inputs,
-                                         const Eigen::MatrixXd& validation_targets,
-                                         WrongActionHinge hinge, uint64_t seed)
-    : network_(network),
-      inputs_(inputs),
-      targets_(targets),
-      validation_inputs_(validation_inputs),
-      validation_targets_(validation_targets),
+template <typename Scalar>
+StandardizedSamples<Scalar> StandardizedSamples<Scalar>::From(const RegressionNetwork& network,
+                                                              const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+  StandardizedSamples<Scalar> s;
+  if (x.cols() == 0) return s;
+  const Normalizer &in = network.input_normalizer(), &out = network.output_normalizer();
+  s.inputs = in.Normalize(x).template cast<Scalar>();
+  Eigen::MatrixXd net = y;
+  net.topRows(network.skip_dim()) -= x.topRows(network.skip_dim());
+  s.targets = out.Normalize(net).template cast<Scalar>();
+  return s;
+}
+
+// One block's buffers, allocated by its first batch and reused by every later one.
+template <typename Scalar>
+struct BasicRegressionObjective<Scalar>::Block {
+  MlpWorkspace<Scalar> ws, shuffled_ws;
+  Matrix targets, residual, shuffled_residual;
+  Vector gradient;
+  double loss = 0.0;  // the block's samples' losses, summed
+};
+
+template <typename Scalar>
+BasicRegressionObjective<Scalar>::BasicRegressionObjective(Mlp<Scalar>* mlp, StandardizedSamples<Scalar> train,
+                                                           StandardizedSamples<Scalar> validation,
+                                                           WrongActionHinge hinge, uint64_t seed, int block_columns)
+    : mlp_(mlp),
+      train_(std::move(train)),
+      validation_(std::move(validation)),
       hinge_(hinge),
-      rng_(DeriveSeed(seed, 0x68696e6765)) {}
+      rng_(DeriveSeed(seed, 0x68696e6765)),
+      block_columns_(block_columns) {
+  hpn::internal::CheckPositive("RegressionObjective", "block_columns", block_columns);
+}
 
-double RegressionObjective::Evaluate(const std::vector<int64_t>& batch,
-                                     std::vector<Eigen::VectorXd>* gradients) {
+template <typename Scalar>
+BasicRegressionObjective<Scalar>::~BasicRegressionObjective() = default;
+
+template <typename Scalar>
+typename BasicRegressionObjective<Scalar>::Block& BasicRegressionObjective<Scalar>::BlockFor(int64_t columns,
+                                                                                             int64_t index) {
+  std::unique_ptr<Block>& slot = columns == block_columns_ ? full_blocks_[index] : tail_block_;
+  if (!slot) slot = std::make_unique<Block>();
+  return *slot;
+}
+
+template <typename Scalar>
+double BasicRegressionObjective<Scalar>::Evaluate(const std::vector<int64_t>& batch, std::vector<Vector>* gradients) {
   const int64_t n = static_cast<int64_t>(batch.size());
-  batch_inputs_.resize(inputs_.rows(), n);
-  batch_targets_.resize(targets_.rows(), n);
-  for (int64_t i = 0; i < n; ++i) {
-    batch_inputs_.col(i) = inputs_.col(batch[i]);
-    batch_targets_.col(i) = targets_.col(batch[i]);
+  const int64_t num_blocks = (n + block_columns_ - 1) / block_columns_;
+  if (static_cast<int64_t>(full_blocks_.size()) < num_blocks) full_blocks_.resize(num_blocks);
+  const bool hinged = hinge_.beta > 0.0 && n > 1;
+  if (hinged) {  // wrong actions: a permutation of the batch's actions, drawn before the blocks split
+    permutation_.resize(n);
+    std::iota(permutation_.begin(), permutation_.end(), int64_t{0});
+    Shuffle(permutation_, rng_);
   }
-  const Eigen::ArrayXd inverse_scale2 =
-      network_->output_normalizer().scale.array().square().inverse();
-  const double per_sample = 1.0 / static_cast<double>(targets_.rows());
-
-  gradient_ = network_->ForwardBatch(batch_inputs_, &ws_) - batch_targets_;  // residual
-  const Eigen::ArrayXd errors =
-      ((gradient_.array().square().colwise() * inverse_scale2).colwise().sum() * per_sample)
-          .transpose();
-  double loss = errors.mean();
-  // d mean_i e_i / d y_hat = 2 r / s^2 / (d N)
-  Eigen::ArrayXd weight = Eigen::ArrayXd::Constant(n, 1.0);
-
-  if (hinge_.beta > 0.0 && n > 1) {
-    // Wrong actions: a random permutation of the batch's actions.
-    std::vector<int64_t> perm(n);
-    std::iota(perm.begin(), perm.end(), 0);
-    Shuffle(perm, rng_);
-    shuffled_inputs_ = batch_inputs_;
-    for (int64_t i = 0; i < n; ++i) {
-      shuffled_inputs_.block(hinge_.action_offset, i, hinge_.action_dim, 1) =
-          batch_inputs_.block(hinge_.action_offset, perm[i], hinge_.action_dim, 1);
+  // Block pointers are fixed before the parallel loop: no block is created inside it.
+  std::vector<Block*>& blocks = batch_blocks_;
+  blocks.resize(num_blocks);
+  for (int64_t b = 0; b < num_blocks; ++b) {
+    blocks[b] = &BlockFor(std::min<int64_t>(block_columns_, n - b * block_columns_), b);
+  }
+  const Scalar per_sample = Scalar(1) / static_cast<Scalar>(train_.targets.rows());
+  const Scalar scale = Scalar(2) * per_sample / static_cast<Scalar>(n);  // d mean_i e_i / d output
+  const Scalar beta = static_cast<Scalar>(hinge_.beta), margin = static_cast<Scalar>(hinge_.margin);
+  tbb::parallel_for(int64_t{0}, num_blocks, [&](int64_t b) {
+    const int64_t first = b * block_columns_, cols = std::min<int64_t>(block_columns_, n - first);
+    Block& block = *blocks[b];
+    Matrix& x = mlp_->BatchInput(cols, &block.ws);
+    block.targets.resize(train_.targets.rows(), cols);
+    for (int64_t i = 0; i < cols; ++i) {
+      x.col(i) = train_.inputs.col(batch[first + i]);
+      block.targets.col(i) = train_.targets.col(batch[first + i]);
     }
-    shuffled_gradient_ = network_->ForwardBatch(shuffled_inputs_, &shuffled_ws_) - batch_targets_;
-    const Eigen::ArrayXd shuffled_errors =
-        ((shuffled_gradient_.array().square().colwise() * inverse_scale2).colwise().sum() *
-         per_sample)
-            .transpose();
-    const Eigen::ArrayXd slack = hinge_.margin - (shuffled_errors - errors);
-    const Eigen::ArrayXd active = (slack > 0.0).cast<double>();
-    loss += hinge_.beta * (slack * active).mean();
-    weight += hinge_.beta * active;
-    shuffled_gradient_ = (shuffled_gradient_.array().colwise() * inverse_scale2).rowwise() *
-                         (-hinge_.beta * active * 2.0 * per_sample / n).transpose();
-    network_->BackwardBatch(shuffled_gradient_, &shuffled_ws_, &(*gradients)[0], nullptr);
-  }
-  gradient_ = (gradient_.array().colwise() * inverse_scale2).rowwise() *
-              (weight * 2.0 * per_sample / n).transpose();
-  network_->BackwardBatch(gradient_, &ws_, &(*gradients)[0], nullptr);
-  return loss;
+    mlp_->ForwardInPlace(&block.ws);
+    block.residual = block.ws.output() - block.targets;
+    block.gradient.setZero(mlp_->num_parameters());
+    double loss = 0.0;
+    if (hinged) {
+      Matrix& shuffled = mlp_->BatchInput(cols, &block.shuffled_ws);
+      shuffled = x;
+      for (int64_t i = 0; i < cols; ++i) {
+        shuffled.col(i).segment(hinge_.action_offset, hinge_.action_dim) =
+            train_.inputs.col(batch[permutation_[first + i]]).segment(hinge_.action_offset, hinge_.action_dim);
+      }
+      mlp_->ForwardInPlace(&block.shuffled_ws);
+      block.shuffled_residual = block.shuffled_ws.output() - block.targets;
+      for (int64_t i = 0; i < cols; ++i) {
+        const Scalar error = block.residual.col(i).squaredNorm() * per_sample;
+        const Scalar shuffled_error = block.shuffled_residual.col(i).squaredNorm() * per_sample;
+        const Scalar slack = margin - (shuffled_error - error);
+        const Scalar active = slack > Scalar(0) ? Scalar(1) : Scalar(0);
+        loss += static_cast<double>(error + beta * active * slack);
+        block.residual.col(i) *= (Scalar(1) + beta * active) * scale;
+        block.shuffled_residual.col(i) *= -beta * active * scale;
+      }
+      mlp_->BackwardBatch(block.shuffled_residual, &block.shuffled_ws, &block.gradient, nullptr);
+    } else {
+      loss = static_cast<double>(block.residual.squaredNorm() * per_sample);
+      block.residual *= scale;
+    }
+    mlp_->BackwardBatch(block.residual, &block.ws, &block.gradient, nullptr);
+    block.loss = loss;
+  });
+  // The blocks' sum in block order, whatever the threads did; segments of the parameters
+  // in parallel.
+  Vector& gradient = (*gradients)[0];
+  constexpr Eigen::Index kSegment = 4096;
+  tbb::parallel_for(Eigen::Index{0}, (gradient.size() + kSegment - 1) / kSegment, [&](Eigen::Index s) {
+    const Eigen::Index first = s * kSegment, size = std::min(kSegment, gradient.size() - first);
+    for (const Block* block : blocks) gradient.segment(first, size) += block->gradient.segment(first, size);
+  });
+  double loss = 0.0;
+  for (const Block* block : blocks) loss += block->loss;
+  return loss / static_cast<double>(n);
 }
 
-double RegressionObjective::ValidationLoss() {
-  if (validation_inputs_.cols() == 0) return std::numeric_limits<double>::quiet_NaN();
-  const Eigen::ArrayXd inverse_scale2 =
-      network_->output_normalizer().scale.array().square().inverse();
-  RegressionNetwork::Workspace ws;
-  const Eigen::MatrixXd r = network_->ForwardBatch(validation_inputs_, &ws) - validation_targets_;
-  return (r.array().square().colwise() * inverse_scale2).sum() /
-         static_cast<double>(r.size());
+template <typename Scalar>
+double BasicRegressionObjective<Scalar>::ValidationLoss() {
+  const int64_t n = validation_.size();
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  const int64_t num_blocks = (n + block_columns_ - 1) / block_columns_;
+  std::vector<double> sums(num_blocks);
+  validation_workspaces_.resize(num_blocks);
+  tbb::parallel_for(int64_t{0}, num_blocks, [&](int64_t b) {
+    const int64_t first = b * block_columns_, cols = std::min<int64_t>(block_columns_, n - first);
+    MlpWorkspace<Scalar>& ws = validation_workspaces_[b];
+    mlp_->ForwardBatch(validation_.inputs.middleCols(first, cols), &ws);
+    sums[b] = static_cast<double>((ws.output() - validation_.targets.middleCols(first, cols)).squaredNorm());
+  });
+  return std::accumulate(sums.begin(), sums.end(), 0.0) / static_cast<double>(n * validation_.targets.rows());
 }
+
+template struct StandardizedSamples<float>;
+template struct StandardizedSamples<double>;
+template class BasicRegressionObjective<float>;
+template class BasicRegressionObjective<double>;
+
+namespace {
+
+template <typename Scalar>
+TrainSummary TrainStandardized(Mlp<Scalar>* mlp, const RegressionNetwork& network, const Eigen::MatrixXd& inputs,
+                               const Eigen::MatrixXd& targets, const Eigen::MatrixXd& validation_inputs,
+                               const Eigen::MatrixXd& validation_targets, const WrongActionHinge& hinge,
+                               const TrainOptions& options) {
+  BasicRegressionObjective<Scalar> objective(
+      mlp, StandardizedSamples<Scalar>::From(network, inputs, targets),
+      StandardizedSamples<Scalar>::From(network, validation_inputs, validation_targets), hinge, options.seed,
+      options.block_columns);
+  return MinimizeWithAdam<Scalar>({{&mlp->mutable_parameters()}}, inputs.cols(), objective, options);
+}
+
+}  // namespace
 
 TrainSummary TrainRegression(RegressionNetwork* network, const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
                              const Eigen::MatrixXd& validation_inputs, const Eigen::MatrixXd& validation_targets,
                              int num_normalized, const WrongActionHinge& hinge, const TrainOptions& options) {
+  options.Validate();
   network->FitNormalizers(inputs, targets, num_normalized);
-  RegressionObjective objective(network, inputs, targets, validation_inputs, validation_targets, hinge, options.seed);
-  return MinimizeWithAdam({{&network->mutable_mlp().mutable_parameters()}}, inputs.cols(), objective, options);
+  if (options.precision == Precision::kFloat64) {
+    return TrainStandardized(&network->mutable_mlp(), *network, inputs, targets, validation_inputs,
+                             validation_targets, hinge, options);
+  }
+  Mlp<float> mlp = network->mlp().Cast<float>();
+  const TrainSummary summary =
+      TrainStandardized(&mlp, *network, inputs, targets, validation_inputs, validation_targets, hinge, options);
+  network->mutable_mlp().set_parameters(mlp.parameters().cast<double>());
+  return summary;
 }
 
 }  // namespace hpn::models

@@ -1,10 +1,13 @@
 #include "hpn/models/trainer.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <numeric>
+
+#include <tbb/parallel_for.h>
 
 #include "hpn/internal/check.h"
 #include "hpn/rng.h"
@@ -24,6 +27,7 @@ void TrainOptions::Validate() const {
   hpn::internal::CheckNonNegative(kFunction, "weight_decay", weight_decay);
   hpn::internal::CheckInRange(kFunction, "validation_fraction", validation_fraction, 0.0, 0.9);
   hpn::internal::CheckPositive(kFunction, "patience", patience);
+  hpn::internal::CheckPositive(kFunction, "block_columns", block_columns);
 }
 
 nlohmann::json TrainOptions::ToJson() const {
@@ -38,7 +42,9 @@ nlohmann::json TrainOptions::ToJson() const {
           {"weight_decay", weight_decay},
           {"validation_fraction", validation_fraction},
           {"patience", patience},
-          {"seed", seed}};
+          {"seed", seed},
+          {"precision", ToString(precision)},
+          {"block_columns", block_columns}};
 }
 
 nlohmann::json TrainSummary::ToJson() const {
@@ -66,34 +72,54 @@ void BasicAdamState<Scalar>::Step(const TrainOptions& options, double learning_r
   const Scalar beta1(options.beta1), beta2(options.beta2);
   const Scalar correction1 = static_cast<Scalar>(1.0 - std::pow(options.beta1, static_cast<double>(step_)));
   const Scalar correction2 = static_cast<Scalar>(1.0 - std::pow(options.beta2, static_cast<double>(step_)));
-  m_ = beta1 * m_ + (Scalar(1) - beta1) * gradient;
-  v_ = beta2 * v_ + (Scalar(1) - beta2) * gradient.cwiseAbs2();
-  if (options.weight_decay > 0.0) *x *= static_cast<Scalar>(1.0 - learning_rate * options.weight_decay);
-  // The float64 expression is the one every stored figure was trained with: keep its order.
-  x->array() -= static_cast<Scalar>(learning_rate) * (m_.array() / correction1) /
-                ((v_.array() / correction2).sqrt() + static_cast<Scalar>(options.epsilon));
+  const Scalar lr = static_cast<Scalar>(learning_rate), epsilon = static_cast<Scalar>(options.epsilon);
+  const Scalar decay = static_cast<Scalar>(1.0 - learning_rate * options.weight_decay);
+  const bool decays = options.weight_decay > 0.0;
+  // A chunk of 512 values (three 4 KiB blocks in float64) stays in L1 while its m, v and
+  // x are updated, where three whole-vector passes would stream the block three times.
+  // The update is elementwise, so chunks may run on any thread in any order.
+  constexpr Eigen::Index kChunk = 512;
+  const Eigen::Index size = x->size(), chunks = (size + kChunk - 1) / kChunk;
+  auto update = [&](Eigen::Index chunk) {
+    const Eigen::Index first = chunk * kChunk, n = std::min(kChunk, size - first);
+    auto m = m_.segment(first, n).array();
+    auto v = v_.segment(first, n).array();
+    auto xs = x->segment(first, n).array();
+    const auto g = gradient.segment(first, n).array();
+    m = beta1 * m + (Scalar(1) - beta1) * g;
+    v = beta2 * v + (Scalar(1) - beta2) * g.square();
+    if (decays) xs *= decay;
+    xs -= lr * (m / correction1) / ((v / correction2).sqrt() + epsilon);
+  };
+  if (chunks >= 32) {  // big enough to pay for waking a second thread
+    tbb::parallel_for(Eigen::Index{0}, chunks, update);
+  } else {
+    for (Eigen::Index c = 0; c < chunks; ++c) update(c);
+  }
 }
 
 template class BasicAdamState<float>;
 template class BasicAdamState<double>;
 
-TrainSummary MinimizeWithAdam(const std::vector<ParameterBlock>& blocks, int64_t num_samples,
-                              Objective& objective, const TrainOptions& options) {
+template <typename Scalar>
+TrainSummary MinimizeWithAdam(const std::vector<BasicParameterBlock<Scalar>>& blocks, int64_t num_samples,
+                              BasicObjective<Scalar>& objective, const TrainOptions& options) {
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   constexpr const char* kFunction = "MinimizeWithAdam";
   options.Validate();
   if (num_samples <= 0) {
     hpn::internal::ThrowInvalidArgument(kFunction, "there are no training samples.");
   }
-  for (const ParameterBlock& b : blocks) {
+  for (const auto& b : blocks) {
     if (b.values == nullptr) hpn::internal::ThrowInvalidArgument(kFunction, "a block is null.");
   }
   const auto start = std::chrono::steady_clock::now();
   const size_t num_blocks = blocks.size();
-  std::vector<AdamState> adam;
-  std::vector<Eigen::VectorXd> gradients(num_blocks), best(num_blocks);
+  std::vector<BasicAdamState<Scalar>> adam;
+  std::vector<Vector> gradients(num_blocks), best(num_blocks);
   for (size_t b = 0; b < num_blocks; ++b) {
     adam.emplace_back(blocks[b].values->size());
-    gradients[b] = Eigen::VectorXd::Zero(blocks[b].values->size());
+    gradients[b] = Vector::Zero(blocks[b].values->size());
     best[b] = *blocks[b].values;
   }
 
@@ -101,6 +127,7 @@ TrainSummary MinimizeWithAdam(const std::vector<ParameterBlock>& blocks, int64_t
   std::vector<int64_t> order(num_samples);
   std::iota(order.begin(), order.end(), 0);
   std::vector<int64_t> batch;
+  batch.reserve(options.batch_size);
   TrainSummary summary;
   summary.best_validation_loss = std::numeric_limits<double>::quiet_NaN();
   int64_t step = 0;
@@ -167,5 +194,10 @@ TrainSummary MinimizeWithAdam(const std::vector<ParameterBlock>& blocks, int64_t
   }
   return summary;
 }
+
+template TrainSummary MinimizeWithAdam<float>(const std::vector<BasicParameterBlock<float>>&, int64_t,
+                                              BasicObjective<float>&, const TrainOptions&);
+template TrainSummary MinimizeWithAdam<double>(const std::vector<BasicParameterBlock<double>>&, int64_t,
+                                               BasicObjective<double>&, const TrainOptions&);
 
 }  // namespace hpn::models

@@ -59,25 +59,39 @@ std::pair<double, double> Range(double lo, double hi) {
   return {lo - margin, hi + margin};
 }
 
+int ParseThreads(const std::string& value) {
+  try {
+    size_t used = 0;
+    const int threads = std::stoi(value, &used);
+    if (used == value.size() && threads >= 1) return threads;
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument("--threads must be a positive integer, not '" + value + "'");
+}
+
 }  // namespace
 
 Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(name)), out_(name_ + "_report") {
+  int threads = 0;  // HPN_NUM_THREADS, else all cores
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
-      std::printf("usage: %s [--seed S] [--quick] [--world W] [--out DIR]\n\n"
+      std::printf("usage: %s [--seed S] [--quick] [--world W] [--threads N] [--out DIR]\n\n"
                   "Runs the %s study and writes DIR/report.md (prose, tables, figures) and DIR/report.json.\n"
                   "  --seed S   seed of the world and the models (default 0)\n"
                   "  --quick    the small world (seconds, for checks)\n"
                   "  --world W  arm7's difficulty: distinct (default), subtle (habits) or droid-like (habits and noise)\n"
+                  "  --threads N  threads to use (default: HPN_NUM_THREADS, else all cores); results do not depend on it\n"
                   "  --out DIR  output folder (default %s_report)\n",
                   name_.c_str(), name_.c_str(), name_.c_str());
       std::exit(0);
     } else if (arg == "--quick") {
       quick_ = true;
-    } else if ((arg == "--seed" || arg == "--out" || arg == "--world") && i + 1 < argc) {
+    } else if ((arg == "--seed" || arg == "--out" || arg == "--world" || arg == "--threads") && i + 1 < argc) {
       const std::string value = argv[++i];
-      if (arg == "--out") {
+      if (arg == "--threads") {
+        threads = ParseThreads(value);
+      } else if (arg == "--out") {
         out_ = value;
       } else if (arg == "--world") {
         if (value != "distinct" && value != "subtle" && value != "droid-like") {
@@ -92,9 +106,11 @@ Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(na
         }
       }
     } else {
-      throw std::invalid_argument("unknown argument '" + arg + "' (use --seed S, --quick, --world W, --out DIR)");
+      throw std::invalid_argument("unknown argument '" + arg +
+                                  "' (use --seed S, --quick, --world W, --threads N, --out DIR)");
     }
   }
+  thread_limit_ = std::make_unique<ThreadLimit>(threads > 0 ? threads : DefaultThreadCount());
   std::filesystem::create_directories(out_);
   json_ = {{"notebook", name_}, {"seed", seed_}, {"quick", quick_}, {"world_variant", world_}};
 }

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "hpn/studies/pixel_studies.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
+#include "hpn/threads.h"
 
 namespace hpn::notebook {
 
@@ -42,7 +44,7 @@ struct PointSet {
 
 class Notebook {
  public:
-  // Parses --seed S, --quick and --out DIR (default: <name>_report); --help prints the
+  // Parses --seed S, --quick, --world W, --threads N and --out DIR (default: <name>_report); --help prints the
   // usage and exits 0; throws std::invalid_argument for anything else.
   Notebook(std::string name, int argc, char** argv);
 
@@ -104,6 +106,7 @@ class Notebook {
   uint64_t seed_ = 0;
   bool quick_ = false;
   std::string world_ = "distinct";
+  std::unique_ptr<ThreadLimit> thread_limit_;  // --threads, held for the notebook's life
   std::filesystem::path out_;
   std::string markdown_;
   nlohmann::json json_;

@@ -16,6 +16,7 @@ add_library(hpn
   robomimic_layout.cc
   split.cc
   statistics.cc
+  threads.cc
 )
 add_library(hpn::core ALIAS hpn)
 target_include_directories(hpn PUBLIC
@@ -31,5 +32,5 @@ target_include_directories(hpn PUBLIC
 target_compile_definitions(hpn PUBLIC EIGEN_MAX_ALIGN_BYTES=64)
 target_link_libraries(hpn
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE HDF5::HDF5 PNG::PNG Boost::headers $<BUILD_INTERFACE:hpn_compile_options>)
+  PRIVATE HDF5::HDF5 PNG::PNG Boost::headers TBB::tbb $<BUILD_INTERFACE:hpn_compile_options>)
 hpn_precompile_headers(hpn)

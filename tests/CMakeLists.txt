@@ -36,7 +36,7 @@ set(HPN_UNIT_SUITES
     adaptation atomic_file candidates csv_dataset_io cvode_integrator dataset
     flow_adaptation flow_matching folded_network habit_densities habit_model linear_assignment state_density model_io
     operator_assignment optimal_transport outcomes physics_flow posterior posterior_metrics predictive_spread progress readouts
-    report rng split statistics studies trainer user_model
+    report rng split statistics studies threads trainer user_model
     arm7_world stack_world noise_model hdf5_dataset_io observations conv2d pixel_network pixel_model
     factors past_solvers mlp reverse_scorer velocity_field)
 list(TRANSFORM HPN_UNIT_SUITES APPEND _test.cc OUTPUT_VARIABLE HPN_UNIT_SOURCES)

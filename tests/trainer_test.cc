@@ -1,3 +1,5 @@
+#include <numeric>
+
 #include <gtest/gtest.h>
 
 #include "hpn/models/dynamics_model.h"
@@ -147,7 +149,8 @@ TEST(RegressionObjective, HingeGradientMatchesCentralDifferences) {
   auto loss_at = [&](const Eigen::VectorXd& p, Eigen::VectorXd* gradient) {
     RegressionNetwork copy = net;
     copy.mutable_mlp().set_parameters(p);
-    RegressionObjective objective(&copy, x, y, none, none, hinge, 11);
+    RegressionObjective objective(&copy.mutable_mlp(), StandardizedSamples<double>::From(copy, x, y), {}, hinge, 11,
+                                  /*block_columns=*/3);
     std::vector<Eigen::VectorXd> g = {Eigen::VectorXd::Zero(p.size())};
     const double loss = objective.Evaluate(batch, &g);
     if (gradient) *gradient = g[0];
@@ -162,6 +165,57 @@ TEST(RegressionObjective, HingeGradientMatchesCentralDifferences) {
     minus[i] -= 1e-6;
     const double numeric = (loss_at(plus, nullptr) - loss_at(minus, nullptr)) / 2e-6;
     EXPECT_NEAR(analytic[i], numeric, 1e-6 * (1 + std::abs(numeric))) << "parameter " << i;
+  }
+}
+
+// The objective's gradient of one batch, in Scalar, cut into blocks of block_columns.
+template <typename Scalar>
+Eigen::VectorXd BatchGradient(const RegressionNetwork& net, const Eigen::MatrixXd& x, const Eigen::MatrixXd& y,
+                              int block_columns, double* loss) {
+  Mlp<Scalar> mlp = net.mlp().Cast<Scalar>();
+  BasicRegressionObjective<Scalar> objective(&mlp, StandardizedSamples<Scalar>::From(net, x, y), {},
+                                             WrongActionHinge{0.5, 5.0, 3, 2}, 11, block_columns);
+  std::vector<int64_t> batch(x.cols());
+  std::iota(batch.begin(), batch.end(), 0);
+  std::vector<typename Mlp<Scalar>::Vector> g = {Mlp<Scalar>::Vector::Zero(mlp.num_parameters())};
+  *loss = objective.Evaluate(batch, &g);
+  return g[0].template cast<double>();
+}
+
+// Blocks change only the order of the gradient's sum; float32 is the float64 gradient to
+// float32's precision.
+TEST(RegressionObjective, BlocksAndFloat32ChangeOnlyRounding) {
+  std::mt19937_64 rng(5);
+  RegressionNetwork net({{5, 16, 3}, Activation::kTanh}, 3, rng);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(5, 40);
+  const Eigen::MatrixXd y = Eigen::MatrixXd::Random(3, 40);
+  net.FitNormalizers(x, y, 5);
+  double whole_loss, blocked_loss, float_loss;
+  const Eigen::VectorXd whole = BatchGradient<double>(net, x, y, 64, &whole_loss);
+  const Eigen::VectorXd blocked = BatchGradient<double>(net, x, y, 7, &blocked_loss);
+  const Eigen::VectorXd in_float = BatchGradient<float>(net, x, y, 7, &float_loss);
+  EXPECT_NEAR(blocked_loss, whole_loss, 1e-14 * whole_loss);
+  EXPECT_LT((blocked - whole).cwiseAbs().maxCoeff(), 1e-14 * whole.cwiseAbs().maxCoeff());
+  EXPECT_NE(whole.norm(), 0.0);
+  EXPECT_NEAR(float_loss, whole_loss, 1e-5 * whole_loss);
+  EXPECT_LT((in_float - whole).cwiseAbs().maxCoeff(), 1e-5 * whole.cwiseAbs().maxCoeff());
+}
+
+// Both precisions fit the linear system to float32's resolution.
+TEST(Trainer, Float32AndFloat64FitTheSameLinearSystem) {
+  Eigen::MatrixXd a_mat = Eigen::MatrixXd::Identity(3, 3) * 0.9, b_mat = Eigen::MatrixXd::Ones(3, 2) * 0.3;
+  const Dataset data = LinearSystemDataset(a_mat, b_mat, Eigen::Vector3d(0.1, -0.2, 0.3), 1);
+  double mse[2];
+  for (int i = 0; i < 2; ++i) {
+    DynamicsTraining t;
+    t.train.epochs = 100;
+    t.train.batch_size = 64;
+    t.train.learning_rate = 1e-2;
+    t.train.final_learning_rate_fraction = 0.01;
+    t.train.patience = 100;
+    t.train.precision = i == 0 ? Precision::kFloat32 : Precision::kFloat64;
+    mse[i] = FitDynamicsModel(data, {DynamicsKind::kLinear}, t).validation_mse;
+    EXPECT_LT(mse[i], 1e-6) << ToString(t.train.precision);
   }
 }
 

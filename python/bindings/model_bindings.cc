@@ -44,21 +44,12 @@ models::TrainOptions TrainingOptions(std::optional<uint64_t> seed, std::optional
 }
 
 // An epoch progress bar on stderr, as the CLI's (none when quiet).
-std::function<void(const models::TrainProgress&)> EpochBar(ProgressBar* bar, int runs) {
-  return [bar, runs, finished = 0](const models::TrainProgress& p) mutable {
-    char status[96];
-    std::snprintf(status, sizeof status, "network %d/%d  loss %.3g", finished + 1, runs, p.train_loss);
-    bar->Update(static_cast<int64_t>(finished) * p.num_epochs + p.epoch, status);
-    if (p.epoch == p.num_epochs) ++finished;
-  };
-}
-
 PyDynamics TrainDynamics(const PyDataset& data, std::optional<std::string> model,
                          std::optional<std::vector<int>> hidden, std::optional<std::string> activation,
                          std::optional<double> hinge, std::optional<double> hinge_margin,
                          std::optional<int> exclude_operator, std::optional<uint64_t> seed, std::optional<int> epochs,
                          std::optional<int> batch_size, std::optional<double> lr, std::optional<double> validation,
-                         std::optional<int> patience, bool quiet) {
+                         std::optional<int> patience, std::optional<std::string> precision, bool quiet) {
   models::DynamicsSpec spec;
   if (model) spec.kind = models::ParseDynamicsKind(*model);
   SetIfGiven(spec.hidden, hidden);
@@ -67,6 +58,7 @@ PyDynamics TrainDynamics(const PyDataset& data, std::optional<std::string> model
   training.train = TrainingOptions(seed, epochs, batch_size, lr, validation, patience);
   SetIfGiven(training.hinge_beta, hinge);
   SetIfGiven(training.hinge_margin, hinge_margin);
+  if (precision) training.train.precision = models::ParsePrecision(*precision);
   hpn::internal::CheckNonNegative("train_dynamics", "hinge", training.hinge_beta);
   Dataset d = data.dataset();
   if (exclude_operator) {
@@ -80,7 +72,7 @@ PyDynamics TrainDynamics(const PyDataset& data, std::optional<std::string> model
   }
   py::gil_scoped_release release;
   ProgressBar bar("train f", training.train.epochs, !quiet);
-  training.train.progress = EpochBar(&bar, 1);
+  training.train.progress = models::ProgressOverNetworks(&bar, 1);
   const models::DynamicsFit fit = models::FitDynamicsModel(d, spec, training);
   bar.Finish();
   training.train.progress = nullptr;
@@ -96,7 +88,7 @@ PyHabits TrainHabit(const PyDataset& data, bool pooled, const std::string& densi
                     std::optional<std::vector<int>> hidden,
                     std::optional<std::string> activation, std::optional<uint64_t> seed, std::optional<int> epochs,
                     std::optional<int> batch_size, std::optional<double> lr, std::optional<double> validation,
-                    std::optional<int> patience, bool quiet) {
+                    std::optional<int> patience, std::optional<std::string> precision, bool quiet) {
   models::HabitSpec spec;
   spec.pooled = pooled;
   spec.density = models::ParseHabitDensity(density);
@@ -107,10 +99,12 @@ PyHabits TrainHabit(const PyDataset& data, bool pooled, const std::string& densi
   models::HabitTraining training;
   training.train = TrainingOptions(seed, epochs, batch_size, lr, validation, patience);
   SetIfGiven(training.flow.iterations, flow_iterations);
+  training.train.precision =
+      models::HabitPrecision(spec, precision ? std::optional(models::ParsePrecision(*precision)) : std::nullopt);
   py::gil_scoped_release release;
   const int runs = pooled ? 1 : data.dataset().metadata.num_operators();
   ProgressBar bar("train g", static_cast<int64_t>(runs) * training.ProgressSteps(spec), !quiet);
-  training.train.progress = EpochBar(&bar, runs);
+  training.train.progress = models::ProgressOverNetworks(&bar, runs);
   const models::HabitFit fit = models::FitHabitModel(data.dataset(), spec, training);
   bar.Finish();
   training.train.progress = nullptr;
@@ -374,19 +368,20 @@ void BindModels(py::module_& m) {
         py::arg("hidden") = none, py::arg("activation") = none, py::arg("hinge") = none,
         py::arg("hinge_margin") = none, py::arg("exclude_operator") = none, py::arg("seed") = none,
         py::arg("epochs") = none, py::arg("batch_size") = none, py::arg("lr") = none, py::arg("validation") = none,
-        py::arg("patience") = none, py::arg("quiet") = false,
+        py::arg("patience") = none, py::arg("precision") = none, py::arg("quiet") = false,
         "Trains f as hpn train dynamics does: the same options as keyword arguments (model linear|mlp|residual, "
         "hidden widths, activation, hinge, hinge_margin, exclude_operator, seed, epochs, batch_size, lr, "
-        "validation, patience), the same defaults, the same model for the same seed; a progress bar on stderr "
+        "validation, patience, precision float32|float64), the same defaults, the same model for the same seed; a progress bar on stderr "
         "unless quiet.");
   m.def("train_habit", &TrainHabit, py::arg("data"), py::kw_only(), py::arg("pooled") = false,
         py::arg("density") = "gaussian", py::arg("components") = none, py::arg("min_sigma") = none,
         py::arg("flow_iterations") = none,
         py::arg("hidden") = none, py::arg("activation") = none, py::arg("seed") = none, py::arg("epochs") = none,
         py::arg("batch_size") = none, py::arg("lr") = none, py::arg("validation") = none,
-        py::arg("patience") = none, py::arg("quiet") = false,
+        py::arg("patience") = none, py::arg("precision") = none, py::arg("quiet") = false,
         "Trains per-operator (or pooled) habit models as hpn train habit does (same options and defaults; density "
-        "gaussian|mixture|flow, components and min_sigma for a mixture, flow_iterations for a flow).");
+        "gaussian|mixture|flow, components and min_sigma for a mixture, flow_iterations for a flow; precision "
+        "float32|float64, float64 only for mixture and flow).");
 }
 
 }  // namespace hpn::python

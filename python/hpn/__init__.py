@@ -24,16 +24,17 @@ Datasets, models and scoring, numpy-first: arrays are (N, D), one row per sample
     # Every study of the CLI, in process, its report as a dict:
     hpn.run("intervene", data="test.h5", dynamics="f.json")["ratios"]["shuffle"]
 
-Fields of a Dataset are read-only views. Errors in files are hpn.DatasetError (a
+hpn.set_threads(1) caps the threads hpn uses (HPN_NUM_THREADS at import does the same);
+no result depends on the count. Fields of a Dataset are read-only views. Errors in files are hpn.DatasetError (a
 ValueError) with the message the CLI prints; bad arguments are ValueError. Long calls
 release the GIL and show a progress bar on stderr unless quiet=True.
 """
 from ._hpn import (Dataset, DatasetError, DynamicsModel, FlowModel, HabitModel, generate, import_robomimic,
-                   read_dataset, train_dynamics, train_habit, write_dataset)
+                   read_dataset, set_threads, threads, train_dynamics, train_habit, write_dataset)
 from . import models
 from .commands import run
 from .scoring import draw_candidates, posterior_metrics, score
 
 __all__ = ["Dataset", "DatasetError", "DynamicsModel", "FlowModel", "HabitModel", "draw_candidates", "generate", "import_robomimic", "models",
-           "posterior_metrics", "read_dataset", "run", "score", "train_dynamics", "train_habit",
+           "posterior_metrics", "read_dataset", "run", "score", "set_threads", "threads", "train_dynamics", "train_habit",
            "write_dataset"]

@@ -27,6 +27,33 @@ def test_python_training_is_the_clis(world, tool, tmp_path):
         assert mine["training"]["command"].startswith("python hpn.train_")
 
 
+def test_precision_and_threads_are_the_clis(world, tool, tmp_path):
+    """precision= is --precision (float64 gives other parameters than float32's default), and
+    the thread cap changes no parameter."""
+    train, _ = world
+    hpn.write_dataset(train, tmp_path / "train.h5")
+    subprocess.run([tool, "train", "dynamics", "--data", str(tmp_path / "train.h5"), "--hidden", "16",
+                    "--epochs", "3", "--precision", "float64", "--threads", "1", "--out", str(tmp_path / "f.json"),
+                    "-q"], check=True)
+    cli = json.loads((tmp_path / "f.json").read_text())
+    before = hpn.threads()
+    hpn.set_threads(1)
+    assert hpn.threads() == 1
+    one = hpn.train_dynamics(train, hidden=[16], epochs=3, precision="float64", quiet=True).to_dict()
+    hpn.set_threads(None)
+    assert hpn.threads() == before
+    two = hpn.train_dynamics(train, hidden=[16], epochs=3, precision="float64", quiet=True).to_dict()
+    in_float32 = hpn.train_dynamics(train, hidden=[16], epochs=3, quiet=True).to_dict()
+    assert one["networks"] == two["networks"] == cli["networks"]
+    assert cli["training"]["config"]["precision"] == "float64"
+    assert in_float32["training"]["config"]["precision"] == "float32"
+    assert in_float32["networks"] != one["networks"]
+    with pytest.raises(ValueError, match="precision"):
+        hpn.train_habit(train, density="mixture", precision="float32", quiet=True)
+    with pytest.raises(ValueError, match="precision"):
+        hpn.train_dynamics(train, precision="float16", quiet=True)
+
+
 def test_predict_and_log_likelihood_are_batched_rows(world, trained):
     _, test = world
     f, g, pooled = trained

@@ -20,6 +20,7 @@
 #include "hpn/studies/progress_bars.h"
 #include "scoring_flags.h"
 #include "scoring_summary.h"
+#include "training_flags.h"
 #include "world_flags.h"
 
 namespace hpn::cli {
@@ -40,6 +41,8 @@ int RunDemo(const Args& args) {
   Arm7WorldFlags difficulty;
   difficulty.Add(flags);
   AddScoringFlags(flags, &study.scoring, &generators, &study.intervals);
+  std::string precision(models::ToString(study.world.f_training.train.precision));
+  AddPrecisionFlag(flags, &precision);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   const auto start = std::chrono::steady_clock::now();
@@ -60,6 +63,7 @@ int RunDemo(const Args& args) {
   }
   study.world.f_training.train.epochs = epochs;
   study.world.habit_training.train.epochs = epochs;
+  study.world.f_training.train.precision = study.world.habit_training.train.precision = PrecisionFlag(flags, precision);
   study.world_seed = seed;
   flags.Check([&] { study.world.Validate(); });
   ApplyScoringFlags(flags, &study.scoring, generators, &study.intervals);

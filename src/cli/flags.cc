@@ -40,6 +40,8 @@ Flags& Flags::Positional(const std::string& name) {
 }
 
 bool Flags::Parse(const Args& args) {
+  options_.add_options()("threads", po::value<int>(&threads_),
+                         "threads to use (default: HPN_NUM_THREADS, else all cores); results do not depend on it");
   options_.add_options()("help,h", "show this help");
   try {
     po::command_line_parser parser(args);
@@ -56,6 +58,8 @@ bool Flags::Parse(const Args& args) {
     Fail(e.what());
   }
   for (const auto& convert : conversions_) convert();
+  Map("threads", "");
+  Check([&] { thread_limit_ = std::make_unique<ThreadLimit>(Given("threads") ? threads_ : DefaultThreadCount()); });
   return true;
 }
 

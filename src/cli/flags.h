@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -28,6 +29,7 @@
 #include "hpn/argument_error.h"
 #include "hpn/error.h"
 #include "hpn/internal/check.h"
+#include "hpn/threads.h"
 
 namespace hpn::cli {
 
@@ -154,6 +156,10 @@ class Flags {
   po::options_description options_{"options"};
   po::positional_options_description positional_;
   po::variables_map values_;
+  // --threads (every command has it), else HPN_NUM_THREADS, else all cores: held while
+  // the command runs.
+  int threads_ = 0;
+  std::unique_ptr<ThreadLimit> thread_limit_;
   std::map<std::string, std::string> flag_of_field_;  // the library's name -> the flag
   std::vector<std::function<void()>> conversions_;
   std::vector<std::unique_ptr<std::string>> texts_;

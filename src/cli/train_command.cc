@@ -30,10 +30,13 @@ int TrainDynamics(const Args& args) {
       .Optional("exclude-operator", &exclude, "train without this operator's episodes")
       .Required("out", &out, "model file to write (JSON)");
   AddTrainingFlags(flags, &training.train);
+  std::string precision(models::ToString(training.train.precision));
+  AddPrecisionFlag(flags, &precision);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   models::DynamicsSpec spec;
   spec.hidden = ParseWidths(flags, "hidden", hidden);
+  training.train.precision = PrecisionFlag(flags, precision);
   flags.Check([&] {
     spec.kind = models::ParseDynamicsKind(kind);
     spec.activation = models::ParseActivation(activation);
@@ -87,11 +90,17 @@ int TrainHabit(const Args& args) {
       .Add("activation", &activation, "tanh, relu, silu or selu")
       .Required("out", &out, "model file to write (JSON)");
   AddTrainingFlags(flags, &training.train);
+  std::string precision(models::ToString(training.train.precision));
+  AddPrecisionFlag(flags, &precision);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   spec.pooled = flags.Given("pooled");
   spec.hidden = ParseWidths(flags, "hidden", hidden);
   flags.CheckFlag("density", [&] { spec.density = models::ParseHabitDensity(density); });
+  const models::Precision asked = PrecisionFlag(flags, precision);
+  training.train.precision = flags.Check([&] {
+    return models::HabitPrecision(spec, flags.Defaulted("precision") ? std::nullopt : std::optional(asked));
+  });
   // Each density's own flags, refused where they would be ignored.
   for (const char* flag : {"components", "min-sigma"}) {
     if (flags.Given(flag) && !flags.Defaulted(flag) && spec.density != models::HabitDensity::kMixture) {
@@ -119,13 +128,7 @@ int TrainHabit(const Args& args) {
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   const int runs = spec.pooled ? 1 : data.metadata.num_operators();
   ProgressBar bar("train g", static_cast<int64_t>(runs) * training.ProgressSteps(spec), !quiet);
-  int finished_runs = 0;
-  training.train.progress = [&](const models::TrainProgress& p) {
-    char status[64];
-    std::snprintf(status, sizeof status, "network %d/%d  loss %.3g", finished_runs + 1, runs, p.train_loss);
-    bar.Update(static_cast<int64_t>(finished_runs) * p.num_epochs + p.epoch, status);
-    if (p.epoch == p.num_epochs) ++finished_runs;
-  };
+  training.train.progress = models::ProgressOverNetworks(&bar, runs);
   const models::HabitFit fit = models::FitHabitModel(data, spec, training);
   bar.Finish();
   training.train.progress = nullptr;

@@ -39,6 +39,14 @@ inline std::function<void(const models::TrainProgress&)> EpochProgress(ProgressB
   };
 }
 
+// --precision float32|float64: the text bound to *text; PrecisionFlag reads it back.
+inline void AddPrecisionFlag(Flags& flags, std::string* text) {
+  flags.Add("precision", text, "arithmetic of the fit: float32 or float64 (slower; for checks)");
+}
+inline models::Precision PrecisionFlag(const Flags& flags, const std::string& text) {
+  return flags.CheckFlag("precision", [&] { return models::ParsePrecision(text); });
+}
+
 }  // namespace hpn::cli
 
 #endif  // HPN_SRC_CLI_TRAINING_FLAGS_H_

@@ -62,7 +62,7 @@ struct FlowMatchingSummary {
   int iterations = 0;
   double final_loss = 0.0;            // mean over the last progress window
   double seconds = 0.0;
-  double plan_seconds = 0.0;          // of it, in the OT plans
+  double plan_seconds = 0.0;          // in the OT plans (on another thread, overlapping the steps, given two)
   double iterations_per_second = 0.0;
   std::vector<double> loss_curve;     // mean loss per progress window
 

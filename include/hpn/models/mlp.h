@@ -83,8 +83,10 @@ struct MlpWorkspace {
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   std::vector<Matrix> pre;         // pre[l] = W_l h_{l-1} + b_l, n_l x N
   std::vector<Matrix> post;        // post[0] = input, post[l] = act(pre[l]); last = output
-  Matrix delta;                    // scratch for the backward pass
+  Matrix delta;                    // scratch for the tangent and Jacobian passes
   Matrix delta_next;
+  std::vector<Matrix> layer_delta; // dL/d pre[l] in the backward pass: one per layer, so
+                                   // no buffer changes size from one batch to the next
 
   const Matrix& output() const { return post.back(); }
 };
@@ -135,6 +137,11 @@ class Mlp {
   // output_dim x N.
   void ForwardBatch(const Eigen::Ref<const Matrix>& inputs,
                     MlpWorkspace<Scalar>* workspace) const;
+  // The input of a batch of `columns` samples inside *workspace (input_dim x columns), to
+  // be filled before ForwardInPlace: a gather straight into it saves copying the batch.
+  Matrix& BatchInput(Eigen::Index columns, MlpWorkspace<Scalar>* workspace) const;
+  // ForwardBatch on the batch already in BatchInput(..., workspace).
+  void ForwardInPlace(MlpWorkspace<Scalar>* workspace) const;
 
   // Given dL/d output (output_dim x N) for the batch last passed to ForwardBatch with
   // this workspace, adds dL/d parameters to *gradient (size num_parameters()) and,

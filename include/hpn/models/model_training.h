@@ -15,12 +15,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
+#include <optional>
+
 #include "hpn/dataset.h"
 #include "hpn/models/dynamics_model.h"
 #include "hpn/models/flow_matching.h"
 #include "hpn/models/habit_model.h"
 #include "hpn/models/regression_objective.h"
 #include "hpn/models/trainer.h"
+#include "hpn/progress.h"
 
 namespace hpn::models {
 
@@ -65,7 +69,19 @@ struct HabitFit {
   std::vector<TrainSummary> summaries;  // one per network
 };
 
+// Per-operator networks train concurrently, one per thread (each is its own problem with
+// its own seed, so the model does not depend on the thread count); training.train.progress
+// is then called from several threads, one call at a time, with TrainProgress::network set.
 HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTraining& training);
+
+// The precision habits of `spec`'s density train in: `asked` (nullopt: the default,
+// float32) for Gaussian habits; float64 for mixture and flow habits, whose fits have no
+// float32 path (throws hpn::InvalidArgument on "precision" when float32 is asked for them).
+Precision HabitPrecision(const HabitSpec& spec, std::optional<Precision> asked);
+
+// One progress bar over `networks` networks trained at once: a TrainOptions::progress that
+// counts each network's latest epoch into *bar. Calls must not overlap (FitHabitModel's do not).
+std::function<void(const TrainProgress&)> ProgressOverNetworks(ProgressBar* bar, int networks);
 
 }  // namespace hpn::models
 

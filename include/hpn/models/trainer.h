@@ -6,7 +6,10 @@
 // adaptation regimes freeze f* without a second training loop (docs/method.md §4).
 //
 // The loop is deterministic for a seed: the minibatch order comes from
-// std::mt19937_64(seed), Eigen runs single-threaded, and nothing else draws.
+// std::mt19937_64(seed), and nothing else draws. It runs in float32 or float64
+// (TrainOptions::precision; the objective decides which it supports). An objective may
+// cut each minibatch into column blocks of `block_columns` and evaluate them in parallel:
+// it sums the blocks' gradients in block order, so the thread count never changes a bit.
 //
 //   hpn::models::TrainOptions options;
 //   options.seed = 3;
@@ -22,12 +25,23 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/enum_names.h"
+
 namespace hpn::models {
 
-struct ParameterBlock {
-  Eigen::VectorXd* values = nullptr;
+template <typename Scalar>
+struct BasicParameterBlock {
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1>* values = nullptr;
   bool constant = false;
 };
+using ParameterBlock = BasicParameterBlock<double>;
+
+// The arithmetic a fit runs in. float32 is about twice float64's GEMM rate (and Eigen's
+// float tanh is vectorised); float64 is kept for checks and for objectives without a
+// float path.
+enum class Precision { kFloat32, kFloat64 };
+
+HPN_ENUM_NAMES(Precision, ParsePrecision, "precision", {Precision::kFloat32, "float32"}, {Precision::kFloat64, "float64"})
 
 struct TrainProgress {
   int epoch = 0;           // 1-based, just finished
@@ -35,6 +49,7 @@ struct TrainProgress {
   double train_loss = 0.0;
   double validation_loss = 0.0;  // NaN without a validation set
   double seconds = 0.0;          // since training began
+  int network = 0;               // which of several networks trained at once (a habit set's operator)
 };
 
 struct TrainOptions {
@@ -49,6 +64,13 @@ struct TrainOptions {
   double validation_fraction = 0.1;
   int patience = 10;               // epochs without a better validation loss
   uint64_t seed = 0;
+  // Regression fits (f, Gaussian g, probes): their arithmetic; the mixture's and the
+  // adaptation's objectives run in float64 whatever this says (their reports say so).
+  Precision precision = Precision::kFloat32;
+  // Columns of a minibatch one task evaluates; blocks run in parallel and their gradients
+  // are summed in block order. Results depend on it only through rounding (the order of
+  // a sum), never on the thread count.
+  int block_columns = 128;
   std::function<void(const TrainProgress&)> progress;  // called after every epoch
 
   void Validate() const;
@@ -76,7 +98,8 @@ class BasicAdamState {
  public:
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   explicit BasicAdamState(int64_t size = 0);
-  // x -= lr * m_hat / (sqrt(v_hat) + epsilon) after folding in `gradient`.
+  // x -= lr * m_hat / (sqrt(v_hat) + epsilon) after folding in `gradient`: one pass over
+  // the block, a cache-sized chunk at a time (m, v and x of a chunk updated together).
   void Step(const TrainOptions& options, double learning_rate, const Vector& gradient, Vector* x);
 
  private:
@@ -88,22 +111,29 @@ extern template class BasicAdamState<float>;
 extern template class BasicAdamState<double>;
 
 // What is minimised: the mean loss of a minibatch and its gradient.
-class Objective {
+template <typename Scalar>
+class BasicObjective {
  public:
-  virtual ~Objective() = default;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  virtual ~BasicObjective() = default;
   // Mean loss over the training samples `batch` (indices into [0, num_samples)); adds
   // d loss / d block to gradients[b] (pre-sized, zeroed by the caller).
-  virtual double Evaluate(const std::vector<int64_t>& batch,
-                          std::vector<Eigen::VectorXd>* gradients) = 0;
+  virtual double Evaluate(const std::vector<int64_t>& batch, std::vector<Vector>* gradients) = 0;
   // Loss on the validation set at the current parameters; NaN if there is none.
   virtual double ValidationLoss() = 0;
 };
+using Objective = BasicObjective<double>;
 
 // Minimises `objective` over the non-constant blocks. With a validation set, the
 // parameters end at the epoch of the best validation loss. Throws std::invalid_argument
 // for bad options, no samples, or a block that is null.
-TrainSummary MinimizeWithAdam(const std::vector<ParameterBlock>& blocks, int64_t num_samples,
-                              Objective& objective, const TrainOptions& options);
+template <typename Scalar>
+TrainSummary MinimizeWithAdam(const std::vector<BasicParameterBlock<Scalar>>& blocks, int64_t num_samples,
+                              BasicObjective<Scalar>& objective, const TrainOptions& options);
+extern template TrainSummary MinimizeWithAdam<float>(const std::vector<BasicParameterBlock<float>>&, int64_t,
+                                                     BasicObjective<float>&, const TrainOptions&);
+extern template TrainSummary MinimizeWithAdam<double>(const std::vector<BasicParameterBlock<double>>&, int64_t,
+                                                      BasicObjective<double>&, const TrainOptions&);
 
 }  // namespace hpn::models
 

@@ -1,0 +1,88 @@
+// The thread cap (hpn/threads.h) and the promise it rests on: the thread count never
+// changes a trained model.
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "hpn/argument_error.h"
+#include "hpn/models/arm7_world.h"
+#include "hpn/models/model_io.h"
+#include "hpn/models/model_training.h"
+#include "hpn/threads.h"
+#include "test_util.h"
+
+namespace hpn {
+namespace {
+
+TEST(Threads, ALimitCapsThePoolWhileItLives) {
+  const int before = CurrentThreadCount();
+  {
+    const ThreadLimit one(1);
+    EXPECT_EQ(CurrentThreadCount(), 1);
+    EXPECT_EQ(one.threads(), 1);
+  }
+  EXPECT_EQ(CurrentThreadCount(), before);
+  EXPECT_THROW(ThreadLimit(0), std::domain_error);
+}
+
+TEST(Threads, DefaultCountReadsHpnNumThreads) {
+  ::setenv("HPN_NUM_THREADS", "3", 1);
+  EXPECT_EQ(DefaultThreadCount(), 3);
+  ::setenv("HPN_NUM_THREADS", "two", 1);
+  try {
+    DefaultThreadCount();
+    ADD_FAILURE() << "HPN_NUM_THREADS=two was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(e.argument(), "HPN_NUM_THREADS");
+  }
+  ::unsetenv("HPN_NUM_THREADS");
+  EXPECT_EQ(DefaultThreadCount(), HardwareThreads());
+}
+
+models::Arm7Options SmallWorld() {
+  models::Arm7Options o;
+  o.num_operators = 3;
+  o.episodes_per_operator_task = 4;
+  return o;
+}
+
+// The model file of one training run under a cap of `threads`.
+template <typename Train>
+std::string ModelBytesOn(int threads, const Train& train) {
+  const ThreadLimit limit(threads);
+  testing::TempDir dir;
+  const std::filesystem::path path = dir / "model.json";
+  train(path);
+  return testing::ReadBytes(path);
+}
+
+TEST(Threads, OneAndTwoThreadsTrainTheSameBytes) {
+  const Dataset data = models::GenerateArm7(SmallWorld(), 4);
+  for (models::Precision precision : {models::Precision::kFloat32, models::Precision::kFloat64}) {
+    SCOPED_TRACE(models::ToString(precision));
+    models::DynamicsTraining f;
+    f.train.epochs = 3;
+    f.train.precision = precision;
+    f.train.block_columns = 64;  // several blocks per minibatch of 256
+    f.hinge_beta = 0.1;
+    const auto train_f = [&](const std::filesystem::path& path) {
+      models::SaveDynamicsModel(models::FitDynamicsModel(data, {models::DynamicsKind::kResidual, {32, 32}}, f).model,
+                                f.ToJson(), path);
+    };
+    EXPECT_EQ(ModelBytesOn(1, train_f), ModelBytesOn(2, train_f));
+
+    // The per-operator habit set trains its networks concurrently, one per thread.
+    models::HabitTraining g;
+    g.train.epochs = 3;
+    g.train.precision = precision;
+    models::HabitSpec spec;
+    spec.hidden = {16, 16};
+    const auto train_g = [&](const std::filesystem::path& path) {
+      models::SaveHabitModel(models::FitHabitModel(data, spec, g).model, g.ToJson(), path);
+    };
+    EXPECT_EQ(ModelBytesOn(1, train_g), ModelBytesOn(2, train_g));
+  }
+}
+
+}  // namespace
+}  // namespace hpn
