@@ -4,6 +4,7 @@
 # and a few more:
 #   make sanitize   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench      build and run the Google Benchmark programs (Release)
+#   make bench-report  the benchmarks beside their peer programs, into docs/benchmarks.md
 #   make long       the tests labelled `long`, which the default run skips
 #   make notebooks  run every notebook at its default size into notebooks_report/, the ladder's
 #                   studies also on arm7 subtle and droid-like (notebooks_report/<world>/), with an index
@@ -21,7 +22,7 @@ NOTEBOOK_WORLDS ?= subtle droid-like
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build demo test sanitize bench long notebooks notebooks-py install clean fuzz
+.PHONY: all deps configure build demo test sanitize bench bench-report long notebooks notebooks-py install clean fuzz
 
 all: build
 
@@ -100,6 +101,13 @@ fuzz:
 
 bench: build
 	@for b in $(BUILD_DIR)/bench/*_benchmark; do echo "== $$b"; $$b; done
+
+# hpn's benchmarks and its peer programs (bench/peers/) in one sitting: docs/benchmarks.md
+# and docs/figures/benchmarks.svg. Peers need python3-torch, python3-pot, python3-scipy
+# (scripts/install_deps.sh --with-peers) and, for torchcfm, TORCHCFM_SRC.
+bench-report: build
+	@bash scripts/install_deps.sh --with-peers
+	@/usr/bin/python3 scripts/bench_report.py --build-dir $(BUILD_DIR) --out docs/benchmarks.md
 
 install: build
 	@cmake --install $(BUILD_DIR)

@@ -1,5 +1,6 @@
 #include "hpn/models/flow_matching.h"
 
+#include <array>
 #include <chrono>
 #include <memory>
 #include <cmath>
@@ -127,9 +128,9 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
       options.method == FlowMatchingMethod::kOtcfm
           ? std::make_unique<OtConditionalFlowMatcher>(options.sigma, options.pairing, options.sinkhorn)
           : std::make_unique<ConditionalFlowMatcher>(options.sigma);
-  // Iteration i's pairs come from their own stream, DeriveSeed(seed, i): so the next
-  // iteration's pairs (with their exact plan, most of an OT-CFM step) are drawn on another
-  // thread while this one trains, and the model is the same on any number of threads.
+  // Iteration i's pairs come from their own stream, DeriveSeed(seed, i): so later
+  // iterations' pairs (with their exact plans, most of an OT-CFM step) are drawn on other
+  // threads while this one trains, and the model is the same on any number of threads.
   const auto pair = [&](int iteration, PairedBatch* p) {
     std::mt19937_64 draw(DeriveSeed(options.seed, 0x70616972ull + static_cast<uint64_t>(iteration)));
     data.Draw(batch, draw, &p->x0, &p->x1, &p->c);
@@ -146,13 +147,31 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
   FlowMatchingSummary summary;
   double window_loss = 0.0;
   int window_count = 0;
-  PairedBatch current, next;
-  pair(1, &current);
-  tbb::task_group ahead;
+  // kAhead iterations' pairs are planned at once, by whichever threads are free (the one
+  // that trains helps while it waits): on 2 cores both are busy, as OT-CFM's plans are
+  // several times its gradient steps.
+  constexpr int kAhead = 3;
+  std::array<PairedBatch, kAhead> slots;
+  std::array<tbb::task_group, kAhead> planning;
+  const auto plan_ahead = [&](int iteration) {
+    if (iteration <= options.iterations) {
+      planning[iteration % kAhead].run([&, iteration] { pair(iteration, &slots[iteration % kAhead]); });
+    }
+  };
+  const auto wait_all = [&] {
+    for (tbb::task_group& g : planning) {
+      try {
+        g.wait();  // never leave a planning task running past its data
+      } catch (...) {
+      }
+    }
+  };
+  for (int iteration = 1; iteration <= kAhead; ++iteration) plan_ahead(iteration);
   for (int iteration = 1; iteration <= options.iterations; ++iteration) {
-    if (iteration < options.iterations) ahead.run([&, iteration] { pair(iteration + 1, &next); });
     double loss = 0.0;
     try {
+      planning[iteration % kAhead].wait();  // rethrows the planning task's error, if any
+      const PairedBatch& current = slots[iteration % kAhead];
       summary.plan_seconds += current.plan_seconds;
       matcher->SamplePath(current.x0, current.x1, rng, &b);
       field->FillInputs(b.xt, b.t, current.c, &inputs);
@@ -168,14 +187,10 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
       network.BackwardBatch(residual * (2.0 / static_cast<double>(residual.size())), &ws, &gradient);
       adam.Step(adam_options, options.learning_rate, gradient, &network.mutable_parameters());
     } catch (...) {
-      try {
-        ahead.wait();  // never leave the planning task running past its data
-      } catch (...) {
-      }
+      wait_all();
       throw;
     }
-    ahead.wait();  // rethrows the planning task's error, if any
-    std::swap(current, next);
+    plan_ahead(iteration + kAhead);  // into the slot just used
     window_loss += loss;
     ++window_count;
     if (iteration % options.progress_every == 0 || iteration == options.iterations) {

@@ -5,15 +5,18 @@
 #                 SUNDIALS' CMake config asks of the compiler), for `make fuzz`
 #   --with-torch  also PyTorch (python3-torch), for the Python module's torch converters'
 #                 tests and the Python notebooks (without it those tests say they skipped)
+#   --with-peers  also PyTorch, POT and SciPy, for the peer programs of `make bench-report`
 set -euo pipefail
 
 with_fuzz=0
 with_torch=0
+with_peers=0
 for arg in "$@"; do
   case "$arg" in
     --with-fuzz) with_fuzz=1 ;;
     --with-torch) with_torch=1 ;;
-    *) echo "install_deps.sh: unknown option '$arg' (known: --with-fuzz, --with-torch)" >&2; exit 2 ;;
+    --with-peers) with_peers=1 ;;
+    *) echo "install_deps.sh: unknown option '$arg' (known: --with-fuzz, --with-torch, --with-peers)" >&2; exit 2 ;;
   esac
 done
 
@@ -37,6 +40,9 @@ fi
 
 if [ "$with_torch" -eq 1 ]; then
   PACKAGES+=(python3-torch)
+fi
+if [ "$with_peers" -eq 1 ]; then
+  PACKAGES+=(python3-torch python3-pot python3-scipy python3-threadpoolctl)
 fi
 
 missing=()

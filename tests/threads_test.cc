@@ -6,8 +6,11 @@
 
 #include "hpn/argument_error.h"
 #include "hpn/models/arm7_world.h"
+#include "hpn/models/flow_matching.h"
+#include "hpn/models/flow_model.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
+#include "hpn/models/toy_distributions.h"
 #include "hpn/threads.h"
 #include "test_util.h"
 
@@ -82,6 +85,28 @@ TEST(Threads, OneAndTwoThreadsTrainTheSameBytes) {
     };
     EXPECT_EQ(ModelBytesOn(1, train_g), ModelBytesOn(2, train_g));
   }
+}
+
+// OT-CFM plans the next minibatch on the other thread while this one trains: the field
+// is the same when there is no other thread.
+TEST(Threads, PlanningAheadChangesNoFlow) {
+  Eigen::VectorXd parameters[2];
+  for (int threads : {1, 2}) {
+    const ThreadLimit limit(threads);
+    std::mt19937_64 rng(3);
+    models::FlowModel flow = models::MakeFlowModel({2, 0, {16, 16}, models::Activation::kSelu},
+                                                   models::ToyDistribution::kEightGaussians, rng);
+    models::ToyFlowData data(models::ToyDistribution::kEightGaussians, models::ToyDistribution::kMoons);
+    models::FlowMatchingOptions options;
+    options.method = models::FlowMatchingMethod::kOtcfm;
+    options.iterations = 40;
+    options.batch_size = 64;
+    options.seed = 5;
+    const models::FlowMatchingSummary summary = models::TrainFlowMatching(&flow.field, data, options);
+    EXPECT_GT(summary.plan_seconds, 0.0);
+    parameters[threads - 1] = flow.field.network().parameters();
+  }
+  EXPECT_EQ(parameters[0], parameters[1]);
 }
 
 }  // namespace
