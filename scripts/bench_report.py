@@ -55,6 +55,20 @@ def peer(script, *args, env=None):
     return json.loads(result.stdout.strip().splitlines()[-1])
 
 
+def mean_over_seeds(runs):
+    """One peer's runs over seeds: the mean of each figure, std_<figure> beside it."""
+    if any("missing" in r for r in runs):
+        return next(r for r in runs if "missing" in r)
+    out = dict(runs[0])
+    for key in ("iterations_per_second", "plan_ms", "w2"):
+        values = [r[key] for r in runs]
+        mean = sum(values) / len(values)
+        out[key] = mean
+        out["std_" + key] = (sum((v - mean) ** 2 for v in values) / max(len(values) - 1, 1)) ** 0.5
+    out["seeds"] = len(runs)
+    return out
+
+
 def machine_facts():
     cpu = platform.processor()
     try:
@@ -77,6 +91,12 @@ def counter(entries, name, key):
     if entry is None:
         raise SystemExit(f"bench-report: no benchmark {name}")
     return float(entry[key])
+
+
+def milliseconds(entries, name):
+    """A benchmark's real time per iteration in ms, whatever unit it reports in."""
+    scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[entries[name]["time_unit"]]
+    return counter(entries, name, "real_time") * scale
 
 
 def ratio_text(ratio):
@@ -130,7 +150,9 @@ def main():
     ap.add_argument("--build-dir", default="build")
     ap.add_argument("--out", default=str(ROOT / "docs" / "benchmarks.md"))
     ap.add_argument("--threads", type=int, default=2, help="threads for hpn and the peers")
-    ap.add_argument("--cfm-iterations", type=int, default=2000, help="OT-CFM iterations for hpn and torchcfm")
+    ap.add_argument("--cfm-iterations", type=int, default=2000,
+                    help="OT-CFM iterations for hpn and torchcfm (the tutorial trains 20000)")
+    ap.add_argument("--cfm-seeds", default="0,1,2", help="seeds of the OT-CFM runs, hpn's and torchcfm's")
     args = ap.parse_args()
     build = Path(args.build_dir).resolve()
     out = Path(args.out).resolve()
@@ -144,9 +166,14 @@ def main():
     transport = benchmarks(build, "optimal_transport_benchmark", "BM_ExactOtPlan/assignment")
     flows = benchmarks(build, "flow_benchmark", "BM_FlowSampling/adams")
     pixels = benchmarks(build, "pixel_model_benchmark", f"BM_Pixel(TrainStep|Inference)/threads:{threads}")
+    world = benchmarks(build, "arm7_world_benchmark", "BM_GenerateDefaultCorpus")
+    io = benchmarks(build, "dataset_io_benchmark", ".")
+    mlp = benchmarks(build, "mlp_benchmark", "BM_(MlpForward|GemmSameShapes)<float>")
     toy_path = Path(tempfile.mkdtemp()) / "toy.json"
+    seeds = [int(x) for x in args.cfm_seeds.split(",")]
     r = run([str(build / "src" / "cli" / "hpn"), "flow", "toy", "--method", "otcfm", "--iterations",
-             str(args.cfm_iterations), "--seed", "0", "--threads", threads, "-q", "--out", str(toy_path)], env=hpn_env)
+             str(args.cfm_iterations), "--seeds", args.cfm_seeds, "--threads", threads, "-q", "--out", str(toy_path)],
+            env=hpn_env)
     if r.returncode != 0:
         raise SystemExit(f"bench-report: hpn flow toy failed: {r.stderr.strip()}")
     toy = json.loads(toy_path.read_text())
@@ -155,7 +182,8 @@ def main():
         "train": peer("train_dynamics_torch.py", "--threads", threads),
         "train_habit": peer("train_dynamics_torch.py", "--threads", threads, "--hidden", "64"),
         "score": peer("reverse_score_torch.py", "--threads", threads),
-        "cfm": peer("cfm_torchcfm.py", "--threads", threads, "--iterations", str(args.cfm_iterations)),
+        "cfm": mean_over_seeds([peer("cfm_torchcfm.py", "--threads", threads, "--iterations",
+                                     str(args.cfm_iterations), "--seed", str(seed)) for seed in seeds]),
         "ot": peer("ot_pot.py"),
         "ode": peer("ode_scipy.py"),
         "pixel": peer("pixel_model_torch.py", "--threads", threads),
@@ -197,20 +225,35 @@ def main():
             "candidates_per_second_float64", "reverse_score_torch.py float64"),
         row(f"OT-CFM toy training ({args.cfm_iterations} iterations)", toy["iterations_per_second"], "it/s", "cfm",
             "iterations_per_second", "torchcfm tutorial loop (cfm_torchcfm.py)",
-            note=f"W2 at equal iterations: hpn {toy['w2']:.3f}, torchcfm "
-                 f"{peers['cfm']['w2']:.3f}" if "w2" in peers["cfm"] else f"W2 hpn {toy['w2']:.3f}"),
+            note=f"W2 at equal iterations, mean +/- std over seeds {args.cfm_seeds}: hpn {toy['w2']:.3f} +/- "
+                 f"{toy['std']['w2']:.3f}, torchcfm " +
+                 (f"{peers['cfm']['w2']:.3f} +/- {peers['cfm']['std_w2']:.3f}" if "w2" in peers["cfm"] else "-")),
     ]
     for n in (256, 512, 1024):
-        ms = counter(transport, f"BM_ExactOtPlan/assignment/n:{n}", "real_time") / 1e6
+        ms = milliseconds(transport, f"BM_ExactOtPlan/assignment/n:{n}")
         rows.append(row(f"exact OT plan, n = {n}", ms, "ms", "ot", f"emd_ms_{n}", "POT ot.emd (ot_pot.py)",
                         faster_is_higher=False))
-    rows.append(row("ODE sampling, 2000 particles", counter(flows, "BM_FlowSampling/adams", "real_time") / 1e6, "ms",
+    rows.append(row("ODE sampling, 2000 particles", milliseconds(flows, "BM_FlowSampling/adams"), "ms",
                     "ode", "rk45_ms", "SciPy solve_ivp RK45 (ode_scipy.py)", faster_is_higher=False,
                     note="hpn: CVODE Adams; both at rtol = atol = 1e-5"))
     for name, key in (("TrainStep", "train"), ("Inference", "inference")):
         rows.append(row(f"pixel model {key}, 64 x 64, batch 64",
                         counter(pixels, f"BM_Pixel{name}/threads:{t}/min_time:2.000", "images_per_second"),
                         "images/s", "pixel", f"{key}_images_per_second", "pixel_model_torch.py"))
+
+    # Workloads without a peer: hpn's figure alone.
+    alone = [
+        ("arm7 default corpus (30,720 transitions)", f"{milliseconds(world, 'BM_GenerateDefaultCorpus'):.0f} ms"),
+        ("HDF5 read / write", f"{counter(io, 'BM_ReadDataset/hdf5', 'bytes_per_second') / 1e6:.0f} / "
+                              f"{counter(io, 'BM_WriteDataset/hdf5', 'bytes_per_second') / 1e6:.0f} MB/s"),
+        ("CSV read / write", f"{counter(io, 'BM_ReadDataset/csv', 'bytes_per_second') / 1e6:.0f} / "
+                             f"{counter(io, 'BM_WriteDataset/csv', 'bytes_per_second') / 1e6:.0f} MB/s"),
+    ]
+    for shape, name in ((0, "f"), (1, "g")):
+        forward = counter(mlp, f"BM_MlpForward<float>/shape_f0_g1:{shape}", "GFLOPs")
+        gemm = counter(mlp, f"BM_GemmSameShapes<float>/shape_f0_g1:{shape}", "GFLOPs")
+        alone.append((f"batched forward of {name}, float32, one thread",
+                      f"{forward:.0f} GFLOP/s, {100 * forward / gemm:.0f}% of the same-shape GEMM ({gemm:.0f})"))
 
     facts = machine_facts()
     seconds = (datetime.datetime.now(datetime.timezone.utc) - started).total_seconds()
@@ -230,6 +273,8 @@ def main():
     for r in rows:
         lines.append(f"| {r['workload']} | {figure(r['hpn'], r['unit'])} | {figure(r['peer'], r['unit'])} | "
                      f"{r['peer_name']} | {ratio_text(r['ratio'])} | {r['note']} |")
+    lines += ["", "Without a peer:", "", "| workload | hpn |", "| --- | --- |"]
+    lines += [f"| {w} | {v} |" for w, v in alone]
     lines += ["", "## The machine", "", f"- CPU: {facts['cpu']}, {facts['threads']} hardware threads; Linux "
               f"{facts['kernel']}",
               "- Packages: " + ", ".join(f"{k} {v}" for k, v in facts["packages"].items()),
