@@ -20,11 +20,14 @@ TrainOptions AdaptationOptions::DefaultTrainOptions() {
 }
 
 nlohmann::json AdaptationOptions::ToJson() const {
+  nlohmann::json adam = train.ToJson();
+  adam["precision"] = ToString(Precision::kFloat64);  // the adaptation objective has no float32 path
+  adam.erase("block_columns");                        // nor column blocks
   return {{"regime", ToString(regime)},
           {"interface_hidden", interface_hidden},
           {"interface_activation", ToString(interface_activation)},
           {"action_weight", action_weight},
-          {"train", train.ToJson()}};
+          {"train", adam}};
 }
 
 Eigen::MatrixXd InterfaceInputs(const TransitionTable& t) {

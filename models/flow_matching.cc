@@ -170,7 +170,11 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
   for (int iteration = 1; iteration <= options.iterations; ++iteration) {
     double loss = 0.0;
     try {
-      planning[iteration % kAhead].wait();  // rethrows the planning task's error, if any
+      // Rethrows the planning task's error, if any; an enclosing parallel loop that was
+      // cancelled (another task failed) cancels the plan too, and this run with it.
+      if (planning[iteration % kAhead].wait() == tbb::task_group_status::canceled) {
+        hpn::internal::ThrowInvalidArgument(kFunction, "cancelled: a task running beside it failed.");
+      }
       const PairedBatch& current = slots[iteration % kAhead];
       summary.plan_seconds += current.plan_seconds;
       matcher->SamplePath(current.x0, current.x1, rng, &b);

@@ -31,6 +31,10 @@ FlowMatchingOptions HabitTraining::DefaultFlowTraining() {
 
 nlohmann::json HabitTraining::ToJson() const {
   nlohmann::json j = train.ToJson();
+  // What each density trains in: only the Gaussian's regression fit has a float32 path.
+  j["precision"] = {{"gaussian", ToString(train.precision)},
+                    {"mixture", ToString(Precision::kFloat64)},
+                    {"flow", ToString(Precision::kFloat64)}};
   j["any_operator_fraction"] = any_operator_fraction;
   j["flow"] = flow.ToJson();
   return j;

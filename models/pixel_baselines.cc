@@ -203,6 +203,7 @@ PixelBaselineModel TrainPixelBaseline(const PixelSamples& all, const PixelBaseli
   TrainOptions probe_options;
   probe_options.epochs = training.probe_epochs;
   probe_options.seed = DeriveSeed(training.seed, 4);
+  probe_options.precision = Precision::kFloat64;  // as the baselines' record says
   const Eigen::MatrixXd none;
   TrainRegression(&model.probe, z, train.joints, none, none, latent, {}, probe_options);
   model.probe_train_mse = (model.probe.PredictBatch(z) - train.joints).colwise().squaredNorm().mean();

@@ -169,6 +169,11 @@ TrainSummary TrainRegression(RegressionNetwork* network, const Eigen::MatrixXd& 
                              const Eigen::MatrixXd& validation_inputs, const Eigen::MatrixXd& validation_targets,
                              int num_normalized, const WrongActionHinge& hinge, const TrainOptions& options) {
   options.Validate();
+  // Wrong actions permute standardised action rows against fixed targets, which are net
+  // of the skipped rows: the actions must lie past them.
+  if (hinge.beta > 0.0 && hinge.action_offset < network->skip_dim()) {
+    hpn::internal::ThrowInvalidArgument("TrainRegression", "hinge", "action rows overlap the skipped rows.");
+  }
   network->FitNormalizers(inputs, targets, num_normalized);
   if (options.precision == Precision::kFloat64) {
     return TrainStandardized(&network->mutable_mlp(), *network, inputs, targets, validation_inputs,

@@ -49,8 +49,8 @@ def benchmarks(build, program, pattern):
 def peer(script, *args, env=None):
     """The peer's JSON line, or {"missing": reason}."""
     result = run([PYTHON, str(ROOT / "bench" / "peers" / script), *args], env=env)
-    if result.returncode != 0:
-        last = (result.stderr.strip().splitlines() or ["exit code %d" % result.returncode])[-1]
+    if result.returncode != 0 or not result.stdout.strip():
+        last = (result.stderr.strip().splitlines() or ["exit code %d, no output" % result.returncode])[-1]
         return {"missing": last}
     return json.loads(result.stdout.strip().splitlines()[-1])
 
@@ -64,7 +64,7 @@ def mean_over_seeds(runs):
         values = [r[key] for r in runs]
         mean = sum(values) / len(values)
         out[key] = mean
-        out["std_" + key] = (sum((v - mean) ** 2 for v in values) / max(len(values) - 1, 1)) ** 0.5
+        out["std_" + key] = (sum((v - mean) ** 2 for v in values) / (len(values) - 1)) ** 0.5 if len(values) > 1 else None
     out["seeds"] = len(runs)
     return out
 
@@ -95,8 +95,12 @@ def counter(entries, name, key):
 
 def milliseconds(entries, name):
     """A benchmark's real time per iteration in ms, whatever unit it reports in."""
-    scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[entries[name]["time_unit"]]
-    return counter(entries, name, "real_time") * scale
+    value = counter(entries, name, "real_time")
+    return value * {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[entries[name]["time_unit"]]
+
+
+def plus_minus(mean, std):
+    return f"{mean:.3f}" if std is None or std == 0 else f"{mean:.3f} +/- {std:.3f}"
 
 
 def ratio_text(ratio):
@@ -112,6 +116,8 @@ def figure(value, unit):
 def bar_chart(rows, path):
     """Horizontal bars of hpn / peer (log scale, 1x marked), one per row with a ratio."""
     rows = [r for r in rows if r["ratio"] is not None]
+    if not rows:
+        rows = [{"workload": "(no peer could run)", "ratio": 1.0}]
     width, left, bar_h, gap, top = 760, 330, 18, 8, 40
     height = top + len(rows) * (bar_h + gap) + 40
     lo, hi = math.log10(0.25), math.log10(max(64.0, max(r["ratio"] for r in rows) * 1.2))
@@ -142,6 +148,9 @@ def write_atomically(path, text):
     path.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.NamedTemporaryFile("w", dir=path.parent, delete=False, suffix=".tmp") as f:
         f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.chmod(f.name, 0o644)
     os.replace(f.name, path)
 
 
@@ -149,7 +158,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--build-dir", default="build")
     ap.add_argument("--out", default=str(ROOT / "docs" / "benchmarks.md"))
-    ap.add_argument("--threads", type=int, default=2, help="threads for hpn and the peers")
+    ap.add_argument("--threads", type=int, choices=[1, 2], default=2,
+                    help="threads for hpn and the peers (the benchmarks are registered for 1 and 2)")
     ap.add_argument("--cfm-iterations", type=int, default=2000,
                     help="OT-CFM iterations for hpn and torchcfm (the tutorial trains 20000)")
     ap.add_argument("--cfm-seeds", default="0,1,2", help="seeds of the OT-CFM runs, hpn's and torchcfm's")
@@ -216,7 +226,8 @@ def main():
             "samples_per_second_float64", "train_dynamics_torch.py float64"),
         row("train K = 8 habits 14-64-64-7, float32", counter(training, habit, "samples_per_second"), "samples/s",
             "train_habit", "samples_per_second_float32", "train_dynamics_torch.py --hidden 64 float32",
-            note="hpn: the whole per-operator fit, networks concurrent; peer: one such network's loop"),
+            note="hpn: the 8 networks' whole fit (split, normalisers, validation, noise), concurrently; peer: one "
+                 "such network's Adam loop, its rate training the 8 one after another"),
         row("reverse scoring, float32", counter(scoring, "BM_ReverseScoring/bits:32/chunk:64/real_time",
                                                 "candidates_per_second"), "candidates/s", "score",
             "candidates_per_second_float32", "reverse_score_torch.py float32"),
@@ -225,17 +236,22 @@ def main():
             "candidates_per_second_float64", "reverse_score_torch.py float64"),
         row(f"OT-CFM toy training ({args.cfm_iterations} iterations)", toy["iterations_per_second"], "it/s", "cfm",
             "iterations_per_second", "torchcfm tutorial loop (cfm_torchcfm.py)",
-            note=f"W2 at equal iterations, mean +/- std over seeds {args.cfm_seeds}: hpn {toy['w2']:.3f} +/- "
-                 f"{toy['std']['w2']:.3f}, torchcfm " +
-                 (f"{peers['cfm']['w2']:.3f} +/- {peers['cfm']['std_w2']:.3f}" if "w2" in peers["cfm"] else "-")),
+            note=f"W2 at equal iterations, mean +/- std over seeds {args.cfm_seeds}: hpn "
+                 f"{plus_minus(toy['w2'], toy.get('std', {}).get('w2'))}, torchcfm " +
+                 (plus_minus(peers["cfm"]["w2"], peers["cfm"]["std_w2"]) if "w2" in peers["cfm"] else "-")),
     ]
     for n in (256, 512, 1024):
         ms = milliseconds(transport, f"BM_ExactOtPlan/assignment/n:{n}")
         rows.append(row(f"exact OT plan, n = {n}", ms, "ms", "ot", f"emd_ms_{n}", "POT ot.emd (ot_pot.py)",
-                        faster_is_higher=False))
+                        faster_is_higher=False, note="hpn: its assignment solver; POT: network simplex"))
+        rows.append(row(f"exact OT plan as an assignment, n = {n}", ms, "ms", "ot", f"linear_sum_assignment_ms_{n}",
+                        "SciPy linear_sum_assignment (ot_pot.py)", faster_is_higher=False,
+                        note="both assignment solvers"))
     rows.append(row("ODE sampling, 2000 particles", milliseconds(flows, "BM_FlowSampling/adams"), "ms",
                     "ode", "rk45_ms", "SciPy solve_ivp RK45 (ode_scipy.py)", faster_is_higher=False,
-                    note="hpn: CVODE Adams; both at rtol = atol = 1e-5"))
+                    note=f"hpn: CVODE Adams, {counter(flows, 'BM_FlowSampling/adams', 'nfe'):.0f} evaluations; RK45 "
+                         f"{peers['ode'].get('rk45_nfe', '-')}; both rtol = atol = 1e-5, fields of the same shape "
+                         "with their own random weights"))
     for name, key in (("TrainStep", "train"), ("Inference", "inference")):
         rows.append(row(f"pixel model {key}, 64 x 64, batch 64",
                         counter(pixels, f"BM_Pixel{name}/threads:{t}/min_time:2.000", "images_per_second"),

@@ -85,6 +85,20 @@ TEST(Threads, OneAndTwoThreadsTrainTheSameBytes) {
     };
     EXPECT_EQ(ModelBytesOn(1, train_g), ModelBytesOn(2, train_g));
   }
+  // Mixture and flow habit sets: concurrent networks, and a flow's planning ahead inside them.
+  for (models::HabitDensity density : {models::HabitDensity::kMixture, models::HabitDensity::kFlow}) {
+    SCOPED_TRACE(models::ToString(density));
+    models::HabitTraining g;
+    g.train.epochs = 2;
+    g.flow.iterations = 20;
+    models::HabitSpec spec;
+    spec.hidden = {16};
+    spec.density = density;
+    const auto train_g = [&](const std::filesystem::path& path) {
+      models::SaveHabitModel(models::FitHabitModel(data, spec, g).model, g.ToJson(), path);
+    };
+    EXPECT_EQ(ModelBytesOn(1, train_g), ModelBytesOn(2, train_g));
+  }
 }
 
 // OT-CFM plans the next minibatch on the other thread while this one trains: the field

@@ -6,8 +6,8 @@ ExactOptimalTransportConditionalFlowMatcher (POT's exact plan per minibatch) or 
 ConditionalFlowMatcher (I-CFM). torchcfm is not a Debian package: point TORCHCFM_SRC
 at a checkout of https://github.com/atong01/conditional-flow-matching (the folder that
 holds torchcfm/). torchcfm.utils needs torchdyn, so its two samplers are rewritten here
-with the same formulas (eight_normal_sample with scale 5, var 0.1; moons with noise 0.2,
-times 3 minus 1).
+with the same formulas (eight_normal_sample with scale 5, var 0.1; torchdyn's moons with
+noise 0.2, times 3 minus 1), which are also hpn's 8gaussians and moons.
 
 After training, 2000 source points are carried to t = 1 by fixed-step RK4 (100 steps) and
 W2 to 2000 target draws is POT's exact ot.emd2 on squared Euclidean costs (the square
@@ -38,15 +38,16 @@ def eight_gaussians(n, gen):
 
 
 def moons(n, gen):
-    # sklearn's make_moons (torchdyn's generate_moons) with noise 0.2, then x * 3 - 1.
+    # torchdyn's generate_moons with noise 0.2 (a uniform shift on [0, 0.2), the same for
+    # both coordinates of a point), then x * 3 - 1, as torchcfm.utils.sample_moons.
     n_out = n // 2
     n_in = n - n_out
     t_out = torch.linspace(0, math.pi, n_out)
     t_in = torch.linspace(0, math.pi, n_in)
     x = torch.cat([torch.stack([torch.cos(t_out), torch.sin(t_out)], 1),
                    torch.stack([1 - torch.cos(t_in), 1 - torch.sin(t_in) - 0.5], 1)])
-    x = x + 0.2 * torch.randn(n, 2, generator=gen)
-    return x[torch.randperm(n, generator=gen)] * 3 - 1
+    x = x + 0.2 * torch.rand(n, 1, generator=gen)
+    return x * 3 - 1
 
 
 def main():

@@ -42,7 +42,7 @@ int RunDemo(const Args& args) {
   difficulty.Add(flags);
   AddScoringFlags(flags, &study.scoring, &generators, &study.intervals);
   std::string precision(models::ToString(study.world.f_training.train.precision));
-  AddPrecisionFlag(flags, &precision);
+  flags.Add("precision", &precision, "arithmetic of f's and g's fits: float32 or float64 (slower; for checks)");
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   const auto start = std::chrono::steady_clock::now();

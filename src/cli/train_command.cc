@@ -31,7 +31,7 @@ int TrainDynamics(const Args& args) {
       .Required("out", &out, "model file to write (JSON)");
   AddTrainingFlags(flags, &training.train);
   std::string precision(models::ToString(training.train.precision));
-  AddPrecisionFlag(flags, &precision);
+  AddPrecisionFlag(flags, &precision, &training.train);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   models::DynamicsSpec spec;
@@ -91,7 +91,7 @@ int TrainHabit(const Args& args) {
       .Required("out", &out, "model file to write (JSON)");
   AddTrainingFlags(flags, &training.train);
   std::string precision(models::ToString(training.train.precision));
-  AddPrecisionFlag(flags, &precision);
+  AddPrecisionFlag(flags, &precision, &training.train);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   spec.pooled = flags.Given("pooled");

@@ -39,9 +39,12 @@ inline std::function<void(const models::TrainProgress&)> EpochProgress(ProgressB
   };
 }
 
-// --precision float32|float64: the text bound to *text; PrecisionFlag reads it back.
-inline void AddPrecisionFlag(Flags& flags, std::string* text) {
-  flags.Add("precision", text, "arithmetic of the fit: float32 or float64 (slower; for checks)");
+// --precision float32|float64 (the text bound to *text; PrecisionFlag reads it back) and
+// --block-columns, for the regression fits.
+inline void AddPrecisionFlag(Flags& flags, std::string* text, models::TrainOptions* options) {
+  flags.Add("precision", text, "arithmetic of the fit: float32 or float64 (slower; for checks)")
+      .Add("block-columns", &options->block_columns,
+           "minibatch columns per parallel task (changes results by rounding only)");
 }
 inline models::Precision PrecisionFlag(const Flags& flags, const std::string& text) {
   return flags.CheckFlag("precision", [&] { return models::ParsePrecision(text); });

@@ -31,11 +31,13 @@
 #include "hpn/inference/candidates.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/models/state_density.h"
+#include "hpn/models/trainer.h"
 
 namespace hpn::inference {
 
-enum class Precision { kFloat32, kFloat64 };
-HPN_ENUM_NAMES(Precision, ParsePrecision, "precision", {Precision::kFloat32, "float32"}, {Precision::kFloat64, "float64"})
+// The scorer's arithmetic: the same choice as training's (hpn/models/trainer.h).
+using models::Precision;
+using models::ParsePrecision;
 
 // A physics log-likelihood other than f's Gaussian: l_phys for candidate columns
 // (states, actions) against next_states, one value per column. This is where a flow's

@@ -122,6 +122,8 @@ class OtConditionalFlowMatcher : public ConditionalFlowMatcher {
 
 // Where training pairs come from: `count` source points x0 (d x count) and target points
 // x1 (d x count) with their conditions c (condition_dim x count; 0 rows if none).
+// TrainFlowMatching draws several iterations' pairs at once on different threads, each
+// with its own rng: Draw must not change the object (or must lock what it changes).
 class FlowMatchingData {
  public:
   virtual ~FlowMatchingData() = default;

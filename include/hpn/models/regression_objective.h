@@ -71,7 +71,7 @@ class BasicRegressionObjective : public BasicObjective<Scalar> {
   int block_columns_;
   std::vector<int64_t> permutation_;
   std::vector<std::unique_ptr<Block>> full_blocks_;  // one per block of block_columns
-  std::unique_ptr<Block> tail_block_;                // a batch's shorter last block (its size never changes)
+  std::unique_ptr<Block> tail_block_;                // a batch's shorter last block (resized only at an epoch's end)
   std::vector<Block*> batch_blocks_;                 // this batch's blocks, in order
   std::vector<MlpWorkspace<Scalar>> validation_workspaces_;  // one per validation block, reused each epoch
 };

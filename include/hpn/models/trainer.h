@@ -64,8 +64,9 @@ struct TrainOptions {
   double validation_fraction = 0.1;
   int patience = 10;               // epochs without a better validation loss
   uint64_t seed = 0;
-  // Regression fits (f, Gaussian g, probes): their arithmetic; the mixture's and the
-  // adaptation's objectives run in float64 whatever this says (their reports say so).
+  // Regression fits (f, Gaussian g, probes): their arithmetic. The mixture's, the
+  // adaptation's and flow matching's objectives run in float64 whatever this says, and
+  // their records say float64 (HabitTraining::ToJson, AdaptationOptions::ToJson).
   Precision precision = Precision::kFloat32;
   // Columns of a minibatch one task evaluates; blocks run in parallel and their gradients
   // are summed in block order. Results depend on it only through rounding (the order of
