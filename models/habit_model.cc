@@ -24,14 +24,13 @@ HabitModel::HabitModel(int state_dim, int command_dim, int action_dim, int num_o
   hpn::internal::CheckPositive(kFunction, "min_sigma", spec.min_sigma);
   // Until training sets the floors in the actions' units (set_mixture_head), unit scales.
   const MixtureHead head(spec.components, Eigen::VectorXd::Constant(action_dim, spec.min_sigma));
-  MlpSpec mlp{{state_dim + command_dim + (spec.pooled ? num_operators + 1 : 0)},
-              spec.activation};
+  MlpSpec mlp{{input_dim()}, spec.activation};
   mlp.widths.insert(mlp.widths.end(), spec.hidden.begin(), spec.hidden.end());
   mlp.widths.push_back(is_mixture() ? head.raw_dim() : action_dim);
   const int count = spec.pooled ? 1 : num_operators;
   if (is_flow()) {
     hpn::internal::CheckPositive(kFunction, "flow_tolerance", spec.flow_tolerance);
-    const VelocityFieldSpec field{action_dim, mlp.widths.front(), spec.hidden, spec.activation};
+    const VelocityFieldSpec field{action_dim, input_dim(), spec.hidden, spec.activation};
     for (int k = 0; k < count; ++k) flows_.push_back(MakeFlowModel(field, ToyDistribution::kStandardNormal, rng));
   } else {
     for (int k = 0; k < count; ++k) networks_.emplace_back(mlp, 0, rng);

@@ -34,9 +34,13 @@ void RegressionNetwork::FitNormalizers(const Eigen::MatrixXd& inputs,
   hpn::internal::CheckSizeMatch("RegressionNetwork::FitNormalizers", "targets.cols()",
                                 targets.cols(), "inputs.cols()", inputs.cols());
   Normalizer input = Normalizer::FitLeading(inputs, num_normalized);
-  Eigen::MatrixXd net_targets = targets;
-  net_targets.topRows(skip_dim_) -= inputs.topRows(skip_dim_);
-  set_normalizers(std::move(input), Normalizer::Fit(net_targets));
+  set_normalizers(std::move(input), Normalizer::Fit(NetOfSkip(inputs, targets)));
+}
+
+Eigen::MatrixXd RegressionNetwork::NetOfSkip(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets) const {
+  Eigen::MatrixXd net = targets;
+  net.topRows(skip_dim_) -= inputs.topRows(skip_dim_);
+  return net;
 }
 
 Eigen::MatrixXd RegressionNetwork::PredictBatch(const Eigen::MatrixXd& inputs) const {

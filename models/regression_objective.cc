@@ -17,9 +17,7 @@ StandardizedSamples<Scalar> StandardizedSamples<Scalar>::From(const RegressionNe
   if (x.cols() == 0) return s;
   const Normalizer &in = network.input_normalizer(), &out = network.output_normalizer();
   s.inputs = in.Normalize(x).template cast<Scalar>();
-  Eigen::MatrixXd net = y;
-  net.topRows(network.skip_dim()) -= x.topRows(network.skip_dim());
-  s.targets = out.Normalize(net).template cast<Scalar>();
+  s.targets = out.Normalize(network.NetOfSkip(x, y)).template cast<Scalar>();
   return s;
 }
 

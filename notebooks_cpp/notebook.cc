@@ -59,16 +59,6 @@ std::pair<double, double> Range(double lo, double hi) {
   return {lo - margin, hi + margin};
 }
 
-int ParseThreads(const std::string& value) {
-  try {
-    size_t used = 0;
-    const int threads = std::stoi(value, &used);
-    if (used == value.size() && threads >= 1) return threads;
-  } catch (const std::exception&) {
-  }
-  throw std::invalid_argument("--threads must be a positive integer, not '" + value + "'");
-}
-
 }  // namespace
 
 Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(name)), out_(name_ + "_report") {
@@ -90,7 +80,7 @@ Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(na
     } else if ((arg == "--seed" || arg == "--out" || arg == "--world" || arg == "--threads") && i + 1 < argc) {
       const std::string value = argv[++i];
       if (arg == "--threads") {
-        threads = ParseThreads(value);
+        threads = ParseThreadCount(value, "--threads");
       } else if (arg == "--out") {
         out_ = value;
       } else if (arg == "--world") {

@@ -167,8 +167,7 @@ def main():
     build = Path(args.build_dir).resolve()
     out = Path(args.out).resolve()
     threads = str(args.threads)
-    hpn_env = dict(os.environ, HPN_NUM_THREADS=threads)
-    os.environ["HPN_NUM_THREADS"] = threads
+    os.environ["HPN_NUM_THREADS"] = threads  # hpn's benchmarks, the tool and the report's record
     started = datetime.datetime.now(datetime.timezone.utc)
 
     training = benchmarks(build, "training_benchmark", ".")
@@ -182,8 +181,7 @@ def main():
     toy_path = Path(tempfile.mkdtemp()) / "toy.json"
     seeds = [int(x) for x in args.cfm_seeds.split(",")]
     r = run([str(build / "src" / "cli" / "hpn"), "flow", "toy", "--method", "otcfm", "--iterations",
-             str(args.cfm_iterations), "--seeds", args.cfm_seeds, "--threads", threads, "-q", "--out", str(toy_path)],
-            env=hpn_env)
+             str(args.cfm_iterations), "--seeds", args.cfm_seeds, "--threads", threads, "-q", "--out", str(toy_path)])
     if r.returncode != 0:
         raise SystemExit(f"bench-report: hpn flow toy failed: {r.stderr.strip()}")
     toy = json.loads(toy_path.read_text())

@@ -1,5 +1,6 @@
 #include "hpn/threads.h"
 
+#include <charconv>
 #include <cstdlib>
 #include <string>
 
@@ -17,17 +18,20 @@ struct ThreadLimit::Control {
 
 int HardwareThreads() { return tbb::info::default_concurrency(); }
 
+int ParseThreadCount(std::string_view text, std::string_view what) {
+  int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < 1 || value > 4096) {
+    hpn::internal::ThrowInvalidArgument("ParseThreadCount", what,
+                                        "is '" + std::string(text) + "', but must be a positive integer.");
+  }
+  return value;
+}
+
 int DefaultThreadCount() {
   const char* text = std::getenv("HPN_NUM_THREADS");
   if (text == nullptr || *text == '\0') return HardwareThreads();
-  char* end = nullptr;
-  const long value = std::strtol(text, &end, 10);
-  if (*end != '\0' || value < 1 || value > 4096) {
-    hpn::internal::ThrowInvalidArgument("DefaultThreadCount", "HPN_NUM_THREADS",
-                                        std::string("is '") + text +
-                                            "', but must be a positive integer (or unset, for all cores).");
-  }
-  return static_cast<int>(value);
+  return ParseThreadCount(text, "HPN_NUM_THREADS");
 }
 
 int CurrentThreadCount() {

@@ -12,11 +12,16 @@
 #define HPN_THREADS_H_
 
 #include <memory>
+#include <string_view>
 
 namespace hpn {
 
 // The machine's hardware threads (as oneTBB sees them, so a CPU affinity mask counts).
 int HardwareThreads();
+
+// A thread count as typed ("2"): a positive integer up to 4096. Throws
+// hpn::InvalidArgument naming `what` (a flag or variable) for anything else.
+int ParseThreadCount(std::string_view text, std::string_view what);
 
 // HPN_NUM_THREADS when set, else HardwareThreads(). Throws hpn::InvalidArgument naming
 // the variable when it is set but not a positive integer.

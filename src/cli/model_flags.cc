@@ -35,7 +35,7 @@ models::FlowModel LoadFlowFlag(const Flags& flags, const std::string& flag, cons
 
 std::optional<models::StateDensity> LoadStatePriorFlag(const Flags& flags, const std::string& flag,
                                                        const std::string& path, const Dataset& data) {
-  if (path == "none") return std::nullopt;
+  if (!flags.Given(flag) || path == "none") return std::nullopt;
   models::StateDensity prior = flags.Load(flag, [&] { return models::LoadStateDensity(path); });
   if (prior.dim() != data.metadata.state.size()) {
     flags.Fail("--" + flag + " is a density over " + std::to_string(prior.dim()) + " state dimensions, but --data has " +

@@ -25,7 +25,7 @@ Dataset ReadDatasetFlag(const Flags& flags, const std::string& flag, const std::
 models::DynamicsModel LoadDynamicsFlag(const Flags& flags, const std::string& flag, const std::string& path);
 models::HabitModel LoadHabitsFlag(const Flags& flags, const std::string& flag, const std::string& path, HabitKind kind);
 models::FlowModel LoadFlowFlag(const Flags& flags, const std::string& flag, const std::string& path);
-// A state prior of hpn train state-prior for the data (none when path is "none"): its
+// A state prior of hpn train state-prior for the data (none when --flag is not given or is "none"): its
 // dimension checked against the data's states, one warning line when it was fitted on
 // another world.
 std::optional<models::StateDensity> LoadStatePriorFlag(const Flags& flags, const std::string& flag,

@@ -46,7 +46,7 @@ int RunPast(const Args& args) {
                "gaussian or mixture habit (hpn train habit --density)");
   }
   const std::optional<models::StateDensity> state_prior =
-      flags.Given("state-prior") ? LoadStatePriorFlag(flags, "state-prior", state_prior_path, data) : std::nullopt;
+      LoadStatePriorFlag(flags, "state-prior", state_prior_path, data);
   if (state_prior) {
     if (!flags.Defaulted("prior-sigma")) flags.Fail("--prior-sigma is the Gaussian prior's scale: give it or --state-prior");
     study.state_prior = &*state_prior;

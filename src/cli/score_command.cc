@@ -66,7 +66,7 @@ int RunScore(const Args& args) {
     if (!path.empty()) WarnIfTrainedElsewhere(path, data);
   }
   const std::optional<models::StateDensity> state_prior =
-      flags.Given("state-prior") ? LoadStatePriorFlag(flags, "state-prior", state_prior_path, data) : std::nullopt;
+      LoadStatePriorFlag(flags, "state-prior", state_prior_path, data);
   if (state_prior) scoring.state_prior = &*state_prior;
   std::optional<models::FlowModel> flow;
   if (physics == "flow") {

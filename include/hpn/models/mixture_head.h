@@ -99,8 +99,7 @@ void MixtureHead::ComponentTerms(const T* y, const T* action, T* terms, T* sigma
   using std::exp;
   using std::log;
   const int d = dim();
-  std::vector<T> logits(y, y + components_);
-  const T log_partition = LogSumExp(logits.data(), components_);
+  const T log_partition = LogSumExp(y, components_);  // the logits lead y (logit_row(c) == c)
   for (int c = 0; c < components_; ++c) {
     T term = y[logit_row(c)] - log_partition - T(0.5 * d * std::log(2.0 * std::numbers::pi));
     for (int i = 0; i < d; ++i) {

@@ -46,6 +46,8 @@ class RegressionNetwork {
   // through) and the targets net of the skip, from training data (one sample per column).
   void FitNormalizers(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets,
                       int num_normalized);
+  // targets - skip(inputs): what the MLP between the normalisers predicts.
+  Eigen::MatrixXd NetOfSkip(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets) const;
 
   // One sample; T may be ceres::Jet (derivatives w.r.t. the input).
   template <typename T>
