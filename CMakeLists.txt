@@ -21,6 +21,9 @@ option(BUILD_SHARED_LIBS "Build hpn's libraries as shared libraries" ON)
 # Eigen, nlohmann/json and GoogleTest parsed once per target instead of once per file:
 # most of a clean build's time was their headers.
 option(HPN_PRECOMPILE_HEADERS "Precompile the heaviest third-party headers per target" ON)
+# hpn-mpi, the tool on MPI ranks: its own executable, so that hpn, the library and the
+# default tests never initialise MPI (the tests labelled `mpi` run hpn-mpi under mpiexec).
+option(HPN_MPI "Build hpn-mpi, the hpn tool on MPI ranks (Boost.MPI over Open MPI)" ON)
 option(HPN_BUILD_PYTHON "Build the Python module hpn (python/) where pybind11 and Python's headers are found" ON)
 
 include(GNUInstallDirs)
@@ -36,6 +39,9 @@ add_subdirectory(models)
 add_subdirectory(inference)
 add_subdirectory(studies)
 add_subdirectory(src/cli)
+if(HPN_MPI)
+  add_subdirectory(src/mpi)
+endif()
 
 # The umbrella target: link hpn::hpn to get all three libraries.
 add_library(hpn_all INTERFACE)

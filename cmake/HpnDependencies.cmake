@@ -77,3 +77,9 @@ endif()
 if(HPN_BUILD_BENCHMARKS)
   hpn_find(benchmark "Google Benchmark" "libbenchmark-dev")
 endif()
+
+# hpn-mpi only (HPN_MPI): Boost.MPI, whose config finds Open MPI and Boost.Serialization.
+if(HPN_MPI)
+  hpn_find(Boost "Boost.MPI 1.74" "libboost-mpi-dev" 1.74 COMPONENTS program_options mpi)
+  hpn_find(MPI "Open MPI (mpiexec and the C++ bindings)" "openmpi-bin libopenmpi-dev" COMPONENTS CXX)
+endif()

@@ -9,6 +9,7 @@
 
 #include "hpn/internal/check.h"
 #include "hpn/internal/json_matrix.h"
+#include "hpn/job_ranks.h"
 #include "hpn/rng.h"
 
 namespace hpn::inference {
@@ -33,7 +34,49 @@ nlohmann::json ReverseScoringOptions::ToJson() const {
   return j;
 }
 
+// The records travel between ranks as CBOR (doubles bit-exact, NaN kept). Every field of
+// TrialRecord is listed: one left out would be lost on the way.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialRecord, trial, transition, episode_id, operator_id, task_id, true_index,
+                                   num_candidates, mass_physics_only, mass_correct_habit, mass_wrong_habit,
+                                   mass_pooled_habit, top1_physics_only, top1_correct_habit, top1_wrong_habit,
+                                   top1_pooled_habit, wins, win_against, gt_feasible, effective_chance,
+                                   solver_failures, neighbour_slots, neighbours_filled)
+
 namespace {
+
+using ChunkRecords = std::vector<std::vector<std::vector<TrialRecord>>>;              // [lambda][chunk]
+using GeneratorChunkRecords = std::vector<std::vector<std::vector<std::vector<TrialRecord>>>>;  // [lambda][g][chunk]
+
+// Every rank's chunks into every rank's tables, so each holds all the records, in chunk
+// order, as one process would.
+void GatherChunks(const JobRanks& ranks, const std::vector<int64_t>& own_chunks, ChunkRecords* chunks,
+                  GeneratorChunkRecords* generator_chunks) {
+  nlohmann::json mine = nlohmann::json::array();
+  for (int64_t c : own_chunks) {
+    nlohmann::json lambdas = nlohmann::json::array(), generators = nlohmann::json::array();
+    for (size_t l = 0; l < chunks->size(); ++l) {
+      lambdas.push_back((*chunks)[l][c]);
+      nlohmann::json per_generator = nlohmann::json::array();
+      for (const auto& g : (*generator_chunks)[l]) per_generator.push_back(g[c]);
+      generators.push_back(std::move(per_generator));
+    }
+    mine.push_back({c, std::move(lambdas), std::move(generators)});
+  }
+  const std::vector<uint8_t> packed = nlohmann::json::to_cbor(mine);
+  const std::vector<std::string> all = ranks.AllGather(std::string(packed.begin(), packed.end()));
+  for (int r = 0; r < ranks.size(); ++r) {
+    if (r == ranks.rank()) continue;
+    for (const nlohmann::json& entry : nlohmann::json::from_cbor(all[r])) {
+      const int64_t c = entry[0].get<int64_t>();
+      for (size_t l = 0; l < chunks->size(); ++l) {
+        (*chunks)[l][c] = entry[1][l].get<std::vector<TrialRecord>>();
+        for (size_t g = 0; g < (*generator_chunks)[l].size(); ++g) {
+          (*generator_chunks)[l][g][c] = entry[2][l][g].get<std::vector<TrialRecord>>();
+        }
+      }
+    }
+  }
+}
 
 void CheckModels(DynamicsView dynamics, HabitsView habits, const std::optional<HabitsView>& pooled,
                  const DatasetMetadata& md) {
@@ -88,7 +131,7 @@ std::vector<ReverseScoringResult> ScoreReverseAtLambdas(DynamicsView dynamics, H
   }
   // [lambda][generator][chunk] and [lambda][chunk]: the scores are computed once, each
   // lambda reads them.
-  std::vector<std::vector<std::vector<std::vector<TrialRecord>>>> generator_chunks(
+  GeneratorChunkRecords generator_chunks(
       num_lambdas, std::vector<std::vector<std::vector<TrialRecord>>>(
                        generators.size(), std::vector<std::vector<TrialRecord>>(num_chunks)));
   // A generator's share of M: the slots it fills in turn, plus the truth.
@@ -98,10 +141,19 @@ std::vector<ReverseScoringResult> ScoreReverseAtLambdas(DynamicsView dynamics, H
   std::vector<int> generator_sizes(generators.size(), 1);
   for (CandidateGenerator g : options.candidates.SlotGenerators()) generator_sizes[generator_index(static_cast<int>(g))] += 1;
 
-  std::vector<std::vector<std::vector<TrialRecord>>> chunks(num_lambdas, std::vector<std::vector<TrialRecord>>(num_chunks));
+  ChunkRecords chunks(num_lambdas, std::vector<std::vector<TrialRecord>>(num_chunks));
+  // This rank's chunks (all of them on one process): c % ranks == rank.
+  const JobRanks& ranks = options.ranks != nullptr ? *options.ranks : SingleProcessRanks();
+  std::vector<int64_t> own_chunks;
+  int64_t own_trials = 0;
+  for (int64_t c = ranks.rank(); c < num_chunks; c += ranks.size()) {
+    own_chunks.push_back(c);
+    own_trials += std::min<int64_t>(options.chunk_size, num_trials - c * options.chunk_size);
+  }
   std::mutex progress_mutex;
   int64_t done = 0;
-  tbb::parallel_for(int64_t{0}, num_chunks, [&](int64_t c) {
+  tbb::parallel_for(size_t{0}, own_chunks.size(), [&](size_t k) {
+    const int64_t c = own_chunks[k];
     const int64_t first = c * options.chunk_size;
     const int64_t last = std::min(first + options.chunk_size, num_trials);
     const std::vector<int64_t> chunk_targets(targets.begin() + first, targets.begin() + last);
@@ -149,9 +201,10 @@ std::vector<ReverseScoringResult> ScoreReverseAtLambdas(DynamicsView dynamics, H
     if (options.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
       done += last - first;
-      options.progress(done, num_trials);
+      options.progress(done, own_trials);
     }
   });
+  if (ranks.size() > 1) GatherChunks(ranks, own_chunks, &chunks, &generator_chunks);
 
   // Reduce in chunk order: the same sums whatever the thread count.
   const auto in_order = [](std::vector<std::vector<TrialRecord>>& pieces) {

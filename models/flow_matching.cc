@@ -1,9 +1,12 @@
 #include "hpn/models/flow_matching.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
-#include <memory>
 #include <cmath>
+#include <cstring>
+#include <memory>
+#include <span>
 #include <string>
 
 #include <tbb/task_group.h>
@@ -29,7 +32,8 @@ nlohmann::json FlowMatchingOptions::ToJson() const {
   nlohmann::json j = {{"method", ToString(method)},   {"sigma", sigma},
                       {"pairing", ToString(pairing)}, {"iterations", iterations},
                       {"batch_size", batch_size},     {"learning_rate", learning_rate},
-                      {"optimizer", "adam"},          {"seed", seed}};
+                      {"optimizer", "adam"},          {"seed", seed},
+                      {"ranks", ranks != nullptr ? ranks->size() : 1}};
   if (pairing == OtPairing::kSinkhorn) {
     j["sinkhorn"] = {{"epsilon", sinkhorn.epsilon},
                      {"max_iterations", sinkhorn.max_iterations},
@@ -110,6 +114,47 @@ struct PairedBatch {
   double plan_seconds = 0.0;
 };
 
+// Rank 0's `planned` pairs into every other rank's `received` (`message` is reused).
+void BroadcastPairs(const JobRanks& ranks, const PairedBatch* planned, PairedBatch* received, std::string* message) {
+  const auto put = [message](const Eigen::MatrixXd& m) {
+    const Eigen::Index shape[2] = {m.rows(), m.cols()};
+    message->append(reinterpret_cast<const char*>(shape), sizeof shape);
+    message->append(reinterpret_cast<const char*>(m.data()), sizeof(double) * m.size());
+  };
+  message->clear();
+  if (ranks.rank() == 0) {
+    put(planned->x0);
+    put(planned->x1);
+    put(planned->c);
+    message->append(reinterpret_cast<const char*>(&planned->plan_seconds), sizeof(double));
+  }
+  ranks.Broadcast(message);
+  if (ranks.rank() == 0) return;
+  const char* at = message->data();
+  const auto take = [&at](Eigen::MatrixXd* m) {
+    Eigen::Index shape[2];
+    std::memcpy(shape, at, sizeof shape);
+    at += sizeof shape;
+    m->resize(shape[0], shape[1]);
+    std::memcpy(m->data(), at, sizeof(double) * m->size());
+    at += sizeof(double) * m->size();
+  };
+  take(&received->x0);
+  take(&received->x1);
+  take(&received->c);
+  std::memcpy(&received->plan_seconds, at, sizeof(double));
+}
+
+// The ranks' gradients and losses, summed on every rank in one allreduce (`buffer` is
+// reused between steps).
+double SumOverRanks(const JobRanks& ranks, Eigen::VectorXd* gradient, double loss, std::vector<double>* buffer) {
+  buffer->assign(gradient->data(), gradient->data() + gradient->size());
+  buffer->push_back(loss);
+  ranks.SumInPlace(std::span<double>(*buffer));
+  std::copy_n(buffer->data(), gradient->size(), gradient->data());
+  return buffer->back();
+}
+
 }  // namespace
 
 FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& data,
@@ -166,35 +211,52 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
       }
     }
   };
-  for (int iteration = 1; iteration <= kAhead; ++iteration) plan_ahead(iteration);
+  // Over MPI ranks, rank 0 alone draws and plans; every rank receives its pairs, samples
+  // the same path over the whole batch and steps on its share of the columns.
+  const JobRanks& ranks = options.ranks != nullptr ? *options.ranks : SingleProcessRanks();
+  const bool plans = ranks.rank() == 0;
+  const RankShare share = ShareOf(batch, ranks.rank(), ranks.size());
+  const double per_value = 1.0 / (static_cast<double>(d) * batch);  // the loss is a mean over the batch's values
+  PairedBatch received;
+  std::string message;
+  std::vector<double> reduced;
+  if (plans) {
+    for (int iteration = 1; iteration <= kAhead; ++iteration) plan_ahead(iteration);
+  }
   for (int iteration = 1; iteration <= options.iterations; ++iteration) {
     double loss = 0.0;
     try {
       // Rethrows the planning task's error, if any; an enclosing parallel loop that was
       // cancelled (another task failed) cancels the plan too, and this run with it.
-      if (planning[iteration % kAhead].wait() == tbb::task_group_status::canceled) {
+      if (plans && planning[iteration % kAhead].wait() == tbb::task_group_status::canceled) {
         hpn::internal::ThrowInvalidArgument(kFunction, "cancelled: a task running beside it failed.");
       }
-      const PairedBatch& current = slots[iteration % kAhead];
+      if (ranks.size() > 1) BroadcastPairs(ranks, &slots[iteration % kAhead], &received, &message);
+      const PairedBatch& current = plans ? slots[iteration % kAhead] : received;
       summary.plan_seconds += current.plan_seconds;
       matcher->SamplePath(current.x0, current.x1, rng, &b);
-      field->FillInputs(b.xt, b.t, current.c, &inputs);
-      network.ForwardBatch(inputs, &ws);
-      residual = ws.output() - b.ut;
-      loss = residual.squaredNorm() / static_cast<double>(residual.size());
+      const bool conditioned = current.c.cols() > 0;  // an unconditional flow's c is empty
+      field->FillInputs(b.xt.middleCols(share.first, share.count), b.t.segment(share.first, share.count),
+                        current.c.middleCols(conditioned ? share.first : 0, conditioned ? share.count : 0), &inputs);
+      gradient.setZero();
+      if (share.count > 0) {
+        network.ForwardBatch(inputs, &ws);
+        residual = ws.output() - b.ut.middleCols(share.first, share.count);
+        loss = residual.squaredNorm() * per_value;
+        network.BackwardBatch(residual * (2.0 * per_value), &ws, &gradient);
+      }
+      if (ranks.size() > 1) loss = SumOverRanks(ranks, &gradient, loss, &reduced);
       if (!std::isfinite(loss)) {
         hpn::internal::ThrowDomainError(kFunction, "the loss became " + hpn::internal::FormatValue(loss) +
                                                        " at iteration " + std::to_string(iteration) +
                                                        "; lower the learning rate.");
       }
-      gradient.setZero();
-      network.BackwardBatch(residual * (2.0 / static_cast<double>(residual.size())), &ws, &gradient);
       adam.Step(adam_options, options.learning_rate, gradient, &network.mutable_parameters());
     } catch (...) {
       wait_all();
       throw;
     }
-    plan_ahead(iteration + kAhead);  // into the slot just used
+    if (plans) plan_ahead(iteration + kAhead);  // into the slot just used
     window_loss += loss;
     ++window_count;
     if (iteration % options.progress_every == 0 || iteration == options.iterations) {

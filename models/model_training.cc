@@ -201,10 +201,12 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
   }
 
   // K independent problems, one per thread; each writes only its own network, noise and
-  // summary, and progress reports are serialised.
+  // summary, and progress reports are serialised. Data-parallel over MPI ranks, they run
+  // one after another on this thread: each step's allreduce must come in the same order
+  // on every rank.
   fit.summaries.resize(m.num_operators());
   std::mutex progress_mutex;
-  tbb::parallel_for(0, m.num_operators(), [&](int k) {
+  const auto fit_operator = [&](int k) {
     const Dataset only = Filter(data, [k](const Episode& e) { return e.operator_id == k; });
     if (only.episodes.empty()) return;  // an operator absent from the data keeps its initial network
     TrainOptions options = training.train;
@@ -224,7 +226,12 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
                                    : Eigen::MatrixXd();
     fit.summaries[k] = train_network(k, x, split.train.actions, xv, split.validation.actions, options);
     fit_noise(k, split.validation.size() ? split.validation : split.train);
-  });
+  };
+  if (training.train.ranks != nullptr && training.train.ranks->size() > 1) {
+    for (int k = 0; k < m.num_operators(); ++k) fit_operator(k);
+  } else {
+    tbb::parallel_for(0, m.num_operators(), fit_operator);
+  }
   return fit;
 }
 

@@ -56,8 +56,17 @@ typename BasicRegressionObjective<Scalar>::Block& BasicRegressionObjective<Scala
 
 template <typename Scalar>
 double BasicRegressionObjective<Scalar>::Evaluate(const std::vector<int64_t>& batch, std::vector<Vector>* gradients) {
+  return EvaluateShare(batch, 0, static_cast<int64_t>(batch.size()), gradients);
+}
+
+// The blocks start at the share's first column, so a share of whole blocks sums exactly
+// what one process sums for them. The hinge's permutation is drawn over the whole batch
+// on every rank (the same stream), so each share pairs the wrong actions one process does.
+template <typename Scalar>
+double BasicRegressionObjective<Scalar>::EvaluateShare(const std::vector<int64_t>& batch, int64_t share_first,
+                                                       int64_t share_count, std::vector<Vector>* gradients) {
   const int64_t n = static_cast<int64_t>(batch.size());
-  const int64_t num_blocks = (n + block_columns_ - 1) / block_columns_;
+  const int64_t num_blocks = (share_count + block_columns_ - 1) / block_columns_;
   if (static_cast<int64_t>(full_blocks_.size()) < num_blocks) full_blocks_.resize(num_blocks);
   const bool hinged = hinge_.beta > 0.0 && n > 1;
   if (hinged) {  // wrong actions: a permutation of the batch's actions, drawn before the blocks split
@@ -69,13 +78,14 @@ double BasicRegressionObjective<Scalar>::Evaluate(const std::vector<int64_t>& ba
   std::vector<Block*>& blocks = batch_blocks_;
   blocks.resize(num_blocks);
   for (int64_t b = 0; b < num_blocks; ++b) {
-    blocks[b] = &BlockFor(std::min<int64_t>(block_columns_, n - b * block_columns_), b);
+    blocks[b] = &BlockFor(std::min<int64_t>(block_columns_, share_count - b * block_columns_), b);
   }
   const Scalar per_sample = Scalar(1) / static_cast<Scalar>(train_.targets.rows());
   const Scalar scale = Scalar(2) * per_sample / static_cast<Scalar>(n);  // d mean_i e_i / d output
   const Scalar beta = static_cast<Scalar>(hinge_.beta), margin = static_cast<Scalar>(hinge_.margin);
   tbb::parallel_for(int64_t{0}, num_blocks, [&](int64_t b) {
-    const int64_t first = b * block_columns_, cols = std::min<int64_t>(block_columns_, n - first);
+    const int64_t first = share_first + b * block_columns_;
+    const int64_t cols = std::min<int64_t>(block_columns_, share_first + share_count - first);
     Block& block = *blocks[b];
     Matrix& x = mlp_->BatchInput(cols, &block.ws);
     block.targets.resize(train_.targets.rows(), cols);

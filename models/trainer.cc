@@ -44,7 +44,8 @@ nlohmann::json TrainOptions::ToJson() const {
           {"patience", patience},
           {"seed", seed},
           {"precision", ToString(precision)},
-          {"block_columns", block_columns}};
+          {"block_columns", block_columns},
+          {"ranks", ranks != nullptr ? ranks->size() : 1}};
 }
 
 nlohmann::json TrainSummary::ToJson() const {
@@ -101,6 +102,29 @@ void BasicAdamState<Scalar>::Step(const TrainOptions& options, double learning_r
 template class BasicAdamState<float>;
 template class BasicAdamState<double>;
 
+namespace {
+
+// This rank's share of the minibatch, then the shares' sum over the ranks: gradients and
+// loss travel in one allreduce.
+template <typename Scalar>
+double EvaluateOverRanks(const JobRanks& ranks, BasicObjective<Scalar>& objective, const std::vector<int64_t>& batch,
+                         std::vector<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* gradients, std::vector<Scalar>* reduced) {
+  const RankShare share = ShareOf(static_cast<int64_t>(batch.size()), ranks.rank(), ranks.size());
+  const double loss = share.count > 0 ? objective.EvaluateShare(batch, share.first, share.count, gradients) : 0.0;
+  reduced->clear();
+  for (const auto& g : *gradients) reduced->insert(reduced->end(), g.data(), g.data() + g.size());
+  reduced->push_back(static_cast<Scalar>(loss));
+  ranks.SumInPlace(std::span<Scalar>(*reduced));
+  size_t offset = 0;
+  for (auto& g : *gradients) {
+    std::copy_n(reduced->data() + offset, g.size(), g.data());
+    offset += g.size();
+  }
+  return static_cast<double>(reduced->back());
+}
+
+}  // namespace
+
 template <typename Scalar>
 TrainSummary MinimizeWithAdam(const std::vector<BasicParameterBlock<Scalar>>& blocks, int64_t num_samples,
                               BasicObjective<Scalar>& objective, const TrainOptions& options) {
@@ -128,6 +152,8 @@ TrainSummary MinimizeWithAdam(const std::vector<BasicParameterBlock<Scalar>>& bl
   std::iota(order.begin(), order.end(), 0);
   std::vector<int64_t> batch;
   batch.reserve(options.batch_size);
+  const JobRanks& ranks = options.ranks != nullptr ? *options.ranks : SingleProcessRanks();
+  std::vector<Scalar> reduced;
   TrainSummary summary;
   summary.best_validation_loss = std::numeric_limits<double>::quiet_NaN();
   int64_t step = 0;
@@ -142,7 +168,8 @@ TrainSummary MinimizeWithAdam(const std::vector<BasicParameterBlock<Scalar>>& bl
       const int64_t last = std::min<int64_t>(first + options.batch_size, num_samples);
       batch.assign(order.begin() + first, order.begin() + last);
       for (auto& g : gradients) g.setZero();
-      const double loss = objective.Evaluate(batch, &gradients);
+      const double loss = ranks.size() > 1 ? EvaluateOverRanks(ranks, objective, batch, &gradients, &reduced)
+                                           : objective.Evaluate(batch, &gradients);
       if (!std::isfinite(loss)) {
         hpn::internal::ThrowDomainError(kFunction, "the training loss became " +
                                                        hpn::internal::FormatValue(loss) +

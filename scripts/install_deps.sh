@@ -24,6 +24,7 @@ PACKAGES=(
   cmake g++ make pkg-config
   libeigen3-dev libceres-dev coinor-libipopt-dev libsundials-dev
   libboost-program-options-dev libboost-math-dev
+  libboost-mpi-dev openmpi-bin libopenmpi-dev  # hpn-mpi (HPN_MPI), the tool on MPI ranks
   liblemon-dev libhdf5-dev nlohmann-json3-dev libtbb-dev
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev  # the stack world; MuJoCo's CMake config needs GL and qhull headers
   libosmesa6-dev libpng-dev  # rendered observations (MuJoCo offscreen through OSMesa) and their PNG figures

@@ -7,6 +7,7 @@ add_library(hpn
   error.cc
   hdf5_dataset_io.cc
   hdf5_observations.cc
+  job_ranks.cc
   metadata_json.cc
   png_image.cc
   progress.cc

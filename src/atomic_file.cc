@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "hpn/error.h"
+#include "hpn/job_ranks.h"
 
 namespace hpn {
 
@@ -117,12 +118,14 @@ void AtomicFile::Commit() {
 
 void WriteFileAtomically(const std::filesystem::path& target,
                          const std::function<void(const std::filesystem::path&)>& write) {
+  if (!IsRootRank()) return;  // one job, one copy of each output: rank 0's
   AtomicFile file(target);
   write(file.temp_path());
   file.Commit();
 }
 
 void WriteTextFileAtomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write) {
+  if (!IsRootRank()) return;
   if (IsStandardOutput(target)) {
     const std::streamsize precision = std::cout.precision(17);
     write(std::cout);

@@ -135,7 +135,7 @@ nlohmann::json RunHingeSweep(const AdaptationStudyOptions& options, const std::v
     const models::DynamicsModel f = models::FitDynamicsModel(others, options.world.f_spec, training).model;
     const double ratio = inference::ShuffleRatio(f, test, options.world_seed).ratio;
     models::AdaptationOptions adaptation = options.adaptation;
-    const nlohmann::json a = RepeatOverSeeds(options.seeds, SeedScope::kTraining, [&](uint64_t seed) {
+    const nlohmann::json a = RepeatOverSeeds(options.seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
       adaptation.train.seed = seed;
       adaptation.regime = models::AdaptationRegime::kFreeze;
       const double freeze = AdaptOneSeed(f, w.data, held_out, shots, adaptation, false).heldout_mse;

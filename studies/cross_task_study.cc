@@ -209,7 +209,7 @@ nlohmann::json OverSeeds(const std::function<const Dataset&(uint64_t)>& data_of,
                          const std::vector<uint64_t>& seeds, SeedScope scope, const StudyContext& context) {
   CheckSeeds(seeds);
   int64_t finished = 0;
-  nlohmann::json report = RepeatOverSeeds(seeds, scope, [&](uint64_t seed) {
+  nlohmann::json report = RepeatOverSeeds(seeds, scope, context.ranks, [&](uint64_t seed) {
     options.seed = seed;
     const Dataset& data = data_of(seed);
     const int64_t tasks = options.tasks.empty() ? data.metadata.num_tasks() : static_cast<int64_t>(options.tasks.size());

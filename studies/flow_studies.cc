@@ -17,7 +17,7 @@ FlowToyStudy FlowToyOverSeeds(inference::FlowToyOptions options, const std::vect
                               const StudyContext& context) {
   FlowToyStudy out;
   options.training.progress = Iterations(context, "flow toy");
-  out.report = RepeatOverSeeds(seeds, SeedScope::kTraining, [&](uint64_t seed) {
+  out.report = RepeatOverSeeds(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
     options.training.seed = seed;
     inference::FlowToyResult result = inference::RunFlowToy(options);
     nlohmann::json record = result.ToJson();
@@ -34,7 +34,7 @@ FlowToyStudy FlowToyOverSeeds(inference::FlowToyOptions options, const std::vect
 nlohmann::json FlowPhysicsOverSeeds(const Dataset& data, models::PhysicsFlowOptions options, double test_fraction,
                                     const std::vector<uint64_t>& seeds, const StudyContext& context) {
   options.training.progress = Iterations(context, "train physics flow");
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kTraining, [&](uint64_t seed) {
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
     const DatasetSplit split = Split(data, SplitAxis::kEpisode, test_fraction, seed);
     options.training.seed = seed;
     const models::FlowModel flow = models::FitPhysicsFlow(split.train.Flatten(), options);
@@ -65,7 +65,7 @@ nlohmann::json FlowAdaptationOverSeeds(const Dataset& data, int operator_id, con
   physics.training.progress = Iterations(context, "train physics flow");
   const std::vector<models::AdaptationRegime> regimes = {models::AdaptationRegime::kFreeze,
                                                          models::AdaptationRegime::kScratch};
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kTraining, [&](uint64_t seed) {
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
     physics.training.seed = seed;
     const models::FlowModel flow = models::FitPhysicsFlow(others, physics);
     nlohmann::json record;

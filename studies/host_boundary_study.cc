@@ -126,7 +126,7 @@ nlohmann::json RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, con
   options.Validate();
   const std::vector<std::string> controllers = {"clone", "freeze_g", "planner"};
   const int64_t total = static_cast<int64_t>(controllers.size() * 2);
-  nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
+  nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
     const StackStudyWorld w = MakeStackStudyWorld(options.stack, seed, -1, context);
     const models::DynamicsModel scrambled = ScrambledDynamics(w.f, DeriveSeed(seed, 21));
     const TransitionTable demos =

@@ -219,7 +219,7 @@ nlohmann::json MatchedStatesOverWorlds(const StudyWorldOptions& world, const Mat
                                        const std::vector<uint64_t>& seeds, const StudyContext& context) {
   CheckSeeds(seeds);
   int64_t done = 0;
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kPipeline, [&](uint64_t seed) {
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
     MatchedStateOptions run = options;
     run.seed = seed;
     nlohmann::json record = MatchedStates(MakeStudyWorld(world, seed, {.f = false}).data, run);

@@ -9,7 +9,7 @@ InterventionsStudy InterventionsOverSeeds(inference::DynamicsView dynamics, cons
                                           inference::InterventionOptions options, const std::vector<uint64_t>& seeds,
                                           const StudyContext& context) {
   InterventionsStudy out;
-  out.report = RepeatOverSeeds(seeds, SeedScope::kDraws, [&](uint64_t seed) {
+  out.report = RepeatOverSeeds(seeds, SeedScope::kDraws, context.ranks, [&](uint64_t seed) {
     options.seed = seed;
     inference::InterventionReport r = inference::RunInterventions(dynamics, data, options);
     nlohmann::json record = r.ToJson();
@@ -35,7 +35,7 @@ nlohmann::json PredictiveSpreadOverSeeds(inference::DynamicsView dynamics, const
 nlohmann::json MultistepOverSeeds(inference::DynamicsView dynamics, const Dataset& data,
                                   inference::MultistepOptions options, const std::vector<uint64_t>& seeds,
                                   const StudyContext& context) {
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kDraws, [&](uint64_t seed) {
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kDraws, context.ranks, [&](uint64_t seed) {
     options.seed = seed;
     return inference::MultistepRatios(dynamics, data, options).ToJson();
   });
@@ -50,7 +50,7 @@ nlohmann::json LouoOverSeeds(const Dataset& data, models::LouoOptions options, c
                                                   : static_cast<int>(options.operators.size());
   const int64_t total = 3 * static_cast<int64_t>(operators) * static_cast<int64_t>(seeds.size());
   int64_t finished = 0;
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kTraining, [&](uint64_t seed) {
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
     options.seed = seed;
     options.progress = [&](int done, int) { context.Progress("louo", finished + done, total); };
     nlohmann::json record = models::LeaveOneUserOut(data, options).ToJson();
@@ -66,7 +66,7 @@ nlohmann::json LouoOverSeeds(const Dataset& data, models::LouoOptions options, c
 
 nlohmann::json FingerprintOverSeeds(inference::HabitsView pooled, const Dataset& data,
                                     const std::vector<uint64_t>& seeds, const StudyContext& context) {
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kDraws, [&](uint64_t seed) {
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kDraws, context.ranks, [&](uint64_t seed) {
     return inference::OperatorFingerprint(pooled, data, seed).ToJson();
   });
   StampReport(report, "fingerprint", context.command,

@@ -42,12 +42,51 @@ void MarkSeeded(nlohmann::json& report, const std::vector<uint64_t>& seeds, Seed
 
 nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope,
                                const std::function<nlohmann::json(uint64_t)>& run) {
+  return RepeatOverSeeds(seeds, scope, nullptr, run);
+}
+
+namespace {
+
+// Whether a spread sweep's run is under way: collectives come from one thread
+// (hpn/job_ranks.h), so one flag for the process is enough.
+bool inside_spread_sweep = false;
+
+class SpreadScope {
+ public:
+  explicit SpreadScope(bool spread) : was_(inside_spread_sweep) { inside_spread_sweep = was_ || spread; }
+  ~SpreadScope() { inside_spread_sweep = was_; }
+  SpreadScope(const SpreadScope&) = delete;
+  SpreadScope& operator=(const SpreadScope&) = delete;
+
+ private:
+  bool was_;
+};
+
+}  // namespace
+
+nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope, const JobRanks* ranks,
+                               const std::function<nlohmann::json(uint64_t)>& run) {
   CheckSeeds(seeds);
-  std::vector<nlohmann::json> per_seed;
-  for (uint64_t seed : seeds) {
-    nlohmann::json record = run(seed);
-    record["seed"] = seed;
-    per_seed.push_back(std::move(record));
+  const bool spread = ranks != nullptr && ranks->size() > 1 && !inside_spread_sweep;
+  const int rank = spread ? ranks->rank() : 0, size = spread ? ranks->size() : 1;
+  std::vector<nlohmann::json> per_seed(seeds.size());
+  {
+    const SpreadScope scope_of_runs(spread);
+    for (size_t i = rank; i < seeds.size(); i += size) {
+      per_seed[i] = run(seeds[i]);
+      per_seed[i]["seed"] = seeds[i];
+    }
+  }
+  if (spread) {
+    // Every rank's records (CBOR: doubles bit-exact) into every rank's table.
+    nlohmann::json mine = nlohmann::json::array();
+    for (size_t i = rank; i < seeds.size(); i += size) mine.push_back(per_seed[i]);
+    const std::vector<uint8_t> packed = nlohmann::json::to_cbor(mine);
+    const std::vector<std::string> all = ranks->AllGather(std::string(packed.begin(), packed.end()));
+    for (int r = 0; r < size; ++r) {
+      const nlohmann::json theirs = nlohmann::json::from_cbor(all[r]);
+      for (size_t i = r, k = 0; i < seeds.size(); i += size, ++k) per_seed[i] = theirs[k];
+    }
   }
   return SeededReport(per_seed, seeds, scope);
 }

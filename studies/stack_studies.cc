@@ -130,7 +130,7 @@ nlohmann::json StackKernelStudyOptions::ToJson() const {
 nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const StudyContext& context) {
   options.Validate();
   const int held_out = options.held_out_operator < 0 ? options.stack.world.num_operators - 1 : options.held_out_operator;
-  nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
+  nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
     nlohmann::json run;
     // (a), (b): f of every operator's train episodes, on the test episodes.
     const StackStudyWorld all = MakeStackStudyWorld(options.stack, seed, -1, context);
@@ -244,7 +244,7 @@ nlohmann::json StackClosedLoopStudyOptions::ToJson() const {
 nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& options, const StudyContext& context) {
   options.Validate();
   const int64_t total = static_cast<int64_t>(options.corrupt_ax2.size() * options.regimes.size() + 1);
-  nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
+  nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
     const StackStudyWorld w = MakeStackStudyWorld(options.stack, seed, -1, context);
     const Dataset demos = models::GenerateStackEpisodes(w.world, options.demonstrations, kStackDemonstrationIds);
     const TransitionTable clean = demos.Flatten();

@@ -33,7 +33,7 @@ endfunction()
 # time). Each suite stays its own file; ctest still runs every test on its own. Some
 # suites use a dependency's headers directly (Ceres, oneTBB, Boost, HDF5).
 set(HPN_UNIT_SUITES
-    adaptation atomic_file candidates csv_dataset_io cvode_integrator dataset
+    adaptation atomic_file candidates job_ranks csv_dataset_io cvode_integrator dataset
     flow_adaptation flow_matching folded_network habit_densities habit_model linear_assignment state_density model_io
     operator_assignment optimal_transport outcomes physics_flow posterior posterior_metrics predictive_spread progress readouts
     report rng split statistics studies threads trainer user_model
@@ -99,4 +99,13 @@ if(HPN_NOTEBOOKS)
     HPN_DEBIAN_PYTHON="${HPN_DEBIAN_PYTHON}")
   add_dependencies(notebooks_test ${HPN_NOTEBOOKS})
   hpn_reuse_precompiled_headers(notebooks_test cli_test)
+endif()
+
+# hpn-mpi under mpiexec (a test program that never initialises MPI itself).
+if(HPN_MPI)
+  hpn_test(mpi_cli LABELS mpi)
+  add_dependencies(mpi_cli_test hpn_tool hpn_mpi_tool)
+  target_compile_definitions(mpi_cli_test PRIVATE HPN_MPI_TOOL_PATH="$<TARGET_FILE:hpn_mpi_tool>"
+    HPN_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  hpn_reuse_precompiled_headers(mpi_cli_test cli_test)
 endif()

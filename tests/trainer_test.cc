@@ -201,6 +201,39 @@ TEST(RegressionObjective, BlocksAndFloat32ChangeOnlyRounding) {
   EXPECT_LT((in_float - whole).cwiseAbs().maxCoeff(), 1e-5 * whole.cwiseAbs().maxCoeff());
 }
 
+// Ranks' shares of a minibatch sum to the whole batch's loss and gradient, hinge and all:
+// the wrong actions are drawn over the whole batch on every rank.
+TEST(RegressionObjective, SharesOfABatchSumToTheBatch) {
+  std::mt19937_64 rng(5);
+  RegressionNetwork net({{5, 16, 3}, Activation::kTanh}, 3, rng);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(5, 41);
+  const Eigen::MatrixXd y = Eigen::MatrixXd::Random(3, 41);
+  net.FitNormalizers(x, y, 5);
+  Mlp<double> mlp = net.mlp();
+  const auto objective = [&] {
+    return BasicRegressionObjective<double>(&mlp, StandardizedSamples<double>::From(net, x, y), {},
+                                            WrongActionHinge{0.5, 5.0, 3, 2}, 11, 7);
+  };
+  std::vector<int64_t> batch(x.cols());
+  std::iota(batch.begin(), batch.end(), 0);
+  std::vector<Eigen::VectorXd> whole = {Eigen::VectorXd::Zero(mlp.num_parameters())};
+  BasicRegressionObjective<double> one = objective();
+  const double whole_loss = one.Evaluate(batch, &whole);
+  for (int size : {2, 3, 5}) {
+    double loss = 0.0;
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(mlp.num_parameters());
+    for (int rank = 0; rank < size; ++rank) {
+      BasicRegressionObjective<double> mine = objective();  // each rank's own, same seed
+      std::vector<Eigen::VectorXd> g = {Eigen::VectorXd::Zero(mlp.num_parameters())};
+      const RankShare share = ShareOf(static_cast<int64_t>(batch.size()), rank, size);
+      loss += mine.EvaluateShare(batch, share.first, share.count, &g);
+      sum += g[0];
+    }
+    EXPECT_NEAR(loss, whole_loss, 1e-13 * whole_loss) << size;
+    EXPECT_LT((sum - whole[0]).cwiseAbs().maxCoeff(), 1e-13 * whole[0].cwiseAbs().maxCoeff()) << size;
+  }
+}
+
 // Both precisions fit the linear system to float32's resolution.
 TEST(Trainer, Float32AndFloat64FitTheSameLinearSystem) {
   Eigen::MatrixXd a_mat = Eigen::MatrixXd::Identity(3, 3) * 0.9, b_mat = Eigen::MatrixXd::Ones(3, 2) * 0.3;

@@ -25,6 +25,7 @@ add_library(hpn_cli STATIC
   pixel_model_commands.cc
   score_command.cc
   scoring_summary.cc
+  tool_main.cc
   train_command.cc
 )
 set_target_properties(hpn_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)

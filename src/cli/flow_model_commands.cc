@@ -6,6 +6,7 @@
 #include "flow_commands.h"
 #include "flow_flags.h"
 #include "points_csv.h"
+#include "hpn/job_ranks.h"
 #include "hpn/dataset_io.h"
 #include "hpn/error.h"
 #include "hpn/inference/flow_sampling.h"
@@ -81,6 +82,7 @@ int RunFlowTrain(const Args& args) {
     config = physics.ToJson();
     config["data"] = data_path;
   }
+  training.ranks = &CurrentRanks();  // under hpn-mpi: rank 0 plans, every rank steps on its share
   config["training"] = training.ToJson();
   config["hpn_version"] = HPN_VERSION_STRING;
   ProgressBar bar("flow train", training.iterations, !quiet);

@@ -58,7 +58,7 @@ int RunIntervene(const Args& args) {
   });
   const auto [data, f] = readout.Load(flags);
   studies::InterventionsStudy study =
-      studies::InterventionsOverSeeds(f, data.Flatten(), interventions, seeds, {"intervene", nullptr});
+      studies::InterventionsOverSeeds(f, data.Flatten(), interventions, seeds, {"intervene", nullptr, &CurrentRanks()});
   nlohmann::json& report = study.report;
   report["config"]["data"] = readout.data_path;
   report["config"]["dynamics"] = readout.dynamics_path;
@@ -100,7 +100,7 @@ int RunMultistep(const Args& args) {
   flags.Check([&] { hpn::internal::CheckPositive("multistep", "max_windows", multistep.max_windows); });
   const auto [data, f] = readout.Load(flags);
   nlohmann::json report = flags.Check([&] {
-    return studies::MultistepOverSeeds(f, data, multistep, seeds, {"multistep", nullptr});
+    return studies::MultistepOverSeeds(f, data, multistep, seeds, {"multistep", nullptr, &CurrentRanks()});
   });
   report["config"]["data"] = readout.data_path;
   report["config"]["dynamics"] = readout.dynamics_path;

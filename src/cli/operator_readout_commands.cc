@@ -115,7 +115,7 @@ int RunFingerprint(const Args& args) {
   const models::HabitModel pooled = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPooled);
   CheckFits(flags, pooled, "habits", data, "data");
   nlohmann::json report =
-      flags.Check([&] { return studies::FingerprintOverSeeds(pooled, data, seeds, {"fingerprint", nullptr}); });
+      flags.Check([&] { return studies::FingerprintOverSeeds(pooled, data, seeds, {"fingerprint", nullptr, &CurrentRanks()}); });
   report["config"]["data"] = data_path;
   report["config"]["habits"] = habits_path;
   WriteJsonReport(report, out);

@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "flags.h"
 #include "hpn/inference/flow_sampling.h"
+#include "hpn/job_ranks.h"
 #include "hpn/report.h"
 #include "hpn/studies/reverse_scoring_study.h"
 #include "model_flags.h"
@@ -81,6 +82,7 @@ int RunScore(const Args& args) {
     scoring.physics = inference::MakeFlowPhysicsLikelihood(*flow, density);
   }
 
+  scoring.ranks = &CurrentRanks();  // under hpn-mpi the trial chunks split over the ranks
   studies::ProgressBars bars(!quiet);
   std::optional<inference::HabitsView> pooled_view;
   if (pooled) pooled_view = *pooled;

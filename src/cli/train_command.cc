@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "flags.h"
 #include "hpn/internal/check.h"
+#include "hpn/job_ranks.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
 #include "hpn/progress.h"
@@ -53,6 +54,7 @@ int TrainDynamics(const Args& args) {
     }
     data = Filter(data, [exclude](const Episode& e) { return e.operator_id != exclude; });
   }
+  training.train.ranks = &CurrentRanks();  // under hpn-mpi each rank takes a share of every minibatch
   ProgressBar bar("train f", training.train.epochs, !quiet);
   training.train.progress = EpochProgress(&bar);
   const models::DynamicsFit fit = models::FitDynamicsModel(data, spec, training);
@@ -127,6 +129,7 @@ int TrainHabit(const Args& args) {
 
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   const int runs = spec.pooled ? 1 : data.metadata.num_operators();
+  training.train.ranks = &CurrentRanks();
   ProgressBar bar("train g", static_cast<int64_t>(runs) * training.ProgressSteps(spec), !quiet);
   training.train.progress = models::ProgressOverNetworks(&bar, runs);
   const models::HabitFit fit = models::FitHabitModel(data, spec, training);

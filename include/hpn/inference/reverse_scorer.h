@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
+#include "hpn/job_ranks.h"
 #include "hpn/inference/candidate_scorer.h"
 #include "hpn/inference/candidates.h"
 #include "hpn/inference/model_concepts.h"
@@ -51,7 +52,13 @@ struct ReverseScoringOptions {
   // choice's log joint, and the map generator maximises it too; uniform otherwise.
   const models::StateDensity* state_prior = nullptr;
   uint64_t seed = 0;
-  std::function<void(int64_t done, int64_t total)> progress;  // called under a lock
+  // MPI ranks to split the trial chunks over (hpn-mpi's score command sets it): rank r
+  // scores the chunks c with c % size == r, and every rank receives all the records, in
+  // chunk order, so the result does not depend on the number of ranks. Null: this
+  // process alone. Every rank must call with the same inputs, from the thread that
+  // installed the ranks.
+  const JobRanks* ranks = nullptr;
+  std::function<void(int64_t done, int64_t total)> progress;  // called under a lock; this rank's trials
 
   void Validate() const;
   nlohmann::json ToJson() const;

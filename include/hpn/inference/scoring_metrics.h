@@ -30,6 +30,7 @@
 
 namespace hpn::inference {
 
+// A new field must join the list in reverse_scorer.cc that carries records between MPI ranks.
 struct TrialRecord {
   int64_t trial = 0;
   int64_t transition = 0;      // column of the test table

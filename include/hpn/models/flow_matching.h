@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/internal/enum_names.h"
+#include "hpn/job_ranks.h"
 #include "hpn/models/optimal_transport.h"
 #include "hpn/models/velocity_field.h"
 
@@ -53,6 +54,11 @@ struct FlowMatchingOptions {
   // Called every progress_every iterations with (iteration, iterations, mean loss since last call).
   int progress_every = 200;
   std::function<void(int, int, double)> progress;
+  // Data-parallel over MPI ranks (hpn-mpi's flow train sets it): rank 0 draws and plans
+  // each minibatch and broadcasts its pairs, so the pairing does not depend on the number
+  // of ranks; each rank steps on its share of the columns and the gradients are summed
+  // by an allreduce. Null: this process alone. Rank 0's checkpoints are the ones written.
+  const JobRanks* ranks = nullptr;
 
   void Validate() const;
   nlohmann::json ToJson() const;

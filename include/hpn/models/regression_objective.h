@@ -58,6 +58,8 @@ class BasicRegressionObjective : public BasicObjective<Scalar> {
   ~BasicRegressionObjective() override;
 
   double Evaluate(const std::vector<int64_t>& batch, std::vector<Vector>* gradients) override;
+  double EvaluateShare(const std::vector<int64_t>& batch, int64_t first, int64_t count,
+                       std::vector<Vector>* gradients) override;
   double ValidationLoss() override;
 
  private:

@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/internal/enum_names.h"
+#include "hpn/job_ranks.h"
 
 namespace hpn::models {
 
@@ -72,6 +73,13 @@ struct TrainOptions {
   // are summed in block order. Results depend on it only through rounding (the order of
   // a sum), never on the thread count.
   int block_columns = 128;
+  // Data-parallel training over MPI ranks (hpn-mpi's train commands set it): each rank
+  // evaluates its share of every minibatch (ShareOf) and the shares' losses and gradients
+  // are summed over the ranks before the Adam step, so every rank holds the same
+  // parameters, those of one process up to the order of the sums. Null: this process
+  // alone. Every rank must call with the same data and options, from the thread that
+  // installed the ranks (habit sets then train their networks one after another).
+  const JobRanks* ranks = nullptr;
   std::function<void(const TrainProgress&)> progress;  // called after every epoch
 
   void Validate() const;
@@ -120,10 +128,26 @@ class BasicObjective {
   // Mean loss over the training samples `batch` (indices into [0, num_samples)); adds
   // d loss / d block to gradients[b] (pre-sized, zeroed by the caller).
   virtual double Evaluate(const std::vector<int64_t>& batch, std::vector<Vector>* gradients) = 0;
+  // One rank's share batch[first, first + count) of that: its part of the batch's mean
+  // loss, and of the gradients, so that the shares sum to Evaluate(batch). The default
+  // evaluates the share as a batch of its own, weighted by count / batch.size();
+  // objectives whose samples interact (the hinge's wrong actions) override it.
+  virtual double EvaluateShare(const std::vector<int64_t>& batch, int64_t first, int64_t count,
+                               std::vector<Vector>* gradients);
   // Loss on the validation set at the current parameters; NaN if there is none.
   virtual double ValidationLoss() = 0;
 };
 using Objective = BasicObjective<double>;
+
+template <typename Scalar>
+double BasicObjective<Scalar>::EvaluateShare(const std::vector<int64_t>& batch, int64_t first, int64_t count,
+                                             std::vector<Vector>* gradients) {
+  const std::vector<int64_t> share(batch.begin() + first, batch.begin() + first + count);
+  const double weight = static_cast<double>(count) / static_cast<double>(batch.size());
+  const double loss = Evaluate(share, gradients);  // the gradients were zero before it
+  for (Vector& g : *gradients) g *= static_cast<Scalar>(weight);
+  return loss * weight;
+}
 
 // Minimises `objective` over the non-constant blocks. With a validation set, the
 // parameters end at the epoch of the best validation loss. Throws std::invalid_argument

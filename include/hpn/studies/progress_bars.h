@@ -21,8 +21,10 @@ class ProgressBars {
   explicit ProgressBars(bool enabled) : enabled_(enabled) {}
 
   // A context for `command` whose progress draws these bars; it must not outlive them.
+  // Its seeded runs spread over the job's ranks (one process unless under hpn-mpi).
   StudyContext Context(std::string command) {
-    return {std::move(command), [this](std::string_view task, int64_t done, int64_t total) { Update(task, done, total); }};
+    return {std::move(command), [this](std::string_view task, int64_t done, int64_t total) { Update(task, done, total); },
+            &CurrentRanks()};
   }
 
   void Update(std::string_view task, int64_t done, int64_t total) {

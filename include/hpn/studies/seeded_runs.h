@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/internal/enum_names.h"
+#include "hpn/job_ranks.h"
 
 namespace hpn::studies {
 
@@ -47,6 +48,13 @@ void MarkSeeded(nlohmann::json& report, const std::vector<uint64_t>& seeds, Seed
 
 // run(seed) for every seed in order, each record stamped with its "seed", then SeededReport.
 nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope,
+                               const std::function<nlohmann::json(uint64_t)>& run);
+
+// The same, the seeded runs spread over `ranks` (StudyContext::ranks; null or one rank:
+// as above): rank r runs the seeds at positions i with i % size == r, and every rank
+// receives every record, in seed order, so the report is one process's, byte for byte.
+// A sweep inside a run that is already spread runs whole on its rank.
+nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope, const JobRanks* ranks,
                                const std::function<nlohmann::json(uint64_t)>& run);
 
 // Adds "hpn_format" ("hpn.report.<kind>"), "format_version", "command" (the command or
