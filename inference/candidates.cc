@@ -114,11 +114,11 @@ CandidateSampler::CandidateSampler(const TransitionTable& pool, DynamicsView dyn
   }
   // One step of motion per dimension: the unit of the ambiguity radius and of the
   // neighbours' distance.
-  const Eigen::MatrixXd steps = (pool.next_states - pool.states).cwiseAbs();
-  motion_.resize(steps.rows());
-  for (Eigen::Index d = 0; d < steps.rows(); ++d) {
-    std::vector<double> v(steps.cols());
-    Eigen::Map<Eigen::VectorXd>(v.data(), steps.cols()) = steps.row(d).transpose();
+  // One dimension at a time: a pool-sized temporary per dimension, not per state.
+  motion_.resize(pool.states.rows());
+  std::vector<double> v(pool.size());
+  for (Eigen::Index d = 0; d < pool.states.rows(); ++d) {
+    Eigen::Map<Eigen::VectorXd>(v.data(), pool.size()) = (pool.next_states.row(d) - pool.states.row(d)).cwiseAbs().transpose();
     motion_[d] = Median(v);
   }
   radius_ = options_.ambiguity_scale * motion_;

@@ -102,20 +102,33 @@ void CheckModels(DynamicsView dynamics, HabitsView habits, const std::optional<H
 
 ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled,
                                   const Dataset& test, const ReverseScoringOptions& options) {
-  return std::move(ScoreReverseAtLambdas(dynamics, habits, pooled, test, options, {options.lambda}).front());
+  return ScoreReverse(dynamics, habits, pooled, test.Flatten(), test.metadata, options);
+}
+
+ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled,
+                                  const TransitionTable& test, const DatasetMetadata& metadata,
+                                  const ReverseScoringOptions& options) {
+  return std::move(ScoreReverseAtLambdas(dynamics, habits, pooled, test, metadata, options, {options.lambda}).front());
 }
 
 std::vector<ReverseScoringResult> ScoreReverseAtLambdas(DynamicsView dynamics, HabitsView habits,
                                                         std::optional<HabitsView> pooled, const Dataset& test,
                                                         const ReverseScoringOptions& options,
                                                         const std::vector<double>& lambdas) {
+  return ScoreReverseAtLambdas(dynamics, habits, pooled, test.Flatten(), test.metadata, options, lambdas);
+}
+
+std::vector<ReverseScoringResult> ScoreReverseAtLambdas(DynamicsView dynamics, HabitsView habits,
+                                                        std::optional<HabitsView> pooled, const TransitionTable& table,
+                                                        const DatasetMetadata& metadata,
+                                                        const ReverseScoringOptions& options,
+                                                        const std::vector<double>& lambdas) {
   options.Validate();
   if (lambdas.empty()) hpn::internal::ThrowInvalidArgument("ScoreReverseAtLambdas", "lambdas", "is empty.");
   for (double lambda : lambdas) hpn::internal::CheckNonNegative("ScoreReverseAtLambdas", "lambdas", lambda);
   const size_t num_lambdas = lambdas.size();
-  CheckModels(dynamics, habits, pooled, test.metadata);
-  const TransitionTable table = test.Flatten();
-  const CandidateSampler sampler(table, dynamics, pooled, ActionGuess::FromMetadata(test.metadata), options.candidates,
+  CheckModels(dynamics, habits, pooled, metadata);
+  const CandidateSampler sampler(table, dynamics, pooled, ActionGuess::FromMetadata(metadata), options.candidates,
                                  options.state_prior);
   const CandidateScorer scorer(dynamics, habits, pooled, options.precision, options.physics, options.state_prior);
   const FeasibleSet& feasible = sampler.feasible_set();
@@ -268,22 +281,31 @@ DrawnTrials DrawTrials(const CandidateSampler& sampler, int64_t num_transitions,
 }
 
 double PhysicsCalibration(DynamicsView dynamics, const TransitionTable& table, const FeasibleSet& feasible) {
-  const Eigen::MatrixXd residuals = dynamics.PredictBatch(table.states, table.actions) - table.next_states;
-  const Eigen::VectorXd mahalanobis2 = dynamics.noise().Mahalanobis2Block(residuals);
+  // In column blocks: the temporaries stay small however large the table.
+  constexpr Eigen::Index kColumns = 4096;
   int64_t inside = 0;
-  for (Eigen::Index i = 0; i < mahalanobis2.size(); ++i) inside += feasible.Contains(mahalanobis2[i]);
-  return static_cast<double>(inside) / static_cast<double>(mahalanobis2.size());
+  for (Eigen::Index first = 0; first < table.size(); first += kColumns) {
+    const Eigen::Index n = std::min(kColumns, table.size() - first);
+    const Eigen::MatrixXd residuals = dynamics.PredictBatch(table.states.middleCols(first, n),
+                                                            table.actions.middleCols(first, n)) -
+                                      table.next_states.middleCols(first, n);
+    const Eigen::VectorXd mahalanobis2 = dynamics.noise().Mahalanobis2Block(residuals);
+    for (Eigen::Index i = 0; i < mahalanobis2.size(); ++i) inside += feasible.Contains(mahalanobis2[i]);
+  }
+  return static_cast<double>(inside) / static_cast<double>(table.size());
+}
+
+Eigen::RowVectorXd EpisodeLogLikelihood(HabitsView habits, const Episode& e) {
+  Eigen::RowVectorXd l(habits.num_operators());
+  for (int j = 0; j < habits.num_operators(); ++j) {
+    l[j] = habits.LogLikelihood(j, e.states, e.commands, e.actions).sum();  // the whole episode at once
+  }
+  return l;
 }
 
 Eigen::MatrixXd EpisodeLogLikelihoods(HabitsView habits, const Dataset& data) {
-  const int k = habits.num_operators();
-  Eigen::MatrixXd l(data.episodes.size(), k);
-  for (size_t i = 0; i < data.episodes.size(); ++i) {
-    const Episode& e = data.episodes[i];
-    for (int j = 0; j < k; ++j) {
-      l(i, j) = habits.LogLikelihood(j, e.states, e.commands, e.actions).sum();  // the whole episode at once
-    }
-  }
+  Eigen::MatrixXd l(data.episodes.size(), habits.num_operators());
+  for (size_t i = 0; i < data.episodes.size(); ++i) l.row(i) = EpisodeLogLikelihood(habits, data.episodes[i]);
   return l;
 }
 

@@ -4,6 +4,7 @@ add_library(hpn
   csv_dataset_io.cc
   dataset.cc
   dataset_io.cc
+  episode_stream.cc
   error.cc
   hdf5_dataset_io.cc
   hdf5_observations.cc

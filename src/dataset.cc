@@ -44,32 +44,55 @@ Transition Dataset::transition(int episode_index, int64_t t) const {
 }
 
 TransitionTable Dataset::Flatten() const {
-  const int64_t n = num_transitions();
-  TransitionTable table;
-  table.states.resize(metadata.state.size(), n);
-  table.actions.resize(metadata.action.size(), n);
-  table.next_states.resize(metadata.state.size(), n);
-  table.commands.resize(metadata.command.size(), n);
-  table.operator_ids.reserve(n);
-  table.task_ids.reserve(n);
-  table.episode_ids.reserve(n);
-  table.steps.reserve(n);
-  table.phases.reserve(n);
-  int64_t column = 0;
-  for (const Episode& e : episodes) {
-    const int64_t t = e.num_transitions();
-    table.states.middleCols(column, t) = e.states;
-    table.actions.middleCols(column, t) = e.actions;
-    table.next_states.middleCols(column, t) = e.next_states;
-    table.commands.middleCols(column, t) = e.commands;
-    table.operator_ids.insert(table.operator_ids.end(), t, e.operator_id);
-    table.task_ids.insert(table.task_ids.end(), t, e.task_id);
-    table.episode_ids.insert(table.episode_ids.end(), t, e.episode_id);
-    table.steps.insert(table.steps.end(), e.steps.begin(), e.steps.end());
-    table.phases.insert(table.phases.end(), e.phases.begin(), e.phases.end());
-    column += t;
+  TransitionTableBuilder builder(metadata, num_transitions());
+  for (const Episode& e : episodes) builder.Append(e);
+  return builder.Finish();
+}
+
+int64_t TransitionTable::Bytes() const {
+  const auto matrix = [](const Eigen::MatrixXd& m) { return static_cast<int64_t>(m.size() * sizeof(double)); };
+  return matrix(states) + matrix(actions) + matrix(next_states) + matrix(commands) +
+         static_cast<int64_t>(operator_ids.size() * sizeof(int) + task_ids.size() * sizeof(int) +
+                              episode_ids.size() * sizeof(int64_t) + steps.size() * sizeof(int64_t) +
+                              phases.size() * sizeof(int));
+}
+
+TransitionTableBuilder::TransitionTableBuilder(const DatasetMetadata& metadata, int64_t expected) {
+  Reserve(metadata.state.size(), metadata.action.size(), metadata.command.size(), std::max<int64_t>(expected, 0));
+}
+
+void TransitionTableBuilder::Reserve(int dz, int da, int du, int64_t columns) {
+  table_.states.conservativeResize(dz, columns);
+  table_.actions.conservativeResize(da, columns);
+  table_.next_states.conservativeResize(dz, columns);
+  table_.commands.conservativeResize(du, columns);
+  for (auto* ids : {&table_.operator_ids, &table_.task_ids, &table_.phases}) ids->reserve(columns);
+  for (auto* ids : {&table_.episode_ids, &table_.steps}) ids->reserve(columns);
+}
+
+void TransitionTableBuilder::Append(const Episode& e) {
+  const int64_t t = e.num_transitions();
+  if (size_ + t > table_.states.cols()) {  // more than expected: grow geometrically
+    Reserve(table_.states.rows(), table_.actions.rows(), table_.commands.rows(),
+            std::max(size_ + t, 2 * table_.states.cols()));
   }
-  return table;
+  table_.states.middleCols(size_, t) = e.states;
+  table_.actions.middleCols(size_, t) = e.actions;
+  table_.next_states.middleCols(size_, t) = e.next_states;
+  table_.commands.middleCols(size_, t) = e.commands;
+  table_.operator_ids.insert(table_.operator_ids.end(), t, e.operator_id);
+  table_.task_ids.insert(table_.task_ids.end(), t, e.task_id);
+  table_.episode_ids.insert(table_.episode_ids.end(), t, e.episode_id);
+  table_.steps.insert(table_.steps.end(), e.steps.begin(), e.steps.end());
+  table_.phases.insert(table_.phases.end(), e.phases.begin(), e.phases.end());
+  size_ += t;
+}
+
+TransitionTable TransitionTableBuilder::Finish() {
+  if (size_ != table_.states.cols()) {  // fewer than reserved
+    Reserve(table_.states.rows(), table_.actions.rows(), table_.commands.rows(), size_);
+  }
+  return std::move(table_);
 }
 
 TransitionTable TransitionTable::Select(const std::vector<int64_t>& columns) const {
@@ -235,8 +258,7 @@ void CheckMasks(const Dataset& dataset, const std::string& source) {
 
 }  // namespace
 
-void ValidateDataset(const Dataset& dataset, const std::string& source) {
-  const DatasetMetadata& m = dataset.metadata;
+void ValidateMetadata(const DatasetMetadata& m, const std::string& source) {
   if (m.format_version < 1 || m.format_version > kDatasetFormatVersion) {
     throw DatasetError(DatasetErrorKind::kWrongFormat, {source, "format_version"},
                        "format version " + std::to_string(m.format_version) +
@@ -260,53 +282,61 @@ void ValidateDataset(const Dataset& dataset, const std::string& source) {
     throw DatasetError(DatasetErrorKind::kNonFinite, {source, "dt"},
                        "dt is " + internal::FormatValue(m.dt) + ", but must be positive");
   }
+}
+
+EpisodeValidator::EpisodeValidator(const DatasetMetadata& metadata, std::string source)
+    : metadata_(metadata), source_(std::move(source)), waypoints_(internal::TaskWaypointCounts(metadata.world_config_json)) {}
+
+void EpisodeValidator::Check(const Episode& e) const {
+  const DatasetMetadata& m = metadata_;
+  const std::string& source = source_;
+  if (e.operator_id < 0 || e.operator_id >= m.num_operators()) {
+    throw DatasetError(DatasetErrorKind::kUnknownId,
+                       {source, "operator_id", e.episode_id, std::nullopt},
+                       "operator id " + std::to_string(e.operator_id) +
+                           " is not among the " + std::to_string(m.num_operators()) +
+                           " operators of the metadata");
+  }
+  if (e.task_id < 0 || e.task_id >= m.num_tasks()) {
+    throw DatasetError(DatasetErrorKind::kUnknownId,
+                       {source, "task_id", e.episode_id, std::nullopt},
+                       "task id " + std::to_string(e.task_id) + " is not among the " +
+                           std::to_string(m.num_tasks()) + " tasks of the metadata");
+  }
+  const int64_t t = e.num_transitions();
+  if (t == 0) {
+    throw DatasetError(DatasetErrorKind::kEmptyFile,
+                       {source, "states", e.episode_id, std::nullopt},
+                       "the episode has no transitions");
+  }
+  CheckField(e.states, m.state.size(), t, source, "states", e.episode_id);
+  CheckField(e.actions, m.action.size(), t, source, "actions", e.episode_id);
+  CheckField(e.next_states, m.state.size(), t, source, "next_states", e.episode_id);
+  CheckField(e.commands, m.command.size(), t, source, "commands", e.episode_id);
+  if (static_cast<int64_t>(e.steps.size()) != t) {
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch,
+                       {source, "steps", e.episode_id, std::nullopt},
+                       std::to_string(e.steps.size()) + " steps for " +
+                           std::to_string(t) + " transitions");
+  }
+  if (static_cast<int64_t>(e.phases.size()) != t) {
+    throw DatasetError(DatasetErrorKind::kDimensionMismatch,
+                       {source, "phases", e.episode_id, std::nullopt},
+                       std::to_string(e.phases.size()) + " phases for " +
+                           std::to_string(t) + " transitions");
+  }
+  CheckSteps(e, source);
+  CheckPhases(e, e.task_id < static_cast<int>(waypoints_.size()) ? waypoints_[e.task_id] : std::nullopt, source);
+}
+
+void ValidateDataset(const Dataset& dataset, const std::string& source) {
+  ValidateMetadata(dataset.metadata, source);
   if (dataset.episodes.empty()) {
     throw DatasetError(DatasetErrorKind::kEmptyFile, {source, "data"},
                        "the dataset has no episodes");
   }
-  const std::vector<std::optional<int>> waypoints =
-      internal::TaskWaypointCounts(m.world_config_json);
-  for (const Episode& e : dataset.episodes) {
-    if (e.operator_id < 0 || e.operator_id >= m.num_operators()) {
-      throw DatasetError(DatasetErrorKind::kUnknownId,
-                         {source, "operator_id", e.episode_id, std::nullopt},
-                         "operator id " + std::to_string(e.operator_id) +
-                             " is not among the " + std::to_string(m.num_operators()) +
-                             " operators of the metadata");
-    }
-    if (e.task_id < 0 || e.task_id >= m.num_tasks()) {
-      throw DatasetError(DatasetErrorKind::kUnknownId,
-                         {source, "task_id", e.episode_id, std::nullopt},
-                         "task id " + std::to_string(e.task_id) + " is not among the " +
-                             std::to_string(m.num_tasks()) + " tasks of the metadata");
-    }
-    const int64_t t = e.num_transitions();
-    if (t == 0) {
-      throw DatasetError(DatasetErrorKind::kEmptyFile,
-                         {source, "states", e.episode_id, std::nullopt},
-                         "the episode has no transitions");
-    }
-    CheckField(e.states, m.state.size(), t, source, "states", e.episode_id);
-    CheckField(e.actions, m.action.size(), t, source, "actions", e.episode_id);
-    CheckField(e.next_states, m.state.size(), t, source, "next_states", e.episode_id);
-    CheckField(e.commands, m.command.size(), t, source, "commands", e.episode_id);
-    if (static_cast<int64_t>(e.steps.size()) != t) {
-      throw DatasetError(DatasetErrorKind::kDimensionMismatch,
-                         {source, "steps", e.episode_id, std::nullopt},
-                         std::to_string(e.steps.size()) + " steps for " +
-                             std::to_string(t) + " transitions");
-    }
-    if (static_cast<int64_t>(e.phases.size()) != t) {
-      throw DatasetError(DatasetErrorKind::kDimensionMismatch,
-                         {source, "phases", e.episode_id, std::nullopt},
-                         std::to_string(e.phases.size()) + " phases for " +
-                             std::to_string(t) + " transitions");
-    }
-    CheckSteps(e, source);
-    CheckPhases(e, e.task_id < static_cast<int>(waypoints.size()) ? waypoints[e.task_id]
-                                                                  : std::nullopt,
-                source);
-  }
+  const EpisodeValidator validator(dataset.metadata, source);
+  for (const Episode& e : dataset.episodes) validator.Check(e);
   CheckMasks(dataset, source);
 }
 

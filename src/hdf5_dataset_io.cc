@@ -9,6 +9,8 @@
 #include "hpn/atomic_file.h"
 #include "hpn/dataset_io.h"
 #include "hpn/error.h"
+#include "hpn/episode_stream.h"
+#include "episode_streams.h"
 #include "hdf5_observations.h"
 #include "metadata_json.h"
 #include "robomimic_layout.h"
@@ -96,6 +98,37 @@ class Reader : public hdf5::FieldReader {
       file = Open(access);
     }
     H5::Group root = file.openGroup("/");
+    Dataset d;
+    d.metadata = ReadMetadata(root);
+    const DatasetMetadata& m = d.metadata;
+    H5::Group data = root.openGroup("data");
+    const int64_t num_episodes = NumEpisodes(data);
+    d.episodes.reserve(num_episodes);
+    std::map<std::string, int64_t> episode_of_demo;
+    for (int64_t i = 0; i < num_episodes; ++i) {
+      const std::string demo = "demo_" + std::to_string(i);
+      d.episodes.push_back(ReadEpisode(data, demo, m));
+      episode_of_demo[demo] = d.episodes.back().episode_id;
+    }
+    d.metadata.masks = ReadMasks(*this, root, episode_of_demo);
+    return d;
+  }
+
+  H5::H5File Open(const H5::FileAccPropList& access) const {
+    H5::H5File file;
+    try {
+      file.openFile(source_, H5F_ACC_RDONLY, access);
+    } catch (const H5::Exception&) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source_},
+                         "not a readable HDF5 file (truncated or corrupted?)",
+                         "write it again with 'hpn generate' or check the copy");
+    }
+    return file;
+  }
+
+  // The root's attributes (without the masks), after checking the file is an hpn
+  // dataset of a version this reader knows; the /data group must exist.
+  DatasetMetadata ReadMetadata(H5::Group& root) {
     if (!root.attrExists("hpn_format")) {
       throw DatasetError(DatasetErrorKind::kWrongFormat, {source_, "hpn_format"},
                          "an HDF5 file, but not an hpn dataset");
@@ -104,8 +137,7 @@ class Reader : public hdf5::FieldReader {
       throw DatasetError(DatasetErrorKind::kWrongFormat, {source_, "hpn_format"},
                          "format is '" + format + "', expected '" + kFormatName + "'");
     }
-    Dataset d;
-    DatasetMetadata& m = d.metadata;
+    DatasetMetadata m;
     m.format_version = ReadScalar<int>(root, "format_version", H5::PredType::NATIVE_INT);
     if (m.format_version > kDatasetFormatVersion || m.format_version < 1) {
       throw DatasetError(DatasetErrorKind::kWrongFormat, {source_, "format_version"},
@@ -128,12 +160,15 @@ class Reader : public hdf5::FieldReader {
     m.operator_names = ReadStringArray(root, "operator_names");
     m.task_names = ReadStringArray(root, "task_names");
     m.observations = ReadObservationAttributes(*this, root);
-
     if (!root.nameExists("data")) {
       throw DatasetError(DatasetErrorKind::kMissingField, {source_, "data"},
                          "the file has no /data group");
     }
-    H5::Group data = root.openGroup("data");
+    return m;
+  }
+
+  // /data's num_episodes, checked against the groups it holds.
+  int64_t NumEpisodes(H5::Group& data) {
     const int64_t num_episodes =
         ReadScalar<int64_t>(data, "num_episodes", H5::PredType::NATIVE_INT64);
     if (num_episodes <= 0) {
@@ -147,28 +182,7 @@ class Reader : public hdf5::FieldReader {
                          "num_episodes is " + std::to_string(num_episodes) + ", but /data holds " +
                              std::to_string(num_groups) + " groups");
     }
-    d.episodes.reserve(num_episodes);
-    std::map<std::string, int64_t> episode_of_demo;
-    for (int64_t i = 0; i < num_episodes; ++i) {
-      const std::string demo = "demo_" + std::to_string(i);
-      d.episodes.push_back(ReadEpisode(data, demo, m));
-      episode_of_demo[demo] = d.episodes.back().episode_id;
-    }
-    m.masks = ReadMasks(*this, root, episode_of_demo);
-    return d;
-  }
-
- private:
-  H5::H5File Open(const H5::FileAccPropList& access) const {
-    H5::H5File file;
-    try {
-      file.openFile(source_, H5F_ACC_RDONLY, access);
-    } catch (const H5::Exception&) {
-      throw DatasetError(DatasetErrorKind::kCorrupted, {source_},
-                         "not a readable HDF5 file (truncated or corrupted?)",
-                         "write it again with 'hpn generate' or check the copy");
-    }
-    return file;
+    return num_episodes;
   }
 
   Episode ReadEpisode(H5::Group& data, const std::string& name, const DatasetMetadata& m) {
@@ -231,7 +245,10 @@ void WriteHdf5Dataset(const Dataset& dataset, const std::filesystem::path& path,
   WriteHdf5(dataset, path, &frames);
 }
 
-Dataset ReadHdf5Dataset(const std::filesystem::path& path) {
+namespace {
+
+// The file's size, after checking there is a file to read.
+int64_t ReadableSize(const std::filesystem::path& path) {
   SilenceHdf5();
   const std::string source = path.string();
   std::error_code error;
@@ -243,15 +260,90 @@ Dataset ReadHdf5Dataset(const std::filesystem::path& path) {
     throw DatasetError(DatasetErrorKind::kEmptyFile, {source}, "the file is empty");
   }
   internal::RefuseModelFile(path);
-  Dataset dataset;
+  return static_cast<int64_t>(size);
+}
+
+// HDF5's exceptions as the file's DatasetError.
+template <typename F>
+auto Hdf5Reading(const std::string& source, F&& read) {
   try {
-    dataset = Reader(source, static_cast<int64_t>(size)).Read();
+    return read();
   } catch (const H5::Exception& e) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source},
-                       "HDF5 read failed: " + e.getDetailMsg());
+    throw DatasetError(DatasetErrorKind::kCorrupted, {source}, "HDF5 read failed: " + e.getDetailMsg());
   }
+}
+
+// File access with HDF5's default driver and a metadata cache of at most 4 MiB. A
+// stream visits every demo group once: the default cache (up to 32 MiB) would keep
+// their object headers for nothing.
+H5::FileAccPropList SmallMetadataCache() {
+  H5::FileAccPropList access;
+  H5AC_cache_config_t config;
+  config.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  H5Pget_mdc_config(access.getId(), &config);
+  config.set_initial_size = true;
+  config.initial_size = 1 << 20;
+  config.min_size = 1 << 20;
+  config.max_size = 4 << 20;
+  H5Pset_mdc_config(access.getId(), &config);
+  return access;
+}
+
+// One demo group per Next(), with HDF5's default driver: the file is never read whole.
+class Hdf5EpisodeStream final : public EpisodeStream {
+ public:
+  Hdf5EpisodeStream(const std::string& source, int64_t file_size)
+      : EpisodeStream(source), source_(source), reader_(source, file_size) {
+    Hdf5Reading(source_, [&] {
+      file_ = reader_.Open(SmallMetadataCache());
+      H5::Group root = file_.openGroup("/");
+      metadata_ = reader_.ReadMetadata(root);
+      data_ = root.openGroup("data");
+      num_episodes_ = reader_.NumEpisodes(data_);
+      // The writer's count of transitions, trusted only as far as the file could hold them.
+      if (data_.attrExists("total")) {
+        const int64_t total = reader_.ReadScalar<int64_t>(data_, "total", H5::PredType::NATIVE_INT64);
+        if (total > 0 && total <= kMaxExpansion * file_size / static_cast<int64_t>(sizeof(double))) total_ = total;
+      }
+      return 0;
+    });
+    ValidateMetadata(metadata_, source_);
+  }
+  const DatasetMetadata& metadata() const override { return metadata_; }
+  std::optional<int64_t> num_transitions() const override { return total_; }
+
+ private:
+  std::optional<Episode> ReadNext() override {
+    if (next_ == num_episodes_) return std::nullopt;
+    return Hdf5Reading(source_, [&] { return reader_.ReadEpisode(data_, "demo_" + std::to_string(next_++), metadata_); });
+  }
+
+  std::string source_;
+  Reader reader_;
+  H5::H5File file_;
+  H5::Group data_;
+  DatasetMetadata metadata_;
+  int64_t num_episodes_ = 0, next_ = 0;
+  std::optional<int64_t> total_;
+};
+
+}  // namespace
+
+Dataset ReadHdf5Dataset(const std::filesystem::path& path) {
+  const int64_t size = ReadableSize(path);
+  const std::string source = path.string();
+  Dataset dataset = Hdf5Reading(source, [&] { return Reader(source, size).Read(); });
   ValidateDataset(dataset, source);
   return dataset;
 }
+
+namespace internal {
+
+std::unique_ptr<EpisodeStream> OpenHdf5EpisodeStream(const std::filesystem::path& path) {
+  const int64_t size = ReadableSize(path);
+  return std::make_unique<Hdf5EpisodeStream>(path.string(), size);
+}
+
+}  // namespace internal
 
 }  // namespace hpn

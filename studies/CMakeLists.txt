@@ -14,6 +14,7 @@ add_library(hpn_studies
   pixel_studies.cc
   readout_studies.cc
   reverse_scoring_study.cc
+  scoring_corpus.cc
   scoring_intervals.cc
   seeded_runs.cc
   stack_studies.cc

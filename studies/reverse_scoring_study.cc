@@ -92,19 +92,27 @@ ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inf
                            const std::vector<uint64_t>& seeds, const IntervalOptions& intervals,
                            const StudyContext& context) {
   CheckSeeds(seeds);
+  return ScoreOverSeeds(models, MakeScoringCorpus(models.habits, test), std::move(options), seeds, intervals, context);
+}
+
+ScoringRuns ScoreOverSeeds(const ScoringModels& models, const ScoringCorpus& test,
+                           inference::ReverseScoringOptions options, const std::vector<uint64_t>& seeds,
+                           const IntervalOptions& intervals, const StudyContext& context) {
+  CheckSeeds(seeds);
   intervals.Validate();
   ScoringRuns out;
   out.seeds = seeds;
-  const int64_t trials = std::min<int64_t>(options.num_trials, test.num_transitions());
+  const int64_t trials = std::min<int64_t>(options.num_trials, test.table.size());
   const int64_t total = trials * static_cast<int64_t>(seeds.size());
-  const inference::OperatorIdentification identification = inference::IdentifyOperators(models.habits, test);
+  const inference::OperatorIdentification& identification = test.identification;
   out.report = RepeatOverSeeds(seeds, SeedScope::kCandidates, [&](uint64_t seed) {
     const int64_t done_before = static_cast<int64_t>(out.runs.size()) * trials;
     options.seed = seed;
     options.progress = [&context, done_before, total](int64_t done, int64_t) {
       context.Progress("score", done_before + done, total);
     };
-    out.runs.push_back(inference::ScoreReverse(models.dynamics, models.habits, models.pooled, test, options));
+    out.runs.push_back(
+        inference::ScoreReverse(models.dynamics, models.habits, models.pooled, test.table, test.metadata, options));
     return ScoringRecord(out.runs.back(), identification);
   });
   options.progress = nullptr;
@@ -112,6 +120,7 @@ ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inf
   config.erase("seed");
   AddScoringSummary(out.report, config, out.runs, {identification}, SeedScope::kCandidates, intervals,
                     options.calibration_threshold);
+  out.report["pool_bytes"] = test.table.Bytes();  // the candidate generators' pools: the test set's transitions
   StampReport(out.report, "score", context.command, config);
   return out;
 }

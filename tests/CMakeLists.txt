@@ -33,7 +33,7 @@ endfunction()
 # time). Each suite stays its own file; ctest still runs every test on its own. Some
 # suites use a dependency's headers directly (Ceres, oneTBB, Boost, HDF5).
 set(HPN_UNIT_SUITES
-    adaptation atomic_file candidates job_ranks csv_dataset_io cvode_integrator dataset
+    adaptation atomic_file candidates episode_stream job_ranks csv_dataset_io cvode_integrator dataset
     flow_adaptation flow_matching folded_network habit_densities habit_model linear_assignment state_density model_io
     operator_assignment optimal_transport outcomes physics_flow posterior posterior_metrics predictive_spread progress readouts
     report rng split statistics studies threads trainer user_model
@@ -56,7 +56,7 @@ endforeach()
 # The full default corpus, trained: slow, so `make long` only.
 hpn_test(arm7_scoring LABELS long)
 # Suites that run the hpn tool (one precompiled header for all of them).
-foreach(unit cli cli_errors cli_outputs flow_cli readouts_cli)
+foreach(unit cli cli_errors cli_outputs flow_cli readouts_cli streaming_cli)
   hpn_test(${unit} LABELS cli)
   add_dependencies(${unit}_test hpn_tool)
   if(unit STREQUAL "cli")

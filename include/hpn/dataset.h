@@ -115,9 +115,27 @@ struct TransitionTable {
   std::vector<int> phases;
 
   int64_t size() const { return states.cols(); }
+  // The bytes its arrays hold in memory.
+  int64_t Bytes() const;
   // The transitions at `columns`, in that order. Throws std::invalid_argument for an
   // index out of range.
   TransitionTable Select(const std::vector<int64_t>& columns) const;
+};
+
+// A TransitionTable gathered episode by episode, as Dataset::Flatten lays it out. With
+// `expected` transitions reserved upfront, appending them allocates nothing more (more
+// than expected grow the table geometrically; fewer shrink it once in Finish).
+class TransitionTableBuilder {
+ public:
+  TransitionTableBuilder(const DatasetMetadata& metadata, int64_t expected);
+  void Append(const Episode& episode);
+  TransitionTable Finish();
+
+ private:
+  void Reserve(int dz, int da, int du, int64_t columns);
+
+  TransitionTable table_;
+  int64_t size_ = 0;
 };
 
 struct Dataset {
@@ -133,6 +151,20 @@ struct Dataset {
 // `source` (a file name, or "<memory>"), the field, the episode and the row of the first
 // problem found. Readers call it on every file they load; writers before they write.
 void ValidateDataset(const Dataset& dataset, const std::string& source);
+
+// Its parts, for readers that see one episode at a time (EpisodeStream): the metadata
+// alone, then each episode against it.
+void ValidateMetadata(const DatasetMetadata& metadata, const std::string& source);
+class EpisodeValidator {
+ public:
+  EpisodeValidator(const DatasetMetadata& metadata, std::string source);
+  void Check(const Episode& episode) const;
+
+ private:
+  DatasetMetadata metadata_;
+  std::string source_;
+  std::vector<std::optional<int>> waypoints_;  // per task, from world_config
+};
 
 }  // namespace hpn
 

@@ -56,7 +56,7 @@ int RunAdapt(const Args& args) {
                std::to_string(data.metadata.num_operators()) + ")");
   }
   const models::DynamicsModel f_star = LoadDynamicsFlag(flags, "dynamics", dynamics_path);
-  CheckFits(flags, f_star, "dynamics", data, "data");
+  CheckFits(flags, f_star, "dynamics", data.metadata, "data");
   try {
     models::MakeAdaptationSets(data, operator_id, shots, adaptation.train.seed);  // a budget the data cannot meet
   } catch (const ArgumentError& e) {

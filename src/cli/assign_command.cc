@@ -25,7 +25,7 @@ int RunAssign(const Args& args) {
   flags.CheckOutput("out", out);
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   const models::HabitModel habits = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPerOperator);
-  CheckFits(flags, habits, "habits", data, "data");
+  CheckFits(flags, habits, "habits", data.metadata, "data");
   nlohmann::json report =
       studies::RunAssignmentStudy(habits, data, assignment, flags.Given("known-counts"), {"assign", nullptr});
   report["config"]["data"] = data_path;

@@ -23,12 +23,20 @@ struct ReadoutFlags {
         .Required("out", &out, "report to write (JSON; - for standard output)")
         .Switch("quiet,q", "no summary line");
   }
+  // The data's transitions, read `chunk_bytes` at a time, and f, checked against each other.
+  std::pair<TransitionTable, models::DynamicsModel> LoadTransitions(const Flags& flags, int64_t chunk_bytes) const {
+    flags.CheckOutput("out", out);
+    const std::unique_ptr<EpisodeStream> stream = OpenStreamFlag(flags, "data", data_path);
+    models::DynamicsModel f = LoadDynamicsFlag(flags, "dynamics", dynamics_path);
+    CheckFits(flags, f, "dynamics", stream->metadata(), "data");
+    return {ReadTransitionTable(*stream, chunk_bytes), std::move(f)};
+  }
   // The data and f, checked against each other.
   std::pair<Dataset, models::DynamicsModel> Load(const Flags& flags) const {
     flags.CheckOutput("out", out);
     Dataset data = ReadDatasetFlag(flags, "data", data_path);
     models::DynamicsModel f = LoadDynamicsFlag(flags, "dynamics", dynamics_path);
-    CheckFits(flags, f, "dynamics", data, "data");
+    CheckFits(flags, f, "dynamics", data.metadata, "data");
     return {std::move(data), std::move(f)};
   }
 };
@@ -37,7 +45,7 @@ struct ReadoutFlags {
 
 int RunIntervene(const Args& args) {
   ReadoutFlags readout;
-  std::string items_csv;
+  std::string items_csv, max_memory = "256M";
   inference::InterventionOptions interventions;
   inference::PredictiveSpreadOptions spread;
   Flags flags("intervene", "--data D --dynamics F [options] --out R");
@@ -50,15 +58,16 @@ int RunIntervene(const Args& args) {
       .Add("spread-draws", &spread.draws, "--spread: actions per state and condition", "draws")
       .Add("spread-noise", &spread.noise_scale, "--spread: true-action noise as a fraction of the action std",
            "noise_scale");
+  AddMaxMemoryFlag(flags, &max_memory);
   if (!flags.Parse(args)) return 0;
   const std::vector<uint64_t> seeds = ParseSeeds(flags, "seeds", readout.seeds_text);
   flags.Check([&] {
     hpn::internal::CheckPositive("intervene", "alternatives", interventions.mix_alternatives);
     spread.Validate();
   });
-  const auto [data, f] = readout.Load(flags);
+  const auto [data, f] = readout.LoadTransitions(flags, MaxMemoryFlag(flags, max_memory));
   studies::InterventionsStudy study =
-      studies::InterventionsOverSeeds(f, data.Flatten(), interventions, seeds, {"intervene", nullptr, &CurrentRanks()});
+      studies::InterventionsOverSeeds(f, data, interventions, seeds, {"intervene", nullptr, &CurrentRanks()});
   nlohmann::json& report = study.report;
   report["config"]["data"] = readout.data_path;
   report["config"]["dynamics"] = readout.dynamics_path;
@@ -67,8 +76,9 @@ int RunIntervene(const Args& args) {
       flags.Fail("--spread-dims is " + std::to_string(spread.dims) + ", but the state has " +
                  std::to_string(f.state_dim()) + " dimensions");
     }
-    report["predictive_spread"] = studies::PredictiveSpreadOverSeeds(f, data.Flatten(), spread, seeds);
+    report["predictive_spread"] = studies::PredictiveSpreadOverSeeds(f, data, spread, seeds);
   }
+  report["transition_bytes"] = data.Bytes();  // what memory holds besides one chunk
   WriteJsonReport(report, readout.out);
   if (flags.Given("items-csv")) study.first->WriteItemsCsv(items_csv);
   if (!flags.Given("quiet")) {

@@ -13,6 +13,20 @@ Dataset ReadDatasetFlag(const Flags& flags, const std::string& flag, const std::
   return flags.Load(flag, [&] { return ReadDataset(path); });
 }
 
+void AddMaxMemoryFlag(Flags& flags, std::string* text) {
+  flags.Add("max-memory", text,
+            "--data is read a chunk of episodes at a time, at most this much (K, M, G); memory then holds the chunk "
+            "and the transitions the command keeps (whose size the report gives); results do not depend on it");
+}
+
+int64_t MaxMemoryFlag(const Flags& flags, const std::string& text) {
+  return flags.CheckFlag("max-memory", [&] { return ParseByteSize(text, "max_memory"); });
+}
+
+std::unique_ptr<EpisodeStream> OpenStreamFlag(const Flags& flags, const std::string& flag, const std::string& path) {
+  return flags.Load(flag, [&] { return OpenEpisodeStream(path); });
+}
+
 models::DynamicsModel LoadDynamicsFlag(const Flags& flags, const std::string& flag, const std::string& path) {
   return flags.Load(flag, [&] { return models::LoadDynamicsModel(path); });
 }
@@ -34,20 +48,19 @@ models::FlowModel LoadFlowFlag(const Flags& flags, const std::string& flag, cons
 }
 
 std::optional<models::StateDensity> LoadStatePriorFlag(const Flags& flags, const std::string& flag,
-                                                       const std::string& path, const Dataset& data) {
+                                                       const std::string& path, const DatasetMetadata& data) {
   if (!flags.Given(flag) || path == "none") return std::nullopt;
   models::StateDensity prior = flags.Load(flag, [&] { return models::LoadStateDensity(path); });
-  if (prior.dim() != data.metadata.state.size()) {
+  if (prior.dim() != data.state.size()) {
     flags.Fail("--" + flag + " is a density over " + std::to_string(prior.dim()) + " state dimensions, but --data has " +
-               std::to_string(data.metadata.state.size()));
+               std::to_string(data.state.size()));
   }
   WarnIfTrainedElsewhere(path, data);
   return prior;
 }
 
-void CheckFits(const Flags& flags, const models::DynamicsModel& f, const std::string& model_flag, const Dataset& data,
-               const std::string& data_flag) {
-  const DatasetMetadata& m = data.metadata;
+void CheckFits(const Flags& flags, const models::DynamicsModel& f, const std::string& model_flag,
+               const DatasetMetadata& m, const std::string& data_flag) {
   if (f.state_dim() != m.state.size() || f.action_dim() != m.action.size()) {
     flags.Fail("--" + model_flag + " maps (state " + std::to_string(f.state_dim()) + ", action " +
                std::to_string(f.action_dim()) + "), but --" + data_flag + " has state " +
@@ -55,9 +68,8 @@ void CheckFits(const Flags& flags, const models::DynamicsModel& f, const std::st
   }
 }
 
-void CheckFits(const Flags& flags, const models::HabitModel& g, const std::string& model_flag, const Dataset& data,
-               const std::string& data_flag) {
-  const DatasetMetadata& m = data.metadata;
+void CheckFits(const Flags& flags, const models::HabitModel& g, const std::string& model_flag,
+               const DatasetMetadata& m, const std::string& data_flag) {
   if (g.state_dim() != m.state.size() || g.command_dim() != m.command.size() || g.action_dim() != m.action.size()) {
     flags.Fail("--" + model_flag + " maps (state " + std::to_string(g.state_dim()) + ", command " +
                std::to_string(g.command_dim()) + ") to action " + std::to_string(g.action_dim()) + ", but --" +
@@ -70,7 +82,7 @@ void CheckFits(const Flags& flags, const models::HabitModel& g, const std::strin
   }
 }
 
-void WarnIfTrainedElsewhere(const std::string& model_path, const Dataset& data) {
+void WarnIfTrainedElsewhere(const std::string& model_path, const DatasetMetadata& data) {
   nlohmann::json record;
   try {
     record = models::LoadModelTraining(model_path);
@@ -81,14 +93,14 @@ void WarnIfTrainedElsewhere(const std::string& model_path, const Dataset& data) 
   const nlohmann::json& trained = record["dataset"];
   const std::string world = trained.value("world", std::string());
   const uint64_t seed = trained.value("seed", uint64_t{0});
-  const int operators = trained.value("num_operators", data.metadata.num_operators());
-  if (world == data.metadata.world && seed == data.metadata.seed && operators == data.metadata.num_operators()) return;
+  const int operators = trained.value("num_operators", data.num_operators());
+  if (world == data.world && seed == data.seed && operators == data.num_operators()) return;
   const auto describe = [](const std::string& w, uint64_t s, int k) {
     return w + " (seed " + std::to_string(s) + ", " + std::to_string(k) + (k == 1 ? " operator)" : " operators)");
   };
   std::cerr << "hpn " << CurrentCommand() << ": warning: " << model_path << " was trained on "
             << describe(world, seed, operators) << " but the data is "
-            << describe(data.metadata.world, data.metadata.seed, data.metadata.num_operators()) << "\n";
+            << describe(data.world, data.seed, data.num_operators()) << "\n";
 }
 
 std::string Figure(const nlohmann::json& value, const char* format) {

@@ -12,6 +12,7 @@
 
 #include "flags.h"
 #include "hpn/dataset.h"
+#include "hpn/episode_stream.h"
 #include "hpn/models/dynamics_model.h"
 #include "hpn/models/flow_model.h"
 #include "hpn/models/habit_model.h"
@@ -22,6 +23,12 @@ namespace hpn::cli {
 enum class HabitKind { kPerOperator, kPooled };
 
 Dataset ReadDatasetFlag(const Flags& flags, const std::string& flag, const std::string& path);
+
+// --max-memory (default 256M): how much of --data a streaming command reads at once.
+void AddMaxMemoryFlag(Flags& flags, std::string* text);
+int64_t MaxMemoryFlag(const Flags& flags, const std::string& text);
+// --flag's file as an EpisodeStream (a model file given instead is a UsageError).
+std::unique_ptr<EpisodeStream> OpenStreamFlag(const Flags& flags, const std::string& flag, const std::string& path);
 models::DynamicsModel LoadDynamicsFlag(const Flags& flags, const std::string& flag, const std::string& path);
 models::HabitModel LoadHabitsFlag(const Flags& flags, const std::string& flag, const std::string& path, HabitKind kind);
 models::FlowModel LoadFlowFlag(const Flags& flags, const std::string& flag, const std::string& path);
@@ -29,18 +36,18 @@ models::FlowModel LoadFlowFlag(const Flags& flags, const std::string& flag, cons
 // dimension checked against the data's states, one warning line when it was fitted on
 // another world.
 std::optional<models::StateDensity> LoadStatePriorFlag(const Flags& flags, const std::string& flag,
-                                                       const std::string& path, const Dataset& data);
+                                                       const std::string& path, const DatasetMetadata& data);
 
 // UsageError unless f maps the data's state and action (and the habits its state,
 // command and action, and know its operators).
-void CheckFits(const Flags& flags, const models::DynamicsModel& f, const std::string& model_flag, const Dataset& data,
-               const std::string& data_flag);
-void CheckFits(const Flags& flags, const models::HabitModel& g, const std::string& model_flag, const Dataset& data,
-               const std::string& data_flag);
+void CheckFits(const Flags& flags, const models::DynamicsModel& f, const std::string& model_flag,
+               const DatasetMetadata& data, const std::string& data_flag);
+void CheckFits(const Flags& flags, const models::HabitModel& g, const std::string& model_flag,
+               const DatasetMetadata& data, const std::string& data_flag);
 
 // One line on stderr when the model file records a training world (world, seed,
 // operators) other than the data's; silent when it records none.
-void WarnIfTrainedElsewhere(const std::string& model_path, const Dataset& data);
+void WarnIfTrainedElsewhere(const std::string& model_path, const DatasetMetadata& data);
 
 // The training record of a model file (hpn/models/model_io.h).
 using models::ModelRecord;

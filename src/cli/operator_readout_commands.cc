@@ -113,7 +113,7 @@ int RunFingerprint(const Args& args) {
   flags.CheckOutput("out", out);
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   const models::HabitModel pooled = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPooled);
-  CheckFits(flags, pooled, "habits", data, "data");
+  CheckFits(flags, pooled, "habits", data.metadata, "data");
   nlohmann::json report =
       flags.Check([&] { return studies::FingerprintOverSeeds(pooled, data, seeds, {"fingerprint", nullptr, &CurrentRanks()}); });
   report["config"]["data"] = data_path;

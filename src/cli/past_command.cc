@@ -39,14 +39,14 @@ int RunPast(const Args& args) {
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   const models::DynamicsModel f = LoadDynamicsFlag(flags, "dynamics", dynamics_path);
   const models::HabitModel g = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPerOperator);
-  CheckFits(flags, f, "dynamics", data, "data");
-  CheckFits(flags, g, "habits", data, "data");
+  CheckFits(flags, f, "dynamics", data.metadata, "data");
+  CheckFits(flags, g, "habits", data.metadata, "data");
   if (g.is_flow()) {
     flags.Fail("--habits is a flow habit model, which has no least-squares form: MAP and feasible pasts need a "
                "gaussian or mixture habit (hpn train habit --density)");
   }
   const std::optional<models::StateDensity> state_prior =
-      LoadStatePriorFlag(flags, "state-prior", state_prior_path, data);
+      LoadStatePriorFlag(flags, "state-prior", state_prior_path, data.metadata);
   if (state_prior) {
     if (!flags.Defaulted("prior-sigma")) flags.Fail("--prior-sigma is the Gaussian prior's scale: give it or --state-prior");
     study.state_prior = &*state_prior;

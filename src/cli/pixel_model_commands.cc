@@ -177,7 +177,7 @@ int RunPixelEval(const Args& args) {
     flags.Fail("--model reads " + std::to_string(model.network.spec().joints) + " joints, but --data's state has " +
                std::to_string(d.data.metadata.state.size()) + " dimensions");
   }
-  WarnIfTrainedElsewhere(model_path, d.data);
+  WarnIfTrainedElsewhere(model_path, d.data.metadata);
   const models::PixelSamples all = LoadSamples(flags, d, camera, model.network.spec().joints, episodes);
   if (all.image_size != model.network.spec().image_size || all.actions.rows() != model.network.spec().actions) {
     flags.Fail("--model reads " + std::to_string(model.network.spec().image_size) + " px frames and " +

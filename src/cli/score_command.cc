@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "flags.h"
+#include "hpn/episode_stream.h"
 #include "hpn/inference/flow_sampling.h"
 #include "hpn/job_ranks.h"
 #include "hpn/report.h"
@@ -18,7 +19,7 @@ namespace hpn::cli {
 
 int RunScore(const Args& args) {
   std::string data_path, dynamics_path, habits_path, pooled_path, generators = kDefaultGenerators, out,
-      trials_csv, precision = "float64", physics = "gaussian", flow_path, state_prior_path;
+      trials_csv, precision = "float64", physics = "gaussian", flow_path, state_prior_path, max_memory = "256M";
   double flow_rtol = 1e-4;
   SeedsFlags seeds_flags("0");
   inference::ReverseScoringOptions scoring;
@@ -40,6 +41,7 @@ int RunScore(const Args& args) {
       .Required("out", &out, "report to write (JSON; - for standard output)")
       .Optional("trials-csv", &trials_csv, "also write one CSV row per trial")
       .Switch("quiet,q", "no progress bar or table");
+  AddMaxMemoryFlag(flags, &max_memory);
   seeds_flags.Add(flags, " (trials and candidates)");
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
@@ -53,7 +55,9 @@ int RunScore(const Args& args) {
   flags.CheckOutput("out", out);
   if (flags.Given("trials-csv")) flags.CheckOutput("trials-csv", trials_csv);
 
-  const Dataset data = ReadDatasetFlag(flags, "data", data_path);
+  const int64_t chunk_bytes = MaxMemoryFlag(flags, max_memory);
+  const std::unique_ptr<EpisodeStream> stream = OpenStreamFlag(flags, "data", data_path);
+  const DatasetMetadata& data = stream->metadata();
   const models::DynamicsModel f = LoadDynamicsFlag(flags, "dynamics", dynamics_path);
   const models::HabitModel g = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPerOperator);
   CheckFits(flags, f, "dynamics", data, "data");
@@ -72,8 +76,8 @@ int RunScore(const Args& args) {
   std::optional<models::FlowModel> flow;
   if (physics == "flow") {
     flow = LoadFlowFlag(flags, "flow", flow_path);
-    if (flow->field.state_dim() != data.metadata.state.size() ||
-        flow->field.condition_dim() != data.metadata.state.size() + data.metadata.action.size()) {
+    if (flow->field.state_dim() != data.state.size() ||
+        flow->field.condition_dim() != data.state.size() + data.action.size()) {
       flags.Fail("--flow is not a physics flow p(z' | z, a) of --data's dimensions");
     }
     inference::FlowDensityOptions density;
@@ -86,7 +90,8 @@ int RunScore(const Args& args) {
   studies::ProgressBars bars(!quiet);
   std::optional<inference::HabitsView> pooled_view;
   if (pooled) pooled_view = *pooled;
-  studies::ScoringRuns result = studies::ScoreOverSeeds({f, g, pooled_view}, data, scoring, seeds, intervals,
+  const studies::ScoringCorpus corpus = studies::ReadScoringCorpus(g, *stream, chunk_bytes);
+  studies::ScoringRuns result = studies::ScoreOverSeeds({f, g, pooled_view}, corpus, scoring, seeds, intervals,
                                                             bars.Context("score"));
   nlohmann::json& config = result.report["config"];
   config["data"] = data_path;

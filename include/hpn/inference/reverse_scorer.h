@@ -75,6 +75,16 @@ std::vector<ReverseScoringResult> ScoreReverseAtLambdas(DynamicsView dynamics, H
                                                         std::optional<HabitsView> pooled, const Dataset& test,
                                                         const ReverseScoringOptions& options,
                                                         const std::vector<double>& lambdas);
+// The same on the test set's transitions alone (Dataset::Flatten, or a table gathered
+// from an EpisodeStream) with its metadata: the Dataset forms call these.
+std::vector<ReverseScoringResult> ScoreReverseAtLambdas(DynamicsView dynamics, HabitsView habits,
+                                                        std::optional<HabitsView> pooled, const TransitionTable& test,
+                                                        const DatasetMetadata& metadata,
+                                                        const ReverseScoringOptions& options,
+                                                        const std::vector<double>& lambdas);
+ReverseScoringResult ScoreReverse(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled,
+                                  const TransitionTable& test, const DatasetMetadata& metadata,
+                                  const ReverseScoringOptions& options);
 
 // The trials ScoreReverse draws, for scoring them elsewhere (hpn.draw_candidates): its
 // targets (a seeded sample of the num_transitions columns) and each chunk's candidate
@@ -114,6 +124,8 @@ OperatorIdentification PoolIdentifications(const std::vector<OperatorIdentificat
 // sum_t l_hab(t; k) of every episode (E x K): operator identification's and operator
 // assignment's evidence.
 Eigen::MatrixXd EpisodeLogLikelihoods(HabitsView habits, const Dataset& data);
+// One episode's row of that: sum_t l_hab(t; k) for each k.
+Eigen::RowVectorXd EpisodeLogLikelihood(HabitsView habits, const Episode& episode);
 
 // The mean over the data's transitions of l_hab(t; k_t) under each transition's own
 // operator, nats per action: how well the habits explain held-out actions.

@@ -27,6 +27,7 @@
 #include "hpn/dataset.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/studies/scoring_corpus.h"
 #include "hpn/studies/scoring_intervals.h"
 #include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/study_context.h"
@@ -50,6 +51,10 @@ struct ScoringRuns {
 ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inference::ReverseScoringOptions options,
                            const std::vector<uint64_t>& seeds, const IntervalOptions& intervals = {},
                            const StudyContext& context = {});
+// The same on a test set gathered by ReadScoringCorpus (`hpn score` streams its --data).
+ScoringRuns ScoreOverSeeds(const ScoringModels& models, const ScoringCorpus& test,
+                           inference::ReverseScoringOptions options, const std::vector<uint64_t>& seeds,
+                           const IntervalOptions& intervals = {}, const StudyContext& context = {});
 
 // One row per trial and seed, atomically.
 void WriteTrialsCsv(const ScoringRuns& scoring, const std::string& path);
