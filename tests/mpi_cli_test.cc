@@ -112,7 +112,7 @@ TEST_F(MpiCli, RankZeroAloneWritesAndPrints) {
 // The shares of a minibatch are whole column blocks where they can be, so the rounding
 // differs from one process's only in the epoch's short last batch and in the allreduce.
 TEST_F(MpiCli, DataParallelTrainingIsOneProcessUpToRounding) {
-  for (const std::string& which : {"dynamics --hidden 32,32", "habit --hidden 16"}) {
+  for (const std::string& which : {"dynamics --hidden 32,32", "habit --hidden 16", "habit --hidden 8 --density mixture"}) {
     const std::string train = "train " + which + " --data " + Path("d.h5") + " --epochs 4 -q --out ";
     ASSERT_EQ(RunHpn(train + Path("one.json") + " --threads 1").exit_code, 0);
     for (int ranks : {2, 3}) {
@@ -121,7 +121,7 @@ TEST_F(MpiCli, DataParallelTrainingIsOneProcessUpToRounding) {
       double max_diff = 0.0, max_abs = 0.0;
       CompareNumbers(ReadJsonFile(Path("one.json")), ReadJsonFile(Path("many.json")), &max_diff, &max_abs);
       EXPECT_GT(max_abs, 0.0);
-      // float32 training: a few ulps per step, over 4 epochs of Adam.
+      // float32 training (the mixture's float64): a few ulps per step, over 4 epochs of Adam.
       EXPECT_LE(max_diff, 1e-4 * max_abs) << which << " on " << ranks << " ranks";
     }
   }
