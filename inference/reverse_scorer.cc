@@ -34,8 +34,8 @@ nlohmann::json ReverseScoringOptions::ToJson() const {
   return j;
 }
 
-// The records travel between ranks as CBOR (doubles bit-exact, NaN kept). Every field of
-// TrialRecord is listed: one left out would be lost on the way.
+// The records travel between ranks as JSON (AllGatherJson: CBOR, doubles bit-exact, NaN
+// kept). Every field of TrialRecord is listed: one left out would be lost on the way.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrialRecord, trial, transition, episode_id, operator_id, task_id, true_index,
                                    num_candidates, mass_physics_only, mass_correct_habit, mass_wrong_habit,
                                    mass_pooled_habit, top1_physics_only, top1_correct_habit, top1_wrong_habit,
@@ -62,11 +62,10 @@ void GatherChunks(const JobRanks& ranks, const std::vector<int64_t>& own_chunks,
     }
     mine.push_back({c, std::move(lambdas), std::move(generators)});
   }
-  const std::vector<uint8_t> packed = nlohmann::json::to_cbor(mine);
-  const std::vector<std::string> all = ranks.AllGather(std::string(packed.begin(), packed.end()));
+  const std::vector<nlohmann::json> all = AllGatherJson(ranks, mine);
   for (int r = 0; r < ranks.size(); ++r) {
     if (r == ranks.rank()) continue;
-    for (const nlohmann::json& entry : nlohmann::json::from_cbor(all[r])) {
+    for (const nlohmann::json& entry : all[r]) {
       const int64_t c = entry[0].get<int64_t>();
       for (size_t l = 0; l < chunks->size(); ++l) {
         (*chunks)[l][c] = entry[1][l].get<std::vector<TrialRecord>>();
@@ -214,7 +213,8 @@ std::vector<ReverseScoringResult> ScoreReverseAtLambdas(DynamicsView dynamics, H
     if (options.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
       done += last - first;
-      options.progress(done, own_trials);
+      // This rank's share, shown as the whole's progress (the ranks move alike).
+      options.progress(done * num_trials / own_trials, num_trials);
     }
   });
   if (ranks.size() > 1) GatherChunks(ranks, own_chunks, &chunks, &generator_chunks);

@@ -145,15 +145,6 @@ void BroadcastPairs(const JobRanks& ranks, const PairedBatch* planned, PairedBat
   std::memcpy(&received->plan_seconds, at, sizeof(double));
 }
 
-// The ranks' gradients and losses, summed on every rank in one allreduce (`buffer` is
-// reused between steps).
-double SumOverRanks(const JobRanks& ranks, Eigen::VectorXd* gradient, double loss, std::vector<double>* buffer) {
-  buffer->assign(gradient->data(), gradient->data() + gradient->size());
-  buffer->push_back(loss);
-  ranks.SumInPlace(std::span<double>(*buffer));
-  std::copy_n(buffer->data(), gradient->size(), gradient->data());
-  return buffer->back();
-}
 
 }  // namespace
 
@@ -216,7 +207,7 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
   const JobRanks& ranks = options.ranks != nullptr ? *options.ranks : SingleProcessRanks();
   const bool plans = ranks.rank() == 0;
   const RankShare share = ShareOf(batch, ranks.rank(), ranks.size());
-  const double per_value = 1.0 / (static_cast<double>(d) * batch);  // the loss is a mean over the batch's values
+  const double values = static_cast<double>(d) * batch;  // the loss is a mean over the batch's values
   PairedBatch received;
   std::string message;
   std::vector<double> reduced;
@@ -242,10 +233,12 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
       if (share.count > 0) {
         network.ForwardBatch(inputs, &ws);
         residual = ws.output() - b.ut.middleCols(share.first, share.count);
-        loss = residual.squaredNorm() * per_value;
-        network.BackwardBatch(residual * (2.0 * per_value), &ws, &gradient);
+        loss = residual.squaredNorm() / values;
+        network.BackwardBatch(residual * (2.0 / values), &ws, &gradient);
       }
-      if (ranks.size() > 1) loss = SumOverRanks(ranks, &gradient, loss, &reduced);
+      if (ranks.size() > 1) {
+        loss = SumPartsAndLoss(ranks, {std::span<double>(gradient.data(), gradient.size())}, loss, &reduced);
+      }
       if (!std::isfinite(loss)) {
         hpn::internal::ThrowDomainError(kFunction, "the loss became " + hpn::internal::FormatValue(loss) +
                                                        " at iteration " + std::to_string(iteration) +

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <set>
 #include <string>
 
 #include "hpn/atomic_file.h"
@@ -443,23 +444,41 @@ Json LoadModelTraining(const std::filesystem::path& path) {
   return ReadJsonObject(path).value("training", Json::object());
 }
 
-nlohmann::json TrainingDataRecord(const std::string& path, const Dataset& data) {
+namespace {
+
+nlohmann::json DataRecord(const std::string& path, const DatasetMetadata& m, int64_t transitions, int64_t episodes) {
   return {{"path", path},
-          {"world", data.metadata.world},
-          {"seed", data.metadata.seed},
-          {"num_operators", data.metadata.num_operators()},
-          {"command_level", data.metadata.command_level},
-          {"num_transitions", data.num_transitions()},
-          {"num_episodes", static_cast<int64_t>(data.episodes.size())}};
+          {"world", m.world},
+          {"seed", m.seed},
+          {"num_operators", m.num_operators()},
+          {"command_level", m.command_level},
+          {"num_transitions", transitions},
+          {"num_episodes", episodes}};
+}
+
+}  // namespace
+
+nlohmann::json TrainingDataRecord(const std::string& path, const Dataset& data) {
+  return DataRecord(path, data.metadata, data.num_transitions(), static_cast<int64_t>(data.episodes.size()));
+}
+
+nlohmann::json TrainingDataRecord(const std::string& path, const DatasetMetadata& metadata,
+                                  const TransitionTable& transitions) {
+  const std::set<int64_t> episodes(transitions.episode_ids.begin(), transitions.episode_ids.end());
+  return DataRecord(path, metadata, transitions.size(), static_cast<int64_t>(episodes.size()));
 }
 
 nlohmann::json ModelRecord(const std::string& command, uint64_t seed, nlohmann::json config,
                            const std::string& data_path, const Dataset& data) {
+  return ModelRecord(command, seed, std::move(config), TrainingDataRecord(data_path, data));
+}
+
+nlohmann::json ModelRecord(const std::string& command, uint64_t seed, nlohmann::json config, nlohmann::json dataset) {
   return {{"command", command},
           {"hpn_version", HPN_VERSION_STRING},
           {"seed", seed},
           {"config", std::move(config)},
-          {"dataset", TrainingDataRecord(data_path, data)}};
+          {"dataset", std::move(dataset)}};
 }
 
 }  // namespace hpn::models

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <vector>
 
 #include <tbb/parallel_for.h>
@@ -104,12 +105,30 @@ TrainSummary TrainHabitFlow(FlowModel* flow, const Eigen::MatrixXd& x, const Eig
 
 }  // namespace
 
+// A table's transitions split by episode as SplitEpisodes splits a Dataset's episodes.
+TrainValidation SplitTransitionsByEpisode(TransitionTable transitions, const TrainOptions& options) {
+  const std::set<int64_t> ids(transitions.episode_ids.begin(), transitions.episode_ids.end());
+  if (options.validation_fraction <= 0.0 || ids.size() < 2) return {std::move(transitions), {}};
+  const std::vector<int64_t> held = DrawTestGroups({ids.begin(), ids.end()}, options.validation_fraction, options.seed);
+  const std::set<int64_t> validation_ids(held.begin(), held.end());
+  std::vector<int64_t> train_columns, validation_columns;
+  for (int64_t i = 0; i < transitions.size(); ++i) {
+    (validation_ids.contains(transitions.episode_ids[i]) ? validation_columns : train_columns).push_back(i);
+  }
+  return {transitions.Select(train_columns), transitions.Select(validation_columns)};
+}
+
 DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,
+                             const DynamicsTraining& training) {
+  return FitDynamicsModel(data.Flatten(), data.metadata, spec, training);
+}
+
+DynamicsFit FitDynamicsModel(TransitionTable transitions, const DatasetMetadata& metadata, const DynamicsSpec& spec,
                              const DynamicsTraining& training) {
   training.train.Validate();
   hpn::internal::CheckNonNegative("FitDynamicsModel", "hinge_beta", training.hinge_beta);
-  const TrainValidation split = SplitEpisodes(data, training.train);
-  const int dz = data.metadata.state.size(), da = data.metadata.action.size();
+  const TrainValidation split = SplitTransitionsByEpisode(std::move(transitions), training.train);
+  const int dz = metadata.state.size(), da = metadata.action.size();
 
   std::mt19937_64 rng(DeriveSeed(training.train.seed, 1));
   DynamicsFit fit;

@@ -59,9 +59,10 @@ double BasicRegressionObjective<Scalar>::Evaluate(const std::vector<int64_t>& ba
   return EvaluateShare(batch, 0, static_cast<int64_t>(batch.size()), gradients);
 }
 
-// The blocks start at the share's first column, so a share of whole blocks sums exactly
-// what one process sums for them. The hinge's permutation is drawn over the whole batch
-// on every rank (the same stream), so each share pairs the wrong actions one process does.
+// The blocks start at the share's first column: where the shares fall on block
+// boundaries (batch 256 on 2 ranks) each rank sums what one process sums for its blocks.
+// The hinge's permutation is drawn over the whole batch on every rank (the same stream,
+// an empty share too), so each share pairs the wrong actions one process does.
 template <typename Scalar>
 double BasicRegressionObjective<Scalar>::EvaluateShare(const std::vector<int64_t>& batch, int64_t share_first,
                                                        int64_t share_count, std::vector<Vector>* gradients) {

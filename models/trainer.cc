@@ -110,17 +110,12 @@ template <typename Scalar>
 double EvaluateOverRanks(const JobRanks& ranks, BasicObjective<Scalar>& objective, const std::vector<int64_t>& batch,
                          std::vector<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* gradients, std::vector<Scalar>* reduced) {
   const RankShare share = ShareOf(static_cast<int64_t>(batch.size()), ranks.rank(), ranks.size());
-  const double loss = share.count > 0 ? objective.EvaluateShare(batch, share.first, share.count, gradients) : 0.0;
-  reduced->clear();
-  for (const auto& g : *gradients) reduced->insert(reduced->end(), g.data(), g.data() + g.size());
-  reduced->push_back(static_cast<Scalar>(loss));
-  ranks.SumInPlace(std::span<Scalar>(*reduced));
-  size_t offset = 0;
-  for (auto& g : *gradients) {
-    std::copy_n(reduced->data() + offset, g.size(), g.data());
-    offset += g.size();
-  }
-  return static_cast<double>(reduced->back());
+  // Called with an empty share too: an objective's own draws (the hinge's permutation)
+  // must advance on every rank alike.
+  const double loss = objective.EvaluateShare(batch, share.first, share.count, gradients);
+  std::vector<std::span<Scalar>> parts;
+  for (auto& g : *gradients) parts.emplace_back(g.data(), static_cast<size_t>(g.size()));
+  return SumPartsAndLoss(ranks, parts, loss, reduced);
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A Slurm batch script for distributed reverse scoring with hpn-mpi (README, "Running on
 # a cluster"). Submit from the folder that holds the inputs:
-#   sbatch scripts/slurm_score.sbatch test.h5 f.h5 g.h5 score.json
+#   sbatch scripts/slurm_score.sbatch test.h5 f.json g.json score.json
 # One rank per node and its cores as threads here; for one rank per core instead, set
 # --ntasks-per-node to the cores and --cpus-per-task=1.
 #SBATCH --job-name=hpn-score

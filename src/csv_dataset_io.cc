@@ -449,15 +449,17 @@ void CheckReadable(const std::filesystem::path& path) {
   internal::RefuseModelFile(path);
 }
 
-// The file's lines, counted a block at a time.
+// The file's lines (a last line without its newline too), counted a block at a time.
 int64_t CountLines(const std::string& source) {
   std::ifstream in(source, std::ios::binary);
   std::vector<char> block(1 << 20);
   int64_t lines = 0;
+  char last = '\n';
   while (in.read(block.data(), static_cast<std::streamsize>(block.size())) || in.gcount() > 0) {
     lines += std::count(block.begin(), block.begin() + in.gcount(), '\n');
+    last = block[in.gcount() - 1];
   }
-  return lines;
+  return lines + (last != '\n' ? 1 : 0);
 }
 
 class CsvEpisodeStream final : public EpisodeStream {
@@ -468,7 +470,8 @@ class CsvEpisodeStream final : public EpisodeStream {
     ValidateMetadata(reader_.metadata(), source);
   }
   const DatasetMetadata& metadata() const override { return reader_.metadata(); }
-  // The data rows, counted when the stream opened (a blank line would count as one).
+  // The data rows, counted when the stream opened (a blank line counts as one: the table
+  // then shrinks once when it is finished).
   std::optional<int64_t> num_transitions() const override { return rows_; }
 
  private:

@@ -91,6 +91,8 @@ void TransitionTableBuilder::Append(const Episode& e) {
 TransitionTable TransitionTableBuilder::Finish() {
   if (size_ != table_.states.cols()) {  // fewer than reserved
     Reserve(table_.states.rows(), table_.actions.rows(), table_.commands.rows(), size_);
+    for (auto* ids : {&table_.operator_ids, &table_.task_ids, &table_.phases}) ids->shrink_to_fit();
+    for (auto* ids : {&table_.episode_ids, &table_.steps}) ids->shrink_to_fit();
   }
   return std::move(table_);
 }

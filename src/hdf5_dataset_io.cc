@@ -300,10 +300,15 @@ class Hdf5EpisodeStream final : public EpisodeStream {
       metadata_ = reader_.ReadMetadata(root);
       data_ = root.openGroup("data");
       num_episodes_ = reader_.NumEpisodes(data_);
-      // The writer's count of transitions, trusted only as far as the file could hold them.
+      // The writer's count of transitions, trusted only as far as the file could hold
+      // them: it sizes a reservation (a wrong one costs a regrowth, never a wrong table).
       if (data_.attrExists("total")) {
         const int64_t total = reader_.ReadScalar<int64_t>(data_, "total", H5::PredType::NATIVE_INT64);
-        if (total > 0 && total <= kMaxExpansion * file_size / static_cast<int64_t>(sizeof(double))) total_ = total;
+        const int64_t per_transition =
+            int64_t{2 * metadata_.state.size() + metadata_.action.size() + metadata_.command.size()} *
+                static_cast<int64_t>(sizeof(double)) +
+            28;  // the ids and steps of TransitionTable
+        if (total > 0 && total <= kMaxExpansion * file_size / per_transition) total_ = total;
       }
       return 0;
     });

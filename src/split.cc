@@ -39,17 +39,12 @@ Dataset Filter(const Dataset& dataset, const std::function<bool(const Episode&)>
   return out;
 }
 
-DatasetSplit Split(const Dataset& dataset, SplitAxis axis, double test_fraction,
-                   uint64_t seed) {
+std::vector<int64_t> DrawTestGroups(std::vector<int64_t> groups, double test_fraction, uint64_t seed) {
   constexpr const char* kFunction = "Split";
   if (!(test_fraction > 0.0 && test_fraction < 1.0)) {
     internal::ThrowDomainError(kFunction, "test_fraction",
                                "is " + internal::FormatValue(test_fraction) + ", but must be in (0, 1).");
   }
-  // Groups in sorted order, so the draw depends on the seed and not on episode order.
-  std::set<int64_t> group_set;
-  for (const Episode& e : dataset.episodes) group_set.insert(GroupOf(e, axis));
-  std::vector<int64_t> groups(group_set.begin(), group_set.end());
   if (groups.size() < 2) {
     internal::ThrowInvalidArgument(kFunction, "the dataset has " +
                                                   std::to_string(groups.size()) +
@@ -63,6 +58,16 @@ DatasetSplit Split(const Dataset& dataset, SplitAxis axis, double test_fraction,
       groups.size() - 1);
   std::vector<int64_t> test_groups(groups.begin(), groups.begin() + num_test);
   std::sort(test_groups.begin(), test_groups.end());
+  return test_groups;
+}
+
+DatasetSplit Split(const Dataset& dataset, SplitAxis axis, double test_fraction,
+                   uint64_t seed) {
+  // Groups in sorted order, so the draw depends on the seed and not on episode order.
+  std::set<int64_t> group_set;
+  for (const Episode& e : dataset.episodes) group_set.insert(GroupOf(e, axis));
+  std::vector<int64_t> test_groups =
+      DrawTestGroups(std::vector<int64_t>(group_set.begin(), group_set.end()), test_fraction, seed);
   const std::set<int64_t> test_set(test_groups.begin(), test_groups.end());
 
   DatasetSplit split;

@@ -91,7 +91,6 @@ nlohmann::json ScoreWorld(const StudyWorld& w, inference::ReverseScoringOptions 
 ScoringRuns ScoreOverSeeds(const ScoringModels& models, const Dataset& test, inference::ReverseScoringOptions options,
                            const std::vector<uint64_t>& seeds, const IntervalOptions& intervals,
                            const StudyContext& context) {
-  CheckSeeds(seeds);
   return ScoreOverSeeds(models, MakeScoringCorpus(models.habits, test), std::move(options), seeds, intervals, context);
 }
 

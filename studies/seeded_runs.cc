@@ -78,14 +78,12 @@ nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope sco
     }
   }
   if (spread) {
-    // Every rank's records (CBOR: doubles bit-exact) into every rank's table.
+    // Every rank's records into every rank's table, in seed order.
     nlohmann::json mine = nlohmann::json::array();
     for (size_t i = rank; i < seeds.size(); i += size) mine.push_back(per_seed[i]);
-    const std::vector<uint8_t> packed = nlohmann::json::to_cbor(mine);
-    const std::vector<std::string> all = ranks->AllGather(std::string(packed.begin(), packed.end()));
+    const std::vector<nlohmann::json> all = AllGatherJson(*ranks, mine);
     for (int r = 0; r < size; ++r) {
-      const nlohmann::json theirs = nlohmann::json::from_cbor(all[r]);
-      for (size_t i = r, k = 0; i < seeds.size(); i += size, ++k) per_seed[i] = theirs[k];
+      for (size_t i = r, k = 0; i < seeds.size(); i += size, ++k) per_seed[i] = all[r][k];
     }
   }
   return SeededReport(per_seed, seeds, scope);

@@ -106,11 +106,12 @@ TEST_F(MpiCli, RankZeroAloneWritesAndPrints) {
     EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
   }
   // One summary, rank 0's: the line that names the validation MSE appears once.
+  ASSERT_NE(r.out.find("validation"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("validation"), r.out.rfind("validation")) << r.out;
 }
 
-// The shares of a minibatch are whole column blocks where they can be, so the rounding
-// differs from one process's only in the epoch's short last batch and in the allreduce.
+// Each rank's share of a minibatch sums its own blocks, and the allreduce sums the
+// shares: the rounding differs from one process's in the order of those sums.
 TEST_F(MpiCli, DataParallelTrainingIsOneProcessUpToRounding) {
   for (const std::string& which : {"dynamics --hidden 32,32", "habit --hidden 16", "habit --hidden 8 --density mixture"}) {
     const std::string train = "train " + which + " --data " + Path("d.h5") + " --epochs 4 -q --out ";
@@ -130,10 +131,14 @@ TEST_F(MpiCli, DataParallelTrainingIsOneProcessUpToRounding) {
 // OT-CFM: rank 0 plans every minibatch and broadcasts the pairs, so the pairing is one
 // process's; float64 steps differ only in the allreduce's order of additions.
 TEST_F(MpiCli, DataParallelOtCfmIsOneProcessUpToRounding) {
-  const std::string train = "flow train --target moons --source 8gaussians --hidden 16,16 --iterations 300 -q --out ";
+  const std::string train =
+      "flow train --target moons --source 8gaussians --hidden 16,16 --iterations 300 --checkpoint-every 100 -q --out ";
   ASSERT_EQ(RunHpn(train + Path("flow1.json") + " --threads 1").exit_code, 0);
   const Result r = RunMpi(3, train + Path("flow3.json"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_->path())) {  // checkpoints: rank 0's, renamed
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  }
   nlohmann::json one = ReadJsonFile(Path("flow1.json")), three = ReadJsonFile(Path("flow3.json"));
   EXPECT_EQ(three["training"]["training"]["ranks"], 3);
   double max_diff = 0.0, max_abs = 0.0;
@@ -175,9 +180,14 @@ TEST_F(MpiCli, ARankWithABadShardEndsTheJobWithOneLine) {
   EXPECT_FALSE(std::filesystem::exists(Path("x.json")));
 }
 
+// Rank 1 is killed half a second into its run, while rank 0 scores or waits for it in
+// the gather.
 TEST_F(MpiCli, AKilledRankEndsTheJob) {
-  const Result r = RunCommand(Mpiexec(2) + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then kill -KILL $$; fi; exec " +
-                              HPN_MPI_TOOL_PATH + " " + Score(Path("k.json")) + "'");
+  std::string run = std::string(HPN_MPI_TOOL_PATH) + " " + Score(Path("k.json"));
+  const std::string seeds = "--trials 150 --chunk 8 --seeds 0,1";
+  run.replace(run.find(seeds), seeds.size(), "--trials 960 --chunk 8 --seeds 0,1,2,3,4,5,6,7");  // seconds of work
+  const Result r = RunCommand(Mpiexec(2) + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then " + run +
+                              " & sleep 0.5; kill -KILL $!; wait $!; else exec " + run + "; fi'");
   EXPECT_NE(r.exit_code, 0) << r.out;
   EXPECT_NE(r.exit_code, 124) << "the job hung: " << r.out;
   EXPECT_FALSE(std::filesystem::exists(Path("k.json")));

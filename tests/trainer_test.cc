@@ -219,7 +219,7 @@ TEST(RegressionObjective, SharesOfABatchSumToTheBatch) {
   std::vector<Eigen::VectorXd> whole = {Eigen::VectorXd::Zero(mlp.num_parameters())};
   BasicRegressionObjective<double> one = objective();
   const double whole_loss = one.Evaluate(batch, &whole);
-  for (int size : {2, 3, 5}) {
+  for (int size : {2, 3, 5, 50}) {  // 50 ranks: nine have no column of the 41
     double loss = 0.0;
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(mlp.num_parameters());
     for (int rank = 0; rank < size; ++rank) {

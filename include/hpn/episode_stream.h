@@ -34,8 +34,8 @@ class EpisodeStream {
  public:
   virtual ~EpisodeStream() = default;
   virtual const DatasetMetadata& metadata() const = 0;
-  // The file's transitions when it says so before its episodes are read (HDF5), else
-  // nullopt: for reserving memory once.
+  // The file's transitions before its episodes are read, for reserving memory once: HDF5's
+  // recorded count, a CSV's data lines counted when it opens; nullopt when unknown.
   virtual std::optional<int64_t> num_transitions() const = 0;
   // The next episode, checked; nullopt after the last. Throws DatasetError naming the
   // file, the episode and the field, as ReadDataset does.
@@ -58,8 +58,8 @@ std::unique_ptr<EpisodeStream> OpenEpisodeStream(const std::filesystem::path& pa
 // The bytes an episode's arrays hold in memory.
 int64_t EpisodeBytes(const Episode& episode);
 
-// The next episodes, as many as fit in `max_bytes` (EpisodeBytes), and at least one;
-// empty at the end of the stream.
+// The next episodes until their bytes (EpisodeBytes) reach `max_bytes`: all but the last
+// fit in it, and a chunk holds at least one. Empty at the end of the stream.
 std::vector<Episode> ReadChunk(EpisodeStream& stream, int64_t max_bytes);
 
 // Every transition of the stream's remaining episodes, as Dataset::Flatten lays them out,

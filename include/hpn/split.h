@@ -30,6 +30,11 @@ struct DatasetSplit {
 DatasetSplit Split(const Dataset& dataset, SplitAxis axis, double test_fraction,
                    uint64_t seed);
 
+// The groups Split puts on the test side, from the distinct ids of an axis in ascending
+// order: for splitting what is not a Dataset (a TransitionTable's episode ids) alike.
+// Throws as Split does.
+std::vector<int64_t> DrawTestGroups(std::vector<int64_t> groups, double test_fraction, uint64_t seed);
+
 // The episodes for which `keep` is true, with the same metadata (masks keep the
 // episodes that are left).
 Dataset Filter(const Dataset& dataset, const std::function<bool(const Episode&)>& keep);

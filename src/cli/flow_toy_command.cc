@@ -39,7 +39,9 @@ int RunFlowToyCommand(const Args& args) {
   flags.CheckOutput("out", out);
   studies::ProgressBars bars(!quiet);
   studies::FlowToyStudy study = studies::FlowToyOverSeeds(toy, seeds, bars.Context("flow toy"));
-  if (flags.Given("samples-csv")) {
+  // Under hpn-mpi rank 0 runs the first seed; a rank left without a seed has no run to
+  // write (and writes nothing).
+  if (flags.Given("samples-csv") && study.first) {
     const inference::FlowToyResult& result = *study.first;
     std::vector<std::pair<std::string, const Eigen::MatrixXd*>> rows = {{"source", &result.source_samples}};
     for (size_t k = 0; k < result.trajectory.size(); ++k) {

@@ -80,7 +80,7 @@ int RunIntervene(const Args& args) {
   }
   report["transition_bytes"] = data.Bytes();  // what memory holds besides one chunk
   WriteJsonReport(report, readout.out);
-  if (flags.Given("items-csv")) study.first->WriteItemsCsv(items_csv);
+  if (flags.Given("items-csv") && study.first) study.first->WriteItemsCsv(items_csv);  // none on a rank without seeds
   if (!flags.Given("quiet")) {
     const nlohmann::json& r = report["ratios"];
     std::fprintf(Flags::SummaryStream(readout.out),

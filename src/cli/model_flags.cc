@@ -16,7 +16,7 @@ Dataset ReadDatasetFlag(const Flags& flags, const std::string& flag, const std::
 void AddMaxMemoryFlag(Flags& flags, std::string* text) {
   flags.Add("max-memory", text,
             "--data is read a chunk of episodes at a time, at most this much (K, M, G); memory then holds the chunk "
-            "and the transitions the command keeps (whose size the report gives); results do not depend on it");
+            "and the transitions the command keeps; results do not depend on it");
 }
 
 int64_t MaxMemoryFlag(const Flags& flags, const std::string& text) {

@@ -18,7 +18,7 @@ namespace hpn::cli {
 namespace {
 
 int TrainDynamics(const Args& args) {
-  std::string data_path, out, kind = "residual", hidden = "256,256", activation = "tanh";
+  std::string data_path, out, kind = "residual", hidden = "256,256", activation = "tanh", max_memory = "256M";
   int exclude = -1;
   models::DynamicsTraining training;
   Flags flags("train dynamics", "--data D --model KIND --seed S --out F [options]");
@@ -33,6 +33,7 @@ int TrainDynamics(const Args& args) {
   AddTrainingFlags(flags, &training.train);
   std::string precision(models::ToString(training.train.precision));
   AddPrecisionFlag(flags, &precision, &training.train);
+  AddMaxMemoryFlag(flags, &max_memory);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   models::DynamicsSpec spec;
@@ -46,22 +47,30 @@ int TrainDynamics(const Args& args) {
   });
   flags.CheckOutput("out", out);
 
-  Dataset data = ReadDatasetFlag(flags, "data", data_path);
-  if (flags.Given("exclude-operator")) {
-    if (exclude < 0 || exclude >= data.metadata.num_operators()) {
-      flags.Fail("--exclude-operator " + std::to_string(exclude) + " is not an operator of --data (it has " +
-                 std::to_string(data.metadata.num_operators()) + ")");
-    }
-    data = Filter(data, [exclude](const Episode& e) { return e.operator_id != exclude; });
+  const int64_t chunk_bytes = MaxMemoryFlag(flags, max_memory);
+  const std::unique_ptr<EpisodeStream> stream = OpenStreamFlag(flags, "data", data_path);
+  const DatasetMetadata metadata = stream->metadata();
+  if (flags.Given("exclude-operator") && (exclude < 0 || exclude >= metadata.num_operators())) {
+    flags.Fail("--exclude-operator " + std::to_string(exclude) + " is not an operator of --data (it has " +
+               std::to_string(metadata.num_operators()) + ")");
   }
+  TransitionTable transitions = ReadTransitionTable(*stream, chunk_bytes);
+  if (flags.Given("exclude-operator")) {
+    std::vector<int64_t> kept;
+    for (int64_t i = 0; i < transitions.size(); ++i) {
+      if (transitions.operator_ids[i] != exclude) kept.push_back(i);
+    }
+    transitions = transitions.Select(kept);
+  }
+  const nlohmann::json data_record = models::TrainingDataRecord(data_path, metadata, transitions);
   training.train.ranks = &CurrentRanks();  // under hpn-mpi each rank takes a share of every minibatch
   ProgressBar bar("train f", training.train.epochs, !quiet);
   training.train.progress = EpochProgress(&bar);
-  const models::DynamicsFit fit = models::FitDynamicsModel(data, spec, training);
+  const models::DynamicsFit fit = models::FitDynamicsModel(std::move(transitions), metadata, spec, training);
   bar.Finish();
   training.train.progress = nullptr;
 
-  nlohmann::json record = ModelRecord("train dynamics", training.train.seed, training.ToJson(), data_path, data);
+  nlohmann::json record = models::ModelRecord("train dynamics", training.train.seed, training.ToJson(), data_record);
   record["excluded_operator"] = flags.Given("exclude-operator") ? exclude : -1;
   record["summary"] = fit.summary.ToJson();
   record["validation_mse"] = fit.validation_mse;

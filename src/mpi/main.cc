@@ -49,10 +49,14 @@ int main(int argc, char** argv) {
   hpn::cli::ToolIdentity identity;
   identity.name = "hpn-mpi";
   identity.where = " (rank " + std::to_string(ranks.rank()) + " of " + std::to_string(ranks.size()) + ")";
-  identity.report_error = [error_fd](const std::string& line) {
-    [[maybe_unused]] const ssize_t written = ::write(error_fd, line.data(), line.size());
-  };
+  std::string error;
+  identity.report_error = [&error](const std::string& line) { error += line; };
   const int code = hpn::cli::ToolMain(argc, argv, identity);
+  // A bad command line (exit 2) is the same on every rank: rank 0 says it once. Any other
+  // failure may be one rank's own (its input, its share): that rank says it.
+  if (!error.empty() && (code != 2 || ranks.rank() == 0)) {
+    [[maybe_unused]] const ssize_t written = ::write(error_fd, error.data(), error.size());
+  }
   if (code != 0 && ranks.size() > 1) {
     // The other ranks may be inside a collective: end them all, with this exit code.
     MPI_Abort(world, code);

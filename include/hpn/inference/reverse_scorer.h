@@ -58,7 +58,7 @@ struct ReverseScoringOptions {
   // process alone. Every rank must call with the same inputs, from the thread that
   // installed the ranks.
   const JobRanks* ranks = nullptr;
-  std::function<void(int64_t done, int64_t total)> progress;  // called under a lock; this rank's trials
+  std::function<void(int64_t done, int64_t total)> progress;  // called under a lock
 
   void Validate() const;
   nlohmann::json ToJson() const;

@@ -69,11 +69,15 @@ FlowModel LoadFlowModel(const std::filesystem::path& path);
 // What a model file records about the data it was trained on: path, world, seed,
 // operators, command level, sizes.
 nlohmann::json TrainingDataRecord(const std::string& path, const Dataset& data);
+// The same of data read as a TransitionTable (its episodes counted by their ids).
+nlohmann::json TrainingDataRecord(const std::string& path, const DatasetMetadata& metadata,
+                                  const TransitionTable& transitions);
 
 // The training record a model file carries: {"command", "hpn_version", "seed" (of the
 // training), "config", "dataset" (TrainingDataRecord)}; callers add their own keys.
 nlohmann::json ModelRecord(const std::string& command, uint64_t seed, nlohmann::json config,
                            const std::string& data_path, const Dataset& data);
+nlohmann::json ModelRecord(const std::string& command, uint64_t seed, nlohmann::json config, nlohmann::json dataset);
 
 // The "training" object of a saved model file.
 nlohmann::json LoadModelTraining(const std::filesystem::path& path);

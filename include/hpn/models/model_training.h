@@ -47,6 +47,11 @@ struct DynamicsFit {
 // Throws std::invalid_argument if the dataset has too few episodes to split.
 DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,
                              const DynamicsTraining& training);
+// The same from the data's transitions alone (Dataset::Flatten, or ReadTransitionTable
+// from an EpisodeStream), split by their episode ids as the Dataset form splits episodes:
+// the same model. The table is consumed, so that only the split's copies stay.
+DynamicsFit FitDynamicsModel(TransitionTable transitions, const DatasetMetadata& metadata, const DynamicsSpec& spec,
+                             const DynamicsTraining& training);
 
 struct HabitTraining {
   TrainOptions train;  // gaussian and mixture: epochs, batches, Adam, early stopping

@@ -128,10 +128,11 @@ class BasicObjective {
   // Mean loss over the training samples `batch` (indices into [0, num_samples)); adds
   // d loss / d block to gradients[b] (pre-sized, zeroed by the caller).
   virtual double Evaluate(const std::vector<int64_t>& batch, std::vector<Vector>* gradients) = 0;
-  // One rank's share batch[first, first + count) of that: its part of the batch's mean
-  // loss, and of the gradients, so that the shares sum to Evaluate(batch). The default
-  // evaluates the share as a batch of its own, weighted by count / batch.size();
-  // objectives whose samples interact (the hinge's wrong actions) override it.
+  // One rank's share batch[first, first + count) of that (count may be 0): its part of
+  // the batch's mean loss, and of the gradients, so that the shares sum to
+  // Evaluate(batch). The default evaluates the share as a batch of its own, weighted by
+  // count / batch.size(); objectives whose samples interact (the hinge's wrong actions)
+  // override it, and must draw the same on every rank whatever its share.
   virtual double EvaluateShare(const std::vector<int64_t>& batch, int64_t first, int64_t count,
                                std::vector<Vector>* gradients);
   // Loss on the validation set at the current parameters; NaN if there is none.
@@ -142,6 +143,7 @@ using Objective = BasicObjective<double>;
 template <typename Scalar>
 double BasicObjective<Scalar>::EvaluateShare(const std::vector<int64_t>& batch, int64_t first, int64_t count,
                                              std::vector<Vector>* gradients) {
+  if (count == 0) return 0.0;  // a rank with no column of this batch
   const std::vector<int64_t> share(batch.begin() + first, batch.begin() + first + count);
   const double weight = static_cast<double>(count) / static_cast<double>(batch.size());
   const double loss = Evaluate(share, gradients);  // the gradients were zero before it
