@@ -145,7 +145,6 @@ void BroadcastPairs(const JobRanks& ranks, const PairedBatch* planned, PairedBat
   std::memcpy(&received->plan_seconds, at, sizeof(double));
 }
 
-
 }  // namespace
 
 FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& data,
@@ -211,6 +210,7 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
   PairedBatch received;
   std::string message;
   std::vector<double> reduced;
+  const std::vector<std::span<double>> parts = {std::span<double>(gradient.data(), gradient.size())};
   if (plans) {
     for (int iteration = 1; iteration <= kAhead; ++iteration) plan_ahead(iteration);
   }
@@ -237,7 +237,7 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
         network.BackwardBatch(residual * (2.0 / values), &ws, &gradient);
       }
       if (ranks.size() > 1) {
-        loss = SumPartsAndLoss(ranks, {std::span<double>(gradient.data(), gradient.size())}, loss, &reduced);
+        loss = SumPartsAndLoss(ranks, parts, loss, &reduced);
       }
       if (!std::isfinite(loss)) {
         hpn::internal::ThrowDomainError(kFunction, "the loss became " + hpn::internal::FormatValue(loss) +

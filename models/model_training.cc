@@ -48,13 +48,22 @@ struct TrainValidation {
   TransitionTable validation;  // empty when validation_fraction is 0
 };
 
-TrainValidation SplitEpisodes(const Dataset& data, const TrainOptions& options) {
-  if (options.validation_fraction <= 0.0 || data.episodes.size() < 2) {
-    return {data.Flatten(), {}};
+// A table's transitions split by episode id (Split's draw, on the ids in ascending order),
+// the validation episodes' columns and the training ones', each in table order.
+TrainValidation SplitTransitionsByEpisode(TransitionTable transitions, const TrainOptions& options) {
+  const std::set<int64_t> ids(transitions.episode_ids.begin(), transitions.episode_ids.end());
+  if (options.validation_fraction <= 0.0 || ids.size() < 2) return {std::move(transitions), {}};
+  const std::vector<int64_t> held = DrawTestGroups({ids.begin(), ids.end()}, options.validation_fraction, options.seed);
+  const std::set<int64_t> validation_ids(held.begin(), held.end());
+  std::vector<int64_t> train_columns, validation_columns;
+  for (int64_t i = 0; i < transitions.size(); ++i) {
+    (validation_ids.contains(transitions.episode_ids[i]) ? validation_columns : train_columns).push_back(i);
   }
-  const DatasetSplit split =
-      Split(data, SplitAxis::kEpisode, options.validation_fraction, options.seed);
-  return {split.train.Flatten(), split.test.Flatten()};
+  return {transitions.Select(train_columns), transitions.Select(validation_columns)};
+}
+
+TrainValidation SplitEpisodes(const Dataset& data, const TrainOptions& options) {
+  return SplitTransitionsByEpisode(data.Flatten(), options);
 }
 
 // Each operator contributes its own share of validation episodes, so every operator's
@@ -104,19 +113,6 @@ TrainSummary TrainHabitFlow(FlowModel* flow, const Eigen::MatrixXd& x, const Eig
 }
 
 }  // namespace
-
-// A table's transitions split by episode as SplitEpisodes splits a Dataset's episodes.
-TrainValidation SplitTransitionsByEpisode(TransitionTable transitions, const TrainOptions& options) {
-  const std::set<int64_t> ids(transitions.episode_ids.begin(), transitions.episode_ids.end());
-  if (options.validation_fraction <= 0.0 || ids.size() < 2) return {std::move(transitions), {}};
-  const std::vector<int64_t> held = DrawTestGroups({ids.begin(), ids.end()}, options.validation_fraction, options.seed);
-  const std::set<int64_t> validation_ids(held.begin(), held.end());
-  std::vector<int64_t> train_columns, validation_columns;
-  for (int64_t i = 0; i < transitions.size(); ++i) {
-    (validation_ids.contains(transitions.episode_ids[i]) ? validation_columns : train_columns).push_back(i);
-  }
-  return {transitions.Select(train_columns), transitions.Select(validation_columns)};
-}
 
 DynamicsFit FitDynamicsModel(const Dataset& data, const DynamicsSpec& spec,
                              const DynamicsTraining& training) {

@@ -104,17 +104,16 @@ template class BasicAdamState<double>;
 
 namespace {
 
-// This rank's share of the minibatch, then the shares' sum over the ranks: gradients and
-// loss travel in one allreduce.
+// This rank's share of the minibatch, then the shares' sum over the ranks: gradients
+// (`parts` views them) and loss travel in one collective.
 template <typename Scalar>
 double EvaluateOverRanks(const JobRanks& ranks, BasicObjective<Scalar>& objective, const std::vector<int64_t>& batch,
-                         std::vector<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* gradients, std::vector<Scalar>* reduced) {
+                         std::vector<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* gradients,
+                         const std::vector<std::span<Scalar>>& parts, std::vector<Scalar>* reduced) {
   const RankShare share = ShareOf(static_cast<int64_t>(batch.size()), ranks.rank(), ranks.size());
   // Called with an empty share too: an objective's own draws (the hinge's permutation)
   // must advance on every rank alike.
   const double loss = objective.EvaluateShare(batch, share.first, share.count, gradients);
-  std::vector<std::span<Scalar>> parts;
-  for (auto& g : *gradients) parts.emplace_back(g.data(), static_cast<size_t>(g.size()));
   return SumPartsAndLoss(ranks, parts, loss, reduced);
 }
 
@@ -148,6 +147,8 @@ TrainSummary MinimizeWithAdam(const std::vector<BasicParameterBlock<Scalar>>& bl
   std::vector<int64_t> batch;
   batch.reserve(options.batch_size);
   const JobRanks& ranks = options.ranks != nullptr ? *options.ranks : SingleProcessRanks();
+  std::vector<std::span<Scalar>> parts;  // the gradients, which never reallocate
+  for (auto& g : gradients) parts.emplace_back(g.data(), static_cast<size_t>(g.size()));
   std::vector<Scalar> reduced;
   TrainSummary summary;
   summary.best_validation_loss = std::numeric_limits<double>::quiet_NaN();
@@ -163,7 +164,7 @@ TrainSummary MinimizeWithAdam(const std::vector<BasicParameterBlock<Scalar>>& bl
       const int64_t last = std::min<int64_t>(first + options.batch_size, num_samples);
       batch.assign(order.begin() + first, order.begin() + last);
       for (auto& g : gradients) g.setZero();
-      const double loss = ranks.size() > 1 ? EvaluateOverRanks(ranks, objective, batch, &gradients, &reduced)
+      const double loss = ranks.size() > 1 ? EvaluateOverRanks(ranks, objective, batch, &gradients, parts, &reduced)
                                            : objective.Evaluate(batch, &gradients);
       if (!std::isfinite(loss)) {
         hpn::internal::ThrowDomainError(kFunction, "the training loss became " +

@@ -293,8 +293,8 @@ H5::FileAccPropList SmallMetadataCache() {
 class Hdf5EpisodeStream final : public EpisodeStream {
  public:
   Hdf5EpisodeStream(const std::string& source, int64_t file_size)
-      : EpisodeStream(source), source_(source), reader_(source, file_size) {
-    Hdf5Reading(source_, [&] {
+      : EpisodeStream(source), reader_(source, file_size) {
+    Hdf5Reading(source, [&] {
       file_ = reader_.Open(SmallMetadataCache());
       H5::Group root = file_.openGroup("/");
       metadata_ = reader_.ReadMetadata(root);
@@ -312,7 +312,7 @@ class Hdf5EpisodeStream final : public EpisodeStream {
       }
       return 0;
     });
-    ValidateMetadata(metadata_, source_);
+    ValidateMetadata(metadata_, source);
   }
   const DatasetMetadata& metadata() const override { return metadata_; }
   std::optional<int64_t> num_transitions() const override { return total_; }
@@ -320,10 +320,9 @@ class Hdf5EpisodeStream final : public EpisodeStream {
  private:
   std::optional<Episode> ReadNext() override {
     if (next_ == num_episodes_) return std::nullopt;
-    return Hdf5Reading(source_, [&] { return reader_.ReadEpisode(data_, "demo_" + std::to_string(next_++), metadata_); });
+    return Hdf5Reading(source(), [&] { return reader_.ReadEpisode(data_, "demo_" + std::to_string(next_++), metadata_); });
   }
 
-  std::string source_;
   Reader reader_;
   H5::H5File file_;
   H5::Group data_;

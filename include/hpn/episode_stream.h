@@ -43,6 +43,7 @@ class EpisodeStream {
 
  protected:
   explicit EpisodeStream(std::string source) : source_(std::move(source)) {}
+  const std::string& source() const { return source_; }  // the file, as errors name it
   virtual std::optional<Episode> ReadNext() = 0;
 
  private:
