@@ -60,18 +60,20 @@ void RefuseModelFile(const std::filesystem::path& path) {
                      "files with --dynamics, --habits or --flow");
 }
 
+DatasetFormat DatasetFormatOfInput(const std::filesystem::path& path) {
+  try {
+    return DatasetFormatFromPath(path);
+  } catch (const std::invalid_argument&) {
+    // A model file is usually named .json: say what it is rather than that its name is wrong.
+    RefuseModelFile(path);
+    throw;
+  }
+}
+
 }  // namespace internal
 
 Dataset ReadDataset(const std::filesystem::path& path) {
-  DatasetFormat format;
-  try {
-    format = DatasetFormatFromPath(path);
-  } catch (const std::invalid_argument&) {
-    // A model file is usually named .json: say what it is rather than that its name is wrong.
-    internal::RefuseModelFile(path);
-    throw;
-  }
-  return format == DatasetFormat::kHdf5 ? ReadHdf5Dataset(path) : ReadCsvDataset(path);
+  return internal::DatasetFormatOfInput(path) == DatasetFormat::kHdf5 ? ReadHdf5Dataset(path) : ReadCsvDataset(path);
 }
 
 void WriteDataset(const Dataset& dataset, const std::filesystem::path& path) {

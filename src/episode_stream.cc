@@ -24,15 +24,8 @@ std::optional<Episode> EpisodeStream::Next() {
 }
 
 std::unique_ptr<EpisodeStream> OpenEpisodeStream(const std::filesystem::path& path) {
-  DatasetFormat format;
-  try {
-    format = DatasetFormatFromPath(path);
-  } catch (const std::invalid_argument&) {
-    internal::RefuseModelFile(path);  // a model file: say so rather than that its name is wrong
-    throw;
-  }
-  return format == DatasetFormat::kHdf5 ? internal::OpenHdf5EpisodeStream(path)
-                                        : internal::OpenCsvEpisodeStream(path);
+  return internal::DatasetFormatOfInput(path) == DatasetFormat::kHdf5 ? internal::OpenHdf5EpisodeStream(path)
+                                                                      : internal::OpenCsvEpisodeStream(path);
 }
 
 int64_t EpisodeBytes(const Episode& e) {

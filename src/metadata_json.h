@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
+#include "hpn/dataset_io.h"
 
 namespace hpn::internal {
 
@@ -33,6 +34,10 @@ inline constexpr std::string_view kCsvDatasetMagic = "# hpn.dataset format_versi
 // rather than a dataset; returns if it does not or cannot be read (the reader then says
 // why).
 void RefuseModelFile(const std::filesystem::path& path);
+
+// The dataset format `path`'s extension names; for a name that names none, a model file
+// is said to be one (RefuseModelFile) before DatasetFormatFromPath's error propagates.
+DatasetFormat DatasetFormatOfInput(const std::filesystem::path& path);
 
 }  // namespace hpn::internal
 
