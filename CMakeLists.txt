@@ -37,19 +37,21 @@ include(HpnCompileOptions)
 add_subdirectory(src)
 add_subdirectory(models)
 add_subdirectory(inference)
+add_subdirectory(worlds)
 add_subdirectory(studies)
 add_subdirectory(src/cli)
 if(HPN_MPI)
   add_subdirectory(src/mpi)
 endif()
 
-# The umbrella target: link hpn::hpn to get all three libraries.
+# The umbrella target: link hpn::hpn to get every library.
 add_library(hpn_all INTERFACE)
-target_link_libraries(hpn_all INTERFACE hpn hpn_models hpn_inference hpn_studies)
+target_link_libraries(hpn_all INTERFACE hpn hpn_models hpn_inference hpn_worlds hpn_studies)
 set_target_properties(hpn_all PROPERTIES EXPORT_NAME hpn)
 set_target_properties(hpn PROPERTIES EXPORT_NAME core)
 set_target_properties(hpn_models PROPERTIES EXPORT_NAME models)
 set_target_properties(hpn_inference PROPERTIES EXPORT_NAME inference)
+set_target_properties(hpn_worlds PROPERTIES EXPORT_NAME worlds)
 set_target_properties(hpn_studies PROPERTIES EXPORT_NAME studies)
 add_library(hpn::hpn ALIAS hpn_all)
 

@@ -17,7 +17,8 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
 NOTEBOOKS_DIR ?= notebooks_report
-# The harder arm7 worlds the ladder's studies also run on (empty: the default world only).
+# The harder arm7 worlds the ladder's studies also run on (empty: the default world only): droid-like
+# is --preset droid-like, any other name --habit-preset NAME.
 NOTEBOOK_WORLDS ?= subtle droid-like
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
@@ -54,7 +55,8 @@ notebooks: build
 	done
 	@for w in $(NOTEBOOK_WORLDS); do \
 	  for n in $$(cat $(BUILD_DIR)/notebooks_cpp/world_notebooks.txt); do \
-	    $(BUILD_DIR)/notebooks_cpp/$$n --world $$w --out $(NOTEBOOKS_DIR)/$$w/$$n || exit 1; \
+	    case $$w in droid-like) difficulty="--preset $$w";; *) difficulty="--habit-preset $$w";; esac; \
+	    $(BUILD_DIR)/notebooks_cpp/$$n $$difficulty --out $(NOTEBOOKS_DIR)/$$w/$$n || exit 1; \
 	    printf -- '- [%s on arm7 %s](%s/%s/report.md)\n' $$n $$w $$w $$n >> $(NOTEBOOKS_DIR)/index.md.tmp; \
 	  done; \
 	done

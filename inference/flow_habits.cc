@@ -36,7 +36,7 @@ OperatorFlow FlowOf(const char* function, const models::HabitModel& habits, int 
 void ThrowIfFailed(const OdeSummary& summary) {
   if (!summary.success) {
     throw std::runtime_error("a flow habit's solve failed (" + summary.message +
-                             "); loosen the model's flow_tolerance (hpn train habit --flow-tolerance).");
+                             "); loosen the model's flow_tolerance (train it again with a larger one).");
   }
 }
 

@@ -84,7 +84,7 @@ PhysicsLogLikelihood MakeFlowPhysicsLikelihood(const models::FlowModel& flow, co
     const OdeSummary summary = FlowLogDensity(flow, next_states - states, c, options, &log_p);
     if (!summary.success) {
       throw std::runtime_error("the flow's density solve failed (" + summary.message +
-                               "); loosen --rtol/--atol or raise the step limit.");
+                               "); loosen the ODE tolerances (rtol, atol) or raise the step limit.");
     }
     return log_p;
   };

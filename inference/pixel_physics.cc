@@ -52,14 +52,16 @@ PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model,
   auto lock = std::make_shared<std::mutex>();
   return [&model, &renderer, noise, options, camera, joints, lock](const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions,
                                                                    const Eigen::MatrixXd& next_states) {
-    if (states.rows() != joints || next_states.rows() != joints) {
+    // The scene renders the whole z; the model predicts its first `joints` rows.
+    if (states.rows() < joints || next_states.rows() != states.rows()) {
       hpn::internal::ThrowInvalidArgument("pixel physics", "states",
-                                          "have " + std::to_string(states.rows()) + " dimensions, but the pixel model reads " +
-                                              std::to_string(joints) + " joints.");
+                                          "have " + std::to_string(states.rows()) + " dimensions (next states " +
+                                              std::to_string(next_states.rows()) + "), but the pixel model reads " +
+                                              std::to_string(joints) + " joints from each.");
     }
     models::PixelSamples frames;
     frames.image_size = model.network.spec().image_size;
-    frames.joints = states;
+    frames.joints = states.topRows(joints);
     frames.frames.resize(static_cast<size_t>(states.cols()) * frames.frame_bytes());
     hpn::internal::CheckAllFinite("pixel physics", "states", states);
     hpn::internal::CheckAllFinite("pixel physics", "next_states", next_states);
@@ -69,13 +71,13 @@ PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model,
       const std::lock_guard<std::mutex> guard(*lock);
       for (int64_t i = 0; i < states.cols(); ++i) {
         const Eigen::VectorXd z = states.col(i);
-        std::mt19937_64 rng(DeriveSeed(options.seed, StateHash(z.data(), joints)));
+        std::mt19937_64 rng(DeriveSeed(options.seed, StateHash(z.data(), static_cast<int>(z.size()))));
         const models::Image o = renderer.Render(z, camera, options.ranges.Sample(rng, renderer.nominal()));
         std::memcpy(frames.frames.data() + i * frames.frame_bytes(), o.rgb.data(), frames.frame_bytes());
       }
     }
     const Eigen::MatrixXd predicted = model.PredictAfter(frames, {actions});
-    const Eigen::ArrayXd m2 = noise.Mahalanobis2Block(predicted - next_states).array();
+    const Eigen::ArrayXd m2 = noise.Mahalanobis2Block(predicted - next_states.topRows(joints)).array();
     return Eigen::VectorXd(noise.LogDensityOfMahalanobis2(m2));
   };
 }

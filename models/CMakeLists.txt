@@ -45,6 +45,7 @@ add_library(hpn_models
   mixture_objective.cc
   state_density.cc
   mlp.cc
+  operator_style.cc
   model_file.cc
   model_io.cc
   model_training.cc

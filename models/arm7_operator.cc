@@ -1,7 +1,6 @@
 #include "hpn/models/arm7_operator.h"
 
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include <Eigen/Dense>
@@ -16,14 +15,9 @@ void OperatorHabit::Validate() const {
   constexpr const char* kFunction = "OperatorHabit::Validate";
   internal::CheckPositive(kFunction, "gain", gain);
   internal::CheckInRange(kFunction, "speed_fraction", speed_fraction, 1e-3, 1.0);
-  internal::CheckInRange(kFunction, "smoothing", smoothing, 0.0, 0.99);
   internal::CheckNonNegative(kFunction, "posture_gain", posture_gain);
-  internal::CheckInRange(kFunction, "pause_probability", pause_probability, 0.0, 1.0);
-  internal::CheckNonNegative(kFunction, "pause_length", pause_length);
-  internal::CheckNonNegative(kFunction, "tremor_amplitude", tremor_amplitude);
-  internal::CheckNonNegative(kFunction, "tremor_frequency", tremor_frequency);
   internal::CheckNonNegative(kFunction, "overshoot", overshoot);
-  internal::CheckNonNegative(kFunction, "action_noise", action_noise);
+  style.Validate(kFunction);
 }
 
 void HabitVariety::Validate() const {
@@ -58,14 +52,14 @@ std::vector<OperatorHabit> SampleOperatorHabits(int num_operators,
     OperatorHabit& h = habits[i];
     h.gain = gain[i];
     h.speed_fraction = speed[i];
-    h.smoothing = smoothing[i];
     h.posture_gain = posture_gain[i];
-    h.pause_probability = pause_probability[i];
-    h.pause_length = static_cast<int>(pause_length[i]);
-    h.tremor_amplitude = tremor[i];
-    h.tremor_frequency = tremor_frequency[i];
     h.overshoot = overshoot[i];
-    h.action_noise = variety.action_noise_scale * noise[i];
+    h.style = {.smoothing = smoothing[i],
+               .pause_probability = pause_probability[i],
+               .pause_length = static_cast<int>(pause_length[i]),
+               .tremor_amplitude = tremor[i],
+               .tremor_frequency = tremor_frequency[i],
+               .action_noise = variety.action_noise_scale * noise[i]};
     for (int j = 0; j < Arm7Dynamics::kStateDim; ++j) {
       h.bias[j] = s * 0.04 * StandardNormal(rng);
       const double mid = 0.5 * (physics.lower[j] + physics.upper[j]);
@@ -77,12 +71,11 @@ std::vector<OperatorHabit> SampleOperatorHabits(int num_operators,
 }
 
 Arm7Operator::Arm7Operator(const OperatorHabit& habit, const Arm7Dynamics::Parameters& physics)
-    : habit_(habit), physics_(physics), task_map_(Arm7TaskMap()) {
+    : habit_(habit), physics_(physics), task_map_(Arm7TaskMap()), style_(habit.style, Arm7Dynamics::kActionDim) {
   habit_.Validate();
   task_map_pinv_ = task_map_.completeOrthogonalDecomposition().pseudoInverse();
   null_projector_ = Eigen::MatrixXd::Identity(Arm7Dynamics::kStateDim, Arm7Dynamics::kStateDim) -
                     task_map_pinv_ * task_map_;
-  previous_action_ = Eigen::VectorXd::Zero(Arm7Dynamics::kActionDim);
 }
 
 Eigen::VectorXd Arm7Operator::Act(const Eigen::VectorXd& state, const Eigen::VectorXd& goal,
@@ -103,22 +96,7 @@ Eigen::VectorXd Arm7Operator::Act(const Eigen::VectorXd& state, const Eigen::Vec
   }
   if (excess > 1.0) action /= excess;
   for (int j = 0; j < Arm7Dynamics::kActionDim; ++j) action[j] += habit_.bias[j];
-  action = habit_.smoothing * previous_action_ + (1.0 - habit_.smoothing) * action;
-
-  if (pause_remaining_ > 0) {
-    --pause_remaining_;
-    action.setZero();
-  } else if (Uniform01(rng) < habit_.pause_probability) {
-    pause_remaining_ = habit_.pause_length;
-  }
-  previous_action_ = action;
-
-  for (int j = 0; j < Arm7Dynamics::kActionDim; ++j) {
-    action[j] += habit_.tremor_amplitude *
-                     std::sin(2.0 * std::numbers::pi * habit_.tremor_frequency * time + 0.9 * j) +
-                 habit_.action_noise * StandardNormal(rng);
-  }
-  return action;
+  return style_.Apply(action, time, rng);
 }
 
 }  // namespace hpn::models

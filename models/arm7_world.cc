@@ -179,9 +179,11 @@ Episode RollOut(const Arm7World& world, const Arm7Dynamics& dynamics, int64_t ep
   return e;
 }
 
-DatasetMetadata Metadata(const Arm7World& world) {
+}  // namespace
+
+DatasetMetadata Arm7Metadata(const Arm7World& world) {
   DatasetMetadata m;
-  m.world = "arm7";
+  m.world = kArm7WorldName;
   m.seed = world.seed;
   m.dt = world.options.physics.dt;
   m.command_level = ToString(world.options.command_level);
@@ -203,14 +205,12 @@ DatasetMetadata Metadata(const Arm7World& world) {
   return m;
 }
 
-}  // namespace
-
 Dataset GenerateArm7(const Arm7World& world) {
   const Arm7Options& o = world.options;
   o.Validate();
   const Arm7Dynamics dynamics(o.physics);
   Dataset d;
-  d.metadata = Metadata(world);
+  d.metadata = Arm7Metadata(world);
   d.episodes.reserve(o.num_episodes());
   int64_t episode_id = 0;
   for (int r = 0; r < o.episodes_per_operator_task; ++r) {
@@ -232,18 +232,14 @@ nlohmann::json Arm7WorldToJson(const Arm7World& world) {
   const Arm7Dynamics::Parameters& p = o.physics;
   nlohmann::json habits = nlohmann::json::array();
   for (const OperatorHabit& h : world.habits) {
-    habits.push_back({{"gain", h.gain},
-                      {"speed_fraction", h.speed_fraction},
-                      {"smoothing", h.smoothing},
-                      {"bias", h.bias},
-                      {"posture", h.posture},
-                      {"posture_gain", h.posture_gain},
-                      {"pause_probability", h.pause_probability},
-                      {"pause_length", h.pause_length},
-                      {"tremor_amplitude", h.tremor_amplitude},
-                      {"tremor_frequency", h.tremor_frequency},
-                      {"overshoot", h.overshoot},
-                      {"action_noise", h.action_noise}});
+    nlohmann::json habit = {{"gain", h.gain},
+                            {"speed_fraction", h.speed_fraction},
+                            {"bias", h.bias},
+                            {"posture", h.posture},
+                            {"posture_gain", h.posture_gain},
+                            {"overshoot", h.overshoot}};
+    h.style.AddToJson(habit);
+    habits.push_back(std::move(habit));
   }
   nlohmann::json tasks = nlohmann::json::array();
   for (const Arm7Task& t : world.tasks) {
@@ -258,7 +254,7 @@ nlohmann::json Arm7WorldToJson(const Arm7World& world) {
                      {"waypoints", waypoints}});
   }
   return {
-      {"world", "arm7"},
+      {"world", kArm7WorldName},
       {"seed", world.seed},
       {"num_operators", o.num_operators},
       {"num_tasks", o.num_tasks},
@@ -289,7 +285,7 @@ nlohmann::json Arm7WorldToJson(const Arm7World& world) {
 
 Dataset WithCommandLevel(const Dataset& data, CommandLevel level, uint64_t seed) {
   constexpr const char* kFunction = "WithCommandLevel";
-  if (data.metadata.world != "arm7") {
+  if (data.metadata.world != kArm7WorldName) {
     internal::ThrowInvalidArgument(kFunction, "the dataset's world is '" + data.metadata.world +
                                                   "', but commands can be recomputed only for arm7.");
   }

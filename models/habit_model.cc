@@ -43,7 +43,7 @@ HabitModel::HabitModel(int state_dim, int command_dim, int action_dim, int num_o
 void HabitModel::CheckOperator(const char* function, int operator_id) const {
   if (operator_id == kAnyOperator && !pooled()) {
     hpn::internal::ThrowInvalidArgument(
-        function, "a per-operator habit model has no pooled prior; train one with --pooled.");
+        function, "a per-operator habit model has no pooled prior; train a pooled one (HabitSpec::pooled).");
   }
   if (operator_id != kAnyOperator && (operator_id < 0 || operator_id >= num_operators_)) {
     hpn::internal::ThrowInvalidArgument(function, "operator id " + std::to_string(operator_id) +

@@ -161,7 +161,7 @@ Json ReadJsonObject(const std::filesystem::path& path) {
                        std::string("this is an hpn dataset (") +
                            (*format == DatasetFormat::kHdf5 ? "HDF5" : "CSV") +
                            "), not a model file",
-                       "pass datasets with --data; model files are the JSON files "
+                       "give the dataset where a dataset is asked for; model files are the JSON files "
                        "'hpn train', 'hpn flow train' and 'hpn pixel train' write");
   }
   Json j = Json::parse(text, nullptr, false);

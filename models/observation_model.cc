@@ -1,7 +1,6 @@
 #include "hpn/models/observation_model.h"
 
 #include <mujoco/mujoco.h>
-#include <nlohmann/json.hpp>
 
 #include "hpn/internal/check.h"
 #include "hpn/models/stack_physics.h"
@@ -32,21 +31,6 @@ std::unique_ptr<ObservationModel> ObservationModel::Stack(const RenderOptions& o
         poser->SetState(z);
         return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(poser->data()->qpos, nq));
       }));
-}
-
-std::unique_ptr<ObservationModel> ObservationModel::ForWorld(const DatasetMetadata& metadata,
-                                                             const RenderOptions& options) {
-  if (metadata.world == "arm7") return Arm7(options);
-  if (metadata.world == "stack") {
-    std::string mjcf;
-    if (!metadata.world_config_json.empty()) {
-      const nlohmann::json config = nlohmann::json::parse(metadata.world_config_json, nullptr, false);
-      if (config.is_object() && config.contains("mjcf") && config["mjcf"].is_string()) mjcf = config["mjcf"].get<std::string>();
-    }
-    return Stack(options, mjcf);
-  }
-  internal::ThrowInvalidArgument("ObservationModel::ForWorld", "world",
-                                 "is '" + metadata.world + "', which hpn has no camera scene for (known: arm7, stack).");
 }
 
 Image ObservationModel::Render(const Eigen::VectorXd& z, int camera, const Nuisance& c) {

@@ -41,10 +41,13 @@ PixelSamples PixelSamples::Select(const std::vector<int64_t>& indices) const {
   GatherFrames(frames, frame_bytes(), indices.data(), n, &out.frames);
   if (has_next_frames()) GatherFrames(next_frames, frame_bytes(), indices.data(), n, &out.next_frames);
   if (has_appearance_frames()) GatherFrames(appearance_frames, frame_bytes(), indices.data(), n, &out.appearance_frames);
+  const bool with_states = states.cols() == size() && states.size() > 0;
+  out.states.resize(with_states ? states.rows() : 0, with_states ? n : 0);
   out.joints.resize(joints.rows(), n);
   out.next_joints.resize(next_joints.rows(), n);
   out.actions.resize(actions.rows(), n);
   for (int i = 0; i < n; ++i) {
+    if (with_states) out.states.col(i) = states.col(indices[i]);
     out.joints.col(i) = joints.col(indices[i]);
     out.next_joints.col(i) = next_joints.col(indices[i]);
     out.actions.col(i) = actions.col(indices[i]);
@@ -94,6 +97,7 @@ PixelSamples LoadPixelSamples(const Dataset& data, const ObservationReader& fram
     }
     total += data.episodes[e].num_transitions();
   }
+  s.states.resize(data.metadata.state.size(), total);
   s.joints.resize(joints, total);
   s.next_joints.resize(joints, total);
   s.actions.resize(data.metadata.action.size(), total);
@@ -112,6 +116,7 @@ PixelSamples LoadPixelSamples(const Dataset& data, const ObservationReader& fram
     for (int64_t t = 0; t < episode.num_transitions(); ++t, ++column) {
       s.frames.insert(s.frames.end(), f.frame(t), f.frame(t) + f.frame_bytes());
       if (next_frames) s.next_frames.insert(s.next_frames.end(), f.frame(t + 1), f.frame(t + 1) + f.frame_bytes());
+      s.states.col(column) = episode.states.col(t);
       s.joints.col(column) = episode.states.col(t).head(joints);
       s.next_joints.col(column) = episode.next_states.col(t).head(joints);
       s.actions.col(column) = episode.actions.col(t);

@@ -105,16 +105,20 @@ ObservationMetadata ObservationMetadataFor(const RenderConfig& config) {
   return o;
 }
 
-void WriteRenderedDataset(const Dataset& dataset, const std::filesystem::path& path, const RenderConfig& config,
-                          const std::function<void(int episodes_done)>& progress) {
+void WriteRenderedDataset(const Dataset& dataset, ObservationModel& r, const std::filesystem::path& path,
+                          const RenderConfig& config, const std::function<void(int episodes_done)>& progress) {
   config.Validate();
-  auto r = ObservationModel::ForWorld(dataset.metadata, config.options);
-  for (const std::string& camera : config.cameras) r->CameraIndex(camera);  // unknown cameras fail before writing
+  if (r.state_dim() != dataset.metadata.state.size()) {
+    internal::ThrowInvalidArgument("WriteRenderedDataset", "r", "renders states of " + std::to_string(r.state_dim()) +
+                                                                " values, but the dataset's have " +
+                                                                std::to_string(dataset.metadata.state.size()) + ".");
+  }
+  for (const std::string& camera : config.cameras) r.CameraIndex(camera);  // unknown cameras fail before writing
   Dataset described = dataset;
   described.metadata.observations = ObservationMetadataFor(config);
   // The writer asks for each episode's frames as it writes it: one episode's are held.
   const FrameSource frames = [&](int episode_index, int camera_index) {
-    EpisodeFrames f = RenderEpisode(*r, dataset.episodes[episode_index], episode_index, camera_index, config);
+    EpisodeFrames f = RenderEpisode(r, dataset.episodes[episode_index], episode_index, camera_index, config);
     if (progress && camera_index + 1 == static_cast<int>(config.cameras.size())) progress(episode_index + 1);
     return f;
   };

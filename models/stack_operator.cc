@@ -30,13 +30,8 @@ void StackHabit::Validate() const {
   aims.Validate();
   internal::CheckPositive(kFunction, "gain", gain);
   internal::CheckPositive(kFunction, "speed", speed);
-  internal::CheckInRange(kFunction, "smoothing", smoothing, 0.0, 0.99);
   internal::CheckNonNegative(kFunction, "posture_gain", posture_gain);
-  internal::CheckInRange(kFunction, "pause_probability", pause_probability, 0.0, 1.0);
-  internal::CheckNonNegative(kFunction, "pause_length", pause_length);
-  internal::CheckNonNegative(kFunction, "tremor_amplitude", tremor_amplitude);
-  internal::CheckNonNegative(kFunction, "tremor_frequency", tremor_frequency);
-  internal::CheckNonNegative(kFunction, "action_noise", action_noise);
+  style.Validate(kFunction);
 }
 
 std::vector<StackHabit> SampleStackHabits(int num_operators, std::mt19937_64& rng) {
@@ -66,13 +61,13 @@ std::vector<StackHabit> SampleStackHabits(int num_operators, std::mt19937_64& rn
     h.aims.grasp_steps = static_cast<int>(grasp_steps[i]);
     h.gain = gain[i];
     h.speed = speed[i];
-    h.smoothing = smoothing[i];
     h.posture_gain = posture_gain[i];
-    h.pause_probability = pause_probability[i];
-    h.pause_length = static_cast<int>(pause_length[i]);
-    h.tremor_amplitude = tremor[i];
-    h.tremor_frequency = tremor_frequency[i];
-    h.action_noise = noise[i];
+    h.style = {.smoothing = smoothing[i],
+               .pause_probability = pause_probability[i],
+               .pause_length = static_cast<int>(pause_length[i]),
+               .tremor_amplitude = tremor[i],
+               .tremor_frequency = tremor_frequency[i],
+               .action_noise = noise[i]};
     for (int j = 0; j < P::kJoints; ++j) h.posture[j] = kStackHomePosture[j] + Uniform(rng, -0.4, 0.4);
   }
   return habits;
@@ -109,30 +104,16 @@ Eigen::VectorXd TrackingVelocity(const StackPhysics& sim, const Eigen::VectorXd&
 }
 
 StackOperator::StackOperator(const StackHabit& habit)
-    : habit_(habit), machine_(habit.aims), previous_action_(Eigen::VectorXd::Zero(P::kJoints)) {
+    : habit_(habit), machine_(habit.aims), style_(habit.style, P::kJoints) {
   habit_.Validate();
 }
 
 Eigen::VectorXd StackOperator::Act(const StackPhysics& sim, const Eigen::VectorXd& z, double time,
                                    std::mt19937_64& rng) {
   const StackSubgoal goal = machine_.Update(z, sim.GripPosition());
-  Eigen::VectorXd joints = TrackingVelocity(sim, z, goal.target, habit_);
-  joints = habit_.smoothing * previous_action_ + (1.0 - habit_.smoothing) * joints;
-  if (pause_remaining_ > 0) {
-    --pause_remaining_;
-    joints.setZero();
-  } else if (Uniform01(rng) < habit_.pause_probability) {
-    pause_remaining_ = habit_.pause_length;
-  }
-  previous_action_ = joints;
-
+  const Eigen::VectorXd joints = style_.Apply(TrackingVelocity(sim, z, goal.target, habit_), time, rng);
   Eigen::VectorXd action(P::kActionDim);
-  for (int i = 0; i < P::kJoints; ++i) {
-    const double a = joints[i] +
-                     habit_.tremor_amplitude * std::sin(2.0 * std::numbers::pi * habit_.tremor_frequency * time + 0.9 * i) +
-                     habit_.action_noise * StandardNormal(rng);
-    action[i] = std::clamp(a, -sim.velocity_limit()[i], sim.velocity_limit()[i]);
-  }
+  for (int i = 0; i < P::kJoints; ++i) action[i] = std::clamp(joints[i], -sim.velocity_limit()[i], sim.velocity_limit()[i]);
   action[P::kJoints] = goal.gripper_open ? 1.0 : 0.0;
   return action;
 }

@@ -24,38 +24,6 @@ Eigen::Vector4d YawQuaternion(double yaw) {
   return {q.w(), q.x(), q.y(), q.z()};
 }
 
-DatasetMetadata Metadata(const StackWorld& world) {
-  const StackOptions& o = world.options;
-  DatasetMetadata m;
-  m.world = "stack";
-  m.seed = world.seed;
-  m.dt = o.physics.dt;
-  m.command_level = ToString(o.command_level);
-  auto add = [](NamedDimensions& d, const std::string& name, const char* unit) {
-    d.names.push_back(name);
-    d.units.push_back(unit);
-  };
-  for (int i = 0; i < P::kJoints; ++i) add(m.state, "joint" + std::to_string(i), "rad");
-  for (int i = 0; i < P::kJoints; ++i) add(m.state, "joint" + std::to_string(i) + "_velocity", "rad/s");
-  add(m.state, "gripper_opening", "m");
-  for (const char* cube : {"cube_a", "cube_b"}) {
-    for (const char* axis : {"x", "y", "z"}) add(m.state, std::string(cube) + "_" + axis, "m");
-    for (const char* part : {"qw", "qx", "qy", "qz"}) add(m.state, std::string(cube) + "_" + part, "1");
-  }
-  for (int i = 0; i < P::kJoints; ++i) add(m.action, "joint" + std::to_string(i) + "_velocity", "rad/s");
-  add(m.action, "gripper_command", "1");
-  if (o.command_level == CommandLevel::kCoarse) {
-    for (const char* name : {"task_cube_a_x", "task_cube_a_y", "task_cube_b_x", "task_cube_b_y"}) add(m.command, name, "m");
-  } else {
-    for (const char* name : {"target_x", "target_y", "target_z"}) add(m.command, name, "m");
-    add(m.command, "gripper_open", "1");
-  }
-  for (int k = 0; k < o.num_operators; ++k) m.operator_names.push_back("op" + std::to_string(k));
-  for (const StackTask& t : world.tasks) m.task_names.push_back(t.name);
-  m.world_config_json = StackWorldToJson(world).dump();
-  return m;
-}
-
 // Appends column t of an episode being recorded.
 void Record(Episode& e, int64_t t, const Eigen::VectorXd& z, const Eigen::VectorXd& a, const Eigen::VectorXd& next,
             const Eigen::VectorXd& u, StackPhase phase) {
@@ -105,6 +73,38 @@ Episode RollOut(const StackWorld& world, const StackPhysics& prototype, int64_t 
 }
 
 }  // namespace
+
+DatasetMetadata StackMetadata(const StackWorld& world) {
+  const StackOptions& o = world.options;
+  DatasetMetadata m;
+  m.world = kStackWorldName;
+  m.seed = world.seed;
+  m.dt = o.physics.dt;
+  m.command_level = ToString(o.command_level);
+  auto add = [](NamedDimensions& d, const std::string& name, const char* unit) {
+    d.names.push_back(name);
+    d.units.push_back(unit);
+  };
+  for (int i = 0; i < P::kJoints; ++i) add(m.state, "joint" + std::to_string(i), "rad");
+  for (int i = 0; i < P::kJoints; ++i) add(m.state, "joint" + std::to_string(i) + "_velocity", "rad/s");
+  add(m.state, "gripper_opening", "m");
+  for (const char* cube : {"cube_a", "cube_b"}) {
+    for (const char* axis : {"x", "y", "z"}) add(m.state, std::string(cube) + "_" + axis, "m");
+    for (const char* part : {"qw", "qx", "qy", "qz"}) add(m.state, std::string(cube) + "_" + part, "1");
+  }
+  for (int i = 0; i < P::kJoints; ++i) add(m.action, "joint" + std::to_string(i) + "_velocity", "rad/s");
+  add(m.action, "gripper_command", "1");
+  if (o.command_level == CommandLevel::kCoarse) {
+    for (const char* name : {"task_cube_a_x", "task_cube_a_y", "task_cube_b_x", "task_cube_b_y"}) add(m.command, name, "m");
+  } else {
+    for (const char* name : {"target_x", "target_y", "target_z"}) add(m.command, name, "m");
+    add(m.command, "gripper_open", "1");
+  }
+  for (int k = 0; k < o.num_operators; ++k) m.operator_names.push_back("op" + std::to_string(k));
+  for (const StackTask& t : world.tasks) m.task_names.push_back(t.name);
+  m.world_config_json = StackWorldToJson(world).dump();
+  return m;
+}
 
 StackOptions StackOptions::Small() {
   StackOptions o;
@@ -184,7 +184,7 @@ Dataset GenerateStackEpisodes(const StackWorld& world, int count, int64_t first_
   internal::CheckNonNegative("GenerateStackEpisodes", "count", count);
   const StackPhysics prototype(o.physics, o.mjcf);
   Dataset d;
-  d.metadata = Metadata(world);
+  d.metadata = StackMetadata(world);
   d.episodes.resize(count);
   tbb::parallel_for(0, count, [&](int i) {
     const int op = i % o.num_operators, task = (i / o.num_operators) % o.num_tasks;
@@ -198,7 +198,7 @@ Dataset GenerateStack(const StackWorld& world) {
   o.Validate();
   const StackPhysics prototype(o.physics, o.mjcf);
   Dataset d;
-  d.metadata = Metadata(world);
+  d.metadata = StackMetadata(world);
   d.episodes.resize(o.num_episodes());
   // Episode ids are laid out for every (repetition, operator, task), as arm7's.
   tbb::parallel_for(0, o.num_episodes(), [&](int id) {

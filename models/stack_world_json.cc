@@ -98,17 +98,13 @@ nlohmann::json StackWorldToJson(const StackWorld& world) {
   const StackOptions& o = world.options;
   nlohmann::json habits = nlohmann::json::array();
   for (const StackHabit& h : world.habits) {
-    habits.push_back({{"aims", AimsToJson(h.aims)},
-                      {"gain", h.gain},
-                      {"speed", h.speed},
-                      {"smoothing", h.smoothing},
-                      {"posture", h.posture},
-                      {"posture_gain", h.posture_gain},
-                      {"pause_probability", h.pause_probability},
-                      {"pause_length", h.pause_length},
-                      {"tremor_amplitude", h.tremor_amplitude},
-                      {"tremor_frequency", h.tremor_frequency},
-                      {"action_noise", h.action_noise}});
+    nlohmann::json habit = {{"aims", AimsToJson(h.aims)},
+                            {"gain", h.gain},
+                            {"speed", h.speed},
+                            {"posture", h.posture},
+                            {"posture_gain", h.posture_gain}};
+    h.style.AddToJson(habit);
+    habits.push_back(std::move(habit));
   }
   nlohmann::json tasks = nlohmann::json::array();
   for (const StackTask& t : world.tasks) {
@@ -116,7 +112,7 @@ nlohmann::json StackWorldToJson(const StackWorld& world) {
   }
   const StackSuccessTest& s = o.success;
   return {
-      {"world", "stack"},
+      {"world", kStackWorldName},
       {"seed", world.seed},
       {"num_operators", o.num_operators},
       {"num_tasks", o.num_tasks},
@@ -141,7 +137,7 @@ nlohmann::json StackWorldToJson(const StackWorld& world) {
 }
 
 StackWorld StackWorldFromJson(const nlohmann::json& c) {
-  if (!c.is_object() || c.value("world", "") != "stack") {
+  if (!c.is_object() || c.value("world", "") != kStackWorldName) {
     internal::ThrowInvalidArgument(kFunction, "world", "is not 'stack': not a stack world_config.");
   }
   StackWorld w;
@@ -174,18 +170,14 @@ StackWorld StackWorldFromJson(const nlohmann::json& c) {
     habit.aims = AimsFromJson(Field(h, "aims", "habits[]."), "habits[].aims.");
     habit.gain = Get<double>(h, "gain", "habits[].");
     habit.speed = Get<double>(h, "speed", "habits[].");
-    habit.smoothing = Get<double>(h, "smoothing", "habits[].");
     const auto posture = Get<std::vector<double>>(h, "posture", "habits[].");
     if (posture.size() != habit.posture.size()) {
       internal::ThrowInvalidArgument(kFunction, "habits[].posture", "must have 7 values, one per joint.");
     }
     std::copy(posture.begin(), posture.end(), habit.posture.begin());
     habit.posture_gain = Get<double>(h, "posture_gain", "habits[].");
-    habit.pause_probability = Get<double>(h, "pause_probability", "habits[].");
-    habit.pause_length = Get<int>(h, "pause_length", "habits[].");
-    habit.tremor_amplitude = Get<double>(h, "tremor_amplitude", "habits[].");
-    habit.tremor_frequency = Get<double>(h, "tremor_frequency", "habits[].");
-    habit.action_noise = Get<double>(h, "action_noise", "habits[].");
+    habit.style = OperatorStyle::FromJson(
+        h, []<typename T>(const nlohmann::json& j, const char* key) { return Get<T>(j, key, "habits[]."); });
     habit.Validate();
     w.habits.push_back(habit);
   }

@@ -13,7 +13,7 @@
 // flow habit (a conditional flow per operator, its exact log-density by CVODES) is the
 // third density; the mixture's two knobs, C and its scale floor, are shown as curves.
 //
-// Run: `habit_densities [--seed S] [--quick] [--world distinct|subtle|droid-like] [--out DIR]`
+// Run: `habit_densities [--seed S] [--quick] [--preset droid-like] [--habit-preset subtle] [--out DIR]`
 // (pipeline seeds S, S+1, S+2; S, S+1 under --quick).
 
 // %%

@@ -10,7 +10,7 @@
 // ones that read it degrade. Read: the tracking error (mean |grip - u_target|, m) and
 // stacked success, intact and scrambled; mean +/- std over pipeline seeds.
 //
-// Run: `host_boundary [--quick] [--out DIR]` (--seed is ignored: the seeds are 0, 1).
+// Run: `host_boundary [--quick] [--seed S] [--out DIR]` (pipeline seeds S, S+1).
 
 // %%
 #include "hpn/studies/host_boundary_study.h"
@@ -32,14 +32,14 @@ HPN_NOTEBOOK("host_boundary",
 
   // %%
   hpn::studies::HostBoundaryStudyOptions options;
-  options.seeds = {0, 1};
+  options.seeds = {nb.seed(), nb.seed() + 1};
   options.evaluation_episodes = 10;
   if (nb.quick()) {
-    options.stack = hpn::studies::StackStudyOptions::Quick();
+    options.stack = hpn::studies::QuickStackStudyWorld();
     options.demonstrations = 6;
     options.evaluation_episodes = 2;
     options.adaptation_steps = 200;
-    options.stack.world.steps_per_episode = 80;
+    options.stack.world_options["steps_per_episode"] = 80;
   }
   nb.Record(hpn::studies::RunHostBoundaryStudy(options, nb.context()));
   const nlohmann::json& r = nb.json();

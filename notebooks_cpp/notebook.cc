@@ -13,9 +13,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hpn/argument_error.h"
 #include "hpn/atomic_file.h"
 #include "hpn/report.h"
 #include "hpn/studies/seeded_runs.h"
+#include "hpn/worlds/world_registry.h"
 
 namespace hpn::notebook {
 
@@ -66,28 +68,33 @@ Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(na
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
-      std::printf("usage: %s [--seed S] [--quick] [--world W] [--threads N] [--out DIR]\n\n"
+      std::printf("usage: %s [--seed S] [--quick] [--world W] [--preset P] [--habit-preset H] [--threads N] [--out DIR]\n\n"
                   "Runs the %s study and writes DIR/report.md (prose, tables, figures) and DIR/report.json.\n"
                   "  --seed S   seed of the world and the models (default 0)\n"
                   "  --quick    the small world (seconds, for checks)\n"
-                  "  --world W  arm7's difficulty: distinct (default), subtle (habits) or droid-like (habits and noise)\n"
+                  "  --world W  a registered world (default arm7; hpn generate --help lists them)\n"
+                  "  --preset P, --habit-preset H  arm7's difficulty: default or droid-like (habits and noise);\n"
+                  "             distinct or subtle (habits)\n"
                   "  --threads N  threads to use (default: HPN_NUM_THREADS, else all cores); results do not depend on it\n"
                   "  --out DIR  output folder (default %s_report)\n",
                   name_.c_str(), name_.c_str(), name_.c_str());
       std::exit(0);
     } else if (arg == "--quick") {
       quick_ = true;
-    } else if ((arg == "--seed" || arg == "--out" || arg == "--world" || arg == "--threads") && i + 1 < argc) {
+    } else if ((arg == "--seed" || arg == "--out" || arg == "--world" || arg == "--preset" || arg == "--habit-preset" ||
+                arg == "--threads") &&
+               i + 1 < argc) {
       const std::string value = argv[++i];
       if (arg == "--threads") {
         threads = ParseThreadCount(value, "--threads");
       } else if (arg == "--out") {
         out_ = value;
       } else if (arg == "--world") {
-        if (value != "distinct" && value != "subtle" && value != "droid-like") {
-          throw std::invalid_argument("--world must be distinct, subtle or droid-like, not '" + value + "'");
-        }
         world_ = value;
+      } else if (arg == "--preset") {
+        world_flags_["preset"] = value;
+      } else if (arg == "--habit-preset") {
+        world_flags_["habit_preset"] = value;
       } else {
         try {
           seed_ = std::stoull(value);
@@ -97,30 +104,43 @@ Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(na
       }
     } else {
       throw std::invalid_argument("unknown argument '" + arg +
-                                  "' (use --seed S, --quick, --world W, --threads N, --out DIR)");
+                                  "' (use --seed S, --quick, --world W, --preset P, --habit-preset H, --threads N, "
+                                  "--out DIR)");
     }
+  }
+  // The world must take the flags given: refused here, before any work, naming the flag.
+  try {
+    world_variant_ = VariantOf(*world_options().MakeWorld());
+  } catch (const ArgumentError& e) {
+    const std::string flag = e.argument() == "habit_preset" ? "--habit-preset" : "--" + e.argument();
+    throw std::invalid_argument(flag + " " + e.detail());
   }
   thread_limit_ = std::make_unique<ThreadLimit>(threads > 0 ? threads : DefaultThreadCount());
   std::filesystem::create_directories(out_);
-  json_ = {{"notebook", name_}, {"seed", seed_}, {"quick", quick_}, {"world_variant", world_}};
+  json_ = {{"notebook", name_}, {"seed", seed_}, {"quick", quick_}, {"world_variant", world_variant_}};
 }
 
-void Notebook::ApplyWorldVariant(models::Arm7Options& world) const {
-  models::Arm7Difficulty d;
-  if (world_ == "subtle") d.habit_preset = models::HabitPreset::kSubtle;
-  if (world_ == "droid-like") d.preset = models::Arm7Preset::kDroidLike;
-  d.ApplyTo(world);
+std::string Notebook::VariantOf(const worlds::World& world) {
+  // The difficulty a world reports (arm7's presets), else the world itself.
+  const nlohmann::json report = world.ReportJson();
+  if (!report.contains("difficulty")) return world.name();
+  const nlohmann::json& d = report["difficulty"];
+  // A named whole-world preset says it all; else the habit preset over the default noise.
+  const std::string preset = d.value("preset", "default");
+  return preset != "default" && preset != "custom" ? preset : d.value("habit_preset", "custom");
 }
 
 studies::StudyWorldOptions Notebook::world_options() const {
-  studies::StudyWorldOptions options = quick_ ? studies::StudyWorldOptions::Quick() : studies::StudyWorldOptions::Default();
-  ApplyWorldVariant(options.world);
+  studies::StudyWorldOptions options =
+      quick_ ? studies::StudyWorldOptions::Quick(world_) : studies::StudyWorldOptions::Default(world_);
+  options.world_options.update(world_flags_);
   return options;
 }
 
 studies::PixelStudyOptions Notebook::pixel_options() const {
-  studies::PixelStudyOptions options = quick_ ? studies::PixelStudyOptions::Quick() : studies::PixelStudyOptions{};
-  ApplyWorldVariant(options.world);
+  studies::PixelStudyOptions options = quick_ ? studies::PixelStudyOptions::Quick(world_) : studies::PixelStudyOptions{};
+  options.world = world_;
+  options.world_options.update(world_flags_);
   options.seeds = quick_ ? std::vector<uint64_t>{seed_, seed_ + 1} : std::vector<uint64_t>{seed_, seed_ + 1, seed_ + 2};
   options.work_dir = out_ / "corpora";
   return options;
@@ -138,7 +158,7 @@ void Notebook::Record(const nlohmann::json& report) {
   json_["notebook"] = name_;
   json_["seed"] = seed_;
   json_["quick"] = quick_;
-  json_["world_variant"] = world_;
+  json_["world_variant"] = world_variant_;
 }
 
 void Notebook::Markdown(const std::string& text) { markdown_ += text + "\n\n"; }
@@ -374,13 +394,16 @@ int Notebook::Finish() {
     nlohmann::json config = json_.contains("config") ? json_["config"] : nlohmann::json::object();
     config["seed"] = seed_;
     config["quick"] = quick_;
-    config["world_variant"] = world_;
+    config["world_variant"] = world_variant_;
     studies::StampReport(json_, "notebook", name_, std::move(config));
   }
   WriteJsonReport(json_, out_ / "report.json");
   WriteTextFileAtomically(out_ / "report.md", [&](std::ostream& out) {
     out << markdown_ << "---\n\nMachine-readable: [report.json](report.json). Reproduce: `" << name_
-        << (quick_ ? " --quick" : "") << (world_ != "distinct" ? " --world " + world_ : "") << " --seed " << seed_
+        << (quick_ ? " --quick" : "") << (world_ != "arm7" ? " --world " + world_ : "")
+        << (world_flags_.contains("preset") ? " --preset " + world_flags_["preset"].get<std::string>() : "")
+        << (world_flags_.contains("habit_preset") ? " --habit-preset " + world_flags_["habit_preset"].get<std::string>() : "")
+        << " --seed " << seed_
         << " --out DIR`.\n";
   });
   std::printf("%s: wrote %s\n", name_.c_str(), (out_ / "report.md").c_str());

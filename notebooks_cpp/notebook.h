@@ -44,8 +44,9 @@ struct PointSet {
 
 class Notebook {
  public:
-  // Parses --seed S, --quick, --world W, --threads N and --out DIR (default: <name>_report); --help prints the
-  // usage and exits 0; throws std::invalid_argument for anything else.
+  // Parses --seed S, --quick, --world W (a registered world, default arm7), --preset P and --habit-preset H
+  // (arm7's difficulty), --threads N and --out DIR (default: <name>_report); --help prints the usage and
+  // exits 0; throws std::invalid_argument for anything else, and for a flag the world does not take.
   Notebook(std::string name, int argc, char** argv);
 
   uint64_t seed() const { return seed_; }
@@ -53,9 +54,10 @@ class Notebook {
   const std::filesystem::path& out() const { return out_; }
   // The machine report; "notebook", "seed" and "quick" are filled in.
   nlohmann::json& json() { return json_; }
-  // arm7's difficulty (--world): distinct (the default), subtle or droid-like.
-  const std::string& world_variant() const { return world_; }
-  // The study world at the notebook's size (--quick: the small one) and --world's difficulty.
+  // What the reports call the world: arm7's difficulty (distinct, the default; subtle; droid-like;
+  // custom), else the world's name (stack).
+  const std::string& world_variant() const { return world_variant_; }
+  // The study world of --world at the notebook's size (--quick: the small one) and its flags.
   studies::StudyWorldOptions world_options() const;
   // The adaptation studies' options on that world, drawn from --seed.
   studies::AdaptationStudyOptions adaptation_options() const;
@@ -101,11 +103,13 @@ class Notebook {
   std::string name_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   // Sets the --world variant's habits and noise on an arm7 world, keeping its sizes.
-  void ApplyWorldVariant(models::Arm7Options& world) const;
+  static std::string VariantOf(const worlds::World& world);
 
   uint64_t seed_ = 0;
   bool quick_ = false;
-  std::string world_ = "distinct";
+  std::string world_ = "arm7";
+  nlohmann::json world_flags_ = nlohmann::json::object();  // --preset, --habit-preset as options
+  std::string world_variant_ = "distinct";
   std::unique_ptr<ThreadLimit> thread_limit_;  // --threads, held for the notebook's life
   std::filesystem::path out_;
   std::string markdown_;

@@ -28,7 +28,8 @@
 
 HPN_NOTEBOOK("pixel_nuisance",
              "# Pixel nuisance: appearance, second camera and wrong actions\n\n"
-             "The joint-primary pixel model on rendered arm7 frames (docs/method.md §7); mean +/- std over "
+             "The joint-primary pixel model on rendered frames (arm7's unless --world says otherwise; docs/method.md §7); "
+             "mean +/- std over "
              "whole-pipeline seeds.") {
 
   // %% [markdown]
@@ -39,8 +40,10 @@ HPN_NOTEBOOK("pixel_nuisance",
   // The appearance-consistency term's curve (section 5): the model trained again at each weight.
   options.appearance_weights = nb.quick() ? std::vector<double>{0.0, 100.0} : std::vector<double>{0.0, 1.0, 10.0, 100.0, 1000.0};
   {
-    const hpn::Dataset sample = hpn::models::GenerateArm7(options.world, nb.seed());
-    auto r = hpn::models::ObservationModel::Arm7({.image_size = 64});
+    const std::unique_ptr<hpn::worlds::World> world = options.MakeWorld();
+    const hpn::Dataset sample = world->Generate(nb.seed());
+    auto r = world->Scene({.image_size = 64});
+    if (!r) throw std::invalid_argument("--world " + world->name() + " has no camera scene to render");
     std::mt19937_64 rng(hpn::DeriveSeed(nb.seed(), hpn::models::kRenderSeedStream));
     std::vector<std::vector<uint8_t>> frames;
     for (int cam = 0; cam < 2; ++cam) {

@@ -9,13 +9,14 @@
 // episodes. Beside it the demos recording a x 2 (the corrupted variant) and the
 // privileged ceiling: the scripted operators themselves on the same episodes. Paper (StackCube, 8 seeds): freeze + g 0.22 +/- 0.09 against
 // scratch 0.10 +/- 0.07, better on 7/8; a x 2: 0.24 against 0.13; ceiling 0.80.
-// Mean +/- std over pipeline seeds 0-3.
+// Mean +/- std over pipeline seeds S to S+3 (S = --seed, 0 by default).
 //
-// Run: `stack_closed_loop [--quick] [--out DIR]` (--seed is ignored: the seeds are 0-3).
+// Run: `stack_closed_loop [--quick] [--seed S] [--out DIR]`.
 
 // %%
 #include <map>
 
+#include "hpn/models/stack_task.h"
 #include "hpn/studies/stack_studies.h"
 #include "notebook.h"
 
@@ -35,9 +36,11 @@ HPN_NOTEBOOK("stack_closed_loop",
 
   // %%
   hpn::studies::StackClosedLoopStudyOptions options;
+  const uint64_t s = nb.seed();
+  options.seeds = {s, s + 1, s + 2, s + 3};
   if (nb.quick()) {
-    options.stack = hpn::studies::StackStudyOptions::Quick();
-    options.seeds = {0, 1};
+    options.stack = hpn::studies::QuickStackStudyWorld();
+    options.seeds = {s, s + 1};
     options.demonstrations = 6;
     options.evaluation_episodes = 4;
     options.adaptation_steps = 200;
@@ -45,7 +48,7 @@ HPN_NOTEBOOK("stack_closed_loop",
   nb.Record(hpn::studies::RunStackClosedLoopStudy(options, nb.context()));
   const nlohmann::json& r = nb.json();
   nb.Markdown("N = " + std::to_string(options.demonstrations) + " demonstration episodes (" +
-              std::to_string(options.demonstrations * options.stack.world.steps_per_episode) + " transitions), " +
+              std::to_string(options.demonstrations * options.stack.MakeWorld()->sizes().steps_per_episode) + " transitions), " +
               std::to_string(options.adaptation_steps) + " Adam steps per regime, " +
               std::to_string(options.evaluation_episodes) + " evaluation episodes per seed, " +
               std::to_string(options.seeds.size()) + " seeds.");

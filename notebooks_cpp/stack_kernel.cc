@@ -9,9 +9,9 @@
 // concentrated; DROID 0.28 / 0.02 / 6e-4), on stack and on arm7; (c) freeze + g against
 // finetune and scratch on N transitions of a held-out operator (f* without it): one-step
 // and H = 5 rollout error (paper StackCube N = 16: 0.00089 / 0.00115 / 0.00169).
-// Mean +/- std over pipeline seeds 0, 1, 2 (world, split, f, shots, g).
+// Mean +/- std over pipeline seeds S, S+1, S+2 (world, split, f, shots, g; S = --seed, 0 by default).
 //
-// Run: `stack_kernel [--quick] [--out DIR]` (--seed is ignored: the seeds are 0, 1, 2).
+// Run: `stack_kernel [--quick] [--seed S] [--out DIR]`.
 
 // %%
 #include "hpn/studies/stack_studies.h"
@@ -27,17 +27,19 @@ using hpn::notebook::FormatMeanStd;
 HPN_NOTEBOOK("stack_kernel",
              "# The stack kernel\n\nOne-step ratios and predictive spread of f on the MuJoCo stack world, and "
              "freeze + g vs finetune vs scratch over the adaptation budget (docs/method.md §6); mean +/- std over "
-             "pipeline seeds 0, 1, 2.") {
+             "pipeline seeds S, S+1, S+2 (S = --seed).") {
 
   // %% [markdown]
   // ## 1. Worlds, f, and the adaptation sweep
 
   // %%
   hpn::studies::StackKernelStudyOptions options;
+  const uint64_t s = nb.seed();
+  options.seeds = {s, s + 1, s + 2};
   if (nb.quick()) {
-    options.stack = hpn::studies::StackStudyOptions::Quick();
+    options.stack = hpn::studies::QuickStackStudyWorld();
     options.arm7 = hpn::studies::StudyWorldOptions::Quick();
-    options.seeds = {0, 1};
+    options.seeds = {s, s + 1};
     options.budgets = {16, 64};
     options.adaptation.train.epochs = 100;
   }

@@ -12,7 +12,7 @@ pybind11_add_module(hpn_python NO_EXTRAS  # NO_EXTRAS: no LTO, a faster build
   bindings/scoring_bindings.cc)
 set_target_properties(hpn_python PROPERTIES OUTPUT_NAME _hpn
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/hpn)
-target_link_libraries(hpn_python PRIVATE hpn hpn_models hpn_studies hpn_cli hpn_compile_options)
+target_link_libraries(hpn_python PRIVATE hpn hpn_models hpn_worlds hpn_studies hpn_cli hpn_compile_options)
 set(HPN_PYTHON_SOURCES hpn/__init__.py hpn/commands.py hpn/models.py hpn/scoring.py)
 foreach(source ${HPN_PYTHON_SOURCES})
   configure_file(${source} ${CMAKE_CURRENT_BINARY_DIR}/${source} COPYONLY)

@@ -56,8 +56,8 @@ void RefuseModelFile(const std::filesystem::path& path) {
     }
   }
   throw DatasetError(DatasetErrorKind::kWrongFormat, {path.string()}, what,
-                     "datasets are the .h5 or .csv files 'hpn generate' writes; pass model "
-                     "files with --dynamics, --habits or --flow");
+                     "datasets are the .h5 or .csv files 'hpn generate' writes; give the model "
+                     "file where a model is asked for");
 }
 
 DatasetFormat DatasetFormatOfInput(const std::filesystem::path& path) {

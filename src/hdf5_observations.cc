@@ -159,7 +159,7 @@ ObservationReader::ObservationReader(const std::filesystem::path& path) : impl_(
   if (impl_->metadata.observations.empty()) {
     throw DatasetError(DatasetErrorKind::kMissingField, {path.string(), "cameras"},
                        "the file holds no rendered observations",
-                       "write one with 'hpn generate ... --render cam0,cam1'");
+                       "render the dataset's frames first (hpn generate renders them, models::WriteRenderedDataset too)");
   }
   for (const Episode& e : dataset.episodes) {
     impl_->transitions.push_back(e.num_transitions());

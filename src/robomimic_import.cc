@@ -42,7 +42,7 @@ class Importer : public FieldReader {
     H5::Group root = file.openGroup("/");
     if (root.attrExists("hpn_format")) {
       throw DatasetError(DatasetErrorKind::kWrongFormat, {source_}, "this is an hpn dataset already",
-                         "read it as it is (hpn info, hpn score --data ...)");
+                         "read it as it is, as any hpn dataset");
     }
     if (!root.nameExists("data")) {
       throw DatasetError(DatasetErrorKind::kMissingField, {source_, "data"},
@@ -107,7 +107,7 @@ class Importer : public FieldReader {
       d.episodes[i].operator_id = static_cast<int>(
           std::find(m.operator_names.begin(), m.operator_names.end(), operator_of_demo[i]) - m.operator_names.begin());
     }
-    m.world = "robomimic";
+    m.world = kRobomimicWorldName;
     m.command_level = options_.command_keys.empty() ? "constant" : "imported";
     const std::string env_name = env_args.is_object() ? env_args.value("env_name", std::string("task")) : "task";
     m.task_names = {env_name};
@@ -141,7 +141,7 @@ class Importer : public FieldReader {
       }
     }
     throw DatasetError(DatasetErrorKind::kMissingField, {source_, "data.env_args.env_kwargs.control_freq"},
-                       "the file does not say the time step", "give it with --dt SECONDS");
+                       "the file does not say the time step", "give the import its dt, in seconds");
   }
 
   std::map<std::string, std::vector<int64_t>> MasksOf(H5::Group& root,
@@ -155,7 +155,7 @@ class Importer : public FieldReader {
   Eigen::MatrixXd ReadRows(H5::Group& demo, const std::string& key, std::optional<int64_t> t) {
     if (!demo.exists(key)) {
       throw DatasetError(DatasetErrorKind::kMissingField, At(key), "is missing in this demo",
-                         "check the key with h5ls -r (or name another with --state / --command)");
+                         "check the key with h5ls -r, or name another state or command key");
     }
     return Guarded(key.c_str(), [&] {
       H5::DataSet set = demo.openDataSet(key);

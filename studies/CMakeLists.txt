@@ -22,6 +22,6 @@ add_library(hpn_studies
 )
 add_library(hpn::studies ALIAS hpn_studies)
 target_link_libraries(hpn_studies
-  PUBLIC hpn hpn_models hpn_inference
+  PUBLIC hpn hpn_models hpn_inference hpn_worlds
   PRIVATE TBB::tbb $<BUILD_INTERFACE:hpn_compile_options>)
 hpn_precompile_headers(hpn_studies)

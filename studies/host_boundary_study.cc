@@ -11,6 +11,7 @@
 #include "hpn/internal/check.h"
 #include "hpn/rng.h"
 #include "hpn/studies/seeded_runs.h"
+#include "hpn/worlds/stack.h"
 
 namespace hpn::studies {
 
@@ -64,8 +65,15 @@ void HostBoundaryStudyOptions::Validate() const {
   hpn::internal::CheckPositive(kFunction, "adaptation_steps", adaptation_steps);
   hpn::internal::CheckNonNegative(kFunction, "planner_action_weight", planner_action_weight);
   hpn::internal::CheckPositive(kFunction, "planner_iterations", planner_iterations);
-  if (stack.world.command_level == models::CommandLevel::kCoarse) {
-    hpn::internal::ThrowInvalidArgument(kFunction, "stack.world.command_level",
+  const std::unique_ptr<worlds::World> world = stack.MakeWorld();
+  const auto* stack_world = dynamic_cast<const worlds::Stack*>(world.get());
+  if (stack_world == nullptr) {
+    hpn::internal::ThrowInvalidArgument(kFunction, "stack.world",
+                                        "is '" + world->name() + "', but the planner plans through the stack world's "
+                                        "kinematics.");
+  }
+  if (stack_world->stack_options().command_level == models::CommandLevel::kCoarse) {
+    hpn::internal::ThrowInvalidArgument(kFunction, "stack.world_options.command_level",
                                         "is coarse, but the planner and the tracking error need a target in u.");
   }
 }
@@ -127,10 +135,11 @@ nlohmann::json RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, con
   const std::vector<std::string> controllers = {"clone", "freeze_g", "planner"};
   const int64_t total = static_cast<int64_t>(controllers.size() * 2);
   nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
-    const StackStudyWorld w = MakeStackStudyWorld(options.stack, seed, -1, context);
-    const models::DynamicsModel scrambled = ScrambledDynamics(w.f, DeriveSeed(seed, 21));
-    const TransitionTable demos =
-        models::GenerateStackEpisodes(w.world, options.demonstrations, kStackDemonstrationIds).Flatten();
+    const StudyWorld w = MakeStudyWorld(options.stack, seed, {.f = true, .f_without_operator = -1}, context);
+    const models::StackWorld drawn = dynamic_cast<const worlds::Stack&>(*w.world).Draw(seed);
+    const std::unique_ptr<worlds::ClosedLoop> loop = w.world->ClosedLoopOf(seed);
+    const models::DynamicsModel scrambled = ScrambledDynamics(*w.f, DeriveSeed(seed, 21));
+    const TransitionTable demos = loop->Demonstrations(options.demonstrations, kStackDemonstrationIds).Flatten();
     const TransitionTable heldout = w.split.test.Flatten();
     struct Cell {
       std::string controller;
@@ -145,7 +154,7 @@ nlohmann::json RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, con
     int64_t done = 0;
     tbb::parallel_for(size_t{0}, cells.size(), [&](size_t i) {
       Cell& cell = cells[i];
-      const models::DynamicsModel& f = cell.scrambled ? scrambled : w.f;
+      const models::DynamicsModel& f = cell.scrambled ? scrambled : *w.f;
       std::optional<models::AdaptationResult> adapted;
       if (cell.controller != "planner") {
         models::AdaptationOptions adaptation = options.adaptation;
@@ -154,13 +163,12 @@ nlohmann::json RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, con
         adaptation.train.epochs = EpochsForSteps(options.adaptation_steps, demos.size(), adaptation.train.batch_size);
         adapted = models::Adapt(f, demos, heldout, adaptation);
       }
-      const StackControllerFactory factory = [&](int64_t) {
+      const ControllerFactory factory = [&](int64_t) {
         return adapted ? InterfaceController(adapted->interface)
-                       : OneStepPlanner(f, w.world, options.planner_action_weight, options.planner_iterations);
+                       : OneStepPlanner(f, drawn, options.planner_action_weight, options.planner_iterations);
       };
-      const std::vector<Episode> episodes =
-          RunClosedLoop(w.world, factory, options.evaluation_episodes, kStackEvaluationIds);
-      P kinematics(w.world.options.physics, w.world.options.mjcf);
+      const std::vector<Episode> episodes = RunClosedLoop(*loop, factory, options.evaluation_episodes, kStackEvaluationIds);
+      P kinematics(drawn.options.physics, drawn.options.mjcf);
       double successes = 0.0, tracking = 0.0;
       for (const Episode& e : episodes) {
         successes += *e.success ? 1.0 : 0.0;

@@ -15,6 +15,7 @@
 #include "hpn/models/observation_model.h"
 #include "hpn/rng.h"
 #include "hpn/studies/seeded_runs.h"
+#include "hpn/worlds/world_registry.h"
 
 namespace hpn::studies {
 
@@ -74,18 +75,25 @@ double MeanSquaredDistance(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
 
 // One seed's rendered corpus and its split.
 struct PixelCorpus {
+  std::shared_ptr<const worlds::World> world;
+  int pose = 0;  // the leading state variables the pixel models read
   Dataset data;
   models::RenderConfig rendering;
   std::unique_ptr<ObservationReader> frames;
   std::vector<int> train_episodes, test_episodes;
 };
 
+// The corpus's world scene at its rendering's size (Validate has checked there is one).
+std::unique_ptr<models::ObservationModel> Scene(const PixelCorpus& c) { return c.world->Scene(c.rendering.options); }
+
 // The corpus of `seed`: read from folder/pixels_seed<S>.h5 when that file holds the same
 // world and rendering configuration, rendered (and written there) otherwise.
 PixelCorpus PrepareCorpus(const char* who, const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
                           const StudyContext& context) {
   PixelCorpus c;
-  c.data = models::GenerateArm7(o.world, DeriveSeed(seed, kWorld));
+  c.world = o.MakeWorld();
+  c.pose = c.world->pose_dims();
+  c.data = c.world->Generate(DeriveSeed(seed, kWorld));
   c.rendering = o.rendering;
   c.rendering.seed = DeriveSeed(seed, kRender);
   const std::filesystem::path corpus = folder / ("pixels_seed" + std::to_string(seed) + ".h5");
@@ -102,7 +110,8 @@ PixelCorpus PrepareCorpus(const char* who, const PixelStudyOptions& o, uint64_t 
   }
   const int episodes = static_cast<int>(c.data.episodes.size());
   if (!cached) {
-    models::WriteRenderedDataset(c.data, corpus, c.rendering, [&](int done) {
+    const auto scene = Scene(c);
+    models::WriteRenderedDataset(c.data, *scene, corpus, c.rendering, [&](int done) {
       context.Progress("render seed " + std::to_string(seed), done, episodes);
     });
   }
@@ -119,10 +128,10 @@ PixelCorpus PrepareCorpus(const char* who, const PixelStudyOptions& o, uint64_t 
 // drops are never trained on, so their own frame stands in rather than a second render).
 void AddAppearanceFrames(const PixelCorpus& c, double motion_quantile, uint64_t seed, models::PixelSamples* train) {
   const std::vector<int64_t> kept = models::MovingSamples(*train, models::MotionThreshold(*train, motion_quantile));
-  auto r = models::ObservationModel::Arm7(c.rendering.options);
+  auto r = Scene(c);
   std::mt19937_64 rng(DeriveSeed(seed, kAppearanceTrain));
-  Eigen::MatrixXd states(train->joints.rows(), static_cast<Eigen::Index>(kept.size()));  // the joints alone, not Select's frames
-  for (size_t k = 0; k < kept.size(); ++k) states.col(static_cast<Eigen::Index>(k)) = train->joints.col(kept[k]);
+  Eigen::MatrixXd states(train->states.rows(), static_cast<Eigen::Index>(kept.size()));  // the states alone, not Select's frames
+  for (size_t k = 0; k < kept.size(); ++k) states.col(static_cast<Eigen::Index>(k)) = train->states.col(kept[k]);
   const std::vector<uint8_t> rendered =
       models::RenderUnderDrawnNuisance(*r, states, r->CameraIndex("cam0"), c.rendering.ranges, rng);
   train->appearance_frames = train->frames;
@@ -152,7 +161,7 @@ models::PixelModel TrainJointPrimary(const PixelStudyOptions& o, const models::P
 // with_curve, the nuisance study's curve) has a positive weight.
 models::PixelSamples TrainingSamples(const PixelStudyOptions& o, const PixelCorpus& c, const std::vector<int>& episodes,
                                      uint64_t seed, bool next_frames, bool with_curve) {
-  models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", episodes, 7, next_frames);
+  models::PixelSamples train = models::LoadPixelSamples(c.data, *c.frames, "cam0", episodes, c.pose, next_frames);
   bool appearance = o.training.appearance_weight > 0.0;
   for (const double w : o.appearance_weights) appearance = appearance || (with_curve && w > 0.0);
   if (appearance) AddAppearanceFrames(c, o.training.motion_quantile, seed, &train);
@@ -167,7 +176,7 @@ Dataset EpisodesOf(const Dataset& data, const std::vector<int>& indices) {
   return out;
 }
 
-// The proprioceptive oracle: hpn's joint-space f on the given episodes.
+// The proprioceptive oracle: hpn's f on the whole state, on the given episodes.
 models::DynamicsModel TrainOracle(const Dataset& data, const std::vector<int>& episodes, uint64_t seed) {
   const Dataset train_data = EpisodesOf(data, episodes);
   models::DynamicsTraining dynamics;
@@ -268,7 +277,7 @@ struct EvaluationSet {
 
 EvaluationSet Evaluated(const PixelCorpus& c, double motion_threshold, bool next_frames) {
   EvaluationSet e;
-  e.all_cam0 = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.test_episodes, 7, next_frames);
+  e.all_cam0 = models::LoadPixelSamples(c.data, *c.frames, "cam0", c.test_episodes, c.pose, next_frames);
   e.moving = models::MovingSamples(e.all_cam0, motion_threshold);
   e.cam0 = e.all_cam0.Select(e.moving);
   return e;
@@ -281,15 +290,16 @@ nlohmann::json NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std:
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
   const EvaluationSet eval = Evaluated(c, model.motion_threshold, o.baselines);
   const models::PixelSamples& cam0 = eval.cam0;
-  const models::PixelSamples cam1 = models::LoadPixelSamples(c.data, *c.frames, "cam1", c.test_episodes).Select(eval.moving);
+  const models::PixelSamples cam1 =
+      models::LoadPixelSamples(c.data, *c.frames, "cam1", c.test_episodes, c.pose).Select(eval.moving);
 
   // do(c): the same states drawn again, each under a fresh c from the corpus's ranges.
-  auto r = models::ObservationModel::Arm7(c.rendering.options);
+  auto r = Scene(c);
   std::mt19937_64 appearance0(DeriveSeed(seed, kAppearanceCam0)), appearance1(DeriveSeed(seed, kAppearanceCam1));
   const std::vector<uint8_t> recoloured0 =
-      models::RenderUnderDrawnNuisance(*r, cam0.joints, r->CameraIndex("cam0"), c.rendering.ranges, appearance0);
+      models::RenderUnderDrawnNuisance(*r, cam0.states, r->CameraIndex("cam0"), c.rendering.ranges, appearance0);
   const std::vector<uint8_t> recoloured1 =
-      models::RenderUnderDrawnNuisance(*r, cam1.joints, r->CameraIndex("cam1"), c.rendering.ranges, appearance1);
+      models::RenderUnderDrawnNuisance(*r, cam1.states, r->CameraIndex("cam1"), c.rendering.ranges, appearance1);
   const Eigen::MatrixXd shuffled = ShuffledColumns(cam0.actions, DeriveSeed(seed, kShuffle));
   const NuisanceInputs inputs{&cam0, &cam1, &recoloured0, &recoloured1, &shuffled};
 
@@ -301,7 +311,8 @@ nlohmann::json NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std:
   Eigen::MatrixXd joints, unused;
   model.Predict(cam0, cam0.actions, &joints, &unused);
   const models::DynamicsModel oracle = TrainOracle(c.data, c.train_episodes, seed);
-  out["next_joint_mse"]["oracle"] = MeanSquaredDistance(oracle.PredictBatch(cam0.joints, cam0.actions), cam0.next_joints);
+  out["next_joint_mse"]["oracle"] =
+      MeanSquaredDistance(oracle.PredictBatch(cam0.states, cam0.actions).topRows(c.pose), cam0.next_joints);
   out["probe_mse"] = MeanSquaredDistance(joints, cam0.joints);
   out["encoder_appearance_share"] = AppearanceShare(model.Encode(cam0), model.Encode(cam0, &recoloured0));
   out["train_samples"] = model.num_train_samples;
@@ -382,9 +393,11 @@ Windows DrawWindows(const Dataset& data, const EvaluationSet& eval, int horizon,
   return w;
 }
 
-Eigen::MatrixXd UnrollOracle(const models::DynamicsModel& f, Eigen::MatrixXd z, const std::vector<Eigen::MatrixXd>& steps) {
+// f unrolled from the whole states z over the action steps: the pose rows of the last.
+Eigen::MatrixXd UnrollOracle(const models::DynamicsModel& f, Eigen::MatrixXd z, const std::vector<Eigen::MatrixXd>& steps,
+                             int pose) {
   for (const Eigen::MatrixXd& a : steps) z = f.PredictBatch(z, a);
-  return z;
+  return z.topRows(pose);
 }
 
 nlohmann::json MultistepRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
@@ -394,21 +407,21 @@ nlohmann::json MultistepRun(const PixelStudyOptions& o, uint64_t seed, const std
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
   const models::DynamicsModel oracle = TrainOracle(c.data, c.train_episodes, seed);
   const EvaluationSet eval = Evaluated(c, model.motion_threshold, false);
-  auto r = models::ObservationModel::Arm7(c.rendering.options);
+  auto r = Scene(c);
   std::mt19937_64 window_rng(DeriveSeed(seed, kShuffle)), appearance_rng(DeriveSeed(seed, kAppearanceCam0));
   nlohmann::json out;
   for (const int h : o.horizons) {
     const Windows w = DrawWindows(c.data, eval, h, o.max_windows, window_rng);
     const models::PixelSamples starts = eval.all_cam0.Select(w.samples);
     const std::vector<uint8_t> recoloured =
-        models::RenderUnderDrawnNuisance(*r, starts.joints, r->CameraIndex("cam0"), c.rendering.ranges, appearance_rng);
+        models::RenderUnderDrawnNuisance(*r, starts.states, r->CameraIndex("cam0"), c.rendering.ranges, appearance_rng);
     const Eigen::MatrixXd clean = model.PredictAfter(starts, w.own);
     const double mse_true = MeanSquaredDistance(clean, w.target);
     const double mse_wrong = MeanSquaredDistance(model.PredictAfter(starts, w.donor), w.target);
     const Eigen::MatrixXd appearance = model.PredictAfter(starts, w.own, &recoloured);
     const double mse_appearance = MeanSquaredDistance(appearance, w.target);
-    const double oracle_true = MeanSquaredDistance(UnrollOracle(oracle, starts.joints, w.own), w.target);
-    const double oracle_wrong = MeanSquaredDistance(UnrollOracle(oracle, starts.joints, w.donor), w.target);
+    const double oracle_true = MeanSquaredDistance(UnrollOracle(oracle, starts.states, w.own, c.pose), w.target);
+    const double oracle_wrong = MeanSquaredDistance(UnrollOracle(oracle, starts.states, w.donor, c.pose), w.target);
     const std::string key = std::to_string(h);
     out["ratios"]["wrong_action"][key] = mse_wrong / mse_true;
     out["ratios"]["appearance"][key] = mse_appearance / mse_true;
@@ -462,17 +475,18 @@ nlohmann::json AdaptationRun(const PixelStudyOptions& o, uint64_t seed, const st
 
   const models::PixelSamples pretrain = TrainingSamples(o, c, pretrain_episodes, seed, /*next_frames=*/false, /*with_curve=*/false);
   const models::PixelModel pretrained = TrainJointPrimary(o, pretrain, seed, context);
-  const models::PixelSamples pool_all = models::LoadPixelSamples(c.data, *c.frames, "cam0", pool_episodes);
+  const models::PixelSamples pool_all = models::LoadPixelSamples(c.data, *c.frames, "cam0", pool_episodes, c.pose);
   std::vector<int64_t> pool_order = models::MovingSamples(pool_all, pretrained.motion_threshold);
   std::mt19937_64 shot_rng(DeriveSeed(seed, kShots));
   Shuffle(pool_order, shot_rng);
-  const models::PixelSamples test_all = models::LoadPixelSamples(c.data, *c.frames, "cam0", test_episodes);
+  const models::PixelSamples test_all = models::LoadPixelSamples(c.data, *c.frames, "cam0", test_episodes, c.pose);
   const models::PixelSamples test = test_all.Select(models::MovingSamples(test_all, pretrained.motion_threshold));
   const models::DynamicsModel oracle = TrainOracle(c.data, pretrain_episodes, seed);
 
   nlohmann::json out;
   out["next_joint_mse"]["zero_shot"] = models::NextJointMse(pretrained, test, test.actions);
-  out["next_joint_mse"]["oracle"] = MeanSquaredDistance(oracle.PredictBatch(test.joints, test.actions), test.next_joints);
+  out["next_joint_mse"]["oracle"] =
+      MeanSquaredDistance(oracle.PredictBatch(test.states, test.actions).topRows(c.pose), test.next_joints);
   const std::vector<models::AdaptationRegime> regimes = {models::AdaptationRegime::kFreeze, models::AdaptationRegime::kFinetune,
                                                          models::AdaptationRegime::kScratch};
   const int total = static_cast<int>(o.shots.size() * regimes.size());
@@ -532,7 +546,7 @@ nlohmann::json ScoringRun(const PixelStudyOptions& o, uint64_t seed, const std::
   inference::ReverseScoringOptions scoring = o.scoring;
   scoring.seed = DeriveSeed(seed, kScoring);
   const inference::ReverseScoringResult proprio = inference::ScoreReverse(f, habits, pooled, test_data, scoring);
-  auto renderer = models::ObservationModel::Arm7(c.rendering.options);
+  auto renderer = Scene(c);
   const models::DiagonalGaussian noise = inference::FitPixelNoise(model, train);
   inference::PixelPhysicsOptions frames;
   frames.ranges = c.rendering.ranges;
@@ -574,19 +588,17 @@ PixelStudyOptions::PixelStudyOptions() {
   // (HeldOutEpisodes): with one, the probe meets unseen postures and its error swamps the
   // action's effect (seed 0, before the split kept pairs: wrong-action ratio 1.23 with
   // one episode, 1.99 with two).
-  world.episodes_per_operator_task = 2;
   rendering.redraw_every_frame = true;
   // Every candidate of every trial is rendered: 200 trials of M = 32 are 6,400 frames.
   scoring.num_trials = 200;
   habit_training.train.epochs = 30;
 }
 
-PixelStudyOptions PixelStudyOptions::Quick() {
+PixelStudyOptions PixelStudyOptions::Quick(std::string world) {
   PixelStudyOptions o;
-  o.world.num_operators = 4;
-  o.world.num_tasks = 2;
-  o.world.episodes_per_operator_task = 2;
-  o.world.steps_per_episode = 60;
+  o.world = std::move(world);
+  o.world_options = worlds::FindWorldType(o.world).quick_options;
+  o.world_options["episodes_per_operator_task"] = 2;
   o.rendering.options.image_size = 32;
   o.training.network.channels = {8, 16, 16};
   o.training.network.latent = 32;
@@ -603,8 +615,13 @@ PixelStudyOptions PixelStudyOptions::Quick() {
   return o;
 }
 
+std::unique_ptr<worlds::World> PixelStudyOptions::MakeWorld() const { return worlds::MakeWorld(world, world_options); }
+
 void PixelStudyOptions::Validate() const {
-  world.Validate();
+  const std::unique_ptr<worlds::World> w = MakeWorld();
+  if (!w->Scene(rendering.options)) {
+    hpn::internal::ThrowInvalidArgument("PixelStudyOptions", "world", "is '" + w->name() + "', which has no camera scene.");
+  }
   rendering.Validate();
   training.Validate();
   baseline.Validate();
@@ -625,7 +642,7 @@ void PixelStudyOptions::Validate() const {
       hpn::internal::ThrowInvalidArgument(kWho, "appearance_weights", "names " + AppearanceCurveKey(appearance_weights[i]) + " twice.");
     }
   }
-  hpn::internal::CheckInRange(kWho, "adaptation_operators", adaptation_operators, 1, world.num_operators - 1);
+  hpn::internal::CheckInRange(kWho, "adaptation_operators", adaptation_operators, 1, w->sizes().num_operators - 1);
   CheckSeeds(seeds);
   for (const char* camera : {"cam0", "cam1"}) {
     if (std::find(rendering.cameras.begin(), rendering.cameras.end(), camera) == rendering.cameras.end()) {
@@ -642,12 +659,10 @@ nlohmann::json PixelStudyOptions::ToJson() const {
   train.erase("seed");
   nlohmann::json baseline_training = baseline.ToJson();
   for (const char* drawn : {"seed", "objective", "encoder"}) baseline_training.erase(drawn);
-  return {{"world",
-           {{"name", "arm7"},
-            {"num_operators", world.num_operators},
-            {"num_tasks", world.num_tasks},
-            {"episodes_per_operator_task", world.episodes_per_operator_task},
-            {"steps_per_episode", world.steps_per_episode}}},
+  const std::unique_ptr<worlds::World> w = MakeWorld();
+  nlohmann::json world_json = w->sizes().ToJson();
+  world_json["name"] = w->name();
+  return {{"world", world_json},
           {"rendering", render},
           {"training", train},
           {"baselines", baselines ? nlohmann::json(baseline_training) : nlohmann::json(nullptr)},

@@ -9,19 +9,13 @@
 #include "hpn/internal/check.h"
 #include "hpn/rng.h"
 #include "hpn/studies/seeded_runs.h"
+#include "hpn/worlds/world_registry.h"
 
 namespace hpn::studies {
 
 namespace {
 
 const char* Variant(bool corrupt_ax2) { return corrupt_ax2 ? "ax2" : "clean"; }
-
-template <typename Training>
-nlohmann::json TrainingJson(const Training& training) {
-  nlohmann::json j = training.ToJson();
-  j.erase("seed");
-  return j;
-}
 
 }  // namespace
 
@@ -32,56 +26,18 @@ int EpochsForSteps(int64_t steps, int64_t transitions, int batch_size) {
   return static_cast<int>(std::max<int64_t>(1, (steps + batches - 1) / batches));
 }
 
-StackStudyOptions StackStudyOptions::Default() { return {}; }
-
-StackStudyOptions StackStudyOptions::Quick() {
-  StackStudyOptions o;
-  o.world = models::StackOptions::Small();
-  o.f_spec.hidden = {64, 64};
+StudyWorldOptions QuickStackStudyWorld() {
+  StudyWorldOptions o = StudyWorldOptions::Quick("stack");
   o.f_training.train.epochs = 15;
   return o;
 }
 
-void StackStudyOptions::Validate() const {
-  world.Validate();
-  hpn::internal::CheckInRange("StackStudyOptions", "test_fraction", test_fraction, 0.0, 0.9);
-  f_training.train.Validate();
-}
-
-nlohmann::json StackStudyOptions::ToJson() const {
-  return {{"world", "stack"},
-          {"operators", world.num_operators},
-          {"tasks", world.num_tasks},
-          {"episodes_per_operator_task", world.episodes_per_operator_task},
-          {"steps_per_episode", world.steps_per_episode},
-          {"command_level", models::ToString(world.command_level)},
-          {"torque_noise", world.physics.torque_noise},
-          {"split", {{"axis", "episode"}, {"test_fraction", test_fraction}}},
-          {"f", {{"kind", models::ToString(f_spec.kind)}, {"hidden", f_spec.hidden},
-                 {"activation", models::ToString(f_spec.activation)}, {"training", TrainingJson(f_training)}}}};
-}
-
-StackStudyWorld MakeStackStudyWorld(const StackStudyOptions& options, uint64_t seed, int held_out,
-                                    const StudyContext& context) {
-  options.Validate();
-  StackStudyWorld w;
-  w.seed = seed;
-  w.world = models::MakeStackWorld(options.world, seed);
-  context.Progress("generate", 0, 1);
-  w.data = models::GenerateStack(w.world);
-  context.Progress("generate", 1, 1);
-  w.split = Split(w.data, SplitAxis::kEpisode, options.test_fraction, seed);
-  w.config = options.ToJson();
-  w.config["seed"] = seed;
-  w.config["transitions"] = w.data.num_transitions();
-  w.config["held_out_operator"] = held_out;
-  models::DynamicsTraining training = options.f_training;
-  training.train.seed = seed;
-  training.train.progress = [&context](const models::TrainProgress& p) { context.Progress("train f", p.epoch, p.num_epochs); };
-  const Dataset train =
-      held_out < 0 ? w.split.train : Filter(w.split.train, [held_out](const Episode& e) { return e.operator_id != held_out; });
-  w.f = models::FitDynamicsModel(train, options.f_spec, training).model;
-  return w;
+std::unique_ptr<worlds::ClosedLoop> ClosedLoopOf(const worlds::World& world, uint64_t seed, const char* study) {
+  std::unique_ptr<worlds::ClosedLoop> loop = world.ClosedLoopOf(seed);
+  if (!loop) {
+    hpn::internal::ThrowInvalidArgument(study, "world", "is '" + world.name() + "', which has no closed loop.");
+  }
+  return loop;
 }
 
 nlohmann::json KernelReadoutOptions::ToJson() const {
@@ -102,10 +58,11 @@ void StackKernelStudyOptions::Validate() const {
   stack.Validate();
   arm7.Validate();
   CheckSeeds(seeds);
-  if (held_out_operator >= stack.world.num_operators) {
+  const int operators = stack.MakeWorld()->sizes().num_operators;
+  if (held_out_operator >= operators) {
     hpn::internal::ThrowInvalidArgument(kFunction, "held_out_operator",
                                         "is " + std::to_string(held_out_operator) + ", but the world has " +
-                                            std::to_string(stack.world.num_operators) + " operators.");
+                                            std::to_string(operators) + " operators.");
   }
   if (budgets.empty() || regimes.empty()) hpn::internal::ThrowInvalidArgument(kFunction, "budgets and regimes must not be empty.");
   for (const int n : budgets) hpn::internal::CheckPositive(kFunction, "budgets[]", n);
@@ -119,7 +76,7 @@ nlohmann::json StackKernelStudyOptions::ToJson() const {
   for (models::AdaptationRegime r : regimes) names.push_back(models::ToString(r));
   return {{"stack", stack.ToJson()},
           {"arm7", arm7.ToJson()},
-          {"held_out_operator", held_out_operator < 0 ? stack.world.num_operators - 1 : held_out_operator},
+          {"held_out_operator", held_out_operator < 0 ? stack.MakeWorld()->sizes().num_operators - 1 : held_out_operator},
           {"budgets", budgets},
           {"regimes", names},
           {"adaptation", adaptation.ToJson()},
@@ -129,21 +86,22 @@ nlohmann::json StackKernelStudyOptions::ToJson() const {
 
 nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const StudyContext& context) {
   options.Validate();
-  const int held_out = options.held_out_operator < 0 ? options.stack.world.num_operators - 1 : options.held_out_operator;
+  const int held_out =
+      options.held_out_operator < 0 ? options.stack.MakeWorld()->sizes().num_operators - 1 : options.held_out_operator;
   nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
     nlohmann::json run;
     // (a), (b): f of every operator's train episodes, on the test episodes.
-    const StackStudyWorld all = MakeStackStudyWorld(options.stack, seed, -1, context);
+    const StudyWorld all = MakeStudyWorld(options.stack, seed, {.f = true, .f_without_operator = -1}, context);
     KernelReadoutOptions readouts = options.readouts;
     readouts.interventions.seed = seed;
     readouts.spread.seed = seed;
-    run["stack"] = KernelReadouts(all.f, all.split.test.Flatten(), readouts);
+    run["stack"] = KernelReadouts(*all.f, all.split.test.Flatten(), readouts);
     const StudyWorld arm7 = MakeStudyWorld(options.arm7, seed, {.f = true}, context);
     run["arm7"]["predictive_spread"] =
         inference::MeasurePredictiveSpread(*arm7.f, arm7.split.test.Flatten(), readouts.spread).ToJson();
 
     // (c): f* without the held-out operator, adapted to it with N of its transitions.
-    const StackStudyWorld w = MakeStackStudyWorld(options.stack, seed, held_out, context);
+    const StudyWorld w = MakeStudyWorld(options.stack, seed, {.f = true, .f_without_operator = held_out}, context);
     const int64_t total = static_cast<int64_t>(options.regimes.size() * options.budgets.size());
     int64_t done = 0;
     for (const int n : options.budgets) {
@@ -152,7 +110,7 @@ nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const
         models::AdaptationOptions adaptation = options.adaptation;
         adaptation.regime = regime;
         adaptation.train.seed = seed;
-        const models::AdaptationResult r = models::Adapt(w.f, sets.shots, sets.heldout, adaptation);
+        const models::AdaptationResult r = models::Adapt(*w.f, sets.shots, sets.heldout, adaptation);
         const std::string name = models::ToString(regime), key = std::to_string(n);
         run["one_step_mse"][name][key] = r.heldout_mse;
         run["rollout_mse"][name][key] =
@@ -169,7 +127,7 @@ nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const
   return report;
 }
 
-models::StackController InterfaceController(const models::RegressionNetwork& g) {
+worlds::Controller InterfaceController(const models::RegressionNetwork& g) {
   return [&g](const Eigen::VectorXd& z, const Eigen::VectorXd& u) {
     Eigen::VectorXd x(z.size() + u.size()), a(g.output_dim());
     x << z, u;
@@ -178,20 +136,20 @@ models::StackController InterfaceController(const models::RegressionNetwork& g) 
   };
 }
 
-std::vector<Episode> RunClosedLoop(const models::StackWorld& world, const StackControllerFactory& controller,
-                                   int episodes, int64_t first_id) {
+std::vector<Episode> RunClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller, int episodes,
+                                   int64_t first_id) {
   hpn::internal::CheckPositive("RunClosedLoop", "episodes", episodes);
   std::vector<Episode> runs(episodes);
   tbb::parallel_for(0, episodes, [&](int i) {
     const int64_t id = first_id + i;
-    runs[i] = models::ClosedLoopEpisode(world, id, i % world.options.num_tasks, controller(id));
+    runs[i] = loop.RunEpisode(id, i % loop.num_tasks(), controller(id));
   });
   return runs;
 }
 
-nlohmann::json EvaluateClosedLoop(const models::StackWorld& world, const StackControllerFactory& controller, int episodes,
+nlohmann::json EvaluateClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller, int episodes,
                                   int64_t first_id) {
-  const std::vector<Episode> runs = RunClosedLoop(world, controller, episodes, first_id);
+  const std::vector<Episode> runs = RunClosedLoop(loop, controller, episodes, first_id);
   nlohmann::json records = nlohmann::json::array();
   int64_t successes = 0;
   for (const Episode& e : runs) {
@@ -199,7 +157,7 @@ nlohmann::json EvaluateClosedLoop(const models::StackWorld& world, const StackCo
     records.push_back({{"episode_id", e.episode_id},
                        {"task_id", e.task_id},
                        {"success", *e.success},
-                       {"final_phase", models::ToString(static_cast<models::StackPhase>(e.phases.back()))}});
+                       {"final_phase", loop.PhaseName(e.phases.back())}});
   }
   return {{"success_rate", static_cast<double>(successes) / episodes},
           {"successes", successes},
@@ -245,17 +203,17 @@ nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& option
   options.Validate();
   const int64_t total = static_cast<int64_t>(options.corrupt_ax2.size() * options.regimes.size() + 1);
   nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
-    const StackStudyWorld w = MakeStackStudyWorld(options.stack, seed, -1, context);
-    const Dataset demos = models::GenerateStackEpisodes(w.world, options.demonstrations, kStackDemonstrationIds);
+    const StudyWorld w = MakeStudyWorld(options.stack, seed, {.f = true, .f_without_operator = -1}, context);
+    const std::unique_ptr<worlds::ClosedLoop> loop = ClosedLoopOf(*w.world, seed, "RunStackClosedLoopStudy");
+    const Dataset demos = loop->Demonstrations(options.demonstrations, kStackDemonstrationIds);
     const TransitionTable clean = demos.Flatten();
     const TransitionTable heldout = w.split.test.Flatten();
     nlohmann::json run;
     int64_t done = 0;
     // The ceiling: each evaluation episode run by a scripted operator (round robin).
-    const int k = options.stack.world.num_operators;
+    const int k = loop->num_operators();
     run["ceiling"] = EvaluateClosedLoop(
-        w.world,
-        [&](int64_t id) { return models::ScriptedStackController(w.world, static_cast<int>(id % k), DeriveSeed(seed, id)); },
+        *loop, [&](int64_t id) { return loop->Scripted(static_cast<int>(id % k), DeriveSeed(seed, id)); },
         options.evaluation_episodes, kStackEvaluationIds);
     context.Progress("closed loop", ++done, total);
     // Every (variant, regime) cell is an independent fit and evaluation, run in parallel.
@@ -278,9 +236,9 @@ nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& option
       adaptation.train.seed = seed;
       adaptation.train.epochs = EpochsForSteps(options.adaptation_steps, clean.size(), adaptation.train.batch_size);
       adaptation.train.progress = nullptr;
-      const models::AdaptationResult r = models::Adapt(w.f, cell.corrupt ? corrupted : clean, heldout, adaptation);
+      const models::AdaptationResult r = models::Adapt(*w.f, cell.corrupt ? corrupted : clean, heldout, adaptation);
       cell.result = EvaluateClosedLoop(
-          w.world, [&](int64_t) { return InterfaceController(r.interface); }, options.evaluation_episodes,
+          *loop, [&](int64_t) { return InterfaceController(r.interface); }, options.evaluation_episodes,
           kStackEvaluationIds);
       cell.result["heldout_mse"] = r.heldout_mse;
       const std::lock_guard<std::mutex> lock(progress);

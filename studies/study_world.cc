@@ -1,6 +1,7 @@
 #include "hpn/studies/study_world.h"
 
 #include "hpn/internal/check.h"
+#include "hpn/worlds/world_registry.h"
 
 namespace hpn::studies {
 
@@ -16,33 +17,24 @@ models::HabitTraining StudyWorldOptions::DefaultHabitTraining(int epochs) {
   return t;
 }
 
-StudyWorldOptions StudyWorldOptions::Default() { return {}; }
-
-StudyWorldOptions StudyWorldOptions::Quick() {
+StudyWorldOptions StudyWorldOptions::Default(std::string world) {
   StudyWorldOptions o;
-  o.world.num_operators = 4;
-  o.world.num_tasks = 2;
-  o.world.episodes_per_operator_task = 4;
-  o.world.steps_per_episode = 60;
+  o.world = std::move(world);
+  return o;
+}
+
+StudyWorldOptions StudyWorldOptions::Quick(std::string world) {
+  StudyWorldOptions o = Default(std::move(world));
+  o.world_options = worlds::FindWorldType(o.world).quick_options;
   o.f_spec.hidden = {64, 64};
   o.habit_training = DefaultHabitTraining(30);
   return o;
 }
 
-StudyWorldOptions StudyWorldOptions::Stack(bool quick) {
-  StudyWorldOptions o = quick ? Quick() : Default();
-  o.world_name = "stack";
-  if (quick) o.stack = models::StackOptions::Small();
-  return o;
-}
+std::unique_ptr<worlds::World> StudyWorldOptions::MakeWorld() const { return worlds::MakeWorld(world, world_options); }
 
 void StudyWorldOptions::Validate() const {
-  if (world_name != "arm7" && world_name != "stack") {
-    hpn::internal::ThrowInvalidArgument("StudyWorldOptions", "world_name",
-                                        "is '" + world_name + "', but must be arm7 or stack.");
-  }
-  if (world_name == "stack") stack.Validate();
-  world.Validate();
+  MakeWorld();
   hpn::internal::CheckInRange("StudyWorldOptions", "test_fraction", test_fraction, 0.0, 0.9);
   f_training.train.Validate();
   habit_training.train.Validate();
@@ -59,27 +51,28 @@ nlohmann::json TrainingJson(const Training& training) {
   return j;
 }
 
+Dataset WithoutOperator(const Dataset& data, int held_out) {
+  return Filter(data, [held_out](const Episode& e) { return e.operator_id != held_out; });
+}
+
 }  // namespace
 
 nlohmann::json StudyWorldOptions::ToJson() const {
-  const bool arm7 = world_name == "arm7";
-  return {{"world", world_name},
-          {"operators", arm7 ? world.num_operators : stack.num_operators},
-          {"tasks", arm7 ? world.num_tasks : stack.num_tasks},
-          {"episodes_per_operator_task", arm7 ? world.episodes_per_operator_task : stack.episodes_per_operator_task},
-          {"steps_per_episode", arm7 ? world.steps_per_episode : stack.steps_per_episode},
-          {"difficulty", arm7 ? nlohmann::json{{"preset", world.PresetName()},
-                                               {"habit_preset", world.HabitPresetName()},
-                                               {"habit_spread", world.habits.spread},
-                                               {"action_noise_scale", world.habits.action_noise_scale},
-                                               {"process_noise", world.physics.process_noise},
-                                               {"state_noise", world.state_noise}}
-                              : nlohmann::json()},
-          {"split", {{"axis", "episode"}, {"test_fraction", test_fraction}}},
-          {"f", {{"kind", models::ToString(f_spec.kind)}, {"hidden", f_spec.hidden},
-                 {"activation", models::ToString(f_spec.activation)}, {"training", TrainingJson(f_training)}}},
-          {"habits", {{"hidden", habit_spec.hidden}, {"activation", models::ToString(habit_spec.activation)},
-                      {"training", TrainingJson(habit_training)}}}};
+  const std::unique_ptr<worlds::World> w = MakeWorld();
+  const worlds::WorldSizes sizes = w->sizes();
+  nlohmann::json j = {
+      {"world", w->name()},
+      {"operators", sizes.num_operators},
+      {"tasks", sizes.num_tasks},
+      {"episodes_per_operator_task", sizes.episodes_per_operator_task},
+      {"steps_per_episode", sizes.steps_per_episode},
+      {"split", {{"axis", "episode"}, {"test_fraction", test_fraction}}},
+      {"f", {{"kind", models::ToString(f_spec.kind)}, {"hidden", f_spec.hidden},
+             {"activation", models::ToString(f_spec.activation)}, {"training", TrainingJson(f_training)}}},
+      {"habits", {{"hidden", habit_spec.hidden}, {"activation", models::ToString(habit_spec.activation)},
+                  {"training", TrainingJson(habit_training)}}}};
+  j.update(w->ReportJson());
+  return j;
 }
 
 StudyWorld MakeStudyWorld(const StudyWorldOptions& options, uint64_t seed, StudyModels which,
@@ -87,12 +80,15 @@ StudyWorld MakeStudyWorld(const StudyWorldOptions& options, uint64_t seed, Study
   options.Validate();
   StudyWorld w;
   w.seed = seed;
-  w.data = options.world_name == "stack" ? models::GenerateStack(options.stack, seed)
-                                          : models::GenerateArm7(options.world, seed);
+  w.world = options.MakeWorld();
+  context.Progress("generate", 0, 1);
+  w.data = w.world->Generate(seed);
+  context.Progress("generate", 1, 1);
   w.split = Split(w.data, SplitAxis::kEpisode, options.test_fraction, seed);
   w.config = options.ToJson();
   w.config["seed"] = seed;
   w.config["transitions"] = w.data.num_transitions();
+  if (which.f_without_operator) w.config["held_out_operator"] = *which.f_without_operator;
   auto epochs = [&](const char* task) {
     return [&context, task](const models::TrainProgress& p) { context.Progress(task, p.epoch, p.num_epochs); };
   };
@@ -100,7 +96,9 @@ StudyWorld MakeStudyWorld(const StudyWorldOptions& options, uint64_t seed, Study
     models::DynamicsTraining training = options.f_training;
     training.train.seed = seed;
     training.train.progress = epochs("train f");
-    w.f = models::FitDynamicsModel(w.split.train, options.f_spec, training).model;
+    const int held_out = which.f_without_operator.value_or(-1);
+    const Dataset train = held_out < 0 ? w.split.train : WithoutOperator(w.split.train, held_out);
+    w.f = models::FitDynamicsModel(train, options.f_spec, training).model;
   }
   for (const bool pooled : {false, true}) {
     if (pooled ? !which.pooled : !which.habits) continue;
@@ -118,8 +116,7 @@ models::DynamicsModel TrainPhysicsWithout(const StudyWorldOptions& options, cons
                                           uint64_t seed) {
   models::DynamicsTraining training = options.f_training;
   training.train.seed = seed;
-  const Dataset others = Filter(data, [held_out](const Episode& e) { return e.operator_id != held_out; });
-  return models::FitDynamicsModel(others, options.f_spec, training).model;
+  return models::FitDynamicsModel(WithoutOperator(data, held_out), options.f_spec, training).model;
 }
 
 }  // namespace hpn::studies

@@ -66,6 +66,9 @@ foreach(unit cli cli_errors cli_outputs flow_cli readouts_cli streaming_cli)
   endif()
 endforeach()
 hpn_reuse_precompiled_headers(arm7_scoring_test cli_test)
+# A fourth world registered by the test itself, run through the tool in process.
+hpn_test_executable(plugin_world_test SOURCES plugin_world_test.cc LIBS hpn_cli LABELS cli)
+hpn_reuse_precompiled_headers(plugin_world_test cli_test)
 
 # cmake --install into a scratch prefix, then configure, build and run a consumer
 # project that does find_package(hpn) and links hpn::hpn.

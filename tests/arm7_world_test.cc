@@ -135,13 +135,13 @@ TEST(Arm7World, SubtleHabitsAreDrawnCloserTogetherWithMoreNoise) {
     return hi - lo;
   };
   const auto gain = [](const OperatorHabit& h) { return h.gain; };
-  const auto noise = [](const OperatorHabit& h) { return h.action_noise; };
+  const auto noise = [](const OperatorHabit& h) { return h.style.action_noise; };
   // The K gains span at most spread x the whole range (1.5-5), about its middle.
   EXPECT_LE(range(b, gain), kSubtleHabitSpread * 3.5 + 1e-12);
   EXPECT_GT(range(a, gain), 0.5 * 3.5);
   for (const OperatorHabit& h : b.habits) {
     EXPECT_NEAR(h.gain, 3.25, 0.5 * kSubtleHabitSpread * 3.5 + 1e-12);
-    EXPECT_GE(h.action_noise, kSubtleActionNoiseScale * (0.0175 - 0.5 * kSubtleHabitSpread * 0.025) - 1e-12);
+    EXPECT_GE(h.style.action_noise, kSubtleActionNoiseScale * (0.0175 - 0.5 * kSubtleHabitSpread * 0.025) - 1e-12);
   }
   EXPECT_LT(range(b, noise), range(a, noise) * kSubtleActionNoiseScale);
   EXPECT_EQ(subtle.HabitPresetName(), "subtle");

@@ -252,7 +252,9 @@ TEST(ModelIo, SaysADatasetIsNotAModelFile) {
     EXPECT_EQ(e.kind(), DatasetErrorKind::kWrongFormat) << e.what();
     EXPECT_NE(std::string(e.what()).find("this is an hpn dataset"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("not a model file"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--data"), std::string::npos) << e.what();
+    // What to do, in the library's terms: the front end names its own flag (--data).
+    EXPECT_NE(std::string(e.what()).find("where a dataset is asked for"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
   }
 }
 

@@ -361,9 +361,29 @@ TEST(Notebooks, LadderSummarisesEveryStudy) {
 }
 
 TEST(Notebooks, BadArgumentsAreOneLine) {
-  const testing::Result r = testing::RunCommand(std::string(HPN_NOTEBOOK_DIR) + "/interventions --frobnicate");
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_EQ(testing::CountLines(r.out), 1u) << r.out;
+  for (const char* bad : {"--frobnicate", "--world moon", "--world stack --habit-preset subtle", "--preset lunar"}) {
+    const testing::Result r = testing::RunCommand(std::string(HPN_NOTEBOOK_DIR) + "/interventions " + bad);
+    EXPECT_NE(r.exit_code, 0) << bad;
+    EXPECT_EQ(testing::CountLines(r.out), 1u) << bad << ": " << r.out;
+  }
+}
+
+// --world names any registered world, as hpn generate's does: the interventions run on
+// the stack world's quick corpus and its report says so.
+TEST(Notebooks, WorldNamesARegisteredWorld) {
+  testing::TempDir dir;
+  const testing::Result run = testing::RunCommand(std::string(HPN_NOTEBOOK_DIR) +
+                                                  "/interventions --quick --world stack --out " + (dir / "i").string());
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json r = testing::ReadJsonFile(dir / "i" / "report.json");
+  EXPECT_EQ(r["world_variant"], "stack");
+  EXPECT_EQ(r["config"]["world"]["world"], "stack");
+  EXPECT_GT(r["ratios"]["shuffle"].get<double>(), 1.0);
+  const testing::Result subtle = testing::RunCommand(std::string(HPN_NOTEBOOK_DIR) +
+                                                     "/interventions --quick --habit-preset subtle --out " +
+                                                     (dir / "s").string());
+  ASSERT_EQ(subtle.exit_code, 0) << subtle.out;
+  EXPECT_EQ(testing::ReadJsonFile(dir / "s" / "report.json")["world_variant"], "subtle");
 }
 
 }  // namespace

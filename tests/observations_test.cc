@@ -150,7 +150,7 @@ class RenderedDatasetTest : public ::testing::Test {
     config_.options.image_size = 16;
     config_.seed = 11;
     path_ = dir_ / "pixels.h5";
-    models::WriteRenderedDataset(dataset_, path_, config_);
+    models::WriteRenderedDataset(dataset_, *models::ObservationModel::Arm7(config_.options), path_, config_);
   }
 
   testing::TempDir dir_;
@@ -196,7 +196,7 @@ TEST_F(RenderedDatasetTest, RoundTripsFramesAndTransitions) {
 
 TEST_F(RenderedDatasetTest, SameSeedSameBytes) {
   const std::filesystem::path again = dir_ / "again.h5";
-  models::WriteRenderedDataset(dataset_, again, config_);
+  models::WriteRenderedDataset(dataset_, *models::ObservationModel::Arm7(config_.options), again, config_);
   EXPECT_EQ(testing::ReadBytes(path_), testing::ReadBytes(again));
 }
 
@@ -209,7 +209,7 @@ TEST_F(RenderedDatasetTest, AFileWithoutFramesIsRefusedByTheFrameReader) {
     FAIL() << "expected DatasetError";
   } catch (const DatasetError& e) {
     EXPECT_EQ(e.kind(), DatasetErrorKind::kMissingField);
-    EXPECT_NE(std::string(e.what()).find("--render"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("render the dataset's frames first"), std::string::npos) << e.what();
   }
 }
 

@@ -36,7 +36,7 @@ class PixelModelTest : public ::testing::Test {
     config.options.image_size = 32;
     config.seed = 5;
     config.redraw_every_frame = true;
-    WriteRenderedDataset(*data_, *dir_ / "px.h5", config);
+    WriteRenderedDataset(*data_, *ObservationModel::Arm7(config.options), *dir_ / "px.h5", config);
     const ObservationReader frames(*dir_ / "px.h5");
     // Interleaved steps, not whole episodes: a corpus this small cannot teach Enc the
     // postures of an unseen episode (the studies hold out whole episodes of a larger one).

@@ -119,6 +119,34 @@ TEST(ReadoutsCli, PixelStudiesShareTheirRenderedCorpus) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
 }
 
+// The pixel studies run on any world with a camera scene: on stack the scene renders the
+// whole z (arm, gripper, cubes) and the models read the arm's 7 joint angles.
+TEST(ReadoutsCli, PixelStudiesRunOnTheStackWorld) {
+  testing::TempDir dir;
+  const std::string size = " --world stack --quick --operators 3 --tasks 1 --steps 40 --epochs 3 --seeds 0 -q --work-dir " +
+                           (dir / "corpora").string();
+  const std::string intervene = (dir / "pi.json").string(), multistep = (dir / "pm.json").string(),
+                    adapt = (dir / "pa.json").string(), score = (dir / "ps.json").string();
+  const Result i = RunHpn("pixel intervene" + size + " --no-baselines --out " + intervene);
+  ASSERT_EQ(i.exit_code, 0) << i.out;
+  const nlohmann::json ij = testing::ReadJsonFile(intervene);
+  EXPECT_EQ(ij["config"]["world"]["name"], "stack");
+  for (const char* key : {"wrong_action", "appearance", "second_camera"}) EXPECT_TRUE(ij["ratios"][key].is_number()) << key;
+  EXPECT_TRUE(ij["next_joint_mse"]["oracle"].is_number());
+  ASSERT_EQ(RunHpn("pixel multistep" + size + " --horizons 1,3 --out " + multistep).exit_code, 0);
+  EXPECT_TRUE(testing::ReadJsonFile(multistep)["oracle"]["ratios"]["wrong_action"]["3"].is_number());
+  const Result a = RunHpn("pixel adapt" + size + " --shots 2 --adapt-steps 5 --adaptation-operators 1 --out " + adapt);
+  ASSERT_EQ(a.exit_code, 0) << a.out;
+  EXPECT_TRUE(testing::ReadJsonFile(adapt)["next_joint_mse"]["freeze"]["2"].is_number());
+  const Result sc = RunHpn("pixel score" + size + " --trials 6 --candidates 4 --out " + score);
+  ASSERT_EQ(sc.exit_code, 0) << sc.out;
+  EXPECT_EQ(testing::ReadJsonFile(score)["pixel"]["num_trials"], 6);
+  // A world without a scene is refused before any work.
+  const Result none = RunHpn("pixel intervene --world robomimic --quick --out " + (dir / "x.json").string());
+  EXPECT_EQ(none.exit_code, 2) << none.out;
+  EXPECT_EQ(CountLines(none.out), 1u) << none.out;
+}
+
 // hpn pixel train writes a model file (same seed, same bytes) that hpn pixel eval reads
 // on the held-out camera; bad input is one line naming the flag.
 TEST(ReadoutsCli, PixelTrainWritesAModelFileThatEvalReads) {

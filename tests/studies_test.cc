@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/models/arm7_world.h"
 #include "hpn/studies/matched_state_study.h"
 #include "hpn/studies/reverse_scoring_study.h"
 #include "hpn/studies/scoring_intervals.h"
@@ -38,20 +39,18 @@ inference::ReverseScoringResult SyntheticRun(int episodes, int per_episode, doub
 // paper's DROID regime; the distinct preset's is far above it. (A smaller world moves in
 // steps of 1/64 or coarser and has fewer steps per episode to sum evidence over.)
 TEST(WorldPresets, SubtleHabitsIdentifyOperatorsInTheirBand) {
-  const auto top1 = [](const models::Arm7Options& world, uint64_t seed) {
+  const auto top1 = [](const nlohmann::json& world, uint64_t seed) {
     StudyWorldOptions options;
-    options.world = world;
+    options.world_options = world;
     const StudyWorld w = MakeStudyWorld(options, seed, {.f = false, .habits = true});
     EXPECT_GE(w.split.test.episodes.size(), 64u);
     return inference::IdentifyOperators(*w.habits, w.split.test).top1;
   };
-  models::Arm7Options subtle;
-  subtle.habits = models::VarietyOf(models::HabitPreset::kSubtle);
   double mean = 0.0;
-  for (uint64_t seed : {0, 1, 2}) mean += top1(subtle, seed) / 3.0;
+  for (uint64_t seed : {0, 1, 2}) mean += top1({{"habit_preset", "subtle"}}, seed) / 3.0;
   EXPECT_GE(mean, 0.15);
   EXPECT_LE(mean, 0.35);
-  EXPECT_GT(top1(models::Arm7Options{}, 0), 0.6);
+  EXPECT_GT(top1(nlohmann::json::object(), 0), 0.6);
 }
 
 // Identical operators (habit spread 0) leave nothing to find at matched states: S / H at

@@ -39,6 +39,9 @@
 
 namespace hpn {
 
+// The world an imported dataset records (DatasetMetadata::world): metadata only.
+inline constexpr char kRobomimicWorldName[] = "robomimic";
+
 struct RobomimicImport {
   std::vector<std::string> state_keys;    // at least one
   std::vector<std::string> command_keys;  // empty: the constant command

@@ -3,14 +3,17 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <optional>
 #include <string>
 
 #include "hpn/dataset_io.h"
-#include "hpn/models/arm7_world.h"
+#include "hpn/error.h"
 #include "hpn/robomimic_import.h"
-#include "hpn/models/stack_world.h"
+#include "hpn/worlds/world_registry.h"
 #include "hpn/split.h"
 #include "py_support.h"
 
@@ -93,30 +96,62 @@ PyDataset FromArrays(const DoubleArray& states,
   return PyDataset(std::move(d));
 }
 
-PyDataset Generate(const std::string& world, uint64_t seed, std::optional<int> operators, std::optional<int> tasks,
-                   std::optional<int> episodes, std::optional<int> steps, const models::Arm7Difficulty& difficulty,
-                   bool difficulty_given) {
-  const auto apply = [&](auto& o) {
-    if (operators) o.num_operators = *operators;
-    if (tasks) o.num_tasks = *tasks;
-    if (episodes) o.episodes_per_operator_task = *episodes;
-    if (steps) o.steps_per_episode = *steps;
-    o.Validate();
-  };
-  py::gil_scoped_release release;
-  if (world == "arm7") {
-    models::Arm7Options o;
-    difficulty.ApplyTo(o);
-    apply(o);
-    return PyDataset(models::GenerateArm7(o, seed));
+// The world's options from Python keywords: each option's flag with '_' for '-', as the
+// CLI's (hpn/worlds/world_registry.h); a text option's keyword names the file.
+nlohmann::json WorldOptions(const std::string& world, const py::kwargs& keywords) {
+  const worlds::WorldType& type = worlds::FindWorldType(world);
+  nlohmann::json options = nlohmann::json::object();
+  for (const auto& [name, value] : keywords) {
+    const std::string keyword = py::str(name);
+    if (value.is_none()) continue;
+    const worlds::WorldOption* option = nullptr;
+    for (const worlds::WorldOption& o : type.options) {
+      std::string flag = o.flag;
+      std::replace(flag.begin(), flag.end(), '-', '_');
+      if (flag == keyword) option = &o;
+    }
+    if (option == nullptr) {
+      std::string others;
+      for (const std::string& w : worlds::WorldNames()) {
+        for (const worlds::WorldOption& o : worlds::FindWorldType(w).options) {
+          std::string flag = o.flag;
+          std::replace(flag.begin(), flag.end(), '-', '_');
+          if (flag == keyword) others += (others.empty() ? "" : ", ") + w;
+        }
+      }
+      throw std::invalid_argument("generate: " + keyword + " is not an option of world '" + world + "'" +
+                                  (others.empty() ? "" : " (it is an option of " + others + ")"));
+    }
+    switch (option->kind) {
+      case worlds::OptionKind::kInt: options[option->key] = value.cast<int64_t>(); break;
+      case worlds::OptionKind::kDouble: options[option->key] = value.cast<double>(); break;
+      case worlds::OptionKind::kString: options[option->key] = value.cast<std::string>(); break;
+      case worlds::OptionKind::kText: {
+        std::ifstream in(value.cast<std::filesystem::path>(), std::ios::binary);
+        if (!in) throw std::invalid_argument("generate: " + keyword + " names a file that cannot be opened");
+        std::ostringstream text;
+        text << in.rdbuf();
+        options[option->key] = text.str();
+        break;
+      }
+    }
   }
-  if (world == "stack") {
-    if (difficulty_given) throw std::invalid_argument("generate: the arm7 difficulty options are for world 'arm7' only");
-    models::StackOptions o;
-    apply(o);
-    return PyDataset(models::GenerateStack(o, seed));
+  return options;
+}
+
+// The keywords of every registered world, for the docstring.
+std::string WorldKeywords() {
+  std::string text;
+  for (const std::string& w : worlds::WorldNames()) {
+    const worlds::WorldType& type = worlds::FindWorldType(w);
+    text += "\n  " + w + ": " + type.summary + ".";
+    for (const worlds::WorldOption& o : type.options) {
+      std::string flag = o.flag;
+      std::replace(flag.begin(), flag.end(), '-', '_');
+      text += "\n    " + flag + ": " + o.help;
+    }
   }
-  throw std::invalid_argument("generate: world is '" + world + "', but must be arm7 or stack");
+  return text;
 }
 
 // operator_from: a demo attribute's name, "mask:TEXT", or a dict {demo: operator}.
@@ -138,7 +173,15 @@ PyDataset ImportRobomimicFile(const std::filesystem::path& path, const std::vect
   }
   options.dt = dt;
   py::gil_scoped_release release;
-  return PyDataset(ImportRobomimic(path, options));
+  try {
+    return PyDataset(ImportRobomimic(path, options));
+  } catch (const hpn::DatasetError& e) {
+    // The library says what is missing; the keyword that gives it is Python's to name.
+    if (e.kind() == hpn::DatasetErrorKind::kMissingField && e.where().field.ends_with("control_freq")) {
+      throw hpn::DatasetError(e.kind(), e.where(), "the file does not say the time step", "pass dt=SECONDS");
+    }
+    throw;
+  }
 }
 
 }  // namespace
@@ -226,27 +269,19 @@ void BindDatasets(py::module_& m) {
         "keys (\"obs/robot0_joint_pos\"); without command, u = [1]; operator_from is a demo attribute, "
         "\"mask:TEXT\" (the filter keys containing TEXT) or a dict {demo: operator}; dt defaults to 1 / "
         "env_args' control_freq.");
+  static const std::string generate_doc =
+      "Draws a world's dataset, as hpn generate: world names a registered world, seed every random choice; "
+      "each other keyword is one of the world's options (hpn generate's flag with _ for -; None keeps the "
+      "default), e.g. episodes per (operator, task), arm7's preset ('default', 'droid-like') and habit_preset "
+      "('distinct', 'subtle'). The worlds and their keywords:" + WorldKeywords();
   m.def(
       "generate",
-      [](const std::string& world, uint64_t seed, std::optional<int> operators, std::optional<int> tasks,
-         std::optional<int> episodes, std::optional<int> steps, const std::string& preset,
-         std::optional<std::string> habit_preset, std::optional<double> habit_spread,
-         std::optional<double> action_noise_scale, std::optional<double> process_noise,
-         std::optional<double> state_noise) {
-        models::Arm7Difficulty d{models::ParseArm7Preset(preset), std::nullopt, habit_spread, action_noise_scale,
-                                 process_noise, state_noise};
-        if (habit_preset) d.habit_preset = models::ParseHabitPreset(*habit_preset);
-        const bool given = preset != "default" || habit_preset || habit_spread || action_noise_scale ||
-                           process_noise || state_noise;
-        return Generate(world, seed, operators, tasks, episodes, steps, d, given);
+      [](const std::string& world, uint64_t seed, const py::kwargs& keywords) {
+        const std::unique_ptr<worlds::World> w = worlds::MakeWorld(world, WorldOptions(world, keywords));
+        py::gil_scoped_release release;
+        return PyDataset(w->Generate(seed));
       },
-      py::arg("world") = "arm7", py::kw_only(), py::arg("seed") = 0, py::arg("operators") = py::none(),
-      py::arg("tasks") = py::none(), py::arg("episodes") = py::none(), py::arg("steps") = py::none(),
-      py::arg("preset") = "default", py::arg("habit_preset") = py::none(), py::arg("habit_spread") = py::none(),
-      py::arg("action_noise_scale") = py::none(), py::arg("process_noise") = py::none(),
-      py::arg("state_noise") = py::none(),
-      "Draws a world's dataset, as hpn generate: world 'arm7' or 'stack'; episodes is per (operator, task); "
-      "arm7's preset ('default', 'droid-like'), habit_preset ('distinct', 'subtle') and the knobs they set.");
+      py::arg("world") = "arm7", py::kw_only(), py::arg("seed") = 0, generate_doc.c_str());
 }
 
 }  // namespace hpn::python

@@ -93,7 +93,7 @@ def test_import_refuses_what_it_cannot_map(tmp_path):
     with h5py.File(tmp_path / "low_dim.hdf5", "a") as f:
         f["data/demo_3/obs/robot0_joint_pos"][2, 1] = np.nan
         del f["data"].attrs["env_args"]
-    with pytest.raises(hpn.DatasetError, match="--dt"):
+    with pytest.raises(hpn.DatasetError, match="pass dt="):
         hpn.import_robomimic(tmp_path / "low_dim.hdf5", state=["obs/robot0_joint_pos"])
     with pytest.raises(hpn.DatasetError, match="episode 3"):
         hpn.import_robomimic(tmp_path / "low_dim.hdf5", state=["obs/robot0_joint_pos"], dt=0.05)

@@ -27,10 +27,11 @@ add_library(hpn_cli STATIC
   scoring_summary.cc
   tool_main.cc
   train_command.cc
+  world_flags.cc
 )
 set_target_properties(hpn_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(hpn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hpn_cli PUBLIC hpn hpn_models hpn_inference hpn_studies Boost::program_options
+target_link_libraries(hpn_cli PUBLIC hpn hpn_models hpn_inference hpn_worlds hpn_studies Boost::program_options
   PRIVATE hpn_compile_options)
 hpn_precompile_headers(hpn_cli <boost/program_options.hpp>)
 

@@ -1,7 +1,7 @@
-// hpn demo: the main job on the embedded arm7 world (RunReverseScoringStudy); --world
-// stack runs it on the MuJoCo stack world.
+// hpn demo: the main job on the embedded arm7 world (RunReverseScoringStudy); --world W
+// runs it on another registered world (stack: MuJoCo, contact), with its options as flags.
 //
-//   1. generate the default arm7 (or stack) corpus; split its episodes into train and test
+//   1. generate the world's default corpus; split its episodes into train and test
 //   2. train the physics f (residual MLP) and the habit models g_k (per operator, pooled)
 //   3. shuffle ratio of f on the test set (docs/method.md §3)
 //   4. reverse scoring on the test set over seeds 0, 1, 2 (docs/method.md §2)
@@ -26,20 +26,20 @@
 namespace hpn::cli {
 
 int RunDemo(const Args& args) {
-  std::string out_dir = "hpn_demo", world = "arm7";
+  std::string out_dir = "hpn_demo";
   uint64_t seed = 0;
   int epochs = 40;
   studies::ReverseScoringStudyOptions study;
   std::string generators = kDefaultGenerators;
-  Flags flags("demo", "[--seed S] [--out-dir DIR] [--quick] [scoring options]");
-  flags.Add("world", &world, "world: arm7 (the default) or stack (MuJoCo)")
-      .Add("seed", &seed, "seed of the world, the split and the models")
+  Flags flags("demo", "[--world W] [--seed S] [--out-dir DIR] [--quick] [world and scoring options]");
+  WorldFlags world_flags;
+  world_flags.Add(flags);
+  flags.Add("seed", &seed, "seed of the world, the split and the models")
       .Add("out-dir", &out_dir, "folder for the data, the models and report.json")
       .Add("epochs", &epochs, "training epochs for f and g")
-      .Switch("quick", "a small world (4 operators, 2 tasks; f 64-64, 200 trials): seconds, for a first look")
+      .Switch("quick", "the world's small size (arm7: 4 operators, 2 tasks; f 64-64, 200 trials): seconds, for a first "
+                       "look")
       .Switch("quiet,q", "print only the summary table");
-  Arm7WorldFlags difficulty;
-  difficulty.Add(flags);
   AddScoringFlags(flags, &study.scoring, &generators, &study.intervals);
   std::string precision(models::ToString(study.world.f_training.train.precision));
   flags.Add("precision", &precision, "arithmetic of f's and g's fits: float32 or float64 (slower; for checks)");
@@ -50,17 +50,12 @@ int RunDemo(const Args& args) {
   std::filesystem::create_directories(dir);
 
   const bool quick = flags.Given("quick");
-  if (world != "arm7" && world != "stack") flags.Fail("--world is '" + world + "', but must be arm7 or stack");
-  if (quick) {
-    study.world = studies::StudyWorldOptions::Quick();
-    if (flags.Defaulted("trials")) study.scoring.num_trials = 200;
-  }
-  if (world == "stack") {
-    if (difficulty.AnyGiven(flags)) flags.Fail("the arm7 difficulty flags (--preset, --habit-preset, ...) are for --world arm7 only");
-    study.world = studies::StudyWorldOptions::Stack(quick);
-  } else {
-    difficulty.Apply(flags, &study.world.world);
-  }
+  const std::string& world = world_flags.world();
+  study.world = flags.CheckFlag("world", [&] {
+    return quick ? studies::StudyWorldOptions::Quick(world) : studies::StudyWorldOptions::Default(world);
+  });
+  if (quick && flags.Defaulted("trials")) study.scoring.num_trials = 200;
+  study.world.world_options = world_flags.Make(flags, study.world.world_options)->options();
   study.world.f_training.train.epochs = epochs;
   study.world.habit_training.train.epochs = epochs;
   study.world.f_training.train.precision = study.world.habit_training.train.precision = PrecisionFlag(flags, precision);
@@ -76,7 +71,7 @@ int RunDemo(const Args& args) {
   studies::ProgressBars bars(!quiet);
   const studies::ReverseScoringStudy result = studies::RunReverseScoringStudy(study, bars.Context("demo"));
   const studies::StudyWorld& w = result.world;
-  const std::string corpus = world + ".h5";  // arm7.h5 or stack.h5
+  const std::string corpus = world + ".h5";  // arm7.h5, stack.h5, ...
   WriteDataset(w.data, dir / corpus);
   WriteDataset(w.split.train, dir / "train.h5");
   WriteDataset(w.split.test, dir / "test.h5");

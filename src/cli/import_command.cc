@@ -76,7 +76,17 @@ int ImportRobomimicFile(const Args& args) {
     options.dt = dt;
   }
   flags.CheckOutput("out", out);
-  const Dataset data = ImportRobomimic(in, options);
+  const Dataset data = [&] {
+    try {
+      return ImportRobomimic(in, options);
+    } catch (const DatasetError& e) {
+      // The library says what is missing; the flag that gives it is the front end's to name.
+      if (e.kind() == DatasetErrorKind::kMissingField && e.where().field.ends_with("control_freq")) {
+        flags.Fail(std::string(e.what()) + " (give it with --dt SECONDS)");
+      }
+      throw;
+    }
+  }();
   WriteDataset(data, out);
   if (!flags.Given("quiet")) {
     std::cout << "imported " << in << " -> " << out << "\n" << FormatDatasetSummary(SummarizeDataset(data));

@@ -1,6 +1,7 @@
 // hpn pixel train|eval (pixel_model_commands.cc) and
 // hpn pixel intervene|multistep|adapt|score: the nuisance readouts of docs/method.md §7 on
-// rendered arm7 frames, each repeated over whole-pipeline seeds (world, rendering,
+// rendered frames of a world with a camera scene (--world: arm7, stack), each repeated
+// over whole-pipeline seeds (world, rendering,
 // split, training, draws). The rendered corpora go to --work-dir (kept, and read again
 // by the next subcommand whose world and rendering match) or a temporary folder.
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <tuple>
 #include <vector>
 
 #include "commands.h"
@@ -28,15 +30,17 @@ struct PixelStudyFlags {
   studies::PixelStudyOptions options;
   std::string work_dir, out;
   SeedsFlags seeds{"0,1,2"};
+  int operators = 0, tasks = 0, episodes = 0, steps = 0;
 
   void Add(Flags& flags) {
-    models::Arm7Options& w = options.world;
     models::PixelTraining& t = options.training;
-    flags.Switch("quick", "start from the tests' size: 4 x 2 x 2 episodes of 60 steps at 32 x 32, a narrower network")
-        .Add("operators", &w.num_operators, "arm7 operators", "num_operators")
-        .Add("tasks", &w.num_tasks, "arm7 tasks", "num_tasks")
-        .Add("episodes", &w.episodes_per_operator_task, "episodes per (operator, task); at least 2", "episodes_per_operator_task")
-        .Add("steps", &w.steps_per_episode, "steps per episode", "steps_per_episode")
+    flags.Add("world", &options.world, "a world with a camera scene: arm7 or stack")
+        .Switch("quick", "start from the tests' size: the world's quick size with 2 episodes per (operator, task) "
+                         "(arm7: 4 x 2 x 2 episodes of 60 steps) at 32 x 32, a narrower network")
+        .Optional("operators", &operators, "operators (default: the world's)", "num_operators")
+        .Optional("tasks", &tasks, "tasks (default: the world's)", "num_tasks")
+        .Optional("episodes", &episodes, "episodes per (operator, task); at least 2 (default 2)", "episodes_per_operator_task")
+        .Optional("steps", &steps, "steps per episode (default: the world's)", "steps_per_episode")
         .Add("image-size", &options.rendering.options.image_size, "frame side, px", "image_size")
         .Add("epochs", &t.epochs, "pixel model epochs")
         .Add("batch-size", &t.batch_size, "pixel model minibatch", "batch_size")
@@ -56,15 +60,27 @@ struct PixelStudyFlags {
   }
 
   // Whether --quick was given: its size becomes the defaults of the flags not given, so
-  // it is looked for before the flags are bound.
+  // it is looked for (with --world, whose quick size it is) before the flags are bound.
   static bool Quick(const Args& args) {
     for (const std::string& a : args) {
       if (a == "--quick") return true;
     }
     return false;
   }
+  static std::string World(const Args& args) {
+    for (size_t i = 0; i + 1 < args.size(); ++i) {
+      if (args[i] == "--world") return args[i + 1];
+    }
+    return "arm7";
+  }
 
   void Finish(const Flags& flags) {
+    for (const auto& [flag, key, value] : {std::tuple{"operators", "num_operators", operators},
+                                           std::tuple{"tasks", "num_tasks", tasks},
+                                           std::tuple{"episodes", "episodes_per_operator_task", episodes},
+                                           std::tuple{"steps", "steps_per_episode", steps}}) {
+      if (flags.Given(flag)) options.world_options[key] = value;
+    }
     options.seeds = seeds.Seeds(flags);
     options.work_dir = work_dir;
     // The baselines follow the joint-primary model's network and budget.
@@ -86,8 +102,10 @@ int RunPixelStudy(const Args& args, const std::string& name, const std::string& 
                   const std::function<void(const Flags&, studies::PixelStudyOptions&)>& finish,
                   const std::function<void(std::FILE*, const nlohmann::json&)>& summary) {
   PixelStudyFlags p;
-  if (PixelStudyFlags::Quick(args)) p.options = studies::PixelStudyOptions::Quick();
   Flags flags("pixel " + name, usage);
+  if (PixelStudyFlags::Quick(args)) {
+    p.options = flags.CheckFlag("world", [&] { return studies::PixelStudyOptions::Quick(PixelStudyFlags::World(args)); });
+  }
   p.Add(flags);
   extra(flags, p.options);
   if (!flags.Parse(args)) return 0;

@@ -18,6 +18,7 @@
 #include "hpn/report.h"
 #include "hpn/rng.h"
 #include "hpn/studies/seeded_runs.h"
+#include "hpn/worlds/world_registry.h"
 #include "model_flags.h"
 #include "pixel_commands.h"
 
@@ -78,7 +79,7 @@ std::vector<uint8_t> RenderedAgain(const Flags& flags, const PixelData& d, const
   }
   flags.CheckFlag("data", [&] { ranges = models::NuisanceRanges::FromJson(config["nuisance_ranges"]).Scaled(nuisance_scale); });
   return flags.Check([&] {
-    auto r = models::ObservationModel::ForWorld(d.data.metadata, options);
+    auto r = worlds::SceneOfDataset(d.data.metadata, options);
     std::mt19937_64 rng(seed);
     return models::RenderUnderDrawnNuisance(*r, StatesOf(d.data, s), r->CameraIndex(camera), ranges, rng);
   });

@@ -1,17 +1,18 @@
 // hpn rollout --world stack --interface G --episodes 40 --seeds 0,1,2,3 (or --seed S) --out report.json
-// Closed-loop episodes of the stack world: the world's commander gives u from the state,
-// the controller (the adapted interface g of hpn adapt --save-interface, or the scripted
-// operators, or random actions) the action; success per episode and its rate per seed.
+// Closed-loop episodes of a world that has a closed loop (stack): the world's commander
+// gives u from the state, the controller (the adapted interface g of hpn adapt
+// --save-interface, or the scripted operators, or random actions) the action; success
+// per episode and its rate per seed.
 #include <cstdio>
 
 #include "commands.h"
 #include "flags.h"
 #include "hpn/models/model_io.h"
-#include "hpn/models/stack_world.h"
 #include "hpn/report.h"
 #include "hpn/rng.h"
 #include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/stack_studies.h"
+#include "hpn/worlds/world_registry.h"
 
 namespace hpn::cli {
 
@@ -20,7 +21,7 @@ int RunRollout(const Args& args) {
   int episodes = 40;
   SeedsFlags seed_flags("0");
   Flags flags("rollout", "--world stack --interface G --episodes N --seeds S,... --out R");
-  flags.Add("world", &world_name, "world to run in closed loop (stack)")
+  flags.Add("world", &world_name, "world to run in closed loop (one that has one: stack)")
       .Add("controller", &controller, "interface (g of --interface), scripted (the world's operators: the ceiling) "
                                       "or random; without --interface the world is the default stack world of seed 0")
       .Optional("interface", &interface_path, "adapted interface g (hpn adapt --save-interface); its file names the world")
@@ -29,7 +30,6 @@ int RunRollout(const Args& args) {
       .Switch("quiet,q", "print nothing on success");
   seed_flags.Add(flags, " (each draws its own evaluation episodes: placements, noise)");
   if (!flags.Parse(args)) return 0;
-  if (world_name != "stack") flags.Fail("--world is '" + world_name + "', but only stack has a closed loop");
   if (controller != "interface" && controller != "scripted" && controller != "random") {
     flags.Fail("--controller is '" + controller + "', but must be interface, scripted or random");
   }
@@ -44,36 +44,51 @@ int RunRollout(const Args& args) {
   }
   flags.CheckOutput("out", out);
 
-  // The world: the interface's own (where it was adapted), else the default stack world.
-  models::StackWorld world = models::MakeStackWorld({}, 0);
+  // The world: the interface's own (where it was adapted), else --world's default of seed 0.
+  std::unique_ptr<worlds::World> world = flags.CheckFlag("world", [&] { return worlds::MakeWorld(world_name); });
+  uint64_t world_seed = 0;
   models::RegressionNetwork g;
   nlohmann::json config = {{"controller", controller}, {"episodes", episodes}};
   if (flags.Given("interface")) {
     g = flags.Load("interface", [&] { return models::LoadInterfaceModel(interface_path); });
     const nlohmann::json training = models::LoadModelTraining(interface_path);
-    if (training.value("world", "") != "stack" || !training.contains("world_config")) {
-      flags.Fail("--interface " + interface_path + " was not adapted on a stack dataset (its training names world '" +
-                 training.value("world", "?") + "')");
+    if (!training.contains("world_config") || !training["world_config"].is_object()) {
+      flags.Fail("--interface " + interface_path + " does not record the world it was adapted in (world_config)");
     }
-    world = flags.CheckFlag("interface", [&] { return models::StackWorldFromJson(training["world_config"]); });
-    if (g.input_dim() != models::StackPhysics::kStateDim + 4 || g.output_dim() != models::StackPhysics::kActionDim) {
+    DatasetMetadata adapted_in;
+    adapted_in.world = training.value("world", "");
+    adapted_in.world_config_json = training["world_config"].dump();
+    world = flags.CheckFlag("interface", [&] { return worlds::WorldOfDataset(adapted_in); });
+    if (flags.Given("world") && !flags.Defaulted("world") && world->name() != world_name) {
+      flags.Fail("--interface " + interface_path + " was adapted in world " + world->name() + ", not " + world_name);
+    }
+    world_seed = training["world_config"].value("seed", uint64_t{0});
+    const worlds::Variables v = world->variables();
+    const size_t inputs = v.state.size() + v.command.size();
+    if (static_cast<size_t>(g.input_dim()) != inputs || static_cast<size_t>(g.output_dim()) != v.action.size()) {
       flags.Fail("--interface " + interface_path + " maps " + std::to_string(g.input_dim()) + " inputs to " +
-                 std::to_string(g.output_dim()) + " actions, but the stack world needs 33 to 8");
+                 std::to_string(g.output_dim()) + " actions, but the " + world->name() + " world needs " +
+                 std::to_string(inputs) + " to " + std::to_string(v.action.size()));
     }
     config["interface"] = interface_path;
     config["interface_training"] = training;
     config["interface_training"].erase("world_config");
   }
-  config["world_seed"] = world.seed;
-  const int k = world.options.num_operators;
+  const std::unique_ptr<worlds::ClosedLoop> loop = world->ClosedLoopOf(world_seed);
+  if (!loop) {
+    flags.Fail("world " + world->name() + (flags.Given("interface") ? " (where --interface was adapted)" : "") +
+               " has no closed loop to run");
+  }
+  config["world_seed"] = world_seed;
+  const int k = loop->num_operators();
   nlohmann::json report = studies::RepeatOverSeeds(seeds, studies::SeedScope::kDraws, [&](uint64_t seed) {
     // Evaluation episodes of their own, past the corpus's and the studies' ids.
     const int64_t first_id = 3'000'000 + static_cast<int64_t>(seed) * 100'000;
     return studies::EvaluateClosedLoop(
-        world,
-        [&](int64_t id) -> models::StackController {
-          if (controller == "scripted") return models::ScriptedStackController(world, static_cast<int>(id % k), DeriveSeed(seed, id));
-          if (controller == "random") return models::RandomStackController(world, DeriveSeed(seed, id));
+        *loop,
+        [&](int64_t id) -> worlds::Controller {
+          if (controller == "scripted") return loop->Scripted(static_cast<int>(id % k), DeriveSeed(seed, id));
+          if (controller == "random") return loop->Random(DeriveSeed(seed, id));
           return studies::InterfaceController(g);
         },
         episodes, first_id);

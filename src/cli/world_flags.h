@@ -1,67 +1,48 @@
-// The arm7 world's difficulty flags, shared by `hpn generate` and `hpn demo`: a whole-world
-// preset, the habit preset over it, each knob over both, whatever their order on the line.
+// --world W and every registered world's options as flags (hpn/worlds/world_registry.h),
+// shared by `hpn generate` and `hpn demo`: a flag is an option of one world or more
+// (--operators of all, --waypoints of arm7, --mjcf of stack), and one given for a world
+// that lacks it is refused. arm7's difficulty is its options preset, habit-preset and
+// each knob: the world applies them in that order, whatever their order on the line.
 #ifndef HPN_SRC_CLI_WORLD_FLAGS_H_
 #define HPN_SRC_CLI_WORLD_FLAGS_H_
 
+#include <deque>
+#include <memory>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "flags.h"
-#include "hpn/internal/check.h"
-#include "hpn/models/arm7_world.h"
+#include "hpn/worlds/world_registry.h"
 
 namespace hpn::cli {
 
-struct Arm7WorldFlags {
-  std::string preset = "default", habit_preset;
-  double habit_spread = 0.0, action_noise_scale = 0.0, process_noise = 0.0, state_noise = 0.0;
+class WorldFlags {
+ public:
+  explicit WorldFlags(std::string default_world = "arm7") : world_(std::move(default_world)) {}
 
-  void Add(Flags& flags) {
-    flags
-        .Add("preset", &preset,
-             "arm7: default, or droid-like (subtle habits, process and sensor noise: a shuffle ratio near real "
-             "data's ~10-15x)",
-             "arm7 preset")
-        .Optional("habit-preset", &habit_preset,
-                  "arm7: distinct (every habit attribute over its whole range; the default's) or subtle (operators "
-                  "drawn close together, identification near real teleoperators')",
-                  "habit preset")
-        .Optional("habit-spread", &habit_spread,
-                  "arm7: fraction of each habit attribute's range the operators share, in [0, 1] (distinct 1, "
-                  "subtle " + internal::FormatValue(models::kSubtleHabitSpread) + ")",
-                  "habit_spread")
-        .Optional("action-noise-scale", &action_noise_scale,
-                  "arm7: multiplies every operator's action noise (distinct 1, subtle " +
-                      internal::FormatValue(models::kSubtleActionNoiseScale) + ")",
-                  "action_noise_scale")
-        .Optional("process-noise", &process_noise, "arm7: std of the noise on z' per step, rad (default 1e-3)",
-                  "process_noise")
-        .Optional("state-noise", &state_noise, "arm7: sensor noise on the recorded z and z', rad (default 0)",
-                  "state_noise");
-  }
+  // --world and one flag per option flag of any registered world.
+  void Add(Flags& flags);
+  const std::string& world() const { return world_; }
+  // The options the flags give for the chosen world (files of text options read); a
+  // UsageError for an unknown world or a flag the world does not have.
+  nlohmann::json Options(const Flags& flags) const;
+  // Options(flags) over `base` (e.g. the world's quick options), the world made of them;
+  // a bad value is a UsageError naming its flag.
+  std::unique_ptr<worlds::World> Make(const Flags& flags, const nlohmann::json& base = nlohmann::json::object()) const;
 
-  bool AnyGiven(const Flags& flags) const {
-    for (const char* flag : kNames) {
-      if (flags.Given(flag) && !flags.Defaulted(flag)) return true;
-    }
-    return false;
-  }
-
-  // The preset with the given flags over it, keeping the sizes already in *o.
-  void Apply(const Flags& flags, models::Arm7Options* o) const {
-    flags.Check([&] {
-      models::Arm7Difficulty d;
-      d.preset = models::ParseArm7Preset(preset);
-      if (flags.Given("habit-preset")) d.habit_preset = models::ParseHabitPreset(habit_preset);
-      if (flags.Given("habit-spread")) d.habit_spread = habit_spread;
-      if (flags.Given("action-noise-scale")) d.action_noise_scale = action_noise_scale;
-      if (flags.Given("process-noise")) d.process_noise = process_noise;
-      if (flags.Given("state-noise")) d.state_noise = state_noise;
-      d.ApplyTo(*o);
-    });
-  }
-
-  static constexpr const char* kNames[] = {"preset",       "habit-preset",  "habit-spread",
-                                           "action-noise-scale", "process-noise", "state-noise"};
+ private:
+  struct Flag {
+    std::string name;
+    worlds::OptionKind kind;
+    std::vector<std::pair<std::string, std::string>> keys;  // (world, option key) that take it
+    int number = 0;
+    double value = 0.0;
+    std::string text;
+  };
+  std::string world_;
+  std::deque<Flag> flags_;  // stable addresses: Flags binds to their values
 };
 
 }  // namespace hpn::cli

@@ -1,21 +1,20 @@
-// Generates a small arm7 dataset, writes it, reads it back and scores a posterior:
-// one call into each of hpn's three libraries, through the installed headers.
+// Generates a small arm7 dataset through the world registry, writes it, reads it back
+// and scores a posterior: calls into hpn's libraries, through the installed headers.
 #include <cstdio>
 #include <filesystem>
 
 #include "hpn/dataset_io.h"
 #include "hpn/inference/posterior.h"
-#include "hpn/models/arm7_world.h"
 #include "hpn/version.h"
+#include "hpn/worlds/world_registry.h"
 
 int main() {
-  hpn::models::Arm7Options options;
-  options.num_operators = 2;
-  options.num_tasks = 1;
-  options.episodes_per_operator_task = 1;
-  options.steps_per_episode = 10;
-  options.waypoints_per_task = 2;
-  const hpn::Dataset d = hpn::models::GenerateArm7(options, 1);
+  const hpn::Dataset d = hpn::worlds::MakeWorld("arm7", {{"num_operators", 2},
+                                                        {"num_tasks", 1},
+                                                        {"episodes_per_operator_task", 1},
+                                                        {"steps_per_episode", 10},
+                                                        {"waypoints_per_task", 2}})
+                             ->Generate(1);
   const auto path = std::filesystem::temp_directory_path() / "hpn_consumer.h5";
   hpn::WriteDataset(d, path);
   const hpn::Dataset back = hpn::ReadDataset(path);

@@ -44,8 +44,9 @@ models::DiagonalGaussian FitPixelNoise(const models::PixelModel& model, const mo
 // l_phys through `model` with frames from `renderer` (both must outlive the function;
 // calls are serialised on one renderer, which draws on whatever thread calls it).
 // Throws std::invalid_argument for a camera the renderer lacks or a noise model of the
-// wrong size; the function throws std::invalid_argument for states that are not the
-// model's joints.
+// wrong size. The function renders each whole state z and scores the model's prediction
+// of the first J rows of z' (J: the model's joints); it throws std::invalid_argument for
+// states of fewer than J rows or next states of another size.
 PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model, models::ObservationModel& renderer,
                                                 const models::DiagonalGaussian& noise, const PixelPhysicsOptions& options);
 

@@ -8,8 +8,10 @@
 //         = goal                                      afterwards (correct back)
 //   a0    = J^+ gain (aim - J z) + posture_gain (I - J^+ J)(posture - z)
 //   a0   *= min(1, speed_fraction * vmax / max|a0|)    speed preference
-//   a1    = smoothing a_prev + (1 - smoothing)(a0 + bias)
-//   a     = a1 (or 0 while pausing) + tremor sin(2 pi f t + phase_j) + noise
+//   a0   += bias
+//
+// and the operator's style (hpn/models/operator_style.h) makes a of a0: smoothing,
+// pauses, tremor and noise.
 //
 // The operator knows the true waypoint; the recorded command u may be lossier
 // (arm7_world.h). Habits reach z' only through a.
@@ -21,22 +23,18 @@
 #include <Eigen/Core>
 
 #include "hpn/models/arm7_dynamics.h"
+#include "hpn/models/operator_style.h"
 
 namespace hpn::models {
 
 struct OperatorHabit {
   double gain = 3.0;                 // 1/s: task-space error to velocity
   double speed_fraction = 0.6;       // largest |a_i| as a fraction of vmax_i
-  double smoothing = 0.3;            // weight of the previous action, in [0, 1)
   Arm7Dynamics::Joints bias{};       // rad/s added to every action
   Arm7Dynamics::Joints posture{};    // preferred joint posture (rad)
   double posture_gain = 1.0;         // 1/s, null-space pull towards `posture`
-  double pause_probability = 0.01;   // chance per step of starting an idle stretch
-  int pause_length = 5;              // steps
-  double tremor_amplitude = 0.02;    // rad/s
-  double tremor_frequency = 6.0;     // Hz
   double overshoot = 0.1;            // fraction of the segment aimed past the waypoint
-  double action_noise = 0.01;        // rad/s, std
+  OperatorStyle style;               // smoothing, pauses, tremor (rad/s), noise (rad/s)
 
   void Validate() const;
 };
@@ -75,8 +73,7 @@ class Arm7Operator {
   Eigen::MatrixXd task_map_;          // J
   Eigen::MatrixXd task_map_pinv_;     // J^+
   Eigen::MatrixXd null_projector_;    // I - J^+ J
-  Eigen::VectorXd previous_action_;
-  int pause_remaining_ = 0;
+  ActionPipeline style_;
 };
 
 }  // namespace hpn::models

@@ -33,6 +33,9 @@
 
 namespace hpn::models {
 
+// The name its datasets record (DatasetMetadata::world) and the world registry knows.
+inline constexpr char kArm7WorldName[] = "arm7";
+
 enum class CommandLevel { kOracle, kMid, kCoarse };
 
 HPN_ENUM_NAMES(CommandLevel, ParseCommandLevel, "command level", {CommandLevel::kOracle, "oracle"}, {CommandLevel::kMid, "mid"}, {CommandLevel::kCoarse, "coarse"})
@@ -110,6 +113,10 @@ Arm7World MakeArm7World(const Arm7Options& options, uint64_t seed);
 // Rolls out every episode of the world.
 Dataset GenerateArm7(const Arm7World& world);
 Dataset GenerateArm7(const Arm7Options& options, uint64_t seed);
+
+// What a dataset of the world records of it: names and units, operators, tasks, and
+// world_config_json (Arm7WorldToJson).
+DatasetMetadata Arm7Metadata(const Arm7World& world);
 
 // The world's options, habits and tasks, as stored in DatasetMetadata::world_config_json.
 nlohmann::json Arm7WorldToJson(const Arm7World& world);

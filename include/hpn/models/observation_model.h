@@ -7,7 +7,9 @@
 // gripper opening, cubes). r never touches a physics simulation: do(c) changes pixels
 // only.
 //
-//   auto r = hpn::models::ObservationModel::ForWorld(dataset.metadata, {.image_size = 64});
+// A dataset's world gives its scene (hpn/worlds/world_registry.h):
+//
+//   auto r = hpn::worlds::SceneOfDataset(dataset.metadata, {.image_size = 64});
 //   hpn::models::Image o = r->Render(z, r->CameraIndex("cam0"), c);
 #ifndef HPN_MODELS_OBSERVATION_MODEL_H_
 #define HPN_MODELS_OBSERVATION_MODEL_H_
@@ -34,9 +36,6 @@ class ObservationModel {
   static std::unique_ptr<ObservationModel> Arm7(const RenderOptions& options);
   // The stack world's scene (`mjcf` empty: the embedded one): z as StackPhysics's.
   static std::unique_ptr<ObservationModel> Stack(const RenderOptions& options, std::string_view mjcf = {});
-  // The scene of a dataset's world (metadata.world; the stack world's MJCF from its
-  // world_config). Throws std::invalid_argument for a world hpn has no scene for.
-  static std::unique_ptr<ObservationModel> ForWorld(const DatasetMetadata& metadata, const RenderOptions& options);
 
   int state_dim() const { return state_dim_; }
   const std::vector<std::string>& cameras() const { return renderer_->cameras(); }

@@ -44,7 +44,8 @@ struct PixelSamples {
   // o~_t: the same state under a redrawn c, the same layout; empty unless rendered
   // (RenderUnderDrawnNuisance), needed only by the appearance-consistency term.
   std::vector<uint8_t> appearance_frames;
-  Eigen::MatrixXd joints;            // J x N: the state's joint coordinates
+  Eigen::MatrixXd states;            // S x N: the whole state z (what the scene renders); empty unless loaded
+  Eigen::MatrixXd joints;            // J x N: the state's joint coordinates, its first J rows
   Eigen::MatrixXd next_joints;       // J x N
   Eigen::MatrixXd actions;           // A x N
   std::vector<int> episodes;         // dataset episode index of each sample

@@ -10,7 +10,8 @@
 // all of c afresh (still shared by the cameras, but for their jitter).
 //
 //   hpn::models::RenderConfig config;             // cam0, cam1, 64 x 64
-//   hpn::models::WriteRenderedDataset(dataset, "arm7_pixels.h5", config);
+//   auto r = hpn::worlds::SceneOfDataset(dataset.metadata, config.options);
+//   hpn::models::WriteRenderedDataset(dataset, *r, "arm7_pixels.h5", config);
 #ifndef HPN_MODELS_RENDERED_OBSERVATIONS_H_
 #define HPN_MODELS_RENDERED_OBSERVATIONS_H_
 
@@ -69,11 +70,11 @@ std::vector<uint8_t> RenderUnderDrawnNuisance(ObservationModel& r, const Eigen::
 // What metadata.observations says of frames rendered under `config`.
 ObservationMetadata ObservationMetadataFor(const RenderConfig& config);
 
-// Writes `dataset` as HDF5 with its frames rendered under `config` for the dataset's
-// world (ObservationModel::ForWorld), one episode at a time. `progress(done)` is
-// called after each episode when given.
-void WriteRenderedDataset(const Dataset& dataset, const std::filesystem::path& path, const RenderConfig& config,
-                          const std::function<void(int episodes_done)>& progress = {});
+// Writes `dataset` as HDF5 with its frames rendered by `r` (the scene of the dataset's
+// world, made at config.options) under `config`, one episode at a time.
+// `progress(done)` is called after each episode when given.
+void WriteRenderedDataset(const Dataset& dataset, ObservationModel& r, const std::filesystem::path& path,
+                          const RenderConfig& config, const std::function<void(int episodes_done)>& progress = {});
 
 }  // namespace hpn::models
 

@@ -9,9 +9,9 @@
 //   v      = gain (target - grip), its norm capped at `speed` (m/s)
 //   w      = 3 (rotation error), capped at 1.5 rad/s
 //   a0     = J^T (J J^T + 0.02^2 I)^-1 [v; w] + posture_gain (I - J^+ J)(posture - q)
-//   a1     = smoothing a_prev + (1 - smoothing) a0
-//   a      = a1 (or 0 while pausing) + tremor sin(2 pi f t + 0.9 j) + noise,
-//            clamped to the joint velocity limits; the gripper command is 1 (open) or 0
+//   a      = the operator's style of a0 (hpn/models/operator_style.h: smoothing,
+//            pauses, tremor, noise), clamped to the joint velocity limits; the gripper
+//            command is 1 (open) or 0
 //
 // What differs between operators (the habit h) is StackHabit. Habits reach z' only
 // through a and the cubes only through the same physics.
@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 
+#include "hpn/models/operator_style.h"
 #include "hpn/models/stack_physics.h"
 #include "hpn/models/stack_task.h"
 
@@ -36,14 +37,9 @@ struct StackHabit {
   StackAims aims;
   double gain = 4.0;                // 1/s: grip-site error to velocity
   double speed = 0.25;              // m/s, largest grip-site speed
-  double smoothing = 0.3;           // weight of the previous action, in [0, 1)
   StackPhysics::Joints posture = kStackHomePosture;  // rad
   double posture_gain = 1.0;        // 1/s, null-space pull towards `posture`
-  double pause_probability = 0.01;  // chance per step of starting an idle stretch
-  int pause_length = 5;             // steps
-  double tremor_amplitude = 0.02;   // rad/s
-  double tremor_frequency = 5.0;    // Hz
-  double action_noise = 0.01;       // rad/s, std
+  OperatorStyle style{.tremor_frequency = 5.0};  // of the joint velocities (rad/s)
 
   void Validate() const;
 };
@@ -71,8 +67,7 @@ class StackOperator {
  private:
   StackHabit habit_;
   StackPhaseMachine machine_;
-  Eigen::VectorXd previous_action_;
-  int pause_remaining_ = 0;
+  ActionPipeline style_;
 };
 
 }  // namespace hpn::models

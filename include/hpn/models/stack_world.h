@@ -34,6 +34,9 @@
 
 namespace hpn::models {
 
+// The name its datasets record (DatasetMetadata::world) and the world registry knows.
+inline constexpr char kStackWorldName[] = "stack";
+
 struct StackOptions {
   int num_operators = 6;
   int num_tasks = 4;
@@ -77,6 +80,10 @@ Dataset GenerateStack(const StackOptions& options, uint64_t seed);
 // stream of its id (the corpus's episodes use the same rule for their own ids, with the
 // task varying fastest, so take ids past the corpus's: they give fresh episodes).
 Dataset GenerateStackEpisodes(const StackWorld& world, int count, int64_t first_id);
+
+// What a dataset of the world records of it: names and units, operators, tasks, and
+// world_config_json (StackWorldToJson).
+DatasetMetadata StackMetadata(const StackWorld& world);
 
 // The world's options, habits, tasks and MJCF text, as stored in world_config_json.
 nlohmann::json StackWorldToJson(const StackWorld& world);

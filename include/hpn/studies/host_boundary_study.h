@@ -26,12 +26,13 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/models/dynamics_model.h"
+#include "hpn/models/stack_world.h"
 #include "hpn/studies/stack_studies.h"
 
 namespace hpn::studies {
 
 struct HostBoundaryStudyOptions {
-  StackStudyOptions stack = StackStudyOptions::Default();
+  StudyWorldOptions stack = StudyWorldOptions::Default("stack");  // the stack world: its physics plans
   std::vector<uint64_t> seeds = {0, 1, 2, 3};
   int demonstrations = 128;          // episodes
   int evaluation_episodes = 20;

@@ -1,8 +1,10 @@
 // hpn/studies/pixel_studies.h: the nuisance readouts of docs/method.md §7 on rendered
-// arm7 frames, with the whole pipeline repeated per seed (world draw, rendering, split,
-// every model's training, the interventions' draws).
+// frames of any world with a camera scene (arm7 by default; stack), with the whole
+// pipeline repeated per seed (world draw, rendering, split, every model's training, the
+// interventions' draws). The pixel models read the world's pose (World::pose_dims: all
+// of arm7's z, the stack arm's 7 joint angles) from frames; the scene renders the whole z.
 //
-// Per seed: an arm7 corpus rendered from cam0 and cam1 (cached in work_dir: a corpus
+// Per seed: the world's corpus rendered from cam0 and cam1 (cached in work_dir: a corpus
 // whose world and rendering configuration match is read, not rendered again); a quarter
 // of its episodes held out (each (operator, task) pair keeping one in training); the
 // joint-primary pixel model trained on cam0's frames of the rest. The evaluated
@@ -18,7 +20,8 @@
 //
 // `ratios.*` are each over clean, but appearance_second_camera over second_camera (cam1
 // under do(c) against cam1 as recorded), beside a proprioceptive oracle: hpn's
-// joint-space f trained on the same episodes, on the same transitions. Because the
+// f on the whole state trained on the same episodes, read on the pose, on the same
+// transitions. Because the
 // held-out frames' own c is as new to the model as a redrawn one, ratios.appearance is
 // ~1 for any model; `sensitivity.*` is the evidence: how far the prediction itself moves
 // under do(c) (or shuffled actions), paired per transition, over the clean error. The
@@ -58,23 +61,27 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/inference/reverse_scorer.h"
-#include "hpn/models/arm7_world.h"
 #include "hpn/models/model_training.h"
 #include "hpn/models/pixel_baselines.h"
 #include "hpn/models/pixel_model.h"
 #include "hpn/models/rendered_observations.h"
 #include "hpn/studies/study_context.h"
+#include "hpn/worlds/world.h"
 
 namespace hpn::studies {
 
 struct PixelStudyOptions {
-  models::Arm7Options world;         // default: 8 operators x 4 tasks x 2 episodes x 120 steps
+  std::string world = "arm7";        // a registered world with a camera scene
+  // Its options over its defaults; default: 2 episodes per (operator, task) (arm7: 8
+  // operators x 4 tasks x 2 episodes x 120 steps).
+  nlohmann::json world_options = {{"episodes_per_operator_task", 2}};
   models::RenderConfig rendering;    // default: cam0, cam1, 64 x 64, c redrawn every frame
   models::PixelTraining training;
   // The baselines' own training (kind is set per baseline); its defaults match
@@ -94,8 +101,10 @@ struct PixelStudyOptions {
   std::filesystem::path work_dir;    // the rendered corpora (pixels_seed<S>.h5) go here; empty: a temp folder
 
   PixelStudyOptions();
-  // 32 x 32, 16 episodes of 60 steps, a narrower network, fewer epochs: the tests' size.
-  static PixelStudyOptions Quick();
+  // 32 x 32, the world's quick size with 2 episodes per (operator, task) (arm7: 16
+  // episodes of 60 steps), a narrower network, fewer epochs: the tests' size.
+  static PixelStudyOptions Quick(std::string world = "arm7");
+  std::unique_ptr<worlds::World> MakeWorld() const;
   void Validate() const;
   nlohmann::json ToJson() const;
 };

@@ -1,7 +1,7 @@
 // hpn/studies/stack_studies.h: the paper's kernel studies on the stack world
-// (docs/method.md §3-§4 and §6, "stack").
+// (docs/method.md §3-§4 and §6, "stack"). Each study world is a StudyWorldOptions
+// (study_world.h); the closed loop runs on any world that has one (World::ClosedLoopOf).
 //
-//   MakeStackStudyWorld     a stack corpus, split by episode, and f trained on its train side
 //   KernelReadouts          (a) mix / true and shuffle / true one-step ratios of f,
 //                           (b) predictive spread (habit mixture, true action + noise, idle)
 //   RunStackKernelStudy     (a) and (b) on stack, (b) on arm7, and (c) freeze + g vs
@@ -10,7 +10,7 @@
 //   RunStackClosedLoopStudy (d) stacked success in closed loop of g adapted on N
 //                           demonstration episodes under each regime, clean and a x 2,
 //                           with the scripted operator as the ceiling    (stack_closed_loop)
-//   EvaluateClosedLoop      one controller over evaluation episodes      (hpn rollout)
+//   EvaluateClosedLoop      one controller over evaluation episodes of a closed loop (hpn rollout)
 //
 // Every study repeats the whole pipeline per seed (world, split, f, adaptation,
 // evaluation episodes): std_over "pipeline".
@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -30,10 +31,10 @@
 #include "hpn/models/adaptation.h"
 #include "hpn/models/dynamics_model.h"
 #include "hpn/models/model_training.h"
-#include "hpn/models/stack_world.h"
 #include "hpn/split.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
+#include "hpn/worlds/world.h"
 
 namespace hpn::studies {
 
@@ -46,33 +47,9 @@ inline constexpr int64_t kStackEvaluationIds = 2'000'000;
 // study holds the number of steps fixed across regimes and data sizes.
 int EpochsForSteps(int64_t steps, int64_t transitions, int batch_size);
 
-struct StackStudyOptions {
-  models::StackOptions world;
-  double test_fraction = 0.25;  // of the episodes
-  models::DynamicsSpec f_spec{models::DynamicsKind::kResidual, {256, 256}};
-  models::DynamicsTraining f_training = StudyWorldOptions::DefaultDynamicsTraining();
-
-  static StackStudyOptions Default();
-  // The small world of --quick runs and tests: 3 operators, 2 tasks, 2 episodes each,
-  // f 64-64 for 15 epochs.
-  static StackStudyOptions Quick();
-  void Validate() const;
-  nlohmann::json ToJson() const;
-};
-
-struct StackStudyWorld {
-  uint64_t seed = 0;
-  models::StackWorld world;
-  Dataset data;
-  DatasetSplit split;
-  models::DynamicsModel f;
-  nlohmann::json config;
-};
-
-// Generates the world for `seed`, splits it, and trains f on the train side (without
-// operator `held_out`'s episodes when held_out >= 0). Progress: "generate", "train f".
-StackStudyWorld MakeStackStudyWorld(const StackStudyOptions& options, uint64_t seed, int held_out = -1,
-                                    const StudyContext& context = {});
+// The stack studies' small world (--quick runs and tests): StudyWorldOptions::Quick on
+// stack (3 operators, 2 tasks, 2 episodes each) with f 64-64 trained for 15 epochs.
+StudyWorldOptions QuickStackStudyWorld();
 
 struct KernelReadoutOptions {
   inference::InterventionOptions interventions;
@@ -86,7 +63,7 @@ nlohmann::json KernelReadouts(inference::DynamicsView f, const TransitionTable& 
                               const KernelReadoutOptions& options);
 
 struct StackKernelStudyOptions {
-  StackStudyOptions stack = StackStudyOptions::Default();
+  StudyWorldOptions stack = StudyWorldOptions::Default("stack");
   StudyWorldOptions arm7 = StudyWorldOptions::Default();  // for the predictive spread on arm7
   std::vector<uint64_t> seeds = {0, 1, 2};
   int held_out_operator = -1;                             // -1: the last operator
@@ -108,23 +85,26 @@ struct StackKernelStudyOptions {
 nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const StudyContext& context = {});
 
 // Makes a fresh controller for each evaluation episode (a controller keeps memory).
-using StackControllerFactory = std::function<models::StackController(int64_t episode_id)>;
+using ControllerFactory = std::function<worlds::Controller(int64_t episode_id)>;
 
 // The interface g as a controller: a = g([z; u]). g must outlive the controller.
-models::StackController InterfaceController(const models::RegressionNetwork& g);
+worlds::Controller InterfaceController(const models::RegressionNetwork& g);
 
-// `episodes` closed-loop episodes of `world` (ids first_id, first_id + 1, ..., task i % T),
-// in parallel.
-std::vector<Episode> RunClosedLoop(const models::StackWorld& world, const StackControllerFactory& controller,
-                                   int episodes, int64_t first_id);
+// `episodes` closed-loop episodes (ids first_id, first_id + 1, ..., task i % T), in parallel.
+std::vector<Episode> RunClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller, int episodes,
+                                   int64_t first_id);
 
 // RunClosedLoop's episodes summarised: {"success_rate", "successes", "episodes",
 // "records": [{episode_id, task_id, success, final_phase}]}.
-nlohmann::json EvaluateClosedLoop(const models::StackWorld& world, const StackControllerFactory& controller,
-                                  int episodes, int64_t first_id);
+nlohmann::json EvaluateClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller, int episodes,
+                                  int64_t first_id);
+
+// The closed loop of a study world's world drawn from `seed`. Throws
+// std::invalid_argument naming `study` when the world has none.
+std::unique_ptr<worlds::ClosedLoop> ClosedLoopOf(const worlds::World& world, uint64_t seed, const char* study);
 
 struct StackClosedLoopStudyOptions {
-  StackStudyOptions stack = StackStudyOptions::Default();
+  StudyWorldOptions stack = StudyWorldOptions::Default("stack");  // any world with a closed loop
   std::vector<uint64_t> seeds = {0, 1, 2, 3};
   int demonstrations = 128;        // adaptation episodes N (episodes, not transitions)
   int evaluation_episodes = 40;

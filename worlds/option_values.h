@@ -1,0 +1,49 @@
+// Reading a world's options JSON, whose keys and kinds MakeWorld has checked against
+// its table, into the world's typed options.
+#ifndef HPN_WORLDS_OPTION_VALUES_H_
+#define HPN_WORLDS_OPTION_VALUES_H_
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "hpn/argument_error.h"
+#include "hpn/internal/check.h"
+
+namespace hpn::worlds::internal {
+
+// target = options[key] when the key is given.
+template <typename T>
+void ReadOption(const nlohmann::json& options, const char* key, T& target) {
+  if (options.contains(key)) target = options.at(key).get<T>();
+}
+
+template <typename T>
+std::optional<T> OptionalOption(const nlohmann::json& options, const char* key) {
+  if (!options.contains(key)) return std::nullopt;
+  return options.at(key).get<T>();
+}
+
+// The enum option `key` parsed by `parse` (ParseCommandLevel, ...), when given; a name
+// it does not know is reported against the key, as every other option's error is.
+template <typename Parse>
+auto ParseOption(const nlohmann::json& options, const char* key, Parse&& parse)
+    -> std::optional<decltype(parse(std::string_view()))> {
+  if (!options.contains(key)) return std::nullopt;
+  const std::string name = options.at(key).get<std::string>();
+  try {
+    return parse(name);
+  } catch (const ArgumentError& e) {
+    hpn::internal::ThrowInvalidArgument("MakeWorld", key, e.detail());
+  }
+}
+
+// The keys of `config` (a dataset's world_config) that are options of a world: what a
+// dataset says of the options it was generated with.
+nlohmann::json PickOptions(const nlohmann::json& config, std::initializer_list<const char*> keys);
+
+}  // namespace hpn::worlds::internal
+
+#endif  // HPN_WORLDS_OPTION_VALUES_H_
