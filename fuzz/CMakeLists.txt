@@ -40,17 +40,15 @@ function(hpn_fuzz_target name)
     set_tests_properties(${target} PROPERTIES LABELS fuzz_replay TIMEOUT 60)
   endif()
   target_link_libraries(${target} PRIVATE hpn hpn_models hpn_compile_options)
-  # test_util.h for BitIdentical; src/cli for points_csv.h.
-  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-    ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src/cli)
+  # test_util.h for BitIdentical.
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   set(HPN_FUZZ_TARGETS ${HPN_FUZZ_TARGETS} ${target} PARENT_SCOPE)
 endfunction()
 
 hpn_fuzz_target(hdf5_dataset_fuzzer)
 hpn_fuzz_target(csv_dataset_fuzzer)
 hpn_fuzz_target(model_file_fuzzer)
-# ReadPointsCsv lives in the hpn tool's sources: compiled in, not moved into a library.
-hpn_fuzz_target(points_csv_fuzzer ${PROJECT_SOURCE_DIR}/src/cli/points_csv.cc)
+hpn_fuzz_target(points_csv_fuzzer)
 
 # `cmake --build <dir> --target hpn_fuzzers` builds these and what they need only.
 add_custom_target(hpn_fuzzers DEPENDS ${HPN_FUZZ_TARGETS})

@@ -125,9 +125,12 @@ std::string Notebook::VariantOf(const worlds::World& world) {
   const nlohmann::json report = world.ReportJson();
   if (!report.contains("difficulty")) return world.name();
   const nlohmann::json& d = report["difficulty"];
-  // A named whole-world preset says it all; else the habit preset over the default noise.
-  const std::string preset = d.value("preset", "default");
-  return preset != "default" && preset != "custom" ? preset : d.value("habit_preset", "custom");
+  // A named whole-world preset says it all; else the habit preset, if the default world
+  // under it is this one (no other knob moved).
+  const std::string preset = d.value("preset", "default"), habits = d.value("habit_preset", "custom");
+  if (preset != "default" && preset != "custom") return preset;
+  if (habits == "custom") return habits;
+  return worlds::MakeWorld(world.name(), {{"habit_preset", habits}})->ReportJson() == report ? habits : "custom";
 }
 
 studies::StudyWorldOptions Notebook::world_options() const {

@@ -102,7 +102,8 @@ class Notebook {
  private:
   std::string name_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  // Sets the --world variant's habits and noise on an arm7 world, keeping its sizes.
+  // world_variant of a world: its difficulty preset's name (distinct, subtle, droid-like,
+  // custom) where it reports one, else its name.
   static std::string VariantOf(const worlds::World& world);
 
   uint64_t seed_ = 0;

@@ -11,6 +11,7 @@ add_library(hpn
   job_ranks.cc
   metadata_json.cc
   png_image.cc
+  points_csv.cc
   progress.cc
   report.cc
   rng.cc

@@ -1,11 +1,13 @@
 #include <ceres/jet.h>
 
 #include <cmath>
+#include <numbers>
 #include <set>
 
 #include <gtest/gtest.h>
 
 #include "hpn/models/arm7_world.h"
+#include "hpn/models/operator_style.h"
 #include "test_util.h"
 
 namespace hpn::models {
@@ -270,6 +272,35 @@ TEST(Arm7World, RefusesBadOptions) {
   o.physics.dt = -1;
   EXPECT_THROW(GenerateArm7(o, 0), std::domain_error);
   EXPECT_THROW(ParseCommandLevel("fine"), std::invalid_argument);
+}
+
+// The style every operator shares: a pause zeroes the smoothed action for pause_length
+// steps (then smoothing restarts from 0), tremor and noise come on top.
+TEST(ActionPipeline, SmoothsPausesAndAddsTremorAndNoise) {
+  const Eigen::VectorXd a0 = Eigen::VectorXd::Constant(2, 1.0);
+  std::mt19937_64 rng(0);
+  ActionPipeline smooth({.smoothing = 0.5, .pause_probability = 0.0, .tremor_amplitude = 0.0, .action_noise = 0.0}, 2);
+  EXPECT_DOUBLE_EQ(smooth.Apply(a0, 0.0, rng)[0], 0.5);   // 0.5 * 0 + 0.5 * 1
+  EXPECT_DOUBLE_EQ(smooth.Apply(a0, 0.05, rng)[0], 0.75);  // 0.5 * 0.5 + 0.5 * 1
+  ActionPipeline pausing({.smoothing = 0.0, .pause_probability = 1.0, .pause_length = 2, .tremor_amplitude = 0.0,
+                          .action_noise = 0.0}, 2);
+  EXPECT_DOUBLE_EQ(pausing.Apply(a0, 0.0, rng)[1], 1.0);  // the pause starts after this step's action
+  EXPECT_DOUBLE_EQ(pausing.Apply(a0, 0.05, rng)[1], 0.0);
+  EXPECT_DOUBLE_EQ(pausing.Apply(a0, 0.1, rng)[1], 0.0);
+  EXPECT_DOUBLE_EQ(pausing.Apply(a0, 0.15, rng)[1], 1.0);  // over; a new one starts at once (probability 1)
+  ActionPipeline tremor({.smoothing = 0.0, .pause_probability = 0.0, .tremor_amplitude = 0.1, .tremor_frequency = 5.0,
+                         .action_noise = 0.0}, 2);
+  const Eigen::VectorXd a = tremor.Apply(a0, 0.01, rng);
+  EXPECT_DOUBLE_EQ(a[1], 1.0 + 0.1 * std::sin(2.0 * std::numbers::pi * 5.0 * 0.01 + 0.9));
+  // Noise: one normal draw per dimension; the same stream gives the same action.
+  const OperatorStyle noisy{.pause_probability = 0.0, .tremor_amplitude = 0.0, .action_noise = 0.1};
+  std::mt19937_64 r1(3), r2(3);
+  ActionPipeline n1(noisy, 2), n2(noisy, 2);
+  const Eigen::VectorXd x = n1.Apply(a0, 0.0, r1);
+  EXPECT_EQ(x, n2.Apply(a0, 0.0, r2));
+  EXPECT_NE(x[0], x[1]);
+  EXPECT_THROW(ActionPipeline({.smoothing = 1.5}, 2), std::domain_error);
+  EXPECT_THROW(smooth.Apply(Eigen::VectorXd::Zero(3), 0.0, rng), std::invalid_argument);
 }
 
 }  // namespace

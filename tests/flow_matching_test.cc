@@ -47,7 +47,8 @@ TEST(FlowToy, SameSeedSameFlowAndReportKeys) {
   EXPECT_NE(RunFlowToy(options).flow.field.network().parameters(), a.flow.field.network().parameters());
 }
 
-TEST(FlowMatching, SinkhornPairingAndCheckpointsRun) {
+// Sinkhorn-paired training lowers its loss, and the checkpoints fall at their iterations.
+TEST(FlowMatching, SinkhornPairingTrainsAndCheckpointsFallOnTime) {
   std::mt19937_64 rng(2);
   models::VelocityField field({2, 0, {16, 16}, models::Activation::kSelu}, rng);
   models::ToyFlowData data(models::ToyDistribution::kStandardNormal, models::ToyDistribution::kEightGaussians);
@@ -61,8 +62,8 @@ TEST(FlowMatching, SinkhornPairingAndCheckpointsRun) {
   options.checkpoint = [&](int iteration) { checkpoints.push_back(iteration); };
   const models::FlowMatchingSummary summary = models::TrainFlowMatching(&field, data, options);
   EXPECT_EQ(checkpoints, (std::vector<int>{25, 50}));
-  EXPECT_EQ(summary.loss_curve.size(), 3u);
-  EXPECT_TRUE(std::isfinite(summary.final_loss));
+  ASSERT_EQ(summary.loss_curve.size(), 3u);
+  EXPECT_LT(summary.loss_curve.back(), summary.loss_curve.front());
 }
 
 TEST(FlowMatching, RefusesBadOptionsAndMismatchedData) {

@@ -384,6 +384,12 @@ TEST(Notebooks, WorldNamesARegisteredWorld) {
                                                      (dir / "s").string());
   ASSERT_EQ(subtle.exit_code, 0) << subtle.out;
   EXPECT_EQ(testing::ReadJsonFile(dir / "s" / "report.json")["world_variant"], "subtle");
+  // droid-like's noise under distinct habits is neither preset: custom.
+  const testing::Result mixed = testing::RunCommand(std::string(HPN_NOTEBOOK_DIR) +
+                                                    "/interventions --quick --preset droid-like --habit-preset distinct "
+                                                    "--out " + (dir / "m").string());
+  ASSERT_EQ(mixed.exit_code, 0) << mixed.out;
+  EXPECT_EQ(testing::ReadJsonFile(dir / "m" / "report.json")["world_variant"], "custom");
 }
 
 }  // namespace

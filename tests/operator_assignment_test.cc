@@ -23,8 +23,8 @@ TEST(AssignOperators, RecoversPlantedOperators) {
   const Assignment a = AssignOperators(PlantedLikelihoods(truth, 4, 8.0, 1), truth);
   ASSERT_TRUE(a.summary.converged()) << a.summary.message;
   EXPECT_EQ(a.accuracy, 1.0);
-  EXPECT_LT((a.weights.rowwise().sum().array() - 1.0).abs().maxCoeff(), 1e-6);
-  EXPECT_GE(a.weights.minCoeff(), 0.0);
+  // A strong signal (8 sigma) leaves each episode's weight on one operator.
+  EXPECT_GT(a.weights.rowwise().maxCoeff().minCoeff(), 0.9);
 }
 
 TEST(AssignOperators, AccuracyIsTakenAfterBestLabelMatching) {

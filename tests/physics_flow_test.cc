@@ -58,7 +58,9 @@ TEST_F(PhysicsFlowTest, DensityPrefersTheTrueAction) {
   EXPECT_GT((truth.array() > other.array()).cast<double>().mean(), 0.9);
 }
 
-// The flow as the reverse scorer's physics factor ranks the true past far above chance.
+// The flow as the reverse scorer's physics factor ranks the true past far above chance,
+// and it is the flow that ranks: the same trials scored through f's own factor give
+// other masses.
 TEST_F(PhysicsFlowTest, RanksCandidatePastsAsThePhysicsFactor) {
   DynamicsTraining f_training;
   f_training.train.epochs = 30;
@@ -70,10 +72,12 @@ TEST_F(PhysicsFlowTest, RanksCandidatePastsAsThePhysicsFactor) {
   options.num_trials = 60;
   options.candidates.num_candidates = 8;
   options.candidates.generators = {inference::CandidateGenerator::kDataset, inference::CandidateGenerator::kShuffled};
+  const inference::ReverseScoringResult through_f = inference::ScoreReverse(f, g, std::nullopt, split_->test, options);
   options.physics = inference::MakeFlowPhysicsLikelihood(*flow_, {});
   const inference::ReverseScoringResult r = inference::ScoreReverse(f, g, std::nullopt, split_->test, options);
   EXPECT_GT(r.top1_physics_only, 3.0 / 8.0);
   EXPECT_GT(r.mass_gt_physics_only, 3.0 / 8.0);
+  EXPECT_NE(r.mass_gt_physics_only, through_f.mass_gt_physics_only);
 }
 
 TEST_F(PhysicsFlowTest, SavedFlowLoadsBitForBit) {

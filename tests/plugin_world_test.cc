@@ -227,17 +227,40 @@ TEST(WorldRegistry, RefusesWhatItCannotMake) {
                std::invalid_argument);
 }
 
+// Every option away from its default: options() names them all, and the world they make
+// again generates the same corpus.
 TEST(WorldRegistry, OptionsMakeTheSameWorldAgain) {
-  for (const std::string& name : {"arm7", "stack"}) {
-    const auto w = worlds::MakeWorld(name, worlds::FindWorldType(name).quick_options);
-    const auto again = worlds::MakeWorld(name, w->options());
-    EXPECT_EQ(again->options(), w->options()) << name;
+  const std::vector<std::pair<std::string, nlohmann::json>> worlds = {
+      {"arm7",
+       {{"num_operators", 3}, {"num_tasks", 2}, {"episodes_per_operator_task", 1}, {"steps_per_episode", 20},
+        {"waypoints_per_task", 3}, {"command_level", "mid"}, {"mid_command_grid", 0.2}, {"mid_command_noise", 0.02},
+        {"start_noise", 0.03}, {"preset", "droid-like"}, {"habit_preset", "distinct"}, {"habit_spread", 0.5},
+        {"action_noise_scale", 1.5}, {"process_noise", 2e-3}, {"state_noise", 1e-3}}},
+      {"stack",
+       {{"num_operators", 2}, {"num_tasks", 1}, {"episodes_per_operator_task", 1}, {"steps_per_episode", 15},
+        {"command_level", "mid"}, {"mid_command_grid", 0.03}, {"mid_command_noise", 0.002},
+        {"placement_jitter", 0.02}, {"start_noise", 0.04}, {"torque_noise", 0.02}}}};
+  for (const auto& [name, options] : worlds) {
+    const auto w = worlds::MakeWorld(name, options);
+    const nlohmann::json written = w->options();
+    for (const auto& [key, value] : options.items()) {
+      if (key != "preset" && key != "habit_preset") EXPECT_EQ(written[key], value) << name << " " << key;
+    }
+    const auto again = worlds::MakeWorld(name, written);
+    EXPECT_EQ(again->options(), written) << name;
     EXPECT_EQ(again->ReportJson(), w->ReportJson()) << name;
+    const Dataset a = w->Generate(1), b = again->Generate(1);
+    ASSERT_EQ(a.episodes.size(), b.episodes.size()) << name;
+    for (size_t e = 0; e < a.episodes.size(); ++e) {
+      EXPECT_EQ(a.episodes[e].states, b.episodes[e].states) << name << " episode " << e;
+      EXPECT_EQ(a.episodes[e].commands, b.episodes[e].commands) << name << " episode " << e;
+    }
+    EXPECT_EQ(a.metadata.world_config_json, b.metadata.world_config_json) << name;
   }
-  const auto subtle = worlds::MakeWorld("arm7", {{"preset", "droid-like"}, {"habit_spread", 0.5}});
-  EXPECT_EQ(subtle->ReportJson()["difficulty"]["habit_spread"], 0.5);
-  EXPECT_EQ(subtle->ReportJson()["difficulty"]["process_noise"], 1e-2);  // the preset's, under the knob
-  EXPECT_EQ(worlds::MakeWorld("arm7", subtle->options())->ReportJson(), subtle->ReportJson());
+  // The knobs over the preset: droid-like's noise with a habit spread of its own.
+  const auto knob = worlds::MakeWorld("arm7", {{"preset", "droid-like"}, {"habit_spread", 0.5}});
+  EXPECT_EQ(knob->ReportJson()["difficulty"]["habit_spread"], 0.5);
+  EXPECT_EQ(knob->ReportJson()["difficulty"]["process_noise"], 1e-2);
 }
 
 TEST(WorldRegistry, ADatasetNamesItsWorld) {

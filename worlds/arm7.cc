@@ -7,7 +7,11 @@ namespace hpn::worlds {
 
 namespace {
 
-const std::string kName = models::kArm7WorldName;
+// A function's static: a program's own static initialisers may register worlds first.
+const std::string& Name() {
+  static const std::string name = models::kArm7WorldName;
+  return name;
+}
 
 models::Arm7Options OptionsFromJson(const nlohmann::json& j) {
   using internal::OptionalOption;
@@ -39,7 +43,7 @@ models::Arm7Options OptionsFromJson(const nlohmann::json& j) {
 
 Arm7::Arm7(const models::Arm7Options& options) : options_(options) { options_.Validate(); }
 
-const std::string& Arm7::name() const { return kName; }
+const std::string& Arm7::name() const { return Name(); }
 
 Variables Arm7::variables() const {
   Variables v = VariablesOf(models::Arm7Metadata(models::MakeArm7World(options_, 0)));
@@ -97,7 +101,7 @@ namespace internal {
 WorldType Arm7WorldType() {
   using K = OptionKind;
   WorldType t;
-  t.name = kName;
+  t.name = Name();
   t.summary = "a 7-DoF joint-space arm, operators with distinct habits (the embedded default)";
   t.options = {
       {"num_operators", "operators", "number of operators K", K::kInt},
@@ -138,7 +142,7 @@ WorldType Arm7WorldType() {
     if (config.is_object() && config.contains("physics")) {
       options.update(PickOptions(config["physics"], {"process_noise"}));
     }
-    return MakeWorld(kName, options);
+    return MakeWorld(Name(), options);
   };
   return t;
 }

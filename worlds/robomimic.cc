@@ -8,13 +8,17 @@ namespace hpn::worlds {
 
 namespace {
 
-const std::string kName = kRobomimicWorldName;
+// A function's static: a program's own static initialisers may register worlds first.
+const std::string& Name() {
+  static const std::string name = kRobomimicWorldName;
+  return name;
+}
 
 class Robomimic final : public World {
  public:
   explicit Robomimic(DatasetMetadata metadata) : metadata_(std::move(metadata)) {}
 
-  const std::string& name() const override { return kName; }
+  const std::string& name() const override { return Name(); }
   Variables variables() const override { return VariablesOf(metadata_); }
   WorldSizes sizes() const override { return {metadata_.num_operators(), metadata_.num_tasks(), 0, 0}; }
   nlohmann::json options() const override { return nlohmann::json::object(); }
@@ -35,11 +39,11 @@ namespace internal {
 
 WorldType RobomimicWorldType() {
   WorldType t;
-  t.name = kName;
+  t.name = Name();
   t.summary = "demonstrations imported from a robomimic file (metadata only: nothing to generate)";
   t.make = [](const nlohmann::json&) {
     DatasetMetadata m;
-    m.world = kName;
+    m.world = Name();
     return std::make_unique<Robomimic>(std::move(m));
   };
   t.of_dataset = [](const DatasetMetadata& metadata) { return std::make_unique<Robomimic>(metadata); };

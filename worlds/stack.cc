@@ -7,7 +7,11 @@ namespace hpn::worlds {
 
 namespace {
 
-const std::string kName = models::kStackWorldName;
+// A function's static: a program's own static initialisers may register worlds first.
+const std::string& Name() {
+  static const std::string name = models::kStackWorldName;
+  return name;
+}
 
 models::StackOptions OptionsFromJson(const nlohmann::json& j) {
   using internal::ReadOption;
@@ -62,7 +66,7 @@ models::StackWorld Stack::Draw(uint64_t seed) const {
   return models::MakeStackWorld(options_, seed);
 }
 
-const std::string& Stack::name() const { return kName; }
+const std::string& Stack::name() const { return Name(); }
 
 Variables Stack::variables() const {
   const DatasetMetadata m = models::StackMetadata(Draw(drawn_ ? drawn_->seed : 0));
@@ -121,7 +125,7 @@ namespace internal {
 WorldType StackWorldType() {
   using K = OptionKind;
   WorldType t;
-  t.name = kName;
+  t.name = Name();
   t.summary = "a Franka-like arm stacks one cube on another in MuJoCo (contact, closed loop)";
   t.options = {
       {"num_operators", "operators", "number of operators K", K::kInt},

@@ -44,6 +44,15 @@ void Add(std::deque<WorldType>& types, WorldType type) {
   if (type.name.empty() || !type.make) {
     hpn::internal::ThrowInvalidArgument("RegisterWorld", "type", "needs a name and a make function.");
   }
+  for (size_t i = 0; i < type.options.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (type.options[i].key == type.options[j].key || type.options[i].flag == type.options[j].flag) {
+        hpn::internal::ThrowInvalidArgument("RegisterWorld", "options",
+                                            "name key '" + type.options[i].key + "' or flag '" + type.options[i].flag +
+                                                "' twice.");
+      }
+    }
+  }
   for (const WorldType& t : types) {
     if (t.name == type.name) {
       hpn::internal::ThrowInvalidArgument("RegisterWorld", "name", "'" + type.name + "' is registered already.");
@@ -52,8 +61,9 @@ void Add(std::deque<WorldType>& types, WorldType type) {
       for (const WorldOption& ours : type.options) {
         if (theirs.flag == ours.flag && theirs.kind != ours.kind) {
           hpn::internal::ThrowInvalidArgument("RegisterWorld", "options",
-                                              "give --" + ours.flag + " " + KindName(ours.kind) + ", but world '" +
-                                                  t.name + "' takes " + KindName(theirs.kind) + " there.");
+                                              "give option flag '" + ours.flag + "' " + KindName(ours.kind) +
+                                                  ", but world '" + t.name + "' takes " + KindName(theirs.kind) +
+                                                  " there.");
         }
       }
     }

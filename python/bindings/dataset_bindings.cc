@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "hpn/argument_error.h"
 #include "hpn/dataset_io.h"
 #include "hpn/error.h"
 #include "hpn/robomimic_import.h"
@@ -96,8 +97,15 @@ PyDataset FromArrays(const DoubleArray& states,
   return PyDataset(std::move(d));
 }
 
-// The world's options from Python keywords: each option's flag with '_' for '-', as the
-// CLI's (hpn/worlds/world_registry.h); a text option's keyword names the file.
+// An option's Python keyword: its CLI flag with '_' for '-'.
+std::string Keyword(const worlds::WorldOption& option) {
+  std::string keyword = option.flag;
+  std::replace(keyword.begin(), keyword.end(), '-', '_');
+  return keyword;
+}
+
+// The world's options from Python keywords (hpn/worlds/world_registry.h), as the CLI's
+// flags; a text option's keyword names the file.
 nlohmann::json WorldOptions(const std::string& world, const py::kwargs& keywords) {
   const worlds::WorldType& type = worlds::FindWorldType(world);
   nlohmann::json options = nlohmann::json::object();
@@ -105,22 +113,26 @@ nlohmann::json WorldOptions(const std::string& world, const py::kwargs& keywords
     const std::string keyword = py::str(name);
     if (value.is_none()) continue;
     const worlds::WorldOption* option = nullptr;
-    for (const worlds::WorldOption& o : type.options) {
-      std::string flag = o.flag;
-      std::replace(flag.begin(), flag.end(), '-', '_');
-      if (flag == keyword) option = &o;
-    }
+    for (const worlds::WorldOption& o : type.options) option = Keyword(o) == keyword ? &o : option;
     if (option == nullptr) {
       std::string others;
       for (const std::string& w : worlds::WorldNames()) {
         for (const worlds::WorldOption& o : worlds::FindWorldType(w).options) {
-          std::string flag = o.flag;
-          std::replace(flag.begin(), flag.end(), '-', '_');
-          if (flag == keyword) others += (others.empty() ? "" : ", ") + w;
+          if (Keyword(o) == keyword) others += (others.empty() ? "" : ", ") + w;
         }
       }
       throw std::invalid_argument("generate: " + keyword + " is not an option of world '" + world + "'" +
                                   (others.empty() ? "" : " (it is an option of " + others + ")"));
+    }
+    const bool right_type = option->kind == worlds::OptionKind::kInt      ? py::isinstance<py::int_>(value)
+                            : option->kind == worlds::OptionKind::kDouble ? py::isinstance<py::float_>(value) ||
+                                                                                py::isinstance<py::int_>(value)
+                            : option->kind == worlds::OptionKind::kString ? py::isinstance<py::str>(value)
+                                                                          : true;
+    if (!right_type || py::isinstance<py::bool_>(value)) {
+      throw py::type_error("generate: " + keyword + " of world '" + world + "' is " +
+                           std::string(py::str(py::type::of(value).attr("__name__"))) + ", but must be " +
+                           (option->kind == worlds::OptionKind::kInt ? "an int" : option->kind == worlds::OptionKind::kDouble ? "a number" : "a str"));
     }
     switch (option->kind) {
       case worlds::OptionKind::kInt: options[option->key] = value.cast<int64_t>(); break;
@@ -145,11 +157,7 @@ std::string WorldKeywords() {
   for (const std::string& w : worlds::WorldNames()) {
     const worlds::WorldType& type = worlds::FindWorldType(w);
     text += "\n  " + w + ": " + type.summary + ".";
-    for (const worlds::WorldOption& o : type.options) {
-      std::string flag = o.flag;
-      std::replace(flag.begin(), flag.end(), '-', '_');
-      text += "\n    " + flag + ": " + o.help;
-    }
+    for (const worlds::WorldOption& o : type.options) text += "\n    " + Keyword(o) + ": " + o.help;
   }
   return text;
 }
@@ -277,7 +285,16 @@ void BindDatasets(py::module_& m) {
   m.def(
       "generate",
       [](const std::string& world, uint64_t seed, const py::kwargs& keywords) {
-        const std::unique_ptr<worlds::World> w = worlds::MakeWorld(world, WorldOptions(world, keywords));
+        std::unique_ptr<worlds::World> w;
+        try {
+          w = worlds::MakeWorld(world, WorldOptions(world, keywords));
+        } catch (const ArgumentError& e) {
+          // The world names its option; the caller typed the keyword.
+          for (const worlds::WorldOption& o : worlds::FindWorldType(world).options) {
+            if (o.key == e.argument()) throw std::invalid_argument("generate: " + Keyword(o) + " " + e.detail());
+          }
+          throw;
+        }
         py::gil_scoped_release release;
         return PyDataset(w->Generate(seed));
       },

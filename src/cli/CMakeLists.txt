@@ -20,7 +20,6 @@ add_library(hpn_cli STATIC
   operator_readout_commands.cc
   model_flags.cc
   past_command.cc
-  points_csv.cc
   pixel_command.cc
   pixel_model_commands.cc
   score_command.cc

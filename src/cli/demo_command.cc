@@ -47,7 +47,6 @@ int RunDemo(const Args& args) {
   const bool quiet = flags.Given("quiet");
   const auto start = std::chrono::steady_clock::now();
   const std::filesystem::path dir(out_dir);
-  std::filesystem::create_directories(dir);
 
   const bool quick = flags.Given("quick");
   const std::string& world = world_flags.world();
@@ -55,13 +54,16 @@ int RunDemo(const Args& args) {
     return quick ? studies::StudyWorldOptions::Quick(world) : studies::StudyWorldOptions::Default(world);
   });
   if (quick && flags.Defaulted("trials")) study.scoring.num_trials = 200;
-  study.world.world_options = world_flags.Make(flags, study.world.world_options)->options();
+  const std::unique_ptr<worlds::World> made = world_flags.Make(flags, study.world.world_options);
+  if (made->sizes().num_episodes() == 0) flags.Fail("--world " + world + " has no corpus to generate (imported data)");
+  study.world.world_options = made->options();
   study.world.f_training.train.epochs = epochs;
   study.world.habit_training.train.epochs = epochs;
   study.world.f_training.train.precision = study.world.habit_training.train.precision = PrecisionFlag(flags, precision);
   study.world_seed = seed;
   flags.Check([&] { study.world.Validate(); });
   ApplyScoringFlags(flags, &study.scoring, generators, &study.intervals);
+  std::filesystem::create_directories(dir);
   if (!quiet) {
     std::printf("generating %s (seed %llu%s), training f (residual MLP %s) and the habit models (64-64), "
                 "scoring the test episodes over seeds 0, 1, 2\n",

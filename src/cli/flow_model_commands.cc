@@ -5,7 +5,7 @@
 
 #include "flow_commands.h"
 #include "flow_flags.h"
-#include "points_csv.h"
+#include "hpn/points_csv.h"
 #include "hpn/job_ranks.h"
 #include "hpn/dataset_io.h"
 #include "hpn/error.h"

@@ -6,7 +6,7 @@
 #include "hpn/report.h"
 #include "hpn/studies/flow_studies.h"
 #include "model_flags.h"
-#include "points_csv.h"
+#include "hpn/points_csv.h"
 #include "hpn/studies/progress_bars.h"
 
 namespace hpn::cli {

@@ -68,8 +68,9 @@ struct PixelStudyFlags {
     return false;
   }
   static std::string World(const Args& args) {
-    for (size_t i = 0; i + 1 < args.size(); ++i) {
-      if (args[i] == "--world") return args[i + 1];
+    for (size_t i = 0; i < args.size(); ++i) {
+      if (args[i] == "--world" && i + 1 < args.size()) return args[i + 1];
+      if (args[i].starts_with("--world=")) return args[i].substr(8);
     }
     return "arm7";
   }

@@ -56,13 +56,6 @@ models::PixelSamples LoadSamples(const Flags& flags, const PixelData& d, const s
   return flags.Check([&] { return models::LoadPixelSamples(d.data, *d.frames, camera, episodes, joints); });
 }
 
-// The samples' full states (the renderer draws z, of which the joints are the head).
-Eigen::MatrixXd StatesOf(const Dataset& data, const models::PixelSamples& s) {
-  Eigen::MatrixXd states(data.metadata.state.size(), s.size());
-  for (int64_t i = 0; i < s.size(); ++i) states.col(i) = data.episodes[s.episodes[i]].states.col(s.steps[i]);
-  return states;
-}
-
 // The samples' states rendered again from `camera` under c drawn from the dataset's own
 // nuisance ranges (its render_config) times `nuisance_scale`.
 std::vector<uint8_t> RenderedAgain(const Flags& flags, const PixelData& d, const models::PixelSamples& s,
@@ -81,7 +74,7 @@ std::vector<uint8_t> RenderedAgain(const Flags& flags, const PixelData& d, const
   return flags.Check([&] {
     auto r = worlds::SceneOfDataset(d.data.metadata, options);
     std::mt19937_64 rng(seed);
-    return models::RenderUnderDrawnNuisance(*r, StatesOf(d.data, s), r->CameraIndex(camera), ranges, rng);
+    return models::RenderUnderDrawnNuisance(*r, s.states, r->CameraIndex(camera), ranges, rng);
   });
 }
 

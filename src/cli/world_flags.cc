@@ -14,7 +14,12 @@ namespace {
 std::string Defaults(const std::vector<std::pair<std::string, std::string>>& keys) {
   std::string text;
   for (const auto& [world, key] : keys) {
-    const nlohmann::json options = worlds::MakeWorld(world)->options();
+    nlohmann::json options;
+    try {
+      options = worlds::MakeWorld(world)->options();
+    } catch (const std::exception&) {
+      continue;  // a world that needs options to be made shows no default
+    }
     if (!options.contains(key)) continue;
     const nlohmann::json& v = options[key];
     const std::string value = v.is_string() ? v.get<std::string>()

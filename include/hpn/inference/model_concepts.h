@@ -234,7 +234,7 @@ class HabitsView {
   [[noreturn]] static void ThrowFlowDerivatives() {
     throw std::invalid_argument(
         "a flow habit has no derivatives through its ODE here: MAP and feasible pasts need a gaussian or mixture "
-        "habit (hpn train habit --density).");
+        "habit (train one with the gaussian or mixture density).");
   }
   // One column of a flow habit's batch functions.
   static Eigen::MatrixXd Column(const double* x, int rows) { return Eigen::Map<const Eigen::MatrixXd>(x, rows, 1); }

@@ -109,7 +109,9 @@ class World {
   // scene moves with the action, and what the pixel models read from frames. Default:
   // every state variable.
   virtual int pose_dims() const;
-  // Every option with its value: MakeWorld(name(), options()) makes this world again.
+  // Every option of its registry table with its value: MakeWorld(name(), options()) makes
+  // this world again when it was made from options (a world rebuilt from a dataset, or
+  // set up in C++ beyond its table, may hold more than its options say).
   virtual nlohmann::json options() const = 0;
   // What a study's report says of the world beside its name and sizes (arm7: its
   // difficulty; stack: its command level and torque noise).

@@ -48,12 +48,13 @@ struct WorldType {
   // checks them first); a key left out keeps the world's default.
   std::function<std::unique_ptr<World>(const nlohmann::json& options)> make;
   // The world a dataset of this type records (metadata.world_config_json), drawn as it
-  // was: its seed's operators and tasks. Unset: make({}) with the dataset's seed.
+  // was: its seed's operators and tasks. Unset: make({}), the world at its defaults.
   std::function<std::unique_ptr<World>(const DatasetMetadata& metadata)> of_dataset;
 };
 
 // Adds a world type. Throws std::invalid_argument for a name already taken, a type
-// without `make`, or an option whose flag another world gives another kind.
+// without `make`, an option key or flag it names twice, or an option whose flag another
+// world gives another kind.
 void RegisterWorld(WorldType type);
 // The registered names, in registration order (the built-in ones first).
 std::vector<std::string> WorldNames();
@@ -67,8 +68,7 @@ std::unique_ptr<World> MakeWorld(std::string_view name, const nlohmann::json& op
 // The world a dataset was drawn from (metadata.world). Throws std::invalid_argument for
 // a world the registry does not know.
 std::unique_ptr<World> WorldOfDataset(const DatasetMetadata& metadata);
-// The camera scene of a dataset's world. Throws std::invalid_argument when it has none,
-// naming the worlds that do.
+// The camera scene of a dataset's world. Throws std::invalid_argument when it has none.
 std::unique_ptr<models::ObservationModel> SceneOfDataset(const DatasetMetadata& metadata,
                                                          const models::RenderOptions& options);
 

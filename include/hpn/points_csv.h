@@ -1,7 +1,7 @@
-// Point files of `hpn flow`: one point per row, a header row first, an optional leading
+// hpn/points_csv.h: point files (`hpn flow`'s samples and densities): one point per row, a header row first, an optional leading
 // label column (e.g. "generated", "t=0.50"), doubles in round-trip precision.
-#ifndef HPN_SRC_CLI_POINTS_CSV_H_
-#define HPN_SRC_CLI_POINTS_CSV_H_
+#ifndef HPN_POINTS_CSV_H_
+#define HPN_POINTS_CSV_H_
 
 #include <string>
 #include <utility>
@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-namespace hpn::cli {
+namespace hpn {
 
 // d x N. Throws DatasetError naming the file and row for a missing file, a row without d
 // numbers (a leading label column is skipped), a value that is not a number or not
@@ -21,6 +21,6 @@ Eigen::MatrixXd ReadPointsCsv(const std::string& path, int d);
 void WritePointsCsv(const std::string& path, const std::string& header,
                     const std::vector<std::pair<std::string, const Eigen::MatrixXd*>>& labelled_points);
 
-}  // namespace hpn::cli
+}  // namespace hpn
 
-#endif  // HPN_SRC_CLI_POINTS_CSV_H_
+#endif  // HPN_POINTS_CSV_H_

@@ -1,4 +1,4 @@
-#include "points_csv.h"
+#include "hpn/points_csv.h"
 
 #include <charconv>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "hpn/error.h"
 #include "hpn/internal/comma_list.h"
 
-namespace hpn::cli {
+namespace hpn {
 
 Eigen::MatrixXd ReadPointsCsv(const std::string& path, int d) {
   std::ifstream in(path);
@@ -56,4 +56,4 @@ void WritePointsCsv(const std::string& path, const std::string& header,
   });
 }
 
-}  // namespace hpn::cli
+}  // namespace hpn
