@@ -403,7 +403,7 @@ int Notebook::Finish() {
   WriteJsonReport(json_, out_ / "report.json");
   WriteTextFileAtomically(out_ / "report.md", [&](std::ostream& out) {
     out << markdown_ << "---\n\nMachine-readable: [report.json](report.json). Reproduce: `" << name_
-        << (quick_ ? " --quick" : "") << (world_ != "arm7" ? " --world " + world_ : "")
+        << (quick_ ? " --quick" : "") << (world_ != studies::StudyWorldOptions{}.world ? " --world " + world_ : "")
         << (world_flags_.contains("preset") ? " --preset " + world_flags_["preset"].get<std::string>() : "")
         << (world_flags_.contains("habit_preset") ? " --habit-preset " + world_flags_["habit_preset"].get<std::string>() : "")
         << " --seed " << seed_

@@ -108,7 +108,7 @@ class Notebook {
 
   uint64_t seed_ = 0;
   bool quick_ = false;
-  std::string world_ = "arm7";
+  std::string world_ = studies::StudyWorldOptions{}.world;  // the studies' default world
   nlohmann::json world_flags_ = nlohmann::json::object();  // --preset, --habit-preset as options
   std::string world_variant_ = "distinct";
   std::unique_ptr<ThreadLimit> thread_limit_;  // --threads, held for the notebook's life
