@@ -36,11 +36,11 @@ HPN_NOTEBOOK("stack_closed_loop",
 
   // %%
   hpn::studies::StackClosedLoopStudyOptions options;
-  const uint64_t s = nb.seed();
-  options.seeds = {s, s + 1, s + 2, s + 3};
+  const uint64_t first = nb.seed();
+  options.seeds = {first, first + 1, first + 2, first + 3};
   if (nb.quick()) {
     options.stack = hpn::studies::QuickStackStudyWorld();
-    options.seeds = {s, s + 1};
+    options.seeds = {first, first + 1};
     options.demonstrations = 6;
     options.evaluation_episodes = 4;
     options.adaptation_steps = 200;

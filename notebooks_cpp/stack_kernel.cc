@@ -34,12 +34,12 @@ HPN_NOTEBOOK("stack_kernel",
 
   // %%
   hpn::studies::StackKernelStudyOptions options;
-  const uint64_t s = nb.seed();
-  options.seeds = {s, s + 1, s + 2};
+  const uint64_t first = nb.seed();
+  options.seeds = {first, first + 1, first + 2};
   if (nb.quick()) {
     options.stack = hpn::studies::QuickStackStudyWorld();
     options.arm7 = hpn::studies::StudyWorldOptions::Quick();
-    options.seeds = {s, s + 1};
+    options.seeds = {first, first + 1};
     options.budgets = {16, 64};
     options.adaptation.train.epochs = 100;
   }

@@ -97,8 +97,8 @@ StudyWorld MakeStudyWorld(const StudyWorldOptions& options, uint64_t seed, Study
     training.train.seed = seed;
     training.train.progress = epochs("train f");
     const int held_out = which.f_without_operator.value_or(-1);
-    const Dataset train = held_out < 0 ? w.split.train : WithoutOperator(w.split.train, held_out);
-    w.f = models::FitDynamicsModel(train, options.f_spec, training).model;
+    w.f = held_out < 0 ? models::FitDynamicsModel(w.split.train, options.f_spec, training).model
+                       : models::FitDynamicsModel(WithoutOperator(w.split.train, held_out), options.f_spec, training).model;
   }
   for (const bool pooled : {false, true}) {
     if (pooled ? !which.pooled : !which.habits) continue;

@@ -131,11 +131,11 @@ void RegisterPlanar2() {
     worlds::RegisterWorld(
         {.name = "planar2",
          .summary = "a 2-link planar arm (the plug-in test's)",
-         .options = {{"num_operators", "operators", "operators K", K::kInt},
-                     {"num_tasks", "tasks", "targets", K::kInt},
-                     {"episodes_per_operator_task", "episodes", "episodes per (operator, task)", K::kInt},
-                     {"steps_per_episode", "steps", "steps per episode", K::kInt},
-                     {"process_noise", "process-noise", "std of the noise on z' (rad)", K::kDouble}},
+         .options = [] {
+           std::vector<worlds::WorldOption> options = worlds::SizeOptions();
+           options.push_back({"process_noise", "process-noise", "std of the noise on z' (rad)", K::kDouble});
+           return options;
+         }(),
          .quick_options = {{"num_operators", 3}, {"episodes_per_operator_task", 4}},
          .make = [](const nlohmann::json& j) {
            PlanarOptions o;
@@ -244,7 +244,9 @@ TEST(WorldRegistry, OptionsMakeTheSameWorldAgain) {
     const auto w = worlds::MakeWorld(name, options);
     const nlohmann::json written = w->options();
     for (const auto& [key, value] : options.items()) {
-      if (key != "preset" && key != "habit_preset") EXPECT_EQ(written[key], value) << name << " " << key;
+      if (key != "preset" && key != "habit_preset") {
+        EXPECT_EQ(written[key], value) << name << " " << key;
+      }
     }
     const auto again = worlds::MakeWorld(name, written);
     EXPECT_EQ(again->options(), written) << name;

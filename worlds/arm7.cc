@@ -18,10 +18,7 @@ models::Arm7Options OptionsFromJson(const nlohmann::json& j) {
   using internal::ParseOption;
   using internal::ReadOption;
   models::Arm7Options o;
-  ReadOption(j, "num_operators", o.num_operators);
-  ReadOption(j, "num_tasks", o.num_tasks);
-  ReadOption(j, "episodes_per_operator_task", o.episodes_per_operator_task);
-  ReadOption(j, "steps_per_episode", o.steps_per_episode);
+  internal::ReadSizes(j, o);
   ReadOption(j, "waypoints_per_task", o.waypoints_per_task);
   if (auto level = ParseOption(j, "command_level", models::ParseCommandLevel)) o.command_level = *level;
   ReadOption(j, "mid_command_grid", o.mid_command_grid);
@@ -103,11 +100,8 @@ WorldType Arm7WorldType() {
   WorldType t;
   t.name = Name();
   t.summary = "a 7-DoF joint-space arm, operators with distinct habits (the embedded default)";
-  t.options = {
-      {"num_operators", "operators", "number of operators K", K::kInt},
-      {"num_tasks", "tasks", "number of tasks", K::kInt},
-      {"episodes_per_operator_task", "episodes", "episodes per (operator, task) pair", K::kInt},
-      {"steps_per_episode", "steps", "steps per episode", K::kInt},
+  t.options = SizeOptions();
+  t.options.insert(t.options.end(), {
       {"waypoints_per_task", "waypoints", "waypoints per task", K::kInt},
       {"command_level", "command", "command level recorded as u: oracle, mid or coarse", K::kString},
       {"mid_command_grid", "mid-command-grid", "quantisation step of the mid command (rad)", K::kDouble},
@@ -130,15 +124,18 @@ WorldType Arm7WorldType() {
        K::kDouble},
       {"process_noise", "process-noise", "std of the noise on z' per step (rad)", K::kDouble},
       {"state_noise", "state-noise", "sensor noise on the recorded z and z' (rad)", K::kDouble},
-  };
+  });
   t.quick_options = {{"num_operators", 4}, {"num_tasks", 2}, {"episodes_per_operator_task", 4}, {"steps_per_episode", 60}};
   t.make = [](const nlohmann::json& options) { return std::make_unique<Arm7>(OptionsFromJson(options)); };
-  t.of_dataset = [](const DatasetMetadata& metadata) {
+  // The world_config holds the options at its top level (process_noise under physics); the
+  // preset names it records are derived from the knobs ("custom" among them), not read.
+  std::vector<std::string> keys;
+  for (const WorldOption& o : t.options) {
+    if (o.key != "preset" && o.key != "habit_preset" && o.key != "process_noise") keys.push_back(o.key);
+  }
+  t.of_dataset = [keys](const DatasetMetadata& metadata) {
     const nlohmann::json config = nlohmann::json::parse(metadata.world_config_json, nullptr, false);
-    nlohmann::json options = PickOptions(config, {"num_operators", "num_tasks", "episodes_per_operator_task",
-                                                  "steps_per_episode", "waypoints_per_task", "command_level",
-                                                  "mid_command_grid", "mid_command_noise", "start_noise",
-                                                  "habit_spread", "action_noise_scale", "state_noise"});
+    nlohmann::json options = PickOptions(config, keys);
     if (config.is_object() && config.contains("physics")) {
       options.update(PickOptions(config["physics"], {"process_noise"}));
     }

@@ -2,10 +2,10 @@
 
 namespace hpn::worlds::internal {
 
-nlohmann::json PickOptions(const nlohmann::json& config, std::initializer_list<const char*> keys) {
+nlohmann::json PickOptions(const nlohmann::json& config, const std::vector<std::string>& keys) {
   nlohmann::json options = nlohmann::json::object();
   if (!config.is_object()) return options;
-  for (const char* key : keys) {
+  for (const std::string& key : keys) {
     if (config.contains(key)) options[key] = config.at(key);
   }
   return options;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +19,15 @@ namespace hpn::worlds::internal {
 template <typename T>
 void ReadOption(const nlohmann::json& options, const char* key, T& target) {
   if (options.contains(key)) target = options.at(key).get<T>();
+}
+
+// The size options (SizeOptions) into a world's options struct of the same field names.
+template <typename WorldOptions>
+void ReadSizes(const nlohmann::json& options, WorldOptions& o) {
+  ReadOption(options, "num_operators", o.num_operators);
+  ReadOption(options, "num_tasks", o.num_tasks);
+  ReadOption(options, "episodes_per_operator_task", o.episodes_per_operator_task);
+  ReadOption(options, "steps_per_episode", o.steps_per_episode);
 }
 
 template <typename T>
@@ -42,7 +52,7 @@ auto ParseOption(const nlohmann::json& options, const char* key, Parse&& parse)
 
 // The keys of `config` (a dataset's world_config) that are options of a world: what a
 // dataset says of the options it was generated with.
-nlohmann::json PickOptions(const nlohmann::json& config, std::initializer_list<const char*> keys);
+nlohmann::json PickOptions(const nlohmann::json& config, const std::vector<std::string>& keys);
 
 }  // namespace hpn::worlds::internal
 

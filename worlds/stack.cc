@@ -16,10 +16,7 @@ const std::string& Name() {
 models::StackOptions OptionsFromJson(const nlohmann::json& j) {
   using internal::ReadOption;
   models::StackOptions o;
-  ReadOption(j, "num_operators", o.num_operators);
-  ReadOption(j, "num_tasks", o.num_tasks);
-  ReadOption(j, "episodes_per_operator_task", o.episodes_per_operator_task);
-  ReadOption(j, "steps_per_episode", o.steps_per_episode);
+  internal::ReadSizes(j, o);
   if (auto level = internal::ParseOption(j, "command_level", models::ParseCommandLevel)) o.command_level = *level;
   ReadOption(j, "mid_command_grid", o.mid_command_grid);
   ReadOption(j, "mid_command_noise", o.mid_command_noise);
@@ -127,11 +124,8 @@ WorldType StackWorldType() {
   WorldType t;
   t.name = Name();
   t.summary = "a Franka-like arm stacks one cube on another in MuJoCo (contact, closed loop)";
-  t.options = {
-      {"num_operators", "operators", "number of operators K", K::kInt},
-      {"num_tasks", "tasks", "number of tasks", K::kInt},
-      {"episodes_per_operator_task", "episodes", "episodes per (operator, task) pair", K::kInt},
-      {"steps_per_episode", "steps", "steps per episode", K::kInt},
+  t.options = SizeOptions();
+  t.options.insert(t.options.end(), {
       {"command_level", "command", "command level recorded as u: oracle, mid or coarse", K::kString},
       {"mid_command_grid", "mid-command-grid", "quantisation step of the mid command (m)", K::kDouble},
       {"mid_command_noise", "mid-command-noise", "std added to the mid command after quantising (m)", K::kDouble},
@@ -140,7 +134,7 @@ WorldType StackWorldType() {
       {"start_noise", "start-noise", "std of the start posture around home (rad)", K::kDouble},
       {"torque_noise", "torque-noise", "std of the torque noise on each arm joint per substep (N m)", K::kDouble},
       {"mjcf", "mjcf", "the scene as an MJCF file (default: the embedded models/stack/stack.xml)", K::kText},
-  };
+  });
   const models::StackOptions small = models::StackOptions::Small();
   t.quick_options = {{"num_operators", small.num_operators},
                      {"num_tasks", small.num_tasks},

@@ -110,6 +110,13 @@ void CheckOptions(const WorldType& type, const nlohmann::json& options) {
 
 }  // namespace
 
+std::vector<WorldOption> SizeOptions() {
+  return {{"num_operators", "operators", "number of operators K", OptionKind::kInt},
+          {"num_tasks", "tasks", "number of tasks", OptionKind::kInt},
+          {"episodes_per_operator_task", "episodes", "episodes per (operator, task) pair", OptionKind::kInt},
+          {"steps_per_episode", "steps", "steps per episode", OptionKind::kInt}};
+}
+
 void RegisterWorld(WorldType type) {
   Registry& r = TheRegistry();
   const std::lock_guard<std::mutex> lock(r.mutex);

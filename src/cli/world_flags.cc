@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "hpn/internal/check.h"
@@ -10,17 +11,15 @@ namespace hpn::cli {
 
 namespace {
 
-// "arm7 8, stack 6": each world's default of the option, as --help shows it.
-std::string Defaults(const std::vector<std::pair<std::string, std::string>>& keys) {
+// "arm7 8, stack 6": each world's default of the option (`defaults`: each world's
+// options() at its defaults), as --help shows it.
+std::string Defaults(const std::vector<std::pair<std::string, std::string>>& keys,
+                     const std::map<std::string, nlohmann::json>& defaults) {
   std::string text;
   for (const auto& [world, key] : keys) {
-    nlohmann::json options;
-    try {
-      options = worlds::MakeWorld(world)->options();
-    } catch (const std::exception&) {
-      continue;  // a world that needs options to be made shows no default
-    }
-    if (!options.contains(key)) continue;
+    const auto it = defaults.find(world);
+    if (it == defaults.end() || !it->second.contains(key)) continue;
+    const nlohmann::json& options = it->second;
     const nlohmann::json& v = options[key];
     const std::string value = v.is_string() ? v.get<std::string>()
                               : v.is_number_integer() ? std::to_string(v.get<int64_t>())
@@ -49,8 +48,14 @@ std::string ReadText(const Flags& flags, const std::string& flag, const std::str
 void WorldFlags::Add(Flags& flags) {
   std::string world_help = "the world:";
   std::vector<std::pair<std::string, std::string>> helps;  // flag -> the worlds' help
+  std::map<std::string, nlohmann::json> defaults;            // world -> its default options
   for (const std::string& name : worlds::WorldNames()) {
     const worlds::WorldType& type = worlds::FindWorldType(name);
+    try {
+      defaults[name] = worlds::MakeWorld(name)->options();
+    } catch (const std::exception&) {
+      // a world that needs options to be made shows no defaults
+    }
     world_help += " " + name + ", " + type.summary + ";";
     for (const worlds::WorldOption& option : type.options) {
       Flag* flag = nullptr;
@@ -78,8 +83,8 @@ void WorldFlags::Add(Flags& flags) {
         if (name == flag.name) help += (help.empty() ? "" : "; ") + text;
       }
     }
-    const std::string defaults = flag.kind == worlds::OptionKind::kText ? "" : Defaults(flag.keys);
-    if (!defaults.empty()) help += " (default: " + defaults + ")";
+    const std::string shown = flag.kind == worlds::OptionKind::kText ? "" : Defaults(flag.keys, defaults);
+    if (!shown.empty()) help += " (default: " + shown + ")";
     const std::string& key = flag.keys.front().second;
     switch (flag.kind) {
       case worlds::OptionKind::kInt: flags.Optional(flag.name, &flag.number, help, key); break;

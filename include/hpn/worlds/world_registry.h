@@ -38,6 +38,11 @@ struct WorldOption {
   OptionKind kind = OptionKind::kDouble;
 };
 
+// The four size options every generating world has (num_operators, num_tasks,
+// episodes_per_operator_task, steps_per_episode; flags --operators, --tasks, --episodes,
+// --steps), the keys WorldSizes::ToJson writes.
+std::vector<WorldOption> SizeOptions();
+
 struct WorldType {
   std::string name;
   std::string summary;  // one line, for --help
