@@ -41,7 +41,7 @@ build: configure
 # notebooks are built by their own targets.
 demo: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target hpn_tool
-	@$(BUILD_DIR)/src/cli/hpn demo
+	@$(BUILD_DIR)/tool/hpn demo
 
 test: build
 	@cd $(BUILD_DIR) && ctest -j $(JOBS) --output-on-failure --label-exclude long

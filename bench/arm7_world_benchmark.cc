@@ -2,7 +2,7 @@
 // generate the default corpus (target: under 2 s).
 #include <benchmark/benchmark.h>
 
-#include "hpn/models/arm7_world.h"
+#include "hpn/models/arm7/arm7_world.h"
 
 namespace {
 

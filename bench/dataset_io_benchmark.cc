@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "hpn/dataset_io.h"
-#include "hpn/models/arm7_world.h"
+#include "hpn/models/arm7/arm7_world.h"
 
 namespace {
 

@@ -8,9 +8,9 @@
 //     CVODE at rtol = atol = 1e-5, as the peer times SciPy's RK45; NFE is a counter.
 #include <benchmark/benchmark.h>
 
-#include "hpn/inference/cvode_integrator.h"
-#include "hpn/models/flow_matching.h"
-#include "hpn/models/toy_distributions.h"
+#include "hpn/ode/cvode_integrator.h"
+#include "hpn/models/flows/flow_matching.h"
+#include "hpn/models/flows/toy_distributions.h"
 #include "hpn/rng.h"
 
 namespace {
@@ -35,14 +35,14 @@ void BM_FlowTraining(benchmark::State& state, hpn::models::FlowMatchingMethod me
 BENCHMARK_CAPTURE(BM_FlowTraining, icfm, hpn::models::FlowMatchingMethod::kIcfm)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FlowTraining, otcfm, hpn::models::FlowMatchingMethod::kOtcfm)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_FlowSampling(benchmark::State& state, hpn::inference::OdeMethod method) {
+void BM_FlowSampling(benchmark::State& state, hpn::ode::OdeMethod method) {
   constexpr int kParticles = 2000, kConditionDim = 4;
   std::mt19937_64 rng(0);
   hpn::models::VelocityField field({2, kConditionDim, {64, 64}, hpn::models::Activation::kTanh}, rng);
   const Eigen::MatrixXd x0 = Eigen::MatrixXd::NullaryExpr(2, kParticles, [&] { return hpn::StandardNormal(rng); });
   const Eigen::MatrixXd c =
       Eigen::MatrixXd::NullaryExpr(kConditionDim, kParticles, [&] { return hpn::StandardNormal(rng); });
-  const hpn::inference::CvodeIntegrator ode({method, 1e-5, 1e-5});
+  const hpn::ode::CvodeIntegrator ode({method, 1e-5, 1e-5});
   hpn::models::VelocityField::Workspace ws;
   long nfe = 0;
   for (auto _ : state) {
@@ -57,7 +57,7 @@ void BM_FlowSampling(benchmark::State& state, hpn::inference::OdeMethod method) 
   }
   state.counters["nfe"] = static_cast<double>(nfe);
 }
-BENCHMARK_CAPTURE(BM_FlowSampling, adams, hpn::inference::OdeMethod::kAdams)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FlowSampling, bdf_gmres, hpn::inference::OdeMethod::kBdf)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FlowSampling, adams, hpn::ode::OdeMethod::kAdams)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FlowSampling, bdf_gmres, hpn::ode::OdeMethod::kBdf)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "hpn/models/mlp.h"
+#include "hpn/models/networks/mlp.h"
 
 namespace {
 

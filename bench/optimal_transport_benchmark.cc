@@ -4,7 +4,7 @@
 // network simplex, and the Sinkhorn approximation.
 #include <benchmark/benchmark.h>
 
-#include "hpn/models/optimal_transport.h"
+#include "hpn/models/flows/optimal_transport.h"
 #include "hpn/rng.h"
 
 namespace {

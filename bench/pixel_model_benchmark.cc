@@ -8,9 +8,9 @@
 
 #include <random>
 
-#include "hpn/models/observation_model.h"
-#include "hpn/models/pixel_network.h"
-#include "hpn/models/trainer.h"
+#include "hpn/models/pixels/observation_model.h"
+#include "hpn/models/pixels/pixel_network.h"
+#include "hpn/models/networks/trainer.h"
 
 namespace {
 

@@ -5,7 +5,7 @@ the median of the repeats. Both read the dataset and the models and score with t
 options; the CLI also writes its report (to /dev/null's folder: a temporary file).
 
   PYTHONPATH=build/python /usr/bin/python3 bench/python_score_overhead.py \\
-      --tool build/src/cli/hpn --demo-dir hpn_demo [--repeats 5] [--seeds 0]
+      --tool build/tool/hpn --demo-dir hpn_demo [--repeats 5] [--seeds 0]
 
 --demo-dir is a folder `hpn demo --out-dir` wrote (test.h5, dynamics.json, habits.json,
 pooled_habits.json).

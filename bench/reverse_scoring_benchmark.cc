@@ -15,8 +15,8 @@
 
 #include "hpn/inference/candidate_scorer.h"
 #include "hpn/inference/posterior.h"
-#include "hpn/models/dynamics_model.h"
-#include "hpn/models/habit_model.h"
+#include "hpn/models/dynamics/dynamics_model.h"
+#include "hpn/models/habits/habit_model.h"
 #include "hpn/rng.h"
 
 namespace {

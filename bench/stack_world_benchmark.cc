@@ -2,7 +2,7 @@
 // and closed-loop episodes under the scripted operator.
 #include <benchmark/benchmark.h>
 
-#include "hpn/models/stack_world.h"
+#include "hpn/models/stack/stack_world.h"
 
 namespace {
 

@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <tbb/parallel_for.h>
 
-#include "hpn/models/arm7_world.h"
+#include "hpn/models/arm7/arm7_world.h"
 #include "hpn/models/model_training.h"
 #include "hpn/threads.h"
 

@@ -28,11 +28,9 @@ void RoundTrip(const hpn::models::DynamicsModel& model, const std::filesystem::p
 void RoundTrip(const hpn::models::HabitModel& model, const std::filesystem::path& copy) {
   hpn::models::SaveHabitModel(model, {}, copy);
   const hpn::models::HabitModel back = hpn::models::LoadHabitModel(copy);
-  bool same = back.num_networks() == model.num_networks();
-  for (int i = 0; same && i < model.num_networks(); ++i) {
-    same = SameParameters(model.network(i), back.network(i));
-  }
-  Require(same, "a habit model does not survive a save and a load");
+  // Every density's networks, heads and noise are in its JSON, doubles written exactly.
+  Require(hpn::models::HabitModelToJson(back, {}).dump() == hpn::models::HabitModelToJson(model, {}).dump(),
+          "a habit model does not survive a save and a load");
 }
 
 void RoundTrip(const hpn::models::FlowModel& flow, const std::filesystem::path& copy) {

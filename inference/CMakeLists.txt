@@ -3,13 +3,11 @@ add_library(hpn_inference
   candidate_scorer.cc
   pixel_physics.cc
   candidates.cc
-  cvode_integrator.cc
   factors.cc
   feasible_set.cc
   fingerprint.cc
   flow_adaptation.cc
-  flow_habits.cc
-  flow_sampling.cc
+  flow_physics.cc
   flow_toy_experiment.cc
   interventions.cc
   inverse_dynamics.cc
@@ -28,5 +26,5 @@ add_library(hpn::inference ALIAS hpn_inference)
 target_link_libraries(hpn_inference
   PUBLIC hpn hpn_models Ceres::ceres
   PRIVATE TBB::tbb Boost::headers PkgConfig::IPOPT PkgConfig::LEMON
-    SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunlinsolspgmr SUNDIALS::sunnonlinsolfixedpoint $<BUILD_INTERFACE:hpn_compile_options>)
+    $<BUILD_INTERFACE:hpn_compile_options>)
 hpn_precompile_headers(hpn_inference)

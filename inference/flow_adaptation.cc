@@ -4,7 +4,7 @@
 #include <string>
 
 #include "hpn/internal/check.h"
-#include "hpn/models/trainer.h"
+#include "hpn/models/networks/trainer.h"
 #include "hpn/rng.h"
 
 namespace hpn::inference {
@@ -54,14 +54,14 @@ namespace {
 
 // The log-density and the next state from the source's mean, for conditions c.
 FlowAdaptationResult Evaluate(const models::FlowModel& flow, const TransitionTable& heldout, const Eigen::MatrixXd& c,
-                              const FlowDensityOptions& density) {
+                              const models::FlowDensityOptions& density) {
   FlowAdaptationResult r;
   Eigen::VectorXd log_p;
-  r.density_solve = FlowLogDensity(flow, heldout.next_states - heldout.states, c, density, &log_p);
+  r.density_solve = models::FlowLogDensity(flow, heldout.next_states - heldout.states, c, density, &log_p);
   if (!r.density_solve.success) throw std::runtime_error("AdaptFlow: the density solve failed (" + r.density_solve.message + ").");
   r.heldout_log_density = log_p.mean();
   Eigen::MatrixXd change;
-  const OdeSummary s = SampleFlow(flow, Eigen::MatrixXd::Zero(flow.field.state_dim(), heldout.size()), c, density.ode, &change);
+  const ode::OdeSummary s = models::SampleFlow(flow, Eigen::MatrixXd::Zero(flow.field.state_dim(), heldout.size()), c, density.ode, &change);
   if (!s.success) throw std::runtime_error("AdaptFlow: sampling failed (" + s.message + ").");
   r.next_state_mse = (heldout.states + change - heldout.next_states).colwise().squaredNorm().mean();
   return r;

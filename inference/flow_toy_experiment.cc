@@ -2,9 +2,9 @@
 
 #include <chrono>
 
-#include "hpn/inference/flow_sampling.h"
+#include "hpn/models/flows/flow_sampling.h"
 #include "hpn/internal/check.h"
-#include "hpn/models/optimal_transport.h"
+#include "hpn/models/flows/optimal_transport.h"
 #include "hpn/rng.h"
 
 namespace hpn::inference {
@@ -58,7 +58,7 @@ FlowToyResult RunFlowToy(const FlowToyOptions& options) {
   std::mt19937_64 eval_rng(DeriveSeed(seed, kEvaluationStream));
   result.source_samples = models::SampleToy(options.source, options.eval_samples, eval_rng);
   const auto start = std::chrono::steady_clock::now();
-  result.sampling = SampleFlow(result.flow, result.source_samples, Eigen::MatrixXd(0, options.eval_samples),
+  result.sampling = models::SampleFlow(result.flow, result.source_samples, Eigen::MatrixXd(0, options.eval_samples),
                                options.ode, &result.samples, options.trajectory_times, &result.trajectory);
   result.sampling_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!result.sampling.success) {

@@ -5,7 +5,7 @@
 
 #include "hpn/internal/check.h"
 #include "hpn/internal/json_matrix.h"
-#include "hpn/models/linear_assignment.h"
+#include "hpn/models/flows/linear_assignment.h"
 #include "ipopt_support.h"
 
 namespace hpn::inference {

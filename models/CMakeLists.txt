@@ -1,4 +1,4 @@
-# hpn_models: worlds, dynamics, habit and flow models.
+# hpn_models: the networks, dynamics, habits, flows, pixel models and the simulated worlds.
 # MJCF scenes embedded as text, so the library needs no files at run time: the stack
 # world's (models/stack/stack.xml) and arm7's camera scene (models/arm7/arm7_scene.xml).
 function(hpn_embed_mjcf source header function output)
@@ -9,59 +9,72 @@ function(hpn_embed_mjcf source header function output)
   set(HPN_MJCF_FUNCTION "${function}")
   configure_file("${PROJECT_SOURCE_DIR}/cmake/embedded_mjcf.cc.in" "${CMAKE_CURRENT_BINARY_DIR}/${output}" @ONLY)
 endfunction()
-hpn_embed_mjcf(stack/stack.xml hpn/models/stack_physics.h EmbeddedStackMjcf stack_mjcf.cc)
-hpn_embed_mjcf(arm7/arm7_scene.xml hpn/models/observation_model.h EmbeddedArm7SceneMjcf arm7_scene_mjcf.cc)
+hpn_embed_mjcf(stack/stack.xml hpn/models/stack/stack_physics.h EmbeddedStackMjcf stack_mjcf.cc)
+hpn_embed_mjcf(arm7/arm7_scene.xml hpn/models/pixels/observation_model.h EmbeddedArm7SceneMjcf arm7_scene_mjcf.cc)
 
 add_library(hpn_models
-  "${CMAKE_CURRENT_BINARY_DIR}/stack_mjcf.cc"
+  # networks/: dense networks, their objectives and the Adam trainer
+  networks/block_predictor.cc
+  networks/diagonal_gaussian.cc
+  networks/mixture_head.cc
+  networks/mixture_objective.cc
+  networks/mlp.cc
+  networks/normalizer.cc
+  networks/regression_network.cc
+  networks/regression_objective.cc
+  networks/trainer.cc
+  # dynamics/: f, the state prior, adaptation and leave-one-user-out
+  dynamics/adaptation.cc
+  dynamics/dynamics_model.cc
+  dynamics/louo.cc
+  dynamics/state_density.cc
+  # habits/: g as Gaussian, mixture and flow densities; the simulated operators' style
+  habits/flow_habits.cc
+  habits/gaussian_habits.cc
+  habits/habit_layout.cc
+  habits/habit_model.cc
+  habits/mixture_habits.cc
+  habits/operator_style.cc
+  # flows/: velocity fields, flow matching, optimal transport, sampling and densities
+  flows/flow_matching.cc
+  flows/flow_model.cc
+  flows/flow_sampling.cc
+  flows/linear_assignment.cc
+  flows/optimal_transport.cc
+  flows/physics_flow.cc
+  flows/toy_distributions.cc
+  flows/velocity_field.cc
+  # pixels/: rendering under nuisance c, and the pixel networks
   "${CMAKE_CURRENT_BINARY_DIR}/arm7_scene_mjcf.cc"
-  mujoco_support.cc
-  nuisance.cc
-  observation_model.cc
-  rendered_observations.cc
-  scene_renderer.cc
-  stack_operator.cc
-  stack_physics.cc
-  stack_task.cc
-  stack_world.cc
-  stack_world_json.cc
-  arm7_dynamics.cc
-  arm7_operator.cc
-  arm7_task.cc
-  arm7_world.cc
-  adaptation.cc
-  conv2d.cc
-  pixel_baselines.cc
-  pixel_model.cc
-  pixel_model_io.cc
-  pixel_network.cc
-  block_predictor.cc
-  diagonal_gaussian.cc
-  flow_matching.cc
-  flow_model.cc
-  dynamics_model.cc
-  habit_model.cc
-  mixture_head.cc
-  mixture_objective.cc
-  state_density.cc
-  mlp.cc
-  operator_style.cc
+  pixels/conv2d.cc
+  pixels/nuisance.cc
+  pixels/observation_model.cc
+  pixels/pixel_baselines.cc
+  pixels/pixel_model.cc
+  pixels/pixel_model_io.cc
+  pixels/pixel_network.cc
+  pixels/rendered_observations.cc
+  pixels/scene_renderer.cc
+  # arm7/ and stack/: the two simulated worlds
+  arm7/arm7_dynamics.cc
+  arm7/arm7_operator.cc
+  arm7/arm7_task.cc
+  arm7/arm7_world.cc
+  "${CMAKE_CURRENT_BINARY_DIR}/stack_mjcf.cc"
+  stack/stack_operator.cc
+  stack/stack_physics.cc
+  stack/stack_task.cc
+  stack/stack_world.cc
+  stack/stack_world_json.cc
+  # fitting and saving any model, and MuJoCo's shared handles
   model_file.cc
   model_io.cc
   model_training.cc
-  normalizer.cc
-  linear_assignment.cc
-  louo.cc
-  optimal_transport.cc
-  physics_flow.cc
-  regression_network.cc
-  regression_objective.cc
-  toy_distributions.cc
-  trainer.cc
-  velocity_field.cc
+  mujoco_support.cc
 )
 add_library(hpn::models ALIAS hpn_models)
+target_include_directories(hpn_models PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # model_file.h, mujoco_support.h
 target_link_libraries(hpn_models
-  PUBLIC hpn
+  PUBLIC hpn hpn_ode
   PRIVATE PkgConfig::LEMON PkgConfig::OSMESA mujoco::mujoco TBB::tbb $<BUILD_INTERFACE:hpn_compile_options>)
 hpn_precompile_headers(hpn_models)

@@ -256,9 +256,14 @@ RegressionNetwork LoadInterfaceModel(const std::filesystem::path& path) {
 }
 
 Json HabitModelToJson(const HabitModel& model, const Json& training) {
+  const auto* flows = model.get_if<FlowHabits>();
+  const auto* mixture = model.get_if<MixtureHabits>();
+  const auto* gaussian = model.get_if<GaussianHabits>();
   Json networks = Json::array(), sigma = Json::array();
   for (int i = 0; i < model.num_networks(); ++i) {
-    networks.push_back(model.is_flow() ? FlowToJson(model.flow(i)) : NetworkToJson(model.network(i)));
+    networks.push_back(flows     ? FlowToJson(flows->flow(i))
+                       : mixture ? NetworkToJson(mixture->network(i))
+                                 : NetworkToJson(gaussian->network(i)));
   }
   for (int k = 0; k < model.num_operators(); ++k) sigma.push_back(ToVector(model.noise(k).sigma()));
   if (model.pooled()) sigma.push_back(ToVector(model.noise(HabitModel::kAnyOperator).sigma()));
@@ -272,14 +277,14 @@ Json HabitModelToJson(const HabitModel& model, const Json& training) {
             {"command_dim", model.command_dim()},
             {"action_dim", model.action_dim()},
             {"num_operators", model.num_operators()},
-            {model.is_flow() ? "flows" : "networks", networks},
+            {flows ? "flows" : "networks", networks},
             {"noise_sigma", sigma},
             {"training", training}};
-  if (model.is_flow()) j["flow_tolerance"] = model.spec().flow_tolerance;
-  if (model.is_mixture()) {
+  if (flows) j["flow_tolerance"] = model.spec().flow_tolerance;
+  if (mixture) {
     // The floors in the actions' units, one list per network (training sets them).
     Json floors = Json::array();
-    for (int i = 0; i < model.num_networks(); ++i) floors.push_back(ToVector(model.mixture_head(i).min_sigma()));
+    for (int i = 0; i < model.num_networks(); ++i) floors.push_back(ToVector(mixture->mixture_head(i).min_sigma()));
     j["components"] = model.spec().components;
     j["min_sigma"] = model.spec().min_sigma;
     j["component_min_sigma"] = floors;
@@ -374,13 +379,11 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
   std::mt19937_64 unused(0);
   HabitModel model(dz, du, da, k, spec, unused);
   for (int i = 0; i < num_networks; ++i) {
-    if (flows) {
-      model.mutable_flow(i) = std::move(loaded_flows[i]);
-    } else {
-      model.mutable_network(i) = std::move(loaded[i]);
-    }
+    if (auto* f = model.get_if<FlowHabits>()) f->mutable_flow(i) = std::move(loaded_flows[i]);
+    if (auto* g = model.get_if<GaussianHabits>()) g->mutable_network(i) = std::move(loaded[i]);
+    if (auto* m = model.get_if<MixtureHabits>()) m->mutable_network(i) = std::move(loaded[i]);
   }
-  if (spec.density == HabitDensity::kMixture) {
+  if (auto* mixture = model.get_if<MixtureHabits>()) {
     const auto floors = GetJsonField<Json>(j, "component_min_sigma", source);
     if (!floors.is_array() || static_cast<int64_t>(floors.size()) != num_networks) {
       throw DatasetError(DatasetErrorKind::kDimensionMismatch, {source, "component_min_sigma"},
@@ -389,7 +392,7 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
     for (int i = 0; i < num_networks; ++i) {
       const std::string field = "component_min_sigma[" + std::to_string(i) + "]";
       Eigen::VectorXd floor = NoiseFromJson(floors[i], da, source, field).sigma();  // finite, positive, bounded
-      model.set_mixture_head(i, MixtureHead(spec.components, std::move(floor)));
+      mixture->set_mixture_head(i, MixtureHead(spec.components, std::move(floor)));
     }
   }
   for (int i = 0; i < num_sigmas; ++i) {

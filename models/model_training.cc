@@ -4,13 +4,14 @@
 #include <limits>
 #include <mutex>
 #include <set>
+#include <variant>
 #include <vector>
 
 #include <tbb/parallel_for.h>
 
 #include "hpn/internal/check.h"
-#include "hpn/models/mixture_objective.h"
-#include "hpn/models/physics_flow.h"
+#include "hpn/models/networks/mixture_objective.h"
+#include "hpn/models/flows/physics_flow.h"
 #include "hpn/rng.h"
 #include "hpn/split.h"
 
@@ -147,6 +148,51 @@ DynamicsFit FitDynamicsModel(TransitionTable transitions, const DatasetMetadata&
   return fit;
 }
 
+namespace {
+
+// One network's training inputs (with their validation split) and skip width.
+struct TrainingPair {
+  const Eigen::MatrixXd& x;
+  const Eigen::MatrixXd& actions;
+  const Eigen::MatrixXd& validation_x;
+  const Eigen::MatrixXd& validation_actions;
+  int skip_dim;
+};
+
+// Gaussian: least squares around the mean.
+TrainSummary TrainNetwork(GaussianHabits* habits, int index, const TrainingPair& p, const TrainOptions& options,
+                          const HabitTraining& /*training*/) {
+  return TrainRegression(&habits->mutable_network(index), p.x, p.actions, p.validation_x, p.validation_actions,
+                         p.skip_dim, {}, options);
+}
+// Mixture: maximum likelihood, network and head.
+TrainSummary TrainNetwork(MixtureHabits* habits, int index, const TrainingPair& p, const TrainOptions& options,
+                          const HabitTraining& /*training*/) {
+  MixtureHead head = habits->mixture_head(index);
+  const TrainSummary summary = TrainMixture(&habits->mutable_network(index), &head, habits->spec().min_sigma, p.x,
+                                            p.actions, p.validation_x, p.validation_actions, p.skip_dim, options);
+  habits->set_mixture_head(index, std::move(head));
+  return summary;
+}
+// Flow: flow matching.
+TrainSummary TrainNetwork(FlowHabits* habits, int index, const TrainingPair& p, const TrainOptions& options,
+                          const HabitTraining& training) {
+  return TrainHabitFlow(&habits->mutable_flow(index), p.x, p.actions, p.skip_dim, options, training.flow);
+}
+
+// The noise summary of operator k on held-out transitions c: the residuals around the
+// point prediction, or for a flow (whose point is an ODE solve, not its density's
+// centre) the held-out actions' spread.
+template <typename H>
+DiagonalGaussian HeldOutNoise(const H& habits, int operator_id, const TransitionTable& c) {
+  return DiagonalGaussian::FitToResiduals(habits.PredictBatch(operator_id, c.states, c.commands) - c.actions);
+}
+DiagonalGaussian HeldOutNoise(const FlowHabits& /*habits*/, int /*operator_id*/, const TransitionTable& c) {
+  return DiagonalGaussian(Normalizer::Fit(c.actions).scale);
+}
+
+}  // namespace
+
 HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTraining& training) {
   training.train.Validate();
   hpn::internal::CheckInRange("FitHabitModel", "any_operator_fraction",
@@ -172,27 +218,17 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
   };
   // The noise of operator k (or kAnyOperator) on held-out transitions `c`: fitted on data
   // the network did not see, so the likelihood is calibrated.
-  // A flow has no point prediction here: its noise summary is the held-out actions' spread.
   auto fit_noise = [&](int operator_id, const TransitionTable& c) {
-    model.set_noise(operator_id, model.is_flow() ? DiagonalGaussian(Normalizer::Fit(c.actions).scale)
-                                                 : DiagonalGaussian::FitToResiduals(
-                                                       model.PredictBatch(operator_id, c.states, c.commands) - c.actions));
+    model.set_noise(operator_id, std::visit([&](const auto& h) { return HeldOutNoise(h, operator_id, c); },
+                                            model.alternatives()));
   };
-
-  // Network `index` fitted to (x, actions): by least squares around its mean for a Gaussian
-  // habit, by maximum likelihood for a mixture.
+  // Network `index` fitted to (x, actions), each density its own way.
   auto train_network = [&](int index, const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,
                            const Eigen::MatrixXd& xv, const Eigen::MatrixXd& validation_actions,
                            const TrainOptions& options) {
-    if (model.is_flow()) return TrainHabitFlow(&model.mutable_flow(index), x, actions, dz + du, options, training.flow);
-    if (model.is_gaussian()) {
-      return TrainRegression(&model.mutable_network(index), x, actions, xv, validation_actions, dz + du, {}, options);
-    }
-    MixtureHead head = model.mixture_head(index);
-    const TrainSummary summary = TrainMixture(&model.mutable_network(index), &head, spec.min_sigma, x, actions, xv,
-                                              validation_actions, dz + du, options);
-    model.set_mixture_head(index, std::move(head));
-    return summary;
+    const TrainingPair pair{x, actions, xv, validation_actions, dz + du};
+    return std::visit([&](auto& h) { return TrainNetwork(&h, index, pair, options, training); },
+                      model.mutable_alternatives());
   };
 
   if (spec.pooled) {

@@ -20,7 +20,7 @@
 
 #include "hpn/inference/factors.h"
 #include "hpn/inference/posterior.h"
-#include "hpn/models/arm7_world.h"
+#include "hpn/models/arm7/arm7_world.h"
 #include "notebook.h"
 
 namespace {

@@ -19,8 +19,8 @@
 #include <random>
 #include <tuple>
 
-#include "hpn/models/observation_model.h"
-#include "hpn/models/rendered_observations.h"
+#include "hpn/models/pixels/observation_model.h"
+#include "hpn/models/pixels/rendered_observations.h"
 #include "hpn/png_image.h"
 #include "hpn/rng.h"
 #include "hpn/studies/pixel_studies.h"

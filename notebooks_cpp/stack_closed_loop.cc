@@ -16,7 +16,7 @@
 // %%
 #include <map>
 
-#include "hpn/models/stack_task.h"
+#include "hpn/models/stack/stack_task.h"
 #include "hpn/studies/stack_studies.h"
 #include "notebook.h"
 

@@ -4,7 +4,7 @@
 # (top1 per test episode, chance 1/K) and f's one-step shuffle ratio.
 #
 #   scripts/sweep_world_difficulty.sh HPN KNOB "V1 V2 ..." "SEEDS" [extra demo flags]
-#   scripts/sweep_world_difficulty.sh build/src/cli/hpn habit-spread "0.1 0.3 1" "0 1 2" --action-noise-scale 2
+#   scripts/sweep_world_difficulty.sh build/tool/hpn habit-spread "0.1 0.3 1" "0 1 2" --action-noise-scale 2
 #
 # The subtle preset's spread is the value whose mean top1 over seeds 0-2 is nearest 0.25
 # (the middle of the 0.15-0.35 band); droid-like's process noise the one whose shuffle

@@ -1,7 +1,7 @@
 #include "hpn/studies/adaptation_studies.h"
 
 #include "hpn/inference/interventions.h"
-#include "hpn/models/arm7_world.h"
+#include "hpn/models/arm7/arm7_world.h"
 #include "hpn/report.h"
 #include "hpn/studies/seeded_runs.h"
 

@@ -12,7 +12,7 @@
 #include "hpn/inference/pixel_physics.h"
 #include "hpn/internal/check.h"
 #include "hpn/models/model_training.h"
-#include "hpn/models/observation_model.h"
+#include "hpn/models/pixels/observation_model.h"
 #include "hpn/rng.h"
 #include "hpn/studies/seeded_runs.h"
 #include "hpn/worlds/world_registry.h"

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hpn/models/adaptation.h"
-#include "hpn/models/arm7_world.h"
+#include "hpn/models/dynamics/adaptation.h"
+#include "hpn/models/arm7/arm7_world.h"
 #include "hpn/models/model_training.h"
 #include "hpn/rng.h"
 #include "hpn/split.h"

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "hpn/inference/reverse_scorer.h"
-#include "hpn/models/arm7_world.h"
+#include "hpn/models/arm7/arm7_world.h"
 #include "hpn/models/model_training.h"
 #include "hpn/split.h"
 

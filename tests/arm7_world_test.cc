@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hpn/models/arm7_world.h"
-#include "hpn/models/operator_style.h"
+#include "hpn/models/arm7/arm7_world.h"
+#include "hpn/models/habits/operator_style.h"
 #include "test_util.h"
 
 namespace hpn::models {

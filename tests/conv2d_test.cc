@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "hpn/models/conv2d.h"
+#include "hpn/models/pixels/conv2d.h"
 
 namespace hpn::models {
 namespace {

@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "hpn/inference/cvode_integrator.h"
+#include "hpn/ode/cvode_integrator.h"
 
-namespace hpn::inference {
+namespace hpn::ode {
 namespace {
 
 // The affine flow from N(0, I) to N(mu, s^2 I): x_t = (1 - t + t s) x0 + t mu, so
@@ -113,4 +113,4 @@ TEST(CvodeIntegrator, RefusesBadInput) {
 }
 
 }  // namespace
-}  // namespace hpn::inference
+}  // namespace hpn::ode

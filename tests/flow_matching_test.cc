@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "hpn/inference/flow_toy_experiment.h"
-#include "hpn/models/flow_matching.h"
-#include "hpn/models/toy_distributions.h"
+#include "hpn/models/flows/flow_matching.h"
+#include "hpn/models/flows/toy_distributions.h"
 
 namespace hpn::inference {
 namespace {

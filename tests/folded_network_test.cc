@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "hpn/models/block_predictor.h"
-#include "hpn/models/folded_network.h"
-#include "hpn/models/mlp.h"
+#include "hpn/models/networks/block_predictor.h"
+#include "hpn/models/networks/folded_network.h"
+#include "hpn/models/networks/mlp.h"
 #include "small_models.h"
 
 namespace hpn::models {

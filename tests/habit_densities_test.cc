@@ -13,8 +13,8 @@
 #include "hpn/inference/past_solvers.h"
 #include "hpn/error.h"
 #include "hpn/inference/reverse_scorer.h"
-#include "hpn/models/arm7_world.h"
-#include "hpn/models/mixture_objective.h"
+#include "hpn/models/arm7/arm7_world.h"
+#include "hpn/models/networks/mixture_objective.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
 #include "hpn/split.h"
@@ -81,7 +81,8 @@ TEST(HabitDensities, FlowMatchesTheAffineClosedForm) {
   spec.density = HabitDensity::kFlow;
   spec.flow_tolerance = 1e-10;
   HabitModel model(2, 1, 2, 1, spec, rng);
-  FlowModel& flow = model.mutable_flow(0);
+  ASSERT_NE(model.get_if<FlowHabits>(), nullptr);
+  FlowModel& flow = model.get_if<FlowHabits>()->mutable_flow(0);
   const double alpha = -0.6;
   Eigen::MatrixXd w = Eigen::MatrixXd::Zero(2, 2 + 1 + 3), b(2, 1);  // columns: x, t, c = [z; u]
   w.leftCols(2) = alpha * Eigen::Matrix2d::Identity();
@@ -109,9 +110,10 @@ TEST(HabitDensities, FlowMatchesTheAffineClosedForm) {
   batched.Evaluate(z.cast<float>(), u.cast<float>(), a.cast<float>(), l);
   EXPECT_NEAR(l[0], expected, 1e-4);
   EXPECT_TRUE(view.PredictBatch(0, z, u).isApprox(flow.state.mean + flow.state.scale.cwiseProduct(m), 1e-6));
-  // No least-squares form, and the model's own evaluating members say where to go.
+  // No least-squares form: no derivatives, no bound; the model's own double members agree with the view.
+  EXPECT_FALSE(view.has_derivatives());
   EXPECT_THROW(inference::HabitFactor(model, 0, u), std::invalid_argument);
-  EXPECT_THROW(model.LogLikelihood(0, z, u, a), std::logic_error);
+  EXPECT_EQ(model.LogLikelihood(0, z, u, a), view.LogLikelihood(0, z, u, a));
   // The file keeps it.
   testing::TempDir dir;
   SaveHabitModel(model, {}, dir / "flow.json");
@@ -160,7 +162,7 @@ TEST(HabitDensities, MixtureGradientMatchesCentralDifferences) {
 // the output normaliser TrainMixture sets (the actions scaled by 3 and shifted by 1).
 TEST(HabitDensities, MixtureObjectiveGradientMatchesCentralDifferences) {
   std::mt19937_64 rng(1);
-  HabitModel model(2, 1, 2, 1, MixtureSpec(2), rng);
+  MixtureHabits model(2, 1, 2, 1, MixtureSpec(2), rng);
   RegressionNetwork& network = model.mutable_network(0);
   std::normal_distribution<double> normal;
   Eigen::MatrixXd x(3, 16), a(2, 16);
@@ -200,7 +202,7 @@ TEST(HabitDensities, MixtureFactorIsTheLogDensityAndItsJacobianIsRight) {
   EXPECT_EQ(factor.num_residuals(), 1);
   const double expected = model.LogLikelihood(1, z, u, a)[0];
   EXPECT_NEAR(inference::LogLikelihood(factor, z.data(), a.data()), expected, 1e-9 * (1 + std::abs(expected)));
-  EXPECT_LE(expected, model.LogDensityBound(1));
+  EXPECT_LE(expected, model.get_if<MixtureHabits>()->LogDensityBound(1));
   hpn::testing::ExpectJacobiansMatchCentralDifferences(*inference::MakeCostFunction(factor),
                                                        {{z[0], z[1]}, {a[0], a[1]}});
   // The batched factor (the scorer's) in both precisions.
@@ -242,7 +244,9 @@ TEST(HabitDensities, MixtureModelFileRoundTrips) {
   const HabitModel back = LoadHabitModel(dir / "g.json");
   EXPECT_EQ(back.density(), HabitDensity::kMixture);
   EXPECT_EQ(back.spec().components, 2);
-  EXPECT_EQ(back.mixture_head(1).min_sigma(), model.mixture_head(1).min_sigma());
+  ASSERT_NE(back.get_if<MixtureHabits>(), nullptr);
+  EXPECT_EQ(back.get_if<MixtureHabits>()->mixture_head(1).min_sigma(),
+            model.get_if<MixtureHabits>()->mixture_head(1).min_sigma());
   const TransitionTable t = data.Flatten();
   EXPECT_EQ(back.LogLikelihood(1, t.states, t.commands, t.actions), model.LogLikelihood(1, t.states, t.commands, t.actions));
   // A floor that is not positive is refused, naming the field.

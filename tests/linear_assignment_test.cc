@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hpn/models/linear_assignment.h"
+#include "hpn/models/flows/linear_assignment.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hpn/models/mlp.h"
+#include "hpn/models/networks/mlp.h"
 
 namespace hpn::models {
 namespace {

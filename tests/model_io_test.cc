@@ -6,7 +6,7 @@
 #include "hpn/error.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
-#include "hpn/models/toy_distributions.h"
+#include "hpn/models/flows/toy_distributions.h"
 #include "test_util.h"
 
 namespace hpn::models {

@@ -4,7 +4,7 @@
 #include <boost/math/distributions/normal.hpp>
 
 #include "hpn/inference/feasible_set.h"
-#include "hpn/models/diagonal_gaussian.h"
+#include "hpn/models/networks/diagonal_gaussian.h"
 
 namespace hpn::models {
 namespace {

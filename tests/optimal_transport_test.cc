@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hpn/models/optimal_transport.h"
+#include "hpn/models/flows/optimal_transport.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {

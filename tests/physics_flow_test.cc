@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "hpn/error.h"
-#include "hpn/inference/flow_sampling.h"
+#include "hpn/inference/flow_physics.h"
 #include "hpn/inference/reverse_scorer.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
-#include "hpn/models/physics_flow.h"
+#include "hpn/models/flows/physics_flow.h"
 #include "hpn/split.h"
 #include "test_util.h"
 

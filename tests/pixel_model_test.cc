@@ -8,14 +8,14 @@
 #include <numeric>
 #include <random>
 
-#include "hpn/models/arm7_world.h"
-#include "hpn/models/observation_model.h"
-#include "hpn/models/pixel_baselines.h"
-#include "hpn/models/pixel_model.h"
-#include "hpn/models/pixel_model_io.h"
+#include "hpn/models/arm7/arm7_world.h"
+#include "hpn/models/pixels/observation_model.h"
+#include "hpn/models/pixels/pixel_baselines.h"
+#include "hpn/models/pixels/pixel_model.h"
+#include "hpn/models/pixels/pixel_model_io.h"
 #include "hpn/report.h"
 #include "hpn/error.h"
-#include "hpn/models/rendered_observations.h"
+#include "hpn/models/pixels/rendered_observations.h"
 #include "hpn/rng.h"
 #include "test_util.h"
 

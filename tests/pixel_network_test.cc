@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "hpn/models/pixel_network.h"
+#include "hpn/models/pixels/pixel_network.h"
 
 namespace hpn::models {
 namespace {

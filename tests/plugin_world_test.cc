@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset_io.h"
-#include "hpn/models/operator_style.h"
+#include "hpn/models/habits/operator_style.h"
 #include "hpn/rng.h"
 #include "hpn/studies/study_world.h"
 #include "hpn/worlds/world_registry.h"

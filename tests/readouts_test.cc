@@ -4,7 +4,7 @@
 #include "hpn/inference/fingerprint.h"
 #include "hpn/inference/interventions.h"
 #include "hpn/inference/multistep.h"
-#include "hpn/models/louo.h"
+#include "hpn/models/dynamics/louo.h"
 #include "hpn/models/model_training.h"
 #include "hpn/split.h"
 #include "test_util.h"

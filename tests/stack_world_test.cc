@@ -10,7 +10,7 @@
 #include <tbb/global_control.h>
 
 #include "hpn/dataset_io.h"
-#include "hpn/models/stack_world.h"
+#include "hpn/models/stack/stack_world.h"
 #include "test_util.h"
 
 namespace hpn::models {

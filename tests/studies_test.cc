@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "hpn/inference/reverse_scorer.h"
-#include "hpn/models/arm7_world.h"
+#include "hpn/models/arm7/arm7_world.h"
 #include "hpn/studies/matched_state_study.h"
 #include "hpn/studies/reverse_scoring_study.h"
 #include "hpn/studies/scoring_intervals.h"

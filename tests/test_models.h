@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "hpn/models/dynamics_model.h"
-#include "hpn/models/habit_model.h"
+#include "hpn/models/dynamics/dynamics_model.h"
+#include "hpn/models/habits/habit_model.h"
 
 namespace hpn::testing {
 
@@ -40,7 +40,7 @@ inline models::HabitModel LinearHabits(const std::vector<Eigen::MatrixXd>& g,
     w << g[i], h[i];
     Eigen::VectorXd p(w.size() + d[i].size());
     p << Eigen::Map<const Eigen::VectorXd>(w.data(), w.size()), d[i];
-    model.mutable_network(i).mutable_mlp().set_parameters(p);
+    model.get_if<models::GaussianHabits>()->mutable_network(i).mutable_mlp().set_parameters(p);
     model.set_noise(i, models::DiagonalGaussian(sigma[i]));
   }
   return model;

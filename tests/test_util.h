@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "hpn/dataset.h"
-#include "hpn/models/arm7_world.h"
+#include "hpn/models/arm7/arm7_world.h"
 
 namespace hpn::testing {
 

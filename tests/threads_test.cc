@@ -5,12 +5,12 @@
 #include <gtest/gtest.h>
 
 #include "hpn/argument_error.h"
-#include "hpn/models/arm7_world.h"
-#include "hpn/models/flow_matching.h"
-#include "hpn/models/flow_model.h"
+#include "hpn/models/arm7/arm7_world.h"
+#include "hpn/models/flows/flow_matching.h"
+#include "hpn/models/flows/flow_model.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
-#include "hpn/models/toy_distributions.h"
+#include "hpn/models/flows/toy_distributions.h"
 #include "hpn/threads.h"
 #include "test_util.h"
 

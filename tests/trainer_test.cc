@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "hpn/models/dynamics_model.h"
+#include "hpn/models/dynamics/dynamics_model.h"
 #include "hpn/models/model_training.h"
-#include "hpn/models/regression_objective.h"
-#include "hpn/models/trainer.h"
+#include "hpn/models/networks/regression_objective.h"
+#include "hpn/models/networks/trainer.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {

@@ -3,6 +3,9 @@
 // solvers and the interventions take them as they take hpn's models.
 #include <gtest/gtest.h>
 
+#include <variant>
+
+#include "hpn/inference/habit_factor.h"
 #include "hpn/inference/interventions.h"
 #include "hpn/inference/past_solvers.h"
 #include "hpn/inference/reverse_scorer.h"
@@ -79,6 +82,52 @@ TEST(UserModels, PlugIntoTheScorerThePastSolversAndTheInterventions) {
 
   const InterventionReport ratios = RunInterventions(f, data.Flatten(), {});
   EXPECT_GT(ratios.shuffle.ratio, 1.0);  // the integrator uses its action
+}
+
+// Habits evaluated in double only (a user's sampler-based density, say): no Jet members.
+struct DoubleOnlyHabits {
+  GainHabits gains;
+  int state_dim() const { return 7; }
+  int command_dim() const { return 4; }
+  int action_dim() const { return 7; }
+  int num_operators() const { return gains.num_operators(); }
+  void Predict(int k, const double* state, const double* command, double* action) const {
+    gains.Predict(k, state, command, action);
+  }
+  Eigen::MatrixXd PredictBatch(int k, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const {
+    return gains.PredictBatch(k, states, commands);
+  }
+  const models::DiagonalGaussian& noise(int k) const { return gains.noise(k); }
+};
+
+// A holder of several habit types (as hpn's HabitModel is) converts as the one it holds.
+struct EitherHabits {
+  std::variant<GainHabits, DoubleOnlyHabits> held;
+  const std::variant<GainHabits, DoubleOnlyHabits>& alternatives() const { return held; }
+};
+
+TEST(UserModels, HabitsWithoutJetsScoreButTheLeastSquaresSolversRefuseThem) {
+  static_assert(Habits<DoubleOnlyHabits>);
+  const Dataset data = hpn::testing::SmallArm7Dataset(2);
+  const TanhIntegrator f;
+  const GainHabits with{std::vector<double>(data.metadata.num_operators(), 1.0)};
+  const DoubleOnlyHabits without{with};
+  EXPECT_TRUE(HabitsView(with).has_derivatives());
+  EXPECT_FALSE(HabitsView(without).has_derivatives());
+
+  ReverseScoringOptions options;
+  options.num_trials = 12;
+  options.candidates.num_candidates = 6;
+  options.candidates.generators = ParseCandidateGenerators("dataset,shuffled");
+  const ReverseScoringResult a = ScoreReverse(f, with, std::nullopt, data, options);
+  const ReverseScoringResult b = ScoreReverse(f, without, std::nullopt, data, options);
+  ASSERT_EQ(a.trials.size(), b.trials.size());
+  for (size_t i = 0; i < a.trials.size(); ++i) EXPECT_EQ(a.trials[i].mass_correct_habit, b.trials[i].mass_correct_habit) << i;
+  EXPECT_THROW(HabitFactor(without, 0, Eigen::VectorXd::Zero(4)), std::invalid_argument);
+
+  const EitherHabits either{without};
+  EXPECT_FALSE(HabitsView(either).has_derivatives());
+  EXPECT_EQ(HabitsView(either).num_operators(), without.num_operators());
 }
 
 }  // namespace

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hpn/inference/cvode_integrator.h"
-#include "hpn/models/velocity_field.h"
+#include "hpn/ode/cvode_integrator.h"
+#include "hpn/models/flows/velocity_field.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
@@ -67,7 +67,7 @@ TEST(VelocityField, SamplingThenDensityRoundTrips) {
   const VelocityField field = Field(2, 1);
   const Eigen::MatrixXd x0 = Normal(2, 8, 6), c = Normal(1, 8, 7);
   Eigen::MatrixXd x1 = x0;
-  const inference::CvodeIntegrator ode({inference::OdeMethod::kAdams, 1e-9, 1e-11});
+  const ode::CvodeIntegrator ode({ode::OdeMethod::kAdams, 1e-9, 1e-11});
   VelocityField::Workspace ws;
   ASSERT_TRUE(ode.Integrate([&](double t, const Eigen::Ref<const Eigen::MatrixXd>& x,
                                 Eigen::Ref<Eigen::MatrixXd> v) { field.EvaluateBatch(t, x, c, v, &ws); },

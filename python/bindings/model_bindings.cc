@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "hpn/inference/flow_sampling.h"
+#include "hpn/models/flows/flow_sampling.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/internal/check.h"
 #include "hpn/models/model_io.h"
@@ -250,7 +250,7 @@ void BindModels(py::module_& m) {
             const int k = OperatorArgument(op);
             const Samples in = HabitColumns(g, "predict", states, commands, nullptr);
             py::gil_scoped_release release;
-            const Eigen::MatrixXd a = inference::HabitsView(g.model).PredictBatch(k, in.z, in.u);  // flows too
+            const Eigen::MatrixXd a = g.model.PredictBatch(k, in.z, in.u);
             py::gil_scoped_acquire acquire;
             return Rows(a);
           }, py::arg("states"), py::arg("commands"), py::arg("operator"), "g_k(z, u): (N, dim a)")
@@ -260,7 +260,7 @@ void BindModels(py::module_& m) {
             if (!op.is_none()) {
               const int k = OperatorArgument(op);
               py::gil_scoped_release release;
-              const Eigen::VectorXd l = inference::HabitsView(g.model).LogLikelihood(k, z, u, a);  // flows too
+              const Eigen::VectorXd l = g.model.LogLikelihood(k, z, u, a);
               py::gil_scoped_acquire acquire;
               return Vector(l);
             }
@@ -280,7 +280,7 @@ void BindModels(py::module_& m) {
             const auto [z, u, a] = HabitColumns(g, "fit_noise", states, commands, &actions);
             PyHabits out = g;
             out.model.set_noise(
-                k, models::DiagonalGaussian::FitToResiduals(inference::HabitsView(g.model).PredictBatch(k, z, u) - a));
+                k, models::DiagonalGaussian::FitToResiduals(g.model.PredictBatch(k, z, u) - a));
             return out;
           }, py::arg("states"), py::arg("commands"), py::arg("actions"), py::arg("operator"),
            "A copy with operator k's noise_sigma fitted on these (held-out) samples, as hpn's training fits it.")
@@ -312,18 +312,18 @@ void BindModels(py::module_& m) {
             } else if (!count || *count < 1) {
               throw std::invalid_argument("sample: give count >= 1 for an unconditional flow");
             }
-            inference::OdeOptions ode = inference::FlowDensityOptions{}.ode;  // hpn flow's tolerances
-            ode.method = inference::ParseOdeMethod(method);
+            ode::OdeOptions ode = models::FlowDensityOptions{}.ode;  // hpn flow's tolerances
+            ode.method = ode::ParseOdeMethod(method);
             SetIfGiven(ode.rtol, rtol);
             SetIfGiven(ode.atol, atol);
             ode.Validate();
             Eigen::MatrixXd samples;
-            inference::OdeSummary summary;
+            ode::OdeSummary summary;
             {
               py::gil_scoped_release release;
               std::mt19937_64 rng(seed);  // as hpn flow sample: the same seed, the same samples
               const Eigen::MatrixXd x0 = models::SampleSource(f, static_cast<int>(c.cols()), rng);
-              summary = inference::SampleFlow(f, x0, c, ode, &samples);
+              summary = models::SampleFlow(f, x0, c, ode, &samples);
             }
             if (!summary.success) throw std::runtime_error("sample: the CVODE solve failed: " + summary.message);
             return Rows(samples);
@@ -342,18 +342,18 @@ void BindModels(py::module_& m) {
               if (!conditions) throw std::invalid_argument("logp: a conditional flow needs conditions (N, dim c)");
               c = Columns(*conditions, "logp: conditions", y.cols(), f.field.condition_dim());
             }
-            inference::FlowDensityOptions density;
-            density.ode.method = inference::ParseOdeMethod(method);
+            models::FlowDensityOptions density;
+            density.ode.method = ode::ParseOdeMethod(method);
             SetIfGiven(density.ode.rtol, rtol);
             SetIfGiven(density.ode.atol, atol);
             density.ode.Validate();
-            density.trace = inference::ParseTraceEstimator(trace);
+            density.trace = models::ParseTraceEstimator(trace);
             density.seed = seed;
             Eigen::VectorXd log_p;
-            inference::OdeSummary summary;
+            ode::OdeSummary summary;
             {
               py::gil_scoped_release release;
-              summary = inference::FlowLogDensity(f, y, c, density, &log_p);
+              summary = models::FlowLogDensity(f, y, c, density, &log_p);
             }
             if (!summary.success) throw std::runtime_error("logp: the CVODE density solve failed: " + summary.message);
             return Vector(log_p);

@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
-#include "hpn/models/dynamics_model.h"
-#include "hpn/models/habit_model.h"
+#include "hpn/models/dynamics/dynamics_model.h"
+#include "hpn/models/habits/habit_model.h"
 
 namespace hpn::python {
 

@@ -30,12 +30,12 @@
 #include "hpn/internal/enum_names.h"
 #include "hpn/inference/candidates.h"
 #include "hpn/inference/model_concepts.h"
-#include "hpn/models/state_density.h"
-#include "hpn/models/trainer.h"
+#include "hpn/models/dynamics/state_density.h"
+#include "hpn/models/networks/trainer.h"
 
 namespace hpn::inference {
 
-// The scorer's arithmetic: the same choice as training's (hpn/models/trainer.h).
+// The scorer's arithmetic: the same choice as training's (hpn/models/networks/trainer.h).
 using models::Precision;
 using models::ParsePrecision;
 

@@ -50,7 +50,7 @@
 #include "hpn/inference/feasible_set.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/past_solvers.h"
-#include "hpn/models/state_density.h"
+#include "hpn/models/dynamics/state_density.h"
 
 namespace hpn::inference {
 

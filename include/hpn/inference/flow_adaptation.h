@@ -18,10 +18,10 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
-#include "hpn/inference/flow_sampling.h"
-#include "hpn/models/adaptation.h"
-#include "hpn/models/flow_model.h"
-#include "hpn/models/physics_flow.h"
+#include "hpn/models/flows/flow_sampling.h"
+#include "hpn/models/dynamics/adaptation.h"
+#include "hpn/models/flows/flow_model.h"
+#include "hpn/models/flows/physics_flow.h"
 
 namespace hpn::inference {
 
@@ -36,7 +36,7 @@ struct FlowAdaptationOptions {
   int batch_size = 256;                       // draws per step, shots sampled with replacement
   double learning_rate = 3e-3;                // of g
   uint64_t seed = 0;
-  FlowDensityOptions density{{OdeMethod::kAdams, 1e-4, 1e-4}};
+  models::FlowDensityOptions density{{ode::OdeMethod::kAdams, 1e-4, 1e-4}};
   int max_heldout = 400;                      // held-out transitions scored (the first ones)
 
   // Entangled conditioning (z, u), 64-64 field, 3000 iterations.
@@ -48,7 +48,7 @@ struct FlowAdaptationOptions {
 struct FlowAdaptationResult {
   double heldout_log_density = 0.0;  // mean over the held-out transitions
   double next_state_mse = 0.0;       // mean |z'_hat - z'|^2
-  OdeSummary density_solve;
+  ode::OdeSummary density_solve;
   nlohmann::json ToJson() const;
 };
 

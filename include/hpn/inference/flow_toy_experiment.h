@@ -16,9 +16,9 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "hpn/inference/cvode_integrator.h"
-#include "hpn/models/flow_matching.h"
-#include "hpn/models/flow_model.h"
+#include "hpn/ode/cvode_integrator.h"
+#include "hpn/models/flows/flow_matching.h"
+#include "hpn/models/flows/flow_model.h"
 
 namespace hpn::inference {
 
@@ -28,7 +28,7 @@ struct FlowToyOptions {
   int width = 64;
   models::FlowMatchingOptions training;       // method, iterations, batch, sigma, seed
   int eval_samples = 2000;
-  OdeOptions ode{OdeMethod::kAdams, 1e-4, 1e-4};
+  ode::OdeOptions ode{ode::OdeMethod::kAdams, 1e-4, 1e-4};
   std::vector<double> trajectory_times = {0.25, 0.5, 0.75};  // snapshots for plots
 
   void Validate() const;
@@ -38,7 +38,7 @@ struct FlowToyOptions {
 struct FlowToyResult {
   models::FlowModel flow;
   models::FlowMatchingSummary training;
-  OdeSummary sampling;
+  ode::OdeSummary sampling;
   double sampling_seconds = 0.0;
   double w2 = 0.0;
   Eigen::MatrixXd source_samples;              // 2 x eval_samples, t = 0

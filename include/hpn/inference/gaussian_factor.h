@@ -16,8 +16,8 @@
 
 #include <Eigen/Core>
 
-#include "hpn/models/block_predictor.h"
-#include "hpn/models/diagonal_gaussian.h"
+#include "hpn/models/networks/block_predictor.h"
+#include "hpn/models/networks/diagonal_gaussian.h"
 
 namespace hpn::inference {
 

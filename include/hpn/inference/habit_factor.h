@@ -34,7 +34,7 @@
 #include "hpn/inference/log_density_residual.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/internal/check.h"
-#include "hpn/models/block_log_density.h"
+#include "hpn/models/networks/block_log_density.h"
 
 namespace hpn::inference {
 
@@ -50,7 +50,7 @@ class HabitFactor {
         noise_(habits.noise(operator_id)),
         bound_(gaussian_ ? noise_.log_normalizer() : LogDensityConstant(habits.LogDensityBound(operator_id))) {
     constexpr const char* kFunction = "HabitFactor";
-    if (!std::isfinite(bound_)) {
+    if (!habits.has_derivatives() || !std::isfinite(bound_)) {
       hpn::internal::ThrowInvalidArgument(
           kFunction, "this habit's density (a flow) has no least-squares form: it has no upper bound, and no "
                      "derivatives through its ODE here; MAP and feasible pasts need a gaussian or mixture habit.");

@@ -13,7 +13,7 @@
 //   };
 //   struct MyHabits {                                       // satisfies hpn::inference::Habits
 //     int state_dim() const;  int command_dim() const;  int action_dim() const;  int num_operators() const;
-//     template <typename T>
+//     template <typename T>                                 // T = double (and ceres::Jet, see below)
 //     void Predict(int operator_id, const T* state, const T* command, T* action) const;
 //     Eigen::MatrixXd PredictBatch(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const;
 //     const hpn::models::DiagonalGaussian& noise(int operator_id) const;
@@ -25,17 +25,20 @@
 // with an analytic Jacobian; otherwise PredictBatch serves.
 //
 // Habits are Gaussian around Predict unless the type says otherwise: a type with another
-// density (hpn's mixture habits) offers
+// density (hpn's mixture and flow habits) offers
 //
 //     bool is_gaussian() const;                             // false
 //     template <typename T> T LogDensity(int k, const T* z, const T* u, const T* a) const;
-//     double LogDensityBound(int k) const;                  // >= LogDensity everywhere
+//     double LogDensityBound(int k) const;                  // >= LogDensity everywhere (may be +inf)
 //     template <typename Scalar>
 //     std::unique_ptr<hpn::models::BlockLogDensity<Scalar>> MakeBlockLogDensity(int k) const;
 //
-// and HabitsView reads its density through them (noise(k) then only summarises it). An
-// hpn HabitModel of density flow is read through flow_habits.h (CVODES): its density
-// and point prediction work here, its Jet members throw (a flow has no derivatives here).
+// and HabitsView reads its density through them (noise(k) then only summarises it).
+// Predict and LogDensity on ceres::Jet are optional: a type without them (a flow, whose
+// density is an ODE) serves the scorer and operator identification, not the
+// least-squares solvers (HabitsView::has_derivatives() says which). A type that holds one
+// of several habit types (hpn's HabitModel) offers alternatives(), a std::variant of
+// Habits types, and converts as the one it holds.
 //
 // DynamicsView and HabitsView are non-owning, copyable references to any such type (the
 // model must outlive them). Every inference entry point takes them, so a DynamicsModel,
@@ -51,14 +54,15 @@
 #include <stdexcept>
 #include <memory>
 #include <type_traits>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "hpn/inference/flow_habits.h"
-#include "hpn/models/block_log_density.h"
-#include "hpn/models/block_predictor.h"
-#include "hpn/models/diagonal_gaussian.h"
+#include "hpn/models/networks/block_log_density.h"
+#include "hpn/models/networks/block_predictor.h"
+#include "hpn/models/networks/diagonal_gaussian.h"
 
 namespace hpn::inference {
 
@@ -80,14 +84,12 @@ concept Dynamics = requires(const D& f, const double* x, double* y, const Jet* x
 };
 
 template <typename H>
-concept Habits = requires(const H& g, int k, const double* x, double* y, const Jet* xj, Jet* yj,
-                          const Eigen::MatrixXd& m) {
+concept Habits = requires(const H& g, int k, const double* x, double* y, const Eigen::MatrixXd& m) {
   { g.state_dim() } -> std::convertible_to<int>;
   { g.command_dim() } -> std::convertible_to<int>;
   { g.action_dim() } -> std::convertible_to<int>;
   { g.num_operators() } -> std::convertible_to<int>;
   g.Predict(k, x, x, y);
-  g.Predict(k, xj, xj, yj);
   { g.PredictBatch(k, m, m) } -> std::convertible_to<Eigen::MatrixXd>;
   { g.noise(k) } -> std::convertible_to<const models::DiagonalGaussian&>;
 };
@@ -157,11 +159,25 @@ class DynamicsView {
   const VTable* vtable_;
 };
 
+// A type holding one of several Habits types: alternatives() is a std::variant of them.
+template <typename V>
+inline constexpr bool kVariantOfHabits = false;
+template <typename... Hs>
+inline constexpr bool kVariantOfHabits<std::variant<Hs...>> = (Habits<Hs> && ...);
+template <typename H>
+concept HabitsAlternatives = requires(const H& g) { g.alternatives(); } &&
+                             kVariantOfHabits<std::remove_cvref_t<decltype(std::declval<const H&>().alternatives())>>;
+
 class HabitsView {
  public:
   template <typename H>
     requires Habits<H> && (!std::same_as<std::remove_cvref_t<H>, HabitsView>)
   HabitsView(const H& habits) : object_(&habits), vtable_(&kVTable<H>) {}  // NOLINT: implicit by design
+  // The habits type the holder holds now (the holder must outlive the view and keep it).
+  template <typename H>
+    requires HabitsAlternatives<H> && (!Habits<H>)
+  HabitsView(const H& holder)  // NOLINT: implicit by design
+      : HabitsView(std::visit([](const auto& habits) { return HabitsView(habits); }, holder.alternatives())) {}
 
   int state_dim() const { return vtable_->dims(object_, 0); }
   int command_dim() const { return vtable_->dims(object_, 1); }
@@ -185,6 +201,9 @@ class HabitsView {
 
   // The habit's density: Gaussian around Predict, or the type's own.
   bool is_gaussian() const { return vtable_->is_gaussian(object_); }
+  // Whether Predict and LogDensity take ceres::Jet (the least-squares solvers need them);
+  // without, those overloads throw std::invalid_argument.
+  bool has_derivatives() const { return vtable_->has_derivatives; }
   double LogDensity(int operator_id, const double* state, const double* command, const double* action) const {
     return vtable_->log_density(object_, operator_id, state, command, action);
   }
@@ -213,6 +232,7 @@ class HabitsView {
     std::unique_ptr<models::BlockPredictor<float>> (*block_f32)(const void*, int);
     std::unique_ptr<models::BlockPredictor<double>> (*block_f64)(const void*, int);
     bool (*is_gaussian)(const void*);
+    bool has_derivatives;
     double (*log_density)(const void*, int, const double*, const double*, const double*);
     Jet (*log_density_jet)(const void*, int, const Jet*, const Jet*, const Jet*);
     double (*log_density_bound)(const void*, int);
@@ -226,46 +246,23 @@ class HabitsView {
   static constexpr bool kOwnDensity = requires(const H& g) {
     { g.is_gaussian() } -> std::convertible_to<bool>;
   };
-
-  // hpn's HabitModel, whose density flow is evaluated by flow_habits.h (if constexpr: a
-  // user's type never compiles those calls).
+  // Jet members, for the least-squares solvers.
   template <typename H>
-  static constexpr bool kHpnHabits = std::is_same_v<H, models::HabitModel>;
-  [[noreturn]] static void ThrowFlowDerivatives() {
+  static constexpr bool kDerivatives = requires(const H& g, int k, const Jet* xj, Jet* yj) {
+    g.Predict(k, xj, xj, yj);
+  } && (!kOwnDensity<H> || requires(const H& g, int k, const Jet* xj) { g.LogDensity(k, xj, xj, xj); });
+  [[noreturn]] static void ThrowNoDerivatives() {
     throw std::invalid_argument(
-        "a flow habit has no derivatives through its ODE here: MAP and feasible pasts need a gaussian or mixture "
-        "habit (train one with the gaussian or mixture density).");
-  }
-  // One column of a flow habit's batch functions.
-  static Eigen::MatrixXd Column(const double* x, int rows) { return Eigen::Map<const Eigen::MatrixXd>(x, rows, 1); }
-
-  template <typename H>
-  static void PredictOf(const void* p, int k, const double* z, const double* u, double* a) {
-    const H& g = *static_cast<const H*>(p);
-    if constexpr (kHpnHabits<H>) {
-      if (g.is_flow()) {
-        Eigen::Map<Eigen::MatrixXd>(a, g.action_dim(), 1) =
-            FlowHabitPrediction(g, k, Column(z, g.state_dim()), Column(u, g.command_dim()));
-        return;
-      }
-    }
-    g.Predict(k, z, u, a);
+        "this habit (a flow) has no derivatives through its density here: MAP and feasible pasts need a gaussian or "
+        "mixture habit (train one with the gaussian or mixture density).");
   }
 
   template <typename T, typename H>
   static T LogDensityOf(const void* p, int k, const T* z, const T* u, const T* a) {
     const H& g = *static_cast<const H*>(p);
-    if constexpr (kHpnHabits<H>) {
-      if (g.is_flow()) {
-        if constexpr (std::is_same_v<T, double>) {
-          return FlowHabitLogLikelihood(g, k, Column(z, g.state_dim()), Column(u, g.command_dim()),
-                                        Column(a, g.action_dim()))[0];
-        } else {
-          ThrowFlowDerivatives();
-        }
-      }
-    }
-    if constexpr (kOwnDensity<H>) {
+    if constexpr (!std::is_same_v<T, double> && !kDerivatives<H>) {
+      ThrowNoDerivatives();
+    } else if constexpr (kOwnDensity<H>) {
       return g.LogDensity(k, z, u, a);
     } else {
       std::vector<T> r(g.action_dim());
@@ -275,21 +272,9 @@ class HabitsView {
     }
   }
 
-  template <typename H>
-  static Eigen::MatrixXd PredictBatchOf(const void* p, int k, const Eigen::MatrixXd& z, const Eigen::MatrixXd& u) {
-    const H& g = *static_cast<const H*>(p);
-    if constexpr (kHpnHabits<H>) {
-      if (g.is_flow()) return FlowHabitPrediction(g, k, z, u);
-    }
-    return Eigen::MatrixXd(g.PredictBatch(k, z, u));
-  }
-
   template <typename Scalar, typename H>
   static std::unique_ptr<models::BlockLogDensity<Scalar>> DensityOf(const void* p, int k) {
     const H& g = *static_cast<const H*>(p);
-    if constexpr (kHpnHabits<H>) {
-      if (g.is_flow()) return MakeFlowHabitLogDensity<Scalar>(g, k);
-    }
     if constexpr (kOwnDensity<H>) {
       return g.template MakeBlockLogDensity<Scalar>(k);
     } else {
@@ -300,12 +285,6 @@ class HabitsView {
   template <typename Scalar, typename H>
   static std::unique_ptr<models::BlockPredictor<Scalar>> BlockOf(const void* p, int k) {
     const H& g = *static_cast<const H*>(p);
-    if constexpr (kHpnHabits<H>) {
-      if (g.is_flow()) {
-        return models::MakeFunctionPredictor<Scalar>(
-            [&g, k](const Eigen::MatrixXd& z, const Eigen::MatrixXd& u) { return FlowHabitPrediction(g, k, z, u); });
-      }
-    }
     if constexpr (requires { g.template MakeBlockPredictor<Scalar>(k); }) {
       return g.template MakeBlockPredictor<Scalar>(k);
     } else {
@@ -322,14 +301,17 @@ class HabitsView {
                             static_cast<int>(g.action_dim()), static_cast<int>(g.num_operators())};
         return dims[which];
       },
-      &PredictOf<H>,
+      [](const void* p, int k, const double* z, const double* u, double* a) { static_cast<const H*>(p)->Predict(k, z, u, a); },
       [](const void* p, int k, const Jet* z, const Jet* u, Jet* a) {
-        if constexpr (kHpnHabits<H>) {
-          if (static_cast<const H*>(p)->is_flow()) ThrowFlowDerivatives();
+        if constexpr (kDerivatives<H>) {
+          static_cast<const H*>(p)->Predict(k, z, u, a);
+        } else {
+          ThrowNoDerivatives();
         }
-        static_cast<const H*>(p)->Predict(k, z, u, a);
       },
-      &PredictBatchOf<H>,
+      [](const void* p, int k, const Eigen::MatrixXd& z, const Eigen::MatrixXd& u) {
+        return Eigen::MatrixXd(static_cast<const H*>(p)->PredictBatch(k, z, u));
+      },
       [](const void* p, int k) -> const models::DiagonalGaussian& { return static_cast<const H*>(p)->noise(k); },
       &BlockOf<float, H>,
       &BlockOf<double, H>,
@@ -337,6 +319,7 @@ class HabitsView {
         if constexpr (kOwnDensity<H>) return static_cast<bool>(static_cast<const H*>(p)->is_gaussian());
         else return true;
       },
+      kDerivatives<H>,
       &LogDensityOf<double, H>,
       &LogDensityOf<Jet, H>,
       [](const void* p, int k) {
@@ -348,9 +331,6 @@ class HabitsView {
       &DensityOf<double, H>,
       [](const void* p, int k, const Eigen::MatrixXd& z, const Eigen::MatrixXd& u, const Eigen::MatrixXd& a) {
         const H& g = *static_cast<const H*>(p);
-        if constexpr (kHpnHabits<H>) {
-          if (g.is_flow()) return FlowHabitLogLikelihood(g, k, z, u, a);
-        }
         if constexpr (requires { g.LogLikelihood(k, z, u, a); }) {
           return Eigen::VectorXd(g.LogLikelihood(k, z, u, a));
         } else {

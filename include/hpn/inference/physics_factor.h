@@ -12,7 +12,7 @@
 //   * BatchedPhysicsFactor<Scalar>, a column block of candidates with one z' each: the
 //     reverse scorer's kernel, f evaluated once per block (folded, float32 or float64).
 // Both whiten, take Mahalanobis distances and add the constant through the noise model
-// (hpn/models/diagonal_gaussian.h), the one place that arithmetic is written.
+// (hpn/models/networks/diagonal_gaussian.h), the one place that arithmetic is written.
 //
 //   hpn::inference::PhysicsFactor phys(f, next_state);        // f: any Dynamics
 //   double l = hpn::inference::LogLikelihood(phys, state.data(), action.data());

@@ -22,10 +22,10 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/inference/candidate_scorer.h"
-#include "hpn/models/diagonal_gaussian.h"
-#include "hpn/models/nuisance.h"
-#include "hpn/models/observation_model.h"
-#include "hpn/models/pixel_model.h"
+#include "hpn/models/networks/diagonal_gaussian.h"
+#include "hpn/models/pixels/nuisance.h"
+#include "hpn/models/pixels/observation_model.h"
+#include "hpn/models/pixels/pixel_model.h"
 
 namespace hpn::inference {
 

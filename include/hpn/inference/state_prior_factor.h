@@ -16,8 +16,8 @@
 
 #include "hpn/inference/log_density_residual.h"
 #include "hpn/internal/check.h"
-#include "hpn/models/diagonal_gaussian.h"
-#include "hpn/models/state_density.h"
+#include "hpn/models/networks/diagonal_gaussian.h"
+#include "hpn/models/dynamics/state_density.h"
 
 namespace hpn::inference {
 

@@ -26,10 +26,10 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
-#include "hpn/models/dynamics_model.h"
-#include "hpn/models/flow_model.h"
-#include "hpn/models/habit_model.h"
-#include "hpn/models/state_density.h"
+#include "hpn/models/dynamics/dynamics_model.h"
+#include "hpn/models/flows/flow_model.h"
+#include "hpn/models/habits/habit_model.h"
+#include "hpn/models/dynamics/state_density.h"
 
 namespace hpn::models {
 
@@ -62,7 +62,7 @@ RegressionNetwork LoadInterfaceModel(const std::filesystem::path& path);
 void SaveStateDensity(const StateDensity& density, const nlohmann::json& training, const std::filesystem::path& path);
 StateDensity LoadStateDensity(const std::filesystem::path& path);
 
-// Flow models: see hpn/models/flow_model.h.
+// Flow models: see hpn/models/flows/flow_model.h.
 void SaveFlowModel(const FlowModel& flow, const nlohmann::json& training, const std::filesystem::path& path);
 FlowModel LoadFlowModel(const std::filesystem::path& path);
 

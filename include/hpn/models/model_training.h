@@ -19,11 +19,11 @@
 #include <optional>
 
 #include "hpn/dataset.h"
-#include "hpn/models/dynamics_model.h"
-#include "hpn/models/flow_matching.h"
-#include "hpn/models/habit_model.h"
-#include "hpn/models/regression_objective.h"
-#include "hpn/models/trainer.h"
+#include "hpn/models/dynamics/dynamics_model.h"
+#include "hpn/models/flows/flow_matching.h"
+#include "hpn/models/habits/habit_model.h"
+#include "hpn/models/networks/regression_objective.h"
+#include "hpn/models/networks/trainer.h"
 #include "hpn/progress.h"
 
 namespace hpn::models {

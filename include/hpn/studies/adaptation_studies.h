@@ -19,8 +19,8 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
-#include "hpn/models/adaptation.h"
-#include "hpn/models/dynamics_model.h"
+#include "hpn/models/dynamics/adaptation.h"
+#include "hpn/models/dynamics/dynamics_model.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
 

@@ -17,7 +17,7 @@
 #include "hpn/dataset.h"
 #include "hpn/inference/flow_adaptation.h"
 #include "hpn/inference/flow_toy_experiment.h"
-#include "hpn/models/physics_flow.h"
+#include "hpn/models/flows/physics_flow.h"
 #include "hpn/studies/study_context.h"
 
 namespace hpn::studies {

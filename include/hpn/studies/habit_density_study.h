@@ -30,7 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/inference/reverse_scorer.h"
-#include "hpn/models/habit_model.h"
+#include "hpn/models/habits/habit_model.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
 

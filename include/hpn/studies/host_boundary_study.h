@@ -25,8 +25,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hpn/models/dynamics_model.h"
-#include "hpn/models/stack_world.h"
+#include "hpn/models/dynamics/dynamics_model.h"
+#include "hpn/models/stack/stack_world.h"
 #include "hpn/studies/stack_studies.h"
 
 namespace hpn::studies {

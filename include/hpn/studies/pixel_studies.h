@@ -69,9 +69,9 @@
 
 #include "hpn/inference/reverse_scorer.h"
 #include "hpn/models/model_training.h"
-#include "hpn/models/pixel_baselines.h"
-#include "hpn/models/pixel_model.h"
-#include "hpn/models/rendered_observations.h"
+#include "hpn/models/pixels/pixel_baselines.h"
+#include "hpn/models/pixels/pixel_model.h"
+#include "hpn/models/pixels/rendered_observations.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/worlds/world.h"
 

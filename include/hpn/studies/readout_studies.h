@@ -22,7 +22,7 @@
 #include "hpn/inference/predictive_spread.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/multistep.h"
-#include "hpn/models/louo.h"
+#include "hpn/models/dynamics/louo.h"
 #include "hpn/studies/study_context.h"
 
 namespace hpn::studies {

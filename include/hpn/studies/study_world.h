@@ -23,8 +23,8 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
-#include "hpn/models/dynamics_model.h"
-#include "hpn/models/habit_model.h"
+#include "hpn/models/dynamics/dynamics_model.h"
+#include "hpn/models/habits/habit_model.h"
 #include "hpn/models/model_training.h"
 #include "hpn/split.h"
 #include "hpn/studies/study_context.h"

@@ -1,4 +1,4 @@
-// hpn/worlds/arm7.h: the arm7 world (hpn/models/arm7_world.h) as a World: hpn's
+// hpn/worlds/arm7.h: the arm7 world (hpn/models/arm7/arm7_world.h) as a World: hpn's
 // embedded default, a 7-DoF joint-space arm whose joints the action drives.
 //
 // Options (MakeWorld("arm7", ...)): the sizes, waypoints_per_task, command_level, the
@@ -8,7 +8,7 @@
 #ifndef HPN_WORLDS_ARM7_H_
 #define HPN_WORLDS_ARM7_H_
 
-#include "hpn/models/arm7_world.h"
+#include "hpn/models/arm7/arm7_world.h"
 #include "hpn/worlds/world.h"
 
 namespace hpn::worlds {

@@ -1,4 +1,4 @@
-// hpn/worlds/stack.h: the stack world (hpn/models/stack_world.h) as a World: a
+// hpn/worlds/stack.h: the stack world (hpn/models/stack/stack_world.h) as a World: a
 // Franka-like arm stacks cube A on cube B in MuJoCo. The action drives the arm's joints
 // and gripper; the cubes move only through contact. It has a camera scene (its MJCF)
 // and a closed loop (the phase machine commands, a controller acts, success is the
@@ -12,7 +12,7 @@
 
 #include <optional>
 
-#include "hpn/models/stack_world.h"
+#include "hpn/models/stack/stack_world.h"
 #include "hpn/worlds/world.h"
 
 namespace hpn::worlds {

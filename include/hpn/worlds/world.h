@@ -28,7 +28,7 @@
 
 #include "hpn/dataset.h"
 #include "hpn/internal/enum_names.h"
-#include "hpn/models/observation_model.h"
+#include "hpn/models/pixels/observation_model.h"
 
 namespace hpn::worlds {
 

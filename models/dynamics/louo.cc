@@ -1,0 +1,82 @@
+#include "hpn/models/dynamics/louo.h"
+
+#include <string>
+
+#include "hpn/internal/check.h"
+#include "hpn/rng.h"
+#include "hpn/split.h"
+
+namespace hpn::models {
+
+DynamicsTraining LouoOptions::DefaultTraining() {
+  DynamicsTraining t;
+  t.train.epochs = 20;
+  return t;
+}
+
+nlohmann::json LouoOptions::ToJson() const {
+  return {{"kind", ToString(spec.kind)}, {"hidden", spec.hidden}, {"training", training.ToJson()},
+          {"operators", operators}, {"seed", seed}};
+}
+
+nlohmann::json LouoResult::ToJson() const {
+  double others = 0.0, single = 0.0, self = 0.0, mse_others = 0.0, mse_single = 0.0;
+  nlohmann::json per = nlohmann::json::array();
+  for (const LouoOperator& o : operators) {
+    others += o.mse_pooled_others / o.mse_self;
+    single += o.mse_single_other / o.mse_self;
+    self += o.mse_self;
+    mse_others += o.mse_pooled_others;
+    mse_single += o.mse_single_other;
+    per.push_back({{"operator", o.operator_id}, {"single_other", o.single_other}, {"mse_self", o.mse_self},
+                   {"mse_pooled_others", o.mse_pooled_others}, {"mse_single_other", o.mse_single_other},
+                   {"ratio_pooled_others", o.mse_pooled_others / o.mse_self},
+                   {"ratio_single_other", o.mse_single_other / o.mse_self}});
+  }
+  const double n = static_cast<double>(operators.size());
+  return {{"ratios", {{"pooled_others", others / n}, {"single_other", single / n}}},
+          {"mse", {{"self", self / n}, {"pooled_others", mse_others / n}, {"single_other", mse_single / n}}},
+          {"operators", per}};
+}
+
+LouoResult LeaveOneUserOut(const Dataset& data, const LouoOptions& options) {
+  constexpr const char* kFunction = "LeaveOneUserOut";
+  const int k_total = data.metadata.num_operators();
+  if (k_total < 2) hpn::internal::ThrowInvalidArgument(kFunction, "needs at least two operators.");
+  std::vector<int> operators = options.operators;
+  if (operators.empty()) {
+    for (int k = 0; k < k_total; ++k) operators.push_back(k);
+  }
+  const auto of = [&](int k) { return Filter(data, [k](const Episode& e) { return e.operator_id == k; }); };
+  LouoResult result;
+  int done = 0;
+  const int total = 3 * static_cast<int>(operators.size());
+  for (int k : operators) {
+    if (k < 0 || k >= k_total) {
+      hpn::internal::ThrowInvalidArgument(kFunction, "operator " + std::to_string(k) + " is not in the dataset.");
+    }
+    const Dataset mine = of(k);
+    if (mine.episodes.size() < 2) {
+      hpn::internal::ThrowInvalidArgument(kFunction, "operator " + std::to_string(k) + " has fewer than 2 episodes.");
+    }
+    const DatasetSplit halves = Split(mine, SplitAxis::kEpisode, 0.5, DeriveSeed(options.seed, k));
+    const TransitionTable test = halves.test.Flatten();
+    LouoOperator r;
+    r.operator_id = k;
+    r.single_other = (k + 1) % k_total;
+    DynamicsTraining training = options.training;
+    training.train.seed = DeriveSeed(options.seed, 100 + k);
+    const auto mse = [&](const Dataset& train) {
+      const DynamicsModel f = FitDynamicsModel(train, options.spec, training).model;
+      if (options.progress) options.progress(++done, total);
+      return f.MeanSquaredError(test.states, test.actions, test.next_states);
+    };
+    r.mse_self = mse(halves.train);
+    r.mse_pooled_others = mse(Filter(data, [k](const Episode& e) { return e.operator_id != k; }));
+    r.mse_single_other = mse(of(r.single_other));
+    result.operators.push_back(r);
+  }
+  return result;
+}
+
+}  // namespace hpn::models
