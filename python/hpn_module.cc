@@ -1,5 +1,6 @@
 // The Python module `hpn` (its compiled part, hpn._hpn): datasets, models and scoring
-// as numpy arrays, and the hpn tool's commands in process. Each binding file binds one part (bindings/).
+// as numpy arrays, over hpn's libraries and studies (hpn.run runs the hpn executable). Each
+// binding file binds one part (bindings/).
 //
 // Errors: hpn::DatasetError becomes hpn.DatasetError (a ValueError) with the message
 // the CLI prints after its "hpn <command>: error:" prefix; hpn's argument errors
@@ -37,7 +38,6 @@ PYBIND11_MODULE(_hpn, m) {
   hpn::python::BindDatasets(m);
   hpn::python::BindModels(m);
   hpn::python::BindScoring(m);
-  hpn::python::BindCommands(m);
   m.def("set_threads", &SetThreads, pybind11::arg("threads") = pybind11::none(),
         "Caps the threads hpn uses (None: HPN_NUM_THREADS, else all cores); results do not depend on it.");
   m.def("threads", &hpn::CurrentThreadCount, "The threads hpn may use now.");

@@ -16,6 +16,7 @@ add_library(hpn_studies
   reverse_scoring_study.cc
   scoring_corpus.cc
   scoring_intervals.cc
+  scoring_option_table.cc
   seeded_runs.cc
   stack_studies.cc
   study_world.cc

@@ -183,7 +183,7 @@ nlohmann::json PosteriorMetrics(const GivenScores& given, const PosteriorMetrics
     report["operator_id_chance"] = identifications.back().chance;
     report["operator_identification"] = identifications.back().ToJson();
   }
-  report["intervals"] = ScoringIntervals({result}, identifications, true, options.intervals);
+  report["intervals"] = ScoringIntervals({result}, identifications, true, options.intervals).ToJson();
   nlohmann::json config = options.ToJson();
   config["num_trials"] = static_cast<int64_t>(given.trials.size());
   config["state_dim"] = has_distances ? nlohmann::json(given.state_dim) : nlohmann::json(nullptr);

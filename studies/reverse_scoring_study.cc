@@ -43,34 +43,59 @@ nlohmann::json AmbiguityRadius(const std::vector<inference::ReverseScoringResult
 
 // The calibration guard: a warning when the scored set's true transitions fall inside F
 // less often than `threshold` (the lowest run's, where each run scored its own world).
-void AddCalibrationWarning(nlohmann::json& report, const std::vector<inference::ReverseScoringResult>& runs,
-                           double threshold) {
+std::vector<std::string> CalibrationWarnings(const std::vector<inference::ReverseScoringResult>& runs,
+                                             double threshold) {
   double lowest = 1.0;
   for (const inference::ReverseScoringResult& r : runs) {
     if (std::isfinite(r.physics_calibration)) lowest = std::min(lowest, r.physics_calibration);
   }
-  if (lowest >= threshold) return;
+  if (lowest >= threshold) return {};
   std::ostringstream text;
   text << std::setprecision(3) << "physics_calibration is " << lowest << ", below " << threshold
        << ": only that share of the scored set's true transitions lies inside f's feasible set, so f's noise model "
           "does not fit this data (another world, task or state range?) and the physics factor misleads every "
           "figure; train f on data that covers these states, or refit its noise on them";
-  report["warnings"].push_back(text.str());
+  return {text.str()};
 }
 
-// What every reverse-scoring report adds after the seeds' aggregation: the intervals,
-// operator identification's counts over the distinct identifications, the radius, the
-// calibration guard.
-void AddScoringSummary(nlohmann::json& report, nlohmann::json& config,
-                       const std::vector<inference::ReverseScoringResult>& runs,
-                       const std::vector<inference::OperatorIdentification>& identifications, SeedScope scope,
-                       const IntervalOptions& intervals, double calibration_threshold) {
-  AddCalibrationWarning(report, runs, calibration_threshold);
-  report["intervals"] = ScoringIntervals(runs, identifications, scope == SeedScope::kCandidates, intervals);
+// What every reverse-scoring report adds after the seeds' aggregation: the calibration
+// guard, the intervals, operator identification's counts over the distinct
+// identifications, the radius; the warnings and intervals are returned typed.
+struct ScoringSummary {
+  ScoringIntervalSet intervals;
+  std::vector<std::string> warnings;
+};
+ScoringSummary AddScoringSummary(nlohmann::json& report, nlohmann::json& config,
+                                 const std::vector<inference::ReverseScoringResult>& runs,
+                                 const std::vector<inference::OperatorIdentification>& identifications,
+                                 SeedScope scope, const IntervalOptions& intervals, double calibration_threshold) {
+  ScoringSummary out{ScoringIntervals(runs, identifications, scope == SeedScope::kCandidates, intervals),
+                     CalibrationWarnings(runs, calibration_threshold)};
+  for (const std::string& w : out.warnings) report["warnings"].push_back(w);
+  report["intervals"] = out.intervals.ToJson();
   // The identifications' counts pooled (one when every run scored the same episodes).
   report["operator_identification"] = inference::PoolIdentifications(identifications).ToJson();
   config["ambiguity_radius"] = AmbiguityRadius(runs);
   config["intervals"] = intervals.ToJson();
+  return out;
+}
+
+// The typed runs of results scored with `options` over `seeds`.
+ScoringRuns TypedRuns(const std::vector<inference::ReverseScoringResult>& results,
+                      const std::vector<inference::OperatorIdentification>& identifications,
+                      const std::vector<uint64_t>& seeds, const inference::ReverseScoringOptions& options,
+                      SeedScope scope, ScoringSummary summary) {
+  ScoringRuns out;
+  out.seeds = seeds;
+  for (size_t i = 0; i < results.size(); ++i) {
+    out.runs.push_back({results[i], identifications[identifications.size() == 1 ? 0 : i]});
+  }
+  out.options = options;
+  out.options.progress = nullptr;
+  out.scope = scope;
+  out.intervals = std::move(summary.intervals);
+  out.warnings = std::move(summary.warnings);
+  return out;
 }
 
 // One world scored once with `scoring` at `seed`: the run and the world's operator
@@ -99,28 +124,29 @@ ScoringRuns ScoreOverSeeds(const ScoringModels& models, const ScoringCorpus& tes
                            const IntervalOptions& intervals, const StudyContext& context) {
   CheckSeeds(seeds);
   intervals.Validate();
-  ScoringRuns out;
-  out.seeds = seeds;
+  std::vector<inference::ReverseScoringResult> results;
   const int64_t trials = std::min<int64_t>(options.num_trials, test.table.size());
   const int64_t total = trials * static_cast<int64_t>(seeds.size());
   const inference::OperatorIdentification& identification = test.identification;
-  out.report = RepeatOverSeeds(seeds, SeedScope::kCandidates, [&](uint64_t seed) {
-    const int64_t done_before = static_cast<int64_t>(out.runs.size()) * trials;
+  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kCandidates, [&](uint64_t seed) {
+    const int64_t done_before = static_cast<int64_t>(results.size()) * trials;
     options.seed = seed;
     options.progress = [&context, done_before, total](int64_t done, int64_t) {
       context.Progress("score", done_before + done, total);
     };
-    out.runs.push_back(
+    results.push_back(
         inference::ScoreReverse(models.dynamics, models.habits, models.pooled, test.table, test.metadata, options));
-    return ScoringRecord(out.runs.back(), identification);
+    return ScoringRecord(results.back(), identification);
   });
   options.progress = nullptr;
   nlohmann::json config = options.ToJson();
   config.erase("seed");
-  AddScoringSummary(out.report, config, out.runs, {identification}, SeedScope::kCandidates, intervals,
-                    options.calibration_threshold);
-  out.report["pool_bytes"] = test.table.Bytes();  // the candidate generators' pools: the test set's transitions
-  StampReport(out.report, "score", context.command, config);
+  ScoringSummary summary = AddScoringSummary(report, config, results, {identification}, SeedScope::kCandidates,
+                                             intervals, options.calibration_threshold);
+  report["pool_bytes"] = test.table.Bytes();  // the candidate generators' pools: the test set's transitions
+  StampReport(report, "score", context.command, config);
+  ScoringRuns out = TypedRuns(results, {identification}, seeds, options, SeedScope::kCandidates, std::move(summary));
+  out.report = std::move(report);
   return out;
 }
 
@@ -130,7 +156,7 @@ void WriteTrialsCsv(const ScoringRuns& scoring, const std::string& path) {
            "mass_wrong_habit,mass_pooled_habit,top1_physics_only,top1_correct_habit,"
            "top1_wrong_habit,wins,gt_feasible,solver_failures\n";
     for (size_t i = 0; i < scoring.runs.size(); ++i) {
-      for (const inference::TrialRecord& r : scoring.runs[i].trials) {
+      for (const inference::TrialRecord& r : scoring.runs[i].result.trials) {
         out << scoring.seeds[i] << ',' << r.trial << ',' << r.transition << ',' << r.operator_id << ',' << r.task_id
             << ',' << r.true_index << ',' << r.mass_physics_only << ',' << r.mass_correct_habit << ','
             << Blank(r.mass_wrong_habit) << ',' << Blank(r.mass_pooled_habit) << ',' << r.top1_physics_only << ','
@@ -161,17 +187,18 @@ ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& opt
   const StudyModels all{true, true, true};
   ReverseScoringStudy out;
   // The physics-facing readout of the world's f: the shuffle ratio on the test episodes.
-  auto shuffle_record = [](const StudyWorld& w, uint64_t seed) {
+  auto shuffle_record = [&out](const StudyWorld& w, uint64_t seed) {
     const inference::InterventionRatio r = inference::ShuffleRatio(*w.f, w.split.test.Flatten(), seed);
+    out.shuffle.push_back(r);
     return nlohmann::json{{"ratios", {{"shuffle", r.ratio}}}, {"mse", {{"true", r.mse_true}, {"shuffle", r.mse_intervened}}}};
   };
   if (options.scope == SeedScope::kCandidates) {
     out.world = MakeStudyWorld(options.world, options.world_seed, all, context);
-    const ScoringRuns scoring = ScoreOverSeeds({*out.world.f, *out.world.habits, *out.world.pooled}, out.world.split.test,
-                                               options.scoring, options.seeds, options.intervals, context);
-    out.report = scoring.report;
+    out.scoring = ScoreOverSeeds({*out.world.f, *out.world.habits, *out.world.pooled}, out.world.split.test,
+                                 options.scoring, options.seeds, options.intervals, context);
+    out.report = out.scoring.report;
     out.report.update(shuffle_record(out.world, options.world_seed));
-    config["ambiguity_radius"] = scoring.report["config"]["ambiguity_radius"];
+    config["ambiguity_radius"] = out.scoring.report["config"]["ambiguity_radius"];
   } else {
     std::vector<inference::ReverseScoringResult> runs;
     std::vector<inference::OperatorIdentification> identifications;
@@ -184,12 +211,14 @@ ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& opt
       if (runs.size() == 1) out.world = std::move(w);
       return record;
     });
-    AddScoringSummary(out.report, config, runs, identifications, SeedScope::kPipeline, options.intervals,
-                      options.scoring.calibration_threshold);
+    out.scoring = TypedRuns(runs, identifications, options.seeds, options.scoring, SeedScope::kPipeline,
+                            AddScoringSummary(out.report, config, runs, identifications, SeedScope::kPipeline,
+                                              options.intervals, options.scoring.calibration_threshold));
   }
   out.report["world"] = nlohmann::json::parse(out.world.data.metadata.world_config_json);
   out.report["dataset"] = SummarizeDataset(out.world.data);
   StampReport(out.report, "reverse_scoring", context.command, config);
+  out.scoring.report = out.report;
   return out;
 }
 

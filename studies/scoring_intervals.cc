@@ -31,9 +31,9 @@ nlohmann::json AsJson(const Interval& i) { return nlohmann::json::array({i.low, 
 
 }  // namespace
 
-nlohmann::json ScoringIntervals(const std::vector<inference::ReverseScoringResult>& runs,
-                                const std::vector<inference::OperatorIdentification>& identifications,
-                                bool runs_share_episodes, const IntervalOptions& options) {
+ScoringIntervalSet ScoringIntervals(const std::vector<inference::ReverseScoringResult>& runs,
+                                    const std::vector<inference::OperatorIdentification>& identifications,
+                                    bool runs_share_episodes, const IntervalOptions& options) {
   options.Validate();
   if (runs.empty()) hpn::internal::ThrowInvalidArgument("ScoringIntervals", "runs", "is empty.");
   const int k = runs.front().num_operators;
@@ -81,30 +81,35 @@ nlohmann::json ScoringIntervals(const std::vector<inference::ReverseScoringResul
     specific.push_back(sum.habit_specific_lift / sum.trials);
     win.push_back(sum.win_rate / sum.trials);
   }
-  nlohmann::json out = {{"level", options.level},
-                        {"method", runs_share_episodes
-                                       ? "percentile bootstrap over test episodes; Clopper-Pearson for operator_id_top1"
-                                       : "percentile bootstrap over runs, then test episodes within each; "
-                                         "Clopper-Pearson for operator_id_top1"},
-                        {"num_episodes_resampled", num_clusters},
-                        {"mass_lift", AsJson(PercentileInterval(lift, options.level))},
-                        {"habit_specific_lift", nullptr},
-                        {"win_rate", nullptr},
-                        {"win_rate_above_half", nullptr},
-                        {"operator_id_top1", nullptr}};
-  if (has_pooled) out["habit_specific_lift"] = AsJson(PercentileInterval(specific, options.level));
-  if (k > 1) {
-    const Interval w = PercentileInterval(win, options.level);
-    out["win_rate"] = AsJson(w);
-    out["win_rate_above_half"] = w.low > 0.5;
-  }
+  ScoringIntervalSet out;
+  out.level = options.level;
+  out.runs_share_episodes = runs_share_episodes;
+  out.num_episodes_resampled = num_clusters;
+  out.mass_lift = PercentileInterval(lift, options.level);
+  if (has_pooled) out.habit_specific_lift = PercentileInterval(specific, options.level);
+  if (k > 1) out.win_rate = PercentileInterval(win, options.level);
   if (!identifications.empty()) {
     const inference::OperatorIdentification pooled = inference::PoolIdentifications(identifications);
     if (pooled.num_episodes > 0) {
-      out["operator_id_top1"] = AsJson(ClopperPearsonInterval(pooled.num_correct, pooled.num_episodes, options.level));
+      out.operator_id_top1 = ClopperPearsonInterval(pooled.num_correct, pooled.num_episodes, options.level);
     }
   }
   return out;
+}
+
+nlohmann::json ScoringIntervalSet::ToJson() const {
+  const auto json_of = [](const std::optional<Interval>& i) { return i ? AsJson(*i) : nlohmann::json(nullptr); };
+  const std::optional<bool> above = win_rate_above_half();
+  return {{"level", level},
+          {"method", runs_share_episodes ? "percentile bootstrap over test episodes; Clopper-Pearson for operator_id_top1"
+                                         : "percentile bootstrap over runs, then test episodes within each; "
+                                           "Clopper-Pearson for operator_id_top1"},
+          {"num_episodes_resampled", num_episodes_resampled},
+          {"mass_lift", AsJson(mass_lift)},
+          {"habit_specific_lift", json_of(habit_specific_lift)},
+          {"win_rate", json_of(win_rate)},
+          {"win_rate_above_half", above ? nlohmann::json(*above) : nlohmann::json(nullptr)},
+          {"operator_id_top1", json_of(operator_id_top1)}};
 }
 
 }  // namespace hpn::studies

@@ -76,13 +76,14 @@ TEST(ScoringIntervals, CandidateSeedsShareTheirEpisodes) {
   // the candidates adds no independent episodes.
   const auto run = SyntheticRun(10, 5, [](int e) { return 0.01 * e; });
   const std::vector<inference::ReverseScoringResult> runs = {run, run, run};
-  const nlohmann::json shared = ScoringIntervals(runs, {}, true, {});
-  EXPECT_EQ(shared["num_episodes_resampled"], 10);
-  const nlohmann::json one = ScoringIntervals({run}, {}, true, {});
-  EXPECT_EQ(shared["mass_lift"], one["mass_lift"]);  // same clusters, same resampling seed
-  const nlohmann::json independent = ScoringIntervals(runs, {}, false, {});
-  EXPECT_EQ(independent["num_episodes_resampled"], 30);
-  EXPECT_NE(std::string(independent["method"]).find("runs, then test episodes"), std::string::npos);
+  const ScoringIntervalSet shared = ScoringIntervals(runs, {}, true, {});
+  EXPECT_EQ(shared.num_episodes_resampled, 10);
+  const ScoringIntervalSet one = ScoringIntervals({run}, {}, true, {});
+  EXPECT_EQ(shared.mass_lift.low, one.mass_lift.low);  // same clusters, same resampling seed
+  EXPECT_EQ(shared.mass_lift.high, one.mass_lift.high);
+  const ScoringIntervalSet independent = ScoringIntervals(runs, {}, false, {});
+  EXPECT_EQ(independent.num_episodes_resampled, 30);
+  EXPECT_NE(std::string(independent.ToJson()["method"]).find("runs, then test episodes"), std::string::npos);
 }
 
 TEST(ScoringIntervals, IndependentRunsCarryTheSpreadBetweenThem) {
@@ -90,12 +91,21 @@ TEST(ScoringIntervals, IndependentRunsCarryTheSpreadBetweenThem) {
   // first widens the interval to cover both; pooling their episodes would not.
   const auto low = SyntheticRun(20, 3, [](int e) { return 0.10 + 0.001 * (e % 3); });
   const auto high = SyntheticRun(20, 3, [](int e) { return 0.30 + 0.001 * (e % 3); });
-  const nlohmann::json two_level = ScoringIntervals({low, high}, {}, false, {});
-  EXPECT_LT(two_level["mass_lift"][0].get<double>(), 0.105);
-  EXPECT_GT(two_level["mass_lift"][1].get<double>(), 0.295);
-  const nlohmann::json pooled = ScoringIntervals({low, high}, {}, true, {});
-  EXPECT_GT(pooled["mass_lift"][0].get<double>(), 0.15);
-  EXPECT_LT(pooled["mass_lift"][1].get<double>(), 0.25);
+  const ScoringIntervalSet two_level = ScoringIntervals({low, high}, {}, false, {});
+  EXPECT_LT(two_level.mass_lift.low, 0.105);
+  EXPECT_GT(two_level.mass_lift.high, 0.295);
+  const ScoringIntervalSet pooled = ScoringIntervals({low, high}, {}, true, {});
+  EXPECT_GT(pooled.mass_lift.low, 0.15);
+  EXPECT_LT(pooled.mass_lift.high, 0.25);
+  // The report's keys, and null where a figure has none (no identification here).
+  const nlohmann::json j = pooled.ToJson();
+  EXPECT_EQ(j["mass_lift"][0].get<double>(), pooled.mass_lift.low);
+  ASSERT_TRUE(pooled.habit_specific_lift.has_value());
+  EXPECT_EQ(j["habit_specific_lift"][1].get<double>(), pooled.habit_specific_lift->high);
+  ASSERT_TRUE(pooled.win_rate.has_value());  // every trial beats the one wrong operator
+  EXPECT_EQ(j["win_rate_above_half"], true);
+  EXPECT_FALSE(pooled.operator_id_top1.has_value());
+  EXPECT_TRUE(j["operator_id_top1"].is_null());
 }
 
 TEST(RunReverseScoringStudy, PipelineSeedsRedrawTheWorld) {
@@ -107,8 +117,21 @@ TEST(RunReverseScoringStudy, PipelineSeedsRedrawTheWorld) {
   options.seeds = {3, 4};
   options.scoring.num_trials = 40;
   options.scoring.candidates.num_candidates = 8;
-  const nlohmann::json r = RunReverseScoringStudy(options).report;
+  const ReverseScoringStudy study = RunReverseScoringStudy(options);
+  const nlohmann::json& r = study.report;
   EXPECT_EQ(r["std_over"], "pipeline");
+  // The typed runs are what the report serialises: the same means, stds, per-seed
+  // figures and intervals.
+  const ScoringRuns& typed = study.scoring;
+  ASSERT_EQ(typed.runs.size(), 2u);
+  EXPECT_EQ(typed.seeds, options.seeds);
+  EXPECT_EQ(typed.scope, SeedScope::kPipeline);
+  EXPECT_DOUBLE_EQ(typed.Mean(&ScoringRun::mass_lift), r["mass_lift"].get<double>());
+  EXPECT_DOUBLE_EQ(typed.Std(&ScoringRun::win_rate), r["std"]["win_rate"].get<double>());
+  EXPECT_EQ(typed.PerSeed(&ScoringRun::operator_id_top1)[1], r["per_seed"][1]["operator_id_top1"].get<double>());
+  EXPECT_EQ(typed.intervals.ToJson(), r["intervals"]);
+  ASSERT_EQ(study.shuffle.size(), 2u);
+  EXPECT_EQ(study.shuffle[1].ratio, r["per_seed"][1]["ratios"]["shuffle"].get<double>());
   ASSERT_EQ(r["per_seed"].size(), 2u);
   EXPECT_EQ(r["per_seed"][0]["seed"], 3);
   // Another world per seed: f's errors differ, not only the candidates.

@@ -1,6 +1,6 @@
 # The hpn command-line tool: argument parsing and one study call per command. The
-# commands are a library (position-independent: the Python module runs them too), the
-# tool its main().
+# commands are a library (hpn, hpn-mpi and tests/plugin_world_test.cc link it), the tool
+# its main(). Nothing below it (the libraries, the Python module, the fuzzers) links it.
 
 add_library(hpn_cli STATIC
   adapt_command.cc
@@ -28,7 +28,6 @@ add_library(hpn_cli STATIC
   train_command.cc
   world_flags.cc
 )
-set_target_properties(hpn_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(hpn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hpn_cli PUBLIC hpn hpn_models hpn_inference hpn_worlds hpn_studies Boost::program_options
   PRIVATE hpn_compile_options)

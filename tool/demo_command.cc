@@ -30,7 +30,7 @@ int RunDemo(const Args& args) {
   uint64_t seed = 0;
   int epochs = 40;
   studies::ReverseScoringStudyOptions study;
-  std::string generators = kDefaultGenerators;
+  std::string generators = studies::kDefaultGenerators;
   Flags flags("demo", "[--world W] [--seed S] [--out-dir DIR] [--quick] [world and scoring options]");
   WorldFlags world_flags;
   world_flags.Add(flags);
@@ -40,7 +40,8 @@ int RunDemo(const Args& args) {
       .Switch("quick", "the world's small size (arm7: 4 operators, 2 tasks; f 64-64, 200 trials): seconds, for a first "
                        "look")
       .Switch("quiet,q", "print only the summary table");
-  AddScoringFlags(flags, &study.scoring, &generators, &study.intervals);
+  const studies::ScoringTargets scoring_targets{&study.scoring, &study.intervals, &generators};
+  AddScoringFlags(flags, scoring_targets);
   std::string precision(models::ToString(study.world.f_training.train.precision));
   flags.Add("precision", &precision, "arithmetic of f's and g's fits: float32 or float64 (slower; for checks)");
   if (!flags.Parse(args)) return 0;
@@ -62,7 +63,7 @@ int RunDemo(const Args& args) {
   study.world.f_training.train.precision = study.world.habit_training.train.precision = PrecisionFlag(flags, precision);
   study.world_seed = seed;
   flags.Check([&] { study.world.Validate(); });
-  ApplyScoringFlags(flags, &study.scoring, generators, &study.intervals);
+  ApplyScoringFlags(flags, scoring_targets);
   std::filesystem::create_directories(dir);
   if (!quiet) {
     std::printf("generating %s (seed %llu%s), training f (residual MLP %s) and the habit models (64-64), "
@@ -88,11 +89,12 @@ int RunDemo(const Args& args) {
   std::printf("\nhpn demo: %s (seed %llu), %lld transitions, %d operators; test %lld transitions\n",
               world.c_str(), static_cast<unsigned long long>(seed), static_cast<long long>(w.data.num_transitions()),
               w.data.metadata.num_operators(), static_cast<long long>(w.split.test.num_transitions()));
-  std::printf("shuffle ratio of f: %.1f x (MSE %.3g vs %.3g)\n", r["ratios"]["shuffle"].get<double>(),
-              r["mse"]["shuffle"].get<double>(), r["mse"]["true"].get<double>());
+  const inference::InterventionRatio& shuffle = result.shuffle.front();
+  std::printf("shuffle ratio of f: %.1f x (MSE %.3g vs %.3g)\n", shuffle.ratio, shuffle.mse_intervened,
+              shuffle.mse_true);
   // The demo keeps one world and redraws trials and candidates per seed (std_over
   // "candidates"); the reverse_scoring notebook repeats the whole pipeline.
-  PrintScoringSummary(stdout, r);
+  PrintScoringSummary(stdout, result.scoring);
   PrintReportWarnings(r);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("\nwrote %s (and %s, train.h5, test.h5, dynamics.json, habits.json, pooled_habits.json) in %.0f s\n",

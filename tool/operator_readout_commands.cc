@@ -53,7 +53,7 @@ int RunLouo(const Args& args) {
 
 int RunCrossTask(const Args& args) {
   std::string data_path, f_hidden = "64,64", habit_hidden = "64,64", tasks_text, out;
-  std::string generators = kDefaultGenerators;
+  std::string generators = studies::kDefaultGenerators;
   studies::CrossTaskOptions options;
   SeedsFlags seeds("0");
   Flags flags("cross-task", "--data D [options] --out R");
@@ -64,7 +64,8 @@ int RunCrossTask(const Args& args) {
       .Add("habit-hidden", &habit_hidden, "hidden widths of each operator's habit network")
       .Add("habit-epochs", &options.habit_training.train.epochs, "training epochs of the habit models");
   seeds.Add(flags, " (halves, models, trials)");
-  AddScoringFlags(flags, &options.scoring, &generators, nullptr);
+  const studies::ScoringTargets scoring_targets{&options.scoring, nullptr, &generators};
+  AddScoringFlags(flags, scoring_targets);
   flags.Required("out", &out, "report to write (JSON; - for standard output)")
       .Switch("quiet,q", "no progress bar or summary");
   if (!flags.Parse(args)) return 0;
@@ -73,7 +74,7 @@ int RunCrossTask(const Args& args) {
   options.habit_spec.hidden = ParseWidths(flags, "habit-hidden", habit_hidden);
   options.tasks = ParseIntList(flags, "tasks", tasks_text, 0);
   const std::vector<uint64_t> seed_list = seeds.Seeds(flags);
-  ApplyScoringFlags(flags, &options.scoring, generators, nullptr);
+  ApplyScoringFlags(flags, scoring_targets);
   flags.Check([&] { options.Validate(); });
   flags.CheckOutput("out", out);
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);

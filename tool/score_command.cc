@@ -18,7 +18,7 @@
 namespace hpn::cli {
 
 int RunScore(const Args& args) {
-  std::string data_path, dynamics_path, habits_path, pooled_path, generators = kDefaultGenerators, out,
+  std::string data_path, dynamics_path, habits_path, pooled_path, generators = studies::kDefaultGenerators, out,
       trials_csv, precision = "float64", physics = "gaussian", flow_path, state_prior_path, max_memory = "256M";
   double flow_rtol = 1e-4;
   SeedsFlags seeds_flags("0");
@@ -29,8 +29,8 @@ int RunScore(const Args& args) {
       .Required("dynamics", &dynamics_path, "dynamics model f (hpn train dynamics)")
       .Required("habits", &habits_path, "per-operator habit models (hpn train habit)")
       .Optional("pooled-habits", &pooled_path, "pooled habit model, for the pooled prior and habit_specific_lift");
-  AddScoringFlags(flags, &scoring, &generators, &intervals);
-  AddBatchFlags(flags, &scoring, &precision);
+  const studies::ScoringTargets scoring_targets{&scoring, &intervals, &generators, &precision};
+  AddScoringFlags(flags, scoring_targets);
   flags
       .Add("physics", &physics, "physics factor: gaussian (f's noise model) or flow (log p(z' | z, a) of --flow)")
       .Optional("flow", &flow_path, "physics flow model (hpn flow train --data ...), for --physics flow")
@@ -46,8 +46,7 @@ int RunScore(const Args& args) {
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   const std::vector<uint64_t> seeds = seeds_flags.Seeds(flags);
-  ApplyBatchFlags(flags, &scoring, precision);
-  ApplyScoringFlags(flags, &scoring, generators, &intervals);
+  ApplyScoringFlags(flags, scoring_targets);
   if (physics != "gaussian" && physics != "flow") {
     flags.Fail("--physics is '" + physics + "', but must be gaussian or flow");
   }
@@ -98,12 +97,12 @@ int RunScore(const Args& args) {
   config["dynamics"] = dynamics_path;
   config["habits"] = habits_path;
   config["pooled_habits"] = pooled_path;
-  RecordScoringModels(config, g, pooled ? &*pooled : nullptr, state_prior ? state_prior_path : "");
+  studies::RecordScoringModels(config, g, pooled ? &*pooled : nullptr, state_prior ? state_prior_path : "");
   config["physics"] = physics;
   if (flow) config["flow"] = flow_path;
   WriteJsonReport(result.report, out);
   if (flags.Given("trials-csv")) studies::WriteTrialsCsv(result, trials_csv);
-  if (!quiet) PrintScoringSummary(Flags::SummaryStream(out), result.report);
+  if (!quiet) PrintScoringSummary(Flags::SummaryStream(out), result);
   PrintReportWarnings(result.report);
   return 0;
 }

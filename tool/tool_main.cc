@@ -1,11 +1,16 @@
 #include "tool_main.h"
 
+#include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <fstream>
 #include <iostream>
+
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "hpn/argument_error.h"
+#include "hpn/error.h"
 #include "hpn/version.h"
 
 namespace hpn::cli {
@@ -27,6 +32,22 @@ std::string OneLine(std::string text) {
   return text;
 }
 
+// For a program that runs the tool (Python's hpn.run): with HPN_ERROR_FILE set, the
+// failure's kind (usage, data or error) and message as JSON there, so it can raise the
+// exception the library would have.
+void RecordError(const char* kind, const std::string& message) {
+  const char* path = std::getenv("HPN_ERROR_FILE");
+  if (path == nullptr || *path == '\0') return;
+  std::ofstream(path) << nlohmann::json{{"kind", kind}, {"message", message}}.dump() << "\n";
+}
+
+// Reports "<prefix>: error: <message>" and records it; returns the exit code.
+int Fail(const ToolIdentity& id, const std::string& prefix, const char* kind, const std::string& message, int code) {
+  id.report_error(prefix + id.where + ": error: " + message + "\n");
+  RecordError(kind, message);
+  return code;
+}
+
 }  // namespace
 
 int ToolMain(int argc, char** argv, const ToolIdentity& id) {
@@ -39,22 +60,19 @@ int ToolMain(int argc, char** argv, const ToolIdentity& id) {
     return 0;
   }
   if (!Commands().count(argv[1])) {
-    id.report_error(id.name + id.where + ": error: unknown command '" + argv[1] + "' (see '" + id.name +
-                    " --help')\n");
-    return 2;
+    return Fail(id, id.name, "usage", "unknown command '" + std::string(argv[1]) + "' (see '" + id.name + " --help')", 2);
   }
   try {
     return RunCommand(argv[1], Args(argv + 2, argv + argc));
   } catch (const UsageError& e) {
-    id.report_error(id.name + " " + e.command + id.where + ": error: " + OneLine(e.message) + " (see '" + id.name +
-                    " " + e.command + " --help')\n");
-    return 2;
+    return Fail(id, id.name + " " + e.command, "usage",
+                OneLine(e.message) + " (see '" + id.name + " " + e.command + " --help')", 2);
+  } catch (const DatasetError& e) {
+    return Fail(id, id.name + " " + CurrentCommand(), "data", OneLine(e.what()), 1);
   } catch (const std::exception& e) {
     // A library's argument check speaks of its own function; a user reads the message.
     const auto* argument = dynamic_cast<const ArgumentError*>(&e);
-    id.report_error(id.name + " " + CurrentCommand() + id.where + ": error: " +
-                    OneLine(argument ? argument->message() : e.what()) + "\n");
-    return 1;
+    return Fail(id, id.name + " " + CurrentCommand(), "error", OneLine(argument ? argument->message() : e.what()), 1);
   }
 }
 

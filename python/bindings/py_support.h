@@ -98,7 +98,6 @@ struct PyHabits {
 void BindDatasets(py::module_& m);
 void BindModels(py::module_& m);
 void BindScoring(py::module_& m);
-void BindCommands(py::module_& m);
 
 }  // namespace hpn::python
 

@@ -4,9 +4,12 @@
 // (python/hpn/__init__.py) take paths or objects and label arrays.
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <map>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "hpn/inference/candidates.h"
@@ -15,7 +18,8 @@
 #include "hpn/studies/posterior_metrics.h"
 #include "hpn/studies/progress_bars.h"
 #include "hpn/studies/reverse_scoring_study.h"
-#include "scoring_flags.h"
+#include "hpn/argument_error.h"
+#include "hpn/studies/scoring_option_table.h"
 #include "py_support.h"
 
 namespace hpn::python {
@@ -24,21 +28,102 @@ namespace {
 
 using IntArray = py::array_t<int64_t, py::array::c_style | py::array::forcecast>;
 
-// hpn score's options from its flags (the package turns keyword arguments into them):
-// the CLI's own flag table, defaults and checks.
-inference::ReverseScoringOptions ScoringOptions(const std::vector<std::string>& flags,
-                                                studies::IntervalOptions* intervals) {
+// A scoring row's Python keyword: the flag's name with '_' for '-' ("lambda" is a Python
+// word: "lam").
+std::string Keyword(const studies::ScoringOption& o) {
+  std::string name = o.name;
+  if (name == "lambda") return "lam";
+  for (char& c : name) {
+    if (c == '-') c = '_';
+  }
+  return name;
+}
+
+// One keyword's value into its row's target, refusing a value of the wrong type.
+void SetValue(const studies::ScoringOption& o, const studies::ScoringTargets& to, const py::handle& value,
+              const std::string& function) {
+  const std::string where = function + "() argument '" + Keyword(o) + "'";
+  const bool is_bool = py::isinstance<py::bool_>(value);
+  std::visit(
+      [&](auto target) {
+        auto* field = target(to);
+        using T = std::remove_pointer_t<decltype(field)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+          if (py::isinstance<py::str>(value)) {
+            *field = value.cast<std::string>();
+          } else if (py::isinstance<py::sequence>(value)) {  // generators=["dataset", "shuffled"]
+            std::string joined;
+            for (const py::handle item : value.cast<py::sequence>()) joined += (joined.empty() ? "" : ",") + py::str(item).cast<std::string>();
+            *field = joined;
+          } else {
+            throw py::type_error(where + " must be a str, not " + std::string(py::str(value.get_type().attr("__name__"))));
+          }
+        } else if constexpr (std::is_same_v<T, int>) {
+          if (is_bool || !py::isinstance<py::int_>(value)) {
+            throw py::type_error(where + " must be an int, not " + std::string(py::str(value.get_type().attr("__name__"))));
+          }
+          *field = value.cast<int>();
+        } else {
+          if (is_bool || !(py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value))) {
+            throw py::type_error(where + " must be a number, not " + std::string(py::str(value.get_type().attr("__name__"))));
+          }
+          *field = value.cast<double>();
+        }
+      },
+      o.target);
+}
+
+// hpn score's options from keyword arguments: the library's scoring option table (the
+// tool's flags come from it too), its defaults and checks. An unknown keyword or a value of
+// the wrong type is a TypeError, a value the checks refuse a ValueError naming the keyword.
+inference::ReverseScoringOptions ScoringOptions(const py::dict& given, studies::IntervalOptions* intervals,
+                                                const std::string& function) {
   inference::ReverseScoringOptions options;
   studies::IntervalOptions unused;
-  cli::ParseScoringOptions(flags, &options, intervals ? intervals : &unused);
+  std::string generators = studies::kDefaultGenerators, precision = "float64";
+  const studies::ScoringTargets to{&options, intervals ? intervals : &unused, &generators, &precision};
+  const auto& table = studies::ScoringOptionTable();
+  for (const auto& [key, value] : given) {
+    const std::string name = py::str(key);
+    const auto row = std::find_if(table.begin(), table.end(), [&](const auto& o) { return Keyword(o) == name; });
+    if (row == table.end()) {
+      std::string known;
+      for (const auto& o : table) known += (known.empty() ? "" : ", ") + Keyword(o);
+      throw py::type_error(function + "() got an unexpected keyword argument '" + name + "' (its scoring options: " +
+                           known + ")");
+    }
+    SetValue(*row, to, value, function);
+  }
+  try {
+    studies::ApplyScoringOptions(to);
+  } catch (const ArgumentError& e) {
+    const auto row = std::find_if(table.begin(), table.end(), [&](const auto& o) {
+      return !e.argument().empty() && (e.argument() == o.field || e.argument() == o.name);
+    });
+    throw py::value_error(function + ": " + (row == table.end() ? e.message() : Keyword(*row) + " " + e.detail()));
+  }
   return options;
+}
+
+// The table as Python sees it: keyword, default, help, for hpn.score's signature.
+py::list ScoringKeywords() {
+  inference::ReverseScoringOptions options;
+  studies::IntervalOptions intervals;
+  std::string generators = studies::kDefaultGenerators, precision = "float64";
+  const studies::ScoringTargets to{&options, &intervals, &generators, &precision};
+  py::list rows;
+  for (const studies::ScoringOption& o : studies::ScoringOptionTable()) {
+    py::object value = std::visit([&](auto target) { return py::cast(*target(to)); }, o.target);
+    rows.append(py::make_tuple(Keyword(o), value, o.help));
+  }
+  return rows;
 }
 
 py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabits& habits,
                  const std::optional<PyHabits>& pooled, const std::map<std::string, std::string>& sources,
-                 const std::vector<uint64_t>& seeds, const std::vector<std::string>& given, bool quiet) {
+                 const std::vector<uint64_t>& seeds, const py::dict& given, bool quiet) {
   studies::IntervalOptions intervals;
-  inference::ReverseScoringOptions options = ScoringOptions(given, &intervals);
+  inference::ReverseScoringOptions options = ScoringOptions(given, &intervals, "score");
   const auto prior_path = sources.find("state_prior");
   std::optional<models::StateDensity> state_prior;
   if (prior_path != sources.end() && !prior_path->second.empty()) {
@@ -61,7 +146,7 @@ py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabi
     config[key] = it == sources.end() ? std::string() : it->second;
   }
   config["physics"] = "gaussian";
-  cli::RecordScoringModels(config, habits.model, pooled ? &pooled->model : nullptr,
+  studies::RecordScoringModels(config, habits.model, pooled ? &pooled->model : nullptr,
                            prior_path == sources.end() ? std::string() : prior_path->second);
   return ToPython(report);
 }
@@ -70,8 +155,8 @@ py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabi
 // dim z), actions (T, M, dim a), true_index, generator labels (the truth's "truth"),
 // and each trial's target row, successor, command, operator and episode.
 py::dict DrawCandidates(const PyDataset& data, const PyDynamics& dynamics, const std::optional<PyHabits>& pooled,
-                        uint64_t seed, const std::vector<std::string>& given) {
-  inference::ReverseScoringOptions options = ScoringOptions(given, nullptr);
+                        uint64_t seed, const py::dict& given) {
+  inference::ReverseScoringOptions options = ScoringOptions(given, nullptr, "draw_candidates");
   options.seed = seed;
   const TransitionTable& table = data.table();
   std::optional<inference::HabitsView> pooled_view;
@@ -220,6 +305,7 @@ py::object PosteriorMetrics(const DoubleArray& log_physics, const DoubleArray& l
 void BindScoring(py::module_& m) {
   m.def("_score", &Score, py::arg("data"), py::arg("dynamics"), py::arg("habits"), py::arg("pooled"),
         py::arg("sources"), py::arg("seeds"), py::arg("options"), py::arg("quiet"));
+  m.def("_scoring_keywords", &ScoringKeywords);
   m.def("_draw_candidates", &DrawCandidates, py::arg("data"), py::arg("dynamics"), py::arg("pooled"),
         py::arg("seed"), py::arg("options"));
   m.def("_posterior_metrics", &PosteriorMetrics, py::arg("log_physics"), py::arg("log_habit"), py::arg("true_index"),

@@ -21,7 +21,7 @@ Datasets, models and scoring, numpy-first: arrays are (N, D), one row per sample
     flow = hpn.FlowModel.load("flow.json")                  # hpn flow train's model
     x = flow.sample(count=1000, seed=0); flow.logp(x)
 
-    # Every study of the CLI, in process, its report as a dict:
+    # Every study of the CLI (the hpn executable, hpn.tool()), its report as a dict:
     hpn.run("intervene", data="test.h5", dynamics="f.json")["ratios"]["shuffle"]
 
 hpn.set_threads(1) caps the threads hpn uses (HPN_NUM_THREADS at import does the same);
@@ -32,9 +32,9 @@ release the GIL and show a progress bar on stderr unless quiet=True.
 from ._hpn import (Dataset, DatasetError, DynamicsModel, FlowModel, HabitModel, generate, import_robomimic,
                    read_dataset, set_threads, threads, train_dynamics, train_habit, write_dataset)
 from . import models
-from .commands import run
+from .commands import run, tool
 from .scoring import draw_candidates, posterior_metrics, score
 
 __all__ = ["Dataset", "DatasetError", "DynamicsModel", "FlowModel", "HabitModel", "draw_candidates", "generate", "import_robomimic", "models",
-           "posterior_metrics", "read_dataset", "run", "score", "set_threads", "threads", "train_dynamics", "train_habit",
+           "posterior_metrics", "read_dataset", "run", "score", "set_threads", "threads", "tool", "train_dynamics", "train_habit",
            "write_dataset"]

@@ -1,6 +1,6 @@
-"""The hpn tool's commands from Python, in this process: every study and readout the CLI
-has (interventions, multistep, louo, fingerprint, adaptation, flows, pixels, ...), with
-its options, defaults and checks.
+"""The hpn tool's commands from Python: every study and readout the CLI has
+(interventions, multistep, louo, fingerprint, adaptation, flows, pixels, ...), with its
+options, defaults and checks, run by the hpn executable (``tool()`` says which).
 
     r = hpn.run("intervene", data="test.h5", dynamics="f.json", seeds=[0, 1, 2])
     r["ratios"]["shuffle"]
@@ -16,6 +16,8 @@ summaries print as the CLI's do (quiet=True where the command has --quiet).
 import json
 import os
 import pathlib
+import shutil
+import subprocess
 import tempfile
 
 from . import _hpn
@@ -41,8 +43,28 @@ def _flags(options):
     return args
 
 
+def tool():
+    """The hpn executable run() runs: $HPN_TOOL if set, else the one built or installed
+    with this package, else ``hpn`` on PATH. Raises FileNotFoundError if there is none."""
+    path = os.environ.get("HPN_TOOL")
+    if path:
+        return path
+    try:
+        from . import _location  # written by the build: where its hpn is, or will be installed
+        here = pathlib.Path(__file__).resolve().parent
+        candidate = (here / _location.TOOL).resolve()
+        if candidate.is_file():
+            return str(candidate)
+    except ImportError:
+        pass
+    found = shutil.which("hpn")
+    if found is None:
+        raise FileNotFoundError("hpn.run: no hpn executable (set HPN_TOOL to its path, or put it on PATH)")
+    return found
+
+
 def run(command, *args, **options):
-    """Runs ``hpn COMMAND ...`` in this process and returns its JSON report as a dict
+    """Runs ``hpn COMMAND ...`` (the executable tool()) and returns its JSON report as a dict
     (None for a command that writes a dataset, a model or a CSV: read those with
     read_dataset, DynamicsModel.load, FlowModel.load, numpy, ...). ``command`` may name
     a subcommand ("flow sample"). Progress and summaries print as the CLI's do; pass
@@ -60,9 +82,12 @@ def run(command, *args, **options):
         options["out"] = temporary.name
     out = options.get("out")
     try:
-        code = _hpn._run(name, sub + [os.fspath(a) for a in args] + _flags(options))
-        if code != 0:
-            raise RuntimeError(f"hpn {command} exited with code {code}")
+        with tempfile.TemporaryDirectory() as scratch:
+            error_file = os.path.join(scratch, "error.json")
+            code = subprocess.run([tool(), name] + sub + [os.fspath(a) for a in args] + _flags(options),
+                                  env=dict(os.environ, HPN_ERROR_FILE=error_file)).returncode
+            if code != 0:
+                _raise(command, code, error_file)
         path = pathlib.Path(os.fspath(out)) if out is not None else None
         if not reports or path is None or path.suffix != ".json" or not path.exists():
             return None
@@ -70,3 +95,19 @@ def run(command, *args, **options):
     finally:
         if temporary is not None and os.path.exists(temporary.name):
             os.unlink(temporary.name)
+
+
+def _raise(command, code, error_file):
+    """The exception of a failed run, from the error the tool recorded: ValueError for a
+    bad command line, DatasetError for a bad file, RuntimeError otherwise."""
+    try:
+        with open(error_file) as f:
+            record = json.load(f)
+    except (OSError, ValueError):
+        record = {"kind": "error", "message": f"hpn {command} exited with code {code}"}
+    kind, message = record.get("kind"), record.get("message", "")
+    if kind == "usage":
+        raise ValueError(message)
+    if kind == "data":
+        raise _hpn.DatasetError(message)
+    raise RuntimeError(message)

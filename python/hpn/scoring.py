@@ -5,13 +5,13 @@ Both return a report as a dict with the keys and nesting of ``hpn score``'s JSON
 (docs/method.md): ``r["mass_gt"]["correct_habit"]``, ``r["mass_lift"]``,
 ``r["habit_specific_lift"]``, ``r["win_rate"]``, ``r["win_matrix"]``, ``r["top1"]``, ...
 """
+import inspect
 import os
 import warnings
 
 import numpy as np
 
 from . import _hpn
-from .commands import _flags
 
 
 def _load(value, kind):
@@ -28,14 +28,15 @@ def score(data, dynamics, habits, *, pooled_habits=None, state_prior=None, seeds
 
     data, dynamics, habits and pooled_habits are hpn objects (Dataset, DynamicsModel,
     HabitModel) or paths to their files; state_prior is the path of a state prior file
-    (``hpn train state-prior``), or None for a uniform one. ``options`` are hpn score's scoring flags as
-    keyword arguments, dashes as underscores, parsed by the CLI's own flag table with its
-    defaults: candidates, generators (a comma list or a sequence), trials, lam
-    (``--lambda``), precision, chunk, ambiguity_scale, other_operator_draws, map_lambda,
-    map_prior_sigma, neighbour_tries, feasible_probability, solver_iterations, the
-    solver tolerances, bootstrap, interval_level (``--physics flow``: use
-    ``hpn.run("score", ...)``). Returns the report (kind "score") as a dict; a progress
-    bar on stderr unless quiet.
+    (``hpn train state-prior``), or None for a uniform one. ``options`` are hpn score's scoring
+    options, from the table its flags come from (dashes as underscores; ``lam`` is
+    ``--lambda``), with their defaults and checks: candidates, generators (a comma list or
+    a sequence), trials, lam, precision, chunk, ambiguity_scale, other_operator_draws,
+    map_lambda, map_prior_sigma, neighbour_tries, feasible_probability, solver_iterations,
+    the solver tolerances, bootstrap, interval_level (``--physics flow``: use
+    ``hpn.run("score", ...)``); help(hpn.score) shows each default. An unknown keyword or
+    a value of the wrong type is a TypeError, a value the checks refuse a ValueError.
+    Returns the report (kind "score") as a dict; a progress bar on stderr unless quiet.
     """
     data, data_path = _load(data, "data")
     dynamics, dynamics_path = _load(dynamics, "dynamics")
@@ -45,17 +46,10 @@ def score(data, dynamics, habits, *, pooled_habits=None, state_prior=None, seeds
         pooled_habits, pooled_path = _load(pooled_habits, "habits")
     sources = {"data": data_path, "dynamics": dynamics_path, "habits": habits_path,
                "pooled_habits": pooled_path, "state_prior": "" if state_prior is None else os.fspath(state_prior)}
-    report = _hpn._score(data, dynamics, habits, pooled_habits, sources, list(seeds), _options(options), quiet)
+    report = _hpn._score(data, dynamics, habits, pooled_habits, sources, list(seeds), options, quiet)
     for text in report.get("warnings", []):
         warnings.warn(f"hpn.score: {text}", RuntimeWarning, stacklevel=2)  # the calibration guard
     return report
-
-
-def _options(options):
-    """Keyword arguments as hpn score's flags (``lam`` is ``--lambda``), which the CLI's own
-    flag table parses: an unknown one is the CLI's "unrecognised option" ValueError."""
-    renamed = {("lambda" if key == "lam" else key): value for key, value in options.items()}
-    return _flags(renamed)
 
 
 def draw_candidates(data, dynamics, *, pooled_habits=None, seed=0, **options):
@@ -74,7 +68,7 @@ def draw_candidates(data, dynamics, *, pooled_habits=None, seed=0, **options):
     dynamics, _ = _load(dynamics, "dynamics")
     if pooled_habits is not None:
         pooled_habits, _ = _load(pooled_habits, "habits")
-    drawn = _hpn._draw_candidates(data, dynamics, pooled_habits, seed, _options(options))
+    drawn = _hpn._draw_candidates(data, dynamics, pooled_habits, seed, options)
     target = drawn["target"]
     drawn.update(next_states=data.next_states[target], commands=data.commands[target],
                  operator=data.operator[target], episode=data.episode[target])
@@ -155,3 +149,18 @@ def posterior_metrics(log_physics, log_habit, true_index, operator, *, log_poole
     return _hpn._posterior_metrics(log_physics, log_habit, true_index, operator, log_pooled,
                                    mahalanobis2, codes, names, episode, lam, state_dim,
                                    feasible_probability, bootstrap, interval_level)
+
+
+def _with_scoring_keywords(function):
+    """The function's signature with the scoring table's keywords and defaults in place of
+    **options, so help() and editors show them."""
+    signature = inspect.signature(function)
+    fixed = [p for p in signature.parameters.values() if p.kind != inspect.Parameter.VAR_KEYWORD]
+    scoring = [inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=default)
+               for name, default, _ in _hpn._scoring_keywords()]
+    function.__signature__ = signature.replace(parameters=fixed + scoring)
+    return function
+
+
+score = _with_scoring_keywords(score)
+draw_candidates = _with_scoring_keywords(draw_candidates)

@@ -1,6 +1,7 @@
 """The CLI's commands from Python (hpn.run) and flows as numpy (hpn.FlowModel): the same
 reports and samples as the hpn tool, errors as Python exceptions."""
 import json
+import pathlib
 import subprocess
 
 import numpy as np
@@ -31,6 +32,15 @@ def test_run_returns_the_commands_report(world, trained, tmp_path, report_proble
         hpn.run("teleport")
     # Commands without a report or without --out run as they are.
     assert hpn.run("info", tmp_path / "test.h5") is None
+
+
+def test_run_finds_the_built_tool_without_hpn_tool(monkeypatch, tool):
+    """hpn.run runs the hpn executable: $HPN_TOOL, else the one the build (or the install)
+    put beside the package."""
+    monkeypatch.delenv("HPN_TOOL", raising=False)
+    assert pathlib.Path(hpn.tool()).samefile(tool)
+    with pytest.raises(ValueError, match="unknown command 'teleport'"):
+        hpn.run("teleport")
 
 
 def test_flow_samples_and_densities_match_the_cli(tmp_path, tool):

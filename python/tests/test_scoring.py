@@ -1,6 +1,7 @@
 """Reverse scoring from Python: hpn.score is hpn score, and hpn.posterior_metrics gives
 hpn's posterior figures for log-likelihoods computed outside hpn (here: numpy, checked
 against a re-implementation of the definitions in docs/method.md)."""
+import inspect
 import json
 import subprocess
 
@@ -139,10 +140,18 @@ def test_score_is_the_clis_report(world, trained, tool, tmp_path, report_problem
     assert mine["command"] == "python hpn.score" and cli["command"] == "score"
     del mine["command"], cli["command"]
     assert mine == cli
-    with pytest.raises(ValueError, match="unrecognised option '--candidate'"):
+    # The keywords are the scoring table's, typed, with its defaults in the signature.
+    with pytest.raises(TypeError, match="unexpected keyword argument 'candidate'.*candidates"):
         hpn.score(*files[:3], candidate=8)
+    with pytest.raises(TypeError, match="'trials' must be an int, not float"):
+        hpn.score(*files[:3], trials=6.5)
+    with pytest.raises(ValueError, match="score: trials is 0"):
+        hpn.score(*files[:3], trials=0, quiet=True)
     with pytest.raises(ValueError, match="generator"):
         hpn.score(*files[:3], generators="dataset,lucky", quiet=True)
+    keywords = inspect.signature(hpn.score).parameters
+    assert keywords["candidates"].default == 32 and keywords["lam"].default == 1.0
+    assert keywords["generators"].default == "dataset,shuffled,feasible"
 
 
 def test_hpns_candidates_scored_outside_give_hpn_scores_figures(world, trained):

@@ -13,8 +13,12 @@
 // with kPipeline every seed draws its own world and trains its own models (the
 // reverse_scoring notebook). Both run this one function.
 //
+// Both return the runs typed (ScoringRuns: each seed's ReverseScoringResult and operator
+// identification, the intervals, the options) beside the report, their serialisation:
+//
 //   ReverseScoringStudy s = RunReverseScoringStudy({}, {"demo", nullptr});
-//   s.report["mass_lift"];   s.world.f;   // the first world's models, to save
+//   s.scoring.Mean(&ScoringRun::mass_lift);   s.scoring.intervals.win_rate;
+//   s.world.f;   // the first world's models, to save
 #ifndef HPN_STUDIES_REVERSE_SCORING_STUDY_H_
 #define HPN_STUDIES_REVERSE_SCORING_STUDY_H_
 
@@ -25,6 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
+#include "hpn/inference/interventions.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/reverse_scorer.h"
 #include "hpn/studies/scoring_corpus.h"
@@ -41,10 +46,27 @@ struct ScoringModels {
   std::optional<inference::HabitsView> pooled;
 };
 
-struct ScoringRuns {
-  nlohmann::json report;                              // kind "score"
-  std::vector<inference::ReverseScoringResult> runs;  // one per seed, with its trial records
-  std::vector<uint64_t> seeds;
+// One seed's scoring: the scorer's result (with its trial records) and the operator
+// identification beside it.
+struct ScoringRun {
+  inference::ReverseScoringResult result;
+  inference::OperatorIdentification identification;
+
+  // The report's figures of a run, by the name its key has.
+  double mass_lift() const { return result.mass_lift; }
+  double habit_specific_lift() const { return result.habit_specific_lift; }
+  double win_rate() const { return result.win_rate; }
+  double operator_id_top1() const { return identification.top1; }
+};
+
+// Reverse scoring over seeds, typed; `report` is its serialisation (kind "score" or
+// "reverse_scoring").
+struct ScoringRuns : SeededRuns<ScoringRun> {
+  nlohmann::json report;
+  ScoringIntervalSet intervals;
+  inference::ReverseScoringOptions options;  // as scored (the seed aside)
+  SeedScope scope = SeedScope::kCandidates;
+  std::vector<std::string> warnings;         // the calibration guard's, as the report's "warnings"
 };
 
 // Progress: "score" in trials over all seeds.
@@ -72,6 +94,8 @@ struct ReverseScoringStudyOptions {
 
 struct ReverseScoringStudy {
   nlohmann::json report;  // kind "reverse_scoring"
+  ScoringRuns scoring;    // the same, typed (scoring.report is report)
+  std::vector<inference::InterventionRatio> shuffle;  // f's shuffle ratio per world (one, or one per pipeline seed)
   StudyWorld world;       // the first seed's world with f, habits and pooled habits
 };
 

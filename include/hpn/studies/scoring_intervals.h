@@ -18,11 +18,13 @@
 #define HPN_STUDIES_SCORING_INTERVALS_H_
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/statistics.h"
 
 namespace hpn::studies {
 
@@ -36,15 +38,33 @@ struct IntervalOptions {
   nlohmann::json ToJson() const;
 };
 
-// The "intervals" object of a report: {"level", "mass_lift": [low, high], ...,
-// "win_rate_above_half"}; a figure undefined for the data (a win rate with one operator)
-// is null. `runs` are the scored runs (their trial records); `identifications` the
-// distinct operator identifications behind them (one when every run scored the same
-// models on the same episodes); `runs_share_episodes` says whether the runs scored the
-// same test episodes (candidate seeds) or each its own (pipeline seeds).
-nlohmann::json ScoringIntervals(const std::vector<inference::ReverseScoringResult>& runs,
-                                const std::vector<inference::OperatorIdentification>& identifications,
-                                bool runs_share_episodes, const IntervalOptions& options);
+// A report's intervals, typed: each figure's `level` interval, none where the figure is
+// undefined for the data (no pooled prior, one operator, no identification).
+struct ScoringIntervalSet {
+  double level = 0.95;
+  bool runs_share_episodes = true;  // one bootstrap over episodes, or runs then episodes
+  int64_t num_episodes_resampled = 0;
+  Interval mass_lift;
+  std::optional<Interval> habit_specific_lift;
+  std::optional<Interval> win_rate;
+  std::optional<Interval> operator_id_top1;  // Clopper-Pearson over the identified episodes
+
+  // Whether the win rate is above 1/2 at the level (its interval's low end > 0.5).
+  std::optional<bool> win_rate_above_half() const {
+    return win_rate ? std::optional<bool>(win_rate->low > 0.5) : std::nullopt;
+  }
+  // The report's "intervals": {"level", "method", "num_episodes_resampled", "mass_lift":
+  // [low, high], ..., "win_rate_above_half"}, null where a figure has none.
+  nlohmann::json ToJson() const;
+};
+
+// `runs` are the scored runs (their trial records); `identifications` the distinct
+// operator identifications behind them (one when every run scored the same models on the
+// same episodes); `runs_share_episodes` says whether the runs scored the same test
+// episodes (candidate seeds) or each its own (pipeline seeds).
+ScoringIntervalSet ScoringIntervals(const std::vector<inference::ReverseScoringResult>& runs,
+                                    const std::vector<inference::OperatorIdentification>& identifications,
+                                    bool runs_share_episodes, const IntervalOptions& options);
 
 }  // namespace hpn::studies
 

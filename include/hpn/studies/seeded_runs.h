@@ -28,6 +28,7 @@
 
 #include "hpn/internal/enum_names.h"
 #include "hpn/job_ranks.h"
+#include "hpn/statistics.h"
 
 namespace hpn::studies {
 
@@ -56,6 +57,38 @@ nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope sco
 // A sweep inside a run that is already spread runs whole on its rank.
 nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope, const JobRanks* ranks,
                                const std::function<nlohmann::json(uint64_t)>& run);
+
+// A study's typed runs, one per seed in seed order (its report is their serialisation):
+// any figure's per-seed values, mean and sample std, as the report's "per_seed", top level
+// and "std" hold them (a run whose figure is NaN makes the mean NaN, the report's null;
+// one seed has no std). A figure is a member pointer or a function of a run:
+//
+//   runs.Mean(&Run::mass_lift);   runs.Std([](const Run& r) { return r.result.win_rate; });
+template <typename T>
+struct SeededRuns {
+  std::vector<uint64_t> seeds;
+  std::vector<T> runs;
+
+  template <typename Figure>
+  std::vector<double> PerSeed(Figure figure) const {
+    std::vector<double> values;
+    values.reserve(runs.size());
+    for (const T& run : runs) values.push_back(static_cast<double>(std::invoke(figure, run)));
+    return values;
+  }
+  template <typename Figure>
+  MeanAndStd Summary(Figure figure) const {
+    return SampleMeanAndStd(PerSeed(figure));
+  }
+  template <typename Figure>
+  double Mean(Figure figure) const {
+    return Summary(figure).mean;
+  }
+  template <typename Figure>
+  double Std(Figure figure) const {
+    return Summary(figure).std;
+  }
+};
 
 // Adds "hpn_format" ("hpn.report.<kind>"), "format_version", "command" (the command or
 // notebook that wrote it, e.g. "score"), "hpn_version" and "config" to a report.
