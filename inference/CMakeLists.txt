@@ -1,14 +1,11 @@
-# hpn_inference: factors, posterior, scoring, optimisers, integrators.
+# hpn_inference: factors, posterior, candidates and scoring, the past solvers, operator
+# assignment, interventions: inference over any model of the concepts (model_concepts.h).
 add_library(hpn_inference
   candidate_scorer.cc
-  pixel_physics.cc
   candidates.cc
   factors.cc
   feasible_set.cc
   fingerprint.cc
-  flow_adaptation.cc
-  flow_physics.cc
-  flow_toy_experiment.cc
   interventions.cc
   inverse_dynamics.cc
   ipopt_past_solver.cc

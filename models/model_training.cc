@@ -180,18 +180,26 @@ TrainSummary TrainNetwork(FlowHabits* habits, int index, const TrainingPair& p, 
   return TrainHabitFlow(&habits->mutable_flow(index), p.x, p.actions, p.skip_dim, options, training.flow);
 }
 
-// The noise summary of operator k on held-out transitions c: the residuals around the
-// point prediction, or for a flow (whose point is an ODE solve, not its density's
-// centre) the held-out actions' spread.
+// The noise of one density on held-out transitions: the residuals around its point
+// prediction, or for a flow (whose point is an ODE solve, not its density's centre) the
+// held-out actions' spread.
 template <typename H>
-DiagonalGaussian HeldOutNoise(const H& habits, int operator_id, const TransitionTable& c) {
-  return DiagonalGaussian::FitToResiduals(habits.PredictBatch(operator_id, c.states, c.commands) - c.actions);
+DiagonalGaussian NoiseOf(const H& habits, int operator_id, const Eigen::MatrixXd& states,
+                         const Eigen::MatrixXd& commands, const Eigen::MatrixXd& actions) {
+  return DiagonalGaussian::FitToResiduals(habits.PredictBatch(operator_id, states, commands) - actions);
 }
-DiagonalGaussian HeldOutNoise(const FlowHabits& /*habits*/, int /*operator_id*/, const TransitionTable& c) {
-  return DiagonalGaussian(Normalizer::Fit(c.actions).scale);
+DiagonalGaussian NoiseOf(const FlowHabits& /*habits*/, int /*operator_id*/, const Eigen::MatrixXd& /*states*/,
+                         const Eigen::MatrixXd& /*commands*/, const Eigen::MatrixXd& actions) {
+  return DiagonalGaussian(Normalizer::Fit(actions).scale);
 }
 
 }  // namespace
+
+DiagonalGaussian HeldOutNoise(const HabitModel& model, int operator_id, const Eigen::MatrixXd& states,
+                              const Eigen::MatrixXd& commands, const Eigen::MatrixXd& actions) {
+  return std::visit([&](const auto& h) { return NoiseOf(h, operator_id, states, commands, actions); },
+                    model.alternatives());
+}
 
 HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTraining& training) {
   training.train.Validate();
@@ -219,8 +227,7 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
   // The noise of operator k (or kAnyOperator) on held-out transitions `c`: fitted on data
   // the network did not see, so the likelihood is calibrated.
   auto fit_noise = [&](int operator_id, const TransitionTable& c) {
-    model.set_noise(operator_id, std::visit([&](const auto& h) { return HeldOutNoise(h, operator_id, c); },
-                                            model.alternatives()));
+    model.set_noise(operator_id, HeldOutNoise(model, operator_id, c.states, c.commands, c.actions));
   };
   // Network `index` fitted to (x, actions), each density its own way.
   auto train_network = [&](int index, const Eigen::MatrixXd& x, const Eigen::MatrixXd& actions,

@@ -51,7 +51,7 @@ HPN_NOTEBOOK("flow_physics",
 
   // %%
   const std::vector<int> budgets = nb.quick() ? std::vector<int>{5, 50} : std::vector<int>{5, 10, 20, 50, 100};
-  hpn::inference::FlowAdaptationOptions adaptation;
+  hpn::studies::FlowAdaptationOptions adaptation;
   if (nb.quick()) {
     adaptation.interface_iterations = 400;
     adaptation.scratch.training.iterations = 600;

@@ -22,16 +22,17 @@ HPN_NOTEBOOK("flow_toys",
              "8 Gaussians -> two moons (docs/method.md §5 (a)); W2 between 2000 generated and 2000 target samples "
              "(exact OT) and the NFE of CVODE at rtol = atol = 1e-4; mean +/- std over seeds 0, 1, 2 "
              "(offset by --seed).") {
+  nb.TakesNoWorld("2-D toy distributions");
 
   // %% [markdown]
   // ## 1. Train and sample both methods over three seeds
 
   // %%
-  hpn::inference::FlowToyOptions options;
+  hpn::studies::FlowToyOptions options;
   options.training.iterations = nb.quick() ? 600 : 20000;
   options.eval_samples = nb.quick() ? 400 : 2000;
   nlohmann::json methods;
-  std::map<std::string, hpn::inference::FlowToyResult> first;
+  std::map<std::string, hpn::studies::FlowToyResult> first;
   for (auto method : {hpn::models::FlowMatchingMethod::kIcfm, hpn::models::FlowMatchingMethod::kOtcfm}) {
     options.training.method = method;
     hpn::studies::FlowToyStudy study =

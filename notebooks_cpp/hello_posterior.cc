@@ -49,6 +49,7 @@ struct Arm7Physics {
 HPN_NOTEBOOK("hello_posterior",
              "# Hello, posterior\n\nThree candidate pasts of one observed next state, scored by one physics "
              "factor (docs/method.md §2): the posterior is the softmax of l_phys.") {
+  nb.TakesNoWorld("the arm7 simulator's own physics");
 
   // %% [markdown]
   // ## 1. World: one transition of operator 0 and one action of operator 1

@@ -26,6 +26,7 @@ using hpn::notebook::FormatMeanStd;
 HPN_NOTEBOOK("host_boundary",
              "# The host boundary\n\nClosed-loop tracking error and success of three controllers with the trained "
              "and with a scrambled kernel f (docs/method.md §6); mean +/- std over pipeline seeds.") {
+  nb.TakesNoWorld("the stack world's closed loop");
 
   // %% [markdown]
   // ## 1. World, f and its scrambled twin, the three controllers

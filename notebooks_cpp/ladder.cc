@@ -47,6 +47,7 @@ bool Matches(const nlohmann::json& report, const std::string& world, bool quick)
 HPN_NOTEBOOK("ladder",
              "# The ladder\n\nEvery study's headline figure beside the paper's on each arm7 world, with the outcome "
              "its rule gives (hpn/studies/outcomes.h).") {
+  nb.TakesNoWorld("every arm7 world's notebook reports");
   const std::filesystem::path root = nb.out().parent_path();
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> labels;

@@ -85,6 +85,7 @@ Notebook::Notebook(std::string name, int argc, char** argv) : name_(std::move(na
                 arg == "--threads") &&
                i + 1 < argc) {
       const std::string value = argv[++i];
+      world_given_ = world_given_ || arg == "--world" || arg == "--preset" || arg == "--habit-preset";
       if (arg == "--threads") {
         threads = ParseThreadCount(value, "--threads");
       } else if (arg == "--out") {
@@ -131,6 +132,12 @@ std::string Notebook::VariantOf(const worlds::World& world) {
   if (preset != "default" && preset != "custom") return preset;
   if (habits == "custom") return habits;
   return worlds::MakeWorld(world.name(), {{"habit_preset", habits}})->ReportJson() == report ? habits : "custom";
+}
+
+void Notebook::TakesNoWorld(const std::string& worlds) const {
+  if (world_given_) {
+    throw std::invalid_argument(name_ + " runs on " + worlds + ": it takes no --world, --preset or --habit-preset");
+  }
 }
 
 studies::StudyWorldOptions Notebook::world_options() const {

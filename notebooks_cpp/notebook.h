@@ -59,6 +59,10 @@ class Notebook {
   const std::string& world_variant() const { return world_variant_; }
   // The study world of --world at the notebook's size (--quick: the small one) and its flags.
   studies::StudyWorldOptions world_options() const;
+  // For a notebook whose worlds are its own (the stack studies, the toys, the ladder):
+  // throws std::invalid_argument, saying `worlds`, if --world, --preset or --habit-preset
+  // was given, so that none is ignored.
+  void TakesNoWorld(const std::string& worlds) const;
   // The adaptation studies' options on that world, drawn from --seed.
   studies::AdaptationStudyOptions adaptation_options() const;
   // The pixel studies' options: Quick() under --quick (seeds S, S+1), the defaults
@@ -110,6 +114,7 @@ class Notebook {
   bool quick_ = false;
   std::string world_ = studies::StudyWorldOptions{}.world;  // the studies' default world
   nlohmann::json world_flags_ = nlohmann::json::object();  // --preset, --habit-preset as options
+  bool world_given_ = false;  // --world, --preset or --habit-preset
   std::string world_variant_ = "distinct";
   std::unique_ptr<ThreadLimit> thread_limit_;  // --threads, held for the notebook's life
   std::filesystem::path out_;

@@ -30,6 +30,7 @@ using hpn::notebook::FormatMeanStd;
 HPN_NOTEBOOK("stack_closed_loop",
              "# Stacked success in closed loop\n\nSuccess of g adapted on N demonstration episodes under each regime, "
              "clean and a x 2, against the scripted ceiling (docs/method.md §6); mean +/- std over pipeline seeds.") {
+  nb.TakesNoWorld("the stack world's closed loop");
 
   // %% [markdown]
   // ## 1. Worlds, f, demonstrations, adaptation and closed-loop episodes

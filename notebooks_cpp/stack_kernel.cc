@@ -28,6 +28,7 @@ HPN_NOTEBOOK("stack_kernel",
              "# The stack kernel\n\nOne-step ratios and predictive spread of f on the MuJoCo stack world, and "
              "freeze + g vs finetune vs scratch over the adaptation budget (docs/method.md §6); mean +/- std over "
              "pipeline seeds S, S+1, S+2 (S = --seed).") {
+  nb.TakesNoWorld("the stack world beside arm7");
 
   // %% [markdown]
   // ## 1. Worlds, f, and the adaptation sweep

@@ -16,6 +16,7 @@ target_link_libraries(hpn_python PRIVATE hpn hpn_models hpn_inference hpn_worlds
 # the build tree's here and, installed, the one beside the package's prefix.
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/hpn/_location.py
   CONTENT "TOOL = \"$<TARGET_FILE:hpn_tool>\"\n")
+add_dependencies(hpn_python hpn_tool)  # the module's hpn.run needs this build's tool
 set(HPN_PYTHON_SOURCES hpn/__init__.py hpn/commands.py hpn/models.py hpn/scoring.py)
 foreach(source ${HPN_PYTHON_SOURCES})
   configure_file(${source} ${CMAKE_CURRENT_BINARY_DIR}/${source} COPYONLY)

@@ -7,10 +7,13 @@ add_library(hpn_studies
   habit_density_study.cc
   matched_state_study.cc
   outcomes.cc
+  flow_adaptation.cc
   flow_studies.cc
+  flow_toy_experiment.cc
   host_boundary_study.cc
   past_studies.cc
   posterior_metrics.cc
+  pixel_physics.cc
   pixel_studies.cc
   readout_studies.cc
   reverse_scoring_study.cc

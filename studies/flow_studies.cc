@@ -13,13 +13,13 @@ std::function<void(int, int, double)> Iterations(const StudyContext& context, co
 
 }  // namespace
 
-FlowToyStudy FlowToyOverSeeds(inference::FlowToyOptions options, const std::vector<uint64_t>& seeds,
+FlowToyStudy FlowToyOverSeeds(studies::FlowToyOptions options, const std::vector<uint64_t>& seeds,
                               const StudyContext& context) {
   FlowToyStudy out;
   options.training.progress = Iterations(context, "flow toy");
   out.report = RepeatOverSeeds(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
     options.training.seed = seed;
-    inference::FlowToyResult result = inference::RunFlowToy(options);
+    studies::FlowToyResult result = studies::RunFlowToy(options);
     nlohmann::json record = result.ToJson();
     if (!out.first) out.first = std::move(result);
     return record;
@@ -51,7 +51,7 @@ nlohmann::json FlowPhysicsOverSeeds(const Dataset& data, models::PhysicsFlowOpti
 }
 
 nlohmann::json FlowAdaptationOverSeeds(const Dataset& data, int operator_id, const std::vector<int>& budgets,
-                                       models::PhysicsFlowOptions physics, inference::FlowAdaptationOptions adaptation,
+                                       models::PhysicsFlowOptions physics, studies::FlowAdaptationOptions adaptation,
                                        const std::vector<uint64_t>& seeds, const StudyContext& context) {
   adaptation.path_sigma = physics.training.sigma;  // g sees the path the frozen flow was trained on
   adaptation.Validate();
@@ -73,14 +73,14 @@ nlohmann::json FlowAdaptationOverSeeds(const Dataset& data, int operator_id, con
     for (int n : budgets) {
       const models::AdaptationSets sets = models::MakeAdaptationSets(data, operator_id, n, seed);
       if (!record.contains("true_actions")) {
-        record["true_actions"] = inference::ScoreWithTrueActions(flow, sets.heldout, adaptation).ToJson();
+        record["true_actions"] = studies::ScoreWithTrueActions(flow, sets.heldout, adaptation).ToJson();
       }
       for (models::AdaptationRegime regime : regimes) {
-        inference::FlowAdaptationOptions o = adaptation;
+        studies::FlowAdaptationOptions o = adaptation;
         o.regime = regime;
         o.seed = seed;
         record["shots"][std::to_string(n)][models::ToString(regime)] =
-            inference::AdaptFlow(flow, sets.shots, sets.heldout, o).ToJson();
+            studies::AdaptFlow(flow, sets.shots, sets.heldout, o).ToJson();
         context.Progress("adapt", ++done, static_cast<int64_t>(budgets.size() * regimes.size()));
       }
     }

@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "hpn/inference/pixel_physics.h"
+#include "hpn/studies/pixel_physics.h"
 #include "hpn/internal/check.h"
 #include "hpn/models/model_training.h"
 #include "hpn/models/pixels/observation_model.h"
@@ -547,11 +547,11 @@ nlohmann::json ScoringRun(const PixelStudyOptions& o, uint64_t seed, const std::
   scoring.seed = DeriveSeed(seed, kScoring);
   const inference::ReverseScoringResult proprio = inference::ScoreReverse(f, habits, pooled, test_data, scoring);
   auto renderer = Scene(c);
-  const models::DiagonalGaussian noise = inference::FitPixelNoise(model, train);
-  inference::PixelPhysicsOptions frames;
+  const models::DiagonalGaussian noise = studies::FitPixelNoise(model, train);
+  studies::PixelPhysicsOptions frames;
   frames.ranges = c.rendering.ranges;
   frames.seed = DeriveSeed(seed, kCandidateFrames);
-  scoring.physics = inference::MakePixelPhysicsLikelihood(model, *renderer, noise, frames);
+  scoring.physics = studies::MakePixelPhysicsLikelihood(model, *renderer, noise, frames);
   scoring.progress = [&](int64_t done, int64_t total) { context.Progress("pixel scoring seed " + std::to_string(seed), done, total); };
   const inference::ReverseScoringResult pixel = inference::ScoreReverse(f, habits, pooled, test_data, scoring);
   return {{"pixel", ScoringFigures(pixel)},

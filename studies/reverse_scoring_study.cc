@@ -91,7 +91,11 @@ ScoringRuns TypedRuns(const std::vector<inference::ReverseScoringResult>& result
     out.runs.push_back({results[i], identifications[identifications.size() == 1 ? 0 : i]});
   }
   out.options = options;
+  // What the options point to is the caller's, and may not outlive this result.
   out.options.progress = nullptr;
+  out.options.physics = nullptr;
+  out.options.state_prior = nullptr;
+  out.options.ranks = nullptr;
   out.scope = scope;
   out.intervals = std::move(summary.intervals);
   out.warnings = std::move(summary.warnings);

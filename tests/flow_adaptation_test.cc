@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 
-#include "hpn/inference/flow_adaptation.h"
+#include "hpn/studies/flow_adaptation.h"
 #include "hpn/split.h"
 #include "test_util.h"
 
-namespace hpn::inference {
+namespace hpn::studies {
 namespace {
 
 // docs/method.md §5 (c) on the small world: operator 2 is held out of the physics flow.
@@ -61,4 +61,4 @@ TEST_F(FlowAdaptationTest, RefusesFinetuneAndEmptySets) {
 }
 
 }  // namespace
-}  // namespace hpn::inference
+}  // namespace hpn::studies

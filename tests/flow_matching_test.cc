@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 
-#include "hpn/inference/flow_toy_experiment.h"
+#include "hpn/studies/flow_toy_experiment.h"
 #include "hpn/models/flows/flow_matching.h"
 #include "hpn/models/flows/toy_distributions.h"
 
-namespace hpn::inference {
+namespace hpn::studies {
 namespace {
 
 FlowToyOptions QuickToy(models::FlowMatchingMethod method) {
@@ -82,4 +82,4 @@ TEST(FlowMatching, RefusesBadOptionsAndMismatchedData) {
 }
 
 }  // namespace
-}  // namespace hpn::inference
+}  // namespace hpn::studies

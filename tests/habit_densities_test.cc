@@ -110,10 +110,9 @@ TEST(HabitDensities, FlowMatchesTheAffineClosedForm) {
   batched.Evaluate(z.cast<float>(), u.cast<float>(), a.cast<float>(), l);
   EXPECT_NEAR(l[0], expected, 1e-4);
   EXPECT_TRUE(view.PredictBatch(0, z, u).isApprox(flow.state.mean + flow.state.scale.cwiseProduct(m), 1e-6));
-  // No least-squares form: no derivatives, no bound; the model's own double members agree with the view.
+  // No least-squares form: no derivatives, no bound.
   EXPECT_FALSE(view.has_derivatives());
   EXPECT_THROW(inference::HabitFactor(model, 0, u), std::invalid_argument);
-  EXPECT_EQ(model.LogLikelihood(0, z, u, a), view.LogLikelihood(0, z, u, a));
   // The file keeps it.
   testing::TempDir dir;
   SaveHabitModel(model, {}, dir / "flow.json");

@@ -366,6 +366,15 @@ TEST(Notebooks, BadArgumentsAreOneLine) {
     EXPECT_NE(r.exit_code, 0) << bad;
     EXPECT_EQ(testing::CountLines(r.out), 1u) << bad << ": " << r.out;
   }
+  // A notebook with worlds of its own refuses the world flags rather than ignore them.
+  testing::TempDir dir;
+  for (const char* notebook : {"stack_kernel", "flow_toys"}) {
+    const testing::Result r = testing::RunCommand(std::string(HPN_NOTEBOOK_DIR) + "/" + notebook +
+                                                  " --quick --habit-preset subtle --out " + (dir / notebook).string());
+    EXPECT_NE(r.exit_code, 0) << notebook;
+    EXPECT_EQ(testing::CountLines(r.out), 1u) << notebook << ": " << r.out;
+    EXPECT_NE(r.out.find("takes no --world"), std::string::npos) << r.out;
+  }
 }
 
 // --world names any registered world, as hpn generate's does: the interventions run on

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "hpn/error.h"
-#include "hpn/inference/flow_physics.h"
+#include "hpn/models/flows/flow_sampling.h"
 #include "hpn/inference/reverse_scorer.h"
 #include "hpn/models/model_io.h"
 #include "hpn/models/model_training.h"
@@ -51,7 +51,7 @@ TEST_F(PhysicsFlowTest, DensityPrefersTheTrueAction) {
   }());
   TransitionTable swapped = part;
   for (int64_t i = 0; i < n; ++i) swapped.actions.col(i) = part.actions.col((i + n / 2) % n);
-  const auto physics = inference::MakeFlowPhysicsLikelihood(*flow_, {});
+  const auto physics = models::MakeFlowPhysicsLikelihood(*flow_, {});
   const Eigen::VectorXd truth = physics(part.states, part.actions, part.next_states);
   const Eigen::VectorXd other = physics(swapped.states, swapped.actions, swapped.next_states);
   EXPECT_TRUE(truth.allFinite());
@@ -73,7 +73,7 @@ TEST_F(PhysicsFlowTest, RanksCandidatePastsAsThePhysicsFactor) {
   options.candidates.num_candidates = 8;
   options.candidates.generators = {inference::CandidateGenerator::kDataset, inference::CandidateGenerator::kShuffled};
   const inference::ReverseScoringResult through_f = inference::ScoreReverse(f, g, std::nullopt, split_->test, options);
-  options.physics = inference::MakeFlowPhysicsLikelihood(*flow_, {});
+  options.physics = models::MakeFlowPhysicsLikelihood(*flow_, {});
   const inference::ReverseScoringResult r = inference::ScoreReverse(f, g, std::nullopt, split_->test, options);
   EXPECT_GT(r.top1_physics_only, 3.0 / 8.0);
   EXPECT_GT(r.mass_gt_physics_only, 3.0 / 8.0);

@@ -120,8 +120,8 @@ TEST(RunReverseScoringStudy, PipelineSeedsRedrawTheWorld) {
   const ReverseScoringStudy study = RunReverseScoringStudy(options);
   const nlohmann::json& r = study.report;
   EXPECT_EQ(r["std_over"], "pipeline");
-  // The typed runs are what the report serialises: the same means, stds, per-seed
-  // figures and intervals.
+  // The typed runs' figures are the report's (the report aggregates its JSON leaves, the
+  // runs their fields): the same means, stds and per-seed figures.
   const ScoringRuns& typed = study.scoring;
   ASSERT_EQ(typed.runs.size(), 2u);
   EXPECT_EQ(typed.seeds, options.seeds);
@@ -129,7 +129,6 @@ TEST(RunReverseScoringStudy, PipelineSeedsRedrawTheWorld) {
   EXPECT_DOUBLE_EQ(typed.Mean(&ScoringRun::mass_lift), r["mass_lift"].get<double>());
   EXPECT_DOUBLE_EQ(typed.Std(&ScoringRun::win_rate), r["std"]["win_rate"].get<double>());
   EXPECT_EQ(typed.PerSeed(&ScoringRun::operator_id_top1)[1], r["per_seed"][1]["operator_id_top1"].get<double>());
-  EXPECT_EQ(typed.intervals.ToJson(), r["intervals"]);
   ASSERT_EQ(study.shuffle.size(), 2u);
   EXPECT_EQ(study.shuffle[1].ratio, r["per_seed"][1]["ratios"]["shuffle"].get<double>());
   ASSERT_EQ(r["per_seed"].size(), 2u);

@@ -125,9 +125,9 @@ TEST(UserModels, HabitsWithoutJetsScoreButTheLeastSquaresSolversRefuseThem) {
   for (size_t i = 0; i < a.trials.size(); ++i) EXPECT_EQ(a.trials[i].mass_correct_habit, b.trials[i].mass_correct_habit) << i;
   EXPECT_THROW(HabitFactor(without, 0, Eigen::VectorXd::Zero(4)), std::invalid_argument);
 
-  const EitherHabits either{without};
-  EXPECT_FALSE(HabitsView(either).has_derivatives());
-  EXPECT_EQ(HabitsView(either).num_operators(), without.num_operators());
+  // The view reads the type the holder holds.
+  EXPECT_FALSE(HabitsView(EitherHabits{without}).has_derivatives());
+  EXPECT_TRUE(HabitsView(EitherHabits{with}).has_derivatives());
 }
 
 }  // namespace

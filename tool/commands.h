@@ -1,7 +1,7 @@
 // The hpn tool's commands. Each takes the arguments after its name and returns the
 // process exit code; errors propagate as exceptions, which main() prints as one line.
-#ifndef HPN_SRC_CLI_COMMANDS_H_
-#define HPN_SRC_CLI_COMMANDS_H_
+#ifndef HPN_TOOL_COMMANDS_H_
+#define HPN_TOOL_COMMANDS_H_
 
 #include <map>
 #include <string>
@@ -46,10 +46,10 @@ struct Command {
 };
 const std::map<std::string, Command>& Commands();
 
-// Runs `hpn NAME ARGS...` in this process (the Python module's hpn.run): the command's
+// Runs `hpn NAME ARGS...` in this process (the tools' main(), tests/plugin_world_test.cc): the command's
 // exit code; a bad command line throws UsageError, a library failure its exception.
 int RunCommand(const std::string& name, const Args& args);
 
 }  // namespace hpn::cli
 
-#endif  // HPN_SRC_CLI_COMMANDS_H_
+#endif  // HPN_TOOL_COMMANDS_H_

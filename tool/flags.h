@@ -12,8 +12,8 @@
 //        .Add("validation", &options.validation_fraction, "held-out fraction", "validation_fraction");
 //   if (!flags.Parse(args)) return 0;                         // --help was shown
 //   flags.Check([&] { options.Validate(); });                 // --validation is 0.95, but must be ...
-#ifndef HPN_SRC_CLI_FLAGS_H_
-#define HPN_SRC_CLI_FLAGS_H_
+#ifndef HPN_TOOL_FLAGS_H_
+#define HPN_TOOL_FLAGS_H_
 
 #include <cstdio>
 #include <functional>
@@ -198,4 +198,4 @@ struct SeedsFlags {
 
 }  // namespace hpn::cli
 
-#endif  // HPN_SRC_CLI_FLAGS_H_
+#endif  // HPN_TOOL_FLAGS_H_

@@ -1,7 +1,7 @@
 // The subcommands of `hpn flow` (flow_toy_command.cc, flow_model_commands.cc,
 // flow_experiment_commands.cc).
-#ifndef HPN_SRC_CLI_FLOW_COMMANDS_H_
-#define HPN_SRC_CLI_FLOW_COMMANDS_H_
+#ifndef HPN_TOOL_FLOW_COMMANDS_H_
+#define HPN_TOOL_FLOW_COMMANDS_H_
 
 #include "commands.h"
 
@@ -16,4 +16,4 @@ int RunFlowAdapt(const Args& args);
 
 }  // namespace hpn::cli
 
-#endif  // HPN_SRC_CLI_FLOW_COMMANDS_H_
+#endif  // HPN_TOOL_FLOW_COMMANDS_H_

@@ -52,7 +52,7 @@ int RunFlowAdapt(const Args& args) {
   std::string data_path, hidden = "128,128", shots_text = "5,10,20,50,100", out;
   int operator_id = 0;
   models::PhysicsFlowOptions physics;
-  inference::FlowAdaptationOptions adaptation;
+  studies::FlowAdaptationOptions adaptation;
   FlowTrainingFlags training;
   SeedsFlags seeds_flags("0,1,2");
   Flags flags("flow adapt", "--data D --operator K [options] --out R");

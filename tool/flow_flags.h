@@ -2,8 +2,8 @@
 // keeps the default of what is trained (a toy and a physics flow differ: see
 // FlowMatchingOptions and PhysicsFlowOptions::DefaultTraining), so the flags are read
 // as optional and applied over those defaults.
-#ifndef HPN_SRC_CLI_FLOW_FLAGS_H_
-#define HPN_SRC_CLI_FLOW_FLAGS_H_
+#ifndef HPN_TOOL_FLOW_FLAGS_H_
+#define HPN_TOOL_FLOW_FLAGS_H_
 
 #include <string>
 
@@ -45,4 +45,4 @@ struct FlowTrainingFlags {
 
 }  // namespace hpn::cli
 
-#endif  // HPN_SRC_CLI_FLOW_FLAGS_H_
+#endif  // HPN_TOOL_FLOW_FLAGS_H_

@@ -12,7 +12,7 @@
 namespace hpn::cli {
 
 int RunFlowToyCommand(const Args& args) {
-  inference::FlowToyOptions toy;
+  studies::FlowToyOptions toy;
   std::string source = "8gaussians", target = "moons", out, samples_csv;
   FlowTrainingFlags training;
   SeedsFlags seeds_flags("0,1,2");
@@ -42,7 +42,7 @@ int RunFlowToyCommand(const Args& args) {
   // Under hpn-mpi rank 0 runs the first seed; a rank left without a seed has no run to
   // write (and writes nothing).
   if (flags.Given("samples-csv") && study.first) {
-    const inference::FlowToyResult& result = *study.first;
+    const studies::FlowToyResult& result = *study.first;
     std::vector<std::pair<std::string, const Eigen::MatrixXd*>> rows = {{"source", &result.source_samples}};
     for (size_t k = 0; k < result.trajectory.size(); ++k) {
       rows.emplace_back("t=" + std::to_string(toy.trajectory_times[k]).substr(0, 4), &result.trajectory[k]);

@@ -1,5 +1,6 @@
 #include "model_flags.h"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <utility>
@@ -103,11 +104,15 @@ void WarnIfTrainedElsewhere(const std::string& model_path, const DatasetMetadata
             << describe(data.world, data.seed, data.num_operators()) << "\n";
 }
 
-std::string Figure(const nlohmann::json& value, const char* format) {
-  if (!value.is_number()) return "n/a";
+std::string Figure(double value, const char* format) {
+  if (!std::isfinite(value)) return "n/a";
   char text[64];
-  std::snprintf(text, sizeof text, format, value.get<double>());
+  std::snprintf(text, sizeof text, format, value);
   return text;
+}
+
+std::string Figure(const nlohmann::json& value, const char* format) {
+  return value.is_number() ? Figure(value.get<double>(), format) : "n/a";
 }
 
 }  // namespace hpn::cli

@@ -2,8 +2,8 @@
 // checked (a dataset given as a model, pooled habits given as per-operator ones), their
 // dimensions checked against the data's, and a warning when a model was trained on
 // another world than the one it is asked to score. Every mismatch names the flags.
-#ifndef HPN_SRC_CLI_MODEL_FLAGS_H_
-#define HPN_SRC_CLI_MODEL_FLAGS_H_
+#ifndef HPN_TOOL_MODEL_FLAGS_H_
+#define HPN_TOOL_MODEL_FLAGS_H_
 
 #include <optional>
 #include <string>
@@ -52,9 +52,10 @@ void WarnIfTrainedElsewhere(const std::string& model_path, const DatasetMetadata
 // The training record of a model file (hpn/models/model_io.h).
 using models::ModelRecord;
 
-// A report's figure for a summary line: "%.3f", or "n/a" where the report has null.
+// A figure for a summary line: "%.3f", or "n/a" where it is undefined (NaN, or null in a report).
+std::string Figure(double value, const char* format = "%.3f");
 std::string Figure(const nlohmann::json& value, const char* format = "%.3f");
 
 }  // namespace hpn::cli
 
-#endif  // HPN_SRC_CLI_MODEL_FLAGS_H_
+#endif  // HPN_TOOL_MODEL_FLAGS_H_

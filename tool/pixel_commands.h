@@ -1,7 +1,7 @@
 // The subcommands of `hpn pixel` that train and read a pixel model file
 // (pixel_model_commands.cc); the studies are in pixel_command.cc.
-#ifndef HPN_SRC_CLI_PIXEL_COMMANDS_H_
-#define HPN_SRC_CLI_PIXEL_COMMANDS_H_
+#ifndef HPN_TOOL_PIXEL_COMMANDS_H_
+#define HPN_TOOL_PIXEL_COMMANDS_H_
 
 #include "commands.h"
 
@@ -12,4 +12,4 @@ int RunPixelEval(const Args& args);
 
 }  // namespace hpn::cli
 
-#endif  // HPN_SRC_CLI_PIXEL_COMMANDS_H_
+#endif  // HPN_TOOL_PIXEL_COMMANDS_H_

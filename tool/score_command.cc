@@ -6,7 +6,7 @@
 #include "commands.h"
 #include "flags.h"
 #include "hpn/episode_stream.h"
-#include "hpn/inference/flow_physics.h"
+#include "hpn/models/flows/flow_sampling.h"
 #include "hpn/job_ranks.h"
 #include "hpn/report.h"
 #include "hpn/studies/reverse_scoring_study.h"
@@ -82,7 +82,7 @@ int RunScore(const Args& args) {
     models::FlowDensityOptions density;
     density.ode.rtol = density.ode.atol = flow_rtol;
     flags.Check([&] { density.ode.Validate(); });
-    scoring.physics = inference::MakeFlowPhysicsLikelihood(*flow, density);
+    scoring.physics = models::MakeFlowPhysicsLikelihood(*flow, density);
   }
 
   scoring.ranks = &CurrentRanks();  // under hpn-mpi the trial chunks split over the ranks

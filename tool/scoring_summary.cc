@@ -15,14 +15,6 @@ namespace {
 
 using studies::ScoringRun;
 
-// A number as the summary prints it: "n/a" where it is undefined (NaN).
-std::string Figure(double value, const char* format = "%.3f") {
-  if (!std::isfinite(value)) return "n/a";
-  char text[64];
-  std::snprintf(text, sizeof text, format, value);
-  return text;
-}
-
 // "[0.412, 0.470]" or "" without an interval.
 std::string IntervalText(const std::optional<Interval>& interval) {
   return interval ? "[" + Figure(interval->low) + ", " + Figure(interval->high) + "]" : "";

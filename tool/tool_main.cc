@@ -5,6 +5,7 @@
 #include <exception>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -33,12 +34,15 @@ std::string OneLine(std::string text) {
 }
 
 // For a program that runs the tool (Python's hpn.run): with HPN_ERROR_FILE set, the
-// failure's kind (usage, data or error) and message as JSON there, so it can raise the
-// exception the library would have.
+// failure's kind (usage, data, argument or error) and message as JSON there, so it can
+// raise the exception the library would have. Bytes that are not UTF-8 (a path's) are
+// replaced, not thrown over.
 void RecordError(const char* kind, const std::string& message) {
   const char* path = std::getenv("HPN_ERROR_FILE");
   if (path == nullptr || *path == '\0') return;
-  std::ofstream(path) << nlohmann::json{{"kind", kind}, {"message", message}}.dump() << "\n";
+  std::ofstream(path) << nlohmann::json{{"kind", kind}, {"message", message}}.dump(
+                             -1, ' ', false, nlohmann::json::error_handler_t::replace)
+                      << "\n";
 }
 
 // Reports "<prefix>: error: <message>" and records it; returns the exit code.
@@ -72,7 +76,10 @@ int ToolMain(int argc, char** argv, const ToolIdentity& id) {
   } catch (const std::exception& e) {
     // A library's argument check speaks of its own function; a user reads the message.
     const auto* argument = dynamic_cast<const ArgumentError*>(&e);
-    return Fail(id, id.name + " " + CurrentCommand(), "error", OneLine(argument ? argument->message() : e.what()), 1);
+    const bool bad_argument = argument != nullptr || dynamic_cast<const std::invalid_argument*>(&e) != nullptr ||
+                              dynamic_cast<const std::domain_error*>(&e) != nullptr;
+    return Fail(id, id.name + " " + CurrentCommand(), bad_argument ? "argument" : "error",
+                OneLine(argument ? argument->message() : e.what()), 1);
   }
 }
 

@@ -1,6 +1,6 @@
 // The body of the tools' main(): hpn's, and hpn-mpi's on every rank.
-#ifndef HPN_SRC_CLI_TOOL_MAIN_H_
-#define HPN_SRC_CLI_TOOL_MAIN_H_
+#ifndef HPN_TOOL_TOOL_MAIN_H_
+#define HPN_TOOL_TOOL_MAIN_H_
 
 #include <functional>
 #include <string>
@@ -20,4 +20,4 @@ int ToolMain(int argc, char** argv, const ToolIdentity& identity);
 
 }  // namespace hpn::cli
 
-#endif  // HPN_SRC_CLI_TOOL_MAIN_H_
+#endif  // HPN_TOOL_TOOL_MAIN_H_

@@ -1,7 +1,7 @@
 // The training flags shared by every command that trains a network (Adam, TrainOptions),
 // and the progress line of one training run.
-#ifndef HPN_SRC_CLI_TRAINING_FLAGS_H_
-#define HPN_SRC_CLI_TRAINING_FLAGS_H_
+#ifndef HPN_TOOL_TRAINING_FLAGS_H_
+#define HPN_TOOL_TRAINING_FLAGS_H_
 
 #include <cmath>
 #include <cstdio>
@@ -52,4 +52,4 @@ inline models::Precision PrecisionFlag(const Flags& flags, const std::string& te
 
 }  // namespace hpn::cli
 
-#endif  // HPN_SRC_CLI_TRAINING_FLAGS_H_
+#endif  // HPN_TOOL_TRAINING_FLAGS_H_

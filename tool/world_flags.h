@@ -3,8 +3,8 @@
 // (--operators of all, --waypoints of arm7, --mjcf of stack), and one given for a world
 // that lacks it is refused. arm7's difficulty is its options preset, habit-preset and
 // each knob: the world applies them in that order, whatever their order on the line.
-#ifndef HPN_SRC_CLI_WORLD_FLAGS_H_
-#define HPN_SRC_CLI_WORLD_FLAGS_H_
+#ifndef HPN_TOOL_WORLD_FLAGS_H_
+#define HPN_TOOL_WORLD_FLAGS_H_
 
 #include <deque>
 #include <memory>
@@ -47,4 +47,4 @@ class WorldFlags {
 
 }  // namespace hpn::cli
 
-#endif  // HPN_SRC_CLI_WORLD_FLAGS_H_
+#endif  // HPN_TOOL_WORLD_FLAGS_H_

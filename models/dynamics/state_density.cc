@@ -73,7 +73,7 @@ StateDensityFit FitStateDensity(const Eigen::MatrixXd& states, const StateDensit
                                                        " states, fewer than the " +
                                                        std::to_string(options.components) + " components.");
   }
-  const int num = options.components, d = static_cast<int>(states.rows());
+  const int num = options.components;
   const Eigen::Index n = states.cols();
   const Eigen::VectorXd spread = Normalizer::Fit(states).scale;
   const Eigen::VectorXd floor = options.min_sigma * spread;

@@ -1,5 +1,6 @@
 #include "hpn/models/flows/flow_sampling.h"
 
+#include <stdexcept>
 #include <string>
 
 #include "hpn/internal/check.h"
@@ -73,6 +74,22 @@ ode::OdeSummary FlowLogDensity(const FlowModel& flow, const Eigen::MatrixXd& y, 
   // The change of variables y = mean + scale * x.
   log_p->array() -= flow.state.scale.array().log().sum();
   return summary;
+}
+
+std::function<Eigen::VectorXd(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&)>
+MakeFlowPhysicsLikelihood(const FlowModel& flow, const FlowDensityOptions& options) {
+  return [&flow, options](const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions,
+                          const Eigen::MatrixXd& next_states) {
+    Eigen::MatrixXd c(states.rows() + actions.rows(), states.cols());
+    c << states, actions;
+    Eigen::VectorXd log_p;
+    const ode::OdeSummary summary = FlowLogDensity(flow, next_states - states, c, options, &log_p);
+    if (!summary.success) {
+      throw std::runtime_error("the flow's density solve failed (" + summary.message +
+                               "); loosen the ODE tolerances (rtol, atol) or raise the step limit.");
+    }
+    return log_p;
+  };
 }
 
 }  // namespace hpn::models

@@ -19,10 +19,7 @@ struct OperatorFlow {
   double tolerance = 0.0;
 
   Eigen::MatrixXd Conditions(const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const {
-    hpn::internal::CheckSizeMatch("FlowHabits", "commands.cols()", commands.cols(), "states.cols()", states.cols());
-    Eigen::MatrixXd c(states.rows() + commands.rows() + code.size(), states.cols());
-    c << states, commands, code.replicate(1, states.cols());
-    return c;
+    return HabitLayout::WithCode(states, commands, code);
   }
   ode::OdeOptions Ode() const { return {ode::OdeMethod::kAdams, tolerance, tolerance}; }
 };
@@ -73,9 +70,7 @@ Eigen::MatrixXd Column(const double* x, int rows) { return Eigen::Map<const Eige
 FlowHabits::FlowHabits(int state_dim, int command_dim, int action_dim, int num_operators, const HabitSpec& spec,
                        std::mt19937_64& rng)
     : HabitLayout(state_dim, command_dim, action_dim, num_operators, spec) {
-  if (spec.density != HabitDensity::kFlow) {
-    hpn::internal::ThrowInvalidArgument("FlowHabits", "the spec's density is " + std::string(ToString(spec.density)) + ".");
-  }
+  RequireDensity("FlowHabits", spec, HabitDensity::kFlow);
   const VelocityFieldSpec field{action_dim, input_dim(), spec.hidden, spec.activation};
   for (int i = 0; i < num_networks(); ++i) flows_.push_back(MakeFlowModel(field, ToyDistribution::kStandardNormal, rng));
 }

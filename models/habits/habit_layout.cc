@@ -37,11 +37,37 @@ void HabitLayout::CheckOperator(const char* function, int operator_id) const {
 
 void HabitLayout::CheckBatch(const char* function, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands,
                              const Eigen::MatrixXd& actions) const {
+  hpn::internal::CheckSizeMatch(function, "states.rows()", states.rows(), "state_dim()", state_dim_);
+  hpn::internal::CheckSizeMatch(function, "commands.rows()", commands.rows(), "command_dim()", command_dim_);
+  hpn::internal::CheckSizeMatch(function, "commands.cols()", commands.cols(), "states.cols()", states.cols());
   hpn::internal::CheckSizeMatch(function, "actions.rows()", actions.rows(), "action_dim()", action_dim_);
   hpn::internal::CheckSizeMatch(function, "actions.cols()", actions.cols(), "states.cols()", states.cols());
   hpn::internal::CheckAllFinite(function, "states", states);
   hpn::internal::CheckAllFinite(function, "commands", commands);
   hpn::internal::CheckAllFinite(function, "actions", actions);
+}
+
+void HabitLayout::RequireDensity(const char* type, const HabitSpec& spec, HabitDensity density) {
+  if (spec.density != density) {
+    hpn::internal::ThrowInvalidArgument(type, "the spec's density is " + std::string(ToString(spec.density)) +
+                                                  ", not " + std::string(ToString(density)) + ".");
+  }
+}
+
+MlpSpec HabitLayout::NetworkSpec(int output_dim) const {
+  MlpSpec mlp{{input_dim()}, spec_.activation};
+  mlp.widths.insert(mlp.widths.end(), spec_.hidden.begin(), spec_.hidden.end());
+  mlp.widths.push_back(output_dim);
+  return mlp;
+}
+
+Eigen::MatrixXd HabitLayout::WithCode(const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands,
+                                      const Eigen::VectorXd& code) {
+  hpn::internal::CheckSizeMatch("HabitLayout::WithCode", "commands.cols()", commands.cols(), "states.cols()",
+                                states.cols());
+  Eigen::MatrixXd x(states.rows() + commands.rows() + code.size(), states.cols());
+  x << states, commands, code.replicate(1, states.cols());
+  return x;
 }
 
 int HabitLayout::NetworkIndex(int operator_id) const {

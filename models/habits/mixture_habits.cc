@@ -1,7 +1,5 @@
 #include "hpn/models/habits/mixture_habits.h"
 
-#include <string>
-
 #include "hpn/internal/check.h"
 
 namespace hpn::models {
@@ -9,14 +7,9 @@ namespace hpn::models {
 MixtureHabits::MixtureHabits(int state_dim, int command_dim, int action_dim, int num_operators,
                              const HabitSpec& spec, std::mt19937_64& rng)
     : HabitLayout(state_dim, command_dim, action_dim, num_operators, spec) {
-  if (spec.density != HabitDensity::kMixture) {
-    hpn::internal::ThrowInvalidArgument("MixtureHabits", "the spec's density is " + std::string(ToString(spec.density)) + ".");
-  }
+  RequireDensity("MixtureHabits", spec, HabitDensity::kMixture);
   const MixtureHead head(spec.components, Eigen::VectorXd::Constant(action_dim, spec.min_sigma));
-  MlpSpec mlp{{input_dim()}, spec.activation};
-  mlp.widths.insert(mlp.widths.end(), spec.hidden.begin(), spec.hidden.end());
-  mlp.widths.push_back(head.raw_dim());
-  for (int i = 0; i < num_networks(); ++i) networks_.emplace_back(mlp, 0, rng);
+  for (int i = 0; i < num_networks(); ++i) networks_.emplace_back(NetworkSpec(head.raw_dim()), 0, rng);
   heads_.assign(num_networks(), head);
 }
 
@@ -29,17 +22,20 @@ void MixtureHabits::set_mixture_head(int index, MixtureHead head) {
   heads_[index] = std::move(head);
 }
 
+Eigen::MatrixXd MixtureHabits::RawBatch(int operator_id, const Eigen::MatrixXd& states,
+                                        const Eigen::MatrixXd& commands) const {
+  return networks_[NetworkIndex(operator_id)].PredictBatch(Inputs(operator_id, states, commands));
+}
+
 Eigen::MatrixXd MixtureHabits::PredictBatch(int operator_id, const Eigen::MatrixXd& states,
                                             const Eigen::MatrixXd& commands) const {
-  const int index = NetworkIndex(operator_id);
-  return heads_[index].MeanBlock(networks_[index].PredictBatch(Inputs(operator_id, states, commands)));
+  return heads_[NetworkIndex(operator_id)].MeanBlock(RawBatch(operator_id, states, commands));
 }
 
 Eigen::VectorXd MixtureHabits::LogLikelihood(int operator_id, const Eigen::MatrixXd& states,
                                              const Eigen::MatrixXd& commands, const Eigen::MatrixXd& actions) const {
   CheckBatch("MixtureHabits::LogLikelihood", states, commands, actions);
-  const int index = NetworkIndex(operator_id);
-  return heads_[index].LogDensityBlock(networks_[index].PredictBatch(Inputs(operator_id, states, commands)), actions);
+  return heads_[NetworkIndex(operator_id)].LogDensityBlock(RawBatch(operator_id, states, commands), actions);
 }
 
 }  // namespace hpn::models

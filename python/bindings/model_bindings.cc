@@ -279,8 +279,7 @@ void BindModels(py::module_& m) {
             const int k = OperatorArgument(op);
             const auto [z, u, a] = HabitColumns(g, "fit_noise", states, commands, &actions);
             PyHabits out = g;
-            out.model.set_noise(
-                k, models::DiagonalGaussian::FitToResiduals(g.model.PredictBatch(k, z, u) - a));
+            out.model.set_noise(k, models::HeldOutNoise(g.model, k, z, u, a));
             return out;
           }, py::arg("states"), py::arg("commands"), py::arg("actions"), py::arg("operator"),
            "A copy with operator k's noise_sigma fitted on these (held-out) samples, as hpn's training fits it.")

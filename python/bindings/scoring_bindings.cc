@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -39,11 +40,16 @@ std::string Keyword(const studies::ScoringOption& o) {
   return name;
 }
 
-// One keyword's value into its row's target, refusing a value of the wrong type.
+// The name of a value's type, for a TypeError.
+std::string TypeName(const py::handle& value) { return py::str(value.get_type().attr("__name__")); }
+
+// One keyword's value into its row's target, refusing a value of the wrong type: an int
+// option takes an integer (numpy's too, not a bool), a number option any real number, the
+// text options a str (the generators also a sequence of names).
 void SetValue(const studies::ScoringOption& o, const studies::ScoringTargets& to, const py::handle& value,
               const std::string& function) {
   const std::string where = function + "() argument '" + Keyword(o) + "'";
-  const bool is_bool = py::isinstance<py::bool_>(value);
+  const bool is_bool = py::isinstance<py::bool_>(value) || TypeName(value) == "bool_";
   std::visit(
       [&](auto target) {
         auto* field = target(to);
@@ -51,23 +57,38 @@ void SetValue(const studies::ScoringOption& o, const studies::ScoringTargets& to
         if constexpr (std::is_same_v<T, std::string>) {
           if (py::isinstance<py::str>(value)) {
             *field = value.cast<std::string>();
-          } else if (py::isinstance<py::sequence>(value)) {  // generators=["dataset", "shuffled"]
-            std::string joined;
-            for (const py::handle item : value.cast<py::sequence>()) joined += (joined.empty() ? "" : ",") + py::str(item).cast<std::string>();
+          } else if (std::string(o.name) == "generators" && py::isinstance<py::sequence>(value) &&
+                     !py::isinstance<py::bytes>(value) && !py::isinstance<py::bytearray>(value)) {
+            std::string joined;  // generators=["dataset", "shuffled"]
+            for (const py::handle item : value.cast<py::sequence>()) {
+              if (!py::isinstance<py::str>(item)) throw py::type_error(where + " must hold str, not " + TypeName(item));
+              joined += (joined.empty() ? "" : ",") + item.cast<std::string>();
+            }
             *field = joined;
           } else {
-            throw py::type_error(where + " must be a str, not " + std::string(py::str(value.get_type().attr("__name__"))));
+            throw py::type_error(where + " must be a str, not " + TypeName(value));
           }
         } else if constexpr (std::is_same_v<T, int>) {
-          if (is_bool || !py::isinstance<py::int_>(value)) {
-            throw py::type_error(where + " must be an int, not " + std::string(py::str(value.get_type().attr("__name__"))));
+          if (is_bool || !py::hasattr(value, "__index__")) {
+            throw py::type_error(where + " must be an int, not " + TypeName(value));
           }
-          *field = value.cast<int>();
+          PyObject* index = PyNumber_Index(value.ptr());
+          if (index == nullptr) throw py::error_already_set();
+          int overflow = 0;
+          const long long v = PyLong_AsLongLongAndOverflow(index, &overflow);
+          Py_DECREF(index);
+          if (overflow != 0 || v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+            throw py::value_error(function + ": " + Keyword(o) + " is " + std::string(py::str(value)) +
+                                  ", beyond an int's range");
+          }
+          *field = static_cast<int>(v);
         } else {
-          if (is_bool || !(py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value))) {
-            throw py::type_error(where + " must be a number, not " + std::string(py::str(value.get_type().attr("__name__"))));
+          if (is_bool || py::isinstance<py::str>(value) || !py::hasattr(value, "__float__")) {
+            throw py::type_error(where + " must be a number, not " + TypeName(value));
           }
-          *field = value.cast<double>();
+          const double v = PyFloat_AsDouble(value.ptr());  // through __float__ (numpy's scalars)
+          if (v == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+          *field = v;
         }
       },
       o.target);
@@ -85,7 +106,9 @@ inference::ReverseScoringOptions ScoringOptions(const py::dict& given, studies::
   const auto& table = studies::ScoringOptionTable();
   for (const auto& [key, value] : given) {
     const std::string name = py::str(key);
-    const auto row = std::find_if(table.begin(), table.end(), [&](const auto& o) { return Keyword(o) == name; });
+    // "lambda" is a Python word: the keyword is lam, and **{"lambda": x} is taken too.
+    const auto row = std::find_if(table.begin(), table.end(),
+                                  [&](const auto& o) { return Keyword(o) == name || o.name == name; });
     if (row == table.end()) {
       std::string known;
       for (const auto& o : table) known += (known.empty() ? "" : ", ") + Keyword(o);

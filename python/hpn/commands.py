@@ -84,8 +84,10 @@ def run(command, *args, **options):
     try:
         with tempfile.TemporaryDirectory() as scratch:
             error_file = os.path.join(scratch, "error.json")
+            # The thread cap of hpn.set_threads reaches the tool as HPN_NUM_THREADS.
+            env = dict(os.environ, HPN_ERROR_FILE=error_file, HPN_NUM_THREADS=str(_hpn.threads()))
             code = subprocess.run([tool(), name] + sub + [os.fspath(a) for a in args] + _flags(options),
-                                  env=dict(os.environ, HPN_ERROR_FILE=error_file)).returncode
+                                  env=env).returncode
             if code != 0:
                 _raise(command, code, error_file)
         path = pathlib.Path(os.fspath(out)) if out is not None else None
@@ -99,14 +101,15 @@ def run(command, *args, **options):
 
 def _raise(command, code, error_file):
     """The exception of a failed run, from the error the tool recorded: ValueError for a
-    bad command line, DatasetError for a bad file, RuntimeError otherwise."""
+    bad command line or an argument a check refuses, DatasetError for a bad file,
+    RuntimeError otherwise (a solver that failed, a full disk)."""
     try:
         with open(error_file) as f:
             record = json.load(f)
     except (OSError, ValueError):
         record = {"kind": "error", "message": f"hpn {command} exited with code {code}"}
     kind, message = record.get("kind"), record.get("message", "")
-    if kind == "usage":
+    if kind in ("usage", "argument"):
         raise ValueError(message)
     if kind == "data":
         raise _hpn.DatasetError(message)

@@ -31,11 +31,10 @@ def score(data, dynamics, habits, *, pooled_habits=None, state_prior=None, seeds
     (``hpn train state-prior``), or None for a uniform one. ``options`` are hpn score's scoring
     options, from the table its flags come from (dashes as underscores; ``lam`` is
     ``--lambda``), with their defaults and checks: candidates, generators (a comma list or
-    a sequence), trials, lam, precision, chunk, ambiguity_scale, other_operator_draws,
-    map_lambda, map_prior_sigma, neighbour_tries, feasible_probability, solver_iterations,
-    the solver tolerances, bootstrap, interval_level (``--physics flow``: use
-    ``hpn.run("score", ...)``); help(hpn.score) shows each default. An unknown keyword or
-    a value of the wrong type is a TypeError, a value the checks refuse a ValueError.
+    a sequence of names), trials, lam, ambiguity_scale, ... (this function's signature
+    lists every one with its default; ``--physics flow``: use ``hpn.run("score", ...)``).
+    An unknown keyword or a value of the wrong type is a TypeError, a value the checks
+    refuse a ValueError.
     Returns the report (kind "score") as a dict; a progress bar on stderr unless quiet.
     """
     data, data_path = _load(data, "data")

@@ -30,6 +30,9 @@ def test_run_returns_the_commands_report(world, trained, tmp_path, report_proble
         hpn.run("intervene", data=tmp_path / "none.h5", dynamics=tmp_path / "f.json")
     with pytest.raises(ValueError, match="unknown command 'teleport'"):
         hpn.run("teleport")
+    # A value the checks refuse is a ValueError too.
+    with pytest.raises(ValueError, match="hidden"):
+        hpn.run("train dynamics", data=tmp_path / "test.h5", out=tmp_path / "f3.json", hidden="8,-3", quiet=True)
     # Commands without a report or without --out run as they are.
     assert hpn.run("info", tmp_path / "test.h5") is None
 

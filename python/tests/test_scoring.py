@@ -149,6 +149,13 @@ def test_score_is_the_clis_report(world, trained, tool, tmp_path, report_problem
         hpn.score(*files[:3], trials=0, quiet=True)
     with pytest.raises(ValueError, match="generator"):
         hpn.score(*files[:3], generators="dataset,lucky", quiet=True)
+    with pytest.raises(ValueError, match="beyond an int's range"):
+        hpn.score(*files[:3], trials=2**40)
+    with pytest.raises(TypeError, match="'generators' must be a str, not bytes"):
+        hpn.score(*files[:3], generators=b"dataset")
+    # numpy's integers are integers, and the flag's own name "lambda" is taken too.
+    small = hpn.score(*files[:3], candidates=np.int64(8), trials=np.int32(20), **{"lambda": 0.5}, quiet=True)
+    assert small["num_candidates"] == 8 and small["num_trials"] == 20 and small["config"]["lambda"] == 0.5
     keywords = inspect.signature(hpn.score).parameters
     assert keywords["candidates"].default == 32 and keywords["lam"].default == 1.0
     assert keywords["generators"].default == "dataset,shuffled,feasible"

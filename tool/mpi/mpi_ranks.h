@@ -1,6 +1,6 @@
 // hpn::JobRanks on MPI's world communicator (Boost.MPI over Open MPI), for hpn-mpi.
-#ifndef HPN_SRC_MPI_MPI_RANKS_H_
-#define HPN_SRC_MPI_MPI_RANKS_H_
+#ifndef HPN_TOOL_MPI_MPI_RANKS_H_
+#define HPN_TOOL_MPI_MPI_RANKS_H_
 
 #include <boost/mpi/communicator.hpp>
 
@@ -24,4 +24,4 @@ class MpiRanks final : public JobRanks {
 
 }  // namespace hpn::mpi
 
-#endif  // HPN_SRC_MPI_MPI_RANKS_H_
+#endif  // HPN_TOOL_MPI_MPI_RANKS_H_

@@ -52,8 +52,8 @@ class HabitFactor {
     constexpr const char* kFunction = "HabitFactor";
     if (!habits.has_derivatives() || !std::isfinite(bound_)) {
       hpn::internal::ThrowInvalidArgument(
-          kFunction, "this habit's density (a flow) has no least-squares form: it has no upper bound, and no "
-                     "derivatives through its ODE here; MAP and feasible pasts need a gaussian or mixture habit.");
+          kFunction, "this habit's density has no least-squares form: it needs derivatives (ceres::Jet members) and "
+                     "an upper bound, which a flow's has not; MAP and feasible pasts need a gaussian or mixture habit.");
     }
     hpn::internal::CheckSizeMatch(kFunction, "command", command_.size(), "command_dim()", habits.command_dim());
     hpn::internal::CheckSizeMatch(kFunction, "the noise model's dim()", noise_.dim(), "action_dim()",

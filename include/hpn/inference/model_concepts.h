@@ -159,21 +159,25 @@ class DynamicsView {
   const VTable* vtable_;
 };
 
-// A type holding one of several Habits types: alternatives() is a std::variant of them.
+// A type holding one of several Habits types: alternatives() is a reference to a
+// std::variant of them (a reference: the view points into it).
 template <typename V>
 inline constexpr bool kVariantOfHabits = false;
 template <typename... Hs>
 inline constexpr bool kVariantOfHabits<std::variant<Hs...>> = (Habits<Hs> && ...);
 template <typename H>
-concept HabitsAlternatives = requires(const H& g) { g.alternatives(); } &&
-                             kVariantOfHabits<std::remove_cvref_t<decltype(std::declval<const H&>().alternatives())>>;
+concept HabitsAlternatives =
+    requires(const H& g) { g.alternatives(); } &&
+    std::is_lvalue_reference_v<decltype(std::declval<const H&>().alternatives())> &&
+    kVariantOfHabits<std::remove_cvref_t<decltype(std::declval<const H&>().alternatives())>>;
 
 class HabitsView {
  public:
   template <typename H>
     requires Habits<H> && (!std::same_as<std::remove_cvref_t<H>, HabitsView>)
   HabitsView(const H& habits) : object_(&habits), vtable_(&kVTable<H>) {}  // NOLINT: implicit by design
-  // The habits type the holder holds now (the holder must outlive the view and keep it).
+  // The habits type the holder holds now: the view reads that object, so the holder must
+  // outlive the view and keep holding it (not be assigned another density meanwhile).
   template <typename H>
     requires HabitsAlternatives<H> && (!Habits<H>)
   HabitsView(const H& holder)  // NOLINT: implicit by design
@@ -253,8 +257,8 @@ class HabitsView {
   } && (!kOwnDensity<H> || requires(const H& g, int k, const Jet* xj) { g.LogDensity(k, xj, xj, xj); });
   [[noreturn]] static void ThrowNoDerivatives() {
     throw std::invalid_argument(
-        "this habit (a flow) has no derivatives through its density here: MAP and feasible pasts need a gaussian or "
-        "mixture habit (train one with the gaussian or mixture density).");
+        "this habit has no derivatives (no ceres::Jet members; a flow's density is an ODE solve): MAP and feasible "
+        "pasts need a habit with them, e.g. hpn's gaussian or mixture density.");
   }
 
   template <typename T, typename H>

@@ -79,6 +79,12 @@ struct HabitFit {
 // is then called from several threads, one call at a time, with TrainProgress::network set.
 HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTraining& training);
 
+// Operator k's noise summary from held-out transitions (one per column), as FitHabitModel
+// fits it: the residuals around the point prediction, or a flow's held-out actions'
+// spread. Throws as the model's PredictBatch.
+DiagonalGaussian HeldOutNoise(const HabitModel& model, int operator_id, const Eigen::MatrixXd& states,
+                              const Eigen::MatrixXd& commands, const Eigen::MatrixXd& actions);
+
 // The precision habits of `spec`'s density train in: `asked` (nullopt: the default,
 // float32) for Gaussian habits; float64 for mixture and flow habits, whose fits have no
 // float32 path (throws hpn::InvalidArgument on "precision" when float32 is asked for them).

@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
-#include "hpn/inference/flow_adaptation.h"
-#include "hpn/inference/flow_toy_experiment.h"
+#include "hpn/studies/flow_adaptation.h"
+#include "hpn/studies/flow_toy_experiment.h"
 #include "hpn/models/flows/physics_flow.h"
 #include "hpn/studies/study_context.h"
 
@@ -24,10 +24,10 @@ namespace hpn::studies {
 
 struct FlowToyStudy {
   nlohmann::json report;                           // kind "flow_toy"
-  std::optional<inference::FlowToyResult> first;  // the first seed's samples and trajectory
+  std::optional<studies::FlowToyResult> first;  // the first seed's samples and trajectory
 };
 // Progress: "flow toy" in iterations of each seed.
-FlowToyStudy FlowToyOverSeeds(inference::FlowToyOptions options, const std::vector<uint64_t>& seeds,
+FlowToyStudy FlowToyOverSeeds(studies::FlowToyOptions options, const std::vector<uint64_t>& seeds,
                               const StudyContext& context = {});
 
 // kind "flow_physics". Progress: "train physics flow" in iterations of each seed.
@@ -36,7 +36,7 @@ nlohmann::json FlowPhysicsOverSeeds(const Dataset& data, models::PhysicsFlowOpti
 
 // kind "flow_adapt". Progress: "train physics flow", then "adapt" per budget and regime.
 nlohmann::json FlowAdaptationOverSeeds(const Dataset& data, int operator_id, const std::vector<int>& budgets,
-                                       models::PhysicsFlowOptions physics, inference::FlowAdaptationOptions adaptation,
+                                       models::PhysicsFlowOptions physics, studies::FlowAdaptationOptions adaptation,
                                        const std::vector<uint64_t>& seeds, const StudyContext& context = {});
 
 }  // namespace hpn::studies

@@ -64,7 +64,7 @@ struct ScoringRun {
 struct ScoringRuns : SeededRuns<ScoringRun> {
   nlohmann::json report;
   ScoringIntervalSet intervals;
-  inference::ReverseScoringOptions options;  // as scored (the seed aside)
+  inference::ReverseScoringOptions options;  // as scored: the values; its pointers and callbacks cleared
   SeedScope scope = SeedScope::kCandidates;
   std::vector<std::string> warnings;         // the calibration guard's, as the report's "warnings"
 };

@@ -13,6 +13,7 @@
 #define HPN_MODELS_FLOWS_FLOW_SAMPLING_H_
 
 #include <cstdint>
+#include <functional>
 #include <string_view>
 #include <vector>
 
@@ -49,6 +50,14 @@ ode::OdeSummary SampleFlow(const FlowModel& flow, const Eigen::MatrixXd& x0, con
 // log p(y_i | c_i) for every column. Throws std::domain_error for a non-finite y or c.
 ode::OdeSummary FlowLogDensity(const FlowModel& flow, const Eigen::MatrixXd& y, const Eigen::MatrixXd& c,
                                const FlowDensityOptions& options, Eigen::VectorXd* log_p);
+
+// The physics factor l_phys = log p(z' | z, a) of a physics flow (y = z' - z, c = [z; a]),
+// as the reverse scorer's ReverseScoringOptions::physics takes it (`hpn score --physics
+// flow`): log p of every column of (states, actions, next states). `flow` must outlive the
+// returned function, which is thread-safe (one workspace per call). A solve that fails is
+// an error (std::runtime_error), since a missing likelihood cannot be ranked.
+std::function<Eigen::VectorXd(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::MatrixXd&)>
+MakeFlowPhysicsLikelihood(const FlowModel& flow, const FlowDensityOptions& options);
 
 }  // namespace hpn::models
 

@@ -79,6 +79,10 @@ class HabitLayout {
   // The network inputs after [z; u]: empty per operator, the one-hot code of operator k
   // (kAnyOperator: the last of K + 1) for a pooled model.
   Eigen::VectorXd OperatorCode(int operator_id) const;
+  // [z; u; code] of every column, the code repeated: Inputs for an evaluator that holds a
+  // copy of operator k's code and no model.
+  static Eigen::MatrixXd WithCode(const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands,
+                                  const Eigen::VectorXd& code);
 
  protected:
   // One sample's network input [z; u] or [z; u; e_k]; T may be ceres::Jet.
@@ -92,6 +96,10 @@ class HabitLayout {
   // A batch's shapes against the model's, and its values finite (LogLikelihood's inputs).
   void CheckBatch(const char* function, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands,
                   const Eigen::MatrixXd& actions) const;
+  // Throws std::invalid_argument, naming `type`, unless the spec's density is `density`.
+  static void RequireDensity(const char* type, const HabitSpec& spec, HabitDensity density);
+  // The spec's network from input_dim() through its hidden widths to `output_dim`.
+  MlpSpec NetworkSpec(int output_dim) const;
 
  private:
   void CheckOperator(const char* function, int operator_id) const;

@@ -46,11 +46,7 @@ class MixtureHabits : public HabitLayout {
   // The mixture's mean of one sample; T may be ceres::Jet.
   template <typename T>
   void Predict(int operator_id, const T* state, const T* command, T* action) const {
-    const int index = NetworkIndex(operator_id);
-    const std::vector<T> x = NetworkInput(operator_id, state, command);
-    std::vector<T> y(heads_[index].raw_dim());
-    networks_[index].Predict(x.data(), y.data());
-    heads_[index].Mean(y.data(), action);
+    heads_[NetworkIndex(operator_id)].Mean(RawOutput(operator_id, state, command).data(), action);
   }
   Eigen::MatrixXd PredictBatch(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const;
   // The mean on column blocks in float or double (from copies: the predictor may outlive the model).
@@ -60,20 +56,14 @@ class MixtureHabits : public HabitLayout {
     return MakeFunctionPredictor<Scalar>([network = networks_[index], head = heads_[index],
                                           code = OperatorCode(operator_id)](const Eigen::MatrixXd& z,
                                                                             const Eigen::MatrixXd& u) {
-      Eigen::MatrixXd x(z.rows() + u.rows() + code.size(), z.cols());
-      x << z, u, code.replicate(1, z.cols());
-      return head.MeanBlock(network.PredictBatch(x));
+      return head.MeanBlock(network.PredictBatch(WithCode(z, u, code)));
     });
   }
 
   // log p(action | state, command, k) of one sample, constants kept; T may be ceres::Jet.
   template <typename T>
   T LogDensity(int operator_id, const T* state, const T* command, const T* action) const {
-    const int index = NetworkIndex(operator_id);
-    const std::vector<T> x = NetworkInput(operator_id, state, command);
-    std::vector<T> y(heads_[index].raw_dim());
-    networks_[index].Predict(x.data(), y.data());
-    return heads_[index].LogDensity(y.data(), action);
+    return heads_[NetworkIndex(operator_id)].LogDensity(RawOutput(operator_id, state, command).data(), action);
   }
   // An upper bound of LogDensity over every input, the head's (least-squares solvers
   // minimise bound - log p, hpn/inference/habit_factor.h).
@@ -90,6 +80,17 @@ class MixtureHabits : public HabitLayout {
                                 const Eigen::MatrixXd& actions) const;
 
  private:
+  // The network's raw output [logits; means; log-scales] the head reads, of one sample and of a batch.
+  template <typename T>
+  std::vector<T> RawOutput(int operator_id, const T* state, const T* command) const {
+    const int index = NetworkIndex(operator_id);
+    const std::vector<T> x = NetworkInput(operator_id, state, command);
+    std::vector<T> y(heads_[index].raw_dim());
+    networks_[index].Predict(x.data(), y.data());
+    return y;
+  }
+  Eigen::MatrixXd RawBatch(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const;
+
   std::vector<RegressionNetwork> networks_;
   std::vector<MixtureHead> heads_;  // one per network
 };

@@ -1,4 +1,4 @@
-// hpn/inference/flow_toy_experiment.h: flow experiment (a) of docs/method.md §5, the 2-D toys
+// hpn/studies/flow_toy_experiment.h: flow experiment (a) of docs/method.md §5, the 2-D toys
 // of the public OT-CFM reference.
 //
 // Trains a velocity field (3 hidden layers of `width`, SELU, as the reference) from
@@ -8,8 +8,8 @@
 //
 //   FlowToyOptions options;  options.training.method = FlowMatchingMethod::kIcfm;
 //   FlowToyResult r = RunFlowToy(options);   r.ToJson()["w2"], ["nfe"], ["iterations_per_second"]
-#ifndef HPN_INFERENCE_FLOW_TOY_EXPERIMENT_H_
-#define HPN_INFERENCE_FLOW_TOY_EXPERIMENT_H_
+#ifndef HPN_STUDIES_FLOW_TOY_EXPERIMENT_H_
+#define HPN_STUDIES_FLOW_TOY_EXPERIMENT_H_
 
 #include <vector>
 
@@ -20,7 +20,7 @@
 #include "hpn/models/flows/flow_matching.h"
 #include "hpn/models/flows/flow_model.h"
 
-namespace hpn::inference {
+namespace hpn::studies {
 
 struct FlowToyOptions {
   models::ToyDistribution source = models::ToyDistribution::kEightGaussians;
@@ -54,6 +54,6 @@ struct FlowToyResult {
 // Throws std::invalid_argument for bad options (e.g. a moons source).
 FlowToyResult RunFlowToy(const FlowToyOptions& options);
 
-}  // namespace hpn::inference
+}  // namespace hpn::studies
 
-#endif  // HPN_INFERENCE_FLOW_TOY_EXPERIMENT_H_
+#endif  // HPN_STUDIES_FLOW_TOY_EXPERIMENT_H_

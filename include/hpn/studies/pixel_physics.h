@@ -1,4 +1,4 @@
-// hpn/inference/pixel_physics.h: the physics factor read through a pixel model
+// hpn/studies/pixel_physics.h: the physics factor read through a pixel model
 // (docs/method.md §7), for ReverseScoringOptions::physics:
 //
 //   l_phys(z, a; z') = log N(j'; j_hat'(r(z, c), a), diag sigma^2)
@@ -13,8 +13,8 @@
 //
 //   DiagonalGaussian noise = FitPixelNoise(model, train);
 //   options.physics = MakePixelPhysicsLikelihood(model, *renderer, noise, {});
-#ifndef HPN_INFERENCE_PIXEL_PHYSICS_H_
-#define HPN_INFERENCE_PIXEL_PHYSICS_H_
+#ifndef HPN_STUDIES_PIXEL_PHYSICS_H_
+#define HPN_STUDIES_PIXEL_PHYSICS_H_
 
 #include <cstdint>
 #include <string>
@@ -27,7 +27,7 @@
 #include "hpn/models/pixels/observation_model.h"
 #include "hpn/models/pixels/pixel_model.h"
 
-namespace hpn::inference {
+namespace hpn::studies {
 
 struct PixelPhysicsOptions {
   std::string camera = "cam0";  // the camera the model was trained on
@@ -47,9 +47,9 @@ models::DiagonalGaussian FitPixelNoise(const models::PixelModel& model, const mo
 // wrong size. The function renders each whole state z and scores the model's prediction
 // of the first J rows of z' (J: the model's joints); it throws std::invalid_argument for
 // states of fewer than J rows or next states of another size.
-PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model, models::ObservationModel& renderer,
+inference::PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model, models::ObservationModel& renderer,
                                                 const models::DiagonalGaussian& noise, const PixelPhysicsOptions& options);
 
-}  // namespace hpn::inference
+}  // namespace hpn::studies
 
-#endif  // HPN_INFERENCE_PIXEL_PHYSICS_H_
+#endif  // HPN_STUDIES_PIXEL_PHYSICS_H_

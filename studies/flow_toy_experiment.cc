@@ -1,4 +1,4 @@
-#include "hpn/inference/flow_toy_experiment.h"
+#include "hpn/studies/flow_toy_experiment.h"
 
 #include <chrono>
 
@@ -7,7 +7,7 @@
 #include "hpn/models/flows/optimal_transport.h"
 #include "hpn/rng.h"
 
-namespace hpn::inference {
+namespace hpn::studies {
 
 namespace {
 
@@ -69,4 +69,4 @@ FlowToyResult RunFlowToy(const FlowToyOptions& options) {
   return result;
 }
 
-}  // namespace hpn::inference
+}  // namespace hpn::studies

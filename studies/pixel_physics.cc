@@ -1,4 +1,4 @@
-#include "hpn/inference/pixel_physics.h"
+#include "hpn/studies/pixel_physics.h"
 
 #include <cstring>
 #include <memory>
@@ -8,7 +8,7 @@
 #include "hpn/internal/check.h"
 #include "hpn/rng.h"
 
-namespace hpn::inference {
+namespace hpn::studies {
 
 namespace {
 
@@ -38,7 +38,7 @@ models::DiagonalGaussian FitPixelNoise(const models::PixelModel& model, const mo
   return models::DiagonalGaussian::FitToResiduals(model.PredictAfter(moving, {moving.actions}) - moving.next_joints);
 }
 
-PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model, models::ObservationModel& renderer,
+inference::PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model, models::ObservationModel& renderer,
                                                 const models::DiagonalGaussian& noise, const PixelPhysicsOptions& options) {
   constexpr const char* kWho = "MakePixelPhysicsLikelihood";
   const int camera = renderer.CameraIndex(options.camera);
@@ -82,4 +82,4 @@ PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model,
   };
 }
 
-}  // namespace hpn::inference
+}  // namespace hpn::studies

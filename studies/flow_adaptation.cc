@@ -1,4 +1,4 @@
-#include "hpn/inference/flow_adaptation.h"
+#include "hpn/studies/flow_adaptation.h"
 
 #include <numeric>
 #include <string>
@@ -7,7 +7,7 @@
 #include "hpn/models/networks/trainer.h"
 #include "hpn/rng.h"
 
-namespace hpn::inference {
+namespace hpn::studies {
 
 models::PhysicsFlowOptions FlowAdaptationOptions::ScratchDefaults() {
   models::PhysicsFlowOptions o;
@@ -155,4 +155,4 @@ FlowAdaptationResult AdaptFlow(const models::FlowModel& physics, const Transitio
   return Evaluate(flow, scored, models::FlowConditionsOf(scored, models::FlowConditioning::kEntangled), options.density);
 }
 
-}  // namespace hpn::inference
+}  // namespace hpn::studies

@@ -1,4 +1,4 @@
-// hpn/inference/flow_adaptation.h: flow experiment (c) of docs/method.md §5.
+// hpn/studies/flow_adaptation.h: flow experiment (c) of docs/method.md §5.
 //
 // A physics flow p(z' | z, a) trained without operator K meets K's N shots (z, u, a, z')
 // in one of two regimes:
@@ -10,8 +10,8 @@
 // (CVODE) and the error of the next state the flow maps the source's mean to.
 //
 //   FlowAdaptationResult r = AdaptFlow(physics_flow, shots, heldout, options);
-#ifndef HPN_INFERENCE_FLOW_ADAPTATION_H_
-#define HPN_INFERENCE_FLOW_ADAPTATION_H_
+#ifndef HPN_STUDIES_FLOW_ADAPTATION_H_
+#define HPN_STUDIES_FLOW_ADAPTATION_H_
 
 #include <optional>
 
@@ -23,7 +23,7 @@
 #include "hpn/models/flows/flow_model.h"
 #include "hpn/models/flows/physics_flow.h"
 
-namespace hpn::inference {
+namespace hpn::studies {
 
 struct FlowAdaptationOptions {
   models::AdaptationRegime regime = models::AdaptationRegime::kFreeze;  // freeze or scratch
@@ -63,6 +63,6 @@ FlowAdaptationResult AdaptFlow(const models::FlowModel& physics, const Transitio
 FlowAdaptationResult ScoreWithTrueActions(const models::FlowModel& physics, const TransitionTable& heldout,
                                           const FlowAdaptationOptions& options);
 
-}  // namespace hpn::inference
+}  // namespace hpn::studies
 
-#endif  // HPN_INFERENCE_FLOW_ADAPTATION_H_
+#endif  // HPN_STUDIES_FLOW_ADAPTATION_H_
