@@ -49,7 +49,7 @@
 // oracle f.
 //
 // RunPixelScoringStudy -- reverse scoring with the physics factor read through the pixel
-// model (inference/pixel_physics.h: each candidate past's state rendered, j_hat' from its
+// model (studies/pixel_physics.h: each candidate past's state rendered, j_hat' from its
 // frame and action, a Gaussian around it), beside the same trials scored with the
 // proprioceptive f (`pixel.*`, `proprio.*`: mass on the true past per prior, lift,
 // habit-specific lift, win rate). Candidates, habits g and the feasible set come from
