@@ -37,8 +37,8 @@
 // Predict and LogDensity on ceres::Jet are optional: a type without them (a flow, whose
 // density is an ODE) serves the scorer and operator identification, not the
 // least-squares solvers (HabitsView::has_derivatives() says which). A type that holds one
-// of several habit types (hpn's HabitModel) offers alternatives(), a std::variant of
-// Habits types, and converts as the one it holds.
+// of several habit types (hpn's HabitModel) offers alternatives(), a reference to a
+// std::variant of Habits types, and converts as the one it holds.
 //
 // DynamicsView and HabitsView are non-owning, copyable references to any such type (the
 // model must outlive them). Every inference entry point takes them, so a DynamicsModel,
