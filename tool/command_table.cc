@@ -1,6 +1,8 @@
-// The hpn tool's table of commands, shared by its main() and the Python module.
+// The hpn tool's table of commands, and the dispatch of a command's subcommands.
 #include "commands.h"
 
+#include <algorithm>
+#include <iostream>
 #include <stdexcept>
 
 namespace hpn::cli {
@@ -20,10 +22,10 @@ const std::map<std::string, Command>& Commands() {
       {"rollout", {RunRollout, "closed-loop episodes of the stack world: success of an adapted g"}},
       {"assign", {RunAssign, "assign episodes to operators (Ipopt, soft weights)"}},
       {"cross-task", {RunCrossTask, "leave one task out: habits and f trained without a task, read on it"}},
-      {"demo", {RunDemo, "run the main job on the embedded arm7 world"}},
+      {"demo", {RunDemo, "run the main job on a registered world (arm7 by default)"}},
       {"flow", {RunFlow, "flows: toy, train, sample, logp, physics, adapt (OT-CFM, CVODE)"}},
       {"fingerprint", {RunFingerprint, "classify operators from habit residuals per phase (+ scramble)"}},
-      {"generate", {RunGenerate, "generate a dataset from a world (arm7)"}},
+      {"generate", {RunGenerate, "generate a dataset from a registered world (arm7, stack)"}},
       {"import", {RunImport, "import a robomimic dataset (HDF5) as an hpn dataset"}},
       {"info", {RunInfo, "summarise a dataset file (.h5 or .csv)"}},
       {"intervene", {RunIntervene, "f's error ratios: shuffle, mix, swap_user, zero actions"}},
@@ -42,6 +44,29 @@ int RunCommand(const std::string& name, const Args& args) {
   if (it == Commands().end()) throw std::invalid_argument("unknown command '" + name + "' (see 'hpn --help')");
   SetCurrentCommand(it->first);
   return it->second.run(args);
+}
+
+int RunSubcommand(const std::string& command, const std::vector<Subcommand>& subcommands, const Args& args,
+                  const char* what) {
+  std::string names;
+  for (const Subcommand& s : subcommands) names += (names.empty() ? "" : ", ") + std::string(s.name);
+  if (args.empty()) throw UsageError{command, "say which " + std::string(what) + ": " + names};
+  if (args[0] == "--help" || args[0] == "-h") {
+    std::cout << "usage: hpn " << command << " <" << what << "> [options]   (hpn " << command << " <" << what
+              << "> --help)\n\n" << what << "s:\n";
+    size_t width = 0;
+    for (const Subcommand& s : subcommands) width = std::max(width, std::string(s.name).size());
+    for (const Subcommand& s : subcommands) {
+      std::cout << "  " << s.name << std::string(width + 2 - std::string(s.name).size(), ' ') << s.summary << "\n";
+    }
+    return 0;
+  }
+  const auto it = std::find_if(subcommands.begin(), subcommands.end(),
+                               [&](const Subcommand& s) { return args[0] == s.name; });
+  if (it == subcommands.end()) {
+    throw UsageError{command, "unknown " + std::string(what) + " '" + args[0] + "' (" + names + ")"};
+  }
+  return it->run(Args(args.begin() + 1, args.end()));
 }
 
 void SetCurrentCommand(const std::string& command) { Current() = command; }

@@ -46,6 +46,18 @@ struct Command {
 };
 const std::map<std::string, Command>& Commands();
 
+// One subcommand of a command that has several (hpn flow train, hpn train habit).
+struct Subcommand {
+  const char* name;
+  int (*run)(const Args&);
+  const char* summary;
+};
+// Runs the subcommand args[0] names on the rest of args; --help lists them. None, or an
+// unknown name, is a UsageError saying `what` it is ("subcommand", "model") and the names
+// there are.
+int RunSubcommand(const std::string& command, const std::vector<Subcommand>& subcommands, const Args& args,
+                  const char* what = "subcommand");
+
 // Runs `hpn NAME ARGS...` in this process (the tools' main(), tests/plugin_world_test.cc): the command's
 // exit code; a bad command line throws UsageError, a library failure its exception.
 int RunCommand(const std::string& name, const Args& args);

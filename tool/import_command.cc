@@ -2,6 +2,7 @@
 //     [--dt S] --out OUT.h5   (hpn/robomimic_import.h)
 #include <fstream>
 #include <iostream>
+#include <vector>
 
 #include "commands.h"
 #include "flags.h"
@@ -97,13 +98,10 @@ int ImportRobomimicFile(const Args& args) {
 }  // namespace
 
 int RunImport(const Args& args) {
-  if (args.empty()) throw UsageError{"import", "say what to import: robomimic"};
-  if (args[0] == "--help" || args[0] == "-h") {
-    std::cout << "usage: hpn import robomimic IN.hdf5 --state KEYS [options] --out OUT.h5   (hpn import robomimic --help)\n";
-    return 0;
-  }
-  if (args[0] == "robomimic") return ImportRobomimicFile(Args(args.begin() + 1, args.end()));
-  throw UsageError{"import", "unknown format '" + args[0] + "' (robomimic)"};
+  static const std::vector<Subcommand> formats = {
+      {"robomimic", ImportRobomimicFile, "a robomimic HDF5 file: IN.hdf5 --state KEYS [options] --out OUT.h5"},
+  };
+  return RunSubcommand("import", formats, args, "format");
 }
 
 }  // namespace hpn::cli

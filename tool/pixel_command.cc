@@ -7,8 +7,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
-#include <iostream>
-#include <map>
 #include <tuple>
 #include <vector>
 
@@ -230,25 +228,15 @@ int RunPixelScore(const Args& args) {
 }  // namespace
 
 int RunPixel(const Args& args) {
-  static const std::map<std::string, std::pair<int (*)(const Args&), const char*>> subcommands = {
-      {"train", {RunPixelTrain, "train the joint-primary pixel model on a rendered dataset; write a model file"}},
-      {"eval", {RunPixelEval, "a pixel model file's next-joint error on a rendered dataset (true, shuffled actions, do(c))"}},
-      {"intervene", {RunPixelIntervene, "do(c), the second camera and wrong actions, with the two baselines"}},
-      {"multistep", {RunPixelMultistep, "the pixel model unrolled H steps: wrong actions and do(c)"}},
-      {"adapt", {RunPixelAdapt, "low-shot adaptation to held-out operators: freeze, finetune, scratch"}},
-      {"score", {RunPixelScore, "reverse scoring with l_phys read through the pixel model"}},
+  static const std::vector<Subcommand> subcommands = {
+      {"adapt", RunPixelAdapt, "low-shot adaptation to held-out operators: freeze, finetune, scratch"},
+      {"eval", RunPixelEval, "a pixel model file's next-joint error on a rendered dataset (true, shuffled actions, do(c))"},
+      {"intervene", RunPixelIntervene, "do(c), the second camera and wrong actions, with the two baselines"},
+      {"multistep", RunPixelMultistep, "the pixel model unrolled H steps: wrong actions and do(c)"},
+      {"score", RunPixelScore, "reverse scoring with l_phys read through the pixel model"},
+      {"train", RunPixelTrain, "train the joint-primary pixel model on a rendered dataset; write a model file"},
   };
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::ostream& out = args.empty() ? std::cerr : std::cout;
-    out << "usage: hpn pixel <subcommand> [options]   (hpn pixel <subcommand> --help)\n\nsubcommands:\n";
-    for (const auto& [name, entry] : subcommands) {
-      out << "  " << name << std::string(11 - name.size(), ' ') << entry.second << "\n";
-    }
-    return args.empty() ? 2 : 0;
-  }
-  const auto it = subcommands.find(args[0]);
-  if (it == subcommands.end()) throw UsageError{"pixel", "unknown subcommand '" + args[0] + "'"};
-  return it->second.first(Args(args.begin() + 1, args.end()));
+  return RunSubcommand("pixel", subcommands, args);
 }
 
 }  // namespace hpn::cli

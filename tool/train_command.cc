@@ -1,6 +1,6 @@
 // hpn train dynamics|habit|state-prior --data D ... --seed S --out FILE
 #include <cstdio>
-#include <iostream>
+#include <vector>
 
 #include "commands.h"
 #include "flags.h"
@@ -191,16 +191,12 @@ int TrainStatePrior(const Args& args) {
 }  // namespace
 
 int RunTrain(const Args& args) {
-  if (args.empty()) throw UsageError{"train", "say what to train: dynamics, habit or state-prior"};
-  if (args[0] == "--help" || args[0] == "-h") {
-    std::cout << "usage: hpn train dynamics|habit|state-prior [options]   (hpn train dynamics --help)\n";
-    return 0;
-  }
-  const Args rest(args.begin() + 1, args.end());
-  if (args[0] == "dynamics") return TrainDynamics(rest);
-  if (args[0] == "habit") return TrainHabit(rest);
-  if (args[0] == "state-prior") return TrainStatePrior(rest);
-  throw UsageError{"train", "unknown model '" + args[0] + "' (dynamics, habit or state-prior)"};
+  static const std::vector<Subcommand> models = {
+      {"dynamics", TrainDynamics, "the dynamics f (residual MLP by default) with its noise model"},
+      {"habit", TrainHabit, "per-operator or pooled habit models g: gaussian, mixture or flow densities"},
+      {"state-prior", TrainStatePrior, "a state prior p(z): a mixture over the training states by EM"},
+  };
+  return RunSubcommand("train", models, args, "model");
 }
 
 }  // namespace hpn::cli
