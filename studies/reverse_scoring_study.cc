@@ -81,14 +81,14 @@ ScoringSummary AddScoringSummary(nlohmann::json& report, nlohmann::json& config,
 }
 
 // The typed runs of results scored with `options` over `seeds`.
-ScoringRuns TypedRuns(const std::vector<inference::ReverseScoringResult>& results,
+ScoringRuns TypedRuns(std::vector<inference::ReverseScoringResult> results,
                       const std::vector<inference::OperatorIdentification>& identifications,
                       const std::vector<uint64_t>& seeds, const inference::ReverseScoringOptions& options,
                       SeedScope scope, ScoringSummary summary) {
   ScoringRuns out;
   out.seeds = seeds;
   for (size_t i = 0; i < results.size(); ++i) {
-    out.runs.push_back({results[i], identifications[identifications.size() == 1 ? 0 : i]});
+    out.runs.push_back({std::move(results[i]), identifications[identifications.size() == 1 ? 0 : i]});
   }
   out.options = options;
   // What the options point to is the caller's, and may not outlive this result.
@@ -149,7 +149,8 @@ ScoringRuns ScoreOverSeeds(const ScoringModels& models, const ScoringCorpus& tes
                                              intervals, options.calibration_threshold);
   report["pool_bytes"] = test.table.Bytes();  // the candidate generators' pools: the test set's transitions
   StampReport(report, "score", context.command, config);
-  ScoringRuns out = TypedRuns(results, {identification}, seeds, options, SeedScope::kCandidates, std::move(summary));
+  ScoringRuns out =
+      TypedRuns(std::move(results), {identification}, seeds, options, SeedScope::kCandidates, std::move(summary));
   out.report = std::move(report);
   return out;
 }
@@ -196,17 +197,18 @@ ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& opt
     out.shuffle.push_back(r);
     return nlohmann::json{{"ratios", {{"shuffle", r.ratio}}}, {"mse", {{"true", r.mse_true}, {"shuffle", r.mse_intervened}}}};
   };
+  nlohmann::json report;
   if (options.scope == SeedScope::kCandidates) {
     out.world = MakeStudyWorld(options.world, options.world_seed, all, context);
     out.scoring = ScoreOverSeeds({*out.world.f, *out.world.habits, *out.world.pooled}, out.world.split.test,
                                  options.scoring, options.seeds, options.intervals, context);
-    out.report = out.scoring.report;
-    out.report.update(shuffle_record(out.world, options.world_seed));
-    config["ambiguity_radius"] = out.scoring.report["config"]["ambiguity_radius"];
+    report = std::move(out.scoring.report);
+    report.update(shuffle_record(out.world, options.world_seed));
+    config["ambiguity_radius"] = report["config"]["ambiguity_radius"];
   } else {
     std::vector<inference::ReverseScoringResult> runs;
     std::vector<inference::OperatorIdentification> identifications;
-    out.report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
+    report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) {
       StudyWorld w = MakeStudyWorld(options.world, seed, all, context);
       nlohmann::json record =
           ScoreWorld(w, options.scoring, seed, inference::IdentifyOperators(*w.habits, w.split.test), runs, identifications);
@@ -215,14 +217,15 @@ ReverseScoringStudy RunReverseScoringStudy(const ReverseScoringStudyOptions& opt
       if (runs.size() == 1) out.world = std::move(w);
       return record;
     });
-    out.scoring = TypedRuns(runs, identifications, options.seeds, options.scoring, SeedScope::kPipeline,
-                            AddScoringSummary(out.report, config, runs, identifications, SeedScope::kPipeline,
-                                              options.intervals, options.scoring.calibration_threshold));
+    ScoringSummary summary = AddScoringSummary(report, config, runs, identifications, SeedScope::kPipeline,
+                                               options.intervals, options.scoring.calibration_threshold);
+    out.scoring = TypedRuns(std::move(runs), identifications, options.seeds, options.scoring, SeedScope::kPipeline,
+                            std::move(summary));
   }
-  out.report["world"] = nlohmann::json::parse(out.world.data.metadata.world_config_json);
-  out.report["dataset"] = SummarizeDataset(out.world.data);
-  StampReport(out.report, "reverse_scoring", context.command, config);
-  out.scoring.report = out.report;
+  report["world"] = nlohmann::json::parse(out.world.data.metadata.world_config_json);
+  report["dataset"] = SummarizeDataset(out.world.data);
+  StampReport(report, "reverse_scoring", context.command, config);
+  out.scoring.report = std::move(report);
   return out;
 }
 

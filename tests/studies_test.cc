@@ -118,7 +118,7 @@ TEST(RunReverseScoringStudy, PipelineSeedsRedrawTheWorld) {
   options.scoring.num_trials = 40;
   options.scoring.candidates.num_candidates = 8;
   const ReverseScoringStudy study = RunReverseScoringStudy(options);
-  const nlohmann::json& r = study.report;
+  const nlohmann::json& r = study.scoring.report;
   EXPECT_EQ(r["std_over"], "pipeline");
   // The typed runs' figures are the report's (the report aggregates its JSON leaves, the
   // runs their fields): the same means, stds and per-seed figures.

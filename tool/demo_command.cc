@@ -83,7 +83,7 @@ int RunDemo(const Args& args) {
   models::SaveDynamicsModel(*w.f, record, dir / "dynamics.json");
   models::SaveHabitModel(*w.habits, record, dir / "habits.json");
   models::SaveHabitModel(*w.pooled, record, dir / "pooled_habits.json");
-  const nlohmann::json& r = result.report;
+  const nlohmann::json& r = result.scoring.report;
   WriteJsonReport(r, dir / "report.json");
 
   std::printf("\nhpn demo: %s (seed %llu), %lld transitions, %d operators; test %lld transitions\n",

@@ -19,7 +19,7 @@ namespace hpn::cli {
 
 int RunScore(const Args& args) {
   std::string data_path, dynamics_path, habits_path, pooled_path, generators = studies::kDefaultGenerators, out,
-      trials_csv, precision = "float64", physics = "gaussian", flow_path, state_prior_path, max_memory = "256M";
+      trials_csv, precision = studies::kDefaultPrecision, physics = "gaussian", flow_path, state_prior_path, max_memory = "256M";
   double flow_rtol = 1e-4;
   SeedsFlags seeds_flags("0");
   inference::ReverseScoringOptions scoring;

@@ -47,7 +47,11 @@ std::string ReadText(const Flags& flags, const std::string& flag, const std::str
 
 void WorldFlags::Add(Flags& flags) {
   std::string world_help = "the world:";
-  std::vector<std::pair<std::string, std::string>> helps;  // flag -> the worlds' help
+  // Each world's help of each flag.
+  struct FlagHelp {
+    std::string flag, world, text;
+  };
+  std::vector<FlagHelp> helps;
   std::map<std::string, nlohmann::json> defaults;            // world -> its default options
   for (const std::string& name : worlds::WorldNames()) {
     const worlds::WorldType& type = worlds::FindWorldType(name);
@@ -62,7 +66,7 @@ void WorldFlags::Add(Flags& flags) {
       for (Flag& f : flags_) flag = f.name == option.flag ? &f : flag;
       if (flag == nullptr) flag = &flags_.emplace_back(Flag{option.flag, option.kind, {}});
       flag->keys.emplace_back(name, option.key);
-      helps.emplace_back(option.flag, name + ": " + option.help);
+      helps.push_back({option.flag, name, option.help});
     }
   }
   world_help.pop_back();
@@ -70,17 +74,15 @@ void WorldFlags::Add(Flags& flags) {
   for (Flag& flag : flags_) {
     // One help for the worlds that say the same; each world's own where they differ.
     std::vector<std::string> texts;
-    for (const auto& [name, help] : helps) {
-      if (name != flag.name) continue;
-      const std::string text = help.substr(help.find(": ") + 2);
-      if (std::find(texts.begin(), texts.end(), text) == texts.end()) texts.push_back(text);
+    for (const FlagHelp& h : helps) {
+      if (h.flag == flag.name && std::find(texts.begin(), texts.end(), h.text) == texts.end()) texts.push_back(h.text);
     }
     std::string help;
     if (texts.size() == 1) {
       help = (flag.keys.size() == 1 ? flag.keys[0].first + ": " : "") + texts[0];
     } else {
-      for (const auto& [name, text] : helps) {
-        if (name == flag.name) help += (help.empty() ? "" : "; ") + text;
+      for (const FlagHelp& h : helps) {
+        if (h.flag == flag.name) help += (help.empty() ? "" : "; ") + h.world + ": " + h.text;
       }
     }
     const std::string shown = flag.kind == worlds::OptionKind::kText ? "" : Defaults(flag.keys, defaults);

@@ -24,8 +24,7 @@ models::StackOptions OptionsFromJson(const nlohmann::json& j) {
   ReadOption(j, "start_noise", o.start_noise);
   ReadOption(j, "torque_noise", o.physics.torque_noise);
   ReadOption(j, "mjcf", o.mjcf);
-  o.Validate();
-  return o;
+  return o;  // Stack's constructor validates
 }
 
 // The world's closed loop: the models' phase-machine commander and controllers.
@@ -53,10 +52,9 @@ class StackClosedLoop final : public ClosedLoop {
 
 }  // namespace
 
-Stack::Stack(const models::StackOptions& options, std::optional<models::StackWorld> drawn)
-    : options_(options), drawn_(std::move(drawn)) {
-  options_.Validate();
-}
+Stack::Stack(const models::StackOptions& options) : options_(options) { options_.Validate(); }
+
+Stack::Stack(models::StackWorld drawn) : Stack(drawn.options) { drawn_ = std::move(drawn); }
 
 models::StackWorld Stack::Draw(uint64_t seed) const {
   if (drawn_ && drawn_->seed == seed) return *drawn_;
@@ -142,9 +140,7 @@ WorldType StackWorldType() {
   t.make = [](const nlohmann::json& options) { return std::make_unique<Stack>(OptionsFromJson(options)); };
   t.of_dataset = [](const DatasetMetadata& metadata) {
     const nlohmann::json config = nlohmann::json::parse(metadata.world_config_json, nullptr, false);
-    models::StackWorld drawn = models::StackWorldFromJson(config);
-    const models::StackOptions options = drawn.options;
-    return std::make_unique<Stack>(options, std::move(drawn));
+    return std::make_unique<Stack>(models::StackWorldFromJson(config));
   };
   return t;
 }

@@ -101,7 +101,7 @@ inference::ReverseScoringOptions ScoringOptions(const py::dict& given, studies::
                                                 const std::string& function) {
   inference::ReverseScoringOptions options;
   studies::IntervalOptions unused;
-  std::string generators = studies::kDefaultGenerators, precision = "float64";
+  std::string generators = studies::kDefaultGenerators, precision = studies::kDefaultPrecision;
   const studies::ScoringTargets to{&options, intervals ? intervals : &unused, &generators, &precision};
   const auto& table = studies::ScoringOptionTable();
   for (const auto& [key, value] : given) {
@@ -132,7 +132,7 @@ inference::ReverseScoringOptions ScoringOptions(const py::dict& given, studies::
 py::list ScoringKeywords() {
   inference::ReverseScoringOptions options;
   studies::IntervalOptions intervals;
-  std::string generators = studies::kDefaultGenerators, precision = "float64";
+  std::string generators = studies::kDefaultGenerators, precision = studies::kDefaultPrecision;
   const studies::ScoringTargets to{&options, &intervals, &generators, &precision};
   py::list rows;
   for (const studies::ScoringOption& o : studies::ScoringOptionTable()) {

@@ -14,10 +14,10 @@
 // reverse_scoring notebook). Both run this one function.
 //
 // Both return the runs typed (ScoringRuns: each seed's ReverseScoringResult and operator
-// identification, the intervals, the options) beside the report, their serialisation:
+// identification, the intervals, the options) with the report, their serialisation:
 //
 //   ReverseScoringStudy s = RunReverseScoringStudy({}, {"demo", nullptr});
-//   s.scoring.Mean(&ScoringRun::mass_lift);   s.scoring.intervals.win_rate;
+//   s.scoring.Mean(&ScoringRun::mass_lift);   s.scoring.intervals.win_rate;   s.scoring.report;
 //   s.world.f;   // the first world's models, to save
 #ifndef HPN_STUDIES_REVERSE_SCORING_STUDY_H_
 #define HPN_STUDIES_REVERSE_SCORING_STUDY_H_
@@ -93,8 +93,7 @@ struct ReverseScoringStudyOptions {
 };
 
 struct ReverseScoringStudy {
-  nlohmann::json report;  // kind "reverse_scoring"
-  ScoringRuns scoring;    // the same, typed (scoring.report is report)
+  ScoringRuns scoring;    // typed; scoring.report is the report (kind "reverse_scoring")
   std::vector<inference::InterventionRatio> shuffle;  // f's shuffle ratio per world (one, or one per pipeline seed)
   StudyWorld world;       // the first seed's world with f, habits and pooled habits
 };

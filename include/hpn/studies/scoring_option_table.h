@@ -22,8 +22,10 @@
 
 namespace hpn::studies {
 
-// The candidate generators a scoring run uses unless told otherwise.
+// The candidate generators and the network precision a scoring run uses unless told
+// otherwise, as the table's text values.
 inline constexpr const char* kDefaultGenerators = "dataset,shuffled,feasible";
+inline constexpr const char* kDefaultPrecision = "float64";
 
 // Where the table's values go. The generators and the precision stay text until
 // ApplyScoringOptions parses them; a null `intervals` or `precision` leaves out those rows

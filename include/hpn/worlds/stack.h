@@ -19,9 +19,11 @@ namespace hpn::worlds {
 
 class Stack final : public World {
  public:
-  // `drawn`: the world of one seed as a dataset recorded it (its operators and tasks),
+  // Throws std::invalid_argument for options that do not validate.
+  explicit Stack(const models::StackOptions& options);
+  // The world of one seed as a dataset recorded it (its options, operators and tasks),
   // which Draw gives back for that seed.
-  explicit Stack(const models::StackOptions& options, std::optional<models::StackWorld> drawn = std::nullopt);
+  explicit Stack(models::StackWorld drawn);
 
   const models::StackOptions& stack_options() const { return options_; }
   // The operators and tasks of `seed`.
