@@ -48,17 +48,22 @@ void BM_PixelTrainStep(benchmark::State& state) {
   const PixelBatch b = SyntheticBatch(spec, batch);
   hpn::models::PixelNetworkWorkspace ws;
   hpn::models::TrainOptions options;
-  std::vector<hpn::models::BasicAdamState<float>> adam;
-  for (int p = 0; p < hpn::models::kNumPixelParts; ++p) adam.emplace_back(net.parameters(static_cast<hpn::models::PixelPart>(p)).size());
+  options.final_learning_rate_fraction = 1.0;  // a constant rate: the step's cost is what is measured
   PixelNetwork::Gradients g = net.ZeroGradients();
+  std::vector<int64_t> sizes;
+  std::vector<hpn::models::BasicAdam<float>::Block> steps;
+  for (int p = 0; p < hpn::models::kNumPixelParts; ++p) {
+    auto& parameters = net.parameters(static_cast<hpn::models::PixelPart>(p));
+    sizes.push_back(parameters.size());
+    steps.push_back({&g[p], &parameters});
+  }
+  hpn::models::BasicAdam<float> adam(options, sizes, 1);
   int64_t images = 0;
   for (auto _ : state) {
     net.Forward(b.frames.data(), b.actions, batch, &ws);
     for (auto& v : g) v.setZero();
     net.Backward((ws.joints - b.joints) / batch, (ws.next_joints - b.next_joints) / batch, &ws, &g);
-    for (int p = 0; p < hpn::models::kNumPixelParts; ++p) {
-      adam[p].Step(options, 1e-3, g[p], &net.parameters(static_cast<hpn::models::PixelPart>(p)));
-    }
+    adam.Step(steps);
     images += batch;
   }
   SetRates(state, images, 3.0 * static_cast<double>(spec.flops_per_image()));

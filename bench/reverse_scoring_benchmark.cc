@@ -36,10 +36,10 @@ struct Workload {
   explicit Workload(int trials) {
     std::mt19937_64 rng(0);
     f = hpn::models::DynamicsModel(kState, kAction, {hpn::models::DynamicsKind::kResidual, {256, 256}}, rng);
-    f.set_noise(hpn::models::DiagonalGaussian(Eigen::VectorXd::Constant(kState, 0.1)));
+    f.set_noise(hpn::densities::DiagonalGaussian(Eigen::VectorXd::Constant(kState, 0.1)));
     g = hpn::models::HabitModel(kState, kCommand, kAction, kOperators, {{64, 64}}, rng);
     for (int k = 0; k < kOperators; ++k) {
-      g.set_noise(k, hpn::models::DiagonalGaussian(Eigen::VectorXd::Constant(kAction, 0.3)));
+      g.set_noise(k, hpn::densities::DiagonalGaussian(Eigen::VectorXd::Constant(kAction, 0.3)));
     }
     next.resize(kState, trials);
     commands.resize(kCommand, trials);
@@ -62,8 +62,8 @@ const Workload& GetWorkload() {
 
 void BM_ReverseScoring(benchmark::State& state) {
   const Workload& w = GetWorkload();
-  const auto precision = state.range(0) == 32 ? hpn::inference::Precision::kFloat32
-                                              : hpn::inference::Precision::kFloat64;
+  const auto precision = state.range(0) == 32 ? hpn::Precision::kFloat32
+                                              : hpn::Precision::kFloat64;
   const hpn::inference::CandidateScorer scorer(w.f, w.g, std::nullopt, precision);
   const int chunk = static_cast<int>(state.range(1));
   const int trials = static_cast<int>(w.sets.size());
@@ -108,7 +108,7 @@ void BM_HabitDensity(benchmark::State& state) {
   hpn::models::HabitSpec spec{{64, 64}};
   spec.density = density;
   hpn::models::HabitModel g(kState, kCommand, kAction, kOperators, spec, rng);
-  const hpn::inference::CandidateScorer scorer(w.f, g, std::nullopt, hpn::inference::Precision::kFloat64);
+  const hpn::inference::CandidateScorer scorer(w.f, g, std::nullopt, hpn::Precision::kFloat64);
   constexpr int kTrials = 64;
   std::vector<const CandidateSet*> sets;
   for (int t = 0; t < kTrials; ++t) sets.push_back(&w.sets[t]);

@@ -18,7 +18,7 @@
 
 namespace {
 
-using hpn::models::Precision;
+using hpn::Precision;
 
 Precision PrecisionOf(int64_t bits) { return bits == 32 ? Precision::kFloat32 : Precision::kFloat64; }
 

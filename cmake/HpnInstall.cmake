@@ -3,7 +3,7 @@
 # works in another project (tests/install_consumer builds such a project).
 include(CMakePackageConfigHelpers)
 
-install(TARGETS hpn hpn_ode hpn_models hpn_inference hpn_worlds hpn_studies hpn_all hpn_tool
+install(TARGETS hpn hpn_ode hpn_densities hpn_models hpn_inference hpn_worlds hpn_studies hpn_all hpn_tool
   EXPORT hpnTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -18,10 +18,11 @@ add_library(hpn_inference
   predictive_spread.cc
   reverse_scorer.cc
   scoring_metrics.cc
+  trial_metrics.cc
 )
 add_library(hpn::inference ALIAS hpn_inference)
 target_link_libraries(hpn_inference
-  PUBLIC hpn hpn_models Ceres::ceres
-  PRIVATE TBB::tbb Boost::headers PkgConfig::IPOPT PkgConfig::LEMON
+  PUBLIC hpn hpn_densities Ceres::ceres
+  PRIVATE hpn_models TBB::tbb Boost::headers PkgConfig::IPOPT PkgConfig::LEMON
     $<BUILD_INTERFACE:hpn_compile_options>)
 hpn_precompile_headers(hpn_inference)

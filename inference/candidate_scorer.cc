@@ -39,7 +39,7 @@ struct Kernel {
 
   std::vector<CandidateScores> Score(const std::vector<const CandidateSet*>& sets, const Eigen::MatrixXd& next_states,
                                      const Eigen::MatrixXd& commands, const PhysicsLogLikelihood& physics_override,
-                                     const models::StateDensity* state_prior) {
+                                     const densities::StateDensity* state_prior) {
     const int64_t n = static_cast<int64_t>(sets.size());
     int64_t total = 0;
     for (const CandidateSet* set : sets) total += set->size();
@@ -105,7 +105,7 @@ struct CandidateScorer::Impl {
   int dz = 0, da = 0, du = 0, num_operators = 0;
   Precision precision = Precision::kFloat64;
   PhysicsLogLikelihood physics_override;
-  const models::StateDensity* state_prior = nullptr;
+  const densities::StateDensity* state_prior = nullptr;
   std::optional<Kernel<float>> f32;   // the prototype each thread copies
   std::optional<Kernel<double>> f64;
   mutable tbb::enumerable_thread_specific<std::optional<Kernel<float>>> local_f32;
@@ -122,7 +122,7 @@ struct CandidateScorer::Impl {
 
 CandidateScorer::CandidateScorer(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled,
                                  Precision precision, PhysicsLogLikelihood physics,
-                                 const models::StateDensity* state_prior)
+                                 const densities::StateDensity* state_prior)
     : impl_(std::make_unique<Impl>()) {
   constexpr const char* kFunction = "CandidateScorer";
   hpn::internal::CheckSizeMatch(kFunction, "the habits' state_dim()", habits.state_dim(), "the dynamics' state_dim()",

@@ -86,7 +86,7 @@ Eigen::VectorXd ActionGuess::Guess(const Eigen::VectorXd& start, const Eigen::Ve
 
 CandidateSampler::CandidateSampler(const TransitionTable& pool, DynamicsView dynamics,
                                    std::optional<HabitsView> pooled, ActionGuess guess, CandidateOptions options,
-                                   const models::StateDensity* state_prior)
+                                   const densities::StateDensity* state_prior)
     : pool_(pool),
       dynamics_(dynamics),
       pooled_(pooled),

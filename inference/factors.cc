@@ -49,7 +49,7 @@ class AnalyticPhysicsCost final : public ceres::CostFunction {
 
  private:
   PhysicsFactor factor_;
-  std::unique_ptr<models::BlockPredictor<double>> predictor_;
+  std::unique_ptr<densities::BlockPredictor<double>> predictor_;
   // Buffers: a problem is solved on one thread (PastSolverOptions), so Evaluate may reuse them.
   mutable Eigen::MatrixXd prediction_, jacobian_;
 };

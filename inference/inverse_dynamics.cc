@@ -66,7 +66,7 @@ std::vector<SolvedPast> SolveInverseDynamicsBatch(DynamicsView dynamics, const E
   std::vector<SolvedPast> out(n);
   if (n == 0) return out;
 
-  std::unique_ptr<models::BlockPredictor<double>> f = dynamics.MakeBlockPredictor<double>();
+  std::unique_ptr<densities::BlockPredictor<double>> f = dynamics.MakeBlockPredictor<double>();
   if (!f->has_jacobian()) {  // a user's dynamics without a Jacobian: Ceres with Jets, one by one
     for (Eigen::Index i = 0; i < n; ++i) {
       PastProblem problem(dynamics, next_states.col(i));
@@ -75,7 +75,7 @@ std::vector<SolvedPast> SolveInverseDynamicsBatch(DynamicsView dynamics, const E
     }
     return out;
   }
-  const models::DiagonalGaussian& noise = dynamics.noise();
+  const densities::DiagonalGaussian& noise = dynamics.noise();
   Eigen::MatrixXd actions = initial_actions;
   std::vector<Target> targets(n);
   Eigen::MatrixXd prediction, jacobian, z, a, trial, steps(da, kBlock);

@@ -54,7 +54,7 @@ PastProblem& PastProblem::WithStatePrior(Eigen::VectorXd reference, double sigma
   return *this;
 }
 
-PastProblem& PastProblem::WithStateDensity(const models::StateDensity& density) {
+PastProblem& PastProblem::WithStateDensity(const densities::StateDensity& density) {
   hpn::internal::CheckSizeMatch("PastProblem::WithStateDensity", "the density's dim()", density.dim(), "state_dim()",
                                 state_dim());
   state_prior_.emplace(density);

@@ -1,10 +1,13 @@
 #include "hpn/inference/scoring_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "hpn/inference/log_joint.h"
 #include "hpn/inference/posterior.h"
+#include "hpn/inference/trial_metrics.h"
 #include "hpn/internal/check.h"
 #include "hpn/internal/json_matrix.h"
 
@@ -98,51 +101,28 @@ ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_op
                                      bool has_pooled) {
   if (trials.empty()) hpn::internal::ThrowInvalidArgument("AggregateTrials", "there are no trials.");
   const int k = num_operators;
+  const double n = static_cast<double>(trials.size());
   ReverseScoringResult result;
   result.num_operators = k;
   result.num_candidates = num_candidates;
+  for (const TrialMetric& metric : TrialMetrics()) {
+    double sum = 0.0;
+    if (metric.defined(k, has_pooled)) {
+      for (const TrialRecord& r : trials) sum += metric.value(r, k);
+    }
+    result.*metric.mean = metric.defined(k, has_pooled) ? sum / n : kNaN;
+  }
   Eigen::MatrixXd wins = Eigen::MatrixXd::Zero(k, k);
   Eigen::VectorXd counts = Eigen::VectorXd::Zero(k);
-  double pooled_sum = 0.0, pooled_top1 = 0.0, wins_sum = 0.0, slots = 0.0, filled = 0.0;
+  double slots = 0.0, filled = 0.0;
   for (const TrialRecord& r : trials) {
-    result.mass_gt_physics_only += r.mass_physics_only;
-    result.mass_gt_correct_habit += r.mass_correct_habit;
-    result.mass_gt_wrong_habit += r.mass_wrong_habit;
-    result.top1_physics_only += r.top1_physics_only;
-    result.top1_correct_habit += r.top1_correct_habit;
-    result.top1_wrong_habit += r.top1_wrong_habit;
-    result.gt_feasible += r.gt_feasible;
-    result.effective_chance += r.effective_chance;
-    result.top1_chance += 1.0 / r.num_candidates;
-    result.mean_candidates += r.num_candidates;
     slots += r.neighbour_slots;
     filled += r.neighbours_filled;
     result.solver_failures += r.solver_failures;
-    wins_sum += r.wins;
     counts[r.operator_id] += 1;
     for (int j = 0; j < k; ++j) wins(r.operator_id, j) += r.win_against[j];
-    if (has_pooled) {
-      pooled_sum += r.mass_pooled_habit;
-      pooled_top1 += r.top1_pooled_habit;
-    }
   }
-  const double n = static_cast<double>(trials.size());
-  result.mass_gt_physics_only /= n;
-  result.mass_gt_correct_habit /= n;
-  result.mass_gt_wrong_habit /= n;
-  result.top1_physics_only /= n;
-  result.top1_correct_habit /= n;
-  result.top1_wrong_habit /= n;
-  result.gt_feasible /= n;
-  result.effective_chance /= n;
-  result.top1_chance /= n;
-  result.mean_candidates /= n;
   if (slots > 0) result.neighbours_fill = filled / slots;
-  result.mass_lift = result.mass_gt_correct_habit - result.mass_gt_physics_only;
-  result.win_rate = k > 1 ? wins_sum / (n * (k - 1)) : kNaN;
-  result.mass_gt_pooled_habit = has_pooled ? pooled_sum / n : kNaN;
-  result.habit_specific_lift = result.mass_gt_correct_habit - result.mass_gt_pooled_habit;
-  result.top1_pooled_habit = has_pooled ? pooled_top1 / n : kNaN;
   result.win_matrix = wins;
   for (int i = 0; i < k; ++i) {
     result.win_matrix.row(i) = counts[i] > 0 ? Eigen::RowVectorXd(wins.row(i) / counts[i])
@@ -153,28 +133,17 @@ ReverseScoringResult AggregateTrials(std::vector<TrialRecord> trials, int num_op
 }
 
 nlohmann::json ReverseScoringResult::ToJson() const {
-  nlohmann::json j = {{"mass_gt",
-           {{"physics_only", mass_gt_physics_only},
-            {"correct_habit", mass_gt_correct_habit},
-            {"wrong_habit", NumberOrNull(mass_gt_wrong_habit)},
-            {"pooled_habit", NumberOrNull(mass_gt_pooled_habit)}}},
-          {"mass_lift", mass_lift},
-          {"habit_specific_lift", NumberOrNull(habit_specific_lift)},
-          {"win_rate", NumberOrNull(win_rate)},
-          {"win_matrix", hpn::internal::MatrixToJsonRows(win_matrix)},
-          {"top1",
-           {{"physics_only", top1_physics_only},
-            {"correct_habit", top1_correct_habit},
-            {"wrong_habit", NumberOrNull(top1_wrong_habit)},
-            {"pooled_habit", NumberOrNull(top1_pooled_habit)},
-            {"chance", top1_chance}}},
-          {"gt_feasible", gt_feasible},
-          {"effective_chance", effective_chance},
-          {"num_trials", static_cast<int64_t>(trials.size())},
-          {"num_candidates", num_candidates},
-          {"mean_candidates", mean_candidates},
-          {"num_operators", num_operators},
-          {"solver_failures", solver_failures}};
+  nlohmann::json j;
+  for (const TrialMetric& metric : TrialMetrics()) {
+    std::string pointer = std::string("/") + metric.key;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    j[nlohmann::json::json_pointer(pointer)] = NumberOrNull(this->*metric.mean);
+  }
+  j["win_matrix"] = hpn::internal::MatrixToJsonRows(win_matrix);
+  j["num_trials"] = static_cast<int64_t>(trials.size());
+  j["num_candidates"] = num_candidates;
+  j["num_operators"] = num_operators;
+  j["solver_failures"] = solver_failures;
   if (std::isfinite(physics_calibration)) j["physics_calibration"] = physics_calibration;
   if (std::isfinite(neighbours_fill)) j["neighbours_fill"] = neighbours_fill;
   if (!by_generator.empty()) {

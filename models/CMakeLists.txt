@@ -14,9 +14,7 @@ hpn_embed_mjcf(arm7/arm7_scene.xml hpn/models/pixels/observation_model.h Embedde
 
 add_library(hpn_models
   # networks/: dense networks, their objectives and the Adam trainer
-  networks/block_predictor.cc
-  networks/diagonal_gaussian.cc
-  networks/mixture_head.cc
+  networks/folded_predictor.cc
   networks/mixture_objective.cc
   networks/mlp.cc
   networks/normalizer.cc
@@ -27,7 +25,7 @@ add_library(hpn_models
   dynamics/adaptation.cc
   dynamics/dynamics_model.cc
   dynamics/louo.cc
-  dynamics/state_density.cc
+  dynamics/state_density_fit.cc
   # habits/: g as Gaussian, mixture and flow densities; the simulated operators' style
   habits/flow_habits.cc
   habits/gaussian_habits.cc
@@ -75,6 +73,6 @@ add_library(hpn_models
 add_library(hpn::models ALIAS hpn_models)
 target_include_directories(hpn_models PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # model_file.h, mujoco_support.h
 target_link_libraries(hpn_models
-  PUBLIC hpn hpn_ode
+  PUBLIC hpn hpn_ode hpn_densities
   PRIVATE PkgConfig::LEMON PkgConfig::OSMESA mujoco::mujoco TBB::tbb $<BUILD_INTERFACE:hpn_compile_options>)
 hpn_precompile_headers(hpn_models)

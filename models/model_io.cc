@@ -106,7 +106,7 @@ void CheckHidden(const std::vector<int>& hidden, const RegressionNetwork& networ
   }
 }
 
-DiagonalGaussian NoiseFromJson(const Json& sigma, int dim, const std::string& source,
+densities::DiagonalGaussian NoiseFromJson(const Json& sigma, int dim, const std::string& source,
                                const std::string& field) {
   std::vector<double> values;
   try {
@@ -120,8 +120,8 @@ DiagonalGaussian NoiseFromJson(const Json& sigma, int dim, const std::string& so
                            std::to_string(dim));
   }
   Eigen::VectorXd scales = ToEigen(values);
-  CheckScales(scales, source, field);  // finite and positive: DiagonalGaussian accepts it
-  return DiagonalGaussian(std::move(scales));
+  CheckScales(scales, source, field);  // finite and positive: densities::DiagonalGaussian accepts it
+  return densities::DiagonalGaussian(std::move(scales));
 }
 
 
@@ -216,7 +216,7 @@ DynamicsModel DynamicsModelFromJson(const Json& j, const std::string& source) {
       NetworkFromJson(networks[0], int64_t{dz} + da, dz, source, "networks[0]");
   CheckHidden(spec.kind == DynamicsKind::kLinear ? std::vector<int>{} : spec.hidden, network,
               source, "networks[0]");
-  DiagonalGaussian noise =
+  densities::DiagonalGaussian noise =
       NoiseFromJson(GetJsonField<Json>(j, "noise_sigma", source), dz, source, "noise_sigma");
   std::mt19937_64 unused(0);
   DynamicsModel model(dz, da, spec, unused);
@@ -372,7 +372,7 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
       throw DatasetError(DatasetErrorKind::kCorrupted, {source, field + ".source"}, "must be standard_normal");
     }
   }
-  std::vector<DiagonalGaussian> noise;
+  std::vector<densities::DiagonalGaussian> noise;
   for (int64_t i = 0; i < num_sigmas; ++i) {
     noise.push_back(NoiseFromJson(sigma[i], da, source, "noise_sigma[" + std::to_string(i) + "]"));
   }
@@ -392,7 +392,7 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
     for (int i = 0; i < num_networks; ++i) {
       const std::string field = "component_min_sigma[" + std::to_string(i) + "]";
       Eigen::VectorXd floor = NoiseFromJson(floors[i], da, source, field).sigma();  // finite, positive, bounded
-      mixture->set_mixture_head(i, MixtureHead(spec.components, std::move(floor)));
+      mixture->set_mixture_head(i, densities::MixtureHead(spec.components, std::move(floor)));
     }
   }
   for (int i = 0; i < num_sigmas; ++i) {
@@ -401,7 +401,7 @@ HabitModel HabitModelFromJson(const Json& j, const std::string& source) {
   return model;
 }
 
-void SaveStateDensity(const StateDensity& density, const Json& training, const std::filesystem::path& path) {
+void SaveStateDensity(const densities::StateDensity& density, const Json& training, const std::filesystem::path& path) {
   WriteJsonReport({{"hpn_model", "state_prior"},
                    {"format_version", kModelFormatVersion},
                    {"density", "mixture"},
@@ -413,7 +413,7 @@ void SaveStateDensity(const StateDensity& density, const Json& training, const s
                   path);
 }
 
-StateDensity LoadStateDensity(const std::filesystem::path& path) {
+densities::StateDensity LoadStateDensity(const std::filesystem::path& path) {
   const std::string source = path.string();
   const Json j = ReadModelFile(path, "state_prior");
   const int dz = GetDimension(j, "state_dim", source);
@@ -424,10 +424,10 @@ StateDensity LoadStateDensity(const std::filesystem::path& path) {
   Eigen::VectorXd floor = NoiseFromJson(GetJsonField<Json>(j, "component_min_sigma", source), dz, source,
                                         "component_min_sigma")
                               .sigma();  // finite, positive, bounded
-  const MixtureHead head(components, std::move(floor));
+  const densities::MixtureHead head(components, std::move(floor));
   Eigen::VectorXd y = GetVector(j, "parameters", head.raw_dim(), source, "");
   CheckMagnitudes(y, kMaxMean, "log-weights, means and log-scales in the states' units", source, "parameters");
-  return StateDensity(head, std::move(y));
+  return densities::StateDensity(head, std::move(y));
 }
 
 

@@ -141,7 +141,7 @@ DynamicsFit FitDynamicsModel(TransitionTable transitions, const DatasetMetadata&
   const TransitionTable& calibration = split.validation.size() > 0 ? split.validation : split.train;
   const Eigen::MatrixXd residuals =
       fit.model.PredictBatch(calibration.states, calibration.actions) - calibration.next_states;
-  fit.model.set_noise(DiagonalGaussian::FitToResiduals(residuals));
+  fit.model.set_noise(densities::DiagonalGaussian::FitToResiduals(residuals));
   fit.validation_mse = residuals.colwise().squaredNorm().mean();
   fit.num_train = split.train.size();
   fit.num_validation = split.validation.size();
@@ -168,7 +168,7 @@ TrainSummary TrainNetwork(GaussianHabits* habits, int index, const TrainingPair&
 // Mixture: maximum likelihood, network and head.
 TrainSummary TrainNetwork(MixtureHabits* habits, int index, const TrainingPair& p, const TrainOptions& options,
                           const HabitTraining& /*training*/) {
-  MixtureHead head = habits->mixture_head(index);
+  densities::MixtureHead head = habits->mixture_head(index);
   const TrainSummary summary = TrainMixture(&habits->mutable_network(index), &head, habits->spec().min_sigma, p.x,
                                             p.actions, p.validation_x, p.validation_actions, p.skip_dim, options);
   habits->set_mixture_head(index, std::move(head));
@@ -184,18 +184,18 @@ TrainSummary TrainNetwork(FlowHabits* habits, int index, const TrainingPair& p, 
 // prediction, or for a flow (whose point is an ODE solve, not its density's centre) the
 // held-out actions' spread.
 template <typename H>
-DiagonalGaussian NoiseOf(const H& habits, int operator_id, const Eigen::MatrixXd& states,
+densities::DiagonalGaussian NoiseOf(const H& habits, int operator_id, const Eigen::MatrixXd& states,
                          const Eigen::MatrixXd& commands, const Eigen::MatrixXd& actions) {
-  return DiagonalGaussian::FitToResiduals(habits.PredictBatch(operator_id, states, commands) - actions);
+  return densities::DiagonalGaussian::FitToResiduals(habits.PredictBatch(operator_id, states, commands) - actions);
 }
-DiagonalGaussian NoiseOf(const FlowHabits& /*habits*/, int /*operator_id*/, const Eigen::MatrixXd& /*states*/,
+densities::DiagonalGaussian NoiseOf(const FlowHabits& /*habits*/, int /*operator_id*/, const Eigen::MatrixXd& /*states*/,
                          const Eigen::MatrixXd& /*commands*/, const Eigen::MatrixXd& actions) {
-  return DiagonalGaussian(Normalizer::Fit(actions).scale);
+  return densities::DiagonalGaussian(Normalizer::Fit(actions).scale);
 }
 
 }  // namespace
 
-DiagonalGaussian HeldOutNoise(const HabitModel& model, int operator_id, const Eigen::MatrixXd& states,
+densities::DiagonalGaussian HeldOutNoise(const HabitModel& model, int operator_id, const Eigen::MatrixXd& states,
                               const Eigen::MatrixXd& commands, const Eigen::MatrixXd& actions) {
   return std::visit([&](const auto& h) { return NoiseOf(h, operator_id, states, commands, actions); },
                     model.alternatives());

@@ -28,7 +28,7 @@ namespace {
 // The arm7 simulator as a dynamics: its noise-free mean and its process noise.
 struct Arm7Physics {
   hpn::models::Arm7Dynamics f;
-  hpn::models::DiagonalGaussian noise_model;
+  hpn::densities::DiagonalGaussian noise_model;
 
   int state_dim() const { return hpn::models::Arm7Dynamics::kStateDim; }
   int action_dim() const { return hpn::models::Arm7Dynamics::kStateDim; }
@@ -41,7 +41,7 @@ struct Arm7Physics {
     for (Eigen::Index i = 0; i < states.cols(); ++i) next.col(i) = f.Mean(states.col(i), actions.col(i));
     return next;
   }
-  const hpn::models::DiagonalGaussian& noise() const { return noise_model; }
+  const hpn::densities::DiagonalGaussian& noise() const { return noise_model; }
 };
 
 }  // namespace
@@ -66,7 +66,7 @@ HPN_NOTEBOOK("hello_posterior",
   const int t = 10;
   const Arm7Physics physics{
       hpn::models::Arm7Dynamics(options.physics),
-      hpn::models::DiagonalGaussian(Eigen::VectorXd::Constant(hpn::models::Arm7Dynamics::kStateDim,
+      hpn::densities::DiagonalGaussian(Eigen::VectorXd::Constant(hpn::models::Arm7Dynamics::kStateDim,
                                                               options.physics.process_noise))};
 
   // %% [markdown]

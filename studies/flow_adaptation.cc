@@ -84,8 +84,10 @@ models::RegressionNetwork FitInterfaceThroughFlow(const models::FlowModel& flow,
   const Eigen::MatrixXd targets = flow.state.Normalize(shots.next_states - shots.states);
   const Eigen::ArrayXd action_scale = flow.condition.scale.tail(da).array();
   const Eigen::ArrayXd g_scale = g.output_normalizer().scale.array();
-  models::AdamState adam(g.mlp().num_parameters());
-  models::TrainOptions adam_options;
+  models::TrainOptions adam_options;  // Adam's betas and epsilon at their defaults, a constant rate
+  adam_options.learning_rate = options.learning_rate;
+  adam_options.final_learning_rate_fraction = 1.0;
+  models::Adam adam(adam_options, {g.mlp().num_parameters()}, options.interface_iterations);
   models::RegressionNetwork::Workspace g_ws;
   models::MlpWorkspace<double> v_ws;
   Eigen::VectorXd g_gradient(g.mlp().num_parameters()), v_gradient(flow.field.network().num_parameters());
@@ -119,7 +121,7 @@ models::RegressionNetwork FitInterfaceThroughFlow(const models::FlowModel& flow,
                   ((a_hat - a).array().colwise() / g_scale.square()).matrix();
     g_gradient.setZero();
     g.BackwardBatch(a_gradient, &g_ws, &g_gradient, nullptr);
-    adam.Step(adam_options, options.learning_rate, g_gradient, &g.mutable_mlp().mutable_parameters());
+    adam.Step({{&g_gradient, &g.mutable_mlp().mutable_parameters()}});
   }
   return g;
 }

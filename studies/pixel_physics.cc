@@ -30,16 +30,16 @@ nlohmann::json PixelPhysicsOptions::ToJson() const {
           {"frames", "each candidate state rendered under c drawn from the ranges, seeded by the state's bytes"}};
 }
 
-models::DiagonalGaussian FitPixelNoise(const models::PixelModel& model, const models::PixelSamples& train) {
+densities::DiagonalGaussian FitPixelNoise(const models::PixelModel& model, const models::PixelSamples& train) {
   const models::PixelSamples moving = train.Select(models::MovingSamples(train, model.motion_threshold));
   if (moving.size() < 1) {
     hpn::internal::ThrowInvalidArgument("FitPixelNoise", "train", "has no transition that passes the model's motion filter.");
   }
-  return models::DiagonalGaussian::FitToResiduals(model.PredictAfter(moving, {moving.actions}) - moving.next_joints);
+  return densities::DiagonalGaussian::FitToResiduals(model.PredictAfter(moving, {moving.actions}) - moving.next_joints);
 }
 
 inference::PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model, models::ObservationModel& renderer,
-                                                const models::DiagonalGaussian& noise, const PixelPhysicsOptions& options) {
+                                                const densities::DiagonalGaussian& noise, const PixelPhysicsOptions& options) {
   constexpr const char* kWho = "MakePixelPhysicsLikelihood";
   const int camera = renderer.CameraIndex(options.camera);
   const int joints = model.network.spec().joints;

@@ -547,7 +547,7 @@ nlohmann::json ScoringRun(const PixelStudyOptions& o, uint64_t seed, const std::
   scoring.seed = DeriveSeed(seed, kScoring);
   const inference::ReverseScoringResult proprio = inference::ScoreReverse(f, habits, pooled, test_data, scoring);
   auto renderer = Scene(c);
-  const models::DiagonalGaussian noise = studies::FitPixelNoise(model, train);
+  const densities::DiagonalGaussian noise = studies::FitPixelNoise(model, train);
   studies::PixelPhysicsOptions frames;
   frames.ranges = c.rendering.ranges;
   frames.seed = DeriveSeed(seed, kCandidateFrames);

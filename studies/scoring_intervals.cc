@@ -1,10 +1,14 @@
 #include "hpn/studies/scoring_intervals.h"
 
+#include <array>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <random>
+#include <string_view>
 #include <utility>
 
+#include "hpn/inference/trial_metrics.h"
 #include "hpn/internal/check.h"
 #include "hpn/rng.h"
 #include "hpn/statistics.h"
@@ -22,9 +26,14 @@ nlohmann::json IntervalOptions::ToJson() const {
 
 namespace {
 
+// The metrics given intervals, in ScoringIntervalSet's order: their per-trial values are
+// the table's (trial_metrics.h), so each interval is about the very figure the report gives.
+constexpr std::array<std::string_view, 3> kIntervalMetrics = {"mass_lift", "habit_specific_lift", "win_rate"};
+
 // One episode's trials summed: the unit the bootstrap resamples.
 struct Cluster {
-  double trials = 0.0, lift = 0.0, habit_specific_lift = 0.0, win_rate = 0.0;
+  double trials = 0.0;
+  std::array<double, kIntervalMetrics.size()> sums{};  // of each metric's per-trial value
 };
 
 nlohmann::json AsJson(const Interval& i) { return nlohmann::json::array({i.low, i.high}); }
@@ -41,14 +50,16 @@ ScoringIntervalSet ScoringIntervals(const std::vector<inference::ReverseScoringR
   // groups[g] holds the episode clusters of one independent group: all runs together when
   // they scored the same episodes (an episode's trials of every run form one cluster),
   // else one group per run.
+  std::vector<const inference::TrialMetric*> metrics;
+  for (const std::string_view key : kIntervalMetrics) metrics.push_back(&inference::FindTrialMetric(key));
   std::vector<std::map<int64_t, Cluster>> groups(runs_share_episodes ? 1 : runs.size());
   for (size_t run = 0; run < runs.size(); ++run) {
     for (const inference::TrialRecord& t : runs[run].trials) {
       Cluster& c = groups[runs_share_episodes ? 0 : run][t.episode_id];
       c.trials += 1.0;
-      c.lift += t.mass_correct_habit - t.mass_physics_only;
-      if (has_pooled) c.habit_specific_lift += t.mass_correct_habit - t.mass_pooled_habit;
-      if (k > 1) c.win_rate += t.wins / (k - 1);
+      for (size_t m = 0; m < metrics.size(); ++m) {
+        if (metrics[m]->defined(k, has_pooled)) c.sums[m] += metrics[m]->value(t, k);
+      }
     }
   }
   std::vector<std::vector<Cluster>> clusters;
@@ -62,7 +73,7 @@ ScoringIntervalSet ScoringIntervals(const std::vector<inference::ReverseScoringR
   // Two levels when the runs are independent pipelines: draw the runs with replacement,
   // then the episodes within each drawn run, so the spread between pipelines counts.
   std::mt19937_64 rng(options.seed);
-  std::vector<double> lift, specific, win;
+  std::array<std::vector<double>, kIntervalMetrics.size()> replicates;  // per metric
   for (int b = 0; b < options.resamples; ++b) {
     Cluster sum;
     const std::vector<int64_t> drawn_groups =
@@ -72,22 +83,22 @@ ScoringIntervalSet ScoringIntervals(const std::vector<inference::ReverseScoringR
       const std::vector<Cluster>& group = clusters[g];
       for (int64_t i : SampleWithReplacement(group.size(), static_cast<int64_t>(group.size()), rng)) {
         sum.trials += group[i].trials;
-        sum.lift += group[i].lift;
-        sum.habit_specific_lift += group[i].habit_specific_lift;
-        sum.win_rate += group[i].win_rate;
+        for (size_t m = 0; m < metrics.size(); ++m) sum.sums[m] += group[i].sums[m];
       }
     }
-    lift.push_back(sum.lift / sum.trials);
-    specific.push_back(sum.habit_specific_lift / sum.trials);
-    win.push_back(sum.win_rate / sum.trials);
+    for (size_t m = 0; m < metrics.size(); ++m) replicates[m].push_back(sum.sums[m] / sum.trials);
   }
+  const auto interval = [&](size_t m) {
+    return metrics[m]->defined(k, has_pooled) ? std::optional<Interval>(PercentileInterval(replicates[m], options.level))
+                                              : std::nullopt;
+  };
   ScoringIntervalSet out;
   out.level = options.level;
   out.runs_share_episodes = runs_share_episodes;
   out.num_episodes_resampled = num_clusters;
-  out.mass_lift = PercentileInterval(lift, options.level);
-  if (has_pooled) out.habit_specific_lift = PercentileInterval(specific, options.level);
-  if (k > 1) out.win_rate = PercentileInterval(win, options.level);
+  out.mass_lift = *interval(0);
+  out.habit_specific_lift = interval(1);
+  out.win_rate = interval(2);
   if (!identifications.empty()) {
     const inference::OperatorIdentification pooled = inference::PoolIdentifications(identifications);
     if (pooled.num_episodes > 0) {

@@ -63,7 +63,7 @@ const std::vector<ScoringOption>& ScoringOptionTable() {
 }
 
 void ApplyScoringOptions(const ScoringTargets& to) {
-  if (to.precision != nullptr) to.options->precision = inference::ParsePrecision(*to.precision);
+  if (to.precision != nullptr) to.options->precision = ParsePrecision(*to.precision);
   to.options->candidates.generators = inference::ParseCandidateGenerators(*to.generators);
   to.options->Validate();
   if (to.intervals != nullptr) to.intervals->Validate();

@@ -38,7 +38,7 @@ set(HPN_UNIT_SUITES
     operator_assignment optimal_transport outcomes physics_flow posterior posterior_metrics predictive_spread progress readouts
     report rng split statistics studies threads trainer user_model
     arm7_world stack_world noise_model hdf5_dataset_io observations conv2d pixel_network pixel_model
-    factors past_solvers mlp reverse_scorer velocity_field)
+    factors past_solvers mlp reverse_scorer trial_metrics velocity_field)
 list(TRANSFORM HPN_UNIT_SUITES APPEND _test.cc OUTPUT_VARIABLE HPN_UNIT_SOURCES)
 # The suites whose fixture renders and trains a model once for all their tests run as
 # one ctest each: as one test per process, every test would pay for the fixture again.
@@ -90,6 +90,9 @@ add_test(NAME h5py_reads_dataset
   COMMAND ${CMAKE_COMMAND} -E env HPN_TOOL=$<TARGET_FILE:hpn_tool>
     ${HPN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/h5py_reads_dataset.py)
 set_tests_properties(h5py_reads_dataset PROPERTIES LABELS cli)
+# The targets' layers: each folder includes only the layers below it, inference's headers no model.
+add_test(NAME layering COMMAND ${HPN_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layering.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering PROPERTIES LABELS unit)
 # Every report kind the tool writes matches its JSON Schema in docs/schemas/ (Debian's
 # python3-jsonschema); the notebooks test checks the notebooks' reports the same way.
 add_test(NAME report_schemas

@@ -104,7 +104,7 @@ TEST(BatchedFactors, EqualTheOneTargetFactors) {
 TEST(Factors, RefuseBadInput) {
   const hpn::testing::SmallModels m;
   EXPECT_THROW(PhysicsFactor(m.f, Eigen::VectorXd::Zero(6)), std::invalid_argument);
-  EXPECT_THROW(PhysicsFactor(m.f, Eigen::VectorXd::Zero(7), models::DiagonalGaussian(Eigen::VectorXd::Ones(6))),
+  EXPECT_THROW(PhysicsFactor(m.f, Eigen::VectorXd::Zero(7), densities::DiagonalGaussian(Eigen::VectorXd::Ones(6))),
                std::invalid_argument);
   Eigen::VectorXd next = Eigen::VectorXd::Zero(7);
   next[0] = std::nan("");

@@ -1,7 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "hpn/models/networks/block_predictor.h"
+#include "hpn/densities/block_predictor.h"
 #include "hpn/models/networks/folded_network.h"
+#include "hpn/models/networks/folded_predictor.h"
 #include "hpn/models/networks/mlp.h"
 #include "small_models.h"
 
@@ -64,7 +65,7 @@ TEST(BlockPredictor, ClonesAreIndependentAndFunctionsHaveNoJacobian) {
   const Eigen::MatrixXf first = predictor->Predict(a, b);
   clone->Predict(Eigen::MatrixXf::Zero(3, 7), Eigen::MatrixXf::Zero(2, 7));  // its own buffers
   EXPECT_EQ(predictor->Predict(a, b), first);
-  auto function = MakeFunctionPredictor<double>([](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+  auto function = densities::MakeFunctionPredictor<double>([](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
     return Eigen::MatrixXd(x + y);
   });
   EXPECT_FALSE(function->has_jacobian());

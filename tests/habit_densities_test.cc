@@ -39,7 +39,7 @@ HabitModel SmallModel(HabitDensity density, int action_dim, uint64_t seed) {
   HabitSpec spec = MixtureSpec(3);
   spec.density = density;
   HabitModel model(2, 1, action_dim, 2, spec, rng);
-  if (density == HabitDensity::kGaussian) model.set_noise(1, DiagonalGaussian(Eigen::VectorXd::Constant(action_dim, 0.7)));
+  if (density == HabitDensity::kGaussian) model.set_noise(1, densities::DiagonalGaussian(Eigen::VectorXd::Constant(action_dim, 0.7)));
   return model;
 }
 
@@ -99,7 +99,7 @@ TEST(HabitDensities, FlowMatchesTheAffineClosedForm) {
   c << z, u;
   const Eigen::Vector2d m = (std::exp(alpha) - 1.0) / alpha * (w.rightCols(3) * c + b);
   const Eigen::Vector2d x1 = (a - flow.state.mean).cwiseQuotient(flow.state.scale);
-  const double expected = DiagonalGaussian(Eigen::Vector2d::Constant(std::exp(alpha))).LogDensity(x1 - m) -
+  const double expected = densities::DiagonalGaussian(Eigen::Vector2d::Constant(std::exp(alpha))).LogDensity(x1 - m) -
                           flow.state.scale.array().log().sum();
   const inference::HabitsView view(model);
   EXPECT_FALSE(view.is_gaussian());
@@ -122,11 +122,11 @@ TEST(HabitDensities, FlowMatchesTheAffineClosedForm) {
 }
 
 TEST(HabitDensities, MixtureOfOneComponentIsTheGaussian) {
-  const MixtureHead head(1, Eigen::Vector2d(0.01, 0.02));
+  const densities::MixtureHead head(1, Eigen::Vector2d(0.01, 0.02));
   const Eigen::Vector2d mean(0.3, -1.2), log_scale(-0.5, 0.4), action(0.1, -0.4);
   Eigen::VectorXd y(5);
   y << 2.7, mean, log_scale;  // any logit: one component has weight 1
-  const DiagonalGaussian gaussian((head.min_sigma().array() + log_scale.array().exp()).matrix());
+  const densities::DiagonalGaussian gaussian((head.min_sigma().array() + log_scale.array().exp()).matrix());
   EXPECT_NEAR(head.LogDensity(y.data(), action.data()), gaussian.LogDensity(action - mean), 1e-12);
   EXPECT_NEAR(head.LogDensityBlock(y, action)[0], gaussian.LogDensity(action - mean), 1e-12);
   Eigen::Vector2d point;
@@ -135,7 +135,7 @@ TEST(HabitDensities, MixtureOfOneComponentIsTheGaussian) {
 }
 
 TEST(HabitDensities, MixtureGradientMatchesCentralDifferences) {
-  const MixtureHead head(3, Eigen::Vector2d(0.05, 0.1));
+  const densities::MixtureHead head(3, Eigen::Vector2d(0.05, 0.1));
   std::mt19937_64 rng(4);
   std::normal_distribution<double> normal;
   Eigen::MatrixXd y(head.raw_dim(), 4), a(2, 4);
@@ -167,7 +167,7 @@ TEST(HabitDensities, MixtureObjectiveGradientMatchesCentralDifferences) {
   Eigen::MatrixXd x(3, 16), a(2, 16);
   for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = normal(rng);
   for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = 1.0 + 3.0 * normal(rng);
-  MixtureHead head = model.mixture_head(0);
+  densities::MixtureHead head = model.mixture_head(0);
   TrainOptions one_epoch;
   one_epoch.epochs = 1;
   TrainMixture(&network, &head, 0.01, x, a, Eigen::MatrixXd(), Eigen::MatrixXd(), 3, one_epoch);

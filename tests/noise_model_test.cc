@@ -3,15 +3,15 @@
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
 
+#include "hpn/densities/diagonal_gaussian.h"
 #include "hpn/inference/feasible_set.h"
-#include "hpn/models/networks/diagonal_gaussian.h"
 
 namespace hpn::models {
 namespace {
 
 TEST(DiagonalGaussian, LogDensityIsTheProductOfNormalDensities) {
   const Eigen::Vector3d sigma(0.1, 2.0, 0.5), r(0.05, -1.0, 0.7);
-  const DiagonalGaussian noise(sigma);
+  const densities::DiagonalGaussian noise(sigma);
   double expected = 0.0;
   for (int i = 0; i < 3; ++i) expected += std::log(boost::math::pdf(boost::math::normal(0.0, sigma[i]), r[i]));
   EXPECT_NEAR(noise.LogDensity(r), expected, 1e-12);
@@ -20,7 +20,7 @@ TEST(DiagonalGaussian, LogDensityIsTheProductOfNormalDensities) {
 }
 
 TEST(DiagonalGaussian, WhitenBlockAndBatchedLogDensityAgreeWithOneResidual) {
-  const DiagonalGaussian noise(Eigen::Vector2d(0.3, 0.04));
+  const densities::DiagonalGaussian noise(Eigen::Vector2d(0.3, 0.04));
   Eigen::MatrixXd residuals(2, 3);
   residuals << 0.1, -0.2, 0.0, 0.01, 0.02, -0.05;
   const Eigen::VectorXd batch = noise.LogLikelihood(residuals);
@@ -42,12 +42,12 @@ TEST(DiagonalGaussian, WhitenBlockAndBatchedLogDensityAgreeWithOneResidual) {
 TEST(DiagonalGaussian, FitsTheRootMeanSquareAndRefusesBadSigma) {
   Eigen::MatrixXd residuals(2, 4);
   residuals << 1, -1, 1, -1, 0, 0, 0, 0;
-  const DiagonalGaussian fit = DiagonalGaussian::FitToResiduals(residuals, 1e-6);
+  const densities::DiagonalGaussian fit = densities::DiagonalGaussian::FitToResiduals(residuals, 1e-6);
   EXPECT_DOUBLE_EQ(fit.sigma()[0], 1.0);
   EXPECT_DOUBLE_EQ(fit.sigma()[1], 1e-6);  // floored: an exact fit gives no infinite density
-  EXPECT_THROW(DiagonalGaussian(Eigen::Vector2d(1.0, 0.0)), std::domain_error);
-  EXPECT_THROW(DiagonalGaussian(Eigen::Vector2d(1.0, std::nan(""))), std::domain_error);
-  EXPECT_THROW(DiagonalGaussian::FitToResiduals(Eigen::MatrixXd(2, 0)), std::invalid_argument);
+  EXPECT_THROW(densities::DiagonalGaussian(Eigen::Vector2d(1.0, 0.0)), std::domain_error);
+  EXPECT_THROW(densities::DiagonalGaussian(Eigen::Vector2d(1.0, std::nan(""))), std::domain_error);
+  EXPECT_THROW(densities::DiagonalGaussian::FitToResiduals(Eigen::MatrixXd(2, 0)), std::invalid_argument);
 }
 
 TEST(FeasibleSet, IsTheChiSquareRegion) {

@@ -10,7 +10,7 @@ namespace {
 
 struct LinearIntegrator {
   double dt = 0.1;
-  models::DiagonalGaussian noise_model{Eigen::VectorXd::Constant(2, 0.01)};
+  densities::DiagonalGaussian noise_model{Eigen::VectorXd::Constant(2, 0.01)};
 
   int state_dim() const { return 2; }
   int action_dim() const { return 2; }
@@ -21,7 +21,7 @@ struct LinearIntegrator {
   Eigen::MatrixXd PredictBatch(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions) const {
     return states + dt * actions;
   }
-  const models::DiagonalGaussian& noise() const { return noise_model; }
+  const densities::DiagonalGaussian& noise() const { return noise_model; }
 };
 
 // n transitions in one phase, actions N(0, action_std^2) per dimension.

@@ -56,7 +56,7 @@ TEST(StateDensity, ExpectationMaximisationRecoversAKnownMixture) {
 
 TEST(StateDensity, IsADensityAndReproducible) {
   const Eigen::MatrixXd x = TwoClusters(2000, 2);
-  const StateDensity density = FitStateDensity(x, TwoComponents()).density;
+  const densities::StateDensity density = FitStateDensity(x, TwoComponents()).density;
   const int n = 600;
   const double low = -5.0, step = 10.0 / n;
   Eigen::MatrixXd grid(2, int64_t{n} * n);
@@ -86,8 +86,8 @@ TEST(StateDensity, ScorerAndMapProblemReadOneLogJoint) {
   const TransitionTable t = m.data.Flatten();
   StateDensityOptions o;
   o.components = 3;
-  const StateDensity prior = FitStateDensity(t.states, o).density;
-  const inference::CandidateScorer scorer(m.f, m.g, std::nullopt, inference::Precision::kFloat64, nullptr, &prior);
+  const densities::StateDensity prior = FitStateDensity(t.states, o).density;
+  const inference::CandidateScorer scorer(m.f, m.g, std::nullopt, Precision::kFloat64, nullptr, &prior);
   inference::CandidateSet set;
   set.states = t.states.middleCols(10, 4);
   set.actions = t.actions.middleCols(10, 4);

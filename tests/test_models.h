@@ -21,7 +21,7 @@ inline models::DynamicsModel LinearDynamics(const Eigen::MatrixXd& a, const Eige
   Eigen::VectorXd p(w.size() + c.size());
   p << Eigen::Map<const Eigen::VectorXd>(w.data(), w.size()), c;
   f.mutable_network().mutable_mlp().set_parameters(p);
-  f.set_noise(models::DiagonalGaussian(sigma));
+  f.set_noise(densities::DiagonalGaussian(sigma));
   return f;
 }
 
@@ -41,7 +41,7 @@ inline models::HabitModel LinearHabits(const std::vector<Eigen::MatrixXd>& g,
     Eigen::VectorXd p(w.size() + d[i].size());
     p << Eigen::Map<const Eigen::VectorXd>(w.data(), w.size()), d[i];
     model.get_if<models::GaussianHabits>()->mutable_network(i).mutable_mlp().set_parameters(p);
-    model.set_noise(i, models::DiagonalGaussian(sigma[i]));
+    model.set_noise(i, densities::DiagonalGaussian(sigma[i]));
   }
   return model;
 }

@@ -61,8 +61,8 @@ std::string ModelBytesOn(int threads, const Train& train) {
 
 TEST(Threads, OneAndTwoThreadsTrainTheSameBytes) {
   const Dataset data = models::GenerateArm7(SmallWorld(), 4);
-  for (models::Precision precision : {models::Precision::kFloat32, models::Precision::kFloat64}) {
-    SCOPED_TRACE(models::ToString(precision));
+  for (hpn::Precision precision : {hpn::Precision::kFloat32, hpn::Precision::kFloat64}) {
+    SCOPED_TRACE(hpn::ToString(precision));
     models::DynamicsTraining f;
     f.train.epochs = 3;
     f.train.precision = precision;

@@ -17,7 +17,7 @@ namespace {
 // z' = z + dt tanh(a): a saturating velocity integrator, with a known noise.
 struct TanhIntegrator {
   double dt = 0.05;
-  models::DiagonalGaussian noise_model{Eigen::VectorXd::Constant(7, 1e-3)};
+  densities::DiagonalGaussian noise_model{Eigen::VectorXd::Constant(7, 1e-3)};
 
   int state_dim() const { return 7; }
   int action_dim() const { return 7; }
@@ -29,13 +29,13 @@ struct TanhIntegrator {
   Eigen::MatrixXd PredictBatch(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions) const {
     return states + dt * actions.array().tanh().matrix();
   }
-  const models::DiagonalGaussian& noise() const { return noise_model; }
+  const densities::DiagonalGaussian& noise() const { return noise_model; }
 };
 
 // Each operator heads for its command at its own gain: a_k = gain_k (u - y(z)), y = first 4 joints.
 struct GainHabits {
   std::vector<double> gains;
-  models::DiagonalGaussian noise_model{Eigen::VectorXd::Constant(7, 0.3)};
+  densities::DiagonalGaussian noise_model{Eigen::VectorXd::Constant(7, 0.3)};
 
   int state_dim() const { return 7; }
   int command_dim() const { return 4; }
@@ -50,7 +50,7 @@ struct GainHabits {
     a.topRows(4) = gains[k] * (commands - states.topRows(4));
     return a;
   }
-  const models::DiagonalGaussian& noise(int) const { return noise_model; }
+  const densities::DiagonalGaussian& noise(int) const { return noise_model; }
 };
 
 TEST(UserModels, PlugIntoTheScorerThePastSolversAndTheInterventions) {
@@ -97,7 +97,7 @@ struct DoubleOnlyHabits {
   Eigen::MatrixXd PredictBatch(int k, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const {
     return gains.PredictBatch(k, states, commands);
   }
-  const models::DiagonalGaussian& noise(int k) const { return gains.noise(k); }
+  const densities::DiagonalGaussian& noise(int k) const { return gains.noise(k); }
 };
 
 // A holder of several habit types (as hpn's HabitModel is) converts as the one it holds.

@@ -42,7 +42,7 @@ int RunDemo(const Args& args) {
       .Switch("quiet,q", "print only the summary table");
   const studies::ScoringTargets scoring_targets{&study.scoring, &study.intervals, &generators};
   AddScoringFlags(flags, scoring_targets);
-  std::string precision(models::ToString(study.world.f_training.train.precision));
+  std::string precision(hpn::ToString(study.world.f_training.train.precision));
   flags.Add("precision", &precision, "arithmetic of f's and g's fits: float32 or float64 (slower; for checks)");
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");

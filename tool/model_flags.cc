@@ -48,10 +48,10 @@ models::FlowModel LoadFlowFlag(const Flags& flags, const std::string& flag, cons
   return flags.Load(flag, [&] { return models::LoadFlowModel(path); });
 }
 
-std::optional<models::StateDensity> LoadStatePriorFlag(const Flags& flags, const std::string& flag,
+std::optional<densities::StateDensity> LoadStatePriorFlag(const Flags& flags, const std::string& flag,
                                                        const std::string& path, const DatasetMetadata& data) {
   if (!flags.Given(flag) || path == "none") return std::nullopt;
-  models::StateDensity prior = flags.Load(flag, [&] { return models::LoadStateDensity(path); });
+  densities::StateDensity prior = flags.Load(flag, [&] { return models::LoadStateDensity(path); });
   if (prior.dim() != data.state.size()) {
     flags.Fail("--" + flag + " is a density over " + std::to_string(prior.dim()) + " state dimensions, but --data has " +
                std::to_string(data.state.size()));

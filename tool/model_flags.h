@@ -35,7 +35,7 @@ models::FlowModel LoadFlowFlag(const Flags& flags, const std::string& flag, cons
 // A state prior of hpn train state-prior for the data (none when --flag is not given or is "none"): its
 // dimension checked against the data's states, one warning line when it was fitted on
 // another world.
-std::optional<models::StateDensity> LoadStatePriorFlag(const Flags& flags, const std::string& flag,
+std::optional<densities::StateDensity> LoadStatePriorFlag(const Flags& flags, const std::string& flag,
                                                        const std::string& path, const DatasetMetadata& data);
 
 // UsageError unless f maps the data's state and action (and the habits its state,

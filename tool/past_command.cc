@@ -45,7 +45,7 @@ int RunPast(const Args& args) {
     flags.Fail("--habits is a flow habit model, which has no least-squares form: MAP and feasible pasts need a "
                "gaussian or mixture habit (hpn train habit --density)");
   }
-  const std::optional<models::StateDensity> state_prior =
+  const std::optional<densities::StateDensity> state_prior =
       LoadStatePriorFlag(flags, "state-prior", state_prior_path, data.metadata);
   if (state_prior) {
     if (!flags.Defaulted("prior-sigma")) flags.Fail("--prior-sigma is the Gaussian prior's scale: give it or --state-prior");

@@ -69,7 +69,7 @@ int RunScore(const Args& args) {
   for (const std::string& path : {dynamics_path, habits_path, pooled_path}) {
     if (!path.empty()) WarnIfTrainedElsewhere(path, data);
   }
-  const std::optional<models::StateDensity> state_prior =
+  const std::optional<densities::StateDensity> state_prior =
       LoadStatePriorFlag(flags, "state-prior", state_prior_path, data);
   if (state_prior) scoring.state_prior = &*state_prior;
   std::optional<models::FlowModel> flow;

@@ -31,7 +31,7 @@ int TrainDynamics(const Args& args) {
       .Optional("exclude-operator", &exclude, "train without this operator's episodes")
       .Required("out", &out, "model file to write (JSON)");
   AddTrainingFlags(flags, &training.train);
-  std::string precision(models::ToString(training.train.precision));
+  std::string precision(hpn::ToString(training.train.precision));
   AddPrecisionFlag(flags, &precision, &training.train);
   AddMaxMemoryFlag(flags, &max_memory);
   if (!flags.Parse(args)) return 0;
@@ -101,14 +101,14 @@ int TrainHabit(const Args& args) {
       .Add("activation", &activation, "tanh, relu, silu or selu")
       .Required("out", &out, "model file to write (JSON)");
   AddTrainingFlags(flags, &training.train);
-  std::string precision(models::ToString(training.train.precision));
+  std::string precision(hpn::ToString(training.train.precision));
   AddPrecisionFlag(flags, &precision, &training.train);
   if (!flags.Parse(args)) return 0;
   const bool quiet = flags.Given("quiet");
   spec.pooled = flags.Given("pooled");
   spec.hidden = ParseWidths(flags, "hidden", hidden);
   flags.CheckFlag("density", [&] { spec.density = models::ParseHabitDensity(density); });
-  const models::Precision asked = PrecisionFlag(flags, precision);
+  const hpn::Precision asked = PrecisionFlag(flags, precision);
   training.train.precision = flags.Check([&] {
     return models::HabitPrecision(spec, flags.Defaulted("precision") ? std::nullopt : std::optional(asked));
   });

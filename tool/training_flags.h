@@ -46,8 +46,8 @@ inline void AddPrecisionFlag(Flags& flags, std::string* text, models::TrainOptio
       .Add("block-columns", &options->block_columns,
            "minibatch columns per parallel task (changes results by rounding only)");
 }
-inline models::Precision PrecisionFlag(const Flags& flags, const std::string& text) {
-  return flags.CheckFlag("precision", [&] { return models::ParsePrecision(text); });
+inline hpn::Precision PrecisionFlag(const Flags& flags, const std::string& text) {
+  return flags.CheckFlag("precision", [&] { return hpn::ParsePrecision(text); });
 }
 
 }  // namespace hpn::cli

@@ -19,10 +19,10 @@ DynamicsModel::DynamicsModel(int state_dim, int action_dim, const DynamicsSpec& 
   }
   mlp.widths.push_back(state_dim);
   network_ = RegressionNetwork(mlp, spec.kind == DynamicsKind::kResidual ? state_dim : 0, rng);
-  noise_ = DiagonalGaussian(Eigen::VectorXd::Ones(state_dim));
+  noise_ = densities::DiagonalGaussian(Eigen::VectorXd::Ones(state_dim));
 }
 
-void DynamicsModel::set_noise(DiagonalGaussian noise) {
+void DynamicsModel::set_noise(densities::DiagonalGaussian noise) {
   hpn::internal::CheckSizeMatch("DynamicsModel::set_noise", "noise.dim()", noise.dim(),
                                 "state_dim()", state_dim_);
   noise_ = std::move(noise);

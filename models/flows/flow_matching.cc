@@ -155,8 +155,10 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
   std::mt19937_64 rng(options.seed);  // the path's draws (t, eps)
   const int d = field->state_dim(), batch = options.batch_size;
   Mlp<double>& network = field->mutable_network();
-  AdamState adam(network.num_parameters());
-  TrainOptions adam_options;  // Adam's betas and epsilon at their defaults, no decay
+  TrainOptions adam_options;  // Adam's betas and epsilon at their defaults, a constant rate, no decay
+  adam_options.learning_rate = options.learning_rate;
+  adam_options.final_learning_rate_fraction = 1.0;
+  Adam adam(adam_options, {network.num_parameters()}, options.iterations);
   Eigen::VectorXd gradient(network.num_parameters());
   Eigen::MatrixXd inputs, residual;
   std::unique_ptr<ConditionalFlowMatcher> matcher =
@@ -244,7 +246,7 @@ FlowMatchingSummary TrainFlowMatching(VelocityField* field, FlowMatchingData& da
                                                        " at iteration " + std::to_string(iteration) +
                                                        "; lower the learning rate.");
       }
-      adam.Step(adam_options, options.learning_rate, gradient, &network.mutable_parameters());
+      adam.Step({{&gradient, &network.mutable_parameters()}});
     } catch (...) {
       wait_all();
       throw;

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "hpn/densities/diagonal_gaussian.h"
 #include "hpn/internal/check.h"
-#include "hpn/models/networks/diagonal_gaussian.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
@@ -32,7 +32,7 @@ Eigen::MatrixXd SampleSource(const FlowModel& flow, int count, std::mt19937_64& 
 
 double SourceLogDensity(const FlowModel& flow, const Eigen::VectorXd& x) {
   if (flow.source == ToyDistribution::kEightGaussians) return ToyLogDensity(flow.source, x);
-  return DiagonalGaussian(Eigen::VectorXd::Ones(x.size())).LogDensity(x);
+  return densities::DiagonalGaussian(Eigen::VectorXd::Ones(x.size())).LogDensity(x);
 }
 
 }  // namespace hpn::models

@@ -4,8 +4,8 @@
 #include <numbers>
 #include <string>
 
+#include "hpn/densities/diagonal_gaussian.h"
 #include "hpn/internal/check.h"
-#include "hpn/models/networks/diagonal_gaussian.h"
 #include "hpn/rng.h"
 
 namespace hpn::models {
@@ -58,8 +58,8 @@ Eigen::MatrixXd SampleToy(ToyDistribution toy, int count, std::mt19937_64& rng) 
 
 double ToyLogDensity(ToyDistribution toy, const Eigen::VectorXd& x) {
   hpn::internal::CheckSizeMatch("ToyLogDensity", "x.size()", x.size(), "2", 2);
-  static const DiagonalGaussian standard_normal(Eigen::Vector2d::Ones());
-  static const DiagonalGaussian component(Eigen::Vector2d::Constant(std::sqrt(kEightGaussiansVariance)));
+  static const densities::DiagonalGaussian standard_normal(Eigen::Vector2d::Ones());
+  static const densities::DiagonalGaussian component(Eigen::Vector2d::Constant(std::sqrt(kEightGaussiansVariance)));
   switch (toy) {
     case ToyDistribution::kStandardNormal: return standard_normal.LogDensity(x);
     case ToyDistribution::kEightGaussians: {

@@ -46,11 +46,11 @@ Eigen::VectorXd LogLikelihoodOf(const OperatorFlow& f, const Eigen::MatrixXd& st
 }
 
 template <typename Scalar>
-class FlowBlockLogDensity final : public BlockLogDensity<Scalar> {
+class FlowBlockLogDensity final : public densities::BlockLogDensity<Scalar> {
  public:
-  using Matrix = typename BlockLogDensity<Scalar>::Matrix;
+  using Matrix = typename densities::BlockLogDensity<Scalar>::Matrix;
   explicit FlowBlockLogDensity(OperatorFlow flow) : flow_(std::move(flow)) {}
-  std::unique_ptr<BlockLogDensity<Scalar>> Clone() const override {
+  std::unique_ptr<densities::BlockLogDensity<Scalar>> Clone() const override {
     return std::make_unique<FlowBlockLogDensity>(flow_);
   }
   void Evaluate(const Eigen::Ref<const Matrix>& states, const Eigen::Ref<const Matrix>& commands,
@@ -96,11 +96,11 @@ double FlowHabits::LogDensity(int operator_id, const double* state, const double
 }
 
 template <typename Scalar>
-std::unique_ptr<BlockLogDensity<Scalar>> FlowHabits::MakeBlockLogDensity(int operator_id) const {
+std::unique_ptr<densities::BlockLogDensity<Scalar>> FlowHabits::MakeBlockLogDensity(int operator_id) const {
   return std::make_unique<FlowBlockLogDensity<Scalar>>(FlowOf(*this, operator_id));
 }
-template std::unique_ptr<BlockLogDensity<float>> FlowHabits::MakeBlockLogDensity<float>(int) const;
-template std::unique_ptr<BlockLogDensity<double>> FlowHabits::MakeBlockLogDensity<double>(int) const;
+template std::unique_ptr<densities::BlockLogDensity<float>> FlowHabits::MakeBlockLogDensity<float>(int) const;
+template std::unique_ptr<densities::BlockLogDensity<double>> FlowHabits::MakeBlockLogDensity<double>(int) const;
 
 Eigen::VectorXd FlowHabits::LogLikelihood(int operator_id, const Eigen::MatrixXd& states,
                                           const Eigen::MatrixXd& commands, const Eigen::MatrixXd& actions) const {

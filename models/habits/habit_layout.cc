@@ -20,7 +20,7 @@ HabitLayout::HabitLayout(int state_dim, int command_dim, int action_dim, int num
   hpn::internal::CheckPositive(kFunction, "components", spec.components);
   hpn::internal::CheckPositive(kFunction, "min_sigma", spec.min_sigma);
   hpn::internal::CheckPositive(kFunction, "flow_tolerance", spec.flow_tolerance);
-  noise_.assign(num_operators + (spec.pooled ? 1 : 0), DiagonalGaussian(Eigen::VectorXd::Ones(action_dim)));
+  noise_.assign(num_operators + (spec.pooled ? 1 : 0), densities::DiagonalGaussian(Eigen::VectorXd::Ones(action_dim)));
 }
 
 void HabitLayout::CheckOperator(const char* function, int operator_id) const {
@@ -75,12 +75,12 @@ int HabitLayout::NetworkIndex(int operator_id) const {
   return pooled() ? 0 : operator_id;
 }
 
-const DiagonalGaussian& HabitLayout::noise(int operator_id) const {
+const densities::DiagonalGaussian& HabitLayout::noise(int operator_id) const {
   CheckOperator("HabitLayout::noise", operator_id);
   return noise_[operator_id == kAnyOperator ? num_operators_ : operator_id];
 }
 
-void HabitLayout::set_noise(int operator_id, DiagonalGaussian noise) {
+void HabitLayout::set_noise(int operator_id, densities::DiagonalGaussian noise) {
   CheckOperator("HabitLayout::set_noise", operator_id);
   hpn::internal::CheckSizeMatch("HabitLayout::set_noise", "noise.dim()", noise.dim(), "action_dim()", action_dim_);
   noise_[operator_id == kAnyOperator ? num_operators_ : operator_id] = std::move(noise);

@@ -8,12 +8,12 @@ MixtureHabits::MixtureHabits(int state_dim, int command_dim, int action_dim, int
                              const HabitSpec& spec, std::mt19937_64& rng)
     : HabitLayout(state_dim, command_dim, action_dim, num_operators, spec) {
   RequireDensity("MixtureHabits", spec, HabitDensity::kMixture);
-  const MixtureHead head(spec.components, Eigen::VectorXd::Constant(action_dim, spec.min_sigma));
+  const densities::MixtureHead head(spec.components, Eigen::VectorXd::Constant(action_dim, spec.min_sigma));
   for (int i = 0; i < num_networks(); ++i) networks_.emplace_back(NetworkSpec(head.raw_dim()), 0, rng);
   heads_.assign(num_networks(), head);
 }
 
-void MixtureHabits::set_mixture_head(int index, MixtureHead head) {
+void MixtureHabits::set_mixture_head(int index, densities::MixtureHead head) {
   constexpr const char* kFunction = "MixtureHabits::set_mixture_head";
   hpn::internal::CheckInRange(kFunction, "index", index, 0, num_networks() - 1);
   hpn::internal::CheckSizeMatch(kFunction, "head.components()", head.components(), "spec().components",

@@ -7,7 +7,7 @@
 
 namespace hpn::models {
 
-MixtureObjective::MixtureObjective(RegressionNetwork* network, const MixtureHead& head, const Eigen::MatrixXd& inputs,
+MixtureObjective::MixtureObjective(RegressionNetwork* network, const densities::MixtureHead& head, const Eigen::MatrixXd& inputs,
                                    const Eigen::MatrixXd& actions, const Eigen::MatrixXd& validation_inputs,
                                    const Eigen::MatrixXd& validation_actions)
     : network_(network),
@@ -38,7 +38,7 @@ double MixtureObjective::ValidationLoss() {
   return -head_.LogDensityBlock(network_->ForwardBatch(validation_inputs_, &ws), validation_actions_).mean();
 }
 
-TrainSummary TrainMixture(RegressionNetwork* network, MixtureHead* head, double min_sigma, const Eigen::MatrixXd& inputs,
+TrainSummary TrainMixture(RegressionNetwork* network, densities::MixtureHead* head, double min_sigma, const Eigen::MatrixXd& inputs,
                           const Eigen::MatrixXd& actions, const Eigen::MatrixXd& validation_inputs,
                           const Eigen::MatrixXd& validation_actions, int num_normalized, const TrainOptions& options) {
   constexpr const char* kFunction = "TrainMixture";
@@ -50,7 +50,7 @@ TrainSummary TrainMixture(RegressionNetwork* network, MixtureHead* head, double 
   Normalizer input = Normalizer::FitLeading(inputs, num_normalized);
   const Normalizer spread = Normalizer::Fit(actions);
   Normalizer output = Normalizer::Identity(head->raw_dim());
-  *head = MixtureHead(num, min_sigma * spread.scale);
+  *head = densities::MixtureHead(num, min_sigma * spread.scale);
   for (int c = 0; c < num; ++c) {
     for (int i = 0; i < d; ++i) {
       output.mean[head->mean_row(c, i)] = spread.mean[i];  // means: standardised like the actions

@@ -102,6 +102,34 @@ void BasicAdamState<Scalar>::Step(const TrainOptions& options, double learning_r
 template class BasicAdamState<float>;
 template class BasicAdamState<double>;
 
+double CosineLearningRate(const TrainOptions& options, int64_t step, int64_t total_steps) {
+  const double progress = static_cast<double>(step) / static_cast<double>(std::max<int64_t>(total_steps - 1, 1));
+  return options.learning_rate * (options.final_learning_rate_fraction +
+                                  (1.0 - options.final_learning_rate_fraction) * 0.5 *
+                                      (1.0 + std::cos(std::numbers::pi * progress)));
+}
+
+template <typename Scalar>
+BasicAdam<Scalar>::BasicAdam(const TrainOptions& options, const std::vector<int64_t>& block_sizes,
+                             int64_t total_steps)
+    : options_(options), total_steps_(total_steps) {
+  options_.progress = nullptr;  // the optimiser reads the numbers only
+  for (const int64_t size : block_sizes) states_.emplace_back(size);
+}
+
+template <typename Scalar>
+void BasicAdam<Scalar>::Step(const std::vector<Block>& blocks) {
+  hpn::internal::CheckSizeMatch("BasicAdam::Step", "blocks", blocks.size(), "the optimiser's blocks", states_.size());
+  const double lr = CosineLearningRate(options_, step_, total_steps_);
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    if (blocks[b].values != nullptr) states_[b].Step(options_, lr, *blocks[b].gradient, blocks[b].values);
+  }
+  ++step_;
+}
+
+template class BasicAdam<float>;
+template class BasicAdam<double>;
+
 namespace {
 
 // This rank's share of the minibatch, then the shares' sum over the ranks: gradients
@@ -133,12 +161,14 @@ TrainSummary MinimizeWithAdam(const std::vector<BasicParameterBlock<Scalar>>& bl
   }
   const auto start = std::chrono::steady_clock::now();
   const size_t num_blocks = blocks.size();
-  std::vector<BasicAdamState<Scalar>> adam;
   std::vector<Vector> gradients(num_blocks), best(num_blocks);
+  std::vector<int64_t> sizes;
+  std::vector<typename BasicAdam<Scalar>::Block> steps;  // what each Adam step moves
   for (size_t b = 0; b < num_blocks; ++b) {
-    adam.emplace_back(blocks[b].values->size());
     gradients[b] = Vector::Zero(blocks[b].values->size());
     best[b] = *blocks[b].values;
+    sizes.push_back(blocks[b].values->size());
+    steps.push_back({&gradients[b], blocks[b].constant ? nullptr : blocks[b].values});
   }
 
   std::mt19937_64 rng(options.seed);
@@ -152,10 +182,9 @@ TrainSummary MinimizeWithAdam(const std::vector<BasicParameterBlock<Scalar>>& bl
   std::vector<Scalar> reduced;
   TrainSummary summary;
   summary.best_validation_loss = std::numeric_limits<double>::quiet_NaN();
-  int64_t step = 0;
   int epochs_without_improvement = 0;
   const int64_t batches_per_epoch = (num_samples + options.batch_size - 1) / options.batch_size;
-  const int64_t total_steps = batches_per_epoch * options.epochs;
+  BasicAdam<Scalar> adam(options, sizes, batches_per_epoch * options.epochs);
 
   for (int epoch = 0; epoch < options.epochs; ++epoch) {
     Shuffle(order, rng);
@@ -173,16 +202,7 @@ TrainSummary MinimizeWithAdam(const std::vector<BasicParameterBlock<Scalar>>& bl
                                                        "; lower the learning rate.");
       }
       loss_sum += loss * static_cast<double>(batch.size());
-      ++step;
-      // Cosine decay from lr to lr * final_fraction over the whole run.
-      const double progress = static_cast<double>(step - 1) / std::max<int64_t>(total_steps - 1, 1);
-      const double lr = options.learning_rate *
-                        (options.final_learning_rate_fraction +
-                         (1.0 - options.final_learning_rate_fraction) * 0.5 *
-                             (1.0 + std::cos(std::numbers::pi * progress)));
-      for (size_t b = 0; b < num_blocks; ++b) {
-        if (!blocks[b].constant) adam[b].Step(options, lr, gradients[b], blocks[b].values);
-      }
+      adam.Step(steps);
     }
     summary.samples_processed += num_samples;
     const double train_loss = loss_sum / static_cast<double>(num_samples);

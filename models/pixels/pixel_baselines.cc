@@ -115,9 +115,6 @@ PixelBaselineModel TrainPixelBaseline(const PixelSamples& all, const PixelBaseli
   PixelNetwork& enc = model.encoder;
   const bool train_encoder = training.kind == PixelBaseline::kLatentOnly;
 
-  std::vector<BasicAdamState<float>> encoder_adam;
-  for (int p = 0; p < kNumPixelParts; ++p) encoder_adam.emplace_back(enc.parameters(static_cast<PixelPart>(p)).size());
-  BasicAdamState<float> transition_adam(model.transition.num_parameters());
   PixelNetwork::Gradients g = enc.ZeroGradients();
   Eigen::VectorXf g_transition(model.transition.num_parameters());
   PixelNetworkWorkspace now, next;
@@ -138,12 +135,22 @@ PixelBaselineModel TrainPixelBaseline(const PixelSamples& all, const PixelBaseli
   std::vector<int64_t> order(train.size());
   std::iota(order.begin(), order.end(), 0);
   const int64_t total_steps = (train.size() + training.batch_size - 1) / training.batch_size * training.epochs;
-  TrainOptions adam_options;
-  int64_t step = 0;
+  TrainOptions adam_options;  // Adam's betas and epsilon as every hpn training loop; cosine decay to 5%
+  adam_options.learning_rate = training.learning_rate;
+  // Block 0 is T, then the encoder's parts; only the latent-only baseline moves the encoder.
+  std::vector<int64_t> block_sizes = {model.transition.num_parameters()};
+  std::vector<BasicAdam<float>::Block> steps = {{&g_transition, &model.transition.mutable_parameters()}};
+  for (int p = 0; p < kNumPixelParts; ++p) {
+    const auto part = static_cast<PixelPart>(p);
+    block_sizes.push_back(enc.parameters(part).size());
+    const bool moves = train_encoder && std::ranges::find(kEncoderParts, part) != std::end(kEncoderParts);
+    steps.push_back({&g[p], moves ? &enc.parameters(part) : nullptr});
+  }
+  BasicAdam<float> adam(adam_options, block_sizes, total_steps);
   for (int epoch = 1; epoch <= training.epochs; ++epoch) {
     Shuffle(order, order_rng);
     double epoch_loss = 0.0;
-    for (int64_t first = 0; first < train.size(); first += training.batch_size, ++step) {
+    for (int64_t first = 0; first < train.size(); first += training.batch_size) {
       const int count = static_cast<int>(std::min<int64_t>(training.batch_size, train.size() - first));
       const int64_t* ids = order.data() + first;
       input.resize(latent + actions, count);
@@ -170,8 +177,6 @@ PixelBaselineModel TrainPixelBaseline(const PixelSamples& all, const PixelBaseli
       epoch_loss += static_cast<double>(r.squaredNorm());
       g_transition.setZero();
       model.transition.BackwardBatch(d, &tws, &g_transition, train_encoder ? &d_input : nullptr);
-      const double lr = pixel_batches::CosineLearningRate(training.learning_rate, step, total_steps);
-      transition_adam.Step(adam_options, lr, g_transition, &model.transition.mutable_parameters());
       if (train_encoder) {
         // Both sides move: d/dz of the residual is the identity plus T's input gradient,
         // and d/dz' is minus the identity. Nothing stops Enc from collapsing.
@@ -179,10 +184,8 @@ PixelBaselineModel TrainPixelBaseline(const PixelSamples& all, const PixelBaseli
         const Eigen::MatrixXf d_now = d + d_input.topRows(latent);
         enc.BackwardEncoder(d_now, &now, &g);
         enc.BackwardEncoder(-d, &next, &g);
-        for (const PixelPart part : kEncoderParts) {
-          encoder_adam[static_cast<int>(part)].Step(adam_options, lr, g[static_cast<int>(part)], &enc.parameters(part));
-        }
       }
+      adam.Step(steps);
     }
     epoch_loss /= static_cast<double>(train.size());
     if (!std::isfinite(epoch_loss)) {

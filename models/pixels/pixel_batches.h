@@ -39,12 +39,6 @@ inline Eigen::MatrixXf Standardise(const Eigen::MatrixXd& x, const Eigen::Vector
   return ((x.cast<float>().colwise() - mean).array().colwise() / scale.array()).matrix();
 }
 
-// Cosine decay from learning_rate to 5% of it over total_steps.
-inline double CosineLearningRate(double learning_rate, int64_t step, int64_t total_steps) {
-  const double fraction = static_cast<double>(step) / static_cast<double>(std::max<int64_t>(total_steps - 1, 1));
-  return learning_rate * (0.05 + 0.95 * 0.5 * (1.0 + std::cos(M_PI * fraction)));
-}
-
 // Enc of n frames (frame_bytes each, one after another) in chunks: latent x n, float64.
 // Throws std::invalid_argument (naming `who`) when `frames` does not hold n frames of
 // the network's size.

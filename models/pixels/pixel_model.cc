@@ -216,8 +216,6 @@ void RunPixelTraining(const char* who, PixelModel* model, const PixelSamples& tr
   // off leaves the minibatches as they were (stream 0 initialised the network).
   std::mt19937_64 order_rng(DeriveSeed(training.seed, 1)), hinge_rng(DeriveSeed(training.seed, 2));
   PixelNetwork& net = model->network;
-  std::vector<BasicAdamState<float>> adam;
-  for (int p = 0; p < kNumPixelParts; ++p) adam.emplace_back(net.parameters(static_cast<PixelPart>(p)).size());
   PixelNetwork::Gradients g = net.ZeroGradients();
   PixelNetworkWorkspace ws, shuffled_ws, appearance_ws;
   std::vector<uint8_t> batch_frames, batch_appearance_frames;
@@ -225,13 +223,21 @@ void RunPixelTraining(const char* who, PixelModel* model, const PixelSamples& tr
   std::iota(order.begin(), order.end(), 0);
   const int64_t batches = (train.size() + training.batch_size - 1) / training.batch_size;
   const int64_t total_steps = max_steps > 0 ? max_steps : batches * training.epochs;
-  TrainOptions adam_options;  // Adam's betas and epsilon, as every hpn training loop
-  int64_t step = 0;
-  for (int epoch = 1; step < total_steps; ++epoch) {
+  TrainOptions adam_options;  // Adam's betas and epsilon as every hpn training loop; cosine decay to 5%
+  adam_options.learning_rate = training.learning_rate;
+  std::vector<int64_t> part_sizes;
+  for (int p = 0; p < kNumPixelParts; ++p) part_sizes.push_back(net.parameters(static_cast<PixelPart>(p)).size());
+  BasicAdam<float> adam(adam_options, part_sizes, total_steps);
+  std::vector<BasicAdam<float>::Block> steps;  // a frozen encoder and probe leave only Delta to move
+  for (int p = 0; p < kNumPixelParts; ++p) {
+    const auto part = static_cast<PixelPart>(p);
+    steps.push_back({&g[p], freeze_encoder_and_probe && part != PixelPart::kDelta ? nullptr : &net.parameters(part)});
+  }
+  for (int epoch = 1; adam.steps_taken() < total_steps; ++epoch) {
     Shuffle(order, order_rng);
     double epoch_loss = 0.0;
     int64_t seen = 0;
-    for (int64_t first = 0; first < train.size() && step < total_steps; first += training.batch_size, ++step) {
+    for (int64_t first = 0; first < train.size() && adam.steps_taken() < total_steps; first += training.batch_size) {
       const int count = static_cast<int>(std::min<int64_t>(training.batch_size, train.size() - first));
       const int64_t* ids = order.data() + first;
       GatherFrames(train.frames, train.frame_bytes(), ids, count, &batch_frames);
@@ -283,12 +289,7 @@ void RunPixelTraining(const char* who, PixelModel* model, const PixelSamples& tr
         net.BackwardEncoder(-2.0f * w * inv * r_appearance, &appearance_ws, &g);
       }
       if (!freeze_encoder_and_probe) net.BackwardEncoder(ws.d_latent, &ws, &g);
-      const double lr = pixel_batches::CosineLearningRate(training.learning_rate, step, total_steps);
-      for (int p = 0; p < kNumPixelParts; ++p) {
-        const auto part = static_cast<PixelPart>(p);
-        if (freeze_encoder_and_probe && part != PixelPart::kDelta) continue;
-        adam[p].Step(adam_options, lr, g[p], &net.parameters(part));
-      }
+      adam.Step(steps);
       epoch_loss += loss * count;
       seen += count;
     }

@@ -58,7 +58,7 @@ PyDynamics TrainDynamics(const PyDataset& data, std::optional<std::string> model
   training.train = TrainingOptions(seed, epochs, batch_size, lr, validation, patience);
   SetIfGiven(training.hinge_beta, hinge);
   SetIfGiven(training.hinge_margin, hinge_margin);
-  if (precision) training.train.precision = models::ParsePrecision(*precision);
+  if (precision) training.train.precision = hpn::ParsePrecision(*precision);
   hpn::internal::CheckNonNegative("train_dynamics", "hinge", training.hinge_beta);
   Dataset d = data.dataset();
   if (exclude_operator) {
@@ -100,7 +100,7 @@ PyHabits TrainHabit(const PyDataset& data, bool pooled, const std::string& densi
   training.train = TrainingOptions(seed, epochs, batch_size, lr, validation, patience);
   SetIfGiven(training.flow.iterations, flow_iterations);
   training.train.precision =
-      models::HabitPrecision(spec, precision ? std::optional(models::ParsePrecision(*precision)) : std::nullopt);
+      models::HabitPrecision(spec, precision ? std::optional(hpn::ParsePrecision(*precision)) : std::nullopt);
   py::gil_scoped_release release;
   const int runs = pooled ? 1 : data.dataset().metadata.num_operators();
   ProgressBar bar("train g", static_cast<int64_t>(runs) * training.ProgressSteps(spec), !quiet);
@@ -209,7 +209,7 @@ void BindModels(py::module_& m) {
                            const DoubleArray& next_states) {
             const auto [z, a, zn] = DynamicsColumns(f, "fit_noise", states, actions, &next_states);
             PyDynamics out = f;
-            out.model.set_noise(models::DiagonalGaussian::FitToResiduals(f.model.PredictBatch(z, a) - zn));
+            out.model.set_noise(densities::DiagonalGaussian::FitToResiduals(f.model.PredictBatch(z, a) - zn));
             return out;
           }, py::arg("states"), py::arg("actions"), py::arg("next_states"),
            "A copy with noise_sigma fitted on these (held-out) transitions, as hpn's training fits it: the RMS "

@@ -148,7 +148,7 @@ py::object Score(const PyDataset& data, const PyDynamics& dynamics, const PyHabi
   studies::IntervalOptions intervals;
   inference::ReverseScoringOptions options = ScoringOptions(given, &intervals, "score");
   const auto prior_path = sources.find("state_prior");
-  std::optional<models::StateDensity> state_prior;
+  std::optional<densities::StateDensity> state_prior;
   if (prior_path != sources.end() && !prior_path->second.empty()) {
     state_prior = models::LoadStateDensity(prior_path->second);
     options.state_prior = &*state_prior;

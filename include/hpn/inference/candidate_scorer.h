@@ -27,17 +27,13 @@
 
 #include <Eigen/Core>
 
-#include "hpn/internal/enum_names.h"
+#include "hpn/densities/state_density.h"
 #include "hpn/inference/candidates.h"
 #include "hpn/inference/model_concepts.h"
-#include "hpn/models/dynamics/state_density.h"
-#include "hpn/models/networks/trainer.h"
+#include "hpn/internal/enum_names.h"
+#include "hpn/precision.h"
 
 namespace hpn::inference {
-
-// The scorer's arithmetic: the same choice as training's (hpn/models/networks/trainer.h).
-using models::Precision;
-using models::ParsePrecision;
 
 // A physics log-likelihood other than f's Gaussian: l_phys for candidate columns
 // (states, actions) against next_states, one value per column. This is where a flow's
@@ -61,7 +57,7 @@ class CandidateScorer {
   // candidate's state. Throws std::invalid_argument if the models' dimensions disagree.
   CandidateScorer(DynamicsView dynamics, HabitsView habits, std::optional<HabitsView> pooled = std::nullopt,
                   Precision precision = Precision::kFloat64, PhysicsLogLikelihood physics = nullptr,
-                  const models::StateDensity* state_prior = nullptr);
+                  const densities::StateDensity* state_prior = nullptr);
   ~CandidateScorer();
   CandidateScorer(const CandidateScorer&) = delete;
   CandidateScorer& operator=(const CandidateScorer&) = delete;

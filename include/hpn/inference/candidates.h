@@ -45,12 +45,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hpn/internal/enum_names.h"
 #include "hpn/dataset.h"
+#include "hpn/densities/state_density.h"
 #include "hpn/inference/feasible_set.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/past_solvers.h"
-#include "hpn/models/dynamics/state_density.h"
+#include "hpn/internal/enum_names.h"
 
 namespace hpn::inference {
 
@@ -116,7 +116,7 @@ class CandidateSampler {
   // objective when map_lambda is its lambda) in place of the Gaussian pull towards z'.
   // Throws std::invalid_argument for the map generator with flow habits as `pooled`.
   CandidateSampler(const TransitionTable& pool, DynamicsView dynamics, std::optional<HabitsView> pooled,
-                   ActionGuess guess, CandidateOptions options, const models::StateDensity* state_prior = nullptr);
+                   ActionGuess guess, CandidateOptions options, const densities::StateDensity* state_prior = nullptr);
 
   // r_i = ambiguity_scale * median over the pool of |z'_i - z_i|.
   const Eigen::VectorXd& ambiguity_radius() const { return radius_; }
@@ -144,7 +144,7 @@ class CandidateSampler {
   const TransitionTable& pool_;
   DynamicsView dynamics_;
   std::optional<HabitsView> pooled_;
-  const models::StateDensity* state_prior_;
+  const densities::StateDensity* state_prior_;
   ActionGuess guess_;
   CandidateOptions options_;
   Eigen::VectorXd motion_;  // median |z'_i - z_i| over the pool, per dimension

@@ -1,5 +1,5 @@
 // hpn/inference/gaussian_factor.h: the physics factor's form -- a raw residual r, read
-// through a Gaussian noise model (models::DiagonalGaussian). The habit and state-prior
+// through a Gaussian noise model (densities::DiagonalGaussian). The habit and state-prior
 // factors read their Gaussian kinds the same way and their other densities through
 // log_density_residual.h.
 //
@@ -16,8 +16,8 @@
 
 #include <Eigen/Core>
 
-#include "hpn/models/networks/block_predictor.h"
-#include "hpn/models/networks/diagonal_gaussian.h"
+#include "hpn/densities/block_predictor.h"
+#include "hpn/densities/diagonal_gaussian.h"
 
 namespace hpn::inference {
 
@@ -25,7 +25,7 @@ template <typename Derived>
 class GaussianFactor {
  public:
   int num_residuals() const { return noise_.dim(); }
-  const models::DiagonalGaussian& noise() const { return noise_; }
+  const densities::DiagonalGaussian& noise() const { return noise_; }
   double log_normalizer() const { return noise_.log_normalizer(); }
 
   // w = S^{-1/2} r; false where the residual is undefined (Ceres then steps back).
@@ -37,10 +37,10 @@ class GaussianFactor {
   }
 
  protected:
-  explicit GaussianFactor(models::DiagonalGaussian noise) : noise_(std::move(noise)) {}
+  explicit GaussianFactor(densities::DiagonalGaussian noise) : noise_(std::move(noise)) {}
 
  private:
-  models::DiagonalGaussian noise_;
+  densities::DiagonalGaussian noise_;
 };
 
 // A model's predictor (one thread's: copies clone it), the noise model and a residual
@@ -50,17 +50,17 @@ class BatchedGaussianFactor {
  public:
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
 
-  const models::DiagonalGaussian& noise() const { return noise_; }
+  const densities::DiagonalGaussian& noise() const { return noise_; }
 
  protected:
-  BatchedGaussianFactor(std::unique_ptr<models::BlockPredictor<Scalar>> predictor, models::DiagonalGaussian noise)
+  BatchedGaussianFactor(std::unique_ptr<densities::BlockPredictor<Scalar>> predictor, densities::DiagonalGaussian noise)
       : predictor_(std::move(predictor)), noise_(std::move(noise)) {}
   BatchedGaussianFactor(const BatchedGaussianFactor& other)
       : predictor_(other.predictor_->Clone()), noise_(other.noise_) {}
   BatchedGaussianFactor& operator=(const BatchedGaussianFactor&) = delete;
 
-  std::unique_ptr<models::BlockPredictor<Scalar>> predictor_;
-  models::DiagonalGaussian noise_;
+  std::unique_ptr<densities::BlockPredictor<Scalar>> predictor_;
+  densities::DiagonalGaussian noise_;
   Matrix residual_;
 };
 

@@ -31,10 +31,10 @@
 
 #include <Eigen/Core>
 
+#include "hpn/densities/block_log_density.h"
 #include "hpn/inference/log_density_residual.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/internal/check.h"
-#include "hpn/models/networks/block_log_density.h"
 
 namespace hpn::inference {
 
@@ -88,7 +88,7 @@ class HabitFactor {
   int operator_id_;
   Eigen::VectorXd command_;
   bool gaussian_;
-  models::DiagonalGaussian noise_;
+  densities::DiagonalGaussian noise_;
   double bound_;
 };
 
@@ -110,7 +110,7 @@ class BatchedHabitFactor {
   }
 
  private:
-  std::unique_ptr<models::BlockLogDensity<Scalar>> density_;
+  std::unique_ptr<densities::BlockLogDensity<Scalar>> density_;
 };
 
 }  // namespace hpn::inference

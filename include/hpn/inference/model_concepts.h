@@ -9,14 +9,14 @@
 //     template <typename T>                                 // T = double and ceres::Jet
 //     void Predict(const T* state, const T* action, T* next_state) const;
 //     Eigen::MatrixXd PredictBatch(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions) const;
-//     const hpn::models::DiagonalGaussian& noise() const;
+//     const hpn::densities::DiagonalGaussian& noise() const;
 //   };
 //   struct MyHabits {                                       // satisfies hpn::inference::Habits
 //     int state_dim() const;  int command_dim() const;  int action_dim() const;  int num_operators() const;
 //     template <typename T>                                 // T = double (and ceres::Jet, see below)
 //     void Predict(int operator_id, const T* state, const T* command, T* action) const;
 //     Eigen::MatrixXd PredictBatch(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const;
-//     const hpn::models::DiagonalGaussian& noise(int operator_id) const;
+//     const hpn::densities::DiagonalGaussian& noise(int operator_id) const;
 //   };
 //
 // Batches hold one sample per column. A pooled prior is operator kAnyOperator (-1) of a
@@ -31,7 +31,7 @@
 //     template <typename T> T LogDensity(int k, const T* z, const T* u, const T* a) const;
 //     double LogDensityBound(int k) const;                  // >= LogDensity everywhere (may be +inf)
 //     template <typename Scalar>
-//     std::unique_ptr<hpn::models::BlockLogDensity<Scalar>> MakeBlockLogDensity(int k) const;
+//     std::unique_ptr<hpn::densities::BlockLogDensity<Scalar>> MakeBlockLogDensity(int k) const;
 //
 // and HabitsView reads its density through them (noise(k) then only summarises it).
 // Predict and LogDensity on ceres::Jet are optional: a type without them (a flow, whose
@@ -60,9 +60,9 @@
 
 #include <Eigen/Core>
 
-#include "hpn/models/networks/block_log_density.h"
-#include "hpn/models/networks/block_predictor.h"
-#include "hpn/models/networks/diagonal_gaussian.h"
+#include "hpn/densities/block_log_density.h"
+#include "hpn/densities/block_predictor.h"
+#include "hpn/densities/diagonal_gaussian.h"
 
 namespace hpn::inference {
 
@@ -80,7 +80,7 @@ concept Dynamics = requires(const D& f, const double* x, double* y, const Jet* x
   f.Predict(x, x, y);
   f.Predict(xj, xj, yj);
   { f.PredictBatch(m, m) } -> std::convertible_to<Eigen::MatrixXd>;
-  { f.noise() } -> std::convertible_to<const models::DiagonalGaussian&>;
+  { f.noise() } -> std::convertible_to<const densities::DiagonalGaussian&>;
 };
 
 template <typename H>
@@ -91,7 +91,7 @@ concept Habits = requires(const H& g, int k, const double* x, double* y, const E
   { g.num_operators() } -> std::convertible_to<int>;
   g.Predict(k, x, x, y);
   { g.PredictBatch(k, m, m) } -> std::convertible_to<Eigen::MatrixXd>;
-  { g.noise(k) } -> std::convertible_to<const models::DiagonalGaussian&>;
+  { g.noise(k) } -> std::convertible_to<const densities::DiagonalGaussian&>;
 };
 
 class DynamicsView {
@@ -111,9 +111,9 @@ class DynamicsView {
   Eigen::MatrixXd PredictBatch(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions) const {
     return vtable_->predict_batch(object_, states, actions);
   }
-  const models::DiagonalGaussian& noise() const { return vtable_->noise(object_); }
+  const densities::DiagonalGaussian& noise() const { return vtable_->noise(object_); }
   template <typename Scalar>
-  std::unique_ptr<models::BlockPredictor<Scalar>> MakeBlockPredictor() const {
+  std::unique_ptr<densities::BlockPredictor<Scalar>> MakeBlockPredictor() const {
     if constexpr (std::is_same_v<Scalar, float>) return vtable_->block_f32(object_);
     else return vtable_->block_f64(object_);
   }
@@ -125,18 +125,18 @@ class DynamicsView {
     void (*predict)(const void*, const double*, const double*, double*);
     void (*predict_jet)(const void*, const Jet*, const Jet*, Jet*);
     Eigen::MatrixXd (*predict_batch)(const void*, const Eigen::MatrixXd&, const Eigen::MatrixXd&);
-    const models::DiagonalGaussian& (*noise)(const void*);
-    std::unique_ptr<models::BlockPredictor<float>> (*block_f32)(const void*);
-    std::unique_ptr<models::BlockPredictor<double>> (*block_f64)(const void*);
+    const densities::DiagonalGaussian& (*noise)(const void*);
+    std::unique_ptr<densities::BlockPredictor<float>> (*block_f32)(const void*);
+    std::unique_ptr<densities::BlockPredictor<double>> (*block_f64)(const void*);
   };
 
   template <typename Scalar, typename D>
-  static std::unique_ptr<models::BlockPredictor<Scalar>> BlockOf(const void* p) {
+  static std::unique_ptr<densities::BlockPredictor<Scalar>> BlockOf(const void* p) {
     const D& f = *static_cast<const D*>(p);
     if constexpr (requires { f.template MakeBlockPredictor<Scalar>(); }) {
       return f.template MakeBlockPredictor<Scalar>();
     } else {
-      return models::MakeFunctionPredictor<Scalar>(
+      return densities::MakeFunctionPredictor<Scalar>(
           [&f](const Eigen::MatrixXd& z, const Eigen::MatrixXd& a) { return Eigen::MatrixXd(f.PredictBatch(z, a)); });
     }
   }
@@ -150,7 +150,7 @@ class DynamicsView {
       [](const void* p, const Eigen::MatrixXd& z, const Eigen::MatrixXd& a) {
         return Eigen::MatrixXd(static_cast<const D*>(p)->PredictBatch(z, a));
       },
-      [](const void* p) -> const models::DiagonalGaussian& { return static_cast<const D*>(p)->noise(); },
+      [](const void* p) -> const densities::DiagonalGaussian& { return static_cast<const D*>(p)->noise(); },
       &BlockOf<float, D>,
       &BlockOf<double, D>,
   };
@@ -196,9 +196,9 @@ class HabitsView {
   Eigen::MatrixXd PredictBatch(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const {
     return vtable_->predict_batch(object_, operator_id, states, commands);
   }
-  const models::DiagonalGaussian& noise(int operator_id) const { return vtable_->noise(object_, operator_id); }
+  const densities::DiagonalGaussian& noise(int operator_id) const { return vtable_->noise(object_, operator_id); }
   template <typename Scalar>
-  std::unique_ptr<models::BlockPredictor<Scalar>> MakeBlockPredictor(int operator_id) const {
+  std::unique_ptr<densities::BlockPredictor<Scalar>> MakeBlockPredictor(int operator_id) const {
     if constexpr (std::is_same_v<Scalar, float>) return vtable_->block_f32(object_, operator_id);
     else return vtable_->block_f64(object_, operator_id);
   }
@@ -216,7 +216,7 @@ class HabitsView {
   }
   double LogDensityBound(int operator_id) const { return vtable_->log_density_bound(object_, operator_id); }
   template <typename Scalar>
-  std::unique_ptr<models::BlockLogDensity<Scalar>> MakeBlockLogDensity(int operator_id) const {
+  std::unique_ptr<densities::BlockLogDensity<Scalar>> MakeBlockLogDensity(int operator_id) const {
     if constexpr (std::is_same_v<Scalar, float>) return vtable_->density_f32(object_, operator_id);
     else return vtable_->density_f64(object_, operator_id);
   }
@@ -232,16 +232,16 @@ class HabitsView {
     void (*predict)(const void*, int, const double*, const double*, double*);
     void (*predict_jet)(const void*, int, const Jet*, const Jet*, Jet*);
     Eigen::MatrixXd (*predict_batch)(const void*, int, const Eigen::MatrixXd&, const Eigen::MatrixXd&);
-    const models::DiagonalGaussian& (*noise)(const void*, int);
-    std::unique_ptr<models::BlockPredictor<float>> (*block_f32)(const void*, int);
-    std::unique_ptr<models::BlockPredictor<double>> (*block_f64)(const void*, int);
+    const densities::DiagonalGaussian& (*noise)(const void*, int);
+    std::unique_ptr<densities::BlockPredictor<float>> (*block_f32)(const void*, int);
+    std::unique_ptr<densities::BlockPredictor<double>> (*block_f64)(const void*, int);
     bool (*is_gaussian)(const void*);
     bool has_derivatives;
     double (*log_density)(const void*, int, const double*, const double*, const double*);
     Jet (*log_density_jet)(const void*, int, const Jet*, const Jet*, const Jet*);
     double (*log_density_bound)(const void*, int);
-    std::unique_ptr<models::BlockLogDensity<float>> (*density_f32)(const void*, int);
-    std::unique_ptr<models::BlockLogDensity<double>> (*density_f64)(const void*, int);
+    std::unique_ptr<densities::BlockLogDensity<float>> (*density_f32)(const void*, int);
+    std::unique_ptr<densities::BlockLogDensity<double>> (*density_f64)(const void*, int);
     Eigen::VectorXd (*log_likelihood)(const void*, int, const Eigen::MatrixXd&, const Eigen::MatrixXd&,
                                       const Eigen::MatrixXd&);
   };
@@ -277,22 +277,22 @@ class HabitsView {
   }
 
   template <typename Scalar, typename H>
-  static std::unique_ptr<models::BlockLogDensity<Scalar>> DensityOf(const void* p, int k) {
+  static std::unique_ptr<densities::BlockLogDensity<Scalar>> DensityOf(const void* p, int k) {
     const H& g = *static_cast<const H*>(p);
     if constexpr (kOwnDensity<H>) {
       return g.template MakeBlockLogDensity<Scalar>(k);
     } else {
-      return std::make_unique<models::GaussianBlockLogDensity<Scalar>>(BlockOf<Scalar, H>(p, k), g.noise(k));
+      return std::make_unique<densities::GaussianBlockLogDensity<Scalar>>(BlockOf<Scalar, H>(p, k), g.noise(k));
     }
   }
 
   template <typename Scalar, typename H>
-  static std::unique_ptr<models::BlockPredictor<Scalar>> BlockOf(const void* p, int k) {
+  static std::unique_ptr<densities::BlockPredictor<Scalar>> BlockOf(const void* p, int k) {
     const H& g = *static_cast<const H*>(p);
     if constexpr (requires { g.template MakeBlockPredictor<Scalar>(k); }) {
       return g.template MakeBlockPredictor<Scalar>(k);
     } else {
-      return models::MakeFunctionPredictor<Scalar>(
+      return densities::MakeFunctionPredictor<Scalar>(
           [&g, k](const Eigen::MatrixXd& z, const Eigen::MatrixXd& u) { return Eigen::MatrixXd(g.PredictBatch(k, z, u)); });
     }
   }
@@ -316,7 +316,7 @@ class HabitsView {
       [](const void* p, int k, const Eigen::MatrixXd& z, const Eigen::MatrixXd& u) {
         return Eigen::MatrixXd(static_cast<const H*>(p)->PredictBatch(k, z, u));
       },
-      [](const void* p, int k) -> const models::DiagonalGaussian& { return static_cast<const H*>(p)->noise(k); },
+      [](const void* p, int k) -> const densities::DiagonalGaussian& { return static_cast<const H*>(p)->noise(k); },
       &BlockOf<float, H>,
       &BlockOf<double, H>,
       [](const void* p) {

@@ -48,7 +48,7 @@ class PastProblem {
   PastProblem& WithStatePrior(Eigen::VectorXd reference, double sigma);
   // + l_prior(z) = log p(z), a learned state prior (it must outlive the problem), in place
   // of a Gaussian one: the term the scorer adds with the same density.
-  PastProblem& WithStateDensity(const models::StateDensity& density);
+  PastProblem& WithStateDensity(const densities::StateDensity& density);
   PastProblem& WithBounds(PastBounds bounds);
   // (z, a) in F at this coverage (a constraint, so only the Ipopt backend solves it).
   PastProblem& InsideFeasibleSet(double probability = 0.99);

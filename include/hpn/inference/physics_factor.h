@@ -12,7 +12,7 @@
 //   * BatchedPhysicsFactor<Scalar>, a column block of candidates with one z' each: the
 //     reverse scorer's kernel, f evaluated once per block (folded, float32 or float64).
 // Both whiten, take Mahalanobis distances and add the constant through the noise model
-// (hpn/models/networks/diagonal_gaussian.h), the one place that arithmetic is written.
+// (hpn/densities/diagonal_gaussian.h), the one place that arithmetic is written.
 //
 //   hpn::inference::PhysicsFactor phys(f, next_state);        // f: any Dynamics
 //   double l = hpn::inference::LogLikelihood(phys, state.data(), action.data());
@@ -36,7 +36,7 @@ class PhysicsFactor : public GaussianFactor<PhysicsFactor> {
   // non-finite next_state.
   PhysicsFactor(DynamicsView dynamics, Eigen::VectorXd next_state)
       : PhysicsFactor(dynamics, std::move(next_state), dynamics.noise()) {}
-  PhysicsFactor(DynamicsView dynamics, Eigen::VectorXd next_state, models::DiagonalGaussian noise)
+  PhysicsFactor(DynamicsView dynamics, Eigen::VectorXd next_state, densities::DiagonalGaussian noise)
       : GaussianFactor(std::move(noise)), dynamics_(dynamics), next_state_(std::move(next_state)) {
     constexpr const char* kFunction = "PhysicsFactor";
     hpn::internal::CheckSizeMatch(kFunction, "next_state", next_state_.size(), "state_dim()", dynamics.state_dim());

@@ -50,7 +50,7 @@ struct ReverseScoringOptions {
   PhysicsLogLikelihood physics;
   // When set (it must outlive the call), l_prior(m) = log p(z_m) joins every prior
   // choice's log joint, and the map generator maximises it too; uniform otherwise.
-  const models::StateDensity* state_prior = nullptr;
+  const densities::StateDensity* state_prior = nullptr;
   uint64_t seed = 0;
   // MPI ranks to split the trial chunks over (hpn-mpi's score command sets it): rank r
   // scores the chunks c with c % size == r, and every rank receives all the records, in

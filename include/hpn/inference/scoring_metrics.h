@@ -1,5 +1,5 @@
 // hpn/inference/scoring_metrics.h: the metrics of reverse scoring (docs/method.md
-// §2.4-2.5), each defined once, here.
+// §2.4-2.5): each trial's, and the result their means make.
 //
 // Per trial, from its candidates' scores (candidate_scorer.h) and the truth's slot m*:
 //
@@ -10,10 +10,11 @@
 //   gt_feasible       m* in F (f's chi-square region, feasible_set.h)
 //   effective_chance  1 / |F u {m*}|: the chance level once physics has narrowed the set
 //
-// and over trials: the means of each (mass_lift = correct - physics only;
-// habit_specific_lift = correct - pooled; win_rate = wins / (trials (K - 1)); the K x K
-// win matrix, row = true operator, column = prior). by_generator repeats every metric
-// with each trial restricted to the truth and one generator's candidates (renormalised).
+// and over trials the means of per-trial values, one table of them (trial_metrics.h:
+// mass_lift = correct - physics only; habit_specific_lift = correct - pooled; win_rate =
+// wins / (K - 1); ...), and the K x K win matrix (row = true operator, column = prior).
+// by_generator repeats every metric with each trial restricted to the truth and one
+// generator's candidates (renormalised).
 #ifndef HPN_INFERENCE_SCORING_METRICS_H_
 #define HPN_INFERENCE_SCORING_METRICS_H_
 
@@ -104,10 +105,10 @@ struct ReverseScoringResult {
   std::vector<TrialRecord> trials;
   std::vector<GeneratorScoring> by_generator;  // in the order the generators were named
 
-  // The report keys of docs/method.md: mass_gt.{physics_only,correct_habit,wrong_habit,
-  // pooled_habit}, mass_lift, habit_specific_lift, win_rate, win_matrix, top1.{...},
-  // gt_feasible, effective_chance, physics_calibration, by_generator.<name>.<metric>;
-  // undefined figures null.
+  // The report keys of docs/method.md: every row of TrialMetrics() at its key (mass_gt.*,
+  // mass_lift, habit_specific_lift, win_rate, top1.*, gt_feasible, effective_chance,
+  // mean_candidates), then win_matrix, the sizes, solver_failures, physics_calibration,
+  // neighbours_fill and by_generator.<name>.<metric>; undefined figures null.
   nlohmann::json ToJson() const;
 };
 

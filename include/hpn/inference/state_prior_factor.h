@@ -4,7 +4,7 @@
 //   around a reference   l_prior(z) = log N(z; z_ref, diag(sigma^2)),   w = (z - z_ref) / sigma
 //                        (the MAP generator's pull towards z': pasts are one step of
 //                        motion away)
-//   a learned density    l_prior(z) = log p(z), models::StateDensity (a mixture over the
+//   a learned density    l_prior(z) = log p(z), densities::StateDensity (a mixture over the
 //                        training states), w = sqrt(2 (c - l_prior)) (log_density_residual.h)
 //
 // In both l_prior = -|w|^2 / 2 + log_normalizer(), so the MAP past and the scorer, which
@@ -14,10 +14,10 @@
 
 #include <Eigen/Core>
 
+#include "hpn/densities/diagonal_gaussian.h"
+#include "hpn/densities/state_density.h"
 #include "hpn/inference/log_density_residual.h"
 #include "hpn/internal/check.h"
-#include "hpn/models/networks/diagonal_gaussian.h"
-#include "hpn/models/dynamics/state_density.h"
 
 namespace hpn::inference {
 
@@ -34,7 +34,7 @@ class StatePriorFactor {
   StatePriorFactor(Eigen::VectorXd reference, double sigma)
       : StatePriorFactor(reference, Eigen::VectorXd::Constant(reference.size(), sigma)) {}
   // A learned density over states; it must outlive the factor.
-  explicit StatePriorFactor(const models::StateDensity& density)
+  explicit StatePriorFactor(const densities::StateDensity& density)
       : density_(&density), constant_(LogDensityConstant(density.LogDensityBound())) {}
 
   int state_dim() const { return density_ != nullptr ? density_->dim() : noise_.dim(); }
@@ -53,9 +53,9 @@ class StatePriorFactor {
   }
 
  private:
-  models::DiagonalGaussian noise_;
+  densities::DiagonalGaussian noise_;
   Eigen::VectorXd reference_;
-  const models::StateDensity* density_ = nullptr;
+  const densities::StateDensity* density_ = nullptr;
   double constant_;
 };
 

@@ -27,9 +27,9 @@
 
 #include "hpn/dataset.h"
 #include "hpn/models/dynamics/dynamics_model.h"
+#include "hpn/models/dynamics/state_density_fit.h"
 #include "hpn/models/flows/flow_model.h"
 #include "hpn/models/habits/habit_model.h"
-#include "hpn/models/dynamics/state_density.h"
 
 namespace hpn::models {
 
@@ -59,8 +59,8 @@ void SaveInterfaceModel(const RegressionNetwork& g, int state_dim, int command_d
 RegressionNetwork LoadInterfaceModel(const std::filesystem::path& path);
 
 // The state prior p(z) (hpn train state-prior): a mixture over states, state_density.h.
-void SaveStateDensity(const StateDensity& density, const nlohmann::json& training, const std::filesystem::path& path);
-StateDensity LoadStateDensity(const std::filesystem::path& path);
+void SaveStateDensity(const densities::StateDensity& density, const nlohmann::json& training, const std::filesystem::path& path);
+densities::StateDensity LoadStateDensity(const std::filesystem::path& path);
 
 // Flow models: see hpn/models/flows/flow_model.h.
 void SaveFlowModel(const FlowModel& flow, const nlohmann::json& training, const std::filesystem::path& path);

@@ -82,7 +82,7 @@ HabitFit FitHabitModel(const Dataset& data, const HabitSpec& spec, const HabitTr
 // Operator k's noise summary from held-out transitions (one per column), as FitHabitModel
 // fits it: the residuals around the point prediction, or a flow's held-out actions'
 // spread. Throws as the model's PredictBatch.
-DiagonalGaussian HeldOutNoise(const HabitModel& model, int operator_id, const Eigen::MatrixXd& states,
+densities::DiagonalGaussian HeldOutNoise(const HabitModel& model, int operator_id, const Eigen::MatrixXd& states,
                               const Eigen::MatrixXd& commands, const Eigen::MatrixXd& actions);
 
 // The precision habits of `spec`'s density train in: `asked` (nullopt: the default,

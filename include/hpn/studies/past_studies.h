@@ -27,7 +27,7 @@ struct PastStudyOptions {
   bool feasible = false;
   double prior_sigma = 0.1;             // the state prior's scale around z' (state units)
   // A learned state prior p(z) in place of the Gaussian around z' (it must outlive the call).
-  const models::StateDensity* state_prior = nullptr;
+  const densities::StateDensity* state_prior = nullptr;
   double feasible_probability = 0.99;   // F's coverage
   inference::PastSolverOptions ceres;
   inference::IpoptPastOptions ipopt;

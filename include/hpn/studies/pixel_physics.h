@@ -21,8 +21,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/densities/diagonal_gaussian.h"
 #include "hpn/inference/candidate_scorer.h"
-#include "hpn/models/networks/diagonal_gaussian.h"
 #include "hpn/models/pixels/nuisance.h"
 #include "hpn/models/pixels/observation_model.h"
 #include "hpn/models/pixels/pixel_model.h"
@@ -39,7 +39,7 @@ struct PixelPhysicsOptions {
 
 // Per joint, the root mean square of j_hat' - j' over `train`'s transitions that pass
 // the model's motion filter. Throws std::invalid_argument when none passes.
-models::DiagonalGaussian FitPixelNoise(const models::PixelModel& model, const models::PixelSamples& train);
+densities::DiagonalGaussian FitPixelNoise(const models::PixelModel& model, const models::PixelSamples& train);
 
 // l_phys through `model` with frames from `renderer` (both must outlive the function;
 // calls are serialised on one renderer, which draws on whatever thread calls it).
@@ -48,7 +48,7 @@ models::DiagonalGaussian FitPixelNoise(const models::PixelModel& model, const mo
 // of the first J rows of z' (J: the model's joints); it throws std::invalid_argument for
 // states of fewer than J rows or next states of another size.
 inference::PhysicsLogLikelihood MakePixelPhysicsLikelihood(const models::PixelModel& model, models::ObservationModel& renderer,
-                                                const models::DiagonalGaussian& noise, const PixelPhysicsOptions& options);
+                                                const densities::DiagonalGaussian& noise, const PixelPhysicsOptions& options);
 
 }  // namespace hpn::studies
 

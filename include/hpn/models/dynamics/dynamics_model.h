@@ -18,9 +18,10 @@
 
 #include <Eigen/Core>
 
+#include "hpn/densities/block_predictor.h"
+#include "hpn/densities/diagonal_gaussian.h"
 #include "hpn/internal/enum_names.h"
-#include "hpn/models/networks/block_predictor.h"
-#include "hpn/models/networks/diagonal_gaussian.h"
+#include "hpn/models/networks/folded_predictor.h"
 #include "hpn/models/networks/regression_network.h"
 
 namespace hpn::models {
@@ -45,8 +46,8 @@ class DynamicsModel {
   const DynamicsSpec& spec() const { return spec_; }
   const RegressionNetwork& network() const { return network_; }
   RegressionNetwork& mutable_network() { return network_; }
-  const DiagonalGaussian& noise() const { return noise_; }
-  void set_noise(DiagonalGaussian noise);
+  const densities::DiagonalGaussian& noise() const { return noise_; }
+  void set_noise(densities::DiagonalGaussian noise);
 
   // [state; action], one transition per column.
   static Eigen::MatrixXd Inputs(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions);
@@ -65,7 +66,7 @@ class DynamicsModel {
   // f on column blocks (states, actions) in float or double, folded, with an analytic
   // Jacobian: the batched scorer's and the batched inverse dynamics' evaluation.
   template <typename Scalar>
-  std::unique_ptr<BlockPredictor<Scalar>> MakeBlockPredictor() const {
+  std::unique_ptr<densities::BlockPredictor<Scalar>> MakeBlockPredictor() const {
     return MakeFoldedPredictor<Scalar>(network_);
   }
 
@@ -83,7 +84,7 @@ class DynamicsModel {
   int action_dim_ = 0;
   DynamicsSpec spec_;
   RegressionNetwork network_;
-  DiagonalGaussian noise_;
+  densities::DiagonalGaussian noise_;
 };
 
 }  // namespace hpn::models

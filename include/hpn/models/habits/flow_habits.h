@@ -25,9 +25,9 @@
 
 #include <Eigen/Core>
 
+#include "hpn/densities/block_log_density.h"
 #include "hpn/models/flows/flow_model.h"
 #include "hpn/models/habits/habit_layout.h"
-#include "hpn/models/networks/block_log_density.h"
 
 namespace hpn::models {
 
@@ -56,7 +56,7 @@ class FlowHabits : public HabitLayout {
   double LogDensityBound(int /*operator_id*/) const { return std::numeric_limits<double>::infinity(); }
   // The batched scorer's evaluation of operator k's flow (solved in double).
   template <typename Scalar>
-  std::unique_ptr<BlockLogDensity<Scalar>> MakeBlockLogDensity(int operator_id) const;
+  std::unique_ptr<densities::BlockLogDensity<Scalar>> MakeBlockLogDensity(int operator_id) const;
   // One per column.
   Eigen::VectorXd LogLikelihood(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands,
                                 const Eigen::MatrixXd& actions) const;

@@ -16,8 +16,9 @@
 
 #include <Eigen/Core>
 
+#include "hpn/densities/block_predictor.h"
 #include "hpn/models/habits/habit_layout.h"
-#include "hpn/models/networks/block_predictor.h"
+#include "hpn/models/networks/folded_predictor.h"
 #include "hpn/models/networks/regression_network.h"
 
 namespace hpn::models {
@@ -42,7 +43,7 @@ class GaussianHabits : public HabitLayout {
   Eigen::MatrixXd PredictBatch(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const;
   // The mean on column blocks in float or double, the network folded with operator k's code.
   template <typename Scalar>
-  std::unique_ptr<BlockPredictor<Scalar>> MakeBlockPredictor(int operator_id) const {
+  std::unique_ptr<densities::BlockPredictor<Scalar>> MakeBlockPredictor(int operator_id) const {
     return MakeFoldedPredictor<Scalar>(networks_[NetworkIndex(operator_id)], OperatorCode(operator_id));
   }
   // log N(a; g_k(z, u), S_k), one per column.

@@ -21,8 +21,8 @@
 
 #include <Eigen/Core>
 
+#include "hpn/densities/diagonal_gaussian.h"
 #include "hpn/internal/enum_names.h"
-#include "hpn/models/networks/diagonal_gaussian.h"
 #include "hpn/models/networks/mlp.h"
 
 namespace hpn::models {
@@ -64,8 +64,8 @@ class HabitLayout {
   int num_networks() const { return spec_.pooled ? 1 : num_operators_; }
 
   // Noise of operator k (0..K-1), or of kAnyOperator for a pooled model.
-  const DiagonalGaussian& noise(int operator_id) const;
-  void set_noise(int operator_id, DiagonalGaussian noise);
+  const densities::DiagonalGaussian& noise(int operator_id) const;
+  void set_noise(int operator_id, densities::DiagonalGaussian noise);
 
   // The network inputs for operator k: [z; u] or [z; u; e_k]. Throws
   // std::invalid_argument for an operator the model does not know.
@@ -109,7 +109,7 @@ class HabitLayout {
   int action_dim_ = 0;
   int num_operators_ = 0;
   HabitSpec spec_;
-  std::vector<DiagonalGaussian> noise_;  // K entries, plus kAnyOperator's when pooled
+  std::vector<densities::DiagonalGaussian> noise_;  // K entries, plus kAnyOperator's when pooled
 };
 
 }  // namespace hpn::models

@@ -57,8 +57,8 @@ class HabitModel {
   bool pooled() const { return layout().pooled(); }
   HabitDensity density() const { return layout().density(); }
   int num_networks() const { return layout().num_networks(); }
-  const DiagonalGaussian& noise(int operator_id) const { return layout().noise(operator_id); }
-  void set_noise(int operator_id, DiagonalGaussian noise) { mutable_layout().set_noise(operator_id, std::move(noise)); }
+  const densities::DiagonalGaussian& noise(int operator_id) const { return layout().noise(operator_id); }
+  void set_noise(int operator_id, densities::DiagonalGaussian noise) { mutable_layout().set_noise(operator_id, std::move(noise)); }
   Eigen::MatrixXd Inputs(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const {
     return layout().Inputs(operator_id, states, commands);
   }

@@ -2,7 +2,7 @@
 //
 //   a ~ sum_c w_c N(mu_c, diag sigma_c^2)
 //
-// with (w, mu, sigma) read off the network's output by a MixtureHead (mixture_head.h):
+// with (w, mu, sigma) read off the network's output by a densities::MixtureHead (mixture_head.h):
 // several modes, e.g. a pause beside a motion. Its point prediction (Predict,
 // PredictBatch) is the mixture's mean and noise(k) a Gaussian fitted on the residuals
 // around it, for the readouts that need a point (fingerprints, candidate generators); its
@@ -18,10 +18,11 @@
 
 #include <Eigen/Core>
 
+#include "hpn/densities/block_log_density.h"
+#include "hpn/densities/block_predictor.h"
+#include "hpn/densities/mixture_head.h"
 #include "hpn/models/habits/habit_layout.h"
-#include "hpn/models/networks/block_log_density.h"
-#include "hpn/models/networks/block_predictor.h"
-#include "hpn/models/networks/mixture_head.h"
+#include "hpn/models/networks/folded_predictor.h"
 #include "hpn/models/networks/regression_network.h"
 
 namespace hpn::models {
@@ -37,8 +38,8 @@ class MixtureHabits : public HabitLayout {
 
   const RegressionNetwork& network(int index) const { return networks_.at(index); }
   RegressionNetwork& mutable_network(int index) { return networks_.at(index); }
-  const MixtureHead& mixture_head(int index) const { return heads_.at(index); }
-  void set_mixture_head(int index, MixtureHead head);
+  const densities::MixtureHead& mixture_head(int index) const { return heads_.at(index); }
+  void set_mixture_head(int index, densities::MixtureHead head);
 
   // Not the Gaussian the Habits concept assumes: HabitsView reads the density below.
   bool is_gaussian() const { return false; }
@@ -51,9 +52,9 @@ class MixtureHabits : public HabitLayout {
   Eigen::MatrixXd PredictBatch(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const;
   // The mean on column blocks in float or double (from copies: the predictor may outlive the model).
   template <typename Scalar>
-  std::unique_ptr<BlockPredictor<Scalar>> MakeBlockPredictor(int operator_id) const {
+  std::unique_ptr<densities::BlockPredictor<Scalar>> MakeBlockPredictor(int operator_id) const {
     const int index = NetworkIndex(operator_id);
-    return MakeFunctionPredictor<Scalar>([network = networks_[index], head = heads_[index],
+    return densities::MakeFunctionPredictor<Scalar>([network = networks_[index], head = heads_[index],
                                           code = OperatorCode(operator_id)](const Eigen::MatrixXd& z,
                                                                             const Eigen::MatrixXd& u) {
       return head.MeanBlock(network.PredictBatch(WithCode(z, u, code)));
@@ -70,9 +71,9 @@ class MixtureHabits : public HabitLayout {
   double LogDensityBound(int operator_id) const { return heads_[NetworkIndex(operator_id)].LogDensityBound(); }
   // log p(a | z, u, k) on column blocks, the network folded into Scalar, the head in double.
   template <typename Scalar>
-  std::unique_ptr<BlockLogDensity<Scalar>> MakeBlockLogDensity(int operator_id) const {
+  std::unique_ptr<densities::BlockLogDensity<Scalar>> MakeBlockLogDensity(int operator_id) const {
     const int index = NetworkIndex(operator_id);
-    return std::make_unique<MixtureBlockLogDensity<Scalar>>(
+    return std::make_unique<densities::MixtureBlockLogDensity<Scalar>>(
         MakeFoldedPredictor<Scalar>(networks_[index], OperatorCode(operator_id)), heads_[index]);
   }
   // One per column.
@@ -92,7 +93,7 @@ class MixtureHabits : public HabitLayout {
   Eigen::MatrixXd RawBatch(int operator_id, const Eigen::MatrixXd& states, const Eigen::MatrixXd& commands) const;
 
   std::vector<RegressionNetwork> networks_;
-  std::vector<MixtureHead> heads_;  // one per network
+  std::vector<densities::MixtureHead> heads_;  // one per network
 };
 
 }  // namespace hpn::models

@@ -12,7 +12,7 @@
 
 #include <Eigen/Core>
 
-#include "hpn/models/networks/mixture_head.h"
+#include "hpn/densities/mixture_head.h"
 #include "hpn/models/networks/regression_network.h"
 #include "hpn/models/networks/trainer.h"
 
@@ -21,7 +21,7 @@ namespace hpn::models {
 class MixtureObjective : public Objective {
  public:
   // Holds references: the data must outlive the objective. validation may be empty.
-  MixtureObjective(RegressionNetwork* network, const MixtureHead& head, const Eigen::MatrixXd& inputs,
+  MixtureObjective(RegressionNetwork* network, const densities::MixtureHead& head, const Eigen::MatrixXd& inputs,
                    const Eigen::MatrixXd& actions, const Eigen::MatrixXd& validation_inputs,
                    const Eigen::MatrixXd& validation_actions);
 
@@ -30,7 +30,7 @@ class MixtureObjective : public Objective {
 
  private:
   RegressionNetwork* network_;
-  MixtureHead head_;
+  densities::MixtureHead head_;
   const Eigen::MatrixXd& inputs_;
   const Eigen::MatrixXd& actions_;
   const Eigen::MatrixXd& validation_inputs_;
@@ -43,7 +43,7 @@ class MixtureObjective : public Objective {
 // through) and actions, the head's floors, then Adam on the mixture's negative
 // log-likelihood (early stopping on the validation loss when there is one). The network's
 // output must have head's raw_dim() rows; *head gets the floors in the actions' units.
-TrainSummary TrainMixture(RegressionNetwork* network, MixtureHead* head, double min_sigma, const Eigen::MatrixXd& inputs,
+TrainSummary TrainMixture(RegressionNetwork* network, densities::MixtureHead* head, double min_sigma, const Eigen::MatrixXd& inputs,
                           const Eigen::MatrixXd& actions, const Eigen::MatrixXd& validation_inputs,
                           const Eigen::MatrixXd& validation_actions, int num_normalized, const TrainOptions& options);
 

@@ -25,8 +25,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "hpn/internal/enum_names.h"
 #include "hpn/job_ranks.h"
+#include "hpn/precision.h"
 
 namespace hpn::models {
 
@@ -36,13 +36,6 @@ struct BasicParameterBlock {
   bool constant = false;
 };
 using ParameterBlock = BasicParameterBlock<double>;
-
-// The arithmetic a fit runs in. float32 is about twice float64's GEMM rate (and Eigen's
-// float tanh is vectorised); float64 is kept for checks and for objectives without a
-// float path.
-enum class Precision { kFloat32, kFloat64 };
-
-HPN_ENUM_NAMES(Precision, ParsePrecision, "precision", {Precision::kFloat32, "float32"}, {Precision::kFloat64, "float64"})
 
 struct TrainProgress {
   int epoch = 0;           // 1-based, just finished
@@ -101,7 +94,7 @@ struct TrainSummary {
 };
 
 // One parameter vector's Adam moments (Kingma & Ba 2015, with AdamW's decoupled weight
-// decay): the update every hpn training loop shares, in float64 or float32.
+// decay), in float64 or float32.
 template <typename Scalar>
 class BasicAdamState {
  public:
@@ -115,9 +108,42 @@ class BasicAdamState {
   Vector m_, v_;
   int64_t step_ = 0;
 };
-using AdamState = BasicAdamState<double>;
 extern template class BasicAdamState<float>;
 extern template class BasicAdamState<double>;
+
+// The learning rate of step `step` (0-based) of a run of `total_steps`: cosine decay from
+// options.learning_rate to options.learning_rate * options.final_learning_rate_fraction
+// (a fraction of 1 holds it constant).
+double CosineLearningRate(const TrainOptions& options, int64_t step, int64_t total_steps);
+
+// The optimiser every hpn training loop steps -- MinimizeWithAdam, flow matching, the
+// pixel models and the flow's interface fit: one Adam state per parameter block and the
+// cosine schedule, so a trainer writes only its loss and gradients.
+//
+//   BasicAdam<float> adam(options, {w.size(), b.size()}, total_steps);
+//   adam.Step({{&dw, &w}, {&db, frozen ? nullptr : &b}});   // a null block is held fixed
+template <typename Scalar>
+class BasicAdam {
+ public:
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  struct Block {
+    const Vector* gradient = nullptr;
+    Vector* values = nullptr;  // null: the block is held fixed this step
+  };
+  BasicAdam(const TrainOptions& options, const std::vector<int64_t>& block_sizes, int64_t total_steps);
+
+  // One step at the schedule's learning rate: blocks[b] is block b of the constructor's list.
+  void Step(const std::vector<Block>& blocks);
+  int64_t steps_taken() const { return step_; }
+
+ private:
+  TrainOptions options_;
+  std::vector<BasicAdamState<Scalar>> states_;
+  int64_t total_steps_ = 0, step_ = 0;
+};
+using Adam = BasicAdam<double>;
+extern template class BasicAdam<float>;
+extern template class BasicAdam<double>;
 
 // What is minimised: the mean loss of a minibatch and its gradient.
 template <typename Scalar>

@@ -1,10 +1,10 @@
-#include "hpn/models/networks/mixture_head.h"
+#include "hpn/densities/mixture_head.h"
 
 #include <string>
 
 #include "hpn/internal/check.h"
 
-namespace hpn::models {
+namespace hpn::densities {
 
 MixtureHead::MixtureHead(int components, Eigen::VectorXd min_sigma)
     : components_(components), min_sigma_(std::move(min_sigma)) {
@@ -106,4 +106,4 @@ Eigen::VectorXd MixtureHead::NegativeLogDensityAndGradient(const Eigen::Ref<cons
   return loss;
 }
 
-}  // namespace hpn::models
+}  // namespace hpn::densities

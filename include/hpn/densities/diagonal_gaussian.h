@@ -1,4 +1,4 @@
-// hpn/models/networks/diagonal_gaussian.h: the noise model of a prediction, N(0, diag(sigma^2)).
+// hpn/densities/diagonal_gaussian.h: the noise model of a prediction, N(0, diag(sigma^2)).
 //
 // Every dynamics and habit model carries one, fitted on held-out residuals, so the model
 // gives a log-likelihood and not only a prediction (docs/method.md §2). It is the one place
@@ -14,14 +14,14 @@
 // comparing operators (operator_id_top1) compares those constants too. A full covariance
 // or a flow density would offer the same members (whiten, m2, log-density).
 //
-//   hpn::models::DiagonalGaussian noise(sigma);
+//   hpn::densities::DiagonalGaussian noise(sigma);
 //   double l = noise.LogDensity(residual);
-#ifndef HPN_MODELS_DIAGONAL_GAUSSIAN_H_
-#define HPN_MODELS_DIAGONAL_GAUSSIAN_H_
+#ifndef HPN_DENSITIES_DIAGONAL_GAUSSIAN_H_
+#define HPN_DENSITIES_DIAGONAL_GAUSSIAN_H_
 
 #include <Eigen/Core>
 
-namespace hpn::models {
+namespace hpn::densities {
 
 class DiagonalGaussian {
  public:
@@ -91,6 +91,6 @@ class DiagonalGaussian {
   double log_normalizer_ = 0.0;
 };
 
-}  // namespace hpn::models
+}  // namespace hpn::densities
 
-#endif  // HPN_MODELS_DIAGONAL_GAUSSIAN_H_
+#endif  // HPN_DENSITIES_DIAGONAL_GAUSSIAN_H_

@@ -1,6 +1,6 @@
-// hpn/models/dynamics/state_density.h: the state prior p(z) of docs/method.md §2, a mixture of C
+// hpn/densities/state_density.h: the state prior p(z) of docs/method.md §2, a mixture of C
 // diagonal Gaussians over the states the corpus visits, fitted by expectation
-// maximisation.
+// maximisation (models/dynamics/state_density_fit.h).
 //
 //   log p(z) = logsumexp_c [ log w_c + sum_i log N(z_i; mu_ci, sigma_ci^2) ]
 //
@@ -9,31 +9,18 @@
 // l_prior(m) = log p(z_m) to every prior choice's log joint, and the MAP past maximises
 // the same term (PastProblem::WithStateDensity), so both read one objective.
 //
-//   StateDensityOptions o;  o.components = 8;
-//   StateDensity prior = FitStateDensity(train.Flatten().states, o);
+//   StateDensity prior(head, y);   // or models::FitStateDensity(states, options).density
 //   Eigen::VectorXd l = prior.LogDensity(candidate_states);
-#ifndef HPN_MODELS_STATE_DENSITY_H_
-#define HPN_MODELS_STATE_DENSITY_H_
+#ifndef HPN_DENSITIES_STATE_DENSITY_H_
+#define HPN_DENSITIES_STATE_DENSITY_H_
 
-#include <cstdint>
+#include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
-#include "hpn/models/networks/mixture_head.h"
+#include "hpn/densities/mixture_head.h"
 
-namespace hpn::models {
-
-struct StateDensityOptions {
-  int components = 8;
-  int max_iterations = 200;
-  double tolerance = 1e-7;  // stop when the mean log-likelihood gains less than this
-  double min_sigma = 0.01;  // each component's scale floor, in standard deviations of the states
-  uint64_t seed = 0;        // of the k-means++ initial means
-
-  void Validate() const;
-  nlohmann::json ToJson() const;
-};
+namespace hpn::densities {
 
 class StateDensity {
  public:
@@ -63,17 +50,6 @@ class StateDensity {
   Eigen::VectorXd y_;
 };
 
-struct StateDensityFit {
-  StateDensity density;
-  int iterations = 0;
-  bool converged = false;
-  double mean_log_likelihood = 0.0;  // on the fitted states, nats per state
-};
+}  // namespace hpn::densities
 
-// Throws std::invalid_argument for bad options or fewer states than components,
-// std::domain_error for a non-finite state.
-StateDensityFit FitStateDensity(const Eigen::MatrixXd& states, const StateDensityOptions& options);
-
-}  // namespace hpn::models
-
-#endif  // HPN_MODELS_STATE_DENSITY_H_
+#endif  // HPN_DENSITIES_STATE_DENSITY_H_

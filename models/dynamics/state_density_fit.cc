@@ -1,4 +1,4 @@
-#include "hpn/models/dynamics/state_density.h"
+#include "hpn/models/dynamics/state_density_fit.h"
 
 #include <cmath>
 #include <limits>
@@ -22,16 +22,6 @@ void StateDensityOptions::Validate() const {
 nlohmann::json StateDensityOptions::ToJson() const {
   return {{"density", "mixture"}, {"components", components}, {"max_iterations", max_iterations},
           {"tolerance", tolerance}, {"min_sigma", min_sigma},     {"seed", seed}};
-}
-
-StateDensity::StateDensity(MixtureHead head, Eigen::VectorXd y) : head_(std::move(head)), y_(std::move(y)) {
-  hpn::internal::CheckSizeMatch("StateDensity", "y", y_.size(), "the head's raw_dim()", head_.raw_dim());
-  hpn::internal::CheckAllFinite("StateDensity", "y", y_);
-}
-
-Eigen::VectorXd StateDensity::LogDensity(const Eigen::MatrixXd& states) const {
-  hpn::internal::CheckSizeMatch("StateDensity::LogDensity", "states.rows()", states.rows(), "dim()", dim());
-  return head_.LogDensityBlock(y_.replicate(1, states.cols()), states);
 }
 
 namespace {
@@ -77,7 +67,7 @@ StateDensityFit FitStateDensity(const Eigen::MatrixXd& states, const StateDensit
   const Eigen::Index n = states.cols();
   const Eigen::VectorXd spread = Normalizer::Fit(states).scale;
   const Eigen::VectorXd floor = options.min_sigma * spread;
-  const MixtureHead head(num, floor);
+  const densities::MixtureHead head(num, floor);
   std::mt19937_64 rng(DeriveSeed(options.seed, 0x7072696f72));
   Eigen::VectorXd weights = Eigen::VectorXd::Constant(num, 1.0 / num);
   Eigen::MatrixXd means = KMeansPlusPlus(states, num, rng);
@@ -110,7 +100,7 @@ StateDensityFit FitStateDensity(const Eigen::MatrixXd& states, const StateDensit
     }
     weights /= weights.sum();
   }
-  fit.density = StateDensity(head, head.Pack(weights, means, sigma));
+  fit.density = densities::StateDensity(head, head.Pack(weights, means, sigma));
   fit.mean_log_likelihood = fit.density.LogDensity(states).mean();  // of the parameters returned
   return fit;
 }

@@ -1,4 +1,4 @@
-// hpn/models/networks/mixture_head.h: a mixture of C diagonal Gaussians read off a network's
+// hpn/densities/mixture_head.h: a mixture of C diagonal Gaussians read off a network's
 // output, the mixture-density habit of docs/method.md §2.
 //
 //   network output y = [logits (C); means (C x d); log-scales t (C x d)]   (action units)
@@ -11,10 +11,10 @@
 // p is an average of densities none of which exceeds its peak. That bound is what lets a
 // least-squares solver minimise -log p (the habit factor, factors.h).
 //
-//   hpn::models::MixtureHead head(3, min_sigma);
+//   hpn::densities::MixtureHead head(3, min_sigma);
 //   double l = head.LogDensity(y.data(), action.data());
-#ifndef HPN_MODELS_MIXTURE_HEAD_H_
-#define HPN_MODELS_MIXTURE_HEAD_H_
+#ifndef HPN_DENSITIES_MIXTURE_HEAD_H_
+#define HPN_DENSITIES_MIXTURE_HEAD_H_
 
 #include <cmath>
 #include <numbers>
@@ -22,7 +22,7 @@
 
 #include <Eigen/Core>
 
-namespace hpn::models {
+namespace hpn::densities {
 
 class MixtureHead {
  public:
@@ -131,6 +131,6 @@ void MixtureHead::Mean(const T* y, T* mean) const {
   }
 }
 
-}  // namespace hpn::models
+}  // namespace hpn::densities
 
-#endif  // HPN_MODELS_MIXTURE_HEAD_H_
+#endif  // HPN_DENSITIES_MIXTURE_HEAD_H_

@@ -1,4 +1,4 @@
-#include "hpn/models/networks/block_predictor.h"
+#include "hpn/models/networks/folded_predictor.h"
 
 #include "hpn/internal/check.h"
 #include "hpn/models/networks/folded_network.h"
@@ -8,14 +8,14 @@ namespace hpn::models {
 namespace {
 
 template <typename Scalar>
-class FoldedPredictor final : public BlockPredictor<Scalar> {
+class FoldedPredictor final : public densities::BlockPredictor<Scalar> {
  public:
-  using Matrix = typename BlockPredictor<Scalar>::Matrix;
+  using Matrix = typename densities::BlockPredictor<Scalar>::Matrix;
 
   FoldedPredictor(const RegressionNetwork& network, const Eigen::VectorXd& constant_inputs)
       : network_(Fold<Scalar>(network)), constant_(constant_inputs.cast<Scalar>()) {}
 
-  std::unique_ptr<BlockPredictor<Scalar>> Clone() const override {
+  std::unique_ptr<densities::BlockPredictor<Scalar>> Clone() const override {
     return std::make_unique<FoldedPredictor>(*this);
   }
 
@@ -62,40 +62,15 @@ class FoldedPredictor final : public BlockPredictor<Scalar> {
   MlpWorkspace<Scalar> workspace_;
 };
 
-template <typename Scalar>
-class FunctionPredictor final : public BlockPredictor<Scalar> {
- public:
-  using Matrix = typename BlockPredictor<Scalar>::Matrix;
-  explicit FunctionPredictor(BatchFunction function) : function_(std::move(function)) {}
-
-  std::unique_ptr<BlockPredictor<Scalar>> Clone() const override { return std::make_unique<FunctionPredictor>(*this); }
-
-  const Matrix& Predict(const Eigen::Ref<const Matrix>& first, const Eigen::Ref<const Matrix>& second) override {
-    output_ = function_(first.template cast<double>(), second.template cast<double>()).template cast<Scalar>();
-    return output_;
-  }
-
- private:
-  BatchFunction function_;
-  Matrix output_;
-};
-
 }  // namespace
 
 template <typename Scalar>
-std::unique_ptr<BlockPredictor<Scalar>> MakeFoldedPredictor(const RegressionNetwork& network,
+std::unique_ptr<densities::BlockPredictor<Scalar>> MakeFoldedPredictor(const RegressionNetwork& network,
                                                             Eigen::VectorXd constant_inputs) {
   return std::make_unique<FoldedPredictor<Scalar>>(network, constant_inputs);
 }
 
-template <typename Scalar>
-std::unique_ptr<BlockPredictor<Scalar>> MakeFunctionPredictor(BatchFunction function) {
-  return std::make_unique<FunctionPredictor<Scalar>>(std::move(function));
-}
-
-template std::unique_ptr<BlockPredictor<float>> MakeFoldedPredictor<float>(const RegressionNetwork&, Eigen::VectorXd);
-template std::unique_ptr<BlockPredictor<double>> MakeFoldedPredictor<double>(const RegressionNetwork&, Eigen::VectorXd);
-template std::unique_ptr<BlockPredictor<float>> MakeFunctionPredictor<float>(BatchFunction);
-template std::unique_ptr<BlockPredictor<double>> MakeFunctionPredictor<double>(BatchFunction);
+template std::unique_ptr<densities::BlockPredictor<float>> MakeFoldedPredictor<float>(const RegressionNetwork&, Eigen::VectorXd);
+template std::unique_ptr<densities::BlockPredictor<double>> MakeFoldedPredictor<double>(const RegressionNetwork&, Eigen::VectorXd);
 
 }  // namespace hpn::models

@@ -1,4 +1,4 @@
-#include "hpn/models/networks/diagonal_gaussian.h"
+#include "hpn/densities/diagonal_gaussian.h"
 
 #include <cmath>
 #include <numbers>
@@ -6,7 +6,7 @@
 
 #include "hpn/internal/check.h"
 
-namespace hpn::models {
+namespace hpn::densities {
 
 DiagonalGaussian::DiagonalGaussian(Eigen::VectorXd sigma) : sigma_(std::move(sigma)) {
   for (int i = 0; i < sigma_.size(); ++i) {
@@ -45,4 +45,4 @@ Eigen::VectorXd DiagonalGaussian::LogLikelihood(const Eigen::MatrixXd& residuals
   return LogDensityBlock(residuals);
 }
 
-}  // namespace hpn::models
+}  // namespace hpn::densities

@@ -1,4 +1,4 @@
-// hpn/models/networks/block_log_density.h: a habit's log-density log p(a | z, u) on column blocks,
+// hpn/densities/block_log_density.h: a habit's log-density log p(a | z, u) on column blocks,
 // the shape the batched scorer consumes for every habit density (docs/method.md §2).
 //
 // Like a BlockPredictor (block_predictor.h) it reuses its buffers and is not
@@ -8,18 +8,18 @@
 //
 //   std::unique_ptr<BlockLogDensity<float>> l = habits.MakeBlockLogDensity<float>(k);
 //   l->Evaluate(states, commands, actions, log_density);
-#ifndef HPN_MODELS_BLOCK_LOG_DENSITY_H_
-#define HPN_MODELS_BLOCK_LOG_DENSITY_H_
+#ifndef HPN_DENSITIES_BLOCK_LOG_DENSITY_H_
+#define HPN_DENSITIES_BLOCK_LOG_DENSITY_H_
 
 #include <memory>
 
 #include <Eigen/Core>
 
-#include "hpn/models/networks/block_predictor.h"
-#include "hpn/models/networks/diagonal_gaussian.h"
-#include "hpn/models/networks/mixture_head.h"
+#include "hpn/densities/block_predictor.h"
+#include "hpn/densities/diagonal_gaussian.h"
+#include "hpn/densities/mixture_head.h"
 
-namespace hpn::models {
+namespace hpn::densities {
 
 template <typename Scalar>
 class BlockLogDensity {
@@ -76,6 +76,6 @@ class MixtureBlockLogDensity final : public BlockLogDensity<Scalar> {
   MixtureHead head_;
 };
 
-}  // namespace hpn::models
+}  // namespace hpn::densities
 
-#endif  // HPN_MODELS_BLOCK_LOG_DENSITY_H_
+#endif  // HPN_DENSITIES_BLOCK_LOG_DENSITY_H_

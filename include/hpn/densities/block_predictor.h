@@ -1,26 +1,24 @@
-// hpn/models/networks/block_predictor.h: a model's mean prediction evaluated on column blocks, the
+// hpn/densities/block_predictor.h: a model's mean prediction evaluated on column blocks, the
 // shape the batched scorer and the batched inverse dynamics consume.
 //
 // A predictor maps two column blocks with one sample per column -- (states, actions) ->
 // next states for a dynamics, (states, commands) -> actions for one operator's habit --
 // in Scalar (float or double), reusing its buffers across calls. It is not thread-safe:
-// each thread takes its own Clone(). hpn's models give a folded network (normalisers
-// absorbed into the first and last layers, folded_network.h) with an analytic Jacobian;
-// any other model can be wrapped from a batched function in double.
+// each thread takes its own Clone(). hpn's networks give a folded network with an analytic
+// Jacobian (models/networks/folded_predictor.h); any other model can be wrapped from a
+// batched function in double.
 //
 //   std::unique_ptr<BlockPredictor<float>> f32 = dynamics.MakeBlockPredictor<float>();
 //   const Eigen::MatrixXf& next = f32->Predict(states, actions);
-#ifndef HPN_MODELS_BLOCK_PREDICTOR_H_
-#define HPN_MODELS_BLOCK_PREDICTOR_H_
+#ifndef HPN_DENSITIES_BLOCK_PREDICTOR_H_
+#define HPN_DENSITIES_BLOCK_PREDICTOR_H_
 
 #include <functional>
 #include <memory>
 
 #include <Eigen/Core>
 
-#include "hpn/models/networks/regression_network.h"
-
-namespace hpn::models {
+namespace hpn::densities {
 
 template <typename Scalar>
 class BlockPredictor {
@@ -47,17 +45,11 @@ class BlockPredictor {
   }
 };
 
-// A RegressionNetwork on [first; second; constant_inputs] (constant_inputs, e.g. a pooled
-// habit model's operator code, are the same for every sample), folded into Scalar.
-template <typename Scalar>
-std::unique_ptr<BlockPredictor<Scalar>> MakeFoldedPredictor(const RegressionNetwork& network,
-                                                            Eigen::VectorXd constant_inputs = {});
-
 // A batched function in double (e.g. a user model's PredictBatch), cast to Scalar and back.
 using BatchFunction = std::function<Eigen::MatrixXd(const Eigen::MatrixXd& first, const Eigen::MatrixXd& second)>;
 template <typename Scalar>
 std::unique_ptr<BlockPredictor<Scalar>> MakeFunctionPredictor(BatchFunction function);
 
-}  // namespace hpn::models
+}  // namespace hpn::densities
 
-#endif  // HPN_MODELS_BLOCK_PREDICTOR_H_
+#endif  // HPN_DENSITIES_BLOCK_PREDICTOR_H_
