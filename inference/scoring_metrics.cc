@@ -137,7 +137,11 @@ nlohmann::json ReverseScoringResult::ToJson() const {
   for (const TrialMetric& metric : TrialMetrics()) {
     std::string pointer = std::string("/") + metric.key;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
-    j[nlohmann::json::json_pointer(pointer)] = NumberOrNull(this->*metric.mean);
+    // A figure that is always defined stays a number (a NaN there is an error the report
+    // writer refuses); one outside its scope is null.
+    const double value = this->*metric.mean;
+    j[nlohmann::json::json_pointer(pointer)] =
+        metric.scope == MetricScope::kAlways ? nlohmann::json(value) : NumberOrNull(value);
   }
   j["win_matrix"] = hpn::internal::MatrixToJsonRows(win_matrix);
   j["num_trials"] = static_cast<int64_t>(trials.size());

@@ -96,7 +96,7 @@ ScoringIntervalSet ScoringIntervals(const std::vector<inference::ReverseScoringR
   out.level = options.level;
   out.runs_share_episodes = runs_share_episodes;
   out.num_episodes_resampled = num_clusters;
-  out.mass_lift = *interval(0);
+  out.mass_lift = interval(0).value();  // mass_lift's scope is kAlways
   out.habit_specific_lift = interval(1);
   out.win_rate = interval(2);
   if (!identifications.empty()) {

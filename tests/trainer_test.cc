@@ -137,6 +137,39 @@ TEST(Trainer, RefusesBadOptions) {
 // The hinge objective's gradient against central differences of its loss. A fresh
 // objective with the same seed draws the same wrong actions, so the loss is a fixed
 // function of the parameters.
+TEST(Adam, CosineScheduleRunsFromTheRateToItsFinalFractionAndStaysThere) {
+  TrainOptions o;
+  o.learning_rate = 0.1;
+  o.final_learning_rate_fraction = 0.05;
+  EXPECT_DOUBLE_EQ(CosineLearningRate(o, 0, 11), 0.1);
+  EXPECT_DOUBLE_EQ(CosineLearningRate(o, 5, 11), 0.1 * (0.05 + 0.95 * 0.5));  // half way: cos = 0
+  EXPECT_DOUBLE_EQ(CosineLearningRate(o, 10, 11), 0.1 * 0.05);
+  EXPECT_DOUBLE_EQ(CosineLearningRate(o, 30, 11), 0.1 * 0.05);
+  o.final_learning_rate_fraction = 1.0;
+  EXPECT_EQ(CosineLearningRate(o, 7, 11), 0.1);
+}
+
+// A first Adam step moves each value by lr g / (|g| + eps): about lr against the gradient.
+// A block held fixed for a step neither moves nor counts that step, so its own first step
+// later is a first step too (with a counted step its bias correction would shrink it).
+TEST(Adam, AHeldBlockNeitherMovesNorCountsTheStep) {
+  TrainOptions o;
+  o.learning_rate = 0.01;
+  o.final_learning_rate_fraction = 1.0;
+  Adam adam(o, {2, 1}, 10);
+  Eigen::VectorXd a = Eigen::Vector2d(1.0, -1.0), b = Eigen::VectorXd::Constant(1, 3.0);
+  const Eigen::VectorXd ga = Eigen::Vector2d(0.5, -2.0), gb = Eigen::VectorXd::Constant(1, 4.0);
+  adam.Step({{&ga, &a}, {&gb, nullptr}});
+  EXPECT_NEAR(a[0], 1.0 - 0.01, 1e-9);
+  EXPECT_NEAR(a[1], -1.0 + 0.01, 1e-9);
+  EXPECT_EQ(b[0], 3.0);
+  adam.Step({{&ga, &a}, {&gb, &b}});
+  EXPECT_NEAR(b[0], 3.0 - 0.01, 1e-9);
+  EXPECT_EQ(adam.steps_taken(), 2);
+  const Eigen::VectorXd wrong = Eigen::VectorXd::Zero(3);
+  EXPECT_THROW(adam.Step({{&wrong, &a}, {&gb, nullptr}}), std::invalid_argument);
+}
+
 TEST(RegressionObjective, HingeGradientMatchesCentralDifferences) {
   std::mt19937_64 rng(3);
   RegressionNetwork net({{5, 6, 3}, Activation::kTanh}, 3, rng);

@@ -103,7 +103,9 @@ template class BasicAdamState<float>;
 template class BasicAdamState<double>;
 
 double CosineLearningRate(const TrainOptions& options, int64_t step, int64_t total_steps) {
-  const double progress = static_cast<double>(step) / static_cast<double>(std::max<int64_t>(total_steps - 1, 1));
+  // Past the run's end the rate stays at its final value.
+  const double progress =
+      std::min(static_cast<double>(step) / static_cast<double>(std::max<int64_t>(total_steps - 1, 1)), 1.0);
   return options.learning_rate * (options.final_learning_rate_fraction +
                                   (1.0 - options.final_learning_rate_fraction) * 0.5 *
                                       (1.0 + std::cos(std::numbers::pi * progress)));
@@ -122,7 +124,12 @@ void BasicAdam<Scalar>::Step(const std::vector<Block>& blocks) {
   hpn::internal::CheckSizeMatch("BasicAdam::Step", "blocks", blocks.size(), "the optimiser's blocks", states_.size());
   const double lr = CosineLearningRate(options_, step_, total_steps_);
   for (size_t b = 0; b < blocks.size(); ++b) {
-    if (blocks[b].values != nullptr) states_[b].Step(options_, lr, *blocks[b].gradient, blocks[b].values);
+    if (blocks[b].values == nullptr) continue;
+    if (blocks[b].gradient == nullptr || blocks[b].gradient->size() != blocks[b].values->size()) {
+      hpn::internal::ThrowInvalidArgument("BasicAdam::Step", "block " + std::to_string(b) +
+                                                                  "'s gradient is missing or not the size of its values.");
+    }
+    states_[b].Step(options_, lr, *blocks[b].gradient, blocks[b].values);
   }
   ++step_;
 }

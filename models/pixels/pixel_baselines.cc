@@ -137,6 +137,7 @@ PixelBaselineModel TrainPixelBaseline(const PixelSamples& all, const PixelBaseli
   const int64_t total_steps = (train.size() + training.batch_size - 1) / training.batch_size * training.epochs;
   TrainOptions adam_options;  // Adam's betas and epsilon as every hpn training loop; cosine decay to 5%
   adam_options.learning_rate = training.learning_rate;
+  adam_options.final_learning_rate_fraction = 0.05;
   // Block 0 is T, then the encoder's parts; only the latent-only baseline moves the encoder.
   std::vector<int64_t> block_sizes = {model.transition.num_parameters()};
   std::vector<BasicAdam<float>::Block> steps = {{&g_transition, &model.transition.mutable_parameters()}};

@@ -225,6 +225,7 @@ void RunPixelTraining(const char* who, PixelModel* model, const PixelSamples& tr
   const int64_t total_steps = max_steps > 0 ? max_steps : batches * training.epochs;
   TrainOptions adam_options;  // Adam's betas and epsilon as every hpn training loop; cosine decay to 5%
   adam_options.learning_rate = training.learning_rate;
+  adam_options.final_learning_rate_fraction = 0.05;
   std::vector<int64_t> part_sizes;
   for (int p = 0; p < kNumPixelParts; ++p) part_sizes.push_back(net.parameters(static_cast<PixelPart>(p)).size());
   BasicAdam<float> adam(adam_options, part_sizes, total_steps);

@@ -58,7 +58,7 @@ void SaveInterfaceModel(const RegressionNetwork& g, int state_dim, int command_d
                         const std::filesystem::path& path);
 RegressionNetwork LoadInterfaceModel(const std::filesystem::path& path);
 
-// The state prior p(z) (hpn train state-prior): a mixture over states, state_density.h.
+// The state prior p(z) (hpn train state-prior): a mixture over states, densities/state_density.h.
 void SaveStateDensity(const densities::StateDensity& density, const nlohmann::json& training, const std::filesystem::path& path);
 densities::StateDensity LoadStateDensity(const std::filesystem::path& path);
 

@@ -1,5 +1,5 @@
 // hpn/models/networks/mixture_objective.h: maximum-likelihood training of a mixture-density habit
-// network (mixture_head.h, docs/method.md §2).
+// network (densities/mixture_head.h, docs/method.md §2).
 //
 //   L = mean_i -log p(a_i | x_i),   p the mixture its output y(x_i) and the head define
 //

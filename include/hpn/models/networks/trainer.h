@@ -1,5 +1,6 @@
-// hpn/models/networks/trainer.h: minibatch Adam over parameter blocks, with a validation split,
-// early stopping and a cosine learning-rate schedule.
+// hpn/models/networks/trainer.h: the Adam optimiser every hpn trainer steps (BasicAdam: a
+// state per parameter block and the cosine learning-rate schedule), and the minibatch loop
+// over it (MinimizeWithAdam: a validation split and early stopping).
 //
 // A model's parameters are blocks (one per network). A block marked constant is held
 // fixed -- the same idea as Ceres' SetParameterBlockConstant -- which is how the
@@ -113,7 +114,7 @@ extern template class BasicAdamState<double>;
 
 // The learning rate of step `step` (0-based) of a run of `total_steps`: cosine decay from
 // options.learning_rate to options.learning_rate * options.final_learning_rate_fraction
-// (a fraction of 1 holds it constant).
+// (a fraction of 1 holds it constant); past the run's end it stays at the final rate.
 double CosineLearningRate(const TrainOptions& options, int64_t step, int64_t total_steps);
 
 // The optimiser every hpn training loop steps -- MinimizeWithAdam, flow matching, the
