@@ -8,6 +8,7 @@ add_library(hpn
   error.cc
   hdf5_dataset_io.cc
   hdf5_observations.cc
+  hdf5_writing.cc
   job_ranks.cc
   metadata_json.cc
   png_image.cc
@@ -19,6 +20,7 @@ add_library(hpn
   robomimic_layout.cc
   split.cc
   statistics.cc
+  temporary_files.cc
   threads.cc
 )
 add_library(hpn::core ALIAS hpn)

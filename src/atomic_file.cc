@@ -14,6 +14,7 @@
 
 #include "hpn/error.h"
 #include "hpn/job_ranks.h"
+#include "hpn/temporary_files.h"
 
 namespace hpn {
 
@@ -28,15 +29,36 @@ std::filesystem::path MakeTempPath(const std::filesystem::path& target) {
   return temp;
 }
 
-// fsync so that after the rename the new content is on disk, not only the new name.
-void SyncFile(const std::filesystem::path& path) {
+// fsync so that after the rename the new content is on disk, not only the new name; a
+// write the disk refuses late (delayed allocation on a full disk) fails here.
+void SyncFile(const std::filesystem::path& path, const std::filesystem::path& target) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) {
-    throw DatasetError(DatasetErrorKind::kIo, {path.string()},
-                       std::string("cannot reopen the temporary file: ") + std::strerror(errno));
+    throw DatasetError(DatasetErrorKind::kIo, {target.string()},
+                       "cannot reopen the temporary file " + path.string() + ": " + std::strerror(errno));
   }
-  ::fsync(fd);
+  const bool synced = ::fsync(fd) == 0;
+  const int sync_errno = errno;
   ::close(fd);
+  if (!synced) {
+    throw DatasetError(DatasetErrorKind::kIo, {target.string()},
+                       std::string("cannot flush the new content to disk: ") + std::strerror(sync_errno),
+                       "check the disk has room; the old file is unchanged");
+  }
+}
+
+// Where a chain of symbolic links ends, whether or not anything is there: a dangling
+// link is written through, creating its target, as the shell's > does.
+std::filesystem::path FollowLinks(std::filesystem::path path) {
+  constexpr int kMaxHops = 40;  // the kernel's own limit (ELOOP)
+  for (int hop = 0; hop < kMaxHops; ++hop) {
+    std::error_code error;
+    if (!std::filesystem::is_symlink(path, error)) return path;
+    const std::filesystem::path next = std::filesystem::read_symlink(path, error);
+    if (error) return path;
+    path = next.is_absolute() ? next : path.parent_path() / next;
+  }
+  throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "too many levels of symbolic links");
 }
 
 // What a non-regular file is, in words; empty for a regular file or nothing.
@@ -55,9 +77,10 @@ std::filesystem::path ResolveTarget(const std::filesystem::path& path) {
   struct stat s;
   if (::stat(path.c_str(), &s) != 0) {
     // Nothing there (or a dangling link): a new file, through the link if it is one.
+    const std::filesystem::path followed = FollowLinks(path);
     std::error_code error;
-    const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
-    return error ? path : resolved;
+    const std::filesystem::path resolved = std::filesystem::weakly_canonical(followed, error);
+    return error ? followed : resolved;
   }
   const std::string what = NotAFile(s);
   if (!what.empty()) {
@@ -91,6 +114,8 @@ AtomicFile::AtomicFile(std::filesystem::path target) {
   }
   target_ = ResolveTarget(target);
   temp_ = MakeTempPath(target_);
+  // Before the file exists: an interrupt from here on removes it.
+  internal::RegisterTemporaryFile(temp_.string());
 }
 
 AtomicFile::~AtomicFile() {
@@ -98,6 +123,7 @@ AtomicFile::~AtomicFile() {
     std::error_code ignored;
     std::filesystem::remove(temp_, ignored);
   }
+  internal::UnregisterTemporaryFile(temp_.string());
 }
 
 void AtomicFile::Commit() {
@@ -105,7 +131,7 @@ void AtomicFile::Commit() {
     throw DatasetError(DatasetErrorKind::kIo, {target_.string()},
                        "nothing was written to the temporary file " + temp_.string());
   }
-  SyncFile(temp_);
+  SyncFile(temp_, target_);
   std::error_code error;
   std::filesystem::rename(temp_, target_, error);
   if (error) {
@@ -114,6 +140,7 @@ void AtomicFile::Commit() {
                        "check that the folder is writable");
   }
   committed_ = true;
+  internal::UnregisterTemporaryFile(temp_.string());
 }
 
 void WriteFileAtomically(const std::filesystem::path& target,
@@ -138,7 +165,7 @@ void WriteTextFileAtomically(const std::filesystem::path& target, const std::fun
     std::ofstream out(temp);
     out.precision(17);
     write(out);
-    out.flush();
+    out.close();  // the last buffered bytes are written here, and may not fit
     if (!out) {
       throw DatasetError(DatasetErrorKind::kIo, {target.string()}, "cannot write the file",
                          "check that the folder is writable and the disk has room");

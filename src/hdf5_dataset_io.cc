@@ -12,6 +12,7 @@
 #include "hpn/episode_stream.h"
 #include "episode_streams.h"
 #include "hdf5_observations.h"
+#include "hdf5_writing.h"
 #include "metadata_json.h"
 #include "robomimic_layout.h"
 
@@ -23,62 +24,69 @@ using namespace hdf5;  // NOLINT: the helpers of this file's own format
 
 constexpr const char* kFormatName = "hpn.dataset";
 
-// `target` names the file in messages (`path` is the temporary file being written).
-void WriteFile(const Dataset& d, const std::filesystem::path& path, const std::string& target,
-               const FrameSource* frames) {
+// The file's content; `target` names the file in messages about the frames.
+void WriteContent(const Dataset& d, hid_t file, const std::string& target, const FrameSource* frames) {
   const DatasetMetadata& m = d.metadata;
   // A Dataset holds no frames: without a FrameSource the file is written without them.
   static const ObservationMetadata kNoFrames;
   const ObservationMetadata& o = frames != nullptr ? m.observations : kNoFrames;
-  H5::H5File file(path.string(), H5F_ACC_TRUNC);
-  H5::Group root = file.openGroup("/");
-  WriteStringAttribute(root, "hpn_format", kFormatName);
-  WriteScalarAttribute(root, "format_version", H5::PredType::NATIVE_INT, kDatasetFormatVersion);
-  WriteStringAttribute(root, "world", m.world);
-  WriteScalarAttribute(root, "seed", H5::PredType::NATIVE_UINT64, m.seed);
-  WriteScalarAttribute(root, "dt", H5::PredType::NATIVE_DOUBLE, m.dt);
-  WriteStringAttribute(root, "command_level", m.command_level);
-  WriteStringAttribute(root, "world_config", m.world_config_json);
-  WriteStringArrayAttribute(root, "state_names", m.state.names);
-  WriteStringArrayAttribute(root, "state_units", m.state.units);
-  WriteStringArrayAttribute(root, "action_names", m.action.names);
-  WriteStringArrayAttribute(root, "action_units", m.action.units);
-  WriteStringArrayAttribute(root, "command_names", m.command.names);
-  WriteStringArrayAttribute(root, "command_units", m.command.units);
-  WriteStringArrayAttribute(root, "operator_names", m.operator_names);
-  WriteStringArrayAttribute(root, "task_names", m.task_names);
-  if (!o.empty()) WriteObservationAttributes(root, o);
+  const Handle root(H5Gopen2(file, "/", H5P_DEFAULT), "open the root group");
+  const hid_t r = root.id();
+  WriteStringAttribute(r, "hpn_format", kFormatName);
+  WriteScalarAttribute(r, "format_version", H5T_NATIVE_INT, kDatasetFormatVersion);
+  WriteStringAttribute(r, "world", m.world);
+  WriteScalarAttribute(r, "seed", H5T_NATIVE_UINT64, m.seed);
+  WriteScalarAttribute(r, "dt", H5T_NATIVE_DOUBLE, m.dt);
+  WriteStringAttribute(r, "command_level", m.command_level);
+  WriteStringAttribute(r, "world_config", m.world_config_json);
+  WriteStringArrayAttribute(r, "state_names", m.state.names);
+  WriteStringArrayAttribute(r, "state_units", m.state.units);
+  WriteStringArrayAttribute(r, "action_names", m.action.names);
+  WriteStringArrayAttribute(r, "action_units", m.action.units);
+  WriteStringArrayAttribute(r, "command_names", m.command.names);
+  WriteStringArrayAttribute(r, "command_units", m.command.units);
+  WriteStringArrayAttribute(r, "operator_names", m.operator_names);
+  WriteStringArrayAttribute(r, "task_names", m.task_names);
+  if (!o.empty()) WriteObservationAttributes(r, o);
 
-  H5::Group data = CreateUntimedGroup(root, "data");
-  WriteScalarAttribute(data, "num_episodes", H5::PredType::NATIVE_INT64,
-                       static_cast<int64_t>(d.episodes.size()));
-  WriteScalarAttribute(data, "total", H5::PredType::NATIVE_INT64, d.num_transitions());
+  const Handle data = CreateGroup(r, "data");
+  WriteScalarAttribute(data.id(), "num_episodes", H5T_NATIVE_INT64, static_cast<int64_t>(d.episodes.size()));
+  WriteScalarAttribute(data.id(), "total", H5T_NATIVE_INT64, d.num_transitions());
   for (size_t i = 0; i < d.episodes.size(); ++i) {
     const Episode& e = d.episodes[i];
-    H5::Group demo = CreateUntimedGroup(data, "demo_" + std::to_string(i));
-    WriteScalarAttribute(demo, "episode_id", H5::PredType::NATIVE_INT64, e.episode_id);
-    WriteScalarAttribute(demo, "operator_id", H5::PredType::NATIVE_INT, e.operator_id);
-    WriteScalarAttribute(demo, "task_id", H5::PredType::NATIVE_INT, e.task_id);
-    WriteScalarAttribute(demo, "num_samples", H5::PredType::NATIVE_INT64,
-                         e.num_transitions());
-    if (e.success) WriteScalarAttribute(demo, "success", H5::PredType::NATIVE_INT, *e.success ? 1 : 0);
+    const Handle demo_group = CreateGroup(data.id(), "demo_" + std::to_string(i));
+    const hid_t demo = demo_group.id();
+    WriteScalarAttribute(demo, "episode_id", H5T_NATIVE_INT64, e.episode_id);
+    WriteScalarAttribute(demo, "operator_id", H5T_NATIVE_INT, e.operator_id);
+    WriteScalarAttribute(demo, "task_id", H5T_NATIVE_INT, e.task_id);
+    WriteScalarAttribute(demo, "num_samples", H5T_NATIVE_INT64, e.num_transitions());
+    if (e.success) WriteScalarAttribute(demo, "success", H5T_NATIVE_INT, *e.success ? 1 : 0);
     WriteMatrix(demo, "states", e.states);
     WriteMatrix(demo, "actions", e.actions);
     WriteMatrix(demo, "next_states", e.next_states);
     WriteMatrix(demo, "commands", e.commands);
-    WriteVector(demo, "steps", e.steps, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64);
-    WriteVector(demo, "phases", e.phases, H5::PredType::STD_I32LE, H5::PredType::NATIVE_INT);
+    WriteVector(demo, "steps", e.steps, H5T_STD_I64LE, H5T_NATIVE_INT64);
+    WriteVector(demo, "phases", e.phases, H5T_STD_I32LE, H5T_NATIVE_INT);
     if (o.empty()) continue;
-    H5::Group obs = CreateUntimedGroup(demo, "obs");
+    const Handle obs = CreateGroup(demo, "obs");
     for (size_t c = 0; c < o.cameras.size(); ++c) {
       const std::string& camera = o.cameras[c];
       const EpisodeFrames f = (*frames)(static_cast<int>(i), static_cast<int>(c));
       CheckFrames(f, o, camera, e.num_transitions(), {target, "", e.episode_id, std::nullopt});
-      WriteEpisodeFrames(obs, camera, f, o.nuisance_names);
+      WriteEpisodeFrames(obs.id(), camera, f, o.nuisance_names);
     }
   }
-  WriteRobomimicView(data, d);
-  WriteMasks(root, d);
+  WriteRobomimicView(data.id(), d);
+  WriteMasks(r, d);
+}
+
+// The whole file at `path` (a temporary file): content, then flush and close, so that
+// returning means every byte reached the file.
+void WriteFile(const Dataset& d, const std::filesystem::path& path, const std::string& target,
+               const FrameSource* frames) {
+  Hdf5File file(path.string());
+  WriteContent(d, file.id(), target, frames);
+  file.Close();
 }
 
 // ---- reading ---------------------------------------------------------------------
@@ -227,10 +235,9 @@ void WriteHdf5(const Dataset& dataset, const std::filesystem::path& path, const 
   WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
     try {
       WriteFile(dataset, temp, path.string(), frames);
-    } catch (const H5::Exception& e) {
-      throw DatasetError(DatasetErrorKind::kIo, {path.string()},
-                         "HDF5 write failed: " + e.getDetailMsg(),
-                         "check the folder exists and is writable");
+    } catch (const Hdf5WriteError& e) {
+      throw DatasetError(DatasetErrorKind::kIo, {path.string()}, std::string("cannot write the HDF5 file: ") + e.what(),
+                         "check the folder is writable and the disk has room; the old file is unchanged");
     }
   });
 }

@@ -55,28 +55,31 @@ void CheckFrames(const EpisodeFrames& f, const ObservationMetadata& o, const std
   }
 }
 
-void WriteObservationAttributes(H5::Group& root, const ObservationMetadata& o) {
+void WriteObservationAttributes(hid_t root, const ObservationMetadata& o) {
   WriteStringArrayAttribute(root, "cameras", o.cameras);
-  WriteScalarAttribute(root, "image_height", H5::PredType::NATIVE_INT, o.image_height);
-  WriteScalarAttribute(root, "image_width", H5::PredType::NATIVE_INT, o.image_width);
+  WriteScalarAttribute(root, "image_height", H5T_NATIVE_INT, o.image_height);
+  WriteScalarAttribute(root, "image_width", H5T_NATIVE_INT, o.image_width);
   WriteStringArrayAttribute(root, "nuisance_names", o.nuisance_names);
   WriteStringAttribute(root, "render_config", o.render_config_json);
 }
 
-void WriteEpisodeFrames(H5::Group& obs, const std::string& camera, const EpisodeFrames& f,
+void WriteEpisodeFrames(hid_t obs, const std::string& camera, const EpisodeFrames& f,
                         const std::vector<std::string>& nuisance_names) {
   // One frame per chunk, deflated: reading frame t reads one chunk.
   const hsize_t dims[4] = {static_cast<hsize_t>(f.num_frames()), static_cast<hsize_t>(f.height),
                            static_cast<hsize_t>(f.width), 3};
   const hsize_t chunk[4] = {1, dims[1], dims[2], 3};
-  H5::DSetCreatPropList properties = UntimedDatasetProperties();
-  properties.setChunk(4, chunk);
-  properties.setDeflate(4);
-  H5::DataSet rgb = obs.createDataSet(RgbName(camera), H5::PredType::STD_U8LE, H5::DataSpace(4, dims), properties);
-  rgb.write(f.rgb.data(), H5::PredType::NATIVE_UINT8);
-  WriteMatrix(obs, NuisanceName(camera).c_str(), f.nuisance);  // (T + 1, P)
-  H5::DataSet nuisance = obs.openDataSet(NuisanceName(camera));
-  WriteStringArrayAttribute(nuisance, "names", nuisance_names);
+  const Handle properties = UntimedDatasetProperties();
+  Check(H5Pset_chunk(properties.id(), 4, chunk), "set the frames' chunks");
+  Check(H5Pset_deflate(properties.id(), 4), "set the frames' compression");
+  const Handle space(H5Screate_simple(4, dims, nullptr), "create a dataspace");
+  const std::string rgb_name = RgbName(camera);
+  const Handle rgb = CreateDataset(obs, rgb_name, H5T_STD_U8LE, space.id(), properties.id());
+  Check(H5Dwrite(rgb.id(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, f.rgb.data()), "write dataset " + rgb_name);
+  const std::string nuisance_name = NuisanceName(camera);
+  WriteMatrix(obs, nuisance_name.c_str(), f.nuisance);  // (T + 1, P)
+  const Handle nuisance(H5Dopen2(obs, nuisance_name.c_str(), H5P_DEFAULT), "open dataset " + nuisance_name);
+  WriteStringArrayAttribute(nuisance.id(), "names", nuisance_names);
 }
 
 ObservationMetadata ReadObservationAttributes(FieldReader& reader, H5::Group& root) {

@@ -3,6 +3,7 @@
 #define HPN_SRC_HDF5_OBSERVATIONS_H_
 
 #include "hdf5_support.h"
+#include "hdf5_writing.h"
 #include "hpn/observations.h"
 
 namespace hpn::hdf5 {
@@ -12,8 +13,8 @@ namespace hpn::hdf5 {
 void CheckFrames(const EpisodeFrames& f, const ObservationMetadata& o, const std::string& camera, int64_t transitions,
                  const FileLocation& where);
 
-void WriteObservationAttributes(H5::Group& root, const ObservationMetadata& o);
-void WriteEpisodeFrames(H5::Group& obs, const std::string& camera, const EpisodeFrames& f,
+void WriteObservationAttributes(hid_t root, const ObservationMetadata& o);
+void WriteEpisodeFrames(hid_t obs, const std::string& camera, const EpisodeFrames& f,
                         const std::vector<std::string>& nuisance_names);
 
 // Empty when the file has no cameras attribute (no observations).

@@ -1,6 +1,6 @@
 // HDF5 helpers shared by hpn's dataset and observation files (private to the core
-// library): untimed writes, so the same data gives the same bytes, and checked reads
-// that turn every problem into a DatasetError naming the file, field and episode.
+// library): checked reads that turn every problem into a DatasetError naming the file,
+// field and episode. Writing is hdf5_writing.h's.
 #ifndef HPN_SRC_HDF5_SUPPORT_H_
 #define HPN_SRC_HDF5_SUPPORT_H_
 
@@ -17,8 +17,6 @@
 
 namespace hpn::hdf5 {
 
-// ---- writing ---------------------------------------------------------------------
-
 // HDF5 prints every error stack to stderr by default; hpn turns them into exceptions.
 inline void SilenceHdf5() {
   static const bool silenced = [] {
@@ -26,68 +24,6 @@ inline void SilenceHdf5() {
     return true;
   }();
   (void)silenced;
-}
-
-// ---- writing ---------------------------------------------------------------------
-
-// Creation properties without modification times, so the same data gives the same bytes.
-inline H5::DSetCreatPropList UntimedDatasetProperties() {
-  H5::DSetCreatPropList properties;
-  H5Pset_obj_track_times(properties.getId(), false);
-  return properties;
-}
-
-inline H5::Group CreateUntimedGroup(H5::Group& parent, const std::string& name) {
-  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
-  H5Pset_obj_track_times(gcpl, false);
-  const hid_t id = H5Gcreate2(parent.getId(), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
-  H5Pclose(gcpl);
-  if (id < 0) throw H5::GroupIException("CreateUntimedGroup", "cannot create " + name);
-  H5::Group group(id);
-  H5Gclose(id);  // H5::Group took its own reference
-  return group;
-}
-
-inline void WriteStringAttribute(H5::H5Object& object, const char* name, const std::string& value) {
-  const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-  attribute.write(type, value);
-}
-
-inline void WriteStringArrayAttribute(H5::H5Object& object, const char* name,
-                               const std::vector<std::string>& values) {
-  const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-  const hsize_t size = values.size();
-  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(1, &size));
-  std::vector<const char*> pointers;
-  for (const std::string& v : values) pointers.push_back(v.c_str());
-  attribute.write(type, pointers.data());
-}
-
-template <typename T>
-void WriteScalarAttribute(H5::H5Object& object, const char* name, const H5::PredType& type,
-                          T value) {
-  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-  attribute.write(type, &value);
-}
-
-// A dim x T column-major matrix is a (T, dim) row-major array: written as is.
-inline void WriteMatrix(H5::Group& group, const char* name, const Eigen::MatrixXd& values) {
-  const hsize_t dims[2] = {static_cast<hsize_t>(values.cols()),
-                           static_cast<hsize_t>(values.rows())};
-  H5::DataSet dataset = group.createDataSet(name, H5::PredType::IEEE_F64LE,
-                                            H5::DataSpace(2, dims),
-                                            UntimedDatasetProperties());
-  dataset.write(values.data(), H5::PredType::NATIVE_DOUBLE);
-}
-
-template <typename T>
-void WriteVector(H5::Group& group, const char* name, const std::vector<T>& values,
-                 const H5::PredType& file_type, const H5::PredType& memory_type) {
-  const hsize_t size = values.size();
-  H5::DataSet dataset = group.createDataSet(name, file_type, H5::DataSpace(1, &size),
-                                            UntimedDatasetProperties());
-  dataset.write(values.data(), memory_type);
 }
 
 // ---- reading ---------------------------------------------------------------------

@@ -42,7 +42,10 @@ void Encode(const std::filesystem::path& path, int height, int width, const std:
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(file.get()) != 0) throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "write failed");
+  // fclose's status too: buffered bytes are written there, and may not fit.
+  if (std::fflush(file.get()) != 0 || std::fclose(file.release()) != 0) {
+    throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "write failed");
+  }
 }
 
 }  // namespace

@@ -20,49 +20,43 @@ std::string EnvArgs(const DatasetMetadata& m) {
       .dump();
 }
 
-void HardLink(H5::Group& from, const char* target, H5::Group& to, const char* name) {
-  if (H5Lcreate_hard(from.getId(), target, to.getId(), name, H5P_DEFAULT, H5P_DEFAULT) < 0) {
-    throw H5::GroupIException("HardLink", std::string("cannot link ") + name);
-  }
-}
-
-H5::Group OpenOrCreate(H5::Group& parent, const char* name) {
-  return parent.nameExists(name) ? parent.openGroup(name) : CreateUntimedGroup(parent, name);
+void HardLink(hid_t from, const char* target, hid_t to, const char* name) {
+  Check(H5Lcreate_hard(from, target, to, name, H5P_DEFAULT, H5P_DEFAULT), std::string("link ") + name);
 }
 
 }  // namespace
 
-void WriteRobomimicView(H5::Group& data, const Dataset& dataset) {
+void WriteRobomimicView(hid_t data, const Dataset& dataset) {
   WriteStringAttribute(data, "env_args", EnvArgs(dataset.metadata));
   for (size_t i = 0; i < dataset.episodes.size(); ++i) {
     const Episode& e = dataset.episodes[i];
-    H5::Group demo = data.openGroup("demo_" + std::to_string(i));
+    const std::string name = "demo_" + std::to_string(i);
+    const Handle demo(H5Gopen2(data, name.c_str(), H5P_DEFAULT), "open group " + name);
     const auto t = static_cast<size_t>(e.num_transitions());
-    WriteVector(demo, "rewards", std::vector<double>(t, 0.0), H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE);
+    WriteVector(demo.id(), "rewards", std::vector<double>(t, 0.0), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
     std::vector<int64_t> dones(t, 0);
     dones.back() = 1;
-    WriteVector(demo, "dones", dones, H5::PredType::STD_I64LE, H5::PredType::NATIVE_INT64);
-    H5::Group obs = OpenOrCreate(demo, "obs");
-    HardLink(demo, "states", obs, "state");
-    H5::Group next_obs = OpenOrCreate(demo, "next_obs");
-    HardLink(demo, "next_states", next_obs, "state");
+    WriteVector(demo.id(), "dones", dones, H5T_STD_I64LE, H5T_NATIVE_INT64);
+    const Handle obs = OpenOrCreateGroup(demo.id(), "obs");
+    HardLink(demo.id(), "states", obs.id(), "state");
+    const Handle next_obs = OpenOrCreateGroup(demo.id(), "next_obs");
+    HardLink(demo.id(), "next_states", next_obs.id(), "state");
   }
 }
 
-void WriteMasks(H5::Group& root, const Dataset& dataset) {
+void WriteMasks(hid_t root, const Dataset& dataset) {
   if (dataset.metadata.masks.empty()) return;
   std::map<int64_t, std::string> demo_of;
   for (size_t i = 0; i < dataset.episodes.size(); ++i) demo_of[dataset.episodes[i].episode_id] = "demo_" + std::to_string(i);
-  H5::Group masks = CreateUntimedGroup(root, "mask");
+  const Handle masks = CreateGroup(root, "mask");
   for (const auto& [name, members] : dataset.metadata.masks) {
     size_t width = 1;
     for (const int64_t id : members) width = std::max(width, demo_of.at(id).size());
     std::vector<char> packed(members.size() * width, '\0');
     for (size_t j = 0; j < members.size(); ++j) demo_of.at(members[j]).copy(packed.data() + j * width, width);
-    const H5::StrType type(H5::PredType::C_S1, width);
-    const hsize_t size = members.size();
-    H5::DataSet set = masks.createDataSet(name, type, H5::DataSpace(1, &size), UntimedDatasetProperties());
-    if (size > 0) set.write(packed.data(), type);
+    const Handle type(H5Tcopy(H5T_C_S1), "copy the string type");
+    Check(H5Tset_size(type.id(), width), "set the string type's size");
+    WriteArray(masks.id(), name.c_str(), packed.data(), members.size(), type.id(), type.id());
   }
 }
 

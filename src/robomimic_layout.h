@@ -24,13 +24,14 @@
 #include <vector>
 
 #include "hdf5_support.h"
+#include "hdf5_writing.h"
 #include "hpn/dataset.h"
 
 namespace hpn::hdf5 {
 
 // After /data/demo_<i> are written (demo i is dataset.episodes[i]).
-void WriteRobomimicView(H5::Group& data, const Dataset& dataset);
-void WriteMasks(H5::Group& root, const Dataset& dataset);
+void WriteRobomimicView(hid_t data, const Dataset& dataset);
+void WriteMasks(hid_t root, const Dataset& dataset);
 
 // The mask/ group, if any: each subset's episode ids, through the demo group names.
 // Throws DatasetError naming mask/<name> for a demo the file does not have.

@@ -56,7 +56,7 @@ endforeach()
 # The full default corpus, trained: slow, so `make long` only.
 hpn_test(arm7_scoring LABELS long)
 # Suites that run the hpn tool (one precompiled header for all of them).
-foreach(unit cli cli_errors cli_outputs flow_cli readouts_cli streaming_cli)
+foreach(unit cli cli_errors cli_faults cli_outputs flow_cli readouts_cli streaming_cli)
   hpn_test(${unit} LABELS cli)
   add_dependencies(${unit}_test hpn_tool)
   if(unit STREQUAL "cli")

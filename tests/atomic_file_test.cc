@@ -1,3 +1,4 @@
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +11,7 @@
 #include "hpn/atomic_file.h"
 #include "hpn/dataset_io.h"
 #include "hpn/error.h"
+#include "hpn/temporary_files.h"
 #include "test_util.h"
 
 namespace hpn {
@@ -77,6 +79,29 @@ TEST(AtomicFile, SymlinkIsWrittenThroughAndStaysALink) {
   EXPECT_EQ(CountEntries(dir.path()), 2u);
 }
 
+// A dangling link (its target not yet made, here through a relative chain of two links)
+// is written through: the target is created, the links stay links.
+TEST(AtomicFile, DanglingSymlinkIsWrittenThroughToItsTarget) {
+  TempDir dir;
+  std::filesystem::create_directory(dir / "sub");
+  std::filesystem::create_symlink("../real.txt", dir / "sub" / "hop.txt");
+  std::filesystem::create_symlink("sub/hop.txt", dir / "link.txt");
+  WriteTextFileAtomically(dir / "link.txt", [](std::ostream& out) { out << "new"; });
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.txt"));
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "sub" / "hop.txt"));
+  ASSERT_TRUE(std::filesystem::is_regular_file(std::filesystem::symlink_status(dir / "real.txt")));
+  EXPECT_EQ(testing::ReadBytes(dir / "real.txt"), "new");
+  EXPECT_EQ(CountEntries(dir.path()), 3u);
+}
+
+TEST(AtomicFile, SymlinkLoopIsRefusedAsIo) {
+  TempDir dir;
+  std::filesystem::create_symlink("b", dir / "a");
+  std::filesystem::create_symlink("a", dir / "b");
+  EXPECT_THROW(WriteTextFileAtomically(dir / "a", [](std::ostream& out) { out << "x"; }), DatasetError);
+  EXPECT_EQ(CountEntries(dir.path()), 2u);
+}
+
 void ExpectRefusedAsIo(const std::filesystem::path& target, const std::string& what) {
   try {
     WriteTextFileAtomically(target, [](std::ostream& out) { out << "x"; });
@@ -130,6 +155,54 @@ TEST(AtomicFile, ProcessKilledBeforeRenameLeavesOldDatasetIntact) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(testing::ReadBytes(target), before);
   EXPECT_TRUE(testing::BitIdentical(ReadDataset(target), old_data));
+}
+
+// A child writes a temporary file, tells the parent, and waits to be killed by
+// `signal_number`: the handler of RemoveTemporaryFilesOnSignals() must remove the file,
+// and the child must still die of the signal, leaving the old target as it was.
+void ExpectSignalRemovesTheTemporary(int signal_number) {
+  TempDir dir;
+  const auto target = dir / "report.json";
+  testing::WriteBytes(target, "old");
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    RemoveTemporaryFilesOnSignals();
+    AtomicFile file(target);
+    testing::WriteBytes(file.temp_path(), "half of the new content");
+    [[maybe_unused]] const ssize_t n = ::write(ready[1], "x", 1);
+    for (;;) ::pause();
+  }
+  char byte = 0;
+  ASSERT_EQ(::read(ready[0], &byte, 1), 1);
+  ::close(ready[0]);
+  ::close(ready[1]);
+  EXPECT_EQ(CountEntries(dir.path()), 2u);  // the temporary file is there
+  ASSERT_EQ(::kill(child, signal_number), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status)) << status;
+  EXPECT_EQ(WTERMSIG(status), signal_number);
+  EXPECT_EQ(CountEntries(dir.path()), 1u);
+  EXPECT_EQ(testing::ReadBytes(target), "old");
+}
+
+TEST(AtomicFile, SigtermRemovesTheTemporaryAndStillEndsTheProcess) { ExpectSignalRemovesTheTemporary(SIGTERM); }
+TEST(AtomicFile, SigintRemovesTheTemporaryAndStillEndsTheProcess) { ExpectSignalRemovesTheTemporary(SIGINT); }
+
+// A committed or abandoned file leaves the registry: its slot is reused, so more files
+// than the registry holds can be written one after another.
+TEST(AtomicFile, RegistrySlotsAreReleased) {
+  TempDir dir;
+  for (int i = 0; i < 200; ++i) {
+    AtomicFile file(dir / "t.txt");
+    testing::WriteBytes(file.temp_path(), "x");
+    if (i % 2 == 0) file.Commit();
+  }
+  EXPECT_TRUE(internal::RegisterTemporaryFile("/nonexistent/probe"));
+  internal::UnregisterTemporaryFile("/nonexistent/probe");
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "flags.h"
 
+#include <sys/stat.h>
+
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -13,6 +15,13 @@ namespace hpn::cli {
 namespace {
 
 std::string FlagName(const std::string& names) { return names.substr(0, names.find(',')); }
+
+// Whether both paths name one existing file: the same device and inode, links followed.
+bool IsSameFile(const std::string& a, const std::string& b) {
+  struct stat sa, sb;
+  if (a.empty() || b.empty() || ::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
 
 }  // namespace
 
@@ -85,6 +94,16 @@ void Flags::CheckOutput(const std::string& flag, const std::string& path) const 
     CheckOutputPath(path);
   } catch (const DatasetError& e) {
     Fail("--" + flag + ": " + e.what());
+  }
+  if (IsStandardOutput(path)) return;
+  // Any other flag's value that names the same file (through links, hard links or
+  // another spelling of the path) is a file this command reads, or another output:
+  // writing there would destroy the input, or one output the other.
+  for (const auto& [name, value] : values_) {
+    const auto* text = boost::any_cast<std::string>(&value.value());
+    if (name == flag || text == nullptr || !IsSameFile(path, *text)) continue;
+    Fail("--" + flag + " and --" + name + " name the same file ('" + *text +
+         "'): an output must not overwrite the command's input or another output");
   }
 }
 

@@ -119,7 +119,9 @@ class Flags {
       Fail("--" + flag + ": " + e.what());
     }
   }
-  // Refuses an output path that is not a file (a directory, device, FIFO) before any work.
+  // Refuses an output path that is not a file (a directory, device, FIFO), and one that
+  // names the same file as any other flag's value (an input the command reads, or
+  // another output; symlinks and hard links followed), before any work.
   void CheckOutput(const std::string& flag, const std::string& path) const;
 
   // Where the human summary goes: stdout, or stderr when --out is standard output.

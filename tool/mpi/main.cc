@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "hpn/temporary_files.h"
 #include "mpi_ranks.h"
 #include "tool_main.h"
 
@@ -37,7 +38,8 @@ int QuietenUnlessRoot(int rank) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::signal(SIGXFSZ, SIG_IGN);
+  std::signal(SIGXFSZ, SIG_IGN);  // as hpn's main: a file-size limit fails the write
+  hpn::RemoveTemporaryFilesOnSignals();
   // hpn calls MPI from the main thread only (its parallel loops never do).
   boost::mpi::environment environment(argc, argv, boost::mpi::threading::funneled);
   const boost::mpi::communicator world;
