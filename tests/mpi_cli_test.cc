@@ -1,6 +1,6 @@
 // hpn-mpi under mpiexec (label `mpi`): the report of distributed scoring does not depend
 // on the number of ranks, data-parallel training gives one process's model up to the
-// order of its sums, rank 0 alone writes, and a failing rank ends the job with one line.
+// order of its sums, rank 0 alone writes, and a failing job ends with one line.
 // This program never initialises MPI itself: it runs mpiexec as a user would.
 #include <gtest/gtest.h>
 
@@ -177,7 +177,24 @@ TEST_F(MpiCli, ARankWithABadShardEndsTheJobWithOneLine) {
   EXPECT_NE(r.exit_code, 0) << r.out;
   EXPECT_NE(r.exit_code, 124) << "the job hung: " << r.out;
   EXPECT_NE(r.out.find("hpn-mpi score (rank 1 of 2): error: file '" + bad + "'"), std::string::npos) << r.out;
+  // That line alone: no other rank's, no Open MPI banner about the abort.
+  EXPECT_EQ(testing::CountLines(r.out), 1u) << r.out;
   EXPECT_FALSE(std::filesystem::exists(Path("x.json")));
+}
+
+// A failure every rank meets is said once, by rank 0, without Open MPI's banner.
+TEST_F(MpiCli, AFailureEveryRankMeetsIsSaidOnceByRankZero) {
+  std::string missing = Score(Path("never.json"));
+  missing.replace(missing.find(Path("d.h5")), Path("d.h5").size(), Path("missing.h5"));
+  const Result data = RunMpi(2, missing);
+  EXPECT_EQ(data.exit_code, 1) << data.out;
+  EXPECT_EQ(testing::CountLines(data.out), 1u) << data.out;
+  EXPECT_EQ(data.out.rfind("hpn-mpi score (rank 0 of 2): error: ", 0), 0u) << data.out;
+  const Result usage = RunMpi(3, "score --no-such-flag 1");
+  EXPECT_EQ(usage.exit_code, 2) << usage.out;
+  EXPECT_EQ(testing::CountLines(usage.out), 1u) << usage.out;
+  EXPECT_EQ(usage.out.rfind("hpn-mpi score (rank 0 of 3): error: ", 0), 0u) << usage.out;
+  EXPECT_FALSE(std::filesystem::exists(Path("never.json")));
 }
 
 // Rank 1 is killed half a second into its run, while rank 0 scores or waits for it in

@@ -1,6 +1,7 @@
 #include "mpi_ranks.h"
 
 #include <mpi.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <boost/mpi/collectives.hpp>
@@ -29,15 +30,63 @@ void SumOnEveryRank(const boost::mpi::communicator& world, std::span<T> values, 
 
 }  // namespace
 
+MpiRanks::MpiRanks(const boost::mpi::communicator& world)
+    : world_(world), agreements_(world, boost::mpi::comm_duplicate) {}
+
+std::optional<int> MpiRanks::Agree(int mine, int patience_ms) const {
+  // Non-blocking on every rank: MPI never matches a blocking collective with a
+  // non-blocking one, and a failing rank must be able to give up waiting.
+  int lowest = mine;
+  MPI_Request request;
+  if (MPI_Iallreduce(&mine, &lowest, 1, MPI_INT, MPI_MIN, agreements_, &request) != MPI_SUCCESS) {
+    throw std::runtime_error("MPI_Iallreduce of the failure agreement failed");
+  }
+  if (patience_ms < 0) {
+    MPI_Wait(&request, MPI_STATUS_IGNORE);
+    return lowest;
+  }
+  int done = 0;
+  for (int waited = 0; !done && waited <= patience_ms; ++waited) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (!done) ::usleep(1000);
+  }
+  if (!done) return std::nullopt;
+  return lowest;
+}
+
+void MpiRanks::ThrowIfAnotherRankFailed() const {
+  const int lowest = *Agree(size(), -1);
+  if (lowest < size()) {
+    lowest_failed_ = lowest;
+    throw AnotherRankFailed(lowest);
+  }
+}
+
+std::optional<int> MpiRanks::AgreeOnFailures(bool failed, int patience_ms) const {
+  if (lowest_failed_) return lowest_failed_;  // this rank's command ended in the agreement
+  return Agree(failed ? rank() : size(), failed ? patience_ms : -1);
+}
+
 std::vector<std::string> MpiRanks::AllGather(const std::string& bytes) const {
+  ThrowIfAnotherRankFailed();
   std::vector<std::string> all;
   boost::mpi::all_gather(world_, bytes, all);
   return all;
 }
 
-void MpiRanks::SumInPlace(std::span<double> values) const { SumOnEveryRank(world_, values, MPI_DOUBLE); }
-void MpiRanks::SumInPlace(std::span<float> values) const { SumOnEveryRank(world_, values, MPI_FLOAT); }
+void MpiRanks::SumInPlace(std::span<double> values) const {
+  ThrowIfAnotherRankFailed();
+  SumOnEveryRank(world_, values, MPI_DOUBLE);
+}
 
-void MpiRanks::Broadcast(std::string* bytes) const { boost::mpi::broadcast(world_, *bytes, 0); }
+void MpiRanks::SumInPlace(std::span<float> values) const {
+  ThrowIfAnotherRankFailed();
+  SumOnEveryRank(world_, values, MPI_FLOAT);
+}
+
+void MpiRanks::Broadcast(std::string* bytes) const {
+  ThrowIfAnotherRankFailed();
+  boost::mpi::broadcast(world_, *bytes, 0);
+}
 
 }  // namespace hpn::mpi
