@@ -164,7 +164,7 @@ Json ReadJsonObject(const std::filesystem::path& path) {
                        "give the dataset where a dataset is asked for; model files are the JSON files "
                        "'hpn train', 'hpn flow train' and 'hpn pixel train' write");
   }
-  Json j = Json::parse(text, nullptr, false);
+  Json j = hpn::internal::ParseJsonRefusingRepeatedKeys(text, source);
   if (j.is_discarded() || !j.is_object()) {
     throw DatasetError(DatasetErrorKind::kCorrupted, {source},
                        "not valid JSON (truncated or corrupted?)",

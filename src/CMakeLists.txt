@@ -20,6 +20,7 @@ add_library(hpn
   robomimic_layout.cc
   split.cc
   statistics.cc
+  strict_json.cc
   temporary_files.cc
   threads.cc
 )

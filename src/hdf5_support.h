@@ -6,14 +6,19 @@
 
 #include <H5Cpp.h>
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "hpn/error.h"
+#include "hpn/internal/check.h"
 
 namespace hpn::hdf5 {
 
@@ -146,16 +151,70 @@ class FieldReader {
     });
   }
 
+  // An integer attribute (an id, a count) is read whatever integer or float type it is
+  // stored in, and refused unless it holds an integer that fits T.
   template <typename T>
   T ReadScalar(H5::H5Object& object, const char* name, const H5::PredType& type) const {
     RequireAttribute(object, name);
     return Guarded(name, [&] {
-      T value{};
       H5::Attribute attribute = object.openAttribute(name);
       RequireSingleValue(attribute, name);
-      attribute.read(type, &value);
-      return value;
+      if constexpr (std::is_integral_v<T>) {
+        return ReadInteger<T>(attribute, name);
+      } else {
+        T value{};
+        attribute.read(type, &value);
+        return value;
+      }
     });
+  }
+
+  // HDF5 would convert 1.5 to 1, NaN to 0 and 2^40 to INT_MAX without a word: an
+  // operator id of 1.5 would move the episode to operator 1.
+  template <typename T>
+  T ReadInteger(const H5::Attribute& attribute, const char* name) const {
+    const H5T_class_t type_class = attribute.getTypeClass();
+    if (type_class == H5T_FLOAT) {
+      double value = 0.0;
+      attribute.read(H5::PredType::NATIVE_DOUBLE, &value);
+      return ToInteger<T>(value, At(name));
+    }
+    if (type_class != H5T_INTEGER) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, At(name), "expected an integer");
+    }
+    if (attribute.getIntType().getSign() == H5T_SGN_NONE) {
+      uint64_t value = 0;
+      attribute.read(H5::PredType::NATIVE_UINT64, &value);
+      return ToInteger<T>(value, At(name));
+    }
+    int64_t value = 0;
+    attribute.read(H5::PredType::NATIVE_INT64, &value);
+    return ToInteger<T>(value, At(name));
+  }
+
+  // `value` as a T, or a DatasetError at `where` unless it is an integer T can hold.
+  template <typename T, typename U>
+  static T ToInteger(U value, const FileLocation& where) {
+    if constexpr (std::is_floating_point_v<U>) {
+      // T's range as doubles: [-2^digits, 2^digits) signed, [0, 2^digits) unsigned, exact.
+      const double limit = std::ldexp(1.0, std::numeric_limits<T>::digits);
+      const double lowest = std::is_signed_v<T> ? -limit : 0.0;
+      if (!std::isfinite(value) || value != std::floor(value)) {
+        throw DatasetError(DatasetErrorKind::kCorrupted, where,
+                           "is " + internal::FormatValue(value) + ", but must be an integer");
+      }
+      if (value < lowest || value >= limit) {
+        throw DatasetError(DatasetErrorKind::kCorrupted, where,
+                           "is " + internal::FormatValue(value) + ", out of the range of its integer type");
+      }
+      return static_cast<T>(value);
+    } else {
+      if (!std::in_range<T>(value)) {
+        throw DatasetError(DatasetErrorKind::kCorrupted, where,
+                           "is " + std::to_string(value) + ", out of the range of its integer type");
+      }
+      return static_cast<T>(value);
+    }
   }
 
   // Reads a (T, dim) array into a dim x T matrix, checking the shape first.
@@ -202,6 +261,15 @@ class FieldReader {
       }
       Charge(name, t, static_cast<int64_t>(sizeof(T)));
       std::vector<T> values(t);
+      if constexpr (std::is_integral_v<T>) {
+        if (dataset.getTypeClass() == H5T_FLOAT) {  // integers stored as floats: each checked
+          Charge(name, t, static_cast<int64_t>(sizeof(double)));
+          std::vector<double> stored(t);
+          dataset.read(stored.data(), H5::PredType::NATIVE_DOUBLE);
+          for (int64_t i = 0; i < t; ++i) values[i] = ToInteger<T>(stored[i], {source_, name, episode_, i});
+          return values;
+        }
+      }
       dataset.read(values.data(), type);
       return values;
     });

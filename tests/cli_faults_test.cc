@@ -156,6 +156,38 @@ TEST_F(CliFaults, ADanglingSymlinkOutputIsWrittenThroughToItsTarget) {
   EXPECT_EQ(testing::ReadJsonFile(dir / "models" / "f.json")["hpn_model"], "dynamics");
 }
 
+// A model file edited by hand: a repeated key is refused (nlohmann would keep the last),
+// a value of the wrong type is named by file and field, and no message carries the JSON
+// library's tags ("[json.exception.type_error.302] ...").
+TEST_F(CliFaults, AModelFilesRepeatedKeyOrWrongTypeIsOneLineNamingTheField) {
+  TempDir dir;
+  const std::string text = ReadBytes(Path("f.json"));
+  const auto score_with = [&](const std::string& model_text) {
+    testing::WriteBytes(dir / "e.json", model_text);
+    return RunHpn("score --data " + Path("d.h5") + " --dynamics " + (dir / "e.json").string() + " --habits " +
+                  Path("g.json") + " --trials 20 --seeds 0 -q --out " + (dir / "r.json").string());
+  };
+  const Result repeated = score_with("{\"state_dim\": -1, " + text.substr(text.find('{') + 1));
+  EXPECT_EQ(repeated.exit_code, 1) << repeated.out;
+  EXPECT_EQ(testing::CountLines(repeated.out), 1u) << repeated.out;
+  EXPECT_NE(repeated.out.find("field 'state_dim'"), std::string::npos) << repeated.out;
+  EXPECT_NE(repeated.out.find("appears more than once"), std::string::npos) << repeated.out;
+
+  nlohmann::json model = nlohmann::json::parse(text);
+  model["kind"] = 3;
+  const Result wrong_type = score_with(model.dump());
+  EXPECT_EQ(wrong_type.exit_code, 1) << wrong_type.out;
+  EXPECT_NE(wrong_type.out.find("field 'kind'"), std::string::npos) << wrong_type.out;
+  // A training record of other types only informs a warning: no warning, no error.
+  model = nlohmann::json::parse(text);
+  model["training"]["dataset"]["world"] = 5;
+  const Result record = score_with(model.dump());
+  EXPECT_EQ(record.exit_code, 0) << record.out;
+  for (const Result& r : {repeated, wrong_type, record}) {
+    EXPECT_EQ(r.out.find("[json.exception"), std::string::npos) << r.out;
+  }
+}
+
 // Starts the tool on `arguments` (output discarded) and returns its pid.
 pid_t StartHpn(const std::string& arguments) {
   const pid_t pid = fork();

@@ -425,6 +425,70 @@ TEST(Hdf5DatasetIo, RejectsShapeLargerThanTheFileCanHold) {
   EXPECT_NE(message.find("more than a file of"), std::string::npos) << message;
 }
 
+// An id stored as a float must hold an integer: HDF5 alone would read 1.5 as 1 (another
+// operator) and NaN as 0. An integral float is the integer it holds.
+TEST(Hdf5DatasetIo, RejectsAnIdThatIsNotAnInteger) {
+  const auto store_double = [](const char* field, double value) {
+    return [=](H5::H5File& f) {
+      H5::Group demo = f.openGroup("data/demo_1");
+      demo.removeAttr(field);
+      demo.createAttribute(field, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
+          .write(H5::PredType::NATIVE_DOUBLE, &value);
+    };
+  };
+  for (const char* field : {"operator_id", "task_id", "episode_id"}) {
+    for (const double bad : {1.5, std::numeric_limits<double>::quiet_NaN(), 1e300}) {
+      const std::string message = ExpectRejected(store_double(field, bad), DatasetErrorKind::kCorrupted);
+      EXPECT_NE(message.find(std::string("field '") + field + "'"), std::string::npos) << message;
+      EXPECT_TRUE(message.find("but must be an integer") != std::string::npos ||
+                  message.find("out of the range") != std::string::npos)
+          << message;
+      // The episode is named once its id is known (episode 1 is demo_1).
+      if (std::string(field) != "episode_id") EXPECT_NE(message.find("episode 1"), std::string::npos) << message;
+    }
+  }
+  TempDir dir;
+  WriteHdf5Dataset(testing::SmallArm7Dataset(), dir / "d.h5");
+  {
+    H5::H5File file((dir / "d.h5").string(), H5F_ACC_RDWR);
+    store_double("operator_id", 2.0)(file);
+  }
+  EXPECT_EQ(ReadHdf5Dataset(dir / "d.h5").episodes[1].operator_id, 2);
+}
+
+TEST(Hdf5DatasetIo, RejectsAnIdBeyondItsIntegerType) {
+  const std::string message = ExpectRejected(
+      [](H5::H5File& f) {
+        H5::Group demo = f.openGroup("data/demo_0");
+        const int64_t id = int64_t{1} << 40;  // read as an int, HDF5 would make it INT_MAX
+        demo.removeAttr("operator_id");
+        demo.createAttribute("operator_id", H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR))
+            .write(H5::PredType::NATIVE_INT64, &id);
+      },
+      DatasetErrorKind::kCorrupted);
+  EXPECT_NE(message.find("field 'operator_id': corrupted file: is 1099511627776, out of the range"),
+            std::string::npos)
+      << message;
+}
+
+// Steps stored as floats: each must be an integer, and the one that is not is named.
+TEST(Hdf5DatasetIo, RejectsAStepThatIsNotAnIntegerAndNamesItsRow) {
+  const std::string message = ExpectRejected(
+      [](H5::H5File& f) {
+        H5::Group demo = f.openGroup("data/demo_2");
+        const hsize_t size = demo.openDataSet("steps").getSpace().getSimpleExtentNpoints();
+        std::vector<double> steps(size);
+        for (hsize_t i = 0; i < size; ++i) steps[i] = static_cast<double>(i);
+        steps[3] = 3.5;
+        demo.unlink("steps");
+        demo.createDataSet("steps", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &size))
+            .write(steps.data(), H5::PredType::NATIVE_DOUBLE);
+      },
+      DatasetErrorKind::kCorrupted);
+  EXPECT_NE(message.find("episode 2, row 3, field 'steps'"), std::string::npos) << message;
+  EXPECT_NE(message.find("is 3.5, but must be an integer"), std::string::npos) << message;
+}
+
 TEST(Hdf5DatasetIo, RejectsMissingMetadataAttribute) {
   const std::string message = ExpectRejected(
       [](H5::H5File& f) { f.openGroup("/").removeAttr("action_names"); },

@@ -243,6 +243,40 @@ TEST(ModelIo, RefusesAFloatWhereAnIntegerBelongs) {
   EXPECT_EQ(LoadError(dir / "f.json").where().field, "networks[0].widths[1]");
 }
 
+// nlohmann keeps the last of two equal keys: a file edited to say "state_dim": -1 and
+// still saying "state_dim": 7 further on must not load as either.
+TEST(ModelIo, RefusesARepeatedKeyAndNamesIt) {
+  TempDir dir;
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  const std::string text = hpn::testing::ReadBytes(dir / "f.json");
+  hpn::testing::WriteBytes(dir / "top.json", "{\"state_dim\": -1, " + text.substr(text.find('{') + 1));
+  DatasetError e = LoadError(dir / "top.json");
+  EXPECT_EQ(e.kind(), DatasetErrorKind::kCorrupted);
+  EXPECT_EQ(e.where().file, (dir / "top.json").string());
+  EXPECT_EQ(e.where().field, "state_dim");
+  EXPECT_NE(std::string(e.what()).find("appears more than once"), std::string::npos) << e.what();
+  // Nested (in the first network's object): the path names where it is repeated.
+  const size_t network = text.find('{', text.find("\"networks\": ["));
+  ASSERT_NE(network, std::string::npos);
+  std::string nested = text;
+  nested.insert(network + 1, "\"note\": 1, \"note\": 2, ");
+  hpn::testing::WriteBytes(dir / "nested.json", nested);
+  e = LoadError(dir / "nested.json");
+  EXPECT_EQ(e.where().field, "networks.note") << e.what();
+  // The same key in different objects is no repetition.
+  EXPECT_NO_THROW(LoadDynamicsModel(dir / "f.json"));
+}
+
+// A value of the wrong type names the file and field, without the JSON library's tags.
+TEST(ModelIo, AWrongTypeSaysSoWithoutTheJsonLibrarysTag) {
+  TempDir dir;
+  SaveDynamicsModel(SmallDynamics(), {}, dir / "f.json");
+  Edit(dir / "f.json", [](auto& j) { j["kind"] = 3; });
+  const DatasetError e = LoadError(dir / "f.json");
+  EXPECT_EQ(e.where().field, "kind") << e.what();
+  EXPECT_EQ(std::string(e.what()).find("[json.exception"), std::string::npos) << e.what();
+}
+
 TEST(ModelIo, SaysADatasetIsNotAModelFile) {
   TempDir dir;
   WriteDataset(hpn::testing::SmallArm7Dataset(), dir / "d.h5");

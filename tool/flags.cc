@@ -89,6 +89,12 @@ void Flags::FailOn(const ArgumentError& e) const {
   Fail(it != flag_of_field_.end() ? "--" + it->second + " " + e.detail() : e.message());
 }
 
+std::string Flags::ValueOf(const std::string& name) const {
+  if (!Given(name)) return "";
+  const auto* text = boost::any_cast<std::string>(&values_[name].value());
+  return text != nullptr ? *text : "";
+}
+
 void Flags::CheckOutput(const std::string& flag, const std::string& path) const {
   try {
     CheckOutputPath(path);

@@ -29,6 +29,7 @@
 #include "hpn/argument_error.h"
 #include "hpn/error.h"
 #include "hpn/internal/check.h"
+#include "hpn/internal/strict_json.h"
 #include "hpn/threads.h"
 
 namespace hpn::cli {
@@ -109,7 +110,8 @@ class Flags {
     }
   }
   // Runs load() for the file given to --flag; a file of another kind (a dataset given as
-  // a model, a dynamics model given as habits) becomes a UsageError naming the flag.
+  // a model, a dynamics model given as habits) becomes a UsageError naming the flag. A
+  // JSON library error a loader let through becomes a DatasetError naming the file.
   template <typename F>
   auto Load(const std::string& flag, F&& load) const -> decltype(load()) {
     try {
@@ -117,8 +119,13 @@ class Flags {
     } catch (const DatasetError& e) {
       if (e.kind() != DatasetErrorKind::kWrongFormat) throw;
       Fail("--" + flag + ": " + e.what());
+    } catch (const nlohmann::json::exception& e) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {ValueOf(flag)}, internal::JsonLibraryMessage(e),
+                         "write the file again with the command that made it");
     }
   }
+  // The value given to --name, as typed ("" when it was not given or is not text).
+  std::string ValueOf(const std::string& name) const;
   // Refuses an output path that is not a file (a directory, device, FIFO), and one that
   // names the same file as any other flag's value (an input the command reads, or
   // another output; symlinks and hard links followed), before any work.

@@ -92,9 +92,16 @@ void WarnIfTrainedElsewhere(const std::string& model_path, const DatasetMetadata
   }
   if (!record.is_object() || !record.contains("dataset") || !record["dataset"].is_object()) return;
   const nlohmann::json& trained = record["dataset"];
-  const std::string world = trained.value("world", std::string());
-  const uint64_t seed = trained.value("seed", uint64_t{0});
-  const int operators = trained.value("num_operators", data.num_operators());
+  std::string world;
+  uint64_t seed = 0;
+  int operators = 0;
+  try {
+    world = trained.value("world", std::string());
+    seed = trained.value("seed", uint64_t{0});
+    operators = trained.value("num_operators", data.num_operators());
+  } catch (const nlohmann::json::exception&) {
+    return;  // a record of other types: nothing to compare, as with no record
+  }
   if (world == data.world && seed == data.seed && operators == data.num_operators()) return;
   const auto describe = [](const std::string& w, uint64_t s, int k) {
     return w + " (seed " + std::to_string(s) + ", " + std::to_string(k) + (k == 1 ? " operator)" : " operators)");

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/error.h"
+#include "hpn/internal/strict_json.h"
 
 namespace hpn::internal {
 
@@ -22,7 +23,7 @@ T GetJsonField(const nlohmann::json& json, const std::string& key, const std::st
     return json.at(key).get<T>();
   } catch (const nlohmann::json::exception& e) {
     throw DatasetError(DatasetErrorKind::kCorrupted, {source, field},
-                       std::string("the value has the wrong type: ") + e.what());
+                       "the value has the wrong type: " + JsonLibraryMessage(e));
   }
 }
 
