@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <memory>
+#include <new>
 
 namespace hpn::hdf5 {
 
@@ -127,7 +128,10 @@ void Hdf5File::Close() {
   Check(H5Fflush(file_.id(), H5F_SCOPE_GLOBAL), "flush the file");
   const ssize_t size = H5Fget_file_image(file_.id(), nullptr, 0);
   if (size < 0) Fail("get the file's image");
-  std::unique_ptr<char[]> image(new char[static_cast<size_t>(size)]);
+  std::unique_ptr<char[]> image(new (std::nothrow) char[static_cast<size_t>(size)]);
+  if (image == nullptr) {
+    throw Hdf5WriteError("hold the file's " + std::to_string(size) + " bytes in memory a second time: free memory");
+  }
   if (H5Fget_file_image(file_.id(), image.get(), static_cast<size_t>(size)) != size) Fail("get the file's image");
   file_.Close("close the file");
   WriteAll(fd_, image.get(), static_cast<size_t>(size));

@@ -13,8 +13,10 @@ namespace {
 constexpr int kSlots = 64;
 constexpr size_t kMaxPath = 4096;
 
-// kFree -> kFilling (one thread copies the path in) -> kHeld (the handler may read it).
-enum SlotState : int { kFree = 0, kFilling = 1, kHeld = 2 };
+// kFree -> kFilling (one thread copies the path in) -> kHeld (the handler may read it);
+// the handler claims a held slot before it reads the path, so no thread can free and
+// refill the slot under it.
+enum SlotState : int { kFree = 0, kFilling = 1, kHeld = 2, kClaimed = 3 };
 
 struct Slot {
   std::atomic<int> state{kFree};
@@ -29,7 +31,8 @@ static_assert(std::atomic<int>::is_always_lock_free, "the signal handler reads t
 // Only async-signal-safe calls: unlink, then the default action of the same signal.
 void RemoveAndReRaise(int signal_number) {
   for (Slot& slot : slots) {
-    if (slot.state.load(std::memory_order_acquire) == kHeld) ::unlink(slot.path);
+    int expected = kHeld;
+    if (slot.state.compare_exchange_strong(expected, kClaimed, std::memory_order_acq_rel)) ::unlink(slot.path);
   }
   struct sigaction default_action {};
   default_action.sa_handler = SIG_DFL;
@@ -47,7 +50,13 @@ void RemoveTemporaryFilesOnSignals() {
   // Either signal while the handler runs waits for it: the files are removed once.
   sigaddset(&action.sa_mask, SIGINT);
   sigaddset(&action.sa_mask, SIGTERM);
-  for (const int signal_number : {SIGINT, SIGTERM}) ::sigaction(signal_number, &action, nullptr);
+  for (const int signal_number : {SIGINT, SIGTERM}) {
+    // A signal the process was started with ignored (SIGINT of a shell's background job)
+    // stays ignored.
+    struct sigaction old {};
+    if (::sigaction(signal_number, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    ::sigaction(signal_number, &action, nullptr);
+  }
 }
 
 namespace internal {
@@ -69,7 +78,8 @@ void UnregisterTemporaryFile(const std::string& path) {
   // Temporary paths are unique (pid and counter), so at most one slot holds it.
   for (Slot& slot : slots) {
     if (slot.state.load(std::memory_order_acquire) == kHeld && path == slot.path) {
-      slot.state.store(kFree, std::memory_order_release);
+      int expected = kHeld;  // a slot the handler claimed stays claimed: the process is ending
+      slot.state.compare_exchange_strong(expected, kFree, std::memory_order_acq_rel);
       return;
     }
   }

@@ -169,6 +169,7 @@ void ExpectSignalRemovesTheTemporary(int signal_number) {
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
+    ::signal(signal_number, SIG_DFL);  // as from a terminal, whatever this test inherited
     RemoveTemporaryFilesOnSignals();
     AtomicFile file(target);
     testing::WriteBytes(file.temp_path(), "half of the new content");

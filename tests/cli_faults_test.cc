@@ -192,6 +192,7 @@ TEST_F(CliFaults, AModelFilesRepeatedKeyOrWrongTypeIsOneLineNamingTheField) {
 pid_t StartHpn(const std::string& arguments) {
   const pid_t pid = fork();
   if (pid == 0) {
+    ::signal(SIGINT, SIG_DFL);  // as from a terminal, whatever this test inherited
     const std::string command = "exec " + kTool + " " + arguments + " > /dev/null 2>&1";
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);

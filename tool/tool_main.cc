@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "hpn/argument_error.h"
 #include "hpn/error.h"
+#include "hpn/internal/strict_json.h"
 #include "hpn/version.h"
 
 namespace hpn::cli {
@@ -78,8 +79,12 @@ int ToolMain(int argc, char** argv, const ToolIdentity& id) {
     const auto* argument = dynamic_cast<const ArgumentError*>(&e);
     const bool bad_argument = argument != nullptr || dynamic_cast<const std::invalid_argument*>(&e) != nullptr ||
                               dynamic_cast<const std::domain_error*>(&e) != nullptr;
-    return Fail(id, id.name + " " + CurrentCommand(), bad_argument ? "argument" : "error",
-                OneLine(argument ? argument->message() : e.what()), 1);
+    // The JSON library's own tag ("[json.exception.type_error.302] ") says nothing to a user.
+    const auto* json = dynamic_cast<const nlohmann::json::exception*>(&e);
+    const std::string message = argument ? argument->message()
+                                : json   ? internal::JsonLibraryMessage(*json)
+                                         : std::string(e.what());
+    return Fail(id, id.name + " " + CurrentCommand(), bad_argument ? "argument" : "error", OneLine(message), 1);
   }
 }
 

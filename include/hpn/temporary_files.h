@@ -5,7 +5,8 @@
 // SIGINT and SIGTERM to leave nothing behind (the hpn tools do) calls
 // RemoveTemporaryFilesOnSignals() once at start: the handler unlinks every registered
 // file, then re-raises the signal with its default action, so the process still dies of
-// it (exit status 128 + N in a shell) and the targets keep their old content.
+// it (exit status 128 + N in a shell) and the targets keep their old content. A signal the
+// process inherited as ignored (SIGINT in a shell's background job) stays ignored.
 #ifndef HPN_TEMPORARY_FILES_H_
 #define HPN_TEMPORARY_FILES_H_
 

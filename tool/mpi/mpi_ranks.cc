@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <boost/mpi/collectives.hpp>
 #include <limits>
 #include <stdexcept>
@@ -36,22 +37,26 @@ MpiRanks::MpiRanks(const boost::mpi::communicator& world)
 std::optional<int> MpiRanks::Agree(int mine, int patience_ms) const {
   // Non-blocking on every rank: MPI never matches a blocking collective with a
   // non-blocking one, and a failing rank must be able to give up waiting.
-  int lowest = mine;
-  MPI_Request request;
-  if (MPI_Iallreduce(&mine, &lowest, 1, MPI_INT, MPI_MIN, agreements_, &request) != MPI_SUCCESS) {
+  if (agreement_request_ != MPI_REQUEST_NULL) return std::nullopt;  // an earlier one never completed
+  agreement_mine_ = mine;
+  agreement_lowest_ = mine;
+  if (MPI_Iallreduce(&agreement_mine_, &agreement_lowest_, 1, MPI_INT, MPI_MIN, agreements_, &agreement_request_) !=
+      MPI_SUCCESS) {
     throw std::runtime_error("MPI_Iallreduce of the failure agreement failed");
   }
   if (patience_ms < 0) {
-    MPI_Wait(&request, MPI_STATUS_IGNORE);
-    return lowest;
+    MPI_Wait(&agreement_request_, MPI_STATUS_IGNORE);
+    return agreement_lowest_;
   }
   int done = 0;
-  for (int waited = 0; !done && waited <= patience_ms; ++waited) {
-    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-    if (!done) ::usleep(1000);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(patience_ms);
+  while (true) {
+    MPI_Test(&agreement_request_, &done, MPI_STATUS_IGNORE);  // sets the request to null when done
+    if (done || std::chrono::steady_clock::now() >= deadline) break;
+    ::usleep(1000);
   }
   if (!done) return std::nullopt;
-  return lowest;
+  return agreement_lowest_;
 }
 
 void MpiRanks::ThrowIfAnotherRankFailed() const {

@@ -11,6 +11,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include <mpi.h>
+
 #include <boost/mpi/communicator.hpp>
 
 #include "hpn/job_ranks.h"
@@ -48,6 +50,10 @@ class MpiRanks final : public JobRanks {
   boost::mpi::communicator world_;
   boost::mpi::communicator agreements_;  // a duplicate of world_: agreements only
   mutable std::optional<int> lowest_failed_;  // learned in a collective
+  // The agreement's buffers and request outlive a call that stopped waiting: MPI may still
+  // complete the reduction into them later.
+  mutable int agreement_mine_ = 0, agreement_lowest_ = 0;
+  mutable MPI_Request agreement_request_ = MPI_REQUEST_NULL;
 };
 
 }  // namespace hpn::mpi
