@@ -22,14 +22,10 @@
 
 namespace hpn::hdf5 {
 
-// HDF5 prints every error stack to stderr by default; hpn turns them into exceptions.
-inline void SilenceHdf5() {
-  static const bool silenced = [] {
-    H5::Exception::dontPrint();
-    return true;
-  }();
-  (void)silenced;
-}
+// HDF5 prints every error stack to stderr by default; hpn turns them into exceptions. The
+// setting is the calling thread's (the library keeps one error stack per thread), so every
+// reader and writer calls this on entry.
+inline void SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 // ---- reading ---------------------------------------------------------------------
 

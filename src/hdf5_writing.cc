@@ -9,6 +9,8 @@
 #include <memory>
 #include <new>
 
+#include "hdf5_support.h"
+
 namespace hpn::hdf5 {
 
 namespace {
@@ -78,8 +80,6 @@ Handle Space(hsize_t size) { return Handle(H5Screate_simple(1, &size, nullptr), 
 
 }  // namespace
 
-void StopPrintingErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-
 void Check(herr_t status, const std::string& what) {
   if (status < 0) Fail(what);
 }
@@ -110,8 +110,8 @@ void Handle::Close(const std::string& what) {
   Check(CloseId(id), what);
 }
 
-Hdf5File::Hdf5File(const std::string& path) : path_(path) {
-  StopPrintingErrors();
+Hdf5File::Hdf5File(const std::string& path) {
+  SilenceHdf5();  // failures are read into Hdf5WriteError instead
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd_ < 0) FailWithErrno("create the file");
   Handle access(H5Pcreate(H5P_FILE_ACCESS), "create file access properties");

@@ -28,10 +28,6 @@ class Hdf5WriteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Turns off HDF5's printing of error stacks for the calling thread (the library keeps
-// one stack per thread): failures are read into Hdf5WriteError instead.
-void StopPrintingErrors();
-
 // Throws Hdf5WriteError naming `what` when an HDF5 call returned a negative status.
 void Check(herr_t status, const std::string& what);
 
@@ -72,7 +68,6 @@ class Hdf5File {
   void Close();
 
  private:
-  std::string path_;
   int fd_ = -1;
   Handle file_;
 };
