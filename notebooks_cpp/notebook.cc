@@ -436,9 +436,20 @@ std::string FormatMeanStd(const nlohmann::json& mean, const nlohmann::json& std,
   return FormatMeanStd(mean.get<double>(), std.get<double>(), digits);
 }
 
+std::string FormatMeanStd(const MeanAndStd& figure, int digits) {
+  if (std::isnan(figure.mean)) return "n/a";
+  if (std::isnan(figure.std)) return Format(figure.mean, digits);
+  return FormatMeanStd(figure.mean, figure.std, digits);
+}
+
 std::string FormatInterval(const nlohmann::json& interval, int digits) {
   if (!interval.is_array() || interval.size() != 2) return "";
-  return "[" + Format(interval[0].get<double>(), digits) + ", " + Format(interval[1].get<double>(), digits) + "]";
+  return FormatInterval(Interval{interval[0].get<double>(), interval[1].get<double>()}, digits);
+}
+
+std::string FormatInterval(const std::optional<Interval>& interval, int digits) {
+  if (!interval) return "";
+  return "[" + Format(interval->low, digits) + ", " + Format(interval->high, digits) + "]";
 }
 
 int RunNotebook(const char* name, const char* title, void (*body)(Notebook&), int argc, char** argv) {

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@
 #include "hpn/studies/pixel_studies.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
+#include "hpn/statistics.h"
 #include "hpn/threads.h"
 
 namespace hpn::notebook {
@@ -128,8 +130,12 @@ std::string Format(double v, int digits = 3);
 std::string FormatMeanStd(double mean, double std, int digits = 3);
 // The same from a report's figures: "n/a" for an undefined mean, no "+/-" without a std.
 std::string FormatMeanStd(const nlohmann::json& mean, const nlohmann::json& std, int digits = 3);
+// The same from typed runs' summary (SeededRuns::Summary): "n/a" for a NaN mean, no
+// "+/-" for a NaN std (one seed).
+std::string FormatMeanStd(const MeanAndStd& figure, int digits = 3);
 // "[low, high]" of a report's interval, "" where there is none.
 std::string FormatInterval(const nlohmann::json& interval, int digits = 3);
+std::string FormatInterval(const std::optional<Interval>& interval, int digits = 3);
 
 // The notebook's program: parses the command line, writes the title, runs body(nb) and
 // Finish(); an exception becomes a one-line error and exit code 1.

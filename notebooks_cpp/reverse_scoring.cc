@@ -23,16 +23,21 @@
 
 namespace {
 
+using hpn::inference::ReverseScoringResult;
 using hpn::notebook::Format;
 using hpn::notebook::FormatInterval;
 using hpn::notebook::FormatMeanStd;
+using hpn::studies::ScoringRun;
+using hpn::studies::ScoringRuns;
+using Figure = double ReverseScoringResult::*;
 
-const nlohmann::json& Std(const nlohmann::json& report, const std::string& key, const std::string& sub = "") {
-  static const nlohmann::json kNull;
-  const nlohmann::json& s = report["std"];
-  if (!s.is_object() || !s.contains(key)) return kNull;
-  if (sub.empty()) return s[key];
-  return s[key].is_object() && s[key].contains(sub) ? s[key][sub] : kNull;
+// A figure's mean and std over the pipeline seeds (the report's top level and "std").
+hpn::MeanAndStd Over(const ScoringRuns& runs, Figure figure) {
+  return runs.Summary([figure](const ScoringRun& r) { return r.result.*figure; });
+}
+// The same of one generator's candidates alone.
+hpn::MeanAndStd Over(const ScoringRuns& runs, size_t generator, Figure figure) {
+  return runs.Summary([=](const ScoringRun& r) { return r.result.by_generator[generator].result.*figure; });
 }
 
 }  // namespace
@@ -50,43 +55,59 @@ HPN_NOTEBOOK("reverse_scoring",
   options.study.world = nb.world_options();
   options.study.seeds = {nb.seed(), nb.seed() + 1, nb.seed() + 2};
   options.study.scoring.num_trials = nb.quick() ? 200 : 1000;
-  const nlohmann::json sweep = hpn::studies::RunAmbiguitySweep(options, nb.context());
-  nb.Record(sweep);
-  const nlohmann::json& main = sweep["sweep"]["1"];  // the default scale
+  const hpn::studies::AmbiguitySweep sweep = hpn::studies::RunAmbiguitySweep(options, nb.context());
+  nb.Record(sweep.report);
+  const ScoringRuns& main = sweep.at(1.0);  // the default scale
 
   // %% [markdown]
   // ## 2. At the default scale (s = 1)
 
   // %%
-  const std::vector<std::string> priors = {"physics_only", "correct_habit", "wrong_habit", "pooled_habit"};
+  struct Prior {
+    const char* name;
+    const char* label;
+    Figure mass;
+    Figure top1;
+  };
+  const std::vector<Prior> priors = {
+      {"physics_only", "physics only", &ReverseScoringResult::mass_gt_physics_only,
+       &ReverseScoringResult::top1_physics_only},
+      {"correct_habit", "correct habit", &ReverseScoringResult::mass_gt_correct_habit,
+       &ReverseScoringResult::top1_correct_habit},
+      {"wrong_habit", "wrong habit", &ReverseScoringResult::mass_gt_wrong_habit, &ReverseScoringResult::top1_wrong_habit},
+      {"pooled_habit", "pooled habit", &ReverseScoringResult::mass_gt_pooled_habit,
+       &ReverseScoringResult::top1_pooled_habit}};
   std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> labels;
   std::vector<double> means, stds;
-  for (const std::string& prior : priors) {
-    means.push_back(main["mass_gt"][prior].is_number() ? main["mass_gt"][prior].get<double>() : std::nan(""));
-    stds.push_back(Std(main, "mass_gt", prior).is_number() ? Std(main, "mass_gt", prior).get<double>() : 0.0);
-    rows.push_back({prior, FormatMeanStd(main["mass_gt"][prior], Std(main, "mass_gt", prior)),
-                    FormatMeanStd(main["top1"][prior], Std(main, "top1", prior))});
+  for (const Prior& prior : priors) {
+    const hpn::MeanAndStd mass = Over(main, prior.mass);
+    labels.push_back(prior.label);
+    means.push_back(mass.mean);
+    stds.push_back(std::isnan(mass.std) ? 0.0 : mass.std);
+    rows.push_back({prior.name, FormatMeanStd(mass), FormatMeanStd(Over(main, prior.top1))});
   }
   nb.Table({"prior", "mass on the true past", "top1"}, rows);
-  const nlohmann::json& ci = main["intervals"];
+  const hpn::studies::ScoringIntervalSet& ci = main.intervals;
+  const hpn::MeanAndStd identification = main.Summary(&ScoringRun::operator_id_top1);
+  const double id_chance = main.Mean([](const ScoringRun& r) { return r.identification.chance; });
   nb.Table({"readout", "mean +/- std (3 pipelines)", "95% interval", "baseline"},
-           {{"mass lift (correct - physics only)", FormatMeanStd(main["mass_lift"], Std(main, "mass_lift")),
-             FormatInterval(ci["mass_lift"]), "0"},
-            {"habit-specific lift (correct - pooled)",
-             FormatMeanStd(main["habit_specific_lift"], Std(main, "habit_specific_lift")),
-             FormatInterval(ci["habit_specific_lift"]), "0"},
-            {"win rate (correct vs each wrong prior)", FormatMeanStd(main["win_rate"], Std(main, "win_rate")),
-             FormatInterval(ci["win_rate"]), "0.5 (paper, DROID: 0.649 +/- 0.015)"},
-            {"top1 under the correct habit", FormatMeanStd(main["top1"]["correct_habit"], Std(main, "top1", "correct_habit")),
-             "", "effective chance " + FormatMeanStd(main["effective_chance"], Std(main, "effective_chance")) +
-                     " (1/M = " + Format(main["top1"]["chance"].get<double>()) + ")"},
-            {"operator id top1 (per episode)", FormatMeanStd(main["operator_id_top1"], Std(main, "operator_id_top1")),
-             FormatInterval(ci["operator_id_top1"]), "1/K = " + Format(main["operator_id_chance"].get<double>())},
-            {"true past feasible", FormatMeanStd(main["gt_feasible"], Std(main, "gt_feasible")), "", "F's coverage 0.99"},
-            {"physics calibration", FormatMeanStd(main["physics_calibration"], Std(main, "physics_calibration")), "",
+           {{"mass lift (correct - physics only)", FormatMeanStd(main.Summary(&ScoringRun::mass_lift)),
+             FormatInterval(ci.mass_lift), "0"},
+            {"habit-specific lift (correct - pooled)", FormatMeanStd(main.Summary(&ScoringRun::habit_specific_lift)),
+             FormatInterval(ci.habit_specific_lift), "0"},
+            {"win rate (correct vs each wrong prior)", FormatMeanStd(main.Summary(&ScoringRun::win_rate)),
+             FormatInterval(ci.win_rate), "0.5 (paper, DROID: 0.649 +/- 0.015)"},
+            {"top1 under the correct habit", FormatMeanStd(Over(main, &ReverseScoringResult::top1_correct_habit)), "",
+             "effective chance " + FormatMeanStd(Over(main, &ReverseScoringResult::effective_chance)) +
+                 " (1/M = " + Format(Over(main, &ReverseScoringResult::top1_chance).mean) + ")"},
+            {"operator id top1 (per episode)", FormatMeanStd(identification), FormatInterval(ci.operator_id_top1),
+             "1/K = " + Format(id_chance)},
+            {"true past feasible", FormatMeanStd(Over(main, &ReverseScoringResult::gt_feasible)), "", "F's coverage 0.99"},
+            {"physics calibration", FormatMeanStd(Over(main, &ReverseScoringResult::physics_calibration)), "",
              "warn below 0.9"}});
   nb.BarPlot("mass.svg", "Posterior mass on the true past per prior, s = 1 (mean +/- std over pipelines)", "mass",
-             {"physics only", "correct habit", "wrong habit", "pooled habit"}, means, stds);
+             labels, means, stds);
 
   // %% [markdown]
   // Each generator alone (its candidates and the truth, renormalised): which candidates
@@ -94,21 +115,19 @@ HPN_NOTEBOOK("reverse_scoring",
 
   // %%
   std::vector<std::vector<std::string>> by_rows;
-  for (const auto& [name, g] : main["by_generator"].items()) {
-    const nlohmann::json& gs = main["std"]["by_generator"][name];
-    by_rows.push_back({name, FormatMeanStd(g["mass_lift"], gs["mass_lift"]),
-                       FormatMeanStd(g["habit_specific_lift"], gs["habit_specific_lift"]),
-                       FormatMeanStd(g["win_rate"], gs["win_rate"]), FormatMeanStd(g["effective_chance"], gs["effective_chance"]),
-                       FormatMeanStd(g["mass_gt"]["physics_only"], gs["mass_gt"]["physics_only"])});
+  const std::vector<hpn::inference::GeneratorScoring>& generators = main.runs.front().result.by_generator;
+  for (size_t g = 0; g < generators.size(); ++g) {
+    by_rows.push_back({generators[g].generator, FormatMeanStd(Over(main, g, &ReverseScoringResult::mass_lift)),
+                       FormatMeanStd(Over(main, g, &ReverseScoringResult::habit_specific_lift)),
+                       FormatMeanStd(Over(main, g, &ReverseScoringResult::win_rate)),
+                       FormatMeanStd(Over(main, g, &ReverseScoringResult::effective_chance)),
+                       FormatMeanStd(Over(main, g, &ReverseScoringResult::mass_gt_physics_only))});
   }
   nb.Table({"generator", "lift", "habit-specific lift", "win rate", "effective chance", "mass, physics only"}, by_rows);
-  const nlohmann::json& matrix = main["win_matrix"];
-  Eigen::MatrixXd win_matrix(matrix.size(), matrix.size());
-  for (size_t r = 0; r < matrix.size(); ++r) {
-    for (size_t c = 0; c < matrix[r].size(); ++c) {
-      win_matrix(r, c) = matrix[r][c].is_number() ? matrix[r][c].get<double>() : std::nan("");
-    }
-  }
+  // The win matrix's mean over the pipelines (NaN where a run has no trial of that operator).
+  Eigen::MatrixXd win_matrix = Eigen::MatrixXd::Zero(main.runs.front().result.win_matrix.rows(),
+                                                     main.runs.front().result.win_matrix.cols());
+  for (const ScoringRun& r : main.runs) win_matrix += r.result.win_matrix / static_cast<double>(main.runs.size());
   nb.HeatMap("win_matrix.svg", "Win rate of the true operator's prior (row) over prior k (column), s = 1", "prior k",
              "true operator", win_matrix);
 
@@ -116,43 +135,49 @@ HPN_NOTEBOOK("reverse_scoring",
   // ## 3. The readouts against the ambiguity scale
 
   // %%
-  const std::vector<std::pair<std::string, std::string>> readouts = {
-      {"mass_gt.physics_only", "mass, physics only"}, {"mass_gt.correct_habit", "mass, correct habit"},
-      {"mass_gt.wrong_habit", "mass, wrong habit"},   {"mass_gt.pooled_habit", "mass, pooled habit"},
-      {"mass_lift", "lift"},                          {"habit_specific_lift", "habit-specific lift"},
-      {"win_rate", "win rate"}};
-  const auto figure = [](const nlohmann::json& report, const std::string& key, bool spread) -> double {
-    const nlohmann::json& root = spread ? report["std"] : report;
-    const size_t dot = key.find('.');
-    const nlohmann::json& v = dot == std::string::npos ? root[key] : root[key.substr(0, dot)][key.substr(dot + 1)];
-    return v.is_number() ? v.get<double>() : (spread ? 0.0 : std::nan(""));
+  const std::vector<std::pair<Figure, std::string>> readouts = {
+      {&ReverseScoringResult::mass_gt_physics_only, "mass, physics only"},
+      {&ReverseScoringResult::mass_gt_correct_habit, "mass, correct habit"},
+      {&ReverseScoringResult::mass_gt_wrong_habit, "mass, wrong habit"},
+      {&ReverseScoringResult::mass_gt_pooled_habit, "mass, pooled habit"},
+      {&ReverseScoringResult::mass_lift, "lift"},
+      {&ReverseScoringResult::habit_specific_lift, "habit-specific lift"},
+      {&ReverseScoringResult::win_rate, "win rate"}};
+  // The feasible generator's radius along the first joint, the mean over pipelines.
+  const auto radius = [](const ScoringRuns& runs) {
+    return runs.Mean([](const ScoringRun& r) { return r.result.ambiguity_radius(0); });
+  };
+  const auto solver_failures = [](const ScoringRuns& runs) {
+    return runs.Mean([](const ScoringRun& r) { return static_cast<double>(r.result.solver_failures); });
   };
   std::vector<hpn::notebook::Series> series;
   std::vector<std::vector<std::string>> sweep_rows;
-  for (const auto& [key, label] : readouts) series.push_back({label, {}, {}, {}});
-  for (double s : options.scales) {
-    const nlohmann::json& r = sweep["sweep"][hpn::studies::FormatScale(s)];
-    std::vector<std::string> row = {Format(s), Format(r["config"]["ambiguity_radius"][0].get<double>(), 2)};
+  for (const auto& [figure, label] : readouts) series.push_back({label, {}, {}, {}});
+  for (size_t i = 0; i < sweep.scales.size(); ++i) {
+    const ScoringRuns& r = sweep.sweep[i];
+    std::vector<std::string> row = {Format(sweep.scales[i]), Format(radius(r), 2)};
     for (size_t k = 0; k < readouts.size(); ++k) {
-      series[k].x.push_back(s);
-      series[k].y.push_back(figure(r, readouts[k].first, false));
-      series[k].err.push_back(figure(r, readouts[k].first, true));
+      const hpn::MeanAndStd figure = Over(r, readouts[k].first);
+      series[k].x.push_back(sweep.scales[i]);
+      series[k].y.push_back(figure.mean);
+      series[k].err.push_back(std::isnan(figure.std) ? 0.0 : figure.std);
       row.push_back(FormatMeanStd(series[k].y.back(), series[k].err.back()));
     }
-    row.push_back(Format(r["effective_chance"].get<double>()));
-    row.push_back(Format(r["solver_failures"].get<double>(), 4));
+    row.push_back(Format(Over(r, &ReverseScoringResult::effective_chance).mean));
+    row.push_back(Format(solver_failures(r), 4));
     sweep_rows.push_back(row);
   }
-  const nlohmann::json& nbrs = sweep["neighbours"];
+  const ScoringRuns& nbrs = sweep.neighbours.value();
   std::vector<std::string> nrow = {"neighbours", "-"};
-  for (const auto& [key, label] : readouts) {
-    nrow.push_back(FormatMeanStd(figure(nbrs, key, false), figure(nbrs, key, true)));
+  for (const auto& [figure, label] : readouts) {
+    const hpn::MeanAndStd f = Over(nbrs, figure);
+    nrow.push_back(FormatMeanStd(f.mean, std::isnan(f.std) ? 0.0 : f.std));
   }
-  nrow.push_back(Format(nbrs["effective_chance"].get<double>()));
-  nrow.push_back(Format(nbrs["solver_failures"].get<double>(), 4));
+  nrow.push_back(Format(Over(nbrs, &ReverseScoringResult::effective_chance).mean));
+  nrow.push_back(Format(solver_failures(nbrs), 4));
   sweep_rows.push_back(nrow);
   std::vector<std::string> header = {"s", "r_0 (rad, mean over pipelines)"};
-  for (const auto& [key, label] : readouts) header.push_back(label);
+  for (const auto& [figure, label] : readouts) header.push_back(label);
   header.push_back("effective chance");
   header.push_back("solver failures per seed (kept)");
   nb.Table(header, sweep_rows);
@@ -160,11 +185,11 @@ HPN_NOTEBOOK("reverse_scoring",
               "Readouts against the ambiguity scale s (feasible pasts s steps of motion from the truth)",
               "ambiguity scale s", "mass / lift / win rate", series, /*log_x=*/true);
   nb.Markdown("Neighbours (real states of other episodes that reach z', " +
-              Format(100 * nbrs["neighbours_fill"].get<double>(), 2) + "% of its slots filled, mean set size " +
-              Format(nbrs["mean_candidates"].get<double>(), 3) + "): lift " +
-              FormatMeanStd(nbrs["mass_lift"], Std(nbrs, "mass_lift")) + ", habit-specific lift " +
-              FormatMeanStd(nbrs["habit_specific_lift"], Std(nbrs, "habit_specific_lift")) + ", win rate " +
-              FormatMeanStd(nbrs["win_rate"], Std(nbrs, "win_rate")) + ".");
+              Format(100 * Over(nbrs, &ReverseScoringResult::neighbours_fill).mean, 2) + "% of its slots filled, mean set size " +
+              Format(Over(nbrs, &ReverseScoringResult::mean_candidates).mean, 3) + "): lift " +
+              FormatMeanStd(nbrs.Summary(&ScoringRun::mass_lift)) + ", habit-specific lift " +
+              FormatMeanStd(nbrs.Summary(&ScoringRun::habit_specific_lift)) + ", win rate " +
+              FormatMeanStd(nbrs.Summary(&ScoringRun::win_rate)) + ".");
 
   // %% [markdown]
   // ## 4. What depends on the radius
@@ -178,11 +203,12 @@ HPN_NOTEBOOK("reverse_scoring",
   const auto [win_lo, win_hi] = span(6);
   const auto [specific_lo, specific_hi] = span(5);
   const double lift_range = lift_hi - lift_lo, win_range = win_hi - win_lo;
-  const nlohmann::json& main_ci = main["intervals"];
-  const bool win_above_half = main_ci["win_rate_above_half"].is_boolean() && main_ci["win_rate_above_half"].get<bool>();
-  const bool specific_above_zero =
-      main_ci["habit_specific_lift"].is_array() && main_ci["habit_specific_lift"][0].get<double>() > 0.0;
-  const std::string level = hpn::studies::ReverseScoringOutcome(nb.json()).level;
+  const hpn::studies::ReverseScoringChecks checks = hpn::studies::CheckReverseScoring(ci);
+  const bool win_above_half = checks.win_rate_above_half;
+  const bool specific_above_zero = checks.habit_specific_lift_above_zero;
+  const double win_rate = main.Mean(&ScoringRun::win_rate);
+  const std::string level =
+      hpn::studies::ReverseScoringOutcome(win_rate, main.Mean(&ScoringRun::habit_specific_lift), ci).level;
   nb.json()["outcome"] = {{"level", level},
                           {"win_rate_above_half", win_above_half},
                           {"habit_specific_lift_above_zero", specific_above_zero},
@@ -211,7 +237,7 @@ HPN_NOTEBOOK("reverse_scoring",
       "So the lift is a property of the candidate set, and the operator-specific readouts (the win rate, the "
       "habit-specific lift, the operator identification) depend on the scale too, peaking in between; a figure "
       "is comparable only with the scale it was measured at. At s = 1 the correct prior beats a wrong one in " +
-      Format(100 * main["win_rate"].get<double>(), 3) + "% of pairs (" + FormatInterval(main_ci["win_rate"]) +
+      Format(100 * win_rate, 3) + "% of pairs (" + FormatInterval(ci.win_rate) +
       (win_above_half ? ", above 1/2" : ", not above 1/2") +
       "); the paper's DROID win rate is 0.649 +/- 0.015, with DROID's own candidates.");
 }

@@ -69,19 +69,29 @@ Outcome FingerprintOutcome(const nlohmann::json& r) {
   return {"weak", figures + ": not above the majority."};
 }
 
+ReverseScoringChecks CheckReverseScoring(const ScoringIntervalSet& ci) {
+  return {ci.win_rate_above_half().value_or(false), ci.win_rate && ci.win_rate->high < 0.5,
+          ci.habit_specific_lift && ci.habit_specific_lift->low > 0.0};
+}
+
+Outcome ReverseScoringOutcome(double win_rate, double habit_specific_lift, const ScoringIntervalSet& intervals) {
+  const ReverseScoringChecks checks = CheckReverseScoring(intervals);
+  const std::string figures =
+      "at s = 1 the win rate is " + Figure(win_rate) + " and the habit-specific lift " + Figure(habit_specific_lift, 2);
+  if (checks.win_rate_above_half && checks.habit_specific_lift_above_zero) {
+    return {"strong", figures + ": both intervals above (1/2 and 0)."};
+  }
+  if (checks.win_rate_above_half) {
+    return {"partial", figures + ": the win rate's interval above 1/2, the habit-specific lift's not above 0."};
+  }
+  if (checks.win_rate_below_half) return {"opposite", figures + ": the win rate's interval below 1/2."};
+  return {"weak", figures + ": the win rate's interval holds 1/2."};
+}
+
 Outcome ReverseScoringOutcome(const nlohmann::json& r) {
   const nlohmann::json& main = r.at("sweep").at("1");
-  const nlohmann::json& ci = main.at("intervals");
-  const bool win_above = ci.value("win_rate_above_half", nlohmann::json()).is_boolean() &&
-                         ci["win_rate_above_half"].get<bool>();
-  const bool win_below = ci.at("win_rate").is_array() && ci["win_rate"][1].get<double>() < 0.5;
-  const bool specific_above = ci.at("habit_specific_lift").is_array() && ci["habit_specific_lift"][0].get<double>() > 0.0;
-  const std::string figures = "at s = 1 the win rate is " + Figure(main.at("win_rate").get<double>()) +
-                              " and the habit-specific lift " + Figure(main.at("habit_specific_lift").get<double>(), 2);
-  if (win_above && specific_above) return {"strong", figures + ": both intervals above (1/2 and 0)."};
-  if (win_above) return {"partial", figures + ": the win rate's interval above 1/2, the habit-specific lift's not above 0."};
-  if (win_below) return {"opposite", figures + ": the win rate's interval below 1/2."};
-  return {"weak", figures + ": the win rate's interval holds 1/2."};
+  return ReverseScoringOutcome(main.at("win_rate").get<double>(), main.at("habit_specific_lift").get<double>(),
+                               ScoringIntervalSet::FromJson(main.at("intervals")));
 }
 
 Outcome LowShotOutcome(const nlohmann::json& r) {

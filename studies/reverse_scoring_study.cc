@@ -271,7 +271,7 @@ struct SweepEntry {
 
 }  // namespace
 
-nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const StudyContext& context) {
+AmbiguitySweep RunAmbiguitySweep(const AmbiguitySweepOptions& options, const StudyContext& context) {
   options.Validate();
   std::vector<SweepEntry> entries;
   for (double scale : options.scales) {
@@ -295,7 +295,8 @@ nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const Stu
     }
     context.Progress("pipeline seeds", static_cast<int64_t>(i) + 1, static_cast<int64_t>(seeds.size()));
   }
-  nlohmann::json report;
+  AmbiguitySweep out;
+  out.scales = options.scales;
   for (size_t c = 0; c < entries.size(); ++c) {
     SweepEntry& e = entries[c];
     nlohmann::json entry = SeededReport(e.per_seed, seeds, SeedScope::kPipeline);
@@ -303,19 +304,34 @@ nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const Stu
     for (size_t i = 0; i < e.runs.size(); ++i) entry["per_seed"][i]["ambiguity_radius"] = AmbiguityRadius({e.runs[i]});
     nlohmann::json config = e.scoring.ToJson();
     config.erase("seed");
-    AddScoringSummary(entry, config, e.runs, e.identifications, SeedScope::kPipeline, options.study.intervals,
-                      e.scoring.calibration_threshold);
+    ScoringSummary summary = AddScoringSummary(entry, config, e.runs, e.identifications, SeedScope::kPipeline,
+                                               options.study.intervals, e.scoring.calibration_threshold);
     entry["config"] = config;
+    ScoringRuns runs = TypedRuns(std::move(e.runs), e.identifications, seeds, e.scoring, SeedScope::kPipeline,
+                                 std::move(summary));
     if (c < options.scales.size()) {
-      report["sweep"][FormatScale(options.scales[c])] = std::move(entry);
+      out.report["sweep"][FormatScale(options.scales[c])] = std::move(entry);
+      out.sweep.push_back(std::move(runs));
     } else {
-      report["neighbours"] = std::move(entry);
+      out.report["neighbours"] = std::move(entry);
+      out.neighbours = std::move(runs);
     }
   }
-  report["scales"] = options.scales;
-  MarkSeeded(report, seeds, SeedScope::kPipeline);
-  StampReport(report, "ambiguity_sweep", context.command, options.ToJson());
-  return report;
+  out.report["scales"] = options.scales;
+  MarkSeeded(out.report, seeds, SeedScope::kPipeline);
+  StampReport(out.report, "ambiguity_sweep", context.command, options.ToJson());
+  return out;
+}
+
+const ScoringRuns& AmbiguitySweep::at(double scale) const {
+  for (size_t i = 0; i < scales.size(); ++i) {
+    if (scales[i] == scale) return sweep[i];
+  }
+  std::string swept;
+  for (double s : scales) swept += (swept.empty() ? "" : ", ") + FormatScale(s);
+  hpn::internal::ThrowInvalidArgument("AmbiguitySweep::at", "scale",
+                                      "is " + FormatScale(scale) + ", which was not swept (the scales: " + swept +
+                                          "); add it to AmbiguitySweepOptions::scales.");
 }
 
 std::string FormatScale(double scale) {

@@ -108,19 +108,43 @@ ScoringIntervalSet ScoringIntervals(const std::vector<inference::ReverseScoringR
   return out;
 }
 
+namespace {
+
+constexpr const char* kSharedEpisodesMethod =
+    "percentile bootstrap over test episodes; Clopper-Pearson for operator_id_top1";
+constexpr const char* kIndependentRunsMethod =
+    "percentile bootstrap over runs, then test episodes within each; Clopper-Pearson for operator_id_top1";
+
+std::optional<Interval> IntervalFromJson(const nlohmann::json& j) {
+  if (j.is_null()) return std::nullopt;
+  return Interval{j.at(0).get<double>(), j.at(1).get<double>()};
+}
+
+}  // namespace
+
 nlohmann::json ScoringIntervalSet::ToJson() const {
   const auto json_of = [](const std::optional<Interval>& i) { return i ? AsJson(*i) : nlohmann::json(nullptr); };
   const std::optional<bool> above = win_rate_above_half();
   return {{"level", level},
-          {"method", runs_share_episodes ? "percentile bootstrap over test episodes; Clopper-Pearson for operator_id_top1"
-                                         : "percentile bootstrap over runs, then test episodes within each; "
-                                           "Clopper-Pearson for operator_id_top1"},
+          {"method", runs_share_episodes ? kSharedEpisodesMethod : kIndependentRunsMethod},
           {"num_episodes_resampled", num_episodes_resampled},
           {"mass_lift", AsJson(mass_lift)},
           {"habit_specific_lift", json_of(habit_specific_lift)},
           {"win_rate", json_of(win_rate)},
           {"win_rate_above_half", above ? nlohmann::json(*above) : nlohmann::json(nullptr)},
           {"operator_id_top1", json_of(operator_id_top1)}};
+}
+
+ScoringIntervalSet ScoringIntervalSet::FromJson(const nlohmann::json& j) {
+  ScoringIntervalSet out;
+  out.level = j.at("level").get<double>();
+  out.runs_share_episodes = j.at("method").get<std::string>() == kSharedEpisodesMethod;
+  out.num_episodes_resampled = j.at("num_episodes_resampled").get<int64_t>();
+  out.mass_lift = IntervalFromJson(j.at("mass_lift")).value();
+  out.habit_specific_lift = IntervalFromJson(j.at("habit_specific_lift"));
+  out.win_rate = IntervalFromJson(j.at("win_rate"));
+  out.operator_id_top1 = IntervalFromJson(j.at("operator_id_top1"));
+  return out;
 }
 
 }  // namespace hpn::studies

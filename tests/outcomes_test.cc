@@ -60,20 +60,46 @@ TEST(Outcomes, CrossTaskAndMatchedStateReadThePapersRegime) {
 }
 
 TEST(Outcomes, ReverseScoringReadsItsIntervals) {
-  const auto report = [](double lo, double hi, double specific_lo) {
-    return nlohmann::json{{"sweep",
-                           {{"1",
-                             {{"win_rate", 0.5 * (lo + hi)},
-                              {"habit_specific_lift", specific_lo + 0.01},
-                              {"intervals",
-                               {{"win_rate", {lo, hi}},
-                                {"win_rate_above_half", lo > 0.5},
-                                {"habit_specific_lift", {specific_lo, specific_lo + 0.02}}}}}}}}};
+  const auto intervals = [](double lo, double hi, double specific_lo) {
+    ScoringIntervalSet ci;
+    ci.win_rate = Interval{lo, hi};
+    ci.habit_specific_lift = Interval{specific_lo, specific_lo + 0.02};
+    return ci;
   };
-  EXPECT_EQ(ReverseScoringOutcome(report(0.8, 0.9, 0.05)).level, "strong");
-  EXPECT_EQ(ReverseScoringOutcome(report(0.8, 0.9, -0.05)).level, "partial");
-  EXPECT_EQ(ReverseScoringOutcome(report(0.45, 0.55, 0.0)).level, "weak");
-  EXPECT_EQ(ReverseScoringOutcome(report(0.3, 0.4, 0.0)).level, "opposite");
+  // The typed rule (the notebook's) and the rule on a saved report (the ladder's) agree.
+  const auto both = [&](double lo, double hi, double specific_lo) {
+    const ScoringIntervalSet ci = intervals(lo, hi, specific_lo);
+    const std::string typed = ReverseScoringOutcome(0.5 * (lo + hi), specific_lo + 0.01, ci).level;
+    const nlohmann::json report = {
+        {"sweep",
+         {{"1", {{"win_rate", 0.5 * (lo + hi)}, {"habit_specific_lift", specific_lo + 0.01}, {"intervals", ci.ToJson()}}}}}};
+    EXPECT_EQ(ReverseScoringOutcome(report).level, typed);
+    return typed;
+  };
+  EXPECT_EQ(both(0.8, 0.9, 0.05), "strong");
+  EXPECT_EQ(both(0.8, 0.9, -0.05), "partial");
+  EXPECT_EQ(both(0.45, 0.55, 0.0), "weak");
+  EXPECT_EQ(both(0.3, 0.4, 0.0), "opposite");
+  // One operator: no win rate, so neither above nor below 1/2.
+  ScoringIntervalSet one_operator;
+  EXPECT_FALSE(CheckReverseScoring(one_operator).win_rate_above_half);
+  EXPECT_FALSE(CheckReverseScoring(one_operator).win_rate_below_half);
+  EXPECT_FALSE(CheckReverseScoring(one_operator).habit_specific_lift_above_zero);
+}
+
+TEST(Outcomes, ScoringIntervalsReadBackAsWritten) {
+  ScoringIntervalSet ci;
+  ci.level = 0.9;
+  ci.runs_share_episodes = false;
+  ci.num_episodes_resampled = 17;
+  ci.mass_lift = {0.1, 0.3};
+  ci.win_rate = Interval{0.55, 0.7};
+  ci.operator_id_top1 = Interval{0.6, 0.9};
+  const ScoringIntervalSet back = ScoringIntervalSet::FromJson(nlohmann::json::parse(ci.ToJson().dump()));
+  EXPECT_EQ(back.ToJson(), ci.ToJson());
+  EXPECT_FALSE(back.runs_share_episodes);
+  EXPECT_FALSE(back.habit_specific_lift.has_value());
+  EXPECT_DOUBLE_EQ(back.win_rate->low, 0.55);
 }
 
 TEST(Outcomes, EveryLadderRungHasARuleAFigureAndAStudy) {

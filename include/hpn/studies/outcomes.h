@@ -18,6 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/studies/scoring_intervals.h"
+
 namespace hpn::studies {
 
 struct Outcome {
@@ -39,9 +41,18 @@ Outcome LouoOutcome(const nlohmann::json& report);
 // fingerprint: strong when accuracy > majority and scramble < majority, partial when
 // only accuracy > majority, weak otherwise.
 Outcome FingerprintOutcome(const nlohmann::json& report);
-// reverse_scoring at s = 1 (sweep["1"]): strong when the win rate's interval is above 1/2
-// and the habit-specific lift's above 0, partial when only the win rate's, opposite when
-// the win rate's interval is below 1/2, weak otherwise.
+// reverse_scoring at s = 1: strong when the win rate's interval is above 1/2 and the
+// habit-specific lift's above 0, partial when only the win rate's, opposite when the win
+// rate's interval is below 1/2, weak otherwise. The tests read the intervals:
+struct ReverseScoringChecks {
+  bool win_rate_above_half = false;
+  bool win_rate_below_half = false;
+  bool habit_specific_lift_above_zero = false;
+};
+ReverseScoringChecks CheckReverseScoring(const ScoringIntervalSet& intervals);
+// The rule on a scoring's means and intervals (the notebook's typed runs at s = 1)...
+Outcome ReverseScoringOutcome(double win_rate, double habit_specific_lift, const ScoringIntervalSet& intervals);
+// ... and on a saved ambiguity-sweep report (its sweep["1"]).
 Outcome ReverseScoringOutcome(const nlohmann::json& report);
 // low_shot_adaptation, outcome.freeze_gain_at_lowest_n (scratch / freeze MSE): strong >
 // 1.5, partial >= 1, opposite < 2/3, weak otherwise.

@@ -114,9 +114,25 @@ struct AmbiguitySweepOptions {
   nlohmann::json ToJson() const;
 };
 
-// Kind "ambiguity_sweep": {"scales": [...], "sweep": {"<s>": report, ...}, "neighbours":
-// report}. Progress: "pipeline seeds".
-nlohmann::json RunAmbiguitySweep(const AmbiguitySweepOptions& options, const StudyContext& context = {});
+// The sweep typed: the seeded scoring at every scale, in the order of `scales`, and with
+// neighbours; `report` (kind "ambiguity_sweep") is their serialisation: {"scales": [...],
+// "sweep": {"<s>": report, ...}, "neighbours": report}. An entry's own `report` is empty:
+// the sweep's holds it, under "sweep"/"<s>" or "neighbours".
+//
+//   AmbiguitySweep s = RunAmbiguitySweep(options, context);
+//   s.at(1.0).Mean(&ScoringRun::win_rate);   s.neighbours->intervals.mass_lift;
+struct AmbiguitySweep {
+  std::vector<double> scales;
+  std::vector<ScoringRuns> sweep;         // sweep[i] at scales[i]
+  std::optional<ScoringRuns> neighbours;  // when options.neighbours
+  nlohmann::json report;
+
+  // The runs at `scale`; throws std::invalid_argument naming the swept scales for another.
+  const ScoringRuns& at(double scale) const;
+};
+
+// Progress: "pipeline seeds".
+AmbiguitySweep RunAmbiguitySweep(const AmbiguitySweepOptions& options, const StudyContext& context = {});
 
 // The key of scale s in the sweep: its shortest decimal ("0.25", "1", "4").
 std::string FormatScale(double scale);

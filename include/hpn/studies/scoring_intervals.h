@@ -56,6 +56,9 @@ struct ScoringIntervalSet {
   // The report's "intervals": {"level", "method", "num_episodes_resampled", "mass_lift":
   // [low, high], ..., "win_rate_above_half"}, null where a figure has none.
   nlohmann::json ToJson() const;
+  // The inverse, for a saved report (the ladder reads them); throws nlohmann's errors for
+  // a layout ToJson does not write.
+  static ScoringIntervalSet FromJson(const nlohmann::json& j);
 };
 
 // `runs` are the scored runs (their trial records); `identifications` the distinct
