@@ -13,13 +13,19 @@
 // Run: `host_boundary [--quick] [--seed S] [--out DIR]` (pipeline seeds S, S+1).
 
 // %%
+#include <cmath>
+#include <utility>
+
 #include "hpn/studies/host_boundary_study.h"
+#include "hpn/studies/outcomes.h"
 #include "notebook.h"
 
 namespace {
 
 using hpn::notebook::Format;
 using hpn::notebook::FormatMeanStd;
+using hpn::studies::HostBoundaryRun;
+using hpn::studies::HostController;
 
 }  // namespace
 
@@ -42,9 +48,8 @@ HPN_NOTEBOOK("host_boundary",
     options.adaptation_steps = 200;
     options.stack.world_options["steps_per_episode"] = 80;
   }
-  nb.Record(hpn::studies::RunHostBoundaryStudy(options, nb.context()));
-  const nlohmann::json& r = nb.json();
-  const nlohmann::json& sd = r["std"];
+  const hpn::studies::HostBoundaryStudy study = hpn::studies::RunHostBoundaryStudy(options, nb.context());
+  nb.Record(study.report);
   nb.Markdown(std::to_string(options.demonstrations) + " demonstration episodes, " +
               std::to_string(options.adaptation_steps) + " Adam steps for each g, " +
               std::to_string(options.evaluation_episodes) + " closed-loop episodes per controller and seed, " +
@@ -55,23 +60,24 @@ HPN_NOTEBOOK("host_boundary",
   // ## 2. Intact against scrambled f
 
   // %%
-  const std::vector<std::string> controllers = {"clone", "freeze_g", "planner"};
+  constexpr auto controllers = HostBoundaryRun::Controllers();
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> labels;
   std::vector<double> values, errors;
-  auto value = [](const nlohmann::json& j) { return j.is_number() ? j.get<double>() : 0.0; };
-  for (const std::string& c : controllers) {
-    const nlohmann::json& m = r["controllers"][c];
-    const nlohmann::json& s = sd["controllers"][c];
-    rows.push_back({c, FormatMeanStd(m["intact"]["tracking_error"], s["intact"]["tracking_error"]),
-                    FormatMeanStd(m["scrambled"]["tracking_error"], s["scrambled"]["tracking_error"]),
-                    FormatMeanStd(m["tracking_ratio"], s["tracking_ratio"]),
-                    FormatMeanStd(m["intact"]["success_rate"], s["intact"]["success_rate"]),
-                    FormatMeanStd(m["scrambled"]["success_rate"], s["scrambled"]["success_rate"])});
-    for (const char* f : {"intact", "scrambled"}) {
-      labels.push_back(c + " " + f);
-      values.push_back(m[f]["tracking_error"].get<double>());
-      errors.push_back(value(s[f]["tracking_error"]));
+  for (const auto& [name, member] : controllers) {
+    const auto figure = [&study, member](auto read) {
+      return study.Summary([member, read](const HostBoundaryRun& r) { return read(r.*member); });
+    };
+    const auto intact = figure([](const HostController& c) { return c.intact.tracking_error; });
+    const auto scrambled = figure([](const HostController& c) { return c.scrambled.tracking_error; });
+    rows.push_back({name, FormatMeanStd(intact), FormatMeanStd(scrambled),
+                    FormatMeanStd(figure([](const HostController& c) { return c.tracking_ratio; })),
+                    FormatMeanStd(figure([](const HostController& c) { return c.intact.success_rate; })),
+                    FormatMeanStd(figure([](const HostController& c) { return c.scrambled.success_rate; }))});
+    for (const auto& [label, error] : {std::pair{"intact", intact}, std::pair{"scrambled", scrambled}}) {
+      labels.push_back(std::string(name) + " " + label);
+      values.push_back(error.mean);
+      errors.push_back(std::isnan(error.std) ? 0.0 : error.std);
     }
   }
   nb.Table({"controller", "tracking error, f intact (m)", "f scrambled (m)", "scrambled / intact", "success, intact",
@@ -84,16 +90,16 @@ HPN_NOTEBOOK("host_boundary",
   // ## 3. What it says
 
   // %%
-  const double clone = r["controllers"]["clone"]["tracking_ratio"].get<double>();
-  const double freeze = r["controllers"]["freeze_g"]["tracking_ratio"].get<double>();
-  const double planner = r["controllers"]["planner"]["tracking_ratio"].get<double>();
-  const bool boundary = clone == 1.0 && freeze > 1.0 && planner > 1.0;
-  nb.json()["outcome"] = {{"clone_unchanged", clone == 1.0}, {"freeze_g_degrades", freeze > 1.0},
-                          {"planner_degrades", planner > 1.0}};
-  nb.Markdown("**Outcome (" + std::string(boundary ? "strong" : "partial") + ").** Scrambling f multiplies the "
-              "tracking error by " + Format(clone, 3) + " for the cloned g (it never reads f" +
-              (clone == 1.0 ? ": the same actions, bit for bit)" : ", yet it moved: a bug)") + ", by " +
-              Format(freeze, 3) + " for freeze + g and by " + Format(planner, 3) + " for the planner" +
-              (boundary ? ": the hosts that consume the dynamics depend on them, as the paper argues."
-                        : ": not every host that reads f degraded."));
+  const hpn::studies::HostBoundaryFigures f = hpn::studies::ReadHostBoundary(study);
+  const std::string level = hpn::studies::HostBoundaryOutcome(f).level;
+  nb.json()["outcome"] = {{"level", level},
+                          {"clone_unchanged", f.clone_unchanged()},
+                          {"freeze_g_degrades", f.freeze_g_degrades()},
+                          {"planner_degrades", f.planner_degrades()}};
+  nb.Markdown("**Outcome (" + level + ").** Scrambling f multiplies the tracking error by " + Format(f.clone, 3) +
+              " for the cloned g (it never reads f" +
+              (f.clone_unchanged() ? ": the same actions, bit for bit)" : ", yet it moved: a bug)") + ", by " +
+              Format(f.freeze_g, 3) + " for freeze + g and by " + Format(f.planner, 3) + " for the planner" +
+              (level == "strong" ? ": the hosts that consume the dynamics depend on them, as the paper argues."
+                                 : ": not every host that reads f degraded."));
 }

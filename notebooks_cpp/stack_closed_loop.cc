@@ -14,9 +14,11 @@
 // Run: `stack_closed_loop [--quick] [--seed S] [--out DIR]`.
 
 // %%
+#include <cmath>
 #include <map>
 
 #include "hpn/models/stack/stack_task.h"
+#include "hpn/studies/outcomes.h"
 #include "hpn/studies/stack_studies.h"
 #include "notebook.h"
 
@@ -24,6 +26,7 @@ namespace {
 
 using hpn::notebook::Format;
 using hpn::notebook::FormatMeanStd;
+using hpn::studies::StackClosedLoopRun;
 
 }  // namespace
 
@@ -46,14 +49,13 @@ HPN_NOTEBOOK("stack_closed_loop",
     options.evaluation_episodes = 4;
     options.adaptation_steps = 200;
   }
-  nb.Record(hpn::studies::RunStackClosedLoopStudy(options, nb.context()));
-  const nlohmann::json& r = nb.json();
+  const hpn::studies::StackClosedLoopStudy study = hpn::studies::RunStackClosedLoopStudy(options, nb.context());
+  nb.Record(study.report);
   nb.Markdown("N = " + std::to_string(options.demonstrations) + " demonstration episodes (" +
               std::to_string(options.demonstrations * options.stack.MakeWorld()->sizes().steps_per_episode) + " transitions), " +
               std::to_string(options.adaptation_steps) + " Adam steps per regime, " +
               std::to_string(options.evaluation_episodes) + " evaluation episodes per seed, " +
               std::to_string(options.seeds.size()) + " seeds.");
-  const nlohmann::json& sd = r["std"];
 
   // %% [markdown]
   // ## 2. Success per regime
@@ -64,29 +66,32 @@ HPN_NOTEBOOK("stack_closed_loop",
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> labels;
   std::vector<double> values, errors;
-  auto value = [](const nlohmann::json& j) { return j.is_number() ? j.get<double>() : 0.0; };
-  for (const std::string variant : {"clean", "ax2"}) {
+  const auto success = [&study](const char* variant, const std::string& regime) {
+    return study.Summary([=](const StackClosedLoopRun& r) { return r.regimes.at(variant).at(regime).success_rate; });
+  };
+  for (const char* variant : {"clean", "ax2"}) {
     for (const std::string& regime : regimes) {
-      const nlohmann::json& m = r["regimes"][variant][regime];
-      const nlohmann::json& s = sd["regimes"][variant][regime];
-      rows.push_back({variant, regime, FormatMeanStd(m["success_rate"], s["success_rate"]),
-                      FormatMeanStd(m["heldout_mse"], s["heldout_mse"])});
-      labels.push_back(regime + (variant == "ax2" ? " ax2" : ""));
-      values.push_back(m["success_rate"].get<double>());
-      errors.push_back(value(s["success_rate"]));
+      const hpn::MeanAndStd rate = success(variant, regime);
+      rows.push_back({variant, regime, FormatMeanStd(rate), FormatMeanStd(study.Summary([=](const StackClosedLoopRun& r) {
+                        return r.regimes.at(variant).at(regime).heldout_mse;
+                      }))});
+      labels.push_back(regime + (std::string(variant) == "ax2" ? " ax2" : ""));
+      values.push_back(rate.mean);
+      errors.push_back(std::isnan(rate.std) ? 0.0 : rate.std);
     }
   }
-  rows.push_back({"-", "ceiling (scripted)", FormatMeanStd(r["ceiling"]["success_rate"], sd["ceiling"]["success_rate"]), "-"});
+  const hpn::MeanAndStd ceiling = study.Summary([](const StackClosedLoopRun& r) { return r.ceiling.success_rate; });
+  rows.push_back({"-", "ceiling (scripted)", FormatMeanStd(ceiling), "-"});
   labels.push_back("ceiling");
-  values.push_back(r["ceiling"]["success_rate"].get<double>());
-  errors.push_back(value(sd["ceiling"]["success_rate"]));
+  values.push_back(ceiling.mean);
+  errors.push_back(std::isnan(ceiling.std) ? 0.0 : ceiling.std);
   nb.Table({"demos", "controller", "stacked success", "one-step MSE f(z, g(z, u))"}, rows);
   // Where the episodes end: the phase the commander had reached at the last step.
   std::vector<std::vector<std::string>> phases;
   for (const std::string& regime : regimes) {
     std::map<std::string, int> count;
-    for (const nlohmann::json& seed : r["per_seed"]) {
-      for (const nlohmann::json& e : seed["regimes"]["clean"][regime]["records"]) ++count[e["final_phase"].get<std::string>()];
+    for (const StackClosedLoopRun& run : study.runs) {
+      for (const hpn::studies::ClosedLoopEpisode& e : run.regimes.at("clean").at(regime).records) ++count[e.final_phase];
     }
     std::vector<std::string> row = {regime};
     for (int p = 0; p < hpn::models::kNumStackPhases; ++p) {
@@ -104,30 +109,26 @@ HPN_NOTEBOOK("stack_closed_loop",
   // ## 3. What it says
 
   // %%
-  const int seeds = static_cast<int>(options.seeds.size());
-  const int wins = r["freeze_beats_scratch"]["clean"].get<int>();
-  const int wins_ax2 = r["freeze_beats_scratch"]["ax2"].get<int>();
-  const double freeze = r["regimes"]["clean"]["freeze"]["success_rate"].get<double>();
-  const double scratch = r["regimes"]["clean"]["scratch"]["success_rate"].get<double>();
-  const double freeze_ax2 = r["regimes"]["ax2"]["freeze"]["success_rate"].get<double>();
-  const double scratch_ax2 = r["regimes"]["ax2"]["scratch"]["success_rate"].get<double>();
-  const bool has_clone = r["regimes"]["clean"].contains("clone");
-  const double clone = has_clone ? r["regimes"]["clean"]["clone"]["success_rate"].get<double>() : 0.0;
-  nb.json()["outcome"] = {{"freeze_above_scratch", freeze > scratch}, {"freeze_above_scratch_ax2", freeze_ax2 > scratch_ax2},
-                          {"wins", wins}, {"wins_ax2", wins_ax2}, {"freeze_above_clone", has_clone && freeze > clone}};
-  const char* direction = freeze > scratch   ? " (the paper's direction: 0.22 against 0.10, 7/8)"
-                          : freeze == scratch ? " (a tie; the paper has 0.22 against 0.10)"
-                                              : " (the opposite of the paper's 0.22 against 0.10)";
-  nb.Markdown("**Outcome (" + std::string(freeze > scratch && wins * 2 > seeds ? "strong" : freeze > scratch ? "partial" : "weak") +
-              ").** Freeze + g stacks in " + Format(freeze, 3) + " of the episodes against scratch's " +
-              Format(scratch, 3) + ", higher on " + std::to_string(wins) + " of " + std::to_string(seeds) + " seeds" +
-              direction + "; with a x 2 demos " + Format(freeze_ax2, 3) + " against " + Format(scratch_ax2, 3) + " (" +
-              std::to_string(wins_ax2) + " of " + std::to_string(seeds) + ")." +
-              (has_clone ? " Behaviour cloning alone, which never reads f, stacks in " + Format(clone, 3) +
-                               (freeze > clone ? ": the physics term helps freeze + g beyond cloning."
-                                               : ": fitting g through f does not beat plain cloning here.")
-                         : std::string()) +
-              " The scripted operators, which read the state with privilege, stack in " +
-              Format(r["ceiling"]["success_rate"].get<double>(), 3) + ": the gap to them is what g does not learn "
-              "from the demonstrations.");
+  const hpn::studies::StackClosedLoopFigures f = hpn::studies::ReadStackClosedLoop(study);
+  const std::string level = hpn::studies::StackClosedLoopOutcome(f).level;
+  nb.json()["outcome"] = {{"level", level},
+                          {"freeze_above_scratch", f.freeze > f.scratch},
+                          {"freeze_above_scratch_ax2", f.freeze_ax2 > f.scratch_ax2},
+                          {"wins", f.wins},
+                          {"wins_ax2", f.wins_ax2},
+                          {"freeze_above_clone", f.clone && f.freeze > *f.clone}};
+  const std::string seeds = std::to_string(f.seeds);
+  const char* direction = f.freeze > f.scratch    ? " (the paper's direction: 0.22 against 0.10, 7/8)"
+                          : f.freeze == f.scratch ? " (a tie; the paper has 0.22 against 0.10)"
+                                                  : " (the opposite of the paper's 0.22 against 0.10)";
+  nb.Markdown("**Outcome (" + level + ").** Freeze + g stacks in " + Format(f.freeze, 3) +
+              " of the episodes against scratch's " + Format(f.scratch, 3) + ", higher on " + std::to_string(f.wins) +
+              " of " + seeds + " seeds" + direction + "; with a x 2 demos " + Format(f.freeze_ax2, 3) + " against " +
+              Format(f.scratch_ax2, 3) + " (" + std::to_string(f.wins_ax2) + " of " + seeds + ")." +
+              (f.clone ? " Behaviour cloning alone, which never reads f, stacks in " + Format(*f.clone, 3) +
+                             (f.freeze > *f.clone ? ": the physics term helps freeze + g beyond cloning."
+                                                  : ": fitting g through f does not beat plain cloning here.")
+                       : std::string()) +
+              " The scripted operators, which read the state with privilege, stack in " + Format(ceiling.mean, 3) +
+              ": the gap to them is what g does not learn from the demonstrations.");
 }

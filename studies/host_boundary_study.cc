@@ -130,25 +130,26 @@ models::StackController OneStepPlanner(const models::DynamicsModel& f, const mod
   };
 }
 
-nlohmann::json RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, const StudyContext& context) {
+HostBoundaryStudy RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, const StudyContext& context) {
   options.Validate();
-  const std::vector<std::string> controllers = {"clone", "freeze_g", "planner"};
+  constexpr auto controllers = HostBoundaryRun::Controllers();
   const int64_t total = static_cast<int64_t>(controllers.size() * 2);
-  nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
+  HostBoundaryStudy out = RepeatOverSeeds<HostBoundaryRun>(options.seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
     const StudyWorld w = MakeStudyWorld(options.stack, seed, {.f = true, .f_without_operator = -1}, context);
     const models::StackWorld drawn = dynamic_cast<const worlds::Stack&>(*w.world).Draw(seed);
     const std::unique_ptr<worlds::ClosedLoop> loop = w.world->ClosedLoopOf(seed);
     const models::DynamicsModel scrambled = ScrambledDynamics(*w.f, DeriveSeed(seed, 21));
     const TransitionTable demos = loop->Demonstrations(options.demonstrations, kStackDemonstrationIds).Flatten();
     const TransitionTable heldout = w.split.test.Flatten();
+    HostBoundaryRun run;
     struct Cell {
       std::string controller;
       bool scrambled;
-      nlohmann::json result;
+      HostCell& result;
     };
     std::vector<Cell> cells;
-    for (const std::string& c : controllers) {
-      for (const bool s : {false, true}) cells.push_back({c, s, {}});
+    for (const auto& [name, member] : controllers) {
+      for (const bool s : {false, true}) cells.push_back({name, s, s ? (run.*member).scrambled : (run.*member).intact});
     }
     std::mutex progress;
     int64_t done = 0;
@@ -174,21 +175,19 @@ nlohmann::json RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, con
         successes += *e.success ? 1.0 : 0.0;
         tracking += TrackingError(e, kinematics);
       }
-      cell.result = {{"success_rate", successes / options.evaluation_episodes},
-                     {"tracking_error", tracking / options.evaluation_episodes}};
+      cell.result = {successes / options.evaluation_episodes, tracking / options.evaluation_episodes};
       const std::lock_guard<std::mutex> lock(progress);
       context.Progress("host boundary", ++done, total);
     });
-    nlohmann::json run;
-    for (Cell& cell : cells) run["controllers"][cell.controller][cell.scrambled ? "scrambled" : "intact"] = cell.result;
-    for (const std::string& c : controllers) {
-      nlohmann::json& entry = run["controllers"][c];
-      entry["tracking_ratio"] = entry["scrambled"]["tracking_error"].get<double>() / entry["intact"]["tracking_error"].get<double>();
+    for (const auto& [name, member] : controllers) {
+      HostController& c = run.*member;
+      c.tracking_ratio = c.scrambled.tracking_error / c.intact.tracking_error;
     }
     return run;
   });
-  StampReport(report, "host_boundary", context.command.empty() ? "host_boundary" : context.command, options.ToJson());
-  return report;
+  StampReport(out.report, "host_boundary", context.command.empty() ? "host_boundary" : context.command,
+              options.ToJson());
+  return out;
 }
 
 }  // namespace hpn::studies

@@ -200,6 +200,60 @@ Outcome MatchedStateOutcome(const nlohmann::json& report) {
   return {"weak", figures + ": matching leaves about nothing of the operator beyond the null."};
 }
 
+StackClosedLoopFigures ReadStackClosedLoop(const StackClosedLoopStudy& study) {
+  const auto mean_success = [&study](const char* variant, const char* regime) {
+    return study.Mean([=](const StackClosedLoopRun& r) {
+      const auto v = r.regimes.find(variant);
+      if (v == r.regimes.end() || !v->second.contains(regime)) return std::nan("");
+      return v->second.at(regime).success_rate;
+    });
+  };
+  const auto wins = [&study](const char* variant) {
+    int n = 0;
+    for (const StackClosedLoopRun& r : study.runs) {
+      const auto w = r.freeze_beats_scratch.find(variant);
+      n += w == r.freeze_beats_scratch.end() ? 0 : w->second;
+    }
+    return n;
+  };
+  StackClosedLoopFigures f;
+  f.seeds = static_cast<int>(study.runs.size());
+  f.freeze = mean_success("clean", "freeze");
+  f.scratch = mean_success("clean", "scratch");
+  f.freeze_ax2 = mean_success("ax2", "freeze");
+  f.scratch_ax2 = mean_success("ax2", "scratch");
+  f.wins = wins("clean");
+  f.wins_ax2 = wins("ax2");
+  const double clone = mean_success("clean", "clone");
+  if (!std::isnan(clone)) f.clone = clone;
+  return f;
+}
+
+Outcome StackClosedLoopOutcome(const StackClosedLoopFigures& f) {
+  const std::string figures = "freeze + g stacks in " + Figure(f.freeze) + " of the episodes, scratch in " +
+                              Figure(f.scratch) + ", freeze ahead on " + std::to_string(f.wins) + " of " +
+                              std::to_string(f.seeds) + " seeds";
+  if (f.freeze > f.scratch && f.wins * 2 > f.seeds) return {"strong", figures + ": ahead in the mean and on most seeds."};
+  if (f.freeze > f.scratch) return {"partial", figures + ": ahead in the mean, not on most seeds."};
+  return {"weak", figures + ": not ahead in the mean."};
+}
+
+HostBoundaryFigures ReadHostBoundary(const HostBoundaryStudy& study) {
+  const auto ratio = [&study](HostController HostBoundaryRun::*c) {
+    return study.Mean([c](const HostBoundaryRun& r) { return (r.*c).tracking_ratio; });
+  };
+  return {ratio(&HostBoundaryRun::clone), ratio(&HostBoundaryRun::freeze_g), ratio(&HostBoundaryRun::planner)};
+}
+
+Outcome HostBoundaryOutcome(const HostBoundaryFigures& f) {
+  const std::string figures = "scrambling f multiplies the tracking error by " + Figure(f.clone) + " (clone), " +
+                              Figure(f.freeze_g) + " (freeze + g) and " + Figure(f.planner) + " (planner)";
+  if (f.clone_unchanged() && f.freeze_g_degrades() && f.planner_degrades()) {
+    return {"strong", figures + ": the hosts that read f degrade, the one that never reads it does not move."};
+  }
+  return {"partial", figures + ": not every host that reads f degraded, or cloning moved."};
+}
+
 namespace {
 
 std::string F(const nlohmann::json& r, const char* pointer, int digits = 3) { return Figure(At(r, Ptr(pointer)), digits); }

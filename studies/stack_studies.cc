@@ -147,22 +147,17 @@ std::vector<Episode> RunClosedLoop(const worlds::ClosedLoop& loop, const Control
   return runs;
 }
 
-nlohmann::json EvaluateClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller, int episodes,
-                                  int64_t first_id) {
+ClosedLoopEvaluation EvaluateClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller,
+                                        int episodes, int64_t first_id) {
   const std::vector<Episode> runs = RunClosedLoop(loop, controller, episodes, first_id);
-  nlohmann::json records = nlohmann::json::array();
-  int64_t successes = 0;
+  ClosedLoopEvaluation out;
+  out.episodes = episodes;
   for (const Episode& e : runs) {
-    successes += *e.success ? 1 : 0;
-    records.push_back({{"episode_id", e.episode_id},
-                       {"task_id", e.task_id},
-                       {"success", *e.success},
-                       {"final_phase", loop.PhaseName(e.phases.back())}});
+    out.successes += *e.success ? 1 : 0;
+    out.records.push_back({e.episode_id, e.task_id, *e.success, loop.PhaseName(e.phases.back())});
   }
-  return {{"success_rate", static_cast<double>(successes) / episodes},
-          {"successes", successes},
-          {"episodes", episodes},
-          {"records", records}};
+  out.success_rate = static_cast<double>(out.successes) / episodes;
+  return out;
 }
 
 models::AdaptationOptions StackClosedLoopStudyOptions::DefaultAdaptation() {
@@ -199,20 +194,21 @@ nlohmann::json StackClosedLoopStudyOptions::ToJson() const {
           {"adaptation_steps", adaptation_steps}};
 }
 
-nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& options, const StudyContext& context) {
+StackClosedLoopStudy RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& options, const StudyContext& context) {
   options.Validate();
   const int64_t total = static_cast<int64_t>(options.corrupt_ax2.size() * options.regimes.size() + 1);
-  nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
+  StackClosedLoopStudy out = RepeatOverSeeds<StackClosedLoopRun>(options.seeds, SeedScope::kPipeline, context.ranks,
+                                                                 [&](uint64_t seed) {
     const StudyWorld w = MakeStudyWorld(options.stack, seed, {.f = true, .f_without_operator = -1}, context);
     const std::unique_ptr<worlds::ClosedLoop> loop = ClosedLoopOf(*w.world, seed, "RunStackClosedLoopStudy");
     const Dataset demos = loop->Demonstrations(options.demonstrations, kStackDemonstrationIds);
     const TransitionTable clean = demos.Flatten();
     const TransitionTable heldout = w.split.test.Flatten();
-    nlohmann::json run;
+    StackClosedLoopRun run;
     int64_t done = 0;
     // The ceiling: each evaluation episode run by a scripted operator (round robin).
     const int k = loop->num_operators();
-    run["ceiling"] = EvaluateClosedLoop(
+    run.ceiling = EvaluateClosedLoop(
         *loop, [&](int64_t id) { return loop->Scripted(static_cast<int>(id % k), DeriveSeed(seed, id)); },
         options.evaluation_episodes, kStackEvaluationIds);
     context.Progress("closed loop", ++done, total);
@@ -220,7 +216,7 @@ nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& option
     struct Cell {
       bool corrupt;
       models::AdaptationRegime regime;
-      nlohmann::json result;
+      ClosedLoopRegime result;
     };
     std::vector<Cell> cells;
     for (const bool corrupt : options.corrupt_ax2) {
@@ -237,23 +233,23 @@ nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& option
       adaptation.train.epochs = EpochsForSteps(options.adaptation_steps, clean.size(), adaptation.train.batch_size);
       adaptation.train.progress = nullptr;
       const models::AdaptationResult r = models::Adapt(*w.f, cell.corrupt ? corrupted : clean, heldout, adaptation);
-      cell.result = EvaluateClosedLoop(
+      static_cast<ClosedLoopEvaluation&>(cell.result) = EvaluateClosedLoop(
           *loop, [&](int64_t) { return InterfaceController(r.interface); }, options.evaluation_episodes,
           kStackEvaluationIds);
-      cell.result["heldout_mse"] = r.heldout_mse;
+      cell.result.heldout_mse = r.heldout_mse;
       const std::lock_guard<std::mutex> lock(progress);
       context.Progress("closed loop", ++done, total);
     });
-    for (Cell& cell : cells) run["regimes"][Variant(cell.corrupt)][models::ToString(cell.regime)] = std::move(cell.result);
+    for (Cell& cell : cells) run.regimes[Variant(cell.corrupt)][models::ToString(cell.regime)] = std::move(cell.result);
     for (const bool corrupt : options.corrupt_ax2) {
-      const nlohmann::json& v = run["regimes"][Variant(corrupt)];
+      const std::map<std::string, ClosedLoopRegime>& v = run.regimes[Variant(corrupt)];
       if (v.contains("freeze") && v.contains("scratch")) {
-        run["freeze_beats_scratch"][Variant(corrupt)] =
-            v["freeze"]["success_rate"].get<double>() > v["scratch"]["success_rate"].get<double>() ? 1 : 0;
+        run.freeze_beats_scratch[Variant(corrupt)] = v.at("freeze").success_rate > v.at("scratch").success_rate ? 1 : 0;
       }
     }
     return run;
   });
+  nlohmann::json& report = out.report;
   // Per-episode records stay in per_seed; the top level holds the figures.
   auto strip = [](nlohmann::json& node) {
     if (!node.is_object()) return;
@@ -270,14 +266,14 @@ nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& option
   if (report.contains("freeze_beats_scratch")) {
     for (auto& [variant, value] : report["freeze_beats_scratch"].items()) {
       int64_t wins = 0;
-      for (const auto& record : report["per_seed"]) wins += record["freeze_beats_scratch"][variant].get<int64_t>();
+      for (const StackClosedLoopRun& run : out.runs) wins += run.freeze_beats_scratch.at(variant);
       value = wins;
     }
     report["std"].erase("freeze_beats_scratch");
   }
   StampReport(report, "stack_closed_loop", context.command.empty() ? "stack_closed_loop" : context.command,
               options.ToJson());
-  return report;
+  return out;
 }
 
 }  // namespace hpn::studies

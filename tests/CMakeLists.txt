@@ -34,7 +34,7 @@ endfunction()
 # suites use a dependency's headers directly (Ceres, oneTBB, Boost, HDF5).
 set(HPN_UNIT_SUITES
     adaptation atomic_file candidates episode_stream job_ranks csv_dataset_io cvode_integrator dataset
-    flow_adaptation flow_matching folded_network habit_densities habit_model linear_assignment state_density model_io
+    flow_adaptation flow_matching folded_network habit_densities habit_model json_fields linear_assignment state_density model_io
     operator_assignment optimal_transport outcomes physics_flow posterior posterior_metrics predictive_spread progress readouts
     report rng split statistics studies threads trainer user_model
     arm7_world stack_world noise_model hdf5_dataset_io observations conv2d pixel_network pixel_model

@@ -3,6 +3,7 @@
 // gives u from the state, the controller (the adapted interface g of hpn adapt
 // --save-interface, or the scripted operators, or random actions) the action; success
 // per episode and its rate per seed.
+#include <cmath>
 #include <cstdio>
 
 #include "commands.h"
@@ -81,27 +82,29 @@ int RunRollout(const Args& args) {
   }
   config["world_seed"] = world_seed;
   const int k = loop->num_operators();
-  nlohmann::json report = studies::RepeatOverSeeds(seeds, studies::SeedScope::kDraws, [&](uint64_t seed) {
-    // Evaluation episodes of their own, past the corpus's and the studies' ids.
-    const int64_t first_id = 3'000'000 + static_cast<int64_t>(seed) * 100'000;
-    return studies::EvaluateClosedLoop(
-        *loop,
-        [&](int64_t id) -> worlds::Controller {
-          if (controller == "scripted") return loop->Scripted(static_cast<int>(id % k), DeriveSeed(seed, id));
-          if (controller == "random") return loop->Random(DeriveSeed(seed, id));
-          return studies::InterfaceController(g);
-        },
-        episodes, first_id);
-  });
+  studies::SeededRuns<studies::ClosedLoopEvaluation> runs = studies::RepeatOverSeeds<studies::ClosedLoopEvaluation>(
+      seeds, studies::SeedScope::kDraws, nullptr, [&](uint64_t seed) {
+        // Evaluation episodes of their own, past the corpus's and the studies' ids.
+        const int64_t first_id = 3'000'000 + static_cast<int64_t>(seed) * 100'000;
+        return studies::EvaluateClosedLoop(
+            *loop,
+            [&](int64_t id) -> worlds::Controller {
+              if (controller == "scripted") return loop->Scripted(static_cast<int>(id % k), DeriveSeed(seed, id));
+              if (controller == "random") return loop->Random(DeriveSeed(seed, id));
+              return studies::InterfaceController(g);
+            },
+            episodes, first_id);
+      });
+  nlohmann::json& report = runs.report;
   report.erase("records");
   if (report["std"].is_object()) report["std"].erase("records");
   studies::StampReport(report, "rollout", "rollout", config);
   WriteJsonReport(report, out);
   if (!flags.Given("quiet")) {
+    const MeanAndStd success = runs.Summary(&studies::ClosedLoopEvaluation::success_rate);
     std::fprintf(Flags::SummaryStream(out), "%s controller, %d episodes x %zu seeds: success rate %.3f (std %s); wrote %s\n",
-                 controller.c_str(), episodes, seeds.size(), report["success_rate"].get<double>(),
-                 report["std"]["success_rate"].is_null() ? "-" : hpn::internal::FormatValue(report["std"]["success_rate"].get<double>()).c_str(),
-                 out.c_str());
+                 controller.c_str(), episodes, seeds.size(), success.mean,
+                 std::isnan(success.std) ? "-" : hpn::internal::FormatValue(success.std).c_str(), out.c_str());
   }
   return 0;
 }

@@ -16,17 +16,21 @@
 // the command asked) under each f, and tracking_ratio, scrambled / intact of the tracking
 // error per seed (the report's mean is the mean of the per-seed ratios).
 //
-//   nlohmann::json r = RunHostBoundaryStudy(HostBoundaryStudyOptions{}, context);
 #ifndef HPN_STUDIES_HOST_BOUNDARY_STUDY_H_
 #define HPN_STUDIES_HOST_BOUNDARY_STUDY_H_
 
+#include <array>
 #include <cstdint>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/models/dynamics/dynamics_model.h"
+#include "hpn/internal/json_fields.h"
 #include "hpn/models/stack/stack_world.h"
+#include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/stack_studies.h"
 
 namespace hpn::studies {
@@ -54,9 +58,58 @@ models::DynamicsModel ScrambledDynamics(const models::DynamicsModel& f, uint64_t
 models::StackController OneStepPlanner(const models::DynamicsModel& f, const models::StackWorld& world,
                                        double action_weight, int iterations);
 
-// kind "host_boundary": controllers.<name>.{intact, scrambled}.{success_rate,
-// tracking_error} and controllers.<name>.tracking_ratio (scrambled / intact), with std.
-nlohmann::json RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, const StudyContext& context = {});
+// One controller's closed-loop episodes under one f.
+struct HostCell {
+  double success_rate = 0.0;    // stacked, over the evaluation episodes
+  double tracking_error = 0.0;  // m, the mean over episodes
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"success_rate", &HostCell::success_rate},
+                      JsonField{"tracking_error", &HostCell::tracking_error}};
+  }
+};
+
+// One controller under the trained and the scrambled f.
+struct HostController {
+  HostCell intact;
+  HostCell scrambled;
+  double tracking_ratio = 0.0;  // scrambled / intact tracking error
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"intact", &HostController::intact}, JsonField{"scrambled", &HostController::scrambled},
+                      JsonField{"tracking_ratio", &HostController::tracking_ratio}};
+  }
+};
+
+// One pipeline seed: the three controllers.
+struct HostBoundaryRun {
+  HostController clone;
+  HostController freeze_g;
+  HostController planner;
+
+  // The controllers in report order, by the name of their key.
+  static constexpr std::array<std::pair<const char*, HostController HostBoundaryRun::*>, 3> Controllers() {
+    return {{{"clone", &HostBoundaryRun::clone}, {"freeze_g", &HostBoundaryRun::freeze_g},
+             {"planner", &HostBoundaryRun::planner}}};
+  }
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"controllers/clone", &HostBoundaryRun::clone},
+                      JsonField{"controllers/freeze_g", &HostBoundaryRun::freeze_g},
+                      JsonField{"controllers/planner", &HostBoundaryRun::planner}};
+  }
+};
+
+// The runs over the pipeline seeds; report (kind "host_boundary") holds
+// controllers.<name>.{intact, scrambled}.{success_rate, tracking_error} and
+// controllers.<name>.tracking_ratio, with std:
+//
+//   HostBoundaryStudy s = RunHostBoundaryStudy(options, context);
+//   s.Mean([](const HostBoundaryRun& r) { return r.planner.tracking_ratio; });
+using HostBoundaryStudy = SeededRuns<HostBoundaryRun>;
+HostBoundaryStudy RunHostBoundaryStudy(const HostBoundaryStudyOptions& options, const StudyContext& context = {});
 
 }  // namespace hpn::studies
 

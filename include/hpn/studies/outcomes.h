@@ -13,12 +13,15 @@
 #ifndef HPN_STUDIES_OUTCOMES_H_
 #define HPN_STUDIES_OUTCOMES_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/studies/host_boundary_study.h"
 #include "hpn/studies/scoring_intervals.h"
+#include "hpn/studies/stack_studies.h"
 
 namespace hpn::studies {
 
@@ -89,6 +92,33 @@ Outcome CrossTaskPhysicsOutcome(const nlohmann::json& report);
 // operator's share by 0.1, weak otherwise
 // (matching leaves about nothing of the operator).
 Outcome MatchedStateOutcome(const nlohmann::json& report);
+
+// stack_closed_loop, with clean demonstrations: strong when freeze + g's mean success is
+// above scratch's and it stacks more often on more than half the seeds, partial when only
+// the mean is above, weak otherwise. The figures it reads (NaN, 0 or none where the study
+// ran no such variant or regime):
+struct StackClosedLoopFigures {
+  int seeds = 0;
+  double freeze = 0.0, scratch = 0.0;          // mean success, clean demos
+  double freeze_ax2 = 0.0, scratch_ax2 = 0.0;  // with a x 2 demos
+  int wins = 0, wins_ax2 = 0;                  // seeds where freeze + g stacked more often
+  std::optional<double> clone;                 // behaviour cloning's mean success, clean
+};
+StackClosedLoopFigures ReadStackClosedLoop(const StackClosedLoopStudy& study);
+Outcome StackClosedLoopOutcome(const StackClosedLoopFigures& figures);
+
+// host_boundary, on the mean tracking ratios (scrambled / intact f): strong when cloning's
+// is exactly 1 (it never reads f) and freeze + g's and the planner's are above 1, partial
+// otherwise.
+struct HostBoundaryFigures {
+  double clone = 0.0, freeze_g = 0.0, planner = 0.0;  // mean tracking ratios
+
+  bool clone_unchanged() const { return clone == 1.0; }
+  bool freeze_g_degrades() const { return freeze_g > 1.0; }
+  bool planner_degrades() const { return planner > 1.0; }
+};
+HostBoundaryFigures ReadHostBoundary(const HostBoundaryStudy& study);
+Outcome HostBoundaryOutcome(const HostBoundaryFigures& figures);
 
 // One rung of the ladder.
 struct LadderReadout {

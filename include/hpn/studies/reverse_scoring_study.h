@@ -62,7 +62,6 @@ struct ScoringRun {
 // Reverse scoring over seeds, typed; `report` is its serialisation (kind "score" or
 // "reverse_scoring").
 struct ScoringRuns : SeededRuns<ScoringRun> {
-  nlohmann::json report;
   ScoringIntervalSet intervals;
   inference::ReverseScoringOptions options;  // as scored: the values; its pointers and callbacks cleared
   SeedScope scope = SeedScope::kCandidates;

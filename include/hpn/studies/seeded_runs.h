@@ -19,14 +19,17 @@
 #ifndef HPN_STUDIES_SEEDED_RUNS_H_
 #define HPN_STUDIES_SEEDED_RUNS_H_
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/internal/enum_names.h"
+#include "hpn/internal/json_fields.h"
 #include "hpn/job_ranks.h"
 #include "hpn/statistics.h"
 
@@ -68,6 +71,7 @@ template <typename T>
 struct SeededRuns {
   std::vector<uint64_t> seeds;
   std::vector<T> runs;
+  nlohmann::json report;  // their serialisation (the study stamps it)
 
   template <typename Figure>
   std::vector<double> PerSeed(Figure figure) const {
@@ -89,6 +93,29 @@ struct SeededRuns {
     return Summary(figure).std;
   }
 };
+
+// The typed form of RepeatOverSeeds: run(seed) returns a record with a field table
+// (hpn/internal/json_fields.h), whose JSON is the seed's record in `report`. Spread over
+// ranks, each rank runs its seeds and reads every other seed's run back from the record
+// it received, so every rank holds the same runs.
+//
+//   SeededRuns<HostBoundaryRun> s = RepeatOverSeeds<HostBoundaryRun>(seeds, scope, ranks, one_run);
+template <internal::HasJsonFields T>
+SeededRuns<T> RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope, const JobRanks* ranks,
+                              const std::function<T(uint64_t)>& run) {
+  std::vector<std::optional<T>> ran(seeds.size());
+  SeededRuns<T> out;
+  out.seeds = seeds;
+  out.report = RepeatOverSeeds(seeds, scope, ranks, [&](uint64_t seed) {
+    const size_t i = static_cast<size_t>(std::find(seeds.begin(), seeds.end(), seed) - seeds.begin());
+    ran[i] = run(seed);
+    return internal::FieldsToJson(*ran[i]);
+  });
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    out.runs.push_back(ran[i] ? std::move(*ran[i]) : internal::FieldsFromJson<T>(out.report["per_seed"][i]));
+  }
+  return out;
+}
 
 // Adds "hpn_format" ("hpn.report.<kind>"), "format_version", "command" (the command or
 // notebook that wrote it, e.g. "score"), "hpn_version" and "config" to a report.

@@ -19,19 +19,24 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
 #include "hpn/inference/interventions.h"
+#include "hpn/internal/json_fields.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/predictive_spread.h"
 #include "hpn/models/dynamics/adaptation.h"
 #include "hpn/models/dynamics/dynamics_model.h"
 #include "hpn/models/model_training.h"
 #include "hpn/split.h"
+#include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
 #include "hpn/worlds/world.h"
@@ -94,10 +99,39 @@ worlds::Controller InterfaceController(const models::RegressionNetwork& g);
 std::vector<Episode> RunClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller, int episodes,
                                    int64_t first_id);
 
-// RunClosedLoop's episodes summarised: {"success_rate", "successes", "episodes",
-// "records": [{episode_id, task_id, success, final_phase}]}.
-nlohmann::json EvaluateClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller, int episodes,
-                                  int64_t first_id);
+// One closed-loop episode's end.
+struct ClosedLoopEpisode {
+  int64_t episode_id = 0;
+  int task_id = 0;
+  bool success = false;
+  std::string final_phase;  // the commander's phase at the last step (ClosedLoop::PhaseName)
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"episode_id", &ClosedLoopEpisode::episode_id},
+                      JsonField{"task_id", &ClosedLoopEpisode::task_id},
+                      JsonField{"success", &ClosedLoopEpisode::success},
+                      JsonField{"final_phase", &ClosedLoopEpisode::final_phase}};
+  }
+};
+
+// RunClosedLoop's episodes summarised.
+struct ClosedLoopEvaluation {
+  double success_rate = 0.0;
+  int64_t successes = 0;
+  int episodes = 0;
+  std::vector<ClosedLoopEpisode> records;
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"success_rate", &ClosedLoopEvaluation::success_rate},
+                      JsonField{"successes", &ClosedLoopEvaluation::successes},
+                      JsonField{"episodes", &ClosedLoopEvaluation::episodes},
+                      JsonField{"records", &ClosedLoopEvaluation::records}};
+  }
+};
+ClosedLoopEvaluation EvaluateClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller,
+                                        int episodes, int64_t first_id);
 
 // The closed loop of a study world's world drawn from `seed`. Throws
 // std::invalid_argument naming `study` when the world has none.
@@ -122,10 +156,37 @@ struct StackClosedLoopStudyOptions {
   nlohmann::json ToJson() const;
 };
 
-// kind "stack_closed_loop": success_rate[variant][regime] ("clean", "ax2"), ceiling (the
-// scripted operators on the same evaluation episodes), freeze_beats_scratch[variant]
-// (seeds where freeze + g's success is higher), with std and per-seed records.
-nlohmann::json RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& options, const StudyContext& context = {});
+// One regime's g in closed loop, and its one-step error through f on held-out episodes.
+struct ClosedLoopRegime : ClosedLoopEvaluation {
+  double heldout_mse = 0.0;
+
+  static constexpr auto Fields() {
+    return std::tuple_cat(ClosedLoopEvaluation::Fields(),
+                          std::tuple{internal::JsonField{"heldout_mse", &ClosedLoopRegime::heldout_mse}});
+  }
+};
+
+// One pipeline seed. Variants are "clean" and "ax2", regimes their models::ToString names.
+struct StackClosedLoopRun {
+  ClosedLoopEvaluation ceiling;  // the scripted operators on the same evaluation episodes
+  std::map<std::string, std::map<std::string, ClosedLoopRegime>> regimes;  // [variant][regime]
+  std::map<std::string, int> freeze_beats_scratch;  // [variant]: 1 when freeze + g stacked more often
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"ceiling", &StackClosedLoopRun::ceiling},
+                      JsonField{"regimes", &StackClosedLoopRun::regimes},
+                      JsonField{"freeze_beats_scratch", &StackClosedLoopRun::freeze_beats_scratch}};
+  }
+};
+
+// The runs over the pipeline seeds; report (kind "stack_closed_loop") holds
+// regimes[variant][regime].{success_rate, heldout_mse, ...}, ceiling, and
+// freeze_beats_scratch[variant] as the number of seeds freeze + g won, with std (the
+// per-episode records only in per_seed).
+using StackClosedLoopStudy = SeededRuns<StackClosedLoopRun>;
+StackClosedLoopStudy RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& options,
+                                             const StudyContext& context = {});
 
 }  // namespace hpn::studies
 

@@ -1,0 +1,127 @@
+// hpn/internal/json_fields.h: a typed record's JSON from one table of its fields, so each
+// key is spelled once, for writing and for reading back (a saved report, or a record that
+// came from another MPI rank).
+//
+//   struct Cell {
+//     double success_rate = 0.0;
+//     double tracking_error = 0.0;
+//     static constexpr auto Fields() {
+//       return std::tuple{JsonField{"success_rate", &Cell::success_rate},
+//                         JsonField{"tracking_error", &Cell::tracking_error}};
+//     }
+//   };
+//   nlohmann::json j = FieldsToJson(cell);        // {"success_rate": ..., "tracking_error": ...}
+//   Cell back = FieldsFromJson<Cell>(j);
+//
+// A key may name a path ("controllers/clone"); a member whose type has Fields() is written
+// as a nested object, a std::map<std::string, V> as an object and a std::vector<V> as an
+// array of V's; a double that is NaN is written as such (a report's null) and read back
+// from null as NaN. Keys the table does not name are ignored on reading. A derived record
+// may extend its base's table: std::tuple_cat(Base::Fields(), std::tuple{...}).
+#ifndef HPN_INTERNAL_JSON_FIELDS_H_
+#define HPN_INTERNAL_JSON_FIELDS_H_
+
+#include <limits>
+#include <map>
+#include <string>
+#include <tuple>
+#include <type_traits>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace hpn::internal {
+
+template <typename T, typename M>
+struct JsonField {
+  const char* key;  // '/' between levels
+  M T::*member;
+};
+
+template <typename T>
+concept HasJsonFields = requires { T::Fields(); };
+
+template <HasJsonFields T>
+nlohmann::json FieldsToJson(const T& record);
+template <HasJsonFields T>
+T FieldsFromJson(const nlohmann::json& j);
+
+namespace json_fields_detail {
+
+inline nlohmann::json::json_pointer Pointer(const char* key) { return nlohmann::json::json_pointer("/" + std::string(key)); }
+
+template <typename M>
+struct IsMap : std::false_type {};
+template <typename V>
+struct IsMap<std::map<std::string, V>> : std::true_type {};
+template <typename M>
+struct IsVector : std::false_type {};
+template <typename V>
+struct IsVector<std::vector<V>> : std::true_type {};
+
+// A member's value: a record by its table, a map (keys a run chooses: regimes, budgets)
+// or a vector by its elements, anything else as nlohmann converts it.
+template <typename M>
+nlohmann::json Write(const M& value) {
+  if constexpr (HasJsonFields<M>) {
+    return FieldsToJson(value);
+  } else if constexpr (IsMap<M>::value) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [key, v] : value) j[key] = Write(v);
+    return j;
+  } else if constexpr (IsVector<M>::value) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& v : value) j.push_back(Write(v));
+    return j;
+  } else {
+    return value;
+  }
+}
+
+template <typename M>
+M Read(const nlohmann::json& j) {
+  if constexpr (HasJsonFields<M>) {
+    return FieldsFromJson<M>(j);
+  } else if constexpr (IsMap<M>::value) {
+    M out;
+    for (const auto& [key, v] : j.items()) out.emplace(key, Read<typename M::mapped_type>(v));
+    return out;
+  } else if constexpr (IsVector<M>::value) {
+    M out;
+    for (const auto& v : j) out.push_back(Read<typename M::value_type>(v));
+    return out;
+  } else if constexpr (std::is_floating_point_v<M>) {
+    return j.is_null() ? std::numeric_limits<M>::quiet_NaN() : j.get<M>();
+  } else {
+    return j.get<M>();
+  }
+}
+
+}  // namespace json_fields_detail
+
+template <HasJsonFields T>
+nlohmann::json FieldsToJson(const T& record) {
+  nlohmann::json j = nlohmann::json::object();
+  std::apply([&](const auto&... field) {
+    ((j[json_fields_detail::Pointer(field.key)] = json_fields_detail::Write(record.*field.member)), ...);
+  }, T::Fields());
+  return j;
+}
+
+// Throws nlohmann's out_of_range for a missing key and type_error for a value of another
+// type.
+template <HasJsonFields T>
+T FieldsFromJson(const nlohmann::json& j) {
+  T record{};
+  std::apply([&](const auto&... field) {
+    ((record.*field.member =
+          json_fields_detail::Read<std::remove_cvref_t<decltype(record.*field.member)>>(
+              j.at(json_fields_detail::Pointer(field.key)))),
+     ...);
+  }, T::Fields());
+  return record;
+}
+
+}  // namespace hpn::internal
+
+#endif  // HPN_INTERNAL_JSON_FIELDS_H_
