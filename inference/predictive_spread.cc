@@ -35,14 +35,6 @@ nlohmann::json PredictiveSpreadOptions::ToJson() const {
   return {{"states", states}, {"draws", draws}, {"noise_scale", noise_scale}, {"dims", dims}, {"seed", seed}};
 }
 
-nlohmann::json PredictiveSpread::ToJson() const {
-  return {{"habit_mixture", habit_mixture},
-          {"true_action", true_action},
-          {"idle", idle},
-          {"states", states},
-          {"states_without_mixture", states_without_mixture}};
-}
-
 PredictiveSpread MeasurePredictiveSpread(DynamicsView f, const TransitionTable& data,
                                          const PredictiveSpreadOptions& options) {
   constexpr const char* kFunction = "MeasurePredictiveSpread";

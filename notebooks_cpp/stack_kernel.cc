@@ -14,13 +14,16 @@
 // Run: `stack_kernel [--quick] [--seed S] [--out DIR]`.
 
 // %%
+#include "hpn/studies/outcomes.h"
 #include "hpn/studies/stack_studies.h"
 #include "notebook.h"
 
 namespace {
 
+using hpn::inference::PredictiveSpread;
 using hpn::notebook::Format;
 using hpn::notebook::FormatMeanStd;
+using hpn::studies::StackKernelRun;
 
 }  // namespace
 
@@ -44,35 +47,39 @@ HPN_NOTEBOOK("stack_kernel",
     options.budgets = {16, 64};
     options.adaptation.train.epochs = 100;
   }
-  nb.Record(hpn::studies::RunStackKernelStudy(options, nb.context()));
-  const nlohmann::json& r = nb.json();
-  const nlohmann::json& sd = r["std"];
+  const hpn::studies::StackKernelStudy study = hpn::studies::RunStackKernelStudy(options, nb.context());
+  nb.Record(study.report);
+  const auto figure = [&study](auto read) { return study.Summary(read); };
 
   // %% [markdown]
   // ## 2. One-step ratios and predictive spread
 
   // %%
   nb.Table({"one-step ratio", "stack", "paper (StackCube)"},
-           {{"mix / true", FormatMeanStd(r["stack"]["ratios"]["mix"], sd["stack"]["ratios"]["mix"]), "~10.4"},
-            {"shuffle / true", FormatMeanStd(r["stack"]["ratios"]["shuffle"], sd["stack"]["ratios"]["shuffle"]), "-"}});
-  const std::vector<std::string> conditions = {"habit_mixture", "true_action", "idle"};
+           {{"mix / true", FormatMeanStd(figure([](const StackKernelRun& r) { return r.stack.mix_ratio; })), "~10.4"},
+            {"shuffle / true", FormatMeanStd(figure([](const StackKernelRun& r) { return r.stack.shuffle_ratio; })),
+             "-"}});
+  const std::vector<std::pair<std::string, double PredictiveSpread::*>> conditions = {
+      {"habit_mixture", &PredictiveSpread::habit_mixture},
+      {"true_action", &PredictiveSpread::true_action},
+      {"idle", &PredictiveSpread::idle}};
   std::vector<std::vector<std::string>> spread_rows;
+  std::vector<std::string> labels;
+  std::vector<double> stack_values, stack_errors;
   const std::vector<std::string> paper = {"0.28", "0.02", "6e-4"};
   for (size_t i = 0; i < conditions.size(); ++i) {
-    const std::string& c = conditions[i];
-    spread_rows.push_back({c, FormatMeanStd(r["stack"]["predictive_spread"][c], sd["stack"]["predictive_spread"][c]),
-                           FormatMeanStd(r["arm7"]["predictive_spread"][c], sd["arm7"]["predictive_spread"][c]),
-                           paper[i]});
+    const auto c = conditions[i].second;
+    const hpn::MeanAndStd stack = figure([c](const StackKernelRun& r) { return r.stack.predictive_spread.*c; });
+    const hpn::MeanAndStd arm7 = figure([c](const StackKernelRun& r) { return r.arm7_spread.*c; });
+    spread_rows.push_back({conditions[i].first, FormatMeanStd(stack), FormatMeanStd(arm7), paper[i]});
+    labels.push_back(conditions[i].first);
+    stack_values.push_back(stack.mean);
+    stack_errors.push_back(std::isnan(stack.std) ? 0.0 : stack.std);
   }
   nb.Markdown("Predictive spread: mean over fixed test states of the variance of f's predictive distribution "
               "N(f(z, a), S_f) over the joint positions (rad^2), with a drawn from each condition.");
   nb.Table({"condition", "stack", "arm7", "paper (DROID)"}, spread_rows);
-  std::vector<double> stack_values, stack_errors;
-  for (const std::string& c : conditions) {
-    stack_values.push_back(r["stack"]["predictive_spread"][c].get<double>());
-    stack_errors.push_back(sd["stack"]["predictive_spread"][c].is_number() ? sd["stack"]["predictive_spread"][c].get<double>() : 0.0);
-  }
-  nb.BarPlot("predictive_spread.svg", "Predictive spread of f on stack", "joint variance (rad^2)", conditions,
+  nb.BarPlot("predictive_spread.svg", "Predictive spread of f on stack", "joint variance (rad^2)", labels,
              stack_values, stack_errors, true);
 
   // %% [markdown]
@@ -87,12 +94,14 @@ HPN_NOTEBOOK("stack_kernel",
     hpn::notebook::Series a{regime, {}, {}, {}}, b{regime, {}, {}, {}};
     for (const int n : options.budgets) {
       const std::string key = std::to_string(n);
+      const hpn::MeanAndStd step = figure([&](const StackKernelRun& r) { return r.one_step_mse.at(regime).at(key); });
+      const hpn::MeanAndStd horizon = figure([&](const StackKernelRun& r) { return r.rollout_mse.at(regime).at(key); });
       a.x.push_back(n);
-      a.y.push_back(r["one_step_mse"][regime][key].get<double>());
-      a.err.push_back(sd["one_step_mse"][regime][key].get<double>());
+      a.y.push_back(step.mean);
+      a.err.push_back(step.std);
       b.x.push_back(n);
-      b.y.push_back(r["rollout_mse"][regime][key].get<double>());
-      b.err.push_back(sd["rollout_mse"][regime][key].get<double>());
+      b.y.push_back(horizon.mean);
+      b.err.push_back(horizon.std);
       csv.push_back({static_cast<double>(&regime - regimes.data()), static_cast<double>(n), a.y.back(), a.err.back(),
                      b.y.back(), b.err.back()});
     }
@@ -117,19 +126,18 @@ HPN_NOTEBOOK("stack_kernel",
   // ## 4. What it says
 
   // %%
-  const double mix = r["stack"]["ratios"]["mix"].get<double>();
-  const auto& spread = r["stack"]["predictive_spread"];
-  const bool branching = spread["habit_mixture"].get<double>() > spread["true_action"].get<double>() &&
-                         spread["true_action"].get<double>() > spread["idle"].get<double>();
-  const bool freeze_low = one_step[0].y[0] <= one_step[2].y[0];
-  const bool freeze_rollout_low = rollout[0].y[0] <= rollout[2].y[0];
-  const bool freeze_below_finetune = one_step[0].y[0] <= one_step[1].y[0];
-  nb.json()["outcome"] = {{"action_sensitive", mix > 2.0}, {"branching_ordered", branching},
+  const hpn::studies::StackKernelChecks checks = hpn::studies::CheckStackKernel(study, options.budgets[0]);
+  const double mix = checks.mix_ratio;
+  const bool branching = checks.branching_ordered;
+  const bool freeze_low = checks.freeze_at_most_scratch_lowest_n;
+  const bool freeze_rollout_low = checks.freeze_rollout_at_most_scratch_lowest_n;
+  const bool freeze_below_finetune = checks.freeze_at_most_finetune_lowest_n;
+  nb.json()["outcome"] = {{"action_sensitive", checks.action_sensitive}, {"branching_ordered", branching},
                           {"freeze_at_most_scratch_lowest_n", freeze_low},
                           {"freeze_at_most_finetune_lowest_n", freeze_below_finetune},
                           {"freeze_rollout_at_most_scratch_lowest_n", freeze_rollout_low}};
   nb.Markdown("**Outcome.** f's mix / true ratio is " + Format(mix, 3) + "x (paper ~10.4x): " +
-              (mix > 2.0 ? "the kernel's next state depends on the action." : "the kernel barely reads the action.") +
+              (checks.action_sensitive ? "the kernel's next state depends on the action." : "the kernel barely reads the action.") +
               " The predictive spread is " + (branching ? "ordered as the paper's: habit mixture > true action + noise > idle." :
               "not ordered as the paper's (habit mixture > true action > idle).") + " At N = " +
               std::to_string(options.budgets[0]) + " freeze + g's one-step error is " + Format(one_step[0].y[0], 3) +

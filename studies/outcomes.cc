@@ -254,6 +254,28 @@ Outcome HostBoundaryOutcome(const HostBoundaryFigures& f) {
   return {"partial", figures + ": not every host that reads f degraded, or cloning moved."};
 }
 
+StackKernelChecks CheckStackKernel(const StackKernelStudy& study, int lowest_budget) {
+  const std::string n = std::to_string(lowest_budget);
+  const auto mse = [&](auto StackKernelRun::*table, const char* regime) {
+    return study.Mean([&](const StackKernelRun& r) { return (r.*table).at(regime).at(n); });
+  };
+  const auto spread = [&](double inference::PredictiveSpread::*condition) {
+    return study.Mean([&](const StackKernelRun& r) { return r.stack.predictive_spread.*condition; });
+  };
+  StackKernelChecks c;
+  c.mix_ratio = study.Mean([](const StackKernelRun& r) { return r.stack.mix_ratio; });
+  c.action_sensitive = c.mix_ratio > 2.0;
+  c.branching_ordered = spread(&inference::PredictiveSpread::habit_mixture) >
+                            spread(&inference::PredictiveSpread::true_action) &&
+                        spread(&inference::PredictiveSpread::true_action) > spread(&inference::PredictiveSpread::idle);
+  const double freeze = mse(&StackKernelRun::one_step_mse, "freeze");
+  c.freeze_at_most_scratch_lowest_n = freeze <= mse(&StackKernelRun::one_step_mse, "scratch");
+  c.freeze_at_most_finetune_lowest_n = freeze <= mse(&StackKernelRun::one_step_mse, "finetune");
+  c.freeze_rollout_at_most_scratch_lowest_n =
+      mse(&StackKernelRun::rollout_mse, "freeze") <= mse(&StackKernelRun::rollout_mse, "scratch");
+  return c;
+}
+
 namespace {
 
 std::string F(const nlohmann::json& r, const char* pointer, int digits = 3) { return Figure(At(r, Ptr(pointer)), digits); }

@@ -44,13 +44,11 @@ nlohmann::json KernelReadoutOptions::ToJson() const {
   return {{"mix_alternatives", interventions.mix_alternatives}, {"predictive_spread", spread.ToJson()}};
 }
 
-nlohmann::json KernelReadouts(inference::DynamicsView f, const TransitionTable& test, const KernelReadoutOptions& options) {
+KernelReadout KernelReadouts(inference::DynamicsView f, const TransitionTable& test, const KernelReadoutOptions& options) {
   const inference::InterventionRatio mix =
       inference::MixRatio(f, test, options.interventions.mix_alternatives, options.interventions.seed);
   const inference::InterventionRatio shuffle = inference::ShuffleRatio(f, test, options.interventions.seed);
-  return {{"mse_true", shuffle.mse_true},
-          {"ratios", {{"mix", mix.ratio}, {"shuffle", shuffle.ratio}}},
-          {"predictive_spread", inference::MeasurePredictiveSpread(f, test, options.spread).ToJson()}};
+  return {shuffle.mse_true, mix.ratio, shuffle.ratio, inference::MeasurePredictiveSpread(f, test, options.spread)};
 }
 
 void StackKernelStudyOptions::Validate() const {
@@ -84,21 +82,21 @@ nlohmann::json StackKernelStudyOptions::ToJson() const {
           {"readouts", readouts.ToJson()}};
 }
 
-nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const StudyContext& context) {
+StackKernelStudy RunStackKernelStudy(const StackKernelStudyOptions& options, const StudyContext& context) {
   options.Validate();
   const int held_out =
       options.held_out_operator < 0 ? options.stack.MakeWorld()->sizes().num_operators - 1 : options.held_out_operator;
-  nlohmann::json report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
-    nlohmann::json run;
+  StackKernelStudy out = RepeatOverSeeds<StackKernelRun>(options.seeds, SeedScope::kPipeline, context.ranks,
+                                                         [&](uint64_t seed) {
+    StackKernelRun run;
     // (a), (b): f of every operator's train episodes, on the test episodes.
     const StudyWorld all = MakeStudyWorld(options.stack, seed, {.f = true, .f_without_operator = -1}, context);
     KernelReadoutOptions readouts = options.readouts;
     readouts.interventions.seed = seed;
     readouts.spread.seed = seed;
-    run["stack"] = KernelReadouts(*all.f, all.split.test.Flatten(), readouts);
+    run.stack = KernelReadouts(*all.f, all.split.test.Flatten(), readouts);
     const StudyWorld arm7 = MakeStudyWorld(options.arm7, seed, {.f = true}, context);
-    run["arm7"]["predictive_spread"] =
-        inference::MeasurePredictiveSpread(*arm7.f, arm7.split.test.Flatten(), readouts.spread).ToJson();
+    run.arm7_spread = inference::MeasurePredictiveSpread(*arm7.f, arm7.split.test.Flatten(), readouts.spread);
 
     // (c): f* without the held-out operator, adapted to it with N of its transitions.
     const StudyWorld w = MakeStudyWorld(options.stack, seed, {.f = true, .f_without_operator = held_out}, context);
@@ -112,19 +110,18 @@ nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const
         adaptation.train.seed = seed;
         const models::AdaptationResult r = models::Adapt(*w.f, sets.shots, sets.heldout, adaptation);
         const std::string name = models::ToString(regime), key = std::to_string(n);
-        run["one_step_mse"][name][key] = r.heldout_mse;
-        run["rollout_mse"][name][key] =
+        run.one_step_mse[name][key] = r.heldout_mse;
+        run.rollout_mse[name][key] =
             models::InterfaceRolloutMse(r.dynamics, r.interface, sets.heldout, options.rollout_horizon);
         context.Progress("adapt", ++done, total);
       }
     }
     return run;
   });
-  report["budgets"] = options.budgets;
-  report["held_out_operator"] = held_out;
-  nlohmann::json config = options.ToJson();
-  StampReport(report, "stack_kernel", context.command.empty() ? "stack_kernel" : context.command, config);
-  return report;
+  out.report["budgets"] = options.budgets;
+  out.report["held_out_operator"] = held_out;
+  StampReport(out.report, "stack_kernel", context.command.empty() ? "stack_kernel" : context.command, options.ToJson());
+  return out;
 }
 
 worlds::Controller InterfaceController(const models::RegressionNetwork& g) {

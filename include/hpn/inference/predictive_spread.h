@@ -24,11 +24,13 @@
 #define HPN_INFERENCE_PREDICTIVE_SPREAD_H_
 
 #include <cstdint>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
 #include "hpn/inference/model_concepts.h"
+#include "hpn/internal/json_fields.h"
 
 namespace hpn::inference {
 
@@ -50,7 +52,14 @@ struct PredictiveSpread {
   int64_t states = 0;
   int64_t states_without_mixture = 0;  // no other transition in their task and phase: left out of all three
 
-  nlohmann::json ToJson() const;       // {"habit_mixture", "true_action", "idle", "states", ...}
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"habit_mixture", &PredictiveSpread::habit_mixture},
+                      JsonField{"true_action", &PredictiveSpread::true_action},
+                      JsonField{"idle", &PredictiveSpread::idle}, JsonField{"states", &PredictiveSpread::states},
+                      JsonField{"states_without_mixture", &PredictiveSpread::states_without_mixture}};
+  }
+  nlohmann::json ToJson() const { return internal::FieldsToJson(*this); }
 };
 
 // Throws std::invalid_argument for fewer than 2 transitions or dims beyond the state.

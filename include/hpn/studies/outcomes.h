@@ -120,6 +120,20 @@ struct HostBoundaryFigures {
 HostBoundaryFigures ReadHostBoundary(const HostBoundaryStudy& study);
 Outcome HostBoundaryOutcome(const HostBoundaryFigures& figures);
 
+// stack_kernel's checks, on the means over seeds: f reads the action (mix / true above
+// 2x), its predictive spread is ordered as the paper's (habit mixture > true action + noise
+// > idle), and at the lowest budget freeze + g's error is at most scratch's (one step and
+// rollout) and finetune's (one step).
+struct StackKernelChecks {
+  double mix_ratio = 0.0;
+  bool action_sensitive = false;
+  bool branching_ordered = false;
+  bool freeze_at_most_scratch_lowest_n = false;
+  bool freeze_at_most_finetune_lowest_n = false;
+  bool freeze_rollout_at_most_scratch_lowest_n = false;
+};
+StackKernelChecks CheckStackKernel(const StackKernelStudy& study, int lowest_budget);
+
 // One rung of the ladder.
 struct LadderReadout {
   std::string study;          // the notebook whose report it reads

@@ -63,9 +63,21 @@ struct KernelReadoutOptions {
   nlohmann::json ToJson() const;
 };
 
-// {"mse_true", "ratios": {"mix", "shuffle"}, "predictive_spread": {...}} of f on `test`.
-nlohmann::json KernelReadouts(inference::DynamicsView f, const TransitionTable& test,
-                              const KernelReadoutOptions& options);
+// f's one-step readouts on a test set.
+struct KernelReadout {
+  double mse_true = 0.0;
+  double mix_ratio = 0.0;      // mix / true
+  double shuffle_ratio = 0.0;  // shuffle / true
+  inference::PredictiveSpread predictive_spread;
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"mse_true", &KernelReadout::mse_true}, JsonField{"ratios/mix", &KernelReadout::mix_ratio},
+                      JsonField{"ratios/shuffle", &KernelReadout::shuffle_ratio},
+                      JsonField{"predictive_spread", &KernelReadout::predictive_spread}};
+  }
+};
+KernelReadout KernelReadouts(inference::DynamicsView f, const TransitionTable& test, const KernelReadoutOptions& options);
 
 struct StackKernelStudyOptions {
   StudyWorldOptions stack = StudyWorldOptions::Default("stack");
@@ -85,9 +97,26 @@ struct StackKernelStudyOptions {
   nlohmann::json ToJson() const;
 };
 
-// kind "stack_kernel": stack.{mse_true, ratios, predictive_spread}, arm7.predictive_spread,
-// one_step_mse[regime][N], rollout_mse[regime][N] (H = rollout_horizon), each with std.
-nlohmann::json RunStackKernelStudy(const StackKernelStudyOptions& options, const StudyContext& context = {});
+// One pipeline seed. Regimes by their models::ToString names, N as its decimal.
+struct StackKernelRun {
+  KernelReadout stack;
+  inference::PredictiveSpread arm7_spread;
+  std::map<std::string, std::map<std::string, double>> one_step_mse;  // [regime][N], held out
+  std::map<std::string, std::map<std::string, double>> rollout_mse;   // [regime][N], H = rollout_horizon
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"stack", &StackKernelRun::stack},
+                      JsonField{"arm7/predictive_spread", &StackKernelRun::arm7_spread},
+                      JsonField{"one_step_mse", &StackKernelRun::one_step_mse},
+                      JsonField{"rollout_mse", &StackKernelRun::rollout_mse}};
+  }
+};
+
+// The runs over the pipeline seeds; report (kind "stack_kernel") holds their figures with
+// std, the budgets and the held-out operator.
+using StackKernelStudy = SeededRuns<StackKernelRun>;
+StackKernelStudy RunStackKernelStudy(const StackKernelStudyOptions& options, const StudyContext& context = {});
 
 // Makes a fresh controller for each evaluation episode (a controller keeps memory).
 using ControllerFactory = std::function<worlds::Controller(int64_t episode_id)>;
