@@ -18,6 +18,11 @@
 
 // %%
 #include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "hpn/studies/habit_density_study.h"
 #include "hpn/studies/reverse_scoring_study.h"
@@ -39,27 +44,37 @@ HPN_NOTEBOOK("habit_densities",
   options.scoring.num_trials = nb.quick() ? 150 : 1000;
   options.seeds = nb.quick() ? std::vector<uint64_t>{nb.seed(), nb.seed() + 1}
                              : std::vector<uint64_t>{nb.seed(), nb.seed() + 1, nb.seed() + 2};
-  nb.Record(hpn::studies::RunHabitDensityStudy(options, nb.context()));
-  const nlohmann::json& r = nb.json();
+  const hpn::studies::HabitDensityStudy study = hpn::studies::RunHabitDensityStudy(options, nb.context());
+  nb.Record(study.report);
+  using hpn::studies::HabitReadout;
+  using hpn::studies::LambdaFigures;
+  using hpn::studies::MixturePoint;
+  using Figure = double LambdaFigures::*;
+  // A figure at lambda l, its mean and std over the pipeline seeds.
+  const auto at = [](const hpn::studies::SeededRuns<HabitReadout>& runs, double l, Figure figure) {
+    return runs.Summary([=](const HabitReadout& r) { return r.at(l).*figure; });
+  };
 
   // %% [markdown]
   // ## 2. At lambda = 1, and what each costs
 
   // %%
-  const std::string one = hpn::studies::FormatScale(1.0);
-  const double gaussian_rate =
-      r["densities"].contains("gaussian") ? r["densities"]["gaussian"]["candidates_per_second"].get<double>() : 0.0;
+  const auto rate_of = [](const hpn::studies::SeededRuns<HabitReadout>& runs) {
+    return runs.Mean(&HabitReadout::candidates_per_second);
+  };
+  const auto gaussian = std::find(study.densities.begin(), study.densities.end(), hpn::models::HabitDensity::kGaussian);
+  const double gaussian_rate = gaussian != study.densities.end() ? rate_of(study.of(*gaussian)) : 0.0;
   std::vector<std::vector<std::string>> rows;
-  for (const auto& [name, d] : r["densities"].items()) {
-    const nlohmann::json& s = d["std"];
-    const nlohmann::json& at = d["lambda"][one];
-    const nlohmann::json& at_std = s["lambda"][one];
-    const double rate = d["candidates_per_second"].get<double>();
-    rows.push_back({name, FormatMeanStd(d["held_out_log_likelihood"], s["held_out_log_likelihood"]),
-                    FormatMeanStd(d["operator_id_top1"], s["operator_id_top1"]),
-                    FormatMeanStd(at["mass_gt"], at_std["mass_gt"]), FormatMeanStd(at["mass_lift"], at_std["mass_lift"]),
-                    FormatMeanStd(at["habit_specific_lift"], at_std["habit_specific_lift"]),
-                    FormatMeanStd(at["win_rate"], at_std["win_rate"]),
+  for (size_t d = 0; d < study.densities.size(); ++d) {
+    const hpn::studies::SeededRuns<HabitReadout>& runs = study.by_density[d];
+    const double rate = rate_of(runs);
+    rows.push_back({hpn::models::ToString(study.densities[d]),
+                    FormatMeanStd(runs.Summary(&HabitReadout::held_out_log_likelihood)),
+                    FormatMeanStd(runs.Summary(&HabitReadout::operator_id_top1)),
+                    FormatMeanStd(at(runs, 1.0, &LambdaFigures::mass_gt)),
+                    FormatMeanStd(at(runs, 1.0, &LambdaFigures::mass_lift)),
+                    FormatMeanStd(at(runs, 1.0, &LambdaFigures::habit_specific_lift)),
+                    FormatMeanStd(at(runs, 1.0, &LambdaFigures::win_rate)),
                     Format(rate) + (gaussian_rate > 0.0 ? " (" + Format(rate / gaussian_rate) + "x gaussian)" : "")});
   }
   nb.Table({"density", "held-out log p(a | z, u, k) (nats/action)", "operator id top1", "mass_gt (correct, lambda 1)",
@@ -72,28 +87,30 @@ HPN_NOTEBOOK("habit_densities",
   // %%
   std::vector<hpn::notebook::Series> win, mass, lift, specific;
   std::vector<std::vector<double>> csv;
-  const std::vector<double> lambdas = r["lambdas"].get<std::vector<double>>();
-  int density_index = 0;
-  for (const auto& [name, d] : r["densities"].items()) {
+  const std::vector<double>& lambdas = options.lambdas;
+  for (size_t d = 0; d < study.densities.size(); ++d) {
+    const std::string name = hpn::models::ToString(study.densities[d]);
+    const hpn::studies::SeededRuns<HabitReadout>& runs = study.by_density[d];
     hpn::notebook::Series w{name, {}, {}, {}}, m{name, {}, {}, {}}, l{name + ": mass lift", {}, {}, {}},
         h{name + ": habit-specific lift", {}, {}, {}};
     for (double lambda : lambdas) {
-      const std::string key = hpn::studies::FormatScale(lambda);
-      const nlohmann::json& at = d["lambda"][key];
-      const nlohmann::json& at_std = d["std"]["lambda"][key];
-      const auto add = [&](hpn::notebook::Series& series, const char* figure) {
-        if (!at[figure].is_number()) return;
+      const auto add = [&](hpn::notebook::Series& series, Figure figure) {
+        const hpn::MeanAndStd f = at(runs, lambda, figure);
+        if (std::isnan(f.mean)) return;
         series.x.push_back(lambda);
-        series.y.push_back(at[figure].get<double>());
-        series.err.push_back(at_std[figure].is_number() ? at_std[figure].get<double>() : 0.0);
+        series.y.push_back(f.mean);
+        series.err.push_back(std::isnan(f.std) ? 0.0 : f.std);
       };
-      add(w, "win_rate"), add(m, "mass_gt"), add(l, "mass_lift"), add(h, "habit_specific_lift");
-      const auto value = [&](const char* figure) { return at[figure].is_number() ? at[figure].get<double>() : 0.0; };
-      csv.push_back({static_cast<double>(density_index), lambda, value("mass_gt"), value("mass_lift"),
-                     value("habit_specific_lift"), value("win_rate")});
+      add(w, &LambdaFigures::win_rate), add(m, &LambdaFigures::mass_gt), add(l, &LambdaFigures::mass_lift),
+          add(h, &LambdaFigures::habit_specific_lift);
+      const auto value = [&](Figure figure) {
+        const double v = at(runs, lambda, figure).mean;
+        return std::isnan(v) ? 0.0 : v;
+      };
+      csv.push_back({static_cast<double>(d), lambda, value(&LambdaFigures::mass_gt), value(&LambdaFigures::mass_lift),
+                     value(&LambdaFigures::habit_specific_lift), value(&LambdaFigures::win_rate)});
     }
     win.push_back(w), mass.push_back(m), lift.push_back(l), lift.push_back(h);
-    ++density_index;
   }
   nb.Csv("lambda_curves.csv", {"density_index", "lambda", "mass_gt", "mass_lift", "habit_specific_lift", "win_rate"},
          csv);
@@ -110,43 +127,52 @@ HPN_NOTEBOOK("habit_densities",
   // each varied from the headline mixture, at lambda = 1.
 
   // %%
-  const nlohmann::json& curves = r["mixture_curves"];
-  const auto curve = [&](const std::string& knob, const char* figure, const std::string& label) {
+  using Knob = std::map<std::string, MixturePoint> hpn::studies::MixtureCurves::*;
+  // A knob's points in the order of its values (C as its decimal, the floor by FormatScale).
+  struct KnobValues {
+    const char* name;
+    Knob knob;
+    std::vector<std::pair<double, std::string>> points;
+  };
+  std::vector<KnobValues> knobs = {{"components", &hpn::studies::MixtureCurves::components, {}},
+                                   {"min_sigma", &hpn::studies::MixtureCurves::min_sigma, {}}};
+  for (int c : options.mixture_components) knobs[0].points.push_back({c, std::to_string(c)});
+  for (double m : options.mixture_min_sigmas) knobs[1].points.push_back({m, hpn::studies::FormatScale(m)});
+  for (KnobValues& k : knobs) std::sort(k.points.begin(), k.points.end());
+  const auto point = [&](const KnobValues& k, const std::string& key, double MixturePoint::*figure) {
+    return study.mixture_curves->Summary(
+        [&](const hpn::studies::MixtureCurves& c) { return (c.*k.knob).at(key).*figure; });
+  };
+  const auto curve = [&](const KnobValues& k, double MixturePoint::*figure, const std::string& label) {
     hpn::notebook::Series s{label, {}, {}, {}};
-    for (const auto& [key, at] : curves[knob].items()) {
-      if (!at[figure].is_number()) continue;
-      s.x.push_back(std::stod(key));
-      s.y.push_back(at[figure].get<double>());
-      const nlohmann::json& e = curves["std"][knob][key][figure];
-      s.err.push_back(e.is_number() ? e.get<double>() : 0.0);
+    for (const auto& [x, key] : k.points) {
+      const hpn::MeanAndStd f = point(k, key, figure);
+      if (std::isnan(f.mean)) continue;
+      s.x.push_back(x);
+      s.y.push_back(f.mean);
+      s.err.push_back(std::isnan(f.std) ? 0.0 : f.std);
     }
-    // Keys sort as text ("10" before "2"): order the points by x.
-    std::vector<size_t> order(s.x.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return s.x[a] < s.x[b]; });
-    hpn::notebook::Series sorted{label, {}, {}, {}};
-    for (size_t i : order) sorted.x.push_back(s.x[i]), sorted.y.push_back(s.y[i]), sorted.err.push_back(s.err[i]);
-    return sorted;
+    return s;
   };
   std::vector<std::vector<std::string>> knob_rows;
-  for (const char* knob : {"components", "min_sigma"}) {
-    for (const auto& [key, at] : curves[knob].items()) {
-      const nlohmann::json& s = curves["std"][knob][key];
-      knob_rows.push_back({knob, key, FormatMeanStd(at["held_out_log_likelihood"], s["held_out_log_likelihood"]),
-                           FormatMeanStd(at["win_rate"], s["win_rate"]), FormatMeanStd(at["mass_lift"], s["mass_lift"]),
-                           FormatMeanStd(at["habit_specific_lift"], s["habit_specific_lift"])});
+  for (const KnobValues& k : knobs) {
+    for (const auto& [x, key] : k.points) {
+      knob_rows.push_back({k.name, key, FormatMeanStd(point(k, key, &MixturePoint::held_out_log_likelihood)),
+                           FormatMeanStd(point(k, key, &MixturePoint::win_rate)),
+                           FormatMeanStd(point(k, key, &MixturePoint::mass_lift)),
+                           FormatMeanStd(point(k, key, &MixturePoint::habit_specific_lift))});
     }
   }
   nb.Table({"knob", "value", "held-out log p (nats/action)", "win rate", "mass lift", "habit-specific lift"}, knob_rows);
   nb.LinePlot("components.svg", "The mixture over its number of components C (lambda = 1)", "C", "win rate",
-              {curve("components", "win_rate", "win rate")});
+              {curve(knobs[0], &MixturePoint::win_rate, "win rate")});
   nb.LinePlot("components_log_likelihood.svg", "Held-out log-likelihood over C", "C", "nats per action",
-              {curve("components", "held_out_log_likelihood", "held-out log p")});
+              {curve(knobs[0], &MixturePoint::held_out_log_likelihood, "held-out log p")});
   nb.LinePlot("min_sigma.svg", "The mixture over its scale floor (lambda = 1)", "floor (std of the actions)",
-              "win rate", {curve("min_sigma", "win_rate", "win rate")}, true);
+              "win rate", {curve(knobs[1], &MixturePoint::win_rate, "win rate")}, true);
   nb.LinePlot("min_sigma_log_likelihood.svg", "Held-out log-likelihood over the scale floor",
               "floor (std of the actions)", "nats per action",
-              {curve("min_sigma", "held_out_log_likelihood", "held-out log p")}, true);
+              {curve(knobs[1], &MixturePoint::held_out_log_likelihood, "held-out log p")}, true);
 
   // %% [markdown]
   // ## 5. What it says
@@ -157,10 +183,11 @@ HPN_NOTEBOOK("habit_densities",
   std::string best;
   double best_rate = -1.0, best_std = 0.0, second_rate = -1.0, second_std = 0.0;
   nlohmann::json best_lambda = nlohmann::json::object();
-  for (const auto& [name, d] : r["densities"].items()) {
-    const double rate = d["lambda"][one]["win_rate"].get<double>();
-    const nlohmann::json& s = d["std"]["lambda"][one]["win_rate"];
-    const double spread = s.is_number() ? s.get<double>() : 0.0;
+  for (size_t d = 0; d < study.densities.size(); ++d) {
+    const std::string name = hpn::models::ToString(study.densities[d]);
+    const hpn::MeanAndStd win_at_one = at(study.by_density[d], 1.0, &LambdaFigures::win_rate);
+    const double rate = win_at_one.mean;
+    const double spread = std::isnan(win_at_one.std) ? 0.0 : win_at_one.std;
     if (rate > best_rate) {
       second_rate = best_rate, second_std = best_std;
       best = name, best_rate = rate, best_std = spread;
@@ -169,8 +196,8 @@ HPN_NOTEBOOK("habit_densities",
     }
     double top = -1.0;
     for (double lambda : lambdas) {
-      const nlohmann::json& at = d["lambda"][hpn::studies::FormatScale(lambda)]["win_rate"];
-      if (at.is_number() && at.get<double>() > top) top = at.get<double>(), best_lambda[name] = lambda;
+      const double w = at(study.by_density[d], lambda, &LambdaFigures::win_rate).mean;
+      if (!std::isnan(w) && w > top) top = w, best_lambda[name] = lambda;
     }
   }
   const bool clear = second_rate >= 0.0 && best_rate - second_rate > best_std + second_std;

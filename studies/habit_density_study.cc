@@ -76,31 +76,28 @@ double CandidatesPerSecond(const models::DynamicsModel& f, const models::HabitMo
 
 // The figures of habits of `spec` (per operator and pooled, trained on the world's train
 // side from `seed`) on its test side, at each of `lambdas`; with the scorer's throughput
-// when `timed`.
-nlohmann::json HabitReadouts(const HabitDensityStudyOptions& options, const StudyWorld& w, models::HabitSpec spec,
-                             uint64_t seed, const std::vector<double>& lambdas, bool timed) {
+// when `timed` (else NaN).
+HabitReadout Readout(const HabitDensityStudyOptions& options, const StudyWorld& w, models::HabitSpec spec,
+                     uint64_t seed, const std::vector<double>& lambdas, bool timed) {
   models::HabitTraining training = options.world.habit_training;
   training.train.seed = seed;
   const models::HabitModel habits = models::FitHabitModel(w.split.train, spec, training).model;
   spec.pooled = true;
   const models::HabitModel pooled = models::FitHabitModel(w.split.train, spec, training).model;
 
-  nlohmann::json run = {{"held_out_log_likelihood", inference::OwnOperatorLogLikelihood(habits, w.split.test)},
-                        {"operator_id_top1", inference::IdentifyOperators(habits, w.split.test).top1}};
+  HabitReadout run;
+  run.held_out_log_likelihood = inference::OwnOperatorLogLikelihood(habits, w.split.test);
+  run.operator_id_top1 = inference::IdentifyOperators(habits, w.split.test).top1;
   inference::ReverseScoringOptions scoring = options.scoring;
   scoring.seed = seed;
   const std::vector<inference::ReverseScoringResult> results =
       inference::ScoreReverseAtLambdas(*w.f, habits, pooled, w.split.test, scoring, lambdas);
-  nlohmann::json by_lambda = nlohmann::json::object();
   for (size_t l = 0; l < lambdas.size(); ++l) {
     const inference::ReverseScoringResult& r = results[l];
-    by_lambda[FormatScale(lambdas[l])] = {{"mass_gt", r.mass_gt_correct_habit},
-                                          {"mass_lift", r.mass_lift},
-                                          {"habit_specific_lift", r.habit_specific_lift},
-                                          {"win_rate", r.win_rate}};
+    run.lambda[FormatScale(lambdas[l])] = {r.mass_gt_correct_habit, r.mass_lift, r.habit_specific_lift, r.win_rate};
   }
-  run["lambda"] = by_lambda;
-  if (timed) run["candidates_per_second"] = CandidatesPerSecond(*w.f, habits, pooled, w.split.test, scoring);
+  run.candidates_per_second =
+      timed ? CandidatesPerSecond(*w.f, habits, pooled, w.split.test, scoring) : std::nan("");
   return run;
 }
 
@@ -108,69 +105,80 @@ nlohmann::json HabitReadouts(const HabitDensityStudyOptions& options, const Stud
 // spec. Each (C, floor) is trained once: the headline mixture's own run (when the study
 // scored it at lambda = 1; the same seed gives the same models and figures) serves its
 // point of both curves.
-nlohmann::json MixtureCurves(const HabitDensityStudyOptions& options, const StudyWorld& w, uint64_t seed,
-                             const nlohmann::json* headline) {
+MixtureCurves MixtureCurvesOf(const HabitDensityStudyOptions& options, const StudyWorld& w, uint64_t seed,
+                              const HabitReadout* headline) {
   models::HabitSpec spec = options.world.habit_spec;
   spec.density = models::HabitDensity::kMixture;
-  nlohmann::json curves = {{"components", nlohmann::json::object()}, {"min_sigma", nlohmann::json::object()}};
   const std::string one = FormatScale(1.0);
-  std::map<std::pair<int, double>, nlohmann::json> runs;
-  if (headline != nullptr && (*headline)["lambda"].contains(one)) runs[{spec.components, spec.min_sigma}] = *headline;
+  std::map<std::pair<int, double>, HabitReadout> runs;
+  if (headline != nullptr && headline->lambda.contains(one)) runs[{spec.components, spec.min_sigma}] = *headline;
   const auto at_one = [&](const models::HabitSpec& s) {
     auto [it, fresh] = runs.try_emplace({s.components, s.min_sigma});
-    if (fresh) it->second = HabitReadouts(options, w, s, seed, {1.0}, false);
-    const nlohmann::json& r = it->second;
-    nlohmann::json flat = r["lambda"][one];
-    flat["held_out_log_likelihood"] = r["held_out_log_likelihood"];
-    flat["operator_id_top1"] = r["operator_id_top1"];
-    return flat;
+    if (fresh) it->second = Readout(options, w, s, seed, {1.0}, false);
+    const HabitReadout& r = it->second;
+    MixturePoint point;
+    static_cast<LambdaFigures&>(point) = r.lambda.at(one);
+    point.held_out_log_likelihood = r.held_out_log_likelihood;
+    point.operator_id_top1 = r.operator_id_top1;
+    return point;
   };
+  MixtureCurves curves;
   for (int c : options.mixture_components) {
     models::HabitSpec s = spec;
     s.components = c;
-    curves["components"][std::to_string(c)] = at_one(s);
+    curves.components[std::to_string(c)] = at_one(s);
   }
   for (double m : options.mixture_min_sigmas) {
     models::HabitSpec s = spec;
     s.min_sigma = m;
-    curves["min_sigma"][FormatScale(m)] = at_one(s);
+    curves.min_sigma[FormatScale(m)] = at_one(s);
   }
   return curves;
 }
 
 }  // namespace
 
-nlohmann::json RunHabitDensityStudy(const HabitDensityStudyOptions& options, const StudyContext& context) {
+HabitDensityStudy RunHabitDensityStudy(const HabitDensityStudyOptions& options, const StudyContext& context) {
   options.Validate();
-  std::vector<std::vector<nlohmann::json>> per_density(options.densities.size());
-  std::vector<nlohmann::json> per_curve;
+  std::vector<std::vector<HabitReadout>> per_density(options.densities.size());
+  std::vector<MixtureCurves> per_curve;
   int64_t done = 0;
   for (uint64_t seed : options.seeds) {
     const StudyWorld w = MakeStudyWorld(options.world, seed, {.f = true});
-    const nlohmann::json* headline_mixture = nullptr;
+    const HabitReadout* headline_mixture = nullptr;
     for (size_t d = 0; d < options.densities.size(); ++d) {
       models::HabitSpec spec = options.world.habit_spec;
       spec.density = options.densities[d];
-      nlohmann::json run = HabitReadouts(options, w, spec, seed, options.lambdas, true);
-      run["seed"] = seed;
-      per_density[d].push_back(std::move(run));
+      per_density[d].push_back(Readout(options, w, spec, seed, options.lambdas, true));
       if (options.densities[d] == models::HabitDensity::kMixture) headline_mixture = &per_density[d].back();
     }
     if (!options.mixture_components.empty() || !options.mixture_min_sigmas.empty()) {
-      nlohmann::json curves = MixtureCurves(options, w, seed, headline_mixture);
-      curves["seed"] = seed;
-      per_curve.push_back(std::move(curves));
+      per_curve.push_back(MixtureCurvesOf(options, w, seed, headline_mixture));
     }
     context.Progress("pipeline seeds", ++done, static_cast<int64_t>(options.seeds.size()));
   }
-  nlohmann::json report = {{"lambdas", options.lambdas}, {"densities", nlohmann::json::object()}};
+  HabitDensityStudy out;
+  out.densities = options.densities;
+  out.report = {{"lambdas", options.lambdas}, {"densities", nlohmann::json::object()}};
   for (size_t d = 0; d < options.densities.size(); ++d) {
-    report["densities"][models::ToString(options.densities[d])] =
-        SeededReport(per_density[d], options.seeds, SeedScope::kPipeline);
+    out.by_density.push_back(SeededRunsOf(std::move(per_density[d]), options.seeds, SeedScope::kPipeline));
+    out.report["densities"][models::ToString(options.densities[d])] = out.by_density.back().report;
   }
-  if (!per_curve.empty()) report["mixture_curves"] = SeededReport(per_curve, options.seeds, SeedScope::kPipeline);
-  StampReport(report, "habit_densities", context.command, options.ToJson());
-  return report;
+  if (!per_curve.empty()) {
+    out.mixture_curves = SeededRunsOf(std::move(per_curve), options.seeds, SeedScope::kPipeline);
+    out.report["mixture_curves"] = out.mixture_curves->report;
+  }
+  StampReport(out.report, "habit_densities", context.command, options.ToJson());
+  return out;
+}
+
+const SeededRuns<HabitReadout>& HabitDensityStudy::of(models::HabitDensity density) const {
+  for (size_t d = 0; d < densities.size(); ++d) {
+    if (densities[d] == density) return by_density[d];
+  }
+  hpn::internal::ThrowInvalidArgument("HabitDensityStudy::of", "density",
+                                      std::string("is ") + models::ToString(density) +
+                                          ", which the study did not run; add it to HabitDensityStudyOptions::densities.");
 }
 
 }  // namespace hpn::studies

@@ -18,19 +18,25 @@
 // and the mixture's figures at lambda = 1 over its knobs, the number of components C and
 // the scale floor (mixture_curves), each varied from the headline spec.
 //
-//   HabitDensityStudyOptions o;            // gaussian, mixture and flow, lambda 0 .. 4
-//   nlohmann::json r = RunHabitDensityStudy(o);
-//   r["densities"]["mixture"]["lambda"]["1"]["win_rate"];
+// lambda l's key is its shortest decimal, as the ambiguity sweep's scales (FormatScale:
+// "0.25", "1", "4").
 #ifndef HPN_STUDIES_HABIT_DENSITY_STUDY_H_
 #define HPN_STUDIES_HABIT_DENSITY_STUDY_H_
 
 #include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/internal/json_fields.h"
 #include "hpn/models/habits/habit_model.h"
+#include "hpn/studies/reverse_scoring_study.h"
+#include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
 
@@ -51,13 +57,81 @@ struct HabitDensityStudyOptions {
   nlohmann::json ToJson() const;
 };
 
-// Kind "habit_densities": {"densities": {"<density>": seeded report, ...}, "lambdas": [...],
-// "mixture_curves": seeded report {"components": {"<C>": figures}, "min_sigma": {"<m>": figures}}}
-// (figures at lambda = 1: mass_gt, mass_lift, habit_specific_lift, win_rate,
-// held_out_log_likelihood, operator_id_top1);
-// lambda l's key is its shortest decimal, as the ambiguity sweep's scales (FormatScale:
-// "0.25", "1", "4"). Progress: "pipeline seeds".
-nlohmann::json RunHabitDensityStudy(const HabitDensityStudyOptions& options, const StudyContext& context = {});
+// Reverse scoring's figures at one habit weight lambda.
+struct LambdaFigures {
+  double mass_gt = 0.0;  // under the correct habit
+  double mass_lift = 0.0;
+  double habit_specific_lift = 0.0;
+  double win_rate = 0.0;
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"mass_gt", &LambdaFigures::mass_gt}, JsonField{"mass_lift", &LambdaFigures::mass_lift},
+                      JsonField{"habit_specific_lift", &LambdaFigures::habit_specific_lift},
+                      JsonField{"win_rate", &LambdaFigures::win_rate}};
+  }
+};
+
+// One density's habits on one pipeline world (see the header comment).
+struct HabitReadout {
+  double held_out_log_likelihood = 0.0;
+  double operator_id_top1 = 0.0;
+  std::map<std::string, LambdaFigures> lambda;  // by FormatScale(l)
+  double candidates_per_second = 0.0;
+
+  const LambdaFigures& at(double l) const { return lambda.at(FormatScale(l)); }
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"held_out_log_likelihood", &HabitReadout::held_out_log_likelihood},
+                      JsonField{"operator_id_top1", &HabitReadout::operator_id_top1},
+                      JsonField{"lambda", &HabitReadout::lambda},
+                      JsonField{"candidates_per_second", &HabitReadout::candidates_per_second}};
+  }
+};
+
+// A point of a mixture curve: the figures at lambda = 1 with the fit's own.
+struct MixturePoint : LambdaFigures {
+  double held_out_log_likelihood = 0.0;
+  double operator_id_top1 = 0.0;
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple_cat(LambdaFigures::Fields(),
+                          std::tuple{JsonField{"held_out_log_likelihood", &MixturePoint::held_out_log_likelihood},
+                                     JsonField{"operator_id_top1", &MixturePoint::operator_id_top1}});
+  }
+};
+
+// The mixture over its knobs on one pipeline world: by C (its decimal) and by the floor
+// (FormatScale).
+struct MixtureCurves {
+  std::map<std::string, MixturePoint> components;
+  std::map<std::string, MixturePoint> min_sigma;
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"components", &MixtureCurves::components},
+                      JsonField{"min_sigma", &MixtureCurves::min_sigma}};
+  }
+};
+
+// The study typed: per density (in options.densities' order) its runs over the pipeline
+// seeds, and the mixture's curves; report (kind "habit_densities") is their serialisation:
+// {"densities": {"<density>": seeded report, ...}, "lambdas": [...], "mixture_curves":
+// seeded report}. Progress: "pipeline seeds".
+//
+//   HabitDensityStudy s = RunHabitDensityStudy(options);
+//   s.of(models::HabitDensity::kMixture).Mean([](const HabitReadout& r) { return r.at(1.0).win_rate; });
+struct HabitDensityStudy {
+  std::vector<models::HabitDensity> densities;
+  std::vector<SeededRuns<HabitReadout>> by_density;
+  std::optional<SeededRuns<MixtureCurves>> mixture_curves;  // none when no knob was varied
+  nlohmann::json report;
+
+  // Throws std::invalid_argument for a density the study did not run.
+  const SeededRuns<HabitReadout>& of(models::HabitDensity density) const;
+};
+HabitDensityStudy RunHabitDensityStudy(const HabitDensityStudyOptions& options, const StudyContext& context = {});
 
 }  // namespace hpn::studies
 

@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/check.h"
 #include "hpn/internal/enum_names.h"
 #include "hpn/internal/json_fields.h"
 #include "hpn/job_ranks.h"
@@ -115,6 +116,20 @@ SeededRuns<T> RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scop
     out.runs.push_back(ran[i] ? std::move(*ran[i]) : internal::FieldsFromJson<T>(out.report["per_seed"][i]));
   }
   return out;
+}
+
+// Typed runs gathered by the caller (one per seed, in seed order), with their seeded
+// report, as RepeatOverSeeds<T> would give them.
+template <internal::HasJsonFields T>
+SeededRuns<T> SeededRunsOf(std::vector<T> runs, const std::vector<uint64_t>& seeds, SeedScope scope) {
+  internal::CheckSizeMatch("SeededRunsOf", "runs", runs.size(), "seeds", seeds.size());
+  std::vector<nlohmann::json> per_seed;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    per_seed.push_back(internal::FieldsToJson(runs[i]));
+    per_seed.back()["seed"] = seeds[i];
+  }
+  nlohmann::json report = SeededReport(per_seed, seeds, scope);
+  return {seeds, std::move(runs), std::move(report)};
 }
 
 // Adds "hpn_format" ("hpn.report.<kind>"), "format_version", "command" (the command or
