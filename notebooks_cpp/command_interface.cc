@@ -25,14 +25,16 @@ HPN_NOTEBOOK("command_interface",
   // %%
   constexpr int kShots = 64;
   hpn::studies::AdaptationStudyOptions options = nb.adaptation_options();
-  nb.Record(hpn::studies::RunCommandInterfaceStudy(options, kShots, nb.context()));
+  const hpn::studies::CommandInterfaceStudy study = hpn::studies::RunCommandInterfaceStudy(options, kShots, nb.context());
+  nb.Record(study.report);
   std::vector<std::string> labels;
   std::vector<double> means, stds;
-  const double physics = nb.json()["physics_with_true_actions"].get<double>();
-  for (const char* name : {"oracle", "mid", "coarse"}) {
-    labels.push_back(name);
-    means.push_back(nb.json()["heldout_mse"][name].get<double>());
-    stds.push_back(nb.json()["std"]["heldout_mse"][name].get<double>());
+  const double physics = study.physics_with_true_actions();
+  for (size_t i = 0; i < study.levels.size(); ++i) {
+    const hpn::MeanAndStd mse = study.by_level[i].Summary(&hpn::studies::AdaptationErrors::heldout_mse);
+    labels.push_back(hpn::models::ToString(study.levels[i]));
+    means.push_back(mse.mean);
+    stds.push_back(mse.std);
   }
 
   // %% [markdown]
@@ -49,9 +51,10 @@ HPN_NOTEBOOK("command_interface",
   means.push_back(physics);
   stds.push_back(0.0);
   nb.BarPlot("heldout_mse.svg", "Held-out MSE of freeze + g per command level", "held-out MSE", labels, means, stds, true);
-  const bool ordered = means[0] <= means[1] && means[1] <= means[2];
-  nb.json()["outcome"] = {{"coarser_is_worse", ordered}, {"coarse_over_physics", means[2] / physics}};
-  const std::string level = hpn::studies::CommandInterfaceOutcome(nb.json()).level;
+  const hpn::studies::CommandInterfaceFigures figures = hpn::studies::ReadCommandInterface(study);
+  const bool ordered = figures.coarser_is_worse;
+  const std::string level = hpn::studies::CommandInterfaceOutcome(figures).level;
+  nb.json()["outcome"] = hpn::internal::FieldsToJson(figures);
   nb.json()["outcome"]["level"] = level;
   nb.Markdown("**Outcome (" + level +
               ").** The coarser u, the worse freeze + g (" + hpn::notebook::Format(means[0]) + " / " +

@@ -32,15 +32,18 @@ HPN_NOTEBOOK("corrupted_adaptation",
   // ## 2. Freeze and finetune on the ax2 shots
 
   // %%
-  nb.Record(hpn::studies::RunLowShotStudy(options, regimes, budgets, /*corrupt_ax2=*/true, nb.context()));
+  const hpn::studies::LowShotStudy study =
+      hpn::studies::RunLowShotStudy(options, regimes, budgets, /*corrupt_ax2=*/true, nb.context());
+  nb.Record(study.report);
   std::vector<hpn::notebook::Series> curves;
   for (auto regime : regimes) {
     const std::string name = hpn::models::ToString(regime);
     hpn::notebook::Series curve{name, {}, {}, {}};
     for (int n : budgets) {
+      const hpn::MeanAndStd mse = study.at(regime, n).Summary(&hpn::studies::AdaptationErrors::clean_physics_mse);
       curve.x.push_back(n);
-      curve.y.push_back(nb.json()["clean_physics_mse"][name][std::to_string(n)].get<double>());
-      curve.err.push_back(nb.json()["std"]["clean_physics_mse"][name][std::to_string(n)].get<double>());
+      curve.y.push_back(mse.mean);
+      curve.err.push_back(mse.std);
     }
     curves.push_back(curve);
   }
@@ -50,19 +53,19 @@ HPN_NOTEBOOK("corrupted_adaptation",
 
   // %%
   std::vector<std::vector<std::string>> rows;
-  double smallest_ratio = std::numeric_limits<double>::infinity();
+  const std::vector<double> ratios = hpn::studies::FinetuneOverFreeze(study);
   for (size_t i = 0; i < budgets.size(); ++i) {
-    const double ratio = curves[1].y[i] / curves[0].y[i];
-    smallest_ratio = std::min(smallest_ratio, ratio);
-    nb.json()["ratio_finetune_over_freeze"][std::to_string(budgets[i])] = ratio;
+    nb.json()["ratio_finetune_over_freeze"][std::to_string(budgets[i])] = ratios[i];
     rows.push_back({std::to_string(budgets[i]), hpn::notebook::FormatMeanStd(curves[0].y[i], curves[0].err[i]),
-                    hpn::notebook::FormatMeanStd(curves[1].y[i], curves[1].err[i]), hpn::notebook::Format(ratio, 3) + "x"});
+                    hpn::notebook::FormatMeanStd(curves[1].y[i], curves[1].err[i]), hpn::notebook::Format(ratios[i], 3) + "x"});
   }
   nb.Table({"N", "freeze", "finetune", "finetune / freeze"}, rows);
   nb.LinePlot("clean_physics_mse.svg", "Clean-physics MSE after ax2 adaptation", "shots N", "clean-physics MSE", curves,
               true, true);
-  nb.json()["outcome"] = {{"freeze_cleaner_at_every_n", smallest_ratio > 1.0}, {"smallest_ratio", smallest_ratio}};
-  const std::string level = hpn::studies::CorruptedAdaptationOutcome(nb.json()).level;
+  const hpn::studies::CorruptedAdaptationFigures figures = hpn::studies::ReadCorruptedAdaptation(study);
+  const double smallest_ratio = figures.smallest_ratio;
+  const std::string level = hpn::studies::CorruptedAdaptationOutcome(figures).level;
+  nb.json()["outcome"] = hpn::internal::FieldsToJson(figures);
   nb.json()["outcome"]["level"] = level;
   nb.Markdown("**Outcome (" + level +
               ").** Freeze's physics stays clean: finetune's clean-physics error is at least " +

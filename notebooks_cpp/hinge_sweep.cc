@@ -28,17 +28,18 @@ HPN_NOTEBOOK("hinge_sweep",
   hpn::studies::AdaptationStudyOptions options = nb.adaptation_options();
   const std::vector<hpn::studies::HingeSetting> settings = {{"off", 0.0, 1.0}, {"moderate", 0.1, 1.0},
                                                             {"over-hard", 10.0, 10.0}};
-  nb.Record(hpn::studies::RunHingeSweep(options, settings, kShots, nb.context()));
+  const hpn::studies::HingeSweep sweep = hpn::studies::RunHingeSweep(options, settings, kShots, nb.context());
+  nb.Record(sweep.report);
   std::vector<std::string> labels;
   std::vector<double> ratios, gains, gain_stds;
   std::vector<std::vector<std::string>> rows;
-  for (const hpn::studies::HingeSetting& s : settings) {
-    const nlohmann::json& r = nb.json()["settings"][s.name];
-    labels.push_back(s.name);
-    ratios.push_back(r["shuffle_ratio"].get<double>());
-    gains.push_back(r["freeze_gain"].get<double>());
-    gain_stds.push_back(nb.json()["std"]["settings"][s.name]["freeze_gain"].get<double>());
-    rows.push_back({s.name, hpn::notebook::Format(s.beta), hpn::notebook::Format(s.margin),
+  for (const hpn::studies::HingeSettingResult& r : sweep.settings) {
+    const hpn::MeanAndStd gain = r.runs.Summary(&hpn::studies::HingeRun::freeze_gain);
+    labels.push_back(r.setting.name);
+    ratios.push_back(r.shuffle_ratio);
+    gains.push_back(gain.mean);
+    gain_stds.push_back(gain.std);
+    rows.push_back({r.setting.name, hpn::notebook::Format(r.setting.beta), hpn::notebook::Format(r.setting.margin),
                     hpn::notebook::Format(ratios.back()) + "x", hpn::notebook::FormatMeanStd(gains.back(), gain_stds.back())});
   }
 
@@ -50,13 +51,12 @@ HPN_NOTEBOOK("hinge_sweep",
   nb.BarPlot("shuffle_ratio.svg", "Shuffle ratio of f per hinge setting", "MSE_shuffled / MSE_true", labels, ratios, {}, true);
   nb.BarPlot("freeze_gain.svg", "Low-shot freeze gain per hinge setting (N = 16)", "scratch / freeze held-out MSE", labels,
              gains, gain_stds);
-  const bool moderate_keeps = ratios[1] >= 0.5 * ratios[0] && gains[1] >= 0.8 * gains[0];
-  const bool overhard_destroys = gains[2] < gains[1];
-  const bool overhard_keeps_ratio = ratios[2] >= 0.5 * ratios[0];
-  nb.json()["outcome"] = {{"moderate_keeps_ratio_and_gain", moderate_keeps},
-                          {"over_hard_loses_gain", overhard_destroys},
-                          {"over_hard_keeps_ratio", overhard_keeps_ratio}};
-  const std::string level = hpn::studies::HingeSweepOutcome(nb.json()).level;
+  const hpn::studies::HingeSweepFigures figures = hpn::studies::ReadHingeSweep(sweep);
+  const bool moderate_keeps = figures.moderate_keeps_ratio_and_gain;
+  const bool overhard_destroys = figures.over_hard_loses_gain;
+  const bool overhard_keeps_ratio = figures.over_hard_keeps_ratio;
+  const std::string level = hpn::studies::HingeSweepOutcome(figures).level;
+  nb.json()["outcome"] = hpn::internal::FieldsToJson(figures);
   nb.json()["outcome"]["level"] = level;
   nb.Markdown("**Outcome (" + level +
               ").** The moderate hinge " + (moderate_keeps ? "keeps" : "does not keep") +

@@ -32,16 +32,19 @@ HPN_NOTEBOOK("low_shot_adaptation",
   // ## 2. Every regime at every budget, over three seeds
 
   // %%
-  nb.Record(hpn::studies::RunLowShotStudy(options, regimes, budgets, /*corrupt_ax2=*/false, nb.context()));
+  const hpn::studies::LowShotStudy study =
+      hpn::studies::RunLowShotStudy(options, regimes, budgets, /*corrupt_ax2=*/false, nb.context());
+  nb.Record(study.report);
   std::vector<hpn::notebook::Series> curves;
   std::vector<std::vector<double>> csv;
   for (auto regime : regimes) {
     const std::string name = hpn::models::ToString(regime);
     hpn::notebook::Series curve{name, {}, {}, {}};
     for (int n : budgets) {
+      const hpn::MeanAndStd mse = study.at(regime, n).Summary(&hpn::studies::AdaptationErrors::heldout_mse);
       curve.x.push_back(n);
-      curve.y.push_back(nb.json()["heldout_mse"][name][std::to_string(n)].get<double>());
-      curve.err.push_back(nb.json()["std"]["heldout_mse"][name][std::to_string(n)].get<double>());
+      curve.y.push_back(mse.mean);
+      curve.err.push_back(mse.std);
       csv.push_back({static_cast<double>(regime == hpn::models::AdaptationRegime::kFreeze     ? 0
                                          : regime == hpn::models::AdaptationRegime::kFinetune ? 1
                                                                                                : 2),
@@ -64,13 +67,12 @@ HPN_NOTEBOOK("low_shot_adaptation",
   nb.LinePlot("heldout_mse.svg", "Held-out next-state MSE over the shot budget", "shots N", "held-out MSE", curves, true,
               true);
   nb.Csv("heldout_mse.csv", {"regime (0 freeze, 1 finetune, 2 scratch)", "N", "mean", "std"}, csv);
-  const double gain_low = curves[2].y[0] / curves[0].y[0];
-  const bool freeze_wins_low = curves[0].y[0] <= curves[2].y[0];
-  const bool freeze_wins_high = curves[0].y.back() <= curves[2].y.back();
-  nb.json()["outcome"] = {{"freeze_gain_at_lowest_n", gain_low}, {"freeze_at_most_scratch_low_n", freeze_wins_low},
-                          {"freeze_at_most_scratch_high_n", freeze_wins_high}};
-  const std::string level = hpn::studies::LowShotOutcome(nb.json()).level;
+  const hpn::studies::LowShotFigures figures = hpn::studies::ReadLowShot(study);
+  const std::string level = hpn::studies::LowShotOutcome(figures).level;
+  nb.json()["outcome"] = hpn::internal::FieldsToJson(figures);
   nb.json()["outcome"]["level"] = level;
+  const double gain_low = figures.freeze_gain_at_lowest_n;
+  const bool freeze_wins_low = figures.freeze_at_most_scratch_low_n, freeze_wins_high = figures.freeze_at_most_scratch_high_n;
   nb.Markdown("**Outcome (" + level +
               ").** At N = " + std::to_string(budgets[0]) + " scratch's error is " + hpn::notebook::Format(gain_low, 2) +
               "x freeze's" + (freeze_wins_low ? ", as the paper reports" : ", against the paper") + ". At N = " +

@@ -1,7 +1,11 @@
 #include "hpn/studies/outcomes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+
+#include "hpn/internal/check.h"
 
 namespace hpn::studies {
 
@@ -94,8 +98,19 @@ Outcome ReverseScoringOutcome(const nlohmann::json& r) {
                                ScoringIntervalSet::FromJson(main.at("intervals")));
 }
 
-Outcome LowShotOutcome(const nlohmann::json& r) {
-  const double g = At(r, Ptr("/outcome/freeze_gain_at_lowest_n"));
+LowShotFigures ReadLowShot(const LowShotStudy& study) {
+  const auto mse = [&](models::AdaptationRegime regime, int n) {
+    return study.at(regime, n).Mean(&AdaptationErrors::heldout_mse);
+  };
+  using models::AdaptationRegime;
+  const int low = study.budgets.front(), high = study.budgets.back();
+  const double freeze_low = mse(AdaptationRegime::kFreeze, low), scratch_low = mse(AdaptationRegime::kScratch, low);
+  return {scratch_low / freeze_low, freeze_low <= scratch_low,
+          mse(AdaptationRegime::kFreeze, high) <= mse(AdaptationRegime::kScratch, high)};
+}
+
+Outcome LowShotOutcome(const LowShotFigures& f) {
+  const double g = f.freeze_gain_at_lowest_n;
   const std::string figures = "at the lowest N scratch's error is " + Figure(g, 3) + "x freeze's";
   if (g > 1.5) return {"strong", figures + ": freeze leads (above 1.5x)."};
   if (g >= 1.0) return {"partial", figures + ": freeze at most scratch, by less than 1.5x."};
@@ -103,8 +118,27 @@ Outcome LowShotOutcome(const nlohmann::json& r) {
   return {"weak", figures + ": scratch slightly ahead."};
 }
 
-Outcome CorruptedAdaptationOutcome(const nlohmann::json& r) {
-  const double v = At(r, Ptr("/outcome/smallest_ratio"));
+Outcome LowShotOutcome(const nlohmann::json& r) {
+  return LowShotOutcome(internal::FieldsFromJson<LowShotFigures>(r.at("outcome")));
+}
+
+std::vector<double> FinetuneOverFreeze(const LowShotStudy& study) {
+  std::vector<double> ratios;
+  for (const int n : study.budgets) {
+    ratios.push_back(study.at(models::AdaptationRegime::kFinetune, n).Mean(&AdaptationErrors::clean_physics_mse) /
+                     study.at(models::AdaptationRegime::kFreeze, n).Mean(&AdaptationErrors::clean_physics_mse));
+  }
+  return ratios;
+}
+
+CorruptedAdaptationFigures ReadCorruptedAdaptation(const LowShotStudy& study) {
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const double ratio : FinetuneOverFreeze(study)) smallest = std::min(smallest, ratio);
+  return {smallest > 1.0, smallest};
+}
+
+Outcome CorruptedAdaptationOutcome(const CorruptedAdaptationFigures& f) {
+  const double v = f.smallest_ratio;
   const std::string figures = "finetune's clean-physics error is at least " + Figure(v, 3) + "x freeze's";
   if (v > 10.0) return {"strong", figures + " (above 10x at every N)."};
   if (v > 1.0) return {"partial", figures + ": freeze cleaner at every N, not by 10x."};
@@ -112,25 +146,50 @@ Outcome CorruptedAdaptationOutcome(const nlohmann::json& r) {
   return {"weak", figures + ": not cleaner at every N."};
 }
 
-Outcome CommandInterfaceOutcome(const nlohmann::json& r) {
-  const bool ordered = Holds(r, Ptr("/outcome/coarser_is_worse"));
-  const double v = At(r, Ptr("/outcome/coarse_over_physics"));
-  const std::string figures = std::string("the order oracle <= mid <= coarse ") + (ordered ? "holds" : "does not hold") +
-                              " and freeze + g with coarse u is " + Figure(v, 3) + "x f* with the true actions";
-  if (ordered && v > 3.0) return {"strong", figures + ": the interface, not the physics, loses (above 3x)."};
-  if (ordered) return {"partial", figures + ": ordered, not above 3x."};
+Outcome CorruptedAdaptationOutcome(const nlohmann::json& r) {
+  return CorruptedAdaptationOutcome(internal::FieldsFromJson<CorruptedAdaptationFigures>(r.at("outcome")));
+}
+
+CommandInterfaceFigures ReadCommandInterface(const CommandInterfaceStudy& study) {
+  std::vector<double> mse;
+  for (const AdaptationRuns& runs : study.by_level) mse.push_back(runs.Mean(&AdaptationErrors::heldout_mse));
+  return {std::is_sorted(mse.begin(), mse.end()), mse.back() / study.physics_with_true_actions()};
+}
+
+Outcome CommandInterfaceOutcome(const CommandInterfaceFigures& f) {
+  const std::string figures = std::string("the order oracle <= mid <= coarse ") +
+                              (f.coarser_is_worse ? "holds" : "does not hold") + " and freeze + g with coarse u is " +
+                              Figure(f.coarse_over_physics, 3) + "x f* with the true actions";
+  if (f.coarser_is_worse && f.coarse_over_physics > 3.0) {
+    return {"strong", figures + ": the interface, not the physics, loses (above 3x)."};
+  }
+  if (f.coarser_is_worse) return {"partial", figures + ": ordered, not above 3x."};
   return {"weak", figures + "."};
 }
 
-Outcome HingeSweepOutcome(const nlohmann::json& r) {
-  const bool a = Holds(r, Ptr("/outcome/moderate_keeps_ratio_and_gain")), b = Holds(r, Ptr("/outcome/over_hard_loses_gain")),
-             c = Holds(r, Ptr("/outcome/over_hard_keeps_ratio"));
+Outcome CommandInterfaceOutcome(const nlohmann::json& r) {
+  return CommandInterfaceOutcome(internal::FieldsFromJson<CommandInterfaceFigures>(r.at("outcome")));
+}
+
+HingeSweepFigures ReadHingeSweep(const HingeSweep& sweep) {
+  hpn::internal::CheckSizeMatch("ReadHingeSweep", "settings", sweep.settings.size(), "off, moderate and over-hard", 3);
+  const auto ratio = [&](size_t i) { return sweep.settings[i].shuffle_ratio; };
+  const auto gain = [&](size_t i) { return sweep.settings[i].runs.Mean(&HingeRun::freeze_gain); };
+  return {ratio(1) >= 0.5 * ratio(0) && gain(1) >= 0.8 * gain(0), gain(2) < gain(1), ratio(2) >= 0.5 * ratio(0)};
+}
+
+Outcome HingeSweepOutcome(const HingeSweepFigures& f) {
+  const bool a = f.moderate_keeps_ratio_and_gain, b = f.over_hard_loses_gain, c = f.over_hard_keeps_ratio;
   const int agree = a + b + c;
   const std::string figures = "moderate keeps ratio and gain: " + YesNo(a) + "; over-hard loses gain: " + YesNo(b) +
                               ", keeps ratio: " + YesNo(c);
   if (agree == 3) return {"strong", figures + " (all three as in the paper)."};
   if (agree == 2) return {"partial", figures + " (two of three)."};
   return {"weak", figures + " (at most one of three)."};
+}
+
+Outcome HingeSweepOutcome(const nlohmann::json& r) {
+  return HingeSweepOutcome(internal::FieldsFromJson<HingeSweepFigures>(r.at("outcome")));
 }
 
 Outcome FlowToysOutcome(const nlohmann::json& r) {

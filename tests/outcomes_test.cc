@@ -102,6 +102,45 @@ TEST(Outcomes, ScoringIntervalsReadBackAsWritten) {
   EXPECT_DOUBLE_EQ(back.win_rate->low, 0.55);
 }
 
+// A notebook writes its figures as "outcome"; the ladder's rule on the saved report reads
+// them back and must agree with the rule on the typed figures.
+template <typename Figures>
+std::string Agreed(const Figures& f, Outcome (*typed)(const Figures&), Outcome (*saved)(const nlohmann::json&)) {
+  const nlohmann::json report = {{"outcome", nlohmann::json::parse(internal::FieldsToJson(f).dump())}};
+  const std::string level = typed(f).level;
+  EXPECT_EQ(saved(report).level, level);
+  return level;
+}
+
+TEST(Outcomes, AdaptationRulesFollowTheirThresholds) {
+  const auto low_shot = [](double gain) { return Agreed(LowShotFigures{gain, gain >= 1.0, true}, LowShotOutcome, LowShotOutcome); };
+  EXPECT_EQ(low_shot(2.0), "strong");
+  EXPECT_EQ(low_shot(1.2), "partial");
+  EXPECT_EQ(low_shot(0.8), "weak");
+  EXPECT_EQ(low_shot(0.5), "opposite");
+  const auto corrupted = [](double ratio) {
+    return Agreed(CorruptedAdaptationFigures{ratio > 1.0, ratio}, CorruptedAdaptationOutcome, CorruptedAdaptationOutcome);
+  };
+  EXPECT_EQ(corrupted(150.0), "strong");
+  EXPECT_EQ(corrupted(3.0), "partial");
+  EXPECT_EQ(corrupted(0.9), "weak");
+  EXPECT_EQ(corrupted(0.5), "opposite");
+  const auto command = [](bool ordered, double over) {
+    return Agreed(CommandInterfaceFigures{ordered, over}, CommandInterfaceOutcome, CommandInterfaceOutcome);
+  };
+  EXPECT_EQ(command(true, 4.0), "strong");
+  EXPECT_EQ(command(true, 2.0), "partial");
+  EXPECT_EQ(command(false, 4.0), "weak");
+  const auto hinge = [](bool a, bool b, bool c) {
+    return Agreed(HingeSweepFigures{a, b, c}, HingeSweepOutcome, HingeSweepOutcome);
+  };
+  EXPECT_EQ(hinge(true, true, true), "strong");
+  EXPECT_EQ(hinge(true, false, true), "partial");
+  EXPECT_EQ(hinge(false, false, true), "weak");
+  // A saved report without a figure the rule reads is refused, not read as false.
+  EXPECT_THROW(LowShotOutcome(nlohmann::json{{"outcome", {{"freeze_gain_at_lowest_n", 2.0}}}}), nlohmann::json::exception);
+}
+
 TEST(Outcomes, EveryLadderRungHasARuleAFigureAndAStudy) {
   std::set<std::string> studies;
   for (const LadderReadout& rung : LadderReadouts()) {

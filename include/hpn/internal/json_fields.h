@@ -15,14 +15,17 @@
 //
 // A key may name a path ("controllers/clone"); a member whose type has Fields() is written
 // as a nested object, a std::map<std::string, V> as an object and a std::vector<V> as an
-// array of V's; a double that is NaN is written as such (a report's null) and read back
-// from null as NaN. Keys the table does not name are ignored on reading. A derived record
-// may extend its base's table: std::tuple_cat(Base::Fields(), std::tuple{...}).
+// array of V's; an empty std::optional as null, or not at all (WhenEmpty::kOmitted). A
+// double is written as it is: a NaN reaches the report writer, which refuses it, so a
+// figure that may be undefined is a std::optional<double>. Keys the table does not name
+// are ignored on reading. A derived record may extend its base's table:
+// std::tuple_cat(Base::Fields(), std::tuple{...}).
 #ifndef HPN_INTERNAL_JSON_FIELDS_H_
 #define HPN_INTERNAL_JSON_FIELDS_H_
 
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -32,10 +35,15 @@
 
 namespace hpn::internal {
 
+// What an empty std::optional member writes: null (an undefined figure: a metric with no
+// wrong operator, a collapsed encoder) or nothing (a part the run did not do).
+enum class WhenEmpty { kNull, kOmitted };
+
 template <typename T, typename M>
 struct JsonField {
   const char* key;  // '/' between levels
   M T::*member;
+  WhenEmpty empty = WhenEmpty::kNull;
 };
 
 template <typename T>
@@ -58,12 +66,18 @@ template <typename M>
 struct IsVector : std::false_type {};
 template <typename V>
 struct IsVector<std::vector<V>> : std::true_type {};
+template <typename M>
+struct IsOptional : std::false_type {};
+template <typename V>
+struct IsOptional<std::optional<V>> : std::true_type {};
 
 // A member's value: a record by its table, a map (keys a run chooses: regimes, budgets)
 // or a vector by its elements, anything else as nlohmann converts it.
 template <typename M>
 nlohmann::json Write(const M& value) {
-  if constexpr (HasJsonFields<M>) {
+  if constexpr (IsOptional<M>::value) {
+    return value ? Write(*value) : nlohmann::json(nullptr);
+  } else if constexpr (HasJsonFields<M>) {
     return FieldsToJson(value);
   } else if constexpr (IsMap<M>::value) {
     nlohmann::json j = nlohmann::json::object();
@@ -80,7 +94,9 @@ nlohmann::json Write(const M& value) {
 
 template <typename M>
 M Read(const nlohmann::json& j) {
-  if constexpr (HasJsonFields<M>) {
+  if constexpr (IsOptional<M>::value) {
+    return j.is_null() ? M() : M(Read<typename M::value_type>(j));
+  } else if constexpr (HasJsonFields<M>) {
     return FieldsFromJson<M>(j);
   } else if constexpr (IsMap<M>::value) {
     M out;
@@ -102,9 +118,14 @@ M Read(const nlohmann::json& j) {
 template <HasJsonFields T>
 nlohmann::json FieldsToJson(const T& record) {
   nlohmann::json j = nlohmann::json::object();
-  std::apply([&](const auto&... field) {
-    ((j[json_fields_detail::Pointer(field.key)] = json_fields_detail::Write(record.*field.member)), ...);
-  }, T::Fields());
+  const auto write = [&](const auto& field) {
+    const auto& value = record.*field.member;
+    if constexpr (json_fields_detail::IsOptional<std::remove_cvref_t<decltype(value)>>::value) {
+      if (!value && field.empty == WhenEmpty::kOmitted) return;
+    }
+    j[json_fields_detail::Pointer(field.key)] = json_fields_detail::Write(value);
+  };
+  std::apply([&](const auto&... field) { (write(field), ...); }, T::Fields());
   return j;
 }
 
@@ -113,12 +134,15 @@ nlohmann::json FieldsToJson(const T& record) {
 template <HasJsonFields T>
 T FieldsFromJson(const nlohmann::json& j) {
   T record{};
-  std::apply([&](const auto&... field) {
-    ((record.*field.member =
-          json_fields_detail::Read<std::remove_cvref_t<decltype(record.*field.member)>>(
-              j.at(json_fields_detail::Pointer(field.key)))),
-     ...);
-  }, T::Fields());
+  const auto read = [&](const auto& field) {
+    using M = std::remove_cvref_t<decltype(record.*field.member)>;
+    const nlohmann::json::json_pointer key = json_fields_detail::Pointer(field.key);
+    if constexpr (json_fields_detail::IsOptional<M>::value) {
+      if (field.empty == WhenEmpty::kOmitted && !j.contains(key)) return;
+    }
+    record.*field.member = json_fields_detail::Read<M>(j.at(key));
+  };
+  std::apply([&](const auto&... field) { (read(field), ...); }, T::Fields());
   return record;
 }
 

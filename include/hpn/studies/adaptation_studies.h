@@ -14,13 +14,17 @@
 #define HPN_STUDIES_ADAPTATION_STUDIES_H_
 
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
+#include "hpn/internal/json_fields.h"
+#include "hpn/models/arm7/arm7_world.h"
 #include "hpn/models/dynamics/adaptation.h"
 #include "hpn/models/dynamics/dynamics_model.h"
+#include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
 
@@ -34,8 +38,21 @@ nlohmann::json AdaptOnce(const models::DynamicsModel& f_star, const Dataset& dat
                          const models::AdaptationOptions& options, bool corrupt_ax2, const StudyContext& context = {},
                          models::RegressionNetwork* interface = nullptr);
 
-// The same per seed: {"heldout_mse", "clean_physics_mse"} with std over the seeds.
-nlohmann::json AdaptOverSeeds(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
+// One adaptation's two errors.
+struct AdaptationErrors {
+  double heldout_mse = 0.0;
+  double clean_physics_mse = 0.0;
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"heldout_mse", &AdaptationErrors::heldout_mse},
+                      JsonField{"clean_physics_mse", &AdaptationErrors::clean_physics_mse}};
+  }
+};
+using AdaptationRuns = SeededRuns<AdaptationErrors>;
+
+// The same per seed; its report holds {"heldout_mse", "clean_physics_mse"} with std.
+AdaptationRuns AdaptOverSeeds(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
                               models::AdaptationOptions options, bool corrupt_ax2, const std::vector<uint64_t>& seeds);
 
 struct AdaptationStudyOptions {
@@ -48,24 +65,63 @@ struct AdaptationStudyOptions {
   nlohmann::json ToJson() const;
 };
 
-// heldout_mse[regime][N], clean_physics_mse[regime][N] and their std. kind "low_shot".
-nlohmann::json RunLowShotStudy(const AdaptationStudyOptions& options, const std::vector<models::AdaptationRegime>& regimes,
-                               const std::vector<int>& budgets, bool corrupt_ax2, const StudyContext& context = {});
+// Every regime at every budget; report (kind "low_shot") holds heldout_mse[regime][N],
+// clean_physics_mse[regime][N] and their std.
+struct LowShotStudy {
+  std::vector<models::AdaptationRegime> regimes;
+  std::vector<int> budgets;
+  std::vector<std::vector<AdaptationRuns>> cells;  // [regime][budget], in the orders above
+  nlohmann::json report;
 
-// heldout_mse[level] of freeze + g at `shots`, and physics_with_true_actions (f* with the
-// recorded actions). kind "command_interface".
-nlohmann::json RunCommandInterfaceStudy(const AdaptationStudyOptions& options, int shots,
-                                        const StudyContext& context = {});
+  // Throws std::invalid_argument for a regime or budget the study did not run.
+  const AdaptationRuns& at(models::AdaptationRegime regime, int budget) const;
+};
+LowShotStudy RunLowShotStudy(const AdaptationStudyOptions& options, const std::vector<models::AdaptationRegime>& regimes,
+                             const std::vector<int>& budgets, bool corrupt_ax2, const StudyContext& context = {});
+
+// Freeze + g at `shots` with u at each command level (oracle, mid, coarse); report (kind
+// "command_interface") holds heldout_mse[level] and physics_with_true_actions (f* with
+// the recorded actions: freeze keeps f*, so every level's clean-physics error).
+struct CommandInterfaceStudy {
+  std::vector<models::CommandLevel> levels;
+  std::vector<AdaptationRuns> by_level;
+  nlohmann::json report;
+
+  double physics_with_true_actions() const { return by_level.back().Mean(&AdaptationErrors::clean_physics_mse); }
+};
+CommandInterfaceStudy RunCommandInterfaceStudy(const AdaptationStudyOptions& options, int shots,
+                                               const StudyContext& context = {});
 
 struct HingeSetting {
   std::string name;
   double beta = 0.0;
   double margin = 1.0;
 };
-// Per setting: shuffle_ratio of f trained without the held-out operator, freeze_gain
-// (scratch / freeze held-out MSE at `shots`) with its std. kind "hinge_sweep".
-nlohmann::json RunHingeSweep(const AdaptationStudyOptions& options, const std::vector<HingeSetting>& settings, int shots,
-                             const StudyContext& context = {});
+// Freeze against scratch at the shots, with one f.
+struct HingeRun {
+  double freeze_gain = 0.0;  // scratch / freeze held-out MSE
+  double freeze_heldout_mse = 0.0;
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"freeze_gain", &HingeRun::freeze_gain},
+                      JsonField{"freeze_heldout_mse", &HingeRun::freeze_heldout_mse}};
+  }
+};
+// One setting: f trained without the held-out operator, its shuffle ratio, the runs.
+struct HingeSettingResult {
+  HingeSetting setting;
+  double shuffle_ratio = 0.0;
+  SeededRuns<HingeRun> runs;
+};
+// Per setting, in order; report (kind "hinge_sweep") holds settings.<name>.{beta, margin,
+// shuffle_ratio, freeze_gain, freeze_heldout_mse} and the freeze gain's std.
+struct HingeSweep {
+  std::vector<HingeSettingResult> settings;
+  nlohmann::json report;
+};
+HingeSweep RunHingeSweep(const AdaptationStudyOptions& options, const std::vector<HingeSetting>& settings, int shots,
+                         const StudyContext& context = {});
 
 }  // namespace hpn::studies
 

@@ -15,10 +15,13 @@
 
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/internal/json_fields.h"
+#include "hpn/studies/adaptation_studies.h"
 #include "hpn/studies/host_boundary_study.h"
 #include "hpn/studies/scoring_intervals.h"
 #include "hpn/studies/stack_studies.h"
@@ -58,15 +61,78 @@ Outcome ReverseScoringOutcome(double win_rate, double habit_specific_lift, const
 // ... and on a saved ambiguity-sweep report (its sweep["1"]).
 Outcome ReverseScoringOutcome(const nlohmann::json& report);
 // low_shot_adaptation, outcome.freeze_gain_at_lowest_n (scratch / freeze MSE): strong >
-// 1.5, partial >= 1, opposite < 2/3, weak otherwise.
+// 1.5, partial >= 1, opposite < 2/3, weak otherwise. The figures a rule reads are its
+// notebook's "outcome" (their field table), computed from the typed study by Read...; the
+// report overload reads them back from a saved report's "outcome".
+struct LowShotFigures {
+  double freeze_gain_at_lowest_n = 0.0;
+  bool freeze_at_most_scratch_low_n = false;
+  bool freeze_at_most_scratch_high_n = false;  // at the highest N
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"freeze_gain_at_lowest_n", &LowShotFigures::freeze_gain_at_lowest_n},
+                      JsonField{"freeze_at_most_scratch_low_n", &LowShotFigures::freeze_at_most_scratch_low_n},
+                      JsonField{"freeze_at_most_scratch_high_n", &LowShotFigures::freeze_at_most_scratch_high_n}};
+  }
+};
+LowShotFigures ReadLowShot(const LowShotStudy& study);  // freeze and scratch, held-out MSE
+Outcome LowShotOutcome(const LowShotFigures& figures);
 Outcome LowShotOutcome(const nlohmann::json& report);
-// corrupted_adaptation, outcome.smallest_ratio (finetune / freeze): strong > 10, partial
-// > 1, opposite < 1/1.5, weak otherwise.
+
+// corrupted_adaptation, outcome.smallest_ratio (finetune / freeze clean-physics MSE over
+// the budgets): strong > 10, partial > 1, opposite < 1/1.5, weak otherwise.
+struct CorruptedAdaptationFigures {
+  bool freeze_cleaner_at_every_n = false;
+  double smallest_ratio = 0.0;
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"freeze_cleaner_at_every_n", &CorruptedAdaptationFigures::freeze_cleaner_at_every_n},
+                      JsonField{"smallest_ratio", &CorruptedAdaptationFigures::smallest_ratio}};
+  }
+};
+// finetune / freeze clean-physics MSE at each budget, in the study's order.
+std::vector<double> FinetuneOverFreeze(const LowShotStudy& study);
+CorruptedAdaptationFigures ReadCorruptedAdaptation(const LowShotStudy& study);
+Outcome CorruptedAdaptationOutcome(const CorruptedAdaptationFigures& figures);
 Outcome CorruptedAdaptationOutcome(const nlohmann::json& report);
+
 // command_interface: strong when coarser u is worse and coarse > 3x f* with true actions,
 // partial when only the order holds, weak otherwise.
+struct CommandInterfaceFigures {
+  bool coarser_is_worse = false;      // oracle <= mid <= coarse held-out MSE
+  double coarse_over_physics = 0.0;   // coarse's over f* with the true actions
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"coarser_is_worse", &CommandInterfaceFigures::coarser_is_worse},
+                      JsonField{"coarse_over_physics", &CommandInterfaceFigures::coarse_over_physics}};
+  }
+};
+CommandInterfaceFigures ReadCommandInterface(const CommandInterfaceStudy& study);
+Outcome CommandInterfaceOutcome(const CommandInterfaceFigures& figures);
 Outcome CommandInterfaceOutcome(const nlohmann::json& report);
-// hinge_sweep: strong when all three checks hold, partial when two do, weak otherwise.
+
+// hinge_sweep, on settings run in the order off, moderate, over-hard: the moderate hinge
+// keeps at least half the shuffle ratio and 0.8 of the freeze gain of off; the over-hard
+// one has a lower gain than moderate but at least half of off's ratio. strong when all
+// three checks hold, partial when two do, weak otherwise.
+struct HingeSweepFigures {
+  bool moderate_keeps_ratio_and_gain = false;
+  bool over_hard_loses_gain = false;
+  bool over_hard_keeps_ratio = false;
+
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"moderate_keeps_ratio_and_gain", &HingeSweepFigures::moderate_keeps_ratio_and_gain},
+                      JsonField{"over_hard_loses_gain", &HingeSweepFigures::over_hard_loses_gain},
+                      JsonField{"over_hard_keeps_ratio", &HingeSweepFigures::over_hard_keeps_ratio}};
+  }
+};
+// Throws std::invalid_argument unless the sweep ran exactly three settings.
+HingeSweepFigures ReadHingeSweep(const HingeSweep& sweep);
+Outcome HingeSweepOutcome(const HingeSweepFigures& figures);
 Outcome HingeSweepOutcome(const nlohmann::json& report);
 // flow_toys: strong when OT-CFM has W2 <= I-CFM's and fewer NFE, partial when one holds.
 Outcome FlowToysOutcome(const nlohmann::json& report);
