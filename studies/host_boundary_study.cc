@@ -58,11 +58,7 @@ double TrackingError(const Episode& e, P& kinematics) {
 
 void HostBoundaryStudyOptions::Validate() const {
   constexpr const char* kFunction = "HostBoundaryStudyOptions";
-  stack.Validate();
-  CheckSeeds(seeds);
-  hpn::internal::CheckPositive(kFunction, "demonstrations", demonstrations);
-  hpn::internal::CheckPositive(kFunction, "evaluation_episodes", evaluation_episodes);
-  hpn::internal::CheckPositive(kFunction, "adaptation_steps", adaptation_steps);
+  ClosedLoopAdaptationOptions::Validate(kFunction);
   hpn::internal::CheckNonNegative(kFunction, "planner_action_weight", planner_action_weight);
   hpn::internal::CheckPositive(kFunction, "planner_iterations", planner_iterations);
   const std::unique_ptr<worlds::World> world = stack.MakeWorld();
@@ -79,18 +75,11 @@ void HostBoundaryStudyOptions::Validate() const {
 }
 
 nlohmann::json HostBoundaryStudyOptions::ToJson() const {
-  nlohmann::json adapt = adaptation.ToJson();
-  adapt["train"].erase("seed");
-  adapt["train"].erase("epochs");
-  return {{"stack", stack.ToJson()},
-          {"demonstrations", demonstrations},
-          {"demonstrations_count", "episodes"},
-          {"evaluation_episodes", evaluation_episodes},
-          {"adaptation", adapt},
-          {"adaptation_steps", adaptation_steps},
-          {"scramble", "f's weights permuted"},
-          {"planner_action_weight", planner_action_weight},
-          {"planner_iterations", planner_iterations}};
+  nlohmann::json j = ClosedLoopAdaptationOptions::ToJson();
+  j["scramble"] = "f's weights permuted";
+  j["planner_action_weight"] = planner_action_weight;
+  j["planner_iterations"] = planner_iterations;
+  return j;
 }
 
 models::DynamicsModel ScrambledDynamics(const models::DynamicsModel& f, uint64_t seed) {

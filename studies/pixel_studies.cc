@@ -673,67 +673,69 @@ nlohmann::json PixelStudyOptions::ToJson() const {
 
 std::string AppearanceCurveKey(double weight) { return hpn::internal::FormatValue(weight); }
 
-nlohmann::json RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context) {
+namespace {
+
+// One run of a pixel study on a pipeline seed, in the study folder.
+using PixelRun = nlohmann::json (*)(const PixelStudyOptions&, uint64_t, const std::filesystem::path&, const StudyContext&);
+
+// A pixel study: `run` over the pipeline seeds, then `finish` completes the report and its
+// configuration (the options' own) before the stamp of `kind`.
+nlohmann::json RunPixelStudy(const PixelStudyOptions& options, const StudyContext& context, const char* kind, PixelRun run,
+                             const std::function<void(nlohmann::json& report, nlohmann::json& config)>& finish) {
   options.Validate();
   nlohmann::json report = OverSeeds(options, [&](uint64_t seed, const std::filesystem::path& folder) {
-    return NuisanceRun(options, seed, folder, context);
+    return run(options, seed, folder, context);
   });
   nlohmann::json config = options.ToJson();
-  if (!options.appearance_weights.empty()) config["appearance_weights"] = options.appearance_weights;
-  StampReport(report, "pixel_nuisance", context.command, config);
+  finish(report, config);
+  StampReport(report, kind, context.command, config);
   return report;
+}
+
+}  // namespace
+
+nlohmann::json RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context) {
+  return RunPixelStudy(options, context, "pixel_nuisance", NuisanceRun, [&](nlohmann::json&, nlohmann::json& config) {
+    if (!options.appearance_weights.empty()) config["appearance_weights"] = options.appearance_weights;
+  });
 }
 
 nlohmann::json RunPixelMultistepStudy(const PixelStudyOptions& options, const StudyContext& context) {
-  options.Validate();
-  nlohmann::json report = OverSeeds(options, [&](uint64_t seed, const std::filesystem::path& folder) {
-    return MultistepRun(options, seed, folder, context);
+  return RunPixelStudy(options, context, "pixel_multistep", MultistepRun, [&](nlohmann::json&, nlohmann::json& config) {
+    config.erase("baselines");
+    config["horizons"] = options.horizons;
+    config["max_windows"] = options.max_windows;
+    config["donor"] = "the action sequence of another evaluated window (a cyclic shift of a shuffled list)";
   });
-  nlohmann::json config = options.ToJson();
-  config.erase("baselines");
-  config["horizons"] = options.horizons;
-  config["max_windows"] = options.max_windows;
-  config["donor"] = "the action sequence of another evaluated window (a cyclic shift of a shuffled list)";
-  StampReport(report, "pixel_multistep", context.command, config);
-  return report;
 }
 
 nlohmann::json RunPixelAdaptationStudy(const PixelStudyOptions& options, const StudyContext& context) {
-  options.Validate();
-  nlohmann::json report = OverSeeds(options, [&](uint64_t seed, const std::filesystem::path& folder) {
-    return AdaptationRun(options, seed, folder, context);
+  return RunPixelStudy(options, context, "pixel_adaptation", AdaptationRun, [&](nlohmann::json& report, nlohmann::json& config) {
+    // Which operators were held out differs per seed: per_seed says, a mean of ids would not.
+    report.erase("held_out_operators");
+    if (report["std"].is_object()) report["std"].erase("held_out_operators");
+    config.erase("baselines");
+    config["shots"] = options.shots;
+    config["adaptation_operators"] = options.adaptation_operators;
+    nlohmann::json adaptation = options.adaptation.ToJson();
+    adaptation.erase("regime");
+    adaptation.erase("seed");
+    config["adaptation"] = adaptation;
+    config["regimes"] = {"freeze", "finetune", "scratch"};
   });
-  // Which operators were held out differs per seed: per_seed says, a mean of ids would not.
-  report.erase("held_out_operators");
-  if (report["std"].is_object()) report["std"].erase("held_out_operators");
-  nlohmann::json config = options.ToJson();
-  config.erase("baselines");
-  config["shots"] = options.shots;
-  config["adaptation_operators"] = options.adaptation_operators;
-  nlohmann::json adaptation = options.adaptation.ToJson();
-  adaptation.erase("regime");
-  adaptation.erase("seed");
-  config["adaptation"] = adaptation;
-  config["regimes"] = {"freeze", "finetune", "scratch"};
-  StampReport(report, "pixel_adaptation", context.command, config);
-  return report;
 }
 
 nlohmann::json RunPixelScoringStudy(const PixelStudyOptions& options, const StudyContext& context) {
-  options.Validate();
-  nlohmann::json report = OverSeeds(options, [&](uint64_t seed, const std::filesystem::path& folder) {
-    return ScoringRun(options, seed, folder, context);
+  return RunPixelStudy(options, context, "pixel_scoring", ScoringRun, [&](nlohmann::json&, nlohmann::json& config) {
+    config.erase("baselines");
+    nlohmann::json scoring = options.scoring.ToJson();
+    scoring.erase("seed");
+    config["scoring"] = scoring;
+    config["habit_training"] = options.habit_training.ToJson();
+    config["pixel_physics"] =
+        "l_phys = log N(j'; j_hat'(r(z, c), a), diag sigma^2), sigma from the model's training residuals; "
+        "each candidate state rendered from cam0 under c drawn from the corpus's ranges";
   });
-  nlohmann::json config = options.ToJson();
-  config.erase("baselines");
-  nlohmann::json scoring = options.scoring.ToJson();
-  scoring.erase("seed");
-  config["scoring"] = scoring;
-  config["habit_training"] = options.habit_training.ToJson();
-  config["pixel_physics"] = "l_phys = log N(j'; j_hat'(r(z, c), a), diag sigma^2), sigma from the model's training residuals; "
-                            "each candidate state rendered from cam0 under c drawn from the corpus's ranges";
-  StampReport(report, "pixel_scoring", context.command, config);
-  return report;
 }
 
 }  // namespace hpn::studies

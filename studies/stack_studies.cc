@@ -157,19 +157,35 @@ ClosedLoopEvaluation EvaluateClosedLoop(const worlds::ClosedLoop& loop, const Co
   return out;
 }
 
-models::AdaptationOptions StackClosedLoopStudyOptions::DefaultAdaptation() {
+models::AdaptationOptions ClosedLoopAdaptationOptions::DefaultAdaptation() {
   models::AdaptationOptions a;
   a.interface_hidden = {64, 64};
   return a;
 }
 
-void StackClosedLoopStudyOptions::Validate() const {
-  constexpr const char* kFunction = "StackClosedLoopStudyOptions";
+void ClosedLoopAdaptationOptions::Validate(const char* who) const {
   stack.Validate();
   CheckSeeds(seeds);
-  hpn::internal::CheckPositive(kFunction, "demonstrations", demonstrations);
-  hpn::internal::CheckPositive(kFunction, "evaluation_episodes", evaluation_episodes);
-  hpn::internal::CheckPositive(kFunction, "adaptation_steps", adaptation_steps);
+  hpn::internal::CheckPositive(who, "demonstrations", demonstrations);
+  hpn::internal::CheckPositive(who, "evaluation_episodes", evaluation_episodes);
+  hpn::internal::CheckPositive(who, "adaptation_steps", adaptation_steps);
+}
+
+nlohmann::json ClosedLoopAdaptationOptions::ToJson() const {
+  nlohmann::json adapt = adaptation.ToJson();
+  adapt["train"].erase("seed");
+  adapt["train"].erase("epochs");  // set from adaptation_steps
+  return {{"stack", stack.ToJson()},
+          {"demonstrations", demonstrations},
+          {"demonstrations_count", "episodes"},
+          {"evaluation_episodes", evaluation_episodes},
+          {"adaptation", adapt},
+          {"adaptation_steps", adaptation_steps}};
+}
+
+void StackClosedLoopStudyOptions::Validate() const {
+  constexpr const char* kFunction = "StackClosedLoopStudyOptions";
+  ClosedLoopAdaptationOptions::Validate(kFunction);
   if (regimes.empty()) hpn::internal::ThrowInvalidArgument(kFunction, "regimes", "is empty.");
   if (corrupt_ax2.empty()) hpn::internal::ThrowInvalidArgument(kFunction, "corrupt_ax2", "is empty: name a variant.");
 }
@@ -178,17 +194,10 @@ nlohmann::json StackClosedLoopStudyOptions::ToJson() const {
   std::vector<std::string> names, variants;
   for (models::AdaptationRegime r : regimes) names.push_back(models::ToString(r));
   for (bool c : corrupt_ax2) variants.push_back(Variant(c));
-  nlohmann::json adapt = adaptation.ToJson();
-  adapt["train"].erase("seed");
-  adapt["train"].erase("epochs");  // set from adaptation_steps
-  return {{"stack", stack.ToJson()},
-          {"demonstrations", demonstrations},
-          {"demonstrations_count", "episodes"},
-          {"evaluation_episodes", evaluation_episodes},
-          {"regimes", names},
-          {"variants", variants},
-          {"adaptation", adapt},
-          {"adaptation_steps", adaptation_steps}};
+  nlohmann::json j = ClosedLoopAdaptationOptions::ToJson();
+  j["regimes"] = names;
+  j["variants"] = variants;
+  return j;
 }
 
 StackClosedLoopStudy RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& options, const StudyContext& context) {

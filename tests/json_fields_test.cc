@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -88,6 +89,34 @@ TEST(JsonFields, RefusesAMissingKeyOrAnotherType) {
   j = FieldsToJson(Example());
   j["nested"]["leaf"]["name"] = 7;
   EXPECT_THROW(FieldsFromJson<Record>(j), nlohmann::json::type_error);
+}
+
+struct Partial {
+  std::optional<double> share;                                  // null when undefined
+  std::optional<std::map<std::string, Leaf>> extras;            // absent when not run
+  static constexpr auto Fields() {
+    return std::tuple{JsonField{"share", &Partial::share},
+                      JsonField{"extras", &Partial::extras, internal::WhenEmpty::kOmitted}};
+  }
+};
+
+TEST(JsonFields, WritesAnEmptyOptionalAsNullOrNotAtAll) {
+  const nlohmann::json empty = FieldsToJson(Partial{});
+  EXPECT_TRUE(empty.contains("share"));
+  EXPECT_TRUE(empty["share"].is_null());
+  EXPECT_FALSE(empty.contains("extras"));
+  const Partial none = FieldsFromJson<Partial>(empty);
+  EXPECT_FALSE(none.share.has_value());
+  EXPECT_FALSE(none.extras.has_value());
+  Partial full;
+  full.share = 0.25;
+  full.extras = std::map<std::string, Leaf>{{"a", {1.0, "x"}}};
+  const Partial back = FieldsFromJson<Partial>(nlohmann::json::parse(FieldsToJson(full).dump()));
+  EXPECT_EQ(back.share, 0.25);
+  ASSERT_TRUE(back.extras.has_value());
+  EXPECT_EQ(back.extras->at("a").name, "x");
+  // A null-when-empty figure must be there: its absence is a layout this table did not write.
+  EXPECT_THROW(FieldsFromJson<Partial>(nlohmann::json::object()), nlohmann::json::out_of_range);
 }
 
 // Rank 0 of 2 without MPI: the other rank's records are what it would have sent.

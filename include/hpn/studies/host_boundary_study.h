@@ -35,16 +35,12 @@
 
 namespace hpn::studies {
 
-struct HostBoundaryStudyOptions {
-  StudyWorldOptions stack = StudyWorldOptions::Default("stack");  // the stack world: its physics plans
-  std::vector<uint64_t> seeds = {0, 1, 2, 3};
-  int demonstrations = 128;          // episodes
-  int evaluation_episodes = 20;
-  models::AdaptationOptions adaptation = StackClosedLoopStudyOptions::DefaultAdaptation();
-  int adaptation_steps = 6000;
+struct HostBoundaryStudyOptions : ClosedLoopAdaptationOptions {
   double planner_action_weight = 0.05;  // w: keeps the under-determined solve near a = 0
   int planner_iterations = 10;       // Ceres iterations per control step
 
+  HostBoundaryStudyOptions() { evaluation_episodes = 20; }  // per controller and seed
+  // The world must be stack (the planner plans through its kinematics), with targets in u.
   void Validate() const;
   nlohmann::json ToJson() const;
 };

@@ -166,21 +166,30 @@ ClosedLoopEvaluation EvaluateClosedLoop(const worlds::ClosedLoop& loop, const Co
 // std::invalid_argument naming `study` when the world has none.
 std::unique_ptr<worlds::ClosedLoop> ClosedLoopOf(const worlds::World& world, uint64_t seed, const char* study);
 
-struct StackClosedLoopStudyOptions {
+// What the closed-loop studies share: the world, the pipeline seeds, the demonstrations g
+// is adapted on and the closed-loop episodes it is evaluated on.
+struct ClosedLoopAdaptationOptions {
   StudyWorldOptions stack = StudyWorldOptions::Default("stack");  // any world with a closed loop
   std::vector<uint64_t> seeds = {0, 1, 2, 3};
   int demonstrations = 128;        // adaptation episodes N (episodes, not transitions)
   int evaluation_episodes = 40;
+  models::AdaptationOptions adaptation = DefaultAdaptation();
+  int adaptation_steps = 6000;     // Adam steps (batch 256) of every regime: the matched budget
+
+  static models::AdaptationOptions DefaultAdaptation();  // g 64-64, batch 256
+  // Throws std::invalid_argument / std::domain_error naming `who` and the bad option.
+  void Validate(const char* who) const;
+  nlohmann::json ToJson() const;
+};
+
+struct StackClosedLoopStudyOptions : ClosedLoopAdaptationOptions {
   // clone: behaviour cloning, g never reads f (the baseline the other three are read against).
   std::vector<models::AdaptationRegime> regimes = {models::AdaptationRegime::kFreeze,
                                                    models::AdaptationRegime::kFinetune,
                                                    models::AdaptationRegime::kScratch,
                                                    models::AdaptationRegime::kClone};
   std::vector<bool> corrupt_ax2 = {false, true};  // the variants: clean, and demos recording 2a
-  models::AdaptationOptions adaptation = DefaultAdaptation();
-  int adaptation_steps = 6000;     // Adam steps (batch 256) of every regime: the matched budget
 
-  static models::AdaptationOptions DefaultAdaptation();  // g 64-64, batch 256
   void Validate() const;
   nlohmann::json ToJson() const;
 };
