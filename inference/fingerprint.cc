@@ -11,11 +11,6 @@
 
 namespace hpn::inference {
 
-nlohmann::json FingerprintResult::ToJson() const {
-  return {{"accuracy", accuracy}, {"majority", majority}, {"scramble", scramble}, {"episodes", episodes},
-          {"phases", phases}};
-}
-
 namespace {
 
 // Leave-one-out nearest-centroid accuracy of the columns of `features` (one per episode).

@@ -7,17 +7,17 @@
 
 namespace hpn::inference {
 
-nlohmann::json MultistepResult::ToJson() const {
-  nlohmann::json j = {{"horizons", nlohmann::json::array()}};
-  for (const MultistepHorizon& h : horizons) {
+MultistepFigures MultistepFigures::Of(const MultistepResult& result) {
+  MultistepFigures f;
+  for (const MultistepHorizon& h : result.horizons) {
     const std::string key = std::to_string(h.horizon);
-    j["horizons"].push_back(h.horizon);
-    j["ratios"][key] = h.ratio;
-    j["mse_true"][key] = h.mse_true;
-    j["mse_shuffled"][key] = h.mse_shuffled;
-    j["windows"][key] = h.windows;
+    f.horizons.push_back(h.horizon);
+    f.ratios[key] = h.ratio;
+    f.mse_true[key] = h.mse_true;
+    f.mse_shuffled[key] = h.mse_shuffled;
+    f.windows[key] = h.windows;
   }
-  return j;
+  return f;
 }
 
 namespace {

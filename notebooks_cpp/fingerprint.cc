@@ -29,26 +29,27 @@ HPN_NOTEBOOK("fingerprint",
 
   // %%
   const hpn::studies::StudyWorld w = hpn::studies::MakeStudyWorld(nb.world_options(), nb.seed(), {false, false, true});
-  nlohmann::json report = hpn::studies::FingerprintOverSeeds(*w.pooled, w.data, {0, 1, 2}, nb.context());
-  report["config"]["world"] = w.config;
-  nb.Record(report);
+  hpn::studies::SeededRuns<hpn::inference::FingerprintResult> study =
+      hpn::studies::FingerprintOverSeeds(*w.pooled, w.data, {0, 1, 2}, nb.context());
+  study.report["config"]["world"] = w.config;
+  nb.Record(study.report);
 
   // %% [markdown]
   // ## 2. Table, figure and what they say
 
   // %%
-  const double accuracy = nb.json()["accuracy"].get<double>(), majority = nb.json()["majority"].get<double>(),
-               scramble = nb.json()["scramble"].get<double>();
+  const hpn::studies::FingerprintFigures figures = hpn::studies::ReadFingerprint(study);
+  const double accuracy = figures.accuracy, majority = figures.majority, scramble = figures.scramble;
+  const double scramble_std = study.Std(&hpn::inference::FingerprintResult::scramble);
   nb.Table({"", "accuracy", "paper"},
            {{"fingerprint", hpn::notebook::Format(accuracy), "0.52"},
             {"majority", hpn::notebook::Format(majority), "0.25"},
-            {"scramble", hpn::notebook::FormatMeanStd(scramble, nb.json()["std"]["scramble"].get<double>()), "0.21"}});
+            {"scramble", hpn::notebook::FormatMeanStd(scramble, scramble_std), "0.21"}});
   nb.BarPlot("accuracy.svg", "Operator identification from habit residuals", "accuracy",
-             {"fingerprint", "majority", "scramble"}, {accuracy, majority, scramble},
-             {0.0, 0.0, nb.json()["std"]["scramble"].get<double>()});
-  const bool above = accuracy > majority, scramble_below = scramble < majority;
+             {"fingerprint", "majority", "scramble"}, {accuracy, majority, scramble}, {0.0, 0.0, scramble_std});
+  const bool above = figures.above_majority(), scramble_below = figures.scramble_below_majority();
   nb.json()["outcome"] = {{"above_majority", above}, {"scramble_below_majority", scramble_below}};
-  const std::string level = hpn::studies::FingerprintOutcome(nb.json()).level;
+  const std::string level = hpn::studies::FingerprintOutcome(figures).level;
   nb.json()["outcome"]["level"] = level;
   nb.Markdown("**Outcome (" + level + ").** The fingerprint identifies operators " +
               (above ? "above the majority share (" + hpn::notebook::Format(accuracy) + " vs " +

@@ -48,13 +48,27 @@ Outcome SwapUserOutcome(const nlohmann::json& r) {
   return {"weak", figures + ": more than 5x apart."};
 }
 
-Outcome MultistepOutcome(const nlohmann::json& r) {
-  const double h1 = At(r, Ptr("/ratios/1")), h5 = At(r, Ptr("/ratios/5")), h10 = At(r, Ptr("/ratios/10"));
-  const std::string figures = "the shuffled / true ratio is " + Figure(h1) + " / " + Figure(h5) + " / " + Figure(h10) +
-                              " at H = 1 / 5 / 10";
-  if (h1 > 1.1 && h1 < h5 && h5 < h10) return {"strong", figures + ": above 1.1 and growing with H, as in the paper."};
-  if (h10 > 1.1) return {"partial", figures + ": above 1.1 at H = 10 but not growing with H from above 1.1."};
+MultistepOutcomeFigures ReadMultistep(const SeededRuns<inference::MultistepFigures>& study) {
+  const auto at = [&](const char* h) {
+    if (study.runs.empty() || !study.runs.front().ratios.contains(h)) {
+      hpn::internal::ThrowInvalidArgument("ReadMultistep", "horizons",
+                                          std::string("lack H = ") + h + "; the rule reads H = 1, 5 and 10.");
+    }
+    return study.Mean([h](const inference::MultistepFigures& r) { return r.ratios.at(h); });
+  };
+  return {at("1"), at("5"), at("10")};
+}
+
+Outcome MultistepOutcome(const MultistepOutcomeFigures& f) {
+  const std::string figures = "the shuffled / true ratio is " + Figure(f.h1) + " / " + Figure(f.h5) + " / " +
+                              Figure(f.h10) + " at H = 1 / 5 / 10";
+  if (f.h1 > 1.1 && f.grows_with_horizon()) return {"strong", figures + ": above 1.1 and growing with H, as in the paper."};
+  if (f.h10 > 1.1) return {"partial", figures + ": above 1.1 at H = 10 but not growing with H from above 1.1."};
   return {"weak", figures + ": not above 1.1 at H = 10."};
+}
+
+Outcome MultistepOutcome(const nlohmann::json& r) {
+  return MultistepOutcome(MultistepOutcomeFigures{At(r, Ptr("/ratios/1")), At(r, Ptr("/ratios/5")), At(r, Ptr("/ratios/10"))});
 }
 
 Outcome LouoOutcome(const nlohmann::json& r) {
@@ -65,12 +79,24 @@ Outcome LouoOutcome(const nlohmann::json& r) {
   return {"weak", figures + ": pooled others not below MSE_self."};
 }
 
-Outcome FingerprintOutcome(const nlohmann::json& r) {
-  const double a = At(r, Ptr("/accuracy")), m = At(r, Ptr("/majority")), s = At(r, Ptr("/scramble"));
-  const std::string figures = "accuracy " + Figure(a) + " against the majority share " + Figure(m) + ", scramble " + Figure(s);
-  if (a > m && s < m) return {"strong", figures + ": above the majority, the scramble below it."};
-  if (a > m) return {"partial", figures + ": above the majority, the scramble not below it."};
+FingerprintFigures ReadFingerprint(const SeededRuns<inference::FingerprintResult>& study) {
+  using inference::FingerprintResult;
+  return {study.Mean(&FingerprintResult::accuracy), study.Mean(&FingerprintResult::majority),
+          study.Mean(&FingerprintResult::scramble)};
+}
+
+Outcome FingerprintOutcome(const FingerprintFigures& f) {
+  const std::string figures = "accuracy " + Figure(f.accuracy) + " against the majority share " + Figure(f.majority) +
+                              ", scramble " + Figure(f.scramble);
+  if (f.above_majority() && f.scramble_below_majority()) {
+    return {"strong", figures + ": above the majority, the scramble below it."};
+  }
+  if (f.above_majority()) return {"partial", figures + ": above the majority, the scramble not below it."};
   return {"weak", figures + ": not above the majority."};
+}
+
+Outcome FingerprintOutcome(const nlohmann::json& r) {
+  return FingerprintOutcome(FingerprintFigures{At(r, Ptr("/accuracy")), At(r, Ptr("/majority")), At(r, Ptr("/scramble"))});
 }
 
 ReverseScoringChecks CheckReverseScoring(const ScoringIntervalSet& ci) {

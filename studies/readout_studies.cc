@@ -32,16 +32,18 @@ nlohmann::json PredictiveSpreadOverSeeds(inference::DynamicsView dynamics, const
   return report;
 }
 
-nlohmann::json MultistepOverSeeds(inference::DynamicsView dynamics, const Dataset& data,
-                                  inference::MultistepOptions options, const std::vector<uint64_t>& seeds,
-                                  const StudyContext& context) {
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kDraws, context.ranks, [&](uint64_t seed) {
-    options.seed = seed;
-    return inference::MultistepRatios(dynamics, data, options).ToJson();
-  });
-  StampReport(report, "multistep", context.command,
+SeededRuns<inference::MultistepFigures> MultistepOverSeeds(inference::DynamicsView dynamics, const Dataset& data,
+                                                          inference::MultistepOptions options,
+                                                          const std::vector<uint64_t>& seeds,
+                                                          const StudyContext& context) {
+  SeededRuns<inference::MultistepFigures> out = RepeatOverSeeds<inference::MultistepFigures>(
+      seeds, SeedScope::kDraws, context.ranks, [&](uint64_t seed) {
+        options.seed = seed;
+        return inference::MultistepFigures::Of(inference::MultistepRatios(dynamics, data, options));
+      });
+  StampReport(out.report, "multistep", context.command,
               {{"horizons", options.horizons}, {"windows", options.max_windows}});
-  return report;
+  return out;
 }
 
 nlohmann::json LouoOverSeeds(const Dataset& data, models::LouoOptions options, const std::vector<uint64_t>& seeds,
@@ -64,14 +66,15 @@ nlohmann::json LouoOverSeeds(const Dataset& data, models::LouoOptions options, c
   return report;
 }
 
-nlohmann::json FingerprintOverSeeds(inference::HabitsView pooled, const Dataset& data,
-                                    const std::vector<uint64_t>& seeds, const StudyContext& context) {
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kDraws, context.ranks, [&](uint64_t seed) {
-    return inference::OperatorFingerprint(pooled, data, seed).ToJson();
-  });
-  StampReport(report, "fingerprint", context.command,
+SeededRuns<inference::FingerprintResult> FingerprintOverSeeds(inference::HabitsView pooled, const Dataset& data,
+                                                              const std::vector<uint64_t>& seeds,
+                                                              const StudyContext& context) {
+  SeededRuns<inference::FingerprintResult> out = RepeatOverSeeds<inference::FingerprintResult>(
+      seeds, SeedScope::kDraws, context.ranks,
+      [&](uint64_t seed) { return inference::OperatorFingerprint(pooled, data, seed); });
+  StampReport(out.report, "fingerprint", context.command,
               {{"classifier", "nearest centroid, leave one episode out"}, {"policy", "pooled prior (kAnyOperator)"}});
-  return report;
+  return out;
 }
 
 }  // namespace hpn::studies

@@ -109,16 +109,20 @@ int RunMultistep(const Args& args) {
   const std::vector<uint64_t> seeds = ParseSeeds(flags, "seeds", readout.seeds_text);
   flags.Check([&] { hpn::internal::CheckPositive("multistep", "max_windows", multistep.max_windows); });
   const auto [data, f] = readout.Load(flags);
-  nlohmann::json report = flags.Check([&] {
+  studies::SeededRuns<inference::MultistepFigures> study = flags.Check([&] {
     return studies::MultistepOverSeeds(f, data, multistep, seeds, {"multistep", nullptr, &CurrentRanks()});
   });
-  report["config"]["data"] = readout.data_path;
-  report["config"]["dynamics"] = readout.dynamics_path;
-  WriteJsonReport(report, readout.out);
+  study.report["config"]["data"] = readout.data_path;
+  study.report["config"]["dynamics"] = readout.dynamics_path;
+  WriteJsonReport(study.report, readout.out);
   if (!flags.Given("quiet")) {
     std::FILE* summary = Flags::SummaryStream(readout.out);
     std::fprintf(summary, "multistep ratios (shuffled / true action sequences):");
-    for (int h : multistep.horizons) std::fprintf(summary, " H=%d %.1fx", h, report["ratios"][std::to_string(h)].get<double>());
+    for (int h : multistep.horizons) {
+      const std::string key = std::to_string(h);
+      std::fprintf(summary, " H=%d %.1fx", h,
+                   study.Mean([&](const inference::MultistepFigures& r) { return r.ratios.at(key); }));
+    }
     std::fprintf(summary, "; wrote %s\n", readout.out.c_str());
   }
   return 0;

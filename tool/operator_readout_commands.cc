@@ -115,15 +115,17 @@ int RunFingerprint(const Args& args) {
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   const models::HabitModel pooled = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPooled);
   CheckFits(flags, pooled, "habits", data.metadata, "data");
-  nlohmann::json report =
+  studies::SeededRuns<inference::FingerprintResult> study =
       flags.Check([&] { return studies::FingerprintOverSeeds(pooled, data, seeds, {"fingerprint", nullptr, &CurrentRanks()}); });
-  report["config"]["data"] = data_path;
-  report["config"]["habits"] = habits_path;
-  WriteJsonReport(report, out);
+  study.report["config"]["data"] = data_path;
+  study.report["config"]["habits"] = habits_path;
+  WriteJsonReport(study.report, out);
   if (!flags.Given("quiet")) {
+    using inference::FingerprintResult;
     std::fprintf(Flags::SummaryStream(out), "fingerprint accuracy %s vs majority %s; scramble %s; wrote %s\n",
-                 Figure(report["accuracy"]).c_str(), Figure(report["majority"]).c_str(),
-                 Figure(report["scramble"]).c_str(), out.c_str());
+                 Figure(study.Mean(&FingerprintResult::accuracy)).c_str(),
+                 Figure(study.Mean(&FingerprintResult::majority)).c_str(),
+                 Figure(study.Mean(&FingerprintResult::scramble)).c_str(), out.c_str());
   }
   return 0;
 }

@@ -13,12 +13,14 @@
 #define HPN_INFERENCE_FINGERPRINT_H_
 
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
 #include "hpn/inference/model_concepts.h"
+#include "hpn/internal/json_fields.h"
 
 namespace hpn::inference {
 
@@ -28,10 +30,18 @@ struct FingerprintResult {
   double scramble = 0.0;
   int64_t episodes = 0;
   int phases = 0;
-  std::vector<int> predicted;  // per episode, in the dataset's order
+  std::vector<int> predicted;  // per episode, in the dataset's order; not in the record
 
-  // {"accuracy", "majority", "scramble", "episodes", "phases"}
-  nlohmann::json ToJson() const;
+  // The record: accuracy, majority, scramble, episodes, phases.
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"accuracy", &FingerprintResult::accuracy},
+                      JsonField{"majority", &FingerprintResult::majority},
+                      JsonField{"scramble", &FingerprintResult::scramble},
+                      JsonField{"episodes", &FingerprintResult::episodes},
+                      JsonField{"phases", &FingerprintResult::phases}};
+  }
+  nlohmann::json ToJson() const { return internal::FieldsToJson(*this); }
 };
 
 // The policy is `pooled`'s kAnyOperator prior (a per-operator HabitModel has none and throws).

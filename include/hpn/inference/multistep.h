@@ -11,12 +11,16 @@
 #define HPN_INFERENCE_MULTISTEP_H_
 
 #include <cstdint>
+#include <map>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
 #include "hpn/inference/model_concepts.h"
+#include "hpn/internal/json_fields.h"
 
 namespace hpn::inference {
 
@@ -38,10 +42,29 @@ struct MultistepHorizon {
   std::vector<double> errors_true, errors_shuffled;
 };
 
+struct MultistepResult;
+
+// A result's figures by horizon (its decimal), as its record has them.
+struct MultistepFigures {
+  std::vector<int> horizons;
+  std::map<std::string, double> ratios;  // shuffled / true
+  std::map<std::string, double> mse_true;
+  std::map<std::string, double> mse_shuffled;
+  std::map<std::string, int64_t> windows;
+
+  static MultistepFigures Of(const MultistepResult& result);
+  static constexpr auto Fields() {
+    using internal::JsonField;
+    return std::tuple{JsonField{"horizons", &MultistepFigures::horizons}, JsonField{"ratios", &MultistepFigures::ratios},
+                      JsonField{"mse_true", &MultistepFigures::mse_true},
+                      JsonField{"mse_shuffled", &MultistepFigures::mse_shuffled},
+                      JsonField{"windows", &MultistepFigures::windows}};
+  }
+};
+
 struct MultistepResult {
   std::vector<MultistepHorizon> horizons;
-  // {"horizons": [...], "ratios": {"1": r1, "5": r5, ...}, "mse_true": {...}, "mse_shuffled": {...}}
-  nlohmann::json ToJson() const;
+  nlohmann::json ToJson() const { return internal::FieldsToJson(MultistepFigures::Of(*this)); }
 };
 
 // Throws std::invalid_argument for a horizon below 1 or longer than every episode.

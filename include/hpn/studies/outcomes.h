@@ -20,6 +20,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hpn/inference/fingerprint.h"
+#include "hpn/inference/multistep.h"
 #include "hpn/internal/json_fields.h"
 #include "hpn/studies/adaptation_studies.h"
 #include "hpn/studies/host_boundary_study.h"
@@ -39,14 +41,30 @@ Outcome ShuffleRatioOutcome(const nlohmann::json& report);
 // partial within 5x, weak otherwise.
 Outcome SwapUserOutcome(const nlohmann::json& report);
 // multistep, ratios.{1,5,10}: strong when the ratio is above 1.1 at H = 1 and grows with
-// H, partial when it is above 1.1 at H = 10, weak otherwise.
-Outcome MultistepOutcome(const nlohmann::json& report);
+// H, partial when it is above 1.1 at H = 10, weak otherwise; on the means over seeds.
+struct MultistepOutcomeFigures {
+  double h1 = 0.0, h5 = 0.0, h10 = 0.0;  // the mean ratio at H = 1, 5, 10
+
+  bool grows_with_horizon() const { return h1 < h5 && h5 < h10; }
+};
+// Throws std::invalid_argument unless the study ran H = 1, 5 and 10.
+MultistepOutcomeFigures ReadMultistep(const SeededRuns<inference::MultistepFigures>& study);
+Outcome MultistepOutcome(const MultistepOutcomeFigures& figures);
+Outcome MultistepOutcome(const nlohmann::json& report);  // its top-level means
 // louo, ratios: strong when pooled others < 1 < single other, partial when only pooled
 // others < 1, weak otherwise.
 Outcome LouoOutcome(const nlohmann::json& report);
 // fingerprint: strong when accuracy > majority and scramble < majority, partial when
-// only accuracy > majority, weak otherwise.
-Outcome FingerprintOutcome(const nlohmann::json& report);
+// only accuracy > majority, weak otherwise; on the means over seeds.
+struct FingerprintFigures {
+  double accuracy = 0.0, majority = 0.0, scramble = 0.0;
+
+  bool above_majority() const { return accuracy > majority; }
+  bool scramble_below_majority() const { return scramble < majority; }
+};
+FingerprintFigures ReadFingerprint(const SeededRuns<inference::FingerprintResult>& study);
+Outcome FingerprintOutcome(const FingerprintFigures& figures);
+Outcome FingerprintOutcome(const nlohmann::json& report);  // its top-level means
 // reverse_scoring at s = 1: strong when the win rate's interval is above 1/2 and the
 // habit-specific lift's above 0, partial when only the win rate's, opposite when the win
 // rate's interval is below 1/2, weak otherwise. The tests read the intervals:

@@ -22,7 +22,9 @@
 #include "hpn/inference/predictive_spread.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/multistep.h"
+#include "hpn/inference/fingerprint.h"
 #include "hpn/models/dynamics/louo.h"
+#include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/study_context.h"
 
 namespace hpn::studies {
@@ -41,7 +43,7 @@ InterventionsStudy InterventionsOverSeeds(inference::DynamicsView dynamics, cons
                                           const StudyContext& context = {});
 
 // kind "multistep"
-nlohmann::json MultistepOverSeeds(inference::DynamicsView dynamics, const Dataset& data,
+SeededRuns<inference::MultistepFigures> MultistepOverSeeds(inference::DynamicsView dynamics, const Dataset& data,
                                   inference::MultistepOptions options, const std::vector<uint64_t>& seeds,
                                   const StudyContext& context = {});
 
@@ -49,8 +51,9 @@ nlohmann::json MultistepOverSeeds(inference::DynamicsView dynamics, const Datase
 nlohmann::json LouoOverSeeds(const Dataset& data, models::LouoOptions options, const std::vector<uint64_t>& seeds,
                              const StudyContext& context = {});
 
-// kind "fingerprint"; `pooled` is read at its kAnyOperator prior.
-nlohmann::json FingerprintOverSeeds(inference::HabitsView pooled, const Dataset& data,
+// kind "fingerprint"; `pooled` is read at its kAnyOperator prior. The runs of other ranks
+// (read from their records) have no `predicted`.
+SeededRuns<inference::FingerprintResult> FingerprintOverSeeds(inference::HabitsView pooled, const Dataset& data,
                                     const std::vector<uint64_t>& seeds, const StudyContext& context = {});
 
 }  // namespace hpn::studies
