@@ -153,14 +153,13 @@ InterventionRatio ZeroRatio(DynamicsView f, const TransitionTable& data) {
   return Zeroed(f, data, TrueErrors(f, data));
 }
 
-nlohmann::json InterventionReport::ToJson() const {
-  return {{"mse_true", shuffle.mse_true},
-          {"ratios", {{"shuffle", shuffle.ratio}, {"mix", mix.ratio}, {"swap_user", swap_user.ratio}, {"zero", zero.ratio}}},
-          {"mse", {{"shuffle", shuffle.mse_intervened}, {"mix", mix.mse_intervened},
-                   {"swap_user", swap_user.mse_intervened}, {"zero", zero.mse_intervened}}},
-          {"swap_user_mse_true", swap_user.mse_true},
-          {"swap_user_unmatched", swap_user.unmatched},
-          {"items", static_cast<int64_t>(shuffle.items.size())}};
+InterventionFigures InterventionFigures::Of(const InterventionReport& r) {
+  return {r.shuffle.mse_true,
+          {r.shuffle.ratio, r.mix.ratio, r.swap_user.ratio, r.zero.ratio},
+          {r.shuffle.mse_intervened, r.mix.mse_intervened, r.swap_user.mse_intervened, r.zero.mse_intervened},
+          r.swap_user.mse_true,
+          r.swap_user.unmatched,
+          static_cast<int64_t>(r.shuffle.items.size())};
 }
 
 void InterventionReport::WriteItemsCsv(const std::string& path) const {

@@ -40,27 +40,31 @@ HPN_NOTEBOOK("interventions",
   study.report["config"]["world"] = w.config;
   nb.Record(study.report);
   const hpn::inference::InterventionReport& first = *study.first;
-  const nlohmann::json& mean = nb.json();
-  const nlohmann::json& std = nb.json()["std"];
+  using By = hpn::inference::InterventionFigures::ByIntervention;
 
   // %% [markdown]
   // ## 3. Table, figure and what they say
 
   // %%
-  const std::vector<std::string> names = {"shuffle", "mix", "swap_user", "zero"};
+  const std::vector<std::pair<std::string, double By::*>> names = {
+      {"shuffle", &By::shuffle}, {"mix", &By::mix}, {"swap_user", &By::swap_user}, {"zero", &By::zero}};
   const std::vector<std::string> paper = {"~10x Kernel, ~13x DROID, ~1352x RH20T", "~10.4x Kernel",
                                           "~1362x RH20T, about shuffle", "1.41e-4 vs 2.09e-7 (RH20T)"};
   std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> labels;
   std::vector<double> means, stds;
   for (size_t i = 0; i < names.size(); ++i) {
-    means.push_back(mean["ratios"][names[i]].get<double>());
-    stds.push_back(std["ratios"][names[i]].get<double>());
-    rows.push_back({"`" + names[i] + "`", hpn::notebook::FormatMeanStd(means.back(), stds.back()), paper[i]});
+    const auto x = names[i].second;
+    const hpn::MeanAndStd r = study.Summary([x](const hpn::inference::InterventionFigures& f) { return f.ratios.*x; });
+    labels.push_back(names[i].first);
+    means.push_back(r.mean);
+    stds.push_back(r.std);
+    rows.push_back({"`" + names[i].first + "`", hpn::notebook::FormatMeanStd(means.back(), stds.back()), paper[i]});
   }
-  nb.Markdown("MSE_true = " + hpn::notebook::Format(mean["mse_true"].get<double>()) + " on " +
-              std::to_string(test.size()) + " test transitions.");
+  nb.Markdown("MSE_true = " + hpn::notebook::Format(study.Mean(&hpn::inference::InterventionFigures::mse_true)) +
+              " on " + std::to_string(test.size()) + " test transitions.");
   nb.Table({"intervention", "MSE_x / MSE_true", "paper"}, rows);
-  nb.BarPlot("ratios.svg", "Intervention ratios (log scale, mean +/- std over seeds)", "MSE_x / MSE_true", names,
+  nb.BarPlot("ratios.svg", "Intervention ratios (log scale, mean +/- std over seeds)", "MSE_x / MSE_true", labels,
              means, stds, true);
   std::vector<std::vector<double>> items;
   for (size_t k = 0; k < first.shuffle.items.size(); ++k) {
@@ -71,8 +75,8 @@ HPN_NOTEBOOK("interventions",
 
   const double swap_vs_shuffle = means[2] / means[0];
   nb.json()["outcome"] = {{"swap_user_over_shuffle", swap_vs_shuffle}};
-  const hpn::studies::Outcome shuffle = hpn::studies::ShuffleRatioOutcome(nb.json());
-  const hpn::studies::Outcome swap = hpn::studies::SwapUserOutcome(nb.json());
+  const hpn::studies::Outcome shuffle = hpn::studies::ShuffleRatioOutcome(means[0]);
+  const hpn::studies::Outcome swap = hpn::studies::SwapUserOutcome(swap_vs_shuffle);
   nb.json()["outcome"]["level"] = shuffle.level;
   nb.json()["outcome"]["swap_user_level"] = swap.level;
   std::string outcome = "**Outcome (shuffle " + shuffle.level + ", swap_user " + swap.level + ").** " + shuffle.reason +

@@ -25,32 +25,36 @@ HPN_NOTEBOOK("louo",
   const hpn::studies::StudyWorld w = hpn::studies::MakeStudyWorld(nb.world_options(), nb.seed(), {false});
   hpn::models::LouoOptions options;
   options.training.train.epochs = 40;  // the smallest fits (half an operator) need them
-  nlohmann::json report = hpn::studies::LouoOverSeeds(w.data, options, {nb.seed(), nb.seed() + 1, nb.seed() + 2},
-                                                      nb.context());
-  report["config"]["world"] = w.config;
-  nb.Record(report);
-  const nlohmann::json aggregate = {{"mean", nb.json()}, {"std", nb.json()["std"]}};
+  hpn::studies::SeededRuns<hpn::models::LouoFigures> study =
+      hpn::studies::LouoOverSeeds(w.data, options, {nb.seed(), nb.seed() + 1, nb.seed() + 2}, nb.context());
+  study.report["config"]["world"] = w.config;
+  nb.Record(study.report);
+  using Operator = hpn::models::LouoFigures::Operator;
 
   // %% [markdown]
   // ## 2. Per operator, the summary, and what it says
 
   // %%
   std::vector<std::vector<std::string>> rows;
-  const nlohmann::json& per = aggregate["mean"]["operators"];
-  for (const nlohmann::json& o : per) {
-    rows.push_back({std::to_string(static_cast<int>(o["operator"].get<double>())),
-                    hpn::notebook::Format(o["mse_self"].get<double>()), hpn::notebook::Format(o["ratio_pooled_others"].get<double>()),
-                    hpn::notebook::Format(o["ratio_single_other"].get<double>())});
+  const std::vector<Operator>& held_out = study.runs.front().operators;  // the same operators every seed
+  for (size_t i = 0; i < held_out.size(); ++i) {
+    const auto mean = [&](double Operator::*figure) {
+      return study.Mean([&](const hpn::models::LouoFigures& r) { return r.operators[i].*figure; });
+    };
+    rows.push_back({std::to_string(held_out[i].operator_id), hpn::notebook::Format(mean(&Operator::mse_self)),
+                    hpn::notebook::Format(mean(&Operator::ratio_pooled_others)),
+                    hpn::notebook::Format(mean(&Operator::ratio_single_other))});
   }
   nb.Table({"operator", "MSE self", "pooled others / self", "single other / self"}, rows);
-  const double others = nb.json()["ratios"]["pooled_others"].get<double>();
-  const double single = nb.json()["ratios"]["single_other"].get<double>();
+  const hpn::MeanAndStd others = study.Summary(&hpn::models::LouoFigures::ratio_pooled_others);
+  const hpn::MeanAndStd single = study.Summary(&hpn::models::LouoFigures::ratio_single_other);
   nb.BarPlot("ratios.svg", "MSE / MSE_self on the held-out operator (mean +/- std over seeds)", "MSE / MSE_self",
-             {"pooled others", "single other", "self"}, {others, single, 1.0},
-             {aggregate["std"]["ratios"]["pooled_others"].get<double>(), aggregate["std"]["ratios"]["single_other"].get<double>(), 0.0},
+             {"pooled others", "single other", "self"}, {others.mean, single.mean, 1.0}, {others.std, single.std, 0.0},
              true);
-  nb.json()["outcome"] = {{"pooled_others_below_self", others < 1.0}, {"single_other_above_self", single > 1.0}};
-  const hpn::studies::Outcome outcome = hpn::studies::LouoOutcome(nb.json());
+  const hpn::studies::LouoOutcomeFigures figures{others.mean, single.mean};
+  nb.json()["outcome"] = {{"pooled_others_below_self", figures.pooled_others_below_self()},
+                          {"single_other_above_self", figures.single_other_above_self()}};
+  const hpn::studies::Outcome outcome = hpn::studies::LouoOutcome(figures);
   nb.json()["outcome"]["level"] = outcome.level;
   nb.Markdown("**Outcome (" + outcome.level + ").** " + outcome.reason + " (paper 0.38x and ~3.9x)" +
               (outcome.level == "strong" ? ": other operators' pooled data transfers (the physics is shared), while one "

@@ -35,12 +35,15 @@ std::string YesNo(bool b) { return b ? "yes" : "no"; }
 
 }  // namespace
 
-Outcome ShuffleRatioOutcome(const nlohmann::json& r) {
-  return RatioOutcome(At(r, Ptr("/ratios/shuffle")), 10.0, "f's error with shuffled actions over its error with the true ones");
+Outcome ShuffleRatioOutcome(double shuffle_ratio) {
+  return RatioOutcome(shuffle_ratio, 10.0, "f's error with shuffled actions over its error with the true ones");
 }
 
-Outcome SwapUserOutcome(const nlohmann::json& r) {
-  const double v = At(r, Ptr("/outcome/swap_user_over_shuffle"));
+Outcome ShuffleRatioOutcome(const nlohmann::json& r) { return ShuffleRatioOutcome(At(r, Ptr("/ratios/shuffle"))); }
+
+Outcome SwapUserOutcome(const nlohmann::json& r) { return SwapUserOutcome(At(r, Ptr("/outcome/swap_user_over_shuffle"))); }
+
+Outcome SwapUserOutcome(double v) {
   const double off = std::abs(std::log(v));
   const std::string figures = "swap_user is " + Figure(v, 2) + " of shuffle (paper ~1)";
   if (off < std::log(1.5)) return {"strong", figures + ": within 1.5x of it."};
@@ -71,12 +74,18 @@ Outcome MultistepOutcome(const nlohmann::json& r) {
   return MultistepOutcome(MultistepOutcomeFigures{At(r, Ptr("/ratios/1")), At(r, Ptr("/ratios/5")), At(r, Ptr("/ratios/10"))});
 }
 
-Outcome LouoOutcome(const nlohmann::json& r) {
-  const double o = At(r, Ptr("/ratios/pooled_others")), s = At(r, Ptr("/ratios/single_other"));
-  const std::string figures = "pooled others reach " + Figure(o, 2) + "x of MSE_self, a single other " + Figure(s, 2) + "x";
-  if (o < 1.0 && s > 1.0) return {"strong", figures + ": the physics transfers across operators (pooled < 1 < single)."};
-  if (o < 1.0) return {"partial", figures + ": pooled others below 1, a single other not above."};
+Outcome LouoOutcome(const LouoOutcomeFigures& f) {
+  const std::string figures = "pooled others reach " + Figure(f.pooled_others, 2) + "x of MSE_self, a single other " +
+                              Figure(f.single_other, 2) + "x";
+  if (f.pooled_others_below_self() && f.single_other_above_self()) {
+    return {"strong", figures + ": the physics transfers across operators (pooled < 1 < single)."};
+  }
+  if (f.pooled_others_below_self()) return {"partial", figures + ": pooled others below 1, a single other not above."};
   return {"weak", figures + ": pooled others not below MSE_self."};
+}
+
+Outcome LouoOutcome(const nlohmann::json& r) {
+  return LouoOutcome(LouoOutcomeFigures{At(r, Ptr("/ratios/pooled_others")), At(r, Ptr("/ratios/single_other"))});
 }
 
 FingerprintFigures ReadFingerprint(const SeededRuns<inference::FingerprintResult>& study) {

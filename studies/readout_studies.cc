@@ -9,13 +9,14 @@ InterventionsStudy InterventionsOverSeeds(inference::DynamicsView dynamics, cons
                                           inference::InterventionOptions options, const std::vector<uint64_t>& seeds,
                                           const StudyContext& context) {
   InterventionsStudy out;
-  out.report = RepeatOverSeeds(seeds, SeedScope::kDraws, context.ranks, [&](uint64_t seed) {
-    options.seed = seed;
-    inference::InterventionReport r = inference::RunInterventions(dynamics, data, options);
-    nlohmann::json record = r.ToJson();
-    if (!out.first) out.first = std::move(r);
-    return record;
-  });
+  static_cast<SeededRuns<inference::InterventionFigures>&>(out) = RepeatOverSeeds<inference::InterventionFigures>(
+      seeds, SeedScope::kDraws, context.ranks, [&](uint64_t seed) {
+        options.seed = seed;
+        inference::InterventionReport r = inference::RunInterventions(dynamics, data, options);
+        inference::InterventionFigures figures = inference::InterventionFigures::Of(r);
+        if (!out.first) out.first = std::move(r);
+        return figures;
+      });
   StampReport(out.report, "intervene", context.command, {{"mix_alternatives", options.mix_alternatives}});
   return out;
 }
@@ -46,24 +47,25 @@ SeededRuns<inference::MultistepFigures> MultistepOverSeeds(inference::DynamicsVi
   return out;
 }
 
-nlohmann::json LouoOverSeeds(const Dataset& data, models::LouoOptions options, const std::vector<uint64_t>& seeds,
-                             const StudyContext& context) {
+SeededRuns<models::LouoFigures> LouoOverSeeds(const Dataset& data, models::LouoOptions options,
+                                              const std::vector<uint64_t>& seeds, const StudyContext& context) {
   const int operators = options.operators.empty() ? data.metadata.num_operators()
                                                   : static_cast<int>(options.operators.size());
   const int64_t total = 3 * static_cast<int64_t>(operators) * static_cast<int64_t>(seeds.size());
   int64_t finished = 0;
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
-    options.seed = seed;
-    options.progress = [&](int done, int) { context.Progress("louo", finished + done, total); };
-    nlohmann::json record = models::LeaveOneUserOut(data, options).ToJson();
-    finished += 3 * operators;
-    return record;
-  });
+  SeededRuns<models::LouoFigures> out =
+      RepeatOverSeeds<models::LouoFigures>(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
+        options.seed = seed;
+        options.progress = [&](int done, int) { context.Progress("louo", finished + done, total); };
+        models::LouoFigures record = models::LouoFigures::Of(models::LeaveOneUserOut(data, options));
+        finished += 3 * operators;
+        return record;
+      });
   options.progress = nullptr;
   nlohmann::json config = options.ToJson();
   config.erase("seed");
-  StampReport(report, "louo", context.command, config);
-  return report;
+  StampReport(out.report, "louo", context.command, config);
+  return out;
 }
 
 SeededRuns<inference::FingerprintResult> FingerprintOverSeeds(inference::HabitsView pooled, const Dataset& data,

@@ -82,11 +82,15 @@ int RunIntervene(const Args& args) {
   WriteJsonReport(report, readout.out);
   if (flags.Given("items-csv") && study.first) study.first->WriteItemsCsv(items_csv);  // none on a rank without seeds
   if (!flags.Given("quiet")) {
-    const nlohmann::json& r = report["ratios"];
+    using inference::InterventionFigures;
+    const auto ratio = [&study](double InterventionFigures::ByIntervention::*x) {
+      return study.Mean([x](const InterventionFigures& r) { return r.ratios.*x; });
+    };
+    using By = InterventionFigures::ByIntervention;
     std::fprintf(Flags::SummaryStream(readout.out),
                  "MSE_true %.3e; ratios: shuffle %.1fx, mix %.1fx, swap_user %.1fx, zero %.1fx; wrote %s\n",
-                 report["mse_true"].get<double>(), r["shuffle"].get<double>(), r["mix"].get<double>(),
-                 r["swap_user"].get<double>(), r["zero"].get<double>(), readout.out.c_str());
+                 study.Mean(&InterventionFigures::mse_true), ratio(&By::shuffle), ratio(&By::mix), ratio(&By::swap_user),
+                 ratio(&By::zero), readout.out.c_str());
     if (flags.Given("spread")) {
       const nlohmann::json& p = report["predictive_spread"];
       std::fprintf(Flags::SummaryStream(readout.out), "predictive spread: habit mixture %.3g, true action %.3g, idle %.3g\n",

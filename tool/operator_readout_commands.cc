@@ -40,13 +40,14 @@ int RunLouo(const Args& args) {
     }
   }
   studies::ProgressBars bars(!quiet);
-  nlohmann::json report = flags.Check([&] { return studies::LouoOverSeeds(data, louo, seeds, bars.Context("louo")); });
-  report["config"]["data"] = data_path;
-  WriteJsonReport(report, out);
+  studies::SeededRuns<models::LouoFigures> study =
+      flags.Check([&] { return studies::LouoOverSeeds(data, louo, seeds, bars.Context("louo")); });
+  study.report["config"]["data"] = data_path;
+  WriteJsonReport(study.report, out);
   if (!quiet) {
     std::fprintf(Flags::SummaryStream(out), "louo: MSE / MSE_self: pooled others %sx, single other %sx; wrote %s\n",
-                 Figure(report["ratios"]["pooled_others"], "%.2f").c_str(),
-                 Figure(report["ratios"]["single_other"], "%.2f").c_str(), out.c_str());
+                 Figure(study.Mean(&models::LouoFigures::ratio_pooled_others), "%.2f").c_str(),
+                 Figure(study.Mean(&models::LouoFigures::ratio_single_other), "%.2f").c_str(), out.c_str());
   }
   return 0;
 }

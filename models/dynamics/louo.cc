@@ -19,24 +19,25 @@ nlohmann::json LouoOptions::ToJson() const {
           {"operators", operators}, {"seed", seed}};
 }
 
-nlohmann::json LouoResult::ToJson() const {
+LouoFigures LouoFigures::Of(const LouoResult& result) {
+  LouoFigures f;
   double others = 0.0, single = 0.0, self = 0.0, mse_others = 0.0, mse_single = 0.0;
-  nlohmann::json per = nlohmann::json::array();
-  for (const LouoOperator& o : operators) {
+  for (const LouoOperator& o : result.operators) {
     others += o.mse_pooled_others / o.mse_self;
     single += o.mse_single_other / o.mse_self;
     self += o.mse_self;
     mse_others += o.mse_pooled_others;
     mse_single += o.mse_single_other;
-    per.push_back({{"operator", o.operator_id}, {"single_other", o.single_other}, {"mse_self", o.mse_self},
-                   {"mse_pooled_others", o.mse_pooled_others}, {"mse_single_other", o.mse_single_other},
-                   {"ratio_pooled_others", o.mse_pooled_others / o.mse_self},
-                   {"ratio_single_other", o.mse_single_other / o.mse_self}});
+    f.operators.push_back({o.operator_id, o.single_other, o.mse_self, o.mse_pooled_others, o.mse_single_other,
+                           o.mse_pooled_others / o.mse_self, o.mse_single_other / o.mse_self});
   }
-  const double n = static_cast<double>(operators.size());
-  return {{"ratios", {{"pooled_others", others / n}, {"single_other", single / n}}},
-          {"mse", {{"self", self / n}, {"pooled_others", mse_others / n}, {"single_other", mse_single / n}}},
-          {"operators", per}};
+  const double n = static_cast<double>(result.operators.size());
+  f.ratio_pooled_others = others / n;
+  f.ratio_single_other = single / n;
+  f.mse_self = self / n;
+  f.mse_pooled_others = mse_others / n;
+  f.mse_single_other = mse_single / n;
+  return f;
 }
 
 LouoResult LeaveOneUserOut(const Dataset& data, const LouoOptions& options) {

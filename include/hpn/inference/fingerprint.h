@@ -34,14 +34,14 @@ struct FingerprintResult {
 
   // The record: accuracy, majority, scramble, episodes, phases.
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"accuracy", &FingerprintResult::accuracy},
                       JsonField{"majority", &FingerprintResult::majority},
                       JsonField{"scramble", &FingerprintResult::scramble},
                       JsonField{"episodes", &FingerprintResult::episodes},
                       JsonField{"phases", &FingerprintResult::phases}};
   }
-  nlohmann::json ToJson() const { return internal::FieldsToJson(*this); }
+  nlohmann::json ToJson() const { return hpn::internal::FieldsToJson(*this); }
 };
 
 // The policy is `pooled`'s kAnyOperator prior (a per-operator HabitModel has none and throws).

@@ -19,12 +19,14 @@
 
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
 #include "hpn/inference/model_concepts.h"
+#include "hpn/internal/json_fields.h"
 
 namespace hpn::inference {
 
@@ -54,11 +56,41 @@ struct InterventionOptions {
   uint64_t seed = 0;
 };
 
+struct InterventionReport;
+
+// A report's figures without the per-item records, as its record holds them.
+struct InterventionFigures {
+  struct ByIntervention {
+    double shuffle = 0.0, mix = 0.0, swap_user = 0.0, zero = 0.0;
+
+    static constexpr auto Fields() {
+      using hpn::internal::JsonField;
+      return std::tuple{JsonField{"shuffle", &ByIntervention::shuffle}, JsonField{"mix", &ByIntervention::mix},
+                        JsonField{"swap_user", &ByIntervention::swap_user}, JsonField{"zero", &ByIntervention::zero}};
+    }
+  };
+  double mse_true = 0.0;     // f with the recorded actions (shuffle's items: all of E)
+  ByIntervention ratios;     // MSE_x / MSE_true
+  ByIntervention mse;        // MSE_x
+  double swap_user_mse_true = 0.0;  // over swap_user's matched items
+  int64_t swap_user_unmatched = 0;
+  int64_t items = 0;
+
+  static InterventionFigures Of(const InterventionReport& report);
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    return std::tuple{JsonField{"mse_true", &InterventionFigures::mse_true}, JsonField{"ratios", &InterventionFigures::ratios},
+                      JsonField{"mse", &InterventionFigures::mse},
+                      JsonField{"swap_user_mse_true", &InterventionFigures::swap_user_mse_true},
+                      JsonField{"swap_user_unmatched", &InterventionFigures::swap_user_unmatched},
+                      JsonField{"items", &InterventionFigures::items}};
+  }
+};
+
 struct InterventionReport {
   InterventionRatio shuffle, mix, swap_user, zero;
 
-  // {"mse_true", "ratios": {shuffle, mix, swap_user, zero}, "mse": {...}, "swap_user_unmatched"}
-  nlohmann::json ToJson() const;
+  nlohmann::json ToJson() const { return hpn::internal::FieldsToJson(InterventionFigures::Of(*this)); }
   // One row per item and intervention: intervention, item, error_true, error_intervened.
   void WriteItemsCsv(const std::string& path) const;
 };

@@ -54,7 +54,7 @@ struct MultistepFigures {
 
   static MultistepFigures Of(const MultistepResult& result);
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"horizons", &MultistepFigures::horizons}, JsonField{"ratios", &MultistepFigures::ratios},
                       JsonField{"mse_true", &MultistepFigures::mse_true},
                       JsonField{"mse_shuffled", &MultistepFigures::mse_shuffled},
@@ -64,7 +64,7 @@ struct MultistepFigures {
 
 struct MultistepResult {
   std::vector<MultistepHorizon> horizons;
-  nlohmann::json ToJson() const { return internal::FieldsToJson(MultistepFigures::Of(*this)); }
+  nlohmann::json ToJson() const { return hpn::internal::FieldsToJson(MultistepFigures::Of(*this)); }
 };
 
 // Throws std::invalid_argument for a horizon below 1 or longer than every episode.

@@ -53,13 +53,13 @@ struct PredictiveSpread {
   int64_t states_without_mixture = 0;  // no other transition in their task and phase: left out of all three
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"habit_mixture", &PredictiveSpread::habit_mixture},
                       JsonField{"true_action", &PredictiveSpread::true_action},
                       JsonField{"idle", &PredictiveSpread::idle}, JsonField{"states", &PredictiveSpread::states},
                       JsonField{"states_without_mixture", &PredictiveSpread::states_without_mixture}};
   }
-  nlohmann::json ToJson() const { return internal::FieldsToJson(*this); }
+  nlohmann::json ToJson() const { return hpn::internal::FieldsToJson(*this); }
 };
 
 // Throws std::invalid_argument for fewer than 2 transitions or dims beyond the state.

@@ -44,7 +44,7 @@ struct AdaptationErrors {
   double clean_physics_mse = 0.0;
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"heldout_mse", &AdaptationErrors::heldout_mse},
                       JsonField{"clean_physics_mse", &AdaptationErrors::clean_physics_mse}};
   }
@@ -103,7 +103,7 @@ struct HingeRun {
   double freeze_heldout_mse = 0.0;
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"freeze_gain", &HingeRun::freeze_gain},
                       JsonField{"freeze_heldout_mse", &HingeRun::freeze_heldout_mse}};
   }

@@ -65,7 +65,7 @@ struct LambdaFigures {
   double win_rate = 0.0;
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"mass_gt", &LambdaFigures::mass_gt}, JsonField{"mass_lift", &LambdaFigures::mass_lift},
                       JsonField{"habit_specific_lift", &LambdaFigures::habit_specific_lift},
                       JsonField{"win_rate", &LambdaFigures::win_rate}};
@@ -81,7 +81,7 @@ struct HabitReadout {
 
   const LambdaFigures& at(double l) const { return lambda.at(FormatScale(l)); }
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"held_out_log_likelihood", &HabitReadout::held_out_log_likelihood},
                       JsonField{"operator_id_top1", &HabitReadout::operator_id_top1},
                       JsonField{"lambda", &HabitReadout::lambda},
@@ -95,7 +95,7 @@ struct MixturePoint : LambdaFigures {
   double operator_id_top1 = 0.0;
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple_cat(LambdaFigures::Fields(),
                           std::tuple{JsonField{"held_out_log_likelihood", &MixturePoint::held_out_log_likelihood},
                                      JsonField{"operator_id_top1", &MixturePoint::operator_id_top1}});
@@ -109,7 +109,7 @@ struct MixtureCurves {
   std::map<std::string, MixturePoint> min_sigma;
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"components", &MixtureCurves::components},
                       JsonField{"min_sigma", &MixtureCurves::min_sigma}};
   }

@@ -60,7 +60,7 @@ struct HostCell {
   double tracking_error = 0.0;  // m, the mean over episodes
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"success_rate", &HostCell::success_rate},
                       JsonField{"tracking_error", &HostCell::tracking_error}};
   }
@@ -73,7 +73,7 @@ struct HostController {
   double tracking_ratio = 0.0;  // scrambled / intact tracking error
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"intact", &HostController::intact}, JsonField{"scrambled", &HostController::scrambled},
                       JsonField{"tracking_ratio", &HostController::tracking_ratio}};
   }
@@ -91,7 +91,7 @@ struct HostBoundaryRun {
              {"planner", &HostBoundaryRun::planner}}};
   }
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"controllers/clone", &HostBoundaryRun::clone},
                       JsonField{"controllers/freeze_g", &HostBoundaryRun::freeze_g},
                       JsonField{"controllers/planner", &HostBoundaryRun::planner}};

@@ -35,10 +35,13 @@ struct Outcome {
   std::string reason;  // one sentence, with the figures and thresholds
 };
 
-// interventions, ratios.shuffle: strong > 10x, partial > 1.1x, weak 0.9-1.1x, opposite < 0.9x.
+// interventions, ratios.shuffle (the mean over seeds): strong > 10x, partial > 1.1x, weak
+// 0.9-1.1x, opposite < 0.9x.
+Outcome ShuffleRatioOutcome(double shuffle_ratio);
 Outcome ShuffleRatioOutcome(const nlohmann::json& report);
-// interventions, outcome.swap_user_over_shuffle (paper ~1): strong within 1.5x of 1,
-// partial within 5x, weak otherwise.
+// interventions, outcome.swap_user_over_shuffle (the two mean ratios'; paper ~1): strong
+// within 1.5x of 1, partial within 5x, weak otherwise.
+Outcome SwapUserOutcome(double swap_user_over_shuffle);
 Outcome SwapUserOutcome(const nlohmann::json& report);
 // multistep, ratios.{1,5,10}: strong when the ratio is above 1.1 at H = 1 and grows with
 // H, partial when it is above 1.1 at H = 10, weak otherwise; on the means over seeds.
@@ -51,9 +54,16 @@ struct MultistepOutcomeFigures {
 MultistepOutcomeFigures ReadMultistep(const SeededRuns<inference::MultistepFigures>& study);
 Outcome MultistepOutcome(const MultistepOutcomeFigures& figures);
 Outcome MultistepOutcome(const nlohmann::json& report);  // its top-level means
-// louo, ratios: strong when pooled others < 1 < single other, partial when only pooled
-// others < 1, weak otherwise.
-Outcome LouoOutcome(const nlohmann::json& report);
+// louo, ratios (the means over seeds): strong when pooled others < 1 < single other,
+// partial when only pooled others < 1, weak otherwise.
+struct LouoOutcomeFigures {
+  double pooled_others = 0.0, single_other = 0.0;  // MSE / MSE_self
+
+  bool pooled_others_below_self() const { return pooled_others < 1.0; }
+  bool single_other_above_self() const { return single_other > 1.0; }
+};
+Outcome LouoOutcome(const LouoOutcomeFigures& figures);
+Outcome LouoOutcome(const nlohmann::json& report);  // its top-level means
 // fingerprint: strong when accuracy > majority and scramble < majority, partial when
 // only accuracy > majority, weak otherwise; on the means over seeds.
 struct FingerprintFigures {
@@ -88,7 +98,7 @@ struct LowShotFigures {
   bool freeze_at_most_scratch_high_n = false;  // at the highest N
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"freeze_gain_at_lowest_n", &LowShotFigures::freeze_gain_at_lowest_n},
                       JsonField{"freeze_at_most_scratch_low_n", &LowShotFigures::freeze_at_most_scratch_low_n},
                       JsonField{"freeze_at_most_scratch_high_n", &LowShotFigures::freeze_at_most_scratch_high_n}};
@@ -105,7 +115,7 @@ struct CorruptedAdaptationFigures {
   double smallest_ratio = 0.0;
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"freeze_cleaner_at_every_n", &CorruptedAdaptationFigures::freeze_cleaner_at_every_n},
                       JsonField{"smallest_ratio", &CorruptedAdaptationFigures::smallest_ratio}};
   }
@@ -123,7 +133,7 @@ struct CommandInterfaceFigures {
   double coarse_over_physics = 0.0;   // coarse's over f* with the true actions
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"coarser_is_worse", &CommandInterfaceFigures::coarser_is_worse},
                       JsonField{"coarse_over_physics", &CommandInterfaceFigures::coarse_over_physics}};
   }
@@ -142,7 +152,7 @@ struct HingeSweepFigures {
   bool over_hard_keeps_ratio = false;
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"moderate_keeps_ratio_and_gain", &HingeSweepFigures::moderate_keeps_ratio_and_gain},
                       JsonField{"over_hard_loses_gain", &HingeSweepFigures::over_hard_loses_gain},
                       JsonField{"over_hard_keeps_ratio", &HingeSweepFigures::over_hard_keeps_ratio}};

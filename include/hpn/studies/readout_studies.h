@@ -29,9 +29,9 @@
 
 namespace hpn::studies {
 
-struct InterventionsStudy {
-  nlohmann::json report;                                // kind "intervene"
-  std::optional<inference::InterventionReport> first;  // the first seed's per-item records
+// The interventions over seeds; report is kind "intervene".
+struct InterventionsStudy : SeededRuns<inference::InterventionFigures> {
+  std::optional<inference::InterventionReport> first;  // the first seed's per-item records (none on a rank without seeds)
 };
 // {"habit_mixture", "true_action", "idle", "states", ...} as means over `seeds` (the
 // states and draws), with "std"; no stamp (it goes into another report).
@@ -48,7 +48,7 @@ SeededRuns<inference::MultistepFigures> MultistepOverSeeds(inference::DynamicsVi
                                   const StudyContext& context = {});
 
 // kind "louo". Progress: "louo" in trained models over all seeds.
-nlohmann::json LouoOverSeeds(const Dataset& data, models::LouoOptions options, const std::vector<uint64_t>& seeds,
+SeededRuns<models::LouoFigures> LouoOverSeeds(const Dataset& data, models::LouoOptions options, const std::vector<uint64_t>& seeds,
                              const StudyContext& context = {});
 
 // kind "fingerprint"; `pooled` is read at its kAnyOperator prior. The runs of other ranks

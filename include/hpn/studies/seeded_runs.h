@@ -101,7 +101,7 @@ struct SeededRuns {
 // it received, so every rank holds the same runs.
 //
 //   SeededRuns<HostBoundaryRun> s = RepeatOverSeeds<HostBoundaryRun>(seeds, scope, ranks, one_run);
-template <internal::HasJsonFields T>
+template <hpn::internal::HasJsonFields T>
 SeededRuns<T> RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scope, const JobRanks* ranks,
                               const std::function<T(uint64_t)>& run) {
   std::vector<std::optional<T>> ran(seeds.size());
@@ -110,22 +110,22 @@ SeededRuns<T> RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope scop
   out.report = RepeatOverSeeds(seeds, scope, ranks, [&](uint64_t seed) {
     const size_t i = static_cast<size_t>(std::find(seeds.begin(), seeds.end(), seed) - seeds.begin());
     ran[i] = run(seed);
-    return internal::FieldsToJson(*ran[i]);
+    return hpn::internal::FieldsToJson(*ran[i]);
   });
   for (size_t i = 0; i < seeds.size(); ++i) {
-    out.runs.push_back(ran[i] ? std::move(*ran[i]) : internal::FieldsFromJson<T>(out.report["per_seed"][i]));
+    out.runs.push_back(ran[i] ? std::move(*ran[i]) : hpn::internal::FieldsFromJson<T>(out.report["per_seed"][i]));
   }
   return out;
 }
 
 // Typed runs gathered by the caller (one per seed, in seed order), with their seeded
 // report, as RepeatOverSeeds<T> would give them.
-template <internal::HasJsonFields T>
+template <hpn::internal::HasJsonFields T>
 SeededRuns<T> SeededRunsOf(std::vector<T> runs, const std::vector<uint64_t>& seeds, SeedScope scope) {
-  internal::CheckSizeMatch("SeededRunsOf", "runs", runs.size(), "seeds", seeds.size());
+  hpn::internal::CheckSizeMatch("SeededRunsOf", "runs", runs.size(), "seeds", seeds.size());
   std::vector<nlohmann::json> per_seed;
   for (size_t i = 0; i < runs.size(); ++i) {
-    per_seed.push_back(internal::FieldsToJson(runs[i]));
+    per_seed.push_back(hpn::internal::FieldsToJson(runs[i]));
     per_seed.back()["seed"] = seeds[i];
   }
   nlohmann::json report = SeededReport(per_seed, seeds, scope);

@@ -71,7 +71,7 @@ struct KernelReadout {
   inference::PredictiveSpread predictive_spread;
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"mse_true", &KernelReadout::mse_true}, JsonField{"ratios/mix", &KernelReadout::mix_ratio},
                       JsonField{"ratios/shuffle", &KernelReadout::shuffle_ratio},
                       JsonField{"predictive_spread", &KernelReadout::predictive_spread}};
@@ -105,7 +105,7 @@ struct StackKernelRun {
   std::map<std::string, std::map<std::string, double>> rollout_mse;   // [regime][N], H = rollout_horizon
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"stack", &StackKernelRun::stack},
                       JsonField{"arm7/predictive_spread", &StackKernelRun::arm7_spread},
                       JsonField{"one_step_mse", &StackKernelRun::one_step_mse},
@@ -136,7 +136,7 @@ struct ClosedLoopEpisode {
   std::string final_phase;  // the commander's phase at the last step (ClosedLoop::PhaseName)
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"episode_id", &ClosedLoopEpisode::episode_id},
                       JsonField{"task_id", &ClosedLoopEpisode::task_id},
                       JsonField{"success", &ClosedLoopEpisode::success},
@@ -152,7 +152,7 @@ struct ClosedLoopEvaluation {
   std::vector<ClosedLoopEpisode> records;
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"success_rate", &ClosedLoopEvaluation::success_rate},
                       JsonField{"successes", &ClosedLoopEvaluation::successes},
                       JsonField{"episodes", &ClosedLoopEvaluation::episodes},
@@ -200,7 +200,7 @@ struct ClosedLoopRegime : ClosedLoopEvaluation {
 
   static constexpr auto Fields() {
     return std::tuple_cat(ClosedLoopEvaluation::Fields(),
-                          std::tuple{internal::JsonField{"heldout_mse", &ClosedLoopRegime::heldout_mse}});
+                          std::tuple{hpn::internal::JsonField{"heldout_mse", &ClosedLoopRegime::heldout_mse}});
   }
 };
 
@@ -211,7 +211,7 @@ struct StackClosedLoopRun {
   std::map<std::string, int> freeze_beats_scratch;  // [variant]: 1 when freeze + g stacked more often
 
   static constexpr auto Fields() {
-    using internal::JsonField;
+    using hpn::internal::JsonField;
     return std::tuple{JsonField{"ceiling", &StackClosedLoopRun::ceiling},
                       JsonField{"regimes", &StackClosedLoopRun::regimes},
                       JsonField{"freeze_beats_scratch", &StackClosedLoopRun::freeze_beats_scratch}};

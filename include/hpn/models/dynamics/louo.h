@@ -13,11 +13,13 @@
 #define HPN_MODELS_LOUO_H_
 
 #include <functional>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
+#include "hpn/internal/json_fields.h"
 #include "hpn/models/model_training.h"
 
 namespace hpn::models {
@@ -39,11 +41,46 @@ struct LouoOperator {
   double mse_self = 0.0, mse_pooled_others = 0.0, mse_single_other = 0.0;
 };
 
+struct LouoResult;
+
+// A result's figures, as its record holds them: the means over operators of MSE / MSE_self
+// and of each MSE, and each operator's own.
+struct LouoFigures {
+  struct Operator {
+    int operator_id = 0;
+    int single_other = 0;
+    double mse_self = 0.0, mse_pooled_others = 0.0, mse_single_other = 0.0;
+    double ratio_pooled_others = 0.0, ratio_single_other = 0.0;  // over mse_self
+
+    static constexpr auto Fields() {
+      using hpn::internal::JsonField;
+      return std::tuple{JsonField{"operator", &Operator::operator_id}, JsonField{"single_other", &Operator::single_other},
+                        JsonField{"mse_self", &Operator::mse_self},
+                        JsonField{"mse_pooled_others", &Operator::mse_pooled_others},
+                        JsonField{"mse_single_other", &Operator::mse_single_other},
+                        JsonField{"ratio_pooled_others", &Operator::ratio_pooled_others},
+                        JsonField{"ratio_single_other", &Operator::ratio_single_other}};
+    }
+  };
+  double ratio_pooled_others = 0.0, ratio_single_other = 0.0;
+  double mse_self = 0.0, mse_pooled_others = 0.0, mse_single_other = 0.0;
+  std::vector<Operator> operators;
+
+  static LouoFigures Of(const LouoResult& result);
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    return std::tuple{JsonField{"ratios/pooled_others", &LouoFigures::ratio_pooled_others},
+                      JsonField{"ratios/single_other", &LouoFigures::ratio_single_other},
+                      JsonField{"mse/self", &LouoFigures::mse_self},
+                      JsonField{"mse/pooled_others", &LouoFigures::mse_pooled_others},
+                      JsonField{"mse/single_other", &LouoFigures::mse_single_other},
+                      JsonField{"operators", &LouoFigures::operators}};
+  }
+};
+
 struct LouoResult {
   std::vector<LouoOperator> operators;
-  // {"ratios": {"pooled_others", "single_other"} (means over operators of MSE / MSE_self),
-  //  "mse": {...}, "operators": [...]}
-  nlohmann::json ToJson() const;
+  nlohmann::json ToJson() const { return hpn::internal::FieldsToJson(LouoFigures::Of(*this)); }
 };
 
 // Throws std::invalid_argument for fewer than two operators or an operator with fewer
