@@ -112,13 +112,13 @@ HPN_NOTEBOOK("stack_closed_loop",
   const hpn::studies::StackClosedLoopFigures f = hpn::studies::ReadStackClosedLoop(study);
   const std::string level = hpn::studies::StackClosedLoopOutcome(f).level;
   nb.json()["outcome"] = {{"level", level},
-                          {"freeze_above_scratch", f.freeze > f.scratch},
-                          {"freeze_above_scratch_ax2", f.freeze_ax2 > f.scratch_ax2},
+                          {"freeze_above_scratch", f.freeze_above_scratch()},
+                          {"freeze_above_scratch_ax2", f.freeze_above_scratch_ax2()},
                           {"wins", f.wins},
                           {"wins_ax2", f.wins_ax2},
-                          {"freeze_above_clone", f.clone && f.freeze > *f.clone}};
+                          {"freeze_above_clone", f.freeze_above_clone()}};
   const std::string seeds = std::to_string(f.seeds);
-  const char* direction = f.freeze > f.scratch    ? " (the paper's direction: 0.22 against 0.10, 7/8)"
+  const char* direction = f.freeze_above_scratch() ? " (the paper's direction: 0.22 against 0.10, 7/8)"
                           : f.freeze == f.scratch ? " (a tie; the paper has 0.22 against 0.10)"
                                                   : " (the opposite of the paper's 0.22 against 0.10)";
   nb.Markdown("**Outcome (" + level + ").** Freeze + g stacks in " + Format(f.freeze, 3) +
@@ -126,7 +126,7 @@ HPN_NOTEBOOK("stack_closed_loop",
               " of " + seeds + " seeds" + direction + "; with a x 2 demos " + Format(f.freeze_ax2, 3) + " against " +
               Format(f.scratch_ax2, 3) + " (" + std::to_string(f.wins_ax2) + " of " + seeds + ")." +
               (f.clone ? " Behaviour cloning alone, which never reads f, stacks in " + Format(*f.clone, 3) +
-                             (f.freeze > *f.clone ? ": the physics term helps freeze + g beyond cloning."
+                             (f.freeze_above_clone() ? ": the physics term helps freeze + g beyond cloning."
                                                   : ": fitting g through f does not beat plain cloning here.")
                        : std::string()) +
               " The scripted operators, which read the state with privilege, stack in " + Format(ceiling.mean, 3) +

@@ -327,8 +327,10 @@ Outcome StackClosedLoopOutcome(const StackClosedLoopFigures& f) {
   const std::string figures = "freeze + g stacks in " + Figure(f.freeze) + " of the episodes, scratch in " +
                               Figure(f.scratch) + ", freeze ahead on " + std::to_string(f.wins) + " of " +
                               std::to_string(f.seeds) + " seeds";
-  if (f.freeze > f.scratch && f.wins * 2 > f.seeds) return {"strong", figures + ": ahead in the mean and on most seeds."};
-  if (f.freeze > f.scratch) return {"partial", figures + ": ahead in the mean, not on most seeds."};
+  if (f.freeze_above_scratch() && f.ahead_on_most_seeds()) {
+    return {"strong", figures + ": ahead in the mean and on most seeds."};
+  }
+  if (f.freeze_above_scratch()) return {"partial", figures + ": ahead in the mean, not on most seeds."};
   return {"weak", figures + ": not ahead in the mean."};
 }
 

@@ -140,7 +140,12 @@ ScoringIntervalSet ScoringIntervalSet::FromJson(const nlohmann::json& j) {
   out.level = j.at("level").get<double>();
   out.runs_share_episodes = j.at("method").get<std::string>() == kSharedEpisodesMethod;
   out.num_episodes_resampled = j.at("num_episodes_resampled").get<int64_t>();
-  out.mass_lift = IntervalFromJson(j.at("mass_lift")).value();
+  const std::optional<Interval> mass_lift = IntervalFromJson(j.at("mass_lift"));
+  if (!mass_lift) {
+    hpn::internal::ThrowInvalidArgument("ScoringIntervalSet::FromJson", "mass_lift",
+                                        "is null, but every scoring report gives its interval.");
+  }
+  out.mass_lift = *mass_lift;
   out.habit_specific_lift = IntervalFromJson(j.at("habit_specific_lift"));
   out.win_rate = IntervalFromJson(j.at("win_rate"));
   out.operator_id_top1 = IntervalFromJson(j.at("operator_id_top1"));

@@ -1,7 +1,11 @@
 // The outcome rules of hpn/studies/outcomes.h: each level at its thresholds, and every
 // ladder rung reading a report shaped as its study writes it.
+#include <cmath>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -137,8 +141,125 @@ TEST(Outcomes, AdaptationRulesFollowTheirThresholds) {
   EXPECT_EQ(hinge(true, true, true), "strong");
   EXPECT_EQ(hinge(true, false, true), "partial");
   EXPECT_EQ(hinge(false, false, true), "weak");
-  // A saved report without a figure the rule reads is refused, not read as false.
+  // A saved report whose "outcome" lacks a field of the table is refused, not read as false.
   EXPECT_THROW(LowShotOutcome(nlohmann::json{{"outcome", {{"freeze_gain_at_lowest_n", 2.0}}}}), nlohmann::json::exception);
+}
+
+// Typed runs of two seeds, as a study gathers them.
+template <typename T>
+SeededRuns<T> TwoSeeds(T a, T b) {
+  return SeededRunsOf(std::vector<T>{std::move(a), std::move(b)}, {0, 1}, SeedScope::kTraining);
+}
+
+AdaptationRuns Errors(double heldout_a, double heldout_b, double clean = 1.0) {
+  return TwoSeeds(AdaptationErrors{heldout_a, clean}, AdaptationErrors{heldout_b, clean});
+}
+
+TEST(Outcomes, AdaptationFiguresAreReadFromTheTypedStudies) {
+  using models::AdaptationRegime;
+  LowShotStudy low{{AdaptationRegime::kFreeze, AdaptationRegime::kFinetune, AdaptationRegime::kScratch}, {5, 64}, {}, {}};
+  low.cells = {{Errors(1.0, 3.0), Errors(2.0, 2.0)},   // freeze: 2 at N = 5, 2 at 64
+               {Errors(4.0, 4.0), Errors(1.0, 1.0)},   // finetune
+               {Errors(5.0, 7.0), Errors(1.0, 1.0)}};  // scratch: 6, then 1
+  const LowShotFigures f = ReadLowShot(low);
+  EXPECT_DOUBLE_EQ(f.freeze_gain_at_lowest_n, 3.0);
+  EXPECT_TRUE(f.freeze_at_most_scratch_low_n);
+  EXPECT_FALSE(f.freeze_at_most_scratch_high_n);
+  EXPECT_THROW(low.at(AdaptationRegime::kClone, 5), std::invalid_argument);
+
+  LowShotStudy corrupted{{AdaptationRegime::kFreeze, AdaptationRegime::kFinetune}, {5, 64}, {}, {}};
+  corrupted.cells = {{Errors(0, 0, 1.0), Errors(0, 0, 2.0)}, {Errors(0, 0, 30.0), Errors(0, 0, 5.0)}};
+  EXPECT_EQ(FinetuneOverFreeze(corrupted), std::vector<double>({30.0, 2.5}));
+  EXPECT_DOUBLE_EQ(ReadCorruptedAdaptation(corrupted).smallest_ratio, 2.5);
+  EXPECT_TRUE(ReadCorruptedAdaptation(corrupted).freeze_cleaner_at_every_n);
+
+  CommandInterfaceStudy command;
+  command.levels = {models::CommandLevel::kOracle, models::CommandLevel::kMid, models::CommandLevel::kCoarse};
+  command.by_level = {Errors(1.0, 1.0, 0.5), Errors(2.0, 2.0, 0.5), Errors(3.0, 3.0, 0.5)};
+  EXPECT_TRUE(ReadCommandInterface(command).coarser_is_worse);
+  EXPECT_DOUBLE_EQ(ReadCommandInterface(command).coarse_over_physics, 6.0);
+  command.by_level[1] = Errors(4.0, 4.0, 0.5);
+  EXPECT_FALSE(ReadCommandInterface(command).coarser_is_worse);
+
+  HingeSweep hinge;
+  for (const auto& [ratio, gain] : {std::pair{10.0, 2.0}, std::pair{8.0, 1.9}, std::pair{6.0, 1.0}}) {
+    hinge.settings.push_back({{}, ratio, TwoSeeds(HingeRun{gain, 1.0}, HingeRun{gain, 1.0})});
+  }
+  const HingeSweepFigures h = ReadHingeSweep(hinge);
+  EXPECT_TRUE(h.moderate_keeps_ratio_and_gain && h.over_hard_loses_gain && h.over_hard_keeps_ratio);
+  hinge.settings[2].shuffle_ratio = 4.0;  // below half of off's
+  EXPECT_FALSE(ReadHingeSweep(hinge).over_hard_keeps_ratio);
+  hinge.settings.pop_back();
+  EXPECT_THROW(ReadHingeSweep(hinge), std::invalid_argument);
+}
+
+TEST(Outcomes, ClosedLoopFiguresAreReadFromTheTypedStudies) {
+  const auto host = [](double clone, double freeze, double planner) {
+    HostBoundaryRun r;
+    r.clone.tracking_ratio = clone;
+    r.freeze_g.tracking_ratio = freeze;
+    r.planner.tracking_ratio = planner;
+    return r;
+  };
+  const HostBoundaryFigures b = ReadHostBoundary(TwoSeeds(host(1.0, 2.0, 3.0), host(1.0, 4.0, 1.0)));
+  EXPECT_DOUBLE_EQ(b.freeze_g, 3.0);
+  EXPECT_DOUBLE_EQ(b.planner, 2.0);
+  EXPECT_EQ(HostBoundaryOutcome(b).level, "strong");
+  EXPECT_EQ(HostBoundaryOutcome(ReadHostBoundary(TwoSeeds(host(1.0, 2.0, 3.0), host(1.5, 2.0, 3.0)))).level,
+            "partial");  // cloning moved: it must not, it never reads f
+
+  const auto run = [](double freeze, double scratch) {
+    StackClosedLoopRun r;
+    r.regimes["clean"]["freeze"].success_rate = freeze;
+    r.regimes["clean"]["scratch"].success_rate = scratch;
+    r.freeze_beats_scratch["clean"] = freeze > scratch ? 1 : 0;
+    return r;
+  };
+  const StackClosedLoopFigures f = ReadStackClosedLoop(TwoSeeds(run(0.5, 0.1), run(0.2, 0.3)));
+  EXPECT_DOUBLE_EQ(f.freeze, 0.35);
+  EXPECT_EQ(f.wins, 1);
+  EXPECT_TRUE(std::isnan(f.freeze_ax2));  // no a x 2 variant ran
+  EXPECT_FALSE(f.clone.has_value());
+  EXPECT_EQ(StackClosedLoopOutcome(f).level, "partial");  // ahead in the mean, on one seed of two
+  EXPECT_EQ(StackClosedLoopOutcome(ReadStackClosedLoop(TwoSeeds(run(0.5, 0.1), run(0.4, 0.3)))).level, "strong");
+  EXPECT_EQ(StackClosedLoopOutcome(ReadStackClosedLoop(TwoSeeds(run(0.1, 0.5), run(0.2, 0.3)))).level, "weak");
+}
+
+TEST(Outcomes, ReadoutFiguresAreReadFromTheTypedStudies) {
+  const auto kernel = [](double mix, double habit, double action, double idle, double freeze, double scratch) {
+    StackKernelRun r;
+    r.stack.mix_ratio = mix;
+    r.stack.predictive_spread.habit_mixture = habit;
+    r.stack.predictive_spread.true_action = action;
+    r.stack.predictive_spread.idle = idle;
+    for (const auto& [regime, mse] : {std::pair{"freeze", freeze}, std::pair{"finetune", 2.0}, std::pair{"scratch", scratch}}) {
+      r.one_step_mse[regime]["16"] = mse;
+      r.rollout_mse[regime]["16"] = mse;
+    }
+    return r;
+  };
+  const StackKernelChecks k = CheckStackKernel(TwoSeeds(kernel(3.0, 0.3, 0.02, 0.001, 1.0, 1.5), kernel(3.0, 0.3, 0.02, 0.001, 1.0, 1.5)), 16);
+  EXPECT_TRUE(k.action_sensitive && k.branching_ordered && k.freeze_at_most_scratch_lowest_n &&
+              k.freeze_at_most_finetune_lowest_n && k.freeze_rollout_at_most_scratch_lowest_n);
+  const StackKernelChecks other =
+      CheckStackKernel(TwoSeeds(kernel(1.5, 0.01, 0.02, 0.001, 3.0, 1.5), kernel(1.5, 0.01, 0.02, 0.001, 3.0, 1.5)), 16);
+  EXPECT_FALSE(other.action_sensitive || other.branching_ordered || other.freeze_at_most_scratch_lowest_n ||
+               other.freeze_at_most_finetune_lowest_n);
+
+  inference::MultistepFigures m;
+  m.ratios = {{"1", 1.5}, {"5", 3.0}, {"10", 6.0}};
+  EXPECT_TRUE(ReadMultistep(TwoSeeds(m, m)).grows_with_horizon());
+  EXPECT_EQ(MultistepOutcome(ReadMultistep(TwoSeeds(m, m))).level, "strong");
+  m.ratios.erase("5");
+  EXPECT_THROW(ReadMultistep(TwoSeeds(m, m)), std::invalid_argument);
+
+  inference::FingerprintResult a, b;
+  a.accuracy = 0.8, a.majority = 0.25, a.scramble = 0.2;
+  b.accuracy = 0.6, b.majority = 0.25, b.scramble = 0.4;
+  const FingerprintFigures fp = ReadFingerprint(TwoSeeds(a, b));
+  EXPECT_DOUBLE_EQ(fp.accuracy, 0.7);
+  EXPECT_FALSE(fp.scramble_below_majority());  // 0.3 against 0.25
+  EXPECT_EQ(FingerprintOutcome(fp).level, "partial");
 }
 
 TEST(Outcomes, EveryLadderRungHasARuleAFigureAndAStudy) {

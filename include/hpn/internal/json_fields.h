@@ -45,7 +45,12 @@ struct JsonField {
   M T::*member;
   WhenEmpty empty = WhenEmpty::kNull;
 };
+// Spelled out for compilers without C++20's deduction for aggregates.
+template <typename T, typename M>
+JsonField(const char*, M T::*, WhenEmpty = WhenEmpty::kNull) -> JsonField<T, M>;
 
+// A derived record inherits its base's Fields(): it must declare its own to extend it, or
+// its own members are not in its JSON.
 template <typename T>
 concept HasJsonFields = requires { T::Fields(); };
 

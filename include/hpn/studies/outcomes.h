@@ -197,6 +197,11 @@ struct StackClosedLoopFigures {
   double freeze_ax2 = 0.0, scratch_ax2 = 0.0;  // with a x 2 demos
   int wins = 0, wins_ax2 = 0;                  // seeds where freeze + g stacked more often
   std::optional<double> clone;                 // behaviour cloning's mean success, clean
+
+  bool freeze_above_scratch() const { return freeze > scratch; }
+  bool freeze_above_scratch_ax2() const { return freeze_ax2 > scratch_ax2; }
+  bool ahead_on_most_seeds() const { return wins * 2 > seeds; }
+  bool freeze_above_clone() const { return clone && freeze > *clone; }
 };
 StackClosedLoopFigures ReadStackClosedLoop(const StackClosedLoopStudy& study);
 Outcome StackClosedLoopOutcome(const StackClosedLoopFigures& figures);

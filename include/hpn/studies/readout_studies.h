@@ -6,9 +6,10 @@
 //   LouoOverSeeds            leave one operator out: f from others vs self     (`hpn louo`)
 //   FingerprintOverSeeds     operators from a pooled policy's residuals        (`hpn fingerprint`)
 //
-// Each returns a seeded, stamped report (seeded_runs.h) whose std_over says what a seed
+// Each gives a seeded, stamped report (seeded_runs.h) whose std_over says what a seed
 // redraws: the evaluation's draws for the first two and the fingerprint's scramble,
-// the halves and every f's training for louo.
+// the halves and every f's training for louo; all but the predictive spread return it
+// with their typed runs (SeededRuns).
 #ifndef HPN_STUDIES_READOUT_STUDIES_H_
 #define HPN_STUDIES_READOUT_STUDIES_H_
 

@@ -57,7 +57,7 @@ struct ScoringIntervalSet {
   // [low, high], ..., "win_rate_above_half"}, null where a figure has none.
   nlohmann::json ToJson() const;
   // The inverse, for a saved report (the ladder reads them); throws nlohmann's errors for
-  // a layout ToJson does not write.
+  // a layout ToJson does not write, std::invalid_argument for a null mass_lift.
   static ScoringIntervalSet FromJson(const nlohmann::json& j);
 };
 

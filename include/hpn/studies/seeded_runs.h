@@ -98,7 +98,8 @@ struct SeededRuns {
 // The typed form of RepeatOverSeeds: run(seed) returns a record with a field table
 // (hpn/internal/json_fields.h), whose JSON is the seed's record in `report`. Spread over
 // ranks, each rank runs its seeds and reads every other seed's run back from the record
-// it received, so every rank holds the same runs.
+// it received, so every rank holds the same runs in every member the table names (a member
+// outside it, e.g. FingerprintResult::predicted, is held only where the run ran).
 //
 //   SeededRuns<HostBoundaryRun> s = RepeatOverSeeds<HostBoundaryRun>(seeds, scope, ranks, one_run);
 template <hpn::internal::HasJsonFields T>
