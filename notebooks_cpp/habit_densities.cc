@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "hpn/studies/habit_density_study.h"
+#include "hpn/studies/outcomes.h"
 #include "hpn/studies/reverse_scoring_study.h"
 #include "notebook.h"
 
@@ -178,29 +179,11 @@ HPN_NOTEBOOK("habit_densities",
   // ## 5. What it says
 
   // %%
-  // The density with the higher mean win rate at lambda = 1, and whether the gap exceeds
-  // the two stds together (otherwise the seeds do not separate them).
-  std::string best;
-  double best_rate = -1.0, best_std = 0.0, second_rate = -1.0, second_std = 0.0;
-  nlohmann::json best_lambda = nlohmann::json::object();
-  for (size_t d = 0; d < study.densities.size(); ++d) {
-    const std::string name = hpn::models::ToString(study.densities[d]);
-    const hpn::MeanAndStd win_at_one = at(study.by_density[d], 1.0, &LambdaFigures::win_rate);
-    const double rate = win_at_one.mean;
-    const double spread = std::isnan(win_at_one.std) ? 0.0 : win_at_one.std;
-    if (rate > best_rate) {
-      second_rate = best_rate, second_std = best_std;
-      best = name, best_rate = rate, best_std = spread;
-    } else if (rate > second_rate) {
-      second_rate = rate, second_std = spread;
-    }
-    double top = -1.0;
-    for (double lambda : lambdas) {
-      const double w = at(study.by_density[d], lambda, &LambdaFigures::win_rate).mean;
-      if (!std::isnan(w) && w > top) top = w, best_lambda[name] = lambda;
-    }
-  }
-  const bool clear = second_rate >= 0.0 && best_rate - second_rate > best_std + second_std;
+  const hpn::studies::HabitDensityFigures figures = hpn::studies::ReadHabitDensities(study, lambdas);
+  const std::string& best = figures.best_density;
+  const double best_rate = figures.best_rate, second_rate = figures.second_rate;
+  const bool clear = figures.clear;
+  const nlohmann::json best_lambda = figures.best_lambda;
   nb.json()["outcome"] = {{"best_density", best}, {"clear", clear}, {"best_lambda", best_lambda}};
   std::string text = "At lambda = 1 the " + best + " habit has the higher win rate (" + Format(best_rate);
   if (second_rate >= 0.0) text += " against " + Format(second_rate);

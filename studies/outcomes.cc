@@ -372,6 +372,32 @@ StackKernelChecks CheckStackKernel(const StackKernelStudy& study, int lowest_bud
   return c;
 }
 
+HabitDensityFigures ReadHabitDensities(const HabitDensityStudy& study, const std::vector<double>& lambdas) {
+  const auto win_rate = [&](size_t d, double lambda) {
+    return study.by_density[d].Summary([lambda](const HabitReadout& r) { return r.at(lambda).win_rate; });
+  };
+  HabitDensityFigures f;
+  double best_std = 0.0, second_std = 0.0;
+  for (size_t d = 0; d < study.densities.size(); ++d) {
+    const std::string name = models::ToString(study.densities[d]);
+    const MeanAndStd at_one = win_rate(d, 1.0);
+    const double spread = std::isnan(at_one.std) ? 0.0 : at_one.std;
+    if (at_one.mean > f.best_rate) {
+      f.second_rate = f.best_rate, second_std = best_std;
+      f.best_density = name, f.best_rate = at_one.mean, best_std = spread;
+    } else if (at_one.mean > f.second_rate) {
+      f.second_rate = at_one.mean, second_std = spread;
+    }
+    double top = -1.0;
+    for (const double lambda : lambdas) {
+      const double w = win_rate(d, lambda).mean;
+      if (!std::isnan(w) && w > top) top = w, f.best_lambda[name] = lambda;
+    }
+  }
+  f.clear = f.second_rate >= 0.0 && f.best_rate - f.second_rate > best_std + second_std;
+  return f;
+}
+
 namespace {
 
 std::string F(const nlohmann::json& r, const char* pointer, int digits = 3) { return Figure(At(r, Ptr(pointer)), digits); }

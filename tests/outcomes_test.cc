@@ -262,6 +262,27 @@ TEST(Outcomes, ReadoutFiguresAreReadFromTheTypedStudies) {
   EXPECT_EQ(FingerprintOutcome(fp).level, "partial");
 }
 
+TEST(Outcomes, TheBestHabitDensityIsClearOnlyBeyondTheSeedsSpread) {
+  const auto readout = [](double at_one, double at_two) {
+    HabitReadout r;
+    r.lambda["1"].win_rate = at_one;
+    r.lambda["2"].win_rate = at_two;
+    return r;
+  };
+  HabitDensityStudy study;
+  study.densities = {models::HabitDensity::kGaussian, models::HabitDensity::kMixture};
+  study.by_density = {TwoSeeds(readout(0.60, 0.70), readout(0.62, 0.72)), TwoSeeds(readout(0.70, 0.65), readout(0.72, 0.60))};
+  HabitDensityFigures f = ReadHabitDensities(study, {1.0, 2.0});
+  EXPECT_EQ(f.best_density, "mixture");
+  EXPECT_TRUE(f.clear);  // 0.71 against 0.61, stds about 0.014 each
+  EXPECT_EQ(f.best_lambda.at("gaussian"), 2.0);
+  EXPECT_EQ(f.best_lambda.at("mixture"), 1.0);
+  study.by_density[1] = TwoSeeds(readout(0.55, 0.6), readout(0.75, 0.6));  // mean 0.65, std 0.14
+  f = ReadHabitDensities(study, {1.0, 2.0});
+  EXPECT_EQ(f.best_density, "mixture");
+  EXPECT_FALSE(f.clear);
+}
+
 TEST(Outcomes, EveryLadderRungHasARuleAFigureAndAStudy) {
   std::set<std::string> studies;
   for (const LadderReadout& rung : LadderReadouts()) {

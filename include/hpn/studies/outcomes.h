@@ -13,6 +13,7 @@
 #ifndef HPN_STUDIES_OUTCOMES_H_
 #define HPN_STUDIES_OUTCOMES_H_
 
+#include <map>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -24,6 +25,7 @@
 #include "hpn/inference/multistep.h"
 #include "hpn/internal/json_fields.h"
 #include "hpn/studies/adaptation_studies.h"
+#include "hpn/studies/habit_density_study.h"
 #include "hpn/studies/host_boundary_study.h"
 #include "hpn/studies/scoring_intervals.h"
 #include "hpn/studies/stack_studies.h"
@@ -232,6 +234,18 @@ struct StackKernelChecks {
   bool freeze_rollout_at_most_scratch_lowest_n = false;
 };
 StackKernelChecks CheckStackKernel(const StackKernelStudy& study, int lowest_budget);
+
+// habit_densities, on the mean win rates: the density with the highest at lambda = 1,
+// whether its gap to the next exceeds the two stds together (else the seeds do not
+// separate them), and the lambda at which each density's win rate peaks.
+struct HabitDensityFigures {
+  std::string best_density;
+  double best_rate = -1.0;
+  double second_rate = -1.0;  // -1 with one density
+  bool clear = false;
+  std::map<std::string, double> best_lambda;  // by density
+};
+HabitDensityFigures ReadHabitDensities(const HabitDensityStudy& study, const std::vector<double>& lambdas);
 
 // One rung of the ladder.
 struct LadderReadout {
