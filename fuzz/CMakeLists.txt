@@ -3,16 +3,15 @@
 # HPN_FUZZ=ON (clang 16, a build folder of its own; `make fuzz`): each <target> is a
 # libFuzzer binary with ASan + UBSan. `ctest -L fuzz` runs each over fuzz/corpus/<target>/
 # for HPN_FUZZ_SECONDS (new inputs go to <build>/fuzz/corpus/<target>/, never into the
-# committed seeds), in fork mode so that one finding does not end the run (libhdf5 1.10.8
-# has many, see known_library_crashes/): every input that crashes, leaks, runs out of
-# memory or takes over 10 s is written to fuzz/regressions/<target>/, and `make fuzz`
-# fails when a new one appears there.
+# committed seeds), in fork mode so that one finding does not end the run: every input
+# that crashes, leaks, runs out of memory or takes over 10 s is written to
+# fuzz/regressions/<target>/, and `make fuzz` fails when a new one appears there.
 #
 # Otherwise (any build with HPN_BUILD_TESTS, g++ included): <target>_replay runs the same
-# LLVMFuzzerTestOneInput over the seed corpus and fuzz/regressions/<target>/ without
-# libFuzzer (replay_main.cc), as ctest tests labelled fuzz_replay, so every past finding
-# stays fixed. fuzz/known_library_crashes/ (inputs that crash inside libhdf5) is not
-# replayed.
+# LLVMFuzzerTestOneInput over the seed corpus, fuzz/regressions/<target>/ and
+# fuzz/known_library_crashes/<target>/ (inputs that crash libhdf5 itself, which hpn's
+# read guard turns into errors) without libFuzzer (replay_main.cc), as ctest tests
+# labelled fuzz_replay, so every past finding stays fixed.
 set(HPN_FUZZ_SECONDS 20 CACHE STRING "Seconds that ctest -L fuzz runs each fuzzer")
 
 set(HPN_FUZZ_TARGETS)
@@ -36,7 +35,8 @@ function(hpn_fuzz_target name)
     add_executable(${target} ${name}.cc replay_main.cc ${ARGN})
     add_test(NAME ${target}
       COMMAND ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
-        ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+        ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name}
+        ${CMAKE_CURRENT_SOURCE_DIR}/known_library_crashes/${name})
     set_tests_properties(${target} PROPERTIES LABELS fuzz_replay TIMEOUT 60)
   endif()
   target_link_libraries(${target} PRIVATE hpn hpn_models hpn_compile_options)

@@ -8,6 +8,7 @@ add_library(hpn
   error.cc
   hdf5_dataset_io.cc
   hdf5_observations.cc
+  hdf5_read_guard.cc
   hdf5_writing.cc
   job_ranks.cc
   metadata_json.cc

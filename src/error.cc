@@ -45,4 +45,11 @@ DatasetError::DatasetError(DatasetErrorKind kind, FileLocation where,
       kind_(kind),
       where_(std::move(where)) {}
 
+DatasetError::DatasetError(Formatted, DatasetErrorKind kind, FileLocation where, const std::string& message)
+    : std::runtime_error(message), kind_(kind), where_(std::move(where)) {}
+
+DatasetError DatasetError::FromParts(DatasetErrorKind kind, FileLocation where, const std::string& message) {
+  return DatasetError(Formatted{}, kind, std::move(where), message);
+}
+
 }  // namespace hpn

@@ -99,6 +99,7 @@ class Reader : public hdf5::FieldReader {
     // memory copies instead of one system call each. Not for a file with rendered
     // frames, which this reader never reads.
     H5::H5File file = Open(H5::FileAccPropList::DEFAULT);
+    Note("cameras");
     if (!file.openGroup("/").attrExists("cameras")) {
       file.close();
       H5::FileAccPropList access;
@@ -137,6 +138,7 @@ class Reader : public hdf5::FieldReader {
   // The root's attributes (without the masks), after checking the file is an hpn
   // dataset of a version this reader knows; the /data group must exist.
   DatasetMetadata ReadMetadata(H5::Group& root) {
+    Note("hpn_format");
     if (!root.attrExists("hpn_format")) {
       throw DatasetError(DatasetErrorKind::kWrongFormat, {source_, "hpn_format"},
                          "an HDF5 file, but not an hpn dataset");
@@ -168,6 +170,7 @@ class Reader : public hdf5::FieldReader {
     m.operator_names = ReadStringArray(root, "operator_names");
     m.task_names = ReadStringArray(root, "task_names");
     m.observations = ReadObservationAttributes(*this, root);
+    Note("data");
     if (!root.nameExists("data")) {
       throw DatasetError(DatasetErrorKind::kMissingField, {source_, "data"},
                          "the file has no /data group");
@@ -194,6 +197,7 @@ class Reader : public hdf5::FieldReader {
   }
 
   Episode ReadEpisode(H5::Group& data, const std::string& name, const DatasetMetadata& m) {
+    Note("data/" + name);
     if (!data.nameExists(name)) {
       throw DatasetError(DatasetErrorKind::kMissingField, {source_, "data/" + name},
                          "the group is missing (num_episodes says it exists)");
@@ -230,6 +234,7 @@ class Reader : public hdf5::FieldReader {
 namespace {
 
 void WriteHdf5(const Dataset& dataset, const std::filesystem::path& path, const FrameSource* frames) {
+  const std::lock_guard lock(Hdf5Lock());  // no read's check may fork while libhdf5 is busy here
   SilenceHdf5();
   ValidateDataset(dataset, path.string());
   WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
@@ -300,37 +305,54 @@ H5::FileAccPropList SmallMetadataCache() {
 class Hdf5EpisodeStream final : public EpisodeStream {
  public:
   Hdf5EpisodeStream(const std::string& source, int64_t file_size)
-      : EpisodeStream(source), reader_(source, file_size) {
-    Hdf5Reading(source, [&] {
-      file_ = reader_.Open(SmallMetadataCache());
-      H5::Group root = file_.openGroup("/");
-      metadata_ = reader_.ReadMetadata(root);
-      data_ = root.openGroup("data");
-      num_episodes_ = reader_.NumEpisodes(data_);
-      // The writer's count of transitions, trusted only as far as the file could hold
-      // them: it sizes a reservation (a wrong one costs a regrowth, never a wrong table).
-      if (data_.attrExists("total")) {
-        const int64_t total = reader_.ReadScalar<int64_t>(data_, "total", H5::PredType::NATIVE_INT64);
-        const int64_t per_transition =
-            int64_t{2 * metadata_.state.size() + metadata_.action.size() + metadata_.command.size()} *
-                static_cast<int64_t>(sizeof(double)) +
-            28;  // the ids and steps of TransitionTable
-        if (total > 0 && total <= kMaxExpansion * file_size / per_transition) total_ = total;
-      }
-      return 0;
-    });
+      : EpisodeStream(source), reader_(source, file_size), file_size_(file_size) {
+    GuardedRead({source}, file_size, [&] { return Hdf5Reading(source, [&] { return Open(); }); });
     ValidateMetadata(metadata_, source);
+  }
+  // Closing is a libhdf5 call too: under the lock, like every other (hdf5_read_guard.h).
+  ~Hdf5EpisodeStream() override {
+    const std::lock_guard lock(Hdf5Lock());
+    try {
+      data_.close();
+      file_.close();
+    } catch (const H5::Exception&) {  // a file that failed to open: nothing to close
+    }
   }
   const DatasetMetadata& metadata() const override { return metadata_; }
   std::optional<int64_t> num_transitions() const override { return total_; }
 
  private:
+  // The file, its metadata and episode count: the reads at open.
+  int Open() {
+    file_ = reader_.Open(SmallMetadataCache());
+    H5::Group root = file_.openGroup("/");
+    metadata_ = reader_.ReadMetadata(root);
+    data_ = root.openGroup("data");
+    num_episodes_ = reader_.NumEpisodes(data_);
+    // The writer's count of transitions, trusted only as far as the file could hold
+    // them: it sizes a reservation (a wrong one costs a regrowth, never a wrong table).
+    reader_.Note("total");
+    if (data_.attrExists("total")) {
+      const int64_t total = reader_.ReadScalar<int64_t>(data_, "total", H5::PredType::NATIVE_INT64);
+      const int64_t per_transition =
+          int64_t{2 * metadata_.state.size() + metadata_.action.size() + metadata_.command.size()} *
+              static_cast<int64_t>(sizeof(double)) +
+          28;  // the ids and steps of TransitionTable
+      if (total > 0 && total <= kMaxExpansion * file_size_ / per_transition) total_ = total;
+    }
+    return 0;
+  }
+
   std::optional<Episode> ReadNext() override {
     if (next_ == num_episodes_) return std::nullopt;
-    return Hdf5Reading(source(), [&] { return reader_.ReadEpisode(data_, "demo_" + std::to_string(next_++), metadata_); });
+    const std::string demo = "demo_" + std::to_string(next_++);
+    return GuardedRead({source(), "data/" + demo}, file_size_, [&] {
+      return Hdf5Reading(source(), [&] { return reader_.ReadEpisode(data_, demo, metadata_); });
+    });
   }
 
   Reader reader_;
+  int64_t file_size_;
   H5::H5File file_;
   H5::Group data_;
   DatasetMetadata metadata_;
@@ -343,7 +365,8 @@ class Hdf5EpisodeStream final : public EpisodeStream {
 Dataset ReadHdf5Dataset(const std::filesystem::path& path) {
   const int64_t size = ReadableSize(path);
   const std::string source = path.string();
-  Dataset dataset = Hdf5Reading(source, [&] { return Reader(source, size).Read(); });
+  Dataset dataset =
+      GuardedRead({source}, size, [&] { return Hdf5Reading(source, [&] { return Reader(source, size).Read(); }); });
   ValidateDataset(dataset, source);
   return dataset;
 }

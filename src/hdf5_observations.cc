@@ -145,6 +145,17 @@ EpisodeFrames ReadEpisodeFrames(FieldReader& reader, H5::Group& demo, const Obse
 
 }  // namespace hdf5
 
+namespace {
+
+int64_t FileSize(const std::filesystem::path& path) {
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "cannot read the file's size: " + error.message());
+  return static_cast<int64_t>(size);
+}
+
+}  // namespace
+
 struct ObservationReader::Impl {
   std::filesystem::path path;
   DatasetMetadata metadata;
@@ -169,14 +180,19 @@ ObservationReader::ObservationReader(const std::filesystem::path& path) : impl_(
     impl_->episode_ids.push_back(e.episode_id);
   }
   hdf5::SilenceHdf5();
-  try {
-    impl_->file.openFile(path.string(), H5F_ACC_RDONLY);
-  } catch (const H5::Exception& e) {
-    throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "cannot open: " + e.getDetailMsg());
-  }
+  hdf5::GuardedRead({path.string()}, FileSize(path), [&] {
+    try {
+      impl_->file.openFile(path.string(), H5F_ACC_RDONLY);
+    } catch (const H5::Exception& e) {
+      throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "cannot open: " + e.getDetailMsg());
+    }
+  });
 }
 
-ObservationReader::~ObservationReader() = default;
+ObservationReader::~ObservationReader() {
+  const std::lock_guard lock(hdf5::Hdf5Lock());  // closing the file is a libhdf5 call (hdf5_read_guard.h)
+  impl_.reset();
+}
 
 const DatasetMetadata& ObservationReader::metadata() const { return impl_->metadata; }
 int ObservationReader::num_episodes() const { return static_cast<int>(impl_->transitions.size()); }
@@ -199,19 +215,20 @@ EpisodeFrames ObservationReader::Read(int episode_index, std::string_view camera
                                        internal::CommaList(o.cameras) + ").");
   }
   const std::string source = impl_->path.string();
-  std::error_code error;
-  const std::uintmax_t size = std::filesystem::file_size(impl_->path, error);
-  if (error) throw DatasetError(DatasetErrorKind::kIo, {source}, "cannot read the file's size: " + error.message());
-  hdf5::FieldReader reader(source, static_cast<int64_t>(size));
+  const int64_t size = FileSize(impl_->path);
   const std::string demo_name = "data/demo_" + std::to_string(episode_index);
-  try {
-    H5::Group demo = impl_->file.openGroup(demo_name);
-    reader.set_episode(impl_->episode_ids[episode_index]);
-    return hdf5::ReadEpisodeFrames(reader, demo, o, std::string(camera), transitions);
-  } catch (const H5::Exception& e) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source, demo_name, impl_->episode_ids[episode_index]},
-                       "HDF5 read failed: " + e.getDetailMsg());
-  }
+  const FileLocation where{source, demo_name, impl_->episode_ids[episode_index], std::nullopt};
+  return hdf5::GuardedRead(where, size, [&] {
+    hdf5::FieldReader reader(source, size);
+    try {
+      hdf5::NoteReading(where);
+      H5::Group demo = impl_->file.openGroup(demo_name);
+      reader.set_episode(impl_->episode_ids[episode_index]);
+      return hdf5::ReadEpisodeFrames(reader, demo, o, std::string(camera), transitions);
+    } catch (const H5::Exception& e) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, where, "HDF5 read failed: " + e.getDetailMsg());
+    }
+  });
 }
 
 }  // namespace hpn

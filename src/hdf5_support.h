@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "hdf5_read_guard.h"
 #include "hpn/error.h"
 #include "hpn/internal/check.h"
 
@@ -48,7 +49,11 @@ class FieldReader {
     return {source_, field, episode_, std::nullopt};
   }
 
+  // Says which object the next libhdf5 call reads, for a crash there (hdf5_read_guard.h).
+  void Note(const std::string& field) const { NoteReading(At(field)); }
+
   void RequireAttribute(H5::H5Object& object, const char* name) const {
+    Note(name);
     if (!object.attrExists(name)) {
       throw DatasetError(DatasetErrorKind::kMissingField, At(name), "attribute is missing");
     }
@@ -75,6 +80,7 @@ class FieldReader {
   }
 
   H5::DataSet OpenDataset(H5::Group& group, const char* name) const {
+    Note(name);
     if (!group.nameExists(name)) {
       throw DatasetError(DatasetErrorKind::kMissingField, At(name), "dataset is missing");
     }
@@ -84,6 +90,7 @@ class FieldReader {
   // Runs an HDF5 read, turning a library failure into a DatasetError about `field`.
   template <typename Fn>
   auto Guarded(const char* field, Fn&& read) const {
+    Note(field);
     try {
       return read();
     } catch (const H5::Exception& e) {

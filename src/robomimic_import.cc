@@ -334,11 +334,13 @@ Dataset ImportRobomimic(const std::filesystem::path& path, const RobomimicImport
   if (!std::filesystem::is_regular_file(path, error)) throw DatasetError(DatasetErrorKind::kIo, {source}, "no such file");
   const auto size = static_cast<int64_t>(std::filesystem::file_size(path, error));
   if (size == 0) throw DatasetError(DatasetErrorKind::kEmptyFile, {source}, "the file is empty");
-  try {
-    return Importer(source, size, options).Import();
-  } catch (const H5::Exception& e) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, {source}, "HDF5 read failed: " + e.getDetailMsg());
-  }
+  return hdf5::GuardedRead({source}, size, [&] {
+    try {
+      return Importer(source, size, options).Import();
+    } catch (const H5::Exception& e) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source}, "HDF5 read failed: " + e.getDetailMsg());
+    }
+  });
 }
 
 }  // namespace hpn

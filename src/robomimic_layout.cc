@@ -63,6 +63,7 @@ void WriteMasks(hid_t root, const Dataset& dataset) {
 std::map<std::string, std::vector<int64_t>> ReadMasks(FieldReader& reader, H5::Group& root,
                                                       const std::map<std::string, int64_t>& episode_of_demo) {
   std::map<std::string, std::vector<int64_t>> out;
+  reader.Note("mask");
   if (!root.nameExists("mask")) return out;
   H5::Group masks = root.openGroup("mask");
   for (hsize_t i = 0; i < masks.getNumObjs(); ++i) {

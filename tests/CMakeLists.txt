@@ -37,7 +37,7 @@ set(HPN_UNIT_SUITES
     flow_adaptation flow_matching folded_network habit_densities habit_model json_fields linear_assignment state_density model_io
     operator_assignment optimal_transport outcomes physics_flow posterior posterior_metrics predictive_spread progress readouts
     report rng split statistics studies threads trainer user_model
-    arm7_world stack_world noise_model hdf5_dataset_io observations conv2d pixel_network pixel_model
+    arm7_world stack_world noise_model hdf5_dataset_io hdf5_read_guard observations conv2d pixel_network pixel_model
     factors past_solvers mlp reverse_scorer trial_metrics velocity_field)
 list(TRANSFORM HPN_UNIT_SUITES APPEND _test.cc OUTPUT_VARIABLE HPN_UNIT_SOURCES)
 # The suites whose fixture renders and trains a model once for all their tests run as

@@ -2,6 +2,7 @@
 // validated option gives exit code 2 and a one-line message naming the flag as typed.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -176,6 +177,29 @@ TEST_F(CliErrors, AnUnreadableFileExitsOne) {
   const Result r = RunHpn("info " + Path("missing.h5"));
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_EQ(CountLines(r.out), 1u) << r.out;
+}
+
+// A file that crashes, hangs or exhausts libhdf5 (fuzz/known_library_crashes/) is a
+// failure like any corrupted file: exit 1 and one line, through the whole-file reader
+// (info) and the episode stream (train dynamics), never a signal.
+TEST_F(CliErrors, AFileThatCrashesLibhdf5ExitsOneWithOneLine) {
+  const std::filesystem::path crashes =
+      std::filesystem::path(HPN_SOURCE_DIR) / "fuzz" / "known_library_crashes" / "hdf5_dataset_fuzzer";
+  int inputs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(crashes)) {
+    const std::string file = Path(entry.path().filename().string() + ".h5");
+    std::filesystem::copy_file(entry.path(), file, std::filesystem::copy_options::overwrite_existing);
+    for (const std::string& command :
+         {"info " + file, "train dynamics --data " + file + " --hidden 8 --epochs 1 -q --out " + Path("never.json")}) {
+      const Result r = testing::RunCommand("HPN_HDF5_CHECK_SECONDS=2 " + std::string(HPN_TOOL_PATH) + " " + command);
+      EXPECT_EQ(r.exit_code, 1) << command << "\n" << r.out;
+      EXPECT_EQ(CountLines(r.out), 1u) << command << "\n" << r.out;
+      EXPECT_NE(r.out.find(file), std::string::npos) << r.out;
+    }
+    ++inputs;
+  }
+  EXPECT_EQ(inputs, 12);
+  EXPECT_FALSE(std::filesystem::exists(Path("never.json")));
 }
 
 TEST_F(CliErrors, HelpPrintsDefaultsAsTyped) {

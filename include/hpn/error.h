@@ -50,10 +50,17 @@ class DatasetError : public std::runtime_error {
   DatasetError(DatasetErrorKind kind, FileLocation where, const std::string& what,
                const std::string& hint = "");
 
+  // The error made again from its kind(), where() and what(), as they crossed a
+  // process boundary (a read checked in a child process, src/hdf5_read_guard.h).
+  static DatasetError FromParts(DatasetErrorKind kind, FileLocation where, const std::string& message);
+
   DatasetErrorKind kind() const { return kind_; }
   const FileLocation& where() const { return where_; }
 
  private:
+  struct Formatted {};
+  DatasetError(Formatted, DatasetErrorKind kind, FileLocation where, const std::string& message);
+
   DatasetErrorKind kind_;
   FileLocation where_;
 };
