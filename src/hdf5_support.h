@@ -11,6 +11,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -29,6 +30,29 @@ namespace hpn::hdf5 {
 inline void SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 // ---- reading ---------------------------------------------------------------------
+
+// Whether `text` is UTF-8 (RFC 3629: no overlong forms, surrogates or code points past
+// U+10FFFF), as JSON needs it: hpn writes a file's names and configuration into JSON (the
+// CSV metadata line, the robomimic env_args), which would otherwise fail long after the
+// read that accepted them.
+inline bool IsUtf8(std::string_view text) {
+  size_t i = 0;
+  while (i < text.size()) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    const int length = byte < 0x80 ? 1 : (byte >> 5) == 0x6 ? 2 : (byte >> 4) == 0xE ? 3 : (byte >> 3) == 0x1E ? 4 : 0;
+    if (length == 0 || i + length > text.size()) return false;
+    uint32_t code = length == 1 ? byte : byte & (0x7F >> length);
+    for (int k = 1; k < length; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + k]);
+      if ((next >> 6) != 0x2) return false;
+      code = (code << 6) | (next & 0x3F);
+    }
+    const uint32_t smallest[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < smallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return false;
+    i += length;
+  }
+  return true;
+}
 
 // Deflate, the strongest filter HDF5 ships, compresses by at most ~1032:1, so a dataset
 // cannot hold more than this many bytes per byte of file: a corrupted shape that asks
@@ -99,10 +123,23 @@ class FieldReader {
     }
   }
 
+  // `value`, read from `name`, unless it is not UTF-8.
+  std::string Text(std::string value, const char* name) const {
+    if (!IsUtf8(value)) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, At(name), "is not UTF-8 text",
+                         "hpn's files hold their names and configuration as UTF-8");
+    }
+    return value;
+  }
+
   // Read through the C API: the C++ API's string read copies a null pointer (an empty
   // variable-length string in a damaged file) into std::string.
   std::string ReadString(H5::H5Object& object, const char* name) {
     RequireAttribute(object, name);
+    return Text(ReadRawString(object, name), name);
+  }
+
+  std::string ReadRawString(H5::H5Object& object, const char* name) {
     return Guarded(name, [&] {
       H5::Attribute attribute = object.openAttribute(name);
       RequireSingleValue(attribute, name);
@@ -150,6 +187,7 @@ class FieldReader {
       std::vector<std::string> values;
       for (const char* p : pointers) values.emplace_back(p ? p : "");
       H5Dvlen_reclaim(type.getId(), space.getId(), H5P_DEFAULT, pointers.data());
+      for (std::string& value : values) value = Text(std::move(value), name);
       return values;
     });
   }

@@ -496,6 +496,43 @@ TEST(Hdf5DatasetIo, RejectsMissingMetadataAttribute) {
   EXPECT_NE(message.find("action_names"), std::string::npos);
 }
 
+// Text that is not UTF-8 would read, then fail as JSON when the dataset is written (the
+// CSV metadata, robomimic's env_args): the reader refuses it, naming the attribute.
+TEST(Hdf5DatasetIo, RejectsTextThatIsNotUtf8) {
+  for (const std::string bad : {"\xff", "arm\xc0\xafseven", "\xed\xa0\x80", "\xe2\x82"}) {
+    const std::string message = ExpectRejected(
+        [&](H5::H5File& f) {
+          H5::Group root = f.openGroup("/");
+          root.removeAttr("world");
+          const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+          const char* text = bad.c_str();
+          root.createAttribute("world", type, H5::DataSpace(H5S_SCALAR)).write(type, &text);
+        },
+        DatasetErrorKind::kCorrupted);
+    EXPECT_NE(message.find("field 'world': corrupted file: is not UTF-8 text"), std::string::npos) << message;
+  }
+  const std::string message = ExpectRejected(
+      [](H5::H5File& f) {
+        H5::Group root = f.openGroup("/");
+        root.removeAttr("task_names");
+        const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+        const hsize_t size = 2;
+        const char* names[] = {"reach", "gr\xe9" "b"};  // Latin-1, not UTF-8
+        root.createAttribute("task_names", type, H5::DataSpace(1, &size)).write(type, names);
+      },
+      DatasetErrorKind::kCorrupted);
+  EXPECT_NE(message.find("field 'task_names'"), std::string::npos) << message;
+}
+
+// UTF-8 beyond ASCII reads as it was written.
+TEST(Hdf5DatasetIo, ReadsUtf8Names) {
+  testing::TempDir dir;
+  Dataset d = testing::SmallArm7Dataset(2);
+  d.metadata.operator_names[0] = "J\xc3\xbcrgen \xe2\x9c\x93 \xf0\x9f\xa4\x96";
+  WriteDataset(d, dir / "u.h5");
+  EXPECT_EQ(ReadDataset(dir / "u.h5").metadata.operator_names[0], d.metadata.operator_names[0]);
+}
+
 TEST(Hdf5DatasetIo, RejectsDimensionMismatch) {
   const std::string message = ExpectRejected(
       [](H5::H5File& f) {
