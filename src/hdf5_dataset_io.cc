@@ -234,7 +234,7 @@ class Reader : public hdf5::FieldReader {
 namespace {
 
 void WriteHdf5(const Dataset& dataset, const std::filesystem::path& path, const FrameSource* frames) {
-  const std::lock_guard lock(Hdf5Lock());  // no read's check may fork while libhdf5 is busy here
+  const Hdf5Lock lock;  // no read's check may fork while libhdf5 is busy here
   SilenceHdf5();
   ValidateDataset(dataset, path.string());
   WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
@@ -302,16 +302,34 @@ H5::FileAccPropList SmallMetadataCache() {
 }
 
 // One demo group per Next(), with HDF5's default driver: the file is never read whole.
+//
+// The check (hdf5_read_guard.h) runs once, at open: the child opens the file and reads
+// every episode in order, as Next() will, one at a time. A fork per episode would cost
+// more than the read (each fork copies the page tables and makes the caller's next
+// writes fault): 11 ms an episode here. The caller's reads then repeat the child's calls
+// in the same order, though not from a byte-identical heap (its own work runs between
+// them). A DatasetError of one episode is the caller's to meet in Next(): the child
+// skips it and checks the next episode.
 class Hdf5EpisodeStream final : public EpisodeStream {
  public:
   Hdf5EpisodeStream(const std::string& source, int64_t file_size)
       : EpisodeStream(source), reader_(source, file_size), file_size_(file_size) {
-    GuardedRead({source}, file_size, [&] { return Hdf5Reading(source, [&] { return Open(); }); });
+    const Hdf5Lock lock;
+    CheckInChild({source}, file_size, [&] {
+      Hdf5Reading(source, [&] { return Open(); });
+      while (next_ < num_episodes_) {
+        try {
+          ReadNext();
+        } catch (const DatasetError&) {
+        }
+      }
+    });
+    Hdf5Reading(source, [&] { return Open(); });
     ValidateMetadata(metadata_, source);
   }
   // Closing is a libhdf5 call too: under the lock, like every other (hdf5_read_guard.h).
   ~Hdf5EpisodeStream() override {
-    const std::lock_guard lock(Hdf5Lock());
+    const Hdf5Lock lock;
     try {
       data_.close();
       file_.close();
@@ -346,9 +364,8 @@ class Hdf5EpisodeStream final : public EpisodeStream {
   std::optional<Episode> ReadNext() override {
     if (next_ == num_episodes_) return std::nullopt;
     const std::string demo = "demo_" + std::to_string(next_++);
-    return GuardedRead({source(), "data/" + demo}, file_size_, [&] {
-      return Hdf5Reading(source(), [&] { return reader_.ReadEpisode(data_, demo, metadata_); });
-    });
+    const Hdf5Lock lock;
+    return Hdf5Reading(source(), [&] { return reader_.ReadEpisode(data_, demo, metadata_); });
   }
 
   Reader reader_;

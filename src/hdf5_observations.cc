@@ -180,17 +180,33 @@ ObservationReader::ObservationReader(const std::filesystem::path& path) : impl_(
     impl_->episode_ids.push_back(e.episode_id);
   }
   hdf5::SilenceHdf5();
-  hdf5::GuardedRead({path.string()}, FileSize(path), [&] {
+  const auto open = [&] {
     try {
       impl_->file.openFile(path.string(), H5F_ACC_RDONLY);
     } catch (const H5::Exception& e) {
       throw DatasetError(DatasetErrorKind::kIo, {path.string()}, "cannot open: " + e.getDetailMsg());
     }
+  };
+  // The check (hdf5_read_guard.h) runs once, here: the child opens the file and reads
+  // every episode's frames from every camera, as Read() would; a fork per Read() would
+  // cost more than most reads. A DatasetError of one Read() is its caller's to meet.
+  const hdf5::Hdf5Lock lock;
+  hdf5::CheckInChild({path.string()}, FileSize(path), [&] {
+    open();
+    for (int e = 0; e < num_episodes(); ++e) {
+      for (const std::string& camera : impl_->metadata.observations.cameras) {
+        try {
+          Read(e, camera);
+        } catch (const DatasetError&) {
+        }
+      }
+    }
   });
+  open();
 }
 
 ObservationReader::~ObservationReader() {
-  const std::lock_guard lock(hdf5::Hdf5Lock());  // closing the file is a libhdf5 call (hdf5_read_guard.h)
+  const hdf5::Hdf5Lock lock;  // closing the file is a libhdf5 call (hdf5_read_guard.h)
   impl_.reset();
 }
 
@@ -218,17 +234,16 @@ EpisodeFrames ObservationReader::Read(int episode_index, std::string_view camera
   const int64_t size = FileSize(impl_->path);
   const std::string demo_name = "data/demo_" + std::to_string(episode_index);
   const FileLocation where{source, demo_name, impl_->episode_ids[episode_index], std::nullopt};
-  return hdf5::GuardedRead(where, size, [&] {
-    hdf5::FieldReader reader(source, size);
-    try {
-      hdf5::NoteReading(where);
-      H5::Group demo = impl_->file.openGroup(demo_name);
-      reader.set_episode(impl_->episode_ids[episode_index]);
-      return hdf5::ReadEpisodeFrames(reader, demo, o, std::string(camera), transitions);
-    } catch (const H5::Exception& e) {
-      throw DatasetError(DatasetErrorKind::kCorrupted, where, "HDF5 read failed: " + e.getDetailMsg());
-    }
-  });
+  const hdf5::Hdf5Lock lock;  // checked at open (the constructor)
+  hdf5::FieldReader reader(source, size);
+  try {
+    hdf5::NoteReading(where);
+    H5::Group demo = impl_->file.openGroup(demo_name);
+    reader.set_episode(impl_->episode_ids[episode_index]);
+    return hdf5::ReadEpisodeFrames(reader, demo, o, std::string(camera), transitions);
+  } catch (const H5::Exception& e) {
+    throw DatasetError(DatasetErrorKind::kCorrupted, where, "HDF5 read failed: " + e.getDetailMsg());
+  }
 }
 
 }  // namespace hpn

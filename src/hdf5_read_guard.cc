@@ -271,9 +271,9 @@ constexpr const char* kDamagedHint = "the file is damaged: write it again, or ch
 
 }  // namespace
 
-std::recursive_mutex& Hdf5Lock() {
-  static std::recursive_mutex lock;
-  return lock;
+Hdf5Lock::Hdf5Lock() {
+  static std::recursive_mutex mutex;
+  if (!in_child) lock_ = std::unique_lock(mutex);
 }
 
 std::optional<double> CheckSeconds(int64_t file_size) {
@@ -295,7 +295,7 @@ void CheckInChild(const FileLocation& where, int64_t file_size, const std::funct
   if (in_child) return;
   const std::optional<double> seconds = CheckSeconds(file_size);
   if (!seconds) return;
-  const std::lock_guard lock(Hdf5Lock());
+  const Hdf5Lock lock;
   Note* note = SharedNote();
   if (note != nullptr) *note = Note{};
   std::optional<int64_t> memory_limit = AddressSpaceBytes();

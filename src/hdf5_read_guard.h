@@ -21,7 +21,7 @@
 // Threads: only the forking thread lives on in the child, which may therefore use only
 // locks no other thread held at the fork. glibc makes malloc and stdio safe across fork
 // (its own fork handlers take and reset their locks); the lock that matters is libhdf5's
-// global one. hpn's readers and writers hold Hdf5Lock() around all their libhdf5 calls
+// global one. hpn's readers and writers hold Hdf5Lock around all their libhdf5 calls
 // and the guard forks holding it, so no other hpn thread is inside libhdf5 then; hpn's
 // parallel loops (oneTBB) never call libhdf5. A program calling libhdf5 itself from
 // another thread meanwhile could leave the child blocked until its time limit.
@@ -43,9 +43,18 @@
 
 namespace hpn::hdf5 {
 
-// The lock around every libhdf5 call of hpn's (recursive: a guarded read may call
-// another).
-std::recursive_mutex& Hdf5Lock();
+// The lock around every libhdf5 call of hpn's, held while it lives (recursive: a guarded
+// read may call another). In a check's child it takes nothing: the child has one thread,
+// and the lock's owner there is the caller's thread, which the child does not have.
+class Hdf5Lock {
+ public:
+  Hdf5Lock();
+  Hdf5Lock(const Hdf5Lock&) = delete;
+  Hdf5Lock& operator=(const Hdf5Lock&) = delete;
+
+ private:
+  std::unique_lock<std::recursive_mutex> lock_;
+};
 
 // The time limit of one check of a file of `file_size` bytes, from
 // HPN_HDF5_CHECK_SECONDS; nothing when it is 0 (no check). Throws hpn::InvalidArgument
@@ -60,10 +69,10 @@ std::optional<double> CheckSeconds(int64_t file_size);
 // returns at once: the enclosing check covers the read.
 void CheckInChild(const FileLocation& where, int64_t file_size, const std::function<void()>& read);
 
-// `read()` checked in a child, then run here, under Hdf5Lock().
+// `read()` checked in a child, then run here, under Hdf5Lock.
 template <typename Read>
 auto GuardedRead(const FileLocation& where, int64_t file_size, Read&& read) {
-  const std::lock_guard lock(Hdf5Lock());
+  const Hdf5Lock lock;
   CheckInChild(where, file_size, [&] { (void)read(); });
   return read();
 }
