@@ -22,9 +22,10 @@ using testing::RunCommand;
 using testing::RunHpn;
 
 // As root (CI) mpiexec needs --allow-run-as-root; 3 ranks on 2 cores need --oversubscribe.
-// `timeout` turns a hang into a failure (exit 124) instead of a stuck suite.
+// `timeout` turns a hang into a failure (exit 124) instead of a stuck suite, and -k kills
+// an mpiexec that outlives the SIGTERM by 10 s.
 std::string Mpiexec(int ranks) {
-  return "timeout 300 " + std::string(HPN_MPIEXEC) + " --allow-run-as-root --oversubscribe -n " +
+  return "timeout -k 10 300 " + std::string(HPN_MPIEXEC) + " --allow-run-as-root --oversubscribe -n " +
          std::to_string(ranks) + " ";
 }
 
@@ -197,14 +198,18 @@ TEST_F(MpiCli, AFailureEveryRankMeetsIsSaidOnceByRankZero) {
   EXPECT_FALSE(std::filesystem::exists(Path("never.json")));
 }
 
-// Rank 1 is killed half a second into its run, while rank 0 scores or waits for it in
-// the gather.
+// Rank 1 is killed once it is past MPI_Init, while rank 0 scores or waits for it in the
+// gather. The marker is the rank's own: right after MPI_Init, hpn-mpi points every rank
+// but 0's stderr at /dev/null (a kill at a fixed time could land inside MPI_Init, where
+// the job hung about once in 34 runs under load).
 TEST_F(MpiCli, AKilledRankEndsTheJob) {
   std::string run = std::string(HPN_MPI_TOOL_PATH) + " " + Score(Path("k.json"));
   const std::string seeds = "--trials 150 --chunk 8 --seeds 0,1";
   run.replace(run.find(seeds), seeds.size(), "--trials 960 --chunk 8 --seeds 0,1,2,3,4,5,6,7");  // seconds of work
+  const std::string past_init =
+      "while kill -0 $p 2>/dev/null && [ \"$(readlink /proc/$p/fd/2)\" != /dev/null ]; do sleep 0.01; done; ";
   const Result r = RunCommand(Mpiexec(2) + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then " + run +
-                              " & sleep 0.5; kill -KILL $!; wait $!; else exec " + run + "; fi'");
+                              " & p=$!; " + past_init + "kill -KILL $p; wait $p; else exec " + run + "; fi'");
   EXPECT_NE(r.exit_code, 0) << r.out;
   EXPECT_NE(r.exit_code, 124) << "the job hung: " << r.out;
   EXPECT_FALSE(std::filesystem::exists(Path("k.json")));
