@@ -6,7 +6,9 @@
 // H5Aexists, H5Aread of a variable-length string). So each read of an HDF5 file runs
 // twice: first in a forked child of the process, under a time and a memory limit, then,
 // if the child finished, in the caller. The child is a copy of the caller at that moment
-// and makes the same calls, so the caller's read repeats one that is known to finish. A
+// and makes the same calls, so the caller's read repeats one that is known to finish (an
+// episode stream or a frame reader is checked once, at open: its child makes every read
+// the handle can make, in order; see hdf5_dataset_io.cc and hdf5_observations.cc). A
 // crash, a hang or an abnormal exit of the child becomes one DatasetError (kCorrupted)
 // naming the file and the object the child was reading; a DatasetError the child's read
 // threw is thrown as it is, and the caller does not read again (nor leak what libhdf5
