@@ -1,6 +1,8 @@
 #include "hdf5_read_guard.h"
 
 #include <fcntl.h>
+#include <hdf5.h>
+#include <malloc.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/mman.h>
@@ -189,6 +191,11 @@ bool WriteAll(int fd, const std::string& bytes) {
   std::string answer;
   try {
     read();
+    // A heap libhdf5 overran without crashing would crash the caller later: free what
+    // libhdf5 holds on its free lists and walk the allocator's, so that glibc's checks
+    // meet such damage here, in the child.
+    H5garbage_collect();
+    ::malloc_trim(0);
     answer = "R";
   } catch (const DatasetError& e) {
     answer = Encode(e);
