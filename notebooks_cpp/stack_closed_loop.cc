@@ -69,13 +69,13 @@ HPN_NOTEBOOK("stack_closed_loop",
   const auto success = [&study](const char* variant, const std::string& regime) {
     return study.Summary([=](const StackClosedLoopRun& r) { return r.regimes.at(variant).at(regime).success_rate; });
   };
-  for (const char* variant : {"clean", "ax2"}) {
+  for (const char* variant : {hpn::studies::ClosedLoopVariant(false), hpn::studies::ClosedLoopVariant(true)}) {
     for (const std::string& regime : regimes) {
       const hpn::MeanAndStd rate = success(variant, regime);
       rows.push_back({variant, regime, FormatMeanStd(rate), FormatMeanStd(study.Summary([=](const StackClosedLoopRun& r) {
                         return r.regimes.at(variant).at(regime).heldout_mse;
                       }))});
-      labels.push_back(regime + (std::string(variant) == "ax2" ? " ax2" : ""));
+      labels.push_back(regime + (std::string(variant) == hpn::studies::ClosedLoopVariant(true) ? std::string(" ") + variant : ""));
       values.push_back(rate.mean);
       errors.push_back(std::isnan(rate.std) ? 0.0 : rate.std);
     }
@@ -91,7 +91,7 @@ HPN_NOTEBOOK("stack_closed_loop",
   for (const std::string& regime : regimes) {
     std::map<std::string, int> count;
     for (const StackClosedLoopRun& run : study.runs) {
-      for (const hpn::studies::ClosedLoopEpisode& e : run.regimes.at("clean").at(regime).records) ++count[e.final_phase];
+      for (const hpn::studies::ClosedLoopEpisode& e : run.regimes.at(hpn::studies::ClosedLoopVariant(false)).at(regime).records) ++count[e.final_phase];
     }
     std::vector<std::string> row = {regime};
     for (int p = 0; p < hpn::models::kNumStackPhases; ++p) {

@@ -86,7 +86,8 @@ HPN_NOTEBOOK("stack_kernel",
   // ## 3. Freeze + g, finetune, scratch over N
 
   // %%
-  const std::vector<std::string> regimes = {"freeze", "finetune", "scratch"};
+  std::vector<std::string> regimes;
+  for (const hpn::models::AdaptationRegime r : options.regimes) regimes.push_back(hpn::models::ToString(r));
   std::vector<hpn::notebook::Series> one_step, rollout;
   std::vector<std::vector<std::string>> rows;
   std::vector<std::vector<double>> csv;

@@ -138,6 +138,7 @@ LowShotFigures ReadLowShot(const LowShotStudy& study) {
     return study.at(regime, n).Mean(&AdaptationErrors::heldout_mse);
   };
   using models::AdaptationRegime;
+  if (study.budgets.empty()) hpn::internal::ThrowInvalidArgument("ReadLowShot", "budgets", "is empty: the rule reads the lowest N.");
   const int low = study.budgets.front(), high = study.budgets.back();
   const double freeze_low = mse(AdaptationRegime::kFreeze, low), scratch_low = mse(AdaptationRegime::kScratch, low);
   return {scratch_low / freeze_low, freeze_low <= scratch_low,
@@ -295,7 +296,7 @@ Outcome MatchedStateOutcome(const nlohmann::json& report) {
 }
 
 StackClosedLoopFigures ReadStackClosedLoop(const StackClosedLoopStudy& study) {
-  const auto mean_success = [&study](const char* variant, const char* regime) {
+  const auto mean_success = [&study](const char* variant, const std::string& regime) {
     return study.Mean([=](const StackClosedLoopRun& r) {
       const auto v = r.regimes.find(variant);
       if (v == r.regimes.end() || !v->second.contains(regime)) return std::nan("");
@@ -305,20 +306,26 @@ StackClosedLoopFigures ReadStackClosedLoop(const StackClosedLoopStudy& study) {
   const auto wins = [&study](const char* variant) {
     int n = 0;
     for (const StackClosedLoopRun& r : study.runs) {
-      const auto w = r.freeze_beats_scratch.find(variant);
-      n += w == r.freeze_beats_scratch.end() ? 0 : w->second;
+      if (!r.freeze_beats_scratch) continue;
+      const auto w = r.freeze_beats_scratch->find(variant);
+      n += w == r.freeze_beats_scratch->end() ? 0 : w->second;
     }
     return n;
   };
+  using models::AdaptationRegime;
+  const std::string freeze = models::ToString(AdaptationRegime::kFreeze);
+  const std::string scratch = models::ToString(AdaptationRegime::kScratch);
+  const char* clean = ClosedLoopVariant(false);
+  const char* ax2 = ClosedLoopVariant(true);
   StackClosedLoopFigures f;
   f.seeds = static_cast<int>(study.runs.size());
-  f.freeze = mean_success("clean", "freeze");
-  f.scratch = mean_success("clean", "scratch");
-  f.freeze_ax2 = mean_success("ax2", "freeze");
-  f.scratch_ax2 = mean_success("ax2", "scratch");
-  f.wins = wins("clean");
-  f.wins_ax2 = wins("ax2");
-  const double clone = mean_success("clean", "clone");
+  f.freeze = mean_success(clean, freeze);
+  f.scratch = mean_success(clean, scratch);
+  f.freeze_ax2 = mean_success(ax2, freeze);
+  f.scratch_ax2 = mean_success(ax2, scratch);
+  f.wins = wins(clean);
+  f.wins_ax2 = wins(ax2);
+  const double clone = mean_success(clean, models::ToString(AdaptationRegime::kClone));
   if (!std::isnan(clone)) f.clone = clone;
   return f;
 }
@@ -352,7 +359,7 @@ Outcome HostBoundaryOutcome(const HostBoundaryFigures& f) {
 
 StackKernelChecks CheckStackKernel(const StackKernelStudy& study, int lowest_budget) {
   const std::string n = std::to_string(lowest_budget);
-  const auto mse = [&](auto StackKernelRun::*table, const char* regime) {
+  const auto mse = [&](auto StackKernelRun::*table, const std::string& regime) {
     return study.Mean([&](const StackKernelRun& r) { return (r.*table).at(regime).at(n); });
   };
   const auto spread = [&](double inference::PredictiveSpread::*condition) {
@@ -364,11 +371,15 @@ StackKernelChecks CheckStackKernel(const StackKernelStudy& study, int lowest_bud
   c.branching_ordered = spread(&inference::PredictiveSpread::habit_mixture) >
                             spread(&inference::PredictiveSpread::true_action) &&
                         spread(&inference::PredictiveSpread::true_action) > spread(&inference::PredictiveSpread::idle);
-  const double freeze = mse(&StackKernelRun::one_step_mse, "freeze");
-  c.freeze_at_most_scratch_lowest_n = freeze <= mse(&StackKernelRun::one_step_mse, "scratch");
-  c.freeze_at_most_finetune_lowest_n = freeze <= mse(&StackKernelRun::one_step_mse, "finetune");
+  using models::AdaptationRegime;
+  const std::string freeze = models::ToString(AdaptationRegime::kFreeze);
+  const std::string finetune = models::ToString(AdaptationRegime::kFinetune);
+  const std::string scratch = models::ToString(AdaptationRegime::kScratch);
+  const double freeze_mse = mse(&StackKernelRun::one_step_mse, freeze);
+  c.freeze_at_most_scratch_lowest_n = freeze_mse <= mse(&StackKernelRun::one_step_mse, scratch);
+  c.freeze_at_most_finetune_lowest_n = freeze_mse <= mse(&StackKernelRun::one_step_mse, finetune);
   c.freeze_rollout_at_most_scratch_lowest_n =
-      mse(&StackKernelRun::rollout_mse, "freeze") <= mse(&StackKernelRun::rollout_mse, "scratch");
+      mse(&StackKernelRun::rollout_mse, freeze) <= mse(&StackKernelRun::rollout_mse, scratch);
   return c;
 }
 

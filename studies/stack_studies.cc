@@ -13,12 +13,6 @@
 
 namespace hpn::studies {
 
-namespace {
-
-const char* Variant(bool corrupt_ax2) { return corrupt_ax2 ? "ax2" : "clean"; }
-
-}  // namespace
-
 int EpochsForSteps(int64_t steps, int64_t transitions, int batch_size) {
   hpn::internal::CheckPositive("EpochsForSteps", "transitions", transitions);
   hpn::internal::CheckPositive("EpochsForSteps", "batch_size", batch_size);
@@ -144,6 +138,8 @@ std::vector<Episode> RunClosedLoop(const worlds::ClosedLoop& loop, const Control
   return runs;
 }
 
+const char* ClosedLoopVariant(bool corrupt_ax2) { return corrupt_ax2 ? "ax2" : "clean"; }
+
 ClosedLoopEvaluation EvaluateClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller,
                                         int episodes, int64_t first_id) {
   const std::vector<Episode> runs = RunClosedLoop(loop, controller, episodes, first_id);
@@ -193,7 +189,7 @@ void StackClosedLoopStudyOptions::Validate() const {
 nlohmann::json StackClosedLoopStudyOptions::ToJson() const {
   std::vector<std::string> names, variants;
   for (models::AdaptationRegime r : regimes) names.push_back(models::ToString(r));
-  for (bool c : corrupt_ax2) variants.push_back(Variant(c));
+  for (bool c : corrupt_ax2) variants.push_back(ClosedLoopVariant(c));
   nlohmann::json j = ClosedLoopAdaptationOptions::ToJson();
   j["regimes"] = names;
   j["variants"] = variants;
@@ -246,11 +242,15 @@ StackClosedLoopStudy RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& 
       const std::lock_guard<std::mutex> lock(progress);
       context.Progress("closed loop", ++done, total);
     });
-    for (Cell& cell : cells) run.regimes[Variant(cell.corrupt)][models::ToString(cell.regime)] = std::move(cell.result);
+    for (Cell& cell : cells) run.regimes[ClosedLoopVariant(cell.corrupt)][models::ToString(cell.regime)] = std::move(cell.result);
     for (const bool corrupt : options.corrupt_ax2) {
-      const std::map<std::string, ClosedLoopRegime>& v = run.regimes[Variant(corrupt)];
-      if (v.contains("freeze") && v.contains("scratch")) {
-        run.freeze_beats_scratch[Variant(corrupt)] = v.at("freeze").success_rate > v.at("scratch").success_rate ? 1 : 0;
+      const std::map<std::string, ClosedLoopRegime>& v = run.regimes[ClosedLoopVariant(corrupt)];
+      const std::string freeze = models::ToString(models::AdaptationRegime::kFreeze),
+                        scratch = models::ToString(models::AdaptationRegime::kScratch);
+      if (v.contains(freeze) && v.contains(scratch)) {
+        if (!run.freeze_beats_scratch) run.freeze_beats_scratch.emplace();
+        (*run.freeze_beats_scratch)[ClosedLoopVariant(corrupt)] =
+            v.at(freeze).success_rate > v.at(scratch).success_rate ? 1 : 0;
       }
     }
     return run;
@@ -272,7 +272,7 @@ StackClosedLoopStudy RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& 
   if (report.contains("freeze_beats_scratch")) {
     for (auto& [variant, value] : report["freeze_beats_scratch"].items()) {
       int64_t wins = 0;
-      for (const StackClosedLoopRun& run : out.runs) wins += run.freeze_beats_scratch.at(variant);
+      for (const StackClosedLoopRun& run : out.runs) wins += run.freeze_beats_scratch->at(variant);
       value = wins;
     }
     report["std"].erase("freeze_beats_scratch");

@@ -63,7 +63,7 @@ Record Example() {
 TEST(JsonFields, WritesTheLayoutItsTableNames) {
   const nlohmann::json j = nlohmann::json::parse(FieldsToJson(Example()).dump());
   EXPECT_EQ(j["nested"]["leaf"]["name"], "a");
-  EXPECT_TRUE(j["ratio"].is_null());  // NaN, as a report writes it
+  EXPECT_TRUE(j["ratio"].is_null());  // NaN, as nlohmann dumps it (the report writer refuses it)
   EXPECT_EQ(j["cells"]["clean"]["freeze"]["tag"], 3);
   EXPECT_EQ(j["cells"]["clean"]["freeze"]["value"], 0.25);
   EXPECT_EQ(j["list"][1]["name"], "c");

@@ -1,6 +1,7 @@
 // The outcome rules of hpn/studies/outcomes.h: each level at its thresholds, and every
 // ladder rung reading a report shaped as its study writes it.
 #include <cmath>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -212,7 +213,7 @@ TEST(Outcomes, ClosedLoopFiguresAreReadFromTheTypedStudies) {
     StackClosedLoopRun r;
     r.regimes["clean"]["freeze"].success_rate = freeze;
     r.regimes["clean"]["scratch"].success_rate = scratch;
-    r.freeze_beats_scratch["clean"] = freeze > scratch ? 1 : 0;
+    r.freeze_beats_scratch = std::map<std::string, int>{{"clean", freeze > scratch ? 1 : 0}};
     return r;
   };
   const StackClosedLoopFigures f = ReadStackClosedLoop(TwoSeeds(run(0.5, 0.1), run(0.2, 0.3)));

@@ -64,8 +64,8 @@ nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope sco
 
 // A study's typed runs, one per seed in seed order (its report is their serialisation):
 // any figure's per-seed values, mean and sample std, as the report's "per_seed", top level
-// and "std" hold them (a run whose figure is NaN makes the mean NaN, the report's null;
-// one seed has no std). A figure is a member pointer or a function of a run:
+// and "std" hold them (a run whose figure is NaN or null makes the mean NaN; one seed has
+// no std). A figure is a member pointer or a function of a run:
 //
 //   runs.Mean(&Run::mass_lift);   runs.Std([](const Run& r) { return r.result.win_rate; });
 template <typename T>

@@ -21,6 +21,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -29,9 +30,9 @@
 
 #include "hpn/dataset.h"
 #include "hpn/inference/interventions.h"
-#include "hpn/internal/json_fields.h"
 #include "hpn/inference/model_concepts.h"
 #include "hpn/inference/predictive_spread.h"
+#include "hpn/internal/json_fields.h"
 #include "hpn/models/dynamics/adaptation.h"
 #include "hpn/models/dynamics/dynamics_model.h"
 #include "hpn/models/model_training.h"
@@ -194,6 +195,10 @@ struct StackClosedLoopStudyOptions : ClosedLoopAdaptationOptions {
   nlohmann::json ToJson() const;
 };
 
+// The name of a closed-loop study's demonstration variant: "clean", or "ax2" (the demos
+// record 2a for the a applied).
+const char* ClosedLoopVariant(bool corrupt_ax2);
+
 // One regime's g in closed loop, and its one-step error through f on held-out episodes.
 struct ClosedLoopRegime : ClosedLoopEvaluation {
   double heldout_mse = 0.0;
@@ -208,20 +213,22 @@ struct ClosedLoopRegime : ClosedLoopEvaluation {
 struct StackClosedLoopRun {
   ClosedLoopEvaluation ceiling;  // the scripted operators on the same evaluation episodes
   std::map<std::string, std::map<std::string, ClosedLoopRegime>> regimes;  // [variant][regime]
-  std::map<std::string, int> freeze_beats_scratch;  // [variant]: 1 when freeze + g stacked more often
+  // [variant]: 1 when freeze + g stacked more often; none when no variant ran both regimes
+  std::optional<std::map<std::string, int>> freeze_beats_scratch;
 
   static constexpr auto Fields() {
     using hpn::internal::JsonField;
     return std::tuple{JsonField{"ceiling", &StackClosedLoopRun::ceiling},
                       JsonField{"regimes", &StackClosedLoopRun::regimes},
-                      JsonField{"freeze_beats_scratch", &StackClosedLoopRun::freeze_beats_scratch}};
+                      JsonField{"freeze_beats_scratch", &StackClosedLoopRun::freeze_beats_scratch,
+                                hpn::internal::WhenEmpty::kOmitted}};
   }
 };
 
 // The runs over the pipeline seeds; report (kind "stack_closed_loop") holds
-// regimes[variant][regime].{success_rate, heldout_mse, ...}, ceiling, and
-// freeze_beats_scratch[variant] as the number of seeds freeze + g won, with std (the
-// per-episode records only in per_seed).
+// regimes[variant][regime].{success_rate, heldout_mse, ...} and ceiling with std, and
+// freeze_beats_scratch[variant] as the number of seeds freeze + g won (the per-episode
+// records only in per_seed).
 using StackClosedLoopStudy = SeededRuns<StackClosedLoopRun>;
 StackClosedLoopStudy RunStackClosedLoopStudy(const StackClosedLoopStudyOptions& options,
                                              const StudyContext& context = {});
