@@ -32,41 +32,41 @@ HPN_NOTEBOOK("cross_task",
   // %%
   hpn::studies::CrossTaskOptions options;
   if (nb.quick()) options.scoring.num_trials = 200;
-  nb.Record(hpn::studies::CrossTaskOverWorlds(nb.world_options(), options, {nb.seed(), nb.seed() + 1, nb.seed() + 2},
-                                              nb.context()));
-  const nlohmann::json& r = nb.json();
-  const nlohmann::json& s = r["std"];
+  using hpn::studies::CrossTaskFigures, hpn::studies::CrossTaskRecord, hpn::studies::CrossTaskRun;
+  const hpn::studies::SeededRuns<CrossTaskRun> study = hpn::studies::CrossTaskOverWorlds(
+      nb.world_options(), options, {nb.seed(), nb.seed() + 1, nb.seed() + 2}, nb.context());
+  nb.Record(study.report);
 
   // %% [markdown]
   // ## 2. The readouts, per task and over tasks
 
   // %%
   std::vector<std::vector<std::string>> rows;
-  const auto row = [&](const std::string& name, const char* key, const std::string& reference) {
-    rows.push_back({name, FormatMeanStd(r[key], s[key]), reference});
+  const auto row = [&](const std::string& name, double CrossTaskFigures::*figure, const std::string& reference) {
+    rows.push_back({name, FormatMeanStd(study.Summary(figure)), reference});
   };
-  row("habit action MSE ratio, without / with the task", "habit_mse_ratio", "near 1");
-  row("habit log-likelihood ratio per action, with - without (nats)", "habit_log_likelihood_ratio", "-");
-  row("win rate on the held-out task, g without it", "win_rate_held_out", "about 0.57");
-  row("win rate on the held-out task, g with it", "win_rate_in_task", "-");
-  row("physics MSE ratio, f without / with the task", "physics_mse_ratio", "-");
-  row("gt_feasible, f without the task", "gt_feasible_held_out", "-");
-  row("gt_feasible, f with the task", "gt_feasible_in_task", "0.99 (F's coverage)");
+  row("habit action MSE ratio, without / with the task", &CrossTaskFigures::habit_mse_ratio, "near 1");
+  row("habit log-likelihood ratio per action, with - without (nats)", &CrossTaskFigures::habit_log_likelihood_ratio, "-");
+  row("win rate on the held-out task, g without it", &CrossTaskFigures::win_rate_held_out, "about 0.57");
+  row("win rate on the held-out task, g with it", &CrossTaskFigures::win_rate_in_task, "-");
+  row("physics MSE ratio, f without / with the task", &CrossTaskFigures::physics_mse_ratio, "-");
+  row("gt_feasible, f without the task", &CrossTaskFigures::gt_feasible_held_out, "-");
+  row("gt_feasible, f with the task", &CrossTaskFigures::gt_feasible_in_task, "0.99 (F's coverage)");
   nb.Table({"readout (mean over tasks)", "hpn", "paper / expected"}, rows);
 
   // Per task only within a seed: task j of one world has nothing to do with task j of another.
   std::vector<std::vector<double>> csv;
   std::vector<std::string> labels;
   std::vector<double> habit, physics;
-  for (const nlohmann::json& run : r["per_seed"]) {
-    for (const nlohmann::json& t : run["tasks"]) {
-      labels.push_back("s" + std::to_string(run["seed"].get<uint64_t>()) + " t" + std::to_string(t["task"].get<int>()));
-      habit.push_back(t["habit_mse_ratio"].get<double>());
-      physics.push_back(t["physics_mse_ratio"].get<double>());
-      csv.push_back({run["seed"].get<double>(), t["task"].get<double>(), t["habit_mse_ratio"].get<double>(),
-                     t["habit_log_likelihood_ratio"].get<double>(), t["win_rate_held_out"].get<double>(),
-                     t["win_rate_in_task"].get<double>(), t["physics_mse_ratio"].get<double>(),
-                     t["gt_feasible_held_out"].get<double>(), t["gt_feasible_in_task"].get<double>()});
+  for (size_t i = 0; i < study.runs.size(); ++i) {
+    const uint64_t seed = study.seeds[i];
+    for (const CrossTaskRecord& t : study.runs[i].tasks) {
+      labels.push_back("s" + std::to_string(seed) + " t" + std::to_string(t.task));
+      habit.push_back(t.habit_mse_ratio);
+      physics.push_back(t.physics_mse_ratio);
+      csv.push_back({static_cast<double>(seed), static_cast<double>(t.task), t.habit_mse_ratio,
+                     t.habit_log_likelihood_ratio, t.win_rate_held_out, t.win_rate_in_task, t.physics_mse_ratio,
+                     t.gt_feasible_held_out, t.gt_feasible_in_task});
     }
   }
   nb.Csv("tasks.csv",
@@ -82,8 +82,9 @@ HPN_NOTEBOOK("cross_task",
   // ## 3. What it says
 
   // %%
-  const hpn::studies::Outcome habit_outcome = hpn::studies::CrossTaskHabitOutcome(r);
-  const hpn::studies::Outcome physics_outcome = hpn::studies::CrossTaskPhysicsOutcome(r);
+  const CrossTaskFigures means = hpn::studies::ReadCrossTask(study);
+  const hpn::studies::Outcome habit_outcome = hpn::studies::CrossTaskHabitOutcome(means);
+  const hpn::studies::Outcome physics_outcome = hpn::studies::CrossTaskPhysicsOutcome(means);
   nb.json()["outcome"] = {{"level", habit_outcome.level}, {"physics_level", physics_outcome.level}};
   nb.Markdown("**Outcome, habits (" + habit_outcome.level + ").** " + habit_outcome.reason + "\n\n**Outcome, physics (" +
               physics_outcome.level + ").** " + physics_outcome.reason);

@@ -34,17 +34,18 @@ HPN_NOTEBOOK("flow_physics",
     physics.hidden = {64, 64};
     physics.training.iterations = 1500;
   }
-  const nlohmann::json shuffle = hpn::studies::FlowPhysicsOverSeeds(w.data, physics, 0.25, seeds, nb.context());
-  nb.json()["cfm_loss"] = shuffle["cfm_loss"];
-  nb.json()["ratios"] = shuffle["ratios"];
-  nb.json()["std"]["ratios"] = shuffle["std"]["ratios"];
-  nb.json()["shuffle_per_seed"] = shuffle["per_seed"];
-  const double ratio = shuffle["ratios"]["cfm_shuffle"].get<double>();
+  using hpn::studies::FlowPhysicsRun;
+  const hpn::studies::SeededRuns<FlowPhysicsRun> shuffle =
+      hpn::studies::FlowPhysicsOverSeeds(w.data, physics, 0.25, seeds, nb.context());
+  nb.json()["cfm_loss"] = shuffle.report["cfm_loss"];
+  nb.json()["ratios"] = shuffle.report["ratios"];
+  nb.json()["std"]["ratios"] = shuffle.report["std"]["ratios"];
+  nb.json()["shuffle_per_seed"] = shuffle.report["per_seed"];
+  const hpn::MeanAndStd ratio = shuffle.Summary(&FlowPhysicsRun::cfm_shuffle);
   nb.Table({"", "CFM loss", "paper"},
-           {{"true actions", hpn::notebook::Format(shuffle["cfm_loss"]["true"].get<double>()), ""},
-            {"shuffled actions", hpn::notebook::Format(shuffle["cfm_loss"]["shuffled"].get<double>()), ""},
-            {"ratio", hpn::notebook::FormatMeanStd(ratio, shuffle["std"]["ratios"]["cfm_shuffle"].get<double>()) + "x",
-             "~60x"}});
+           {{"true actions", hpn::notebook::Format(shuffle.Mean(&FlowPhysicsRun::loss_true)), ""},
+            {"shuffled actions", hpn::notebook::Format(shuffle.Mean(&FlowPhysicsRun::loss_shuffled)), ""},
+            {"ratio", hpn::notebook::FormatMeanStd(ratio.mean, ratio.std) + "x", "~60x"}});
 
   // %% [markdown]
   // ## 2. (c) Frozen physics flow + thin g against a scratch flow
@@ -57,38 +58,42 @@ HPN_NOTEBOOK("flow_physics",
     adaptation.scratch.training.iterations = 600;
     adaptation.max_heldout = 60;
   }
-  const nlohmann::json adapted =
+  using hpn::studies::FlowAdaptationResult, hpn::studies::FlowAdaptationRun;
+  using hpn::models::AdaptationRegime;
+  const hpn::studies::SeededRuns<FlowAdaptationRun> adapted =
       hpn::studies::FlowAdaptationOverSeeds(w.data, kHeldOut, budgets, physics, adaptation, seeds, nb.context());
-  nb.json()["true_actions"] = adapted["true_actions"];
-  nb.json()["shots"] = adapted["shots"];
-  nb.json()["std"]["shots"] = adapted["std"]["shots"];
+  nb.json()["true_actions"] = adapted.report["true_actions"];
+  nb.json()["shots"] = adapted.report["shots"];
+  nb.json()["std"]["shots"] = adapted.report["std"]["shots"];
   std::vector<hpn::notebook::Series> mse_curves, density_curves;
-  for (const std::string regime : {"freeze", "scratch"}) {
-    hpn::notebook::Series mse{regime == "freeze" ? "freeze + g" : "scratch (z, u)", {}, {}, {}}, density = mse;
+  for (const AdaptationRegime regime : {AdaptationRegime::kFreeze, AdaptationRegime::kScratch}) {
+    hpn::notebook::Series mse{regime == AdaptationRegime::kFreeze ? "freeze + g" : "scratch (z, u)", {}, {}, {}},
+        density = mse;
     for (int n : budgets) {
-      const nlohmann::json& mean = adapted["shots"][std::to_string(n)][regime];
-      const nlohmann::json& std = adapted["std"]["shots"][std::to_string(n)][regime];
+      const auto figure = [&](double FlowAdaptationResult::*x) {
+        return adapted.Summary([&](const FlowAdaptationRun& r) { return r.At(n, regime).*x; });
+      };
+      const hpn::MeanAndStd next_state = figure(&FlowAdaptationResult::next_state_mse);
+      const hpn::MeanAndStd log_density = figure(&FlowAdaptationResult::heldout_log_density);
       mse.x.push_back(n);
-      mse.y.push_back(mean["next_state_mse"].get<double>());
-      mse.err.push_back(std["next_state_mse"].get<double>());
+      mse.y.push_back(next_state.mean);
+      mse.err.push_back(next_state.std);
       density.x.push_back(n);
-      density.y.push_back(mean["heldout_log_density"].get<double>());
-      density.err.push_back(std["heldout_log_density"].get<double>());
+      density.y.push_back(log_density.mean);
+      density.err.push_back(log_density.std);
     }
     mse_curves.push_back(mse);
     density_curves.push_back(density);
   }
-  nb.json()["config"] = {{"world", w.config}, {"flow_physics", shuffle["config"]}, {"flow_adapt", adapted["config"]}};
+  nb.json()["config"] = {
+      {"world", w.config}, {"flow_physics", shuffle.report["config"]}, {"flow_adapt", adapted.report["config"]}};
 
   // %% [markdown]
   // ## 3. Figures and what they say
 
   // %%
   std::vector<std::vector<std::string>> rows;
-  int freeze_better_mse = 0, freeze_better_density = 0;
   for (size_t i = 0; i < budgets.size(); ++i) {
-    freeze_better_mse += mse_curves[0].y[i] < mse_curves[1].y[i];
-    freeze_better_density += density_curves[0].y[i] > density_curves[1].y[i];
     rows.push_back({std::to_string(budgets[i]), hpn::notebook::FormatMeanStd(mse_curves[0].y[i], mse_curves[0].err[i]),
                     hpn::notebook::FormatMeanStd(mse_curves[1].y[i], mse_curves[1].err[i]),
                     hpn::notebook::FormatMeanStd(density_curves[0].y[i], density_curves[0].err[i]),
@@ -99,17 +104,17 @@ HPN_NOTEBOOK("flow_physics",
               mse_curves, true, true);
   nb.LinePlot("log_density.svg", "Held-out log-density over the shot budget", "shots N", "mean log p(z' given z, u)",
               density_curves, true, false);
-  const int total = static_cast<int>(budgets.size());
-  nb.json()["outcome"] = {{"cfm_shuffle_ratio_above_one", ratio > 1.0},
-                          {"freeze_better_next_state_at", freeze_better_mse},
-                          {"freeze_better_log_density_at", freeze_better_density},
-                          {"budgets", total}};
-  const std::string shuffle_level = hpn::studies::FlowPhysicsShuffleOutcome(nb.json()).level;
-  const std::string adaptation_level = hpn::studies::FlowPhysicsAdaptationOutcome(nb.json()).level;
+  const hpn::studies::FlowAdaptationFigures figures = hpn::studies::ReadFlowAdaptation(adapted, budgets);
+  const int total = figures.budgets, freeze_better_mse = figures.freeze_better_next_state_at,
+            freeze_better_density = figures.freeze_better_log_density_at;
+  nb.json()["outcome"] = hpn::internal::FieldsToJson(figures);
+  nb.json()["outcome"]["cfm_shuffle_ratio_above_one"] = ratio.mean > 1.0;
+  const std::string shuffle_level = hpn::studies::FlowPhysicsShuffleOutcome(ratio.mean).level;
+  const std::string adaptation_level = hpn::studies::FlowPhysicsAdaptationOutcome(figures).level;
   nb.json()["outcome"]["level"] = shuffle_level;
   nb.json()["outcome"]["adaptation_level"] = adaptation_level;
   nb.Markdown("**Outcome.** (b) " + shuffle_level +
-              ": the physics flow's loss rises " + hpn::notebook::Format(ratio, 3) +
+              ": the physics flow's loss rises " + hpn::notebook::Format(ratio.mean, 3) +
               "x when the actions are shuffled (paper ~60x). (c) " +
               adaptation_level + ": freeze + g predicts the next state better than "
               "the scratch flow at " + std::to_string(freeze_better_mse) + " of " + std::to_string(total) +

@@ -31,38 +31,38 @@ HPN_NOTEBOOK("flow_toys",
   hpn::studies::FlowToyOptions options;
   options.training.iterations = nb.quick() ? 600 : 20000;
   options.eval_samples = nb.quick() ? 400 : 2000;
-  nlohmann::json methods;
-  std::map<std::string, hpn::studies::FlowToyResult> first;
+  std::map<hpn::models::FlowMatchingMethod, hpn::studies::FlowToyStudy> methods;
   for (auto method : {hpn::models::FlowMatchingMethod::kIcfm, hpn::models::FlowMatchingMethod::kOtcfm}) {
     options.training.method = method;
     hpn::studies::FlowToyStudy study =
         hpn::studies::FlowToyOverSeeds(options, {nb.seed(), nb.seed() + 1, nb.seed() + 2}, nb.context());
-    methods[hpn::models::ToString(method)] = {{"mean", study.report}, {"std", study.report["std"]}};
-    first.emplace(hpn::models::ToString(method), std::move(*study.first));
-    nb.json()["config"] = study.report["config"];
-  }
-  for (const char* key : {"w2", "nfe", "iterations_per_second"}) {
-    for (const char* m : {"icfm", "otcfm"}) {
-      nb.json()[key][m] = methods[m]["mean"][key];
-      nb.json()["std"][key][m] = methods[m]["std"][key];
+    const std::string m = hpn::models::ToString(method);
+    for (const char* key : {"w2", "nfe", "iterations_per_second"}) {
+      nb.json()[key][m] = study.report[key];
+      nb.json()["std"][key][m] = study.report["std"][key];
     }
+    nb.json()["config"] = study.report["config"];
+    methods.emplace(method, std::move(study));
   }
 
   // %% [markdown]
   // ## 2. Table and figures
 
   // %%
+  using hpn::models::FlowMatchingMethod;
+  using hpn::studies::FlowToyFigures;
+  const hpn::studies::FlowToyStudy& ot_study = methods.at(FlowMatchingMethod::kOtcfm);
+  const hpn::studies::FlowToyStudy& i_study = methods.at(FlowMatchingMethod::kIcfm);
   std::vector<std::vector<std::string>> rows;
-  for (const char* m : {"icfm", "otcfm"}) {
-    const nlohmann::json& mean = methods[m]["mean"];
-    const nlohmann::json& std = methods[m]["std"];
-    rows.push_back({m, hpn::notebook::FormatMeanStd(mean["w2"].get<double>(), std["w2"].get<double>()),
-                    hpn::notebook::FormatMeanStd(mean["nfe"].get<double>(), std["nfe"].get<double>()),
-                    hpn::notebook::Format(mean["iterations_per_second"].get<double>(), 4)});
+  for (const auto& [method, study] : methods) {
+    const hpn::MeanAndStd w2 = study.Summary(&FlowToyFigures::w2), nfe = study.Summary(&FlowToyFigures::nfe);
+    rows.push_back({hpn::models::ToString(method), hpn::notebook::FormatMeanStd(w2.mean, w2.std),
+                    hpn::notebook::FormatMeanStd(nfe.mean, nfe.std),
+                    hpn::notebook::Format(study.Mean(&FlowToyFigures::iterations_per_second), 4)});
   }
   nb.Table({"method", "W2", "NFE", "iterations/s"}, rows);
-  const auto& ot = first.at("otcfm");
-  const auto& independent = first.at("icfm");
+  const hpn::studies::FlowToyResult& ot = *ot_study.first;
+  const hpn::studies::FlowToyResult& independent = *i_study.first;
   nb.ScatterPlot("samples.svg", "Generated samples (seed " + std::to_string(nb.seed()) + ") against the target", "x", "y",
                  {{"target", ot.target_samples}, {"icfm", independent.samples}, {"otcfm", ot.samples}});
   std::vector<hpn::notebook::PointSet> path = {{"t = 0 (source)", ot.source_samples}};
@@ -72,11 +72,12 @@ HPN_NOTEBOOK("flow_toys",
   path.push_back({"t = 1 (generated)", ot.samples});
   nb.ScatterPlot("trajectories.svg", "OT-CFM: particles along the flow", "x", "y", path);
 
-  const double w2_ot = nb.json()["w2"]["otcfm"].get<double>(), w2_i = nb.json()["w2"]["icfm"].get<double>();
-  const double nfe_ot = nb.json()["nfe"]["otcfm"].get<double>(), nfe_i = nb.json()["nfe"]["icfm"].get<double>();
-  const bool holds = w2_ot <= w2_i && nfe_ot < nfe_i;
-  nb.json()["outcome"] = {{"otcfm_w2_at_most_icfm", w2_ot <= w2_i}, {"otcfm_fewer_nfe", nfe_ot < nfe_i}};
-  const hpn::studies::Outcome outcome = hpn::studies::FlowToysOutcome(nb.json());
+  const double w2_ot = ot_study.Mean(&FlowToyFigures::w2), w2_i = i_study.Mean(&FlowToyFigures::w2);
+  const double nfe_ot = ot_study.Mean(&FlowToyFigures::nfe), nfe_i = i_study.Mean(&FlowToyFigures::nfe);
+  const hpn::studies::FlowToysFigures figures = hpn::studies::ReadFlowToys(i_study, ot_study);
+  const bool holds = figures.otcfm_w2_at_most_icfm && figures.otcfm_fewer_nfe;
+  nb.json()["outcome"] = hpn::internal::FieldsToJson(figures);
+  const hpn::studies::Outcome outcome = hpn::studies::FlowToysOutcome(figures);
   nb.json()["outcome"]["level"] = outcome.level;
   nb.Markdown("**Outcome (" + outcome.level + ").** " +
               (holds ? "OT-CFM reaches a W2 of " + hpn::notebook::Format(w2_ot) + " against I-CFM's " +

@@ -14,6 +14,10 @@
 // Run: `matched_state [--seed S] [--quick] [--out DIR]`.
 
 // %%
+#include <cmath>
+#include <optional>
+#include <type_traits>
+
 #include "hpn/studies/matched_state_study.h"
 #include "hpn/studies/outcomes.h"
 #include "notebook.h"
@@ -30,47 +34,64 @@ HPN_NOTEBOOK("matched_state",
 
   // %%
   const hpn::studies::MatchedStateOptions options;
-  nb.Record(hpn::studies::MatchedStatesOverWorlds(nb.world_options(), options,
-                                                  {nb.seed(), nb.seed() + 1, nb.seed() + 2}, nb.context()));
-  const nlohmann::json& r = nb.json();
-  const nlohmann::json& s = r["std"];
+  using hpn::studies::MatchedFigures, hpn::studies::MatchedStateRun;
+  const hpn::studies::SeededRuns<MatchedStateRun> study = hpn::studies::MatchedStatesOverWorlds(
+      nb.world_options(), options, {nb.seed(), nb.seed() + 1, nb.seed() + 2}, nb.context());
+  nb.Record(study.report);
+  // A figure's mean +/- std over seeds (NaN where a seed matched nothing).
+  const auto summary = [&study](const auto& figure) {
+    return study.Summary([&](const MatchedStateRun& r) {
+      if constexpr (std::is_same_v<std::invoke_result_t<decltype(figure), const MatchedStateRun&>, double>) {
+        return figure(r);
+      } else {
+        return figure(r).value_or(std::nan(""));
+      }
+    });
+  };
+  const auto cell = [&](const auto& figure) { return FormatMeanStd(summary(figure)); };
 
   // %% [markdown]
   // ## 2. At the headline radius, and over radii
 
   // %%
+  const auto of = [](std::optional<double> MatchedFigures::*x) { return [x](const MatchedStateRun& r) { return r.*x; }; };
   nb.Table({"readout (radius " + Format(options.radius) + " rad)", "hpn", "paper"},
-           {{"S, between operators (rad/s)^2", FormatMeanStd(r["s"], s["s"]), "-"},
-            {"H, within an operator (rad/s)^2", FormatMeanStd(r["h"], s["h"]), "-"},
-            {"S / H", FormatMeanStd(r["s_over_h"], s["s_over_h"]), "S >~ H"},
-            {"S / H, null (operators permuted within tasks)", FormatMeanStd(r["null"]["s_over_h"], s["null"]["s_over_h"]), "-"},
-            {"S / H over its null", FormatMeanStd(r["excess_s_over_h"], s["excess_s_over_h"]), "-"},
-            {"1-NN operator accuracy at matched states", FormatMeanStd(r["accuracy"], s["accuracy"]), "-"},
-            {"1-NN accuracy - own operator's share", FormatMeanStd(r["excess_accuracy"], s["excess_accuracy"]), "-"},
-            {"own operator's share of the neighbours", FormatMeanStd(r["neighbour_share"], s["neighbour_share"]), "-"},
-            {"majority share of the neighbours", FormatMeanStd(r["majority_share"], s["majority_share"]), "-"},
-            {"matched fraction of transitions", FormatMeanStd(r["matched_fraction"], s["matched_fraction"]), "-"}});
+           {{"S, between operators (rad/s)^2", cell(of(&MatchedFigures::s)), "-"},
+            {"H, within an operator (rad/s)^2", cell(of(&MatchedFigures::h)), "-"},
+            {"S / H", cell(of(&MatchedFigures::s_over_h)), "S >~ H"},
+            {"S / H, null (operators permuted within tasks)",
+             cell([](const MatchedStateRun& r) { return r.null.s_over_h; }), "-"},
+            {"S / H over its null", cell([](const MatchedStateRun& r) { return r.excess_s_over_h; }), "-"},
+            {"1-NN operator accuracy at matched states", cell(of(&MatchedFigures::accuracy)), "-"},
+            {"1-NN accuracy - own operator's share",
+             cell([](const MatchedStateRun& r) { return r.excess_accuracy; }), "-"},
+            {"own operator's share of the neighbours", cell(of(&MatchedFigures::neighbour_share)), "-"},
+            {"majority share of the neighbours", cell(of(&MatchedFigures::majority_share)), "-"},
+            {"matched fraction of transitions", cell([](const MatchedStateRun& r) { return r.matched_fraction; }),
+             "-"}});
   hpn::notebook::Series ratio{"S / H", {}, {}, {}}, accuracy{"1-NN accuracy", {}, {}, {}},
       share{"own operator's share", {}, {}, {}};
   std::vector<std::vector<double>> csv;
-  for (size_t i = 0; i < r["curve"].size(); ++i) {
-    const nlohmann::json& c = r["curve"][i];
-    const nlohmann::json& cs = s["curve"][i];
-    if (c["s_over_h"].is_null()) continue;  // nothing matched at this radius
-    const double radius = c["radius"].get<double>();
-    ratio.x.push_back(radius), ratio.y.push_back(c["s_over_h"].get<double>()), ratio.err.push_back(cs["s_over_h"].get<double>());
-    accuracy.x.push_back(radius), accuracy.y.push_back(c["accuracy"].get<double>()),
-        accuracy.err.push_back(cs["accuracy"].get<double>());
-    share.x.push_back(radius), share.y.push_back(c["neighbour_share"].get<double>()),
-        share.err.push_back(cs["neighbour_share"].get<double>());
-    csv.push_back({radius, c["matched_fraction"].get<double>(), c["s"].get<double>(), c["h"].get<double>(),
-                   c["s_over_h"].get<double>(), c["accuracy"].get<double>(), c["neighbour_share"].get<double>(),
-                   c["majority_share"].get<double>()});
+  for (size_t i = 0; i < options.radii.size(); ++i) {
+    const auto at = [i](std::optional<double> MatchedFigures::*x) {
+      return [i, x](const MatchedStateRun& r) { return r.curve[i].*x; };
+    };
+    const hpn::MeanAndStd s_over_h = summary(at(&MatchedFigures::s_over_h));
+    if (std::isnan(s_over_h.mean)) continue;  // nothing matched at this radius on some seed
+    const hpn::MeanAndStd a = summary(at(&MatchedFigures::accuracy)), n = summary(at(&MatchedFigures::neighbour_share));
+    const double radius = options.radii[i];
+    ratio.x.push_back(radius), ratio.y.push_back(s_over_h.mean), ratio.err.push_back(s_over_h.std);
+    accuracy.x.push_back(radius), accuracy.y.push_back(a.mean), accuracy.err.push_back(a.std);
+    share.x.push_back(radius), share.y.push_back(n.mean), share.err.push_back(n.std);
+    csv.push_back({radius, summary([i](const MatchedStateRun& r) { return r.curve[i].matched_fraction; }).mean,
+                   summary(at(&MatchedFigures::s)).mean, summary(at(&MatchedFigures::h)).mean, s_over_h.mean, a.mean,
+                   n.mean, summary(at(&MatchedFigures::majority_share)).mean});
   }
   nb.Csv("radii.csv", {"radius", "matched_fraction", "s", "h", "s_over_h", "accuracy", "neighbour_share", "majority_share"},
          csv);
   nb.LinePlot("s_over_h.svg", "S / H at matched states over the matching radius (mean +/- std; null at the headline "
-              "radius: " + Format(r["null"]["s_over_h"].get<double>()) + ")", "radius (rad)", "S / H", {ratio}, true);
+              "radius: " + Format(summary([](const MatchedStateRun& r) { return r.null.s_over_h; }).mean) + ")",
+              "radius (rad)", "S / H", {ratio}, true);
   nb.LinePlot("accuracy.svg", "Operator from the action at matched states, against its baseline", "radius (rad)",
               "accuracy", {accuracy, share}, true);
 
@@ -78,7 +99,7 @@ HPN_NOTEBOOK("matched_state",
   // ## 3. What it says
 
   // %%
-  const hpn::studies::Outcome outcome = hpn::studies::MatchedStateOutcome(r);
+  const hpn::studies::Outcome outcome = hpn::studies::MatchedStateOutcome(hpn::studies::ReadMatchedStates(study));
   nb.json()["outcome"] = {{"level", outcome.level}};
   nb.Markdown("**Outcome (" + outcome.level + ").** " + outcome.reason);
 }

@@ -30,41 +30,47 @@ HPN_NOTEBOOK("pixel_adaptation",
 
   // %%
   hpn::studies::PixelStudyOptions options = nb.pixel_options();
-  nlohmann::json report = hpn::studies::RunPixelAdaptationStudy(options, nb.context());
+  using hpn::models::AdaptationRegime;
+  using hpn::studies::PixelAdaptationRun;
+  const hpn::studies::SeededRuns<PixelAdaptationRun> study = hpn::studies::RunPixelAdaptationStudy(options, nb.context());
   std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
-  nb.Record(report);
-  const nlohmann::json& mean = nb.json()["next_joint_mse"];
-  const nlohmann::json& std = nb.json()["std"]["next_joint_mse"];
+  nb.Record(study.report);
+  const auto mse = [&study](AdaptationRegime regime, int n) {
+    return study.Summary([&](const PixelAdaptationRun& r) { return r.At(regime, n); });
+  };
+  const hpn::MeanAndStd zero_shot_mse = study.Summary(&PixelAdaptationRun::zero_shot);
+  const hpn::MeanAndStd oracle_mse = study.Summary(&PixelAdaptationRun::oracle);
 
   // %% [markdown]
   // ## 2. Table, figure and what they say
 
   // %%
-  const std::vector<std::string> regimes = {"freeze", "finetune", "scratch"};
+  const std::vector<AdaptationRegime> regimes = {AdaptationRegime::kFreeze, AdaptationRegime::kFinetune,
+                                                 AdaptationRegime::kScratch};
   std::vector<std::vector<std::string>> rows;
   std::vector<hpn::notebook::Series> curves;
-  for (const std::string& regime : regimes) curves.push_back({regime, {}, {}, {}});
+  for (const AdaptationRegime regime : regimes) curves.push_back({hpn::models::ToString(regime), {}, {}, {}});
   hpn::notebook::Series zero_shot{"zero-shot (pretrained)", {}, {}, {}}, oracle{"proprioceptive oracle f", {}, {}, {}};
   int freeze_beats_scratch = 0;
   for (const int n : options.shots) {
-    const std::string k = std::to_string(n);
-    std::vector<std::string> row = {k};
+    std::vector<std::string> row = {std::to_string(n)};
     for (size_t r = 0; r < regimes.size(); ++r) {
-      row.push_back(hpn::notebook::FormatMeanStd(mean[regimes[r]][k], std[regimes[r]][k]));
+      const hpn::MeanAndStd m = mse(regimes[r], n);
+      row.push_back(hpn::notebook::FormatMeanStd(m));
       curves[r].x.push_back(n);
-      curves[r].y.push_back(mean[regimes[r]][k].get<double>());
-      curves[r].err.push_back(std[regimes[r]][k].get<double>());
+      curves[r].y.push_back(m.mean);
+      curves[r].err.push_back(m.std);
     }
-    if (mean["freeze"][k].get<double>() < mean["scratch"][k].get<double>()) ++freeze_beats_scratch;
+    if (mse(AdaptationRegime::kFreeze, n).mean < mse(AdaptationRegime::kScratch, n).mean) ++freeze_beats_scratch;
     rows.push_back(row);
     for (auto* s : {&zero_shot, &oracle}) s->x.push_back(n);
-    zero_shot.y.push_back(mean["zero_shot"].get<double>());
-    oracle.y.push_back(mean["oracle"].get<double>());
+    zero_shot.y.push_back(zero_shot_mse.mean);
+    oracle.y.push_back(oracle_mse.mean);
   }
   nb.Table({"N", "freeze + delta", "finetune", "scratch"}, rows);
   nb.Table({"reference", "next-joint MSE (rad^2)"},
-           {{"zero-shot: the pretrained model as it is", hpn::notebook::FormatMeanStd(mean["zero_shot"], std["zero_shot"])},
-            {"proprioceptive oracle f (pretraining operators)", hpn::notebook::FormatMeanStd(mean["oracle"], std["oracle"])}});
+           {{"zero-shot: the pretrained model as it is", hpn::notebook::FormatMeanStd(zero_shot_mse)},
+            {"proprioceptive oracle f (pretraining operators)", hpn::notebook::FormatMeanStd(oracle_mse)}});
   std::vector<hpn::notebook::Series> plotted = curves;
   plotted.push_back(zero_shot);
   plotted.push_back(oracle);
@@ -74,9 +80,9 @@ HPN_NOTEBOOK("pixel_adaptation",
   for (const auto& curve : curves) {
     for (const double y : curve.y) best = std::min(best, y);
   }
-  const double best_over_oracle = best / mean["oracle"].get<double>();
-  const std::string smallest = std::to_string(options.shots.front());
-  const bool low_n = mean["freeze"][smallest].get<double>() < mean["scratch"][smallest].get<double>();
+  const double best_over_oracle = best / oracle_mse.mean;
+  const int smallest = options.shots.front();
+  const bool low_n = mse(AdaptationRegime::kFreeze, smallest).mean < mse(AdaptationRegime::kScratch, smallest).mean;
   nb.json()["outcome"] = {{"freeze_beats_scratch_at_smallest_n", low_n},
                           {"best_regime_over_oracle", best_over_oracle},
                           {"freeze_beats_scratch_budgets", freeze_beats_scratch},

@@ -14,6 +14,7 @@
 
 // %%
 #include <map>
+#include <string>
 
 #include "hpn/studies/pixel_studies.h"
 #include "notebook.h"
@@ -28,11 +29,10 @@ HPN_NOTEBOOK("pixel_multistep",
 
   // %%
   hpn::studies::PixelStudyOptions options = nb.pixel_options();
-  nlohmann::json report = hpn::studies::RunPixelMultistepStudy(options, nb.context());
+  using hpn::studies::ByHorizon, hpn::studies::PixelMultistepRun;
+  const hpn::studies::SeededRuns<PixelMultistepRun> study = hpn::studies::RunPixelMultistepStudy(options, nb.context());
   std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
-  nb.Record(report);
-  const nlohmann::json& mean = nb.json();
-  const nlohmann::json& std = nb.json()["std"];
+  nb.Record(study.report);
 
   // %% [markdown]
   // ## 2. Table, figure and what they say
@@ -44,21 +44,23 @@ HPN_NOTEBOOK("pixel_multistep",
       oracle{"oracle f: wrong / true", {}, {}, {}};
   for (const int h : options.horizons) {
     const std::string k = std::to_string(h);
+    const auto at = [&](ByHorizon PixelMultistepRun::*figure) {
+      return study.Summary([&](const PixelMultistepRun& r) { return (r.*figure).at(k); });
+    };
+    const hpn::MeanAndStd w = at(&PixelMultistepRun::wrong_action_ratio), a = at(&PixelMultistepRun::appearance_ratio),
+                          o = at(&PixelMultistepRun::oracle_wrong_action_ratio);
     const auto it = paper.find(h);
-    rows.push_back({k, hpn::notebook::FormatMeanStd(mean["ratios"]["wrong_action"][k], std["ratios"]["wrong_action"][k]),
-                    hpn::notebook::FormatMeanStd(mean["ratios"]["appearance"][k], std["ratios"]["appearance"][k]),
-                    hpn::notebook::FormatMeanStd(mean["sensitivity"]["appearance"][k], std["sensitivity"]["appearance"][k]),
-                    hpn::notebook::Format(mean["mse"]["true"][k].get<double>()),
-                    hpn::notebook::FormatMeanStd(mean["oracle"]["ratios"]["wrong_action"][k],
-                                                 std["oracle"]["ratios"]["wrong_action"][k]),
+    rows.push_back({k, hpn::notebook::FormatMeanStd(w), hpn::notebook::FormatMeanStd(a),
+                    hpn::notebook::FormatMeanStd(at(&PixelMultistepRun::appearance_sensitivity)),
+                    hpn::notebook::Format(at(&PixelMultistepRun::mse_true).mean), hpn::notebook::FormatMeanStd(o),
                     it == paper.end() ? "" : it->second});
     for (auto* s : {&wrong, &appearance, &oracle}) s->x.push_back(h);
-    wrong.y.push_back(mean["ratios"]["wrong_action"][k].get<double>());
-    wrong.err.push_back(std["ratios"]["wrong_action"][k].get<double>());
-    appearance.y.push_back(mean["ratios"]["appearance"][k].get<double>());
-    appearance.err.push_back(std["ratios"]["appearance"][k].get<double>());
-    oracle.y.push_back(mean["oracle"]["ratios"]["wrong_action"][k].get<double>());
-    oracle.err.push_back(std["oracle"]["ratios"]["wrong_action"][k].get<double>());
+    wrong.y.push_back(w.mean);
+    wrong.err.push_back(w.std);
+    appearance.y.push_back(a.mean);
+    appearance.err.push_back(a.std);
+    oracle.y.push_back(o.mean);
+    oracle.err.push_back(o.std);
   }
   nb.Table({"H", "ratios.wrong_action", "ratios.appearance", "sensitivity.appearance", "MSE true (rad^2)",
             "oracle f: wrong / true", "paper wrong-action (DROID)"},

@@ -16,13 +16,19 @@
 
 // %%
 #include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
 #include <random>
 #include <tuple>
+#include <type_traits>
+#include <utility>
 
 #include "hpn/models/pixels/observation_model.h"
 #include "hpn/models/pixels/rendered_observations.h"
 #include "hpn/png_image.h"
 #include "hpn/rng.h"
+#include "hpn/studies/outcomes.h"
 #include "hpn/studies/pixel_studies.h"
 #include "notebook.h"
 
@@ -65,31 +71,43 @@ HPN_NOTEBOOK("pixel_nuisance",
   // ## 2. The study
 
   // %%
-  nlohmann::json report = hpn::studies::RunPixelNuisanceStudy(options, nb.context());
+  using hpn::studies::AppearanceCurvePoint, hpn::studies::BaselineReadout, hpn::studies::NuisanceReadout,
+      hpn::studies::PixelNuisanceRun;
+  const hpn::studies::SeededRuns<PixelNuisanceRun> study = hpn::studies::RunPixelNuisanceStudy(options, nb.context());
   std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
-  nb.Record(report);
-  const nlohmann::json& mean = nb.json();
-  const nlohmann::json& std = nb.json()["std"];
+  nb.Record(study.report);
+  // A figure of every run: its mean +/- std over the seeds (NaN where a run has none).
+  const auto summary = [&study](const auto& figure) {
+    return study.Summary([&](const PixelNuisanceRun& r) -> double {
+      if constexpr (std::is_same_v<std::decay_t<decltype(figure(r))>, std::optional<double>>) {
+        return figure(r).value_or(std::nan(""));
+      } else {
+        return figure(r);
+      }
+    });
+  };
+  const auto error_bar = [](const hpn::MeanAndStd& m) { return std::isnan(m.std) ? 0.0 : m.std; };
 
   // %% [markdown]
   // ## 3. Table, figure and what they say
 
   // %%
-  const std::vector<std::pair<std::string, std::string>> readouts = {
-      {"appearance", "0.988 +/- 0.054"},
-      {"second_camera", "1.42 +/- 0.06"},
-      {"appearance_second_camera", "0.984 +/- 0.067"},
-      {"wrong_action", "9.5 +/- 3.7"}};
+  using Ratio = double hpn::studies::NuisanceRatios::*;
+  using Sensitivity = double hpn::studies::NuisanceSensitivity::*;
+  const std::vector<std::tuple<std::string, Ratio, std::string>> readouts = {
+      {"appearance", &hpn::studies::NuisanceRatios::appearance, "0.988 +/- 0.054"},
+      {"second_camera", &hpn::studies::NuisanceRatios::second_camera, "1.42 +/- 0.06"},
+      {"appearance_second_camera", &hpn::studies::NuisanceRatios::appearance_second_camera, "0.984 +/- 0.067"},
+      {"wrong_action", &hpn::studies::NuisanceRatios::wrong_action, "9.5 +/- 3.7"}};
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> labels;
   std::vector<double> values, errors;
-  for (const auto& [key, paper] : readouts) {
-    const double m = mean["ratios"][key].get<double>();
-    const double s = std["ratios"][key].is_null() ? 0.0 : std["ratios"][key].get<double>();
-    rows.push_back({"ratios." + key, hpn::notebook::FormatMeanStd(m, s), paper});
+  for (const auto& [key, ratio, paper] : readouts) {
+    const hpn::MeanAndStd m = summary([ratio](const PixelNuisanceRun& r) { return r.ratios.*ratio; });
+    rows.push_back({"ratios." + key, hpn::notebook::FormatMeanStd(m.mean, error_bar(m)), paper});
     labels.push_back(key);
-    values.push_back(m);
-    errors.push_back(s);
+    values.push_back(m.mean);
+    errors.push_back(error_bar(m));
   }
   nb.Table({"readout", "hpn (arm7 pixels)", "paper (DROID)"}, rows);
   nb.BarPlot("ratios.svg", "Next-joint error ratios (cam1 under do(c): over cam1's error; the rest over cam0's)",
@@ -97,13 +115,14 @@ HPN_NOTEBOOK("pixel_nuisance",
   std::vector<std::string> sensitivity_labels;
   std::vector<double> sensitivity_values, sensitivity_errors;
   std::vector<std::vector<std::string>> sensitivity_rows;
-  for (const char* key : {"appearance", "appearance_second_camera", "wrong_action"}) {
-    const double m = mean["sensitivity"][key].get<double>();
-    const double s = std["sensitivity"][key].is_null() ? 0.0 : std["sensitivity"][key].get<double>();
-    sensitivity_rows.push_back({std::string("sensitivity.") + key, hpn::notebook::FormatMeanStd(m, s)});
+  for (const auto& [key, sensitivity] : {std::pair<const char*, Sensitivity>{"appearance", &hpn::studies::NuisanceSensitivity::appearance},
+                                         {"appearance_second_camera", &hpn::studies::NuisanceSensitivity::appearance_second_camera},
+                                         {"wrong_action", &hpn::studies::NuisanceSensitivity::wrong_action}}) {
+    const hpn::MeanAndStd m = summary([sensitivity](const PixelNuisanceRun& r) { return r.sensitivity.*sensitivity; });
+    sensitivity_rows.push_back({std::string("sensitivity.") + key, hpn::notebook::FormatMeanStd(m.mean, error_bar(m))});
     sensitivity_labels.push_back(key);
-    sensitivity_values.push_back(m);
-    sensitivity_errors.push_back(s);
+    sensitivity_values.push_back(m.mean);
+    sensitivity_errors.push_back(error_bar(m));
   }
   nb.Markdown("How far the prediction itself moves under each intervention, paired per transition: mean "
               "|j_hat'(intervened) - j_hat'(clean)|^2 over the clean next-joint MSE. 0 for a model that ignores c.");
@@ -111,9 +130,12 @@ HPN_NOTEBOOK("pixel_nuisance",
   nb.BarPlot("sensitivity.svg", "Paired sensitivity of the next-joint prediction", "mean |change|^2 / MSE_clean",
              sensitivity_labels, sensitivity_values, sensitivity_errors, true);
   nb.Table({"next-joint MSE (rad^2)", "value"},
-           {{"pixel model, clean", hpn::notebook::Format(mean["next_joint_mse"]["clean"].get<double>())},
-            {"proprioceptive oracle (joint-space f)", hpn::notebook::Format(mean["next_joint_mse"]["oracle"].get<double>())},
-            {"probe: mean squared error of probe(Enc(o)) against j", hpn::notebook::Format(mean["probe_mse"].get<double>())}});
+           {{"pixel model, clean",
+             hpn::notebook::Format(summary([](const PixelNuisanceRun& r) { return r.next_joint_mse.clean; }).mean)},
+            {"proprioceptive oracle (joint-space f)",
+             hpn::notebook::Format(summary([](const PixelNuisanceRun& r) { return r.next_joint_mse.oracle; }).mean)},
+            {"probe: mean squared error of probe(Enc(o)) against j",
+             hpn::notebook::Format(summary([](const PixelNuisanceRun& r) { return r.probe_mse; }).mean)}});
 
   // %% [markdown]
   // ## 4. Against the two baselines
@@ -127,34 +149,46 @@ HPN_NOTEBOOK("pixel_nuisance",
   // %%
   struct ModelRow {
     std::string key, label;
-    const nlohmann::json* mean;
-    const nlohmann::json* std;
+    std::function<const NuisanceReadout&(const PixelNuisanceRun&)> readout;
+    std::function<std::optional<double>(const PixelNuisanceRun&)> share;  // the encoder's appearance share
   };
-  std::vector<ModelRow> models = {{"joint_primary", "joint-primary", &mean, &std}};
-  if (mean.contains("baselines")) {
-    models.push_back({"latent_only", "latent consistency only", &mean["baselines"]["latent_only"],
-                      &std["baselines"]["latent_only"]});
-    models.push_back({"entangled", "entangled next-frame (frozen encoder)", &mean["baselines"]["entangled"],
-                      &std["baselines"]["entangled"]});
+  std::vector<ModelRow> models = {{"joint_primary", "joint-primary",
+                                   [](const PixelNuisanceRun& r) -> const NuisanceReadout& { return r; },
+                                   [](const PixelNuisanceRun& r) { return r.encoder_appearance_share; }}};
+  const bool has_baselines = study.runs.front().baselines.has_value();
+  const auto baseline = [](const char* name) {
+    return [name](const PixelNuisanceRun& r) -> const BaselineReadout& { return r.baselines->at(name); };
+  };
+  if (has_baselines) {
+    for (const auto& [key, label] : {std::pair<const char*, const char*>{"latent_only", "latent consistency only"},
+                                     {"entangled", "entangled next-frame (frozen encoder)"}}) {
+      const auto of = baseline(key);
+      models.push_back({key, label, [of](const PixelNuisanceRun& r) -> const NuisanceReadout& { return of(r); },
+                        [of](const PixelNuisanceRun& r) { return of(r).encoder_appearance_share; }});
+    }
   }
-  const auto cell = [](const ModelRow& m, const char* group, const char* key) {
-    return hpn::notebook::FormatMeanStd((*m.mean)[group][key], (*m.std)[group][key]);
-  };
   std::vector<std::vector<std::string>> model_rows;
   std::vector<std::string> model_labels;
   std::vector<double> model_appearance, model_appearance_err, model_wrong, model_wrong_err;
   for (const ModelRow& m : models) {
-    model_rows.push_back({m.label, cell(m, "ratios", "wrong_action"), cell(m, "sensitivity", "wrong_action"),
-                          cell(m, "sensitivity", "appearance"), cell(m, "ratios", "appearance"),
-                          cell(m, "ratios", "second_camera"),
-                          hpn::notebook::FormatMeanStd((*m.mean)["encoder_appearance_share"], (*m.std)["encoder_appearance_share"]),
-                          hpn::notebook::Format((*m.mean)["next_joint_mse"]["clean"].get<double>())});
+    const auto cell = [&](const auto& figure) {
+      return hpn::notebook::FormatMeanStd(summary([&](const PixelNuisanceRun& r) { return figure(m.readout(r)); }));
+    };
+    const hpn::MeanAndStd share = summary(m.share);
+    const hpn::MeanAndStd wrong = summary([&](const PixelNuisanceRun& r) { return m.readout(r).ratios.wrong_action; });
+    model_rows.push_back(
+        {m.label, hpn::notebook::FormatMeanStd(wrong),
+         cell([](const NuisanceReadout& x) { return x.sensitivity.wrong_action; }),
+         cell([](const NuisanceReadout& x) { return x.sensitivity.appearance; }),
+         cell([](const NuisanceReadout& x) { return x.ratios.appearance; }),
+         cell([](const NuisanceReadout& x) { return x.ratios.second_camera; }), hpn::notebook::FormatMeanStd(share),
+         hpn::notebook::Format(summary([&](const PixelNuisanceRun& r) { return m.readout(r).next_joint_mse.clean; }).mean)});
     model_labels.push_back(m.key);
-    const auto value = [](const nlohmann::json& j) { return j.is_null() ? 0.0 : j.get<double>(); };
-    model_appearance.push_back(value((*m.mean)["encoder_appearance_share"]));
-    model_appearance_err.push_back(value((*m.std)["encoder_appearance_share"]));
-    model_wrong.push_back(value((*m.mean)["ratios"]["wrong_action"]));
-    model_wrong_err.push_back(value((*m.std)["ratios"]["wrong_action"]));
+    const auto value = [](double x) { return std::isnan(x) ? 0.0 : x; };
+    model_appearance.push_back(value(share.mean));
+    model_appearance_err.push_back(value(share.std));
+    model_wrong.push_back(value(wrong.mean));
+    model_wrong_err.push_back(value(wrong.std));
   }
   nb.Table({"model", "ratios.wrong_action", "sensitivity.wrong_action", "sensitivity.appearance", "ratios.appearance",
             "ratios.second_camera", "Enc appearance share", "MSE clean (rad^2)"},
@@ -167,19 +201,22 @@ HPN_NOTEBOOK("pixel_nuisance",
              "encoder_appearance_share", model_labels, model_appearance, model_appearance_err, true);
   nb.BarPlot("models_wrong_action.svg", "Each model's next-joint error with shuffled actions over its clean error",
              "ratios.wrong_action", model_labels, model_wrong, model_wrong_err, true);
-  if (mean.contains("baselines")) {
+  if (has_baselines) {
     std::vector<std::vector<std::string>> latent_rows;
     for (size_t i = 1; i < models.size(); ++i) {
-      const ModelRow& m = models[i];
-      latent_rows.push_back({m.label, hpn::notebook::FormatMeanStd((*m.mean)["latent"]["ratios"]["wrong_action"],
-                                                                   (*m.std)["latent"]["ratios"]["wrong_action"]),
-                             hpn::notebook::FormatMeanStd((*m.mean)["latent"]["sensitivity"]["appearance"],
-                                                          (*m.std)["latent"]["sensitivity"]["appearance"]),
-                             hpn::notebook::FormatMeanStd((*m.mean)["latent_spread_over_initial"],
-                                                          (*m.std)["latent_spread_over_initial"]),
-                             hpn::notebook::Format((*m.mean)["latent_effective_dims"].get<double>()) + " (" +
-                                 hpn::notebook::Format((*m.mean)["initial_latent_effective_dims"].get<double>()) + ")",
-                             hpn::notebook::Format((*m.mean)["probe_train_mse"].get<double>())});
+      const auto of = baseline(models[i].key.c_str());
+      const auto figure = [&](const auto& x) {
+        return summary([&](const PixelNuisanceRun& r) { return x(of(r)); });
+      };
+      latent_rows.push_back(
+          {models[i].label,
+           hpn::notebook::FormatMeanStd(figure([](const BaselineReadout& b) { return b.latent_wrong_action_ratio; })),
+           hpn::notebook::FormatMeanStd(figure([](const BaselineReadout& b) { return b.latent_appearance_sensitivity; })),
+           hpn::notebook::FormatMeanStd(figure([](const BaselineReadout& b) { return b.latent_spread_over_initial; })),
+           hpn::notebook::Format(figure([](const BaselineReadout& b) { return b.latent_effective_dims; }).mean) + " (" +
+               hpn::notebook::Format(figure([](const BaselineReadout& b) { return b.initial_latent_effective_dims; }).mean) +
+               ")",
+           hpn::notebook::Format(figure([](const BaselineReadout& b) { return b.probe_train_mse; }).mean)});
     }
     nb.Markdown("In each baseline's own latent space (the error of z + T(z, a) against Enc(o')), how much of its "
                 "initial spread the latent kept (1 for the frozen encoder) and how many directions it uses (the "
@@ -187,22 +224,19 @@ HPN_NOTEBOOK("pixel_nuisance",
     nb.Table({"baseline", "latent ratios.wrong_action", "latent sensitivity.appearance", "latent spread / initial",
               "effective dims (initial)", "probe MSE on its training frames (rad^2)"},
              latent_rows);
-    const nlohmann::json& latent_only = mean["baselines"]["latent_only"];
-    const nlohmann::json& entangled = mean["baselines"]["entangled"];
-    const bool collapses = latent_only["ratios"]["wrong_action"].get<double>() < mean["ratios"]["wrong_action"].get<double>();
-    const bool entangled_sensitive =
-        entangled["encoder_appearance_share"].get<double>() > mean["encoder_appearance_share"].get<double>();
-    nb.json()["baseline_outcome"] = {{"latent_only_less_action_sensitive", collapses},
-                                     {"entangled_more_appearance_sensitive", entangled_sensitive}};
+    const hpn::studies::PixelBaselineFigures figures = hpn::studies::ReadPixelBaselines(study);
+    nb.json()["baseline_outcome"] = hpn::internal::FieldsToJson(figures);
     nb.Markdown(std::string("**Baselines.** ") +
-                (collapses ? "Latent consistency alone reads the action less than the joint-primary model does "
-                             "(its wrong-action ratio is lower), as the paper warns. "
-                           : "Latent consistency alone reads the action at least as well as the joint-primary model "
-                             "here, unlike the paper. ") +
-                (entangled_sensitive ? "A new c moves more of the entangled predictor's encoding than of the "
-                                       "joint-primary model's, as in the paper: its features keep the appearance."
-                                     : "A new c moves no more of the entangled predictor's encoding than of the "
-                                       "joint-primary model's, unlike the paper."));
+                (figures.latent_only_less_action_sensitive
+                     ? "Latent consistency alone reads the action less than the joint-primary model does "
+                       "(its wrong-action ratio is lower), as the paper warns. "
+                     : "Latent consistency alone reads the action at least as well as the joint-primary model "
+                       "here, unlike the paper. ") +
+                (figures.entangled_more_appearance_sensitive
+                     ? "A new c moves more of the entangled predictor's encoding than of the "
+                       "joint-primary model's, as in the paper: its features keep the appearance."
+                     : "A new c moves no more of the entangled predictor's encoding than of the "
+                       "joint-primary model's, unlike the paper."));
   }
 
   // %% [markdown]
@@ -215,7 +249,7 @@ HPN_NOTEBOOK("pixel_nuisance",
   // %%
   {
     std::vector<double> weights;
-    for (const auto& [key, point] : mean["appearance_curve"].items()) weights.push_back(point["appearance_weight"].get<double>());
+    for (const auto& [key, point] : *study.runs.front().appearance_curve) weights.push_back(point.appearance_weight);
     std::sort(weights.begin(), weights.end());
     const double smallest = weights.size() > 1 ? weights[1] : 1.0;
     hpn::notebook::Series share{"Enc appearance share", {}, {}, {}}, moved{"sensitivity.appearance", {}, {}, {}},
@@ -224,27 +258,27 @@ HPN_NOTEBOOK("pixel_nuisance",
     std::vector<std::vector<double>> curve_csv;
     for (const double w : weights) {
       const std::string key = hpn::studies::AppearanceCurveKey(w);
-      const nlohmann::json& m = mean["appearance_curve"][key];
-      const nlohmann::json& s = std["appearance_curve"][key];
-      const auto value = [](const nlohmann::json& j) { return j.is_number() ? j.get<double>() : 0.0; };
+      const auto point = [&](const auto& figure) {
+        return summary([&](const PixelNuisanceRun& r) { return figure(r.appearance_curve->at(key)); });
+      };
+      const hpn::MeanAndStd point_share = point([](const AppearanceCurvePoint& p) { return p.encoder_appearance_share; });
+      const hpn::MeanAndStd point_moved = point([](const AppearanceCurvePoint& p) { return p.sensitivity.appearance; });
+      const hpn::MeanAndStd point_wrong = point([](const AppearanceCurvePoint& p) { return p.ratios.wrong_action; });
+      const hpn::MeanAndStd point_second = point([](const AppearanceCurvePoint& p) { return p.ratios.second_camera; });
+      const double mse_clean = point([](const AppearanceCurvePoint& p) { return p.next_joint_mse_clean; }).mean;
+      const auto value = [](double x) { return std::isnan(x) ? 0.0 : x; };
       const double x = w > 0.0 ? w : smallest / 3.0;  // w = 0 drawn left of the smallest weight (log axis)
-      for (auto [series, group, name] : {std::tuple{&share, "", "encoder_appearance_share"},
-                                         std::tuple{&moved, "sensitivity", "appearance"},
-                                         std::tuple{&wrong, "ratios", "wrong_action"},
-                                         std::tuple{&second, "ratios", "second_camera"}}) {
-        const nlohmann::json& mv = *group ? m[group][name] : m[name];
-        const nlohmann::json& sv = s.is_null() ? s : (*group ? s[group][name] : s[name]);
+      for (auto [series, figure] : {std::pair{&share, point_share}, std::pair{&moved, point_moved},
+                                    std::pair{&wrong, point_wrong}, std::pair{&second, point_second}}) {
         series->x.push_back(x);
-        series->y.push_back(value(mv));
-        series->err.push_back(value(sv));
+        series->y.push_back(value(figure.mean));
+        series->err.push_back(value(figure.std));
       }
-      curve_rows.push_back({key, hpn::notebook::FormatMeanStd(m["encoder_appearance_share"], s.is_null() ? s : s["encoder_appearance_share"]),
-                            hpn::notebook::FormatMeanStd(m["sensitivity"]["appearance"], s.is_null() ? s : s["sensitivity"]["appearance"]),
-                            hpn::notebook::FormatMeanStd(m["ratios"]["wrong_action"], s.is_null() ? s : s["ratios"]["wrong_action"]),
-                            hpn::notebook::FormatMeanStd(m["ratios"]["second_camera"], s.is_null() ? s : s["ratios"]["second_camera"]),
-                            hpn::notebook::Format(m["next_joint_mse_clean"].get<double>())});
+      curve_rows.push_back({key, hpn::notebook::FormatMeanStd(point_share), hpn::notebook::FormatMeanStd(point_moved),
+                            hpn::notebook::FormatMeanStd(point_wrong), hpn::notebook::FormatMeanStd(point_second),
+                            hpn::notebook::Format(mse_clean)});
       curve_csv.push_back({w, share.y.back(), share.err.back(), moved.y.back(), moved.err.back(), wrong.y.back(),
-                           wrong.err.back(), second.y.back(), second.err.back(), m["next_joint_mse_clean"].get<double>()});
+                           wrong.err.back(), second.y.back(), second.err.back(), mse_clean});
     }
     nb.Table({"weight w", "Enc appearance share", "sensitivity.appearance", "ratios.wrong_action", "ratios.second_camera",
               "MSE clean (rad^2)"},
@@ -257,57 +291,29 @@ HPN_NOTEBOOK("pixel_nuisance",
                 "appearance weight w", "share / sensitivity", {share, moved}, true, false);
     nb.LinePlot("appearance_curve_ratios.svg", "Wrong-action and second-camera ratios over the appearance weight",
                 "appearance weight w", "MSE ratio", {wrong, second}, true, true);
-    // The best weight: the lowest share among the weights whose clean error stays within
-    // 1.25x of w = 0's (beyond that the term has traded the joints away; a collapsed
-    // encoder has no share at all).
-    const nlohmann::json& zero = mean["appearance_curve"][hpn::studies::AppearanceCurveKey(weights.front())];
-    const double zero_share = zero["encoder_appearance_share"].get<double>();
-    const double zero_mse = zero["next_joint_mse_clean"].get<double>();
-    double best = weights.front();
-    for (const double w : weights) {
-      const nlohmann::json& m = mean["appearance_curve"][hpn::studies::AppearanceCurveKey(w)];
-      const nlohmann::json& best_point = mean["appearance_curve"][hpn::studies::AppearanceCurveKey(best)];
-      if (m["encoder_appearance_share"].is_number() && m["next_joint_mse_clean"].get<double>() <= 1.25 * zero_mse &&
-          m["encoder_appearance_share"].get<double>() < best_point["encoder_appearance_share"].get<double>()) {
-        best = w;
-      }
-    }
-    const nlohmann::json& at_best = mean["appearance_curve"][hpn::studies::AppearanceCurveKey(best)];
-    const auto over_zero = [&](const char* group, const char* key) {
-      return at_best[group][key].get<double>() / zero[group][key].get<double>();
-    };
-    nb.json()["appearance_curve_outcome"] = {
-        {"best_weight", best},
-        {"share_at_zero", zero_share},
-        {"share_at_best", at_best["encoder_appearance_share"]},
-        {"wrong_action_at_best_over_at_zero", over_zero("ratios", "wrong_action")},
-        {"second_camera_at_best_over_at_zero", over_zero("ratios", "second_camera")},
-        {"mse_clean_at_best_over_at_zero", at_best["next_joint_mse_clean"].get<double>() / zero_mse},
-        {"rule", "best: the lowest encoder_appearance_share among weights whose clean next-joint MSE is within 1.25x "
-                 "of w = 0's"}};
+    const hpn::studies::AppearanceCurveFigures best = hpn::studies::ReadAppearanceCurve(study);
+    nb.json()["appearance_curve_outcome"] = hpn::internal::FieldsToJson(best);
+    nb.json()["appearance_curve_outcome"]["rule"] = hpn::studies::kBestAppearanceWeightRule;
     nb.Markdown(std::string("**Appearance term.** ") +
-                (best > weights.front()
-                     ? "w = " + hpn::studies::AppearanceCurveKey(best) + " leaves the least of Enc's variation to c "
-                           "without giving up the joints (share " + hpn::notebook::Format(zero_share) + " at w = 0, " +
-                           hpn::notebook::Format(at_best["encoder_appearance_share"].get<double>()) +
-                           "; clean error x" + hpn::notebook::Format(at_best["next_joint_mse_clean"].get<double>() / zero_mse) +
-                           ", wrong-action ratio x" + hpn::notebook::Format(over_zero("ratios", "wrong_action")) +
-                           ", second-camera ratio x" + hpn::notebook::Format(over_zero("ratios", "second_camera")) + ")."
+                (best.best_weight > weights.front()
+                     ? "w = " + hpn::studies::AppearanceCurveKey(best.best_weight) +
+                           " leaves the least of Enc's variation to c without giving up the joints (share " +
+                           hpn::notebook::Format(best.share_at_zero) + " at w = 0, " +
+                           hpn::notebook::Format(best.share_at_best.value_or(std::nan(""))) + "; clean error x" +
+                           hpn::notebook::Format(best.mse_clean_at_best_over_at_zero) + ", wrong-action ratio x" +
+                           hpn::notebook::Format(best.wrong_action_at_best_over_at_zero) + ", second-camera ratio x" +
+                           hpn::notebook::Format(best.second_camera_at_best_over_at_zero) + ")."
                      : "No weight lowers Enc's appearance share without raising the clean error by more than 25%.") +
                 " Weights whose clean error grows past that, or whose encoder stops varying (no share), trade the "
                 "joints for invariance.");
   }
 
-  // strong: a new c moves the prediction less than a quarter as much as wrong actions;
-  // partial: less, but not by that much; weak: as much or more.
-  const double appearance = mean["sensitivity"]["appearance"].get<double>();
-  const double wrong = mean["sensitivity"]["wrong_action"].get<double>();
-  const std::string level = appearance < 0.25 * wrong ? "strong" : appearance < wrong ? "partial" : "weak";
-  nb.json()["outcome"] = {{"appearance_moves_prediction_less_than_wrong_action", appearance < wrong},
-                          {"wrong_action_above_one", mean["ratios"]["wrong_action"].get<double>() > 1.0},
-                          {"level", level},
-                          {"rule", "strong: sensitivity.appearance < 0.25 sensitivity.wrong_action; partial: < it; "
-                                   "weak: otherwise"}};
+  const hpn::studies::PixelNuisanceFigures figures = hpn::studies::ReadPixelNuisance(study);
+  const hpn::studies::Outcome outcome = hpn::studies::PixelNuisanceOutcome(figures);
+  const std::string& level = outcome.level;
+  nb.json()["outcome"] = hpn::internal::FieldsToJson(figures);
+  nb.json()["outcome"]["level"] = level;
+  nb.json()["outcome"]["rule"] = hpn::studies::kPixelNuisanceRule;
   nb.Markdown(std::string("**Outcome (") + level + ").** " +
               (level == "strong"
                    ? "A new nuisance c moves the prediction far less than wrong actions do, as in the paper: the "

@@ -14,6 +14,8 @@
 // Run: `pixel_scoring [--seed S] [--quick] [--out DIR]`.
 
 // %%
+#include <cmath>
+
 #include "hpn/studies/pixel_studies.h"
 #include "notebook.h"
 
@@ -27,47 +29,53 @@ HPN_NOTEBOOK("pixel_scoring",
 
   // %%
   hpn::studies::PixelStudyOptions options = nb.pixel_options();
-  nlohmann::json report = hpn::studies::RunPixelScoringStudy(options, nb.context());
+  using hpn::studies::PixelScoringFigures, hpn::studies::PixelScoringRun;
+  const hpn::studies::SeededRuns<PixelScoringRun> study = hpn::studies::RunPixelScoringStudy(options, nb.context());
   std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
-  nb.Record(report);
-  const nlohmann::json& mean = nb.json();
-  const nlohmann::json& std = nb.json()["std"];
+  nb.Record(study.report);
+  using Physics = PixelScoringFigures PixelScoringRun::*;
+  const auto figure = [&study](Physics physics, double PixelScoringFigures::*x) {
+    return study.Summary([&](const PixelScoringRun& r) { return r.*physics.*x; });
+  };
 
   // %% [markdown]
   // ## 2. Table, figure and what they say
 
   // %%
-  const auto cell = [&](const char* physics, const char* group, const char* key) {
-    return key == nullptr ? hpn::notebook::FormatMeanStd(mean[physics][group], std[physics][group])
-                          : hpn::notebook::FormatMeanStd(mean[physics][group][key], std[physics][group][key]);
-  };
   std::vector<std::vector<std::string>> rows;
-  for (const char* physics : {"pixel", "proprio"}) {
-    rows.push_back({std::string(physics) == "pixel" ? "pixels (pixel model through r)" : "proprioception (f)",
-                    cell(physics, "mass_gt", "physics_only"), cell(physics, "mass_gt", "correct_habit"),
-                    cell(physics, "mass_lift", nullptr), cell(physics, "habit_specific_lift", nullptr),
-                    cell(physics, "win_rate", nullptr), hpn::notebook::Format(mean[physics]["effective_chance"].get<double>())});
+  for (const Physics physics : {&PixelScoringRun::pixel, &PixelScoringRun::proprio}) {
+    const auto cell = [&](double PixelScoringFigures::*x) { return hpn::notebook::FormatMeanStd(figure(physics, x)); };
+    rows.push_back({physics == &PixelScoringRun::pixel ? "pixels (pixel model through r)" : "proprioception (f)",
+                    cell(&PixelScoringFigures::mass_physics_only), cell(&PixelScoringFigures::mass_correct_habit),
+                    cell(&PixelScoringFigures::mass_lift), cell(&PixelScoringFigures::habit_specific_lift),
+                    cell(&PixelScoringFigures::win_rate),
+                    hpn::notebook::Format(figure(physics, &PixelScoringFigures::effective_chance).mean)});
   }
   rows.push_back({"paper (DROID pixels)", "", "", "+0.040 +/- 0.002", "", "0.649 +/- 0.015", ""});
   nb.Table({"l_phys from", "mass_gt physics only", "mass_gt correct habit", "mass_lift", "habit_specific_lift",
             "win_rate", "effective chance"},
            rows);
-  const auto value = [](const nlohmann::json& j) { return j.is_number() ? j.get<double>() : 0.0; };
+  const auto value = [](double x) { return std::isnan(x) ? 0.0 : x; };
+  const hpn::MeanAndStd pixel_physics = figure(&PixelScoringRun::pixel, &PixelScoringFigures::mass_physics_only),
+                        pixel_habit = figure(&PixelScoringRun::pixel, &PixelScoringFigures::mass_correct_habit),
+                        f_physics = figure(&PixelScoringRun::proprio, &PixelScoringFigures::mass_physics_only),
+                        f_habit = figure(&PixelScoringRun::proprio, &PixelScoringFigures::mass_correct_habit);
   nb.BarPlot("mass.svg", "Mass on the true past: physics only and with the correct habit, from pixels and from f",
              "mass_gt", {"pixel physics only", "pixel + habit", "f physics only", "f + habit"},
-             {value(mean["pixel"]["mass_gt"]["physics_only"]), value(mean["pixel"]["mass_gt"]["correct_habit"]),
-              value(mean["proprio"]["mass_gt"]["physics_only"]), value(mean["proprio"]["mass_gt"]["correct_habit"])},
-             {value(std["pixel"]["mass_gt"]["physics_only"]), value(std["pixel"]["mass_gt"]["correct_habit"]),
-              value(std["proprio"]["mass_gt"]["physics_only"]), value(std["proprio"]["mass_gt"]["correct_habit"])});
-  const double sigma_ratio = mean["pixel_noise_sigma"].get<double>() / mean["proprio_noise_sigma"].get<double>();
+             {value(pixel_physics.mean), value(pixel_habit.mean), value(f_physics.mean), value(f_habit.mean)},
+             {value(pixel_physics.std), value(pixel_habit.std), value(f_physics.std), value(f_habit.std)});
+  const double pixel_sigma = study.Mean(&PixelScoringRun::pixel_noise_sigma);
+  const double proprio_sigma = study.Mean(&PixelScoringRun::proprio_noise_sigma);
+  const double sigma_ratio = pixel_sigma / proprio_sigma;
   nb.Markdown("The pixel model's residual scale (mean over joints, rad) against f's: " +
-              hpn::notebook::Format(mean["pixel_noise_sigma"].get<double>()) + " against " +
-              hpn::notebook::Format(mean["proprio_noise_sigma"].get<double>()) + " (" +
+              hpn::notebook::Format(pixel_sigma) + " against " + hpn::notebook::Format(proprio_sigma) + " (" +
               hpn::notebook::Format(sigma_ratio) + " x)" +
               (sigma_ratio > 1.0 ? ": l_phys from pixels is flatter, so the habit factor carries more of the ranking."
                                  : ": l_phys from pixels is as sharp as f's or sharper."));
-  const double lift = value(mean["pixel"]["mass_lift"]), win = value(mean["pixel"]["win_rate"]);
-  const bool above_chance = value(mean["pixel"]["mass_gt"]["physics_only"]) > value(mean["pixel"]["effective_chance"]);
+  const double lift = value(figure(&PixelScoringRun::pixel, &PixelScoringFigures::mass_lift).mean);
+  const double win = value(figure(&PixelScoringRun::pixel, &PixelScoringFigures::win_rate).mean);
+  const bool above_chance =
+      value(pixel_physics.mean) > value(figure(&PixelScoringRun::pixel, &PixelScoringFigures::effective_chance).mean);
   nb.json()["outcome"] = {{"pixel_habit_lift_positive", lift > 0.0},
                           {"pixel_correct_habit_wins", win > 0.5},
                           {"pixel_physics_above_chance", above_chance}};

@@ -17,12 +17,6 @@ void OdeOptions::Validate() const {
   hpn::internal::CheckPositive("OdeOptions", "max_steps", max_steps);
 }
 
-nlohmann::json OdeSummary::ToJson() const {
-  return {{"success", success}, {"flag", flag}, {"message", message}, {"steps", steps},
-          {"nfe", rhs_evaluations}, {"error_test_failures", error_test_failures},
-          {"nonlinear_failures", nonlinear_failures}};
-}
-
 namespace {
 
 // What the right-hand side callback needs; it stores the first exception it sees.

@@ -19,6 +19,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <new>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -60,7 +62,7 @@ Note* SharedNote() {
   return shared_note;  // null if the map failed: messages then name the caller's object
 }
 
-// ---- the answer on the pipe: 'R' (returned), 'X' (another exception) or 'D' and the
+// ---- the answer on the pipe: 'R' (returned), 'M' (out of memory), 'X' (another exception) or 'D' and the
 // DatasetError's kind, location and message, each string length-prefixed.
 
 void PutNumber(std::string& out, int64_t value) { out.append(reinterpret_cast<const char*>(&value), sizeof(value)); }
@@ -141,8 +143,9 @@ std::optional<int64_t> AddressSpaceBytes() {
 }
 
 // Everything of the caller's that must not act in the child, undone; then the limits.
-// Signals stay blocked (CheckInChild blocked them) until the handlers are reset.
-void PrepareChild(pid_t caller, std::optional<int64_t> memory_limit) {
+// Signals stay blocked (CheckInChild blocked them) until the handlers are reset and the
+// limits set; then the caller's own mask returns (a signal it blocks stays blocked).
+void PrepareChild(pid_t caller, std::optional<int64_t> memory_limit, const sigset_t& caller_mask) {
   for (int signal_number = 1; signal_number < NSIG; ++signal_number) {
     struct sigaction action {};
     if (::sigaction(signal_number, nullptr, &action) != 0) continue;  // SIGKILL, SIGSTOP, RT signals in use
@@ -151,9 +154,6 @@ void PrepareChild(pid_t caller, std::optional<int64_t> memory_limit) {
     action.sa_handler = SIG_DFL;
     ::sigaction(signal_number, &action, nullptr);
   }
-  sigset_t none;
-  sigemptyset(&none);
-  ::sigprocmask(SIG_SETMASK, &none, nullptr);
   if (__sanitizer_set_death_callback != nullptr) __sanitizer_set_death_callback(nullptr);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != caller) ::_exit(1);  // the caller died before the line above
@@ -170,6 +170,7 @@ void PrepareChild(pid_t caller, std::optional<int64_t> memory_limit) {
     ::dup2(null, STDERR_FILENO);
     if (null > STDERR_FILENO) ::close(null);
   }
+  ::pthread_sigmask(SIG_SETMASK, &caller_mask, nullptr);
 }
 
 bool WriteAll(int fd, const std::string& bytes) {
@@ -184,10 +185,10 @@ bool WriteAll(int fd, const std::string& bytes) {
 }
 
 [[noreturn]] void RunChild(int answer_fd, pid_t caller, std::optional<int64_t> memory_limit,
-                           const std::function<void()>& read) {
+                           const sigset_t& caller_mask, const std::function<void()>& read) {
   in_child = true;
   child_note = shared_note;
-  PrepareChild(caller, memory_limit);
+  PrepareChild(caller, memory_limit, caller_mask);
   std::string answer;
   try {
     read();
@@ -199,6 +200,10 @@ bool WriteAll(int fd, const std::string& bytes) {
     answer = "R";
   } catch (const DatasetError& e) {
     answer = Encode(e);
+  } catch (const std::bad_alloc&) {
+    answer = "M";  // past the memory limit: the caller must not repeat the read without it
+  } catch (const std::length_error&) {
+    answer = "M";
   } catch (...) {
     answer = "X";
   }
@@ -251,6 +256,14 @@ Outcome Await(pid_t child, int answer_fd, double seconds) {
   while (::waitpid(child, &outcome.status, 0) < 0 && errno == EINTR) {
   }
   return outcome;
+}
+
+// The signals a fault in the reading code ends a process with.
+bool IsCrash(int signal_number) {
+  for (const int crash : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGTRAP, SIGSYS}) {
+    if (signal_number == crash) return true;
+  }
+  return false;
 }
 
 std::string SignalName(int signal_number) {
@@ -322,7 +335,7 @@ void CheckInChild(const FileLocation& where, int64_t file_size, const std::funct
   const pid_t child = ::fork();
   if (child == 0) {
     ::close(pipe_fds[0]);
-    RunChild(pipe_fds[1], caller, memory_limit, read);
+    RunChild(pipe_fds[1], caller, memory_limit, before, read);
   }
   const int fork_error = errno;
   ::pthread_sigmask(SIG_SETMASK, &before, nullptr);
@@ -344,11 +357,25 @@ void CheckInChild(const FileLocation& where, int64_t file_size, const std::funct
                            " (default 10, plus 1 s per 16 MiB of file)");
   }
   if (WIFSIGNALED(outcome.status)) {
-    throw DatasetError(DatasetErrorKind::kCorrupted, Where(where),
-                       "corrupted HDF5 file: libhdf5 crashed reading it (" + SignalName(WTERMSIG(outcome.status)) + ")",
-                       kDamagedHint);
+    const int signal_number = WTERMSIG(outcome.status);
+    const std::string name = SignalName(signal_number);
+    if (IsCrash(signal_number)) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, Where(where),
+                         "corrupted HDF5 file: libhdf5 crashed reading it (" + name + ")", kDamagedHint);
+    }
+    // Not the file's doing: a Ctrl-C to the process group, the out-of-memory killer.
+    throw DatasetError(DatasetErrorKind::kIo, where,
+                       "checking the HDF5 file in a separate process was interrupted (" + name + ")",
+                       signal_number == SIGKILL ? "the system may be out of memory: free some, or read it again"
+                                                : "read it again");
   }
   const bool answered = WIFEXITED(outcome.status) && WEXITSTATUS(outcome.status) == 0 && !outcome.answer.empty();
+  if (answered && outcome.answer == "M") {
+    throw DatasetError(DatasetErrorKind::kCorrupted, Where(where),
+                       "corrupted HDF5 file: reading it needs more memory than a file of " + std::to_string(file_size) +
+                           " bytes can hold",
+                       kDamagedHint);
+  }
   if (answered && outcome.answer[0] == 'D') {
     if (std::optional<DatasetError> error = Decode(outcome.answer)) throw *error;
   } else if (answered && (outcome.answer == "R" || outcome.answer == "X")) {

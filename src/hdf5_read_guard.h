@@ -66,9 +66,10 @@ std::optional<double> CheckSeconds(int64_t file_size);
 // Runs `read` in a forked child as above, `where` naming the file (and object) it reads.
 // Returns when the child's read returned or threw anything but a DatasetError: the
 // caller then makes the same read. Throws the child's DatasetError; a DatasetError
-// (kCorrupted) naming the object last noted (NoteReading) when the child crashed, exited
-// abnormally or ran out of time; kIo when no child could be started. Inside a child it
-// returns at once: the enclosing check covers the read.
+// (kCorrupted) naming the object last noted (NoteReading) when the child crashed (a fault
+// signal), exited abnormally, ran out of its memory limit or of time; kIo when no child
+// could be started or another signal (Ctrl-C to the group, the out-of-memory killer)
+// ended it. Inside a child it returns at once: the enclosing check covers the read.
 void CheckInChild(const FileLocation& where, int64_t file_size, const std::function<void()>& read);
 
 // `read()` checked in a child, then run here, under Hdf5Lock.

@@ -36,26 +36,26 @@ AdaptationErrors Errors(const models::AdaptationResult& r) { return {r.heldout_m
 
 }  // namespace
 
-nlohmann::json AdaptOnce(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
-                         const models::AdaptationOptions& options, bool corrupt_ax2, const StudyContext& context,
-                         models::RegressionNetwork* interface) {
+AdaptOnceResult AdaptOnce(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
+                          const models::AdaptationOptions& options, bool corrupt_ax2, const StudyContext& context) {
   models::AdaptationOptions run = options;
   run.train.progress = [&context](const models::TrainProgress& p) { context.Progress("adapt", p.epoch, p.num_epochs); };
-  int64_t num_heldout = 0;
-  const models::AdaptationResult result = AdaptOneSeed(f_star, data, operator_id, shots, run, corrupt_ax2, &num_heldout);
-  nlohmann::json report = internal::FieldsToJson(Errors(result));
-  report["regime"] = models::ToString(options.regime);
-  report["shots"] = shots;
-  report["operator"] = operator_id;
-  report["seed"] = options.train.seed;
-  report["num_heldout"] = num_heldout;
-  report["summary"] = result.summary.ToJson();
+  AdaptOnceResult out;
+  models::AdaptationResult result = AdaptOneSeed(f_star, data, operator_id, shots, run, corrupt_ax2, &out.num_heldout);
+  out.errors = Errors(result);
+  out.report = internal::FieldsToJson(out.errors);
+  out.report["regime"] = models::ToString(options.regime);
+  out.report["shots"] = shots;
+  out.report["operator"] = operator_id;
+  out.report["seed"] = options.train.seed;
+  out.report["num_heldout"] = out.num_heldout;
+  out.report["summary"] = result.summary.ToJson();
   nlohmann::json config = options.ToJson();
   config["operator"] = operator_id;
   config["corrupt"] = corrupt_ax2 ? "ax2" : "none";
-  StampReport(report, "adapt", context.command, config);
-  if (interface != nullptr) *interface = result.interface;
-  return report;
+  StampReport(out.report, "adapt", context.command, config);
+  out.interface = std::move(result.interface);
+  return out;
 }
 
 AdaptationRuns AdaptOverSeeds(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,

@@ -115,7 +115,7 @@ double GtFeasible(const models::DynamicsModel& f, const TransitionTable& t) {
 
 }  // namespace
 
-nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, const StudyContext& context) {
+CrossTaskRun CrossTask(const Dataset& data, const CrossTaskOptions& options, const StudyContext& context) {
   options.Validate();
   const int num_tasks = data.metadata.num_tasks();
   if (num_tasks < 2) hpn::internal::ThrowInvalidArgument(kFunction, "needs at least two tasks.");
@@ -136,12 +136,7 @@ nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, c
       hpn::internal::ThrowInvalidArgument(kFunction, "task " + std::to_string(j) + " is named twice.");
     }
   }
-  nlohmann::json per_task = nlohmann::json::array();
-  const char* kMeans[] = {"physics_mse_ratio",      "gt_feasible_held_out",  "gt_feasible_in_task",
-                          "habit_mse_ratio",        "habit_log_likelihood_ratio", "win_rate_held_out",
-                          "win_rate_in_task"};
-  nlohmann::json sums;
-  for (const char* key : kMeans) sums[key] = 0.0;
+  CrossTaskRun run;
   int done = 0;
   for (int j : tasks) {
     const HeldOut held_out = HeldOutEpisodes(data, j, options.seed);
@@ -175,41 +170,44 @@ nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, c
     const double mse_with = f_with.MeanSquaredError(t.states, t.actions, t.next_states);
     const double mse_without = f_without.MeanSquaredError(t.states, t.actions, t.next_states);
     const HabitFit h_with = ReadHabits(g_with, test), h_without = ReadHabits(g_without, test);
-    nlohmann::json record = {
-        {"task", j},
-        {"task_name", data.metadata.task_names[j]},
-        {"test_episodes", static_cast<int64_t>(test.episodes.size())},
-        {"train_episodes", static_cast<int64_t>(with.episodes.size())},
-        {"physics_mse_ratio", mse_without / mse_with},
-        {"gt_feasible_held_out", GtFeasible(f_without, t)},
-        {"gt_feasible_in_task", GtFeasible(f_with, t)},
-        {"habit_mse_ratio", h_without.mse / h_with.mse},
-        {"habit_log_likelihood_ratio", h_with.log_likelihood - h_without.log_likelihood},
-        {"win_rate_held_out", out_of_task.win_rate},
-        {"win_rate_in_task", in_task.win_rate},
-        {"physics_mse", {{"in_task", mse_with}, {"held_out", mse_without}}},
-        {"habit_mse", {{"in_task", h_with.mse}, {"held_out", h_without.mse}}},
-        {"habit_log_likelihood", {{"in_task", h_with.log_likelihood}, {"held_out", h_without.log_likelihood}}},
-        {"mass_lift", {{"in_task", in_task.mass_lift}, {"held_out", out_of_task.mass_lift}}},
-    };
-    for (const char* key : kMeans) sums[key] = sums[key].get<double>() + record[key].get<double>();
-    per_task.push_back(std::move(record));
+    CrossTaskRecord record;
+    record.task = j;
+    record.task_name = data.metadata.task_names[j];
+    record.test_episodes = static_cast<int64_t>(test.episodes.size());
+    record.train_episodes = static_cast<int64_t>(with.episodes.size());
+    record.physics_mse_ratio = mse_without / mse_with;
+    record.gt_feasible_held_out = GtFeasible(f_without, t);
+    record.gt_feasible_in_task = GtFeasible(f_with, t);
+    record.habit_mse_ratio = h_without.mse / h_with.mse;
+    record.habit_log_likelihood_ratio = h_with.log_likelihood - h_without.log_likelihood;
+    record.win_rate_held_out = out_of_task.win_rate;
+    record.win_rate_in_task = in_task.win_rate;
+    record.physics_mse = {mse_with, mse_without};
+    record.habit_mse = {h_with.mse, h_without.mse};
+    record.habit_log_likelihood = {h_with.log_likelihood, h_without.log_likelihood};
+    record.mass_lift = {in_task.mass_lift, out_of_task.mass_lift};
+    run.tasks.push_back(std::move(record));
     context.Progress("cross_task", ++done, static_cast<int64_t>(tasks.size()));
   }
-  nlohmann::json report;
-  for (const char* key : kMeans) report[key] = sums[key].get<double>() / static_cast<double>(tasks.size());
-  report["tasks"] = per_task;
-  return report;
+  // The means over tasks, figure by figure.
+  const double n = static_cast<double>(run.tasks.size());
+  std::apply(
+      [&](const auto&... field) {
+        for (const CrossTaskRecord& r : run.tasks) ((run.*field.member += r.*field.member), ...);
+        ((run.*field.member /= n), ...);
+      },
+      CrossTaskFigures::Fields());
+  return run;
 }
 
 namespace {
 
 // data_of(seed) is the corpus a seed reads; the reference lives until the next call.
-nlohmann::json OverSeeds(const std::function<const Dataset&(uint64_t)>& data_of, CrossTaskOptions options,
-                         const std::vector<uint64_t>& seeds, SeedScope scope, const StudyContext& context) {
+SeededRuns<CrossTaskRun> OverSeeds(const std::function<const Dataset&(uint64_t)>& data_of, CrossTaskOptions options,
+                                   const std::vector<uint64_t>& seeds, SeedScope scope, const StudyContext& context) {
   CheckSeeds(seeds);
   int64_t finished = 0;
-  nlohmann::json report = RepeatOverSeeds(seeds, scope, context.ranks, [&](uint64_t seed) {
+  SeededRuns<CrossTaskRun> out = RepeatOverSeeds<CrossTaskRun>(seeds, scope, context.ranks, [&](uint64_t seed) {
     options.seed = seed;
     const Dataset& data = data_of(seed);
     const int64_t tasks = options.tasks.empty() ? data.metadata.num_tasks() : static_cast<int64_t>(options.tasks.size());
@@ -217,33 +215,33 @@ nlohmann::json OverSeeds(const std::function<const Dataset&(uint64_t)>& data_of,
     StudyContext inner{context.command, [&](std::string_view, int64_t done, int64_t) {
                          context.Progress("cross_task", finished + done, total);
                        }};
-    nlohmann::json record = CrossTask(data, options, inner);
+    CrossTaskRun run = CrossTask(data, options, inner);
     finished += tasks;
-    return record;
+    return run;
   });
-  StampReport(report, "cross_task", context.command, options.ToJson());
-  return report;
+  StampReport(out.report, "cross_task", context.command, options.ToJson());
+  return out;
 }
 
 }  // namespace
 
-nlohmann::json CrossTaskOverSeeds(const Dataset& data, CrossTaskOptions options, const std::vector<uint64_t>& seeds,
-                                  const StudyContext& context) {
+SeededRuns<CrossTaskRun> CrossTaskOverSeeds(const Dataset& data, CrossTaskOptions options,
+                                            const std::vector<uint64_t>& seeds, const StudyContext& context) {
   return OverSeeds([&](uint64_t) -> const Dataset& { return data; }, std::move(options), seeds, SeedScope::kTraining,
                    context);
 }
 
-nlohmann::json CrossTaskOverWorlds(const StudyWorldOptions& world, CrossTaskOptions options,
-                                   const std::vector<uint64_t>& seeds, const StudyContext& context) {
+SeededRuns<CrossTaskRun> CrossTaskOverWorlds(const StudyWorldOptions& world, CrossTaskOptions options,
+                                             const std::vector<uint64_t>& seeds, const StudyContext& context) {
   Dataset current;  // the seed's world, drawn when its run starts
-  nlohmann::json report = OverSeeds(
+  SeededRuns<CrossTaskRun> out = OverSeeds(
       [&](uint64_t seed) -> const Dataset& { return current = MakeStudyWorld(world, seed, {.f = false}).data; },
       std::move(options), seeds, SeedScope::kPipeline, context);
   // Task j of one world has nothing to do with task j of another: per task, only per seed.
-  report.erase("tasks");
-  report["std"].erase("tasks");
-  report["config"]["world"] = world.ToJson();
-  return report;
+  out.report.erase("tasks");
+  out.report["std"].erase("tasks");
+  out.report["config"]["world"] = world.ToJson();
+  return out;
 }
 
 }  // namespace hpn::studies

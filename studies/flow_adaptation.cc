@@ -45,11 +45,6 @@ nlohmann::json FlowAdaptationOptions::ToJson() const {
           {"max_heldout", max_heldout}};
 }
 
-nlohmann::json FlowAdaptationResult::ToJson() const {
-  return {{"heldout_log_density", heldout_log_density}, {"next_state_mse", next_state_mse},
-          {"density_solve", density_solve.ToJson()}};
-}
-
 namespace {
 
 // The log-density and the next state from the source's mean, for conditions c.

@@ -17,13 +17,14 @@ FlowToyStudy FlowToyOverSeeds(studies::FlowToyOptions options, const std::vector
                               const StudyContext& context) {
   FlowToyStudy out;
   options.training.progress = Iterations(context, "flow toy");
-  out.report = RepeatOverSeeds(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
-    options.training.seed = seed;
-    studies::FlowToyResult result = studies::RunFlowToy(options);
-    nlohmann::json record = result.ToJson();
-    if (!out.first) out.first = std::move(result);
-    return record;
-  });
+  static_cast<SeededRuns<FlowToyFigures>&>(out) =
+      RepeatOverSeeds<FlowToyFigures>(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
+        options.training.seed = seed;
+        FlowToyResult result = RunFlowToy(options);
+        FlowToyFigures figures = FlowToyFigures::Of(result);
+        if (!out.first) out.first = std::move(result);
+        return figures;
+      });
   options.training.progress = nullptr;
   nlohmann::json config = options.ToJson();
   config["training"].erase("seed");
@@ -31,28 +32,37 @@ FlowToyStudy FlowToyOverSeeds(studies::FlowToyOptions options, const std::vector
   return out;
 }
 
-nlohmann::json FlowPhysicsOverSeeds(const Dataset& data, models::PhysicsFlowOptions options, double test_fraction,
-                                    const std::vector<uint64_t>& seeds, const StudyContext& context) {
+SeededRuns<FlowPhysicsRun> FlowPhysicsOverSeeds(const Dataset& data, models::PhysicsFlowOptions options,
+                                                double test_fraction, const std::vector<uint64_t>& seeds,
+                                                const StudyContext& context) {
   options.training.progress = Iterations(context, "train physics flow");
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
-    const DatasetSplit split = Split(data, SplitAxis::kEpisode, test_fraction, seed);
-    options.training.seed = seed;
-    const models::FlowModel flow = models::FitPhysicsFlow(split.train.Flatten(), options);
-    const models::CfmShuffle shuffle = models::CfmShuffleRatio(flow, split.test.Flatten(), options.training.sigma, seed);
-    return nlohmann::json{{"cfm_loss", {{"true", shuffle.loss_true}, {"shuffled", shuffle.loss_shuffled}}},
-                          {"ratios", {{"cfm_shuffle", shuffle.ratio}}}};
-  });
+  SeededRuns<FlowPhysicsRun> out =
+      RepeatOverSeeds<FlowPhysicsRun>(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
+        const DatasetSplit split = Split(data, SplitAxis::kEpisode, test_fraction, seed);
+        options.training.seed = seed;
+        const models::FlowModel flow = models::FitPhysicsFlow(split.train.Flatten(), options);
+        const models::CfmShuffle shuffle =
+            models::CfmShuffleRatio(flow, split.test.Flatten(), options.training.sigma, seed);
+        return FlowPhysicsRun{shuffle.loss_true, shuffle.loss_shuffled, shuffle.ratio};
+      });
   options.training.progress = nullptr;
   nlohmann::json config = options.ToJson();
   config["training"].erase("seed");
   config["test_fraction"] = test_fraction;
-  StampReport(report, "flow_physics", context.command, config);
-  return report;
+  StampReport(out.report, "flow_physics", context.command, config);
+  return out;
 }
 
-nlohmann::json FlowAdaptationOverSeeds(const Dataset& data, int operator_id, const std::vector<int>& budgets,
-                                       models::PhysicsFlowOptions physics, studies::FlowAdaptationOptions adaptation,
-                                       const std::vector<uint64_t>& seeds, const StudyContext& context) {
+const FlowAdaptationResult& FlowAdaptationRun::At(int budget, models::AdaptationRegime regime) const {
+  return shots.at(std::to_string(budget)).at(models::ToString(regime));
+}
+
+SeededRuns<FlowAdaptationRun> FlowAdaptationOverSeeds(const Dataset& data, int operator_id,
+                                                      const std::vector<int>& budgets,
+                                                      models::PhysicsFlowOptions physics,
+                                                      FlowAdaptationOptions adaptation,
+                                                      const std::vector<uint64_t>& seeds,
+                                                      const StudyContext& context) {
   adaptation.path_sigma = physics.training.sigma;  // g sees the path the frozen flow was trained on
   adaptation.Validate();
   // Every budget against the data before any training: a budget beyond the operator's
@@ -65,33 +75,32 @@ nlohmann::json FlowAdaptationOverSeeds(const Dataset& data, int operator_id, con
   physics.training.progress = Iterations(context, "train physics flow");
   const std::vector<models::AdaptationRegime> regimes = {models::AdaptationRegime::kFreeze,
                                                          models::AdaptationRegime::kScratch};
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
-    physics.training.seed = seed;
-    const models::FlowModel flow = models::FitPhysicsFlow(others, physics);
-    nlohmann::json record;
-    int64_t done = 0;
-    for (int n : budgets) {
-      const models::AdaptationSets sets = models::MakeAdaptationSets(data, operator_id, n, seed);
-      if (!record.contains("true_actions")) {
-        record["true_actions"] = studies::ScoreWithTrueActions(flow, sets.heldout, adaptation).ToJson();
-      }
-      for (models::AdaptationRegime regime : regimes) {
-        studies::FlowAdaptationOptions o = adaptation;
-        o.regime = regime;
-        o.seed = seed;
-        record["shots"][std::to_string(n)][models::ToString(regime)] =
-            studies::AdaptFlow(flow, sets.shots, sets.heldout, o).ToJson();
-        context.Progress("adapt", ++done, static_cast<int64_t>(budgets.size() * regimes.size()));
-      }
-    }
-    return record;
-  });
+  SeededRuns<FlowAdaptationRun> out =
+      RepeatOverSeeds<FlowAdaptationRun>(seeds, SeedScope::kTraining, context.ranks, [&](uint64_t seed) {
+        physics.training.seed = seed;
+        const models::FlowModel flow = models::FitPhysicsFlow(others, physics);
+        FlowAdaptationRun run;
+        int64_t done = 0;
+        for (size_t b = 0; b < budgets.size(); ++b) {
+          const models::AdaptationSets sets = models::MakeAdaptationSets(data, operator_id, budgets[b], seed);
+          if (b == 0) run.true_actions = ScoreWithTrueActions(flow, sets.heldout, adaptation);
+          for (models::AdaptationRegime regime : regimes) {
+            FlowAdaptationOptions o = adaptation;
+            o.regime = regime;
+            o.seed = seed;
+            run.shots[std::to_string(budgets[b])][models::ToString(regime)] =
+                AdaptFlow(flow, sets.shots, sets.heldout, o);
+            context.Progress("adapt", ++done, static_cast<int64_t>(budgets.size() * regimes.size()));
+          }
+        }
+        return run;
+      });
   physics.training.progress = nullptr;
   nlohmann::json config = {{"operator", operator_id}, {"shots", budgets}, {"physics_flow", physics.ToJson()},
                            {"adaptation", adaptation.ToJson()}};
   config["physics_flow"]["training"].erase("seed");
-  StampReport(report, "flow_adapt", context.command, config);
-  return report;
+  StampReport(out.report, "flow_adapt", context.command, config);
+  return out;
 }
 
 }  // namespace hpn::studies

@@ -35,15 +35,20 @@ nlohmann::json FlowToyOptions::ToJson() const {
           {"ode", {{"method", ToString(ode.method)}, {"rtol", ode.rtol}, {"atol", ode.atol}}}};
 }
 
-nlohmann::json FlowToyResult::ToJson() const {
-  return {{"w2", w2},
-          {"nfe", sampling.rhs_evaluations},
-          {"iterations_per_second", training.iterations_per_second},
-          {"plan_ms", training.iterations > 0 ? 1e3 * training.plan_seconds / training.iterations : 0.0},
-          {"final_loss", training.final_loss},
-          {"sampling", {{"seconds", sampling_seconds}, {"ode", sampling.ToJson()}}},
-          {"training", training.ToJson()}};
+FlowToyFigures FlowToyFigures::Of(const FlowToyResult& r) {
+  FlowToyFigures f;
+  f.w2 = r.w2;
+  f.nfe = r.sampling.rhs_evaluations;
+  f.iterations_per_second = r.training.iterations_per_second;
+  f.plan_ms = r.training.iterations > 0 ? 1e3 * r.training.plan_seconds / r.training.iterations : 0.0;
+  f.final_loss = r.training.final_loss;
+  f.sampling_seconds = r.sampling_seconds;
+  f.sampling = r.sampling;
+  f.training = r.training;
+  return f;
 }
+
+nlohmann::json FlowToyResult::ToJson() const { return hpn::internal::FieldsToJson(FlowToyFigures::Of(*this)); }
 
 FlowToyResult RunFlowToy(const FlowToyOptions& options) {
   options.Validate();

@@ -42,23 +42,19 @@ struct Tally {
   double s = 0.0, h = 0.0, neighbour_share = 0.0, majority_share = 0.0;
 
   // Figures over no matched transition are null, not a division by zero.
-  nlohmann::json Finish() const {
+  MatchedFigures Finish() const {
     const double m = static_cast<double>(matched);
-    nlohmann::json out = {{"radius", radius},
-                          {"matched_fraction", static_cast<double>(matched) / static_cast<double>(transitions)},
-                          {"matched_transitions", matched}};
-    const char* kFigures[] = {"s", "h", "s_over_h", "accuracy", "neighbour_share", "majority_share", "mean_neighbours"};
-    if (matched == 0) {
-      for (const char* key : kFigures) out[key] = nullptr;
-      return out;
-    }
-    out["s"] = s / m;
-    out["h"] = h / m;
-    out["s_over_h"] = s / h;
-    out["accuracy"] = static_cast<double>(correct) / m;
-    out["neighbour_share"] = neighbour_share / m;
-    out["majority_share"] = majority_share / m;
-    out["mean_neighbours"] = static_cast<double>(neighbours) / m;
+    MatchedFigures out{.radius = radius,
+                       .matched_fraction = static_cast<double>(matched) / static_cast<double>(transitions),
+                       .matched_transitions = matched};
+    if (matched == 0) return out;
+    out.s = s / m;
+    out.h = h / m;
+    out.s_over_h = s / h;
+    out.accuracy = static_cast<double>(correct) / m;
+    out.neighbour_share = neighbour_share / m;
+    out.majority_share = majority_share / m;
+    out.mean_neighbours = static_cast<double>(neighbours) / m;
     return out;
   }
 };
@@ -160,7 +156,7 @@ std::vector<int> PermutedWithinTasks(const Dataset& data, std::mt19937_64& rng) 
 
 }  // namespace
 
-nlohmann::json MatchedStates(const Dataset& data, const MatchedStateOptions& options) {
+MatchedStateRun MatchedStates(const Dataset& data, const MatchedStateOptions& options) {
   options.Validate();
   const int k = data.metadata.num_operators();
   if (k < 2) hpn::internal::ThrowInvalidArgument("MatchedStates", "needs at least two operators.");
@@ -185,51 +181,48 @@ nlohmann::json MatchedStates(const Dataset& data, const MatchedStateOptions& opt
                                                          "and of another within radius " +
                                                              std::to_string(options.radius) + " rad: widen it.");
   }
+  MatchedStateRun run;
+  static_cast<MatchedFigures&>(run) = tallies.front().Finish();
   // The null at the headline radius: the mean over permutations of each figure.
   std::mt19937_64 rng(DeriveSeed(options.seed, 0));
-  nlohmann::json permuted = nlohmann::json::object();
+  double s_over_h = 0.0, accuracy = 0.0, neighbour_share = 0.0, matched_fraction = 0.0;
   int counted = 0;
   for (int p = 0; p < options.permutations; ++p) {
     const Tally t = Relabelled(headline, PermutedWithinTasks(data, rng), k, options.radius);
     if (t.matched == 0) continue;
-    const nlohmann::json f = t.Finish();
-    for (const char* key : {"s_over_h", "accuracy", "neighbour_share", "matched_fraction"}) {
-      permuted[key] = permuted.value(key, 0.0) + f[key].get<double>();
-    }
+    const MatchedFigures f = t.Finish();
+    s_over_h += *f.s_over_h;
+    accuracy += *f.accuracy;
+    neighbour_share += *f.neighbour_share;
+    matched_fraction += f.matched_fraction;
     ++counted;
   }
-  nlohmann::json report = tallies.front().Finish();
   if (counted > 0) {
-    for (auto& [key, value] : permuted.items()) value = value.get<double>() / counted;
-    report["excess_s_over_h"] = report["s_over_h"].get<double>() / permuted["s_over_h"].get<double>();
-
-  } else {
-    for (const char* key : {"s_over_h", "accuracy", "neighbour_share", "matched_fraction"}) permuted[key] = nullptr;
-    report["excess_s_over_h"] = nullptr;
+    run.null = {s_over_h / counted, accuracy / counted, neighbour_share / counted, matched_fraction / counted};
+    run.excess_s_over_h = *run.s_over_h / *run.null.s_over_h;
   }
   // The classifier against a random neighbour's label in the same neighbourhoods.
-  report["excess_accuracy"] = report["accuracy"].get<double>() - report["neighbour_share"].get<double>();
-  report["null"] = permuted;
-  report["curve"] = nlohmann::json::array();
-  for (size_t r = 1; r < tallies.size(); ++r) report["curve"].push_back(tallies[r].Finish());
-  return report;
+  run.excess_accuracy = *run.accuracy - *run.neighbour_share;
+  for (size_t r = 1; r < tallies.size(); ++r) run.curve.push_back(tallies[r].Finish());
+  return run;
 }
 
-nlohmann::json MatchedStatesOverWorlds(const StudyWorldOptions& world, const MatchedStateOptions& options,
-                                       const std::vector<uint64_t>& seeds, const StudyContext& context) {
+SeededRuns<MatchedStateRun> MatchedStatesOverWorlds(const StudyWorldOptions& world, const MatchedStateOptions& options,
+                                                    const std::vector<uint64_t>& seeds, const StudyContext& context) {
   CheckSeeds(seeds);
   int64_t done = 0;
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
-    MatchedStateOptions run = options;
-    run.seed = seed;
-    nlohmann::json record = MatchedStates(MakeStudyWorld(world, seed, {.f = false}).data, run);
-    context.Progress("matched_state", ++done, static_cast<int64_t>(seeds.size()));
-    return record;
-  });
+  SeededRuns<MatchedStateRun> out =
+      RepeatOverSeeds<MatchedStateRun>(seeds, SeedScope::kPipeline, context.ranks, [&](uint64_t seed) {
+        MatchedStateOptions run = options;
+        run.seed = seed;
+        MatchedStateRun record = MatchedStates(MakeStudyWorld(world, seed, {.f = false}).data, run);
+        context.Progress("matched_state", ++done, static_cast<int64_t>(seeds.size()));
+        return record;
+      });
   nlohmann::json config = options.ToJson();
   config["world"] = world.ToJson();
-  StampReport(report, "matched_state", context.command, config);
-  return report;
+  StampReport(out.report, "matched_state", context.command, config);
+  return out;
 }
 
 }  // namespace hpn::studies

@@ -18,9 +18,14 @@ std::string Figure(double v, int digits = 3) {
 }
 
 double At(const nlohmann::json& report, const nlohmann::json::json_pointer& key) { return report.at(key).get<double>(); }
-bool Holds(const nlohmann::json& report, const nlohmann::json::json_pointer& key) { return report.at(key).get<bool>(); }
 
 using Ptr = nlohmann::json::json_pointer;
+
+// A notebook's "outcome" figures, read back by their field table.
+template <typename Figures>
+Figures OutcomeOf(const nlohmann::json& report) {
+  return internal::FieldsFromJson<Figures>(report.at("outcome"));
+}
 
 // A ratio whose expected effect is far above 1.
 Outcome RatioOutcome(double ratio, double strong_above, const std::string& what) {
@@ -71,7 +76,7 @@ Outcome MultistepOutcome(const MultistepOutcomeFigures& f) {
 }
 
 Outcome MultistepOutcome(const nlohmann::json& r) {
-  return MultistepOutcome(MultistepOutcomeFigures{At(r, Ptr("/ratios/1")), At(r, Ptr("/ratios/5")), At(r, Ptr("/ratios/10"))});
+  return MultistepOutcome(internal::FieldsFromJson<MultistepOutcomeFigures>(r));
 }
 
 Outcome LouoOutcome(const LouoOutcomeFigures& f) {
@@ -85,7 +90,7 @@ Outcome LouoOutcome(const LouoOutcomeFigures& f) {
 }
 
 Outcome LouoOutcome(const nlohmann::json& r) {
-  return LouoOutcome(LouoOutcomeFigures{At(r, Ptr("/ratios/pooled_others")), At(r, Ptr("/ratios/single_other"))});
+  return LouoOutcome(internal::FieldsFromJson<LouoOutcomeFigures>(r));
 }
 
 FingerprintFigures ReadFingerprint(const SeededRuns<inference::FingerprintResult>& study) {
@@ -105,7 +110,7 @@ Outcome FingerprintOutcome(const FingerprintFigures& f) {
 }
 
 Outcome FingerprintOutcome(const nlohmann::json& r) {
-  return FingerprintOutcome(FingerprintFigures{At(r, Ptr("/accuracy")), At(r, Ptr("/majority")), At(r, Ptr("/scramble"))});
+  return FingerprintOutcome(internal::FieldsFromJson<FingerprintFigures>(r));
 }
 
 ReverseScoringChecks CheckReverseScoring(const ScoringIntervalSet& ci) {
@@ -155,7 +160,7 @@ Outcome LowShotOutcome(const LowShotFigures& f) {
 }
 
 Outcome LowShotOutcome(const nlohmann::json& r) {
-  return LowShotOutcome(internal::FieldsFromJson<LowShotFigures>(r.at("outcome")));
+  return LowShotOutcome(OutcomeOf<LowShotFigures>(r));
 }
 
 std::vector<double> FinetuneOverFreeze(const LowShotStudy& study) {
@@ -183,7 +188,7 @@ Outcome CorruptedAdaptationOutcome(const CorruptedAdaptationFigures& f) {
 }
 
 Outcome CorruptedAdaptationOutcome(const nlohmann::json& r) {
-  return CorruptedAdaptationOutcome(internal::FieldsFromJson<CorruptedAdaptationFigures>(r.at("outcome")));
+  return CorruptedAdaptationOutcome(OutcomeOf<CorruptedAdaptationFigures>(r));
 }
 
 CommandInterfaceFigures ReadCommandInterface(const CommandInterfaceStudy& study) {
@@ -204,7 +209,7 @@ Outcome CommandInterfaceOutcome(const CommandInterfaceFigures& f) {
 }
 
 Outcome CommandInterfaceOutcome(const nlohmann::json& r) {
-  return CommandInterfaceOutcome(internal::FieldsFromJson<CommandInterfaceFigures>(r.at("outcome")));
+  return CommandInterfaceOutcome(OutcomeOf<CommandInterfaceFigures>(r));
 }
 
 HingeSweepFigures ReadHingeSweep(const HingeSweep& sweep) {
@@ -225,25 +230,52 @@ Outcome HingeSweepOutcome(const HingeSweepFigures& f) {
 }
 
 Outcome HingeSweepOutcome(const nlohmann::json& r) {
-  return HingeSweepOutcome(internal::FieldsFromJson<HingeSweepFigures>(r.at("outcome")));
+  return HingeSweepOutcome(OutcomeOf<HingeSweepFigures>(r));
 }
 
-Outcome FlowToysOutcome(const nlohmann::json& r) {
-  const bool w = Holds(r, Ptr("/outcome/otcfm_w2_at_most_icfm")), n = Holds(r, Ptr("/outcome/otcfm_fewer_nfe"));
+FlowToysFigures ReadFlowToys(const FlowToyStudy& icfm, const FlowToyStudy& otcfm) {
+  return {otcfm.Mean(&FlowToyFigures::w2) <= icfm.Mean(&FlowToyFigures::w2),
+          otcfm.Mean(&FlowToyFigures::nfe) < icfm.Mean(&FlowToyFigures::nfe)};
+}
+
+Outcome FlowToysOutcome(const FlowToysFigures& f) {
+  const bool w = f.otcfm_w2_at_most_icfm, n = f.otcfm_fewer_nfe;
   const std::string figures = "OT-CFM's W2 at most I-CFM's: " + YesNo(w) + "; fewer NFE: " + YesNo(n);
   if (w && n) return {"strong", figures + "."};
   if (w || n) return {"partial", figures + " (one of two)."};
   return {"weak", figures + "."};
 }
 
-Outcome FlowPhysicsShuffleOutcome(const nlohmann::json& r) {
-  return RatioOutcome(At(r, Ptr("/ratios/cfm_shuffle")), 10.0, "the physics flow's CFM loss with shuffled actions over true");
+Outcome FlowToysOutcome(const nlohmann::json& r) {
+  return FlowToysOutcome(OutcomeOf<FlowToysFigures>(r));
 }
 
-Outcome FlowPhysicsAdaptationOutcome(const nlohmann::json& r) {
-  const int m = r.at(Ptr("/outcome/freeze_better_next_state_at")).get<int>();
-  const int d = r.at(Ptr("/outcome/freeze_better_log_density_at")).get<int>();
-  const int n = r.at(Ptr("/outcome/budgets")).get<int>();
+Outcome FlowPhysicsShuffleOutcome(double ratio) {
+  return RatioOutcome(ratio, 10.0, "the physics flow's CFM loss with shuffled actions over true");
+}
+
+Outcome FlowPhysicsShuffleOutcome(const nlohmann::json& r) {
+  return FlowPhysicsShuffleOutcome(At(r, Ptr("/ratios/cfm_shuffle")));
+}
+
+FlowAdaptationFigures ReadFlowAdaptation(const SeededRuns<FlowAdaptationRun>& study, const std::vector<int>& budgets) {
+  using models::AdaptationRegime;
+  FlowAdaptationFigures f;
+  f.budgets = static_cast<int>(budgets.size());
+  for (int n : budgets) {
+    const auto mean = [&](AdaptationRegime regime, double FlowAdaptationResult::*x) {
+      return study.Mean([&](const FlowAdaptationRun& r) { return r.At(n, regime).*x; });
+    };
+    f.freeze_better_next_state_at += mean(AdaptationRegime::kFreeze, &FlowAdaptationResult::next_state_mse) <
+                                     mean(AdaptationRegime::kScratch, &FlowAdaptationResult::next_state_mse);
+    f.freeze_better_log_density_at += mean(AdaptationRegime::kFreeze, &FlowAdaptationResult::heldout_log_density) >
+                                      mean(AdaptationRegime::kScratch, &FlowAdaptationResult::heldout_log_density);
+  }
+  return f;
+}
+
+Outcome FlowPhysicsAdaptationOutcome(const FlowAdaptationFigures& f) {
+  const int m = f.freeze_better_next_state_at, d = f.freeze_better_log_density_at, n = f.budgets;
   const std::string figures = "freeze + g beats scratch in next-state MSE at " + std::to_string(m) + " of " +
                               std::to_string(n) + " budgets and in log-density at " + std::to_string(d);
   if (m == n && d == n) return {"strong", figures + "."};
@@ -251,26 +283,38 @@ Outcome FlowPhysicsAdaptationOutcome(const nlohmann::json& r) {
   return {"weak", figures + "."};
 }
 
-Outcome CrossTaskHabitOutcome(const nlohmann::json& report) {
-  const double win = report.at("win_rate_held_out").get<double>();
-  const double ratio = report.at("habit_mse_ratio").get<double>();
+Outcome FlowPhysicsAdaptationOutcome(const nlohmann::json& r) {
+  return FlowPhysicsAdaptationOutcome(OutcomeOf<FlowAdaptationFigures>(r));
+}
+
+CrossTaskFigures ReadCrossTask(const SeededRuns<CrossTaskRun>& study) {
+  CrossTaskFigures means;
+  std::apply([&](const auto&... field) { ((means.*field.member = study.Mean(field.member)), ...); },
+             CrossTaskFigures::Fields());
+  return means;
+}
+
+Outcome CrossTaskHabitOutcome(const CrossTaskFigures& m) {
+  const double win = m.win_rate_held_out, ratio = m.habit_mse_ratio;
   const std::string figures = "the correct operator's habit, trained without the task, wins " + Figure(win) +
-                              " of the pairwise comparisons on it (in-task " +
-                              Figure(report.at("win_rate_in_task").get<double>()) + "), at an action MSE ratio of " +
-                              Figure(ratio) + "x";
+                              " of the pairwise comparisons on it (in-task " + Figure(m.win_rate_in_task) +
+                              "), at an action MSE ratio of " + Figure(ratio) + "x";
   if (win >= 0.65 && ratio <= 1.5) return {"strong", figures + ": the habit carries to an unseen task (win >= 0.65, ratio <= 1.5)."};
   if (win >= 0.6) return {"partial", figures + ": some operator identity carries to an unseen task (win >= 0.6)."};
   if (win >= 0.45) return {"weak", figures + ": inconclusive across tasks (win within 0.45-0.6), as the paper finds (~0.57, ratio ~1)."};
   return {"opposite", figures + ": a wrong operator's habit ranks the held-out task's pasts better (win < 0.45)."};
 }
 
-Outcome CrossTaskPhysicsOutcome(const nlohmann::json& report) {
-  const double ratio = report.at("physics_mse_ratio").get<double>();
-  const double feasible = report.at("gt_feasible_held_out").get<double>();
+Outcome CrossTaskHabitOutcome(const nlohmann::json& report) {
+  return CrossTaskHabitOutcome(internal::FieldsFromJson<CrossTaskFigures>(report));
+}
+
+Outcome CrossTaskPhysicsOutcome(const CrossTaskFigures& m) {
+  const double ratio = m.physics_mse_ratio, feasible = m.gt_feasible_held_out;
   const bool close = ratio <= 1.5, calibrated = feasible >= 0.9;
   const std::string figures = "f trained without the task has " + Figure(ratio) + "x the MSE of f trained with it, and " +
                               Figure(feasible) + " of the task's true transitions fall inside its 99% feasible set (with it: " +
-                              Figure(report.at("gt_feasible_in_task").get<double>()) + ")";
+                              Figure(m.gt_feasible_in_task) + ")";
   if (close && calibrated) return {"strong", figures + ": the learned physics carries across tasks (ratio <= 1.5, gt_feasible >= 0.9)."};
   if (close || calibrated) {
     return {"partial", figures + ": the learned physics carries only in part (one of ratio <= 1.5, gt_feasible >= 0.9)."};
@@ -282,17 +326,33 @@ Outcome CrossTaskPhysicsOutcome(const nlohmann::json& report) {
   return {"weak", figures + ": neither carries nor clearly fails (ratio <= 3 or gt_feasible >= 0.7)."};
 }
 
-Outcome MatchedStateOutcome(const nlohmann::json& report) {
-  const double ratio = report.at("excess_s_over_h").get<double>(), accuracy = report.at("excess_accuracy").get<double>();
+Outcome CrossTaskPhysicsOutcome(const nlohmann::json& report) {
+  return CrossTaskPhysicsOutcome(internal::FieldsFromJson<CrossTaskFigures>(report));
+}
+
+MatchedStateFigures ReadMatchedStates(const SeededRuns<MatchedStateRun>& study) {
+  const auto value = [](const std::optional<double>& x) { return x.value_or(std::nan("")); };
+  return {study.Mean([&](const MatchedStateRun& r) { return value(r.s_over_h); }),
+          study.Mean([&](const MatchedStateRun& r) { return value(r.excess_s_over_h); }),
+          study.Mean([&](const MatchedStateRun& r) { return value(r.accuracy); }),
+          study.Mean(&MatchedStateRun::excess_accuracy)};
+}
+
+Outcome MatchedStateOutcome(const MatchedStateFigures& f) {
+  const double ratio = f.excess_s_over_h, accuracy = f.excess_accuracy;
   const bool spread = ratio >= 1.2, named = accuracy >= 0.1;
-  const std::string figures = "at matched states S / H is " + Figure(report.at("s_over_h").get<double>()) + ", " +
-                              Figure(ratio) + "x its null (operators permuted within tasks), and the action names the "
-                              "operator " + Figure(report.at("accuracy").get<double>()) + " of the time, " +
-                              Figure(accuracy, 2) + " above a random neighbour's label";
+  const std::string figures = "at matched states S / H is " + Figure(f.s_over_h) + ", " + Figure(ratio) +
+                              "x its null (operators permuted within tasks), and the action names the operator " +
+                              Figure(f.accuracy) + " of the time, " + Figure(accuracy, 2) +
+                              " above a random neighbour's label";
   if (spread && named) return {"strong", figures + ": operator information survives matching (>= 1.2x, >= 0.1), as the paper's S >~ H."};
   if (spread || named) return {"partial", figures + ": some operator information survives matching (one of >= 1.2x, >= 0.1)."};
   if (ratio < 1.0 / 1.2 && accuracy < -0.1) return {"opposite", figures + ": below the null on both."};
   return {"weak", figures + ": matching leaves about nothing of the operator beyond the null."};
+}
+
+Outcome MatchedStateOutcome(const nlohmann::json& report) {
+  return MatchedStateOutcome(internal::FieldsFromJson<MatchedStateFigures>(report));
 }
 
 StackClosedLoopFigures ReadStackClosedLoop(const StackClosedLoopStudy& study) {
@@ -415,6 +475,84 @@ std::string F(const nlohmann::json& r, const char* pointer, int digits = 3) { re
 
 }  // namespace
 
+namespace {
+
+// The mean over seeds of a run's figure that may be undefined (NaN where it is).
+template <typename Figure>
+double MeanOf(const SeededRuns<PixelNuisanceRun>& study, const Figure& figure) {
+  return study.Mean([&](const PixelNuisanceRun& r) { return std::optional<double>(figure(r)).value_or(std::nan("")); });
+}
+
+}  // namespace
+
+PixelNuisanceFigures ReadPixelNuisance(const SeededRuns<PixelNuisanceRun>& study) {
+  PixelNuisanceFigures f;
+  f.appearance_sensitivity = MeanOf(study, [](const PixelNuisanceRun& r) { return r.sensitivity.appearance; });
+  f.wrong_action_sensitivity = MeanOf(study, [](const PixelNuisanceRun& r) { return r.sensitivity.wrong_action; });
+  f.appearance_moves_prediction_less_than_wrong_action = f.appearance_sensitivity < f.wrong_action_sensitivity;
+  f.wrong_action_above_one = MeanOf(study, [](const PixelNuisanceRun& r) { return r.ratios.wrong_action; }) > 1.0;
+  return f;
+}
+
+Outcome PixelNuisanceOutcome(const PixelNuisanceFigures& f) {
+  const std::string figures = "a new c moves the prediction " + Figure(f.appearance_sensitivity) +
+                              " of the clean error, wrong actions " + Figure(f.wrong_action_sensitivity);
+  if (f.appearance_sensitivity < 0.25 * f.wrong_action_sensitivity) {
+    return {"strong", figures + ": less than a quarter as much."};
+  }
+  if (f.appearance_moves_prediction_less_than_wrong_action) return {"partial", figures + ": less, not by 4x."};
+  return {"weak", figures + ": as much or more."};
+}
+
+PixelBaselineFigures ReadPixelBaselines(const SeededRuns<PixelNuisanceRun>& study) {
+  if (study.runs.empty() || !study.runs.front().baselines) {
+    hpn::internal::ThrowInvalidArgument("ReadPixelBaselines", "study", "trained no baselines.");
+  }
+  const auto baseline = [&](const char* name, const auto& figure) {
+    return MeanOf(study, [&](const PixelNuisanceRun& r) { return figure(r.baselines->at(name)); });
+  };
+  const double own_wrong = MeanOf(study, [](const PixelNuisanceRun& r) { return r.ratios.wrong_action; });
+  const double own_share = MeanOf(study, [](const PixelNuisanceRun& r) { return r.encoder_appearance_share; });
+  return {baseline("latent_only", [](const BaselineReadout& b) { return b.ratios.wrong_action; }) < own_wrong,
+          baseline("entangled", [](const BaselineReadout& b) { return b.encoder_appearance_share; }) > own_share};
+}
+
+AppearanceCurveFigures ReadAppearanceCurve(const SeededRuns<PixelNuisanceRun>& study) {
+  if (study.runs.empty() || !study.runs.front().appearance_curve || study.runs.front().appearance_curve->empty()) {
+    hpn::internal::ThrowInvalidArgument("ReadAppearanceCurve", "study", "has no appearance curve.");
+  }
+  std::vector<std::pair<double, std::string>> weights;  // in weight order (the keys sort as text)
+  for (const auto& [key, point] : *study.runs.front().appearance_curve) weights.emplace_back(point.appearance_weight, key);
+  std::sort(weights.begin(), weights.end());
+  struct Point {
+    double weight, share, mse, wrong, second;
+  };
+  const auto at = [&](const std::pair<double, std::string>& w) {
+    const auto mean = [&](const auto& figure) {
+      return MeanOf(study, [&](const PixelNuisanceRun& r) { return figure(r.appearance_curve->at(w.second)); });
+    };
+    return Point{w.first, mean([](const AppearanceCurvePoint& p) { return p.encoder_appearance_share; }),
+                 mean([](const AppearanceCurvePoint& p) { return p.next_joint_mse_clean; }),
+                 mean([](const AppearanceCurvePoint& p) { return p.ratios.wrong_action; }),
+                 mean([](const AppearanceCurvePoint& p) { return p.ratios.second_camera; })};
+  };
+  const Point zero = at(weights.front());
+  Point best = zero;
+  for (const auto& w : weights) {
+    const Point p = at(w);
+    // A collapsed encoder has no share (NaN): it never counts as the best.
+    if (!std::isnan(p.share) && p.mse <= 1.25 * zero.mse && p.share < best.share) best = p;
+  }
+  AppearanceCurveFigures f;
+  f.best_weight = best.weight;
+  f.share_at_zero = zero.share;
+  if (!std::isnan(best.share)) f.share_at_best = best.share;
+  f.wrong_action_at_best_over_at_zero = best.wrong / zero.wrong;
+  f.second_camera_at_best_over_at_zero = best.second / zero.second;
+  f.mse_clean_at_best_over_at_zero = best.mse / zero.mse;
+  return f;
+}
+
 const std::vector<LadderReadout>& LadderReadouts() {
   static const std::vector<LadderReadout> readouts = {
       {"interventions", "shuffle ratio of f", "~10-1352x", "strong", false,
@@ -422,27 +560,42 @@ const std::vector<LadderReadout>& LadderReadouts() {
       {"interventions", "swap_user / shuffle", "~1", "strong", false,
        [](const nlohmann::json& r) { return F(r, "/outcome/swap_user_over_shuffle", 2); }, SwapUserOutcome},
       {"multistep", "ratio at H = 1 / 5 / 10", "1.9 / 7.3 / 13.7", "", false,
-       [](const nlohmann::json& r) { return F(r, "/ratios/1") + " / " + F(r, "/ratios/5") + " / " + F(r, "/ratios/10"); },
+       [](const nlohmann::json& r) {
+         const auto m = internal::FieldsFromJson<MultistepOutcomeFigures>(r);
+         return Figure(m.h1) + " / " + Figure(m.h5) + " / " + Figure(m.h10);
+       },
        MultistepOutcome},
       {"louo", "pooled others / self; single other / self", "0.38x; ~3.9x", "strong", false,
-       [](const nlohmann::json& r) { return F(r, "/ratios/pooled_others", 2) + "x; " + F(r, "/ratios/single_other", 2) + "x"; },
+       [](const nlohmann::json& r) {
+         const auto m = internal::FieldsFromJson<LouoOutcomeFigures>(r);
+         return Figure(m.pooled_others, 2) + "x; " + Figure(m.single_other, 2) + "x";
+       },
        LouoOutcome},
       {"cross_task", "habit: win rate held out; MSE ratio", "~0.57; ~1.0x", "weak", false,
-       [](const nlohmann::json& r) { return F(r, "/win_rate_held_out") + "; " + F(r, "/habit_mse_ratio", 2) + "x"; },
+       [](const nlohmann::json& r) {
+         const auto m = internal::FieldsFromJson<CrossTaskFigures>(r);
+         return Figure(m.win_rate_held_out) + "; " + Figure(m.habit_mse_ratio, 2) + "x";
+       },
        CrossTaskHabitOutcome},
       {"cross_task", "physics: f's MSE ratio; gt_feasible held out", "-", "", false,
-       [](const nlohmann::json& r) { return F(r, "/physics_mse_ratio") + "x; " + F(r, "/gt_feasible_held_out"); },
+       [](const nlohmann::json& r) {
+         const auto m = internal::FieldsFromJson<CrossTaskFigures>(r);
+         return Figure(m.physics_mse_ratio) + "x; " + Figure(m.gt_feasible_held_out);
+       },
        CrossTaskPhysicsOutcome},
       // The paper's "weak" rates its combined cross-task / matched-state row (the cross-task
       // test, inconclusive); its matched-state finding, S >~ H, is the expected direction here.
       {"matched_state", "S / H over its null; 1-NN accuracy - own share", "S >~ H", "", false,
        [](const nlohmann::json& r) {
-         const double a = At(r, Ptr("/excess_accuracy"));
-         return F(r, "/excess_s_over_h") + "x; " + (a >= 0 ? "+" : "") + Figure(a, 2);
+         const auto m = internal::FieldsFromJson<MatchedStateFigures>(r);
+         return Figure(m.excess_s_over_h) + "x; " + (m.excess_accuracy >= 0 ? "+" : "") + Figure(m.excess_accuracy, 2);
        },
        MatchedStateOutcome},
       {"fingerprint", "accuracy vs majority; scramble", "0.52 vs 0.25; 0.21", "strong", false,
-       [](const nlohmann::json& r) { return F(r, "/accuracy") + " vs " + F(r, "/majority") + "; " + F(r, "/scramble"); },
+       [](const nlohmann::json& r) {
+         const auto m = internal::FieldsFromJson<FingerprintFigures>(r);
+         return Figure(m.accuracy) + " vs " + Figure(m.majority) + "; " + Figure(m.scramble);
+       },
        FingerprintOutcome},
       // Like for like: the win rate and the habit-specific lift, not the mass lift (which
       // the candidates' radius sets; see the reverse_scoring notebook's sweep).
@@ -450,16 +603,19 @@ const std::vector<LadderReadout>& LadderReadouts() {
        [](const nlohmann::json& r) { return F(r, "/sweep/1/win_rate") + "; " + F(r, "/sweep/1/habit_specific_lift", 2); },
        ReverseScoringOutcome},
       {"low_shot_adaptation", "scratch / freeze at the lowest N", "freeze <= scratch", "strong", false,
-       [](const nlohmann::json& r) { return F(r, "/outcome/freeze_gain_at_lowest_n") + "x"; }, LowShotOutcome},
+       [](const nlohmann::json& r) { return Figure(OutcomeOf<LowShotFigures>(r).freeze_gain_at_lowest_n) + "x"; },
+       LowShotOutcome},
       {"corrupted_adaptation", "finetune / freeze clean-physics MSE (smallest)", "~150x", "strong", false,
-       [](const nlohmann::json& r) { return F(r, "/outcome/smallest_ratio") + "x"; }, CorruptedAdaptationOutcome},
+       [](const nlohmann::json& r) { return Figure(OutcomeOf<CorruptedAdaptationFigures>(r).smallest_ratio) + "x"; },
+       CorruptedAdaptationOutcome},
       {"command_interface", "coarse u: freeze + g over f* with true actions", "worse with a coarser u", "", false,
-       [](const nlohmann::json& r) { return F(r, "/outcome/coarse_over_physics") + "x"; }, CommandInterfaceOutcome},
+       [](const nlohmann::json& r) { return Figure(OutcomeOf<CommandInterfaceFigures>(r).coarse_over_physics) + "x"; },
+       CommandInterfaceOutcome},
       {"hinge_sweep", "moderate keeps; over-hard loses gain, keeps ratio", "yes; yes, yes", "", false,
        [](const nlohmann::json& r) {
-         return YesNo(Holds(r, Ptr("/outcome/moderate_keeps_ratio_and_gain"))) + "; " +
-                YesNo(Holds(r, Ptr("/outcome/over_hard_loses_gain"))) + ", " +
-                YesNo(Holds(r, Ptr("/outcome/over_hard_keeps_ratio")));
+         const auto m = OutcomeOf<HingeSweepFigures>(r);
+         return YesNo(m.moderate_keeps_ratio_and_gain) + "; " + YesNo(m.over_hard_loses_gain) + ", " +
+                YesNo(m.over_hard_keeps_ratio);
        },
        HingeSweepOutcome},
       {"flow_toys", "W2 and NFE, OT-CFM vs I-CFM", "OT-CFM lower W2, fewer NFE", "", true,
@@ -471,9 +627,10 @@ const std::vector<LadderReadout>& LadderReadouts() {
        [](const nlohmann::json& r) { return F(r, "/ratios/cfm_shuffle") + "x"; }, FlowPhysicsShuffleOutcome},
       {"flow_physics", "freeze + g better than scratch (next state; log-density)", "freeze better at low N", "", false,
        [](const nlohmann::json& r) {
-         const std::string n = std::to_string(r.at(Ptr("/outcome/budgets")).get<int>());
-         return std::to_string(r.at(Ptr("/outcome/freeze_better_next_state_at")).get<int>()) + "/" + n + "; " +
-                std::to_string(r.at(Ptr("/outcome/freeze_better_log_density_at")).get<int>()) + "/" + n;
+         const auto m = OutcomeOf<FlowAdaptationFigures>(r);
+         const std::string n = std::to_string(m.budgets);
+         return std::to_string(m.freeze_better_next_state_at) + "/" + n + "; " +
+                std::to_string(m.freeze_better_log_density_at) + "/" + n;
        },
        FlowPhysicsAdaptationOutcome},
   };

@@ -60,8 +60,8 @@ inference::PastBounds WorldPastBounds(const Dataset& data) {
   return bounds;
 }
 
-nlohmann::json RunPastStudy(inference::DynamicsView dynamics, inference::HabitsView habits, const Dataset& data,
-                            const PastStudyOptions& options, const StudyContext& context) {
+PastStudy RunPastStudy(inference::DynamicsView dynamics, inference::HabitsView habits, const Dataset& data,
+                       const PastStudyOptions& options, const StudyContext& context) {
   options.Validate();
   const inference::PastBounds bounds = WorldPastBounds(data);
   const TransitionTable table = data.Flatten();
@@ -71,81 +71,78 @@ nlohmann::json RunPastStudy(inference::DynamicsView dynamics, inference::HabitsV
   Shuffle(targets, rng);
   targets.resize(std::min<int64_t>(options.trials, table.size()));
 
-  nlohmann::json records = nlohmann::json::array();
+  PastStudy out;
+  out.seed = options.seed;
   int map_converged = 0, feasible_converged = 0, inside = 0;
   double map_state_error = 0.0, feasible_state_error = 0.0;
   for (size_t i = 0; i < targets.size(); ++i) {
     const int64_t t = targets[i];
     const Eigen::VectorXd z = table.states.col(t), a = table.actions.col(t), next = table.next_states.col(t),
                           u = table.commands.col(t);
-    const int k = table.operator_ids[t];
-    nlohmann::json record = {{"transition", t}, {"operator", k}};
+    PastTrial trial{.transition = t, .operator_id = table.operator_ids[t]};
     // Start from "no motion": the past at z' with zero action.
     const Eigen::VectorXd a0 = Eigen::VectorXd::Zero(dynamics.action_dim());
     inference::PastProblem problem(dynamics, next);
-    problem.WithHabit(habits, k, u);
+    problem.WithHabit(habits, trial.operator_id, u);
     if (options.state_prior != nullptr) {
       problem.WithStateDensity(*options.state_prior);
     } else {
       problem.WithStatePrior(next, options.prior_sigma);
     }
+    const auto errors = [&](const inference::SolvedPast& p, SolvedPastError& e) {
+      e.summary = p.summary;
+      e.state_error = (p.state - z).norm();
+      e.action_error = (p.action - a).norm();
+    };
     if (options.map) {
       const inference::SolvedPast p = inference::SolvePast(problem, next, a0, options.ceres);
+      trial.map.emplace();
+      errors(p, *trial.map);
+      trial.map->log_joint = problem.LogJoint(p.state, p.action);
       map_converged += p.summary.converged();
-      map_state_error += (p.state - z).norm();
-      record["map"] = {{"summary", p.summary.ToJson()},
-                       {"log_joint", problem.LogJoint(p.state, p.action)},
-                       {"state_error", (p.state - z).norm()},
-                       {"action_error", (p.action - a).norm()}};
+      map_state_error += trial.map->state_error;
     }
     if (options.feasible) {
       problem.WithBounds(bounds).InsideFeasibleSet(options.feasible_probability);
       const inference::SolvedPast p = inference::SolvePastWithIpopt(problem, next, a0, options.ipopt);
-      const double mahalanobis2 = problem.PhysicsMahalanobis2(p.state, p.action);
-      const inference::FeasibleSet& feasible_set = *problem.feasible_set();
+      trial.feasible.emplace();
+      errors(p, *trial.feasible);
+      trial.feasible->mahalanobis2 = problem.PhysicsMahalanobis2(p.state, p.action);
+      trial.feasible->radius2 = problem.feasible_set()->radius2();
       feasible_converged += p.summary.converged();
-      inside += feasible_set.Contains(mahalanobis2, options.ipopt.constraint_tolerance);
-      feasible_state_error += (p.state - z).norm();
-      record["feasible"] = {{"summary", p.summary.ToJson()},
-                            {"mahalanobis2", mahalanobis2},
-                            {"radius2", feasible_set.radius2()},
-                            {"state_error", (p.state - z).norm()},
-                            {"action_error", (p.action - a).norm()}};
+      inside += problem.feasible_set()->Contains(trial.feasible->mahalanobis2, options.ipopt.constraint_tolerance);
+      feasible_state_error += trial.feasible->state_error;
     }
-    records.push_back(record);
+    out.trials.push_back(std::move(trial));
     context.Progress("past", static_cast<int64_t>(i) + 1, static_cast<int64_t>(targets.size()));
   }
   const double n = static_cast<double>(targets.size());
-  nlohmann::json report = {{"seed", options.seed}, {"trials", records}, {"num_trials", static_cast<int64_t>(targets.size())}};
-  if (options.map) {
-    report["map"] = {{"converged", map_converged / n}, {"mean_state_error", map_state_error / n}};
-  }
-  if (options.feasible) {
-    report["feasible"] = {{"converged", feasible_converged / n}, {"inside_feasible_set", inside / n},
-                          {"mean_state_error", feasible_state_error / n}};
-  }
-  StampReport(report, "past", context.command, options.ToJson());
-  return report;
+  if (options.map) out.map = PastFigures{map_converged / n, std::nullopt, map_state_error / n};
+  if (options.feasible) out.feasible = PastFigures{feasible_converged / n, inside / n, feasible_state_error / n};
+  out.num_trials = static_cast<int64_t>(targets.size());
+  out.report = hpn::internal::FieldsToJson(out);
+  StampReport(out.report, "past", context.command, options.ToJson());
+  return out;
 }
 
-nlohmann::json RunAssignmentStudy(inference::HabitsView habits, const Dataset& data,
-                                  inference::AssignmentOptions options, bool known_counts,
-                                  const StudyContext& context) {
-  std::vector<int> truth;
-  for (const Episode& e : data.episodes) truth.push_back(e.operator_id);
+AssignmentStudy RunAssignmentStudy(inference::HabitsView habits, const Dataset& data,
+                                   inference::AssignmentOptions options, bool known_counts,
+                                   const StudyContext& context) {
+  AssignmentStudy out;
+  for (const Episode& e : data.episodes) out.truth.push_back(e.operator_id);
   if (known_counts) {
     options.known_counts.assign(habits.num_operators(), 0.0);
-    for (int t : truth) options.known_counts[t] += 1.0;
+    for (int t : out.truth) options.known_counts[t] += 1.0;
   }
-  const inference::Assignment result =
-      inference::AssignOperators(inference::EpisodeLogLikelihoods(habits, data), truth, options);
-  nlohmann::json report = result.ToJson();
-  report["truth"] = truth;
-  report["num_episodes"] = static_cast<int64_t>(truth.size());
-  report["operator_id_chance"] = 1.0 / habits.num_operators();
-  StampReport(report, "assign", context.command,
+  out.assignment = inference::AssignOperators(inference::EpisodeLogLikelihoods(habits, data), out.truth, options);
+  out.operator_id_chance = 1.0 / habits.num_operators();
+  out.report = out.assignment.ToJson();
+  out.report["truth"] = out.truth;
+  out.report["num_episodes"] = out.num_episodes();
+  out.report["operator_id_chance"] = out.operator_id_chance;
+  StampReport(out.report, "assign", context.command,
               {{"tau", options.tau}, {"known_counts", options.known_counts}, {"max_iterations", options.max_iterations}});
-  return report;
+  return out;
 }
 
 }  // namespace hpn::studies

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "hpn/studies/pixel_physics.h"
@@ -198,7 +199,7 @@ struct NuisanceInputs {
 };
 
 // ratios.*, sensitivity.* and next_joint_mse.* of one model (docs/method.md §7).
-nlohmann::json NuisanceReadouts(const NextJoints& predict, const NuisanceInputs& in) {
+NuisanceReadout NuisanceReadouts(const NextJoints& predict, const NuisanceInputs& in) {
   const models::PixelSamples& cam0 = *in.cam0;
   const models::PixelSamples& cam1 = *in.cam1;
   const Eigen::MatrixXd next_clean = predict(cam0, cam0.actions, nullptr);
@@ -206,25 +207,21 @@ nlohmann::json NuisanceReadouts(const NextJoints& predict, const NuisanceInputs&
   const Eigen::MatrixXd next_appearance = predict(cam0, cam0.actions, in.recoloured0);
   const Eigen::MatrixXd next_cam1 = predict(cam1, cam1.actions, nullptr);
   const Eigen::MatrixXd next_cam1_appearance = predict(cam1, cam1.actions, in.recoloured1);
-  const double clean = MeanSquaredDistance(next_clean, cam0.next_joints);
-  const double wrong = MeanSquaredDistance(next_wrong, cam0.next_joints);
-  const double appearance = MeanSquaredDistance(next_appearance, cam0.next_joints);
-  const double second = MeanSquaredDistance(next_cam1, cam1.next_joints);
-  const double appearance_second = MeanSquaredDistance(next_cam1_appearance, cam1.next_joints);
-  return {{"ratios",
-           {{"wrong_action", wrong / clean},
-            {"appearance", appearance / clean},
-            {"second_camera", second / clean},
-            {"appearance_second_camera", appearance_second / second}}},
-          // How far the prediction itself moves, paired per transition, over the clean error:
-          // ~0 for a model that ignores c, whatever c the held-out frames had.
-          {"sensitivity",
-           {{"wrong_action", MeanSquaredDistance(next_wrong, next_clean) / clean},
-            {"appearance", MeanSquaredDistance(next_appearance, next_clean) / clean},
-            {"appearance_second_camera", MeanSquaredDistance(next_cam1_appearance, next_cam1) / second}}},
-          {"next_joint_mse",
-           {{"clean", clean}, {"wrong_action", wrong}, {"appearance", appearance}, {"second_camera", second},
-            {"appearance_second_camera", appearance_second}}}};
+  NuisanceReadout r;
+  NextJointMse& mse = r.next_joint_mse;
+  mse.clean = MeanSquaredDistance(next_clean, cam0.next_joints);
+  mse.wrong_action = MeanSquaredDistance(next_wrong, cam0.next_joints);
+  mse.appearance = MeanSquaredDistance(next_appearance, cam0.next_joints);
+  mse.second_camera = MeanSquaredDistance(next_cam1, cam1.next_joints);
+  mse.appearance_second_camera = MeanSquaredDistance(next_cam1_appearance, cam1.next_joints);
+  r.ratios = {mse.wrong_action / mse.clean, mse.appearance / mse.clean, mse.second_camera / mse.clean,
+              mse.appearance_second_camera / mse.second_camera};
+  // How far the prediction itself moves, paired per transition, over the clean error:
+  // ~0 for a model that ignores c, whatever c the held-out frames had.
+  r.sensitivity = {MeanSquaredDistance(next_wrong, next_clean) / mse.clean,
+                   MeanSquaredDistance(next_appearance, next_clean) / mse.clean,
+                   MeanSquaredDistance(next_cam1_appearance, next_cam1) / mse.second_camera};
+  return r;
 }
 
 // The share of Enc's variance over the evaluated frames that comes from c:
@@ -234,15 +231,16 @@ nlohmann::json NuisanceReadouts(const NextJoints& predict, const NuisanceInputs&
 // frames' own c is drawn from the same ranges). ~0 for an encoder that ignores c, ~1 for
 // one that sees nothing else; dimensionless, so the three models' encoders compare.
 // An encoder whose output does not vary over the frames (collapsed) has no share: null.
-nlohmann::json AppearanceShare(const Eigen::MatrixXd& z, const Eigen::MatrixXd& z_recoloured) {
+std::optional<double> AppearanceShare(const Eigen::MatrixXd& z, const Eigen::MatrixXd& z_recoloured) {
   const double spread = (z.colwise() - z.rowwise().mean()).colwise().squaredNorm().mean();
-  if (!(spread > 0.0)) return nullptr;
+  if (!(spread > 0.0)) return std::nullopt;
   return 0.5 * MeanSquaredDistance(z_recoloured, z) / spread;
 }
 
 // A baseline's readouts: through its probe, and in its own latent space against Enc(o').
-nlohmann::json BaselineReadouts(const models::PixelBaselineModel& m, const NuisanceInputs& in) {
-  nlohmann::json out = NuisanceReadouts(
+BaselineReadout BaselineReadouts(const models::PixelBaselineModel& m, const NuisanceInputs& in) {
+  BaselineReadout out;
+  static_cast<NuisanceReadout&>(out) = NuisanceReadouts(
       [&](const models::PixelSamples& s, const Eigen::MatrixXd& a, const std::vector<uint8_t>* f) {
         return m.PredictAfter(s, {a}, f);
       },
@@ -252,19 +250,17 @@ nlohmann::json BaselineReadouts(const models::PixelBaselineModel& m, const Nuisa
   const Eigen::MatrixXd clean = m.PredictLatentAfter(cam0, {cam0.actions});
   const Eigen::MatrixXd wrong = m.PredictLatentAfter(cam0, {*in.shuffled});
   const Eigen::MatrixXd appearance = m.PredictLatentAfter(cam0, {cam0.actions}, in.recoloured0);
-  const double clean_mse = MeanSquaredDistance(clean, target);
-  out["latent"] = {{"ratios", {{"wrong_action", MeanSquaredDistance(wrong, target) / clean_mse}}},
-                   {"sensitivity",
-                    {{"wrong_action", MeanSquaredDistance(wrong, clean) / clean_mse},
-                     {"appearance", MeanSquaredDistance(appearance, clean) / clean_mse}}},
-                   {"mse_clean", clean_mse}};
-  out["encoder_appearance_share"] = AppearanceShare(m.Encode(cam0), m.Encode(cam0, in.recoloured0));
-  out["latent_spread"] = m.latent_spread;
-  out["latent_spread_over_initial"] = m.latent_spread / m.initial_latent_spread;
-  out["latent_effective_dims"] = m.latent_effective_dims;
-  out["initial_latent_effective_dims"] = m.initial_latent_effective_dims;
-  out["probe_train_mse"] = m.probe_train_mse;
-  out["final_train_loss"] = m.train_loss.back();
+  out.latent_mse_clean = MeanSquaredDistance(clean, target);
+  out.latent_wrong_action_ratio = MeanSquaredDistance(wrong, target) / out.latent_mse_clean;
+  out.latent_wrong_action_sensitivity = MeanSquaredDistance(wrong, clean) / out.latent_mse_clean;
+  out.latent_appearance_sensitivity = MeanSquaredDistance(appearance, clean) / out.latent_mse_clean;
+  out.encoder_appearance_share = AppearanceShare(m.Encode(cam0), m.Encode(cam0, in.recoloured0));
+  out.latent_spread = m.latent_spread;
+  out.latent_spread_over_initial = m.latent_spread / m.initial_latent_spread;
+  out.latent_effective_dims = m.latent_effective_dims;
+  out.initial_latent_effective_dims = m.initial_latent_effective_dims;
+  out.probe_train_mse = m.probe_train_mse;
+  out.final_train_loss = m.train_loss.back();
   return out;
 }
 
@@ -283,8 +279,8 @@ EvaluationSet Evaluated(const PixelCorpus& c, double motion_threshold, bool next
   return e;
 }
 
-nlohmann::json NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
-                           const StudyContext& context) {
+PixelNuisanceRun NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
+                             const StudyContext& context) {
   const PixelCorpus c = PrepareCorpus("RunPixelNuisanceStudy", o, seed, folder, context);
   const models::PixelSamples train = TrainingSamples(o, c, c.train_episodes, seed, o.baselines, /*with_curve=*/true);
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
@@ -303,7 +299,8 @@ nlohmann::json NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std:
   const Eigen::MatrixXd shuffled = ShuffledColumns(cam0.actions, DeriveSeed(seed, kShuffle));
   const NuisanceInputs inputs{&cam0, &cam1, &recoloured0, &recoloured1, &shuffled};
 
-  nlohmann::json out = NuisanceReadouts(
+  PixelNuisanceRun out;
+  static_cast<NuisanceReadout&>(out) = NuisanceReadouts(
       [&](const models::PixelSamples& s, const Eigen::MatrixXd& a, const std::vector<uint8_t>* f) {
         return model.PredictAfter(s, {a}, f);
       },
@@ -311,16 +308,17 @@ nlohmann::json NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std:
   Eigen::MatrixXd joints, unused;
   model.Predict(cam0, cam0.actions, &joints, &unused);
   const models::DynamicsModel oracle = TrainOracle(c.data, c.train_episodes, seed);
-  out["next_joint_mse"]["oracle"] =
+  out.next_joint_mse.oracle =
       MeanSquaredDistance(oracle.PredictBatch(cam0.states, cam0.actions).topRows(c.pose), cam0.next_joints);
-  out["probe_mse"] = MeanSquaredDistance(joints, cam0.joints);
-  out["encoder_appearance_share"] = AppearanceShare(model.Encode(cam0), model.Encode(cam0, &recoloured0));
-  out["train_samples"] = model.num_train_samples;
-  out["test_samples"] = cam0.size();
-  out["test_episodes"] = static_cast<int64_t>(c.test_episodes.size());
-  out["motion_threshold"] = model.motion_threshold;
-  out["final_train_loss"] = model.train_loss.back();
+  out.probe_mse = MeanSquaredDistance(joints, cam0.joints);
+  out.encoder_appearance_share = AppearanceShare(model.Encode(cam0), model.Encode(cam0, &recoloured0));
+  out.train_samples = model.num_train_samples;
+  out.test_samples = cam0.size();
+  out.test_episodes = static_cast<int64_t>(c.test_episodes.size());
+  out.motion_threshold = model.motion_threshold;
+  out.final_train_loss = model.train_loss.back();
   if (o.baselines) {
+    out.baselines.emplace();
     for (const models::PixelBaseline kind : {models::PixelBaseline::kLatentOnly, models::PixelBaseline::kEntangled}) {
       models::PixelBaselineTraining training = o.baseline;
       training.kind = kind;
@@ -329,25 +327,23 @@ nlohmann::json NuisanceRun(const PixelStudyOptions& o, uint64_t seed, const std:
       const models::PixelBaselineModel baseline = models::TrainPixelBaseline(train, training, [&](int epoch, double) {
         context.Progress("train " + name + " seed " + std::to_string(seed), epoch, training.epochs);
       });
-      out["baselines"][name] = BaselineReadouts(baseline, inputs);
+      (*out.baselines)[name] = BaselineReadouts(baseline, inputs);
     }
   }
+  if (!o.appearance_weights.empty()) out.appearance_curve.emplace();
   for (const double w : o.appearance_weights) {
     // Same seed, corpus and minibatches at every weight: only the term's weight differs.
     std::optional<models::PixelModel> retrained;
     if (w != o.training.appearance_weight) retrained = TrainJointPrimary(o, train, seed, context, w);
     const models::PixelModel& m = retrained ? *retrained : model;
-    nlohmann::json readouts = NuisanceReadouts(
+    const NuisanceReadout readouts = NuisanceReadouts(
         [&](const models::PixelSamples& s, const Eigen::MatrixXd& a, const std::vector<uint8_t>* f) {
           return m.PredictAfter(s, {a}, f);
         },
         inputs);
-    out["appearance_curve"][AppearanceCurveKey(w)] = {
-        {"appearance_weight", w},
-        {"ratios", readouts["ratios"]},
-        {"sensitivity", readouts["sensitivity"]},
-        {"next_joint_mse_clean", readouts["next_joint_mse"]["clean"]},
-        {"encoder_appearance_share", AppearanceShare(m.Encode(cam0), m.Encode(cam0, &recoloured0))}};
+    (*out.appearance_curve)[AppearanceCurveKey(w)] = {w, readouts.ratios, readouts.sensitivity,
+                                                      readouts.next_joint_mse.clean,
+                                                      AppearanceShare(m.Encode(cam0), m.Encode(cam0, &recoloured0))};
   }
   return out;
 }
@@ -400,8 +396,8 @@ Eigen::MatrixXd UnrollOracle(const models::DynamicsModel& f, Eigen::MatrixXd z, 
   return z.topRows(pose);
 }
 
-nlohmann::json MultistepRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
-                            const StudyContext& context) {
+PixelMultistepRun MultistepRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
+                               const StudyContext& context) {
   const PixelCorpus c = PrepareCorpus("RunPixelMultistepStudy", o, seed, folder, context);
   const models::PixelSamples train = TrainingSamples(o, c, c.train_episodes, seed, /*next_frames=*/false, /*with_curve=*/false);
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
@@ -409,7 +405,7 @@ nlohmann::json MultistepRun(const PixelStudyOptions& o, uint64_t seed, const std
   const EvaluationSet eval = Evaluated(c, model.motion_threshold, false);
   auto r = Scene(c);
   std::mt19937_64 window_rng(DeriveSeed(seed, kShuffle)), appearance_rng(DeriveSeed(seed, kAppearanceCam0));
-  nlohmann::json out;
+  PixelMultistepRun out;
   for (const int h : o.horizons) {
     const Windows w = DrawWindows(c.data, eval, h, o.max_windows, window_rng);
     const models::PixelSamples starts = eval.all_cam0.Select(w.samples);
@@ -423,24 +419,24 @@ nlohmann::json MultistepRun(const PixelStudyOptions& o, uint64_t seed, const std
     const double oracle_true = MeanSquaredDistance(UnrollOracle(oracle, starts.states, w.own, c.pose), w.target);
     const double oracle_wrong = MeanSquaredDistance(UnrollOracle(oracle, starts.states, w.donor, c.pose), w.target);
     const std::string key = std::to_string(h);
-    out["ratios"]["wrong_action"][key] = mse_wrong / mse_true;
-    out["ratios"]["appearance"][key] = mse_appearance / mse_true;
-    out["sensitivity"]["appearance"][key] = MeanSquaredDistance(appearance, clean) / mse_true;
-    out["mse"]["true"][key] = mse_true;
-    out["mse"]["wrong_action"][key] = mse_wrong;
-    out["mse"]["appearance"][key] = mse_appearance;
-    out["oracle"]["ratios"]["wrong_action"][key] = oracle_wrong / oracle_true;
-    out["oracle"]["mse"]["true"][key] = oracle_true;
-    out["windows"][key] = static_cast<int64_t>(w.samples.size());
-    context.Progress("multistep seed " + std::to_string(seed), static_cast<int>(out["windows"].size()),
+    out.wrong_action_ratio[key] = mse_wrong / mse_true;
+    out.appearance_ratio[key] = mse_appearance / mse_true;
+    out.appearance_sensitivity[key] = MeanSquaredDistance(appearance, clean) / mse_true;
+    out.mse_true[key] = mse_true;
+    out.mse_wrong_action[key] = mse_wrong;
+    out.mse_appearance[key] = mse_appearance;
+    out.oracle_wrong_action_ratio[key] = oracle_wrong / oracle_true;
+    out.oracle_mse_true[key] = oracle_true;
+    out.windows[key] = static_cast<int64_t>(w.samples.size());
+    context.Progress("multistep seed " + std::to_string(seed), static_cast<int>(out.windows.size()),
                      static_cast<int>(o.horizons.size()));
   }
-  out["horizons"] = o.horizons;
+  out.horizons = o.horizons;
   return out;
 }
 
-nlohmann::json AdaptationRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
-                             const StudyContext& context) {
+PixelAdaptationRun AdaptationRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
+                                 const StudyContext& context) {
   const PixelCorpus c = PrepareCorpus("RunPixelAdaptationStudy", o, seed, folder, context);
   // Held-out operators, drawn per seed; of their episodes, one per (operator, task) pair
   // is evaluated and the rest are the pool the shots come from.
@@ -483,10 +479,9 @@ nlohmann::json AdaptationRun(const PixelStudyOptions& o, uint64_t seed, const st
   const models::PixelSamples test = test_all.Select(models::MovingSamples(test_all, pretrained.motion_threshold));
   const models::DynamicsModel oracle = TrainOracle(c.data, pretrain_episodes, seed);
 
-  nlohmann::json out;
-  out["next_joint_mse"]["zero_shot"] = models::NextJointMse(pretrained, test, test.actions);
-  out["next_joint_mse"]["oracle"] =
-      MeanSquaredDistance(oracle.PredictBatch(test.states, test.actions).topRows(c.pose), test.next_joints);
+  PixelAdaptationRun out;
+  out.zero_shot = models::NextJointMse(pretrained, test, test.actions);
+  out.oracle = MeanSquaredDistance(oracle.PredictBatch(test.states, test.actions).topRows(c.pose), test.next_joints);
   const std::vector<models::AdaptationRegime> regimes = {models::AdaptationRegime::kFreeze, models::AdaptationRegime::kFinetune,
                                                          models::AdaptationRegime::kScratch};
   const int total = static_cast<int>(o.shots.size() * regimes.size());
@@ -503,31 +498,20 @@ nlohmann::json AdaptationRun(const PixelStudyOptions& o, uint64_t seed, const st
       adaptation.regime = regime;
       adaptation.seed = DeriveSeed(seed, kAdaptation + static_cast<uint64_t>(n));
       const models::PixelModel adapted = models::AdaptPixelModel(pretrained, shots, adaptation);
-      out["next_joint_mse"][ToString(regime)][std::to_string(n)] = models::NextJointMse(adapted, test, test.actions);
+      out.Of(regime)[std::to_string(n)] = models::NextJointMse(adapted, test, test.actions);
       context.Progress("adapt seed " + std::to_string(seed), ++done, total);
     }
   }
-  out["shots"] = o.shots;
-  out["held_out_operators"] = held_out;
-  out["test_samples"] = test.size();
-  out["pool_samples"] = static_cast<int64_t>(pool_order.size());
-  out["pretrain_samples"] = pretrained.num_train_samples;
+  out.shots = o.shots;
+  out.held_out_operators = held_out;
+  out.test_samples = test.size();
+  out.pool_samples = static_cast<int64_t>(pool_order.size());
+  out.pretrain_samples = pretrained.num_train_samples;
   return out;
 }
 
-// The figures of a scoring run a pixel report keeps (the win matrix and per-generator
-// breakdowns stay out: the notebook compares two physics factors, not generators).
-nlohmann::json ScoringFigures(const inference::ReverseScoringResult& r) {
-  nlohmann::json all = r.ToJson(), out;
-  for (const char* key : {"mass_gt", "mass_lift", "habit_specific_lift", "win_rate", "top1", "gt_feasible",
-                          "effective_chance", "num_trials", "num_candidates"}) {
-    out[key] = all[key];
-  }
-  return out;
-}
-
-nlohmann::json ScoringRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
-                          const StudyContext& context) {
+PixelScoringRun ScoringRun(const PixelStudyOptions& o, uint64_t seed, const std::filesystem::path& folder,
+                           const StudyContext& context) {
   const PixelCorpus c = PrepareCorpus("RunPixelScoringStudy", o, seed, folder, context);
   const models::PixelSamples train = TrainingSamples(o, c, c.train_episodes, seed, /*next_frames=*/false, /*with_curve=*/false);
   const models::PixelModel model = TrainJointPrimary(o, train, seed, context);
@@ -554,15 +538,14 @@ nlohmann::json ScoringRun(const PixelStudyOptions& o, uint64_t seed, const std::
   scoring.physics = studies::MakePixelPhysicsLikelihood(model, *renderer, noise, frames);
   scoring.progress = [&](int64_t done, int64_t total) { context.Progress("pixel scoring seed " + std::to_string(seed), done, total); };
   const inference::ReverseScoringResult pixel = inference::ScoreReverse(f, habits, pooled, test_data, scoring);
-  return {{"pixel", ScoringFigures(pixel)},
-          {"proprio", ScoringFigures(proprio)},
-          {"pixel_noise_sigma", noise.sigma().mean()},
-          {"proprio_noise_sigma", f.noise().sigma().mean()}};
+  return {PixelScoringFigures::Of(pixel), PixelScoringFigures::Of(proprio), noise.sigma().mean(),
+          f.noise().sigma().mean()};
 }
 
 // The study folder (work_dir, or a temp folder removed afterwards) around run(seed).
-nlohmann::json OverSeeds(const PixelStudyOptions& options,
-                         const std::function<nlohmann::json(uint64_t, const std::filesystem::path&)>& run) {
+template <typename T>
+SeededRuns<T> OverSeeds(const PixelStudyOptions& options,
+                        const std::function<T(uint64_t, const std::filesystem::path&)>& run) {
   std::filesystem::path folder = options.work_dir;
   bool temporary = false;
   if (folder.empty()) {
@@ -570,15 +553,16 @@ nlohmann::json OverSeeds(const PixelStudyOptions& options,
     temporary = true;
   }
   std::filesystem::create_directories(folder);
-  nlohmann::json report;
+  SeededRuns<T> out;
   try {
-    report = RepeatOverSeeds(options.seeds, SeedScope::kPipeline, [&](uint64_t seed) { return run(seed, folder); });
+    out = RepeatOverSeeds<T>(options.seeds, SeedScope::kPipeline, nullptr,
+                             [&](uint64_t seed) { return run(seed, folder); });
   } catch (...) {
     if (temporary) std::filesystem::remove_all(folder);
     throw;
   }
   if (temporary) std::filesystem::remove_all(folder);
-  return report;
+  return out;
 }
 
 }  // namespace
@@ -676,66 +660,95 @@ std::string AppearanceCurveKey(double weight) { return hpn::internal::FormatValu
 namespace {
 
 // One run of a pixel study on a pipeline seed, in the study folder.
-using PixelRun = nlohmann::json (*)(const PixelStudyOptions&, uint64_t, const std::filesystem::path&, const StudyContext&);
+template <typename T>
+using PixelRun = T (*)(const PixelStudyOptions&, uint64_t, const std::filesystem::path&, const StudyContext&);
 
 // A pixel study: `run` over the pipeline seeds, then `finish` completes the report and its
 // configuration (the options' own) before the stamp of `kind`.
-nlohmann::json RunPixelStudy(const PixelStudyOptions& options, const StudyContext& context, const char* kind, PixelRun run,
-                             const std::function<void(nlohmann::json& report, nlohmann::json& config)>& finish) {
+template <typename T>
+SeededRuns<T> RunPixelStudy(const PixelStudyOptions& options, const StudyContext& context, const char* kind,
+                            PixelRun<T> run,
+                            const std::function<void(nlohmann::json& report, nlohmann::json& config)>& finish) {
   options.Validate();
-  nlohmann::json report = OverSeeds(options, [&](uint64_t seed, const std::filesystem::path& folder) {
-    return run(options, seed, folder, context);
-  });
+  SeededRuns<T> out = OverSeeds<T>(
+      options, [&](uint64_t seed, const std::filesystem::path& folder) { return run(options, seed, folder, context); });
   nlohmann::json config = options.ToJson();
-  finish(report, config);
-  StampReport(report, kind, context.command, config);
-  return report;
+  finish(out.report, config);
+  StampReport(out.report, kind, context.command, config);
+  return out;
 }
 
 }  // namespace
 
-nlohmann::json RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context) {
-  return RunPixelStudy(options, context, "pixel_nuisance", NuisanceRun, [&](nlohmann::json&, nlohmann::json& config) {
-    if (!options.appearance_weights.empty()) config["appearance_weights"] = options.appearance_weights;
-  });
+PixelScoringFigures PixelScoringFigures::Of(const inference::ReverseScoringResult& r) {
+  return {r.mass_gt_physics_only, r.mass_gt_correct_habit, r.mass_gt_wrong_habit, r.mass_gt_pooled_habit,
+          r.mass_lift,            r.habit_specific_lift,   r.win_rate,            r.top1_physics_only,
+          r.top1_correct_habit,   r.top1_wrong_habit,      r.top1_pooled_habit,   r.top1_chance,
+          r.gt_feasible,          r.effective_chance,      static_cast<int64_t>(r.trials.size()),
+          r.num_candidates};
 }
 
-nlohmann::json RunPixelMultistepStudy(const PixelStudyOptions& options, const StudyContext& context) {
-  return RunPixelStudy(options, context, "pixel_multistep", MultistepRun, [&](nlohmann::json&, nlohmann::json& config) {
-    config.erase("baselines");
-    config["horizons"] = options.horizons;
-    config["max_windows"] = options.max_windows;
-    config["donor"] = "the action sequence of another evaluated window (a cyclic shift of a shuffled list)";
-  });
+const std::map<std::string, double>& PixelAdaptationRun::Of(models::AdaptationRegime regime) const {
+  switch (regime) {
+    case models::AdaptationRegime::kFreeze: return freeze;
+    case models::AdaptationRegime::kFinetune: return finetune;
+    case models::AdaptationRegime::kScratch: return scratch;
+    default: break;
+  }
+  throw std::out_of_range(std::string("PixelAdaptationRun: the study does not run the ") +
+                          models::ToString(regime) + " regime.");
 }
 
-nlohmann::json RunPixelAdaptationStudy(const PixelStudyOptions& options, const StudyContext& context) {
-  return RunPixelStudy(options, context, "pixel_adaptation", AdaptationRun, [&](nlohmann::json& report, nlohmann::json& config) {
-    // Which operators were held out differs per seed: per_seed says, a mean of ids would not.
-    report.erase("held_out_operators");
-    if (report["std"].is_object()) report["std"].erase("held_out_operators");
-    config.erase("baselines");
-    config["shots"] = options.shots;
-    config["adaptation_operators"] = options.adaptation_operators;
-    nlohmann::json adaptation = options.adaptation.ToJson();
-    adaptation.erase("regime");
-    adaptation.erase("seed");
-    config["adaptation"] = adaptation;
-    config["regimes"] = {"freeze", "finetune", "scratch"};
-  });
+SeededRuns<PixelNuisanceRun> RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context) {
+  return RunPixelStudy<PixelNuisanceRun>(options, context, "pixel_nuisance", NuisanceRun,
+                                         [&](nlohmann::json&, nlohmann::json& config) {
+                                           if (!options.appearance_weights.empty()) {
+                                             config["appearance_weights"] = options.appearance_weights;
+                                           }
+                                         });
 }
 
-nlohmann::json RunPixelScoringStudy(const PixelStudyOptions& options, const StudyContext& context) {
-  return RunPixelStudy(options, context, "pixel_scoring", ScoringRun, [&](nlohmann::json&, nlohmann::json& config) {
-    config.erase("baselines");
-    nlohmann::json scoring = options.scoring.ToJson();
-    scoring.erase("seed");
-    config["scoring"] = scoring;
-    config["habit_training"] = options.habit_training.ToJson();
-    config["pixel_physics"] =
-        "l_phys = log N(j'; j_hat'(r(z, c), a), diag sigma^2), sigma from the model's training residuals; "
-        "each candidate state rendered from cam0 under c drawn from the corpus's ranges";
-  });
+SeededRuns<PixelMultistepRun> RunPixelMultistepStudy(const PixelStudyOptions& options, const StudyContext& context) {
+  return RunPixelStudy<PixelMultistepRun>(options, context, "pixel_multistep", MultistepRun,
+                                          [&](nlohmann::json&, nlohmann::json& config) {
+                                            config.erase("baselines");
+                                            config["horizons"] = options.horizons;
+                                            config["max_windows"] = options.max_windows;
+                                            config["donor"] =
+                                                "the action sequence of another evaluated window (a cyclic shift of a "
+                                                "shuffled list)";
+                                          });
+}
+
+SeededRuns<PixelAdaptationRun> RunPixelAdaptationStudy(const PixelStudyOptions& options, const StudyContext& context) {
+  return RunPixelStudy<PixelAdaptationRun>(
+      options, context, "pixel_adaptation", AdaptationRun, [&](nlohmann::json& report, nlohmann::json& config) {
+        // Which operators were held out differs per seed: per_seed says, a mean of ids would not.
+        report.erase("held_out_operators");
+        if (report["std"].is_object()) report["std"].erase("held_out_operators");
+        config.erase("baselines");
+        config["shots"] = options.shots;
+        config["adaptation_operators"] = options.adaptation_operators;
+        nlohmann::json adaptation = options.adaptation.ToJson();
+        adaptation.erase("regime");
+        adaptation.erase("seed");
+        config["adaptation"] = adaptation;
+        config["regimes"] = {"freeze", "finetune", "scratch"};
+      });
+}
+
+SeededRuns<PixelScoringRun> RunPixelScoringStudy(const PixelStudyOptions& options, const StudyContext& context) {
+  return RunPixelStudy<PixelScoringRun>(
+      options, context, "pixel_scoring", ScoringRun, [&](nlohmann::json&, nlohmann::json& config) {
+        config.erase("baselines");
+        nlohmann::json scoring = options.scoring.ToJson();
+        scoring.erase("seed");
+        config["scoring"] = scoring;
+        config["habit_training"] = options.habit_training.ToJson();
+        config["pixel_physics"] =
+            "l_phys = log N(j'; j_hat'(r(z, c), a), diag sigma^2), sigma from the model's training residuals; "
+            "each candidate state rendered from cam0 under c drawn from the corpus's ranges";
+      });
 }
 
 }  // namespace hpn::studies

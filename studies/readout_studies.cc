@@ -21,16 +21,19 @@ InterventionsStudy InterventionsOverSeeds(inference::DynamicsView dynamics, cons
   return out;
 }
 
-nlohmann::json PredictiveSpreadOverSeeds(inference::DynamicsView dynamics, const TransitionTable& data,
-                                         inference::PredictiveSpreadOptions options, const std::vector<uint64_t>& seeds) {
-  nlohmann::json report = RepeatOverSeeds(seeds, SeedScope::kDraws, [&](uint64_t seed) {
-    options.seed = seed;
-    return inference::MeasurePredictiveSpread(dynamics, data, options).ToJson();
-  });
-  report.erase("per_seed");
-  report["config"] = options.ToJson();
-  report["config"].erase("seed");
-  return report;
+SeededRuns<inference::PredictiveSpread> PredictiveSpreadOverSeeds(inference::DynamicsView dynamics,
+                                                                  const TransitionTable& data,
+                                                                  inference::PredictiveSpreadOptions options,
+                                                                  const std::vector<uint64_t>& seeds) {
+  SeededRuns<inference::PredictiveSpread> out = RepeatOverSeeds<inference::PredictiveSpread>(
+      seeds, SeedScope::kDraws, nullptr, [&](uint64_t seed) {
+        options.seed = seed;
+        return inference::MeasurePredictiveSpread(dynamics, data, options);
+      });
+  out.report.erase("per_seed");
+  out.report["config"] = options.ToJson();
+  out.report["config"].erase("seed");
+  return out;
 }
 
 SeededRuns<inference::MultistepFigures> MultistepOverSeeds(inference::DynamicsView dynamics, const Dataset& data,

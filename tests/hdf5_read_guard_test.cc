@@ -220,6 +220,9 @@ TEST(Hdf5ReadGuard, ASignalToTheChildLeavesTheCallersTemporaries) {
   ::signal(SIGTERM, SIG_DFL);
   ::signal(SIGINT, SIG_DFL);
   EXPECT_NE(message.find("(SIGTERM)"), std::string::npos) << message;
+  // A signal from outside is not the file's fault: the message does not call it damaged.
+  EXPECT_NE(message.find("was interrupted"), std::string::npos) << message;
+  EXPECT_EQ(message.find("damaged"), std::string::npos) << message;
   EXPECT_TRUE(std::filesystem::exists(output.temp_path()));
 }
 

@@ -82,6 +82,28 @@ TEST(JsonFields, ReadsBackWhatItWrote) {
   EXPECT_EQ(FieldsToJson(back).dump(), FieldsToJson(Example()).dump());
 }
 
+// HPN_JSON_FIELDS names each member once: its key is the member's name, in the table's
+// order, one or many.
+struct Named {
+  int count = 0;
+  double share = 0.0;
+  std::vector<int> ids;
+  HPN_JSON_FIELDS(Named, count, share, ids)
+};
+struct Single {
+  std::string label;
+  HPN_JSON_FIELDS(Single, label)
+};
+
+TEST(JsonFields, TheMacroKeysEachMemberByItsName) {
+  EXPECT_EQ(FieldsToJson(Named{3, 0.25, {1, 2}}), (nlohmann::json{{"count", 3}, {"share", 0.25}, {"ids", {1, 2}}}));
+  EXPECT_EQ(std::tuple_size_v<decltype(Named::Fields())>, 3u);
+  EXPECT_EQ(FieldsFromJson<Single>(nlohmann::json{{"label", "x"}}).label, "x");
+  const Named back = FieldsFromJson<Named>(FieldsToJson(Named{7, 0.5, {4}}));
+  EXPECT_EQ(back.count, 7);
+  EXPECT_EQ(back.ids, std::vector<int>{4});
+}
+
 TEST(JsonFields, RefusesAMissingKeyOrAnotherType) {
   nlohmann::json j = FieldsToJson(Example());
   j["nested"]["leaf"].erase("name");

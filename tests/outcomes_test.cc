@@ -2,6 +2,7 @@
 // ladder rung reading a report shaped as its study writes it.
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -36,18 +37,27 @@ TEST(Outcomes, MultistepGrowsOrOnlyStaysAbove) {
 
 TEST(Outcomes, CrossTaskAndMatchedStateReadThePapersRegime) {
   // The paper's cross-task figures (win rate ~0.57, ratio ~1) are its "weak".
-  const nlohmann::json paper = {{"win_rate_held_out", 0.57}, {"win_rate_in_task", 0.6}, {"habit_mse_ratio", 1.0}};
+  CrossTaskFigures paper;
+  paper.win_rate_held_out = 0.57;
+  paper.win_rate_in_task = 0.6;
+  paper.habit_mse_ratio = 1.0;
   EXPECT_EQ(CrossTaskHabitOutcome(paper).level, "weak");
-  nlohmann::json transfers = paper;
-  transfers["win_rate_held_out"] = 0.7;
+  CrossTaskFigures transfers = paper;
+  transfers.win_rate_held_out = 0.7;
   EXPECT_EQ(CrossTaskHabitOutcome(transfers).level, "strong");
-  transfers["habit_mse_ratio"] = 2.0;
+  transfers.habit_mse_ratio = 2.0;
   EXPECT_EQ(CrossTaskHabitOutcome(transfers).level, "partial");
-  transfers["win_rate_held_out"] = 0.3;
+  transfers.win_rate_held_out = 0.3;
   EXPECT_EQ(CrossTaskHabitOutcome(transfers).level, "opposite");
+  // A saved report's top level reads as the same figures.
+  EXPECT_EQ(CrossTaskHabitOutcome(internal::FieldsToJson(transfers)).level, "opposite");
 
   const auto physics = [](double ratio, double held_out) {
-    return nlohmann::json{{"physics_mse_ratio", ratio}, {"gt_feasible_held_out", held_out}, {"gt_feasible_in_task", 0.95}};
+    CrossTaskFigures f;
+    f.physics_mse_ratio = ratio;
+    f.gt_feasible_held_out = held_out;
+    f.gt_feasible_in_task = 0.95;
+    return f;
   };
   EXPECT_EQ(CrossTaskPhysicsOutcome(physics(1.3, 0.93)).level, "strong");
   EXPECT_EQ(CrossTaskPhysicsOutcome(physics(2.0, 0.93)).level, "partial");
@@ -55,13 +65,13 @@ TEST(Outcomes, CrossTaskAndMatchedStateReadThePapersRegime) {
   EXPECT_EQ(CrossTaskPhysicsOutcome(physics(9.1, 0.46)).level, "opposite");  // the SCM's shared f, clearly not learned
 
   const auto matched = [](double excess_ratio, double excess_accuracy) {
-    return nlohmann::json{{"s_over_h", 1.1 * excess_ratio}, {"excess_s_over_h", excess_ratio}, {"accuracy", 0.5 + excess_accuracy},
-                          {"excess_accuracy", excess_accuracy}};
+    return MatchedStateFigures{1.1 * excess_ratio, excess_ratio, 0.5 + excess_accuracy, excess_accuracy};
   };
   EXPECT_EQ(MatchedStateOutcome(matched(2.25, 0.43)).level, "strong");  // the paper's S >~ H
   EXPECT_EQ(MatchedStateOutcome(matched(0.95, 0.2)).level, "partial");
   EXPECT_EQ(MatchedStateOutcome(matched(1.0, 0.0)).level, "weak");
   EXPECT_EQ(MatchedStateOutcome(matched(0.7, -0.2)).level, "opposite");
+  EXPECT_EQ(MatchedStateOutcome(internal::FieldsToJson(matched(0.7, -0.2))).level, "opposite");
 }
 
 TEST(Outcomes, ReverseScoringReadsItsIntervals) {
@@ -296,6 +306,76 @@ TEST(Outcomes, EveryLadderRungHasARuleAFigureAndAStudy) {
   }
   EXPECT_TRUE(studies.count("cross_task"));
   EXPECT_TRUE(studies.count("matched_state"));
+}
+
+// The best appearance weight is the lowest encoder share among the weights whose clean
+// error stays within 1.25x of w = 0's; a collapsed encoder (no share) never counts.
+TEST(Outcomes, TheBestAppearanceWeightKeepsTheJoints) {
+  const auto run = [](double mse_at_10, std::optional<double> share_at_100) {
+    PixelNuisanceRun r;
+    auto& curve = r.appearance_curve.emplace();
+    const auto point = [](double w, double mse, std::optional<double> share) {
+      AppearanceCurvePoint p;
+      p.appearance_weight = w;
+      p.next_joint_mse_clean = mse;
+      p.encoder_appearance_share = share;
+      p.ratios.wrong_action = 2.0 + w / 100.0;
+      p.ratios.second_camera = 1.5;
+      return p;
+    };
+    curve["0"] = point(0.0, 0.01, 0.5);
+    curve["10"] = point(10.0, mse_at_10, 0.2);
+    curve["100"] = point(100.0, 0.011, share_at_100);
+    return r;
+  };
+  const auto study = [&](double mse_at_10, std::optional<double> share_at_100) {
+    return SeededRunsOf(std::vector<PixelNuisanceRun>{run(mse_at_10, share_at_100), run(mse_at_10, share_at_100)},
+                        {0, 1}, SeedScope::kPipeline);
+  };
+  // w = 10 has the lowest share and keeps the joints.
+  AppearanceCurveFigures f = ReadAppearanceCurve(study(0.012, 0.3));
+  EXPECT_EQ(f.best_weight, 10.0);
+  ASSERT_TRUE(f.share_at_best);
+  EXPECT_DOUBLE_EQ(*f.share_at_best, 0.2);
+  EXPECT_DOUBLE_EQ(f.mse_clean_at_best_over_at_zero, 1.2);
+  EXPECT_DOUBLE_EQ(f.wrong_action_at_best_over_at_zero, 2.1 / 2.0);
+  // Past 1.25x of w = 0's error it trades the joints away: w = 100 (share 0.3) is best.
+  f = ReadAppearanceCurve(study(0.013, 0.3));
+  EXPECT_EQ(f.best_weight, 100.0);
+  // ... unless its encoder collapsed: then nothing beats w = 0.
+  f = ReadAppearanceCurve(study(0.013, std::nullopt));
+  EXPECT_EQ(f.best_weight, 0.0);
+  EXPECT_THROW(ReadAppearanceCurve(SeededRunsOf(std::vector<PixelNuisanceRun>{PixelNuisanceRun{}}, {0},
+                                                SeedScope::kPipeline)),
+               std::invalid_argument);
+}
+
+// Freeze + g against scratch per budget, on the means over seeds.
+TEST(Outcomes, FlowAdaptationCountsTheBudgetsFreezeWins) {
+  const auto run = [](double freeze_mse_at_50) {
+    FlowAdaptationRun r;
+    const auto result = [](double mse, double log_density) {
+      FlowAdaptationResult x;
+      x.next_state_mse = mse;
+      x.heldout_log_density = log_density;
+      return x;
+    };
+    r.shots["5"] = {{"freeze", result(1.0, 2.0)}, {"scratch", result(3.0, 1.0)}};
+    r.shots["50"] = {{"freeze", result(freeze_mse_at_50, 0.5)}, {"scratch", result(2.0, 1.0)}};
+    return r;
+  };
+  // Seed means at N = 50: freeze (1.0 + 4.0) / 2 = 2.5 against scratch's 2.0.
+  const SeededRuns<FlowAdaptationRun> study =
+      SeededRunsOf(std::vector<FlowAdaptationRun>{run(1.0), run(4.0)}, {0, 1}, SeedScope::kTraining);
+  const FlowAdaptationFigures f = ReadFlowAdaptation(study, {5, 50});
+  EXPECT_EQ(f.budgets, 2);
+  EXPECT_EQ(f.freeze_better_next_state_at, 1);
+  EXPECT_EQ(f.freeze_better_log_density_at, 1);
+  EXPECT_EQ(FlowPhysicsAdaptationOutcome(f).level, "weak");
+  // The saved report's outcome reads back as the same level, and its runs as the same runs.
+  EXPECT_EQ(FlowPhysicsAdaptationOutcome(nlohmann::json{{"outcome", internal::FieldsToJson(f)}}).level, "weak");
+  const auto back = internal::FieldsFromJson<FlowAdaptationRun>(study.report["per_seed"][1]);
+  EXPECT_EQ(back.At(50, models::AdaptationRegime::kFreeze).next_state_mse, 4.0);
 }
 
 }  // namespace

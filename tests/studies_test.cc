@@ -62,13 +62,15 @@ TEST(MatchedStates, IdenticalOperatorsReadAsTheNull) {
   models::Arm7Options same;
   same.habits.spread = 0.0;
   for (uint64_t seed : {0, 1}) {
-    const nlohmann::json r = MatchedStates(models::GenerateArm7(same, seed), options);
-    EXPECT_NEAR(r["excess_s_over_h"].get<double>(), 1.0, 0.06) << seed;
-    EXPECT_NEAR(r["excess_accuracy"].get<double>(), 0.0, 0.05) << seed;
+    const MatchedStateRun r = MatchedStates(models::GenerateArm7(same, seed), options);
+    ASSERT_TRUE(r.excess_s_over_h) << seed;
+    EXPECT_NEAR(*r.excess_s_over_h, 1.0, 0.06) << seed;
+    EXPECT_NEAR(r.excess_accuracy, 0.0, 0.05) << seed;
   }
-  const nlohmann::json distinct = MatchedStates(models::GenerateArm7(models::Arm7Options{}, 0), options);
-  EXPECT_GT(distinct["excess_s_over_h"].get<double>(), 1.5);
-  EXPECT_GT(distinct["excess_accuracy"].get<double>(), 0.2);
+  const MatchedStateRun distinct = MatchedStates(models::GenerateArm7(models::Arm7Options{}, 0), options);
+  ASSERT_TRUE(distinct.excess_s_over_h);
+  EXPECT_GT(*distinct.excess_s_over_h, 1.5);
+  EXPECT_GT(distinct.excess_accuracy, 0.2);
 }
 
 TEST(ScoringIntervals, CandidateSeedsShareTheirEpisodes) {

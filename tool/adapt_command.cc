@@ -64,9 +64,9 @@ int RunAdapt(const Args& args) {
                e.message());
   }
   studies::ProgressBars bars(!quiet);
-  models::RegressionNetwork interface;
-  nlohmann::json report = studies::AdaptOnce(f_star, data, operator_id, shots, adaptation, corrupt == "ax2",
-                                             bars.Context("adapt"), &interface);
+  studies::AdaptOnceResult adapted =
+      studies::AdaptOnce(f_star, data, operator_id, shots, adaptation, corrupt == "ax2", bars.Context("adapt"));
+  nlohmann::json& report = adapted.report;
   report["config"]["data"] = data_path;
   report["config"]["dynamics"] = dynamics_path;
   report["config"]["command_level"] = data.metadata.command_level;
@@ -76,14 +76,14 @@ int RunAdapt(const Args& args) {
     nlohmann::json training = report["config"];
     training["world"] = data.metadata.world;
     training["world_config"] = nlohmann::json::parse(data.metadata.world_config_json, nullptr, false);
-    training["heldout_mse"] = report["heldout_mse"];
-    models::SaveInterfaceModel(interface, data.metadata.state.size(), data.metadata.command.size(), training,
+    training["heldout_mse"] = adapted.errors.heldout_mse;
+    models::SaveInterfaceModel(adapted.interface, data.metadata.state.size(), data.metadata.command.size(), training,
                                save_interface);
   }
   if (!quiet) {
     std::fprintf(Flags::SummaryStream(out), "%s, N = %d, operator %d: held-out MSE %.4g, clean-physics MSE %.4g; wrote %s\n",
-                 models::ToString(adaptation.regime), shots, operator_id, report["heldout_mse"].get<double>(),
-                 report["clean_physics_mse"].get<double>(), out.c_str());
+                 models::ToString(adaptation.regime), shots, operator_id, adapted.errors.heldout_mse,
+                 adapted.errors.clean_physics_mse, out.c_str());
   }
   return 0;
 }

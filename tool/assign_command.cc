@@ -26,8 +26,9 @@ int RunAssign(const Args& args) {
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   const models::HabitModel habits = LoadHabitsFlag(flags, "habits", habits_path, HabitKind::kPerOperator);
   CheckFits(flags, habits, "habits", data.metadata, "data");
-  nlohmann::json report =
+  const studies::AssignmentStudy study =
       studies::RunAssignmentStudy(habits, data, assignment, flags.Given("known-counts"), {"assign", nullptr});
+  nlohmann::json report = study.report;
   report["config"]["data"] = data_path;
   report["config"]["habits"] = habits_path;
   WriteJsonReport(report, out);
@@ -35,9 +36,9 @@ int RunAssign(const Args& args) {
     std::fprintf(Flags::SummaryStream(out),
                  "assigned %lld episodes to %d operators: accuracy %s after label matching (chance %s); Ipopt %s; "
                  "wrote %s\n",
-                 static_cast<long long>(report["num_episodes"].get<int64_t>()), habits.num_operators(),
-                 Figure(report["accuracy"]).c_str(), Figure(report["operator_id_chance"]).c_str(),
-                 report["ipopt"]["message"].get<std::string>().c_str(), out.c_str());
+                 static_cast<long long>(study.num_episodes()), habits.num_operators(),
+                 Figure(study.assignment.accuracy).c_str(), Figure(study.operator_id_chance).c_str(),
+                 study.assignment.summary.message.c_str(), out.c_str());
   }
   return 0;
 }

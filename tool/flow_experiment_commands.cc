@@ -35,15 +35,18 @@ int RunFlowPhysics(const Args& args) {
   flags.CheckOutput("out", out);
   const Dataset data = ReadDatasetFlag(flags, "data", data_path);
   studies::ProgressBars bars(!quiet);
-  nlohmann::json report = studies::FlowPhysicsOverSeeds(data, physics, test_fraction, seeds, bars.Context("flow physics"));
-  report["config"]["data"] = data_path;
-  WriteJsonReport(report, out);
+  studies::SeededRuns<studies::FlowPhysicsRun> study =
+      studies::FlowPhysicsOverSeeds(data, physics, test_fraction, seeds, bars.Context("flow physics"));
+  study.report["config"]["data"] = data_path;
+  WriteJsonReport(study.report, out);
   if (!quiet) {
+    using studies::FlowPhysicsRun;
+    const MeanAndStd ratio = study.Summary(&FlowPhysicsRun::cfm_shuffle);
     std::fprintf(Flags::SummaryStream(out),
                  "physics flow: CFM loss true %s vs shuffled actions %s: ratio %sx (std %s); wrote %s\n",
-                 Figure(report["cfm_loss"]["true"], "%.5f").c_str(), Figure(report["cfm_loss"]["shuffled"], "%.5f").c_str(),
-                 Figure(report["ratios"]["cfm_shuffle"], "%.1f").c_str(),
-                 Figure(report["std"]["ratios"]["cfm_shuffle"], "%.1f").c_str(), out.c_str());
+                 Figure(study.Mean(&FlowPhysicsRun::loss_true), "%.5f").c_str(),
+                 Figure(study.Mean(&FlowPhysicsRun::loss_shuffled), "%.5f").c_str(), Figure(ratio.mean, "%.1f").c_str(),
+                 Figure(ratio.std, "%.1f").c_str(), out.c_str());
   }
   return 0;
 }
@@ -89,24 +92,32 @@ int RunFlowAdapt(const Args& args) {
                std::to_string(data.metadata.num_operators()) + ")");
   }
   studies::ProgressBars bars(!quiet);
-  nlohmann::json report =
-      flags.Check([&] {
-        return studies::FlowAdaptationOverSeeds(data, operator_id, shots, physics, adaptation, seeds,
-                                                bars.Context("flow adapt"));
-      });
-  report["config"]["data"] = data_path;
-  WriteJsonReport(report, out);
+  studies::SeededRuns<studies::FlowAdaptationRun> study = flags.Check([&] {
+    return studies::FlowAdaptationOverSeeds(data, operator_id, shots, physics, adaptation, seeds,
+                                            bars.Context("flow adapt"));
+  });
+  study.report["config"]["data"] = data_path;
+  WriteJsonReport(study.report, out);
   if (!quiet) {
+    using studies::FlowAdaptationResult, studies::FlowAdaptationRun;
+    using models::AdaptationRegime;
+    // The mean over seeds of one figure of one budget's regime.
+    const auto mean = [&study](int n, AdaptationRegime regime, double FlowAdaptationResult::*figure) {
+      return study.Mean([&](const FlowAdaptationRun& r) { return r.At(n, regime).*figure; });
+    };
+    const auto reference = [&study](double FlowAdaptationResult::*figure) {
+      return study.Mean([&](const FlowAdaptationRun& r) { return r.true_actions.*figure; });
+    };
     std::FILE* summary = Flags::SummaryStream(out);
     std::fprintf(summary, "held-out operator %d: log p(z' | z, u) and next-state MSE (mean over seeds)\n", operator_id);
-    std::fprintf(summary, "  true actions: %s, %s\n", Figure(report["true_actions"]["heldout_log_density"]).c_str(),
-                 Figure(report["true_actions"]["next_state_mse"], "%.3e").c_str());
+    std::fprintf(summary, "  true actions: %s, %s\n", Figure(reference(&FlowAdaptationResult::heldout_log_density)).c_str(),
+                 Figure(reference(&FlowAdaptationResult::next_state_mse), "%.3e").c_str());
     for (int n : shots) {
-      const nlohmann::json& r = report["shots"][std::to_string(n)];
       std::fprintf(summary, "  N = %3d   freeze + g: %8s, %s   scratch: %8s, %s\n", n,
-                   Figure(r["freeze"]["heldout_log_density"]).c_str(), Figure(r["freeze"]["next_state_mse"], "%.3e").c_str(),
-                   Figure(r["scratch"]["heldout_log_density"]).c_str(),
-                   Figure(r["scratch"]["next_state_mse"], "%.3e").c_str());
+                   Figure(mean(n, AdaptationRegime::kFreeze, &FlowAdaptationResult::heldout_log_density)).c_str(),
+                   Figure(mean(n, AdaptationRegime::kFreeze, &FlowAdaptationResult::next_state_mse), "%.3e").c_str(),
+                   Figure(mean(n, AdaptationRegime::kScratch, &FlowAdaptationResult::heldout_log_density)).c_str(),
+                   Figure(mean(n, AdaptationRegime::kScratch, &FlowAdaptationResult::next_state_mse), "%.3e").c_str());
     }
     std::fprintf(summary, "wrote %s\n", out.c_str());
   }

@@ -51,13 +51,14 @@ int RunFlowToyCommand(const Args& args) {
     rows.emplace_back("target", &result.target_samples);
     WritePointsCsv(samples_csv, "set,x,y", rows);
   }
-  const nlohmann::json& report = study.report;
-  WriteJsonReport(report, out);
+  WriteJsonReport(study.report, out);
   if (!quiet) {
+    using studies::FlowToyFigures;
+    const MeanAndStd w2 = study.Summary(&FlowToyFigures::w2);
     std::fprintf(Flags::SummaryStream(out), "%s %s -> %s: W2 %s (std %s), NFE %s, %s iterations/s; wrote %s\n",
-                 method.c_str(), source.c_str(), target.c_str(), Figure(report["w2"], "%.4f").c_str(),
-                 Figure(report["std"]["w2"], "%.4f").c_str(), Figure(report["nfe"], "%.0f").c_str(),
-                 Figure(report["iterations_per_second"], "%.0f").c_str(), out.c_str());
+                 method.c_str(), source.c_str(), target.c_str(), Figure(w2.mean, "%.4f").c_str(),
+                 Figure(w2.std, "%.4f").c_str(), Figure(study.Mean(&FlowToyFigures::nfe), "%.0f").c_str(),
+                 Figure(study.Mean(&FlowToyFigures::iterations_per_second), "%.0f").c_str(), out.c_str());
   }
   return 0;
 }

@@ -1,6 +1,7 @@
 // hpn intervene | multistep --data D --dynamics F --out R: the physics-facing readouts of
 // docs/method.md §3 that probe a trained f (InterventionsOverSeeds, MultistepOverSeeds).
 #include <cstdio>
+#include <optional>
 
 #include "commands.h"
 #include "flags.h"
@@ -71,12 +72,14 @@ int RunIntervene(const Args& args) {
   nlohmann::json& report = study.report;
   report["config"]["data"] = readout.data_path;
   report["config"]["dynamics"] = readout.dynamics_path;
+  std::optional<studies::SeededRuns<inference::PredictiveSpread>> spread_runs;
   if (flags.Given("spread")) {
     if (spread.dims > f.state_dim()) {
       flags.Fail("--spread-dims is " + std::to_string(spread.dims) + ", but the state has " +
                  std::to_string(f.state_dim()) + " dimensions");
     }
-    report["predictive_spread"] = studies::PredictiveSpreadOverSeeds(f, data, spread, seeds);
+    spread_runs = studies::PredictiveSpreadOverSeeds(f, data, spread, seeds);
+    report["predictive_spread"] = spread_runs->report;
   }
   report["transition_bytes"] = data.Bytes();  // what memory holds besides one chunk
   WriteJsonReport(report, readout.out);
@@ -91,10 +94,11 @@ int RunIntervene(const Args& args) {
                  "MSE_true %.3e; ratios: shuffle %.1fx, mix %.1fx, swap_user %.1fx, zero %.1fx; wrote %s\n",
                  study.Mean(&InterventionFigures::mse_true), ratio(&By::shuffle), ratio(&By::mix), ratio(&By::swap_user),
                  ratio(&By::zero), readout.out.c_str());
-    if (flags.Given("spread")) {
-      const nlohmann::json& p = report["predictive_spread"];
+    if (spread_runs) {
+      using inference::PredictiveSpread;
       std::fprintf(Flags::SummaryStream(readout.out), "predictive spread: habit mixture %.3g, true action %.3g, idle %.3g\n",
-                   p["habit_mixture"].get<double>(), p["true_action"].get<double>(), p["idle"].get<double>());
+                   spread_runs->Mean(&PredictiveSpread::habit_mixture), spread_runs->Mean(&PredictiveSpread::true_action),
+                   spread_runs->Mean(&PredictiveSpread::idle));
     }
   }
   return 0;

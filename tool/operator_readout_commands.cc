@@ -86,18 +86,22 @@ int RunCrossTask(const Args& args) {
     }
   }
   studies::ProgressBars bars(!quiet);
-  nlohmann::json report = flags.Check(
+  studies::SeededRuns<studies::CrossTaskRun> study = flags.Check(
       [&] { return studies::CrossTaskOverSeeds(data, options, seed_list, bars.Context("cross-task")); });
-  report["config"]["data"] = data_path;
-  WriteJsonReport(report, out);
+  study.report["config"]["data"] = data_path;
+  WriteJsonReport(study.report, out);
   if (!quiet) {
+    using studies::CrossTaskFigures;
+    const auto mean = [&study](double CrossTaskFigures::*figure) { return study.Mean(figure); };
     std::fprintf(Flags::SummaryStream(out),
                  "cross-task: habit MSE ratio %sx, win rate %s held out (%s in task); f's MSE ratio %sx, gt_feasible "
                  "%s held out (%s in task); wrote %s\n",
-                 Figure(report["habit_mse_ratio"], "%.2f").c_str(), Figure(report["win_rate_held_out"], "%.3f").c_str(),
-                 Figure(report["win_rate_in_task"], "%.3f").c_str(), Figure(report["physics_mse_ratio"], "%.2f").c_str(),
-                 Figure(report["gt_feasible_held_out"], "%.3f").c_str(),
-                 Figure(report["gt_feasible_in_task"], "%.3f").c_str(), out.c_str());
+                 Figure(mean(&CrossTaskFigures::habit_mse_ratio), "%.2f").c_str(),
+                 Figure(mean(&CrossTaskFigures::win_rate_held_out), "%.3f").c_str(),
+                 Figure(mean(&CrossTaskFigures::win_rate_in_task), "%.3f").c_str(),
+                 Figure(mean(&CrossTaskFigures::physics_mse_ratio), "%.2f").c_str(),
+                 Figure(mean(&CrossTaskFigures::gt_feasible_held_out), "%.3f").c_str(),
+                 Figure(mean(&CrossTaskFigures::gt_feasible_in_task), "%.3f").c_str(), out.c_str());
   }
   return 0;
 }

@@ -52,7 +52,8 @@ int RunPast(const Args& args) {
     study.state_prior = &*state_prior;
   }
   studies::ProgressBars bars(!quiet);
-  nlohmann::json report = studies::RunPastStudy(f, g, data, study, bars.Context("past"));
+  const studies::PastStudy past = studies::RunPastStudy(f, g, data, study, bars.Context("past"));
+  nlohmann::json report = past.report;
   report["config"]["data"] = data_path;
   report["config"]["dynamics"] = dynamics_path;
   report["config"]["habits"] = habits_path;
@@ -60,17 +61,15 @@ int RunPast(const Args& args) {
   WriteJsonReport(report, out);
   if (!quiet) {
     std::FILE* summary = Flags::SummaryStream(out);
-    const int64_t n = report["num_trials"].get<int64_t>();
-    if (study.map) {
-      std::fprintf(summary, "MAP past (Ceres): %.0f/%lld converged, mean |z - z*| %.4g\n",
-                   report["map"]["converged"].get<double>() * n, static_cast<long long>(n),
-                   report["map"]["mean_state_error"].get<double>());
+    const int64_t n = past.num_trials;
+    if (past.map) {
+      std::fprintf(summary, "MAP past (Ceres): %.0f/%lld converged, mean |z - z*| %.4g\n", past.map->converged * n,
+                   static_cast<long long>(n), past.map->mean_state_error);
     }
-    if (study.feasible) {
+    if (past.feasible) {
       std::fprintf(summary, "feasible past (Ipopt): %.0f/%lld converged, %.0f inside F, mean |z - z*| %.4g\n",
-                   report["feasible"]["converged"].get<double>() * n, static_cast<long long>(n),
-                   report["feasible"]["inside_feasible_set"].get<double>() * n,
-                   report["feasible"]["mean_state_error"].get<double>());
+                   past.feasible->converged * n, static_cast<long long>(n), *past.feasible->inside_feasible_set * n,
+                   past.feasible->mean_state_error);
     }
     std::fprintf(summary, "wrote %s\n", out.c_str());
   }

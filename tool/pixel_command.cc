@@ -5,9 +5,14 @@
 // split, training, draws). The rendered corpora go to --work-dir (kept, and read again
 // by the next subcommand whose world and rendering match) or a temporary folder.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
+#include <string>
 #include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "commands.h"
@@ -92,14 +97,16 @@ struct PixelStudyFlags {
   }
 };
 
-using Study = nlohmann::json (*)(const studies::PixelStudyOptions&, const studies::StudyContext&);
+template <typename T>
+using Study = studies::SeededRuns<T> (*)(const studies::PixelStudyOptions&, const studies::StudyContext&);
 
 // Parses, runs `study` and writes its report; `extra` adds the subcommand's own flags
 // and `summary` prints its one-line result.
-int RunPixelStudy(const Args& args, const std::string& name, const std::string& usage, Study study,
+template <typename T>
+int RunPixelStudy(const Args& args, const std::string& name, const std::string& usage, Study<T> study,
                   const std::function<void(Flags&, studies::PixelStudyOptions&)>& extra,
                   const std::function<void(const Flags&, studies::PixelStudyOptions&)>& finish,
-                  const std::function<void(std::FILE*, const nlohmann::json&)>& summary) {
+                  const std::type_identity_t<std::function<void(std::FILE*, const studies::SeededRuns<T>&)>>& summary) {
   PixelStudyFlags p;
   Flags flags("pixel " + name, usage);
   if (PixelStudyFlags::Quick(args)) {
@@ -112,11 +119,11 @@ int RunPixelStudy(const Args& args, const std::string& name, const std::string& 
   finish(flags, p.options);
   flags.Check([&] { p.options.Validate(); });
   studies::ProgressBars bars(!flags.Given("quiet"));
-  const nlohmann::json report = flags.Check([&] { return study(p.options, bars.Context("pixel " + name)); });
-  WriteJsonReport(report, p.out);
+  const studies::SeededRuns<T> runs = flags.Check([&] { return study(p.options, bars.Context("pixel " + name)); });
+  WriteJsonReport(runs.report, p.out);
   if (!flags.Given("quiet")) {
     std::FILE* stream = Flags::SummaryStream(p.out);
-    summary(stream, report);
+    summary(stream, runs);
     std::fprintf(stream, "wrote %s\n", p.out.c_str());
   }
   return 0;
@@ -135,30 +142,42 @@ int RunPixelIntervene(const Args& args) {
         o.baselines = !flags.Given("no-baselines");
         o.appearance_weights = ParseNonNegativeList(flags, "appearance-weights", weights);
       },
-      [](std::FILE* out, const nlohmann::json& r) {
+      [](std::FILE* out, const studies::SeededRuns<studies::PixelNuisanceRun>& runs) {
+        using studies::PixelNuisanceRun, studies::BaselineReadout, studies::AppearanceCurvePoint;
+        const auto mean = [&runs](const auto& figure) { return runs.Mean(figure); };
+        const auto share = [](const std::optional<double>& x) { return x.value_or(std::nan("")); };
         std::fprintf(out, "joint-primary: wrong_action %s, appearance %s, second_camera %s; sensitivity appearance %s vs wrong_action %s\n",
-                     Figure(r["ratios"]["wrong_action"]).c_str(), Figure(r["ratios"]["appearance"]).c_str(),
-                     Figure(r["ratios"]["second_camera"]).c_str(), Figure(r["sensitivity"]["appearance"]).c_str(),
-                     Figure(r["sensitivity"]["wrong_action"]).c_str());
-        if (r.contains("baselines")) {
-          for (const char* b : {"latent_only", "entangled"}) {
-            std::fprintf(out, "%s: wrong_action %s, encoder appearance share %s (joint-primary %s)\n", b,
-                         Figure(r["baselines"][b]["ratios"]["wrong_action"]).c_str(),
-                         Figure(r["baselines"][b]["encoder_appearance_share"]).c_str(),
-                         Figure(r["encoder_appearance_share"]).c_str());
+                     Figure(mean([](const PixelNuisanceRun& r) { return r.ratios.wrong_action; })).c_str(),
+                     Figure(mean([](const PixelNuisanceRun& r) { return r.ratios.appearance; })).c_str(),
+                     Figure(mean([](const PixelNuisanceRun& r) { return r.ratios.second_camera; })).c_str(),
+                     Figure(mean([](const PixelNuisanceRun& r) { return r.sensitivity.appearance; })).c_str(),
+                     Figure(mean([](const PixelNuisanceRun& r) { return r.sensitivity.wrong_action; })).c_str());
+        const PixelNuisanceRun& first = runs.runs.front();
+        const double own_share = mean([&](const PixelNuisanceRun& r) { return share(r.encoder_appearance_share); });
+        if (first.baselines) {
+          for (const auto& [name, unused] : *first.baselines) {
+            const auto baseline = [&](const PixelNuisanceRun& r) -> const BaselineReadout& { return r.baselines->at(name); };
+            std::fprintf(out, "%s: wrong_action %s, encoder appearance share %s (joint-primary %s)\n", name.c_str(),
+                         Figure(mean([&](const PixelNuisanceRun& r) { return baseline(r).ratios.wrong_action; })).c_str(),
+                         Figure(mean([&](const PixelNuisanceRun& r) { return share(baseline(r).encoder_appearance_share); }))
+                             .c_str(),
+                         Figure(own_share).c_str());
           }
         }
-        if (r.contains("appearance_curve")) {
-          // The points in weight order (the object's keys sort as text: "10" before "3").
-          std::vector<nlohmann::json> points;
-          for (const auto& point : r["appearance_curve"]) points.push_back(point);
-          std::sort(points.begin(), points.end(), [](const nlohmann::json& x, const nlohmann::json& y) {
-            return x["appearance_weight"].get<double>() < y["appearance_weight"].get<double>();
-          });
-          for (const nlohmann::json& point : points) {
+        if (first.appearance_curve) {
+          // The points in weight order (the map's keys sort as text: "10" before "3").
+          std::vector<std::pair<double, std::string>> points;
+          for (const auto& [key, point] : *first.appearance_curve) points.emplace_back(point.appearance_weight, key);
+          std::sort(points.begin(), points.end());
+          for (const auto& [weight, key] : points) {
+            const auto at = [&](const PixelNuisanceRun& r) -> const AppearanceCurvePoint& {
+              return r.appearance_curve->at(key);
+            };
             std::fprintf(out, "appearance weight %g: wrong_action %s, sensitivity appearance %s, encoder appearance share %s\n",
-                         point["appearance_weight"].get<double>(), Figure(point["ratios"]["wrong_action"]).c_str(),
-                         Figure(point["sensitivity"]["appearance"]).c_str(), Figure(point["encoder_appearance_share"]).c_str());
+                         weight, Figure(mean([&](const PixelNuisanceRun& r) { return at(r).ratios.wrong_action; })).c_str(),
+                         Figure(mean([&](const PixelNuisanceRun& r) { return at(r).sensitivity.appearance; })).c_str(),
+                         Figure(mean([&](const PixelNuisanceRun& r) { return share(at(r).encoder_appearance_share); }))
+                             .c_str());
           }
         }
       });
@@ -173,11 +192,13 @@ int RunPixelMultistep(const Args& args) {
             .Add("windows", &o.max_windows, "windows per horizon (at most)", "max_windows");
       },
       [&](const Flags& flags, studies::PixelStudyOptions& o) { o.horizons = ParseIntList(flags, "horizons", horizons, 1); },
-      [](std::FILE* out, const nlohmann::json& r) {
-        for (const auto& h : r["horizons"]) {
-          const std::string k = std::to_string(h.get<int>());
+      [](std::FILE* out, const studies::SeededRuns<studies::PixelMultistepRun>& runs) {
+        using studies::PixelMultistepRun;
+        for (const int h : runs.runs.front().horizons) {
+          const std::string k = std::to_string(h);
           std::fprintf(out, "H %s: wrong_action %s, appearance %s\n", k.c_str(),
-                       Figure(r["ratios"]["wrong_action"][k]).c_str(), Figure(r["ratios"]["appearance"][k]).c_str());
+                       Figure(runs.Mean([&](const PixelMultistepRun& r) { return r.wrong_action_ratio.at(k); })).c_str(),
+                       Figure(runs.Mean([&](const PixelMultistepRun& r) { return r.appearance_ratio.at(k); })).c_str());
         }
       });
 }
@@ -194,16 +215,19 @@ int RunPixelAdapt(const Args& args) {
       [&](const Flags& flags, studies::PixelStudyOptions& o) {
         if (flags.Given("shots")) o.shots = ParseIntList(flags, "shots", shots, 2);
       },
-      [](std::FILE* out, const nlohmann::json& r) {
-        for (const auto& n : r["shots"]) {
-          const std::string k = std::to_string(n.get<int>());
-          std::fprintf(out, "N %s: freeze %s, finetune %s, scratch %s\n", k.c_str(),
-                       Figure(r["next_joint_mse"]["freeze"][k], "%.4f").c_str(),
-                       Figure(r["next_joint_mse"]["finetune"][k], "%.4f").c_str(),
-                       Figure(r["next_joint_mse"]["scratch"][k], "%.4f").c_str());
+      [](std::FILE* out, const studies::SeededRuns<studies::PixelAdaptationRun>& runs) {
+        using studies::PixelAdaptationRun;
+        using models::AdaptationRegime;
+        const auto mse = [&runs](AdaptationRegime regime, int n) {
+          return Figure(runs.Mean([&](const PixelAdaptationRun& r) { return r.At(regime, n); }), "%.4f");
+        };
+        for (const int n : runs.runs.front().shots) {
+          std::fprintf(out, "N %d: freeze %s, finetune %s, scratch %s\n", n, mse(AdaptationRegime::kFreeze, n).c_str(),
+                       mse(AdaptationRegime::kFinetune, n).c_str(), mse(AdaptationRegime::kScratch, n).c_str());
         }
-        std::fprintf(out, "zero-shot %s, oracle %s (next-joint MSE, rad^2)\n", Figure(r["next_joint_mse"]["zero_shot"], "%.4f").c_str(),
-                     Figure(r["next_joint_mse"]["oracle"], "%.2g").c_str());
+        std::fprintf(out, "zero-shot %s, oracle %s (next-joint MSE, rad^2)\n",
+                     Figure(runs.Mean(&PixelAdaptationRun::zero_shot), "%.4f").c_str(),
+                     Figure(runs.Mean(&PixelAdaptationRun::oracle), "%.2g").c_str());
       });
 }
 
@@ -216,11 +240,17 @@ int RunPixelScore(const Args& args) {
             .Add("lambda", &o.scoring.lambda, "habit weight");
       },
       [](const Flags&, studies::PixelStudyOptions&) {},
-      [](std::FILE* out, const nlohmann::json& r) {
-        for (const char* physics : {"pixel", "proprio"}) {
-          std::fprintf(out, "%s: mass_gt physics only %s, correct habit %s; lift %s; win rate %s\n", physics,
-                       Figure(r[physics]["mass_gt"]["physics_only"]).c_str(), Figure(r[physics]["mass_gt"]["correct_habit"]).c_str(),
-                       Figure(r[physics]["mass_lift"]).c_str(), Figure(r[physics]["win_rate"]).c_str());
+      [](std::FILE* out, const studies::SeededRuns<studies::PixelScoringRun>& runs) {
+        using studies::PixelScoringFigures, studies::PixelScoringRun;
+        for (const auto physics : {&PixelScoringRun::pixel, &PixelScoringRun::proprio}) {
+          const auto mean = [&](double PixelScoringFigures::*x) {
+            return Figure(runs.Mean([&](const PixelScoringRun& r) { return r.*physics.*x; }));
+          };
+          std::fprintf(out, "%s: mass_gt physics only %s, correct habit %s; lift %s; win rate %s\n",
+                       physics == &PixelScoringRun::pixel ? "pixel" : "proprio",
+                       mean(&PixelScoringFigures::mass_physics_only).c_str(),
+                       mean(&PixelScoringFigures::mass_correct_habit).c_str(), mean(&PixelScoringFigures::mass_lift).c_str(),
+                       mean(&PixelScoringFigures::win_rate).c_str());
         }
       });
 }

@@ -42,15 +42,6 @@ nlohmann::json FlowMatchingOptions::ToJson() const {
   return j;
 }
 
-nlohmann::json FlowMatchingSummary::ToJson() const {
-  return {{"iterations", iterations},
-          {"final_loss", final_loss},
-          {"seconds", seconds},
-          {"plan_seconds", plan_seconds},
-          {"iterations_per_second", iterations_per_second},
-          {"loss_curve", loss_curve}};
-}
-
 Eigen::MatrixXd ConditionalFlowMatcher::Mean(const Eigen::MatrixXd& x0, const Eigen::MatrixXd& x1,
                                              const Eigen::RowVectorXd& t) const {
   return x0 + (x1 - x0) * t.asDiagonal();

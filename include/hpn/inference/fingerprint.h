@@ -33,14 +33,7 @@ struct FingerprintResult {
   std::vector<int> predicted;  // per episode, in the dataset's order; not in the record
 
   // The record: accuracy, majority, scramble, episodes, phases.
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"accuracy", &FingerprintResult::accuracy},
-                      JsonField{"majority", &FingerprintResult::majority},
-                      JsonField{"scramble", &FingerprintResult::scramble},
-                      JsonField{"episodes", &FingerprintResult::episodes},
-                      JsonField{"phases", &FingerprintResult::phases}};
-  }
+  HPN_JSON_FIELDS(FingerprintResult, accuracy, majority, scramble, episodes, phases)
   nlohmann::json ToJson() const { return hpn::internal::FieldsToJson(*this); }
 };
 

@@ -63,11 +63,7 @@ struct InterventionFigures {
   struct ByIntervention {
     double shuffle = 0.0, mix = 0.0, swap_user = 0.0, zero = 0.0;
 
-    static constexpr auto Fields() {
-      using hpn::internal::JsonField;
-      return std::tuple{JsonField{"shuffle", &ByIntervention::shuffle}, JsonField{"mix", &ByIntervention::mix},
-                        JsonField{"swap_user", &ByIntervention::swap_user}, JsonField{"zero", &ByIntervention::zero}};
-    }
+    HPN_JSON_FIELDS(ByIntervention, shuffle, mix, swap_user, zero)
   };
   double mse_true = 0.0;     // f with the recorded actions (shuffle's items: all of E)
   ByIntervention ratios;     // MSE_x / MSE_true
@@ -77,14 +73,7 @@ struct InterventionFigures {
   int64_t items = 0;
 
   static InterventionFigures Of(const InterventionReport& report);
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"mse_true", &InterventionFigures::mse_true}, JsonField{"ratios", &InterventionFigures::ratios},
-                      JsonField{"mse", &InterventionFigures::mse},
-                      JsonField{"swap_user_mse_true", &InterventionFigures::swap_user_mse_true},
-                      JsonField{"swap_user_unmatched", &InterventionFigures::swap_user_unmatched},
-                      JsonField{"items", &InterventionFigures::items}};
-  }
+  HPN_JSON_FIELDS(InterventionFigures, mse_true, ratios, mse, swap_user_mse_true, swap_user_unmatched, items)
 };
 
 struct InterventionReport {

@@ -53,13 +53,7 @@ struct MultistepFigures {
   std::map<std::string, int64_t> windows;
 
   static MultistepFigures Of(const MultistepResult& result);
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"horizons", &MultistepFigures::horizons}, JsonField{"ratios", &MultistepFigures::ratios},
-                      JsonField{"mse_true", &MultistepFigures::mse_true},
-                      JsonField{"mse_shuffled", &MultistepFigures::mse_shuffled},
-                      JsonField{"windows", &MultistepFigures::windows}};
-  }
+  HPN_JSON_FIELDS(MultistepFigures, horizons, ratios, mse_true, mse_shuffled, windows)
 };
 
 struct MultistepResult {

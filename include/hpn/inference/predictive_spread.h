@@ -52,13 +52,7 @@ struct PredictiveSpread {
   int64_t states = 0;
   int64_t states_without_mixture = 0;  // no other transition in their task and phase: left out of all three
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"habit_mixture", &PredictiveSpread::habit_mixture},
-                      JsonField{"true_action", &PredictiveSpread::true_action},
-                      JsonField{"idle", &PredictiveSpread::idle}, JsonField{"states", &PredictiveSpread::states},
-                      JsonField{"states_without_mixture", &PredictiveSpread::states_without_mixture}};
-  }
+  HPN_JSON_FIELDS(PredictiveSpread, habit_mixture, true_action, idle, states, states_without_mixture)
   nlohmann::json ToJson() const { return hpn::internal::FieldsToJson(*this); }
 };
 

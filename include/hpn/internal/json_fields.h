@@ -15,7 +15,8 @@
 //
 // A key may name a path ("controllers/clone"); a member whose type has Fields() is written
 // as a nested object, a std::map<std::string, V> as an object and a std::vector<V> as an
-// array of V's; an empty std::optional as null, or not at all (WhenEmpty::kOmitted). A
+// array of V's, a member with its own ToJson() by it (written only); an empty
+// std::optional as null, or not at all (WhenEmpty::kOmitted). A
 // double is written as it is: a NaN reaches the report writer, which refuses it, so a
 // figure that may be undefined is a std::optional<double>. Keys the table does not name
 // are ignored on reading. A derived record may extend its base's table:
@@ -48,6 +49,23 @@ struct JsonField {
 // Spelled out for compilers without C++20's deduction for aggregates.
 template <typename T, typename M>
 JsonField(const char*, M T::*, WhenEmpty = WhenEmpty::kNull) -> JsonField<T, M>;
+
+// Fields() for a record whose keys are its members' names, each named once:
+//
+//   struct Cell {
+//     double success_rate = 0.0, tracking_error = 0.0;
+//     HPN_JSON_FIELDS(Cell, success_rate, tracking_error)
+//   };
+//
+// (a table with paths, other keys, WhenEmpty or a base's fields is written out as above).
+// nlohmann's NLOHMANN_JSON_PASTE, which its own NLOHMANN_DEFINE_TYPE_* macros use, applies
+// the entry to each member.
+#define HPN_JSON_FIELD_ENTRY_(member) ::hpn::internal::JsonField{#member, &HpnJsonRecord_::member},
+#define HPN_JSON_FIELDS(Type, ...)                                               \
+  static constexpr auto Fields() {                                              \
+    using HpnJsonRecord_ = Type;                                                 \
+    return std::tuple{NLOHMANN_JSON_PASTE(HPN_JSON_FIELD_ENTRY_, __VA_ARGS__)}; \
+  }
 
 // A derived record inherits its base's Fields(): it must declare its own to extend it, or
 // its own members are not in its JSON.
@@ -84,6 +102,8 @@ nlohmann::json Write(const M& value) {
     return value ? Write(*value) : nlohmann::json(nullptr);
   } else if constexpr (HasJsonFields<M>) {
     return FieldsToJson(value);
+  } else if constexpr (requires { value.ToJson(); }) {  // a record with its own writer (a solver's summary)
+    return value.ToJson();
   } else if constexpr (IsMap<M>::value) {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [key, v] : value) j[key] = Write(v);

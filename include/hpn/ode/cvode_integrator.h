@@ -23,8 +23,10 @@
 
 #include <Eigen/Core>
 
-#include "hpn/internal/enum_names.h"
 #include <nlohmann/json.hpp>
+
+#include "hpn/internal/enum_names.h"
+#include "hpn/internal/json_fields.h"
 
 namespace hpn::ode {
 
@@ -49,7 +51,15 @@ struct OdeSummary {
   long error_test_failures = 0;
   long nonlinear_failures = 0;
 
-  nlohmann::json ToJson() const;
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    return std::tuple{JsonField{"success", &OdeSummary::success}, JsonField{"flag", &OdeSummary::flag},
+                      JsonField{"message", &OdeSummary::message}, JsonField{"steps", &OdeSummary::steps},
+                      JsonField{"nfe", &OdeSummary::rhs_evaluations},
+                      JsonField{"error_test_failures", &OdeSummary::error_test_failures},
+                      JsonField{"nonlinear_failures", &OdeSummary::nonlinear_failures}};
+  }
+  nlohmann::json ToJson() const { return hpn::internal::FieldsToJson(*this); }
 };
 
 // v(x, t) for a batch: x is d x N, write d x N into v.

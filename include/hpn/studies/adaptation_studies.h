@@ -30,26 +30,27 @@
 
 namespace hpn::studies {
 
-// One adaptation: operator `operator_id`'s episodes halved by options.train.seed, `shots`
-// shots from one half, evaluated on the other. kind "adapt". The adapted g goes to
-// `interface` when given. Throws std::invalid_argument if the operator has too few
-// episodes or transitions.
-nlohmann::json AdaptOnce(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
-                         const models::AdaptationOptions& options, bool corrupt_ax2, const StudyContext& context = {},
-                         models::RegressionNetwork* interface = nullptr);
-
 // One adaptation's two errors.
 struct AdaptationErrors {
   double heldout_mse = 0.0;
   double clean_physics_mse = 0.0;
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"heldout_mse", &AdaptationErrors::heldout_mse},
-                      JsonField{"clean_physics_mse", &AdaptationErrors::clean_physics_mse}};
-  }
+  HPN_JSON_FIELDS(AdaptationErrors, heldout_mse, clean_physics_mse)
 };
 using AdaptationRuns = SeededRuns<AdaptationErrors>;
+
+// One adaptation: its errors, the adapted g and the report (kind "adapt").
+struct AdaptOnceResult {
+  AdaptationErrors errors;
+  int64_t num_heldout = 0;  // held-out transitions evaluated
+  models::RegressionNetwork interface;
+  nlohmann::json report;
+};
+// Operator `operator_id`'s episodes halved by options.train.seed, `shots` shots from one
+// half, evaluated on the other. Throws std::invalid_argument if the operator has too few
+// episodes or transitions.
+AdaptOnceResult AdaptOnce(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
+                          const models::AdaptationOptions& options, bool corrupt_ax2, const StudyContext& context = {});
 
 // The same per seed; its report holds {"heldout_mse", "clean_physics_mse"} with std.
 AdaptationRuns AdaptOverSeeds(const models::DynamicsModel& f_star, const Dataset& data, int operator_id, int shots,
@@ -102,11 +103,7 @@ struct HingeRun {
   double freeze_gain = 0.0;  // scratch / freeze held-out MSE
   double freeze_heldout_mse = 0.0;
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"freeze_gain", &HingeRun::freeze_gain},
-                      JsonField{"freeze_heldout_mse", &HingeRun::freeze_heldout_mse}};
-  }
+  HPN_JSON_FIELDS(HingeRun, freeze_gain, freeze_heldout_mse)
 };
 // One setting: f trained without the held-out operator, its shuffle ratio, the runs.
 struct HingeSettingResult {

@@ -26,18 +26,22 @@
 // 1: "weak"); a ratio near 1 and a win rate that holds mean the habit transfers.
 //
 //   CrossTaskOptions options;                   // every task, f 64-64 20 epochs, g 64-64 30
-//   nlohmann::json r = CrossTaskOverSeeds(data, options, {0, 1, 2});
+//   SeededRuns<CrossTaskRun> r = CrossTaskOverSeeds(data, options, {0, 1, 2});
 #ifndef HPN_STUDIES_CROSS_TASK_STUDY_H_
 #define HPN_STUDIES_CROSS_TASK_STUDY_H_
 
 #include <cstdint>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/internal/json_fields.h"
 #include "hpn/models/model_training.h"
+#include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
 
@@ -58,22 +62,71 @@ struct CrossTaskOptions {
   nlohmann::json ToJson() const;  // without the seed
 };
 
-// One seed: {"tasks": [{"task", "physics_mse_ratio", ...}, ...]} and the means over tasks
-// at the top: physics_mse_ratio, gt_feasible_held_out, gt_feasible_in_task,
-// habit_mse_ratio, habit_log_likelihood_ratio (nats per action, with - without), win_rate_held_out, win_rate_in_task. Throws
-// std::invalid_argument for fewer than two tasks or two operators, a task named twice, or
-// an operator with fewer than two episodes of a held-out task or too few of the others.
-nlohmann::json CrossTask(const Dataset& data, const CrossTaskOptions& options, const StudyContext& context = {});
+// The readouts of one held-out task, and their means over the tasks of a run.
+struct CrossTaskFigures {
+  double physics_mse_ratio = 0.0;           // f_without / f_with
+  double gt_feasible_held_out = 0.0;        // f_without's
+  double gt_feasible_in_task = 0.0;         // f_with's
+  double habit_mse_ratio = 0.0;             // g_without / g_with
+  double habit_log_likelihood_ratio = 0.0;  // nats per action, with - without
+  double win_rate_held_out = 0.0;           // g_without
+  double win_rate_in_task = 0.0;            // g_with
+
+  HPN_JSON_FIELDS(CrossTaskFigures,
+                  physics_mse_ratio, gt_feasible_held_out, gt_feasible_in_task, habit_mse_ratio,
+                  habit_log_likelihood_ratio, win_rate_held_out, win_rate_in_task)
+};
+
+// A figure read with the task (in_task) and without it (held_out).
+struct WithAndWithout {
+  double in_task = 0.0, held_out = 0.0;
+
+  HPN_JSON_FIELDS(WithAndWithout, in_task, held_out)
+};
+
+struct CrossTaskRecord : CrossTaskFigures {
+  int task = 0;
+  std::string task_name;
+  int64_t test_episodes = 0, train_episodes = 0;
+  WithAndWithout physics_mse, habit_mse, habit_log_likelihood, mass_lift;
+
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    using R = CrossTaskRecord;
+    return std::tuple_cat(CrossTaskFigures::Fields(),
+                          std::tuple{JsonField{"task", &R::task}, JsonField{"task_name", &R::task_name},
+                                     JsonField{"test_episodes", &R::test_episodes},
+                                     JsonField{"train_episodes", &R::train_episodes},
+                                     JsonField{"physics_mse", &R::physics_mse}, JsonField{"habit_mse", &R::habit_mse},
+                                     JsonField{"habit_log_likelihood", &R::habit_log_likelihood},
+                                     JsonField{"mass_lift", &R::mass_lift}});
+  }
+};
+
+// One seed: each held-out task's record, and their means over the tasks.
+struct CrossTaskRun : CrossTaskFigures {
+  std::vector<CrossTaskRecord> tasks;
+
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    return std::tuple_cat(CrossTaskFigures::Fields(), std::tuple{JsonField{"tasks", &CrossTaskRun::tasks}});
+  }
+};
+
+// Throws std::invalid_argument for fewer than two tasks or two operators, a task named
+// twice, or an operator with fewer than two episodes of a held-out task or too few of the
+// others.
+CrossTaskRun CrossTask(const Dataset& data, const CrossTaskOptions& options, const StudyContext& context = {});
 
 // kind "cross_task" over `seeds` (scope training: the halves, the models, the trials).
 // Progress: "cross_task" in trained model sets.
-nlohmann::json CrossTaskOverSeeds(const Dataset& data, CrossTaskOptions options, const std::vector<uint64_t>& seeds,
-                                  const StudyContext& context = {});
+SeededRuns<CrossTaskRun> CrossTaskOverSeeds(const Dataset& data, CrossTaskOptions options,
+                                            const std::vector<uint64_t>& seeds, const StudyContext& context = {});
 
 // The same over pipeline seeds: each seed draws its own world from `world` first. Task j
 // of one world is not task j of another, so the per-task records stay in per_seed only.
-nlohmann::json CrossTaskOverWorlds(const StudyWorldOptions& world, CrossTaskOptions options,
-                                   const std::vector<uint64_t>& seeds, const StudyContext& context = {});
+SeededRuns<CrossTaskRun> CrossTaskOverWorlds(const StudyWorldOptions& world, CrossTaskOptions options,
+                                             const std::vector<uint64_t>& seeds, const StudyContext& context = {});
 
 }  // namespace hpn::studies
 

@@ -14,6 +14,7 @@
 #define HPN_STUDIES_FLOW_ADAPTATION_H_
 
 #include <optional>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +23,7 @@
 #include "hpn/models/dynamics/adaptation.h"
 #include "hpn/models/flows/flow_model.h"
 #include "hpn/models/flows/physics_flow.h"
+#include "hpn/internal/json_fields.h"
 
 namespace hpn::studies {
 
@@ -49,7 +51,9 @@ struct FlowAdaptationResult {
   double heldout_log_density = 0.0;  // mean over the held-out transitions
   double next_state_mse = 0.0;       // mean |z'_hat - z'|^2
   ode::OdeSummary density_solve;
-  nlohmann::json ToJson() const;
+
+  HPN_JSON_FIELDS(FlowAdaptationResult, heldout_log_density, next_state_mse, density_solve)
+  nlohmann::json ToJson() const { return hpn::internal::FieldsToJson(*this); }
 };
 
 // physics: a physics flow (condition [z; a]); shots and heldout of one operator.

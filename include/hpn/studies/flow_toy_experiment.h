@@ -7,10 +7,11 @@
 // NFE of the solve. Deterministic for a seed.
 //
 //   FlowToyOptions options;  options.training.method = FlowMatchingMethod::kIcfm;
-//   FlowToyResult r = RunFlowToy(options);   r.ToJson()["w2"], ["nfe"], ["iterations_per_second"]
+//   FlowToyResult r = RunFlowToy(options);   FlowToyFigures::Of(r).w2, .nfe, .iterations_per_second
 #ifndef HPN_STUDIES_FLOW_TOY_EXPERIMENT_H_
 #define HPN_STUDIES_FLOW_TOY_EXPERIMENT_H_
 
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,6 +20,7 @@
 #include "hpn/ode/cvode_integrator.h"
 #include "hpn/models/flows/flow_matching.h"
 #include "hpn/models/flows/flow_model.h"
+#include "hpn/internal/json_fields.h"
 
 namespace hpn::studies {
 
@@ -46,9 +48,29 @@ struct FlowToyResult {
   Eigen::MatrixXd target_samples;              // fresh target draws the W2 is against
   std::vector<Eigen::MatrixXd> trajectory;     // at trajectory_times
 
-  // {"w2", "nfe", "iterations_per_second", "plan_ms", "final_loss", "sampling": {...},
-  //  "training": {...}}
-  nlohmann::json ToJson() const;
+  nlohmann::json ToJson() const;  // its FlowToyFigures
+};
+
+// A toy run's figures, without its samples and model.
+struct FlowToyFigures {
+  double w2 = 0.0;
+  long nfe = 0;                       // the sampling solve's right-hand side evaluations
+  double iterations_per_second = 0.0;
+  double plan_ms = 0.0;               // OT plan time per training iteration
+  double final_loss = 0.0;
+  double sampling_seconds = 0.0;
+  ode::OdeSummary sampling;
+  models::FlowMatchingSummary training;
+
+  static FlowToyFigures Of(const FlowToyResult& result);
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    using F = FlowToyFigures;
+    return std::tuple{JsonField{"w2", &F::w2}, JsonField{"nfe", &F::nfe},
+                      JsonField{"iterations_per_second", &F::iterations_per_second}, JsonField{"plan_ms", &F::plan_ms},
+                      JsonField{"final_loss", &F::final_loss}, JsonField{"sampling/seconds", &F::sampling_seconds},
+                      JsonField{"sampling/ode", &F::sampling}, JsonField{"training", &F::training}};
+  }
 };
 
 // Throws std::invalid_argument for bad options (e.g. a moons source).

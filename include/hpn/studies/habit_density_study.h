@@ -64,12 +64,7 @@ struct LambdaFigures {
   double habit_specific_lift = 0.0;
   double win_rate = 0.0;
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"mass_gt", &LambdaFigures::mass_gt}, JsonField{"mass_lift", &LambdaFigures::mass_lift},
-                      JsonField{"habit_specific_lift", &LambdaFigures::habit_specific_lift},
-                      JsonField{"win_rate", &LambdaFigures::win_rate}};
-  }
+  HPN_JSON_FIELDS(LambdaFigures, mass_gt, mass_lift, habit_specific_lift, win_rate)
 };
 
 // One density's habits on one pipeline world (see the header comment).
@@ -80,13 +75,7 @@ struct HabitReadout {
   double candidates_per_second = 0.0;
 
   const LambdaFigures& at(double l) const { return lambda.at(FormatScale(l)); }
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"held_out_log_likelihood", &HabitReadout::held_out_log_likelihood},
-                      JsonField{"operator_id_top1", &HabitReadout::operator_id_top1},
-                      JsonField{"lambda", &HabitReadout::lambda},
-                      JsonField{"candidates_per_second", &HabitReadout::candidates_per_second}};
-  }
+  HPN_JSON_FIELDS(HabitReadout, held_out_log_likelihood, operator_id_top1, lambda, candidates_per_second)
 };
 
 // A point of a mixture curve: the figures at lambda = 1 with the fit's own.
@@ -108,11 +97,7 @@ struct MixtureCurves {
   std::map<std::string, MixturePoint> components;
   std::map<std::string, MixturePoint> min_sigma;
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"components", &MixtureCurves::components},
-                      JsonField{"min_sigma", &MixtureCurves::min_sigma}};
-  }
+  HPN_JSON_FIELDS(MixtureCurves, components, min_sigma)
 };
 
 // The study typed: per density (in options.densities' order) its runs over the pipeline

@@ -59,11 +59,7 @@ struct HostCell {
   double success_rate = 0.0;    // stacked, over the evaluation episodes
   double tracking_error = 0.0;  // m, the mean over episodes
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"success_rate", &HostCell::success_rate},
-                      JsonField{"tracking_error", &HostCell::tracking_error}};
-  }
+  HPN_JSON_FIELDS(HostCell, success_rate, tracking_error)
 };
 
 // One controller under the trained and the scrambled f.
@@ -72,11 +68,7 @@ struct HostController {
   HostCell scrambled;
   double tracking_ratio = 0.0;  // scrambled / intact tracking error
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"intact", &HostController::intact}, JsonField{"scrambled", &HostController::scrambled},
-                      JsonField{"tracking_ratio", &HostController::tracking_ratio}};
-  }
+  HPN_JSON_FIELDS(HostController, intact, scrambled, tracking_ratio)
 };
 
 // One pipeline seed: the three controllers.

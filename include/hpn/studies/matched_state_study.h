@@ -25,17 +25,21 @@
 // when matching leaves nothing of the operator (a test checks it on identical operators)
 // and above them when operator information survives matching (the paper's S >~ H).
 //
-//   MatchedStateOptions options;                      // radius 0.1 rad, 5 permutations
-//   nlohmann::json r = MatchedStates(data, options);  // r["excess_s_over_h"], r["excess_accuracy"]
+//   MatchedStateOptions options;                       // radius 0.1 rad, 5 permutations
+//   MatchedStateRun r = MatchedStates(data, options);  // r.excess_s_over_h, r.excess_accuracy
 #ifndef HPN_STUDIES_MATCHED_STATE_STUDY_H_
 #define HPN_STUDIES_MATCHED_STATE_STUDY_H_
 
 #include <cstdint>
+#include <optional>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/dataset.h"
+#include "hpn/internal/json_fields.h"
+#include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/studies/study_world.h"
 
@@ -51,16 +55,52 @@ struct MatchedStateOptions {
   nlohmann::json ToJson() const;
 };
 
-// {"radius", "matched_fraction", "s", "h", "s_over_h", "accuracy", "neighbour_share",
-//  "majority_share", "mean_neighbours", "null": {"s_over_h", "accuracy", ...},
-//  "excess_s_over_h", "excess_accuracy", "curve": [{"radius", ...}, ...]}. Throws
-// std::invalid_argument for fewer than two operators or no matched transition at `radius`.
-nlohmann::json MatchedStates(const Dataset& data, const MatchedStateOptions& options);
+// The readouts at one radius; the figures over matched transitions are null (empty) where
+// none matched.
+struct MatchedFigures {
+  double radius = 0.0;
+  double matched_fraction = 0.0;
+  int64_t matched_transitions = 0;
+  std::optional<double> s, h, s_over_h, accuracy, neighbour_share, majority_share, mean_neighbours;
+
+  HPN_JSON_FIELDS(MatchedFigures,
+                  radius, matched_fraction, matched_transitions, s, h, s_over_h, accuracy, neighbour_share,
+                  majority_share, mean_neighbours)
+};
+
+// The permutation null at the headline radius: the mean over the permutations that
+// matched anything (empty when none did).
+struct MatchedNull {
+  std::optional<double> s_over_h, accuracy, neighbour_share, matched_fraction;
+
+  HPN_JSON_FIELDS(MatchedNull, s_over_h, accuracy, neighbour_share, matched_fraction)
+};
+
+// The headline radius's figures, their null and excess, and the curve over options.radii.
+struct MatchedStateRun : MatchedFigures {
+  MatchedNull null;
+  std::optional<double> excess_s_over_h;  // s_over_h / null.s_over_h
+  double excess_accuracy = 0.0;           // accuracy - neighbour_share
+  std::vector<MatchedFigures> curve;
+
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    using R = MatchedStateRun;
+    return std::tuple_cat(MatchedFigures::Fields(),
+                          std::tuple{JsonField{"null", &R::null}, JsonField{"excess_s_over_h", &R::excess_s_over_h},
+                                     JsonField{"excess_accuracy", &R::excess_accuracy}, JsonField{"curve", &R::curve}});
+  }
+};
+
+// Throws std::invalid_argument for fewer than two operators or no matched transition at
+// `radius`.
+MatchedStateRun MatchedStates(const Dataset& data, const MatchedStateOptions& options);
 
 // kind "matched_state" over pipeline seeds: each seed draws its own world (all of it is
 // read) and the null's permutations.
-nlohmann::json MatchedStatesOverWorlds(const StudyWorldOptions& world, const MatchedStateOptions& options,
-                                       const std::vector<uint64_t>& seeds, const StudyContext& context = {});
+SeededRuns<MatchedStateRun> MatchedStatesOverWorlds(const StudyWorldOptions& world, const MatchedStateOptions& options,
+                                                    const std::vector<uint64_t>& seeds,
+                                                    const StudyContext& context = {});
 
 }  // namespace hpn::studies
 

@@ -25,8 +25,12 @@
 #include "hpn/inference/multistep.h"
 #include "hpn/internal/json_fields.h"
 #include "hpn/studies/adaptation_studies.h"
+#include "hpn/studies/cross_task_study.h"
+#include "hpn/studies/flow_studies.h"
 #include "hpn/studies/habit_density_study.h"
 #include "hpn/studies/host_boundary_study.h"
+#include "hpn/studies/matched_state_study.h"
+#include "hpn/studies/pixel_studies.h"
 #include "hpn/studies/scoring_intervals.h"
 #include "hpn/studies/stack_studies.h"
 
@@ -51,6 +55,11 @@ struct MultistepOutcomeFigures {
   double h1 = 0.0, h5 = 0.0, h10 = 0.0;  // the mean ratio at H = 1, 5, 10
 
   bool grows_with_horizon() const { return h1 < h5 && h5 < h10; }
+  static constexpr auto Fields() {  // as the report's top level holds them
+    using hpn::internal::JsonField;
+    using F = MultistepOutcomeFigures;
+    return std::tuple{JsonField{"ratios/1", &F::h1}, JsonField{"ratios/5", &F::h5}, JsonField{"ratios/10", &F::h10}};
+  }
 };
 // Throws std::invalid_argument unless the study ran H = 1, 5 and 10.
 MultistepOutcomeFigures ReadMultistep(const SeededRuns<inference::MultistepFigures>& study);
@@ -63,6 +72,12 @@ struct LouoOutcomeFigures {
 
   bool pooled_others_below_self() const { return pooled_others < 1.0; }
   bool single_other_above_self() const { return single_other > 1.0; }
+  static constexpr auto Fields() {  // as the report's top level holds them
+    using hpn::internal::JsonField;
+    using F = LouoOutcomeFigures;
+    return std::tuple{JsonField{"ratios/pooled_others", &F::pooled_others},
+                      JsonField{"ratios/single_other", &F::single_other}};
+  }
 };
 Outcome LouoOutcome(const LouoOutcomeFigures& figures);
 Outcome LouoOutcome(const nlohmann::json& report);  // its top-level means
@@ -73,6 +88,12 @@ struct FingerprintFigures {
 
   bool above_majority() const { return accuracy > majority; }
   bool scramble_below_majority() const { return scramble < majority; }
+  static constexpr auto Fields() {  // as the report's top level holds them
+    using hpn::internal::JsonField;
+    using F = FingerprintFigures;
+    return std::tuple{JsonField{"accuracy", &F::accuracy}, JsonField{"majority", &F::majority},
+                      JsonField{"scramble", &F::scramble}};
+  }
 };
 FingerprintFigures ReadFingerprint(const SeededRuns<inference::FingerprintResult>& study);
 Outcome FingerprintOutcome(const FingerprintFigures& figures);
@@ -99,12 +120,7 @@ struct LowShotFigures {
   bool freeze_at_most_scratch_low_n = false;
   bool freeze_at_most_scratch_high_n = false;  // at the highest N
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"freeze_gain_at_lowest_n", &LowShotFigures::freeze_gain_at_lowest_n},
-                      JsonField{"freeze_at_most_scratch_low_n", &LowShotFigures::freeze_at_most_scratch_low_n},
-                      JsonField{"freeze_at_most_scratch_high_n", &LowShotFigures::freeze_at_most_scratch_high_n}};
-  }
+  HPN_JSON_FIELDS(LowShotFigures, freeze_gain_at_lowest_n, freeze_at_most_scratch_low_n, freeze_at_most_scratch_high_n)
 };
 LowShotFigures ReadLowShot(const LowShotStudy& study);  // freeze and scratch, held-out MSE
 Outcome LowShotOutcome(const LowShotFigures& figures);
@@ -116,11 +132,7 @@ struct CorruptedAdaptationFigures {
   bool freeze_cleaner_at_every_n = false;
   double smallest_ratio = 0.0;
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"freeze_cleaner_at_every_n", &CorruptedAdaptationFigures::freeze_cleaner_at_every_n},
-                      JsonField{"smallest_ratio", &CorruptedAdaptationFigures::smallest_ratio}};
-  }
+  HPN_JSON_FIELDS(CorruptedAdaptationFigures, freeze_cleaner_at_every_n, smallest_ratio)
 };
 // finetune / freeze clean-physics MSE at each budget, in the study's order.
 std::vector<double> FinetuneOverFreeze(const LowShotStudy& study);
@@ -134,11 +146,7 @@ struct CommandInterfaceFigures {
   bool coarser_is_worse = false;      // oracle <= mid <= coarse held-out MSE
   double coarse_over_physics = 0.0;   // coarse's over f* with the true actions
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"coarser_is_worse", &CommandInterfaceFigures::coarser_is_worse},
-                      JsonField{"coarse_over_physics", &CommandInterfaceFigures::coarse_over_physics}};
-  }
+  HPN_JSON_FIELDS(CommandInterfaceFigures, coarser_is_worse, coarse_over_physics)
 };
 CommandInterfaceFigures ReadCommandInterface(const CommandInterfaceStudy& study);
 Outcome CommandInterfaceOutcome(const CommandInterfaceFigures& figures);
@@ -153,41 +161,67 @@ struct HingeSweepFigures {
   bool over_hard_loses_gain = false;
   bool over_hard_keeps_ratio = false;
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"moderate_keeps_ratio_and_gain", &HingeSweepFigures::moderate_keeps_ratio_and_gain},
-                      JsonField{"over_hard_loses_gain", &HingeSweepFigures::over_hard_loses_gain},
-                      JsonField{"over_hard_keeps_ratio", &HingeSweepFigures::over_hard_keeps_ratio}};
-  }
+  HPN_JSON_FIELDS(HingeSweepFigures, moderate_keeps_ratio_and_gain, over_hard_loses_gain, over_hard_keeps_ratio)
 };
 // Throws std::invalid_argument unless the sweep ran exactly three settings.
 HingeSweepFigures ReadHingeSweep(const HingeSweep& sweep);
 Outcome HingeSweepOutcome(const HingeSweepFigures& figures);
 Outcome HingeSweepOutcome(const nlohmann::json& report);
-// flow_toys: strong when OT-CFM has W2 <= I-CFM's and fewer NFE, partial when one holds.
+// flow_toys, on the means over seeds: strong when OT-CFM has W2 <= I-CFM's and fewer
+// NFE, partial when one holds.
+struct FlowToysFigures {
+  bool otcfm_w2_at_most_icfm = false;
+  bool otcfm_fewer_nfe = false;
+
+  HPN_JSON_FIELDS(FlowToysFigures, otcfm_w2_at_most_icfm, otcfm_fewer_nfe)
+};
+FlowToysFigures ReadFlowToys(const FlowToyStudy& icfm, const FlowToyStudy& otcfm);
+Outcome FlowToysOutcome(const FlowToysFigures& figures);
 Outcome FlowToysOutcome(const nlohmann::json& report);
-// flow_physics, ratios.cfm_shuffle: strong > 10x, partial > 1.1x, weak 0.9-1.1x,
-// opposite < 0.9x.
+// flow_physics, ratios.cfm_shuffle (the mean over seeds): strong > 10x, partial > 1.1x,
+// weak 0.9-1.1x, opposite < 0.9x.
+Outcome FlowPhysicsShuffleOutcome(double cfm_shuffle_ratio);
 Outcome FlowPhysicsShuffleOutcome(const nlohmann::json& report);
-// flow_physics, freeze + g against scratch at every budget: strong when better in next
-// state and log-density at all, partial when in one of them, weak otherwise.
+// flow_physics, freeze + g against scratch at each budget, on the means over seeds:
+// strong when better in next state and log-density at all, partial when in one of them
+// at all, weak otherwise.
+struct FlowAdaptationFigures {
+  int freeze_better_next_state_at = 0;    // budgets where freeze + g's next-state MSE is lower
+  int freeze_better_log_density_at = 0;   // budgets where its held-out log-density is higher
+  int budgets = 0;
+
+  HPN_JSON_FIELDS(FlowAdaptationFigures, freeze_better_next_state_at, freeze_better_log_density_at, budgets)
+};
+FlowAdaptationFigures ReadFlowAdaptation(const SeededRuns<FlowAdaptationRun>& study, const std::vector<int>& budgets);
+Outcome FlowPhysicsAdaptationOutcome(const FlowAdaptationFigures& figures);
 Outcome FlowPhysicsAdaptationOutcome(const nlohmann::json& report);
 // cross_task, habits: does an operator's habit carry to a task it never saw? strong: the
 // held-out win rate >= 0.65 with a habit MSE ratio <= 1.5; partial: win rate >= 0.6;
 // weak: 0.45-0.6 (the paper's ~0.57 with a ratio near 1 is "weak"); opposite: < 0.45.
+// On the means over seeds of the runs' means over tasks (a report's top level):
+Outcome CrossTaskHabitOutcome(const CrossTaskFigures& means);
 Outcome CrossTaskHabitOutcome(const nlohmann::json& report);
 // cross_task, physics: does a learned f carry to a task it never saw, as the SCM's shared
 // f says? strong: MSE ratio <= 1.5 and gt_feasible_held_out >= 0.9; partial: one of the
 // two; opposite: ratio > 3 and gt_feasible_held_out < 0.7 (it clearly does not); weak
 // otherwise.
+Outcome CrossTaskPhysicsOutcome(const CrossTaskFigures& means);
 Outcome CrossTaskPhysicsOutcome(const nlohmann::json& report);
+CrossTaskFigures ReadCrossTask(const SeededRuns<CrossTaskRun>& study);
 // matched_state: does operator information survive matching on (z, u), as the paper's
 // S >~ H says? Read against the permutation null (matched_state_study.h): strong when
 // excess_s_over_h >= 1.2 and excess_accuracy >= 0.1, partial when one of the two holds,
 // opposite when S / H is below its null by 1.2x and the accuracy below the own
 // operator's share by 0.1, weak otherwise
-// (matching leaves about nothing of the operator).
-Outcome MatchedStateOutcome(const nlohmann::json& report);
+// (matching leaves about nothing of the operator). On the means over seeds:
+struct MatchedStateFigures {
+  double s_over_h = 0.0, excess_s_over_h = 0.0, accuracy = 0.0, excess_accuracy = 0.0;
+
+  HPN_JSON_FIELDS(MatchedStateFigures, s_over_h, excess_s_over_h, accuracy, excess_accuracy)
+};
+MatchedStateFigures ReadMatchedStates(const SeededRuns<MatchedStateRun>& study);
+Outcome MatchedStateOutcome(const MatchedStateFigures& figures);
+Outcome MatchedStateOutcome(const nlohmann::json& report);  // its top-level means
 
 // stack_closed_loop, with clean demonstrations: strong when freeze + g's mean success is
 // above scratch's and it stacks more often on more than half the seeds, partial when only
@@ -246,6 +280,51 @@ struct HabitDensityFigures {
   std::map<std::string, double> best_lambda;  // by density
 };
 HabitDensityFigures ReadHabitDensities(const HabitDensityStudy& study, const std::vector<double>& lambdas);
+
+// pixel_nuisance, on the means over seeds: strong when a new c moves the prediction less
+// than a quarter as much as wrong actions do (sensitivity.appearance < 0.25
+// sensitivity.wrong_action), partial when less, weak otherwise.
+inline constexpr const char* kPixelNuisanceRule =
+    "strong: sensitivity.appearance < 0.25 sensitivity.wrong_action; partial: < it; weak: otherwise";
+struct PixelNuisanceFigures {
+  double appearance_sensitivity = 0.0, wrong_action_sensitivity = 0.0;  // the means (not in the table)
+  bool appearance_moves_prediction_less_than_wrong_action = false;
+  bool wrong_action_above_one = false;  // ratios.wrong_action's mean
+
+  HPN_JSON_FIELDS(PixelNuisanceFigures, appearance_moves_prediction_less_than_wrong_action, wrong_action_above_one)
+};
+PixelNuisanceFigures ReadPixelNuisance(const SeededRuns<PixelNuisanceRun>& study);
+Outcome PixelNuisanceOutcome(const PixelNuisanceFigures& figures);
+
+// pixel_nuisance's baselines against the joint-primary model, on the means: the paper's
+// latent-consistency-only collapse (a lower wrong-action ratio) and the entangled
+// predictor's appearance (a larger encoder appearance share). Throws std::invalid_argument
+// for a study without baselines.
+struct PixelBaselineFigures {
+  bool latent_only_less_action_sensitive = false;
+  bool entangled_more_appearance_sensitive = false;
+
+  HPN_JSON_FIELDS(PixelBaselineFigures, latent_only_less_action_sensitive, entangled_more_appearance_sensitive)
+};
+PixelBaselineFigures ReadPixelBaselines(const SeededRuns<PixelNuisanceRun>& study);
+
+// pixel_nuisance's appearance curve, on the means over seeds: the best weight (the rule
+// below) and its figures over w = 0's (the curve's smallest weight). Throws
+// std::invalid_argument for a study without a curve.
+inline constexpr const char* kBestAppearanceWeightRule =
+    "best: the lowest encoder_appearance_share among weights whose clean next-joint MSE is within 1.25x of w = 0's";
+struct AppearanceCurveFigures {
+  double best_weight = 0.0;
+  double share_at_zero = 0.0;
+  std::optional<double> share_at_best;
+  double wrong_action_at_best_over_at_zero = 0.0, second_camera_at_best_over_at_zero = 0.0;
+  double mse_clean_at_best_over_at_zero = 0.0;
+
+  HPN_JSON_FIELDS(AppearanceCurveFigures,
+                  best_weight, share_at_zero, share_at_best, wrong_action_at_best_over_at_zero,
+                  second_camera_at_best_over_at_zero, mse_clean_at_best_over_at_zero)
+};
+AppearanceCurveFigures ReadAppearanceCurve(const SeededRuns<PixelNuisanceRun>& study);
 
 // One rung of the ladder.
 struct LadderReadout {

@@ -55,23 +55,30 @@
 // habit-specific lift, win rate). Candidates, habits g and the feasible set come from
 // the proprioceptive models trained on the same episodes; only l_phys differs.
 //
-//   nlohmann::json report = hpn::studies::RunPixelNuisanceStudy(PixelStudyOptions{}, context);
+//   SeededRuns<PixelNuisanceRun> s = hpn::studies::RunPixelNuisanceStudy(PixelStudyOptions{}, context);
+//   s.Mean([](const PixelNuisanceRun& r) { return r.ratios.wrong_action; });
 #ifndef HPN_STUDIES_PIXEL_STUDIES_H_
 #define HPN_STUDIES_PIXEL_STUDIES_H_
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hpn/inference/reverse_scorer.h"
+#include "hpn/internal/json_fields.h"
 #include "hpn/models/model_training.h"
 #include "hpn/models/pixels/pixel_baselines.h"
 #include "hpn/models/pixels/pixel_model.h"
 #include "hpn/models/pixels/rendered_observations.h"
+#include "hpn/studies/seeded_runs.h"
 #include "hpn/studies/study_context.h"
 #include "hpn/worlds/world.h"
 
@@ -112,10 +119,191 @@ struct PixelStudyOptions {
 // The key of a weight's point in appearance_curve: the weight as written ("0", "0.1", "1").
 std::string AppearanceCurveKey(double weight);
 
-nlohmann::json RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context);
-nlohmann::json RunPixelMultistepStudy(const PixelStudyOptions& options, const StudyContext& context);
-nlohmann::json RunPixelAdaptationStudy(const PixelStudyOptions& options, const StudyContext& context);
-nlohmann::json RunPixelScoringStudy(const PixelStudyOptions& options, const StudyContext& context);
+// The nuisance study's conditions, each a next-joint MSE or a ratio of two.
+struct NuisanceRatios {
+  double wrong_action = 0.0, appearance = 0.0, second_camera = 0.0;
+  double appearance_second_camera = 0.0;  // over second_camera's
+
+  HPN_JSON_FIELDS(NuisanceRatios, wrong_action, appearance, second_camera, appearance_second_camera)
+};
+// How far the prediction itself moves, paired per transition, over the clean error.
+struct NuisanceSensitivity {
+  double wrong_action = 0.0, appearance = 0.0, appearance_second_camera = 0.0;
+
+  HPN_JSON_FIELDS(NuisanceSensitivity, wrong_action, appearance, appearance_second_camera)
+};
+struct NextJointMse {
+  double clean = 0.0, wrong_action = 0.0, appearance = 0.0, second_camera = 0.0, appearance_second_camera = 0.0;
+  std::optional<double> oracle;  // the joint-primary model's only: the proprioceptive f's
+
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField, hpn::internal::WhenEmpty;
+    using M = NextJointMse;
+    return std::tuple{JsonField{"clean", &M::clean}, JsonField{"wrong_action", &M::wrong_action},
+                      JsonField{"appearance", &M::appearance}, JsonField{"second_camera", &M::second_camera},
+                      JsonField{"appearance_second_camera", &M::appearance_second_camera},
+                      JsonField{"oracle", &M::oracle, WhenEmpty::kOmitted}};
+  }
+};
+// One model's readouts (docs/method.md §7).
+struct NuisanceReadout {
+  NuisanceRatios ratios;
+  NuisanceSensitivity sensitivity;
+  NextJointMse next_joint_mse;
+
+  HPN_JSON_FIELDS(NuisanceReadout, ratios, sensitivity, next_joint_mse)
+};
+// A baseline's readouts through its probe, and in its own latent space against Enc(o').
+struct BaselineReadout : NuisanceReadout {
+  double latent_wrong_action_ratio = 0.0;
+  double latent_wrong_action_sensitivity = 0.0, latent_appearance_sensitivity = 0.0;
+  double latent_mse_clean = 0.0;
+  std::optional<double> encoder_appearance_share;  // none for a collapsed encoder
+  double latent_spread = 0.0, latent_spread_over_initial = 0.0;
+  double latent_effective_dims = 0.0, initial_latent_effective_dims = 0.0;
+  double probe_train_mse = 0.0, final_train_loss = 0.0;
+
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    using B = BaselineReadout;
+    return std::tuple_cat(
+        NuisanceReadout::Fields(),
+        std::tuple{JsonField{"latent/ratios/wrong_action", &B::latent_wrong_action_ratio},
+                   JsonField{"latent/sensitivity/wrong_action", &B::latent_wrong_action_sensitivity},
+                   JsonField{"latent/sensitivity/appearance", &B::latent_appearance_sensitivity},
+                   JsonField{"latent/mse_clean", &B::latent_mse_clean},
+                   JsonField{"encoder_appearance_share", &B::encoder_appearance_share},
+                   JsonField{"latent_spread", &B::latent_spread},
+                   JsonField{"latent_spread_over_initial", &B::latent_spread_over_initial},
+                   JsonField{"latent_effective_dims", &B::latent_effective_dims},
+                   JsonField{"initial_latent_effective_dims", &B::initial_latent_effective_dims},
+                   JsonField{"probe_train_mse", &B::probe_train_mse},
+                   JsonField{"final_train_loss", &B::final_train_loss}});
+  }
+};
+// One point of the appearance-consistency weight's curve.
+struct AppearanceCurvePoint {
+  double appearance_weight = 0.0;
+  NuisanceRatios ratios;
+  NuisanceSensitivity sensitivity;
+  double next_joint_mse_clean = 0.0;
+  std::optional<double> encoder_appearance_share;
+
+  HPN_JSON_FIELDS(AppearanceCurvePoint,
+                  appearance_weight, ratios, sensitivity, next_joint_mse_clean, encoder_appearance_share)
+};
+// One pipeline seed of the nuisance study: the joint-primary model's readouts and the rest.
+struct PixelNuisanceRun : NuisanceReadout {
+  double probe_mse = 0.0;
+  std::optional<double> encoder_appearance_share;
+  int64_t train_samples = 0, test_samples = 0, test_episodes = 0;
+  double motion_threshold = 0.0, final_train_loss = 0.0;
+  std::optional<std::map<std::string, BaselineReadout>> baselines;  // by ToString(PixelBaseline), when trained
+  // By AppearanceCurveKey(weight), when options.appearance_weights names any.
+  std::optional<std::map<std::string, AppearanceCurvePoint>> appearance_curve;
+
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField, hpn::internal::WhenEmpty;
+    using R = PixelNuisanceRun;
+    return std::tuple_cat(
+        NuisanceReadout::Fields(),
+        std::tuple{JsonField{"probe_mse", &R::probe_mse},
+                   JsonField{"encoder_appearance_share", &R::encoder_appearance_share},
+                   JsonField{"train_samples", &R::train_samples}, JsonField{"test_samples", &R::test_samples},
+                   JsonField{"test_episodes", &R::test_episodes}, JsonField{"motion_threshold", &R::motion_threshold},
+                   JsonField{"final_train_loss", &R::final_train_loss},
+                   JsonField{"baselines", &R::baselines, WhenEmpty::kOmitted},
+                   JsonField{"appearance_curve", &R::appearance_curve, WhenEmpty::kOmitted}});
+  }
+};
+
+// A figure per horizon, by std::to_string(H).
+using ByHorizon = std::map<std::string, double>;
+struct PixelMultistepRun {
+  ByHorizon wrong_action_ratio, appearance_ratio, appearance_sensitivity;
+  ByHorizon mse_true, mse_wrong_action, mse_appearance;
+  ByHorizon oracle_wrong_action_ratio, oracle_mse_true;
+  std::map<std::string, int64_t> windows;
+  std::vector<int> horizons;
+
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    using R = PixelMultistepRun;
+    return std::tuple{JsonField{"ratios/wrong_action", &R::wrong_action_ratio},
+                      JsonField{"ratios/appearance", &R::appearance_ratio},
+                      JsonField{"sensitivity/appearance", &R::appearance_sensitivity},
+                      JsonField{"mse/true", &R::mse_true}, JsonField{"mse/wrong_action", &R::mse_wrong_action},
+                      JsonField{"mse/appearance", &R::mse_appearance},
+                      JsonField{"oracle/ratios/wrong_action", &R::oracle_wrong_action_ratio},
+                      JsonField{"oracle/mse/true", &R::oracle_mse_true}, JsonField{"windows", &R::windows},
+                      JsonField{"horizons", &R::horizons}};
+  }
+};
+
+struct PixelAdaptationRun {
+  double zero_shot = 0.0, oracle = 0.0;  // next-joint MSE
+  // next-joint MSE per regime, by std::to_string(N)
+  std::map<std::string, double> freeze, finetune, scratch;
+  std::vector<int> shots;
+  std::vector<int> held_out_operators;  // drawn per seed (the seeded report keeps them per seed only)
+  int64_t test_samples = 0, pool_samples = 0, pretrain_samples = 0;
+
+  // A regime's MSEs; throws std::out_of_range for a regime the study does not run (clone).
+  const std::map<std::string, double>& Of(models::AdaptationRegime regime) const;
+  std::map<std::string, double>& Of(models::AdaptationRegime regime) {
+    return const_cast<std::map<std::string, double>&>(std::as_const(*this).Of(regime));
+  }
+  double At(models::AdaptationRegime regime, int n) const { return Of(regime).at(std::to_string(n)); }
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    using R = PixelAdaptationRun;
+    return std::tuple{JsonField{"next_joint_mse/zero_shot", &R::zero_shot}, JsonField{"next_joint_mse/oracle", &R::oracle},
+                      JsonField{"next_joint_mse/freeze", &R::freeze}, JsonField{"next_joint_mse/finetune", &R::finetune},
+                      JsonField{"next_joint_mse/scratch", &R::scratch}, JsonField{"shots", &R::shots},
+                      JsonField{"held_out_operators", &R::held_out_operators},
+                      JsonField{"test_samples", &R::test_samples}, JsonField{"pool_samples", &R::pool_samples},
+                      JsonField{"pretrain_samples", &R::pretrain_samples}};
+  }
+};
+
+// The figures of a scoring run a pixel report keeps (the win matrix and per-generator
+// breakdowns stay out: the study compares two physics factors, not generators).
+struct PixelScoringFigures {
+  double mass_physics_only = 0.0, mass_correct_habit = 0.0, mass_wrong_habit = 0.0, mass_pooled_habit = 0.0;
+  double mass_lift = 0.0, habit_specific_lift = 0.0, win_rate = 0.0;
+  double top1_physics_only = 0.0, top1_correct_habit = 0.0, top1_wrong_habit = 0.0, top1_pooled_habit = 0.0;
+  double top1_chance = 0.0, gt_feasible = 0.0, effective_chance = 0.0;
+  int64_t num_trials = 0;
+  int num_candidates = 0;
+
+  static PixelScoringFigures Of(const inference::ReverseScoringResult& r);
+  static constexpr auto Fields() {
+    using hpn::internal::JsonField;
+    using F = PixelScoringFigures;
+    return std::tuple{JsonField{"mass_gt/physics_only", &F::mass_physics_only},
+                      JsonField{"mass_gt/correct_habit", &F::mass_correct_habit},
+                      JsonField{"mass_gt/wrong_habit", &F::mass_wrong_habit},
+                      JsonField{"mass_gt/pooled_habit", &F::mass_pooled_habit}, JsonField{"mass_lift", &F::mass_lift},
+                      JsonField{"habit_specific_lift", &F::habit_specific_lift}, JsonField{"win_rate", &F::win_rate},
+                      JsonField{"top1/physics_only", &F::top1_physics_only},
+                      JsonField{"top1/correct_habit", &F::top1_correct_habit},
+                      JsonField{"top1/wrong_habit", &F::top1_wrong_habit},
+                      JsonField{"top1/pooled_habit", &F::top1_pooled_habit}, JsonField{"top1/chance", &F::top1_chance},
+                      JsonField{"gt_feasible", &F::gt_feasible}, JsonField{"effective_chance", &F::effective_chance},
+                      JsonField{"num_trials", &F::num_trials}, JsonField{"num_candidates", &F::num_candidates}};
+  }
+};
+struct PixelScoringRun {
+  PixelScoringFigures pixel, proprio;  // l_phys through the pixel model, and from f
+  double pixel_noise_sigma = 0.0, proprio_noise_sigma = 0.0;  // mean over joints
+
+  HPN_JSON_FIELDS(PixelScoringRun, pixel, proprio, pixel_noise_sigma, proprio_noise_sigma)
+};
+
+SeededRuns<PixelNuisanceRun> RunPixelNuisanceStudy(const PixelStudyOptions& options, const StudyContext& context);
+SeededRuns<PixelMultistepRun> RunPixelMultistepStudy(const PixelStudyOptions& options, const StudyContext& context);
+SeededRuns<PixelAdaptationRun> RunPixelAdaptationStudy(const PixelStudyOptions& options, const StudyContext& context);
+SeededRuns<PixelScoringRun> RunPixelScoringStudy(const PixelStudyOptions& options, const StudyContext& context);
 
 }  // namespace hpn::studies
 

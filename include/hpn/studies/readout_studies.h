@@ -8,8 +8,8 @@
 //
 // Each gives a seeded, stamped report (seeded_runs.h) whose std_over says what a seed
 // redraws: the evaluation's draws for the first two and the fingerprint's scramble,
-// the halves and every f's training for louo; all but the predictive spread return it
-// with their typed runs (SeededRuns).
+// the halves and every f's training for louo; each returns it with its typed runs
+// (SeededRuns).
 #ifndef HPN_STUDIES_READOUT_STUDIES_H_
 #define HPN_STUDIES_READOUT_STUDIES_H_
 
@@ -34,9 +34,10 @@ namespace hpn::studies {
 struct InterventionsStudy : SeededRuns<inference::InterventionFigures> {
   std::optional<inference::InterventionReport> first;  // the first seed's per-item records (none on a rank without seeds)
 };
-// {"habit_mixture", "true_action", "idle", "states", ...} as means over `seeds` (the
-// states and draws), with "std"; no stamp (it goes into another report).
-nlohmann::json PredictiveSpreadOverSeeds(inference::DynamicsView dynamics, const TransitionTable& data,
+// The predictive spread per seed (the states and draws); report is {"habit_mixture",
+// "true_action", "idle", "states", ...} as means with "std" and "config", without
+// "per_seed" and no stamp (it goes into another report).
+SeededRuns<inference::PredictiveSpread> PredictiveSpreadOverSeeds(inference::DynamicsView dynamics, const TransitionTable& data,
                                          inference::PredictiveSpreadOptions options, const std::vector<uint64_t>& seeds);
 
 InterventionsStudy InterventionsOverSeeds(inference::DynamicsView dynamics, const TransitionTable& data,

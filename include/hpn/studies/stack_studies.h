@@ -136,13 +136,7 @@ struct ClosedLoopEpisode {
   bool success = false;
   std::string final_phase;  // the commander's phase at the last step (ClosedLoop::PhaseName)
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"episode_id", &ClosedLoopEpisode::episode_id},
-                      JsonField{"task_id", &ClosedLoopEpisode::task_id},
-                      JsonField{"success", &ClosedLoopEpisode::success},
-                      JsonField{"final_phase", &ClosedLoopEpisode::final_phase}};
-  }
+  HPN_JSON_FIELDS(ClosedLoopEpisode, episode_id, task_id, success, final_phase)
 };
 
 // RunClosedLoop's episodes summarised.
@@ -152,13 +146,7 @@ struct ClosedLoopEvaluation {
   int episodes = 0;
   std::vector<ClosedLoopEpisode> records;
 
-  static constexpr auto Fields() {
-    using hpn::internal::JsonField;
-    return std::tuple{JsonField{"success_rate", &ClosedLoopEvaluation::success_rate},
-                      JsonField{"successes", &ClosedLoopEvaluation::successes},
-                      JsonField{"episodes", &ClosedLoopEvaluation::episodes},
-                      JsonField{"records", &ClosedLoopEvaluation::records}};
-  }
+  HPN_JSON_FIELDS(ClosedLoopEvaluation, success_rate, successes, episodes, records)
 };
 ClosedLoopEvaluation EvaluateClosedLoop(const worlds::ClosedLoop& loop, const ControllerFactory& controller,
                                         int episodes, int64_t first_id);

@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hpn/internal/enum_names.h"
+#include "hpn/internal/json_fields.h"
 #include "hpn/job_ranks.h"
 #include "hpn/models/flows/optimal_transport.h"
 #include "hpn/models/flows/velocity_field.h"
@@ -72,7 +73,8 @@ struct FlowMatchingSummary {
   double iterations_per_second = 0.0;
   std::vector<double> loss_curve;     // mean loss per progress window
 
-  nlohmann::json ToJson() const;
+  HPN_JSON_FIELDS(FlowMatchingSummary, iterations, final_loss, seconds, plan_seconds, iterations_per_second, loss_curve)
+  nlohmann::json ToJson() const { return hpn::internal::FieldsToJson(*this); }
 };
 
 // One minibatch of the conditional path, one sample per column: t ~ U[0, 1],
