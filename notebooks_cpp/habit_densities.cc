@@ -100,7 +100,7 @@ HPN_NOTEBOOK("habit_densities",
         if (std::isnan(f.mean)) return;
         series.x.push_back(lambda);
         series.y.push_back(f.mean);
-        series.err.push_back(std::isnan(f.std) ? 0.0 : f.std);
+        series.err.push_back(hpn::notebook::ErrorBar(f));
       };
       add(w, &LambdaFigures::win_rate), add(m, &LambdaFigures::mass_gt), add(l, &LambdaFigures::mass_lift),
           add(h, &LambdaFigures::habit_specific_lift);
@@ -151,7 +151,7 @@ HPN_NOTEBOOK("habit_densities",
       if (std::isnan(f.mean)) continue;
       s.x.push_back(x);
       s.y.push_back(f.mean);
-      s.err.push_back(std::isnan(f.std) ? 0.0 : f.std);
+      s.err.push_back(hpn::notebook::ErrorBar(f));
     }
     return s;
   };

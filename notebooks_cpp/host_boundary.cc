@@ -77,7 +77,7 @@ HPN_NOTEBOOK("host_boundary",
     for (const auto& [label, error] : {std::pair{"intact", intact}, std::pair{"scrambled", scrambled}}) {
       labels.push_back(std::string(name) + " " + label);
       values.push_back(error.mean);
-      errors.push_back(std::isnan(error.std) ? 0.0 : error.std);
+      errors.push_back(hpn::notebook::ErrorBar(error));
     }
   }
   nb.Table({"controller", "tracking error, f intact (m)", "f scrambled (m)", "scrambled / intact", "success, intact",

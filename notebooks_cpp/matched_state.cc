@@ -38,17 +38,7 @@ HPN_NOTEBOOK("matched_state",
   const hpn::studies::SeededRuns<MatchedStateRun> study = hpn::studies::MatchedStatesOverWorlds(
       nb.world_options(), options, {nb.seed(), nb.seed() + 1, nb.seed() + 2}, nb.context());
   nb.Record(study.report);
-  // A figure's mean +/- std over seeds (NaN where a seed matched nothing).
-  const auto summary = [&study](const auto& figure) {
-    return study.Summary([&](const MatchedStateRun& r) {
-      if constexpr (std::is_same_v<std::invoke_result_t<decltype(figure), const MatchedStateRun&>, double>) {
-        return figure(r);
-      } else {
-        return figure(r).value_or(std::nan(""));
-      }
-    });
-  };
-  const auto cell = [&](const auto& figure) { return FormatMeanStd(summary(figure)); };
+  const auto cell = [&](const auto& figure) { return FormatMeanStd(study.Summary(figure)); };
 
   // %% [markdown]
   // ## 2. At the headline radius, and over radii
@@ -76,21 +66,21 @@ HPN_NOTEBOOK("matched_state",
     const auto at = [i](std::optional<double> MatchedFigures::*x) {
       return [i, x](const MatchedStateRun& r) { return r.curve[i].*x; };
     };
-    const hpn::MeanAndStd s_over_h = summary(at(&MatchedFigures::s_over_h));
+    const hpn::MeanAndStd s_over_h = study.Summary(at(&MatchedFigures::s_over_h));
     if (std::isnan(s_over_h.mean)) continue;  // nothing matched at this radius on some seed
-    const hpn::MeanAndStd a = summary(at(&MatchedFigures::accuracy)), n = summary(at(&MatchedFigures::neighbour_share));
+    const hpn::MeanAndStd a = study.Summary(at(&MatchedFigures::accuracy)), n = study.Summary(at(&MatchedFigures::neighbour_share));
     const double radius = options.radii[i];
     ratio.x.push_back(radius), ratio.y.push_back(s_over_h.mean), ratio.err.push_back(s_over_h.std);
     accuracy.x.push_back(radius), accuracy.y.push_back(a.mean), accuracy.err.push_back(a.std);
     share.x.push_back(radius), share.y.push_back(n.mean), share.err.push_back(n.std);
-    csv.push_back({radius, summary([i](const MatchedStateRun& r) { return r.curve[i].matched_fraction; }).mean,
-                   summary(at(&MatchedFigures::s)).mean, summary(at(&MatchedFigures::h)).mean, s_over_h.mean, a.mean,
-                   n.mean, summary(at(&MatchedFigures::majority_share)).mean});
+    csv.push_back({radius, study.Summary([i](const MatchedStateRun& r) { return r.curve[i].matched_fraction; }).mean,
+                   study.Summary(at(&MatchedFigures::s)).mean, study.Summary(at(&MatchedFigures::h)).mean, s_over_h.mean, a.mean,
+                   n.mean, study.Summary(at(&MatchedFigures::majority_share)).mean});
   }
   nb.Csv("radii.csv", {"radius", "matched_fraction", "s", "h", "s_over_h", "accuracy", "neighbour_share", "majority_share"},
          csv);
   nb.LinePlot("s_over_h.svg", "S / H at matched states over the matching radius (mean +/- std; null at the headline "
-              "radius: " + Format(summary([](const MatchedStateRun& r) { return r.null.s_over_h; }).mean) + ")",
+              "radius: " + Format(study.Summary([](const MatchedStateRun& r) { return r.null.s_over_h; }).mean) + ")",
               "radius (rad)", "S / H", {ratio}, true);
   nb.LinePlot("accuracy.svg", "Operator from the action at matched states, against its baseline", "radius (rad)",
               "accuracy", {accuracy, share}, true);

@@ -13,6 +13,7 @@
 #define HPN_NOTEBOOKS_CPP_NOTEBOOK_H_
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -70,6 +71,17 @@ class Notebook {
   // The pixel studies' options: Quick() under --quick (seeds S, S+1), the defaults
   // otherwise (seeds S, S+1, S+2), the rendered corpora in DIR/corpora.
   studies::PixelStudyOptions pixel_options() const;
+  // A pixel study (RunPixelNuisanceStudy, ...) on `options`, recorded; its rendered corpora
+  // are removed afterwards (they are large; the report holds their configuration).
+  template <typename Run>
+  studies::SeededRuns<Run> RecordPixelStudy(
+      studies::SeededRuns<Run> (*study)(const studies::PixelStudyOptions&, const studies::StudyContext&),
+      const studies::PixelStudyOptions& options) {
+    studies::SeededRuns<Run> runs = study(options, context());
+    std::filesystem::remove_all(options.work_dir);
+    Record(runs.report);
+    return runs;
+  }
   // What the notebook's studies are stamped with.
   studies::StudyContext context() const { return {"notebook " + name_, nullptr}; }
   // A study's report into json(), keeping "notebook", "seed" and "quick".
@@ -133,6 +145,8 @@ std::string FormatMeanStd(const nlohmann::json& mean, const nlohmann::json& std,
 // The same from typed runs' summary (SeededRuns::Summary): "n/a" for a NaN mean, no
 // "+/-" for a NaN std (one seed).
 std::string FormatMeanStd(const MeanAndStd& figure, int digits = 3);
+// A figure's error bar: its std, 0 where it has none (one seed).
+inline double ErrorBar(const MeanAndStd& figure) { return std::isnan(figure.std) ? 0.0 : figure.std; }
 // "[low, high]" of a report's interval, "" where there is none.
 std::string FormatInterval(const nlohmann::json& interval, int digits = 3);
 std::string FormatInterval(const std::optional<Interval>& interval, int digits = 3);

@@ -32,9 +32,7 @@ HPN_NOTEBOOK("pixel_adaptation",
   hpn::studies::PixelStudyOptions options = nb.pixel_options();
   using hpn::models::AdaptationRegime;
   using hpn::studies::PixelAdaptationRun;
-  const hpn::studies::SeededRuns<PixelAdaptationRun> study = hpn::studies::RunPixelAdaptationStudy(options, nb.context());
-  std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
-  nb.Record(study.report);
+  const auto study = nb.RecordPixelStudy(hpn::studies::RunPixelAdaptationStudy, options);
   const auto mse = [&study](AdaptationRegime regime, int n) {
     return study.Summary([&](const PixelAdaptationRun& r) { return r.At(regime, n); });
   };

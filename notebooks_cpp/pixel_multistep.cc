@@ -30,9 +30,7 @@ HPN_NOTEBOOK("pixel_multistep",
   // %%
   hpn::studies::PixelStudyOptions options = nb.pixel_options();
   using hpn::studies::ByHorizon, hpn::studies::PixelMultistepRun;
-  const hpn::studies::SeededRuns<PixelMultistepRun> study = hpn::studies::RunPixelMultistepStudy(options, nb.context());
-  std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
-  nb.Record(study.report);
+  const auto study = nb.RecordPixelStudy(hpn::studies::RunPixelMultistepStudy, options);
 
   // %% [markdown]
   // ## 2. Table, figure and what they say

@@ -73,20 +73,7 @@ HPN_NOTEBOOK("pixel_nuisance",
   // %%
   using hpn::studies::AppearanceCurvePoint, hpn::studies::BaselineReadout, hpn::studies::NuisanceReadout,
       hpn::studies::PixelNuisanceRun;
-  const hpn::studies::SeededRuns<PixelNuisanceRun> study = hpn::studies::RunPixelNuisanceStudy(options, nb.context());
-  std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
-  nb.Record(study.report);
-  // A figure of every run: its mean +/- std over the seeds (NaN where a run has none).
-  const auto summary = [&study](const auto& figure) {
-    return study.Summary([&](const PixelNuisanceRun& r) -> double {
-      if constexpr (std::is_same_v<std::decay_t<decltype(figure(r))>, std::optional<double>>) {
-        return figure(r).value_or(std::nan(""));
-      } else {
-        return figure(r);
-      }
-    });
-  };
-  const auto error_bar = [](const hpn::MeanAndStd& m) { return std::isnan(m.std) ? 0.0 : m.std; };
+  const auto study = nb.RecordPixelStudy(hpn::studies::RunPixelNuisanceStudy, options);
 
   // %% [markdown]
   // ## 3. Table, figure and what they say
@@ -103,11 +90,11 @@ HPN_NOTEBOOK("pixel_nuisance",
   std::vector<std::string> labels;
   std::vector<double> values, errors;
   for (const auto& [key, ratio, paper] : readouts) {
-    const hpn::MeanAndStd m = summary([ratio](const PixelNuisanceRun& r) { return r.ratios.*ratio; });
-    rows.push_back({"ratios." + key, hpn::notebook::FormatMeanStd(m.mean, error_bar(m)), paper});
+    const hpn::MeanAndStd m = study.Summary([ratio](const PixelNuisanceRun& r) { return r.ratios.*ratio; });
+    rows.push_back({"ratios." + key, hpn::notebook::FormatMeanStd(m.mean, hpn::notebook::ErrorBar(m)), paper});
     labels.push_back(key);
     values.push_back(m.mean);
-    errors.push_back(error_bar(m));
+    errors.push_back(hpn::notebook::ErrorBar(m));
   }
   nb.Table({"readout", "hpn (arm7 pixels)", "paper (DROID)"}, rows);
   nb.BarPlot("ratios.svg", "Next-joint error ratios (cam1 under do(c): over cam1's error; the rest over cam0's)",
@@ -118,11 +105,12 @@ HPN_NOTEBOOK("pixel_nuisance",
   for (const auto& [key, sensitivity] : {std::pair<const char*, Sensitivity>{"appearance", &hpn::studies::NuisanceSensitivity::appearance},
                                          {"appearance_second_camera", &hpn::studies::NuisanceSensitivity::appearance_second_camera},
                                          {"wrong_action", &hpn::studies::NuisanceSensitivity::wrong_action}}) {
-    const hpn::MeanAndStd m = summary([sensitivity](const PixelNuisanceRun& r) { return r.sensitivity.*sensitivity; });
-    sensitivity_rows.push_back({std::string("sensitivity.") + key, hpn::notebook::FormatMeanStd(m.mean, error_bar(m))});
+    const hpn::MeanAndStd m = study.Summary([sensitivity](const PixelNuisanceRun& r) { return r.sensitivity.*sensitivity; });
+    sensitivity_rows.push_back(
+        {std::string("sensitivity.") + key, hpn::notebook::FormatMeanStd(m.mean, hpn::notebook::ErrorBar(m))});
     sensitivity_labels.push_back(key);
     sensitivity_values.push_back(m.mean);
-    sensitivity_errors.push_back(error_bar(m));
+    sensitivity_errors.push_back(hpn::notebook::ErrorBar(m));
   }
   nb.Markdown("How far the prediction itself moves under each intervention, paired per transition: mean "
               "|j_hat'(intervened) - j_hat'(clean)|^2 over the clean next-joint MSE. 0 for a model that ignores c.");
@@ -131,11 +119,11 @@ HPN_NOTEBOOK("pixel_nuisance",
              sensitivity_labels, sensitivity_values, sensitivity_errors, true);
   nb.Table({"next-joint MSE (rad^2)", "value"},
            {{"pixel model, clean",
-             hpn::notebook::Format(summary([](const PixelNuisanceRun& r) { return r.next_joint_mse.clean; }).mean)},
+             hpn::notebook::Format(study.Summary([](const PixelNuisanceRun& r) { return r.next_joint_mse.clean; }).mean)},
             {"proprioceptive oracle (joint-space f)",
-             hpn::notebook::Format(summary([](const PixelNuisanceRun& r) { return r.next_joint_mse.oracle; }).mean)},
+             hpn::notebook::Format(study.Summary([](const PixelNuisanceRun& r) { return r.next_joint_mse.oracle; }).mean)},
             {"probe: mean squared error of probe(Enc(o)) against j",
-             hpn::notebook::Format(summary([](const PixelNuisanceRun& r) { return r.probe_mse; }).mean)}});
+             hpn::notebook::Format(study.Summary([](const PixelNuisanceRun& r) { return r.probe_mse; }).mean)}});
 
   // %% [markdown]
   // ## 4. Against the two baselines
@@ -172,17 +160,17 @@ HPN_NOTEBOOK("pixel_nuisance",
   std::vector<double> model_appearance, model_appearance_err, model_wrong, model_wrong_err;
   for (const ModelRow& m : models) {
     const auto cell = [&](const auto& figure) {
-      return hpn::notebook::FormatMeanStd(summary([&](const PixelNuisanceRun& r) { return figure(m.readout(r)); }));
+      return hpn::notebook::FormatMeanStd(study.Summary([&](const PixelNuisanceRun& r) { return figure(m.readout(r)); }));
     };
-    const hpn::MeanAndStd share = summary(m.share);
-    const hpn::MeanAndStd wrong = summary([&](const PixelNuisanceRun& r) { return m.readout(r).ratios.wrong_action; });
+    const hpn::MeanAndStd share = study.Summary(m.share);
+    const hpn::MeanAndStd wrong = study.Summary([&](const PixelNuisanceRun& r) { return m.readout(r).ratios.wrong_action; });
     model_rows.push_back(
         {m.label, hpn::notebook::FormatMeanStd(wrong),
          cell([](const NuisanceReadout& x) { return x.sensitivity.wrong_action; }),
          cell([](const NuisanceReadout& x) { return x.sensitivity.appearance; }),
          cell([](const NuisanceReadout& x) { return x.ratios.appearance; }),
          cell([](const NuisanceReadout& x) { return x.ratios.second_camera; }), hpn::notebook::FormatMeanStd(share),
-         hpn::notebook::Format(summary([&](const PixelNuisanceRun& r) { return m.readout(r).next_joint_mse.clean; }).mean)});
+         hpn::notebook::Format(study.Summary([&](const PixelNuisanceRun& r) { return m.readout(r).next_joint_mse.clean; }).mean)});
     model_labels.push_back(m.key);
     const auto value = [](double x) { return std::isnan(x) ? 0.0 : x; };
     model_appearance.push_back(value(share.mean));
@@ -206,7 +194,7 @@ HPN_NOTEBOOK("pixel_nuisance",
     for (size_t i = 1; i < models.size(); ++i) {
       const auto of = baseline(models[i].key.c_str());
       const auto figure = [&](const auto& x) {
-        return summary([&](const PixelNuisanceRun& r) { return x(of(r)); });
+        return study.Summary([&](const PixelNuisanceRun& r) { return x(of(r)); });
       };
       latent_rows.push_back(
           {models[i].label,
@@ -248,9 +236,7 @@ HPN_NOTEBOOK("pixel_nuisance",
 
   // %%
   {
-    std::vector<double> weights;
-    for (const auto& [key, point] : *study.runs.front().appearance_curve) weights.push_back(point.appearance_weight);
-    std::sort(weights.begin(), weights.end());
+    const std::vector<double> weights = study.runs.front().AppearanceWeights();
     const double smallest = weights.size() > 1 ? weights[1] : 1.0;
     hpn::notebook::Series share{"Enc appearance share", {}, {}, {}}, moved{"sensitivity.appearance", {}, {}, {}},
         wrong{"ratios.wrong_action", {}, {}, {}}, second{"ratios.second_camera", {}, {}, {}};
@@ -259,7 +245,7 @@ HPN_NOTEBOOK("pixel_nuisance",
     for (const double w : weights) {
       const std::string key = hpn::studies::AppearanceCurveKey(w);
       const auto point = [&](const auto& figure) {
-        return summary([&](const PixelNuisanceRun& r) { return figure(r.appearance_curve->at(key)); });
+        return study.Summary([&](const PixelNuisanceRun& r) { return figure(r.appearance_curve->at(key)); });
       };
       const hpn::MeanAndStd point_share = point([](const AppearanceCurvePoint& p) { return p.encoder_appearance_share; });
       const hpn::MeanAndStd point_moved = point([](const AppearanceCurvePoint& p) { return p.sensitivity.appearance; });
@@ -298,7 +284,7 @@ HPN_NOTEBOOK("pixel_nuisance",
                 (best.best_weight > weights.front()
                      ? "w = " + hpn::studies::AppearanceCurveKey(best.best_weight) +
                            " leaves the least of Enc's variation to c without giving up the joints (share " +
-                           hpn::notebook::Format(best.share_at_zero) + " at w = 0, " +
+                           hpn::notebook::Format(best.share_at_zero.value_or(std::nan(""))) + " at w = 0, " +
                            hpn::notebook::Format(best.share_at_best.value_or(std::nan(""))) + "; clean error x" +
                            hpn::notebook::Format(best.mse_clean_at_best_over_at_zero) + ", wrong-action ratio x" +
                            hpn::notebook::Format(best.wrong_action_at_best_over_at_zero) + ", second-camera ratio x" +

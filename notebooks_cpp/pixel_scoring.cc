@@ -30,11 +30,9 @@ HPN_NOTEBOOK("pixel_scoring",
   // %%
   hpn::studies::PixelStudyOptions options = nb.pixel_options();
   using hpn::studies::PixelScoringFigures, hpn::studies::PixelScoringRun;
-  const hpn::studies::SeededRuns<PixelScoringRun> study = hpn::studies::RunPixelScoringStudy(options, nb.context());
-  std::filesystem::remove_all(options.work_dir);  // the corpora are large; their config is in the report
-  nb.Record(study.report);
+  const auto study = nb.RecordPixelStudy(hpn::studies::RunPixelScoringStudy, options);
   using Physics = PixelScoringFigures PixelScoringRun::*;
-  const auto figure = [&study](Physics physics, double PixelScoringFigures::*x) {
+  const auto figure = [&study](Physics physics, auto x) {
     return study.Summary([&](const PixelScoringRun& r) { return r.*physics.*x; });
   };
 
@@ -44,7 +42,7 @@ HPN_NOTEBOOK("pixel_scoring",
   // %%
   std::vector<std::vector<std::string>> rows;
   for (const Physics physics : {&PixelScoringRun::pixel, &PixelScoringRun::proprio}) {
-    const auto cell = [&](double PixelScoringFigures::*x) { return hpn::notebook::FormatMeanStd(figure(physics, x)); };
+    const auto cell = [&](auto x) { return hpn::notebook::FormatMeanStd(figure(physics, x)); };
     rows.push_back({physics == &PixelScoringRun::pixel ? "pixels (pixel model through r)" : "proprioception (f)",
                     cell(&PixelScoringFigures::mass_physics_only), cell(&PixelScoringFigures::mass_correct_habit),
                     cell(&PixelScoringFigures::mass_lift), cell(&PixelScoringFigures::habit_specific_lift),

@@ -84,7 +84,7 @@ HPN_NOTEBOOK("reverse_scoring",
     const hpn::MeanAndStd mass = Over(main, prior.mass);
     labels.push_back(prior.label);
     means.push_back(mass.mean);
-    stds.push_back(std::isnan(mass.std) ? 0.0 : mass.std);
+    stds.push_back(hpn::notebook::ErrorBar(mass));
     rows.push_back({prior.name, FormatMeanStd(mass), FormatMeanStd(Over(main, prior.top1))});
   }
   nb.Table({"prior", "mass on the true past", "top1"}, rows);
@@ -160,7 +160,7 @@ HPN_NOTEBOOK("reverse_scoring",
       const hpn::MeanAndStd figure = Over(r, readouts[k].first);
       series[k].x.push_back(sweep.scales[i]);
       series[k].y.push_back(figure.mean);
-      series[k].err.push_back(std::isnan(figure.std) ? 0.0 : figure.std);
+      series[k].err.push_back(hpn::notebook::ErrorBar(figure));
       row.push_back(FormatMeanStd(series[k].y.back(), series[k].err.back()));
     }
     row.push_back(Format(Over(r, &ReverseScoringResult::effective_chance).mean));
@@ -171,7 +171,7 @@ HPN_NOTEBOOK("reverse_scoring",
   std::vector<std::string> nrow = {"neighbours", "-"};
   for (const auto& [figure, label] : readouts) {
     const hpn::MeanAndStd f = Over(nbrs, figure);
-    nrow.push_back(FormatMeanStd(f.mean, std::isnan(f.std) ? 0.0 : f.std));
+    nrow.push_back(FormatMeanStd(f.mean, hpn::notebook::ErrorBar(f)));
   }
   nrow.push_back(Format(Over(nbrs, &ReverseScoringResult::effective_chance).mean));
   nrow.push_back(Format(solver_failures(nbrs), 4));

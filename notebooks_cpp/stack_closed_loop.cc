@@ -77,14 +77,14 @@ HPN_NOTEBOOK("stack_closed_loop",
                       }))});
       labels.push_back(regime + (std::string(variant) == hpn::studies::ClosedLoopVariant(true) ? std::string(" ") + variant : ""));
       values.push_back(rate.mean);
-      errors.push_back(std::isnan(rate.std) ? 0.0 : rate.std);
+      errors.push_back(hpn::notebook::ErrorBar(rate));
     }
   }
   const hpn::MeanAndStd ceiling = study.Summary([](const StackClosedLoopRun& r) { return r.ceiling.success_rate; });
   rows.push_back({"-", "ceiling (scripted)", FormatMeanStd(ceiling), "-"});
   labels.push_back("ceiling");
   values.push_back(ceiling.mean);
-  errors.push_back(std::isnan(ceiling.std) ? 0.0 : ceiling.std);
+  errors.push_back(hpn::notebook::ErrorBar(ceiling));
   nb.Table({"demos", "controller", "stacked success", "one-step MSE f(z, g(z, u))"}, rows);
   // Where the episodes end: the phase the commander had reached at the last step.
   std::vector<std::vector<std::string>> phases;

@@ -74,7 +74,7 @@ HPN_NOTEBOOK("stack_kernel",
     spread_rows.push_back({conditions[i].first, FormatMeanStd(stack), FormatMeanStd(arm7), paper[i]});
     labels.push_back(conditions[i].first);
     stack_values.push_back(stack.mean);
-    stack_errors.push_back(std::isnan(stack.std) ? 0.0 : stack.std);
+    stack_errors.push_back(hpn::notebook::ErrorBar(stack));
   }
   nb.Markdown("Predictive spread: mean over fixed test states of the variance of f's predictive distribution "
               "N(f(z, a), S_f) over the joint positions (rad^2), with a drawn from each condition.");

@@ -201,9 +201,11 @@ bool WriteAll(int fd, const std::string& bytes) {
   } catch (const DatasetError& e) {
     answer = Encode(e);
   } catch (const std::bad_alloc&) {
-    answer = "M";  // past the memory limit: the caller must not repeat the read without it
+    // Past the memory limit: the caller must not repeat the read without it. With no limit
+    // (the caller's size unknown) the machine is short of memory: the caller's read says so.
+    answer = memory_limit ? "M" : "X";
   } catch (const std::length_error&) {
-    answer = "M";
+    answer = memory_limit ? "M" : "X";
   } catch (...) {
     answer = "X";
   }

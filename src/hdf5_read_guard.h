@@ -9,8 +9,10 @@
 // and makes the same calls, so the caller's read repeats one that is known to finish (an
 // episode stream or a frame reader is checked once, at open: its child makes every read
 // the handle can make, in order; see hdf5_dataset_io.cc and hdf5_observations.cc). A
-// crash, a hang or an abnormal exit of the child becomes one DatasetError (kCorrupted)
-// naming the file and the object the child was reading; a DatasetError the child's read
+// crash (a fault signal), a hang, an allocation past the memory limit or an abnormal exit
+// of the child becomes one DatasetError (kCorrupted) naming the file and the object the
+// child was reading; another signal (a Ctrl-C to the process group, the out-of-memory
+// killer) one of kind kIo, which does not blame the file; a DatasetError the child's read
 // threw is thrown as it is, and the caller does not read again (nor leak what libhdf5
 // leaks on a failed read).
 //

@@ -331,14 +331,15 @@ Outcome CrossTaskPhysicsOutcome(const nlohmann::json& report) {
 }
 
 MatchedStateFigures ReadMatchedStates(const SeededRuns<MatchedStateRun>& study) {
-  const auto value = [](const std::optional<double>& x) { return x.value_or(std::nan("")); };
-  return {study.Mean([&](const MatchedStateRun& r) { return value(r.s_over_h); }),
-          study.Mean([&](const MatchedStateRun& r) { return value(r.excess_s_over_h); }),
-          study.Mean([&](const MatchedStateRun& r) { return value(r.accuracy); }),
-          study.Mean(&MatchedStateRun::excess_accuracy)};
+  return {study.Mean(&MatchedStateRun::s_over_h), study.Mean(&MatchedStateRun::excess_s_over_h),
+          study.Mean(&MatchedStateRun::accuracy), study.Mean(&MatchedStateRun::excess_accuracy)};
 }
 
 Outcome MatchedStateOutcome(const MatchedStateFigures& f) {
+  if (std::isnan(f.excess_s_over_h)) {
+    return {"weak", "at matched states S / H is " + Figure(f.s_over_h) +
+                        ", but no permutation of the null matched anything: there is nothing to read it against."};
+  }
   const double ratio = f.excess_s_over_h, accuracy = f.excess_accuracy;
   const bool spread = ratio >= 1.2, named = accuracy >= 0.1;
   const std::string figures = "at matched states S / H is " + Figure(f.s_over_h) + ", " + Figure(ratio) +
@@ -475,22 +476,12 @@ std::string F(const nlohmann::json& r, const char* pointer, int digits = 3) { re
 
 }  // namespace
 
-namespace {
-
-// The mean over seeds of a run's figure that may be undefined (NaN where it is).
-template <typename Figure>
-double MeanOf(const SeededRuns<PixelNuisanceRun>& study, const Figure& figure) {
-  return study.Mean([&](const PixelNuisanceRun& r) { return std::optional<double>(figure(r)).value_or(std::nan("")); });
-}
-
-}  // namespace
-
 PixelNuisanceFigures ReadPixelNuisance(const SeededRuns<PixelNuisanceRun>& study) {
   PixelNuisanceFigures f;
-  f.appearance_sensitivity = MeanOf(study, [](const PixelNuisanceRun& r) { return r.sensitivity.appearance; });
-  f.wrong_action_sensitivity = MeanOf(study, [](const PixelNuisanceRun& r) { return r.sensitivity.wrong_action; });
+  f.appearance_sensitivity = study.Mean([](const PixelNuisanceRun& r) { return r.sensitivity.appearance; });
+  f.wrong_action_sensitivity = study.Mean([](const PixelNuisanceRun& r) { return r.sensitivity.wrong_action; });
   f.appearance_moves_prediction_less_than_wrong_action = f.appearance_sensitivity < f.wrong_action_sensitivity;
-  f.wrong_action_above_one = MeanOf(study, [](const PixelNuisanceRun& r) { return r.ratios.wrong_action; }) > 1.0;
+  f.wrong_action_above_one = study.Mean([](const PixelNuisanceRun& r) { return r.ratios.wrong_action; }) > 1.0;
   return f;
 }
 
@@ -509,10 +500,10 @@ PixelBaselineFigures ReadPixelBaselines(const SeededRuns<PixelNuisanceRun>& stud
     hpn::internal::ThrowInvalidArgument("ReadPixelBaselines", "study", "trained no baselines.");
   }
   const auto baseline = [&](const char* name, const auto& figure) {
-    return MeanOf(study, [&](const PixelNuisanceRun& r) { return figure(r.baselines->at(name)); });
+    return study.Mean([&](const PixelNuisanceRun& r) { return figure(r.baselines->at(name)); });
   };
-  const double own_wrong = MeanOf(study, [](const PixelNuisanceRun& r) { return r.ratios.wrong_action; });
-  const double own_share = MeanOf(study, [](const PixelNuisanceRun& r) { return r.encoder_appearance_share; });
+  const double own_wrong = study.Mean([](const PixelNuisanceRun& r) { return r.ratios.wrong_action; });
+  const double own_share = study.Mean([](const PixelNuisanceRun& r) { return r.encoder_appearance_share; });
   return {baseline("latent_only", [](const BaselineReadout& b) { return b.ratios.wrong_action; }) < own_wrong,
           baseline("entangled", [](const BaselineReadout& b) { return b.encoder_appearance_share; }) > own_share};
 }
@@ -521,31 +512,30 @@ AppearanceCurveFigures ReadAppearanceCurve(const SeededRuns<PixelNuisanceRun>& s
   if (study.runs.empty() || !study.runs.front().appearance_curve || study.runs.front().appearance_curve->empty()) {
     hpn::internal::ThrowInvalidArgument("ReadAppearanceCurve", "study", "has no appearance curve.");
   }
-  std::vector<std::pair<double, std::string>> weights;  // in weight order (the keys sort as text)
-  for (const auto& [key, point] : *study.runs.front().appearance_curve) weights.emplace_back(point.appearance_weight, key);
-  std::sort(weights.begin(), weights.end());
+  const std::vector<double> weights = study.runs.front().AppearanceWeights();
   struct Point {
     double weight, share, mse, wrong, second;
   };
-  const auto at = [&](const std::pair<double, std::string>& w) {
+  const auto at = [&](double weight) {
+    const std::string key = AppearanceCurveKey(weight);
     const auto mean = [&](const auto& figure) {
-      return MeanOf(study, [&](const PixelNuisanceRun& r) { return figure(r.appearance_curve->at(w.second)); });
+      return study.Mean([&](const PixelNuisanceRun& r) { return figure(r.appearance_curve->at(key)); });
     };
-    return Point{w.first, mean([](const AppearanceCurvePoint& p) { return p.encoder_appearance_share; }),
+    return Point{weight, mean([](const AppearanceCurvePoint& p) { return p.encoder_appearance_share; }),
                  mean([](const AppearanceCurvePoint& p) { return p.next_joint_mse_clean; }),
                  mean([](const AppearanceCurvePoint& p) { return p.ratios.wrong_action; }),
                  mean([](const AppearanceCurvePoint& p) { return p.ratios.second_camera; })};
   };
   const Point zero = at(weights.front());
   Point best = zero;
-  for (const auto& w : weights) {
+  for (const double w : weights) {
     const Point p = at(w);
     // A collapsed encoder has no share (NaN): it never counts as the best.
     if (!std::isnan(p.share) && p.mse <= 1.25 * zero.mse && p.share < best.share) best = p;
   }
   AppearanceCurveFigures f;
   f.best_weight = best.weight;
-  f.share_at_zero = zero.share;
+  if (!std::isnan(zero.share)) f.share_at_zero = zero.share;
   if (!std::isnan(best.share)) f.share_at_best = best.share;
   f.wrong_action_at_best_over_at_zero = best.wrong / zero.wrong;
   f.second_camera_at_best_over_at_zero = best.second / zero.second;

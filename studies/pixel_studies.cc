@@ -1,6 +1,7 @@
 #include "hpn/studies/pixel_studies.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <memory>
@@ -681,11 +682,33 @@ SeededRuns<T> RunPixelStudy(const PixelStudyOptions& options, const StudyContext
 }  // namespace
 
 PixelScoringFigures PixelScoringFigures::Of(const inference::ReverseScoringResult& r) {
-  return {r.mass_gt_physics_only, r.mass_gt_correct_habit, r.mass_gt_wrong_habit, r.mass_gt_pooled_habit,
-          r.mass_lift,            r.habit_specific_lift,   r.win_rate,            r.top1_physics_only,
-          r.top1_correct_habit,   r.top1_wrong_habit,      r.top1_pooled_habit,   r.top1_chance,
-          r.gt_feasible,          r.effective_chance,      static_cast<int64_t>(r.trials.size()),
+  // A figure outside its scope (one operator, no pooled prior) is NaN in the result.
+  const auto defined = [](double x) { return std::isfinite(x) ? std::optional<double>(x) : std::nullopt; };
+  return {r.mass_gt_physics_only,
+          r.mass_gt_correct_habit,
+          defined(r.mass_gt_wrong_habit),
+          defined(r.mass_gt_pooled_habit),
+          r.mass_lift,
+          defined(r.habit_specific_lift),
+          defined(r.win_rate),
+          r.top1_physics_only,
+          r.top1_correct_habit,
+          defined(r.top1_wrong_habit),
+          defined(r.top1_pooled_habit),
+          r.top1_chance,
+          r.gt_feasible,
+          r.effective_chance,
+          static_cast<int64_t>(r.trials.size()),
           r.num_candidates};
+}
+
+std::vector<double> PixelNuisanceRun::AppearanceWeights() const {
+  std::vector<double> weights;
+  if (appearance_curve) {
+    for (const auto& [key, point] : *appearance_curve) weights.push_back(point.appearance_weight);
+  }
+  std::sort(weights.begin(), weights.end());
+  return weights;
 }
 
 const std::map<std::string, double>& PixelAdaptationRun::Of(models::AdaptationRegime regime) const {

@@ -24,10 +24,9 @@ using testing::ReadBytes;
 using testing::Result;
 using testing::RunCommand;
 using testing::RunHpn;
+using testing::kSmallWorld;
+using testing::kToolPath;
 using testing::TempDir;
-
-const std::string kTool = HPN_TOOL_PATH;
-const std::string kSmall = "--seed 1 --operators 3 --tasks 2 --episodes 2 --steps 30";
 
 std::vector<std::string> Temporaries(const std::filesystem::path& dir) {
   std::vector<std::string> found;
@@ -41,7 +40,7 @@ class CliFaults : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
-    ASSERT_EQ(RunHpn("generate " + kSmall + " -q --out " + Path("d.h5")).exit_code, 0);
+    ASSERT_EQ(RunHpn("generate " + kSmallWorld + " -q --out " + Path("d.h5")).exit_code, 0);
     ASSERT_EQ(RunHpn("train dynamics --data " + Path("d.h5") + " --hidden 8 --epochs 2 -q --out " + Path("f.json"))
                   .exit_code,
               0);
@@ -84,7 +83,7 @@ TEST_F(CliFaults, FullDiskLeavesEveryWritersOldFileAndNoTemporary) {
     // The old file: a real one of the same kind would do as well; these bytes are known.
     const std::string old = "the old " + w.name + ", which must survive\n" + std::string(3000, 'x');
     testing::WriteBytes(out, old);
-    const Result r = RunCommand("bash -c 'ulimit -f " + std::to_string(w.limit_kib) + "; exec " + kTool + " " +
+    const Result r = RunCommand("bash -c 'ulimit -f " + std::to_string(w.limit_kib) + "; exec " + kToolPath + " " +
                                 w.command + " " + out.string() + "'");
     EXPECT_EQ(r.exit_code, 1) << w.name << ": " << r.out;
     EXPECT_EQ(testing::CountLines(r.out), 1u) << w.name << ": " << r.out;
@@ -193,7 +192,7 @@ pid_t StartHpn(const std::string& arguments) {
   const pid_t pid = fork();
   if (pid == 0) {
     ::signal(SIGINT, SIG_DFL);  // as from a terminal, whatever this test inherited
-    const std::string command = "exec " + kTool + " " + arguments + " > /dev/null 2>&1";
+    const std::string command = "exec " + kToolPath + " " + arguments + " > /dev/null 2>&1";
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }

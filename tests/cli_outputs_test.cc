@@ -19,10 +19,9 @@ using testing::ReadBytes;
 using testing::Result;
 using testing::RunCommand;
 using testing::RunHpn;
+using testing::kSmallWorld;
+using testing::kToolPath;
 using testing::TempDir;
-
-const std::string kTool = HPN_TOOL_PATH;
-const std::string kSmall = "--seed 1 --operators 3 --tasks 2 --episodes 2 --steps 30";
 
 size_t CountEntries(const std::filesystem::path& dir) {
   return std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator());
@@ -30,14 +29,14 @@ size_t CountEntries(const std::filesystem::path& dir) {
 
 TEST(CliOutputs, DashWritesCsvToStdoutAndTheSummaryToStderr) {
   TempDir dir;
-  const Result r = RunCommand("(cd " + dir.path().string() + " && " + kTool + " generate " + kSmall +
+  const Result r = RunCommand("(cd " + dir.path().string() + " && " + kToolPath + " generate " + kSmallWorld +
                               " --out - > data.csv 2> summary.txt)");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "-"));
   EXPECT_EQ(ReadBytes(dir / "data.csv").rfind("# hpn", 0), 0u) << ReadBytes(dir / "data.csv").substr(0, 80);
   EXPECT_NE(ReadBytes(dir / "summary.txt").find("wrote"), std::string::npos);
   // What went to stdout is the dataset that a file would hold, byte for byte.
-  ASSERT_EQ(RunHpn("generate " + kSmall + " -q --out " + (dir / "file.csv").string()).exit_code, 0);
+  ASSERT_EQ(RunHpn("generate " + kSmallWorld + " -q --out " + (dir / "file.csv").string()).exit_code, 0);
   EXPECT_EQ(ReadBytes(dir / "data.csv"), ReadBytes(dir / "file.csv"));
 }
 
@@ -45,7 +44,7 @@ TEST(CliOutputs, DashWritesCsvToStdoutAndTheSummaryToStderr) {
 TEST(CliOutputs, GeneratePresetsAreRecordedAndShownByInfo) {
   TempDir dir;
   const std::string file = (dir / "d.h5").string();
-  ASSERT_EQ(RunHpn("generate " + kSmall + " -q --preset droid-like --process-noise 0.02 --out " + file).exit_code, 0);
+  ASSERT_EQ(RunHpn("generate " + kSmallWorld + " -q --preset droid-like --process-noise 0.02 --out " + file).exit_code, 0);
   const Result info = RunHpn("info " + file + " --json");
   ASSERT_EQ(info.exit_code, 0) << info.out;
   const nlohmann::json d = nlohmann::json::parse(info.out)["difficulty"];
@@ -56,7 +55,7 @@ TEST(CliOutputs, GeneratePresetsAreRecordedAndShownByInfo) {
   const Result text = RunHpn("info " + file);
   EXPECT_NE(text.out.find("habit preset subtle"), std::string::npos) << text.out;
   // A bad knob names its flag; the stack world refuses arm7's knobs.
-  const Result bad = RunHpn("generate " + kSmall + " --habit-spread 2 --out " + file);
+  const Result bad = RunHpn("generate " + kSmallWorld + " --habit-spread 2 --out " + file);
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.out.find("--habit-spread is 2"), std::string::npos) << bad.out;
   EXPECT_EQ(RunHpn("generate --world stack --habit-preset subtle --out " + file).exit_code, 2);
@@ -65,7 +64,7 @@ TEST(CliOutputs, GeneratePresetsAreRecordedAndShownByInfo) {
 TEST(CliOutputs, DevStdoutIsWrittenToNotReplaced) {
   TempDir dir;
   const bool was_link = std::filesystem::is_symlink("/dev/stdout");
-  const Result r = RunCommand(kTool + " generate " + kSmall + " -q --out /dev/stdout > " + (dir / "d.csv").string());
+  const Result r = RunCommand(kToolPath + " generate " + kSmallWorld + " -q --out /dev/stdout > " + (dir / "d.csv").string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_EQ(std::filesystem::is_symlink("/dev/stdout"), was_link);
   EXPECT_FALSE(std::filesystem::is_regular_file(std::filesystem::symlink_status("/dev/stdout")));
@@ -76,7 +75,7 @@ TEST(CliOutputs, SymlinkIsWrittenThrough) {
   TempDir dir;
   testing::WriteBytes(dir / "real.csv", "old");
   std::filesystem::create_symlink("real.csv", dir / "link.csv");
-  ASSERT_EQ(RunHpn("generate " + kSmall + " -q --out " + (dir / "link.csv").string()).exit_code, 0);
+  ASSERT_EQ(RunHpn("generate " + kSmallWorld + " -q --out " + (dir / "link.csv").string()).exit_code, 0);
   EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.csv"));
   EXPECT_EQ(ReadBytes(dir / "real.csv").rfind("# hpn", 0), 0u);
   EXPECT_EQ(CountEntries(dir.path()), 2u);
@@ -88,7 +87,7 @@ TEST(CliOutputs, DirectoryAndFifoAreRefusedBeforeAnyWork) {
   ASSERT_EQ(::mkfifo((dir / "fifo.csv").c_str(), 0600), 0);
   for (const std::string target : {"adir", "fifo.csv"}) {
     // `timeout`: opening a FIFO for writing would block forever.
-    const Result r = RunCommand("timeout 60 " + kTool + " generate " + kSmall + " --out " + (dir / target).string());
+    const Result r = RunCommand("timeout 60 " + kToolPath + " generate " + kSmallWorld + " --out " + (dir / target).string());
     EXPECT_EQ(r.exit_code, 2) << r.out;
     EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
     EXPECT_EQ(testing::CountLines(r.out), 1u) << r.out;
@@ -103,7 +102,7 @@ TEST(CliOutputs, DirectoryAndFifoAreRefusedBeforeAnyWork) {
 TEST(CliOutputs, WriteFailingPartWayLeavesTheOldTargetAndNoTemporary) {
   TempDir dir;
   testing::WriteBytes(dir / "d.csv", "old content");
-  const Result r = RunCommand("bash -c 'ulimit -f 8; exec " + kTool + " generate " + kSmall + " -q --out " +
+  const Result r = RunCommand("bash -c 'ulimit -f 8; exec " + kToolPath + " generate " + kSmallWorld + " -q --out " +
                               (dir / "d.csv").string() + "'");
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_EQ(testing::CountLines(r.out), 1u) << r.out;
@@ -115,7 +114,7 @@ class CliReports : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
-    ASSERT_EQ(RunHpn("generate " + kSmall + " -q --out " + Path("d.h5")).exit_code, 0);
+    ASSERT_EQ(RunHpn("generate " + kSmallWorld + " -q --out " + Path("d.h5")).exit_code, 0);
     ASSERT_EQ(RunHpn("generate --seed 1 --operators 1 --tasks 2 --episodes 3 --steps 30 -q --out " + Path("one.h5"))
                   .exit_code,
               0);
@@ -141,7 +140,7 @@ class CliReports : public ::testing::Test {
 TempDir* CliReports::dir_ = nullptr;
 
 TEST_F(CliReports, ReportToStdoutIsJsonAndTheSummaryGoesToStderr) {
-  const Result r = RunCommand("(" + kTool + " " + Score("d", "d", "--out -") + " 2>/dev/null)");
+  const Result r = RunCommand("(" + kToolPath + " " + Score("d", "d", "--out -") + " 2>/dev/null)");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const nlohmann::json report = nlohmann::json::parse(r.out);
   EXPECT_EQ(report["hpn_format"], "hpn.report.score");

@@ -31,6 +31,11 @@ inline Result RunCommand(const std::string& command_line) {
   return result;
 }
 
+// The tool's path, and a small arm7 world's generate flags (3 operators, 2 tasks, 2
+// episodes of 30 steps) for tests of what the tool writes, not of what it finds.
+inline const std::string kToolPath = HPN_TOOL_PATH;
+inline const std::string kSmallWorld = "--seed 1 --operators 3 --tasks 2 --episodes 2 --steps 30";
+
 inline Result RunHpn(const std::string& arguments) {
   return RunCommand(std::string(HPN_TOOL_PATH) + " " + arguments);
 }

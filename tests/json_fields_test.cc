@@ -82,8 +82,8 @@ TEST(JsonFields, ReadsBackWhatItWrote) {
   EXPECT_EQ(FieldsToJson(back).dump(), FieldsToJson(Example()).dump());
 }
 
-// HPN_JSON_FIELDS names each member once: its key is the member's name, in the table's
-// order, one or many.
+// HPN_JSON_FIELDS names each member once: its key is the member's name, for one member
+// or many.
 struct Named {
   int count = 0;
   double share = 0.0;

@@ -49,8 +49,13 @@ TEST(Outcomes, CrossTaskAndMatchedStateReadThePapersRegime) {
   EXPECT_EQ(CrossTaskHabitOutcome(transfers).level, "partial");
   transfers.win_rate_held_out = 0.3;
   EXPECT_EQ(CrossTaskHabitOutcome(transfers).level, "opposite");
-  // A saved report's top level reads as the same figures.
-  EXPECT_EQ(CrossTaskHabitOutcome(internal::FieldsToJson(transfers)).level, "opposite");
+  // A saved report's top level, as the cross_task notebook writes it, reads as the same figures.
+  const nlohmann::json saved = {{"physics_mse_ratio", 1.2},     {"gt_feasible_held_out", 0.9},
+                                {"gt_feasible_in_task", 0.95},  {"habit_mse_ratio", 2.0},
+                                {"habit_log_likelihood_ratio", 0.1}, {"win_rate_held_out", 0.3},
+                                {"win_rate_in_task", 0.6},      {"tasks", nlohmann::json::array()}};
+  EXPECT_EQ(CrossTaskHabitOutcome(saved).level, "opposite");
+  EXPECT_EQ(CrossTaskPhysicsOutcome(saved).level, "strong");
 
   const auto physics = [](double ratio, double held_out) {
     CrossTaskFigures f;
@@ -71,7 +76,15 @@ TEST(Outcomes, CrossTaskAndMatchedStateReadThePapersRegime) {
   EXPECT_EQ(MatchedStateOutcome(matched(0.95, 0.2)).level, "partial");
   EXPECT_EQ(MatchedStateOutcome(matched(1.0, 0.0)).level, "weak");
   EXPECT_EQ(MatchedStateOutcome(matched(0.7, -0.2)).level, "opposite");
-  EXPECT_EQ(MatchedStateOutcome(internal::FieldsToJson(matched(0.7, -0.2))).level, "opposite");
+  EXPECT_EQ(MatchedStateOutcome(nlohmann::json{{"s_over_h", 0.77}, {"excess_s_over_h", 0.7}, {"accuracy", 0.3},
+                                               {"excess_accuracy", -0.2}})
+                .level,
+            "opposite");
+  // No permutation of the null matched anything: S / H has no null to be read against.
+  EXPECT_EQ(MatchedStateOutcome(nlohmann::json{{"s_over_h", 1.5}, {"excess_s_over_h", nullptr}, {"accuracy", 0.3},
+                                               {"excess_accuracy", 0.0}})
+                .level,
+            "weak");
 }
 
 TEST(Outcomes, ReverseScoringReadsItsIntervals) {
@@ -373,7 +386,12 @@ TEST(Outcomes, FlowAdaptationCountsTheBudgetsFreezeWins) {
   EXPECT_EQ(f.freeze_better_log_density_at, 1);
   EXPECT_EQ(FlowPhysicsAdaptationOutcome(f).level, "weak");
   // The saved report's outcome reads back as the same level, and its runs as the same runs.
-  EXPECT_EQ(FlowPhysicsAdaptationOutcome(nlohmann::json{{"outcome", internal::FieldsToJson(f)}}).level, "weak");
+  EXPECT_EQ(FlowPhysicsAdaptationOutcome(nlohmann::json{{"outcome",
+                                                         {{"freeze_better_next_state_at", 2},
+                                                          {"freeze_better_log_density_at", 1},
+                                                          {"budgets", 2}}}})
+                .level,
+            "partial");
   const auto back = internal::FieldsFromJson<FlowAdaptationRun>(study.report["per_seed"][1]);
   EXPECT_EQ(back.At(50, models::AdaptationRegime::kFreeze).next_state_mse, 4.0);
 }

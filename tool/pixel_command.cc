@@ -145,7 +145,6 @@ int RunPixelIntervene(const Args& args) {
       [](std::FILE* out, const studies::SeededRuns<studies::PixelNuisanceRun>& runs) {
         using studies::PixelNuisanceRun, studies::BaselineReadout, studies::AppearanceCurvePoint;
         const auto mean = [&runs](const auto& figure) { return runs.Mean(figure); };
-        const auto share = [](const std::optional<double>& x) { return x.value_or(std::nan("")); };
         std::fprintf(out, "joint-primary: wrong_action %s, appearance %s, second_camera %s; sensitivity appearance %s vs wrong_action %s\n",
                      Figure(mean([](const PixelNuisanceRun& r) { return r.ratios.wrong_action; })).c_str(),
                      Figure(mean([](const PixelNuisanceRun& r) { return r.ratios.appearance; })).c_str(),
@@ -153,31 +152,27 @@ int RunPixelIntervene(const Args& args) {
                      Figure(mean([](const PixelNuisanceRun& r) { return r.sensitivity.appearance; })).c_str(),
                      Figure(mean([](const PixelNuisanceRun& r) { return r.sensitivity.wrong_action; })).c_str());
         const PixelNuisanceRun& first = runs.runs.front();
-        const double own_share = mean([&](const PixelNuisanceRun& r) { return share(r.encoder_appearance_share); });
+        const double own_share = mean(&PixelNuisanceRun::encoder_appearance_share);
         if (first.baselines) {
-          for (const auto& [name, unused] : *first.baselines) {
+          for (const models::PixelBaseline kind : {models::PixelBaseline::kLatentOnly, models::PixelBaseline::kEntangled}) {
+            const std::string name = models::ToString(kind);
             const auto baseline = [&](const PixelNuisanceRun& r) -> const BaselineReadout& { return r.baselines->at(name); };
             std::fprintf(out, "%s: wrong_action %s, encoder appearance share %s (joint-primary %s)\n", name.c_str(),
                          Figure(mean([&](const PixelNuisanceRun& r) { return baseline(r).ratios.wrong_action; })).c_str(),
-                         Figure(mean([&](const PixelNuisanceRun& r) { return share(baseline(r).encoder_appearance_share); }))
-                             .c_str(),
+                         Figure(mean([&](const PixelNuisanceRun& r) { return baseline(r).encoder_appearance_share; })).c_str(),
                          Figure(own_share).c_str());
           }
         }
         if (first.appearance_curve) {
-          // The points in weight order (the map's keys sort as text: "10" before "3").
-          std::vector<std::pair<double, std::string>> points;
-          for (const auto& [key, point] : *first.appearance_curve) points.emplace_back(point.appearance_weight, key);
-          std::sort(points.begin(), points.end());
-          for (const auto& [weight, key] : points) {
+          for (const double weight : first.AppearanceWeights()) {
+            const std::string key = studies::AppearanceCurveKey(weight);
             const auto at = [&](const PixelNuisanceRun& r) -> const AppearanceCurvePoint& {
               return r.appearance_curve->at(key);
             };
             std::fprintf(out, "appearance weight %g: wrong_action %s, sensitivity appearance %s, encoder appearance share %s\n",
                          weight, Figure(mean([&](const PixelNuisanceRun& r) { return at(r).ratios.wrong_action; })).c_str(),
                          Figure(mean([&](const PixelNuisanceRun& r) { return at(r).sensitivity.appearance; })).c_str(),
-                         Figure(mean([&](const PixelNuisanceRun& r) { return share(at(r).encoder_appearance_share); }))
-                             .c_str());
+                         Figure(mean([&](const PixelNuisanceRun& r) { return at(r).encoder_appearance_share; })).c_str());
           }
         }
       });
@@ -243,7 +238,7 @@ int RunPixelScore(const Args& args) {
       [](std::FILE* out, const studies::SeededRuns<studies::PixelScoringRun>& runs) {
         using studies::PixelScoringFigures, studies::PixelScoringRun;
         for (const auto physics : {&PixelScoringRun::pixel, &PixelScoringRun::proprio}) {
-          const auto mean = [&](double PixelScoringFigures::*x) {
+          const auto mean = [&](auto x) {
             return Figure(runs.Mean([&](const PixelScoringRun& r) { return r.*physics.*x; }));
           };
           std::fprintf(out, "%s: mass_gt physics only %s, correct habit %s; lift %s; win rate %s\n",

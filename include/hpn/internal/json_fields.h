@@ -60,6 +60,9 @@ JsonField(const char*, M T::*, WhenEmpty = WhenEmpty::kNull) -> JsonField<T, M>;
 // (a table with paths, other keys, WhenEmpty or a base's fields is written out as above).
 // nlohmann's NLOHMANN_JSON_PASTE, which its own NLOHMANN_DEFINE_TYPE_* macros use, applies
 // the entry to each member.
+#ifndef NLOHMANN_JSON_PASTE
+#error "HPN_JSON_FIELDS needs NLOHMANN_JSON_PASTE from nlohmann/json.hpp (3.9 or later)"
+#endif
 #define HPN_JSON_FIELD_ENTRY_(member) ::hpn::internal::JsonField{#member, &HpnJsonRecord_::member},
 #define HPN_JSON_FIELDS(Type, ...)                                               \
   static constexpr auto Fields() {                                              \

@@ -212,8 +212,8 @@ CrossTaskFigures ReadCrossTask(const SeededRuns<CrossTaskRun>& study);
 // S >~ H says? Read against the permutation null (matched_state_study.h): strong when
 // excess_s_over_h >= 1.2 and excess_accuracy >= 0.1, partial when one of the two holds,
 // opposite when S / H is below its null by 1.2x and the accuracy below the own
-// operator's share by 0.1, weak otherwise
-// (matching leaves about nothing of the operator). On the means over seeds:
+// operator's share by 0.1, weak otherwise (matching leaves about nothing of the operator,
+// or the null matched nothing: excess_s_over_h NaN). On the means over seeds:
 struct MatchedStateFigures {
   double s_over_h = 0.0, excess_s_over_h = 0.0, accuracy = 0.0, excess_accuracy = 0.0;
 
@@ -315,8 +315,7 @@ inline constexpr const char* kBestAppearanceWeightRule =
     "best: the lowest encoder_appearance_share among weights whose clean next-joint MSE is within 1.25x of w = 0's";
 struct AppearanceCurveFigures {
   double best_weight = 0.0;
-  double share_at_zero = 0.0;
-  std::optional<double> share_at_best;
+  std::optional<double> share_at_zero, share_at_best;  // none for a collapsed encoder
   double wrong_action_at_best_over_at_zero = 0.0, second_camera_at_best_over_at_zero = 0.0;
   double mse_clean_at_best_over_at_zero = 0.0;
 

@@ -202,6 +202,9 @@ struct PixelNuisanceRun : NuisanceReadout {
   // By AppearanceCurveKey(weight), when options.appearance_weights names any.
   std::optional<std::map<std::string, AppearanceCurvePoint>> appearance_curve;
 
+  // The curve's weights in increasing order (its keys sort as text: "10" before "3").
+  std::vector<double> AppearanceWeights() const;
+
   static constexpr auto Fields() {
     using hpn::internal::JsonField, hpn::internal::WhenEmpty;
     using R = PixelNuisanceRun;
@@ -268,10 +271,15 @@ struct PixelAdaptationRun {
 
 // The figures of a scoring run a pixel report keeps (the win matrix and per-generator
 // breakdowns stay out: the study compares two physics factors, not generators).
+// The figures a wrong operator or the pooled prior defines are null without one, as in
+// hpn score's report.
 struct PixelScoringFigures {
-  double mass_physics_only = 0.0, mass_correct_habit = 0.0, mass_wrong_habit = 0.0, mass_pooled_habit = 0.0;
-  double mass_lift = 0.0, habit_specific_lift = 0.0, win_rate = 0.0;
-  double top1_physics_only = 0.0, top1_correct_habit = 0.0, top1_wrong_habit = 0.0, top1_pooled_habit = 0.0;
+  double mass_physics_only = 0.0, mass_correct_habit = 0.0;
+  std::optional<double> mass_wrong_habit, mass_pooled_habit;
+  double mass_lift = 0.0;
+  std::optional<double> habit_specific_lift, win_rate;
+  double top1_physics_only = 0.0, top1_correct_habit = 0.0;
+  std::optional<double> top1_wrong_habit, top1_pooled_habit;
   double top1_chance = 0.0, gt_feasible = 0.0, effective_chance = 0.0;
   int64_t num_trials = 0;
   int num_candidates = 0;

@@ -22,8 +22,10 @@
 #include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -65,7 +67,8 @@ nlohmann::json RepeatOverSeeds(const std::vector<uint64_t>& seeds, SeedScope sco
 // A study's typed runs, one per seed in seed order (its report is their serialisation):
 // any figure's per-seed values, mean and sample std, as the report's "per_seed", top level
 // and "std" hold them (a run whose figure is NaN or null makes the mean NaN; one seed has
-// no std). A figure is a member pointer or a function of a run:
+// no std; an empty std::optional<double> figure counts as NaN). A figure is a member
+// pointer or a function of a run:
 //
 //   runs.Mean(&Run::mass_lift);   runs.Std([](const Run& r) { return r.result.win_rate; });
 template <typename T>
@@ -78,7 +81,14 @@ struct SeededRuns {
   std::vector<double> PerSeed(Figure figure) const {
     std::vector<double> values;
     values.reserve(runs.size());
-    for (const T& run : runs) values.push_back(static_cast<double>(std::invoke(figure, run)));
+    for (const T& run : runs) {
+      const auto& value = std::invoke(figure, run);
+      if constexpr (std::is_same_v<std::remove_cvref_t<decltype(value)>, std::optional<double>>) {
+        values.push_back(value.value_or(std::numeric_limits<double>::quiet_NaN()));  // an undefined figure
+      } else {
+        values.push_back(static_cast<double>(value));
+      }
+    }
     return values;
   }
   template <typename Figure>
