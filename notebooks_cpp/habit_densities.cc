@@ -183,13 +183,12 @@ HPN_NOTEBOOK("habit_densities",
   const std::string& best = figures.best_density;
   const double best_rate = figures.best_rate, second_rate = figures.second_rate;
   const bool clear = figures.clear;
-  const nlohmann::json best_lambda = figures.best_lambda;
-  nb.json()["outcome"] = {{"best_density", best}, {"clear", clear}, {"best_lambda", best_lambda}};
+  nb.json()["outcome"] = {{"best_density", best}, {"clear", clear}, {"best_lambda", figures.best_lambda}};
   std::string text = "At lambda = 1 the " + best + " habit has the higher win rate (" + Format(best_rate);
   if (second_rate >= 0.0) text += " against " + Format(second_rate);
   text += clear ? "), by more than the two stds together." : "), within the seeds' spread: the seeds do not separate them.";
   text += " The win rate peaks at lambda =";
-  for (const auto& [name, l] : best_lambda.items()) text += " " + Format(l.get<double>()) + " (" + name + ")";
+  for (const auto& [name, l] : figures.best_lambda) text += " " + Format(l) + " (" + name + ")";
   text += ".";
   nb.Markdown("**Outcome.** " + text);
 }

@@ -14,6 +14,7 @@
 
 // %%
 #include <fstream>
+#include <map>
 #include <optional>
 
 #include "hpn/studies/outcomes.h"
@@ -52,7 +53,7 @@ HPN_NOTEBOOK("ladder",
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> labels;
   std::vector<std::vector<hpn::notebook::Notebook::OutcomeCell>> cells;
-  nlohmann::json missing_by_world;
+  std::map<std::string, int> missing_by_world;
   for (const std::string& world : kWorlds) missing_by_world[world] = 0;
   for (const hpn::studies::LadderReadout& rung : hpn::studies::LadderReadouts()) {
     nlohmann::json record = {{"study", rung.study}, {"readout", rung.readout}, {"paper", rung.paper},
@@ -64,7 +65,7 @@ HPN_NOTEBOOK("ladder",
       const std::optional<nlohmann::json> report =
           rung.world_free && world != "distinct" ? std::nullopt : ReadReport(root, world, rung.study);
       if (report && !Matches(*report, world, nb.quick())) {
-        missing_by_world[world] = missing_by_world[world].get<int>() + 1;
+        ++missing_by_world[world];
         row.push_back("stale (another world or size)");
         line.push_back({"stale", ""});
         record["worlds"][world] = {{"outcome", "stale"}};
@@ -72,7 +73,7 @@ HPN_NOTEBOOK("ladder",
       }
       if (!report) {
         const bool same = rung.world_free && world != "distinct";
-        missing_by_world[world] = missing_by_world[world].get<int>() + (same ? 0 : 1);
+        missing_by_world[world] += same ? 0 : 1;
         row.push_back(same ? "(world-free)" : "not run");
         line.push_back({same ? "(world-free)" : "not run", ""});
         record["worlds"][world] = {{"outcome", same ? "world-free" : "missing"}};
@@ -95,7 +96,7 @@ HPN_NOTEBOOK("ladder",
   nb.Table({"study", "readout", "paper", "arm7 distinct", "arm7 subtle", "arm7 droid-like"}, rows);
   nb.OutcomeGrid("ladder.svg", "The ladder: outcome per readout and world", labels,
                  {"paper", "arm7 distinct", "arm7 subtle", "arm7 droid-like"}, cells);
-  const int missing = missing_by_world["distinct"].get<int>();
+  const int missing = missing_by_world.at("distinct");
   nb.json()["missing"] = missing;
   nb.json()["missing_by_world"] = missing_by_world;
   nb.Markdown(missing ? std::to_string(missing) + " studies have no report on the distinct world yet: run `make notebooks`."
