@@ -161,6 +161,12 @@ void CheckField(const Eigen::MatrixXd& values, int expected_rows, int64_t expect
                                internal::FormatValue(values(i, t)),
                            "remove or repair the transition; hpn never scores NaN or Inf");
       }
+      if (std::abs(values(i, t)) > kMaxPhysicalMagnitude) {
+        throw DatasetError(DatasetErrorKind::kOutOfRange, {source, field, episode_id, t},
+                           "column " + std::to_string(i) + " is " + internal::FormatValue(values(i, t)) +
+                               ", beyond the physical range |x| <= 1e6 (in the dimension's unit)",
+                           "check the unit the file was written in, or repair the transition");
+      }
     }
   }
 }

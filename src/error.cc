@@ -13,6 +13,7 @@ const char* ToString(DatasetErrorKind kind) {
     case DatasetErrorKind::kMissingField: return "missing field";
     case DatasetErrorKind::kDimensionMismatch: return "dimension mismatch";
     case DatasetErrorKind::kNonFinite: return "non-finite value";
+    case DatasetErrorKind::kOutOfRange: return "value out of range";
     case DatasetErrorKind::kUnknownId: return "unknown id";
   }
   return "error";

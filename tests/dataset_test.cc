@@ -62,6 +62,20 @@ TEST(Dataset, ValidateRejectsEachProblem) {
   d.episodes[1].actions(3, 4) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(KindOf(d), DatasetErrorKind::kNonFinite);
 
+  // Finite but absurd: beyond the physical range, named with its field, episode and row.
+  d = testing::SmallArm7Dataset();
+  d.episodes[1].next_states(2, 7) = -1e308;
+  EXPECT_EQ(KindOf(d), DatasetErrorKind::kOutOfRange);
+  try {
+    ValidateDataset(d, "f.h5");
+  } catch (const DatasetError& e) {
+    EXPECT_EQ(e.where().field, "next_states");
+    EXPECT_EQ(e.where().row, 7);
+    EXPECT_NE(std::string(e.what()).find("1e6"), std::string::npos) << e.what();
+  }
+  d.episodes[1].next_states(2, 7) = kMaxPhysicalMagnitude;  // the bound itself is in range
+  EXPECT_NO_THROW(ValidateDataset(d, "<memory>"));
+
   d = testing::SmallArm7Dataset();
   d.episodes[0].commands.conservativeResize(3, Eigen::NoChange);
   EXPECT_EQ(KindOf(d), DatasetErrorKind::kDimensionMismatch);

@@ -183,11 +183,17 @@ TYPED_TEST(DatasetFileIo, RoundTripKeepsExtremeDoubles) {
   Dataset d = testing::SmallArm7Dataset();
   d.episodes[0].states(0, 0) = 0.1 + 0.2;
   d.episodes[0].states(1, 0) = std::numeric_limits<double>::denorm_min();
-  d.episodes[0].states(2, 0) = -std::numeric_limits<double>::max();
+  d.episodes[0].states(2, 0) = -kMaxPhysicalMagnitude;  // the edge of the physical range
   d.episodes[0].states(3, 0) = 1.0 / 3.0;
+  d.episodes[0].states(4, 0) = std::nextafter(kMaxPhysicalMagnitude, 0.0);
   const auto path = this->dir_ / (std::string("x") + TypeParam::kExtension);
   WriteDataset(d, path);
   EXPECT_TRUE(testing::BitIdentical(d, ReadDataset(path)));
+  // Beyond it the writer refuses, before anything is written.
+  d.episodes[0].states(2, 0) = -std::numeric_limits<double>::max();
+  const auto refused = this->dir_ / (std::string("y") + TypeParam::kExtension);
+  EXPECT_THROW(WriteDataset(d, refused), DatasetError);
+  EXPECT_FALSE(std::filesystem::exists(refused));
 }
 
 TYPED_TEST(DatasetFileIo, SameDatasetGivesSameBytes) {

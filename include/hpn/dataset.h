@@ -147,9 +147,16 @@ struct Dataset {
   TransitionTable Flatten() const;
 };
 
-// Checks shapes, finiteness and ids against the metadata. Throws DatasetError naming
-// `source` (a file name, or "<memory>"), the field, the episode and the row of the first
-// problem found. Readers call it on every file they load; writers before they write.
+// The physical range of every state, action and command value, in its dimension's unit
+// (rad, m, rad/s, ...): |x| <= 1e6. No robot state is a million of its units away from
+// zero; such a value is a unit error (mm for m), a sentinel or corruption, and would
+// overflow the squared distances and Gram matrices scoring builds from it.
+inline constexpr double kMaxPhysicalMagnitude = 1e6;
+
+// Checks shapes, finiteness, the physical range and ids against the metadata. Throws
+// DatasetError naming `source` (a file name, or "<memory>"), the field, the episode and
+// the row of the first problem found. Readers call it on every file they load; writers
+// before they write.
 void ValidateDataset(const Dataset& dataset, const std::string& source);
 
 // Its parts, for readers that see one episode at a time (EpisodeStream): the metadata

@@ -30,6 +30,7 @@ enum class DatasetErrorKind {
   kMissingField,       // a required dataset, attribute or column is absent
   kDimensionMismatch,  // a field's shape disagrees with the metadata
   kNonFinite,          // NaN or Inf in a numeric field
+  kOutOfRange,         // a finite value beyond the physical range (kMaxPhysicalMagnitude)
   kUnknownId,          // operator or task id outside the metadata's range
 };
 
