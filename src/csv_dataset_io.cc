@@ -436,6 +436,7 @@ class Reader {
 
 void WriteCsvDataset(const Dataset& dataset, const std::filesystem::path& path) {
   ValidateDataset(dataset, path.string());
+  CheckUniqueEpisodeIds(dataset, path.string(), "which the file could not tell apart when read back");
   WriteTextFileAtomically(path, [&](std::ostream& out) { WriteRows(dataset, out); });
 }
 

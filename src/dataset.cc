@@ -231,20 +231,25 @@ void CheckObservations(const ObservationMetadata& o, const std::string& source) 
 
 }  // namespace
 
+void CheckUniqueEpisodeIds(const Dataset& dataset, const std::string& source, const std::string& why) {
+  std::set<int64_t> ids;
+  for (const Episode& e : dataset.episodes) {
+    if (!ids.insert(e.episode_id).second) {
+      throw DatasetError(DatasetErrorKind::kCorrupted, {source, "episode_id", e.episode_id, std::nullopt},
+                         "two episodes have this id, " + why, "give every episode its own id");
+    }
+  }
+}
+
 namespace {
 
 // Every mask names episodes of the dataset, each once; with masks, episode ids must be
 // unique (a mask names episodes by id).
 void CheckMasks(const Dataset& dataset, const std::string& source) {
   if (dataset.metadata.masks.empty()) return;
+  CheckUniqueEpisodeIds(dataset, source, "so a mask naming it is ambiguous");
   std::set<int64_t> ids;
-  for (const Episode& e : dataset.episodes) {
-    if (!ids.insert(e.episode_id).second) {
-      throw DatasetError(DatasetErrorKind::kCorrupted, {source, "episode_id", e.episode_id, std::nullopt},
-                         "two episodes have this id, so a mask naming it is ambiguous",
-                         "give every episode its own id");
-    }
-  }
+  for (const Episode& e : dataset.episodes) ids.insert(e.episode_id);
   for (const auto& [name, members] : dataset.metadata.masks) {
     if (name.empty() || name.find('/') != std::string::npos) {
       throw DatasetError(DatasetErrorKind::kCorrupted, {source, "mask/" + name},

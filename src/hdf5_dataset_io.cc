@@ -237,6 +237,7 @@ void WriteHdf5(const Dataset& dataset, const std::filesystem::path& path, const 
   const Hdf5Lock lock;  // no read's check may fork while libhdf5 is busy here
   SilenceHdf5();
   ValidateDataset(dataset, path.string());
+  CheckUniqueEpisodeIds(dataset, path.string(), "which the file could not tell apart when read back");
   WriteFileAtomically(path, [&](const std::filesystem::path& temp) {
     try {
       WriteFile(dataset, temp, path.string(), frames);

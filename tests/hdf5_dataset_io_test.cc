@@ -196,6 +196,22 @@ TYPED_TEST(DatasetFileIo, RoundTripKeepsExtremeDoubles) {
   EXPECT_FALSE(std::filesystem::exists(refused));
 }
 
+// Two episodes with one id do not read back (a reader tells episodes apart by id): the
+// writer refuses them before anything is written.
+TYPED_TEST(DatasetFileIo, RefusesToWriteTwoEpisodesWithOneId) {
+  Dataset d = testing::SmallArm7Dataset();
+  d.episodes[2].episode_id = d.episodes[0].episode_id;
+  const auto path = this->dir_ / (std::string("twice") + TypeParam::kExtension);
+  try {
+    WriteDataset(d, path);
+    ADD_FAILURE() << "written";
+  } catch (const DatasetError& e) {
+    EXPECT_EQ(e.where().field, "episode_id");
+    EXPECT_EQ(e.where().episode, d.episodes[0].episode_id);
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
 TYPED_TEST(DatasetFileIo, SameDatasetGivesSameBytes) {
   const auto a = this->dir_ / (std::string("a") + TypeParam::kExtension);
   const auto b = this->dir_ / (std::string("b") + TypeParam::kExtension);

@@ -162,6 +162,10 @@ void ValidateDataset(const Dataset& dataset, const std::string& source);
 // Its parts, for readers that see one episode at a time (EpisodeStream): the metadata
 // alone, then each episode against it.
 void ValidateMetadata(const DatasetMetadata& metadata, const std::string& source);
+// Throws DatasetError (kCorrupted) naming the first episode id two episodes share; `why`
+// ends the message ("so a mask naming it is ambiguous"). The writers call it: a file
+// whose episodes share an id does not read back (a reader tells episodes apart by id).
+void CheckUniqueEpisodeIds(const Dataset& dataset, const std::string& source, const std::string& why);
 class EpisodeValidator {
  public:
   EpisodeValidator(const DatasetMetadata& metadata, std::string source);

@@ -65,6 +65,13 @@ def test_bad_input_raises_with_what_and_where(tmp_path):
     z[1, 0] = np.nan
     with pytest.raises(hpn.DatasetError, match="states"):
         hpn.Dataset.from_arrays(z, z, z, z, operator=[0, 0, 0], episode=[0, 0, 0])
+    # Episodes that share an id (0, 1, 0) do not read back: refused when written.
+    z = np.zeros((3, 2))
+    twice = hpn.Dataset.from_arrays(z, z, z, z, operator=[0, 0, 0], episode=[0, 1, 0])
+    for name in ("twice.csv", "twice.h5"):
+        with pytest.raises(hpn.DatasetError, match="two episodes have this id"):
+            hpn.write_dataset(twice, tmp_path / name)
+        assert not (tmp_path / name).exists()
 
 
 def test_split_keeps_whole_groups_and_depends_on_the_seed_alone(arm7):
