@@ -9,6 +9,7 @@
 #include <sstream>
 #include <optional>
 #include <string>
+#include <tuple>
 
 #include "hpn/argument_error.h"
 #include "hpn/dataset_io.h"
@@ -66,10 +67,25 @@ PyDataset FromArrays(const DoubleArray& states,
   if (task_ids) {
     for (const int t : *task_ids) max_task = std::max(max_task, t);
   }
-  for (int k = 0; k <= max_operator; ++k) m.operator_names.push_back("op" + std::to_string(k));
-  for (int t = 0; t <= std::max(max_task, 0); ++t) m.task_names.push_back("task" + std::to_string(t));
-  if (operator_names) m.operator_names = *operator_names;
-  if (task_names) m.task_names = *task_names;
+  // Unnamed ids get names 0..max: an id beyond the rows would size the names by its value.
+  for (const auto& [what, max, named] : {std::tuple{"operator", max_operator, operator_names.has_value()},
+                                         std::tuple{"task", max_task, task_names.has_value()}}) {
+    if (!named && max >= n) {
+      throw std::invalid_argument(std::string("from_arrays: ") + what + " id " + std::to_string(max) +
+                                  " is not below the number of rows (" + std::to_string(n) + "): ids are 0..K-1; " +
+                                  "remap them, e.g. numpy.unique(ids, return_inverse=True)[1], or give the names");
+    }
+  }
+  if (operator_names) {
+    m.operator_names = *operator_names;
+  } else {
+    for (int k = 0; k <= max_operator; ++k) m.operator_names.push_back("op" + std::to_string(k));
+  }
+  if (task_names) {
+    m.task_names = *task_names;
+  } else {
+    for (int t = 0; t <= std::max(max_task, 0); ++t) m.task_names.push_back("task" + std::to_string(t));
+  }
   // Episodes are runs of one episode id, in row order.
   for (py::ssize_t first = 0; first < n;) {
     py::ssize_t last = first;

@@ -65,6 +65,10 @@ def test_bad_input_raises_with_what_and_where(tmp_path):
     z[1, 0] = np.nan
     with pytest.raises(hpn.DatasetError, match="states"):
         hpn.Dataset.from_arrays(z, z, z, z, operator=[0, 0, 0], episode=[0, 0, 0])
+    # An id is not a size: 10**9 operators are refused at once, not allocated.
+    z = np.zeros((3, 2))
+    with pytest.raises(ValueError, match="operator id 1000000000 is not below the number of rows"):
+        hpn.Dataset.from_arrays(z, z, z, z, operator=[0, 10**9, 0], episode=[0, 1, 2])
     # Episodes that share an id (0, 1, 0) do not read back: refused when written.
     z = np.zeros((3, 2))
     twice = hpn.Dataset.from_arrays(z, z, z, z, operator=[0, 0, 0], episode=[0, 1, 0])
